@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(curtain VERSION 0.1.0 LANGUAGES CXX)
+
+# Every dependency comes from a Debian package (tools/setup installs them).
+# No FetchContent: the build machines have no internet.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+option(CURTAIN_NATIVE "Tune the sim for the build machine's CPU (-march=native). Results stay bit-identical: the sim uses no FMA contraction and only exact IEEE operations." ON)
+option(CURTAIN_WITH_RENDER "Build the SDL2 + OpenGL window (render/)" ON)
+option(CURTAIN_SANITIZE "Build our targets with ASan and UBSan (the 'sanitize' preset)" OFF)
+option(CURTAIN_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(CURTAIN_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(CurtainTargets)
+include(CurtainDependencies)
+
+add_subdirectory(server/sim)
+add_subdirectory(config)
+add_subdirectory(input)
+add_subdirectory(render)
+add_subdirectory(server/app)
+
+if(CURTAIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CURTAIN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

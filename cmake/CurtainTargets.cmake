@@ -1,0 +1,20 @@
+# Per-target settings. Nothing here touches global flags: every target opts in.
+
+# Warnings (and, in the sanitizer preset, ASan + UBSan) for all of our own code.
+function(curtain_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+  if(CURTAIN_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# The simulation's numerics: no FMA contraction (results must not depend on the compiler's
+# choice to fuse), no errno from sqrt (so it vectorises; the result bits are unchanged).
+# No -ffast-math: it would allow reassociation, and the state hash would depend on it.
+function(curtain_sim_numerics target)
+  target_compile_options(${target} PRIVATE -ffp-contract=off -fno-math-errno)
+  if(CURTAIN_NATIVE)
+    target_compile_options(${target} PRIVATE -march=native)
+  endif()
+endfunction()

@@ -1,0 +1,10 @@
+# Config: TOML file + --set overrides -> the Def structs of every module.
+add_library(curtain_config STATIC
+  load.cpp
+  schema.cpp
+)
+target_include_directories(curtain_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(curtain_config
+  PUBLIC curtain_sim curtain_input_defs curtain_render_defs
+  PRIVATE tomlplusplus::tomlplusplus)
+curtain_warnings(curtain_config)

@@ -1,0 +1,47 @@
+// Reading the config: a TOML file on top of the defaults, then --set overrides, then the
+// rules that involve several keys. Every problem is reported with where it came from
+// (file:line:col, or "--set"), and nothing is applied unless all of it is valid.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "config/config.hpp"
+
+namespace curtain::config {
+
+struct Diagnostic {
+  std::string source;  // file path, or "--set"
+  int line = 0;        // 1-based; 0 when unknown
+  int column = 0;
+  std::string message;
+  // "F:LINE:COL: message" (or "source: message" without a position).
+  std::string str() const;
+};
+
+struct LoadResult {
+  Config config;
+  std::vector<Diagnostic> errors;
+  bool ok() const { return errors.empty(); }
+};
+
+// Defaults, then `path` (skipped when empty), then `assignments` ("key=value", the value
+// read as TOML, or as a string when it is not valid TOML).
+LoadResult load(const std::string& path, const std::vector<std::string>& assignments);
+
+// Applies TOML text on top of `config`, reporting problems against `source`.
+void apply_toml(std::string_view text, const std::string& source, Config& config,
+                std::vector<Diagnostic>& errors);
+// Applies one "key=value" override.
+void apply_assignment(std::string_view assignment, Config& config, std::vector<Diagnostic>& errors);
+// Rules between keys (e.g. tear.distance must exceed cloth.spacing).
+void validate(const Config& config, std::vector<Diagnostic>& errors);
+
+// A complete, commented default config file: every key with its description, type,
+// unit and range. Loading it gives the defaults.
+std::string print_defaults();
+// A Markdown table of every key (for the README).
+std::string print_markdown_table();
+
+}  // namespace curtain::config

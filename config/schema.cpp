@@ -1,0 +1,599 @@
+#include "config/schema.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <type_traits>
+#include <utility>
+
+#include "input/net_address.hpp"
+
+namespace curtain::config {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Builders. `ref` maps a Config to the field the key stands for; the getter reads the
+// same field through it, so a key can never read one field and write another.
+template <class Ref>
+Key integer_key(std::string name, std::string unit, std::string help, double lo, double hi,
+                Ref ref) {
+  Key k;
+  k.name = std::move(name);
+  k.kind = Kind::integer;
+  k.unit = std::move(unit);
+  k.help = std::move(help);
+  k.min = lo;
+  k.max = hi;
+  k.get = [ref](const Config& c) {
+    return Value{static_cast<std::int64_t>(ref(const_cast<Config&>(c)))};
+  };
+  k.set = [ref](Config& c, const Value& v) {
+    using T = std::remove_reference_t<decltype(ref(c))>;
+    ref(c) = static_cast<T>(std::get<std::int64_t>(v));
+  };
+  return k;
+}
+
+// A float field shows as the shortest decimal that reads back as the same float
+// ("0.15", not "0.150000006").
+double shown(float v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::strtod(std::string(buf, end).c_str(), nullptr);
+}
+double shown(double v) { return v; }
+
+template <class Ref>
+Key number_key(std::string name, std::string unit, std::string help, double lo, double hi,
+               Ref ref, bool lo_exclusive = false) {
+  Key k;
+  k.name = std::move(name);
+  k.kind = Kind::number;
+  k.unit = std::move(unit);
+  k.help = std::move(help);
+  k.min = lo;
+  k.max = hi;
+  k.min_exclusive = lo_exclusive;
+  k.get = [ref](const Config& c) { return Value{shown(ref(const_cast<Config&>(c)))}; };
+  k.set = [ref](Config& c, const Value& v) {
+    using T = std::remove_reference_t<decltype(ref(c))>;
+    ref(c) = static_cast<T>(std::get<double>(v));
+  };
+  return k;
+}
+
+// A duration given in `unit_ns` units (1e6 for ms, 1e9 for s), stored as integer ns.
+template <class Ref>
+Key duration_key(std::string name, std::string unit, double unit_ns, std::string help, double lo,
+                 double hi, Ref ref) {
+  Key k;
+  k.name = std::move(name);
+  k.kind = Kind::number;
+  k.unit = std::move(unit);
+  k.help = std::move(help);
+  k.min = lo;
+  k.max = hi;
+  k.get = [ref, unit_ns](const Config& c) {
+    return Value{static_cast<double>(ref(const_cast<Config&>(c))) / unit_ns};
+  };
+  k.set = [ref, unit_ns](Config& c, const Value& v) {
+    ref(c) = static_cast<std::int64_t>(std::llround(std::get<double>(v) * unit_ns));
+  };
+  return k;
+}
+
+template <class Ref>
+Key bool_key(std::string name, std::string help, Ref ref) {
+  Key k;
+  k.name = std::move(name);
+  k.kind = Kind::boolean;
+  k.help = std::move(help);
+  k.get = [ref](const Config& c) { return Value{ref(const_cast<Config&>(c))}; };
+  k.set = [ref](Config& c, const Value& v) { ref(c) = std::get<bool>(v); };
+  return k;
+}
+
+template <class Ref>
+Key string_key(std::string name, std::string help, Ref ref,
+               std::function<std::string(const Value&)> check = {}) {
+  Key k;
+  k.name = std::move(name);
+  k.kind = Kind::string;
+  k.help = std::move(help);
+  k.get = [ref](const Config& c) { return Value{ref(const_cast<Config&>(c))}; };
+  k.set = [ref](Config& c, const Value& v) { ref(c) = std::get<std::string>(v); };
+  k.check = std::move(check);
+  return k;
+}
+
+// An enum spelled as one of `names`; `values[i]` is what names[i] means.
+template <class E, class Ref>
+Key choice_key(std::string name, std::string help, std::vector<std::string> names,
+               std::vector<E> values, Ref ref) {
+  Key k;
+  k.name = std::move(name);
+  k.kind = Kind::choice;
+  k.help = std::move(help);
+  k.choices = names;
+  k.get = [ref, names, values](const Config& c) {
+    const E e = ref(const_cast<Config&>(c));
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (values[i] == e) return Value{names[i]};
+    }
+    return Value{std::string{}};
+  };
+  k.set = [ref, names, values](Config& c, const Value& v) {
+    const auto& s = std::get<std::string>(v);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names[i] == s) ref(c) = values[i];
+    }
+  };
+  return k;
+}
+
+template <class Ref>
+Key string_choice_key(std::string name, std::string help, std::vector<std::string> names, Ref ref) {
+  Key k = string_key(std::move(name), std::move(help), ref);
+  k.kind = Kind::choice;
+  k.choices = std::move(names);
+  return k;
+}
+
+template <class Ref>
+Key string_list_key(std::string name, std::string help, Ref ref,
+                    std::function<std::string(const Value&)> check = {}) {
+  Key k;
+  k.name = std::move(name);
+  k.kind = Kind::string_list;
+  k.help = std::move(help);
+  k.get = [ref](const Config& c) { return Value{ref(const_cast<Config&>(c))}; };
+  k.set = [ref](Config& c, const Value& v) { ref(c) = std::get<std::vector<std::string>>(v); };
+  k.check = std::move(check);
+  return k;
+}
+
+template <class Ref>
+Key integer_list_key(std::string name, std::string help, double lo, double hi, Ref ref) {
+  Key k;
+  k.name = std::move(name);
+  k.kind = Kind::integer_list;
+  k.help = std::move(help);
+  k.min = lo;
+  k.max = hi;
+  k.get = [ref](const Config& c) {
+    std::vector<std::int64_t> out;
+    for (int v : ref(const_cast<Config&>(c))) out.push_back(v);
+    return Value{out};
+  };
+  k.set = [ref](Config& c, const Value& v) {
+    auto& field = ref(c);
+    field.clear();
+    for (std::int64_t e : std::get<std::vector<std::int64_t>>(v)) field.push_back(static_cast<int>(e));
+  };
+  return k;
+}
+
+std::string check_colour(const Value& v) {
+  const auto& s = std::get<std::string>(v);
+  const bool ok = s.size() == 7 && s[0] == '#' &&
+                  std::all_of(s.begin() + 1, s.end(), [](char ch) { return std::isxdigit(static_cast<unsigned char>(ch)) != 0; });
+  return ok ? "" : "expected a colour \"#rrggbb\", got \"" + s + "\"";
+}
+
+std::string check_ip(const std::string& s) {
+  return input::parse_ipv4(s) ? "" : "expected an IPv4 address such as \"127.0.0.1\", got \"" + s + "\"";
+}
+
+std::string check_ip_list(const Value& v) {
+  for (const auto& s : std::get<std::vector<std::string>>(v)) {
+    if (auto e = check_ip(s); !e.empty()) return e;
+  }
+  return "";
+}
+
+std::string check_endpoint(const std::string& s) {
+  return input::parse_endpoint(s) ? ""
+                           : "expected \"host:port\" with an IPv4 host, got \"" + s + "\"";
+}
+
+std::string check_endpoint_list(const Value& v) {
+  for (const auto& s : std::get<std::vector<std::string>>(v)) {
+    if (auto e = check_endpoint(s); !e.empty()) return e;
+  }
+  return "";
+}
+
+using input::Dialect;
+using input::GateMode;
+using sim::PinMode;
+using sim::PointerAction;
+
+void add_mapping_keys(std::vector<Key>& keys, Dialect d, std::size_t index) {
+  const std::string p = std::string("mapping.") + input::dialect_name(d) + ".";
+  auto m = [index](Config& c) -> input::MappingDef& { return c.input.mappings[index]; };
+  keys.push_back(bool_key(p + "enabled", "accept this dialect at all",
+                          [m](Config& c) -> bool& { return m(c).enabled; }));
+  if (d != Dialect::tuio && d != Dialect::pointer) {
+    keys.push_back(string_list_key(p + "joints", "joint names used as pointers, as the bridge spells them",
+                                   [m](Config& c) -> std::vector<std::string>& { return m(c).joints; }));
+  }
+  const char* units = d == Dialect::synapse    ? "depth-image px"
+                      : d == Dialect::kinectv2 ? "m"
+                                               : "normalised";
+  keys.push_back(number_key(p + "x_min", units, "input x that maps to the world box's left edge", -1e6, 1e6,
+                            [m](Config& c) -> float& { return m(c).x_min; }));
+  keys.push_back(number_key(p + "x_max", units, "input x that maps to the right edge (x_max < x_min flips the axis)", -1e6, 1e6,
+                            [m](Config& c) -> float& { return m(c).x_max; }));
+  keys.push_back(number_key(p + "y_min", units, "input y that maps to the world box's top edge", -1e6, 1e6,
+                            [m](Config& c) -> float& { return m(c).y_min; }));
+  keys.push_back(number_key(p + "y_max", units, "input y that maps to the bottom edge", -1e6, 1e6,
+                            [m](Config& c) -> float& { return m(c).y_max; }));
+  keys.push_back(bool_key(p + "mirror", "mirror horizontally after calibration",
+                          [m](Config& c) -> bool& { return m(c).mirror; }));
+  keys.push_back(choice_key<PointerAction>(p + "action", "what these pointers do to the cloth",
+                                           {"influence", "tear", "none"},
+                                           {PointerAction::influence, PointerAction::tear, PointerAction::none},
+                                           [m](Config& c) -> PointerAction& { return m(c).action; }));
+  if (d == Dialect::synapse || d == Dialect::osceleton || d == Dialect::kinectv2) {
+    keys.push_back(choice_key<GateMode>(p + "gate", "when a hand acts: always, by depth from the sensor, or by distance in front of the torso",
+                                        {"none", "depth", "torso_distance"},
+                                        {GateMode::none, GateMode::depth, GateMode::torso_distance},
+                                        [m](Config& c) -> GateMode& { return m(c).gate; }));
+    keys.push_back(number_key(p + "gate_min_m", "m", "gate window start", -10, 10,
+                              [m](Config& c) -> float& { return m(c).gate_min_m; }));
+    keys.push_back(number_key(p + "gate_max_m", "m", "gate window end", -10, 10,
+                              [m](Config& c) -> float& { return m(c).gate_max_m; }));
+  }
+  keys.push_back(number_key(p + "filter_min_cutoff_hz", "Hz", "One Euro filter cutoff at rest; lower removes more still-hand jitter; 0 turns the filter off", 0, 100,
+                            [m](Config& c) -> float& { return m(c).filter_min_cutoff_hz; }));
+  keys.push_back(number_key(p + "filter_beta", "1/px", "One Euro speed coefficient; higher follows fast moves with less lag", 0, 10,
+                            [m](Config& c) -> float& { return m(c).filter_beta; }));
+  keys.push_back(number_key(p + "filter_d_cutoff_hz", "Hz", "cutoff of the One Euro speed estimate", 0.01, 100,
+                            [m](Config& c) -> float& { return m(c).filter_d_cutoff_hz; }));
+  keys.push_back(number_key(p + "dead_zone_px", "px", "moves smaller than this from the last position sent are ignored", 0, 1000,
+                            [m](Config& c) -> float& { return m(c).dead_zone_px; }));
+  keys.push_back(number_key(p + "max_speed_px_s", "px/s", "fastest a pointer may move; faster samples are limited to it", 0, 1e9,
+                            [m](Config& c) -> float& { return m(c).max_speed_px_s; }, true));
+  keys.push_back(number_key(p + "force_scale", "", "multiplies pointer.force_scale for this dialect", 0, 100,
+                            [m](Config& c) -> float& { return m(c).force_scale; }));
+}
+
+std::vector<Key> build_schema() {
+  std::vector<Key> k;
+  // [cloth]
+  k.push_back(integer_key("cloth.columns", "", "particles per row (the original: 81, i.e. 80 intervals)", 2, 4096,
+                          [](Config& c) -> int& { return c.sim.cloth.columns; }));
+  k.push_back(integer_key("cloth.rows", "", "particles per column (the original: 57)", 2, 4096,
+                          [](Config& c) -> int& { return c.sim.cloth.rows; }));
+  k.push_back(number_key("cloth.spacing", "px", "rest length of every link", 0, 1000,
+                         [](Config& c) -> float& { return c.sim.cloth.spacing; }, true));
+  k.push_back(choice_key<PinMode>("cloth.pin", "which particles are fixed",
+                                  {"top", "bottom", "top+bottom", "corners", "none"},
+                                  {PinMode::top, PinMode::bottom, PinMode::top_bottom, PinMode::corners, PinMode::none},
+                                  [](Config& c) -> PinMode& { return c.sim.cloth.pin; }));
+  k.push_back(integer_key("cloth.pin_every", "", "pin every n-th particle of a pinned edge (curtain rings); the last one is always pinned", 1, 4096,
+                          [](Config& c) -> int& { return c.sim.cloth.pin_every; }));
+  k.push_back(number_key("cloth.stiffness", "", "fraction of each link's error corrected per pass", 0, 1,
+                         [](Config& c) -> float& { return c.sim.cloth.stiffness; }, true));
+  k.push_back(number_key("cloth.top", "px", "top edge of the cloth at rest, from the top of the world box", 0, 1e6,
+                         [](Config& c) -> float& { return c.sim.cloth.top; }));
+  for (auto& key : k) key.rebuilds_cloth = true;
+  // [world]
+  k.push_back(number_key("world.width", "px", "width of the world box", 1, 1e6,
+                         [](Config& c) -> float& { return c.sim.world.width; }));
+  k.back().rebuilds_cloth = true;
+  k.push_back(number_key("world.height", "px", "height of the world box", 1, 1e6,
+                         [](Config& c) -> float& { return c.sim.world.height; }));
+  k.push_back(bool_key("world.bounds", "reflect particles off the world box walls",
+                       [](Config& c) -> bool& { return c.sim.world.bounds; }));
+  k.push_back(number_key("world.margin", "px", "distance of the walls inside the box edges", 0, 100,
+                         [](Config& c) -> float& { return c.sim.world.margin; }));
+  // [sim]
+  k.push_back(duration_key("sim.timestep_ms", "ms", 1e6, "h, the fixed substep length", 0.1, 100,
+                           [](Config& c) -> std::int64_t& { return c.sim.step.timestep_ns; }));
+  k.push_back(integer_key("sim.iterations", "", "K, relaxation passes per substep", 1, 1000,
+                          [](Config& c) -> int& { return c.sim.step.iterations; }));
+  k.push_back(integer_key("sim.max_substeps", "", "most substeps per frame; the rest of the time is dropped and counted", 1, 1000,
+                          [](Config& c) -> int& { return c.run.max_substeps; }));
+  k.push_back(number_key("sim.gravity", "px/s²", "acceleration of gravity, down; 196 is what the original showed (its nominal 392 entered as 0.5·a·dt²)", -1e6, 1e6,
+                         [](Config& c) -> float& { return c.sim.step.gravity; }));
+  k.push_back(bool_key("sim.gravity_enabled", "gravity on (the 'g' key and /curtain/gravity toggle it)",
+                       [](Config& c) -> bool& { return c.sim.step.gravity_enabled; }));
+  k.push_back(number_key("sim.damping", "1/s", "velocity decays as exp(-damping·t); 0.15 matches the original at its 15 ms step", 0, 1000,
+                         [](Config& c) -> float& { return c.sim.step.damping; }));
+  k.push_back(integer_key("sim.threads", "", "threads stepping the cloth; results are bit-identical for any count", 1, 64,
+                          [](Config& c) -> int& { return c.run.threads; }));
+  k.push_back(bool_key("sim.sleep", "let a still cloth with nobody near it sleep (an empty gallery costs almost no CPU)",
+                       [](Config& c) -> bool& { return c.sim.step.sleep; }));
+  k.push_back(number_key("sim.sleep_speed", "px/s", "a particle slower than this counts as still", 0, 1000,
+                         [](Config& c) -> float& { return c.sim.step.sleep_speed; }));
+  k.push_back(duration_key("sim.sleep_after_s", "s", 1e9, "how long the cloth must be still before it sleeps", 0, 86400,
+                           [](Config& c) -> std::int64_t& { return c.sim.step.sleep_delay_ns; }));
+  // [tear]
+  k.push_back(bool_key("tear.enabled", "links may break (off: the tear test costs nothing)",
+                       [](Config& c) -> bool& { return c.sim.tear.enabled; }));
+  k.push_back(number_key("tear.distance", "px", "a link longer than this breaks; must exceed cloth.spacing; inf never tears", 0, kInf,
+                         [](Config& c) -> float& { return c.sim.tear.distance; }, true));
+  // [pointer]
+  k.push_back(number_key("pointer.influence_radius", "px", "particles this close to a pointer's path move with it", 0, 1e4,
+                         [](Config& c) -> float& { return c.sim.pointer.influence_radius; }));
+  k.push_back(number_key("pointer.tear_radius", "px", "particles this close to a tearing pointer's path lose their links", 0, 1e4,
+                         [](Config& c) -> float& { return c.sim.pointer.tear_radius; }));
+  k.push_back(number_key("pointer.force_scale", "", "multiplies the displacement pointers give the cloth (lower = gentler)", 0, 100,
+                         [](Config& c) -> float& { return c.sim.pointer.force_scale; }));
+  k.push_back(duration_key("pointer.timeout_ms", "ms", 1e6, "a source silent this long ends; its next sample is a re-entry", 1, 3.6e6,
+                           [](Config& c) -> std::int64_t& { return c.sim.pointer.timeout_ns; }));
+  k.push_back(number_key("pointer.mouse_force_scale", "", "multiplies pointer.force_scale for the mouse", 0, 100,
+                         [](Config& c) -> float& { return c.input.mouse_force_scale; }));
+  // [osc]
+  k.push_back(string_key("osc.bind", "address the listeners bind to; a LAN address logs a warning naming the allow lists",
+                         [](Config& c) -> std::string& { return c.input.osc.bind; },
+                         [](const Value& v) { return check_ip(std::get<std::string>(v)); }));
+  k.push_back(integer_list_key("osc.ports", "UDP ports; each decodes every dialect; [] disables OSC input", 1, 65535,
+                               [](Config& c) -> std::vector<int>& { return c.input.osc.ports; }));
+  k.push_back(string_key("osc.synapse_keepalive", "host:port that receives Synapse keep-alives every 2 s; \"\" turns them off",
+                         [](Config& c) -> std::string& { return c.input.osc.synapse_keepalive; },
+                         [](const Value& v) {
+                           const auto& s = std::get<std::string>(v);
+                           return s.empty() ? std::string{} : check_endpoint(s);
+                         }));
+  k.push_back(integer_key("osc.max_datagram", "bytes", "larger datagrams are counted as oversized and dropped", 64, 65507,
+                          [](Config& c) -> int& { return c.input.osc.max_datagram; }));
+  k.push_back(integer_key("osc.receive_buffer", "bytes", "kernel receive buffer per socket", 65536, 64.0 * 1024 * 1024,
+                          [](Config& c) -> int& { return c.input.osc.receive_buffer; }));
+  // [control]
+  k.push_back(string_list_key("control.allow", "senders whose /curtain/reset, gravity, set and status are honoured",
+                              [](Config& c) -> std::vector<std::string>& { return c.input.control_allow; }, check_ip_list));
+  // [input]
+  k.push_back(integer_key("input.max_sources", "", "most sources tracked at once; the oldest is evicted beyond it", 1, 4096,
+                          [](Config& c) -> int& { return c.input.max_sources; }));
+  k.push_back(string_list_key("input.allow", "senders whose input is accepted; [] accepts any",
+                              [](Config& c) -> std::vector<std::string>& { return c.input.input_allow; }, check_ip_list));
+  k.push_back(integer_key("input.queue_capacity", "samples", "samples waiting for the sim; beyond it they are dropped and counted", 64, 1e6,
+                          [](Config& c) -> int& { return c.input.queue_capacity; }));
+  // [events]
+  k.push_back(string_list_key("events.targets", "\"host:port\" receivers of tear, pointer enter/leave and reset events",
+                              [](Config& c) -> std::vector<std::string>& { return c.events.targets; }, check_endpoint_list));
+  // [reset]
+  k.push_back(number_key("reset.idle_s", "s", "restart after this long with no source while the cloth is torn; 0 = off", 0, 1e6,
+                         [](Config& c) -> double& { return c.reset.idle_s; }));
+  k.push_back(number_key("reset.torn_fraction", "", "restart when more than this fraction of links is torn; 0 = off", 0, 1,
+                         [](Config& c) -> double& { return c.reset.torn_fraction; }));
+  // [log]
+  k.push_back(number_key("log.status_s", "s", "one status line every this many seconds; 0 = off", 0, 1e6,
+                         [](Config& c) -> double& { return c.log.status_s; }));
+  k.push_back(string_choice_key("log.level", "least severe messages logged", {"debug", "info", "warn", "error"},
+                                [](Config& c) -> std::string& { return c.log.level; }));
+  // [render]
+  k.push_back(integer_key("render.window_width", "screen px", "window width when not fullscreen", 64, 16384,
+                          [](Config& c) -> int& { return c.render.window_width; }));
+  k.push_back(integer_key("render.window_height", "screen px", "window height when not fullscreen", 64, 16384,
+                          [](Config& c) -> int& { return c.render.window_height; }));
+  k.push_back(bool_key("render.fullscreen", "start fullscreen (the 'f' key toggles)",
+                       [](Config& c) -> bool& { return c.render.fullscreen; }));
+  k.push_back(integer_key("render.display", "", "display index for the window", 0, 16,
+                          [](Config& c) -> int& { return c.render.display; }));
+  k.push_back(bool_key("render.hide_cursor", "hide the mouse cursor over the window",
+                       [](Config& c) -> bool& { return c.render.hide_cursor; }));
+  k.push_back(bool_key("render.vsync", "wait for the display refresh",
+                       [](Config& c) -> bool& { return c.render.vsync; }));
+  k.push_back(string_key("render.background", "background colour", [](Config& c) -> std::string& { return c.render.background; }, check_colour));
+  k.push_back(string_key("render.line_color", "link colour", [](Config& c) -> std::string& { return c.render.line_color; }, check_colour));
+  k.push_back(number_key("render.line_width", "screen px", "link line width", 0.5, 16,
+                         [](Config& c) -> float& { return c.render.line_width; }));
+  k.push_back(bool_key("render.interpolate", "draw positions interpolated between the last two substeps (never changes the sim)",
+                       [](Config& c) -> bool& { return c.render.interpolate; }));
+  k.push_back(bool_key("render.hud", "show the HUD at start (the 'h' key toggles)",
+                       [](Config& c) -> bool& { return c.render.hud; }));
+  k.push_back(bool_key("render.markers", "show a marker with its influence radius at every pointer",
+                       [](Config& c) -> bool& { return c.render.markers; }));
+  k.push_back(bool_key("render.panel", "show the tuning panel at start (the 'p' key toggles)",
+                       [](Config& c) -> bool& { return c.render.panel; }));
+  k.push_back(string_choice_key("render.quit_key", "key that quits; \"none\" for galleries", {"escape", "q", "none"},
+                                [](Config& c) -> std::string& { return c.render.quit_key; }));
+  // [mapping.<dialect>]
+  for (std::size_t i = 0; i < input::kOscDialects.size(); ++i) add_mapping_keys(k, input::kOscDialects[i], i);
+  return k;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string number_text(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v)) return "nan";
+  if (v == std::floor(v) && std::fabs(v) < 1e15) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f", v);
+    return buf;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+std::string bound_text(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+const std::vector<Key>& schema() {
+  static const std::vector<Key> keys = build_schema();
+  return keys;
+}
+
+const Key* find_key(std::string_view name) {
+  for (const Key& k : schema()) {
+    if (k.name == name) return &k;
+  }
+  return nullptr;
+}
+
+bool is_section(std::string_view name) {
+  for (const Key& k : schema()) {
+    if (k.name.size() > name.size() && k.name.compare(0, name.size(), name) == 0 &&
+        k.name[name.size()] == '.') {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string suggest_key(std::string_view unknown) {
+  std::string best;
+  std::size_t best_distance = std::string::npos;
+  for (const Key& k : schema()) {
+    const std::size_t d = edit_distance(unknown, k.name);
+    if (d < best_distance) {
+      best_distance = d;
+      best = k.name;
+    }
+  }
+  // Also match on the last part alone ("cloth.colums" vs "columns" in another section).
+  const auto dot = unknown.rfind('.');
+  const std::string_view leaf = dot == std::string_view::npos ? unknown : unknown.substr(dot + 1);
+  for (const Key& k : schema()) {
+    const std::string_view kleaf = std::string_view(k.name).substr(k.name.rfind('.') + 1);
+    const std::size_t d = edit_distance(leaf, kleaf) + 1;
+    if (d < best_distance) {
+      best_distance = d;
+      best = k.name;
+    }
+  }
+  const std::size_t limit = std::max<std::size_t>(2, unknown.size() / 3);
+  return best_distance <= limit ? best : std::string{};
+}
+
+std::string validate_value(const Key& key, Value& value) {
+  auto type_error = [&](const char* expected) {
+    return std::string("expected ") + expected + " (" + describe(key) + ")";
+  };
+  auto check_range = [&](double v) -> std::string {
+    const bool below = key.min_exclusive ? !(v > key.min) : !(v >= key.min);
+    if (std::isnan(v) || below || v > key.max) {
+      return format_value(value) + " is out of range " + (key.min_exclusive ? "(" : "[") +
+             bound_text(key.min) + ", " + bound_text(key.max) + "]";
+    }
+    return "";
+  };
+  std::string problem;
+  switch (key.kind) {
+    case Kind::boolean:
+      if (!std::holds_alternative<bool>(value)) return type_error("true or false");
+      break;
+    case Kind::integer:
+      if (!std::holds_alternative<std::int64_t>(value)) return type_error("an integer");
+      problem = check_range(static_cast<double>(std::get<std::int64_t>(value)));
+      break;
+    case Kind::number:
+      if (std::holds_alternative<std::int64_t>(value)) {
+        value = static_cast<double>(std::get<std::int64_t>(value));
+      }
+      if (!std::holds_alternative<double>(value)) return type_error("a number");
+      problem = check_range(std::get<double>(value));
+      break;
+    case Kind::string:
+      if (!std::holds_alternative<std::string>(value)) return type_error("a string");
+      break;
+    case Kind::choice: {
+      if (!std::holds_alternative<std::string>(value)) return type_error("a string");
+      const auto& s = std::get<std::string>(value);
+      if (std::find(key.choices.begin(), key.choices.end(), s) == key.choices.end()) {
+        return quote(s) + " is not " + describe(key);
+      }
+      break;
+    }
+    case Kind::string_list:
+      if (!std::holds_alternative<std::vector<std::string>>(value)) return type_error("a list of strings");
+      break;
+    case Kind::integer_list:
+      if (!std::holds_alternative<std::vector<std::int64_t>>(value)) return type_error("a list of integers");
+      for (std::int64_t e : std::get<std::vector<std::int64_t>>(value)) {
+        if (static_cast<double>(e) < key.min || static_cast<double>(e) > key.max) {
+          return std::to_string(e) + " is out of range [" + bound_text(key.min) + ", " +
+                 bound_text(key.max) + "]";
+        }
+      }
+      break;
+  }
+  if (problem.empty() && key.check) problem = key.check(value);
+  return problem;
+}
+
+std::string format_value(const Value& value) {
+  struct Formatter {
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(std::int64_t i) const { return std::to_string(i); }
+    std::string operator()(double d) const { return number_text(d); }
+    std::string operator()(const std::string& s) const { return quote(s); }
+    std::string operator()(const std::vector<std::string>& v) const {
+      std::string out = "[";
+      for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + quote(v[i]);
+      return out + "]";
+    }
+    std::string operator()(const std::vector<std::int64_t>& v) const {
+      std::string out = "[";
+      for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + std::to_string(v[i]);
+      return out + "]";
+    }
+  };
+  return std::visit(Formatter{}, value);
+}
+
+std::string describe(const Key& key) {
+  auto range = [&](const char* what) {
+    std::string s = what;
+    if (std::isfinite(key.min) || std::isfinite(key.max)) {
+      s += std::string(", ") + (key.min_exclusive ? "(" : "[") + bound_text(key.min) + ", " +
+           bound_text(key.max) + "]";
+    }
+    if (!key.unit.empty()) s += ", " + key.unit;
+    return s;
+  };
+  switch (key.kind) {
+    case Kind::boolean: return "true or false";
+    case Kind::integer: return range("integer");
+    case Kind::number: return range("number");
+    case Kind::string: return "string";
+    case Kind::choice: {
+      std::string s = "one of";
+      for (std::size_t i = 0; i < key.choices.size(); ++i) s += (i ? ", " : " ") + quote(key.choices[i]);
+      return s;
+    }
+    case Kind::string_list: return "list of strings";
+    case Kind::integer_list: return range("list of integers");
+  }
+  return "";
+}
+
+}  // namespace curtain::config

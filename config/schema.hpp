@@ -1,0 +1,54 @@
+// The schema: every config key with its type, unit, range, default and a one-line
+// description. It is the single source for validation, --set, `config --print-defaults`
+// and the docs.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "config/config.hpp"
+
+namespace curtain::config {
+
+using Value = std::variant<bool, std::int64_t, double, std::string, std::vector<std::string>,
+                           std::vector<std::int64_t>>;
+
+enum class Kind { boolean, integer, number, string, choice, string_list, integer_list };
+
+struct Key {
+  std::string name;  // dotted, e.g. "cloth.columns"
+  Kind kind = Kind::number;
+  std::string unit;  // "px", "ms", "s", "" ...
+  std::string help;  // one line
+  // Inclusive range of numbers, integers and the elements of integer lists.
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;      // (min, max] instead of [min, max]
+  std::vector<std::string> choices;  // for Kind::choice
+  bool rebuilds_cloth = false;       // a change rebuilds the cloth
+  std::function<Value(const Config&)> get;
+  std::function<void(Config&, const Value&)> set;  // the value is already validated
+  // Further validation of a value of the right kind; returns "" or the problem.
+  std::function<std::string(const Value&)> check;
+};
+
+const std::vector<Key>& schema();
+const Key* find_key(std::string_view name);
+// The closest known key, or "" when nothing is close.
+std::string suggest_key(std::string_view unknown);
+// True when `name` is a table in the schema (e.g. "cloth" or "mapping.tuio").
+bool is_section(std::string_view name);
+
+// Checks a value's kind (coercing integer to number) and range. Returns "" or the problem.
+std::string validate_value(const Key& key, Value& value);
+// The value as TOML text.
+std::string format_value(const Value& value);
+// "integer, 2..4096", "one of top, bottom, ...", etc.
+std::string describe(const Key& key);
+
+}  // namespace curtain::config

@@ -1,0 +1,114 @@
+// Settings of the input side: listeners, access control, and one mapping per dialect that
+// turns a bridge's coordinates into world px. Units, ranges and defaults are given at
+// each field; config/schema.cpp validates them.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/pointer.hpp"
+
+namespace curtain::input {
+
+enum class Dialect : std::uint8_t { synapse, osceleton, tuio, kinectv2, pointer, mouse };
+inline constexpr std::size_t kDialectCount = 6;
+// Dialects that arrive over OSC and have a mapping table in the config.
+inline constexpr std::array<Dialect, 5> kOscDialects = {Dialect::synapse, Dialect::osceleton,
+                                                        Dialect::tuio, Dialect::kinectv2,
+                                                        Dialect::pointer};
+const char* dialect_name(Dialect d);
+
+// When a tracked hand acts on the cloth.
+enum class GateMode : std::uint8_t {
+  none,            // always
+  depth,           // its depth (distance from the sensor) is within [gate_min_m, gate_max_m]
+  torso_distance,  // it is [gate_min_m, gate_max_m] in front of the torso (toward the sensor)
+};
+
+struct MappingDef {
+  // Accept this dialect at all. Default true.
+  bool enabled = true;
+  // Joint names used as pointers, in the bridge's own spelling. Default: the two hands.
+  // Ignored by TUIO (every cursor is used) and /curtain/pointer (every id is used).
+  std::vector<std::string> joints;
+  // Calibration: the input coordinate that maps to the left / right edge of the world
+  // box, in the dialect's units (Synapse px, OSCeleton and TUIO 0..1, KinectV2 metres).
+  // A reversed range flips the axis. Defaults per dialect (see defaults_for()).
+  float x_min = 0.0f, x_max = 1.0f;
+  // Input coordinates of the top / bottom edge of the world box.
+  float y_min = 0.0f, y_max = 1.0f;
+  // Mirror horizontally after calibration (for a sensor that faces away). Default false.
+  bool mirror = false;
+  // What the mapped pointers do. Default influence.
+  sim::PointerAction action = sim::PointerAction::influence;
+  // Activation gate (needs depth; the torso gate also needs a torso joint, which
+  // Synapse, OSCeleton and KinectV2-OSC have). Default none.
+  GateMode gate = GateMode::none;
+  // Gate window, metres. Range [-10, 10]. Defaults 0.25 .. 10.
+  float gate_min_m = 0.25f;
+  float gate_max_m = 10.0f;
+  // One Euro filter on the mapped position (Casiez et al. 2012). min_cutoff in Hz: lower
+  // removes more jitter from a still hand. Range [0.01, 100]; 0 turns the filter off.
+  // Default 1.0.
+  float filter_min_cutoff_hz = 1.0f;
+  // Speed coefficient, 1/px: higher follows fast moves with less lag. Range [0, 10].
+  // Default 0.02.
+  float filter_beta = 0.02f;
+  // Cutoff of the speed estimate, Hz. Range [0.01, 100]. Default 1.0.
+  float filter_d_cutoff_hz = 1.0f;
+  // Moves smaller than this from the last position sent to the cloth are ignored,
+  // world px. Range [0, 1000]. Default 1.5.
+  float dead_zone_px = 1.5f;
+  // Fastest a pointer may move, world px/s; faster samples are limited to it (a tracker
+  // glitch must not whip the cloth). Range (0, 1e9]. Default 6000.
+  float max_speed_px_s = 6000.0f;
+  // Multiplies pointer.force_scale for this dialect. Range [0, 100]. Default 1.
+  float force_scale = 1.0f;
+};
+
+MappingDef default_mapping(Dialect d);
+
+struct OscDef {
+  // Address the listeners bind to. Default "127.0.0.1" (loopback only; binding a LAN
+  // address logs a warning naming the allow lists).
+  std::string bind = "127.0.0.1";
+  // UDP ports; every port decodes every dialect. Default 12345 (Synapse, KinectV2-OSC),
+  // 7110 (OSCeleton), 3333 (TUIO). An empty list disables OSC input.
+  std::vector<int> ports = {12345, 7110, 3333};
+  // "host:port" that receives the Synapse keep-alives; "" turns them off.
+  // Default "127.0.0.1:12346" (Synapse's own input port).
+  std::string synapse_keepalive = "127.0.0.1:12346";
+  // Datagrams larger than this are counted as oversized and dropped, bytes.
+  // Range [64, 65507]. Default 8192 (TUIO splits its bundles at 4096).
+  int max_datagram = 8192;
+  // Kernel receive buffer per socket, bytes. Range [65536, 64 MiB]. Default 4 MiB: a
+  // 30 Hz burst of six bodies is a few kB, so bursts are never dropped.
+  int receive_buffer = 4 * 1024 * 1024;
+};
+
+struct InputDef {
+  OscDef osc;
+  // Senders whose control messages (/curtain/reset, /curtain/gravity, /curtain/set,
+  // /curtain/status) are honoured. Default ["127.0.0.1"].
+  std::vector<std::string> control_allow = {"127.0.0.1"};
+  // Senders whose input is accepted; empty accepts any. Default [].
+  std::vector<std::string> input_allow;
+  // Most sources tracked at once; the oldest is evicted beyond it. Range [1, 4096].
+  // Default 64.
+  int max_sources = 64;
+  // Samples waiting for the sim; beyond it samples are dropped and counted.
+  // Range [64, 1e6]. Default 65536.
+  int queue_capacity = 65536;
+  // One mapping per OSC dialect, indexed by Dialect.
+  std::array<MappingDef, 5> mappings = {default_mapping(Dialect::synapse),
+                                        default_mapping(Dialect::osceleton),
+                                        default_mapping(Dialect::tuio),
+                                        default_mapping(Dialect::kinectv2),
+                                        default_mapping(Dialect::pointer)};
+  // Force scale of the mouse, multiplying pointer.force_scale. Range [0, 100]. Default 1.
+  float mouse_force_scale = 1.0f;
+};
+
+}  // namespace curtain::input

@@ -1,0 +1,19 @@
+#pragma once
+
+#include <string>
+
+namespace curtain::app {
+
+struct BenchOptions {
+  int width = 256;
+  int height = 256;
+  int iterations = 3;
+  int steps = 0;  // 0: max(10, 1300000 / links), the peers' schedule
+  int threads = 1;
+};
+
+// `curtain bench`: the peers' schedule (design.md §9). Prints the CSV line on stdout and
+// returns the exit code.
+int run_bench(const BenchOptions& options);
+
+}  // namespace curtain::app

@@ -1,0 +1,128 @@
+// curtain: the command line. Subcommands: run (the default), replay, sweep, bench,
+// check-config, config. Exit codes: 0 ok, 2 bad usage / config / input file, 1 runtime
+// failure.
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "app/bench_command.hpp"
+#include "app/logger.hpp"
+#include "app/run_command.hpp"
+#include "app/signals.hpp"
+#include "config/load.hpp"
+
+namespace {
+
+using namespace curtain;
+
+bool parse_grid(const std::string& text, int& w, int& h) {
+  const auto x = text.find('x');
+  if (x == std::string::npos) return false;
+  try {
+    std::size_t used = 0;
+    w = std::stoi(text.substr(0, x), &used);
+    if (used != x) return false;
+    h = std::stoi(text.substr(x + 1), &used);
+    if (used != text.size() - x - 1) return false;
+  } catch (const std::exception&) {
+    return false;
+  }
+  return w >= 2 && h >= 2 && w <= 4096 && h <= 4096;
+}
+
+void add_config_options(CLI::App& cmd, std::string& config_path, std::vector<std::string>& sets) {
+  cmd.add_option("--config", config_path, "TOML config file")->type_name("F");
+  cmd.add_option("--set", sets, "override one key: section.key=value (value read as TOML)")
+      ->type_name("K=V")
+      ->allow_extra_args(false)
+      ->take_all();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  app::Logger log;
+
+  CLI::App cli{"curtain: an interactive Verlet-cloth curtain driven by tracked hands over OSC"};
+  cli.require_subcommand(0, 1);
+
+  app::RunOptions run;
+  CLI::App* run_cmd = cli.add_subcommand("run", "run the curtain (the default subcommand)");
+  add_config_options(*run_cmd, run.config_path, run.sets);
+  run_cmd->add_flag("--headless", run.headless, "no window, no GL: the server part only");
+  run_cmd->add_option("--duration", run.duration_s, "stop after S wall-clock seconds (0: until signalled)")
+      ->type_name("S")->check(CLI::NonNegativeNumber);
+  double stop_at = -1.0;
+  run_cmd->add_option("--stop-at", stop_at, "stop at exactly sim time S (substep ceil(S/h))")
+      ->type_name("S")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--record", run.record_path, "record every datagram received to a pcap file")->type_name("F.pcap");
+  run_cmd->add_option("--state-out", run.state_out, "write the state file at exit")->type_name("F.json");
+  run_cmd->add_option("--screenshot", run.screenshot, "write the last frame as PNG")->type_name("F.png");
+
+  app::BenchOptions bench;
+  std::string grid = "256x256";
+  CLI::App* bench_cmd = cli.add_subcommand("bench", "time full steps on the peers' schedule; prints curtain,W,H,K,N,ns_per_step,ns_per_link_iter");
+  bench_cmd->add_option("--grid", grid, "particles, WxH")->type_name("WxH");
+  bench_cmd->add_option("--iterations", bench.iterations, "K")->check(CLI::Range(1, 1000));
+  bench_cmd->add_option("--steps", bench.steps, "steps per timed block (default max(10, 1300000/links))")->check(CLI::Range(1, 100000000));
+  bench_cmd->add_option("--threads", bench.threads, "threads")->check(CLI::Range(1, 64));
+
+  std::string check_path;
+  CLI::App* check_cmd = cli.add_subcommand("check-config", "validate a config file: exit 0 when valid, 2 with F:LINE:COL: message when not");
+  check_cmd->add_option("file", check_path, "config file")->required();
+  std::vector<std::string> check_sets;
+  check_cmd->add_option("--set", check_sets, "also apply overrides")->type_name("K=V");
+
+  bool print_defaults = false, print_markdown = false;
+  CLI::App* config_cmd = cli.add_subcommand("config", "print the configuration's documentation");
+  config_cmd->add_flag("--print-defaults", print_defaults, "print a fully commented default config file");
+  config_cmd->add_flag("--markdown", print_markdown, "print every key as a Markdown table");
+
+  // `run` is the default subcommand.
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const bool has_subcommand =
+      !args.empty() && (args[0] == "run" || args[0] == "bench" || args[0] == "check-config" ||
+                        args[0] == "config" || args[0] == "replay" || args[0] == "sweep" ||
+                        args[0] == "-h" || args[0] == "--help");
+  if (!has_subcommand) args.insert(args.begin(), "run");
+  std::reverse(args.begin(), args.end());  // CLI11 takes a reversed vector
+  try {
+    cli.parse(args);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    cli.exit(e);
+    return 2;
+  }
+  if (stop_at >= 0) run.stop_at_s = stop_at;
+
+  if (*bench_cmd) {
+    if (!parse_grid(grid, bench.width, bench.height)) {
+      std::fprintf(stderr, "curtain bench: --grid must be WxH with 2..4096 each, got '%s'\n", grid.c_str());
+      return 2;
+    }
+    return app::run_bench(bench);
+  }
+  if (*check_cmd) {
+    const config::LoadResult r = config::load(check_path, check_sets);
+    for (const auto& e : r.errors) std::fprintf(stderr, "%s\n", e.str().c_str());
+    if (r.ok()) std::fprintf(stderr, "%s: ok\n", check_path.c_str());
+    return r.ok() ? 0 : 2;
+  }
+  if (*config_cmd) {
+    if (print_markdown) {
+      std::cout << config::print_markdown_table();
+    } else {
+      std::cout << config::print_defaults();
+    }
+    return 0;
+  }
+  // Before any thread exists, so every thread inherits the blocked SIGINT/SIGTERM; only
+  // the long-running commands take them over (bench and the rest die on a signal).
+  app::SignalWatch signals;
+  return app::run_live(run, log, signals);
+}

@@ -1,0 +1,79 @@
+#include "sim/cloth.hpp"
+
+#include <numeric>
+
+namespace curtain::sim {
+
+bool edge_column_pinned(int c, int columns, int pin_every) {
+  return c % pin_every == 0 || c == columns - 1;
+}
+
+namespace {
+
+bool is_pinned(const ClothDef& def, int r, int c) {
+  const bool top_edge = r == 0;
+  const bool bottom_edge = r == def.rows - 1;
+  switch (def.pin) {
+    case PinMode::top:
+      return top_edge && edge_column_pinned(c, def.columns, def.pin_every);
+    case PinMode::bottom:
+      return bottom_edge && edge_column_pinned(c, def.columns, def.pin_every);
+    case PinMode::top_bottom:
+      return (top_edge || bottom_edge) && edge_column_pinned(c, def.columns, def.pin_every);
+    case PinMode::corners:
+      return (top_edge || bottom_edge) && (c == 0 || c == def.columns - 1);
+    case PinMode::none:
+      return false;
+  }
+  return false;
+}
+
+}  // namespace
+
+Cloth::Cloth(const ClothDef& def, const WorldDef& world, float gravity_h2)
+    : columns_(def.columns),
+      rows_(def.rows),
+      even_count_((def.columns + 1) / 2),
+      spacing_(def.spacing),
+      row_has_pin_(static_cast<std::size_t>(def.rows), 0) {
+  const std::size_t n = static_cast<std::size_t>(columns_) * rows_;
+  x.resize(n);
+  y.resize(n);
+  prev_x.resize(n);
+  prev_y.resize(n);
+  inv_mass.resize(n);
+  rest_x.resize(n);
+  rest_y.resize(n);
+  horizontal_alive.assign(static_cast<std::size_t>(columns_ - 1) * rows_, 1.0f);
+  vertical_alive.assign(static_cast<std::size_t>(columns_) * (rows_ - 1), 1.0f);
+
+  const float left = world.width / 2.0f - static_cast<float>(columns_ - 1) * spacing_ / 2.0f;
+  for (int r = 0; r < rows_; ++r) {
+    for (int c = 0; c < columns_; ++c) {
+      const std::size_t i = slot(r, c);
+      rest_x[i] = left + static_cast<float>(c) * spacing_;
+      rest_y[i] = def.top + static_cast<float>(r) * spacing_;
+      const bool pinned = is_pinned(def, r, c);
+      inv_mass[i] = pinned ? 0.0f : 1.0f;
+      x[i] = rest_x[i];
+      y[i] = rest_y[i];
+      prev_x[i] = rest_x[i];
+      // Zero velocity at t = 0 exactly: position Verlet then follows y0 + g·t²/2 for a
+      // free particle (x_{-1} = x_0 + g·h²/2 from the Taylor expansion).
+      prev_y[i] = pinned ? rest_y[i] : rest_y[i] + 0.5f * gravity_h2;
+      if (pinned) {
+        ++pinned_count_;
+        row_has_pin_[static_cast<std::size_t>(r)] = 1;
+      }
+    }
+  }
+}
+
+std::size_t Cloth::links_alive() const {
+  std::size_t alive = 0;
+  for (LinkFlag a : horizontal_alive) alive += a != 0.0f;
+  for (LinkFlag a : vertical_alive) alive += a != 0.0f;
+  return alive;
+}
+
+}  // namespace curtain::sim

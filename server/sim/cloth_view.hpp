@@ -1,0 +1,33 @@
+// A snapshot of what is on screen, copied from the sim once per frame. The renderer reads
+// only this, never the live arrays, so it can run while the sim steps.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/simulation.hpp"
+
+namespace curtain::sim {
+
+struct PointerMarker {
+  std::uint32_t source;
+  float x, y;  // where it acts now, px
+  PointerAction action;
+};
+
+struct ClothView {
+  int columns = 0;
+  int rows = 0;
+  float world_width = 0.0f, world_height = 0.0f;
+  std::vector<float> positions;         // x, y per particle, row-major
+  std::vector<std::uint32_t> links;     // pairs of row-major particle indices: live links only
+  std::vector<PointerMarker> pointers;  // active sources
+  std::int64_t sim_time_ns = 0;
+  std::size_t links_total = 0;
+  bool asleep = false;
+};
+
+// Fills `view` from `sim`, reusing its buffers. Cost grows with particles and live links.
+void capture(const Simulation& sim, ClothView& view);
+
+}  // namespace curtain::sim

@@ -1,0 +1,96 @@
+// Pointers: what every input source (mouse, Kinect bridge, TUIO, /curtain/pointer) turns
+// into, and how their timestamped samples become per-substep segments.
+//
+// The rule, for each source independently:
+//  * A sample stamped t takes effect at the first substep boundary at or after t.
+//  * When a new position q arrives, the motion from where the pointer acts now (e) to q is
+//    spread evenly over n = round(Δt / h) substeps, Δt being the time since the previous
+//    sample. So the cloth sees the hand's real speed whatever the sample rate, frame rate
+//    or h, and the total displacement equals the hand's (the original spread the mouse
+//    delta over the frame's substeps the same way).
+//  * During each substep the pointer acts along the segment it covers in that substep,
+//    and imparts that substep's displacement × strength as velocity. Once the motion is
+//    delivered the segment is a point and the displacement 0: a still pointer holds the
+//    cloth, as a held mouse did in the original.
+//  * A source's first sample, and its first sample after a silence of timeout or more,
+//    places it without motion: re-entry never throws the cloth.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace curtain::sim {
+
+enum class PointerAction : std::uint8_t {
+  none,       // tracked but gated off: shown, touches nothing
+  influence,  // pushes the cloth (left mouse button, hands by default)
+  tear,       // cuts links (right mouse button)
+};
+
+enum class SampleKind : std::uint8_t {
+  move,  // a new position
+  end,   // the source left (TUIO alive, OSCeleton lost_user, eviction, mouse release)
+};
+
+struct PointerSample {
+  std::uint32_t source = 0;      // slot in the input's source table, < capacity
+  std::uint32_t generation = 0;  // changes when the slot is given to a new source
+  std::int64_t time_ns = 0;      // sim time of the sample
+  float x = 0.0f;                // world px
+  float y = 0.0f;
+  float strength = 1.0f;  // displacement multiplier (global force_scale × the mapping's)
+  PointerAction action = PointerAction::influence;
+  SampleKind kind = SampleKind::move;
+};
+
+// One substep's worth of a pointer, consumed by the pointer stage.
+struct PointerSegment {
+  float from_x, from_y;  // where the pointer acts at the start of the substep
+  float to_x, to_y;      // and at its end
+  float disp_x, disp_y;  // velocity given to the particles it influences, px/substep
+  PointerAction action;
+  std::uint32_t source;
+};
+
+// Per-source state between substeps. Plain data so the app can show it (HUD markers).
+struct PointerTrack {
+  bool active = false;
+  std::uint32_t generation = 0;
+  PointerAction action = PointerAction::none;
+  float strength = 1.0f;
+  float x = 0.0f, y = 0.0f;              // where it acts now (e)
+  float target_x = 0.0f, target_y = 0.0f;  // the newest sample (q)
+  float step_x = 0.0f, step_y = 0.0f;    // displacement per substep still to deliver
+  std::int64_t remaining = 0;            // substeps left to deliver it
+  std::int64_t last_time_ns = 0;         // stamp of the newest sample
+  // Stamp of the newest sample applied before the current boundary, so a burst of
+  // samples between two boundaries spreads its motion over the time it really took.
+  std::int64_t base_time_ns = 0;
+};
+
+// All sources' tracks. Samples are applied in the order given; the caller hands over, at
+// each boundary, every sample stamped at or before it.
+class PointerSet {
+ public:
+  PointerSet(std::size_t capacity, std::int64_t timestep_ns, std::int64_t timeout_ns);
+
+  // Applies one sample at the boundary `now_ns` (>= sample.time_ns). Returns false when
+  // the source is out of range (counted by the caller).
+  bool apply(const PointerSample& sample, std::int64_t now_ns);
+  // Ends sources silent for the timeout or longer at `now_ns`, then writes the segments of
+  // the substep that starts at `now_ns` and advances the tracks by one substep.
+  void advance(std::int64_t now_ns, std::vector<PointerSegment>& segments);
+  void clear();
+
+  void set_timing(std::int64_t timestep_ns, std::int64_t timeout_ns);
+  std::size_t active_count() const { return active_count_; }
+  const std::vector<PointerTrack>& tracks() const { return tracks_; }
+
+ private:
+  std::vector<PointerTrack> tracks_;
+  std::int64_t timestep_ns_;
+  std::int64_t timeout_ns_;
+  std::size_t active_count_ = 0;
+};
+
+}  // namespace curtain::sim

@@ -1,0 +1,105 @@
+#include "sim/simulation.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace curtain::sim {
+
+namespace {
+
+float gravity_h2(const SimDef& def) { return StepConstants::from(def).gravity_h2; }
+
+bool same_geometry(const SimDef& a, const SimDef& b) {
+  return a.cloth.columns == b.cloth.columns && a.cloth.rows == b.cloth.rows &&
+         a.cloth.spacing == b.cloth.spacing && a.cloth.pin == b.cloth.pin &&
+         a.cloth.pin_every == b.cloth.pin_every && a.cloth.top == b.cloth.top &&
+         a.world.width == b.world.width;
+}
+
+}  // namespace
+
+Simulation::Simulation(const SimDef& def, std::size_t pointer_capacity)
+    : def_(def),
+      constants_(StepConstants::from(def)),
+      cloth_(def.cloth, def.world, gravity_h2(def)),
+      pointers_(pointer_capacity, def.step.timestep_ns, def.pointer.timeout_ns) {}
+
+bool Simulation::set_def(const SimDef& def) {
+  const bool rebuild = !same_geometry(def_, def);
+  def_ = def;
+  constants_ = StepConstants::from(def_);
+  pointers_.set_timing(def_.step.timestep_ns, def_.pointer.timeout_ns);
+  if (rebuild) cloth_ = Cloth(def_.cloth, def_.world, constants_.gravity_h2);
+  wake();
+  return rebuild;
+}
+
+void Simulation::restart() {
+  cloth_ = Cloth(def_.cloth, def_.world, constants_.gravity_h2);
+  ++counters_.restarts;
+  wake();
+}
+
+void Simulation::set_gravity_enabled(bool on) {
+  def_.step.gravity_enabled = on;
+  constants_ = StepConstants::from(def_);
+  wake();
+}
+
+void Simulation::wake() {
+  asleep_ = false;
+  quiet_ns_ = 0;
+}
+
+void Simulation::push(const PointerSample& sample) {
+  if (!std::isfinite(sample.x) || !std::isfinite(sample.y) || !std::isfinite(sample.strength)) {
+    ++counters_.samples_rejected;
+    return;
+  }
+  // Samples arrive almost always in time order; keep the queue sorted, and samples with
+  // equal stamps in arrival order, so the result depends on the timeline alone.
+  auto at = pending_.end();
+  while (at != pending_.begin() && std::prev(at)->time_ns > sample.time_ns) --at;
+  pending_.insert(at, sample);
+}
+
+void Simulation::apply_due_samples() {
+  while (!pending_.empty() && pending_.front().time_ns <= time_ns_) {
+    if (pointers_.apply(pending_.front(), time_ns_)) {
+      ++counters_.samples_applied;
+    } else {
+      ++counters_.samples_rejected;
+    }
+    pending_.pop_front();
+  }
+}
+
+TearTally Simulation::take_tears() {
+  TearTally t = tears_;
+  tears_ = TearTally{};
+  return t;
+}
+
+void Simulation::substep(Executor& executor) {
+  apply_due_samples();
+  pointers_.advance(time_ns_, segments_);
+  if (!segments_.empty()) wake();
+
+  if (asleep_) {
+    ++counters_.sleeping_substeps;
+  } else {
+    const StepOutput out = step(cloth_, StepContext{constants_, segments_, executor});
+    counters_.tears_total += out.links_torn;
+    tears_.add(out);
+    if (def_.step.sleep) {
+      const bool quiet = segments_.empty() && out.links_torn == 0 && out.moving_particles == 0;
+      quiet_ns_ = quiet ? quiet_ns_ + def_.step.timestep_ns : 0;
+      asleep_ = quiet && quiet_ns_ >= def_.step.sleep_delay_ns;
+    }
+  }
+  ++counters_.substeps;
+  time_ns_ += def_.step.timestep_ns;
+}
+
+}  // namespace curtain::sim

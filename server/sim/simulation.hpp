@@ -1,0 +1,84 @@
+// The cloth with its pointers, counters and sleep state: everything the app drives one
+// substep at a time. Time comes in only as the substep index; there is no clock here.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "sim/cloth.hpp"
+#include "sim/defs.hpp"
+#include "sim/executor.hpp"
+#include "sim/pointer.hpp"
+#include "sim/step.hpp"
+
+namespace curtain::sim {
+
+struct SimCounters {
+  std::int64_t substeps = 0;         // substeps run since start (restarts do not reset it)
+  std::int64_t sleeping_substeps = 0;  // of which the cloth slept
+  std::uint64_t tears_total = 0;     // links torn since start, over all restarts
+  std::int64_t restarts = 0;         // restart() calls
+  std::uint64_t samples_applied = 0;
+  std::uint64_t samples_rejected = 0;  // source out of range or non-finite coordinates
+};
+
+// Tears of one or more substeps, for events and the HUD.
+struct TearTally {
+  std::uint64_t count = 0;
+  double sum_x = 0.0, sum_y = 0.0;
+  void add(const StepOutput& o) {
+    count += o.links_torn;
+    sum_x += o.torn_sum_x;
+    sum_y += o.torn_sum_y;
+  }
+};
+
+class Simulation {
+ public:
+  // `pointer_capacity` is the number of source slots the input may use.
+  Simulation(const SimDef& def, std::size_t pointer_capacity);
+
+  // Applies a new def. Returns true when the cloth had to be rebuilt (grid, spacing, pins
+  // or placement changed); other changes apply from the next substep on.
+  bool set_def(const SimDef& def);
+  const SimDef& def() const { return def_; }
+
+  // Rebuilds the cloth at rest with the same def (the 'r' key, /curtain/reset).
+  void restart();
+  void set_gravity_enabled(bool on);
+
+  // Queues a sample; it takes effect at the first substep boundary at or after its time.
+  // Non-finite coordinates are rejected here too, so nothing can reach the arrays.
+  void push(const PointerSample& sample);
+  // Runs one substep from time() to time() + h.
+  void substep(Executor& executor);
+
+  // Sim time of the next boundary, ns: the sum of the substeps run so far.
+  std::int64_t time_ns() const { return time_ns_; }
+  const Cloth& cloth() const { return cloth_; }
+  const PointerSet& pointers() const { return pointers_; }
+  const SimCounters& counters() const { return counters_; }
+  bool asleep() const { return asleep_; }
+  // Tears since the last call (the app aggregates them per frame).
+  TearTally take_tears();
+  // Wakes a sleeping cloth (also done by pointers, restart and gravity).
+  void wake();
+
+ private:
+  void apply_due_samples();
+
+  SimDef def_;
+  StepConstants constants_;
+  Cloth cloth_;
+  PointerSet pointers_;
+  std::deque<PointerSample> pending_;
+  std::vector<PointerSegment> segments_;
+  SimCounters counters_;
+  TearTally tears_;
+  std::int64_t time_ns_ = 0;
+  std::int64_t quiet_ns_ = 0;  // how long the cloth has been still
+  bool asleep_ = false;
+};
+
+}  // namespace curtain::sim

@@ -1,0 +1,490 @@
+// The substep: a named, ordered list of stages over the flat arrays of Cloth.
+//
+//   1. pointers   Each active pointer's segment: particles within the influence radius
+//                 take its displacement as their velocity; particles within the tear
+//                 radius of a tearing pointer lose all their links.
+//                 Skipped when no pointer is active.
+//   2. integrate  Position Verlet: x' = x + (x - x_prev)·exp(-damping·h) + G, with G the
+//                 gravity gain that is exact for linear damping (G = g·h² undamped).
+//                 Pinned particles (inverse mass 0) are not touched. Also measures the
+//                 largest motion, which drives sleeping.
+//   3. relax      K passes. Each pass solves the four colour sets in a fixed order
+//                 (horizontal even, horizontal odd, vertical even, vertical odd); links
+//                 in a set share no particle, so a set is one vectorised sweep and any
+//                 split of it across threads gives the same bits. The first pass also
+//                 tears: a link longer than tear.distance breaks before it is corrected
+//                 (the lengths the original's first pass tested). Skipped test when
+//                 tearing is off.
+//   4. bounds     Reflect free particles off the world box walls, then clamp, so no
+//                 particle ever leaves the box. Skipped when bounds are off.
+//
+// Every stage only reads the constants derived at setup (StepConstants) and the segments
+// handed in by the caller: no clock, no allocation, no global state.
+#include "sim/step.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace curtain::sim {
+
+StepConstants StepConstants::from(const SimDef& def) {
+  StepConstants k{};
+  const double h = static_cast<double>(def.step.timestep_ns) * 1e-9;
+  k.iterations = def.step.iterations;
+  const double c = def.step.damping;
+  const double keep = std::exp(-c * h);
+  k.damping_factor = static_cast<float>(keep);
+  // The per-substep gain that makes x' = x + (x - x_prev)·e^(-c·h) + G exact for
+  // y'' = g - c·y': G = g·h·(1 - e^(-c·h))/c, which tends to g·h² as c -> 0. So a free
+  // particle falls the same at any h, damped or not.
+  const double gain = c > 0.0 ? h * (1.0 - keep) / c : h * h;
+  k.gravity_h2 = def.step.gravity_enabled ? static_cast<float>(def.step.gravity * gain) : 0.0f;
+  k.rest = def.cloth.spacing;
+  k.stiffness = def.cloth.stiffness;
+  k.tear = def.tear.enabled && std::isfinite(def.tear.distance);
+  k.tear_distance = def.tear.distance;
+  k.bounds = def.world.bounds;
+  k.lo_x = def.world.margin;
+  k.hi_x = def.world.width - def.world.margin;
+  k.lo_y = def.world.margin;
+  k.hi_y = def.world.height - def.world.margin;
+  k.influence_radius2 = def.pointer.influence_radius * def.pointer.influence_radius;
+  k.tear_radius2 = def.pointer.tear_radius * def.pointer.tear_radius;
+  k.sleep_motion = static_cast<float>(def.step.sleep_speed * h);
+  return k;
+}
+
+namespace {
+
+// The kernels stay out of line: inlined into their callers, GCC 12 loses the __restrict
+// guarantees and no longer vectorises them.
+#define CURTAIN_KERNEL [[gnu::noinline]]
+
+constexpr int kMaxTasks = 64;
+using TaskOutputs = std::array<StepOutput, kMaxTasks>;
+
+int task_count(Executor& executor, int work_items) {
+  return std::clamp(std::min(executor.concurrency(), work_items), 1, kMaxTasks);
+}
+
+// Runs body(task, range) over `items` split into contiguous ranges, one per task.
+template <class Body>
+void for_ranges(Executor& executor, int items, Body&& body) {
+  const int tasks = task_count(executor, items);
+  if (tasks == 1) {
+    body(0, Range{0, items});
+    return;
+  }
+  auto task = [&](int t) { body(t, split_range(items, tasks, t)); };
+  executor.run(tasks, TaskRef(task));
+}
+
+// ---- stage 1: pointers --------------------------------------------------------------
+
+struct SegmentGeometry {
+  float ax, ay, ex, ey, inv_len2, disp_x, disp_y;
+};
+
+SegmentGeometry geometry_of(const PointerSegment& s) {
+  const float ex = s.to_x - s.from_x;
+  const float ey = s.to_y - s.from_y;
+  const float len2 = ex * ex + ey * ey;
+  return SegmentGeometry{s.from_x, s.from_y, ex, ey, len2 > 0.0f ? 1.0f / len2 : 0.0f,
+                         s.disp_x, s.disp_y};
+}
+
+// Squared distance from (px, py) to the segment, branch-free so the loop vectorises.
+inline float distance2(const SegmentGeometry& g, float px, float py) {
+  const float qx = px - g.ax;
+  const float qy = py - g.ay;
+  float t = (qx * g.ex + qy * g.ey) * g.inv_len2;
+  t = t < 0.0f ? 0.0f : (t > 1.0f ? 1.0f : t);
+  const float cx = qx - t * g.ex;
+  const float cy = qy - t * g.ey;
+  return cx * cx + cy * cy;
+}
+
+CURTAIN_KERNEL void influence_range(Cloth& cloth, const SegmentGeometry& g, float radius2, Range range) {
+  const float* __restrict x = cloth.x.data();
+  const float* __restrict y = cloth.y.data();
+  const float* __restrict w = cloth.inv_mass.data();
+  float* __restrict px = cloth.prev_x.data();
+  float* __restrict py = cloth.prev_y.data();
+  for (int i = range.begin; i < range.end; ++i) {
+    const bool hit = distance2(g, x[i], y[i]) < radius2 && w[i] > 0.0f;
+    px[i] = hit ? x[i] - g.disp_x : px[i];
+    py[i] = hit ? y[i] - g.disp_y : py[i];
+  }
+}
+
+// Breaks one link if it is alive and records it.
+inline void cut(LinkFlag& alive, float mx, float my, StepOutput& out) {
+  if (alive != 0.0f) {
+    alive = 0.0f;
+    ++out.links_torn;
+    out.torn_sum_x += mx;
+    out.torn_sum_y += my;
+  }
+}
+
+// Serial: cutting a particle's four links writes to its neighbours' links.
+void tear_particles(Cloth& cloth, const SegmentGeometry& g, float radius2, StepOutput& out) {
+  const int columns = cloth.columns();
+  const int rows = cloth.rows();
+  const int even = cloth.even_count();
+  const std::size_t n = cloth.particle_count();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(distance2(g, cloth.x[i], cloth.y[i]) < radius2)) continue;
+    const int r = static_cast<int>(i / columns);
+    const int j = static_cast<int>(i % columns);
+    const int c = j < even ? 2 * j : 2 * (j - even) + 1;
+    const float px = cloth.x[i], py = cloth.y[i];
+    if (c > 0) cut(cloth.horizontal_alive[cloth.horizontal_link_slot(r, c - 1)], px, py, out);
+    if (c < columns - 1) cut(cloth.horizontal_alive[cloth.horizontal_link_slot(r, c)], px, py, out);
+    if (r > 0) cut(cloth.vertical_alive[cloth.vertical_link_slot(r - 1, c)], px, py, out);
+    if (r < rows - 1) cut(cloth.vertical_alive[cloth.vertical_link_slot(r, c)], px, py, out);
+  }
+}
+
+void stage_pointers(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
+  const int n = static_cast<int>(cloth.particle_count());
+  for (const PointerSegment& s : ctx.pointers) {
+    const SegmentGeometry g = geometry_of(s);
+    if (s.action == PointerAction::influence) {
+      for_ranges(ctx.executor, n, [&](int, Range r) {
+        influence_range(cloth, g, ctx.constants.influence_radius2, r);
+      });
+    } else if (s.action == PointerAction::tear) {
+      tear_particles(cloth, g, ctx.constants.tear_radius2, out);
+    }
+  }
+}
+
+// ---- stage 2: integrate -------------------------------------------------------------
+
+// Returns how many free particles moved more than k.sleep_motion on an axis during the
+// previous substep (NaN counts as moving), which decides sleeping.
+CURTAIN_KERNEL std::uint32_t integrate_range(Cloth& cloth, const StepConstants& k, Range range) {
+  float* __restrict x = cloth.x.data();
+  float* __restrict y = cloth.y.data();
+  float* __restrict px = cloth.prev_x.data();
+  float* __restrict py = cloth.prev_y.data();
+  const float* __restrict w = cloth.inv_mass.data();
+  const float damp = k.damping_factor;
+  const float gy = k.gravity_h2;
+  const float still = k.sleep_motion;
+  std::uint32_t moving = 0;
+  for (int i = range.begin; i < range.end; ++i) {
+    const float xi = x[i], yi = y[i], pxi = px[i], pyi = py[i];
+    const float vx = xi - pxi;
+    const float vy = yi - pyi;
+    const bool free = w[i] > 0.0f;
+    const float nx = xi + vx * damp;
+    const float ny = yi + vy * damp + gy;
+    // Pinned particles are left bit for bit as they are.
+    px[i] = free ? xi : pxi;
+    py[i] = free ? yi : pyi;
+    x[i] = free ? nx : xi;
+    y[i] = free ? ny : yi;
+    const bool is_still = std::fabs(vx) <= still && std::fabs(vy) <= still;
+    moving += free && !is_still ? 1u : 0u;
+  }
+  return moving;
+}
+
+// ---- stage 3: relax -----------------------------------------------------------------
+
+// One run of independent links a[i]–b[i] where neither row has a pin: both inverse
+// masses are 1, so each end takes half the correction.
+template <bool Tear>
+CURTAIN_KERNEL void relax_free(float* __restrict ax, float* __restrict ay, float* __restrict bx,
+                         float* __restrict by, LinkFlag* __restrict alive, int n,
+                         const StepConstants& k) {
+  const float rest = k.rest;
+  const float stiffness = k.stiffness;
+  const float tear_distance = k.tear_distance;
+  for (int i = 0; i < n; ++i) {
+    const float dx = ax[i] - bx[i];
+    const float dy = ay[i] - by[i];
+    const float d = std::sqrt(dx * dx + dy * dy);
+    LinkFlag live = alive[i];
+    if constexpr (Tear) {
+      const LinkFlag keep = d > tear_distance ? 0.0f : live;
+      alive[i] = keep;
+      live = keep;
+    }
+    // Same expression as relax_weighted with both inverse masses 1, so the choice of
+    // kernel never changes a bit. d = 0 (coincident particles) has no direction: skip.
+    const float denom = d * 2.0f;
+    const bool solve = live != 0.0f && denom > 0.0f;
+    const float f = solve ? (rest - d) / (solve ? denom : 1.0f) * stiffness : 0.0f;
+    ax[i] += dx * f;
+    ay[i] += dy * f;
+    bx[i] -= dx * f;
+    by[i] -= dy * f;
+  }
+}
+
+// The general run: the correction is split by inverse mass (Jakobsen's mass-weighted
+// projection), and pinned ends are left bit for bit.
+template <bool Tear>
+CURTAIN_KERNEL void relax_weighted(float* __restrict ax, float* __restrict ay,
+                             const float* __restrict aw, float* __restrict bx,
+                             float* __restrict by, const float* __restrict bw,
+                             LinkFlag* __restrict alive, int n, const StepConstants& k) {
+  const float rest = k.rest;
+  const float stiffness = k.stiffness;
+  const float tear_distance = k.tear_distance;
+  for (int i = 0; i < n; ++i) {
+    const float dx = ax[i] - bx[i];
+    const float dy = ay[i] - by[i];
+    const float d = std::sqrt(dx * dx + dy * dy);
+    LinkFlag live = alive[i];
+    if constexpr (Tear) {
+      const LinkFlag keep = d > tear_distance ? 0.0f : live;
+      alive[i] = keep;
+      live = keep;
+    }
+    const float wa = aw[i];
+    const float wb = bw[i];
+    const float denom = d * (wa + wb);
+    const bool solve = live != 0.0f && denom > 0.0f;
+    const float f = solve ? (rest - d) / (solve ? denom : 1.0f) * stiffness : 0.0f;
+    const float fa = wa * f;
+    const float fb = wb * f;
+    // New values first, then select: GCC vectorises this form (masked stores).
+    const float nax = ax[i] + dx * fa, nay = ay[i] + dy * fa;
+    const float nbx = bx[i] - dx * fb, nby = by[i] - dy * fb;
+    ax[i] = wa > 0.0f ? nax : ax[i];
+    ay[i] = wa > 0.0f ? nay : ay[i];
+    bx[i] = wb > 0.0f ? nbx : bx[i];
+    by[i] = wb > 0.0f ? nby : by[i];
+  }
+}
+
+// Solves the run a = slot a0.., b = slot b0.., choosing the kernel by whether the rows
+// involved hold pins.
+template <bool Tear>
+void relax_run(Cloth& c, std::size_t a0, std::size_t b0, LinkFlag* alive, int n, bool weighted,
+               const StepConstants& k) {
+  if (n <= 0) return;
+  if (weighted) {
+    relax_weighted<Tear>(&c.x[a0], &c.y[a0], &c.inv_mass[a0], &c.x[b0], &c.y[b0], &c.inv_mass[b0],
+                         alive, n, k);
+  } else {
+    relax_free<Tear>(&c.x[a0], &c.y[a0], &c.x[b0], &c.y[b0], alive, n, k);
+  }
+}
+
+// Counts the links a run tore and sums their midpoints (rare: only when the run tore).
+void record_torn_run(const Cloth& c, std::size_t a0, std::size_t b0, const LinkFlag* before,
+                     const LinkFlag* after, int n, StepOutput& out) {
+  for (int i = 0; i < n; ++i) {
+    if (before[i] != 0.0f && after[i] == 0.0f) {
+      ++out.links_torn;
+      out.torn_sum_x += 0.5 * (static_cast<double>(c.x[a0 + i]) + c.x[b0 + i]);
+      out.torn_sum_y += 0.5 * (static_cast<double>(c.y[a0 + i]) + c.y[b0 + i]);
+    }
+  }
+}
+
+template <bool Tear>
+void relax_set_rows(Cloth& c, LinkSet set, Range rows, const StepConstants& k, StepOutput& out) {
+  const int columns = c.columns();
+  const int even = c.even_count();
+  const std::size_t C = static_cast<std::size_t>(columns);
+  for (int r = rows.begin; r < rows.end; ++r) {
+    std::size_t a0 = 0, b0 = 0;
+    LinkFlag* alive = nullptr;
+    int n = 0;
+    bool weighted = false;
+    switch (set) {
+      case LinkSet::horizontal_even:
+        a0 = r * C;
+        b0 = r * C + even;
+        alive = &c.horizontal_alive[r * (C - 1)];
+        n = columns / 2;
+        weighted = c.row_has_pin(r);
+        break;
+      case LinkSet::horizontal_odd:
+        a0 = r * C + even;
+        b0 = r * C + 1;
+        alive = &c.horizontal_alive[r * (C - 1) + columns / 2];
+        n = (columns - 1) / 2;
+        weighted = c.row_has_pin(r);
+        break;
+      case LinkSet::vertical_even:
+      case LinkSet::vertical_odd: {
+        // `rows` counts row pairs of this parity: pair p joins rows q and q+1.
+        const int q = 2 * r + (set == LinkSet::vertical_odd ? 1 : 0);
+        a0 = q * C;
+        b0 = (q + 1) * C;
+        alive = &c.vertical_alive[q * C];
+        n = columns;
+        weighted = c.row_has_pin(q) || c.row_has_pin(q + 1);
+        break;
+      }
+    }
+    if constexpr (Tear) {
+      // The kernel has no reduction (one would stop it vectorising): compare the flags
+      // before and after instead, and look closer only when the run tore.
+      std::array<LinkFlag, 4096> before;
+      std::copy(alive, alive + n, before.begin());
+      relax_run<true>(c, a0, b0, alive, n, weighted, k);
+      if (std::memcmp(before.data(), alive, static_cast<std::size_t>(n) * sizeof(LinkFlag)) != 0) {
+        record_torn_run(c, a0, b0, before.data(), alive, n, out);
+      }
+    } else {
+      relax_run<false>(c, a0, b0, alive, n, weighted, k);
+    }
+  }
+}
+
+int rows_in_set(const Cloth& c, LinkSet set) {
+  switch (set) {
+    case LinkSet::horizontal_even:
+    case LinkSet::horizontal_odd:
+      return c.rows();
+    case LinkSet::vertical_even:
+      return c.rows() / 2;  // pairs (0,1), (2,3), ...
+    case LinkSet::vertical_odd:
+      return (c.rows() - 1) / 2;  // pairs (1,2), (3,4), ...
+  }
+  return 0;
+}
+
+constexpr std::array<LinkSet, 4> kSetOrder = {LinkSet::horizontal_even, LinkSet::horizontal_odd,
+                                              LinkSet::vertical_even, LinkSet::vertical_odd};
+
+// One pass, set after set, each set split across the executor's tasks.
+void relax_pass_by_sets(Cloth& cloth, const StepContext& ctx, bool tear, StepOutput& out) {
+  const StepConstants& k = ctx.constants;
+  for (LinkSet set : kSetOrder) {
+    TaskOutputs outs{};
+    for_ranges(ctx.executor, rows_in_set(cloth, set), [&](int t, Range rows) {
+      if (tear) {
+        relax_set_rows<true>(cloth, set, rows, k, outs[static_cast<std::size_t>(t)]);
+      } else {
+        relax_set_rows<false>(cloth, set, rows, k, outs[static_cast<std::size_t>(t)]);
+      }
+    });
+    if (tear) {
+      for (const StepOutput& o : outs) {
+        out.links_torn += o.links_torn;
+        out.torn_sum_x += o.torn_sum_x;
+        out.torn_sum_y += o.torn_sum_y;
+      }
+    }
+  }
+}
+
+// One pass on one thread, as a wavefront down the rows: each link runs as soon as every
+// link of an earlier set that shares a particle with it has run. Every particle therefore
+// sees its links in the same order as in relax_pass_by_sets (horizontal even, odd,
+// vertical even, odd), so the bits are the same, but a few rows stay in L1 instead of
+// the whole cloth streaming through the cache four times.
+template <bool Tear>
+void relax_pass_wavefront(Cloth& cloth, const StepConstants& k, StepOutput& out) {
+  const int rows = cloth.rows();
+  const int even_pairs = rows_in_set(cloth, LinkSet::vertical_even);  // pairs (2p, 2p+1)
+  const int odd_pairs = rows_in_set(cloth, LinkSet::vertical_odd);    // pairs (2p+1, 2p+2)
+  int next_even = 0, next_odd = 0;
+  auto flush = [&](int done_rows) {
+    // Vertical even pair p needs rows 2p and 2p+1 through both horizontal sets.
+    while (next_even < even_pairs && 2 * next_even + 1 < done_rows) {
+      relax_set_rows<Tear>(cloth, LinkSet::vertical_even, Range{next_even, next_even + 1}, k, out);
+      ++next_even;
+    }
+    // Vertical odd pair p joins rows q = 2p+1 and q+1; it needs both rows through the
+    // horizontal sets and the vertical even pairs (q-1, q) and (q+1, q+2) if that exists.
+    while (next_odd < odd_pairs) {
+      const int q = 2 * next_odd + 1;
+      const bool rows_ready = q + 1 < done_rows;
+      const bool below_ready = q + 2 >= rows || (q + 1) / 2 < next_even;
+      if (!rows_ready || !below_ready) break;
+      relax_set_rows<Tear>(cloth, LinkSet::vertical_odd, Range{next_odd, next_odd + 1}, k, out);
+      ++next_odd;
+    }
+  };
+  for (int r = 0; r < rows; ++r) {
+    relax_set_rows<Tear>(cloth, LinkSet::horizontal_even, Range{r, r + 1}, k, out);
+    relax_set_rows<Tear>(cloth, LinkSet::horizontal_odd, Range{r, r + 1}, k, out);
+    flush(r + 1);
+  }
+  flush(rows);
+}
+
+void stage_relax(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
+  const StepConstants& k = ctx.constants;
+  // The wavefront pays off once the positions no longer fit in L2 with room to spare;
+  // below that the plain set order has less bookkeeping (0.53 vs 0.64 ns at 80×56).
+  constexpr std::size_t kWavefrontBytes = 256 * 1024;
+  const bool wavefront = task_count(ctx.executor, cloth.rows()) == 1 &&
+                         cloth.particle_count() * 2 * sizeof(float) > kWavefrontBytes;
+  for (int pass = 0; pass < k.iterations; ++pass) {
+    const bool tear = k.tear && pass == 0;
+    if (!wavefront) {
+      relax_pass_by_sets(cloth, ctx, tear, out);
+    } else if (tear) {
+      relax_pass_wavefront<true>(cloth, k, out);
+    } else {
+      relax_pass_wavefront<false>(cloth, k, out);
+    }
+  }
+}
+
+// ---- stage 4: bounds ----------------------------------------------------------------
+
+inline float reflect(float v, float lo, float hi) {
+  const float low = 2.0f * lo - v;
+  const float high = 2.0f * hi - v;
+  const float r = v < lo ? low : (v > hi ? high : v);
+  // A particle thrown further than the box is wide would still be outside: clamp.
+  const float at_least_lo = r < lo ? lo : r;
+  return at_least_lo > hi ? hi : at_least_lo;
+}
+
+CURTAIN_KERNEL void bounds_range(Cloth& cloth, const StepConstants& k, Range range) {
+  float* __restrict x = cloth.x.data();
+  float* __restrict y = cloth.y.data();
+  const float* __restrict w = cloth.inv_mass.data();
+  const float lo_x = k.lo_x, hi_x = k.hi_x, lo_y = k.lo_y, hi_y = k.hi_y;
+  for (int i = range.begin; i < range.end; ++i) {
+    const float xi = x[i], yi = y[i];
+    const bool free = w[i] > 0.0f;
+    const float rx = reflect(xi, lo_x, hi_x);
+    const float ry = reflect(yi, lo_y, hi_y);
+    x[i] = free ? rx : xi;
+    y[i] = free ? ry : yi;
+  }
+}
+
+}  // namespace
+
+StepOutput step(Cloth& cloth, const StepContext& ctx) {
+  StepOutput out;
+  const int n = static_cast<int>(cloth.particle_count());
+
+  if (!ctx.pointers.empty()) stage_pointers(cloth, ctx, out);
+
+  {
+    std::array<std::uint32_t, kMaxTasks> moving{};
+    for_ranges(ctx.executor, n, [&](int t, Range r) {
+      moving[static_cast<std::size_t>(t)] = integrate_range(cloth, ctx.constants, r);
+    });
+    for (std::uint32_t m : moving) out.moving_particles += m;
+  }
+
+  stage_relax(cloth, ctx, out);
+
+  if (ctx.constants.bounds) {
+    for_ranges(ctx.executor, n, [&](int, Range r) { bounds_range(cloth, ctx.constants, r); });
+  }
+  return out;
+}
+
+}  // namespace curtain::sim

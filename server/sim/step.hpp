@@ -1,0 +1,52 @@
+// One substep of the cloth. The stages and their order are listed in step.cpp.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sim/cloth.hpp"
+#include "sim/defs.hpp"
+#include "sim/executor.hpp"
+#include "sim/pointer.hpp"
+
+namespace curtain::sim {
+
+// Per-substep constants derived from the def once, at setup, not in the hot loop.
+struct StepConstants {
+  int iterations;
+  float damping_factor;  // exp(-damping·h): velocity kept per substep
+  float gravity_h2;      // gravity gain per substep, px (g·h² undamped), 0 when gravity is off
+  float rest;            // link rest length, px
+  float stiffness;
+  bool tear;              // tear test enabled
+  float tear_distance;    // px
+  bool bounds;
+  float lo_x, hi_x, lo_y, hi_y;  // reflecting walls, px
+  float influence_radius2;       // px²
+  float tear_radius2;            // px²
+  float sleep_motion;            // px per substep under which a particle counts as still
+
+  static StepConstants from(const SimDef& def);
+};
+
+// What a substep did. Summed over tasks in integers, so it is exact for any thread count.
+struct StepOutput {
+  std::uint64_t links_torn = 0;  // by stretching or by a tearing pointer
+  double torn_sum_x = 0.0;       // sum of the torn links' midpoints (for tear events)
+  double torn_sum_y = 0.0;
+  // Free particles that moved more than sleep_motion on an axis over the previous
+  // substep (NaN counts as moving). 0 means the cloth was still.
+  std::uint64_t moving_particles = 0;
+};
+
+struct StepContext {
+  const StepConstants& constants;
+  std::span<const PointerSegment> pointers;
+  Executor& executor;
+};
+
+// Runs every stage of one substep on `cloth`.
+StepOutput step(Cloth& cloth, const StepContext& context);
+
+}  // namespace curtain::sim

@@ -1,0 +1,132 @@
+#include <gtest/gtest.h>
+
+#include "sim/pointer.hpp"
+
+namespace curtain::sim {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+constexpr std::int64_t kH = 15 * kMs;
+
+PointerSample at(std::int64_t t, float x, float y, std::uint32_t gen = 0) {
+  PointerSample s;
+  s.time_ns = t;
+  s.x = x;
+  s.y = y;
+  s.generation = gen;
+  return s;
+}
+
+TEST(PointerSet, FirstSampleAppearsWithoutMotion) {
+  PointerSet set(4, kH, 500 * kMs);
+  std::vector<PointerSegment> seg;
+  ASSERT_TRUE(set.apply(at(0, 100, 50), 0));
+  set.advance(0, seg);
+  ASSERT_EQ(seg.size(), 1u);
+  EXPECT_EQ(seg[0].disp_x, 0.0f);
+  EXPECT_EQ(seg[0].from_x, 100.0f);
+  EXPECT_EQ(seg[0].to_x, 100.0f);
+}
+
+TEST(PointerSet, MotionIsSpreadOverTheSampleIntervalAndTotalIsExact) {
+  PointerSet set(4, kH, 500 * kMs);
+  std::vector<PointerSegment> seg;
+  set.apply(at(0, 0, 0), 0);
+  set.advance(0, seg);
+  // 30 px in 45 ms = three substeps of 10 px each.
+  set.apply(at(45 * kMs, 30, 0), kH);
+  float total = 0.0f;
+  for (int i = 0; i < 5; ++i) {
+    set.advance(kH * (i + 1), seg);
+    ASSERT_EQ(seg.size(), 1u);
+    total += seg[0].disp_x;
+    EXPECT_FLOAT_EQ(seg[0].disp_x, i < 3 ? 10.0f : 0.0f) << "substep " << i;
+  }
+  EXPECT_FLOAT_EQ(total, 30.0f);
+  EXPECT_EQ(set.tracks()[0].x, 30.0f);  // lands exactly on the sample
+}
+
+TEST(PointerSet, BurstBetweenBoundariesUsesTheTimeItReallyTook) {
+  PointerSet set(2, kH, 500 * kMs);
+  std::vector<PointerSegment> seg;
+  set.apply(at(0, 0, 0), 0);
+  set.advance(0, seg);
+  // Three samples between two boundaries; together they took 30 ms = 2 substeps.
+  set.apply(at(10 * kMs, 10, 0), kH);
+  set.apply(at(20 * kMs, 20, 0), kH);
+  set.apply(at(30 * kMs, 40, 0), kH);
+  set.advance(kH, seg);
+  EXPECT_FLOAT_EQ(seg[0].disp_x, 20.0f);
+  set.advance(2 * kH, seg);
+  EXPECT_FLOAT_EQ(seg[0].disp_x, 20.0f);
+}
+
+TEST(PointerSet, ReentryAfterTimeoutNeverThrowsTheCloth) {
+  PointerSet set(2, kH, 500 * kMs);
+  std::vector<PointerSegment> seg;
+  set.apply(at(0, 0, 0), 0);
+  set.advance(0, seg);
+  set.advance(510 * kMs, seg);  // silent beyond the timeout: ends
+  EXPECT_EQ(set.active_count(), 0u);
+  EXPECT_TRUE(seg.empty());
+  set.apply(at(600 * kMs, 400, 300), 600 * kMs);  // far away
+  set.advance(600 * kMs, seg);
+  ASSERT_EQ(seg.size(), 1u);
+  EXPECT_EQ(seg[0].disp_x, 0.0f);
+  EXPECT_EQ(seg[0].disp_y, 0.0f);
+}
+
+TEST(PointerSet, NewGenerationInASlotIsANewSource) {
+  PointerSet set(2, kH, 500 * kMs);
+  std::vector<PointerSegment> seg;
+  set.apply(at(0, 0, 0, 1), 0);
+  set.advance(0, seg);
+  set.apply(at(30 * kMs, 200, 0, 2), 30 * kMs);  // another source took the slot
+  set.advance(30 * kMs, seg);
+  EXPECT_EQ(seg[0].disp_x, 0.0f);
+  EXPECT_EQ(seg[0].from_x, 200.0f);
+}
+
+TEST(PointerSet, EndSampleEndsOnlyItsOwnGeneration) {
+  PointerSet set(2, kH, 500 * kMs);
+  std::vector<PointerSegment> seg;
+  set.apply(at(0, 0, 0, 5), 0);
+  PointerSample end = at(1, 0, 0, 4);
+  end.kind = SampleKind::end;
+  set.apply(end, 15 * kMs);
+  EXPECT_EQ(set.active_count(), 1u);
+  end.generation = 5;
+  set.apply(end, 15 * kMs);
+  EXPECT_EQ(set.active_count(), 0u);
+}
+
+TEST(PointerSet, StrengthScalesDisplacementAndNoneIsShownButInert) {
+  PointerSet set(2, kH, 500 * kMs);
+  std::vector<PointerSegment> seg;
+  PointerSample a = at(0, 0, 0);
+  a.strength = 0.25f;
+  set.apply(a, 0);
+  set.advance(0, seg);
+  a = at(15 * kMs, 40, 0);
+  a.strength = 0.25f;
+  set.apply(a, kH);
+  set.advance(kH, seg);
+  EXPECT_FLOAT_EQ(seg[0].disp_x, 10.0f);
+  PointerSample b = at(15 * kMs, 5, 5);
+  b.source = 1;
+  b.action = PointerAction::none;
+  set.apply(b, kH);
+  set.advance(2 * kH, seg);
+  EXPECT_EQ(set.active_count(), 2u);
+  EXPECT_EQ(seg.size(), 1u);  // the gated pointer touches nothing
+}
+
+TEST(PointerSet, OutOfRangeSourceIsRefused) {
+  PointerSet set(2, kH, 500 * kMs);
+  PointerSample s = at(0, 1, 1);
+  s.source = 2;
+  EXPECT_FALSE(set.apply(s, 0));
+}
+
+}  // namespace
+}  // namespace curtain::sim

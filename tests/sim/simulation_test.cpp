@@ -1,0 +1,393 @@
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <random>
+
+#include "scene.hpp"
+#include "sim/cloth_view.hpp"
+#include "sim/metrics.hpp"
+#include "sim/simulation.hpp"
+
+namespace curtain::sim {
+namespace {
+
+using testing::default_scene;
+using testing::kMs;
+using testing::run_frames;
+using testing::SplitExecutor;
+using testing::sweep;
+
+// A pointer timeline that pushes, grabs, tears and leaves: the canonical scripted scene.
+std::vector<PointerSample> scripted_timeline() {
+  auto t = sweep(0, 100 * kMs, 800 * kMs, 150.0f, 140.0f, 500.0f);  // a push across
+  auto tear = sweep(1, 1200 * kMs, 300 * kMs, 220.0f, 480.0f, 160.0f, PointerAction::tear);
+  t.insert(t.end(), tear.begin(), tear.end());
+  PointerSample end = tear.back();
+  end.kind = SampleKind::end;
+  end.time_ns += 1;
+  t.push_back(end);
+  auto grab = sweep(2, 1700 * kMs, 1000 * kMs, 260.0f, 300.0f, 310.0f);  // a slow, still-ish hand
+  t.insert(t.end(), grab.begin(), grab.end());
+  std::stable_sort(t.begin(), t.end(), [](const auto& a, const auto& b) { return a.time_ns < b.time_ns; });
+  return t;
+}
+
+std::uint64_t run_with_frames(const std::function<std::int64_t()>& frame, std::int64_t substeps) {
+  Simulation sim(default_scene(), 8);
+  InlineExecutor exec;
+  run_frames(sim, exec, scripted_timeline(), substeps, frame);
+  return state_hash(sim.cloth());
+}
+
+TEST(FrameRateIndependence, SameTimelineGivesSameHashForAnyFrameLength) {
+  const std::int64_t substeps = 300;  // 4.5 s of sim time
+  const std::uint64_t at_33 = run_with_frames([] { return 33 * kMs; }, substeps);
+  const std::uint64_t at_16_7 = run_with_frames([] { return 16'700'000; }, substeps);
+  const std::uint64_t at_7 = run_with_frames([] { return 7 * kMs; }, substeps);
+  std::mt19937_64 rng(99);
+  std::uniform_int_distribution<std::int64_t> jitter(1 * kMs, 70 * kMs);
+  const std::uint64_t at_random = run_with_frames([&] { return jitter(rng); }, substeps);
+  EXPECT_EQ(at_33, at_16_7);
+  EXPECT_EQ(at_33, at_7);
+  EXPECT_EQ(at_33, at_random);
+
+  // And the timeline really did something: without it the hash differs.
+  Simulation idle(default_scene(), 8);
+  InlineExecutor exec;
+  for (int i = 0; i < substeps; ++i) idle.substep(exec);
+  EXPECT_NE(state_hash(idle.cloth()), at_33);
+}
+
+TEST(FrameRateIndependence, SampleTakesEffectAtFirstBoundaryAtOrAfterItsStamp) {
+  // One sample stamped just after boundary 10 must not act in substep 10 but in 11.
+  for (std::int64_t offset : {std::int64_t{0}, std::int64_t{1}}) {
+    SimDef def = default_scene();
+    Simulation sim(def, 2);
+    InlineExecutor exec;
+    PointerSample s;
+    s.time_ns = 10 * def.step.timestep_ns + offset;
+    s.x = 300.0f;
+    s.y = 100.0f;
+    sim.push(s);
+    for (int i = 0; i < 10; ++i) sim.substep(exec);
+    EXPECT_EQ(sim.pointers().active_count(), 0u);
+    sim.substep(exec);  // boundary 10
+    EXPECT_EQ(sim.pointers().active_count(), offset == 0 ? 1u : 0u);
+    sim.substep(exec);  // boundary 11
+    EXPECT_EQ(sim.pointers().active_count(), 1u);
+  }
+}
+
+TEST(FreeFall, UndampedParticleFollowsHalfGTSquared) {
+  SimDef def = default_scene();
+  def.cloth.columns = 2;
+  def.cloth.rows = 2;
+  def.cloth.pin = PinMode::none;
+  def.world.bounds = false;
+  def.step.damping = 0.0f;
+  def.step.gravity = 196.0f;
+  Simulation sim(def, 1);
+  InlineExecutor exec;
+  const std::size_t i = sim.cloth().slot(1, 1);
+  const double y0 = sim.cloth().y[i];
+  for (int n = 1; n <= 200; ++n) {
+    sim.substep(exec);
+    const double t = static_cast<double>(sim.time_ns()) * 1e-9;
+    const double expected = 0.5 * 196.0 * t * t;
+    ASSERT_NEAR(sim.cloth().y[i] - y0, expected, 1e-3 * expected) << "substep " << n;
+  }
+}
+
+TEST(FreeFall, DampedParticleFollowsTheDampedSolution) {
+  SimDef def = default_scene();
+  def.cloth.columns = 2;
+  def.cloth.rows = 2;
+  def.cloth.pin = PinMode::none;
+  def.world.bounds = false;
+  def.step.damping = 0.15f;
+  for (std::int64_t h : {5 * kMs, 15 * kMs, 40 * kMs}) {
+    def.step.timestep_ns = h;
+    Simulation sim(def, 1);
+    InlineExecutor exec;
+    const std::size_t i = sim.cloth().slot(0, 0);
+    const double y0 = sim.cloth().y[i];
+    while (sim.time_ns() < 5'000 * kMs) sim.substep(exec);
+    // y'' = g - c·y', y(0) = y0, y'(0) = 0.
+    const double g = 196.0, c = 0.15, t = static_cast<double>(sim.time_ns()) * 1e-9;
+    const double expected = g / c * (t - (1.0 - std::exp(-c * t)) / c);
+    EXPECT_NEAR(sim.cloth().y[i] - y0, expected, 1e-3 * expected) << "h = " << h / kMs << " ms";
+  }
+}
+
+void expect_pins_exactly_at_rest(const Cloth& c) {
+  std::size_t pinned = 0;
+  for (std::size_t i = 0; i < c.particle_count(); ++i) {
+    if (c.inv_mass[i] != 0.0f) continue;
+    ++pinned;
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(c.x[i]), std::bit_cast<std::uint32_t>(c.rest_x[i]));
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(c.y[i]), std::bit_cast<std::uint32_t>(c.rest_y[i]));
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(c.prev_x[i]), std::bit_cast<std::uint32_t>(c.rest_x[i]));
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(c.prev_y[i]), std::bit_cast<std::uint32_t>(c.rest_y[i]));
+  }
+  EXPECT_EQ(pinned, c.pinned_count());
+}
+
+TEST(Pins, PinnedParticlesNeverMoveUnderPointersAndGravity) {
+  for (PinMode mode : {PinMode::top, PinMode::bottom, PinMode::top_bottom, PinMode::corners}) {
+    SimDef def = default_scene();
+    def.cloth.pin = mode;
+    def.step.gravity = 2000.0f;
+    Simulation sim(def, 4);
+    InlineExecutor exec;
+    // Drag right along the pinned rows, then tear along them.
+    for (const auto& s : sweep(0, 0, 1000 * kMs, 25.0f, 100.0f, 540.0f)) sim.push(s);
+    for (const auto& s : sweep(1, 0, 1000 * kMs, 305.0f, 540.0f, 100.0f)) sim.push(s);
+    for (const auto& s : sweep(2, 1000 * kMs, 500 * kMs, 26.0f, 540.0f, 100.0f, PointerAction::tear)) sim.push(s);
+    for (int i = 0; i < 200; ++i) sim.substep(exec);
+    EXPECT_GT(measure(sim.cloth()).mean_displacement, 1.0) << "the pointers must have moved the cloth";
+    expect_pins_exactly_at_rest(sim.cloth());
+  }
+}
+
+TEST(Pins, BottomPinKeepsTheBottomRowOnItsRestPositions) {
+  SimDef def = default_scene();
+  def.cloth.pin = PinMode::bottom;
+  Simulation sim(def, 2);
+  InlineExecutor exec;
+  for (const auto& s : sweep(0, 0, 2000 * kMs, 300.0f, 120.0f, 520.0f)) sim.push(s);
+  for (int i = 0; i < 300; ++i) sim.substep(exec);
+  const Cloth& c = sim.cloth();
+  EXPECT_EQ(c.pinned_count(), static_cast<std::size_t>(def.cloth.columns));
+  for (int col = 0; col < c.columns(); ++col) {
+    const std::size_t i = c.slot(c.rows() - 1, col);
+    EXPECT_EQ(c.inv_mass[i], 0.0f);
+    EXPECT_EQ(c.x[i], c.rest_x[i]);
+    EXPECT_EQ(c.y[i], c.rest_y[i]);
+  }
+  // Without a top pin the cloth above folds down under gravity.
+  EXPECT_GT(measure(c).mean_displacement, 10.0);
+}
+
+TEST(Pins, PinEveryPinsRingsAndBothEnds) {
+  SimDef def = default_scene();
+  def.cloth.pin_every = 10;
+  Simulation sim(def, 1);
+  const Cloth& c = sim.cloth();
+  // Columns 0, 10, ..., 80 of 81: 9 rings, the last column is one of them.
+  EXPECT_EQ(c.pinned_count(), 9u);
+  EXPECT_EQ(c.inv_mass[c.slot(0, 80)], 0.0f);
+  EXPECT_EQ(c.inv_mass[c.slot(0, 5)], 1.0f);
+  def.cloth.columns = 84;  // 0..80 step 10, plus the last (83)
+  Simulation other(def, 1);
+  EXPECT_EQ(other.cloth().pinned_count(), 10u);
+}
+
+TEST(Tearing, FastPointerTearsAndAliveCountOnlyDecreases) {
+  SimDef def = default_scene();
+  Simulation sim(def, 2);
+  InlineExecutor exec;
+  // A mouse flick (influence, about 4600 px/s) across the middle: the stretch tears
+  // links, as in the original.
+  for (const auto& s : sweep(0, 0, 100 * kMs, 150.0f, 100.0f, 560.0f)) sim.push(s);
+  std::size_t alive = sim.cloth().links_alive();
+  const std::size_t total = sim.cloth().link_count();
+  EXPECT_EQ(alive, total);
+  for (int i = 0; i < 100; ++i) {
+    sim.substep(exec);
+    const std::size_t now = sim.cloth().links_alive();
+    ASSERT_LE(now, alive);
+    alive = now;
+  }
+  EXPECT_LT(alive, total);
+  EXPECT_EQ(sim.counters().tears_total, total - alive);  // the tear count is exact
+}
+
+TEST(Tearing, TearingPointerCutsEveryLinkOfTheParticlesItCrosses) {
+  SimDef def = default_scene();
+  def.step.gravity_enabled = false;
+  Simulation sim(def, 1);
+  InlineExecutor exec;
+  // A vertical cut through column 40 (x = 320) from the top to the bottom of the cloth.
+  for (const auto& s : sweep(0, 0, 1000 * kMs, 0.0f, 0.0f, 0.0f, PointerAction::tear)) {
+    PointerSample v = s;
+    v.x = 320.0f;
+    v.y = 20.0f + 300.0f * static_cast<float>(s.time_ns) / 1e9f;
+    sim.push(v);
+  }
+  for (int i = 0; i < 80; ++i) sim.substep(exec);
+  const Cloth& c = sim.cloth();
+  // Column 40 sits at x = 320 exactly; every row below the first ones the cut passed is torn.
+  int cut_rows = 0;
+  for (int r = 5; r < c.rows(); ++r) {
+    const bool left = c.horizontal_alive[c.horizontal_link_slot(r, 39)] != 0.0f;
+    const bool right = c.horizontal_alive[c.horizontal_link_slot(r, 40)] != 0.0f;
+    cut_rows += !left && !right;
+  }
+  EXPECT_EQ(cut_rows, c.rows() - 5);
+  EXPECT_EQ(sim.counters().tears_total, c.link_count() - c.links_alive());
+}
+
+TEST(Tearing, RestartRestoresEverything) {
+  SimDef def = default_scene();
+  Simulation sim(def, 2);
+  InlineExecutor exec;
+  const std::uint64_t fresh = state_hash(sim.cloth());
+  for (const auto& s : sweep(0, 0, 300 * kMs, 150.0f, 100.0f, 560.0f, PointerAction::tear)) sim.push(s);
+  for (int i = 0; i < 60; ++i) sim.substep(exec);
+  ASSERT_LT(sim.cloth().links_alive(), sim.cloth().link_count());
+  sim.restart();
+  EXPECT_EQ(state_hash(sim.cloth()), fresh);
+  EXPECT_EQ(sim.cloth().links_alive(), sim.cloth().link_count());
+  EXPECT_EQ(sim.counters().restarts, 1);
+  EXPECT_EQ(sim.def().cloth.columns, def.cloth.columns);  // the config is kept
+}
+
+TEST(Tearing, TearDisabledNeverTears) {
+  SimDef def = default_scene();
+  def.tear.enabled = false;
+  Simulation sim(def, 1);
+  InlineExecutor exec;
+  for (const auto& s : sweep(0, 0, 300 * kMs, 150.0f, 100.0f, 560.0f)) sim.push(s);
+  for (int i = 0; i < 100; ++i) sim.substep(exec);
+  EXPECT_EQ(sim.cloth().links_alive(), sim.cloth().link_count());
+  EXPECT_TRUE(measure(sim.cloth()).finite);
+}
+
+TEST(Gravity, ToggleStopsTheFallAndRestartUsesTheCurrentSetting) {
+  SimDef def = default_scene();
+  def.cloth.pin = PinMode::none;
+  def.world.bounds = false;
+  Simulation sim(def, 1);
+  InlineExecutor exec;
+  sim.set_gravity_enabled(false);
+  sim.restart();
+  for (int i = 0; i < 100; ++i) sim.substep(exec);
+  EXPECT_EQ(measure(sim.cloth()).mean_displacement, 0.0);
+  sim.set_gravity_enabled(true);
+  for (int i = 0; i < 100; ++i) sim.substep(exec);
+  EXPECT_GT(measure(sim.cloth()).mean_displacement, 1.0);
+}
+
+TEST(Stability, CoincidentParticlesNeverProduceNaN) {
+  SimDef def = default_scene();
+  Simulation sim(def, 1);
+  InlineExecutor exec;
+  // Force d = 0 on links by stacking particles exactly (through a still-hand grab of
+  // the whole cloth onto one point would be slow; write the state directly).
+  Cloth& c = const_cast<Cloth&>(sim.cloth());
+  for (int r = 10; r < 20; ++r) {
+    for (int col = 10; col < 30; ++col) {
+      const std::size_t i = c.slot(r, col);
+      c.x[i] = c.prev_x[i] = 300.0f;
+      c.y[i] = c.prev_y[i] = 150.0f;
+    }
+  }
+  for (int i = 0; i < 500; ++i) sim.substep(exec);
+  EXPECT_TRUE(measure(sim.cloth()).finite);
+}
+
+TEST(Stability, StaysFiniteFor10000SubstepsWithExtremeValidSettings) {
+  SimDef def = default_scene();
+  def.step.timestep_ns = 100 * kMs;
+  def.step.iterations = 1;
+  def.step.gravity = 100.0f * 196.0f;
+  def.step.damping = 0.0f;
+  def.tear.enabled = false;
+  def.cloth.pin = PinMode::corners;
+  Simulation sim(def, 2);
+  InlineExecutor exec;
+  for (const auto& s : sweep(0, 0, 10'000 * kMs, 150.0f, 0.0f, 640.0f)) sim.push(s);
+  for (int i = 0; i < 10000; ++i) sim.substep(exec);
+  const ClothMetrics m = measure(sim.cloth());
+  EXPECT_TRUE(m.finite);
+  EXPECT_GE(m.bbox[0], 1.0);  // and inside the box walls
+  EXPECT_LE(m.bbox[2], 639.0);
+  EXPECT_LE(m.bbox[3], 479.0);
+}
+
+TEST(Sleep, StillClothSleepsAndAPointerWakesIt) {
+  SimDef def = default_scene();
+  def.step.sleep = true;
+  def.step.sleep_delay_ns = 1000 * kMs;
+  def.tear.enabled = false;
+  Simulation sim(def, 2);
+  InlineExecutor exec;
+  int steps = 0;
+  while (!sim.asleep() && steps < 20000) {
+    sim.substep(exec);
+    ++steps;
+  }
+  ASSERT_TRUE(sim.asleep()) << "a hanging cloth comes to rest";
+  const std::uint64_t asleep_hash = state_hash(sim.cloth());
+  for (int i = 0; i < 100; ++i) sim.substep(exec);
+  EXPECT_EQ(state_hash(sim.cloth()), asleep_hash) << "a sleeping cloth does not change";
+  EXPECT_EQ(sim.counters().sleeping_substeps, 100);
+  PointerSample s;
+  s.time_ns = sim.time_ns();
+  s.x = 320.0f;
+  s.y = 150.0f;
+  sim.push(s);
+  s.time_ns += 33 * kMs;
+  s.x += 20.0f;
+  sim.push(s);
+  for (int i = 0; i < 5; ++i) sim.substep(exec);
+  EXPECT_FALSE(sim.asleep());
+  EXPECT_NE(state_hash(sim.cloth()), asleep_hash);
+}
+
+TEST(Determinism, SplitWorkGivesTheSameBitsAsOneTask) {
+  // 200×200 is large enough for the one-task wavefront; split executors take the
+  // set-by-set path. Both must agree bit for bit.
+  SimDef def = default_scene();
+  def.cloth.columns = 200;
+  def.cloth.rows = 200;
+  def.world.width = 1700;
+  def.world.height = 1800;
+  auto run = [&](Executor& exec) {
+    Simulation sim(def, 2);
+    for (const auto& s : sweep(0, 0, 600 * kMs, 300.0f, 200.0f, 1500.0f)) sim.push(s);
+    for (const auto& s : sweep(1, 200 * kMs, 400 * kMs, 500.0f, 1500.0f, 200.0f, PointerAction::tear)) sim.push(s);
+    for (int i = 0; i < 60; ++i) sim.substep(exec);
+    EXPECT_GT(sim.counters().tears_total, 0u);
+    return state_hash(sim.cloth());
+  };
+  InlineExecutor one;
+  SplitExecutor two(2), seven(7);
+  const std::uint64_t a = run(one);
+  EXPECT_EQ(a, run(two));
+  EXPECT_EQ(a, run(seven));
+}
+
+// The golden hash of the canonical scripted scene. It pins the physics: any change to
+// the step, its order or its arithmetic changes it. Identical in Debug, Release and the
+// sanitizer build, since the sim uses no FMA contraction and no reassociation.
+TEST(Determinism, GoldenStateHashOfTheCanonicalScene) {
+  Simulation sim(default_scene(), 8);
+  InlineExecutor exec;
+  run_frames(sim, exec, scripted_timeline(), 400, [] { return 16'700'000; });
+  const ClothMetrics m = measure(sim.cloth());
+  EXPECT_TRUE(m.finite);
+  EXPECT_GT(sim.counters().tears_total, 0u);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(state_hash(sim.cloth())));
+  EXPECT_STREQ(hex, "bee39d6c04ab719a");
+}
+
+TEST(ClothView, SnapshotHoldsOnlyLiveLinksInRowMajorOrder) {
+  SimDef def = default_scene();
+  Simulation sim(def, 2);
+  InlineExecutor exec;
+  for (const auto& s : sweep(0, 0, 300 * kMs, 150.0f, 100.0f, 560.0f, PointerAction::tear)) sim.push(s);
+  for (int i = 0; i < 30; ++i) sim.substep(exec);
+  ClothView view;
+  capture(sim, view);
+  EXPECT_EQ(view.links.size(), 2 * sim.cloth().links_alive());
+  EXPECT_EQ(view.positions.size(), 2 * sim.cloth().particle_count());
+  const Cloth& c = sim.cloth();
+  EXPECT_EQ(view.positions[2 * (3 * 81 + 7)], c.x[c.slot(3, 7)]);
+  EXPECT_EQ(view.positions[2 * (3 * 81 + 7) + 1], c.y[c.slot(3, 7)]);
+}
+
+}  // namespace
+}  // namespace curtain::sim
