@@ -495,8 +495,8 @@ std::string suggest_key(std::string_view unknown) {
 }
 
 std::string validate_value(const Key& key, Value& value) {
-  auto type_error = [&](const char* expected) {
-    return std::string("expected ") + expected + " (" + describe(key) + ")";
+  auto type_error = [&](const char*) {
+    return "expected " + describe(key) + ", got " + format_value(value);
   };
   auto check_range = [&](double v) -> std::string {
     const bool below = key.min_exclusive ? !(v > key.min) : !(v >= key.min);

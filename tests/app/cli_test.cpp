@@ -1,0 +1,169 @@
+// The command line as users and outside tests use it: real processes, real files.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstdio>
+#include <regex>
+#include <thread>
+
+#include "json.hpp"
+#include "process.hpp"
+
+namespace curtain::testing {
+namespace {
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = temp_dir("cli") + "/" + name;
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  return path;
+}
+
+Json run_headless(const std::vector<std::string>& extra, ProcessResult* result = nullptr) {
+  const std::string state = temp_dir("cli") + "/state-" + std::to_string(std::rand()) + ".json";
+  std::vector<std::string> argv = {curtain_bin(), "run", "--headless", "--set", "osc.ports=[]",
+                                   "--state-out", state};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  ProcessResult r = run_process(argv, std::chrono::seconds(60));
+  if (result) *result = r;
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return Json::parse(read_file(state));
+}
+
+TEST(Cli, StopAtEndsAtExactlyThatSimTimeAndWritesTheStateFile) {
+  const Json s = run_headless({"--stop-at", "1.5"});
+  EXPECT_EQ(s["version"].number(), 1);
+  EXPECT_DOUBLE_EQ(s["sim_time_s"].number(), 1.5);
+  EXPECT_EQ(s["substeps"].number(), 100);  // 1.5 s / 15 ms
+  EXPECT_EQ(s["particles"].number(), 81 * 57);
+  EXPECT_EQ(s["pinned"].number(), 81);
+  EXPECT_EQ(s["links_total"].number(), 80 * 57 + 81 * 56);
+  EXPECT_EQ(s["links_alive"].number(), 80 * 57 + 81 * 56);
+  EXPECT_EQ(s["links_torn"].number(), 0);
+  EXPECT_TRUE(s["finite"].boolean());
+  EXPECT_TRUE(std::regex_match(s["state_hash"].string(), std::regex("[0-9a-f]{16}")));
+  EXPECT_EQ(s["bbox"].array().size(), 4u);
+  EXPECT_GE(s["max_strain"].number(), s["rms_strain"].number());
+  EXPECT_GT(s["mean_displacement"].number(), 0.0) << "gravity pulls the free rows down a little";
+  for (const char* k : {"datagrams", "messages", "malformed", "unknown", "rejected"}) {
+    EXPECT_EQ(s["osc"][k].number(), 0) << k;
+  }
+  for (const char* d : {"synapse", "osceleton", "tuio", "kinectv2", "pointer", "mouse"}) {
+    EXPECT_EQ(s["sources.by_dialect"][d].number(), 0) << d;
+  }
+  EXPECT_EQ(s["resets"].number(), 0);
+}
+
+TEST(Cli, StopAtRoundsUpToTheNextSubstep) {
+  const Json s = run_headless({"--stop-at", "0.1", "--set", "sim.timestep_ms=25"});
+  EXPECT_EQ(s["substeps"].number(), 4);  // ceil(100 / 25)
+  const Json t = run_headless({"--stop-at", "0.101", "--set", "sim.timestep_ms=25"});
+  EXPECT_EQ(t["substeps"].number(), 5);
+}
+
+TEST(Cli, TwoRunsToTheSameSimTimeEndInTheSameState) {
+  const Json a = run_headless({"--stop-at", "1.2"});
+  const Json b = run_headless({"--stop-at", "1.2", "--set", "sim.threads=2"});
+  EXPECT_EQ(a["state_hash"].string(), b["state_hash"].string());
+}
+
+TEST(Cli, DurationRunsInRealTime) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Json s = run_headless({"--duration", "1"});
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GE(wall, 1.0);
+  // Real time: about 1 s of sim time, give or take a substep and the start-up.
+  EXPECT_GT(s["sim_time_s"].number(), 0.8);
+  EXPECT_LT(s["sim_time_s"].number(), 1.2);
+}
+
+TEST(Cli, SetChangesTheCloth) {
+  const Json s = run_headless({"--stop-at", "0.3", "--set", "cloth.columns=10", "--set", "cloth.rows=5",
+                               "--set", "cloth.pin=corners"});
+  EXPECT_EQ(s["particles"].number(), 50);
+  EXPECT_EQ(s["pinned"].number(), 4);
+  EXPECT_EQ(s["links_total"].number(), 9 * 5 + 10 * 4);
+}
+
+TEST(Cli, BadSetValueExits2NamingTheKey) {
+  ProcessResult r = run_process({curtain_bin(), "run", "--headless", "--stop-at", "1", "--set", "cloth.columns=1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cloth.columns: 1 is out of range [2, 4096]"), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "run", "--headless", "--stop-at", "1", "--set", "pointer.forcescale=2"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("did you mean 'pointer.force_scale'"), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "run", "--headless", "--set", "sim.timestep_ms=0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("sim.timestep_ms"), std::string::npos) << r.err;
+}
+
+TEST(Cli, BadUsageExits2) {
+  EXPECT_EQ(run_process({curtain_bin(), "run", "--no-such-flag"}).exit_code, 2);
+  EXPECT_EQ(run_process({curtain_bin(), "bench", "--grid", "huge"}).exit_code, 2);
+}
+
+TEST(Cli, RunIsTheDefaultSubcommand) {
+  const std::string state = temp_dir("cli") + "/default.json";
+  ProcessResult r = run_process({curtain_bin(), "--headless", "--stop-at", "0.15", "--set", "osc.ports=[]",
+                                 "--state-out", state});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Json::parse(read_file(state))["substeps"].number(), 10);
+}
+
+TEST(Cli, ConfigFileIsRead) {
+  const std::string cfg = write_temp("small.toml", "[cloth]\ncolumns = 12\nrows = 6\n");
+  const Json s = run_headless({"--stop-at", "0.15", "--config", cfg});
+  EXPECT_EQ(s["particles"].number(), 72);
+}
+
+TEST(Cli, SigtermShutsDownCleanlyAndWritesTheState) {
+  const std::string state = temp_dir("cli") + "/sigterm.json";
+  std::remove(state.c_str());
+  Background run({curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--state-out", state});
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  ProcessResult r = run.stop(SIGTERM);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("shutting down"), std::string::npos) << r.err;
+  const Json s = Json::parse(read_file(state));
+  EXPECT_GT(s["substeps"].number(), 10);
+}
+
+TEST(Cli, CheckConfigExitCodesAndPositions) {
+  const std::string good = write_temp("good.toml", "[cloth]\ncolumns = 40\n");
+  const std::string bad = write_temp("bad.toml", "[cloth]\ncolumns = 40\n\n[pointer]\nforce_scale = -1\n");
+  ProcessResult r = run_process({curtain_bin(), "check-config", good});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = run_process({curtain_bin(), "check-config", bad});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(bad + ":5:15: pointer.force_scale: -1.0 is out of range [0, 100]"), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "check-config", "/nonexistent.toml"});
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(Cli, PrintDefaultsIsAValidConfig) {
+  ProcessResult r = run_process({curtain_bin(), "config", "--print-defaults"});
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("[cloth]"), std::string::npos);
+  EXPECT_NE(r.out.find("columns = 81"), std::string::npos);
+  const std::string path = write_temp("defaults.toml", r.out);
+  EXPECT_EQ(run_process({curtain_bin(), "check-config", path}).exit_code, 0);
+}
+
+TEST(Cli, BenchPrintsTheContractLine) {
+  ProcessResult r = run_process({curtain_bin(), "bench", "--grid", "80x56", "--iterations", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::smatch m;
+  const std::regex line(R"(curtain,80,56,3,(\d+),([0-9.]+),([0-9.]+)\n)");
+  ASSERT_TRUE(std::regex_match(r.out, m, line)) << r.out;
+  EXPECT_EQ(std::stoi(m[1]), 147);  // max(10, 1300000 / 8824)
+  const double ns_step = std::stod(m[2]), ns_link = std::stod(m[3]);
+  EXPECT_GT(ns_step, 0.0);
+  EXPECT_NEAR(ns_link, ns_step / (8824.0 * 3), 0.01 * ns_link + 0.001);
+  r = run_process({curtain_bin(), "bench", "--grid", "256x256", "--iterations", "10", "--threads", "2", "--steps", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("curtain,256,256,10,3,", 0), 0u) << r.out;
+}
+
+}  // namespace
+}  // namespace curtain::testing

@@ -1,0 +1,206 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "config/load.hpp"
+#include "config/schema.hpp"
+
+namespace curtain::config {
+namespace {
+
+Config apply_text(std::string_view toml, std::vector<Diagnostic>& errors) {
+  Config c;
+  apply_toml(toml, "test.toml", c, errors);
+  return c;
+}
+
+TEST(ConfigSchema, EveryKeyHasHelpAndAGetterThatReadsTheDefault) {
+  const Config defaults;
+  for (const Key& k : schema()) {
+    EXPECT_FALSE(k.help.empty()) << k.name;
+    EXPECT_NE(k.name.find('.'), std::string::npos) << k.name;
+    Value v = k.get(defaults);
+    EXPECT_EQ(validate_value(k, v), "") << k.name << " default " << format_value(v) << " must be valid";
+  }
+}
+
+TEST(ConfigSchema, ContractKeysExistWithTheirDefaults) {
+  const Config d;
+  auto value = [&](const char* name) {
+    const Key* k = find_key(name);
+    EXPECT_NE(k, nullptr) << name;
+    return k ? format_value(k->get(d)) : std::string();
+  };
+  EXPECT_EQ(value("cloth.columns"), "81");
+  EXPECT_EQ(value("cloth.rows"), "57");
+  EXPECT_EQ(value("cloth.spacing"), "5.0");
+  EXPECT_EQ(value("cloth.pin"), "\"top\"");
+  EXPECT_EQ(value("cloth.pin_every"), "1");
+  EXPECT_EQ(value("world.width"), "640.0");
+  EXPECT_EQ(value("world.height"), "480.0");
+  EXPECT_EQ(value("sim.timestep_ms"), "15.0");
+  EXPECT_EQ(value("sim.iterations"), "3");
+  EXPECT_EQ(value("sim.max_substeps"), "5");
+  EXPECT_EQ(value("sim.gravity"), "196.0");
+  EXPECT_EQ(value("tear.enabled"), "true");
+  EXPECT_EQ(value("tear.distance"), "50.0");
+  EXPECT_EQ(value("pointer.influence_radius"), "15.0");
+  EXPECT_EQ(value("pointer.tear_radius"), "8.0");
+  EXPECT_EQ(value("pointer.force_scale"), "1.0");
+  EXPECT_EQ(value("pointer.timeout_ms"), "500.0");
+  EXPECT_EQ(value("osc.bind"), "\"127.0.0.1\"");
+  EXPECT_EQ(value("osc.ports"), "[12345, 7110, 3333]");
+  EXPECT_EQ(value("osc.synapse_keepalive"), "\"127.0.0.1:12346\"");
+  EXPECT_EQ(value("control.allow"), "[\"127.0.0.1\"]");
+  EXPECT_EQ(value("input.max_sources"), "64");
+  EXPECT_EQ(value("input.allow"), "[]");
+  EXPECT_EQ(value("events.targets"), "[]");
+  EXPECT_EQ(value("reset.idle_s"), "120.0");
+  EXPECT_EQ(value("reset.torn_fraction"), "0.5");
+}
+
+TEST(ConfigLoad, PrintedDefaultsLoadBackToTheDefaults) {
+  std::vector<Diagnostic> errors;
+  const Config loaded = apply_text(print_defaults(), errors);
+  ASSERT_TRUE(errors.empty()) << errors.front().str();
+  const Config defaults;
+  for (const Key& k : schema()) {
+    EXPECT_EQ(format_value(k.get(loaded)), format_value(k.get(defaults))) << k.name;
+  }
+  const std::string text = print_defaults();
+  for (const Key& k : schema()) {
+    EXPECT_NE(text.find(k.help), std::string::npos) << "the printed file explains " << k.name;
+  }
+}
+
+TEST(ConfigLoad, ValuesApply) {
+  std::vector<Diagnostic> errors;
+  const Config c = apply_text(R"(
+[cloth]
+columns = 40
+pin = "top+bottom"
+[sim]
+timestep_ms = 7.5
+[tear]
+distance = inf
+[osc]
+ports = [9000, 9001]
+[mapping.kinectv2]
+joints = ["HandLeft"]
+gate = "torso_distance"
+)", errors);
+  ASSERT_TRUE(errors.empty()) << errors.front().str();
+  EXPECT_EQ(c.sim.cloth.columns, 40);
+  EXPECT_EQ(c.sim.cloth.pin, sim::PinMode::top_bottom);
+  EXPECT_EQ(c.sim.step.timestep_ns, 7'500'000);
+  EXPECT_TRUE(std::isinf(c.sim.tear.distance));
+  EXPECT_EQ(c.input.osc.ports, (std::vector<int>{9000, 9001}));
+  EXPECT_EQ(c.input.mappings[3].joints, (std::vector<std::string>{"HandLeft"}));
+  EXPECT_EQ(c.input.mappings[3].gate, input::GateMode::torso_distance);
+}
+
+TEST(ConfigLoad, UnknownKeyIsAnErrorWithPositionAndSuggestion) {
+  std::vector<Diagnostic> errors;
+  apply_text("[cloth]\ncolumns = 10\ncolums = 12\n", errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].line, 3);
+  EXPECT_EQ(errors[0].column, 1);
+  EXPECT_NE(errors[0].message.find("cloth.colums"), std::string::npos);
+  EXPECT_NE(errors[0].message.find("did you mean 'cloth.columns'"), std::string::npos) << errors[0].message;
+  EXPECT_EQ(errors[0].str().rfind("test.toml:3:1: ", 0), 0u) << errors[0].str();
+}
+
+TEST(ConfigLoad, UnknownSectionIsAnError) {
+  std::vector<Diagnostic> errors;
+  apply_text("[clth]\ncolumns = 10\n", errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].message.find("unknown table [clth]"), std::string::npos) << errors[0].message;
+}
+
+TEST(ConfigLoad, TypeAndRangeErrorsPointAtTheValue) {
+  std::vector<Diagnostic> errors;
+  apply_text("[cloth]\ncolumns = \"many\"\nrows = 1\n[sim]\niterations = 2.5\n", errors);
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_EQ(errors[0].str(), "test.toml:2:11: cloth.columns: expected integer, [2, 4096], got \"many\"");
+  EXPECT_EQ(errors[1].line, 3);
+  EXPECT_NE(errors[1].message.find("cloth.rows: 1 is out of range [2, 4096]"), std::string::npos) << errors[1].message;
+  EXPECT_NE(errors[2].message.find("sim.iterations"), std::string::npos);
+}
+
+TEST(ConfigLoad, SyntaxErrorHasAPosition) {
+  std::vector<Diagnostic> errors;
+  apply_text("[cloth]\ncolumns = = 3\n", errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].line, 2);
+  EXPECT_GT(errors[0].column, 0);
+}
+
+TEST(ConfigSet, ValuesAreTomlElseStrings) {
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment("cloth.pin=top+bottom", c, errors);
+  apply_assignment("cloth.columns=100", c, errors);
+  apply_assignment("osc.ports=[9000]", c, errors);
+  apply_assignment("osc.synapse_keepalive=", c, errors);
+  apply_assignment("render.background=\"#101010\"", c, errors);
+  apply_assignment("tear.enabled=false", c, errors);
+  ASSERT_TRUE(errors.empty()) << errors.front().str();
+  EXPECT_EQ(c.sim.cloth.pin, sim::PinMode::top_bottom);
+  EXPECT_EQ(c.sim.cloth.columns, 100);
+  EXPECT_EQ(c.input.osc.ports, std::vector<int>{9000});
+  EXPECT_EQ(c.input.osc.synapse_keepalive, "");
+  EXPECT_EQ(c.render.background, "#101010");
+  EXPECT_FALSE(c.sim.tear.enabled);
+  apply_assignment("osc.synapse_keepalive=\"\"", c, errors);
+  EXPECT_TRUE(errors.empty());
+}
+
+TEST(ConfigSet, BadValuesNameTheKey) {
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment("cloth.columns=1", c, errors);
+  apply_assignment("cloth.pin=sideways", c, errors);
+  apply_assignment("sim.timestep_ms=abc", c, errors);
+  apply_assignment("clth.columns=3", c, errors);
+  apply_assignment("osc.bind=999.1.1.1", c, errors);
+  ASSERT_EQ(errors.size(), 5u);
+  EXPECT_EQ(errors[0].str(), "--set: cloth.columns: 1 is out of range [2, 4096]");
+  EXPECT_NE(errors[1].str().find("cloth.pin: \"sideways\" is not one of \"top\""), std::string::npos) << errors[1].str();
+  EXPECT_NE(errors[2].str().find("sim.timestep_ms"), std::string::npos);
+  EXPECT_NE(errors[3].str().find("did you mean 'cloth.columns'"), std::string::npos) << errors[3].str();
+  EXPECT_NE(errors[4].str().find("osc.bind"), std::string::npos);
+  EXPECT_EQ(c.sim.cloth.columns, 81) << "nothing invalid is applied";
+}
+
+TEST(ConfigValidate, RulesBetweenKeysPointAtTheLastSetting) {
+  const std::string dir = ::testing::TempDir();
+  const std::string path = dir + "/rules.toml";
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs("[cloth]\nspacing = 10\n[tear]\ndistance = 8\n", f);
+  std::fclose(f);
+  const LoadResult r = load(path, {});
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].line, 4);
+  EXPECT_NE(r.errors[0].message.find("tear.distance: must exceed cloth.spacing"), std::string::npos) << r.errors[0].message;
+  const LoadResult fixed = load(path, {"tear.distance=20"});
+  EXPECT_TRUE(fixed.ok());
+}
+
+TEST(ConfigLoad, SetWinsOverTheFile) {
+  const std::string path = ::testing::TempDir() + "/set.toml";
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs("[cloth]\ncolumns = 20\n", f);
+  std::fclose(f);
+  const LoadResult r = load(path, {"cloth.columns=30"});
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.config.sim.cloth.columns, 30);
+}
+
+TEST(ConfigLoad, MissingFileIsAClearError) {
+  const LoadResult r = load("/nonexistent/curtain.toml", {});
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].str(), "/nonexistent/curtain.toml: cannot read the config file");
+}
+
+}  // namespace
+}  // namespace curtain::config

@@ -1,0 +1,157 @@
+#include "process.hpp"
+
+#include <arpa/inet.h>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fcntl.h>
+#include <fstream>
+#include <netinet/in.h>
+#include <sstream>
+#include <stdexcept>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace curtain::testing {
+
+namespace {
+
+std::string unique_path(const std::string& stem) {
+  static int counter = 0;
+  return temp_dir("proc") + "/" + stem + "." + std::to_string(getpid()) + "." + std::to_string(counter++);
+}
+
+int spawn(const std::vector<std::string>& argv, const std::string& out_path, const std::string& err_path) {
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    // Unblock what a parent test binary may have blocked, and start a new group.
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    setpgid(0, 0);
+    const int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int in = open("/dev/null", O_RDONLY);
+    dup2(in, 0);
+    dup2(out, 1);
+    dup2(err, 2);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    std::perror(args[0]);
+    _exit(127);
+  }
+  return pid;
+}
+
+bool wait_for(int pid, std::chrono::milliseconds timeout, int& status) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return true;
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void fill(ProcessResult& r, int status) {
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.term_signal = WTERMSIG(status);
+}
+
+}  // namespace
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string temp_dir(const std::string& name) {
+  const char* root = std::getenv("CURTAIN_TEST_TMP");
+  std::string base = root ? root : "/tmp/curtain-tests";
+  mkdir(base.c_str(), 0755);
+  std::string dir = base + "/" + name;
+  mkdir(dir.c_str(), 0755);
+  return dir;
+}
+
+ProcessResult run_process(const std::vector<std::string>& argv, std::chrono::milliseconds timeout) {
+  ProcessResult r;
+  const std::string out = unique_path("out"), err = unique_path("err");
+  const int pid = spawn(argv, out, err);
+  int status = 0;
+  if (!wait_for(pid, timeout, status)) {
+    kill(-pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    r.timed_out = true;
+  }
+  fill(r, status);
+  r.out = read_file(out);
+  r.err = read_file(err);
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return r;
+}
+
+Background::Background(const std::vector<std::string>& argv)
+    : out_path_(unique_path("bg-out")), err_path_(unique_path("bg-err")) {
+  pid_ = spawn(argv, out_path_, err_path_);
+}
+
+Background::~Background() {
+  if (!done_ && pid_ > 0) {
+    kill(-pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+  }
+}
+
+ProcessResult Background::wait(std::chrono::milliseconds timeout) {
+  ProcessResult r;
+  int status = 0;
+  if (!wait_for(pid_, timeout, status)) {
+    kill(-pid_, SIGKILL);
+    waitpid(pid_, &status, 0);
+    r.timed_out = true;
+  }
+  done_ = true;
+  fill(r, status);
+  r.out = read_file(out_path_);
+  r.err = read_file(err_path_);
+  return r;
+}
+
+ProcessResult Background::stop(int sig, std::chrono::milliseconds timeout) {
+  if (!done_) kill(pid_, sig);
+  return wait(timeout);
+}
+
+int free_udp_port() {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t len = sizeof a;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  close(fd);
+  return ntohs(a.sin_port);
+}
+
+std::string curtain_bin() {
+#ifdef CURTAIN_BIN
+  return CURTAIN_BIN;
+#else
+  return "curtain";
+#endif
+}
+
+}  // namespace curtain::testing

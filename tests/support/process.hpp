@@ -1,0 +1,51 @@
+// Running programs from tests: curtain itself and the outside clients (oscsend, python3,
+// tcpdump), with a timeout so a test can never hang.
+#pragma once
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace curtain::testing {
+
+struct ProcessResult {
+  int exit_code = -1;   // -1 when killed by the timeout
+  int term_signal = 0;  // the signal that ended it, if any
+  std::string out;
+  std::string err;
+  bool timed_out = false;
+};
+
+// Runs argv to completion (or kills it after `timeout`), capturing stdout and stderr.
+ProcessResult run_process(const std::vector<std::string>& argv,
+                          std::chrono::milliseconds timeout = std::chrono::seconds(60));
+
+// A process running in the background; killed (SIGKILL) when destroyed if still running.
+class Background {
+ public:
+  explicit Background(const std::vector<std::string>& argv);
+  ~Background();
+  Background(const Background&) = delete;
+  Background& operator=(const Background&) = delete;
+  int pid() const { return pid_; }
+  // Sends `sig` and waits for the exit; returns the result with captured output.
+  ProcessResult stop(int sig, std::chrono::milliseconds timeout = std::chrono::seconds(30));
+  // Waits for a normal exit.
+  ProcessResult wait(std::chrono::milliseconds timeout = std::chrono::seconds(60));
+
+ private:
+  int pid_ = -1;
+  std::string out_path_, err_path_;
+  bool done_ = false;
+};
+
+// The contents of a file, or "" if it cannot be read.
+std::string read_file(const std::string& path);
+// A fresh directory under the test temp root.
+std::string temp_dir(const std::string& name);
+// A UDP port on 127.0.0.1 that was free a moment ago.
+int free_udp_port();
+// Path of the curtain executable under test.
+std::string curtain_bin();
+
+}  // namespace curtain::testing
