@@ -9,3 +9,8 @@ add_library(curtain_input_defs STATIC
 target_include_directories(curtain_input_defs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curtain_input_defs PUBLIC curtain_sim)
 curtain_warnings(curtain_input_defs)
+
+# pcap recording and reading (libpcap), used by --record and `curtain replay`.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pcap/CMakeLists.txt)
+  add_subdirectory(pcap)
+endif()

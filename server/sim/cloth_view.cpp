@@ -2,7 +2,7 @@
 
 namespace curtain::sim {
 
-void capture(const Simulation& sim, ClothView& view) {
+void capture(const Simulation& sim, ClothView& view, bool want_previous) {
   const Cloth& c = sim.cloth();
   view.columns = c.columns();
   view.rows = c.rows();
@@ -12,11 +12,18 @@ void capture(const Simulation& sim, ClothView& view) {
   view.links_total = c.link_count();
   view.asleep = sim.asleep();
 
+  view.influence_radius = sim.def().pointer.influence_radius;
+  view.tear_radius = sim.def().pointer.tear_radius;
   view.positions.resize(2 * c.particle_count());
+  view.previous.resize(want_previous ? 2 * c.particle_count() : 0);
   std::size_t k = 0;
   for (int r = 0; r < c.rows(); ++r) {
     for (int col = 0; col < c.columns(); ++col) {
       const std::size_t i = c.slot(r, col);
+      if (want_previous) {
+        view.previous[k] = c.prev_x[i];
+        view.previous[k + 1] = c.prev_y[i];
+      }
       view.positions[k++] = c.x[i];
       view.positions[k++] = c.y[i];
     }

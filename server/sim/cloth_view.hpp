@@ -10,9 +10,10 @@
 namespace curtain::sim {
 
 struct PointerMarker {
-  std::uint32_t source;
-  float x, y;  // where it acts now, px
+  std::uint32_t source;  // slot in the source table
+  float x, y;            // where it acts now, px
   PointerAction action;
+  std::uint8_t dialect = 0;  // input::Dialect, filled in by the app (the sim does not know it)
 };
 
 struct ClothView {
@@ -20,14 +21,19 @@ struct ClothView {
   int rows = 0;
   float world_width = 0.0f, world_height = 0.0f;
   std::vector<float> positions;         // x, y per particle, row-major
+  // Positions one substep earlier (same layout), filled only when `want_previous` is
+  // set; with `alpha` (leftover time / h) a renderer may interpolate between them.
+  std::vector<float> previous;
+  float alpha = 1.0f;
   std::vector<std::uint32_t> links;     // pairs of row-major particle indices: live links only
   std::vector<PointerMarker> pointers;  // active sources
+  float influence_radius = 0.0f, tear_radius = 0.0f;  // px, for the markers
   std::int64_t sim_time_ns = 0;
   std::size_t links_total = 0;
   bool asleep = false;
 };
 
 // Fills `view` from `sim`, reusing its buffers. Cost grows with particles and live links.
-void capture(const Simulation& sim, ClothView& view);
+void capture(const Simulation& sim, ClothView& view, bool want_previous = false);
 
 }  // namespace curtain::sim

@@ -1,0 +1,91 @@
+// pcap recording and replay of UDP datagrams (design.md §6), through Debian's libpcap.
+// Files written here are classic pcap with nanosecond timestamps, Ethernet link type and
+// synthesised IPv4 + UDP headers carrying the real addresses and ports, so tcpdump,
+// tshark and Wireshark read them as they are.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace curtain::capture {
+
+struct UdpDatagram {
+  std::int64_t time_ns = 0;  // absolute: ns since the Unix epoch, as in the pcap record
+  std::uint32_t src_addr = 0;  // IPv4, host order
+  std::uint16_t src_port = 0;
+  std::uint32_t dst_addr = 0;
+  std::uint16_t dst_port = 0;
+  std::vector<std::uint8_t> payload;
+};
+
+class PcapWriter {
+ public:
+  PcapWriter();
+  ~PcapWriter();  // closes (and so flushes) the file
+  PcapWriter(const PcapWriter&) = delete;
+  PcapWriter& operator=(const PcapWriter&) = delete;
+
+  // Creates (truncates) `path`. False with `error` set when it cannot.
+  bool open(const std::string& path, std::string& error);
+  bool is_open() const;
+  // Appends one record. Not thread-safe: one writer thread.
+  void write(const UdpDatagram& d);
+  // Pushes buffered records to the file (the app calls it at least once a second and
+  // on shutdown), so a killed process leaves a valid prefix.
+  void flush();
+  void close();
+  std::uint64_t records() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct ReadStats {
+  std::uint64_t records = 0;            // records read
+  std::uint64_t udp = 0;                // UDP/IPv4 datagrams returned by next()
+  std::uint64_t skipped_non_udp = 0;    // IPv4 but not UDP (TCP, ICMP, ...)
+  std::uint64_t skipped_fragments = 0;  // fragmented IPv4
+  std::uint64_t skipped_ipv6 = 0;
+  std::uint64_t skipped_other = 0;      // other ethertypes, short or malformed headers
+  bool truncated = false;               // the file ended inside a record or was corrupt
+};
+
+class PcapReader {
+ public:
+  PcapReader();
+  ~PcapReader();
+  PcapReader(const PcapReader&) = delete;
+  PcapReader& operator=(const PcapReader&) = delete;
+
+  // Opens a pcap or pcapng file with nanosecond timestamps. Link types: Ethernet, Linux
+  // cooked (SLL and SLL2), BSD loopback/null, raw IPv4. False with a clear `error` when
+  // the file does not exist, is not a capture, or has an unsupported link type.
+  bool open(const std::string& path, std::string& error);
+  // The next UDP/IPv4 datagram in file order. False at the end of the file, or at a
+  // truncated or corrupt tail (then stats().truncated is true and warning() says so).
+  bool next(UdpDatagram& out);
+  const ReadStats& stats() const;
+  // "" or one line describing why reading stopped early.
+  const std::string& warning() const;
+  int link_type() const;  // DLT_* of the file
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The marker curtain writes as the first record of a recording: an ordinary UDP datagram
+// to and from port 9 (discard) whose payload is the OSC message
+// `/curtain/origin ,hs <origin_ns> <version text>`. Its value is the wall-clock instant
+// (ns since the Unix epoch) of the live run's sim time 0, so a replay's sim time equals
+// the live run's. Other tools show it as one more UDP packet.
+inline constexpr std::uint16_t kMarkerPort = 9;
+UdpDatagram make_origin_marker(std::int64_t origin_ns, std::uint32_t address);
+// The origin if `d` is such a marker.
+std::optional<std::int64_t> parse_origin_marker(const UdpDatagram& d);
+
+}  // namespace curtain::capture

@@ -1,0 +1,90 @@
+// The window: SDL2 platform + OpenGL 3.3 core renderer + Dear ImGui overlays.
+// The app owns the frame loop; the window only turns SDL events into WindowEvents and
+// draws a ClothView snapshot (it never touches the sim's live arrays).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/defs.hpp"
+#include "sim/cloth_view.hpp"
+#include "sim/pointer.hpp"
+
+namespace curtain::render {
+
+// What the HUD shows. Filled by the app once per frame.
+struct HudInfo {
+  double fps = 0.0;
+  double sim_ms_per_frame = 0.0;     // wall ms spent stepping the sim this frame
+  double substeps_per_frame = 0.0;
+  double dropped_s = 0.0;            // total dropped time
+  double sim_time_s = 0.0;
+  std::array<std::uint64_t, 6> active_by_dialect{};  // index: input::Dialect
+  std::uint64_t links_torn = 0;
+  std::uint64_t links_total = 0;
+  std::uint64_t osc_datagrams = 0;
+  std::uint64_t osc_malformed = 0;
+  bool asleep = false;
+  bool gravity = true;
+};
+
+// The values the tuning panel shows and edits.
+struct TuningValues {
+  float force_scale = 1.0f;
+  float influence_radius = 15.0f;
+  float tear_radius = 8.0f;
+  float tear_distance = 50.0f;
+  int iterations = 3;
+  float timestep_ms = 15.0f;
+  float gravity = 196.0f;
+};
+
+struct WindowEvent {
+  enum class Kind {
+    quit,               // window closed, or the configured quit key
+    restart,            // 'r'
+    toggle_gravity,     // 'g'
+    save_config,        // 's'
+    mouse,              // a button is held: position in world px, action by button
+    mouse_up,           // every button released
+    set_value,          // the panel changed a key: `key` is dotted, `value` is TOML text
+  };
+  Kind kind = Kind::quit;
+  float x = 0.0f, y = 0.0f;  // world px (mouse)
+  sim::PointerAction action = sim::PointerAction::influence;  // left: influence, right/middle: tear
+  std::string key, value;    // set_value
+};
+
+class Window {
+ public:
+  // Opens the window (SDL2, OpenGL 3.3 core) sized and placed per `def`, framing the
+  // world box `world_w` × `world_h` letterboxed. Returns nullptr with `error` set when
+  // there is no display or no usable GL; the caller then carries on headless.
+  static std::unique_ptr<Window> open(const RenderDef& def, float world_w, float world_h,
+                                      std::string& error);
+  virtual ~Window() = default;
+
+  // Turns pending SDL events into `out` (appends). Keys handled inside the window itself:
+  // 'h' HUD, 'f' fullscreen, 'p' panel. Mouse positions are mapped to world px.
+  virtual void poll(std::vector<WindowEvent>& out) = 0;
+  // Draws the snapshot, pointer markers, HUD and panel, then swaps buffers.
+  virtual void draw(const sim::ClothView& view, const HudInfo& hud, const TuningValues& tuning) = 0;
+  // Writes the last drawn frame as PNG.
+  virtual bool screenshot(const std::string& png_path, std::string& error) = 0;
+  // Applies changed settings (colours, line width, vsync, fullscreen, cursor, HUD).
+  virtual void apply(const RenderDef& def) = 0;
+  // Count of glGetError() results other than GL_NO_ERROR seen so far (checked each frame).
+  virtual std::uint64_t gl_errors() const = 0;
+  // The window's framebuffer size in pixels.
+  virtual std::array<int, 2> size() const = 0;
+};
+
+// Draws the same picture as the window (links, background, markers; no HUD text) on the
+// CPU, for `--headless --screenshot`, where there is no GL at all.
+bool write_headless_png(const sim::ClothView& view, const RenderDef& def, int width, int height,
+                        const std::string& png_path, std::string& error);
+
+}  // namespace curtain::render
