@@ -14,3 +14,18 @@ curtain_warnings(curtain_input_defs)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pcap/CMakeLists.txt)
   add_subdirectory(pcap)
 endif()
+
+# The decode entry, dialects and sources: no sockets, no clock. oscpack stays PRIVATE.
+add_library(curtain_input STATIC
+  osc_encode.cpp
+  osc_input.cpp
+  osc_scan.cpp
+  source_tracker.cpp
+)
+target_link_libraries(curtain_input PUBLIC curtain_input_defs curtain_sim PRIVATE oscpack::oscpack)
+curtain_warnings(curtain_input)
+
+# The live listener: Asio sockets on one network thread. Asio stays PRIVATE.
+add_library(curtain_input_net STATIC udp_listener.cpp)
+target_link_libraries(curtain_input_net PUBLIC curtain_input PRIVATE asio::asio Threads::Threads)
+curtain_warnings(curtain_input_net)

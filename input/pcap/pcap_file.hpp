@@ -19,6 +19,7 @@ struct UdpDatagram {
   std::uint32_t dst_addr = 0;
   std::uint16_t dst_port = 0;
   std::vector<std::uint8_t> payload;
+  bool operator==(const UdpDatagram&) const = default;
 };
 
 class PcapWriter {
@@ -38,6 +39,11 @@ class PcapWriter {
   void flush();
   void close();
   std::uint64_t records() const;
+  // Datagrams not written because their payload (over 65507 bytes) cannot be one IPv4
+  // UDP datagram.
+  std::uint64_t skipped_oversize() const;
+  // "" or one line saying why writing failed (disk full, ...), set by flush() and close().
+  const std::string& error() const;
 
  private:
   struct Impl;

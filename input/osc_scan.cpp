@@ -1,0 +1,112 @@
+#include "input/osc_scan.hpp"
+
+#include <cstring>
+
+namespace curtain::input {
+
+namespace {
+
+// Length of the padded OSC string at `p` within `avail` bytes, or 0 if it is not
+// NUL-terminated there (an OSC string always has at least one NUL).
+std::size_t padded_string(const std::uint8_t* p, std::size_t avail) {
+  const void* nul = std::memchr(p, 0, avail);
+  if (!nul) return 0;
+  const std::size_t len = static_cast<std::size_t>(static_cast<const std::uint8_t*>(nul) - p);
+  const std::size_t padded = (len + 4) & ~std::size_t{3};
+  return padded <= avail ? padded : 0;
+}
+
+std::uint32_t big_endian32(const std::uint8_t* p) {
+  return std::uint32_t{p[0]} << 24 | std::uint32_t{p[1]} << 16 | std::uint32_t{p[2]} << 8 | p[3];
+}
+
+}  // namespace
+
+const char* scan_result_name(ScanResult r) {
+  switch (r) {
+    case ScanResult::ok: return "ok";
+    case ScanResult::too_short: return "too short";
+    case ScanResult::not_aligned: return "size not a multiple of 4";
+    case ScanResult::bad_address: return "bad address";
+    case ScanResult::no_type_tags: return "no type tags";
+    case ScanResult::bad_type_tags: return "bad type tags";
+    case ScanResult::arguments_overrun: return "arguments exceed the message";
+    case ScanResult::bad_bundle: return "bad bundle";
+    case ScanResult::too_deep: return "bundles nested too deep";
+  }
+  return "?";
+}
+
+ScanResult scan_message(const std::uint8_t* data, std::size_t size) {
+  if (size < 4) return ScanResult::too_short;
+  if (size % 4 != 0) return ScanResult::not_aligned;
+  if (data[0] != '/') return ScanResult::bad_address;
+  const std::size_t address = padded_string(data, size);
+  if (address == 0) return ScanResult::bad_address;
+  std::size_t at = address;
+  if (at >= size || data[at] != ',') return ScanResult::no_type_tags;
+  const std::size_t tags_len = padded_string(data + at, size - at);
+  if (tags_len == 0) return ScanResult::bad_type_tags;
+  const char* tag = reinterpret_cast<const char*>(data + at + 1);
+  at += tags_len;
+  int array_depth = 0;
+  for (; *tag != '\0'; ++tag) {
+    const std::size_t avail = size - at;
+    std::size_t need = 0;
+    switch (*tag) {
+      case 'i': case 'f': case 'c': case 'r': case 'm':
+        need = 4;
+        break;
+      case 'h': case 'd': case 't':
+        need = 8;
+        break;
+      case 's': case 'S':
+        need = padded_string(data + at, avail);
+        if (need == 0) return ScanResult::arguments_overrun;
+        break;
+      case 'b': {
+        if (avail < 4) return ScanResult::arguments_overrun;
+        const std::uint32_t declared = big_endian32(data + at);
+        // The check oscpack builds but never throws: the blob must fit in what is left.
+        if (declared > avail - 4) return ScanResult::arguments_overrun;
+        need = 4 + ((declared + 3) & ~std::uint32_t{3});
+        break;
+      }
+      case 'T': case 'F': case 'N': case 'I':
+        break;
+      case '[':
+        ++array_depth;
+        break;
+      case ']':
+        if (--array_depth < 0) return ScanResult::bad_type_tags;
+        break;
+      default:
+        return ScanResult::bad_type_tags;
+    }
+    if (need > avail) return ScanResult::arguments_overrun;
+    at += need;
+  }
+  if (array_depth != 0) return ScanResult::bad_type_tags;
+  return ScanResult::ok;
+}
+
+ScanResult scan_packet(const std::uint8_t* data, std::size_t size, int depth) {
+  if (size < 4) return ScanResult::too_short;
+  if (size % 4 != 0) return ScanResult::not_aligned;
+  if (data[0] != '#') return scan_message(data, size);
+  if (size < 16 || std::memcmp(data, "#bundle\0", 8) != 0) return ScanResult::bad_bundle;
+  if (depth >= kMaxBundleDepth) return ScanResult::too_deep;
+  std::size_t at = 16;  // "#bundle\0" and the 8-byte time tag
+  while (at < size) {
+    if (size - at < 4) return ScanResult::bad_bundle;
+    const std::uint32_t element = big_endian32(data + at);
+    at += 4;
+    if (element == 0 || element % 4 != 0 || element > size - at) return ScanResult::bad_bundle;
+    const ScanResult inner = scan_packet(data + at, element, depth + 1);
+    if (inner != ScanResult::ok) return inner;
+    at += element;
+  }
+  return ScanResult::ok;
+}
+
+}  // namespace curtain::input

@@ -1,0 +1,10 @@
+# pcap recording and replay (design.md §6): the writer behind --record and the reader
+# behind `curtain replay`. libpcap stays PRIVATE; users see only pcap_file.hpp.
+add_library(curtain_pcap STATIC
+  pcap_file.cpp
+)
+target_include_directories(curtain_pcap PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(curtain_pcap PRIVATE PkgConfig::PCAP)
+# The version text the origin marker carries ("curtain 0.1.0").
+target_compile_definitions(curtain_pcap PRIVATE CURTAIN_VERSION_TEXT="curtain ${PROJECT_VERSION}")
+curtain_warnings(curtain_pcap)

@@ -1,0 +1,233 @@
+#include "input/source_tracker.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include "input/net_address.hpp"
+
+namespace curtain::input {
+
+namespace {
+
+constexpr std::size_t kMaxTorsos = 1024;
+constexpr std::int64_t kTorsoFreshNs = 1'000'000'000;
+
+std::size_t mapping_index(Dialect d) { return static_cast<std::size_t>(d); }
+
+}  // namespace
+
+SourceTracker::SourceTracker(const InputDef& def, const TrackerContext& context, SourceSink& sink,
+                             OscCounters& counters)
+    : def_(def), context_(context), sink_(sink), counters_(counters),
+      slots_(static_cast<std::size_t>(def.max_sources)) {}
+
+void SourceTracker::configure(const InputDef& def, const TrackerContext& context) {
+  const bool resized = def.max_sources != def_.max_sources;
+  def_ = def;
+  context_ = context;
+  if (resized) {
+    // A new table size: every source re-enters as new.
+    for (std::uint32_t i = 0; i < slots_.size(); ++i) end(slots_[i], i, slots_[i].last_ns, true);
+    slots_.assign(static_cast<std::size_t>(def.max_sources), Source{});
+    by_key_.clear();
+  } else {
+    for (Source& s : slots_) {
+      if (!s.key.empty()) reset_filter(s, def_.mappings[mapping_index(s.dialect)]);
+    }
+  }
+}
+
+std::string SourceTracker::identity(Dialect d, const Sender& s, std::string_view user,
+                                    std::string_view joint) {
+  std::string key = dialect_name(d);
+  key += ':';
+  key += format_ipv4(s.address);
+  key += ':';
+  key += std::to_string(s.port);
+  key += ':';
+  key += user;
+  key += ':';
+  key += joint;
+  return key;
+}
+
+void SourceTracker::reset_filter(Source& s, const MappingDef& m) {
+  s.filter_x = OneEuroFilter(m.filter_min_cutoff_hz, m.filter_beta, m.filter_d_cutoff_hz);
+  s.filter_y = OneEuroFilter(m.filter_min_cutoff_hz, m.filter_beta, m.filter_d_cutoff_hz);
+  s.emitted = false;
+}
+
+void SourceTracker::end(Source& s, std::uint32_t slot, std::int64_t time_ns, bool send_end_sample) {
+  if (!s.active) return;
+  s.active = false;
+  if (send_end_sample) {
+    sim::PointerSample end;
+    end.source = slot;
+    end.generation = s.generation;
+    end.time_ns = time_ns;
+    end.kind = sim::SampleKind::end;
+    if (!sink_.sample(end)) ++counters_.queue_dropped;
+  }
+  sink_.source_event(SourceEvent{false, s.dialect, s.key, time_ns});
+}
+
+std::uint32_t SourceTracker::slot_for(const std::string& key, Dialect d, std::string_view user,
+                                      std::int64_t now_ns) {
+  if (auto it = by_key_.find(key); it != by_key_.end()) return it->second;
+  // A free slot, else the longest-silent expired one, else evict the longest-silent.
+  auto rank = [](const Source& s) { return std::pair{s.active ? 1 : 0, s.last_ns}; };
+  std::uint32_t chosen = 0;
+  for (std::uint32_t i = 0; i < slots_.size(); ++i) {
+    if (slots_[i].key.empty()) {
+      chosen = i;
+      break;
+    }
+    if (rank(slots_[i]) < rank(slots_[chosen])) chosen = i;
+  }
+  Source& s = slots_[chosen];
+  if (!s.key.empty()) {
+    if (s.active) {
+      ++source_counters_.evicted;
+      end(s, chosen, now_ns, true);
+    }
+    by_key_.erase(s.key);
+  }
+  const std::uint32_t generation = s.generation + 1;
+  s = Source{};
+  s.key = key;
+  s.dialect = d;
+  s.user = std::string(user);
+  s.generation = generation;
+  by_key_.emplace(key, chosen);
+  ++source_counters_.seen;
+  ++source_counters_.by_dialect[mapping_index(d)];
+  return chosen;
+}
+
+void SourceTracker::observe_torso(Dialect dialect, const Sender& sender, std::string_view user,
+                                  float depth_m, std::int64_t time_ns) {
+  if (!std::isfinite(depth_m)) return;
+  if (torsos_.size() >= kMaxTorsos) torsos_.clear();
+  torsos_[identity(dialect, sender, user, "")] = Torso{depth_m, time_ns};
+}
+
+bool SourceTracker::gate_open(const MappingDef& m, const Observation& o) const {
+  switch (m.gate) {
+    case GateMode::none:
+      return true;
+    case GateMode::depth:
+      return o.has_depth && o.z >= m.gate_min_m && o.z <= m.gate_max_m;
+    case GateMode::torso_distance: {
+      if (!o.has_depth) return false;
+      const auto it = torsos_.find(identity(o.dialect, o.sender, o.user, ""));
+      if (it == torsos_.end() || std::llabs(o.time_ns - it->second.time_ns) > kTorsoFreshNs) return false;
+      const float in_front = it->second.depth_m - o.z;  // the hand is nearer the sensor
+      return in_front >= m.gate_min_m && in_front <= m.gate_max_m;
+    }
+  }
+  return false;
+}
+
+void SourceTracker::observe(const Observation& o) {
+  const MappingDef& m = def_.mappings[mapping_index(o.dialect)];
+  if (!m.enabled) return;
+  const bool finite = std::isfinite(o.x) && std::isfinite(o.y) && (!o.has_depth || std::isfinite(o.z));
+  const bool all_zero = o.x == 0.0f && o.y == 0.0f && (!o.has_depth || o.z == 0.0f);
+  if (!finite || all_zero) {
+    ++counters_.invalid_coordinates;
+    return;
+  }
+  float x = (o.x - m.x_min) / (m.x_max - m.x_min) * context_.world_width;
+  const float y = (o.y - m.y_min) / (m.y_max - m.y_min) * context_.world_height;
+  if (m.mirror) x = context_.world_width - x;
+  if (!std::isfinite(x) || !std::isfinite(y)) {
+    ++counters_.invalid_coordinates;
+    return;
+  }
+
+  const std::string key = identity(o.dialect, o.sender, o.user, o.joint);
+  const std::uint32_t slot = slot_for(key, o.dialect, o.user, o.time_ns);
+  Source& s = slots_[slot];
+  if (!s.active || o.time_ns - s.last_ns >= context_.timeout_ns) {
+    // (Re-)entry: the sim places the pointer without motion; start the filter afresh.
+    s.active = true;
+    reset_filter(s, m);
+    ++source_counters_.appearances;
+    ++source_counters_.appearances_by_dialect[mapping_index(o.dialect)];
+    sink_.source_event(SourceEvent{true, o.dialect, s.key, o.time_ns});
+  }
+  s.last_ns = o.time_ns;
+
+  float fx = s.filter_x.filter(x, o.time_ns);
+  float fy = s.filter_y.filter(y, o.time_ns);
+  if (s.emitted) {
+    const float dx = fx - s.sent_x, dy = fy - s.sent_y;
+    const float distance = std::sqrt(dx * dx + dy * dy);
+    const float dt = static_cast<float>(std::max<std::int64_t>(o.time_ns - s.sent_ns, 1'000'000)) * 1e-9f;
+    const float reach = m.max_speed_px_s * dt;
+    if (distance > reach) {
+      // A tracker glitch or a jump: move no faster than the speed limit.
+      fx = s.sent_x + dx * (reach / distance);
+      fy = s.sent_y + dy * (reach / distance);
+    } else if (distance < m.dead_zone_px) {
+      // Jitter of a still hand: hold the last position (and keep the source alive).
+      fx = s.sent_x;
+      fy = s.sent_y;
+    }
+  }
+  s.emitted = true;
+  s.sent_x = fx;
+  s.sent_y = fy;
+  s.sent_ns = o.time_ns;
+
+  sim::PointerSample sample;
+  sample.source = slot;
+  sample.generation = s.generation;
+  sample.time_ns = o.time_ns;
+  sample.x = fx;
+  sample.y = fy;
+  sample.strength = context_.force_scale * m.force_scale;
+  sample.action = gate_open(m, o) ? (o.action_given ? o.action : m.action) : sim::PointerAction::none;
+  if (!sink_.sample(sample)) ++counters_.queue_dropped;
+}
+
+void SourceTracker::remove(Dialect dialect, const Sender& sender, std::string_view user,
+                           std::string_view joint, std::int64_t time_ns) {
+  const auto it = by_key_.find(identity(dialect, sender, user, joint));
+  if (it != by_key_.end()) end(slots_[it->second], it->second, time_ns, true);
+}
+
+void SourceTracker::remove_user(Dialect dialect, const Sender& sender, std::string_view user,
+                                std::int64_t time_ns) {
+  const std::string prefix = identity(dialect, sender, user, "");
+  for (std::uint32_t i = 0; i < slots_.size(); ++i) {
+    Source& s = slots_[i];
+    if (s.active && s.key.compare(0, prefix.size(), prefix) == 0) end(s, i, time_ns, true);
+  }
+}
+
+void SourceTracker::expire(std::int64_t now_ns) {
+  for (std::uint32_t i = 0; i < slots_.size(); ++i) {
+    Source& s = slots_[i];
+    if (s.active && now_ns - s.last_ns >= context_.timeout_ns) end(s, i, now_ns, false);
+  }
+}
+
+SourceCounters SourceTracker::counters() const {
+  SourceCounters c = source_counters_;
+  c.active = 0;
+  c.active_by_dialect = {};
+  for (const Source& s : slots_) {
+    if (!s.active) continue;
+    ++c.active;
+    ++c.active_by_dialect[mapping_index(s.dialect)];
+  }
+  return c;
+}
+
+Dialect SourceTracker::dialect_of_slot(std::uint32_t slot) const {
+  if (slot >= slots_.size()) return Dialect::mouse;
+  return slots_[slot].dialect;
+}
+
+}  // namespace curtain::input

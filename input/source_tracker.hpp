@@ -1,0 +1,132 @@
+// Sources: every tracked hand (or cursor, or /curtain/pointer id) becomes one entry in a
+// bounded table and is mapped, gated and filtered into PointerSamples for the sim.
+//
+// Identity is (dialect, sender address and port, user or session id, joint). The table
+// holds at most `max_sources` entries; a new source beyond that takes the slot of an
+// expired one, else evicts the least recently heard one, so a flood of spoofed ids cannot
+// grow memory. Timeouts and re-entry follow the sample stamps, exactly as the sim's
+// PointerSet does, so the counters agree with what the cloth saw.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "input/counters.hpp"
+#include "input/defs.hpp"
+#include "input/one_euro.hpp"
+#include "sim/pointer.hpp"
+
+namespace curtain::input {
+
+// Where a datagram came from, and which of our ports it reached.
+struct Sender {
+  std::uint32_t address = 0;  // IPv4, host order
+  std::uint16_t port = 0;
+  std::uint16_t local_port = 0;
+};
+
+// A source entering or leaving, for events out (/curtain/pointer/enter|leave) and logs.
+struct SourceEvent {
+  bool entered = true;  // false: left (timeout, removal, eviction)
+  Dialect dialect = Dialect::pointer;
+  std::string id;       // "dialect:address:port:user:joint"
+  std::int64_t time_ns = 0;
+};
+
+// What the tracker hands on: samples for the sim, events for the outside world.
+class SourceSink {
+ public:
+  virtual ~SourceSink() = default;
+  // False when the sample could not be queued (it is then counted as dropped).
+  virtual bool sample(const sim::PointerSample& sample) = 0;
+  virtual void source_event(const SourceEvent& event) = 0;
+};
+
+// What the tracker needs to know about the world and the pointer rules.
+struct TrackerContext {
+  float world_width = 640.0f;
+  float world_height = 480.0f;
+  float force_scale = 1.0f;                // pointer.force_scale
+  std::int64_t timeout_ns = 500'000'000;   // pointer.timeout_ms
+};
+
+// One raw observation of a joint, in the dialect's own units.
+struct Observation {
+  Dialect dialect = Dialect::pointer;
+  Sender sender;
+  std::string_view user;   // user, body or session id ("" for Synapse: one user)
+  std::string_view joint;  // joint name ("" for TUIO and /curtain/pointer)
+  float x = 0.0f, y = 0.0f, z = 0.0f;
+  bool has_depth = false;  // z holds the distance from the sensor, in metres
+  std::int64_t time_ns = 0;
+  // Set by /curtain/pointer's optional 4th argument; otherwise the mapping decides.
+  bool action_given = false;
+  sim::PointerAction action = sim::PointerAction::influence;
+};
+
+class SourceTracker {
+ public:
+  SourceTracker(const InputDef& def, const TrackerContext& context, SourceSink& sink,
+                OscCounters& counters);
+
+  // Applies new settings; sources keep their slots and filters restart.
+  void configure(const InputDef& def, const TrackerContext& context);
+
+  // Maps, gates, filters and forwards one observation.
+  void observe(const Observation& o);
+  // Records a torso depth (metres) for the torso-distance gate of (dialect, sender, user).
+  void observe_torso(Dialect dialect, const Sender& sender, std::string_view user, float depth_m,
+                     std::int64_t time_ns);
+  // The source left (TUIO alive list, OSCeleton /lost_user, Synapse tracking lost).
+  void remove(Dialect dialect, const Sender& sender, std::string_view user, std::string_view joint,
+              std::int64_t time_ns);
+  // Every source of (dialect, sender, user), whatever the joint.
+  void remove_user(Dialect dialect, const Sender& sender, std::string_view user, std::int64_t time_ns);
+  // Ends sources silent for the timeout at `now_ns` (counters and leave events only:
+  // the sim times them out by the same rule on its own).
+  void expire(std::int64_t now_ns);
+
+  SourceCounters counters() const;
+  // The dialect of the source in `slot`, or mouse for the mouse's slot.
+  Dialect dialect_of_slot(std::uint32_t slot) const;
+  std::size_t capacity() const { return slots_.size(); }
+
+ private:
+  struct Source {
+    std::string key;  // identity; "" for a free slot
+    Dialect dialect = Dialect::pointer;
+    std::string user;  // for remove_user
+    std::uint32_t generation = 0;
+    bool active = false;
+    std::int64_t last_ns = 0;
+    OneEuroFilter filter_x, filter_y;
+    bool emitted = false;
+    float sent_x = 0.0f, sent_y = 0.0f;  // last position sent to the sim
+    std::int64_t sent_ns = 0;
+  };
+  struct Torso {
+    float depth_m;
+    std::int64_t time_ns;
+  };
+
+  static std::string identity(Dialect d, const Sender& s, std::string_view user, std::string_view joint);
+  std::uint32_t slot_for(const std::string& key, Dialect d, std::string_view user, std::int64_t now_ns);
+  void end(Source& s, std::uint32_t slot, std::int64_t time_ns, bool send_end_sample);
+  bool gate_open(const MappingDef& m, const Observation& o) const;
+  void reset_filter(Source& s, const MappingDef& m);
+
+  InputDef def_;
+  TrackerContext context_;
+  SourceSink& sink_;
+  OscCounters& counters_;
+  std::vector<Source> slots_;
+  std::unordered_map<std::string, std::uint32_t> by_key_;
+  std::unordered_map<std::string, Torso> torsos_;  // bounded: cleared when it grows past a limit
+  SourceCounters source_counters_;
+};
+
+}  // namespace curtain::input

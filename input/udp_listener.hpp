@@ -1,0 +1,59 @@
+// The network side: one Asio UDP socket per configured port, all read on one network
+// thread. Every datagram is stamped on arrival and handed to a callback (which records
+// and decodes it). Sends (status replies, keep-alives, events) are posted to the same
+// thread, since an Asio socket is not safe to use from two threads at once.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "input/defs.hpp"
+#include "input/net_address.hpp"
+#include "input/source_tracker.hpp"
+
+namespace curtain::input {
+
+class UdpListener {
+ public:
+  struct Callbacks {
+    // A datagram arrived, stamped with std::chrono::steady_clock ns. Network thread.
+    std::function<void(const std::uint8_t* data, std::size_t size, const Sender& from, std::int64_t steady_ns)> datagram;
+    // About every 100 ms, on the network thread.
+    std::function<void(std::int64_t steady_ns)> tick;
+    // One line for the log: level 0 info, 1 warn, 2 error.
+    std::function<void(int level, const std::string& line)> log;
+  };
+
+  UdpListener(const OscDef& def, Callbacks callbacks);
+  ~UdpListener();
+  UdpListener(const UdpListener&) = delete;
+  UdpListener& operator=(const UdpListener&) = delete;
+
+  // Binds every port it can (a port that cannot be bound is logged once and skipped;
+  // the rest and the mouse keep working) and starts the network thread.
+  void start();
+  // Stops the thread; pending sends are dropped. Safe to call twice.
+  void stop();
+
+  // Sends `bytes` to `to` from the socket bound to `local_port`, or from an unbound
+  // socket when 0 or not ours. Thread-safe; the send happens on the network thread.
+  void send(const Endpoint& to, std::vector<std::uint8_t> bytes, std::uint16_t local_port = 0);
+
+  std::vector<std::uint16_t> bound_ports() const;
+  // True while a datagram is being stamped and handled: a substep must wait for it
+  // (design.md §3) so no sample stamped before its boundary can miss it.
+  bool busy() const { return busy_.load(std::memory_order_seq_cst); }
+  std::uint64_t send_failures() const { return send_failures_.load(); }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::atomic<bool> busy_{false};
+  std::atomic<std::uint64_t> send_failures_{0};
+};
+
+}  // namespace curtain::input

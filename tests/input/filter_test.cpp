@@ -1,0 +1,109 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "input/one_euro.hpp"
+#include "input/source_tracker.hpp"
+
+namespace curtain::input {
+namespace {
+
+double stddev(const std::vector<float>& v) {
+  double mean = 0.0;
+  for (float x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  double s = 0.0;
+  for (float x : v) s += (x - mean) * (x - mean);
+  return std::sqrt(s / static_cast<double>(v.size()));
+}
+
+TEST(OneEuroFilter, SmoothsAStillHandsJitter) {
+  std::mt19937 rng(1);
+  std::normal_distribution<float> noise(0.0f, 1.0f);
+  OneEuroFilter f(1.0f, 0.02f, 1.0f);
+  std::vector<float> raw, filtered;
+  for (int i = 0; i < 300; ++i) {
+    const float x = 100.0f + noise(rng);
+    raw.push_back(x);
+    filtered.push_back(f.filter(x, i * 33'333'333LL));
+  }
+  EXPECT_LT(stddev(filtered), 0.35 * stddev(raw));
+}
+
+TEST(OneEuroFilter, FollowsAFastMoveWithLittleLag) {
+  OneEuroFilter f(1.0f, 0.05f, 1.0f);
+  float out = 0.0f;
+  for (int i = 0; i <= 30; ++i) out = f.filter(20.0f * static_cast<float>(i), i * 33'333'333LL);  // 600 px/s
+  EXPECT_GT(out, 0.9f * 600.0f);
+  OneEuroFilter slow(1.0f, 0.0f, 1.0f);  // beta 0: a plain low-pass lags far behind
+  for (int i = 0; i <= 30; ++i) out = slow.filter(20.0f * static_cast<float>(i), i * 33'333'333LL);
+  EXPECT_LT(out, 0.9f * 600.0f);
+}
+
+TEST(OneEuroFilter, ZeroCutoffPassesThrough) {
+  OneEuroFilter f(0.0f, 0.0f, 1.0f);
+  EXPECT_EQ(f.filter(5.0f, 0), 5.0f);
+  EXPECT_EQ(f.filter(9.0f, 1000), 9.0f);
+}
+
+struct Samples final : SourceSink {
+  std::vector<sim::PointerSample> samples;
+  bool sample(const sim::PointerSample& s) override {
+    samples.push_back(s);
+    return true;
+  }
+  void source_event(const SourceEvent&) override {}
+};
+
+TEST(SourceTracker, DeadZoneHoldsAStillHandAndSpeedClampLimitsJumps) {
+  InputDef def;
+  auto& m = def.mappings[static_cast<int>(Dialect::pointer)];
+  m.x_min = 0, m.x_max = 640, m.y_min = 0, m.y_max = 480;  // world px in, for clarity
+  m.filter_min_cutoff_hz = 0.0f;
+  m.dead_zone_px = 2.0f;
+  m.max_speed_px_s = 3000.0f;
+  Samples sink;
+  OscCounters counters;
+  SourceTracker t(def, TrackerContext{640, 480, 1.0f, 500'000'000}, sink, counters);
+  Observation o;
+  o.dialect = Dialect::pointer;
+  o.user = "h";
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> jitter(-0.9f, 0.9f);
+  for (int i = 0; i < 60; ++i) {
+    o.x = 300.0f + jitter(rng);
+    o.y = 200.0f + jitter(rng);
+    o.time_ns = i * 33'333'333LL;
+    t.observe(o);
+  }
+  ASSERT_EQ(sink.samples.size(), 60u);
+  for (const auto& s : sink.samples) {
+    EXPECT_EQ(s.x, sink.samples[0].x);  // never moves: all jitter is inside the dead zone
+    EXPECT_EQ(s.y, sink.samples[0].y);
+  }
+  // A 10^6 px jump in one sample moves at most max_speed · dt.
+  o.x = 1e6f;
+  o.time_ns += 33'333'333LL;
+  t.observe(o);
+  EXPECT_NEAR(sink.samples.back().x - sink.samples[0].x, 3000.0f * 0.0333333f, 0.5f);
+}
+
+TEST(SourceTracker, ForceScaleOfMappingAndGlobalMultiply) {
+  InputDef def;
+  def.mappings[static_cast<int>(Dialect::pointer)].force_scale = 0.5f;
+  Samples sink;
+  OscCounters counters;
+  SourceTracker t(def, TrackerContext{640, 480, 0.25f, 500'000'000}, sink, counters);
+  Observation o;
+  o.dialect = Dialect::pointer;
+  o.user = "h";
+  o.x = 0.5f;
+  o.y = 0.5f;
+  t.observe(o);
+  ASSERT_EQ(sink.samples.size(), 1u);
+  EXPECT_FLOAT_EQ(sink.samples[0].strength, 0.125f);
+}
+
+}  // namespace
+}  // namespace curtain::input

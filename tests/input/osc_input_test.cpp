@@ -1,0 +1,445 @@
+// The decode entry, dialect by dialect: wire vectors from reference/protocols.md, and
+// messages built with oscpack (a client we did not write).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <oscpack/osc/OscOutboundPacketStream.h>
+
+#include "input/osc_input.hpp"
+#include "input/osc_scan.hpp"
+
+namespace curtain::input {
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+Bytes from_hex(const std::string& hex) {
+  Bytes out;
+  for (std::size_t i = 0; i + 1 < hex.size(); i += 2) out.push_back(static_cast<std::uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  return out;
+}
+
+// Builds OSC with oscpack: `write` receives the stream.
+template <class Write>
+Bytes osc(Write&& write) {
+  std::vector<char> buffer(8192);
+  osc::OutboundPacketStream p(buffer.data(), buffer.size());
+  write(p);
+  return Bytes(reinterpret_cast<const std::uint8_t*>(p.Data()), reinterpret_cast<const std::uint8_t*>(p.Data()) + p.Size());
+}
+
+struct Recorder final : SourceSink, ControlSink {
+  std::vector<sim::PointerSample> samples;
+  std::vector<SourceEvent> events;
+  std::vector<ControlRequest> controls;
+  bool sample(const sim::PointerSample& s) override {
+    samples.push_back(s);
+    return true;
+  }
+  void source_event(const SourceEvent& e) override { events.push_back(e); }
+  void control(const ControlRequest& r) override { controls.push_back(r); }
+};
+
+constexpr std::uint32_t kLocalhost = 0x7f000001;
+const Sender kFrom{kLocalhost, 50000, 12345};
+
+class Decoder : public ::testing::Test {
+ protected:
+  Decoder() : input(def(), context(), rec, rec) {}
+  static InputDef def() {
+    InputDef d;
+    for (auto& m : d.mappings) {  // raw mapping: no filter, no dead zone, for exact checks
+      m.filter_min_cutoff_hz = 0.0f;
+      m.dead_zone_px = 0.0f;
+    }
+    return d;
+  }
+  static TrackerContext context() { return TrackerContext{640.0f, 480.0f, 1.0f, 500'000'000}; }
+  DatagramOutcome feed(const Bytes& b, std::int64_t t = 0, Sender from = kFrom) {
+    return input.decode(b.data(), b.size(), from, t);
+  }
+  Recorder rec;
+  OscInput input;
+};
+
+TEST_F(Decoder, SynapseWireVectorBecomesAPointerAtItsScreenPosition) {
+  // /righthand_pos_screen ,fff 320.5 240.25 1500 (protocols.md §5.8)
+  const Bytes b = from_hex("2f726967687468616e645f706f735f73637265656e0000002c6666660000000043a040004370400044bb8000");
+  EXPECT_EQ(feed(b), DatagramOutcome::decoded);
+  ASSERT_EQ(rec.samples.size(), 1u);
+  EXPECT_FLOAT_EQ(rec.samples[0].x, 320.5f);  // 640×480 depth pixels onto the 640×480 world
+  EXPECT_FLOAT_EQ(rec.samples[0].y, 240.25f);
+  EXPECT_EQ(rec.samples[0].action, sim::PointerAction::influence);
+  EXPECT_EQ(input.counters().messages, 1u);
+  EXPECT_EQ(input.source_counters().by_dialect[static_cast<int>(Dialect::synapse)], 1u);
+  ASSERT_EQ(rec.events.size(), 1u);
+  EXPECT_TRUE(rec.events[0].entered);
+  EXPECT_EQ(rec.events[0].id, "synapse:127.0.0.1:50000::righthand");
+}
+
+TEST_F(Decoder, SynapseBundledFrameOnlyUsesTheConfiguredJoints) {
+  const Bytes b = osc([](osc::OutboundPacketStream& p) {
+    p << osc::BeginBundleImmediate;
+    for (const char* j : {"/righthand_pos_screen", "/lefthand_pos_screen", "/head_pos_screen", "/torso_pos_screen"}) {
+      p << osc::BeginMessage(j) << 100.0f << 200.0f << 2000.0f << osc::EndMessage;
+    }
+    p << osc::BeginMessage("/righthand_pos_world") << 1.0f << 2.0f << 3.0f << osc::EndMessage;
+    p << osc::EndBundle;
+  });
+  EXPECT_EQ(feed(b), DatagramOutcome::decoded);
+  EXPECT_EQ(rec.samples.size(), 2u);  // the two hands
+  EXPECT_EQ(input.counters().messages, 5u);
+  EXPECT_EQ(input.counters().bundles, 1u);
+  EXPECT_EQ(input.counters().unknown, 0u);
+}
+
+TEST_F(Decoder, SynapseTrackingLostEndsItsSources) {
+  feed(osc([](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << 10.0f << 10.0f << 1000.0f << osc::EndMessage; }));
+  feed(osc([](auto& p) { p << osc::BeginMessage("/tracking_skeleton") << osc::int32{0} << osc::EndMessage; }), 1000);
+  ASSERT_EQ(rec.samples.size(), 2u);
+  EXPECT_EQ(rec.samples[1].kind, sim::SampleKind::end);
+  EXPECT_EQ(input.source_counters().active, 0u);
+}
+
+TEST_F(Decoder, OsceletonWireVectorMapsNormalisedCoordinates) {
+  // /joint ,sifff "r_hand" 1 0.123456789 0.25 2.0 (protocols.md §5.8)
+  const Bytes b = from_hex("2f6a6f696e7400002c73696666660000725f68616e640000000000013dfcd6ea3e80000040000000");
+  EXPECT_EQ(feed(b), DatagramOutcome::decoded);
+  ASSERT_EQ(rec.samples.size(), 1u);
+  EXPECT_FLOAT_EQ(rec.samples[0].x, 0.123456789f * 640.0f);
+  EXPECT_FLOAT_EQ(rec.samples[0].y, 0.25f * 480.0f);
+  EXPECT_EQ(rec.events[0].id, "osceleton:127.0.0.1:50000:1:r_hand");
+}
+
+TEST_F(Decoder, OsceletonLostUserEndsThatUserOnly) {
+  for (int user : {1, 2}) {
+    feed(osc([&](auto& p) {
+      p << osc::BeginBundleImmediate << osc::BeginMessage("/joint") << "r_hand" << osc::int32{user} << 0.5f << 0.5f << 2.0f
+        << osc::EndMessage << osc::BeginMessage("/joint") << "l_hand" << osc::int32{user} << 0.4f << 0.5f << 2.0f
+        << osc::EndMessage << osc::EndBundle;
+    }));
+  }
+  EXPECT_EQ(input.source_counters().active, 4u);
+  feed(osc([](auto& p) { p << osc::BeginMessage("/lost_user") << osc::int32{1} << osc::EndMessage; }), 1000);
+  EXPECT_EQ(input.source_counters().active, 2u);
+  EXPECT_EQ(input.source_counters().seen, 4u);
+}
+
+TEST_F(Decoder, OsceletonLookAlikeWithOtherArgumentsIsUnknown) {
+  feed(osc([](auto& p) {
+    p << osc::BeginMessage("/joint") << "r_hand" << osc::int32{0} << osc::int32{1} << 1.0f << 2.0f << 3.0f << 0.9f
+      << 12.0 << osc::EndMessage;  // Zillode's ,siiffffd
+  }));
+  EXPECT_EQ(rec.samples.size(), 0u);
+  EXPECT_EQ(input.counters().unknown, 1u);
+}
+
+Bytes tuio_frame(std::vector<std::int32_t> alive, std::vector<std::tuple<std::int32_t, float, float>> sets, std::int32_t fseq) {
+  return osc([&](osc::OutboundPacketStream& p) {
+    p << osc::BeginBundleImmediate;
+    p << osc::BeginMessage("/tuio/2Dcur") << "source" << "kinect@127.0.0.1" << osc::EndMessage;
+    p << osc::BeginMessage("/tuio/2Dcur") << "alive";
+    for (auto id : alive) p << id;
+    p << osc::EndMessage;
+    for (auto [id, x, y] : sets) {
+      p << osc::BeginMessage("/tuio/2Dcur") << "set" << id << x << y << 0.0f << 0.0f << 0.0f << osc::EndMessage;
+    }
+    p << osc::BeginMessage("/tuio/2Dcur") << "fseq" << fseq << osc::EndMessage;
+    p << osc::EndBundle;
+  });
+}
+
+TEST_F(Decoder, TuioCommitsOnFseqAndRemovesThroughAlive) {
+  Sender tuio{kLocalhost, 40000, 3333};
+  feed(tuio_frame({5, 6}, {{5, 0.25f, 0.5f}, {6, 0.75f, 0.5f}}, 10), 0, tuio);
+  ASSERT_EQ(rec.samples.size(), 2u);
+  EXPECT_FLOAT_EQ(rec.samples[0].x, 160.0f);
+  EXPECT_FLOAT_EQ(rec.samples[1].x, 480.0f);
+  EXPECT_EQ(input.source_counters().active, 2u);
+  // Cursor 5 leaves the alive list: it ends, without any explicit message.
+  feed(tuio_frame({6}, {{6, 0.7f, 0.5f}}, 11), 33'000'000, tuio);
+  EXPECT_EQ(input.source_counters().active, 1u);
+  ASSERT_EQ(rec.samples.size(), 4u);  // set 6, then the end of 5
+  EXPECT_EQ(rec.samples[2].x, 0.7f * 640.0f);
+  EXPECT_EQ(rec.samples[3].kind, sim::SampleKind::end);
+  const auto ends = std::count_if(rec.samples.begin(), rec.samples.end(), [](auto& s) { return s.kind == sim::SampleKind::end; });
+  EXPECT_EQ(ends, 1);
+  // An empty alive list removes everyone.
+  feed(tuio_frame({}, {}, 12), 66'000'000, tuio);
+  EXPECT_EQ(input.source_counters().active, 0u);
+}
+
+TEST_F(Decoder, TuioLateFramesAreDroppedAndMinusOneAlwaysCommits) {
+  Sender tuio{kLocalhost, 40000, 3333};
+  feed(tuio_frame({1}, {{1, 0.5f, 0.5f}}, 100), 0, tuio);
+  feed(tuio_frame({1}, {{1, 0.1f, 0.1f}}, 99), 1000, tuio);  // late
+  EXPECT_EQ(input.counters().late_frames, 1u);
+  EXPECT_EQ(rec.samples.size(), 1u);
+  feed(tuio_frame({1}, {{1, 0.6f, 0.5f}}, -1), 2000, tuio);
+  EXPECT_EQ(rec.samples.size(), 2u);
+  feed(tuio_frame({1}, {{1, 0.6f, 0.5f}}, 101), 3000, tuio);
+  EXPECT_EQ(rec.samples.size(), 3u);
+  // A restarted tracker (far behind) is not late.
+  feed(tuio_frame({1}, {{1, 0.6f, 0.5f}}, 0), 4000, tuio);
+  EXPECT_EQ(rec.samples.size(), 4u);
+}
+
+TEST_F(Decoder, KinectV2JointsWithAndWithoutTheTrackingState) {
+  auto joint = [](const char* name, float x, float y, float z, const char* state) {
+    return osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage((std::string("/bodies/72057594037928243/joints/") + name).c_str()) << x << y << z;
+      if (state) p << state;
+      p << osc::EndMessage;
+    });
+  };
+  feed(joint("HandRight", 0.0f, 0.15f, 2.0f, "Tracked"));
+  feed(joint("HandLeft", -0.5f, 0.9f, 2.0f, nullptr));
+  feed(joint("HandLeft", -0.5f, 0.9f, 2.0f, "NotTracked"));
+  feed(joint("Head", 0.0f, 0.5f, 2.0f, "Tracked"));  // not a joint in use
+  ASSERT_EQ(rec.samples.size(), 2u);
+  // Default box: x -1..1 m -> 0..640, y 0.9..-0.6 m -> 0..480.
+  EXPECT_FLOAT_EQ(rec.samples[0].x, 320.0f);
+  EXPECT_FLOAT_EQ(rec.samples[0].y, 240.0f);
+  EXPECT_FLOAT_EQ(rec.samples[1].x, 160.0f);
+  EXPECT_FLOAT_EQ(rec.samples[1].y, 0.0f);
+  EXPECT_EQ(input.counters().unknown, 0u);
+  EXPECT_EQ(rec.events[0].id, "kinectv2:127.0.0.1:50000:72057594037928243:HandRight");
+}
+
+TEST_F(Decoder, TorsoDistanceGateLetsOnlyAnExtendedHandAct) {
+  InputDef d = def();
+  auto& m = d.mappings[static_cast<int>(Dialect::kinectv2)];
+  m.gate = GateMode::torso_distance;
+  m.gate_min_m = 0.3f;
+  input.configure(d, context());
+  auto joint = [](const char* name, float z) {
+    return osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage((std::string("/bodies/7/joints/") + name).c_str()) << 0.1f << 0.2f << z << "Tracked"
+        << osc::EndMessage;
+    });
+  };
+  feed(joint("HandRight", 2.0f));  // no torso seen yet: gated off
+  feed(joint("SpineMid", 2.5f));
+  feed(joint("HandRight", 2.4f), 1000);  // 0.1 m in front of the torso
+  feed(joint("HandRight", 2.0f), 2000);  // 0.5 m in front: acts
+  ASSERT_EQ(rec.samples.size(), 3u);
+  EXPECT_EQ(rec.samples[0].action, sim::PointerAction::none);
+  EXPECT_EQ(rec.samples[1].action, sim::PointerAction::none);
+  EXPECT_EQ(rec.samples[2].action, sim::PointerAction::influence);
+}
+
+TEST_F(Decoder, GenericPointerWithOptionalAction) {
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "a" << 0.5f << 0.25f << osc::EndMessage; }));
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "b" << 0.5f << 0.5f << osc::int32{2} << osc::EndMessage; }));
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "c" << 0.5f << 0.5f << osc::int32{7} << osc::EndMessage; }));
+  ASSERT_EQ(rec.samples.size(), 2u);
+  EXPECT_FLOAT_EQ(rec.samples[0].x, 320.0f);
+  EXPECT_FLOAT_EQ(rec.samples[0].y, 120.0f);
+  EXPECT_EQ(rec.samples[1].action, sim::PointerAction::tear);
+  EXPECT_EQ(input.counters().unknown, 1u);
+}
+
+TEST_F(Decoder, WrongTypesMissingAndExtraArgumentsAreUnknown) {
+  feed(osc([](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << 1.0f << 2.0f << osc::EndMessage; }));
+  feed(osc([](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << 1.0f << 2.0f << 3.0f << 4.0f << osc::EndMessage; }));
+  feed(osc([](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << osc::int32{1} << 2.0f << 3.0f << osc::EndMessage; }));
+  feed(osc([](auto& p) { p << osc::BeginMessage("/no/such/thing") << 1.0f << osc::EndMessage; }));
+  EXPECT_EQ(rec.samples.size(), 0u);
+  EXPECT_EQ(input.counters().unknown, 4u);
+  EXPECT_EQ(input.counters().malformed, 0u);
+}
+
+TEST_F(Decoder, NanInfAndAllZeroCoordinatesAreRejectedAndCounted) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  feed(osc([&](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << nan << 2.0f << 3.0f << osc::EndMessage; }));
+  feed(osc([&](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "x" << inf << 0.5f << osc::EndMessage; }));
+  feed(osc([&](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << 0.0f << 0.0f << 0.0f << osc::EndMessage; }));
+  EXPECT_EQ(rec.samples.size(), 0u);
+  EXPECT_EQ(input.counters().invalid_coordinates, 3u);
+}
+
+TEST_F(Decoder, ControlOnlyFromTheAllowList) {
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/reset") << osc::EndMessage; }));
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/gravity") << osc::int32{0} << osc::EndMessage; }));
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/set") << "pointer.force_scale" << "0.5" << osc::EndMessage; }));
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/status") << osc::EndMessage; }));
+  ASSERT_EQ(rec.controls.size(), 4u);
+  EXPECT_EQ(rec.controls[1].kind, ControlRequest::Kind::gravity);
+  EXPECT_EQ(rec.controls[1].value, 0);
+  EXPECT_EQ(rec.controls[2].key, "pointer.force_scale");
+  EXPECT_EQ(rec.controls[3].sender.port, 50000);
+  const Sender stranger{0x0a000005, 50000, 12345};  // 10.0.0.5
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/reset") << osc::EndMessage; }), 0, stranger);
+  EXPECT_EQ(rec.controls.size(), 4u);
+  EXPECT_EQ(input.counters().rejected, 1u);
+  EXPECT_EQ(input.counters().control, 4u);
+}
+
+TEST_F(Decoder, InputAllowListRejectsOtherSenders) {
+  InputDef d = def();
+  d.input_allow = {"127.0.0.1"};
+  input.configure(d, context());
+  const Sender stranger{0x0a000005, 50000, 12345};
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "a" << 0.5f << 0.5f << osc::EndMessage; }), 0, stranger);
+  EXPECT_EQ(rec.samples.size(), 0u);
+  EXPECT_EQ(input.counters().rejected, 1u);
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "a" << 0.5f << 0.5f << osc::EndMessage; }));
+  EXPECT_EQ(rec.samples.size(), 1u);
+}
+
+TEST_F(Decoder, NestedBundlesAreUnpacked) {
+  const Bytes b = osc([](osc::OutboundPacketStream& p) {
+    p << osc::BeginBundleImmediate << osc::BeginBundleImmediate;
+    p << osc::BeginMessage("/curtain/pointer") << "n" << 0.5f << 0.5f << osc::EndMessage;
+    p << osc::EndBundle << osc::BeginMessage("/curtain/pointer") << "m" << 0.5f << 0.5f << osc::EndMessage;
+    p << osc::EndBundle;
+  });
+  EXPECT_EQ(feed(b), DatagramOutcome::decoded);
+  EXPECT_EQ(rec.samples.size(), 2u);
+  EXPECT_EQ(input.counters().bundles, 2u);
+}
+
+TEST_F(Decoder, MalformedInputIsCountedAndDecodingCarriesOn) {
+  const std::vector<Bytes> bad = {
+      {},                                                          // empty
+      {'/', 'a', 'b'},                                             // not a multiple of 4
+      {'/', 'a', 'b', 0},                                          // no type tags (oscpack accepts it)
+      {'a', 'b', 'c', 0, ',', 0, 0, 0},                            // address without '/'
+      {'/', 'a', 0, 0, ',', 'b', 0, 0, 0, 0, 0, 16, 1, 2, 3, 4},   // blob claims 16 bytes, has 4
+      {'/', 'a', 0, 0, ',', 'b', 0, 0},                            // blob with no size
+      {'/', 'a', 0, 0, ',', 'Z', 0, 0},                            // unknown type tag
+      {'/', 'a', 0, 0, ',', 'i', 0, 0},                            // int missing
+      {'/', 'a', 0, 0, ',', '[', 'i', 0, 0, 0, 0, 1},              // unbalanced array
+      {'#', 'b', 'u', 'n', 'd', 'l', 'e', 0},                      // bundle without a time tag
+      {'#', 'b', 'u', 'n', 'd', 'l', 'e', 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 64, '/', 'a', 0, 0},  // element past the end
+  };
+  for (const Bytes& b : bad) EXPECT_EQ(feed(b), DatagramOutcome::malformed) << "datagram of " << b.size() << " bytes";
+  EXPECT_EQ(input.counters().malformed, bad.size());
+  EXPECT_EQ(input.counters().datagrams, bad.size());
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "ok" << 0.5f << 0.5f << osc::EndMessage; }));
+  EXPECT_EQ(rec.samples.size(), 1u);
+}
+
+TEST_F(Decoder, OversizedDatagramsAreDroppedUnread) {
+  Bytes big(9000, 0);
+  big[0] = '/';
+  EXPECT_EQ(feed(big), DatagramOutcome::oversized);
+  EXPECT_EQ(input.counters().oversized, 1u);
+  EXPECT_EQ(input.counters().malformed, 0u);
+}
+
+TEST_F(Decoder, SourceTableIsBoundedAndEvictsTheLongestSilent) {
+  InputDef d = def();
+  d.max_sources = 4;
+  input.configure(d, context());
+  for (int i = 0; i < 10; ++i) {
+    const std::string id = "spoof" + std::to_string(i);
+    feed(osc([&](auto& p) { p << osc::BeginMessage("/curtain/pointer") << id.c_str() << 0.5f << 0.5f << osc::EndMessage; }),
+         i * 1000);
+  }
+  const SourceCounters c = input.source_counters();
+  EXPECT_EQ(c.seen, 10u);
+  EXPECT_EQ(c.evicted, 6u);
+  EXPECT_EQ(c.active, 4u);
+  EXPECT_EQ(input.tracker().capacity(), 4u);
+  for (const auto& s : rec.samples) EXPECT_LT(s.source, 4u);
+  const auto ends = std::count_if(rec.samples.begin(), rec.samples.end(), [](auto& s) { return s.kind == sim::SampleKind::end; });
+  EXPECT_EQ(ends, 6);
+}
+
+TEST_F(Decoder, ReentryAfterTimeoutIsANewAppearanceOfTheSameSource) {
+  auto point = [](float x) {
+    return osc([&](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "a" << x << 0.5f << osc::EndMessage; });
+  };
+  feed(point(0.1f), 0);
+  feed(point(0.2f), 100'000'000);
+  input.expire(700'000'000);
+  EXPECT_EQ(input.source_counters().active, 0u);
+  feed(point(0.9f), 900'000'000);
+  const SourceCounters c = input.source_counters();
+  EXPECT_EQ(c.seen, 1u);
+  EXPECT_EQ(c.appearances, 2u);
+  EXPECT_EQ(rec.events.size(), 3u);  // enter, leave, enter
+  EXPECT_FALSE(rec.events[1].entered);
+}
+
+// 100,000 random and mutated datagrams: nothing crashes, every one is counted, and the
+// decoder still works afterwards.
+TEST_F(Decoder, FuzzedDatagramsAreAllCountedAndNothingBreaks) {
+  std::mt19937_64 rng(2026);
+  const std::vector<Bytes> seeds = {
+      from_hex("2f726967687468616e645f706f735f73637265656e0000002c6666660000000043a040004370400044bb8000"),
+      from_hex("2f6a6f696e7400002c73696666660000725f68616e640000000000013dfcd6ea3e80000040000000"),
+      tuio_frame({1, 2}, {{1, 0.2f, 0.3f}, {2, 0.4f, 0.5f}}, 7),
+      osc([](auto& p) {
+        p << osc::BeginMessage("/bodies/1/joints/HandRight") << 0.1f << 0.2f << 2.0f << "Tracked" << osc::EndMessage;
+      }),
+      osc([](auto& p) {
+        p << osc::BeginBundleImmediate << osc::BeginBundleImmediate << osc::BeginMessage("/curtain/pointer") << "z" << 0.5f
+          << 0.5f << osc::EndMessage << osc::EndBundle << osc::EndBundle;
+      }),
+      osc([](auto& p) {
+        const char blob[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+        p << osc::BeginMessage("/blob") << osc::Blob(blob, 8) << "s" << osc::EndMessage;
+      }),
+  };
+  std::uniform_int_distribution<int> byte(0, 255);
+  const int total = 100000;
+  std::uint64_t outcomes[4] = {};
+  for (int i = 0; i < total; ++i) {
+    Bytes b;
+    const int kind = i % 6;
+    if (kind == 0) {  // random bytes, random length
+      b.resize(static_cast<std::size_t>(byte(rng)) * 4 % 256);
+      for (auto& x : b) x = static_cast<std::uint8_t>(byte(rng));
+    } else {
+      b = seeds[static_cast<std::size_t>(i) % seeds.size()];
+      if (kind == 1) {  // bit flips
+        for (int k = 0; k < 3; ++k) b[static_cast<std::size_t>(rng() % b.size())] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+      } else if (kind == 2) {  // truncation (truncated bundles among them)
+        b.resize(static_cast<std::size_t>(rng() % (b.size() + 1)));
+      } else if (kind == 3) {  // a size field (bundle element or blob) that lies
+        const std::size_t at = (rng() % (b.size() / 4)) * 4;
+        const std::uint32_t lie = static_cast<std::uint32_t>(rng());
+        for (int k = 0; k < 4; ++k) b[at + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(lie >> (24 - 8 * k));
+      } else if (kind == 4) {  // a type tag replaced
+        for (auto& x : b) {
+          if (x == 'f' || x == 'i' || x == 's') {
+            x = static_cast<std::uint8_t>("bfisZ[]hdT"[rng() % 10]);
+            break;
+          }
+        }
+      } else {  // random tail appended
+        for (int k = 0; k < 8; ++k) b.push_back(static_cast<std::uint8_t>(byte(rng)));
+      }
+    }
+    ++outcomes[static_cast<int>(feed(b, i * 1000))];
+  }
+  const OscCounters& c = input.counters();
+  EXPECT_EQ(c.datagrams, static_cast<std::uint64_t>(total));
+  EXPECT_EQ(outcomes[0] + outcomes[1] + outcomes[2] + outcomes[3], static_cast<std::uint64_t>(total));
+  EXPECT_EQ(c.malformed, outcomes[static_cast<int>(DatagramOutcome::malformed)]);
+  EXPECT_GT(c.malformed, 10000u);
+  EXPECT_GT(outcomes[static_cast<int>(DatagramOutcome::decoded)], 10000u);
+  // Still decodes correctly.
+  rec.samples.clear();
+  feed(seeds[0], total * 1000LL + 10'000'000'000LL);
+  ASSERT_FALSE(rec.samples.empty());
+  EXPECT_FLOAT_EQ(rec.samples.back().x, 320.5f);
+}
+
+TEST(OscScan, BlobSizeIsCheckedAgainstTheBytesPresent) {
+  const std::uint8_t ok[] = {'/', 'a', 0, 0, ',', 'b', 0, 0, 0, 0, 0, 4, 1, 2, 3, 4};
+  const std::uint8_t lie[] = {'/', 'a', 0, 0, ',', 'b', 0, 0, 0, 0, 0, 5, 1, 2, 3, 4};
+  EXPECT_EQ(scan_message(ok, sizeof ok), ScanResult::ok);
+  EXPECT_EQ(scan_message(lie, sizeof lie), ScanResult::arguments_overrun);
+}
+
+}  // namespace
+}  // namespace curtain::input
