@@ -32,7 +32,8 @@ class PcapWriter {
   // Creates (truncates) `path`. False with `error` set when it cannot.
   bool open(const std::string& path, std::string& error);
   bool is_open() const;
-  // Appends one record. Not thread-safe: one writer thread.
+  // Appends one record. Not thread-safe: one writer thread. Classic pcap stores unsigned
+  // 32-bit seconds, so time_ns has to lie between 1970 and 2106.
   void write(const UdpDatagram& d);
   // Pushes buffered records to the file (the app calls it at least once a second and
   // on shutdown), so a killed process leaves a valid prefix.
