@@ -1,6 +1,7 @@
 # Config: TOML file + --set overrides -> the Def structs of every module.
 add_library(curtain_config STATIC
   load.cpp
+  save.cpp
   schema.cpp
 )
 target_include_directories(curtain_config PUBLIC ${PROJECT_SOURCE_DIR})

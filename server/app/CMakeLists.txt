@@ -1,15 +1,23 @@
 # server/app: the only module with threads, the wall clock, signals and the wiring.
 add_library(curtain_app STATIC
   bench_command.cpp
+  input_hub.cpp
   logger.cpp
+  replay_command.cpp
   run_command.cpp
   signals.cpp
+  sim_driver.cpp
   state_file.cpp
   thread_pool.cpp
 )
 target_include_directories(curtain_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(curtain_app
-  PUBLIC curtain_sim curtain_config curtain_input_defs Threads::Threads)
+  PUBLIC curtain_sim curtain_config curtain_input curtain_input_defs Threads::Threads
+  PRIVATE curtain_input_net curtain_pcap)
+if(TARGET curtain_render)
+  target_link_libraries(curtain_app PRIVATE curtain_render)
+  target_compile_definitions(curtain_app PRIVATE CURTAIN_HAS_WINDOW=1)
+endif()
 curtain_warnings(curtain_app)
 
 add_executable(curtain main.cpp)

@@ -11,6 +11,7 @@
 
 #include "app/bench_command.hpp"
 #include "app/logger.hpp"
+#include "app/replay_command.hpp"
 #include "app/run_command.hpp"
 #include "app/signals.hpp"
 #include "config/load.hpp"
@@ -63,6 +64,20 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--state-out", run.state_out, "write the state file at exit")->type_name("F.json");
   run_cmd->add_option("--screenshot", run.screenshot, "write the last frame as PNG")->type_name("F.png");
 
+  app::ReplayOptions replay;
+  CLI::App* replay_cmd = cli.add_subcommand("replay", "replay a recorded session (pcap or pcapng) through the same decode and sim");
+  replay_cmd->add_option("file", replay.capture_path, "capture file")->required();
+  add_config_options(*replay_cmd, replay.config_path, replay.sets);
+  replay_cmd->add_option("--state-out", replay.state_out, "write the state file at the end")->type_name("F.json");
+  replay_cmd->add_flag("--realtime", replay.realtime, "pace by the recorded times (default: as fast as possible)");
+  replay_cmd->add_flag("--window", replay.window, "show it in a window (paced in real time)");
+  replay_cmd->add_option("--tail", replay.tail_s, "run this long past the last packet, seconds")
+      ->type_name("S")->check(CLI::NonNegativeNumber);
+  double replay_stop_at = -1.0;
+  replay_cmd->add_option("--stop-at", replay_stop_at, "stop at exactly sim time S")
+      ->type_name("S")->check(CLI::NonNegativeNumber);
+  replay_cmd->add_option("--screenshot", replay.screenshot, "write the last frame as PNG")->type_name("F.png");
+
   app::BenchOptions bench;
   std::string grid = "256x256";
   CLI::App* bench_cmd = cli.add_subcommand("bench", "time full steps on the peers' schedule; prints curtain,W,H,K,N,ns_per_step,ns_per_link_iter");
@@ -99,6 +114,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (stop_at >= 0) run.stop_at_s = stop_at;
+  if (replay_stop_at >= 0) replay.stop_at_s = replay_stop_at;
 
   if (*bench_cmd) {
     if (!parse_grid(grid, bench.width, bench.height)) {
@@ -124,5 +140,6 @@ int main(int argc, char** argv) {
   // Before any thread exists, so every thread inherits the blocked SIGINT/SIGTERM; only
   // the long-running commands take them over (bench and the rest die on a signal).
   app::SignalWatch signals;
+  if (*replay_cmd) return app::run_replay(replay, log, &signals);
   return app::run_live(run, log, signals);
 }

@@ -30,13 +30,17 @@ bool Simulation::set_def(const SimDef& def) {
   def_ = def;
   constants_ = StepConstants::from(def_);
   pointers_.set_timing(def_.step.timestep_ns, def_.pointer.timeout_ns);
-  if (rebuild) cloth_ = Cloth(def_.cloth, def_.world, constants_.gravity_h2);
+  if (rebuild) {
+    cloth_ = Cloth(def_.cloth, def_.world, constants_.gravity_h2);
+    links_torn_ = 0;
+  }
   wake();
   return rebuild;
 }
 
 void Simulation::restart() {
   cloth_ = Cloth(def_.cloth, def_.world, constants_.gravity_h2);
+  links_torn_ = 0;
   ++counters_.restarts;
   wake();
 }
@@ -91,6 +95,7 @@ void Simulation::substep(Executor& executor) {
   } else {
     const StepOutput out = step(cloth_, StepContext{constants_, segments_, executor});
     counters_.tears_total += out.links_torn;
+    links_torn_ += out.links_torn;
     tears_.add(out);
     if (def_.step.sleep) {
       const bool quiet = segments_.empty() && out.links_torn == 0 && out.moving_particles == 0;

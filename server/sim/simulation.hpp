@@ -57,6 +57,8 @@ class Simulation {
   // Sim time of the next boundary, ns: the sum of the substeps run so far.
   std::int64_t time_ns() const { return time_ns_; }
   const Cloth& cloth() const { return cloth_; }
+  // Links of the current cloth torn so far (exact; reset by restart and rebuilds).
+  std::uint64_t links_torn() const { return links_torn_; }
   const PointerSet& pointers() const { return pointers_; }
   const SimCounters& counters() const { return counters_; }
   bool asleep() const { return asleep_; }
@@ -77,6 +79,7 @@ class Simulation {
   SimCounters counters_;
   TearTally tears_;
   std::int64_t time_ns_ = 0;
+  std::uint64_t links_torn_ = 0;
   std::int64_t quiet_ns_ = 0;  // how long the cloth has been still
   bool asleep_ = false;
 };

@@ -1,0 +1,69 @@
+#include "app/input_hub.hpp"
+
+namespace curtain::app {
+
+namespace {
+constexpr std::size_t kControlQueue = 1024;
+constexpr std::size_t kEventQueue = 4096;
+}  // namespace
+
+InputHub::InputHub(const input::InputDef& def, const input::TrackerContext& context)
+    : input_(def, context, *this, *this),
+      samples_(static_cast<std::size_t>(def.queue_capacity)),
+      controls_(kControlQueue),
+      events_(kEventQueue) {}
+
+input::DatagramOutcome InputHub::decode(const std::uint8_t* bytes, std::size_t size, const input::Sender& from,
+                                        std::int64_t arrival_ns) {
+  std::lock_guard lock(decode_mutex_);
+  return input_.decode(bytes, size, from, arrival_ns);
+}
+
+void InputHub::expire(std::int64_t now_ns) {
+  std::lock_guard lock(decode_mutex_);
+  input_.expire(now_ns);
+}
+
+void InputHub::configure(const input::InputDef& def, const input::TrackerContext& context) {
+  std::lock_guard lock(decode_mutex_);
+  input_.configure(def, context);
+}
+
+void InputHub::drain(std::vector<sim::PointerSample>& samples, std::vector<input::ControlRequest>& controls) {
+  samples_.drain(samples);
+  controls_.drain(controls);
+}
+
+void InputHub::drain_events(std::vector<input::SourceEvent>& events) { events_.drain(events); }
+
+void InputHub::source_event(const input::SourceEvent& e) {
+  if (!events_.push(e)) ++events_dropped_;
+}
+
+void InputHub::control(const input::ControlRequest& r) {
+  if (!controls_.push(r)) ++controls_dropped_;
+}
+
+input::OscCounters InputHub::counters() const {
+  std::lock_guard lock(decode_mutex_);
+  input::OscCounters c = input_.counters();
+  c.queue_dropped += controls_dropped_.load();
+  return c;
+}
+
+input::SourceCounters InputHub::source_counters() const {
+  std::lock_guard lock(decode_mutex_);
+  return input_.source_counters();
+}
+
+input::Dialect InputHub::dialect_of_slot(std::uint32_t slot) const {
+  std::lock_guard lock(decode_mutex_);
+  return input_.tracker().dialect_of_slot(slot);
+}
+
+std::vector<std::string> InputHub::synapse_joints_in_use() const {
+  std::lock_guard lock(decode_mutex_);
+  return input_.synapse_joints_in_use();
+}
+
+}  // namespace curtain::app

@@ -1,0 +1,53 @@
+// Where the network thread hands over to the sim thread: the decode entry behind a mutex,
+// and bounded queues of samples, control requests and source events. The live server
+// and the replayer both feed datagrams through decode() here.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <vector>
+
+#include "input/bounded_queue.hpp"
+#include "input/osc_input.hpp"
+
+namespace curtain::app {
+
+class InputHub final : public input::SourceSink, public input::ControlSink {
+ public:
+  InputHub(const input::InputDef& def, const input::TrackerContext& context);
+
+  // The one decode entry (any thread). `arrival_ns` is run time: ns since the run's origin.
+  input::DatagramOutcome decode(const std::uint8_t* bytes, std::size_t size, const input::Sender& from,
+                                std::int64_t arrival_ns);
+  void expire(std::int64_t now_ns);
+  void configure(const input::InputDef& def, const input::TrackerContext& context);
+
+  // Sim thread: everything queued so far (appended to the vectors).
+  void drain(std::vector<sim::PointerSample>& samples, std::vector<input::ControlRequest>& controls);
+  void drain_events(std::vector<input::SourceEvent>& events);
+  // The mouse is one more source, pushed by the window through the same queue.
+  bool push_mouse(const sim::PointerSample& s) { return samples_.push(s); }
+
+  input::OscCounters counters() const;
+  input::SourceCounters source_counters() const;
+  input::Dialect dialect_of_slot(std::uint32_t slot) const;
+  std::vector<std::string> synapse_joints_in_use() const;
+  std::uint64_t events_dropped() const { return events_dropped_.load(); }
+
+  // SourceSink / ControlSink: called by the decoder, under the decode lock.
+  bool sample(const sim::PointerSample& s) override { return samples_.push(s); }
+  void source_event(const input::SourceEvent& e) override;
+  void control(const input::ControlRequest& r) override;
+
+ private:
+  mutable std::mutex decode_mutex_;
+  input::OscInput input_;
+  input::BoundedQueue<sim::PointerSample> samples_;
+  input::BoundedQueue<input::ControlRequest> controls_;
+  input::BoundedQueue<input::SourceEvent> events_;
+  std::atomic<std::uint64_t> controls_dropped_{0};
+  std::atomic<std::uint64_t> events_dropped_{0};
+};
+
+}  // namespace curtain::app

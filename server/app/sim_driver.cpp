@@ -1,0 +1,121 @@
+#include "app/sim_driver.hpp"
+
+#include <cmath>
+
+#include "app/thread_pool.hpp"
+#include "config/load.hpp"
+#include "config/schema.hpp"
+
+namespace curtain::app {
+
+SimDriver::SimDriver(const config::Config& config, Logger& log, Hooks hooks)
+    : config_(config), log_(log), hooks_(std::move(hooks)),
+      sim_(config.sim, static_cast<std::size_t>(config.input.max_sources) + 1) {
+  rebuild_executor();
+}
+
+SimDriver::~SimDriver() = default;
+
+void SimDriver::rebuild_executor() {
+  if (config_.run.threads > 1) {
+    if (!executor_ || executor_->concurrency() != config_.run.threads) {
+      executor_ = std::make_unique<ThreadPool>(config_.run.threads);
+    }
+  } else if (!executor_ || executor_->concurrency() != 1) {
+    executor_ = std::make_unique<sim::InlineExecutor>();
+  }
+}
+
+void SimDriver::push_control(const input::ControlRequest& request) {
+  auto at = controls_.end();
+  while (at != controls_.begin() && std::prev(at)->time_ns > request.time_ns) --at;
+  controls_.insert(at, request);
+}
+
+void SimDriver::substep() {
+  while (!controls_.empty() && controls_.front().time_ns <= sim_.time_ns()) {
+    apply_control(controls_.front());
+    controls_.pop_front();
+  }
+  sim_.substep(*executor_);
+  check_auto_reset();
+}
+
+void SimDriver::apply_control(const input::ControlRequest& r) {
+  using Kind = input::ControlRequest::Kind;
+  switch (r.kind) {
+    case Kind::reset:
+      restart("/curtain/reset");
+      break;
+    case Kind::gravity:
+      set_gravity(r.value != 0);
+      break;
+    case Kind::status:
+      if (hooks_.status) hooks_.status(r);
+      break;
+    case Kind::set: {
+      const std::string error = apply_setting(r.key, r.text);
+      if (!error.empty()) log_.warn("/curtain/set rejected: " + error);
+      break;
+    }
+  }
+}
+
+void SimDriver::restart(const char* reason) {
+  sim_.restart();
+  ++counters_.resets;
+  idle_since_ns_ = sim_.time_ns();
+  log_.info(std::string("cloth restarted (") + reason + ")");
+  if (hooks_.restarted) hooks_.restarted(reason);
+}
+
+void SimDriver::set_gravity(bool on) {
+  config_.sim.step.gravity_enabled = on;
+  sim_.set_gravity_enabled(on);
+}
+
+std::string SimDriver::apply_setting(const std::string& key, const std::string& value) {
+  config::Config next = config_;
+  std::vector<config::Diagnostic> errors;
+  config::apply_assignment(key + "=" + value, next, errors);
+  if (errors.empty()) config::validate(next, errors);
+  if (!errors.empty()) {
+    ++counters_.settings_rejected;
+    return errors.front().str();
+  }
+  ++counters_.settings_applied;
+  apply_config(next, "setting");
+  return "";
+}
+
+void SimDriver::apply_config(const config::Config& config, const char* why) {
+  const bool capacity_changed = config.input.max_sources != config_.input.max_sources;
+  config_ = config;
+  if (capacity_changed) {
+    // The pointer table's size follows input.max_sources: start the sim afresh.
+    sim_ = sim::Simulation(config_.sim, static_cast<std::size_t>(config_.input.max_sources) + 1);
+    log_.info(std::string("cloth rebuilt (") + why + ": input.max_sources changed)");
+  } else if (sim_.set_def(config_.sim)) {
+    log_.info(std::string("cloth rebuilt (") + why + ": the grid changed)");
+  }
+  rebuild_executor();
+  if (hooks_.config_changed) hooks_.config_changed(config_);
+}
+
+void SimDriver::check_auto_reset() {
+  const sim::Cloth& cloth = sim_.cloth();
+  if (sim_.pointers().active_count() > 0) idle_since_ns_ = sim_.time_ns();
+  const double total = static_cast<double>(cloth.link_count());
+  const std::uint64_t torn = sim_.links_torn();
+  if (torn == 0) return;
+  const double fraction = static_cast<double>(torn) / total;
+  const bool too_torn = config_.reset.torn_fraction > 0 && fraction > config_.reset.torn_fraction;
+  const auto idle_ns = static_cast<std::int64_t>(std::llround(config_.reset.idle_s * 1e9));
+  const bool idle = config_.reset.idle_s > 0 && sim_.time_ns() - idle_since_ns_ >= idle_ns;
+  if (too_torn || idle) {
+    ++counters_.auto_resets;
+    restart(too_torn ? "reset.torn_fraction" : "reset.idle_s");
+  }
+}
+
+}  // namespace curtain::app

@@ -1,0 +1,76 @@
+// The sim plus everything that happens at substep boundaries, shared by the live server
+// and the replayer so both reach the same state from the same timeline: pointer samples,
+// control requests (/curtain/reset, gravity, set) and the auto-reset rules all take
+// effect at the first boundary at or after their stamp.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "app/logger.hpp"
+#include "config/config.hpp"
+#include "input/osc_input.hpp"
+#include "sim/executor.hpp"
+#include "sim/simulation.hpp"
+
+namespace curtain::app {
+
+struct DriverCounters {
+  std::int64_t resets = 0;           // restarts of every kind
+  std::int64_t auto_resets = 0;      // by reset.idle_s or reset.torn_fraction
+  std::int64_t settings_applied = 0;
+  std::int64_t settings_rejected = 0;
+};
+
+class SimDriver {
+ public:
+  struct Hooks {
+    // A control request asked for the status (live: reply to its sender).
+    std::function<void(const input::ControlRequest&)> status;
+    // The config changed (a /curtain/set, the panel, a reload): reconfigure the rest.
+    std::function<void(const config::Config&)> config_changed;
+    // The cloth was restarted (for the /curtain/reset event).
+    std::function<void(const char* reason)> restarted;
+  };
+
+  SimDriver(const config::Config& config, Logger& log, Hooks hooks);
+  ~SimDriver();
+
+  // Stamps are sim time (ns). Samples and requests may arrive in any order between
+  // boundaries; each takes effect at the first boundary at or after its stamp.
+  void push_sample(const sim::PointerSample& sample) { sim_.push(sample); }
+  void push_control(const input::ControlRequest& request);
+  // One substep: due controls, then the sim, then the auto-reset rules.
+  void substep();
+
+  // Validates one "key=value" like the file does and applies it. Returns "" or the error.
+  std::string apply_setting(const std::string& key, const std::string& value);
+  // Applies a whole new config (a reload). A changed grid rebuilds the cloth.
+  void apply_config(const config::Config& config, const char* why);
+  void restart(const char* reason);
+  void set_gravity(bool on);
+
+  const sim::Simulation& sim() const { return sim_; }
+  const config::Config& config() const { return config_; }
+  const DriverCounters& counters() const { return counters_; }
+  sim::TearTally take_tears() { return sim_.take_tears(); }
+
+ private:
+  void apply_control(const input::ControlRequest& request);
+  void check_auto_reset();
+  void rebuild_executor();
+
+  config::Config config_;
+  Logger& log_;
+  Hooks hooks_;
+  sim::Simulation sim_;
+  std::unique_ptr<sim::Executor> executor_;
+  std::deque<input::ControlRequest> controls_;  // sorted by time
+  DriverCounters counters_;
+  std::int64_t idle_since_ns_ = 0;  // sim time since which no pointer was active
+};
+
+}  // namespace curtain::app
