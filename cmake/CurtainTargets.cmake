@@ -18,3 +18,9 @@ function(curtain_sim_numerics target)
     target_compile_options(${target} PRIVATE -march=native)
   endif()
 endfunction()
+
+# Code that computes what reaches the sim (input mapping and filters) but is not
+# vectorised: only the no-contraction rule, so its floats match in every build type.
+function(curtain_exact_float target)
+  target_compile_options(${target} PRIVATE -ffp-contract=off)
+endfunction()

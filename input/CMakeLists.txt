@@ -24,6 +24,7 @@ add_library(curtain_input STATIC
 )
 target_link_libraries(curtain_input PUBLIC curtain_input_defs curtain_sim PRIVATE oscpack::oscpack)
 curtain_warnings(curtain_input)
+curtain_exact_float(curtain_input)
 
 # The live listener: Asio sockets on one network thread. Asio stays PRIVATE.
 add_library(curtain_input_net STATIC udp_listener.cpp)

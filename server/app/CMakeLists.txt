@@ -4,6 +4,7 @@ add_library(curtain_app STATIC
   input_hub.cpp
   logger.cpp
   replay_command.cpp
+  replay_session.cpp
   run_command.cpp
   signals.cpp
   sim_driver.cpp

@@ -11,8 +11,7 @@
 #include <cmath>
 #include <thread>
 
-#include "app/input_hub.hpp"
-#include "app/sim_driver.hpp"
+#include "app/replay_session.hpp"
 #include "app/state_file.hpp"
 #include "config/load.hpp"
 #include "input/pcap/pcap_file.hpp"
@@ -26,7 +25,6 @@ namespace curtain::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr std::int64_t kExpireEveryNs = 100'000'000;  // as often as the live tick
 constexpr double kProgressEveryS = 2.0;
 
 std::string fmt(const char* format, double a, double b = 0, double c = 0, double d = 0) {
@@ -46,88 +44,19 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
   const config::Config cfg = loaded.config;
   log.set_level(parse_log_level(cfg.log.level));
 
-  // Two passes over the file: the first finds the origin and the last packet's time (so
-  // a session of any length streams instead of sitting in memory), the second replays.
-  const auto& ports = cfg.input.osc.ports;
-  auto wanted = [&](const capture::UdpDatagram& d) {
-    return std::find(ports.begin(), ports.end(), static_cast<int>(d.dst_port)) != ports.end();
-  };
-  capture::PcapReader reader;
   std::string error;
-  if (!reader.open(o.capture_path, error)) {
+  std::unique_ptr<ReplaySession> session = ReplaySession::open(o.capture_path, cfg, log, error);
+  if (!session) {
     log.error(error);
     return 2;
   }
-  std::optional<std::int64_t> origin;
-  std::int64_t last_time = 0;
-  std::uint64_t replayable = 0, other_ports = 0;
-  bool has_marker = false;
-  {
-    capture::UdpDatagram d;
-    while (reader.next(d)) {
-      if (!origin) {
-        if (auto marker = capture::parse_origin_marker(d)) {
-          origin = *marker;
-          has_marker = true;
-          continue;
-        }
-        origin = d.time_ns;
-      }
-      if (!wanted(d)) {
-        ++other_ports;
-        continue;
-      }
-      ++replayable;
-      last_time = d.time_ns;
-    }
-  }
-  if (!reader.warning().empty()) log.warn(reader.warning() + "; replaying the valid prefix");
-  const capture::ReadStats stats = reader.stats();
-  if (stats.skipped_fragments + stats.skipped_ipv6 + stats.skipped_non_udp + stats.skipped_other + other_ports > 0) {
-    log.info("skipped " + std::to_string(stats.skipped_fragments) + " fragments, " + std::to_string(stats.skipped_ipv6) +
-             " IPv6, " + std::to_string(stats.skipped_non_udp) + " non-UDP, " + std::to_string(stats.skipped_other) +
-             " other packets, and " + std::to_string(other_ports) + " datagrams to ports not in osc.ports");
-  }
-  if (!origin) origin = 0;
-  if (!reader.open(o.capture_path, error)) {
-    log.error(error);
-    return 2;
-  }
-  capture::UdpDatagram pending;
-  bool have_pending = false;
-  bool marker_skipped = !has_marker;
-  // The next datagram to replay, in file order.
-  auto fetch = [&]() {
-    have_pending = false;
-    while (reader.next(pending)) {
-      if (!marker_skipped) {
-        marker_skipped = true;
-        continue;
-      }
-      if (!wanted(pending)) continue;
-      have_pending = true;
-      return;
-    }
-  };
-  fetch();
-
-  InputHub hub(cfg.input, input::TrackerContext{cfg.sim.world.width, cfg.sim.world.height,
-                                                cfg.sim.pointer.force_scale, cfg.sim.pointer.timeout_ns});
-  SimDriver driver(cfg, log, SimDriver::Hooks{
-                                 {},
-                                 [&hub](const config::Config& c) {
-                                   hub.configure(c.input, input::TrackerContext{c.sim.world.width, c.sim.world.height,
-                                                                                c.sim.pointer.force_scale,
-                                                                                c.sim.pointer.timeout_ns});
-                                 },
-                                 {}});
-
+  SimDriver& driver = session->driver();
+  InputHub& hub = session->hub();
   const std::int64_t h = cfg.sim.step.timestep_ns;
-  const std::int64_t last_ns = replayable == 0 ? 0 : last_time - *origin;
   const std::int64_t end_ns = o.stop_at_s ? static_cast<std::int64_t>(std::llround(*o.stop_at_s * 1e9))
-                                          : last_ns + static_cast<std::int64_t>(std::llround(o.tail_s * 1e9));
+                                          : session->last_packet_ns() + static_cast<std::int64_t>(std::llround(o.tail_s * 1e9));
   const std::int64_t target = std::max<std::int64_t>(0, (end_ns + h - 1) / h);
-  log.info("replaying " + o.capture_path + ": " + std::to_string(replayable) + " datagrams over " +
+  log.info("replaying " + o.capture_path + ": " + std::to_string(session->replayable()) + " datagrams over " +
            fmt("%.2f s of sim time", static_cast<double>(end_ns) * 1e-9));
 
 #ifdef CURTAIN_HAS_WINDOW
@@ -144,28 +73,9 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
 
   const auto wall_start = Clock::now();
   auto next_progress = wall_start + std::chrono::duration<double>(kProgressEveryS);
-  std::vector<sim::PointerSample> samples;
-  std::vector<input::ControlRequest> controls;
-  std::int64_t next_expire = 0;
   bool interrupted = false;
   while (driver.sim().counters().substeps < target) {
-    const std::int64_t boundary = driver.sim().time_ns();
-    // Everything stamped at or before this boundary is decoded before the substep.
-    while (have_pending && pending.time_ns - *origin <= boundary) {
-      const input::Sender from{pending.src_addr, pending.src_port, pending.dst_port};
-      hub.decode(pending.payload.data(), pending.payload.size(), from, pending.time_ns - *origin);
-      fetch();
-    }
-    if (boundary >= next_expire) {
-      hub.expire(boundary);
-      next_expire = boundary + kExpireEveryNs;
-    }
-    samples.clear();
-    controls.clear();
-    hub.drain(samples, controls);
-    for (const auto& s : samples) driver.push_sample(s);
-    for (const auto& c : controls) driver.push_control(c);
-    driver.substep();
+    session->substep();
     driver.take_tears();
 
     if (paced) {

@@ -72,6 +72,7 @@ std::string state_json(const RunState& s) {
   j.field("tears_total", sim.counters().tears_total);
   j.field("sleeping_substeps", sim.counters().sleeping_substeps);
   j.field("asleep", sim.asleep());
+  j.field("gravity_enabled", sim.def().step.gravity_enabled);
   j.field("samples_applied", sim.counters().samples_applied);
   j.field("samples_rejected", sim.counters().samples_rejected);
   j.field("wall_time_s", s.wall_time_s);

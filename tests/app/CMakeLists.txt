@@ -9,3 +9,16 @@ target_link_libraries(curtain_cli_tests PRIVATE curtain_test_support GTest::gtes
 add_dependencies(curtain_cli_tests curtain)
 curtain_warnings(curtain_cli_tests)
 gtest_discover_tests(curtain_cli_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
+
+# Recorded sessions, replayed in process through ReplaySession.
+add_executable(curtain_replay_tests replay_test.cpp)
+target_link_libraries(curtain_replay_tests PRIVATE curtain_app curtain_test_support GTest::gtest_main)
+curtain_warnings(curtain_replay_tests)
+gtest_discover_tests(curtain_replay_tests TEST_PREFIX "replay." DISCOVERY_TIMEOUT 60)
+
+# Live runs driven by outside clients (liblo, oscdump, tcpdump), and record/replay.
+add_executable(curtain_osc_e2e_tests osc_e2e_test.cpp)
+target_link_libraries(curtain_osc_e2e_tests PRIVATE curtain_test_support curtain_pcap GTest::gtest_main)
+add_dependencies(curtain_osc_e2e_tests curtain)
+curtain_warnings(curtain_osc_e2e_tests)
+gtest_discover_tests(curtain_osc_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)

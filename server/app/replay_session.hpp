@@ -1,0 +1,71 @@
+// A recorded session being replayed, one substep at a time, through the same decode entry
+// and the same boundaries as the live run. Used by `curtain replay`, `curtain sweep`
+// (a session as the input of every run) and the tests.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/input_hub.hpp"
+#include "app/logger.hpp"
+#include "app/sim_driver.hpp"
+#include "config/config.hpp"
+#include "input/pcap/pcap_file.hpp"
+
+namespace curtain::app {
+
+class ReplaySession {
+ public:
+  // Opens `path` (two passes: the first finds the origin and the end, so a session of
+  // any length streams). Returns nullptr with `error` set for an unreadable file.
+  static std::unique_ptr<ReplaySession> open(const std::string& path, const config::Config& config, Logger& log,
+                                             std::string& error);
+
+  // Sim time of the last replayable datagram (0 for an empty file).
+  std::int64_t last_packet_ns() const { return last_packet_ns_; }
+  // One substep: decodes every datagram stamped at or before the current boundary, hands
+  // samples and control requests to the driver, and steps.
+  void substep();
+  // Rewinds to the start of the file for another pass of the same session (a loop, as in
+  // the soak tests), shifting its stamps by `offset_ns`. The sim and the sources go on.
+  bool rewind(std::int64_t offset_ns, std::string& error);
+
+  SimDriver& driver() { return driver_; }
+  const SimDriver& driver() const { return driver_; }
+  InputHub& hub() { return hub_; }
+  const InputHub& hub() const { return hub_; }
+  const std::string& warning() const { return warning_; }
+  std::uint64_t replayable() const { return replayable_; }
+  std::uint64_t decoded() const { return decoded_; }
+  bool has_origin_marker() const { return has_marker_; }
+
+ private:
+  ReplaySession(const std::string& path, const config::Config& config, Logger& log);
+  bool wanted(const capture::UdpDatagram& d) const;
+  void fetch();
+
+  std::string path_;
+  Logger& log_;
+  InputHub hub_;
+  SimDriver driver_;
+  std::vector<int> ports_;
+  capture::PcapReader reader_;
+  capture::UdpDatagram pending_;
+  bool have_pending_ = false;
+  bool skip_marker_ = false;
+  bool has_marker_ = false;
+  std::int64_t origin_ns_ = 0;     // absolute time of sim time 0
+  std::int64_t offset_ns_ = 0;     // added to stamps on later passes
+  std::int64_t last_packet_ns_ = 0;
+  std::int64_t next_expire_ns_ = 0;
+  std::uint64_t replayable_ = 0;
+  std::uint64_t decoded_ = 0;
+  std::string warning_;
+  std::vector<sim::PointerSample> samples_;
+  std::vector<input::ControlRequest> controls_;
+};
+
+}  // namespace curtain::app

@@ -1,0 +1,336 @@
+// End to end with clients we did not write: curtain runs headless on free loopback ports;
+// liblo (python3-liblo through tools/synthetic_bridge.py, oscsend, oscdump) talks to it;
+// tcpdump captures it. Assertions come from the state file and the outside tools.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "input/pcap/pcap_file.hpp"
+#include "json.hpp"
+#include "process.hpp"
+
+namespace curtain::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+const std::string kPython = "/usr/bin/python3";  // python3-liblo is built for Debian's python
+
+std::string bridge() { return std::string(CURTAIN_SOURCE_DIR) + "/tools/synthetic_bridge.py"; }
+
+struct Ports {
+  int synapse = free_udp_port();
+  int osceleton = free_udp_port();
+  int tuio = free_udp_port();
+  std::string list() const {
+    return "osc.ports=[" + std::to_string(synapse) + "," + std::to_string(osceleton) + "," + std::to_string(tuio) + "]";
+  }
+  int for_dialect(const std::string& d) const { return d == "osceleton" ? osceleton : d == "tuio" ? tuio : synapse; }
+};
+
+std::string unique(const std::string& name) {
+  static int n = 0;
+  return temp_dir("e2e") + "/" + name + "-" + std::to_string(getpid()) + "-" + std::to_string(n++);
+}
+
+// Starts curtain headless until sim time `stop_at`, with extra --set values.
+std::unique_ptr<Background> start_curtain(const Ports& ports, double stop_at, const std::string& state,
+                                          std::vector<std::string> sets, const std::string& record = "") {
+  std::vector<std::string> argv = {curtain_bin(), "run", "--headless", "--stop-at", std::to_string(stop_at),
+                                   "--state-out", state, "--set", ports.list(), "--set", "log.status_s=0",
+                                   "--set", "osc.synapse_keepalive=\"\""};
+  for (const auto& s : sets) {
+    argv.push_back("--set");
+    argv.push_back(s);
+  }
+  if (!record.empty()) {
+    argv.push_back("--record");
+    argv.push_back(record);
+  }
+  auto p = std::make_unique<Background>(argv);
+  std::this_thread::sleep_for(400ms);  // the sockets are bound by then
+  return p;
+}
+
+Json finish(Background& curtain, const std::string& state) {
+  const ProcessResult r = curtain.wait(60s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return Json::parse(read_file(state));
+}
+
+ProcessResult run_bridge(const std::string& dialect, int port, std::vector<std::string> extra) {
+  std::vector<std::string> argv = {kPython, bridge(), "--dialect", dialect, "--port", std::to_string(port)};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return run_process(argv, 30s);
+}
+
+double baseline_displacement() {
+  static double value = -1.0;
+  if (value < 0) {
+    Ports ports;
+    const std::string state = unique("baseline.json");
+    auto c = start_curtain(ports, 3.0, state, {});
+    value = finish(*c, state)["mean_displacement"].number();
+  }
+  return value;
+}
+
+class Bridges : public ::testing::TestWithParam<std::string> {};
+
+// A fast hand sweep from each bridge moves and tears the curtain, and is counted as that
+// dialect's two hands.
+TEST_P(Bridges, HandSweepMovesAndTearsTheCurtain) {
+  const std::string dialect = GetParam();
+  Ports ports;
+  const std::string state = unique(dialect + ".json");
+  auto c = start_curtain(ports, 3.5, state, {});
+  const ProcessResult b = run_bridge(dialect, ports.for_dialect(dialect), {"--duration", "2.5", "--speed", "3"});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const Json s = finish(*c, state);
+  EXPECT_GT(s["mean_displacement"].number(), baseline_displacement() + 20.0);
+  EXPECT_GT(s["links_torn"].number(), 0) << "a fast sweep tears";
+  const std::string key = dialect == "kinectv2" ? "kinectv2" : dialect;
+  for (const char* d : {"synapse", "osceleton", "tuio", "kinectv2", "pointer", "mouse"}) {
+    EXPECT_EQ(s["sources.by_dialect"][d].number(), d == key ? 2 : 0) << d;
+  }
+  EXPECT_EQ(s["osc.malformed"].number(), 0);
+  EXPECT_EQ(s["osc.unknown"].number(), 0);
+  EXPECT_GT(s["osc.messages"].number(), 100);
+}
+
+INSTANTIATE_TEST_SUITE_P(Liblo, Bridges, ::testing::Values("synapse", "osceleton", "tuio", "kinectv2"));
+
+TEST(Keepalive, SynapseKeepalivesReachOscdump) {
+  const int dump_port = free_udp_port();
+  const std::string dump_out = unique("oscdump.txt");
+  Background dump({"sh", "-c", "exec oscdump -L " + std::to_string(dump_port) + " > " + dump_out});
+  std::this_thread::sleep_for(300ms);
+  Ports ports;
+  const std::string state = unique("keepalive.json");
+  Background c({curtain_bin(), "run", "--headless", "--stop-at", "2.6", "--state-out", state, "--set", ports.list(),
+                "--set", "osc.synapse_keepalive=\"127.0.0.1:" + std::to_string(dump_port) + "\""});
+  EXPECT_EQ(c.wait(30s).exit_code, 0);
+  std::this_thread::sleep_for(200ms);
+  dump.stop(SIGTERM);
+  const std::string text = read_file(dump_out);
+  // Sent at start and every 2 s: two rounds within 2.6 s, one message per joint.
+  auto count = [&](const std::string& needle) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("/righthand_trackjointpos i 3"), 2u) << text;
+  EXPECT_EQ(count("/lefthand_trackjointpos i 3"), 2u) << text;
+}
+
+TEST(Control, MessagesFromOutsideTheAllowListAreRejected) {
+  Ports ports;
+  const std::string state = unique("rejected.json");
+  auto c = start_curtain(ports, 1.5, state, {"control.allow=[\"10.1.2.3\"]"});
+  for (const char* path : {"/curtain/reset", "/curtain/status"}) {
+    EXPECT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), path}).exit_code, 0);
+  }
+  run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), "/curtain/gravity", "i", "0"});
+  const Json s = finish(*c, state);
+  EXPECT_EQ(s["osc.rejected"].number(), 3);
+  EXPECT_EQ(s["osc.control"].number(), 0);
+  EXPECT_EQ(s["resets"].number(), 0);
+  EXPECT_TRUE(s["gravity_enabled"].boolean());
+}
+
+TEST(Control, AllowedResetGravityAndStatusAreHonoured) {
+  Ports ports;
+  const std::string state = unique("control.json");
+  auto c = start_curtain(ports, 2.5, state, {});
+  EXPECT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(ports.osceleton), "/curtain/reset"}).exit_code, 0);
+  EXPECT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(ports.tuio), "/curtain/gravity", "i", "0"}).exit_code, 0);
+  const ProcessResult status =
+      run_process({kPython, bridge(), "--port", std::to_string(ports.synapse), "--control", "/curtain/status",
+                   "--wait-reply", "2"});
+  EXPECT_EQ(status.exit_code, 0) << status.err;
+  EXPECT_EQ(status.out.rfind("/curtain/status ", 0), 0u) << status.out;
+  EXPECT_NE(status.out.find("\"state_hash\""), std::string::npos) << "the reply carries the state summary";
+  const ProcessResult set = run_process({kPython, bridge(), "--port", std::to_string(ports.synapse), "--control",
+                                         "/curtain/set", "--args", "s:pointer.force_scale", "s:0.5"});
+  EXPECT_EQ(set.exit_code, 0);
+  const Json s = finish(*c, state);
+  EXPECT_EQ(s["osc.control"].number(), 4);
+  EXPECT_EQ(s["resets"].number(), 1);
+  EXPECT_FALSE(s["gravity_enabled"].boolean());
+}
+
+TEST(Listening, APortThatCannotBeBoundIsLoggedAndTheOthersWork) {
+  Ports ports;
+  // Hold the Synapse port with another socket first.
+  const std::string holder = unique("holder.py");
+  {
+    std::ofstream f(holder);
+    f << "import socket, time\ns = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)\n"
+      << "s.bind(('127.0.0.1', " << ports.synapse << "))\ntime.sleep(8)\n";
+  }
+  Background hold({kPython, holder});
+  std::this_thread::sleep_for(300ms);
+  const std::string state = unique("busy.json");
+  auto c = start_curtain(ports, 3.0, state, {});
+  run_bridge("osceleton", ports.osceleton, {"--duration", "1.5"});
+  const ProcessResult r = c->wait(30s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("cannot listen on 127.0.0.1:" + std::to_string(ports.synapse)), std::string::npos) << r.err;
+  EXPECT_EQ(Json::parse(read_file(state))["sources.by_dialect.osceleton"].number(), 2);
+}
+
+// --- recording and replay -------------------------------------------------------------
+
+TEST(Record, LiveRunFedByLibloReplaysToTheSameHash) {
+  Ports ports;
+  const std::string state = unique("live.json"), replayed = unique("replayed.json");
+  const std::string pcap = unique("live.pcap");
+  auto c = start_curtain(ports, 4.0, state, {}, pcap);
+  run_bridge("osceleton", ports.osceleton, {"--duration", "1.5", "--speed", "2"});
+  run_bridge("tuio", ports.tuio, {"--duration", "1.0", "--speed", "3"});
+  run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), "/curtain/gravity", "i", "0"});
+  const Json live = finish(*c, state);
+  ASSERT_EQ(live["dropped_time_s"].number(), 0.0) << "the guarantee holds only when no time was dropped";
+  ProcessResult r = run_process({curtain_bin(), "replay", pcap, "--stop-at", "4", "--state-out", replayed, "--set", ports.list()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json rep = Json::parse(read_file(replayed));
+  EXPECT_EQ(live["state_hash"].string(), rep["state_hash"].string());
+  EXPECT_EQ(live["substeps"].number(), rep["substeps"].number());
+  EXPECT_EQ(live["osc.datagrams"].number(), rep["osc.datagrams"].number());
+  EXPECT_EQ(live["sources.seen"].number(), rep["sources.seen"].number());
+  EXPECT_FALSE(rep["gravity_enabled"].boolean()) << "the recorded control message replays too";
+  // tcpdump and tshark read the file as it is.
+  r = run_process({"tcpdump", "-nn", "-r", pcap});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("> 127.0.0.1." + std::to_string(ports.osceleton) + ": UDP"), std::string::npos);
+  r = run_process({"tshark", "-r", pcap, "--enable-heuristic", "osc_udp", "-T", "fields", "-e", "osc.message.header.path"});
+  EXPECT_NE(r.out.find("/joint"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("/tuio/2Dcur"), std::string::npos);
+}
+
+TEST(Record, KilledRecorderLeavesAPrefixThatReplays) {
+  Ports ports;
+  const std::string pcap = unique("killed.pcap"), state = unique("unused.json");
+  Background c({curtain_bin(), "run", "--headless", "--record", pcap, "--set", ports.list(), "--state-out", state});
+  std::this_thread::sleep_for(400ms);
+  run_bridge("synapse", ports.synapse, {"--duration", "1.5"});
+  std::this_thread::sleep_for(1200ms);  // past a flush
+  c.stop(SIGKILL);
+  const std::string replayed = unique("killed-replay.json");
+  const ProcessResult r = run_process({curtain_bin(), "replay", pcap, "--state-out", replayed, "--set", ports.list()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json s = Json::parse(read_file(replayed));
+  EXPECT_GT(s["osc.datagrams"].number(), 30) << "most of the 1.5 s at 30 Hz survived the kill";
+  EXPECT_EQ(s["sources.by_dialect.synapse"].number(), 2);
+}
+
+TEST(Record, SigtermFlushesEverything) {
+  Ports ports;
+  const std::string pcap = unique("term.pcap"), state = unique("term.json");
+  Background c({curtain_bin(), "run", "--headless", "--record", pcap, "--set", ports.list(), "--state-out", state});
+  std::this_thread::sleep_for(400ms);
+  run_bridge("tuio", ports.tuio, {"--duration", "0.6"});
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(c.stop(SIGTERM).exit_code, 0);
+  const Json live = Json::parse(read_file(state));
+  capture::PcapReader reader;
+  std::string error;
+  ASSERT_TRUE(reader.open(pcap, error)) << error;
+  capture::UdpDatagram d;
+  std::uint64_t records = 0;
+  while (reader.next(d)) ++records;
+  EXPECT_FALSE(reader.stats().truncated);
+  EXPECT_EQ(static_cast<double>(records), live["osc.datagrams"].number() + 1) << "every datagram and the origin marker";
+}
+
+TEST(Replay, TruncatedFileReplaysItsPrefixAndWarnsOnce) {
+  const std::string full = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.osceleton.pcap";
+  const std::string cut = unique("cut.pcap");
+  const std::string bytes = read_file(full);
+  {
+    std::ofstream f(cut, std::ios::binary);
+    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2 + 7));  // mid-record
+  }
+  const std::string state = unique("cut.json");
+  const ProcessResult r = run_process({curtain_bin(), "replay", cut, "--state-out", state});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::size_t warnings = 0;  // log lines that mention it
+  std::istringstream lines(r.err);
+  for (std::string line; std::getline(lines, line);) warnings += line.find("truncated") != std::string::npos;
+  EXPECT_EQ(warnings, 1u) << r.err;
+  const Json s = Json::parse(read_file(state));
+  EXPECT_GT(s["osc.datagrams"].number(), 100);
+  EXPECT_LT(s["osc.datagrams"].number(), 289);
+  EXPECT_TRUE(s["finite"].boolean());
+}
+
+TEST(Replay, AFileThatIsNotACaptureExits2) {
+  const std::string text = unique("not-a-capture.pcap");
+  std::ofstream(text) << "this is not a capture\n";
+  ProcessResult r = run_process({curtain_bin(), "replay", text});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(text), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "replay", "/nonexistent.pcap"});
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(Replay, TailAndStopAtSetTheEnd) {
+  const std::string file = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.osceleton.pcap";
+  const std::string a = unique("tail.json"), b = unique("stop.json");
+  ASSERT_EQ(run_process({curtain_bin(), "replay", file, "--tail", "2", "--state-out", a}).exit_code, 0);
+  ASSERT_EQ(run_process({curtain_bin(), "replay", file, "--stop-at", "3.3", "--state-out", b}).exit_code, 0);
+  // No origin marker: sim time 0 is the first packet, at 0.5 s session time; the last is at 10.133 s.
+  EXPECT_NEAR(Json::parse(read_file(a))["sim_time_s"].number(), 10.133 - 0.5 + 2.0, 0.016);
+  EXPECT_DOUBLE_EQ(Json::parse(read_file(b))["sim_time_s"].number(), 3.3);
+}
+
+// A capture of a live run taken by tcpdump on lo holds the same datagrams as curtain's own
+// recording of it, and replays the same way.
+TEST(Capture, TcpdumpCaptureMatchesTheCurtainRecording) {
+  Ports ports;
+  const std::string ours = unique("ours.pcap"), theirs = unique("tcpdump.pcap");
+  const std::string filter = "udp and (dst port " + std::to_string(ports.synapse) + " or dst port " +
+                             std::to_string(ports.osceleton) + " or dst port " + std::to_string(ports.tuio) + ")";
+  Background dump({"tcpdump", "-i", "lo", "-U", "-Z", "root", "--time-stamp-precision=nano", "-w", theirs, filter});
+  std::this_thread::sleep_for(1000ms);
+  if (read_file(theirs).empty()) {
+    const ProcessResult r = dump.stop(SIGTERM);
+    GTEST_SKIP() << "packet capture is not permitted here: " << r.err;
+  }
+  const std::string state = unique("captured.json");
+  auto c = start_curtain(ports, 3.0, state, {}, ours);
+  run_bridge("osceleton", ports.osceleton, {"--duration", "1.5", "--speed", "2"});
+  run_bridge("kinectv2", ports.synapse, {"--duration", "0.5"});
+  finish(*c, state);
+  std::this_thread::sleep_for(500ms);
+  dump.stop(SIGTERM);
+
+  auto payloads = [](const std::string& path) {
+    std::vector<std::pair<std::uint16_t, std::vector<std::uint8_t>>> out;
+    capture::PcapReader reader;
+    std::string error;
+    EXPECT_TRUE(reader.open(path, error)) << error;
+    capture::UdpDatagram d;
+    while (reader.next(d)) {
+      if (capture::parse_origin_marker(d)) continue;
+      out.emplace_back(d.dst_port, d.payload);
+    }
+    return out;
+  };
+  const auto a = payloads(ours), b = payloads(theirs);
+  ASSERT_GT(a.size(), 50u);
+  EXPECT_EQ(a, b) << "same datagrams, same order";
+  const std::string ra = unique("ra.json"), rb = unique("rb.json");
+  ASSERT_EQ(run_process({curtain_bin(), "replay", ours, "--state-out", ra, "--set", ports.list()}).exit_code, 0);
+  ASSERT_EQ(run_process({curtain_bin(), "replay", theirs, "--state-out", rb, "--set", ports.list()}).exit_code, 0);
+  const Json ja = Json::parse(read_file(ra)), jb = Json::parse(read_file(rb));
+  for (const char* k : {"osc.datagrams", "osc.messages", "sources.seen", "sources.appearances"}) {
+    EXPECT_EQ(ja[k].number(), jb[k].number()) << k;
+  }
+}
+
+}  // namespace
+}  // namespace curtain::testing
