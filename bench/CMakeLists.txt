@@ -1,0 +1,6 @@
+# Google Benchmark microbenchmarks: speed is measured here (and by `curtain bench` and
+# `curtain sweep`), never asserted in ctest.
+add_executable(curtain_bench sim_stages_bench.cpp decode_bench.cpp)
+target_link_libraries(curtain_bench PRIVATE curtain_sim curtain_input oscpack::oscpack benchmark::benchmark_main)
+curtain_warnings(curtain_bench)
+curtain_sim_numerics(curtain_bench)

@@ -465,25 +465,36 @@ CURTAIN_KERNEL void bounds_range(Cloth& cloth, const StepConstants& k, Range ran
 
 }  // namespace
 
+namespace stages {
+
+void pointers(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
+  if (!ctx.pointers.empty()) stage_pointers(cloth, ctx, out);
+}
+
+void integrate(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
+  std::array<std::uint32_t, kMaxTasks> moving{};
+  for_ranges(ctx.executor, static_cast<int>(cloth.particle_count()), [&](int t, Range r) {
+    moving[static_cast<std::size_t>(t)] = integrate_range(cloth, ctx.constants, r);
+  });
+  for (std::uint32_t m : moving) out.moving_particles += m;
+}
+
+void relax(Cloth& cloth, const StepContext& ctx, StepOutput& out) { stage_relax(cloth, ctx, out); }
+
+void bounds(Cloth& cloth, const StepContext& ctx) {
+  if (!ctx.constants.bounds) return;
+  for_ranges(ctx.executor, static_cast<int>(cloth.particle_count()),
+             [&](int, Range r) { bounds_range(cloth, ctx.constants, r); });
+}
+
+}  // namespace stages
+
 StepOutput step(Cloth& cloth, const StepContext& ctx) {
   StepOutput out;
-  const int n = static_cast<int>(cloth.particle_count());
-
-  if (!ctx.pointers.empty()) stage_pointers(cloth, ctx, out);
-
-  {
-    std::array<std::uint32_t, kMaxTasks> moving{};
-    for_ranges(ctx.executor, n, [&](int t, Range r) {
-      moving[static_cast<std::size_t>(t)] = integrate_range(cloth, ctx.constants, r);
-    });
-    for (std::uint32_t m : moving) out.moving_particles += m;
-  }
-
-  stage_relax(cloth, ctx, out);
-
-  if (ctx.constants.bounds) {
-    for_ranges(ctx.executor, n, [&](int, Range r) { bounds_range(cloth, ctx.constants, r); });
-  }
+  stages::pointers(cloth, ctx, out);
+  stages::integrate(cloth, ctx, out);
+  stages::relax(cloth, ctx, out);
+  stages::bounds(cloth, ctx);
   return out;
 }
 

@@ -46,7 +46,15 @@ struct StepContext {
   Executor& executor;
 };
 
-// Runs every stage of one substep on `cloth`.
+// Runs every stage of one substep on `cloth`, in order (see step.cpp).
 StepOutput step(Cloth& cloth, const StepContext& context);
+
+// The stages one by one, for benchmarks and tests; step() is exactly these in order.
+namespace stages {
+void pointers(Cloth& cloth, const StepContext& context, StepOutput& out);
+void integrate(Cloth& cloth, const StepContext& context, StepOutput& out);
+void relax(Cloth& cloth, const StepContext& context, StepOutput& out);
+void bounds(Cloth& cloth, const StepContext& context);
+}  // namespace stages
 
 }  // namespace curtain::sim

@@ -1,0 +1,108 @@
+// Google Benchmark microbenchmarks of each sim stage, on the bench scene (a flat cloth,
+// top row pinned, h = 16 ms) after 10 warm-up steps. Counters report ns per particle or
+// per link so grids compare. Run: build/bin/curtain_bench --benchmark_filter=Stage
+#include <benchmark/benchmark.h>
+
+#include "sim/simulation.hpp"
+#include "sim/step.hpp"
+
+namespace {
+
+using namespace curtain::sim;
+
+SimDef scene(int w, int h, int k) {
+  SimDef d;
+  d.cloth.columns = w;
+  d.cloth.rows = h;
+  d.world.width = 1.6f * static_cast<float>(w - 1) * 5.0f + 2.0f;
+  d.world.height = (480.0f / 280.0f) * static_cast<float>(h - 1) * 5.0f + 25.0f;
+  d.step.timestep_ns = 16'000'000;
+  d.step.iterations = k;
+  d.step.gravity = 490.0f;
+  d.step.sleep = false;
+  return d;
+}
+
+struct Fixture {
+  explicit Fixture(int w, int h, int k) : def(scene(w, h, k)), sim(def, 2), constants(StepConstants::from(def)) {
+    for (int i = 0; i < 10; ++i) sim.substep(exec);
+    cloth = sim.cloth();
+  }
+  SimDef def;
+  InlineExecutor exec;
+  Simulation sim;
+  Cloth cloth = Cloth(ClothDef{}, WorldDef{}, 0.0f);
+  StepConstants constants;
+};
+
+void args(benchmark::internal::Benchmark* b) {
+  b->Args({81, 57})->Args({256, 256})->Args({512, 512})->Unit(benchmark::kMicrosecond);
+}
+
+void BM_StageIntegrate(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 3);
+  StepContext ctx{f.constants, {}, f.exec};
+  for (auto _ : state) {
+    StepOutput out;
+    stages::integrate(f.cloth, ctx, out);
+    benchmark::DoNotOptimize(out);
+  }
+  state.counters["ns_per_particle"] = benchmark::Counter(static_cast<double>(f.cloth.particle_count()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_StageIntegrate)->Apply(args);
+
+// One relaxation pass (K = 1), with the tear test (the first pass of a substep) or without.
+void relax_pass(benchmark::State& state, bool tear) {
+  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 1);
+  f.constants.tear = tear;
+  StepContext ctx{f.constants, {}, f.exec};
+  for (auto _ : state) {
+    StepOutput out;
+    stages::relax(f.cloth, ctx, out);
+    benchmark::DoNotOptimize(out);
+  }
+  state.counters["ns_per_link"] = benchmark::Counter(static_cast<double>(f.cloth.link_count()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+void BM_StageRelaxPass(benchmark::State& state) { relax_pass(state, false); }
+void BM_StageRelaxPassWithTearTest(benchmark::State& state) { relax_pass(state, true); }
+BENCHMARK(BM_StageRelaxPass)->Apply(args);
+BENCHMARK(BM_StageRelaxPassWithTearTest)->Apply(args);
+
+void BM_StageBounds(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 3);
+  StepContext ctx{f.constants, {}, f.exec};
+  for (auto _ : state) stages::bounds(f.cloth, ctx);
+  state.counters["ns_per_particle"] = benchmark::Counter(static_cast<double>(f.cloth.particle_count()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_StageBounds)->Apply(args);
+
+// One influencing pointer: the pass over the particles that the pointer stage costs.
+void BM_StagePointerInfluence(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 3);
+  const PointerSegment seg{300.0f, 100.0f, 320.0f, 110.0f, 20.0f, 10.0f, PointerAction::influence, 0};
+  StepContext ctx{f.constants, std::span<const PointerSegment>(&seg, 1), f.exec};
+  for (auto _ : state) {
+    StepOutput out;
+    stages::pointers(f.cloth, ctx, out);
+    benchmark::DoNotOptimize(out);
+  }
+  state.counters["ns_per_particle"] = benchmark::Counter(static_cast<double>(f.cloth.particle_count()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_StagePointerInfluence)->Apply(args);
+
+// A whole substep, as `curtain bench` times it, K = 3 and 10.
+void BM_FullStep(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(2));
+  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), k);
+  for (auto _ : state) f.sim.substep(f.exec);
+  state.counters["ns_per_link_iter"] = benchmark::Counter(static_cast<double>(f.sim.cloth().link_count()) * k,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FullStep)->Args({80, 56, 3})->Args({256, 256, 3})->Args({256, 256, 10})->Args({512, 512, 3})
+    ->Args({512, 512, 10})->Unit(benchmark::kMicrosecond);
+
+}  // namespace
