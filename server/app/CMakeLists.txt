@@ -9,6 +9,7 @@ add_library(curtain_app STATIC
   signals.cpp
   sim_driver.cpp
   state_file.cpp
+  sweep_command.cpp
   thread_pool.cpp
 )
 target_include_directories(curtain_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

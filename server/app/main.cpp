@@ -14,6 +14,7 @@
 #include "app/replay_command.hpp"
 #include "app/run_command.hpp"
 #include "app/signals.hpp"
+#include "app/sweep_command.hpp"
 #include "config/load.hpp"
 
 namespace {
@@ -78,6 +79,19 @@ int main(int argc, char** argv) {
       ->type_name("S")->check(CLI::NonNegativeNumber);
   replay_cmd->add_option("--screenshot", replay.screenshot, "write the last frame as PNG")->type_name("F.png");
 
+  app::SweepOptions sweep;
+  CLI::App* sweep_cmd = cli.add_subcommand("sweep", "measure the speed/accuracy trade over timesteps and iterations");
+  add_config_options(*sweep_cmd, sweep.config_path, sweep.sets);
+  sweep_cmd->add_option("--session", sweep.session, "replay this recording as the input of every run")->type_name("F.pcap");
+  sweep_cmd->add_option("--timesteps-ms", sweep.timesteps_ms, "timesteps h to try, ms")->delimiter(',')->type_name("LIST");
+  sweep_cmd->add_option("--iterations", sweep.iterations, "iteration counts K to try")->delimiter(',')->type_name("LIST");
+  sweep_cmd->add_option("--seconds", sweep.seconds, "sim time of every run")->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("--csv", sweep.csv_path, "CSV output, one row per run")->required()->type_name("F");
+  sweep_cmd->add_option("--plot", sweep.plot_path, "error against cost, as PNG (gnuplot)")->type_name("F.png");
+  sweep_cmd->add_option("--budget-ms", sweep.budget_ms, "cost budget per frame at 60 fps, ms")->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("--error-budget", sweep.error_budget_px, "RMS error budget, px")->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("--repeats", sweep.repeats, "timing repeats per run")->check(CLI::Range(1, 100));
+
   app::BenchOptions bench;
   std::string grid = "256x256";
   CLI::App* bench_cmd = cli.add_subcommand("bench", "time full steps on the peers' schedule; prints curtain,W,H,K,N,ns_per_step,ns_per_link_iter");
@@ -123,6 +137,7 @@ int main(int argc, char** argv) {
     }
     return app::run_bench(bench);
   }
+  if (*sweep_cmd) return app::run_sweep(sweep, log);
   if (*check_cmd) {
     const config::LoadResult r = config::load(check_path, check_sets);
     for (const auto& e : r.errors) std::fprintf(stderr, "%s\n", e.str().c_str());

@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/logger.hpp"
+
+namespace curtain::app {
+
+struct SweepOptions {
+  std::string config_path;
+  std::vector<std::string> sets;
+  std::string session;                      // optional pcap replayed as the input of every run
+  std::vector<double> timesteps_ms = {2.5, 5, 10, 15, 20, 30};
+  std::vector<int> iterations = {1, 2, 3, 5, 10, 20};
+  double seconds = 5.0;                     // sim time of every run
+  std::string csv_path;                     // required
+  std::string plot_path;                    // optional PNG (gnuplot)
+  double budget_ms = 2.0;                   // cost budget per frame at 60 fps, for the recommendation
+  double error_budget_px = 1.0;             // error budget (RMS px), for the recommendation
+  int repeats = 3;                          // timing repeats per run (the median is reported)
+};
+
+// `curtain sweep`: measures the speed/accuracy trade over (timestep, iterations).
+int run_sweep(const SweepOptions& options, Logger& log);
+
+}  // namespace curtain::app
