@@ -1,5 +1,6 @@
 #include "config/load.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -241,8 +242,11 @@ std::string print_defaults() {
       section = s;
       out << "\n[" << section << "]\n";
     }
-    out << "# " << key.help << ". " << describe(key);
-    if (key.rebuilds_cloth) out << "; changing it rebuilds the cloth";
+    std::string help = key.help, kind = describe(key);
+    help[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(help[0])));
+    kind[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(kind[0])));
+    out << "# " << help << ". " << kind;
+    if (key.rebuilds_cloth) out << ". Changing it rebuilds the cloth";
     out << ".\n" << leaf_of(key.name) << " = " << format_value(key.get(defaults)) << "\n";
   }
   return out.str();

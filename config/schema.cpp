@@ -282,7 +282,7 @@ std::vector<Key> build_schema() {
                          [](Config& c) -> float& { return c.sim.cloth.stiffness; }, true));
   k.push_back(number_key("cloth.top", "px", "top edge of the cloth at rest, from the top of the world box", 0, 1e6,
                          [](Config& c) -> float& { return c.sim.cloth.top; }));
-  for (auto& key : k) key.rebuilds_cloth = true;
+  for (auto& key : k) key.rebuilds_cloth = key.name != "cloth.stiffness";
   // [world]
   k.push_back(number_key("world.width", "px", "width of the world box", 1, 1e6,
                          [](Config& c) -> float& { return c.sim.world.width; }));

@@ -1,0 +1,96 @@
+// Running an installation: hot reload of the config file, events out to a sound patch
+// (liblo's oscdump as the receiver), periodic status lines.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <fstream>
+#include <thread>
+
+#include "json.hpp"
+#include "process.hpp"
+
+namespace curtain::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string unique(const std::string& name) {
+  static int n = 0;
+  return temp_dir("gallery") + "/" + name + "-" + std::to_string(getpid()) + "-" + std::to_string(n++);
+}
+
+void write(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".new";
+  std::ofstream(tmp) << text;
+  std::rename(tmp.c_str(), path.c_str());  // as an editor saves: the file is replaced whole
+}
+
+std::size_t count(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
+TEST(HotReload, AValidChangeAppliesAndAnInvalidOneIsRejected) {
+  const std::string cfg = unique("reload.toml"), state = unique("reload.json");
+  const int port = free_udp_port();
+  write(cfg, "[cloth]\ncolumns = 30\n[osc]\nports = [" + std::to_string(port) + "]\nsynapse_keepalive = \"\"\n");
+  Background c({curtain_bin(), "run", "--headless", "--config", cfg, "--duration", "5", "--state-out", state});
+  std::this_thread::sleep_for(1500ms);
+  write(cfg, "[cloth]\ncolumns = 40  # a wider curtain\n[osc]\nports = [" + std::to_string(port) +
+                 "]\nsynapse_keepalive = \"\"\n[pointer]\nforce_scale = 0.5\n");
+  std::this_thread::sleep_for(1600ms);
+  write(cfg, "[cloth]\ncolumns = 1\n");  // out of range
+  const ProcessResult r = c.wait(30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("reloaded"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cloth rebuilt (reload: the grid changed)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is invalid; keeping the running config"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cloth.columns: 1 is out of range"), std::string::npos) << r.err;
+  EXPECT_EQ(Json::parse(read_file(state))["particles"].number(), 40 * 57);
+}
+
+TEST(Events, TearsPointersAndResetsReachOscdump) {
+  const int dump_port = free_udp_port(), port = free_udp_port();
+  const std::string dump_out = unique("events.txt"), state = unique("events.json");
+  Background dump({"sh", "-c", "exec oscdump -L " + std::to_string(dump_port) + " > " + dump_out});
+  std::this_thread::sleep_for(300ms);
+  Background c({curtain_bin(), "run", "--headless", "--stop-at", "4", "--state-out", state, "--set",
+                "osc.ports=[" + std::to_string(port) + "]", "--set", "osc.synapse_keepalive=\"\"", "--set",
+                "events.targets=[\"127.0.0.1:" + std::to_string(dump_port) + "\"]", "--set", "pointer.timeout_ms=300"});
+  std::this_thread::sleep_for(400ms);
+  const ProcessResult b = run_process({"/usr/bin/python3", std::string(CURTAIN_SOURCE_DIR) + "/tools/synthetic_bridge.py",
+                                       "--dialect", "osceleton", "--port", std::to_string(port), "--duration", "1.5",
+                                       "--speed", "3"});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  std::this_thread::sleep_for(600ms);  // the hands time out: leave events
+  EXPECT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(port), "/curtain/reset"}).exit_code, 0);
+  const ProcessResult r = c.wait(30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::this_thread::sleep_for(200ms);
+  dump.stop(SIGTERM);
+  const std::string text = read_file(dump_out);
+  EXPECT_EQ(count(text, "/curtain/pointer/enter ss"), 2u) << text;
+  EXPECT_EQ(count(text, "/curtain/pointer/leave ss"), 2u) << text;
+  EXPECT_NE(text.find("\"osceleton\""), std::string::npos);
+  EXPECT_GE(count(text, "/curtain/tear iff"), 1u);
+  EXPECT_EQ(count(text, "/curtain/reset"), 1u);
+  // The tear events add up to the tears.
+  const Json s = Json::parse(read_file(state));
+  std::size_t torn = 0;
+  for (std::size_t at = text.find("/curtain/tear iff "); at != std::string::npos; at = text.find("/curtain/tear iff ", at + 1)) {
+    torn += std::stoul(text.substr(at + 18));
+  }
+  EXPECT_EQ(static_cast<double>(torn), s["tears_total"].number());
+}
+
+TEST(StatusLog, OneLineEveryStatusInterval) {
+  const ProcessResult r = run_process({curtain_bin(), "run", "--headless", "--duration", "2.2", "--set", "osc.ports=[]",
+                                       "--set", "log.status_s=0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GE(count(r.err, " status: sim "), 4u) << r.err;
+  EXPECT_LE(count(r.err, " status: sim "), 5u) << r.err;
+}
+
+}  // namespace
+}  // namespace curtain::testing
