@@ -4,3 +4,8 @@ add_executable(curtain_bench sim_stages_bench.cpp decode_bench.cpp)
 target_link_libraries(curtain_bench PRIVATE curtain_sim curtain_input oscpack::oscpack benchmark::benchmark_main)
 curtain_warnings(curtain_bench)
 curtain_sim_numerics(curtain_bench)
+
+# A second process that floods a port (for the loss measurement, tools/flood_loss.sh).
+add_executable(curtain_udp_flood udp_flood.cpp)
+target_link_libraries(curtain_udp_flood PRIVATE oscpack::oscpack)
+curtain_warnings(curtain_udp_flood)

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include <asio.hpp>
+#include <netinet/in.h>
 #include <sys/socket.h>
 
 namespace curtain::input {
@@ -18,6 +19,7 @@ std::int64_t steady_now_ns() {
 }
 
 constexpr std::size_t kReceiveBufferBytes = 65536;  // the largest UDP payload fits
+constexpr std::size_t kBatch = 32;                  // datagrams per recvmmsg
 constexpr auto kTick = std::chrono::milliseconds(100);
 
 }  // namespace
@@ -26,9 +28,14 @@ struct UdpListener::Impl {
   struct Port {
     std::uint16_t number;
     asio::ip::udp::socket socket;
-    asio::ip::udp::endpoint from;
-    std::array<std::uint8_t, kReceiveBufferBytes> buffer;
     explicit Port(asio::io_context& io, std::uint16_t n) : number(n), socket(io) {}
+  };
+  // One batch of receive buffers, shared by every port (one network thread reads them).
+  struct Batch {
+    std::array<std::array<std::uint8_t, kReceiveBufferBytes>, kBatch> data;
+    std::array<iovec, kBatch> iov;
+    std::array<mmsghdr, kBatch> headers;
+    std::array<sockaddr_in, kBatch> from;
   };
 
   Impl(const OscDef& d, Callbacks c, std::atomic<bool>& b, std::atomic<std::uint64_t>& f)
@@ -77,26 +84,48 @@ struct UdpListener::Impl {
                std::to_string(got / 1024) + " KiB)");
   }
 
+  // Waits until the socket is readable, then drains it with recvmmsg: one system call
+  // per batch instead of one per datagram, which is what keeps up with a flood.
   void receive(Port& port) {
-    port.socket.async_receive_from(asio::buffer(port.buffer), port.from,
-                                   [this, &port](const asio::error_code& ec, std::size_t n) {
-                                     if (ec == asio::error::operation_aborted) return;
-                                     if (!ec) deliver(port, n);
-                                     receive(port);
-                                   });
+    port.socket.async_wait(asio::socket_base::wait_read, [this, &port](const asio::error_code& ec) {
+      if (ec == asio::error::operation_aborted) return;
+      if (!ec) drain(port);
+      receive(port);
+    });
   }
 
-  void deliver(Port& port, std::size_t n) {
-    // Raised before the stamp is taken, lowered once the samples are queued: while it is
-    // up, the sim waits, so a datagram stamped before a boundary never misses it.
-    busy.store(true, std::memory_order_seq_cst);
-    const std::int64_t stamp = steady_now_ns();
-    Sender from;
-    from.address = port.from.address().to_v4().to_uint();
-    from.port = port.from.port();
-    from.local_port = port.number;
-    if (callbacks.datagram) callbacks.datagram(port.buffer.data(), n, from, stamp);
-    busy.store(false, std::memory_order_seq_cst);
+  void drain(Port& port) {
+    const int fd = port.socket.native_handle();
+    for (;;) {
+      // Raised before the stamp is taken, lowered once the samples are queued: while it
+      // is up, the sim waits, so a datagram stamped before a boundary never misses it.
+      busy.store(true, std::memory_order_seq_cst);
+      for (std::size_t i = 0; i < kBatch; ++i) {
+        batch.iov[i] = iovec{batch.data[i].data(), batch.data[i].size()};
+        batch.headers[i] = mmsghdr{};
+        batch.headers[i].msg_hdr.msg_name = &batch.from[i];
+        batch.headers[i].msg_hdr.msg_namelen = sizeof(sockaddr_in);
+        batch.headers[i].msg_hdr.msg_iov = &batch.iov[i];
+        batch.headers[i].msg_hdr.msg_iovlen = 1;
+      }
+      const int n = recvmmsg(fd, batch.headers.data(), kBatch, MSG_DONTWAIT, nullptr);
+      if (n <= 0) {
+        busy.store(false, std::memory_order_seq_cst);
+        return;
+      }
+      const std::int64_t stamp = steady_now_ns();  // every datagram of the batch has arrived by now
+      for (int i = 0; i < n; ++i) {
+        const sockaddr_in& from_addr = batch.from[static_cast<std::size_t>(i)];
+        Sender from;
+        from.address = ntohl(from_addr.sin_addr.s_addr);
+        from.port = ntohs(from_addr.sin_port);
+        from.local_port = port.number;
+        const std::size_t size = batch.headers[static_cast<std::size_t>(i)].msg_len;
+        if (callbacks.datagram) callbacks.datagram(batch.data[static_cast<std::size_t>(i)].data(), size, from, stamp);
+      }
+      busy.store(false, std::memory_order_seq_cst);
+      if (static_cast<std::size_t>(n) < kBatch) return;
+    }
   }
 
   void arm_timer() {
@@ -129,6 +158,8 @@ struct UdpListener::Impl {
   asio::steady_timer timer;
   asio::ip::udp::socket sender;
   std::vector<std::unique_ptr<Port>> ports;
+  std::unique_ptr<Batch> batch_storage = std::make_unique<Batch>();
+  Batch& batch = *batch_storage;
   std::thread thread;
   mutable std::mutex ports_mutex;
 };
