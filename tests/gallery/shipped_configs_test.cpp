@@ -30,6 +30,14 @@ TEST(ShippedConfigs, DefaultFileIsThePrintedDefaults) {
       << "regenerate it: build/bin/curtain config --print-defaults > config/default.toml";
 }
 
+TEST(ShippedConfigs, TheKeyTableInDocsIsTheGeneratedOne) {
+  const std::string doc = testing::read_file(std::string(CURTAIN_SOURCE_DIR) + "/docs/config.md");
+  const std::string table = print_markdown_table();
+  ASSERT_GE(doc.size(), table.size());
+  EXPECT_EQ(doc.substr(doc.size() - table.size()), table)
+      << "regenerate docs/config.md from `build/bin/curtain config --markdown` (see its header)";
+}
+
 TEST(ShippedConfigs, SynapseWallPushesOnlyWithAnExtendedHandAndIsGentle) {
   const LoadResult r = load(kConfigDir + "/synapse-wall.toml", {});
   ASSERT_TRUE(r.ok());
