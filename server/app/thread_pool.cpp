@@ -18,6 +18,9 @@ namespace {
 // About 50 µs of spinning: longer than the gap between two fork-joins of a substep,
 // far shorter than the gap between frames.
 constexpr int kSpins = 20000;
+// After this many pauses a waiting thread yields instead: when the machine has more
+// runnable threads than cores, the thread it waits for may need this core to finish.
+constexpr int kSpinsBeforeYield = 2000;
 
 // Sleeps while *word == expected (checked atomically by the kernel).
 void futex_wait(std::atomic<std::uint32_t>& word, std::uint32_t expected) {
@@ -55,7 +58,11 @@ void ThreadPool::drain() {
 void ThreadPool::work_loop(std::uint32_t seen) {
   for (;;) {
     for (int spins = 0; generation_.load(std::memory_order_acquire) == seen && spins < kSpins; ++spins) {
-      CURTAIN_PAUSE();
+      if (spins < kSpinsBeforeYield) {
+        CURTAIN_PAUSE();
+      } else {
+        std::this_thread::yield();
+      }
     }
     while (generation_.load(std::memory_order_seq_cst) == seen) {
       sleepers_.fetch_add(1, std::memory_order_seq_cst);
@@ -82,7 +89,13 @@ void ThreadPool::run(int count, sim::TaskRef task) {
   wake_workers();
   drain();
   const int workers = static_cast<int>(workers_.size());
-  while (finished_.load(std::memory_order_acquire) < workers) CURTAIN_PAUSE();
+  for (int spins = 0; finished_.load(std::memory_order_acquire) < workers; ++spins) {
+    if (spins < kSpinsBeforeYield) {
+      CURTAIN_PAUSE();
+    } else {
+      std::this_thread::yield();
+    }
+  }
 }
 
 }  // namespace curtain::app

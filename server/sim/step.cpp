@@ -198,12 +198,16 @@ CURTAIN_KERNEL std::uint32_t integrate_range(Cloth& cloth, const StepConstants& 
 
 // ---- stage 3: relax -----------------------------------------------------------------
 
-// One run of independent links a[i]–b[i] where neither row has a pin: both inverse
-// masses are 1, so each end takes half the correction.
-template <bool Tear>
-CURTAIN_KERNEL void relax_free(float* __restrict ax, float* __restrict ay, float* __restrict bx,
-                         float* __restrict by, LinkFlag* __restrict alive, int n,
-                         const StepConstants& k) {
+// One run of independent links a[i]–b[i]. The correction is split by inverse mass
+// (Jakobsen's mass-weighted projection) and pinned ends are left bit for bit. Runs whose
+// rows hold no pin use Weighted = false: both inverse masses are the constant 1, which
+// folds the weights and selects away and gives exactly the same bits. d = 0 (coincident
+// particles) has no direction: skipped. With Tear, a link longer than tear.distance breaks
+// before it is corrected.
+template <bool Tear, bool Weighted>
+CURTAIN_KERNEL void relax_links(float* __restrict ax, float* __restrict ay, const float* __restrict aw,
+                                float* __restrict bx, float* __restrict by, const float* __restrict bw,
+                                LinkFlag* __restrict alive, int n, const StepConstants& k) {
   const float rest = k.rest;
   const float stiffness = k.stiffness;
   const float tear_distance = k.tear_distance;
@@ -217,40 +221,8 @@ CURTAIN_KERNEL void relax_free(float* __restrict ax, float* __restrict ay, float
       alive[i] = keep;
       live = keep;
     }
-    // Same expression as relax_weighted with both inverse masses 1, so the choice of
-    // kernel never changes a bit. d = 0 (coincident particles) has no direction: skip.
-    const float denom = d * 2.0f;
-    const bool solve = live != 0.0f && denom > 0.0f;
-    const float f = solve ? (rest - d) / (solve ? denom : 1.0f) * stiffness : 0.0f;
-    ax[i] += dx * f;
-    ay[i] += dy * f;
-    bx[i] -= dx * f;
-    by[i] -= dy * f;
-  }
-}
-
-// The general run: the correction is split by inverse mass (Jakobsen's mass-weighted
-// projection), and pinned ends are left bit for bit.
-template <bool Tear>
-CURTAIN_KERNEL void relax_weighted(float* __restrict ax, float* __restrict ay,
-                             const float* __restrict aw, float* __restrict bx,
-                             float* __restrict by, const float* __restrict bw,
-                             LinkFlag* __restrict alive, int n, const StepConstants& k) {
-  const float rest = k.rest;
-  const float stiffness = k.stiffness;
-  const float tear_distance = k.tear_distance;
-  for (int i = 0; i < n; ++i) {
-    const float dx = ax[i] - bx[i];
-    const float dy = ay[i] - by[i];
-    const float d = std::sqrt(dx * dx + dy * dy);
-    LinkFlag live = alive[i];
-    if constexpr (Tear) {
-      const LinkFlag keep = d > tear_distance ? 0.0f : live;
-      alive[i] = keep;
-      live = keep;
-    }
-    const float wa = aw[i];
-    const float wb = bw[i];
+    const float wa = Weighted ? aw[i] : 1.0f;
+    const float wb = Weighted ? bw[i] : 1.0f;
     const float denom = d * (wa + wb);
     const bool solve = live != 0.0f && denom > 0.0f;
     const float f = solve ? (rest - d) / (solve ? denom : 1.0f) * stiffness : 0.0f;
@@ -273,10 +245,9 @@ void relax_run(Cloth& c, std::size_t a0, std::size_t b0, LinkFlag* alive, int n,
                const StepConstants& k) {
   if (n <= 0) return;
   if (weighted) {
-    relax_weighted<Tear>(&c.x[a0], &c.y[a0], &c.inv_mass[a0], &c.x[b0], &c.y[b0], &c.inv_mass[b0],
-                         alive, n, k);
+    relax_links<Tear, true>(&c.x[a0], &c.y[a0], &c.inv_mass[a0], &c.x[b0], &c.y[b0], &c.inv_mass[b0], alive, n, k);
   } else {
-    relax_free<Tear>(&c.x[a0], &c.y[a0], &c.x[b0], &c.y[b0], alive, n, k);
+    relax_links<Tear, false>(&c.x[a0], &c.y[a0], nullptr, &c.x[b0], &c.y[b0], nullptr, alive, n, k);
   }
 }
 
