@@ -156,6 +156,24 @@ void OscInput::handle_message(const Message& m, const Sender& sender, std::int64
   if (!claimed) ++counters_.unknown;
 }
 
+// A tracked joint with depth (Synapse, OSCeleton, KinectV2-OSC): to the tracker if the
+// mapping uses that joint.
+void OscInput::observe_joint(Dialect d, const Sender& sender, std::string_view user, std::string_view joint, float x,
+                             float y, float depth_m, std::int64_t t) {
+  if (!uses_joint(d, joint)) return;
+  Observation o;
+  o.dialect = d;
+  o.sender = sender;
+  o.user = user;
+  o.joint = joint;
+  o.x = x;
+  o.y = y;
+  o.z = depth_m;
+  o.has_depth = true;
+  o.time_ns = t;
+  tracker_.observe(o);
+}
+
 bool OscInput::uses_joint(Dialect d, std::string_view joint) const {
   const auto& joints = def_.mappings[static_cast<std::size_t>(d)].joints;
   return std::find(joints.begin(), joints.end(), joint) != joints.end();
@@ -177,18 +195,7 @@ bool OscInput::handle_synapse(const Message& m, const Sender& sender, std::int64
     if (suffix != "_pos_screen") return true;  // curtain maps the screen coordinates
     const float depth = m.args[2].f * kSynapseDepthToM;
     if (joint == "torso") tracker_.observe_torso(Dialect::synapse, sender, "", depth, t);
-    if (uses_joint(Dialect::synapse, joint)) {
-      Observation o;
-      o.dialect = Dialect::synapse;
-      o.sender = sender;
-      o.joint = joint;
-      o.x = m.args[0].f;
-      o.y = m.args[1].f;
-      o.z = depth;
-      o.has_depth = true;
-      o.time_ns = t;
-      tracker_.observe(o);
-    }
+    observe_joint(Dialect::synapse, sender, "", joint, m.args[0].f, m.args[1].f, depth, t);
     return true;
   }
   // Hit events ("/righthand ,s up") and tuning echoes are Synapse's, but not ours to use.
@@ -212,19 +219,7 @@ bool OscInput::handle_osceleton(const Message& m, const Sender& sender, std::int
     const std::string user = std::to_string(m.args[1].i);
     const float depth = m.args[4].f * kOsceletonDepthToM;
     if (joint == "torso") tracker_.observe_torso(Dialect::osceleton, sender, user, depth, t);
-    if (uses_joint(Dialect::osceleton, joint)) {
-      Observation o;
-      o.dialect = Dialect::osceleton;
-      o.sender = sender;
-      o.user = user;
-      o.joint = joint;
-      o.x = m.args[2].f;
-      o.y = m.args[3].f;
-      o.z = depth;
-      o.has_depth = true;
-      o.time_ns = t;
-      tracker_.observe(o);
-    }
+    observe_joint(Dialect::osceleton, sender, user, joint, m.args[2].f, m.args[3].f, depth, t);
     return true;
   }
   if (m.address == "/new_user" || m.address == "/new_skel") return m.has_tags("i");
@@ -352,19 +347,7 @@ bool OscInput::handle_kinectv2(const Message& m, const Sender& sender, std::int6
   if (with_state && m.args[3].s == "NotTracked") return true;
   const float depth = m.args[2].f * kKinectV2DepthToM;
   if (joint == "SpineMid") tracker_.observe_torso(Dialect::kinectv2, sender, body, depth, t);
-  if (uses_joint(Dialect::kinectv2, joint)) {
-    Observation o;
-    o.dialect = Dialect::kinectv2;
-    o.sender = sender;
-    o.user = body;
-    o.joint = joint;
-    o.x = m.args[0].f;
-    o.y = m.args[1].f;
-    o.z = depth;
-    o.has_depth = true;
-    o.time_ns = t;
-    tracker_.observe(o);
-  }
+  observe_joint(Dialect::kinectv2, sender, body, joint, m.args[0].f, m.args[1].f, depth, t);
   return true;
 }
 

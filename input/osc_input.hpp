@@ -92,6 +92,8 @@ class OscInput {
   bool handle_curtain(const Message& m, const Sender& sender, std::int64_t t);
   void commit_tuio(TuioFrame& frame, const Sender& sender, std::int64_t t);
   bool uses_joint(Dialect d, std::string_view joint) const;
+  void observe_joint(Dialect d, const Sender& sender, std::string_view user, std::string_view joint, float x, float y,
+                     float depth_m, std::int64_t t);
   bool allowed(const std::vector<std::uint32_t>& list, std::uint32_t address) const;
 
   InputDef def_;
