@@ -188,13 +188,16 @@ TEST(Record, LiveRunFedByLibloReplaysToTheSameHash) {
   Ports ports;
   const std::string state = unique("live.json"), replayed = unique("replayed.json");
   const std::string pcap = unique("live.pcap");
-  auto c = start_curtain(ports, 4.0, state, {}, pcap);
+  // A generous max_substeps: a stall of the loaded test machine must not drop time, which
+  // would void the guarantee this test checks.
+  auto c = start_curtain(ports, 4.0, state, {"sim.max_substeps=1000"}, pcap);
   run_bridge("osceleton", ports.osceleton, {"--duration", "1.5", "--speed", "2"});
   run_bridge("tuio", ports.tuio, {"--duration", "1.0", "--speed", "3"});
   run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), "/curtain/gravity", "i", "0"});
   const Json live = finish(*c, state);
   ASSERT_EQ(live["dropped_time_s"].number(), 0.0) << "the guarantee holds only when no time was dropped";
-  ProcessResult r = run_process({curtain_bin(), "replay", pcap, "--stop-at", "4", "--state-out", replayed, "--set", ports.list()});
+  ProcessResult r = run_process({curtain_bin(), "replay", pcap, "--stop-at", "4", "--state-out", replayed, "--set", ports.list(),
+                                 "--set", "sim.max_substeps=1000"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json rep = Json::parse(read_file(replayed));
   EXPECT_EQ(live["state_hash"].string(), rep["state_hash"].string());
