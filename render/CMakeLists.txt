@@ -1,3 +1,27 @@
 # render/: settings (no dependencies) and the SDL2 + OpenGL window.
 add_library(curtain_render_defs INTERFACE)
 target_include_directories(curtain_render_defs INTERFACE ${PROJECT_SOURCE_DIR})
+
+if(CURTAIN_WITH_RENDER)
+  # The window and the headless rasteriser. SDL2, Dear ImGui and stb stay PRIVATE: the
+  # app sees only window.hpp. GL functions are loaded at run time through
+  # SDL_GL_GetProcAddress (gl_api.hpp says why), so nothing links libGL/libOpenGL;
+  # <GL/glcorearb.h> (libgl-dev) provides the types.
+  add_library(curtain_render STATIC
+    cloth_renderer.cpp   # GL: the VBO of live links and its shader
+    framing.cpp          # the letterbox, shared by GL, CPU and mouse
+    gl_api.cpp           # GL entry points
+    link_segments.cpp    # ClothView → line segments (interpolated)
+    overlays.cpp         # Dear ImGui: markers, HUD, tuning panel
+    platform.cpp         # SDL: window, context, events, mouse, fullscreen
+    png_file.cpp         # stb_image_write
+    software_raster.cpp  # the CPU picture for --headless --screenshot
+    style.cpp            # colours and marker looks
+    window.cpp           # Window: the three parts sequenced per frame
+  )
+  target_link_libraries(curtain_render
+    PUBLIC curtain_sim curtain_render_defs
+    # libimgui.a before SDL2: its prebuilt SDL backend needs SDL's symbols.
+    PRIVATE PkgConfig::IMGUI SDL2::SDL2 PkgConfig::STB)
+  curtain_warnings(curtain_render)
+endif()

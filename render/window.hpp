@@ -58,13 +58,30 @@ struct WindowEvent {
   std::string key, value;    // set_value
 };
 
+// How to open the window beyond RenderDef (which is what the config controls).
+struct OpenOptions {
+  // Ask for a debug GL context and collect KHR_debug messages into diagnostics().
+  // For tests and bug hunts; off by default since debug contexts may run slower.
+  bool gl_debug = false;
+};
+
+// What the window runs on, and what GL said about it. For the log and for tests.
+struct WindowDiagnostics {
+  std::string video_driver;  // SDL's: "x11", "wayland", "kmsdrm", "offscreen", ...
+  std::string gl_renderer;   // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+  std::string gl_version;    // GL_VERSION
+  bool debug_output = false;          // KHR_debug messages are being collected
+  std::uint64_t debug_errors = 0;     // messages of type error or undefined behaviour
+  std::string first_debug_error;      // the first such message, verbatim
+};
+
 class Window {
  public:
   // Opens the window (SDL2, OpenGL 3.3 core) sized and placed per `def`, framing the
   // world box `world_w` × `world_h` letterboxed. Returns nullptr with `error` set when
   // there is no display or no usable GL; the caller then carries on headless.
   static std::unique_ptr<Window> open(const RenderDef& def, float world_w, float world_h,
-                                      std::string& error);
+                                      std::string& error, const OpenOptions& options = {});
   virtual ~Window() = default;
 
   // Turns pending SDL events into `out` (appends). Keys handled inside the window itself:
@@ -80,6 +97,7 @@ class Window {
   virtual std::uint64_t gl_errors() const = 0;
   // The window's framebuffer size in pixels.
   virtual std::array<int, 2> size() const = 0;
+  virtual WindowDiagnostics diagnostics() const = 0;
 };
 
 // Draws the same picture as the window (links, background, markers; no HUD text) on the

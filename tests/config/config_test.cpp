@@ -69,7 +69,8 @@ TEST(ConfigLoad, PrintedDefaultsLoadBackToTheDefaults) {
   }
   const std::string text = print_defaults();
   for (const Key& k : schema()) {
-    EXPECT_NE(text.find(k.help), std::string::npos) << "the printed file explains " << k.name;
+    // The printed comment starts with a capital letter; the rest is the help verbatim.
+    EXPECT_NE(text.find(k.help.substr(1)), std::string::npos) << "the printed file explains " << k.name;
   }
 }
 

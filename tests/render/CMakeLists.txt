@@ -1,0 +1,61 @@
+# The window's tests. They need a display: ctest runs each one under its own Xvfb
+# (xvfb-run -a picks a free display number, so parallel runs do not clash), where Mesa's
+# llvmpipe renders deterministically. One more entry repeats the GL tests through SDL's
+# offscreen driver (EGL, no X server at all).
+if(NOT TARGET curtain_render)
+  return()
+endif()
+
+add_executable(curtain_render_tests
+  golden_test.cpp         # the GL picture vs a committed PNG, and its statistics
+  headless_test.cpp       # write_headless_png, alone and against the GL picture
+  input_test.cpp          # synthetic SDL mouse and keys through a window
+  no_display_test.cpp     # refusing cleanly
+  overlay_test.cpp        # HUD, panel, markers, colours in a debug context
+  panel_test.cpp          # slider clicks → set_value; the panel keeps its clicks
+  render_test_support.cpp
+  unit_test.cpp           # framing, keys, mouse gesture, segments: no display
+)
+target_link_libraries(curtain_render_tests PRIVATE
+  curtain_render curtain_sim SDL2::SDL2 PkgConfig::STB GTest::gtest_main)
+target_compile_definitions(curtain_render_tests PRIVATE
+  CURTAIN_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  CURTAIN_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+curtain_warnings(curtain_render_tests)
+
+find_program(CURTAIN_XVFB_RUN xvfb-run)
+if(CURTAIN_XVFB_RUN)
+  # gtest_discover_tests runs the executable through CROSSCOMPILING_EMULATOR both to list
+  # the tests and to run each of them, so discovery gets a display too.
+  # -noreset: by default an X server resets when its last client leaves, and under load
+  # (parallel ctest) the reset takes long enough that a test opening its second window
+  # is refused ("cannot open X display"). Without the reset that never happens.
+  set_target_properties(curtain_render_tests PROPERTIES
+    CROSSCOMPILING_EMULATOR "${CURTAIN_XVFB_RUN};-a;-s;-screen 0 1280x720x24 -noreset")
+  gtest_discover_tests(curtain_render_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT_MODIFICATION "SDL_VIDEODRIVER=unset:")
+else()
+  message(STATUS "xvfb-run not found: the render tests use SDL's offscreen driver only")
+  gtest_discover_tests(curtain_render_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "SDL_VIDEODRIVER=offscreen")
+endif()
+
+# The GL tests again, through EGL with no X server (same golden image). The executable is
+# named by path, not as a target, so CMake does not put the Xvfb emulator in front of it.
+# Not Panel.*: ImGui's SDL backend takes the pointer from a real, focused window, which
+# the offscreen driver does not have.
+add_test(NAME render.offscreen_egl
+  COMMAND $<TARGET_FILE:curtain_render_tests> --gtest_filter=GoldenImage.*:WindowInput.*:Overlays.*:HeadlessPng.*)
+set_tests_properties(render.offscreen_egl PROPERTIES
+  ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:;SDL_VIDEODRIVER=set:offscreen")
+
+# Frame times (never asserted): see the comment at the top of render_bench.cpp.
+if(CURTAIN_BUILD_BENCH AND TARGET benchmark::benchmark)
+  add_executable(curtain_render_bench render_bench.cpp render_test_support.cpp)
+  target_link_libraries(curtain_render_bench PRIVATE
+    curtain_render curtain_sim SDL2::SDL2 PkgConfig::STB GTest::gtest benchmark::benchmark)
+  target_compile_definitions(curtain_render_bench PRIVATE
+    CURTAIN_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+    CURTAIN_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+  curtain_warnings(curtain_render_bench)
+endif()

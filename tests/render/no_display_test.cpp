@@ -1,0 +1,50 @@
+// Without a display the window refuses cleanly, and the caller goes on headless.
+#include <gtest/gtest.h>
+
+#include "render_test_support.hpp"
+
+namespace curtain::render {
+namespace {
+
+using namespace testing;
+
+TEST(NoDisplay, OpenReturnsNullWithAReason) {
+  const ScopedEnv no_x("DISPLAY", nullptr);
+  const ScopedEnv no_wayland("WAYLAND_DISPLAY", nullptr);
+  const ScopedEnv no_driver("SDL_VIDEODRIVER", nullptr);
+  std::string error;
+  const auto window = Window::open(RenderDef{}, 640.0f, 480.0f, error);
+  EXPECT_EQ(window, nullptr);
+  EXPECT_NE(error.find("no display"), std::string::npos) << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos) << "one line, for the log";
+}
+
+TEST(NoDisplay, TheDummyDriverHasNoGlAndIsRefused) {
+  const ScopedEnv dummy("SDL_VIDEODRIVER", "dummy");
+  std::string error;
+  const auto window = Window::open(RenderDef{}, 640.0f, 480.0f, error);
+  EXPECT_EQ(window, nullptr);
+  EXPECT_FALSE(error.empty());
+}
+
+TEST(NoDisplay, ABadWorldBoxIsRefusedBeforeSdlStarts) {
+  std::string error;
+  EXPECT_EQ(Window::open(RenderDef{}, 0.0f, 480.0f, error), nullptr);
+  EXPECT_FALSE(error.empty());
+}
+
+TEST(NoDisplay, RefusingTwiceThenOpeningWorks) {
+  {
+    const ScopedEnv no_x("DISPLAY", nullptr);
+    const ScopedEnv no_driver("SDL_VIDEODRIVER", nullptr);
+    std::string error;
+    EXPECT_EQ(Window::open(RenderDef{}, 640.0f, 480.0f, error), nullptr);
+    EXPECT_EQ(Window::open(RenderDef{}, 640.0f, 480.0f, error), nullptr);
+  }
+  // SDL was shut down properly in between: with the display back, a window opens.
+  auto window = open_window(test_render_def(), 640.0f, 480.0f);
+  EXPECT_NE(window, nullptr);
+}
+
+}  // namespace
+}  // namespace curtain::render

@@ -1,0 +1,161 @@
+// The HUD, the panel and the markers really draw, in a debug GL context that reports
+// every error.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+
+#include "render/style.hpp"
+#include "render_test_support.hpp"
+
+namespace curtain::render {
+namespace {
+
+using namespace testing;
+
+HudInfo busy_hud() {
+  HudInfo hud;
+  hud.fps = 59.9;
+  hud.sim_ms_per_frame = 1.25;
+  hud.substeps_per_frame = 1.1;
+  hud.dropped_s = 0.25;
+  hud.sim_time_s = 12.5;
+  hud.active_by_dialect = {1, 0, 2, 0, 0, 1};
+  hud.links_torn = 120;
+  hud.links_total = 9016;
+  hud.osc_datagrams = 12345;
+  hud.osc_malformed = 3;
+  return hud;
+}
+
+// Frames until ImGui has sized its auto-resizing windows (they are hidden for the first).
+constexpr int kSettleFrames = 3;
+
+TEST(Overlays, RunOnTheExpectedDriverAndRenderer) {
+  auto window = open_window(test_render_def(), 640.0f, 480.0f, OpenOptions{.gl_debug = true});
+  ASSERT_NE(window, nullptr);
+  const WindowDiagnostics d = window->diagnostics();
+  std::cout << "video driver " << d.video_driver << ", GL " << d.gl_version << ", " << d.gl_renderer
+            << (d.debug_output ? ", KHR_debug on" : ", no KHR_debug") << "\n";
+  if (const char* requested = std::getenv("SDL_VIDEODRIVER"); requested != nullptr && *requested != '\0') {
+    EXPECT_EQ(d.video_driver, requested);
+  }
+  EXPECT_FALSE(d.gl_version.empty());
+}
+
+TEST(Overlays, HudPanelAndMarkersDrawWithoutGlErrors) {
+  RenderDef def = test_render_def();
+  auto window = open_window(def, 640.0f, 480.0f, OpenOptions{.gl_debug = true});
+  ASSERT_NE(window, nullptr);
+  const sim::ClothView view = torn_curtain_view();
+  settle(*window, view);
+  const auto plain = draw_and_capture(*window, view, "overlays_off");
+  ASSERT_TRUE(plain.has_value());
+
+  // HUD ('h') and panel ('p') on.
+  push_key(SDLK_h);
+  push_key(SDLK_p);
+  std::vector<WindowEvent> events;
+  window->poll(events);
+  EXPECT_TRUE(events.empty());
+  for (int i = 0; i < kSettleFrames; ++i) window->draw(view, busy_hud(), {});
+  const auto with_overlays = draw_and_capture(*window, view, "overlays_on", busy_hud());
+  ASSERT_TRUE(with_overlays.has_value());
+
+  // The HUD sits top left, the panel top right; both cover a good part of their corner.
+  const auto changed_in = [&](int x0, int y0, int x1, int y1) {
+    std::size_t n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) n += std::memcmp(pixel(*plain, x, y), pixel(*with_overlays, x, y), 3) != 0;
+    return n;
+  };
+  EXPECT_GT(changed_in(0, 0, 200, 60), 2000u) << "no HUD top left";
+  EXPECT_GT(changed_in(440, 0, 640, 60), 2000u) << "no panel top right";
+  EXPECT_EQ(changed_in(150, 400, 490, 480), 0u) << "overlays reached the bottom";
+
+  // Both off again: the very same picture as before.
+  push_key(SDLK_h);
+  push_key(SDLK_p);
+  window->poll(events);
+  const auto off_again = draw_and_capture(*window, view, "overlays_off_again");
+  ASSERT_TRUE(off_again.has_value());
+  EXPECT_EQ(count_different(*plain, *off_again), 0u);
+
+  EXPECT_EQ(window->gl_errors(), 0u);
+  const WindowDiagnostics d = window->diagnostics();
+  EXPECT_EQ(d.debug_errors, 0u) << d.first_debug_error;
+}
+
+TEST(Overlays, MarkerRingShowsTheRadiusInTheActionsColour) {
+  auto window = open_window(test_render_def(), 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view;
+  view.world_width = 640.0f;
+  view.world_height = 480.0f;
+  view.influence_radius = 30.0f;
+  view.tear_radius = 10.0f;
+  view.pointers = {sim::PointerMarker{0, 200.0f, 240.0f, sim::PointerAction::influence},
+                   sim::PointerMarker{1, 440.0f, 240.0f, sim::PointerAction::tear}};
+  const auto image = draw_and_capture(*window, view, "markers");
+  ASSERT_TRUE(image.has_value());
+  const auto bluish = [](const std::uint8_t* p) { return p[2] > 200 && p[0] < 120; };
+  const auto reddish = [](const std::uint8_t* p) { return p[0] > 200 && p[2] < 120; };
+  // The rings are anti-aliased: look for a solid pixel within 1 px of where they pass.
+  const auto near = [&](int x, int y, const auto& colour) {
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (colour(pixel(*image, x + dx, y + dy))) return true;
+    return false;
+  };
+  // On each ring, one radius right of and above its centre; and the dot at the centre.
+  EXPECT_TRUE(near(230, 240, bluish));
+  EXPECT_TRUE(near(200, 210, bluish));
+  EXPECT_TRUE(near(200, 240, bluish));
+  EXPECT_TRUE(near(450, 240, reddish));
+  EXPECT_TRUE(near(440, 230, reddish));
+  EXPECT_TRUE(near(440, 240, reddish));
+  // Between dot and ring: background.
+  EXPECT_EQ(pixel(*image, 215, 240)[1], 255);
+  EXPECT_EQ(pixel(*image, 445, 240)[1], 255);
+
+  // Markers off: nothing but background.
+  RenderDef def = test_render_def();
+  def.markers = false;
+  window->apply(def);
+  const auto bare = draw_and_capture(*window, view, "markers_off");
+  ASSERT_TRUE(bare.has_value());
+  EXPECT_EQ(count_dark(*bare), 0u);
+  EXPECT_EQ(pixel(*bare, 230, 240)[1], 255);
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
+TEST(Overlays, ColoursAndLineWidthComeFromTheConfig) {
+  RenderDef def = test_render_def();
+  def.background = "#102030";
+  def.line_color = "#ffcc00";
+  auto window = open_window(def, 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  const sim::ClothView view = torn_curtain_view();
+  const auto thin = draw_and_capture(*window, view, "colours");
+  ASSERT_TRUE(thin.has_value());
+  const std::uint8_t* corner = pixel(*thin, 0, 0);
+  EXPECT_EQ((Rgb{corner[0], corner[1], corner[2]}), (Rgb{0x10, 0x20, 0x30}));
+  std::size_t line_pixels = 0;
+  for (std::size_t i = 0; i < thin->pixels.size(); i += 3) {
+    line_pixels += thin->pixels[i] == 0xff && thin->pixels[i + 1] == 0xcc && thin->pixels[i + 2] == 0x00;
+  }
+  EXPECT_GT(line_pixels, 25'000u);
+
+  def.line_width = 3.0f;
+  window->apply(def);
+  const auto wide = draw_and_capture(*window, view, "colours_wide");
+  ASSERT_TRUE(wide.has_value());
+  std::size_t wide_pixels = 0;
+  for (std::size_t i = 0; i < wide->pixels.size(); i += 3) wide_pixels += wide->pixels[i] == 0xff;
+  EXPECT_GT(wide_pixels, line_pixels * 3 / 2) << "3 px lines should cover much more";
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
+}  // namespace
+}  // namespace curtain::render

@@ -1,0 +1,235 @@
+// The window's pure parts, no display needed: framing, colours, TOML text, key mapping,
+// the mouse gesture, and the ClothView → segments step both renderers share.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "render/framing.hpp"
+#include "render/link_segments.hpp"
+#include "render/overlays.hpp"
+#include "render/platform.hpp"
+#include "render/style.hpp"
+
+namespace curtain::render {
+namespace {
+
+TEST(Letterbox, SameAspectFillsTheFramebuffer) {
+  const Letterbox box = Letterbox::fit(640.0f, 480.0f, 640, 480);
+  EXPECT_EQ(box.left, 0);
+  EXPECT_EQ(box.top, 0);
+  EXPECT_EQ(box.width, 640);
+  EXPECT_EQ(box.height, 480);
+  EXPECT_FLOAT_EQ(box.to_pixel_x(100.0f), 100.0f);
+}
+
+TEST(Letterbox, WiderWindowGetsBarsLeftAndRight) {
+  const Letterbox box = Letterbox::fit(640.0f, 480.0f, 800, 480);
+  EXPECT_EQ(box.left, 80);
+  EXPECT_EQ(box.top, 0);
+  EXPECT_EQ(box.width, 640);
+  EXPECT_EQ(box.height, 480);
+}
+
+TEST(Letterbox, TallerWindowGetsBarsTopAndBottomAndScales) {
+  const Letterbox box = Letterbox::fit(1280.0f, 480.0f, 800, 480);  // scale 0.625
+  EXPECT_EQ(box.left, 0);
+  EXPECT_EQ(box.top, 90);
+  EXPECT_EQ(box.width, 800);
+  EXPECT_EQ(box.height, 300);
+  const WorldPoint centre = box.to_world(400.0f, 240.0f);
+  EXPECT_FLOAT_EQ(centre.x, 640.0f);
+  EXPECT_FLOAT_EQ(centre.y, 240.0f);
+}
+
+TEST(Letterbox, ToWorldInvertsToPixel) {
+  const Letterbox box = Letterbox::fit(1300.0f, 1400.0f, 1280, 720);
+  for (const float x : {0.0f, 1.0f, 650.0f, 1299.0f}) {
+    const WorldPoint back = box.to_world(box.to_pixel_x(x), box.to_pixel_y(x));
+    EXPECT_NEAR(back.x, x, 1e-3f);
+    EXPECT_NEAR(back.y, x, 1e-3f);
+  }
+}
+
+TEST(Letterbox, MinimisedWindowIsEmptyAndHarmless) {
+  const Letterbox box = Letterbox::fit(640.0f, 480.0f, 0, 0);
+  EXPECT_TRUE(box.empty());
+  const WorldPoint p = box.to_world(10.0f, 10.0f);
+  EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y));
+}
+
+TEST(Style, ParsesHexColoursAndKeepsDefaultsOnGarbage) {
+  Rgb c;
+  ASSERT_TRUE(parse_colour("#1a2B3c", c));
+  EXPECT_EQ(c, (Rgb{0x1a, 0x2b, 0x3c}));
+  EXPECT_FALSE(parse_colour("1a2b3c", c));
+  EXPECT_FALSE(parse_colour("#1a2b3", c));
+  EXPECT_FALSE(parse_colour("#1a2b3g", c));
+  RenderDef def;
+  def.background = "white";
+  def.line_color = "#ff0000";
+  const Style style = resolve_style(def);
+  EXPECT_EQ(style.background, (Rgb{255, 255, 255}));
+  EXPECT_EQ(style.line, (Rgb{255, 0, 0}));
+}
+
+TEST(TomlText, FloatsAlwaysReadAsFloatsAndRoundTrip) {
+  EXPECT_EQ(toml_float(0.5f), "0.5");
+  EXPECT_EQ(toml_float(196.0f), "196.0");
+  EXPECT_EQ(toml_float(-3.0f), "-3.0");
+  EXPECT_EQ(toml_float(15.25f), "15.25");
+  EXPECT_EQ(toml_float(1e-5f), "1e-05");
+  EXPECT_EQ(toml_float(std::numeric_limits<float>::infinity()), "inf");
+  EXPECT_EQ(std::stof(toml_float(0.1f)), 0.1f);
+  EXPECT_EQ(toml_int(3), "3");
+}
+
+SDL_KeyboardEvent key(SDL_Keycode code, Uint16 mod = KMOD_NONE, Uint8 repeat = 0) {
+  SDL_KeyboardEvent event{};
+  event.type = SDL_KEYDOWN;
+  event.repeat = repeat;
+  event.keysym.sym = code;
+  event.keysym.mod = mod;
+  return event;
+}
+
+TEST(Keys, MapToCommands) {
+  EXPECT_EQ(key_command(key(SDLK_r), QuitKey::escape), KeyCommand::restart);
+  EXPECT_EQ(key_command(key(SDLK_g), QuitKey::escape), KeyCommand::toggle_gravity);
+  EXPECT_EQ(key_command(key(SDLK_s), QuitKey::escape), KeyCommand::save_config);
+  EXPECT_EQ(key_command(key(SDLK_h), QuitKey::escape), KeyCommand::toggle_hud);
+  EXPECT_EQ(key_command(key(SDLK_p), QuitKey::escape), KeyCommand::toggle_panel);
+  EXPECT_EQ(key_command(key(SDLK_f), QuitKey::escape), KeyCommand::toggle_fullscreen);
+  EXPECT_EQ(key_command(key(SDLK_x), QuitKey::escape), KeyCommand::none);
+}
+
+TEST(Keys, QuitKeyFollowsTheConfig) {
+  EXPECT_EQ(parse_quit_key("escape"), QuitKey::escape);
+  EXPECT_EQ(parse_quit_key("q"), QuitKey::q);
+  EXPECT_EQ(parse_quit_key("none"), QuitKey::none);
+  EXPECT_EQ(key_command(key(SDLK_ESCAPE), QuitKey::escape), KeyCommand::quit);
+  EXPECT_EQ(key_command(key(SDLK_q), QuitKey::escape), KeyCommand::none);
+  EXPECT_EQ(key_command(key(SDLK_q), QuitKey::q), KeyCommand::quit);
+  EXPECT_EQ(key_command(key(SDLK_ESCAPE), QuitKey::q), KeyCommand::none);
+  EXPECT_EQ(key_command(key(SDLK_ESCAPE), QuitKey::none), KeyCommand::none);
+  EXPECT_EQ(key_command(key(SDLK_q), QuitKey::none), KeyCommand::none);
+}
+
+TEST(Keys, RepeatsAndChordsAreIgnored) {
+  EXPECT_EQ(key_command(key(SDLK_r, KMOD_NONE, 1), QuitKey::escape), KeyCommand::none);
+  EXPECT_EQ(key_command(key(SDLK_r, KMOD_LCTRL), QuitKey::escape), KeyCommand::none);
+  EXPECT_EQ(key_command(key(SDLK_s, KMOD_RALT), QuitKey::escape), KeyCommand::none);
+  EXPECT_EQ(key_command(key(SDLK_r, KMOD_LSHIFT), QuitKey::escape), KeyCommand::restart);
+}
+
+SDL_Event button(bool down, Uint8 which, int x, int y) {
+  SDL_Event event{};
+  event.type = down ? SDL_MOUSEBUTTONDOWN : SDL_MOUSEBUTTONUP;
+  event.button.button = which;
+  event.button.x = x;
+  event.button.y = y;
+  return event;
+}
+
+TEST(MouseGesture, ClickShorterThanAFrameStillTouchesTheCloth) {
+  MouseGesture gesture;
+  const Letterbox box = Letterbox::fit(640.0f, 480.0f, 640, 480);
+  gesture.handle(button(true, SDL_BUTTON_LEFT, 10, 20), false);
+  gesture.handle(button(false, SDL_BUTTON_LEFT, 10, 20), false);
+  std::vector<WindowEvent> out;
+  gesture.finish_poll(box, 1.0f, out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].kind, WindowEvent::Kind::mouse);
+  EXPECT_EQ(out[0].x, 10.0f);
+  EXPECT_EQ(out[1].kind, WindowEvent::Kind::mouse_up);
+  out.clear();
+  gesture.finish_poll(box, 1.0f, out);
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(MouseGesture, PressOnThePanelIsNotCurtainInput) {
+  MouseGesture gesture;
+  const Letterbox box = Letterbox::fit(640.0f, 480.0f, 640, 480);
+  gesture.handle(button(true, SDL_BUTTON_LEFT, 600, 20), true);
+  std::vector<WindowEvent> out;
+  gesture.finish_poll(box, 1.0f, out);
+  EXPECT_TRUE(out.empty());
+  gesture.handle(button(false, SDL_BUTTON_LEFT, 600, 20), false);
+  gesture.finish_poll(box, 1.0f, out);
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(MouseGesture, HighDensityScreensMapPointsToPixels) {
+  MouseGesture gesture;
+  const Letterbox box = Letterbox::fit(640.0f, 480.0f, 1280, 960);  // 2 px per point
+  gesture.handle(button(true, SDL_BUTTON_RIGHT, 100, 50), false);
+  std::vector<WindowEvent> out;
+  gesture.finish_poll(box, 2.0f, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_FLOAT_EQ(out[0].x, 100.0f);
+  EXPECT_FLOAT_EQ(out[0].y, 50.0f);
+  EXPECT_EQ(out[0].action, sim::PointerAction::tear);
+}
+
+TEST(MouseGesture, LostFocusEndsTheGesture) {
+  MouseGesture gesture;
+  const Letterbox box = Letterbox::fit(640.0f, 480.0f, 640, 480);
+  gesture.handle(button(true, SDL_BUTTON_LEFT, 10, 20), false);
+  std::vector<WindowEvent> out;
+  gesture.finish_poll(box, 1.0f, out);
+  gesture.cancel();
+  out.clear();
+  gesture.finish_poll(box, 1.0f, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].kind, WindowEvent::Kind::mouse_up);
+}
+
+sim::ClothView two_by_two() {
+  sim::ClothView view;
+  view.columns = 2;
+  view.rows = 2;
+  view.world_width = 10.0f;
+  view.world_height = 10.0f;
+  view.positions = {0, 0, 5, 0, 0, 5, 5, 5};
+  view.links = {0, 1, 2, 3, 0, 2};  // three of the four links live
+  return view;
+}
+
+TEST(LinkSegments, OneSegmentPerLiveLink) {
+  std::vector<float> out;
+  build_link_segments(two_by_two(), false, out);
+  ASSERT_EQ(out.size(), 12u);
+  EXPECT_EQ((std::vector<float>(out.begin(), out.begin() + 4)), (std::vector<float>{0, 0, 5, 0}));
+  sim::ClothView torn = two_by_two();
+  torn.links.clear();
+  build_link_segments(torn, false, out);
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(LinkSegments, InterpolatesOnlyWhenAskedAndFilled) {
+  sim::ClothView view = two_by_two();
+  view.previous = {0, 0, 5, 0, 0, 5, 5, 5};
+  view.positions = {2, 2, 7, 2, 2, 7, 7, 7};
+  view.alpha = 0.25f;
+  std::vector<float> out;
+  build_link_segments(view, true, out);
+  EXPECT_FLOAT_EQ(out[0], 0.5f);
+  EXPECT_FLOAT_EQ(out[2], 5.5f);
+  build_link_segments(view, false, out);
+  EXPECT_FLOAT_EQ(out[0], 2.0f);
+  view.previous.clear();  // asked, but the snapshot has no previous positions
+  build_link_segments(view, true, out);
+  EXPECT_FLOAT_EQ(out[0], 2.0f);
+}
+
+TEST(LinkSegments, SkipsLinksToMissingParticles) {
+  sim::ClothView view = two_by_two();
+  view.links.push_back(3);
+  view.links.push_back(99);
+  std::vector<float> out;
+  build_link_segments(view, false, out);
+  EXPECT_EQ(out.size(), 12u);
+}
+
+}  // namespace
+}  // namespace curtain::render
