@@ -10,6 +10,9 @@ add_library(curtain_app STATIC
   sim_driver.cpp
   state_file.cpp
   sweep_command.cpp
+  sweep_measure.cpp
+  sweep_report.cpp
+  sweep_scene.cpp
   thread_pool.cpp
 )
 target_include_directories(curtain_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -83,6 +83,8 @@ int main(int argc, char** argv) {
   CLI::App* sweep_cmd = cli.add_subcommand("sweep", "measure the speed/accuracy trade over timesteps and iterations");
   add_config_options(*sweep_cmd, sweep.config_path, sweep.sets);
   sweep_cmd->add_option("--session", sweep.session, "replay this recording as the input of every run")->type_name("F.pcap");
+  sweep_cmd->add_option("--scene", sweep.scene, "built-in scene without --session: settle (no hands) or hands")
+      ->type_name("NAME");
   sweep_cmd->add_option("--timesteps-ms", sweep.timesteps_ms, "timesteps h to try, ms")->delimiter(',')->type_name("LIST");
   sweep_cmd->add_option("--iterations", sweep.iterations, "iteration counts K to try")->delimiter(',')->type_name("LIST");
   sweep_cmd->add_option("--seconds", sweep.seconds, "sim time of every run")->check(CLI::PositiveNumber);

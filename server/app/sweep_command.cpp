@@ -1,10 +1,304 @@
+// `curtain sweep`: the speed/accuracy trade of the fixed substep h against the relaxation
+// passes K, measured on one scene (cloth.md §4.2 "Small Steps", §5.2 metrics).
+//
+// For every (h, K) the same scene runs for --seconds of sim time: the config's cloth,
+// driven by the scripted hands of sweep_scene.hpp or by a recording (--session) replayed
+// through ReplaySession exactly as `curtain replay` does. Sleeping, auto-reset and threads
+// are off in every run (sweep_run_config says why).
+//
+// Cost: the wall time of the substep loop alone, one thread, per simulated second; the
+// median of --repeats fresh runs. Scene set-up is outside the clock. With --session the
+// loop includes decoding the recording's datagrams, as live input handling would.
+//
+// Accuracy: against a reference run of the same scene at h_ref = min(h)/4 (not below
+// 0.5 ms, never above min(h)) and K_ref = max(50, 4·max K) (at most 1000). Positions are
+// compared every 100 ms of sim time and at the end, each run interpolated between the
+// two substeps around the sample time (sweep_measure.hpp). Why 0.5 ms: the per-substep
+// gravity gain g·h² is 4.9e-5 px at h = 0.5 ms, already close to a float's spacing at
+// 300 px (3e-5 px); much smaller steps would measure rounding, not the method. Tearing is
+// discontinuous, so its difference is its own column (torn_mismatch), not hidden in the
+// error.
 #include "app/sweep_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <vector>
+
+#include "app/sweep_measure.hpp"
+#include "app/sweep_report.hpp"
+#include "app/sweep_scene.hpp"
+#include "config/load.hpp"
 
 namespace curtain::app {
 
-int run_sweep(const SweepOptions&, Logger& log) {
-  log.error("curtain sweep is not built yet");
-  return 1;
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitUsage = 2;
+
+constexpr std::int64_t kSampleEveryNs = 100'000'000;
+// The config schema's range of sim.timestep_ms and sim.iterations.
+constexpr double kMinTimestepMs = 0.1;
+constexpr double kMaxTimestepMs = 100.0;
+constexpr int kMaxIterations = 1000;
+// The reference: a quarter of the smallest h, not below this, and this many passes at least.
+constexpr std::int64_t kReferenceMinTimestepNs = 500'000;
+constexpr int kReferenceMinIterations = 50;
+
+[[gnu::format(printf, 1, 2)]] std::string format(const char* pattern, ...) {
+  char buffer[1024];
+  va_list args;
+  va_start(args, pattern);
+  std::vsnprintf(buffer, sizeof buffer, pattern, args);
+  va_end(args);
+  return buffer;
+}
+
+// Checks the numbers a user can get wrong; returns "" or what is wrong.
+std::string check_options(const SweepOptions& o) {
+  if (o.csv_path.empty()) return "--csv F is required";
+  if (o.scene != "settle" && o.scene != "hands") return "--scene must be settle or hands, not \"" + o.scene + "\"";
+  if (!o.session.empty() && o.scene != "settle") return "--scene and --session exclude each other";
+  if (o.timesteps_ms.empty()) return "--timesteps-ms needs at least one value";
+  if (o.iterations.empty()) return "--iterations needs at least one value";
+  for (double h : o.timesteps_ms) {
+    if (!std::isfinite(h) || h < kMinTimestepMs || h > kMaxTimestepMs) {
+      return format("--timesteps-ms: %g is outside [%g, %g] ms (sim.timestep_ms's range)", h, kMinTimestepMs,
+                    kMaxTimestepMs);
+    }
+  }
+  for (int k : o.iterations) {
+    if (k < 1 || k > kMaxIterations) {
+      return format("--iterations: %d is outside [1, %d] (sim.iterations's range)", k, kMaxIterations);
+    }
+  }
+  if (!std::isfinite(o.seconds) || o.seconds <= 0.0) return "--seconds must be positive";
+  if (o.seconds > 1e6) return "--seconds must be at most 1e6";
+  if (o.repeats < 1) return "--repeats must be at least 1";
+  if (!std::isfinite(o.budget_ms) || o.budget_ms <= 0.0) return "--budget-ms must be positive";
+  if (!std::isfinite(o.error_budget_px) || o.error_budget_px <= 0.0) return "--error-budget must be positive";
+  return "";
+}
+
+template <class T>
+std::vector<T> sorted_unique(std::vector<T> values) {
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  return values;
+}
+
+// Every (h, K) pair, h outer, both ascending, duplicates dropped.
+std::vector<SweepSetting> sweep_settings(const SweepOptions& o) {
+  std::vector<std::int64_t> steps;
+  for (double h : o.timesteps_ms) steps.push_back(std::llround(h * 1e6));
+  std::vector<SweepSetting> settings;
+  for (std::int64_t h : sorted_unique(steps)) {
+    for (int k : sorted_unique(o.iterations)) settings.push_back(SweepSetting{h, k});
+  }
+  return settings;
+}
+
+SweepSetting reference_setting(const std::vector<SweepSetting>& settings) {
+  std::int64_t min_h = settings.front().timestep_ns;
+  int max_k = settings.front().iterations;
+  for (const SweepSetting& s : settings) {
+    min_h = std::min(min_h, s.timestep_ns);
+    max_k = std::max(max_k, s.iterations);
+  }
+  const std::int64_t h = std::min(min_h, std::max(min_h / 4, kReferenceMinTimestepNs));
+  const int k = std::min(kMaxIterations, std::max(kReferenceMinIterations, 4 * max_k));
+  return SweepSetting{h, k};
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Builds a fresh scene for one run: the scripted hands or a new pass over the recording.
+class SceneFactory {
+ public:
+  SceneFactory(const config::Config& base, const SweepOptions& o, std::int64_t duration_ns)
+      : base_(base), session_(o.session), scene_(o.scene) {
+    if (session_.empty() && scene_ == "hands") hands_ = scripted_hands(base.sim, duration_ns);
+  }
+  // `log` is the user's logger for the first open (it reports the file once), and a quiet
+  // one afterwards, so 36 runs do not repeat the same lines.
+  std::unique_ptr<SweepScene> make(SweepSetting setting, Logger& log, std::string& error) const {
+    const config::Config run = sweep_run_config(base_, setting);
+    if (session_.empty()) return make_scripted_scene(run, hands_);
+    return open_session_scene(session_, run, log, error);
+  }
+  std::string describe() const {
+    if (!session_.empty()) return "the recording " + session_;
+    if (scene_ == "settle") return "no hands: the cloth falls from rest and settles (scene settle)";
+    return format("the scripted hands (%zu samples; design: sweep_scene.hpp)", hands_.size());
+  }
+
+ private:
+  config::Config base_;
+  std::string session_;
+  std::string scene_;
+  std::vector<sim::PointerSample> hands_;
+};
+
+// The Pareto front as a table for stdout.
+std::string front_table(const std::vector<SweepResult>& results) {
+  std::string text = "Pareto front (no other run is both cheaper and more accurate), by cost:\n";
+  text += "  timestep_ms  iterations  cost_ms_per_sim_s  ms_per_60fps_frame  rms_error_px  max_error_px  max_strain  torn_mismatch\n";
+  for (std::size_t i : pareto_front(results)) {
+    const SweepResult& r = results[i];
+    const double cost_ms = r.cost_ns_per_sim_s * 1e-6;
+    text += format("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13llu\n",
+                   static_cast<double>(r.setting.timestep_ns) * 1e-6, r.setting.iterations, cost_ms, cost_ms / 60.0,
+                   r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
+                   static_cast<unsigned long long>(r.accuracy.torn_mismatch));
+  }
+  return text;
+}
+
+int sweep(const SweepOptions& o, Logger& log) {
+  if (const std::string problem = check_options(o); !problem.empty()) {
+    log.error("curtain sweep: " + problem);
+    return kExitUsage;
+  }
+  const config::LoadResult loaded = config::load(o.config_path, o.sets);
+  if (!loaded.ok()) {
+    for (const auto& e : loaded.errors) log.error(e.str());
+    return kExitUsage;
+  }
+  const config::Config& base = loaded.config;
+  log.set_level(parse_log_level(base.log.level));
+  if (base.run.threads > 1) log.info("sweep: timing one thread (sim.threads is ignored by the sweep)");
+  {
+    // Fail now rather than after a minute of runs.
+    std::ofstream probe(o.csv_path, std::ios::app);
+    if (!probe) {
+      log.error("curtain sweep: cannot write " + o.csv_path);
+      return kExitRuntime;
+    }
+  }
+
+  const std::vector<SweepSetting> settings = sweep_settings(o);
+  const SweepSetting reference = reference_setting(settings);
+  const std::int64_t duration_ns = std::llround(o.seconds * 1e9);
+  const std::vector<std::int64_t> times = sample_times(duration_ns, kSampleEveryNs);
+  const SceneFactory scenes(base, o, duration_ns);
+  Logger quiet(LogLevel::error);
+
+  const auto sweep_start = std::chrono::steady_clock::now();
+  std::string error;
+  std::unique_ptr<SweepScene> reference_scene = scenes.make(reference, log, error);
+  if (!reference_scene) {
+    log.error("curtain sweep: " + error);
+    return kExitUsage;
+  }
+  const std::string reference_text =
+      format("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared every "
+             "%.1f s of sim time and at the end, each run interpolated linearly between the substeps around the "
+             "sample time",
+             setting_label(reference).c_str(), static_cast<double>(kSampleEveryNs) * 1e-9);
+  log.info(format("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", settings.size(), o.seconds,
+                  base.sim.cloth.columns, base.sim.cloth.rows) +
+           scenes.describe());
+  log.info("sweep: " + reference_text);
+
+  RunAccuracy reference_accuracy;
+  const ReferenceTrajectory trajectory = record_reference(*reference_scene, times, duration_ns, reference_accuracy);
+  reference_scene.reset();
+  if (!reference_accuracy.finite) {
+    log.error("curtain sweep: the reference run did not stay finite; nothing can be compared with it");
+    return kExitRuntime;
+  }
+  log.info(format("sweep: reference done in %.1f s: max strain %.4g, %llu links torn",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count(),
+                  reference_accuracy.max_strain, static_cast<unsigned long long>(reference_accuracy.links_torn)));
+  if (reference_accuracy.links_torn > 0) {
+    log.warn("sweep: the reference tore the cloth; runs that tear elsewhere differ discontinuously "
+             "(see torn_mismatch) and their position error is dominated by it");
+  }
+
+  std::vector<SweepResult> results;
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    SweepResult r;
+    r.setting = settings[i];
+    std::unique_ptr<SweepScene> measured = scenes.make(r.setting, quiet, error);
+    if (!measured) {
+      log.error("curtain sweep: " + error);
+      return kExitRuntime;
+    }
+    r.accuracy = measure_against(*measured, trajectory, times, duration_ns);
+    measured.reset();
+    // Timed separately from the measured run, so sampling never lands inside the clock.
+    std::vector<double> costs;
+    for (int repeat = 0; repeat < o.repeats; ++repeat) {
+      std::unique_ptr<SweepScene> timed = scenes.make(r.setting, quiet, error);
+      if (!timed) {
+        log.error("curtain sweep: " + error);
+        return kExitRuntime;
+      }
+      costs.push_back(time_stepping(*timed, duration_ns));
+    }
+    r.cost_ns_per_sim_s = median(costs);
+    results.push_back(r);
+    log.info(format("sweep: run %zu of %zu, %s: cost %.2f ms per sim s, rms error %.4g px (max %.4g), max strain "
+                    "%.3g, torn %llu (mismatch %llu)%s",
+                    i + 1, settings.size(), setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6,
+                    r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
+                    static_cast<unsigned long long>(r.accuracy.links_torn),
+                    static_cast<unsigned long long>(r.accuracy.torn_mismatch),
+                    r.accuracy.finite ? "" : ", NOT FINITE"));
+  }
+
+  if (!write_sweep_csv(o.csv_path, results, error)) {
+    log.error("curtain sweep: " + error);
+    return kExitRuntime;
+  }
+  log.info(format("sweep: %zu runs in %.1f s; wrote ", results.size(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count()) +
+           o.csv_path);
+
+  std::printf("curtain sweep: %g s of sim time, %s\n%s\n\n%s\n%s", o.seconds, scenes.describe().c_str(),
+              reference_text.c_str(), front_table(results).c_str(),
+              recommendation(results, o.error_budget_px, o.budget_ms).c_str());
+  std::fflush(stdout);
+
+  if (!o.plot_path.empty()) {
+    const std::string title = format("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
+                                     base.sim.cloth.rows, o.seconds) +
+                              (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " +
+                              setting_label(reference);
+    switch (plot_sweep(o.plot_path, results, title, o.budget_ms * 60.0, o.error_budget_px, log, error)) {
+      case PlotOutcome::written:
+        log.info("sweep: wrote " + o.plot_path);
+        break;
+      case PlotOutcome::no_gnuplot:
+        log.warn("sweep: " + error + " (the CSV is written)");
+        break;
+      case PlotOutcome::failed:
+        log.error("curtain sweep: " + error);
+        return kExitRuntime;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int run_sweep(const SweepOptions& options, Logger& log) {
+  try {
+    return sweep(options, log);
+  } catch (const std::exception& e) {
+    log.error(std::string("curtain sweep: ") + e.what());
+    return kExitRuntime;
+  }
 }
 
 }  // namespace curtain::app

@@ -11,6 +11,10 @@ struct SweepOptions {
   std::string config_path;
   std::vector<std::string> sets;
   std::string session;                      // optional pcap replayed as the input of every run
+  // The built-in scene when no session is given (sweep_scene.hpp): "settle" (no hands:
+  // the cloth falls from rest and settles, a smooth motion every run can be compared on)
+  // or "hands" (two scripted hands push and stir it; sensitive, see the README).
+  std::string scene = "settle";
   std::vector<double> timesteps_ms = {2.5, 5, 10, 15, 20, 30};
   std::vector<int> iterations = {1, 2, 3, 5, 10, 20};
   double seconds = 5.0;                     // sim time of every run

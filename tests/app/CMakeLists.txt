@@ -22,3 +22,12 @@ target_link_libraries(curtain_osc_e2e_tests PRIVATE curtain_test_support curtain
 add_dependencies(curtain_osc_e2e_tests curtain)
 curtain_warnings(curtain_osc_e2e_tests)
 gtest_discover_tests(curtain_osc_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
+
+# curtain sweep: the command end to end, and the report's front and recommendation.
+add_executable(curtain_sweep_tests sweep_test.cpp)
+target_link_libraries(curtain_sweep_tests PRIVATE curtain_app curtain_test_support GTest::gtest_main)
+target_compile_definitions(curtain_sweep_tests PRIVATE
+  CURTAIN_SESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/data/sessions")
+add_dependencies(curtain_sweep_tests curtain)
+curtain_warnings(curtain_sweep_tests)
+gtest_discover_tests(curtain_sweep_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)

@@ -1,0 +1,200 @@
+// `curtain sweep`: the command as a user runs it (CSV, plot, recommendation, bad options)
+// and the report's pieces (Pareto front, recommendation) on hand-made results.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "app/sweep_report.hpp"
+#include "process.hpp"
+
+namespace curtain::testing {
+namespace {
+
+using app::SweepResult;
+
+struct Row {
+  double timestep_ms, iterations, substeps_per_s, cost, rms_error, max_error, max_strain, rms_strain, links_torn,
+      torn_mismatch;
+  std::string finite;
+};
+
+std::vector<std::string> split(const std::string& line, char by) {
+  std::vector<std::string> parts;
+  std::stringstream in(line);
+  for (std::string part; std::getline(in, part, by);) parts.push_back(part);
+  return parts;
+}
+
+// Reads the CSV; fails the test when the header is not the contract's.
+std::vector<Row> read_csv(const std::string& path) {
+  std::stringstream in(read_file(path));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line,
+            "timestep_ms,iterations,substeps_per_s,cost_ns_per_sim_s,rms_error,max_error,max_strain,rms_strain,"
+            "links_torn,torn_mismatch,finite");
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = split(line, ',');
+    EXPECT_EQ(f.size(), 11u) << line;
+    if (f.size() != 11u) continue;
+    rows.push_back(Row{std::stod(f[0]), std::stod(f[1]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4]),
+                       std::stod(f[5]), std::stod(f[6]), std::stod(f[7]), std::stod(f[8]), std::stod(f[9]), f[10]});
+  }
+  return rows;
+}
+
+ProcessResult sweep(const std::vector<std::string>& extra) {
+  std::vector<std::string> argv = {curtain_bin(), "sweep", "--repeats", "1"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return run_process(argv, std::chrono::seconds(300));
+}
+
+// h in {5, 15} ms × K in {1, 10}, one second of the settle scene.
+class SweepSettle : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = temp_dir("sweep");
+    result_ = sweep({"--seconds", "1", "--timesteps-ms", "15,5", "--iterations", "10,1", "--csv", dir_ + "/s.csv",
+                     "--plot", dir_ + "/s.png", "--budget-ms", "0.05", "--error-budget", "5"});
+    rows_ = read_csv(dir_ + "/s.csv");
+    for (const Row& r : rows_) by_setting_[{r.timestep_ms, r.iterations}] = r;
+  }
+  static const Row& at(double h, double k) { return by_setting_.at({h, k}); }
+
+  static inline std::string dir_;
+  static inline ProcessResult result_;
+  static inline std::vector<Row> rows_;
+  static inline std::map<std::pair<double, double>, Row> by_setting_;
+};
+
+TEST_F(SweepSettle, WritesOneRowPerSettingInOrder) {
+  ASSERT_EQ(result_.exit_code, 0) << result_.err;
+  ASSERT_EQ(rows_.size(), 4u);
+  // h outer, both ascending, whatever order the lists were given in.
+  EXPECT_EQ(rows_[0].timestep_ms, 5);
+  EXPECT_EQ(rows_[0].iterations, 1);
+  EXPECT_EQ(rows_[1].timestep_ms, 5);
+  EXPECT_EQ(rows_[1].iterations, 10);
+  EXPECT_EQ(rows_[3].timestep_ms, 15);
+  EXPECT_EQ(rows_[3].iterations, 10);
+  for (const Row& r : rows_) {
+    EXPECT_EQ(r.finite, "true");
+    EXPECT_NEAR(r.substeps_per_s, 1000.0 / r.timestep_ms, 1e-6);
+    EXPECT_GT(r.cost, 0.0);
+    EXPECT_GE(r.max_error, r.rms_error);
+    EXPECT_GE(r.max_strain, r.rms_strain);
+    EXPECT_EQ(r.links_torn, 0);  // the settle scene never tears the default curtain
+    EXPECT_EQ(r.torn_mismatch, 0);
+  }
+}
+
+TEST_F(SweepSettle, ErrorFallsWithSmallerStepsAndMorePasses) {
+  ASSERT_EQ(rows_.size(), 4u);
+  // Against the reference (h = 1.25 ms, K = 50), on a smooth scene, both knobs help.
+  EXPECT_LT(at(5, 1).rms_error, at(15, 1).rms_error);
+  EXPECT_LT(at(5, 10).rms_error, at(15, 10).rms_error);
+  EXPECT_LT(at(5, 10).rms_error, at(5, 1).rms_error);
+  EXPECT_LT(at(15, 10).rms_error, at(15, 1).rms_error);
+  // And stretch falls with them: PBD's artificial compliance.
+  EXPECT_LT(at(5, 10).max_strain, at(15, 1).max_strain);
+  // The errors are real distances, not zero: no run is the reference.
+  for (const Row& r : rows_) EXPECT_GT(r.rms_error, 1e-3);
+}
+
+TEST_F(SweepSettle, PrintsTheFrontAndTheRecommendation) {
+  ASSERT_EQ(result_.exit_code, 0) << result_.err;
+  EXPECT_NE(result_.out.find("Pareto front"), std::string::npos) << result_.out;
+  EXPECT_NE(result_.out.find("reference: h=1.25 ms K=50"), std::string::npos) << result_.out;
+  EXPECT_NE(result_.out.find("cheapest within the error budget:"), std::string::npos) << result_.out;
+  EXPECT_NE(result_.out.find("most accurate within the cost budget:"), std::string::npos) << result_.out;
+  EXPECT_NE(result_.err.find("sweep: run 4 of 4"), std::string::npos) << "progress is logged per run";
+}
+
+TEST_F(SweepSettle, PlotIsAPngWrittenByGnuplot) {
+  const std::string png = read_file(dir_ + "/s.png");
+  ASSERT_GT(png.size(), 2000u) << "no plot (is gnuplot-nox installed?) " << result_.err;
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+}
+
+TEST(SweepSession, ReplaysARecordingAsTheInputOfEveryRun) {
+  const std::string dir = temp_dir("sweep-session");
+  const ProcessResult r = sweep({"--session", std::string(CURTAIN_SESSIONS_DIR) + "/armsup.synapse.pcap",
+                                 "--seconds", "2", "--timesteps-ms", "5,15", "--iterations", "3", "--csv",
+                                 dir + "/s.csv"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<Row> rows = read_csv(dir + "/s.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  for (const Row& row : rows) EXPECT_EQ(row.finite, "true");
+  EXPECT_NE(r.out.find("armsup.synapse.pcap"), std::string::npos);
+  // The hands moved the cloth: the two runs differ from the reference by more than rounding.
+  EXPECT_GT(rows[1].rms_error, 0.01);
+}
+
+TEST(SweepOptions, BadValuesExit2AndSayWhy) {
+  const std::string csv = temp_dir("sweep-bad") + "/s.csv";
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {{"--timesteps-ms", "0.01", "--csv", csv}, "--timesteps-ms"},
+      {{"--iterations", "0", "--csv", csv}, "--iterations"},
+      {{"--scene", "wind", "--csv", csv}, "--scene"},
+      {{"--session", "/nonexistent.pcap", "--csv", csv}, "nonexistent"},
+      {{"--set", "sim.gravity=nan", "--csv", csv}, "sim.gravity"},
+      {{"--seconds", "1"}, "--csv"},
+  };
+  for (const Case& c : cases) {
+    const ProcessResult r = sweep(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.says << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+  }
+}
+
+SweepResult result(double h_ms, int k, double cost_ms, double rms, bool finite = true) {
+  SweepResult r;
+  r.setting.timestep_ns = static_cast<std::int64_t>(std::llround(h_ms * 1e6));
+  r.setting.iterations = k;
+  r.cost_ns_per_sim_s = cost_ms * 1e6;
+  r.accuracy.rms_error = rms;
+  r.accuracy.max_error = rms * 2;
+  r.accuracy.finite = finite;
+  return r;
+}
+
+TEST(SweepReport, ParetoFrontKeepsOnlyUnbeatenFiniteRunsByCost) {
+  const std::vector<SweepResult> results = {
+      result(30, 1, 1.0, 100.0),  // cheapest: on the front
+      result(15, 3, 3.0, 10.0),   // on the front
+      result(15, 10, 4.0, 20.0),  // beaten by (15,3): dearer and worse
+      result(5, 1, 5.0, 2.0),     // on the front
+      result(2, 1, 0.5, 0.1, false),  // unbeatable but not finite: never on the front
+  };
+  EXPECT_EQ(app::pareto_front(results), (std::vector<std::size_t>{0, 1, 3}));
+}
+
+TEST(SweepReport, RecommendationPicksCheapestUnderErrorAndBestUnderCost) {
+  const std::vector<SweepResult> results = {
+      result(30, 1, 10.0, 100.0),
+      result(15, 3, 60.0, 10.0),
+      result(5, 1, 100.0, 2.0),
+      result(2.5, 1, 300.0, 0.5),
+  };
+  // Error budget 15 px: (15,3) is the cheapest under it. Cost budget 2 ms per 60 fps frame
+  // = 120 ms per sim second: (5,1) is the most accurate that fits.
+  const std::string text = app::recommendation(results, 15.0, 2.0);
+  const std::size_t cheapest = text.find("cheapest within the error budget:");
+  const std::size_t accurate = text.find("most accurate within the cost budget:");
+  ASSERT_NE(cheapest, std::string::npos) << text;
+  ASSERT_NE(accurate, std::string::npos) << text;
+  const std::string first = text.substr(cheapest, accurate - cheapest);
+  const std::string second = text.substr(accurate);
+  EXPECT_NE(first.find("h=15 ms K=3"), std::string::npos) << text;
+  EXPECT_NE(second.find("h=5 ms K=1"), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace curtain::testing
