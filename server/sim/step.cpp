@@ -284,7 +284,9 @@ void relax_set_rows(Cloth& c, LinkSet set, Range rows, const StepConstants& k, S
       case LinkSet::horizontal_odd:
         a0 = r * C + even;
         b0 = r * C + 1;
-        alive = &c.horizontal_alive[r * (C - 1) + columns / 2];
+        // Pointer arithmetic, not operator[]: with 2 columns the odd run is empty and,
+        // on the last row, starts one past the end of the array.
+        alive = c.horizontal_alive.data() + (r * (C - 1) + columns / 2);
         n = (columns - 1) / 2;
         weighted = c.row_has_pin(r);
         break;

@@ -111,5 +111,69 @@ TEST(Soak, TenMinutesOfReplayWithControlFloodsStaysFlatAndCountsAddUp) {
               rss_after_warmup, rss_end);
 }
 
+// The stability suite's hour (issue: stability at the extremes): the default scene with a
+// recorded Kinect session replayed back to back for one hour of sim time, every knob at
+// its default, hands tearing. It must stay finite, in the box and bounded, with exactly
+// the substeps an hour has and flat memory.
+TEST(Soak, AnHourOfARecordedSessionInALoopStaysFiniteAndBounded) {
+#ifndef NDEBUG
+  GTEST_SKIP() << "the soak runs in Release builds (tools/test builds Release)";
+#endif
+  Logger log(LogLevel::error);
+  // The defaults, except that hands tear, and the torn-fraction reset is stricter than its
+  // 0.5 so the cloth is mended every few passes instead of ending the hour as rags.
+  const config::LoadResult cfg = config::load("", {"mapping.kinectv2.action=tear", "reset.torn_fraction=0.1"});
+  ASSERT_TRUE(cfg.ok());
+  const config::Config& c = cfg.config;
+  std::string error;
+  const std::string file = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/reenter.kinectv2osc.pcap";
+  auto s = ReplaySession::open(file, c, log, error);
+  ASSERT_TRUE(s) << error;
+  const std::int64_t pass = s->last_packet_ns() + 1'000'000'000;
+  const std::int64_t hour = 3'600'000'000'000;
+  const double lo = c.sim.world.margin;
+  const double hi_x = c.sim.world.width - c.sim.world.margin, hi_y = c.sim.world.height - c.sim.world.margin;
+  std::int64_t next_pass = pass;
+  long rss_after_warmup = -1;
+  double worst_mean_displacement = 0.0;
+  std::int64_t passes = 1;
+  while (s->driver().sim().time_ns() < hour) {
+    if (s->driver().sim().time_ns() >= next_pass) {
+      ASSERT_TRUE(s->rewind(next_pass, error)) << error;
+      next_pass += pass;
+      ++passes;
+    }
+    s->substep();
+    if (s->driver().sim().counters().substeps % 200 == 0) {
+      const sim::ClothMetrics m = sim::measure(s->driver().sim().cloth());
+      const double t = static_cast<double>(s->driver().sim().time_ns()) * 1e-9;
+      ASSERT_TRUE(m.finite) << "at " << t << " s";
+      ASSERT_GE(m.bbox[0], lo) << "at " << t << " s";
+      ASSERT_GE(m.bbox[1], lo) << "at " << t << " s";
+      ASSERT_LE(m.bbox[2], hi_x) << "at " << t << " s";
+      ASSERT_LE(m.bbox[3], hi_y) << "at " << t << " s";
+      worst_mean_displacement = std::max(worst_mean_displacement, m.mean_displacement);
+    }
+    if (rss_after_warmup < 0 && s->driver().sim().time_ns() >= 120'000'000'000) rss_after_warmup = rss_kib();
+  }
+  const long rss_end = rss_kib();
+  const auto& sim = s->driver().sim();
+  EXPECT_EQ(sim.time_ns(), hour);
+  EXPECT_EQ(sim.counters().substeps, hour / c.sim.step.timestep_ns);
+  EXPECT_TRUE(sim::measure(sim.cloth()).finite);
+  EXPECT_GT(passes, 60) << "the session looped";
+  EXPECT_GT(sim.counters().tears_total, 0u) << "the hands tore the cloth";
+  EXPECT_GT(s->driver().counters().auto_resets, 0) << "and the auto-reset mended it";
+  EXPECT_EQ(s->hub().counters().malformed, 0u);
+  EXPECT_EQ(s->hub().counters().queue_dropped, 0u);
+  // Bounded: the cloth as a whole never wanders off (the box is 800 px across).
+  EXPECT_LT(worst_mean_displacement, 400.0);
+  EXPECT_LT(rss_end - rss_after_warmup, 1024) << "RSS after warm-up " << rss_after_warmup << " KiB, at the end " << rss_end;
+  std::printf("hour soak: %lld passes of %s, %llu tears, %lld auto-resets, worst mean displacement %.1f px, RSS %ld -> %ld KiB\n",
+              static_cast<long long>(passes), file.c_str(), static_cast<unsigned long long>(sim.counters().tears_total),
+              static_cast<long long>(s->driver().counters().auto_resets), worst_mean_displacement, rss_after_warmup,
+              rss_end);
+}
+
 }  // namespace
 }  // namespace curtain::app

@@ -2,6 +2,7 @@ add_executable(curtain_sim_tests
   fixed_step_test.cpp
   pointer_test.cpp
   simulation_test.cpp
+  stability_test.cpp
 )
 target_link_libraries(curtain_sim_tests PRIVATE curtain_sim GTest::gtest_main)
 curtain_warnings(curtain_sim_tests)

@@ -1,0 +1,116 @@
+// Every numeric key's documented range is enforced at both ends, for every key in the
+// schema: the bounds themselves are accepted, one step outside is refused with a message
+// that names the key and the range, NaN and infinities never get in, and a refused value
+// leaves the config as it was.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "config/load.hpp"
+#include "config/schema.hpp"
+
+namespace curtain::config {
+namespace {
+
+std::string toml_number(double v, Kind kind) {
+  if (kind == Kind::integer) return std::to_string(static_cast<long long>(v));
+  char text[64];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  std::string s = text;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+bool numeric(const Key& k) { return k.kind == Kind::integer || k.kind == Kind::number; }
+
+// Just outside `bound`, in the direction `sign` (+1 above, -1 below).
+double outside(const Key& k, double bound, int sign) {
+  if (k.kind == Kind::integer) return bound + sign;
+  const double step = std::max(1e-9, std::fabs(bound) * 1e-6);
+  return bound + sign * step;
+}
+
+// Assigns `key=value` to a default config; returns the error text ("" when accepted).
+std::string assign(const Key& k, const std::string& value, Config& c) {
+  std::vector<Diagnostic> errors;
+  apply_assignment(k.name + "=" + value, c, errors);
+  return errors.empty() ? "" : errors.front().str();
+}
+
+// tear.distance = inf is how a user says "never tear" (the stability suite runs it), so
+// its range is open above; every other number is bounded on both sides.
+bool open_above_on_purpose(const Key& k) { return k.name == "tear.distance"; }
+
+TEST(ConfigRanges, EveryNumericKeyHasAFiniteDocumentedRange) {
+  for (const Key& k : schema()) {
+    if (!numeric(k)) continue;
+    EXPECT_TRUE(std::isfinite(k.min)) << k.name << " has no lower bound";
+    if (!open_above_on_purpose(k)) {
+      EXPECT_TRUE(std::isfinite(k.max)) << k.name << " has no upper bound";
+    }
+    EXPECT_LT(k.min, k.max) << k.name;
+  }
+}
+
+TEST(ConfigRanges, BoundsAreAcceptedAndOneStepOutsideIsRefusedNamingTheKey) {
+  int checked = 0;
+  for (const Key& k : schema()) {
+    if (!numeric(k) || !std::isfinite(k.min)) continue;
+    ++checked;
+    {
+      Config c;
+      const std::string top = std::isfinite(k.max) ? toml_number(k.max, k.kind) : "inf";
+      EXPECT_EQ(assign(k, top, c), "") << k.name << " refuses its own maximum";
+    }
+    if (!k.min_exclusive) {
+      Config c;
+      EXPECT_EQ(assign(k, toml_number(k.min, k.kind), c), "") << k.name << " refuses its own minimum";
+    } else {
+      Config c;
+      const std::string error = assign(k, toml_number(k.min, k.kind), c);
+      EXPECT_NE(error.find(k.name), std::string::npos) << k.name << " accepts its excluded minimum";
+    }
+    for (int sign : {-1, +1}) {
+      if (sign > 0 && !std::isfinite(k.max)) continue;
+      const double bound = sign < 0 ? k.min : k.max;
+      Config c;
+      const Value before = k.get(c);
+      const std::string error = assign(k, toml_number(outside(k, bound, sign), k.kind), c);
+      EXPECT_NE(error.find(k.name), std::string::npos)
+          << k.name << " accepts " << toml_number(outside(k, bound, sign), k.kind) << " (range " << describe(k) << ")";
+      EXPECT_NE(error.find("range"), std::string::npos) << error;
+      EXPECT_EQ(format_value(k.get(c)), format_value(before)) << k.name << ": a refused value was applied";
+    }
+  }
+  EXPECT_GT(checked, 60) << "the schema has lost its numeric keys?";
+}
+
+TEST(ConfigRanges, NanAndInfinityAreRefusedForEveryNumber) {
+  for (const Key& k : schema()) {
+    if (k.kind != Kind::number) continue;
+    for (const char* bad : {"nan", "inf", "-inf"}) {
+      if (open_above_on_purpose(k) && std::string(bad) == "inf") continue;
+      Config c;
+      const std::string error = assign(k, bad, c);
+      EXPECT_NE(error.find(k.name), std::string::npos) << k.name << " accepts " << bad;
+    }
+  }
+}
+
+TEST(ConfigRanges, TheSameRangesApplyInAFile) {
+  // One key from each section family, out of range in a file: the error has the position.
+  std::vector<Diagnostic> errors;
+  Config c;
+  apply_toml("[sim]\ntimestep_ms = 500.0\niterations = 0\n[cloth]\nstiffness = 1.5\n", "f.toml", c, errors);
+  ASSERT_EQ(errors.size(), 3u);
+  std::string all;
+  for (const Diagnostic& e : errors) all += e.str() + "\n";
+  EXPECT_NE(all.find("f.toml:2:15: sim.timestep_ms: 500.0 is out of range [0.1, 100]"), std::string::npos) << all;
+  EXPECT_NE(all.find("f.toml:3:14: sim.iterations: 0 is out of range"), std::string::npos) << all;
+  EXPECT_NE(all.find("f.toml:5:13: cloth.stiffness: 1.5 is out of range (0, 1]"), std::string::npos) << all;
+  EXPECT_EQ(c.sim.step.iterations, Config{}.sim.step.iterations);
+}
+
+}  // namespace
+}  // namespace curtain::config
