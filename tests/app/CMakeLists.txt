@@ -31,3 +31,14 @@ target_compile_definitions(curtain_sweep_tests PRIVATE
 add_dependencies(curtain_sweep_tests curtain)
 curtain_warnings(curtain_sweep_tests)
 gtest_discover_tests(curtain_sweep_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
+
+# The window driven by real X input (xdotool) on Xvfb, and running with no display at all.
+if(TARGET curtain_render)
+  add_executable(curtain_window_e2e_tests window_e2e_test.cpp)
+  target_link_libraries(curtain_window_e2e_tests PRIVATE curtain_test_support GTest::gtest_main)
+  target_compile_definitions(curtain_window_e2e_tests PRIVATE
+    CURTAIN_MOUSE_DRAG_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/mouse_drag.sh")
+  add_dependencies(curtain_window_e2e_tests curtain)
+  curtain_warnings(curtain_window_e2e_tests)
+  gtest_discover_tests(curtain_window_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
+endif()

@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,13 @@
 
 namespace curtain::sim {
 namespace {
+
+// gtest prints a case by its name (ctest lists the tests by it) instead of dumping bytes.
+template <class Case>
+  requires requires(const Case& c) { c.name; }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.name;
+}
 
 using testing::default_scene;
 using testing::kMs;

@@ -1,0 +1,101 @@
+// The window as a visitor and a technician use it: a real curtain process with a real
+// window on Xvfb (Mesa llvmpipe), real X mouse input from xdotool, and the state file and
+// screenshot it writes when stopped. Also: no display at all and no --headless.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "json.hpp"
+#include "process.hpp"
+
+namespace curtain::testing {
+namespace {
+
+struct Png {
+  bool ok = false;
+  unsigned width = 0, height = 0;
+};
+
+Png png_header(const std::string& bytes) {
+  Png p;
+  if (bytes.size() < 24 || bytes.compare(0, 8, std::string("\x89PNG\r\n\x1a\n", 8)) != 0) return p;
+  auto be32 = [&](std::size_t at) {
+    return (static_cast<unsigned>(static_cast<unsigned char>(bytes[at])) << 24) |
+           (static_cast<unsigned>(static_cast<unsigned char>(bytes[at + 1])) << 16) |
+           (static_cast<unsigned>(static_cast<unsigned char>(bytes[at + 2])) << 8) |
+           static_cast<unsigned>(static_cast<unsigned char>(bytes[at + 3]));
+  };
+  p.ok = true;
+  p.width = be32(16);
+  p.height = be32(20);
+  return p;
+}
+
+// Left drag then right drag through a window on a fresh Xvfb (mouse_drag.sh).
+TEST(WindowE2e, MouseDragsMoveAndTearTheClothThroughTheSourceCounters) {
+  const std::string dir = temp_dir("window-e2e");
+  const std::string state = dir + "/state.json", shot = dir + "/shot.png";
+  const ProcessResult r = run_process(
+      {"xvfb-run", "-a", "-s", "-screen 0 1280x720x24 -noreset", CURTAIN_MOUSE_DRAG_SCRIPT, curtain_bin(), state,
+       shot, "--set", "osc.ports=[]", "--set", "sim.gravity_enabled=false", "--set", "render.hud=true"},
+      std::chrono::seconds(90));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.err.find("running headless"), std::string::npos) << "a window was expected: " << r.err;
+  const Json s = Json::parse(read_file(state));
+  // Without gravity a cloth nobody touches stays exactly at rest (mean displacement 0):
+  // everything here came from the mouse.
+  EXPECT_GT(s["mean_displacement"].number(), 1.0);
+  EXPECT_GT(s["links_torn"].number(), 0) << "the right drag tears";
+  EXPECT_EQ(s["links_torn"].number(), s["links_total"].number() - s["links_alive"].number());
+  // The mouse is a source like any OSC hand: seen once, two gestures (appearances), gone.
+  EXPECT_EQ(s["sources"]["by_dialect"]["mouse"].number(), 1);
+  EXPECT_EQ(s["sources"]["seen"].number(), 1);
+  EXPECT_EQ(s["sources"]["appearances_by_dialect"]["mouse"].number(), 2);
+  EXPECT_EQ(s["sources"]["active"].number(), 0);
+  EXPECT_GT(s["samples_applied"].number(), 20);
+  EXPECT_TRUE(s["finite"].boolean());
+  const Png png = png_header(read_file(shot));
+  ASSERT_TRUE(png.ok) << "no screenshot at " << shot;
+  EXPECT_EQ(png.width, 640u);
+  EXPECT_EQ(png.height, 480u);
+}
+
+TEST(WindowE2e, WithoutADisplayItSaysSoOnceAndCarriesOnHeadless) {
+  const std::string dir = temp_dir("window-e2e-nodisplay");
+  const std::string state = dir + "/state.json", shot = dir + "/shot.png";
+  const int port = free_udp_port();
+  // env -u: no X, no Wayland, no driver forced; exactly a server box with no monitor.
+  Background curtain({"env", "-u", "DISPLAY", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", curtain_bin(), "run",
+                      "--set", "osc.ports=[" + std::to_string(port) + "]", "--state-out", state, "--screenshot",
+                      shot, "--duration", "3"});
+  // OSC keeps working: a generic pointer from liblo's oscsend reaches the sim.
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  for (int i = 0; i < 5; ++i) {
+    const ProcessResult send = run_process({"oscsend", "127.0.0.1", std::to_string(port), "/curtain/pointer", "sff",
+                                            "7", std::to_string(0.3 + 0.05 * i), "0.3"});
+    ASSERT_EQ(send.exit_code, 0) << send.err;
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  }
+  const ProcessResult r = curtain.wait(std::chrono::seconds(30));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::size_t lines = 0;
+  for (std::size_t at = r.err.find("running headless"); at != std::string::npos;
+       at = r.err.find("running headless", at + 1)) {
+    ++lines;
+  }
+  EXPECT_EQ(lines, 1u) << r.err;
+  const Json s = Json::parse(read_file(state));
+  // Each oscsend is a new socket with its own port, and a source's identity includes the
+  // sender's port (README: input): five sends, five sources.
+  EXPECT_EQ(s["sources"]["by_dialect"]["pointer"].number(), 5) << read_file(state);
+  EXPECT_EQ(s["samples_applied"].number(), 5);
+  EXPECT_GT(s["osc"]["messages"].number(), 4);
+  // The screenshot falls back to the CPU picture, same size as the window would have been.
+  const Png png = png_header(read_file(shot));
+  ASSERT_TRUE(png.ok) << r.err;
+  EXPECT_EQ(png.width, 640u);
+  EXPECT_EQ(png.height, 480u);
+}
+
+}  // namespace
+}  // namespace curtain::testing
