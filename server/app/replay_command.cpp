@@ -91,6 +91,9 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
       }
       sim::capture(driver.sim(), view);
       render::HudInfo hud;
+      // The replay window draws once per substep, paced by the recorded times.
+      hud.fps = 1e9 / static_cast<double>(cfg.sim.step.timestep_ns);
+      hud.substeps_per_frame = 1.0;
       hud.sim_time_s = static_cast<double>(driver.sim().time_ns()) * 1e-9;
       hud.links_torn = driver.sim().links_torn();
       hud.links_total = driver.sim().cloth().link_count();

@@ -92,7 +92,7 @@ class LiveServer {
   RunState state() const;
 #ifdef CURTAIN_HAS_WINDOW
   void handle_window(std::int64_t now);
-  void draw_window(double frame_ms, int substeps);
+  void draw_window(double frame_ms, double substeps);
 #endif
 
   RunOptions options_;
@@ -113,6 +113,10 @@ class LiveServer {
   std::int64_t next_reload_check_ = 0;
   std::int64_t frames_ = 0;
   double fps_ = 0.0;
+  // Per-frame averages over the same one-second window as fps_: at 200 fps most frames run
+  // no substep, so the last frame's own numbers would flicker between 0 and 1.
+  double average_sim_ms_ = 0.0;
+  double average_substeps_ = 0.0;
   std::vector<sim::PointerSample> samples_;
   std::vector<input::ControlRequest> controls_;
   std::vector<input::SourceEvent> events_;
@@ -302,7 +306,7 @@ void LiveServer::handle_window(std::int64_t now) {
   }
 }
 
-void LiveServer::draw_window(double frame_ms, int substeps) {
+void LiveServer::draw_window(double frame_ms, double substeps) {
   const config::Config& c = driver_.config();
   const bool interpolate = c.render.interpolate;
   sim::capture(driver_.sim(), view_, interpolate);
@@ -390,7 +394,8 @@ int LiveServer::run(SignalWatch& signals) {
   std::int64_t last = origin_steady_;
   std::int64_t next_status = origin_steady_ + static_cast<std::int64_t>(cfg.log.status_s * 1e9);
   std::int64_t status_frames = 0;
-  std::int64_t fps_window_start = origin_steady_, fps_frames = 0;
+  std::int64_t fps_window_start = origin_steady_, fps_frames = 0, fps_window_substeps = 0;
+  double fps_window_sim_ms = 0.0;
   bool stop = false;
   while (!stop) {
     const std::int64_t now = steady_ns();
@@ -413,13 +418,19 @@ int LiveServer::run(SignalWatch& signals) {
     ++frames_;
     ++status_frames;
     ++fps_frames;
+    fps_window_sim_ms += step_ms;
+    fps_window_substeps += ran;
     if (now - fps_window_start >= kSecond) {
       fps_ = static_cast<double>(fps_frames) * 1e9 / static_cast<double>(now - fps_window_start);
+      average_sim_ms_ = fps_window_sim_ms / static_cast<double>(fps_frames);
+      average_substeps_ = static_cast<double>(fps_window_substeps) / static_cast<double>(fps_frames);
       fps_window_start = now;
       fps_frames = 0;
+      fps_window_substeps = 0;
+      fps_window_sim_ms = 0.0;
     }
 #ifdef CURTAIN_HAS_WINDOW
-    if (window_) draw_window(step_ms, ran);
+    if (window_) draw_window(average_sim_ms_, average_substeps_);
     if (quit_) {
       log_.info("quit from the window");
       stop = true;
