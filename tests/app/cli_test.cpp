@@ -165,5 +165,22 @@ TEST(Cli, BenchPrintsTheContractLine) {
   EXPECT_EQ(r.out.rfind("curtain,256,256,10,3,", 0), 0u) << r.out;
 }
 
+TEST(Cli, BindingBeyondLoopbackWarnsAndNamesTheAllowLists) {
+  const int port = free_udp_port();
+  ProcessResult r;
+  run_headless({"--set", "osc.bind=0.0.0.0", "--set", "osc.ports=[" + std::to_string(port) + "]", "--duration", "0.3"},
+               &r);
+  const std::size_t warning = r.err.find("warn");
+  ASSERT_NE(warning, std::string::npos) << r.err;
+  const std::string line = r.err.substr(warning, r.err.find('\n', warning) - warning);
+  EXPECT_NE(line.find("0.0.0.0"), std::string::npos) << line;
+  EXPECT_NE(line.find("input.allow"), std::string::npos) << line;
+  EXPECT_NE(line.find("control.allow"), std::string::npos) << line;
+  // On loopback (the default) there is nothing to warn about.
+  ProcessResult quiet;
+  run_headless({"--set", "osc.ports=[" + std::to_string(free_udp_port()) + "]", "--duration", "0.3"}, &quiet);
+  EXPECT_EQ(quiet.err.find("not loopback"), std::string::npos) << quiet.err;
+}
+
 }  // namespace
 }  // namespace curtain::testing
