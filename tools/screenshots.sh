@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the README's pictures (docs/*.png) from a real window on Xvfb + Mesa:
-# the default curtain at rest, and one torn by a real mouse (xdotool) with the HUD on.
+# the default curtain at rest, one torn by a real mouse (xdotool) with the HUD on, and a
+# recorded Kinect session (Synapse) replayed in the window with each hand's marker.
 # Needs a build (tools/run or tools/test first) and the test packages (tools/setup --test).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,4 +12,6 @@ state=$(mktemp --suffix=.json)
 xvfb-run "${screen[@]}" tests/app/mouse_drag.sh build/bin/curtain "$state" docs/curtain-torn-hud.png \
   --set 'osc.ports=[]' --set render.hud=true >/dev/null 2>&1
 rm -f "$state"
-echo "wrote docs/curtain-default.png and docs/curtain-torn-hud.png"
+xvfb-run "${screen[@]}" build/bin/curtain replay tests/data/sessions/armsup.synapse.pcap --window --stop-at 3 \
+  --screenshot docs/curtain-replay-hands.png >/dev/null 2>&1
+echo "wrote docs/curtain-default.png, docs/curtain-torn-hud.png and docs/curtain-replay-hands.png"
