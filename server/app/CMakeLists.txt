@@ -13,6 +13,7 @@ add_library(curtain_app STATIC
   sweep_measure.cpp
   sweep_report.cpp
   sweep_scene.cpp
+  text.cpp
   thread_pool.cpp
 )
 target_include_directories(curtain_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -13,6 +13,7 @@
 
 #include "app/replay_session.hpp"
 #include "app/state_file.hpp"
+#include "app/text.hpp"
 #include "config/load.hpp"
 #include "input/pcap/pcap_file.hpp"
 #include "sim/cloth_view.hpp"
@@ -27,11 +28,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kProgressEveryS = 2.0;
 
-std::string fmt(const char* format, double a, double b = 0, double c = 0, double d = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, a, b, c, d);
-  return buf;
-}
 
 }  // namespace
 
@@ -57,7 +53,7 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
                                           : session->last_packet_ns() + static_cast<std::int64_t>(std::llround(o.tail_s * 1e9));
   const std::int64_t target = std::max<std::int64_t>(0, (end_ns + h - 1) / h);
   log.info("replaying " + o.capture_path + ": " + std::to_string(session->replayable()) + " datagrams over " +
-           fmt("%.2f s of sim time", static_cast<double>(end_ns) * 1e-9));
+           format_text("%.2f s of sim time", static_cast<double>(end_ns) * 1e-9));
 
 #ifdef CURTAIN_HAS_WINDOW
   std::unique_ptr<render::Window> window;
@@ -106,7 +102,7 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
     if (now >= next_progress) {
       const double wall = std::chrono::duration<double>(now - wall_start).count();
       const double simulated = static_cast<double>(driver.sim().time_ns()) * 1e-9;
-      log.info(fmt("replay: %.0f%% (sim %.1f s of %.1f s, %.1fx real time)", 100.0 * simulated / (static_cast<double>(end_ns) * 1e-9),
+      log.info(format_text("replay: %.0f%% (sim %.1f s of %.1f s, %.1fx real time)", 100.0 * simulated / (static_cast<double>(end_ns) * 1e-9),
                    simulated, static_cast<double>(end_ns) * 1e-9, simulated / wall));
       next_progress = now + std::chrono::duration<double>(kProgressEveryS);
     }
@@ -120,7 +116,7 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
 
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const double simulated = static_cast<double>(driver.sim().time_ns()) * 1e-9;
-  log.info(fmt("replayed %.2f s of sim time in %.3f s (%.1fx real time)", simulated, wall,
+  log.info(format_text("replayed %.2f s of sim time in %.3f s (%.1fx real time)", simulated, wall,
                wall > 0 ? simulated / wall : 0.0));
 
   int exit_code = 0;

@@ -23,7 +23,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -32,6 +31,7 @@
 #include "app/sweep_measure.hpp"
 #include "app/sweep_report.hpp"
 #include "app/sweep_scene.hpp"
+#include "app/text.hpp"
 #include "config/load.hpp"
 
 namespace curtain::app {
@@ -51,14 +51,6 @@ constexpr int kMaxIterations = 1000;
 constexpr std::int64_t kReferenceMinTimestepNs = 500'000;
 constexpr int kReferenceMinIterations = 50;
 
-[[gnu::format(printf, 1, 2)]] std::string format(const char* pattern, ...) {
-  char buffer[1024];
-  va_list args;
-  va_start(args, pattern);
-  std::vsnprintf(buffer, sizeof buffer, pattern, args);
-  va_end(args);
-  return buffer;
-}
 
 // Checks the numbers a user can get wrong; returns "" or what is wrong.
 std::string check_options(const SweepOptions& o) {
@@ -69,13 +61,13 @@ std::string check_options(const SweepOptions& o) {
   if (o.iterations.empty()) return "--iterations needs at least one value";
   for (double h : o.timesteps_ms) {
     if (!std::isfinite(h) || h < kMinTimestepMs || h > kMaxTimestepMs) {
-      return format("--timesteps-ms: %g is outside [%g, %g] ms (sim.timestep_ms's range)", h, kMinTimestepMs,
+      return format_text("--timesteps-ms: %g is outside [%g, %g] ms (sim.timestep_ms's range)", h, kMinTimestepMs,
                     kMaxTimestepMs);
     }
   }
   for (int k : o.iterations) {
     if (k < 1 || k > kMaxIterations) {
-      return format("--iterations: %d is outside [1, %d] (sim.iterations's range)", k, kMaxIterations);
+      return format_text("--iterations: %d is outside [1, %d] (sim.iterations's range)", k, kMaxIterations);
     }
   }
   if (!std::isfinite(o.seconds) || o.seconds <= 0.0) return "--seconds must be positive";
@@ -139,7 +131,7 @@ class SceneFactory {
   std::string describe() const {
     if (!session_.empty()) return "the recording " + session_;
     if (scene_ == "settle") return "no hands: the cloth falls from rest and settles (scene settle)";
-    return format("the scripted hands (%zu samples; design: sweep_scene.hpp)", hands_.size());
+    return format_text("the scripted hands (%zu samples; design: sweep_scene.hpp)", hands_.size());
   }
 
  private:
@@ -156,7 +148,7 @@ std::string front_table(const std::vector<SweepResult>& results) {
   for (std::size_t i : pareto_front(results)) {
     const SweepResult& r = results[i];
     const double cost_ms = r.cost_ns_per_sim_s * 1e-6;
-    text += format("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13llu\n",
+    text += format_text("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13llu\n",
                    static_cast<double>(r.setting.timestep_ns) * 1e-6, r.setting.iterations, cost_ms, cost_ms / 60.0,
                    r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
                    static_cast<unsigned long long>(r.accuracy.torn_mismatch));
@@ -201,11 +193,11 @@ int sweep(const SweepOptions& o, Logger& log) {
     return kExitUsage;
   }
   const std::string reference_text =
-      format("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared every "
+      format_text("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared every "
              "%.1f s of sim time and at the end, each run interpolated linearly between the substeps around the "
              "sample time",
              setting_label(reference).c_str(), static_cast<double>(kSampleEveryNs) * 1e-9);
-  log.info(format("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", settings.size(), o.seconds,
+  log.info(format_text("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", settings.size(), o.seconds,
                   base.sim.cloth.columns, base.sim.cloth.rows) +
            scenes.describe());
   log.info("sweep: " + reference_text);
@@ -217,7 +209,7 @@ int sweep(const SweepOptions& o, Logger& log) {
     log.error("curtain sweep: the reference run did not stay finite; nothing can be compared with it");
     return kExitRuntime;
   }
-  log.info(format("sweep: reference done in %.1f s: max strain %.4g, %llu links torn",
+  log.info(format_text("sweep: reference done in %.1f s: max strain %.4g, %llu links torn",
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count(),
                   reference_accuracy.max_strain, static_cast<unsigned long long>(reference_accuracy.links_torn)));
   if (reference_accuracy.links_torn > 0) {
@@ -248,7 +240,7 @@ int sweep(const SweepOptions& o, Logger& log) {
     }
     r.cost_ns_per_sim_s = median(costs);
     results.push_back(r);
-    log.info(format("sweep: run %zu of %zu, %s: cost %.2f ms per sim s, rms error %.4g px (max %.4g), max strain "
+    log.info(format_text("sweep: run %zu of %zu, %s: cost %.2f ms per sim s, rms error %.4g px (max %.4g), max strain "
                     "%.3g, torn %llu (mismatch %llu)%s",
                     i + 1, settings.size(), setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6,
                     r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
@@ -261,7 +253,7 @@ int sweep(const SweepOptions& o, Logger& log) {
     log.error("curtain sweep: " + error);
     return kExitRuntime;
   }
-  log.info(format("sweep: %zu runs in %.1f s; wrote ", results.size(),
+  log.info(format_text("sweep: %zu runs in %.1f s; wrote ", results.size(),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count()) +
            o.csv_path);
 
@@ -271,7 +263,7 @@ int sweep(const SweepOptions& o, Logger& log) {
   std::fflush(stdout);
 
   if (!o.plot_path.empty()) {
-    const std::string title = format("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
+    const std::string title = format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
                                      base.sim.cloth.rows, o.seconds) +
                               (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " +
                               setting_label(reference);

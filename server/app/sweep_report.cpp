@@ -1,4 +1,5 @@
 #include "app/sweep_report.hpp"
+#include "app/text.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -8,7 +9,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -25,15 +25,6 @@ namespace {
 double timestep_ms(const SweepSetting& s) { return static_cast<double>(s.timestep_ns) * 1e-6; }
 double cost_ms_per_sim_s(const SweepResult& r) { return r.cost_ns_per_sim_s * 1e-6; }
 
-// printf into a std::string; the attribute keeps the compiler checking every format.
-[[gnu::format(printf, 1, 2)]] std::string format(const char* pattern, ...) {
-  char buffer[1024];
-  va_list args;
-  va_start(args, pattern);
-  std::vsnprintf(buffer, sizeof buffer, pattern, args);
-  va_end(args);
-  return buffer;
-}
 
 bool usable(const SweepResult& r) {
   return r.accuracy.finite && std::isfinite(r.accuracy.rms_error) && std::isfinite(r.cost_ns_per_sim_s);
@@ -42,11 +33,11 @@ bool usable(const SweepResult& r) {
 // "h=5 ms K=3: 12.3 ms per sim s (0.205 ms per 60 fps frame), rms error 0.83 px, max 4.1 px".
 std::string describe(const SweepResult& r) {
   std::string text = setting_label(r.setting) +
-                     format(": %.3g ms per sim s (%.3g ms per 60 fps frame), rms error %.3g px, max %.3g px",
+                     format_text(": %.3g ms per sim s (%.3g ms per 60 fps frame), rms error %.3g px, max %.3g px",
                             cost_ms_per_sim_s(r), cost_ms_per_sim_s(r) / 60.0, r.accuracy.rms_error,
                             r.accuracy.max_error);
   if (r.accuracy.torn_mismatch > 0) {
-    text += format(", %llu links torn differently from the reference",
+    text += format_text(", %llu links torn differently from the reference",
                    static_cast<unsigned long long>(r.accuracy.torn_mismatch));
   }
   return text;
@@ -134,9 +125,9 @@ std::string plot_script(const std::string& png_path, const std::string& data_pat
        "set grid xtics ytics mxtics mytics lc rgb '#dddddd'\n"
        "set key top right box opaque\n"
        "set datafile separator whitespace\n"
-    << format("set arrow from %.9g, graph 0 to %.9g, graph 1 nohead dt 2 lc rgb '#888888'\n", cost_budget_ms_per_s,
+    << format_text("set arrow from %.9g, graph 0 to %.9g, graph 1 nohead dt 2 lc rgb '#888888'\n", cost_budget_ms_per_s,
               cost_budget_ms_per_s)
-    << format("set arrow from graph 0, first %.9g to graph 1, first %.9g nohead dt 2 lc rgb '#888888'\n",
+    << format_text("set arrow from graph 0, first %.9g to graph 1, first %.9g nohead dt 2 lc rgb '#888888'\n",
               error_budget_px, error_budget_px)
     << "plot " << gnuplot_quoted(data_path)
     << " index 0 using 1:2 with points pt 7 ps 1.0 lc rgb '#4477aa' title 'runs (h ms, K)', \\\n"
@@ -150,7 +141,7 @@ std::string plot_script(const std::string& png_path, const std::string& data_pat
 }  // namespace
 
 std::string setting_label(const SweepSetting& setting) {
-  return format("h=%g ms K=%d", timestep_ms(setting), setting.iterations);
+  return format_text("h=%g ms K=%d", timestep_ms(setting), setting.iterations);
 }
 
 bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& results, std::string& error) {
@@ -162,7 +153,7 @@ bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& re
   out << kSweepCsvHeader << "\n";
   for (const SweepResult& r : results) {
     const RunAccuracy& a = r.accuracy;
-    out << format("%.9g,%d,%.9g,%.0f,%.6g,%.6g,%.6g,%.6g,%llu,%llu,%s\n", timestep_ms(r.setting),
+    out << format_text("%.9g,%d,%.9g,%.0f,%.6g,%.6g,%.6g,%.6g,%llu,%llu,%s\n", timestep_ms(r.setting),
                   r.setting.iterations, 1e9 / static_cast<double>(r.setting.timestep_ns), r.cost_ns_per_sim_s,
                   a.rms_error, a.max_error, a.max_strain, a.rms_strain, static_cast<unsigned long long>(a.links_torn),
                   static_cast<unsigned long long>(a.torn_mismatch), a.finite ? "true" : "false");
@@ -213,18 +204,18 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
       most_accurate_affordable = &r;
     }
   }
-  std::string text = format(
+  std::string text = format_text(
       "recommendation (error budget %g px RMS; cost budget %g ms per 60 fps frame = %g ms per simulated second):\n",
       error_budget_px, budget_ms, budget_ms * 60.0);
   if (!most_accurate) return text + "  no run stayed finite: nothing to recommend\n";
   text += "  cheapest within the error budget:     ";
   text += cheapest_accurate ? describe(*cheapest_accurate)
-                            : format("none (the most accurate run, %s, has %.3g px)",
+                            : format_text("none (the most accurate run, %s, has %.3g px)",
                                      setting_label(most_accurate->setting).c_str(), most_accurate->accuracy.rms_error);
   text += "\n  most accurate within the cost budget: ";
   text += most_accurate_affordable
               ? describe(*most_accurate_affordable)
-              : format("none (the cheapest run, %s, costs %.3g ms per frame)",
+              : format_text("none (the cheapest run, %s, costs %.3g ms per frame)",
                        setting_label(cheapest->setting).c_str(), cost_ms_per_sim_s(*cheapest) / 60.0);
   return text + "\n";
 }
@@ -255,19 +246,19 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
         ++skipped;
         continue;
       }
-      data << format("%.9g %.9g \"(%g,%d)\"\n", cost_ms_per_sim_s(r), r.accuracy.rms_error, timestep_ms(r.setting),
+      data << format_text("%.9g %.9g \"(%g,%d)\"\n", cost_ms_per_sim_s(r), r.accuracy.rms_error, timestep_ms(r.setting),
                      r.setting.iterations);
     }
     data << "\n\n# Pareto front, by cost\n";
     for (std::size_t i : pareto_front(results)) {
       const SweepResult& r = results[i];
       if (r.accuracy.rms_error <= 0.0 || r.cost_ns_per_sim_s <= 0.0) continue;
-      data << format("%.9g %.9g\n", cost_ms_per_sim_s(r), r.accuracy.rms_error);
+      data << format_text("%.9g %.9g\n", cost_ms_per_sim_s(r), r.accuracy.rms_error);
     }
     // The budgets' crossing, drawn as nothing: it only widens the autoscaled axes so both
     // dashed budget lines are always on the plot.
-    data << format("\n\n# budgets\n%.9g %.9g\n", cost_budget_ms_per_s, error_budget_px);
-    if (skipped > 0) log.info(format("plot: %zu runs left out (not finite, or no error or cost to put on log axes)", skipped));
+    data << format_text("\n\n# budgets\n%.9g %.9g\n", cost_budget_ms_per_s, error_budget_px);
+    if (skipped > 0) log.info(format_text("plot: %zu runs left out (not finite, or no error or cost to put on log axes)", skipped));
     std::ofstream script(script_path);
     script << plot_script(png_path, data_path, title, cost_budget_ms_per_s, error_budget_px);
     if (!data || !script) {
@@ -280,7 +271,7 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
     std::ifstream output(output_path);
     std::string said((std::istreambuf_iterator<char>(output)), std::istreambuf_iterator<char>());
     if (said.size() > 600) said.resize(600);
-    error = format("gnuplot failed (status %d) writing ", status) + png_path + (said.empty() ? "" : ": " + said);
+    error = format_text("gnuplot failed (status %d) writing ", status) + png_path + (said.empty() ? "" : ": " + said);
     return PlotOutcome::failed;
   }
   return PlotOutcome::written;
