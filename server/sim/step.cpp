@@ -11,7 +11,10 @@
 //   3. relax      K passes. Each pass solves the four colour sets in a fixed order
 //                 (horizontal even, horizontal odd, vertical even, vertical odd); links
 //                 in a set share no particle, so a set is one vectorised sweep and any
-//                 split of it across threads gives the same bits. The first pass also
+//                 split of it across threads gives the same bits. On a large cloth a
+//                 pass runs as a wavefront down bands of rows instead, one band per
+//                 thread, with the same per-particle order (relax_band_wavefront). The
+//                 first pass also
 //                 tears: a link longer than tear.distance breaks before it is corrected
 //                 (the lengths the original's first pass tested). Skipped test when
 //                 tearing is off.
@@ -355,26 +358,30 @@ void relax_pass_by_sets(Cloth& cloth, const StepContext& ctx, bool tear, StepOut
   }
 }
 
-// One pass on one thread, as a wavefront down the rows: each link runs as soon as every
-// link of an earlier set that shares a particle with it has run. Every particle therefore
-// sees its links in the same order as in relax_pass_by_sets (horizontal even, odd,
-// vertical even, odd), so the bits are the same, but a few rows stay in L1 instead of
-// the whole cloth streaming through the cache four times.
+// One pass over the band of rows [band.begin, band.end) as a wavefront down the rows:
+// each link runs as soon as every link of an earlier set that shares a particle with it
+// has run. Every particle therefore sees its links in the same order as in
+// relax_pass_by_sets (horizontal even, odd, vertical even, odd), so the bits are the same,
+// but a few rows stay in L1 instead of the whole cloth streaming through the cache four
+// times. band.begin is even, so the vertical even pairs (2p, 2p+1) never cross a band's
+// edge; the one link row that does, the odd pair (band.begin - 1, band.begin), is left
+// to the caller (relax_pass_banded), since it needs the band above as well.
 template <bool Tear>
-void relax_pass_wavefront(Cloth& cloth, const StepConstants& k, StepOutput& out) {
+void relax_band_wavefront(Cloth& cloth, const StepConstants& k, Range band, StepOutput& out) {
   const int rows = cloth.rows();
-  const int even_pairs = rows_in_set(cloth, LinkSet::vertical_even);  // pairs (2p, 2p+1)
-  const int odd_pairs = rows_in_set(cloth, LinkSet::vertical_odd);    // pairs (2p+1, 2p+2)
-  int next_even = 0, next_odd = 0;
+  int next_even = band.begin / 2;          // pair p joins rows 2p and 2p+1
+  const int end_even = band.end / 2;       // the pairs whose rows are both in the band
+  int next_odd = band.begin / 2;           // pair p joins rows 2p+1 and 2p+2
+  const int end_odd = (band.end - 1) / 2;  // ... both in the band
   auto flush = [&](int done_rows) {
     // Vertical even pair p needs rows 2p and 2p+1 through both horizontal sets.
-    while (next_even < even_pairs && 2 * next_even + 1 < done_rows) {
+    while (next_even < end_even && 2 * next_even + 1 < done_rows) {
       relax_set_rows<Tear>(cloth, LinkSet::vertical_even, Range{next_even, next_even + 1}, k, out);
       ++next_even;
     }
     // Vertical odd pair p joins rows q = 2p+1 and q+1; it needs both rows through the
     // horizontal sets and the vertical even pairs (q-1, q) and (q+1, q+2) if that exists.
-    while (next_odd < odd_pairs) {
+    while (next_odd < end_odd) {
       const int q = 2 * next_odd + 1;
       const bool rows_ready = q + 1 < done_rows;
       const bool below_ready = q + 2 >= rows || (q + 1) / 2 < next_even;
@@ -383,12 +390,50 @@ void relax_pass_wavefront(Cloth& cloth, const StepConstants& k, StepOutput& out)
       ++next_odd;
     }
   };
-  for (int r = 0; r < rows; ++r) {
+  for (int r = band.begin; r < band.end; ++r) {
     relax_set_rows<Tear>(cloth, LinkSet::horizontal_even, Range{r, r + 1}, k, out);
     relax_set_rows<Tear>(cloth, LinkSet::horizontal_odd, Range{r, r + 1}, k, out);
     flush(r + 1);
   }
-  flush(rows);
+  flush(band.end);
+}
+
+// Band t of `bands`: rows split at even indices, the last band running to the end.
+Range row_band(int rows, int bands, int t) {
+  const Range pairs = split_range(rows / 2, bands, t);
+  return Range{2 * pairs.begin, t == bands - 1 ? rows : 2 * pairs.end};
+}
+
+// One pass on several threads: each task runs the wavefront over its own band of rows,
+// then the odd link rows joining neighbouring bands run (they are the last links of the
+// pass for both rows they join, so nothing waits on them). Same bits as by sets.
+template <bool Tear>
+void relax_pass_banded(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
+  const StepConstants& k = ctx.constants;
+  const int rows = cloth.rows();
+  const int bands = task_count(ctx.executor, rows / 2);
+  TaskOutputs outs{};
+  auto task = [&](int t) {
+    relax_band_wavefront<Tear>(cloth, k, row_band(rows, bands, t), outs[static_cast<std::size_t>(t)]);
+  };
+  if (bands == 1) {
+    task(0);
+  } else {
+    ctx.executor.run(bands, TaskRef(task));
+  }
+  for (int t = 1; t < bands; ++t) {
+    const int edge = row_band(rows, bands, t).begin;  // even, and the odd pair is (edge-1, edge)
+    if (edge <= 0 || edge >= rows) continue;
+    const int pair = (edge - 2) / 2;
+    relax_set_rows<Tear>(cloth, LinkSet::vertical_odd, Range{pair, pair + 1}, k, out);
+  }
+  if constexpr (Tear) {
+    for (int t = 0; t < bands; ++t) {
+      out.links_torn += outs[static_cast<std::size_t>(t)].links_torn;
+      out.torn_sum_x += outs[static_cast<std::size_t>(t)].torn_sum_x;
+      out.torn_sum_y += outs[static_cast<std::size_t>(t)].torn_sum_y;
+    }
+  }
 }
 
 void stage_relax(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
@@ -396,16 +441,15 @@ void stage_relax(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
   // The wavefront pays off once the positions no longer fit in L2 with room to spare;
   // below that the plain set order has less bookkeeping (0.53 vs 0.64 ns at 80×56).
   constexpr std::size_t kWavefrontBytes = 256 * 1024;
-  const bool wavefront = task_count(ctx.executor, cloth.rows()) == 1 &&
-                         cloth.particle_count() * 2 * sizeof(float) > kWavefrontBytes;
+  const bool wavefront = cloth.particle_count() * 2 * sizeof(float) > kWavefrontBytes;
   for (int pass = 0; pass < k.iterations; ++pass) {
     const bool tear = k.tear && pass == 0;
     if (!wavefront) {
       relax_pass_by_sets(cloth, ctx, tear, out);
     } else if (tear) {
-      relax_pass_wavefront<true>(cloth, k, out);
+      relax_pass_banded<true>(cloth, ctx, out);
     } else {
-      relax_pass_wavefront<false>(cloth, k, out);
+      relax_pass_banded<false>(cloth, ctx, out);
     }
   }
 }

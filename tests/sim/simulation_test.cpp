@@ -337,26 +337,37 @@ TEST(Sleep, StillClothSleepsAndAPointerWakesIt) {
 }
 
 TEST(Determinism, SplitWorkGivesTheSameBitsAsOneTask) {
-  // 200×200 is large enough for the one-task wavefront; split executors take the
-  // set-by-set path. Both must agree bit for bit.
-  SimDef def = default_scene();
-  def.cloth.columns = 200;
-  def.cloth.rows = 200;
-  def.world.width = 1700;
-  def.world.height = 1800;
-  auto run = [&](Executor& exec) {
-    Simulation sim(def, 2);
-    for (const auto& s : sweep(0, 0, 600 * kMs, 300.0f, 200.0f, 1500.0f)) sim.push(s);
-    for (const auto& s : sweep(1, 200 * kMs, 400 * kMs, 500.0f, 1500.0f, 200.0f, PointerAction::tear)) sim.push(s);
-    for (int i = 0; i < 60; ++i) sim.substep(exec);
-    EXPECT_GT(sim.counters().tears_total, 0u);
-    return state_hash(sim.cloth());
+  // 200×200 and 181×199 are large enough for the wavefront: one task runs it over the
+  // whole cloth, split executors over bands of rows with the odd link rows between bands
+  // last (an odd row count leaves the last band a row longer). Small cloths take the
+  // set-by-set path, split or not. All must agree bit for bit with one task.
+  struct Grid {
+    int columns, rows;
   };
-  InlineExecutor one;
-  SplitExecutor two(2), seven(7);
-  const std::uint64_t a = run(one);
-  EXPECT_EQ(a, run(two));
-  EXPECT_EQ(a, run(seven));
+  for (const Grid g : {Grid{200, 200}, Grid{181, 199}, Grid{81, 57}}) {
+    SimDef def = default_scene();
+    def.cloth.columns = g.columns;
+    def.cloth.rows = g.rows;
+    def.world.width = 1700;
+    def.world.height = 1800;
+    const float right = 5.0f * static_cast<float>(g.columns);
+    auto run = [&](Executor& exec) {
+      Simulation sim(def, 2);
+      for (const auto& s : sweep(0, 0, 600 * kMs, 300.0f, 200.0f, 200.0f + right)) sim.push(s);
+      for (const auto& s : sweep(1, 200 * kMs, 400 * kMs, 200.0f, 700.0f + right, 500.0f, PointerAction::tear)) {
+        sim.push(s);
+      }
+      for (int i = 0; i < 60; ++i) sim.substep(exec);
+      EXPECT_GT(sim.counters().tears_total, 0u) << g.columns << "x" << g.rows;
+      return state_hash(sim.cloth());
+    };
+    InlineExecutor one;
+    SplitExecutor two(2), three(3), seven(7);
+    const std::uint64_t a = run(one);
+    EXPECT_EQ(a, run(two)) << g.columns << "x" << g.rows;
+    EXPECT_EQ(a, run(three)) << g.columns << "x" << g.rows;
+    EXPECT_EQ(a, run(seven)) << g.columns << "x" << g.rows;
+  }
 }
 
 // The golden hash of the canonical scripted scene. It pins the physics: any change to
