@@ -29,7 +29,6 @@
 #include <array>
 #include <bit>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 namespace curtain::sim {
@@ -207,6 +206,10 @@ CURTAIN_KERNEL std::uint32_t integrate_range(Cloth& cloth, const StepConstants& 
 // folds the weights and selects away and gives exactly the same bits. d = 0 (coincident
 // particles) has no direction: skipped. With Tear, a link longer than tear.distance breaks
 // before it is corrected.
+// A link the kernel broke in this run, until relax_set_rows has recorded it: any value
+// but 0 and 1 would do; it never leaves relax_set_rows.
+constexpr LinkFlag kJustTorn = -1.0f;
+
 template <bool Tear, bool Weighted>
 CURTAIN_KERNEL void relax_links(float* __restrict ax, float* __restrict ay, const float* __restrict aw,
                                 float* __restrict bx, float* __restrict by, const float* __restrict bw,
@@ -220,9 +223,12 @@ CURTAIN_KERNEL void relax_links(float* __restrict ax, float* __restrict ay, cons
     const float d = std::sqrt(dx * dx + dy * dy);
     LinkFlag live = alive[i];
     if constexpr (Tear) {
-      const LinkFlag keep = d > tear_distance ? 0.0f : live;
-      alive[i] = keep;
-      live = keep;
+      // Stored only when a live link breaks (a masked store), so an untouched flag array
+      // is not written back every substep. No count here: a reduction in this loop stops
+      // GCC vectorising it (any_just_torn looks afterwards).
+      const bool breaks = live != 0.0f && d > tear_distance;
+      if (breaks) alive[i] = kJustTorn;
+      live = breaks ? 0.0f : live;
     }
     const float wa = Weighted ? aw[i] : 1.0f;
     const float wb = Weighted ? bw[i] : 1.0f;
@@ -241,6 +247,14 @@ CURTAIN_KERNEL void relax_links(float* __restrict ax, float* __restrict ay, cons
   }
 }
 
+// Whether the run holds a link the kernel just broke: a read-only scan of flags that are
+// still in L1, vectorised on its own.
+CURTAIN_KERNEL bool any_just_torn(const LinkFlag* __restrict alive, int n) {
+  unsigned found = 0;
+  for (int i = 0; i < n; ++i) found |= alive[i] == kJustTorn ? 1u : 0u;
+  return found != 0;
+}
+
 // Solves the run a = slot a0.., b = slot b0.., choosing the kernel by whether the rows
 // involved hold pins.
 template <bool Tear>
@@ -254,11 +268,12 @@ void relax_run(Cloth& c, std::size_t a0, std::size_t b0, LinkFlag* alive, int n,
   }
 }
 
-// Counts the links a run tore and sums their midpoints (rare: only when the run tore).
-void record_torn_run(const Cloth& c, std::size_t a0, std::size_t b0, const LinkFlag* before,
-                     const LinkFlag* after, int n, StepOutput& out) {
+// Counts the links a run just tore, sums their midpoints and marks them dead (rare: only
+// when the run tore).
+void record_torn_run(const Cloth& c, std::size_t a0, std::size_t b0, LinkFlag* alive, int n, StepOutput& out) {
   for (int i = 0; i < n; ++i) {
-    if (before[i] != 0.0f && after[i] == 0.0f) {
+    if (alive[i] == kJustTorn) {
+      alive[i] = 0.0f;
       ++out.links_torn;
       out.torn_sum_x += 0.5 * (static_cast<double>(c.x[a0 + i]) + c.x[b0 + i]);
       out.torn_sum_y += 0.5 * (static_cast<double>(c.y[a0 + i]) + c.y[b0 + i]);
@@ -306,14 +321,8 @@ void relax_set_rows(Cloth& c, LinkSet set, Range rows, const StepConstants& k, S
       }
     }
     if constexpr (Tear) {
-      // The kernel has no reduction (one would stop it vectorising): compare the flags
-      // before and after instead, and look closer only when the run tore.
-      std::array<LinkFlag, 4096> before;
-      std::copy(alive, alive + n, before.begin());
       relax_run<true>(c, a0, b0, alive, n, weighted, k);
-      if (std::memcmp(before.data(), alive, static_cast<std::size_t>(n) * sizeof(LinkFlag)) != 0) {
-        record_torn_run(c, a0, b0, before.data(), alive, n, out);
-      }
+      if (any_just_torn(alive, n)) record_torn_run(c, a0, b0, alive, n, out);
     } else {
       relax_run<false>(c, a0, b0, alive, n, weighted, k);
     }
@@ -473,10 +482,11 @@ CURTAIN_KERNEL void bounds_range(Cloth& cloth, const StepConstants& k, Range ran
   for (int i = range.begin; i < range.end; ++i) {
     const float xi = x[i], yi = y[i];
     const bool free = w[i] > 0.0f;
-    const float rx = reflect(xi, lo_x, hi_x);
-    const float ry = reflect(yi, lo_y, hi_y);
-    x[i] = free ? rx : xi;
-    y[i] = free ? ry : yi;
+    // Stored only for a particle outside the walls (masked stores): a cloth inside the
+    // box, nearly always, is read and not written back. Same bits: reflect() returns a
+    // particle inside the walls, and NaN, unchanged.
+    if (free && (xi < lo_x || xi > hi_x)) x[i] = reflect(xi, lo_x, hi_x);
+    if (free && (yi < lo_y || yi > hi_y)) y[i] = reflect(yi, lo_y, hi_y);
   }
 }
 
