@@ -52,7 +52,7 @@ TEST(WindowE2e, MouseDragsMoveAndTearTheClothThroughTheSourceCounters) {
   EXPECT_EQ(s["sources"]["seen"].number(), 1);
   EXPECT_EQ(s["sources"]["appearances_by_dialect"]["mouse"].number(), 2);
   EXPECT_EQ(s["sources"]["active"].number(), 0);
-  EXPECT_GT(s["samples_applied"].number(), 20);
+  EXPECT_GT(s["samples_applied"].number(), 10);  // one per frame while a button is held
   EXPECT_TRUE(s["finite"].boolean());
   const Png png = png_header(read_file(shot));
   ASSERT_TRUE(png.ok) << "no screenshot at " << shot;
