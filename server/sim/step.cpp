@@ -14,10 +14,9 @@
 //                 split of it across threads gives the same bits. On a large cloth a
 //                 pass runs as a wavefront down bands of rows instead, one band per
 //                 thread, with the same per-particle order (relax_band_wavefront). The
-//                 first pass also
-//                 tears: a link longer than tear.distance breaks before it is corrected
-//                 (the lengths the original's first pass tested). Skipped test when
-//                 tearing is off.
+//                 first pass also tears: a link longer than tear.distance breaks before
+//                 it is corrected (the lengths the original's first pass tested).
+//                 Skipped test when tearing is off.
 //   4. bounds     Reflect free particles off the world box walls, then clamp, so no
 //                 particle ever leaves the box. Skipped when bounds are off.
 //
@@ -200,16 +199,16 @@ CURTAIN_KERNEL std::uint32_t integrate_range(Cloth& cloth, const StepConstants& 
 
 // ---- stage 3: relax -----------------------------------------------------------------
 
+// A link the kernel broke in this run, until relax_set_rows has recorded it: any value
+// but 0 and 1 would do; it never leaves relax_set_rows.
+constexpr LinkFlag kJustTorn = -1.0f;
+
 // One run of independent links a[i]–b[i]. The correction is split by inverse mass
 // (Jakobsen's mass-weighted projection) and pinned ends are left bit for bit. Runs whose
 // rows hold no pin use Weighted = false: both inverse masses are the constant 1, which
 // folds the weights and selects away and gives exactly the same bits. d = 0 (coincident
 // particles) has no direction: skipped. With Tear, a link longer than tear.distance breaks
 // before it is corrected.
-// A link the kernel broke in this run, until relax_set_rows has recorded it: any value
-// but 0 and 1 would do; it never leaves relax_set_rows.
-constexpr LinkFlag kJustTorn = -1.0f;
-
 template <bool Tear, bool Weighted>
 CURTAIN_KERNEL void relax_links(float* __restrict ax, float* __restrict ay, const float* __restrict aw,
                                 float* __restrict bx, float* __restrict by, const float* __restrict bw,
@@ -345,6 +344,15 @@ int rows_in_set(const Cloth& c, LinkSet set) {
 constexpr std::array<LinkSet, 4> kSetOrder = {LinkSet::horizontal_even, LinkSet::horizontal_odd,
                                               LinkSet::vertical_even, LinkSet::vertical_odd};
 
+// Adds the tasks' tear counts and midpoint sums to `out`, in task order.
+void add_tears(const TaskOutputs& outs, StepOutput& out) {
+  for (const StepOutput& o : outs) {
+    out.links_torn += o.links_torn;
+    out.torn_sum_x += o.torn_sum_x;
+    out.torn_sum_y += o.torn_sum_y;
+  }
+}
+
 // One pass, set after set, each set split across the executor's tasks.
 void relax_pass_by_sets(Cloth& cloth, const StepContext& ctx, bool tear, StepOutput& out) {
   const StepConstants& k = ctx.constants;
@@ -357,13 +365,7 @@ void relax_pass_by_sets(Cloth& cloth, const StepContext& ctx, bool tear, StepOut
         relax_set_rows<false>(cloth, set, rows, k, outs[static_cast<std::size_t>(t)]);
       }
     });
-    if (tear) {
-      for (const StepOutput& o : outs) {
-        out.links_torn += o.links_torn;
-        out.torn_sum_x += o.torn_sum_x;
-        out.torn_sum_y += o.torn_sum_y;
-      }
-    }
+    if (tear) add_tears(outs, out);
   }
 }
 
@@ -407,42 +409,28 @@ void relax_band_wavefront(Cloth& cloth, const StepConstants& k, Range band, Step
   flush(band.end);
 }
 
-// Band t of `bands`: rows split at even indices, the last band running to the end.
-Range row_band(int rows, int bands, int t) {
-  const Range pairs = split_range(rows / 2, bands, t);
-  return Range{2 * pairs.begin, t == bands - 1 ? rows : 2 * pairs.end};
-}
-
-// One pass on several threads: each task runs the wavefront over its own band of rows,
-// then the odd link rows joining neighbouring bands run (they are the last links of the
-// pass for both rows they join, so nothing waits on them). Same bits as by sets.
+// One pass on several threads: each task runs the wavefront over its own band of rows
+// (the row pairs split evenly, the last band running to the end), then the odd link rows
+// joining neighbouring bands run (they are the last links of the pass for both rows they
+// join, so nothing waits on them). Same bits as by sets.
 template <bool Tear>
 void relax_pass_banded(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
   const StepConstants& k = ctx.constants;
   const int rows = cloth.rows();
-  const int bands = task_count(ctx.executor, rows / 2);
+  const int pairs = rows / 2;
   TaskOutputs outs{};
-  auto task = [&](int t) {
-    relax_band_wavefront<Tear>(cloth, k, row_band(rows, bands, t), outs[static_cast<std::size_t>(t)]);
-  };
-  if (bands == 1) {
-    task(0);
-  } else {
-    ctx.executor.run(bands, TaskRef(task));
-  }
+  for_ranges(ctx.executor, pairs, [&](int t, Range band_pairs) {
+    const Range band{2 * band_pairs.begin, band_pairs.end == pairs ? rows : 2 * band_pairs.end};
+    relax_band_wavefront<Tear>(cloth, k, band, outs[static_cast<std::size_t>(t)]);
+  });
+  const int bands = task_count(ctx.executor, pairs);  // as for_ranges split them
   for (int t = 1; t < bands; ++t) {
-    const int edge = row_band(rows, bands, t).begin;  // even, and the odd pair is (edge-1, edge)
+    const int edge = 2 * split_range(pairs, bands, t).begin;  // the odd pair (edge-1, edge)
     if (edge <= 0 || edge >= rows) continue;
     const int pair = (edge - 2) / 2;
     relax_set_rows<Tear>(cloth, LinkSet::vertical_odd, Range{pair, pair + 1}, k, out);
   }
-  if constexpr (Tear) {
-    for (int t = 0; t < bands; ++t) {
-      out.links_torn += outs[static_cast<std::size_t>(t)].links_torn;
-      out.torn_sum_x += outs[static_cast<std::size_t>(t)].torn_sum_x;
-      out.torn_sum_y += outs[static_cast<std::size_t>(t)].torn_sum_y;
-    }
-  }
+  if constexpr (Tear) add_tears(outs, out);
 }
 
 void stage_relax(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
