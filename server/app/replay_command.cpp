@@ -28,7 +28,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kProgressEveryS = 2.0;
 
-
 }  // namespace
 
 int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
@@ -103,7 +102,7 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
       const double wall = std::chrono::duration<double>(now - wall_start).count();
       const double simulated = static_cast<double>(driver.sim().time_ns()) * 1e-9;
       log.info(format_text("replay: %.0f%% (sim %.1f s of %.1f s, %.1fx real time)", 100.0 * simulated / (static_cast<double>(end_ns) * 1e-9),
-                   simulated, static_cast<double>(end_ns) * 1e-9, simulated / wall));
+                           simulated, static_cast<double>(end_ns) * 1e-9, simulated / wall));
       next_progress = now + std::chrono::duration<double>(kProgressEveryS);
     }
     if (signals && signals->stop_requested()) {
@@ -117,7 +116,7 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const double simulated = static_cast<double>(driver.sim().time_ns()) * 1e-9;
   log.info(format_text("replayed %.2f s of sim time in %.3f s (%.1fx real time)", simulated, wall,
-               wall > 0 ? simulated / wall : 0.0));
+                       wall > 0 ? simulated / wall : 0.0));
 
   int exit_code = 0;
   if (!o.screenshot.empty()) {

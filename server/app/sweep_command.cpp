@@ -62,7 +62,7 @@ std::string check_options(const SweepOptions& o) {
   for (double h : o.timesteps_ms) {
     if (!std::isfinite(h) || h < kMinTimestepMs || h > kMaxTimestepMs) {
       return format_text("--timesteps-ms: %g is outside [%g, %g] ms (sim.timestep_ms's range)", h, kMinTimestepMs,
-                    kMaxTimestepMs);
+                         kMaxTimestepMs);
     }
   }
   for (int k : o.iterations) {
@@ -149,9 +149,9 @@ std::string front_table(const std::vector<SweepResult>& results) {
     const SweepResult& r = results[i];
     const double cost_ms = r.cost_ns_per_sim_s * 1e-6;
     text += format_text("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13llu\n",
-                   static_cast<double>(r.setting.timestep_ns) * 1e-6, r.setting.iterations, cost_ms, cost_ms / 60.0,
-                   r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
-                   static_cast<unsigned long long>(r.accuracy.torn_mismatch));
+                        static_cast<double>(r.setting.timestep_ns) * 1e-6, r.setting.iterations, cost_ms,
+                        cost_ms / 60.0, r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
+                        static_cast<unsigned long long>(r.accuracy.torn_mismatch));
   }
   return text;
 }
@@ -194,11 +194,11 @@ int sweep(const SweepOptions& o, Logger& log) {
   }
   const std::string reference_text =
       format_text("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared every "
-             "%.1f s of sim time and at the end, each run interpolated linearly between the substeps around the "
-             "sample time",
-             setting_label(reference).c_str(), static_cast<double>(kSampleEveryNs) * 1e-9);
+                  "%.1f s of sim time and at the end, each run interpolated linearly between the substeps around the "
+                  "sample time",
+                  setting_label(reference).c_str(), static_cast<double>(kSampleEveryNs) * 1e-9);
   log.info(format_text("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", settings.size(), o.seconds,
-                  base.sim.cloth.columns, base.sim.cloth.rows) +
+                       base.sim.cloth.columns, base.sim.cloth.rows) +
            scenes.describe());
   log.info("sweep: " + reference_text);
 
@@ -210,8 +210,8 @@ int sweep(const SweepOptions& o, Logger& log) {
     return kExitRuntime;
   }
   log.info(format_text("sweep: reference done in %.1f s: max strain %.4g, %llu links torn",
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count(),
-                  reference_accuracy.max_strain, static_cast<unsigned long long>(reference_accuracy.links_torn)));
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count(),
+                       reference_accuracy.max_strain, static_cast<unsigned long long>(reference_accuracy.links_torn)));
   if (reference_accuracy.links_torn > 0) {
     log.warn("sweep: the reference tore the cloth; runs that tear elsewhere differ discontinuously "
              "(see torn_mismatch) and their position error is dominated by it");
@@ -241,12 +241,12 @@ int sweep(const SweepOptions& o, Logger& log) {
     r.cost_ns_per_sim_s = median(costs);
     results.push_back(r);
     log.info(format_text("sweep: run %zu of %zu, %s: cost %.2f ms per sim s, rms error %.4g px (max %.4g), max strain "
-                    "%.3g, torn %llu (mismatch %llu)%s",
-                    i + 1, settings.size(), setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6,
-                    r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
-                    static_cast<unsigned long long>(r.accuracy.links_torn),
-                    static_cast<unsigned long long>(r.accuracy.torn_mismatch),
-                    r.accuracy.finite ? "" : ", NOT FINITE"));
+                         "%.3g, torn %llu (mismatch %llu)%s",
+                         i + 1, settings.size(), setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6,
+                         r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
+                         static_cast<unsigned long long>(r.accuracy.links_torn),
+                         static_cast<unsigned long long>(r.accuracy.torn_mismatch),
+                         r.accuracy.finite ? "" : ", NOT FINITE"));
   }
 
   if (!write_sweep_csv(o.csv_path, results, error)) {
@@ -254,7 +254,7 @@ int sweep(const SweepOptions& o, Logger& log) {
     return kExitRuntime;
   }
   log.info(format_text("sweep: %zu runs in %.1f s; wrote ", results.size(),
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count()) +
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count()) +
            o.csv_path);
 
   std::printf("curtain sweep: %g s of sim time, %s\n%s\n\n%s\n%s", o.seconds, scenes.describe().c_str(),
@@ -264,7 +264,7 @@ int sweep(const SweepOptions& o, Logger& log) {
 
   if (!o.plot_path.empty()) {
     const std::string title = format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
-                                     base.sim.cloth.rows, o.seconds) +
+                                          base.sim.cloth.rows, o.seconds) +
                               (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " +
                               setting_label(reference);
     switch (plot_sweep(o.plot_path, results, title, o.budget_ms * 60.0, o.error_budget_px, log, error)) {

@@ -1,5 +1,4 @@
 #include "app/sweep_report.hpp"
-#include "app/text.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -16,6 +15,8 @@
 #include <sstream>
 #include <system_error>
 
+#include "app/text.hpp"
+
 extern char** environ;
 
 namespace curtain::app {
@@ -25,7 +26,6 @@ namespace {
 double timestep_ms(const SweepSetting& s) { return static_cast<double>(s.timestep_ns) * 1e-6; }
 double cost_ms_per_sim_s(const SweepResult& r) { return r.cost_ns_per_sim_s * 1e-6; }
 
-
 bool usable(const SweepResult& r) {
   return r.accuracy.finite && std::isfinite(r.accuracy.rms_error) && std::isfinite(r.cost_ns_per_sim_s);
 }
@@ -34,11 +34,11 @@ bool usable(const SweepResult& r) {
 std::string describe(const SweepResult& r) {
   std::string text = setting_label(r.setting) +
                      format_text(": %.3g ms per sim s (%.3g ms per 60 fps frame), rms error %.3g px, max %.3g px",
-                            cost_ms_per_sim_s(r), cost_ms_per_sim_s(r) / 60.0, r.accuracy.rms_error,
-                            r.accuracy.max_error);
+                                 cost_ms_per_sim_s(r), cost_ms_per_sim_s(r) / 60.0, r.accuracy.rms_error,
+                                 r.accuracy.max_error);
   if (r.accuracy.torn_mismatch > 0) {
     text += format_text(", %llu links torn differently from the reference",
-                   static_cast<unsigned long long>(r.accuracy.torn_mismatch));
+                        static_cast<unsigned long long>(r.accuracy.torn_mismatch));
   }
   return text;
 }
@@ -126,9 +126,9 @@ std::string plot_script(const std::string& png_path, const std::string& data_pat
        "set key top right box opaque\n"
        "set datafile separator whitespace\n"
     << format_text("set arrow from %.9g, graph 0 to %.9g, graph 1 nohead dt 2 lc rgb '#888888'\n", cost_budget_ms_per_s,
-              cost_budget_ms_per_s)
+                   cost_budget_ms_per_s)
     << format_text("set arrow from graph 0, first %.9g to graph 1, first %.9g nohead dt 2 lc rgb '#888888'\n",
-              error_budget_px, error_budget_px)
+                   error_budget_px, error_budget_px)
     << "plot " << gnuplot_quoted(data_path)
     << " index 0 using 1:2 with points pt 7 ps 1.0 lc rgb '#4477aa' title 'runs (h ms, K)', \\\n"
        "     '' index 0 using 1:2:3 with labels font ',8' offset 0.6,0.6 left noenhanced notitle, \\\n"
@@ -154,9 +154,10 @@ bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& re
   for (const SweepResult& r : results) {
     const RunAccuracy& a = r.accuracy;
     out << format_text("%.9g,%d,%.9g,%.0f,%.6g,%.6g,%.6g,%.6g,%llu,%llu,%s\n", timestep_ms(r.setting),
-                  r.setting.iterations, 1e9 / static_cast<double>(r.setting.timestep_ns), r.cost_ns_per_sim_s,
-                  a.rms_error, a.max_error, a.max_strain, a.rms_strain, static_cast<unsigned long long>(a.links_torn),
-                  static_cast<unsigned long long>(a.torn_mismatch), a.finite ? "true" : "false");
+                       r.setting.iterations, 1e9 / static_cast<double>(r.setting.timestep_ns), r.cost_ns_per_sim_s,
+                       a.rms_error, a.max_error, a.max_strain, a.rms_strain,
+                       static_cast<unsigned long long>(a.links_torn), static_cast<unsigned long long>(a.torn_mismatch),
+                       a.finite ? "true" : "false");
   }
   out.flush();
   if (!out) {
@@ -211,12 +212,13 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
   text += "  cheapest within the error budget:     ";
   text += cheapest_accurate ? describe(*cheapest_accurate)
                             : format_text("none (the most accurate run, %s, has %.3g px)",
-                                     setting_label(most_accurate->setting).c_str(), most_accurate->accuracy.rms_error);
+                                          setting_label(most_accurate->setting).c_str(),
+                                          most_accurate->accuracy.rms_error);
   text += "\n  most accurate within the cost budget: ";
   text += most_accurate_affordable
               ? describe(*most_accurate_affordable)
               : format_text("none (the cheapest run, %s, costs %.3g ms per frame)",
-                       setting_label(cheapest->setting).c_str(), cost_ms_per_sim_s(*cheapest) / 60.0);
+                            setting_label(cheapest->setting).c_str(), cost_ms_per_sim_s(*cheapest) / 60.0);
   return text + "\n";
 }
 
@@ -247,7 +249,7 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
         continue;
       }
       data << format_text("%.9g %.9g \"(%g,%d)\"\n", cost_ms_per_sim_s(r), r.accuracy.rms_error, timestep_ms(r.setting),
-                     r.setting.iterations);
+                          r.setting.iterations);
     }
     data << "\n\n# Pareto front, by cost\n";
     for (std::size_t i : pareto_front(results)) {
