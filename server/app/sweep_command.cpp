@@ -1,8 +1,9 @@
 // `curtain sweep`: the speed/accuracy trade of the fixed substep h against the relaxation
 // passes K, measured on one scene (cloth.md §4.2 "Small Steps", §5.2 metrics).
 //
-// For every (h, K) the same scene runs for --seconds of sim time: the config's cloth,
-// driven by the scripted hands of sweep_scene.hpp or by a recording (--session) replayed
+// For every (h, K) the same scene runs for --seconds of sim time: the config's cloth
+// falling from rest with no hands (--scene settle, the default), driven by the scripted
+// hands of sweep_scene.hpp (--scene hands), or by a recording (--session) replayed
 // through ReplaySession exactly as `curtain replay` does. Sleeping, auto-reset and threads
 // are off in every run (sweep_run_config says why).
 //

@@ -1,6 +1,6 @@
-// The scene every run of `curtain sweep` simulates: the config's cloth, driven either by a
-// built-in scripted pair of hands or by a recorded session, with only h and K changed
-// between runs.
+// The scene every run of `curtain sweep` simulates: the config's cloth, left alone
+// (settle: no samples at all), driven by a built-in scripted pair of hands, or by a
+// recorded session, with only h and K changed between runs.
 #pragma once
 
 #include <cstdint>
@@ -36,8 +36,10 @@ config::Config sweep_run_config(const config::Config& base, SweepSetting setting
 //              lower part (centre at 75% height, radius 0.15 W, one turn per second:
 //              0.3 W pi/s, 380 px/s), stirring and stretching the hem;
 //   2.2-3.0 s  both hands leave and the cloth swings free (numerical damping shows).
-// Both hands only influence; neither tears. Speeds are moderate on purpose: the default
-// curtain does not tear at the reference settings, so every run is comparable.
+// Both hands only influence; neither tears, and the default curtain does not tear at the
+// reference settings. Even so, runs at different h end far apart: the influence test is
+// inside/outside the radius, so which particles a hand catches depends on h and the
+// trajectories part (README: performance). That is why settle is the default scene.
 inline constexpr std::int64_t kScriptCycleNs = 3'000'000'000;
 std::vector<sim::PointerSample> scripted_hands(const sim::SimDef& def, std::int64_t duration_ns);
 
