@@ -443,3 +443,84 @@ TEST(OscScan, BlobSizeIsCheckedAgainstTheBytesPresent) {
 
 }  // namespace
 }  // namespace curtain::input
+
+namespace curtain::input {
+namespace {
+
+// Issue 10, finding 1: 16 bytes that killed the server. The old scan ended "/a" at its
+// first NUL and approved "/a" ,i <int>; oscpack ends a string at a NUL in the last byte of
+// a word, so it read the address "/a\0X,i\0\0", the tags ",bb" and a 64-byte blob (the
+// first variant libFuzzer found said 1 GiB) and then read far past the datagram.
+TEST(OscScan, AStringWithNonNulPaddingIsRefusedSoOscpackNeverSeesIt) {
+  const std::uint8_t killer[] = {'/', 'a', 0, 'X', ',', 'i', 0, 0, ',', 'b', 'b', 0, 0, 0, 0, 0x40};
+  EXPECT_EQ(scan_packet(killer, sizeof killer), ScanResult::bad_address);
+  Recorder rec;
+  InputDef def;
+  def.input_allow = {"10.9.9.9"};  // the sender is not allowed, and that was no protection
+  OscInput input(def, TrackerContext{}, rec, rec);
+  EXPECT_EQ(input.decode(killer, sizeof killer, Sender{0x7f000001, 5, 12345}, 0), DatagramOutcome::malformed);
+  EXPECT_EQ(input.counters().malformed, 1u);
+  EXPECT_TRUE(rec.samples.empty());
+}
+
+TEST(OscScan, PaddingMustBeNulInTypeTagsAndStringArguments) {
+  // /x ,s "ab" with the string's last padding byte set.
+  std::uint8_t message[] = {'/', 'x', 0, 0, ',', 's', 0, 0, 'a', 'b', 0, 0};
+  EXPECT_EQ(scan_message(message, sizeof message), ScanResult::ok);
+  message[11] = 'Z';
+  EXPECT_EQ(scan_message(message, sizeof message), ScanResult::arguments_overrun);
+  message[11] = 0;
+  message[7] = 'Z';  // the type tags' padding
+  EXPECT_EQ(scan_message(message, sizeof message), ScanResult::bad_type_tags);
+}
+
+TEST(OscScan, TheLayoutNamesEveryMessageAndArgument) {
+  const Bytes b = osc([](osc::OutboundPacketStream& p) {
+    p << osc::BeginBundleImmediate << osc::BeginMessage("/a") << 1.5f << "hello" << osc::EndMessage
+      << osc::BeginMessage("/bb") << osc::int32{7} << osc::EndMessage << osc::EndBundle;
+  });
+  std::vector<ScannedMessage> layout;
+  ASSERT_EQ(scan_layout(b.data(), b.size(), layout), ScanResult::ok);
+  ASSERT_EQ(layout.size(), 2u);
+  EXPECT_EQ(layout[0].address, "/a");
+  EXPECT_EQ(layout[0].tags, "fs");
+  ASSERT_EQ(layout[0].arguments.size(), 2u);
+  EXPECT_EQ(layout[0].arguments[1].size, 8u);  // "hello" + 3 NULs
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data() + layout[0].arguments[1].offset)), "hello");
+  EXPECT_EQ(layout[1].address, "/bb");
+  EXPECT_EQ(layout[1].arguments[0].tag, 'i');
+  EXPECT_EQ(b[layout[1].arguments[0].offset + 3], 7);
+}
+
+// Issue 10, finding 5: alive lists were compared quadratically. The result must not
+// change: ids that leave the list end, the others stay.
+TEST(TuioAlive, ALongAliveListEndsExactlyTheIdsThatLeftIt) {
+  Recorder rec;
+  InputDef def;
+  def.max_sources = 2048;
+  OscInput input(def, TrackerContext{}, rec, rec);
+  auto frame = [&](int first, int count, int fseq, std::int64_t t) {
+    const Bytes b = osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio/2Dcur") << "alive";
+      for (int id = first; id < first + count; ++id) p << osc::int32{id};
+      p << osc::EndMessage;
+      for (int id = first; id < first + count; ++id) {
+        p << osc::BeginMessage("/tuio/2Dcur") << "set" << osc::int32{id} << 0.5f << 0.5f << 0.0f << 0.0f << 0.0f
+          << osc::EndMessage;
+      }
+      p << osc::BeginMessage("/tuio/2Dcur") << "fseq" << osc::int32{fseq} << osc::EndMessage << osc::EndBundle;
+    });
+    return input.decode(b.data(), b.size(), Sender{0x7f000001, 40000, 3333}, t);
+  };
+  ASSERT_EQ(frame(0, 100, 1, 0), DatagramOutcome::decoded);
+  EXPECT_EQ(input.source_counters().active, 100u);
+  frame(50, 100, 2, 10'000'000);  // 0..49 leave, 100..149 enter
+  EXPECT_EQ(input.source_counters().active, 100u);
+  EXPECT_EQ(input.source_counters().seen, 150u);
+  std::size_t ends = 0;
+  for (const auto& e : rec.events) ends += e.entered ? 0 : 1;
+  EXPECT_EQ(ends, 50u);
+}
+
+}  // namespace
+}  // namespace curtain::input
