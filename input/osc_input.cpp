@@ -269,10 +269,11 @@ bool OscInput::handle_tuio(const Message& m, const Sender& sender, std::int64_t 
       if (m.args[k].tag != 'f') return false;
     }
     TuioFrame::Set s{m.args[1].i, m.args[2].f, m.args[3].f};
-    auto same = std::find_if(frame.sets.begin(), frame.sets.end(), [&](const auto& e) { return e.id == s.id; });
-    if (same != frame.sets.end()) {
-      *same = s;
+    // A later set of the same cursor in one frame replaces the earlier one in its place.
+    if (auto same = frame.set_index.find(s.id); same != frame.set_index.end()) {
+      frame.sets[same->second] = s;
     } else if (frame.sets.size() < kMaxArguments) {
+      frame.set_index.emplace(s.id, frame.sets.size());
       frame.sets.push_back(s);
     }
     return true;
@@ -287,6 +288,7 @@ bool OscInput::handle_tuio(const Message& m, const Sender& sender, std::int64_t 
     if (late) {
       ++counters_.late_frames;
       frame.sets.clear();
+      frame.set_index.clear();
       frame.alive_received = false;
       return true;
     }
@@ -317,8 +319,12 @@ void OscInput::commit_tuio(TuioFrame& frame, const Sender& sender, std::int64_t 
   }
   if (frame.alive_received) {
     // No remove message in TUIO: a cursor is gone when its id leaves the alive list.
+    // Sorted lookups keep this n log n: a flood of 1,023-id lists used to cost a million
+    // comparisons a frame.
+    frame.sorted_alive.assign(frame.pending_alive.begin(), frame.pending_alive.end());
+    std::sort(frame.sorted_alive.begin(), frame.sorted_alive.end());
     for (std::int32_t id : frame.alive) {
-      if (std::find(frame.pending_alive.begin(), frame.pending_alive.end(), id) == frame.pending_alive.end()) {
+      if (!std::binary_search(frame.sorted_alive.begin(), frame.sorted_alive.end(), id)) {
         tracker_.remove(Dialect::tuio, sender, user_of(id), "", t);
       }
     }
@@ -326,6 +332,7 @@ void OscInput::commit_tuio(TuioFrame& frame, const Sender& sender, std::int64_t 
   }
   frame.pending_alive.clear();
   frame.sets.clear();
+  frame.set_index.clear();
   frame.alive_received = false;
 }
 

@@ -17,6 +17,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "input/counters.hpp"
@@ -77,7 +78,9 @@ class OscInput {
       std::int32_t id;
       float x, y;
     };
-    std::vector<Set> sets;
+    std::vector<Set> sets;                                  // in first-seen order
+    std::unordered_map<std::int32_t, std::size_t> set_index;  // cursor id -> its entry in sets
+    std::vector<std::int32_t> sorted_alive;                 // scratch for commit_tuio
     std::int32_t fseq = 0;
     bool committed_once = false;
     std::int64_t last_ns = 0;
