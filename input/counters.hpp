@@ -20,6 +20,8 @@ struct OscCounters {
   std::uint64_t late_frames = 0;          // TUIO frames older than the last committed one
   std::uint64_t queue_dropped = 0;        // samples lost because the sim's queue was full
   std::uint64_t control = 0;              // control messages honoured
+  std::uint64_t out_of_range = 0;  // positions mapped far outside the world box (a forged or broken sample), dropped
+  std::uint64_t kernel_dropped = 0;  // datagrams the kernel dropped because a socket's buffer was full (SO_RXQ_OVFL)
 };
 
 struct SourceCounters {

@@ -35,6 +35,12 @@ class OneEuroFilter {
     derivative_ += alpha(d_cutoff_, dt) * (raw_derivative - derivative_);
     const float cutoff = min_cutoff_ + beta_ * std::fabs(derivative_);
     value_ += alpha(cutoff, dt) * (value - value_);
+    if (!std::isfinite(value_) || !std::isfinite(derivative_)) {
+      // Only reachable with inputs of ~1e38 (the tracker refuses far smaller ones), but a
+      // non-finite state would reject every later sample: start afresh from this one.
+      value_ = value;
+      derivative_ = 0.0f;
+    }
     return value_;
   }
 

@@ -144,6 +144,14 @@ void SourceTracker::observe(const Observation& o) {
     ++counters_.invalid_coordinates;
     return;
   }
+  // A hand may reach a little past the calibrated range, never a world width beyond it:
+  // such a sample is forged or broken, and must not reach the filter (it would throw the
+  // filter's speed estimate for seconds) or create a source.
+  if (x < -context_.world_width || x > 2.0f * context_.world_width || y < -context_.world_height ||
+      y > 2.0f * context_.world_height) {
+    ++counters_.out_of_range;
+    return;
+  }
 
   const std::string key = identity(o.dialect, o.sender, o.user, o.joint);
   const std::uint32_t slot = slot_for(key, o.dialect, o.user, o.time_ns);

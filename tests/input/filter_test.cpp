@@ -82,11 +82,99 @@ TEST(SourceTracker, DeadZoneHoldsAStillHandAndSpeedClampLimitsJumps) {
     EXPECT_EQ(s.x, sink.samples[0].x);  // never moves: all jitter is inside the dead zone
     EXPECT_EQ(s.y, sink.samples[0].y);
   }
-  // A 10^6 px jump in one sample moves at most max_speed · dt.
-  o.x = 1e6f;
+  // A 900 px jump in one sample moves at most max_speed · dt.
+  o.x = 1200.0f;
   o.time_ns += 33'333'333LL;
   t.observe(o);
   EXPECT_NEAR(sink.samples.back().x - sink.samples[0].x, 3000.0f * 0.0333333f, 0.5f);
+}
+
+// Issue 10, finding 2: one forged /righthand_pos_screen with x = 1e38 drove the filter's
+// speed estimate to inf, the next real sample made its state NaN, and the hand was dead
+// for 119 of the next 121 samples while invalid_coordinates stayed 0.
+TEST(SourceTracker, OneForgedHugeSampleIsCountedAndTheHandStreamsOn) {
+  InputDef def;
+  auto& m = def.mappings[static_cast<int>(Dialect::synapse)];  // Synapse px, 0..640 x 0..480
+  m.dead_zone_px = 0.0f;
+  Samples sink;
+  OscCounters counters;
+  SourceTracker t(def, TrackerContext{640, 480, 1.0f, 500'000'000}, sink, counters);
+  Observation o;
+  o.dialect = Dialect::synapse;
+  o.joint = "righthand";
+  o.has_depth = true;
+  o.z = 1500.0f;
+  auto send = [&](float x, int i) {
+    o.x = x;
+    o.y = 240.0f;
+    o.time_ns = i * 33'333'333LL;
+    t.observe(o);
+  };
+  int i = 0;
+  for (; i < 10; ++i) send(300.0f + static_cast<float>(i), i);
+  ASSERT_EQ(sink.samples.size(), 10u);
+  send(1e38f, i++);
+  EXPECT_EQ(counters.out_of_range, 1u);
+  EXPECT_EQ(sink.samples.size(), 10u) << "the forged sample reached the sim";
+  for (; i < 131; ++i) send(300.0f + static_cast<float>(i % 20), i);
+  EXPECT_EQ(sink.samples.size(), 130u) << "every real sample after the forged one is used";
+  for (const auto& s : sink.samples) {
+    ASSERT_TRUE(std::isfinite(s.x) && std::isfinite(s.y));
+    EXPECT_NEAR(s.x, 310.0f, 25.0f);  // the hand stays where it is, never thrown off
+  }
+}
+
+TEST(SourceTracker, FarOutsideTheMappingIsRefusedBeforeASourceExists) {
+  InputDef def;
+  Samples sink;
+  OscCounters counters;
+  SourceTracker t(def, TrackerContext{640, 480, 1.0f, 500'000'000}, sink, counters);
+  Observation o;
+  o.dialect = Dialect::pointer;  // normalised 0..1
+  o.user = "h";
+  // A world width beyond either side is refused; just inside it is a position.
+  for (const auto& [x, y] : {std::pair{2.01f, 0.5f}, {-1.01f, 0.5f}, {0.5f, 2.01f}, {0.5f, -1.01f}, {-3e30f, 1e30f}}) {
+    o.x = x;
+    o.y = y;
+    t.observe(o);
+  }
+  EXPECT_EQ(counters.out_of_range, 5u);
+  EXPECT_EQ(t.counters().seen, 0u);
+  EXPECT_TRUE(sink.samples.empty());
+  o.x = 1.99f;
+  o.y = -0.99f;
+  t.observe(o);
+  EXPECT_EQ(sink.samples.size(), 1u);
+  EXPECT_EQ(counters.out_of_range, 5u);
+}
+
+TEST(OneEuroFilter, StateStaysFiniteWhateverFiniteValuesArrive) {
+  OneEuroFilter f(1.0f, 0.02f, 1.0f);
+  std::int64_t t = 0;
+  for (float v : {0.0f, 3e38f, -3e38f, 3e38f, 1.0f, 2.0f}) {
+    const float out = f.filter(v, t);
+    EXPECT_TRUE(std::isfinite(out)) << "input " << v;
+    t += 1'000'000;  // 1 ms: the largest speed estimate
+  }
+  // After the extremes it follows ordinary values again.
+  float out = 0.0f;
+  for (int i = 0; i < 200; ++i, t += 33'000'000) out = f.filter(5.0f, t);
+  EXPECT_NEAR(out, 5.0f, 0.01f);
+}
+
+// Issue 18: the derivative's cutoff is d_cutoff, not min_cutoff. With a fast ramp the
+// speed estimate, and so the lag, depends on d_cutoff alone when the other two are fixed.
+TEST(OneEuroFilter, DerivativeCutoffChangesTheLagOfARamp) {
+  auto lag_after_ramp = [](float d_cutoff) {
+    OneEuroFilter f(0.5f, 0.05f, d_cutoff);
+    float out = 0.0f;
+    for (int i = 0; i <= 10; ++i) out = f.filter(static_cast<float>(i) * 10.0f, i * 33'333'333LL);
+    return 100.0f - out;
+  };
+  const float slow_speed_estimate = lag_after_ramp(0.05f);
+  const float fast_speed_estimate = lag_after_ramp(20.0f);
+  // A quick speed estimate opens the cutoff sooner: less lag.
+  EXPECT_GT(slow_speed_estimate, fast_speed_estimate + 5.0f);
 }
 
 TEST(SourceTracker, ForceScaleOfMappingAndGlobalMultiply) {
