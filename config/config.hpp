@@ -25,6 +25,28 @@ struct EventsDef {
   // "host:port" receivers of /curtain/tear, /curtain/pointer/enter|leave, /curtain/reset.
   // Default [] (no events).
   std::vector<std::string> targets;
+  // Most events sent per second, each to every target (a token bucket with one second
+  // of burst). Beyond it enter/leave events are dropped and counted; tears are added to
+  // the next event that goes out, so no tear goes uncounted. A flood of forged sources
+  // cannot turn into a flood of events. Range [1, 100000]. Default 200.
+  double max_per_s = 200.0;
+};
+
+struct ControlDef {
+  // Most /curtain/status replies per second, over all senders (a token bucket with one
+  // second of burst). A reply is about 60 times the request's size, so an unbounded
+  // reply rate would make curtain an amplifier for spoofed requests. Beyond it requests
+  // are counted and not answered. Range [0, 1000]; 0 never replies. Default 10.
+  double max_replies_per_s = 10.0;
+};
+
+struct ReplayDef {
+  // Longest quiet gap between two recorded datagrams that replay simulates in full,
+  // seconds. A longer forward jump (a corrupt timestamp, or a night with nobody there)
+  // is shortened to this and counted; a jump backwards by more than 1 s is held at the
+  // previous time and counted. After 600 s without input the cloth has settled and slept,
+  // so a longer gap adds sim time but changes nothing else. Range [1, 604800]. Default 600.
+  double max_gap_s = 600.0;
 };
 
 struct ResetDef {
@@ -48,6 +70,8 @@ struct Config {
   RunDef run;
   input::InputDef input;
   EventsDef events;
+  ControlDef control;
+  ReplayDef replay;
   ResetDef reset;
   LogDef log;
   render::RenderDef render;

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -17,6 +18,178 @@ namespace {
 
 // Where each key was last set, so rules between keys can point at a line.
 using Origins = std::map<std::string, Diagnostic, std::less<>>;
+
+// Limits checked before toml++ sees the text. toml++ parses dotted keys by recursion, so
+// a table header or key with ~35,000 dotted parts overflows an 8 MiB stack (a crash, not
+// an error); the limits refuse such text with a position instead. They are far above any
+// real config: the deepest key in the schema has 3 parts (mapping.tuio.x_min), a config
+// is a few kB, and no value nests arrays or inline tables more than 1 deep.
+constexpr std::size_t kMaxBytes = 1 << 20;  // 1 MiB
+constexpr int kMaxKeyParts = 16;
+constexpr std::size_t kMaxNesting = 32;
+
+std::string too_big(std::uintmax_t bytes, const char* what) {
+  return std::string(what) + " is " + std::to_string(bytes) + " bytes; the limit is " +
+         std::to_string(kMaxBytes);
+}
+
+struct ScanProblem {
+  int line = 0;
+  int column = 0;
+  std::string message;
+};
+
+// A linear pre-scan of TOML text for the limits above. It knows just enough TOML to
+// find keys and brackets: comments, the four kinds of strings (so a dot or bracket in a
+// string is not counted), table headers, keys and values. It does not judge the syntax;
+// toml++ does that afterwards. Every byte is looked at once, so it is O(text size).
+class LimitScan {
+ public:
+  explicit LimitScan(std::string_view text) : t_(text) {}
+
+  std::optional<ScanProblem> run() {
+    std::vector<char> open;  // '[' or '{' of the values being read
+    bool key_context = true;  // a key (or at the top level a [header]) comes next
+    while (i_ < t_.size()) {
+      const char c = t_[i_];
+      if (c == '\n') {
+        end_key();
+        if (open.empty()) key_context = true;
+        advance();
+      } else if (c == ' ' || c == '\t' || c == '\r') {
+        advance();
+      } else if (c == '#') {
+        while (i_ < t_.size() && t_[i_] != '\n') advance();
+      } else if (key_context) {
+        if (c == '=') {
+          end_key();
+          key_context = false;
+          advance();
+        } else if (c == '[' && open.empty() && !in_key_) {  // [table] or [[array of tables]]
+          advance();
+          if (i_ < t_.size() && t_[i_] == '[') advance();
+        } else if (c == ']') {
+          end_key();
+          advance();
+        } else if (c == '}' && !open.empty() && open.back() == '{') {  // {} or a trailing comma
+          end_key();
+          open.pop_back();
+          key_context = false;
+          advance();
+        } else if (c == '.') {
+          if (!in_key_) start_key();
+          if (++parts_ > kMaxKeyParts) {
+            return ScanProblem{key_line_, key_column_,
+                               "a key with more than " + std::to_string(kMaxKeyParts) +
+                                   " dotted parts; no curtain key has more than 3"};
+          }
+          advance();
+        } else {
+          if (!in_key_) start_key();
+          if (c == '"' || c == '\'') {
+            skip_string();
+          } else {
+            advance();
+          }
+        }
+      } else if (c == '"' || c == '\'') {
+        skip_string();
+      } else if (c == '[' || c == '{') {
+        open.push_back(c);
+        if (open.size() > kMaxNesting) {
+          return ScanProblem{line_, column_,
+                             "arrays and inline tables nested more than " + std::to_string(kMaxNesting) + " deep"};
+        }
+        key_context = c == '{';
+        advance();
+      } else if (c == ']' || c == '}') {
+        if (!open.empty() && open.back() == (c == ']' ? '[' : '{')) open.pop_back();
+        advance();
+      } else if (c == ',') {
+        key_context = !open.empty() && open.back() == '{';
+        advance();
+      } else {
+        advance();
+      }
+    }
+    return std::nullopt;
+  }
+
+ private:
+  void start_key() {
+    in_key_ = true;
+    parts_ = 1;
+    key_line_ = line_;
+    key_column_ = column_;
+  }
+  void end_key() { in_key_ = false; }
+
+  // One byte on; columns count code points, as toml++'s do.
+  void advance() {
+    const bool newline = t_[i_] == '\n';
+    ++i_;
+    if (newline) {
+      ++line_;
+      column_ = 1;
+    } else if (i_ < t_.size() && (static_cast<unsigned char>(t_[i_]) & 0xc0) != 0x80) {
+      ++column_;
+    }
+  }
+
+  // From an opening quote to just past the closing one (or the end of the line, for an
+  // unterminated one-line string, which toml++ then reports).
+  void skip_string() {
+    const char q = t_[i_];
+    const bool basic = q == '"';
+    auto at_triple = [&] {
+      return i_ + 2 < t_.size() && t_[i_] == q && t_[i_ + 1] == q && t_[i_ + 2] == q;
+    };
+    if (at_triple()) {
+      for (int k = 0; k < 3; ++k) advance();
+      while (i_ < t_.size()) {
+        if (basic && t_[i_] == '\\') {
+          advance();
+          if (i_ < t_.size()) advance();
+        } else if (at_triple()) {
+          for (int k = 0; k < 3; ++k) advance();
+          // """a"""" is the string a": up to two more quotes belong to it.
+          for (int k = 0; k < 2 && i_ < t_.size() && t_[i_] == q; ++k) advance();
+          return;
+        } else {
+          advance();
+        }
+      }
+      return;
+    }
+    advance();
+    while (i_ < t_.size() && t_[i_] != '\n') {
+      if (basic && t_[i_] == '\\') {
+        advance();
+        if (i_ < t_.size() && t_[i_] != '\n') advance();
+      } else if (t_[i_] == q) {
+        advance();
+        return;
+      } else {
+        advance();
+      }
+    }
+  }
+
+  std::string_view t_;
+  std::size_t i_ = 0;
+  int line_ = 1;
+  int column_ = 1;
+  bool in_key_ = false;
+  int parts_ = 0;
+  int key_line_ = 0;
+  int key_column_ = 0;
+};
+
+// The size and depth limits, for text about to go to toml::parse.
+std::optional<ScanProblem> check_limits(std::string_view text, const char* what) {
+  if (text.size() > kMaxBytes) return ScanProblem{1, 1, too_big(text.size(), what)};
+  return LimitScan(text).run();
+}
 
 Diagnostic at(const std::string& source, const toml::source_region& region, std::string message) {
   return Diagnostic{source, static_cast<int>(region.begin.line), static_cast<int>(region.begin.column),
@@ -52,10 +225,13 @@ std::optional<Value> to_value(const toml::node& node, const Key& key) {
   return std::nullopt;
 }
 
+std::string did_you_mean(const std::string& name) {
+  const std::string s = suggest_key(name);
+  return s.empty() ? std::string{} : "; did you mean '" + s + "'?";
+}
+
 std::string unknown_key_message(const std::string& name) {
-  std::string msg = "unknown key '" + name + "'";
-  if (const std::string s = suggest_key(name); !s.empty()) msg += "; did you mean '" + s + "'?";
-  return msg;
+  return "unknown key " + echo(name) + did_you_mean(name);
 }
 
 // Sets one key from a TOML node, or reports why not.
@@ -93,11 +269,7 @@ void walk(const toml::table& table, const std::string& prefix, const std::string
       } else if (is_section(name)) {
         walk(*sub, name, source, config, errors, origins);
       } else {
-        errors.push_back(at(source, key_region, "unknown table [" + name + "]" +
-                                                    [&] {
-                                                      const std::string s = suggest_key(name);
-                                                      return s.empty() ? std::string{} : "; did you mean '" + s + "'?";
-                                                    }()));
+        errors.push_back(at(source, key_region, "unknown table " + echo(name, '[', ']') + did_you_mean(name)));
       }
       continue;
     }
@@ -111,6 +283,10 @@ void walk(const toml::table& table, const std::string& prefix, const std::string
 
 void apply_toml_impl(std::string_view text, const std::string& source, Config& config,
                      std::vector<Diagnostic>& errors, Origins* origins) {
+  if (auto problem = check_limits(text, "the config")) {
+    errors.push_back(Diagnostic{source, problem->line, problem->column, std::move(problem->message)});
+    return;
+  }
   toml::table table;
   try {
     table = toml::parse(text, source);
@@ -125,7 +301,7 @@ void apply_assignment_impl(std::string_view assignment, Config& config,
                            std::vector<Diagnostic>& errors, Origins* origins) {
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0) {
-    errors.push_back(Diagnostic{"--set", 0, 0, "expected key=value, got '" + std::string(assignment) + "'"});
+    errors.push_back(Diagnostic{"--set", 0, 0, "expected key=value, got " + echo(assignment)});
     return;
   }
   std::string name(assignment.substr(0, eq));
@@ -137,12 +313,23 @@ void apply_assignment_impl(std::string_view assignment, Config& config,
     return;
   }
   // The value is TOML when it parses as TOML, else a plain string (so cloth.pin=top works).
+  // It goes through the same limits as a file first.
+  const std::string toml_text = "v = " + text;
+  if (text.size() > kMaxBytes) {
+    errors.push_back(Diagnostic{"--set", 0, 0, name + ": " + too_big(text.size(), "the value")});
+    return;
+  }
+  if (auto problem = LimitScan(toml_text).run()) {
+    errors.push_back(Diagnostic{"--set", 0, 0, name + ": the value has " + problem->message});
+    return;
+  }
   std::optional<Value> value;
   try {
-    const toml::table t = toml::parse("v = " + text);
+    const toml::table t = toml::parse(toml_text);
     if (const toml::node* node = t.get("v")) value = to_value(*node, *key);
     if (!value) {
-      errors.push_back(Diagnostic{"--set", 0, 0, name + ": expected " + describe(*key) + ", got " + text});
+      errors.push_back(Diagnostic{"--set", 0, 0, name + ": expected " + describe(*key) + ", got " +
+                                                 (text.size() <= kEchoLimit ? printable(text) : echo(text))});
       return;
     }
   } catch (const toml::parse_error&) {
@@ -157,33 +344,69 @@ void apply_assignment_impl(std::string_view assignment, Config& config,
 }
 
 void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origins* origins) {
-  auto fail = [&](const std::string& key, std::string message) {
-    Diagnostic d{"config", 0, 0, key + ": " + std::move(message)};
+  // A rule between keys fails at the first of `keys` that the file or --set gave (the
+  // one the message is about first, then the others it names), so every error has a
+  // place. A failing rule always has one: the defaults pass every rule. The message
+  // starts with keys[0]; when that key was not given, it says what it is.
+  auto fail = [&](std::initializer_list<std::string> keys, const std::string& message) {
+    const std::string& first = *keys.begin();
+    Diagnostic d{"config", 0, 0, first + ": " + message};
     if (origins) {
-      if (auto it = origins->find(key); it != origins->end()) {
-        d.source = it->second.source;
-        d.line = it->second.line;
-        d.column = it->second.column;
+      for (const std::string& k : keys) {
+        if (auto it = origins->find(k); it != origins->end()) {
+          d.source = it->second.source;
+          d.line = it->second.line;
+          d.column = it->second.column;
+          if (k != first) {
+            if (const Key* key = find_key(first)) {
+              d.message += " (" + first + " is " + format_value(key->get(c)) + ", its default)";
+            }
+          }
+          break;
+        }
       }
     }
     errors.push_back(std::move(d));
   };
+  auto value = [&](const std::string& name) {
+    const Key* key = find_key(name);
+    return key ? format_value(key->get(c)) : std::string("?");
+  };
   const auto& s = c.sim;
   if (s.tear.enabled && !(s.tear.distance > s.cloth.spacing)) {
-    fail("tear.distance", "must exceed cloth.spacing (" + format_value(Value{double{s.cloth.spacing}}) +
-                              "), or every link tears at rest");
+    fail({"tear.distance", "cloth.spacing", "tear.enabled"},
+         "must exceed cloth.spacing (" + value("cloth.spacing") + "), or every link tears at rest");
   }
-  if (!(s.world.width > 2 * s.world.margin)) fail("world.margin", "leaves no room: world.width must exceed twice the margin");
-  if (!(s.world.height > 2 * s.world.margin)) fail("world.margin", "leaves no room: world.height must exceed twice the margin");
+  if (!(s.world.width > 2 * s.world.margin)) {
+    fail({"world.margin", "world.width"}, "leaves no room: world.width (" + value("world.width") +
+                                              ") must exceed twice the margin");
+  }
+  if (!(s.world.height > 2 * s.world.margin)) {
+    fail({"world.margin", "world.height"}, "leaves no room: world.height (" + value("world.height") +
+                                               ") must exceed twice the margin");
+  }
   if (static_cast<double>(s.cloth.columns) * s.cloth.rows > 16.0 * 1024 * 1024) {
-    fail("cloth.columns", "cloth.columns × cloth.rows must not exceed 16,777,216 particles");
+    fail({"cloth.columns", "cloth.rows"}, "cloth.columns × cloth.rows (" + value("cloth.rows") +
+                                              ") must not exceed 16,777,216 particles");
   }
   for (std::size_t i = 0; i < input::kOscDialects.size(); ++i) {
     const auto& m = c.input.mappings[i];
     const std::string p = std::string("mapping.") + input::dialect_name(input::kOscDialects[i]) + ".";
-    if (m.x_min == m.x_max) fail(p + "x_max", "must differ from x_min");
-    if (m.y_min == m.y_max) fail(p + "y_max", "must differ from y_min");
-    if (m.gate != input::GateMode::none && !(m.gate_min_m < m.gate_max_m)) fail(p + "gate_max_m", "must exceed gate_min_m");
+    if (m.x_min == m.x_max) fail({p + "x_max", p + "x_min"}, "must differ from x_min (" + value(p + "x_min") + ")");
+    if (m.y_min == m.y_max) fail({p + "y_max", p + "y_min"}, "must differ from y_min (" + value(p + "y_min") + ")");
+    if (m.gate != input::GateMode::none && !(m.gate_min_m < m.gate_max_m)) {
+      fail({p + "gate_max_m", p + "gate_min_m", p + "gate"},
+           "must exceed gate_min_m (" + value(p + "gate_min_m") + ") when the gate is on");
+    }
+  }
+}
+
+// The last line of defence for one-line messages: whatever a message echoes, it
+// reaches a log or terminal with no raw control characters.
+void make_printable(std::vector<Diagnostic>& errors, std::size_t from) {
+  for (std::size_t i = from; i < errors.size(); ++i) {
+    errors[i].source = printable(errors[i].source);
+    errors[i].message = printable(errors[i].message);
   }
 }
 
@@ -193,38 +416,66 @@ std::string leaf_of(const std::string& name) { return name.substr(name.rfind('.'
 }  // namespace
 
 std::string Diagnostic::str() const {
-  if (line > 0) return source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + message;
-  return source + ": " + message;
+  // Messages are made printable where they are made; this is the safety net for any
+  // Diagnostic built elsewhere.
+  const std::string s = printable(source), m = printable(message);
+  if (line > 0) return s + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + m;
+  return s + ": " + m;
 }
 
 void apply_toml(std::string_view text, const std::string& source, Config& config,
                 std::vector<Diagnostic>& errors) {
+  const std::size_t from = errors.size();
   apply_toml_impl(text, source, config, errors, nullptr);
+  make_printable(errors, from);
 }
 
 void apply_assignment(std::string_view assignment, Config& config, std::vector<Diagnostic>& errors) {
+  const std::size_t from = errors.size();
   apply_assignment_impl(assignment, config, errors, nullptr);
+  make_printable(errors, from);
 }
 
 void validate(const Config& config, std::vector<Diagnostic>& errors) {
+  const std::size_t from = errors.size();
   validate_impl(config, errors, nullptr);
+  make_printable(errors, from);
 }
 
 LoadResult load(const std::string& path, const std::vector<std::string>& assignments) {
   LoadResult result;
   Origins origins;
   if (!path.empty()) {
+    std::error_code ec;
+    const bool directory = std::filesystem::is_directory(path, ec);
     std::ifstream in(path, std::ios::binary);
-    if (!in) {
+    if (!in || directory) {
       result.errors.push_back(Diagnostic{path, 0, 0, "cannot read the config file"});
+      make_printable(result.errors, 0);
       return result;
     }
-    std::stringstream text;
-    text << in.rdbuf();
-    apply_toml_impl(text.str(), path, result.config, result.errors, &origins);
+    // The size is checked before the text is read: a regular file by its size, anything
+    // else (a pipe, /dev/zero) by reading at most one byte more than the limit.
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxBytes) {
+      result.errors.push_back(Diagnostic{path, 1, 1, too_big(size, "the config file")});
+      make_printable(result.errors, 0);
+      return result;
+    }
+    std::string text(kMaxBytes + 1, '\0');
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxBytes) {
+      result.errors.push_back(Diagnostic{path, 1, 1, "the config file is more than " +
+                                                         std::to_string(kMaxBytes) + " bytes, the limit"});
+      make_printable(result.errors, 0);
+      return result;
+    }
+    apply_toml_impl(text, path, result.config, result.errors, &origins);
   }
   for (const std::string& a : assignments) apply_assignment_impl(a, result.config, result.errors, &origins);
   if (result.errors.empty()) validate_impl(result.config, result.errors, &origins);
+  make_printable(result.errors, 0);
   return result;
 }
 

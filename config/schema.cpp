@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 #include <type_traits>
 #include <utility>
 
@@ -16,6 +17,14 @@ namespace curtain::config {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string bound_text(double v);
+std::string number_text(double v);
+
+// "[lo, hi]" or "(lo, hi]".
+std::string range_text(double lo, double hi, bool lo_exclusive) {
+  return std::string(lo_exclusive ? "(" : "[") + bound_text(lo) + ", " + bound_text(hi) + "]";
+}
 
 // Builders. `ref` maps a Config to the field the key stands for; the getter reads the
 // same field through it, so a key can never read one field and write another.
@@ -29,11 +38,18 @@ Key integer_key(std::string name, std::string unit, std::string help, double lo,
   k.help = std::move(help);
   k.min = lo;
   k.max = hi;
+  // The range must fit the field (an int for every integer key today), so a value the
+  // range accepts is stored unchanged; checked once, when the schema is built.
+  using T = std::remove_reference_t<std::invoke_result_t<Ref, Config&>>;
+  static_assert(std::is_integral_v<T>);
+  if (!(lo >= static_cast<double>(std::numeric_limits<T>::min()) &&
+        hi <= static_cast<double>(std::numeric_limits<T>::max()))) {
+    throw std::logic_error(k.name + ": its range does not fit the field's type");
+  }
   k.get = [ref](const Config& c) {
     return Value{static_cast<std::int64_t>(ref(const_cast<Config&>(c)))};
   };
   k.set = [ref](Config& c, const Value& v) {
-    using T = std::remove_reference_t<decltype(ref(c))>;
     ref(c) = static_cast<T>(std::get<std::int64_t>(v));
   };
   return k;
@@ -59,11 +75,28 @@ Key number_key(std::string name, std::string unit, std::string help, double lo, 
   k.min = lo;
   k.max = hi;
   k.min_exclusive = lo_exclusive;
+  using T = std::remove_reference_t<std::invoke_result_t<Ref, Config&>>;
+  static_assert(std::is_floating_point_v<T>);
   k.get = [ref](const Config& c) { return Value{shown(ref(const_cast<Config&>(c)))}; };
-  k.set = [ref](Config& c, const Value& v) {
-    using T = std::remove_reference_t<decltype(ref(c))>;
-    ref(c) = static_cast<T>(std::get<double>(v));
-  };
+  k.set = [ref](Config& c, const Value& v) { ref(c) = static_cast<T>(std::get<double>(v)); };
+  if constexpr (!std::is_same_v<T, double>) {
+    // The range holds for the value the sim gets, not only for the double that was
+    // read: 5e-324 passes (0, 1000] but is 0 as a float, and 1e39 is inf. Rounding to
+    // float is monotonic, so this only refuses values that round onto an excluded bound
+    // or overflow; every value that was accepted before and stays in range still is.
+    k.check = [lo, hi, lo_exclusive](const Value& v) -> std::string {
+      const double d = std::get<double>(v);
+      const T stored = static_cast<T>(d);
+      const T lo_t = static_cast<T>(lo), hi_t = static_cast<T>(hi);
+      const bool below = lo_exclusive ? !(stored > lo_t) : !(stored >= lo_t);
+      const bool overflows = std::isfinite(d) && !std::isfinite(stored);
+      if (below || stored > hi_t || overflows) {
+        return number_text(d) + " is out of range " + range_text(lo, hi, lo_exclusive) +
+               " as a 32-bit float, which makes it " + number_text(static_cast<double>(stored));
+      }
+      return "";
+    };
+  }
   return k;
 }
 
@@ -83,6 +116,18 @@ Key duration_key(std::string name, std::string unit, double unit_ns, std::string
   };
   k.set = [ref, unit_ns](Config& c, const Value& v) {
     ref(c) = static_cast<std::int64_t>(std::llround(std::get<double>(v) * unit_ns));
+  };
+  // The range holds for the integer ns the sim gets: a value that rounds to fewer ns
+  // than the bound allows (e.g. 1e-300 ms is 0 ns) or does not fit in 64 bits is refused.
+  k.check = [lo, hi, unit_ns](const Value& v) -> std::string {
+    const double ns = std::get<double>(v) * unit_ns;
+    const bool fits = std::fabs(ns) < 9.0e18;  // llround is only defined within int64
+    const long long stored = fits ? std::llround(ns) : 0;
+    if (!fits || stored < std::llround(lo * unit_ns) || stored > std::llround(hi * unit_ns)) {
+      return number_text(std::get<double>(v)) + " is out of range " + range_text(lo, hi, false) +
+             (fits ? " once stored as " + std::to_string(stored) + " ns" : " once stored in ns");
+    }
+    return "";
   };
   return k;
 }
@@ -165,6 +210,12 @@ Key integer_list_key(std::string name, std::string help, double lo, double hi, R
   k.help = std::move(help);
   k.min = lo;
   k.max = hi;
+  using T = typename std::remove_reference_t<std::invoke_result_t<Ref, Config&>>::value_type;
+  static_assert(std::is_integral_v<T>);
+  if (!(lo >= static_cast<double>(std::numeric_limits<T>::min()) &&
+        hi <= static_cast<double>(std::numeric_limits<T>::max()))) {
+    throw std::logic_error(k.name + ": its range does not fit the field's type");
+  }
   k.get = [ref](const Config& c) {
     std::vector<std::int64_t> out;
     for (int v : ref(const_cast<Config&>(c))) out.push_back(v);
@@ -173,7 +224,7 @@ Key integer_list_key(std::string name, std::string help, double lo, double hi, R
   k.set = [ref](Config& c, const Value& v) {
     auto& field = ref(c);
     field.clear();
-    for (std::int64_t e : std::get<std::vector<std::int64_t>>(v)) field.push_back(static_cast<int>(e));
+    for (std::int64_t e : std::get<std::vector<std::int64_t>>(v)) field.push_back(static_cast<T>(e));
   };
   return k;
 }
@@ -182,11 +233,11 @@ std::string check_colour(const Value& v) {
   const auto& s = std::get<std::string>(v);
   const bool ok = s.size() == 7 && s[0] == '#' &&
                   std::all_of(s.begin() + 1, s.end(), [](char ch) { return std::isxdigit(static_cast<unsigned char>(ch)) != 0; });
-  return ok ? "" : "expected a colour \"#rrggbb\", got \"" + s + "\"";
+  return ok ? "" : "expected a colour \"#rrggbb\", got " + shown_value(v);
 }
 
 std::string check_ip(const std::string& s) {
-  return input::parse_ipv4(s) ? "" : "expected an IPv4 address such as \"127.0.0.1\", got \"" + s + "\"";
+  return input::parse_ipv4(s) ? "" : "expected an IPv4 address such as \"127.0.0.1\", got " + shown_value(Value{s});
 }
 
 std::string check_ip_list(const Value& v) {
@@ -198,7 +249,7 @@ std::string check_ip_list(const Value& v) {
 
 std::string check_endpoint(const std::string& s) {
   return input::parse_endpoint(s) ? ""
-                           : "expected \"host:port\" with an IPv4 host, got \"" + s + "\"";
+                           : "expected \"host:port\" with an IPv4 host, got " + shown_value(Value{s});
 }
 
 std::string check_endpoint_list(const Value& v) {
@@ -349,6 +400,8 @@ std::vector<Key> build_schema() {
   // [control]
   k.push_back(string_list_key("control.allow", "senders whose /curtain/reset, gravity, set and status are honoured",
                               [](Config& c) -> std::vector<std::string>& { return c.input.control_allow; }, check_ip_list));
+  k.push_back(number_key("control.max_replies_per_s", "1/s", "most /curtain/status replies per second over all senders; the rest are counted, not answered; 0 = never reply", 0, 1000,
+                         [](Config& c) -> double& { return c.control.max_replies_per_s; }));
   // [input]
   k.push_back(integer_key("input.max_sources", "", "most sources tracked at once; the oldest is evicted beyond it", 1, 4096,
                           [](Config& c) -> int& { return c.input.max_sources; }));
@@ -359,6 +412,11 @@ std::vector<Key> build_schema() {
   // [events]
   k.push_back(string_list_key("events.targets", "\"host:port\" receivers of tear, pointer enter/leave and reset events",
                               [](Config& c) -> std::vector<std::string>& { return c.events.targets; }, check_endpoint_list));
+  k.push_back(number_key("events.max_per_s", "1/s", "most events sent per second (each goes to every target); extra enter/leave events are dropped and counted, tears wait for the next event", 1, 1e5,
+                         [](Config& c) -> double& { return c.events.max_per_s; }));
+  // [replay]
+  k.push_back(number_key("replay.max_gap_s", "s", "a longer gap between recorded datagrams is shortened to this (and counted); a jump back over 1 s is held", 1, 604800,
+                         [](Config& c) -> double& { return c.replay.max_gap_s; }));
   // [reset]
   k.push_back(number_key("reset.idle_s", "s", "restart after this long with no source while the cloth is torn; 0 = off", 0, 1e6,
                          [](Config& c) -> double& { return c.reset.idle_s; }));
@@ -436,14 +494,48 @@ std::string bound_text(double v) {
   return buf;
 }
 
-std::string quote(const std::string& s) {
+bool is_control(char ch) {
+  const auto u = static_cast<unsigned char>(ch);
+  return u < 0x20 || u == 0x7f;
+}
+
+char hex_digit(unsigned v) { return "0123456789abcdef"[v & 0xf]; }
+
+// A TOML basic string: its output is also TOML (print_defaults, save), so control
+// characters become TOML escapes (\n, \t, \u001b), never raw bytes.
+std::string quote(std::string_view s) {
   std::string out = "\"";
   for (char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    out += ch;
+    switch (ch) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\b': out += "\\b"; break;
+      case '\t': out += "\\t"; break;
+      case '\n': out += "\\n"; break;
+      case '\f': out += "\\f"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (is_control(ch)) {
+          out += "\\u00";
+          out += hex_digit(static_cast<unsigned char>(ch) >> 4);
+          out += hex_digit(static_cast<unsigned char>(ch));
+        } else {
+          out += ch;
+        }
+    }
   }
   return out + "\"";
 }
+
+// The first kEchoLimit bytes of `s`, not cutting a UTF-8 sequence in two.
+std::string_view head(std::string_view s) {
+  if (s.size() <= kEchoLimit) return s;
+  std::size_t cut = kEchoLimit;
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xc0) == 0x80) --cut;
+  return s.substr(0, cut);
+}
+
+std::string bytes_note(std::size_t n) { return " (" + std::to_string(n) + " bytes)"; }
 
 }  // namespace
 
@@ -469,7 +561,70 @@ bool is_section(std::string_view name) {
   return false;
 }
 
+std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char ch : text) {
+    if (!is_control(ch)) {
+      out += ch;
+    } else if (ch == '\n') {
+      out += "\\n";
+    } else if (ch == '\t') {
+      out += "\\t";
+    } else if (ch == '\r') {
+      out += "\\r";
+    } else {
+      out += "\\x";
+      out += hex_digit(static_cast<unsigned char>(ch) >> 4);
+      out += hex_digit(static_cast<unsigned char>(ch));
+    }
+  }
+  return out;
+}
+
+std::string echo(std::string_view text, char open, char close) {
+  const std::string_view h = head(text);
+  std::string out = open + printable(h);
+  if (h.size() == text.size()) return out + close;
+  return out + "…" + close + bytes_note(text.size());
+}
+
+std::string shown_value(const Value& value) {
+  if (const auto* s = std::get_if<std::string>(&value)) {
+    const std::string_view h = head(*s);
+    if (h.size() == s->size()) return quote(*s);
+    std::string out = quote(h);
+    out.insert(out.size() - 1, "…");
+    return out + bytes_note(s->size());
+  }
+  auto list = [](const auto& items, auto item_text) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      if (out.size() > kEchoLimit) {
+        return out + "…] (" + std::to_string(items.size()) + " items)";
+      }
+      out += (i ? ", " : "") + item_text(items[i]);
+    }
+    return out + "]";
+  };
+  if (const auto* v = std::get_if<std::vector<std::string>>(&value)) {
+    return list(*v, [](const std::string& e) { return shown_value(Value{e}); });
+  }
+  if (const auto* v = std::get_if<std::vector<std::int64_t>>(&value)) {
+    return list(*v, [](std::int64_t e) { return std::to_string(e); });
+  }
+  return format_value(value);
+}
+
 std::string suggest_key(std::string_view unknown) {
+  // Nothing is close to a name far longer than every key, and each edit distance costs
+  // the two lengths' product: without this bound a 4 MiB name took 30 s here.
+  static const std::size_t longest = [] {
+    std::size_t n = 0;
+    for (const Key& k : schema()) n = std::max(n, k.name.size());
+    return n;
+  }();
+  if (unknown.size() > 2 * longest) return {};
   std::string best;
   std::size_t best_distance = std::string::npos;
   for (const Key& k : schema()) {
@@ -496,13 +651,12 @@ std::string suggest_key(std::string_view unknown) {
 
 std::string validate_value(const Key& key, Value& value) {
   auto type_error = [&](const char*) {
-    return "expected " + describe(key) + ", got " + format_value(value);
+    return "expected " + describe(key) + ", got " + shown_value(value);
   };
   auto check_range = [&](double v) -> std::string {
     const bool below = key.min_exclusive ? !(v > key.min) : !(v >= key.min);
     if (std::isnan(v) || below || v > key.max) {
-      return format_value(value) + " is out of range " + (key.min_exclusive ? "(" : "[") +
-             bound_text(key.min) + ", " + bound_text(key.max) + "]";
+      return shown_value(value) + " is out of range " + range_text(key.min, key.max, key.min_exclusive);
     }
     return "";
   };
@@ -529,7 +683,7 @@ std::string validate_value(const Key& key, Value& value) {
       if (!std::holds_alternative<std::string>(value)) return type_error("a string");
       const auto& s = std::get<std::string>(value);
       if (std::find(key.choices.begin(), key.choices.end(), s) == key.choices.end()) {
-        return quote(s) + " is not " + describe(key);
+        return shown_value(Value{s}) + " is not " + describe(key);
       }
       break;
     }

@@ -1,0 +1,452 @@
+// The loader never crashes, stalls or prints an unplaceable or multi-line error,
+// whatever the file or --set holds: oversized and deeply nested text is refused before
+// toml++ sees it, long names are not searched or echoed whole, every rule between keys
+// points at a key the user gave, control characters are escaped, and ranges hold for
+// the value the sim stores (a float, or integer ns), not only for the double read.
+#include <gtest/gtest.h>
+
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "config/load.hpp"
+#include "config/schema.hpp"
+
+namespace curtain::config {
+namespace {
+
+std::vector<Diagnostic> apply(const std::string& text) {
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_toml(text, "h.toml", c, errors);
+  return errors;
+}
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  FILE* f = std::fopen(path.c_str(), "wb");
+  std::fwrite(text.data(), 1, text.size(), f);
+  std::fclose(f);
+  return path;
+}
+
+std::string dotted(int parts) {
+  std::string s = "a";
+  for (int i = 1; i < parts; ++i) s += ".a";
+  return s;
+}
+
+std::string repeat(const std::string& s, std::size_t n) {
+  std::string out;
+  out.reserve(s.size() * n);
+  for (std::size_t i = 0; i < n; ++i) out += s;
+  return out;
+}
+
+bool has_control(const std::string& s) {
+  for (char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u < 0x20 || u == 0x7f) return true;
+  }
+  return false;
+}
+
+std::string all(const std::vector<Diagnostic>& errors) {
+  std::string out;
+  for (const Diagnostic& e : errors) out += e.str() + "\n";
+  return out;
+}
+
+// --- 1. size and depth -------------------------------------------------------------
+
+TEST(ConfigHostile, HeaderWith100000DottedPartsIsRefusedWithAPosition) {
+  // Before the limit this overflowed the stack inside toml++ (so did 50,000 parts).
+  const auto errors = apply("[cloth]\ncolumns = 10\n[" + dotted(100000) + "]\n");
+  ASSERT_EQ(errors.size(), 1u) << all(errors);
+  EXPECT_EQ(errors[0].line, 3);
+  EXPECT_EQ(errors[0].column, 2);
+  EXPECT_NE(errors[0].message.find("more than 16 dotted parts"), std::string::npos) << errors[0].message;
+}
+
+TEST(ConfigHostile, ArrayOfTablesHeaderKeyLineAndInlineKeyWithManyPartsAreRefused) {
+  for (const std::string& text : {"[[" + dotted(100000) + "]]\n", "\n  " + dotted(100000) + " = 1\n",
+                                  "x = 1\ny = {" + dotted(100000) + " = 1}\n"}) {
+    const auto errors = apply(text);
+    ASSERT_EQ(errors.size(), 1u) << all(errors);
+    EXPECT_GT(errors[0].line, 0);
+    EXPECT_GT(errors[0].column, 0);
+    EXPECT_NE(errors[0].message.find("dotted parts"), std::string::npos) << errors[0].message;
+  }
+  EXPECT_EQ(apply("[[" + dotted(100000) + "]]\n")[0].column, 3);
+  EXPECT_EQ(apply("\n  " + dotted(100000) + " = 1\n")[0].line, 2);
+  EXPECT_EQ(apply("\n  " + dotted(100000) + " = 1\n")[0].column, 3);
+  EXPECT_EQ(apply("x = 1\ny = {" + dotted(100000) + " = 1}\n")[0].column, 6);
+}
+
+TEST(ConfigHostile, SixteenPartsPassTheScanSeventeenDoNot) {
+  const auto sixteen = apply(dotted(16) + " = 1\n");
+  ASSERT_EQ(sixteen.size(), 1u);
+  EXPECT_NE(sixteen[0].message.find("unknown table [a]"), std::string::npos) << sixteen[0].message;
+  const auto seventeen = apply("[" + dotted(17) + "]\n");
+  ASSERT_EQ(seventeen.size(), 1u);
+  EXPECT_NE(seventeen[0].message.find("more than 16 dotted parts"), std::string::npos);
+  // Spaces around the dots and quoted parts count the same.
+  const auto spaced = apply("a . 'b' . \"c\"" + repeat(" . a", 14) + " = 1\n");
+  ASSERT_EQ(spaced.size(), 1u);
+  EXPECT_NE(spaced[0].message.find("more than 16 dotted parts"), std::string::npos) << spaced[0].message;
+}
+
+TEST(ConfigHostile, DeeplyNestedArraysAndInlineTablesAreRefusedWithAPosition) {
+  const auto arrays = apply("[osc]\nports = " + repeat("[", 100000) + repeat("]", 100000) + "\n");
+  ASSERT_EQ(arrays.size(), 1u) << all(arrays);
+  EXPECT_EQ(arrays[0].line, 2);
+  EXPECT_EQ(arrays[0].column, 8 + 33) << "at the 33rd bracket";
+  EXPECT_NE(arrays[0].message.find("nested more than 32 deep"), std::string::npos) << arrays[0].message;
+  const auto tables = apply("a = " + repeat("{a=", 100000) + "1" + repeat("}", 100000) + "\n");
+  ASSERT_EQ(tables.size(), 1u);
+  EXPECT_EQ(tables[0].line, 1);
+  EXPECT_NE(tables[0].message.find("nested more than 32 deep"), std::string::npos);
+  // 32 deep passes the scan (and is then the wrong type); mixed nesting counts both.
+  const auto ok = apply("[osc]\nports = " + repeat("[", 32) + repeat("]", 32) + "\n");
+  ASSERT_EQ(ok.size(), 1u);
+  EXPECT_NE(ok[0].message.find("osc.ports: expected"), std::string::npos) << ok[0].message;
+  EXPECT_NE(apply("a = " + repeat("[{a=", 17) + "1" + repeat("}]", 17) + "\n")[0].message.find("32 deep"),
+            std::string::npos);
+  // Multi-line arrays: the position is the line of the bracket.
+  const auto lines = apply("a = [\n" + repeat("[\n", 40) + "]\n");
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].line, 33);
+  EXPECT_EQ(lines[0].column, 1);
+}
+
+TEST(ConfigHostile, DotsAndBracketsInStringsAndCommentsAreNotCounted) {
+  const std::string many_dots = repeat("x.", 40), many_brackets = repeat("[{", 40);
+  const std::string text =
+      "# " + many_brackets + " " + many_dots + "\n"
+      "[mapping.kinectv2] # [" + many_dots + "]\n"
+      "joints = [\"" + many_dots + many_brackets + "\", '" + many_brackets + "', \"\\\"" + many_brackets +
+      "\",\n"
+      "  \"\"\"" + many_brackets + "\n" + many_dots + "\\\"\"\"" + many_brackets + "\"\"\"\", # " + many_brackets + "\n"
+      "  '''" + many_brackets + "\n" + many_dots + "''''', \"\",\n"
+      "]\n"
+      "\"" + many_dots + "\" = 1\n";
+  const auto errors = apply(text);
+  ASSERT_EQ(errors.size(), 1u) << all(errors);
+  EXPECT_EQ(errors[0].line, 9);
+  EXPECT_NE(errors[0].message.find("unknown key 'mapping.kinectv2.x.x."), std::string::npos) << errors[0].message;
+  Config c;
+  std::vector<Diagnostic> none;
+  apply_toml(text.substr(0, text.rfind('"' + many_dots)), "h.toml", c, none);
+  ASSERT_TRUE(none.empty()) << all(none);
+  ASSERT_EQ(c.input.mappings[3].joints.size(), 6u);
+  EXPECT_EQ(c.input.mappings[3].joints[2], "\"" + many_brackets);
+  EXPECT_EQ(c.input.mappings[3].joints[3], many_brackets + "\n" + many_dots + "\"\"\"" + many_brackets + "\"");
+  EXPECT_EQ(c.input.mappings[3].joints[4], many_brackets + "\n" + many_dots + "''");
+}
+
+TEST(ConfigHostile, TextOverOneMebibyteIsRefusedBeforeParsing) {
+  const std::string exactly = repeat("#", (1u << 20) - 1) + "\n";
+  EXPECT_TRUE(apply(exactly).empty());
+  const auto over = apply(exactly + "\n");
+  ASSERT_EQ(over.size(), 1u);
+  EXPECT_EQ(over[0].str(), "h.toml:1:1: the config is 1048577 bytes; the limit is 1048576");
+}
+
+TEST(ConfigHostile, ALargeFileIsRefusedByItsSize) {
+  const std::string path = write_file("large.toml", "[cloth]\n" + repeat("# padding\n", 300000));
+  const LoadResult r = load(path, {});
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].str(), path + ":1:1: the config file is 3000008 bytes; the limit is 1048576");
+}
+
+TEST(ConfigHostile, AnEndlessFileIsRefusedAfterOneMebibyte) {
+  const LoadResult r = load("/dev/zero", {});
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].line, 1);
+  EXPECT_NE(r.errors[0].message.find("more than 1048576 bytes"), std::string::npos) << r.errors[0].message;
+}
+
+TEST(ConfigHostile, ADirectoryIsNotAConfigFile) {
+  const LoadResult r = load(::testing::TempDir(), {});
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_NE(r.errors[0].message.find("cannot read the config file"), std::string::npos);
+}
+
+TEST(ConfigHostile, HugeHeaderInAFileIsRefusedWithItsPosition) {
+  const std::string path = write_file("header.toml", "[cloth]\nrows = 10\n[" + dotted(100000) + "]\n");
+  const LoadResult r = load(path, {});
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].str().rfind(path + ":3:2: ", 0), 0u) << r.errors[0].str();
+}
+
+TEST(ConfigHostile, SetValuesGoThroughTheSameLimits) {
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment("osc.ports=" + repeat("[", 100000), c, errors);
+  apply_assignment("osc.ports={" + dotted(100000) + "=1}", c, errors);
+  apply_assignment("osc.ports=" + repeat("1", (1u << 20) + 1), c, errors);
+  ASSERT_EQ(errors.size(), 3u) << all(errors);
+  EXPECT_EQ(errors[0].str(), "--set: osc.ports: the value has arrays and inline tables nested more than 32 deep");
+  EXPECT_EQ(errors[1].str(), "--set: osc.ports: the value has a key with more than 16 dotted parts; no curtain key has more than 3");
+  EXPECT_EQ(errors[2].str(), "--set: osc.ports: the value is 1048577 bytes; the limit is 1048576");
+  EXPECT_EQ(c.input.osc.ports, Config{}.input.osc.ports);
+}
+
+// --- 2. long names and values ------------------------------------------------------
+
+TEST(ConfigHostile, AFourMebibyteUnknownKeyIsRefusedQuicklyAndEchoedShort) {
+  // The did-you-mean search used to take 30 s over a name this long.
+  const std::string name(4u << 20, 'a');
+  Config c;
+  std::vector<Diagnostic> errors;
+  for (int i = 0; i < 20; ++i) apply_assignment(name + "=1", c, errors);
+  ASSERT_EQ(errors.size(), 20u);
+  EXPECT_EQ(errors[0].str(), "--set: unknown key '" + std::string(80, 'a') + "…' (4194304 bytes)");
+  EXPECT_EQ(suggest_key(name), "");
+  EXPECT_EQ(suggest_key("cloth." + std::string(100, 'x') + ".columns"), "");
+}
+
+TEST(ConfigHostile, ANearlyOneMebibyteKeyInAFileIsRefusedQuicklyAndEchoedShort) {
+  const std::string name((1u << 20) - 100, 'b');
+  for (int i = 0; i < 10; ++i) {
+    const auto errors = apply("[cloth]\n" + name + " = 1\n");
+    ASSERT_EQ(errors.size(), 1u);
+    EXPECT_EQ(errors[0].str(), "h.toml:2:1: unknown key 'cloth." + std::string(74, 'b') + "…' (1048482 bytes)");
+  }
+  const auto table = apply("[" + name + "]\n");
+  ASSERT_EQ(table.size(), 1u);
+  EXPECT_EQ(table[0].message, "unknown table [" + std::string(80, 'b') + "…] (1048476 bytes)");
+}
+
+TEST(ConfigHostile, LongValuesAreEchoedShort) {
+  const std::string long_text(100000, 'c');
+  for (const char* key_name : {"render.background", "osc.bind", "cloth.pin", "osc.synapse_keepalive", "cloth.columns"}) {
+    const std::string key = key_name;
+    Config c;
+    std::vector<Diagnostic> errors;
+    apply_toml("[" + key.substr(0, key.find('.')) + "]\n" + key.substr(key.find('.') + 1) + " = \"" + long_text + "\"\n",
+               "h.toml", c, errors);
+    ASSERT_EQ(errors.size(), 1u) << key;
+    EXPECT_LT(errors[0].message.size(), 400u) << errors[0].message;
+    EXPECT_NE(errors[0].message.find("…\" (100000 bytes)"), std::string::npos) << errors[0].message;
+    EXPECT_NE(errors[0].message.find(key), std::string::npos) << errors[0].message;
+  }
+  const std::vector<std::int64_t> many(5000, 7);
+  EXPECT_LT(shown_value(Value{many}).size(), 120u);
+  EXPECT_NE(shown_value(Value{many}).find("(5000 items)"), std::string::npos);
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment("osc.ports=[" + repeat("1.5, ", 20000) + "1.5]", c, errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_LT(errors[0].message.size(), 400u) << errors[0].message;
+  apply_assignment(repeat("x", 100000), c, errors);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[1].message, "expected key=value, got '" + std::string(80, 'x') + "…' (100000 bytes)");
+}
+
+TEST(ConfigHostile, ShortNamesStillGetSuggestions) {
+  EXPECT_EQ(suggest_key("cloth.colums"), "cloth.columns");
+  EXPECT_EQ(suggest_key("mapping.kinectv2.gate_max"), "mapping.kinectv2.gate_max_m");
+}
+
+// --- 3. rules between keys point at a key the user gave ----------------------------
+
+struct RuleCase {
+  const char* file;
+  int line;                 // where the error must point
+  const char* starts_with;  // the message's start
+  const char* mentions;     // another key the message must name
+};
+
+TEST(ConfigHostile, EveryRuleBetweenKeysHasTheLineOfAKeyTheFileSet) {
+  const RuleCase cases[] = {
+      // tear.distance (default 50) vs cloth.spacing, in both directions.
+      {"[cloth]\nspacing = 60\n", 2, "tear.distance: must exceed cloth.spacing (60.0)", "tear.distance is 50.0"},
+      {"[tear]\ndistance = 4\n", 2, "tear.distance: must exceed cloth.spacing (5.0)", "cloth.spacing"},
+      {"[cloth]\nspacing = 60\n[tear]\ndistance = 40\n", 4, "tear.distance: must exceed", "cloth.spacing"},
+      {"[tear]\nenabled = true\n[cloth]\nspacing = 60\n", 4, "tear.distance: must exceed", "cloth.spacing"},
+      // world.margin (default 1) vs world.width / world.height.
+      {"[world]\nwidth = 2\n", 2, "world.margin: leaves no room: world.width (2.0)", "world.width"},
+      {"[world]\n\nheight = 1.5\n", 3, "world.margin: leaves no room: world.height (1.5)", "world.height"},
+      {"[world]\nwidth = 100\nmargin = 60\n", 3, "world.margin: leaves no room", "world.width (100.0)"},
+      // mapping x/y: the max when set, else the min.
+      {"[mapping.tuio]\nx_min = 1.0\n", 2, "mapping.tuio.x_max: must differ from x_min (1.0)", "mapping.tuio.x_max is 1.0"},
+      {"[mapping.tuio]\nx_max = 0.0\n", 2, "mapping.tuio.x_max: must differ from x_min (0.0)", "x_min"},
+      {"[mapping.pointer]\ny_min = 1.0\n", 2, "mapping.pointer.y_max: must differ from y_min (1.0)", "y_min"},
+      {"[mapping.tuio]\ny_min = 3\ny_max = 3\n", 3, "mapping.tuio.y_max: must differ", "y_min"},
+      // the gate window: max, else min, else the gate that turned the rule on.
+      {"[mapping.kinectv2]\ngate = \"depth\"\ngate_min_m = 10\n", 3, "mapping.kinectv2.gate_max_m: must exceed gate_min_m (10.0)", "gate_max_m is 10.0"},
+      {"[mapping.synapse]\ngate_min_m = 10\ngate = \"depth\"\n", 2, "mapping.synapse.gate_max_m: must exceed", "gate_min_m"},
+      {"[mapping.osceleton]\ngate_max_m = 0.1\ngate = \"torso_distance\"\n", 2, "mapping.osceleton.gate_max_m: must exceed gate_min_m (0.25)", "gate_min_m"},
+  };
+  int n = 0;
+  for (const RuleCase& rc : cases) {
+    const std::string path = write_file("rule" + std::to_string(n++) + ".toml", rc.file);
+    const LoadResult r = load(path, {});
+    ASSERT_EQ(r.errors.size(), 1u) << rc.file << all(r.errors);
+    const Diagnostic& e = r.errors[0];
+    EXPECT_EQ(e.source, path) << rc.file;
+    EXPECT_EQ(e.line, rc.line) << rc.file << e.str();
+    EXPECT_GT(e.column, 0) << e.str();
+    EXPECT_EQ(e.message.rfind(rc.starts_with, 0), 0u) << e.message;
+    EXPECT_NE(e.message.find(rc.mentions), std::string::npos) << e.message;
+  }
+}
+
+TEST(ConfigHostile, TheDefaultsPassEveryRule) {
+  // So a failing rule always involves a key the user gave, which is where it points.
+  std::vector<Diagnostic> errors;
+  validate(Config{}, errors);
+  EXPECT_TRUE(errors.empty()) << all(errors);
+}
+
+TEST(ConfigHostile, RulesBrokenBySetSayItAndNameTheKeys) {
+  const LoadResult r = load("", {"cloth.spacing=60", "world.width=2"});
+  ASSERT_EQ(r.errors.size(), 2u) << all(r.errors);
+  EXPECT_EQ(r.errors[0].str(),
+            "--set: tear.distance: must exceed cloth.spacing (60.0), or every link tears at rest "
+            "(tear.distance is 50.0, its default)");
+  EXPECT_EQ(r.errors[1].str(),
+            "--set: world.margin: leaves no room: world.width (2.0) must exceed twice the margin "
+            "(world.margin is 1.0, its default)");
+  // The file's key wins over a --set one when the file set the key the rule is about.
+  const std::string path = write_file("rule_set.toml", "[tear]\n\ndistance = 30\n");
+  const LoadResult mixed = load(path, {"cloth.spacing=40"});
+  ASSERT_EQ(mixed.errors.size(), 1u);
+  EXPECT_EQ(mixed.errors[0].line, 3);
+}
+
+// --- 4. no raw control characters --------------------------------------------------
+
+TEST(ConfigHostile, AQuotedKeyWithANewlineIsEscapedInTheMessage) {
+  const auto errors = apply("\"a\\nb\" = 1\n\"\\u001b[31mred\\t\" = 2\n");
+  ASSERT_EQ(errors.size(), 2u);
+  const std::string text = all(errors);  // toml++ gives the keys sorted, not in file order
+  EXPECT_NE(text.find("h.toml:1:1: unknown key 'a\\nb'\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("h.toml:2:1: unknown key '\\x1b[31mred\\t'\n"), std::string::npos) << text;
+  for (const Diagnostic& e : errors) EXPECT_FALSE(has_control(e.message) || has_control(e.str())) << e.str();
+}
+
+TEST(ConfigHostile, StringValuesWithControlCharactersAreEscapedInTheMessage) {
+  const std::string lines[] = {
+      "[render]\nbackground = \"#12\\n34\"\n", "[osc]\nbind = \"1.2.3.4\\r\\n\"\n",
+      "[cloth]\npin = \"top\\u0007\"\n", "[osc]\nsynapse_keepalive = \"a\\u007f:1\"\n",
+      "[cloth]\ncolumns = \"\\b\\f\"\n", "[\"cl\\noth\"]\nx = 1\n",
+      "[control]\nallow = [\"1.1.1.1\", \"\\n\"]\n", "[events]\ntargets = [\"\\t\"]\n",
+  };
+  for (const std::string& text : lines) {
+    const auto errors = apply(text);
+    ASSERT_EQ(errors.size(), 1u) << text;
+    EXPECT_FALSE(has_control(errors[0].message)) << errors[0].message;
+    EXPECT_GT(errors[0].line, 0) << errors[0].str();
+  }
+  EXPECT_NE(apply(lines[0])[0].message.find("got \"#12\\n34\""), std::string::npos) << apply(lines[0])[0].message;
+  EXPECT_NE(apply(lines[2])[0].message.find("\"top\\u0007\" is not one of"), std::string::npos);
+}
+
+TEST(ConfigHostile, SetTextWithControlCharactersIsEscaped) {
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment("cloth.pin=to\np", c, errors);
+  apply_assignment("clo\nth=1", c, errors);
+  apply_assignment("no equals\x1b", c, errors);
+  apply_assignment("osc.ports=[\"\\n\"]", c, errors);
+  ASSERT_EQ(errors.size(), 4u);
+  for (const Diagnostic& e : errors) EXPECT_FALSE(has_control(e.str()) || has_control(e.message)) << e.str();
+  EXPECT_EQ(errors[1].str(), "--set: unknown key 'clo\\nth'");
+  EXPECT_EQ(errors[2].str(), "--set: expected key=value, got 'no equals\\x1b'");
+}
+
+TEST(ConfigHostile, DiagnosticStrEscapesWhateverItIsGiven) {
+  const Diagnostic d{"f\n.toml", 2, 3, "one\ntwo\tthree\x01"};
+  EXPECT_EQ(d.str(), "f\\n.toml:2:3: one\\ntwo\\tthree\\x01");
+}
+
+TEST(ConfigHostile, FormattedStringsStayTomlThatReadsBack) {
+  // format_value writes config files (print_defaults, save): its escapes are TOML's.
+  const std::string odd = "a\nb\t\"c\\\x01\x1b\x7f";
+  EXPECT_EQ(format_value(Value{odd}), "\"a\\nb\\t\\\"c\\\\\\u0001\\u001b\\u007f\"");
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_toml("[mapping.kinectv2]\njoints = [" + format_value(Value{odd}) + "]\n", "h.toml", c, errors);
+  ASSERT_TRUE(errors.empty()) << all(errors);
+  EXPECT_EQ(c.input.mappings[3].joints, std::vector<std::string>{odd});
+}
+
+// --- 5. ranges hold for the stored value -------------------------------------------
+
+std::string set_error(const std::string& assignment, Config& c) {
+  std::vector<Diagnostic> errors;
+  apply_assignment(assignment, c, errors);
+  return errors.empty() ? "" : errors[0].str();
+}
+
+TEST(ConfigHostile, ANumberThatBecomesZeroAsAFloatIsRefused) {
+  Config c;
+  const std::string e = set_error("cloth.spacing=5e-324", c);
+  EXPECT_EQ(e.rfind("--set: cloth.spacing: ", 0), 0u) << e;
+  EXPECT_NE(e.find("is out of range (0, 1000] as a 32-bit float, which makes it 0.0"), std::string::npos) << e;
+  EXPECT_EQ(c.sim.cloth.spacing, Config{}.sim.cloth.spacing);
+  for (const char* a : {"cloth.stiffness=1e-46", "tear.distance=1e-300", "mapping.tuio.max_speed_px_s=1e-50"}) {
+    EXPECT_NE(set_error(a, c).find("out of range"), std::string::npos) << a;
+  }
+  const auto errors = apply("[cloth]\nspacing = 5e-324\n");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].line, 2);
+  EXPECT_EQ(errors[0].column, 11);
+  // The smallest float above the bound is still fine.
+  EXPECT_EQ(set_error("cloth.spacing=1.5e-45", c), "");
+  EXPECT_GT(c.sim.cloth.spacing, 0.0f);
+}
+
+TEST(ConfigHostile, ANumberThatOverflowsAFloatIsRefusedButInfStaysNeverTear) {
+  Config c;
+  const std::string e = set_error("tear.distance=1e39", c);
+  EXPECT_NE(e.find("tear.distance: 1e+39 is out of range (0, inf] as a 32-bit float, which makes it inf"),
+            std::string::npos) << e;
+  EXPECT_EQ(set_error("tear.distance=3e38", c), "");
+  EXPECT_EQ(set_error("tear.distance=inf", c), "");
+  EXPECT_TRUE(std::isinf(c.sim.tear.distance));
+}
+
+TEST(ConfigHostile, DurationsAreCheckedAsTheStoredNanoseconds) {
+  Config c;
+  EXPECT_NE(set_error("sim.timestep_ms=1e-300", c).find("sim.timestep_ms"), std::string::npos);
+  EXPECT_NE(set_error("pointer.timeout_ms=1e300", c).find("pointer.timeout_ms"), std::string::npos);
+  EXPECT_NE(set_error("pointer.timeout_ms=9223372036854775807", c).find("out of range"), std::string::npos);
+  EXPECT_EQ(c.sim.step.timestep_ns, Config{}.sim.step.timestep_ns);
+  EXPECT_EQ(c.sim.pointer.timeout_ns, Config{}.sim.pointer.timeout_ns);
+  // The check itself, below the range check: it refuses what does not survive the
+  // conversion to ns, whatever the range says.
+  const Key* timestep = find_key("sim.timestep_ms");
+  ASSERT_NE(timestep, nullptr);
+  ASSERT_TRUE(static_cast<bool>(timestep->check));
+  EXPECT_EQ(timestep->check(Value{1e-300}), "1e-300 is out of range [0.1, 100] once stored as 0 ns");
+  EXPECT_NE(timestep->check(Value{1e300}).find("out of range"), std::string::npos);
+  EXPECT_EQ(timestep->check(Value{0.1}), "");
+  EXPECT_EQ(timestep->check(Value{100.0}), "");
+  const Key* timeout = find_key("pointer.timeout_ms");
+  ASSERT_NE(timeout, nullptr);
+  EXPECT_NE(timeout->check(Value{1e13}).find("out of range"), std::string::npos);
+  EXPECT_EQ(timeout->check(Value{3.6e6}), "");
+  EXPECT_EQ(set_error("pointer.timeout_ms=3600000", c), "");
+  EXPECT_EQ(c.sim.pointer.timeout_ns, 3'600'000'000'000);
+}
+
+TEST(ConfigHostile, IntegerRangesFitAnInt) {
+  for (const Key& k : schema()) {
+    if (k.kind != Kind::integer && k.kind != Kind::integer_list) continue;
+    EXPECT_GE(k.min, static_cast<double>(INT_MIN)) << k.name;
+    EXPECT_LE(k.max, static_cast<double>(INT_MAX)) << k.name;
+  }
+  Config c;
+  EXPECT_NE(set_error("osc.receive_buffer=4294967296", c).find("out of range"), std::string::npos);
+  EXPECT_NE(set_error("osc.ports=[4294967297]", c).find("out of range"), std::string::npos);
+  EXPECT_NE(set_error("cloth.columns=9223372036854775807", c).find("out of range"), std::string::npos);
+  EXPECT_EQ(c.input.osc.receive_buffer, Config{}.input.osc.receive_buffer);
+}
+
+}  // namespace
+}  // namespace curtain::config
