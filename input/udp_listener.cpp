@@ -2,6 +2,7 @@
 
 #include <array>
 #include <chrono>
+#include <cstring>
 #include <mutex>
 #include <thread>
 
@@ -28,18 +29,23 @@ struct UdpListener::Impl {
   struct Port {
     std::uint16_t number;
     asio::ip::udp::socket socket;
+    std::uint32_t kernel_dropped = 0;  // the socket's drop count, as SO_RXQ_OVFL last said
     explicit Port(asio::io_context& io, std::uint16_t n) : number(n), socket(io) {}
   };
+  // Room for one SO_RXQ_OVFL control message per datagram.
+  static constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(std::uint32_t));
   // One batch of receive buffers, shared by every port (one network thread reads them).
   struct Batch {
     std::array<std::array<std::uint8_t, kReceiveBufferBytes>, kBatch> data;
     std::array<iovec, kBatch> iov;
     std::array<mmsghdr, kBatch> headers;
     std::array<sockaddr_in, kBatch> from;
+    std::array<std::array<std::uint8_t, kControlBytes>, kBatch> control;
   };
 
-  Impl(const OscDef& d, Callbacks c, std::atomic<bool>& b, std::atomic<std::uint64_t>& f)
-      : def(d), callbacks(std::move(c)), busy(b), send_failures(f), work(asio::make_work_guard(io)),
+  Impl(const OscDef& d, Callbacks c, std::atomic<bool>& b, std::atomic<std::uint64_t>& f,
+       std::atomic<std::uint64_t>& k)
+      : def(d), callbacks(std::move(c)), busy(b), send_failures(f), kernel_dropped(k), work(asio::make_work_guard(io)),
         timer(io), sender(io) {}
 
   void log(int level, const std::string& line) {
@@ -64,9 +70,19 @@ struct UdpListener::Impl {
         continue;
       }
       set_receive_buffer(*port);
+      // Ask the kernel to attach the socket's drop count to every datagram, so a full
+      // buffer shows in osc.kernel_dropped instead of passing unseen.
+      const int on = 1;
+      if (setsockopt(port->socket.native_handle(), SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0) {
+        log(1, "SO_RXQ_OVFL not available: datagrams the kernel drops will not be counted");
+      }
       ports.push_back(std::move(port));
     }
+    // Replies, keep-alives and events leave from the listeners' address (loopback unless
+    // osc.bind says otherwise), never from every interface.
     sender.open(asio::ip::udp::v4(), ec);
+    if (!ec) sender.bind(asio::ip::udp::endpoint(address, 0), ec);
+    if (ec) log(1, "cannot bind the sending socket to " + def.bind + " (" + ec.message() + ")");
   }
 
   // Asks for osc.receive_buffer bytes. The kernel caps SO_RCVBUF at net.core.rmem_max;
@@ -107,6 +123,8 @@ struct UdpListener::Impl {
         batch.headers[i].msg_hdr.msg_namelen = sizeof(sockaddr_in);
         batch.headers[i].msg_hdr.msg_iov = &batch.iov[i];
         batch.headers[i].msg_hdr.msg_iovlen = 1;
+        batch.headers[i].msg_hdr.msg_control = batch.control[i].data();
+        batch.headers[i].msg_hdr.msg_controllen = batch.control[i].size();
       }
       const int n = recvmmsg(fd, batch.headers.data(), kBatch, MSG_DONTWAIT, nullptr);
       if (n <= 0) {
@@ -120,11 +138,23 @@ struct UdpListener::Impl {
         from.address = ntohl(from_addr.sin_addr.s_addr);
         from.port = ntohs(from_addr.sin_port);
         from.local_port = port.number;
+        note_kernel_drops(port, batch.headers[static_cast<std::size_t>(i)].msg_hdr);
         const std::size_t size = batch.headers[static_cast<std::size_t>(i)].msg_len;
         if (callbacks.datagram) callbacks.datagram(batch.data[static_cast<std::size_t>(i)].data(), size, from, stamp);
       }
       busy.store(false, std::memory_order_seq_cst);
       if (static_cast<std::size_t>(n) < kBatch) return;
+    }
+  }
+
+  // The kernel's count is per socket and only grows (it wraps at 2^32); add what is new.
+  void note_kernel_drops(Port& port, msghdr& header) {
+    for (cmsghdr* c = CMSG_FIRSTHDR(&header); c != nullptr; c = CMSG_NXTHDR(&header, c)) {
+      if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SO_RXQ_OVFL) continue;
+      std::uint32_t count = 0;
+      std::memcpy(&count, CMSG_DATA(c), sizeof count);
+      kernel_dropped.fetch_add(count - port.kernel_dropped, std::memory_order_relaxed);
+      port.kernel_dropped = count;
     }
   }
 
@@ -153,6 +183,7 @@ struct UdpListener::Impl {
   Callbacks callbacks;
   std::atomic<bool>& busy;
   std::atomic<std::uint64_t>& send_failures;
+  std::atomic<std::uint64_t>& kernel_dropped;
   asio::io_context io;
   asio::executor_work_guard<asio::io_context::executor_type> work;
   asio::steady_timer timer;
@@ -165,7 +196,7 @@ struct UdpListener::Impl {
 };
 
 UdpListener::UdpListener(const OscDef& def, Callbacks callbacks)
-    : impl_(std::make_unique<Impl>(def, std::move(callbacks), busy_, send_failures_)) {}
+    : impl_(std::make_unique<Impl>(def, std::move(callbacks), busy_, send_failures_, kernel_dropped_)) {}
 
 UdpListener::~UdpListener() { stop(); }
 

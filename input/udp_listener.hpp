@@ -48,12 +48,15 @@ class UdpListener {
   // (design.md §3) so no sample stamped before its boundary can miss it.
   bool busy() const { return busy_.load(std::memory_order_seq_cst); }
   std::uint64_t send_failures() const { return send_failures_.load(); }
+  // Datagrams the kernel dropped on our sockets because their buffers were full.
+  std::uint64_t kernel_dropped() const { return kernel_dropped_.load(std::memory_order_relaxed); }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::atomic<bool> busy_{false};
   std::atomic<std::uint64_t> send_failures_{0};
+  std::atomic<std::uint64_t> kernel_dropped_{0};
 };
 
 }  // namespace curtain::input

@@ -46,6 +46,7 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
     return 2;
   }
   SimDriver& driver = session->driver();
+  if (signals) driver.set_abandon_flag(&signals->stop_flag());
   InputHub& hub = session->hub();
   const std::int64_t h = cfg.sim.step.timestep_ns;
   const std::int64_t end_ns = o.stop_at_s ? static_cast<std::int64_t>(std::llround(*o.stop_at_s * 1e9))
@@ -146,6 +147,7 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
     state.resets = driver.counters().resets;
     state.mode = "replay";
     state.wall_time_s = wall;
+    state.timeline = session->timeline_counters();
     if (!write_state_file(o.state_out, state, error)) {
       log.error(error);
       return 1;

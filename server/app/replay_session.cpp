@@ -1,6 +1,7 @@
 #include "app/replay_session.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace curtain::app {
 
@@ -21,7 +22,8 @@ ReplaySession::ReplaySession(const std::string& path, const config::Config& conf
       hub_(config.input, tracker_context(config)),
       driver_(config, log,
               SimDriver::Hooks{{}, [this](const config::Config& c) { hub_.configure(c.input, tracker_context(c)); }, {}}),
-      ports_(config.input.osc.ports) {}
+      ports_(config.input.osc.ports),
+      max_gap_ns_(static_cast<std::int64_t>(std::llround(config.replay.max_gap_s * 1e9))) {}
 
 bool ReplaySession::wanted(const capture::UdpDatagram& d) const {
   return std::find(ports_.begin(), ports_.end(), static_cast<int>(d.dst_port)) != ports_.end();
@@ -31,8 +33,10 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
                                                    std::string& error) {
   std::unique_ptr<ReplaySession> s(new ReplaySession(path, config, log));
   if (!s->reader_.open(path, error)) return nullptr;
-  // Pass 1: the origin (curtain's marker, else the first packet) and the last time.
+  // Pass 1: the origin (curtain's marker, else the first packet) and the last time, on
+  // the same timeline pass 2 replays.
   std::optional<std::int64_t> origin;
+  std::optional<RecordedTimeline> timeline;
   std::int64_t last = 0;
   std::uint64_t other_ports = 0;
   capture::UdpDatagram d;
@@ -41,16 +45,31 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
       if (auto marker = capture::parse_origin_marker(d)) {
         origin = *marker;
         s->has_marker_ = true;
+        timeline.emplace(*origin, s->max_gap_ns_);
         continue;
       }
       origin = d.time_ns;
+      timeline.emplace(*origin, s->max_gap_ns_);
     }
     if (!s->wanted(d)) {
       ++other_ports;
       continue;
     }
     ++s->replayable_;
-    last = d.time_ns;
+    timeline->place(d.time_ns);
+    last = timeline->latest_ns();
+  }
+  if (timeline) s->timeline_counters_ = timeline->counters();
+  const TimelineCounters& jumps = s->timeline_counters_;
+  if (jumps.gaps_shortened > 0) {
+    log.warn(path + ": " + std::to_string(jumps.gaps_shortened) + " gap(s) between datagrams longer than replay.max_gap_s (" +
+             std::to_string(static_cast<std::int64_t>(config.replay.max_gap_s)) + " s) shortened to it, skipping " +
+             std::to_string(static_cast<double>(jumps.shortened_ns) * 1e-9) +
+             " s of recorded time (a corrupt timestamp, or a long quiet spell; raise replay.max_gap_s to replay it in full)");
+  }
+  if (jumps.backward_held > 0) {
+    log.warn(path + ": " + std::to_string(jumps.backward_held) +
+             " timestamp(s) went back by more than 1 s; replay time was held there instead");
   }
   s->warning_ = s->reader_.warning();
   if (!s->warning_.empty()) log.warn(s->warning_ + "; replaying the valid prefix");
@@ -62,7 +81,7 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
              " datagrams to ports not in osc.ports");
   }
   s->origin_ns_ = origin.value_or(0);
-  s->last_packet_ns_ = s->replayable_ == 0 ? 0 : last - s->origin_ns_;
+  s->last_packet_ns_ = s->replayable_ == 0 ? 0 : last;
   // Pass 2 starts here.
   if (!s->rewind(0, error)) return nullptr;
   return s;
@@ -72,6 +91,7 @@ bool ReplaySession::rewind(std::int64_t offset_ns, std::string& error) {
   if (!reader_.open(path_, error)) return false;
   offset_ns_ = offset_ns;
   skip_marker_ = has_marker_;
+  timeline_.emplace(origin_ns_, max_gap_ns_);
   fetch();
   return true;
 }
@@ -84,6 +104,7 @@ void ReplaySession::fetch() {
       continue;
     }
     if (!wanted(pending_)) continue;
+    pending_time_ns_ = timeline_->place(pending_.time_ns) + offset_ns_;
     have_pending_ = true;
     return;
   }
@@ -91,9 +112,9 @@ void ReplaySession::fetch() {
 
 void ReplaySession::substep() {
   const std::int64_t boundary = driver_.sim().time_ns();
-  while (have_pending_ && pending_.time_ns - origin_ns_ + offset_ns_ <= boundary) {
+  while (have_pending_ && pending_time_ns_ <= boundary) {
     const input::Sender from{pending_.src_addr, pending_.src_port, pending_.dst_port};
-    hub_.decode(pending_.payload.data(), pending_.payload.size(), from, pending_.time_ns - origin_ns_ + offset_ns_);
+    hub_.decode(pending_.payload.data(), pending_.payload.size(), from, pending_time_ns_);
     ++decoded_;
     fetch();
   }

@@ -11,6 +11,7 @@
 
 #include "app/input_hub.hpp"
 #include "app/logger.hpp"
+#include "app/recorded_timeline.hpp"
 #include "app/sim_driver.hpp"
 #include "config/config.hpp"
 #include "input/pcap/pcap_file.hpp"
@@ -41,6 +42,8 @@ class ReplaySession {
   std::uint64_t replayable() const { return replayable_; }
   std::uint64_t decoded() const { return decoded_; }
   bool has_origin_marker() const { return has_marker_; }
+  // The jumps in the file's stamps that replay shortened or held (recorded_timeline.hpp).
+  const TimelineCounters& timeline_counters() const { return timeline_counters_; }
 
  private:
   ReplaySession(const std::string& path, const config::Config& config, Logger& log);
@@ -58,6 +61,10 @@ class ReplaySession {
   bool skip_marker_ = false;
   bool has_marker_ = false;
   std::int64_t origin_ns_ = 0;     // absolute time of sim time 0
+  std::int64_t max_gap_ns_ = 0;    // replay.max_gap_s
+  std::optional<RecordedTimeline> timeline_;  // of the current pass
+  std::int64_t pending_time_ns_ = 0;          // replay time of pending_
+  TimelineCounters timeline_counters_;        // of the first pass (every pass is the same)
   std::int64_t offset_ns_ = 0;     // added to stamps on later passes
   std::int64_t last_packet_ns_ = 0;
   std::int64_t next_expire_ns_ = 0;

@@ -12,6 +12,7 @@
 
 #include "app/input_hub.hpp"
 #include "app/mouse_source.hpp"
+#include "app/rate_limiter.hpp"
 #include "app/sim_driver.hpp"
 #include "app/state_file.hpp"
 #include "config/load.hpp"
@@ -72,7 +73,9 @@ class LiveServer {
                                              [this](const config::Config& c) { config_changed(c); },
                                              [this](const char*) { send_event(input::reset_event()); }}),
         mouse_(static_cast<std::uint32_t>(config.input.max_sources)),
-        clock_(config.sim.step.timestep_ns, config.run.max_substeps) {
+        clock_(config.sim.step.timestep_ns, config.run.max_substeps),
+        reply_limit_(config.control.max_replies_per_s),
+        event_limit_(config.events.max_per_s) {
     parse_targets(config);
   }
 
@@ -84,7 +87,8 @@ class LiveServer {
   void on_datagram(const std::uint8_t* data, std::size_t size, const input::Sender& from, std::int64_t steady);
   void on_tick(std::int64_t steady);
   void reply_status(const input::ControlRequest& r);
-  void send_event(input::Bytes bytes);
+  // Sends to every events.target within events.max_per_s; false when over the rate.
+  bool send_event(input::Bytes bytes);
   void wait_for_network();
   void feed_driver();
   void handle_source_events();
@@ -104,6 +108,10 @@ class LiveServer {
   std::unique_ptr<input::UdpListener> listener_;
   capture::PcapWriter recorder_;  // used by the network thread only, until it stops
   std::vector<input::Endpoint> event_targets_;
+  RateLimiter reply_limit_;  // control.max_replies_per_s
+  RateLimiter event_limit_;  // events.max_per_s
+  OutboundCounters outbound_;
+  sim::TearTally pending_tears_;  // tears not yet sent (held back by the event rate)
   std::optional<input::Endpoint> keepalive_;
   std::int64_t origin_steady_ = 0;
   std::int64_t origin_realtime_ = 0;
@@ -141,6 +149,8 @@ void LiveServer::config_changed(const config::Config& c) {
   hub_.configure(c.input, tracker_context(c));
   clock_.set_timestep(c.sim.step.timestep_ns);
   clock_.set_max_substeps(c.run.max_substeps);
+  reply_limit_.set_rate(c.control.max_replies_per_s);
+  event_limit_.set_rate(c.events.max_per_s);
   parse_targets(c);
 #ifdef CURTAIN_HAS_WINDOW
   if (window_) window_->apply(c.render);
@@ -178,9 +188,15 @@ void LiveServer::on_tick(std::int64_t steady) {
   }
 }
 
-void LiveServer::send_event(input::Bytes bytes) {
-  if (!listener_) return;
+bool LiveServer::send_event(input::Bytes bytes) {
+  if (!listener_ || event_targets_.empty()) return true;
+  if (!event_limit_.allow(steady_ns())) {
+    outbound_.events_dropped += event_targets_.size();
+    return false;
+  }
   for (const auto& target : event_targets_) listener_->send(target, bytes);
+  outbound_.events += event_targets_.size();
+  return true;
 }
 
 RunState LiveServer::state() const {
@@ -194,11 +210,20 @@ RunState LiveServer::state() const {
   s.mode = "run";
   s.wall_time_s = static_cast<double>(steady_ns() - origin_steady_) * 1e-9;
   s.frames = frames_;
+  if (listener_) s.osc.kernel_dropped = listener_->kernel_dropped();
+  s.outbound = outbound_;
   return s;
 }
 
 void LiveServer::reply_status(const input::ControlRequest& r) {
   if (!listener_) return;
+  // A reply is ~60x its request: without a limit, spoofed requests would make curtain an
+  // amplifier aimed at whoever the forged source address names.
+  if (!reply_limit_.allow(steady_ns())) {
+    ++outbound_.replies_dropped;
+    return;
+  }
+  ++outbound_.replies;
   const RunState s = state();
   const sim::Cloth& c = driver_.sim().cloth();
   input::StatusSummary summary;
@@ -242,10 +267,21 @@ void LiveServer::handle_source_events() {
     send_event(input::pointer_event(e.entered, e.id, input::dialect_name(e.dialect)));
   }
   const sim::TearTally tears = driver_.take_tears();
-  if (tears.count > 0) {
-    const double n = static_cast<double>(tears.count);
-    send_event(input::tear_event(static_cast<std::int32_t>(std::min<std::uint64_t>(tears.count, 0x7fffffff)),
-                                 static_cast<float>(tears.sum_x / n), static_cast<float>(tears.sum_y / n)));
+  pending_tears_.count += tears.count;
+  pending_tears_.sum_x += tears.sum_x;
+  pending_tears_.sum_y += tears.sum_y;
+  if (pending_tears_.count > 0) {
+    // Over the event rate the tears wait for the next event that goes out, so the count
+    // a sound patch adds up stays exact.
+    const double n = static_cast<double>(pending_tears_.count);
+    const bool sent = send_event(
+        input::tear_event(static_cast<std::int32_t>(std::min<std::uint64_t>(pending_tears_.count, 0x7fffffff)),
+                          static_cast<float>(pending_tears_.sum_x / n), static_cast<float>(pending_tears_.sum_y / n)));
+    if (sent) {
+      pending_tears_ = sim::TearTally{};
+    } else {
+      outbound_.events_dropped -= event_targets_.size();  // held, not dropped
+    }
   }
 }
 
@@ -349,6 +385,8 @@ int LiveServer::run(SignalWatch& signals) {
     stop_substeps = (stop_ns + h - 1) / h;  // substep ceil(S/h)
   }
   config_mtime_ = file_mtime_ns(options_.config_path);
+  // SIGTERM cuts even a single long substep short (sim::StepContext::abandon).
+  driver_.set_abandon_flag(&signals.stop_flag());
 
 #ifdef CURTAIN_HAS_WINDOW
   if (!options_.headless) {
@@ -408,6 +446,7 @@ int LiveServer::run(SignalWatch& signals) {
     int ran = 0;
     for (int i = 0; i < due; ++i) {
       if (stop_substeps && driver_.sim().counters().substeps >= *stop_substeps) break;
+      if (signals.stop_requested()) break;  // a heavy cloth's frame must not delay SIGTERM
       wait_for_network();
       feed_driver();
       driver_.substep();

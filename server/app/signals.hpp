@@ -1,7 +1,10 @@
-// SIGINT and SIGTERM without a global flag: the signals are blocked in every thread (the
-// mask is inherited, so construct this before starting any thread) and read from a
-// signalfd by the main loop.
+// SIGINT and SIGTERM as a flag. A watcher thread waits on a signalfd, so the request is
+// seen at once even while the main thread is inside a long substep: the sim reads the
+// flag between relaxation passes (sim::StepContext::abandon).
 #pragma once
+
+#include <atomic>
+#include <thread>
 
 namespace curtain::app {
 
@@ -13,13 +16,20 @@ class SignalWatch {
   SignalWatch& operator=(const SignalWatch&) = delete;
 
   // True once SIGINT or SIGTERM has arrived. Never blocks.
-  bool stop_requested();
+  bool stop_requested() const { return stop_.load(std::memory_order_relaxed); }
+  // The same, as the flag the sim polls.
+  const std::atomic<bool>& stop_flag() const { return stop_; }
   // The signal number that asked to stop, or 0.
-  int signal() const { return signal_; }
+  int signal() const { return signal_.load(std::memory_order_relaxed); }
 
  private:
-  int fd_ = -1;
-  int signal_ = 0;
+  void watch();
+
+  int signal_fd_ = -1;
+  int wake_fd_ = -1;  // an eventfd that ends the watcher
+  std::atomic<bool> stop_{false};
+  std::atomic<int> signal_{0};
+  std::thread watcher_;
 };
 
 }  // namespace curtain::app

@@ -94,6 +94,7 @@ void SimDriver::apply_config(const config::Config& config, const char* why) {
   if (capacity_changed) {
     // The pointer table's size follows input.max_sources: start the sim afresh.
     sim_ = sim::Simulation(config_.sim, static_cast<std::size_t>(config_.input.max_sources) + 1);
+    sim_.set_abandon_flag(abandon_);
     log_.info(std::string("cloth rebuilt (") + why + ": input.max_sources changed)");
   } else if (sim_.set_def(config_.sim)) {
     log_.info(std::string("cloth rebuilt (") + why + ": the grid changed)");

@@ -47,6 +47,8 @@ std::string state_json(const RunState& s) {
   j.field("late_frames", s.osc.late_frames);
   j.field("queue_dropped", s.osc.queue_dropped);
   j.field("control", s.osc.control);
+  j.field("out_of_range", s.osc.out_of_range);
+  j.field("kernel_dropped", s.osc.kernel_dropped);
   j.end_object();
 
   auto per_dialect = [&](std::string_view name, const std::array<std::uint64_t, input::kDialectCount>& v) {
@@ -75,8 +77,24 @@ std::string state_json(const RunState& s) {
   j.field("gravity_enabled", sim.def().step.gravity_enabled);
   j.field("samples_applied", sim.counters().samples_applied);
   j.field("samples_rejected", sim.counters().samples_rejected);
+  j.field("abandoned_substeps", sim.counters().abandoned_substeps);
   j.field("wall_time_s", s.wall_time_s);
   j.field("frames", s.frames);
+  j.key("control").begin_object();
+  j.field("replies", s.outbound.replies);
+  j.field("replies_dropped", s.outbound.replies_dropped);
+  j.end_object();
+  j.key("events").begin_object();
+  j.field("sent", s.outbound.events);
+  j.field("dropped", s.outbound.events_dropped);
+  j.end_object();
+  if (s.timeline) {
+    j.key("replay").begin_object();
+    j.field("gaps_shortened", s.timeline->gaps_shortened);
+    j.field("shortened_s", static_cast<double>(s.timeline->shortened_ns) * 1e-9);
+    j.field("backward_held", s.timeline->backward_held);
+    j.end_object();
+  }
   j.end_object();
   return j.str() + "\n";
 }

@@ -2,12 +2,23 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
+#include "app/recorded_timeline.hpp"
 #include "input/counters.hpp"
 #include "sim/simulation.hpp"
 
 namespace curtain::app {
+
+// What curtain sent, and what its rate limits held back (control.max_replies_per_s,
+// events.max_per_s).
+struct OutboundCounters {
+  std::uint64_t replies = 0;          // /curtain/status replies sent
+  std::uint64_t replies_dropped = 0;  // status requests over the rate, not answered
+  std::uint64_t events = 0;           // events sent (per target)
+  std::uint64_t events_dropped = 0;   // enter/leave events over the rate (per target)
+};
 
 struct RunState {
   const sim::Simulation* sim = nullptr;
@@ -18,6 +29,8 @@ struct RunState {
   std::string mode = "run";         // "run" or "replay"
   double wall_time_s = 0.0;         // how long the run took
   std::int64_t frames = 0;
+  OutboundCounters outbound;
+  std::optional<TimelineCounters> timeline;  // replay only
 };
 
 std::string state_json(const RunState& state);

@@ -93,7 +93,8 @@ void Simulation::substep(Executor& executor) {
   if (asleep_) {
     ++counters_.sleeping_substeps;
   } else {
-    const StepOutput out = step(cloth_, StepContext{constants_, segments_, executor});
+    const StepOutput out = step(cloth_, StepContext{constants_, segments_, executor, abandon_});
+    if (out.abandoned) ++counters_.abandoned_substeps;
     counters_.tears_total += out.links_torn;
     links_torn_ += out.links_torn;
     tears_.add(out);

@@ -21,6 +21,7 @@ struct SimCounters {
   std::int64_t restarts = 0;         // restart() calls
   std::uint64_t samples_applied = 0;
   std::uint64_t samples_rejected = 0;  // source out of range or non-finite coordinates
+  std::int64_t abandoned_substeps = 0;  // cut short by the abandon flag (a shutdown)
 };
 
 // Tears of one or more substeps, for events and the HUD.
@@ -53,6 +54,9 @@ class Simulation {
   void push(const PointerSample& sample);
   // Runs one substep from time() to time() + h.
   void substep(Executor& executor);
+  // A flag that, once true, cuts the current substep's relaxation short (StepContext::
+  // abandon). The app points it at its stop request; null (the default) never abandons.
+  void set_abandon_flag(const std::atomic<bool>* flag) { abandon_ = flag; }
 
   // Sim time of the next boundary, ns: the sum of the substeps run so far.
   std::int64_t time_ns() const { return time_ns_; }
@@ -82,6 +86,7 @@ class Simulation {
   std::uint64_t links_torn_ = 0;
   std::int64_t quiet_ns_ = 0;  // how long the cloth has been still
   bool asleep_ = false;
+  const std::atomic<bool>* abandon_ = nullptr;
 };
 
 }  // namespace curtain::sim

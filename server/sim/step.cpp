@@ -440,6 +440,10 @@ void stage_relax(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
   constexpr std::size_t kWavefrontBytes = 256 * 1024;
   const bool wavefront = cloth.particle_count() * 2 * sizeof(float) > kWavefrontBytes;
   for (int pass = 0; pass < k.iterations; ++pass) {
+    if (ctx.abandon != nullptr && ctx.abandon->load(std::memory_order_relaxed)) {
+      out.abandoned = true;
+      return;
+    }
     const bool tear = k.tear && pass == 0;
     if (!wavefront) {
       relax_pass_by_sets(cloth, ctx, tear, out);

@@ -1,6 +1,7 @@
 // One substep of the cloth. The stages and their order are listed in step.cpp.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -38,12 +39,19 @@ struct StepOutput {
   // Free particles that moved more than sleep_motion on an axis over the previous
   // substep (NaN counts as moving). 0 means the cloth was still.
   std::uint64_t moving_particles = 0;
+  // The abandon flag was seen: some relaxation passes were skipped (see StepContext).
+  bool abandoned = false;
 };
 
 struct StepContext {
   const StepConstants& constants;
   std::span<const PointerSegment> pointers;
   Executor& executor;
+  // When set and true, the relaxation passes still to come are skipped; bounds still
+  // run, so the cloth stays finite and inside the box. The app sets it on SIGTERM: one
+  // substep of a 4096×4096 cloth at K = 1000 takes about 30 s, a pass about 30 ms.
+  // Read only between passes, so the passes that do run give the usual bits.
+  const std::atomic<bool>* abandon = nullptr;
 };
 
 // Runs every stage of one substep on `cloth`, in order (see step.cpp).

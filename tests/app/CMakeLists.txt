@@ -1,4 +1,4 @@
-add_executable(curtain_app_tests thread_pool_test.cpp)
+add_executable(curtain_app_tests thread_pool_test.cpp timeline_test.cpp)
 target_link_libraries(curtain_app_tests PRIVATE curtain_app GTest::gtest_main)
 curtain_warnings(curtain_app_tests)
 gtest_discover_tests(curtain_app_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60)
@@ -42,3 +42,11 @@ if(TARGET curtain_render)
   curtain_warnings(curtain_window_e2e_tests)
   gtest_discover_tests(curtain_window_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
 endif()
+
+# A hostile neighbour on the LAN: malformed, forged and flooding datagrams, corrupt
+# captures and a heavy config, against the real executable.
+add_executable(curtain_hostile_tests hostile_input_test.cpp)
+target_link_libraries(curtain_hostile_tests PRIVATE curtain_test_support curtain_pcap GTest::gtest_main)
+add_dependencies(curtain_hostile_tests curtain)
+curtain_warnings(curtain_hostile_tests)
+gtest_discover_tests(curtain_hostile_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)

@@ -128,6 +128,20 @@ ProcessResult Background::wait(std::chrono::milliseconds timeout) {
   return r;
 }
 
+bool Background::wait_for_stderr(const std::string& text, std::chrono::milliseconds timeout) {
+  const auto give_up = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < give_up) {
+    if (read_file(err_path_).find(text) != std::string::npos) return true;
+    siginfo_t info{};
+    if (done_ || waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) != 0 || info.si_pid != 0) {
+      // Exited (or gone): one last look at what it wrote.
+      return read_file(err_path_).find(text) != std::string::npos;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
 ProcessResult Background::stop(int sig, std::chrono::milliseconds timeout) {
   if (!done_) kill(pid_, sig);
   return wait(timeout);

@@ -32,6 +32,9 @@ class Background {
   ProcessResult stop(int sig, std::chrono::milliseconds timeout = std::chrono::seconds(30));
   // Waits for a normal exit.
   ProcessResult wait(std::chrono::milliseconds timeout = std::chrono::seconds(60));
+  // Waits until the process has written `text` to stderr (an event, not a fixed sleep).
+  // False if it exits or `timeout` passes first.
+  bool wait_for_stderr(const std::string& text, std::chrono::milliseconds timeout = std::chrono::seconds(30));
 
  private:
   int pid_ = -1;

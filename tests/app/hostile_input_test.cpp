@@ -1,0 +1,422 @@
+// A hostile neighbour on the LAN, end to end (issue 10's findings): the real curtain
+// executable, real UDP sockets on loopback, real capture files. Every input here once
+// crashed, hung or silently disabled something; each test shows it is now counted and
+// dropped while the server goes on answering.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <dirent.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "input/pcap/pcap_file.hpp"
+#include "json.hpp"
+#include "process.hpp"
+
+namespace curtain::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using Bytes = std::vector<std::uint8_t>;
+using Arg = std::variant<std::int32_t, float, std::string>;
+
+void put_string(Bytes& out, const std::string& s) {
+  out.insert(out.end(), s.begin(), s.end());
+  out.insert(out.end(), 4 - s.size() % 4, 0);
+}
+
+void put_be32(Bytes& out, std::uint32_t v) {
+  for (int i = 3; i >= 0; --i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
+
+// An OSC message built here byte by byte (the point is to send what no client would).
+Bytes message(const std::string& address, const std::vector<Arg>& args = {}) {
+  Bytes out;
+  put_string(out, address);
+  std::string tags = ",";
+  for (const Arg& a : args) tags += std::holds_alternative<std::int32_t>(a) ? 'i' : std::holds_alternative<float>(a) ? 'f' : 's';
+  put_string(out, tags);
+  for (const Arg& a : args) {
+    if (auto i = std::get_if<std::int32_t>(&a)) put_be32(out, static_cast<std::uint32_t>(*i));
+    if (auto f = std::get_if<float>(&a)) {
+      std::uint32_t bits = 0;
+      std::memcpy(&bits, f, sizeof bits);
+      put_be32(out, bits);
+    }
+    if (auto s = std::get_if<std::string>(&a)) put_string(out, *s);
+  }
+  return out;
+}
+
+// A plain UDP socket on 127.0.0.1 (an ephemeral port unless one is given).
+class UdpSocket {
+ public:
+  explicit UdpSocket(int port = 0) : fd_(socket(AF_INET, SOCK_DGRAM, 0)) {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    const int big = 8 << 20;
+    setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &big, sizeof big);
+  }
+  ~UdpSocket() { close(fd_); }
+  UdpSocket(const UdpSocket&) = delete;
+  UdpSocket& operator=(const UdpSocket&) = delete;
+
+  int port() const {
+    sockaddr_in a{};
+    socklen_t len = sizeof a;
+    getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
+    return ntohs(a.sin_port);
+  }
+  // Datagrams sent so far (the kernel took them; whether they arrive is another matter).
+  int sent() const { return sent_; }
+  bool send_to(int port, const Bytes& bytes) {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    const bool ok = sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a) ==
+                    static_cast<ssize_t>(bytes.size());
+    sent_ += ok ? 1 : 0;
+    return ok;
+  }
+  // One datagram, or nothing within `timeout`.
+  std::optional<Bytes> receive(std::chrono::milliseconds timeout) const {
+    pollfd p{fd_, POLLIN, 0};
+    if (poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return std::nullopt;
+    Bytes b(65536);
+    const ssize_t n = recv(fd_, b.data(), b.size(), 0);
+    if (n < 0) return std::nullopt;
+    b.resize(static_cast<std::size_t>(n));
+    return b;
+  }
+  // Datagrams arriving until none has for `quiet`.
+  std::vector<Bytes> drain(std::chrono::milliseconds quiet) const {
+    std::vector<Bytes> out;
+    while (auto b = receive(quiet)) out.push_back(std::move(*b));
+    return out;
+  }
+
+ private:
+  int fd_;
+  int sent_ = 0;
+};
+
+std::string unique(const std::string& name) {
+  static int n = 0;
+  return temp_dir("hostile") + "/" + name + "-" + std::to_string(getpid()) + "-" + std::to_string(n++);
+}
+
+std::vector<std::string> run_args(int port, const std::string& state, double duration_s, std::vector<std::string> sets) {
+  std::vector<std::string> argv = {curtain_bin(), "run", "--headless", "--duration", std::to_string(duration_s),
+                                   "--state-out", state, "--set", "osc.ports=[" + std::to_string(port) + "]",
+                                   "--set", "log.status_s=0", "--set", "osc.synapse_keepalive=\"\""};
+  for (auto& s : sets) {
+    argv.push_back("--set");
+    argv.push_back(std::move(s));
+  }
+  return argv;
+}
+
+// Asks for the status until curtain answers: the server is up (or still up).
+bool answers_status(UdpSocket& s, int port, std::chrono::milliseconds within = 20s) {
+  const auto give_up = std::chrono::steady_clock::now() + within;
+  while (std::chrono::steady_clock::now() < give_up) {
+    s.send_to(port, message("/curtain/status"));
+    if (auto reply = s.receive(200ms)) return true;
+  }
+  return false;
+}
+
+Json finish(Background& curtain, const std::string& state, std::string* err = nullptr) {
+  const ProcessResult r = curtain.wait(60s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  if (err) *err = r.err;
+  return Json::parse(read_file(state));
+}
+
+// ---- Live datagrams -------------------------------------------------------------------
+
+TEST(HostileDatagrams, TheSixteenBytesThatKilledTheServerAreCountedAndItAnswersOn) {
+  const int port = free_udp_port();
+  const std::string state = unique("killer.json");
+  // input.allow excludes the sender: the crash happened before that check, in parsing.
+  Background curtain(run_args(port, state, 3.0, {"input.allow=[\"10.9.9.9\"]"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  UdpSocket s;
+  const Bytes killer = {'/', 'a', 0, 'X', ',', 'i', 0, 0, ',', 'b', 'b', 0, 0, 0, 0, 0x40};
+  const Bytes gigabyte_blob = {'/', 'a', 0, 'X', ',', 'i', 0, 0, ',', 'b', 'b', 0, 0x40, 0, 0, 0};
+  for (int i = 0; i < 100; ++i) {
+    s.send_to(port, killer);
+    s.send_to(port, gigabyte_blob);
+  }
+  EXPECT_TRUE(answers_status(s, port, 5s)) << "the server stopped answering";
+  const Json j = finish(curtain, state);
+  EXPECT_EQ(j["osc.malformed"].number(), 200);
+}
+
+TEST(HostileDatagrams, OneForgedHugeSampleDoesNotSilenceAStreamingHand) {
+  const int port = free_udp_port();
+  const std::string state = unique("forged.json");
+  Background curtain(run_args(port, state, 3.0, {"sim.gravity_enabled=false"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  UdpSocket s;
+  // A real hand streaming at 30 Hz with one forged sample (x = 1e38) in the middle.
+  for (int i = 0; i < 60; ++i) {
+    const float x = i == 20 ? 1e38f : 200.0f + 4.0f * static_cast<float>(i);
+    s.send_to(port, message("/righthand_pos_screen", {x, 240.0f, 1500.0f}));
+    std::this_thread::sleep_for(33ms);
+  }
+  const Json j = finish(curtain, state);
+  EXPECT_EQ(j["osc.out_of_range"].number(), 1);
+  EXPECT_EQ(j["osc.invalid_coordinates"].number(), 0);
+  EXPECT_EQ(j["samples_rejected"].number(), 0) << "real samples after the forged one were rejected";
+  EXPECT_EQ(j["samples_applied"].number(), 59);
+  EXPECT_EQ(j["sources.appearances"].number(), 1) << "the hand never dropped out";
+  EXPECT_GT(j["mean_displacement"].number(), 0.0) << "the hand moved the cloth (gravity is off)";
+}
+
+TEST(HostileDatagrams, AFloodOfLongTuioAliveListsLeavesStatusAnsweredAndEveryDatagramAccounted) {
+  const int port = free_udp_port();
+  const std::string state = unique("alive.json");
+  Background curtain(run_args(port, state, 4.0, {}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));  // the port is bound by then
+  UdpSocket s, status;
+  std::vector<Arg> alive = {std::string("alive")};
+  for (int id = 0; id < 1023; ++id) alive.emplace_back(id);
+  const Bytes flood = message("/tuio/2Dcur", alive);
+  int answered = 0, asked = 0;
+  const auto end = std::chrono::steady_clock::now() + 1500ms;
+  while (std::chrono::steady_clock::now() < end) {
+    for (int i = 0; i < 200; ++i) s.send_to(port, flood);
+    ++asked;
+    status.send_to(port, message("/curtain/status"));
+    answered += status.receive(100ms) ? 1 : 0;
+  }
+  ASSERT_TRUE(answers_status(status, port, 5s));  // also makes curtain read its drop count
+  const Json j = finish(curtain, state);
+  EXPECT_GE(answered, asked / 2) << "status went unanswered during the flood";
+  // What the kernel dropped is counted, so nothing goes missing unseen.
+  EXPECT_EQ(j["osc.datagrams"].number() + j["osc.kernel_dropped"].number(), s.sent() + status.sent());
+}
+
+// A stopped server cannot read; the kernel drops what does not fit its buffer. Those
+// drops must show in the state file.
+TEST(HostileDatagrams, DatagramsTheKernelDroppedAreCounted) {
+  const int port = free_udp_port();
+  const std::string state = unique("dropped.json");
+  Background curtain(run_args(port, state, 4.0, {"osc.receive_buffer=65536"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));  // the port is bound by then
+  UdpSocket s;
+  ASSERT_EQ(kill(curtain.pid(), SIGSTOP), 0);
+  const Bytes datagram = message("/curtain/pointer", {std::string("p"), 0.5f, 0.5f});
+  constexpr int kSent = 3000;
+  for (int i = 0; i < kSent; ++i) s.send_to(port, datagram);
+  ASSERT_EQ(kill(curtain.pid(), SIGCONT), 0);
+  ASSERT_TRUE(answers_status(s, port, 10s));
+  const Json j = finish(curtain, state);
+  EXPECT_GT(j["osc.kernel_dropped"].number(), 0);
+  EXPECT_LT(j["osc.kernel_dropped"].number(), kSent);
+  // Exactly accounted: every datagram sent was decoded or counted as dropped by the kernel.
+  EXPECT_EQ(j["osc.datagrams"].number() + j["osc.kernel_dropped"].number(), s.sent());
+}
+
+// ---- Amplification --------------------------------------------------------------------
+
+TEST(Amplification, StatusRepliesAreRateLimitedAndTheRestCounted) {
+  const int port = free_udp_port();
+  const std::string state = unique("replies.json");
+  Background curtain(run_args(port, state, 3.0, {"control.max_replies_per_s=10"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  UdpSocket s;
+  std::this_thread::sleep_for(1100ms);  // the bucket refills
+  s.drain(100ms);
+  for (int i = 0; i < 200; ++i) s.send_to(port, message("/curtain/status"));
+  const std::size_t replies = s.drain(500ms).size();
+  const Json j = finish(curtain, state);
+  EXPECT_GE(replies, 5u);
+  EXPECT_LE(replies, 20u) << "a 20-byte request must not buy more than the rate's worth of 1.2 kB replies";
+  EXPECT_GE(j["control.replies_dropped"].number(), 180);
+  EXPECT_EQ(j["control.replies"].number() + j["control.replies_dropped"].number(), j["osc.control"].number());
+}
+
+TEST(Amplification, ForgedSourcesCannotFloodTheEventTargets) {
+  const int port = free_udp_port();
+  UdpSocket target;
+  const std::string state = unique("events.json");
+  Background curtain(run_args(port, state, 3.0,
+                              {"events.targets=[\"127.0.0.1:" + std::to_string(target.port()) + "\"]",
+                               "events.max_per_s=50", "tear.enabled=false", "input.max_sources=4096"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  UdpSocket s;
+  target.drain(200ms);
+  for (int i = 0; i < 1000; ++i) s.send_to(port, message("/curtain/pointer", {"forged" + std::to_string(i), 0.5f, 0.5f}));
+  std::size_t received = 0;
+  const auto end = std::chrono::steady_clock::now() + 2500ms;
+  while (std::chrono::steady_clock::now() < end) received += target.receive(100ms) ? 1 : 0;
+  const Json j = finish(curtain, state);
+  received += target.drain(300ms).size();
+  // 1,000 forged sources made 2,000 enter/leave events; at 50/s with one second of burst
+  // at most ~50 + 3 s · 50 can go out.
+  EXPECT_EQ(j["sources.seen"].number(), 1000);
+  EXPECT_LE(received, 220u);
+  EXPECT_EQ(static_cast<double>(received), j["events.sent"].number());
+  EXPECT_EQ(j["events.sent"].number() + j["events.dropped"].number(), 2000);
+}
+
+// /proc/net/udp lists every UDP socket with its local address and inode; the process's
+// fds name the inodes it owns.
+std::vector<std::string> local_addresses_of(int pid) {
+  std::vector<std::string> inodes;
+  const std::string fd_dir = "/proc/" + std::to_string(pid) + "/fd";
+  if (DIR* d = opendir(fd_dir.c_str())) {
+    while (dirent* e = readdir(d)) {
+      char target[256] = {};
+      const std::string link = fd_dir + "/" + e->d_name;
+      const ssize_t n = readlink(link.c_str(), target, sizeof target - 1);
+      const std::string t(target, n > 0 ? static_cast<std::size_t>(n) : 0);
+      if (t.rfind("socket:[", 0) == 0) inodes.push_back(t.substr(8, t.size() - 9));
+    }
+    closedir(d);
+  }
+  std::vector<std::string> addresses;
+  std::ifstream udp("/proc/net/udp");
+  std::string line;
+  std::getline(udp, line);  // header
+  while (std::getline(udp, line)) {
+    std::istringstream in(line);
+    std::string slot, local, remote, st, queues, tr, retrnsmt, uid, timeout, inode;
+    in >> slot >> local >> remote >> st >> queues >> tr >> retrnsmt >> uid >> timeout >> inode;
+    if (std::find(inodes.begin(), inodes.end(), inode) != inodes.end()) addresses.push_back(local.substr(0, 8));
+  }
+  return addresses;
+}
+
+TEST(Amplification, EverySocketIncludingTheSenderIsBoundToLoopback) {
+  const int port = free_udp_port();
+  UdpSocket target;
+  const std::string state = unique("bind.json");
+  Background curtain(run_args(port, state, 2.0,
+                              {"events.targets=[\"127.0.0.1:" + std::to_string(target.port()) + "\"]",
+                               "osc.synapse_keepalive=\"127.0.0.1:" + std::to_string(target.port()) + "\""}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  UdpSocket s;
+  const std::vector<std::string> addresses = local_addresses_of(curtain.pid());
+  finish(curtain, state);
+  ASSERT_GE(addresses.size(), 2u) << "the listener and the sending socket";
+  for (const auto& a : addresses) EXPECT_EQ(a, "0100007F") << "a socket bound beyond loopback";
+}
+
+// ---- Shutdown -------------------------------------------------------------------------
+
+TEST(Shutdown, SigtermCutsALongSubstepShort) {
+  // One substep of this cloth takes seconds; the stop request is read between passes.
+  const std::string state = unique("sigterm.json");
+  Background curtain({curtain_bin(), "run", "--headless", "--state-out", state, "--set", "osc.ports=[]", "--set",
+                      "cloth.columns=2048", "--set", "cloth.rows=2048", "--set", "sim.iterations=1000", "--set",
+                      "log.status_s=0"});
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  std::this_thread::sleep_for(500ms);  // inside the first substep, which takes seconds
+  const ProcessResult r = curtain.stop(SIGTERM, 60s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(read_file(state));
+  EXPECT_EQ(j["abandoned_substeps"].number(), 1) << "the substep ran to its end before the signal was seen";
+  EXPECT_TRUE(j["finite"].boolean());
+  EXPECT_NE(r.err.find("signal 15"), std::string::npos);
+}
+
+// ---- Captures -------------------------------------------------------------------------
+
+std::string session(const std::string& name) { return std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/" + name + ".pcap"; }
+
+std::vector<capture::UdpDatagram> read_all(const std::string& path) {
+  capture::PcapReader reader;
+  std::string error;
+  EXPECT_TRUE(reader.open(path, error)) << error;
+  std::vector<capture::UdpDatagram> out;
+  capture::UdpDatagram d;
+  while (reader.next(d)) out.push_back(d);
+  return out;
+}
+
+std::string write_all(const std::string& name, const std::vector<capture::UdpDatagram>& datagrams) {
+  const std::string path = unique(name);
+  capture::PcapWriter writer;
+  std::string error;
+  EXPECT_TRUE(writer.open(path, error)) << error;
+  for (const auto& d : datagrams) writer.write(d);
+  writer.close();
+  return path;
+}
+
+struct Replayed {
+  ProcessResult result;
+  Json state;
+};
+
+Replayed replay(const std::string& file) {
+  const std::string state = unique("replay.json");
+  Replayed r;
+  r.result = run_process({curtain_bin(), "replay", file, "--state-out", state}, 120s);
+  EXPECT_EQ(r.result.exit_code, 0) << r.result.err;
+  EXPECT_FALSE(r.result.timed_out);
+  r.state = Json::parse(read_file(state));
+  return r;
+}
+
+std::size_t count(const std::string& text, const std::string& word) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) ++n;
+  return n;
+}
+
+TEST(ReplayJumps, AFlippedSecondsBitCostsOneGapNotNinetySevenDays) {
+  auto datagrams = read_all(session("armsup.tuio"));
+  ASSERT_GT(datagrams.size(), 100u);
+  const Replayed clean = replay(session("armsup.tuio"));
+  datagrams[50].time_ns += (std::int64_t{1} << 23) * 1'000'000'000;  // bit 23 of the seconds
+  const Replayed flipped = replay(write_all("flipped.pcap", datagrams));
+  EXPECT_EQ(flipped.state["replay.gaps_shortened"].number(), 1);
+  EXPECT_EQ(flipped.state["replay.backward_held"].number(), 1);
+  EXPECT_NEAR(flipped.state["sim_time_s"].number(), clean.state["sim_time_s"].number() + 600.0, 1.0);
+  EXPECT_EQ(count(flipped.result.err, "longer than replay.max_gap_s"), 1u) << "one warning:\n" << flipped.result.err;
+  EXPECT_EQ(clean.state["replay.gaps_shortened"].number(), 0);
+  EXPECT_EQ(count(clean.result.err, "longer than replay.max_gap_s"), 0u);
+}
+
+TEST(ReplayJumps, ACorruptOriginInCurtainsOwnMarkerCostsOneGap) {
+  auto datagrams = read_all(session("armsup.tuio"));
+  const Replayed clean = replay(session("armsup.tuio"));
+  datagrams.insert(datagrams.begin(), capture::make_origin_marker(0, 0x7f000001));  // 1970
+  const Replayed corrupt = replay(write_all("origin.pcap", datagrams));
+  EXPECT_EQ(corrupt.state["replay.gaps_shortened"].number(), 1);
+  EXPECT_NEAR(corrupt.state["sim_time_s"].number(), clean.state["sim_time_s"].number() + 600.0, 1.0);
+}
+
+TEST(ReplayJumps, ALastStampFarInThePastStillReplaysTheWholeSession) {
+  auto datagrams = read_all(session("armsup.tuio"));
+  const Replayed clean = replay(session("armsup.tuio"));
+  datagrams.back().time_ns = 1'000'000'000;  // 1970
+  const Replayed odd = replay(write_all("backwards.pcap", datagrams));
+  EXPECT_EQ(odd.state["replay.backward_held"].number(), 1);
+  EXPECT_NEAR(odd.state["sim_time_s"].number(), clean.state["sim_time_s"].number(), 0.1)
+      << "used to replay 0 s and exit 0";
+  EXPECT_EQ(odd.state["osc.datagrams"].number(), clean.state["osc.datagrams"].number());
+}
+
+}  // namespace
+}  // namespace curtain::testing
