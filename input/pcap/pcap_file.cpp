@@ -455,6 +455,21 @@ struct PcapReader::Impl {
   ReadStats stats;
   std::string warning;
   bool finished = false;
+  std::vector<std::uint8_t> memory;  // the bytes open_memory reads from
+
+  // Shared by open() and open_memory(): the handle is open, check its link layer.
+  bool accept_link(const std::string& name, std::string& error) {
+    dlt = pcap_datalink(handle.get());
+    const std::optional<LinkLayer> found = link_layer_of(dlt);
+    if (!found) {
+      error = name + ": unsupported " + link_type_text(dlt) +
+              "; replay reads Ethernet, Linux cooked (SLL, SLL2), BSD loopback and raw IP";
+      handle.reset();
+      return false;
+    }
+    link = *found;
+    return true;
+  }
 };
 
 PcapReader::PcapReader() : impl_(std::make_unique<Impl>()) {}
@@ -491,16 +506,32 @@ bool PcapReader::open(const std::string& path, std::string& error) {
             without_path_prefix(errbuf.data(), libpcap_path(path));
     return false;
   }
-  r.dlt = pcap_datalink(r.handle.get());
-  const std::optional<LinkLayer> link = link_layer_of(r.dlt);
-  if (!link) {
-    error = path + ": unsupported " + link_type_text(r.dlt) +
-            "; replay reads Ethernet, Linux cooked (SLL, SLL2), BSD loopback and raw IP";
-    r.handle.reset();
+  return r.accept_link(path, error);
+}
+
+bool PcapReader::open_memory(const std::uint8_t* bytes, std::size_t size, const std::string& name,
+                             std::string& error) {
+  Impl& r = *impl_;
+  r = Impl{};
+  r.path = name;
+  if (size == 0) {
+    error = name + ": empty, not a pcap or pcapng capture";
     return false;
   }
-  r.link = *link;
-  return true;
+  r.memory.assign(bytes, bytes + size);
+  FILE* file = fmemopen(r.memory.data(), r.memory.size(), "rb");
+  if (file == nullptr) {
+    error = name + ": cannot read from memory: " + std::strerror(errno);
+    return false;
+  }
+  std::array<char, PCAP_ERRBUF_SIZE> errbuf{};
+  r.handle.reset(pcap_fopen_offline_with_tstamp_precision(file, PCAP_TSTAMP_PRECISION_NANO, errbuf.data()));
+  if (!r.handle) {
+    std::fclose(file);  // libpcap closes it only when it opened
+    error = name + ": not a readable pcap or pcapng capture: " + errbuf.data();
+    return false;
+  }
+  return r.accept_link(name, error);
 }
 
 bool PcapReader::next(UdpDatagram& out) {

@@ -72,6 +72,9 @@ class PcapReader {
   // cooked (SLL and SLL2), BSD loopback/null, raw IPv4. False with a clear `error` when
   // the file does not exist, is not a capture, or has an unsupported link type.
   bool open(const std::string& path, std::string& error);
+  // The same from bytes in memory (a copy is kept); `name` stands for the file in
+  // messages. Used by the pcap fuzzer, which must not touch the disk per input.
+  bool open_memory(const std::uint8_t* bytes, std::size_t size, const std::string& name, std::string& error);
   // The next UDP/IPv4 datagram in file order. False at the end of the file, or at a
   // truncated or corrupt tail (then stats().truncated is true and warning() says so).
   bool next(UdpDatagram& out);

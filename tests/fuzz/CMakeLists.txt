@@ -1,0 +1,27 @@
+# Fuzzing (libFuzzer from Debian's clang-14; README "Fuzzing"). The `fuzz` preset builds
+# the three targets under ASan + UBSan, and `tools/fuzz` runs them. The ordinary build
+# has a ctest that feeds every saved corpus and regression input through the same checks, so a
+# reintroduced bug fails without a fuzzer too.
+
+# The checks of each target, and the scan-versus-oscpack comparison they use.
+add_library(curtain_fuzz_targets STATIC targets.cpp osc_agreement.cpp)
+target_include_directories(curtain_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/server)
+target_link_libraries(curtain_fuzz_targets
+  PUBLIC curtain_input
+  PRIVATE curtain_pcap curtain_config oscpack::oscpack)
+curtain_warnings(curtain_fuzz_targets)
+
+if(CURTAIN_FUZZ)
+  foreach(name decode pcap config)
+    add_executable(curtain_fuzz_${name} ${name}_fuzz.cpp)
+    target_link_libraries(curtain_fuzz_${name} PRIVATE curtain_fuzz_targets)
+    target_link_options(curtain_fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    curtain_warnings(curtain_fuzz_${name})
+  endforeach()
+else()
+  add_executable(curtain_fuzz_corpus_tests corpus_test.cpp)
+  target_link_libraries(curtain_fuzz_corpus_tests PRIVATE curtain_fuzz_targets GTest::gtest_main)
+  target_compile_definitions(curtain_fuzz_corpus_tests PRIVATE CURTAIN_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  curtain_warnings(curtain_fuzz_corpus_tests)
+  gtest_discover_tests(curtain_fuzz_corpus_tests TEST_PREFIX "fuzz." DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,117 @@
+#!/usr/bin/env python3
+"""Regenerates the fuzz seed corpora in tests/fuzz/corpus/ from what the project ships:
+UDP payloads of the recorded sessions (decode), short cuts of those captures as pcap and
+pcapng (pcap), and the shipped configs plus --set lines (config). Deterministic: the same
+inputs give the same files. Usage: tools/fuzz_seeds.py   (needs editcap for pcapng)."""
+import hashlib
+import pathlib
+import shutil
+import struct
+import subprocess
+import tempfile
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+SESSIONS = ROOT / "tests/data/sessions"
+CORPUS = ROOT / "tests/fuzz/corpus"
+PER_SESSION = 25      # distinct payloads kept from each session
+RECORDS_PER_CUT = 24  # records in each short capture
+
+
+def read_pcap(path):
+    """(global header, [(record header, frame)]) of a classic pcap file."""
+    data = path.read_bytes()
+    header, at, records = data[:24], 24, []
+    endian = "<" if data[:4] in (b"\xd4\xc3\xb2\xa1", b"\x4d\x3c\xb2\xa1") else ">"
+    while at + 16 <= len(data):
+        incl = struct.unpack(endian + "I", data[at + 8:at + 12])[0]
+        records.append((data[at:at + 16], data[at + 16:at + 16 + incl]))
+        at += 16 + incl
+    return header, records
+
+
+def udp_payload(frame):
+    """The UDP payload of an Ethernet/IPv4 frame, or None."""
+    if len(frame) < 42 or frame[12:14] != b"\x08\x00" or frame[23] != 17:
+        return None
+    ihl = (frame[14] & 0x0F) * 4
+    return frame[14 + ihl + 8:]
+
+
+def write(folder, name, data):
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / name).write_bytes(data)
+
+
+def osc_string(s):
+    b = s.encode() + b"\0"
+    return b + b"\0" * (-len(b) % 4)
+
+
+def osc(address, tags="", *args):
+    out = osc_string(address) + osc_string("," + tags)
+    for t, a in zip(tags, args):
+        out += {"i": lambda v: struct.pack(">i", v), "f": lambda v: struct.pack(">f", v),
+                "s": osc_string}[t](a)
+    return out
+
+
+def bundle(*elements):
+    out = b"#bundle\0" + b"\0" * 7 + b"\1"
+    for e in elements:
+        out += struct.pack(">I", len(e)) + e
+    return out
+
+
+def main():
+    if CORPUS.exists():
+        shutil.rmtree(CORPUS)
+    decode, pcap, config = CORPUS / "decode", CORPUS / "pcap", CORPUS / "config"
+    for session in sorted(SESSIONS.glob("*.pcap")):
+        header, records = read_pcap(session)
+        seen = set()
+        for _, frame in records:
+            payload = udp_payload(frame)
+            if payload is None:
+                continue
+            digest = hashlib.sha1(payload).hexdigest()[:12]
+            if digest in seen:
+                continue
+            seen.add(digest)
+            write(decode, f"{session.stem}-{digest}", payload)
+            if len(seen) >= PER_SESSION:
+                break
+        cut = header + b"".join(h + f for h, f in records[:RECORDS_PER_CUT])
+        write(pcap, f"{session.stem}.pcap", cut)
+        with tempfile.TemporaryDirectory() as tmp:
+            src, dst = pathlib.Path(tmp) / "in.pcap", pathlib.Path(tmp) / "out.pcapng"
+            src.write_bytes(cut)
+            subprocess.run(["editcap", "-F", "pcapng", str(src), str(dst)], check=True)
+            write(pcap, f"{session.stem}.pcapng", dst.read_bytes())
+    # Every dialect's and control message's shape, bare and bundled.
+    shapes = {
+        "synapse": osc("/righthand_pos_screen", "fff", 320.0, 240.0, 1500.0),
+        "synapse-tracking": osc("/tracking_skeleton", "i", 0),
+        "osceleton": osc("/joint", "sifff", "r_hand", 1, 0.5, 0.5, 1.2),
+        "osceleton-lost": osc("/lost_user", "i", 1),
+        "kinectv2": osc("/bodies/72057594037929000/joints/HandRight", "fffs", 0.1, 0.2, 1.5, "Tracked"),
+        "pointer": osc("/curtain/pointer", "sffi", "a", 0.5, 0.5, 2),
+        "reset": osc("/curtain/reset"),
+        "gravity": osc("/curtain/gravity", "i", 0),
+        "status": osc("/curtain/status"),
+        "set": osc("/curtain/set", "ss", "pointer.force_scale", "0.5"),
+        "tuio-frame": bundle(osc("/tuio/2Dcur", "ss", "source", "sim"),
+                             osc("/tuio/2Dcur", "sii", "alive", 1, 2),
+                             osc("/tuio/2Dcur", "sifffff", "set", 1, 0.5, 0.5, 0.0, 0.0, 0.0),
+                             osc("/tuio/2Dcur", "si", "fseq", 7)),
+    }
+    for name, data in shapes.items():
+        write(decode, f"shape-{name}", data)
+    for path in sorted((ROOT / "config").glob("*.toml")):
+        write(config, f"file-{path.stem}", b"\0" + path.read_bytes())
+    sets = ["cloth.pin=top", "osc.ports=[9000, 3333]", "pointer.force_scale=0.5",
+            "mapping.tuio.x_min=0.1", "events.targets=[\"127.0.0.1:9001\"]", "log.level=debug"]
+    write(config, "set-lines", b"\1" + "\n".join(sets).encode())
+
+
+if __name__ == "__main__":
+    main()
