@@ -109,4 +109,38 @@ void BM_Decode(benchmark::State& state) {
 }
 BENCHMARK(BM_Decode)->DenseRange(0, 3);
 
+// The hostile case (README, "Threat model"): a flood of TUIO frames whose alive list
+// names 1,023 cursors, each frame a new list (ids shifted by one), so every commit both
+// ends and keeps hundreds of ids. Frames per second through the decode entry.
+void BM_DecodeTuioAliveFlood(benchmark::State& state) {
+  std::vector<char> buffer(16384);
+  std::vector<Bytes> frames;
+  for (int n = 0; n < 8; ++n) {
+    osc::OutboundPacketStream p(buffer.data(), buffer.size());
+    p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio/2Dcur") << "alive";
+    for (int id = 0; id < 1023; ++id) p << osc::int32{id + n * 100};
+    p << osc::EndMessage << osc::BeginMessage("/tuio/2Dcur") << "fseq" << osc::int32{n + 1} << osc::EndMessage
+      << osc::EndBundle;
+    frames.emplace_back(reinterpret_cast<const std::uint8_t*>(p.Data()),
+                        reinterpret_cast<const std::uint8_t*>(p.Data()) + p.Size());
+  }
+  NullSink sink;
+  InputDef def;
+  OscInput input(def, TrackerContext{}, sink, sink);
+  std::int64_t t = 0, fseq_base = 0, count = 0;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    // fseq grows without end, so no frame is ever dropped as late.
+    Bytes f = frames[k % frames.size()];
+    const std::int32_t fseq = static_cast<std::int32_t>(++fseq_base);
+    for (int b = 0; b < 4; ++b) f[f.size() - 4 + static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(fseq >> (24 - 8 * b));
+    input.decode(f.data(), f.size(), Sender{0x7f000001, 40000, 3333}, t);
+    t += 1'000'000;
+    ++k;
+    ++count;
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(count), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DecodeTuioAliveFlood);
+
 }  // namespace
