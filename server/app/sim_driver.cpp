@@ -5,6 +5,7 @@
 #include "app/thread_pool.hpp"
 #include "config/load.hpp"
 #include "config/schema.hpp"
+#include "input/net_address.hpp"
 
 namespace curtain::app {
 
@@ -55,7 +56,10 @@ void SimDriver::apply_control(const input::ControlRequest& r) {
       break;
     case Kind::set: {
       const std::string error = apply_setting(r.key, r.text);
-      if (!error.empty()) log_.warn("/curtain/set rejected: " + error);
+      if (!error.empty()) {
+        log_.warn("/curtain/set from " + input::format_ipv4(r.sender.address) + ":" + std::to_string(r.sender.port) +
+                  " rejected: " + error);
+      }
       break;
     }
   }
@@ -81,7 +85,9 @@ std::string SimDriver::apply_setting(const std::string& key, const std::string& 
   if (errors.empty()) config::validate(next, errors);
   if (!errors.empty()) {
     ++counters_.settings_rejected;
-    return errors.front().str();
+    // The message names the key; the caller says where the setting came from (the panel,
+    // /curtain/set and its sender), so no "--set:" or "config:" prefix.
+    return errors.front().message;
   }
   ++counters_.settings_applied;
   apply_config(next, "setting");

@@ -46,7 +46,8 @@ class SimDriver {
   // One substep: due controls, then the sim, then the auto-reset rules.
   void substep();
 
-  // Validates one "key=value" like the file does and applies it. Returns "" or the error.
+  // Validates one "key=value" like the file does and applies it. Returns "" or the error
+  // ("key: problem"; the caller adds where it came from).
   std::string apply_setting(const std::string& key, const std::string& value);
   // Applies a whole new config (a reload). A changed grid rebuilds the cloth.
   void apply_config(const config::Config& config, const char* why);
