@@ -77,7 +77,9 @@ std::string temp_dir(const std::string& name) {
   const char* root = std::getenv("CURTAIN_TEST_TMP");
   std::string base = root ? root : "/tmp/curtain-tests";
   mkdir(base.c_str(), 0755);
-  std::string dir = base + "/" + name;
+  // One directory per test process: ctest runs the cases of one suite in parallel
+  // processes, and two of them writing the same file made SweepSettle's plot flaky.
+  std::string dir = base + "/" + name + "-" + std::to_string(getpid());
   mkdir(dir.c_str(), 0755);
   return dir;
 }

@@ -44,7 +44,7 @@ class Background {
 
 // The contents of a file, or "" if it cannot be read.
 std::string read_file(const std::string& path);
-// A fresh directory under the test temp root.
+// A directory under the test temp root, of this process alone (NAME-PID).
 std::string temp_dir(const std::string& name);
 // A UDP port on 127.0.0.1 that was free a moment ago.
 int free_udp_port();
