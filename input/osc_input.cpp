@@ -284,7 +284,10 @@ bool OscInput::handle_tuio(const Message& m, const Sender& sender, std::int64_t 
     // TuioClient's rule: a frame at or before the current one, and not far behind (a
     // restarted tracker starts again from 0), arrived late and is dropped. -1 is the
     // tracker's "nothing new" and always commits.
-    const bool late = fseq != -1 && frame.committed_once && fseq <= frame.fseq && frame.fseq - fseq <= 100;
+    // (The difference in 64 bits: fseq is any int32 a sender likes, and 2^28 - (-2^31)
+    // overflowed, as the decode fuzzer found.)
+    const bool late = fseq != -1 && frame.committed_once && fseq <= frame.fseq &&
+                      std::int64_t{frame.fseq} - fseq <= 100;
     if (late) {
       ++counters_.late_frames;
       frame.sets.clear();

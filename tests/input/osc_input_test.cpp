@@ -522,5 +522,28 @@ TEST(TuioAlive, ALongAliveListEndsExactlyTheIdsThatLeftIt) {
   EXPECT_EQ(ends, 50u);
 }
 
+// Found by the decode fuzzer: fseq is any int32 a sender likes, and the late-frame test
+// subtracted two of them in 32 bits (2^28 + 23 - (-2^31 + 23) overflowed).
+TEST(TuioAlive, FseqFarBehindIsARestartNotAnOverflow) {
+  Recorder rec;
+  OscInput input(InputDef{}, TrackerContext{}, rec, rec);
+  auto frame = [&](std::int32_t fseq, float x) {
+    const Bytes b = osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio/2Dcur") << "alive" << osc::int32{1} << osc::EndMessage
+        << osc::BeginMessage("/tuio/2Dcur") << "set" << osc::int32{1} << x << 0.5f << 0.0f << 0.0f << 0.0f
+        << osc::EndMessage << osc::BeginMessage("/tuio/2Dcur") << "fseq" << osc::int32{fseq} << osc::EndMessage
+        << osc::EndBundle;
+    });
+    input.decode(b.data(), b.size(), Sender{0x7f000001, 40000, 3333}, 0);
+  };
+  frame((1 << 28) + 23, 0.25f);
+  frame(std::numeric_limits<std::int32_t>::min() + 23, 0.5f);  // far behind: a restarted tracker
+  EXPECT_EQ(input.counters().late_frames, 0u);
+  ASSERT_EQ(rec.samples.size(), 2u);
+  frame(std::numeric_limits<std::int32_t>::min() + 20, 0.75f);  // just behind that: late
+  EXPECT_EQ(input.counters().late_frames, 1u);
+  EXPECT_EQ(rec.samples.size(), 2u);
+}
+
 }  // namespace
 }  // namespace curtain::input
