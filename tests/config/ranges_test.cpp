@@ -114,3 +114,53 @@ TEST(ConfigRanges, TheSameRangesApplyInAFile) {
 
 }  // namespace
 }  // namespace curtain::config
+
+namespace curtain::config {
+namespace {
+
+// Issue 18: no test covered the range of integer-list elements, so dropping its upper
+// bound survived the whole suite.
+TEST(Ranges, EveryIntegerListElementIsCheckedAtBothEnds) {
+  for (const Key& k : schema()) {
+    if (k.kind != Kind::integer_list) continue;
+    SCOPED_TRACE(k.name);
+    Config c;
+    std::vector<Diagnostic> errors;
+    const std::string lo = std::to_string(static_cast<long long>(k.min));
+    const std::string hi = std::to_string(static_cast<long long>(k.max));
+    apply_assignment(k.name + "=[" + lo + ", " + hi + "]", c, errors);
+    EXPECT_TRUE(errors.empty()) << (errors.empty() ? "" : errors.front().str());
+    for (const std::string& bad : {std::to_string(static_cast<long long>(k.max) + 1),
+                                   std::to_string(static_cast<long long>(k.min) - 1)}) {
+      errors.clear();
+      apply_assignment(k.name + "=[" + lo + ", " + bad + "]", c, errors);
+      ASSERT_EQ(errors.size(), 1u) << bad;
+      EXPECT_NE(errors.front().message.find(bad), std::string::npos) << errors.front().str();
+    }
+  }
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment("osc.ports=[70000]", c, errors);
+  EXPECT_EQ(errors.size(), 1u) << "osc.ports=[70000] passed";
+}
+
+// Issue 18: an empty gate window (min == max) passed validation.
+TEST(Ranges, AGateWindowMustHaveRoom) {
+  for (const char* dialect : {"synapse", "osceleton", "kinectv2"}) {
+    SCOPED_TRACE(dialect);
+    const std::string p = std::string("mapping.") + dialect + ".";
+    for (const char* gate : {"depth", "torso_distance"}) {
+      const LoadResult equal = load("", {p + "gate=" + gate, p + "gate_min_m=1.0", p + "gate_max_m=1.0"});
+      EXPECT_FALSE(equal.ok()) << gate << " with an empty window was accepted";
+      const LoadResult reversed = load("", {p + "gate=" + gate, p + "gate_min_m=2.0", p + "gate_max_m=1.0"});
+      EXPECT_FALSE(reversed.ok());
+      const LoadResult fine = load("", {p + "gate=" + gate, p + "gate_min_m=1.0", p + "gate_max_m=1.01"});
+      EXPECT_TRUE(fine.ok()) << (fine.errors.empty() ? "" : fine.errors.front().str());
+    }
+    // With the gate off the window is not used, so it is not judged.
+    EXPECT_TRUE(load("", {p + "gate=none", p + "gate_min_m=1.0", p + "gate_max_m=1.0"}).ok());
+  }
+}
+
+}  // namespace
+}  // namespace curtain::config

@@ -195,3 +195,42 @@ TEST(SourceTracker, ForceScaleOfMappingAndGlobalMultiply) {
 
 }  // namespace
 }  // namespace curtain::input
+
+namespace curtain::input {
+namespace {
+
+// Issue 18: no test or shipped config used gate = "depth", so inverting it survived.
+TEST(SourceTracker, TheDepthGateActsOnlyInsideItsWindow) {
+  InputDef def;
+  auto& m = def.mappings[static_cast<int>(Dialect::kinectv2)];
+  m.gate = GateMode::depth;
+  m.gate_min_m = 1.0f;
+  m.gate_max_m = 2.0f;
+  m.filter_min_cutoff_hz = 0.0f;
+  m.dead_zone_px = 0.0f;
+  Samples sink;
+  OscCounters counters;
+  SourceTracker t(def, TrackerContext{640, 480, 1.0f, 500'000'000}, sink, counters);
+  Observation o;
+  o.dialect = Dialect::kinectv2;
+  o.user = "body";
+  o.joint = "HandRight";
+  o.has_depth = true;
+  int i = 0;
+  for (const float z : {0.5f, 0.99f, 1.0f, 1.5f, 2.0f, 2.01f, 3.0f}) {
+    o.x = 0.1f * static_cast<float>(i);
+    o.y = 0.2f;
+    o.z = z;
+    o.time_ns = (i++) * 33'333'333LL;
+    t.observe(o);
+  }
+  ASSERT_EQ(sink.samples.size(), 7u) << "a closed gate still moves the marker, it just does not act";
+  const sim::PointerAction expected[] = {sim::PointerAction::none, sim::PointerAction::none,
+                                         sim::PointerAction::influence, sim::PointerAction::influence,
+                                         sim::PointerAction::influence, sim::PointerAction::none,
+                                         sim::PointerAction::none};
+  for (std::size_t k = 0; k < 7; ++k) EXPECT_EQ(sink.samples[k].action, expected[k]) << "sample " << k;
+}
+
+}  // namespace
+}  // namespace curtain::input

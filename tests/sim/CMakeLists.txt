@@ -1,9 +1,10 @@
 add_executable(curtain_sim_tests
   fixed_step_test.cpp
   pointer_test.cpp
+  properties_test.cpp
   simulation_test.cpp
   stability_test.cpp
 )
 target_link_libraries(curtain_sim_tests PRIVATE curtain_sim GTest::gtest_main)
 curtain_warnings(curtain_sim_tests)
-gtest_discover_tests(curtain_sim_tests TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(curtain_sim_tests TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

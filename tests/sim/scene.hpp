@@ -7,6 +7,8 @@
 #include <functional>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "sim/executor.hpp"
 #include "sim/fixed_step.hpp"
 #include "sim/metrics.hpp"
@@ -50,7 +52,15 @@ inline void run_frames(Simulation& sim, Executor& executor, const std::vector<Po
   FixedStepClock clock(sim.def().step.timestep_ns, max_substeps);
   std::size_t next = 0;
   std::int64_t wall = 0;
-  while (sim.counters().substeps < target_substeps) {
+  // Bounded: a clock that never runs a substep (a broken leftover carry) must fail the
+  // test, not hang it. No frame driver here needs more than a few frames per substep.
+  const std::int64_t max_frames = 1000 * target_substeps + 1000;
+  for (std::int64_t frames = 0; sim.counters().substeps < target_substeps; ++frames) {
+    if (frames >= max_frames) {
+      ADD_FAILURE() << "run_frames: " << frames << " frames ran only " << sim.counters().substeps << " of "
+                    << target_substeps << " substeps";
+      return;
+    }
     const std::int64_t frame = frame_ns();
     wall += frame;
     while (next < timeline.size() && timeline[next].time_ns <= wall) sim.push(timeline[next++]);
