@@ -1,27 +1,27 @@
 add_executable(curtain_app_tests thread_pool_test.cpp timeline_test.cpp)
 target_link_libraries(curtain_app_tests PRIVATE curtain_app GTest::gtest_main)
 curtain_warnings(curtain_app_tests)
-gtest_discover_tests(curtain_app_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(curtain_app_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # End-to-end: the curtain executable driven as a user drives it.
 add_executable(curtain_cli_tests cli_test.cpp)
 target_link_libraries(curtain_cli_tests PRIVATE curtain_test_support GTest::gtest_main)
 add_dependencies(curtain_cli_tests curtain)
 curtain_warnings(curtain_cli_tests)
-gtest_discover_tests(curtain_cli_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
+gtest_discover_tests(curtain_cli_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 240)
 
 # Recorded sessions, replayed in process through ReplaySession.
 add_executable(curtain_replay_tests replay_test.cpp)
 target_link_libraries(curtain_replay_tests PRIVATE curtain_app curtain_test_support GTest::gtest_main)
 curtain_warnings(curtain_replay_tests)
-gtest_discover_tests(curtain_replay_tests TEST_PREFIX "replay." DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(curtain_replay_tests TEST_PREFIX "replay." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 
 # Live runs driven by outside clients (liblo, oscdump, tcpdump), and record/replay.
 add_executable(curtain_osc_e2e_tests osc_e2e_test.cpp)
 target_link_libraries(curtain_osc_e2e_tests PRIVATE curtain_test_support curtain_pcap GTest::gtest_main)
 add_dependencies(curtain_osc_e2e_tests curtain)
 curtain_warnings(curtain_osc_e2e_tests)
-gtest_discover_tests(curtain_osc_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
+gtest_discover_tests(curtain_osc_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 240)
 
 # curtain sweep: the command end to end, and the report's front and recommendation.
 add_executable(curtain_sweep_tests sweep_test.cpp)
@@ -30,7 +30,7 @@ target_compile_definitions(curtain_sweep_tests PRIVATE
   CURTAIN_SESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/data/sessions")
 add_dependencies(curtain_sweep_tests curtain)
 curtain_warnings(curtain_sweep_tests)
-gtest_discover_tests(curtain_sweep_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
+gtest_discover_tests(curtain_sweep_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 240)
 
 # The window driven by real X input (xdotool) on Xvfb, and running with no display at all.
 if(TARGET curtain_render)
@@ -40,7 +40,7 @@ if(TARGET curtain_render)
     CURTAIN_MOUSE_DRAG_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/mouse_drag.sh")
   add_dependencies(curtain_window_e2e_tests curtain)
   curtain_warnings(curtain_window_e2e_tests)
-  gtest_discover_tests(curtain_window_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
+  gtest_discover_tests(curtain_window_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 240)
 endif()
 
 # A hostile neighbour on the LAN: malformed, forged and flooding datagrams, corrupt
@@ -49,4 +49,4 @@ add_executable(curtain_hostile_tests hostile_input_test.cpp)
 target_link_libraries(curtain_hostile_tests PRIVATE curtain_test_support curtain_pcap GTest::gtest_main)
 add_dependencies(curtain_hostile_tests curtain)
 curtain_warnings(curtain_hostile_tests)
-gtest_discover_tests(curtain_hostile_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
+gtest_discover_tests(curtain_hostile_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 240)

@@ -104,10 +104,15 @@ class UdpSocket {
     b.resize(static_cast<std::size_t>(n));
     return b;
   }
-  // Datagrams arriving until none has for `quiet`.
+  // Datagrams arriving until none has for `quiet` (at most 100,000, so a sender that
+  // never stops cannot hang the test).
   std::vector<Bytes> drain(std::chrono::milliseconds quiet) const {
     std::vector<Bytes> out;
-    while (auto b = receive(quiet)) out.push_back(std::move(*b));
+    while (out.size() < 100000) {
+      auto b = receive(quiet);
+      if (!b) break;
+      out.push_back(std::move(*b));
+    }
     return out;
   }
 

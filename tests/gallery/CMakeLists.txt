@@ -9,4 +9,4 @@ target_link_libraries(curtain_gallery_tests PRIVATE curtain_app curtain_config c
                       GTest::gtest_main)
 add_dependencies(curtain_gallery_tests curtain)
 curtain_warnings(curtain_gallery_tests)
-gtest_discover_tests(curtain_gallery_tests TEST_PREFIX "gallery." DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(curtain_gallery_tests TEST_PREFIX "gallery." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

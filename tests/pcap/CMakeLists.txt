@@ -7,4 +7,4 @@ target_link_libraries(curtain_pcap_tests PRIVATE curtain_pcap curtain_test_suppo
 target_compile_definitions(curtain_pcap_tests PRIVATE
                            CURTAIN_SESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/data/sessions")
 curtain_warnings(curtain_pcap_tests)
-gtest_discover_tests(curtain_pcap_tests TEST_PREFIX "pcap." DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(curtain_pcap_tests TEST_PREFIX "pcap." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

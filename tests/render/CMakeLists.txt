@@ -33,11 +33,11 @@ if(CURTAIN_XVFB_RUN)
   set_target_properties(curtain_render_tests PROPERTIES
     CROSSCOMPILING_EMULATOR "${CURTAIN_XVFB_RUN};-a;-s;-screen 0 1280x720x24 -noreset")
   gtest_discover_tests(curtain_render_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT_MODIFICATION "SDL_VIDEODRIVER=unset:")
+    PROPERTIES ENVIRONMENT_MODIFICATION "SDL_VIDEODRIVER=unset:" TIMEOUT 120)
 else()
   message(STATUS "xvfb-run not found: the render tests use SDL's offscreen driver only")
   gtest_discover_tests(curtain_render_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "SDL_VIDEODRIVER=offscreen")
+    PROPERTIES ENVIRONMENT "SDL_VIDEODRIVER=offscreen" TIMEOUT 120)
 endif()
 
 # The GL tests again, through EGL with no X server (same golden image). The executable is
@@ -46,7 +46,7 @@ endif()
 # the offscreen driver does not have.
 add_test(NAME render.offscreen_egl
   COMMAND $<TARGET_FILE:curtain_render_tests> --gtest_filter=GoldenImage.*:WindowInput.*:Overlays.*:HeadlessPng.*)
-set_tests_properties(render.offscreen_egl PROPERTIES
+set_tests_properties(render.offscreen_egl PROPERTIES TIMEOUT 180
   ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:;SDL_VIDEODRIVER=set:offscreen")
 
 # Frame times (never asserted): see the comment at the top of render_bench.cpp.
