@@ -50,40 +50,66 @@ TEST(HotReload, AValidChangeAppliesAndAnInvalidOneIsRejected) {
   EXPECT_EQ(Json::parse(read_file(state))["particles"].number(), 40 * 57);
 }
 
+// Waits until `ready(text of path)` holds; every step below waits for the event it needs
+// rather than sleeping a fixed time, so a loaded machine only makes the test slower.
+template <class Ready>
+bool wait_for_file(const std::string& path, Ready ready, std::chrono::milliseconds timeout = 20s) {
+  const auto give_up = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < give_up) {
+    if (ready(read_file(path))) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return ready(read_file(path));
+}
+
+std::size_t tear_sum(const std::string& text) {
+  std::size_t torn = 0;
+  for (std::size_t at = text.find("/curtain/tear iff "); at != std::string::npos; at = text.find("/curtain/tear iff ", at + 1)) {
+    torn += std::stoul(text.substr(at + 18));
+  }
+  return torn;
+}
+
 TEST(Events, TearsPointersAndResetsReachOscdump) {
   const int dump_port = free_udp_port(), port = free_udp_port();
   const std::string dump_out = unique("events.txt"), state = unique("events.json");
   Background dump({"sh", "-c", "exec oscdump -L " + std::to_string(dump_port) + " > " + dump_out});
-  std::this_thread::sleep_for(300ms);
-  Background c({curtain_bin(), "run", "--headless", "--stop-at", "4", "--state-out", state, "--set",
+  // oscdump is listening once a probe shows up in its output.
+  ASSERT_TRUE(wait_for_file(dump_out, [&](const std::string& text) {
+    if (text.find("/probe") != std::string::npos) return true;
+    run_process({"oscsend", "127.0.0.1", std::to_string(dump_port), "/probe"});
+    return false;
+  }));
+  Background c({curtain_bin(), "run", "--headless", "--state-out", state, "--set",
                 "osc.ports=[" + std::to_string(port) + "]", "--set", "osc.synapse_keepalive=\"\"", "--set",
                 "events.targets=[\"127.0.0.1:" + std::to_string(dump_port) + "\"]", "--set", "pointer.timeout_ms=300"});
-  std::this_thread::sleep_for(400ms);
+  ASSERT_TRUE(c.wait_for_stderr("curtain running"));
   const ProcessResult b = run_process({"/usr/bin/python3", std::string(CURTAIN_SOURCE_DIR) + "/tools/synthetic_bridge.py",
                                        "--dialect", "osceleton", "--port", std::to_string(port), "--duration", "1.5",
                                        "--speed", "3"});
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  std::this_thread::sleep_for(600ms);  // the hands time out: leave events
+  // The hands time out: as many leave events as enter events. A loaded machine may stall
+  // the bridge past the timeout, which is a leave and a new enter, so count pairs.
+  EXPECT_TRUE(wait_for_file(dump_out, [](const std::string& text) {
+    const std::size_t enters = count(text, "/curtain/pointer/enter ss");
+    return enters >= 2 && count(text, "/curtain/pointer/leave ss") == enters;
+  })) << read_file(dump_out);
   EXPECT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(port), "/curtain/reset"}).exit_code, 0);
-  const ProcessResult r = c.wait(30s);
+  EXPECT_TRUE(wait_for_file(dump_out, [](const std::string& text) { return count(text, "/curtain/reset") == 1; }));
+  const ProcessResult r = c.stop(SIGTERM, 30s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::this_thread::sleep_for(200ms);
+  const Json s = Json::parse(read_file(state));
+  // The tear events add up to the tears, once oscdump has written the last of them.
+  EXPECT_TRUE(wait_for_file(dump_out, [&](const std::string& text) {
+    return static_cast<double>(tear_sum(text)) == s["tears_total"].number();
+  }, 5s)) << "tears_total " << s["tears_total"].number() << ", events\n" << read_file(dump_out);
   dump.stop(SIGTERM);
   const std::string text = read_file(dump_out);
-  // Two hands; a loaded machine may stall the bridge past the timeout, which is a leave
-  // and a new enter, so count pairs rather than exactly two.
   EXPECT_GE(count(text, "/curtain/pointer/enter ss"), 2u) << text;
   EXPECT_EQ(count(text, "/curtain/pointer/enter ss"), count(text, "/curtain/pointer/leave ss")) << text;
   EXPECT_NE(text.find("\"osceleton\""), std::string::npos);
   EXPECT_GE(count(text, "/curtain/tear iff"), 1u);
   EXPECT_EQ(count(text, "/curtain/reset"), 1u);
-  // The tear events add up to the tears.
-  const Json s = Json::parse(read_file(state));
-  std::size_t torn = 0;
-  for (std::size_t at = text.find("/curtain/tear iff "); at != std::string::npos; at = text.find("/curtain/tear iff ", at + 1)) {
-    torn += std::stoul(text.substr(at + 18));
-  }
-  EXPECT_EQ(static_cast<double>(torn), s["tears_total"].number());
 }
 
 TEST(StatusLog, OneLineEveryStatusInterval) {
