@@ -25,6 +25,13 @@ struct TimelineCounters {
   bool operator==(const TimelineCounters&) const = default;
 };
 
+// What a replay read from its file but did not feed to decode.
+struct CaptureSkips {
+  std::uint64_t other_ports = 0;  // UDP datagrams to ports not in osc.ports
+  std::uint64_t packets = 0;      // fragments, IPv6, non-UDP and unreadable frames
+  bool truncated = false;         // the file ended inside a record or was corrupt
+};
+
 class RecordedTimeline {
  public:
   // Captures from several interfaces or a busy host may step back by a few ms; a second

@@ -148,6 +148,7 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
     state.mode = "replay";
     state.wall_time_s = wall;
     state.timeline = session->timeline_counters();
+    state.skips = session->skips();
     if (!write_state_file(o.state_out, state, error)) {
       log.error(error);
       return 1;

@@ -74,6 +74,9 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
   s->warning_ = s->reader_.warning();
   if (!s->warning_.empty()) log.warn(s->warning_ + "; replaying the valid prefix");
   const capture::ReadStats stats = s->reader_.stats();
+  s->skips_ = CaptureSkips{other_ports,
+                           stats.skipped_fragments + stats.skipped_ipv6 + stats.skipped_non_udp + stats.skipped_other,
+                           stats.truncated};
   if (stats.skipped_fragments + stats.skipped_ipv6 + stats.skipped_non_udp + stats.skipped_other + other_ports > 0) {
     log.info("skipped " + std::to_string(stats.skipped_fragments) + " fragments, " +
              std::to_string(stats.skipped_ipv6) + " IPv6, " + std::to_string(stats.skipped_non_udp) + " non-UDP, " +

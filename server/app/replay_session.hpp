@@ -44,6 +44,7 @@ class ReplaySession {
   bool has_origin_marker() const { return has_marker_; }
   // The jumps in the file's stamps that replay shortened or held (recorded_timeline.hpp).
   const TimelineCounters& timeline_counters() const { return timeline_counters_; }
+  const CaptureSkips& skips() const { return skips_; }
 
  private:
   ReplaySession(const std::string& path, const config::Config& config, Logger& log);
@@ -65,6 +66,7 @@ class ReplaySession {
   std::optional<RecordedTimeline> timeline_;  // of the current pass
   std::int64_t pending_time_ns_ = 0;          // replay time of pending_
   TimelineCounters timeline_counters_;        // of the first pass (every pass is the same)
+  CaptureSkips skips_;
   std::int64_t offset_ns_ = 0;     // added to stamps on later passes
   std::int64_t last_packet_ns_ = 0;
   std::int64_t next_expire_ns_ = 0;

@@ -93,6 +93,9 @@ std::string state_json(const RunState& s) {
     j.field("gaps_shortened", s.timeline->gaps_shortened);
     j.field("shortened_s", static_cast<double>(s.timeline->shortened_ns) * 1e-9);
     j.field("backward_held", s.timeline->backward_held);
+    j.field("skipped_other_ports", s.skips.other_ports);
+    j.field("skipped_packets", s.skips.packets);
+    j.field("truncated", s.skips.truncated);
     j.end_object();
   }
   j.end_object();

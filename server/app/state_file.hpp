@@ -31,6 +31,7 @@ struct RunState {
   std::int64_t frames = 0;
   OutboundCounters outbound;
   std::optional<TimelineCounters> timeline;  // replay only
+  CaptureSkips skips;                        // replay only
 };
 
 std::string state_json(const RunState& state);

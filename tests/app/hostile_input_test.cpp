@@ -423,5 +423,17 @@ TEST(ReplayJumps, ALastStampFarInThePastStillReplaysTheWholeSession) {
   EXPECT_EQ(odd.state["osc.datagrams"].number(), clean.state["osc.datagrams"].number());
 }
 
+TEST(ReplayJumps, WhatReplaySkipsIsCountedInTheStateFile) {
+  auto datagrams = read_all(session("armsup.tuio"));
+  const std::size_t n = datagrams.size();
+  for (std::size_t i = 0; i < n; i += 10) datagrams[i].dst_port = 9999;  // not in osc.ports
+  const Replayed r = replay(write_all("ports.pcap", datagrams));
+  const double skipped = static_cast<double>((n + 9) / 10);
+  EXPECT_EQ(r.state["replay.skipped_other_ports"].number(), skipped);
+  EXPECT_EQ(r.state["osc.datagrams"].number(), static_cast<double>(n) - skipped);
+  EXPECT_EQ(r.state["replay.skipped_packets"].number(), 0);
+  EXPECT_FALSE(r.state["replay.truncated"].boolean());
+}
+
 }  // namespace
 }  // namespace curtain::testing
