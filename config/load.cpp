@@ -225,13 +225,29 @@ std::optional<Value> to_value(const toml::node& node, const Key& key) {
   return std::nullopt;
 }
 
-std::string did_you_mean(const std::string& name) {
+// Errors reported one by one; past this many they are summed up in one last line
+// (cap_errors), and no suggestion is searched for: 80,000 short unknown keys in a 1 MiB
+// file took 22 s of did-you-mean and printed 80,000 lines.
+constexpr std::size_t kMaxErrors = 20;
+
+std::string did_you_mean(const std::string& name, const std::vector<Diagnostic>& errors) {
+  if (errors.size() >= kMaxErrors) return "";
   const std::string s = suggest_key(name);
   return s.empty() ? std::string{} : "; did you mean '" + s + "'?";
 }
 
-std::string unknown_key_message(const std::string& name) {
-  return "unknown key " + echo(name) + did_you_mean(name);
+std::string unknown_key_message(const std::string& name, const std::vector<Diagnostic>& errors) {
+  return "unknown key " + echo(name) + did_you_mean(name, errors);
+}
+
+// Keeps the first kMaxErrors errors from `from` on and replaces the rest with one line
+// at the first one left out, so the summary has a location too.
+void cap_errors(std::vector<Diagnostic>& errors, std::size_t from) {
+  if (errors.size() - from <= kMaxErrors) return;
+  Diagnostic more = errors[from + kMaxErrors];
+  more.message = std::to_string(errors.size() - from - kMaxErrors) + " more errors from here on, not shown";
+  errors.resize(from + kMaxErrors);
+  errors.push_back(std::move(more));
 }
 
 // Sets one key from a TOML node, or reports why not.
@@ -240,7 +256,7 @@ void set_from_node(const std::string& name, const toml::node& node, const std::s
                    std::vector<Diagnostic>& errors, Origins* origins) {
   const Key* key = find_key(name);
   if (!key) {
-    errors.push_back(at(source, key_region, unknown_key_message(name)));
+    errors.push_back(at(source, key_region, unknown_key_message(name, errors)));
     return;
   }
   std::optional<Value> value = to_value(node, *key);
@@ -269,7 +285,7 @@ void walk(const toml::table& table, const std::string& prefix, const std::string
       } else if (is_section(name)) {
         walk(*sub, name, source, config, errors, origins);
       } else {
-        errors.push_back(at(source, key_region, "unknown table " + echo(name, '[', ']') + did_you_mean(name)));
+        errors.push_back(at(source, key_region, "unknown table " + echo(name, '[', ']') + did_you_mean(name, errors)));
       }
       continue;
     }
@@ -309,7 +325,7 @@ void apply_assignment_impl(std::string_view assignment, Config& config,
   const std::string text(assignment.substr(eq + 1));
   const Key* key = find_key(name);
   if (!key) {
-    errors.push_back(Diagnostic{"--set", 0, 0, unknown_key_message(name)});
+    errors.push_back(Diagnostic{"--set", 0, 0, unknown_key_message(name, errors)});
     return;
   }
   // The value is TOML when it parses as TOML, else a plain string (so cloth.pin=top works).
@@ -427,6 +443,7 @@ void apply_toml(std::string_view text, const std::string& source, Config& config
                 std::vector<Diagnostic>& errors) {
   const std::size_t from = errors.size();
   apply_toml_impl(text, source, config, errors, nullptr);
+  cap_errors(errors, from);
   make_printable(errors, from);
 }
 
@@ -475,6 +492,7 @@ LoadResult load(const std::string& path, const std::vector<std::string>& assignm
   }
   for (const std::string& a : assignments) apply_assignment_impl(a, result.config, result.errors, &origins);
   if (result.errors.empty()) validate_impl(result.config, result.errors, &origins);
+  cap_errors(result.errors, 0);
   make_printable(result.errors, 0);
   return result;
 }

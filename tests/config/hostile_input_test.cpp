@@ -450,3 +450,33 @@ TEST(ConfigHostile, IntegerRangesFitAnInt) {
 
 }  // namespace
 }  // namespace curtain::config
+
+namespace curtain::config {
+namespace {
+
+// 80,000 short unknown keys in a file under the size limit took 22 s (a did-you-mean
+// search for each) and printed 80,000 lines.
+TEST(ConfigHostile, ManyUnknownKeysGiveTwentyErrorsAndOneSummaryWithALocation) {
+  std::string text = "[cloth]\n";
+  for (int i = 0; i < 80000; ++i) text += "k" + std::to_string(100000 + i) + " = 1\n";
+  ASSERT_LT(text.size(), 1u << 20);
+  const std::string path = ::testing::TempDir() + "/many-keys.toml";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  const LoadResult r = load(path, {});
+  ASSERT_EQ(r.errors.size(), 21u);
+  EXPECT_EQ(r.errors[0].line, 2);
+  EXPECT_NE(r.errors[0].message.find("unknown key"), std::string::npos);
+  EXPECT_EQ(r.errors.back().message, "79980 more errors from here on, not shown");
+  EXPECT_EQ(r.errors.back().line, 22);
+  // The same through apply_toml.
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_toml(text, "text", c, errors);
+  EXPECT_EQ(errors.size(), 21u);
+}
+
+}  // namespace
+}  // namespace curtain::config
