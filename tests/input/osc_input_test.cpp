@@ -187,6 +187,11 @@ TEST_F(Decoder, TuioLateFramesAreDroppedAndMinusOneAlwaysCommits) {
   // A restarted tracker (far behind) is not late.
   feed(tuio_frame({1}, {{1, 0.6f, 0.5f}}, 0), 4000, tuio);
   EXPECT_EQ(rec.samples.size(), 4u);
+  // -1 commits even right after a small fseq, where it would otherwise count as late.
+  feed(tuio_frame({1}, {{1, 0.7f, 0.5f}}, 5), 5000, tuio);
+  feed(tuio_frame({1}, {{1, 0.8f, 0.5f}}, -1), 6000, tuio);
+  EXPECT_EQ(rec.samples.size(), 6u);
+  EXPECT_EQ(input.counters().late_frames, 1u);
 }
 
 TEST_F(Decoder, KinectV2JointsWithAndWithoutTheTrackingState) {
