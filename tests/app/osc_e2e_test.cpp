@@ -86,7 +86,10 @@ TEST_P(Bridges, HandSweepMovesAndTearsTheCurtain) {
   const std::string dialect = GetParam();
   Ports ports;
   const std::string state = unique(dialect + ".json");
-  auto c = start_curtain(ports, 3.5, state, {});
+  // tear.distance 30 (not 50): a loaded machine delivers the bridge's samples in bursts,
+  // the One Euro filter then lags, and at 50 px the same sweep tore 15-35 links when quiet
+  // and once none under load. The test is about the bridge driving the cloth, not the margin.
+  auto c = start_curtain(ports, 3.5, state, {"tear.distance=30"});
   const ProcessResult b = run_bridge(dialect, ports.for_dialect(dialect), {"--duration", "2.5", "--speed", "3"});
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const Json s = finish(*c, state);
