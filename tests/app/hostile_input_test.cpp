@@ -319,7 +319,9 @@ TEST(Amplification, EverySocketIncludingTheSenderIsBoundToLoopback) {
                               {"events.targets=[\"127.0.0.1:" + std::to_string(target.port()) + "\"]",
                                "osc.synapse_keepalive=\"127.0.0.1:" + std::to_string(target.port()) + "\""}));
   ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
-  UdpSocket s;
+  // A keep-alive has arrived, so the sending socket has sent: an unbound one would now be
+  // bound to 0.0.0.0 by the kernel.
+  ASSERT_TRUE(target.receive(5000ms)) << "no keep-alive";
   const std::vector<std::string> addresses = local_addresses_of(curtain.pid());
   finish(curtain, state);
   ASSERT_GE(addresses.size(), 2u) << "the listener and the sending socket";
