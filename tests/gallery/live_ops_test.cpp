@@ -82,7 +82,10 @@ TEST(Events, TearsPointersAndResetsReachOscdump) {
   }));
   Background c({curtain_bin(), "run", "--headless", "--state-out", state, "--set",
                 "osc.ports=[" + std::to_string(port) + "]", "--set", "osc.synapse_keepalive=\"\"", "--set",
-                "events.targets=[\"127.0.0.1:" + std::to_string(dump_port) + "\"]", "--set", "pointer.timeout_ms=300"});
+                "events.targets=[\"127.0.0.1:" + std::to_string(dump_port) + "\"]", "--set", "pointer.timeout_ms=300",
+                // 30 px, not 50: under load the bridge's samples come in bursts, the filter
+                // lags, and the sweep may tear nothing at 50 (seen once in a loaded CI run).
+                "--set", "tear.distance=30"});
   ASSERT_TRUE(c.wait_for_stderr("curtain running"));
   const ProcessResult b = run_process({"/usr/bin/python3", std::string(CURTAIN_SOURCE_DIR) + "/tools/synthetic_bridge.py",
                                        "--dialect", "osceleton", "--port", std::to_string(port), "--duration", "1.5",

@@ -479,6 +479,17 @@ TEST(OscScan, PaddingMustBeNulInTypeTagsAndStringArguments) {
   EXPECT_EQ(scan_message(message, sizeof message), ScanResult::bad_type_tags);
 }
 
+TEST(OscScan, AnArgumentMissingAtTheEndIsRefused) {
+  // /x ,ii with one int: the second would be read past the message.
+  const std::uint8_t message[] = {'/', 'x', 0, 0, ',', 'i', 'i', 0, 0, 0, 0, 7};
+  EXPECT_EQ(scan_message(message, sizeof message), ScanResult::arguments_overrun);
+  const std::uint8_t doubles[] = {'/', 'x', 0, 0, ',', 'd', 0, 0, 0, 0, 0, 7};  // 4 of a double's 8 bytes
+  EXPECT_EQ(scan_message(doubles, sizeof doubles), ScanResult::arguments_overrun);
+  Recorder rec;
+  OscInput input(InputDef{}, TrackerContext{}, rec, rec);
+  EXPECT_EQ(input.decode(message, sizeof message, Sender{0x7f000001, 5, 12345}, 0), DatagramOutcome::malformed);
+}
+
 TEST(OscScan, TheLayoutNamesEveryMessageAndArgument) {
   const Bytes b = osc([](osc::OutboundPacketStream& p) {
     p << osc::BeginBundleImmediate << osc::BeginMessage("/a") << 1.5f << "hello" << osc::EndMessage
