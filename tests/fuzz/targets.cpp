@@ -1,5 +1,5 @@
 // The checks behind the three fuzz targets, shared by the libFuzzer entry points
-// (*_fuzz.cpp) and the corpus test, which replays every saved input through them in the
+// (fuzz_main.cpp) and the corpus test, which replays every saved input through them in the
 // ordinary build. Each returns "" or what went wrong; the fuzzers abort on a problem.
 #include "tests/fuzz/targets.hpp"
 
