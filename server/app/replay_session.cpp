@@ -77,7 +77,7 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
   s->skips_ = CaptureSkips{other_ports,
                            stats.skipped_fragments + stats.skipped_ipv6 + stats.skipped_non_udp + stats.skipped_other,
                            stats.truncated};
-  if (stats.skipped_fragments + stats.skipped_ipv6 + stats.skipped_non_udp + stats.skipped_other + other_ports > 0) {
+  if (s->skips_.packets + s->skips_.other_ports > 0) {
     log.info("skipped " + std::to_string(stats.skipped_fragments) + " fragments, " +
              std::to_string(stats.skipped_ipv6) + " IPv6, " + std::to_string(stats.skipped_non_udp) + " non-UDP, " +
              std::to_string(stats.skipped_other) + " other packets, and " + std::to_string(other_ports) +

@@ -87,8 +87,11 @@ class LiveServer {
   void on_datagram(const std::uint8_t* data, std::size_t size, const input::Sender& from, std::int64_t steady);
   void on_tick(std::int64_t steady);
   void reply_status(const input::ControlRequest& r);
+  // What happens to an event over events.max_per_s: dropped and counted (enter, leave,
+  // reset), or held by the caller for the next one (tears, so their count stays exact).
+  enum class OverRate { drop, hold };
   // Sends to every events.target within events.max_per_s; false when over the rate.
-  bool send_event(input::Bytes bytes);
+  bool send_event(input::Bytes bytes, OverRate over = OverRate::drop);
   void wait_for_network();
   void feed_driver();
   void handle_source_events();
@@ -188,10 +191,10 @@ void LiveServer::on_tick(std::int64_t steady) {
   }
 }
 
-bool LiveServer::send_event(input::Bytes bytes) {
+bool LiveServer::send_event(input::Bytes bytes, OverRate over) {
   if (!listener_ || event_targets_.empty()) return true;
   if (!event_limit_.allow(steady_ns())) {
-    outbound_.events_dropped += event_targets_.size();
+    if (over == OverRate::drop) outbound_.events_dropped += event_targets_.size();
     return false;
   }
   for (const auto& target : event_targets_) listener_->send(target, bytes);
@@ -276,12 +279,9 @@ void LiveServer::handle_source_events() {
     const double n = static_cast<double>(pending_tears_.count);
     const bool sent = send_event(
         input::tear_event(static_cast<std::int32_t>(std::min<std::uint64_t>(pending_tears_.count, 0x7fffffff)),
-                          static_cast<float>(pending_tears_.sum_x / n), static_cast<float>(pending_tears_.sum_y / n)));
-    if (sent) {
-      pending_tears_ = sim::TearTally{};
-    } else {
-      outbound_.events_dropped -= event_targets_.size();  // held, not dropped
-    }
+                          static_cast<float>(pending_tears_.sum_x / n), static_cast<float>(pending_tears_.sum_y / n)),
+        OverRate::hold);
+    if (sent) pending_tears_ = sim::TearTally{};
   }
 }
 
