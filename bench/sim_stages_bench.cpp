@@ -3,8 +3,8 @@
 // per link so grids compare. Run: build/bin/curtain_bench --benchmark_filter=Stage
 #include <benchmark/benchmark.h>
 
-#include "sim/simulation.hpp"
-#include "sim/step.hpp"
+#include "server/sim/simulation.hpp"
+#include "server/sim/step.hpp"
 
 namespace {
 

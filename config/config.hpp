@@ -8,18 +8,9 @@
 
 #include "input/defs.hpp"
 #include "render/defs.hpp"
-#include "sim/defs.hpp"
+#include "server/sim/defs.hpp"
 
 namespace curtain::config {
-
-struct RunDef {
-  // Most substeps per frame; time beyond them is dropped and counted. Range [1, 1000].
-  // Default 5 (the original's cap).
-  int max_substeps = 5;
-  // Threads stepping the cloth. Range [1, 64]. Default 1. Results are bit-identical for
-  // any value.
-  int threads = 1;
-};
 
 struct EventsDef {
   // "host:port" receivers of /curtain/tear, /curtain/pointer/enter|leave, /curtain/reset.
@@ -30,14 +21,6 @@ struct EventsDef {
   // the next event that goes out, so no tear goes uncounted. A flood of forged sources
   // cannot turn into a flood of events. Range [1, 100000]. Default 200.
   double max_per_s = 200.0;
-};
-
-struct ControlDef {
-  // Most /curtain/status replies per second, over all senders (a token bucket with one
-  // second of burst). A reply is about 60 times the request's size, so an unbounded
-  // reply rate would make curtain an amplifier for spoofed requests. Beyond it requests
-  // are counted and not answered. Range [0, 1000]; 0 never replies. Default 10.
-  double max_replies_per_s = 10.0;
 };
 
 struct ReplayDef {
@@ -67,10 +50,8 @@ struct LogDef {
 
 struct Config {
   sim::SimDef sim;
-  RunDef run;
   input::InputDef input;
   EventsDef events;
-  ControlDef control;
   ReplayDef replay;
   ResetDef reset;
   LogDef log;

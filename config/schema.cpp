@@ -5,12 +5,14 @@
 #include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
 
 #include "input/net_address.hpp"
+#include "server/sim/simulation.hpp"
 
 namespace curtain::config {
 
@@ -314,6 +316,41 @@ void add_mapping_keys(std::vector<Key>& keys, Dialect d, std::size_t index) {
                             [m](Config& c) -> float& { return m(c).force_scale; }));
 }
 
+// Another valid value of `key` than `current`, or nothing for keys whose values the cloth
+// never reads (strings and lists).
+std::optional<Value> other_value(const Key& key, const Value& current) {
+  switch (key.kind) {
+    case Kind::boolean: return Value{!std::get<bool>(current)};
+    case Kind::integer: {
+      const auto v = std::get<std::int64_t>(current);
+      return Value{v == static_cast<std::int64_t>(key.min) ? v + 1 : static_cast<std::int64_t>(key.min)};
+    }
+    case Kind::number: {
+      const double v = std::get<double>(current);
+      return Value{v == key.max ? (key.min_exclusive ? (key.min + key.max) / 2 : key.min) : key.max};
+    }
+    case Kind::choice:
+      for (const std::string& c : key.choices) {
+        if (Value{c} != current) return Value{c};
+      }
+      return std::nullopt;
+    default: return std::nullopt;
+  }
+}
+
+// "Changing it rebuilds the cloth" comes from the sim's own rule (sim::rebuilds_cloth),
+// asked once per key with the key changed from its default, so it cannot drift.
+void mark_cloth_rebuilds(std::vector<Key>& keys) {
+  const Config defaults;
+  for (Key& key : keys) {
+    const std::optional<Value> other = other_value(key, key.get(defaults));
+    if (!other) continue;
+    Config changed = defaults;
+    key.set(changed, *other);
+    key.rebuilds_cloth = sim::rebuilds_cloth(defaults.sim, changed.sim);
+  }
+}
+
 std::vector<Key> build_schema() {
   std::vector<Key> k;
   // [cloth]
@@ -333,11 +370,9 @@ std::vector<Key> build_schema() {
                          [](Config& c) -> float& { return c.sim.cloth.stiffness; }, true));
   k.push_back(number_key("cloth.top", "px", "top edge of the cloth at rest, from the top of the world box", 0, 1e6,
                          [](Config& c) -> float& { return c.sim.cloth.top; }));
-  for (auto& key : k) key.rebuilds_cloth = key.name != "cloth.stiffness";
   // [world]
   k.push_back(number_key("world.width", "px", "width of the world box", 1, 1e6,
                          [](Config& c) -> float& { return c.sim.world.width; }));
-  k.back().rebuilds_cloth = true;
   k.push_back(number_key("world.height", "px", "height of the world box", 1, 1e6,
                          [](Config& c) -> float& { return c.sim.world.height; }));
   k.push_back(bool_key("world.bounds", "reflect particles off the world box walls",
@@ -350,7 +385,7 @@ std::vector<Key> build_schema() {
   k.push_back(integer_key("sim.iterations", "", "K, relaxation passes per substep", 1, 1000,
                           [](Config& c) -> int& { return c.sim.step.iterations; }));
   k.push_back(integer_key("sim.max_substeps", "", "most substeps per frame; the rest of the time is dropped and counted", 1, 1000,
-                          [](Config& c) -> int& { return c.run.max_substeps; }));
+                          [](Config& c) -> int& { return c.sim.step.max_substeps; }));
   k.push_back(number_key("sim.gravity", "px/s²", "acceleration of gravity, down; 196 is what the original showed (its nominal 392 entered as 0.5·a·dt²)", -1e6, 1e6,
                          [](Config& c) -> float& { return c.sim.step.gravity; }));
   k.push_back(bool_key("sim.gravity_enabled", "gravity on (the 'g' key and /curtain/gravity toggle it)",
@@ -358,7 +393,7 @@ std::vector<Key> build_schema() {
   k.push_back(number_key("sim.damping", "1/s", "velocity decays as exp(-damping·t); 0.15 matches the original at its 15 ms step", 0, 1000,
                          [](Config& c) -> float& { return c.sim.step.damping; }));
   k.push_back(integer_key("sim.threads", "", "threads stepping the cloth; results are bit-identical for any count", 1, 64,
-                          [](Config& c) -> int& { return c.run.threads; }));
+                          [](Config& c) -> int& { return c.sim.step.threads; }));
   k.push_back(bool_key("sim.sleep", "let a still cloth with nobody near it sleep (an empty gallery costs almost no CPU)",
                        [](Config& c) -> bool& { return c.sim.step.sleep; }));
   k.push_back(number_key("sim.sleep_speed", "px/s", "a particle slower than this counts as still", 0, 1000,
@@ -399,14 +434,14 @@ std::vector<Key> build_schema() {
                           [](Config& c) -> int& { return c.input.osc.receive_buffer; }));
   // [control]
   k.push_back(string_list_key("control.allow", "senders whose /curtain/reset, gravity, set and status are honoured",
-                              [](Config& c) -> std::vector<std::string>& { return c.input.control_allow; }, check_ip_list));
+                              [](Config& c) -> std::vector<std::string>& { return c.input.control.allow; }, check_ip_list));
   k.push_back(number_key("control.max_replies_per_s", "1/s", "most /curtain/status replies per second over all senders; the rest are counted, not answered; 0 = never reply", 0, 1000,
-                         [](Config& c) -> double& { return c.control.max_replies_per_s; }));
+                         [](Config& c) -> double& { return c.input.control.max_replies_per_s; }));
   // [input]
   k.push_back(integer_key("input.max_sources", "", "most sources tracked at once; the oldest is evicted beyond it", 1, 4096,
                           [](Config& c) -> int& { return c.input.max_sources; }));
   k.push_back(string_list_key("input.allow", "senders whose input is accepted; [] accepts any",
-                              [](Config& c) -> std::vector<std::string>& { return c.input.input_allow; }, check_ip_list));
+                              [](Config& c) -> std::vector<std::string>& { return c.input.allow; }, check_ip_list));
   k.push_back(integer_key("input.queue_capacity", "samples", "samples waiting for the sim; beyond it they are dropped and counted", 64, 1e6,
                           [](Config& c) -> int& { return c.input.queue_capacity; }));
   // [events]
@@ -456,6 +491,7 @@ std::vector<Key> build_schema() {
                                 [](Config& c) -> std::string& { return c.render.quit_key; }));
   // [mapping.<dialect>]
   for (std::size_t i = 0; i < input::kOscDialects.size(); ++i) add_mapping_keys(k, input::kOscDialects[i], i);
+  mark_cloth_rebuilds(k);
   return k;
 }
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/pointer.hpp"
+#include "server/sim/pointer.hpp"
 
 namespace curtain::input {
 
@@ -88,13 +88,22 @@ struct OscDef {
   int receive_buffer = 4 * 1024 * 1024;
 };
 
-struct InputDef {
-  OscDef osc;
+struct ControlDef {
   // Senders whose control messages (/curtain/reset, /curtain/gravity, /curtain/set,
   // /curtain/status) are honoured. Default ["127.0.0.1"].
-  std::vector<std::string> control_allow = {"127.0.0.1"};
+  std::vector<std::string> allow = {"127.0.0.1"};
+  // Most /curtain/status replies per second, over all senders (a token bucket with one
+  // second of burst). A reply is about 60 times the request's size, so an unbounded
+  // reply rate would make curtain an amplifier for spoofed requests. Beyond it requests
+  // are counted and not answered. Range [0, 1000]; 0 never replies. Default 10.
+  double max_replies_per_s = 10.0;
+};
+
+struct InputDef {
+  OscDef osc;
+  ControlDef control;
   // Senders whose input is accepted; empty accepts any. Default [].
-  std::vector<std::string> input_allow;
+  std::vector<std::string> allow;
   // Most sources tracked at once; the oldest is evicted beyond it. Range [1, 4096].
   // Default 64.
   int max_sources = 64;

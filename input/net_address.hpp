@@ -20,6 +20,13 @@ struct Endpoint {
 // "host:port" with an IPv4 host and a port in 1..65535.
 std::optional<Endpoint> parse_endpoint(std::string_view text);
 
+// Where a datagram came from, and which of our ports it reached.
+struct Sender {
+  std::uint32_t address = 0;  // IPv4, host order
+  std::uint16_t port = 0;
+  std::uint16_t local_port = 0;
+};
+
 std::string format_ipv4(std::uint32_t address);
 std::string format_endpoint(const Endpoint& e);
 

@@ -72,8 +72,8 @@ void OscInput::configure(const InputDef& def, const TrackerContext& context) {
   def_ = def;
   context_ = context;
   tracker_.configure(def, context);
-  control_allow_ = parse_addresses(def.control_allow);
-  input_allow_ = parse_addresses(def.input_allow);
+  control_allow_ = parse_addresses(def.control.allow);
+  input_allow_ = parse_addresses(def.allow);
 }
 
 bool OscInput::allowed(const std::vector<std::uint32_t>& list, std::uint32_t address) const {

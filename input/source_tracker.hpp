@@ -17,17 +17,12 @@
 
 #include "input/counters.hpp"
 #include "input/defs.hpp"
+#include "input/net_address.hpp"
 #include "input/one_euro.hpp"
-#include "sim/pointer.hpp"
+#include "server/sim/pointer.hpp"
 
 namespace curtain::input {
 
-// Where a datagram came from, and which of our ports it reached.
-struct Sender {
-  std::uint32_t address = 0;  // IPv4, host order
-  std::uint16_t port = 0;
-  std::uint16_t local_port = 0;
-};
 
 // A source entering or leaving, for events out (/curtain/pointer/enter|leave) and logs.
 struct SourceEvent {

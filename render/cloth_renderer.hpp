@@ -10,7 +10,7 @@
 #include "render/framing.hpp"
 #include "render/gl_api.hpp"
 #include "render/style.hpp"
-#include "sim/cloth_view.hpp"
+#include "server/sim/cloth_view.hpp"
 
 namespace curtain::render {
 

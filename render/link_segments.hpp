@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "sim/cloth_view.hpp"
+#include "server/sim/cloth_view.hpp"
 
 namespace curtain::render {
 

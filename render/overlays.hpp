@@ -13,7 +13,7 @@
 #include "render/framing.hpp"
 #include "render/style.hpp"
 #include "render/window.hpp"
-#include "sim/cloth_view.hpp"
+#include "server/sim/cloth_view.hpp"
 
 struct ImGuiContext;
 

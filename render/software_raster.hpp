@@ -5,7 +5,7 @@
 
 #include "render/png_file.hpp"
 #include "render/style.hpp"
-#include "sim/cloth_view.hpp"
+#include "server/sim/cloth_view.hpp"
 
 namespace curtain::render {
 

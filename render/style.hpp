@@ -7,7 +7,7 @@
 #include <string>
 
 #include "render/defs.hpp"
-#include "sim/pointer.hpp"
+#include "server/sim/pointer.hpp"
 
 namespace curtain::render {
 

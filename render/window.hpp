@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "render/defs.hpp"
-#include "sim/cloth_view.hpp"
-#include "sim/pointer.hpp"
+#include "server/sim/cloth_view.hpp"
+#include "server/sim/pointer.hpp"
 
 namespace curtain::render {
 

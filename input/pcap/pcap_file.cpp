@@ -21,7 +21,7 @@
 #define CURTAIN_VERSION_TEXT "curtain"
 #endif
 
-namespace curtain::capture {
+namespace curtain::pcap {
 namespace {
 
 using Bytes = std::span<const std::uint8_t>;
@@ -605,4 +605,4 @@ std::optional<std::int64_t> parse_origin_marker(const UdpDatagram& d) {
   return static_cast<std::int64_t>(origin);
 }
 
-}  // namespace curtain::capture
+}  // namespace curtain::pcap

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace curtain::capture {
+namespace curtain::pcap {
 
 struct UdpDatagram {
   std::int64_t time_ns = 0;  // absolute: ns since the Unix epoch, as in the pcap record
@@ -98,4 +98,4 @@ UdpDatagram make_origin_marker(std::int64_t origin_ns, std::uint32_t address);
 // The origin if `d` is such a marker.
 std::optional<std::int64_t> parse_origin_marker(const UdpDatagram& d);
 
-}  // namespace curtain::capture
+}  // namespace curtain::pcap

@@ -16,7 +16,7 @@ add_library(curtain_app STATIC
   text.cpp
   thread_pool.cpp
 )
-target_include_directories(curtain_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(curtain_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curtain_app
   PUBLIC curtain_sim curtain_config curtain_input curtain_input_defs Threads::Threads
   PRIVATE curtain_input_net curtain_pcap)

@@ -1,4 +1,4 @@
-#include "app/bench_command.hpp"
+#include "server/app/bench_command.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -6,8 +6,8 @@
 #include <memory>
 #include <vector>
 
-#include "app/thread_pool.hpp"
-#include "sim/simulation.hpp"
+#include "server/app/thread_pool.hpp"
+#include "server/sim/simulation.hpp"
 
 namespace curtain::app {
 

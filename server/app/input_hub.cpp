@@ -1,4 +1,4 @@
-#include "app/input_hub.hpp"
+#include "server/app/input_hub.hpp"
 
 namespace curtain::app {
 

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <vector>
 
-#include "input/bounded_queue.hpp"
+#include "server/app/bounded_queue.hpp"
 #include "input/osc_input.hpp"
 
 namespace curtain::app {
@@ -43,9 +43,9 @@ class InputHub final : public input::SourceSink, public input::ControlSink {
  private:
   mutable std::mutex decode_mutex_;
   input::OscInput input_;
-  input::BoundedQueue<sim::PointerSample> samples_;
-  input::BoundedQueue<input::ControlRequest> controls_;
-  input::BoundedQueue<input::SourceEvent> events_;
+  BoundedQueue<sim::PointerSample> samples_;
+  BoundedQueue<input::ControlRequest> controls_;
+  BoundedQueue<input::SourceEvent> events_;
   std::atomic<std::uint64_t> controls_dropped_{0};
   std::atomic<std::uint64_t> events_dropped_{0};
 };

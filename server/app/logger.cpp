@@ -1,4 +1,4 @@
-#include "app/logger.hpp"
+#include "server/app/logger.hpp"
 
 #include <chrono>
 #include <ctime>

@@ -9,12 +9,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include "app/bench_command.hpp"
-#include "app/logger.hpp"
-#include "app/replay_command.hpp"
-#include "app/run_command.hpp"
-#include "app/signals.hpp"
-#include "app/sweep_command.hpp"
+#include "server/app/bench_command.hpp"
+#include "server/app/logger.hpp"
+#include "server/app/replay_command.hpp"
+#include "server/app/run_command.hpp"
+#include "server/app/signals.hpp"
+#include "server/app/sweep_command.hpp"
 #include "config/load.hpp"
 
 namespace {

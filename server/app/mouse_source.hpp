@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "app/input_hub.hpp"
+#include "server/app/input_hub.hpp"
 #include "config/config.hpp"
 #include "input/counters.hpp"
 

@@ -4,19 +4,19 @@
 // Sim time 0 is the live run's own origin when the file carries curtain's origin marker
 // (design.md §6), else the first packet. Each datagram is decoded before the first
 // substep boundary at or after its time, exactly where the live watermark puts it.
-#include "app/replay_command.hpp"
+#include "server/app/replay_command.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <thread>
 
-#include "app/replay_session.hpp"
-#include "app/state_file.hpp"
-#include "app/text.hpp"
+#include "server/app/replay_session.hpp"
+#include "server/app/state_file.hpp"
+#include "server/app/text.hpp"
 #include "config/load.hpp"
 #include "input/pcap/pcap_file.hpp"
-#include "sim/cloth_view.hpp"
+#include "server/sim/cloth_view.hpp"
 #ifdef CURTAIN_HAS_WINDOW
 #include "render/window.hpp"
 #endif

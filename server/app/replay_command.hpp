@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "app/logger.hpp"
-#include "app/signals.hpp"
+#include "server/app/logger.hpp"
+#include "server/app/signals.hpp"
 
 namespace curtain::app {
 

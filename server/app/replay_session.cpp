@@ -1,4 +1,4 @@
-#include "app/replay_session.hpp"
+#include "server/app/replay_session.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,7 +25,7 @@ ReplaySession::ReplaySession(const std::string& path, const config::Config& conf
       ports_(config.input.osc.ports),
       max_gap_ns_(static_cast<std::int64_t>(std::llround(config.replay.max_gap_s * 1e9))) {}
 
-bool ReplaySession::wanted(const capture::UdpDatagram& d) const {
+bool ReplaySession::wanted(const pcap::UdpDatagram& d) const {
   return std::find(ports_.begin(), ports_.end(), static_cast<int>(d.dst_port)) != ports_.end();
 }
 
@@ -39,10 +39,10 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
   std::optional<RecordedTimeline> timeline;
   std::int64_t last = 0;
   std::uint64_t other_ports = 0;
-  capture::UdpDatagram d;
+  pcap::UdpDatagram d;
   while (s->reader_.next(d)) {
     if (!origin) {
-      if (auto marker = capture::parse_origin_marker(d)) {
+      if (auto marker = pcap::parse_origin_marker(d)) {
         origin = *marker;
         s->has_marker_ = true;
         timeline.emplace(*origin, s->max_gap_ns_);
@@ -73,7 +73,7 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
   }
   s->warning_ = s->reader_.warning();
   if (!s->warning_.empty()) log.warn(s->warning_ + "; replaying the valid prefix");
-  const capture::ReadStats stats = s->reader_.stats();
+  const pcap::ReadStats stats = s->reader_.stats();
   s->skips_ = CaptureSkips{other_ports,
                            stats.skipped_fragments + stats.skipped_ipv6 + stats.skipped_non_udp + stats.skipped_other,
                            stats.truncated};

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "app/input_hub.hpp"
-#include "app/logger.hpp"
-#include "app/recorded_timeline.hpp"
-#include "app/sim_driver.hpp"
+#include "server/app/input_hub.hpp"
+#include "server/app/logger.hpp"
+#include "server/app/recorded_timeline.hpp"
+#include "server/app/sim_driver.hpp"
 #include "config/config.hpp"
 #include "input/pcap/pcap_file.hpp"
 
@@ -48,7 +48,7 @@ class ReplaySession {
 
  private:
   ReplaySession(const std::string& path, const config::Config& config, Logger& log);
-  bool wanted(const capture::UdpDatagram& d) const;
+  bool wanted(const pcap::UdpDatagram& d) const;
   void fetch();
 
   std::string path_;
@@ -56,8 +56,8 @@ class ReplaySession {
   InputHub hub_;
   SimDriver driver_;
   std::vector<int> ports_;
-  capture::PcapReader reader_;
-  capture::UdpDatagram pending_;
+  pcap::PcapReader reader_;
+  pcap::UdpDatagram pending_;
   bool have_pending_ = false;
   bool skip_marker_ = false;
   bool has_marker_ = false;

@@ -1,6 +1,6 @@
 // `curtain run`: the live server. One main thread runs the frames (clock, substeps,
 // window, events, logs); one network thread receives, records and decodes datagrams.
-#include "app/run_command.hpp"
+#include "server/app/run_command.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -10,19 +10,19 @@
 #include <sys/stat.h>
 #include <thread>
 
-#include "app/input_hub.hpp"
-#include "app/mouse_source.hpp"
-#include "app/rate_limiter.hpp"
-#include "app/sim_driver.hpp"
-#include "app/state_file.hpp"
+#include "server/app/input_hub.hpp"
+#include "server/app/mouse_source.hpp"
+#include "server/app/rate_limiter.hpp"
+#include "server/app/sim_driver.hpp"
+#include "server/app/state_file.hpp"
 #include "config/load.hpp"
 #include "config/save.hpp"
 #include "input/net_address.hpp"
 #include "input/osc_encode.hpp"
 #include "input/pcap/pcap_file.hpp"
 #include "input/udp_listener.hpp"
-#include "sim/cloth_view.hpp"
-#include "sim/fixed_step.hpp"
+#include "server/sim/cloth_view.hpp"
+#include "server/sim/fixed_step.hpp"
 #ifdef CURTAIN_HAS_WINDOW
 #include "render/window.hpp"
 #endif
@@ -73,8 +73,8 @@ class LiveServer {
                                              [this](const config::Config& c) { config_changed(c); },
                                              [this](const char*) { send_event(input::reset_event()); }}),
         mouse_(static_cast<std::uint32_t>(config.input.max_sources)),
-        clock_(config.sim.step.timestep_ns, config.run.max_substeps),
-        reply_limit_(config.control.max_replies_per_s),
+        clock_(config.sim.step.timestep_ns, config.sim.step.max_substeps),
+        reply_limit_(config.input.control.max_replies_per_s),
         event_limit_(config.events.max_per_s) {
     parse_targets(config);
   }
@@ -109,7 +109,7 @@ class LiveServer {
   MouseSource mouse_;
   sim::FixedStepClock clock_;
   std::unique_ptr<input::UdpListener> listener_;
-  capture::PcapWriter recorder_;  // used by the network thread only, until it stops
+  pcap::PcapWriter recorder_;  // used by the network thread only, until it stops
   std::vector<input::Endpoint> event_targets_;
   RateLimiter reply_limit_;  // control.max_replies_per_s
   RateLimiter event_limit_;  // events.max_per_s
@@ -151,8 +151,8 @@ void LiveServer::parse_targets(const config::Config& c) {
 void LiveServer::config_changed(const config::Config& c) {
   hub_.configure(c.input, tracker_context(c));
   clock_.set_timestep(c.sim.step.timestep_ns);
-  clock_.set_max_substeps(c.run.max_substeps);
-  reply_limit_.set_rate(c.control.max_replies_per_s);
+  clock_.set_max_substeps(c.sim.step.max_substeps);
+  reply_limit_.set_rate(c.input.control.max_replies_per_s);
   event_limit_.set_rate(c.events.max_per_s);
   parse_targets(c);
 #ifdef CURTAIN_HAS_WINDOW
@@ -164,7 +164,7 @@ void LiveServer::on_datagram(const std::uint8_t* data, std::size_t size, const i
                              std::int64_t steady) {
   const std::int64_t run_ns = steady - origin_steady_;
   if (recorder_.is_open()) {
-    capture::UdpDatagram d;
+    pcap::UdpDatagram d;
     d.time_ns = origin_realtime_ + run_ns;  // replay recovers run_ns exactly from the marker
     d.src_addr = from.address;
     d.src_port = from.port;
@@ -347,7 +347,6 @@ void LiveServer::draw_window(double frame_ms, double substeps) {
   const bool interpolate = c.render.interpolate;
   sim::capture(driver_.sim(), view_, interpolate);
   view_.alpha = interpolate ? static_cast<float>(clock_.leftover_ns()) / static_cast<float>(clock_.timestep_ns()) : 1.0f;
-  for (auto& p : view_.pointers) p.dialect = static_cast<std::uint8_t>(hub_.dialect_of_slot(p.source));
   render::HudInfo hud;
   hud.fps = fps_;
   hud.sim_ms_per_frame = frame_ms;
@@ -410,7 +409,7 @@ int LiveServer::run(SignalWatch& signals) {
       log_.error("cannot record: " + error);
       return 1;
     }
-    recorder_.write(capture::make_origin_marker(origin_realtime_, 0x7f000001));
+    recorder_.write(pcap::make_origin_marker(origin_realtime_, 0x7f000001));
     recorder_.flush();
     log_.info("recording every datagram to " + options_.record_path);
   }

@@ -1,4 +1,4 @@
-#include "app/signals.hpp"
+#include "server/app/signals.hpp"
 
 #include <csignal>
 #include <cstdint>

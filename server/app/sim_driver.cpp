@@ -1,8 +1,8 @@
-#include "app/sim_driver.hpp"
+#include "server/app/sim_driver.hpp"
 
 #include <cmath>
 
-#include "app/thread_pool.hpp"
+#include "server/app/thread_pool.hpp"
 #include "config/load.hpp"
 #include "config/schema.hpp"
 #include "input/net_address.hpp"
@@ -18,9 +18,9 @@ SimDriver::SimDriver(const config::Config& config, Logger& log, Hooks hooks)
 SimDriver::~SimDriver() = default;
 
 void SimDriver::rebuild_executor() {
-  if (config_.run.threads > 1) {
-    if (!executor_ || executor_->concurrency() != config_.run.threads) {
-      executor_ = std::make_unique<ThreadPool>(config_.run.threads);
+  if (config_.sim.step.threads > 1) {
+    if (!executor_ || executor_->concurrency() != config_.sim.step.threads) {
+      executor_ = std::make_unique<ThreadPool>(config_.sim.step.threads);
     }
   } else if (!executor_ || executor_->concurrency() != 1) {
     executor_ = std::make_unique<sim::InlineExecutor>();

@@ -10,11 +10,11 @@
 #include <memory>
 #include <string>
 
-#include "app/logger.hpp"
+#include "server/app/logger.hpp"
 #include "config/config.hpp"
 #include "input/osc_input.hpp"
-#include "sim/executor.hpp"
-#include "sim/simulation.hpp"
+#include "server/sim/executor.hpp"
+#include "server/sim/simulation.hpp"
 
 namespace curtain::app {
 

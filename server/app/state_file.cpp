@@ -1,11 +1,11 @@
-#include "app/state_file.hpp"
+#include "server/app/state_file.hpp"
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 
-#include "app/json.hpp"
-#include "sim/metrics.hpp"
+#include "server/app/json.hpp"
+#include "server/sim/metrics.hpp"
 
 namespace curtain::app {
 

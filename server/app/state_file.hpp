@@ -5,9 +5,9 @@
 #include <optional>
 #include <string>
 
-#include "app/recorded_timeline.hpp"
+#include "server/app/recorded_timeline.hpp"
 #include "input/counters.hpp"
-#include "sim/simulation.hpp"
+#include "server/sim/simulation.hpp"
 
 namespace curtain::app {
 

@@ -19,7 +19,7 @@
 // 300 px (3e-5 px); much smaller steps would measure rounding, not the method. Tearing is
 // discontinuous, so its difference is its own column (torn_mismatch), not hidden in the
 // error.
-#include "app/sweep_command.hpp"
+#include "server/app/sweep_command.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -29,10 +29,10 @@
 #include <memory>
 #include <vector>
 
-#include "app/sweep_measure.hpp"
-#include "app/sweep_report.hpp"
-#include "app/sweep_scene.hpp"
-#include "app/text.hpp"
+#include "server/app/sweep_measure.hpp"
+#include "server/app/sweep_report.hpp"
+#include "server/app/sweep_scene.hpp"
+#include "server/app/text.hpp"
 #include "config/load.hpp"
 
 namespace curtain::app {
@@ -169,7 +169,7 @@ int sweep(const SweepOptions& o, Logger& log) {
   }
   const config::Config& base = loaded.config;
   log.set_level(parse_log_level(base.log.level));
-  if (base.run.threads > 1) log.info("sweep: timing one thread (sim.threads is ignored by the sweep)");
+  if (base.sim.step.threads > 1) log.info("sweep: timing one thread (sim.threads is ignored by the sweep)");
   {
     // Fail now rather than after a minute of runs.
     std::ofstream probe(o.csv_path, std::ios::app);

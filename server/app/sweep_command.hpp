@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "app/logger.hpp"
+#include "server/app/logger.hpp"
 
 namespace curtain::app {
 

@@ -1,11 +1,11 @@
-#include "app/sweep_measure.hpp"
+#include "server/app/sweep_measure.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
-#include "sim/metrics.hpp"
+#include "server/sim/metrics.hpp"
 
 namespace curtain::app {
 

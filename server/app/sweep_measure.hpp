@@ -13,8 +13,8 @@
 #include <span>
 #include <vector>
 
-#include "app/sweep_scene.hpp"
-#include "sim/cloth.hpp"
+#include "server/app/sweep_scene.hpp"
+#include "server/sim/cloth.hpp"
 
 namespace curtain::app {
 

@@ -1,4 +1,4 @@
-#include "app/sweep_report.hpp"
+#include "server/app/sweep_report.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -15,7 +15,7 @@
 #include <sstream>
 #include <system_error>
 
-#include "app/text.hpp"
+#include "server/app/text.hpp"
 
 extern char** environ;
 

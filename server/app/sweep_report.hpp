@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "app/logger.hpp"
-#include "app/sweep_measure.hpp"
-#include "app/sweep_scene.hpp"
+#include "server/app/logger.hpp"
+#include "server/app/sweep_measure.hpp"
+#include "server/app/sweep_scene.hpp"
 
 namespace curtain::app {
 

@@ -1,10 +1,10 @@
-#include "app/sweep_scene.hpp"
+#include "server/app/sweep_scene.hpp"
 
 #include <cmath>
 #include <numbers>
 
-#include "app/replay_session.hpp"
-#include "sim/executor.hpp"
+#include "server/app/replay_session.hpp"
+#include "server/sim/executor.hpp"
 
 namespace curtain::app {
 
@@ -76,7 +76,7 @@ config::Config sweep_run_config(const config::Config& base, SweepSetting setting
   c.sim.step.sleep = false;
   c.reset.idle_s = 0.0;
   c.reset.torn_fraction = 0.0;
-  c.run.threads = 1;
+  c.sim.step.threads = 1;
   return c;
 }
 

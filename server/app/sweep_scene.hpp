@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "app/logger.hpp"
+#include "server/app/logger.hpp"
 #include "config/config.hpp"
-#include "sim/pointer.hpp"
-#include "sim/simulation.hpp"
+#include "server/sim/pointer.hpp"
+#include "server/sim/simulation.hpp"
 
 namespace curtain::app {
 

@@ -1,4 +1,4 @@
-#include "app/text.hpp"
+#include "server/app/text.hpp"
 
 #include <cstdarg>
 #include <cstdio>

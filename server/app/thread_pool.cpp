@@ -1,4 +1,4 @@
-#include "app/thread_pool.hpp"
+#include "server/app/thread_pool.hpp"
 
 #include <climits>
 #include <linux/futex.h>

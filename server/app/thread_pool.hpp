@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-#include "sim/executor.hpp"
+#include "server/sim/executor.hpp"
 
 namespace curtain::app {
 

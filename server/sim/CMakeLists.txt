@@ -7,7 +7,7 @@ add_library(curtain_sim STATIC
   simulation.cpp
   step.cpp
 )
-target_include_directories(curtain_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(curtain_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(curtain_sim PUBLIC cxx_std_20)
 curtain_warnings(curtain_sim)
 curtain_sim_numerics(curtain_sim)

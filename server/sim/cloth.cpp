@@ -1,4 +1,4 @@
-#include "sim/cloth.hpp"
+#include "server/sim/cloth.hpp"
 
 #include <numeric>
 

@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/defs.hpp"
+#include "server/sim/defs.hpp"
 
 namespace curtain::sim {
 

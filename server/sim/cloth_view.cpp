@@ -1,4 +1,4 @@
-#include "sim/cloth_view.hpp"
+#include "server/sim/cloth_view.hpp"
 
 namespace curtain::sim {
 

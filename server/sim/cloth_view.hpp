@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/simulation.hpp"
+#include "server/sim/simulation.hpp"
 
 namespace curtain::sim {
 
@@ -13,7 +13,6 @@ struct PointerMarker {
   std::uint32_t source;  // slot in the source table
   float x, y;            // where it acts now, px
   PointerAction action;
-  std::uint8_t dialect = 0;  // input::Dialect, filled in by the app (the sim does not know it)
 };
 
 struct ClothView {

@@ -94,6 +94,12 @@ struct StepDef {
   // How long the cloth must stay below sleep_speed before it sleeps. Nanoseconds,
   // range [0, 1 day]. Default 3 s.
   std::int64_t sleep_delay_ns = 3'000'000'000;
+  // Most substeps per frame; time beyond them is dropped and counted
+  // (sim::FixedStepClock). Range [1, 1000]. Default 5 (the original's cap).
+  int max_substeps = 5;
+  // Threads stepping the cloth: the app hands the step an Executor of this many
+  // workers. Range [1, 64]. Default 1. Results are bit-identical for any value.
+  int threads = 1;
 };
 
 // Everything the cloth core needs. Built by config/ from the file and --set overrides.

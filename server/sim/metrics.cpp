@@ -1,4 +1,4 @@
-#include "sim/metrics.hpp"
+#include "server/sim/metrics.hpp"
 
 #include <algorithm>
 #include <bit>

@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 
-#include "sim/cloth.hpp"
+#include "server/sim/cloth.hpp"
 
 namespace curtain::sim {
 

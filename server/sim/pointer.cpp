@@ -1,4 +1,4 @@
-#include "sim/pointer.hpp"
+#include "server/sim/pointer.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "sim/simulation.hpp"
+#include "server/sim/simulation.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -10,14 +10,14 @@ namespace {
 
 float gravity_h2(const SimDef& def) { return StepConstants::from(def).gravity_h2; }
 
-bool same_geometry(const SimDef& a, const SimDef& b) {
-  return a.cloth.columns == b.cloth.columns && a.cloth.rows == b.cloth.rows &&
-         a.cloth.spacing == b.cloth.spacing && a.cloth.pin == b.cloth.pin &&
-         a.cloth.pin_every == b.cloth.pin_every && a.cloth.top == b.cloth.top &&
-         a.world.width == b.world.width;
-}
-
 }  // namespace
+
+bool rebuilds_cloth(const SimDef& from, const SimDef& to) {
+  return from.cloth.columns != to.cloth.columns || from.cloth.rows != to.cloth.rows ||
+         from.cloth.spacing != to.cloth.spacing || from.cloth.pin != to.cloth.pin ||
+         from.cloth.pin_every != to.cloth.pin_every || from.cloth.top != to.cloth.top ||
+         from.world.width != to.world.width;
+}
 
 Simulation::Simulation(const SimDef& def, std::size_t pointer_capacity)
     : def_(def),
@@ -26,7 +26,7 @@ Simulation::Simulation(const SimDef& def, std::size_t pointer_capacity)
       pointers_(pointer_capacity, def.step.timestep_ns, def.pointer.timeout_ns) {}
 
 bool Simulation::set_def(const SimDef& def) {
-  const bool rebuild = !same_geometry(def_, def);
+  const bool rebuild = rebuilds_cloth(def_, def);
   def_ = def;
   constants_ = StepConstants::from(def_);
   pointers_.set_timing(def_.step.timestep_ns, def_.pointer.timeout_ns);

@@ -6,11 +6,11 @@
 #include <deque>
 #include <vector>
 
-#include "sim/cloth.hpp"
-#include "sim/defs.hpp"
-#include "sim/executor.hpp"
-#include "sim/pointer.hpp"
-#include "sim/step.hpp"
+#include "server/sim/cloth.hpp"
+#include "server/sim/defs.hpp"
+#include "server/sim/executor.hpp"
+#include "server/sim/pointer.hpp"
+#include "server/sim/step.hpp"
 
 namespace curtain::sim {
 
@@ -34,6 +34,12 @@ struct TearTally {
     sum_y += o.torn_sum_y;
   }
 };
+
+// True when going from `from` to `to` needs a new cloth (grid, spacing, pins, placement,
+// or the world width the grid is centred in); every other change applies from the next
+// substep on. The one rule: Simulation::set_def follows it, and the config schema's
+// "changing it rebuilds the cloth" notes are derived from it.
+bool rebuilds_cloth(const SimDef& from, const SimDef& to);
 
 class Simulation {
  public:

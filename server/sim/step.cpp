@@ -22,7 +22,7 @@
 //
 // Every stage only reads the constants derived at setup (StepConstants) and the segments
 // handed in by the caller: no clock, no allocation, no global state.
-#include "sim/step.hpp"
+#include "server/sim/step.hpp"
 
 #include <algorithm>
 #include <array>

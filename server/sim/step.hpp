@@ -6,10 +6,10 @@
 #include <span>
 #include <vector>
 
-#include "sim/cloth.hpp"
-#include "sim/defs.hpp"
-#include "sim/executor.hpp"
-#include "sim/pointer.hpp"
+#include "server/sim/cloth.hpp"
+#include "server/sim/defs.hpp"
+#include "server/sim/executor.hpp"
+#include "server/sim/pointer.hpp"
 
 namespace curtain::sim {
 

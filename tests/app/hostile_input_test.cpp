@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "input/pcap/pcap_file.hpp"
-#include "json.hpp"
-#include "process.hpp"
+#include "tests/support/json.hpp"
+#include "tests/support/process.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -350,19 +350,19 @@ TEST(Shutdown, SigtermCutsALongSubstepShort) {
 
 std::string session(const std::string& name) { return std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/" + name + ".pcap"; }
 
-std::vector<capture::UdpDatagram> read_all(const std::string& path) {
-  capture::PcapReader reader;
+std::vector<pcap::UdpDatagram> read_all(const std::string& path) {
+  pcap::PcapReader reader;
   std::string error;
   EXPECT_TRUE(reader.open(path, error)) << error;
-  std::vector<capture::UdpDatagram> out;
-  capture::UdpDatagram d;
+  std::vector<pcap::UdpDatagram> out;
+  pcap::UdpDatagram d;
   while (reader.next(d)) out.push_back(d);
   return out;
 }
 
-std::string write_all(const std::string& name, const std::vector<capture::UdpDatagram>& datagrams) {
+std::string write_all(const std::string& name, const std::vector<pcap::UdpDatagram>& datagrams) {
   const std::string path = unique(name);
-  capture::PcapWriter writer;
+  pcap::PcapWriter writer;
   std::string error;
   EXPECT_TRUE(writer.open(path, error)) << error;
   for (const auto& d : datagrams) writer.write(d);
@@ -408,7 +408,7 @@ TEST(ReplayJumps, AFlippedSecondsBitCostsOneGapNotNinetySevenDays) {
 TEST(ReplayJumps, ACorruptOriginInCurtainsOwnMarkerCostsOneGap) {
   auto datagrams = read_all(session("armsup.tuio"));
   const Replayed clean = replay(session("armsup.tuio"));
-  datagrams.insert(datagrams.begin(), capture::make_origin_marker(0, 0x7f000001));  // 1970
+  datagrams.insert(datagrams.begin(), pcap::make_origin_marker(0, 0x7f000001));  // 1970
   const Replayed corrupt = replay(write_all("origin.pcap", datagrams));
   EXPECT_EQ(corrupt.state["replay.gaps_shortened"].number(), 1);
   EXPECT_NEAR(corrupt.state["sim_time_s"].number(), clean.state["sim_time_s"].number() + 600.0, 1.0);

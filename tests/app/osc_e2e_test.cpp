@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "input/pcap/pcap_file.hpp"
-#include "json.hpp"
-#include "process.hpp"
+#include "tests/support/json.hpp"
+#include "tests/support/process.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -242,10 +242,10 @@ TEST(Record, SigtermFlushesEverything) {
   std::this_thread::sleep_for(100ms);
   EXPECT_EQ(c.stop(SIGTERM).exit_code, 0);
   const Json live = Json::parse(read_file(state));
-  capture::PcapReader reader;
+  pcap::PcapReader reader;
   std::string error;
   ASSERT_TRUE(reader.open(pcap, error)) << error;
-  capture::UdpDatagram d;
+  pcap::UdpDatagram d;
   std::uint64_t records = 0;
   while (reader.next(d)) ++records;
   EXPECT_FALSE(reader.stats().truncated);
@@ -316,12 +316,12 @@ TEST(Capture, TcpdumpCaptureMatchesTheCurtainRecording) {
 
   auto payloads = [](const std::string& path) {
     std::vector<std::pair<std::uint16_t, std::vector<std::uint8_t>>> out;
-    capture::PcapReader reader;
+    pcap::PcapReader reader;
     std::string error;
     EXPECT_TRUE(reader.open(path, error)) << error;
-    capture::UdpDatagram d;
+    pcap::UdpDatagram d;
     while (reader.next(d)) {
-      if (capture::parse_origin_marker(d)) continue;
+      if (pcap::parse_origin_marker(d)) continue;
       out.emplace_back(d.dst_port, d.payload);
     }
     return out;

@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <map>
 
-#include "app/replay_session.hpp"
-#include "app/state_file.hpp"
+#include "server/app/replay_session.hpp"
+#include "server/app/state_file.hpp"
 #include "config/load.hpp"
-#include "sim/metrics.hpp"
+#include "server/sim/metrics.hpp"
 
 namespace curtain::app {
 namespace {

@@ -6,8 +6,8 @@
 #include <map>
 #include <sstream>
 
-#include "app/sweep_report.hpp"
-#include "process.hpp"
+#include "server/app/sweep_report.hpp"
+#include "tests/support/process.hpp"
 
 namespace curtain::testing {
 namespace {

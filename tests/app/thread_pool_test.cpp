@@ -2,9 +2,9 @@
 
 #include <atomic>
 
-#include "app/thread_pool.hpp"
-#include "sim/metrics.hpp"
-#include "sim/simulation.hpp"
+#include "server/app/thread_pool.hpp"
+#include "server/sim/metrics.hpp"
+#include "server/sim/simulation.hpp"
 
 namespace curtain::app {
 namespace {

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "app/rate_limiter.hpp"
-#include "app/recorded_timeline.hpp"
+#include "server/app/rate_limiter.hpp"
+#include "server/app/recorded_timeline.hpp"
 
 namespace curtain::app {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <thread>
 
-#include "json.hpp"
-#include "process.hpp"
+#include "tests/support/json.hpp"
+#include "tests/support/process.hpp"
 
 namespace curtain::testing {
 namespace {

@@ -5,7 +5,7 @@
 
 # The checks of each target, and the scan-versus-oscpack comparison they use.
 add_library(curtain_fuzz_targets STATIC targets.cpp osc_agreement.cpp)
-target_include_directories(curtain_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/server)
+target_include_directories(curtain_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curtain_fuzz_targets
   PUBLIC curtain_input
   PRIVATE curtain_pcap curtain_config oscpack::oscpack)

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "app/recorded_timeline.hpp"
+#include "server/app/recorded_timeline.hpp"
 #include "config/load.hpp"
 #include "input/osc_input.hpp"
 #include "input/osc_scan.hpp"
@@ -37,7 +37,7 @@ input::InputDef decode_def() {
   def.max_sources = 16;  // small, so eviction runs too
   def.mappings[static_cast<std::size_t>(input::Dialect::synapse)].gate = input::GateMode::torso_distance;
   def.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].gate = input::GateMode::depth;
-  def.input_allow = {"127.0.0.1", "10.0.0.2"};
+  def.allow = {"127.0.0.1", "10.0.0.2"};
   return def;
 }
 
@@ -76,7 +76,7 @@ std::string check_decode(const std::uint8_t* data, std::size_t size) {
 // Each input is a whole capture file. Every datagram goes through the origin-marker
 // parser, the recorded timeline and the decode entry, as in `curtain replay`.
 std::string check_capture(const std::uint8_t* data, std::size_t size) {
-  capture::PcapReader reader;
+  pcap::PcapReader reader;
   std::string error;
   if (!reader.open_memory(data, size, "fuzz.pcap", error)) return error.empty() ? "open failed without saying why" : "";
   CheckingSink sink;
@@ -85,12 +85,12 @@ std::string check_capture(const std::uint8_t* data, std::size_t size) {
   std::optional<app::RecordedTimeline> timeline;
   std::int64_t previous = 0;
   std::uint64_t datagrams = 0;
-  capture::UdpDatagram d;
+  pcap::UdpDatagram d;
   while (reader.next(d)) {
     ++datagrams;
     if (d.payload.size() > 65535) return "a payload larger than any UDP datagram";
     if (!timeline) {
-      const auto origin = capture::parse_origin_marker(d);
+      const auto origin = pcap::parse_origin_marker(d);
       timeline.emplace(origin.value_or(d.time_ns), kMaxGapNs);
       if (origin) continue;
     }

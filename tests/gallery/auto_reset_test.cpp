@@ -1,7 +1,7 @@
 // The auto-reset rules, deterministic in sim time: reset.torn_fraction and reset.idle_s.
 #include <gtest/gtest.h>
 
-#include "app/sim_driver.hpp"
+#include "server/app/sim_driver.hpp"
 #include "config/load.hpp"
 
 namespace curtain::app {

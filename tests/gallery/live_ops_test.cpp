@@ -6,8 +6,8 @@
 #include <fstream>
 #include <thread>
 
-#include "json.hpp"
-#include "process.hpp"
+#include "tests/support/json.hpp"
+#include "tests/support/process.hpp"
 
 namespace curtain::testing {
 namespace {

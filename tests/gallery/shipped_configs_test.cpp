@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "config/load.hpp"
-#include "process.hpp"
+#include "tests/support/process.hpp"
 
 namespace curtain::config {
 namespace {

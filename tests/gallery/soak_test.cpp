@@ -9,9 +9,9 @@
 
 #include <oscpack/osc/OscOutboundPacketStream.h>
 
-#include "app/replay_session.hpp"
+#include "server/app/replay_session.hpp"
 #include "config/load.hpp"
-#include "sim/metrics.hpp"
+#include "server/sim/metrics.hpp"
 
 namespace curtain::app {
 namespace {

@@ -288,7 +288,7 @@ TEST_F(Decoder, ControlOnlyFromTheAllowList) {
 
 TEST_F(Decoder, InputAllowListRejectsOtherSenders) {
   InputDef d = def();
-  d.input_allow = {"127.0.0.1"};
+  d.allow = {"127.0.0.1"};
   input.configure(d, context());
   const Sender stranger{0x0a000005, 50000, 12345};
   feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "a" << 0.5f << 0.5f << osc::EndMessage; }), 0, stranger);
@@ -461,7 +461,7 @@ TEST(OscScan, AStringWithNonNulPaddingIsRefusedSoOscpackNeverSeesIt) {
   EXPECT_EQ(scan_packet(killer, sizeof killer), ScanResult::bad_address);
   Recorder rec;
   InputDef def;
-  def.input_allow = {"10.9.9.9"};  // the sender is not allowed, and that was no protection
+  def.allow = {"10.9.9.9"};  // the sender is not allowed, and that was no protection
   OscInput input(def, TrackerContext{}, rec, rec);
   EXPECT_EQ(input.decode(killer, sizeof killer, Sender{0x7f000001, 5, 12345}, 0), DatagramOutcome::malformed);
   EXPECT_EQ(input.counters().malformed, 1u);

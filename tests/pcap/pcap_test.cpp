@@ -19,9 +19,9 @@
 #include <sstream>
 
 #include "input/pcap/pcap_file.hpp"
-#include "process.hpp"
+#include "tests/support/process.hpp"
 
-namespace curtain::capture {
+namespace curtain::pcap {
 
 // Readable failure messages for datagram comparisons.
 void PrintTo(const UdpDatagram& d, std::ostream* os) {
@@ -1074,4 +1074,4 @@ TEST(Sessions, EveryShippedSessionYieldsThePacketCountOfItsReadmeAllToItsDialect
 }
 
 }  // namespace
-}  // namespace curtain::capture
+}  // namespace curtain::pcap

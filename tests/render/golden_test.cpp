@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "render_test_support.hpp"
+#include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {
 namespace {

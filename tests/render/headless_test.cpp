@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "render/software_raster.hpp"
-#include "render_test_support.hpp"
+#include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {
 namespace {

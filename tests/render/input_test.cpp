@@ -2,7 +2,7 @@
 // mouse events through the letterbox, keys become the app's events.
 #include <gtest/gtest.h>
 
-#include "render_test_support.hpp"
+#include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {
 namespace {

@@ -1,7 +1,7 @@
 // Without a display the window refuses cleanly, and the caller goes on headless.
 #include <gtest/gtest.h>
 
-#include "render_test_support.hpp"
+#include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {
 namespace {

@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "render/style.hpp"
-#include "render_test_support.hpp"
+#include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {
 namespace {

@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <string>
 
-#include "render_test_support.hpp"
+#include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {
 namespace {

@@ -7,7 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "render/software_raster.hpp"
-#include "render_test_support.hpp"
+#include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {
 namespace {

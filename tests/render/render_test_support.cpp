@@ -1,4 +1,4 @@
-#include "render_test_support.hpp"
+#include "tests/render/render_test_support.hpp"
 
 #include <gtest/gtest.h>
 #include <stb_image.h>
@@ -7,8 +7,8 @@
 #include <filesystem>
 
 #include "../sim/scene.hpp"
-#include "sim/executor.hpp"
-#include "sim/simulation.hpp"
+#include "server/sim/executor.hpp"
+#include "server/sim/simulation.hpp"
 
 namespace curtain::render::testing {
 

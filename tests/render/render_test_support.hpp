@@ -12,7 +12,7 @@
 
 #include "render/png_file.hpp"
 #include "render/window.hpp"
-#include "sim/cloth_view.hpp"
+#include "server/sim/cloth_view.hpp"
 
 namespace curtain::render::testing {
 

@@ -2,7 +2,7 @@
 
 #include <random>
 
-#include "sim/fixed_step.hpp"
+#include "server/sim/fixed_step.hpp"
 
 namespace curtain::sim {
 namespace {

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "sim/pointer.hpp"
+#include "server/sim/pointer.hpp"
 
 namespace curtain::sim {
 namespace {

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "scene.hpp"
-#include "sim/step.hpp"
+#include "tests/sim/scene.hpp"
+#include "server/sim/step.hpp"
 
 namespace curtain::sim::testing {
 namespace {

@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/executor.hpp"
-#include "sim/fixed_step.hpp"
-#include "sim/metrics.hpp"
-#include "sim/simulation.hpp"
+#include "server/sim/executor.hpp"
+#include "server/sim/fixed_step.hpp"
+#include "server/sim/metrics.hpp"
+#include "server/sim/simulation.hpp"
 
 namespace curtain::sim::testing {
 

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <random>
 
-#include "scene.hpp"
-#include "sim/cloth_view.hpp"
-#include "sim/metrics.hpp"
-#include "sim/simulation.hpp"
+#include "tests/sim/scene.hpp"
+#include "server/sim/cloth_view.hpp"
+#include "server/sim/metrics.hpp"
+#include "server/sim/simulation.hpp"
 
 namespace curtain::sim {
 namespace {

@@ -24,10 +24,10 @@
 #include <string>
 #include <vector>
 
-#include "scene.hpp"
-#include "sim/fixed_step.hpp"
-#include "sim/metrics.hpp"
-#include "sim/simulation.hpp"
+#include "tests/sim/scene.hpp"
+#include "server/sim/fixed_step.hpp"
+#include "server/sim/metrics.hpp"
+#include "server/sim/simulation.hpp"
 
 // The soak is far too slow under the sanitizers (tools/test runs the sim tests under
 // ASan + UBSan); GCC defines __SANITIZE_ADDRESS__, Clang answers __has_feature.

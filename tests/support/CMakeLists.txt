@@ -1,6 +1,6 @@
 # Helpers for the tests: a JSON reader and process control with timeouts.
 add_library(curtain_test_support STATIC json.cpp process.cpp)
-target_include_directories(curtain_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(curtain_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(curtain_test_support PUBLIC CURTAIN_BIN="$<TARGET_FILE:curtain>"
                            CURTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 curtain_warnings(curtain_test_support)

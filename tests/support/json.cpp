@@ -1,4 +1,4 @@
-#include "json.hpp"
+#include "tests/support/json.hpp"
 
 #include <cstdlib>
 

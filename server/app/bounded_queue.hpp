@@ -8,7 +8,7 @@
 #include <mutex>
 #include <vector>
 
-namespace curtain::input {
+namespace curtain::app {
 
 template <class T>
 class BoundedQueue {
@@ -39,4 +39,4 @@ class BoundedQueue {
   std::size_t capacity_;
 };
 
-}  // namespace curtain::input
+}  // namespace curtain::app
