@@ -45,7 +45,7 @@ class UdpListener {
 
   std::vector<std::uint16_t> bound_ports() const;
   // True while a datagram is being stamped and handled: a substep must wait for it
-  // (design.md §3) so no sample stamped before its boundary can miss it.
+  // (docs/architecture.md, Time) so no sample stamped before its boundary can miss it.
   bool busy() const { return busy_.load(std::memory_order_seq_cst); }
   std::uint64_t send_failures() const { return send_failures_.load(); }
   // Datagrams the kernel dropped on our sockets because their buffers were full.

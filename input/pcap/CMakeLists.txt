@@ -1,4 +1,4 @@
-# pcap recording and replay (design.md §6): the writer behind --record and the reader
+# pcap recording and replay (docs/architecture.md, Recording and replay): the writer behind --record and the reader
 # behind `curtain replay`. libpcap stays PRIVATE; users see only pcap_file.hpp.
 add_library(curtain_pcap STATIC
   pcap_file.cpp

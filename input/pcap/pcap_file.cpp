@@ -1,4 +1,5 @@
-// pcap recording and replay of UDP datagrams through libpcap (design.md §6).
+// pcap recording and replay of UDP datagrams through libpcap (docs/architecture.md,
+// Recording and replay).
 //
 // The writer frames each datagram the way a Linux `tcpdump -i lo` capture does (Ethernet
 // with zero MACs, then IPv4 and UDP with valid checksums), so every capture tool reads the

@@ -1,4 +1,5 @@
-// pcap recording and replay of UDP datagrams (design.md §6), through Debian's libpcap.
+// pcap recording and replay of UDP datagrams (docs/architecture.md, Recording and replay),
+// through Debian's libpcap.
 // Files written here are classic pcap with nanosecond timestamps, Ethernet link type and
 // synthesised IPv4 + UDP headers carrying the real addresses and ports, so tcpdump,
 // tshark and Wireshark read them as they are.

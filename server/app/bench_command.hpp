@@ -12,7 +12,8 @@ struct BenchOptions {
   int threads = 1;
 };
 
-// `curtain bench`: the peers' schedule (design.md §9). Prints the CSV line on stdout and
+// `curtain bench`: the peers' schedule (docs/architecture.md, Measuring: bench and sweep).
+// Prints the CSV line on stdout and
 // returns the exit code.
 int run_bench(const BenchOptions& options);
 

@@ -1,4 +1,5 @@
-// The state file of design.md §9: what a run ends in, for tests and technicians.
+// The state file (docs/architecture.md, The state file; its fields are listed in the
+// README, Commands): what a run ends in, for tests and technicians.
 #pragma once
 
 #include <cstdint>

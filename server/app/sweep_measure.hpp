@@ -1,5 +1,6 @@
 // What `curtain sweep` measures for one run: its cost (wall time of the stepping alone)
-// and its accuracy against a reference run of the same scene (cloth.md §5.2).
+// and its accuracy against a reference run of the same scene (docs/architecture.md,
+// Measuring: bench and sweep).
 //
 // Runs with different h have their substep boundaries at different times, so states are
 // compared at common sample times t_s: each run's positions at t_s are interpolated

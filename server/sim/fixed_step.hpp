@@ -1,4 +1,4 @@
-// The fixed-timestep accumulator (design.md §3), in integer nanoseconds so no time is ever
+// The fixed-timestep accumulator (docs/architecture.md, Time), in integer nanoseconds so no time is ever
 // lost to rounding: each frame's elapsed time is added, and floor(acc / h) substeps run.
 // At most max_substeps run per frame; time beyond that is dropped and counted, so a long
 // stall cannot start a spiral of death.

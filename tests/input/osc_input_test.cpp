@@ -1,4 +1,5 @@
-// The decode entry, dialect by dialect: wire vectors from reference/protocols.md, and
+// The decode entry, dialect by dialect: byte-exact wire vectors of the messages curtain
+// accepts (docs/architecture.md, Wire formats; each vector's message is spelled out above it), and
 // messages built with oscpack (a client we did not write).
 #include <gtest/gtest.h>
 
@@ -68,7 +69,7 @@ class Decoder : public ::testing::Test {
 };
 
 TEST_F(Decoder, SynapseWireVectorBecomesAPointerAtItsScreenPosition) {
-  // /righthand_pos_screen ,fff 320.5 240.25 1500 (protocols.md §5.8)
+  // /righthand_pos_screen ,fff 320.5 240.25 1500: Synapse's screen position, x y in depth-image px, z in mm
   const Bytes b = from_hex("2f726967687468616e645f706f735f73637265656e0000002c6666660000000043a040004370400044bb8000");
   EXPECT_EQ(feed(b), DatagramOutcome::decoded);
   ASSERT_EQ(rec.samples.size(), 1u);
@@ -107,7 +108,7 @@ TEST_F(Decoder, SynapseTrackingLostEndsItsSources) {
 }
 
 TEST_F(Decoder, OsceletonWireVectorMapsNormalisedCoordinates) {
-  // /joint ,sifff "r_hand" 1 0.123456789 0.25 2.0 (protocols.md §5.8)
+  // /joint ,sifff "r_hand" 1 0.123456789 0.25 2.0: OSCeleton's joint, user 1, x y normalised, z
   const Bytes b = from_hex("2f6a6f696e7400002c73696666660000725f68616e640000000000013dfcd6ea3e80000040000000");
   EXPECT_EQ(feed(b), DatagramOutcome::decoded);
   ASSERT_EQ(rec.samples.size(), 1u);

@@ -1,4 +1,5 @@
-// pcap recording and replay (design.md §6): what curtain writes must read back exactly and
+// pcap recording and replay (docs/architecture.md, Recording and replay): what curtain writes
+// must read back exactly and
 // open in tcpdump and tshark; what a venue capture holds (any common link type, pcapng,
 // other traffic, a cut-off tail) must replay its UDP datagrams and nothing else.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Numerical stability at the extremes (design.md §4, reference/cloth.md §5.3).
+// Numerical stability at the extremes (docs/architecture.md, The step: Stability).
 //
 // Every case drives the sim through a scripted session and checks, after every substep:
 //  * every position and previous position is finite;
