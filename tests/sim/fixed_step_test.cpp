@@ -9,7 +9,7 @@ namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 
-TEST(FixedStepClock, SeedExampleRunsExactly4160SubstepsWithNothingLeftOver) {
+TEST(FixedStepClock, ThousandFramesOf104MsAtH25RunExactly4160SubstepsWithNothingLeftOver) {
   FixedStepClock clock(25 * kMs, 5);
   std::int64_t substeps = 0;
   for (int frame = 0; frame < 1000; ++frame) substeps += clock.advance(104 * kMs);
