@@ -10,6 +10,12 @@ target_include_directories(curtain_input_defs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curtain_input_defs PUBLIC curtain_sim)
 curtain_warnings(curtain_input_defs)
 
+# OSC encoding (osc_encode.hpp): element sizes, the message builder, the messages curtain
+# sends. No dependencies, so the scan, the pcap origin marker and the app share it.
+add_library(curtain_osc_encode STATIC osc_encode.cpp)
+target_include_directories(curtain_osc_encode PUBLIC ${PROJECT_SOURCE_DIR})
+curtain_warnings(curtain_osc_encode)
+
 # pcap recording and reading (libpcap), used by --record and `curtain replay`.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pcap/CMakeLists.txt)
   add_subdirectory(pcap)
@@ -17,12 +23,11 @@ endif()
 
 # The decode entry, dialects and sources: no sockets, no clock. oscpack stays PRIVATE.
 add_library(curtain_input STATIC
-  osc_encode.cpp
   osc_input.cpp
   osc_scan.cpp
   source_tracker.cpp
 )
-target_link_libraries(curtain_input PUBLIC curtain_input_defs curtain_sim PRIVATE oscpack::oscpack)
+target_link_libraries(curtain_input PUBLIC curtain_input_defs curtain_osc_encode curtain_sim PRIVATE oscpack::oscpack)
 curtain_warnings(curtain_input)
 curtain_exact_float(curtain_input)
 

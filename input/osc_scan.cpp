@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "input/osc_encode.hpp"
+
 namespace curtain::input {
 
 namespace {
@@ -14,7 +16,7 @@ std::size_t padded_string(const std::uint8_t* p, std::size_t avail) {
   const void* nul = std::memchr(p, 0, avail);
   if (!nul) return 0;
   const std::size_t len = static_cast<std::size_t>(static_cast<const std::uint8_t*>(nul) - p);
-  const std::size_t padded = (len + 4) & ~std::size_t{3};
+  const std::size_t padded = osc_string_size(len);
   if (padded > avail) return 0;
   for (std::size_t i = len + 1; i < padded; ++i) {
     if (p[i] != 0) return 0;
@@ -67,7 +69,7 @@ ScanResult walk_message(const std::uint8_t* data, std::size_t size, std::size_t 
         const std::uint32_t declared = big_endian32(data + at);
         // The check oscpack builds but never throws: the blob must fit in what is left.
         if (declared > avail - 4) return ScanResult::arguments_overrun;
-        need = 4 + ((std::size_t{declared} + 3) & ~std::size_t{3});
+        need = osc_blob_size(declared);
         break;
       }
       case 'T': case 'F': case 'N': case 'I':

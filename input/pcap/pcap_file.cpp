@@ -18,6 +18,8 @@
 #include <span>
 #include <string_view>
 
+#include "input/osc_encode.hpp"
+
 #ifndef CURTAIN_VERSION_TEXT
 #define CURTAIN_VERSION_TEXT "curtain"
 #endif
@@ -100,10 +102,6 @@ void store_be16(std::uint8_t* at, std::uint16_t value) {
 
 void store_be32(std::uint8_t* at, std::uint32_t value) {
   for (int i = 0; i < 4; ++i) at[i] = static_cast<std::uint8_t>(value >> (24 - 8 * i));
-}
-
-void append_be64(std::vector<std::uint8_t>& out, std::uint64_t value) {
-  for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(value >> (56 - 8 * i)));
 }
 
 // The Internet checksum (RFC 1071): the ones' complement of the ones' complement sum of
@@ -321,12 +319,6 @@ std::string link_type_text(int dlt) {
   return text;
 }
 
-void append_osc_string(std::vector<std::uint8_t>& out, std::string_view text) {
-  out.insert(out.end(), text.begin(), text.end());
-  const std::size_t padding = 4 - text.size() % 4;  // at least one NUL terminator
-  out.insert(out.end(), padding, 0);
-}
-
 // An OSC string at `offset`: NUL-terminated and NUL-padded to a multiple of 4 bytes.
 // Advances `offset` past it; nullopt when the bytes do not form one.
 std::optional<std::string_view> read_osc_string(Bytes bytes, std::size_t& offset) {
@@ -335,7 +327,7 @@ std::optional<std::string_view> read_osc_string(Bytes bytes, std::size_t& offset
                                     bytes.end(), std::uint8_t{0});
   if (terminator == bytes.end()) return std::nullopt;
   const std::size_t length = static_cast<std::size_t>(terminator - bytes.begin()) - offset;
-  const std::size_t padded = (length / 4 + 1) * 4;
+  const std::size_t padded = input::osc_string_size(length);
   if (offset + padded > bytes.size()) return std::nullopt;
   for (std::size_t i = offset + length; i < offset + padded; ++i) {
     if (bytes[i] != 0) return std::nullopt;
@@ -581,10 +573,7 @@ UdpDatagram make_origin_marker(std::int64_t origin_ns, std::uint32_t address) {
   marker.dst_addr = address;
   marker.src_port = kMarkerPort;
   marker.dst_port = kMarkerPort;
-  append_osc_string(marker.payload, kOriginOscAddress);
-  append_osc_string(marker.payload, kOriginOscTypeTags);
-  append_be64(marker.payload, static_cast<std::uint64_t>(origin_ns));
-  append_osc_string(marker.payload, kOriginVersionText);
+  marker.payload = input::OscMessage(kOriginOscAddress).int64(origin_ns).string(kOriginVersionText).bytes();
   return marker;
 }
 

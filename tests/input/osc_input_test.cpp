@@ -11,6 +11,7 @@
 
 #include <oscpack/osc/OscOutboundPacketStream.h>
 
+#include "input/osc_encode.hpp"
 #include "input/osc_input.hpp"
 #include "input/osc_scan.hpp"
 
@@ -560,6 +561,61 @@ TEST(TuioAlive, FseqFarBehindIsARestartNotAnOverflow) {
   frame(std::numeric_limits<std::int32_t>::min() + 20, 0.75f);  // just behind that: late
   EXPECT_EQ(input.counters().late_frames, 1u);
   EXPECT_EQ(rec.samples.size(), 2u);
+}
+
+}  // namespace
+}  // namespace curtain::input
+
+namespace curtain::input {
+namespace {
+
+// The encoder writes exactly what oscpack writes for the same message, and its sizes are
+// the ones the scan checks.
+TEST(OscEncode, SizesArePaddedToFourBytes) {
+  EXPECT_EQ(osc_padded_size(0), 0u);
+  EXPECT_EQ(osc_padded_size(5), 8u);
+  EXPECT_EQ(osc_string_size(0), 4u);  // the NUL alone
+  EXPECT_EQ(osc_string_size(3), 4u);
+  EXPECT_EQ(osc_string_size(4), 8u);
+  EXPECT_EQ(osc_blob_size(0), 4u);  // the size word alone
+  EXPECT_EQ(osc_blob_size(5), 12u);
+}
+
+TEST(OscEncode, MessagesAreWhatOscpackWrites) {
+  EXPECT_EQ(synapse_keepalive("righthand"), osc([](osc::OutboundPacketStream& p) {
+              p << osc::BeginMessage("/righthand_trackjointpos") << osc::int32{3} << osc::EndMessage;
+            }));
+  EXPECT_EQ(tear_event(7, 1.5f, -2.25f), osc([](osc::OutboundPacketStream& p) {
+              p << osc::BeginMessage("/curtain/tear") << osc::int32{7} << 1.5f << -2.25f << osc::EndMessage;
+            }));
+  for (const bool entered : {true, false}) {
+    EXPECT_EQ(pointer_event(entered, "tuio:127.0.0.1:3333:4:", "tuio"), osc([&](osc::OutboundPacketStream& p) {
+                p << osc::BeginMessage(entered ? "/curtain/pointer/enter" : "/curtain/pointer/leave")
+                  << "tuio:127.0.0.1:3333:4:" << "tuio" << osc::EndMessage;
+              }));
+  }
+  EXPECT_EQ(reset_event(), osc([](osc::OutboundPacketStream& p) {
+              p << osc::BeginMessage("/curtain/reset") << osc::EndMessage;
+            }));
+  // Every string length modulo 4, so every amount of padding.
+  for (const std::string json : {"", "{", "{}", "{\"a", "{\"a\"", "{\"a\":1}"}) {
+    const StatusSummary s{.sim_time_s = 12.5, .fps = 59.9, .active_sources = 3, .links_torn = 40,
+                          .links_total = 9000, .dropped_time_s = 0.25, .state_json = json};
+    EXPECT_EQ(status_reply(s), osc([&](osc::OutboundPacketStream& p) {
+                p << osc::BeginMessage("/curtain/status") << 12.5f << 59.9f << osc::int32{3} << osc::int32{40}
+                  << osc::int32{9000} << 0.25f << json.c_str() << osc::EndMessage;
+              }))
+        << json;
+  }
+  EXPECT_EQ(OscMessage("/x").int64(-2).string("v").bytes(), osc([](osc::OutboundPacketStream& p) {
+              p << osc::BeginMessage("/x") << osc::int64{-2} << "v" << osc::EndMessage;
+            }));
+}
+
+TEST(OscEncode, AStringEndsAtItsFirstNulSoTheScanAcceptsIt) {
+  const Bytes b = OscMessage("/x").string(std::string("ab\0cd", 5)).bytes();
+  EXPECT_EQ(b, OscMessage("/x").string("ab").bytes());
+  EXPECT_EQ(scan_packet(b.data(), b.size()), ScanResult::ok);
 }
 
 }  // namespace
