@@ -156,7 +156,7 @@ void SourceTracker::observe(const Observation& o) {
   const std::string key = identity(o.dialect, o.sender, o.user, o.joint);
   const std::uint32_t slot = slot_for(key, o.dialect, o.user, o.time_ns);
   Source& s = slots_[slot];
-  if (!s.active || o.time_ns - s.last_ns >= context_.timeout_ns) {
+  if (!s.active || sim::timed_out(s.last_ns, o.time_ns, context_.timeout_ns)) {
     // (Re-)entry: the sim places the pointer without motion; start the filter afresh.
     s.active = true;
     reset_filter(s, m);
@@ -217,7 +217,7 @@ void SourceTracker::remove_user(Dialect dialect, const Sender& sender, std::stri
 void SourceTracker::expire(std::int64_t now_ns) {
   for (std::uint32_t i = 0; i < slots_.size(); ++i) {
     Source& s = slots_[i];
-    if (s.active && now_ns - s.last_ns >= context_.timeout_ns) end(s, i, now_ns, false);
+    if (s.active && sim::timed_out(s.last_ns, now_ns, context_.timeout_ns)) end(s, i, now_ns, false);
   }
 }
 

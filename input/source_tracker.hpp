@@ -4,8 +4,8 @@
 // Identity is (dialect, sender address and port, user or session id, joint). The table
 // holds at most `max_sources` entries; a new source beyond that takes the slot of an
 // expired one, else evicts the least recently heard one, so a flood of spoofed ids cannot
-// grow memory. Timeouts and re-entry follow the sample stamps, exactly as the sim's
-// PointerSet does, so the counters agree with what the cloth saw.
+// grow memory. Timeouts and re-entry follow the sample stamps by the sim's rule
+// (sim::timed_out).
 #pragma once
 
 #include <array>

@@ -29,7 +29,7 @@ bool PointerSet::apply(const PointerSample& s, std::int64_t now_ns) {
     return true;
   }
   const bool reentry =
-      !t.active || t.generation != s.generation || s.time_ns - t.last_time_ns >= timeout_ns_;
+      !t.active || t.generation != s.generation || timed_out(t.last_time_ns, s.time_ns, timeout_ns_);
   if (reentry) {
     if (!t.active) ++active_count_;
     t = PointerTrack{};
@@ -60,7 +60,7 @@ void PointerSet::advance(std::int64_t now_ns, std::vector<PointerSegment>& segme
   for (std::uint32_t i = 0; i < tracks_.size(); ++i) {
     PointerTrack& t = tracks_[i];
     if (!t.active) continue;
-    if (now_ns - t.last_time_ns >= timeout_ns_) {
+    if (timed_out(t.last_time_ns, now_ns, timeout_ns_)) {
       t.active = false;
       --active_count_;
       continue;

@@ -21,6 +21,14 @@
 
 namespace curtain::sim {
 
+// The timeout rule: a source whose newest sample is stamped `last_ns` has ended at `now_ns`
+// when it was silent for `timeout_ns` or longer, and a sample it sends then re-enters. The
+// sim's PointerSet and the input's SourceTracker both decide by this function, so the
+// source counters and the enter/leave events tell exactly what the cloth saw.
+constexpr bool timed_out(std::int64_t last_ns, std::int64_t now_ns, std::int64_t timeout_ns) {
+  return now_ns - last_ns >= timeout_ns;
+}
+
 enum class PointerAction : std::uint8_t {
   none,       // tracked but gated off: shown, touches nothing
   influence,  // pushes the cloth (left mouse button, hands by default)

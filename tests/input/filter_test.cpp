@@ -232,5 +232,30 @@ TEST(SourceTracker, TheDepthGateActsOnlyInsideItsWindow) {
   for (std::size_t k = 0; k < 7; ++k) EXPECT_EQ(sink.samples[k].action, expected[k]) << "sample " << k;
 }
 
+// The timeout rule at its edge: a silence of exactly the timeout is a re-entry, and
+// expire() ends the source then, as the sim's PointerSet decides by the same
+// sim::timed_out.
+TEST(SourceTracker, ASilenceOfExactlyTheTimeoutIsAReentry) {
+  static_assert(sim::timed_out(0, 500, 500) && !sim::timed_out(0, 499, 500));
+  constexpr std::int64_t kTimeout = 500'000'000;
+  Samples sink;
+  OscCounters counters;
+  SourceTracker t(InputDef{}, TrackerContext{640, 480, 1.0f, kTimeout}, sink, counters);
+  Observation o;
+  o.dialect = Dialect::pointer;
+  o.user = "h";
+  o.x = 0.5f;
+  o.y = 0.5f;
+  for (const std::int64_t at : {std::int64_t{0}, kTimeout - 1, 2 * kTimeout - 1}) {
+    o.time_ns = at;
+    t.observe(o);
+  }
+  EXPECT_EQ(t.counters().appearances, 2u);  // at 0 and at 2·timeout - 1
+  t.expire(3 * kTimeout - 2);
+  EXPECT_EQ(t.counters().active, 1u);
+  t.expire(3 * kTimeout - 1);
+  EXPECT_EQ(t.counters().active, 0u);
+}
+
 }  // namespace
 }  // namespace curtain::input
