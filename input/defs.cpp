@@ -14,6 +14,8 @@ const char* dialect_name(Dialect d) {
   return "?";
 }
 
+namespace {
+
 MappingDef default_mapping(Dialect d) {
   MappingDef m;
   switch (d) {
@@ -46,6 +48,14 @@ MappingDef default_mapping(Dialect d) {
       break;
   }
   return m;
+}
+
+}  // namespace
+
+std::array<MappingDef, kOscDialects.size()> default_mappings() {
+  std::array<MappingDef, kOscDialects.size()> mappings;
+  for (const Dialect d : kOscDialects) mappings[static_cast<std::size_t>(d)] = default_mapping(d);
+  return mappings;
 }
 
 }  // namespace curtain::input

@@ -12,12 +12,17 @@
 
 namespace curtain::input {
 
+// The one list of dialects: a new one goes before mouse, which stays last (it has no
+// mapping), and gets its name in dialect_name() and its defaults in defs.cpp.
 enum class Dialect : std::uint8_t { synapse, osceleton, tuio, kinectv2, pointer, mouse };
-inline constexpr std::size_t kDialectCount = 6;
-// Dialects that arrive over OSC and have a mapping table in the config.
-inline constexpr std::array<Dialect, 5> kOscDialects = {Dialect::synapse, Dialect::osceleton,
-                                                        Dialect::tuio, Dialect::kinectv2,
-                                                        Dialect::pointer};
+inline constexpr std::size_t kDialectCount = static_cast<std::size_t>(Dialect::mouse) + 1;
+// Dialects that arrive over OSC and have a mapping table in the config: all but the
+// mouse, in enum order, so a dialect's mapping is at its own index.
+inline constexpr auto kOscDialects = [] {
+  std::array<Dialect, kDialectCount - 1> dialects{};
+  for (std::size_t i = 0; i < dialects.size(); ++i) dialects[i] = static_cast<Dialect>(i);
+  return dialects;
+}();
 const char* dialect_name(Dialect d);
 
 // When a tracked hand acts on the cloth.
@@ -35,7 +40,7 @@ struct MappingDef {
   std::vector<std::string> joints;
   // Calibration: the input coordinate that maps to the left / right edge of the world
   // box, in the dialect's units (Synapse px, OSCeleton and TUIO 0..1, KinectV2 metres).
-  // A reversed range flips the axis. Defaults per dialect (see defaults_for()).
+  // A reversed range flips the axis. Defaults per dialect (see default_mappings()).
   float x_min = 0.0f, x_max = 1.0f;
   // Input coordinates of the top / bottom edge of the world box.
   float y_min = 0.0f, y_max = 1.0f;
@@ -68,7 +73,8 @@ struct MappingDef {
   float force_scale = 1.0f;
 };
 
-MappingDef default_mapping(Dialect d);
+// The default mapping of every OSC dialect, indexed by Dialect.
+std::array<MappingDef, kOscDialects.size()> default_mappings();
 
 struct OscDef {
   // Address the listeners bind to. Default "127.0.0.1" (loopback only; binding a LAN
@@ -111,11 +117,7 @@ struct InputDef {
   // Range [64, 1e6]. Default 65536.
   int queue_capacity = 65536;
   // One mapping per OSC dialect, indexed by Dialect.
-  std::array<MappingDef, 5> mappings = {default_mapping(Dialect::synapse),
-                                        default_mapping(Dialect::osceleton),
-                                        default_mapping(Dialect::tuio),
-                                        default_mapping(Dialect::kinectv2),
-                                        default_mapping(Dialect::pointer)};
+  std::array<MappingDef, kOscDialects.size()> mappings = default_mappings();
   // Force scale of the mouse, multiplying pointer.force_scale. Range [0, 100]. Default 1.
   float mouse_force_scale = 1.0f;
 };
