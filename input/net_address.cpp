@@ -42,8 +42,4 @@ std::string format_ipv4(std::uint32_t a) {
          std::to_string(a >> 8 & 255) + "." + std::to_string(a & 255);
 }
 
-std::string format_endpoint(const Endpoint& e) {
-  return format_ipv4(e.address) + ":" + std::to_string(e.port);
-}
-
 }  // namespace curtain::input

@@ -14,7 +14,6 @@ std::optional<std::uint32_t> parse_ipv4(std::string_view text);
 struct Endpoint {
   std::uint32_t address = 0;  // host order
   std::uint16_t port = 0;
-  bool operator==(const Endpoint&) const = default;
 };
 
 // "host:port" with an IPv4 host and a port in 1..65535.
@@ -28,6 +27,5 @@ struct Sender {
 };
 
 std::string format_ipv4(std::uint32_t address);
-std::string format_endpoint(const Endpoint& e);
 
 }  // namespace curtain::input

@@ -14,8 +14,6 @@ class OneEuroFilter {
   OneEuroFilter(float min_cutoff_hz = 1.0f, float beta = 0.0f, float d_cutoff_hz = 1.0f)
       : min_cutoff_(min_cutoff_hz), beta_(beta), d_cutoff_(d_cutoff_hz) {}
 
-  void reset() { primed_ = false; }
-
   // Filters `value` observed at `time_ns`.
   float filter(float value, std::int64_t time_ns) {
     if (min_cutoff_ <= 0.0f) return value;

@@ -59,7 +59,6 @@ class OscInput::Message {
   std::vector<Arg> args;
 
   bool has_tags(std::string_view expected) const { return tags == expected; }
-  float number(std::size_t k) const { return args[k].tag == 'i' ? static_cast<float>(args[k].i) : args[k].f; }
 };
 
 OscInput::OscInput(const InputDef& def, const TrackerContext& context, SourceSink& sources,
@@ -92,7 +91,7 @@ DatagramOutcome OscInput::decode(const std::uint8_t* bytes, std::size_t size, co
     return DatagramOutcome::malformed;
   }
   try {
-    handle_packet(reinterpret_cast<const char*>(bytes), size, sender, arrival_ns, 0);
+    handle_packet(reinterpret_cast<const char*>(bytes), size, sender, arrival_ns);
   } catch (const osc::Exception&) {
     // The scan should have caught it; oscpack is the second line of defence.
     ++counters_.malformed;
@@ -101,14 +100,13 @@ DatagramOutcome OscInput::decode(const std::uint8_t* bytes, std::size_t size, co
   return DatagramOutcome::decoded;
 }
 
-void OscInput::handle_packet(const char* data, std::size_t size, const Sender& sender, std::int64_t t,
-                             int depth) {
+void OscInput::handle_packet(const char* data, std::size_t size, const Sender& sender, std::int64_t t) {
   const osc::ReceivedPacket packet(data, static_cast<osc::osc_bundle_element_size_t>(size));
   if (packet.IsBundle()) {
     ++counters_.bundles;
     const osc::ReceivedBundle bundle(packet);
     for (auto e = bundle.ElementsBegin(); e != bundle.ElementsEnd(); ++e) {
-      handle_packet(e->Contents(), static_cast<std::size_t>(e->Size()), sender, t, depth + 1);
+      handle_packet(e->Contents(), static_cast<std::size_t>(e->Size()), sender, t);
     }
     return;
   }

@@ -42,10 +42,9 @@ class ControlSink {
 };
 
 enum class DatagramOutcome {
-  decoded,    // parsed; its messages were handled or counted as unknown
+  decoded,    // parsed; its messages were handled or counted (unknown, rejected)
   malformed,  // failed validation or parsing
   oversized,  // larger than osc.max_datagram, not read
-  rejected,   // the sender is not in input.allow
 };
 
 class OscInput {
@@ -86,7 +85,7 @@ class OscInput {
     std::int64_t last_ns = 0;
   };
 
-  void handle_packet(const char* data, std::size_t size, const Sender& sender, std::int64_t t, int depth);
+  void handle_packet(const char* data, std::size_t size, const Sender& sender, std::int64_t t);
   void handle_message(const Message& m, const Sender& sender, std::int64_t t);
   bool handle_synapse(const Message& m, const Sender& sender, std::int64_t t);
   bool handle_osceleton(const Message& m, const Sender& sender, std::int64_t t);

@@ -119,26 +119,9 @@ ScanResult walk_packet(const std::uint8_t* data, std::size_t size, std::size_t b
 
 }  // namespace
 
-const char* scan_result_name(ScanResult r) {
-  switch (r) {
-    case ScanResult::ok: return "ok";
-    case ScanResult::too_short: return "too short";
-    case ScanResult::not_aligned: return "size not a multiple of 4";
-    case ScanResult::bad_address: return "bad address";
-    case ScanResult::no_type_tags: return "no type tags";
-    case ScanResult::bad_type_tags: return "bad type tags";
-    case ScanResult::arguments_overrun: return "arguments exceed the message";
-    case ScanResult::bad_bundle: return "bad bundle";
-    case ScanResult::too_deep: return "bundles nested too deep";
-  }
-  return "?";
-}
-
 ScanResult scan_message(const std::uint8_t* data, std::size_t size) { return walk_message(data, size, 0, nullptr); }
 
-ScanResult scan_packet(const std::uint8_t* data, std::size_t size, int depth) {
-  return walk_packet(data, size, 0, depth, nullptr);
-}
+ScanResult scan_packet(const std::uint8_t* data, std::size_t size) { return walk_packet(data, size, 0, 0, nullptr); }
 
 ScanResult scan_layout(const std::uint8_t* data, std::size_t size, std::vector<ScannedMessage>& out) {
   out.clear();

@@ -32,12 +32,10 @@ enum class ScanResult {
 
 inline constexpr int kMaxBundleDepth = 8;
 
-const char* scan_result_name(ScanResult r);
-
 // Checks one message element of `size` bytes.
 ScanResult scan_message(const std::uint8_t* data, std::size_t size);
 // Checks a whole packet: a message, or a bundle with everything nested in it.
-ScanResult scan_packet(const std::uint8_t* data, std::size_t size, int depth = 0);
+ScanResult scan_packet(const std::uint8_t* data, std::size_t size);
 
 // The layout the scan found: where each message and each argument lies. Offsets are from
 // the start of the packet. Used to check that oscpack reads the same layout.

@@ -68,11 +68,10 @@ void SourceTracker::end(Source& s, std::uint32_t slot, std::int64_t time_ns, boo
     end.kind = sim::SampleKind::end;
     if (!sink_.sample(end)) ++counters_.queue_dropped;
   }
-  sink_.source_event(SourceEvent{false, s.dialect, s.key, time_ns});
+  sink_.source_event(SourceEvent{false, s.dialect, s.key});
 }
 
-std::uint32_t SourceTracker::slot_for(const std::string& key, Dialect d, std::string_view user,
-                                      std::int64_t now_ns) {
+std::uint32_t SourceTracker::slot_for(const std::string& key, Dialect d, std::int64_t now_ns) {
   if (auto it = by_key_.find(key); it != by_key_.end()) return it->second;
   // A free slot, else the longest-silent expired one, else evict the longest-silent.
   auto rank = [](const Source& s) { return std::pair{s.active ? 1 : 0, s.last_ns}; };
@@ -96,7 +95,6 @@ std::uint32_t SourceTracker::slot_for(const std::string& key, Dialect d, std::st
   s = Source{};
   s.key = key;
   s.dialect = d;
-  s.user = std::string(user);
   s.generation = generation;
   by_key_.emplace(key, chosen);
   ++source_counters_.seen;
@@ -154,7 +152,7 @@ void SourceTracker::observe(const Observation& o) {
   }
 
   const std::string key = identity(o.dialect, o.sender, o.user, o.joint);
-  const std::uint32_t slot = slot_for(key, o.dialect, o.user, o.time_ns);
+  const std::uint32_t slot = slot_for(key, o.dialect, o.time_ns);
   Source& s = slots_[slot];
   if (!s.active || sim::timed_out(s.last_ns, o.time_ns, context_.timeout_ns)) {
     // (Re-)entry: the sim places the pointer without motion; start the filter afresh.
@@ -162,7 +160,7 @@ void SourceTracker::observe(const Observation& o) {
     reset_filter(s, m);
     ++source_counters_.appearances;
     ++source_counters_.appearances_by_dialect[mapping_index(o.dialect)];
-    sink_.source_event(SourceEvent{true, o.dialect, s.key, o.time_ns});
+    sink_.source_event(SourceEvent{true, o.dialect, s.key});
   }
   s.last_ns = o.time_ns;
 

@@ -29,7 +29,6 @@ struct SourceEvent {
   bool entered = true;  // false: left (timeout, removal, eviction)
   Dialect dialect = Dialect::pointer;
   std::string id;       // "dialect:address:port:user:joint"
-  std::int64_t time_ns = 0;
 };
 
 // What the tracker hands on: samples for the sim, events for the outside world.
@@ -94,7 +93,6 @@ class SourceTracker {
   struct Source {
     std::string key;  // identity; "" for a free slot
     Dialect dialect = Dialect::pointer;
-    std::string user;  // for remove_user
     std::uint32_t generation = 0;
     bool active = false;
     std::int64_t last_ns = 0;
@@ -109,7 +107,7 @@ class SourceTracker {
   };
 
   static std::string identity(Dialect d, const Sender& s, std::string_view user, std::string_view joint);
-  std::uint32_t slot_for(const std::string& key, Dialect d, std::string_view user, std::int64_t now_ns);
+  std::uint32_t slot_for(const std::string& key, Dialect d, std::int64_t now_ns);
   void end(Source& s, std::uint32_t slot, std::int64_t time_ns, bool send_end_sample);
   bool gate_open(const MappingDef& m, const Observation& o) const;
   void reset_filter(Source& s, const MappingDef& m);

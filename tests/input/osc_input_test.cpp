@@ -398,7 +398,7 @@ TEST_F(Decoder, FuzzedDatagramsAreAllCountedAndNothingBreaks) {
   };
   std::uniform_int_distribution<int> byte(0, 255);
   const int total = 100000;
-  std::uint64_t outcomes[4] = {};
+  std::uint64_t outcomes[3] = {};
   for (int i = 0; i < total; ++i) {
     Bytes b;
     const int kind = i % 6;
@@ -430,7 +430,7 @@ TEST_F(Decoder, FuzzedDatagramsAreAllCountedAndNothingBreaks) {
   }
   const OscCounters& c = input.counters();
   EXPECT_EQ(c.datagrams, static_cast<std::uint64_t>(total));
-  EXPECT_EQ(outcomes[0] + outcomes[1] + outcomes[2] + outcomes[3], static_cast<std::uint64_t>(total));
+  EXPECT_EQ(outcomes[0] + outcomes[1] + outcomes[2], static_cast<std::uint64_t>(total));
   EXPECT_EQ(c.malformed, outcomes[static_cast<int>(DatagramOutcome::malformed)]);
   EXPECT_GT(c.malformed, 10000u);
   EXPECT_GT(outcomes[static_cast<int>(DatagramOutcome::decoded)], 10000u);
