@@ -119,8 +119,6 @@ ScanResult walk_packet(const std::uint8_t* data, std::size_t size, std::size_t b
 
 }  // namespace
 
-ScanResult scan_message(const std::uint8_t* data, std::size_t size) { return walk_message(data, size, 0, nullptr); }
-
 ScanResult scan_packet(const std::uint8_t* data, std::size_t size) { return walk_packet(data, size, 0, 0, nullptr); }
 
 ScanResult scan_layout(const std::uint8_t* data, std::size_t size, std::vector<ScannedMessage>& out) {

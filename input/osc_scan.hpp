@@ -32,8 +32,6 @@ enum class ScanResult {
 
 inline constexpr int kMaxBundleDepth = 8;
 
-// Checks one message element of `size` bytes.
-ScanResult scan_message(const std::uint8_t* data, std::size_t size);
 // Checks a whole packet: a message, or a bundle with everything nested in it.
 ScanResult scan_packet(const std::uint8_t* data, std::size_t size);
 

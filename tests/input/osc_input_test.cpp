@@ -444,8 +444,8 @@ TEST_F(Decoder, FuzzedDatagramsAreAllCountedAndNothingBreaks) {
 TEST(OscScan, BlobSizeIsCheckedAgainstTheBytesPresent) {
   const std::uint8_t ok[] = {'/', 'a', 0, 0, ',', 'b', 0, 0, 0, 0, 0, 4, 1, 2, 3, 4};
   const std::uint8_t lie[] = {'/', 'a', 0, 0, ',', 'b', 0, 0, 0, 0, 0, 5, 1, 2, 3, 4};
-  EXPECT_EQ(scan_message(ok, sizeof ok), ScanResult::ok);
-  EXPECT_EQ(scan_message(lie, sizeof lie), ScanResult::arguments_overrun);
+  EXPECT_EQ(scan_packet(ok, sizeof ok), ScanResult::ok);
+  EXPECT_EQ(scan_packet(lie, sizeof lie), ScanResult::arguments_overrun);
 }
 
 }  // namespace
@@ -473,20 +473,20 @@ TEST(OscScan, AStringWithNonNulPaddingIsRefusedSoOscpackNeverSeesIt) {
 TEST(OscScan, PaddingMustBeNulInTypeTagsAndStringArguments) {
   // /x ,s "ab" with the string's last padding byte set.
   std::uint8_t message[] = {'/', 'x', 0, 0, ',', 's', 0, 0, 'a', 'b', 0, 0};
-  EXPECT_EQ(scan_message(message, sizeof message), ScanResult::ok);
+  EXPECT_EQ(scan_packet(message, sizeof message), ScanResult::ok);
   message[11] = 'Z';
-  EXPECT_EQ(scan_message(message, sizeof message), ScanResult::arguments_overrun);
+  EXPECT_EQ(scan_packet(message, sizeof message), ScanResult::arguments_overrun);
   message[11] = 0;
   message[7] = 'Z';  // the type tags' padding
-  EXPECT_EQ(scan_message(message, sizeof message), ScanResult::bad_type_tags);
+  EXPECT_EQ(scan_packet(message, sizeof message), ScanResult::bad_type_tags);
 }
 
 TEST(OscScan, AnArgumentMissingAtTheEndIsRefused) {
   // /x ,ii with one int: the second would be read past the message.
   const std::uint8_t message[] = {'/', 'x', 0, 0, ',', 'i', 'i', 0, 0, 0, 0, 7};
-  EXPECT_EQ(scan_message(message, sizeof message), ScanResult::arguments_overrun);
+  EXPECT_EQ(scan_packet(message, sizeof message), ScanResult::arguments_overrun);
   const std::uint8_t doubles[] = {'/', 'x', 0, 0, ',', 'd', 0, 0, 0, 0, 0, 7};  // 4 of a double's 8 bytes
-  EXPECT_EQ(scan_message(doubles, sizeof doubles), ScanResult::arguments_overrun);
+  EXPECT_EQ(scan_packet(doubles, sizeof doubles), ScanResult::arguments_overrun);
   Recorder rec;
   OscInput input(InputDef{}, TrackerContext{}, rec, rec);
   EXPECT_EQ(input.decode(message, sizeof message, Sender{0x7f000001, 5, 12345}, 0), DatagramOutcome::malformed);
