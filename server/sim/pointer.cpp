@@ -17,8 +17,12 @@ void PointerSet::clear() {
   active_count_ = 0;
 }
 
-bool PointerSet::apply(const PointerSample& s, std::int64_t now_ns) {
-  (void)now_ns;
+void PointerSet::set_capacity(std::size_t capacity) {
+  clear();
+  tracks_.resize(capacity);
+}
+
+bool PointerSet::apply(const PointerSample& s) {
   if (s.source >= tracks_.size()) return false;
   PointerTrack& t = tracks_[s.source];
   if (s.kind == SampleKind::end) {

@@ -82,13 +82,18 @@ class PointerSet {
  public:
   PointerSet(std::size_t capacity, std::int64_t timestep_ns, std::int64_t timeout_ns);
 
-  // Applies one sample at the boundary `now_ns` (>= sample.time_ns). Returns false when
-  // the source is out of range (counted by the caller).
-  bool apply(const PointerSample& sample, std::int64_t now_ns);
+  // Applies one sample at the boundary the caller has reached (>= sample.time_ns).
+  // Returns false when the source is out of range (counted by the caller).
+  bool apply(const PointerSample& sample);
   // Ends sources silent for the timeout or longer at `now_ns`, then writes the segments of
   // the substep that starts at `now_ns` and advances the tracks by one substep.
   void advance(std::int64_t now_ns, std::vector<PointerSegment>& segments);
   void clear();
+  // A new number of slots (input.max_sources changed). Every pointer ends, as the
+  // input's source table ends every source when it is resized; each re-enters at its
+  // next sample, placed without motion.
+  void set_capacity(std::size_t capacity);
+  std::size_t capacity() const { return tracks_.size(); }
 
   void set_timing(std::int64_t timestep_ns, std::int64_t timeout_ns);
   std::size_t active_count() const { return active_count_; }

@@ -4,6 +4,8 @@
 #include <bit>
 #include <cmath>
 
+#include "server/sim/time_ordered.hpp"
+
 namespace curtain::sim {
 
 namespace {
@@ -38,6 +40,12 @@ bool Simulation::set_def(const SimDef& def) {
   return rebuild;
 }
 
+void Simulation::set_pointer_capacity(std::size_t capacity) {
+  if (capacity == pointers_.capacity()) return;
+  pointers_.set_capacity(capacity);
+  wake();
+}
+
 void Simulation::restart() {
   cloth_ = Cloth(def_.cloth, def_.world, constants_.gravity_h2);
   links_torn_ = 0;
@@ -61,16 +69,12 @@ void Simulation::push(const PointerSample& sample) {
     ++counters_.samples_rejected;
     return;
   }
-  // Samples arrive almost always in time order; keep the queue sorted, and samples with
-  // equal stamps in arrival order, so the result depends on the timeline alone.
-  auto at = pending_.end();
-  while (at != pending_.begin() && std::prev(at)->time_ns > sample.time_ns) --at;
-  pending_.insert(at, sample);
+  insert_by_time(pending_, sample);
 }
 
 void Simulation::apply_due_samples() {
   while (!pending_.empty() && pending_.front().time_ns <= time_ns_) {
-    if (pointers_.apply(pending_.front(), time_ns_)) {
+    if (pointers_.apply(pending_.front())) {
       ++counters_.samples_applied;
     } else {
       ++counters_.samples_rejected;

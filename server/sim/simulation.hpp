@@ -33,6 +33,11 @@ struct TearTally {
     sum_x += o.torn_sum_x;
     sum_y += o.torn_sum_y;
   }
+  void add(const TearTally& t) {
+    count += t.count;
+    sum_x += t.sum_x;
+    sum_y += t.sum_y;
+  }
 };
 
 // True when going from `from` to `to` needs a new cloth (grid, spacing, pins, placement,
@@ -50,6 +55,10 @@ class Simulation {
   // or placement changed); other changes apply from the next substep on.
   bool set_def(const SimDef& def);
   const SimDef& def() const { return def_; }
+
+  // A new number of source slots. Sim time, the cloth and the queued samples carry on;
+  // every pointer ends and re-enters at its next sample (PointerSet::set_capacity).
+  void set_pointer_capacity(std::size_t capacity);
 
   // Rebuilds the cloth at rest with the same def (the 'r' key, /curtain/reset).
   void restart();

@@ -20,7 +20,7 @@ PointerSample at(std::int64_t t, float x, float y, std::uint32_t gen = 0) {
 TEST(PointerSet, FirstSampleAppearsWithoutMotion) {
   PointerSet set(4, kH, 500 * kMs);
   std::vector<PointerSegment> seg;
-  ASSERT_TRUE(set.apply(at(0, 100, 50), 0));
+  ASSERT_TRUE(set.apply(at(0, 100, 50)));
   set.advance(0, seg);
   ASSERT_EQ(seg.size(), 1u);
   EXPECT_EQ(seg[0].disp_x, 0.0f);
@@ -31,10 +31,10 @@ TEST(PointerSet, FirstSampleAppearsWithoutMotion) {
 TEST(PointerSet, MotionIsSpreadOverTheSampleIntervalAndTotalIsExact) {
   PointerSet set(4, kH, 500 * kMs);
   std::vector<PointerSegment> seg;
-  set.apply(at(0, 0, 0), 0);
+  set.apply(at(0, 0, 0));
   set.advance(0, seg);
   // 30 px in 45 ms = three substeps of 10 px each.
-  set.apply(at(45 * kMs, 30, 0), kH);
+  set.apply(at(45 * kMs, 30, 0));
   float total = 0.0f;
   for (int i = 0; i < 5; ++i) {
     set.advance(kH * (i + 1), seg);
@@ -49,12 +49,12 @@ TEST(PointerSet, MotionIsSpreadOverTheSampleIntervalAndTotalIsExact) {
 TEST(PointerSet, BurstBetweenBoundariesUsesTheTimeItReallyTook) {
   PointerSet set(2, kH, 500 * kMs);
   std::vector<PointerSegment> seg;
-  set.apply(at(0, 0, 0), 0);
+  set.apply(at(0, 0, 0));
   set.advance(0, seg);
   // Three samples between two boundaries; together they took 30 ms = 2 substeps.
-  set.apply(at(10 * kMs, 10, 0), kH);
-  set.apply(at(20 * kMs, 20, 0), kH);
-  set.apply(at(30 * kMs, 40, 0), kH);
+  set.apply(at(10 * kMs, 10, 0));
+  set.apply(at(20 * kMs, 20, 0));
+  set.apply(at(30 * kMs, 40, 0));
   set.advance(kH, seg);
   EXPECT_FLOAT_EQ(seg[0].disp_x, 20.0f);
   set.advance(2 * kH, seg);
@@ -64,12 +64,12 @@ TEST(PointerSet, BurstBetweenBoundariesUsesTheTimeItReallyTook) {
 TEST(PointerSet, ReentryAfterTimeoutNeverThrowsTheCloth) {
   PointerSet set(2, kH, 500 * kMs);
   std::vector<PointerSegment> seg;
-  set.apply(at(0, 0, 0), 0);
+  set.apply(at(0, 0, 0));
   set.advance(0, seg);
   set.advance(510 * kMs, seg);  // silent beyond the timeout: ends
   EXPECT_EQ(set.active_count(), 0u);
   EXPECT_TRUE(seg.empty());
-  set.apply(at(600 * kMs, 400, 300), 600 * kMs);  // far away
+  set.apply(at(600 * kMs, 400, 300));  // far away
   set.advance(600 * kMs, seg);
   ASSERT_EQ(seg.size(), 1u);
   EXPECT_EQ(seg[0].disp_x, 0.0f);
@@ -79,9 +79,9 @@ TEST(PointerSet, ReentryAfterTimeoutNeverThrowsTheCloth) {
 TEST(PointerSet, NewGenerationInASlotIsANewSource) {
   PointerSet set(2, kH, 500 * kMs);
   std::vector<PointerSegment> seg;
-  set.apply(at(0, 0, 0, 1), 0);
+  set.apply(at(0, 0, 0, 1));
   set.advance(0, seg);
-  set.apply(at(30 * kMs, 200, 0, 2), 30 * kMs);  // another source took the slot
+  set.apply(at(30 * kMs, 200, 0, 2));  // another source took the slot
   set.advance(30 * kMs, seg);
   EXPECT_EQ(seg[0].disp_x, 0.0f);
   EXPECT_EQ(seg[0].from_x, 200.0f);
@@ -90,13 +90,13 @@ TEST(PointerSet, NewGenerationInASlotIsANewSource) {
 TEST(PointerSet, EndSampleEndsOnlyItsOwnGeneration) {
   PointerSet set(2, kH, 500 * kMs);
   std::vector<PointerSegment> seg;
-  set.apply(at(0, 0, 0, 5), 0);
+  set.apply(at(0, 0, 0, 5));
   PointerSample end = at(1, 0, 0, 4);
   end.kind = SampleKind::end;
-  set.apply(end, 15 * kMs);
+  set.apply(end);
   EXPECT_EQ(set.active_count(), 1u);
   end.generation = 5;
-  set.apply(end, 15 * kMs);
+  set.apply(end);
   EXPECT_EQ(set.active_count(), 0u);
 }
 
@@ -105,17 +105,17 @@ TEST(PointerSet, StrengthScalesDisplacementAndNoneIsShownButInert) {
   std::vector<PointerSegment> seg;
   PointerSample a = at(0, 0, 0);
   a.strength = 0.25f;
-  set.apply(a, 0);
+  set.apply(a);
   set.advance(0, seg);
   a = at(15 * kMs, 40, 0);
   a.strength = 0.25f;
-  set.apply(a, kH);
+  set.apply(a);
   set.advance(kH, seg);
   EXPECT_FLOAT_EQ(seg[0].disp_x, 10.0f);
   PointerSample b = at(15 * kMs, 5, 5);
   b.source = 1;
   b.action = PointerAction::none;
-  set.apply(b, kH);
+  set.apply(b);
   set.advance(2 * kH, seg);
   EXPECT_EQ(set.active_count(), 2u);
   EXPECT_EQ(seg.size(), 1u);  // the gated pointer touches nothing
@@ -125,7 +125,7 @@ TEST(PointerSet, OutOfRangeSourceIsRefused) {
   PointerSet set(2, kH, 500 * kMs);
   PointerSample s = at(0, 1, 1);
   s.source = 2;
-  EXPECT_FALSE(set.apply(s, 0));
+  EXPECT_FALSE(set.apply(s));
 }
 
 }  // namespace
