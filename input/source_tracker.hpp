@@ -88,6 +88,9 @@ class SourceTracker {
   // The dialect of the source in `slot`, or mouse for the mouse's slot.
   Dialect dialect_of_slot(std::uint32_t slot) const;
   std::size_t capacity() const { return slots_.size(); }
+  // The slot the mouse uses: the one after the table. The sim has capacity() + 1 slots,
+  // so the mouse never shares a slot with a tracked source, whatever max_sources is now.
+  std::uint32_t mouse_slot() const { return static_cast<std::uint32_t>(slots_.size()); }
 
  private:
   struct Source {

@@ -221,6 +221,8 @@ void UdpListener::send(const Endpoint& to, std::vector<std::uint8_t> bytes, std:
   impl_->send(to, std::move(bytes), local_port);
 }
 
+void UdpListener::post(std::function<void()> task) { asio::post(impl_->io, std::move(task)); }
+
 std::vector<std::uint16_t> UdpListener::bound_ports() const {
   std::lock_guard lock(impl_->ports_mutex);
   std::vector<std::uint16_t> out;

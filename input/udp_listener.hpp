@@ -43,6 +43,10 @@ class UdpListener {
   // socket when 0 or not ours. Thread-safe; the send happens on the network thread.
   void send(const Endpoint& to, std::vector<std::uint8_t> bytes, std::uint16_t local_port = 0);
 
+  // Runs `task` on the network thread, in order with the datagrams and ticks: how the
+  // owner hands the network thread new settings without sharing them. Dropped after stop().
+  void post(std::function<void()> task);
+
   std::vector<std::uint16_t> bound_ports() const;
   // True while a datagram is being stamped and handled: a substep must wait for it
   // (docs/architecture.md, Time) so no sample stamped before its boundary can miss it.

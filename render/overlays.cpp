@@ -8,15 +8,9 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <tuple>
 
 namespace curtain::render {
 namespace {
-
-// HudInfo::active_by_dialect is indexed by input::Dialect; render/ does not link input/,
-// so the names are repeated here in the same order.
-constexpr std::array<const char*, 6> kDialectNames = {"synapse", "osceleton", "tuio", "kinectv2", "pointer", "mouse"};
-static_assert(kDialectNames.size() == std::tuple_size_v<decltype(HudInfo::active_by_dialect)>);
 
 // A panel slider for one float of TuningValues and the config key it edits. The ranges
 // are what is useful to drag through on site; ctrl+click types any value, which the
@@ -87,9 +81,9 @@ void draw_hud(const HudInfo& hud, const sim::ClothView& view) {
                 hud.asleep ? "asleep" : "awake", hud.gravity ? "on" : "off");
     ImGui::Text("links torn %llu / %llu   live %zu", u64(hud.links_torn), u64(hud.links_total), view.links.size() / 2);
     ImGui::TextUnformatted("active sources:");
-    for (std::size_t d = 0; d < kDialectNames.size(); ++d) {
+    for (const SourceCount& kind : hud.active_sources) {
       ImGui::SameLine();
-      ImGui::Text("%s %llu", kDialectNames[d], u64(hud.active_by_dialect[d]));
+      ImGui::Text("%s %llu", kind.kind.c_str(), u64(kind.active));
     }
     ImGui::Text("OSC datagrams %llu   malformed %llu", u64(hud.osc_datagrams), u64(hud.osc_malformed));
     ImGui::TextDisabled("r restart  g gravity  s save  h HUD  p panel  f fullscreen");

@@ -15,6 +15,13 @@
 
 namespace curtain::render {
 
+// One kind of source and how many are active, e.g. {"tuio", 2}. The app names them, so
+// render/ knows nothing of the input's dialects.
+struct SourceCount {
+  std::string kind;
+  std::uint64_t active = 0;
+};
+
 // What the HUD shows. Filled by the app once per frame.
 struct HudInfo {
   double fps = 0.0;
@@ -22,7 +29,7 @@ struct HudInfo {
   double substeps_per_frame = 0.0;
   double dropped_s = 0.0;            // total dropped time
   double sim_time_s = 0.0;
-  std::array<std::uint64_t, 6> active_by_dialect{};  // index: input::Dialect
+  std::vector<SourceCount> active_sources;  // in the order shown
   std::uint64_t links_torn = 0;
   std::uint64_t links_total = 0;
   std::uint64_t osc_datagrams = 0;

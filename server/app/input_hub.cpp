@@ -5,11 +5,18 @@ namespace curtain::app {
 namespace {
 constexpr std::size_t kControlQueue = 1024;
 constexpr std::size_t kEventQueue = 4096;
+
+// What the tracker takes from outside the input section: the world it maps into, the
+// force it scales, and the sim's timeout, so its counters agree with what the cloth saw.
+input::TrackerContext tracker_context(const config::Config& c) {
+  return input::TrackerContext{c.sim.world.width, c.sim.world.height, c.sim.pointer.force_scale,
+                               c.sim.pointer.timeout_ns};
+}
 }  // namespace
 
-InputHub::InputHub(const input::InputDef& def, const input::TrackerContext& context)
-    : input_(def, context, *this, *this),
-      samples_(static_cast<std::size_t>(def.queue_capacity)),
+InputHub::InputHub(const config::Config& config)
+    : input_(config.input, tracker_context(config), *this, *this),
+      samples_(static_cast<std::size_t>(config.input.queue_capacity)),
       controls_(kControlQueue),
       events_(kEventQueue) {}
 
@@ -24,9 +31,14 @@ void InputHub::expire(std::int64_t now_ns) {
   input_.expire(now_ns);
 }
 
-void InputHub::configure(const input::InputDef& def, const input::TrackerContext& context) {
+void InputHub::configure(const config::Config& config) {
   std::lock_guard lock(decode_mutex_);
-  input_.configure(def, context);
+  input_.configure(config.input, tracker_context(config));
+}
+
+std::uint32_t InputHub::mouse_slot() const {
+  std::lock_guard lock(decode_mutex_);
+  return input_.tracker().mouse_slot();
 }
 
 void InputHub::drain(std::vector<sim::PointerSample>& samples, std::vector<input::ControlRequest>& controls) {
@@ -47,7 +59,7 @@ void InputHub::control(const input::ControlRequest& r) {
 input::OscCounters InputHub::counters() const {
   std::lock_guard lock(decode_mutex_);
   input::OscCounters c = input_.counters();
-  c.queue_dropped += controls_dropped_.load();
+  c.queue_dropped += controls_dropped_.load() + mouse_dropped_.load();
   return c;
 }
 

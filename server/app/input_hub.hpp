@@ -9,25 +9,31 @@
 #include <vector>
 
 #include "server/app/bounded_queue.hpp"
+#include "config/config.hpp"
 #include "input/osc_input.hpp"
 
 namespace curtain::app {
 
 class InputHub final : public input::SourceSink, public input::ControlSink {
  public:
-  InputHub(const input::InputDef& def, const input::TrackerContext& context);
+  explicit InputHub(const config::Config& config);
 
   // The one decode entry (any thread). `arrival_ns` is run time: ns since the run's origin.
   input::DatagramOutcome decode(const std::uint8_t* bytes, std::size_t size, const input::Sender& from,
                                 std::int64_t arrival_ns);
   void expire(std::int64_t now_ns);
-  void configure(const input::InputDef& def, const input::TrackerContext& context);
+  void configure(const config::Config& config);
 
   // Sim thread: everything queued so far (appended to the vectors).
   void drain(std::vector<sim::PointerSample>& samples, std::vector<input::ControlRequest>& controls);
   void drain_events(std::vector<input::SourceEvent>& events);
-  // The mouse is one more source, pushed by the window through the same queue.
-  bool push_mouse(const sim::PointerSample& s) { return samples_.push(s); }
+  // The mouse is one more source, pushed by the window through the same queue (a full
+  // queue counts it in queue_dropped, as for every source).
+  void push_mouse(const sim::PointerSample& s) {
+    if (!samples_.push(s)) ++mouse_dropped_;
+  }
+  // The mouse's slot: the one after the tracked sources' table, whatever its size now.
+  std::uint32_t mouse_slot() const;
 
   input::OscCounters counters() const;
   input::SourceCounters source_counters() const;
@@ -48,6 +54,7 @@ class InputHub final : public input::SourceSink, public input::ControlSink {
   BoundedQueue<input::SourceEvent> events_;
   std::atomic<std::uint64_t> controls_dropped_{0};
   std::atomic<std::uint64_t> events_dropped_{0};
+  std::atomic<std::uint64_t> mouse_dropped_{0};
 };
 
 }  // namespace curtain::app

@@ -1,6 +1,6 @@
 // The mouse as one more pointer source: pressed, it is a pointer (left button influences,
 // right tears); released, it leaves. It goes through the same queue and the same sim code
-// as every OSC source, in the slot after the OSC sources' table.
+// as every OSC source, in the slot the hub gives it (the one after the OSC sources' table).
 #pragma once
 
 #include <cstdint>
@@ -13,14 +13,16 @@ namespace curtain::app {
 
 class MouseSource {
  public:
-  explicit MouseSource(std::uint32_t slot) : slot_(slot) {}
-
   // A button is held at world (x, y) at run time `run_ns` (called once per frame).
   void press(float x, float y, sim::PointerAction action, std::int64_t run_ns, const config::Config& c, InputHub& hub) {
-    if (!pressed_) {
+    const std::uint32_t slot = hub.mouse_slot();
+    if (!pressed_ || slot != slot_) {
+      // A new press, or input.max_sources moved the slot (which ended every pointer):
+      // either way a new pointer, placed without motion.
+      if (!pressed_) ++appearances_;
       pressed_ = true;
+      slot_ = slot;
       ++generation_;
-      ++appearances_;
       seen_ = true;
     }
     sim::PointerSample s;
@@ -31,7 +33,7 @@ class MouseSource {
     s.y = y;
     s.strength = c.sim.pointer.force_scale * c.input.mouse_force_scale;
     s.action = action;
-    if (!hub.push_mouse(s)) ++dropped_;
+    hub.push_mouse(s);
   }
   void release(std::int64_t run_ns, InputHub& hub) {
     if (!pressed_) return;
@@ -41,7 +43,7 @@ class MouseSource {
     s.generation = generation_;
     s.time_ns = run_ns;
     s.kind = sim::SampleKind::end;
-    if (!hub.push_mouse(s)) ++dropped_;
+    hub.push_mouse(s);
   }
 
   bool active() const { return pressed_; }
@@ -61,12 +63,11 @@ class MouseSource {
   }
 
  private:
-  std::uint32_t slot_;
+  std::uint32_t slot_ = 0;
   std::uint32_t generation_ = 0;
   bool pressed_ = false;
   bool seen_ = false;
   std::uint64_t appearances_ = 0;
-  std::uint64_t dropped_ = 0;
 };
 
 }  // namespace curtain::app

@@ -1,9 +1,11 @@
-// `curtain replay F`: a recorded session through the same decode entry and the same
-// substep boundaries as the live run, so the same config ends in the same state_hash.
+// `curtain replay F`: a recorded session through the same runtime as the live run (the
+// same decode entry, the same substep boundaries), so the same config ends in the same
+// state_hash.
 //
 // Sim time 0 is the live run's own origin when the file carries curtain's origin marker
-// (design.md §6), else the first packet. Each datagram is decoded before the first
-// substep boundary at or after its time, exactly where the live watermark puts it.
+// (docs/architecture.md, Recording and replay), else the first packet. Each datagram is decoded
+// before the first substep boundary at or after its time, exactly where the live
+// watermark puts it.
 #include "server/app/replay_command.hpp"
 
 #include <algorithm>
@@ -11,15 +13,11 @@
 #include <cmath>
 #include <thread>
 
+#include "config/load.hpp"
+#include "server/app/frontend.hpp"
 #include "server/app/replay_session.hpp"
 #include "server/app/state_file.hpp"
 #include "server/app/text.hpp"
-#include "config/load.hpp"
-#include "input/pcap/pcap_file.hpp"
-#include "server/sim/cloth_view.hpp"
-#ifdef CURTAIN_HAS_WINDOW
-#include "render/window.hpp"
-#endif
 
 namespace curtain::app {
 
@@ -27,6 +25,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kProgressEveryS = 2.0;
+
+std::int64_t since_ns(Clock::time_point start, Clock::time_point now) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(now - start).count();
+}
 
 }  // namespace
 
@@ -45,65 +47,38 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
     log.error(error);
     return 2;
   }
-  SimDriver& driver = session->driver();
-  if (signals) driver.set_abandon_flag(&signals->stop_flag());
-  InputHub& hub = session->hub();
-  const std::int64_t h = cfg.sim.step.timestep_ns;
+  Runtime& runtime = session->runtime();
+  if (signals) runtime.driver().set_abandon_flag(&signals->stop_flag());
   const std::int64_t end_ns = o.stop_at_s ? static_cast<std::int64_t>(std::llround(*o.stop_at_s * 1e9))
                                           : session->last_packet_ns() + static_cast<std::int64_t>(std::llround(o.tail_s * 1e9));
-  const std::int64_t target = std::max<std::int64_t>(0, (end_ns + h - 1) / h);
   log.info("replaying " + o.capture_path + ": " + std::to_string(session->replayable()) + " datagrams over " +
            format_text("%.2f s of sim time", static_cast<double>(end_ns) * 1e-9));
-
-#ifdef CURTAIN_HAS_WINDOW
-  std::unique_ptr<render::Window> window;
-  sim::ClothView view;
-  if (o.window) {
-    window = render::Window::open(cfg.render, cfg.sim.world.width, cfg.sim.world.height, error);
-    if (!window) log.warn("no window (" + error + "): replaying headless");
-  }
-#else
-  if (o.window) log.warn("built without the window: replaying headless");
-#endif
+  runtime.attach(open_frontend(cfg, o.window, "replaying headless", log));
+  const bool with_window = runtime.frontend().has_window();
   const bool paced = o.realtime || o.window;
 
   const auto wall_start = Clock::now();
   auto next_progress = wall_start + std::chrono::duration<double>(kProgressEveryS);
   bool interrupted = false;
-  while (driver.sim().counters().substeps < target) {
+  while (!runtime.reached(end_ns)) {
+    const auto step_start = Clock::now();
     session->substep();
-    driver.take_tears();
+    runtime.driver().take_tears();
+    const double step_ms = static_cast<double>(since_ns(step_start, Clock::now())) * 1e-6;
 
-    if (paced) {
-      const auto due = wall_start + std::chrono::nanoseconds(driver.sim().time_ns());
-      std::this_thread::sleep_until(due);
+    if (paced) std::this_thread::sleep_until(wall_start + std::chrono::nanoseconds(runtime.sim().time_ns()));
+    if (with_window) {
+      // One frame per substep, paced by the recorded times.
+      if (!runtime.handle_frontend_events(runtime.sim().time_ns())) interrupted = true;
+      runtime.end_frame(since_ns(wall_start, Clock::now()), step_ms, 1);
     }
-#ifdef CURTAIN_HAS_WINDOW
-    if (window) {
-      std::vector<render::WindowEvent> events;
-      window->poll(events);
-      for (const auto& e : events) {
-        if (e.kind == render::WindowEvent::Kind::quit) interrupted = true;
-      }
-      sim::capture(driver.sim(), view);
-      render::HudInfo hud;
-      // The replay window draws once per substep, paced by the recorded times.
-      hud.fps = 1e9 / static_cast<double>(cfg.sim.step.timestep_ns);
-      hud.substeps_per_frame = 1.0;
-      hud.sim_time_s = static_cast<double>(driver.sim().time_ns()) * 1e-9;
-      hud.links_torn = driver.sim().links_torn();
-      hud.links_total = driver.sim().cloth().link_count();
-      const input::SourceCounters sc = hub.source_counters();
-      for (std::size_t k = 0; k < hud.active_by_dialect.size(); ++k) hud.active_by_dialect[k] = sc.active_by_dialect[k];
-      window->draw(view, hud, render::TuningValues{});
-    }
-#endif
     const auto now = Clock::now();
     if (now >= next_progress) {
       const double wall = std::chrono::duration<double>(now - wall_start).count();
-      const double simulated = static_cast<double>(driver.sim().time_ns()) * 1e-9;
-      log.info(format_text("replay: %.0f%% (sim %.1f s of %.1f s, %.1fx real time)", 100.0 * simulated / (static_cast<double>(end_ns) * 1e-9),
-                           simulated, static_cast<double>(end_ns) * 1e-9, simulated / wall));
+      const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
+      log.info(format_text("replay: %.0f%% (sim %.1f s of %.1f s, %.1fx real time)",
+                           100.0 * simulated / (static_cast<double>(end_ns) * 1e-9), simulated,
+                           static_cast<double>(end_ns) * 1e-9, simulated / wall));
       next_progress = now + std::chrono::duration<double>(kProgressEveryS);
     }
     if (signals && signals->stop_requested()) {
@@ -112,40 +87,20 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
     }
     if (interrupted) break;
   }
-  hub.expire(driver.sim().time_ns());
+  runtime.hub().expire(runtime.sim().time_ns());
 
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  const double simulated = static_cast<double>(driver.sim().time_ns()) * 1e-9;
+  const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
   log.info(format_text("replayed %.2f s of sim time in %.3f s (%.1fx real time)", simulated, wall,
                        wall > 0 ? simulated / wall : 0.0));
 
   int exit_code = 0;
-  if (!o.screenshot.empty()) {
-#ifdef CURTAIN_HAS_WINDOW
-    sim::capture(driver.sim(), view);
-    bool ok = false;
-    if (window) {
-      ok = window->screenshot(o.screenshot, error);
-    } else {
-      ok = render::write_headless_png(view, cfg.render, cfg.render.window_width, cfg.render.window_height,
-                                      o.screenshot, error);
-    }
-    if (!ok) {
-      log.error("screenshot failed: " + error);
-      exit_code = 1;
-    }
-#else
-    log.error("screenshot needs the render module (CURTAIN_WITH_RENDER=ON)");
+  if (!o.screenshot.empty() && !runtime.screenshot(o.screenshot, error)) {
+    log.error("screenshot failed: " + error);
     exit_code = 1;
-#endif
   }
   if (!o.state_out.empty()) {
-    RunState state;
-    state.sim = &driver.sim();
-    state.osc = hub.counters();
-    state.sources = hub.source_counters();
-    state.resets = driver.counters().resets;
-    state.mode = "replay";
+    RunState state = runtime.state("replay");
     state.wall_time_s = wall;
     state.timeline = session->timeline_counters();
     state.skips = session->skips();

@@ -9,19 +9,12 @@ namespace {
 
 constexpr std::int64_t kExpireEveryNs = 100'000'000;  // as often as the live tick
 
-input::TrackerContext tracker_context(const config::Config& c) {
-  return input::TrackerContext{c.sim.world.width, c.sim.world.height, c.sim.pointer.force_scale,
-                               c.sim.pointer.timeout_ns};
-}
-
 }  // namespace
 
 ReplaySession::ReplaySession(const std::string& path, const config::Config& config, Logger& log)
     : path_(path),
       log_(log),
-      hub_(config.input, tracker_context(config)),
-      driver_(config, log,
-              SimDriver::Hooks{{}, [this](const config::Config& c) { hub_.configure(c.input, tracker_context(c)); }, {}}),
+      runtime_(config, log, Runtime::Hooks{}, std::string{}, Runtime::Interaction::view_only),
       ports_(config.input.osc.ports),
       max_gap_ns_(static_cast<std::int64_t>(std::llround(config.replay.max_gap_s * 1e9))) {}
 
@@ -114,23 +107,18 @@ void ReplaySession::fetch() {
 }
 
 void ReplaySession::substep() {
-  const std::int64_t boundary = driver_.sim().time_ns();
+  const std::int64_t boundary = runtime_.sim().time_ns();
   while (have_pending_ && pending_time_ns_ <= boundary) {
     const input::Sender from{pending_.src_addr, pending_.src_port, pending_.dst_port};
-    hub_.decode(pending_.payload.data(), pending_.payload.size(), from, pending_time_ns_);
+    runtime_.hub().decode(pending_.payload.data(), pending_.payload.size(), from, pending_time_ns_);
     ++decoded_;
     fetch();
   }
   if (boundary >= next_expire_ns_) {
-    hub_.expire(boundary);
+    runtime_.hub().expire(boundary);
     next_expire_ns_ = boundary + kExpireEveryNs;
   }
-  samples_.clear();
-  controls_.clear();
-  hub_.drain(samples_, controls_);
-  for (const auto& s : samples_) driver_.push_sample(s);
-  for (const auto& c : controls_) driver_.push_control(c);
-  driver_.substep();
+  runtime_.substep();
 }
 
 }  // namespace curtain::app

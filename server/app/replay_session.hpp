@@ -9,10 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "server/app/input_hub.hpp"
 #include "server/app/logger.hpp"
 #include "server/app/recorded_timeline.hpp"
-#include "server/app/sim_driver.hpp"
+#include "server/app/runtime.hpp"
 #include "config/config.hpp"
 #include "input/pcap/pcap_file.hpp"
 
@@ -27,17 +26,18 @@ class ReplaySession {
 
   // Sim time of the last replayable datagram (0 for an empty file).
   std::int64_t last_packet_ns() const { return last_packet_ns_; }
-  // One substep: decodes every datagram stamped at or before the current boundary, hands
-  // samples and control requests to the driver, and steps.
+  // One substep: decodes every datagram stamped at or before the current boundary, then
+  // steps the runtime (which hands the samples and control requests to the driver).
   void substep();
   // Rewinds to the start of the file for another pass of the same session (a loop, as in
   // the soak tests), shifting its stamps by `offset_ns`. The sim and the sources go on.
   bool rewind(std::int64_t offset_ns, std::string& error);
 
-  SimDriver& driver() { return driver_; }
-  const SimDriver& driver() const { return driver_; }
-  InputHub& hub() { return hub_; }
-  const InputHub& hub() const { return hub_; }
+  Runtime& runtime() { return runtime_; }
+  SimDriver& driver() { return runtime_.driver(); }
+  const SimDriver& driver() const { return runtime_.driver(); }
+  InputHub& hub() { return runtime_.hub(); }
+  const InputHub& hub() const { return runtime_.hub(); }
   const std::string& warning() const { return warning_; }
   std::uint64_t replayable() const { return replayable_; }
   std::uint64_t decoded() const { return decoded_; }
@@ -53,8 +53,7 @@ class ReplaySession {
 
   std::string path_;
   Logger& log_;
-  InputHub hub_;
-  SimDriver driver_;
+  Runtime runtime_;
   std::vector<int> ports_;
   pcap::PcapReader reader_;
   pcap::UdpDatagram pending_;
@@ -73,8 +72,6 @@ class ReplaySession {
   std::uint64_t replayable_ = 0;
   std::uint64_t decoded_ = 0;
   std::string warning_;
-  std::vector<sim::PointerSample> samples_;
-  std::vector<input::ControlRequest> controls_;
 };
 
 }  // namespace curtain::app

@@ -3,15 +3,21 @@
 #include <cmath>
 
 #include "server/app/thread_pool.hpp"
+#include "server/sim/time_ordered.hpp"
 #include "config/load.hpp"
 #include "config/schema.hpp"
 #include "input/net_address.hpp"
 
 namespace curtain::app {
 
+namespace {
+// The tracked sources' table, plus the mouse's slot after it (SourceTracker::mouse_slot).
+std::size_t pointer_slots(const config::Config& c) { return static_cast<std::size_t>(c.input.max_sources) + 1; }
+}  // namespace
+
 SimDriver::SimDriver(const config::Config& config, Logger& log, Hooks hooks)
     : config_(config), log_(log), hooks_(std::move(hooks)),
-      sim_(config.sim, static_cast<std::size_t>(config.input.max_sources) + 1) {
+      sim_(config.sim, pointer_slots(config)) {
   rebuild_executor();
 }
 
@@ -28,9 +34,7 @@ void SimDriver::rebuild_executor() {
 }
 
 void SimDriver::push_control(const input::ControlRequest& request) {
-  auto at = controls_.end();
-  while (at != controls_.begin() && std::prev(at)->time_ns > request.time_ns) --at;
-  controls_.insert(at, request);
+  sim::insert_by_time(controls_, request);
 }
 
 void SimDriver::substep() {
@@ -97,13 +101,13 @@ std::string SimDriver::apply_setting(const std::string& key, const std::string& 
 void SimDriver::apply_config(const config::Config& config, const char* why) {
   const bool capacity_changed = config.input.max_sources != config_.input.max_sources;
   config_ = config;
+  if (sim_.set_def(config_.sim)) log_.info(std::string("cloth rebuilt (") + why + ": the grid changed)");
   if (capacity_changed) {
-    // The pointer table's size follows input.max_sources: start the sim afresh.
-    sim_ = sim::Simulation(config_.sim, static_cast<std::size_t>(config_.input.max_sources) + 1);
-    sim_.set_abandon_flag(abandon_);
-    log_.info(std::string("cloth rebuilt (") + why + ": input.max_sources changed)");
-  } else if (sim_.set_def(config_.sim)) {
-    log_.info(std::string("cloth rebuilt (") + why + ": the grid changed)");
+    // Sim time goes on: only the pointer table follows input.max_sources (every pointer
+    // ends and re-enters at its next sample, as the tracker's sources do).
+    sim_.set_pointer_capacity(pointer_slots(config_));
+    log_.info(std::string("pointer table resized (") + why + ": input.max_sources = " +
+              std::to_string(config_.input.max_sources) + ")");
   }
   rebuild_executor();
   if (hooks_.config_changed) hooks_.config_changed(config_);

@@ -49,15 +49,13 @@ class SimDriver {
   // Validates one "key=value" like the file does and applies it. Returns "" or the error
   // ("key: problem"; the caller adds where it came from).
   std::string apply_setting(const std::string& key, const std::string& value);
-  // Applies a whole new config (a reload). A changed grid rebuilds the cloth.
+  // Applies a whole new config (a reload). A changed grid rebuilds the cloth; nothing
+  // restarts sim time.
   void apply_config(const config::Config& config, const char* why);
   void restart(const char* reason);
   void set_gravity(bool on);
   // See sim::Simulation::set_abandon_flag.
-  void set_abandon_flag(const std::atomic<bool>* flag) {
-    abandon_ = flag;
-    sim_.set_abandon_flag(flag);
-  }
+  void set_abandon_flag(const std::atomic<bool>* flag) { sim_.set_abandon_flag(flag); }
 
   const sim::Simulation& sim() const { return sim_; }
   const config::Config& config() const { return config_; }
@@ -77,7 +75,6 @@ class SimDriver {
   std::deque<input::ControlRequest> controls_;  // sorted by time
   DriverCounters counters_;
   std::int64_t idle_since_ns_ = 0;  // sim time since which no pointer was active
-  const std::atomic<bool>* abandon_ = nullptr;  // kept across a rebuilt sim
 };
 
 }  // namespace curtain::app

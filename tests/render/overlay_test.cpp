@@ -21,7 +21,7 @@ HudInfo busy_hud() {
   hud.substeps_per_frame = 1.1;
   hud.dropped_s = 0.25;
   hud.sim_time_s = 12.5;
-  hud.active_by_dialect = {1, 0, 2, 0, 0, 1};
+  hud.active_sources = {{"synapse", 1}, {"osceleton", 0}, {"tuio", 2}, {"kinectv2", 0}, {"pointer", 0}, {"mouse", 1}};
   hud.links_torn = 120;
   hud.links_total = 9016;
   hud.osc_datagrams = 12345;

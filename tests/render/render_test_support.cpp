@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "../sim/scene.hpp"
+#include "tests/sim/scene.hpp"
 #include "server/sim/executor.hpp"
 #include "server/sim/simulation.hpp"
 

@@ -1,0 +1,74 @@
+#include "server/app/frontend.hpp"
+
+namespace curtain::app {
+
+namespace {
+
+// No window: nothing to poll or draw. A screenshot uses the CPU rasteriser when the
+// render module is built.
+class HeadlessFrontend final : public Frontend {
+ public:
+  explicit HeadlessFrontend(const config::Config& config) : def_(config.render) {}
+  bool has_window() const override { return false; }
+  void poll(std::vector<render::WindowEvent>&) override {}
+  void draw(const sim::ClothView&, const render::HudInfo&, const render::TuningValues&) override {}
+  void apply(const render::RenderDef& def) override { def_ = def; }
+  bool paces_frames() const override { return false; }
+  bool screenshot(const sim::ClothView& view, const std::string& png_path, std::string& error) override {
+#ifdef CURTAIN_HAS_WINDOW
+    return render::write_headless_png(view, def_, def_.window_width, def_.window_height, png_path, error);
+#else
+    (void)view;
+    (void)png_path;
+    error = "the screenshot needs the render module (built with CURTAIN_WITH_RENDER=OFF)";
+    return false;
+#endif
+  }
+
+ private:
+  render::RenderDef def_;
+};
+
+#ifdef CURTAIN_HAS_WINDOW
+class WindowFrontend final : public Frontend {
+ public:
+  explicit WindowFrontend(std::unique_ptr<render::Window> window, const config::Config& config)
+      : window_(std::move(window)), vsync_(config.render.vsync) {}
+  bool has_window() const override { return true; }
+  void poll(std::vector<render::WindowEvent>& out) override { window_->poll(out); }
+  void draw(const sim::ClothView& view, const render::HudInfo& hud, const render::TuningValues& tuning) override {
+    window_->draw(view, hud, tuning);
+  }
+  void apply(const render::RenderDef& def) override {
+    vsync_ = def.vsync;
+    window_->apply(def);
+  }
+  bool paces_frames() const override { return vsync_; }
+  bool screenshot(const sim::ClothView&, const std::string& png_path, std::string& error) override {
+    return window_->screenshot(png_path, error);
+  }
+
+ private:
+  std::unique_ptr<render::Window> window_;
+  bool vsync_;
+};
+#endif
+
+}  // namespace
+
+std::unique_ptr<Frontend> open_frontend(const config::Config& config, bool want_window, const char* headless_note,
+                                        Logger& log) {
+  if (!want_window) return std::make_unique<HeadlessFrontend>(config);
+#ifdef CURTAIN_HAS_WINDOW
+  std::string error;
+  if (auto window = render::Window::open(config.render, config.sim.world.width, config.sim.world.height, error)) {
+    return std::make_unique<WindowFrontend>(std::move(window), config);
+  }
+  log.warn("no window (" + error + "): " + headless_note);
+#else
+  log.warn(std::string("built without the window (CURTAIN_WITH_RENDER=OFF): ") + headless_note);
+#endif
+  return std::make_unique<HeadlessFrontend>(config);
+}
+
+}  // namespace curtain::app

@@ -1,0 +1,40 @@
+// What a command shows its picture on and hears its keys and mouse from: the SDL window,
+// or nothing at all (headless). The runtime drives either the same way; only
+// frontend.cpp knows whether the window was built (CURTAIN_WITH_RENDER).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "config/config.hpp"
+#include "render/window.hpp"
+#include "server/app/logger.hpp"
+#include "server/sim/cloth_view.hpp"
+
+namespace curtain::app {
+
+class Frontend {
+ public:
+  virtual ~Frontend() = default;
+
+  // True for the SDL window, false when headless.
+  virtual bool has_window() const = 0;
+  // Window events since the last call, appended (quit, keys, mouse, panel edits).
+  virtual void poll(std::vector<render::WindowEvent>& out) = 0;
+  // Draws one frame of the snapshot with its HUD and tuning panel.
+  virtual void draw(const sim::ClothView& view, const render::HudInfo& hud, const render::TuningValues& tuning) = 0;
+  // Applies changed render settings (a reload, the panel, /curtain/set).
+  virtual void apply(const render::RenderDef& def) = 0;
+  // True when presenting a frame waits for the display (vsync), so the loop need not sleep.
+  virtual bool paces_frames() const = 0;
+  // Writes the picture as PNG: the window's last frame, or `view` drawn on the CPU.
+  virtual bool screenshot(const sim::ClothView& view, const std::string& png_path, std::string& error) = 0;
+};
+
+// The SDL window when `want_window` and it opens, else headless. When a window was wanted
+// and none opened, the log says why, then `headless_note` ("running headless; ...").
+std::unique_ptr<Frontend> open_frontend(const config::Config& config, bool want_window, const char* headless_note,
+                                        Logger& log);
+
+}  // namespace curtain::app

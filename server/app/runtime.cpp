@@ -1,0 +1,199 @@
+#include "server/app/runtime.hpp"
+
+#include "config/save.hpp"
+#include "input/defs.hpp"
+
+namespace curtain::app {
+
+namespace {
+
+constexpr std::int64_t kSecond = 1'000'000'000;
+
+// The HUD's source line: every dialect by name, the mouse last.
+std::vector<render::SourceCount> active_sources(const input::SourceCounters& counters, bool mouse_active) {
+  std::vector<render::SourceCount> out;
+  for (const input::Dialect d : input::kOscDialects) {
+    out.push_back({input::dialect_name(d), counters.active_by_dialect[static_cast<std::size_t>(d)]});
+  }
+  out.push_back({input::dialect_name(input::Dialect::mouse), mouse_active ? 1u : 0u});
+  return out;
+}
+
+render::TuningValues tuning_values(const config::Config& c) {
+  render::TuningValues t;
+  t.force_scale = c.sim.pointer.force_scale;
+  t.influence_radius = c.sim.pointer.influence_radius;
+  t.tear_radius = c.sim.pointer.tear_radius;
+  t.tear_distance = c.sim.tear.distance;
+  t.iterations = c.sim.step.iterations;
+  t.timestep_ms = static_cast<float>(c.sim.step.timestep_ns) * 1e-6f;
+  t.gravity = c.sim.step.gravity;
+  return t;
+}
+
+// Run headless until a frontend is attached.
+class NoFrontend final : public Frontend {
+ public:
+  bool has_window() const override { return false; }
+  void poll(std::vector<render::WindowEvent>&) override {}
+  void draw(const sim::ClothView&, const render::HudInfo&, const render::TuningValues&) override {}
+  void apply(const render::RenderDef&) override {}
+  bool paces_frames() const override { return false; }
+  bool screenshot(const sim::ClothView&, const std::string&, std::string& error) override {
+    error = "no frontend";
+    return false;
+  }
+};
+
+}  // namespace
+
+Runtime::Runtime(const config::Config& config, Logger& log, Hooks hooks, std::string config_path,
+                 Interaction interaction)
+    : log_(log),
+      hooks_(std::move(hooks)),
+      config_path_(std::move(config_path)),
+      interaction_(interaction),
+      hub_(config),
+      driver_(config, log,
+              SimDriver::Hooks{[this](const input::ControlRequest& r) {
+                                 if (hooks_.status) hooks_.status(r);
+                               },
+                               [this](const config::Config& c) { config_changed(c); },
+                               [this](const char* reason) {
+                                 if (hooks_.restarted) hooks_.restarted(reason);
+                               }}),
+      clock_(config.sim.step.timestep_ns, config.sim.step.max_substeps),
+      frontend_(std::make_unique<NoFrontend>()) {}
+
+void Runtime::config_changed(const config::Config& c) {
+  hub_.configure(c);
+  clock_.set_timestep(c.sim.step.timestep_ns);
+  clock_.set_max_substeps(c.sim.step.max_substeps);
+  frontend_->apply(c.render);
+  if (hooks_.config_changed) hooks_.config_changed(c);
+}
+
+void Runtime::substep() {
+  samples_.clear();
+  controls_.clear();
+  hub_.drain(samples_, controls_);
+  const std::int64_t dropped = clock_.dropped_ns();
+  for (auto& s : samples_) {
+    s.time_ns -= dropped;
+    driver_.push_sample(s);
+  }
+  for (auto& c : controls_) {
+    c.time_ns -= dropped;
+    driver_.push_control(c);
+  }
+  driver_.substep();
+}
+
+void Runtime::attach(std::unique_ptr<Frontend> frontend) { frontend_ = std::move(frontend); }
+
+bool Runtime::handle_frontend_events(std::int64_t run_ns) {
+  window_events_.clear();
+  frontend_->poll(window_events_);
+  for (const auto& e : window_events_) handle(e, run_ns);
+  return !quit_;
+}
+
+void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
+  using Kind = render::WindowEvent::Kind;
+  if (e.kind == Kind::quit) {
+    quit_ = true;
+    return;
+  }
+  if (interaction_ == Interaction::view_only) {
+    if (!told_view_only_ && e.kind != Kind::mouse_up) {
+      log_.info("the replay window only shows the recording: keys, mouse and panel do not change it");
+      told_view_only_ = true;
+    }
+    return;
+  }
+  switch (e.kind) {
+    case Kind::quit: break;
+    case Kind::restart: driver_.restart("'r' key"); break;
+    case Kind::toggle_gravity: driver_.set_gravity(!driver_.config().sim.step.gravity_enabled); break;
+    case Kind::save_config: save_config(); break;
+    case Kind::mouse: mouse_.press(e.x, e.y, e.action, run_ns, driver_.config(), hub_); break;
+    case Kind::mouse_up: mouse_.release(run_ns, hub_); break;
+    case Kind::set_value: {
+      const std::string error = driver_.apply_setting(e.key, e.value);
+      if (!error.empty()) log_.warn("panel setting rejected: " + error);
+      break;
+    }
+  }
+}
+
+void Runtime::save_config() {
+  const std::string path = config_path_.empty() ? "curtain.toml" : config_path_;
+  const config::SaveResult r = config::save_config(path, driver_.config());
+  if (!r.ok) {
+    log_.error("config not saved: " + r.error);
+    return;
+  }
+  log_.info("config saved to " + r.path + " (" + std::to_string(r.changed) + " keys changed)");
+  if (hooks_.saved) hooks_.saved(r.path);
+}
+
+void Runtime::end_frame(std::int64_t now_ns, double step_ms, int substeps) {
+  ++frames_;
+  if (window_start_ns_ < 0) window_start_ns_ = now_ns;
+  ++window_frames_;
+  window_step_ms_ += step_ms;
+  window_substeps_ += substeps;
+  if (now_ns - window_start_ns_ >= kSecond) {
+    fps_ = static_cast<double>(window_frames_) * 1e9 / static_cast<double>(now_ns - window_start_ns_);
+    average_step_ms_ = window_step_ms_ / static_cast<double>(window_frames_);
+    average_substeps_ = static_cast<double>(window_substeps_) / static_cast<double>(window_frames_);
+    window_start_ns_ = now_ns;
+    window_frames_ = 0;
+    window_substeps_ = 0;
+    window_step_ms_ = 0.0;
+  }
+  if (frontend_->has_window()) draw();
+}
+
+void Runtime::draw() {
+  const config::Config& c = driver_.config();
+  const sim::Simulation& s = driver_.sim();
+  const bool interpolate = c.render.interpolate;
+  sim::capture(s, view_, interpolate);
+  view_.alpha = interpolate ? static_cast<float>(clock_.leftover_ns()) / static_cast<float>(clock_.timestep_ns()) : 1.0f;
+  render::HudInfo hud;
+  hud.fps = fps_;
+  hud.sim_ms_per_frame = average_step_ms_;
+  hud.substeps_per_frame = average_substeps_;
+  hud.dropped_s = static_cast<double>(clock_.dropped_ns()) * 1e-9;
+  hud.sim_time_s = static_cast<double>(s.time_ns()) * 1e-9;
+  hud.active_sources = active_sources(hub_.source_counters(), mouse_.active());
+  hud.links_torn = s.links_torn();
+  hud.links_total = s.cloth().link_count();
+  const input::OscCounters osc = hub_.counters();
+  hud.osc_datagrams = osc.datagrams;
+  hud.osc_malformed = osc.malformed;
+  hud.asleep = s.asleep();
+  hud.gravity = c.sim.step.gravity_enabled;
+  frontend_->draw(view_, hud, tuning_values(c));
+}
+
+bool Runtime::screenshot(const std::string& png_path, std::string& error) {
+  sim::capture(driver_.sim(), view_);
+  return frontend_->screenshot(view_, png_path, error);
+}
+
+RunState Runtime::state(const char* mode) const {
+  RunState s;
+  s.sim = &driver_.sim();
+  s.dropped_ns = clock_.dropped_ns();
+  s.osc = hub_.counters();
+  s.sources = hub_.source_counters();
+  mouse_.add_to(s.sources);
+  s.resets = driver_.counters().resets;
+  s.mode = mode;
+  s.frames = frames_;
+  return s;
+}
+
+}  // namespace curtain::app
