@@ -1,0 +1,206 @@
+// The runtime that run and replay share, driven in-process through a scripted frontend:
+// live changes never restart sim time, the mouse keeps a slot of its own, --stop-at is a
+// sim time, and a replay's window cannot change what it shows.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <deque>
+#include <string>
+#include <unistd.h>
+
+#include "config/load.hpp"
+#include "input/osc_encode.hpp"
+#include "server/app/runtime.hpp"
+
+namespace curtain::app {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+config::Config config_with(const std::vector<std::string>& sets) {
+  config::LoadResult r = config::load("", sets);
+  EXPECT_TRUE(r.ok()) << (r.errors.empty() ? "" : r.errors.front().str());
+  return r.config;
+}
+
+// A frontend whose events the test queues, standing in for a window.
+class ScriptedFrontend final : public Frontend {
+ public:
+  explicit ScriptedFrontend(std::deque<render::WindowEvent>& events) : events_(events) {}
+  bool has_window() const override { return true; }
+  void poll(std::vector<render::WindowEvent>& out) override {
+    out.insert(out.end(), events_.begin(), events_.end());
+    events_.clear();
+  }
+  void draw(const sim::ClothView&, const render::HudInfo& hud, const render::TuningValues&) override {
+    ++draws;
+    last_hud = hud;
+  }
+  void apply(const render::RenderDef&) override { ++applies; }
+  bool paces_frames() const override { return false; }
+  bool screenshot(const sim::ClothView&, const std::string&, std::string&) override { return true; }
+
+  int draws = 0;
+  int applies = 0;
+  render::HudInfo last_hud;
+
+ private:
+  std::deque<render::WindowEvent>& events_;
+};
+
+render::WindowEvent mouse_at(float x, float y) {
+  render::WindowEvent e;
+  e.kind = render::WindowEvent::Kind::mouse;
+  e.x = x;
+  e.y = y;
+  return e;
+}
+
+render::WindowEvent key(render::WindowEvent::Kind kind) {
+  render::WindowEvent e;
+  e.kind = kind;
+  return e;
+}
+
+// A /curtain/pointer source `id` at the middle of the world, from 127.0.0.1.
+void osc_pointer(Runtime& rt, const std::string& id, std::int64_t run_ns) {
+  const input::Bytes bytes = input::OscMessage("/curtain/pointer").string(id).float32(0.5f).float32(0.5f).bytes();
+  rt.hub().decode(bytes.data(), bytes.size(), input::Sender{0x7f000001, 50000, 12345}, run_ns);
+}
+
+std::size_t active_in(const sim::Simulation& s, std::size_t slot) {
+  return slot < s.pointers().tracks().size() && s.pointers().tracks()[slot].active ? 1 : 0;
+}
+
+struct Fixture {
+  explicit Fixture(const std::vector<std::string>& sets, Runtime::Interaction interaction = Runtime::Interaction::full)
+      : log(LogLevel::error), rt(config_with(sets), log, Runtime::Hooks{}, std::string{}, interaction) {
+    auto f = std::make_unique<ScriptedFrontend>(events);
+    frontend = f.get();
+    rt.attach(std::move(f));
+  }
+  // One frame at the runtime's own sim time: the frontend's events, then `n` substeps.
+  void frame(int n = 1) {
+    ASSERT_TRUE(rt.handle_frontend_events(rt.sim().time_ns()));
+    for (int i = 0; i < n; ++i) rt.substep();
+    rt.end_frame(rt.sim().time_ns(), 0.0, n);
+  }
+  Logger log;
+  std::deque<render::WindowEvent> events;
+  Runtime rt;
+  ScriptedFrontend* frontend = nullptr;
+};
+
+TEST(Runtime, ChangingMaxSourcesKeepsSimTimeAndGivesTheMouseTheSlotAfterTheTable) {
+  Fixture f({"input.max_sources=4", "sim.sleep=false"});
+  osc_pointer(f.rt, "a", 0);
+  f.events.push_back(mouse_at(300, 200));
+  f.frame(3);
+  const sim::Simulation& s = f.rt.sim();
+  ASSERT_EQ(s.pointers().tracks().size(), 5u);
+  EXPECT_EQ(active_in(s, 4), 1u) << "the mouse is in the slot after the 4 tracked ones";
+  EXPECT_EQ(s.pointers().active_count(), 2u);
+
+  const std::int64_t time_before = s.time_ns();
+  const std::uint64_t substeps_before = s.counters().substeps;
+  ASSERT_EQ(f.rt.driver().apply_setting("input.max_sources", "2"), "");
+  EXPECT_EQ(s.time_ns(), time_before) << "a live change must not restart sim time";
+  EXPECT_EQ(s.pointers().tracks().size(), 3u);
+  EXPECT_EQ(s.pointers().active_count(), 0u) << "every pointer re-enters at its next sample";
+
+  // The held mouse goes on at its new slot, and nothing it sends is rejected.
+  f.events.push_back(mouse_at(310, 200));
+  f.frame(2);
+  EXPECT_EQ(active_in(s, 2), 1u);
+  EXPECT_EQ(s.counters().samples_rejected, 0u);
+  EXPECT_EQ(s.counters().substeps, substeps_before + 2);
+  EXPECT_EQ(s.time_ns(), time_before + 2 * f.rt.config().sim.step.timestep_ns);
+
+  // Grown to 8, the tracked sources fill slots 0..7 and never the mouse's slot 8.
+  ASSERT_EQ(f.rt.driver().apply_setting("input.max_sources", "8"), "");
+  for (int i = 0; i < 8; ++i) osc_pointer(f.rt, "grown" + std::to_string(i), s.time_ns());
+  f.events.push_back(mouse_at(320, 200));
+  f.frame(1);
+  EXPECT_EQ(active_in(s, 8), 1u);
+  EXPECT_EQ(s.pointers().active_count(), 9u) << "8 tracked sources and the mouse, none sharing a slot";
+  EXPECT_EQ(s.counters().samples_rejected, 0u);
+}
+
+TEST(Runtime, StopAtIsASimTimeEvenWhenTheStepChangesOnTheWay) {
+  Fixture f({"sim.timestep_ms=15"});
+  const std::int64_t stop_ns = 2000 * kMs;
+  int substeps = 0;
+  while (!f.rt.reached(stop_ns)) {
+    if (substeps == 10) ASSERT_EQ(f.rt.driver().apply_setting("sim.timestep_ms", "10"), "");
+    f.rt.substep();
+    ++substeps;
+  }
+  // 10 substeps of 15 ms, then ceil(1850 / 10) of 10 ms: the first boundary at or after 2 s.
+  EXPECT_EQ(substeps, 10 + 185);
+  EXPECT_EQ(f.rt.sim().time_ns(), stop_ns);
+  EXPECT_EQ(f.rt.clock().timestep_ns(), 10 * kMs) << "the clock follows the new h";
+}
+
+TEST(Runtime, TheWindowsKeysMouseAndPanelActOnTheLiveCloth) {
+  const std::string path = ::testing::TempDir() + "runtime-save-" + std::to_string(getpid()) + ".toml";
+  std::string saved;
+  Logger log(LogLevel::error);
+  std::deque<render::WindowEvent> events;
+  Runtime rt(config_with({"sim.sleep=false"}), log,
+             Runtime::Hooks{{}, {}, {}, [&](const std::string& p) { saved = p; }}, path);
+  auto frontend = std::make_unique<ScriptedFrontend>(events);
+  ScriptedFrontend& screen = *frontend;
+  rt.attach(std::move(frontend));
+
+  events.push_back(key(render::WindowEvent::Kind::restart));
+  events.push_back(key(render::WindowEvent::Kind::toggle_gravity));
+  render::WindowEvent edit = key(render::WindowEvent::Kind::set_value);
+  edit.key = "pointer.force_scale";
+  edit.value = "0.5";
+  events.push_back(edit);
+  events.push_back(key(render::WindowEvent::Kind::save_config));
+  ASSERT_TRUE(rt.handle_frontend_events(0));
+  EXPECT_EQ(rt.driver().counters().resets, 1);
+  EXPECT_FALSE(rt.config().sim.step.gravity_enabled);
+  EXPECT_FLOAT_EQ(rt.config().sim.pointer.force_scale, 0.5f);
+  EXPECT_GE(screen.applies, 1) << "a panel edit reaches the frontend's settings";
+  EXPECT_EQ(saved, path);
+  EXPECT_NE(config::load(path, {}).config.sim.pointer.force_scale, 1.0f);
+  std::remove(path.c_str());
+
+  events.push_back(mouse_at(300, 200));
+  ASSERT_TRUE(rt.handle_frontend_events(0));
+  rt.substep();
+  rt.end_frame(0, 0.0, 1);
+  EXPECT_EQ(rt.sim().pointers().active_count(), 1u);
+  ASSERT_EQ(screen.draws, 1);
+  ASSERT_FALSE(screen.last_hud.active_sources.empty());
+  EXPECT_EQ(screen.last_hud.active_sources.back().kind, "mouse");
+  EXPECT_EQ(screen.last_hud.active_sources.back().active, 1u);
+
+  events.push_back(key(render::WindowEvent::Kind::quit));
+  EXPECT_FALSE(rt.handle_frontend_events(0));
+}
+
+TEST(Runtime, AReplaysWindowOnlyShowsIt) {
+  Fixture f({"sim.sleep=false"}, Runtime::Interaction::view_only);
+  f.events.push_back(key(render::WindowEvent::Kind::restart));
+  f.events.push_back(key(render::WindowEvent::Kind::toggle_gravity));
+  f.events.push_back(mouse_at(300, 200));
+  render::WindowEvent edit = key(render::WindowEvent::Kind::set_value);
+  edit.key = "pointer.force_scale";
+  edit.value = "0.5";
+  f.events.push_back(edit);
+  f.frame(3);
+  EXPECT_EQ(f.rt.driver().counters().resets, 0);
+  EXPECT_TRUE(f.rt.config().sim.step.gravity_enabled);
+  EXPECT_FLOAT_EQ(f.rt.config().sim.pointer.force_scale, 1.0f);
+  EXPECT_EQ(f.rt.sim().pointers().active_count(), 0u);
+  EXPECT_EQ(f.rt.sim().counters().samples_applied, 0u);
+
+  f.events.push_back(key(render::WindowEvent::Kind::quit));
+  EXPECT_FALSE(f.rt.handle_frontend_events(f.rt.sim().time_ns())) << "quit still works";
+}
+
+}  // namespace
+}  // namespace curtain::app
