@@ -78,6 +78,7 @@ struct NetworkSide {
   pcap::PcapWriter recorder;
   std::int64_t next_keepalive_ns = 0;
   std::int64_t next_flush_ns = 0;
+  bool told_record_error = false;
 };
 
 class LiveServer {
@@ -109,6 +110,9 @@ class LiveServer {
   // The network thread's callbacks.
   void on_datagram(const std::uint8_t* data, std::size_t size, const input::Sender& from, std::int64_t steady);
   void on_tick(std::int64_t steady);
+  // Says once when writing the recording failed (disk full, ...). Network thread, or the
+  // main thread once the listener has stopped.
+  void check_recorder();
 
   void reply_status(const input::ControlRequest& r);
   // What happens to an event over events.max_per_s: dropped and counted (enter, leave,
@@ -180,6 +184,7 @@ void LiveServer::on_tick(std::int64_t steady) {
   runtime_.hub().expire(steady - origin_steady_);
   if (net_.recorder.is_open() && steady >= net_.next_flush_ns) {
     net_.recorder.flush();
+    check_recorder();
     net_.next_flush_ns = steady + kRecorderFlushNs;
   }
   if (net_.settings.keepalive && steady >= net_.next_keepalive_ns) {
@@ -297,6 +302,7 @@ bool LiveServer::start_recording() {
   net_.recorder.write(pcap::make_origin_marker(origin_realtime_, 0x7f000001));
   net_.recorder.flush();
   log_.info("recording every datagram to " + options_.record_path);
+  check_recorder();
   return true;
 }
 
@@ -316,11 +322,24 @@ void LiveServer::start_listener() {
   }
 }
 
+void LiveServer::check_recorder() {
+  if (net_.told_record_error || net_.recorder.error().empty()) return;
+  net_.told_record_error = true;
+  log_.error("recording to " + options_.record_path + " failed: " + net_.recorder.error() +
+             "; what was flushed before stays readable");
+}
+
 void LiveServer::finish_recording() {
   if (!net_.recorder.is_open()) return;
   net_.recorder.flush();
-  log_.info("recording closed: " + std::to_string(net_.recorder.records()) + " records in " + options_.record_path);
+  const std::uint64_t records = net_.recorder.records();
+  const std::uint64_t oversize = net_.recorder.skipped_oversize();
   net_.recorder.close();
+  check_recorder();
+  log_.info("recording closed: " + std::to_string(records) + " records " +
+            (net_.told_record_error ? "handed to " + options_.record_path + ", which stopped at the error above"
+                                    : "in " + options_.record_path) +
+            (oversize > 0 ? " (" + std::to_string(oversize) + " datagrams over 65507 bytes not written)" : ""));
 }
 
 int LiveServer::run(SignalWatch& signals) {

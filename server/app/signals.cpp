@@ -18,6 +18,9 @@ SignalWatch::SignalWatch() {
   // Blocked before any other thread starts, so every thread inherits the mask and the
   // signals only ever arrive through the signalfd.
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // A file-size limit (ulimit -f, systemd's LimitFSIZE) reached by the recording must fail
+  // that write, which the recorder reports, not kill the server with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
   signal_fd_ = signalfd(-1, &set, SFD_NONBLOCK | SFD_CLOEXEC);
   wake_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (signal_fd_ >= 0 && wake_fd_ >= 0) watcher_ = std::thread([this] { watch(); });

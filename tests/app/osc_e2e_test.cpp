@@ -3,6 +3,8 @@
 // tcpdump captures it. Assertions come from the state file and the outside tools.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <csignal>
 #include <fstream>
 #include <sstream>
@@ -250,6 +252,44 @@ TEST(Record, SigtermFlushesEverything) {
   while (reader.next(d)) ++records;
   EXPECT_FALSE(reader.stats().truncated);
   EXPECT_EQ(static_cast<double>(records), live["osc.datagrams"].number() + 1) << "every datagram and the origin marker";
+}
+
+// A recording that cannot even start (here /dev/full, where every write fails with
+// ENOSPC) is a clear error before anything runs.
+TEST(Record, AFileThatCannotBeWrittenIsRefusedAtTheStart) {
+  if (access("/dev/full", W_OK) != 0) GTEST_SKIP() << "no writable /dev/full here";
+  const ProcessResult r = run_process({curtain_bin(), "run", "--headless", "--record", "/dev/full", "--duration", "5"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot record: /dev/full: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+}
+
+// A disk that fills up during the run (here an 8 KiB file-size limit, as `ulimit -f` or
+// systemd's LimitFSIZE sets) is said once in the log, the server carries on, and the
+// records flushed before it stay readable.
+TEST(Record, ADiskFullMidRunIsLoggedOnceAndTheRunGoesOn) {
+  Ports ports;
+  const std::string pcap = unique("fsize.pcap"), state = unique("fsize.json");
+  const std::string command = "ulimit -f 8 && exec '" + curtain_bin() + "' run --headless --record '" + pcap +
+                              "' --set '" + ports.list() + "' --set log.status_s=0 --duration 3 --state-out '" + state + "'";
+  Background c({"/bin/bash", "-c", command});
+  ASSERT_TRUE(c.wait_for_stderr("recording every datagram"));
+  run_bridge("tuio", ports.tuio, {"--duration", "1.0"});
+  const ProcessResult r = c.wait(30s);
+  ASSERT_EQ(r.exit_code, 0) << "SIGXFSZ must not kill the server: " << r.err;
+  const std::string said = "recording to " + pcap + " failed: ";
+  const std::size_t at = r.err.find(said);
+  ASSERT_NE(at, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(said, at + 1), std::string::npos) << "said once: " << r.err;
+  const Json live = Json::parse(read_file(state));
+  EXPECT_GT(live["osc.datagrams"].number(), 20) << "input went on after the disk filled";
+  pcap::PcapReader reader;
+  std::string error;
+  ASSERT_TRUE(reader.open(pcap, error)) << error;
+  pcap::UdpDatagram d;
+  std::uint64_t records = 0;
+  while (reader.next(d)) ++records;
+  EXPECT_GT(records, 1u) << "the prefix flushed before the limit replays";
 }
 
 TEST(Replay, TruncatedFileReplaysItsPrefixAndWarnsOnce) {

@@ -11,17 +11,14 @@
 #include "config/load.hpp"
 #include "input/osc_encode.hpp"
 #include "server/app/runtime.hpp"
+#include "tests/support/config_with.hpp"
 
 namespace curtain::app {
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 
-config::Config config_with(const std::vector<std::string>& sets) {
-  config::LoadResult r = config::load("", sets);
-  EXPECT_TRUE(r.ok()) << (r.errors.empty() ? "" : r.errors.front().str());
-  return r.config;
-}
+using testing::config_with;
 
 // A frontend whose events the test queues, standing in for a window.
 class ScriptedFrontend final : public Frontend {

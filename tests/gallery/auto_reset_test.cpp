@@ -3,6 +3,7 @@
 
 #include "server/app/sim_driver.hpp"
 #include "config/load.hpp"
+#include "tests/support/config_with.hpp"
 
 namespace curtain::app {
 namespace {
@@ -10,10 +11,9 @@ namespace {
 constexpr std::int64_t kMs = 1'000'000;
 
 config::Config config_with(const std::vector<std::string>& sets) {
-  config::LoadResult r = config::load("", sets);
-  EXPECT_TRUE(r.ok()) << (r.errors.empty() ? "" : r.errors.front().str());
-  r.config.sim.step.sleep = false;
-  return r.config;
+  config::Config c = testing::config_with(sets);
+  c.sim.step.sleep = false;
+  return c;
 }
 
 // A tearing hand cutting across the curtain from t0 for `duration`, 30 Hz.
