@@ -14,7 +14,7 @@ constexpr std::int64_t kExpireEveryNs = 100'000'000;  // as often as the live ti
 ReplaySession::ReplaySession(const std::string& path, const config::Config& config, Logger& log)
     : path_(path),
       log_(log),
-      runtime_(config, log, Runtime::Hooks{}, std::string{}, Runtime::Interaction::view_only),
+      runtime_(config, log, Runtime::Hooks{}, std::string{}, Runtime::Mode::replay),
       ports_(config.input.osc.ports),
       max_gap_ns_(static_cast<std::int64_t>(std::llround(config.replay.max_gap_s * 1e9))) {}
 

@@ -48,11 +48,11 @@ class NoFrontend final : public Frontend {
 }  // namespace
 
 Runtime::Runtime(const config::Config& config, Logger& log, Hooks hooks, std::string config_path,
-                 Interaction interaction)
+                 Mode mode)
     : log_(log),
       hooks_(std::move(hooks)),
       config_path_(std::move(config_path)),
-      interaction_(interaction),
+      mode_(mode),
       hub_(config),
       driver_(config, log,
               SimDriver::Hooks{[this](const input::ControlRequest& r) {
@@ -77,7 +77,7 @@ void Runtime::substep() {
   samples_.clear();
   controls_.clear();
   hub_.drain(samples_, controls_);
-  const std::int64_t dropped = clock_.dropped_ns();
+  const std::int64_t dropped = mode_ == Mode::live ? clock_.dropped_ns() : 0;
   for (auto& s : samples_) {
     s.time_ns -= dropped;
     driver_.push_sample(s);
@@ -104,7 +104,7 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
     quit_ = true;
     return;
   }
-  if (interaction_ == Interaction::view_only) {
+  if (mode_ == Mode::replay) {
     if (!told_view_only_ && e.kind != Kind::mouse_up) {
       log_.info("the replay window only shows the recording: keys, mouse and panel do not change it");
       told_view_only_ = true;
@@ -158,7 +158,9 @@ void Runtime::end_frame(std::int64_t now_ns, double step_ms, int substeps) {
 void Runtime::draw() {
   const config::Config& c = driver_.config();
   const sim::Simulation& s = driver_.sim();
-  const bool interpolate = c.render.interpolate;
+  // A replay frame shows a whole substep; live, the leftover of the clock is the fraction
+  // of the next substep the wall is already into.
+  const bool interpolate = c.render.interpolate && mode_ == Mode::live;
   sim::capture(s, view_, interpolate);
   view_.alpha = interpolate ? static_cast<float>(clock_.leftover_ns()) / static_cast<float>(clock_.timestep_ns()) : 1.0f;
   render::HudInfo hud;

@@ -38,12 +38,16 @@ class Runtime {
     // 's' wrote the config to `path` (so a reload check does not take it for an edit).
     std::function<void(const std::string& path)> saved;
   };
-  // What the frontend's keys and mouse may do. A replay is driven by its recording, so its
-  // window only shows it (quit still works); anything else would change the result.
-  enum class Interaction { full, view_only };
+  // Where the time comes from.
+  //  * live: the wall clock through the fixed-step clock; input is stamped in run time,
+  //    which the sim lags by the dropped time; the picture interpolates the leftover.
+  //  * replay: the recording; input is stamped in sim time already, nothing is dropped,
+  //    and each frame shows a whole substep. The window only shows the recording (quit
+  //    still works): a key, the mouse or the panel would change the result.
+  enum class Mode { live, replay };
 
   Runtime(const config::Config& config, Logger& log, Hooks hooks, std::string config_path = {},
-          Interaction interaction = Interaction::full);
+          Mode mode = Mode::live);
 
   InputHub& hub() { return hub_; }
   const InputHub& hub() const { return hub_; }
@@ -55,9 +59,9 @@ class Runtime {
 
   // Time base. Adds `elapsed_ns` of wall time to the clock; returns the substeps due now.
   int advance(std::int64_t elapsed_ns) { return clock_.advance(elapsed_ns); }
-  // Hands the driver everything the hub queued, stamps moved from run time to sim time
-  // (the sim falls behind the wall by the time dropped beyond sim.max_substeps), then
-  // runs one substep. A replay drops nothing, so its run time is its sim time.
+  // Hands the driver everything the hub queued, then runs one substep. Live, the stamps
+  // move from run time to sim time (the sim falls behind the wall by the time dropped
+  // beyond sim.max_substeps); a replay's are sim time already.
   void substep();
   // True once sim time reached `stop_ns` (a --stop-at S: the boundary ceil(S/h)·h with
   // constant h, and the right one when h changes on the way).
@@ -89,7 +93,7 @@ class Runtime {
   Logger& log_;
   Hooks hooks_;
   std::string config_path_;
-  Interaction interaction_;
+  Mode mode_;
   InputHub hub_;
   SimDriver driver_;
   MouseSource mouse_;

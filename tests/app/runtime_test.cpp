@@ -70,8 +70,8 @@ std::size_t active_in(const sim::Simulation& s, std::size_t slot) {
 }
 
 struct Fixture {
-  explicit Fixture(const std::vector<std::string>& sets, Runtime::Interaction interaction = Runtime::Interaction::full)
-      : log(LogLevel::error), rt(config_with(sets), log, Runtime::Hooks{}, std::string{}, interaction) {
+  explicit Fixture(const std::vector<std::string>& sets, Runtime::Mode mode = Runtime::Mode::live)
+      : log(LogLevel::error), rt(config_with(sets), log, Runtime::Hooks{}, std::string{}, mode) {
     auto f = std::make_unique<ScriptedFrontend>(events);
     frontend = f.get();
     rt.attach(std::move(f));
@@ -180,7 +180,7 @@ TEST(Runtime, TheWindowsKeysMouseAndPanelActOnTheLiveCloth) {
 }
 
 TEST(Runtime, AReplaysWindowOnlyShowsIt) {
-  Fixture f({"sim.sleep=false"}, Runtime::Interaction::view_only);
+  Fixture f({"sim.sleep=false"}, Runtime::Mode::replay);
   f.events.push_back(key(render::WindowEvent::Kind::restart));
   f.events.push_back(key(render::WindowEvent::Kind::toggle_gravity));
   f.events.push_back(mouse_at(300, 200));
