@@ -60,6 +60,35 @@ TEST(WindowE2e, MouseDragsMoveAndTearTheClothThroughTheSourceCounters) {
   EXPECT_EQ(png.height, 480u);
 }
 
+// A replay in a window runs the same runtime as a live run, paced by the recorded times,
+// and ends in the same state as the headless replay: its window only shows the recording.
+TEST(WindowE2e, AReplayInAWindowEndsWhereTheHeadlessReplayDoes) {
+  const std::string dir = temp_dir("window-e2e");
+  const std::string session = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.osceleton.pcap";
+  const std::string windowed = dir + "/replay-window.json", headless = dir + "/replay-headless.json";
+  const std::string shot = dir + "/replay-window.png";
+  const std::vector<std::string> common = {session, "--stop-at", "2.5", "--set", "render.hud=true"};
+  std::vector<std::string> with_window = {"xvfb-run", "-a", "-s", "-screen 0 1280x720x24 -noreset", curtain_bin(),
+                                          "replay"};
+  with_window.insert(with_window.end(), common.begin(), common.end());
+  with_window.insert(with_window.end(), {"--window", "--state-out", windowed, "--screenshot", shot});
+  const ProcessResult w = run_process(with_window, std::chrono::seconds(90));
+  ASSERT_EQ(w.exit_code, 0) << w.err;
+  EXPECT_EQ(w.err.find("replaying headless"), std::string::npos) << "a window was expected: " << w.err;
+  std::vector<std::string> without = {curtain_bin(), "replay"};
+  without.insert(without.end(), common.begin(), common.end());
+  without.insert(without.end(), {"--state-out", headless});
+  const ProcessResult h = run_process(without, std::chrono::seconds(60));
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  const Json a = Json::parse(read_file(windowed)), b = Json::parse(read_file(headless));
+  EXPECT_EQ(a["state_hash"].string(), b["state_hash"].string());
+  EXPECT_GT(a["mean_displacement"].number(), 1.0) << "the recorded hands moved the cloth";
+  EXPECT_GT(a["frames"].number(), 100) << "one frame per substep of 2.5 s";
+  const Png png = png_header(read_file(shot));
+  ASSERT_TRUE(png.ok) << "no screenshot at " << shot;
+  EXPECT_EQ(png.width, 640u);
+}
+
 TEST(WindowE2e, WithoutADisplayItSaysSoOnceAndCarriesOnHeadless) {
   const std::string dir = temp_dir("window-e2e-nodisplay");
   const std::string state = dir + "/state.json", shot = dir + "/shot.png";
