@@ -1,4 +1,5 @@
-// The whole configuration: the Def structs of every module, plus the app's own settings.
+// The whole configuration: the Def structs of every module, plus the app's own settings,
+// which like the modules' give each numeric field's range as code (a `<field>_range`).
 // One schema (schema.hpp) describes every key; loading, --set, validation, the printed
 // defaults and the README's key table all come from it.
 #pragma once
@@ -9,6 +10,7 @@
 #include "input/defs.hpp"
 #include "render/defs.hpp"
 #include "server/sim/defs.hpp"
+#include "server/sim/value_range.hpp"
 
 namespace curtain::config {
 
@@ -19,8 +21,9 @@ struct EventsDef {
   // Most events sent per second, each to every target (a token bucket with one second
   // of burst). Beyond it enter/leave events are dropped and counted; tears are added to
   // the next event that goes out, so no tear goes uncounted. A flood of forged sources
-  // cannot turn into a flood of events. Range [1, 100000]. Default 200.
+  // cannot turn into a flood of events. Default 200.
   double max_per_s = 200.0;
+  static constexpr sim::ValueRange max_per_s_range{1, 1e5};
 };
 
 struct ReplayDef {
@@ -28,22 +31,26 @@ struct ReplayDef {
   // seconds. A longer forward jump (a corrupt timestamp, or a night with nobody there)
   // is shortened to this and counted; a jump backwards by more than 1 s is held at the
   // previous time and counted. After 600 s without input the cloth has settled and slept,
-  // so a longer gap adds sim time but changes nothing else. Range [1, 604800]. Default 600.
+  // so a longer gap adds sim time but changes nothing else. Default 600.
   double max_gap_s = 600.0;
+  static constexpr sim::ValueRange max_gap_s_range{1, 604800};  // 1 s to a week
 };
 
 struct ResetDef {
   // Restart after this long with no source while the cloth is torn, seconds. 0 turns
-  // the rule off. Range [0, 1e6]. Default 120.
+  // the rule off. Default 120.
   double idle_s = 120.0;
+  static constexpr sim::ValueRange idle_s_range{0, 1e6};
   // Restart when more than this fraction of the links is torn. 0 turns the rule off.
-  // Range [0, 1]. Default 0.5.
+  // Default 0.5.
   double torn_fraction = 0.5;
+  static constexpr sim::ValueRange torn_fraction_range{0, 1};
 };
 
 struct LogDef {
-  // One status line every this many seconds; 0 turns it off. Range [0, 1e6]. Default 60.
+  // One status line every this many seconds; 0 turns it off. Default 60.
   double status_s = 60.0;
+  static constexpr sim::ValueRange status_s_range{0, 1e6};
   // "debug", "info", "warn" or "error". Default "info".
   std::string level = "info";
 };

@@ -1,21 +1,26 @@
 // Settings of the window and its overlays. Header-only so config/ can hold them without
-// linking SDL or OpenGL.
+// linking SDL or OpenGL. Units and defaults are given at each field, the range as code
+// (a `<field>_range` member; server/sim/value_range.hpp is header-only too);
+// config/schema.cpp validates them.
 #pragma once
 
 #include <array>
 #include <string>
 
+#include "server/sim/value_range.hpp"
+
 namespace curtain::render {
 
 struct RenderDef {
-  // Window size in screen pixels when not fullscreen. Range [64, 16384].
-  // Defaults 640 × 480 (the original).
+  // Window size in screen pixels when not fullscreen. Defaults 640 × 480 (the original).
   int window_width = 640;
   int window_height = 480;
+  static constexpr sim::ValueRange window_size_range{64, 16384};  // of width and of height
   // Start fullscreen (the 'f' key toggles). Default false.
   bool fullscreen = false;
-  // Display index for the window and fullscreen. Range [0, 16]. Default 0.
+  // Display index for the window and fullscreen. Default 0.
   int display = 0;
+  static constexpr sim::ValueRange display_range{0, 16};
   // Hide the mouse cursor over the window (galleries). Default false.
   bool hide_cursor = false;
   // Wait for the display's refresh. Default true.
@@ -23,8 +28,9 @@ struct RenderDef {
   // Colours as "#rrggbb". Defaults: black lines on white, like the original.
   std::string background = "#ffffff";
   std::string line_color = "#000000";
-  // Line width, screen px. Range [0.5, 16]. Default 1.
+  // Line width, screen px. Default 1.
   float line_width = 1.0f;
+  static constexpr sim::ValueRange line_width_range{0.5, 16};
   // Draw positions interpolated between the last two substeps (smooth motion when the
   // display rate and h differ). Never changes the sim. Default false.
   bool interpolate = false;
