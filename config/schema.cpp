@@ -12,13 +12,12 @@
 #include <utility>
 
 #include "input/net_address.hpp"
+#include "server/sim/value_range.hpp"
 #include "server/sim/simulation.hpp"
 
 namespace curtain::config {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string bound_text(double v);
 std::string number_text(double v);
@@ -29,23 +28,26 @@ std::string range_text(double lo, double hi, bool lo_exclusive) {
 }
 
 // Builders. `ref` maps a Config to the field the key stands for; the getter reads the
-// same field through it, so a key can never read one field and write another.
+// same field through it, so a key can never read one field and write another. `range` is
+// the field's own `<field>_range` member (defs.hpp), in the key's unit: ranges are written
+// there once, never here.
 template <class Ref>
-Key integer_key(std::string name, std::string unit, std::string help, double lo, double hi,
+Key integer_key(std::string name, std::string unit, std::string help, sim::ValueRange range,
                 Ref ref) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::integer;
   k.unit = std::move(unit);
   k.help = std::move(help);
-  k.min = lo;
-  k.max = hi;
+  k.min = range.min;
+  k.max = range.max;
+  k.min_exclusive = range.min_exclusive;
   // The range must fit the field (an int for every integer key today), so a value the
   // range accepts is stored unchanged; checked once, when the schema is built.
   using T = std::remove_reference_t<std::invoke_result_t<Ref, Config&>>;
   static_assert(std::is_integral_v<T>);
-  if (!(lo >= static_cast<double>(std::numeric_limits<T>::min()) &&
-        hi <= static_cast<double>(std::numeric_limits<T>::max()))) {
+  if (!(range.min >= static_cast<double>(std::numeric_limits<T>::min()) &&
+        range.max <= static_cast<double>(std::numeric_limits<T>::max()))) {
     throw std::logic_error(k.name + ": its range does not fit the field's type");
   }
   k.get = [ref](const Config& c) {
@@ -67,8 +69,9 @@ double shown(float v) {
 double shown(double v) { return v; }
 
 template <class Ref>
-Key number_key(std::string name, std::string unit, std::string help, double lo, double hi,
-               Ref ref, bool lo_exclusive = false) {
+Key number_key(std::string name, std::string unit, std::string help, sim::ValueRange range, Ref ref) {
+  const double lo = range.min, hi = range.max;
+  const bool lo_exclusive = range.min_exclusive;
   Key k;
   k.name = std::move(name);
   k.kind = Kind::number;
@@ -103,9 +106,11 @@ Key number_key(std::string name, std::string unit, std::string help, double lo, 
 }
 
 // A duration given in `unit_ns` units (1e6 for ms, 1e9 for s), stored as integer ns.
+// `range` is in `unit`, like the key (e.g. ms), not in the field's ns.
 template <class Ref>
-Key duration_key(std::string name, std::string unit, double unit_ns, std::string help, double lo,
-                 double hi, Ref ref) {
+Key duration_key(std::string name, std::string unit, double unit_ns, std::string help,
+                 sim::ValueRange range, Ref ref) {
+  const double lo = range.min, hi = range.max;
   Key k;
   k.name = std::move(name);
   k.kind = Kind::number;
@@ -113,6 +118,8 @@ Key duration_key(std::string name, std::string unit, double unit_ns, std::string
   k.help = std::move(help);
   k.min = lo;
   k.max = hi;
+  // The check below compares whole ns against both bounds inclusively.
+  if (range.min_exclusive) throw std::logic_error(k.name + ": a duration's range cannot exclude its minimum");
   k.get = [ref, unit_ns](const Config& c) {
     return Value{static_cast<double>(ref(const_cast<Config&>(c))) / unit_ns};
   };
@@ -204,18 +211,21 @@ Key string_list_key(std::string name, std::string help, Ref ref,
   return k;
 }
 
+// `range` is each element's.
 template <class Ref>
-Key integer_list_key(std::string name, std::string help, double lo, double hi, Ref ref) {
+Key integer_list_key(std::string name, std::string help, sim::ValueRange range, Ref ref) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::integer_list;
   k.help = std::move(help);
-  k.min = lo;
-  k.max = hi;
+  k.min = range.min;
+  k.max = range.max;
+  // validate_value checks list elements against [min, max] only.
+  if (range.min_exclusive) throw std::logic_error(k.name + ": a list's range cannot exclude its minimum");
   using T = typename std::remove_reference_t<std::invoke_result_t<Ref, Config&>>::value_type;
   static_assert(std::is_integral_v<T>);
-  if (!(lo >= static_cast<double>(std::numeric_limits<T>::min()) &&
-        hi <= static_cast<double>(std::numeric_limits<T>::max()))) {
+  if (!(range.min >= static_cast<double>(std::numeric_limits<T>::min()) &&
+        range.max <= static_cast<double>(std::numeric_limits<T>::max()))) {
     throw std::logic_error(k.name + ": its range does not fit the field's type");
   }
   k.get = [ref](const Config& c) {
@@ -278,13 +288,13 @@ void add_mapping_keys(std::vector<Key>& keys, Dialect d, std::size_t index) {
   const char* units = d == Dialect::synapse    ? "depth-image px"
                       : d == Dialect::kinectv2 ? "m"
                                                : "normalised";
-  keys.push_back(number_key(p + "x_min", units, "input x that maps to the world box's left edge", -1e6, 1e6,
+  keys.push_back(number_key(p + "x_min", units, "input x that maps to the world box's left edge", input::MappingDef::calibration_range,
                             [m](Config& c) -> float& { return m(c).x_min; }));
-  keys.push_back(number_key(p + "x_max", units, "input x that maps to the right edge (x_max < x_min flips the axis)", -1e6, 1e6,
+  keys.push_back(number_key(p + "x_max", units, "input x that maps to the right edge (x_max < x_min flips the axis)", input::MappingDef::calibration_range,
                             [m](Config& c) -> float& { return m(c).x_max; }));
-  keys.push_back(number_key(p + "y_min", units, "input y that maps to the world box's top edge", -1e6, 1e6,
+  keys.push_back(number_key(p + "y_min", units, "input y that maps to the world box's top edge", input::MappingDef::calibration_range,
                             [m](Config& c) -> float& { return m(c).y_min; }));
-  keys.push_back(number_key(p + "y_max", units, "input y that maps to the bottom edge", -1e6, 1e6,
+  keys.push_back(number_key(p + "y_max", units, "input y that maps to the bottom edge", input::MappingDef::calibration_range,
                             [m](Config& c) -> float& { return m(c).y_max; }));
   keys.push_back(bool_key(p + "mirror", "mirror horizontally after calibration",
                           [m](Config& c) -> bool& { return m(c).mirror; }));
@@ -297,22 +307,22 @@ void add_mapping_keys(std::vector<Key>& keys, Dialect d, std::size_t index) {
                                         {"none", "depth", "torso_distance"},
                                         {GateMode::none, GateMode::depth, GateMode::torso_distance},
                                         [m](Config& c) -> GateMode& { return m(c).gate; }));
-    keys.push_back(number_key(p + "gate_min_m", "m", "gate window start", -10, 10,
+    keys.push_back(number_key(p + "gate_min_m", "m", "gate window start", input::MappingDef::gate_range,
                               [m](Config& c) -> float& { return m(c).gate_min_m; }));
-    keys.push_back(number_key(p + "gate_max_m", "m", "gate window end", -10, 10,
+    keys.push_back(number_key(p + "gate_max_m", "m", "gate window end", input::MappingDef::gate_range,
                               [m](Config& c) -> float& { return m(c).gate_max_m; }));
   }
-  keys.push_back(number_key(p + "filter_min_cutoff_hz", "Hz", "One Euro filter cutoff at rest; lower removes more still-hand jitter; 0 turns the filter off", 0, 100,
+  keys.push_back(number_key(p + "filter_min_cutoff_hz", "Hz", "One Euro filter cutoff at rest; lower removes more still-hand jitter; 0 turns the filter off", input::MappingDef::filter_min_cutoff_hz_range,
                             [m](Config& c) -> float& { return m(c).filter_min_cutoff_hz; }));
-  keys.push_back(number_key(p + "filter_beta", "1/px", "One Euro speed coefficient; higher follows fast moves with less lag", 0, 10,
+  keys.push_back(number_key(p + "filter_beta", "1/px", "One Euro speed coefficient; higher follows fast moves with less lag", input::MappingDef::filter_beta_range,
                             [m](Config& c) -> float& { return m(c).filter_beta; }));
-  keys.push_back(number_key(p + "filter_d_cutoff_hz", "Hz", "cutoff of the One Euro speed estimate", 0.01, 100,
+  keys.push_back(number_key(p + "filter_d_cutoff_hz", "Hz", "cutoff of the One Euro speed estimate", input::MappingDef::filter_d_cutoff_hz_range,
                             [m](Config& c) -> float& { return m(c).filter_d_cutoff_hz; }));
-  keys.push_back(number_key(p + "dead_zone_px", "px", "moves smaller than this from the last position sent are ignored", 0, 1000,
+  keys.push_back(number_key(p + "dead_zone_px", "px", "moves smaller than this from the last position sent are ignored", input::MappingDef::dead_zone_px_range,
                             [m](Config& c) -> float& { return m(c).dead_zone_px; }));
-  keys.push_back(number_key(p + "max_speed_px_s", "px/s", "fastest a pointer may move; faster samples are limited to it", 0, 1e9,
-                            [m](Config& c) -> float& { return m(c).max_speed_px_s; }, true));
-  keys.push_back(number_key(p + "force_scale", "", "multiplies pointer.force_scale for this dialect", 0, 100,
+  keys.push_back(number_key(p + "max_speed_px_s", "px/s", "fastest a pointer may move; faster samples are limited to it", input::MappingDef::max_speed_px_s_range,
+                            [m](Config& c) -> float& { return m(c).max_speed_px_s; }));
+  keys.push_back(number_key(p + "force_scale", "", "multiplies pointer.force_scale for this dialect", input::MappingDef::force_scale_range,
                             [m](Config& c) -> float& { return m(c).force_scale; }));
 }
 
@@ -354,73 +364,73 @@ void mark_cloth_rebuilds(std::vector<Key>& keys) {
 std::vector<Key> build_schema() {
   std::vector<Key> k;
   // [cloth]
-  k.push_back(integer_key("cloth.columns", "", "particles per row (the original: 81, i.e. 80 intervals)", 2, 4096,
+  k.push_back(integer_key("cloth.columns", "", "particles per row (the original: 81, i.e. 80 intervals)", sim::ClothDef::columns_range,
                           [](Config& c) -> int& { return c.sim.cloth.columns; }));
-  k.push_back(integer_key("cloth.rows", "", "particles per column (the original: 57)", 2, 4096,
+  k.push_back(integer_key("cloth.rows", "", "particles per column (the original: 57)", sim::ClothDef::rows_range,
                           [](Config& c) -> int& { return c.sim.cloth.rows; }));
-  k.push_back(number_key("cloth.spacing", "px", "rest length of every link", 0, 1000,
-                         [](Config& c) -> float& { return c.sim.cloth.spacing; }, true));
+  k.push_back(number_key("cloth.spacing", "px", "rest length of every link", sim::ClothDef::spacing_range,
+                         [](Config& c) -> float& { return c.sim.cloth.spacing; }));
   k.push_back(choice_key<PinMode>("cloth.pin", "which particles are fixed",
                                   {"top", "bottom", "top+bottom", "corners", "none"},
                                   {PinMode::top, PinMode::bottom, PinMode::top_bottom, PinMode::corners, PinMode::none},
                                   [](Config& c) -> PinMode& { return c.sim.cloth.pin; }));
-  k.push_back(integer_key("cloth.pin_every", "", "pin every n-th particle of a pinned edge (curtain rings); the last one is always pinned", 1, 4096,
+  k.push_back(integer_key("cloth.pin_every", "", "pin every n-th particle of a pinned edge (curtain rings); the last one is always pinned", sim::ClothDef::pin_every_range,
                           [](Config& c) -> int& { return c.sim.cloth.pin_every; }));
-  k.push_back(number_key("cloth.stiffness", "", "fraction of each link's error corrected per pass", 0, 1,
-                         [](Config& c) -> float& { return c.sim.cloth.stiffness; }, true));
-  k.push_back(number_key("cloth.top", "px", "top edge of the cloth at rest, from the top of the world box", 0, 1e6,
+  k.push_back(number_key("cloth.stiffness", "", "fraction of each link's error corrected per pass", sim::ClothDef::stiffness_range,
+                         [](Config& c) -> float& { return c.sim.cloth.stiffness; }));
+  k.push_back(number_key("cloth.top", "px", "top edge of the cloth at rest, from the top of the world box", sim::ClothDef::top_range,
                          [](Config& c) -> float& { return c.sim.cloth.top; }));
   // [world]
-  k.push_back(number_key("world.width", "px", "width of the world box", 1, 1e6,
+  k.push_back(number_key("world.width", "px", "width of the world box", sim::WorldDef::size_range,
                          [](Config& c) -> float& { return c.sim.world.width; }));
-  k.push_back(number_key("world.height", "px", "height of the world box", 1, 1e6,
+  k.push_back(number_key("world.height", "px", "height of the world box", sim::WorldDef::size_range,
                          [](Config& c) -> float& { return c.sim.world.height; }));
   k.push_back(bool_key("world.bounds", "reflect particles off the world box walls",
                        [](Config& c) -> bool& { return c.sim.world.bounds; }));
-  k.push_back(number_key("world.margin", "px", "distance of the walls inside the box edges", 0, 100,
+  k.push_back(number_key("world.margin", "px", "distance of the walls inside the box edges", sim::WorldDef::margin_range,
                          [](Config& c) -> float& { return c.sim.world.margin; }));
   // [sim]
-  k.push_back(duration_key("sim.timestep_ms", "ms", 1e6, "h, the fixed substep length", 0.1, 100,
+  k.push_back(duration_key("sim.timestep_ms", "ms", 1e6, "h, the fixed substep length", sim::StepDef::timestep_ms_range,
                            [](Config& c) -> std::int64_t& { return c.sim.step.timestep_ns; }));
-  k.push_back(integer_key("sim.iterations", "", "K, relaxation passes per substep", 1, 1000,
+  k.push_back(integer_key("sim.iterations", "", "K, relaxation passes per substep", sim::StepDef::iterations_range,
                           [](Config& c) -> int& { return c.sim.step.iterations; }));
-  k.push_back(integer_key("sim.max_substeps", "", "most substeps per frame; the rest of the time is dropped and counted", 1, 1000,
+  k.push_back(integer_key("sim.max_substeps", "", "most substeps per frame; the rest of the time is dropped and counted", sim::StepDef::max_substeps_range,
                           [](Config& c) -> int& { return c.sim.step.max_substeps; }));
-  k.push_back(number_key("sim.gravity", "px/s²", "acceleration of gravity, down; 196 is what the original showed (its nominal 392 entered as 0.5·a·dt²)", -1e6, 1e6,
+  k.push_back(number_key("sim.gravity", "px/s²", "acceleration of gravity, down; 196 is what the original showed (its nominal 392 entered as 0.5·a·dt²)", sim::StepDef::gravity_range,
                          [](Config& c) -> float& { return c.sim.step.gravity; }));
   k.push_back(bool_key("sim.gravity_enabled", "gravity on (the 'g' key and /curtain/gravity toggle it)",
                        [](Config& c) -> bool& { return c.sim.step.gravity_enabled; }));
-  k.push_back(number_key("sim.damping", "1/s", "velocity decays as exp(-damping·t); 0.15 matches the original at its 15 ms step", 0, 1000,
+  k.push_back(number_key("sim.damping", "1/s", "velocity decays as exp(-damping·t); 0.15 matches the original at its 15 ms step", sim::StepDef::damping_range,
                          [](Config& c) -> float& { return c.sim.step.damping; }));
-  k.push_back(integer_key("sim.threads", "", "threads stepping the cloth; results are bit-identical for any count", 1, 64,
+  k.push_back(integer_key("sim.threads", "", "threads stepping the cloth; results are bit-identical for any count", sim::StepDef::threads_range,
                           [](Config& c) -> int& { return c.sim.step.threads; }));
   k.push_back(bool_key("sim.sleep", "let a still cloth with nobody near it sleep (an empty gallery costs almost no CPU)",
                        [](Config& c) -> bool& { return c.sim.step.sleep; }));
-  k.push_back(number_key("sim.sleep_speed", "px/s", "a particle slower than this counts as still", 0, 1000,
+  k.push_back(number_key("sim.sleep_speed", "px/s", "a particle slower than this counts as still", sim::StepDef::sleep_speed_range,
                          [](Config& c) -> float& { return c.sim.step.sleep_speed; }));
-  k.push_back(duration_key("sim.sleep_after_s", "s", 1e9, "how long the cloth must be still before it sleeps", 0, 86400,
+  k.push_back(duration_key("sim.sleep_after_s", "s", 1e9, "how long the cloth must be still before it sleeps", sim::StepDef::sleep_delay_s_range,
                            [](Config& c) -> std::int64_t& { return c.sim.step.sleep_delay_ns; }));
   // [tear]
   k.push_back(bool_key("tear.enabled", "links may break (off: the tear test costs nothing)",
                        [](Config& c) -> bool& { return c.sim.tear.enabled; }));
-  k.push_back(number_key("tear.distance", "px", "a link longer than this breaks; must exceed cloth.spacing; inf never tears", 0, kInf,
-                         [](Config& c) -> float& { return c.sim.tear.distance; }, true));
+  k.push_back(number_key("tear.distance", "px", "a link longer than this breaks; must exceed cloth.spacing; inf never tears", sim::TearDef::distance_range,
+                         [](Config& c) -> float& { return c.sim.tear.distance; }));
   // [pointer]
-  k.push_back(number_key("pointer.influence_radius", "px", "particles this close to a pointer's path move with it", 0, 1e4,
+  k.push_back(number_key("pointer.influence_radius", "px", "particles this close to a pointer's path move with it", sim::PointerDef::influence_radius_range,
                          [](Config& c) -> float& { return c.sim.pointer.influence_radius; }));
-  k.push_back(number_key("pointer.tear_radius", "px", "particles this close to a tearing pointer's path lose their links", 0, 1e4,
+  k.push_back(number_key("pointer.tear_radius", "px", "particles this close to a tearing pointer's path lose their links", sim::PointerDef::tear_radius_range,
                          [](Config& c) -> float& { return c.sim.pointer.tear_radius; }));
-  k.push_back(number_key("pointer.force_scale", "", "multiplies the displacement pointers give the cloth (lower = gentler)", 0, 100,
+  k.push_back(number_key("pointer.force_scale", "", "multiplies the displacement pointers give the cloth (lower = gentler)", sim::PointerDef::force_scale_range,
                          [](Config& c) -> float& { return c.sim.pointer.force_scale; }));
-  k.push_back(duration_key("pointer.timeout_ms", "ms", 1e6, "a source silent this long ends; its next sample is a re-entry", 1, 3.6e6,
+  k.push_back(duration_key("pointer.timeout_ms", "ms", 1e6, "a source silent this long ends; its next sample is a re-entry", sim::PointerDef::timeout_ms_range,
                            [](Config& c) -> std::int64_t& { return c.sim.pointer.timeout_ns; }));
-  k.push_back(number_key("pointer.mouse_force_scale", "", "multiplies pointer.force_scale for the mouse", 0, 100,
+  k.push_back(number_key("pointer.mouse_force_scale", "", "multiplies pointer.force_scale for the mouse", input::InputDef::mouse_force_scale_range,
                          [](Config& c) -> float& { return c.input.mouse_force_scale; }));
   // [osc]
   k.push_back(string_key("osc.bind", "address the listeners bind to; a LAN address logs a warning naming the allow lists",
                          [](Config& c) -> std::string& { return c.input.osc.bind; },
                          [](const Value& v) { return check_ip(std::get<std::string>(v)); }));
-  k.push_back(integer_list_key("osc.ports", "UDP ports; each decodes every dialect; [] disables OSC input", 1, 65535,
+  k.push_back(integer_list_key("osc.ports", "UDP ports; each decodes every dialect; [] disables OSC input", input::OscDef::ports_range,
                                [](Config& c) -> std::vector<int>& { return c.input.osc.ports; }));
   k.push_back(string_key("osc.synapse_keepalive", "host:port that receives Synapse keep-alives every 2 s; \"\" turns them off",
                          [](Config& c) -> std::string& { return c.input.osc.synapse_keepalive; },
@@ -428,48 +438,48 @@ std::vector<Key> build_schema() {
                            const auto& s = std::get<std::string>(v);
                            return s.empty() ? std::string{} : check_endpoint(s);
                          }));
-  k.push_back(integer_key("osc.max_datagram", "bytes", "larger datagrams are counted as oversized and dropped", 64, 65507,
+  k.push_back(integer_key("osc.max_datagram", "bytes", "larger datagrams are counted as oversized and dropped", input::OscDef::max_datagram_range,
                           [](Config& c) -> int& { return c.input.osc.max_datagram; }));
-  k.push_back(integer_key("osc.receive_buffer", "bytes", "kernel receive buffer per socket", 65536, 64.0 * 1024 * 1024,
+  k.push_back(integer_key("osc.receive_buffer", "bytes", "kernel receive buffer per socket", input::OscDef::receive_buffer_range,
                           [](Config& c) -> int& { return c.input.osc.receive_buffer; }));
   // [control]
   k.push_back(string_list_key("control.allow", "senders whose /curtain/reset, gravity, set and status are honoured",
                               [](Config& c) -> std::vector<std::string>& { return c.input.control.allow; }, check_ip_list));
-  k.push_back(number_key("control.max_replies_per_s", "1/s", "most /curtain/status replies per second over all senders; the rest are counted, not answered; 0 = never reply", 0, 1000,
+  k.push_back(number_key("control.max_replies_per_s", "1/s", "most /curtain/status replies per second over all senders; the rest are counted, not answered; 0 = never reply", input::ControlDef::max_replies_per_s_range,
                          [](Config& c) -> double& { return c.input.control.max_replies_per_s; }));
   // [input]
-  k.push_back(integer_key("input.max_sources", "", "most sources tracked at once; the oldest is evicted beyond it", 1, 4096,
+  k.push_back(integer_key("input.max_sources", "", "most sources tracked at once; the oldest is evicted beyond it", input::InputDef::max_sources_range,
                           [](Config& c) -> int& { return c.input.max_sources; }));
   k.push_back(string_list_key("input.allow", "senders whose input is accepted; [] accepts any",
                               [](Config& c) -> std::vector<std::string>& { return c.input.allow; }, check_ip_list));
-  k.push_back(integer_key("input.queue_capacity", "samples", "samples waiting for the sim; beyond it they are dropped and counted", 64, 1e6,
+  k.push_back(integer_key("input.queue_capacity", "samples", "samples waiting for the sim; beyond it they are dropped and counted", input::InputDef::queue_capacity_range,
                           [](Config& c) -> int& { return c.input.queue_capacity; }));
   // [events]
   k.push_back(string_list_key("events.targets", "\"host:port\" receivers of tear, pointer enter/leave and reset events",
                               [](Config& c) -> std::vector<std::string>& { return c.events.targets; }, check_endpoint_list));
-  k.push_back(number_key("events.max_per_s", "1/s", "most events sent per second (each goes to every target); extra enter/leave events are dropped and counted, tears wait for the next event", 1, 1e5,
+  k.push_back(number_key("events.max_per_s", "1/s", "most events sent per second (each goes to every target); extra enter/leave events are dropped and counted, tears wait for the next event", EventsDef::max_per_s_range,
                          [](Config& c) -> double& { return c.events.max_per_s; }));
   // [replay]
-  k.push_back(number_key("replay.max_gap_s", "s", "a longer gap between recorded datagrams is shortened to this (and counted); a jump back over 1 s is held", 1, 604800,
+  k.push_back(number_key("replay.max_gap_s", "s", "a longer gap between recorded datagrams is shortened to this (and counted); a jump back over 1 s is held", ReplayDef::max_gap_s_range,
                          [](Config& c) -> double& { return c.replay.max_gap_s; }));
   // [reset]
-  k.push_back(number_key("reset.idle_s", "s", "restart after this long with no source while the cloth is torn; 0 = off", 0, 1e6,
+  k.push_back(number_key("reset.idle_s", "s", "restart after this long with no source while the cloth is torn; 0 = off", ResetDef::idle_s_range,
                          [](Config& c) -> double& { return c.reset.idle_s; }));
-  k.push_back(number_key("reset.torn_fraction", "", "restart when more than this fraction of links is torn; 0 = off", 0, 1,
+  k.push_back(number_key("reset.torn_fraction", "", "restart when more than this fraction of links is torn; 0 = off", ResetDef::torn_fraction_range,
                          [](Config& c) -> double& { return c.reset.torn_fraction; }));
   // [log]
-  k.push_back(number_key("log.status_s", "s", "one status line every this many seconds; 0 = off", 0, 1e6,
+  k.push_back(number_key("log.status_s", "s", "one status line every this many seconds; 0 = off", LogDef::status_s_range,
                          [](Config& c) -> double& { return c.log.status_s; }));
   k.push_back(string_choice_key("log.level", "least severe messages logged", {"debug", "info", "warn", "error"},
                                 [](Config& c) -> std::string& { return c.log.level; }));
   // [render]
-  k.push_back(integer_key("render.window_width", "screen px", "window width when not fullscreen", 64, 16384,
+  k.push_back(integer_key("render.window_width", "screen px", "window width when not fullscreen", render::RenderDef::window_size_range,
                           [](Config& c) -> int& { return c.render.window_width; }));
-  k.push_back(integer_key("render.window_height", "screen px", "window height when not fullscreen", 64, 16384,
+  k.push_back(integer_key("render.window_height", "screen px", "window height when not fullscreen", render::RenderDef::window_size_range,
                           [](Config& c) -> int& { return c.render.window_height; }));
   k.push_back(bool_key("render.fullscreen", "start fullscreen (the 'f' key toggles)",
                        [](Config& c) -> bool& { return c.render.fullscreen; }));
-  k.push_back(integer_key("render.display", "", "display index for the window", 0, 16,
+  k.push_back(integer_key("render.display", "", "display index for the window", render::RenderDef::display_range,
                           [](Config& c) -> int& { return c.render.display; }));
   k.push_back(bool_key("render.hide_cursor", "hide the mouse cursor over the window",
                        [](Config& c) -> bool& { return c.render.hide_cursor; }));
@@ -477,7 +487,7 @@ std::vector<Key> build_schema() {
                        [](Config& c) -> bool& { return c.render.vsync; }));
   k.push_back(string_key("render.background", "background colour", [](Config& c) -> std::string& { return c.render.background; }, check_colour));
   k.push_back(string_key("render.line_color", "link colour", [](Config& c) -> std::string& { return c.render.line_color; }, check_colour));
-  k.push_back(number_key("render.line_width", "screen px", "link line width", 0.5, 16,
+  k.push_back(number_key("render.line_width", "screen px", "link line width", render::RenderDef::line_width_range,
                          [](Config& c) -> float& { return c.render.line_width; }));
   k.push_back(bool_key("render.interpolate", "draw positions interpolated between the last two substeps (never changes the sim)",
                        [](Config& c) -> bool& { return c.render.interpolate; }));
