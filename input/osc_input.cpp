@@ -401,6 +401,7 @@ bool OscInput::handle_curtain(const Message& m, const Sender& sender, std::int64
   // Control only from control.allow; anything else is counted and dropped.
   if (!allowed(control_allow_, sender.address)) {
     ++counters_.rejected;
+    control_.control_rejected(r);
     return true;
   }
   ++counters_.control;

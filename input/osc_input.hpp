@@ -39,6 +39,9 @@ class ControlSink {
  public:
   virtual ~ControlSink() = default;
   virtual void control(const ControlRequest& request) = 0;
+  // A well-formed request from a sender outside control.allow, dropped (and counted in
+  // rejected). For the operator's log; the default ignores it.
+  virtual void control_rejected(const ControlRequest& request) { (void)request; }
 };
 
 enum class DatagramOutcome {

@@ -86,7 +86,9 @@ void draw_hud(const HudInfo& hud, const sim::ClothView& view) {
       ImGui::Text("%s %llu", kind.kind.c_str(), u64(kind.active));
     }
     ImGui::Text("OSC datagrams %llu   malformed %llu", u64(hud.osc_datagrams), u64(hud.osc_malformed));
-    ImGui::TextDisabled("r restart  g gravity  s save  h HUD  p panel  f fullscreen");
+    // Full-strength text: the disabled grey was unreadable over the translucent window on
+    // the default white background.
+    ImGui::TextUnformatted("r restart  g gravity  s save  h HUD  p panel  f fullscreen");
   }
   ImGui::End();
 }

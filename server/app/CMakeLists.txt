@@ -30,4 +30,5 @@ curtain_warnings(curtain_app)
 
 add_executable(curtain main.cpp)
 target_link_libraries(curtain PRIVATE curtain_app CLI11::CLI11)
+target_compile_definitions(curtain PRIVATE CURTAIN_VERSION_TEXT="curtain ${PROJECT_VERSION}")
 curtain_warnings(curtain)

@@ -1,5 +1,7 @@
 #include "server/app/input_hub.hpp"
 
+#include <utility>
+
 namespace curtain::app {
 
 namespace {
@@ -54,6 +56,16 @@ void InputHub::source_event(const input::SourceEvent& e) {
 
 void InputHub::control(const input::ControlRequest& r) {
   if (!controls_.push(r)) ++controls_dropped_;
+}
+
+void InputHub::control_rejected(const input::ControlRequest& r) {
+  ++rejections_.count;  // called by the decoder, under the decode lock
+  rejections_.last = r;
+}
+
+InputHub::Rejections InputHub::take_rejections() {
+  std::lock_guard lock(decode_mutex_);
+  return std::exchange(rejections_, Rejections{});
 }
 
 input::OscCounters InputHub::counters() const {

@@ -45,6 +45,15 @@ class InputHub final : public input::SourceSink, public input::ControlSink {
   bool sample(const sim::PointerSample& s) override { return samples_.push(s); }
   void source_event(const input::SourceEvent& e) override;
   void control(const input::ControlRequest& r) override;
+  void control_rejected(const input::ControlRequest& r) override;
+
+  // Control requests rejected since the last call (senders outside control.allow), and
+  // the newest of them, for a rate-limited log line.
+  struct Rejections {
+    std::uint64_t count = 0;
+    input::ControlRequest last;
+  };
+  Rejections take_rejections();
 
  private:
   mutable std::mutex decode_mutex_;
@@ -55,6 +64,7 @@ class InputHub final : public input::SourceSink, public input::ControlSink {
   std::atomic<std::uint64_t> controls_dropped_{0};
   std::atomic<std::uint64_t> events_dropped_{0};
   std::atomic<std::uint64_t> mouse_dropped_{0};
+  Rejections rejections_;  // under decode_mutex_
 };
 
 }  // namespace curtain::app

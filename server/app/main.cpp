@@ -49,8 +49,9 @@ void add_config_options(CLI::App& cmd, std::string& config_path, std::vector<std
 int main(int argc, char** argv) {
   app::Logger log;
 
-  CLI::App cli{"curtain: an interactive Verlet-cloth curtain driven by tracked hands over OSC"};
+  CLI::App cli{"curtain: an interactive Verlet-cloth curtain driven by tracked hands over OSC", "curtain"};
   cli.require_subcommand(0, 1);
+  cli.set_version_flag("--version", CURTAIN_VERSION_TEXT, "print the version and exit");
 
   app::RunOptions run;
   CLI::App* run_cmd = cli.add_subcommand("run", "run the curtain (the default subcommand)");
@@ -118,12 +119,14 @@ int main(int argc, char** argv) {
   const bool has_subcommand =
       !args.empty() && (args[0] == "run" || args[0] == "bench" || args[0] == "check-config" ||
                         args[0] == "config" || args[0] == "replay" || args[0] == "sweep" ||
-                        args[0] == "-h" || args[0] == "--help");
+                        args[0] == "-h" || args[0] == "--help" || args[0] == "--version");
   if (!has_subcommand) args.insert(args.begin(), "run");
   std::reverse(args.begin(), args.end());  // CLI11 takes a reversed vector
   try {
     cli.parse(args);
   } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return cli.exit(e);
   } catch (const CLI::ParseError& e) {
     cli.exit(e);
@@ -147,6 +150,10 @@ int main(int argc, char** argv) {
     return r.ok() ? 0 : 2;
   }
   if (*config_cmd) {
+    if (!print_defaults && !print_markdown) {
+      std::fprintf(stderr, "%s", config_cmd->help("curtain").c_str());
+      return 2;
+    }
     if (print_markdown) {
       std::cout << config::print_markdown_table();
     } else {

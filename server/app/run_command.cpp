@@ -43,6 +43,7 @@ constexpr std::int64_t kSecond = 1'000'000'000;
 constexpr std::int64_t kKeepaliveNs = 2 * kSecond;
 constexpr std::int64_t kRecorderFlushNs = kSecond / 2;  // a crash loses at most this
 constexpr std::int64_t kReloadCheckNs = kSecond;
+constexpr std::int64_t kRejectionLogNs = 10 * kSecond;
 constexpr std::int64_t kNetworkWaitNs = 5'000'000;      // longest wait for an in-flight datagram
 
 bool is_loopback(const std::string& address) {
@@ -125,6 +126,9 @@ class LiveServer {
   void send_source_events();
   void check_reload(std::int64_t now);
   void log_status();
+  // Control requests from outside control.allow: one warning per kRejectionLogNs at most,
+  // with the count and the newest sender, so a flood cannot flood the log.
+  void log_rejections(std::int64_t now, bool at_exit = false);
   void finish_recording();
   RunState state() const;
 
@@ -143,6 +147,7 @@ class LiveServer {
   std::int64_t origin_realtime_ = 0;
   std::int64_t config_mtime_ = 0;
   std::int64_t next_reload_check_ = 0;
+  std::int64_t next_rejection_log_ = 0;
 };
 
 std::vector<input::Endpoint> LiveServer::parse_targets(const config::Config& c) {
@@ -277,7 +282,7 @@ void LiveServer::check_reload(std::int64_t now) {
   if (loaded.config.input.osc.ports != running.input.osc.ports || loaded.config.input.osc.bind != running.input.osc.bind) {
     log_.warn("osc.bind and osc.ports take effect at the next start");
   }
-  runtime_.driver().apply_config(loaded.config, "reload");
+  runtime_.driver().apply_config(loaded.config, "reload of " + options_.config_path);
 }
 
 void LiveServer::log_status() {
@@ -290,6 +295,21 @@ void LiveServer::log_status() {
                 static_cast<long long>(runtime_.driver().counters().resets),
                 static_cast<double>(runtime_.clock().dropped_ns()) * 1e-9, s.asleep() ? ", asleep" : "");
   log_.info(line);
+}
+
+void LiveServer::log_rejections(std::int64_t now, bool at_exit) {
+  if (now < next_rejection_log_ && !at_exit) return;
+  const InputHub::Rejections r = runtime_.hub().take_rejections();
+  if (r.count == 0) return;
+  using Kind = input::ControlRequest::Kind;
+  const char* address = r.last.kind == Kind::reset     ? "/curtain/reset"
+                        : r.last.kind == Kind::gravity ? "/curtain/gravity"
+                        : r.last.kind == Kind::set     ? "/curtain/set"
+                                                       : "/curtain/status";
+  log_.warn(std::to_string(r.count) + " control request(s) rejected: the sender is not in control.allow (the last: " +
+            address + " from " + input::format_ipv4(r.last.sender.address) + ":" + std::to_string(r.last.sender.port) +
+            "; at most one such line per 10 s)");
+  next_rejection_log_ = now + kRejectionLogNs;
 }
 
 bool LiveServer::start_recording() {
@@ -384,6 +404,7 @@ int LiveServer::run(SignalWatch& signals) {
     send_source_events();
     runtime_.end_frame(now, static_cast<double>(steady_ns() - step_start) * 1e-6, ran);
     check_reload(now);
+    log_rejections(now);
     if (runtime_.reached(stop_ns)) stop = true;
     if (options_.duration_s > 0 && now - origin_steady_ >= to_ns(options_.duration_s)) stop = true;
     if (signals.stop_requested()) {
@@ -417,6 +438,7 @@ int LiveServer::run(SignalWatch& signals) {
   }
   listener_->stop();  // the network thread is gone: net_ is ours now
   finish_recording();
+  log_rejections(steady_ns(), true);
   if (!options_.state_out.empty()) {
     std::string error;
     if (!write_state_file(options_.state_out, state(), error)) {

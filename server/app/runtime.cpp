@@ -114,12 +114,23 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
   switch (e.kind) {
     case Kind::quit: break;
     case Kind::restart: driver_.restart("'r' key"); break;
-    case Kind::toggle_gravity: driver_.set_gravity(!driver_.config().sim.step.gravity_enabled); break;
+    case Kind::toggle_gravity: {
+      const bool on = !driver_.config().sim.step.gravity_enabled;
+      driver_.set_gravity(on);
+      log_.info(std::string("gravity ") + (on ? "on" : "off") + " ('g' key)");
+      break;
+    }
     case Kind::save_config: save_config(); break;
-    case Kind::mouse: mouse_.press(e.x, e.y, e.action, run_ns, driver_.config(), hub_); break;
-    case Kind::mouse_up: mouse_.release(run_ns, hub_); break;
+    case Kind::mouse:
+      if (!mouse_.active()) log_.debug("source entered: mouse");
+      mouse_.press(e.x, e.y, e.action, run_ns, driver_.config(), hub_);
+      break;
+    case Kind::mouse_up:
+      if (mouse_.active()) log_.debug("source left: mouse");
+      mouse_.release(run_ns, hub_);
+      break;
     case Kind::set_value: {
-      const std::string error = driver_.apply_setting(e.key, e.value);
+      const std::string error = driver_.apply_setting(e.key, e.value, "panel");
       if (!error.empty()) log_.warn("panel setting rejected: " + error);
       break;
     }

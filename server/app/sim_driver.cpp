@@ -48,22 +48,21 @@ void SimDriver::substep() {
 
 void SimDriver::apply_control(const input::ControlRequest& r) {
   using Kind = input::ControlRequest::Kind;
+  const std::string from = " from " + input::format_ipv4(r.sender.address) + ":" + std::to_string(r.sender.port);
   switch (r.kind) {
     case Kind::reset:
-      restart("/curtain/reset");
+      restart(("/curtain/reset" + from).c_str());
       break;
     case Kind::gravity:
       set_gravity(r.value != 0);
+      log_.info(std::string("gravity ") + (r.value != 0 ? "on" : "off") + " (/curtain/gravity" + from + ")");
       break;
     case Kind::status:
       if (hooks_.status) hooks_.status(r);
       break;
     case Kind::set: {
-      const std::string error = apply_setting(r.key, r.text);
-      if (!error.empty()) {
-        log_.warn("/curtain/set from " + input::format_ipv4(r.sender.address) + ":" + std::to_string(r.sender.port) +
-                  " rejected: " + error);
-      }
+      const std::string error = apply_setting(r.key, r.text, "/curtain/set" + from);
+      if (!error.empty()) log_.warn("/curtain/set" + from + " rejected: " + error);
       break;
     }
   }
@@ -82,7 +81,7 @@ void SimDriver::set_gravity(bool on) {
   sim_.set_gravity_enabled(on);
 }
 
-std::string SimDriver::apply_setting(const std::string& key, const std::string& value) {
+std::string SimDriver::apply_setting(const std::string& key, const std::string& value, const std::string& source) {
   config::Config next = config_;
   std::vector<config::Diagnostic> errors;
   config::apply_assignment(key + "=" + value, next, errors);
@@ -94,19 +93,35 @@ std::string SimDriver::apply_setting(const std::string& key, const std::string& 
     return errors.front().message;
   }
   ++counters_.settings_applied;
-  apply_config(next, "setting");
+  apply_config(next, source);
   return "";
 }
 
-void SimDriver::apply_config(const config::Config& config, const char* why) {
+void SimDriver::log_changes(const config::Config& from, const config::Config& to, const std::string& why) {
+  constexpr int kMostLines = 40;  // a whole new file stays readable in the log
+  int lines = 0, more = 0;
+  for (const config::Key& key : config::schema()) {
+    const config::Value before = key.get(from), after = key.get(to);
+    if (before == after) continue;
+    if (lines++ < kMostLines) {
+      log_.info(why + ": " + key.name + ": " + config::shown_value(before) + " → " + config::shown_value(after));
+    } else {
+      ++more;
+    }
+  }
+  if (more > 0) log_.info(why + ": " + std::to_string(more) + " more keys changed");
+}
+
+void SimDriver::apply_config(const config::Config& config, const std::string& why) {
   const bool capacity_changed = config.input.max_sources != config_.input.max_sources;
+  log_changes(config_, config, why);
   config_ = config;
-  if (sim_.set_def(config_.sim)) log_.info(std::string("cloth rebuilt (") + why + ": the grid changed)");
+  if (sim_.set_def(config_.sim)) log_.info("cloth rebuilt (" + why + ": the grid changed)");
   if (capacity_changed) {
     // Sim time goes on: only the pointer table follows input.max_sources (every pointer
     // ends and re-enters at its next sample, as the tracker's sources do).
     sim_.set_pointer_capacity(pointer_slots(config_));
-    log_.info(std::string("pointer table resized (") + why + ": input.max_sources = " +
+    log_.info("pointer table resized (" + why + ": input.max_sources = " +
               std::to_string(config_.input.max_sources) + ")");
   }
   rebuild_executor();

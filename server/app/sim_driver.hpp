@@ -47,11 +47,12 @@ class SimDriver {
   void substep();
 
   // Validates one "key=value" like the file does and applies it. Returns "" or the error
-  // ("key: problem"; the caller adds where it came from).
-  std::string apply_setting(const std::string& key, const std::string& value);
+  // ("key: problem"; the caller adds where it came from). `source` names who set it in
+  // the log line of the change ("panel", "/curtain/set from 10.0.0.5:9000").
+  std::string apply_setting(const std::string& key, const std::string& value, const std::string& source = "setting");
   // Applies a whole new config (a reload). A changed grid rebuilds the cloth; nothing
-  // restarts sim time.
-  void apply_config(const config::Config& config, const char* why);
+  // restarts sim time. Every changed key is logged as "why: key: old → new".
+  void apply_config(const config::Config& config, const std::string& why);
   void restart(const char* reason);
   void set_gravity(bool on);
   // See sim::Simulation::set_abandon_flag.
@@ -64,6 +65,7 @@ class SimDriver {
 
  private:
   void apply_control(const input::ControlRequest& request);
+  void log_changes(const config::Config& from, const config::Config& to, const std::string& why);
   void check_auto_reset();
   void rebuild_executor();
 

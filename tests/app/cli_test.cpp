@@ -103,6 +103,24 @@ TEST(Cli, BadUsageExits2) {
   EXPECT_EQ(run_process({curtain_bin(), "bench", "--grid", "huge"}).exit_code, 2);
 }
 
+TEST(Cli, VersionHelpAndBareConfigSayWhatTheyAre) {
+  ProcessResult r = run_process({curtain_bin(), "--version"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "curtain " + std::string(CURTAIN_VERSION) + "\n");
+  r = run_process({curtain_bin(), "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("Usage: curtain [OPTIONS] [SUBCOMMAND]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--version"), std::string::npos) << r.out;
+  r = run_process({curtain_bin(), "replay", "--help"});
+  EXPECT_NE(r.out.find("Usage: curtain replay"), std::string::npos) << r.out;
+  // `curtain config` alone does nothing it could guess: it says what it can do.
+  r = run_process({curtain_bin(), "config"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("Usage: curtain config [OPTIONS]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--print-defaults"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
 TEST(Cli, RunIsTheDefaultSubcommand) {
   const std::string state = temp_dir("cli") + "/default.json";
   ProcessResult r = run_process({curtain_bin(), "--headless", "--stop-at", "0.15", "--set", "osc.ports=[]",

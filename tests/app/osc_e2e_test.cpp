@@ -139,7 +139,23 @@ TEST(Control, MessagesFromOutsideTheAllowListAreRejected) {
     EXPECT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), path}).exit_code, 0);
   }
   run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), "/curtain/gravity", "i", "0"});
-  const Json s = finish(*c, state);
+  const ProcessResult r = c->wait(60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The operator sees them, rate-limited: at most one line per 10 s (and one at exit for
+  // what came after it), with the count and the newest sender.
+  const std::string said = " control request(s) rejected: the sender is not in control.allow (the last: ";
+  int lines = 0;
+  double counted = 0;
+  for (std::size_t at = r.err.find(said); at != std::string::npos; at = r.err.find(said, at + 1)) {
+    ++lines;
+    const std::size_t start = r.err.rfind(' ', at - 1) + 1;
+    counted += std::stod(r.err.substr(start, at - start));
+  }
+  EXPECT_GE(lines, 1) << r.err;
+  EXPECT_LE(lines, 2) << r.err;
+  EXPECT_EQ(counted, 3) << r.err;
+  EXPECT_NE(r.err.find("/curtain/gravity from 127.0.0.1:"), std::string::npos) << r.err;
+  const Json s = Json::parse(read_file(state));
   EXPECT_EQ(s["osc.rejected"].number(), 3);
   EXPECT_EQ(s["osc.control"].number(), 0);
   EXPECT_EQ(s["resets"].number(), 0);
@@ -161,7 +177,14 @@ TEST(Control, AllowedResetGravityAndStatusAreHonoured) {
   const ProcessResult set = run_process({kPython, bridge(), "--port", std::to_string(ports.synapse), "--control",
                                          "/curtain/set", "--args", "s:pointer.force_scale", "s:0.5"});
   EXPECT_EQ(set.exit_code, 0);
-  const Json s = finish(*c, state);
+  const ProcessResult r = c->wait(60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The log says who did what.
+  EXPECT_NE(r.err.find("cloth restarted (/curtain/reset from 127.0.0.1:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("gravity off (/curtain/gravity from 127.0.0.1:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(": pointer.force_scale: 1.0 → 0.5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/curtain/set from 127.0.0.1:"), std::string::npos) << r.err;
+  const Json s = Json::parse(read_file(state));
   EXPECT_EQ(s["osc.control"].number(), 4);
   EXPECT_EQ(s["resets"].number(), 1);
   EXPECT_FALSE(s["gravity_enabled"].boolean());

@@ -2,5 +2,5 @@
 add_library(curtain_test_support STATIC json.cpp process.cpp)
 target_include_directories(curtain_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(curtain_test_support PUBLIC CURTAIN_BIN="$<TARGET_FILE:curtain>"
-                           CURTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                           CURTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CURTAIN_VERSION="${PROJECT_VERSION}")
 curtain_warnings(curtain_test_support)
