@@ -1,11 +1,15 @@
 # Per-target settings. Nothing here touches global flags: every target opts in.
 
-# Warnings (and, in the sanitizer preset, ASan + UBSan) for all of our own code.
+# Warnings (and, in the sanitizer presets, ASan + UBSan or TSan) for all of our own code.
 function(curtain_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
   if(CURTAIN_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+  if(CURTAIN_TSAN)
+    target_compile_options(${target} PRIVATE -fsanitize=thread -g -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=thread)
   endif()
   if(CURTAIN_FUZZ)
     # Coverage for libFuzzer in every library; only the fuzz executables link its main.
