@@ -1,6 +1,21 @@
 # Tests mirror the modules; every suite goes through ctest via gtest_discover_tests. Every
 # test has a TIMEOUT (PROPERTIES TIMEOUT at each discovery), sized at about ten times its
 # suite's slowest case, so a regression that hangs fails in minutes instead of stalling CI.
+#
+# Label `threads`: the tests with more than one thread; the tsan preset runs them under TSan.
+#
+# A test with two labels gets them from curtain_test_labels, after discovery: CMake 3.25's
+# gtest_discover_tests cannot pass a list through PROPERTIES (LABELS "e2e;threads" arrives
+# as two arguments, and `threads` swallows the next property). ctest includes the file
+# written here after the target's discovered tests, whose names are in ${target}_TESTS.
+function(curtain_test_labels target)
+  set(file "${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake")
+  file(WRITE "${file}" "if(DEFINED ${target}_TESTS)\n"
+                       "  set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${ARGN}\")\n"
+                       "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
+endfunction()
+
 add_subdirectory(support)
 add_subdirectory(sim)
 add_subdirectory(config)

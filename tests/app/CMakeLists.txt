@@ -1,14 +1,15 @@
 add_executable(curtain_app_tests runtime_test.cpp thread_pool_test.cpp timeline_test.cpp)
 target_link_libraries(curtain_app_tests PRIVATE curtain_app GTest::gtest_main)
 curtain_warnings(curtain_app_tests)
-gtest_discover_tests(curtain_app_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(curtain_app_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threads TIMEOUT 120)
 
 # End-to-end: the curtain executable driven as a user drives it.
 add_executable(curtain_cli_tests cli_test.cpp)
 target_link_libraries(curtain_cli_tests PRIVATE curtain_test_support GTest::gtest_main)
 add_dependencies(curtain_cli_tests curtain)
 curtain_warnings(curtain_cli_tests)
-gtest_discover_tests(curtain_cli_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 240)
+gtest_discover_tests(curtain_cli_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+curtain_test_labels(curtain_cli_tests e2e threads)
 
 # Recorded sessions, replayed in process through ReplaySession.
 add_executable(curtain_replay_tests replay_test.cpp)
@@ -21,7 +22,8 @@ add_executable(curtain_osc_e2e_tests osc_e2e_test.cpp)
 target_link_libraries(curtain_osc_e2e_tests PRIVATE curtain_test_support curtain_pcap GTest::gtest_main)
 add_dependencies(curtain_osc_e2e_tests curtain)
 curtain_warnings(curtain_osc_e2e_tests)
-gtest_discover_tests(curtain_osc_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 240)
+gtest_discover_tests(curtain_osc_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+curtain_test_labels(curtain_osc_e2e_tests e2e threads)
 
 # curtain sweep: the command end to end, and the report's front and recommendation.
 add_executable(curtain_sweep_tests sweep_test.cpp)
@@ -40,7 +42,8 @@ if(TARGET curtain_render)
     CURTAIN_MOUSE_DRAG_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/mouse_drag.sh")
   add_dependencies(curtain_window_e2e_tests curtain)
   curtain_warnings(curtain_window_e2e_tests)
-  gtest_discover_tests(curtain_window_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 240)
+  gtest_discover_tests(curtain_window_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+  curtain_test_labels(curtain_window_e2e_tests e2e threads)
 endif()
 
 # A hostile neighbour on the LAN: malformed, forged and flooding datagrams, corrupt
@@ -49,4 +52,10 @@ add_executable(curtain_hostile_tests hostile_input_test.cpp)
 target_link_libraries(curtain_hostile_tests PRIVATE curtain_test_support curtain_pcap GTest::gtest_main)
 add_dependencies(curtain_hostile_tests curtain)
 curtain_warnings(curtain_hostile_tests)
-gtest_discover_tests(curtain_hostile_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 240)
+# Under TSan the floods need both cores to be read as fast as they are sent (the status
+# replies during an alive-list flood went unanswered beside another test): one at a time.
+if(CURTAIN_TSAN)
+  set(hostile_serial RUN_SERIAL TRUE)
+endif()
+gtest_discover_tests(curtain_hostile_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240 ${hostile_serial})
+curtain_test_labels(curtain_hostile_tests e2e threads)
