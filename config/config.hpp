@@ -36,6 +36,23 @@ struct ReplayDef {
   static constexpr sim::ValueRange max_gap_s_range{1, 604800};  // 1 s to a week
 };
 
+struct RecordDef {
+  // --record never overwrites: an existing file is moved to visit.1.pcap (visit.1.pcap
+  // to visit.2.pcap, and so on) before a new one starts. This many files are kept in
+  // all, the current one included; the oldest beyond it is deleted. Default 10.
+  int keep = 10;
+  static constexpr sim::ValueRange keep_range{2, 10000};
+  // Start a new file (rotating the others) once the current one reaches this size, MB
+  // (10^6 bytes); 0 never does. Default 100: with the default keep, a recording never
+  // takes more than about 1 GB, however long the piece runs.
+  double rotate_mb = 100.0;
+  static constexpr sim::ValueRange rotate_mb_range{0, 1e6};
+  // Start a new file after this long, seconds; 0 never does. Default 0 (by size only).
+  // 86400 gives one file a day.
+  double rotate_s = 0.0;
+  static constexpr sim::ValueRange rotate_s_range{0, 1e8};
+};
+
 struct ResetDef {
   // Restart after this long with no source while the cloth is torn, seconds. 0 turns
   // the rule off. Default 120.
@@ -60,6 +77,7 @@ struct Config {
   input::InputDef input;
   EventsDef events;
   ReplayDef replay;
+  RecordDef record;
   ResetDef reset;
   LogDef log;
   render::RenderDef render;

@@ -462,6 +462,13 @@ std::vector<Key> build_schema() {
   // [replay]
   k.push_back(number_key("replay.max_gap_s", "s", "a longer gap between recorded datagrams is shortened to this (and counted); a jump back over 1 s is held", ReplayDef::max_gap_s_range,
                          [](Config& c) -> double& { return c.replay.max_gap_s; }));
+  // [record]
+  k.push_back(integer_key("record.keep", "", "files --record keeps, the current one included; an existing file is rotated to F.1.pcap, never overwritten", RecordDef::keep_range,
+                          [](Config& c) -> int& { return c.record.keep; }));
+  k.push_back(number_key("record.rotate_mb", "MB", "start a new recording file at this size; 0 = never", RecordDef::rotate_mb_range,
+                         [](Config& c) -> double& { return c.record.rotate_mb; }));
+  k.push_back(number_key("record.rotate_s", "s", "start a new recording file after this long; 0 = never", RecordDef::rotate_s_range,
+                         [](Config& c) -> double& { return c.record.rotate_s; }));
   // [reset]
   k.push_back(number_key("reset.idle_s", "s", "restart after this long with no source while the cloth is torn; 0 = off", ResetDef::idle_s_range,
                          [](Config& c) -> double& { return c.reset.idle_s; }));

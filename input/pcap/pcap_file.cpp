@@ -342,6 +342,10 @@ std::optional<std::string_view> read_osc_string(Bytes bytes, std::size_t& offset
 // ---------------------------------------------------------------------------------------
 // PcapWriter
 
+// Classic pcap: a 24-byte file header, then a 16-byte header per record.
+constexpr std::uint64_t kPcapFileHeaderBytes = 24;
+constexpr std::uint64_t kPcapRecordHeaderBytes = 16;
+
 struct PcapWriter::Impl {
   PcapHandle dead;       // pcap_open_dead: carries link type, snapshot length, ns precision
   PcapDumper dumper;     // the open file
@@ -349,6 +353,7 @@ struct PcapWriter::Impl {
   std::vector<std::uint8_t> frame;  // reused so a steady stream does not allocate
   std::uint16_t next_ip_id = 0;     // wraps, as a sender's IP id does
   std::uint64_t records = 0;
+  std::uint64_t bytes = 0;
   std::uint64_t skipped_oversize = 0;
   std::string error;
 };
@@ -376,6 +381,7 @@ bool PcapWriter::open(const std::string& path, std::string& error) {
   }
   // Push the file header out now, so a process killed before its first flush() still
   // leaves a capture that opens (with no records).
+  w.bytes = kPcapFileHeaderBytes;
   flush();
   if (!w.error.empty()) {
     error = w.error;
@@ -410,6 +416,7 @@ void PcapWriter::write(const UdpDatagram& d) {
   header.len = header.caplen;
   pcap_dump(reinterpret_cast<u_char*>(w.dumper.get()), &header, w.frame.data());
   ++w.records;
+  w.bytes += kPcapRecordHeaderBytes + w.frame.size();
 }
 
 void PcapWriter::flush() {
@@ -434,6 +441,7 @@ void PcapWriter::close() {
 }
 
 std::uint64_t PcapWriter::records() const { return impl_->records; }
+std::uint64_t PcapWriter::bytes() const { return impl_->bytes; }
 std::uint64_t PcapWriter::skipped_oversize() const { return impl_->skipped_oversize; }
 const std::string& PcapWriter::error() const { return impl_->error; }
 

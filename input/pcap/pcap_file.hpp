@@ -30,7 +30,8 @@ class PcapWriter {
   PcapWriter(const PcapWriter&) = delete;
   PcapWriter& operator=(const PcapWriter&) = delete;
 
-  // Creates (truncates) `path`. False with `error` set when it cannot.
+  // Creates (truncates) `path`: the caller decides whether an existing file may go
+  // (curtain run rotates it first). False with `error` set when it cannot.
   bool open(const std::string& path, std::string& error);
   bool is_open() const;
   // Appends one record. Not thread-safe: one writer thread. Classic pcap stores unsigned
@@ -41,6 +42,8 @@ class PcapWriter {
   void flush();
   void close();
   std::uint64_t records() const;
+  // Size of the file once flushed, bytes: what --record's rotation by size counts.
+  std::uint64_t bytes() const;
   // Datagrams not written because their payload (over 65507 bytes) cannot be one IPv4
   // UDP datagram.
   std::uint64_t skipped_oversize() const;

@@ -4,6 +4,7 @@ add_library(curtain_app STATIC
   frontend.cpp
   input_hub.cpp
   logger.cpp
+  recording.cpp
   replay_command.cpp
   replay_session.cpp
   run_command.cpp

@@ -20,6 +20,7 @@
 #include "input/udp_listener.hpp"
 #include "server/app/frontend.hpp"
 #include "server/app/rate_limiter.hpp"
+#include "server/app/recording.hpp"
 #include "server/app/runtime.hpp"
 #include "server/app/state_file.hpp"
 
@@ -41,7 +42,6 @@ constexpr std::int64_t kSecond = 1'000'000'000;
 // Synapse stops sending a joint 3 s after its last /<joint>_trackjointpos request
 // (docs/architecture.md, Bridges); every 2 s keeps every joint in use alive.
 constexpr std::int64_t kKeepaliveNs = 2 * kSecond;
-constexpr std::int64_t kRecorderFlushNs = kSecond / 2;  // a crash loses at most this
 constexpr std::int64_t kReloadCheckNs = kSecond;
 constexpr std::int64_t kRejectionLogNs = 10 * kSecond;
 constexpr std::int64_t kNetworkWaitNs = 5'000'000;      // longest wait for an in-flight datagram
@@ -63,11 +63,15 @@ std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(std::llrou
 struct NetworkSettings {
   std::uint32_t bind_address = 0x7f000001;  // osc.bind: the recorded datagrams' destination
   std::optional<input::Endpoint> keepalive;  // osc.synapse_keepalive
+  RecordLimits record;                       // record.*
 
   static NetworkSettings of(const config::Config& c) {
     NetworkSettings s;
     s.bind_address = input::parse_ipv4(c.input.osc.bind).value_or(0x7f000001);
     if (!c.input.osc.synapse_keepalive.empty()) s.keepalive = input::parse_endpoint(c.input.osc.synapse_keepalive);
+    s.record.keep = c.record.keep;
+    s.record.rotate_bytes = static_cast<std::uint64_t>(std::llround(c.record.rotate_mb * 1e6));
+    s.record.rotate_ns = to_ns(c.record.rotate_s);
     return s;
   }
 };
@@ -75,11 +79,14 @@ struct NetworkSettings {
 // Everything the network thread touches besides the hub, which locks its own state.
 // While the listener runs only the network thread uses it; after stop(), the main thread.
 struct NetworkSide {
+  explicit NetworkSide(Logger& log) : recording(log) {}
+  void apply(const NetworkSettings& s) {
+    settings = s;
+    recording.set_limits(s.record);
+  }
   NetworkSettings settings;
-  pcap::PcapWriter recorder;
+  Recording recording;
   std::int64_t next_keepalive_ns = 0;
-  std::int64_t next_flush_ns = 0;
-  bool told_record_error = false;
 };
 
 class LiveServer {
@@ -95,9 +102,10 @@ class LiveServer {
                                   if (path == options_.config_path) config_mtime_ = file_mtime_ns(path);
                                 }},
                  options.config_path),
+        net_(log),
         reply_limit_(config.input.control.max_replies_per_s),
         event_limit_(config.events.max_per_s) {
-    net_.settings = NetworkSettings::of(config);
+    net_.apply(NetworkSettings::of(config));
     event_targets_ = parse_targets(config);
   }
 
@@ -111,9 +119,6 @@ class LiveServer {
   // The network thread's callbacks.
   void on_datagram(const std::uint8_t* data, std::size_t size, const input::Sender& from, std::int64_t steady);
   void on_tick(std::int64_t steady);
-  // Says once when writing the recording failed (disk full, ...). Network thread, or the
-  // main thread once the listener has stopped.
-  void check_recorder();
 
   void reply_status(const input::ControlRequest& r);
   // What happens to an event over events.max_per_s: dropped and counted (enter, leave,
@@ -135,8 +140,8 @@ class LiveServer {
   RunOptions options_;
   Logger& log_;
   Runtime runtime_;
+  NetworkSide net_;  // the network thread's, while it runs
   std::unique_ptr<input::UdpListener> listener_;
-  NetworkSide net_;                            // the network thread's, while it runs
   std::vector<input::Endpoint> event_targets_;  // main thread
   RateLimiter reply_limit_;  // control.max_replies_per_s
   RateLimiter event_limit_;  // events.max_per_s
@@ -163,16 +168,16 @@ void LiveServer::config_changed(const config::Config& c) {
   event_limit_.set_rate(c.events.max_per_s);
   event_targets_ = parse_targets(c);
   if (listener_) {
-    listener_->post([this, settings = NetworkSettings::of(c)] { net_.settings = settings; });
+    listener_->post([this, settings = NetworkSettings::of(c)] { net_.apply(settings); });
   } else {
-    net_.settings = NetworkSettings::of(c);
+    net_.apply(NetworkSettings::of(c));
   }
 }
 
 void LiveServer::on_datagram(const std::uint8_t* data, std::size_t size, const input::Sender& from,
                              std::int64_t steady) {
   const std::int64_t run_ns = steady - origin_steady_;
-  if (net_.recorder.is_open()) {
+  if (net_.recording.is_open()) {
     pcap::UdpDatagram d;
     d.time_ns = origin_realtime_ + run_ns;  // replay recovers run_ns exactly from the marker
     d.src_addr = from.address;
@@ -180,18 +185,14 @@ void LiveServer::on_datagram(const std::uint8_t* data, std::size_t size, const i
     d.dst_addr = net_.settings.bind_address;
     d.dst_port = from.local_port;
     d.payload.assign(data, data + size);
-    net_.recorder.write(d);
+    net_.recording.write(d);
   }
   runtime_.hub().decode(data, size, from, run_ns);
 }
 
 void LiveServer::on_tick(std::int64_t steady) {
   runtime_.hub().expire(steady - origin_steady_);
-  if (net_.recorder.is_open() && steady >= net_.next_flush_ns) {
-    net_.recorder.flush();
-    check_recorder();
-    net_.next_flush_ns = steady + kRecorderFlushNs;
-  }
+  net_.recording.tick(origin_realtime_ + (steady - origin_steady_));
   if (net_.settings.keepalive && steady >= net_.next_keepalive_ns) {
     for (const std::string& joint : runtime_.hub().synapse_joints_in_use()) {
       listener_->send(*net_.settings.keepalive, input::synapse_keepalive(joint));
@@ -315,14 +316,11 @@ void LiveServer::log_rejections(std::int64_t now, bool at_exit) {
 bool LiveServer::start_recording() {
   if (options_.record_path.empty()) return true;
   std::string error;
-  if (!net_.recorder.open(options_.record_path, error)) {
+  if (!net_.recording.open(options_.record_path, net_.settings.record, origin_realtime_, error)) {
     log_.error("cannot record: " + error);
     return false;
   }
-  net_.recorder.write(pcap::make_origin_marker(origin_realtime_, 0x7f000001));
-  net_.recorder.flush();
   log_.info("recording every datagram to " + options_.record_path);
-  check_recorder();
   return true;
 }
 
@@ -342,25 +340,7 @@ void LiveServer::start_listener() {
   }
 }
 
-void LiveServer::check_recorder() {
-  if (net_.told_record_error || net_.recorder.error().empty()) return;
-  net_.told_record_error = true;
-  log_.error("recording to " + options_.record_path + " failed: " + net_.recorder.error() +
-             "; what was flushed before stays readable");
-}
-
-void LiveServer::finish_recording() {
-  if (!net_.recorder.is_open()) return;
-  net_.recorder.flush();
-  const std::uint64_t records = net_.recorder.records();
-  const std::uint64_t oversize = net_.recorder.skipped_oversize();
-  net_.recorder.close();
-  check_recorder();
-  log_.info("recording closed: " + std::to_string(records) + " records " +
-            (net_.told_record_error ? "handed to " + options_.record_path + ", which stopped at the error above"
-                                    : "in " + options_.record_path) +
-            (oversize > 0 ? " (" + std::to_string(oversize) + " datagrams over 65507 bytes not written)" : ""));
-}
+void LiveServer::finish_recording() { net_.recording.close(); }
 
 int LiveServer::run(SignalWatch& signals) {
   const config::Config& cfg = runtime_.config();

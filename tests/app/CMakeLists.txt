@@ -1,4 +1,4 @@
-add_executable(curtain_app_tests runtime_test.cpp thread_pool_test.cpp timeline_test.cpp)
+add_executable(curtain_app_tests recording_test.cpp runtime_test.cpp thread_pool_test.cpp timeline_test.cpp)
 target_link_libraries(curtain_app_tests PRIVATE curtain_app GTest::gtest_main)
 curtain_warnings(curtain_app_tests)
 gtest_discover_tests(curtain_app_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threads TIMEOUT 120)

@@ -277,6 +277,71 @@ TEST(Record, SigtermFlushesEverything) {
   EXPECT_EQ(static_cast<double>(records), live["osc.datagrams"].number() + 1) << "every datagram and the origin marker";
 }
 
+// The name --record gives the file `index` rotations back: visit.pcap → visit.1.pcap.
+std::string app_rotated(const std::string& path, int index) {
+  if (index == 0) return path;
+  const std::size_t dot = path.find_last_of('.');
+  return path.substr(0, dot) + "." + std::to_string(index) + path.substr(dot);
+}
+
+std::uint64_t records_in(const std::string& path, std::uint64_t* markers = nullptr) {
+  pcap::PcapReader reader;
+  std::string error;
+  EXPECT_TRUE(reader.open(path, error)) << error;
+  pcap::UdpDatagram d;
+  std::uint64_t records = 0;
+  while (reader.next(d)) {
+    ++records;
+    if (markers && pcap::parse_origin_marker(d)) ++*markers;
+  }
+  return records;
+}
+
+// A restart never destroys the recording made before it: the earlier file moves to
+// F.1.pcap and still replays.
+TEST(Record, ARestartRotatesTheEarlierRecordingInsteadOfOverwritingIt) {
+  Ports ports;
+  const std::string pcap = unique("visit.pcap"), state = unique("visit.json");
+  auto first = start_curtain(ports, 1.5, state, {}, pcap);
+  run_bridge("tuio", ports.tuio, {"--duration", "0.6"});
+  finish(*first, state);
+  const std::string recorded = read_file(pcap);
+  ASSERT_GT(records_in(pcap), 10u);
+  auto second = start_curtain(ports, 0.5, state, {}, pcap);
+  const ProcessResult r = second->wait(60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("an earlier recording was kept as " + app_rotated(pcap, 1)), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(app_rotated(pcap, 1)), recorded) << "the first run's file, byte for byte";
+  EXPECT_EQ(records_in(pcap), 1u) << "the second run heard nothing: its marker only";
+  const ProcessResult replay = run_process({curtain_bin(), "replay", app_rotated(pcap, 1)});
+  EXPECT_EQ(replay.exit_code, 0) << replay.err;
+}
+
+// A long run starts a new file by size; every file begins with its own origin marker and
+// replays on its own, and together they hold every datagram.
+TEST(Record, ALongRunRotatesBySizeAndEveryFileReplaysOnItsOwn) {
+  Ports ports;
+  const std::string pcap = unique("long.pcap"), state = unique("long.json");
+  auto c = start_curtain(ports, 2.5, state, {"record.rotate_mb=0.004", "record.keep=50"}, pcap);
+  run_bridge("tuio", ports.tuio, {"--duration", "1.5"});
+  const Json live = finish(*c, state);
+  std::uint64_t records = 0, markers = 0;
+  int files = 0;
+  for (int i = 0; i < 50; ++i) {
+    const std::string file = app_rotated(pcap, i);
+    if (read_file(file).empty()) break;
+    ++files;
+    const std::uint64_t before = markers;
+    records += records_in(file, &markers);
+    EXPECT_EQ(markers, before + 1) << file << " starts with its own origin marker";
+    const ProcessResult replay = run_process({curtain_bin(), "replay", file});
+    EXPECT_EQ(replay.exit_code, 0) << file << ": " << replay.err;
+    EXPECT_LE(read_file(file).size(), 4000u + 65536u) << file << " stays near record.rotate_mb";
+  }
+  EXPECT_GE(files, 2) << "1.5 s of TUIO is about 12 kB";
+  EXPECT_EQ(static_cast<double>(records - markers), live["osc.datagrams"].number()) << "no datagram lost between files";
+}
+
 // A recording that cannot even start (here /dev/full, where every write fails with
 // ENOSPC) is a clear error before anything runs.
 TEST(Record, AFileThatCannotBeWrittenIsRefusedAtTheStart) {
