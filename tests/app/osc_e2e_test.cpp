@@ -53,7 +53,9 @@ std::unique_ptr<Background> start_curtain(const Ports& ports, double stop_at, co
     argv.push_back(record);
   }
   auto p = std::make_unique<Background>(argv);
-  std::this_thread::sleep_for(400ms);  // the sockets are bound by then
+  // The sockets are bound before this line (an event, not a fixed sleep: a loaded machine
+  // or a sanitizer build only makes it later).
+  EXPECT_TRUE(p->wait_for_stderr("curtain running: ")) << "curtain did not start";
   return p;
 }
 
