@@ -133,6 +133,65 @@ TEST(Keepalive, SynapseKeepalivesReachOscdump) {
   EXPECT_EQ(count("/lefthand_trackjointpos i 3"), 2u) << text;
 }
 
+// The name --record gives the file `index` rotations back: visit.pcap → visit.1.pcap.
+std::string app_rotated(const std::string& path, int index) {
+  if (index == 0) return path;
+  const std::size_t dot = path.find_last_of('.');
+  return path.substr(0, dot) + "." + std::to_string(index) + path.substr(dot);
+}
+
+std::uint64_t records_in(const std::string& path, std::uint64_t* markers = nullptr) {
+  pcap::PcapReader reader;
+  std::string error;
+  EXPECT_TRUE(reader.open(path, error)) << error;
+  pcap::UdpDatagram d;
+  std::uint64_t records = 0;
+  while (reader.next(d)) {
+    ++records;
+    if (markers && pcap::parse_origin_marker(d)) ++*markers;
+  }
+  return records;
+}
+
+// Settings the network thread uses (the keep-alive target) changed over OSC while it
+// records a streaming bridge: the change reaches that thread (posted to it, never read
+// across threads; the tsan preset runs this test) and takes effect from the next round.
+TEST(Keepalive, ATargetChangedLiveTakesEffectWhileRecording) {
+  const int port_a = free_udp_port(), port_b = free_udp_port();
+  const std::string out_a = unique("oscdump-a.txt"), out_b = unique("oscdump-b.txt");
+  Background dump_a({"sh", "-c", "exec oscdump -L " + std::to_string(port_a) + " > " + out_a});
+  Background dump_b({"sh", "-c", "exec oscdump -L " + std::to_string(port_b) + " > " + out_b});
+  std::this_thread::sleep_for(300ms);
+  Ports ports;
+  const std::string state = unique("keepalive-live.json"), pcap = unique("keepalive-live.pcap");
+  auto c = start_curtain(ports, 5.5, state, {"osc.synapse_keepalive=\"127.0.0.1:" + std::to_string(port_a) + "\""}, pcap);
+  std::thread bridge([&] { run_bridge("synapse", ports.synapse, {"--duration", "4"}); });
+  const auto give_up = std::chrono::steady_clock::now() + 20s;
+  while (read_file(out_a).find("_trackjointpos") == std::string::npos && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_NE(read_file(out_a).find("_trackjointpos"), std::string::npos) << "the first round went to A";
+  EXPECT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), "/curtain/set", "ss",
+                         "osc.synapse_keepalive", "\"127.0.0.1:" + std::to_string(port_b) + "\""})
+                .exit_code,
+            0);
+  bridge.join();
+  const Json s = finish(*c, state);
+  std::this_thread::sleep_for(200ms);
+  dump_a.stop(SIGTERM);
+  dump_b.stop(SIGTERM);
+  auto count = [](const std::string& text, const std::string& needle) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(read_file(out_a), "/righthand_trackjointpos i 3"), 1u) << "only the round before the change";
+  EXPECT_GE(count(read_file(out_b), "/righthand_trackjointpos i 3"), 1u) << "the rounds after it";
+  EXPECT_GT(s["osc.datagrams"].number(), 50);
+  EXPECT_EQ(static_cast<double>(records_in(pcap)), s["osc.datagrams"].number() + 1)
+      << "every datagram recorded while the settings changed, and the marker";
+}
+
 TEST(Control, MessagesFromOutsideTheAllowListAreRejected) {
   Ports ports;
   const std::string state = unique("rejected.json");
@@ -279,25 +338,6 @@ TEST(Record, SigtermFlushesEverything) {
   EXPECT_EQ(static_cast<double>(records), live["osc.datagrams"].number() + 1) << "every datagram and the origin marker";
 }
 
-// The name --record gives the file `index` rotations back: visit.pcap → visit.1.pcap.
-std::string app_rotated(const std::string& path, int index) {
-  if (index == 0) return path;
-  const std::size_t dot = path.find_last_of('.');
-  return path.substr(0, dot) + "." + std::to_string(index) + path.substr(dot);
-}
-
-std::uint64_t records_in(const std::string& path, std::uint64_t* markers = nullptr) {
-  pcap::PcapReader reader;
-  std::string error;
-  EXPECT_TRUE(reader.open(path, error)) << error;
-  pcap::UdpDatagram d;
-  std::uint64_t records = 0;
-  while (reader.next(d)) {
-    ++records;
-    if (markers && pcap::parse_origin_marker(d)) ++*markers;
-  }
-  return records;
-}
 
 // A restart never destroys the recording made before it: the earlier file moves to
 // F.1.pcap and still replays.
