@@ -484,6 +484,10 @@ std::vector<Key> build_schema() {
                           [](Config& c) -> int& { return c.render.window_width; }));
   k.push_back(integer_key("render.window_height", "screen px", "window height when not fullscreen", render::RenderDef::window_size_range,
                           [](Config& c) -> int& { return c.render.window_height; }));
+  k.push_back(string_choice_key("render.window", "auto: a window if there is a display, else headless; required: wait render.display_wait_s for one, then exit 1 (for a supervisor to retry); off: headless", {"auto", "required", "off"},
+                                [](Config& c) -> std::string& { return c.render.window; }));
+  k.push_back(number_key("render.display_wait_s", "s", "how long render.window = \"required\" waits for a display before exiting 1", render::RenderDef::display_wait_s_range,
+                         [](Config& c) -> double& { return c.render.display_wait_s; }));
   k.push_back(bool_key("render.fullscreen", "start fullscreen (the 'f' key toggles)",
                        [](Config& c) -> bool& { return c.render.fullscreen; }));
   k.push_back(integer_key("render.display", "", "display index for the window", render::RenderDef::display_range,

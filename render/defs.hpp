@@ -16,6 +16,16 @@ struct RenderDef {
   int window_width = 640;
   int window_height = 480;
   static constexpr sim::ValueRange window_size_range{64, 16384};  // of width and of height
+  // Whether `curtain run` needs a window:
+  //  "auto": open one if there is a display, else warn and run headless (development);
+  //  "required": wait up to display_wait_s for the display, then exit 1 so a supervisor
+  //    (systemd's Restart=always) starts curtain again: the window always comes back;
+  //  "off": headless, as --headless.
+  // Default "auto"; the gallery configs in config/ use "required".
+  std::string window = "auto";
+  // How long "required" waits for a display before exiting 1, seconds. Default 30.
+  double display_wait_s = 30.0;
+  static constexpr sim::ValueRange display_wait_s_range{0, 3600};
   // Start fullscreen (the 'f' key toggles). Default false.
   bool fullscreen = false;
   // Display index for the window and fullscreen. Default 0.

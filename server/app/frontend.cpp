@@ -56,19 +56,29 @@ class WindowFrontend final : public Frontend {
 
 }  // namespace
 
-std::unique_ptr<Frontend> open_frontend(const config::Config& config, bool want_window, const char* headless_note,
-                                        Logger& log) {
-  if (!want_window) return std::make_unique<HeadlessFrontend>(config);
+std::unique_ptr<Frontend> open_window_frontend(const config::Config& config, std::string& error) {
 #ifdef CURTAIN_HAS_WINDOW
-  std::string error;
   if (auto window = render::Window::open(config.render, config.sim.world.width, config.sim.world.height, error)) {
     return std::make_unique<WindowFrontend>(std::move(window), config);
   }
-  log.warn("no window (" + error + "): " + headless_note);
 #else
-  log.warn(std::string("built without the window (CURTAIN_WITH_RENDER=OFF): ") + headless_note);
+  (void)config;
+  error = "built without the window (CURTAIN_WITH_RENDER=OFF)";
 #endif
+  return nullptr;
+}
+
+std::unique_ptr<Frontend> headless_frontend(const config::Config& config) {
   return std::make_unique<HeadlessFrontend>(config);
+}
+
+std::unique_ptr<Frontend> open_frontend(const config::Config& config, bool want_window, const char* headless_note,
+                                        Logger& log) {
+  if (!want_window) return headless_frontend(config);
+  std::string error;
+  if (auto frontend = open_window_frontend(config, error)) return frontend;
+  log.warn("no window (" + error + "): " + headless_note);
+  return headless_frontend(config);
 }
 
 }  // namespace curtain::app

@@ -32,6 +32,12 @@ class Frontend {
   virtual bool screenshot(const sim::ClothView& view, const std::string& png_path, std::string& error) = 0;
 };
 
+// The SDL window, or nullptr with `error` saying why (no display, no GL, or built
+// without the window).
+std::unique_ptr<Frontend> open_window_frontend(const config::Config& config, std::string& error);
+// A frontend with no window.
+std::unique_ptr<Frontend> headless_frontend(const config::Config& config);
+
 // The SDL window when `want_window` and it opens, else headless. When a window was wanted
 // and none opened, the log says why, then `headless_note` ("running headless; ...").
 std::unique_ptr<Frontend> open_frontend(const config::Config& config, bool want_window, const char* headless_note,

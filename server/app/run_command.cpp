@@ -23,6 +23,7 @@
 #include "server/app/recording.hpp"
 #include "server/app/runtime.hpp"
 #include "server/app/state_file.hpp"
+#include "server/app/text.hpp"
 
 namespace curtain::app {
 
@@ -135,6 +136,9 @@ class LiveServer {
   // with the count and the newest sender, so a flood cannot flood the log.
   void log_rejections(std::int64_t now, bool at_exit = false);
   void finish_recording();
+  // The window as render.window says (auto, required, off), or headless for --headless.
+  // False when a required display never came.
+  bool attach_frontend(SignalWatch& signals);
   RunState state() const;
 
   RunOptions options_;
@@ -342,6 +346,45 @@ void LiveServer::start_listener() {
 
 void LiveServer::finish_recording() { net_.recording.close(); }
 
+bool LiveServer::attach_frontend(SignalWatch& signals) {
+  const config::Config& cfg = runtime_.config();
+  if (options_.headless || cfg.render.window == "off") {
+    runtime_.attach(headless_frontend(cfg));
+    return true;
+  }
+  if (cfg.render.window == "auto") {
+    runtime_.attach(open_frontend(cfg, true, "running headless; OSC, events and recording carry on", log_));
+    return true;
+  }
+  // required: a gallery's window must come back, so wait for the display (X may still be
+  // starting after a reboot), then give up loudly and let the supervisor try again.
+  constexpr auto kRetry = std::chrono::milliseconds(500);
+  const auto give_up = Clock::now() + std::chrono::nanoseconds(to_ns(cfg.render.display_wait_s));
+  std::string error;
+  bool told = false;
+  for (;;) {
+    if (auto frontend = open_window_frontend(cfg, error)) {
+      if (told) log_.info("the display is there: window open");
+      runtime_.attach(std::move(frontend));
+      return true;
+    }
+    if (Clock::now() >= give_up || signals.stop_requested()) break;
+    if (!told) {
+      log_.warn("no window yet (" + error + "): render.window = \"required\", waiting up to " +
+                format_text("%g", cfg.render.display_wait_s) + " s for the display");
+      told = true;
+    }
+    std::this_thread::sleep_for(kRetry);
+  }
+  if (signals.stop_requested()) {
+    log_.info("signal " + std::to_string(signals.signal()) + " received while waiting for the display: shutting down");
+    return false;
+  }
+  log_.error("no window (" + error + ") and render.window = \"required\": exiting 1 after waiting " +
+             format_text("%g", cfg.render.display_wait_s) + " s, for the supervisor to start curtain again");
+  return false;
+}
+
 int LiveServer::run(SignalWatch& signals) {
   const config::Config& cfg = runtime_.config();
   const std::optional<std::int64_t> stop_ns =
@@ -349,7 +392,7 @@ int LiveServer::run(SignalWatch& signals) {
   config_mtime_ = file_mtime_ns(options_.config_path);
   // SIGTERM cuts even a single long substep short (sim::StepContext::abandon).
   runtime_.driver().set_abandon_flag(&signals.stop_flag());
-  runtime_.attach(open_frontend(cfg, !options_.headless, "running headless; OSC, events and recording carry on", log_));
+  if (!attach_frontend(signals)) return signals.stop_requested() ? 0 : 1;
   if (!is_loopback(cfg.input.osc.bind)) {
     log_.warn("osc.bind is " + cfg.input.osc.bind + ", not loopback: anyone on that network can send input. "
               "Limit it with input.allow; control is limited to control.allow");

@@ -3,7 +3,9 @@
 // screenshot it writes when stopped. Also: no display at all and no --headless.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <thread>
+#include <unistd.h>
 
 #include "tests/support/json.hpp"
 #include "tests/support/process.hpp"
@@ -87,6 +89,53 @@ TEST(WindowE2e, AReplayInAWindowEndsWhereTheHeadlessReplayDoes) {
   const Png png = png_header(read_file(shot));
   ASSERT_TRUE(png.ok) << "no screenshot at " << shot;
   EXPECT_EQ(png.width, 640u);
+}
+
+// A gallery config (render.window = "required") on a machine whose X never comes up:
+// it waits render.display_wait_s, then exits 1 so systemd starts it again, instead of
+// running headless for weeks.
+TEST(WindowE2e, ARequiredWindowWithoutADisplayExits1AfterTheWait) {
+  const auto started = std::chrono::steady_clock::now();
+  const ProcessResult r = run_process({"env", "-u", "DISPLAY", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER",
+                                       curtain_bin(), "run", "--set", "osc.ports=[]", "--set",
+                                       "render.window=\"required\"", "--set", "render.display_wait_s=1.5",
+                                       "--duration", "5"},
+                                      std::chrono::seconds(30));
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("waiting up to 1.5 s for the display"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("exiting 1 after waiting 1.5 s"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("running headless"), std::string::npos) << r.err;
+  EXPECT_GE(took, 1.5) << "it waited";
+}
+
+// The reboot case: curtain starts before X. With render.window = "required" it waits,
+// and the window opens as soon as the display is there.
+TEST(WindowE2e, ARequiredWindowOpensWhenTheDisplayComesUpLate) {
+  int display = 90 + static_cast<int>(getpid() % 100);
+  while (access(("/tmp/.X11-unix/X" + std::to_string(display)).c_str(), F_OK) == 0) ++display;
+  const std::string name = ":" + std::to_string(display);
+  const std::string dir = temp_dir("window-e2e-late");
+  const std::string state = dir + "/state.json";
+  Background curtain({"env", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", "DISPLAY=" + name, curtain_bin(), "run",
+                      "--set", "osc.ports=[]", "--set", "render.window=\"required\"", "--set",
+                      "render.display_wait_s=60", "--duration", "1.5", "--state-out", state});
+  ASSERT_TRUE(curtain.wait_for_stderr("waiting up to 60 s for the display"));
+  Background x({"Xvfb", name, "-screen", "0", "800x600x24", "-nolisten", "tcp", "-noreset"});
+  const ProcessResult r = curtain.wait(std::chrono::seconds(90));
+  x.stop(SIGTERM);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("the display is there: window open"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("running headless"), std::string::npos) << r.err;
+  EXPECT_GT(Json::parse(read_file(state))["frames"].number(), 10) << "it ran with its window";
+}
+
+TEST(WindowE2e, WindowOffIsHeadlessWithoutAWarning) {
+  const ProcessResult r = run_process({"env", "-u", "DISPLAY", curtain_bin(), "run", "--set", "osc.ports=[]", "--set",
+                                       "render.window=\"off\"", "--duration", "0.5"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("no window"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(" warn "), std::string::npos) << r.err;
 }
 
 TEST(WindowE2e, WithoutADisplayItSaysSoOnceAndCarriesOnHeadless) {

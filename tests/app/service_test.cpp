@@ -1,0 +1,78 @@
+// The systemd units tools/ ships, as systemd itself reads them (systemd-analyze verify),
+// with their /opt/curtain paths pointed at this checkout, and the config they start with.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sys/stat.h>
+
+#include "tests/support/process.hpp"
+
+namespace curtain::testing {
+namespace {
+
+// The unit with /opt/curtain/build/bin/curtain and /opt/curtain/ meaning this build.
+std::string localised(const std::string& unit_text) {
+  std::string text = std::regex_replace(unit_text, std::regex("/opt/curtain/build/bin/curtain"), curtain_bin());
+  return std::regex_replace(text, std::regex("/opt/curtain"), std::string(CURTAIN_SOURCE_DIR));
+}
+
+std::string write_unit(const std::string& name, const std::string& text) {
+  const std::string dir = temp_dir("units");
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// systemd-analyze verify; a user unit needs a runtime directory for the user manager.
+ProcessResult verify(const std::string& path, bool user) {
+  if (!user) return run_process({"systemd-analyze", "verify", path});
+  const std::string runtime = temp_dir("units-runtime");
+  chmod(runtime.c_str(), 0700);
+  return run_process({"env", "XDG_RUNTIME_DIR=" + runtime, "systemd-analyze", "--user", "verify", path});
+}
+
+std::string config_of(const std::string& unit_text) {
+  std::smatch m;
+  EXPECT_TRUE(std::regex_search(unit_text, m, std::regex("--config (\\S+)"))) << unit_text;
+  return m.size() > 1 ? m[1].str() : "";
+}
+
+struct Unit {
+  const char* file;
+  bool user;
+};
+
+class Units : public ::testing::TestWithParam<Unit> {};
+
+TEST_P(Units, SystemdAcceptsItAndItStartsAGalleryConfigThatNeedsTheWindow) {
+  const Unit u = GetParam();
+  const std::string text = localised(read_file(std::string(CURTAIN_SOURCE_DIR) + "/tools/" + u.file));
+  ASSERT_FALSE(text.empty());
+  const std::string path = write_unit(u.file, text);
+  const ProcessResult r = verify(path, u.user);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.err, "") << "systemd-analyze had something to say";
+  EXPECT_NE(text.find("Restart=always"), std::string::npos);
+  EXPECT_NE(text.find("StartLimitIntervalSec=0"), std::string::npos) << "it must never give up restarting";
+  EXPECT_NE(text.find("KillSignal=SIGTERM"), std::string::npos);
+  const std::string config = config_of(text);
+  const ProcessResult check = run_process({curtain_bin(), "check-config", config});
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_NE(read_file(config).find("window = \"required\""), std::string::npos)
+      << config << " must wait for the display, not run headless for ever";
+}
+
+INSTANTIATE_TEST_SUITE_P(Tools, Units,
+                         ::testing::Values(Unit{"curtain.service", false}, Unit{"curtain-kiosk.service", true}),
+                         [](const auto& info) { return std::string(info.param.user ? "UserKiosk" : "System"); });
+
+// The check is real: systemd-analyze refuses a unit whose program does not exist.
+TEST(UnitVerify, AUnitWithAMissingProgramIsRefused) {
+  const std::string path =
+      write_unit("broken.service", "[Unit]\nDescription=broken\n[Service]\nExecStart=/nonexistent/curtain run\n");
+  EXPECT_NE(verify(path, false).exit_code, 0);
+}
+
+}  // namespace
+}  // namespace curtain::testing
