@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "config/load.hpp"
@@ -114,42 +115,50 @@ std::vector<std::pair<std::string, std::string>> changed_keys(const Config& from
   return out;
 }
 
-SaveResult save_config(const std::string& path, const Config& current) {
+SaveResult save_config(const std::string& path, const Config& started, const Config& current) {
   SaveResult r;
   std::string text;
-  Config on_disk;
   {
     std::ifstream in(path, std::ios::binary);
     if (in) {
       std::stringstream s;
       s << in.rdbuf();
       text = s.str();
-      const LoadResult loaded = load(path, {});
-      if (loaded.ok()) on_disk = loaded.config;
     }
   }
-  const auto changes = changed_keys(on_disk, current);
+  const auto changes = changed_keys(started, current);
   r.changed = changes.size();
   const std::string updated = update_toml_text(text, changes);
-  auto write = [&](const std::string& target) {
+  struct stat original {};
+  const bool exists = stat(path.c_str(), &original) == 0;
+  const int stat_errno = exists ? 0 : errno;
+  // The new file gets the old one's mode (and owner, when we may), since it replaces it.
+  auto write = [&](const std::string& target, bool keep_mode) {
     const std::string tmp = target + ".tmp";
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) return false;
-    const bool ok = std::fwrite(updated.data(), 1, updated.size(), f) == updated.size();
+    bool ok = std::fwrite(updated.data(), 1, updated.size(), f) == updated.size();
+    if (ok && keep_mode) {
+      ok = fchmod(fileno(f), original.st_mode & 07777) == 0;
+      [[maybe_unused]] const int owner = fchown(fileno(f), original.st_uid, original.st_gid);  // root only
+    }
     if (std::fclose(f) != 0 || !ok) {
       std::remove(tmp.c_str());
       return false;
     }
     return std::rename(tmp.c_str(), target.c_str()) == 0;
   };
-  const bool writable = access(path.c_str(), W_OK) == 0 || (errno == ENOENT && access(".", W_OK) == 0);
-  if (writable && write(path)) {
+  // access() says yes to root for any file; a file its owner may not write is read-only
+  // on purpose, so root leaves it alone too.
+  const bool writable = exists ? (original.st_mode & S_IWUSR) != 0 && access(path.c_str(), W_OK) == 0
+                               : stat_errno == ENOENT;
+  if (writable && write(path, exists)) {
     r.ok = true;
     r.path = path;
     return r;
   }
   const std::string copy = path + ".saved.toml";
-  if (write(copy)) {
+  if (write(copy, false)) {
     r.ok = true;
     r.path = copy;
     return r;

@@ -25,9 +25,12 @@ struct SaveResult {
   std::size_t changed = 0;
 };
 
-// Writes `current` into `path`, editing only the keys that differ from what the file
-// holds now. A read-only (or missing-directory) file is left alone and the result goes
-// to `path` + ".saved.toml" instead.
-SaveResult save_config(const std::string& path, const Config& current);
+// Writes into `path` the keys whose values differ between `started` (what the run loaded:
+// the file and its --set overrides) and `current` (after the window, the panel and OSC
+// changed it), and nothing else: a --set given for one run never ends up in the file.
+// Comments, layout and the file's mode stay. A file that is read-only (no owner write
+// bit, even for root) or cannot be written is left alone, and the result goes to
+// `path` + ".saved.toml" instead.
+SaveResult save_config(const std::string& path, const Config& started, const Config& current);
 
 }  // namespace curtain::config

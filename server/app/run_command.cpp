@@ -287,7 +287,7 @@ void LiveServer::check_reload(std::int64_t now) {
   if (loaded.config.input.osc.ports != running.input.osc.ports || loaded.config.input.osc.bind != running.input.osc.bind) {
     log_.warn("osc.bind and osc.ports take effect at the next start");
   }
-  runtime_.driver().apply_config(loaded.config, "reload of " + options_.config_path);
+  runtime_.reload(loaded.config, "reload of " + options_.config_path);
 }
 
 void LiveServer::log_status() {

@@ -1,5 +1,7 @@
 #include "server/app/runtime.hpp"
 
+#include <filesystem>
+
 #include "config/save.hpp"
 #include "input/defs.hpp"
 
@@ -8,6 +10,7 @@ namespace curtain::app {
 namespace {
 
 constexpr std::int64_t kSecond = 1'000'000'000;
+constexpr const char* kSavedWithoutConfig = "curtain-saved.toml";  // in the working directory
 
 // The HUD's source line: every dialect by name, the mouse last.
 std::vector<render::SourceCount> active_sources(const input::SourceCounters& counters, bool mouse_active) {
@@ -52,6 +55,7 @@ Runtime::Runtime(const config::Config& config, Logger& log, Hooks hooks, std::st
     : log_(log),
       hooks_(std::move(hooks)),
       config_path_(std::move(config_path)),
+      baseline_(config),
       mode_(mode),
       hub_(config),
       driver_(config, log,
@@ -137,14 +141,31 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
   }
 }
 
+void Runtime::reload(const config::Config& loaded, const std::string& why) {
+  baseline_ = loaded;
+  driver_.apply_config(loaded, why);
+}
+
 void Runtime::save_config() {
-  const std::string path = config_path_.empty() ? "curtain.toml" : config_path_;
-  const config::SaveResult r = config::save_config(path, driver_.config());
+  // Without --config there is no file the next start reads: write a file of the changes
+  // and say how to use it.
+  std::string path = config_path_;
+  if (path.empty()) {
+    std::error_code ignored;
+    path = (std::filesystem::current_path(ignored) / kSavedWithoutConfig).string();
+  }
+  const config::SaveResult r = config::save_config(path, baseline_, driver_.config());
   if (!r.ok) {
     log_.error("config not saved: " + r.error);
     return;
   }
-  log_.info("config saved to " + r.path + " (" + std::to_string(r.changed) + " keys changed)");
+  std::string line = "config saved to " + r.path + " (" + std::to_string(r.changed) + " keys changed in this run)";
+  if (config_path_.empty()) {
+    line += "; this run had no --config, so start with --config " + r.path + " to use it";
+  } else if (r.path != config_path_) {
+    line += "; " + config_path_ + " is read-only, so it was left alone";
+  }
+  log_.info(line);
   if (hooks_.saved) hooks_.saved(r.path);
 }
 

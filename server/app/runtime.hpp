@@ -79,6 +79,10 @@ class Runtime {
   // The picture of the cloth as it is now, as PNG.
   bool screenshot(const std::string& png_path, std::string& error);
 
+  // A new config loaded from the file (a reload): applied, and the new baseline that 's'
+  // saves changes against.
+  void reload(const config::Config& loaded, const std::string& why);
+
   // The state file's common part: sim, input, sources with the mouse, resets, frames.
   RunState state(const char* mode) const;
   double fps() const { return fps_; }
@@ -93,6 +97,9 @@ class Runtime {
   Logger& log_;
   Hooks hooks_;
   std::string config_path_;
+  // What the run loaded (the file and its --set overrides, or the last reload): 's' saves
+  // only what changed since, so a --set for one run never ends up in the file.
+  config::Config baseline_;
   Mode mode_;
   InputHub hub_;
   SimDriver driver_;

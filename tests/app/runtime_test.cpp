@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <deque>
 #include <string>
+#include <fstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "config/load.hpp"
@@ -177,6 +179,90 @@ TEST(Runtime, TheWindowsKeysMouseAndPanelActOnTheLiveCloth) {
 
   events.push_back(key(render::WindowEvent::Kind::quit));
   EXPECT_FALSE(rt.handle_frontend_events(0));
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+render::WindowEvent panel(const std::string& key, const std::string& value) {
+  render::WindowEvent e = ::curtain::app::key(render::WindowEvent::Kind::set_value);
+  e.key = key;
+  e.value = value;
+  return e;
+}
+
+// 's' writes what the window, the panel or OSC changed in this run, into the site file,
+// keeping its comments, its mode, and the --set overrides out of it.
+TEST(Runtime, SavingWritesOnlyThisRunsChangesAndKeepsTheFile) {
+  const std::string dir = ::testing::TempDir() + "runtime-save-site-" + std::to_string(getpid());
+  mkdir(dir.c_str(), 0755);
+  const std::string path = dir + "/gallery.toml";
+  std::ofstream(path) << "# the site's config: do not lose this line\n[pointer]\nforce_scale = 2.0  # gentle\n"
+                         "[osc]\nports = [12345]\n";
+  chmod(path.c_str(), 0640);
+  config::LoadResult loaded = config::load(path, {"osc.ports=[]"});  // a --set for one test run
+  ASSERT_TRUE(loaded.ok());
+  Logger log(LogLevel::error);
+  std::deque<render::WindowEvent> events;
+  std::string saved;
+  Runtime rt(loaded.config, log, Runtime::Hooks{{}, {}, {}, [&](const std::string& p) { saved = p; }}, path);
+  rt.attach(std::make_unique<ScriptedFrontend>(events));
+  events.push_back(panel("pointer.influence_radius", "20"));
+  events.push_back(key(render::WindowEvent::Kind::toggle_gravity));
+  events.push_back(key(render::WindowEvent::Kind::save_config));
+  ASSERT_TRUE(rt.handle_frontend_events(0));
+  EXPECT_EQ(saved, path);
+  const std::string text = file_text(path);
+  EXPECT_NE(text.find("# the site's config: do not lose this line"), std::string::npos) << text;
+  EXPECT_NE(text.find("force_scale = 2.0  # gentle"), std::string::npos) << text;
+  EXPECT_NE(text.find("ports = [12345]"), std::string::npos) << "the --set stays out of the file: " << text;
+  EXPECT_NE(text.find("influence_radius = 20.0"), std::string::npos) << text;
+  EXPECT_NE(text.find("gravity_enabled = false"), std::string::npos) << text;
+  struct stat st {};
+  ASSERT_EQ(stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0640u) << "the file keeps its mode";
+
+  // A read-only site file is left alone, even for root; the changes go next to it.
+  chmod(path.c_str(), 0444);
+  events.push_back(panel("pointer.tear_radius", "9"));
+  events.push_back(key(render::WindowEvent::Kind::save_config));
+  ASSERT_TRUE(rt.handle_frontend_events(0));
+  EXPECT_EQ(saved, path + ".saved.toml");
+  EXPECT_EQ(file_text(path), text);
+  ASSERT_EQ(stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0444u);
+  EXPECT_NE(file_text(saved).find("tear_radius = 9.0"), std::string::npos) << file_text(saved);
+}
+
+// Without --config the next start reads no file, so 's' writes one of the changes and
+// the log says how to load it.
+TEST(Runtime, SavingWithoutAConfigFileSaysWhereAndHow) {
+  const std::string dir = ::testing::TempDir() + "runtime-save-none-" + std::to_string(getpid());
+  mkdir(dir.c_str(), 0755);
+  char here[4096];
+  ASSERT_NE(getcwd(here, sizeof here), nullptr);
+  ASSERT_EQ(chdir(dir.c_str()), 0);
+  std::FILE* captured = std::tmpfile();
+  Logger log(LogLevel::info, captured);
+  std::deque<render::WindowEvent> events;
+  Runtime rt(config_with({"osc.ports=[]"}), log, Runtime::Hooks{});
+  rt.attach(std::make_unique<ScriptedFrontend>(events));
+  events.push_back(panel("pointer.force_scale", "0.5"));
+  events.push_back(key(render::WindowEvent::Kind::save_config));
+  ASSERT_TRUE(rt.handle_frontend_events(0));
+  ASSERT_EQ(chdir(here), 0);
+  const std::string text = file_text(dir + "/curtain-saved.toml");
+  EXPECT_NE(text.find("force_scale = 0.5"), std::string::npos) << text;
+  EXPECT_EQ(text.find("ports"), std::string::npos) << "only the change, not the --set: " << text;
+  EXPECT_EQ(file_text(dir + "/curtain.toml"), "") << "no ./curtain.toml that nothing would load";
+  std::rewind(captured);
+  std::string said(4096, '\0');
+  said.resize(std::fread(said.data(), 1, said.size(), captured));
+  std::fclose(captured);
+  EXPECT_NE(said.find("/curtain-saved.toml to use it"), std::string::npos) << said;
+  EXPECT_NE(said.find("this run had no --config, so start with --config /"), std::string::npos) << "an absolute path";
 }
 
 TEST(Runtime, AReplaysWindowOnlyShowsIt) {
