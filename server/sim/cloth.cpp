@@ -1,5 +1,7 @@
 #include "server/sim/cloth.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace curtain::sim {
@@ -10,9 +12,9 @@ bool edge_column_pinned(int c, int columns, int pin_every) {
 
 namespace {
 
-bool is_pinned(const ClothDef& def, int r, int c) {
+bool is_pinned(const ClothDef& def, int rows, int r, int c) {
   const bool top_edge = r == 0;
-  const bool bottom_edge = r == def.rows - 1;
+  const bool bottom_edge = r == rows - 1;
   switch (def.pin) {
     case PinMode::top:
       return top_edge && edge_column_pinned(c, def.columns, def.pin_every);
@@ -24,18 +26,34 @@ bool is_pinned(const ClothDef& def, int r, int c) {
       return (top_edge || bottom_edge) && (c == 0 || c == def.columns - 1);
     case PinMode::none:
       return false;
+    case PinMode::floor:
+      return bottom_edge && edge_column_pinned(c, def.columns, def.pin_every);
+    case PinMode::top_floor:
+      return (top_edge || bottom_edge) && edge_column_pinned(c, def.columns, def.pin_every);
   }
   return false;
 }
 
 }  // namespace
 
+double floor_mode_rows(const ClothDef& cloth, const WorldDef& world) {
+  const double height = static_cast<double>(floor_line(world)) - static_cast<double>(cloth.top);
+  return std::floor(height / static_cast<double>(cloth.spacing)) + 1.0;
+}
+
+int cloth_rows(const ClothDef& cloth, const WorldDef& world) {
+  if (!pins_on_floor(cloth.pin)) return cloth.rows;
+  const double rows = floor_mode_rows(cloth, world);
+  const double lo = ClothDef::rows_range.min, hi = ClothDef::rows_range.max;
+  return static_cast<int>(std::isnan(rows) ? lo : std::clamp(rows, lo, hi));
+}
+
 Cloth::Cloth(const ClothDef& def, const WorldDef& world, float gravity_h2)
     : columns_(def.columns),
-      rows_(def.rows),
+      rows_(cloth_rows(def, world)),
       even_count_((def.columns + 1) / 2),
       spacing_(def.spacing),
-      row_has_pin_(static_cast<std::size_t>(def.rows), 0) {
+      row_has_pin_(static_cast<std::size_t>(rows_), 0) {
   const std::size_t n = static_cast<std::size_t>(columns_) * rows_;
   x.resize(n);
   y.resize(n);
@@ -48,12 +66,24 @@ Cloth::Cloth(const ClothDef& def, const WorldDef& world, float gravity_h2)
   vertical_alive.assign(static_cast<std::size_t>(columns_) * (rows_ - 1), 1.0f);
 
   const float left = world.width / 2.0f - static_cast<float>(columns_ - 1) * spacing_ / 2.0f;
+  // Rest y of row r. The floor modes spread the rows evenly from cloth.top down to the
+  // floor line and put the bottom row on it exactly (the same float the bottom wall
+  // uses); every other mode keeps the original's top + r·spacing, bit for bit.
+  const bool on_floor = pins_on_floor(def.pin);
+  const float floor_y = floor_line(world);
+  auto row_y = [&](int r) {
+    if (!on_floor) return def.top + static_cast<float>(r) * spacing_;
+    if (r == rows_ - 1) return floor_y;
+    const double height = static_cast<double>(floor_y) - static_cast<double>(def.top);
+    return static_cast<float>(static_cast<double>(def.top) + height * r / (rows_ - 1));
+  };
   for (int r = 0; r < rows_; ++r) {
+    const float y_at_rest = row_y(r);
     for (int c = 0; c < columns_; ++c) {
       const std::size_t i = slot(r, c);
       rest_x[i] = left + static_cast<float>(c) * spacing_;
-      rest_y[i] = def.top + static_cast<float>(r) * spacing_;
-      const bool pinned = is_pinned(def, r, c);
+      rest_y[i] = y_at_rest;
+      const bool pinned = is_pinned(def, rows_, r, c);
       inv_mass[i] = pinned ? 0.0f : 1.0f;
       x[i] = rest_x[i];
       y[i] = rest_y[i];

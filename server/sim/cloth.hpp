@@ -32,6 +32,8 @@ class Cloth {
  public:
   // Builds the cloth at rest in the world box. `gravity_h2` is gravity·h² in px (the
   // per-substep velocity gain), used to start every free particle with zero velocity.
+  // Rows are cloth_rows(cloth, world): in the floor pin modes the bottom row's rest y is
+  // floor_line(world) exactly and the rows above are spread evenly up to cloth.top.
   Cloth(const ClothDef& cloth, const WorldDef& world, float gravity_h2);
 
   int columns() const { return columns_; }
@@ -79,6 +81,15 @@ class Cloth {
   std::size_t pinned_count_ = 0;
   std::vector<std::uint8_t> row_has_pin_;
 };
+
+// The rows the floor pin modes derive: as many as fit between cloth.top and the floor line
+// at cloth.spacing, floor((floor_line - top) / spacing) + 1. A double, unclamped, so the
+// config can refuse a layout with fewer than 2 rows or too many before anything is built.
+double floor_mode_rows(const ClothDef& cloth, const WorldDef& world);
+
+// The rows a cloth is built with: cloth.rows, or in a floor pin mode floor_mode_rows()
+// (clamped to ClothDef::rows_range; the config refuses anything outside it).
+int cloth_rows(const ClothDef& cloth, const WorldDef& world);
 
 // True when logical column c of a pinned edge is pinned under `pin_every`.
 bool edge_column_pinned(int c, int columns, int pin_every);

@@ -16,19 +16,32 @@ enum class PinMode : std::uint8_t {
   top_bottom,  // both edges
   corners,     // the four corner particles only
   none,        // nothing pinned: the cloth falls to the floor of the world box
+  // The floor modes (new values go last, so the old ones keep their numbers). The bottom
+  // row is pinned ON the world's floor line (floor_line()), and the rows are derived:
+  // ClothDef::rows is not used (see floor_mode_rows() in cloth.hpp).
+  floor,       // the bottom row is fixed on the floor line; the top hangs free
+  top_floor,   // the top row hangs from its rings and the bottom row is fixed on the floor
 };
+
+// True for the modes that pin the bottom row on the floor line and derive the rows.
+constexpr bool pins_on_floor(PinMode mode) { return mode == PinMode::floor || mode == PinMode::top_floor; }
 
 struct ClothDef {
   // Particles per row. Default 81 (the original's 80 intervals).
   int columns = 81;
   static constexpr ValueRange columns_range{2, 4096};
-  // Particles per column. Default 57 (the original's 56 intervals).
+  // Particles per column. Default 57 (the original's 56 intervals). Not used by the floor
+  // pin modes ("floor", "top+floor"): there the rows are as many as fit between `top` and
+  // the world's floor line at `spacing`, floor((floor - top) / spacing) + 1, spread evenly
+  // so the bottom row lies exactly on the floor (each vertical gap at rest is `spacing`
+  // plus less than spacing / (rows - 1), so the cloth starts that little bit taut).
   int rows = 57;
   static constexpr ValueRange rows_range{2, 4096};
   // Rest length of every structural link, world px. Default 5.
   float spacing = 5.0f;
   static constexpr ValueRange spacing_range{.min = 0, .max = 1000, .min_exclusive = true};
-  // Which particles have inverse mass 0. Default top.
+  // Which particles have inverse mass 0. Default top. The floor modes also decide the
+  // rows (see `rows`).
   PinMode pin = PinMode::top;
   // On a pinned edge, pin every n-th particle (curtain rings); the last particle of the
   // edge is always pinned so both ends hang, and columns - 1 or more pins only the two
@@ -57,6 +70,11 @@ struct WorldDef {
   float margin = 1.0f;
   static constexpr ValueRange margin_range{0, 100};
 };
+
+// The floor line, world px from the top: where the bottom wall reflects particles
+// (the step's hi_y, the same float expression) and where the floor pin modes fix the
+// bottom row.
+inline float floor_line(const WorldDef& world) { return world.height - world.margin; }
 
 struct TearDef {
   // Whether links may break at all. When false the tear test costs nothing. Default true.

@@ -18,7 +18,9 @@ bool rebuilds_cloth(const SimDef& from, const SimDef& to) {
   return from.cloth.columns != to.cloth.columns || from.cloth.rows != to.cloth.rows ||
          from.cloth.spacing != to.cloth.spacing || from.cloth.pin != to.cloth.pin ||
          from.cloth.pin_every != to.cloth.pin_every || from.cloth.top != to.cloth.top ||
-         from.world.width != to.world.width;
+         from.world.width != to.world.width ||
+         // The floor pin modes lay the rows out down to the floor line.
+         (pins_on_floor(to.cloth.pin) && floor_line(from.world) != floor_line(to.world));
 }
 
 Simulation::Simulation(const SimDef& def, std::size_t pointer_capacity)

@@ -1,5 +1,6 @@
 add_executable(curtain_sim_tests
   fixed_step_test.cpp
+  floor_pin_test.cpp
   pointer_test.cpp
   properties_test.cpp
   simulation_test.cpp
