@@ -40,6 +40,12 @@ struct MappingDef {
   // Joint names used as pointers, in the bridge's own spelling. Default: the two hands.
   // Ignored by TUIO (every cursor is used) and /curtain/pointer (every id is used).
   std::vector<std::string> joints;
+  // Joints of `joints` that tear instead of doing what `action` says, so one visitor can
+  // cut with one hand while the other pushes (as the mouse's two buttons do), e.g.
+  // ["lefthand"]. Each must also be in `joints` (config/load.cpp refuses it otherwise);
+  // the gate applies to them too. Only the dialects with joints (Synapse, OSCeleton,
+  // KinectV2-OSC) have the key. Default [] (every joint does what `action` says).
+  std::vector<std::string> tear_joints;
   // Calibration: the input coordinate that maps to the left / right edge of the world
   // box, in the dialect's units (Synapse px, OSCeleton and TUIO 0..1, KinectV2 metres).
   // A reversed range flips the axis. Defaults per dialect (see default_mappings()).
@@ -50,7 +56,7 @@ struct MappingDef {
   static constexpr sim::ValueRange calibration_range{-1e6, 1e6};
   // Mirror horizontally after calibration (for a sensor that faces away). Default false.
   bool mirror = false;
-  // What the mapped pointers do. Default influence.
+  // What the mapped pointers do, except the joints in `tear_joints`. Default influence.
   sim::PointerAction action = sim::PointerAction::influence;
   // Activation gate (needs depth; the torso gate also needs a torso joint, which
   // Synapse, OSCeleton and KinectV2-OSC have). Default none.

@@ -1,5 +1,6 @@
 #include "input/source_tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -13,6 +14,12 @@ constexpr std::size_t kMaxTorsos = 1024;
 constexpr std::int64_t kTorsoFreshNs = 1'000'000'000;
 
 std::size_t mapping_index(Dialect d) { return static_cast<std::size_t>(d); }
+
+// What a joint of the mapping does: tear when it is one of tear_joints, else the action.
+sim::PointerAction mapped_action(const MappingDef& m, std::string_view joint) {
+  const bool tears = std::find(m.tear_joints.begin(), m.tear_joints.end(), joint) != m.tear_joints.end();
+  return tears ? sim::PointerAction::tear : m.action;
+}
 
 }  // namespace
 
@@ -193,7 +200,7 @@ void SourceTracker::observe(const Observation& o) {
   sample.x = fx;
   sample.y = fy;
   sample.strength = context_.force_scale * m.force_scale;
-  sample.action = gate_open(m, o) ? (o.action_given ? o.action : m.action) : sim::PointerAction::none;
+  sample.action = gate_open(m, o) ? (o.action_given ? o.action : mapped_action(m, o.joint)) : sim::PointerAction::none;
   if (!sink_.sample(sample)) ++counters_.queue_dropped;
 }
 

@@ -57,7 +57,8 @@ struct Observation {
   float x = 0.0f, y = 0.0f, z = 0.0f;
   bool has_depth = false;  // z holds the distance from the sensor, in metres
   std::int64_t time_ns = 0;
-  // Set by /curtain/pointer's optional 4th argument; otherwise the mapping decides.
+  // Set by /curtain/pointer's optional 4th argument; otherwise the mapping decides: tear
+  // for a joint in its tear_joints, else its action.
   bool action_given = false;
   sim::PointerAction action = sim::PointerAction::influence;
 };
