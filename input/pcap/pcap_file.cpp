@@ -77,6 +77,7 @@ constexpr int kWriteSnapshotLength = 262144;
 // The origin marker's OSC message (parse_origin_marker checks each part).
 constexpr std::string_view kOriginOscAddress = "/curtain/origin";
 constexpr std::string_view kOriginOscTypeTags = ",hs";
+constexpr std::string_view kOriginOscTypeTagsWithListening = ",hss";
 constexpr std::string_view kOriginVersionText = CURTAIN_VERSION_TEXT;
 
 // Big-endian loads. Every caller has checked that the field lies inside `bytes`.
@@ -585,7 +586,16 @@ UdpDatagram make_origin_marker(std::int64_t origin_ns, std::uint32_t address) {
   return marker;
 }
 
-std::optional<std::int64_t> parse_origin_marker(const UdpDatagram& d) {
+UdpDatagram make_origin_marker(std::int64_t origin_ns, std::uint32_t address, std::string_view listening) {
+  UdpDatagram marker = make_origin_marker(origin_ns, address);
+  if (!listening.empty()) {
+    marker.payload =
+        input::OscMessage(kOriginOscAddress).int64(origin_ns).string(kOriginVersionText).string(listening).bytes();
+  }
+  return marker;
+}
+
+std::optional<OriginMarker> read_origin_marker(const UdpDatagram& d) {
   // Port 9 alone proves nothing (anything may be sent to discard): every part of the
   // message has to match what make_origin_marker writes.
   if (d.src_port != kMarkerPort || d.dst_port != kMarkerPort || d.src_addr != d.dst_addr) {
@@ -594,13 +604,27 @@ std::optional<std::int64_t> parse_origin_marker(const UdpDatagram& d) {
   const Bytes payload(d.payload);
   std::size_t offset = 0;
   if (read_osc_string(payload, offset) != kOriginOscAddress) return std::nullopt;
-  if (read_osc_string(payload, offset) != kOriginOscTypeTags) return std::nullopt;
+  const auto tags = read_osc_string(payload, offset);
+  const bool with_listening = tags == kOriginOscTypeTagsWithListening;
+  if (tags != kOriginOscTypeTags && !with_listening) return std::nullopt;
   if (offset + 8 > payload.size()) return std::nullopt;
-  const std::uint64_t origin =
-      (std::uint64_t{load_be32(payload, offset)} << 32) | load_be32(payload, offset + 4);
+  OriginMarker marker;
+  marker.origin_ns = static_cast<std::int64_t>((std::uint64_t{load_be32(payload, offset)} << 32) |
+                                               load_be32(payload, offset + 4));
   offset += 8;
-  if (!read_osc_string(payload, offset) || offset != payload.size()) return std::nullopt;
-  return static_cast<std::int64_t>(origin);
+  if (!read_osc_string(payload, offset)) return std::nullopt;
+  if (with_listening) {
+    const auto listening = read_osc_string(payload, offset);
+    if (!listening) return std::nullopt;
+    marker.listening = std::string(*listening);
+  }
+  if (offset != payload.size()) return std::nullopt;
+  return marker;
+}
+
+std::optional<std::int64_t> parse_origin_marker(const UdpDatagram& d) {
+  if (auto m = read_origin_marker(d)) return m->origin_ns;
+  return std::nullopt;
 }
 
 }  // namespace curtain::pcap

@@ -99,6 +99,15 @@ class PcapReader {
 // the live run's. Other tools show it as one more UDP packet.
 inline constexpr std::uint16_t kMarkerPort = 9;
 UdpDatagram make_origin_marker(std::int64_t origin_ns, std::uint32_t address);
+// The same with a third argument, `,hss`: the settings the run listened with, as a config
+// assignment ("osc.ports=[12345, 7110, 3333]"), so a replay listens on the same ports.
+UdpDatagram make_origin_marker(std::int64_t origin_ns, std::uint32_t address, std::string_view listening);
+struct OriginMarker {
+  std::int64_t origin_ns = 0;
+  std::string listening;  // "" in markers without it (curtain before 0.1.0's rotation)
+};
+// The marker's contents if `d` is such a marker (either form).
+std::optional<OriginMarker> read_origin_marker(const UdpDatagram& d);
 // The origin if `d` is such a marker.
 std::optional<std::int64_t> parse_origin_marker(const UdpDatagram& d);
 

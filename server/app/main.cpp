@@ -79,6 +79,10 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--stop-at", replay_stop_at, "stop at exactly sim time S")
       ->type_name("S")->check(CLI::NonNegativeNumber);
   replay_cmd->add_option("--screenshot", replay.screenshot, "write the last frame as PNG")->type_name("F.png");
+  replay_cmd->add_option("--ports", replay.ports,
+                         "decode datagrams to these ports: any, or a list like 12345,7110 (default: the ports curtain "
+                         "recorded on, else osc.ports)")
+      ->type_name("any|LIST");
 
   app::SweepOptions sweep;
   CLI::App* sweep_cmd = cli.add_subcommand("sweep", "measure the speed/accuracy trade over timesteps and iterations");

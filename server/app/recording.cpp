@@ -45,9 +45,10 @@ std::string rotate_files(const std::string& path, int keep) {
   return "";
 }
 
-bool Recording::open(const std::string& path, const RecordLimits& limits, std::int64_t start_realtime_ns,
-                     std::string& error) {
+bool Recording::open(const std::string& path, const RecordLimits& limits, const std::string& listening,
+                     std::int64_t start_realtime_ns, std::string& error) {
   path_ = path;
+  listening_ = listening;
   limits_ = limits;
   const bool had_file = is_regular_file(path);
   if (const std::string problem = rotate_files(path, limits.keep); !problem.empty()) {
@@ -58,7 +59,7 @@ bool Recording::open(const std::string& path, const RecordLimits& limits, std::i
   if (!writer_.open(path, error)) return false;
   file_start_ns_ = start_realtime_ns;
   files_ = 1;
-  writer_.write(pcap::make_origin_marker(start_realtime_ns, kLoopback));
+  writer_.write(pcap::make_origin_marker(start_realtime_ns, kLoopback, listening_));
   writer_.flush();
   check_error();
   next_flush_ns_ = start_realtime_ns + kFlushEveryNs;
@@ -82,7 +83,7 @@ bool Recording::start(std::int64_t start_realtime_ns) {
   told_error_ = false;
   ++files_;
   file_start_ns_ = start_realtime_ns;
-  writer_.write(pcap::make_origin_marker(start_realtime_ns, kLoopback));
+  writer_.write(pcap::make_origin_marker(start_realtime_ns, kLoopback, listening_));
   log_.info("recording: started a new " + path_ + " (the previous one is now " + rotated_name(path_, 1) + ")");
   return true;
 }

@@ -36,7 +36,10 @@ class Recording {
   explicit Recording(Logger& log) : log_(log) {}
 
   // Rotates an existing `path`, then starts it with the origin marker of `start_realtime_ns`.
-  bool open(const std::string& path, const RecordLimits& limits, std::int64_t start_realtime_ns, std::string& error);
+  // `listening` ("osc.ports=[12345, 7110, 3333]") goes into every file's marker, so each
+  // one replays on the ports it was recorded on.
+  bool open(const std::string& path, const RecordLimits& limits, const std::string& listening,
+            std::int64_t start_realtime_ns, std::string& error);
   bool is_open() const { return writer_.is_open(); }
   void set_limits(const RecordLimits& limits) { limits_ = limits; }
 
@@ -60,6 +63,7 @@ class Recording {
   Logger& log_;
   pcap::PcapWriter writer_;
   std::string path_;
+  std::string listening_;
   RecordLimits limits_;
   std::int64_t file_start_ns_ = 0;  // realtime of the current file's marker
   std::int64_t next_flush_ns_ = 0;

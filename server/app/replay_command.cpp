@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <thread>
 
 #include "config/load.hpp"
@@ -41,8 +42,27 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
   const config::Config cfg = loaded.config;
   log.set_level(parse_log_level(cfg.log.level));
 
+  ReplayPorts ports;
+  if (o.ports == "any") {
+    ports.any = true;
+  } else if (!o.ports.empty()) {
+    ports.list = std::vector<int>{};
+    std::size_t at = 0;
+    while (at <= o.ports.size()) {
+      const std::size_t comma = std::min(o.ports.find(',', at), o.ports.size());
+      const std::string item = o.ports.substr(at, comma - at);
+      char* end = nullptr;
+      const long port = std::strtol(item.c_str(), &end, 10);
+      if (item.empty() || *end != '\0' || port < 1 || port > 65535) {
+        log.error("--ports: '" + item + "' is not a port (1..65535); give \"any\" or a list like 12345,7110");
+        return 2;
+      }
+      ports.list->push_back(static_cast<int>(port));
+      at = comma + 1;
+    }
+  }
   std::string error;
-  std::unique_ptr<ReplaySession> session = ReplaySession::open(o.capture_path, cfg, log, error);
+  std::unique_ptr<ReplaySession> session = ReplaySession::open(o.capture_path, cfg, log, error, ports);
   if (!session) {
     log.error(error);
     return 2;

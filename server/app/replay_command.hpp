@@ -19,6 +19,8 @@ struct ReplayOptions {
   double tail_s = 1.0;              // run this long past the last packet
   std::optional<double> stop_at_s;  // or stop at exactly this sim time
   std::string screenshot;
+  // "any", a comma-separated port list, or "" (the recording's own ports, else osc.ports).
+  std::string ports;
 };
 
 // `curtain replay`: feeds a recording through the same decode entry as the live

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+
+#include "config/load.hpp"
 
 namespace curtain::app {
 
@@ -19,12 +22,34 @@ ReplaySession::ReplaySession(const std::string& path, const config::Config& conf
       max_gap_ns_(static_cast<std::int64_t>(std::llround(config.replay.max_gap_s * 1e9))) {}
 
 bool ReplaySession::wanted(const pcap::UdpDatagram& d) const {
-  return std::find(ports_.begin(), ports_.end(), static_cast<int>(d.dst_port)) != ports_.end();
+  return any_port_ || std::find(ports_.begin(), ports_.end(), static_cast<int>(d.dst_port)) != ports_.end();
 }
 
+namespace {
+
+// The ports of a marker's "osc.ports=[...]", read as the config reads it.
+std::optional<std::vector<int>> marker_ports(const std::string& listening, const config::Config& config) {
+  config::Config c = config;
+  std::vector<config::Diagnostic> errors;
+  config::apply_assignment(listening, c, errors);
+  if (!errors.empty()) return std::nullopt;
+  return c.input.osc.ports;
+}
+
+std::string port_list(const std::vector<int>& ports) {
+  std::string text = "[";
+  for (const int p : ports) text += (text.size() > 1 ? ", " : "") + std::to_string(p);
+  return text + "]";
+}
+
+}  // namespace
+
 std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, const config::Config& config, Logger& log,
-                                                   std::string& error) {
+                                                   std::string& error, const ReplayPorts& ports) {
   std::unique_ptr<ReplaySession> s(new ReplaySession(path, config, log));
+  s->any_port_ = ports.any;
+  if (ports.list) s->ports_ = *ports.list;
+  const bool ports_given = ports.any || ports.list.has_value();
   if (!s->reader_.open(path, error)) return nullptr;
   // Pass 1: the origin (curtain's marker, else the first packet) and the last time, on
   // the same timeline pass 2 replays.
@@ -32,13 +57,26 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
   std::optional<RecordedTimeline> timeline;
   std::int64_t last = 0;
   std::uint64_t other_ports = 0;
+  std::map<int, std::uint64_t> skipped_by_port;
   pcap::UdpDatagram d;
   while (s->reader_.next(d)) {
     if (!origin) {
-      if (auto marker = pcap::parse_origin_marker(d)) {
-        origin = *marker;
+      if (auto marker = pcap::read_origin_marker(d)) {
+        origin = marker->origin_ns;
         s->has_marker_ = true;
         timeline.emplace(*origin, s->max_gap_ns_);
+        if (!marker->listening.empty() && !ports_given) {
+          if (auto recorded = marker_ports(marker->listening, config)) {
+            s->ports_ = *recorded;
+            if (s->ports_ != config.input.osc.ports) {
+              log.info(path + " was recorded listening on " + port_list(s->ports_) +
+                       ": replaying those ports (--ports overrides)");
+            }
+          } else {
+            log.warn(path + ": its marker's listening settings do not read as a config (" + marker->listening +
+                     "); using osc.ports");
+          }
+        }
         continue;
       }
       origin = d.time_ns;
@@ -46,6 +84,7 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
     }
     if (!s->wanted(d)) {
       ++other_ports;
+      ++skipped_by_port[d.dst_port];
       continue;
     }
     ++s->replayable_;
@@ -75,6 +114,22 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
              std::to_string(stats.skipped_ipv6) + " IPv6, " + std::to_string(stats.skipped_non_udp) + " non-UDP, " +
              std::to_string(stats.skipped_other) + " other packets, and " + std::to_string(other_ports) +
              " datagrams to ports not in osc.ports");
+  }
+  if (other_ports > 0) {
+    // The usual cause: a capture made on other ports than the config listens on.
+    constexpr std::size_t kMostPortsNamed = 10;
+    std::string where;
+    std::vector<int> skipped;
+    for (const auto& [port, count] : skipped_by_port) {
+      if (skipped.size() < kMostPortsNamed) {
+        where += (where.empty() ? "" : ", ") + std::to_string(port) + " (" + std::to_string(count) + ")";
+      }
+      skipped.push_back(port);
+    }
+    if (skipped.size() > kMostPortsNamed) where += ", and " + std::to_string(skipped.size() - kMostPortsNamed) + " more ports";
+    log.warn(path + ": " + std::to_string(other_ports) + " datagrams to ports this replay does not listen on " +
+             port_list(s->ports_) + " were skipped, by port: " + where +
+             "; replay them with --ports any, or --set osc.ports=" + port_list(skipped));
   }
   s->origin_ns_ = origin.value_or(0);
   s->last_packet_ns_ = s->replayable_ == 0 ? 0 : last;

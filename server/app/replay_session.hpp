@@ -17,12 +17,21 @@
 
 namespace curtain::app {
 
+// Which recorded datagrams a replay decodes, by their destination port.
+struct ReplayPorts {
+  // Every port (`curtain replay --ports any`).
+  bool any = false;
+  // These ports (`--ports 9000,9001`). With neither: the ports in curtain's own origin
+  // marker (what the live run listened on), else the config's osc.ports.
+  std::optional<std::vector<int>> list;
+};
+
 class ReplaySession {
  public:
   // Opens `path` (two passes: the first finds the origin and the end, so a session of
   // any length streams). Returns nullptr with `error` set for an unreadable file.
   static std::unique_ptr<ReplaySession> open(const std::string& path, const config::Config& config, Logger& log,
-                                             std::string& error);
+                                             std::string& error, const ReplayPorts& ports = {});
 
   // Sim time of the last replayable datagram (0 for an empty file).
   std::int64_t last_packet_ns() const { return last_packet_ns_; }
@@ -55,6 +64,7 @@ class ReplaySession {
   Logger& log_;
   Runtime runtime_;
   std::vector<int> ports_;
+  bool any_port_ = false;
   pcap::PcapReader reader_;
   pcap::UdpDatagram pending_;
   bool have_pending_ = false;

@@ -320,7 +320,12 @@ void LiveServer::log_rejections(std::int64_t now, bool at_exit) {
 bool LiveServer::start_recording() {
   if (options_.record_path.empty()) return true;
   std::string error;
-  if (!net_.recording.open(options_.record_path, net_.settings.record, origin_realtime_, error)) {
+  std::string listening = "osc.ports=[";
+  for (const int port : runtime_.config().input.osc.ports) {
+    listening += (listening.back() == '[' ? "" : ", ") + std::to_string(port);
+  }
+  listening += "]";
+  if (!net_.recording.open(options_.record_path, net_.settings.record, listening, origin_realtime_, error)) {
     log_.error("cannot record: " + error);
     return false;
   }

@@ -19,7 +19,7 @@ gtest_discover_tests(curtain_replay_tests TEST_PREFIX "replay." DISCOVERY_TIMEOU
 
 # Live runs driven by outside clients (liblo, oscdump, tcpdump), and record/replay.
 add_executable(curtain_osc_e2e_tests osc_e2e_test.cpp)
-target_link_libraries(curtain_osc_e2e_tests PRIVATE curtain_test_support curtain_pcap GTest::gtest_main)
+target_link_libraries(curtain_osc_e2e_tests PRIVATE curtain_test_support curtain_pcap curtain_osc_encode GTest::gtest_main)
 add_dependencies(curtain_osc_e2e_tests curtain)
 curtain_warnings(curtain_osc_e2e_tests)
 gtest_discover_tests(curtain_osc_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)

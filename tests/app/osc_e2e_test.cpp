@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "input/osc_encode.hpp"
 #include "input/pcap/pcap_file.hpp"
 #include "tests/support/json.hpp"
 #include "tests/support/process.hpp"
@@ -285,9 +286,13 @@ TEST(Record, LiveRunFedByLibloReplaysToTheSameHash) {
   run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), "/curtain/gravity", "i", "0"});
   const Json live = finish(*c, state);
   ASSERT_EQ(live["dropped_time_s"].number(), 0.0) << "the guarantee holds only when no time was dropped";
-  ProcessResult r = run_process({curtain_bin(), "replay", pcap, "--stop-at", "4", "--state-out", replayed, "--set", ports.list(),
+  // No --set osc.ports: the recording's marker says which (random) ports the run
+  // listened on, and the replay listens on those.
+  ProcessResult r = run_process({curtain_bin(), "replay", pcap, "--stop-at", "4", "--state-out", replayed,
                                  "--set", "sim.max_substeps=1000"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("was recorded listening on [" + std::to_string(ports.synapse) + ", "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("were skipped"), std::string::npos) << r.err;
   const Json rep = Json::parse(read_file(replayed));
   EXPECT_EQ(live["state_hash"].string(), rep["state_hash"].string());
   EXPECT_EQ(live["substeps"].number(), rep["substeps"].number());
@@ -420,6 +425,46 @@ TEST(Record, ADiskFullMidRunIsLoggedOnceAndTheRunGoesOn) {
   std::uint64_t records = 0;
   while (reader.next(d)) ++records;
   EXPECT_GT(records, 1u) << "the prefix flushed before the limit replays";
+}
+
+// A capture another tool made on other ports (here 9000, as a venue's tcpdump of a bridge
+// set up for another piece): replay says what it skipped and how to include it.
+TEST(Replay, AForeignCaptureOnOtherPortsSaysWhatItSkippedAndHowToIncludeIt) {
+  const std::string pcap = unique("foreign.pcap");
+  {
+    pcap::PcapWriter w;
+    std::string error;
+    ASSERT_TRUE(w.open(pcap, error)) << error;
+    for (int i = 0; i < 30; ++i) {
+      pcap::UdpDatagram d;
+      d.time_ns = 1'700'000'000'000'000'000 + i * 33'000'000LL;
+      d.src_addr = d.dst_addr = 0x7f000001;
+      d.src_port = 50000;
+      d.dst_port = i < 20 ? 9000 : 9001;
+      d.payload = input::OscMessage("/curtain/pointer").string("a").float32(0.3f + 0.01f * static_cast<float>(i)).float32(0.4f).bytes();
+      w.write(d);
+    }
+  }
+  const std::string state = unique("foreign.json");
+  ProcessResult r = run_process({curtain_bin(), "replay", pcap, "--state-out", state});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("30 datagrams to ports this replay does not listen on [12345, 7110, 3333] were skipped, by "
+                       "port: 9000 (20), 9001 (10); replay them with --ports any, or --set osc.ports=[9000, 9001]"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(Json::parse(read_file(state))["osc.datagrams"].number(), 0);
+  r = run_process({curtain_bin(), "replay", pcap, "--ports", "any", "--state-out", state});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Json::parse(read_file(state))["osc.datagrams"].number(), 30);
+  r = run_process({curtain_bin(), "replay", pcap, "--ports", "9000", "--state-out", state});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Json::parse(read_file(state))["osc.datagrams"].number(), 20);
+  r = run_process({curtain_bin(), "replay", pcap, "--set", "osc.ports=[9000, 9001]", "--state-out", state});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Json::parse(read_file(state))["osc.datagrams"].number(), 30);
+  r = run_process({curtain_bin(), "replay", pcap, "--ports", "9000,port"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--ports: 'port' is not a port"), std::string::npos) << r.err;
 }
 
 TEST(Replay, TruncatedFileReplaysItsPrefixAndWarnsOnce) {

@@ -962,6 +962,23 @@ TEST(OriginMarker, IsAnOscMessageToAndFromPortNine) {
   EXPECT_EQ(parse_origin_marker(m), origin);
 }
 
+TEST(OriginMarker, CarriesTheListeningSettingsAndStillReadsTheOlderForm) {
+  const UdpDatagram m = make_origin_marker(kSessionEpochNs, kLoopback, "osc.ports=[9000, 7110]");
+  const std::string head(m.payload.begin(), m.payload.begin() + 24);
+  EXPECT_EQ(head, std::string("/curtain/origin\0,hss\0\0\0\0", 24));
+  const auto read = read_origin_marker(m);
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->origin_ns, kSessionEpochNs);
+  EXPECT_EQ(read->listening, "osc.ports=[9000, 7110]");
+  EXPECT_EQ(parse_origin_marker(m), kSessionEpochNs);
+  const auto older = read_origin_marker(make_origin_marker(kSessionEpochNs, kLoopback));
+  ASSERT_TRUE(older);
+  EXPECT_EQ(older->listening, "");
+  UdpDatagram cut = m;
+  cut.payload.resize(cut.payload.size() - 4);  // the listening string's end is gone
+  EXPECT_FALSE(read_origin_marker(cut));
+}
+
 TEST(OriginMarker, RoundTripsAnyOrigin) {
   for (const std::int64_t origin : {std::int64_t{0}, std::int64_t{1}, kSessionEpochNs,
                                     std::int64_t{-5}, std::numeric_limits<std::int64_t>::max()}) {
