@@ -212,6 +212,9 @@ TEST(HostileDatagrams, AFloodOfLongTuioAliveListsLeavesStatusAnsweredAndEveryDat
     status.send_to(port, message("/curtain/status"));
     answered += status.receive(100ms) ? 1 : 0;
   }
+  // A reply that a loaded machine (or the tsan build) sends after the 100 ms still
+  // counts: the claim is that requests are not lost in the flood, not how fast.
+  while (answered < asked && status.receive(2s)) ++answered;
   ASSERT_TRUE(answers_status(status, port, 5s));  // also makes curtain read its drop count
   const Json j = finish(curtain, state);
   EXPECT_GE(answered, asked / 2) << "status went unanswered during the flood";

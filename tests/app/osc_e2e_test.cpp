@@ -526,9 +526,6 @@ TEST(Capture, TcpdumpCaptureMatchesTheCurtainRecording) {
   run_bridge("osceleton", ports.osceleton, {"--duration", "1.5", "--speed", "2"});
   run_bridge("kinectv2", ports.synapse, {"--duration", "0.5"});
   finish(*c, state);
-  std::this_thread::sleep_for(500ms);
-  dump.stop(SIGTERM);
-
   auto payloads = [](const std::string& path) {
     std::vector<std::pair<std::uint16_t, std::vector<std::uint8_t>>> out;
     pcap::PcapReader reader;
@@ -541,7 +538,15 @@ TEST(Capture, TcpdumpCaptureMatchesTheCurtainRecording) {
     }
     return out;
   };
-  const auto a = payloads(ours), b = payloads(theirs);
+  const auto a = payloads(ours);
+  // tcpdump writes on its own time: wait until its file holds as many datagrams as ours
+  // (an event, not a fixed sleep, so a loaded machine only makes it later), then stop it.
+  const auto give_up = std::chrono::steady_clock::now() + 20s;
+  while (payloads(theirs).size() < a.size() && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(100ms);
+  }
+  dump.stop(SIGTERM);
+  const auto b = payloads(theirs);
   ASSERT_GT(a.size(), 50u);
   EXPECT_EQ(a, b) << "same datagrams, same order";
   const std::string ra = unique("ra.json"), rb = unique("rb.json");

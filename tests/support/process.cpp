@@ -12,6 +12,7 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <atomic>
 #include <thread>
 #include <unistd.h>
 
@@ -20,7 +21,7 @@ namespace curtain::testing {
 namespace {
 
 std::string unique_path(const std::string& stem) {
-  static int counter = 0;
+  static std::atomic<int> counter{0};  // tests start processes from more than one thread
   return temp_dir("proc") + "/" + stem + "." + std::to_string(getpid()) + "." + std::to_string(counter++);
 }
 
