@@ -1,5 +1,6 @@
 #include "config/load.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "config/schema.hpp"
+#include "server/sim/cloth.hpp"
 
 namespace curtain::config {
 
@@ -405,6 +407,23 @@ void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origi
     fail({"cloth.columns", "cloth.rows"}, "cloth.columns × cloth.rows (" + value("cloth.rows") +
                                               ") must not exceed 16,777,216 particles");
   }
+  if (sim::pins_on_floor(s.cloth.pin)) {
+    // The floor modes derive the rows from cloth.top, the floor line and cloth.spacing.
+    const double rows = sim::floor_mode_rows(s.cloth, s.world);
+    const std::string floor = format_value(Value{static_cast<double>(sim::floor_line(s.world))});
+    if (!(rows >= sim::ClothDef::rows_range.min)) {
+      fail({"cloth.top", "cloth.pin", "world.height", "world.margin", "cloth.spacing"},
+           "must be at least one cloth.spacing (" + value("cloth.spacing") +
+               ") above the floor line world.height - world.margin (" + floor + ") when cloth.pin is " +
+               value("cloth.pin") + ": the rows run from cloth.top down to the floor");
+    } else if (rows > sim::ClothDef::rows_range.max) {
+      fail({"cloth.spacing", "cloth.pin", "cloth.top", "world.height", "world.margin"},
+           "fits " + format_value(Value{rows}) + " rows between cloth.top (" + value("cloth.top") +
+               ") and the floor line world.height - world.margin (" + floor + ") when cloth.pin is " +
+               value("cloth.pin") + "; at most " + std::to_string(static_cast<int>(sim::ClothDef::rows_range.max)) +
+               " rows: raise cloth.spacing or cloth.top");
+    }
+  }
   for (std::size_t i = 0; i < input::kOscDialects.size(); ++i) {
     const auto& m = c.input.mappings[i];
     const std::string p = std::string("mapping.") + input::dialect_name(input::kOscDialects[i]) + ".";
@@ -413,6 +432,14 @@ void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origi
     if (m.gate != input::GateMode::none && !(m.gate_min_m < m.gate_max_m)) {
       fail({p + "gate_max_m", p + "gate_min_m", p + "gate"},
            "must exceed gate_min_m (" + value(p + "gate_min_m") + ") when the gate is on");
+    }
+    for (const std::string& joint : m.tear_joints) {
+      if (std::find(m.joints.begin(), m.joints.end(), joint) == m.joints.end()) {
+        fail({p + "tear_joints", p + "joints"},
+             shown_value(Value{joint}) + " is not in " + p + "joints (" + value(p + "joints") +
+                 "); a tear joint must also be listed there");
+        break;
+      }
     }
   }
 }

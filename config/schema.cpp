@@ -284,6 +284,8 @@ void add_mapping_keys(std::vector<Key>& keys, Dialect d, std::size_t index) {
   if (d != Dialect::tuio && d != Dialect::pointer) {
     keys.push_back(string_list_key(p + "joints", "joint names used as pointers, as the bridge spells them",
                                    [m](Config& c) -> std::vector<std::string>& { return m(c).joints; }));
+    keys.push_back(string_list_key(p + "tear_joints", "joints that tear while the others do what action says (one hand cuts, the other pushes); each must be in joints",
+                                   [m](Config& c) -> std::vector<std::string>& { return m(c).tear_joints; }));
   }
   const char* units = d == Dialect::synapse    ? "depth-image px"
                       : d == Dialect::kinectv2 ? "m"
@@ -366,13 +368,13 @@ std::vector<Key> build_schema() {
   // [cloth]
   k.push_back(integer_key("cloth.columns", "", "particles per row (the original: 81, i.e. 80 intervals)", sim::ClothDef::columns_range,
                           [](Config& c) -> int& { return c.sim.cloth.columns; }));
-  k.push_back(integer_key("cloth.rows", "", "particles per column (the original: 57)", sim::ClothDef::rows_range,
+  k.push_back(integer_key("cloth.rows", "", "particles per column (the original: 57); not used when cloth.pin is \"floor\" or \"top+floor\", which derive the rows", sim::ClothDef::rows_range,
                           [](Config& c) -> int& { return c.sim.cloth.rows; }));
   k.push_back(number_key("cloth.spacing", "px", "rest length of every link", sim::ClothDef::spacing_range,
                          [](Config& c) -> float& { return c.sim.cloth.spacing; }));
-  k.push_back(choice_key<PinMode>("cloth.pin", "which particles are fixed",
-                                  {"top", "bottom", "top+bottom", "corners", "none"},
-                                  {PinMode::top, PinMode::bottom, PinMode::top_bottom, PinMode::corners, PinMode::none},
+  k.push_back(choice_key<PinMode>("cloth.pin", "which particles are fixed; \"floor\" and \"top+floor\" fix the bottom row on the floor line (world.height - world.margin), with as many rows as fit from cloth.top down to it at cloth.spacing, spread evenly",
+                                  {"top", "bottom", "top+bottom", "corners", "none", "floor", "top+floor"},
+                                  {PinMode::top, PinMode::bottom, PinMode::top_bottom, PinMode::corners, PinMode::none, PinMode::floor, PinMode::top_floor},
                                   [](Config& c) -> PinMode& { return c.sim.cloth.pin; }));
   k.push_back(integer_key("cloth.pin_every", "", "pin every n-th particle of a pinned edge (curtain rings); the last one is always pinned", sim::ClothDef::pin_every_range,
                           [](Config& c) -> int& { return c.sim.cloth.pin_every; }));

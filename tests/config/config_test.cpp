@@ -4,6 +4,7 @@
 
 #include "config/load.hpp"
 #include "config/schema.hpp"
+#include "server/sim/defs.hpp"
 
 namespace curtain::config {
 namespace {
@@ -201,6 +202,89 @@ TEST(ConfigLoad, MissingFileIsAClearError) {
   const LoadResult r = load("/nonexistent/curtain.toml", {});
   ASSERT_EQ(r.errors.size(), 1u);
   EXPECT_EQ(r.errors[0].str(), "/nonexistent/curtain.toml: cannot read the config file");
+}
+
+LoadResult load_text(const std::string& name, const char* text, const std::vector<std::string>& sets = {}) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(text, f);
+  std::fclose(f);
+  return load(path, sets);
+}
+
+TEST(ConfigFloorPin, FloorAndTopPlusFloorAreChoicesOfClothPin) {
+  for (const char* mode : {"floor", "top+floor"}) {
+    const LoadResult r = load("", {std::string("cloth.pin=") + mode});
+    ASSERT_TRUE(r.ok()) << mode << ": " << r.errors.front().str();
+    EXPECT_TRUE(sim::pins_on_floor(r.config.sim.cloth.pin)) << mode;
+    Config c = r.config;
+    EXPECT_EQ(format_value(find_key("cloth.pin")->get(c)), std::string("\"") + mode + "\"") << "reads back";
+  }
+  EXPECT_EQ(load("", {"cloth.pin=floor"}).config.sim.cloth.pin, sim::PinMode::floor);
+  EXPECT_EQ(load("", {"cloth.pin=top+floor"}).config.sim.cloth.pin, sim::PinMode::top_floor);
+}
+
+TEST(ConfigFloorPin, ClothTopBelowTheFloorIsAnErrorNamingTheKeysAtTheLineThatSetIt) {
+  const LoadResult r = load_text("floor.toml", "[cloth]\npin = \"top+floor\"\ntop = 500.0\n");
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].line, 3) << "at cloth.top, the key the message is about";
+  const std::string& m = r.errors[0].message;
+  for (const char* part : {"cloth.top:", "cloth.spacing (5.0)", "world.height - world.margin (479.0)", "\"top+floor\""}) {
+    EXPECT_NE(m.find(part), std::string::npos) << part << " in: " << m;
+  }
+  // Less than one spacing above the floor leaves no room for two rows either.
+  EXPECT_FALSE(load("", {"cloth.pin=floor", "cloth.top=475"}).ok());
+  EXPECT_TRUE(load("", {"cloth.pin=floor", "cloth.top=474"}).ok()) << "exactly one spacing: two rows";
+  // The same layout is fine in a mode that does not reach the floor.
+  EXPECT_TRUE(load("", {"cloth.pin=top+bottom", "cloth.top=500"}).ok());
+}
+
+TEST(ConfigFloorPin, ALowerFloorFromTheWorldIsAnErrorAtTheWorldKey) {
+  const LoadResult r = load_text("floor-world.toml", "[cloth]\npin = \"floor\"\n[world]\nheight = 20.0\n");
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].line, 2) << "cloth.top is not set: the first named key given is cloth.pin";
+  EXPECT_NE(r.errors[0].message.find("(cloth.top is 25.0, its default)"), std::string::npos) << r.errors[0].message;
+  EXPECT_NE(r.errors[0].message.find("(19.0)"), std::string::npos) << r.errors[0].message;
+}
+
+TEST(ConfigFloorPin, MoreRowsThanTheGridAllowsIsAnError) {
+  const LoadResult r = load("", {"cloth.pin=floor", "cloth.spacing=0.05", "tear.distance=1"});
+  ASSERT_EQ(r.errors.size(), 1u);
+  const std::string& m = r.errors[0].message;
+  EXPECT_EQ(m.rfind("cloth.spacing: fits 9080.0 rows", 0), 0u) << m;
+  EXPECT_NE(m.find("at most 4096"), std::string::npos) << m;
+  EXPECT_TRUE(load("", {"cloth.pin=top", "cloth.spacing=0.05", "tear.distance=1"}).ok()) << "only the floor modes derive rows";
+}
+
+TEST(ConfigTearJoints, EveryJointDialectHasTheKeyWithDefaultEmpty) {
+  const Config d;
+  for (const char* dialect : {"synapse", "osceleton", "kinectv2"}) {
+    const Key* k = find_key(std::string("mapping.") + dialect + ".tear_joints");
+    ASSERT_NE(k, nullptr) << dialect;
+    EXPECT_EQ(format_value(k->get(d)), "[]");
+    EXPECT_EQ(k->kind, Kind::string_list);
+  }
+  // TUIO cursors and /curtain/pointer ids have no joints, so no tear joints either.
+  EXPECT_EQ(find_key("mapping.tuio.tear_joints"), nullptr);
+  EXPECT_EQ(find_key("mapping.pointer.tear_joints"), nullptr);
+}
+
+TEST(ConfigTearJoints, ATearJointMustAlsoBeAJoint) {
+  const LoadResult ok = load_text("tear-ok.toml", "[mapping.synapse]\ntear_joints = [\"lefthand\"]\n");
+  ASSERT_TRUE(ok.ok()) << ok.errors.front().str();
+  const auto& m = ok.config.input.mappings[static_cast<std::size_t>(input::Dialect::synapse)];
+  EXPECT_EQ(m.tear_joints, std::vector<std::string>{"lefthand"});
+  EXPECT_EQ(m.joints, (std::vector<std::string>{"righthand", "lefthand"}));
+
+  const LoadResult r = load_text("tear-bad.toml",
+                                 "[mapping.kinectv2]\njoints = [\"HandRight\"]\ntear_joints = [\"HandLeft\"]\n");
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].line, 3);
+  EXPECT_EQ(r.errors[0].message,
+            "mapping.kinectv2.tear_joints: \"HandLeft\" is not in mapping.kinectv2.joints ([\"HandRight\"]); "
+            "a tear joint must also be listed there");
+  EXPECT_FALSE(load("", {"mapping.osceleton.tear_joints=[\"l_hand\", \"head\"]"}).ok());
+  EXPECT_TRUE(load("", {"mapping.osceleton.tear_joints=[\"l_hand\"]"}).ok());
 }
 
 }  // namespace
