@@ -37,10 +37,36 @@ bool fell_back_to_invisible_driver(std::string& error) {
   return true;
 }
 
-int clamp_display(int display) {
+// "0 \"Virtual-1\" 1280x800 at 0,0; 1 ..." for every display SDL knows.
+std::string list_displays() {
   const int count = SDL_GetNumVideoDisplays();
-  return std::clamp(display, 0, std::max(count - 1, 0));
+  if (count <= 0) return std::string("none (") + SDL_GetError() + ")";
+  std::string list;
+  for (int i = 0; i < count; ++i) {
+    SDL_Rect b{};
+    SDL_GetDisplayBounds(i, &b);
+    const char* name = SDL_GetDisplayName(i);
+    if (!list.empty()) list += "; ";
+    list += std::to_string(i) + " \"" + (name != nullptr ? name : "?") + "\" " + std::to_string(b.w) + "x" +
+            std::to_string(b.h) + " at " + std::to_string(b.x) + "," + std::to_string(b.y);
+  }
+  return list;
 }
+
+}  // namespace
+
+bool Platform::display_bounds(int display, SDL_Rect& bounds, std::string& error) {
+  const int count = SDL_GetNumVideoDisplays();
+  if (display < 0 || display >= count || SDL_GetDisplayBounds(display, &bounds) != 0) {
+    error = "render.display = " + std::to_string(display) + " does not exist: there " +
+            (count == 1 ? "is 1 display" : "are " + std::to_string(std::max(count, 0)) + " displays") + ": " +
+            list_displays();
+    return false;
+  }
+  return true;
+}
+
+namespace {
 
 }  // namespace
 
@@ -146,13 +172,19 @@ std::unique_ptr<Platform> Platform::open(const RenderDef& def, bool gl_debug, st
   SDL_GL_SetAttribute(SDL_GL_DEPTH_SIZE, 0);  // lines and overlays need no depth or stencil
   SDL_GL_SetAttribute(SDL_GL_STENCIL_SIZE, 0);
 
-  const int display = clamp_display(def.display);
+  SDL_Rect bounds{};
+  if (!display_bounds(def.display, bounds, error)) return nullptr;
+  platform->display_ = def.display;
   Uint32 flags = SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI;
-  // Desktop fullscreen: no mode switch, so a projector never has to resync.
-  if (def.fullscreen) flags |= SDL_WINDOW_FULLSCREEN_DESKTOP;
-  platform->window_ = SDL_CreateWindow("curtain", static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(display)),
-                                       static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(display)),
-                                       def.window_width, def.window_height, flags);
+  if (def.fullscreen) {
+    // Created already covering the display (see set_fullscreen), then desktop fullscreen.
+    flags |= SDL_WINDOW_FULLSCREEN_DESKTOP | SDL_WINDOW_BORDERLESS;
+    platform->window_ = SDL_CreateWindow("curtain", bounds.x, bounds.y, bounds.w, bounds.h, flags);
+  } else {
+    platform->window_ = SDL_CreateWindow("curtain", static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(def.display)),
+                                         static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(def.display)),
+                                         def.window_width, def.window_height, flags);
+  }
   if (platform->window_ == nullptr) {
     error = std::string("cannot create the window: ") + SDL_GetError();
     return nullptr;
@@ -206,15 +238,33 @@ bool Platform::fullscreen() const {
   return (SDL_GetWindowFlags(window_) & SDL_WINDOW_FULLSCREEN_DESKTOP) != 0;
 }
 
+bool Platform::visible() const {
+  return (SDL_GetWindowFlags(window_) & (SDL_WINDOW_MINIMIZED | SDL_WINDOW_HIDDEN)) == 0;
+}
+
 void Platform::set_fullscreen(bool on) {
   if (on == fullscreen()) return;
   if (on) {
+    SDL_Rect bounds{};
+    std::string error;
+    if (!display_bounds(display_, bounds, error)) return;  // the display went away: stay a window
     // Remember the size the user may have dragged the window to.
     SDL_GetWindowSize(window_, &windowed_size_[0], &windowed_size_[1]);
+    // Make the window cover the display itself first. Desktop fullscreen is a request to
+    // the window manager (_NET_WM_STATE_FULLSCREEN); on an X server without one nobody
+    // grants it, the X window keeps its 640 × 480, yet SDL reports the display's size as
+    // the window's and the drawable's, so the picture lands a quarter of it in a black
+    // frame. A borderless window on the display's bounds is right with a WM and without.
+    SDL_SetWindowBordered(window_, SDL_FALSE);
+    SDL_SetWindowPosition(window_, bounds.x, bounds.y);
+    SDL_SetWindowSize(window_, bounds.w, bounds.h);
     SDL_SetWindowFullscreen(window_, SDL_WINDOW_FULLSCREEN_DESKTOP);
   } else {
     SDL_SetWindowFullscreen(window_, 0);
+    SDL_SetWindowBordered(window_, SDL_TRUE);
     SDL_SetWindowSize(window_, windowed_size_[0], windowed_size_[1]);
+    SDL_SetWindowPosition(window_, static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(display_)),
+                          static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(display_)));
   }
 }
 
@@ -223,12 +273,16 @@ void Platform::apply(const RenderDef& def, const RenderDef& previous) {
   SDL_ShowCursor(def.hide_cursor ? SDL_DISABLE : SDL_ENABLE);
 
   const bool was_fullscreen = fullscreen();
-  if (def.display != previous.display) {
+  SDL_Rect bounds{};
+  std::string error;
+  // A display that does not exist leaves the window where it is (Window::apply cannot
+  // fail; at start the same setting is an error).
+  if (def.display != previous.display && display_bounds(def.display, bounds, error)) {
     // A fullscreen window moves between displays only as a window.
     if (was_fullscreen) set_fullscreen(false);
-    const int display = clamp_display(def.display);
-    SDL_SetWindowPosition(window_, static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(display)),
-                          static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(display)));
+    display_ = def.display;
+    SDL_SetWindowPosition(window_, static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(display_)),
+                          static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(display_)));
     if (was_fullscreen) set_fullscreen(true);
   }
   if (def.window_width != previous.window_width || def.window_height != previous.window_height) {

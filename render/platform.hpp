@@ -73,10 +73,17 @@ class Platform {
   // Applies what changed between `previous` and `def`: vsync, cursor, fullscreen,
   // display and window size.
   void apply(const RenderDef& def, const RenderDef& previous);
-  // Desktop fullscreen on the window's display. Leaving it restores the windowed size
-  // explicitly: not every SDL driver does (X11 without a window manager, offscreen).
+  // Desktop fullscreen on render.display: the window is first made borderless on that
+  // display's bounds, so it fills the display with a window manager and without one.
+  // Leaving it restores the windowed size and border explicitly: not every SDL driver
+  // does (X11 without a window manager, offscreen).
   void set_fullscreen(bool on);
   bool fullscreen() const;
+  // False while the window is minimised or hidden (nothing to draw for).
+  bool visible() const;
+  // The bounds of display `display`, or false with an `error` that lists the displays
+  // there are (index, name, bounds). Needs SDL video initialised.
+  static bool display_bounds(int display, SDL_Rect& bounds, std::string& error);
   void swap() { SDL_GL_SwapWindow(window_); }
 
  private:
@@ -87,6 +94,7 @@ class Platform {
   SDL_GLContext context_ = nullptr;
   bool video_initialised_ = false;
   std::array<int, 2> windowed_size_{};  // points; what leaving fullscreen goes back to
+  int display_ = 0;                     // render.display, checked to exist
 };
 
 }  // namespace curtain::render

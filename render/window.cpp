@@ -95,11 +95,17 @@ class SdlGlWindow final : public Window {
         default: break;
       }
     }
+    // SDL keeps the flags up to date from SDL_WINDOWEVENT_HIDDEN, SHOWN, MINIMIZED and
+    // RESTORED (EXPOSED follows SHOWN); the flags are the one place to read them from.
+    shown_ = platform_->visible();
     mouse_.finish_poll(letterbox(), platform_->px_per_point(), out);
     if (quit) out.push_back(WindowEvent{});  // Kind::quit, once however many asked
   }
 
   void draw(const sim::ClothView& view, const HudInfo& hud, const TuningValues& tuning) override {
+    if (!shown_) return;
+    // The drawable's size is read every frame (SDL_GL_GetDrawableSize): fullscreen, a
+    // window manager or the user may have resized it since the last one.
     const Letterbox box = letterbox();
     renderer_->upload(view, style_);
     overlays_->build(view, hud, tuning, box, style_, visible_, panel_edits_);
@@ -107,7 +113,11 @@ class SdlGlWindow final : public Window {
     collect_gl_errors();
     platform_->swap();
     has_frame_ = true;
+    ++frames_drawn_;
   }
+
+  bool visible() const override { return shown_; }
+  std::uint64_t frames_drawn() const override { return frames_drawn_; }
 
   bool screenshot(const std::string& png_path, std::string& error) override {
     if (!has_frame_) {
@@ -204,6 +214,8 @@ class SdlGlWindow final : public Window {
   DebugLog debug_log_;
   bool debug_output_ = false;
   bool has_frame_ = false;
+  bool shown_ = true;  // not minimised or hidden, as of the last poll
+  std::uint64_t frames_drawn_ = 0;
   // Destroyed bottom-up: the overlays and renderer free GL objects while the platform's
   // context still exists; the renderer refers to gl_.
   std::unique_ptr<Platform> platform_;

@@ -94,8 +94,13 @@ class Window {
   // Turns pending SDL events into `out` (appends). Keys handled inside the window itself:
   // 'h' HUD, 'f' fullscreen, 'p' panel. Mouse positions are mapped to world px.
   virtual void poll(std::vector<WindowEvent>& out) = 0;
-  // Draws the snapshot, pointer markers, HUD and panel, then swaps buffers.
+  // Draws the snapshot, pointer markers, HUD and panel, then swaps buffers. Does nothing
+  // while the window is not visible (minimised or hidden): nobody would see the frame.
   virtual void draw(const sim::ClothView& view, const HudInfo& hud, const TuningValues& tuning) = 0;
+  // False while the window is minimised or hidden, as of the last poll.
+  virtual bool visible() const = 0;
+  // Frames draw() has drawn and swapped (not counting the calls it skipped).
+  virtual std::uint64_t frames_drawn() const = 0;
   // Writes the last drawn frame as PNG.
   virtual bool screenshot(const std::string& png_path, std::string& error) = 0;
   // Applies changed settings (colours, line width, vsync, fullscreen, cursor, HUD).

@@ -7,6 +7,7 @@ if(NOT TARGET curtain_render)
 endif()
 
 add_executable(curtain_render_tests
+  fullscreen_test.cpp     # fullscreen fills the display, render.display checked, hidden = no drawing
   golden_test.cpp         # the GL picture vs a committed PNG, and its statistics
   headless_test.cpp       # write_headless_png, alone and against the GL picture
   input_test.cpp          # synthetic SDL mouse and keys through a window

@@ -1,0 +1,108 @@
+// Fullscreen fills the display with the world letterboxed in it, an out-of-range
+// render.display is refused with the list of displays, and a hidden window draws
+// nothing. Under ctest this runs on Xvfb with no window manager, the case where SDL's
+// desktop fullscreen alone leaves a 640 × 480 window it reports as the display's size.
+#include <gtest/gtest.h>
+
+#include "tests/render/render_test_support.hpp"
+
+namespace curtain::render {
+namespace {
+
+using namespace testing;
+
+SDL_Rect display0() {
+  SDL_Rect bounds{};
+  EXPECT_EQ(SDL_GetDisplayBounds(0, &bounds), 0) << SDL_GetError();
+  return bounds;
+}
+
+// The GL picture against the CPU one of the same size: the same letterbox in both.
+void expect_letterboxed_like_the_cpu_picture(const RgbImage& gl, const sim::ClothView& view, const std::string& name) {
+  const std::string path = output_path(name);
+  std::string error;
+  ASSERT_TRUE(write_headless_png(view, RenderDef{}, gl.width, gl.height, path, error)) << error;
+  const auto cpu = load_png(path);
+  ASSERT_TRUE(cpu.has_value());
+  EXPECT_GT(count_dark(gl), 5000u);
+  // Corners are bars, drawn in the background colour: the whole drawable is painted.
+  EXPECT_FALSE(is_dark(pixel(gl, 0, 0)));
+  EXPECT_FALSE(is_dark(pixel(gl, gl.width - 1, gl.height - 1)));
+  EXPECT_GT(dark_coverage(gl, *cpu, 2), 0.95);
+  EXPECT_GT(dark_coverage(*cpu, gl, 2), 0.95);
+}
+
+TEST(Fullscreen, StartingFullscreenFillsTheDisplayLetterboxed) {
+  RenderDef def = test_render_def();
+  def.fullscreen = true;
+  auto window = open_window(def, 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  const sim::ClothView view = torn_curtain_view();
+  settle(*window, view);
+  const SDL_Rect bounds = display0();
+  ASSERT_EQ(window->size(), (std::array<int, 2>{bounds.w, bounds.h}));
+  const auto image = draw_and_capture(*window, view, "fullscreen_start");
+  ASSERT_TRUE(image.has_value());
+  ASSERT_EQ(image->width, bounds.w);
+  ASSERT_EQ(image->height, bounds.h);
+  expect_letterboxed_like_the_cpu_picture(*image, view, "fullscreen_start_cpu");
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
+TEST(Fullscreen, TheFKeyGoesFullscreenAndBackToTheWindowedSize) {
+  auto window = open_window(test_render_def(), 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  const sim::ClothView view = torn_curtain_view();
+  settle(*window, view);
+  const SDL_Rect bounds = display0();
+  for (int round = 0; round < 2; ++round) {
+    push_key(SDLK_f);
+    settle(*window, view);
+    ASSERT_EQ(window->size(), (std::array<int, 2>{bounds.w, bounds.h})) << "round " << round;
+    const auto full = draw_and_capture(*window, view, "fullscreen_toggle");
+    ASSERT_TRUE(full.has_value());
+    expect_letterboxed_like_the_cpu_picture(*full, view, "fullscreen_toggle_cpu");
+    push_key(SDLK_f);
+    settle(*window, view);
+    EXPECT_EQ(window->size(), (std::array<int, 2>{640, 480})) << "round " << round;
+  }
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
+TEST(Fullscreen, ADisplayThatDoesNotExistIsAnErrorListingThoseThatDo) {
+  RenderDef def = test_render_def();
+  def.display = 5;
+  std::string error;
+  EXPECT_EQ(Window::open(def, 640.0f, 480.0f, error), nullptr);
+  EXPECT_NE(error.find("render.display = 5 does not exist"), std::string::npos) << error;
+  // Xvfb has one screen: its index, name and bounds are in the message.
+  EXPECT_NE(error.find("there is 1 display: 0 \""), std::string::npos) << error;
+  EXPECT_NE(error.find(" at 0,0"), std::string::npos) << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos) << "one line, for the log";
+  def.fullscreen = true;  // not clamped to display 0 in fullscreen either
+  EXPECT_EQ(Window::open(def, 640.0f, 480.0f, error), nullptr);
+}
+
+TEST(HiddenWindow, DrawsNothingUntilShownAgain) {
+  auto window = open_window(test_render_def(), 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  const sim::ClothView view = torn_curtain_view();
+  settle(*window, view);
+  ASSERT_TRUE(window->visible());
+  const std::uint64_t before = window->frames_drawn();
+  EXPECT_GT(before, 0u);
+  SDL_Window* sdl = SDL_GL_GetCurrentWindow();
+  ASSERT_NE(sdl, nullptr);
+  SDL_HideWindow(sdl);
+  settle(*window, view);
+  EXPECT_FALSE(window->visible());
+  EXPECT_EQ(window->frames_drawn(), before) << "a hidden window skips its frames";
+  SDL_ShowWindow(sdl);
+  settle(*window, view);
+  EXPECT_TRUE(window->visible());
+  EXPECT_GT(window->frames_drawn(), before);
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
+}  // namespace
+}  // namespace curtain::render
