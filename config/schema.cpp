@@ -492,12 +492,14 @@ std::vector<Key> build_schema() {
                          [](Config& c) -> double& { return c.render.display_wait_s; }));
   k.push_back(bool_key("render.fullscreen", "start fullscreen (the 'f' key toggles)",
                        [](Config& c) -> bool& { return c.render.fullscreen; }));
-  k.push_back(integer_key("render.display", "", "display index for the window", render::RenderDef::display_range,
+  k.push_back(integer_key("render.display", "", "display index (from 0) for the window and fullscreen; one that does not exist is an error listing the displays there are", render::RenderDef::display_range,
                           [](Config& c) -> int& { return c.render.display; }));
   k.push_back(bool_key("render.hide_cursor", "hide the mouse cursor over the window",
                        [](Config& c) -> bool& { return c.render.hide_cursor; }));
   k.push_back(bool_key("render.vsync", "wait for the display refresh",
                        [](Config& c) -> bool& { return c.render.vsync; }));
+  k.push_back(integer_key("render.max_fps", "1/s", "most frames per second of the window, whether or not vsync takes; 0 = no cap (never slows the sim)", render::RenderDef::max_fps_range,
+                          [](Config& c) -> int& { return c.render.max_fps; }));
   k.push_back(string_key("render.background", "background colour", [](Config& c) -> std::string& { return c.render.background; }, check_colour));
   k.push_back(string_key("render.line_color", "link colour", [](Config& c) -> std::string& { return c.render.line_color; }, check_colour));
   k.push_back(number_key("render.line_width", "screen px", "link line width", render::RenderDef::line_width_range,

@@ -28,13 +28,25 @@ struct RenderDef {
   static constexpr sim::ValueRange display_wait_s_range{0, 3600};
   // Start fullscreen (the 'f' key toggles). Default false.
   bool fullscreen = false;
-  // Display index for the window and fullscreen. Default 0.
+  // Display index for the window and fullscreen (SDL's numbering, from 0). One that does
+  // not exist is an error that lists the displays there are (index, name, bounds), never
+  // a silent move to another screen. Default 0.
   int display = 0;
   static constexpr sim::ValueRange display_range{0, 16};
   // Hide the mouse cursor over the window (galleries). Default false.
   bool hide_cursor = false;
   // Wait for the display's refresh. Default true.
   bool vsync = true;
+  // Most frames per second the window loop runs, measured from one frame's start to the
+  // next, so it holds whether vsync took or not (a refused or ignored vsync returns from
+  // the swap at once and the loop would spin a core). 0 = no cap. Headless runs are not
+  // capped (they wake once per substep). The cap slows the picture, never the sim: when
+  // 1/max_fps is longer than sim.max_substeps substeps, the loop wakes after
+  // sim.max_substeps substeps instead, so no time is dropped. Default 120: above the
+  // 60 Hz of the usual projector, so a working vsync is what paces it there, and at
+  // 120 Hz displays too; set 0 or the refresh rate for faster displays.
+  int max_fps = 120;
+  static constexpr sim::ValueRange max_fps_range{0, 1000};
   // Colours as "#rrggbb". Defaults: black lines on white, like the original.
   std::string background = "#ffffff";
   std::string line_color = "#000000";

@@ -33,7 +33,7 @@ class HeadlessFrontend final : public Frontend {
 class WindowFrontend final : public Frontend {
  public:
   explicit WindowFrontend(std::unique_ptr<render::Window> window, const config::Config& config)
-      : window_(std::move(window)), vsync_(config.render.vsync) {}
+      : window_(std::move(window)), vsync_(config.render.vsync), max_fps_(config.render.max_fps) {}
   bool has_window() const override { return true; }
   void poll(std::vector<render::WindowEvent>& out) override { window_->poll(out); }
   void draw(const sim::ClothView& view, const render::HudInfo& hud, const render::TuningValues& tuning) override {
@@ -41,9 +41,14 @@ class WindowFrontend final : public Frontend {
   }
   void apply(const render::RenderDef& def) override {
     vsync_ = def.vsync;
+    max_fps_ = def.max_fps;
     window_->apply(def);
   }
   bool paces_frames() const override { return vsync_; }
+  std::int64_t frame_interval_ns() const override {
+    if (!window_->visible()) return kHiddenFrameNs;
+    return max_fps_ > 0 ? 1'000'000'000 / max_fps_ : 0;
+  }
   bool screenshot(const sim::ClothView&, const std::string& png_path, std::string& error) override {
     return window_->screenshot(png_path, error);
   }
@@ -51,6 +56,7 @@ class WindowFrontend final : public Frontend {
  private:
   std::unique_ptr<render::Window> window_;
   bool vsync_;
+  int max_fps_;
 };
 #endif
 

@@ -3,6 +3,7 @@
 // frontend.cpp knows whether the window was built (CURTAIN_WITH_RENDER).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +14,10 @@
 #include "server/sim/cloth_view.hpp"
 
 namespace curtain::app {
+
+// The frame interval of a minimised or hidden window: 10 frames/s, enough for its events
+// (a restore, a quit) and for the sim, which keeps time (docs/architecture.md, Time).
+inline constexpr std::int64_t kHiddenFrameNs = 100'000'000;
 
 class Frontend {
  public:
@@ -27,7 +32,13 @@ class Frontend {
   // Applies changed render settings (a reload, the panel, /curtain/set).
   virtual void apply(const render::RenderDef& def) = 0;
   // True when presenting a frame waits for the display (vsync), so the loop need not sleep.
+  // Only asked for: a driver may refuse or ignore it, and the swap returns at once.
   virtual bool paces_frames() const = 0;
+  // The shortest time from one frame's start to the next one's, ns, which the loop waits
+  // out whatever paces_frames() says: 1 s / render.max_fps with a window (0 = no cap), a
+  // slow rate (kHiddenFrameNs) while the window is minimised or hidden and draws nothing,
+  // 0 headless.
+  virtual std::int64_t frame_interval_ns() const { return 0; }
   // Writes the picture as PNG: the window's last frame, or `view` drawn on the CPU.
   virtual bool screenshot(const sim::ClothView& view, const std::string& png_path, std::string& error) = 0;
 };

@@ -140,6 +140,8 @@ class LiveServer {
   // False when a required display never came.
   bool attach_frontend(SignalWatch& signals);
   RunState state() const;
+  // Sleeps until the next frame of the one that started at `frame_start` is due.
+  void pace_frame(std::int64_t frame_start);
 
   RunOptions options_;
   Logger& log_;
@@ -390,6 +392,25 @@ bool LiveServer::attach_frontend(SignalWatch& signals) {
   return false;
 }
 
+void LiveServer::pace_frame(std::int64_t frame_start) {
+  const Frontend& frontend = runtime_.frontend();
+  const sim::FixedStepClock& clock = runtime_.clock();
+  const std::int64_t h = clock.timestep_ns();
+  // The frontend's interval (render.max_fps, or the slow rate of a hidden window) from
+  // this frame's start: measured, so a vsync that was refused or ignored, whose swap
+  // returns at once, cannot make the loop spin.
+  std::int64_t wake = frame_start + frontend.frame_interval_ns();
+  if (!frontend.paces_frames()) {
+    // Wake once per substep; a sleeping cloth costs a wake-up per h.
+    wake = std::max(wake, steady_ns() + std::clamp<std::int64_t>(h - clock.leftover_ns(), 200'000, 50'000'000));
+  }
+  // Never so late that the next frame owes more than sim.max_substeps substeps: those
+  // would be dropped. A frame cap slows the picture, never the sim.
+  wake = std::min(wake, frame_start + runtime_.config().sim.step.max_substeps * h - clock.leftover_ns());
+  const std::int64_t rest = wake - steady_ns();
+  if (rest > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(rest));
+}
+
 int LiveServer::run(SignalWatch& signals) {
   const config::Config& cfg = runtime_.config();
   const std::optional<std::int64_t> stop_ns =
@@ -445,12 +466,7 @@ int LiveServer::run(SignalWatch& signals) {
       next_status = now + to_ns(status_s);
     }
     if (stop) break;
-    if (!runtime_.frontend().paces_frames()) {
-      // Wake once per substep; a sleeping cloth costs a wake-up per h.
-      const sim::FixedStepClock& clock = runtime_.clock();
-      const std::int64_t wait = std::clamp<std::int64_t>(clock.timestep_ns() - clock.leftover_ns(), 200'000, 50'000'000);
-      std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
-    }
+    pace_frame(now);
   }
 
   int exit_code = 0;
