@@ -37,7 +37,8 @@ gtest_discover_tests(curtain_sweep_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60
 # The window driven by real X input (xdotool) on Xvfb, and running with no display at all.
 if(TARGET curtain_render)
   add_executable(curtain_window_e2e_tests window_e2e_test.cpp)
-  target_link_libraries(curtain_window_e2e_tests PRIVATE curtain_test_support GTest::gtest_main)
+  # stb_image: the fullscreen tests read the screenshot's pixels.
+  target_link_libraries(curtain_window_e2e_tests PRIVATE curtain_test_support PkgConfig::STB GTest::gtest_main)
   target_compile_definitions(curtain_window_e2e_tests PRIVATE
     CURTAIN_MOUSE_DRAG_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/mouse_drag.sh")
   add_dependencies(curtain_window_e2e_tests curtain)

@@ -3,7 +3,12 @@
 // screenshot it writes when stopped. Also: no display at all and no --headless.
 #include <gtest/gtest.h>
 
+#include <stb_image.h>
+
 #include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <thread>
 #include <unistd.h>
 
@@ -173,6 +178,217 @@ TEST(WindowE2e, WithoutADisplayItSaysSoOnceAndCarriesOnHeadless) {
   ASSERT_TRUE(png.ok) << r.err;
   EXPECT_EQ(png.width, 640u);
   EXPECT_EQ(png.height, 480u);
+}
+
+
+// ---- Fullscreen, render.display, render.max_fps, a minimised window --------------------
+
+// An X server of the test's own (Xvfb on a free display number), with openbox as its
+// window manager when asked: fullscreen and minimising depend on whether there is one.
+class OwnDisplay {
+ public:
+  OwnDisplay(const std::string& screen, bool window_manager) {
+    int n = 300 + static_cast<int>(getpid() % 500);
+    while (std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock") ||
+           std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(n))) {
+      ++n;
+    }
+    name_ = ":";  // (not ":" + to_string: GCC 12 warns -Wrestrict on that, wrongly)
+    name_ += std::to_string(n);
+    x_ = std::make_unique<Background>(
+        std::vector<std::string>{"Xvfb", name_, "-screen", "0", screen, "-nolisten", "tcp", "-noreset"});
+    const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
+    for (int i = 0; i < 200 && !std::filesystem::exists(socket); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    up_ = std::filesystem::exists(socket);
+    if (up_ && window_manager) {
+      wm_ = std::make_unique<Background>(std::vector<std::string>{"env", "DISPLAY=" + name_, "openbox"});
+      // openbox's own windows exist once it manages the screen.
+      up_ = run({"xdotool", "search", "--sync", "--class", "Openbox"}, std::chrono::seconds(20)).exit_code == 0;
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+  }
+  ~OwnDisplay() {
+    if (wm_) wm_->stop(SIGTERM);
+    if (x_) x_->stop(SIGTERM);
+  }
+  bool up() const { return up_; }
+  // argv run with DISPLAY set to this server, nothing else chosen for SDL.
+  std::vector<std::string> with_display(const std::vector<std::string>& argv) const {
+    std::vector<std::string> full = {"env", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", "DISPLAY=" + name_};
+    full.insert(full.end(), argv.begin(), argv.end());
+    return full;
+  }
+  ProcessResult run(const std::vector<std::string>& argv,
+                    std::chrono::milliseconds timeout = std::chrono::seconds(60)) const {
+    return run_process(with_display(argv), timeout);
+  }
+
+ private:
+  std::string name_;
+  std::unique_ptr<Background> x_, wm_;
+  bool up_ = false;
+};
+
+struct Rgb {
+  int width = 0, height = 0;
+  std::vector<unsigned char> pixels;
+  const unsigned char* at(int x, int y) const {
+    return &pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3];
+  }
+  bool dark(int x, int y) const {
+    const unsigned char* p = at(x, y);
+    return p[0] < 96 && p[1] < 96 && p[2] < 96;
+  }
+};
+
+Rgb load_rgb(const std::string& path) {
+  Rgb image;
+  int channels = 0;
+  unsigned char* data = stbi_load(path.c_str(), &image.width, &image.height, &channels, 3);
+  if (data == nullptr) return Rgb{};
+  image.pixels.assign(data, data + static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3);
+  stbi_image_free(data);
+  return image;
+}
+
+// The topmost row with a dark pixel and the first and last dark pixel in it.
+struct TopRow {
+  int y = -1, first = -1, last = -1;
+};
+TopRow top_row(const Rgb& image) {
+  TopRow row;
+  for (int y = 0; y < image.height && row.y < 0; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      if (!image.dark(x, y)) continue;
+      if (row.first < 0) row.first = x;
+      row.last = x;
+      row.y = y;
+    }
+  }
+  return row;
+}
+
+// `curtain run` fullscreen on a 1280 × 800 display, without gravity so the cloth hangs
+// exactly where it starts: the screenshot is the display's size and shows the whole
+// world (640 × 480) letterboxed in it, scaled by 800 / 480 with bars of 106 px left and
+// right. The cloth's top row, world x 120 to 520 at y 25, spans 667 px from x 306, not
+// the 400 px of a 640 × 480 window or a quarter of the picture.
+void expect_fullscreen_fills_the_display(bool window_manager) {
+  OwnDisplay display("1280x800x24", window_manager);
+  ASSERT_TRUE(display.up());
+  const std::string dir = temp_dir(window_manager ? "window-e2e-fs-wm" : "window-e2e-fs");
+  const std::string shot = dir + "/shot.png";
+  const ProcessResult r = display.run({curtain_bin(), "run", "--set", "osc.ports=[]", "--set", "render.fullscreen=true",
+                                       "--set", "sim.gravity_enabled=false", "--duration", "2", "--screenshot", shot},
+                                      std::chrono::seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("running headless"), std::string::npos) << r.err;
+  const Rgb image = load_rgb(shot);
+  ASSERT_EQ(image.width, 1280) << r.err;
+  ASSERT_EQ(image.height, 800);
+  const double scale = 800.0 / 480.0, left = (1280 - 1067) / 2;
+  const TopRow row = top_row(image);
+  EXPECT_NEAR(row.y, 25 * scale, 3.0);
+  EXPECT_NEAR(row.first, left + 120 * scale, 3.0);
+  EXPECT_NEAR(row.last, left + 520 * scale, 3.0);
+  // The bars and the far corners are painted (background white), not a black frame.
+  for (const auto& [x, y] : std::vector<std::pair<int, int>>{{0, 0}, {1279, 0}, {0, 799}, {1279, 799}, {50, 400}, {1230, 400}}) {
+    EXPECT_FALSE(image.dark(x, y)) << x << "," << y;
+  }
+  // The cloth reaches down to world y 305 (81 × 57 particles 5 px apart).
+  int bottom = -1;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      if (image.dark(x, y)) bottom = y;
+    }
+  }
+  EXPECT_NEAR(bottom, 305 * scale, 3.0);
+}
+
+TEST(WindowE2e, FullscreenFillsTheDisplayLetterboxedWithoutAWindowManager) {
+  expect_fullscreen_fills_the_display(false);
+}
+
+TEST(WindowE2e, FullscreenFillsTheDisplayLetterboxedUnderOpenbox) { expect_fullscreen_fills_the_display(true); }
+
+// render.display names a display that is not there: an error that lists the ones there
+// are, never a silent move to display 0.
+TEST(WindowE2e, AMissingDisplayIsNamedWithTheDisplaysThereAre) {
+  OwnDisplay display("1280x800x24", false);
+  ASSERT_TRUE(display.up());
+  const ProcessResult automatic =
+      display.run({curtain_bin(), "run", "--set", "osc.ports=[]", "--set", "render.display=5", "--duration", "0.5"});
+  EXPECT_EQ(automatic.exit_code, 0) << automatic.err;
+  const std::string listed = "render.display = 5 does not exist: there is 1 display: 0 \"";
+  EXPECT_NE(automatic.err.find("no window (" + listed), std::string::npos) << automatic.err;
+  EXPECT_NE(automatic.err.find("1280x800 at 0,0): running headless"), std::string::npos) << automatic.err;
+
+  const ProcessResult required =
+      display.run({curtain_bin(), "run", "--set", "osc.ports=[]", "--set", "render.display=5", "--set",
+                   "render.window=\"required\"", "--set", "render.display_wait_s=0.5", "--duration", "5"});
+  EXPECT_EQ(required.exit_code, 1) << required.err;
+  EXPECT_NE(required.err.find("no window (" + listed), std::string::npos) << required.err;
+  EXPECT_NE(required.err.find("1280x800 at 0,0) and render.window = \"required\": exiting 1"), std::string::npos)
+      << required.err;
+}
+
+// render.max_fps holds with vsync off (where the loop would wake once per substep, 67
+// times a second at h = 15 ms) and with vsync asked for on Xvfb, whose swap does not wait
+// (hundreds of frames a second without the cap). The state file's "frames" counts the
+// loop's frames; a count over the run, so a slow machine only makes it smaller.
+void expect_frames_capped(const std::string& vsync, int max_fps) {
+  OwnDisplay display("1280x800x24", false);
+  ASSERT_TRUE(display.up());
+  const std::string state = temp_dir("window-e2e-fps") + "/state-" + vsync + ".json";
+  constexpr double kSeconds = 3.0;
+  const ProcessResult r = display.run({curtain_bin(), "run", "--set", "osc.ports=[]", "--set",
+                                       "sim.gravity_enabled=false", "--set", "sim.sleep_after_s=0.5", "--set",
+                                       "render.vsync=" + vsync, "--set",
+                                       "render.max_fps=" + std::to_string(max_fps), "--duration", "3", "--state-out",
+                                       state});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("running headless"), std::string::npos) << r.err;
+  const Json s = Json::parse(read_file(state));
+  EXPECT_TRUE(s["asleep"].boolean()) << "a cloth nobody touches, without gravity, sleeps";
+  EXPECT_LE(s["frames"].number(), max_fps * kSeconds * 1.1);
+  EXPECT_GT(s["frames"].number(), 5) << "it ran with its window";
+}
+
+TEST(WindowE2e, MaxFpsCapsTheLoopWithVsyncOff) { expect_frames_capped("false", 20); }
+TEST(WindowE2e, MaxFpsCapsTheLoopWhenVsyncDoesNotWait) { expect_frames_capped("true", 40); }
+
+// Minimised under a window manager, the window draws nothing and the loop slows to about
+// 10 frames a second, yet the sim keeps time: --stop-at 6 ends after exactly its 400
+// substeps, about 6 s after the start, with no time dropped.
+TEST(WindowE2e, AMinimisedWindowSlowsTheLoopButTheSimKeepsTime) {
+  OwnDisplay display("1280x800x24", true);
+  ASSERT_TRUE(display.up());
+  const std::string state = temp_dir("window-e2e-min") + "/state.json";
+  constexpr int kMaxFps = 60;
+  const auto started = std::chrono::steady_clock::now();
+  Background curtain(display.with_display({curtain_bin(), "run", "--set", "osc.ports=[]", "--set",
+                                           "render.max_fps=" + std::to_string(kMaxFps), "--stop-at", "6",
+                                           "--state-out", state}));
+  const ProcessResult found = display.run({"xdotool", "search", "--sync", "--name", "^curtain$"}, std::chrono::seconds(30));
+  ASSERT_EQ(found.exit_code, 0) << found.err;
+  const std::string window = found.out.substr(0, found.out.find('\n'));
+  const ProcessResult minimised = display.run({"xdotool", "windowminimize", "--sync", window}, std::chrono::seconds(20));
+  ASSERT_EQ(minimised.exit_code, 0) << minimised.err;
+  const double shown_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const ProcessResult r = curtain.wait(std::chrono::seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json s = Json::parse(read_file(state));
+  EXPECT_EQ(s["substeps"].number(), 400) << "--stop-at 6 at h = 15 ms";
+  EXPECT_LT(s["dropped_time_s"].number(), 0.3) << "the slow loop still runs every substep";
+  const double wall = s["wall_time_s"].number();
+  EXPECT_LT(wall, 7.5) << "sim time kept up with the wall while minimised";
+  // Shown for at most shown_s at up to kMaxFps, then at most ~13 frames a second (10, or
+  // every sim.max_substeps substeps); unthrottled it would be kMaxFps all along.
+  const double most = shown_s * kMaxFps * 1.1 + (wall - std::min(wall, shown_s)) * 20.0 + 10.0;
+  EXPECT_LE(s["frames"].number(), most) << "shown for " << shown_s << " s of " << wall << " s";
+  EXPECT_LT(s["frames"].number(), wall * kMaxFps * 0.6) << "shown for " << shown_s << " s of " << wall << " s";
 }
 
 }  // namespace
