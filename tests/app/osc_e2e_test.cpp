@@ -418,13 +418,7 @@ TEST(Record, ADiskFullMidRunIsLoggedOnceAndTheRunGoesOn) {
   EXPECT_EQ(r.err.find(said, at + 1), std::string::npos) << "said once: " << r.err;
   const Json live = Json::parse(read_file(state));
   EXPECT_GT(live["osc.datagrams"].number(), 20) << "input went on after the disk filled";
-  pcap::PcapReader reader;
-  std::string error;
-  ASSERT_TRUE(reader.open(pcap, error)) << error;
-  pcap::UdpDatagram d;
-  std::uint64_t records = 0;
-  while (reader.next(d)) ++records;
-  EXPECT_GT(records, 1u) << "the prefix flushed before the limit replays";
+  EXPECT_GT(records_in(pcap), 1u) << "the prefix flushed before the limit replays";
 }
 
 // A capture another tool made on other ports (here 9000, as a venue's tcpdump of a bridge
