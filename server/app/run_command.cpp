@@ -428,7 +428,7 @@ int LiveServer::run(SignalWatch& signals) {
   origin_realtime_ = realtime_ns();
   if (!start_recording()) return 1;
   start_listener();
-  log_.info("curtain running: " + std::to_string(cfg.sim.cloth.columns) + "x" + std::to_string(cfg.sim.cloth.rows) +
+  log_.info("curtain running: " + std::to_string(cfg.sim.cloth.columns) + "x" + std::to_string(sim::cloth_rows(cfg.sim.cloth, cfg.sim.world)) +
             " cloth, h = " + std::to_string(static_cast<double>(cfg.sim.step.timestep_ns) * 1e-6).substr(0, 5) +
             " ms, K = " + std::to_string(cfg.sim.step.iterations));
 
