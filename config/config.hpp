@@ -2,6 +2,14 @@
 // which like the modules' give each numeric field's range as code (a `<field>_range`).
 // One schema (schema.hpp) describes every key; loading, --set, validation, the printed
 // defaults and the README's key table all come from it.
+//
+// Where a key lives: the key `section.name` is the field `name` of the struct for
+// `section`. The sections the cloth core reads live in `sim`: cloth → sim.cloth, world →
+// sim.world, sim → sim.step, pointer → sim.pointer, tear → sim.tear. The input's live in
+// `input`: input → input, osc → input.osc, control → input.control, mapping.<dialect> →
+// input.mappings[dialect]. The rest are top-level: events, replay, record, reset, log,
+// render. Durations are stored in ns and keyed in the key's unit (sim.timestep_ms →
+// sim.step.timestep_ns). The schema (schema.cpp) is the one place that maps the two.
 #pragma once
 
 #include <string>
