@@ -9,7 +9,10 @@
 // `input`: input → input, osc → input.osc, control → input.control, mapping.<dialect> →
 // input.mappings[dialect]. The rest are top-level: events, replay, record, reset, log,
 // render. Durations are stored in ns and keyed in the key's unit (sim.timestep_ms →
-// sim.step.timestep_ns). The schema (schema.cpp) is the one place that maps the two.
+// sim.step.timestep_ns). Two keys are named for what they mean to a user rather than
+// where they live: pointer.mouse_force_scale is input.mouse_force_scale (the mouse is an
+// input source) and sim.sleep_after_s is sim.step.sleep_delay_ns. The schema (schema.cpp)
+// is the one place that maps keys to fields.
 #pragma once
 
 #include <string>
