@@ -265,6 +265,30 @@ TEST(Runtime, SavingWithoutAConfigFileSaysWhereAndHow) {
   EXPECT_NE(said.find("this run had no --config, so start with --config /"), std::string::npos) << "an absolute path";
 }
 
+// At log.level = "debug" the mouse is a source like any other: entering and leaving.
+TEST(Runtime, TheMouseEnteringAndLeavingIsLoggedAtDebug) {
+  std::FILE* captured = std::tmpfile();
+  Logger log(LogLevel::debug, captured);
+  std::deque<render::WindowEvent> events;
+  Runtime rt(config_with({}), log, Runtime::Hooks{});
+  rt.attach(std::make_unique<ScriptedFrontend>(events));
+  events.push_back(mouse_at(300, 200));
+  events.push_back(mouse_at(305, 200));  // held: no second "entered"
+  events.push_back(key(render::WindowEvent::Kind::mouse_up));
+  ASSERT_TRUE(rt.handle_frontend_events(0));
+  std::rewind(captured);
+  std::string said(4096, '\0');
+  said.resize(std::fread(said.data(), 1, said.size(), captured));
+  std::fclose(captured);
+  const auto count = [&](const std::string& needle) {
+    std::size_t n = 0;
+    for (std::size_t at = said.find(needle); at != std::string::npos; at = said.find(needle, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("debug curtain: source entered: mouse"), 1u) << said;
+  EXPECT_EQ(count("debug curtain: source left: mouse"), 1u) << said;
+}
+
 TEST(Runtime, AReplaysWindowOnlyShowsIt) {
   Fixture f({"sim.sleep=false"}, Runtime::Mode::replay);
   f.events.push_back(key(render::WindowEvent::Kind::restart));

@@ -2,6 +2,7 @@
 // every error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -85,6 +86,60 @@ TEST(Overlays, HudPanelAndMarkersDrawWithoutGlErrors) {
   EXPECT_EQ(window->gl_errors(), 0u);
   const WindowDiagnostics d = window->diagnostics();
   EXPECT_EQ(d.debug_errors, 0u) << d.first_debug_error;
+}
+
+// The HUD's last line (the keys: "r restart  g gravity ...") must read on the default white
+// background: its text must stand out from the HUD's translucent box as much as the
+// other lines do (the disabled grey it had was about a fifth of that).
+TEST(Overlays, TheHudsKeyLineIsAsReadableAsTheRest) {
+  RenderDef def = test_render_def();
+  def.background = "#ffffff";
+  auto window = open_window(def, 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view = torn_curtain_view();
+  view.links.clear();  // nothing behind the translucent box but the white page
+  view.pointers.clear();
+  push_key(SDLK_h);
+  std::vector<WindowEvent> events;
+  window->poll(events);
+  for (int i = 0; i < kSettleFrames; ++i) window->draw(view, busy_hud(), {});
+  const auto image = draw_and_capture(*window, view, "hud_keys", busy_hud());
+  ASSERT_TRUE(image.has_value());
+  // Luminance over the HUD's corner; the box is its most common value.
+  constexpr int kX0 = 10, kX1 = 400, kY0 = 10, kY1 = 200;
+  auto luma = [&](int x, int y) {
+    const std::uint8_t* p = pixel(*image, x, y);
+    return (299 * p[0] + 587 * p[1] + 114 * p[2]) / 1000;
+  };
+  std::vector<int> histogram(256, 0);
+  for (int y = kY0; y < kY1; ++y)
+    for (int x = kX0; x < kX1; ++x) ++histogram[static_cast<std::size_t>(luma(x, y))];
+  const int box = static_cast<int>(std::max_element(histogram.begin(), histogram.end()) - histogram.begin());
+  ASSERT_LT(box, 200) << "the HUD box should be darker than the white background";
+  // The box's extent: where its colour is (white text and the white page look alike).
+  int left = kX1, right = kX0, top = kY1, bottom = kY0;
+  for (int y = kY0; y < kY1; ++y)
+    for (int x = kX0; x < kX1; ++x) {
+      if (std::abs(luma(x, y) - box) > 2) continue;
+      left = std::min(left, x), right = std::max(right, x), top = std::min(top, y), bottom = std::max(bottom, y);
+    }
+  ASSERT_LT(left + 100, right);
+  // Lines of text: bands of rows with a pixel well off the box, inside it. Each band's
+  // contrast is its largest distance from the box.
+  std::vector<int> contrast_of_band;
+  bool in_band = false;
+  for (int y = top + 2; y < bottom - 1; ++y) {
+    int most = 0;
+    for (int x = left + 2; x < right - 1; ++x) most = std::max(most, std::abs(luma(x, y) - box));
+    const bool text = most > 25;
+    if (text && !in_band) contrast_of_band.push_back(0);
+    if (text) contrast_of_band.back() = std::max(contrast_of_band.back(), most);
+    in_band = text;
+  }
+  ASSERT_GE(contrast_of_band.size(), 6u) << "five lines of figures and the key line";
+  const int first = contrast_of_band.front(), keys = contrast_of_band[5];
+  EXPECT_GE(keys, 100) << "the key line's text is " << keys << " grey levels off its box";
+  EXPECT_GE(keys * 10, first * 8) << "the key line is much fainter than the first line (" << keys << " vs " << first << ")";
 }
 
 TEST(Overlays, MarkerRingShowsTheRadiusInTheActionsColour) {
