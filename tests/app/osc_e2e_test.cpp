@@ -389,6 +389,21 @@ TEST(Record, ALongRunRotatesBySizeAndEveryFileReplaysOnItsOwn) {
   EXPECT_EQ(static_cast<double>(records - markers), live["osc.datagrams"].number()) << "no datagram lost between files";
 }
 
+// record.rotate_s starts a new file by age, with or without traffic.
+TEST(Record, ALongRunRotatesByAge) {
+  Ports ports;
+  const std::string pcap = unique("daily.pcap"), state = unique("daily.json");
+  auto c = start_curtain(ports, 3.2, state, {"record.rotate_s=1", "record.rotate_mb=0", "record.keep=100"}, pcap);
+  run_bridge("tuio", ports.tuio, {"--duration", "1.5"});
+  const Json live = finish(*c, state);
+  int files = 0;
+  std::uint64_t records = 0, markers = 0;
+  while (!read_file(app_rotated(pcap, files)).empty()) records += records_in(app_rotated(pcap, files++), &markers);
+  EXPECT_GE(files, 3) << "a new file every second of a 3.2 s run";
+  EXPECT_EQ(markers, static_cast<std::uint64_t>(files)) << "each file starts with its marker";
+  EXPECT_EQ(static_cast<double>(records - markers), live["osc.datagrams"].number());
+}
+
 // A recording that cannot even start (here /dev/full, where every write fails with
 // ENOSPC) is a clear error before anything runs.
 TEST(Record, AFileThatCannotBeWrittenIsRefusedAtTheStart) {
