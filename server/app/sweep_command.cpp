@@ -200,7 +200,7 @@ int sweep(const SweepOptions& o, Logger& log) {
                   "sample time",
                   setting_label(reference).c_str(), static_cast<double>(kSampleEveryNs) * 1e-9);
   log.info(format_text("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", settings.size(), o.seconds,
-                       base.sim.cloth.columns, base.sim.cloth.rows) +
+                       base.sim.cloth.columns, sim::cloth_rows(base.sim.cloth, base.sim.world)) +
            scenes.describe());
   log.info("sweep: " + reference_text);
 
@@ -266,7 +266,7 @@ int sweep(const SweepOptions& o, Logger& log) {
 
   if (!o.plot_path.empty()) {
     const std::string title = format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
-                                          base.sim.cloth.rows, o.seconds) +
+                                          sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
                               (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " +
                               setting_label(reference);
     switch (plot_sweep(o.plot_path, results, title, o.budget_ms * 60.0, o.error_budget_px, log, error)) {

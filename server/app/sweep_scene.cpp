@@ -24,7 +24,10 @@ struct RestRectangle {
 
 RestRectangle rest_rectangle(const sim::SimDef& def) {
   const double width = static_cast<double>(def.cloth.columns - 1) * def.cloth.spacing;
-  const double height = static_cast<double>(def.cloth.rows - 1) * def.cloth.spacing;
+  // In the floor pin modes the rows are derived and reach the floor line exactly.
+  const double height = sim::pins_on_floor(def.cloth.pin)
+                            ? static_cast<double>(sim::floor_line(def.world)) - def.cloth.top
+                            : static_cast<double>(def.cloth.rows - 1) * def.cloth.spacing;
   return RestRectangle{def.world.width / 2.0 - width / 2.0, def.cloth.top, width, height};
 }
 
