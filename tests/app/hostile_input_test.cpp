@@ -333,6 +333,21 @@ TEST(Amplification, EverySocketIncludingTheSenderIsBoundToLoopback) {
 
 // ---- Shutdown -------------------------------------------------------------------------
 
+// User plus system CPU time of process `pid` so far, seconds (/proc/PID/stat fields 14, 15).
+double cpu_seconds(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::size_t close = text.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return 0.0;
+  std::istringstream fields(text.substr(close + 2));
+  std::string field;
+  double ticks = 0.0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {
+    if (i >= 14) ticks += std::stod(field);
+  }
+  return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
 TEST(Shutdown, SigtermCutsALongSubstepShort) {
   // One substep of this cloth takes seconds; the stop request is read between passes.
   const std::string state = unique("sigterm.json");
@@ -340,7 +355,14 @@ TEST(Shutdown, SigtermCutsALongSubstepShort) {
                       "cloth.columns=2048", "--set", "cloth.rows=2048", "--set", "sim.iterations=1000", "--set",
                       "log.status_s=0"});
   ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
-  std::this_thread::sleep_for(500ms);  // inside the first substep, which takes seconds
+  // Inside the first substep, which takes seconds of CPU: wait until the process has
+  // spent 0.3 s of CPU after "running" (progress, not a fixed sleep, so a loaded machine
+  // that starves it only makes the test longer).
+  const double at_start = cpu_seconds(curtain.pid());
+  const auto give_up = std::chrono::steady_clock::now() + 60s;
+  while (cpu_seconds(curtain.pid()) < at_start + 0.3 && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(20ms);
+  }
   const ProcessResult r = curtain.stop(SIGTERM, 60s);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const Json j = Json::parse(read_file(state));
