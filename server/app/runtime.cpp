@@ -34,19 +34,6 @@ render::TuningValues tuning_values(const config::Config& c) {
   return t;
 }
 
-// Run headless until a frontend is attached.
-class NoFrontend final : public Frontend {
- public:
-  bool has_window() const override { return false; }
-  void poll(std::vector<render::WindowEvent>&) override {}
-  void draw(const sim::ClothView&, const render::HudInfo&, const render::TuningValues&) override {}
-  void apply(const render::RenderDef&) override {}
-  bool paces_frames() const override { return false; }
-  bool screenshot(const sim::ClothView&, const std::string&, std::string& error) override {
-    error = "no frontend";
-    return false;
-  }
-};
 
 }  // namespace
 
@@ -67,7 +54,7 @@ Runtime::Runtime(const config::Config& config, Logger& log, Hooks hooks, std::st
                                  if (hooks_.restarted) hooks_.restarted(reason);
                                }}),
       clock_(config.sim.step.timestep_ns, config.sim.step.max_substeps),
-      frontend_(std::make_unique<NoFrontend>()) {}
+      frontend_(headless_frontend(config)) {}
 
 void Runtime::config_changed(const config::Config& c) {
   hub_.configure(c);

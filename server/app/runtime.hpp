@@ -67,7 +67,7 @@ class Runtime {
   // constant h, and the right one when h changes on the way).
   bool reached(std::optional<std::int64_t> stop_ns) const { return stop_ns && driver_.sim().time_ns() >= *stop_ns; }
 
-  // The frontend. The runtime starts headless; attach replaces it.
+  // The frontend. The runtime starts headless (headless_frontend); attach replaces it.
   void attach(std::unique_ptr<Frontend> frontend);
   Frontend& frontend() { return *frontend_; }
   // The frontend's events of this frame at run time `run_ns`: keys, mouse, panel edits.
