@@ -1,5 +1,8 @@
 #!/bin/sh
-# The README's speed/accuracy figures with hands (issue 14), from curtain sweep:
+# The speed/accuracy figures of docs/performance.md, from curtain sweep:
+#   settle       the default curtain falling from rest and settling, the sweep's defaults
+#                (5 s; h in {2.5, 5, 10, 15, 20, 30} ms, K in {1, 2, 3, 5, 10, 20}): CSV,
+#                plot and printed report in docs/results/sweep-settle.{csv,png,txt};
 #   convergence  every shipped session, both pointer profiles: 0.5 s horizons, K = 3,
 #                h in {20, 10, 5, 2.5} ms; prints the mean window RMS error per h and the
 #                observed order log2(e(2h) / e(h)) of each halving;
@@ -7,8 +10,8 @@
 #                spacing 1.5) and the two scripted hands (--scene hands), both profiles,
 #                0.3 s horizons over every h in {2.5, 5, 10, 15, 20, 30} ms and K in
 #                {1, 2, 3, 5, 10}: CSV, plot and printed report (front, stage costs,
-#                recommendation) in docs/sweep-<scene>-<profile>.{csv,png,txt}.
-# Usage: bench/sweep_scenes.sh [convergence|scenes|all]   (CURTAIN=path/to/curtain)
+#                recommendation) in docs/results/sweep-<scene>-<profile>.{csv,png,txt}.
+# Usage: bench/sweep_scenes.sh [settle|convergence|scenes|all]   (CURTAIN=path/to/curtain)
 set -eu
 cd "$(dirname "$0")/.."
 bin=${CURTAIN:-build/bin/curtain}
@@ -35,11 +38,17 @@ convergence() {
   done
 }
 
+settle() {
+  base=docs/results/sweep-settle
+  "$bin" sweep --csv "$base.csv" --plot "$base.png" >"$base.txt"
+  echo "wrote $base.csv $base.png $base.txt"
+}
+
 scene() {  # name, then the sweep's scene arguments
   name=$1
   shift
   for profile in original smooth; do
-    base=docs/sweep-$name-$profile
+    base=docs/results/sweep-$name-$profile
     "$bin" sweep "$@" --horizon 0.3 --timesteps-ms 2.5,5,10,15,20,30 --iterations 1,2,3,5,10 \
       --error-budget 5 --set pointer.profile=$profile --csv "$base.csv" --plot "$base.png" >"$base.txt"
     echo "wrote $base.csv $base.png $base.txt"
@@ -53,8 +62,9 @@ scenes() {
 }
 
 case $what in
+  settle) settle ;;
   convergence) convergence ;;
   scenes) scenes ;;
-  all) convergence; scenes ;;
-  *) echo "usage: $0 [convergence|scenes|all]" >&2; exit 2 ;;
+  all) settle; convergence; scenes ;;
+  *) echo "usage: $0 [settle|convergence|scenes|all]" >&2; exit 2 ;;
 esac
