@@ -11,6 +11,6 @@ target_link_libraries(curtain_udp_flood PRIVATE oscpack::oscpack)
 curtain_warnings(curtain_udp_flood)
 
 # The original Curtain's algorithm, object by object as the sketch runs it, on the
-# `curtain bench` schedule: the README's "against the original" column.
+# `curtain bench` schedule, for docs/performance.md's comparison with the original.
 add_executable(curtain_original_bench original_curtain.cpp)
 curtain_warnings(curtain_original_bench)

@@ -109,7 +109,7 @@ void BM_Decode(benchmark::State& state) {
 }
 BENCHMARK(BM_Decode)->DenseRange(0, 3);
 
-// The hostile case (README, "Threat model"): a flood of TUIO frames whose alive list
+// The hostile case (docs/security.md, What is defended): a flood of TUIO frames whose alive list
 // names 1,023 cursors, each frame a new list (ids shifted by one), so every commit both
 // ends and keeps hundreds of ids. Frames per second through the decode entry.
 void BM_DecodeTuioAliveFlood(benchmark::State& state) {

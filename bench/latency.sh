@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Latency from a datagram's arrival at the socket to its substep and to its frame
-# (README, Performance): RUNS runs of `curtain run` fed by one /curtain/pointer hand at
+# (docs/performance.md, Latency): RUNS runs of `curtain run` fed by one /curtain/pointer hand at
 # 60 Hz over loopback for SECONDS, each printing the state file's latency.* (ms), then
 # the median of each figure over the runs.
 # Usage: bench/latency.sh [headless|window] [RUNS] [SECONDS] [BIN]

@@ -1,5 +1,5 @@
 // The original Curtain's simulation, as BlueThen's Processing sketch ("Curtain", July 2011)
-// runs it, for the README's comparison. Written here from the algorithm, object by object
+// runs it, for docs/performance.md's comparison. Written here from the algorithm, object by object
 // as the sketch is: every particle an object owning a list of its links (to the left and
 // up), relaxed in particle order with the walls and the pin reset inside each particle's
 // solve, then integrated with the sketch's 0.5·a·dt² term and damping. Its quirks are

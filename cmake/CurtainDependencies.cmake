@@ -1,4 +1,4 @@
-# How each Debian package is found (tools/setup installs them; README, The two commands, lists them).
+# How each Debian package is found (tools/setup installs them; docs/installation.md lists them).
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 

@@ -1,7 +1,7 @@
 // The whole configuration: the Def structs of every module, plus the app's own settings,
 // which like the modules' give each numeric field's range as code (a `<field>_range`).
 // One schema (schema.hpp) describes every key; loading, --set, validation, the printed
-// defaults and the README's key table all come from it.
+// defaults and docs/config.md's key table all come from it.
 //
 // Where a key lives: the key `section.name` is the field `name` of the struct for
 // `section`. The sections the cloth core reads live in `sim`: cloth → sim.cloth, world →

@@ -41,7 +41,7 @@ void validate(const Config& config, std::vector<Diagnostic>& errors);
 // A complete, commented default config file: every key with its description, type,
 // unit and range. Loading it gives the defaults.
 std::string print_defaults();
-// A Markdown table of every key (for the README).
+// A Markdown table of every key (docs/config.md).
 std::string print_markdown_table();
 
 }  // namespace curtain::config

@@ -74,7 +74,7 @@ struct MappingDef {
   std::vector<std::string> tear_joints;
   // Calibration: the input coordinate that maps to the left / right edge of the world
   // box, in the dialect's units (Synapse px, OSCeleton and TUIO 0..1, KinectV2 metres;
-  // the table in the README lists every dialect's).
+  // docs/bridges.md lists every dialect's).
   // A reversed range flips the axis. Defaults per dialect (see default_mappings()).
   float x_min = 0.0f, x_max = 1.0f;
   // Input coordinates of the top / bottom edge of the world box.
@@ -186,7 +186,7 @@ struct CustomMappingDef {
 
 // The default mapping of every OSC dialect, indexed by Dialect.
 std::array<MappingDef, kOscDialects.size()> default_mappings();
-// What a dialect's messages carry, for the config's keys and the README's table.
+// What a dialect's messages carry, for the config's keys and docs/bridges.md's table.
 bool has_joints(Dialect d);  // joint names (or TUIO profiles) to choose from
 bool has_gate(Dialect d);    // a depth, so the gates can work (custom: with z_arg)
 // The joint whose depth the torso gate compares with ("" when there is none).

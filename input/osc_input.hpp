@@ -1,7 +1,7 @@
 // The one decode entry for OSC datagrams, live or replayed: decode(bytes, size, sender,
 // arrival). Bytes are validated (osc_scan.hpp), parsed with oscpack behind a guard that
 // catches every osc::Exception, and dispatched by address shape and type tags to the
-// dialect adapters (docs/architecture.md, "Wire formats", has every form with its source):
+// dialect adapters (docs/bridges.md, "What curtain reads of each bridge", has every form):
 //
 //   Synapse            /<joint>_pos_screen ,fff, /tracking_skeleton ,i
 //   OSCeleton          /joint ,sifff | ,sff (-k); /joint/<name>/<id> ,fff|,ff (-q);

@@ -1,6 +1,6 @@
 // TUIO 1.1 and 2.0, as mkalten's reference implementations send and read them
 // (TUIO11_CPP TUIO/TuioServer.cpp and TuioClient.cpp, TUIO20_CPP TUIO2/TuioServer.cpp and
-// TuioClient.cpp; the README's bridge table has the details).
+// TuioClient.cpp; docs/bridges.md has the details).
 #include <algorithm>
 #include <string>
 
@@ -123,8 +123,8 @@ void OscInput::commit_tuio(TuioFrame& frame, std::string_view profile, const Sen
   }
   if (frame.alive_received) {
     // No remove message in TUIO: a cursor is gone when its id leaves the alive list.
-    // Sorted lookups keep this n log n: a flood of 1,023-id lists used to cost a million
-    // comparisons a frame.
+    // Sorted lookups keep this n log n: pairwise, a flood of 1,023-id lists would cost a
+    // million comparisons a frame.
     frame.sorted_alive.assign(frame.pending_alive.begin(), frame.pending_alive.end());
     std::sort(frame.sorted_alive.begin(), frame.sorted_alive.end());
     for (std::int32_t id : frame.alive) {

@@ -2,8 +2,8 @@
 // without a type-tag string and addresses without a leading '/', its blob size check is
 // missing its `throw`, and it ends a string at a NUL in the last byte of a 4-byte word
 // rather than at the first NUL. A scan that read strings differently from oscpack would
-// approve one layout while oscpack parsed another (README, "Threat model": one 16-byte
-// datagram used to crash the server that way).
+// approve one layout while oscpack parsed another, and then one 16-byte datagram makes
+// oscpack read far past its end (docs/security.md, "Malformed OSC: scan, then parse").
 //
 // So this scan is strict where oscpack is lenient: a string ends at its first NUL and
 // every padding byte after it must be NUL too. For such a string both rules find the same

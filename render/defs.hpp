@@ -53,7 +53,7 @@ struct RenderDef {
   // Line width, screen px. Default 1.
   float line_width = 1.0f;
   static constexpr sim::ValueRange line_width_range{0.5, 16};
-  // How the cloth is drawn (README, "Styles"):
+  // How the cloth is drawn (docs/configuration.md, "Styles"):
   //  "lines": every live link as a line of line_color, as the original drew it;
   //  "shaded": every grid cell as two triangles filled with cloth_color, shaded by how
   //    much each is compressed against its rest area (fold_shading), back_color where

@@ -15,8 +15,9 @@ struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
 
-// The two formats the issue promises; stb reads more (BMP, GIF, ...) but an artist's file
-// in one of those would work by accident and might not after an stb update.
+// The two formats docs/configuration.md ("Styles") promises; stb reads more (BMP, GIF,
+// ...) but an artist's file in one of those would work by accident and might not after an
+// stb update.
 bool is_png_or_jpeg(std::FILE* f) {
   unsigned char magic[8] = {};
   const std::size_t got = std::fread(magic, 1, sizeof magic, f);

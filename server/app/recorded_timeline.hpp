@@ -1,7 +1,7 @@
 // Recorded stamps to replay time, with the jumps a corrupt or odd capture contains made
-// harmless. Replay simulates every substep up to each datagram's time, so one bad stamp
-// (a flipped bit in the seconds field is 97 days) used to cost hours of CPU, and a stamp
-// far in the past could end a replay at 0 s.
+// harmless. Replay simulates every substep up to each datagram's time, so unbounded, one
+// bad stamp (a flipped bit in the seconds field is 97 days) would cost hours of CPU, and a
+// stamp far in the past could end a replay at 0 s.
 //
 // The rule, applied to the stamps in file order, starting from the origin:
 //   - a step forward of at most max_gap, or back by at most kMaxBackwardNs, is kept as

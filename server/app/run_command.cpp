@@ -39,7 +39,7 @@ std::int64_t realtime_ns() {
 
 constexpr std::int64_t kSecond = 1'000'000'000;
 // Synapse stops sending a joint 3 s after its last /<joint>_trackjointpos request
-// (docs/architecture.md, Bridges); every 2 s keeps every joint in use alive.
+// (docs/bridges.md, The Synapse keep-alive); every 2 s keeps every joint in use alive.
 constexpr std::int64_t kKeepaliveNs = 2 * kSecond;
 constexpr std::int64_t kReloadCheckNs = kSecond;
 constexpr std::int64_t kRejectionLogNs = 10 * kSecond;

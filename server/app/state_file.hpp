@@ -1,5 +1,5 @@
-// The state file (docs/architecture.md, The state file; its fields are listed in the
-// README, Commands): what a run ends in, for tests and technicians.
+// The state file (docs/architecture.md, The state file, lists its fields): what a run
+// ends in, for tests and technicians.
 #pragma once
 
 #include <cstdint>

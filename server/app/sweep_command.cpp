@@ -1,6 +1,6 @@
 // `curtain sweep`: the speed/accuracy trade of the fixed substep h against the relaxation
 // passes K, measured on one scene: does the "small steps" claim hold, and by which metrics
-// (docs/architecture.md, Measuring: bench and sweep; the results: README, Speed against accuracy).
+// (docs/architecture.md, Measuring: bench and sweep; the results: docs/performance.md).
 //
 // For every (h, K) the same scene runs for --seconds of sim time: the config's cloth
 // falling from rest with no hands (--scene settle, the default), driven by the scripted

@@ -13,7 +13,7 @@ struct SweepOptions {
   std::string session;                      // optional pcap replayed as the input of every run
   // The built-in scene when no session is given (sweep_scene.hpp): "settle" (no hands:
   // the cloth falls from rest and settles, a smooth motion every run can be compared on)
-  // or "hands" (two scripted hands push and stir it; sensitive, see the README).
+  // or "hands" (two scripted hands push and stir it; sensitive, see docs/performance.md).
   std::string scene = "settle";
   std::vector<double> timesteps_ms = {2.5, 5, 10, 15, 20, 30};
   std::vector<int> iterations = {1, 2, 3, 5, 10, 20};

@@ -273,7 +273,7 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
     text += format_text("none: no run is under %g px; the most accurate, %s, has %.3g px. Raise --error-budget to "
                         "at least %.3g, or sweep finer settings (smaller h, larger K)",
                         error_budget_px, setting_label(most_accurate->setting).c_str(), best, best);
-    // Hands on whole runs: the runs part for good whatever the setting (README: Performance).
+    // Hands on whole runs: the runs part for good whatever the setting (docs/performance.md).
     if (most_accurate->horizon_s == 0.0 && best > 10.0 * error_budget_px) {
       text += "; an error this far above the budget on a scene with hands means the runs parted, which no setting "
               "fixes: measure short horizons (--horizon 0.5) and, for convergence, --set pointer.profile=smooth";

@@ -39,7 +39,7 @@ config::Config sweep_run_config(const config::Config& base, SweepSetting setting
 // Both hands only influence; neither tears, and the default curtain does not tear at the
 // reference settings. Even so, runs at different h end far apart: the influence test is
 // inside/outside the radius, so which particles a hand catches depends on h and the
-// trajectories part (README: performance). That is why settle is the default scene.
+// trajectories part (docs/performance.md). That is why settle is the default scene.
 inline constexpr std::int64_t kScriptCycleNs = 3'000'000'000;
 std::vector<sim::PointerSample> scripted_hands(const sim::SimDef& def, std::int64_t duration_ns);
 

@@ -96,7 +96,7 @@ int cloth_rows(const ClothDef& cloth, const WorldDef& world);
 // least 1), at most StepDef::threads_range.max. The line is where the positions outgrow
 // 256 KiB and relaxation turns from set by set (four fork-joins a pass) to banded
 // wavefronts (one): below it a second thread measured 0.5-1.5x, above it 1.5-2x
-// (README, Performance, "Threads"). An explicit count is returned as it is.
+// (docs/performance.md, "Threads"). An explicit count is returned as it is.
 inline constexpr long long kAutoThreadsParticles = 32'768;
 int auto_threads(const SimDef& def, int hardware);
 

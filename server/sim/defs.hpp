@@ -129,7 +129,7 @@ struct PointerDef {
   // Nanoseconds; 50 ms. Why so soft: a hand that grips harder gathers the cloth it
   // sweeps into a crumple whose motion is chaotic (on armsup.synapse at h = 0.5 ms, K = 3,
   // 1e-5 px grew to 3.3 px RMS in 0.5 s at τ = 5 ms, 0.035 px at 50 ms), so no h could be
-  // accurate. Fixed, no key: it sets the feel (README, Speed against accuracy).
+  // accurate. Fixed, no key: it sets the feel (docs/performance.md, Speed against accuracy with hands).
   static constexpr std::int64_t kSmoothFollowNs = 50'000'000;
 };
 

@@ -6,17 +6,16 @@
 //  * Start::at_boundary (the live server): a substep is due as soon as the wall clock
 //    reaches its start boundary, so the sim runs up to one substep h ahead of the wall.
 //    A sample stamped t takes effect at the boundary b = ceil(t/h)·h, and the substep
-//    starting at b now runs when the wall reaches b instead of b + h: arrival to substep
-//    is at most h plus the loop's own delay, where it was between h and 2h. Every sample
-//    stamped at or before b has arrived by then (the network watermark needs only that
-//    the wall has passed b), so a replay still puts each sample on the same boundary.
-//    The accumulator starts one h full; leftover_ns() is how far the wall is into the
-//    last substep run, which is what interpolation wants (alpha = leftover / h shows the
-//    cloth at the wall's time, not one substep behind it).
+//    starting at b runs when the wall reaches b, not b + h: arrival to substep is at most
+//    h plus the loop's own delay, not up to 2h. Every sample stamped at or before b has
+//    arrived by then (the network watermark needs only that the wall has passed b), so a
+//    replay puts each sample on the same boundary. The accumulator starts one h full;
+//    leftover_ns() is how far the wall is into the last substep run, which is what
+//    interpolation wants (alpha = leftover / h shows the cloth at the wall's time, not one
+//    substep behind it).
 //  * Start::after_substep: a substep is due once the wall has passed its end (the sim
-//    never ahead of the wall); leftover_ns() is wall time not yet simulated. What the
-//    clock did before the live server moved to at_boundary; the stability tests model
-//    frame hitches with it.
+//    never ahead of the wall); leftover_ns() is wall time not yet simulated. The
+//    stability tests model frame hitches with it.
 // Either way at most max_substeps run per frame; time beyond that is dropped and counted,
 // so a long stall cannot start a spiral of death.
 #pragma once

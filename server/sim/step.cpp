@@ -1,35 +1,8 @@
-// The substep: a named, ordered list of stages over the flat arrays of Cloth.
-//
-//   1. pointers   Each active pointer's segment: particles within the influence radius
-//                 take its displacement as their velocity; particles within the tear
-//                 radius of a tearing pointer lose all their links.
-//                 Skipped when no pointer is active. With a StepScratch, only the cells
-//                 (4 rows × 64 columns) whose bounding box (kept by stage 4) meets a
-//                 pointer's reach are tested, bands of cells across threads; tearing hits
-//                 are found in parallel and cut serially in storage order. Same bits as
-//                 testing every particle.
-//   2. integrate  Position Verlet: x' = x + (x - x_prev)·exp(-damping·h) + G, with G the
-//                 gravity gain that is exact for linear damping (G = g·h² undamped).
-//                 Pinned particles (inverse mass 0) are not touched. Also measures the
-//                 largest motion, which drives sleeping.
-//   3. relax      K passes. Each pass solves the four colour sets in a fixed order
-//                 (horizontal even, horizontal odd, vertical even, vertical odd); links
-//                 in a set share no particle, so a set is one vectorised sweep and any
-//                 split of it across threads gives the same bits. On a large cloth a
-//                 pass runs as a wavefront down bands of rows instead, one band per
-//                 thread, with the same per-particle order (relax_band_wavefront). The
-//                 first pass also tears: a link longer than tear.distance breaks before
-//                 it is corrected (the lengths the original's first pass tested).
-//                 Skipped test when tearing is off.
-//   4. bounds     Reflect free particles off the world box walls, then clamp, so no
-//                 particle ever leaves the box. Skipped when bounds are off. With a
-//                 StepScratch and pointers in this substep, the same pass keeps each
-//                 cell's bounding box for the next substep's pointer stage (the last
-//                 stage, since relax moves everything; with bounds off, or after a
-//                 substep without pointers, the pointer stage measures them itself).
-//
-// Every stage only reads the constants derived at setup (StepConstants) and the segments
-// handed in by the caller: no clock, no allocation, no global state.
+// The substep: pointers, integrate, relax, bounds, in that order, over the flat arrays of
+// Cloth. docs/architecture.md, "The step", describes each stage, the storage order and
+// the wavefront, and why the bits are the same for any thread count. Every stage only
+// reads the constants derived at setup (StepConstants) and the segments handed in by the
+// caller: no clock, no allocation, no global state.
 #include "server/sim/step.hpp"
 
 #include <algorithm>

@@ -1,7 +1,7 @@
-// A hostile neighbour on the LAN, end to end (issue 10's findings): the real curtain
-// executable, real UDP sockets on loopback, real capture files. Every input here once
-// crashed, hung or silently disabled something; each test shows it is now counted and
-// dropped while the server goes on answering.
+// A hostile neighbour on the LAN, end to end (docs/security.md, What is defended): the
+// real curtain executable, real UDP sockets on loopback, real capture files. Each input
+// here could crash, hang or silently disable a server that trusted it; each test shows it
+// is counted and dropped while the server goes on answering.
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>

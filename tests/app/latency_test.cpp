@@ -1,4 +1,4 @@
-// Latency, measured (README, Performance): real UDP on loopback into the real executable.
+// Latency, measured (docs/architecture.md, Time; docs/performance.md, Latency): real UDP on loopback into the real executable.
 // A hand at 60 Hz drives `curtain run`, headless and in a window under Xvfb; the state
 // file carries the latency from each datagram's arrival at the socket to its substep
 // (and, with a window, its frame). No

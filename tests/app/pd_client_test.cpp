@@ -1,4 +1,4 @@
-// Pure Data as a real third-party client (issue 12): Debian's puredata-core runs a patch
+// Pure Data as a real third-party client: Debian's puredata-core runs a patch
 // this test writes, `pd -nogui -batch`, which sends TUIO 1.1 2Dcur frames and then
 // /curtain/pointer messages through [oscformat] and [netsend -u -b] to a headless curtain.
 // Everything asserted comes from curtain's state file.

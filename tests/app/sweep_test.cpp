@@ -153,9 +153,10 @@ TEST(SweepSession, ReplaysARecordingAsTheInputOfEveryRun) {
   EXPECT_GT(rows[1].rms_error, 0.01);
 }
 
-// The goal (README, Speed against accuracy): on a recorded session with the smooth
-// profile, 0.5 s horizons and K = 3, the error falls at every step of h, by at least 3×
-// from 20 to 2.5 ms, and h = 2.5 ms is within 5 px RMS of the reference.
+// The convergence goal (docs/performance.md, Speed against accuracy with hands): on a
+// recorded session with the smooth profile, 0.5 s horizons and K = 3, the error falls at
+// every step of h, by at least 3× from 20 to 2.5 ms, and h = 2.5 ms is within 5 px RMS of
+// the reference.
 TEST(SweepConvergence, SmoothProfileConvergesOnShortHorizons) {
   const std::string dir = temp_dir("sweep-converge");
   const ProcessResult r = sweep({"--session", std::string(CURTAIN_SESSIONS_DIR) + "/armsup.synapse.pcap",

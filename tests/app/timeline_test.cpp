@@ -25,7 +25,7 @@ TEST(RecordedTimeline, AnOrdinaryCaptureReplaysAtItsOwnStamps) {
   EXPECT_EQ(t.latest_ns(), 599 * kS);
 }
 
-// Issue 10, finding 3: one flipped bit in the seconds field is a jump of 2^23 s (97 days).
+// One flipped bit in the seconds field is a jump of 2^23 s (97 days): it costs one gap.
 TEST(RecordedTimeline, OneCorruptStampForwardCostsOneGapAndNoMore) {
   RecordedTimeline t(kOrigin, 600 * kS);
   EXPECT_EQ(t.place(kOrigin + 1 * kS), 1 * kS);

@@ -169,7 +169,7 @@ TEST(WindowE2e, WithoutADisplayItSaysSoOnceAndCarriesOnHeadless) {
   EXPECT_EQ(lines, 1u) << r.err;
   const Json s = Json::parse(read_file(state));
   // Each oscsend is a new socket with its own port, and a source's identity includes the
-  // sender's port (README: input): five sends, five sources.
+  // sender's port (docs/architecture.md, "Sources"): five sends, five sources.
   EXPECT_EQ(s["sources"]["by_dialect"]["pointer"].number(), 5) << read_file(state);
   EXPECT_EQ(s["samples_applied"].number(), 5);
   EXPECT_GT(s["osc"]["messages"].number(), 4);

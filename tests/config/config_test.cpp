@@ -50,8 +50,8 @@ TEST(ConfigSchema, ContractKeysExistWithTheirDefaults) {
   EXPECT_EQ(value("pointer.force_scale"), "1.0");
   EXPECT_EQ(value("pointer.timeout_ms"), "500.0");
   EXPECT_EQ(value("osc.bind"), "\"127.0.0.1\"");
-  // The design's three ports, then mediapipe-osc's and NI mate's defaults (issue 12 adds
-  // every bridge's own default port that does not clash).
+  // Synapse's, OSCeleton's and TUIO's ports, then mediapipe-osc's and NI mate's: every
+  // bridge's own default port that does not clash (docs/bridges.md).
   EXPECT_EQ(value("osc.ports"), "[12345, 7110, 3333, 7500, 7000]");
   EXPECT_EQ(value("osc.synapse_keepalive"), "\"127.0.0.1:12346\"");
   EXPECT_EQ(value("control.allow"), "[\"127.0.0.1\"]");

@@ -197,7 +197,7 @@ TEST(ConfigHostile, SetValuesGoThroughTheSameLimits) {
 // --- 2. long names and values ------------------------------------------------------
 
 TEST(ConfigHostile, AFourMebibyteUnknownKeyIsRefusedQuicklyAndEchoedShort) {
-  // The did-you-mean search used to take 30 s over a name this long.
+  // An unbounded did-you-mean search takes 30 s over a name this long.
   const std::string name(4u << 20, 'a');
   Config c;
   std::vector<Diagnostic> errors;

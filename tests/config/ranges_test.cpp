@@ -118,8 +118,8 @@ TEST(ConfigRanges, TheSameRangesApplyInAFile) {
 namespace curtain::config {
 namespace {
 
-// Issue 18: no test covered the range of integer-list elements, so dropping its upper
-// bound survived the whole suite.
+// Every integer-list element's range is checked at both ends: no other test would notice
+// a dropped upper bound.
 TEST(Ranges, EveryIntegerListElementIsCheckedAtBothEnds) {
   for (const Key& k : schema()) {
     if (k.kind != Kind::integer_list) continue;
@@ -144,7 +144,7 @@ TEST(Ranges, EveryIntegerListElementIsCheckedAtBothEnds) {
   EXPECT_EQ(errors.size(), 1u) << "osc.ports=[70000] passed";
 }
 
-// Issue 18: an empty gate window (min == max) passed validation.
+// An empty gate window (min == max) is an error, not a gate that never opens.
 TEST(Ranges, AGateWindowMustHaveRoom) {
   for (const char* dialect : {"synapse", "osceleton", "kinectv2"}) {
     SCOPED_TRACE(dialect);

@@ -1,4 +1,4 @@
-# Fuzzing (libFuzzer from Debian's clang-14; README "Fuzzing"). The `fuzz` preset builds
+# Fuzzing (libFuzzer from Debian's clang-14; docs/testing.md, Fuzzing). The `fuzz` preset builds
 # the four targets under ASan + UBSan, and `tools/fuzz` runs them: decode, pcap, config,
 # and monitor (every line `curtain monitor` prints for a datagram is one line of strict
 # JSON with its kind's documented fields). The ordinary build has a ctest that feeds every

@@ -111,7 +111,7 @@ TEST(Soak, TenMinutesOfReplayWithControlFloodsStaysFlatAndCountsAddUp) {
               rss_after_warmup, rss_end);
 }
 
-// The stability suite's hour (issue: stability at the extremes): the default scene with a
+// The stability suite's hour: the default scene with a
 // recorded Kinect session replayed back to back for one hour of sim time, every knob at
 // its default, hands tearing. It must stay finite, in the box and bounded, with exactly
 // the substeps an hour has and flat memory.

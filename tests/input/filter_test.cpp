@@ -89,9 +89,9 @@ TEST(SourceTracker, DeadZoneHoldsAStillHandAndSpeedClampLimitsJumps) {
   EXPECT_NEAR(sink.samples.back().x - sink.samples[0].x, 3000.0f * 0.0333333f, 0.5f);
 }
 
-// Issue 10, finding 2: one forged /righthand_pos_screen with x = 1e38 drove the filter's
-// speed estimate to inf, the next real sample made its state NaN, and the hand was dead
-// for 119 of the next 121 samples while invalid_coordinates stayed 0.
+// One forged /righthand_pos_screen with x = 1e38 must not reach the filter: it would drive
+// the speed estimate to inf, the next real sample would make the state NaN, and the hand
+// would be dead for 119 of its next 121 samples, uncounted.
 TEST(SourceTracker, OneForgedHugeSampleIsCountedAndTheHandStreamsOn) {
   InputDef def;
   auto& m = def.mappings[static_cast<int>(Dialect::synapse)];  // Synapse px, 0..640 x 0..480
@@ -162,7 +162,7 @@ TEST(OneEuroFilter, StateStaysFiniteWhateverFiniteValuesArrive) {
   EXPECT_NEAR(out, 5.0f, 0.01f);
 }
 
-// Issue 18: the derivative's cutoff is d_cutoff, not min_cutoff. With a fast ramp the
+// The derivative's cutoff is d_cutoff, not min_cutoff. With a fast ramp the
 // speed estimate, and so the lag, depends on d_cutoff alone when the other two are fixed.
 TEST(OneEuroFilter, DerivativeCutoffChangesTheLagOfARamp) {
   auto lag_after_ramp = [](float d_cutoff) {
@@ -199,7 +199,8 @@ TEST(SourceTracker, ForceScaleOfMappingAndGlobalMultiply) {
 namespace curtain::input {
 namespace {
 
-// Issue 18: no test or shipped config used gate = "depth", so inverting it survived.
+// gate = "depth" acts only inside its window. No shipped config uses it, so only this test
+// would notice it inverted.
 TEST(SourceTracker, TheDepthGateActsOnlyInsideItsWindow) {
   InputDef def;
   auto& m = def.mappings[static_cast<int>(Dialect::kinectv2)];

@@ -1,5 +1,6 @@
 // The decode entry, dialect by dialect: byte-exact wire vectors of the messages curtain
-// accepts (docs/architecture.md, Wire formats; each vector's message is spelled out above it), and
+// accepts (docs/bridges.md, What curtain reads of each bridge; each vector's message is
+// spelled out above it), and
 // messages built with oscpack (a client we did not write).
 #include <gtest/gtest.h>
 
@@ -463,10 +464,11 @@ TEST(OscScan, BlobSizeIsCheckedAgainstTheBytesPresent) {
 namespace curtain::input {
 namespace {
 
-// Issue 10, finding 1: 16 bytes that killed the server. The old scan ended "/a" at its
-// first NUL and approved "/a" ,i <int>; oscpack ends a string at a NUL in the last byte of
-// a word, so it read the address "/a\0X,i\0\0", the tags ",bb" and a 64-byte blob (the
-// first variant libFuzzer found said 1 GiB) and then read far past the datagram.
+// 16 bytes that kill a server whose scan reads strings differently from oscpack. A scan
+// that ends "/a" at its first NUL approves "/a" ,i <int>; oscpack ends a string at a NUL in
+// the last byte of a word, so it reads the address "/a\0X,i\0\0", the tags ",bb" and a
+// 64-byte blob (the first variant libFuzzer found said 1 GiB) and then reads far past the
+// datagram. The scan must refuse the non-NUL padding.
 TEST(OscScan, AStringWithNonNulPaddingIsRefusedSoOscpackNeverSeesIt) {
   const std::uint8_t killer[] = {'/', 'a', 0, 'X', ',', 'i', 0, 0, ',', 'b', 'b', 0, 0, 0, 0, 0x40};
   EXPECT_EQ(scan_packet(killer, sizeof killer), ScanResult::bad_address);
@@ -519,8 +521,8 @@ TEST(OscScan, TheLayoutNamesEveryMessageAndArgument) {
   EXPECT_EQ(b[layout[1].arguments[0].offset + 3], 7);
 }
 
-// Issue 10, finding 5: alive lists were compared quadratically. The result must not
-// change: ids that leave the list end, the others stay.
+// A long alive list, handled in n log n (a flood of them must not cost quadratic time),
+// ends exactly the ids that left it; the others stay.
 TEST(TuioAlive, ALongAliveListEndsExactlyTheIdsThatLeftIt) {
   DecodeRecorder rec;
   InputDef def;

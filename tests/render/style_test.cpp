@@ -344,7 +344,7 @@ void expect_like_the_cpu(const RgbImage& gl, const RgbImage& cpu, const char* wh
     far += worst > 8 ? 1 : 0;
   }
   EXPECT_LT(far, gl.pixels.size() / 3 / 200) << what << ": " << far << " pixels differ by more than 8 levels";
-  // The figure the README quotes.
+  // The figure docs/configuration.md quotes (Styles, "Headless").
   std::printf("%s: GL and CPU differ by more than 8 levels in %zu of %zu pixels, at all in %zu\n", what, far,
               gl.pixels.size() / 3, count_different(gl, cpu));
 }

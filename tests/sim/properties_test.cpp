@@ -1,6 +1,5 @@
-// Behaviour that used to be pinned only by a golden hash constant, or not at all (issue
-// 18's mutation run): each test states a property, so a wrong change fails here with a
-// reason rather than as "the hash moved".
+// Properties a golden hash alone would only report as "the hash moved": each test states
+// one, so a wrong change fails here with a reason.
 #include <gtest/gtest.h>
 
 #include <cmath>
