@@ -25,3 +25,14 @@ foreach(module input pcap render gallery fuzz)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The repository explains itself: no file but CHANGELOG.md cites a tracker's issue number,
+# none refers to a folder beside the repository, and every relative Markdown link and
+# every repository path the README and docs/ name is a tracked file. Needs python3 and git
+# (a clean clone, as CI has); prints each offence as FILE:LINE.
+add_test(NAME repo.References
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/check_references.py ${PROJECT_SOURCE_DIR})
+# The check itself, on a small repository it makes: it reports exactly what was planted.
+add_test(NAME repo.ReferencesCheckFindsWhatIsPlanted
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/check_references_test.py)
+set_tests_properties(repo.References repo.ReferencesCheckFindsWhatIsPlanted PROPERTIES LABELS repo TIMEOUT 60)
