@@ -18,6 +18,7 @@ endfunction()
 
 add_subdirectory(support)
 add_subdirectory(sim)
+add_subdirectory(files)
 add_subdirectory(config)
 add_subdirectory(app)
 foreach(module input pcap render gallery fuzz)
