@@ -562,6 +562,12 @@ std::string leaf_of(const std::string& name) { return name.substr(name.rfind('.'
 
 }  // namespace
 
+std::string toml_limits_problem(std::string_view text) {
+  const std::optional<ScanProblem> problem = check_limits(text, "the text");
+  if (!problem) return "";
+  return std::to_string(problem->line) + ":" + std::to_string(problem->column) + ": " + problem->message;
+}
+
 std::string Diagnostic::str() const {
   // Messages are made printable where they are made; this is the safety net for any
   // Diagnostic built elsewhere.

@@ -38,6 +38,10 @@ void apply_assignment(std::string_view assignment, Config& config, std::vector<D
 // Rules between keys (e.g. tear.distance must exceed cloth.spacing).
 void validate(const Config& config, std::vector<Diagnostic>& errors);
 
+// "" when `text` is within the limits toml++ is given text under (size, dotted key parts,
+// nesting: toml++ recurses, so deeper text would overflow the stack), else "LINE:COL: why".
+std::string toml_limits_problem(std::string_view text);
+
 // A complete, commented default config file: every key with its description, type,
 // unit and range. Loading it gives the defaults.
 std::string print_defaults();

@@ -239,6 +239,38 @@ TEST(Runtime, SavingWritesOnlyThisRunsChangesAndKeepsTheFile) {
   EXPECT_NE(file_text(saved).find("tear_radius = 9.0"), std::string::npos) << file_text(saved);
 }
 
+// A file a technician is halfway through editing (not TOML at the moment) is never
+// overwritten: 's' writes nothing and the log says why and what was not saved.
+TEST(Runtime, SavingIntoAFileThatIsNotTomlNowLeavesItAndSaysWhatWasNotSaved) {
+  const std::string dir = curtain::testing::temp_dir("runtime") + "/editing";
+  mkdir(dir.c_str(), 0755);
+  const std::string path = dir + "/gallery.toml";
+  std::ofstream(path) << "[pointer]\nforce_scale = 2.0\n";
+  config::LoadResult loaded = config::load(path, {"osc.ports=[]"});
+  ASSERT_TRUE(loaded.ok());
+  const std::string half_edited = "[pointer]\nforce_scale = 2.0\n[render\n";
+  std::ofstream(path, std::ios::trunc) << half_edited;
+  std::FILE* captured = std::tmpfile();
+  Logger log(LogLevel::info, captured);
+  std::deque<render::WindowEvent> events;
+  std::string saved;
+  Runtime rt(loaded.config, log, Runtime::Hooks{{}, {}, {}, [&](const std::string& p) { saved = p; }}, path);
+  rt.attach(std::make_unique<ScriptedFrontend>(events));
+  events.push_back(panel("pointer.influence_radius", "20"));
+  events.push_back(key(render::WindowEvent::Kind::save_config));
+  ASSERT_TRUE(rt.handle_frontend_events(0));
+  EXPECT_EQ(saved, "") << "nothing was saved";
+  EXPECT_EQ(file_text(path), half_edited);
+  EXPECT_FALSE(std::ifstream(path + ".saved.toml").good());
+  std::rewind(captured);
+  std::string said(4096, '\0');
+  said.resize(std::fread(said.data(), 1, said.size(), captured));
+  std::fclose(captured);
+  EXPECT_NE(said.find("config not saved: " + path + " was left as it is, because it is not valid TOML (3:"),
+            std::string::npos) << said;
+  EXPECT_NE(said.find("nothing saved (pointer.influence_radius = 20.0)"), std::string::npos) << said;
+}
+
 // Without --config the next start reads no file, so 's' writes one of the changes and
 // the log says how to load it.
 TEST(Runtime, SavingWithoutAConfigFileSaysWhereAndHow) {

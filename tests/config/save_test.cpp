@@ -1,0 +1,321 @@
+// The saver (config::update_toml_text, config::save_keys) on every layout of a table and
+// a key that TOML allows, and on the files around it: what it writes parses back (with
+// toml++, as curtain reads it) to the new value and every old one, keeps comments and
+// layout, or it refuses and the file stays byte for byte.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <toml++/toml.h>
+
+#include "config/save.hpp"
+#include "tests/support/process.hpp"
+
+namespace curtain::config {
+namespace {
+
+using testing::read_file;
+using testing::temp_dir;
+using testing::unique_path;
+
+const std::string kTransform = "[2.0, 0.0, 10.0, 0.0, 2.0, 20.0, 0.0, 0.0, 1.0]";
+
+// The update, failing the test (with the text) when it was refused.
+std::string updated(std::string_view text, const KeyChanges& changes) {
+  const TextUpdate u = update_toml_text(text, changes);
+  EXPECT_TRUE(u.ok) << u.error << "\n--- text:\n" << text;
+  return u.text;
+}
+
+toml::table parsed(const std::string& text) {
+  try {
+    return toml::parse(text);
+  } catch (const toml::parse_error& e) {
+    ADD_FAILURE() << "not valid TOML: " << e << "\n--- text:\n" << text;
+    return {};
+  }
+}
+
+// The value at a dotted key, as TOML text (toml++'s own printing), or "<missing>".
+std::string value_at(const toml::table& t, const std::string& dotted) {
+  const toml::node_view<const toml::node> n = t.at_path(dotted);
+  if (!n) return "<missing>";
+  std::ostringstream s;
+  n.visit([&](const auto& v) { s << v; });
+  return s.str();
+}
+
+std::string value_text(const std::string& toml_value) { return value_at(parsed("v = " + toml_value), "v"); }
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+TEST(ConfigSave, AMultiLineArrayIsReplacedWholeAndTheLinesAroundItStay) {
+  const std::string text =
+      "# site\n[mapping.kinectv2]\ntransform = [1.0, 0.0, 0.0,  # row 1\n"
+      "             0.0, 1.0, 0.0,\n             0.0, 0.0, 1.0]  # fitted on site\n"
+      "x_min = -1.5  # metres\n";
+  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform}});
+  EXPECT_EQ(out, "# site\n[mapping.kinectv2]\ntransform = " + kTransform +
+                     "  # fitted on site\nx_min = -1.5  # metres\n");
+  const toml::table t = parsed(out);
+  EXPECT_EQ(value_at(t, "mapping.kinectv2.transform"), value_text(kTransform));
+  EXPECT_EQ(value_at(t, "mapping.kinectv2.x_min"), "-1.5");
+}
+
+TEST(ConfigSave, ADottedKeyUnderItsTableIsReplacedAndNewKeysFollowItsSpelling) {
+  const std::string text = "[mapping]\nkinectv2.transform = [1, 0, 0, 0, 1, 0, 0, 0, 1]\nkinectv2.x_min = 0.5\n";
+  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform},
+                                         {"mapping.kinectv2.y_min", "0.25"},
+                                         {"mapping.tuio.transform", kTransform}});
+  EXPECT_EQ(out, "[mapping]\nkinectv2.transform = " + kTransform +
+                     "\nkinectv2.x_min = 0.5\nkinectv2.y_min = 0.25\ntuio.transform = " + kTransform + "\n");
+  const toml::table t = parsed(out);
+  EXPECT_EQ(value_at(t, "mapping.tuio.transform"), value_text(kTransform));
+  EXPECT_EQ(value_at(t, "mapping.kinectv2.x_min"), "0.5");
+}
+
+TEST(ConfigSave, AnInlineTableTakesItsNewKeysInsideItsBraces) {
+  const std::string text = "mapping = { kinectv2 = { transform = [1, 0, 0, 0, 1, 0, 0, 0, 1] } }  # one line\n";
+  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform},
+                                         {"mapping.kinectv2.x_min", "0.5"},
+                                         {"mapping.tuio.transform", kTransform}});
+  EXPECT_EQ(out, "mapping = { kinectv2 = { transform = " + kTransform + ", x_min = 0.5 }, tuio.transform = " +
+                     kTransform + " }  # one line\n");
+  const toml::table t = parsed(out);
+  EXPECT_EQ(value_at(t, "mapping.kinectv2.x_min"), "0.5");
+  EXPECT_EQ(value_at(t, "mapping.tuio.transform"), value_text(kTransform));
+}
+
+TEST(ConfigSave, AnInlineTableUnderAHeaderAndAnEmptyOne) {
+  const std::string text = "[mapping]\nkinectv2 = { transform = [1, 0, 0, 0, 1, 0, 0, 0, 1] }\ntuio = {}\n";
+  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform},
+                                         {"mapping.tuio.transform", kTransform}});
+  EXPECT_EQ(out, "[mapping]\nkinectv2 = { transform = " + kTransform + " }\ntuio = { transform = " + kTransform +
+                     " }\n");
+  parsed(out);
+}
+
+TEST(ConfigSave, QuotedTableNamesAndQuotedKeys) {
+  const std::string text = "[ mapping . \"kinectv2\" ]\n\"transform\" = [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
+                           "[mapping.'tuio']\n'x_min' = 0.0\n";
+  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform},
+                                         {"mapping.kinectv2.x_min", "0.5"},
+                                         {"mapping.tuio.x_max", "0.75"}});
+  EXPECT_EQ(out, "[ mapping . \"kinectv2\" ]\n\"transform\" = " + kTransform +
+                     "\nx_min = 0.5\n[mapping.'tuio']\n'x_min' = 0.0\nx_max = 0.75\n");
+  const toml::table t = parsed(out);
+  EXPECT_EQ(value_at(t, "mapping.tuio.x_min"), "0.0");
+  EXPECT_EQ(value_at(t, "mapping.tuio.x_max"), "0.75");
+}
+
+TEST(ConfigSave, ADottedKeyAtTheTopLevelStaysThereAndANewTableGoesAtTheEnd) {
+  const std::string text = "mapping.kinectv2.transform = [1, 0, 0, 0, 1, 0, 0, 0, 1]\n\n[cloth]\nrows = 40\n";
+  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform},
+                                         {"mapping.tuio.x_min", "0.5"},
+                                         {"world.width", "800.0"}});
+  EXPECT_EQ(out, "mapping.kinectv2.transform = " + kTransform +
+                     "\nmapping.tuio.x_min = 0.5\n\n[cloth]\nrows = 40\n\n[world]\nwidth = 800.0\n");
+  const toml::table t = parsed(out);
+  EXPECT_EQ(value_at(t, "cloth.rows"), "40");
+  EXPECT_EQ(value_at(t, "world.width"), "800.0");
+}
+
+TEST(ConfigSave, ATableOnlyImpliedByDeeperHeadersGetsAHeaderOfItsOwn) {
+  const std::string text = "[mapping.kinectv2]\nx_min = 0.0\n";
+  const std::string out = updated(text, {{"mapping.tuio.x_min", "0.5"}, {"mapping.pointer.x_max", "2.0"}});
+  EXPECT_EQ(out, "[mapping.kinectv2]\nx_min = 0.0\n\n[mapping.tuio]\nx_min = 0.5\n\n[mapping.pointer]\nx_max = 2.0\n");
+  parsed(out);
+}
+
+TEST(ConfigSave, AHeaderWithNoKeysYetTakesTheKeyUnderItNotAtTheEnd) {
+  const std::string text = "[cloth]\n\n# the world\n[world]\nwidth = 640.0\n";
+  const std::string out = updated(text, {{"cloth.spacing", "6.0"}});
+  EXPECT_EQ(out, "[cloth]\nspacing = 6.0\n\n# the world\n[world]\nwidth = 640.0\n");
+  const std::string last = updated("[world]\nwidth = 640.0\n[cloth]", {{"cloth.spacing", "6.0"}});
+  EXPECT_EQ(last, "[world]\nwidth = 640.0\n[cloth]\nspacing = 6.0\n");
+}
+
+TEST(ConfigSave, ArraysOfTablesStayAndAKeyInsideOneIsRefused) {
+  const std::string text = "[[custom]]\nname = \"a\"\n[[custom]]\nname = \"b\"\n[mapping.kinectv2]\nx_min = 0.0\n";
+  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform}});
+  EXPECT_EQ(out, "[[custom]]\nname = \"a\"\n[[custom]]\nname = \"b\"\n[mapping.kinectv2]\nx_min = 0.0\ntransform = " +
+                     kTransform + "\n");
+  EXPECT_EQ(parsed(out).at_path("custom[1].name").value_or(std::string()), "b");
+  const TextUpdate through = update_toml_text(text, {{"custom.name", "\"c\""}});
+  EXPECT_FALSE(through.ok);
+  EXPECT_NE(through.error.find("custom is an array of tables"), std::string::npos) << through.error;
+  const TextUpdate as_value = update_toml_text(text, {{"custom", "1"}});
+  EXPECT_FALSE(as_value.ok);
+  EXPECT_NE(as_value.error.find("custom is an array of tables in the file, not a value"), std::string::npos)
+      << as_value.error;
+}
+
+TEST(ConfigSave, HashesAndEscapedQuotesInStringsAreNotCommentsAndTrailingCommentsStay) {
+  const std::string text =
+      "[custom.hands]\naddress = \"/hands/#/\\\"right\\\"\"  # the \"address\" = 1 # still comment\n"
+      "note = 'a # b' # literal\ntexture = \"C:\\\\images\\\\a.png\"   # backslashes\n";
+  const std::string out = updated(text, {{"custom.hands.address", "\"/h/#/\\\"l\\\"\""},
+                                         {"custom.hands.texture", "\"D:\\\\x\\\\\""}});
+  EXPECT_EQ(out, "[custom.hands]\naddress = \"/h/#/\\\"l\\\"\"  # the \"address\" = 1 # still comment\n"
+                 "note = 'a # b' # literal\ntexture = \"D:\\\\x\\\\\"   # backslashes\n");
+  const toml::table t = parsed(out);
+  EXPECT_EQ(t.at_path("custom.hands.address").value_or(std::string()), "/h/#/\"l\"");
+  EXPECT_EQ(t.at_path("custom.hands.texture").value_or(std::string()), "D:\\x\\");
+  EXPECT_EQ(t.at_path("custom.hands.note").value_or(std::string()), "a # b");
+}
+
+TEST(ConfigSave, AHeaderInsideAMultiLineStringIsNotATable) {
+  const std::string text = "[render]\nnote = \"\"\"\n[mapping.kinectv2]\nx_min = 1\n\"\"\"\n"
+                           "lit = '''\n[cloth]'''\n";
+  const std::string out = updated(text, {{"mapping.kinectv2.x_min", "0.5"}, {"cloth.rows", "30"}});
+  EXPECT_EQ(out, text + "\n[mapping.kinectv2]\nx_min = 0.5\n\n[cloth]\nrows = 30\n");
+  const toml::table t = parsed(out);
+  EXPECT_EQ(t.at_path("render.note").value_or(std::string()), "[mapping.kinectv2]\nx_min = 1\n");
+  // The real, empty [cloth] comes after a string that looks like it.
+  const std::string fake = "[render]\nnote = \"\"\"\n[cloth]\n\"\"\"\n[cloth]\n";
+  EXPECT_EQ(updated(fake, {{"cloth.rows", "30"}}), fake + "rows = 30\n");
+}
+
+TEST(ConfigSave, ACrlfFileGetsCrlfLines) {
+  const std::string text = "[cloth]\r\nrows = 40 # rows\r\n[world]\r\nwidth = 640.0\r\n";
+  const std::string out = updated(text, {{"cloth.rows", "30"}, {"cloth.spacing", "6.0"}, {"render.style", "\"lines\""}});
+  EXPECT_EQ(out, "[cloth]\r\nrows = 30 # rows\r\nspacing = 6.0\r\n[world]\r\nwidth = 640.0\r\n\r\n[render]\r\n"
+                 "style = \"lines\"\r\n");
+}
+
+TEST(ConfigSave, AFileWithoutATrailingNewlineOrWithAByteOrderMark) {
+  EXPECT_EQ(updated("[cloth]\nrows = 40", {{"cloth.spacing", "6.0"}}), "[cloth]\nrows = 40\nspacing = 6.0\n");
+  EXPECT_EQ(updated("[cloth]\nrows = 40", {{"world.width", "800.0"}}), "[cloth]\nrows = 40\n\n[world]\nwidth = 800.0\n");
+  EXPECT_EQ(updated("\xEF\xBB\xBF[cloth]\nrows = 40\n", {{"cloth.rows", "\"é\""}}), "\xEF\xBB\xBF[cloth]\nrows = \"é\"\n");
+  EXPECT_EQ(updated("", {{"cloth.rows", "30"}}), "[cloth]\nrows = 30\n");
+}
+
+TEST(ConfigSave, ValuesAfterMultiByteCharactersAreFoundByTheirCodePointColumns) {
+  const std::string text = "[render]\n\"clé ☂\" = \"été 𝄞\"   # ☂\nx = [\"☂\", \"𝄞\"]  # 𝄞\n"
+                           "y = { \"☂\" = \"𝄞\", z = 2 }\n";
+  EXPECT_EQ(updated(text, {{"render.x", "2"}, {"render.clé ☂", "\"b\""}, {"render.y.z", "3"}}),
+            "[render]\n\"clé ☂\" = \"b\"   # ☂\nx = 2  # 𝄞\ny = { \"☂\" = \"𝄞\", z = 3 }\n");
+}
+
+TEST(ConfigSave, RefusesTextThatIsNotTomlAndKeysThatNameATableOrPassAValue) {
+  EXPECT_FALSE(update_toml_text("[cloth\nrows = 1\n", {{"cloth.rows", "2"}}).ok);
+  EXPECT_FALSE(update_toml_text("[a]\nb = 1\n[a]\n", {{"a.c", "2"}}).ok) << "a table defined twice is not TOML";
+  const TextUpdate table = update_toml_text("[mapping.kinectv2]\nx_min = 0.0\n", {{"mapping.kinectv2", "1"}});
+  EXPECT_FALSE(table.ok);
+  EXPECT_NE(table.error.find("mapping.kinectv2 is a table in the file, not a value"), std::string::npos) << table.error;
+  const TextUpdate through = update_toml_text("mapping = 3\n", {{"mapping.kinectv2.x_min", "1"}});
+  EXPECT_FALSE(through.ok);
+  EXPECT_NE(through.error.find("mapping is a value in the file, not a table"), std::string::npos) << through.error;
+  const TextUpdate bad_value = update_toml_text("", {{"cloth.rows", "[1,"}});
+  EXPECT_FALSE(bad_value.ok);
+  EXPECT_NE(bad_value.error.find("the new value of cloth.rows is not one line of TOML"), std::string::npos);
+  EXPECT_FALSE(update_toml_text("", {{"cloth.rows", "1\n[x]"}}).ok);
+  EXPECT_FALSE(update_toml_text("", {{"cloth..rows", "1"}}).ok);
+}
+
+TEST(ConfigSave, AKeyThatNeedsQuotesIsWrittenQuoted) {
+  const std::string out = updated("[custom.hands]\nx_arg = 0\n", {{"custom.hands.my key", "\"a\\\"b\""}});
+  EXPECT_EQ(out, "[custom.hands]\nx_arg = 0\n\"my key\" = \"a\\\"b\"\n");
+  EXPECT_EQ(parsed(out).at_path("custom.hands")["my key"].value_or(std::string()), "a\"b");
+}
+
+TEST(ConfigSave, NotANumberReadsBackAsItself) {
+  const std::string out = updated("[a]\nx = nan\ny = 1\n", {{"a.y", "2"}});
+  EXPECT_EQ(out, "[a]\nx = nan\ny = 2\n");
+}
+
+// ---- save_keys: the file around the text.
+
+class ConfigSaveFile : public ::testing::Test {
+ protected:
+  std::string dir_ = unique_path("config-save", "dir");
+  void SetUp() override { std::filesystem::create_directories(dir_); }
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& e : std::filesystem::directory_iterator(dir_)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+};
+
+TEST_F(ConfigSaveFile, ARefusedLayoutLeavesTheFileByteForByteAndSaysWhatWasNotSaved) {
+  const std::string path = dir_ + "/site.toml";
+  const std::string text = "# keep\n[mapping]\nkinectv2 = 5  # not a table\n";
+  write_text(path, text);
+  const SaveResult r = save_keys(path, {{"mapping.kinectv2.transform", kTransform}});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find(path + " was left as it is, because mapping.kinectv2 is a value in the file"),
+            std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("nothing saved (mapping.kinectv2.transform = " + kTransform + ")"), std::string::npos)
+      << r.error;
+  EXPECT_EQ(read_file(path), text);
+  EXPECT_EQ(names(), std::vector<std::string>{"site.toml"}) << "no copy, no temporary";
+}
+
+TEST_F(ConfigSaveFile, APlantedTmpLinkIsNotFollowedAndItsVictimIsUntouched) {
+  const std::string path = dir_ + "/site.toml", victim = dir_ + "/victim";
+  write_text(path, "[cloth]\nrows = 40\n");
+  write_text(victim, "precious\n");
+  ASSERT_EQ(symlink(victim.c_str(), (path + ".tmp").c_str()), 0);
+  ASSERT_EQ(symlink(victim.c_str(), (path + ".saved.toml.tmp").c_str()), 0);
+  const SaveResult r = save_keys(path, {{"cloth.rows", "30"}});
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(read_file(path), "[cloth]\nrows = 30\n");
+  EXPECT_EQ(read_file(victim), "precious\n");
+  struct stat st {};
+  ASSERT_EQ(lstat((path + ".tmp").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISLNK(st.st_mode));
+  EXPECT_EQ(names(), (std::vector<std::string>{"site.toml", "site.toml.saved.toml.tmp", "site.toml.tmp", "victim"}));
+}
+
+TEST_F(ConfigSaveFile, ASymlinkedConfigChangesItsTargetAndStaysALink) {
+  std::filesystem::create_directories(dir_ + "/etc");
+  const std::string real = dir_ + "/etc/site.toml", link = dir_ + "/site.toml";
+  write_text(real, "[cloth]\nrows = 40  # on site\n");
+  chmod(real.c_str(), 0640);
+  ASSERT_EQ(symlink("etc/site.toml", link.c_str()), 0);
+  const SaveResult r = save_keys(link, {{"cloth.rows", "30"}});
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.path, link);
+  EXPECT_EQ(read_file(real), "[cloth]\nrows = 30  # on site\n");
+  struct stat st {};
+  ASSERT_EQ(lstat(link.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISLNK(st.st_mode));
+  EXPECT_EQ(std::filesystem::read_symlink(link), "etc/site.toml");
+  ASSERT_EQ(stat(real.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0640u) << "the mode stays";
+  EXPECT_EQ(names(), (std::vector<std::string>{"etc", "site.toml"}));
+}
+
+TEST_F(ConfigSaveFile, AReadOnlyFileIsLeftForACopyAndAMissingOneIsCreated) {
+  const std::string path = dir_ + "/site.toml";
+  write_text(path, "[cloth]\nrows = 40\n");
+  chmod(path.c_str(), 0444);
+  const SaveResult r = save_keys(path, {{"cloth.rows", "30"}});
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.path, path + ".saved.toml");
+  EXPECT_EQ(read_file(path), "[cloth]\nrows = 40\n");
+  EXPECT_EQ(read_file(path + ".saved.toml"), "[cloth]\nrows = 30\n");
+  const SaveResult fresh = save_keys(dir_ + "/new.toml", {{"cloth.rows", "30"}});
+  ASSERT_TRUE(fresh.ok) << fresh.error;
+  EXPECT_EQ(read_file(dir_ + "/new.toml"), "[cloth]\nrows = 30\n");
+}
+
+TEST_F(ConfigSaveFile, ADirectoryOrADeviceIsNotAConfigFile) {
+  const SaveResult dir = save_keys(dir_, {{"cloth.rows", "30"}});
+  EXPECT_FALSE(dir.ok);
+  EXPECT_NE(dir.error.find("is not a regular file"), std::string::npos) << dir.error;
+  const SaveResult null = save_keys("/dev/null", {{"cloth.rows", "30"}});
+  EXPECT_FALSE(null.ok);
+  struct stat st {};
+  ASSERT_EQ(stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+}
+
+}  // namespace
+}  // namespace curtain::config
