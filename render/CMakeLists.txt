@@ -34,6 +34,6 @@ if(CURTAIN_WITH_RENDER)
   target_link_libraries(curtain_render
     PUBLIC curtain_sim curtain_render_defs curtain_render_image
     # libimgui.a before SDL2: its prebuilt SDL backend needs SDL's symbols.
-    PRIVATE PkgConfig::IMGUI SDL2::SDL2 PkgConfig::STB)
+    PRIVATE PkgConfig::IMGUI SDL2::SDL2 PkgConfig::STB curtain_files)
   curtain_warnings(curtain_render)
 endif()

@@ -34,7 +34,7 @@ add_library(curtain_app STATIC
 target_include_directories(curtain_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curtain_app
   PUBLIC curtain_sim curtain_config curtain_input curtain_input_defs Threads::Threads
-  PRIVATE curtain_input_net curtain_pcap curtain_monitor_printer)
+  PRIVATE curtain_input_net curtain_pcap curtain_monitor_printer curtain_files)
 if(TARGET curtain_render)
   target_link_libraries(curtain_app PRIVATE curtain_render)
   target_compile_definitions(curtain_app PRIVATE CURTAIN_HAS_WINDOW=1)

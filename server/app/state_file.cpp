@@ -1,9 +1,8 @@
 #include "server/app/state_file.hpp"
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 
+#include "files/safe_write.hpp"
 #include "server/app/json.hpp"
 #include "server/sim/metrics.hpp"
 
@@ -118,21 +117,7 @@ std::string state_json(const RunState& s) {
 }
 
 bool write_state_file(const std::string& path, const RunState& state, std::string& error) {
-  const std::string text = state_json(state);
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) {
-    error = "cannot write " + tmp + ": " + std::strerror(errno);
-    return false;
-  }
-  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    error = "cannot write " + path + ": " + std::strerror(errno);
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
+  return files::write_file(path, state_json(state), error);
 }
 
 }  // namespace curtain::app

@@ -41,7 +41,8 @@ struct RunState {
 };
 
 std::string state_json(const RunState& state);
-// Writes atomically (temporary file, then rename), so a reader never sees half a file.
+// Writes through files::write_file: a reader never sees half a file, and a link planted
+// beside it is never followed.
 bool write_state_file(const std::string& path, const RunState& state, std::string& error);
 
 }  // namespace curtain::app

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "files/safe_write.hpp"
 #include "server/app/text.hpp"
 
 extern char** environ;
@@ -197,11 +198,7 @@ std::string setting_label(const SweepSetting& setting) {
 }
 
 bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& results, std::string& error) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) {
-    error = "cannot write " + path;
-    return false;
-  }
+  std::ostringstream out;
   out << kSweepCsvHeader << "\n";
   for (const SweepResult& r : results) {
     const RunAccuracy& a = r.accuracy;
@@ -215,12 +212,7 @@ bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& re
         << format_text("%.0f,%.0f,%.0f,%.0f,%.0f,%.0f,%.4g\n", c.input, c.pointers, c.integrate,
                        c.first_pass + c.other_passes, c.tear_test_estimate(), c.bounds, c.asleep_fraction);
   }
-  out.flush();
-  if (!out) {
-    error = "error while writing " + path;
-    return false;
-  }
-  return true;
+  return files::write_file(path, out.str(), error);
 }
 
 std::vector<std::size_t> pareto_front(const std::vector<SweepResult>& results) {
@@ -323,6 +315,8 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
   const std::string data_path = dir.path() + "/sweep.dat";
   const std::string script_path = dir.path() + "/sweep.gp";
   const std::string output_path = dir.path() + "/gnuplot.log";
+  // gnuplot draws in the private directory; the picture then goes out through write_file.
+  const std::string drawn_path = dir.path() + "/plot.png";
   {
     std::ofstream data(data_path);
     data << "# cost_ms_per_sim_s rms_error_px label\n";
@@ -351,7 +345,7 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
     }
     if (skipped > 0) log.info(format_text("plot: %zu runs left out (not finite, or no error or cost to put on log axes)", skipped));
     std::ofstream script(script_path);
-    script << plot_script(png_path, data_path, title, cost_budget_ms_per_s, error_budget_px,
+    script << plot_script(drawn_path, data_path, title, cost_budget_ms_per_s, error_budget_px,
                           plot_range(cost_lo, cost_hi, cost_budget_ms_per_s),
                           plot_range(error_lo, error_hi, error_budget_px));
     if (!data || !script) {
@@ -367,7 +361,13 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
     error = format_text("gnuplot failed (status %d) writing ", status) + png_path + (said.empty() ? "" : ": " + said);
     return PlotOutcome::failed;
   }
-  return PlotOutcome::written;
+  std::ifstream drawn(drawn_path, std::ios::binary);
+  const std::string png((std::istreambuf_iterator<char>(drawn)), std::istreambuf_iterator<char>());
+  if (png.empty()) {
+    error = "gnuplot drew no picture for " + png_path;
+    return PlotOutcome::failed;
+  }
+  return files::write_file(png_path, png, error) ? PlotOutcome::written : PlotOutcome::failed;
 }
 
 }  // namespace curtain::app
