@@ -15,6 +15,7 @@ add_library(curtain_app STATIC
   input_hub.cpp
   logger.cpp
   monitor_command.cpp
+  output_files.cpp
   recording.cpp
   replay_command.cpp
   replay_session.cpp

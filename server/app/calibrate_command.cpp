@@ -9,6 +9,7 @@
 
 #include "server/app/command_setup.hpp"
 #include "config/save.hpp"
+#include "files/safe_write.hpp"
 #include "config/schema.hpp"
 #include "input/calibrator.hpp"
 #include "input/osc_input.hpp"
@@ -16,6 +17,7 @@
 #include "input/udp_listener.hpp"
 #include "server/app/frontend.hpp"
 #include "server/app/logger.hpp"
+#include "server/app/output_files.hpp"
 #include "server/app/signals.hpp"
 #include "server/app/text.hpp"
 
@@ -140,6 +142,19 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
   const std::string write_to = !o.out_path.empty() ? o.out_path : o.config_path;
   if (write_to.empty()) {
     log.error("calibrate: say where the transform goes: --out F.toml, or --config F to edit that file in place");
+    return 2;
+  }
+  if (!o.out_path.empty() && !o.config_path.empty() && files::same_file(o.out_path, o.config_path)) {
+    log.error("calibrate: --out names the --config file (" + o.out_path +
+              "); leave --out out to edit --config in place, or give --out a file of its own");
+    return 2;
+  }
+  if (const std::string clash = clashing_files({{"--config", o.config_path, o.out_path.empty()},
+                                                {"--out", o.out_path, true},
+                                                {"--session", o.session},
+                                                {"--screenshot", o.screenshot, true}});
+      !clash.empty()) {
+    log.error("calibrate: " + clash);
     return 2;
   }
   if (o.points != 4 && o.points != 9) {

@@ -16,6 +16,7 @@
 
 #include "config/load.hpp"
 #include "server/app/frontend.hpp"
+#include "server/app/output_files.hpp"
 #include "server/app/replay_session.hpp"
 #include "server/app/state_file.hpp"
 #include "server/app/text.hpp"
@@ -41,6 +42,14 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
   }
   const config::Config cfg = loaded.config;
   log.set_level(parse_log_level(cfg.log.level));
+  if (const std::string clash = clashing_files({{"the capture file", o.capture_path},
+                                                {"--config", o.config_path},
+                                                {"--state-out", o.state_out, true},
+                                                {"--screenshot", o.screenshot, true}});
+      !clash.empty()) {
+    log.error("curtain replay: " + clash);
+    return 2;
+  }
 
   ReplayPorts ports;
   if (o.ports == "any") {

@@ -20,6 +20,7 @@
 #include "input/udp_listener.hpp"
 #include "server/app/command_setup.hpp"
 #include "server/app/frontend.hpp"
+#include "server/app/output_files.hpp"
 #include "server/app/rate_limiter.hpp"
 #include "server/app/recording.hpp"
 #include "server/app/runtime.hpp"
@@ -518,6 +519,14 @@ int LiveServer::run(SignalWatch& signals) {
 int run_live(const RunOptions& o, Logger& log, SignalWatch& signals) {
   const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log);
   if (!loaded) return 2;
+  if (const std::string clash = clashing_files({{"--config", o.config_path},
+                                                recording_file(o.record_path, loaded->record.keep),
+                                                {"--state-out", o.state_out, true},
+                                                {"--screenshot", o.screenshot, true}});
+      !clash.empty()) {
+    log.error("curtain run: " + clash);
+    return 2;
+  }
   LiveServer server(*loaded, o, log);
   return server.run(signals);
 }

@@ -30,6 +30,7 @@
 #include <memory>
 #include <vector>
 
+#include "server/app/output_files.hpp"
 #include "server/app/sweep_measure.hpp"
 #include "server/app/sweep_report.hpp"
 #include "server/app/sweep_scene.hpp"
@@ -57,6 +58,13 @@ constexpr int kReferenceMinIterations = 50;
 // Checks the numbers a user can get wrong; returns "" or what is wrong.
 std::string check_options(const SweepOptions& o) {
   if (o.csv_path.empty()) return "--csv F is required";
+  if (std::string clash = clashing_files({{"--config", o.config_path},
+                                          {"--session", o.session},
+                                          {"--csv", o.csv_path, true},
+                                          {"--plot", o.plot_path, true}});
+      !clash.empty()) {
+    return clash;
+  }
   if (o.scene != "settle" && o.scene != "hands") return "--scene must be settle or hands, not \"" + o.scene + "\"";
   if (!o.session.empty() && o.scene != "settle") return "--scene and --session exclude each other";
   if (o.timesteps_ms.empty()) return "--timesteps-ms needs at least one value";

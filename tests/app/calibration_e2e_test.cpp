@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -133,6 +134,48 @@ TEST(Calibrate, FromARecordingWritesTheTransformIntoTheConfigKeepingItsComments)
   EXPECT_NE(written.find("transform = ["), std::string::npos) << written;
   // The written file loads, and the run maps through the transform.
   EXPECT_EQ(run_process({curtain_bin(), "check-config", config}).exit_code, 0);
+}
+
+// A venue's config in a layout the line-based saver broke (an inline table), reached
+// through a symbolic link, with a link planted at the old temporary's name: the real
+// file gets the transform inside the braces and still loads, the link stays a link, and
+// the planted link's victim is untouched.
+TEST(Calibrate, IntoAnInlineTableThroughALinkedConfigBesideAPlantedTmpLink) {
+  const std::string session = write_session(visitor(), 7000);
+  const std::string etc = unique("etc");
+  std::filesystem::create_directories(etc);
+  const std::string real = etc + "/venue.toml", link = unique("venue.toml"), victim = unique("victim");
+  const std::string before = "# the venue\n[mapping]\nkinectv2 = { mirror = true }  # faces the wall\n";
+  std::ofstream(real) << before;
+  std::ofstream(victim) << "precious\n";
+  ASSERT_EQ(symlink(real.c_str(), link.c_str()), 0);
+  ASSERT_EQ(symlink(victim.c_str(), (link + ".tmp").c_str()), 0);
+  const ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--config", link,
+                                       "--session", session}, 60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string written = read_file(real);
+  EXPECT_EQ(written.rfind("# the venue\n[mapping]\nkinectv2 = { mirror = true, transform = [", 0), 0u) << written;
+  EXPECT_NE(written.find("] }  # faces the wall\n"), std::string::npos) << written;
+  EXPECT_EQ(run_process({curtain_bin(), "check-config", link}).exit_code, 0) << written;
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_EQ(read_file(victim), "precious\n");
+}
+
+// A layout the saver cannot write into (the mapping's table is a value here) is left
+// byte for byte, calibrate exits 1, and the transform is still printed for a person to
+// paste.
+TEST(Calibrate, AConfigThatCannotTakeTheKeyIsLeftAsItWasAndTheTransformIsPrinted) {
+  const std::string session = write_session(visitor(), 7000);
+  const std::string out = unique("other.toml");
+  const std::string before = "# not ours\nmapping = \"kinectv2\"\n";
+  std::ofstream(out) << before;
+  const ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", out,
+                                       "--session", session}, 60s);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find(out + " was left as it is, because mapping is a value in the file, not a table"),
+            std::string::npos) << r.err;
+  EXPECT_TRUE(printed_transform(r.out)) << r.out;
+  EXPECT_EQ(read_file(out), before);
 }
 
 TEST(Calibrate, LiveFromALibloClientIntoANewFile) {
