@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Regenerates the fuzz seed corpora in tests/fuzz/corpus/ from what the project ships:
 UDP payloads of the recorded sessions (decode), short cuts of those captures as pcap and
-pcapng (pcap), the shipped configs plus --set lines (config), and a subset of the decode
-seeds for the monitor target (monitor). Deterministic: the same
-inputs give the same files. Usage: tools/fuzz_seeds.py   (needs editcap for pcapng)."""
+pcapng (pcap), the shipped configs, --set lines and the layouts the saver must write into
+(config), and a subset of the decode seeds for the monitor target (monitor).
+Deterministic: the same inputs give the same files.
+Usage: tools/fuzz_seeds.py   (needs editcap for pcapng)."""
 import hashlib
 import pathlib
 import shutil
@@ -82,6 +83,34 @@ def monitor_seeds(decode):
         write(monitor, p.name, p.read_bytes())
     for p in sorted((ROOT / "tests/fuzz/regressions/decode").iterdir()):
         write(monitor, "regression-" + p.name, p.read_bytes())
+
+
+def layout_seeds(config):
+    """Every layout of a table and a key that a line-based saver broke; the config target
+    also runs the saver on each (tests/fuzz/targets.cpp, check_saver)."""
+    t = "[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]"
+    layouts = {
+        "multiline-array": "[mapping.kinectv2]\ntransform = [1.0, 0.0, 0.0,  # row 1\n"
+                           "             0.0, 1.0, 0.0,\n             0.0, 0.0, 1.0]\nx_min = -1.5\n",
+        "dotted-under-table": f"[mapping]\nkinectv2.transform = {t}\nkinectv2.x_min = 0.5\n",
+        "inline-table": f"mapping = {{ kinectv2 = {{ transform = {t} }} }}  # one line\n",
+        "inline-under-table": f"[mapping]\nkinectv2 = {{ transform = {t} }}\ntuio = {{}}\n",
+        "quoted-table-name": f"[ mapping . \"kinectv2\" ]\n\"transform\" = {t}\n[mapping.'tuio']\n'x_min' = 0.0\n",
+        "dotted-at-top": f"mapping.kinectv2.transform = {t}\n\n[cloth]\nrows = 40\n",
+        "implied-table": "[mapping.kinectv2]\nx_min = 0.0\n[custom.fuzz.inner]\nx = 1\n",
+        "array-of-tables": "[[custom]]\nname = \"a\"\n[[custom]]\nname = \"b\"\n[mapping.kinectv2]\nx_min = 0.0\n",
+        "strings-and-comments": "[custom.fuzz]\naddress = \"/hands/#/\\\"right\\\"\"  # the \"address\" = 1\n"
+                                "note = 'a # b' # literal\ntexture = \"C:\\\\images\\\\a.png\"   # backslashes\n",
+        "multiline-strings": "[render]\nnote = \"\"\"\n[mapping.kinectv2]\nx_min = 1\n\"\"\"\n"
+                             "lit = '''\n[cloth]'''\n[cloth]\n",
+        "crlf": "[cloth]\r\nspacing = 5.0 # spacing\r\n[mapping.kinectv2]\r\nx_min = 0.0\r\n",
+        "no-final-newline": "[cloth]\nspacing = 5.0",
+        "empty-header": "[cloth]\n\n# the world\n[world]\nwidth = 640.0\n[mapping.kinectv2]",
+        "byte-order-mark": "\ufeff[cloth]\nspacing = 5.0\n",
+        "value-in-the-way": "mapping = \"kinectv2\"\ncloth = 3\n",
+    }
+    for name, text in layouts.items():
+        write(config, f"layout-{name}", b"\0" + text.encode())
 
 
 def main():
@@ -164,6 +193,7 @@ def main():
     write(config, "file-transform", b"\0" + b"[mapping.kinectv2]\n"
           b"transform = [320.014331, 40.0177228, 320.007226, -24.9896785, -319.996787, 287.99252, "
           b"0.0500289608, 0.0800600671, 1.0]\n")
+    layout_seeds(config)
     monitor_seeds(decode)
 
 

@@ -1,9 +1,10 @@
 # Fuzzing (libFuzzer from Debian's clang-14; README "Fuzzing"). The `fuzz` preset builds
-# the four targets under ASan + UBSan, and `tools/fuzz` runs them: decode, pcap, config,
-# and monitor (every line `curtain monitor` prints for a datagram is one line of strict
-# JSON with its kind's documented fields). The ordinary build has a ctest that feeds every
-# saved corpus and regression input through the same checks, so a reintroduced bug fails
-# without a fuzzer too.
+# the four targets under ASan + UBSan, and `tools/fuzz` runs them: decode, pcap, config
+# (the loader, and the saver writing into the same text), and monitor (every line
+# `curtain monitor` prints for a datagram is one line of strict JSON with its kind's
+# documented fields). The ordinary build has a ctest that feeds every saved corpus and
+# regression input through the same checks, so a reintroduced bug fails without a fuzzer
+# too.
 
 # The checks of each target, the scan-versus-oscpack comparison and the strict JSON reader
 # they use.
@@ -11,7 +12,7 @@ add_library(curtain_fuzz_targets STATIC targets.cpp osc_agreement.cpp strict_jso
 target_include_directories(curtain_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curtain_fuzz_targets
   PUBLIC curtain_input
-  PRIVATE curtain_pcap curtain_config curtain_monitor_printer oscpack::oscpack)
+  PRIVATE curtain_pcap curtain_config curtain_monitor_printer oscpack::oscpack tomlplusplus::tomlplusplus)
 curtain_warnings(curtain_fuzz_targets)
 
 if(CURTAIN_FUZZ)

@@ -7,12 +7,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
+#include <sstream>
 #include <string_view>
 #include <vector>
+
+#include <toml++/toml.h>
 
 #include "server/app/monitor_printer.hpp"
 #include "server/app/recorded_timeline.hpp"
 #include "config/load.hpp"
+#include "config/save.hpp"
 #include "input/osc_input.hpp"
 #include "input/osc_scan.hpp"
 #include "input/pcap/pcap_file.hpp"
@@ -289,8 +293,52 @@ std::string check_capture(const std::uint8_t* data, std::size_t size) {
   return "";
 }
 
-// The first byte picks the path: even, the rest is a TOML file; odd, the rest is --set
-// lines, one per '\n'. Every error must have a message free of raw control characters.
+// What toml++ prints for `node`, to compare two values.
+std::string printed(const toml::node& node) {
+  std::ostringstream s;
+  node.visit([&](const auto& v) { s << v; });
+  return s.str();
+}
+
+// The saver on the same text, as `s` and calibrate would write into it: it writes TOML
+// that reads back with every new value (update_toml_text checks the old ones itself), or
+// it refuses with a printable reason. Text that is not TOML is always refused.
+std::string check_saver(std::string_view text) {
+  static const config::KeyChanges changes = {
+      {"mapping.kinectv2.transform", "[2.0, 0.0, 10.0, 0.0, 2.0, 20.0, 0.0, 0.0, 1.0]"},
+      {"cloth.spacing", "6.5"},
+      {"custom.fuzz.address", "\"/a/#/\\\"b\\\"\""},
+      {"mapping.kinectv2.x_max", "0.75"}};
+  const config::TextUpdate u = config::update_toml_text(text, changes);
+  if (!u.ok) {
+    if (u.error.empty()) return "the saver refused without a reason";
+    for (unsigned char ch : u.error) {
+      if (ch < 0x20 || ch == 0x7f) return "a raw control character in the saver's reason: " + u.error;
+    }
+    return "";
+  }
+  if (!config::toml_limits_problem(text).empty()) return "the saver wrote into text over the limits";
+  try {
+    (void)toml::parse(text);
+  } catch (const toml::parse_error&) {
+    return "the saver wrote into text that is not TOML";
+  }
+  try {
+    const toml::table written = toml::parse(u.text);
+    for (const auto& [key, value] : changes) {
+      const toml::table expected = toml::parse("v = " + value);
+      const toml::node* got = written.at_path(key).node();
+      if (!got || printed(*got) != printed(*expected.get("v"))) return "the saved text does not hold " + key;
+    }
+  } catch (const toml::parse_error& e) {
+    return "the saver wrote text that is not TOML: " + std::string(e.description());
+  }
+  return "";
+}
+
+// The first byte picks the path: even, the rest is a TOML file (also given to the saver);
+// odd, the rest is --set lines, one per '\n'. Every error must have a message free of raw
+// control characters.
 std::string check_config(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return "";
   const std::string_view rest(reinterpret_cast<const char*>(data) + 1, size - 1);
@@ -306,7 +354,8 @@ std::string check_config(const std::uint8_t* data, std::size_t size) {
     }
   }
   if (errors.empty()) config::validate(c, errors);
-  return config_problem(errors);
+  if (std::string problem = config_problem(errors); !problem.empty()) return problem;
+  return data[0] % 2 == 0 ? check_saver(rest) : "";
 }
 
 // The input of check_decode, decoded the same way, with curtain monitor's printer as the
