@@ -229,6 +229,26 @@ TEST(ConfigSave, NotANumberReadsBackAsItself) {
   EXPECT_EQ(out, "[a]\nx = nan\ny = 2\n");
 }
 
+TEST(ConfigSave, EveryKindOfValueReadsBackAsItselfAroundAChange) {
+  const std::string text =
+      "# dates, times and numbers in every spelling\n[site]\nopened = 1979-05-27T07:32:00Z\nlocal = 1979-05-27T07:32:00\n"
+      "day = 1979-05-27\nat = 07:32:00.5\nhex = 0xDEAD_beef\noct = 0o755\nbin = 0b1101\nbig = 1_000_000\n"
+      "inf = -inf\nnan = nan\nexp = 6.626e-34\nyes = true\nnested = [[1, 2], [\"a\"], []]\n"
+      "tables = [{ a = 1 }, { b = { c = 2 } }]\n";
+  const std::string out = updated(text, {{"site.exp", "1.5"}, {"site.new", "\"n\""}});
+  EXPECT_EQ(out, "# dates, times and numbers in every spelling\n[site]\nopened = 1979-05-27T07:32:00Z\n"
+                 "local = 1979-05-27T07:32:00\nday = 1979-05-27\nat = 07:32:00.5\nhex = 0xDEAD_beef\noct = 0o755\n"
+                 "bin = 0b1101\nbig = 1_000_000\ninf = -inf\nnan = nan\nexp = 1.5\nyes = true\n"
+                 "nested = [[1, 2], [\"a\"], []]\ntables = [{ a = 1 }, { b = { c = 2 } }]\nnew = \"n\"\n");
+}
+
+TEST(ConfigSave, ATopLevelKeyGoesAfterTheTopLevelKeysOrBeforeTheFirstTable) {
+  EXPECT_EQ(updated("title = \"x\"\n\n[cloth]\nrows = 40\n", {{"version", "2"}}),
+            "title = \"x\"\nversion = 2\n\n[cloth]\nrows = 40\n");
+  EXPECT_EQ(updated("# about\n[cloth]\nrows = 40\n", {{"version", "2"}}), "# about\nversion = 2\n[cloth]\nrows = 40\n");
+  EXPECT_EQ(updated("# only a comment", {{"version", "2"}}), "# only a comment\nversion = 2\n");
+}
+
 // ---- save_keys: the file around the text.
 
 class ConfigSaveFile : public ::testing::Test {
