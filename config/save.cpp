@@ -328,7 +328,8 @@ std::optional<Place> find_place(const toml::table& root, const KeyPath& key, std
       }
       continue;
     }
-    why = table_array ? name + " is an array of tables in the file: no one table of it is " + key_text(key, 0, key.size())
+    why = table_array ? name + " is an array of tables in the file ([[" + name + "]]): " + key_text(key, 0, key.size()) +
+                            " does not say which of its tables"
                       : name + " is a value in the file, not a table";
     return std::nullopt;
   }
