@@ -8,7 +8,6 @@
 #include <optional>
 #include <sstream>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <toml++/toml.h>
 
@@ -527,10 +526,10 @@ TextUpdate refused(std::string why) {
   return u;
 }
 
-std::string read_file(const std::string& path, bool& exists, std::string& error) {
+// The file's text; "" for a file that does not exist yet.
+std::string read_file(const std::string& path, std::string& error) {
   struct stat st {};
-  exists = ::stat(path.c_str(), &st) == 0;
-  if (!exists) {
+  if (::stat(path.c_str(), &st) != 0) {
     if (errno != ENOENT) error = "cannot read " + path + ": " + std::strerror(errno);
     return "";
   }
@@ -605,9 +604,8 @@ SaveResult save_config(const std::string& path, const Config& started, const Con
 SaveResult save_keys(const std::string& path, const KeyChanges& changes) {
   SaveResult r;
   r.changed = changes.size();
-  bool exists = false;
   std::string read_error;
-  const std::string text = read_file(path, exists, read_error);
+  const std::string text = read_file(path, read_error);
   if (!read_error.empty()) {
     r.error = read_error + ": nothing saved (" + listed(changes) + ")";
     return r;
@@ -617,13 +615,9 @@ SaveResult save_keys(const std::string& path, const KeyChanges& changes) {
     r.error = path + " was left as it is, because " + updated.error + ": nothing saved (" + listed(changes) + ")";
     return r;
   }
-  // access() says yes to root for any file; a file its owner may not write is read-only
-  // on purpose, so root leaves it alone too.
-  struct stat st {};
-  const bool writable = !exists || (::stat(path.c_str(), &st) == 0 && (st.st_mode & S_IWUSR) != 0 &&
-                                    ::access(path.c_str(), W_OK) == 0);
-  std::string error = path + " is read-only";
-  if (writable && files::write_file(path, updated.text, error)) {
+  // A read-only file (write_file refuses it) or one that cannot be written is left alone.
+  std::string error;
+  if (files::write_file(path, updated.text, error)) {
     r.ok = true;
     r.path = path;
     return r;

@@ -117,6 +117,12 @@ bool write_file(const std::string& path, std::string_view bytes, std::string& er
     return false;
   }
   if (exists && !S_ISREG(original.st_mode)) return write_in_place(path, target, bytes, error);
+  // access() says yes to root for any file; a file its owner may not write is read-only
+  // on purpose, so root leaves it alone too.
+  if (exists && ((original.st_mode & S_IWUSR) == 0 || ::access(target.c_str(), W_OK) != 0)) {
+    error = failure(path, target, "it is read-only");
+    return false;
+  }
 
   std::string temp;
   const int fd = create_temporary(target, temp);

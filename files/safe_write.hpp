@@ -18,9 +18,10 @@ std::string write_target(const std::string& path);
 // so a reader sees the old file or the new one and a link planted at a predictable
 // name is never followed. A `path` that is a symbolic link is written to its target
 // (write_target): the link stays a link. The target keeps its mode and, where the
-// process may, its owner; a new file gets 0666 less the umask. A device, FIFO or socket
-// (/dev/stdout, a pipe) is written in place, never renamed over. On failure the target
-// is as it was and `error` says why ("cannot write F: ...").
+// process may, its owner; a new file gets 0666 less the umask. A read-only file (no
+// owner write bit, even for root) is refused. A device, FIFO or socket (/dev/stdout, a
+// pipe) is written in place, never renamed over. On failure the target is as it was and
+// `error` says why ("cannot write F: ...").
 bool write_file(const std::string& path, std::string_view bytes, std::string& error);
 
 // Whether writing `a` would change what `b` reads (or the other way round): the same

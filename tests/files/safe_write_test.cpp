@@ -58,6 +58,16 @@ TEST_F(SafeWrite, AnExistingFileKeepsItsModeAndIsReplacedWhole) {
   EXPECT_EQ(mode_of(at("site.toml")) & 07777, 0604u);
 }
 
+TEST_F(SafeWrite, AReadOnlyFileIsLeftAloneEvenForRoot) {
+  put(at("kept.json"), "kept\n");
+  chmod(at("kept.json").c_str(), 0444);
+  std::string error;
+  EXPECT_FALSE(write_file(at("kept.json"), "new\n", error));
+  EXPECT_NE(error.find("cannot write " + at("kept.json") + ": it is read-only"), std::string::npos) << error;
+  EXPECT_EQ(read_file(at("kept.json")), "kept\n");
+  EXPECT_EQ(names(), std::vector<std::string>{"kept.json"});
+}
+
 TEST_F(SafeWrite, LinksPlantedAtPredictableNamesAreNeverFollowed) {
   put(at("victim"), "precious\n");
   for (const char* name : {"out.json.tmp", ".out.json.tmp", "out.json~", ".out.json.swp"}) {
