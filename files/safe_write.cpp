@@ -100,29 +100,58 @@ std::string write_target(const std::string& path) {
   return ec ? p.lexically_normal().string() : normal.string();
 }
 
-bool write_file(const std::string& path, std::string_view bytes, std::string& error) {
-  const std::string target = write_target(path);
-  if (target.empty()) {
-    error = failure(path, "", path.empty() ? "no file name" : "its symbolic links loop or cannot be read");
-    return false;
-  }
+namespace {
+
+// Where a write to `path` lands and what is there, or why it may not start.
+struct Destination {
+  std::string target;
+  bool exists = false;
   struct stat original {};
-  const bool exists = ::stat(target.c_str(), &original) == 0;
-  if (!exists && errno != ENOENT) {
-    error = failure(path, target, std::strerror(errno));
+  std::string problem;
+};
+
+Destination destination(const std::string& path) {
+  Destination d;
+  d.target = write_target(path);
+  if (d.target.empty()) {
+    d.problem = failure(path, "", path.empty() ? "no file name" : "its symbolic links loop or cannot be read");
+    return d;
+  }
+  d.exists = ::stat(d.target.c_str(), &d.original) == 0;
+  if (!d.exists && errno != ENOENT) {
+    d.problem = failure(path, d.target, std::strerror(errno));
+  } else if (d.exists && S_ISDIR(d.original.st_mode)) {
+    d.problem = failure(path, d.target, "it is a directory");
+  } else if (d.exists && S_ISREG(d.original.st_mode) &&
+             ((d.original.st_mode & S_IWUSR) == 0 || ::access(d.target.c_str(), W_OK) != 0)) {
+    // access() says yes to root for any file; a file its owner may not write is
+    // read-only on purpose, so root leaves it alone too.
+    d.problem = failure(path, d.target, "it is read-only");
+  }
+  return d;
+}
+
+}  // namespace
+
+std::string write_problem(const std::string& path) {
+  const Destination d = destination(path);
+  if (!d.problem.empty() || (d.exists && !S_ISREG(d.original.st_mode))) return d.problem;
+  if (::access(fs::path(d.target).parent_path().c_str(), W_OK) != 0) {
+    return failure(path, d.target, std::string("cannot create a temporary file beside it: ") + std::strerror(errno));
+  }
+  return "";
+}
+
+bool write_file(const std::string& path, std::string_view bytes, std::string& error) {
+  const Destination d = destination(path);
+  if (!d.problem.empty()) {
+    error = d.problem;
     return false;
   }
-  if (exists && S_ISDIR(original.st_mode)) {
-    error = failure(path, target, "it is a directory");
-    return false;
-  }
+  const std::string& target = d.target;
+  const struct stat& original = d.original;
+  const bool exists = d.exists;
   if (exists && !S_ISREG(original.st_mode)) return write_in_place(path, target, bytes, error);
-  // access() says yes to root for any file; a file its owner may not write is read-only
-  // on purpose, so root leaves it alone too.
-  if (exists && ((original.st_mode & S_IWUSR) == 0 || ::access(target.c_str(), W_OK) != 0)) {
-    error = failure(path, target, "it is read-only");
-    return false;
-  }
 
   std::string temp;
   const int fd = create_temporary(target, temp);

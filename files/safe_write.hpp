@@ -24,6 +24,11 @@ std::string write_target(const std::string& path);
 // `error` says why ("cannot write F: ...").
 bool write_file(const std::string& path, std::string_view bytes, std::string& error);
 
+// Why write_file(path, ...) would fail before writing a byte (a loop of links, a
+// directory, a read-only file, a directory it cannot create a temporary in), or "": for
+// a command to check an output at its start, without creating it.
+std::string write_problem(const std::string& path);
+
 // Whether writing `a` would change what `b` reads (or the other way round): the same
 // device and inode when both exist (also through links and hard links), else the same
 // write_target.

@@ -26,10 +26,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <vector>
 
+#include "files/safe_write.hpp"
 #include "server/app/output_files.hpp"
 #include "server/app/sweep_measure.hpp"
 #include "server/app/sweep_report.hpp"
@@ -201,11 +201,10 @@ int sweep(const SweepOptions& o, Logger& log) {
   const config::Config& base = loaded.config;
   log.set_level(parse_log_level(base.log.level));
   if (base.sim.step.threads > 1) log.info("sweep: timing one thread (sim.threads is ignored by the sweep)");
-  {
-    // Fail now rather than after a minute of runs.
-    std::ofstream probe(o.csv_path, std::ios::app);
-    if (!probe) {
-      log.error("curtain sweep: cannot write " + o.csv_path);
+  // Fail now rather than after a minute of runs, without creating either file yet.
+  for (const std::string& output : {o.csv_path, o.plot_path}) {
+    if (const std::string problem = output.empty() ? "" : files::write_problem(output); !problem.empty()) {
+      log.error("curtain sweep: " + problem);
       return kExitRuntime;
     }
   }

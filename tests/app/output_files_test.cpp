@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 #include <unistd.h>
 
 #include "tests/support/process.hpp"
@@ -88,6 +89,24 @@ TEST_F(OutputFiles, EveryOtherPairOfFilesThatCanCollideIsBadUsage) {
                  "--out and --session name the same file", capture);
   expect_refused({"calibrate", "--dialect", "kinectv2", "--config", config, "--screenshot", config},
                  "--config and --screenshot name the same file", config);
+}
+
+TEST_F(OutputFiles, SweepChecksItsOutputsBeforeItsRunsAndCreatesNeither) {
+  put(at("old.csv"), "kept\n");
+  chmod(at("old.csv").c_str(), 0444);
+  const auto listed = names();
+  for (const auto& [csv, plot, said] : {std::tuple{at("old.csv"), at("p.png"), std::string("it is read-only")},
+                                       std::tuple{at("new.csv"), at("missing/p.png"),
+                                                  std::string("cannot create a temporary file beside it")}}) {
+    const ProcessResult r = run_process({curtain_bin(), "sweep", "--csv", csv, "--plot", plot, "--timesteps-ms", "10",
+                                         "--iterations", "1", "--seconds", "0.1"},
+                                        std::chrono::seconds(30));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find(said), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("runs"), std::string::npos) << "no run started: " << r.err;
+  }
+  EXPECT_EQ(names(), listed);
+  EXPECT_EQ(read_file(at("old.csv")), "kept\n");
 }
 
 TEST_F(OutputFiles, TwoWritesToADeviceAreNoClash) {

@@ -139,6 +139,20 @@ TEST_F(SafeWrite, AFifoIsWrittenInPlaceAndOneNobodyReadsIsAnErrorNotAHang) {
   EXPECT_TRUE(S_ISFIFO(st.st_mode));
 }
 
+TEST_F(SafeWrite, WriteProblemTellsWhatWouldFailWithoutCreatingAnything) {
+  EXPECT_EQ(write_problem(at("new.csv")), "");
+  put(at("old.csv"), "old\n");
+  EXPECT_EQ(write_problem(at("old.csv")), "");
+  chmod(at("old.csv").c_str(), 0444);
+  EXPECT_NE(write_problem(at("old.csv")).find("it is read-only"), std::string::npos);
+  EXPECT_NE(write_problem(at("missing/new.csv")).find("cannot create a temporary file beside it"), std::string::npos);
+  std::filesystem::create_directories(at("d"));
+  EXPECT_NE(write_problem(at("d")).find("it is a directory"), std::string::npos);
+  EXPECT_EQ(write_problem("/dev/null"), "");
+  EXPECT_EQ(names(), (std::vector<std::string>{"d", "old.csv"}));
+  EXPECT_EQ(read_file(at("old.csv")), "old\n");
+}
+
 TEST_F(SafeWrite, SameFileSeesSpellingsLinksAndHardLinks) {
   put(at("x.pcap"), "recording");
   ASSERT_EQ(symlink("x.pcap", at("link.pcap").c_str()), 0);
