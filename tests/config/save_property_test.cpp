@@ -469,12 +469,22 @@ std::string dotted(const KeyPath& p) {
   return out;
 }
 
+struct ChangeKinds {
+  int replaced = 0;    // a value that was there
+  int added = 0;       // a new key in a table that was there
+  int new_tables = 0;  // a key that needs tables that were not there
+};
+
 // A key the saver can write (a value, or a new key in a table, or in new tables under one),
 // and the document's reads after it.
-std::pair<std::string, std::string> make_change(Rng& rng, Document& d) {
+std::pair<std::string, std::string> make_change(Rng& rng, Document& d, ChangeKinds& kinds) {
   std::vector<KeyPath> values, tables;
-  for (const KeyPath& p : d.values) if (addressable(p)) values.push_back(p);
-  for (const KeyPath& p : d.tables) if (addressable(p)) tables.push_back(p);
+  for (const KeyPath& p : d.values) {
+    if (addressable(p)) values.push_back(p);
+  }
+  for (const KeyPath& p : d.tables) {
+    if (addressable(p)) tables.push_back(p);
+  }
   KeyPath key;
   const std::size_t kind = pick(rng, 3);
   if (kind == 0 && !values.empty()) {
@@ -483,8 +493,15 @@ std::pair<std::string, std::string> make_change(Rng& rng, Document& d) {
     key = one_of(rng, tables);
     const bool top = key.empty();
     Table names;  // the names already in that table
-    for (const KeyPath& p : d.values) if (p.size() == key.size() + 1 && std::equal(key.begin(), key.end(), p.begin())) names.values.emplace_back(p.back(), Val{});
-    for (const KeyPath& p : d.tables) if (p.size() == key.size() + 1 && std::equal(key.begin(), key.end(), p.begin())) names.values.emplace_back(p.back(), Val{});
+    auto in_table = [&](const KeyPath& p) {
+      return p.size() == key.size() + 1 && std::equal(key.begin(), key.end(), p.begin());
+    };
+    for (const KeyPath& p : d.values) {
+      if (in_table(p)) names.values.emplace_back(p.back(), Val{});
+    }
+    for (const KeyPath& p : d.tables) {
+      if (in_table(p)) names.values.emplace_back(p.back(), Val{});
+    }
     key.push_back(fresh_name(rng, kFreshNames, names));
     if (kind == 2 || (top && chance(rng, 0.5))) key.push_back(one_of(rng, kFreshNames));
   }
@@ -494,10 +511,16 @@ std::pair<std::string, std::string> make_change(Rng& rng, Document& d) {
     const bool under = it->first == where || (it->first.rfind(where + "[", 0) == 0);
     it = under ? d.reads.erase(it) : std::next(it);
   }
+  const bool was_there = d.values.count(key) > 0;
+  bool made_tables = false;
   for (std::size_t i = 1; i < key.size(); ++i) {
     const KeyPath t(key.begin(), key.begin() + static_cast<std::ptrdiff_t>(i));
-    if (d.tables.insert(t).second) d.reads[label(t)] = "{}";
+    if (d.tables.insert(t).second) {
+      d.reads[label(t)] = "{}";
+      made_tables = true;
+    }
   }
+  ++(was_there ? kinds.replaced : made_tables ? kinds.new_tables : kinds.added);
   d.values.insert(key);
   for (const auto& [suffix, canon] : v.reads) d.reads[where + suffix] = canon;
   return {dotted(key), v.line};
@@ -565,6 +588,7 @@ TEST(ConfigSaveProperty, RandomLayoutsAndKeysReadBackAsTheOldValuesWithTheNewOne
     python_expects[name] = joined(reads);
   };
   int refused = 0, accepted = 0, through_files = 0;
+  ChangeKinds kinds;
   for (int n = 0; n < kCases; ++n) {
     Rng rng(static_cast<Rng::result_type>(n));
     Document d = make_document(rng);
@@ -577,7 +601,7 @@ TEST(ConfigSaveProperty, RandomLayoutsAndKeysReadBackAsTheOldValuesWithTheNewOne
 
     const std::string original = d.text;
     KeyChanges changes;
-    for (std::size_t k = 1 + pick(rng, 3); k > 0; --k) changes.push_back(make_change(rng, d));
+    for (std::size_t k = 1 + pick(rng, 3); k > 0; --k) changes.push_back(make_change(rng, d, kinds));
     const TextUpdate u = update_toml_text(original, changes);
     if (!u.ok) {
       ++refused;
@@ -603,8 +627,10 @@ TEST(ConfigSaveProperty, RandomLayoutsAndKeysReadBackAsTheOldValuesWithTheNewOne
       ++through_files;
     }
   }
-  std::printf("saver property: %d layouts, %d saved (%d through files), %d refused (%.2f %%)\n", kCases, accepted,
-              through_files, refused, 100.0 * refused / kCases);
+  std::printf("saver property: %d layouts, %d saved (%d through files), %d refused (%.2f %%); changes: %d values "
+              "replaced, %d keys added to tables, %d keys in new tables\n",
+              kCases, accepted, through_files, refused, 100.0 * refused / kCases, kinds.replaced, kinds.added,
+              kinds.new_tables);
   RecordProperty("refused", refused);
 
   // The same files through a second, strict reader.
