@@ -162,7 +162,7 @@ bool write_file(const std::string& path, std::string_view bytes, std::string& er
   int err = write_all(fd, bytes) ? 0 : errno;
   if (err == 0 && exists) {
     // Owner first: a chown clears the set-id bits the chmod then restores. Only root
-    // may give a file away; anyone else's new file stays theirs, as before.
+    // may give a file away; for anyone else the chown fails and the file is theirs.
     [[maybe_unused]] const int owner = ::fchown(fd, original.st_uid, original.st_gid);
     if (::fchmod(fd, original.st_mode & 07777) != 0) err = errno;
   }

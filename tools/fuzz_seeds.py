@@ -86,8 +86,10 @@ def monitor_seeds(decode):
 
 
 def layout_seeds(config):
-    """Every layout of a table and a key that a line-based saver broke; the config target
-    also runs the saver on each (tests/fuzz/targets.cpp, check_saver)."""
+    """Layouts of a table and a key that the saver must write into or refuse (multi-line
+    arrays, dotted keys, inline tables, quoted names, arrays of tables, strings with '#'
+    and quotes, CRLF, ...); the config target runs the saver on each
+    (tests/fuzz/targets.cpp, check_saver)."""
     t = "[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]"
     layouts = {
         "multiline-array": "[mapping.kinectv2]\ntransform = [1.0, 0.0, 0.0,  # row 1\n"

@@ -136,10 +136,10 @@ TEST(Calibrate, FromARecordingWritesTheTransformIntoTheConfigKeepingItsComments)
   EXPECT_EQ(run_process({curtain_bin(), "check-config", config}).exit_code, 0);
 }
 
-// A venue's config in a layout the line-based saver broke (an inline table), reached
-// through a symbolic link, with a link planted at the old temporary's name: the real
-// file gets the transform inside the braces and still loads, the link stays a link, and
-// the planted link's victim is untouched.
+// A venue's config with its mapping in an inline table, reached through a symbolic
+// link, with a link planted at F.tmp: the real file gets the transform inside the
+// braces and still loads, the link stays a link, and the planted link's victim is
+// untouched.
 TEST(Calibrate, IntoAnInlineTableThroughALinkedConfigBesideAPlantedTmpLink) {
   const std::string session = write_session(visitor(), 7000);
   const std::string etc = unique("etc");
