@@ -26,10 +26,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <vector>
 
+#include "files/safe_write.hpp"
+#include "server/app/output_files.hpp"
 #include "server/app/sweep_measure.hpp"
 #include "server/app/sweep_report.hpp"
 #include "server/app/sweep_scene.hpp"
@@ -57,6 +58,13 @@ constexpr int kReferenceMinIterations = 50;
 // Checks the numbers a user can get wrong; returns "" or what is wrong.
 std::string check_options(const SweepOptions& o) {
   if (o.csv_path.empty()) return "--csv F is required";
+  if (std::string clash = clashing_files({{"--config", o.config_path},
+                                          {"--session", o.session},
+                                          {"--csv", o.csv_path, true},
+                                          {"--plot", o.plot_path, true}});
+      !clash.empty()) {
+    return clash;
+  }
   if (o.scene != "settle" && o.scene != "hands") return "--scene must be settle or hands, not \"" + o.scene + "\"";
   if (!o.session.empty() && o.scene != "settle") return "--scene and --session exclude each other";
   if (o.timesteps_ms.empty()) return "--timesteps-ms needs at least one value";
@@ -193,11 +201,10 @@ int sweep(const SweepOptions& o, Logger& log) {
   const config::Config& base = loaded.config;
   log.set_level(parse_log_level(base.log.level));
   if (base.sim.step.threads > 1) log.info("sweep: timing one thread (sim.threads is ignored by the sweep)");
-  {
-    // Fail now rather than after a minute of runs.
-    std::ofstream probe(o.csv_path, std::ios::app);
-    if (!probe) {
-      log.error("curtain sweep: cannot write " + o.csv_path);
+  // Fail now rather than after a minute of runs, without creating either file yet.
+  for (const std::string& output : {o.csv_path, o.plot_path}) {
+    if (const std::string problem = output.empty() ? "" : files::write_problem(output); !problem.empty()) {
+      log.error("curtain sweep: " + problem);
       return kExitRuntime;
     }
   }

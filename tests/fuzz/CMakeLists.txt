@@ -11,7 +11,7 @@ add_library(curtain_fuzz_targets STATIC targets.cpp osc_agreement.cpp strict_jso
 target_include_directories(curtain_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curtain_fuzz_targets
   PUBLIC curtain_input
-  PRIVATE curtain_pcap curtain_config curtain_monitor_printer oscpack::oscpack)
+  PRIVATE curtain_pcap curtain_config curtain_monitor_printer oscpack::oscpack tomlplusplus::tomlplusplus)
 curtain_warnings(curtain_fuzz_targets)
 
 if(CURTAIN_FUZZ)
