@@ -1,0 +1,196 @@
+"""tools/mutate --generate: draw mutants, run each against the suites that cover its file,
+and report (see tools/mutate's --help and README "Mutation testing")."""
+import fnmatch
+import time
+from dataclasses import dataclass, field
+
+from . import draw as drawing
+
+FATES = ("killed", "survived", "not compiled", "timeout", "equivalent", "not run")
+
+
+@dataclass
+class Result:
+    mutant: object
+    fate: str
+    by: str = ""
+    seconds: float = 0.0
+    diff: str = ""
+    entry: dict = field(default_factory=dict)
+
+
+class Plan:
+    """What a generated run mutates: the files, the candidates, the drawn mutants and
+    the suite that covers each file."""
+
+    def __init__(self, args, config, root, log):
+        self.root, self.log = root, log
+        gen = config.get("generate", {})
+        self.files, self.source_of_files = self.select_files(args, gen)
+        self.texts = {f: (root / f).read_text() for f in self.files}
+        self.candidates, self.problems = drawing.candidates(root, self.files)
+        self.drawn = drawing.draw(self.candidates, args.count, args.seed)
+        self.equivalents = drawing.Equivalents(config.get("equivalent", []))
+        self.marked = {m.key(): self.equivalents.match(m, self.texts[m.file]) for m in self.drawn}
+        self.stale = drawing.Equivalents(config.get("equivalent", [])).stale(
+            set(self.files), self.candidates, self.texts)
+        self.suites = config.get("suite", [])
+
+    def select_files(self, args, gen):
+        if args.files:
+            return drawing.expand_files(self.root, args.files), "--files"
+        if args.since:
+            base, how = drawing.since_base(self.root, args.since), f"the merge-base of HEAD and {args.since}"
+        else:
+            base, how = drawing.default_base(self.root)
+        files = drawing.changed_sources(self.root, base, gen.get("exclude", [])) if base else []
+        if files:
+            return files, f"C++ sources changed since {base[:12]} ({how})"
+        if args.ci and gen.get("ci_files"):
+            return drawing.expand_files(self.root, gen["ci_files"]), \
+                f"[generate] ci_files (no C++ source changed since {base[:12] if base else 'the start'})"
+        return [], f"no C++ source changed since {base[:12] if base else 'the start'} ({how})"
+
+    def suite_for(self, name, module_dirs, module_tests):
+        """The ctest regex (or the command project's suite) that covers file `name`:
+        the first [[suite]] whose `files` glob matches, else its module's default."""
+        for s in self.suites:
+            if fnmatch.fnmatch(name, s["files"]):
+                return s["tests"]
+        for prefix, module in module_dirs:
+            if name.startswith(prefix) and module in module_tests:
+                return module_tests[module]
+        return None
+
+
+def list_drawn(plan, seed, log):
+    for n, m in enumerate(plan.drawn, 1):
+        mark = "  [equivalent]" if plan.marked[m.key()] else ""
+        log(f"{n:4d}  {drawing.where(m)}  {m.operator:<10s} {drawing.describe(m)}{mark}")
+    log(f"{len(plan.drawn)} mutants drawn of {len(plan.candidates)} candidates "
+        f"in {len(plan.files)} file(s), seed {seed}")
+
+
+def run_one(plan, scratch, m, suite, limit):
+    """Applies m to the scratch copy, builds, tests, restores; returns (fate, by)."""
+    path = scratch.path(m.file)
+    original = path.read_text()
+    if original != plan.texts[m.file]:
+        raise SystemExit(f"mutate: {path} differs from {m.file}; the scratch copy is stale")
+    path.write_text(m.apply(original))
+    try:
+        built, out = scratch.build_for(suite)
+        if not built:
+            return "not compiled", _first_error(out)
+        status, failed, _ = scratch.test(suite, limit)
+    finally:
+        path.write_text(original)
+    if status == "passed":
+        return "survived", ""
+    if status == "timeout":
+        return "timeout", ", ".join(failed[:2]) or f"over {limit:.0f} s"
+    return "killed", ", ".join(failed[:2]) or "a failing test"
+
+
+def _first_error(out):
+    for line in out.splitlines():
+        if "error:" in line:
+            return line.split("error:", 1)[1].strip()[:100]
+    return "does not build"
+
+
+class Run:
+    def __init__(self, plan, scratch, args, log):
+        self.plan, self.scratch, self.args, self.log = plan, scratch, args, log
+        self.results = []
+        self.baseline_s = {}
+        self.started = time.monotonic()
+
+    def baseline(self, suites):
+        """Every suite must pass on the unmutated tree; their times set the default limit."""
+        for suite in sorted(suites):
+            self.log(f"mutate: baseline {suite or '(the test command)'}")
+            t0 = time.monotonic()
+            ok, out = self.scratch.build_for(suite)
+            status, failed, out = self.scratch.test(suite, 3600) if ok else ("failed", ["the build"], out)
+            self.baseline_s[suite] = time.monotonic() - t0
+            if status != "passed":
+                self.log(out[-3000:])
+                self.log(f"mutate: the unmutated tree fails {failed or suite}; fix that first")
+                return False
+        return True
+
+    def limit(self, suite):
+        if self.args.mutant_timeout:
+            return self.args.mutant_timeout
+        return 3 * self.baseline_s.get(suite, 60) + 30
+
+    def over_budget(self):
+        return self.args.budget and time.monotonic() - self.started > self.args.budget
+
+    def mutants(self, suites_of):
+        total = len(self.plan.drawn)
+        for n, m in enumerate(self.plan.drawn, 1):
+            entry = self.plan.marked[m.key()]
+            t0 = time.monotonic()
+            if entry:
+                fate, by = "equivalent", entry["why"]
+            elif self.over_budget():
+                fate, by = "not run", f"the {self.args.budget:.0f} s budget was spent"
+            else:
+                fate, by = run_one(self.plan, self.scratch, m, suites_of[m.file], self.limit(suites_of[m.file]))
+            r = Result(m, fate, by, time.monotonic() - t0, entry=entry or {})
+            if fate == "survived":
+                r.diff = drawing.diff(m, self.plan.texts[m.file])
+            self.results.append(r)
+            self.log(f"[{n}/{total}] {fate.upper():12s} {drawing.where(m)} {m.operator} {drawing.describe(m)}"
+                     + (f" <- {by}" if by and fate != "equivalent" else "") + f" [{r.seconds:.0f} s]")
+
+
+def score(results):
+    counts = {f: sum(r.fate == f for r in results) for f in FATES}
+    valid = counts["killed"] + counts["survived"]
+    return counts, (100.0 * counts["killed"] / valid if valid else None)
+
+
+def _cell(text):
+    return text.replace("|", "\\|")
+
+
+def report(plan, run, command, commit, seconds):
+    """The run as Markdown: what was drawn, a table of fates, the score, each survivor's diff."""
+    counts, pct = score(run.results)
+    total = len(run.results)
+    lines = ["# Generated mutants", "",
+             f"`{command}` at {commit}.", "",
+             f"Files ({plan.source_of_files}): " + ", ".join(f"`{f}`" for f in plan.files) + ".",
+             f"{len(plan.candidates)} candidate mutants; {total} drawn.", "",
+             "| # | where | operator | change | fate | by | s |", "|---|---|---|---|---|---|---|"]
+    for n, r in enumerate(run.results, 1):
+        m = r.mutant
+        lines.append(f"| {n} | {drawing.where(m)} | {m.operator} | {_cell(drawing.describe(m))} | {r.fate} | "
+                     f"{_cell(r.by)} | {r.seconds:.0f} |")
+    valid = counts["killed"] + counts["survived"]
+    lines += ["", f"**Score: {counts['killed']} of {valid} killed"
+              + (f" ({pct:.1f} %)" if pct is not None else "") + "** (killed / (killed + survived)).", ""]
+    share = lambda k: f"{counts[k]} of {total} ({100.0 * counts[k] / total:.0f} %)" if total else "0"
+    lines.append(f"Not compiled: {share('not compiled')}; timeout: {share('timeout')}; "
+                 f"equivalent-marked: {share('equivalent')}"
+                 + (f"; not run (budget): {share('not run')}" if counts["not run"] else "") + ".")
+    base = ", ".join(f"{s or 'the test command'} {t:.0f} s" for s, t in sorted(run.baseline_s.items()))
+    lines += ["", f"Time: {seconds:.0f} s in all" + (f" (baseline: {base})" if base else "") + "."]
+    for p in plan.problems:
+        lines += ["", f"Warning: {p}"]
+    for e in plan.stale:
+        lines += ["", f"Warning: stale [[equivalent]] in tools/mutants.toml, no mutant of {e['file']} "
+                      f"matches it any more: `{e['operator']}` on `{e['line_text']}`"]
+    survivors = [(n, r) for n, r in enumerate(run.results, 1) if r.fate == "survived"]
+    if survivors:
+        lines += ["", "## Survivors", "",
+                  "Each is a gap in the tests, or a mutant that cannot change behaviour: close the gap, "
+                  "or add the entry below to tools/mutants.toml with the argument in `why`."]
+    for n, r in survivors:
+        m = r.mutant
+        lines += ["", f"### {n}. {drawing.where(m)}, {m.operator}", "", "```diff", r.diff.rstrip("\n"), "```", "",
+                  "```toml", drawing.toml_entry(m, plan.texts[m.file]).rstrip("\n"), "```"]
+    return "\n".join(lines) + "\n"
