@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""tools/mutate --generate: the tokenizer, where mutants may go, the draw, and one run end
+to end on a tiny project. Usage: mutate_test.py [TestClass ...] (ctest runs one class each)."""
+import pathlib
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+MUTATE = ROOT / "tools" / "mutate"
+sys.dont_write_bytecode = True
+sys.path.insert(0, str(ROOT / "tools"))
+from mutation.cpp_tokens import tokenize  # noqa: E402
+from mutation.sites import mutants_of  # noqa: E402
+
+
+def mutate(*args, timeout=60):
+    r = subprocess.run([sys.executable, str(MUTATE), *args], cwd=ROOT, capture_output=True, text=True,
+                       timeout=timeout)
+    return r.returncode, r.stdout, r.stderr
+
+
+def sites(code):
+    """(operator, original, replacement) of every mutant of `code`."""
+    return [(m.operator, m.original, m.replacement) for m in mutants_of("t.cpp", code)]
+
+
+class TokenizerTest(unittest.TestCase):
+    def texts(self, code, kind=None):
+        return [t.text for t in tokenize(code) if kind is None or t.kind == kind]
+
+    def test_comments_are_dropped(self):
+        self.assertEqual(self.texts("a /* b < c */ + d // e > f\n- g"), ["a", "+", "d", "-", "g"])
+
+    def test_a_string_or_character_is_one_token_whatever_it_holds(self):
+        code = r'''f("a < b // \" c", '<', u8"x", R"x(raw ) " < )x", "s"s);'''
+        self.assertEqual(self.texts(code, "string"), ['"a < b // \\" c"', 'u8"x"', 'R"x(raw ) " < )x"', '"s"s'])
+        self.assertEqual(self.texts(code, "char"), ["'<'"])
+        self.assertNotIn("<", self.texts(code, "punct"))
+
+    def test_a_directive_with_its_continuations_is_one_token(self):
+        toks = tokenize("#define A(x) \\\n  ((x) < 2)\nint a = A(1);\n")
+        self.assertEqual(toks[0].kind, "pp")
+        self.assertIn("< 2", toks[0].text)
+        self.assertEqual([t.text for t in toks[1:]][:3], ["int", "a", "="])
+        self.assertEqual(toks[1].line, 3)
+
+    def test_compound_punctuators_are_single_tokens(self):
+        self.assertEqual(self.texts("p->x << a >> b :: c <= d && e || f += g <=> h", "punct"),
+                         ["->", "<<", ">>", "::", "<=", "&&", "||", "+=", "<=>"])
+
+    def test_numbers_keep_separators_exponents_and_suffixes(self):
+        self.assertEqual(self.texts("1'000'000 1e-3f 0x1Fu 2.5 .5 10ms", "number"),
+                         ["1'000'000", "1e-3f", "0x1Fu", "2.5", ".5", "10ms"])
+
+
+class SitesTest(unittest.TestCase):
+    def test_template_brackets_are_not_relational_operators(self):
+        code = ("void f() {\n  std::vector<int> a;\n  std::map<int, std::vector<float>> b;\n"
+                "  if (static_cast<float>(n) < std::numeric_limits<float>::max()) g(a, b);\n}\n")
+        relational = {o for op, o, _ in sites(code) if op == "relational"}
+        self.assertEqual(relational, {"<"})
+        self.assertEqual(len([s for s in sites(code) if s[0] == "relational"]), 5)
+
+    def test_nothing_in_comments_strings_directives_asserts_or_log_text(self):
+        code = ('#include <a>\n#define B (1 < 2)\nstatic_assert(sizeof(int) > 2, "x");\n'
+                'void f(Logger& log) {\n  // a < b\n  /* c > d */\n  const char* s = "e < f";\n'
+                '  log.info(format_text("%d", n + 1));\n  std::printf("%d", n * 2);\n}\n')
+        self.assertEqual(sites(code), [])
+
+    def test_code_under_a_conditional_is_not_mutated(self):
+        code = "#ifdef X\nint f(int a) { return a + 1; }\n#endif\nint g(int a) { return a - 1; }\n"
+        self.assertEqual({o for _, o, _ in sites(code)}, {"-", "1"})
+
+    def test_declarations_are_not_deleted_and_their_declarators_not_mutated(self):
+        code = "void f() {\n  float buf[64];\n  const int* p = &x;\n  int n = 3;\n  n = 4;\n}\n"
+        self.assertEqual(sorted(sites(code)), sorted([
+            ("constant", "3", "4"), ("constant", "3", "2"), ("constant", "3", "0"),
+            ("constant", "4", "5"), ("constant", "4", "3"), ("constant", "4", "0"),
+            ("statement", "n = 4;", "")]))
+
+    def test_an_early_return_is_deleted_the_last_one_is_not(self):
+        code = "int f(int a) {\n  if (a) return 1;\n  return 2;\n}\n"
+        self.assertIn(("return", "return 1;", "{}"), sites(code))
+        self.assertNotIn("return 2;", [o for _, o, _ in sites(code)])
+
+    def test_neighbouring_arguments_swap_but_not_for_max_or_text(self):
+        code = 'void f() {\n  g(a, b, c);\n  std::max(a, b);\n  h("x", a);\n}\n'
+        swaps = [(o, r) for op, o, r in sites(code) if op == "swap"]
+        self.assertEqual(swaps, [("a, b", "b, a"), ("b, c", "c, b")])
+
+    def test_a_lambda_body_is_code(self):
+        code = "auto f = [](int a) { g(a); return a * 2; };\n"
+        self.assertIn(("statement", "g(a);", ""), sites(code))
+        self.assertIn(("arithmetic", "*", "+"), sites(code))
+
+    def test_text_joined_with_plus_is_not_arithmetic(self):
+        code = 'std::string f(const std::string& name) {\n  std::string out;\n  out += name;\n' \
+               '  return "a" + name + std::to_string(1);\n}\n'
+        self.assertNotIn("arithmetic", [op for op, _, _ in sites(code)])
+
+
+class DrawTest(unittest.TestCase):
+    FIXTURE = "tests/mutate/sites.cpp"
+
+    def listing(self, *args):
+        rc, out, err = mutate("--generate", "--files", self.FIXTURE, "--list", *args)
+        self.assertEqual(rc, 0, err)
+        return out
+
+    def test_every_site_of_the_fixture_and_nothing_else(self):
+        self.assertEqual(self.listing("--count", "0"), (HERE / "sites.expected").read_text())
+
+    def test_a_seeded_draw_is_the_known_one(self):
+        self.assertEqual(self.listing("--count", "12", "--seed", "7"), (HERE / "sites_seed7.expected").read_text())
+
+    def test_the_same_seed_draws_the_same_mutants_and_another_seed_others(self):
+        first = self.listing("--count", "12", "--seed", "3")
+        self.assertEqual(first, self.listing("--count", "12", "--seed", "3"))
+        self.assertNotEqual(first, self.listing("--count", "12", "--seed", "4"))
+        self.assertEqual(len(re.findall(r"^ +\d+  ", first, re.M)), 12)
+
+    def test_an_unknown_file_is_an_error(self):
+        rc, out, err = mutate("--generate", "--files", "tests/mutate/no_such_file.cpp", "--list")
+        self.assertEqual(rc, 1)
+        self.assertIn("no C++ file matches", out + err)
+
+
+class EndToEndTest(unittest.TestCase):
+    """The fixture project (tests/mutate/project): calc.cpp, checked by check.cpp, built
+    with g++ by the command its mutants.toml gives. Every one of its 26 mutants runs."""
+
+    def test_killed_survived_not_compiled_timeout_and_equivalent(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            report = pathlib.Path(tmp) / "report.md"
+            rc, out, err = mutate("--generate", "--project", "tests/mutate/project", "--files", "calc.cpp",
+                                  "--count", "0", "--mutant-timeout", "5", "--scratch", tmp + "/scratch",
+                                  "--report", str(report), timeout=600)
+            self.assertEqual(rc, 0, out + err)
+            text = report.read_text()
+        rows = re.findall(r"^\| \d+ \| (calc\.cpp:\d+:\d+) \| (\w+) \| (.*?) \| ([a-z ]+) \|", text, re.M)
+        fates = {(where, op, change): fate for where, op, change, fate in rows}
+        self.assertEqual(len(fates), 26, text)
+        expected = {
+            # twice() is checked only at 2, where 2 * 2 == 2 + 2: a gap in check.cpp.
+            ("calc.cpp:10:29", "arithmetic", "`*` -> `+`"): "survived",
+            # lookup(int, const int*) does not exist.
+            ("calc.cpp:14:45", "swap", "`table, 2` -> `2, table`"): "not compiled",
+            # drain() never ends without --n.
+            ("calc.cpp:17:17", "statement", "`--n;` -> `{}`"): "timeout",
+            # Listed in project/mutants.toml with the reason.
+            ("calc.cpp:6:9", "relational", "`<` -> `<=`"): "equivalent",
+            ("calc.cpp:17:12", "relational", "`>` -> `!=`"): "equivalent",
+        }
+        for key, fate in fates.items():
+            self.assertEqual(fate, expected.get(key, "killed"), key)
+        self.assertIn("**Score: 21 of 22 killed (95.5 %)**", text)
+        self.assertIn("-int twice(int v) { return v * 2; }\n+int twice(int v) { return v + 2; }", text)
+        self.assertIn('line_text = "int twice(int v) { return v * 2; }"', text)
+
+
+if __name__ == "__main__":
+    unittest.main()
