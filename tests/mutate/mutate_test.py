@@ -104,6 +104,11 @@ class SitesTest(unittest.TestCase):
 
 
 class DrawTest(unittest.TestCase):
+    """After a change to the operators, regenerate the expected lists and review the diff:
+      tools/mutate --generate --files tests/mutate/sites.cpp --list --count 0 > tests/mutate/sites.expected
+      tools/mutate --generate --files tests/mutate/sites.cpp --list --count 12 --seed 7 \\
+          > tests/mutate/sites_seed7.expected
+    """
     FIXTURE = "tests/mutate/sites.cpp"
 
     def listing(self, *args):

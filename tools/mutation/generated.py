@@ -15,6 +15,7 @@ class Result:
     fate: str
     by: str = ""
     seconds: float = 0.0
+    build_s: float = 0.0
     diff: str = ""
     entry: dict = field(default_factory=dict)
 
@@ -35,6 +36,9 @@ class Plan:
         self.stale = drawing.Equivalents(config.get("equivalent", [])).stale(
             set(self.files), self.candidates, self.texts)
         self.suites = config.get("suite", [])
+        for n, s in enumerate(self.suites, 1):
+            if not isinstance(s.get("files"), str) or not isinstance(s.get("tests"), str):
+                raise SystemExit(f"mutate: [[suite]] number {n} needs files = \"GLOB\" and tests = \"REGEX\"")
 
     def select_files(self, args, gen):
         if args.files:
@@ -72,24 +76,27 @@ def list_drawn(plan, seed, log):
 
 
 def run_one(plan, scratch, m, suite, limit):
-    """Applies m to the scratch copy, builds, tests, restores; returns (fate, by)."""
+    """Applies m to the scratch copy, builds, tests, restores; returns (fate, by, seconds
+    spent building)."""
     path = scratch.path(m.file)
     original = path.read_text()
     if original != plan.texts[m.file]:
         raise SystemExit(f"mutate: {path} differs from {m.file}; the scratch copy is stale")
     path.write_text(m.apply(original))
     try:
+        t0 = time.monotonic()
         built, out = scratch.build_for(suite)
+        build_s = time.monotonic() - t0
         if not built:
-            return "not compiled", _first_error(out)
+            return "not compiled", _first_error(out), build_s
         status, failed, _ = scratch.test(suite, limit)
     finally:
         path.write_text(original)
     if status == "passed":
-        return "survived", ""
+        return "survived", "", build_s
     if status == "timeout":
-        return "timeout", ", ".join(failed[:2]) or f"over {limit:.0f} s"
-    return "killed", ", ".join(failed[:2]) or "a failing test"
+        return "timeout", ", ".join(failed[:2]) or f"over {limit:.0f} s", build_s
+    return "killed", ", ".join(failed[:2]) or "a failing test", build_s
 
 
 def _first_error(out):
@@ -100,11 +107,11 @@ def _first_error(out):
 
 
 class Run:
-    def __init__(self, plan, scratch, args, log):
+    def __init__(self, plan, scratch, args, log, started):
         self.plan, self.scratch, self.args, self.log = plan, scratch, args, log
         self.results = []
         self.baseline_s = {}
-        self.started = time.monotonic()
+        self.started = started  # the budget counts from here: copying and building too
 
     def baseline(self, suites):
         """Every suite must pass on the unmutated tree; their times set the default limit."""
@@ -133,18 +140,21 @@ class Run:
         for n, m in enumerate(self.plan.drawn, 1):
             entry = self.plan.marked[m.key()]
             t0 = time.monotonic()
+            build_s = 0.0
             if entry:
                 fate, by = "equivalent", entry["why"]
             elif self.over_budget():
                 fate, by = "not run", f"the {self.args.budget:.0f} s budget was spent"
             else:
-                fate, by = run_one(self.plan, self.scratch, m, suites_of[m.file], self.limit(suites_of[m.file]))
-            r = Result(m, fate, by, time.monotonic() - t0, entry=entry or {})
+                suite = suites_of[m.file]
+                fate, by, build_s = run_one(self.plan, self.scratch, m, suite, self.limit(suite))
+            r = Result(m, fate, by, time.monotonic() - t0, build_s, entry=entry or {})
             if fate == "survived":
                 r.diff = drawing.diff(m, self.plan.texts[m.file])
             self.results.append(r)
             self.log(f"[{n}/{total}] {fate.upper():12s} {drawing.where(m)} {m.operator} {drawing.describe(m)}"
-                     + (f" <- {by}" if by and fate != "equivalent" else "") + f" [{r.seconds:.0f} s]")
+                     + (f" <- {by}" if by and fate != "equivalent" else "")
+                     + (f" [{r.seconds:.0f} s, {r.build_s:.0f} s of it building]" if build_s else ""))
 
 
 def score(results):
@@ -165,11 +175,11 @@ def report(plan, run, command, commit, seconds):
              f"`{command}` at {commit}.", "",
              f"Files ({plan.source_of_files}): " + ", ".join(f"`{f}`" for f in plan.files) + ".",
              f"{len(plan.candidates)} candidate mutants; {total} drawn.", "",
-             "| # | where | operator | change | fate | by | s |", "|---|---|---|---|---|---|---|"]
+             "| # | where | operator | change | fate | by | s (building) |", "|---|---|---|---|---|---|---|"]
     for n, r in enumerate(run.results, 1):
         m = r.mutant
         lines.append(f"| {n} | {drawing.where(m)} | {m.operator} | {_cell(drawing.describe(m))} | {r.fate} | "
-                     f"{_cell(r.by)} | {r.seconds:.0f} |")
+                     f"{_cell(r.by)} | {r.seconds:.0f} ({r.build_s:.0f}) |")
     valid = counts["killed"] + counts["survived"]
     lines += ["", f"**Score: {counts['killed']} of {valid} killed"
               + (f" ({pct:.1f} %)" if pct is not None else "") + "** (killed / (killed + survived)).", ""]

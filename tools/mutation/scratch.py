@@ -10,7 +10,6 @@ import os
 import shutil
 import signal
 import subprocess
-import time
 
 # ctest's words for a test that did not pass; the first is the only one that means
 # "ran out of time" (a test's TIMEOUT property).
@@ -106,7 +105,8 @@ class CMakeScratch:
     def test(self, regex, limit):
         """("passed" | "failed" | "timeout", the tests that failed first, output)."""
         status, out = run_bounded(["ctest", "--test-dir", str(self.build_dir), "-R", regex, "-E", self.excluded,
-                                   "-j2", "--stop-on-failure", "--timeout", "300"], self.scratch, limit)
+                                   "-j2", "--stop-on-failure", "--timeout", "300", "--no-tests=error"],
+                                  self.scratch, limit)
         if status is None:
             return "timeout", [], out
         failed = []
@@ -162,7 +162,3 @@ class CommandScratch:
         return self.source / name
 
 
-def timed(fn, *args):
-    started = time.monotonic()
-    result = fn(*args)
-    return result, time.monotonic() - started
