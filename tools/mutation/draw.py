@@ -2,6 +2,7 @@
 equivalent, and how the result reads (tools/mutate --generate)."""
 import difflib
 import fnmatch
+import pathlib
 import random
 import subprocess
 
@@ -60,7 +61,8 @@ def expand_files(root, patterns):
     for pattern in patterns:
         found = [pattern] if (root / pattern).is_file() else sorted(
             str(p.relative_to(root)) for p in root.glob(pattern) if p.is_file())
-        found = [f for f in found if f.endswith(CPP_SUFFIXES) and "/build" not in "/" + f]
+        found = [f for f in found if f.endswith(CPP_SUFFIXES)
+                 and not any(d.startswith("build") for d in pathlib.PurePath(f).parts[:-1])]
         if not found:
             raise SystemExit(f"mutate: --files {pattern}: no C++ file matches")
         out += [f for f in found if f not in out]

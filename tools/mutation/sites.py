@@ -50,7 +50,6 @@ COMMUTATIVE_CALLEES = {"max", "min", "fmax", "fmin", "hypot", "swap", "gcd", "lc
 # Parenthesised groups that hold no behaviour to mutate.
 OPAQUE_CALLEES = {"static_assert", "decltype", "sizeof", "alignof", "alignas", "noexcept",
                   "typeid", "requires"}
-NOT_CALLEES = KEYWORDS - {"this"} | {"static_assert"}
 STREAMS = {"cout", "cerr", "clog"}
 # Calls (and a type) whose result is a std::string: + and += next to them join text.
 TEXT_RESULTS = {"string", "to_string", "format_text", "str", "substr", "string_view"}
@@ -122,7 +121,6 @@ class _File:
         self.tmpl = [False] * n      # inside a template argument list, brackets included
         self.opaque = [False] * n    # attributes, static_assert, text calls, operator names...
         self.expr = [False] * n      # in an expression: operators and literals here mutate
-        self.decl_stmt = [False] * n  # inside a declaration statement (not deletable)
         self.conditions = []         # (first, last) token indices of negatable conditions
         self.statements = []         # (first, last, braceless, kind) deletable statements
         self._mark_templates()
@@ -285,8 +283,6 @@ class _Parser(_File):
         if self.t(first) == "(" and not local:
             return self.function(k, first, end)
         semi = self.find(k, end, {";"})
-        for j in range(k, semi + 1):
-            self.decl_stmt[j] = True
         self.declarators(k, semi, local)
         return semi + 1
 
@@ -302,16 +298,16 @@ class _Parser(_File):
                 while j < end and self.t(j) != "(":
                     j += 1
                 return j
-            if s in ("(", "=", "{", ";", ",", ":") and not self.tmpl[j] and s != "::":
+            if s in ("(", "=", "{", ";", ",", ":") and not self.tmpl[j]:
                 return j
-            j = self.skip_group(j) if s in ("[",) or self.tmpl[j] else j + 1
+            j = self.skip_group(j) if s == "[" or self.tmpl[j] else j + 1
         return end
 
     def function(self, k, paren, end):
         self.parameters(paren)
         j = self.match[paren] + 1
         while j < end and self.t(j) not in ("{", ";", "=", ":"):
-            j = self.skip_group(j) if self.t(j) in ("(",) else j + 1
+            j = self.skip_group(j) if self.t(j) == "(" else j + 1
         if self.t(j) == "=":  # = default, = delete, = 0
             return self.find(j, end, {";"}) + 1
         if self.t(j) == ";":
