@@ -164,7 +164,19 @@ class EndToEndTest(unittest.TestCase):
             self.assertEqual(fate, expected.get(key, "killed"), key)
         self.assertIn("**Score: 21 of 22 killed (95.5 %)**", text)
         self.assertIn("-int twice(int v) { return v * 2; }\n+int twice(int v) { return v + 2; }", text)
+        self.assertIn("add the entry below to tests/mutate/project/mutants.toml", text)
         self.assertIn('line_text = "int twice(int v) { return v * 2; }"', text)
+
+    def test_the_budget_stops_a_mutant_that_would_run_past_it(self):
+        # Seed 6 draws the one mutant that never ends; its own limit (60 s) is far off.
+        with tempfile.TemporaryDirectory() as tmp:
+            rc, out, err = mutate("--generate", "--project", "tests/mutate/project", "--files", "calc.cpp",
+                                  "--count", "1", "--seed", "6", "--mutant-timeout", "60", "--budget", "6",
+                                  "--scratch", tmp + "/scratch", timeout=50)
+        self.assertEqual(rc, 0, out + err)
+        self.assertRegex(out, r"\| 1 \| calc\.cpp:17:17 \| statement \| `--n;` -> `\{\}` \| not run \| "
+                              r"the (budget ran out while its tests ran|6 s budget was spent) \|")
+        self.assertIn("not run (budget): 1 of 1", out)
 
 
 if __name__ == "__main__":

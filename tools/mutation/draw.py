@@ -59,7 +59,8 @@ def expand_files(root, patterns):
     """The C++ files that --files names: paths or globs (`**` for any depth) relative to root."""
     out = []
     for pattern in patterns:
-        found = [pattern] if (root / pattern).is_file() else sorted(
+        path = (root / pattern).resolve()
+        found = [path.relative_to(root).as_posix()] if path.is_file() and path.is_relative_to(root) else sorted(
             str(p.relative_to(root)) for p in root.glob(pattern) if p.is_file())
         found = [f for f in found if f.endswith(CPP_SUFFIXES)
                  and not any(d.startswith("build") for d in pathlib.PurePath(f).parts[:-1])]
@@ -82,12 +83,14 @@ def candidates(root, files):
 
 
 def draw(all_mutants, count, seed):
-    """`count` mutants drawn with random.Random(seed) from the sorted candidates (all of
-    them when count is 0 or more than there are), in file and position order."""
+    """`count` mutants drawn with random.Random(seed) from the candidates sorted by file
+    and position, in the order drawn (so a --budget that stops the run early cuts a random
+    part of the draw, not the last files); all of them, in sorted order, when count is 0
+    or more than there are."""
     ordered = sorted(all_mutants, key=lambda m: m.key())
     if count <= 0 or count >= len(ordered):
         return ordered
-    return sorted(random.Random(seed).sample(ordered, count), key=lambda m: m.key())
+    return random.Random(seed).sample(ordered, count)
 
 
 def _collapse(text):

@@ -24,17 +24,16 @@ class Plan:
     """What a generated run mutates: the files, the candidates, the drawn mutants and
     the suite that covers each file."""
 
-    def __init__(self, args, config, root, log):
-        self.root, self.log = root, log
+    def __init__(self, args, config, root):
+        self.root = root
         gen = config.get("generate", {})
         self.files, self.source_of_files = self.select_files(args, gen)
         self.texts = {f: (root / f).read_text() for f in self.files}
         self.candidates, self.problems = drawing.candidates(root, self.files)
         self.drawn = drawing.draw(self.candidates, args.count, args.seed)
-        self.equivalents = drawing.Equivalents(config.get("equivalent", []))
-        self.marked = {m.key(): self.equivalents.match(m, self.texts[m.file]) for m in self.drawn}
-        self.stale = drawing.Equivalents(config.get("equivalent", [])).stale(
-            set(self.files), self.candidates, self.texts)
+        equivalents = drawing.Equivalents(config.get("equivalent", []))
+        self.stale = equivalents.stale(set(self.files), self.candidates, self.texts)
+        self.marked = {m.key(): equivalents.match(m, self.texts[m.file]) for m in self.drawn}
         self.suites = config.get("suite", [])
         for n, s in enumerate(self.suites, 1):
             if not isinstance(s.get("files"), str) or not isinstance(s.get("tests"), str):
@@ -75,9 +74,9 @@ def list_drawn(plan, seed, log):
         f"in {len(plan.files)} file(s), seed {seed}")
 
 
-def run_one(plan, scratch, m, suite, limit):
+def run_one(plan, scratch, m, suite, limit, left):
     """Applies m to the scratch copy, builds, tests, restores; returns (fate, by, seconds
-    spent building)."""
+    spent building). `left`: seconds of the budget left (None: no budget)."""
     path = scratch.path(m.file)
     original = path.read_text()
     if original != plan.texts[m.file]:
@@ -85,15 +84,20 @@ def run_one(plan, scratch, m, suite, limit):
     path.write_text(m.apply(original))
     try:
         t0 = time.monotonic()
-        built, out = scratch.build_for(suite)
+        built, out = scratch.build_for(suite, left)
         build_s = time.monotonic() - t0
+        if built is None:
+            return "not run", "the budget ran out while it built", build_s
         if not built:
             return "not compiled", _first_error(out), build_s
-        status, failed, _ = scratch.test(suite, limit)
+        cut = left is not None and left - build_s < limit
+        status, failed, _ = scratch.test(suite, max(1.0, left - build_s) if cut else limit)
     finally:
         path.write_text(original)
     if status == "passed":
         return "survived", "", build_s
+    if status == "timeout" and cut and not failed:
+        return "not run", "the budget ran out while its tests ran", build_s
     if status == "timeout":
         return "timeout", ", ".join(failed[:2]) or f"over {limit:.0f} s", build_s
     return "killed", ", ".join(failed[:2]) or "a failing test", build_s
@@ -132,22 +136,23 @@ class Run:
             return self.args.mutant_timeout
         return 3 * self.baseline_s.get(suite, 60) + 30
 
-    def over_budget(self):
-        return self.args.budget and time.monotonic() - self.started > self.args.budget
+    def budget_left(self):
+        """Seconds of --budget left, or None without one."""
+        return None if not self.args.budget else self.args.budget - (time.monotonic() - self.started)
 
     def mutants(self, suites_of):
         total = len(self.plan.drawn)
         for n, m in enumerate(self.plan.drawn, 1):
             entry = self.plan.marked[m.key()]
             t0 = time.monotonic()
-            build_s = 0.0
+            build_s, left = 0.0, self.budget_left()
             if entry:
                 fate, by = "equivalent", entry["why"]
-            elif self.over_budget():
+            elif left is not None and left <= 0:
                 fate, by = "not run", f"the {self.args.budget:.0f} s budget was spent"
             else:
                 suite = suites_of[m.file]
-                fate, by, build_s = run_one(self.plan, self.scratch, m, suite, self.limit(suite))
+                fate, by, build_s = run_one(self.plan, self.scratch, m, suite, self.limit(suite), left)
             r = Result(m, fate, by, time.monotonic() - t0, build_s, entry=entry or {})
             if fate == "survived":
                 r.diff = drawing.diff(m, self.plan.texts[m.file])
@@ -167,7 +172,7 @@ def _cell(text):
     return text.replace("|", "\\|")
 
 
-def report(plan, run, command, commit, seconds):
+def report(plan, run, command, commit, seconds, config_name):
     """The run as Markdown: what was drawn, a table of fates, the score, each survivor's diff."""
     counts, pct = score(run.results)
     total = len(run.results)
@@ -198,7 +203,7 @@ def report(plan, run, command, commit, seconds):
     if survivors:
         lines += ["", "## Survivors", "",
                   "Each is a gap in the tests, or a mutant that cannot change behaviour: close the gap, "
-                  "or add the entry below to tools/mutants.toml with the argument in `why`."]
+                  f"or add the entry below to {config_name} with the argument in `why`."]
     for n, r in survivors:
         m = r.mutant
         lines += ["", f"### {n}. {drawing.where(m)}, {m.operator}", "", "```diff", r.diff.rstrip("\n"), "```", "",

@@ -39,15 +39,24 @@ def copy_tree(root, source):
 
 
 def run_bounded(cmd, cwd, limit):
-    """Runs cmd in its own process group; kills the whole group after `limit` seconds.
-    Returns (exit status or None on timeout, combined output)."""
+    """Runs cmd in its own process group, stopped after `limit` seconds (None: no limit):
+    SIGINT first, so ninja and ctest clean up, then SIGKILL for the whole group.
+    Returns (exit status or None when stopped, combined output)."""
     p = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                          start_new_session=True)
     try:
         out, _ = p.communicate(timeout=limit)
         return p.returncode, out
     except subprocess.TimeoutExpired:
-        os.killpg(p.pid, signal.SIGKILL)
+        os.killpg(p.pid, signal.SIGINT)
+        try:
+            p.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            pass
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
         out, _ = p.communicate()
         return None, out
 
@@ -77,9 +86,11 @@ class CMakeScratch:
         ok, out = self.build()
         return None if ok else out
 
-    def build(self, targets=None):
-        r = self.run(["cmake", "--build", str(self.build_dir), "-j2"] + (["--target", *targets] if targets else []))
-        return r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    def build(self, targets=None, limit=None):
+        """(built, output); built is None when `limit` seconds ran out first."""
+        status, out = run_bounded(["cmake", "--build", str(self.build_dir), "-j2"]
+                                  + (["--target", *targets] if targets else []), self.scratch, limit)
+        return (None if status is None else status == 0), out[-6000:]
 
     def targets(self, regex):
         """The build targets whose programs the suites matching `regex` run, or None
@@ -99,8 +110,8 @@ class CMakeScratch:
             self._targets[regex] = sorted(wanted) if wanted else None
         return self._targets[regex]
 
-    def build_for(self, regex):
-        return self.build(self.targets(regex))
+    def build_for(self, regex, limit=None):
+        return self.build(self.targets(regex), limit)
 
     def test(self, regex, limit):
         """("passed" | "failed" | "timeout", the tests that failed first, output)."""
@@ -148,9 +159,9 @@ class CommandScratch:
         ok, out = self.build_for("")
         return None if ok else out
 
-    def build_for(self, _suite):
-        r = subprocess.run(["sh", "-c", self.build_cmd], cwd=self.source, capture_output=True, text=True)
-        return r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    def build_for(self, _suite, limit=None):
+        status, out = run_bounded(["sh", "-c", self.build_cmd], self.source, limit)
+        return (None if status is None else status == 0), out[-6000:]
 
     def test(self, suite, limit):
         status, out = run_bounded(["sh", "-c", self.test_cmd.replace("{tests}", suite)], self.source, limit)
