@@ -128,6 +128,25 @@ class DrawTest(unittest.TestCase):
         self.assertNotEqual(first, self.listing("--count", "12", "--seed", "4"))
         self.assertEqual(len(re.findall(r"^ +\d+  ", first, re.M)), 12)
 
+    def test_an_equivalent_entry_follows_its_line_not_its_number_and_goes_stale_with_it(self):
+        project = HERE / "project"
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = pathlib.Path(tmp)
+            (copy / "mutants.toml").write_text((project / "mutants.toml").read_text())
+            calc = (project / "calc.cpp").read_text()
+            (copy / "calc.cpp").write_text("// one\n// two\n// three\n" + calc)
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "calc.cpp", "--count", "0", "--list")
+            self.assertEqual(rc, 0, err)
+            self.assertIn("calc.cpp:9:9  relational `<` -> `<=`  [equivalent]", out)
+            self.assertNotIn("stale", out)
+            (copy / "calc.cpp").write_text(calc.replace("if (v < lo) return lo;", "if (v < lo) return lo + 0;"))
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "calc.cpp", "--count", "0", "--list")
+        self.assertEqual(rc, 0, err)
+        self.assertNotIn("`<` -> `<=`  [equivalent]", out)
+        self.assertIn("stale [[equivalent]] in mutants.toml: no mutant of calc.cpp matches it any more "
+                      "(relational on `if (v < lo) return lo;`)", out)
+        self.assertEqual(len(re.findall(r"  \[equivalent\]$", out, re.M)), 1)  # drain()'s still matches
+
     def test_an_unknown_file_is_an_error(self):
         rc, out, err = mutate("--generate", "--files", "tests/mutate/no_such_file.cpp", "--list")
         self.assertEqual(rc, 1)

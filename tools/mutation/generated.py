@@ -66,6 +66,11 @@ class Plan:
         return None
 
 
+def stale_warnings(plan, config_name):
+    return [f"stale [[equivalent]] in {config_name}: no mutant of {e['file']} matches it any more "
+            f"({e['operator']} on `{e['line_text']}`)" for e in plan.stale]
+
+
 def list_drawn(plan, seed, log):
     for n, m in enumerate(plan.drawn, 1):
         mark = "  [equivalent]" if plan.marked[m.key()] else ""
@@ -194,11 +199,8 @@ def report(plan, run, command, commit, seconds, config_name):
                  + (f"; not run (budget): {share('not run')}" if counts["not run"] else "") + ".")
     base = ", ".join(f"{s or 'the test command'} {t:.0f} s" for s, t in sorted(run.baseline_s.items()))
     lines += ["", f"Time: {seconds:.0f} s in all" + (f" (baseline: {base})" if base else "") + "."]
-    for p in plan.problems:
+    for p in plan.problems + stale_warnings(plan, config_name):
         lines += ["", f"Warning: {p}"]
-    for e in plan.stale:
-        lines += ["", f"Warning: stale [[equivalent]] in tools/mutants.toml, no mutant of {e['file']} "
-                      f"matches it any more: `{e['operator']}` on `{e['line_text']}`"]
     survivors = [(n, r) for n, r in enumerate(run.results, 1) if r.fate == "survived"]
     if survivors:
         lines += ["", "## Survivors", "",
