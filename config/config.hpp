@@ -27,8 +27,10 @@ namespace curtain::config {
 
 struct EventsDef {
   // "host:port" receivers of /curtain/tear, /curtain/pointer/enter|leave, /curtain/reset.
-  // Default [] (no events).
+  // Default [] (no events). At most kMaxTargets: every event goes to each, so the list
+  // multiplies what one datagram can send.
   std::vector<std::string> targets;
+  static constexpr std::size_t kMaxTargets = 16;
   // Most events sent per second, each to every target (a token bucket with one second
   // of burst). Beyond it enter/leave events are dropped and counted; tears are added to
   // the next event that goes out, so no tear goes uncounted. A flood of forged sources
@@ -55,13 +57,17 @@ struct RecordDef {
   static constexpr sim::ValueRange keep_range{2, 10000};
   // Start a new file (rotating the others) once the current one reaches this size, MB
   // (10^6 bytes); 0 never does. Default 100: with the default keep, a recording never
-  // takes more than about 1 GB, however long the piece runs.
+  // takes more than about 1 GB, however long the piece runs. When set, at least
+  // rotate_mb_floor: no flood or setting can make every datagram start a file.
   double rotate_mb = 100.0;
   static constexpr sim::ValueRange rotate_mb_range{0, 1e6};
+  static constexpr double rotate_mb_floor = 1.0;
   // Start a new file after this long, seconds; 0 never does. Default 0 (by size only).
-  // 86400 gives one file a day.
+  // 86400 gives one file a day. At least 1 s when set: a file never rotates more than
+  // once a second by age (nor by size: server/app/recording.hpp, kMinFileAgeNs).
   double rotate_s = 0.0;
   static constexpr sim::ValueRange rotate_s_range{0, 1e8};
+  static constexpr double rotate_s_floor = 1.0;
 };
 
 struct ResetDef {

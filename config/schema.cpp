@@ -277,6 +277,17 @@ Key number_list_key(std::string name, std::string unit, std::string help, Ref re
   return k;
 }
 
+// A key whose 0 means "off" and whose other values must reach `floor` (within the range).
+Key zero_or_at_least(Key k, double floor) {
+  k.check = [floor, unit = k.unit](const Value& v) -> std::string {
+    const double d = std::get<double>(v);
+    if (d == 0.0 || d >= floor) return "";
+    return number_text(d) + " is below the floor of " + bound_text(floor) + (unit.empty() ? "" : " " + unit) +
+           " (0 turns it off)";
+  };
+  return k;
+}
+
 std::string check_colour(const Value& v) {
   const auto& s = std::get<std::string>(v);
   const bool ok = s.size() == 7 && s[0] == '#' &&
@@ -307,6 +318,19 @@ std::string check_endpoint_list(const Value& v) {
   return "";
 }
 
+// Each message is matched against a mapping's joints (and keep-alives go out per joint),
+// so the list is short and has no repeats.
+std::string check_joint_list(const Value& v) {
+  const auto& joints = std::get<std::vector<std::string>>(v);
+  if (joints.size() > input::MappingDef::kMaxJoints) {
+    return std::to_string(joints.size()) + " joints; at most " + std::to_string(input::MappingDef::kMaxJoints);
+  }
+  for (auto joint = joints.begin(); joint != joints.end(); ++joint) {
+    if (std::find(joints.begin(), joint, *joint) != joint) return shown_value(Value{*joint}) + " is listed twice";
+  }
+  return "";
+}
+
 using input::Dialect;
 using input::GateMode;
 using sim::PinMode;
@@ -324,10 +348,10 @@ void add_mapping_fields(std::vector<Key>& keys, const std::string& p, Dialect d,
                        : d == Dialect::tuio2 ? "TUIO 2.0 components that are pointers (ptr, tok, bnd)"
                        : d == Dialect::custom ? "joints used as pointers (from the address's {joint}, joint_arg or point_names); [] = every one"
                                               : "joint names used as pointers, as the bridge spells them";
-    keys.push_back(string_list_key(p + "joints", help,
-                                   [m](Config& c) -> std::vector<std::string>& { return m(c).joints; }));
+    keys.push_back(string_list_key(p + "joints", std::string(help) + "; at most 64, none twice",
+                                   [m](Config& c) -> std::vector<std::string>& { return m(c).joints; }, check_joint_list));
     keys.push_back(string_list_key(p + "tear_joints", "joints that tear while the others do what action says (one hand cuts, the other pushes); each must be in joints",
-                                   [m](Config& c) -> std::vector<std::string>& { return m(c).tear_joints; }));
+                                   [m](Config& c) -> std::vector<std::string>& { return m(c).tear_joints; }, check_joint_list));
   }
   const char* units = input::coordinate_unit(d);
   keys.push_back(number_key(p + "x_min", units, "input x that maps to the world box's left edge", MappingDef::calibration_range,
@@ -553,8 +577,16 @@ std::vector<Key> build_schema() {
   k.push_back(integer_key("input.queue_capacity", "samples", "samples waiting for the sim; beyond it they are dropped and counted", input::InputDef::queue_capacity_range,
                           [](Config& c) -> int& { return c.input.queue_capacity; }));
   // [events]
-  k.push_back(string_list_key("events.targets", "\"host:port\" receivers of tear, pointer enter/leave and reset events",
-                              [](Config& c) -> std::vector<std::string>& { return c.events.targets; }, check_endpoint_list));
+  k.push_back(string_list_key("events.targets", "\"host:port\" receivers of tear, pointer enter/leave and reset events; at most 16, since every event goes to each",
+                              [](Config& c) -> std::vector<std::string>& { return c.events.targets; },
+                              [](const Value& v) -> std::string {
+                                const std::size_t n = std::get<std::vector<std::string>>(v).size();
+                                if (n > EventsDef::kMaxTargets) {
+                                  return std::to_string(n) + " targets; at most " + std::to_string(EventsDef::kMaxTargets) +
+                                         " (each event is sent to every one)";
+                                }
+                                return check_endpoint_list(v);
+                              }));
   k.push_back(number_key("events.max_per_s", "1/s", "most events sent per second (each goes to every target); extra enter/leave events are dropped and counted, tears wait for the next event", EventsDef::max_per_s_range,
                          [](Config& c) -> double& { return c.events.max_per_s; }));
   // [replay]
@@ -563,10 +595,14 @@ std::vector<Key> build_schema() {
   // [record]
   k.push_back(integer_key("record.keep", "", "files --record keeps, the current one included; an existing file is rotated to F.1.pcap, never overwritten", RecordDef::keep_range,
                           [](Config& c) -> int& { return c.record.keep; }));
-  k.push_back(number_key("record.rotate_mb", "MB", "start a new recording file at this size; 0 = never", RecordDef::rotate_mb_range,
-                         [](Config& c) -> double& { return c.record.rotate_mb; }));
-  k.push_back(number_key("record.rotate_s", "s", "start a new recording file after this long; 0 = never", RecordDef::rotate_s_range,
-                         [](Config& c) -> double& { return c.record.rotate_s; }));
+  k.push_back(zero_or_at_least(
+      number_key("record.rotate_mb", "MB", "start a new recording file at this size; 0 = never, else at least 1 (and a file is at least 1 s old), so a flood or a tiny setting cannot start a file per datagram", RecordDef::rotate_mb_range,
+                 [](Config& c) -> double& { return c.record.rotate_mb; }),
+      RecordDef::rotate_mb_floor));
+  k.push_back(zero_or_at_least(
+      number_key("record.rotate_s", "s", "start a new recording file after this long; 0 = never, else at least 1: a file rotates at most once a second", RecordDef::rotate_s_range,
+                 [](Config& c) -> double& { return c.record.rotate_s; }),
+      RecordDef::rotate_s_floor));
   // [reset]
   k.push_back(number_key("reset.idle_s", "s", "restart after this long with no source while the cloth is torn; 0 = off", ResetDef::idle_s_range,
                          [](Config& c) -> double& { return c.reset.idle_s; }));

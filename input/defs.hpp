@@ -66,6 +66,10 @@ struct MappingDef {
   // components ("ptr", "tok", "bnd") whose entries are pointers. Not used by
   // /curtain/pointer and Kinect2OSC (every id is a pointer).
   std::vector<std::string> joints;
+  // At most this many in `joints` and in `tear_joints`, none twice: each message is
+  // matched against them, and MediaPipe's and Synapse's keep-alives go out per joint.
+  // MediaPipe, with the most, names 33 pose and 21 hand landmarks.
+  static constexpr std::size_t kMaxJoints = 64;
   // Joints of `joints` that tear instead of doing what `action` says, so one visitor can
   // cut with one hand while the other pushes (as the mouse's two buttons do), e.g.
   // ["lefthand"]. Each must also be in `joints` (config/load.cpp refuses it otherwise);

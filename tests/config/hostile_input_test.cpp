@@ -435,6 +435,62 @@ TEST(ConfigHostile, DurationsAreCheckedAsTheStoredNanoseconds) {
   EXPECT_EQ(c.sim.pointer.timeout_ns, 3'600'000'000'000);
 }
 
+// Settings whose smallest values would make one datagram cost a file each: a rotation
+// floor (0 still means never), and at most 16 event targets, at file:line:col.
+TEST(ConfigHostile, RotationHasAFloorAndZeroStillMeansNever) {
+  Config c;
+  EXPECT_EQ(set_error("record.rotate_mb=0.004", c), "--set: record.rotate_mb: 0.004 is below the floor of 1 MB (0 turns it off)");
+  EXPECT_EQ(set_error("record.rotate_s=0.01", c), "--set: record.rotate_s: 0.01 is below the floor of 1 s (0 turns it off)");
+  EXPECT_NE(set_error("record.rotate_mb=5e-324", c).find("below the floor"), std::string::npos);
+  EXPECT_EQ(c.record.rotate_mb, Config{}.record.rotate_mb);
+  EXPECT_EQ(set_error("record.rotate_mb=0", c), "");
+  EXPECT_EQ(set_error("record.rotate_s=0", c), "");
+  EXPECT_EQ(set_error("record.rotate_mb=1", c), "");
+  EXPECT_EQ(set_error("record.rotate_s=1", c), "");
+  EXPECT_EQ(c.record.rotate_mb, 1.0);
+  const auto errors = apply("[record]\nkeep = 10000\nrotate_mb = 0.001\n");
+  ASSERT_EQ(errors.size(), 1u) << all(errors);
+  EXPECT_EQ(errors[0].line, 3);
+  EXPECT_EQ(errors[0].column, 13);
+}
+
+TEST(ConfigHostile, EventTargetsAreCappedAtSixteen) {
+  auto list = [](int n) {
+    std::string text = "[";
+    for (int i = 0; i < n; ++i) text += (i ? ", \"127.0.0.1:" : "\"127.0.0.1:") + std::to_string(9000 + i) + "\"";
+    return text + "]";
+  };
+  auto targets = [&](int n) { return "[events]\ntargets = " + list(n) + "\n"; };
+  EXPECT_TRUE(apply(targets(16)).empty()) << all(apply(targets(16)));
+  const auto errors = apply(targets(5000));
+  ASSERT_EQ(errors.size(), 1u) << all(errors);
+  EXPECT_EQ(errors[0].line, 2);
+  EXPECT_EQ(errors[0].column, 11);
+  EXPECT_NE(errors[0].message.find("5000 targets; at most 16"), std::string::npos) << errors[0].str();
+  Config c;
+  EXPECT_NE(set_error("events.targets=" + list(17), c).find("17 targets; at most 16"), std::string::npos);
+  EXPECT_TRUE(c.events.targets.empty());
+}
+
+// Every message is matched against a mapping's joints, and MediaPipe observes (and
+// Synapse keeps alive) each listed joint: a list of thousands, or repeats, multiplied
+// every datagram's work.
+TEST(ConfigHostile, JointListsAreShortAndHaveNoRepeats) {
+  Config c;
+  std::string many = "[";
+  for (int i = 0; i < 65; ++i) many += (i ? ", \"j" : "\"j") + std::to_string(i) + "\"";
+  many += "]";
+  EXPECT_NE(set_error("mapping.mediapipe.joints=" + many, c).find("65 joints; at most 64"), std::string::npos);
+  EXPECT_EQ(set_error("mapping.mediapipe.joints=[\"right_wrist\", \"right_wrist\"]", c),
+            "--set: mapping.mediapipe.joints: \"right_wrist\" is listed twice");
+  EXPECT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::mediapipe)].joints,
+            Config{}.input.mappings[static_cast<std::size_t>(input::Dialect::mediapipe)].joints);
+  const auto errors = apply("[mapping.synapse]\ntear_joints = [\"lefthand\", \"lefthand\"]\n");
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors[0].line, 2);
+  EXPECT_NE(errors[0].message.find("is listed twice"), std::string::npos) << errors[0].str();
+}
+
 TEST(ConfigHostile, IntegerRangesFitAnInt) {
   for (const Key& k : schema()) {
     if (k.kind != Kind::integer && k.kind != Kind::integer_list) continue;
