@@ -28,11 +28,13 @@ constexpr std::array<std::string_view, 16> kSynapseJoints = {
     "rightfoot", "leftfoot", "head", "torso", "neck", "leftshoulder",
     "rightshoulder", "lefthip", "righthip", "closesthand"};
 
+// Sorted, so a datagram's check costs log n whatever length the list is set to.
 std::vector<std::uint32_t> parse_addresses(const std::vector<std::string>& list) {
   std::vector<std::uint32_t> out;
   for (const auto& s : list) {
     if (auto a = parse_ipv4(s)) out.push_back(*a);
   }
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -54,7 +56,7 @@ void OscInput::configure(const InputDef& def, const TrackerContext& context) {
 }
 
 bool OscInput::allowed(const std::vector<std::uint32_t>& list, std::uint32_t address) const {
-  return std::find(list.begin(), list.end(), address) != list.end();
+  return std::binary_search(list.begin(), list.end(), address);
 }
 
 DatagramOutcome OscInput::decode(const std::uint8_t* bytes, std::size_t size, const Sender& sender,
@@ -503,10 +505,12 @@ bool OscInput::handle_kinect2osc(const Message& m, const Sender& sender, std::in
     if (!m.has_tags("i")) return wrong_form(Dialect::kinect2osc, m, sender);
     const int count = std::max(0, m.args[0].i);
     if (auto it = kinect2osc_blobs_.find(key); it != kinect2osc_blobs_.end()) {
-      for (int k = count; k < it->second; ++k) tracker_.remove_user(Dialect::kinect2osc, sender, std::to_string(k), t);
-      it->second = std::min(count, def_.max_sources);
+      std::set<std::int32_t>& seen = it->second;
+      const auto ended = seen.lower_bound(count);
+      for (auto k = ended; k != seen.end(); ++k) tracker_.remove_user(Dialect::kinect2osc, sender, std::to_string(*k), t);
+      seen.erase(ended, seen.end());
     } else if (kinect2osc_blobs_.size() < 64) {
-      kinect2osc_blobs_.emplace(key, std::min(count, def_.max_sources));
+      kinect2osc_blobs_.emplace(key, std::set<std::int32_t>{});
     }
     return true;
   }
@@ -514,8 +518,9 @@ bool OscInput::handle_kinect2osc(const Message& m, const Sender& sender, std::in
     // A blob's centroid, 0..1 of the depth image; its index is its identity.
     const std::string_view index = m.address.substr(10);
     if (!m.has_tags("ff") || !all_digits(index)) return wrong_form(Dialect::kinect2osc, m, sender);
-    if (auto it = kinect2osc_blobs_.find(key); it != kinect2osc_blobs_.end()) {
-      it->second = std::max(it->second, std::min(std::stoi(std::string(index)) + 1, def_.max_sources));
+    if (auto it = kinect2osc_blobs_.find(key);
+        it != kinect2osc_blobs_.end() && it->second.size() < static_cast<std::size_t>(def_.max_sources)) {
+      it->second.insert(std::stoi(std::string(index)));
     }
     observe_point(Dialect::kinect2osc, sender, index, "", m.args[0].f, m.args[1].f, std::nullopt, t);
     return true;

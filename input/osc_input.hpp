@@ -182,7 +182,9 @@ class OscInput {
   std::map<TuioKey, TuioFrame> tuio_;     // bounded: kMaxTuioSenders
   std::map<Tuio2Key, Tuio2Frame> tuio2_;  // bounded the same way
   std::uint64_t tuio2_frms_ = 0;          // frm messages seen, to order them
-  std::map<std::uint64_t, int> kinect2osc_blobs_;  // per sender: centroids seen since the last /count
+  // Per sender (at most 64): the blob indices seen and not yet ended by a /count, so a
+  // /count costs what it ends, not input.max_sources.
+  std::map<std::uint64_t, std::set<std::int32_t>> kinect2osc_blobs_;
   std::vector<std::array<float, 3>> custom_points_;  // scratch: one message's points (x, y, z)
   // mapping.mediapipe.joints that are pose / hand landmarks, with their landmark index
   // (found once per configure, not per message).

@@ -3,6 +3,7 @@
 // TuioClient.cpp; the README's bridge table has the details).
 #include <algorithm>
 #include <string>
+#include <unordered_set>
 
 #include "input/osc_input.hpp"
 
@@ -210,11 +211,17 @@ bool OscInput::handle_tuio2(const Message& m, const Sender& sender, std::int64_t
       }
     }
     commit_tuio2(*frame, ids, *source, sender, t);
+    // A set of what is already in `alive`, so 1,024 components against 1,024 alive ids
+    // cost a thousand lookups, not a million comparisons.
+    auto code = [](std::int32_t id, std::string_view kind) {
+      return static_cast<std::int64_t>(id) * 4 + (kind == "ptr" ? 0 : kind == "tok" ? 1 : 2);
+    };
+    std::unordered_set<std::int64_t> known;
+    known.reserve(alive.size() + frame->pending.size());
+    for (const auto& e : alive) known.insert(code(e.first, e.second));
     for (const auto& c : frame->pending) {
       if (!std::binary_search(ids.begin(), ids.end(), c.id)) continue;
-      const bool known = std::any_of(alive.begin(), alive.end(),
-                                     [&](const auto& e) { return e.first == c.id && e.second == c.kind; });
-      if (!known && alive.size() < kMaxEntries) alive.emplace_back(c.id, c.kind);
+      if (alive.size() < kMaxEntries && known.insert(code(c.id, c.kind)).second) alive.emplace_back(c.id, c.kind);
     }
     frame->alive.swap(alive);
     frame->pending.clear();

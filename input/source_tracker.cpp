@@ -55,6 +55,7 @@ void SourceTracker::configure(const InputDef& def, const TrackerContext& context
     for (std::uint32_t i = 0; i < slots_.size(); ++i) end(slots_[i], i, slots_[i].last_ns, true);
     slots_.assign(static_cast<std::size_t>(def.max_sources), Source{});
     by_key_.clear();
+    by_user_.clear();
   } else {
     for (Source& s : slots_) {
       if (s.key.empty()) continue;
@@ -113,7 +114,16 @@ void SourceTracker::end(Source& s, std::uint32_t slot, std::int64_t time_ns, boo
   sink_.source_event(SourceEvent{false, s.dialect, s.key});
 }
 
-std::uint32_t SourceTracker::slot_for(const std::string& key, Dialect d, std::int64_t now_ns) {
+void SourceTracker::forget_user_slot(const Source& s, std::uint32_t slot) {
+  const auto it = by_user_.find(s.key.substr(0, s.user_length));
+  if (it == by_user_.end()) return;
+  std::vector<std::uint32_t>& slots = it->second;
+  slots.erase(std::remove(slots.begin(), slots.end(), slot), slots.end());
+  if (slots.empty()) by_user_.erase(it);
+}
+
+std::uint32_t SourceTracker::slot_for(const std::string& key, std::size_t user_length, Dialect d,
+                                      std::int64_t now_ns) {
   if (auto it = by_key_.find(key); it != by_key_.end()) return it->second;
   // A free slot, else the longest-silent expired one, else evict the longest-silent.
   auto rank = [](const Source& s) { return std::pair{s.active ? 1 : 0, s.last_ns}; };
@@ -133,13 +143,17 @@ std::uint32_t SourceTracker::slot_for(const std::string& key, Dialect d, std::in
       end(s, chosen, now_ns, true);
     }
     by_key_.erase(s.key);
+    forget_user_slot(s, chosen);
   }
   const std::uint32_t generation = s.generation + 1;
   s = Source{};
   s.key = key;
+  s.user_length = user_length;
   s.dialect = d;
   s.generation = generation;
   by_key_.emplace(key, chosen);
+  std::vector<std::uint32_t>& user_slots = by_user_[key.substr(0, user_length)];
+  user_slots.insert(std::lower_bound(user_slots.begin(), user_slots.end(), chosen), chosen);
   ++source_counters_.seen;
   ++source_counters_.by_dialect[mapping_index(d)];
   return chosen;
@@ -214,8 +228,10 @@ void SourceTracker::observe(const Observation& o) {
     return;
   }
 
-  const std::string key = identity(o.dialect, o.custom, o.sender, o.user, o.joint);
-  const std::uint32_t slot = slot_for(key, o.dialect, o.time_ns);
+  std::string key = identity(o.dialect, o.custom, o.sender, o.user, "");
+  const std::size_t user_length = key.size();
+  key += o.joint;
+  const std::uint32_t slot = slot_for(key, user_length, o.dialect, o.time_ns);
   Source& s = slots_[slot];
   s.custom = o.custom;
   const std::int64_t timeout = timeout_of(m);
@@ -277,11 +293,9 @@ void SourceTracker::remove(Dialect dialect, const Sender& sender, std::string_vi
 
 void SourceTracker::remove_user(Dialect dialect, const Sender& sender, std::string_view user,
                                 std::int64_t time_ns, std::int16_t custom) {
-  const std::string prefix = identity(dialect, custom, sender, user, "");
-  for (std::uint32_t i = 0; i < slots_.size(); ++i) {
-    Source& s = slots_[i];
-    if (s.active && s.key.compare(0, prefix.size(), prefix) == 0) end(s, i, time_ns, true);
-  }
+  const auto it = by_user_.find(identity(dialect, custom, sender, user, ""));
+  if (it == by_user_.end()) return;
+  for (const std::uint32_t i : it->second) end(slots_[i], i, time_ns, true);
 }
 
 void SourceTracker::expire(std::int64_t now_ns) {

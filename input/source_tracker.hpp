@@ -152,6 +152,7 @@ class SourceTracker {
  private:
   struct Source {
     std::string key;  // identity; "" for a free slot
+    std::size_t user_length = 0;  // key's first part, up to the joint: its entry in by_user_
     Dialect dialect = Dialect::pointer;
     std::int16_t custom = -1;
     std::int64_t timeout_ns = 0;  // its mapping's, else pointer.timeout_ms
@@ -172,7 +173,8 @@ class SourceTracker {
                        std::string_view joint) const;
   const MappingDef& mapping_of(Dialect d, std::int16_t custom) const;
   std::int64_t timeout_of(const MappingDef& m) const { return m.timeout_ns > 0 ? m.timeout_ns : context_.timeout_ns; }
-  std::uint32_t slot_for(const std::string& key, Dialect d, std::int64_t now_ns);
+  std::uint32_t slot_for(const std::string& key, std::size_t user_length, Dialect d, std::int64_t now_ns);
+  void forget_user_slot(const Source& s, std::uint32_t slot);
   void end(Source& s, std::uint32_t slot, std::int64_t time_ns, bool send_end_sample);
   GateReading read_gate(const MappingDef& m, const Observation& o) const;
   void report(const Observation& o, std::string_view source, std::optional<WorldPoint> world, Verdict verdict,
@@ -185,6 +187,9 @@ class SourceTracker {
   OscCounters& counters_;
   std::vector<Source> slots_;
   std::unordered_map<std::string, std::uint32_t> by_key_;
+  // (dialect, sender, user) → its sources' slots, ascending: remove_user costs what it
+  // removes, not a scan of the table (a /count or an alive list ends many at once).
+  std::unordered_map<std::string, std::vector<std::uint32_t>> by_user_;
   std::unordered_map<std::string, Torso> torsos_;  // bounded: cleared when it grows past a limit
   SourceCounters source_counters_;
   MappingDef removed_custom_;  // for sources of a custom mapping a reload removed
