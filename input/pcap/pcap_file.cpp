@@ -16,6 +16,8 @@
 #include <cstdio>
 #include <cstring>
 #include <span>
+#include <stdio_ext.h>
+#include <unistd.h>
 #include <string_view>
 
 #include "input/osc_encode.hpp"
@@ -347,6 +349,10 @@ std::optional<std::string_view> read_osc_string(Bytes bytes, std::size_t& offset
 constexpr std::uint64_t kPcapFileHeaderBytes = 24;
 constexpr std::uint64_t kPcapRecordHeaderBytes = 16;
 
+// Records between two flushes at most: a flush is where the writer knows what reached the
+// file, so this bounds the record ends it keeps to find the whole records after a failure.
+constexpr std::size_t kMaxUnflushedRecords = 4096;
+
 struct PcapWriter::Impl {
   PcapHandle dead;       // pcap_open_dead: carries link type, snapshot length, ns precision
   PcapDumper dumper;     // the open file
@@ -357,6 +363,13 @@ struct PcapWriter::Impl {
   std::uint64_t bytes = 0;
   std::uint64_t skipped_oversize = 0;
   std::string error;
+  // What the last successful flush handed to the kernel, and where each record written
+  // since then ends in the file.
+  std::uint64_t flushed_records = 0;
+  std::uint64_t flushed_bytes = 0;
+  std::vector<std::uint64_t> unflushed_ends;
+  bool failed = false;
+  std::uint64_t not_written = 0;
 };
 
 PcapWriter::PcapWriter() : impl_(std::make_unique<Impl>()) {}
@@ -396,6 +409,10 @@ bool PcapWriter::is_open() const { return impl_->dumper != nullptr; }
 
 void PcapWriter::write(const UdpDatagram& d) {
   Impl& w = *impl_;
+  if (w.failed) {
+    ++w.not_written;
+    return;
+  }
   if (!w.dumper) return;
   if (d.payload.size() > kMaxUdpPayloadBytes) {
     ++w.skipped_oversize;  // cannot be one IPv4 datagram, so no socket delivered it
@@ -415,9 +432,17 @@ void PcapWriter::write(const UdpDatagram& d) {
   header.ts.tv_usec = static_cast<decltype(header.ts.tv_usec)>(nanos);  // ns: NANO handle
   header.caplen = static_cast<bpf_u_int32>(w.frame.size());
   header.len = header.caplen;
+  errno = 0;
   pcap_dump(reinterpret_cast<u_char*>(w.dumper.get()), &header, w.frame.data());
   ++w.records;
   w.bytes += kPcapRecordHeaderBytes + w.frame.size();
+  w.unflushed_ends.push_back(w.bytes);
+  // stdio writes a full buffer on its own: an error there shows at once.
+  if (std::ferror(pcap_dump_file(w.dumper.get())) != 0) {
+    fail(errno);
+  } else if (w.unflushed_ends.size() >= kMaxUnflushedRecords) {
+    flush();
+  }
 }
 
 void PcapWriter::flush() {
@@ -428,10 +453,46 @@ void PcapWriter::flush() {
   errno = 0;
   const bool flushed = pcap_dump_flush(w.dumper.get()) == 0;
   const int flush_errno = errno;
-  if ((!flushed || std::ferror(pcap_dump_file(w.dumper.get())) != 0) && w.error.empty()) {
-    w.error = w.path + ": writing the capture failed: " +
-              (flush_errno != 0 ? std::strerror(flush_errno) : "write error");
+  if (!flushed || std::ferror(pcap_dump_file(w.dumper.get())) != 0) {
+    fail(flush_errno);
+    return;
   }
+  w.flushed_records = w.records;
+  w.flushed_bytes = w.bytes;
+  w.unflushed_ends.clear();
+}
+
+void PcapWriter::fail(int error_number) {
+  Impl& w = *impl_;
+  if (w.error.empty()) {
+    w.error = w.path + ": writing the capture failed: " + (error_number != 0 ? std::strerror(error_number) : "write error");
+  }
+  // What reached the file: every record flushed before, and of the later ones those that
+  // end within the file's size (a write cut by a full disk or a size limit leaves part of
+  // a record). The file is cut back to the last whole record, so it reads to its end.
+  std::FILE* file = pcap_dump_file(w.dumper.get());
+  const int fd = fileno(file);
+  std::uint64_t kept_records = w.flushed_records, kept_bytes = w.flushed_bytes;
+  struct stat st {};
+  const bool regular = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+  if (regular) {
+    const auto size = static_cast<std::uint64_t>(st.st_size);
+    const auto whole = std::upper_bound(w.unflushed_ends.begin(), w.unflushed_ends.end(), size);
+    kept_records += static_cast<std::uint64_t>(whole - w.unflushed_ends.begin());
+    if (whole != w.unflushed_ends.begin()) kept_bytes = *(whole - 1);
+  }
+  // Nothing more may reach the file: what stdio still holds is dropped, not written on close.
+  __fpurge(file);
+  if (regular && ftruncate(fd, static_cast<off_t>(kept_bytes)) != 0) {
+    kept_records = w.flushed_records;  // the tail stays as it is; the flushed part is whole
+  }
+  w.not_written += w.records - kept_records;
+  w.records = kept_records;
+  w.bytes = kept_bytes;
+  w.unflushed_ends.clear();
+  w.failed = true;
+  w.dumper.reset();
+  w.dead.reset();
 }
 
 void PcapWriter::close() {
@@ -445,6 +506,8 @@ std::uint64_t PcapWriter::records() const { return impl_->records; }
 std::uint64_t PcapWriter::bytes() const { return impl_->bytes; }
 std::uint64_t PcapWriter::skipped_oversize() const { return impl_->skipped_oversize; }
 const std::string& PcapWriter::error() const { return impl_->error; }
+bool PcapWriter::failed() const { return impl_->failed; }
+std::uint64_t PcapWriter::not_written() const { return impl_->not_written; }
 
 // ---------------------------------------------------------------------------------------
 // PcapReader

@@ -38,19 +38,27 @@ class PcapWriter {
   // 32-bit seconds, so time_ns has to lie between 1970 and 2106.
   void write(const UdpDatagram& d);
   // Pushes buffered records to the file (the app calls it at least once a second and
-  // on shutdown), so a killed process leaves a valid prefix.
+  // on shutdown; the writer itself after every 4096 records), so a killed process
+  // leaves a valid prefix.
   void flush();
   void close();
+  // Records in the file. After a write error (disk full, a file-size limit) the writer
+  // has cut the file back to its last whole record and closed it: failed() is true,
+  // records() counts the records that are in it, and not_written() every record handed
+  // to write() that is not (those cut off, and every later one).
   std::uint64_t records() const;
+  bool failed() const;
+  std::uint64_t not_written() const;
   // Size of the file once flushed, bytes: what --record's rotation by size counts.
   std::uint64_t bytes() const;
   // Datagrams not written because their payload (over 65507 bytes) cannot be one IPv4
   // UDP datagram.
   std::uint64_t skipped_oversize() const;
-  // "" or one line saying why writing failed (disk full, ...), set by flush() and close().
+  // "" or one line saying why writing failed (disk full, ...).
   const std::string& error() const;
 
  private:
+  void fail(int error_number);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

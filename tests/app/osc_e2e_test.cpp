@@ -3,6 +3,9 @@
 // tcpdump captures it. Assertions come from the state file and the outside tools.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -365,13 +368,30 @@ TEST(Record, ARestartRotatesTheEarlierRecordingInsteadOfOverwritingIt) {
   EXPECT_EQ(replay.exit_code, 0) << replay.err;
 }
 
-// A long run starts a new file by size; every file begins with its own origin marker and
-// replays on its own, and together they hold every datagram.
+// Sends `count` copies of `bytes` to 127.0.0.1:`port`, `per_second` of them a second.
+void send_paced(int port, const std::vector<std::uint8_t>& bytes, int count, int per_second) {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  to.sin_port = htons(static_cast<std::uint16_t>(port));
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < count; ++i) {
+    std::this_thread::sleep_until(start + std::chrono::microseconds(1'000'000LL * i / per_second));
+    sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  }
+  close(fd);
+}
+
+// A long run starts a new file by size (record.rotate_mb's floor is 1 MB: here 0.8 MB a
+// second, slower than the one-rotation-a-second bound); every file begins with its own origin marker and replays on its own, and
+// together they hold every datagram.
 TEST(Record, ALongRunRotatesBySizeAndEveryFileReplaysOnItsOwn) {
   Ports ports;
   const std::string pcap = unique("long.pcap"), state = unique("long.json");
-  auto c = start_curtain(ports, 2.5, state, {"record.rotate_mb=0.004", "record.keep=50"}, pcap);
-  run_bridge("tuio", ports.tuio, {"--duration", "1.5"});
+  auto c = start_curtain(ports, 3.2, state, {"record.rotate_mb=1", "record.keep=50"}, pcap);
+  const std::vector<std::uint8_t> bulk = input::OscMessage("/bulk").string(std::string(1200, 'b')).bytes();
+  send_paced(ports.tuio, bulk, 1800, 640);
   const Json live = finish(*c, state);
   std::uint64_t records = 0, markers = 0;
   int files = 0;
@@ -384,9 +404,9 @@ TEST(Record, ALongRunRotatesBySizeAndEveryFileReplaysOnItsOwn) {
     EXPECT_EQ(markers, before + 1) << file << " starts with its own origin marker";
     const ProcessResult replay = run_process({curtain_bin(), "replay", file});
     EXPECT_EQ(replay.exit_code, 0) << file << ": " << replay.err;
-    EXPECT_LE(read_file(file).size(), 4000u + 65536u) << file << " stays near record.rotate_mb";
+    EXPECT_LE(read_file(file).size(), 1'000'000u + 65536u) << file << " stays near record.rotate_mb";
   }
-  EXPECT_GE(files, 2) << "1.5 s of TUIO is about 12 kB";
+  EXPECT_GE(files, 3) << "2.8 s of 1.27 kB records at 640 a second is about 2.3 MB";
   EXPECT_EQ(static_cast<double>(records - markers), live["osc.datagrams"].number()) << "no datagram lost between files";
 }
 
@@ -416,25 +436,42 @@ TEST(Record, AFileThatCannotBeWrittenIsRefusedAtTheStart) {
 }
 
 // A disk that fills up during the run (here an 8 KiB file-size limit, as `ulimit -f` or
-// systemd's LimitFSIZE sets) is said once in the log, the server carries on, and the
-// records flushed before it stay readable.
+// systemd's LimitFSIZE sets) is said once in the log, even though every file a rotation
+// starts each second fills again; the server carries on; every file ends on a whole
+// record; and the closing line counts the records that are in the files, no more.
 TEST(Record, ADiskFullMidRunIsLoggedOnceAndTheRunGoesOn) {
   Ports ports;
   const std::string pcap = unique("fsize.pcap"), state = unique("fsize.json");
   const std::string command = "ulimit -f 8 && exec '" + curtain_bin() + "' run --headless --record '" + pcap +
-                              "' --set '" + ports.list() + "' --set log.status_s=0 --duration 3 --state-out '" + state + "'";
+                              "' --set '" + ports.list() + "' --set log.status_s=0 --set record.rotate_s=1" +
+                              " --duration 3.5 --state-out '" + state + "'";
   Background c({"/bin/bash", "-c", command});
   ASSERT_TRUE(c.wait_for_stderr("recording every datagram"));
-  run_bridge("tuio", ports.tuio, {"--duration", "1.0"});
+  const std::vector<std::uint8_t> bulk = input::OscMessage("/bulk").string(std::string(200, 'b')).bytes();
+  send_paced(ports.tuio, bulk, 2500, 1000);  // 2.5 s of 240 kB a second: each file fills
   const ProcessResult r = c.wait(30s);
   ASSERT_EQ(r.exit_code, 0) << "SIGXFSZ must not kill the server: " << r.err;
   const std::string said = "recording to " + pcap + " failed: ";
   const std::size_t at = r.err.find(said);
   ASSERT_NE(at, std::string::npos) << r.err;
   EXPECT_EQ(r.err.find(said, at + 1), std::string::npos) << "said once: " << r.err;
+  EXPECT_EQ(r.err.find(" error "), r.err.rfind(" error ")) << "one error line in all: " << r.err;
   const Json live = Json::parse(read_file(state));
-  EXPECT_GT(live["osc.datagrams"].number(), 20) << "input went on after the disk filled";
-  EXPECT_GT(records_in(pcap), 1u) << "the prefix flushed before the limit replays";
+  EXPECT_GT(live["osc.datagrams"].number(), 2000) << "input went on after the disk filled";
+  std::uint64_t in_files = 0;
+  int files = 0;
+  for (; !read_file(app_rotated(pcap, files)).empty(); ++files) {
+    pcap::PcapReader reader;
+    std::string error;
+    ASSERT_TRUE(reader.open(app_rotated(pcap, files), error)) << error;
+    pcap::UdpDatagram d;
+    while (reader.next(d)) ++in_files;
+    EXPECT_FALSE(reader.stats().truncated) << app_rotated(pcap, files) << " was cut at its last whole record";
+  }
+  EXPECT_GE(files, 2) << "each rotation starts a file with room under the limit: " << r.err;
+  EXPECT_GT(in_files, static_cast<std::uint64_t>(files)) << "the records written before each limit replay";
+  EXPECT_NE(r.err.find("recording closed: " + std::to_string(in_files) + " records in "), std::string::npos)
+      << "the closing line counts only what is in the files: " << r.err;
 }
 
 // A capture another tool made on other ports (here 9000, as a venue's tcpdump of a bridge

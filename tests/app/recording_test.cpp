@@ -1,10 +1,14 @@
-// --record's file rotation, on real files in a temporary directory.
+// --record's file rotation and its write failures, on real files in a temporary
+// directory (and a small tmpfs for a full disk).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "input/pcap/pcap_file.hpp"
 #include "server/app/recording.hpp"
 #include "tests/support/process.hpp"
 
@@ -67,6 +71,197 @@ TEST(Recording, ADeviceIsWrittenInPlaceAndNeverRenamed) {
   ASSERT_EQ(stat("/dev/null", &st), 0);
   EXPECT_TRUE(S_ISCHR(st.st_mode));
   EXPECT_FALSE(exists("/dev/null.1"));
+}
+
+TEST(Recording, AShiftFillsTheFirstGapAndDeletesTheOldestOnlyWhenThereIsNone) {
+  const std::string path = temp_path("shift.pcap");
+  const std::string from = rotating_name(path);
+  EXPECT_EQ(from, temp_path("shift.rotating.pcap"));
+  for (int i = 0; i < 6; ++i) std::remove(rotated_name(path, i).c_str());
+  write(rotated_name(path, 1), "one");
+  write(rotated_name(path, 3), "three");  // a gap at 2
+  write(from, "new");
+  ASSERT_EQ(shift_into_first(path, 4, from), "");
+  EXPECT_FALSE(exists(from));
+  EXPECT_EQ(read(rotated_name(path, 1)), "new");
+  EXPECT_EQ(read(rotated_name(path, 2)), "one") << "moved into the gap";
+  EXPECT_EQ(read(rotated_name(path, 3)), "three") << "behind the gap nothing moves";
+  write(from, "newer");
+  ASSERT_EQ(shift_into_first(path, 4, from), "");  // no gap left within keep = 4
+  EXPECT_EQ(read(rotated_name(path, 1)), "newer");
+  EXPECT_EQ(read(rotated_name(path, 2)), "new");
+  EXPECT_EQ(read(rotated_name(path, 3)), "one");
+  EXPECT_FALSE(exists(rotated_name(path, 4))) << "'three', the oldest, made room";
+}
+
+constexpr std::int64_t kStart = 1'800'000'000'000'000'000;  // realtime ns
+constexpr std::int64_t kMs = 1'000'000;
+
+pcap::UdpDatagram datagram(std::int64_t time_ns, std::size_t bytes) {
+  pcap::UdpDatagram d;
+  d.time_ns = time_ns;
+  d.src_addr = d.dst_addr = 0x7f000001;
+  d.src_port = 40000;
+  d.dst_port = 3333;
+  d.payload.assign(bytes, 0x2a);
+  return d;
+}
+
+struct FileCount {
+  std::uint64_t records = 0, markers = 0;
+  bool truncated = false;
+};
+
+FileCount count(const std::string& path) {
+  FileCount c;
+  pcap::PcapReader reader;
+  std::string error;
+  if (!reader.open(path, error)) return c;
+  pcap::UdpDatagram d;
+  while (reader.next(d)) {
+    ++c.records;
+    if (pcap::parse_origin_marker(d)) ++c.markers;
+  }
+  c.truncated = reader.stats().truncated;
+  return c;
+}
+
+// A log in memory, to count what the recording said.
+class MemoryLog {
+ public:
+  MemoryLog() : file_(open_memstream(&buffer_, &size_)), log_(LogLevel::info, file_) {}
+  ~MemoryLog() {
+    std::fclose(file_);
+    std::free(buffer_);
+  }
+  Logger& log() { return log_; }
+  std::string text() {
+    std::fflush(file_);
+    return std::string(buffer_, size_);
+  }
+  std::size_t count(const std::string& needle) {
+    const std::string t = text();
+    std::size_t n = 0;
+    for (std::size_t at = t.find(needle); at != std::string::npos; at = t.find(needle, at + 1)) ++n;
+    return n;
+  }
+
+ private:
+  char* buffer_ = nullptr;
+  std::size_t size_ = 0;
+  std::FILE* file_;
+  Logger log_;
+};
+
+// record.rotate_mb's floor and a flood: 6 MB a second into 1 MB files would have started
+// a file every 170 datagrams; a file is at least a second old when it rotates, so 5 s of
+// it make 5 files, and keep = 10000 costs the network thread nothing more.
+TEST(Recording, AFloodRotatesAtMostOnceASecondWhateverTheSize) {
+  const std::string dir = curtain::testing::temp_dir("recording-flood");
+  const std::string path = dir + "/flood.pcap";
+  MemoryLog log;
+  std::uint64_t written = 0;
+  {
+    Recording r(log.log());
+    std::string error;
+    ASSERT_TRUE(r.open(path, RecordLimits{10000, 1'000'000, 0}, "osc.ports=[3333]", kStart, error)) << error;
+    for (std::int64_t t = 0; t < 5000 * kMs; t += kMs / 5) {  // 5,000 datagrams a second
+      r.write(datagram(kStart + t, 1200));
+      ++written;
+      if (t % (100 * kMs) == 0) r.tick(kStart + t);
+    }
+    r.close();
+    EXPECT_EQ(r.files(), 5);
+    EXPECT_EQ(r.not_recorded(), 0u);
+  }
+  std::uint64_t records = 0, markers = 0;
+  int files = 0;
+  for (; exists(rotated_name(path, files)); ++files) {
+    const FileCount c = count(rotated_name(path, files));
+    EXPECT_EQ(c.markers, 1u) << rotated_name(path, files) << " starts with its own marker";
+    EXPECT_FALSE(c.truncated);
+    records += c.records;
+    markers += c.markers;
+  }
+  EXPECT_EQ(files, 5) << "visit.pcap and visit.1 .. visit.4: the names the README promises";
+  EXPECT_FALSE(exists(rotating_name(path)));
+  EXPECT_EQ(records - markers, written) << "no datagram lost between files";
+  EXPECT_EQ(log.count("recording: started a new"), 4u);
+}
+
+// A small file system of our own, mounted for one test: a full disk for real (ENOSPC).
+class SmallDisk {
+ public:
+  explicit SmallDisk(const std::string& name, const char* size) : dir_(curtain::testing::temp_dir(name)) {
+    mounted_ = mount("tmpfs", dir_.c_str(), "tmpfs", 0, (std::string("size=") + size).c_str()) == 0;
+  }
+  ~SmallDisk() {
+    if (mounted_) umount2(dir_.c_str(), MNT_DETACH);
+  }
+  bool mounted() const { return mounted_; }
+  const std::string& dir() const { return dir_; }
+  // Takes every free byte but `leave` with one file.
+  void fill(const std::string& name, std::size_t leave = 0) {
+    std::FILE* f = std::fopen((dir_ + "/" + name).c_str(), "w");
+    const std::string block(4096, 'f');
+    while (std::fwrite(block.data(), 1, block.size(), f) == block.size() && std::fflush(f) == 0) {
+    }
+    std::fclose(f);
+    if (leave > 0) truncate((dir_ + "/" + name).c_str(), static_cast<off_t>(file_size(name) - leave));
+  }
+  std::size_t file_size(const std::string& name) const {
+    struct stat st {};
+    return stat((dir_ + "/" + name).c_str(), &st) == 0 ? static_cast<std::size_t>(st.st_size) : 0;
+  }
+
+ private:
+  std::string dir_;
+  bool mounted_ = false;
+};
+
+// The disk fills mid-file, is cleared, fills again at the next file: the first failure
+// is logged once, each file is cut at its last whole record (it reads to its end), the
+// recording starts again when a rotation by age finds room, and the closing line counts
+// exactly the records that are in the files.
+TEST(Recording, AFullDiskIsLoggedOnceAndOnlyRecordsInTheFilesAreCounted) {
+  SmallDisk disk("recording-full", "2m");
+  if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root or CAP_SYS_ADMIN)";
+  const std::string path = disk.dir() + "/visit.pcap";
+  MemoryLog log;
+  disk.fill("filler", 300'000);
+  Recording r(log.log());
+  std::string error;
+  ASSERT_TRUE(r.open(path, RecordLimits{10, 0, 2'000 * kMs}, "osc.ports=[3333]", kStart, error)) << error;
+  std::uint64_t handed = 0;
+  auto stream = [&](std::int64_t from, std::int64_t to) {
+    for (std::int64_t t = from; t < to; t += kMs) {
+      r.write(datagram(kStart + t, 700));
+      ++handed;
+      if (t % (100 * kMs) == 0) r.tick(kStart + t);
+    }
+  };
+  stream(0, 1'000 * kMs);  // 700 kB into 300 kB of room
+  EXPECT_GT(r.not_recorded(), 0u) << "the disk filled";
+  std::remove((disk.dir() + "/filler").c_str());
+  disk.fill("filler2", 1'200'000);  // room again, for a while
+  stream(1'000 * kMs, 6'000 * kMs);  // rotations at 2 s and 4 s; the second file fills too
+  r.close();
+  EXPECT_EQ(log.count(" error "), 1u) << "one error line for both failures: " << log.text();
+  EXPECT_NE(log.text().find("No space left on device"), std::string::npos) << log.text();
+  std::uint64_t in_files = 0, markers = 0;
+  for (int i = 0; exists(rotated_name(path, i)); ++i) {
+    const FileCount c = count(rotated_name(path, i));
+    EXPECT_FALSE(c.truncated) << rotated_name(path, i) << " ends on a whole record";
+    in_files += c.records;
+    markers += c.markers;
+  }
+  EXPECT_GE(r.files(), 2) << "it started again once there was room: " << log.text();
+  EXPECT_EQ(markers, static_cast<std::uint64_t>(r.files()));
+  EXPECT_EQ(r.records(), in_files);
+  EXPECT_EQ(in_files - markers + r.not_recorded(), handed) << "every datagram is in a file or counted";
+  EXPECT_NE(log.text().find("recording closed: " + std::to_string(in_files) + " records"), std::string::npos)
+      << log.text();
+  EXPECT_NE(log.text().find(std::to_string(r.not_recorded()) + " datagrams not recorded"), std::string::npos);
 }
 
 }  // namespace
