@@ -30,6 +30,10 @@ std::int64_t realtime_now_ns() {
 constexpr std::size_t kReceiveBufferBytes = 65536;  // the largest UDP payload fits
 constexpr std::size_t kBatch = 32;                  // datagrams per recvmmsg
 constexpr auto kTick = std::chrono::milliseconds(100);
+// Batches read per readiness before the thread turns to its other work (the tick, posted
+// settings and sends, the stop): a flood that never empties the socket must not starve
+// status replies and keep-alives, nor hold off the shutdown.
+constexpr int kBatchesPerTurn = 8;
 
 }  // namespace
 
@@ -117,14 +121,29 @@ struct UdpListener::Impl {
   void receive(Port& port) {
     port.socket.async_wait(asio::socket_base::wait_read, [this, &port](const asio::error_code& ec) {
       if (ec == asio::error::operation_aborted) return;
-      if (!ec) drain(port);
+      if (!ec) {
+        keep_draining(port);
+        return;
+      }
       receive(port);
     });
   }
 
-  void drain(Port& port) {
+  // Drains a turn's worth; if the socket still holds more, comes back after whatever else
+  // is queued (a post, not a wait: the socket is already readable, so no new readiness
+  // would come for the datagrams left in it).
+  void keep_draining(Port& port) {
+    if (!drain(port)) {
+      receive(port);
+      return;
+    }
+    asio::post(io, [this, &port] { keep_draining(port); });
+  }
+
+  // True when it stopped after kBatchesPerTurn full batches, with more probably waiting.
+  bool drain(Port& port) {
     const int fd = port.socket.native_handle();
-    for (;;) {
+    for (int turn = 0; turn < kBatchesPerTurn; ++turn) {
       // Raised before the stamp is taken, lowered once the samples are queued: while it
       // is up, the sim waits, so a datagram stamped before a boundary never misses it.
       busy.store(true, std::memory_order_seq_cst);
@@ -141,7 +160,7 @@ struct UdpListener::Impl {
       const int n = recvmmsg(fd, batch.headers.data(), kBatch, MSG_DONTWAIT, nullptr);
       if (n <= 0) {
         busy.store(false, std::memory_order_seq_cst);
-        return;
+        return false;
       }
       const std::int64_t stamp = steady_now_ns();  // every datagram of the batch has arrived by now
       // The kernel's timestamps are CLOCK_REALTIME: each datagram's wait in the socket is
@@ -161,8 +180,9 @@ struct UdpListener::Impl {
         }
       }
       busy.store(false, std::memory_order_seq_cst);
-      if (static_cast<std::size_t>(n) < kBatch) return;
+      if (static_cast<std::size_t>(n) < kBatch) return false;
     }
+    return true;
   }
 
   // Reads one datagram's control messages: adds the kernel's new drops (its count is per

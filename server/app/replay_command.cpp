@@ -26,6 +26,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kProgressEveryS = 2.0;
+constexpr auto kLongestSleep = std::chrono::milliseconds(50);  // how late a stop request may be seen
 
 std::int64_t since_ns(Clock::time_point start, Clock::time_point now) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(now - start).count();
@@ -86,7 +87,13 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
     runtime.driver().take_tears();
     const double step_ms = static_cast<double>(since_ns(step_start, Clock::now())) * 1e-6;
 
-    if (paced) std::this_thread::sleep_until(wall_start + std::chrono::nanoseconds(runtime.sim().time_ns()));
+    if (paced) {
+      // In slices, so a long recorded gap (up to replay.max_gap_s) cannot hold off SIGTERM.
+      const auto due = wall_start + std::chrono::nanoseconds(runtime.sim().time_ns());
+      while (Clock::now() < due && !(signals && signals->stop_requested())) {
+        std::this_thread::sleep_until(std::min(due, Clock::now() + kLongestSleep));
+      }
+    }
     if (with_window) {
       // One frame per substep, paced by the recorded times.
       if (!runtime.handle_frontend_events(runtime.sim().time_ns())) interrupted = true;
@@ -102,7 +109,7 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
       next_progress = now + std::chrono::duration<double>(kProgressEveryS);
     }
     if (signals && signals->stop_requested()) {
-      log.info("signal received: stopping the replay here");
+      log.info(std::string(signals->reason()) + " received: stopping the replay here");
       interrupted = true;
     }
     if (interrupted) break;

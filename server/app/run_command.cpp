@@ -388,7 +388,7 @@ bool LiveServer::attach_frontend(SignalWatch& signals) {
     std::this_thread::sleep_for(kRetry);
   }
   if (signals.stop_requested()) {
-    log_.info("signal " + std::to_string(signals.signal()) + " received while waiting for the display: shutting down");
+    log_.info(std::string(signals.reason()) + " received while waiting for the display: shutting down");
     return false;
   }
   log_.error("no window (" + error + ") and render.window = \"required\": exiting 1 after waiting " +
@@ -422,7 +422,7 @@ int LiveServer::run(SignalWatch& signals) {
   const std::optional<std::int64_t> stop_ns =
       options_.stop_at_s ? std::optional<std::int64_t>(to_ns(*options_.stop_at_s)) : std::nullopt;
   config_mtime_ = file_mtime_ns(options_.config_path);
-  // SIGTERM cuts even a single long substep short (sim::StepContext::abandon).
+  // SIGTERM and --duration cut even a single long substep short (sim::StepContext::abandon).
   runtime_.driver().set_abandon_flag(&signals.stop_flag());
   if (!attach_frontend(signals)) return signals.stop_requested() ? 0 : 1;
   if (!is_loopback(cfg.input.osc.bind)) {
@@ -432,6 +432,9 @@ int LiveServer::run(SignalWatch& signals) {
 
   origin_steady_ = steady_ns();
   origin_realtime_ = realtime_ns();
+  // --duration raises the stop flag from the signal watcher, so it cuts a long substep
+  // short as SIGTERM does, and it is seen between substeps of a heavy frame.
+  signals.stop_after(options_.duration_s);
   if (!start_recording()) return 1;
   start_listener();
   log_.info("curtain running: " + std::to_string(cfg.sim.cloth.columns) + "x" + std::to_string(sim::cloth_rows(cfg.sim.cloth, cfg.sim.world)) +
@@ -475,9 +478,9 @@ int LiveServer::run(SignalWatch& signals) {
     check_reload(now);
     log_rejections(now);
     if (runtime_.reached(stop_ns)) stop = true;
-    if (options_.duration_s > 0 && now - origin_steady_ >= to_ns(options_.duration_s)) stop = true;
+    if (options_.duration_s > 0 && static_cast<double>(now - origin_steady_) * 1e-9 >= options_.duration_s) stop = true;
     if (signals.stop_requested()) {
-      log_.info("signal " + std::to_string(signals.signal()) + " received: shutting down");
+      if (!signals.deadline_passed()) log_.info(std::string(signals.reason()) + " received: shutting down");
       stop = true;
     }
     const double status_s = runtime_.config().log.status_s;
