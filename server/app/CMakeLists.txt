@@ -13,6 +13,7 @@ add_library(curtain_app STATIC
   command_setup.cpp
   frontend.cpp
   input_hub.cpp
+  line_writer.cpp
   logger.cpp
   monitor_command.cpp
   recording.cpp

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <unistd.h>
 
 #include "server/app/command_setup.hpp"
 #include "config/save.hpp"
@@ -15,6 +16,7 @@
 #include "input/pcap/pcap_file.hpp"
 #include "input/udp_listener.hpp"
 #include "server/app/frontend.hpp"
+#include "server/app/line_writer.hpp"
 #include "server/app/logger.hpp"
 #include "server/app/signals.hpp"
 #include "server/app/text.hpp"
@@ -117,6 +119,14 @@ class CalibrationFeed final : public input::SourceSink, public input::ControlSin
   std::int64_t last_ns_ = 0;
   std::vector<Hand> hands_;
 };
+
+// One line on stdout that cannot hold calibrate up: a pipe nobody reads gets a second,
+// then the line is dropped (the log has the result too).
+void print_line(const std::string& line) {
+  LineWriter out(STDOUT_FILENO);
+  out.line(line);
+  out.finish(std::chrono::steady_clock::now() + std::chrono::seconds(1));
+}
 
 std::string transform_text(const input::Homography& h) {
   config::Value v = std::vector<double>(h.begin(), h.end());
@@ -307,11 +317,11 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
   const config::SaveResult saved = config::save_keys(write_to, {{key, text}});
   if (!saved.ok) {
     log.error("calibrate: " + saved.error);
-    std::printf("%s = %s\n", key.c_str(), text.c_str());
+    print_line(key + " = " + text);
     return 1;
   }
   log.info("wrote " + key + " to " + saved.path + (saved.path != write_to ? " (" + write_to + " is read-only)" : ""));
-  std::printf("%s = %s\n", key.c_str(), text.c_str());
+  print_line(key + " = " + text);
   return 0;
 }
 

@@ -2,6 +2,7 @@
 
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "input/net_address.hpp"
 #include "server/app/json.hpp"
@@ -42,13 +43,29 @@ std::string_view leading_string(const std::uint8_t* bytes, std::size_t size) {
 
 }  // namespace
 
-MonitorPrinter::MonitorPrinter(const config::Config& config, std::FILE* out) : config_(config), out_(out) {}
+MonitorPrinter::MonitorPrinter(const config::Config& config, LineOut out) : config_(config), out_(std::move(out)) {}
+
+MonitorPrinter::MonitorPrinter(const config::Config& config, std::FILE* out)
+    : MonitorPrinter(config, [out](std::string_view line) {
+        std::fwrite(line.data(), 1, line.size(), out);
+        std::fputc('\n', out);
+        std::fflush(out);  // a pipe into jq or a file being tailed sees every line at once
+      }) {}
 
 void MonitorPrinter::emit(const std::string& line) {
-  std::fputs(line.c_str(), out_);
-  std::fputc('\n', out_);
-  std::fflush(out_);  // a pipe into jq or a file being tailed sees every line at once
+  out_(line);
   ++lines_;
+}
+
+void MonitorPrinter::dropped(std::int64_t time_ns, std::uint64_t kernel_dropped, std::uint64_t lines_dropped) {
+  JsonWriter j;
+  j.begin_object();
+  j.key("t").value(static_cast<double>(time_ns) * 1e-9, 12);
+  j.field("kind", "dropped");
+  j.field("kernel_dropped", kernel_dropped);
+  j.field("lines_dropped", lines_dropped);
+  j.end_object();
+  emit(j.str());
 }
 
 void MonitorPrinter::datagram(input::OscInput& decoder, const std::uint8_t* bytes, std::size_t size,

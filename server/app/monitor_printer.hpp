@@ -9,6 +9,8 @@
 //   malformed    a datagram that is not valid OSC; oversized: over osc.max_datagram
 //   evicted      a source that lost its slot (input.max_sources was full)
 //   control      a /curtain/* request (monitor answers none)
+//   dropped      what monitor could not show: datagrams the kernel dropped, lines it
+//                could not print (written by the command, at most once a second)
 //
 // Kept apart from the sockets and threads (monitor_command.cpp), so a test, a recording or
 // the `monitor` fuzz target can drive it through decode() and read what it prints.
@@ -17,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -28,12 +31,18 @@ namespace curtain::app {
 // Writes the lines: the decoder's sinks and the tracker's listener.
 class MonitorPrinter final : public input::SourceSink, public input::ControlSink, public input::ObservationListener {
  public:
+  // Where each line goes, without its newline.
+  using LineOut = std::function<void(std::string_view line)>;
+  MonitorPrinter(const config::Config& config, LineOut out);
+  // Into a FILE*, flushed after every line.
   MonitorPrinter(const config::Config& config, std::FILE* out);
 
   // Decodes one datagram and prints what became of it. `time_ns` is run time.
   void datagram(input::OscInput& decoder, const std::uint8_t* bytes, std::size_t size, const input::Sender& from,
                 std::int64_t time_ns);
   std::uint64_t lines() const { return lines_; }
+  // One `dropped` line: totals since the start, at run time `time_ns`.
+  void dropped(std::int64_t time_ns, std::uint64_t kernel_dropped, std::uint64_t lines_dropped);
 
   bool sample(const sim::PointerSample&) override { return true; }
   void source_event(const input::SourceEvent&) override {}
@@ -49,7 +58,7 @@ class MonitorPrinter final : public input::SourceSink, public input::ControlSink
   void emit(const std::string& line);
 
   const config::Config& config_;
-  std::FILE* out_;
+  LineOut out_;
   std::int64_t time_ns_ = 0;  // of the datagram being decoded
   std::uint64_t lines_ = 0;
 };

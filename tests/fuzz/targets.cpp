@@ -126,11 +126,13 @@ const std::vector<std::string_view>* documented_fields(std::string_view kind) {
   static const std::vector<std::string_view> kDatagram = {"t", "kind", "sender", "bytes", "address"};
   static const std::vector<std::string_view> kEvicted = {"t", "kind", "source"};
   static const std::vector<std::string_view> kControl = {"t", "kind", "address", "sender"};
+  static const std::vector<std::string_view> kDropped = {"t", "kind", "kernel_dropped", "lines_dropped"};
   if (kind == "sample") return &kSample;
   if (kind == "unknown" || kind == "not_allowed") return &kMessage;
   if (kind == "malformed" || kind == "oversized") return &kDatagram;
   if (kind == "evicted") return &kEvicted;
   if (kind == "control") return &kControl;
+  if (kind == "dropped") return &kDropped;
   return nullptr;
 }
 
@@ -212,6 +214,13 @@ std::string monitor_line_problem(std::string_view line) {
     }
   } else if (kind->text == "evicted") {
     if (!is(j.member("source"), JsonType::string)) return "an eviction without a source";
+  } else if (kind->text == "dropped") {
+    for (const char* count : {"kernel_dropped", "lines_dropped"}) {
+      const StrictJson* v = j.member(count);
+      if (!is(v, JsonType::number) || v->number < 0 || v->number != std::floor(v->number)) {
+        return "a \"" + std::string(count) + "\" that is not a count";
+      }
+    }
   }
   return unprintable_string(j);
 }
@@ -325,6 +334,8 @@ std::string check_monitor(const std::uint8_t* data, std::size_t size) {
     printer.datagram(decoder, data, size, from, time_ns);
   });
   decoder.expire(kEveryoneSilentNs);
+  // The command's own line, as it closes after a flood: counts from this input.
+  printer.dropped(kEveryoneSilentNs, decoder.counters().datagrams, decoder.counters().messages);
   return monitor_output_problem(out.text(), printer.lines());
 }
 
