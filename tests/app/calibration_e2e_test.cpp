@@ -135,6 +135,25 @@ TEST(Calibrate, FromARecordingWritesTheTransformIntoTheConfigKeepingItsComments)
   EXPECT_EQ(run_process({curtain_bin(), "check-config", config}).exit_code, 0);
 }
 
+// The result line goes to stdout, which may be a pipe nobody reads: calibrate still
+// writes the file, gives the line a second and ends (it used to block for ever at exit,
+// deaf to SIGTERM).
+TEST(Calibrate, AResultLineToAStdoutNobodyReadsDoesNotHoldItUp) {
+  const std::string session = write_session(visitor(), 7000);
+  const std::string out = unique("blocked.toml");
+  BlockedPipe pipe;
+  Background calibrate({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", out, "--session", session},
+                       pipe.write_end());
+  pipe.close_write_end();
+  ASSERT_TRUE(calibrate.wait_for_stderr("wrote mapping.kinectv2.transform", 60s));
+  const auto wrote = std::chrono::steady_clock::now();
+  const ProcessResult r = calibrate.wait(30s);
+  ASSERT_FALSE(r.timed_out) << r.err;
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - wrote).count(), 3.0);
+  EXPECT_NE(read_file(out).find("transform = ["), std::string::npos);
+}
+
 TEST(Calibrate, LiveFromALibloClientIntoANewFile) {
   const int port = free_udp_port();
   const std::string out = unique("calibrated.toml");

@@ -1,4 +1,4 @@
-// A hostile neighbour on the LAN, end to end (issue 10's findings): the real curtain
+// A hostile neighbour on the LAN, end to end (the README's threat model): the real curtain
 // executable, real UDP sockets on loopback, real capture files. Every input here once
 // crashed, hung or silently disabled something; each test shows it is now counted and
 // dropped while the server goes on answering.
@@ -6,13 +6,16 @@
 
 #include <arpa/inet.h>
 #include <dirent.h>
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <csignal>
+#include <functional>
 #include <cstring>
 #include <fstream>
 #include <optional>
@@ -516,6 +519,308 @@ TEST(ReplayJumps, WhatReplaySkipsIsCountedInTheStateFile) {
   EXPECT_EQ(r.state["replay.skipped_packets"].number(), 0);
   EXPECT_FALSE(r.state["replay.truncated"].boolean());
 }
+
+// ---- Limits: work per datagram, per setting, per second ---------------------------------
+
+// The sanitizer builds run several times slower; a bound on "stops" must hold there too.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+constexpr double kSlowBuild = 5.0;
+#else
+constexpr double kSlowBuild = 1.0;
+#endif
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+std::vector<std::string> with(std::vector<std::string> argv, const std::vector<std::string>& more) {
+  argv.insert(argv.end(), more.begin(), more.end());
+  return argv;
+}
+
+// record.rotate_mb at its 1 MB floor with record.keep = 10000, under a flood of 1.2 kB
+// datagrams: a rotation used to stat and rename all 10,000 names on the network thread,
+// per file, so the flood made one file after another and the server stopped answering,
+// stopping, and writing its state. Now a file rotates at most once a second, the older
+// files move on another thread, and a /curtain/set below the floor is refused.
+TEST(Limits, AFloodIntoTheSmallestRotationWithTheLargestKeepCannotHangTheServer) {
+  const int port = free_udp_port();
+  const std::string state = unique("rotation.json"), dir = temp_dir("hostile-rotation");
+  const std::string pcap = dir + "/flood.pcap";
+  Background curtain(with(run_args(port, state, 3.0, {"record.rotate_mb=1", "record.keep=10000",
+                                                      "control.max_replies_per_s=1000", "osc.receive_buffer=65536"}),
+                          {"--record", pcap}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  const auto running = std::chrono::steady_clock::now();
+  UdpSocket flood, status;
+  status.send_to(port, message("/curtain/set", {std::string("record.rotate_mb"), std::string("0.001")}));
+  const Bytes bulk = message("/bulk", {std::string(1200, 'b')});
+  int asked = 0, answered = 0;
+  while (seconds_since(running) < 2.0) {
+    for (int i = 0; i < 300; ++i) flood.send_to(port, bulk);
+    ++asked;
+    status.send_to(port, message("/curtain/status"));
+    answered += status.receive(100ms) ? 1 : 0;
+  }
+  while (answered < asked && status.receive(1s)) ++answered;
+  const ProcessResult r = curtain.wait(60s);
+  const double took = seconds_since(running);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_LE(took, 3.0 + 2.0 * kSlowBuild) << "--duration 3 must end the run within about a second";
+  EXPECT_GE(answered, asked / 2) << "status went unanswered during the flood";
+  const Json j = Json::parse(read_file(state));
+  EXPECT_GT(j["osc.datagrams"].number(), 1000);
+  int files = 0;
+  while (!read_file(files == 0 ? pcap : dir + "/flood." + std::to_string(files) + ".pcap").empty()) ++files;
+  EXPECT_GE(files, 2) << r.err;
+  EXPECT_LE(files, 5) << "at most one new file a second in a 3 s run";
+  EXPECT_NE(r.err.find("record.rotate_mb: 0.001 is below the floor of 1 MB"), std::string::npos) << r.err;
+}
+
+// Kinect2OSC's /count ends the blobs above it. It used to try every index up to
+// input.max_sources, each a scan of every slot: at 4096 sources 300 pairs of 36-byte
+// datagrams cost 0.3 s of CPU (16 million comparisons), these 3,000 about 3 s. Now a
+// /count costs the blobs it ends.
+TEST(Limits, Kinect2OscCountsCostWhatTheyEndNotTheSourceTable) {
+  const int port = free_udp_port();
+  const std::string state = unique("count.json");
+  Background curtain(run_args(port, state, 600.0, {"input.max_sources=4096"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  UdpSocket s;
+  ASSERT_TRUE(answers_status(s, port));
+  const double cpu_before = cpu_seconds(curtain.pid());
+  for (int round = 0; round < 10; ++round) {
+    for (int i = 0; i < 300; ++i) {
+      s.send_to(port, message("/count", {std::int32_t{0}}));  // a new sender's first /count
+      s.send_to(port, message("/centroid/4095", {0.5f, 0.5f}));
+    }
+    ASSERT_TRUE(answers_status(s, port, 30s));
+  }
+  const double spent = cpu_seconds(curtain.pid()) - cpu_before;
+  const Json j = stop_when(curtain, s, port, state, [](const Json& now) { return now["osc.messages"].number() >= 6000; });
+  EXPECT_GE(j["osc.messages"].number(), 6000);
+  EXPECT_EQ(j["sources.appearances_by_dialect"]["kinect2osc"].number(), 3000) << "each /count ended the blob";
+  EXPECT_LT(spent, 1.0 * kSlowBuild) << "3,000 pairs used to cost about 3 s of CPU";
+}
+
+// The number just before `words` in `text` (e.g. "12 datagrams dropped"), or -1.
+long long number_before(const std::string& text, const std::string& words) {
+  const std::size_t at = text.find(" " + words);
+  if (at == std::string::npos || at == 0) return -1;
+  const std::size_t from = text.rfind(' ', at - 1) + 1;
+  return std::stoll(text.substr(from, at - from));
+}
+
+// monitor under a flood it cannot keep up with (here: stopped while 3,000 datagrams
+// arrive at a 64 KiB socket buffer) used to lose datagrams and say nothing. It counts
+// what the kernel dropped, in its closing line and in a `dropped` JSON line.
+TEST(Limits, MonitorCountsTheDatagramsTheKernelDropped) {
+  const int port = free_udp_port();
+  Background monitor({curtain_bin(), "monitor", "--set", "osc.ports=[" + std::to_string(port) + "]", "--set",
+                      "osc.receive_buffer=65536"});
+  ASSERT_TRUE(monitor.wait_for_stderr("monitor listening"));
+  UdpSocket s;
+  ASSERT_EQ(kill(monitor.pid(), SIGSTOP), 0);
+  for (int i = 0; i < 3000; ++i) s.send_to(port, message("/curtain/pointer", {std::string("p"), 0.5f, 0.5f}));
+  ASSERT_EQ(kill(monitor.pid(), SIGCONT), 0);
+  // Until it has printed what it read. The kernel's count comes with the next datagram
+  // it queues (one is sent each round, once the buffer has room), and a `dropped` line
+  // with the first tick after that.
+  const auto give_up = std::chrono::steady_clock::now() + 30s;
+  std::size_t printed = 0;
+  bool reported = false;
+  while (std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(300ms);
+    if (!reported) s.send_to(port, message("/curtain/pointer", {std::string("p"), 0.5f, 0.5f}));
+    std::this_thread::sleep_for(200ms);
+    const std::string out = monitor.out_so_far();
+    if (reported && out.size() == printed) break;
+    reported = out.find("\"kind\": \"dropped\"") != std::string::npos;
+    printed = out.size();
+  }
+  const ProcessResult r = monitor.stop(SIGTERM, 30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const long long datagrams = number_before(r.err, "datagrams, "), kernel = number_before(r.err, "datagrams dropped by the kernel");
+  EXPECT_GT(kernel, 0) << r.err;
+  EXPECT_EQ(datagrams + kernel, s.sent()) << "every datagram printed or counted: " << r.err;
+  const std::size_t at = r.out.rfind("\"kind\": \"dropped\"");
+  ASSERT_NE(at, std::string::npos) << "a dropped line on stdout";
+  const std::size_t line = r.out.rfind('\n', at) + 1;
+  const Json last = Json::parse(r.out.substr(line, r.out.find('\n', at) - line));
+  EXPECT_EQ(last["kernel_dropped"].number(), static_cast<double>(kernel));
+  EXPECT_EQ(last["lines_dropped"].number(), 0);
+}
+
+// ---- Stopping: every command, with stdout a full pipe nobody reads ----------------------
+
+char process_state(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::size_t close = text.rfind(')');
+  return close == std::string::npos || close + 2 >= text.size() ? '?' : text[close + 2];
+}
+
+// A capture of two datagrams an hour apart: `replay --realtime` waits (sleeps) between them.
+std::string capture_with_a_long_gap() {
+  static const std::string path = [] {
+    std::vector<pcap::UdpDatagram> d(2);
+    for (std::size_t i = 0; i < 2; ++i) {
+      d[i].time_ns = 1'700'000'000'000'000'000 + static_cast<std::int64_t>(i) * 3600'000'000'000;
+      d[i].src_addr = d[i].dst_addr = 0x7f000001;
+      d[i].src_port = 40000;
+      d[i].dst_port = 3333;
+      d[i].payload = message("/curtain/pointer", {std::string("a"), 0.5f, 0.5f});
+    }
+    return write_all("gap.pcap", d);
+  }();
+  return path;
+}
+
+struct StopCase {
+  std::string name;
+  std::function<std::vector<std::string>(int port, const std::string& state)> argv;
+  std::string ready_text;       // on stderr once it runs; "" for none
+  double cpu_before_stop = 0;   // CPU seconds it must have spent after that before the stop
+  bool sleeps_on_stdout = false;  // ready once it sleeps (blocked on the full pipe)
+  double duration_s = 0;        // > 0: it stops on its own after this, no signal sent
+  int exit_code = 0;            // -1: ended by SIGTERM itself (nothing of its own to save)
+  bool writes_state = false;
+  bool datagrams = false;       // keep datagrams coming (so it has lines to print)
+};
+
+std::ostream& operator<<(std::ostream& out, const StopCase& c) { return out << c.name; }
+
+class EveryCommandStops : public ::testing::TestWithParam<StopCase> {};
+
+// SIGTERM (or --duration, or --timeout-s) ends every command within 2 s, even with its
+// stdout a full pipe nobody reads and inside a substep that takes seconds; run and replay
+// still write their state file, and monitor counts the lines it could not print.
+TEST_P(EveryCommandStops, WithinTwoSecondsWhileItsStdoutIsBlocked) {
+  const StopCase& c = GetParam();
+  const int port = free_udp_port();
+  const std::string state = unique(c.name + ".json");
+  BlockedPipe out;
+  Background curtain(c.argv(port, state), out.write_end());
+  out.close_write_end();
+  std::atomic<bool> sending{c.datagrams};
+  std::thread sender([&] {
+    UdpSocket s;
+    while (sending) {
+      for (int i = 0; i < 20; ++i) s.send_to(port, message("/curtain/pointer", {std::string("p"), 0.5f, 0.5f}));
+      std::this_thread::sleep_for(10ms);
+    }
+  });
+  struct Join {
+    std::atomic<bool>& flag;
+    std::thread& t;
+    ~Join() {
+      flag = false;
+      t.join();
+    }
+  } join{sending, sender};
+  if (!c.ready_text.empty()) ASSERT_TRUE(curtain.wait_for_stderr(c.ready_text, 120s)) << c.name;
+  const double cpu_at_ready = cpu_seconds(curtain.pid());
+  const auto give_up = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < give_up &&
+         ((c.cpu_before_stop > 0 && cpu_seconds(curtain.pid()) < cpu_at_ready + c.cpu_before_stop) ||
+          (c.sleeps_on_stdout && process_state(curtain.pid()) != 'S'))) {
+    std::this_thread::sleep_for(10ms);
+  }
+  const auto stop = std::chrono::steady_clock::now();
+  if (c.duration_s <= 0) kill(curtain.pid(), SIGTERM);
+  const ProcessResult r = curtain.wait(60s);
+  const double took = seconds_since(stop) - c.duration_s;
+  ASSERT_FALSE(r.timed_out) << c.name << " never stopped: " << r.err;
+  EXPECT_LE(took, 2.0 * kSlowBuild) << c.name << ": " << r.err;
+  if (c.exit_code < 0) {
+    EXPECT_EQ(r.term_signal, SIGTERM) << r.err;
+  } else {
+    EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+  }
+  if (c.writes_state) EXPECT_TRUE(Json::parse(read_file(state))["finite"].boolean()) << "the state file: " << r.err;
+  if (c.datagrams) {
+    const std::size_t at = r.err.find(" lines not printed (stdout did not keep up)");
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const std::size_t from = r.err.rfind(' ', at - 1) + 1;
+    EXPECT_GT(std::stoll(r.err.substr(from, at - from)), 0) << "lines it could not print are counted: " << r.err;
+  }
+}
+
+std::vector<std::string> run_command(int port, const std::string& state, std::vector<std::string> more) {
+  return with({curtain_bin(), "run", "--headless", "--state-out", state, "--set", "osc.ports=[" + std::to_string(port) + "]",
+               "--set", "log.status_s=0", "--set", "osc.synapse_keepalive=\"\""},
+              more);
+}
+
+const std::vector<std::string> kHeavy = {"--set", "cloth.columns=2048", "--set", "cloth.rows=2048", "--set",
+                                         "sim.iterations=1000"};
+
+INSTANTIATE_TEST_SUITE_P(
+    Commands, EveryCommandStops,
+    ::testing::Values(
+        StopCase{"run_sigterm", [](int p, const std::string& s) { return run_command(p, s, {}); }, "curtain running",
+                 0, false, 0, 0, true},
+        StopCase{"run_duration", [](int p, const std::string& s) { return run_command(p, s, {"--duration", "1"}); },
+                 "curtain running", 0, false, 1.0, 0, true},
+        StopCase{"run_long_substep_sigterm", [](int p, const std::string& s) { return run_command(p, s, kHeavy); },
+                 "curtain running", 0.3, false, 0, 0, true},
+        StopCase{"run_long_substep_duration",
+                 [](int p, const std::string& s) { return run_command(p, s, with(kHeavy, {"--duration", "1"})); },
+                 "curtain running", 0, false, 1.0, 0, true},
+        StopCase{"replay_realtime_long_gap_sigterm",
+                 [](int, const std::string& s) {
+                   return std::vector<std::string>{curtain_bin(), "replay", capture_with_a_long_gap(), "--realtime",
+                                                   "--state-out", s, "--ports", "any"};
+                 },
+                 "replaying", 0, false, 0, 0, true},
+        StopCase{"monitor_sigterm",
+                 [](int p, const std::string&) {
+                   return std::vector<std::string>{curtain_bin(), "monitor", "--set", "osc.ports=[" + std::to_string(p) + "]"};
+                 },
+                 "monitor listening", 0, false, 0, 0, false, true},
+        StopCase{"monitor_duration",
+                 [](int p, const std::string&) {
+                   return std::vector<std::string>{curtain_bin(), "monitor", "--duration", "1", "--set",
+                                                   "osc.ports=[" + std::to_string(p) + "]"};
+                 },
+                 "monitor listening", 0, false, 1.0, 0, false, true},
+        StopCase{"calibrate_sigterm",
+                 [](int p, const std::string& s) {
+                   return std::vector<std::string>{curtain_bin(), "calibrate", "--dialect", "pointer", "--headless",
+                                                   "--out", s + ".toml", "--set", "osc.ports=[" + std::to_string(p) + "]"};
+                 },
+                 "target 1 of 4", 0, false, 0, 1},
+        StopCase{"calibrate_timeout",
+                 [](int p, const std::string& s) {
+                   return std::vector<std::string>{curtain_bin(), "calibrate", "--dialect", "pointer", "--headless",
+                                                   "--timeout-s", "1", "--out", s + ".toml", "--set",
+                                                   "osc.ports=[" + std::to_string(p) + "]"};
+                 },
+                 "target 1 of 4", 0, false, 1.0, 1},
+        StopCase{"sweep_sigterm",
+                 [](int, const std::string& s) {
+                   return std::vector<std::string>{curtain_bin(), "sweep", "--csv", s + ".csv", "--grid", "512x512",
+                                                   "--seconds", "60", "--repeats", "1"};
+                 },
+                 "sweep: ", 0.2, false, 0, -1},
+        StopCase{"bench_sigterm",
+                 [](int, const std::string&) {
+                   return std::vector<std::string>{curtain_bin(), "bench", "--grid", "1024x1024", "--iterations", "100",
+                                                   "--steps", "10000"};
+                 },
+                 "", 0.3, false, 0, -1},
+        StopCase{"config_print_defaults_sigterm",
+                 [](int, const std::string&) {
+                   return std::vector<std::string>{curtain_bin(), "config", "--print-defaults"};
+                 },
+                 "", 0, true, 0, -1},
+        StopCase{"check_config_finishes",
+                 [](int, const std::string&) {
+                   return std::vector<std::string>{curtain_bin(), "check-config",
+                                                   std::string(CURTAIN_SOURCE_DIR) + "/config/default.toml"};
+                 },
+                 "", 0, false, 0.0001, 0}),
+    [](const ::testing::TestParamInfo<StopCase>& info) { return info.param.name; });
 
 }  // namespace
 }  // namespace curtain::testing

@@ -30,7 +30,9 @@ std::string unique_path(const std::string& stem) {
   return temp_dir("proc") + "/" + stem + "." + std::to_string(getpid()) + "." + std::to_string(counter++);
 }
 
-int spawn(const std::vector<std::string>& argv, const std::string& out_path, const std::string& err_path) {
+// `stdout_fd` >= 0: the child's stdout is that descriptor instead of `out_path`.
+int spawn(const std::vector<std::string>& argv, const std::string& out_path, const std::string& err_path,
+          int stdout_fd = -1) {
   // The files are emptied here, before the fork, not in the child: a path can name a file
   // left by an earlier process with the same pid (pids wrap at pid_max, and the temp root
   // outlives a ctest run), and a parent that looked at it before the child truncated it
@@ -58,7 +60,7 @@ int spawn(const std::vector<std::string>& argv, const std::string& out_path, con
     setpgid(0, 0);
     const int in = open("/dev/null", O_RDONLY);
     dup2(in, 0);
-    dup2(out, 1);
+    dup2(stdout_fd >= 0 ? stdout_fd : out, 1);
     dup2(err, 2);
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -139,6 +141,11 @@ Background::Background(const std::vector<std::string>& argv)
   pid_ = spawn(argv, out_path_, err_path_);
 }
 
+Background::Background(const std::vector<std::string>& argv, int stdout_fd)
+    : out_path_(unique_path("bg-out")), err_path_(unique_path("bg-err")) {
+  pid_ = spawn(argv, out_path_, err_path_, stdout_fd);
+}
+
 Background::~Background() {
   if (!done_ && pid_ > 0) {
     kill(-pid_, SIGKILL);
@@ -174,6 +181,29 @@ bool Background::wait_for_stderr(const std::string& text, std::chrono::milliseco
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return false;
+}
+
+std::string Background::out_so_far() const { return read_file(out_path_); }
+
+BlockedPipe::BlockedPipe() {
+  if (pipe2(fds_, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
+  const int flags = fcntl(fds_[1], F_GETFL);
+  fcntl(fds_[1], F_SETFL, flags | O_NONBLOCK);
+  const std::string block(4096, 'x');
+  while (write(fds_[1], block.data(), block.size()) > 0) {
+  }
+  fcntl(fds_[1], F_SETFL, flags);  // the child must see a blocking pipe, as a shell gives it
+}
+
+BlockedPipe::~BlockedPipe() {
+  for (int fd : fds_) {
+    if (fd >= 0) close(fd);
+  }
+}
+
+void BlockedPipe::close_write_end() {
+  if (fds_[1] >= 0) close(fds_[1]);
+  fds_[1] = -1;
 }
 
 ProcessResult Background::stop(int sig, std::chrono::milliseconds timeout) {

@@ -24,6 +24,9 @@ ProcessResult run_process(const std::vector<std::string>& argv,
 class Background {
  public:
   explicit Background(const std::vector<std::string>& argv);
+  // The same with its stdout on `stdout_fd` (say a pipe the test holds and never reads)
+  // instead of a file; out of wait() is then empty.
+  Background(const std::vector<std::string>& argv, int stdout_fd);
   ~Background();
   Background(const Background&) = delete;
   Background& operator=(const Background&) = delete;
@@ -35,11 +38,30 @@ class Background {
   // Waits until the process has written `text` to stderr (an event, not a fixed sleep).
   // False if it exits or `timeout` passes first.
   bool wait_for_stderr(const std::string& text, std::chrono::milliseconds timeout = std::chrono::seconds(30));
+  // What it has written to stdout so far (with the file constructor).
+  std::string out_so_far() const;
 
  private:
   int pid_ = -1;
   std::string out_path_, err_path_;
   bool done_ = false;
+};
+
+// A pipe filled to the brim whose read end the test keeps and never reads: a process
+// given the write end as its stdout (Background(argv, write_end())) blocks on its first
+// write, as under a shell pipe whose reader stopped.
+class BlockedPipe {
+ public:
+  BlockedPipe();
+  ~BlockedPipe();
+  BlockedPipe(const BlockedPipe&) = delete;
+  BlockedPipe& operator=(const BlockedPipe&) = delete;
+  int write_end() const { return fds_[1]; }
+  // Once the child has its copy: the test keeps only the read end.
+  void close_write_end();
+
+ private:
+  int fds_[2] = {-1, -1};
 };
 
 // The contents of a file, or "" if it cannot be read.
