@@ -1,5 +1,6 @@
 #include "server/app/monitor_command.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 #include <unistd.h>
@@ -81,7 +82,13 @@ int run_monitor(const MonitorOptions& o, Logger& log, SignalWatch& signals) {
   std::string ports;
   for (const auto p : listener.bound_ports()) ports += (ports.empty() ? "" : ", ") + std::to_string(p);
   log.info("monitor listening on " + cfg.input.osc.bind + " port(s) " + ports + ": one JSON line per sample on stdout");
-  while (!signals.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // The watcher's deadline is what ends it; this is the same end, should the watcher be missing.
+  const auto end = std::chrono::steady_clock::now() +
+                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                       std::chrono::duration<double>(std::min(o.duration_s, 3.0e9)));
+  while (!signals.stop_requested() && (o.duration_s <= 0.0 || std::chrono::steady_clock::now() < end)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   listener.stop();  // the network thread is gone: the printer and the writer are ours
   drops.maybe_print(printer, steady_ns() - origin, listener.kernel_dropped(), out.dropped(), true);
   out.finish(std::chrono::steady_clock::now() + kFinishWithin);
