@@ -21,6 +21,12 @@ struct OscCounters {
   std::uint64_t bundles = 0;    // bundles unpacked, nested ones included
   std::uint64_t invalid_coordinates = 0;  // all-zero or non-finite positions, dropped
   std::uint64_t late_frames = 0;          // TUIO frames older than the last committed one
+  // TUIO 2.0 components (ptr, tok, bnd) and alive lists from a sender that has sent no
+  // /tuio2/frm yet (or whose frame state was evicted), dropped.
+  std::uint64_t orphaned = 0;
+  // TUIO entries past 1,024 in one frame (1.1 sets, 2.0 components and alive entries),
+  // dropped.
+  std::uint64_t frame_overflow = 0;
   std::uint64_t queue_dropped = 0;        // samples lost because the sim's queue was full
   std::uint64_t control = 0;              // control messages honoured
   std::uint64_t out_of_range = 0;  // positions mapped far outside the world box (a forged or broken sample), dropped

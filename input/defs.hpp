@@ -44,6 +44,12 @@ inline constexpr auto kOscDialects = [] {
 }();
 const char* dialect_name(Dialect d);
 
+// A source's id (user, body, cursor, TUIO source name) and joint name are cut to their
+// first 64 bytes where they enter the decoder (an argument, an address part), so a forged
+// 60 kB id costs no more than a real one in the source table and in every key and event;
+// the config refuses longer joint names.
+inline constexpr std::size_t kMaxNameBytes = 64;
+
 // How Sensebloom OSCeleton's /joint coordinates are scaled.
 enum class OsceletonCoordinates : std::uint8_t {
   automatic,   // normalised unless z is beyond the normalised range (z > 8: raw mm, -xr)

@@ -351,12 +351,19 @@ bool OscInput::handle_osceleton(const Message& m, const Sender& sender, std::int
 // ---- OSCeleton-KinectSDK2 -----------------------------------------------------------
 // (Zillode/OSCeleton-KinectSDK2 TrackingInformation.cs: SendJointMessage, SendHandStateMessage)
 
+namespace {
+
+// A joint the Kinect tracks or infers; a NaN or infinite confidence is no confidence.
+bool confident(float confidence) { return std::isfinite(confidence) && confidence >= 0.25f; }
+
+}  // namespace
+
 bool OscInput::handle_osceleton2(const Message& m, const Sender& sender, std::int64_t t) {
   // Kinect v2 camera space × 1000 (mm) with Y negated (down); user = sensor.body slot.
   if (m.address == "/osceleton2/joint") {
     if (!m.has_tags("siiffffd")) return wrong_form(Dialect::osceleton2, m, sender);
     // Confidence: 1 tracked, 0.5 inferred, 0.1 not tracked (a guess we do not follow).
-    if (m.args[6].f < 0.25f) return true;
+    if (!confident(m.args[6].f)) return true;
     const std::string_view joint = m.args[0].s;
     const std::string user = std::to_string(m.args[1].i) + "." + std::to_string(m.args[2].i);
     const float depth = m.args[5].f * kMmToM;
@@ -367,8 +374,10 @@ bool OscInput::handle_osceleton2(const Message& m, const Sender& sender, std::in
   if (m.address == "/osceleton2/hand") {
     // sensor, user, hand (1 left, 2 right), x, y, z, confidence, state, its confidence,
     // time: the hands alone (handsOnly) as joints "hand_left" and "hand_right".
-    if (!m.has_tags("iiiffffifd")) return wrong_form(Dialect::osceleton2, m, sender);
-    if (m.args[6].f < 0.25f || (m.args[2].i != 1 && m.args[2].i != 2)) return true;
+    if (!m.has_tags("iiiffffifd") || (m.args[2].i != 1 && m.args[2].i != 2)) {
+      return wrong_form(Dialect::osceleton2, m, sender);
+    }
+    if (!confident(m.args[6].f)) return true;
     const std::string user = std::to_string(m.args[0].i) + "." + std::to_string(m.args[1].i);
     observe_point(Dialect::osceleton2, sender, user, m.args[2].i == 1 ? "hand_left" : "hand_right", m.args[3].f,
                   m.args[4].f, m.args[5].f * kMmToM, t);
@@ -400,7 +409,7 @@ bool OscInput::handle_bodies(const Message& m, const Sender& sender, std::int64_
   const std::string_view rest = m.address.substr(8);
   const auto slash = rest.find('/');
   if (slash == std::string_view::npos || slash == 0) return wrong_form(Dialect::kinectv2, m, sender);
-  const std::string_view body = rest.substr(0, slash);
+  const std::string_view body = rest.substr(0, std::min(slash, kMaxNameBytes));
   const std::string_view tail = rest.substr(slash + 1);
   if (tail.starts_with("hands/")) return m.has_tags("ss") ? true : wrong_form(Dialect::kinectv2, m, sender);
   if (!tail.starts_with("joints/")) return wrong_form(Dialect::kinectv2, m, sender);
@@ -448,6 +457,9 @@ constexpr std::array<std::string_view, 21> kHandLandmarks = {
 constexpr int kMaxMediapipeHands = 8;
 constexpr float kMinVisibility = 0.5f;  // a pose landmark MediaPipe only guesses
 
+// A NaN or infinite visibility is not a visible landmark.
+bool visible(float visibility) { return std::isfinite(visibility) && visibility >= kMinVisibility; }
+
 }  // namespace
 
 void OscInput::index_mediapipe_joints() {
@@ -479,7 +491,7 @@ bool OscInput::handle_mediapipe(const Message& m, const Sender& sender, std::int
     const std::string user = pose ? "pose" : "hand" + std::to_string(k);
     for (const auto& [joint, index] : pose ? mediapipe_pose_joints_ : mediapipe_hand_joints_) {
       const std::size_t at = 1 + per * static_cast<std::size_t>(k) + 4 * index;
-      if (pose && m.args[at + 3].f < kMinVisibility) continue;
+      if (pose && !visible(m.args[at + 3].f)) continue;
       observe_point(Dialect::mediapipe, sender, user, joint, m.args[at].f, m.args[at + 1].f, std::nullopt, t);
     }
   }
@@ -583,7 +595,7 @@ bool OscInput::handle_curtain(const Message& m, const Sender& sender, std::int64
     Observation o;
     o.dialect = Dialect::pointer;
     o.sender = sender;
-    o.user = m.args[0].s.substr(0, 64);
+    o.user = m.args[0].s.substr(0, kMaxNameBytes);
     o.x = m.args[1].f;
     o.y = m.args[2].f;
     o.time_ns = t;

@@ -43,7 +43,7 @@ bool match_address(std::string_view pattern, std::string_view address, Captures&
 // An argument as text, for an id or joint taken from the arguments.
 bool arg_text(const OscArg& arg, std::string& out) {
   if (arg.tag == 's' || arg.tag == 'S') {
-    out = std::string(arg.s.substr(0, 64));
+    out = std::string(arg.s.substr(0, kMaxNameBytes));
     return true;
   }
   if (arg.tag == 'i') {
@@ -65,7 +65,7 @@ bool OscInput::handle_custom(const Message& m, const Sender& sender, std::int64_
     const auto custom = static_cast<std::int16_t>(index);
     Captures captures;
     if (!c.end_address.empty() && match_address(c.end_address, m.address, captures)) {
-      std::string user(captures.id);
+      std::string user(captures.id.substr(0, kMaxNameBytes));
       if (c.end_id_arg < 0 || (static_cast<std::size_t>(c.end_id_arg) < m.args.size() &&
                                arg_text(m.args[static_cast<std::size_t>(c.end_id_arg)], user))) {
         tracker_.remove_user(Dialect::custom, sender, user, t, custom);
@@ -81,8 +81,8 @@ bool OscInput::handle_custom(const Message& m, const Sender& sender, std::int64_
       wrong_form_seen = true;
       continue;
     }
-    std::string user(captures.id);
-    std::string joint(captures.joint);
+    std::string user(captures.id.substr(0, kMaxNameBytes));
+    std::string joint(captures.joint.substr(0, kMaxNameBytes));
     auto arg = [&](int i) -> const OscArg* {
       return i >= 0 && static_cast<std::size_t>(i) < m.args.size() ? &m.args[static_cast<std::size_t>(i)] : nullptr;
     };

@@ -26,6 +26,15 @@ constexpr std::array<TuioProfile, 3> kTuioProfiles = {{
     {"/tuio/2Dblb", "2Dblb", "siff", 2},   // set s_id x y a w h f X Y A m r
 }};
 
+// TUIO 2.0 frame ids are 32-bit serial numbers (RFC 1982 arithmetic): `id` comes before
+// `last` when it is 1 to 2^31 - 1 behind it, modulo 2^32. So an id that wraps past
+// 0xFFFFFFFF to 1 is newer, and one exactly 2^31 away (RFC 1982 leaves it undefined) is
+// taken as newer too, like a restart.
+bool serial_before(std::uint32_t id, std::uint32_t last) {
+  const std::uint32_t behind = last - id;  // modulo 2^32
+  return behind != 0 && behind < 0x80000000u;
+}
+
 template <class Map>
 void make_room(Map& frames) {
   if (frames.size() < kMaxTuioFrames) return;
@@ -58,7 +67,7 @@ bool OscInput::handle_tuio(const Message& m, const Sender& sender, std::int64_t 
   const std::string_view command = m.args[0].s;
   if (command == "source") {
     if (!m.has_tags("ss")) return wrong_form(Dialect::tuio, m, sender);
-    frame.source = std::string(m.args[1].s.substr(0, 64));
+    frame.source = std::string(m.args[1].s.substr(0, kMaxNameBytes));
     return true;
   }
   if (command == "alive") {
@@ -81,6 +90,8 @@ bool OscInput::handle_tuio(const Message& m, const Sender& sender, std::int64_t 
     } else if (frame.sets.size() < kMaxEntries) {
       frame.set_index.emplace(s.id, frame.sets.size());
       frame.sets.push_back(s);
+    } else {
+      ++counters_.frame_overflow;
     }
     return true;
   }
@@ -148,7 +159,7 @@ bool OscInput::handle_tuio2(const Message& m, const Sender& sender, std::int64_t
     // frame id, time tag, dimension, source name (,itis); a frame split over bundles
     // repeats it with the same id.
     if (!m.tags.starts_with("i")) return wrong_form(Dialect::tuio2, m, sender);
-    const std::string source = m.has_tags("itis") ? std::string(m.args[3].s.substr(0, 64)) : std::string();
+    const std::string source = m.has_tags("itis") ? std::string(m.args[3].s.substr(0, kMaxNameBytes)) : std::string();
     const Tuio2Key key{from, source};
     auto it = tuio2_.find(key);
     if (it == tuio2_.end()) {
@@ -160,9 +171,11 @@ bool OscInput::handle_tuio2(const Message& m, const Sender& sender, std::int64_t
     frame.last_ns = t;
     frame.frm_order = ++tuio2_frms_;
     const auto id = static_cast<std::uint32_t>(m.args[0].i);
-    // TuioClient's rule: late is an id below the last one that is not 0 (reserved) and
-    // less than a second after the previous frame (else the server restarted).
-    frame.late = frame.started && id != 0 && id < frame.frame && t - frame.frame_ns < 1'000'000'000;
+    // TuioClient's rule: late is an id before the last one that is not 0 (reserved) and
+    // less than a second after the previous frame (else the server restarted); "before"
+    // as serial numbers, so the wrap past 0xFFFFFFFF is not late (TuioClient compares
+    // them as plain integers and drops every frame for a second after the wrap).
+    frame.late = frame.started && id != 0 && serial_before(id, frame.frame) && t - frame.frame_ns < 1'000'000'000;
     if (frame.late) {
       ++counters_.late_frames;
       return true;
@@ -183,11 +196,20 @@ bool OscInput::handle_tuio2(const Message& m, const Sender& sender, std::int64_t
       source = &k.second;
     }
   }
+  // A component or alive list before any frm of its sender has no frame to belong to:
+  // counted in orphaned and dropped. One of a late frame goes with its frame (counted once,
+  // in late_frames).
+  auto framed = [&] {
+    if (!frame) ++counters_.orphaned;
+    return frame && !frame->late;
+  };
   auto component = [&](std::string_view kind, std::string_view prefix, std::size_t x_arg) {
     if (!m.tags_are(prefix, 'f')) return wrong_form(Dialect::tuio2, m, sender);
-    if (!frame || frame->late) return true;  // no frame started, or a late one
+    if (!framed()) return true;
     if (frame->pending.size() < kMaxEntries) {
       frame->pending.push_back({m.args[0].i, kind, m.args[x_arg].f, m.args[x_arg + 1].f});
+    } else {
+      ++counters_.frame_overflow;
     }
     return true;
   };
@@ -196,7 +218,7 @@ bool OscInput::handle_tuio2(const Message& m, const Sender& sender, std::int64_t
   if (m.address == "/tuio2/bnd") return component("bnd", "iff", 1);    // s_id x y a w h f ...
   if (m.address == "/tuio2/alv") {
     if (!m.tags_are("", 'i')) return wrong_form(Dialect::tuio2, m, sender);
-    if (!frame || frame->late) return true;
+    if (!framed()) return true;
     std::vector<std::pair<std::int32_t, std::string_view>> alive;
     std::vector<std::int32_t> ids;
     for (const OscArg& a : m.args) ids.push_back(a.i);
@@ -214,7 +236,12 @@ bool OscInput::handle_tuio2(const Message& m, const Sender& sender, std::int64_t
       if (!std::binary_search(ids.begin(), ids.end(), c.id)) continue;
       const bool known = std::any_of(alive.begin(), alive.end(),
                                      [&](const auto& e) { return e.first == c.id && e.second == c.kind; });
-      if (!known && alive.size() < kMaxEntries) alive.emplace_back(c.id, c.kind);
+      if (known) continue;
+      if (alive.size() < kMaxEntries) {
+        alive.emplace_back(c.id, c.kind);
+      } else {
+        ++counters_.frame_overflow;  // not followed: it ends by its timeout, not by alv
+      }
     }
     frame->alive.swap(alive);
     frame->pending.clear();

@@ -151,6 +151,25 @@ def main():
                              osc("/blob/0", "ffff", 0.4, 0.5, 0.6, 0.5)),
         "nimate": bundle(osc("/Right_Hand_1", "fff", 0.1, 0.5, -2.0), osc("/NI_mate_sync", "f", 3.0)),
         "custom": osc("/hands/3/right", "fff", 0.5, 0.5, 2.0),
+        # What the decoder drops or cuts, each counted: TUIO 2.0 components with no frame,
+        # frame ids across the 32-bit wrap, NaN visibility and confidence, a hand number
+        # the bridge never sends, and ids longer than the 64 bytes curtain keeps.
+        "tuio2-orphan": bundle(osc("/tuio2/ptr", "iiiffffff", 7, 0, 0, 0.5, 0.5, 0.0, 0.0, 0.01, 1.0),
+                               osc("/tuio2/alv", "i", 7)),
+        "tuio2-wrap": bundle(osc("/tuio2/frm", "itis", -1, 1, (640 << 16) | 480, "t2sim"),
+                             osc("/tuio2/ptr", "iiiffffff", 7, 0, 0, 0.25, 0.5, 0.0, 0.0, 0.01, 1.0),
+                             osc("/tuio2/alv", "i", 7),
+                             osc("/tuio2/frm", "itis", 1, 2, (640 << 16) | 480, "t2sim"),
+                             osc("/tuio2/ptr", "iiiffffff", 7, 0, 0, 0.75, 0.5, 0.0, 0.0, 0.01, 1.0),
+                             osc("/tuio2/alv", "i", 7)),
+        "mediapipe-pose-nan": osc("/mediapipe/pose", "i" + "f" * 132, 1,
+                                  *[float("nan") if k in (15 * 4 + 3, 16 * 4 + 3) else 0.5 for k in range(132)]),
+        "osceleton2-nan": osc("/osceleton2/joint", "siiffffd", "r_hand", 0, 1, 100.0, -200.0, 2000.0,
+                              float("nan"), 1.7e12),
+        "osceleton2-hand3": osc("/osceleton2/hand", "iiiffffifd", 0, 1, 3, 100.0, -200.0, 2000.0, 1.0, 2, 1.0, 1.7e12),
+        "custom-long-id": osc("/hands/" + "x" * 200 + "/" + "y" * 100, "fff", 0.5, 0.5, 2.0),
+        "kinectv2-long-id": osc("/bodies/" + "7" * 300 + "/joints/HandRight", "fff", 0.1, 0.2, 1.5),
+        "pointer-long-id": osc("/curtain/pointer", "sff", "p" * 300, 0.5, 0.5),
     }
     for name, data in shapes.items():
         write(decode, f"shape-{name}", data)

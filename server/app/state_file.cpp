@@ -45,6 +45,8 @@ std::string state_json(const RunState& s) {
   j.field("bundles", s.osc.bundles);
   j.field("invalid_coordinates", s.osc.invalid_coordinates);
   j.field("late_frames", s.osc.late_frames);
+  j.field("orphaned", s.osc.orphaned);
+  j.field("frame_overflow", s.osc.frame_overflow);
   j.field("queue_dropped", s.osc.queue_dropped);
   j.field("control", s.osc.control);
   j.field("out_of_range", s.osc.out_of_range);

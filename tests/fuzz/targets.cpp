@@ -42,7 +42,13 @@ struct CheckingSink final : input::SourceSink, input::ControlSink, input::Observ
     }
     return true;
   }
-  void source_event(const input::SourceEvent&) override {}
+  void source_event(const input::SourceEvent& e) override {
+    // "custom.<32>:<address>:<port>:<user>:<joint>", with the user and joint cut where
+    // they enter (a TUIO source name and its "#<session id>" a little longer).
+    if (problem.empty() && e.id.size() > 5 * input::kMaxNameBytes) {
+      problem = "a source key of " + std::to_string(e.id.size()) + " bytes: an id or joint from outside was not cut";
+    }
+  }
   void control(const input::ControlRequest&) override {}
 };
 

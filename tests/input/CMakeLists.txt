@@ -1,4 +1,5 @@
 add_executable(curtain_input_tests
+  accounting_test.cpp
   calibration_test.cpp
   custom_examples_test.cpp
   filter_test.cpp

@@ -1,0 +1,286 @@
+// Every drop counted, at the decode entry: what the decoder refuses moves the counter the
+// state file documents for it (README, Commands; docs/architecture.md, Bridges), and what a
+// bridge says it does not see (a NaN visibility or confidence) is not taken as seen.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <oscpack/osc/OscOutboundPacketStream.h>
+
+#include "input/osc_input.hpp"
+#include "tests/input/decode_recorder.hpp"
+
+namespace curtain::input {
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+const Sender kTable{0x7f000001, 40000, 3333};
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+InputDef raw_def() {
+  InputDef d;
+  for (auto& m : d.mappings) {  // no filter, dead zone or speed limit, so positions are exact
+    m.filter_min_cutoff_hz = 0.0f;
+    m.dead_zone_px = 0.0f;
+    m.max_speed_px_s = 1e9f;
+  }
+  d.osc.max_datagram = 65507;
+  return d;
+}
+
+struct Harness {
+  explicit Harness(const InputDef& def = raw_def()) : input(def, TrackerContext{640.0f, 480.0f, 1.0f, 500'000'000}, rec, rec) {}
+  void feed(const Bytes& b, std::int64_t t = 0, const Sender& from = kTable) {
+    ASSERT_EQ(input.decode(b.data(), b.size(), from, t), DatagramOutcome::decoded);
+  }
+  const OscCounters& counters() const { return input.counters(); }
+  DecodeRecorder rec;
+  OscInput input;
+};
+
+// ---- TUIO 2.0 ------------------------------------------------------------------------
+
+void frm(osc::OutboundPacketStream& p, std::uint32_t id) {
+  p << osc::BeginMessage("/tuio2/frm") << static_cast<osc::int32>(id) << osc::TimeTag(0) << osc::int32{0} << "table"
+    << osc::EndMessage;
+}
+void ptr(osc::OutboundPacketStream& p, std::int32_t id, float x) {
+  p << osc::BeginMessage("/tuio2/ptr") << id << osc::int32{0} << osc::int32{0} << x << 0.5f << 0.0f << 0.0f << 0.0f
+    << 0.0f << osc::EndMessage;
+}
+void alv(osc::OutboundPacketStream& p, std::int32_t id) {
+  p << osc::BeginMessage("/tuio2/alv") << id << osc::EndMessage;
+}
+// One whole frame: frm `id`, pointer 1 at x, alv 1.
+Bytes tuio2_frame(std::uint32_t id, float x) {
+  return osc([&](osc::OutboundPacketStream& p) {
+    p << osc::BeginBundleImmediate;
+    frm(p, id);
+    ptr(p, 1, x);
+    alv(p, 1);
+    p << osc::EndBundle;
+  });
+}
+
+TEST(Tuio2Accounting, PointersAndAliveListsBeforeAnyFrameAreCountedAsOrphaned) {
+  Harness h;
+  h.feed(osc([](auto& p) { ptr(p, 1, 0.25f); }));
+  h.feed(osc([](auto& p) { alv(p, 1); }));
+  h.feed(osc([](auto& p) {
+    p << osc::BeginMessage("/tuio2/tok") << osc::int32{2} << osc::int32{0} << osc::int32{0} << 0.5f << 0.5f << 0.0f
+      << osc::EndMessage;
+  }));
+  EXPECT_EQ(h.counters().orphaned, 3u);
+  EXPECT_TRUE(h.rec.samples.empty());
+  EXPECT_EQ(h.counters().unknown, 0u) << "the forms are right; only the frame is missing";
+  EXPECT_EQ(h.counters().late_frames, 0u);
+  // Another sender's frame does not adopt them, and once this sender has a frame its
+  // components count nowhere but in its samples.
+  h.feed(tuio2_frame(1, 0.25f), 1, Sender{0x7f000001, 40001, 3333});
+  h.feed(osc([](auto& p) { ptr(p, 1, 0.25f); }), 2);
+  EXPECT_EQ(h.counters().orphaned, 4u);
+  h.feed(tuio2_frame(1, 0.75f), 3);
+  EXPECT_EQ(h.counters().orphaned, 4u);
+  ASSERT_EQ(h.rec.samples.size(), 2u);
+  EXPECT_FLOAT_EQ(h.rec.samples[1].x, 480.0f);
+}
+
+TEST(Tuio2Accounting, AFrameIdThatWrapsPastTheTopIsNewerNotLate) {
+  Harness h;
+  const std::uint32_t ids[] = {0xFFFFFFFEu, 0xFFFFFFFFu, 1u, 2u};  // 0 is reserved: a server skips it
+  for (int k = 0; k < 4; ++k) h.feed(tuio2_frame(ids[k], 0.1f * static_cast<float>(k + 1)), k * 10'000'000);
+  EXPECT_EQ(h.counters().late_frames, 0u);
+  ASSERT_EQ(h.rec.samples.size(), 4u) << "every frame committed";
+  EXPECT_FLOAT_EQ(h.rec.samples[3].x, 0.4f * 640.0f);
+  // A frame from before the wrap, arriving now, is late.
+  h.feed(tuio2_frame(0xFFFFFFF0u, 0.9f), 40'000'000);
+  EXPECT_EQ(h.counters().late_frames, 1u);
+  EXPECT_EQ(h.rec.samples.size(), 4u);
+}
+
+TEST(Tuio2Accounting, TheSerialWindowIsHalfTheIdSpace) {
+  Harness h;
+  h.feed(tuio2_frame(5, 0.1f), 0);
+  // 2^31 - 1 behind 5 (modulo 2^32): before it, so late.
+  h.feed(tuio2_frame(5u + 0x80000001u, 0.2f), 1);
+  EXPECT_EQ(h.counters().late_frames, 1u);
+  // Exactly 2^31 away is left undefined by RFC 1982; curtain takes it as newer.
+  h.feed(tuio2_frame(5u + 0x80000000u, 0.3f), 2);
+  EXPECT_EQ(h.counters().late_frames, 1u);
+  ASSERT_EQ(h.rec.samples.size(), 2u);
+  EXPECT_FLOAT_EQ(h.rec.samples[1].x, 0.3f * 640.0f);
+  // An id behind by more than a second's frames is still late within the second; after a
+  // second of silence it is a restarted server.
+  h.feed(tuio2_frame(6, 0.4f), 3);
+  EXPECT_EQ(h.counters().late_frames, 2u) << "6 is 2^31 - 1 behind 2^31 + 5";
+  h.feed(tuio2_frame(6, 0.5f), 2'000'000'000);
+  EXPECT_EQ(h.counters().late_frames, 2u);
+  EXPECT_EQ(h.rec.samples.size(), 3u);
+}
+
+TEST(Tuio2Accounting, ComponentsPastTheFrameLimitAreCounted) {
+  Harness h;
+  // One frame split over six bundles with the same id, 1,200 pointers in all.
+  for (int bundle = 0; bundle < 6; ++bundle) {
+    h.feed(osc([&](auto& p) {
+      p << osc::BeginBundleImmediate;
+      frm(p, 9);
+      for (int k = 0; k < 200; ++k) ptr(p, bundle * 200 + k, 0.5f);
+      p << osc::EndBundle;
+    }));
+  }
+  EXPECT_EQ(h.counters().frame_overflow, 1200u - 1024u);
+  EXPECT_EQ(h.counters().orphaned, 0u);
+}
+
+// ---- TUIO 1.1 ------------------------------------------------------------------------
+
+TEST(TuioAccounting, SetsPastTheFrameLimitAreCounted) {
+  Harness h;
+  for (int bundle = 0; bundle < 11; ++bundle) {
+    h.feed(osc([&](auto& p) {
+      p << osc::BeginBundleImmediate;
+      for (int k = 0; k < 100; ++k) {
+        p << osc::BeginMessage("/tuio/2Dcur") << "set" << osc::int32{bundle * 100 + k} << 0.5f << 0.5f << 0.0f << 0.0f
+          << 0.0f << osc::EndMessage;
+      }
+      p << osc::EndBundle;
+    }));
+  }
+  EXPECT_EQ(h.counters().frame_overflow, 1100u - 1024u);
+  // The same cursor set again in the frame replaces its entry: no overflow.
+  h.feed(osc([](auto& p) {
+    p << osc::BeginMessage("/tuio/2Dcur") << "set" << osc::int32{3} << 0.25f << 0.5f << 0.0f << 0.0f << 0.0f
+      << osc::EndMessage;
+  }));
+  EXPECT_EQ(h.counters().frame_overflow, 1100u - 1024u);
+}
+
+// ---- MediaPipe, OSCeleton-KinectSDK2 ------------------------------------------------
+
+// A /mediapipe/pose with every landmark at (0.5, 0.5) and visibility 1, except the two
+// wrists' visibility.
+Bytes pose(float left_wrist_visibility, float right_wrist_visibility) {
+  return osc([&](osc::OutboundPacketStream& p) {
+    p << osc::BeginMessage("/mediapipe/pose") << osc::int32{1};
+    for (int landmark = 0; landmark < 33; ++landmark) {
+      const float visibility = landmark == 15 ? left_wrist_visibility : landmark == 16 ? right_wrist_visibility : 1.0f;
+      p << 0.5f << 0.5f << 0.0f << visibility;
+    }
+    p << osc::EndMessage;
+  });
+}
+
+TEST(MediapipeAccounting, ANanOrInfiniteVisibilityIsNotVisible) {
+  Harness h;
+  h.feed(pose(0.9f, kNaN));
+  ASSERT_EQ(h.rec.samples.size(), 1u) << "the right wrist, NaN, is not seen";
+  ASSERT_EQ(h.rec.events.size(), 1u);
+  EXPECT_NE(h.rec.events[0].id.find("left_wrist"), std::string::npos) << h.rec.events[0].id;
+  h.feed(pose(kInf, -kInf), 1'000'000);
+  h.feed(pose(0.4f, kNaN), 2'000'000);
+  EXPECT_EQ(h.rec.samples.size(), 1u);
+  EXPECT_EQ(h.input.source_counters().seen, 1u);
+  // MediaPipe saying it does not see a landmark is no drop: nothing else moves.
+  EXPECT_EQ(h.counters().invalid_coordinates, 0u);
+  EXPECT_EQ(h.counters().unknown, 0u);
+  h.feed(pose(0.5f, 0.5f), 3'000'000);
+  EXPECT_EQ(h.rec.samples.size(), 3u) << "0.5 is visible";
+}
+
+TEST(Osceleton2Accounting, ANanConfidenceIsNotTrackedAndAHandBeyondTwoIsAWrongForm) {
+  InputDef def = raw_def();
+  def.mappings[static_cast<std::size_t>(Dialect::osceleton2)].joints = {"r_hand", "hand_right"};
+  Harness h(def);
+  auto joint = [](float confidence) {
+    return osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage("/osceleton2/joint") << "r_hand" << osc::int32{0} << osc::int32{1} << 100.0f << -200.0f
+        << 1500.0f << confidence << 0.0 << osc::EndMessage;
+    });
+  };
+  auto hand = [](std::int32_t which, float confidence) {
+    return osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage("/osceleton2/hand") << osc::int32{0} << osc::int32{1} << which << 100.0f << -200.0f
+        << 1500.0f << confidence << osc::int32{2} << 1.0f << 0.0 << osc::EndMessage;
+    });
+  };
+  h.feed(joint(kNaN));
+  h.feed(joint(kInf));
+  h.feed(hand(2, kNaN));
+  EXPECT_TRUE(h.rec.samples.empty());
+  h.feed(joint(1.0f));
+  h.feed(hand(2, 1.0f));
+  EXPECT_EQ(h.rec.samples.size(), 2u);
+  EXPECT_EQ(h.counters().unknown, 0u);
+  h.feed(hand(3, 1.0f));
+  h.feed(hand(0, 1.0f));
+  EXPECT_EQ(h.counters().unknown_by_dialect[static_cast<std::size_t>(Dialect::osceleton2)], 2u);
+  EXPECT_EQ(h.rec.samples.size(), 2u);
+}
+
+// ---- Names from outside are cut ------------------------------------------------------
+
+// The id part of every source key the recorder saw enter ("dialect:address:port:ID:joint").
+std::vector<std::string> entered_ids(const DecodeRecorder& rec) {
+  std::vector<std::string> ids;
+  for (const SourceEvent& e : rec.events) {
+    if (!e.entered) continue;
+    const std::size_t joint = e.id.rfind(':');
+    const std::size_t id = e.id.rfind(':', joint - 1);
+    ids.push_back(e.id.substr(id + 1, joint - id - 1));
+  }
+  return ids;
+}
+
+TEST(NameAccounting, AnIdCapturedFromACustomAddressIsCutLikeEveryOtherId) {
+  InputDef def = raw_def();
+  CustomMappingDef hands;
+  hands.name = "hands";
+  hands.address = "/hand/{id}/{joint}";
+  hands.types = "ff";
+  hands.end_address = "/gone/{id}";
+  def.custom = {hands};
+  Harness h(def);
+  const std::string long_id(100, 'a'), other(std::string(64, 'a') + "b");
+  h.feed(osc([&](auto& p) { p << osc::BeginMessage(("/hand/" + long_id + "/right").c_str()) << 0.5f << 0.5f << osc::EndMessage; }));
+  h.feed(osc([&](auto& p) { p << osc::BeginMessage(("/hand/" + other + "/right").c_str()) << 0.5f << 0.5f << osc::EndMessage; }));
+  EXPECT_EQ(entered_ids(h.rec), std::vector<std::string>{std::string(64, 'a')})
+      << "cut to 64 bytes, the two are one source, as two /curtain/pointer ids are";
+  EXPECT_EQ(h.rec.samples.size(), 2u);
+  // The end message's {id} is cut the same way, so it ends that source.
+  h.feed(osc([&](auto& p) { p << osc::BeginMessage(("/gone/" + long_id).c_str()) << osc::EndMessage; }), 1);
+  EXPECT_EQ(h.input.source_counters().active, 0u);
+  // A joint from the address is cut too.
+  h.feed(osc([&](auto& p) { p << osc::BeginMessage(("/hand/1/" + long_id).c_str()) << 0.5f << 0.5f << osc::EndMessage; }), 2);
+  ASSERT_FALSE(h.rec.events.empty());
+  EXPECT_EQ(h.rec.events.back().id.substr(h.rec.events.back().id.rfind(':') + 1), std::string(64, 'a'));
+}
+
+TEST(NameAccounting, EveryIdFromOutsideIsCutToSixtyFourBytes) {
+  Harness h;
+  const std::string long_id(5000, 'b');
+  h.feed(osc([&](auto& p) {
+    p << osc::BeginMessage(("/bodies/" + long_id + "/joints/HandRight").c_str()) << 0.1f << 0.2f << 1.5f << osc::EndMessage;
+  }));
+  h.feed(osc([&](auto& p) { p << osc::BeginMessage("/curtain/pointer") << long_id.c_str() << 0.5f << 0.5f << osc::EndMessage; }));
+  h.feed(osc([&](auto& p) {
+    p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio2/frm") << osc::int32{1} << osc::TimeTag(0) << osc::int32{0}
+      << long_id.c_str() << osc::EndMessage;
+    ptr(p, 1, 0.5f);
+    alv(p, 1);
+    p << osc::EndBundle;
+  }));
+  const std::vector<std::string> ids = entered_ids(h.rec);
+  ASSERT_EQ(ids.size(), 3u);
+  EXPECT_EQ(ids[0], std::string(64, 'b')) << "a KinectV2-OSC body id";
+  EXPECT_EQ(ids[1], std::string(64, 'b')) << "a /curtain/pointer id";
+  EXPECT_EQ(ids[2], std::string(64, 'b') + "#1") << "a TUIO 2.0 source name, then the session id";
+}
+
+}  // namespace
+}  // namespace curtain::input
