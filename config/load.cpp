@@ -466,7 +466,7 @@ void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origi
                                                ") must exceed twice the margin");
   }
   if (static_cast<double>(s.cloth.columns) * s.cloth.rows > 16.0 * 1024 * 1024) {
-    fail({"cloth.columns", "cloth.rows"}, "cloth.columns × cloth.rows (" + value("cloth.rows") +
+    fail({"cloth.columns", "cloth.rows"}, "cloth.columns * cloth.rows (" + value("cloth.rows") +
                                               ") must not exceed 16,777,216 particles");
   }
   if (sim::pins_on_floor(s.cloth.pin)) {

@@ -284,6 +284,23 @@ std::string check_colour(const Value& v) {
   return ok ? "" : "expected a colour \"#rrggbb\", got " + shown_value(v);
 }
 
+// Joint and point names are matched against what a bridge sends and shown in the log,
+// the monitor and the overlay: a control character in one (NUL, ESC, a newline, DEL) can
+// never be meant, and the decoder cuts what it receives to kMaxNameBytes.
+std::string check_names(const Value& v) {
+  for (const std::string& name : std::get<std::vector<std::string>>(v)) {
+    const bool control = std::any_of(name.begin(), name.end(), [](char ch) {
+      return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f;
+    });
+    if (control) return "a name has no control characters (NUL, ESC, newline, DEL), got " + shown_value(Value{name});
+    if (name.size() > input::kMaxNameBytes) {
+      return "a name is at most " + std::to_string(input::kMaxNameBytes) + " bytes (what curtain reads of one), got " +
+             shown_value(Value{name});
+    }
+  }
+  return "";
+}
+
 std::string check_ip(const std::string& s) {
   return input::parse_ipv4(s) ? "" : "expected an IPv4 address such as \"127.0.0.1\", got " + shown_value(Value{s});
 }
@@ -325,9 +342,9 @@ void add_mapping_fields(std::vector<Key>& keys, const std::string& p, Dialect d,
                        : d == Dialect::custom ? "joints used as pointers (from the address's {joint}, joint_arg or point_names); [] = every one"
                                               : "joint names used as pointers, as the bridge spells them";
     keys.push_back(string_list_key(p + "joints", help,
-                                   [m](Config& c) -> std::vector<std::string>& { return m(c).joints; }));
+                                   [m](Config& c) -> std::vector<std::string>& { return m(c).joints; }, check_names));
     keys.push_back(string_list_key(p + "tear_joints", "joints that tear while the others do what action says (one hand cuts, the other pushes); each must be in joints",
-                                   [m](Config& c) -> std::vector<std::string>& { return m(c).tear_joints; }));
+                                   [m](Config& c) -> std::vector<std::string>& { return m(c).tear_joints; }, check_names));
   }
   const char* units = input::coordinate_unit(d);
   keys.push_back(number_key(p + "x_min", units, "input x that maps to the world box's left edge", MappingDef::calibration_range,
@@ -412,7 +429,7 @@ std::string check_address_pattern(const Value& v) {
   const auto& s = std::get<std::string>(v);
   if (s.empty() || s[0] != '/') return "expected an OSC address pattern starting with '/', got " + shown_value(v);
   for (char ch : s) {
-    if (static_cast<unsigned char>(ch) < 0x21 || ch == '#' || ch == ',') {
+    if (static_cast<unsigned char>(ch) < 0x21 || ch == 0x7f || ch == '#' || ch == ',') {
       return "an OSC address has no spaces, control characters, '#' or ','; got " + shown_value(v);
     }
   }
@@ -490,7 +507,7 @@ std::vector<Key> build_schema() {
                           [](Config& c) -> int& { return c.sim.step.iterations; }));
   k.push_back(integer_key("sim.max_substeps", "", "most substeps per frame; the rest of the time is dropped and counted", sim::StepDef::max_substeps_range,
                           [](Config& c) -> int& { return c.sim.step.max_substeps; }));
-  k.push_back(number_key("sim.gravity", "px/s²", "acceleration of gravity, down; 196 is what the original showed (its nominal 392 entered as 0.5·a·dt²)", sim::StepDef::gravity_range,
+  k.push_back(number_key("sim.gravity", "px/s^2", "acceleration of gravity, down; 196 is what the original showed (its nominal 392 entered as 0.5·a·dt²)", sim::StepDef::gravity_range,
                          [](Config& c) -> float& { return c.sim.step.gravity; }));
   k.push_back(bool_key("sim.gravity_enabled", "gravity on (the 'g' key and /curtain/gravity toggle it)",
                        [](Config& c) -> bool& { return c.sim.step.gravity_enabled; }));
@@ -746,7 +763,7 @@ std::vector<Key> custom_mapping_keys(const std::string& name) {
   k.push_back(integer_key(p + "stride", "", "arguments from one point to the next, when points > 1", CustomMappingDef::stride_range,
                           [c_of](Config& c) -> int& { return c_of(c).stride; }));
   k.push_back(string_list_key(p + "point_names", "joint names of the points, in order; [] = \"0\", \"1\", ...",
-                              [c_of](Config& c) -> std::vector<std::string>& { return c_of(c).point_names; }));
+                              [c_of](Config& c) -> std::vector<std::string>& { return c_of(c).point_names; }, check_names));
   k.push_back(number_key(p + "z_to_m", "m per unit", "z to metres (0.001 for mm)", CustomMappingDef::z_to_m_range,
                          [c_of](Config& c) -> float& { return c_of(c).z_to_m; }));
   k.push_back(string_key(p + "end_address", "address pattern of the message that ends a user (every joint of it); \"\" = users end by timeout",
@@ -787,7 +804,8 @@ std::string printable(std::string_view text) {
   std::string out;
   out.reserve(text.size());
   for (char ch : text) {
-    if (!is_control(ch)) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u >= 0x20 && u < 0x7f) {
       out += ch;
     } else if (ch == '\n') {
       out += "\\n";
@@ -808,7 +826,7 @@ std::string echo(std::string_view text, char open, char close) {
   const std::string_view h = head(text);
   std::string out = open + printable(h);
   if (h.size() == text.size()) return out + close;
-  return out + "…" + close + bytes_note(text.size());
+  return out + "..." + close + bytes_note(text.size());
 }
 
 std::string shown_value(const Value& value) {
@@ -816,14 +834,14 @@ std::string shown_value(const Value& value) {
     const std::string_view h = head(*s);
     if (h.size() == s->size()) return quote(*s);
     std::string out = quote(h);
-    out.insert(out.size() - 1, "…");
+    out.insert(out.size() - 1, "...");
     return out + bytes_note(s->size());
   }
   auto list = [](const auto& items, auto item_text) {
     std::string out = "[";
     for (std::size_t i = 0; i < items.size(); ++i) {
       if (out.size() > kEchoLimit) {
-        return out + "…] (" + std::to_string(items.size()) + " items)";
+        return out + "...] (" + std::to_string(items.size()) + " items)";
       }
       out += (i ? ", " : "") + item_text(items[i]);
     }

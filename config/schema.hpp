@@ -61,17 +61,18 @@ std::string format_value(const Value& value);
 // "integer, 2..4096", "one of top, bottom, ...", etc.
 std::string describe(const Key& key);
 
-// Echoing user text in messages. Every message is one line of printable text however
-// odd the input: control characters are escaped, and a name or value longer than
-// kEchoLimit bytes is cut, with its length given.
+// Echoing user text in messages. Every message is one line of printable ASCII however
+// odd the input: other bytes are escaped, and a name or value longer than kEchoLimit
+// bytes is cut, with its length given.
 inline constexpr std::size_t kEchoLimit = 80;
-// `text` with control characters escaped: \n, \t, \r, else \xNN.
+// `text` as printable ASCII: \n, \t, \r, and every other byte outside 0x20..0x7e
+// (controls, DEL, UTF-8) as \xNN. The log writes every line through it.
 std::string printable(std::string_view text);
 // `text` between `open` and `close`, printable and cut: "'cloth.colums'", or
-// "'aaaa…' (1048576 bytes)".
+// "'aaaa...' (1048576 bytes)".
 std::string echo(std::string_view text, char open = '\'', char close = '\'');
-// format_value for a message: strings cut like echo() ("\"aaaa…\" (1048576 bytes)"),
-// long lists cut after kEchoLimit bytes ("[1, 2, …] (5000 items)").
+// format_value for a message: strings cut like echo() ("\"aaaa...\" (1048576 bytes)"),
+// long lists cut after kEchoLimit bytes ("[1, 2, ...] (5000 items)").
 std::string shown_value(const Value& value);
 
 }  // namespace curtain::config

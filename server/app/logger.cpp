@@ -3,6 +3,8 @@
 #include <chrono>
 #include <ctime>
 
+#include "config/schema.hpp"
+
 namespace curtain::app {
 
 LogLevel parse_log_level(std::string_view name) {
@@ -22,9 +24,10 @@ void Logger::write(LogLevel level, std::string_view message) {
   gmtime_r(&seconds, &utc);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%S", &utc);
+  const std::string text = config::printable(message);
   std::lock_guard lock(mutex_);
-  std::fprintf(out_, "%s.%03dZ %s curtain: %.*s\n", stamp, static_cast<int>(ms),
-               kNames[static_cast<int>(level)], static_cast<int>(message.size()), message.data());
+  std::fprintf(out_, "%s.%03dZ %s curtain: %s\n", stamp, static_cast<int>(ms), kNames[static_cast<int>(level)],
+               text.c_str());
   std::fflush(out_);
 }
 

@@ -1,5 +1,10 @@
 // Log lines for technicians: one line per event, UTC timestamp, level, message, on stderr.
 // The app owns one Logger and passes it to whatever logs; there is no global logger.
+// Every message is written as printable ASCII (config::printable: a newline is \n, ESC
+// \x1b, UTF-8 \xNN...), so text from outside (an OSC address or id, a TUIO source, a
+// capture's marker, a file name) can neither split a line nor reach the terminal as a
+// control sequence, whoever forgets to escape it. The newline the Logger adds is the only
+// raw control byte it writes; curtain's own messages are ASCII.
 #pragma once
 
 #include <cstdio>

@@ -107,7 +107,7 @@ void SimDriver::log_changes(const config::Config& from, const config::Config& to
     const config::Value before = key.get(from), after = key.get(to);
     if (before == after) continue;
     if (lines++ < kMostLines) {
-      log_.info(why + ": " + key.name + ": " + config::shown_value(before) + " → " + config::shown_value(after));
+      log_.info(why + ": " + key.name + ": " + config::shown_value(before) + " -> " + config::shown_value(after));
     } else {
       ++more;
     }

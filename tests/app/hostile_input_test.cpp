@@ -1,7 +1,7 @@
-// A hostile neighbour on the LAN, end to end (issue 10's findings): the real curtain
-// executable, real UDP sockets on loopback, real capture files. Every input here once
-// crashed, hung or silently disabled something; each test shows it is now counted and
-// dropped while the server goes on answering.
+// A hostile neighbour on the LAN, end to end: the real curtain executable, real UDP
+// sockets on loopback, real capture and config files. Every input here once crashed,
+// hung, silently disabled something or wrote raw control bytes into the log; each test
+// shows it is now counted and dropped, or escaped, while the server goes on answering.
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>
@@ -515,6 +515,84 @@ TEST(ReplayJumps, WhatReplaySkipsIsCountedInTheStateFile) {
   EXPECT_EQ(r.state["osc.datagrams"].number(), static_cast<double>(n) - skipped);
   EXPECT_EQ(r.state["replay.skipped_packets"].number(), 0);
   EXPECT_FALSE(r.state["replay.truncated"].boolean());
+}
+
+// ---- Text from outside in the log ------------------------------------------------------
+
+// The first line of `log` with a byte outside printable ASCII (the log's newlines apart),
+// or "" when there is none.
+std::string first_unprintable_line(const std::string& log) {
+  std::istringstream lines(log);
+  for (std::string line; std::getline(lines, line);) {
+    for (const char ch : line) {
+      if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) > 0x7e) return line;
+    }
+  }
+  return "";
+}
+
+// ESC's "clear the screen", BEL, a newline and a carriage return that would forge a log
+// line of their own, DEL, and the C1 CSI that some terminals take from UTF-8; as the log
+// writes them.
+const std::string kHostile = "\x1b[2J\x07id\n2026-01-01T00:00:00.000Z error curtain: forged\r\x7f\xc2\x9b";
+const std::string kHostileEscaped =
+    "\\x1b[2J\\x07id\\n2026-01-01T00:00:00.000Z error curtain: forged\\r\\x7f\\xc2\\x9b";
+
+TEST(HostileText, APointerIdAndATuioSourceNameEachReachTheDebugLogAsOnePrintableLine) {
+  const int port = free_udp_port();
+  const std::string state = unique("text.json");
+  Background curtain(run_args(port, state, 600.0, {"log.level=\"debug\""}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  UdpSocket s;
+  ASSERT_TRUE(answers_status(s, port)) << "curtain never answered";
+  ASSERT_TRUE(s.send_to(port, message("/curtain/pointer", {kHostile, 0.5f, 0.5f})));
+  // A TUIO 1.1 frame, one message a datagram: the source name is part of the cursor's id.
+  ASSERT_TRUE(s.send_to(port, message("/tuio/2Dcur", {"source", kHostile})));
+  ASSERT_TRUE(s.send_to(port, message("/tuio/2Dcur", {"alive", 1})));
+  ASSERT_TRUE(s.send_to(port, message("/tuio/2Dcur", {"set", 1, 0.5f, 0.5f, 0.0f, 0.0f, 0.0f})));
+  ASSERT_TRUE(s.send_to(port, message("/tuio/2Dcur", {"fseq", 1})));
+  ASSERT_TRUE(curtain.wait_for_stderr("source entered: tuio:"));
+  ASSERT_TRUE(curtain.wait_for_stderr("source entered: pointer:"));
+  const ProcessResult r = curtain.stop(SIGTERM, 60s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(first_unprintable_line(r.err), "") << r.err;
+  const std::string from = "127.0.0.1:" + std::to_string(s.port()) + ":";
+  EXPECT_EQ(count(r.err, "source entered: pointer:" + from + kHostileEscaped + ":\n"), 1u) << r.err;
+  EXPECT_EQ(count(r.err, "source entered: tuio:" + from + kHostileEscaped + "#1:2Dcur\n"), 1u) << r.err;
+  EXPECT_EQ(count("\n" + r.err, "\n2026-01-01T00:00:00.000Z"), 0u) << "a forged line of its own:\n" << r.err;
+}
+
+TEST(HostileText, ACapturesMarkerAndItsFileNameReachTheWarningAsOnePrintableLine) {
+  auto datagrams = read_all(session("armsup.tuio"));
+  datagrams.insert(datagrams.begin(),
+                   pcap::make_origin_marker(datagrams.front().time_ns - 1'000'000'000, 0x7f000001, "osc.ports=[" + kHostile + "]"));
+  const std::string path = write_all("marker\x1b[1m.pcap", datagrams);
+  const Replayed r = replay(path);  // shown by default: a warning
+  EXPECT_EQ(first_unprintable_line(r.result.err), "") << r.result.err;
+  const std::string shown_path = path.substr(0, path.find('\x1b')) + "\\x1b" + path.substr(path.find('\x1b') + 1);
+  EXPECT_EQ(count(r.result.err, shown_path + ": its marker's listening settings do not read as a config (osc.ports=[" +
+                                    kHostileEscaped + "]); using osc.ports\n"),
+            1u)
+      << r.result.err;
+  EXPECT_EQ(r.state["osc.datagrams"].number(), replay(session("armsup.tuio")).state["osc.datagrams"].number())
+      << "the session replays as it would without the marker";
+}
+
+TEST(HostileText, ControlCharactersInPointNamesAreRefusedAtTheirPositionOnOnePrintableLine) {
+  const std::string dir = temp_dir("hostile");
+  const std::string path = dir + "/names\x1b[31m.toml";
+  std::ofstream(path) << "[custom.evil]\naddress = \"/evil/{id}\"\npoints = 3\nstride = 2\n"
+                         "point_names = [\"a\\u0000b\", \"\\u001b[2J\\u0007\", \"x\\ny\"]\n";
+  const std::string shown = dir + "/names\\x1b[31m.toml:5:15: custom.evil.point_names: a name has no control "
+                                  "characters (NUL, ESC, newline, DEL), got \"a\\u0000b\"";
+  const ProcessResult check = run_process({curtain_bin(), "check-config", path});
+  EXPECT_EQ(check.exit_code, 2);
+  EXPECT_EQ(check.err, shown + "\n");
+  // The same config at start: one log line (the Logger escapes what it is given).
+  const ProcessResult run = run_process({curtain_bin(), "run", "--headless", "--duration", "1", "--config", path}, 30s);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(first_unprintable_line(run.err), "") << run.err;
+  EXPECT_EQ(count(run.err, shown + "\n"), 1u) << run.err;
 }
 
 }  // namespace

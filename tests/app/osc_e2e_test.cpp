@@ -245,7 +245,7 @@ TEST(Control, AllowedResetGravityAndStatusAreHonoured) {
   // The log says who did what.
   EXPECT_NE(r.err.find("cloth restarted (/curtain/reset from 127.0.0.1:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("gravity off (/curtain/gravity from 127.0.0.1:"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(": pointer.force_scale: 1.0 → 0.5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(": pointer.force_scale: 1.0 -> 0.5"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("/curtain/set from 127.0.0.1:"), std::string::npos) << r.err;
   const Json s = Json::parse(read_file(state));
   EXPECT_EQ(s["osc.control"].number(), 4);

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <toml++/toml.h>
+
 #include "config/load.hpp"
 #include "config/schema.hpp"
 
@@ -132,18 +134,21 @@ TEST(ConfigHostile, DotsAndBracketsInStringsAndCommentsAreNotCounted) {
       "  '''" + many_brackets + "\n" + many_dots + "''''', \"\",\n"
       "]\n"
       "\"" + many_dots + "\" = 1\n";
+  // No limit error: the joints are read as strings, and refused only as names (the first
+  // one is longer than a name may be), and the quoted key at the end is one unknown key.
   const auto errors = apply(text);
-  ASSERT_EQ(errors.size(), 1u) << all(errors);
-  EXPECT_EQ(errors[0].line, 9);
-  EXPECT_NE(errors[0].message.find("unknown key 'mapping.kinectv2.x.x."), std::string::npos) << errors[0].message;
-  Config c;
-  std::vector<Diagnostic> none;
-  apply_toml(text.substr(0, text.rfind('"' + many_dots)), "h.toml", c, none);
-  ASSERT_TRUE(none.empty()) << all(none);
-  ASSERT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].joints.size(), 6u);
-  EXPECT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].joints[2], "\"" + many_brackets);
-  EXPECT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].joints[3], many_brackets + "\n" + many_dots + "\"\"\"" + many_brackets + "\"");
-  EXPECT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].joints[4], many_brackets + "\n" + many_dots + "''");
+  ASSERT_EQ(errors.size(), 2u) << all(errors);
+  EXPECT_EQ(errors[0].line, 3);
+  EXPECT_EQ(errors[0].message, "mapping.kinectv2.joints: a name is at most 64 bytes (what curtain reads of one), got \"" +
+                                   many_dots + "...\" (160 bytes)");
+  EXPECT_EQ(errors[1].line, 9);
+  EXPECT_NE(errors[1].message.find("unknown key 'mapping.kinectv2.x.x."), std::string::npos) << errors[1].message;
+  const toml::table t = toml::parse(text.substr(0, text.rfind('"' + many_dots)));
+  const toml::array& joints = *t["mapping"]["kinectv2"]["joints"].as_array();
+  ASSERT_EQ(joints.size(), 6u);
+  EXPECT_EQ(joints[2].value<std::string>(), "\"" + many_brackets);
+  EXPECT_EQ(joints[3].value<std::string>(), many_brackets + "\n" + many_dots + "\"\"\"" + many_brackets + "\"");
+  EXPECT_EQ(joints[4].value<std::string>(), many_brackets + "\n" + many_dots + "''");
 }
 
 TEST(ConfigHostile, TextOverOneMebibyteIsRefusedBeforeParsing) {
@@ -203,7 +208,7 @@ TEST(ConfigHostile, AFourMebibyteUnknownKeyIsRefusedQuicklyAndEchoedShort) {
   std::vector<Diagnostic> errors;
   for (int i = 0; i < 20; ++i) apply_assignment(name + "=1", c, errors);
   ASSERT_EQ(errors.size(), 20u);
-  EXPECT_EQ(errors[0].str(), "--set: unknown key '" + std::string(80, 'a') + "…' (4194304 bytes)");
+  EXPECT_EQ(errors[0].str(), "--set: unknown key '" + std::string(80, 'a') + "...' (4194304 bytes)");
   EXPECT_EQ(suggest_key(name), "");
   EXPECT_EQ(suggest_key("cloth." + std::string(100, 'x') + ".columns"), "");
 }
@@ -213,11 +218,11 @@ TEST(ConfigHostile, ANearlyOneMebibyteKeyInAFileIsRefusedQuicklyAndEchoedShort) 
   for (int i = 0; i < 10; ++i) {
     const auto errors = apply("[cloth]\n" + name + " = 1\n");
     ASSERT_EQ(errors.size(), 1u);
-    EXPECT_EQ(errors[0].str(), "h.toml:2:1: unknown key 'cloth." + std::string(74, 'b') + "…' (1048482 bytes)");
+    EXPECT_EQ(errors[0].str(), "h.toml:2:1: unknown key 'cloth." + std::string(74, 'b') + "...' (1048482 bytes)");
   }
   const auto table = apply("[" + name + "]\n");
   ASSERT_EQ(table.size(), 1u);
-  EXPECT_EQ(table[0].message, "unknown table [" + std::string(80, 'b') + "…] (1048476 bytes)");
+  EXPECT_EQ(table[0].message, "unknown table [" + std::string(80, 'b') + "...] (1048476 bytes)");
 }
 
 TEST(ConfigHostile, LongValuesAreEchoedShort) {
@@ -230,7 +235,7 @@ TEST(ConfigHostile, LongValuesAreEchoedShort) {
                "h.toml", c, errors);
     ASSERT_EQ(errors.size(), 1u) << key;
     EXPECT_LT(errors[0].message.size(), 400u) << errors[0].message;
-    EXPECT_NE(errors[0].message.find("…\" (100000 bytes)"), std::string::npos) << errors[0].message;
+    EXPECT_NE(errors[0].message.find("...\" (100000 bytes)"), std::string::npos) << errors[0].message;
     EXPECT_NE(errors[0].message.find(key), std::string::npos) << errors[0].message;
   }
   const std::vector<std::int64_t> many(5000, 7);
@@ -243,7 +248,7 @@ TEST(ConfigHostile, LongValuesAreEchoedShort) {
   EXPECT_LT(errors[0].message.size(), 400u) << errors[0].message;
   apply_assignment(repeat("x", 100000), c, errors);
   ASSERT_EQ(errors.size(), 2u);
-  EXPECT_EQ(errors[1].message, "expected key=value, got '" + std::string(80, 'x') + "…' (100000 bytes)");
+  EXPECT_EQ(errors[1].message, "expected key=value, got '" + std::string(80, 'x') + "...' (100000 bytes)");
 }
 
 TEST(ConfigHostile, ShortNamesStillGetSuggestions) {
@@ -359,6 +364,79 @@ TEST(ConfigHostile, SetTextWithControlCharactersIsEscaped) {
   EXPECT_EQ(errors[2].str(), "--set: expected key=value, got 'no equals\\x1b'");
 }
 
+// Joint and point names are compared with what a bridge sends and shown in the log, the
+// monitor and the overlay: a control character in one is never meant, so the file is
+// refused where the name is, not loaded with it.
+TEST(ConfigHostile, ControlCharactersInJointAndPointNamesAreRefusedAtTheirPosition) {
+  const char* const names[] = {"a\\u0000b", "\\u001b[31mred", "ring\\u0007", "two\\nlines", "del\\u007f"};
+  for (const char* name : names) {
+    const std::string list = std::string("[\"HandRight\", \"") + name + "\"]";
+    const std::string files[] = {
+        "[mapping.kinectv2]\njoints = " + list + "\n",
+        "[mapping.kinectv2]\ntear_joints = " + list + "\n",
+        "[custom.hands]\naddress = \"/h\"\npoints = 2\nstride = 2\npoint_names = " + list + "\n",
+    };
+    for (const std::string& text : files) {
+      Config c;
+      std::vector<Diagnostic> errors;
+      apply_toml(text, "h.toml", c, errors);
+      ASSERT_EQ(errors.size(), 1u) << text << all(errors);
+      EXPECT_EQ(errors[0].line, text.starts_with("[custom") ? 5 : 2) << errors[0].str();
+      EXPECT_GT(errors[0].column, 1) << errors[0].str();
+      EXPECT_NE(errors[0].message.find("a name has no control characters (NUL, ESC, newline, DEL), got \"" +
+                                       std::string(name) + "\""),
+                std::string::npos)
+          << errors[0].message;
+      EXPECT_FALSE(has_control(errors[0].str()));
+      EXPECT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].joints,
+                Config{}.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].joints);
+    }
+  }
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment("mapping.kinectv2.joints=[\"a\\u001bb\"]", c, errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].str(), "--set: mapping.kinectv2.joints: a name has no control characters (NUL, ESC, newline, DEL), "
+                             "got \"a\\u001bb\"");
+}
+
+TEST(ConfigHostile, NamesLongerThanTheDecoderReadsAreRefusedAndOthersKept) {
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment("mapping.kinectv2.joints=[\"" + std::string(65, 'j') + "\"]", c, errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].message.find("a name is at most 64 bytes"), std::string::npos) << errors[0].message;
+  const std::string longest(64, 'j'), accented = "main_gauche_\xc3\xa9";
+  apply_assignment("mapping.kinectv2.joints=[\"" + longest + "\", \"" + accented + "\", \"Hand Left\"]", c, errors);
+  EXPECT_EQ(errors.size(), 1u) << all(errors);
+  EXPECT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].joints,
+            (std::vector<std::string>{longest, accented, "Hand Left"}));
+}
+
+TEST(ConfigHostile, AnAddressPatternWithDelIsRefused) {
+  const auto errors = apply("[custom.hands]\naddress = \"/h\\u007f\"\n");
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors[0].line, 2);
+  EXPECT_NE(errors[0].message.find("an OSC address has no spaces, control characters"), std::string::npos) << errors[0].message;
+}
+
+TEST(ConfigHostile, MessagesAreAsciiSoTheLogNeedNotEscapeThem) {
+  // Non-ASCII bytes in an echoed value come out as \xNN, like every other byte the log
+  // would otherwise have to escape; curtain's own words are ASCII.
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment("cloth.pin=to\xc2\x9bp", c, errors);
+  apply_assignment("sim.gravity=\"fast\"", c, errors);
+  apply_assignment(repeat("k", 200) + "=1", c, errors);
+  ASSERT_EQ(errors.size(), 3u);
+  for (const Diagnostic& e : errors) {
+    for (const char ch : e.str()) EXPECT_TRUE(ch >= 0x20 && ch < 0x7f) << e.str();
+  }
+  EXPECT_NE(errors[0].str().find("to\\xc2\\x9bp"), std::string::npos) << errors[0].str();
+  EXPECT_NE(errors[1].str().find("px/s^2"), std::string::npos) << errors[1].str();
+  EXPECT_NE(errors[2].str().find("...' (200 bytes)"), std::string::npos) << errors[2].str();
+}
+
 TEST(ConfigHostile, DiagnosticStrEscapesWhateverItIsGiven) {
   const Diagnostic d{"f\n.toml", 2, 3, "one\ntwo\tthree\x01"};
   EXPECT_EQ(d.str(), "f\\n.toml:2:3: one\\ntwo\\tthree\\x01");
@@ -368,11 +446,8 @@ TEST(ConfigHostile, FormattedStringsStayTomlThatReadsBack) {
   // format_value writes config files (print_defaults, save): its escapes are TOML's.
   const std::string odd = "a\nb\t\"c\\\x01\x1b\x7f";
   EXPECT_EQ(format_value(Value{odd}), "\"a\\nb\\t\\\"c\\\\\\u0001\\u001b\\u007f\"");
-  Config c;
-  std::vector<Diagnostic> errors;
-  apply_toml("[mapping.kinectv2]\njoints = [" + format_value(Value{odd}) + "]\n", "h.toml", c, errors);
-  ASSERT_TRUE(errors.empty()) << all(errors);
-  EXPECT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].joints, std::vector<std::string>{odd});
+  const toml::table t = toml::parse("v = " + format_value(Value{odd}) + "\n");
+  EXPECT_EQ(t["v"].value<std::string>(), odd);
 }
 
 // --- 5. ranges hold for the stored value -------------------------------------------

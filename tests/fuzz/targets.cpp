@@ -92,7 +92,7 @@ std::string config_problem(const std::vector<config::Diagnostic>& errors) {
   for (const auto& e : errors) {
     if (e.message.empty()) return "an error without a message";
     for (unsigned char ch : e.str()) {
-      if (ch < 0x20 || ch == 0x7f) return "a raw control character in: " + e.str();
+      if (ch < 0x20 || ch >= 0x7f) return "a byte outside printable ASCII in: " + e.str();
     }
   }
   return "";

@@ -1,0 +1,75 @@
+// The log's one promise about text: whatever a message holds, it is written as one line
+// of printable ASCII, so a name from outside can neither split a line nor reach the
+// terminal as a control sequence.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "server/app/logger.hpp"
+
+namespace curtain::app {
+namespace {
+
+// What a Logger writing into memory has written.
+class LogCapture {
+ public:
+  LogCapture() : file_(open_memstream(&buffer_, &size_)), log_(LogLevel::debug, file_) {}
+  ~LogCapture() {
+    std::fclose(file_);
+    std::free(buffer_);
+  }
+  LogCapture(const LogCapture&) = delete;
+  LogCapture& operator=(const LogCapture&) = delete;
+  Logger& log() { return log_; }
+  std::string text() {
+    std::fflush(file_);
+    return std::string(buffer_, size_);
+  }
+
+ private:
+  char* buffer_ = nullptr;
+  std::size_t size_ = 0;
+  std::FILE* file_;
+  Logger log_;
+};
+
+// The message part of a line: after "<stamp> <level> curtain: ".
+std::string message_of(const std::string& line) { return line.substr(line.find(" curtain: ") + 10); }
+
+TEST(Logger, EveryByteOutsidePrintableAsciiIsEscapedAndTheLineStaysOne) {
+  LogCapture capture;
+  using namespace std::string_literals;  // the NUL stays inside the string
+  const std::string hostile = "id \x1b[2J\x07 a\nb\r\tc \x00 d\x7f \xc2\x9b \xe2\x86\x92 \\x41"s;
+  capture.log().warn("source entered: " + hostile);
+  const std::string text = capture.text();
+  ASSERT_EQ(text.back(), '\n');
+  EXPECT_EQ(text.find('\n'), text.size() - 1) << "one line: " << text;
+  for (const char ch : text.substr(0, text.size() - 1)) {
+    EXPECT_TRUE(ch >= 0x20 && ch < 0x7f) << "byte " << static_cast<int>(static_cast<unsigned char>(ch));
+  }
+  EXPECT_EQ(message_of(text.substr(0, text.size() - 1)),
+            "source entered: id \\x1b[2J\\x07 a\\nb\\r\\tc \\x00 d\\x7f \\xc2\\x9b \\xe2\\x86\\x92 \\x41");
+}
+
+TEST(Logger, PrintableAsciiIsWrittenAsItIs) {
+  LogCapture capture;
+  const std::string plain = "pointer.force_scale: 1.0 -> 0.5 (from /curtain/set 127.0.0.1:9000) [a, b] ~{}|";
+  capture.log().info(plain);
+  const std::string text = capture.text();
+  EXPECT_EQ(message_of(text), plain + "\n");
+  EXPECT_NE(text.find(" info  curtain: "), std::string::npos) << text;
+}
+
+TEST(Logger, MessagesBelowTheLevelAreNotWritten) {
+  LogCapture capture;
+  capture.log().set_level(LogLevel::warn);
+  capture.log().info("quiet");
+  capture.log().error("loud");
+  EXPECT_EQ(capture.text().find("quiet"), std::string::npos);
+  EXPECT_NE(capture.text().find(" error curtain: loud\n"), std::string::npos) << capture.text();
+}
+
+}  // namespace
+}  // namespace curtain::app
