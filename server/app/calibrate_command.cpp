@@ -16,6 +16,7 @@
 #include "input/udp_listener.hpp"
 #include "server/app/frontend.hpp"
 #include "server/app/logger.hpp"
+#include "server/app/seconds.hpp"
 #include "server/app/signals.hpp"
 #include "server/app/text.hpp"
 
@@ -146,10 +147,12 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
     log.error("calibrate: --points is 4 (the corners) or 9 (a 3 x 3 grid)");
     return 2;
   }
-  if (!(o.still_px > 0.0) || !(o.hold_s > 0.0) || !(o.timeout_s > 0.0)) {
-    log.error("calibrate: --still-px, --hold-s and --timeout-s must be positive");
+  if (!(o.still_px > 0.0) || !(o.hold_s > 0.0) || !(o.timeout_s > 0.0) || !(o.hold_s <= kMaxSeconds) ||
+      !(o.timeout_s <= kMaxSeconds)) {
+    log.error("calibrate: --still-px, --hold-s and --timeout-s must be positive, the times at most 1e9 s");
     return 2;
   }
+
   const input::MappingDef& mapping = target->custom >= 0
                                          ? cfg.input.custom[static_cast<std::size_t>(target->custom)].mapping
                                          : cfg.input.mappings[static_cast<std::size_t>(target->dialect)];
@@ -159,7 +162,7 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
   const double raw_per_px = std::min(std::abs(mapping.x_max - mapping.x_min) / width,
                                      std::abs(mapping.y_max - mapping.y_min) / height);
   input::CalibratorSettings settings;
-  settings.hold_ns = static_cast<std::int64_t>(o.hold_s * 1e9);
+  settings.hold_ns = seconds_to_ns(o.hold_s);
   settings.still_radius = o.still_px * raw_per_px;
   input::Calibrator calibrator(input::calibration_targets(width, height, o.points == 9 ? 3 : 2), settings);
 
@@ -199,7 +202,7 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
     while (!calibrator.done() && reader.next(d)) {
       if (!origin) origin = d.time_ns;
       const std::int64_t t = d.time_ns - *origin;
-      if (t > static_cast<std::int64_t>(o.timeout_s * 1e9)) break;
+      if (t > seconds_to_ns(o.timeout_s)) break;
       decoder.decode(d.payload.data(), d.payload.size(), input::Sender{d.src_addr, d.src_port, d.dst_port}, t);
       if (!calibrator.done() && calibrator.current() != shown) {
         shown = calibrator.current();
@@ -234,7 +237,7 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
     tell_next();
     std::size_t shown = 0;
     std::int64_t next_silence_note = 5'000'000'000;
-    const std::int64_t give_up = static_cast<std::int64_t>(o.timeout_s * 1e9);
+    const std::int64_t give_up = seconds_to_ns(o.timeout_s);
     std::vector<render::WindowEvent> events;
     sim::ClothView empty_view;
     empty_view.world_width = width;

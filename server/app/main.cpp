@@ -2,7 +2,9 @@
 // monitor, calibrate, check-config, config. Exit codes: 0 ok, 2 bad usage / config /
 // input file, 1 runtime failure.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "server/app/monitor_command.hpp"
 #include "server/app/replay_command.hpp"
 #include "server/app/run_command.hpp"
+#include "server/app/seconds.hpp"
 #include "server/app/signals.hpp"
 #include "server/app/sweep_command.hpp"
 #include "config/load.hpp"
@@ -36,6 +39,21 @@ bool parse_grid(const std::string& text, int& w, int& h) {
     return false;
   }
   return w >= 2 && h >= 2 && w <= 4096 && h <= 4096;
+}
+
+// A number of seconds: at least 0 (more than 0 when `positive`), at most kMaxSeconds,
+// finite. The commands turn it into int64 ns, where 1e300 used to wrap into a time in the
+// past (give up at once, take a target on one sample) and NaN into "never".
+CLI::Validator seconds(bool positive) {
+  return CLI::Validator(
+      [positive](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        const bool number = end != text.c_str() && *end == '\0';
+        if (number && std::isfinite(v) && (positive ? v > 0.0 : v >= 0.0) && v <= app::kMaxSeconds) return "";
+        return std::string("expected seconds in ") + (positive ? "(0" : "[0") + ", 1e9], got " + text;
+      },
+      positive ? "SECONDS>0" : "SECONDS");
 }
 
 void add_config_options(CLI::App& cmd, std::string& config_path, std::vector<std::string>& sets) {
@@ -60,10 +78,10 @@ int main(int argc, char** argv) {
   add_config_options(*run_cmd, run.config_path, run.sets);
   run_cmd->add_flag("--headless", run.headless, "no window, no GL: the server part only");
   run_cmd->add_option("--duration", run.duration_s, "stop after S wall-clock seconds (0: until signalled)")
-      ->type_name("S")->check(CLI::NonNegativeNumber);
+      ->type_name("S")->check(seconds(false));
   double stop_at = -1.0;
   run_cmd->add_option("--stop-at", stop_at, "stop at exactly sim time S (substep ceil(S/h))")
-      ->type_name("S")->check(CLI::NonNegativeNumber);
+      ->type_name("S")->check(seconds(false));
   run_cmd->add_option("--record", run.record_path, "record every datagram received to a pcap file")->type_name("F.pcap");
   run_cmd->add_option("--state-out", run.state_out, "write the state file at exit")->type_name("F.json");
   run_cmd->add_option("--screenshot", run.screenshot, "write the last frame as PNG")->type_name("F.png");
@@ -76,10 +94,10 @@ int main(int argc, char** argv) {
   replay_cmd->add_flag("--realtime", replay.realtime, "pace by the recorded times (default: as fast as possible)");
   replay_cmd->add_flag("--window", replay.window, "show it in a window (paced in real time)");
   replay_cmd->add_option("--tail", replay.tail_s, "run this long past the last packet, seconds")
-      ->type_name("S")->check(CLI::NonNegativeNumber);
+      ->type_name("S")->check(seconds(false));
   double replay_stop_at = -1.0;
   replay_cmd->add_option("--stop-at", replay_stop_at, "stop at exactly sim time S")
-      ->type_name("S")->check(CLI::NonNegativeNumber);
+      ->type_name("S")->check(seconds(false));
   replay_cmd->add_option("--screenshot", replay.screenshot, "write the last frame as PNG")->type_name("F.png");
   replay_cmd->add_option("--ports", replay.ports,
                          "decode datagrams to these ports: any, or a list like 12345,7110 (default: the ports curtain "
@@ -94,14 +112,14 @@ int main(int argc, char** argv) {
       ->type_name("NAME");
   sweep_cmd->add_option("--timesteps-ms", sweep.timesteps_ms, "timesteps h to try, ms")->delimiter(',')->type_name("LIST");
   sweep_cmd->add_option("--iterations", sweep.iterations, "iteration counts K to try")->delimiter(',')->type_name("LIST");
-  sweep_cmd->add_option("--seconds", sweep.seconds, "sim time of every run")->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("--seconds", sweep.seconds, "sim time of every run")->check(seconds(true));
   sweep_cmd->add_option("--csv", sweep.csv_path, "CSV output, one row per run")->required()->type_name("F");
   sweep_cmd->add_option("--plot", sweep.plot_path, "error against cost, as PNG (gnuplot)")->type_name("F.png");
   sweep_cmd->add_option("--budget-ms", sweep.budget_ms, "cost budget per frame at 60 fps, ms")->check(CLI::PositiveNumber);
   sweep_cmd->add_option("--error-budget", sweep.error_budget_px, "RMS error budget, px")->check(CLI::PositiveNumber);
   sweep_cmd->add_option("--repeats", sweep.repeats, "timing repeats per run")->check(CLI::Range(1, 100));
   sweep_cmd->add_option("--horizon", sweep.horizon_s, "restart every run from the reference every S s, compare at each window's end")
-      ->check(CLI::PositiveNumber)->type_name("S");
+      ->check(seconds(true))->type_name("S");
   std::string sweep_grid;
   sweep_cmd->add_option("--grid", sweep_grid, "particles, WxH (as --set cloth.columns=W --set cloth.rows=H)")->type_name("WxH");
 
@@ -120,7 +138,7 @@ int main(int argc, char** argv) {
       "monitor", "print what curtain makes of the OSC arriving, one JSON line per sample (no simulation)");
   add_config_options(*monitor_cmd, monitor.config_path, monitor.sets);
   monitor_cmd->add_option("--duration", monitor.duration_s, "stop after S seconds (0: until signalled)")
-      ->type_name("S")->check(CLI::NonNegativeNumber);
+      ->type_name("S")->check(seconds(false));
 
   app::CalibrateOptions calibrate;
   CLI::App* calibrate_cmd = cli.add_subcommand(
@@ -134,13 +152,13 @@ int main(int argc, char** argv) {
   calibrate_cmd->add_option("--session", calibrate.session, "fit from a recording instead of live input")
       ->type_name("F.pcap");
   calibrate_cmd->add_option("--timeout-s", calibrate.timeout_s, "give up after S seconds (exit 1)")
-      ->type_name("S")->check(CLI::PositiveNumber);
+      ->type_name("S")->check(seconds(true));
   calibrate_cmd->add_option("--points", calibrate.points, "4: the corners; 9: a 3 x 3 grid, fitted by least squares")
       ->check(CLI::IsMember({4, 9}));
   calibrate_cmd->add_option("--still-px", calibrate.still_px, "how far a held hand may wander, world px")
       ->check(CLI::PositiveNumber);
   calibrate_cmd->add_option("--hold-s", calibrate.hold_s, "how long a hand holds still on a target, s")
-      ->check(CLI::PositiveNumber);
+      ->check(seconds(true));
   calibrate_cmd->add_option("--screenshot", calibrate.screenshot, "with a window: the last frame as PNG")->type_name("F.png");
 
   std::string check_path;

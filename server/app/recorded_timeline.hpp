@@ -16,6 +16,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "server/app/seconds.hpp"
+
 namespace curtain::app {
 
 struct TimelineCounters {
@@ -57,7 +59,7 @@ class RecordedTimeline {
       step = 0;
     }
     anchor_ns_ = stamp_ns;
-    now_ns_ += step;
+    now_ns_ = saturating_add(now_ns_, step);  // 15,250 week-long gaps would pass 2^63 ns
     latest_ns_ = std::max(latest_ns_, now_ns_);
     return now_ns_;
   }
@@ -67,11 +69,6 @@ class RecordedTimeline {
   const TimelineCounters& counters() const { return counters_; }
 
  private:
-  static std::int64_t saturating_add(std::int64_t a, std::int64_t b) {
-    std::int64_t out = 0;
-    return __builtin_add_overflow(a, b, &out) ? INT64_MAX : out;
-  }
-
   std::int64_t max_gap_ns_;
   std::int64_t anchor_ns_;  // the last stamp seen (or the origin)
   std::int64_t now_ns_ = 0;

@@ -17,6 +17,7 @@
 #include "config/load.hpp"
 #include "server/app/frontend.hpp"
 #include "server/app/replay_session.hpp"
+#include "server/app/seconds.hpp"
 #include "server/app/state_file.hpp"
 #include "server/app/text.hpp"
 
@@ -69,8 +70,8 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
   }
   Runtime& runtime = session->runtime();
   if (signals) runtime.driver().set_abandon_flag(&signals->stop_flag());
-  const std::int64_t end_ns = o.stop_at_s ? static_cast<std::int64_t>(std::llround(*o.stop_at_s * 1e9))
-                                          : session->last_packet_ns() + static_cast<std::int64_t>(std::llround(o.tail_s * 1e9));
+  const std::int64_t end_ns = o.stop_at_s ? seconds_to_ns(*o.stop_at_s)
+                                          : saturating_add(session->last_packet_ns(), seconds_to_ns(o.tail_s));
   log.info("replaying " + o.capture_path + ": " + std::to_string(session->replayable()) + " datagrams over " +
            format_text("%.2f s of sim time", static_cast<double>(end_ns) * 1e-9));
   runtime.attach(open_frontend(cfg, o.window, "replaying headless", log));

@@ -164,6 +164,27 @@ TEST(Calibrate, NoHandMeansNoFitAndExitOne) {
   EXPECT_TRUE(read_file(out).empty()) << "nothing is written without a fit";
 }
 
+// --timeout-s 1e300 used to give up at once and --hold-s 1e300 to take a target on one
+// sample (seconds * 1e9 wrapped past int64). Over 1e9 s is bad usage now, and the longest
+// allowed are what they say.
+TEST(Calibrate, TheLongestTimeoutAndHoldAreHonoured) {
+  const std::string session = write_session(visitor(), 7000);
+  ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("long.toml"),
+                                 "--session", session, "--timeout-s", "1e9"}, 60s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("target 4 of 4 taken"), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("never.toml"), "--session",
+                   session, "--hold-s", "1e9"}, 60s);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("no fit: 0 of 4 targets taken"), std::string::npos) << r.err;
+  for (const char* option : {"--timeout-s", "--hold-s"}) {
+    r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("never.toml"), "--session",
+                     session, option, "1e300"}, 60s);
+    EXPECT_EQ(r.exit_code, 2) << option << r.err;
+    EXPECT_NE(r.err.find(std::string(option) + ": expected seconds in (0, 1e9], got 1e300"), std::string::npos) << r.err;
+  }
+}
+
 TEST(Calibrate, BadUsageIsExitTwo) {
   EXPECT_EQ(run_process({curtain_bin(), "calibrate", "--dialect", "kinect", "--out", unique("x.toml")}).exit_code, 2);
   EXPECT_EQ(run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2"}).exit_code, 2) << "nowhere to write";

@@ -103,6 +103,57 @@ TEST(Cli, BadUsageExits2) {
   EXPECT_EQ(run_process({curtain_bin(), "bench", "--grid", "huge"}).exit_code, 2);
 }
 
+// Every option that takes seconds becomes int64 ns inside: 1e300 used to wrap into a time
+// in the past (`run --duration 1e300` and `--stop-at 1e12` ended at once) and NaN into
+// "never". Now anything NaN, infinite, negative or over 1e9 s (31 years) is bad usage.
+TEST(Cli, SecondsThatNanosecondsCannotHoldAreBadUsage) {
+  const std::string capture = temp_dir("cli") + "/none.pcap";  // never opened: parsing refuses first
+  const std::string csv = temp_dir("cli") + "/never.csv";
+  struct Option {
+    std::vector<std::string> command;
+    std::string name;
+    bool positive;
+  };
+  const Option options[] = {
+      {{"run", "--headless"}, "--duration", false},
+      {{"run", "--headless"}, "--stop-at", false},
+      {{"replay", capture}, "--tail", false},
+      {{"replay", capture}, "--stop-at", false},
+      {{"monitor"}, "--duration", false},
+      {{"sweep", "--csv", csv}, "--seconds", true},
+      {{"sweep", "--csv", csv}, "--horizon", true},
+      {{"calibrate", "--dialect", "kinectv2", "--out", temp_dir("cli") + "/never.toml"}, "--timeout-s", true},
+      {{"calibrate", "--dialect", "kinectv2", "--out", temp_dir("cli") + "/never.toml"}, "--hold-s", true},
+  };
+  for (const Option& o : options) {
+    std::vector<std::string> bad = {"1e300", "1e10", "inf", "nan", "-1", "5s"};
+    if (o.positive) bad.push_back("0");
+    for (const std::string& value : bad) {
+      std::vector<std::string> argv = {curtain_bin()};
+      argv.insert(argv.end(), o.command.begin(), o.command.end());
+      argv.insert(argv.end(), {o.name, value, "--set", "osc.ports=[]"});
+      const ProcessResult r = run_process(argv, std::chrono::seconds(10));
+      EXPECT_EQ(r.exit_code, 2) << o.command[0] << " " << o.name << " " << value << ": " << r.err;
+      EXPECT_NE(r.err.find(o.name + ": expected seconds in " + (o.positive ? "(0" : "[0") + ", 1e9], got " + value),
+                std::string::npos)
+          << r.err;
+      EXPECT_FALSE(r.timed_out);
+    }
+  }
+}
+
+TEST(Cli, TheLongestDurationIsHonoured) {
+  // 1e9 s is 1e18 ns: it neither wraps nor ends the run before its --stop-at.
+  const Json s = run_headless({"--duration", "1e9", "--stop-at", "0.3"});
+  EXPECT_DOUBLE_EQ(s["sim_time_s"].number(), 0.3);
+  ProcessResult r;
+  const std::string state = temp_dir("cli") + "/replay-tail.json";
+  r = run_process({curtain_bin(), "replay", std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.tuio.pcap",
+                   "--tail", "1e9", "--stop-at", "0.3", "--state-out", state});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_DOUBLE_EQ(Json::parse(read_file(state))["sim_time_s"].number(), 0.3);
+}
+
 TEST(Cli, VersionHelpAndBareConfigSayWhatTheyAre) {
   ProcessResult r = run_process({curtain_bin(), "--version"});
   EXPECT_EQ(r.exit_code, 0) << r.err;

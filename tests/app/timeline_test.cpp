@@ -25,7 +25,7 @@ TEST(RecordedTimeline, AnOrdinaryCaptureReplaysAtItsOwnStamps) {
   EXPECT_EQ(t.latest_ns(), 599 * kS);
 }
 
-// Issue 10, finding 3: one flipped bit in the seconds field is a jump of 2^23 s (97 days).
+// One flipped bit in the seconds field is a jump of 2^23 s (97 days).
 TEST(RecordedTimeline, OneCorruptStampForwardCostsOneGapAndNoMore) {
   RecordedTimeline t(kOrigin, 600 * kS);
   EXPECT_EQ(t.place(kOrigin + 1 * kS), 1 * kS);
@@ -63,6 +63,23 @@ TEST(RecordedTimeline, ExtremeStampsSaturateInsteadOfWrapping) {
   EXPECT_EQ(t.counters().gaps_shortened, 1u);
   EXPECT_EQ(t.counters().backward_held, 1u);
   EXPECT_EQ(t.counters().shortened_ns, INT64_MAX - 600 * kS);  // the step saturated at INT64_MAX
+}
+
+TEST(RecordedTimeline, ReplayTimeSaturatesAfterMoreWeekLongGapsThanNanosecondsHold) {
+  // A pcapng's 64-bit stamps can hold 16,000 gaps of a week (290 years): at the longest
+  // replay.max_gap_s each adds a week, and 2^63 ns is 15,250 weeks.
+  constexpr std::int64_t kWeek = 604'800 * kS;
+  std::int64_t stamp = INT64_MIN;  // 16,000 weeks on from here still fit in a stamp
+  RecordedTimeline t(stamp, kWeek);
+  std::int64_t previous = 0;
+  for (int i = 1; i <= 16'000; ++i) {
+    stamp += kWeek;
+    const std::int64_t now = t.place(stamp);
+    ASSERT_GE(now, previous) << "wrapped at gap " << i;
+    previous = now;
+  }
+  EXPECT_EQ(t.latest_ns(), INT64_MAX);
+  EXPECT_EQ(t.counters().gaps_shortened, 0u) << "each gap is max_gap exactly, kept as it is";
 }
 
 TEST(RecordedTimeline, EveryStepStaysWithinItsBounds) {
