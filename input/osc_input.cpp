@@ -620,8 +620,10 @@ bool OscInput::handle_curtain(const Message& m, const Sender& sender, std::int64
     r.kind = ControlRequest::Kind::status;
   } else if (m.address == "/curtain/set" && m.has_tags("ss")) {
     r.kind = ControlRequest::Kind::set;
-    r.key = std::string(m.args[0].s.substr(0, 128));
-    r.text = std::string(m.args[1].s.substr(0, 1024));
+    r.too_long = m.args[0].s.size() > ControlRequest::kMaxSetKeyBytes ||
+                 m.args[1].s.size() > ControlRequest::kMaxSetValueBytes;
+    r.key = std::string(m.args[0].s.substr(0, ControlRequest::kMaxSetKeyBytes));
+    if (!r.too_long) r.text = std::string(m.args[1].s);
   } else {
     return false;
   }

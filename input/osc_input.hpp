@@ -50,6 +50,10 @@ struct ControlRequest {
   Kind kind = Kind::status;
   int value = 0;          // gravity: 0 off, otherwise on
   std::string key, text;  // set: dotted key and value text
+  // set: the key was over kMaxSetKeyBytes or the value over kMaxSetValueBytes. Neither is
+  // kept (a cut value could still be a valid, different one); the setting is refused.
+  bool too_long = false;
+  static constexpr std::size_t kMaxSetKeyBytes = 128, kMaxSetValueBytes = 1024;
   Sender sender;          // where a status reply goes
   std::int64_t time_ns = 0;
 };

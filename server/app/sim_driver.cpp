@@ -3,6 +3,7 @@
 #include <cmath>
 #include <thread>
 
+#include "server/app/text.hpp"
 #include "server/app/thread_pool.hpp"
 #include "server/sim/time_ordered.hpp"
 #include "config/load.hpp"
@@ -64,6 +65,13 @@ void SimDriver::apply_control(const input::ControlRequest& r) {
       if (hooks_.status) hooks_.status(r);
       break;
     case Kind::set: {
+      if (r.too_long) {
+        ++counters_.settings_rejected;
+        log_.warn("/curtain/set" + from + " rejected: " + config::echo(r.key) + format_text(
+                  ": a key over %zu bytes or a value over %zu bytes is not read", input::ControlRequest::kMaxSetKeyBytes,
+                  input::ControlRequest::kMaxSetValueBytes));
+        break;
+      }
       const std::string error = apply_setting(r.key, r.text, "/curtain/set" + from);
       if (!error.empty()) log_.warn("/curtain/set" + from + " rejected: " + error);
       break;

@@ -106,5 +106,20 @@ TEST(ControlAtBoundaries, ResetGravityAndSetTakeEffectAtTheirStamp) {
   EXPECT_EQ(d.counters().settings_rejected, 1);
 }
 
+TEST(ControlAtBoundaries, ASetTooLongToReadIsRejectedAndCounted) {
+  Logger log(LogLevel::error);
+  SimDriver d(config_with({}), log, {});
+  input::ControlRequest r;
+  r.kind = input::ControlRequest::Kind::set;
+  r.key = "pointer.force_scale";
+  r.text = std::string(1, '2');  // what a cut value could still read as
+  r.too_long = true;
+  d.push_control(r);
+  d.substep();
+  EXPECT_EQ(d.config().sim.pointer.force_scale, 1.0f);
+  EXPECT_EQ(d.counters().settings_rejected, 1);
+  EXPECT_EQ(d.counters().settings_applied, 0);
+}
+
 }  // namespace
 }  // namespace curtain::app

@@ -223,6 +223,30 @@ TEST(Osceleton2Accounting, ANanConfidenceIsNotTrackedAndAHandBeyondTwoIsAWrongFo
   EXPECT_EQ(h.rec.samples.size(), 2u);
 }
 
+// ---- /curtain/set ---------------------------------------------------------------------
+
+TEST(ControlAccounting, ASetTooLongToReadIsPassedOnAsTooLongNotCut) {
+  InputDef def = raw_def();
+  def.control.allow = {"127.0.0.1"};
+  Harness h(def);
+  // "0.5" then 2,000 spaces: cut to 1,024 bytes it would still read as 0.5.
+  const std::string padded = "0.5" + std::string(2000, ' ');
+  h.feed(osc([&](auto& p) { p << osc::BeginMessage("/curtain/set") << "pointer.force_scale" << padded.c_str() << osc::EndMessage; }));
+  h.feed(osc([&](auto& p) {
+    p << osc::BeginMessage("/curtain/set") << std::string(200, 'k').c_str() << "1" << osc::EndMessage;
+  }));
+  const std::string longest(1024, '7');
+  h.feed(osc([&](auto& p) { p << osc::BeginMessage("/curtain/set") << "cloth.columns" << longest.c_str() << osc::EndMessage; }));
+  ASSERT_EQ(h.rec.controls.size(), 3u);
+  EXPECT_TRUE(h.rec.controls[0].too_long);
+  EXPECT_EQ(h.rec.controls[0].text, "") << "nothing of the value is kept";
+  EXPECT_EQ(h.rec.controls[0].key, "pointer.force_scale");
+  EXPECT_TRUE(h.rec.controls[1].too_long);
+  EXPECT_EQ(h.rec.controls[1].key.size(), ControlRequest::kMaxSetKeyBytes) << "for the log line";
+  EXPECT_FALSE(h.rec.controls[2].too_long);
+  EXPECT_EQ(h.rec.controls[2].text, longest);
+}
+
 // ---- Names from outside are cut ------------------------------------------------------
 
 // The id part of every source key the recorder saw enter ("dialect:address:port:ID:joint").
