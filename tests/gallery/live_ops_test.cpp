@@ -43,8 +43,8 @@ TEST(HotReload, AValidChangeAppliesAndAnInvalidOneIsRejected) {
   EXPECT_NE(r.err.find("reloaded"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("cloth rebuilt (reload of " + cfg + ": the grid changed)"), std::string::npos) << r.err;
   // Each changed key, old → new, and nothing that did not change.
-  EXPECT_NE(r.err.find("reload of " + cfg + ": cloth.columns: 30 → 40"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("reload of " + cfg + ": pointer.force_scale: 1.0 → 0.5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("reload of " + cfg + ": cloth.columns: 30 -> 40"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("reload of " + cfg + ": pointer.force_scale: 1.0 -> 0.5"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find(": cloth.rows: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("is invalid; keeping the running config"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("cloth.columns: 1 is out of range"), std::string::npos) << r.err;
