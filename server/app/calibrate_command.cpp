@@ -147,9 +147,9 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
     log.error("calibrate: --points is 4 (the corners) or 9 (a 3 x 3 grid)");
     return 2;
   }
-  if (!(o.still_px > 0.0) || !(o.hold_s > 0.0) || !(o.timeout_s > 0.0) || !(o.hold_s <= kMaxSeconds) ||
-      !(o.timeout_s <= kMaxSeconds)) {
-    log.error("calibrate: --still-px, --hold-s and --timeout-s must be positive, the times at most 1e9 s");
+  if (!(o.still_px > 0.0) || !std::isfinite(o.still_px) || !(o.hold_s > 0.0) || !(o.timeout_s > 0.0) ||
+      !(o.hold_s <= kMaxSeconds) || !(o.timeout_s <= kMaxSeconds)) {
+    log.error("calibrate: --still-px, --hold-s and --timeout-s must be positive and finite, the times at most 1e9 s");
     return 2;
   }
 

@@ -183,6 +183,11 @@ TEST(Calibrate, TheLongestTimeoutAndHoldAreHonoured) {
     EXPECT_EQ(r.exit_code, 2) << option << r.err;
     EXPECT_NE(r.err.find(std::string(option) + ": expected seconds in (0, 1e9], got 1e300"), std::string::npos) << r.err;
   }
+  // An infinite radius would call any moving hand still.
+  r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("never.toml"), "--session",
+                   session, "--still-px", "inf"}, 60s);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--still-px"), std::string::npos) << r.err;
 }
 
 TEST(Calibrate, BadUsageIsExitTwo) {
