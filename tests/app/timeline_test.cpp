@@ -65,6 +65,23 @@ TEST(RecordedTimeline, ExtremeStampsSaturateInsteadOfWrapping) {
   EXPECT_EQ(t.counters().shortened_ns, INT64_MAX - 600 * kS);  // the step saturated at INT64_MAX
 }
 
+TEST(RecordedTimeline, ReplayTimeSaturatesAfterMoreWeekLongGapsThanNanosecondsHold) {
+  // A pcapng's 64-bit stamps can hold 16,000 gaps of a week (290 years): at the longest
+  // replay.max_gap_s each adds a week, and 2^63 ns is 15,250 weeks.
+  constexpr std::int64_t kWeek = 604'800 * kS;
+  std::int64_t stamp = INT64_MIN;  // 16,000 weeks on from here still fit in a stamp
+  RecordedTimeline t(stamp, kWeek);
+  std::int64_t previous = 0;
+  for (int i = 1; i <= 16'000; ++i) {
+    stamp += kWeek;
+    const std::int64_t now = t.place(stamp);
+    ASSERT_GE(now, previous) << "wrapped at gap " << i;
+    previous = now;
+  }
+  EXPECT_EQ(t.latest_ns(), INT64_MAX);
+  EXPECT_EQ(t.counters().gaps_shortened, 0u) << "each gap is max_gap exactly, kept as it is";
+}
+
 TEST(RecordedTimeline, EveryStepStaysWithinItsBounds) {
   // Whatever the stamps, replay time moves forward by at most max_gap per datagram and
   // back by at most kMaxBackwardNs, so N datagrams cost at most N · max_gap of sim time.
