@@ -29,6 +29,8 @@ if(CURTAIN_WITH_RENDER)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 endif()
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# zlib: the image checks inflate a PNG's data to see what it holds before stb_image does.
+find_package(ZLIB REQUIRED)
 
 if(CURTAIN_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -6,6 +6,6 @@ add_library(curtain_config STATIC
 )
 target_include_directories(curtain_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curtain_config
-  PUBLIC curtain_sim curtain_input_defs curtain_render_defs
-  PRIVATE tomlplusplus::tomlplusplus curtain_render_image)
+  PUBLIC curtain_sim curtain_input_defs curtain_render_defs curtain_render_image
+  PRIVATE tomlplusplus::tomlplusplus)
 curtain_warnings(curtain_config)

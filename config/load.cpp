@@ -421,7 +421,8 @@ void apply_assignment_impl(std::string_view assignment, Config& config,
   if (origins) (*origins)[name] = Diagnostic{"--set", 0, 0, ""};
 }
 
-void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origins* origins) {
+void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origins* origins, ImageCheck image_check,
+                   std::vector<render::DecodedImage>* decoded) {
   // A rule between keys fails at the first of `keys` that the file or --set gave (the
   // one the message is about first, then the others it names), so every error has a
   // place. A failing rule always has one: the defaults pass every rule. The message
@@ -486,19 +487,24 @@ void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origi
                " rows: raise cloth.spacing or cloth.top");
     }
   }
-  // The images are read here, in full, so check-config, the start and a reload refuse a
-  // missing, unreadable or oversized file at the line that named it, before any window
-  // shows a curtain without it.
+  // The images are checked here, so check-config, the start, a setting and a reload refuse
+  // a missing, unreadable, oversized or (when decoded) corrupt file at the line that named
+  // it, before any window shows a curtain without it.
   const auto& r = c.render;
   if (r.style == "textured" && r.texture.empty()) {
     fail({"render.style", "render.texture"}, "\"textured\" needs an image: set render.texture to a PNG or JPEG file");
   }
+  const render::ImageLimits limits = render::ImageLimits::of(r);
   for (const auto& [name, path] : {std::pair<std::string, const std::string&>{"render.texture", r.texture},
                                    std::pair<std::string, const std::string&>{"render.backdrop", r.backdrop}}) {
     if (path.empty()) continue;
-    if (const std::string problem = render::image_file_problem(path, render::RenderDef::kMaxImageSide); !problem.empty()) {
-      fail({name}, problem);
+    std::string problem;
+    if (image_check == ImageCheck::header) {
+      problem = render::image_header_problem(path, limits);
+    } else if (render::DecodedImage image; render::load_image(path, limits, image, problem) && decoded != nullptr) {
+      decoded->push_back(std::move(image));
     }
+    if (!problem.empty()) fail({name}, problem);
   }
   // Every mapping, built-in or [custom.<name>], under its key prefix `p`.
   auto check_mapping = [&](const std::string& p, const input::MappingDef& m, bool custom) {
@@ -584,13 +590,13 @@ void apply_assignment(std::string_view assignment, Config& config, std::vector<D
   make_printable(errors, from);
 }
 
-void validate(const Config& config, std::vector<Diagnostic>& errors) {
+void validate(const Config& config, std::vector<Diagnostic>& errors, ImageCheck images) {
   const std::size_t from = errors.size();
-  validate_impl(config, errors, nullptr);
+  validate_impl(config, errors, nullptr, images, nullptr);
   make_printable(errors, from);
 }
 
-LoadResult load(const std::string& path, const std::vector<std::string>& assignments) {
+LoadResult load(const std::string& path, const std::vector<std::string>& assignments, ImageCheck images) {
   LoadResult result;
   Origins origins;
   if (!path.empty()) {
@@ -622,7 +628,7 @@ LoadResult load(const std::string& path, const std::vector<std::string>& assignm
     apply_toml_impl(text, path, result.config, result.errors, &origins);
   }
   for (const std::string& a : assignments) apply_assignment_impl(a, result.config, result.errors, &origins);
-  if (result.errors.empty()) validate_impl(result.config, result.errors, &origins);
+  if (result.errors.empty()) validate_impl(result.config, result.errors, &origins, images, &result.images);
   cap_errors(result.errors, 0);
   make_printable(result.errors, 0);
   return result;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "render/image_file.hpp"
 
 namespace curtain::config {
 
@@ -20,23 +21,39 @@ struct Diagnostic {
   std::string str() const;
 };
 
+// How far the checks read the files render.texture and render.backdrop name.
+enum class ImageCheck {
+  // The header: a readable regular file, a PNG or JPEG, within render.max_image_pixels and
+  // its memory. A few reads: for every /curtain/set, panel edit and reload, which must not
+  // stall the frame loop (the window reads a changed image on its loader thread).
+  header,
+  // Every byte, and decoded: check-config and the start, where a truncated or corrupt
+  // image is refused at the line that named it.
+  decode,
+};
+
 struct LoadResult {
   Config config;
   std::vector<Diagnostic> errors;
+  // With ImageCheck::decode, the images the check decoded, for the window to show rather
+  // than read the files a second time.
+  std::vector<render::DecodedImage> images;
   bool ok() const { return errors.empty(); }
 };
 
 // Defaults, then `path` (skipped when empty), then `assignments` ("key=value", the value
 // read as TOML, or as a string when it is not valid TOML).
-LoadResult load(const std::string& path, const std::vector<std::string>& assignments);
+LoadResult load(const std::string& path, const std::vector<std::string>& assignments,
+                ImageCheck images = ImageCheck::decode);
 
 // Applies TOML text on top of `config`, reporting problems against `source`.
 void apply_toml(std::string_view text, const std::string& source, Config& config,
                 std::vector<Diagnostic>& errors);
 // Applies one "key=value" override.
 void apply_assignment(std::string_view assignment, Config& config, std::vector<Diagnostic>& errors);
-// Rules between keys (e.g. tear.distance must exceed cloth.spacing).
-void validate(const Config& config, std::vector<Diagnostic>& errors);
+// Rules between keys (e.g. tear.distance must exceed cloth.spacing), and the image files'
+// headers (a setting changes one key: no image is decoded for it).
+void validate(const Config& config, std::vector<Diagnostic>& errors, ImageCheck images = ImageCheck::header);
 
 // A complete, commented default config file: every key with its description, type,
 // unit and range. Loading it gives the defaults.

@@ -44,7 +44,7 @@ Key integer_key(std::string name, std::string unit, std::string help, sim::Value
   k.min = range.min;
   k.max = range.max;
   k.min_exclusive = range.min_exclusive;
-  // The range must fit the field (an int for every integer key today), so a value the
+  // The range must fit the field (an int, or an int64 for render.max_image_pixels), so a value the
   // range accepts is stored unchanged; checked once, when the schema is built.
   using T = std::remove_reference_t<std::invoke_result_t<Ref, Config&>>;
   static_assert(std::is_integral_v<T>);
@@ -604,6 +604,8 @@ std::vector<Key> build_schema() {
                                 [](Config& c) -> std::string& { return c.render.style; }));
   k.push_back(string_key("render.texture", "PNG or JPEG image on the cloth in the textured style, stretched over its rest rectangle; a relative path is relative to the config file's directory", [](Config& c) -> std::string& { return c.render.texture; }));
   k.push_back(string_key("render.backdrop", "PNG or JPEG image behind the curtain, stretched over the world box and seen through tears (any style); \"\" = render.background", [](Config& c) -> std::string& { return c.render.backdrop; }));
+  k.push_back(integer_key("render.max_image_pixels", "px", "most pixels (width x height) render.texture or render.backdrop may have, checked from the header before decoding; a decode may also use at most 20 bytes per pixel of it. 4096 x 4096 by default: twice a 4K projector's pixels, and an image is never shown larger than the window", render::RenderDef::max_image_pixels_range,
+                          [](Config& c) -> std::int64_t& { return c.render.max_image_pixels; }));
   k.push_back(string_key("render.cloth_color", "front colour of the cloth in the shaded style", [](Config& c) -> std::string& { return c.render.cloth_color; }, check_colour));
   k.push_back(string_key("render.back_color", "colour where the cloth has turned over (shaded, textured); \"\" = the front darkened", [](Config& c) -> std::string& { return c.render.back_color; },
                          [](const Value& v) { return std::get<std::string>(v).empty() ? std::string() : check_colour(v); }));

@@ -2,13 +2,19 @@
 add_library(curtain_render_defs INTERFACE)
 target_include_directories(curtain_render_defs INTERFACE ${PROJECT_SOURCE_DIR})
 
-# Reading PNG and JPEG images (stb_image, PRIVATE), without SDL or GL, so the config can
-# check render.texture and render.backdrop where they were set.
+# Reading PNG and JPEG images (stb_image and zlib, PRIVATE), without SDL or GL, so the
+# config can check render.texture and render.backdrop where they were set, and the
+# images' loader thread can be tested (and run under TSan) without a display.
 add_library(curtain_render_image STATIC
-  image_file.cpp       # load_image, image_file_problem
+  cloth_images.cpp     # the texture and backdrop, read again on the loader thread when they change
+  image_check.cpp      # header, limits and structure, before stb_image sees a byte
+  image_file.cpp       # image_header_problem, load_image
+  image_loader.cpp     # the loader thread
 )
 target_include_directories(curtain_render_image PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(curtain_render_image PRIVATE PkgConfig::STB)
+target_link_libraries(curtain_render_image
+  PUBLIC curtain_render_defs Threads::Threads
+  PRIVATE PkgConfig::STB ZLIB::ZLIB)
 curtain_warnings(curtain_render_image)
 
 if(CURTAIN_WITH_RENDER)
@@ -17,7 +23,6 @@ if(CURTAIN_WITH_RENDER)
   # SDL_GL_GetProcAddress (gl_api.hpp says why), so nothing links libGL/libOpenGL;
   # <GL/glcorearb.h> (libgl-dev) provides the types.
   add_library(curtain_render STATIC
-    cloth_images.cpp     # the texture and backdrop, kept when a reload cannot read them
     cloth_mesh.cpp       # ClothView → triangles with shade (shaded, textured)
     cloth_renderer.cpp   # GL: the VBO of live links or triangles, shaders, textures
     framing.cpp          # the letterbox, shared by GL, CPU and mouse

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 
 #include "server/sim/value_range.hpp"
@@ -83,6 +84,13 @@ struct RenderDef {
   // as a texture (GL_MAX_TEXTURE_SIZE); the window also refuses an image larger than its
   // own GPU's limit.
   static constexpr int kMaxImageSide = 16384;
+  // The most pixels (width × height) render.texture or render.backdrop may have, read from
+  // the header before any pixel is decoded; a decode may also use at most 20 bytes per
+  // pixel of it (render/image_check.hpp). Default 16,777,216 (4096 × 4096, 335 MB for a
+  // decode): twice the 8.3 M pixels of a 4K UHD projector, and either image is stretched
+  // over at most the window, so more pixels than the display has are never seen.
+  std::int64_t max_image_pixels = 16'777'216;
+  static constexpr sim::ValueRange max_image_pixels_range{1, 268'435'456};  // up to 16384²
   // Draw positions interpolated between the last two substeps (smooth motion when the
   // display rate and h differ). Never changes the sim. Default false.
   bool interpolate = false;

@@ -320,7 +320,7 @@ RgbImage rasterise(const sim::ClothView& view, const Style& style, int width, in
 }
 
 bool write_headless_png(const sim::ClothView& view, const RenderDef& def, int width, int height,
-                        const std::string& png_path, std::string& error) {
+                        const std::string& png_path, std::string& error, std::span<const DecodedImage> ready) {
   if (width <= 0 || height <= 0) {
     error = "headless screenshot size must be positive, got " + std::to_string(width) + "x" + std::to_string(height);
     return false;
@@ -328,7 +328,7 @@ bool write_headless_png(const sim::ClothView& view, const RenderDef& def, int wi
   // Headless runs read the images when the screenshot is taken (the window reads them at
   // start and on reload); a file that cannot be read fails the screenshot with its key.
   ClothImages images;
-  if (!images.update(def, RenderDef::kMaxImageSide, error)) return false;
+  if (!images.load(def, ImageLimits::of(def), error, ready)) return false;
   return write_png(rasterise(view, resolve_style(def), width, height, images.texture.image(), images.backdrop.image()),
                    png_path, error);
 }

@@ -67,9 +67,9 @@ class SdlGlWindow final : public Window {
     }
     renderer_ = ClothRenderer::create(gl_, error);
     if (renderer_ == nullptr) return false;
-    // The images are read before the first frame: a window never shows a curtain
-    // without the image its config names.
-    if (!images_.update(def_, max_image_side(), error)) return false;
+    // The images are read before the first frame (or taken from the config's check,
+    // which read them): a window never shows a curtain without the image its config names.
+    if (!images_.load(def_, image_limits(def_), error, options.images)) return false;
     renderer_->set_images(images_);
     overlays_ = Overlays::create(platform_->window(), platform_->gl_context(), error);
     if (overlays_ == nullptr) return false;
@@ -105,6 +105,7 @@ class SdlGlWindow final : public Window {
     // RESTORED (EXPOSED follows SHOWN); the flags are the one place to read them from.
     shown_ = platform_->visible();
     mouse_.finish_poll(letterbox(), platform_->px_per_point(), out);
+    if (images_.collect(image_problems_)) renderer_->set_images(images_);
     if (quit) out.push_back(WindowEvent{});  // Kind::quit, once however many asked
   }
 
@@ -161,10 +162,15 @@ class SdlGlWindow final : public Window {
     style_ = resolve_style(def);
     quit_key_ = parse_quit_key(def.quit_key);
     def_ = def;
-    // A new image that cannot be read leaves the last good one on the cloth.
-    std::string error;
-    image_error_ = images_.update(def, max_image_side(), error) ? std::string() : error;
-    renderer_->set_images(images_);
+    // A changed image is read on the loader thread; the cloth keeps the last good one
+    // until it is ready, and for good when it cannot be read.
+    images_.request(def, image_limits(def));
+  }
+
+  std::vector<std::string> take_image_problems() override {
+    std::vector<std::string> out;
+    out.swap(image_problems_);
+    return out;
   }
 
   std::uint64_t gl_errors() const override { return gl_errors_; }
@@ -178,7 +184,8 @@ class SdlGlWindow final : public Window {
     d.debug_output = debug_output_;
     d.debug_errors = debug_log_.errors;
     d.first_debug_error = debug_log_.first_error;
-    d.image_error = image_error_;
+    d.image_error = images_.problem();
+    d.images_loading = images_.loading();
     return d;
   }
 
@@ -194,8 +201,12 @@ class SdlGlWindow final : public Window {
     overlays_->render();
   }
 
-  // The largest image side this GPU takes as a texture (and never more than the config's).
-  int max_image_side() const { return std::min(RenderDef::kMaxImageSide, renderer_->max_texture_size()); }
+  // The config's limits, with no side larger than this GPU takes as a texture.
+  ImageLimits image_limits(const RenderDef& def) const {
+    ImageLimits limits = ImageLimits::of(def);
+    limits.max_side = std::min(limits.max_side, renderer_->max_texture_size());
+    return limits;
+  }
 
   void collect_gl_errors() {
     // Bounded: a lost context may report errors indefinitely.
@@ -232,7 +243,7 @@ class SdlGlWindow final : public Window {
   bool shown_ = true;  // not minimised or hidden, as of the last poll
   std::uint64_t frames_drawn_ = 0;
   ClothImages images_;
-  std::string image_error_;  // why the last apply() could not load an image; "" when it could
+  std::vector<std::string> image_problems_;  // not yet taken by take_image_problems()
   // Destroyed bottom-up: the overlays and renderer free GL objects while the platform's
   // context still exists; the renderer refers to gl_.
   std::unique_ptr<Platform> platform_;

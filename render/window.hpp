@@ -6,10 +6,12 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "render/defs.hpp"
+#include "render/image_file.hpp"
 #include "render/input_overlay.hpp"
 #include "server/sim/cloth_view.hpp"
 #include "server/sim/pointer.hpp"
@@ -80,6 +82,9 @@ struct OpenOptions {
   // Ask for a debug GL context and collect KHR_debug messages into diagnostics().
   // For tests and bug hunts; off by default since debug contexts may run slower.
   bool gl_debug = false;
+  // Images already decoded (by the config's check at start): the window shows these
+  // instead of reading their files again, when they are still the same files.
+  std::vector<DecodedImage> images{};
 };
 
 // What the window runs on, and what GL said about it. For the log and for tests.
@@ -90,9 +95,10 @@ struct WindowDiagnostics {
   bool debug_output = false;          // KHR_debug messages are being collected
   std::uint64_t debug_errors = 0;     // messages of type error or undefined behaviour
   std::string first_debug_error;      // the first such message, verbatim
-  // Why the last apply() could not read render.texture or render.backdrop (the last good
-  // image stays on the cloth); "" when it could.
+  // Why the file render.texture or render.backdrop names could not be read (the last good
+  // image stays on the cloth); "" when both are shown or still loading.
   std::string image_error;
+  bool images_loading = false;  // a changed image is being read on the loader thread
 };
 
 class Window {
@@ -116,8 +122,13 @@ class Window {
   virtual std::uint64_t frames_drawn() const = 0;
   // Writes the last drawn frame as PNG.
   virtual bool screenshot(const std::string& png_path, std::string& error) = 0;
-  // Applies changed settings (colours, line width, vsync, fullscreen, cursor, HUD).
+  // Applies changed settings (colours, line width, vsync, fullscreen, cursor, HUD). An
+  // image that changed is read on a loader thread and shown from the poll() after it is
+  // ready; until then, and for good if it cannot be read, the cloth keeps its last image.
   virtual void apply(const RenderDef& def) = 0;
+  // Why images named by apply() could not be read, each once ("render.texture: cannot
+  // read image F: ..."), since the last call.
+  virtual std::vector<std::string> take_image_problems() = 0;
   // Count of glGetError() results other than GL_NO_ERROR seen so far (checked each frame).
   virtual std::uint64_t gl_errors() const = 0;
   // The window's framebuffer size in pixels.
@@ -127,8 +138,9 @@ class Window {
 
 // Draws the same picture as the window (the style's cloth, background, backdrop, markers;
 // no HUD text) on the CPU, for `--headless --screenshot`, where there is no GL at all. The
-// images are read now; one that cannot be read fails the screenshot, naming its key.
+// images are read now (those in `ready` that are still the same files are used as they
+// are); one that cannot be read fails the screenshot, naming its key.
 bool write_headless_png(const sim::ClothView& view, const RenderDef& def, int width, int height,
-                        const std::string& png_path, std::string& error);
+                        const std::string& png_path, std::string& error, std::span<const DecodedImage> ready = {});
 
 }  // namespace curtain::render

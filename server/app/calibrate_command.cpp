@@ -126,7 +126,8 @@ std::string transform_text(const input::Homography& h) {
 }  // namespace
 
 int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) {
-  const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log);
+  std::vector<render::DecodedImage> images;
+  const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log, o.headless ? nullptr : &images);
   if (!loaded) return 2;
   const config::Config& cfg = *loaded;
   const std::optional<Target> target = resolve(o.dialect, cfg);
@@ -209,7 +210,9 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
     if (!reader.warning().empty()) log.warn("calibrate: " + reader.warning());
   } else {
     std::unique_ptr<Frontend> frontend =
-        o.headless ? nullptr : open_frontend(cfg, true, "calibrating headless: the log says which target to hold", log);
+        o.headless ? nullptr
+                   : open_frontend(cfg, true, "calibrating headless: the log says which target to hold", log, images);
+    images.clear();
     if (frontend && !frontend->has_window()) frontend.reset();
     const std::int64_t origin = steady_ns();
     input::UdpListener listener(

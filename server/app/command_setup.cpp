@@ -6,13 +6,15 @@
 
 namespace curtain::app {
 
-std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets, Logger& log) {
-  config::LoadResult loaded = config::load(path, sets);
+std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets, Logger& log,
+                                          std::vector<render::DecodedImage>* images) {
+  config::LoadResult loaded = config::load(path, sets, config::ImageCheck::decode);
   if (!loaded.ok()) {
     for (const auto& e : loaded.errors) log.error(e.str());
     return std::nullopt;
   }
   log.set_level(parse_log_level(loaded.config.log.level));
+  if (images) *images = std::move(loaded.images);
   return std::move(loaded.config);
 }
 

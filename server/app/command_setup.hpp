@@ -10,13 +10,17 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "render/image_file.hpp"
 #include "input/source_tracker.hpp"
 #include "server/app/logger.hpp"
 
 namespace curtain::app {
 
-// The file plus its --set overrides; nullopt after logging every error (exit 2).
-std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets, Logger& log);
+// The file plus its --set overrides, its images decoded (config::ImageCheck::decode);
+// nullopt after logging every error (exit 2). `images`, when given, gets the decoded
+// images for the window (open_frontend), so they are not read a second time.
+std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets, Logger& log,
+                                          std::vector<render::DecodedImage>* images = nullptr);
 
 // What the tracker takes from outside the input section: the world it maps into, the
 // force it scales, and the sim's timeout, so its counters agree with what the cloth saw.

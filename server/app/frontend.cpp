@@ -45,7 +45,7 @@ class WindowFrontend final : public Frontend {
     window_->apply(def);
   }
   bool paces_frames() const override { return vsync_; }
-  std::string image_problem() const override { return window_->diagnostics().image_error; }
+  std::vector<std::string> take_image_problems() override { return window_->take_image_problems(); }
   std::int64_t frame_interval_ns() const override {
     if (!window_->visible()) return kHiddenFrameNs;
     return max_fps_ > 0 ? 1'000'000'000 / max_fps_ : 0;
@@ -63,13 +63,17 @@ class WindowFrontend final : public Frontend {
 
 }  // namespace
 
-std::unique_ptr<Frontend> open_window_frontend(const config::Config& config, std::string& error) {
+std::unique_ptr<Frontend> open_window_frontend(const config::Config& config, std::string& error,
+                                               const std::vector<render::DecodedImage>& images) {
 #ifdef CURTAIN_HAS_WINDOW
-  if (auto window = render::Window::open(config.render, config.sim.world.width, config.sim.world.height, error)) {
+  render::OpenOptions options;
+  options.images = images;
+  if (auto window = render::Window::open(config.render, config.sim.world.width, config.sim.world.height, error, options)) {
     return std::make_unique<WindowFrontend>(std::move(window), config);
   }
 #else
   (void)config;
+  (void)images;
   error = "built without the window (CURTAIN_WITH_RENDER=OFF)";
 #endif
   return nullptr;
@@ -80,10 +84,10 @@ std::unique_ptr<Frontend> headless_frontend(const config::Config& config) {
 }
 
 std::unique_ptr<Frontend> open_frontend(const config::Config& config, bool want_window, const char* headless_note,
-                                        Logger& log) {
+                                        Logger& log, const std::vector<render::DecodedImage>& images) {
   if (!want_window) return headless_frontend(config);
   std::string error;
-  if (auto frontend = open_window_frontend(config, error)) return frontend;
+  if (auto frontend = open_window_frontend(config, error, images)) return frontend;
   log.warn("no window (" + error + "): " + headless_note);
   return headless_frontend(config);
 }

@@ -39,23 +39,25 @@ class Frontend {
   // slow rate (kHiddenFrameNs) while the window is minimised or hidden and draws nothing,
   // 0 headless.
   virtual std::int64_t frame_interval_ns() const { return 0; }
-  // Why the last apply() could not load render.texture or render.backdrop (larger than
-  // the GPU allows, or changed on disk since the config was checked), "" when it could.
-  // The cloth keeps its last good image meanwhile.
-  virtual std::string image_problem() const { return {}; }
+  // Why images named by apply() could not be read (a file corrupt once the window's
+  // loader decoded it, larger than the GPU allows, changed on disk since the config was
+  // checked), each once since the last call. The cloth keeps its last good image.
+  virtual std::vector<std::string> take_image_problems() { return {}; }
   // Writes the picture as PNG: the window's last frame, or `view` drawn on the CPU.
   virtual bool screenshot(const sim::ClothView& view, const std::string& png_path, std::string& error) = 0;
 };
 
 // The SDL window, or nullptr with `error` saying why (no display, no GL, or built
-// without the window).
-std::unique_ptr<Frontend> open_window_frontend(const config::Config& config, std::string& error);
+// without the window). `images`: what the config's check at start decoded
+// (config::LoadResult::images), shown without reading the files again.
+std::unique_ptr<Frontend> open_window_frontend(const config::Config& config, std::string& error,
+                                               const std::vector<render::DecodedImage>& images = {});
 // A frontend with no window.
 std::unique_ptr<Frontend> headless_frontend(const config::Config& config);
 
 // The SDL window when `want_window` and it opens, else headless. When a window was wanted
 // and none opened, the log says why, then `headless_note` ("running headless; ...").
 std::unique_ptr<Frontend> open_frontend(const config::Config& config, bool want_window, const char* headless_note,
-                                        Logger& log);
+                                        Logger& log, const std::vector<render::DecodedImage>& images = {});
 
 }  // namespace curtain::app

@@ -73,7 +73,8 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
                                           : session->last_packet_ns() + static_cast<std::int64_t>(std::llround(o.tail_s * 1e9));
   log.info("replaying " + o.capture_path + ": " + std::to_string(session->replayable()) + " datagrams over " +
            format_text("%.2f s of sim time", static_cast<double>(end_ns) * 1e-9));
-  runtime.attach(open_frontend(cfg, o.window, "replaying headless", log));
+  runtime.attach(open_frontend(cfg, o.window, "replaying headless", log, loaded.images));
+  loaded.images.clear();
   const bool with_window = runtime.frontend().has_window();
   const bool paced = o.realtime || o.window;
 

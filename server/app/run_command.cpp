@@ -90,8 +90,10 @@ struct NetworkSide {
 
 class LiveServer {
  public:
-  LiveServer(const config::Config& config, const RunOptions& options, Logger& log)
+  LiveServer(const config::Config& config, const RunOptions& options, Logger& log,
+             std::vector<render::DecodedImage> images)
       : options_(options),
+        images_(std::move(images)),
         log_(log),
         runtime_(config, log,
                  Runtime::Hooks{[this](const input::ControlRequest& r) { reply_status(r); },
@@ -143,6 +145,7 @@ class LiveServer {
   void pace_frame(std::int64_t frame_start);
 
   RunOptions options_;
+  std::vector<render::DecodedImage> images_;  // decoded by the start's config check, until the frontend has them
   Logger& log_;
   Runtime runtime_;
   NetworkSide net_;  // the network thread's, while it runs
@@ -281,7 +284,9 @@ void LiveServer::check_reload(std::int64_t now) {
   const std::int64_t mtime = file_mtime_ns(options_.config_path);
   if (mtime == 0 || mtime == config_mtime_) return;
   config_mtime_ = mtime;
-  config::LoadResult loaded = config::load(options_.config_path, options_.sets);
+  // Only the images' headers: a changed image is decoded by the window's loader thread,
+  // never here on the frame loop's thread.
+  config::LoadResult loaded = config::load(options_.config_path, options_.sets, config::ImageCheck::header);
   if (!loaded.ok()) {
     log_.warn("config " + options_.config_path + " changed but is invalid; keeping the running config: " +
               loaded.errors.front().str());
@@ -361,10 +366,12 @@ bool LiveServer::attach_frontend(SignalWatch& signals) {
   const config::Config& cfg = runtime_.config();
   if (options_.headless || cfg.render.window == "off") {
     runtime_.attach(headless_frontend(cfg));
+    images_.clear();
     return true;
   }
   if (cfg.render.window == "auto") {
-    runtime_.attach(open_frontend(cfg, true, "running headless; OSC, events and recording carry on", log_));
+    runtime_.attach(open_frontend(cfg, true, "running headless; OSC, events and recording carry on", log_, images_));
+    images_.clear();
     return true;
   }
   // required: a gallery's window must come back, so wait for the display (X may still be
@@ -374,9 +381,10 @@ bool LiveServer::attach_frontend(SignalWatch& signals) {
   std::string error;
   bool told = false;
   for (;;) {
-    if (auto frontend = open_window_frontend(cfg, error)) {
+    if (auto frontend = open_window_frontend(cfg, error, images_)) {
       if (told) log_.info("the display is there: window open");
       runtime_.attach(std::move(frontend));
+      images_.clear();
       return true;
     }
     if (Clock::now() >= give_up || signals.stop_requested()) break;
@@ -516,9 +524,10 @@ int LiveServer::run(SignalWatch& signals) {
 }  // namespace
 
 int run_live(const RunOptions& o, Logger& log, SignalWatch& signals) {
-  const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log);
+  std::vector<render::DecodedImage> images;
+  const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log, &images);
   if (!loaded) return 2;
-  LiveServer server(*loaded, o, log);
+  LiveServer server(*loaded, o, log, std::move(images));
   return server.run(signals);
 }
 

@@ -76,9 +76,6 @@ void Runtime::config_changed(const config::Config& c) {
   clock_.set_timestep(c.sim.step.timestep_ns);
   clock_.set_max_substeps(c.sim.step.max_substeps);
   frontend_->apply(c.render);
-  if (const std::string problem = frontend_->image_problem(); !problem.empty()) {
-    log_.warn(problem + "; the cloth keeps its last good image");
-  }
   inspector_.configure(c);
   if (c.render.raw_overlay != raw_overlay_setting_) {
     raw_overlay_setting_ = c.render.raw_overlay;
@@ -118,6 +115,10 @@ void Runtime::attach(std::unique_ptr<Frontend> frontend) {
 bool Runtime::handle_frontend_events(std::int64_t run_ns) {
   window_events_.clear();
   frontend_->poll(window_events_);
+  // Known once the window's loader has read the file: each told once.
+  for (const std::string& problem : frontend_->take_image_problems()) {
+    log_.warn(problem + "; the cloth keeps its last good image");
+  }
   for (const auto& e : window_events_) handle(e, run_ns);
   return !quit_;
 }

@@ -1,7 +1,7 @@
 add_executable(curtain_app_tests latency_histogram_test.cpp recording_test.cpp runtime_test.cpp thread_pool_test.cpp
                                  timeline_test.cpp)
 # temp_dir() from the test support: a directory that no earlier process with this pid left files in.
-target_link_libraries(curtain_app_tests PRIVATE curtain_app curtain_test_support GTest::gtest_main)
+target_link_libraries(curtain_app_tests PRIVATE curtain_app curtain_test_images curtain_test_support GTest::gtest_main)
 curtain_warnings(curtain_app_tests)
 gtest_discover_tests(curtain_app_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threads TIMEOUT 120)
 

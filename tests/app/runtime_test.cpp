@@ -14,6 +14,7 @@
 #include "input/osc_encode.hpp"
 #include "server/app/runtime.hpp"
 #include "tests/support/config_with.hpp"
+#include "tests/support/image_files.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::app {
@@ -37,12 +38,18 @@ class ScriptedFrontend final : public Frontend {
     last_hud = hud;
   }
   void apply(const render::RenderDef&) override { ++applies; }
+  std::vector<std::string> take_image_problems() override {
+    std::vector<std::string> out;
+    out.swap(image_problems);
+    return out;
+  }
   bool paces_frames() const override { return false; }
   bool screenshot(const sim::ClothView&, const std::string&, std::string&) override { return true; }
 
   int draws = 0;
   int applies = 0;
   render::HudInfo last_hud;
+  std::vector<std::string> image_problems;  // what the window's loader found, for the next poll
 
  private:
   std::deque<render::WindowEvent>& events_;
@@ -290,6 +297,36 @@ TEST(Runtime, TheMouseEnteringAndLeavingIsLoggedAtDebug) {
   };
   EXPECT_EQ(count("debug curtain: source entered: mouse"), 1u) << said;
   EXPECT_EQ(count("debug curtain: source left: mouse"), 1u) << said;
+}
+
+// A setting checks the images' headers only: a backdrop whose body went bad on disk since
+// the start does not refuse it (nor is it decoded for it, on the frame loop's thread);
+// what the window's loader then finds is logged once.
+TEST(Runtime, ASettingDoesNotDecodeTheImagesAndAnImageProblemIsLoggedOnce) {
+  const std::string backdrop = testing::unique_path("runtime", "backdrop.png");
+  const testing::Bytes png = testing::png_file({64, 48, 2, 8, false}, [](int x, int, int) { return x; });
+  ASSERT_TRUE(testing::write_bytes(backdrop, png));
+  std::FILE* captured = std::tmpfile();
+  Logger log(LogLevel::info, captured);
+  std::deque<render::WindowEvent> events;
+  Runtime rt(config_with({"render.backdrop=\"" + backdrop + "\""}), log, Runtime::Hooks{});
+  auto owned = std::make_unique<ScriptedFrontend>(events);
+  ScriptedFrontend& frontend = *owned;
+  rt.attach(std::move(owned));
+  ASSERT_TRUE(testing::write_bytes(backdrop, testing::cut(png, png.size() - 20)));  // its header intact
+  EXPECT_EQ(rt.driver().apply_setting("render.line_width", "2", "test"), "");
+  EXPECT_EQ(frontend.applies, 1);
+  const std::string problem = "render.backdrop: cannot read image " + backdrop + ": truncated: it ends inside a chunk";
+  frontend.image_problems.push_back(problem);
+  for (int frame = 0; frame < 3; ++frame) ASSERT_TRUE(rt.handle_frontend_events(0));
+  std::rewind(captured);
+  std::string said(8192, '\0');
+  said.resize(std::fread(said.data(), 1, said.size(), captured));
+  std::fclose(captured);
+  std::size_t told = 0;
+  for (std::size_t at = said.find(problem); at != std::string::npos; at = said.find(problem, at + 1)) ++told;
+  EXPECT_EQ(told, 1u) << said;
+  EXPECT_NE(said.find(problem + "; the cloth keeps its last good image"), std::string::npos) << said;
 }
 
 TEST(Runtime, AReplaysWindowOnlyShowsIt) {

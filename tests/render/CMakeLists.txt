@@ -1,3 +1,15 @@
+# Reading images: the checks before stb_image, the files, and the loader thread. No
+# display, so they build and run without the window too (and under TSan: label threads).
+add_executable(curtain_render_image_tests
+  cloth_images_test.cpp   # ClothImages: start, the loader thread, problems told once
+  image_check_test.cpp    # valid images of each kind, and the truncated, corrupt and bomb ones
+)
+target_link_libraries(curtain_render_image_tests PRIVATE
+  curtain_render_image curtain_test_images curtain_test_support GTest::gtest_main)
+curtain_warnings(curtain_render_image_tests)
+gtest_discover_tests(curtain_render_image_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS threads TIMEOUT 60)
+
 # The window's tests. They need a display: ctest runs each one under its own Xvfb
 # (xvfb-run -a picks a free display number, so parallel runs do not clash), where Mesa's
 # llvmpipe renders deterministically. One more entry repeats the GL tests through SDL's

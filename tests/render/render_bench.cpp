@@ -92,7 +92,7 @@ void BM_HeadlessRasterise(benchmark::State& state) {
   const RenderDef def = style_def(RenderDef{}, state.range(3));
   ClothImages images;
   std::string error;
-  if (!images.update(def, RenderDef::kMaxImageSide, error)) {
+  if (!images.load(def, ImageLimits::of(def), error)) {
     state.SkipWithError(error.c_str());
     return;
   }

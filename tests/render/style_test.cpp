@@ -4,10 +4,13 @@
 // was named.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <thread>
 
 #include "config/load.hpp"
 #include "render/cloth_images.hpp"
@@ -40,7 +43,7 @@ RenderDef style_def(const std::string& style, int w = 640, int h = 480) {
 RgbImage cpu_picture(const sim::ClothView& view, const RenderDef& def, const std::string& name) {
   ClothImages images;
   std::string error;
-  EXPECT_TRUE(images.update(def, RenderDef::kMaxImageSide, error)) << error;
+  EXPECT_TRUE(images.load(def, ImageLimits::of(def), error)) << error;
   RgbImage image = rasterise(view, resolve_style(def), def.window_width, def.window_height, images.texture.image(),
                              images.backdrop.image());
   EXPECT_TRUE(write_png(image, output_path(name), error)) << error;
@@ -401,6 +404,53 @@ TEST(StyleWindow, AReloadThatCannotReadTheImageKeepsTheLastGoodOne) {
   EXPECT_EQ(window->gl_errors(), 0u);
 }
 
+// Polls the window until its loader has nothing under way (at most 10 s).
+bool wait_for_images(Window& window) {
+  std::vector<WindowEvent> ignored;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  do {
+    window.poll(ignored);
+    if (!window.diagnostics().images_loading) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  } while (std::chrono::steady_clock::now() < give_up);
+  return false;
+}
+
+TEST(StyleWindow, AChangedTextureIsReadOffTheFrameLoopAndABadOneIsToldOnce) {
+  auto window = open_window(style_def("textured"), 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  const sim::ClothView view = at_rest_view();
+  const auto before = draw_and_capture(*window, view, "loader_before");
+  // Another image: apply() returns at once, a later poll() puts it on the cloth.
+  RenderDef other = style_def("textured");
+  other.texture = example("backdrop.png");
+  window->apply(other);
+  ASSERT_TRUE(wait_for_images(*window));
+  const auto after = draw_and_capture(*window, view, "loader_after");
+  ASSERT_TRUE(before.has_value() && after.has_value());
+  EXPECT_GT(count_different(*before, *after), 10'000u) << "the new texture is on the cloth";
+  EXPECT_TRUE(window->take_image_problems().empty());
+  // A copy of it cut short (its header intact, as the config's check at a setting reads it).
+  std::ifstream in(example("backdrop.png"), std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string cut = output_path("loader_cut");
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  RenderDef bad = style_def("textured");
+  bad.texture = cut;
+  for (int i = 0; i < 3; ++i) {  // asked again and again, as each later setting asks
+    window->apply(bad);
+    ASSERT_TRUE(wait_for_images(*window));
+  }
+  const std::vector<std::string> problems = window->take_image_problems();
+  ASSERT_EQ(problems.size(), 1u) << "told once";
+  EXPECT_EQ(problems[0].rfind("render.texture: cannot read image " + cut + ": truncated: its IDAT chunk", 0), 0u)
+      << problems[0];
+  const auto kept = draw_and_capture(*window, view, "loader_kept");
+  ASSERT_TRUE(kept.has_value());
+  EXPECT_EQ(count_different(*after, *kept), 0u) << "the last good texture stays";
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
 TEST(StyleWindow, OpeningWithAnUnreadableImageFailsNamingItsKey) {
   RenderDef def = style_def("textured");
   def.texture = "/nonexistent/curtain.png";
@@ -444,8 +494,9 @@ TEST_F(StyleConfig, ARelativeImageIsFoundNextToTheConfig) {
 
 TEST_F(StyleConfig, NotAnImageTooLargeAndMissingAreRefused) {
   write("text.png", "not an image at all\n");
-  // A PNG whose header says 20000 × 10: refused from the header, before any decoding.
-  std::string big("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x4e\x20\0\0\0\x0a\x08\x02\0\0\0\0\0\0\0", 33);
+  // A PNG whose header says 20000 × 10 (and nothing else): refused from the header,
+  // before any decoding.
+  std::string big("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x4e\x20\0\0\0\x0a\x08\x02\0\0\0\xde\x11\xf9\x1a", 33);
   write("big.png", big);
   const std::string path = write("bad.toml", "[render]\nstyle = \"textured\"\ntexture = \"text.png\"\nbackdrop = \"big.png\"\n");
   const config::LoadResult r = config::load(path, {});
@@ -455,7 +506,7 @@ TEST_F(StyleConfig, NotAnImageTooLargeAndMissingAreRefused) {
   EXPECT_NE(r.errors[1].str().find(path + ":4:12: render.backdrop: cannot read image"), std::string::npos);
   EXPECT_NE(r.errors[1].str().find("20000x10 px is larger than 16384 px"), std::string::npos) << r.errors[1].str();
   // A device is no image (and reading a FIFO would block).
-  EXPECT_EQ(image_file_problem("/dev/zero", RenderDef::kMaxImageSide),
+  EXPECT_EQ(image_header_problem("/dev/zero", ImageLimits{}),
             "cannot read image /dev/zero: not a regular file");
   // Textured with no image at all: at the style's line.
   const std::string none = write("none.toml", "[render]\nstyle = \"textured\"\n");

@@ -1,0 +1,168 @@
+// ClothImages: the images at start (taken as the config's check decoded them, not read
+// again), and after a reload or setting on the loader thread: the old image stays until
+// the new one is ready, an unchanged file costs a stat, and a bad one is told once.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "render/cloth_images.hpp"
+#include "tests/support/image_files.hpp"
+#include "tests/support/process.hpp"
+
+namespace curtain::render {
+namespace {
+
+using testing::Bytes;
+
+Bytes png_of(int w, int h, int shade) {
+  return testing::png_file({w, h, 2, 8, false}, [=](int x, int, int c) { return c == 0 ? shade : x % 256; });
+}
+
+std::string file(const std::string& name, const Bytes& bytes) {
+  const std::string path = testing::unique_path("cloth_images", name);
+  EXPECT_TRUE(testing::write_bytes(path, bytes));
+  return path;
+}
+
+RenderDef with_backdrop(const std::string& path) {
+  RenderDef def;
+  def.backdrop = path;
+  return def;
+}
+
+// Collects until nothing is loading (at most 10 s): whether an image changed.
+bool settle(ClothImages& images, std::vector<std::string>& problems) {
+  bool changed = false;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < give_up) {
+    changed = images.collect(problems) || changed;
+    if (!images.loading()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_FALSE(images.loading()) << "the loader never finished";
+  return changed;
+}
+
+TEST(ClothImages, AtStartAnImageTheConfigDecodedIsNotReadAgain) {
+  const std::string path = file("ready.png", png_of(32, 16, 10));
+  DecodedImage ready;
+  std::string error;
+  ASSERT_TRUE(load_image(path, {}, ready, error)) << error;
+  ClothImages images;
+  ASSERT_TRUE(images.load(with_backdrop(path), {}, error, {&ready, 1})) << error;
+  EXPECT_EQ(images.backdrop.image(), ready.image.get()) << "the same pixels, shared";
+  // Once the file changed, the decoded image is stale: it is read.
+  ASSERT_TRUE(testing::write_bytes(path, png_of(40, 16, 20)));
+  ClothImages later;
+  ASSERT_TRUE(later.load(with_backdrop(path), {}, error, {&ready, 1})) << error;
+  ASSERT_NE(later.backdrop.image(), nullptr);
+  EXPECT_EQ(later.backdrop.image()->width, 40);
+}
+
+TEST(ClothImages, AChangedFileIsReadOnTheLoaderWhileTheOldImageStays) {
+  const std::string a = file("a.png", png_of(32, 16, 10)), b = file("b.png", png_of(48, 16, 20));
+  ClothImages images;
+  std::string error;
+  ASSERT_TRUE(images.load(with_backdrop(a), {}, error)) << error;
+  const std::uint64_t generation = images.backdrop.generation();
+  images.request(with_backdrop(b), {});
+  EXPECT_EQ(images.backdrop.image()->width, 32) << "the old image until the new one is ready";
+  std::vector<std::string> problems;
+  EXPECT_TRUE(settle(images, problems));
+  EXPECT_TRUE(problems.empty());
+  EXPECT_EQ(images.backdrop.image()->width, 48);
+  EXPECT_EQ(images.backdrop.generation(), generation + 1);
+  EXPECT_FALSE(images.collect(problems)) << "told once";
+}
+
+TEST(ClothImages, AnUnchangedFileCostsNoRead) {
+  const std::string a = file("same.png", png_of(32, 16, 10));
+  ClothImages images;
+  std::string error;
+  ASSERT_TRUE(images.load(with_backdrop(a), {}, error)) << error;
+  std::vector<std::string> problems;
+  for (int i = 0; i < 20; ++i) {
+    images.request(with_backdrop(a), {});  // what every /curtain/set of another key does
+    EXPECT_FALSE(images.loading());
+    EXPECT_FALSE(images.collect(problems));
+  }
+  EXPECT_TRUE(problems.empty());
+}
+
+TEST(ClothImages, ABadImageIsToldOnceWithItsReasonAndTheLastGoodOneStays) {
+  const Bytes good = png_of(32, 16, 10);
+  const std::string a = file("good.png", good), bad = file("bad.png", testing::cut(good, good.size() - 12));
+  ClothImages images;
+  std::string error;
+  ASSERT_TRUE(images.load(with_backdrop(a), {}, error)) << error;
+  std::vector<std::string> problems;
+  images.request(with_backdrop(bad), {});
+  EXPECT_FALSE(settle(images, problems));
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0], "render.backdrop: cannot read image " + bad + ": truncated: it ends without its IEND chunk");
+  EXPECT_EQ(images.problem(), problems[0]);
+  EXPECT_EQ(images.backdrop.image()->width, 32);
+  // The same bad file asked for again (another key set): neither read nor told again.
+  for (int i = 0; i < 5; ++i) {
+    images.request(with_backdrop(bad), {});
+    EXPECT_FALSE(images.loading());
+  }
+  problems.clear();
+  images.collect(problems);
+  EXPECT_TRUE(problems.empty());
+  // Mended, it is read.
+  ASSERT_TRUE(testing::write_bytes(bad, png_of(64, 16, 30)));
+  images.request(with_backdrop(bad), {});
+  EXPECT_TRUE(settle(images, problems));
+  EXPECT_TRUE(problems.empty());
+  EXPECT_EQ(images.backdrop.image()->width, 64);
+  EXPECT_EQ(images.problem(), "");
+}
+
+TEST(ClothImages, ALaterRequestWinsOverOneUnderWay) {
+  const std::string b = file("b.png", png_of(1024, 1024, 1)), c = file("c.png", png_of(24, 8, 2));
+  ClothImages images;
+  images.request(with_backdrop(b), {});
+  images.request(with_backdrop(c), {});
+  std::vector<std::string> problems;
+  settle(images, problems);
+  EXPECT_TRUE(problems.empty());
+  ASSERT_NE(images.backdrop.image(), nullptr);
+  EXPECT_EQ(images.backdrop.image()->width, 24);
+}
+
+TEST(ClothImages, AMissingFileIsToldAtOnceAndNoPathClearsAtOnce) {
+  const std::string a = file("a.png", png_of(32, 16, 10));
+  ClothImages images;
+  std::string error;
+  ASSERT_TRUE(images.load(with_backdrop(a), {}, error)) << error;
+  images.request(with_backdrop("/nonexistent/b.png"), {});
+  EXPECT_FALSE(images.loading());
+  std::vector<std::string> problems;
+  images.collect(problems);
+  EXPECT_EQ(problems, std::vector<std::string>{"render.backdrop: cannot read image /nonexistent/b.png: no such file"});
+  EXPECT_EQ(images.backdrop.image()->width, 32);
+  images.request(with_backdrop(""), {});
+  EXPECT_EQ(images.backdrop.image(), nullptr);
+  EXPECT_TRUE(images.collect(problems));
+  EXPECT_EQ(images.problem(), "");
+}
+
+TEST(ClothImages, TheTextureIsReadOnlyForTheTexturedStyle) {
+  RenderDef def;
+  def.texture = file("t.png", png_of(16, 16, 5));
+  ClothImages images;
+  std::string error;
+  ASSERT_TRUE(images.load(def, {}, error)) << error;
+  EXPECT_EQ(images.texture.image(), nullptr);
+  def.style = "textured";
+  images.request(def, {});
+  std::vector<std::string> problems;
+  EXPECT_TRUE(settle(images, problems));
+  ASSERT_NE(images.texture.image(), nullptr);
+  EXPECT_EQ(images.texture.image()->width, 16);
+}
+
+}  // namespace
+}  // namespace curtain::render

@@ -1,0 +1,321 @@
+// The checks an image passes before stb_image decodes it (render/image_check.hpp) and
+// the file reading around them (render/image_file.hpp): every kind of valid image still
+// decodes, and truncated, corrupt and oversized ones (decompression bombs) are refused
+// with a reason, from the header where the header tells.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "render/image_file.hpp"
+#include "tests/support/image_files.hpp"
+#include "tests/support/process.hpp"
+
+namespace curtain::render {
+namespace {
+
+using testing::Bytes;
+using testing::Rgb;
+
+// What the checks and decode say of `bytes`: "" when they decode.
+std::string problem_of(const Bytes& bytes, const ImageLimits& limits = {}) {
+  RgbImage image;
+  return decode_image_bytes(bytes, limits, image);
+}
+
+RgbImage decoded(const Bytes& bytes) {
+  RgbImage image;
+  const std::string problem = decode_image_bytes(bytes, ImageLimits{}, image);
+  EXPECT_EQ(problem, "");
+  return image;
+}
+
+// A pixel's RGB.
+std::array<int, 3> at(const RgbImage& image, int x, int y) {
+  const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) * 3;
+  return {image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]};
+}
+
+Bytes rgb_png(int w = 64, int h = 48) {
+  return testing::png_file({w, h, 2, 8, false}, [](int x, int y, int c) { return c == 0 ? 4 * x : c == 1 ? 5 * y : 77; });
+}
+
+// The byte offset of chunk `type`'s length field.
+std::size_t chunk_at(const Bytes& png, const std::string& type) { return testing::find_bytes(png, type) - 4; }
+
+std::uint32_t be32(const Bytes& b, std::size_t at) {
+  return static_cast<std::uint32_t>(b[at]) << 24 | static_cast<std::uint32_t>(b[at + 1]) << 16 |
+         static_cast<std::uint32_t>(b[at + 2]) << 8 | b[at + 3];
+}
+
+// ---- Valid images still decode ---------------------------------------------------------
+
+TEST(ImageCheck, EveryKindOfPngDecodes) {
+  const RgbImage rgb = decoded(rgb_png());
+  EXPECT_EQ(rgb.width, 64);
+  EXPECT_EQ(rgb.height, 48);
+  EXPECT_EQ(at(rgb, 10, 20), (std::array<int, 3>{40, 100, 77}));
+  // RGBA (the alpha dropped), 16-bit interlaced, a 4-bit palette, 1-bit grey.
+  const RgbImage rgba = decoded(testing::png_file({33, 17, 6, 8, false}, [](int x, int, int c) { return c == 3 ? 9 : 7 * x; }));
+  EXPECT_EQ(at(rgba, 5, 5), (std::array<int, 3>{35, 35, 35}));
+  const RgbImage deep = decoded(testing::png_file({37, 29, 2, 16, true}, [](int x, int y, int c) { return c == 0 ? 256 * x : c == 1 ? 256 * y : 65535; }));
+  EXPECT_EQ(at(deep, 36, 28), (std::array<int, 3>{36, 28, 255}));
+  const RgbImage palette = decoded(testing::png_file({9, 9, 3, 4, false}, [](int x, int, int) { return x; }));
+  EXPECT_EQ(at(palette, 3, 0), (std::array<int, 3>{3, 252, 21}));
+  const RgbImage bits = decoded(testing::png_file({13, 3, 0, 1, false}, [](int x, int, int) { return x % 2; }));
+  EXPECT_EQ(at(bits, 0, 0)[0], 0);
+  EXPECT_EQ(at(bits, 1, 0)[0], 255);
+}
+
+TEST(ImageCheck, EveryKindOfJpegDecodes) {
+  for (const bool progressive : {false, true}) {
+    const RgbImage flat = decoded(testing::flat_jpeg(100, 60, Rgb{200, 120, 40}, progressive));
+    ASSERT_EQ(flat.width, 100);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(at(flat, 99, 59)[i], (std::array<int, 3>{200, 120, 40})[i], 3) << progressive;
+    const RgbImage grey = decoded(testing::flat_jpeg(17, 9, Rgb{90, 90, 90}, progressive, true));
+    EXPECT_NEAR(at(grey, 16, 8)[0], 90, 2);
+  }
+  const RgbImage photo = decoded(testing::photo_jpeg(120, 80, [](int x, int y) {
+    return Rgb{static_cast<std::uint8_t>(2 * x), static_cast<std::uint8_t>(3 * y), 128};
+  }));
+  EXPECT_EQ(photo.height, 80);
+  EXPECT_NEAR(at(photo, 60, 40)[0], 120, 8);
+}
+
+// ---- PNG ----------------------------------------------------------------------------------
+
+TEST(ImageCheck, ATruncatedPngIsRefused) {
+  const Bytes png = rgb_png();
+  EXPECT_EQ(problem_of(testing::cut(png, png.size() / 2)), "truncated: its IDAT chunk at byte 33 runs past the end of the file");
+  EXPECT_EQ(problem_of(testing::cut(png, 20)), "truncated: the file ends inside its header");
+  EXPECT_EQ(problem_of(testing::cut(png, chunk_at(png, "IEND") + 5)), "truncated: it ends inside a chunk at byte " +
+                                                                         grouped(chunk_at(png, "IEND")));
+}
+
+TEST(ImageCheck, APngWithoutIendIsRefusedWithAReason) {
+  // stb_image fails it with an empty reason.
+  const Bytes png = rgb_png();
+  EXPECT_EQ(problem_of(testing::cut(png, chunk_at(png, "IEND"))), "truncated: it ends without its IEND chunk");
+}
+
+TEST(ImageCheck, ABadCrcIsRefusedWhereverItIs) {
+  Bytes png = rgb_png();
+  const std::size_t idat = chunk_at(png, "IDAT");
+  png[idat + 8 + be32(png, idat)] ^= 0x01;  // the IDAT's CRC: stb_image would decode it
+  EXPECT_EQ(problem_of(png), "corrupt: its IDAT chunk at byte 33 has a bad CRC");
+  // In a chunk stb_image skips, too.
+  Bytes text = rgb_png();
+  const Bytes chunk = testing::png_chunk("tEXt", Bytes{'a', 0, 'b'});
+  text.insert(text.begin() + 33, chunk.begin(), chunk.end());
+  EXPECT_EQ(problem_of(text), "");
+  text[33 + 9] ^= 0x40;  // a text byte
+  EXPECT_EQ(problem_of(text), "corrupt: its tEXt chunk at byte 33 has a bad CRC");
+  Bytes header = rgb_png();
+  header[16] ^= 0x01;  // the width, under IHDR's CRC
+  EXPECT_EQ(problem_of(header), "corrupt: its IHDR chunk has a bad CRC");
+}
+
+TEST(ImageCheck, APngWhoseDataInflatesToMoreThanItsPixelsIsABomb) {
+  // 64 × 64 RGB needs 64 × 193 bytes; this stream holds 1,000 rows of them: stb_image
+  // would inflate all of it (1 MB of zeros here becomes 1 GB that way).
+  const Bytes bomb = testing::png_with_idat(64, 64, testing::zlib_of_zeros(1000, 193));
+  EXPECT_EQ(problem_of(bomb), "corrupt, or a decompression bomb: its image data inflates to more than the 12,352 bytes its 64x64 px need");
+  // Fewer bytes than the pixels need.
+  EXPECT_EQ(problem_of(testing::png_with_idat(64, 64, testing::zlib_of_zeros(10, 193))),
+            "truncated: its image data inflates to 1,930 bytes, fewer than the 12,352 its pixels need");
+  // A stream cut short, and one that is not zlib at all.
+  Bytes stream = testing::zlib_of_zeros(64, 193);
+  EXPECT_EQ(problem_of(testing::png_with_idat(64, 64, testing::cut(stream, stream.size() - 6))),
+            "truncated: its image data ends before its zlib stream does");
+  EXPECT_EQ(problem_of(testing::png_with_idat(64, 64, Bytes(40, 0x55))).rfind("corrupt: its image data does not inflate (zlib: ", 0), 0u);
+  stream[stream.size() - 1] ^= 0xff;  // the Adler-32, which stb_image does not check
+  EXPECT_EQ(problem_of(testing::png_with_idat(64, 64, stream)), "corrupt: its image data does not inflate (zlib: incorrect data check)");
+}
+
+TEST(ImageCheck, AChunkStbImageWouldRefuseIsRefusedWithItsName) {
+  Bytes png = rgb_png();
+  const Bytes cgbi = testing::png_chunk("CgBI", Bytes{0x50, 0x00, 0x20, 0x06});
+  png.insert(png.begin() + 33, cgbi.begin(), cgbi.end());
+  EXPECT_EQ(problem_of(png), "it needs the chunk CgBI, which curtain does not read (an Apple-optimised PNG is CgBI)");
+}
+
+// ---- JPEG ---------------------------------------------------------------------------------
+
+TEST(ImageCheck, AJpegEndingBeforeItsEoiIsRefused) {
+  const Bytes photo = testing::photo_jpeg(64, 64, [](int x, int y) { return Rgb{static_cast<std::uint8_t>(x * y), 9, 9}; });
+  const std::string missing_eoi = "truncated: it ends inside its image data, before its end-of-image marker (EOI)";
+  EXPECT_EQ(problem_of(testing::cut(photo, photo.size() - 2)), missing_eoi);
+  EXPECT_EQ(problem_of(testing::cut(photo, photo.size() * 2 / 3)), missing_eoi);
+  // Ending right after its headers (its first scan's header).
+  const std::size_t sos = testing::find_bytes(photo, "\xff\xda");
+  const std::size_t data = sos + 2 + (photo[sos + 2] << 8 | photo[sos + 3]);
+  EXPECT_EQ(problem_of(testing::cut(photo, data)), missing_eoi);
+  EXPECT_EQ(problem_of(testing::cut(photo, sos)), "truncated: it ends before its end-of-image marker (EOI)");
+  EXPECT_EQ(problem_of(testing::cut(photo, 100)), "truncated: it ends before its frame header (SOF)");
+}
+
+TEST(ImageCheck, AJpegWhoseScansAreTooShortForItsBlocksIsRefused) {
+  // The headers of a 4096 × 4096 JPEG, then its EOI at once: stb_image decodes 16.8 M
+  // pixels of grey from nothing and calls it valid. Each block needs a bit at least.
+  for (const bool progressive : {false, true}) {
+    const Bytes real = testing::flat_jpeg(4096, 4096, Rgb{1, 2, 3}, progressive);
+    const std::size_t sos = testing::find_bytes(real, "\xff\xda");
+    Bytes empty = testing::cut(real, sos + 2 + (real[sos + 2] << 8 | real[sos + 3]));
+    empty.insert(empty.end(), {0xff, 0xd9});
+    EXPECT_EQ(problem_of(empty), "truncated: its scan 1 has 0 bytes, fewer than its 786,432 blocks need") << progressive;
+    EXPECT_EQ(problem_of(real), "") << progressive;
+  }
+}
+
+TEST(ImageCheck, AJpegWithMoreScansThanCurtainDecodesIsRefused) {
+  // stb_image goes over every block once per scan: 100,000 tiny scans would take minutes.
+  Bytes jpeg = testing::flat_jpeg(64, 64, Rgb{9, 9, 9}, true, true);
+  const std::size_t last_scan = testing::find_bytes(jpeg, "\xff\xda", testing::find_bytes(jpeg, "\xff\xda") + 2);
+  const Bytes scan(jpeg.begin() + static_cast<std::ptrdiff_t>(last_scan), jpeg.end() - 2);
+  EXPECT_EQ(problem_of(jpeg), "");
+  for (int i = 0; i < kMaxJpegScans; ++i) jpeg.insert(jpeg.end() - 2, scan.begin(), scan.end());
+  EXPECT_EQ(problem_of(jpeg), "it has more than 100 scans, more than curtain decodes");
+}
+
+TEST(ImageCheck, JpegsCurtainCannotReadSayWhy) {
+  Bytes twelve_bit = testing::flat_jpeg(8, 8, Rgb{}, false, true);
+  twelve_bit[testing::find_bytes(twelve_bit, "\xff\xc0") + 4] = 12;
+  EXPECT_EQ(problem_of(twelve_bit), "a 12-bit JPEG; curtain reads 8-bit ones");
+  Bytes arithmetic = testing::flat_jpeg(8, 8, Rgb{}, false, true);
+  arithmetic[testing::find_bytes(arithmetic, "\xff\xc0") + 1] = 0xc9;
+  EXPECT_EQ(problem_of(arithmetic), "a lossless, hierarchical or arithmetic-coded JPEG (frame marker 0xC9), which curtain does not read");
+  EXPECT_EQ(problem_of(Bytes{'G', 'I', 'F', '8', '9', 'a', 0, 0, 0, 0}), "not a PNG or JPEG file");
+}
+
+// ---- Budgets, from the header -------------------------------------------------------------
+
+// A header alone (the file ends after it): the limits refuse it before anything else.
+ImageHeader header_of(const Bytes& bytes) {
+  ImageHeader header;
+  const ReadAt read = [&](std::uint64_t at, std::uint8_t* out, std::size_t n) {
+    if (at > bytes.size() || bytes.size() - at < n) return false;
+    std::copy_n(bytes.begin() + static_cast<std::ptrdiff_t>(at), n, out);
+    return true;
+  };
+  EXPECT_EQ(read_image_header(read, bytes.size(), header), "");
+  return header;
+}
+
+Bytes jpeg_header(int w, int h, bool progressive) {
+  const Bytes real = testing::flat_jpeg(w, h, Rgb{}, progressive);
+  return testing::cut(real, testing::find_bytes(real, "\xff\xda"));
+}
+
+TEST(ImageCheck, TheHeaderRefusesMorePixelsThanTheBudget) {
+  // The 16384² JPEG that ended after its headers once took 5.6 s and 1.6 GB to be called
+  // valid (progressive: 14 s and 3.2 GB).
+  EXPECT_EQ(problem_of(jpeg_header(16384, 16384, true)),
+            "16384x16384 px is 268,435,456 pixels, more than render.max_image_pixels (16,777,216)");
+  EXPECT_EQ(problem_of(testing::png_with_idat(5000, 4000, {})), "5000x4000 px is 20,000,000 pixels, more than render.max_image_pixels (16,777,216)");
+  EXPECT_EQ(problem_of(testing::png_with_idat(20000, 10, {})), "20000x10 px is larger than 16384 px on a side, the largest texture accepted");
+  EXPECT_EQ(problem_of(jpeg_header(300, 300, false), ImageLimits{16384, 89'999}),
+            "300x300 px is 90,000 pixels, more than render.max_image_pixels (89,999)");
+}
+
+TEST(ImageCheck, TheBudgetFitsJpegsAndEightBitPngsButNotSixteenBitNoise) {
+  const ImageLimits limits;  // 4096 × 4096
+  // At the budget: a progressive colour JPEG (12 bytes a pixel) and an 8-bit RGBA PNG of
+  // noise (its file as big as its pixels: 16 bytes a pixel at most) fit.
+  const std::uint64_t px = 4096ull * 4096ull;
+  EXPECT_EQ(image_limits_problem(header_of(jpeg_header(4096, 4096, true)), 300'000, limits), "");
+  const ImageHeader rgba = header_of(testing::png_with_idat(4096, 4096, {}));
+  ImageHeader rgba8 = rgba;
+  rgba8.png_color = 6;
+  EXPECT_EQ(image_limits_problem(rgba8, 4 * px, limits), "");
+  // A 16-bit RGBA one of noise does not.
+  ImageHeader rgba16 = rgba8;
+  rgba16.png_depth = 16;
+  EXPECT_EQ(image_limits_problem(rgba16, 8 * px, limits).rfind("decoding it takes up to 538 MB, more than the 335 MB", 0), 0u)
+      << image_limits_problem(rgba16, 8 * px, limits);
+  // What the model says stb_image takes is what it was measured to take, or more.
+  EXPECT_GE(decode_bytes_needed(header_of(jpeg_header(2048, 2048, true)), 0), 12 * 2048ull * 2048);
+  EXPECT_GE(decode_bytes_needed(header_of(jpeg_header(2048, 2048, false)), 0), 6 * 2048ull * 2048);
+}
+
+// ---- Files --------------------------------------------------------------------------------
+
+class ImageFile : public ::testing::Test {
+ protected:
+  std::string write(const std::string& name, const Bytes& bytes) {
+    const std::string path = testing::unique_path("image_file", name);
+    EXPECT_TRUE(testing::write_bytes(path, bytes));
+    return path;
+  }
+};
+
+TEST_F(ImageFile, TheHeaderCheckAndTheFullOneAgree) {
+  const Bytes png = rgb_png();
+  const std::string good = write("good.png", png), cut = write("cut.png", testing::cut(png, png.size() / 2));
+  const std::string bomb = write("bomb.jpg", jpeg_header(16384, 16384, false));
+  DecodedImage image;
+  std::string error;
+  EXPECT_EQ(image_header_problem(good, {}), "");
+  ASSERT_TRUE(load_image(good, {}, image, error)) << error;
+  EXPECT_EQ(image.path, good);
+  EXPECT_EQ(image.image->width, 64);
+  // The header check reads no further than the header: a cut body passes it, not the full one.
+  EXPECT_EQ(image_header_problem(cut, {}), "");
+  EXPECT_FALSE(load_image(cut, {}, image, error));
+  EXPECT_EQ(error, "cannot read image " + cut + ": truncated: its IDAT chunk at byte 33 runs past the end of the file");
+  const std::string over = "cannot read image " + bomb + ": 16384x16384 px is 268,435,456 pixels, more than render.max_image_pixels (16,777,216)";
+  EXPECT_EQ(image_header_problem(bomb, {}), over);
+  EXPECT_FALSE(load_image(bomb, {}, image, error));
+  EXPECT_EQ(error, over);
+}
+
+TEST_F(ImageFile, WhatIsNoImageFileIsRefusedWithoutBlocking) {
+  EXPECT_EQ(image_header_problem("/nonexistent/x.png", {}), "cannot read image /nonexistent/x.png: no such file");
+  EXPECT_EQ(image_header_problem("", {}), "cannot read image: no file named");
+  const std::string dir = testing::temp_dir("image_file");
+  EXPECT_EQ(image_header_problem(dir, {}), "cannot read image " + dir + ": it is a directory");
+  // A FIFO with no writer: opening it to read would wait for one.
+  const std::string fifo = testing::unique_path("image_file", "fifo.png");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(image_header_problem(fifo, {}), "cannot read image " + fifo + ": not a regular file");
+  DecodedImage image;
+  std::string error;
+  EXPECT_FALSE(load_image(fifo, {}, image, error));
+  EXPECT_EQ(error, "cannot read image " + fifo + ": not a regular file");
+  unlink(fifo.c_str());
+}
+
+TEST_F(ImageFile, AnyRewriteIsANewIdentityEvenWithItsOldTimeAndSize) {
+  const std::string path = write("same.png", rgb_png());
+  const std::optional<FileIdentity> first = file_identity(path);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(file_identity(path), first);
+  // Rewritten in place, the same size, its old mtime put back (as rsync -t or touch -d
+  // do): the ctime still tells, once the kernel's clock (a few ms a tick) has moved on.
+  std::optional<FileIdentity> second = first;
+  for (int i = 0; i < 200 && second == first; ++i) {
+    ASSERT_TRUE(testing::write_bytes(path, rgb_png()));
+    const timespec times[2] = {{0, UTIME_OMIT},
+                               {static_cast<time_t>(first->mtime_ns / 1'000'000'000), first->mtime_ns % 1'000'000'000}};
+    ASSERT_EQ(utimensat(AT_FDCWD, path.c_str(), times, 0), 0);
+    second = file_identity(path);
+    if (second == first) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(second.has_value());
+  EXPECT_EQ(second->mtime_ns, first->mtime_ns);
+  EXPECT_EQ(second->size, first->size);
+  EXPECT_NE(second->ctime_ns, first->ctime_ns);
+  // Replaced by rename, as editors save: another inode.
+  const std::string other = write("other.png", rgb_png());
+  std::filesystem::rename(other, path);
+  EXPECT_NE(file_identity(path)->inode, second->inode);
+  EXPECT_EQ(file_identity("/nonexistent/x.png"), std::nullopt);
+}
+
+}  // namespace
+}  // namespace curtain::render
