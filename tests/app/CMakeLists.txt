@@ -93,9 +93,9 @@ if(TARGET curtain_render)
 endif()
 
 # A hostile neighbour on the LAN: malformed, forged and flooding datagrams, corrupt
-# captures and a heavy config, against the real executable.
-add_executable(curtain_hostile_tests hostile_input_test.cpp)
-target_link_libraries(curtain_hostile_tests PRIVATE curtain_test_support curtain_pcap GTest::gtest_main)
+# captures, a heavy config and hostile or heavy images, against the real executable.
+add_executable(curtain_hostile_tests hostile_image_test.cpp hostile_input_test.cpp)
+target_link_libraries(curtain_hostile_tests PRIVATE curtain_test_images curtain_test_support curtain_pcap GTest::gtest_main)
 add_dependencies(curtain_hostile_tests curtain)
 curtain_warnings(curtain_hostile_tests)
 # Under TSan the floods need both cores to be read as fast as they are sent (the status
