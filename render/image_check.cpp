@@ -215,7 +215,7 @@ std::string parse_sof(const std::uint8_t* payload, int length, std::uint8_t mark
   int h_max = 1, v_max = 1;
   for (int c = 0; c < n; ++c) {
     const std::uint8_t* p = payload + 6 + 3 * c;
-    const ImageHeader::Sampling s{p[0], p[1] >> 4, p[1] & 15};
+    const ImageHeader::Sampling s{p[0], p[1] >> 4, p[1] & 15, p[2]};
     if (s.h < 1 || s.h > 4 || s.v < 1 || s.v > 4 || p[2] > 3) return "corrupt: a component's sampling or table";
     h_max = std::max(h_max, s.h);
     v_max = std::max(v_max, s.v);
@@ -312,13 +312,49 @@ std::uint64_t jpeg_decode_bytes(const ImageHeader& h, std::uint64_t file) {
   return kFixedDecodeBytes + file + std::max(planes + 3 * px, 6 * px);
 }
 
-struct JpegScan {
-  int index = 0;        // from 1
-  std::uint64_t blocks = 0;
-  bool dc = false;      // Ss = 0: every block has at least one bit
+// The tables a JPEG defined so far. stb_image allocates its decoder without clearing it,
+// so a scan that uses a table never defined decodes with whatever memory held: each one a
+// scan or a frame component names must have come first.
+struct JpegTables {
+  std::array<bool, 4> dc{}, ac{}, quant{};
 };
 
-std::string parse_sos(const std::uint8_t* p, int length, const ImageHeader& h, JpegScan& scan) {
+struct JpegScan {
+  int index = 0;  // from 1
+  std::uint64_t blocks = 0;
+  bool dc = false;  // Ss = 0: every block has at least one bit
+};
+
+// A DHT segment's tables: class 0 or 1, id 0 to 3, at most 256 codes whose lengths fit
+// (stb_image 2.27 writes past its tables for more than 256).
+std::string parse_dht(const std::uint8_t* p, int length, JpegTables& tables) {
+  for (int at = 0; at < length;) {
+    if (length - at < 17 || p[at] >> 4 > 1 || (p[at] & 15) > 3) return "corrupt: a Huffman table (DHT)";
+    int codes = 0;
+    unsigned next = 0;  // the next code of the current length
+    for (int bits = 1; bits <= 16; ++bits) {
+      codes += p[at + bits];
+      next = (next << 1) + p[at + bits];
+      if (next > (1u << bits)) return "corrupt: a Huffman table whose code lengths do not fit";
+    }
+    if (codes > 256 || length - at - 17 < codes) return "corrupt: a Huffman table (DHT) of " + std::to_string(codes) + " codes";
+    (p[at] >> 4 == 0 ? tables.dc : tables.ac)[p[at] & 15] = true;
+    at += 17 + codes;
+  }
+  return "";
+}
+
+std::string parse_dqt(const std::uint8_t* p, int length, JpegTables& tables) {
+  for (int at = 0; at < length;) {
+    const int precision = p[at] >> 4, size = precision == 0 ? 65 : 129;
+    if (precision > 1 || (p[at] & 15) > 3 || length - at < size) return "corrupt: a quantisation table (DQT)";
+    tables.quant[p[at] & 15] = true;
+    at += size;
+  }
+  return "";
+}
+
+std::string parse_sos(const std::uint8_t* p, int length, const ImageHeader& h, const JpegTables& tables, JpegScan& scan) {
   if (length < 4 || p[0] < 1 || p[0] > 4 || length != 4 + 2 * p[0]) return "corrupt: a scan header (SOS)";
   int h_max = 1, v_max = 1;
   for (const auto& c : h.jpeg_components) {
@@ -326,11 +362,20 @@ std::string parse_sos(const std::uint8_t* p, int length, const ImageHeader& h, J
     v_max = std::max(v_max, c.v);
   }
   const std::uint64_t mcu_x = (h.width + 8 * h_max - 1) / (8 * h_max), mcu_y = (h.height + 8 * v_max - 1) / (8 * v_max);
+  const int ss = p[1 + 2 * p[0]], se = p[2 + 2 * p[0]], ah = p[3 + 2 * p[0]] >> 4;
+  // The tables this scan decodes with: DC for a first DC scan (a refinement is one raw
+  // bit a block), AC for any coefficient past the first.
+  const bool uses_dc = ss == 0 && (!h.jpeg_progressive || ah == 0), uses_ac = !h.jpeg_progressive || se > 0;
   scan.blocks = 0;
   for (int i = 0; i < p[0]; ++i) {
     const auto c = std::find_if(h.jpeg_components.begin(), h.jpeg_components.end(),
                                 [&](const auto& s) { return s.id == p[1 + 2 * i]; });
     if (c == h.jpeg_components.end()) return "corrupt: a scan of a component the frame does not have";
+    const int dc = p[2 + 2 * i] >> 4, ac = p[2 + 2 * i] & 15;
+    if (dc > 3 || ac > 3 || (uses_dc && !tables.dc[static_cast<std::size_t>(dc)]) ||
+        (uses_ac && !tables.ac[static_cast<std::size_t>(ac)]) || !tables.quant[static_cast<std::size_t>(c->quant)]) {
+      return "corrupt: its scan " + std::to_string(scan.index) + " uses a table it never defined";
+    }
     if (p[0] == 1) {
       const std::uint64_t w = (h.width * c->h + h_max - 1) / h_max, ht = (h.height * c->v + v_max - 1) / v_max;
       scan.blocks = ((w + 7) / 8) * ((ht + 7) / 8);
@@ -338,7 +383,7 @@ std::string parse_sos(const std::uint8_t* p, int length, const ImageHeader& h, J
       scan.blocks += mcu_x * mcu_y * static_cast<std::uint64_t>(c->h * c->v);
     }
   }
-  scan.dc = p[1 + 2 * p[0]] == 0;
+  scan.dc = ss == 0;
   return "";
 }
 
@@ -366,10 +411,10 @@ std::string walk_scan_data(std::span<const std::uint8_t> f, std::uint64_t& pos, 
 }
 
 std::string jpeg_scan_problem(std::span<const std::uint8_t> f, std::uint64_t& pos, const ImageHeader& h,
-                              JpegScan& scan) {
+                              const JpegTables& tables, JpegScan& scan) {
   const int length = be16(&f[pos + 1]);
   if (scan.index > kMaxJpegScans) return "it has more than " + std::to_string(kMaxJpegScans) + " scans, more than curtain decodes";
-  if (const std::string p = parse_sos(&f[pos + 3], length - 2, h, scan); !p.empty()) return p;
+  if (const std::string p = parse_sos(&f[pos + 3], length - 2, h, tables, scan); !p.empty()) return p;
   pos += 1 + static_cast<std::uint64_t>(length);
   std::uint64_t data = 0;
   if (std::string p = walk_scan_data(f, pos, data); !p.empty()) return p;
@@ -383,6 +428,19 @@ std::string jpeg_scan_problem(std::span<const std::uint8_t> f, std::uint64_t& po
   return "";
 }
 
+// One segment with a length (all but the scans): "" or its problem. Its length is known
+// to fit the file.
+std::string jpeg_segment_problem(std::uint8_t marker, const std::uint8_t* payload, int length, bool& frame,
+                                 JpegTables& tables) {
+  if (classify(marker) == Marker::sof) {
+    if (frame) return "corrupt: a second frame header (SOF)";
+    frame = true;
+  }
+  if (marker == 0xc4) return parse_dht(payload, length, tables);
+  if (marker == 0xdb) return parse_dqt(payload, length, tables);
+  return "";
+}
+
 std::string jpeg_structure_problem(std::span<const std::uint8_t> f, const ImageHeader& h) {
   const ReadAt read = [&](std::uint64_t at, std::uint8_t* out, std::size_t n) {
     if (at > f.size() || f.size() - at < n) return false;
@@ -391,6 +449,7 @@ std::string jpeg_structure_problem(std::span<const std::uint8_t> f, const ImageH
   };
   WindowReader in(read, f.size());
   bool frame = false;
+  JpegTables tables;
   JpegScan scan;
   for (std::uint64_t pos = 2;;) {
     const std::uint64_t at = pos;
@@ -406,12 +465,13 @@ std::string jpeg_structure_problem(std::span<const std::uint8_t> f, const ImageH
     if (length < 2 || f.size() - pos - 1 < static_cast<std::uint64_t>(length)) {
       return "truncated: its segment" + at_byte(at) + " runs past the end of the file";
     }
-    if (kind == Marker::sof && frame) return "corrupt: a second frame header (SOF)" + at_byte(at);
-    frame = frame || kind == Marker::sof;
     if (kind == Marker::sos) {
       ++scan.index;
-      if (std::string p = jpeg_scan_problem(f, pos, h, scan); !p.empty()) return p;
+      if (std::string p = jpeg_scan_problem(f, pos, h, tables, scan); !p.empty()) return p;
       continue;
+    }
+    if (std::string p = jpeg_segment_problem(*m, &f[pos + 3], length - 2, frame, tables); !p.empty()) {
+      return p + at_byte(at);
     }
     pos += 1 + static_cast<std::uint64_t>(length);
   }

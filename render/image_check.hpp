@@ -43,6 +43,7 @@ struct ImageHeader {
   bool jpeg_progressive = false;
   struct Sampling {
     int id = 0, h = 1, v = 1;  // a component's id and sampling factors
+    int quant = 0;             // its quantisation table
   };
   std::vector<Sampling> jpeg_components;
 };
@@ -64,8 +65,9 @@ std::string image_limits_problem(const ImageHeader& header, std::uint64_t file_s
 
 // Every byte of the file, without decoding its pixels: a PNG's chunks (lengths, CRCs,
 // IEND, no critical chunk stb_image would refuse) and its zlib stream (intact, inflating
-// to exactly the bytes its pixels need, never more); a JPEG's segments and scans (each
-// scan with at least the bits its blocks need, at most kMaxJpegScans scans, an EOI).
+// to exactly the bytes its pixels need, never more); a JPEG's segments (Huffman and
+// quantisation tables well formed, each defined before a scan uses it) and scans (each
+// with at least the bits its blocks need, at most kMaxJpegScans of them, an EOI).
 // "" when it is whole.
 std::string image_structure_problem(std::span<const std::uint8_t> file, const ImageHeader& header);
 

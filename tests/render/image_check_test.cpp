@@ -183,6 +183,23 @@ TEST(ImageCheck, AJpegWithMoreScansThanCurtainDecodesIsRefused) {
   EXPECT_EQ(problem_of(jpeg), "it has more than 100 scans, more than curtain decodes");
 }
 
+TEST(ImageCheck, AJpegWhoseTablesStbImageWouldOverrunOrNeverHadIsRefused) {
+  // stb_image 2.27 writes past its tables for a Huffman table of more than 256 codes (the
+  // image fuzzer's first finding), and decodes a scan whose table was never defined with
+  // whatever its memory held.
+  const Bytes jpeg = testing::flat_jpeg(16, 16, Rgb{50, 60, 70}, false);
+  const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
+  Bytes dht = {0xff, 0xc4, 0x01, 0x14, 0x11};  // 276 bytes: AC table 1
+  for (int bits = 1; bits <= 16; ++bits) dht.push_back(bits == 15 ? 2 : bits == 16 ? 255 : 0);
+  dht.resize(dht.size() + 257, 0x01);
+  Bytes overrun = jpeg;
+  overrun.insert(overrun.begin() + static_cast<std::ptrdiff_t>(sos), dht.begin(), dht.end());
+  EXPECT_EQ(problem_of(overrun), "corrupt: a Huffman table (DHT) of 257 codes at byte " + grouped(sos));
+  Bytes undefined = jpeg;
+  undefined[sos + 6] = 0x11;  // the first component's DC and AC tables: 1, never defined
+  EXPECT_EQ(problem_of(undefined), "corrupt: its scan 1 uses a table it never defined");
+}
+
 TEST(ImageCheck, JpegsCurtainCannotReadSayWhy) {
   Bytes twelve_bit = testing::flat_jpeg(8, 8, Rgb{}, false, true);
   twelve_bit[testing::find_bytes(twelve_bit, "\xff\xc0") + 4] = 12;
