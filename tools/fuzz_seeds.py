@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Regenerates the fuzz seed corpora in tests/fuzz/corpus/ from what the project ships:
 UDP payloads of the recorded sessions (decode), short cuts of those captures as pcap and
-pcapng (pcap), the shipped configs plus --set lines (config), and a subset of the decode
-seeds for the monitor target (monitor). Deterministic: the same
+pcapng (pcap), the shipped configs plus --set lines (config), a subset of the decode
+seeds for the monitor target (monitor), and valid and hostile images (image, from
+tools/image_seeds.py). Deterministic: the same
 inputs give the same files. Usage: tools/fuzz_seeds.py   (needs editcap for pcapng)."""
 import hashlib
 import pathlib
@@ -10,6 +11,8 @@ import shutil
 import struct
 import subprocess
 import tempfile
+
+from image_seeds import write_image_seeds
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SESSIONS = ROOT / "tests/data/sessions"
@@ -86,7 +89,7 @@ def monitor_seeds(decode):
 
 def main():
     # monitor/ is rebuilt by monitor_seeds(), which keeps its hand-made inputs.
-    for target in ("decode", "pcap", "config"):
+    for target in ("decode", "pcap", "config", "image"):
         if (CORPUS / target).exists():
             shutil.rmtree(CORPUS / target)
     decode, pcap, config = CORPUS / "decode", CORPUS / "pcap", CORPUS / "config"
@@ -165,6 +168,7 @@ def main():
           b"transform = [320.014331, 40.0177228, 320.007226, -24.9896785, -319.996787, 287.99252, "
           b"0.0500289608, 0.0800600671, 1.0]\n")
     monitor_seeds(decode)
+    write_image_seeds(CORPUS / "image")
 
 
 if __name__ == "__main__":

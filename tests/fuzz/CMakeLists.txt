@@ -1,9 +1,9 @@
 # Fuzzing (libFuzzer from Debian's clang-14; README "Fuzzing"). The `fuzz` preset builds
-# the four targets under ASan + UBSan, and `tools/fuzz` runs them: decode, pcap, config,
-# and monitor (every line `curtain monitor` prints for a datagram is one line of strict
-# JSON with its kind's documented fields). The ordinary build has a ctest that feeds every
-# saved corpus and regression input through the same checks, so a reintroduced bug fails
-# without a fuzzer too.
+# the five targets under ASan + UBSan, and `tools/fuzz` runs them: decode, pcap, config,
+# monitor (every line `curtain monitor` prints for a datagram is one line of strict JSON
+# with its kind's documented fields) and image (the checks and decode of an image file).
+# The ordinary build has a ctest that feeds every saved corpus and regression input
+# through the same checks, so a reintroduced bug fails without a fuzzer too.
 
 # The checks of each target, the scan-versus-oscpack comparison and the strict JSON reader
 # they use.
@@ -11,11 +11,11 @@ add_library(curtain_fuzz_targets STATIC targets.cpp osc_agreement.cpp strict_jso
 target_include_directories(curtain_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(curtain_fuzz_targets
   PUBLIC curtain_input
-  PRIVATE curtain_pcap curtain_config curtain_monitor_printer oscpack::oscpack)
+  PRIVATE curtain_pcap curtain_config curtain_monitor_printer curtain_render_image oscpack::oscpack)
 curtain_warnings(curtain_fuzz_targets)
 
 if(CURTAIN_FUZZ)
-  foreach(target decode:check_decode pcap:check_capture config:check_config monitor:check_monitor)
+  foreach(target decode:check_decode pcap:check_capture config:check_config monitor:check_monitor image:check_image)
     string(REPLACE ":" ";" parts ${target})
     list(GET parts 0 name)
     list(GET parts 1 check)
@@ -25,6 +25,12 @@ if(CURTAIN_FUZZ)
     target_link_options(curtain_fuzz_${name} PRIVATE -fsanitize=fuzzer)
     curtain_warnings(curtain_fuzz_${name})
   endforeach()
+  # stb_image compiled here under ASan (stb_image_instrumented.cpp says why), not UBSan:
+  # on hostile bytes stb shifts negative numbers throughout, by design.
+  add_library(curtain_fuzz_stb OBJECT stb_image_instrumented.cpp)
+  target_link_libraries(curtain_fuzz_stb PRIVATE PkgConfig::STB)
+  target_compile_options(curtain_fuzz_stb PRIVATE -fsanitize=fuzzer-no-link,address -w)
+  target_link_libraries(curtain_fuzz_image PRIVATE curtain_fuzz_stb)
 else()
   add_executable(curtain_fuzz_corpus_tests corpus_test.cpp strict_json_test.cpp)
   target_link_libraries(curtain_fuzz_corpus_tests PRIVATE curtain_fuzz_targets GTest::gtest_main)

@@ -1,6 +1,6 @@
 // Every saved fuzz input (the seed corpora and every input that once broke something) through the same
 // checks the fuzzers run, in the ordinary build: a reintroduced bug fails here even
-// where no fuzzer runs. Layout: tests/fuzz/{corpus,regressions}/{decode,pcap,config,monitor}/.
+// where no fuzzer runs. Layout: tests/fuzz/{corpus,regressions}/{decode,pcap,config,monitor,image}/.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -54,6 +54,8 @@ TEST(FuzzCorpus, MonitorSeeds) { run_all("corpus", "monitor", check_monitor, 60)
 TEST(FuzzCorpus, MonitorOnTheDecodeRegressions) { run_all("regressions", "decode", check_monitor, 1); }
 // None yet (the printer had no finding when the target came): 0 required, not 1.
 TEST(FuzzCorpus, MonitorRegressions) { run_all("regressions", "monitor", check_monitor, 0); }
+TEST(FuzzCorpus, ImageSeeds) { run_all("corpus", "image", check_image, 20); }
+TEST(FuzzCorpus, ImageRegressions) { run_all("regressions", "image", check_image, 1); }
 
 }  // namespace
 }  // namespace curtain::fuzz

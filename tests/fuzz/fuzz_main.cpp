@@ -1,6 +1,6 @@
 // libFuzzer's entry point. Built once per target, with CURTAIN_FUZZ_CHECK naming that
-// target's check in targets.cpp (check_decode, check_capture, check_config or
-// check_monitor); a check that reports a problem aborts, which libFuzzer records as a
+// target's check in targets.cpp (check_decode, check_capture, check_config, check_monitor
+// or check_image); a check that reports a problem aborts, which libFuzzer records as a
 // finding.
 #include <cstdio>
 #include <cstdlib>

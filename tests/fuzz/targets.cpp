@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -16,6 +18,7 @@
 #include "input/osc_input.hpp"
 #include "input/osc_scan.hpp"
 #include "input/pcap/pcap_file.hpp"
+#include "render/image_file.hpp"
 #include "tests/fuzz/osc_agreement.hpp"
 #include "tests/fuzz/strict_json.hpp"
 
@@ -326,6 +329,35 @@ std::string check_monitor(const std::uint8_t* data, std::size_t size) {
   });
   decoder.expire(kEveryoneSilentNs);
   return monitor_output_problem(out.text(), printer.lines());
+}
+
+// Each input is a whole image file, checked and decoded as render.texture is, under a
+// small budget (1 M pixels, so a decode stays quick and within the fuzzer's memory). The
+// header's verdict is the full check's when it refuses; an image that decodes has the
+// header's size, within the budget, and all its pixels.
+std::string check_image(const std::uint8_t* data, std::size_t size) {
+  const render::ImageLimits limits{4096, 1 << 20};
+  const std::span<const std::uint8_t> bytes(data, size);
+  const render::ReadAt read = [&](std::uint64_t at, std::uint8_t* out, std::size_t n) {
+    if (at > size || size - at < n) return false;
+    std::memcpy(out, data + at, n);
+    return true;
+  };
+  render::ImageHeader header;
+  std::string header_problem = render::read_image_header(read, size, header);
+  if (header_problem.empty()) header_problem = render::image_limits_problem(header, size, limits);
+  render::RgbImage image;
+  const std::string problem = render::decode_image_bytes(bytes, limits, image);
+  if (!header_problem.empty()) {
+    return problem == header_problem ? "" : "the header refused it (" + header_problem + ") but the full check said: " + problem;
+  }
+  if (!problem.empty()) return problem.find_first_of("\n\r") == std::string::npos ? "" : "a reason of more than one line";
+  if (image.width != header.width || image.height != header.height) return "decoded to another size than its header's";
+  if (static_cast<std::int64_t>(image.width) * image.height > limits.max_pixels) return "decoded beyond the pixel budget";
+  if (image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3) {
+    return "decoded without all its pixels";
+  }
+  return "";
 }
 
 }  // namespace curtain::fuzz

@@ -12,5 +12,6 @@ std::string check_decode(const std::uint8_t* data, std::size_t size);   // one U
 std::string check_capture(const std::uint8_t* data, std::size_t size);  // a pcap or pcapng file
 std::string check_config(const std::uint8_t* data, std::size_t size);   // TOML or --set lines
 std::string check_monitor(const std::uint8_t* data, std::size_t size);  // one UDP payload, as monitor prints it
+std::string check_image(const std::uint8_t* data, std::size_t size);    // a PNG or JPEG file, as render.texture
 
 }  // namespace curtain::fuzz
