@@ -3,8 +3,8 @@
 UDP payloads of the recorded sessions (decode), short cuts of those captures as pcap and
 pcapng (pcap), the shipped configs plus --set lines (config), a subset of the decode
 seeds for the monitor target (monitor), and valid and hostile images (image, from
-tools/image_seeds.py). Deterministic: the same
-inputs give the same files. Usage: tools/fuzz_seeds.py   (needs editcap for pcapng)."""
+tools/image_seeds.py). Deterministic: the same inputs give the same files.
+Usage: tools/fuzz_seeds.py   (needs editcap for pcapng)."""
 import hashlib
 import pathlib
 import shutil
