@@ -1,7 +1,7 @@
 add_executable(curtain_app_tests latency_histogram_test.cpp logger_test.cpp recording_test.cpp runtime_test.cpp
                                  thread_pool_test.cpp timeline_test.cpp)
 # temp_dir() from the test support: a directory that no earlier process with this pid left files in.
-target_link_libraries(curtain_app_tests PRIVATE curtain_app curtain_pcap curtain_test_support GTest::gtest_main)
+target_link_libraries(curtain_app_tests PRIVATE curtain_app curtain_pcap curtain_test_images curtain_test_support GTest::gtest_main)
 curtain_warnings(curtain_app_tests)
 gtest_discover_tests(curtain_app_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threads TIMEOUT 120)
 
@@ -93,9 +93,9 @@ if(TARGET curtain_render)
 endif()
 
 # A hostile neighbour on the LAN: malformed, forged and flooding datagrams, corrupt
-# captures and a heavy config, against the real executable.
-add_executable(curtain_hostile_tests hostile_input_test.cpp)
-target_link_libraries(curtain_hostile_tests PRIVATE curtain_test_support curtain_pcap GTest::gtest_main)
+# captures, a heavy config and hostile or heavy images, against the real executable.
+add_executable(curtain_hostile_tests hostile_image_test.cpp hostile_input_test.cpp)
+target_link_libraries(curtain_hostile_tests PRIVATE curtain_test_images curtain_test_support curtain_pcap GTest::gtest_main)
 add_dependencies(curtain_hostile_tests curtain)
 curtain_warnings(curtain_hostile_tests)
 # Under TSan the floods need both cores to be read as fast as they are sent (the status
