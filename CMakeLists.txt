@@ -26,7 +26,7 @@ include(CurtainTargets)
 include(CurtainDependencies)
 
 add_subdirectory(server/sim)
-add_subdirectory(files)
+add_subdirectory(server/util)
 add_subdirectory(config)
 add_subdirectory(input)
 add_subdirectory(render)

@@ -6,7 +6,7 @@
 
 #include <oscpack/osc/OscOutboundPacketStream.h>
 
-#include "input/osc_input.hpp"
+#include "curtain/input/osc_decoder.hpp"
 
 namespace {
 

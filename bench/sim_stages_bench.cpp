@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "server/sim/simulation.hpp"
-#include "server/sim/step.hpp"
+#include "curtain/sim/simulation.hpp"
+#include "curtain/sim/step.hpp"
 
 namespace {
 

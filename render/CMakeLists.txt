@@ -1,17 +1,20 @@
-# render/: settings (no dependencies) and the SDL2 + OpenGL window.
+# render/: settings (no dependencies) and the SDL2 + OpenGL window. Public headers in
+# include/curtain/render/; the sources and the headers only they use (SDL, GL and ImGui
+# among them) in src/, on no other target's include path.
 add_library(curtain_render_defs INTERFACE)
-target_include_directories(curtain_render_defs INTERFACE ${PROJECT_SOURCE_DIR})
+target_include_directories(curtain_render_defs INTERFACE include)
+target_link_libraries(curtain_render_defs INTERFACE curtain_sim)
 
 # Reading PNG and JPEG images (stb_image and zlib, PRIVATE), without SDL or GL, so the
 # config can check render.texture and render.backdrop where they were set, and the
 # images' loader thread can be tested (and run under TSan) without a display.
 add_library(curtain_render_image STATIC
-  cloth_images.cpp     # the texture and backdrop, read again on the loader thread when they change
-  image_check.cpp      # header, limits and structure, before stb_image sees a byte
-  image_file.cpp       # image_header_problem, load_image
-  image_loader.cpp     # the loader thread
+  src/cloth_images.cpp     # the texture and backdrop, read again on the loader thread when they change
+  src/image_check.cpp      # header, limits and structure, before stb_image sees a byte
+  src/image_file.cpp       # image_header_problem, load_image
+  src/image_loader.cpp     # the loader thread
 )
-target_include_directories(curtain_render_image PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(curtain_render_image PUBLIC include)
 target_link_libraries(curtain_render_image
   PUBLIC curtain_render_defs Threads::Threads
   PRIVATE PkgConfig::STB ZLIB::ZLIB)
@@ -23,22 +26,27 @@ if(CURTAIN_WITH_RENDER)
   # SDL_GL_GetProcAddress (gl_api.hpp says why), so nothing links libGL/libOpenGL;
   # <GL/glcorearb.h> (libgl-dev) provides the types.
   add_library(curtain_render STATIC
-    cloth_mesh.cpp       # ClothView → triangles with shade (shaded, textured)
-    cloth_renderer.cpp   # GL: the VBO of live links or triangles, shaders, textures
-    framing.cpp          # the letterbox, shared by GL, CPU and mouse
-    gl_api.cpp           # GL entry points
-    input_overlay_draw.cpp  # the raw-input overlay and the calibration screen (ImGui)
-    link_segments.cpp    # ClothView → line segments (interpolated)
-    overlays.cpp         # Dear ImGui: markers, HUD, tuning panel
-    platform.cpp         # SDL: window, context, events, mouse, fullscreen
-    png_file.cpp         # stb_image_write
-    software_raster.cpp  # the CPU picture for --headless --screenshot
-    style.cpp            # colours and marker looks
-    window.cpp           # Window: the three parts sequenced per frame
+    src/cloth_mesh.cpp       # ClothView → triangles with shade (shaded, textured)
+    src/cloth_renderer.cpp   # GL: the VBO of live links or triangles, shaders, textures
+    src/framing.cpp          # the letterbox, shared by GL, CPU and mouse
+    src/gl_api.cpp           # GL entry points
+    src/input_overlay_draw.cpp  # the raw-input overlay and the calibration screen (ImGui)
+    src/link_segments.cpp    # ClothView → line segments (interpolated)
+    src/overlays.cpp         # Dear ImGui: markers, HUD, tuning panel
+    src/platform.cpp         # SDL: window, context, events, mouse, fullscreen
+    src/png_file.cpp         # stb_image_write
+    src/software_raster.cpp  # the CPU picture for --headless --screenshot
+    src/style.cpp            # colours and marker looks
+    src/window.cpp           # Window: the three parts sequenced per frame
   )
   target_link_libraries(curtain_render
     PUBLIC curtain_sim curtain_render_defs curtain_render_image
     # libimgui.a before SDL2: its prebuilt SDL backend needs SDL's symbols.
-    PRIVATE PkgConfig::IMGUI SDL2::SDL2 PkgConfig::STB curtain_files)
+    PRIVATE PkgConfig::IMGUI SDL2::SDL2 PkgConfig::STB curtain_util)
   curtain_warnings(curtain_render)
 endif()
+
+# render's own tests reach its internals (the letterbox, the mesh, the rasteriser, styles)
+# through this target, so the build says which tests may.
+add_library(curtain_render_internals INTERFACE)
+target_include_directories(curtain_render_internals INTERFACE src)

@@ -16,6 +16,11 @@ function(curtain_test_labels target)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
 endfunction()
 
+# Test sources include their helpers from the repository root ("tests/support/process.hpp");
+# the modules' own headers come from each module's public include folder.
+add_library(curtain_test_root INTERFACE)
+target_include_directories(curtain_test_root INTERFACE ${PROJECT_SOURCE_DIR})
+
 add_subdirectory(support)
 add_subdirectory(sim)
 add_subdirectory(files)

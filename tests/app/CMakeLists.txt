@@ -1,7 +1,7 @@
 add_executable(curtain_app_tests latency_histogram_test.cpp logger_test.cpp recording_test.cpp runtime_test.cpp
                                  thread_pool_test.cpp timeline_test.cpp)
 # temp_dir() from the test support: a directory that no earlier process with this pid left files in.
-target_link_libraries(curtain_app_tests PRIVATE curtain_app curtain_pcap curtain_test_images curtain_test_support GTest::gtest_main)
+target_link_libraries(curtain_app_tests PRIVATE curtain_runtime curtain_pcap curtain_test_images curtain_test_support GTest::gtest_main)
 curtain_warnings(curtain_app_tests)
 gtest_discover_tests(curtain_app_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threads TIMEOUT 120)
 
@@ -15,7 +15,7 @@ curtain_test_labels(curtain_cli_tests e2e threads)
 
 # Recorded sessions, replayed in process through ReplaySession.
 add_executable(curtain_replay_tests replay_test.cpp)
-target_link_libraries(curtain_replay_tests PRIVATE curtain_app curtain_test_support GTest::gtest_main)
+target_link_libraries(curtain_replay_tests PRIVATE curtain_runtime curtain_test_support GTest::gtest_main)
 curtain_warnings(curtain_replay_tests)
 gtest_discover_tests(curtain_replay_tests TEST_PREFIX "replay." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 
@@ -58,7 +58,7 @@ gtest_discover_tests(curtain_bridges_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIME
 
 # curtain sweep: the command end to end, and the report's front and recommendation.
 add_executable(curtain_sweep_tests sweep_test.cpp)
-target_link_libraries(curtain_sweep_tests PRIVATE curtain_app curtain_test_support GTest::gtest_main)
+target_link_libraries(curtain_sweep_tests PRIVATE curtain_sweep curtain_test_support GTest::gtest_main)
 target_compile_definitions(curtain_sweep_tests PRIVATE
   CURTAIN_SESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/data/sessions")
 add_dependencies(curtain_sweep_tests curtain)
@@ -67,7 +67,7 @@ gtest_discover_tests(curtain_sweep_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60
 
 # curtain sweep --horizon: every window restarts from the reference (in process, no clock).
 add_executable(curtain_sweep_horizon_tests sweep_horizon_test.cpp)
-target_link_libraries(curtain_sweep_horizon_tests PRIVATE curtain_app GTest::gtest_main)
+target_link_libraries(curtain_sweep_horizon_tests PRIVATE curtain_sweep GTest::gtest_main)
 curtain_warnings(curtain_sweep_horizon_tests)
 gtest_discover_tests(curtain_sweep_horizon_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 

@@ -16,10 +16,10 @@
 #include <thread>
 #include <vector>
 
-#include "input/calibrator.hpp"
-#include "input/homography.hpp"
-#include "input/osc_encode.hpp"
-#include "input/pcap/pcap_file.hpp"
+#include "curtain/input/calibrator.hpp"
+#include "curtain/input/homography.hpp"
+#include "curtain/input/osc_encode.hpp"
+#include "curtain/pcap/pcap_file.hpp"
 #include "tests/input/calibration_streams.hpp"
 #include "tests/support/json.hpp"
 #include "tests/support/process.hpp"

@@ -25,7 +25,7 @@
 #include <variant>
 #include <vector>
 
-#include "input/pcap/pcap_file.hpp"
+#include "curtain/pcap/pcap_file.hpp"
 #include "tests/support/json.hpp"
 #include "tests/support/process.hpp"
 

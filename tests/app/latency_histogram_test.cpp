@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "server/app/latency.hpp"
+#include "curtain/app/latency.hpp"
 
 namespace curtain::app {
 namespace {

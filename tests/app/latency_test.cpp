@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include "input/osc_encode.hpp"
+#include "curtain/input/osc_encode.hpp"
 #include "tests/support/json.hpp"
 #include "tests/support/process.hpp"
 

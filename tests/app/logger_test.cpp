@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "server/app/logger.hpp"
+#include "curtain/util/logger.hpp"
 
 namespace curtain::app {
 namespace {

@@ -13,8 +13,8 @@
 #include <sstream>
 #include <thread>
 
-#include "input/osc_encode.hpp"
-#include "input/pcap/pcap_file.hpp"
+#include "curtain/input/osc_encode.hpp"
+#include "curtain/pcap/pcap_file.hpp"
 #include "tests/support/json.hpp"
 #include "tests/support/process.hpp"
 

@@ -8,8 +8,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "input/pcap/pcap_file.hpp"
-#include "server/app/recording.hpp"
+#include "curtain/pcap/pcap_file.hpp"
+#include "curtain/app/recording.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::app {

@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <map>
 
-#include "server/app/replay_session.hpp"
-#include "server/app/state_file.hpp"
-#include "config/load.hpp"
-#include "server/sim/metrics.hpp"
+#include "curtain/app/replay_session.hpp"
+#include "curtain/app/state_file.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/sim/metrics.hpp"
 
 namespace curtain::app {
 namespace {

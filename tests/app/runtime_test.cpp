@@ -10,9 +10,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "config/load.hpp"
-#include "input/osc_encode.hpp"
-#include "server/app/runtime.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/input/osc_encode.hpp"
+#include "curtain/app/runtime.hpp"
 #include "tests/support/config_with.hpp"
 #include "tests/support/image_files.hpp"
 #include "tests/support/process.hpp"

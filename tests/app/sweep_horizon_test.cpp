@@ -2,8 +2,8 @@
 // (server/app/sweep_measure.hpp), on the scripted hands and the settle scene.
 #include <gtest/gtest.h>
 
-#include "server/app/sweep_measure.hpp"
-#include "server/app/sweep_scene.hpp"
+#include "curtain/app/sweep_measure.hpp"
+#include "curtain/app/sweep_scene.hpp"
 
 namespace curtain::testing {
 namespace {

@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "server/app/sweep_report.hpp"
+#include "curtain/app/sweep_report.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::testing {

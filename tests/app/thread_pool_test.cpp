@@ -2,9 +2,9 @@
 
 #include <atomic>
 
-#include "server/app/thread_pool.hpp"
-#include "server/sim/metrics.hpp"
-#include "server/sim/simulation.hpp"
+#include "curtain/app/thread_pool.hpp"
+#include "curtain/sim/metrics.hpp"
+#include "curtain/sim/simulation.hpp"
 
 namespace curtain::app {
 namespace {

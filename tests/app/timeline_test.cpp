@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "server/app/rate_limiter.hpp"
-#include "server/app/recorded_timeline.hpp"
+#include "curtain/util/rate_limiter.hpp"
+#include "curtain/app/recorded_timeline.hpp"
 
 namespace curtain::app {
 namespace {

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "config/load.hpp"
-#include "config/schema.hpp"
-#include "server/sim/defs.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/config/schema.hpp"
+#include "curtain/sim/sim_def.hpp"
 
 namespace curtain::config {
 namespace {

@@ -13,8 +13,8 @@
 
 #include <toml++/toml.h>
 
-#include "config/load.hpp"
-#include "config/schema.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/config/schema.hpp"
 
 namespace curtain::config {
 namespace {

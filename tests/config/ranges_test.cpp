@@ -7,8 +7,8 @@
 #include <cmath>
 #include <string>
 
-#include "config/load.hpp"
-#include "config/schema.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/config/schema.hpp"
 
 namespace curtain::config {
 namespace {

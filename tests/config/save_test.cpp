@@ -11,7 +11,7 @@
 
 #include <toml++/toml.h>
 
-#include "config/save.hpp"
+#include "curtain/config/save.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::config {

@@ -1,4 +1,4 @@
 add_executable(curtain_files_tests safe_write_test.cpp)
-target_link_libraries(curtain_files_tests PRIVATE curtain_files curtain_test_support GTest::gtest_main)
+target_link_libraries(curtain_files_tests PRIVATE curtain_util curtain_test_support GTest::gtest_main)
 curtain_warnings(curtain_files_tests)
 gtest_discover_tests(curtain_files_tests TEST_PREFIX "files." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30)

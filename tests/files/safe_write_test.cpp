@@ -9,7 +9,7 @@
 #include <thread>
 #include <unistd.h>
 
-#include "files/safe_write.hpp"
+#include "curtain/util/safe_write.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::files {

@@ -9,10 +9,11 @@
 # The checks of each target, the scan-versus-oscpack comparison and the strict JSON reader
 # they use.
 add_library(curtain_fuzz_targets STATIC targets.cpp osc_agreement.cpp strict_json.cpp)
-target_include_directories(curtain_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(curtain_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR})  # tests/fuzz/*.hpp
 target_link_libraries(curtain_fuzz_targets
   PUBLIC curtain_input
-  PRIVATE curtain_pcap curtain_config curtain_monitor_printer curtain_render_image oscpack::oscpack tomlplusplus::tomlplusplus)
+  PRIVATE curtain_pcap curtain_config curtain_monitor_printer curtain_runtime curtain_render_image oscpack::oscpack
+          tomlplusplus::tomlplusplus)
 curtain_warnings(curtain_fuzz_targets)
 
 if(CURTAIN_FUZZ)

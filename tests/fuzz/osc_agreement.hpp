@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "input/osc_scan.hpp"
+#include "curtain/input/osc_scan.hpp"
 
 namespace curtain::fuzz {
 

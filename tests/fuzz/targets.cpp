@@ -15,14 +15,14 @@
 
 #include <toml++/toml.h>
 
-#include "server/app/monitor_printer.hpp"
-#include "server/app/recorded_timeline.hpp"
-#include "config/load.hpp"
-#include "config/save.hpp"
-#include "input/osc_input.hpp"
-#include "input/osc_scan.hpp"
-#include "input/pcap/pcap_file.hpp"
-#include "render/image_file.hpp"
+#include "curtain/app/monitor_printer.hpp"
+#include "curtain/app/recorded_timeline.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/config/save.hpp"
+#include "curtain/input/osc_decoder.hpp"
+#include "curtain/input/osc_scan.hpp"
+#include "curtain/pcap/pcap_file.hpp"
+#include "curtain/render/image_file.hpp"
 #include "tests/fuzz/osc_agreement.hpp"
 #include "tests/fuzz/strict_json.hpp"
 

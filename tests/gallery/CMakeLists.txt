@@ -6,7 +6,7 @@ add_executable(curtain_gallery_tests
   shipped_configs_test.cpp
   soak_test.cpp
 )
-target_link_libraries(curtain_gallery_tests PRIVATE curtain_app curtain_config curtain_test_support oscpack::oscpack
+target_link_libraries(curtain_gallery_tests PRIVATE curtain_runtime curtain_config curtain_test_support oscpack::oscpack
                       GTest::gtest_main)
 add_dependencies(curtain_gallery_tests curtain)
 curtain_warnings(curtain_gallery_tests)

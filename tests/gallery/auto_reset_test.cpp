@@ -1,8 +1,8 @@
 // The auto-reset rules, deterministic in sim time: reset.torn_fraction and reset.idle_s.
 #include <gtest/gtest.h>
 
-#include "server/app/sim_driver.hpp"
-#include "config/load.hpp"
+#include "curtain/app/sim_controller.hpp"
+#include "curtain/config/load.hpp"
 #include "tests/support/config_with.hpp"
 
 namespace curtain::app {

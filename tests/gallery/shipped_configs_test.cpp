@@ -4,9 +4,9 @@
 
 #include <filesystem>
 
-#include "config/load.hpp"
-#include "server/sim/metrics.hpp"
-#include "server/sim/simulation.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/sim/metrics.hpp"
+#include "curtain/sim/simulation.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::config {

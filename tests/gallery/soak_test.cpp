@@ -9,9 +9,9 @@
 
 #include <oscpack/osc/OscOutboundPacketStream.h>
 
-#include "server/app/replay_session.hpp"
-#include "config/load.hpp"
-#include "server/sim/metrics.hpp"
+#include "curtain/app/replay_session.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/sim/metrics.hpp"
 
 namespace curtain::app {
 namespace {

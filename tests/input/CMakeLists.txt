@@ -6,7 +6,7 @@ add_executable(curtain_input_tests
   osc_input_test.cpp
   tear_joints_test.cpp
 )
-target_link_libraries(curtain_input_tests PRIVATE curtain_input oscpack::oscpack GTest::gtest_main)
+target_link_libraries(curtain_input_tests PRIVATE curtain_input curtain_test_root oscpack::oscpack GTest::gtest_main)
 # custom_examples_test.cpp loads the shipped config/custom-*.toml.
 target_link_libraries(curtain_input_tests PRIVATE curtain_config)
 # calibration_test.cpp takes a still hand's jitter from a shipped session.
@@ -18,6 +18,6 @@ gtest_discover_tests(curtain_input_tests TEST_PREFIX "input." DISCOVERY_TIMEOUT 
 # Every bridge's emulator (tests/support/bridge_emulators.cpp) through the decode entry,
 # and the forms around them: modes, user events, wrong forms, TUIO's rules, custom mappings.
 add_executable(curtain_bridge_tests bridges_test.cpp)
-target_link_libraries(curtain_bridge_tests PRIVATE curtain_input curtain_test_bridges oscpack::oscpack GTest::gtest_main)
+target_link_libraries(curtain_bridge_tests PRIVATE curtain_input curtain_test_root curtain_test_bridges oscpack::oscpack GTest::gtest_main)
 curtain_warnings(curtain_bridge_tests)
 gtest_discover_tests(curtain_bridge_tests TEST_PREFIX "input." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

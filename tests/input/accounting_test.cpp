@@ -10,7 +10,7 @@
 
 #include <oscpack/osc/OscOutboundPacketStream.h>
 
-#include "input/osc_input.hpp"
+#include "curtain/input/osc_decoder.hpp"
 #include "tests/input/decode_recorder.hpp"
 
 namespace curtain::input {

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "input/homography.hpp"
-#include "input/osc_input.hpp"
-#include "input/pcap/pcap_file.hpp"
+#include "curtain/input/homography.hpp"
+#include "curtain/input/osc_decoder.hpp"
+#include "curtain/pcap/pcap_file.hpp"
 
 namespace curtain::testing {
 

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "input/calibrator.hpp"
-#include "input/homography.hpp"
-#include "input/osc_input.hpp"
-#include "input/pcap/pcap_file.hpp"
+#include "curtain/input/calibrator.hpp"
+#include "curtain/input/homography.hpp"
+#include "curtain/input/osc_decoder.hpp"
+#include "curtain/pcap/pcap_file.hpp"
 #include "tests/input/calibration_streams.hpp"
 
 namespace curtain::input {

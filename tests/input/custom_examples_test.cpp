@@ -15,8 +15,8 @@
 
 #include <oscpack/osc/OscOutboundPacketStream.h>
 
-#include "config/load.hpp"
-#include "input/osc_input.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/input/osc_decoder.hpp"
 #include "tests/input/decode_recorder.hpp"
 
 namespace curtain::input {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include "input/one_euro.hpp"
-#include "input/source_tracker.hpp"
+#include "curtain/input/one_euro.hpp"
+#include "curtain/input/source_tracker.hpp"
 
 namespace curtain::input {
 namespace {

@@ -12,10 +12,10 @@
 
 #include <oscpack/osc/OscOutboundPacketStream.h>
 
-#include "input/osc_encode.hpp"
-#include "input/osc_input.hpp"
+#include "curtain/input/osc_encode.hpp"
+#include "curtain/input/osc_decoder.hpp"
 #include "tests/input/decode_recorder.hpp"
-#include "input/osc_scan.hpp"
+#include "curtain/input/osc_scan.hpp"
 
 namespace curtain::input {
 namespace {

@@ -9,10 +9,10 @@
 
 #include <oscpack/osc/OscOutboundPacketStream.h>
 
-#include "input/osc_input.hpp"
-#include "server/sim/executor.hpp"
-#include "server/sim/metrics.hpp"
-#include "server/sim/simulation.hpp"
+#include "curtain/input/osc_decoder.hpp"
+#include "curtain/sim/executor.hpp"
+#include "curtain/sim/metrics.hpp"
+#include "curtain/sim/simulation.hpp"
 
 namespace curtain::input {
 namespace {

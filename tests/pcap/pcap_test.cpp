@@ -19,7 +19,7 @@
 #include <regex>
 #include <sstream>
 
-#include "input/pcap/pcap_file.hpp"
+#include "curtain/pcap/pcap_file.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::pcap {

@@ -4,7 +4,7 @@ add_executable(curtain_render_image_tests
   cloth_images_test.cpp   # ClothImages: start, the loader thread, problems told once
   image_check_test.cpp    # valid images of each kind, and the truncated, corrupt and bomb ones
 )
-target_link_libraries(curtain_render_image_tests PRIVATE
+target_link_libraries(curtain_render_image_tests PRIVATE curtain_test_root curtain_render_internals
   curtain_render_image curtain_test_images curtain_test_support GTest::gtest_main)
 curtain_warnings(curtain_render_image_tests)
 gtest_discover_tests(curtain_render_image_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60
@@ -30,7 +30,7 @@ add_executable(curtain_render_tests
   style_test.cpp          # render.style: mesh, CPU and GL pictures, tears, folds, bad images
   unit_test.cpp           # framing, keys, mouse gesture, segments: no display
 )
-target_link_libraries(curtain_render_tests PRIVATE
+target_link_libraries(curtain_render_tests PRIVATE curtain_test_root curtain_render_internals
   curtain_render curtain_sim curtain_config SDL2::SDL2 PkgConfig::STB GTest::gtest_main)
 target_compile_definitions(curtain_render_tests PRIVATE
   CURTAIN_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
@@ -67,7 +67,7 @@ set_tests_properties(render.offscreen_egl PROPERTIES TIMEOUT 180
 # Frame times (never asserted): see the comment at the top of render_bench.cpp.
 if(CURTAIN_BUILD_BENCH AND TARGET benchmark::benchmark)
   add_executable(curtain_render_bench render_bench.cpp render_test_support.cpp)
-  target_link_libraries(curtain_render_bench PRIVATE
+  target_link_libraries(curtain_render_bench PRIVATE curtain_test_root curtain_render_internals
     curtain_render curtain_sim SDL2::SDL2 PkgConfig::STB GTest::gtest benchmark::benchmark)
   target_compile_definitions(curtain_render_bench PRIVATE
     CURTAIN_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"

@@ -6,7 +6,7 @@
 #include <chrono>
 #include <thread>
 
-#include "render/cloth_images.hpp"
+#include "curtain/render/cloth_images.hpp"
 #include "tests/support/image_files.hpp"
 #include "tests/support/process.hpp"
 

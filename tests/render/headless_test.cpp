@@ -5,7 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "render/software_raster.hpp"
+#include "software_raster.hpp"
 #include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {

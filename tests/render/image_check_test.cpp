@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "render/image_file.hpp"
+#include "curtain/render/image_file.hpp"
 #include "tests/support/image_files.hpp"
 #include "tests/support/process.hpp"
 

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <iostream>
 
-#include "render/style.hpp"
+#include "style.hpp"
 #include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {

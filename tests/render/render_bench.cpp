@@ -8,8 +8,8 @@
 // 3 textured with config/backdrop.png behind it.
 #include <benchmark/benchmark.h>
 
-#include "render/cloth_images.hpp"
-#include "render/software_raster.hpp"
+#include "curtain/render/cloth_images.hpp"
+#include "software_raster.hpp"
 #include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {

@@ -7,8 +7,8 @@
 #include <filesystem>
 
 #include "tests/sim/scene.hpp"
-#include "server/sim/executor.hpp"
-#include "server/sim/simulation.hpp"
+#include "curtain/sim/executor.hpp"
+#include "curtain/sim/simulation.hpp"
 
 namespace curtain::render::testing {
 

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "render/png_file.hpp"
-#include "render/window.hpp"
-#include "server/sim/cloth_view.hpp"
+#include "curtain/render/png_file.hpp"
+#include "curtain/render/window.hpp"
+#include "curtain/sim/cloth_view.hpp"
 
 namespace curtain::render::testing {
 

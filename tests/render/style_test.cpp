@@ -12,13 +12,13 @@
 #include <iterator>
 #include <thread>
 
-#include "config/load.hpp"
-#include "render/cloth_images.hpp"
-#include "render/cloth_mesh.hpp"
-#include "render/image_file.hpp"
-#include "render/software_raster.hpp"
-#include "server/sim/executor.hpp"
-#include "server/sim/simulation.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/render/cloth_images.hpp"
+#include "cloth_mesh.hpp"
+#include "curtain/render/image_file.hpp"
+#include "software_raster.hpp"
+#include "curtain/sim/executor.hpp"
+#include "curtain/sim/simulation.hpp"
 #include "tests/render/render_test_support.hpp"
 #include "tests/sim/scene.hpp"
 

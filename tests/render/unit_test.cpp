@@ -5,11 +5,11 @@
 #include <cmath>
 #include <limits>
 
-#include "render/framing.hpp"
-#include "render/link_segments.hpp"
-#include "render/overlays.hpp"
-#include "render/platform.hpp"
-#include "render/style.hpp"
+#include "framing.hpp"
+#include "link_segments.hpp"
+#include "overlays.hpp"
+#include "platform.hpp"
+#include "style.hpp"
 
 namespace curtain::render {
 namespace {

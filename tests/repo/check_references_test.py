@@ -16,26 +16,26 @@ SHARED = ".." + "/shared/"
 DOCS = "do" + "cs"
 
 CLEAN = {
-    "README.md": f"# x\n\nSee [the docs]({DOCS}/a.md#a-heading) and `server/sim/step.cpp`.\n",
+    "README.md": f"# x\n\nSee [the docs]({DOCS}/a.md#a-heading) and `server/sim/src/step.cpp`.\n",
     f"{DOCS}/a.md": "# A heading\n\n![pic](images/p.png) [back](../README.md) [here](#a-heading)\n"
                  "```\n[not a link](nowhere.md)\n```\n`tests/data/` and `config/*.toml` are not checked\n",
     f"{DOCS}/images/p.png": "\x89PNG\0binary",
-    "server/sim/step.cpp": f"// {DOCS}/a.md, A heading\nint x;\n",
+    "server/sim/src/step.cpp": f"// {DOCS}/a.md, A heading\nint x;\n",
     "CHANGELOG.md": f"- fixed in {ISSUE} 12; removed `server/old.cpp` and {DOCS}/gone.md\n",
 }
 
 OFFENCES = {
-    "server/sim/step.cpp": (f"// see {ISSUE} 12\n// and the {ISSUE}\n// 13 finding\n#include \"{SHARED}x.hpp\"\n"
+    "server/sim/src/step.cpp": (f"// see {ISSUE} 12\n// and the {ISSUE}\n// 13 finding\n#include \"{SHARED}x.hpp\"\n"
                             f"// {DOCS}/missing.md says so\n"),
     f"{DOCS}/a.md": "# A heading\n\n[gone](gone.md) [bad anchor](../README.md#nope) ![p](images/q.png)\n"
                  "`input/nothing.hpp` and bench/absent.sh\n<img src=\"images/r.png\">\n",
 }
 
 EXPECTED = {
-    f"server/sim/step.cpp:1: cites an {ISSUE} number ('{ISSUE} 12')",
-    f"server/sim/step.cpp:2: cites an {ISSUE} number ('{ISSUE} // 13')",
-    f"server/sim/step.cpp:4: refers to {SHARED}",
-    f"server/sim/step.cpp:5: names {DOCS}/missing.md",
+    f"server/sim/src/step.cpp:1: cites an {ISSUE} number ('{ISSUE} 12')",
+    f"server/sim/src/step.cpp:2: cites an {ISSUE} number ('{ISSUE} // 13')",
+    f"server/sim/src/step.cpp:4: refers to {SHARED}",
+    f"server/sim/src/step.cpp:5: names {DOCS}/missing.md",
     f"{DOCS}/a.md:3: link to 'gone.md'",
     f"{DOCS}/a.md:3: link to '../README.md#nope': README.md has no heading #nope",
     f"{DOCS}/a.md:3: link to 'images/q.png'",

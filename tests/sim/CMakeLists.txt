@@ -8,6 +8,6 @@ add_executable(curtain_sim_tests
   smooth_profile_test.cpp
   stability_test.cpp
 )
-target_link_libraries(curtain_sim_tests PRIVATE curtain_sim GTest::gtest_main)
+target_link_libraries(curtain_sim_tests PRIVATE curtain_sim curtain_test_root GTest::gtest_main)
 curtain_warnings(curtain_sim_tests)
 gtest_discover_tests(curtain_sim_tests TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

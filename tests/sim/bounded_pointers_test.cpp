@@ -12,9 +12,9 @@
 #include <gtest/gtest.h>
 
 #include "scene.hpp"
-#include "server/sim/cloth.hpp"
-#include "server/sim/metrics.hpp"
-#include "server/sim/step.hpp"
+#include "curtain/sim/cloth.hpp"
+#include "curtain/sim/metrics.hpp"
+#include "curtain/sim/step.hpp"
 
 namespace curtain::sim {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <random>
 
-#include "server/sim/fixed_step.hpp"
+#include "curtain/sim/fixed_step.hpp"
 
 namespace curtain::sim {
 namespace {

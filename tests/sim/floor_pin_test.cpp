@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "tests/sim/scene.hpp"
-#include "server/sim/cloth.hpp"
+#include "curtain/sim/cloth.hpp"
 
 namespace curtain::sim::testing {
 namespace {

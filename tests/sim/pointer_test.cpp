@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "server/sim/pointer.hpp"
+#include "curtain/sim/pointer.hpp"
 
 namespace curtain::sim {
 namespace {

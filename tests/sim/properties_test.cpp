@@ -7,7 +7,7 @@
 #include <cstring>
 
 #include "tests/sim/scene.hpp"
-#include "server/sim/step.hpp"
+#include "curtain/sim/step.hpp"
 
 namespace curtain::sim::testing {
 namespace {

@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "server/sim/executor.hpp"
-#include "server/sim/fixed_step.hpp"
-#include "server/sim/metrics.hpp"
-#include "server/sim/simulation.hpp"
+#include "curtain/sim/executor.hpp"
+#include "curtain/sim/fixed_step.hpp"
+#include "curtain/sim/metrics.hpp"
+#include "curtain/sim/simulation.hpp"
 
 namespace curtain::sim::testing {
 

@@ -5,9 +5,9 @@
 #include <random>
 
 #include "tests/sim/scene.hpp"
-#include "server/sim/cloth_view.hpp"
-#include "server/sim/metrics.hpp"
-#include "server/sim/simulation.hpp"
+#include "curtain/sim/cloth_view.hpp"
+#include "curtain/sim/metrics.hpp"
+#include "curtain/sim/simulation.hpp"
 
 namespace curtain::sim {
 namespace {

@@ -5,10 +5,10 @@
 
 #include <cmath>
 
-#include "server/sim/executor.hpp"
-#include "server/sim/metrics.hpp"
-#include "server/sim/pointer.hpp"
-#include "server/sim/simulation.hpp"
+#include "curtain/sim/executor.hpp"
+#include "curtain/sim/metrics.hpp"
+#include "curtain/sim/pointer.hpp"
+#include "curtain/sim/simulation.hpp"
 #include "tests/sim/scene.hpp"
 
 namespace curtain::sim {

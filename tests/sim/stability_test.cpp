@@ -25,9 +25,9 @@
 #include <vector>
 
 #include "tests/sim/scene.hpp"
-#include "server/sim/fixed_step.hpp"
-#include "server/sim/metrics.hpp"
-#include "server/sim/simulation.hpp"
+#include "curtain/sim/fixed_step.hpp"
+#include "curtain/sim/metrics.hpp"
+#include "curtain/sim/simulation.hpp"
 
 // The soak is far too slow under the sanitizers (tools/test runs the sim tests under
 // ASan + UBSan); GCC defines __SANITIZE_ADDRESS__, Clang answers __has_feature.

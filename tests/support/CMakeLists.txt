@@ -1,18 +1,16 @@
 # Helpers for the tests: a JSON reader and process control with timeouts.
 add_library(curtain_test_support STATIC json.cpp process.cpp)
-target_include_directories(curtain_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(curtain_test_support PUBLIC curtain_test_root)
 target_compile_definitions(curtain_test_support PUBLIC CURTAIN_BIN="$<TARGET_FILE:curtain>"
                            CURTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CURTAIN_VERSION="${PROJECT_VERSION}")
 curtain_warnings(curtain_test_support)
 
 # Image files made byte by byte (zlib for PNGs, stb_image_write for a photographic JPEG).
 add_library(curtain_test_images STATIC image_files.cpp)
-target_include_directories(curtain_test_images PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(curtain_test_images PRIVATE ZLIB::ZLIB PkgConfig::STB)
+target_link_libraries(curtain_test_images PUBLIC curtain_test_root PRIVATE ZLIB::ZLIB PkgConfig::STB)
 curtain_warnings(curtain_test_images)
 
 # Emulated bridges: one frame's datagrams as each bridge's own source builds them.
 add_library(curtain_test_bridges STATIC bridge_emulators.cpp)
-target_include_directories(curtain_test_bridges PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(curtain_test_bridges PRIVATE oscpack::oscpack)
+target_link_libraries(curtain_test_bridges PUBLIC curtain_test_root PRIVATE oscpack::oscpack)
 curtain_warnings(curtain_test_bridges)

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "config/load.hpp"
+#include "curtain/config/load.hpp"
 
 namespace curtain::testing {
 

@@ -1,0 +1,103 @@
+// The whole configuration: the Def structs of every module, plus the app's own settings,
+// which like the modules' give each numeric field's range as code (a `<field>_range`).
+// One schema (schema.hpp) describes every key; loading, --set, validation, the printed
+// defaults and docs/config.md's key table all come from it.
+//
+// Where a key lives: the key `section.name` is the field `name` of the struct for
+// `section`. The sections the cloth core reads live in `sim`: cloth → sim.cloth, world →
+// sim.world, sim → sim.step, pointer → sim.pointer, tear → sim.tear. The input's live in
+// `input`: input → input, osc → input.osc, control → input.control, mapping.<dialect> →
+// input.mappings[dialect]. The rest are top-level: events, replay, record, reset, log,
+// render. Durations are stored in ns and keyed in the key's unit (sim.timestep_ms →
+// sim.step.timestep_ns). Two keys are named for what they mean to a user rather than
+// where they live: pointer.mouse_force_scale is input.mouse_force_scale (the mouse is an
+// input source) and sim.sleep_after_s is sim.step.sleep_delay_ns. The schema (schema.cpp)
+// is the one place that maps keys to fields.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "curtain/input/input_def.hpp"
+#include "curtain/render/render_def.hpp"
+#include "curtain/sim/sim_def.hpp"
+#include "curtain/sim/value_range.hpp"
+
+namespace curtain::config {
+
+struct EventsDef {
+  // "host:port" receivers of /curtain/tear, /curtain/pointer/enter|leave, /curtain/reset.
+  // Default [] (no events). At most kMaxTargets: every event goes to each, so the list
+  // multiplies what one datagram can send.
+  std::vector<std::string> targets;
+  static constexpr std::size_t kMaxTargets = 16;
+  // Most events sent per second, each to every target (a token bucket with one second
+  // of burst). Beyond it enter/leave events are dropped and counted; tears are added to
+  // the next event that goes out, so no tear goes uncounted. A flood of forged sources
+  // cannot turn into a flood of events. Default 200.
+  double max_per_s = 200.0;
+  static constexpr sim::ValueRange max_per_s_range{1, 1e5};
+};
+
+struct ReplayDef {
+  // Longest quiet gap between two recorded datagrams that replay simulates in full,
+  // seconds. A longer forward jump (a corrupt timestamp, or a night with nobody there)
+  // is shortened to this and counted; a jump backwards by more than 1 s is held at the
+  // previous time and counted. After 600 s without input the cloth has settled and slept,
+  // so a longer gap adds sim time but changes nothing else. Default 600.
+  double max_gap_s = 600.0;
+  static constexpr sim::ValueRange max_gap_s_range{1, 604800};  // 1 s to a week
+};
+
+struct RecordDef {
+  // --record never overwrites: an existing file is moved to visit.1.pcap (visit.1.pcap
+  // to visit.2.pcap, and so on) before a new one starts. This many files are kept in
+  // all, the current one included; the oldest beyond it is deleted. Default 10.
+  int keep = 10;
+  static constexpr sim::ValueRange keep_range{2, 10000};
+  // Start a new file (rotating the others) once the current one reaches this size, MB
+  // (10^6 bytes); 0 never does. Default 100: with the default keep, a recording never
+  // takes more than about 1 GB, however long the piece runs. When set, at least
+  // rotate_mb_floor: no flood or setting can make every datagram start a file.
+  double rotate_mb = 100.0;
+  static constexpr sim::ValueRange rotate_mb_range{0, 1e6};
+  static constexpr double rotate_mb_floor = 1.0;
+  // Start a new file after this long, seconds; 0 never does. Default 0 (by size only).
+  // 86400 gives one file a day. At least 1 s when set: a file never rotates more than
+  // once a second by age (nor by size: server/app/recording.hpp, kMinFileAgeNs).
+  double rotate_s = 0.0;
+  static constexpr sim::ValueRange rotate_s_range{0, 1e8};
+  static constexpr double rotate_s_floor = 1.0;
+};
+
+struct ResetDef {
+  // Restart after this long with no source while the cloth is torn, seconds. 0 turns
+  // the rule off. Default 120.
+  double idle_s = 120.0;
+  static constexpr sim::ValueRange idle_s_range{0, 1e6};
+  // Restart when more than this fraction of the links is torn. 0 turns the rule off.
+  // Default 0.5.
+  double torn_fraction = 0.5;
+  static constexpr sim::ValueRange torn_fraction_range{0, 1};
+};
+
+struct LogDef {
+  // One status line every this many seconds; 0 turns it off. Default 60.
+  double status_s = 60.0;
+  static constexpr sim::ValueRange status_s_range{0, 1e6};
+  // "debug", "info", "warn" or "error". Default "info".
+  std::string level = "info";
+};
+
+struct Config {
+  sim::SimDef sim;
+  input::InputDef input;
+  EventsDef events;
+  ReplayDef replay;
+  RecordDef record;
+  ResetDef reset;
+  LogDef log;
+  render::RenderDef render;
+};
+
+}  // namespace curtain::config

@@ -1,0 +1,109 @@
+// Settings of the window and its overlays. Header-only so config/ can hold them without
+// linking SDL or OpenGL. Units and defaults are given at each field, the range as code
+// (a `<field>_range` member; server/sim/value_range.hpp is header-only too);
+// config/schema.cpp validates them.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "curtain/sim/value_range.hpp"
+
+namespace curtain::render {
+
+struct RenderDef {
+  // Window size in screen pixels when not fullscreen. Defaults 640 × 480 (the original).
+  int window_width = 640;
+  int window_height = 480;
+  static constexpr sim::ValueRange window_size_range{64, 16384};  // of width and of height
+  // Whether `curtain run` needs a window:
+  //  "auto": open one if there is a display, else warn and run headless (development);
+  //  "required": wait up to display_wait_s for the display, then exit 1 so a supervisor
+  //    (systemd's Restart=always) starts curtain again: the window always comes back;
+  //  "off": headless, as --headless.
+  // Default "auto"; the gallery configs in config/ use "required".
+  std::string window = "auto";
+  // How long "required" waits for a display before exiting 1, seconds. Default 30.
+  double display_wait_s = 30.0;
+  static constexpr sim::ValueRange display_wait_s_range{0, 3600};
+  // Start fullscreen (the 'f' key toggles). Default false.
+  bool fullscreen = false;
+  // Display index for the window and fullscreen (SDL's numbering, from 0). One that does
+  // not exist is an error that lists the displays there are (index, name, bounds), never
+  // a silent move to another screen. Default 0.
+  int display = 0;
+  static constexpr sim::ValueRange display_range{0, 16};
+  // Hide the mouse cursor over the window (galleries). Default false.
+  bool hide_cursor = false;
+  // Wait for the display's refresh. Default true.
+  bool vsync = true;
+  // Most frames per second the window loop runs, measured from one frame's start to the
+  // next, so it holds whether vsync took or not (a refused or ignored vsync returns from
+  // the swap at once and the loop would spin a core). 0 = no cap. Headless runs are not
+  // capped (they wake once per substep). The cap slows the picture, never the sim: when
+  // 1/max_fps is longer than sim.max_substeps substeps, the loop wakes after
+  // sim.max_substeps substeps instead, so no time is dropped. Default 120: above the
+  // 60 Hz of the usual projector, so a working vsync is what paces it there, and at
+  // 120 Hz displays too; set 0 or the refresh rate for faster displays.
+  int max_fps = 120;
+  static constexpr sim::ValueRange max_fps_range{0, 1000};
+  // Colours as "#rrggbb". Defaults: black lines on white, like the original.
+  std::string background = "#ffffff";
+  std::string line_color = "#000000";
+  // Line width, screen px. Default 1.
+  float line_width = 1.0f;
+  static constexpr sim::ValueRange line_width_range{0.5, 16};
+  // How the cloth is drawn (docs/configuration.md, "Styles"):
+  //  "lines": every live link as a line of line_color, as the original drew it;
+  //  "shaded": every grid cell as two triangles filled with cloth_color, shaded by how
+  //    much each is compressed against its rest area (fold_shading), back_color where
+  //    the cloth has turned over;
+  //  "textured": the same triangles carrying the `texture` image, mapped by each
+  //    particle's rest position, so it moves and stretches with the cloth.
+  // A triangle is drawn only while both of its structural links are alive, so a tear
+  // opens onto the background (or the backdrop). Default "lines".
+  std::string style = "lines";
+  // The image on the cloth in the "textured" style: a PNG or JPEG file, stretched over
+  // the cloth's rest rectangle. Relative paths in a config file are relative to that
+  // file's directory. Required by "textured"; "" otherwise. Default "".
+  std::string texture;
+  // A second image behind the curtain, stretched over the world box and seen through
+  // tears (every style). "" = the plain background colour. Default "".
+  std::string backdrop;
+  // The front of the cloth in the "shaded" style, "#rrggbb". Default "#d9d2c5" (linen).
+  std::string cloth_color = "#d9d2c5";
+  // Where the cloth has turned over (a triangle's winding flipped), "#rrggbb", or "" for
+  // the front (cloth_color or the texture) darkened by kBackDarkening. Default "".
+  std::string back_color;
+  // How dark a fully compressed triangle gets: brightness = 1 - fold_shading ×
+  // (1 - area / rest area), for area below the rest area. 0 = flat colour. Default 0.6.
+  float fold_shading = 0.6f;
+  static constexpr sim::ValueRange fold_shading_range{0, 1};
+  // The largest image side accepted, px: what Mesa's llvmpipe and common desktop GPUs take
+  // as a texture (GL_MAX_TEXTURE_SIZE); the window also refuses an image larger than its
+  // own GPU's limit.
+  static constexpr int kMaxImageSide = 16384;
+  // The most pixels (width × height) render.texture or render.backdrop may have, read from
+  // the header before any pixel is decoded; a decode may also use at most 20 bytes per
+  // pixel of it (render/image_check.hpp). Default 16,777,216 (4096 × 4096, 335 MB for a
+  // decode): twice the 8.3 M pixels of a 4K UHD projector, and either image is stretched
+  // over at most the window, so more pixels than the display has are never seen.
+  std::int64_t max_image_pixels = 16'777'216;
+  static constexpr sim::ValueRange max_image_pixels_range{1, 268'435'456};  // up to 16384²
+  // Draw positions interpolated between the last two substeps (smooth motion when the
+  // display rate and h differ). Never changes the sim. Default false.
+  bool interpolate = false;
+  // Show the HUD (the 'h' key toggles) and pointer markers. Defaults false and true.
+  bool hud = false;
+  bool markers = true;
+  // Show the tuning panel (the 'p' key toggles). Default false.
+  bool panel = false;
+  // Show the raw-input overlay (the 'i' key toggles): each source's raw point, where the
+  // mapping puts it, its gate reading and why its last sample did nothing. Default false.
+  bool raw_overlay = false;
+  // Key that quits: "escape", "q", or "none" (galleries). Default "escape".
+  std::string quit_key = "escape";
+};
+
+}  // namespace curtain::render

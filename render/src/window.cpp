@@ -1,0 +1,270 @@
+// The Window: SDL platform + GL cloth renderer + ImGui overlays, wired the way Dear
+// ImGui's SDL2 + OpenGL3 example wires them. Each part lives in its own file; this one
+// only sequences them per frame and turns key commands into events or local toggles.
+#include "curtain/render/window.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "curtain/render/cloth_images.hpp"
+#include "cloth_renderer.hpp"
+#include "gl_api.hpp"
+#include "overlays.hpp"
+#include "platform.hpp"
+#include "curtain/render/png_file.hpp"
+#include "style.hpp"
+
+namespace curtain::render {
+namespace {
+
+// Where KHR_debug messages go; the window owns it and hands GL its address.
+struct DebugLog {
+  std::uint64_t errors = 0;
+  std::string first_error;
+};
+
+void APIENTRY on_gl_debug_message(GLenum /*source*/, GLenum type, GLuint /*id*/, GLenum /*severity*/,
+                                  GLsizei length, const GLchar* message, const void* user) {
+  if (type != GL_DEBUG_TYPE_ERROR && type != GL_DEBUG_TYPE_UNDEFINED_BEHAVIOR) return;
+  // GL passes the user pointer back as const; it is the window's own mutable log.
+  auto* log = static_cast<DebugLog*>(const_cast<void*>(user));
+  if (log->errors++ == 0) {
+    log->first_error = length >= 0 ? std::string(message, static_cast<std::size_t>(length)) : std::string(message);
+  }
+}
+
+std::string gl_string(const GlApi& gl, GLenum name) {
+  const auto* text = reinterpret_cast<const char*>(gl.GetString(name));
+  return text != nullptr ? text : "";
+}
+
+class SdlGlWindow final : public Window {
+ public:
+  SdlGlWindow(const RenderDef& def, float world_w, float world_h, std::unique_ptr<Platform> platform)
+      : def_(def),
+        style_(resolve_style(def)),
+        quit_key_(parse_quit_key(def.quit_key)),
+        visible_{def.hud, def.panel},
+        world_w_(world_w),
+        world_h_(world_h),
+        platform_(std::move(platform)) {}
+
+  bool start(const OpenOptions& options, std::string& error) {
+    if (!load_gl_api(&Platform::gl_proc, gl_, error)) return false;
+    GLint major = 0, minor = 0;
+    gl_.GetIntegerv(GL_MAJOR_VERSION, &major);
+    gl_.GetIntegerv(GL_MINOR_VERSION, &minor);
+    if (major * 10 + minor < 33) {
+      error = "OpenGL 3.3 is needed, the context offers " + gl_string(gl_, GL_VERSION);
+      return false;
+    }
+    if (options.gl_debug && gl_.DebugMessageCallback != nullptr) {
+      gl_.Enable(GL_DEBUG_OUTPUT);
+      gl_.Enable(GL_DEBUG_OUTPUT_SYNCHRONOUS);  // the callback runs on this thread, in order
+      gl_.DebugMessageCallback(&on_gl_debug_message, &debug_log_);
+      debug_output_ = true;
+    }
+    renderer_ = ClothRenderer::create(gl_, error);
+    if (renderer_ == nullptr) return false;
+    // The images are read before the first frame (or taken from the config's check,
+    // which read them): a window never shows a curtain without the image its config names.
+    if (!images_.load(def_, image_limits(def_), error, options.images)) return false;
+    renderer_->set_images(images_);
+    overlays_ = Overlays::create(platform_->window(), platform_->gl_context(), error);
+    if (overlays_ == nullptr) return false;
+    collect_gl_errors();  // setup counts too: an error here is as real as one in a frame
+    return true;
+  }
+
+  void poll(std::vector<WindowEvent>& out) override {
+    // Panel edits were made during the last draw, so they come first.
+    out.insert(out.end(), panel_edits_.begin(), panel_edits_.end());
+    panel_edits_.clear();
+
+    bool quit = false;
+    SDL_Event event;
+    while (SDL_PollEvent(&event) != 0) {
+      overlays_->process_event(event);
+      switch (event.type) {
+        case SDL_QUIT: quit = true; break;
+        case SDL_WINDOWEVENT:
+          if (event.window.event == SDL_WINDOWEVENT_CLOSE) quit = true;
+          if (event.window.event == SDL_WINDOWEVENT_FOCUS_LOST) mouse_.cancel();
+          break;
+        case SDL_KEYDOWN:
+          if (!overlays_->wants_keyboard()) on_key(key_command(event.key, quit_key_), quit, out);
+          break;
+        case SDL_MOUSEMOTION:
+        case SDL_MOUSEBUTTONDOWN:
+        case SDL_MOUSEBUTTONUP: mouse_.handle(event, overlays_->wants_mouse()); break;
+        default: break;
+      }
+    }
+    // SDL keeps the flags up to date from SDL_WINDOWEVENT_HIDDEN, SHOWN, MINIMIZED and
+    // RESTORED (EXPOSED follows SHOWN); the flags are the one place to read them from.
+    shown_ = platform_->visible();
+    mouse_.finish_poll(letterbox(), platform_->px_per_point(), out);
+    if (images_.collect(image_problems_)) renderer_->set_images(images_);
+    if (quit) out.push_back(WindowEvent{});  // Kind::quit, once however many asked
+  }
+
+  void draw(const sim::ClothView& view, const HudInfo& hud, const TuningValues& tuning) override {
+    if (!shown_) return;
+    // The drawable's size is read every frame (SDL_GL_GetDrawableSize): fullscreen, a
+    // window manager or the user may have resized it since the last one.
+    const Letterbox box = letterbox();
+    renderer_->upload(view, style_);
+    overlays_->build(view, hud, tuning, box, style_, visible_, panel_edits_);
+    render_frame(box);
+    collect_gl_errors();
+    platform_->swap();
+    has_frame_ = true;
+    ++frames_drawn_;
+  }
+
+  bool visible() const override { return shown_; }
+  std::uint64_t frames_drawn() const override { return frames_drawn_; }
+
+  bool screenshot(const std::string& png_path, std::string& error) override {
+    if (!has_frame_) {
+      error = "no frame has been drawn yet";
+      return false;
+    }
+    // After a swap the back buffer's contents are undefined, so draw the last frame again
+    // (same VBO, same ImGui draw data) and read it before any swap. This costs nothing in
+    // frames without a screenshot, unlike rendering every frame into a texture.
+    const Letterbox box = letterbox();
+    render_frame(box);
+    const auto [w, h] = platform_->framebuffer_size();
+    RgbImage image;
+    image.width = w;
+    image.height = h;
+    image.pixels.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
+    std::vector<std::uint8_t> bottom_up(image.pixels.size());
+    gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);  // RGB rows are not 4-byte multiples
+    gl_.ReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, bottom_up.data());
+    collect_gl_errors();
+    // GL's rows go bottom to top, PNG's top to bottom.
+    const std::size_t row = static_cast<std::size_t>(w) * 3;
+    for (int y = 0; y < h; ++y) {
+      std::memcpy(&image.pixels[static_cast<std::size_t>(y) * row],
+                  &bottom_up[static_cast<std::size_t>(h - 1 - y) * row], row);
+    }
+    return write_png(image, png_path, error);
+  }
+
+  void apply(const RenderDef& def) override {
+    platform_->apply(def, def_);
+    // Only a changed setting overrides what the keys toggled since.
+    if (def.hud != def_.hud) visible_.hud = def.hud;
+    if (def.panel != def_.panel) visible_.panel = def.panel;
+    style_ = resolve_style(def);
+    quit_key_ = parse_quit_key(def.quit_key);
+    def_ = def;
+    // A changed image is read on the loader thread; the cloth keeps the last good one
+    // until it is ready, and for good when it cannot be read.
+    images_.request(def, image_limits(def));
+  }
+
+  std::vector<std::string> take_image_problems() override {
+    std::vector<std::string> out;
+    out.swap(image_problems_);
+    return out;
+  }
+
+  std::uint64_t gl_errors() const override { return gl_errors_; }
+  std::array<int, 2> size() const override { return platform_->framebuffer_size(); }
+
+  WindowDiagnostics diagnostics() const override {
+    WindowDiagnostics d;
+    d.video_driver = platform_->video_driver();
+    d.gl_renderer = gl_string(gl_, GL_RENDERER);
+    d.gl_version = gl_string(gl_, GL_VERSION);
+    d.debug_output = debug_output_;
+    d.debug_errors = debug_log_.errors;
+    d.first_debug_error = debug_log_.first_error;
+    d.image_error = images_.problem();
+    d.images_loading = images_.loading();
+    return d;
+  }
+
+ private:
+  Letterbox letterbox() const {
+    const auto [w, h] = platform_->framebuffer_size();
+    return Letterbox::fit(world_w_, world_h_, w, h);
+  }
+
+  void render_frame(const Letterbox& box) {
+    const auto [w, h] = platform_->framebuffer_size();
+    renderer_->draw(box, w, h, style_, platform_->px_per_point());
+    overlays_->render();
+  }
+
+  // The config's limits, with no side larger than this GPU takes as a texture.
+  ImageLimits image_limits(const RenderDef& def) const {
+    ImageLimits limits = ImageLimits::of(def);
+    limits.max_side = std::min(limits.max_side, renderer_->max_texture_size());
+    return limits;
+  }
+
+  void collect_gl_errors() {
+    // Bounded: a lost context may report errors indefinitely.
+    for (int i = 0; i < 32 && gl_.GetError() != GL_NO_ERROR; ++i) ++gl_errors_;
+  }
+
+  void on_key(KeyCommand command, bool& quit, std::vector<WindowEvent>& out) {
+    WindowEvent event;
+    switch (command) {
+      case KeyCommand::none: return;
+      case KeyCommand::quit: quit = true; return;
+      case KeyCommand::restart: event.kind = WindowEvent::Kind::restart; break;
+      case KeyCommand::toggle_gravity: event.kind = WindowEvent::Kind::toggle_gravity; break;
+      case KeyCommand::save_config: event.kind = WindowEvent::Kind::save_config; break;
+      case KeyCommand::toggle_raw_overlay: event.kind = WindowEvent::Kind::toggle_raw_overlay; break;
+      case KeyCommand::toggle_hud: visible_.hud = !visible_.hud; return;
+      case KeyCommand::toggle_panel: visible_.panel = !visible_.panel; return;
+      case KeyCommand::toggle_fullscreen: platform_->set_fullscreen(!platform_->fullscreen()); return;
+    }
+    out.push_back(event);
+  }
+
+  RenderDef def_;
+  Style style_;
+  QuitKey quit_key_;
+  OverlayVisibility visible_;
+  float world_w_, world_h_;
+  MouseGesture mouse_;
+  std::vector<WindowEvent> panel_edits_;
+  std::uint64_t gl_errors_ = 0;
+  DebugLog debug_log_;
+  bool debug_output_ = false;
+  bool has_frame_ = false;
+  bool shown_ = true;  // not minimised or hidden, as of the last poll
+  std::uint64_t frames_drawn_ = 0;
+  ClothImages images_;
+  std::vector<std::string> image_problems_;  // not yet taken by take_image_problems()
+  // Destroyed bottom-up: the overlays and renderer free GL objects while the platform's
+  // context still exists; the renderer refers to gl_.
+  std::unique_ptr<Platform> platform_;
+  GlApi gl_;
+  std::unique_ptr<ClothRenderer> renderer_;
+  std::unique_ptr<Overlays> overlays_;
+};
+
+}  // namespace
+
+std::unique_ptr<Window> Window::open(const RenderDef& def, float world_w, float world_h, std::string& error,
+                                     const OpenOptions& options) {
+  if (!(world_w > 0.0f && world_h > 0.0f && std::isfinite(world_w) && std::isfinite(world_h))) {
+    error = "the world box must have a positive, finite size";
+    return nullptr;
+  }
+  std::unique_ptr<Platform> platform = Platform::open(def, options.gl_debug, error);
+  if (platform == nullptr) return nullptr;
+  auto window = std::make_unique<SdlGlWindow>(def, world_w, world_h, std::move(platform));
+  if (!window->start(options, error)) return nullptr;
+  return window;
+}
+
+}  // namespace curtain::render

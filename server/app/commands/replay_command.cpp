@@ -1,0 +1,154 @@
+// `curtain replay F`: a recorded session through the same runtime as the live run (the
+// same decode entry, the same substep boundaries), so the same config ends in the same
+// state_hash.
+//
+// Sim time 0 is the live run's own origin when the file carries curtain's origin marker
+// (docs/architecture.md, Recording and replay), else the first packet. Each datagram is decoded
+// before the first substep boundary at or after its time, exactly where the live
+// watermark puts it.
+#include "replay_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <thread>
+
+#include "curtain/config/load.hpp"
+#include "curtain/app/frontend.hpp"
+#include "curtain/app/output_files.hpp"
+#include "curtain/app/replay_session.hpp"
+#include "curtain/util/seconds.hpp"
+#include "curtain/app/state_file.hpp"
+#include "curtain/util/format.hpp"
+
+namespace curtain::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kProgressEveryS = 2.0;
+constexpr auto kLongestSleep = std::chrono::milliseconds(50);  // how late a stop request may be seen
+
+std::int64_t since_ns(Clock::time_point start, Clock::time_point now) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(now - start).count();
+}
+
+}  // namespace
+
+int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
+  config::LoadResult loaded = config::load(o.config_path, o.sets);
+  if (!loaded.ok()) {
+    for (const auto& e : loaded.errors) log.error(e.str());
+    return 2;
+  }
+  const config::Config cfg = loaded.config;
+  log.set_level(parse_log_level(cfg.log.level));
+  if (const std::string clash = clashing_files({{"the capture file", o.capture_path},
+                                                {"--config", o.config_path},
+                                                {"--state-out", o.state_out, true},
+                                                {"--screenshot", o.screenshot, true}});
+      !clash.empty()) {
+    log.error("curtain replay: " + clash);
+    return 2;
+  }
+
+  ReplayPorts ports;
+  if (o.ports == "any") {
+    ports.any = true;
+  } else if (!o.ports.empty()) {
+    ports.list = std::vector<int>{};
+    std::size_t at = 0;
+    while (at <= o.ports.size()) {
+      const std::size_t comma = std::min(o.ports.find(',', at), o.ports.size());
+      const std::string item = o.ports.substr(at, comma - at);
+      char* end = nullptr;
+      const long port = std::strtol(item.c_str(), &end, 10);
+      if (item.empty() || *end != '\0' || port < 1 || port > 65535) {
+        log.error("--ports: '" + item + "' is not a port (1..65535); give \"any\" or a list like 12345,7110");
+        return 2;
+      }
+      ports.list->push_back(static_cast<int>(port));
+      at = comma + 1;
+    }
+  }
+  std::string error;
+  std::unique_ptr<ReplaySession> session = ReplaySession::open(o.capture_path, cfg, log, error, ports);
+  if (!session) {
+    log.error(error);
+    return 2;
+  }
+  Runtime& runtime = session->runtime();
+  if (signals) runtime.driver().set_abandon_flag(&signals->stop_flag());
+  const std::int64_t end_ns = o.stop_at_s ? seconds_to_ns(*o.stop_at_s)
+                                          : saturating_add(session->last_packet_ns(), seconds_to_ns(o.tail_s));
+  log.info("replaying " + o.capture_path + ": " + std::to_string(session->replayable()) + " datagrams over " +
+           format_text("%.2f s of sim time", static_cast<double>(end_ns) * 1e-9));
+  runtime.attach(open_frontend(cfg, o.window, "replaying headless", log, loaded.images));
+  loaded.images.clear();
+  const bool with_window = runtime.frontend().has_window();
+  const bool paced = o.realtime || o.window;
+
+  const auto wall_start = Clock::now();
+  auto next_progress = wall_start + std::chrono::duration<double>(kProgressEveryS);
+  bool interrupted = false;
+  while (!runtime.reached(end_ns)) {
+    const auto step_start = Clock::now();
+    session->substep();
+    runtime.driver().take_tears();
+    const double step_ms = static_cast<double>(since_ns(step_start, Clock::now())) * 1e-6;
+
+    if (paced) {
+      // In slices, so a long recorded gap (up to replay.max_gap_s) cannot hold off SIGTERM.
+      const auto due = wall_start + std::chrono::nanoseconds(runtime.sim().time_ns());
+      while (Clock::now() < due && !(signals && signals->stop_requested())) {
+        std::this_thread::sleep_until(std::min(due, Clock::now() + kLongestSleep));
+      }
+    }
+    if (with_window) {
+      // One frame per substep, paced by the recorded times.
+      if (!runtime.handle_frontend_events(runtime.sim().time_ns())) interrupted = true;
+      runtime.end_frame(since_ns(wall_start, Clock::now()), step_ms, 1);
+    }
+    const auto now = Clock::now();
+    if (now >= next_progress) {
+      const double wall = std::chrono::duration<double>(now - wall_start).count();
+      const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
+      log.info(format_text("replay: %.0f%% (sim %.1f s of %.1f s, %.1fx real time)",
+                           100.0 * simulated / (static_cast<double>(end_ns) * 1e-9), simulated,
+                           static_cast<double>(end_ns) * 1e-9, simulated / wall));
+      next_progress = now + std::chrono::duration<double>(kProgressEveryS);
+    }
+    if (signals && signals->stop_requested()) {
+      log.info(std::string(signals->reason()) + " received: stopping the replay here");
+      interrupted = true;
+    }
+    if (interrupted) break;
+  }
+  runtime.hub().expire(runtime.sim().time_ns());
+  for (const std::string& line : runtime.hub().take_unrecognised()) log.debug(line);
+
+  const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
+  log.info(format_text("replayed %.2f s of sim time in %.3f s (%.1fx real time)", simulated, wall,
+                       wall > 0 ? simulated / wall : 0.0));
+
+  int exit_code = 0;
+  if (!o.screenshot.empty() && !runtime.screenshot(o.screenshot, error)) {
+    log.error("screenshot failed: " + error);
+    exit_code = 1;
+  }
+  if (!o.state_out.empty()) {
+    RunState state = runtime.state("replay");
+    state.wall_time_s = wall;
+    state.timeline = session->timeline_counters();
+    state.skips = session->skips();
+    if (!write_state_file(o.state_out, state, error)) {
+      log.error(error);
+      return 1;
+    }
+  }
+  return exit_code;
+}
+
+}  // namespace curtain::app

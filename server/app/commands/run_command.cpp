@@ -1,0 +1,546 @@
+// `curtain run`: the live server. The main thread runs the frames (the runtime: clock,
+// substeps, frontend; plus events out, reloads and logs). The network thread receives,
+// records and decodes datagrams, and owns what it reads (NetworkSide); the main thread
+// changes it only by posting to that thread. docs/architecture.md, Threads.
+#include "run_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <sys/stat.h>
+#include <thread>
+
+#include "curtain/config/load.hpp"
+#include "curtain/input/net_address.hpp"
+#include "curtain/input/osc_encode.hpp"
+#include "curtain/pcap/pcap_file.hpp"
+#include "curtain/input/udp_listener.hpp"
+#include "curtain/app/startup.hpp"
+#include "curtain/app/frontend.hpp"
+#include "curtain/app/output_files.hpp"
+#include "curtain/util/rate_limiter.hpp"
+#include "curtain/app/recording.hpp"
+#include "curtain/app/runtime.hpp"
+#include "curtain/app/state_file.hpp"
+#include "curtain/util/format.hpp"
+
+namespace curtain::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::int64_t realtime_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+constexpr std::int64_t kSecond = 1'000'000'000;
+// Synapse stops sending a joint 3 s after its last /<joint>_trackjointpos request
+// (docs/bridges.md, The Synapse keep-alive); every 2 s keeps every joint in use alive.
+constexpr std::int64_t kKeepaliveNs = 2 * kSecond;
+constexpr std::int64_t kReloadCheckNs = kSecond;
+constexpr std::int64_t kRejectionLogNs = 10 * kSecond;
+constexpr std::int64_t kNetworkWaitNs = 5'000'000;      // longest wait for an in-flight datagram
+
+bool is_loopback(const std::string& address) {
+  const auto a = input::parse_ipv4(address);
+  return a && (*a >> 24) == 127;
+}
+
+std::int64_t file_mtime_ns(const std::string& path) {
+  struct stat st {};
+  if (path.empty() || stat(path.c_str(), &st) != 0) return 0;
+  return static_cast<std::int64_t>(st.st_mtim.tv_sec) * kSecond + st.st_mtim.tv_nsec;
+}
+
+std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1e9)); }
+
+// The settings the network thread reads. It has its own copy; a change is posted to it.
+struct NetworkSettings {
+  std::uint32_t bind_address = 0x7f000001;  // osc.bind: the recorded datagrams' destination
+  std::optional<input::Endpoint> keepalive;  // osc.synapse_keepalive
+  RecordLimits record;                       // record.*
+
+  static NetworkSettings of(const config::Config& c) {
+    NetworkSettings s;
+    s.bind_address = input::parse_ipv4(c.input.osc.bind).value_or(0x7f000001);
+    if (!c.input.osc.synapse_keepalive.empty()) s.keepalive = input::parse_endpoint(c.input.osc.synapse_keepalive);
+    s.record.keep = c.record.keep;
+    s.record.rotate_bytes = static_cast<std::uint64_t>(std::llround(c.record.rotate_mb * 1e6));
+    s.record.rotate_ns = to_ns(c.record.rotate_s);
+    return s;
+  }
+};
+
+// Everything the network thread touches besides the hub, which locks its own state.
+// While the listener runs only the network thread uses it; after stop(), the main thread.
+struct NetworkSide {
+  explicit NetworkSide(Logger& log) : recording(log) {}
+  void apply(const NetworkSettings& s) {
+    settings = s;
+    recording.set_limits(s.record);
+  }
+  NetworkSettings settings;
+  Recording recording;
+  std::int64_t next_keepalive_ns = 0;
+};
+
+class LiveServer {
+ public:
+  LiveServer(const config::Config& config, const RunOptions& options, Logger& log,
+             std::vector<render::DecodedImage> images)
+      : options_(options),
+        images_(std::move(images)),
+        log_(log),
+        runtime_(config, log,
+                 Runtime::Hooks{[this](const input::ControlRequest& r) { reply_status(r); },
+                                [this](const config::Config& c) { config_changed(c); },
+                                [this](const char*) { send_event(input::reset_event()); },
+                                [this](const std::string& path) {
+                                  if (path == options_.config_path) config_mtime_ = file_mtime_ns(path);
+                                }},
+                 options.config_path),
+        net_(log),
+        reply_limit_(config.input.control.max_replies_per_s),
+        event_limit_(config.events.max_per_s) {
+    net_.apply(NetworkSettings::of(config));
+    event_targets_ = parse_targets(config);
+  }
+
+  int run(SignalWatch& signals);
+
+ private:
+  static std::vector<input::Endpoint> parse_targets(const config::Config& c);
+  void config_changed(const config::Config& c);
+  bool start_recording();
+  void start_listener();
+  // The network thread's callbacks.
+  void on_datagram(const std::uint8_t* data, std::size_t size, const input::Sender& from, std::int64_t steady,
+                   std::int64_t received_steady);
+  void on_tick(std::int64_t steady);
+
+  void reply_status(const input::ControlRequest& r);
+  // What happens to an event over events.max_per_s: dropped and counted (enter, leave,
+  // reset), or held by the caller for the next one (tears, so their count stays exact).
+  enum class OverRate { drop, hold };
+  // Sends to every events.target within events.max_per_s; false when over the rate.
+  bool send_event(input::Bytes bytes, OverRate over = OverRate::drop);
+  // A substep must not start while a datagram stamped before its boundary is in decode.
+  void wait_for_network();
+  void send_source_events();
+  void check_reload(std::int64_t now);
+  void log_status();
+  // Control requests from outside control.allow: one warning per kRejectionLogNs at most,
+  // with the count and the newest sender, so a flood cannot flood the log.
+  void log_rejections(std::int64_t now, bool at_exit = false);
+  void finish_recording();
+  // The window as render.window says (auto, required, off), or headless for --headless.
+  // False when a required display never came.
+  bool attach_frontend(SignalWatch& signals);
+  RunState state() const;
+  // Sleeps until the next frame of the one that started at `frame_start` is due.
+  void pace_frame(std::int64_t frame_start);
+
+  RunOptions options_;
+  std::vector<render::DecodedImage> images_;  // decoded by the start's config check, until the frontend has them
+  Logger& log_;
+  Runtime runtime_;
+  NetworkSide net_;  // the network thread's, while it runs
+  std::unique_ptr<input::UdpListener> listener_;
+  std::vector<input::Endpoint> event_targets_;  // main thread
+  RateLimiter reply_limit_;  // control.max_replies_per_s
+  RateLimiter event_limit_;  // events.max_per_s
+  OutboundCounters outbound_;
+  sim::TearTally pending_tears_;  // tears not yet sent (held back by the event rate)
+  std::vector<input::SourceEvent> events_;
+  std::int64_t origin_steady_ = 0;
+  std::int64_t origin_realtime_ = 0;
+  std::int64_t config_mtime_ = 0;
+  std::int64_t next_reload_check_ = 0;
+  std::int64_t next_rejection_log_ = 0;
+};
+
+std::vector<input::Endpoint> LiveServer::parse_targets(const config::Config& c) {
+  std::vector<input::Endpoint> targets;
+  for (const auto& t : c.events.targets) {
+    if (auto e = input::parse_endpoint(t)) targets.push_back(*e);
+  }
+  return targets;
+}
+
+void LiveServer::config_changed(const config::Config& c) {
+  reply_limit_.set_rate(c.input.control.max_replies_per_s);
+  event_limit_.set_rate(c.events.max_per_s);
+  event_targets_ = parse_targets(c);
+  if (listener_) {
+    listener_->post([this, settings = NetworkSettings::of(c)] { net_.apply(settings); });
+  } else {
+    net_.apply(NetworkSettings::of(c));
+  }
+}
+
+void LiveServer::on_datagram(const std::uint8_t* data, std::size_t size, const input::Sender& from,
+                             std::int64_t steady, std::int64_t received_steady) {
+  const std::int64_t run_ns = steady - origin_steady_;
+  if (net_.recording.is_open()) {
+    pcap::UdpDatagram d;
+    d.time_ns = origin_realtime_ + run_ns;  // replay recovers run_ns exactly from the marker
+    d.src_addr = from.address;
+    d.src_port = from.port;
+    d.dst_addr = net_.settings.bind_address;
+    d.dst_port = from.local_port;
+    d.payload.assign(data, data + size);
+    net_.recording.write(d);
+  }
+  // The stamp decides (and is what the recording stores); the kernel's receive time
+  // only measures latency, so a replay, which has no such time, decides the same.
+  runtime_.hub().decode(data, size, from, run_ns, received_steady - origin_steady_);
+}
+
+void LiveServer::on_tick(std::int64_t steady) {
+  runtime_.hub().expire(steady - origin_steady_);
+  net_.recording.tick(origin_realtime_ + (steady - origin_steady_));
+  if (net_.settings.keepalive && steady >= net_.next_keepalive_ns) {
+    for (const std::string& joint : runtime_.hub().synapse_joints_in_use()) {
+      listener_->send(*net_.settings.keepalive, input::synapse_keepalive(joint));
+    }
+    net_.next_keepalive_ns = steady + kKeepaliveNs;
+  }
+}
+
+bool LiveServer::send_event(input::Bytes bytes, OverRate over) {
+  if (!listener_ || event_targets_.empty()) return true;
+  if (!event_limit_.allow(steady_ns())) {
+    if (over == OverRate::drop) outbound_.events_dropped += event_targets_.size();
+    return false;
+  }
+  for (const auto& target : event_targets_) listener_->send(target, bytes);
+  outbound_.events += event_targets_.size();
+  return true;
+}
+
+RunState LiveServer::state() const {
+  RunState s = runtime_.state("run");
+  s.wall_time_s = static_cast<double>(steady_ns() - origin_steady_) * 1e-9;
+  if (listener_) s.osc.kernel_dropped = listener_->kernel_dropped();
+  s.outbound = outbound_;
+  s.latency_to_substep = runtime_.latency().to_substep().summary();
+  s.latency_to_frame = runtime_.latency().to_frame().summary();
+  return s;
+}
+
+void LiveServer::reply_status(const input::ControlRequest& r) {
+  if (!listener_) return;
+  // A reply is ~60x its request: without a limit, spoofed requests would make curtain an
+  // amplifier aimed at whoever the forged source address names.
+  if (!reply_limit_.allow(steady_ns())) {
+    ++outbound_.replies_dropped;
+    return;
+  }
+  ++outbound_.replies;
+  const sim::Simulation& sim = runtime_.sim();
+  input::StatusSummary summary;
+  summary.sim_time_s = static_cast<double>(sim.time_ns()) * 1e-9;
+  summary.fps = runtime_.fps();
+  summary.active_sources = static_cast<std::int32_t>(sim.pointers().active_count());
+  summary.links_torn = static_cast<std::int32_t>(sim.links_torn());
+  summary.links_total = static_cast<std::int32_t>(sim.cloth().link_count());
+  summary.dropped_time_s = static_cast<double>(runtime_.clock().dropped_ns()) * 1e-9;
+  summary.state_json = app::state_json(state());
+  listener_->send(input::Endpoint{r.sender.address, r.sender.port}, input::status_reply(summary), r.sender.local_port);
+}
+
+void LiveServer::wait_for_network() {
+  const std::int64_t give_up = steady_ns() + kNetworkWaitNs;
+  while (listener_ && listener_->busy() && steady_ns() < give_up) std::this_thread::yield();
+}
+
+void LiveServer::send_source_events() {
+  events_.clear();
+  runtime_.hub().drain_events(events_);
+  for (const auto& e : events_) {
+    log_.debug(std::string(e.entered ? "source entered: " : "source left: ") + e.id);
+    send_event(input::pointer_event(e.entered, e.id, input::dialect_name(e.dialect)));
+  }
+  pending_tears_.add(runtime_.driver().take_tears());
+  if (pending_tears_.count > 0) {
+    // Over the event rate the tears wait for the next event that goes out, so the count
+    // a sound patch adds up stays exact.
+    const double n = static_cast<double>(pending_tears_.count);
+    const bool sent = send_event(
+        input::tear_event(static_cast<std::int32_t>(std::min<std::uint64_t>(pending_tears_.count, 0x7fffffff)),
+                          static_cast<float>(pending_tears_.sum_x / n), static_cast<float>(pending_tears_.sum_y / n)),
+        OverRate::hold);
+    if (sent) pending_tears_ = sim::TearTally{};
+  }
+}
+
+void LiveServer::check_reload(std::int64_t now) {
+  if (options_.config_path.empty() || now < next_reload_check_) return;
+  next_reload_check_ = now + kReloadCheckNs;
+  const std::int64_t mtime = file_mtime_ns(options_.config_path);
+  if (mtime == 0 || mtime == config_mtime_) return;
+  config_mtime_ = mtime;
+  // Only the images' headers: a changed image is decoded by the window's loader thread,
+  // never here on the frame loop's thread.
+  config::LoadResult loaded = config::load(options_.config_path, options_.sets, config::ImageCheck::header);
+  if (!loaded.ok()) {
+    log_.warn("config " + options_.config_path + " changed but is invalid; keeping the running config: " +
+              loaded.errors.front().str());
+    return;
+  }
+  log_.info("config " + options_.config_path + " changed: reloaded");
+  const config::Config& running = runtime_.config();
+  if (loaded.config.input.osc.ports != running.input.osc.ports || loaded.config.input.osc.bind != running.input.osc.bind) {
+    log_.warn("osc.bind and osc.ports take effect at the next start");
+  }
+  runtime_.reload(loaded.config, "reload of " + options_.config_path);
+}
+
+void LiveServer::log_status() {
+  const sim::Simulation& s = runtime_.sim();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "status: sim %.1f s, %.0f fps, %zu active sources, %llu/%zu links torn, %lld resets, dropped %.3f s%s",
+                static_cast<double>(s.time_ns()) * 1e-9, runtime_.fps(), s.pointers().active_count(),
+                static_cast<unsigned long long>(s.links_torn()), s.cloth().link_count(),
+                static_cast<long long>(runtime_.driver().counters().resets),
+                static_cast<double>(runtime_.clock().dropped_ns()) * 1e-9, s.asleep() ? ", asleep" : "");
+  log_.info(line);
+}
+
+void LiveServer::log_rejections(std::int64_t now, bool at_exit) {
+  for (const std::string& line : runtime_.hub().take_unrecognised()) log_.debug(line);
+  if (now < next_rejection_log_ && !at_exit) return;
+  const InputHub::Rejections r = runtime_.hub().take_rejections();
+  if (r.count == 0) return;
+  using Kind = input::ControlRequest::Kind;
+  const char* address = r.last.kind == Kind::reset     ? "/curtain/reset"
+                        : r.last.kind == Kind::gravity ? "/curtain/gravity"
+                        : r.last.kind == Kind::set     ? "/curtain/set"
+                                                       : "/curtain/status";
+  log_.warn(std::to_string(r.count) + " control request(s) rejected: the sender is not in control.allow (the last: " +
+            address + " from " + input::format_ipv4(r.last.sender.address) + ":" + std::to_string(r.last.sender.port) +
+            "; at most one such line per 10 s)");
+  next_rejection_log_ = now + kRejectionLogNs;
+}
+
+bool LiveServer::start_recording() {
+  if (options_.record_path.empty()) return true;
+  std::string error;
+  std::string listening = "osc.ports=[";
+  for (const int port : runtime_.config().input.osc.ports) {
+    listening += (listening.back() == '[' ? "" : ", ") + std::to_string(port);
+  }
+  listening += "]";
+  if (!net_.recording.open(options_.record_path, net_.settings.record, listening, origin_realtime_, error)) {
+    log_.error("cannot record: " + error);
+    return false;
+  }
+  log_.info("recording every datagram to " + options_.record_path);
+  return true;
+}
+
+void LiveServer::start_listener() {
+  const config::Config& cfg = runtime_.config();
+  listener_ = std::make_unique<input::UdpListener>(
+      cfg.input.osc,
+      input::UdpListener::Callbacks{
+          [this](const std::uint8_t* d, std::size_t n, const input::Sender& f, std::int64_t t, std::int64_t r) {
+            on_datagram(d, n, f, t, r);
+          },
+          [this](std::int64_t t) { on_tick(t); },
+          listener_log(log_)});
+  listener_->start();  // from here on net_ is the network thread's
+  if (!cfg.input.osc.ports.empty() && listener_->bound_ports().empty()) {
+    log_.warn("no OSC port could be bound: only the mouse drives the curtain");
+  }
+}
+
+void LiveServer::finish_recording() { net_.recording.close(); }
+
+bool LiveServer::attach_frontend(SignalWatch& signals) {
+  const config::Config& cfg = runtime_.config();
+  if (options_.headless || cfg.render.window == "off") {
+    runtime_.attach(headless_frontend(cfg));
+    images_.clear();
+    return true;
+  }
+  if (cfg.render.window == "auto") {
+    runtime_.attach(open_frontend(cfg, true, "running headless; OSC, events and recording carry on", log_, images_));
+    images_.clear();
+    return true;
+  }
+  // required: a gallery's window must come back, so wait for the display (X may still be
+  // starting after a reboot), then give up loudly and let the supervisor try again.
+  constexpr auto kRetry = std::chrono::milliseconds(500);
+  const auto give_up = Clock::now() + std::chrono::nanoseconds(to_ns(cfg.render.display_wait_s));
+  std::string error;
+  bool told = false;
+  for (;;) {
+    if (auto frontend = open_window_frontend(cfg, error, images_)) {
+      if (told) log_.info("the display is there: window open");
+      runtime_.attach(std::move(frontend));
+      images_.clear();
+      return true;
+    }
+    if (Clock::now() >= give_up || signals.stop_requested()) break;
+    if (!told) {
+      log_.warn("no window yet (" + error + "): render.window = \"required\", waiting up to " +
+                format_text("%g", cfg.render.display_wait_s) + " s for the display");
+      told = true;
+    }
+    std::this_thread::sleep_for(kRetry);
+  }
+  if (signals.stop_requested()) {
+    log_.info(std::string(signals.reason()) + " received while waiting for the display: shutting down");
+    return false;
+  }
+  log_.error("no window (" + error + ") and render.window = \"required\": exiting 1 after waiting " +
+             format_text("%g", cfg.render.display_wait_s) + " s, for the supervisor to start curtain again");
+  return false;
+}
+
+void LiveServer::pace_frame(std::int64_t frame_start) {
+  const Frontend& frontend = runtime_.frontend();
+  const sim::FixedStepClock& clock = runtime_.clock();
+  const std::int64_t h = clock.timestep_ns();
+  // The frontend's interval (render.max_fps, or the slow rate of a hidden window) from
+  // this frame's start: measured, so a vsync that was refused or ignored, whose swap
+  // returns at once, cannot make the loop spin.
+  std::int64_t wake = frame_start + frontend.frame_interval_ns();
+  if (!frontend.paces_frames()) {
+    // Wake when the next substep is due: its start boundary, h - leftover after the
+    // instant the clock was advanced (the frame's start), not after this frame's work,
+    // which would make every substep that much late. A sleeping cloth costs a wake-up per h.
+    wake = std::max(wake, frame_start + std::clamp<std::int64_t>(h - clock.leftover_ns(), 200'000, 50'000'000));
+  }
+  // Never so late that the next frame owes more than sim.max_substeps substeps: those
+  // would be dropped. A frame cap slows the picture, never the sim.
+  wake = std::min(wake, frame_start + runtime_.config().sim.step.max_substeps * h - clock.leftover_ns());
+  const std::int64_t rest = wake - steady_ns();
+  if (rest > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(rest));
+}
+
+int LiveServer::run(SignalWatch& signals) {
+  const config::Config& cfg = runtime_.config();
+  const std::optional<std::int64_t> stop_ns =
+      options_.stop_at_s ? std::optional<std::int64_t>(to_ns(*options_.stop_at_s)) : std::nullopt;
+  config_mtime_ = file_mtime_ns(options_.config_path);
+  // SIGTERM and --duration cut even a single long substep short (sim::StepContext::abandon).
+  runtime_.driver().set_abandon_flag(&signals.stop_flag());
+  if (!attach_frontend(signals)) return signals.stop_requested() ? 0 : 1;
+  if (!is_loopback(cfg.input.osc.bind)) {
+    log_.warn("osc.bind is " + cfg.input.osc.bind + ", not loopback: anyone on that network can send input. "
+              "Limit it with input.allow; control is limited to control.allow");
+  }
+
+  origin_steady_ = steady_ns();
+  origin_realtime_ = realtime_ns();
+  // --duration raises the stop flag from the signal watcher, so it cuts a long substep
+  // short as SIGTERM does, and it is seen between substeps of a heavy frame.
+  signals.stop_after(options_.duration_s);
+  if (!start_recording()) return 1;
+  start_listener();
+  log_.info("curtain running: " + std::to_string(cfg.sim.cloth.columns) + "x" + std::to_string(sim::cloth_rows(cfg.sim.cloth, cfg.sim.world)) +
+            " cloth, h = " + std::to_string(static_cast<double>(cfg.sim.step.timestep_ns) * 1e-6).substr(0, 5) +
+            " ms, K = " + std::to_string(cfg.sim.step.iterations));
+
+  std::int64_t last = origin_steady_;
+  std::int64_t next_status = origin_steady_ + to_ns(cfg.log.status_s);
+  bool stop = false;
+  while (!stop) {
+    const std::int64_t now = steady_ns();
+    int due = runtime_.advance(now - last);
+    std::int64_t dealt_h = runtime_.clock().timestep_ns();
+    last = now;
+    if (!runtime_.handle_frontend_events(now - origin_steady_)) {
+      log_.info("quit from the window");
+      stop = true;
+    }
+    // A new h from the panel, or from a /curtain/set that a substep applies (and already
+    // runs at), deals the rest of the frame's substeps again: dealt at the old h, a larger
+    // h would start them before their boundaries, and a replay would part from this run.
+    if (runtime_.clock().timestep_ns() != dealt_h) {
+      due = runtime_.redeal(dealt_h, due, 0);
+      dealt_h = runtime_.clock().timestep_ns();
+    }
+    const std::int64_t step_start = steady_ns();
+    int ran = 0;
+    for (; ran < due && !stop; ++ran) {
+      if (runtime_.reached(stop_ns) || signals.stop_requested()) break;  // a heavy frame must not delay SIGTERM
+      wait_for_network();
+      runtime_.substep();
+      runtime_.substep_ended(steady_ns() - origin_steady_);
+      if (runtime_.clock().timestep_ns() != dealt_h) {
+        due = ran + 1 + runtime_.redeal(dealt_h, due - ran - 1, 1);
+        dealt_h = runtime_.clock().timestep_ns();
+      }
+    }
+    send_source_events();
+    runtime_.end_frame(now, static_cast<double>(steady_ns() - step_start) * 1e-6, ran);
+    runtime_.frame_done(steady_ns() - origin_steady_);
+    check_reload(now);
+    log_rejections(now);
+    if (runtime_.reached(stop_ns)) stop = true;
+    if (options_.duration_s > 0 && static_cast<double>(now - origin_steady_) * 1e-9 >= options_.duration_s) stop = true;
+    if (signals.stop_requested()) {
+      if (!signals.deadline_passed()) log_.info(std::string(signals.reason()) + " received: shutting down");
+      stop = true;
+    }
+    const double status_s = runtime_.config().log.status_s;
+    if (status_s > 0 && now >= next_status) {
+      log_status();
+      next_status = now + to_ns(status_s);
+    }
+    if (stop) break;
+    pace_frame(now);
+  }
+
+  int exit_code = 0;
+  if (!options_.screenshot.empty()) {
+    std::string error;
+    if (runtime_.screenshot(options_.screenshot, error)) {
+      log_.info("screenshot written to " + options_.screenshot +
+                (runtime_.frontend().has_window() ? "" : " (software renderer)"));
+    } else {
+      log_.error("screenshot failed: " + error);
+      exit_code = 1;
+    }
+  }
+  listener_->stop();  // the network thread is gone: net_ is ours now
+  finish_recording();
+  log_rejections(steady_ns(), true);
+  if (!options_.state_out.empty()) {
+    std::string error;
+    if (!write_state_file(options_.state_out, state(), error)) {
+      log_.error(error);
+      exit_code = 1;
+    }
+  }
+  return exit_code;
+}
+
+}  // namespace
+
+int run_live(const RunOptions& o, Logger& log, SignalWatch& signals) {
+  std::vector<render::DecodedImage> images;
+  const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log, &images);
+  if (!loaded) return 2;
+  if (const std::string clash = clashing_files({{"--config", o.config_path},
+                                                recording_file(o.record_path, loaded->record.keep),
+                                                {"--state-out", o.state_out, true},
+                                                {"--screenshot", o.screenshot, true}});
+      !clash.empty()) {
+    log.error("curtain run: " + clash);
+    return 2;
+  }
+  LiveServer server(*loaded, o, log, std::move(images));
+  return server.run(signals);
+}
+
+}  // namespace curtain::app

@@ -1,0 +1,366 @@
+// `curtain sweep`: the speed/accuracy trade of the fixed substep h against the relaxation
+// passes K, measured on one scene: does the "small steps" claim hold, and by which metrics
+// (docs/architecture.md, Measuring: bench and sweep; the results: docs/performance.md).
+//
+// For every (h, K) the same scene runs for --seconds of sim time: the config's cloth
+// falling from rest with no hands (--scene settle, the default), driven by the scripted
+// hands of sweep_scene.hpp (--scene hands), or by a recording (--session) replayed
+// through ReplaySession exactly as `curtain replay` does. Sleeping, auto-reset and threads
+// are off in every run (sweep_run_config says why).
+//
+// Cost: the wall time of the substep loop alone, one thread, per simulated second; the
+// median of --repeats fresh runs. Scene set-up is outside the clock. With --session the
+// loop includes decoding the recording's datagrams, as live input handling would.
+//
+// Accuracy: against a reference run of the same scene at h_ref = min(h)/4 (not below
+// 0.5 ms, never above min(h)) and K_ref = max(50, 4·max K) (at most 1000). Positions are
+// compared every 100 ms of sim time and at the end, each run interpolated between the
+// two substeps around the sample time (sweep_measure.hpp). Why 0.5 ms: the per-substep
+// gravity gain g·h² is 4.9e-5 px at h = 0.5 ms, already close to a float's spacing at
+// 300 px (3e-5 px); much smaller steps would measure rounding, not the method. Tearing is
+// discontinuous, so its difference is its own column (torn_mismatch), not hidden in the
+// error.
+#include "sweep_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "curtain/util/safe_write.hpp"
+#include "curtain/app/output_files.hpp"
+#include "curtain/app/sweep_measure.hpp"
+#include "curtain/app/sweep_report.hpp"
+#include "curtain/app/sweep_scene.hpp"
+#include "curtain/util/format.hpp"
+#include "curtain/config/load.hpp"
+
+namespace curtain::app {
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitUsage = 2;
+
+constexpr std::int64_t kSampleEveryNs = 100'000'000;
+// The config schema's range of sim.timestep_ms and sim.iterations.
+constexpr double kMinTimestepMs = 0.1;
+constexpr double kMaxTimestepMs = 100.0;
+constexpr int kMaxIterations = 1000;
+// The reference: a quarter of the smallest h, not below this, and this many passes at least.
+constexpr std::int64_t kReferenceMinTimestepNs = 500'000;
+constexpr int kReferenceMinIterations = 50;
+
+
+// Checks the numbers a user can get wrong; returns "" or what is wrong.
+std::string check_options(const SweepOptions& o) {
+  if (o.csv_path.empty()) return "--csv F is required";
+  if (std::string clash = clashing_files({{"--config", o.config_path},
+                                          {"--session", o.session},
+                                          {"--csv", o.csv_path, true},
+                                          {"--plot", o.plot_path, true}});
+      !clash.empty()) {
+    return clash;
+  }
+  if (o.scene != "settle" && o.scene != "hands") return "--scene must be settle or hands, not \"" + o.scene + "\"";
+  if (!o.session.empty() && o.scene != "settle") return "--scene and --session exclude each other";
+  if (o.timesteps_ms.empty()) return "--timesteps-ms needs at least one value";
+  if (o.iterations.empty()) return "--iterations needs at least one value";
+  for (double h : o.timesteps_ms) {
+    if (!std::isfinite(h) || h < kMinTimestepMs || h > kMaxTimestepMs) {
+      return format_text("--timesteps-ms: %g is outside [%g, %g] ms (sim.timestep_ms's range)", h, kMinTimestepMs,
+                         kMaxTimestepMs);
+    }
+  }
+  for (int k : o.iterations) {
+    if (k < 1 || k > kMaxIterations) {
+      return format_text("--iterations: %d is outside [1, %d] (sim.iterations's range)", k, kMaxIterations);
+    }
+  }
+  if (!std::isfinite(o.seconds) || o.seconds <= 0.0) return "--seconds must be positive";
+  if (o.seconds > 1e6) return "--seconds must be at most 1e6";
+  if (o.repeats < 1) return "--repeats must be at least 1";
+  if (!std::isfinite(o.budget_ms) || o.budget_ms <= 0.0) return "--budget-ms must be positive";
+  if (!std::isfinite(o.error_budget_px) || o.error_budget_px <= 0.0) return "--error-budget must be positive";
+  if (!std::isfinite(o.horizon_s) || o.horizon_s < 0.0) return "--horizon must be positive";
+  if (o.horizon_s > o.seconds) return format_text("--horizon %g is longer than --seconds %g", o.horizon_s, o.seconds);
+  return "";
+}
+
+// Window starts must be substep boundaries of every run and of the reference.
+std::string check_horizon(std::int64_t horizon_ns, const std::vector<SweepSetting>& settings, SweepSetting reference) {
+  std::vector<SweepSetting> all = settings;
+  all.push_back(reference);
+  for (const SweepSetting& s : all) {
+    if (horizon_ns % s.timestep_ns != 0) {
+      return format_text("--horizon %g s is not a whole number of substeps of h = %g ms%s (every h and the "
+                         "reference's must divide it: e.g. 0.3 s for 2.5, 5, 10, 15, 20 and 30 ms)",
+                         static_cast<double>(horizon_ns) * 1e-9, static_cast<double>(s.timestep_ns) * 1e-6,
+                         &s == &all.back() ? ", the reference's" : "");
+    }
+  }
+  return "";
+}
+
+template <class T>
+std::vector<T> sorted_unique(std::vector<T> values) {
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  return values;
+}
+
+// Every (h, K) pair, h outer, both ascending, duplicates dropped.
+std::vector<SweepSetting> sweep_settings(const SweepOptions& o) {
+  std::vector<std::int64_t> steps;
+  for (double h : o.timesteps_ms) steps.push_back(std::llround(h * 1e6));
+  std::vector<SweepSetting> settings;
+  for (std::int64_t h : sorted_unique(steps)) {
+    for (int k : sorted_unique(o.iterations)) settings.push_back(SweepSetting{h, k});
+  }
+  return settings;
+}
+
+SweepSetting reference_setting(const std::vector<SweepSetting>& settings) {
+  std::int64_t min_h = settings.front().timestep_ns;
+  int max_k = settings.front().iterations;
+  for (const SweepSetting& s : settings) {
+    min_h = std::min(min_h, s.timestep_ns);
+    max_k = std::max(max_k, s.iterations);
+  }
+  const std::int64_t h = std::min(min_h, std::max(min_h / 4, kReferenceMinTimestepNs));
+  const int k = std::min(kMaxIterations, std::max(kReferenceMinIterations, 4 * max_k));
+  return SweepSetting{h, k};
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Builds a fresh scene for one run: the scripted hands or a new pass over the recording.
+class SceneFactory {
+ public:
+  SceneFactory(const config::Config& base, const SweepOptions& o, std::int64_t duration_ns)
+      : base_(base), session_(o.session), scene_(o.scene) {
+    if (session_.empty() && scene_ == "hands") hands_ = scripted_hands(base.sim, duration_ns);
+  }
+  // `log` is the user's logger for the first open (it reports the file once), and a quiet
+  // one afterwards, so 36 runs do not repeat the same lines.
+  // `sleeping`: with the config's sim.sleep settings instead of sleep off (the run that
+  // measures how much of the scene the cloth would sleep through).
+  std::unique_ptr<SweepScene> make(SweepSetting setting, Logger& log, std::string& error,
+                                   bool sleeping = false) const {
+    config::Config run = sweep_run_config(base_, setting);
+    if (sleeping) run.sim.step.sleep = base_.sim.step.sleep;
+    if (session_.empty()) return make_scripted_scene(run, hands_);
+    return open_session_scene(session_, run, log, error);
+  }
+  std::string describe() const {
+    if (!session_.empty()) return "the recording " + session_;
+    if (scene_ == "settle") return "no hands: the cloth falls from rest and settles (scene settle)";
+    return format_text("the scripted hands (%zu samples; design: sweep_scene.hpp)", hands_.size());
+  }
+
+ private:
+  config::Config base_;
+  std::string session_;
+  std::string scene_;
+  std::vector<sim::PointerSample> hands_;
+};
+
+// The Pareto front as a table for stdout.
+std::string front_table(const std::vector<SweepResult>& results) {
+  std::string text = "Pareto front (no other run is both cheaper and more accurate), by cost:\n";
+  text += "  timestep_ms  iterations  cost_ms_per_sim_s  ms_per_60fps_frame  rms_error_px  max_error_px  max_strain  "
+          "torn_mismatch  worst_window_rms  worst_window_max\n";
+  for (std::size_t i : pareto_front(results)) {
+    const SweepResult& r = results[i];
+    const double cost_ms = r.cost_ns_per_sim_s * 1e-6;
+    text += format_text("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13.4g  %16.4g  %16.4g\n",
+                        static_cast<double>(r.setting.timestep_ns) * 1e-6, r.setting.iterations, cost_ms,
+                        cost_ms / 60.0, r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
+                        r.accuracy.torn_mismatch, r.accuracy.worst_rms_error, r.accuracy.worst_max_error);
+  }
+  return text;
+}
+
+int sweep(const SweepOptions& o, Logger& log) {
+  if (const std::string problem = check_options(o); !problem.empty()) {
+    log.error("curtain sweep: " + problem);
+    return kExitUsage;
+  }
+  const config::LoadResult loaded = config::load(o.config_path, o.sets);
+  if (!loaded.ok()) {
+    for (const auto& e : loaded.errors) log.error(e.str());
+    return kExitUsage;
+  }
+  const config::Config& base = loaded.config;
+  log.set_level(parse_log_level(base.log.level));
+  if (base.sim.step.threads > 1) log.info("sweep: timing one thread (sim.threads is ignored by the sweep)");
+  // Fail now rather than after a minute of runs, without creating either file yet.
+  for (const std::string& output : {o.csv_path, o.plot_path}) {
+    if (const std::string problem = output.empty() ? "" : files::write_problem(output); !problem.empty()) {
+      log.error("curtain sweep: " + problem);
+      return kExitRuntime;
+    }
+  }
+
+  const std::vector<SweepSetting> settings = sweep_settings(o);
+  const SweepSetting reference = reference_setting(settings);
+  const std::int64_t horizon_ns = std::llround(o.horizon_s * 1e9);
+  if (horizon_ns > 0) {
+    if (const std::string problem = check_horizon(horizon_ns, settings, reference); !problem.empty()) {
+      log.error("curtain sweep: " + problem);
+      return kExitUsage;
+    }
+  }
+  const std::int64_t duration_ns = std::llround(o.seconds * 1e9);
+  const std::vector<std::int64_t> times = sample_times(duration_ns, kSampleEveryNs);
+  const SceneFactory scenes(base, o, duration_ns);
+  Logger quiet(LogLevel::error);
+
+  const auto sweep_start = std::chrono::steady_clock::now();
+  std::string error;
+  std::unique_ptr<SweepScene> reference_scene = scenes.make(reference, log, error);
+  if (!reference_scene) {
+    log.error("curtain sweep: " + error);
+    return kExitUsage;
+  }
+  const std::size_t windows = horizon_ns > 0 ? window_count(duration_ns, horizon_ns) : 1;
+  const std::string reference_text =
+      horizon_ns > 0
+          ? format_text("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); %zu windows of %g s: "
+                        "every run restarts from the reference's state at each window's start (positions, velocities, "
+                        "torn links) and is compared with it at the window's end",
+                        setting_label(reference).c_str(), windows, o.horizon_s)
+          : format_text("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared "
+                        "every %.1f s of sim time and at the end, each run interpolated linearly between the substeps "
+                        "around the sample time",
+                        setting_label(reference).c_str(), static_cast<double>(kSampleEveryNs) * 1e-9);
+  log.info(format_text("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", settings.size(), o.seconds,
+                       base.sim.cloth.columns, sim::cloth_rows(base.sim.cloth, base.sim.world)) +
+           scenes.describe());
+  log.info("sweep: " + reference_text);
+
+  RunAccuracy reference_accuracy;
+  ReferenceTrajectory trajectory;
+  WindowReference window_reference;
+  if (horizon_ns > 0) {
+    window_reference = record_window_reference(*reference_scene, horizon_ns, duration_ns, reference_accuracy);
+  } else {
+    trajectory = record_reference(*reference_scene, times, duration_ns, reference_accuracy);
+  }
+  reference_scene.reset();
+  if (!reference_accuracy.finite) {
+    log.error("curtain sweep: the reference run did not stay finite; nothing can be compared with it");
+    return kExitRuntime;
+  }
+  log.info(format_text("sweep: reference done in %.1f s: max strain %.4g, %llu links torn",
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count(),
+                       reference_accuracy.max_strain, static_cast<unsigned long long>(reference_accuracy.links_torn)));
+  if (reference_accuracy.links_torn > 0) {
+    log.warn("sweep: the reference tore the cloth; runs that tear elsewhere differ discontinuously "
+             "(see torn_mismatch) and their position error is dominated by it");
+  }
+
+  std::vector<SweepResult> results;
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    SweepResult r;
+    r.setting = settings[i];
+    std::unique_ptr<SweepScene> measured = scenes.make(r.setting, quiet, error);
+    if (!measured) {
+      log.error("curtain sweep: " + error);
+      return kExitRuntime;
+    }
+    r.horizon_s = horizon_ns > 0 ? o.horizon_s : 0.0;
+    r.windows = windows;
+    r.accuracy = horizon_ns > 0 ? measure_windows(*measured, window_reference, duration_ns)
+                                : measure_against(*measured, trajectory, times, duration_ns);
+    measured.reset();
+    // Part by part in a run of its own: the clock reads between the parts stay out of the cost.
+    std::unique_ptr<SweepScene> staged = scenes.make(r.setting, quiet, error);
+    if (!staged) {
+      log.error("curtain sweep: " + error);
+      return kExitRuntime;
+    }
+    r.stages = time_stages(*staged, duration_ns);
+    staged.reset();
+    if (base.sim.step.sleep) {
+      std::unique_ptr<SweepScene> sleeping = scenes.make(r.setting, quiet, error, true);
+      if (!sleeping) {
+        log.error("curtain sweep: " + error);
+        return kExitRuntime;
+      }
+      r.stages.asleep_fraction = asleep_fraction(*sleeping, duration_ns);
+    }
+    // Timed separately from the measured run, so sampling never lands inside the clock.
+    std::vector<double> costs;
+    for (int repeat = 0; repeat < o.repeats; ++repeat) {
+      std::unique_ptr<SweepScene> timed = scenes.make(r.setting, quiet, error);
+      if (!timed) {
+        log.error("curtain sweep: " + error);
+        return kExitRuntime;
+      }
+      costs.push_back(time_stepping(*timed, duration_ns));
+    }
+    r.cost_ns_per_sim_s = median(costs);
+    results.push_back(r);
+    log.info(format_text("sweep: run %zu of %zu, %s: cost %.2f ms per sim s, rms error %.4g px (max %.4g; worst "
+                         "window %.4g), max strain %.3g, torn %llu (mismatch %.3g)%s",
+                         i + 1, settings.size(), setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6,
+                         r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.worst_rms_error, r.accuracy.max_strain,
+                         static_cast<unsigned long long>(r.accuracy.links_torn), r.accuracy.torn_mismatch,
+                         r.accuracy.finite ? "" : ", NOT FINITE"));
+  }
+
+  if (!write_sweep_csv(o.csv_path, results, error)) {
+    log.error("curtain sweep: " + error);
+    return kExitRuntime;
+  }
+  log.info(format_text("sweep: %zu runs in %.1f s; wrote ", results.size(),
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count()) +
+           o.csv_path);
+
+  std::printf("curtain sweep: %g s of sim time, %s\n%s\n\n%s\n%s\n%s", o.seconds, scenes.describe().c_str(),
+              reference_text.c_str(), front_table(results).c_str(), stage_table(results).c_str(),
+              recommendation(results, o.error_budget_px, o.budget_ms).c_str());
+  std::fflush(stdout);
+
+  if (!o.plot_path.empty()) {
+    const std::string title = format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
+                                          sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
+                              (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " +
+                              setting_label(reference) +
+                              (horizon_ns > 0 ? format_text("; %g s horizons (mean window)", o.horizon_s) : "") +
+                              (base.sim.pointer.profile == sim::InfluenceProfile::smooth ? "; smooth profile" : "");
+    switch (plot_sweep(o.plot_path, results, title, o.budget_ms * 60.0, o.error_budget_px, log, error)) {
+      case PlotOutcome::written:
+        log.info("sweep: wrote " + o.plot_path);
+        break;
+      case PlotOutcome::no_gnuplot:
+        log.warn("sweep: " + error + " (the CSV is written)");
+        break;
+      case PlotOutcome::failed:
+        log.error("curtain sweep: " + error);
+        return kExitRuntime;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int run_sweep(const SweepOptions& options, Logger& log) {
+  try {
+    return sweep(options, log);
+  } catch (const std::exception& e) {
+    log.error(std::string("curtain sweep: ") + e.what());
+    return kExitRuntime;
+  }
+}
+
+}  // namespace curtain::app

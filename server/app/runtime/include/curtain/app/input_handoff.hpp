@@ -1,0 +1,97 @@
+// Where the network thread hands over to the sim thread: the decode entry behind a mutex,
+// and bounded queues of samples, control requests and source events. The live server
+// and the replayer both feed datagrams through decode() here.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "curtain/util/bounded_queue.hpp"
+#include "curtain/config/config.hpp"
+#include "curtain/input/osc_decoder.hpp"
+
+namespace curtain::app {
+
+class InputHub final : public input::SourceSink, public input::ControlSink {
+ public:
+  explicit InputHub(const config::Config& config);
+
+  // The one decode entry (any thread). `arrival_ns` is run time: ns since the run's origin,
+  // the stamp every decision uses. `received_ns` is when the kernel received the datagram,
+  // run time, which goes with its samples only to measure latency (Runtime); kNotReceived
+  // for a datagram that did not come from a socket (a replay).
+  static constexpr std::int64_t kNotReceived = -1;
+  input::DatagramOutcome decode(const std::uint8_t* bytes, std::size_t size, const input::Sender& from,
+                                std::int64_t arrival_ns, std::int64_t received_ns = kNotReceived);
+  void expire(std::int64_t now_ns);
+  void configure(const config::Config& config);
+  // Tells `listener` about every observation from now on (nullptr: none, the default).
+  void set_listener(input::ObservationListener* listener);
+
+  // Sim thread: everything queued so far (appended to the vectors). With `received`, each
+  // sample's datagram's receive time is appended there too, one per sample (kNotReceived
+  // for the mouse and replayed datagrams).
+  void drain(std::vector<sim::PointerSample>& samples, std::vector<input::ControlRequest>& controls,
+             std::vector<std::int64_t>* received = nullptr);
+  void drain_events(std::vector<input::SourceEvent>& events);
+  // The mouse is one more source, pushed by the window through the same queue (a full
+  // queue counts it in queue_dropped, as for every source).
+  void push_mouse(const sim::PointerSample& s) {
+    if (!samples_.push(Queued{s, kNotReceived})) ++mouse_dropped_;
+  }
+  // The mouse's slot: the one after the tracked sources' table, whatever its size now.
+  std::uint32_t mouse_slot() const;
+
+  input::OscCounters counters() const;
+  input::SourceCounters source_counters() const;
+  input::Dialect dialect_of_slot(std::uint32_t slot) const;
+  std::vector<std::string> synapse_joints_in_use() const;
+  std::uint64_t events_dropped() const { return events_dropped_.load(); }
+
+  // SourceSink / ControlSink: called by the decoder, under the decode lock.
+  bool sample(const sim::PointerSample& s) override { return samples_.push(Queued{s, received_ns_}); }
+  void source_event(const input::SourceEvent& e) override;
+  void control(const input::ControlRequest& r) override;
+  void control_rejected(const input::ControlRequest& r) override;
+  void unrecognised(const input::UnrecognisedMessage& m) override;
+
+  // Control requests rejected since the last call (senders outside control.allow), and
+  // the newest of them, for a rate-limited log line.
+  struct Rejections {
+    std::uint64_t count = 0;
+    input::ControlRequest last;
+  };
+  Rejections take_rejections();
+  // One line for each form of unrecognised message (dialect, address, type tags) seen for
+  // the first time since the last call, for the log at debug level. At most
+  // kMaxUnrecognisedForms forms are ever reported: a flood of forged addresses is counted
+  // in osc.unknown, not logged.
+  std::vector<std::string> take_unrecognised();
+  static constexpr std::size_t kMaxUnrecognisedForms = 256;
+
+ private:
+  // A sample and its datagram's receive time (latency only).
+  struct Queued {
+    sim::PointerSample sample;
+    std::int64_t received_ns;
+  };
+  mutable std::mutex decode_mutex_;
+  input::OscInput input_;
+  std::int64_t received_ns_ = kNotReceived;  // under decode_mutex_: the datagram in decode
+  BoundedQueue<Queued> samples_;
+  std::vector<Queued> drained_;  // the sim thread's, reused by drain()
+  BoundedQueue<input::ControlRequest> controls_;
+  BoundedQueue<input::SourceEvent> events_;
+  std::atomic<std::uint64_t> controls_dropped_{0};
+  std::atomic<std::uint64_t> events_dropped_{0};
+  std::atomic<std::uint64_t> mouse_dropped_{0};
+  Rejections rejections_;  // under decode_mutex_
+  std::set<std::string> unrecognised_forms_;     // under decode_mutex_
+  std::vector<std::string> unrecognised_lines_;  // under decode_mutex_; not yet taken
+};
+
+}  // namespace curtain::app

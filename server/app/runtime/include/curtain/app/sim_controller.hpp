@@ -1,0 +1,84 @@
+// The sim plus everything that happens at substep boundaries, shared by the live server
+// and the replayer so both reach the same state from the same timeline: pointer samples,
+// control requests (/curtain/reset, gravity, set) and the auto-reset rules all take
+// effect at the first boundary at or after their stamp.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "curtain/util/logger.hpp"
+#include "curtain/config/config.hpp"
+#include "curtain/input/osc_decoder.hpp"
+#include "curtain/sim/executor.hpp"
+#include "curtain/sim/simulation.hpp"
+
+namespace curtain::app {
+
+struct DriverCounters {
+  std::int64_t resets = 0;           // restarts of every kind
+  std::int64_t auto_resets = 0;      // by reset.idle_s or reset.torn_fraction
+  std::int64_t settings_applied = 0;
+  std::int64_t settings_rejected = 0;
+};
+
+class SimDriver {
+ public:
+  struct Hooks {
+    // A control request asked for the status (live: reply to its sender).
+    std::function<void(const input::ControlRequest&)> status;
+    // The config changed (a /curtain/set, the panel, a reload): reconfigure the rest.
+    std::function<void(const config::Config&)> config_changed;
+    // The cloth was restarted (for the /curtain/reset event).
+    std::function<void(const char* reason)> restarted;
+  };
+
+  SimDriver(const config::Config& config, Logger& log, Hooks hooks);
+  ~SimDriver();
+
+  // Stamps are sim time (ns). Samples and requests may arrive in any order between
+  // boundaries; each takes effect at the first boundary at or after its stamp.
+  void push_sample(const sim::PointerSample& sample) { sim_.push(sample); }
+  void push_control(const input::ControlRequest& request);
+  // One substep: due controls, then the sim, then the auto-reset rules.
+  void substep();
+
+  // Validates one "key=value" like the file does and applies it. Returns "" or the error
+  // ("key: problem"; the caller adds where it came from). `source` names who set it in
+  // the log line of the change ("panel", "/curtain/set from 10.0.0.5:9000").
+  std::string apply_setting(const std::string& key, const std::string& value, const std::string& source = "setting");
+  // Applies a whole new config (a reload). A changed grid rebuilds the cloth; nothing
+  // restarts sim time. Every changed key is logged as "why: key: old → new".
+  void apply_config(const config::Config& config, const std::string& why);
+  void restart(const char* reason);
+  void set_gravity(bool on);
+  // See sim::Simulation::set_abandon_flag.
+  void set_abandon_flag(const std::atomic<bool>* flag) { sim_.set_abandon_flag(flag); }
+
+  const sim::Simulation& sim() const { return sim_; }
+  // For tools that set the cloth's state (curtain sweep --horizon restarts a run).
+  sim::Simulation& mutable_sim() { return sim_; }
+  const config::Config& config() const { return config_; }
+  const DriverCounters& counters() const { return counters_; }
+  sim::TearTally take_tears() { return sim_.take_tears(); }
+
+ private:
+  void apply_control(const input::ControlRequest& request);
+  void log_changes(const config::Config& from, const config::Config& to, const std::string& why);
+  void check_auto_reset();
+  void rebuild_executor();
+
+  config::Config config_;
+  Logger& log_;
+  Hooks hooks_;
+  sim::Simulation sim_;
+  std::unique_ptr<sim::Executor> executor_;
+  std::deque<input::ControlRequest> controls_;  // sorted by time
+  DriverCounters counters_;
+  std::int64_t idle_since_ns_ = 0;  // sim time since which no pointer was active
+};
+
+}  // namespace curtain::app

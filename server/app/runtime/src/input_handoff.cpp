@@ -1,0 +1,123 @@
+#include "curtain/app/input_handoff.hpp"
+
+#include <utility>
+
+#include "curtain/util/printable.hpp"
+#include "curtain/app/startup.hpp"
+
+namespace curtain::app {
+
+namespace {
+constexpr std::size_t kControlQueue = 1024;
+constexpr std::size_t kEventQueue = 4096;
+}  // namespace
+
+InputHub::InputHub(const config::Config& config)
+    : input_(config.input, tracker_context(config), *this, *this),
+      samples_(static_cast<std::size_t>(config.input.queue_capacity)),
+      controls_(kControlQueue),
+      events_(kEventQueue) {}
+
+input::DatagramOutcome InputHub::decode(const std::uint8_t* bytes, std::size_t size, const input::Sender& from,
+                                        std::int64_t arrival_ns, std::int64_t received_ns) {
+  std::lock_guard lock(decode_mutex_);
+  received_ns_ = received_ns;
+  const input::DatagramOutcome outcome = input_.decode(bytes, size, from, arrival_ns);
+  received_ns_ = kNotReceived;  // a source's expiry (leave samples) comes from no datagram
+  return outcome;
+}
+
+void InputHub::expire(std::int64_t now_ns) {
+  std::lock_guard lock(decode_mutex_);
+  input_.expire(now_ns);
+}
+
+void InputHub::configure(const config::Config& config) {
+  std::lock_guard lock(decode_mutex_);
+  input_.configure(config.input, tracker_context(config));
+}
+
+void InputHub::set_listener(input::ObservationListener* listener) {
+  std::lock_guard lock(decode_mutex_);
+  input_.set_listener(listener);
+}
+
+std::uint32_t InputHub::mouse_slot() const {
+  std::lock_guard lock(decode_mutex_);
+  return input_.tracker().mouse_slot();
+}
+
+void InputHub::drain(std::vector<sim::PointerSample>& samples, std::vector<input::ControlRequest>& controls,
+                     std::vector<std::int64_t>* received) {
+  drained_.clear();
+  samples_.drain(drained_);
+  for (const Queued& q : drained_) {
+    samples.push_back(q.sample);
+    if (received) received->push_back(q.received_ns);
+  }
+  controls_.drain(controls);
+}
+
+void InputHub::drain_events(std::vector<input::SourceEvent>& events) { events_.drain(events); }
+
+void InputHub::source_event(const input::SourceEvent& e) {
+  if (!events_.push(e)) ++events_dropped_;
+}
+
+void InputHub::control(const input::ControlRequest& r) {
+  if (!controls_.push(r)) ++controls_dropped_;
+}
+
+void InputHub::control_rejected(const input::ControlRequest& r) {
+  ++rejections_.count;  // called by the decoder, under the decode lock
+  rejections_.last = r;
+}
+
+void InputHub::unrecognised(const input::UnrecognisedMessage& m) {
+  // Called by the decoder, under the decode lock.
+  if (unrecognised_forms_.size() >= kMaxUnrecognisedForms) return;
+  const std::string address = util::printable(m.address.substr(0, 128));
+  const std::string tags = util::printable(m.tags.substr(0, 64));
+  const std::string dialect = m.dialect ? input::dialect_name(*m.dialect) : "";
+  if (!unrecognised_forms_.insert(dialect + " " + address + " ," + tags).second) return;
+  std::string line = "unrecognised message " + address + " ," + tags + " from " + input::format_ipv4(m.sender.address) +
+                     ":" + std::to_string(m.sender.port);
+  line += m.dialect ? " (the address is " + dialect + "'s, the form is not; counted in osc.unknown_by_dialect." + dialect + ")"
+                    : " (no dialect has this address; counted in osc.unknown)";
+  line += "; each form is logged once";
+  unrecognised_lines_.push_back(std::move(line));
+}
+
+std::vector<std::string> InputHub::take_unrecognised() {
+  std::lock_guard lock(decode_mutex_);
+  return std::exchange(unrecognised_lines_, {});
+}
+
+InputHub::Rejections InputHub::take_rejections() {
+  std::lock_guard lock(decode_mutex_);
+  return std::exchange(rejections_, Rejections{});
+}
+
+input::OscCounters InputHub::counters() const {
+  std::lock_guard lock(decode_mutex_);
+  input::OscCounters c = input_.counters();
+  c.queue_dropped += controls_dropped_.load() + mouse_dropped_.load();
+  return c;
+}
+
+input::SourceCounters InputHub::source_counters() const {
+  std::lock_guard lock(decode_mutex_);
+  return input_.source_counters();
+}
+
+input::Dialect InputHub::dialect_of_slot(std::uint32_t slot) const {
+  std::lock_guard lock(decode_mutex_);
+  return input_.tracker().dialect_of_slot(slot);
+}
+
+std::vector<std::string> InputHub::synapse_joints_in_use() const {
+  std::lock_guard lock(decode_mutex_);
+  return input_.synapse_joints_in_use();
+}
+
+}  // namespace curtain::app

@@ -1,0 +1,265 @@
+#include "curtain/app/runtime.hpp"
+
+#include <filesystem>
+
+#include "curtain/config/save.hpp"
+#include "curtain/input/input_def.hpp"
+
+namespace curtain::app {
+
+namespace {
+
+constexpr std::int64_t kSecond = 1'000'000'000;
+constexpr const char* kSavedWithoutConfig = "curtain-saved.toml";  // in the working directory
+
+// The HUD's source line: the dialects with an active source, by name, and the mouse last
+// (fourteen dialects side by side would not fit a window).
+std::vector<render::SourceCount> active_sources(const input::SourceCounters& counters, bool mouse_active) {
+  std::vector<render::SourceCount> out;
+  for (std::size_t d = 0; d < static_cast<std::size_t>(input::Dialect::mouse); ++d) {
+    const std::uint64_t active = counters.active_by_dialect[d];
+    if (active > 0) out.push_back({input::dialect_name(static_cast<input::Dialect>(d)), active});
+  }
+  out.push_back({input::dialect_name(input::Dialect::mouse), mouse_active ? 1u : 0u});
+  return out;
+}
+
+render::TuningValues tuning_values(const config::Config& c) {
+  render::TuningValues t;
+  t.force_scale = c.sim.pointer.force_scale;
+  t.influence_radius = c.sim.pointer.influence_radius;
+  t.tear_radius = c.sim.pointer.tear_radius;
+  t.tear_distance = c.sim.tear.distance;
+  t.iterations = c.sim.step.iterations;
+  t.timestep_ms = static_cast<float>(c.sim.step.timestep_ns) * 1e-6f;
+  t.gravity = c.sim.step.gravity;
+  return t;
+}
+
+
+}  // namespace
+
+Runtime::Runtime(const config::Config& config, Logger& log, Hooks hooks, std::string config_path,
+                 Mode mode)
+    : log_(log),
+      hooks_(std::move(hooks)),
+      config_path_(std::move(config_path)),
+      baseline_(config),
+      mode_(mode),
+      hub_(config),
+      driver_(config, log,
+              SimDriver::Hooks{[this](const input::ControlRequest& r) {
+                                 if (hooks_.status) hooks_.status(r);
+                               },
+                               [this](const config::Config& c) { config_changed(c); },
+                               [this](const char* reason) {
+                                 if (hooks_.restarted) hooks_.restarted(reason);
+                               }}),
+      // Live, a substep runs as soon as the wall reaches its start boundary (the latency
+      // from a datagram to its substep is at most h plus the loop's delay, not up to 2h);
+      // a replay steps by sim time and only paces by this clock.
+      clock_(config.sim.step.timestep_ns, config.sim.step.max_substeps,
+             mode == Mode::live ? sim::FixedStepClock::Start::at_boundary : sim::FixedStepClock::Start::after_substep),
+      frontend_(headless_frontend(config)),
+      inspector_(config) {
+  raw_overlay_setting_ = config.render.raw_overlay;
+  show_raw_overlay(config.render.raw_overlay);
+}
+
+void Runtime::show_raw_overlay(bool on) {
+  raw_overlay_ = on;
+  hub_.set_listener(on ? &inspector_ : nullptr);
+}
+
+void Runtime::config_changed(const config::Config& c) {
+  hub_.configure(c);
+  clock_.set_timestep(c.sim.step.timestep_ns);
+  clock_.set_max_substeps(c.sim.step.max_substeps);
+  frontend_->apply(c.render);
+  inspector_.configure(c);
+  if (c.render.raw_overlay != raw_overlay_setting_) {
+    raw_overlay_setting_ = c.render.raw_overlay;
+    show_raw_overlay(c.render.raw_overlay);
+  }
+  if (hooks_.config_changed) hooks_.config_changed(c);
+}
+
+void Runtime::substep() {
+  samples_.clear();
+  received_.clear();
+  controls_.clear();
+  hub_.drain(samples_, controls_, &received_);
+  const std::int64_t dropped = mode_ == Mode::live ? clock_.dropped_ns() : 0;
+  for (auto& s : samples_) {
+    s.time_ns -= dropped;
+    driver_.push_sample(s);
+  }
+  for (auto& c : controls_) {
+    c.time_ns -= dropped;
+    driver_.push_control(c);
+  }
+  latency_.handed(samples_, received_);
+  latency_.substep_starts(driver_.sim().time_ns());
+  driver_.substep();
+}
+
+void Runtime::frame_done(std::int64_t run_ns) {
+  if (frontend_->has_window()) latency_.frame_drawn(run_ns);
+}
+
+void Runtime::attach(std::unique_ptr<Frontend> frontend) {
+  frontend_ = std::move(frontend);
+  latency_.track_frames(frontend_->has_window());
+}
+
+bool Runtime::handle_frontend_events(std::int64_t run_ns) {
+  window_events_.clear();
+  frontend_->poll(window_events_);
+  // Known once the window's loader has read the file: each told once.
+  for (const std::string& problem : frontend_->take_image_problems()) {
+    log_.warn(problem + "; the cloth keeps its last good image");
+  }
+  for (const auto& e : window_events_) handle(e, run_ns);
+  return !quit_;
+}
+
+void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
+  using Kind = render::WindowEvent::Kind;
+  if (e.kind == Kind::quit) {
+    quit_ = true;
+    return;
+  }
+  if (mode_ == Mode::replay) {
+    if (!told_view_only_ && e.kind != Kind::mouse_up) {
+      log_.info("the replay window only shows the recording: keys, mouse and panel do not change it");
+      told_view_only_ = true;
+    }
+    return;
+  }
+  switch (e.kind) {
+    case Kind::quit: break;
+    case Kind::restart: driver_.restart("'r' key"); break;
+    case Kind::toggle_gravity: {
+      const bool on = !driver_.config().sim.step.gravity_enabled;
+      driver_.set_gravity(on);
+      log_.info(std::string("gravity ") + (on ? "on" : "off") + " ('g' key)");
+      break;
+    }
+    case Kind::save_config: save_config(); break;
+    case Kind::toggle_raw_overlay:
+      show_raw_overlay(!raw_overlay_);
+      log_.info(std::string("raw-input overlay ") + (raw_overlay_ ? "on" : "off") + " ('i' key)");
+      break;
+    case Kind::mouse:
+      if (!mouse_.active()) log_.debug("source entered: mouse");
+      mouse_.press(e.x, e.y, e.action, run_ns, driver_.config(), hub_);
+      break;
+    case Kind::mouse_up:
+      if (mouse_.active()) log_.debug("source left: mouse");
+      mouse_.release(run_ns, hub_);
+      break;
+    case Kind::set_value: {
+      const std::string error = driver_.apply_setting(e.key, e.value, "panel");
+      if (!error.empty()) log_.warn("panel setting rejected: " + error);
+      break;
+    }
+  }
+}
+
+void Runtime::reload(const config::Config& loaded, const std::string& why) {
+  baseline_ = loaded;
+  driver_.apply_config(loaded, why);
+}
+
+void Runtime::save_config() {
+  // Without --config there is no file the next start reads: write a file of the changes
+  // and say how to use it.
+  std::string path = config_path_;
+  if (path.empty()) {
+    std::error_code ignored;
+    path = (std::filesystem::current_path(ignored) / kSavedWithoutConfig).string();
+  }
+  const config::SaveResult r = config::save_config(path, baseline_, driver_.config());
+  if (!r.ok) {
+    log_.error("config not saved: " + r.error);
+    return;
+  }
+  std::string line = "config saved to " + r.path + " (" + std::to_string(r.changed) + " keys changed in this run)";
+  if (config_path_.empty()) {
+    line += "; this run had no --config, so start with --config " + r.path + " to use it";
+  } else if (r.path != config_path_) {
+    line += "; " + config_path_ + " is read-only, so it was left alone";
+  }
+  log_.info(line);
+  if (hooks_.saved) hooks_.saved(r.path);
+}
+
+void Runtime::end_frame(std::int64_t now_ns, double step_ms, int substeps) {
+  ++frames_;
+  if (window_start_ns_ < 0) window_start_ns_ = now_ns;
+  ++window_frames_;
+  window_step_ms_ += step_ms;
+  window_substeps_ += substeps;
+  if (now_ns - window_start_ns_ >= kSecond) {
+    fps_ = static_cast<double>(window_frames_) * 1e9 / static_cast<double>(now_ns - window_start_ns_);
+    average_step_ms_ = window_step_ms_ / static_cast<double>(window_frames_);
+    average_substeps_ = static_cast<double>(window_substeps_) / static_cast<double>(window_frames_);
+    window_start_ns_ = now_ns;
+    window_frames_ = 0;
+    window_substeps_ = 0;
+    window_step_ms_ = 0.0;
+    hud_to_substep_ = latency_.to_substep().summary();
+    hud_to_frame_ = latency_.to_frame().summary();
+  }
+  if (frontend_->has_window()) draw();
+}
+
+void Runtime::draw() {
+  const config::Config& c = driver_.config();
+  const sim::Simulation& s = driver_.sim();
+  // A replay frame shows a whole substep; live, the leftover of the clock is the fraction
+  // of the next substep the wall is already into.
+  const bool interpolate = c.render.interpolate && mode_ == Mode::live;
+  sim::capture(s, view_, interpolate);
+  view_.alpha = interpolate ? static_cast<float>(clock_.leftover_ns()) / static_cast<float>(clock_.timestep_ns()) : 1.0f;
+  render::HudInfo hud;
+  hud.fps = fps_;
+  hud.sim_ms_per_frame = average_step_ms_;
+  hud.substeps_per_frame = average_substeps_;
+  hud.dropped_s = static_cast<double>(clock_.dropped_ns()) * 1e-9;
+  hud.sim_time_s = static_cast<double>(s.time_ns()) * 1e-9;
+  hud.active_sources = active_sources(hub_.source_counters(), mouse_.active());
+  hud.links_torn = s.links_torn();
+  hud.links_total = s.cloth().link_count();
+  const input::OscCounters osc = hub_.counters();
+  hud.osc_datagrams = osc.datagrams;
+  hud.osc_malformed = osc.malformed;
+  hud.asleep = s.asleep();
+  hud.gravity = c.sim.step.gravity_enabled;
+  hud.latency_measured = hud_to_substep_.count > 0;
+  hud.latency_substep_ms = {hud_to_substep_.p50_ms, hud_to_substep_.p99_ms, hud_to_substep_.max_ms};
+  hud.latency_frame_ms = {hud_to_frame_.p50_ms, hud_to_frame_.p99_ms, hud_to_frame_.max_ms};
+  hud.input.visible = raw_overlay_;
+  if (raw_overlay_) hud.input.markers = inspector_.markers(s.time_ns());
+  frontend_->draw(view_, hud, tuning_values(c));
+}
+
+bool Runtime::screenshot(const std::string& png_path, std::string& error) {
+  sim::capture(driver_.sim(), view_);
+  return frontend_->screenshot(view_, png_path, error);
+}
+
+RunState Runtime::state(const char* mode) const {
+  RunState s;
+  s.sim = &driver_.sim();
+  s.dropped_ns = clock_.dropped_ns();
+  s.osc = hub_.counters();
+  s.sources = hub_.source_counters();
+  mouse_.add_to(s.sources);
+  s.resets = driver_.counters().resets;
+  s.mode = mode;
+  s.frames = frames_;
+  return s;
+}
+
+}  // namespace curtain::app

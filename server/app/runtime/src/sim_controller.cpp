@@ -1,0 +1,158 @@
+#include "curtain/app/sim_controller.hpp"
+
+#include <cmath>
+#include <thread>
+
+#include "curtain/util/format.hpp"
+#include "curtain/app/thread_pool.hpp"
+#include "curtain/sim/time_ordered.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/config/schema.hpp"
+#include "curtain/input/net_address.hpp"
+
+namespace curtain::app {
+
+namespace {
+// The tracked sources' table, plus the mouse's slot after it (SourceTracker::mouse_slot).
+std::size_t pointer_slots(const config::Config& c) { return static_cast<std::size_t>(c.input.max_sources) + 1; }
+}  // namespace
+
+SimDriver::SimDriver(const config::Config& config, Logger& log, Hooks hooks)
+    : config_(config), log_(log), hooks_(std::move(hooks)),
+      sim_(config.sim, pointer_slots(config)) {
+  rebuild_executor();
+}
+
+SimDriver::~SimDriver() = default;
+
+void SimDriver::rebuild_executor() {
+  // "auto" follows the cloth's size, so a grid change may change the count.
+  const int threads = sim::auto_threads(config_.sim, static_cast<int>(std::thread::hardware_concurrency()));
+  if (threads > 1) {
+    if (!executor_ || executor_->concurrency() != threads) {
+      executor_ = std::make_unique<ThreadPool>(threads);
+    }
+  } else if (!executor_ || executor_->concurrency() != 1) {
+    executor_ = std::make_unique<sim::InlineExecutor>();
+  }
+}
+
+void SimDriver::push_control(const input::ControlRequest& request) {
+  sim::insert_by_time(controls_, request);
+}
+
+void SimDriver::substep() {
+  while (!controls_.empty() && controls_.front().time_ns <= sim_.time_ns()) {
+    apply_control(controls_.front());
+    controls_.pop_front();
+  }
+  sim_.substep(*executor_);
+  check_auto_reset();
+}
+
+void SimDriver::apply_control(const input::ControlRequest& r) {
+  using Kind = input::ControlRequest::Kind;
+  const std::string from = " from " + input::format_ipv4(r.sender.address) + ":" + std::to_string(r.sender.port);
+  switch (r.kind) {
+    case Kind::reset:
+      restart(("/curtain/reset" + from).c_str());
+      break;
+    case Kind::gravity:
+      set_gravity(r.value != 0);
+      log_.info(std::string("gravity ") + (r.value != 0 ? "on" : "off") + " (/curtain/gravity" + from + ")");
+      break;
+    case Kind::status:
+      if (hooks_.status) hooks_.status(r);
+      break;
+    case Kind::set: {
+      if (r.too_long) {
+        ++counters_.settings_rejected;
+        log_.warn("/curtain/set" + from + " rejected: " + config::echo(r.key) + format_text(
+                  ": a key over %zu bytes or a value over %zu bytes is not read", input::ControlRequest::kMaxSetKeyBytes,
+                  input::ControlRequest::kMaxSetValueBytes));
+        break;
+      }
+      const std::string error = apply_setting(r.key, r.text, "/curtain/set" + from);
+      if (!error.empty()) log_.warn("/curtain/set" + from + " rejected: " + error);
+      break;
+    }
+  }
+}
+
+void SimDriver::restart(const char* reason) {
+  sim_.restart();
+  ++counters_.resets;
+  idle_since_ns_ = sim_.time_ns();
+  log_.info(std::string("cloth restarted (") + reason + ")");
+  if (hooks_.restarted) hooks_.restarted(reason);
+}
+
+void SimDriver::set_gravity(bool on) {
+  config_.sim.step.gravity_enabled = on;
+  sim_.set_gravity_enabled(on);
+}
+
+std::string SimDriver::apply_setting(const std::string& key, const std::string& value, const std::string& source) {
+  config::Config next = config_;
+  std::vector<config::Diagnostic> errors;
+  config::apply_assignment(key + "=" + value, next, errors);
+  if (errors.empty()) config::validate(next, errors);
+  if (!errors.empty()) {
+    ++counters_.settings_rejected;
+    // The message names the key; the caller says where the setting came from (the panel,
+    // /curtain/set and its sender), so no "--set:" or "config:" prefix.
+    return errors.front().message;
+  }
+  ++counters_.settings_applied;
+  apply_config(next, source);
+  return "";
+}
+
+void SimDriver::log_changes(const config::Config& from, const config::Config& to, const std::string& why) {
+  constexpr int kMostLines = 40;  // a whole new file stays readable in the log
+  int lines = 0, more = 0;
+  for (const config::Key& key : config::schema()) {
+    const config::Value before = key.get(from), after = key.get(to);
+    if (before == after) continue;
+    if (lines++ < kMostLines) {
+      log_.info(why + ": " + key.name + ": " + config::shown_value(before) + " -> " + config::shown_value(after));
+    } else {
+      ++more;
+    }
+  }
+  if (more > 0) log_.info(why + ": " + std::to_string(more) + " more keys changed");
+}
+
+void SimDriver::apply_config(const config::Config& config, const std::string& why) {
+  const bool capacity_changed = config.input.max_sources != config_.input.max_sources;
+  log_changes(config_, config, why);
+  config_ = config;
+  if (sim_.set_def(config_.sim)) log_.info("cloth rebuilt (" + why + ": the grid changed)");
+  if (capacity_changed) {
+    // Sim time goes on: only the pointer table follows input.max_sources (every pointer
+    // ends and re-enters at its next sample, as the tracker's sources do).
+    sim_.set_pointer_capacity(pointer_slots(config_));
+    log_.info("pointer table resized (" + why + ": input.max_sources = " +
+              std::to_string(config_.input.max_sources) + ")");
+  }
+  rebuild_executor();
+  if (hooks_.config_changed) hooks_.config_changed(config_);
+}
+
+void SimDriver::check_auto_reset() {
+  const sim::Cloth& cloth = sim_.cloth();
+  if (sim_.pointers().active_count() > 0) idle_since_ns_ = sim_.time_ns();
+  const double total = static_cast<double>(cloth.link_count());
+  const std::uint64_t torn = sim_.links_torn();
+  if (torn == 0) return;
+  const double fraction = static_cast<double>(torn) / total;
+  const bool too_torn = config_.reset.torn_fraction > 0 && fraction > config_.reset.torn_fraction;
+  const auto idle_ns = static_cast<std::int64_t>(std::llround(config_.reset.idle_s * 1e9));
+  const bool idle = config_.reset.idle_s > 0 && sim_.time_ns() - idle_since_ns_ >= idle_ns;
+  if (too_torn || idle) {
+    ++counters_.auto_resets;
+    restart(too_torn ? "reset.torn_fraction" : "reset.idle_s");
+  }
+}
+
+}  // namespace curtain::app

@@ -1,0 +1,37 @@
+#include "curtain/app/startup.hpp"
+
+#include <chrono>
+
+#include "curtain/config/load.hpp"
+
+namespace curtain::app {
+
+std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets, Logger& log,
+                                          std::vector<render::DecodedImage>* images) {
+  config::LoadResult loaded = config::load(path, sets, config::ImageCheck::decode);
+  if (!loaded.ok()) {
+    for (const auto& e : loaded.errors) log.error(e.str());
+    return std::nullopt;
+  }
+  log.set_level(parse_log_level(loaded.config.log.level));
+  if (images) *images = std::move(loaded.images);
+  return std::move(loaded.config);
+}
+
+input::TrackerContext tracker_context(const config::Config& c) {
+  return input::TrackerContext{c.sim.world.width, c.sim.world.height, c.sim.pointer.force_scale,
+                               c.sim.pointer.timeout_ns};
+}
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+std::function<void(int, const std::string&)> listener_log(Logger& log) {
+  return [&log](int level, const std::string& line) {
+    log.write(level == 0 ? LogLevel::info : level == 1 ? LogLevel::warn : LogLevel::error, line);
+  };
+}
+
+}  // namespace curtain::app

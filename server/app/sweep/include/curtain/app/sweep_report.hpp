@@ -1,0 +1,65 @@
+// What `curtain sweep` hands back: the CSV, the Pareto front, the recommendation and the
+// gnuplot PNG of error against cost.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "curtain/util/logger.hpp"
+#include "curtain/app/sweep_measure.hpp"
+#include "curtain/app/sweep_scene.hpp"
+
+namespace curtain::app {
+
+struct SweepResult {
+  SweepSetting setting;
+  double cost_ns_per_sim_s = 0.0;  // median over the timing repeats
+  RunAccuracy accuracy;
+  double horizon_s = 0.0;   // the windows' length; 0: whole runs
+  std::size_t windows = 1;  // how many windows the error is over
+  StageCosts stages;        // one more run, each part of every substep timed
+};
+
+// The CSV's header line, the contract's columns in their order. With a horizon,
+// rms_error, max_error and torn_mismatch are the mean window's and worst_* the worst
+// window's; without one, both are the whole run's. The stage columns are wall ns per
+// simulated second of one run timed part by part (StageCosts; relax includes the tear
+// test, tear_test is its estimate, nan for K = 1); asleep_fraction is of the substeps of
+// a run with the config's sim.sleep (nan when it is off).
+inline constexpr const char* kSweepCsvHeader =
+    "timestep_ms,iterations,substeps_per_s,cost_ns_per_sim_s,rms_error,max_error,max_strain,rms_strain,"
+    "links_torn,torn_mismatch,finite,horizon_s,windows,worst_rms_error,worst_max_error,worst_torn_mismatch,"
+    "input_ns,pointers_ns,integrate_ns,relax_ns,tear_test_ns,bounds_ns,asleep_fraction";
+
+// The header and one row per result; `finite` is written as true/false. Returns false with
+// `error` set when the file cannot be written.
+bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& results, std::string& error);
+
+// Indices of the finite runs that no other finite run beats in both cost and RMS error
+// (lower or equal in both, lower in one), ordered by cost.
+std::vector<std::size_t> pareto_front(const std::vector<SweepResult>& results);
+
+// "h=5 ms K=3" style label and the plot's "(5,3)".
+std::string setting_label(const SweepSetting& setting);
+
+// Where the time of each front run goes, per part of the substep, as a table for stdout:
+// what turning off tearing (the tear test) or bounds would save.
+std::string stage_table(const std::vector<SweepResult>& results);
+
+// The human-readable recommendation: the cheapest finite run with RMS error under
+// `error_budget_px`, and the most accurate finite run whose cost per simulated second fits
+// `budget_ms` per frame at 60 fps (cost <= budget_ms · 60 ms per sim second). A "none"
+// says why and what to change.
+std::string recommendation(const std::vector<SweepResult>& results, double error_budget_px, double budget_ms);
+
+enum class PlotOutcome { written, no_gnuplot, failed };
+
+// Writes error (RMS) against cost on log axes, every run labelled "(h,K)", the Pareto
+// front marked and joined, and dashed lines at the two budgets. Runs gnuplot on a
+// temporary data file and script (pngcairo when this gnuplot has it, else png). `title`
+// goes on top of the plot. no_gnuplot and failed set `error`.
+PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResult>& results, const std::string& title,
+                       double cost_budget_ms_per_s, double error_budget_px, Logger& log, std::string& error);
+
+}  // namespace curtain::app

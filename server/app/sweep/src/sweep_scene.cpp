@@ -1,0 +1,138 @@
+#include "curtain/app/sweep_scene.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "curtain/app/replay_session.hpp"
+#include "curtain/sim/executor.hpp"
+
+namespace curtain::app {
+
+namespace {
+
+constexpr std::int64_t kSampleRateHz = 30;  // a Kinect bridge's frame rate
+constexpr std::int64_t kHandsEnterNs = 200'000'000;
+constexpr std::int64_t kHandsLeaveNs = 2'200'000'000;
+constexpr std::uint32_t kSweepingHand = 0;
+constexpr std::uint32_t kCirclingHand = 1;
+
+// The cloth's rest rectangle, as sim::Cloth places it (centred in the world, top at
+// cloth.top).
+struct RestRectangle {
+  double left, top, width, height;
+};
+
+RestRectangle rest_rectangle(const sim::SimDef& def) {
+  const double width = static_cast<double>(def.cloth.columns - 1) * def.cloth.spacing;
+  // In the floor pin modes the rows are derived and reach the floor line exactly.
+  const double height = sim::pins_on_floor(def.cloth.pin)
+                            ? static_cast<double>(sim::floor_line(def.world)) - def.cloth.top
+                            : static_cast<double>(def.cloth.rows - 1) * def.cloth.spacing;
+  return RestRectangle{def.world.width / 2.0 - width / 2.0, def.cloth.top, width, height};
+}
+
+sim::PointerSample hand_sample(std::uint32_t hand, std::int64_t time_ns, double x, double y, float strength) {
+  sim::PointerSample s;
+  s.source = hand;
+  s.time_ns = time_ns;
+  s.x = static_cast<float>(x);
+  s.y = static_cast<float>(y);
+  s.strength = strength;
+  s.action = sim::PointerAction::influence;
+  s.kind = sim::SampleKind::move;
+  return s;
+}
+
+class ScriptedScene final : public SweepScene {
+ public:
+  ScriptedScene(const config::Config& config, const std::vector<sim::PointerSample>& hands)
+      : sim_(config.sim, 2) {
+    // The whole timeline is queued up front: the sim applies each sample at the first
+    // boundary at or after its stamp, so this equals feeding them as they "arrive", and
+    // no input handling falls inside the timed stepping.
+    for (const sim::PointerSample& s : hands) sim_.push(s);
+  }
+  void substep() override { sim_.substep(executor_); }
+  const sim::Simulation& sim() const override { return sim_; }
+  sim::Simulation& mutable_sim() override { return sim_; }
+
+ private:
+  sim::Simulation sim_;
+  sim::InlineExecutor executor_;
+};
+
+class SessionScene final : public SweepScene {
+ public:
+  explicit SessionScene(std::unique_ptr<ReplaySession> session) : session_(std::move(session)) {}
+  void substep() override { session_->substep(); }
+  const sim::Simulation& sim() const override { return session_->driver().sim(); }
+  sim::Simulation& mutable_sim() override { return session_->driver().mutable_sim(); }
+
+ private:
+  std::unique_ptr<ReplaySession> session_;
+};
+
+}  // namespace
+
+config::Config sweep_run_config(const config::Config& base, SweepSetting setting) {
+  config::Config c = base;
+  c.sim.step.timestep_ns = setting.timestep_ns;
+  c.sim.step.iterations = setting.iterations;
+  c.sim.step.sleep = false;
+  c.reset.idle_s = 0.0;
+  c.reset.torn_fraction = 0.0;
+  c.sim.step.threads = 1;
+  return c;
+}
+
+std::vector<sim::PointerSample> scripted_hands(const sim::SimDef& def, std::int64_t duration_ns) {
+  const RestRectangle cloth = rest_rectangle(def);
+  const double centre_x = cloth.left + cloth.width / 2.0;
+  const double sweep_y = cloth.top + 0.45 * cloth.height;
+  const double sweep_amplitude = 0.4 * cloth.width;
+  const double circle_y = cloth.top + 0.75 * cloth.height;
+  const double circle_radius = 0.15 * cloth.width;
+  const double pi = std::numbers::pi;
+  const float strength = def.pointer.force_scale;
+
+  std::vector<sim::PointerSample> out;
+  for (std::int64_t cycle = 0; cycle * kScriptCycleNs <= duration_ns; ++cycle) {
+    const std::int64_t cycle_start = cycle * kScriptCycleNs;
+    for (std::int64_t i = 0;; ++i) {
+      // Exact integer stamps (no accumulated rounding): i/30 s after the hands enter.
+      const std::int64_t since_enter = i * 1'000'000'000 / kSampleRateHz;
+      const std::int64_t t = cycle_start + kHandsEnterNs + since_enter;
+      if (t > cycle_start + kHandsLeaveNs || t > duration_ns) break;
+      const double s = static_cast<double>(since_enter) * 1e-9;
+      out.push_back(hand_sample(kSweepingHand, t, centre_x - sweep_amplitude * std::cos(pi * s), sweep_y, strength));
+      // Starts at the circle's left point and turns clockwise on screen (y is down).
+      out.push_back(hand_sample(kCirclingHand, t, centre_x - circle_radius * std::cos(2.0 * pi * s),
+                                circle_y - circle_radius * std::sin(2.0 * pi * s), strength));
+    }
+    const std::int64_t leave = cycle_start + kHandsLeaveNs;
+    if (leave <= duration_ns) {
+      for (std::uint32_t hand : {kSweepingHand, kCirclingHand}) {
+        sim::PointerSample end;
+        end.source = hand;
+        end.time_ns = leave;
+        end.kind = sim::SampleKind::end;
+        out.push_back(end);
+      }
+    }
+  }
+  return out;
+}
+
+std::unique_ptr<SweepScene> make_scripted_scene(const config::Config& config,
+                                                const std::vector<sim::PointerSample>& hands) {
+  return std::make_unique<ScriptedScene>(config, hands);
+}
+
+std::unique_ptr<SweepScene> open_session_scene(const std::string& path, const config::Config& config, Logger& log,
+                                               std::string& error) {
+  std::unique_ptr<ReplaySession> session = ReplaySession::open(path, config, log, error);
+  if (!session) return nullptr;
+  return std::make_unique<SessionScene>(std::move(session));
+}
+
+}  // namespace curtain::app
