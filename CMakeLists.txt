@@ -13,7 +13,6 @@ endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
-option(CURTAIN_NATIVE "Tune the sim for the build machine's CPU (-march=native). Results stay bit-identical: the sim uses no FMA contraction and only exact IEEE operations." ON)
 option(CURTAIN_WITH_RENDER "Build the SDL2 + OpenGL window (render/)" ON)
 option(CURTAIN_SANITIZE "Build our targets with ASan and UBSan (the 'sanitize' preset)" OFF)
 option(CURTAIN_TSAN "Build our targets with ThreadSanitizer (the 'tsan' preset)" OFF)

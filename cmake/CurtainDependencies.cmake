@@ -18,6 +18,22 @@ set_target_properties(asio::asio PROPERTIES
   INTERFACE_COMPILE_DEFINITIONS "ASIO_STANDALONE;ASIO_NO_DEPRECATED"
   INTERFACE_LINK_LIBRARIES Threads::Threads)
 
+# Google Highway (libhwy-dev): the sim's kernels use its headers only (server/sim detects
+# the CPU itself), so nothing of it is linked and a binary needs no libhwy at run time.
+# The headers are the same for every architecture: a cross build uses the host's.
+if(CMAKE_CROSSCOMPILING)
+  set(HWY_INCLUDE_DIR ${PROJECT_BINARY_DIR}/highway-include)
+  if(NOT EXISTS /usr/include/hwy/highway.h)
+    message(FATAL_ERROR "Highway's headers are missing: apt-get install libhwy-dev (tools/setup)")
+  endif()
+  file(MAKE_DIRECTORY ${HWY_INCLUDE_DIR})
+  file(CREATE_LINK /usr/include/hwy ${HWY_INCLUDE_DIR}/hwy SYMBOLIC)
+else()
+  find_path(HWY_INCLUDE_DIR hwy/highway.h REQUIRED)
+endif()
+add_library(curtain::highway_headers INTERFACE IMPORTED)
+set_target_properties(curtain::highway_headers PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${HWY_INCLUDE_DIR}")
+
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)

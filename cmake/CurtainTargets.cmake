@@ -20,13 +20,13 @@ function(curtain_warnings target)
 endfunction()
 
 # The simulation's numerics: no FMA contraction (results must not depend on the compiler's
-# choice to fuse), no errno from sqrt (so it vectorises; the result bits are unchanged).
-# No -ffast-math: it would allow reassociation, and the state hash would depend on it.
+# choice to fuse, and the AVX2, AVX-512 and Arm targets all have FMA), no errno from sqrt
+# (an inline square root; the result bits are unchanged). No -ffast-math: it would allow
+# reassociation, and the state hash would depend on it. No -march: the kernels choose
+# their instructions at run time (server/sim/kernels.hpp), and a -march flag would leave
+# out every target below it.
 function(curtain_sim_numerics target)
   target_compile_options(${target} PRIVATE -ffp-contract=off -fno-math-errno)
-  if(CURTAIN_NATIVE)
-    target_compile_options(${target} PRIVATE -march=native)
-  endif()
 endfunction()
 
 # Code that computes what reaches the sim (input mapping and filters) but is not

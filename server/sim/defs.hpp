@@ -86,6 +86,21 @@ struct TearDef {
       .min = 0, .max = std::numeric_limits<double>::infinity(), .min_exclusive = true};
 };
 
+// The vector instructions the step's kernels run on (sim.simd; server/sim/simd.hpp).
+// Every target does the same IEEE operations in the same order, so the state is
+// bit-identical on all of them: the choice changes speed only. New values go last.
+enum class SimdTarget : std::uint8_t {
+  automatic,  // the best target this CPU runs (the key's "auto")
+  scalar,     // one lane, no vector instructions: the reference
+  sse2,       // x86-64 baseline: Highway's 128-bit emulation, compiled for SSE2
+  sse4,       // SSE4.1/4.2, 4 lanes
+  avx2,       // AVX2 (with BMI2, FMA and F16C present, FMA unused), 8 lanes
+  avx512,     // AVX-512 F/VL/DQ/BW, 16 lanes
+  neon,       // aarch64 Advanced SIMD, 4 lanes
+  sve,        // aarch64 SVE, the CPU's vector length
+  sve2,       // aarch64 SVE2
+};
+
 // How a pointer's influence depends on distance and on time (pointer.profile).
 enum class InfluenceProfile : std::uint8_t {
   // The original's rule: a particle inside the radius takes the pointer's motion of this
@@ -176,6 +191,10 @@ struct StepDef {
   static constexpr int kAutoThreads = 0;
   int threads = kAutoThreads;
   static constexpr ValueRange threads_range{1, 64};  // of a number given; or "auto"
+  // The kernels' vector instructions. Default automatic: the best this CPU has. A
+  // forced target must be one the CPU runs (simd_target_available(); the config refuses
+  // others). The state is bit-identical for every target.
+  SimdTarget simd = SimdTarget::automatic;
 };
 
 // Everything the cloth core needs. Built by config/ from the file and --set overrides.

@@ -55,6 +55,8 @@ class Simulation {
   // or placement changed); other changes apply from the next substep on.
   bool set_def(const SimDef& def);
   const SimDef& def() const { return def_; }
+  // The vector target the step's kernels run on: def().step.simd resolved (simd.hpp).
+  SimdTarget simd_target() const { return constants_.simd; }
 
   // A new number of source slots. Sim time, the cloth and the queued samples carry on;
   // every pointer ends and re-enters at its next sample (PointerSet::set_capacity).

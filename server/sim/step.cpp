@@ -28,6 +28,10 @@
 //                 stage, since relax moves everything; with bounds off, or after a
 //                 substep without pointers, the pointer stage measures them itself).
 //
+// The inner loops are the kernels of kernels.hpp, written once in explicit SIMD and
+// called through the table of the target StepConstants::kernels names (sim.simd): the
+// same bits on every target.
+//
 // Every stage only reads the constants derived at setup (StepConstants) and the segments
 // handed in by the caller: no clock, no allocation, no global state.
 #include "server/sim/step.hpp"
@@ -38,6 +42,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+
+#include "server/sim/kernels.hpp"
+#include "server/sim/simd.hpp"
 
 namespace curtain::sim {
 
@@ -70,13 +77,15 @@ StepConstants StepConstants::from(const SimDef& def) {
   k.smooth_follow = static_cast<float>(
       1.0 - std::exp(-static_cast<double>(def.step.timestep_ns) / static_cast<double>(PointerDef::kSmoothFollowNs)));
   k.sleep_motion = static_cast<float>(def.step.sleep_speed * h);
+  k.simd = resolve_simd_target(def.step.simd);
+  k.kernels = &kernels_for(k.simd);
   return k;
 }
 
 namespace {
 
-// The kernels stay out of line: inlined into their callers, GCC 12 loses the __restrict
-// guarantees and no longer vectorises them.
+// The box kernel (auto-vectorised: its selects are plain element-wise min and max) stays
+// out of line: inlined into its caller, GCC 12 loses the __restrict guarantees.
 #define CURTAIN_KERNEL [[gnu::noinline]]
 
 constexpr int kMaxTasks = 64;
@@ -100,10 +109,6 @@ void for_ranges(Executor& executor, int items, Body&& body) {
 
 // ---- stage 1: pointers --------------------------------------------------------------
 
-struct SegmentGeometry {
-  float ax, ay, ex, ey, inv_len2, disp_x, disp_y;
-};
-
 SegmentGeometry geometry_of(const PointerSegment& s) {
   const float ex = s.to_x - s.from_x;
   const float ey = s.to_y - s.from_y;
@@ -112,7 +117,8 @@ SegmentGeometry geometry_of(const PointerSegment& s) {
                          s.disp_x, s.disp_y};
 }
 
-// Squared distance from (px, py) to the segment, branch-free so the loop vectorises.
+// Squared distance from (px, py) to the segment: the serial tear scan's copy of the
+// kernels' distance2 (kernels-inl.hpp), the same operations in the same order.
 inline float distance2(const SegmentGeometry& g, float px, float py) {
   const float qx = px - g.ax;
   const float qy = py - g.ay;
@@ -123,46 +129,16 @@ inline float distance2(const SegmentGeometry& g, float px, float py) {
   return cx * cx + cy * cy;
 }
 
-CURTAIN_KERNEL void influence_range(Cloth& cloth, const SegmentGeometry& g, float radius2, Range range) {
-  const float* __restrict x = cloth.x.data();
-  const float* __restrict y = cloth.y.data();
-  const float* __restrict w = cloth.inv_mass.data();
-  float* __restrict px = cloth.prev_x.data();
-  float* __restrict py = cloth.prev_y.data();
-  for (int i = range.begin; i < range.end; ++i) {
-    const bool hit = distance2(g, x[i], y[i]) < radius2 && w[i] > 0.0f;
-    px[i] = hit ? x[i] - g.disp_x : px[i];
-    py[i] = hit ? y[i] - g.disp_y : py[i];
-  }
-}
-
-// The smooth profile (InfluenceProfile::smooth): each particle's velocity moves towards
-// the pointer's by the fraction w·follow, w = (1 - d²/r²)², 0 from the radius on.
-CURTAIN_KERNEL void influence_range_smooth(Cloth& cloth, const SegmentGeometry& g, float radius2, float follow,
-                                           Range range) {
-  const float* __restrict x = cloth.x.data();
-  const float* __restrict y = cloth.y.data();
-  const float* __restrict w = cloth.inv_mass.data();
-  float* __restrict px = cloth.prev_x.data();
-  float* __restrict py = cloth.prev_y.data();
-  const float inv_radius2 = 1.0f / radius2;
-  for (int i = range.begin; i < range.end; ++i) {
-    const float u = 1.0f - distance2(g, x[i], y[i]) * inv_radius2;
-    const float weight = u > 0.0f && w[i] > 0.0f ? u * u * follow : 0.0f;
-    // v' = v + weight·(disp - v), written as the previous position x - v'.
-    const float vx = x[i] - px[i];
-    const float vy = y[i] - py[i];
-    px[i] = weight > 0.0f ? x[i] - (vx + weight * (g.disp_x - vx)) : px[i];
-    py[i] = weight > 0.0f ? y[i] - (vy + weight * (g.disp_y - vy)) : py[i];
-  }
+ParticleArrays arrays_of(Cloth& c) {
+  return ParticleArrays{c.x.data(), c.y.data(), c.prev_x.data(), c.prev_y.data(), c.inv_mass.data()};
 }
 
 // The influence of one pointer on `range`, by the configured profile.
 inline void influence(Cloth& cloth, const SegmentGeometry& g, const StepConstants& k, Range range) {
   if (k.smooth_influence) {
-    influence_range_smooth(cloth, g, k.influence_radius2, k.smooth_follow, range);
+    k.kernels->influence_smooth(arrays_of(cloth), range.begin, range.end, g, k.influence_radius2, k.smooth_follow);
   } else {
-    influence_range(cloth, g, k.influence_radius2, range);
+    k.kernels->influence(arrays_of(cloth), range.begin, range.end, g, k.influence_radius2);
   }
 }
 
@@ -372,12 +348,6 @@ void keep_boxes(Cloth& cloth, const StepContext& ctx, StepScratch& s, bool bound
   s.boxes_valid = true;
 }
 
-CURTAIN_KERNEL void mark_tear_hits(const float* __restrict x, const float* __restrict y,
-                                   std::uint8_t* __restrict hit, const SegmentGeometry& g, float radius2, Range range) {
-  for (int i = range.begin; i < range.end; ++i) hit[i] = distance2(g, x[i], y[i]) < radius2 ? 1 : 0;
-}
-
-
 // Which cells of `band` meet `reach`; false when none does.
 bool cells_met(const Cloth& c, const StepScratch& s, int band, const Reach& reach, CellFlags& met) {
   if (!meets(s.bands[static_cast<std::size_t>(band)], reach)) return false;
@@ -433,7 +403,8 @@ void tear_bounded(Cloth& cloth, const StepContext& ctx, StepScratch& s, const Po
       const Range rows = band_rows(cloth, b);
       for (int r = rows.begin; r < rows.end; ++r) {
         for_met_runs(cloth, r, met, [&](Range run) {
-          mark_tear_hits(cloth.x.data(), cloth.y.data(), s.hit.data(), g, radius2, run);
+          ctx.constants.kernels->mark_tear_hits(cloth.x.data(), cloth.y.data(), s.hit.data(), run.begin, run.end, g,
+                                                radius2);
         });
       }
     }
@@ -499,104 +470,22 @@ void stage_pointers(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
 
 // ---- stage 2: integrate -------------------------------------------------------------
 
-// Returns how many free particles moved more than k.sleep_motion on an axis during the
-// previous substep (NaN counts as moving), which decides sleeping.
-CURTAIN_KERNEL std::uint32_t integrate_range(Cloth& cloth, const StepConstants& k, Range range) {
-  float* __restrict x = cloth.x.data();
-  float* __restrict y = cloth.y.data();
-  float* __restrict px = cloth.prev_x.data();
-  float* __restrict py = cloth.prev_y.data();
-  const float* __restrict w = cloth.inv_mass.data();
-  const float damp = k.damping_factor;
-  const float gy = k.gravity_h2;
-  const float still = k.sleep_motion;
-  std::uint32_t moving = 0;
-  for (int i = range.begin; i < range.end; ++i) {
-    const float xi = x[i], yi = y[i], pxi = px[i], pyi = py[i];
-    const float vx = xi - pxi;
-    const float vy = yi - pyi;
-    const bool free = w[i] > 0.0f;
-    const float nx = xi + vx * damp;
-    const float ny = yi + vy * damp + gy;
-    // Pinned particles are left bit for bit as they are.
-    px[i] = free ? xi : pxi;
-    py[i] = free ? yi : pyi;
-    x[i] = free ? nx : xi;
-    y[i] = free ? ny : yi;
-    const bool is_still = std::fabs(vx) <= still && std::fabs(vy) <= still;
-    moving += free && !is_still ? 1u : 0u;
-  }
-  return moving;
-}
-
 // ---- stage 3: relax -----------------------------------------------------------------
 
-// A link the kernel broke in this run, until relax_set_rows has recorded it: any value
-// but 0 and 1 would do; it never leaves relax_set_rows.
-constexpr LinkFlag kJustTorn = -1.0f;
-
-// One run of independent links a[i]–b[i]. The correction is split by inverse mass
-// (Jakobsen's mass-weighted projection) and pinned ends are left bit for bit. Runs whose
-// rows hold no pin use Weighted = false: both inverse masses are the constant 1, which
-// folds the weights and selects away and gives exactly the same bits. d = 0 (coincident
-// particles) has no direction: skipped. With Tear, a link longer than tear.distance breaks
-// before it is corrected.
-template <bool Tear, bool Weighted>
-CURTAIN_KERNEL void relax_links(float* __restrict ax, float* __restrict ay, const float* __restrict aw,
-                                float* __restrict bx, float* __restrict by, const float* __restrict bw,
-                                LinkFlag* __restrict alive, int n, const StepConstants& k) {
-  const float rest = k.rest;
-  const float stiffness = k.stiffness;
-  const float tear_distance = k.tear_distance;
-  for (int i = 0; i < n; ++i) {
-    const float dx = ax[i] - bx[i];
-    const float dy = ay[i] - by[i];
-    const float d = std::sqrt(dx * dx + dy * dy);
-    LinkFlag live = alive[i];
-    if constexpr (Tear) {
-      // Stored only when a live link breaks (a masked store), so an untouched flag array
-      // is not written back every substep. No count here: a reduction in this loop stops
-      // GCC vectorising it (any_just_torn looks afterwards).
-      const bool breaks = live != 0.0f && d > tear_distance;
-      if (breaks) alive[i] = kJustTorn;
-      live = breaks ? 0.0f : live;
-    }
-    const float wa = Weighted ? aw[i] : 1.0f;
-    const float wb = Weighted ? bw[i] : 1.0f;
-    const float denom = d * (wa + wb);
-    const bool solve = live != 0.0f && denom > 0.0f;
-    const float f = solve ? (rest - d) / (solve ? denom : 1.0f) * stiffness : 0.0f;
-    const float fa = wa * f;
-    const float fb = wb * f;
-    // New values first, then select: GCC vectorises this form (masked stores).
-    const float nax = ax[i] + dx * fa, nay = ay[i] + dy * fa;
-    const float nbx = bx[i] - dx * fb, nby = by[i] - dy * fb;
-    ax[i] = wa > 0.0f ? nax : ax[i];
-    ay[i] = wa > 0.0f ? nay : ay[i];
-    bx[i] = wb > 0.0f ? nbx : bx[i];
-    by[i] = wb > 0.0f ? nby : by[i];
-  }
-}
-
-// Whether the run holds a link the kernel just broke: a read-only scan of flags that are
-// still in L1, vectorised on its own.
-CURTAIN_KERNEL bool any_just_torn(const LinkFlag* __restrict alive, int n) {
-  unsigned found = 0;
-  for (int i = 0; i < n; ++i) found |= alive[i] == kJustTorn ? 1u : 0u;
-  return found != 0;
-}
-
-// Solves the run a = slot a0.., b = slot b0.., choosing the kernel by whether the rows
-// involved hold pins.
+// Solves the run a = slot a0.., b = slot b0.., with the weighted kernel when the rows
+// involved hold pins. Returns whether a link broke (Tear only).
 template <bool Tear>
-void relax_run(Cloth& c, std::size_t a0, std::size_t b0, LinkFlag* alive, int n, bool weighted,
+bool relax_run(Cloth& c, std::size_t a0, std::size_t b0, LinkFlag* alive, int n, bool weighted,
                const StepConstants& k) {
-  if (n <= 0) return;
+  if (n <= 0) return false;
+  const RelaxConstants rk{k.rest, k.stiffness, k.tear_distance};
+  const Kernels& kernels = *k.kernels;
   if (weighted) {
-    relax_links<Tear, true>(&c.x[a0], &c.y[a0], &c.inv_mass[a0], &c.x[b0], &c.y[b0], &c.inv_mass[b0], alive, n, k);
-  } else {
-    relax_links<Tear, false>(&c.x[a0], &c.y[a0], nullptr, &c.x[b0], &c.y[b0], nullptr, alive, n, k);
+    const LinkRun run{&c.x[a0], &c.y[a0], &c.inv_mass[a0], &c.x[b0], &c.y[b0], &c.inv_mass[b0], alive, n};
+    return Tear ? kernels.relax_tear_weighted(run, rk) : kernels.relax_weighted(run, rk);
   }
+  const LinkRun run{&c.x[a0], &c.y[a0], nullptr, &c.x[b0], &c.y[b0], nullptr, alive, n};
+  return Tear ? kernels.relax_tear(run, rk) : kernels.relax(run, rk);
 }
 
 // Counts the links a run just tore, sums their midpoints and marks them dead (rare: only
@@ -651,12 +540,7 @@ void relax_set_rows(Cloth& c, LinkSet set, Range rows, const StepConstants& k, S
         break;
       }
     }
-    if constexpr (Tear) {
-      relax_run<true>(c, a0, b0, alive, n, weighted, k);
-      if (any_just_torn(alive, n)) record_torn_run(c, a0, b0, alive, n, out);
-    } else {
-      relax_run<false>(c, a0, b0, alive, n, weighted, k);
-    }
+    if (relax_run<Tear>(c, a0, b0, alive, n, weighted, k)) record_torn_run(c, a0, b0, alive, n, out);
   }
 }
 
@@ -792,29 +676,8 @@ void stage_relax(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
 
 // ---- stage 4: bounds ----------------------------------------------------------------
 
-inline float reflect(float v, float lo, float hi) {
-  const float low = 2.0f * lo - v;
-  const float high = 2.0f * hi - v;
-  const float r = v < lo ? low : (v > hi ? high : v);
-  // A particle thrown further than the box is wide would still be outside: clamp.
-  const float at_least_lo = r < lo ? lo : r;
-  return at_least_lo > hi ? hi : at_least_lo;
-}
-
-CURTAIN_KERNEL void bounds_range(Cloth& cloth, const StepConstants& k, Range range) {
-  float* __restrict x = cloth.x.data();
-  float* __restrict y = cloth.y.data();
-  const float* __restrict w = cloth.inv_mass.data();
-  const float lo_x = k.lo_x, hi_x = k.hi_x, lo_y = k.lo_y, hi_y = k.hi_y;
-  for (int i = range.begin; i < range.end; ++i) {
-    const float xi = x[i], yi = y[i];
-    const bool free = w[i] > 0.0f;
-    // Stored only for a particle outside the walls (masked stores): a cloth inside the
-    // box, nearly always, is read and not written back. Same bits: reflect() returns a
-    // particle inside the walls, and NaN, unchanged.
-    if (free && (xi < lo_x || xi > hi_x)) x[i] = reflect(xi, lo_x, hi_x);
-    if (free && (yi < lo_y || yi > hi_y)) y[i] = reflect(yi, lo_y, hi_y);
-  }
+void bounds_range(Cloth& cloth, const StepConstants& k, Range range) {
+  k.kernels->bounds(arrays_of(cloth), range.begin, range.end, Walls{k.lo_x, k.hi_x, k.lo_y, k.hi_y});
 }
 
 }  // namespace
@@ -828,7 +691,9 @@ void pointers(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
 void integrate(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
   std::array<std::uint32_t, kMaxTasks> moving{};
   for_ranges(ctx.executor, static_cast<int>(cloth.particle_count()), [&](int t, Range r) {
-    moving[static_cast<std::size_t>(t)] = integrate_range(cloth, ctx.constants, r);
+    const StepConstants& k = ctx.constants;
+    moving[static_cast<std::size_t>(t)] = k.kernels->integrate(
+        arrays_of(cloth), r.begin, r.end, IntegrateConstants{k.damping_factor, k.gravity_h2, k.sleep_motion});
   });
   for (std::uint32_t m : moving) out.moving_particles += m;
 }

@@ -13,6 +13,8 @@
 
 namespace curtain::sim {
 
+struct Kernels;  // kernels.hpp
+
 // Per-substep constants derived from the def once, at setup, not in the hot loop.
 struct StepConstants {
   int iterations;
@@ -31,6 +33,8 @@ struct StepConstants {
   bool smooth_influence;         // pointer.profile is smooth
   float smooth_follow;           // 1 - exp(-h/τ): the smooth profile's fraction on the path
   float sleep_motion;            // px per substep under which a particle counts as still
+  SimdTarget simd;               // the target the kernels run on: def.step.simd resolved
+  const Kernels* kernels;        // that target's kernels
 
   static StepConstants from(const SimDef& def);
 };
