@@ -4,10 +4,35 @@ add_executable(curtain_sim_tests
   floor_pin_test.cpp
   pointer_test.cpp
   properties_test.cpp
+  simd_test.cpp
   simulation_test.cpp
   smooth_profile_test.cpp
   stability_test.cpp
 )
-target_link_libraries(curtain_sim_tests PRIVATE curtain_sim GTest::gtest_main)
+target_link_libraries(curtain_sim_tests PRIVATE curtain_sim GTest::gtest_main Threads::Threads)
 curtain_warnings(curtain_sim_tests)
+# The kernel tests compute the scalar rule themselves: with the sim's numerics.
+curtain_sim_numerics(curtain_sim_tests)
+# On a native build with libhwy installed, the sim's CPU check is compared with Highway's.
+if(NOT CMAKE_CROSSCOMPILING)
+  find_package(hwy CONFIG QUIET)
+  if(TARGET hwy::hwy)
+    target_link_libraries(curtain_sim_tests PRIVATE hwy::hwy)
+    target_compile_definitions(curtain_sim_tests PRIVATE CURTAIN_TEST_AGAINST_HWY)
+  endif()
+endif()
 gtest_discover_tests(curtain_sim_tests TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# No fused multiply-add or approximation anywhere in the sim, the vector kernels present,
+# and nothing newer than SSE2 in the x86-64 baseline (check_instructions.sh).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(curtain_sim_arch x86_64)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  set(curtain_sim_arch aarch64)
+endif()
+if(curtain_sim_arch AND CMAKE_OBJDUMP)
+  add_test(NAME sim.instructions
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_instructions.sh ${CMAKE_OBJDUMP} $<TARGET_FILE:curtain_sim>
+                   ${curtain_sim_arch})
+  set_tests_properties(sim.instructions PROPERTIES TIMEOUT 60)
+endif()

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "tests/sim/scene.hpp"
+#include "server/sim/simd.hpp"
 #include "server/sim/step.hpp"
 
 namespace curtain::sim::testing {
@@ -106,8 +107,9 @@ TEST(StateHash, FlippingAnyArrayOrLinkChangesTheHash) {
 
 // Tearing by stretch alone: influence pointers, no tearing action, so every torn link
 // broke because it grew longer than tear.distance.
-Simulation stretch_scene() {
+Simulation stretch_scene(SimdTarget simd = SimdTarget::automatic) {
   SimDef def = default_scene();
+  def.step.simd = simd;
   def.tear.distance = 9.0f;
   Simulation sim(def, 4);
   for (const auto& s : sweep(0, 0, 150 * kMs, 200.0f, 100.0f, 560.0f)) sim.push(s);  // 3,000 px/s
@@ -144,13 +146,16 @@ TEST(Tearing, LinksStretchedBeyondTheDistanceBreakAndOnlyThose) {
 // The golden hash of a scene that tears by stretching (the canonical scene tears only by
 // a tearing pointer, so a wrong stretch comparison could not move its hash).
 TEST(Determinism, GoldenStateHashOfAStretchTearingScene) {
-  Simulation sim = stretch_scene();
-  InlineExecutor exec;
-  for (int i = 0; i < 60; ++i) sim.substep(exec);
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(state_hash(sim.cloth())));
-  EXPECT_GT(sim.counters().tears_total, 0u);
-  EXPECT_STREQ(hex, "cf1e013dbaaa71fa");
+  for (const SimdTarget target : available_simd_targets()) {
+    Simulation sim = stretch_scene(target);
+    ASSERT_EQ(sim.simd_target(), target);
+    InlineExecutor exec;
+    for (int i = 0; i < 60; ++i) sim.substep(exec);
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(state_hash(sim.cloth())));
+    EXPECT_GT(sim.counters().tears_total, 0u);
+    EXPECT_STREQ(hex, "cf1e013dbaaa71fa") << simd_target_name(target);
+  }
 }
 
 // Sleep waits for sleep_after_s of stillness, and any motion starts the wait again.

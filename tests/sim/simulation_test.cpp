@@ -7,6 +7,7 @@
 #include "tests/sim/scene.hpp"
 #include "server/sim/cloth_view.hpp"
 #include "server/sim/metrics.hpp"
+#include "server/sim/simd.hpp"
 #include "server/sim/simulation.hpp"
 
 namespace curtain::sim {
@@ -372,17 +373,24 @@ TEST(Determinism, SplitWorkGivesTheSameBitsAsOneTask) {
 
 // The golden hash of the canonical scripted scene. It pins the physics: any change to
 // the step, its order or its arithmetic changes it. Identical in Debug, Release and the
-// sanitizer build, since the sim uses no FMA contraction and no reassociation.
+// sanitizer build, on x86-64 and aarch64, and for every vector target this CPU runs,
+// since the sim uses only exact IEEE operations in one order, no FMA contraction and no
+// reassociation.
 TEST(Determinism, GoldenStateHashOfTheCanonicalScene) {
-  Simulation sim(default_scene(), 8);
-  InlineExecutor exec;
-  run_frames(sim, exec, scripted_timeline(), 400, [] { return 16'700'000; });
-  const ClothMetrics m = measure(sim.cloth());
-  EXPECT_TRUE(m.finite);
-  EXPECT_GT(sim.counters().tears_total, 0u);
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(state_hash(sim.cloth())));
-  EXPECT_STREQ(hex, "bee39d6c04ab719a");
+  for (const SimdTarget target : available_simd_targets()) {
+    SimDef def = default_scene();
+    def.step.simd = target;
+    Simulation sim(def, 8);
+    ASSERT_EQ(sim.simd_target(), target);
+    InlineExecutor exec;
+    run_frames(sim, exec, scripted_timeline(), 400, [] { return 16'700'000; });
+    const ClothMetrics m = measure(sim.cloth());
+    EXPECT_TRUE(m.finite);
+    EXPECT_GT(sim.counters().tears_total, 0u);
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(state_hash(sim.cloth())));
+    EXPECT_STREQ(hex, "bee39d6c04ab719a") << simd_target_name(target);
+  }
 }
 
 TEST(ClothView, SnapshotHoldsOnlyLiveLinksInRowMajorOrder) {
