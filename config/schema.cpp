@@ -15,6 +15,7 @@
 #include "input/homography.hpp"
 #include "input/net_address.hpp"
 #include "server/sim/value_range.hpp"
+#include "server/sim/simd.hpp"
 #include "server/sim/simulation.hpp"
 
 namespace curtain::config {
@@ -204,6 +205,37 @@ Key choice_key(std::string name, std::string help, std::vector<std::string> name
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (names[i] == s) ref(c) = values[i];
     }
+  };
+  return k;
+}
+
+// sim.simd: every target name of every architecture is a choice (the docs are the same
+// on every machine); one this CPU or build lacks is refused with what it does have.
+Key simd_key() {
+  std::vector<std::string> names;
+  std::vector<sim::SimdTarget> values;
+  for (const sim::SimdTargetName& n : sim::kSimdTargetNames) {
+    names.emplace_back(n.name);
+    values.push_back(n.target);
+  }
+  Key k = choice_key<sim::SimdTarget>(
+      "sim.simd",
+      "vector instructions of the step's kernels: \"auto\" picks the best this CPU has, a name forces one "
+      "(for measurement); the state is bit-identical on every one",
+      names, values, [](Config& c) -> sim::SimdTarget& { return c.sim.step.simd; });
+  k.check = [](const Value& v) -> std::string {
+    const std::string& name = std::get<std::string>(v);
+    const auto target = sim::parse_simd_target(name);
+    if (!target || sim::simd_target_available(*target)) return "";
+    const std::vector<sim::SimdTarget> built = sim::built_simd_targets();
+    const bool built_here = std::find(built.begin(), built.end(), *target) != built.end();
+    std::string have;
+    for (const sim::SimdTarget t : sim::available_simd_targets()) {
+      have += (have.empty() ? "" : ", ") + std::string(sim::simd_target_name(t));
+    }
+    return "\"" + name + "\" is not available " +
+           (built_here ? "on this CPU" : "in this build (another architecture's)") + "; this machine has " + have +
+           " (\"auto\" picks the best)";
   };
   return k;
 }
@@ -499,6 +531,7 @@ std::vector<Key> build_schema() {
   k.push_back(threads_key("sim.threads", "threads stepping the cloth; \"auto\" = 1 up to " +
                           std::to_string(sim::kAutoThreadsParticles) + " particles (where a second thread does not reliably pay), else every hardware thread; results are bit-identical for any count",
                           sim::StepDef::threads_range, [](Config& c) -> int& { return c.sim.step.threads; }));
+  k.push_back(simd_key());
   k.push_back(bool_key("sim.sleep", "let a still cloth with nobody near it sleep (an empty gallery costs almost no CPU)",
                        [](Config& c) -> bool& { return c.sim.step.sleep; }));
   k.push_back(number_key("sim.sleep_speed", "px/s", "a particle slower than this counts as still", sim::StepDef::sleep_speed_range,

@@ -5,6 +5,7 @@
 #include "config/load.hpp"
 #include "config/schema.hpp"
 #include "server/sim/defs.hpp"
+#include "server/sim/simd.hpp"
 
 namespace curtain::config {
 namespace {
@@ -323,6 +324,37 @@ TEST(ConfigThreads, AutoIsTheDefaultAndACountOrAutoIsAccepted) {
   EXPECT_EQ(c.sim.step.threads, sim::StepDef::kAutoThreads);
 }
 
+
+TEST(ConfigSimd, AutoIsTheDefaultAndOnlyATargetThisMachineRunsIsAccepted) {
+  Config c;
+  EXPECT_EQ(c.sim.step.simd, sim::SimdTarget::automatic);
+  const Key* key = find_key("sim.simd");
+  ASSERT_NE(key, nullptr);
+  EXPECT_EQ(format_value(key->get(c)), "\"auto\"");
+  std::vector<Diagnostic> errors;
+  apply_assignment("sim.simd=scalar", c, errors);
+  ASSERT_TRUE(errors.empty()) << errors.front().str();
+  EXPECT_EQ(c.sim.step.simd, sim::SimdTarget::scalar);
+  const sim::SimdTarget best = sim::available_simd_targets().front();
+  const Config from_file = apply_text("[sim]\nsimd = \"" + std::string(sim::simd_target_name(best)) + "\"\n", errors);
+  ASSERT_TRUE(errors.empty()) << errors.front().str();
+  EXPECT_EQ(from_file.sim.step.simd, best);
+  // Another architecture's target is a known name that this build refuses, saying what
+  // the machine has; an unknown name lists the choices.
+#if defined(__aarch64__)
+  const char* foreign = "sim.simd=avx2";
+#else
+  const char* foreign = "sim.simd=neon";
+#endif
+  apply_assignment(foreign, c, errors);
+  apply_assignment("sim.simd=avx1024", c, errors);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_NE(errors[0].str().find("not available in this build"), std::string::npos) << errors[0].str();
+  EXPECT_NE(errors[0].str().find("this machine has"), std::string::npos) << errors[0].str();
+  EXPECT_NE(errors[0].str().find("scalar"), std::string::npos) << errors[0].str();
+  EXPECT_NE(errors[1].str().find("\"avx512\""), std::string::npos) << errors[1].str();
+  EXPECT_EQ(c.sim.step.simd, sim::SimdTarget::scalar);
+}
 
 // mapping.<dialect>.transform: nine numbers, integers read as numbers, checked together.
 TEST(ConfigTransform, NineNumbersLoadAndReplaceNothingElse) {
