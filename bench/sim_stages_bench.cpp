@@ -1,10 +1,14 @@
 // Google Benchmark microbenchmarks of each sim stage, on the bench scene (a flat cloth,
-// top row pinned, h = 16 ms) after 10 warm-up steps. Counters report ns per particle or
-// per link so grids compare. Run: build/bin/curtain_bench --benchmark_filter=Stage
+// top row pinned, h = 16 ms) after 10 warm-up steps, once per vector target this CPU runs
+// (named Stage<name>/<target>/<columns>/<rows>). Counters report ns per particle or per
+// link so grids compare. Run: build/bin/curtain_bench --benchmark_filter='Stage.*/avx2/'
+// (bench/simd_targets.sh runs every target and prints a table per target).
 #include <benchmark/benchmark.h>
 
+#include <string>
 #include <vector>
 
+#include "server/sim/simd.hpp"
 #include "server/sim/simulation.hpp"
 #include "server/sim/step.hpp"
 
@@ -12,8 +16,9 @@ namespace {
 
 using namespace curtain::sim;
 
-SimDef scene(int w, int h, int k) {
+SimDef scene(int w, int h, int k, SimdTarget simd) {
   SimDef d;
+  d.step.simd = simd;
   d.cloth.columns = w;
   d.cloth.rows = h;
   d.world.width = 1.6f * static_cast<float>(w - 1) * 5.0f + 2.0f;
@@ -26,7 +31,10 @@ SimDef scene(int w, int h, int k) {
 }
 
 struct Fixture {
-  explicit Fixture(int w, int h, int k) : def(scene(w, h, k)), sim(def, 2), constants(StepConstants::from(def)) {
+  Fixture(const benchmark::State& state, int k, SimdTarget simd)
+      : Fixture(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), k, simd) {}
+  Fixture(int w, int h, int k, SimdTarget simd)
+      : def(scene(w, h, k, simd)), sim(def, 2), constants(StepConstants::from(def)) {
     for (int i = 0; i < 10; ++i) sim.substep(exec);
     cloth = sim.cloth();
   }
@@ -42,12 +50,9 @@ benchmark::Counter ns_per(double items) {
   return benchmark::Counter(items, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-void args(benchmark::internal::Benchmark* b) {
-  b->Args({81, 57})->Args({256, 256})->Args({512, 512})->Unit(benchmark::kMicrosecond);
-}
 
-void BM_StageIntegrate(benchmark::State& state) {
-  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 3);
+void stage_integrate(benchmark::State& state, SimdTarget simd) {
+  Fixture f(state, 3, simd);
   StepContext ctx{f.constants, {}, f.exec};
   for (auto _ : state) {
     StepOutput out;
@@ -56,11 +61,10 @@ void BM_StageIntegrate(benchmark::State& state) {
   }
   state.counters["ns_per_particle"] = ns_per(static_cast<double>(f.cloth.particle_count()));
 }
-BENCHMARK(BM_StageIntegrate)->Apply(args);
 
 // One relaxation pass (K = 1), with the tear test (the first pass of a substep) or without.
-void relax_pass(benchmark::State& state, bool tear) {
-  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 1);
+void relax_pass(benchmark::State& state, SimdTarget simd, bool tear) {
+  Fixture f(state, 1, simd);
   f.constants.tear = tear;
   StepContext ctx{f.constants, {}, f.exec};
   for (auto _ : state) {
@@ -70,22 +74,19 @@ void relax_pass(benchmark::State& state, bool tear) {
   }
   state.counters["ns_per_link"] = ns_per(static_cast<double>(f.cloth.link_count()));
 }
-void BM_StageRelaxPass(benchmark::State& state) { relax_pass(state, false); }
-void BM_StageRelaxPassWithTearTest(benchmark::State& state) { relax_pass(state, true); }
-BENCHMARK(BM_StageRelaxPass)->Apply(args);
-BENCHMARK(BM_StageRelaxPassWithTearTest)->Apply(args);
+void stage_relax_pass(benchmark::State& state, SimdTarget simd) { relax_pass(state, simd, false); }
+void stage_relax_pass_with_tear_test(benchmark::State& state, SimdTarget simd) { relax_pass(state, simd, true); }
 
-void BM_StageBounds(benchmark::State& state) {
-  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 3);
+void stage_bounds(benchmark::State& state, SimdTarget simd) {
+  Fixture f(state, 3, simd);
   StepContext ctx{f.constants, {}, f.exec};
   for (auto _ : state) stages::bounds(f.cloth, ctx);
   state.counters["ns_per_particle"] = ns_per(static_cast<double>(f.cloth.particle_count()));
 }
-BENCHMARK(BM_StageBounds)->Apply(args);
 
 // One influencing pointer: the pass over the particles that the pointer stage costs.
-void BM_StagePointerInfluence(benchmark::State& state) {
-  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 3);
+void stage_pointer_influence(benchmark::State& state, SimdTarget simd) {
+  Fixture f(state, 3, simd);
   const PointerSegment seg{300.0f, 100.0f, 320.0f, 110.0f, 20.0f, 10.0f, PointerAction::influence, 0};
   StepContext ctx{f.constants, std::span<const PointerSegment>(&seg, 1), f.exec};
   for (auto _ : state) {
@@ -95,7 +96,6 @@ void BM_StagePointerInfluence(benchmark::State& state) {
   }
   state.counters["ns_per_particle"] = ns_per(static_cast<double>(f.cloth.particle_count()));
 }
-BENCHMARK(BM_StagePointerInfluence)->Apply(args);
 
 // Sixteen influencing pointers spread over the cloth (4 × 4 centres, short strokes):
 // the bounded stage (cells met only, boxes measured once up front, as the previous
@@ -112,8 +112,8 @@ std::vector<PointerSegment> sixteen(const Cloth& c) {
   return out;
 }
 
-void pointers16(benchmark::State& state, bool bounded) {
-  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 3);
+void pointers16(benchmark::State& state, SimdTarget simd, bool bounded) {
+  Fixture f(state, 3, simd);
   const std::vector<PointerSegment> segs = sixteen(f.cloth);
   StepScratch scratch;
   scratch.fit(f.cloth);
@@ -127,14 +127,12 @@ void pointers16(benchmark::State& state, bool bounded) {
   }
   state.counters["ns_per_particle"] = ns_per(static_cast<double>(f.cloth.particle_count()));
 }
-void BM_StagePointers16Bounded(benchmark::State& state) { pointers16(state, true); }
-void BM_StagePointers16FullScan(benchmark::State& state) { pointers16(state, false); }
-BENCHMARK(BM_StagePointers16Bounded)->Apply(args);
-BENCHMARK(BM_StagePointers16FullScan)->Apply(args);
+void stage_pointers16_bounded(benchmark::State& state, SimdTarget simd) { pointers16(state, simd, true); }
+void stage_pointers16_full_scan(benchmark::State& state, SimdTarget simd) { pointers16(state, simd, false); }
 
 // The bounds stage keeping the boxes (after a substep with pointers), against bounds alone.
-void BM_StageBoundsKeepingBoxes(benchmark::State& state) {
-  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 3);
+void stage_bounds_keeping_boxes(benchmark::State& state, SimdTarget simd) {
+  Fixture f(state, 3, simd);
   StepScratch scratch;
   scratch.fit(f.cloth);
   StepContext ctx{f.constants, {}, f.exec, nullptr, &scratch};
@@ -144,16 +142,49 @@ void BM_StageBoundsKeepingBoxes(benchmark::State& state) {
   }
   state.counters["ns_per_particle"] = ns_per(static_cast<double>(f.cloth.particle_count()));
 }
-BENCHMARK(BM_StageBoundsKeepingBoxes)->Apply(args);
 
 // A whole substep, as `curtain bench` times it, K = 3 and 10.
-void BM_FullStep(benchmark::State& state) {
+void full_step(benchmark::State& state, SimdTarget simd) {
   const int k = static_cast<int>(state.range(2));
-  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), k);
+  Fixture f(state, k, simd);
   for (auto _ : state) f.sim.substep(f.exec);
   state.counters["ns_per_link_iter"] = ns_per(static_cast<double>(f.sim.cloth().link_count()) * k);
 }
-BENCHMARK(BM_FullStep)->Args({80, 56, 3})->Args({256, 256, 3})->Args({256, 256, 10})->Args({512, 512, 3})
-    ->Args({512, 512, 10})->Unit(benchmark::kMicrosecond);
+
+// Every stage for every target this CPU runs, targets interleaved within a stage and grid
+// order kept, so a filter on one stage compares the targets side by side.
+bool register_stages() {
+  using Stage = void (*)(benchmark::State&, SimdTarget);
+  struct Named {
+    const char* name;
+    Stage stage;
+  };
+  const Named stages[] = {
+      {"StageIntegrate", stage_integrate},
+      {"StageRelaxPass", stage_relax_pass},
+      {"StageRelaxPassWithTearTest", stage_relax_pass_with_tear_test},
+      {"StageBounds", stage_bounds},
+      {"StagePointerInfluence", stage_pointer_influence},
+      {"StagePointers16Bounded", stage_pointers16_bounded},
+      {"StagePointers16FullScan", stage_pointers16_full_scan},
+      {"StageBoundsKeepingBoxes", stage_bounds_keeping_boxes},
+  };
+  for (const Named& s : stages) {
+    for (const SimdTarget t : available_simd_targets()) {
+      const std::string name = std::string(s.name) + "/" + std::string(simd_target_name(t));
+      benchmark::RegisterBenchmark(name.c_str(), s.stage, t)
+          ->Args({81, 57})->Args({256, 256})->Args({512, 512})->Unit(benchmark::kMicrosecond);
+    }
+  }
+  for (const SimdTarget t : available_simd_targets()) {
+    const std::string name = "FullStep/" + std::string(simd_target_name(t));
+    benchmark::RegisterBenchmark(name.c_str(), full_step, t)
+        ->Args({80, 56, 3})->Args({256, 256, 3})->Args({256, 256, 10})->Args({512, 512, 3})
+        ->Args({512, 512, 10})->Unit(benchmark::kMicrosecond);
+  }
+  return true;
+}
+// Registered before main, as BENCHMARK() registers (benchmark_main runs them).
+const bool kStagesRegistered = register_stages();
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "server/app/thread_pool.hpp"
+#include "server/sim/simd.hpp"
 #include "server/sim/simulation.hpp"
 
 namespace curtain::app {
@@ -34,6 +35,7 @@ sim::SimDef bench_scene(const BenchOptions& o) {
   def.step.sleep = false;
   def.tear.enabled = true;
   def.tear.distance = 50.0f;
+  def.step.simd = o.simd;
   return def;
 }
 
@@ -88,7 +90,19 @@ class BenchHands {
 
 }  // namespace
 
+int list_simd_targets() {
+  for (const sim::SimdTarget t : sim::available_simd_targets()) std::printf("%s\n", sim::simd_target_name(t).data());
+  return 0;
+}
+
 int run_bench(const BenchOptions& o) {
+  if (!sim::simd_target_available(o.simd)) {
+    std::fprintf(stderr, "curtain bench: --simd %s is not available here; this machine runs:",
+                 sim::simd_target_name(o.simd).data());
+    for (const sim::SimdTarget t : sim::available_simd_targets()) std::fprintf(stderr, " %s", sim::simd_target_name(t).data());
+    std::fprintf(stderr, "\n");
+    return 2;
+  }
   const sim::SimDef def = bench_scene(o);
   sim::Simulation simulation(def, static_cast<std::size_t>(std::max(o.pointers, 1)));
   const BenchHands hands(simulation.cloth(), o.pointers);
@@ -118,9 +132,10 @@ int run_bench(const BenchOptions& o) {
   const double ns_per_step = blocks[2];
   std::printf("curtain,%d,%d,%d,%d,%.1f,%.3f\n", o.width, o.height, o.iterations, steps, ns_per_step,
               ns_per_step / (static_cast<double>(links) * o.iterations));
-  std::fprintf(stderr, "# curtain %dx%d K=%d threads=%d pointers=%d: links %lld -> %zu live (tears %llu), "
+  std::fprintf(stderr, "# curtain %dx%d K=%d threads=%d pointers=%d simd=%s: links %lld -> %zu live (tears %llu), "
                "steps run %lld, blocks ns/step min %.0f max %.0f\n",
-               o.width, o.height, o.iterations, o.threads, o.pointers, links, simulation.cloth().links_alive(),
+               o.width, o.height, o.iterations, o.threads, o.pointers,
+               sim::simd_target_name(simulation.simd_target()).data(), links, simulation.cloth().links_alive(),
                static_cast<unsigned long long>(simulation.counters().tears_total),
                static_cast<long long>(simulation.counters().substeps), blocks.front(), blocks.back());
   return 0;

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "server/sim/defs.hpp"
+
 namespace curtain::app {
 
 struct BenchOptions {
@@ -11,11 +13,15 @@ struct BenchOptions {
   int steps = 0;  // 0: max(10, 1300000 / links), the peers' schedule
   int threads = 1;
   int pointers = 0;  // hands moving over the cloth on a fixed schedule (influence only)
+  sim::SimdTarget simd = sim::SimdTarget::automatic;  // the kernels' target (--simd)
 };
 
 // `curtain bench`: the peers' schedule (docs/architecture.md, Measuring: bench and sweep).
 // Prints the CSV line on stdout and
 // returns the exit code.
 int run_bench(const BenchOptions& options);
+
+// `curtain bench --list-simd`: the vector targets this CPU runs, best first, one a line.
+int list_simd_targets();
 
 }  // namespace curtain::app

@@ -18,6 +18,7 @@
 #include "server/app/signals.hpp"
 #include "server/app/sweep_command.hpp"
 #include "config/load.hpp"
+#include "server/sim/simd.hpp"
 
 namespace {
 
@@ -114,6 +115,13 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--threads", bench.threads, "threads")->check(CLI::Range(1, 64));
   bench_cmd->add_option("--pointers", bench.pointers, "hands moving over the cloth on a fixed schedule (influence)")
       ->check(CLI::Range(0, 1024));
+  std::string bench_simd = "auto";
+  std::vector<std::string> simd_names;
+  for (const sim::SimdTargetName& n : sim::kSimdTargetNames) simd_names.emplace_back(n.name);
+  bench_cmd->add_option("--simd", bench_simd, "the kernels' vector instructions (auto: the best this CPU has)")
+      ->check(CLI::IsMember(simd_names))->type_name("TARGET");
+  bool list_simd = false;
+  bench_cmd->add_flag("--list-simd", list_simd, "print the vector targets this CPU runs, best first, and exit");
 
   app::MonitorOptions monitor;
   CLI::App* monitor_cmd = cli.add_subcommand(
@@ -181,6 +189,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "curtain bench: --grid must be WxH with 2..4096 each, got '%s'\n", grid.c_str());
       return 2;
     }
+    if (list_simd) return app::list_simd_targets();
+    bench.simd = *sim::parse_simd_target(bench_simd);
     return app::run_bench(bench);
   }
   if (*sweep_cmd) {

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "server/app/thread_pool.hpp"
+#include "server/sim/simd.hpp"
 #include "server/sim/time_ordered.hpp"
 #include "config/load.hpp"
 #include "config/schema.hpp"
@@ -20,6 +21,17 @@ SimDriver::SimDriver(const config::Config& config, Logger& log, Hooks hooks)
     : config_(config), log_(log), hooks_(std::move(hooks)),
       sim_(config.sim, pointer_slots(config)) {
   rebuild_executor();
+  log_simd_target();
+}
+
+void SimDriver::log_simd_target() {
+  std::string have;
+  for (const sim::SimdTarget t : sim::available_simd_targets()) {
+    have += (have.empty() ? "" : ", ") + std::string(sim::simd_target_name(t));
+  }
+  const bool forced = config_.sim.step.simd != sim::SimdTarget::automatic;
+  log_.info("sim: kernels on " + std::string(sim::simd_target_name(sim_.simd_target())) +
+            (forced ? " (forced by sim.simd)" : " (sim.simd = \"auto\")") + "; this CPU runs " + have);
 }
 
 SimDriver::~SimDriver() = default;
@@ -119,7 +131,9 @@ void SimDriver::apply_config(const config::Config& config, const std::string& wh
   const bool capacity_changed = config.input.max_sources != config_.input.max_sources;
   log_changes(config_, config, why);
   config_ = config;
+  const sim::SimdTarget simd_before = sim_.simd_target();
   if (sim_.set_def(config_.sim)) log_.info("cloth rebuilt (" + why + ": the grid changed)");
+  if (sim_.simd_target() != simd_before) log_simd_target();
   if (capacity_changed) {
     // Sim time goes on: only the pointer table follows input.max_sources (every pointer
     // ends and re-enters at its next sample, as the tracker's sources do).

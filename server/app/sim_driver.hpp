@@ -70,6 +70,8 @@ class SimDriver {
   void log_changes(const config::Config& from, const config::Config& to, const std::string& why);
   void check_auto_reset();
   void rebuild_executor();
+  // One info line: the target the kernels run on, why, and what this CPU runs.
+  void log_simd_target();
 
   config::Config config_;
   Logger& log_;

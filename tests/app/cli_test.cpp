@@ -197,6 +197,60 @@ TEST(Cli, BenchWithPointersPrintsTheSameLine) {
   EXPECT_EQ(r.exit_code, 2) << r.out;
 }
 
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
+    lines.push_back(text.substr(start, end - start));
+  }
+  return lines;
+}
+
+TEST(Cli, BenchRunsEveryVectorTargetThisCpuHasAndRefusesOthers) {
+  ProcessResult r = run_process({curtain_bin(), "bench", "--list-simd"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> targets = lines_of(r.out);
+  ASSERT_FALSE(targets.empty());
+  EXPECT_EQ(targets.back(), "scalar");
+  for (const std::string& t : targets) {
+    r = run_process({curtain_bin(), "bench", "--grid", "80x56", "--steps", "2", "--simd", t});
+    ASSERT_EQ(r.exit_code, 0) << t << ": " << r.err;
+    EXPECT_EQ(r.out.rfind("curtain,80,56,3,2,", 0), 0u) << r.out;
+    EXPECT_NE(r.err.find("simd=" + t + ":"), std::string::npos) << r.err;
+  }
+  // The default is the best target; a name this machine lacks is refused, naming the
+  // ones it has; an unknown name is a usage error.
+  r = run_process({curtain_bin(), "bench", "--grid", "80x56", "--steps", "2"});
+  EXPECT_NE(r.err.find("simd=" + targets.front() + ":"), std::string::npos) << r.err;
+#if defined(__aarch64__)
+  r = run_process({curtain_bin(), "bench", "--simd", "avx2"});
+#else
+  r = run_process({curtain_bin(), "bench", "--simd", "neon"});
+#endif
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not available here"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" scalar"), std::string::npos) << r.err;
+  EXPECT_EQ(run_process({curtain_bin(), "bench", "--simd", "avx1024"}).exit_code, 2);
+}
+
+// The live server on every target: the log names the target once, and the state after
+// the same sim time is the same bits.
+TEST(Cli, EveryVectorTargetEndsInTheSameStateAndTheLogSaysWhichRan) {
+  const std::vector<std::string> targets = lines_of(run_process({curtain_bin(), "bench", "--list-simd"}).out);
+  ASSERT_FALSE(targets.empty());
+  ProcessResult r;
+  const Json automatic = run_headless({"--stop-at", "0.5"}, &r);
+  EXPECT_NE(r.err.find("sim: kernels on " + targets.front() + " (sim.simd = \"auto\")"), std::string::npos) << r.err;
+  for (const std::string& t : targets) {
+    const Json forced = run_headless({"--stop-at", "0.5", "--set", "sim.simd=" + t}, &r);
+    EXPECT_EQ(forced["state_hash"].string(), automatic["state_hash"].string()) << t;
+    const std::string line = "sim: kernels on " + t + " (forced by sim.simd)";
+    const std::size_t at = r.err.find(line);
+    EXPECT_NE(at, std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find(line, at + 1), std::string::npos) << "logged once: " << r.err;
+  }
+}
+
 TEST(Cli, BindingBeyondLoopbackWarnsAndNamesTheAllowLists) {
   const int port = free_udp_port();
   ProcessResult r;

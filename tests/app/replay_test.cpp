@@ -11,6 +11,7 @@
 #include "server/app/state_file.hpp"
 #include "config/load.hpp"
 #include "server/sim/metrics.hpp"
+#include "server/sim/simd.hpp"
 
 namespace curtain::app {
 namespace {
@@ -102,6 +103,16 @@ TEST_P(Sessions, ReplayEndsInTheGoldenStateWithSaneCounters) {
 TEST_P(Sessions, ReplayIsDeterministic) {
   const Golden& g = GetParam();
   EXPECT_EQ(replay(session(g.name)).hash, replay(session(g.name)).hash);
+}
+
+// A recording replays to its golden hash on every vector target this CPU runs (the
+// default above takes the best), so on every machine.
+TEST_P(Sessions, EveryVectorTargetReplaysToTheGoldenState) {
+  const Golden& g = GetParam();
+  for (const sim::SimdTarget t : sim::available_simd_targets()) {
+    const std::string name(sim::simd_target_name(t));
+    EXPECT_EQ(hex(replay(session(g.name), {"sim.simd=" + name}).hash), g.hash) << name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Recorded, Sessions, ::testing::ValuesIn(kGolden),
