@@ -44,27 +44,23 @@ HWY_INLINE void for_lanes(int begin, int end, Block&& block) {
 
 // ---- pointers ------------------------------------------------------------------------
 
-template <class D>
-struct SegmentLanes {
-  using V = hn::Vec<D>;
-  SegmentLanes(D d, const SegmentGeometry& g)
-      : ax(hn::Set(d, g.ax)), ay(hn::Set(d, g.ay)), ex(hn::Set(d, g.ex)), ey(hn::Set(d, g.ey)),
-        inv_len2(hn::Set(d, g.inv_len2)), disp_x(hn::Set(d, g.disp_x)), disp_y(hn::Set(d, g.disp_y)),
-        zero(hn::Zero(d)), one(hn::Set(d, 1.0f)) {}
-  V ax, ay, ex, ey, inv_len2, disp_x, disp_y, zero, one;
-};
-
 // Squared distance from (px, py) to the segment:
 //   q = p - a; t = (qx·ex + qy·ey)·inv_len2, clamped as t < 0 ? 0 : (t > 1 ? 1 : t)
 //   (a NaN t stays NaN and hits nothing); c = q - t·e; c·c.
+// (The broadcasts are made here, not kept in a struct: SVE vectors are sizeless and
+// cannot be members. The segment is a local copy, so the compiler hoists them.)
 template <class D>
-HWY_INLINE hn::Vec<D> distance2(const SegmentLanes<D>& s, hn::Vec<D> px, hn::Vec<D> py) {
-  const auto qx = hn::Sub(px, s.ax);
-  const auto qy = hn::Sub(py, s.ay);
-  auto t = hn::Mul(hn::Add(hn::Mul(qx, s.ex), hn::Mul(qy, s.ey)), s.inv_len2);
-  t = hn::IfThenElse(hn::Lt(t, s.zero), s.zero, hn::IfThenElse(hn::Gt(t, s.one), s.one, t));
-  const auto cx = hn::Sub(qx, hn::Mul(t, s.ex));
-  const auto cy = hn::Sub(qy, hn::Mul(t, s.ey));
+HWY_INLINE hn::Vec<D> distance2(D d, const SegmentGeometry& g, hn::Vec<D> px, hn::Vec<D> py) {
+  const auto zero = hn::Zero(d);
+  const auto one = hn::Set(d, 1.0f);
+  const auto ex = hn::Set(d, g.ex);
+  const auto ey = hn::Set(d, g.ey);
+  const auto qx = hn::Sub(px, hn::Set(d, g.ax));
+  const auto qy = hn::Sub(py, hn::Set(d, g.ay));
+  auto t = hn::Mul(hn::Add(hn::Mul(qx, ex), hn::Mul(qy, ey)), hn::Set(d, g.inv_len2));
+  t = hn::IfThenElse(hn::Lt(t, zero), zero, hn::IfThenElse(hn::Gt(t, one), one, t));
+  const auto cx = hn::Sub(qx, hn::Mul(t, ex));
+  const auto cy = hn::Sub(qy, hn::Mul(t, ey));
   return hn::Add(hn::Mul(cx, cx), hn::Mul(cy, cy));
 }
 
@@ -74,13 +70,13 @@ void influence(const ParticleArrays& p_in, int begin, int end, const SegmentGeom
   const ParticleArrays p = p_in;
   const SegmentGeometry g = g_in;
   for_lanes(begin, end, [&](auto d, std::size_t i) {
-    const SegmentLanes s(d, g);
     const auto x = hn::LoadU(d, p.x + i);
     const auto y = hn::LoadU(d, p.y + i);
-    const auto hit = hn::And(hn::Lt(distance2(s, x, y), hn::Set(d, radius2)), hn::Gt(hn::LoadU(d, p.inv_mass + i), s.zero));
+    const auto free = hn::Gt(hn::LoadU(d, p.inv_mass + i), hn::Zero(d));
+    const auto hit = hn::And(hn::Lt(distance2(d, g, x, y), hn::Set(d, radius2)), free);
     if (hn::AllFalse(d, hit)) return;
-    hn::StoreU(hn::IfThenElse(hit, hn::Sub(x, s.disp_x), hn::LoadU(d, p.prev_x + i)), d, p.prev_x + i);
-    hn::StoreU(hn::IfThenElse(hit, hn::Sub(y, s.disp_y), hn::LoadU(d, p.prev_y + i)), d, p.prev_y + i);
+    hn::StoreU(hn::IfThenElse(hit, hn::Sub(x, hn::Set(d, g.disp_x)), hn::LoadU(d, p.prev_x + i)), d, p.prev_x + i);
+    hn::StoreU(hn::IfThenElse(hit, hn::Sub(y, hn::Set(d, g.disp_y)), hn::LoadU(d, p.prev_y + i)), d, p.prev_y + i);
   });
 }
 
@@ -92,20 +88,20 @@ void influence_smooth(const ParticleArrays& p_in, int begin, int end, const Segm
   const SegmentGeometry g = g_in;
   const float inv_radius2 = 1.0f / radius2;
   for_lanes(begin, end, [&](auto d, std::size_t i) {
-    const SegmentLanes s(d, g);
+    const auto zero = hn::Zero(d);
     const auto x = hn::LoadU(d, p.x + i);
     const auto y = hn::LoadU(d, p.y + i);
-    const auto u = hn::Sub(s.one, hn::Mul(distance2(s, x, y), hn::Set(d, inv_radius2)));
-    const auto touched = hn::And(hn::Gt(u, s.zero), hn::Gt(hn::LoadU(d, p.inv_mass + i), s.zero));
+    const auto u = hn::Sub(hn::Set(d, 1.0f), hn::Mul(distance2(d, g, x, y), hn::Set(d, inv_radius2)));
+    const auto touched = hn::And(hn::Gt(u, zero), hn::Gt(hn::LoadU(d, p.inv_mass + i), zero));
     const auto weight = hn::IfThenElseZero(touched, hn::Mul(hn::Mul(u, u), hn::Set(d, follow)));
-    const auto moves = hn::Gt(weight, s.zero);
+    const auto moves = hn::Gt(weight, zero);
     if (hn::AllFalse(d, moves)) return;
     const auto px = hn::LoadU(d, p.prev_x + i);
     const auto py = hn::LoadU(d, p.prev_y + i);
     const auto vx = hn::Sub(x, px);
     const auto vy = hn::Sub(y, py);
-    const auto nx = hn::Sub(x, hn::Add(vx, hn::Mul(weight, hn::Sub(s.disp_x, vx))));
-    const auto ny = hn::Sub(y, hn::Add(vy, hn::Mul(weight, hn::Sub(s.disp_y, vy))));
+    const auto nx = hn::Sub(x, hn::Add(vx, hn::Mul(weight, hn::Sub(hn::Set(d, g.disp_x), vx))));
+    const auto ny = hn::Sub(y, hn::Add(vy, hn::Mul(weight, hn::Sub(hn::Set(d, g.disp_y), vy))));
     hn::StoreU(hn::IfThenElse(moves, nx, px), d, p.prev_x + i);
     hn::StoreU(hn::IfThenElse(moves, ny, py), d, p.prev_y + i);
   });
@@ -116,8 +112,7 @@ void mark_tear_hits(const float* x, const float* y, std::uint8_t* hit, int begin
                     float radius2) {
   const SegmentGeometry g = g_in;
   for_lanes(begin, end, [&](auto d, std::size_t i) {
-    const SegmentLanes s(d, g);
-    const auto m = hn::Lt(distance2(s, hn::LoadU(d, x + i), hn::LoadU(d, y + i)), hn::Set(d, radius2));
+    const auto m = hn::Lt(distance2(d, g, hn::LoadU(d, x + i), hn::LoadU(d, y + i)), hn::Set(d, radius2));
     const hn::Rebind<std::int32_t, decltype(d)> di;
     const hn::Rebind<std::uint8_t, decltype(d)> du8;
     const auto ones = hn::IfThenElseZero(hn::RebindMask(di, m), hn::Set(di, 1));

@@ -502,24 +502,34 @@ class Scene : public ::testing::TestWithParam<SimdTarget> {};
 INSTANTIATE_TEST_SUITE_P(Available, Scene, ::testing::ValuesIn(available_simd_targets()), target_name);
 
 // The scalar reference on one task against this target on one task, on split tasks and
-// on real threads: the set-by-set pass (81×57), the wavefront (200×200, 181×199) and
-// grids narrower than one vector (2, 3 and 5 columns) or only a few rows high.
-TEST_P(Scene, SameHashAsTheScalarReferenceForAnyThreadCount) {
-  for (const Grid g : {Grid{81, 57}, Grid{200, 200}, Grid{181, 199}, Grid{2, 40}, Grid{3, 9}, Grid{5, 30}, Grid{17, 3}}) {
-    SCOPED_TRACE(std::to_string(g.columns) + "x" + std::to_string(g.rows));
-    InlineExecutor one;
-    std::uint64_t tears = 0;
-    const std::uint64_t reference = scene_hash(g, SimdTarget::scalar, one, &tears);
-    if (g.columns * g.rows >= 1000) {
-      EXPECT_GT(tears, 0u) << "the scene must tear";
-    }
-    EXPECT_EQ(scene_hash(g, GetParam(), one), reference);
-    SplitExecutor three(3), seven(7);
-    EXPECT_EQ(scene_hash(g, GetParam(), three), reference);
-    EXPECT_EQ(scene_hash(g, GetParam(), seven), reference);
-    ThreadsExecutor threads(2);
-    EXPECT_EQ(scene_hash(g, GetParam(), threads), reference);
+// on real threads.
+void expect_scalar_references_hash(Grid g, SimdTarget target) {
+  SCOPED_TRACE(std::to_string(g.columns) + "x" + std::to_string(g.rows));
+  InlineExecutor one;
+  std::uint64_t tears = 0;
+  const std::uint64_t reference = scene_hash(g, SimdTarget::scalar, one, &tears);
+  if (g.columns * g.rows >= 1000) {
+    EXPECT_GT(tears, 0u) << "the scene must tear";
   }
+  EXPECT_EQ(scene_hash(g, target, one), reference);
+  SplitExecutor three(3), seven(7);
+  EXPECT_EQ(scene_hash(g, target, three), reference);
+  EXPECT_EQ(scene_hash(g, target, seven), reference);
+  ThreadsExecutor threads(2);
+  EXPECT_EQ(scene_hash(g, target, threads), reference);
+}
+
+// The set-by-set pass (81×57) and grids narrower than one vector (2, 3 and 5 columns) or
+// only a few rows high.
+TEST_P(Scene, SameHashAsTheScalarReferenceForAnyThreadCount) {
+  for (const Grid g : {Grid{81, 57}, Grid{2, 40}, Grid{3, 9}, Grid{5, 30}, Grid{17, 3}}) {
+    expect_scalar_references_hash(g, GetParam());
+  }
+}
+
+// The wavefront pass (more than 32,768 particles), an even and an odd row count.
+TEST_P(Scene, WavefrontGridsGiveTheScalarReferencesHashForAnyThreadCount) {
+  for (const Grid g : {Grid{200, 200}, Grid{181, 199}}) expect_scalar_references_hash(g, GetParam());
 }
 
 }  // namespace
