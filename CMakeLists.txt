@@ -18,11 +18,19 @@ option(CURTAIN_SANITIZE "Build our targets with ASan and UBSan (the 'sanitize' p
 option(CURTAIN_TSAN "Build our targets with ThreadSanitizer (the 'tsan' preset)" OFF)
 option(CURTAIN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CURTAIN_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
+option(CURTAIN_SIM_ONLY "Build only the sim library and its tests (the 'aarch64' preset: a cross build run under qemu)" OFF)
 option(CURTAIN_FUZZ "Build the libFuzzer targets with clang, ASan and UBSan (the 'fuzz' preset; tools/fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(CurtainTargets)
 include(CurtainDependencies)
+
+if(CURTAIN_SIM_ONLY)
+  add_subdirectory(server/sim)
+  enable_testing()
+  add_subdirectory(tests/sim)
+  return()
+endif()
 
 add_subdirectory(server/sim)
 add_subdirectory(config)

@@ -1,5 +1,36 @@
 # How each Debian package is found (tools/setup installs them; README, The two commands, lists them).
 find_package(Threads REQUIRED)
+
+# Google Highway (libhwy-dev): the sim's kernels use its headers only (server/sim detects
+# the CPU itself), so nothing of it is linked and a binary needs no libhwy at run time.
+# The headers are the same for every architecture: a cross build uses the host's.
+if(CMAKE_CROSSCOMPILING)
+  set(HWY_INCLUDE_DIR ${PROJECT_BINARY_DIR}/highway-include)
+  if(NOT EXISTS /usr/include/hwy/highway.h)
+    message(FATAL_ERROR "Highway's headers are missing: apt-get install libhwy-dev (tools/setup)")
+  endif()
+  file(MAKE_DIRECTORY ${HWY_INCLUDE_DIR})
+  file(CREATE_LINK /usr/include/hwy ${HWY_INCLUDE_DIR}/hwy SYMBOLIC)
+else()
+  find_path(HWY_INCLUDE_DIR hwy/highway.h REQUIRED)
+endif()
+add_library(curtain::highway_headers INTERFACE IMPORTED)
+set_target_properties(curtain::highway_headers PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${HWY_INCLUDE_DIR}")
+
+# The sim alone (CURTAIN_SIM_ONLY, the aarch64 preset) needs nothing else but GoogleTest,
+# built from the source Debian's googletest package ships (a cross build has no libgtest
+# for its architecture).
+if(CURTAIN_SIM_ONLY)
+  if(NOT EXISTS /usr/src/googletest/CMakeLists.txt)
+    message(FATAL_ERROR "GoogleTest's source is missing: apt-get install googletest (tools/setup)")
+  endif()
+  set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  add_subdirectory(/usr/src/googletest ${PROJECT_BINARY_DIR}/googletest EXCLUDE_FROM_ALL SYSTEM)  # defines GTest::gtest_main
+  include(GoogleTest)
+  return()
+endif()
+
 find_package(PkgConfig REQUIRED)
 
 # oscpack: Debian ships headers and liboscpack.so, but no CMake config or .pc file.
@@ -17,22 +48,6 @@ set_target_properties(asio::asio PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES "${ASIO_INCLUDE_DIR}"
   INTERFACE_COMPILE_DEFINITIONS "ASIO_STANDALONE;ASIO_NO_DEPRECATED"
   INTERFACE_LINK_LIBRARIES Threads::Threads)
-
-# Google Highway (libhwy-dev): the sim's kernels use its headers only (server/sim detects
-# the CPU itself), so nothing of it is linked and a binary needs no libhwy at run time.
-# The headers are the same for every architecture: a cross build uses the host's.
-if(CMAKE_CROSSCOMPILING)
-  set(HWY_INCLUDE_DIR ${PROJECT_BINARY_DIR}/highway-include)
-  if(NOT EXISTS /usr/include/hwy/highway.h)
-    message(FATAL_ERROR "Highway's headers are missing: apt-get install libhwy-dev (tools/setup)")
-  endif()
-  file(MAKE_DIRECTORY ${HWY_INCLUDE_DIR})
-  file(CREATE_LINK /usr/include/hwy ${HWY_INCLUDE_DIR}/hwy SYMBOLIC)
-else()
-  find_path(HWY_INCLUDE_DIR hwy/highway.h REQUIRED)
-endif()
-add_library(curtain::highway_headers INTERFACE IMPORTED)
-set_target_properties(curtain::highway_headers PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${HWY_INCLUDE_DIR}")
 
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)

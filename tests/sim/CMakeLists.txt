@@ -36,3 +36,17 @@ if(curtain_sim_arch AND CMAKE_OBJDUMP)
                    ${curtain_sim_arch})
   set_tests_properties(sim.instructions PROPERTIES TIMEOUT 60)
 endif()
+
+# Under qemu (the aarch64 preset) SVE runs at the emulated CPU's vector length, 512 bits by
+# default; the kernels are run again at the shortest and the longest SVE allows.
+if(CMAKE_CROSSCOMPILING AND curtain_sim_arch STREQUAL "aarch64" AND CMAKE_CROSSCOMPILING_EMULATOR MATCHES "qemu")
+  list(GET CMAKE_CROSSCOMPILING_EMULATOR 0 qemu)
+  list(SUBLIST CMAKE_CROSSCOMPILING_EMULATOR 1 -1 qemu_args)
+  foreach(bytes 16 256)
+    math(EXPR bits "${bytes} * 8")
+    add_test(NAME sim.kernels_at_sve_length_${bits}
+             COMMAND ${qemu} -cpu max,sve-default-vector-length=${bytes} ${qemu_args}
+                     $<TARGET_FILE:curtain_sim_tests> --gtest_filter=Available/Kernel.*)
+    set_tests_properties(sim.kernels_at_sve_length_${bits} PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()
