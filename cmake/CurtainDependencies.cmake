@@ -27,6 +27,7 @@ if(CURTAIN_SIM_ONLY)
   set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
   set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
   add_subdirectory(/usr/src/googletest ${PROJECT_BINARY_DIR}/googletest EXCLUDE_FROM_ALL SYSTEM)  # defines GTest::gtest_main
+  target_compile_options(gtest PRIVATE -Wno-restrict)  # GCC 12 false positive in gtest.cc
   include(GoogleTest)
   return()
 endif()

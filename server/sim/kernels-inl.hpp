@@ -28,18 +28,75 @@ namespace HWY_NAMESPACE {
 namespace {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Runs block(d, i) over [begin, end): whole vectors of D, then the rest lane by lane.
-// Callers copy their constants into locals first: the kernels' float stores could
-// otherwise alias the caller's structs, and every block would load them again.
-template <class Block>
+// How a block reaches memory. Whole: a whole vector of its tag, plain unaligned loads
+// and stores. First: the first `count` lanes only (a run's last, partial vector), on SVE,
+// whose predicated loads and stores leave the other lanes' memory alone. The other lanes
+// read as 0, which every kernel treats as inactive (inverse mass 0, a dead link), and
+// are never written.
+struct Whole {
+  template <class D>
+  HWY_INLINE hn::Vec<D> load(D d, const float* p) const {
+    return hn::LoadU(d, p);
+  }
+  template <class D>
+  HWY_INLINE void store(D d, hn::Vec<D> v, float* p) const {
+    hn::StoreU(v, d, p);
+  }
+};
+struct First {
+  std::size_t count;
+  template <class D>
+  HWY_INLINE hn::Vec<D> load(D d, const float* p) const {
+    return hn::MaskedLoad(hn::FirstN(d, count), d, p);
+  }
+  template <class D>
+  HWY_INLINE void store(D d, hn::Vec<D> v, float* p) const {
+    hn::BlendedStore(v, hn::FirstN(d, count), d, p);
+  }
+};
+// Fixed-width targets take a run's remainder in halving vectors instead (for AVX-512: 8,
+// 4, 2 lanes, then one at a time): masked stores there stall the loads that read the
+// same floats soon after (the next colour set), and one lane at a time costs up to 15
+// iterations a run.
+#if HWY_TARGET == HWY_SVE || HWY_TARGET == HWY_SVE2
+constexpr bool kMaskedTail = true;
+#else
+constexpr bool kMaskedTail = false;
+#endif
+
+// The lanes of [i, stop) left after the whole vectors of D's double: at most one vector
+// of each halving width, then one lane at a time.
+template <class D, class Block>
+HWY_INLINE void for_remaining_lanes(D d, std::size_t i, std::size_t stop, Block& block) {
+  if constexpr (hn::MaxLanes(D()) > 1) {
+    const std::size_t lanes = hn::Lanes(d);
+    if (stop - i >= lanes) {
+      block(d, Whole{}, i);
+      i += lanes;
+    }
+    for_remaining_lanes(hn::Half<D>(), i, stop, block);
+  } else {
+    for (; i < stop; ++i) block(d, Whole{}, i);
+  }
+}
+
+// Runs block(d, memory, i) over [begin, end): whole vectors of the widest tag, then the
+// rest as one masked vector (SVE) or in narrower vectors: the same operations on every
+// lane either way, so how a range falls into vectors changes no bit. Callers copy their
+// constants into locals first: the kernels' float stores could otherwise alias the
+// caller's structs, and every block would load them again.
+template <bool Masked = kMaskedTail, class Block>
 HWY_INLINE void for_lanes(int begin, int end, Block&& block) {
   const hn::ScalableTag<float> d;
   const std::size_t lanes = hn::Lanes(d);
   std::size_t i = static_cast<std::size_t>(begin);
   const std::size_t stop = static_cast<std::size_t>(end);
-  for (; i + lanes <= stop; i += lanes) block(d, i);
-  const hn::CappedTag<float, 1> d1;
-  for (; i < stop; ++i) block(d1, i);
+  for (; i + lanes <= stop; i += lanes) block(d, Whole{}, i);
+  if constexpr (Masked) {
+    if (i < stop) block(d, First{stop - i}, i);
+  } else if constexpr (hn::MaxLanes(decltype(d)()) > 1) {
+    for_remaining_lanes(hn::Half<decltype(d)>(), i, stop, block);
+  }
 }
 
 // ---- pointers ------------------------------------------------------------------------
@@ -69,14 +126,15 @@ HWY_INLINE hn::Vec<D> distance2(D d, const SegmentGeometry& g, hn::Vec<D> px, hn
 void influence(const ParticleArrays& p_in, int begin, int end, const SegmentGeometry& g_in, float radius2) {
   const ParticleArrays p = p_in;
   const SegmentGeometry g = g_in;
-  for_lanes(begin, end, [&](auto d, std::size_t i) {
-    const auto x = hn::LoadU(d, p.x + i);
-    const auto y = hn::LoadU(d, p.y + i);
-    const auto free = hn::Gt(hn::LoadU(d, p.inv_mass + i), hn::Zero(d));
-    const auto hit = hn::And(hn::Lt(distance2(d, g, x, y), hn::Set(d, radius2)), free);
-    if (hn::AllFalse(d, hit)) return;
-    hn::StoreU(hn::IfThenElse(hit, hn::Sub(x, hn::Set(d, g.disp_x)), hn::LoadU(d, p.prev_x + i)), d, p.prev_x + i);
-    hn::StoreU(hn::IfThenElse(hit, hn::Sub(y, hn::Set(d, g.disp_y)), hn::LoadU(d, p.prev_y + i)), d, p.prev_y + i);
+  for_lanes(begin, end, [&](auto d, const auto& memory, std::size_t i) {
+    const auto x = memory.load(d, p.x + i);
+    const auto y = memory.load(d, p.y + i);
+    // Nearly every particle is out of reach: its inverse mass is not even loaded.
+    const auto near = hn::Lt(distance2(d, g, x, y), hn::Set(d, radius2));
+    if (hn::AllFalse(d, near)) return;
+    const auto hit = hn::And(near, hn::Gt(memory.load(d, p.inv_mass + i), hn::Zero(d)));
+    memory.store(d, hn::IfThenElse(hit, hn::Sub(x, hn::Set(d, g.disp_x)), memory.load(d, p.prev_x + i)), p.prev_x + i);
+    memory.store(d, hn::IfThenElse(hit, hn::Sub(y, hn::Set(d, g.disp_y)), memory.load(d, p.prev_y + i)), p.prev_y + i);
   });
 }
 
@@ -87,23 +145,25 @@ void influence_smooth(const ParticleArrays& p_in, int begin, int end, const Segm
   const ParticleArrays p = p_in;
   const SegmentGeometry g = g_in;
   const float inv_radius2 = 1.0f / radius2;
-  for_lanes(begin, end, [&](auto d, std::size_t i) {
+  for_lanes(begin, end, [&](auto d, const auto& memory, std::size_t i) {
     const auto zero = hn::Zero(d);
-    const auto x = hn::LoadU(d, p.x + i);
-    const auto y = hn::LoadU(d, p.y + i);
+    const auto x = memory.load(d, p.x + i);
+    const auto y = memory.load(d, p.y + i);
     const auto u = hn::Sub(hn::Set(d, 1.0f), hn::Mul(distance2(d, g, x, y), hn::Set(d, inv_radius2)));
-    const auto touched = hn::And(hn::Gt(u, zero), hn::Gt(hn::LoadU(d, p.inv_mass + i), zero));
+    const auto near = hn::Gt(u, zero);
+    if (hn::AllFalse(d, near)) return;
+    const auto touched = hn::And(near, hn::Gt(memory.load(d, p.inv_mass + i), zero));
     const auto weight = hn::IfThenElseZero(touched, hn::Mul(hn::Mul(u, u), hn::Set(d, follow)));
     const auto moves = hn::Gt(weight, zero);
     if (hn::AllFalse(d, moves)) return;
-    const auto px = hn::LoadU(d, p.prev_x + i);
-    const auto py = hn::LoadU(d, p.prev_y + i);
+    const auto px = memory.load(d, p.prev_x + i);
+    const auto py = memory.load(d, p.prev_y + i);
     const auto vx = hn::Sub(x, px);
     const auto vy = hn::Sub(y, py);
     const auto nx = hn::Sub(x, hn::Add(vx, hn::Mul(weight, hn::Sub(hn::Set(d, g.disp_x), vx))));
     const auto ny = hn::Sub(y, hn::Add(vy, hn::Mul(weight, hn::Sub(hn::Set(d, g.disp_y), vy))));
-    hn::StoreU(hn::IfThenElse(moves, nx, px), d, p.prev_x + i);
-    hn::StoreU(hn::IfThenElse(moves, ny, py), d, p.prev_y + i);
+    memory.store(d, hn::IfThenElse(moves, nx, px), p.prev_x + i);
+    memory.store(d, hn::IfThenElse(moves, ny, py), p.prev_y + i);
   });
 }
 
@@ -111,7 +171,8 @@ void influence_smooth(const ParticleArrays& p_in, int begin, int end, const Segm
 void mark_tear_hits(const float* x, const float* y, std::uint8_t* hit, int begin, int end, const SegmentGeometry& g_in,
                     float radius2) {
   const SegmentGeometry g = g_in;
-  for_lanes(begin, end, [&](auto d, std::size_t i) {
+  // Rare (a tearing pointer's reach): its byte stores take the unmasked tail.
+  for_lanes<false>(begin, end, [&](auto d, const Whole&, std::size_t i) {
     const auto m = hn::Lt(distance2(d, g, hn::LoadU(d, x + i), hn::LoadU(d, y + i)), hn::Set(d, radius2));
     const hn::Rebind<std::int32_t, decltype(d)> di;
     const hn::Rebind<std::uint8_t, decltype(d)> du8;
@@ -125,24 +186,25 @@ void mark_tear_hits(const float* x, const float* y, std::uint8_t* hit, int begin
 // v = x - prev; free = w > 0; x' = x + v·damp, y' = y + v·damp + g (in that order);
 // prev' = x; pinned particles keep all four values. Returns the mask of free particles
 // with !(|vx| <= still && |vy| <= still): they moved.
-template <class D>
-HWY_INLINE hn::Mask<D> integrate_block(D d, const ParticleArrays& p, const IntegrateConstants& k, std::size_t i) {
+template <class D, class Memory>
+HWY_INLINE hn::Mask<D> integrate_block(D d, const Memory& memory, const ParticleArrays& p, const IntegrateConstants& k,
+                                       std::size_t i) {
   const auto zero = hn::Zero(d);
   const auto damp = hn::Set(d, k.damping_factor);
   const auto still = hn::Set(d, k.sleep_motion);
-  const auto x = hn::LoadU(d, p.x + i);
-  const auto y = hn::LoadU(d, p.y + i);
-  const auto px = hn::LoadU(d, p.prev_x + i);
-  const auto py = hn::LoadU(d, p.prev_y + i);
+  const auto x = memory.load(d, p.x + i);
+  const auto y = memory.load(d, p.y + i);
+  const auto px = memory.load(d, p.prev_x + i);
+  const auto py = memory.load(d, p.prev_y + i);
   const auto vx = hn::Sub(x, px);
   const auto vy = hn::Sub(y, py);
-  const auto free = hn::Gt(hn::LoadU(d, p.inv_mass + i), zero);
+  const auto free = hn::Gt(memory.load(d, p.inv_mass + i), zero);
   const auto nx = hn::Add(x, hn::Mul(vx, damp));
   const auto ny = hn::Add(hn::Add(y, hn::Mul(vy, damp)), hn::Set(d, k.gravity_h2));
-  hn::StoreU(hn::IfThenElse(free, x, px), d, p.prev_x + i);
-  hn::StoreU(hn::IfThenElse(free, y, py), d, p.prev_y + i);
-  hn::StoreU(hn::IfThenElse(free, nx, x), d, p.x + i);
-  hn::StoreU(hn::IfThenElse(free, ny, y), d, p.y + i);
+  memory.store(d, hn::IfThenElse(free, x, px), p.prev_x + i);
+  memory.store(d, hn::IfThenElse(free, y, py), p.prev_y + i);
+  memory.store(d, hn::IfThenElse(free, nx, x), p.x + i);
+  memory.store(d, hn::IfThenElse(free, ny, y), p.y + i);
   const auto is_still = hn::And(hn::Le(hn::Abs(vx), still), hn::Le(hn::Abs(vy), still));
   return hn::AndNot(is_still, free);
 }
@@ -159,12 +221,18 @@ std::uint32_t integrate(const ParticleArrays& p_in, int begin, int end, const In
   std::size_t i = static_cast<std::size_t>(begin);
   const std::size_t stop = static_cast<std::size_t>(end);
   for (; i + lanes <= stop; i += lanes) {
-    const auto moved = hn::RebindMask(di, integrate_block(d, p, k, i));
+    const auto moved = hn::RebindMask(di, integrate_block(d, Whole{}, p, k, i));
     minus_counts = hn::Add(minus_counts, hn::VecFromMask(di, moved));
   }
   std::int64_t moving = -hn::GetLane(hn::SumOfLanes(di, minus_counts));
-  const hn::CappedTag<float, 1> d1;
-  for (; i < stop; ++i) moving += static_cast<std::int64_t>(hn::CountTrue(d1, integrate_block(d1, p, k, i)));
+  auto tail = [&](auto dt, const auto& memory, std::size_t at) {
+    moving += static_cast<std::int64_t>(hn::CountTrue(dt, integrate_block(dt, memory, p, k, at)));
+  };
+  if constexpr (kMaskedTail) {
+    if (i < stop) tail(d, First{stop - i}, i);
+  } else if constexpr (hn::MaxLanes(decltype(d)()) > 1) {
+    for_remaining_lanes(hn::Half<decltype(d)>(), i, stop, tail);
+  }
   return static_cast<std::uint32_t>(moving);
 }
 
@@ -178,31 +246,31 @@ std::uint32_t integrate(const ParticleArrays& p_in, int begin, int end, const In
 //   f = solve ? (rest - d) / denom · stiffness : 0; fa = wa·f; fb = wb·f
 //   a += d·fa and b -= d·fb for each end with w > 0; the other end keeps its bits.
 // Unweighted, wa = wb = 1: 1·f and d·(1 + 1) are f and d·2 exactly, so the same bits.
-template <bool Tear, bool Weighted, class D>
-HWY_INLINE bool relax_block(D d, const LinkRun& run, const RelaxConstants& k, std::size_t i) {
+template <bool Tear, bool Weighted, class D, class Memory>
+HWY_INLINE bool relax_block(D d, const Memory& memory, const LinkRun& run, const RelaxConstants& k, std::size_t i) {
   const auto zero = hn::Zero(d);
   const auto one = hn::Set(d, 1.0f);
-  const auto ax = hn::LoadU(d, run.ax + i);
-  const auto ay = hn::LoadU(d, run.ay + i);
-  const auto bx = hn::LoadU(d, run.bx + i);
-  const auto by = hn::LoadU(d, run.by + i);
+  const auto ax = memory.load(d, run.ax + i);
+  const auto ay = memory.load(d, run.ay + i);
+  const auto bx = memory.load(d, run.bx + i);
+  const auto by = memory.load(d, run.by + i);
   const auto dx = hn::Sub(ax, bx);
   const auto dy = hn::Sub(ay, by);
   const auto dist = hn::Sqrt(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)));
-  auto live = hn::LoadU(d, run.alive + i);
+  auto live = memory.load(d, run.alive + i);
   bool broke = false;
   if constexpr (Tear) {
     const auto breaks = hn::And(hn::Ne(live, zero), hn::Gt(dist, hn::Set(d, k.tear_distance)));
     broke = !hn::AllFalse(d, breaks);
     if (broke) {
-      hn::StoreU(hn::IfThenElse(breaks, hn::Set(d, kJustTorn), live), d, run.alive + i);
+      memory.store(d, hn::IfThenElse(breaks, hn::Set(d, kJustTorn), live), run.alive + i);
       live = hn::IfThenZeroElse(breaks, live);
     }
   }
   auto wa = one, wb = one, weight_sum = hn::Set(d, 2.0f);
   if constexpr (Weighted) {
-    wa = hn::LoadU(d, run.aw + i);
-    wb = hn::LoadU(d, run.bw + i);
+    wa = memory.load(d, run.aw + i);
+    wb = memory.load(d, run.bw + i);
     weight_sum = hn::Add(wa, wb);
   }
   const auto denom = hn::Mul(dist, weight_sum);
@@ -222,15 +290,15 @@ HWY_INLINE bool relax_block(D d, const LinkRun& run, const RelaxConstants& k, st
   if constexpr (Weighted) {
     const auto a_free = hn::Gt(wa, zero);
     const auto b_free = hn::Gt(wb, zero);
-    hn::StoreU(hn::IfThenElse(a_free, nax, ax), d, run.ax + i);
-    hn::StoreU(hn::IfThenElse(a_free, nay, ay), d, run.ay + i);
-    hn::StoreU(hn::IfThenElse(b_free, nbx, bx), d, run.bx + i);
-    hn::StoreU(hn::IfThenElse(b_free, nby, by), d, run.by + i);
+    memory.store(d, hn::IfThenElse(a_free, nax, ax), run.ax + i);
+    memory.store(d, hn::IfThenElse(a_free, nay, ay), run.ay + i);
+    memory.store(d, hn::IfThenElse(b_free, nbx, bx), run.bx + i);
+    memory.store(d, hn::IfThenElse(b_free, nby, by), run.by + i);
   } else {
-    hn::StoreU(nax, d, run.ax + i);
-    hn::StoreU(nay, d, run.ay + i);
-    hn::StoreU(nbx, d, run.bx + i);
-    hn::StoreU(nby, d, run.by + i);
+    memory.store(d, nax, run.ax + i);
+    memory.store(d, nay, run.ay + i);
+    memory.store(d, nbx, run.bx + i);
+    memory.store(d, nby, run.by + i);
   }
   return broke;
 }
@@ -240,7 +308,9 @@ bool relax_links(const LinkRun& run_in, const RelaxConstants& k_in) {
   const LinkRun run = run_in;
   const RelaxConstants k = k_in;
   bool broke = false;
-  for_lanes(0, run.n, [&](auto d, std::size_t i) { broke |= relax_block<Tear, Weighted>(d, run, k, i); });
+  for_lanes(0, run.n, [&](auto d, const auto& memory, std::size_t i) {
+    broke |= relax_block<Tear, Weighted>(d, memory, run, k, i);
+  });
   return broke;
 }
 
@@ -264,17 +334,21 @@ HWY_INLINE hn::Vec<D> reflect(D d, hn::Vec<D> v, float lo, float hi) {
 void bounds(const ParticleArrays& p_in, int begin, int end, const Walls& w_in) {
   const ParticleArrays p = p_in;
   const Walls w = w_in;
-  for_lanes(begin, end, [&](auto d, std::size_t i) {
-    const auto x = hn::LoadU(d, p.x + i);
-    const auto y = hn::LoadU(d, p.y + i);
-    const auto free = hn::Gt(hn::LoadU(d, p.inv_mass + i), hn::Zero(d));
-    const auto out_x = hn::And(free, hn::Or(hn::Lt(x, hn::Set(d, w.lo_x)), hn::Gt(x, hn::Set(d, w.hi_x))));
-    const auto out_y = hn::And(free, hn::Or(hn::Lt(y, hn::Set(d, w.lo_y)), hn::Gt(y, hn::Set(d, w.hi_y))));
+  for_lanes(begin, end, [&](auto d, const auto& memory, std::size_t i) {
+    const auto x = memory.load(d, p.x + i);
+    const auto y = memory.load(d, p.y + i);
+    const auto outside_x = hn::Or(hn::Lt(x, hn::Set(d, w.lo_x)), hn::Gt(x, hn::Set(d, w.hi_x)));
+    const auto outside_y = hn::Or(hn::Lt(y, hn::Set(d, w.lo_y)), hn::Gt(y, hn::Set(d, w.hi_y)));
+    // Nearly every particle is inside: its inverse mass is not even loaded.
+    if (hn::AllFalse(d, hn::Or(outside_x, outside_y))) return;
+    const auto free = hn::Gt(memory.load(d, p.inv_mass + i), hn::Zero(d));
+    const auto out_x = hn::And(free, outside_x);
+    const auto out_y = hn::And(free, outside_y);
     if (!hn::AllFalse(d, out_x)) {
-      hn::StoreU(hn::IfThenElse(out_x, reflect(d, x, w.lo_x, w.hi_x), x), d, p.x + i);
+      memory.store(d, hn::IfThenElse(out_x, reflect(d, x, w.lo_x, w.hi_x), x), p.x + i);
     }
     if (!hn::AllFalse(d, out_y)) {
-      hn::StoreU(hn::IfThenElse(out_y, reflect(d, y, w.lo_y, w.hi_y), y), d, p.y + i);
+      memory.store(d, hn::IfThenElse(out_y, reflect(d, y, w.lo_y, w.hi_y), y), p.y + i);
     }
   });
 }
