@@ -94,6 +94,10 @@ HWY_INLINE void for_lanes(int begin, int end, Block&& block) {
   for (; i + lanes <= stop; i += lanes) block(d, Whole{}, i);
   if constexpr (Masked) {
     if (i < stop) block(d, First{stop - i}, i);
+  } else if constexpr (HWY_HAVE_SCALABLE) {
+    // SVE without its predicates (the byte stores of mark_tear_hits): one lane at a time.
+    const hn::CappedTag<float, 1> d1;
+    for (; i < stop; ++i) block(d1, Whole{}, i);
   } else if constexpr (hn::MaxLanes(decltype(d)()) > 1) {
     for_remaining_lanes(hn::Half<decltype(d)>(), i, stop, block);
   }
