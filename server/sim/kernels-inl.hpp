@@ -3,9 +3,9 @@
 // inclusion defines curtain::sim::<target namespace>::kTable.
 //
 // Each kernel is a block function over a vector tag D, run over whole vectors of the
-// range and then, for the lanes left, one lane at a time (CappedTag<float, 1>): the same
-// operations either way, so how a range falls into vectors never changes a bit. Every
-// expression keeps the scalar rule's order of operations (written in the comments).
+// range and then over the lanes left (for_lanes): the same operations either way, so how
+// a range falls into vectors never changes a bit. Every expression keeps the scalar
+// rule's order of operations (written in the comments).
 
 // Per-target include guard (Highway's convention: toggled by foreach_target).
 #if defined(CURTAIN_SIM_KERNELS_INL_HPP_) == defined(HWY_TARGET_TOGGLE)

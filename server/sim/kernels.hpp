@@ -9,8 +9,8 @@
 // code calls no MulAdd), never an approximate reciprocal or root, no change to the FPU's
 // denormal mode. Where a value must not change (a pinned end, a particle inside the
 // walls), the kernel selects the old value or skips the store, so it keeps its bits.
-// Lanes past a run's end are never loaded or stored: the last partial vector of a run
-// goes one lane at a time through the same code.
+// Lanes past a run's end are never stored, nor loaded: a run's remainder goes through the
+// same code in narrower vectors (or SVE's predicated ones).
 #pragma once
 
 #include <cstdint>
