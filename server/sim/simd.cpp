@@ -74,7 +74,10 @@ constexpr unsigned long kHwcap2SveAes = 1ul << 2;
 bool cpu_runs(SimdTarget t) {
   switch (t) {
     case SimdTarget::scalar:
-    case SimdTarget::neon:  // Advanced SIMD is part of every aarch64 CPU
+    case SimdTarget::neon:
+      // Advanced SIMD is part of every aarch64 CPU. Highway compiles its NEON target with
+      // +crypto, for AES and polynomial-multiply intrinsics these kernels never call (the
+      // disassembly check holds none), so a CPU without them (a Raspberry Pi 4) runs it.
       return true;
     case SimdTarget::sve:
       return (getauxval(AT_HWCAP) & kHwcapSve) != 0;

@@ -4,7 +4,8 @@
 # kernels call no MulAdd) or an approximate reciprocal or square root. It also checks
 # that the vector kernels are there at all (a vector square root per target), and that
 # the x86-64 baseline ("sse2", Highway's SSSE3 target) holds no instruction newer than
-# SSE2, so every x86-64 CPU runs it (server/sim/kernels.cpp).
+# SSE2, so every x86-64 CPU runs it (server/sim/kernels.cpp), and that no AES or
+# carry-less multiply is used (the CPU check does not ask for them: server/sim/simd.cpp).
 # Usage: check_instructions.sh OBJDUMP LIBRARY ARCH   (ARCH: x86_64 or aarch64)
 set -euo pipefail
 objdump=$1 library=$2 arch=$3
@@ -33,6 +34,7 @@ case "$arch" in
   x86_64)
     forbid "fused multiply-add" '\s(v?f(n?m)(add|sub)[0-9a-z]*)\s'
     forbid "approximate reciprocal or square root" '\s(v?rcp(ps|ss|14ps|14ss|28ps)|v?rsqrt(ps|ss|14ps|14ss|28ps))\s'
+    forbid "AES or carry-less multiply" '\s(v?aes[a-z]*|v?pclmul[a-z]*)\s'
     require "AVX-512 square root" 'vsqrtps\s.*%zmm'
     require "AVX2 square root" 'vsqrtps\s.*%ymm'
     require "SSE square root" '\ssqrtps\s'
@@ -44,6 +46,7 @@ case "$arch" in
   aarch64)
     forbid "fused multiply-add" '\s(fmla|fmls|fmad|fmsb|fnmla|fnmls|fnmad|fnmsb|fmadd|fmsub|fnmadd|fnmsub)\s'
     forbid "approximate reciprocal or square root" '\s(frecpe|frecps|frsqrte|frsqrts)\s'
+    forbid "AES or polynomial multiply" '\s(aese|aesd|aesmc|aesimc|pmull2?)\s'
     require "NEON square root" 'fsqrt\s+v[0-9]+\.4s'
     require "SVE square root" 'fsqrt\s+z[0-9]+\.s'
     ;;
