@@ -125,6 +125,15 @@ HWY_INLINE hn::Vec<D> distance2(D d, const SegmentGeometry& g, hn::Vec<D> px, hn
   return hn::Add(hn::Mul(cx, cx), hn::Mul(cy, cy));
 }
 
+// Whether any lane lies in the segment's reach (SegmentGeometry): a vector with none
+// cannot have a particle within the radius, and the kernels skip it.
+template <class D>
+HWY_INLINE bool any_in_reach(D d, const SegmentGeometry& g, hn::Vec<D> x, hn::Vec<D> y) {
+  const auto in_x = hn::And(hn::Ge(x, hn::Set(d, g.lo_x)), hn::Le(x, hn::Set(d, g.hi_x)));
+  const auto in_y = hn::And(hn::Ge(y, hn::Set(d, g.lo_y)), hn::Le(y, hn::Set(d, g.hi_y)));
+  return !hn::AllFalse(d, hn::And(in_x, in_y));
+}
+
 // hit = d² < r² && w > 0; prev = hit ? x - disp : prev. Most particles are not hit, so a
 // vector without a hit stores nothing.
 void influence(const ParticleArrays& p_in, int begin, int end, const SegmentGeometry& g_in, float radius2) {
@@ -133,7 +142,8 @@ void influence(const ParticleArrays& p_in, int begin, int end, const SegmentGeom
   for_lanes(begin, end, [&](auto d, const auto& memory, std::size_t i) {
     const auto x = memory.load(d, p.x + i);
     const auto y = memory.load(d, p.y + i);
-    // Nearly every particle is out of reach: its inverse mass is not even loaded.
+    // Nearly every particle is out of reach: no distance, no inverse mass.
+    if (!any_in_reach(d, g, x, y)) return;
     const auto near = hn::Lt(distance2(d, g, x, y), hn::Set(d, radius2));
     if (hn::AllFalse(d, near)) return;
     const auto hit = hn::And(near, hn::Gt(memory.load(d, p.inv_mass + i), hn::Zero(d)));
@@ -153,6 +163,7 @@ void influence_smooth(const ParticleArrays& p_in, int begin, int end, const Segm
     const auto zero = hn::Zero(d);
     const auto x = memory.load(d, p.x + i);
     const auto y = memory.load(d, p.y + i);
+    if (!any_in_reach(d, g, x, y)) return;
     const auto u = hn::Sub(hn::Set(d, 1.0f), hn::Mul(distance2(d, g, x, y), hn::Set(d, inv_radius2)));
     const auto near = hn::Gt(u, zero);
     if (hn::AllFalse(d, near)) return;

@@ -17,13 +17,20 @@
 
 #include "server/sim/cloth.hpp"
 #include "server/sim/defs.hpp"
+#include "server/sim/pointer.hpp"
 
 namespace curtain::sim {
 
-// A pointer's segment for this substep, as the distance test uses it.
+// A pointer's segment for this substep, as the distance test uses it: from a along e,
+// 1/|e|² (0 for a still pointer), the displacement it gives, and its reach, a box outside
+// of which no particle can be within its radius (step.cpp, reach_of: the radius plus a
+// slack far above rounding), which lets a kernel skip a vector before the distance.
 struct SegmentGeometry {
   float ax, ay, ex, ey, inv_len2, disp_x, disp_y;
+  float lo_x, hi_x, lo_y, hi_y;
 };
+// The geometry of `s` for a pointer of `radius` (step.cpp).
+SegmentGeometry segment_geometry(const PointerSegment& s, float radius);
 
 // A link the relaxation kernel broke in this run, until the caller has recorded it: any
 // value but 0 and 1 would do; it never leaves the caller (relax_set_rows in step.cpp).

@@ -109,12 +109,24 @@ void for_ranges(Executor& executor, int items, Body&& body) {
 
 // ---- stage 1: pointers --------------------------------------------------------------
 
-SegmentGeometry geometry_of(const PointerSegment& s) {
-  const float ex = s.to_x - s.from_x;
-  const float ey = s.to_y - s.from_y;
-  const float len2 = ex * ex + ey * ey;
-  return SegmentGeometry{s.from_x, s.from_y, ex, ey, len2 > 0.0f ? 1.0f / len2 : 0.0f,
-                         s.disp_x, s.disp_y};
+// A particle is hit only when distance2() < radius²; distance2() measures to a point of
+// the segment (t clamped to [0, 1]; a NaN t hits nothing), so every particle it can hit
+// lies within the radius of the segment's bounding box. The reach is that box grown by
+// the radius plus a slack far above float rounding (1e-4 of the magnitudes involved,
+// where rounding is ~1e-7; the smooth profile's 1 - d²·(1/r²) > 0 may hold a rounding
+// beyond d² < r²), so no particle the kernels would change lies outside it. The bounded
+// stage skips the cells outside it, the kernels the vectors outside it: the bits are the
+// same as testing every particle.
+
+struct Reach {
+  float lo_x, hi_x, lo_y, hi_y;
+};
+
+Reach reach_of(const PointerSegment& s, float radius) {
+  const float slack =
+      radius + 1e-4f * (radius + std::fabs(s.from_x) + std::fabs(s.from_y) + std::fabs(s.to_x) + std::fabs(s.to_y));
+  return Reach{std::min(s.from_x, s.to_x) - slack, std::max(s.from_x, s.to_x) + slack,
+               std::min(s.from_y, s.to_y) - slack, std::max(s.from_y, s.to_y) + slack};
 }
 
 // Squared distance from (px, py) to the segment: the serial tear scan's copy of the
@@ -179,7 +191,8 @@ void tear_particles(Cloth& cloth, const SegmentGeometry& g, float radius2, StepO
 void stage_pointers_full_scan(Cloth& cloth, const StepContext& ctx, StepOutput& out) {
   const int n = static_cast<int>(cloth.particle_count());
   for (const PointerSegment& s : ctx.pointers) {
-    const SegmentGeometry g = geometry_of(s);
+    const float radius = s.action == PointerAction::tear ? ctx.constants.tear_radius : ctx.constants.influence_radius;
+    const SegmentGeometry g = segment_geometry(s, radius);
     if (s.action == PointerAction::influence) {
       for_ranges(ctx.executor, n, [&](int, Range r) {
         influence(cloth, g, ctx.constants, r);
@@ -192,23 +205,7 @@ void stage_pointers_full_scan(Cloth& cloth, const StepContext& ctx, StepOutput& 
 
 // ---- stage 1, bounded: only the cells a pointer can reach ---------------------------
 //
-// A particle is hit only when distance2() < radius²; distance2() measures to a point of
-// the segment (t clamped to [0, 1]; a NaN t hits nothing), so every particle it can hit
-// lies within the radius of the segment's bounding box. The reach is that box grown by
-// the radius plus a slack far above float rounding (1e-4 of the magnitudes involved,
-// where rounding is ~1e-7), so no cell holding a hit is ever skipped; the cells tested
-// get the very kernel the full scan runs, so the bits are the same.
-
-struct Reach {
-  float lo_x, hi_x, lo_y, hi_y;
-};
-
-Reach reach_of(const PointerSegment& s, float radius) {
-  const float slack =
-      radius + 1e-4f * (radius + std::fabs(s.from_x) + std::fabs(s.from_y) + std::fabs(s.to_x) + std::fabs(s.to_y));
-  return Reach{std::min(s.from_x, s.to_x) - slack, std::max(s.from_x, s.to_x) + slack,
-               std::min(s.from_y, s.to_y) - slack, std::max(s.from_y, s.to_y) + slack};
-}
+// (The reach, reach_of(), is defined with the segment's geometry above.)
 
 using Box = StepScratch::Box;
 
@@ -393,7 +390,7 @@ void tear_bounded(Cloth& cloth, const StepContext& ctx, StepScratch& s, const Po
                   StepOutput& out) {
   const float radius2 = ctx.constants.tear_radius2;
   if (!(radius2 > 0.0f)) return;  // distance2 < 0 never holds
-  const SegmentGeometry g = geometry_of(seg);
+  const SegmentGeometry g = segment_geometry(seg, ctx.constants.tear_radius);
   const Reach reach = reach_of(seg, ctx.constants.tear_radius);
   const int bands = StepScratch::bands_of(cloth);
   for_ranges(ctx.executor, bands, [&](int, Range task_bands) {
@@ -442,7 +439,7 @@ void stage_pointers_bounded(Cloth& cloth, const StepContext& ctx, StepScratch& s
     for_ranges(ctx.executor, StepScratch::bands_of(cloth), [&](int, Range bands) {
       for (const PointerSegment& p : ctx.pointers) {
         if (p.action != PointerAction::influence) continue;
-        const SegmentGeometry g = geometry_of(p);
+        const SegmentGeometry g = segment_geometry(p, ctx.constants.influence_radius);
         const Reach reach = reach_of(p, ctx.constants.influence_radius);
         CellFlags met;
         for (int b = bands.begin; b < bands.end; ++b) {
@@ -681,6 +678,15 @@ void bounds_range(Cloth& cloth, const StepConstants& k, Range range) {
 }
 
 }  // namespace
+
+SegmentGeometry segment_geometry(const PointerSegment& s, float radius) {
+  const float ex = s.to_x - s.from_x;
+  const float ey = s.to_y - s.from_y;
+  const float len2 = ex * ex + ey * ey;
+  const Reach r = reach_of(s, radius);
+  return SegmentGeometry{s.from_x, s.from_y, ex, ey, len2 > 0.0f ? 1.0f / len2 : 0.0f,
+                         s.disp_x, s.disp_y, r.lo_x, r.hi_x, r.lo_y, r.hi_y};
+}
 
 namespace stages {
 

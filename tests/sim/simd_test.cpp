@@ -387,10 +387,10 @@ float distance2_rule(const SegmentGeometry& g, float px, float py) {
   return cx * cx + cy * cy;
 }
 
-// A segment from (300, 200) by (e_x, e_y) (zero: a still pointer, inv_len2 = 0).
+// A pointer of radius 15 from (300, 200) by (e_x, e_y) (zero: a still pointer).
 SegmentGeometry segment(float ex, float ey) {
-  const float len2 = ex * ex + ey * ey;
-  return SegmentGeometry{300.0f, 200.0f, ex, ey, len2 > 0.0f ? 1.0f / len2 : 0.0f, 4.0f, -3.0f};
+  const PointerSegment s{300.0f, 200.0f, 300.0f + ex, 200.0f + ey, 4.0f, -3.0f, PointerAction::influence, 0};
+  return segment_geometry(s, 15.0f);
 }
 
 // Particles spread around the segment, most within 60 px, a few exactly on the radius.
@@ -447,6 +447,51 @@ TEST_P(Kernel, PointerInfluenceMatchesTheRule) {
         EXPECT_EQ(hit, want_hit);
       }
     }
+  }
+}
+
+// Particles on the radius around both ends and the middle of a segment, just inside and
+// just outside it: the reach box the kernels test first must never leave one out.
+TEST_P(Kernel, PointersReachKeepsEveryParticleOnTheRadius) {
+  for (const SegmentGeometry g : {segment(30.0f, 10.0f), segment(0.0f, 0.0f), segment(-0.001f, 200.0f)}) {
+    Particles p;
+    for (const float scale : {1.0f - 1e-6f, 1.0f, 1.0f + 1e-6f}) {
+      for (const float along : {0.0f, 0.5f, 1.0f}) {
+        for (int a = 0; a < 64; ++a) {
+          const float angle = 6.2831853f * static_cast<float>(a) / 64.0f;
+          const float r = 15.0f * scale;
+          p.x.push_back(g.ax + along * g.ex + r * std::cos(angle));
+          p.y.push_back(g.ay + along * g.ey + r * std::sin(angle));
+          p.px.push_back(p.x.back());
+          p.py.push_back(p.y.back());
+          p.w.push_back(1.0f);
+        }
+      }
+    }
+    const int n = static_cast<int>(p.x.size());
+    Particles got = p, want = p, got_smooth = p, want_smooth = p;
+    k().influence(got.arrays(), 0, n, g, 225.0f);
+    k().influence_smooth(got_smooth.arrays(), 0, n, g, 225.0f, 0.26f);
+    int hits = 0;
+    for (int i = 0; i < n; ++i) {
+      const float d2 = distance2_rule(g, p.x[i], p.y[i]);
+      if (d2 < 225.0f) {
+        ++hits;
+        want.px[i] = p.x[i] - g.disp_x;
+        want.py[i] = p.y[i] - g.disp_y;
+      }
+      const float u = 1.0f - d2 * (1.0f / 225.0f);
+      const float weight = u > 0.0f ? u * u * 0.26f : 0.0f;
+      if (weight > 0.0f) {
+        const float vx = p.x[i] - p.px[i], vy = p.y[i] - p.py[i];
+        want_smooth.px[i] = p.x[i] - (vx + weight * (g.disp_x - vx));
+        want_smooth.py[i] = p.y[i] - (vy + weight * (g.disp_y - vy));
+      }
+    }
+    EXPECT_GT(hits, n / 4) << "the ring straddles the radius";
+    EXPECT_LT(hits, n);
+    expect_same_particles(got, want);
+    expect_same_particles(got_smooth, want_smooth);
   }
 }
 
