@@ -371,7 +371,9 @@ void bounds(const ParticleArrays& p_in, int begin, int end, const Walls& w_in) {
 // ---- the table -----------------------------------------------------------------------
 
 constexpr SimdTarget this_target() {
-#if HWY_TARGET == HWY_SCALAR
+#if HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128
+  // One lane, or Highway's 128-bit emulation: foreach_target's fallback, compiled in
+  // kernels.cpp but never listed (kernels_scalar.cpp's one-lane table is the scalar one).
   return SimdTarget::scalar;
 #elif HWY_ARCH_X86 && HWY_TARGET == HWY_SSSE3
   return SimdTarget::sse2;  // see kernels.cpp
