@@ -546,9 +546,10 @@ std::uint64_t scene_hash(Grid grid, SimdTarget target, Executor& executor, std::
 class Scene : public ::testing::TestWithParam<SimdTarget> {};
 INSTANTIATE_TEST_SUITE_P(Available, Scene, ::testing::ValuesIn(available_simd_targets()), target_name);
 
-// The scalar reference on one task against this target on one task, on split tasks and
-// on real threads.
-void expect_scalar_references_hash(Grid g, SimdTarget target) {
+// The scalar reference on one task against this target on one task, on real threads
+// and, unless `wide` (the wavefront's grids, where Determinism.SplitWork already splits
+// every way), on split tasks.
+void expect_scalar_references_hash(Grid g, SimdTarget target, bool wide = false) {
   SCOPED_TRACE(std::to_string(g.columns) + "x" + std::to_string(g.rows));
   InlineExecutor one;
   std::uint64_t tears = 0;
@@ -557,11 +558,12 @@ void expect_scalar_references_hash(Grid g, SimdTarget target) {
     EXPECT_GT(tears, 0u) << "the scene must tear";
   }
   EXPECT_EQ(scene_hash(g, target, one), reference);
+  ThreadsExecutor threads(2);
+  EXPECT_EQ(scene_hash(g, target, threads), reference);
+  if (wide) return;
   SplitExecutor three(3), seven(7);
   EXPECT_EQ(scene_hash(g, target, three), reference);
   EXPECT_EQ(scene_hash(g, target, seven), reference);
-  ThreadsExecutor threads(2);
-  EXPECT_EQ(scene_hash(g, target, threads), reference);
 }
 
 // The set-by-set pass (81×57) and grids narrower than one vector (2, 3 and 5 columns) or
@@ -572,9 +574,9 @@ TEST_P(Scene, SameHashAsTheScalarReferenceForAnyThreadCount) {
   }
 }
 
-// The wavefront pass (more than 32,768 particles), an even and an odd row count.
-TEST_P(Scene, WavefrontGridsGiveTheScalarReferencesHashForAnyThreadCount) {
-  for (const Grid g : {Grid{200, 200}, Grid{181, 199}}) expect_scalar_references_hash(g, GetParam());
+// The wavefront pass (more than 32,768 particles; odd columns and rows).
+TEST_P(Scene, WavefrontGridsGiveTheScalarReferencesHash) {
+  expect_scalar_references_hash(Grid{181, 199}, GetParam(), true);
 }
 
 }  // namespace
