@@ -13,17 +13,29 @@ endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
-option(CURTAIN_NATIVE "Tune the sim for the build machine's CPU (-march=native). Results stay bit-identical: the sim uses no FMA contraction and only exact IEEE operations." ON)
 option(CURTAIN_WITH_RENDER "Build the SDL2 + OpenGL window (render/)" ON)
 option(CURTAIN_SANITIZE "Build our targets with ASan and UBSan (the 'sanitize' preset)" OFF)
 option(CURTAIN_TSAN "Build our targets with ThreadSanitizer (the 'tsan' preset)" OFF)
 option(CURTAIN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CURTAIN_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
+option(CURTAIN_SIM_ONLY "Build only the sim library and its tests (the 'aarch64' preset: a cross build run under qemu)" OFF)
 option(CURTAIN_FUZZ "Build the libFuzzer targets with clang, ASan and UBSan (the 'fuzz' preset; tools/fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(CurtainTargets)
 include(CurtainDependencies)
+
+# Test sources include their helpers from the repository root ("tests/support/process.hpp");
+# the modules' own headers come from each module's public include folder.
+add_library(curtain_test_root INTERFACE)
+target_include_directories(curtain_test_root INTERFACE ${PROJECT_SOURCE_DIR})
+
+if(CURTAIN_SIM_ONLY)
+  add_subdirectory(server/sim)
+  enable_testing()
+  add_subdirectory(tests/sim)
+  return()
+endif()
 
 add_subdirectory(server/sim)
 add_subdirectory(server/util)

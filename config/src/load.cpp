@@ -268,7 +268,7 @@ void cap_errors(std::vector<Diagnostic>& errors, std::size_t from) {
   errors.push_back(std::move(more));
 }
 
-// The keys that name an image file (render/image_file.hpp reads them).
+// The keys that name an image file (render/include/curtain/render/image_file.hpp reads them).
 bool is_image_key(std::string_view name) { return name == "render.texture" || name == "render.backdrop"; }
 
 // A key of the schema, or of a [custom.<name>] table, whose keys are built into `custom`

@@ -1,14 +1,34 @@
-# The cloth core: standard library only. No clock, no sockets, no SDL, no threads.
-# Public headers in include/curtain/sim/, sources in src/.
+# The cloth core: standard library and Highway's headers only. No clock, no sockets, no
+# SDL, no threads. Public headers in include/curtain/sim/, sources and the kernels'
+# private headers in src/.
 add_library(curtain_sim STATIC
   src/cloth.cpp
   src/cloth_view.cpp
+  src/kernels.cpp
+  src/kernels_scalar.cpp
   src/metrics.cpp
   src/pointer.cpp
+  src/simd.cpp
   src/simulation.cpp
   src/step.cpp
 )
-target_include_directories(curtain_sim PUBLIC include)
+target_include_directories(curtain_sim PUBLIC include PRIVATE src)
 target_compile_features(curtain_sim PUBLIC cxx_std_20)
+target_link_libraries(curtain_sim PRIVATE curtain::highway_headers)
 curtain_warnings(curtain_sim)
 curtain_sim_numerics(curtain_sim)
+# The vector targets compiled: x86 AVX-512 (AVX3), AVX2, SSE4 and the SSE2 baseline
+# (Highway's SSSE3 target, see kernels.cpp); aarch64 SVE2, SVE and NEON; and the scalar
+# reference (kernels_scalar.cpp). Left out: AVX3_DL (nothing for floats), SVE_256 and
+# SVE2_128 (fixed-width SVE: the plain SVE targets run there). The kernels use neither
+# AES nor CLMUL, so the SSE4 and AVX targets do not require them (simd.cpp checks the
+# same features).
+target_compile_definitions(curtain_sim PRIVATE
+  "HWY_DISABLED_TARGETS=(HWY_AVX3_DL|HWY_SVE_256|HWY_SVE2_128)"
+  HWY_DISABLE_PCLMUL_AES)
+# The scalar reference must stay one lane: no auto-vectorised loops in it.
+set_source_files_properties(src/kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
+
+# The sim's own tests reach the kernels (src/kernels.hpp) through this target.
+add_library(curtain_sim_internals INTERFACE)
+target_include_directories(curtain_sim_internals INTERFACE src)

@@ -1,5 +1,5 @@
 // `curtain sweep --horizon`: the windows really restart from the reference
-// (server/app/sweep_measure.hpp), on the scripted hands and the settle scene.
+// (server/app/sweep/include/curtain/app/sweep_measure.hpp), on the scripted hands and the settle scene.
 #include <gtest/gtest.h>
 
 #include "curtain/app/sweep_measure.hpp"

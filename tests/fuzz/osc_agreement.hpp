@@ -1,4 +1,4 @@
-// The check behind the claim in input/osc_scan.hpp: on every packet the scan approves,
+// The check behind the claim in input/include/curtain/input/osc_scan.hpp: on every packet the scan approves,
 // oscpack reads the same layout (messages, addresses, type tags, and each argument at the
 // same bytes). Used by the decode fuzzer on every input it makes and by a ctest over the
 // saved corpus.

@@ -31,7 +31,7 @@ constexpr std::uint32_t kLocalhost = 0x7f000001;
 
 
 // One shipped example, loaded with config::load as `curtain --config F` loads it, and an
-// OscInput built from it the way the server builds its own (server/app/input_hub.cpp).
+// OscInput built from it the way the server builds its own (server/app/runtime/src/input_handoff.cpp).
 class Example {
  public:
   explicit Example(const std::string& file) : loaded_(config::load(kConfigDir + "/" + file, {})) {
@@ -356,7 +356,7 @@ TEST(CustomExamples, BadTypesAddressesAndUnknownKeysAreErrorsAtTheirLines) {
 // Expected, and not what happens (reported, not fixed here): the did-you-mean for a
 // mistyped key of a [custom.<name>] table searches only the schema's keys, which has no
 // custom ones, so `x_ar = 1` in [custom.max] gets "did you mean 'mapping.synapse.x_max'?"
-// (config/load.cpp unknown_key_message → schema.cpp suggest_key). It should suggest
+// (config/src/load.cpp unknown_key_message → schema.cpp suggest_key). It should suggest
 // 'custom.max.x_arg'. Enable when fixed.
 TEST(CustomExamples, AMistypedCustomKeySuggestsTheCustomKey) {
   const std::string path = write_temp("typo-suggestion", kTypos);

@@ -1,5 +1,5 @@
-// The checks an image passes before stb_image decodes it (render/image_check.hpp) and
-// the file reading around them (render/image_file.hpp): every kind of valid image still
+// The checks an image passes before stb_image decodes it (render/include/curtain/render/image_check.hpp) and
+// the file reading around them (render/include/curtain/render/image_file.hpp): every kind of valid image still
 // decodes, and truncated, corrupt and oversized ones (decompression bombs) are refused
 // with a reason, from the header where the header tells.
 #include <gtest/gtest.h>

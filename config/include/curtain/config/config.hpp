@@ -64,7 +64,7 @@ struct RecordDef {
   static constexpr double rotate_mb_floor = 1.0;
   // Start a new file after this long, seconds; 0 never does. Default 0 (by size only).
   // 86400 gives one file a day. At least 1 s when set: a file never rotates more than
-  // once a second by age (nor by size: server/app/recording.hpp, kMinFileAgeNs).
+  // once a second by age (nor by size: server/app/runtime/include/curtain/app/recording.hpp, kMinFileAgeNs).
   double rotate_s = 0.0;
   static constexpr sim::ValueRange rotate_s_range{0, 1e8};
   static constexpr double rotate_s_floor = 1.0;

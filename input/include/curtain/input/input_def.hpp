@@ -1,6 +1,6 @@
 // Settings of the input side: listeners, access control, and one mapping per dialect that
 // turns a bridge's coordinates into world px. Units, ranges and defaults are given at
-// each field, the range as code (a `<field>_range` member); config/schema.cpp validates
+// each field, the range as code (a `<field>_range` member); config/src/schema.cpp validates
 // them.
 #pragma once
 
@@ -78,7 +78,7 @@ struct MappingDef {
   static constexpr std::size_t kMaxJoints = 64;
   // Joints of `joints` that tear instead of doing what `action` says, so one visitor can
   // cut with one hand while the other pushes (as the mouse's two buttons do), e.g.
-  // ["lefthand"]. Each must also be in `joints` (config/load.cpp refuses it otherwise);
+  // ["lefthand"]. Each must also be in `joints` (config/src/load.cpp refuses it otherwise);
   // the gate applies to them too. Only the dialects with joints (Synapse, OSCeleton,
   // KinectV2-OSC) have the key. Default [] (every joint does what `action` says).
   std::vector<std::string> tear_joints;
@@ -93,7 +93,7 @@ struct MappingDef {
   static constexpr sim::ValueRange calibration_range{-1e6, 1e6};
   // Mirror horizontally after calibration (for a sensor that faces away). Default false.
   bool mirror = false;
-  // A row-major 3x3 homography from the raw (x, y) to world px (input/homography.hpp),
+  // A row-major 3x3 homography from the raw (x, y) to world px (input/include/curtain/input/homography.hpp),
   // for a sensor that is not square to the image; `curtain calibrate` fits it. When set
   // (nine finite numbers, invertible) it replaces x_min .. y_max and mirror.
   // Default [] (the ranges map).

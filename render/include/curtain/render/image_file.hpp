@@ -1,5 +1,5 @@
 // Reading the images of the "textured" style and the backdrop (PNG or JPEG, through
-// stb_image, after render/image_check.hpp's checks). Its own small target,
+// stb_image, after render/include/curtain/render/image_check.hpp's checks). Its own small target,
 // curtain_render_image, so the config can check an image file where the key was set
 // without linking SDL or GL.
 #pragma once

@@ -1,7 +1,7 @@
 // Settings of the window and its overlays. Header-only so config/ can hold them without
 // linking SDL or OpenGL. Units and defaults are given at each field, the range as code
-// (a `<field>_range` member; server/sim/value_range.hpp is header-only too);
-// config/schema.cpp validates them.
+// (a `<field>_range` member; server/sim/include/curtain/sim/value_range.hpp is header-only too);
+// config/src/schema.cpp validates them.
 #pragma once
 
 #include <array>
@@ -86,7 +86,7 @@ struct RenderDef {
   static constexpr int kMaxImageSide = 16384;
   // The most pixels (width × height) render.texture or render.backdrop may have, read from
   // the header before any pixel is decoded; a decode may also use at most 20 bytes per
-  // pixel of it (render/image_check.hpp). Default 16,777,216 (4096 × 4096, 335 MB for a
+  // pixel of it (render/include/curtain/render/image_check.hpp). Default 16,777,216 (4096 × 4096, 335 MB for a
   // decode): twice the 8.3 M pixels of a 4K UHD projector, and either image is stretched
   // over at most the window, so more pixels than the display has are never seen.
   std::int64_t max_image_pixels = 16'777'216;

@@ -5,6 +5,7 @@
 
 #include "curtain/util/format.hpp"
 #include "curtain/app/thread_pool.hpp"
+#include "curtain/sim/simd.hpp"
 #include "curtain/sim/time_ordered.hpp"
 #include "curtain/config/load.hpp"
 #include "curtain/config/schema.hpp"
@@ -21,6 +22,17 @@ SimDriver::SimDriver(const config::Config& config, Logger& log, Hooks hooks)
     : config_(config), log_(log), hooks_(std::move(hooks)),
       sim_(config.sim, pointer_slots(config)) {
   rebuild_executor();
+  log_simd_target();
+}
+
+void SimDriver::log_simd_target() {
+  std::string have;
+  for (const sim::SimdTarget t : sim::available_simd_targets()) {
+    have += (have.empty() ? "" : ", ") + std::string(sim::simd_target_name(t));
+  }
+  const bool forced = config_.sim.step.simd != sim::SimdTarget::automatic;
+  log_.info("sim: kernels on " + std::string(sim::simd_target_name(sim_.simd_target())) +
+            (forced ? " (forced by sim.simd)" : " (sim.simd = \"auto\")") + "; this CPU runs " + have);
 }
 
 SimDriver::~SimDriver() = default;
@@ -127,7 +139,9 @@ void SimDriver::apply_config(const config::Config& config, const std::string& wh
   const bool capacity_changed = config.input.max_sources != config_.input.max_sources;
   log_changes(config_, config, why);
   config_ = config;
+  const sim::SimdTarget simd_before = sim_.simd_target();
   if (sim_.set_def(config_.sim)) log_.info("cloth rebuilt (" + why + ": the grid changed)");
+  if (sim_.simd_target() != simd_before) log_simd_target();
   if (capacity_changed) {
     // Sim time goes on: only the pointer table follows input.max_sources (every pointer
     // ends and re-enters at its next sample, as the tracker's sources do).

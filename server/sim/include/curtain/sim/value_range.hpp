@@ -1,6 +1,6 @@
 // The valid range of a numeric setting, declared next to its field in a Def struct
 // (`static constexpr ValueRange iterations_range{1, 1000};`). That is the one place the
-// range is written: the config schema (config/schema.cpp) validates, prints and documents
+// range is written: the config schema (config/src/schema.cpp) validates, prints and documents
 // it from there. Header-only and dependency-free, so every module's defs.hpp can use it.
 #pragma once
 
