@@ -93,7 +93,7 @@ void BM_Decode(benchmark::State& state) {
   for (int n = 0; n < 64; ++n) frames.push_back(frame_of(dialect, n));
   NullSink sink;
   InputDef def;
-  OscInput input(def, TrackerContext{}, sink, sink);
+  OscDecoder input(def, TrackerContext{}, sink, sink);
   const Sender from{0x7f000001, 40000, 12345};
   std::int64_t t = 0;
   std::int64_t messages = 0;
@@ -126,7 +126,7 @@ void BM_DecodeTuioAliveFlood(benchmark::State& state) {
   }
   NullSink sink;
   InputDef def;
-  OscInput input(def, TrackerContext{}, sink, sink);
+  OscDecoder input(def, TrackerContext{}, sink, sink);
   std::int64_t t = 0, fseq_base = 0, count = 0;
   std::size_t k = 0;
   for (auto _ : state) {

@@ -619,14 +619,14 @@ SaveResult save_keys(const std::string& path, const KeyChanges& changes) {
   }
   // A read-only file (write_file refuses it) or one that cannot be written is left alone.
   std::string error;
-  if (files::write_file(path, updated.text, error)) {
+  if (util::write_file(path, updated.text, error)) {
     r.ok = true;
     r.path = path;
     return r;
   }
   const std::string copy = path + ".saved.toml";
   std::string copy_error;
-  if (files::write_file(copy, updated.text, copy_error)) {
+  if (util::write_file(copy, updated.text, copy_error)) {
     r.ok = true;
     r.path = copy;
     return r;

@@ -42,13 +42,13 @@ std::vector<std::uint32_t> parse_addresses(const std::vector<std::string>& list)
 
 }  // namespace
 
-OscInput::OscInput(const InputDef& def, const TrackerContext& context, SourceSink& sources,
+OscDecoder::OscDecoder(const InputDef& def, const TrackerContext& context, SourceSink& sources,
                    ControlSink& control)
     : def_(def), context_(context), tracker_(def, context, sources, counters_), control_(control) {
   configure(def, context);
 }
 
-void OscInput::configure(const InputDef& def, const TrackerContext& context) {
+void OscDecoder::configure(const InputDef& def, const TrackerContext& context) {
   def_ = def;
   context_ = context;
   tracker_.configure(def, context);
@@ -57,11 +57,11 @@ void OscInput::configure(const InputDef& def, const TrackerContext& context) {
   index_mediapipe_joints();
 }
 
-bool OscInput::allowed(const std::vector<std::uint32_t>& list, std::uint32_t address) const {
+bool OscDecoder::allowed(const std::vector<std::uint32_t>& list, std::uint32_t address) const {
   return std::binary_search(list.begin(), list.end(), address);
 }
 
-DatagramOutcome OscInput::decode(const std::uint8_t* bytes, std::size_t size, const Sender& sender,
+DatagramOutcome OscDecoder::decode(const std::uint8_t* bytes, std::size_t size, const Sender& sender,
                                  std::int64_t arrival_ns) {
   ++counters_.datagrams;
   if (size > static_cast<std::size_t>(def_.osc.max_datagram)) {
@@ -82,7 +82,7 @@ DatagramOutcome OscInput::decode(const std::uint8_t* bytes, std::size_t size, co
   return DatagramOutcome::decoded;
 }
 
-void OscInput::handle_packet(const char* data, std::size_t size, const Sender& sender, std::int64_t t) {
+void OscDecoder::handle_packet(const char* data, std::size_t size, const Sender& sender, std::int64_t t) {
   const osc::ReceivedPacket packet(data, static_cast<osc::osc_bundle_element_size_t>(size));
   if (packet.IsBundle()) {
     ++counters_.bundles;
@@ -118,7 +118,7 @@ void OscInput::handle_packet(const char* data, std::size_t size, const Sender& s
   handle_message(m, sender, t);
 }
 
-void OscInput::handle_message(const Message& m, const Sender& sender, std::int64_t t) {
+void OscDecoder::handle_message(const Message& m, const Sender& sender, std::int64_t t) {
   const bool control = m.address.starts_with("/curtain/") && m.address != "/curtain/pointer";
   if (!control && !input_allow_.empty() && !allowed(input_allow_, sender.address)) {
     ++counters_.rejected;
@@ -160,7 +160,7 @@ void OscInput::handle_message(const Message& m, const Sender& sender, std::int64
   control_.unrecognised(UnrecognisedMessage{std::nullopt, m.address, m.tags, sender});
 }
 
-bool OscInput::wrong_form(Dialect d, const Message& m, const Sender& sender) {
+bool OscDecoder::wrong_form(Dialect d, const Message& m, const Sender& sender) {
   ++counters_.unknown;
   ++counters_.unknown_by_dialect[static_cast<std::size_t>(d)];
   control_.unrecognised(UnrecognisedMessage{d, m.address, m.tags, sender});
@@ -171,7 +171,7 @@ bool OscInput::wrong_form(Dialect d, const Message& m, const Sender& sender) {
 // point of a dialect without joints). depth_m: the distance from the sensor, for the
 // gates, when the bridge sends one. held: the bridge sends nothing for a source that holds
 // still (TUIO).
-void OscInput::observe_point(Dialect d, const Sender& sender, std::string_view user, std::string_view joint, float x,
+void OscDecoder::observe_point(Dialect d, const Sender& sender, std::string_view user, std::string_view joint, float x,
                              float y, std::optional<float> depth_m, std::int64_t t, bool held) {
   if (has_joints(d) && !uses_joint(d, joint)) return;
   Observation o;
@@ -188,7 +188,7 @@ void OscInput::observe_point(Dialect d, const Sender& sender, std::string_view u
   tracker_.observe(o);
 }
 
-bool OscInput::uses_joint(Dialect d, std::string_view joint) const {
+bool OscDecoder::uses_joint(Dialect d, std::string_view joint) const {
   if (static_cast<std::size_t>(d) >= def_.mappings.size()) return false;  // custom: its own table's joints
   const auto& joints = def_.mappings[static_cast<std::size_t>(d)].joints;
   return std::find(joints.begin(), joints.end(), joint) != joints.end();
@@ -197,7 +197,7 @@ bool OscInput::uses_joint(Dialect d, std::string_view joint) const {
 // ---- Synapse and ofxSynapse ---------------------------------------------------------
 // (ofxSynapse: pierrep/ofxSynapse src/UDPMessenger.cpp, src/JointHitDetector.cpp)
 
-bool OscInput::handle_synapse(const Message& m, const Sender& sender, std::int64_t t) {
+bool OscDecoder::handle_synapse(const Message& m, const Sender& sender, std::int64_t t) {
   if (m.address == "/tracking_skeleton") {
     // Synapse and ofxSynapse: 1 when the one user is tracked, 0 when lost.
     if (!m.has_tags("i")) return wrong_form(Dialect::synapse, m, sender);
@@ -232,7 +232,7 @@ bool OscInput::handle_synapse(const Message& m, const Sender& sender, std::int64
 // (Sensebloom/OSCeleton src/OSCeleton.cpp: jointPos, genOscMsg, genQCMsg, sendOSC;
 // gogo2/nuitrack-osceleton src/OSCSender.cpp: processSkeleton)
 
-void OscInput::osceleton_point(float& x, float& y, float& z_m, bool has_z) const {
+void OscDecoder::osceleton_point(float& x, float& y, float& z_m, bool has_z) const {
   const MappingDef& map = def_.mappings[static_cast<std::size_t>(Dialect::osceleton)];
   // OSCeleton's z is oz + mz·Z·7.8125/10000 (Z in mm); undo -mz and -oz first.
   const float z = has_z ? (z_m - map.z_offset) / map.z_multiplier : 0.0f;
@@ -250,7 +250,7 @@ void OscInput::osceleton_point(float& x, float& y, float& z_m, bool has_z) const
   }
 }
 
-bool OscInput::handle_joint(const Message& m, const Sender& sender, std::int64_t t) {
+bool OscDecoder::handle_joint(const Message& m, const Sender& sender, std::int64_t t) {
   if (m.address.starts_with("/orient")) {
     // OSCeleton -xt orientation matrices: /orient ,si + 9 f, /orient/<name>/<id> ,9 f.
     const bool ok = m.address == "/orient" ? m.tags_are("si", 'f') && m.tags.size() == 11
@@ -325,7 +325,7 @@ bool OscInput::handle_joint(const Message& m, const Sender& sender, std::int64_t
 }
 
 // OSCeleton's user events and centroids (nuitrack-osceleton sends the same events).
-bool OscInput::handle_osceleton(const Message& m, const Sender& sender, std::int64_t t) {
+bool OscDecoder::handle_osceleton(const Message& m, const Sender& sender, std::int64_t t) {
   if (m.address == "/new_user" || m.address == "/new_skel") {
     // ,i; hand mode (-n) sends /new_user without an argument.
     return m.has_tags("i") || (m.address == "/new_user" && m.tags.empty()) ? true
@@ -362,7 +362,7 @@ bool confident(float confidence) { return std::isfinite(confidence) && confidenc
 
 }  // namespace
 
-bool OscInput::handle_osceleton2(const Message& m, const Sender& sender, std::int64_t t) {
+bool OscDecoder::handle_osceleton2(const Message& m, const Sender& sender, std::int64_t t) {
   // Kinect v2 camera space × 1000 (mm) with Y negated (down); user = sensor.body slot.
   if (m.address == "/osceleton2/joint") {
     if (!m.has_tags("siiffffd")) return wrong_form(Dialect::osceleton2, m, sender);
@@ -408,7 +408,7 @@ constexpr std::array<std::string_view, 32> kAzureJoints = {
 
 }  // namespace
 
-bool OscInput::handle_bodies(const Message& m, const Sender& sender, std::int64_t t) {
+bool OscDecoder::handle_bodies(const Message& m, const Sender& sender, std::int64_t t) {
   // /bodies/{id}/joints/{joint} ,fff[s]  or  /bodies/{id}/hands/{side} ,ss
   const std::string_view rest = m.address.substr(8);
   const auto slash = rest.find('/');
@@ -466,7 +466,7 @@ bool visible(float visibility) { return std::isfinite(visibility) && visibility 
 
 }  // namespace
 
-void OscInput::index_mediapipe_joints() {
+void OscDecoder::index_mediapipe_joints() {
   mediapipe_pose_joints_.clear();
   mediapipe_hand_joints_.clear();
   for (const std::string& joint : def_.mappings[static_cast<std::size_t>(Dialect::mediapipe)].joints) {
@@ -479,7 +479,7 @@ void OscInput::index_mediapipe_joints() {
   }
 }
 
-bool OscInput::handle_mediapipe(const Message& m, const Sender& sender, std::int64_t t) {
+bool OscDecoder::handle_mediapipe(const Message& m, const Sender& sender, std::int64_t t) {
   // ,i then x, y, z, visibility per landmark; x and y 0..1 of the mirrored image, y down.
   const bool pose = m.address == "/mediapipe/pose";
   const bool hands = m.address == "/mediapipe/hands";
@@ -512,7 +512,7 @@ bool OscInput::handle_mediapipe(const Message& m, const Sender& sender, std::int
 // ---- Kinect2OSC ---------------------------------------------------------------------
 // (szymonkaliski/Kinect2OSC src/ofApp.cpp: update)
 
-bool OscInput::handle_kinect2osc(const Message& m, const Sender& sender, std::int64_t t) {
+bool OscDecoder::handle_kinect2osc(const Message& m, const Sender& sender, std::int64_t t) {
   const std::uint64_t key = std::uint64_t{sender.address} << 16 | sender.port;
   if (m.address == "/count") {
     // The number of blobs in this bundle: centroids from the last one beyond it ended.
@@ -565,7 +565,7 @@ bool same_ignoring_case(std::string_view a, std::string_view b) {
 
 }  // namespace
 
-bool OscInput::handle_nimate(const Message& m, const Sender& sender, std::int64_t t) {
+bool OscDecoder::handle_nimate(const Message& m, const Sender& sender, std::int64_t t) {
   if (m.address == "/NI_mate_sync") return true;  // the end of a frame ("Sync frames")
   // /Right_Hand, /Right_Hand_2 (user 2), or the lower-case /skeleton_right_hand form.
   std::string_view name = m.address.substr(1);
@@ -595,7 +595,7 @@ bool OscInput::handle_nimate(const Message& m, const Sender& sender, std::int64_
 
 // ---- /curtain/* ---------------------------------------------------------------------
 
-bool OscInput::handle_curtain(const Message& m, const Sender& sender, std::int64_t t) {
+bool OscDecoder::handle_curtain(const Message& m, const Sender& sender, std::int64_t t) {
   if (m.address == "/curtain/pointer") {
     const bool with_action = m.has_tags("sffi");
     if (!m.has_tags("sff") && !with_action) return wrong_form(Dialect::pointer, m, sender);
@@ -645,7 +645,7 @@ bool OscInput::handle_curtain(const Message& m, const Sender& sender, std::int64
   return true;
 }
 
-std::vector<std::string> OscInput::synapse_joints_in_use() const {
+std::vector<std::string> OscDecoder::synapse_joints_in_use() const {
   const MappingDef& m = def_.mappings[static_cast<std::size_t>(Dialect::synapse)];
   if (!m.enabled) return {};
   std::vector<std::string> joints = m.joints;

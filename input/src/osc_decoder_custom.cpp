@@ -57,7 +57,7 @@ bool arg_text(const OscArg& arg, std::string& out) {
 
 }  // namespace
 
-bool OscInput::handle_custom(const Message& m, const Sender& sender, std::int64_t t, bool& wrong_form_seen) {
+bool OscDecoder::handle_custom(const Message& m, const Sender& sender, std::int64_t t, bool& wrong_form_seen) {
   // A table whose address matches but whose form does not passes the message on (to the
   // next table, then to the built-in dialects): a broad pattern such as "/{id}" must not
   // take another bridge's messages. The caller counts it as this dialect's wrong form

@@ -50,7 +50,7 @@ void make_room(Map& frames) {
 
 // ---- TUIO 1.1 -----------------------------------------------------------------------
 
-bool OscInput::handle_tuio(const Message& m, const Sender& sender, std::int64_t t) {
+bool OscDecoder::handle_tuio(const Message& m, const Sender& sender, std::int64_t t) {
   const auto profile = std::find_if(kTuioProfiles.begin(), kTuioProfiles.end(),
                                     [&](const TuioProfile& p) { return p.address == m.address; });
   // Other profiles (/tuio/25Dcur, /tuio/3Dobj, custom ones) are TUIO that curtain does
@@ -127,7 +127,7 @@ bool OscInput::handle_tuio(const Message& m, const Sender& sender, std::int64_t 
   return wrong_form(Dialect::tuio, m, sender);
 }
 
-void OscInput::commit_tuio(TuioFrame& frame, std::string_view profile, const Sender& sender, std::int64_t t) {
+void OscDecoder::commit_tuio(TuioFrame& frame, std::string_view profile, const Sender& sender, std::int64_t t) {
   auto user_of = [&](std::int32_t id) {
     return frame.source.empty() ? std::to_string(id) : frame.source + "#" + std::to_string(id);
   };
@@ -156,7 +156,7 @@ void OscInput::commit_tuio(TuioFrame& frame, std::string_view profile, const Sen
 
 // ---- TUIO 2.0 -----------------------------------------------------------------------
 
-bool OscInput::handle_tuio2(const Message& m, const Sender& sender, std::int64_t t) {
+bool OscDecoder::handle_tuio2(const Message& m, const Sender& sender, std::int64_t t) {
   const std::uint64_t from = std::uint64_t{sender.address} << 16 | sender.port;
   if (m.address == "/tuio2/frm") {
     // frame id, time tag, dimension, source name (,itis); a frame split over bundles
@@ -260,7 +260,7 @@ bool OscInput::handle_tuio2(const Message& m, const Sender& sender, std::int64_t
   return m.tags.empty() || m.args.empty() || m.args[0].tag != 'i' ? wrong_form(Dialect::tuio2, m, sender) : true;
 }
 
-void OscInput::commit_tuio2(Tuio2Frame& frame, const std::vector<std::int32_t>& sorted_alive,
+void OscDecoder::commit_tuio2(Tuio2Frame& frame, const std::vector<std::int32_t>& sorted_alive,
                             const std::string& source, const Sender& sender, std::int64_t t) {
   for (const Tuio2Frame::Component& c : frame.pending) {
     // A component the frame's own alive list leaves out is not there.

@@ -1,6 +1,6 @@
 // One OSC message as plain values, for the dialect adapters (osc_input*.cpp). The
 // adapters never touch oscpack, so every oscpack exception is caught where the bytes are
-// parsed (OscInput::decode). Private to curtain_input.
+// parsed (OscDecoder::decode). Private to curtain_input.
 #pragma once
 
 #include <cstdint>

@@ -20,14 +20,14 @@ bool write_png(const RgbImage& image, const std::string& path, std::string& erro
     error = "cannot write PNG " + path + ": empty or inconsistent image";
     return false;
   }
-  // Encoded in memory, then written as every file curtain writes (files::write_file).
+  // Encoded in memory, then written as every file curtain writes (util::write_file).
   std::string png;
   const int stride = image.width * 3;
   if (stbi_write_png_to_func(append_bytes, &png, image.width, image.height, 3, image.pixels.data(), stride) == 0) {
     error = "cannot write PNG " + path + ": the encoder failed";
     return false;
   }
-  return files::write_file(path, png, error);
+  return util::write_file(path, png, error);
 }
 
 }  // namespace curtain::render

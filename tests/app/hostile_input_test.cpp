@@ -897,7 +897,7 @@ TEST(HostileText, ControlCharactersInPointNamesAreRefusedAtTheirPositionOnOnePri
   const ProcessResult check = run_process({curtain_bin(), "check-config", path});
   EXPECT_EQ(check.exit_code, 2);
   EXPECT_EQ(check.err, shown + "\n");
-  // The same config at start: one log line (the Logger escapes what it is given).
+  // The same config at start: one log line (the util::Logger escapes what it is given).
   const ProcessResult run = run_process({curtain_bin(), "run", "--headless", "--duration", "1", "--config", path}, 30s);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(first_unprintable_line(run.err), "") << run.err;

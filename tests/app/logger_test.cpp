@@ -12,17 +12,17 @@
 namespace curtain::app {
 namespace {
 
-// What a Logger writing into memory has written.
+// What a util::Logger writing into memory has written.
 class LogCapture {
  public:
-  LogCapture() : file_(open_memstream(&buffer_, &size_)), log_(LogLevel::debug, file_) {}
+  LogCapture() : file_(open_memstream(&buffer_, &size_)), log_(util::LogLevel::debug, file_) {}
   ~LogCapture() {
     std::fclose(file_);
     std::free(buffer_);
   }
   LogCapture(const LogCapture&) = delete;
   LogCapture& operator=(const LogCapture&) = delete;
-  Logger& log() { return log_; }
+  util::Logger& log() { return log_; }
   std::string text() {
     std::fflush(file_);
     return std::string(buffer_, size_);
@@ -32,7 +32,7 @@ class LogCapture {
   char* buffer_ = nullptr;
   std::size_t size_ = 0;
   std::FILE* file_;
-  Logger log_;
+  util::Logger log_;
 };
 
 // The message part of a line: after "<stamp> <level> curtain: ".
@@ -64,7 +64,7 @@ TEST(Logger, PrintableAsciiIsWrittenAsItIs) {
 
 TEST(Logger, MessagesBelowTheLevelAreNotWritten) {
   LogCapture capture;
-  capture.log().set_level(LogLevel::warn);
+  capture.log().set_level(util::LogLevel::warn);
   capture.log().info("quiet");
   capture.log().error("loud");
   EXPECT_EQ(capture.text().find("quiet"), std::string::npos);

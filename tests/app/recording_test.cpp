@@ -129,12 +129,12 @@ FileCount count(const std::string& path) {
 // A log in memory, to count what the recording said.
 class MemoryLog {
  public:
-  MemoryLog() : file_(open_memstream(&buffer_, &size_)), log_(LogLevel::info, file_) {}
+  MemoryLog() : file_(open_memstream(&buffer_, &size_)), log_(util::LogLevel::info, file_) {}
   ~MemoryLog() {
     std::fclose(file_);
     std::free(buffer_);
   }
-  Logger& log() { return log_; }
+  util::Logger& log() { return log_; }
   std::string text() {
     std::fflush(file_);
     return std::string(buffer_, size_);
@@ -150,7 +150,7 @@ class MemoryLog {
   char* buffer_ = nullptr;
   std::size_t size_ = 0;
   std::FILE* file_;
-  Logger log_;
+  util::Logger log_;
 };
 
 // record.rotate_mb's floor and a flood: 6 MB a second into 1 MB files would have started

@@ -29,7 +29,7 @@ struct Replayed {
 };
 
 Replayed replay(const std::string& file, const std::vector<std::string>& sets = {}, double tail_s = 1.0) {
-  Logger log(LogLevel::warn);
+  util::Logger log(util::LogLevel::warn);
   const config::LoadResult cfg = config::load("", sets);
   EXPECT_TRUE(cfg.ok());
   std::string error;
@@ -38,14 +38,14 @@ Replayed replay(const std::string& file, const std::vector<std::string>& sets = 
   if (!s) return {};
   const std::int64_t h = cfg.config.sim.step.timestep_ns;
   const std::int64_t end = s->last_packet_ns() + static_cast<std::int64_t>(tail_s * 1e9);
-  while (s->driver().sim().time_ns() < end) s->substep();
-  s->hub().expire(s->driver().sim().time_ns());
+  while (s->controller().sim().time_ns() < end) s->substep();
+  s->handoff().expire(s->controller().sim().time_ns());
   Replayed r;
-  r.hash = sim::state_hash(s->driver().sim().cloth());
-  r.metrics = sim::measure(s->driver().sim().cloth());
-  r.sources = s->hub().source_counters();
-  r.osc = s->hub().counters();
-  r.substeps = s->driver().sim().counters().substeps;
+  r.hash = sim::state_hash(s->controller().sim().cloth());
+  r.metrics = sim::measure(s->controller().sim().cloth());
+  r.sources = s->handoff().source_counters();
+  r.osc = s->handoff().counters();
+  r.substeps = s->controller().sim().counters().substeps;
   (void)h;
   return r;
 }
@@ -128,18 +128,18 @@ INSTANTIATE_TEST_SUITE_P(Recorded, Sessions, ::testing::ValuesIn(kGolden),
 // placed there without motion, and the cloth never moves faster than the hands do.
 TEST(Reentry, FourAppearancesAndNoThrowOnReentry) {
   for (const char* name : {"reenter.synapse", "reenter.osceleton", "reenter.tuio", "reenter.kinectv2osc"}) {
-    Logger log(LogLevel::warn);
+    util::Logger log(util::LogLevel::warn);
     const config::LoadResult cfg = config::load("", {});
     std::string error;
     auto s = ReplaySession::open(session(name), cfg.config, log, error);
     ASSERT_TRUE(s) << error;
-    std::vector<bool> was_active(s->driver().sim().pointers().tracks().size(), false);
+    std::vector<bool> was_active(s->controller().sim().pointers().tracks().size(), false);
     std::map<std::uint32_t, int> entries;
     float fastest = 0.0f;
     const std::int64_t end = s->last_packet_ns() + 1'000'000'000;
-    while (s->driver().sim().time_ns() < end) {
+    while (s->controller().sim().time_ns() < end) {
       s->substep();
-      const auto& tracks = s->driver().sim().pointers().tracks();
+      const auto& tracks = s->controller().sim().pointers().tracks();
       for (std::uint32_t i = 0; i < tracks.size(); ++i) {
         if (tracks[i].active && !was_active[i]) {
           ++entries[i];
@@ -149,7 +149,7 @@ TEST(Reentry, FourAppearancesAndNoThrowOnReentry) {
         }
         was_active[i] = tracks[i].active;
       }
-      const sim::Cloth& c = s->driver().sim().cloth();
+      const sim::Cloth& c = s->controller().sim().cloth();
       for (std::size_t p = 0; p < c.particle_count(); ++p) {
         fastest = std::max({fastest, std::fabs(c.x[p] - c.prev_x[p]), std::fabs(c.y[p] - c.prev_y[p])});
       }
@@ -170,19 +170,19 @@ TEST(Filters, OneEuroAndDeadZoneRemoveAStillHandsJitter) {
     double path = 0.0, zigzag = 0.0;
   };
   auto motion_in_still_window = [](const std::vector<std::string>& sets) {
-    Logger log(LogLevel::warn);
+    util::Logger log(util::LogLevel::warn);
     const config::LoadResult cfg = config::load("", sets);
     std::string error;
     auto s = ReplaySession::open(session("closeup.kinectv2osc"), cfg.config, log, error);
     EXPECT_TRUE(s) << error;
     double path = 0.0;
     std::vector<float> last_x(80, NAN), last_y(80, NAN), first_x(80, NAN), first_y(80, NAN);
-    while (s->driver().sim().time_ns() < 12'670'000'000LL) {
+    while (s->controller().sim().time_ns() < 12'670'000'000LL) {
       s->substep();
-      if (s->driver().sim().time_ns() < 11'800'000'000LL) continue;
-      const auto& tracks = s->driver().sim().pointers().tracks();
+      if (s->controller().sim().time_ns() < 11'800'000'000LL) continue;
+      const auto& tracks = s->controller().sim().pointers().tracks();
       for (std::uint32_t i = 0; i < tracks.size(); ++i) {
-        if (!tracks[i].active || s->hub().dialect_of_slot(i) != input::Dialect::kinectv2) continue;
+        if (!tracks[i].active || s->handoff().dialect_of_slot(i) != input::Dialect::kinectv2) continue;
         if (!std::isnan(last_x[i])) path += std::hypot(tracks[i].x - last_x[i], tracks[i].y - last_y[i]);
         if (std::isnan(first_x[i])) {
           first_x[i] = tracks[i].x;
@@ -231,18 +231,18 @@ TEST(Replay, PcapngGivesTheSameStateAsPcap) {
 }
 
 TEST(Replay, LoopedSessionKeepsGoingWithRewind) {
-  Logger log(LogLevel::warn);
+  util::Logger log(util::LogLevel::warn);
   const config::LoadResult cfg = config::load("", {});
   std::string error;
   auto s = ReplaySession::open(session("armsup.tuio"), cfg.config, log, error);
   ASSERT_TRUE(s);
   const std::int64_t pass = s->last_packet_ns() + 500'000'000;
   for (int k = 0; k < 3; ++k) {
-    while (s->driver().sim().time_ns() < (k + 1) * pass) s->substep();
+    while (s->controller().sim().time_ns() < (k + 1) * pass) s->substep();
     ASSERT_TRUE(s->rewind((k + 1) * pass, error)) << error;
   }
   EXPECT_EQ(s->decoded(), 3 * s->replayable());
-  EXPECT_EQ(s->hub().source_counters().appearances, 6u);
+  EXPECT_EQ(s->handoff().source_counters().appearances, 6u);
 }
 
 }  // namespace

@@ -72,7 +72,7 @@ render::WindowEvent key(render::WindowEvent::Kind kind) {
 // A /curtain/pointer source `id` at the middle of the world, from 127.0.0.1.
 void osc_pointer(Runtime& rt, const std::string& id, std::int64_t run_ns) {
   const input::Bytes bytes = input::OscMessage("/curtain/pointer").string(id).float32(0.5f).float32(0.5f).bytes();
-  rt.hub().decode(bytes.data(), bytes.size(), input::Sender{0x7f000001, 50000, 12345}, run_ns);
+  rt.handoff().decode(bytes.data(), bytes.size(), input::Sender{0x7f000001, 50000, 12345}, run_ns);
 }
 
 std::size_t active_in(const sim::Simulation& s, std::size_t slot) {
@@ -81,7 +81,7 @@ std::size_t active_in(const sim::Simulation& s, std::size_t slot) {
 
 struct Fixture {
   explicit Fixture(const std::vector<std::string>& sets, Runtime::Mode mode = Runtime::Mode::live)
-      : log(LogLevel::error), rt(config_with(sets), log, Runtime::Hooks{}, std::string{}, mode) {
+      : log(util::LogLevel::error), rt(config_with(sets), log, Runtime::Hooks{}, std::string{}, mode) {
     auto f = std::make_unique<ScriptedFrontend>(events);
     frontend = f.get();
     rt.attach(std::move(f));
@@ -92,7 +92,7 @@ struct Fixture {
     for (int i = 0; i < n; ++i) rt.substep();
     rt.end_frame(rt.sim().time_ns(), 0.0, n);
   }
-  Logger log;
+  util::Logger log;
   std::deque<render::WindowEvent> events;
   Runtime rt;
   ScriptedFrontend* frontend = nullptr;
@@ -110,7 +110,7 @@ TEST(Runtime, ChangingMaxSourcesKeepsSimTimeAndGivesTheMouseTheSlotAfterTheTable
 
   const std::int64_t time_before = s.time_ns();
   const std::uint64_t substeps_before = s.counters().substeps;
-  ASSERT_EQ(f.rt.driver().apply_setting("input.max_sources", "2"), "");
+  ASSERT_EQ(f.rt.controller().apply_setting("input.max_sources", "2"), "");
   EXPECT_EQ(s.time_ns(), time_before) << "a live change must not restart sim time";
   EXPECT_EQ(s.pointers().tracks().size(), 3u);
   EXPECT_EQ(s.pointers().active_count(), 0u) << "every pointer re-enters at its next sample";
@@ -124,7 +124,7 @@ TEST(Runtime, ChangingMaxSourcesKeepsSimTimeAndGivesTheMouseTheSlotAfterTheTable
   EXPECT_EQ(s.time_ns(), time_before + 2 * f.rt.config().sim.step.timestep_ns);
 
   // Grown to 8, the tracked sources fill slots 0..7 and never the mouse's slot 8.
-  ASSERT_EQ(f.rt.driver().apply_setting("input.max_sources", "8"), "");
+  ASSERT_EQ(f.rt.controller().apply_setting("input.max_sources", "8"), "");
   for (int i = 0; i < 8; ++i) osc_pointer(f.rt, "grown" + std::to_string(i), s.time_ns());
   f.events.push_back(mouse_at(320, 200));
   f.frame(1);
@@ -139,7 +139,7 @@ TEST(Runtime, StopAtIsASimTimeEvenWhenTheStepChangesOnTheWay) {
   int substeps = 0;
   while (!f.rt.reached(stop_ns)) {
     if (substeps == 10) {
-      ASSERT_EQ(f.rt.driver().apply_setting("sim.timestep_ms", "10"), "");
+      ASSERT_EQ(f.rt.controller().apply_setting("sim.timestep_ms", "10"), "");
     }
     f.rt.substep();
     ++substeps;
@@ -153,7 +153,7 @@ TEST(Runtime, StopAtIsASimTimeEvenWhenTheStepChangesOnTheWay) {
 TEST(Runtime, TheWindowsKeysMouseAndPanelActOnTheLiveCloth) {
   const std::string path = curtain::testing::temp_dir("runtime") + "/save.toml";
   std::string saved;
-  Logger log(LogLevel::error);
+  util::Logger log(util::LogLevel::error);
   std::deque<render::WindowEvent> events;
   Runtime rt(config_with({"sim.sleep=false"}), log,
              Runtime::Hooks{{}, {}, {}, [&](const std::string& p) { saved = p; }}, path);
@@ -169,7 +169,7 @@ TEST(Runtime, TheWindowsKeysMouseAndPanelActOnTheLiveCloth) {
   events.push_back(edit);
   events.push_back(key(render::WindowEvent::Kind::save_config));
   ASSERT_TRUE(rt.handle_frontend_events(0));
-  EXPECT_EQ(rt.driver().counters().resets, 1);
+  EXPECT_EQ(rt.controller().counters().resets, 1);
   EXPECT_FALSE(rt.config().sim.step.gravity_enabled);
   EXPECT_FLOAT_EQ(rt.config().sim.pointer.force_scale, 0.5f);
   EXPECT_GE(screen.applies, 1) << "a panel edit reaches the frontend's settings";
@@ -214,7 +214,7 @@ TEST(Runtime, SavingWritesOnlyThisRunsChangesAndKeepsTheFile) {
   chmod(path.c_str(), 0640);
   config::LoadResult loaded = config::load(path, {"osc.ports=[]"});  // a --set for one test run
   ASSERT_TRUE(loaded.ok());
-  Logger log(LogLevel::error);
+  util::Logger log(util::LogLevel::error);
   std::deque<render::WindowEvent> events;
   std::string saved;
   Runtime rt(loaded.config, log, Runtime::Hooks{{}, {}, {}, [&](const std::string& p) { saved = p; }}, path);
@@ -258,7 +258,7 @@ TEST(Runtime, SavingIntoAFileThatIsNotTomlNowLeavesItAndSaysWhatWasNotSaved) {
   const std::string half_edited = "[pointer]\nforce_scale = 2.0\n[render\n";
   std::ofstream(path, std::ios::trunc) << half_edited;
   std::FILE* captured = std::tmpfile();
-  Logger log(LogLevel::info, captured);
+  util::Logger log(util::LogLevel::info, captured);
   std::deque<render::WindowEvent> events;
   std::string saved;
   Runtime rt(loaded.config, log, Runtime::Hooks{{}, {}, {}, [&](const std::string& p) { saved = p; }}, path);
@@ -287,7 +287,7 @@ TEST(Runtime, SavingWithoutAConfigFileSaysWhereAndHow) {
   ASSERT_NE(getcwd(here, sizeof here), nullptr);
   ASSERT_EQ(chdir(dir.c_str()), 0);
   std::FILE* captured = std::tmpfile();
-  Logger log(LogLevel::info, captured);
+  util::Logger log(util::LogLevel::info, captured);
   std::deque<render::WindowEvent> events;
   Runtime rt(config_with({"osc.ports=[]"}), log, Runtime::Hooks{});
   rt.attach(std::make_unique<ScriptedFrontend>(events));
@@ -310,7 +310,7 @@ TEST(Runtime, SavingWithoutAConfigFileSaysWhereAndHow) {
 // At log.level = "debug" the mouse is a source like any other: entering and leaving.
 TEST(Runtime, TheMouseEnteringAndLeavingIsLoggedAtDebug) {
   std::FILE* captured = std::tmpfile();
-  Logger log(LogLevel::debug, captured);
+  util::Logger log(util::LogLevel::debug, captured);
   std::deque<render::WindowEvent> events;
   Runtime rt(config_with({}), log, Runtime::Hooks{});
   rt.attach(std::make_unique<ScriptedFrontend>(events));
@@ -339,14 +339,14 @@ TEST(Runtime, ASettingDoesNotDecodeTheImagesAndAnImageProblemIsLoggedOnce) {
   const testing::Bytes png = testing::png_file({64, 48, 2, 8, false}, [](int x, int, int) { return x; });
   ASSERT_TRUE(testing::write_bytes(backdrop, png));
   std::FILE* captured = std::tmpfile();
-  Logger log(LogLevel::info, captured);
+  util::Logger log(util::LogLevel::info, captured);
   std::deque<render::WindowEvent> events;
   Runtime rt(config_with({"render.backdrop=\"" + backdrop + "\""}), log, Runtime::Hooks{});
   auto owned = std::make_unique<ScriptedFrontend>(events);
   ScriptedFrontend& frontend = *owned;
   rt.attach(std::move(owned));
   ASSERT_TRUE(testing::write_bytes(backdrop, testing::cut(png, png.size() - 20)));  // its header intact
-  EXPECT_EQ(rt.driver().apply_setting("render.line_width", "2", "test"), "");
+  EXPECT_EQ(rt.controller().apply_setting("render.line_width", "2", "test"), "");
   EXPECT_EQ(frontend.applies, 1);
   const std::string problem = "render.backdrop: cannot read image " + backdrop + ": truncated: it ends inside a chunk";
   frontend.image_problems.push_back(problem);
@@ -371,7 +371,7 @@ TEST(Runtime, AReplaysWindowOnlyShowsIt) {
   edit.value = "0.5";
   f.events.push_back(edit);
   f.frame(3);
-  EXPECT_EQ(f.rt.driver().counters().resets, 0);
+  EXPECT_EQ(f.rt.controller().counters().resets, 0);
   EXPECT_TRUE(f.rt.config().sim.step.gravity_enabled);
   EXPECT_FLOAT_EQ(f.rt.config().sim.pointer.force_scale, 1.0f);
   EXPECT_EQ(f.rt.sim().pointers().active_count(), 0u);

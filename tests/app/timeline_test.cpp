@@ -101,7 +101,7 @@ TEST(RecordedTimeline, EveryStepStaysWithinItsBounds) {
 }
 
 TEST(RateLimiter, AllowsTheRateWithOneSecondOfBurst) {
-  RateLimiter limit(10.0);
+  util::RateLimiter limit(10.0);
   int allowed = 0;
   for (int i = 0; i < 100; ++i) allowed += limit.allow(0) ? 1 : 0;
   EXPECT_EQ(allowed, 10);  // the burst
@@ -113,10 +113,10 @@ TEST(RateLimiter, AllowsTheRateWithOneSecondOfBurst) {
 }
 
 TEST(RateLimiter, ZeroNeverAllowsAndANewRateKeepsTheTokensThereAre) {
-  RateLimiter never(0.0);
+  util::RateLimiter never(0.0);
   EXPECT_FALSE(never.allow(0));
   EXPECT_FALSE(never.allow(100 * kS));
-  RateLimiter limit(100.0);
+  util::RateLimiter limit(100.0);
   for (int i = 0; i < 95; ++i) ASSERT_TRUE(limit.allow(0));
   limit.set_rate(3.0);  // 5 tokens left, cut to the new burst of 3
   int allowed = 0;

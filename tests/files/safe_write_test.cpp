@@ -1,4 +1,4 @@
-// files::write_file and files::same_file on real files: links planted beside the target,
+// util::write_file and util::same_file on real files: links planted beside the target,
 // links to the target, modes, devices, FIFOs and directories.
 #include <gtest/gtest.h>
 
@@ -41,7 +41,7 @@ class SafeWrite : public ::testing::Test {
 
 TEST_F(SafeWrite, ANewFileGetsTheUmasksModeAndNoTemporaryIsLeft) {
   std::string error;
-  ASSERT_TRUE(write_file(at("state.json"), "{}\n", error)) << error;
+  ASSERT_TRUE(util::write_file(at("state.json"), "{}\n", error)) << error;
   EXPECT_EQ(read_file(at("state.json")), "{}\n");
   const mode_t mask = umask(0);
   umask(mask);
@@ -53,7 +53,7 @@ TEST_F(SafeWrite, AnExistingFileKeepsItsModeAndIsReplacedWhole) {
   put(at("site.toml"), "a long old text that is longer than the new one\n");
   chmod(at("site.toml").c_str(), 0604);
   std::string error;
-  ASSERT_TRUE(write_file(at("site.toml"), "new\n", error)) << error;
+  ASSERT_TRUE(util::write_file(at("site.toml"), "new\n", error)) << error;
   EXPECT_EQ(read_file(at("site.toml")), "new\n");
   EXPECT_EQ(mode_of(at("site.toml")) & 07777, 0604u);
 }
@@ -62,7 +62,7 @@ TEST_F(SafeWrite, AReadOnlyFileIsLeftAloneEvenForRoot) {
   put(at("kept.json"), "kept\n");
   chmod(at("kept.json").c_str(), 0444);
   std::string error;
-  EXPECT_FALSE(write_file(at("kept.json"), "new\n", error));
+  EXPECT_FALSE(util::write_file(at("kept.json"), "new\n", error));
   EXPECT_NE(error.find("cannot write " + at("kept.json") + ": it is read-only"), std::string::npos) << error;
   EXPECT_EQ(read_file(at("kept.json")), "kept\n");
   EXPECT_EQ(names(), std::vector<std::string>{"kept.json"});
@@ -74,7 +74,7 @@ TEST_F(SafeWrite, LinksPlantedAtPredictableNamesAreNeverFollowed) {
     ASSERT_EQ(symlink(at("victim").c_str(), at(name).c_str()), 0);
   }
   std::string error;
-  ASSERT_TRUE(write_file(at("out.json"), "{}\n", error)) << error;
+  ASSERT_TRUE(util::write_file(at("out.json"), "{}\n", error)) << error;
   EXPECT_EQ(read_file(at("victim")), "precious\n");
   EXPECT_EQ(read_file(at("out.json")), "{}\n");
   EXPECT_EQ(names(), (std::vector<std::string>{".out.json.swp", ".out.json.tmp", "out.json", "out.json.tmp",
@@ -88,15 +88,15 @@ TEST_F(SafeWrite, ALinkIsWrittenThroughToItsTargetAndStaysALink) {
   ASSERT_EQ(symlink("real/site.toml", at("hop").c_str()), 0);
   ASSERT_EQ(symlink(at("hop").c_str(), at("site.toml").c_str()), 0);  // a chain of two
   std::string error;
-  ASSERT_TRUE(write_file(at("site.toml"), "new\n", error)) << error;
+  ASSERT_TRUE(util::write_file(at("site.toml"), "new\n", error)) << error;
   EXPECT_EQ(read_file(at("real/site.toml")), "new\n");
   EXPECT_TRUE(is_link(at("site.toml")));
   EXPECT_TRUE(is_link(at("hop")));
   EXPECT_EQ(mode_of(at("real/site.toml")) & 07777, 0640u);
-  EXPECT_EQ(write_target(at("site.toml")), std::filesystem::canonical(at("real/site.toml")).string());
+  EXPECT_EQ(util::write_target(at("site.toml")), std::filesystem::canonical(at("real/site.toml")).string());
   // A dangling link: its target is created.
   ASSERT_EQ(symlink("real/later.json", at("later.json").c_str()), 0);
-  ASSERT_TRUE(write_file(at("later.json"), "{}\n", error)) << error;
+  ASSERT_TRUE(util::write_file(at("later.json"), "{}\n", error)) << error;
   EXPECT_EQ(read_file(at("real/later.json")), "{}\n");
   EXPECT_TRUE(is_link(at("later.json")));
 }
@@ -105,19 +105,19 @@ TEST_F(SafeWrite, ALoopOfLinksOrADirectoryIsRefusedWithAReason) {
   ASSERT_EQ(symlink(at("b").c_str(), at("a").c_str()), 0);
   ASSERT_EQ(symlink(at("a").c_str(), at("b").c_str()), 0);
   std::string error;
-  EXPECT_FALSE(write_file(at("a"), "x", error));
+  EXPECT_FALSE(util::write_file(at("a"), "x", error));
   EXPECT_NE(error.find("symbolic links loop"), std::string::npos) << error;
   std::filesystem::create_directories(at("d"));
-  EXPECT_FALSE(write_file(at("d"), "x", error));
+  EXPECT_FALSE(util::write_file(at("d"), "x", error));
   EXPECT_NE(error.find("it is a directory"), std::string::npos) << error;
-  EXPECT_FALSE(write_file(at("missing/x"), "x", error));
+  EXPECT_FALSE(util::write_file(at("missing/x"), "x", error));
   EXPECT_NE(error.find("cannot create a temporary file beside it"), std::string::npos) << error;
   EXPECT_TRUE(std::filesystem::is_directory(at("d")));
 }
 
 TEST_F(SafeWrite, ADeviceIsWrittenInPlaceNeverRenamedOver) {
   std::string error;
-  ASSERT_TRUE(write_file("/dev/null", "ignored", error)) << error;
+  ASSERT_TRUE(util::write_file("/dev/null", "ignored", error)) << error;
   EXPECT_TRUE(S_ISCHR(mode_of("/dev/null")));
   EXPECT_FALSE(std::filesystem::exists("/dev/.null.tmp"));
 }
@@ -125,11 +125,11 @@ TEST_F(SafeWrite, ADeviceIsWrittenInPlaceNeverRenamedOver) {
 TEST_F(SafeWrite, AFifoIsWrittenInPlaceAndOneNobodyReadsIsAnErrorNotAHang) {
   ASSERT_EQ(mkfifo(at("pipe").c_str(), 0600), 0);
   std::string error;
-  EXPECT_FALSE(write_file(at("pipe"), "x", error));
+  EXPECT_FALSE(util::write_file(at("pipe"), "x", error));
   EXPECT_NE(error.find("a FIFO that nobody reads"), std::string::npos) << error;
   const int reader = open(at("pipe").c_str(), O_RDONLY | O_NONBLOCK);
   ASSERT_GE(reader, 0);
-  ASSERT_TRUE(write_file(at("pipe"), "through\n", error)) << error;
+  ASSERT_TRUE(util::write_file(at("pipe"), "through\n", error)) << error;
   char got[16] = {};
   EXPECT_EQ(read(reader, got, sizeof got), 8);
   EXPECT_STREQ(got, "through\n");
@@ -140,15 +140,15 @@ TEST_F(SafeWrite, AFifoIsWrittenInPlaceAndOneNobodyReadsIsAnErrorNotAHang) {
 }
 
 TEST_F(SafeWrite, WriteProblemTellsWhatWouldFailWithoutCreatingAnything) {
-  EXPECT_EQ(write_problem(at("new.csv")), "");
+  EXPECT_EQ(util::write_problem(at("new.csv")), "");
   put(at("old.csv"), "old\n");
-  EXPECT_EQ(write_problem(at("old.csv")), "");
+  EXPECT_EQ(util::write_problem(at("old.csv")), "");
   chmod(at("old.csv").c_str(), 0444);
-  EXPECT_NE(write_problem(at("old.csv")).find("it is read-only"), std::string::npos);
-  EXPECT_NE(write_problem(at("missing/new.csv")).find("cannot create a temporary file beside it"), std::string::npos);
+  EXPECT_NE(util::write_problem(at("old.csv")).find("it is read-only"), std::string::npos);
+  EXPECT_NE(util::write_problem(at("missing/new.csv")).find("cannot create a temporary file beside it"), std::string::npos);
   std::filesystem::create_directories(at("d"));
-  EXPECT_NE(write_problem(at("d")).find("it is a directory"), std::string::npos);
-  EXPECT_EQ(write_problem("/dev/null"), "");
+  EXPECT_NE(util::write_problem(at("d")).find("it is a directory"), std::string::npos);
+  EXPECT_EQ(util::write_problem("/dev/null"), "");
   EXPECT_EQ(names(), (std::vector<std::string>{"d", "old.csv"}));
   EXPECT_EQ(read_file(at("old.csv")), "old\n");
 }
@@ -158,22 +158,22 @@ TEST_F(SafeWrite, SameFileSeesSpellingsLinksAndHardLinks) {
   ASSERT_EQ(symlink("x.pcap", at("link.pcap").c_str()), 0);
   ASSERT_EQ(link(at("x.pcap").c_str(), at("hard.pcap").c_str()), 0);
   std::filesystem::create_directories(at("sub"));
-  EXPECT_TRUE(same_file(at("x.pcap"), at("x.pcap")));
-  EXPECT_TRUE(same_file(at("x.pcap"), at("sub/../x.pcap")));
-  EXPECT_TRUE(same_file(at("x.pcap"), dir_ + "//./x.pcap"));
-  EXPECT_TRUE(same_file(at("x.pcap"), at("link.pcap")));
-  EXPECT_TRUE(same_file(at("x.pcap"), at("hard.pcap")));
-  EXPECT_FALSE(same_file(at("x.pcap"), at("y.pcap")));
+  EXPECT_TRUE(util::same_file(at("x.pcap"), at("x.pcap")));
+  EXPECT_TRUE(util::same_file(at("x.pcap"), at("sub/../x.pcap")));
+  EXPECT_TRUE(util::same_file(at("x.pcap"), dir_ + "//./x.pcap"));
+  EXPECT_TRUE(util::same_file(at("x.pcap"), at("link.pcap")));
+  EXPECT_TRUE(util::same_file(at("x.pcap"), at("hard.pcap")));
+  EXPECT_FALSE(util::same_file(at("x.pcap"), at("y.pcap")));
   // Neither exists yet: the same place once normalised, through a linked directory too.
   ASSERT_EQ(symlink("sub", at("sublink").c_str()), 0);
-  EXPECT_TRUE(same_file(at("new.json"), at("sub/../new.json")));
-  EXPECT_TRUE(same_file(at("sub/new.json"), at("sublink/new.json")));
-  EXPECT_FALSE(same_file(at("new.json"), at("sub/new.json")));
+  EXPECT_TRUE(util::same_file(at("new.json"), at("sub/../new.json")));
+  EXPECT_TRUE(util::same_file(at("sub/new.json"), at("sublink/new.json")));
+  EXPECT_FALSE(util::same_file(at("new.json"), at("sub/new.json")));
   // A dangling link and the file it will create.
   ASSERT_EQ(symlink("sub/made.json", at("dangling.json").c_str()), 0);
-  EXPECT_TRUE(same_file(at("dangling.json"), at("sub/made.json")));
+  EXPECT_TRUE(util::same_file(at("dangling.json"), at("sub/made.json")));
   // A character device keeps nothing a second writer could destroy.
-  EXPECT_FALSE(same_file("/dev/null", "/dev/null"));
+  EXPECT_FALSE(util::same_file("/dev/null", "/dev/null"));
 }
 
 }  // namespace

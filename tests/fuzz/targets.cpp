@@ -268,7 +268,7 @@ std::string check_decode(const std::uint8_t* data, std::size_t size) {
     }
   }
   CheckingSink sink;
-  input::OscInput decoder(decode_def(), input::TrackerContext{}, sink, sink);
+  input::OscDecoder decoder(decode_def(), input::TrackerContext{}, sink, sink);
   decoder.set_listener(&sink);
   as_a_stream([&](const input::Sender& from, std::int64_t time_ns) { decoder.decode(data, size, from, time_ns); });
   decoder.expire(kEveryoneSilentNs);
@@ -284,7 +284,7 @@ std::string check_capture(const std::uint8_t* data, std::size_t size) {
   std::string error;
   if (!reader.open_memory(data, size, "fuzz.pcap", error)) return error.empty() ? "open failed without saying why" : "";
   CheckingSink sink;
-  input::OscInput decoder(input::InputDef{}, input::TrackerContext{}, sink, sink);
+  input::OscDecoder decoder(input::InputDef{}, input::TrackerContext{}, sink, sink);
   constexpr std::int64_t kMaxGapNs = 600'000'000'000;
   std::optional<app::RecordedTimeline> timeline;
   std::int64_t previous = 0;
@@ -386,7 +386,7 @@ std::string check_monitor(const std::uint8_t* data, std::size_t size) {
   MemoryFile out;
   if (!out.file()) return "open_memstream failed";
   app::MonitorPrinter printer(config, out.file());
-  input::OscInput decoder(config.input, input::TrackerContext{}, printer, printer);
+  input::OscDecoder decoder(config.input, input::TrackerContext{}, printer, printer);
   decoder.set_listener(&printer);
   as_a_stream([&](const input::Sender& from, std::int64_t time_ns) {
     printer.datagram(decoder, data, size, from, time_ns);

@@ -17,7 +17,7 @@ config::Config config_with(const std::vector<std::string>& sets) {
 }
 
 // A tearing hand cutting across the curtain from t0 for `duration`, 30 Hz.
-void cut(SimDriver& d, std::int64_t t0, std::int64_t duration, float y) {
+void cut(SimController& d, std::int64_t t0, std::int64_t duration, float y) {
   for (std::int64_t t = 0; t <= duration; t += 33 * kMs) {
     sim::PointerSample s;
     s.time_ns = t0 + t;
@@ -29,8 +29,8 @@ void cut(SimDriver& d, std::int64_t t0, std::int64_t duration, float y) {
 }
 
 TEST(AutoReset, TornFractionRestartsTheCloth) {
-  Logger log(LogLevel::error);
-  SimDriver d(config_with({"reset.torn_fraction=0.01", "reset.idle_s=0"}), log, {});
+  util::Logger log(util::LogLevel::error);
+  SimController d(config_with({"reset.torn_fraction=0.01", "reset.idle_s=0"}), log, {});
   cut(d, 0, 900 * kMs, 150.0f);
   std::int64_t first_reset_at = -1;
   for (int i = 0; i < 80; ++i) {
@@ -45,8 +45,8 @@ TEST(AutoReset, TornFractionRestartsTheCloth) {
 }
 
 TEST(AutoReset, IdleRestartsATornClothOnlyAfterTheLastSourceLeft) {
-  Logger log(LogLevel::error);
-  SimDriver d(config_with({"reset.torn_fraction=0", "reset.idle_s=2", "pointer.timeout_ms=200"}), log, {});
+  util::Logger log(util::LogLevel::error);
+  SimController d(config_with({"reset.torn_fraction=0", "reset.idle_s=2", "pointer.timeout_ms=200"}), log, {});
   cut(d, 0, 300 * kMs, 150.0f);  // a short cut; the hand leaves by timeout at ~0.5 s
   std::int64_t reset_at = -1;
   while (d.sim().time_ns() < 4000 * kMs) {
@@ -62,15 +62,15 @@ TEST(AutoReset, IdleRestartsATornClothOnlyAfterTheLastSourceLeft) {
 }
 
 TEST(AutoReset, AnIntactClothIsNeverRestartedForIdling) {
-  Logger log(LogLevel::error);
-  SimDriver d(config_with({"reset.idle_s=0.5"}), log, {});
+  util::Logger log(util::LogLevel::error);
+  SimController d(config_with({"reset.idle_s=0.5"}), log, {});
   for (int i = 0; i < 300; ++i) d.substep();
   EXPECT_EQ(d.counters().resets, 0);
 }
 
 TEST(AutoReset, RulesAreOffAtZero) {
-  Logger log(LogLevel::error);
-  SimDriver d(config_with({"reset.idle_s=0", "reset.torn_fraction=0"}), log, {});
+  util::Logger log(util::LogLevel::error);
+  SimController d(config_with({"reset.idle_s=0", "reset.torn_fraction=0"}), log, {});
   cut(d, 0, 900 * kMs, 150.0f);
   for (int i = 0; i < 400; ++i) d.substep();
   EXPECT_GT(d.sim().links_torn(), 100u);
@@ -78,8 +78,8 @@ TEST(AutoReset, RulesAreOffAtZero) {
 }
 
 TEST(ControlAtBoundaries, ResetGravityAndSetTakeEffectAtTheirStamp) {
-  Logger log(LogLevel::error);
-  SimDriver d(config_with({}), log, {});
+  util::Logger log(util::LogLevel::error);
+  SimController d(config_with({}), log, {});
   input::ControlRequest r;
   r.kind = input::ControlRequest::Kind::gravity;
   r.value = 0;
@@ -107,8 +107,8 @@ TEST(ControlAtBoundaries, ResetGravityAndSetTakeEffectAtTheirStamp) {
 }
 
 TEST(ControlAtBoundaries, ASetTooLongToReadIsRejectedAndCounted) {
-  Logger log(LogLevel::error);
-  SimDriver d(config_with({}), log, {});
+  util::Logger log(util::LogLevel::error);
+  SimController d(config_with({}), log, {});
   input::ControlRequest r;
   r.kind = input::ControlRequest::Kind::set;
   r.key = "pointer.force_scale";

@@ -3,7 +3,7 @@ add_executable(curtain_input_tests
   calibration_test.cpp
   custom_examples_test.cpp
   filter_test.cpp
-  osc_input_test.cpp
+  osc_decoder_test.cpp
   tear_joints_test.cpp
 )
 target_link_libraries(curtain_input_tests PRIVATE curtain_input curtain_test_root oscpack::oscpack GTest::gtest_main)

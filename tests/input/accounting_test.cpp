@@ -40,7 +40,7 @@ struct Harness {
   }
   const OscCounters& counters() const { return input.counters(); }
   DecodeRecorder rec;
-  OscInput input;
+  OscDecoder input;
 };
 
 // ---- TUIO 2.0 ------------------------------------------------------------------------

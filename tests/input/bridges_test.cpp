@@ -51,7 +51,7 @@ struct Harness {
   }
   std::uint64_t by_dialect(Dialect d) const { return input.source_counters().by_dialect[static_cast<std::size_t>(d)]; }
   DecodeRecorder rec;
-  OscInput input;
+  OscDecoder input;
 };
 
 Dialect dialect_named(const std::string& name) {
@@ -204,7 +204,7 @@ TEST(WrongForm, AMessageWithADialectsAddressButNotItsFormIsCountedUnderThatDiale
   EXPECT_EQ(h.input.counters().unknown_by_dialect, expected);
   EXPECT_EQ(h.input.counters().unknown, 2 * cases.size() + 1);
   EXPECT_EQ(h.input.source_counters().seen, 0u);
-  // The sink hears every one; InputHub keeps the first of each form for the log.
+  // The sink hears every one; InputHandoff keeps the first of each form for the log.
   ASSERT_EQ(h.rec.forms.size(), 2 * cases.size() + 1);
   EXPECT_EQ(h.rec.forms[0], "osceleton /joint ,sfffs");
   EXPECT_EQ(h.rec.forms.back(), "- /nobody/sends/this ,f");

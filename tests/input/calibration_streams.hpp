@@ -52,7 +52,7 @@ inline std::vector<input::PlanePoint> still_hand_jitter(const std::string& pcap_
   RawRecorder recorder;
   input::InputDef def;
   for (auto& m : def.mappings) m.filter_min_cutoff_hz = 0.0f;  // raw, as calibrate reads it
-  input::OscInput decoder(def, input::TrackerContext{}, recorder, recorder);
+  input::OscDecoder decoder(def, input::TrackerContext{}, recorder, recorder);
   decoder.set_listener(&recorder);
   pcap::PcapReader reader;
   std::string error;

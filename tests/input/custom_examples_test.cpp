@@ -31,7 +31,7 @@ constexpr std::uint32_t kLocalhost = 0x7f000001;
 
 
 // One shipped example, loaded with config::load as `curtain --config F` loads it, and an
-// OscInput built from it the way the server builds its own (server/app/runtime/src/input_handoff.cpp).
+// OscDecoder built from it the way the server builds its own (server/app/runtime/src/input_handoff.cpp).
 class Example {
  public:
   explicit Example(const std::string& file) : loaded_(config::load(kConfigDir + "/" + file, {})) {
@@ -44,7 +44,7 @@ class Example {
       c.mapping.dead_zone_px = 0.0f;
     }
     const auto& sim = loaded_.config.sim;
-    input_ = std::make_unique<OscInput>(
+    input_ = std::make_unique<OscDecoder>(
         def_, TrackerContext{sim.world.width, sim.world.height, sim.pointer.force_scale, sim.pointer.timeout_ns}, rec,
         rec);
   }
@@ -58,7 +58,7 @@ class Example {
   DatagramOutcome feed(const Bytes& b, std::int64_t t, const Sender& from) {
     return input_->decode(b.data(), b.size(), from, t);
   }
-  OscInput& input() { return *input_; }
+  OscDecoder& input() { return *input_; }
   float width() const { return loaded_.config.sim.world.width; }
   float height() const { return loaded_.config.sim.world.height; }
   std::int64_t timeout_ns() const { return loaded_.config.sim.pointer.timeout_ns; }
@@ -69,7 +69,7 @@ class Example {
   config::LoadResult loaded_;
   bool ok_ = false;
   InputDef def_;
-  std::unique_ptr<OscInput> input_;
+  std::unique_ptr<OscDecoder> input_;
 };
 
 // ---------------------------------------------------------------------------------------

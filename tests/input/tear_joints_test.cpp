@@ -103,7 +103,7 @@ TEST(TearJoints, DefaultIsEmptySoEveryJointDoesWhatActionSays) {
   for (const MappingDef& m : default_mappings()) EXPECT_TRUE(m.tear_joints.empty());
   for (Dialect d : kJointDialects) {
     Recorder rec;
-    OscInput input(InputDef{}, kContext, rec, rec);
+    OscDecoder input(InputDef{}, kContext, rec, rec);
     for (const Bytes& b : frame(d, {400, 200}, {200, 200})) input.decode(b.data(), b.size(), kFrom, 0);
     ASSERT_EQ(rec.samples.size(), 2u) << dialect_name(d);
     EXPECT_EQ(rec.samples[0].action, sim::PointerAction::influence);
@@ -115,7 +115,7 @@ TEST(TearJoints, AFrameWithBothHandsGivesOneInfluenceAndOneTearPointer) {
   for (Dialect d : kJointDialects) {
     SCOPED_TRACE(dialect_name(d));
     Recorder rec;
-    OscInput input(tearing_left(d), kContext, rec, rec);
+    OscDecoder input(tearing_left(d), kContext, rec, rec);
     for (const Bytes& b : frame(d, {400, 200}, {200, 250})) {
       EXPECT_EQ(input.decode(b.data(), b.size(), kFrom, 0), DatagramOutcome::decoded);
     }
@@ -136,7 +136,7 @@ TEST(TearJoints, TheOtherJointsFollowActionAndTheGateStillApplies) {
     SCOPED_TRACE(dialect_name(d));
     {
       Recorder rec;
-      OscInput input(tearing_left(d, sim::PointerAction::none), kContext, rec, rec);
+      OscDecoder input(tearing_left(d, sim::PointerAction::none), kContext, rec, rec);
       for (const Bytes& b : frame(d, {400, 200}, {200, 250})) input.decode(b.data(), b.size(), kFrom, 0);
       ASSERT_EQ(rec.samples.size(), 2u);
       EXPECT_EQ(rec.samples[0].action, sim::PointerAction::none) << "action = none for the right hand";
@@ -147,7 +147,7 @@ TEST(TearJoints, TheOtherJointsFollowActionAndTheGateStillApplies) {
       InputDef def = tearing_left(d);
       def.mappings[static_cast<std::size_t>(d)].gate = GateMode::torso_distance;
       Recorder rec;
-      OscInput input(def, kContext, rec, rec);
+      OscDecoder input(def, kContext, rec, rec);
       for (const Bytes& b : frame(d, {400, 200}, {200, 250})) input.decode(b.data(), b.size(), kFrom, 0);
       ASSERT_EQ(rec.samples.size(), 2u);
       EXPECT_EQ(rec.samples[0].action, sim::PointerAction::none);
@@ -182,7 +182,7 @@ Outcome session(Dialect d, const InputDef& def) {
   sdef.step.sleep = false;
   sim::Simulation sim(sdef, static_cast<std::size_t>(def.max_sources) + 1);
   SimSink sink(sim);
-  OscInput input(def, kContext, sink, sink);
+  OscDecoder input(def, kContext, sink, sink);
   sim::InlineExecutor exec;
   const std::int64_t frame_ns = 33'333'333;
   for (int k = 0; k <= 60; ++k) {

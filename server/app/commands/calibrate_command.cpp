@@ -60,7 +60,7 @@ std::optional<Target> resolve(const std::string& name, const config::Config& cfg
 class CalibrationFeed final : public input::SourceSink, public input::ControlSink, public input::ObservationListener {
  public:
   CalibrationFeed(const Target& target, input::Calibrator& calibrator, const input::MappingDef& ranges,
-                  const input::TrackerContext& context, Logger& log)
+                  const input::TrackerContext& context, util::Logger& log)
       : target_(target), calibrator_(calibrator), ranges_(ranges), context_(context), log_(log) {
     ranges_.transform.clear();
   }
@@ -80,7 +80,7 @@ class CalibrationFeed final : public input::SourceSink, public input::ControlSin
     const std::size_t target = calibrator_.current();
     if (calibrator_.observe(hand, o.x, o.y, o.time_ns)) {
       const input::PointPair& p = calibrator_.pairs().back();
-      log_.info(format_text("target %zu of %zu taken: raw (%.4g, %.4g) from %s", target + 1,
+      log_.info(util::format_text("target %zu of %zu taken: raw (%.4g, %.4g) from %s", target + 1,
                             calibrator_.targets().size(), p.from.x, p.from.y, hand.c_str()));
     }
   }
@@ -117,7 +117,7 @@ class CalibrationFeed final : public input::SourceSink, public input::ControlSin
   input::Calibrator& calibrator_;
   input::MappingDef ranges_;
   input::TrackerContext context_;
-  Logger& log_;
+  util::Logger& log_;
   std::uint64_t samples_ = 0;
   std::int64_t last_ns_ = 0;
   std::vector<Hand> hands_;
@@ -126,7 +126,7 @@ class CalibrationFeed final : public input::SourceSink, public input::ControlSin
 // One line on stdout that cannot hold calibrate up: a pipe nobody reads gets a second,
 // then the line is dropped (the log has the result too).
 void print_line(const std::string& line) {
-  LineWriter out(STDOUT_FILENO);
+  util::LineWriter out(STDOUT_FILENO);
   out.line(line);
   out.finish(std::chrono::steady_clock::now() + std::chrono::seconds(1));
 }
@@ -138,7 +138,7 @@ std::string transform_text(const input::Homography& h) {
 
 }  // namespace
 
-int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) {
+int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatch& signals) {
   std::vector<render::DecodedImage> images;
   const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log, o.headless ? nullptr : &images);
   if (!loaded) return 2;
@@ -156,7 +156,7 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
     log.error("calibrate: say where the transform goes: --out F.toml, or --config F to edit that file in place");
     return 2;
   }
-  if (!o.out_path.empty() && !o.config_path.empty() && files::same_file(o.out_path, o.config_path)) {
+  if (!o.out_path.empty() && !o.config_path.empty() && util::same_file(o.out_path, o.config_path)) {
     log.error("calibrate: --out names the --config file (" + o.out_path +
               "); leave --out out to edit --config in place, or give --out a file of its own");
     return 2;
@@ -174,7 +174,7 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
     return 2;
   }
   if (!(o.still_px > 0.0) || !std::isfinite(o.still_px) || !(o.hold_s > 0.0) || !(o.timeout_s > 0.0) ||
-      !(o.hold_s <= kMaxSeconds) || !(o.timeout_s <= kMaxSeconds)) {
+      !(o.hold_s <= util::kMaxSeconds) || !(o.timeout_s <= util::kMaxSeconds)) {
     log.error("calibrate: --still-px, --hold-s and --timeout-s must be positive and finite, the times at most 1e9 s");
     return 2;
   }
@@ -188,7 +188,7 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
   const double raw_per_px = std::min(std::abs(mapping.x_max - mapping.x_min) / width,
                                      std::abs(mapping.y_max - mapping.y_min) / height);
   input::CalibratorSettings settings;
-  settings.hold_ns = seconds_to_ns(o.hold_s);
+  settings.hold_ns = util::seconds_to_ns(o.hold_s);
   settings.still_radius = o.still_px * raw_per_px;
   input::Calibrator calibrator(input::calibration_targets(width, height, o.points == 9 ? 3 : 2), settings);
 
@@ -200,14 +200,14 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
   (target->custom >= 0 ? input_def.custom[static_cast<std::size_t>(target->custom)].mapping
                        : input_def.mappings[static_cast<std::size_t>(target->dialect)])
       .enabled = true;
-  input::OscInput decoder(input_def, context, feed, feed);
+  input::OscDecoder decoder(input_def, context, feed, feed);
   decoder.set_listener(&feed);
   std::mutex mutex;  // the decoder, the feed and the calibrator, between the network and main threads
 
   auto tell_next = [&] {
     const std::size_t i = calibrator.current();
     const input::PlanePoint& t = calibrator.targets()[i];
-    log.info(format_text("target %zu of %zu: hold one %s hand still for %.3g s at (%.0f, %.0f) px%s", i + 1,
+    log.info(util::format_text("target %zu of %zu: hold one %s hand still for %.3g s at (%.0f, %.0f) px%s", i + 1,
                          calibrator.targets().size(), o.dialect.c_str(), o.hold_s, t.x, t.y,
                          corner_name(i, calibrator.targets().size())));
   };
@@ -228,7 +228,7 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
     while (!calibrator.done() && reader.next(d)) {
       if (!origin) origin = d.time_ns;
       const std::int64_t t = d.time_ns - *origin;
-      if (t > seconds_to_ns(o.timeout_s)) break;
+      if (t > util::seconds_to_ns(o.timeout_s)) break;
       decoder.decode(d.payload.data(), d.payload.size(), input::Sender{d.src_addr, d.src_port, d.dst_port}, t);
       if (!calibrator.done() && calibrator.current() != shown) {
         shown = calibrator.current();
@@ -261,11 +261,11 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
       return 1;
     }
     log.info("calibrating " + target->key_prefix + "transform: " + std::to_string(calibrator.targets().size()) +
-             " targets, inset 10 % from the world box's corners; --timeout-s " + format_text("%g", o.timeout_s));
+             " targets, inset 10 % from the world box's corners; --timeout-s " + util::format_text("%g", o.timeout_s));
     tell_next();
     std::size_t shown = 0;
     std::int64_t next_silence_note = 5'000'000'000;
-    const std::int64_t give_up = seconds_to_ns(o.timeout_s);
+    const std::int64_t give_up = util::seconds_to_ns(o.timeout_s);
     std::vector<render::WindowEvent> events;
     sim::ClothView empty_view;
     empty_view.world_width = width;
@@ -291,7 +291,7 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
         screen.taken = calibrator.taken();
         screen.progress = static_cast<float>(calibrator.progress());
         screen.hands = feed.hands(now);
-        screen.message = format_text("hold one hand still on target %zu of %zu for %.3g s", calibrator.current() + 1,
+        screen.message = util::format_text("hold one hand still on target %zu of %zu for %.3g s", calibrator.current() + 1,
                                      calibrator.targets().size(), o.hold_s);
       }
       if (now >= give_up || signals.stop_requested()) {
@@ -319,7 +319,7 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
   }
 
   if (!calibrator.done()) {
-    log.error(format_text("calibrate: no fit: %zu of %zu targets taken (%s)", calibrator.taken(),
+    log.error(util::format_text("calibrate: no fit: %zu of %zu targets taken (%s)", calibrator.taken(),
                           calibrator.targets().size(),
                           stopped ? "stopped" : !o.session.empty() ? "the recording ended or passed --timeout-s"
                                                                    : "--timeout-s passed"));
@@ -332,7 +332,7 @@ int run_calibrate(const CalibrateOptions& o, Logger& log, SignalWatch& signals) 
   }
   const std::string key = target->key_prefix + "transform";
   const std::string text = transform_text(fit->h);
-  log.info(format_text("fit from %zu points: residual %.2f px RMS, %.2f px at worst%s", calibrator.pairs().size(),
+  log.info(util::format_text("fit from %zu points: residual %.2f px RMS, %.2f px at worst%s", calibrator.pairs().size(),
                        fit->rms_px, fit->max_px,
                        calibrator.pairs().size() == 4 ? " (four points fit exactly; --points 9 measures the error)" : ""));
   const config::SaveResult saved = config::save_keys(write_to, {{key, text}});

@@ -15,10 +15,13 @@
 #include <string>
 #include <vector>
 
-namespace curtain::app {
-
+namespace curtain::util {
 class Logger;
 class SignalWatch;
+}  // namespace curtain::util
+
+namespace curtain::app {
+
 
 struct CalibrateOptions {
   std::string dialect;      // a built-in dialect's name, or custom.<name>
@@ -34,6 +37,6 @@ struct CalibrateOptions {
   std::string screenshot;   // with a window: the last frame as PNG at exit
 };
 
-int run_calibrate(const CalibrateOptions& options, Logger& log, SignalWatch& signals);
+int run_calibrate(const CalibrateOptions& options, util::Logger& log, util::SignalWatch& signals);
 
 }  // namespace curtain::app

@@ -42,7 +42,7 @@ bool parse_grid(const std::string& text, int& w, int& h) {
   return w >= 2 && h >= 2 && w <= 4096 && h <= 4096;
 }
 
-// A number of seconds: at least 0 (more than 0 when `positive`), at most kMaxSeconds,
+// A number of seconds: at least 0 (more than 0 when `positive`), at most util::kMaxSeconds,
 // finite. The commands turn it into int64 ns, where 1e300 used to wrap into a time in the
 // past (give up at once, take a target on one sample) and NaN into "never".
 CLI::Validator seconds(bool positive) {
@@ -51,7 +51,7 @@ CLI::Validator seconds(bool positive) {
         char* end = nullptr;
         const double v = std::strtod(text.c_str(), &end);
         const bool number = end != text.c_str() && *end == '\0';
-        if (number && std::isfinite(v) && (positive ? v > 0.0 : v >= 0.0) && v <= app::kMaxSeconds) return "";
+        if (number && std::isfinite(v) && (positive ? v > 0.0 : v >= 0.0) && v <= util::kMaxSeconds) return "";
         return std::string("expected seconds in ") + (positive ? "(0" : "[0") + ", 1e9], got " + text;
       },
       positive ? "SECONDS>0" : "SECONDS");
@@ -68,7 +68,7 @@ void add_config_options(CLI::App& cmd, std::string& config_path, std::vector<std
 }  // namespace
 
 int main(int argc, char** argv) {
-  app::Logger log;
+  util::Logger log;
 
   CLI::App cli{"curtain: an interactive Verlet-cloth curtain driven by tracked hands over OSC", "curtain"};
   cli.require_subcommand(0, 1);
@@ -243,7 +243,7 @@ int main(int argc, char** argv) {
   }
   // Before any thread exists, so every thread inherits the blocked SIGINT/SIGTERM; only
   // the long-running commands take them over (bench and the rest die on a signal).
-  app::SignalWatch signals;
+  util::SignalWatch signals;
   if (*replay_cmd) return app::run_replay(replay, log, &signals);
   if (*monitor_cmd) return app::run_monitor(monitor, log, signals);
   if (*calibrate_cmd) return app::run_calibrate(calibrate, log, signals);

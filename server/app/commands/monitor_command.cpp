@@ -41,7 +41,7 @@ class DropReport {
 
 }  // namespace
 
-int run_monitor(const MonitorOptions& o, Logger& log, SignalWatch& signals) {
+int run_monitor(const MonitorOptions& o, util::Logger& log, util::SignalWatch& signals) {
   const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log);
   if (!loaded) return 2;
   const config::Config& cfg = *loaded;
@@ -51,9 +51,9 @@ int run_monitor(const MonitorOptions& o, Logger& log, SignalWatch& signals) {
   }
   // stdout may be a pipe nobody reads: lines that do not fit are dropped and counted,
   // and the network thread never blocks on it.
-  LineWriter out(STDOUT_FILENO);
+  util::LineWriter out(STDOUT_FILENO);
   MonitorPrinter printer(cfg, [&out](std::string_view line) { out.line(line); });
-  input::OscInput decoder(cfg.input, tracker_context(cfg), printer, printer);
+  input::OscDecoder decoder(cfg.input, tracker_context(cfg), printer, printer);
   decoder.set_listener(&printer);
   DropReport drops;
   const input::UdpListener* heard = nullptr;  // for the kernel's drop count, read on the tick

@@ -8,10 +8,13 @@
 #include <string>
 #include <vector>
 
-namespace curtain::app {
-
+namespace curtain::util {
 class Logger;
 class SignalWatch;
+}  // namespace curtain::util
+
+namespace curtain::app {
+
 
 struct MonitorOptions {
   std::string config_path;
@@ -19,6 +22,6 @@ struct MonitorOptions {
   double duration_s = 0.0;  // 0: until SIGINT or SIGTERM
 };
 
-int run_monitor(const MonitorOptions& options, Logger& log, SignalWatch& signals);
+int run_monitor(const MonitorOptions& options, util::Logger& log, util::SignalWatch& signals);
 
 }  // namespace curtain::app

@@ -36,14 +36,14 @@ std::int64_t since_ns(Clock::time_point start, Clock::time_point now) {
 
 }  // namespace
 
-int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
+int run_replay(const ReplayOptions& o, util::Logger& log, util::SignalWatch* signals) {
   config::LoadResult loaded = config::load(o.config_path, o.sets);
   if (!loaded.ok()) {
     for (const auto& e : loaded.errors) log.error(e.str());
     return 2;
   }
   const config::Config cfg = loaded.config;
-  log.set_level(parse_log_level(cfg.log.level));
+  log.set_level(util::parse_log_level(cfg.log.level));
   if (const std::string clash = clashing_files({{"the capture file", o.capture_path},
                                                 {"--config", o.config_path},
                                                 {"--state-out", o.state_out, true},
@@ -79,11 +79,11 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
     return 2;
   }
   Runtime& runtime = session->runtime();
-  if (signals) runtime.driver().set_abandon_flag(&signals->stop_flag());
-  const std::int64_t end_ns = o.stop_at_s ? seconds_to_ns(*o.stop_at_s)
-                                          : saturating_add(session->last_packet_ns(), seconds_to_ns(o.tail_s));
+  if (signals) runtime.controller().set_abandon_flag(&signals->stop_flag());
+  const std::int64_t end_ns = o.stop_at_s ? util::seconds_to_ns(*o.stop_at_s)
+                                          : util::saturating_add(session->last_packet_ns(), util::seconds_to_ns(o.tail_s));
   log.info("replaying " + o.capture_path + ": " + std::to_string(session->replayable()) + " datagrams over " +
-           format_text("%.2f s of sim time", static_cast<double>(end_ns) * 1e-9));
+           util::format_text("%.2f s of sim time", static_cast<double>(end_ns) * 1e-9));
   runtime.attach(open_frontend(cfg, o.window, "replaying headless", log, loaded.images));
   loaded.images.clear();
   const bool with_window = runtime.frontend().has_window();
@@ -95,7 +95,7 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
   while (!runtime.reached(end_ns)) {
     const auto step_start = Clock::now();
     session->substep();
-    runtime.driver().take_tears();
+    runtime.controller().take_tears();
     const double step_ms = static_cast<double>(since_ns(step_start, Clock::now())) * 1e-6;
 
     if (paced) {
@@ -114,7 +114,7 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
     if (now >= next_progress) {
       const double wall = std::chrono::duration<double>(now - wall_start).count();
       const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
-      log.info(format_text("replay: %.0f%% (sim %.1f s of %.1f s, %.1fx real time)",
+      log.info(util::format_text("replay: %.0f%% (sim %.1f s of %.1f s, %.1fx real time)",
                            100.0 * simulated / (static_cast<double>(end_ns) * 1e-9), simulated,
                            static_cast<double>(end_ns) * 1e-9, simulated / wall));
       next_progress = now + std::chrono::duration<double>(kProgressEveryS);
@@ -125,12 +125,12 @@ int run_replay(const ReplayOptions& o, Logger& log, SignalWatch* signals) {
     }
     if (interrupted) break;
   }
-  runtime.hub().expire(runtime.sim().time_ns());
-  for (const std::string& line : runtime.hub().take_unrecognised()) log.debug(line);
+  runtime.handoff().expire(runtime.sim().time_ns());
+  for (const std::string& line : runtime.handoff().take_unrecognised()) log.debug(line);
 
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
-  log.info(format_text("replayed %.2f s of sim time in %.3f s (%.1fx real time)", simulated, wall,
+  log.info(util::format_text("replayed %.2f s of sim time in %.3f s (%.1fx real time)", simulated, wall,
                        wall > 0 ? simulated / wall : 0.0));
 
   int exit_code = 0;

@@ -25,6 +25,6 @@ struct ReplayOptions {
 
 // `curtain replay`: feeds a recording through the same decode entry as the live
 // listener and returns the exit code.
-int run_replay(const ReplayOptions& options, Logger& log, SignalWatch* signals);
+int run_replay(const ReplayOptions& options, util::Logger& log, util::SignalWatch* signals);
 
 }  // namespace curtain::app

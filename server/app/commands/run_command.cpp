@@ -1,6 +1,6 @@
 // `curtain run`: the live server. The main thread runs the frames (the runtime: clock,
 // substeps, frontend; plus events out, reloads and logs). The network thread receives,
-// records and decodes datagrams, and owns what it reads (NetworkSide); the main thread
+// records and decodes datagrams, and owns what it reads (NetworkThreadState); the main thread
 // changes it only by posting to that thread. docs/architecture.md, Threads.
 #include "run_command.hpp"
 
@@ -78,8 +78,8 @@ struct NetworkSettings {
 
 // Everything the network thread touches besides the hub, which locks its own state.
 // While the listener runs only the network thread uses it; after stop(), the main thread.
-struct NetworkSide {
-  explicit NetworkSide(Logger& log) : recording(log) {}
+struct NetworkThreadState {
+  explicit NetworkThreadState(util::Logger& log) : recording(log) {}
   void apply(const NetworkSettings& s) {
     settings = s;
     recording.set_limits(s.record);
@@ -91,7 +91,7 @@ struct NetworkSide {
 
 class LiveServer {
  public:
-  LiveServer(const config::Config& config, const RunOptions& options, Logger& log,
+  LiveServer(const config::Config& config, const RunOptions& options, util::Logger& log,
              std::vector<render::DecodedImage> images)
       : options_(options),
         images_(std::move(images)),
@@ -111,7 +111,7 @@ class LiveServer {
     event_targets_ = parse_targets(config);
   }
 
-  int run(SignalWatch& signals);
+  int run(util::SignalWatch& signals);
 
  private:
   static std::vector<input::Endpoint> parse_targets(const config::Config& c);
@@ -140,20 +140,20 @@ class LiveServer {
   void finish_recording();
   // The window as render.window says (auto, required, off), or headless for --headless.
   // False when a required display never came.
-  bool attach_frontend(SignalWatch& signals);
+  bool attach_frontend(util::SignalWatch& signals);
   RunState state() const;
   // Sleeps until the next frame of the one that started at `frame_start` is due.
   void pace_frame(std::int64_t frame_start);
 
   RunOptions options_;
   std::vector<render::DecodedImage> images_;  // decoded by the start's config check, until the frontend has them
-  Logger& log_;
+  util::Logger& log_;
   Runtime runtime_;
-  NetworkSide net_;  // the network thread's, while it runs
+  NetworkThreadState net_;  // the network thread's, while it runs
   std::unique_ptr<input::UdpListener> listener_;
   std::vector<input::Endpoint> event_targets_;  // main thread
-  RateLimiter reply_limit_;  // control.max_replies_per_s
-  RateLimiter event_limit_;  // events.max_per_s
+  util::RateLimiter reply_limit_;  // control.max_replies_per_s
+  util::RateLimiter event_limit_;  // events.max_per_s
   OutboundCounters outbound_;
   sim::TearTally pending_tears_;  // tears not yet sent (held back by the event rate)
   std::vector<input::SourceEvent> events_;
@@ -198,14 +198,14 @@ void LiveServer::on_datagram(const std::uint8_t* data, std::size_t size, const i
   }
   // The stamp decides (and is what the recording stores); the kernel's receive time
   // only measures latency, so a replay, which has no such time, decides the same.
-  runtime_.hub().decode(data, size, from, run_ns, received_steady - origin_steady_);
+  runtime_.handoff().decode(data, size, from, run_ns, received_steady - origin_steady_);
 }
 
 void LiveServer::on_tick(std::int64_t steady) {
-  runtime_.hub().expire(steady - origin_steady_);
+  runtime_.handoff().expire(steady - origin_steady_);
   net_.recording.tick(origin_realtime_ + (steady - origin_steady_));
   if (net_.settings.keepalive && steady >= net_.next_keepalive_ns) {
-    for (const std::string& joint : runtime_.hub().synapse_joints_in_use()) {
+    for (const std::string& joint : runtime_.handoff().synapse_joints_in_use()) {
       listener_->send(*net_.settings.keepalive, input::synapse_keepalive(joint));
     }
     net_.next_keepalive_ns = steady + kKeepaliveNs;
@@ -261,12 +261,12 @@ void LiveServer::wait_for_network() {
 
 void LiveServer::send_source_events() {
   events_.clear();
-  runtime_.hub().drain_events(events_);
+  runtime_.handoff().drain_events(events_);
   for (const auto& e : events_) {
     log_.debug(std::string(e.entered ? "source entered: " : "source left: ") + e.id);
     send_event(input::pointer_event(e.entered, e.id, input::dialect_name(e.dialect)));
   }
-  pending_tears_.add(runtime_.driver().take_tears());
+  pending_tears_.add(runtime_.controller().take_tears());
   if (pending_tears_.count > 0) {
     // Over the event rate the tears wait for the next event that goes out, so the count
     // a sound patch adds up stays exact.
@@ -308,15 +308,15 @@ void LiveServer::log_status() {
                 "status: sim %.1f s, %.0f fps, %zu active sources, %llu/%zu links torn, %lld resets, dropped %.3f s%s",
                 static_cast<double>(s.time_ns()) * 1e-9, runtime_.fps(), s.pointers().active_count(),
                 static_cast<unsigned long long>(s.links_torn()), s.cloth().link_count(),
-                static_cast<long long>(runtime_.driver().counters().resets),
+                static_cast<long long>(runtime_.controller().counters().resets),
                 static_cast<double>(runtime_.clock().dropped_ns()) * 1e-9, s.asleep() ? ", asleep" : "");
   log_.info(line);
 }
 
 void LiveServer::log_rejections(std::int64_t now, bool at_exit) {
-  for (const std::string& line : runtime_.hub().take_unrecognised()) log_.debug(line);
+  for (const std::string& line : runtime_.handoff().take_unrecognised()) log_.debug(line);
   if (now < next_rejection_log_ && !at_exit) return;
-  const InputHub::Rejections r = runtime_.hub().take_rejections();
+  const InputHandoff::Rejections r = runtime_.handoff().take_rejections();
   if (r.count == 0) return;
   using Kind = input::ControlRequest::Kind;
   const char* address = r.last.kind == Kind::reset     ? "/curtain/reset"
@@ -363,7 +363,7 @@ void LiveServer::start_listener() {
 
 void LiveServer::finish_recording() { net_.recording.close(); }
 
-bool LiveServer::attach_frontend(SignalWatch& signals) {
+bool LiveServer::attach_frontend(util::SignalWatch& signals) {
   const config::Config& cfg = runtime_.config();
   if (options_.headless || cfg.render.window == "off") {
     runtime_.attach(headless_frontend(cfg));
@@ -391,7 +391,7 @@ bool LiveServer::attach_frontend(SignalWatch& signals) {
     if (Clock::now() >= give_up || signals.stop_requested()) break;
     if (!told) {
       log_.warn("no window yet (" + error + "): render.window = \"required\", waiting up to " +
-                format_text("%g", cfg.render.display_wait_s) + " s for the display");
+                util::format_text("%g", cfg.render.display_wait_s) + " s for the display");
       told = true;
     }
     std::this_thread::sleep_for(kRetry);
@@ -401,7 +401,7 @@ bool LiveServer::attach_frontend(SignalWatch& signals) {
     return false;
   }
   log_.error("no window (" + error + ") and render.window = \"required\": exiting 1 after waiting " +
-             format_text("%g", cfg.render.display_wait_s) + " s, for the supervisor to start curtain again");
+             util::format_text("%g", cfg.render.display_wait_s) + " s, for the supervisor to start curtain again");
   return false;
 }
 
@@ -426,13 +426,13 @@ void LiveServer::pace_frame(std::int64_t frame_start) {
   if (rest > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(rest));
 }
 
-int LiveServer::run(SignalWatch& signals) {
+int LiveServer::run(util::SignalWatch& signals) {
   const config::Config& cfg = runtime_.config();
   const std::optional<std::int64_t> stop_ns =
       options_.stop_at_s ? std::optional<std::int64_t>(to_ns(*options_.stop_at_s)) : std::nullopt;
   config_mtime_ = file_mtime_ns(options_.config_path);
   // SIGTERM and --duration cut even a single long substep short (sim::StepContext::abandon).
-  runtime_.driver().set_abandon_flag(&signals.stop_flag());
+  runtime_.controller().set_abandon_flag(&signals.stop_flag());
   if (!attach_frontend(signals)) return signals.stop_requested() ? 0 : 1;
   if (!is_loopback(cfg.input.osc.bind)) {
     log_.warn("osc.bind is " + cfg.input.osc.bind + ", not loopback: anyone on that network can send input. "
@@ -527,7 +527,7 @@ int LiveServer::run(SignalWatch& signals) {
 
 }  // namespace
 
-int run_live(const RunOptions& o, Logger& log, SignalWatch& signals) {
+int run_live(const RunOptions& o, util::Logger& log, util::SignalWatch& signals) {
   std::vector<render::DecodedImage> images;
   const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log, &images);
   if (!loaded) return 2;

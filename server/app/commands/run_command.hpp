@@ -21,6 +21,6 @@ struct RunOptions {
 };
 
 // `curtain run`: the live server. Returns the exit code.
-int run_live(const RunOptions& options, Logger& log, SignalWatch& signals);
+int run_live(const RunOptions& options, util::Logger& log, util::SignalWatch& signals);
 
 }  // namespace curtain::app

@@ -71,13 +71,13 @@ std::string check_options(const SweepOptions& o) {
   if (o.iterations.empty()) return "--iterations needs at least one value";
   for (double h : o.timesteps_ms) {
     if (!std::isfinite(h) || h < kMinTimestepMs || h > kMaxTimestepMs) {
-      return format_text("--timesteps-ms: %g is outside [%g, %g] ms (sim.timestep_ms's range)", h, kMinTimestepMs,
+      return util::format_text("--timesteps-ms: %g is outside [%g, %g] ms (sim.timestep_ms's range)", h, kMinTimestepMs,
                          kMaxTimestepMs);
     }
   }
   for (int k : o.iterations) {
     if (k < 1 || k > kMaxIterations) {
-      return format_text("--iterations: %d is outside [1, %d] (sim.iterations's range)", k, kMaxIterations);
+      return util::format_text("--iterations: %d is outside [1, %d] (sim.iterations's range)", k, kMaxIterations);
     }
   }
   if (!std::isfinite(o.seconds) || o.seconds <= 0.0) return "--seconds must be positive";
@@ -86,7 +86,7 @@ std::string check_options(const SweepOptions& o) {
   if (!std::isfinite(o.budget_ms) || o.budget_ms <= 0.0) return "--budget-ms must be positive";
   if (!std::isfinite(o.error_budget_px) || o.error_budget_px <= 0.0) return "--error-budget must be positive";
   if (!std::isfinite(o.horizon_s) || o.horizon_s < 0.0) return "--horizon must be positive";
-  if (o.horizon_s > o.seconds) return format_text("--horizon %g is longer than --seconds %g", o.horizon_s, o.seconds);
+  if (o.horizon_s > o.seconds) return util::format_text("--horizon %g is longer than --seconds %g", o.horizon_s, o.seconds);
   return "";
 }
 
@@ -96,7 +96,7 @@ std::string check_horizon(std::int64_t horizon_ns, const std::vector<SweepSettin
   all.push_back(reference);
   for (const SweepSetting& s : all) {
     if (horizon_ns % s.timestep_ns != 0) {
-      return format_text("--horizon %g s is not a whole number of substeps of h = %g ms%s (every h and the "
+      return util::format_text("--horizon %g s is not a whole number of substeps of h = %g ms%s (every h and the "
                          "reference's must divide it: e.g. 0.3 s for 2.5, 5, 10, 15, 20 and 30 ms)",
                          static_cast<double>(horizon_ns) * 1e-9, static_cast<double>(s.timestep_ns) * 1e-6,
                          &s == &all.back() ? ", the reference's" : "");
@@ -152,7 +152,7 @@ class SceneFactory {
   // one afterwards, so 36 runs do not repeat the same lines.
   // `sleeping`: with the config's sim.sleep settings instead of sleep off (the run that
   // measures how much of the scene the cloth would sleep through).
-  std::unique_ptr<SweepScene> make(SweepSetting setting, Logger& log, std::string& error,
+  std::unique_ptr<SweepScene> make(SweepSetting setting, util::Logger& log, std::string& error,
                                    bool sleeping = false) const {
     config::Config run = sweep_run_config(base_, setting);
     if (sleeping) run.sim.step.sleep = base_.sim.step.sleep;
@@ -162,7 +162,7 @@ class SceneFactory {
   std::string describe() const {
     if (!session_.empty()) return "the recording " + session_;
     if (scene_ == "settle") return "no hands: the cloth falls from rest and settles (scene settle)";
-    return format_text("the scripted hands (%zu samples; design: sweep_scene.hpp)", hands_.size());
+    return util::format_text("the scripted hands (%zu samples; design: sweep_scene.hpp)", hands_.size());
   }
 
  private:
@@ -180,7 +180,7 @@ std::string front_table(const std::vector<SweepResult>& results) {
   for (std::size_t i : pareto_front(results)) {
     const SweepResult& r = results[i];
     const double cost_ms = r.cost_ns_per_sim_s * 1e-6;
-    text += format_text("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13.4g  %16.4g  %16.4g\n",
+    text += util::format_text("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13.4g  %16.4g  %16.4g\n",
                         static_cast<double>(r.setting.timestep_ns) * 1e-6, r.setting.iterations, cost_ms,
                         cost_ms / 60.0, r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
                         r.accuracy.torn_mismatch, r.accuracy.worst_rms_error, r.accuracy.worst_max_error);
@@ -188,7 +188,7 @@ std::string front_table(const std::vector<SweepResult>& results) {
   return text;
 }
 
-int sweep(const SweepOptions& o, Logger& log) {
+int sweep(const SweepOptions& o, util::Logger& log) {
   if (const std::string problem = check_options(o); !problem.empty()) {
     log.error("curtain sweep: " + problem);
     return kExitUsage;
@@ -199,11 +199,11 @@ int sweep(const SweepOptions& o, Logger& log) {
     return kExitUsage;
   }
   const config::Config& base = loaded.config;
-  log.set_level(parse_log_level(base.log.level));
+  log.set_level(util::parse_log_level(base.log.level));
   if (base.sim.step.threads > 1) log.info("sweep: timing one thread (sim.threads is ignored by the sweep)");
   // Fail now rather than after a minute of runs, without creating either file yet.
   for (const std::string& output : {o.csv_path, o.plot_path}) {
-    if (const std::string problem = output.empty() ? "" : files::write_problem(output); !problem.empty()) {
+    if (const std::string problem = output.empty() ? "" : util::write_problem(output); !problem.empty()) {
       log.error("curtain sweep: " + problem);
       return kExitRuntime;
     }
@@ -221,7 +221,7 @@ int sweep(const SweepOptions& o, Logger& log) {
   const std::int64_t duration_ns = std::llround(o.seconds * 1e9);
   const std::vector<std::int64_t> times = sample_times(duration_ns, kSampleEveryNs);
   const SceneFactory scenes(base, o, duration_ns);
-  Logger quiet(LogLevel::error);
+  util::Logger quiet(util::LogLevel::error);
 
   const auto sweep_start = std::chrono::steady_clock::now();
   std::string error;
@@ -233,15 +233,15 @@ int sweep(const SweepOptions& o, Logger& log) {
   const std::size_t windows = horizon_ns > 0 ? window_count(duration_ns, horizon_ns) : 1;
   const std::string reference_text =
       horizon_ns > 0
-          ? format_text("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); %zu windows of %g s: "
+          ? util::format_text("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); %zu windows of %g s: "
                         "every run restarts from the reference's state at each window's start (positions, velocities, "
                         "torn links) and is compared with it at the window's end",
                         setting_label(reference).c_str(), windows, o.horizon_s)
-          : format_text("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared "
+          : util::format_text("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared "
                         "every %.1f s of sim time and at the end, each run interpolated linearly between the substeps "
                         "around the sample time",
                         setting_label(reference).c_str(), static_cast<double>(kSampleEveryNs) * 1e-9);
-  log.info(format_text("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", settings.size(), o.seconds,
+  log.info(util::format_text("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", settings.size(), o.seconds,
                        base.sim.cloth.columns, sim::cloth_rows(base.sim.cloth, base.sim.world)) +
            scenes.describe());
   log.info("sweep: " + reference_text);
@@ -259,7 +259,7 @@ int sweep(const SweepOptions& o, Logger& log) {
     log.error("curtain sweep: the reference run did not stay finite; nothing can be compared with it");
     return kExitRuntime;
   }
-  log.info(format_text("sweep: reference done in %.1f s: max strain %.4g, %llu links torn",
+  log.info(util::format_text("sweep: reference done in %.1f s: max strain %.4g, %llu links torn",
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count(),
                        reference_accuracy.max_strain, static_cast<unsigned long long>(reference_accuracy.links_torn)));
   if (reference_accuracy.links_torn > 0) {
@@ -309,7 +309,7 @@ int sweep(const SweepOptions& o, Logger& log) {
     }
     r.cost_ns_per_sim_s = median(costs);
     results.push_back(r);
-    log.info(format_text("sweep: run %zu of %zu, %s: cost %.2f ms per sim s, rms error %.4g px (max %.4g; worst "
+    log.info(util::format_text("sweep: run %zu of %zu, %s: cost %.2f ms per sim s, rms error %.4g px (max %.4g; worst "
                          "window %.4g), max strain %.3g, torn %llu (mismatch %.3g)%s",
                          i + 1, settings.size(), setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6,
                          r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.worst_rms_error, r.accuracy.max_strain,
@@ -321,7 +321,7 @@ int sweep(const SweepOptions& o, Logger& log) {
     log.error("curtain sweep: " + error);
     return kExitRuntime;
   }
-  log.info(format_text("sweep: %zu runs in %.1f s; wrote ", results.size(),
+  log.info(util::format_text("sweep: %zu runs in %.1f s; wrote ", results.size(),
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count()) +
            o.csv_path);
 
@@ -331,11 +331,11 @@ int sweep(const SweepOptions& o, Logger& log) {
   std::fflush(stdout);
 
   if (!o.plot_path.empty()) {
-    const std::string title = format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
+    const std::string title = util::format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
                                           sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
                               (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " +
                               setting_label(reference) +
-                              (horizon_ns > 0 ? format_text("; %g s horizons (mean window)", o.horizon_s) : "") +
+                              (horizon_ns > 0 ? util::format_text("; %g s horizons (mean window)", o.horizon_s) : "") +
                               (base.sim.pointer.profile == sim::InfluenceProfile::smooth ? "; smooth profile" : "");
     switch (plot_sweep(o.plot_path, results, title, o.budget_ms * 60.0, o.error_budget_px, log, error)) {
       case PlotOutcome::written:
@@ -354,7 +354,7 @@ int sweep(const SweepOptions& o, Logger& log) {
 
 }  // namespace
 
-int run_sweep(const SweepOptions& options, Logger& log) {
+int run_sweep(const SweepOptions& options, util::Logger& log) {
   try {
     return sweep(options, log);
   } catch (const std::exception& e) {

@@ -30,6 +30,6 @@ struct SweepOptions {
 };
 
 // `curtain sweep`: measures the speed/accuracy trade over (timestep, iterations).
-int run_sweep(const SweepOptions& options, Logger& log);
+int run_sweep(const SweepOptions& options, util::Logger& log);
 
 }  // namespace curtain::app

@@ -3,7 +3,7 @@
 #include <cstdarg>
 #include <cstdio>
 
-namespace curtain::app {
+namespace curtain::util {
 
 std::string format_text(const char* pattern, ...) {
   va_list args;
@@ -18,4 +18,4 @@ std::string format_text(const char* pattern, ...) {
   return text;
 }
 
-}  // namespace curtain::app
+}  // namespace curtain::util

@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-namespace curtain::app {
+namespace curtain::util {
 
 LineWriter::LineWriter(int fd, std::size_t capacity) : fd_(fd), capacity_(capacity) {
   struct stat st {};
@@ -99,4 +99,4 @@ bool LineWriter::finish(std::chrono::steady_clock::time_point deadline) {
   return all;
 }
 
-}  // namespace curtain::app
+}  // namespace curtain::util

@@ -5,7 +5,7 @@
 
 #include "curtain/util/printable.hpp"
 
-namespace curtain::app {
+namespace curtain::util {
 
 LogLevel parse_log_level(std::string_view name) {
   if (name == "debug") return LogLevel::debug;
@@ -31,4 +31,4 @@ void Logger::write(LogLevel level, std::string_view message) {
   std::fflush(out_);
 }
 
-}  // namespace curtain::app
+}  // namespace curtain::util

@@ -8,7 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-namespace curtain::files {
+namespace curtain::util {
 
 namespace {
 
@@ -186,4 +186,4 @@ bool same_file(const std::string& a, const std::string& b) {
   return !ta.empty() && ta == tb;
 }
 
-}  // namespace curtain::files
+}  // namespace curtain::util

@@ -10,7 +10,7 @@
 #include <sys/signalfd.h>
 #include <unistd.h>
 
-namespace curtain::app {
+namespace curtain::util {
 
 namespace {
 
@@ -98,4 +98,4 @@ void SignalWatch::watch() {
   }
 }
 
-}  // namespace curtain::app
+}  // namespace curtain::util

@@ -49,7 +49,7 @@ struct SaveResult {
 // `path` + ".saved.toml" instead.
 SaveResult save_config(const std::string& path, const Config& started, const Config& current);
 
-// Writes `changes` into `path` the same way: update_toml_text, then files::write_file
+// Writes `changes` into `path` the same way: update_toml_text, then util::write_file
 // (a temporary beside the file renamed over it; a symbolic link's target gets the change),
 // a missing file created; a read-only one left alone for `path` + ".saved.toml". A text
 // update that is refused writes nothing anywhere and says why. For keys outside the

@@ -90,9 +90,9 @@ enum class DatagramOutcome {
   oversized,  // larger than osc.max_datagram, not read
 };
 
-class OscInput {
+class OscDecoder {
  public:
-  OscInput(const InputDef& def, const TrackerContext& context, SourceSink& sources,
+  OscDecoder(const InputDef& def, const TrackerContext& context, SourceSink& sources,
            ControlSink& control);
 
   void configure(const InputDef& def, const TrackerContext& context);

@@ -13,7 +13,7 @@ struct RgbImage {
   std::vector<std::uint8_t> pixels;  // 3 bytes per pixel, width * height * 3
 };
 
-// Writes `image` as a PNG, through files::write_file. stb's encoder has no time stamps
+// Writes `image` as a PNG, through util::write_file. stb's encoder has no time stamps
 // or other varying chunks, so the same pixels always give the same file.
 bool write_png(const RgbImage& image, const std::string& path, std::string& error);
 

@@ -58,7 +58,7 @@ void MonitorPrinter::emit(const std::string& line) {
 }
 
 void MonitorPrinter::dropped(std::int64_t time_ns, std::uint64_t kernel_dropped, std::uint64_t lines_dropped) {
-  JsonWriter j;
+  util::JsonWriter j;
   j.begin_object();
   j.key("t").value(static_cast<double>(time_ns) * 1e-9, 12);
   j.field("kind", "dropped");
@@ -68,12 +68,12 @@ void MonitorPrinter::dropped(std::int64_t time_ns, std::uint64_t kernel_dropped,
   emit(j.str());
 }
 
-void MonitorPrinter::datagram(input::OscInput& decoder, const std::uint8_t* bytes, std::size_t size,
+void MonitorPrinter::datagram(input::OscDecoder& decoder, const std::uint8_t* bytes, std::size_t size,
                               const input::Sender& from, std::int64_t time_ns) {
   time_ns_ = time_ns;
   const input::DatagramOutcome outcome = decoder.decode(bytes, size, from, time_ns);
   if (outcome == input::DatagramOutcome::decoded) return;
-  JsonWriter j;
+  util::JsonWriter j;
   j.begin_object();
   j.key("t").value(static_cast<double>(time_ns) * 1e-9, 12);
   j.field("kind", outcome == input::DatagramOutcome::malformed ? "malformed" : "oversized");
@@ -85,7 +85,7 @@ void MonitorPrinter::datagram(input::OscInput& decoder, const std::uint8_t* byte
 }
 
 void MonitorPrinter::message_line(const char* kind, const input::UnrecognisedMessage& m) {
-  JsonWriter j;
+  util::JsonWriter j;
   j.begin_object();
   j.key("t").value(static_cast<double>(time_ns_) * 1e-9, 12);
   j.field("kind", kind);
@@ -107,7 +107,7 @@ void MonitorPrinter::not_allowed(const input::UnrecognisedMessage& m) { message_
 
 void MonitorPrinter::control(const input::ControlRequest& r) {
   static const char* const kAddress[] = {"/curtain/reset", "/curtain/gravity", "/curtain/status", "/curtain/set"};
-  JsonWriter j;
+  util::JsonWriter j;
   j.begin_object();
   j.key("t").value(static_cast<double>(time_ns_) * 1e-9, 12);
   j.field("kind", "control");
@@ -127,7 +127,7 @@ void MonitorPrinter::control_rejected(const input::ControlRequest& r) {
 
 void MonitorPrinter::observed(const input::ObservationReport& r) {
   const input::Observation& o = r.observation;
-  JsonWriter j;
+  util::JsonWriter j;
   j.begin_object();
   j.key("t").value(static_cast<double>(o.time_ns) * 1e-9, 12);
   j.field("kind", "sample");
@@ -173,7 +173,7 @@ void MonitorPrinter::observed(const input::ObservationReport& r) {
 }
 
 void MonitorPrinter::evicted(std::string_view source) {
-  JsonWriter j;
+  util::JsonWriter j;
   j.begin_object();
   j.key("t").value(static_cast<double>(time_ns_) * 1e-9, 12);
   j.field("kind", "evicted");

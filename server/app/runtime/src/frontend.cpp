@@ -84,7 +84,7 @@ std::unique_ptr<Frontend> headless_frontend(const config::Config& config) {
 }
 
 std::unique_ptr<Frontend> open_frontend(const config::Config& config, bool want_window, const char* headless_note,
-                                        Logger& log, const std::vector<render::DecodedImage>& images) {
+                                        util::Logger& log, const std::vector<render::DecodedImage>& images) {
   if (!want_window) return headless_frontend(config);
   std::string error;
   if (auto frontend = open_window_frontend(config, error, images)) return frontend;

@@ -12,13 +12,13 @@ constexpr std::size_t kControlQueue = 1024;
 constexpr std::size_t kEventQueue = 4096;
 }  // namespace
 
-InputHub::InputHub(const config::Config& config)
+InputHandoff::InputHandoff(const config::Config& config)
     : input_(config.input, tracker_context(config), *this, *this),
       samples_(static_cast<std::size_t>(config.input.queue_capacity)),
       controls_(kControlQueue),
       events_(kEventQueue) {}
 
-input::DatagramOutcome InputHub::decode(const std::uint8_t* bytes, std::size_t size, const input::Sender& from,
+input::DatagramOutcome InputHandoff::decode(const std::uint8_t* bytes, std::size_t size, const input::Sender& from,
                                         std::int64_t arrival_ns, std::int64_t received_ns) {
   std::lock_guard lock(decode_mutex_);
   received_ns_ = received_ns;
@@ -27,27 +27,27 @@ input::DatagramOutcome InputHub::decode(const std::uint8_t* bytes, std::size_t s
   return outcome;
 }
 
-void InputHub::expire(std::int64_t now_ns) {
+void InputHandoff::expire(std::int64_t now_ns) {
   std::lock_guard lock(decode_mutex_);
   input_.expire(now_ns);
 }
 
-void InputHub::configure(const config::Config& config) {
+void InputHandoff::configure(const config::Config& config) {
   std::lock_guard lock(decode_mutex_);
   input_.configure(config.input, tracker_context(config));
 }
 
-void InputHub::set_listener(input::ObservationListener* listener) {
+void InputHandoff::set_listener(input::ObservationListener* listener) {
   std::lock_guard lock(decode_mutex_);
   input_.set_listener(listener);
 }
 
-std::uint32_t InputHub::mouse_slot() const {
+std::uint32_t InputHandoff::mouse_slot() const {
   std::lock_guard lock(decode_mutex_);
   return input_.tracker().mouse_slot();
 }
 
-void InputHub::drain(std::vector<sim::PointerSample>& samples, std::vector<input::ControlRequest>& controls,
+void InputHandoff::drain(std::vector<sim::PointerSample>& samples, std::vector<input::ControlRequest>& controls,
                      std::vector<std::int64_t>* received) {
   drained_.clear();
   samples_.drain(drained_);
@@ -58,22 +58,22 @@ void InputHub::drain(std::vector<sim::PointerSample>& samples, std::vector<input
   controls_.drain(controls);
 }
 
-void InputHub::drain_events(std::vector<input::SourceEvent>& events) { events_.drain(events); }
+void InputHandoff::drain_events(std::vector<input::SourceEvent>& events) { events_.drain(events); }
 
-void InputHub::source_event(const input::SourceEvent& e) {
+void InputHandoff::source_event(const input::SourceEvent& e) {
   if (!events_.push(e)) ++events_dropped_;
 }
 
-void InputHub::control(const input::ControlRequest& r) {
+void InputHandoff::control(const input::ControlRequest& r) {
   if (!controls_.push(r)) ++controls_dropped_;
 }
 
-void InputHub::control_rejected(const input::ControlRequest& r) {
+void InputHandoff::control_rejected(const input::ControlRequest& r) {
   ++rejections_.count;  // called by the decoder, under the decode lock
   rejections_.last = r;
 }
 
-void InputHub::unrecognised(const input::UnrecognisedMessage& m) {
+void InputHandoff::unrecognised(const input::UnrecognisedMessage& m) {
   // Called by the decoder, under the decode lock.
   if (unrecognised_forms_.size() >= kMaxUnrecognisedForms) return;
   const std::string address = util::printable(m.address.substr(0, 128));
@@ -88,34 +88,34 @@ void InputHub::unrecognised(const input::UnrecognisedMessage& m) {
   unrecognised_lines_.push_back(std::move(line));
 }
 
-std::vector<std::string> InputHub::take_unrecognised() {
+std::vector<std::string> InputHandoff::take_unrecognised() {
   std::lock_guard lock(decode_mutex_);
   return std::exchange(unrecognised_lines_, {});
 }
 
-InputHub::Rejections InputHub::take_rejections() {
+InputHandoff::Rejections InputHandoff::take_rejections() {
   std::lock_guard lock(decode_mutex_);
   return std::exchange(rejections_, Rejections{});
 }
 
-input::OscCounters InputHub::counters() const {
+input::OscCounters InputHandoff::counters() const {
   std::lock_guard lock(decode_mutex_);
   input::OscCounters c = input_.counters();
   c.queue_dropped += controls_dropped_.load() + mouse_dropped_.load();
   return c;
 }
 
-input::SourceCounters InputHub::source_counters() const {
+input::SourceCounters InputHandoff::source_counters() const {
   std::lock_guard lock(decode_mutex_);
   return input_.source_counters();
 }
 
-input::Dialect InputHub::dialect_of_slot(std::uint32_t slot) const {
+input::Dialect InputHandoff::dialect_of_slot(std::uint32_t slot) const {
   std::lock_guard lock(decode_mutex_);
   return input_.tracker().dialect_of_slot(slot);
 }
 
-std::vector<std::string> InputHub::synapse_joints_in_use() const {
+std::vector<std::string> InputHandoff::synapse_joints_in_use() const {
   std::lock_guard lock(decode_mutex_);
   return input_.synapse_joints_in_use();
 }

@@ -12,7 +12,7 @@ std::string shared_name(const CommandFile& f, const CommandFile& other) {
   std::vector<std::string> names{f.path};
   names.insert(names.end(), f.moved_to.begin(), f.moved_to.end());
   for (const std::string& name : names) {
-    if (files::same_file(name, other.path)) return name;
+    if (util::same_file(name, other.path)) return name;
   }
   return "";
 }

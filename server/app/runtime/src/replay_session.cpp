@@ -14,7 +14,7 @@ constexpr std::int64_t kExpireEveryNs = 100'000'000;  // as often as the live ti
 
 }  // namespace
 
-ReplaySession::ReplaySession(const std::string& path, const config::Config& config, Logger& log)
+ReplaySession::ReplaySession(const std::string& path, const config::Config& config, util::Logger& log)
     : path_(path),
       log_(log),
       runtime_(config, log, Runtime::Hooks{}, std::string{}, Runtime::Mode::replay),
@@ -44,7 +44,7 @@ std::string port_list(const std::vector<int>& ports) {
 
 }  // namespace
 
-std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, const config::Config& config, Logger& log,
+std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, const config::Config& config, util::Logger& log,
                                                    std::string& error, const ReplayPorts& ports) {
   std::unique_ptr<ReplaySession> s(new ReplaySession(path, config, log));
   s->any_port_ = ports.any;
@@ -165,12 +165,12 @@ void ReplaySession::substep() {
   const std::int64_t boundary = runtime_.sim().time_ns();
   while (have_pending_ && pending_time_ns_ <= boundary) {
     const input::Sender from{pending_.src_addr, pending_.src_port, pending_.dst_port};
-    runtime_.hub().decode(pending_.payload.data(), pending_.payload.size(), from, pending_time_ns_);
+    runtime_.handoff().decode(pending_.payload.data(), pending_.payload.size(), from, pending_time_ns_);
     ++decoded_;
     fetch();
   }
   if (boundary >= next_expire_ns_) {
-    runtime_.hub().expire(boundary);
+    runtime_.handoff().expire(boundary);
     next_expire_ns_ = boundary + kExpireEveryNs;
   }
   runtime_.substep();

@@ -39,16 +39,16 @@ render::TuningValues tuning_values(const config::Config& c) {
 
 }  // namespace
 
-Runtime::Runtime(const config::Config& config, Logger& log, Hooks hooks, std::string config_path,
+Runtime::Runtime(const config::Config& config, util::Logger& log, Hooks hooks, std::string config_path,
                  Mode mode)
     : log_(log),
       hooks_(std::move(hooks)),
       config_path_(std::move(config_path)),
       baseline_(config),
       mode_(mode),
-      hub_(config),
-      driver_(config, log,
-              SimDriver::Hooks{[this](const input::ControlRequest& r) {
+      handoff_(config),
+      controller_(config, log,
+              SimController::Hooks{[this](const input::ControlRequest& r) {
                                  if (hooks_.status) hooks_.status(r);
                                },
                                [this](const config::Config& c) { config_changed(c); },
@@ -68,11 +68,11 @@ Runtime::Runtime(const config::Config& config, Logger& log, Hooks hooks, std::st
 
 void Runtime::show_raw_overlay(bool on) {
   raw_overlay_ = on;
-  hub_.set_listener(on ? &inspector_ : nullptr);
+  handoff_.set_listener(on ? &inspector_ : nullptr);
 }
 
 void Runtime::config_changed(const config::Config& c) {
-  hub_.configure(c);
+  handoff_.configure(c);
   clock_.set_timestep(c.sim.step.timestep_ns);
   clock_.set_max_substeps(c.sim.step.max_substeps);
   frontend_->apply(c.render);
@@ -88,19 +88,19 @@ void Runtime::substep() {
   samples_.clear();
   received_.clear();
   controls_.clear();
-  hub_.drain(samples_, controls_, &received_);
+  handoff_.drain(samples_, controls_, &received_);
   const std::int64_t dropped = mode_ == Mode::live ? clock_.dropped_ns() : 0;
   for (auto& s : samples_) {
     s.time_ns -= dropped;
-    driver_.push_sample(s);
+    controller_.push_sample(s);
   }
   for (auto& c : controls_) {
     c.time_ns -= dropped;
-    driver_.push_control(c);
+    controller_.push_control(c);
   }
   latency_.handed(samples_, received_);
-  latency_.substep_starts(driver_.sim().time_ns());
-  driver_.substep();
+  latency_.substep_starts(controller_.sim().time_ns());
+  controller_.substep();
 }
 
 void Runtime::frame_done(std::int64_t run_ns) {
@@ -138,10 +138,10 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
   }
   switch (e.kind) {
     case Kind::quit: break;
-    case Kind::restart: driver_.restart("'r' key"); break;
+    case Kind::restart: controller_.restart("'r' key"); break;
     case Kind::toggle_gravity: {
-      const bool on = !driver_.config().sim.step.gravity_enabled;
-      driver_.set_gravity(on);
+      const bool on = !controller_.config().sim.step.gravity_enabled;
+      controller_.set_gravity(on);
       log_.info(std::string("gravity ") + (on ? "on" : "off") + " ('g' key)");
       break;
     }
@@ -152,14 +152,14 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
       break;
     case Kind::mouse:
       if (!mouse_.active()) log_.debug("source entered: mouse");
-      mouse_.press(e.x, e.y, e.action, run_ns, driver_.config(), hub_);
+      mouse_.press(e.x, e.y, e.action, run_ns, controller_.config(), handoff_);
       break;
     case Kind::mouse_up:
       if (mouse_.active()) log_.debug("source left: mouse");
-      mouse_.release(run_ns, hub_);
+      mouse_.release(run_ns, handoff_);
       break;
     case Kind::set_value: {
-      const std::string error = driver_.apply_setting(e.key, e.value, "panel");
+      const std::string error = controller_.apply_setting(e.key, e.value, "panel");
       if (!error.empty()) log_.warn("panel setting rejected: " + error);
       break;
     }
@@ -168,7 +168,7 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
 
 void Runtime::reload(const config::Config& loaded, const std::string& why) {
   baseline_ = loaded;
-  driver_.apply_config(loaded, why);
+  controller_.apply_config(loaded, why);
 }
 
 void Runtime::save_config() {
@@ -179,7 +179,7 @@ void Runtime::save_config() {
     std::error_code ignored;
     path = (std::filesystem::current_path(ignored) / kSavedWithoutConfig).string();
   }
-  const config::SaveResult r = config::save_config(path, baseline_, driver_.config());
+  const config::SaveResult r = config::save_config(path, baseline_, controller_.config());
   if (!r.ok) {
     log_.error("config not saved: " + r.error);
     return;
@@ -215,8 +215,8 @@ void Runtime::end_frame(std::int64_t now_ns, double step_ms, int substeps) {
 }
 
 void Runtime::draw() {
-  const config::Config& c = driver_.config();
-  const sim::Simulation& s = driver_.sim();
+  const config::Config& c = controller_.config();
+  const sim::Simulation& s = controller_.sim();
   // A replay frame shows a whole substep; live, the leftover of the clock is the fraction
   // of the next substep the wall is already into.
   const bool interpolate = c.render.interpolate && mode_ == Mode::live;
@@ -228,10 +228,10 @@ void Runtime::draw() {
   hud.substeps_per_frame = average_substeps_;
   hud.dropped_s = static_cast<double>(clock_.dropped_ns()) * 1e-9;
   hud.sim_time_s = static_cast<double>(s.time_ns()) * 1e-9;
-  hud.active_sources = active_sources(hub_.source_counters(), mouse_.active());
+  hud.active_sources = active_sources(handoff_.source_counters(), mouse_.active());
   hud.links_torn = s.links_torn();
   hud.links_total = s.cloth().link_count();
-  const input::OscCounters osc = hub_.counters();
+  const input::OscCounters osc = handoff_.counters();
   hud.osc_datagrams = osc.datagrams;
   hud.osc_malformed = osc.malformed;
   hud.asleep = s.asleep();
@@ -245,18 +245,18 @@ void Runtime::draw() {
 }
 
 bool Runtime::screenshot(const std::string& png_path, std::string& error) {
-  sim::capture(driver_.sim(), view_);
+  sim::capture(controller_.sim(), view_);
   return frontend_->screenshot(view_, png_path, error);
 }
 
 RunState Runtime::state(const char* mode) const {
   RunState s;
-  s.sim = &driver_.sim();
+  s.sim = &controller_.sim();
   s.dropped_ns = clock_.dropped_ns();
-  s.osc = hub_.counters();
-  s.sources = hub_.source_counters();
+  s.osc = handoff_.counters();
+  s.sources = handoff_.source_counters();
   mouse_.add_to(s.sources);
-  s.resets = driver_.counters().resets;
+  s.resets = controller_.counters().resets;
   s.mode = mode;
   s.frames = frames_;
   return s;

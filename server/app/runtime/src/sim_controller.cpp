@@ -18,14 +18,14 @@ namespace {
 std::size_t pointer_slots(const config::Config& c) { return static_cast<std::size_t>(c.input.max_sources) + 1; }
 }  // namespace
 
-SimDriver::SimDriver(const config::Config& config, Logger& log, Hooks hooks)
+SimController::SimController(const config::Config& config, util::Logger& log, Hooks hooks)
     : config_(config), log_(log), hooks_(std::move(hooks)),
       sim_(config.sim, pointer_slots(config)) {
   rebuild_executor();
   log_simd_target();
 }
 
-void SimDriver::log_simd_target() {
+void SimController::log_simd_target() {
   std::string have;
   for (const sim::SimdTarget t : sim::available_simd_targets()) {
     have += (have.empty() ? "" : ", ") + std::string(sim::simd_target_name(t));
@@ -35,9 +35,9 @@ void SimDriver::log_simd_target() {
             (forced ? " (forced by sim.simd)" : " (sim.simd = \"auto\")") + "; this CPU runs " + have);
 }
 
-SimDriver::~SimDriver() = default;
+SimController::~SimController() = default;
 
-void SimDriver::rebuild_executor() {
+void SimController::rebuild_executor() {
   // "auto" follows the cloth's size, so a grid change may change the count.
   const int threads = sim::auto_threads(config_.sim, static_cast<int>(std::thread::hardware_concurrency()));
   if (threads > 1) {
@@ -49,11 +49,11 @@ void SimDriver::rebuild_executor() {
   }
 }
 
-void SimDriver::push_control(const input::ControlRequest& request) {
+void SimController::push_control(const input::ControlRequest& request) {
   sim::insert_by_time(controls_, request);
 }
 
-void SimDriver::substep() {
+void SimController::substep() {
   while (!controls_.empty() && controls_.front().time_ns <= sim_.time_ns()) {
     apply_control(controls_.front());
     controls_.pop_front();
@@ -62,7 +62,7 @@ void SimDriver::substep() {
   check_auto_reset();
 }
 
-void SimDriver::apply_control(const input::ControlRequest& r) {
+void SimController::apply_control(const input::ControlRequest& r) {
   using Kind = input::ControlRequest::Kind;
   const std::string from = " from " + input::format_ipv4(r.sender.address) + ":" + std::to_string(r.sender.port);
   switch (r.kind) {
@@ -79,7 +79,7 @@ void SimDriver::apply_control(const input::ControlRequest& r) {
     case Kind::set: {
       if (r.too_long) {
         ++counters_.settings_rejected;
-        log_.warn("/curtain/set" + from + " rejected: " + config::echo(r.key) + format_text(
+        log_.warn("/curtain/set" + from + " rejected: " + config::echo(r.key) + util::format_text(
                   ": a key over %zu bytes or a value over %zu bytes is not read", input::ControlRequest::kMaxSetKeyBytes,
                   input::ControlRequest::kMaxSetValueBytes));
         break;
@@ -91,7 +91,7 @@ void SimDriver::apply_control(const input::ControlRequest& r) {
   }
 }
 
-void SimDriver::restart(const char* reason) {
+void SimController::restart(const char* reason) {
   sim_.restart();
   ++counters_.resets;
   idle_since_ns_ = sim_.time_ns();
@@ -99,12 +99,12 @@ void SimDriver::restart(const char* reason) {
   if (hooks_.restarted) hooks_.restarted(reason);
 }
 
-void SimDriver::set_gravity(bool on) {
+void SimController::set_gravity(bool on) {
   config_.sim.step.gravity_enabled = on;
   sim_.set_gravity_enabled(on);
 }
 
-std::string SimDriver::apply_setting(const std::string& key, const std::string& value, const std::string& source) {
+std::string SimController::apply_setting(const std::string& key, const std::string& value, const std::string& source) {
   config::Config next = config_;
   std::vector<config::Diagnostic> errors;
   config::apply_assignment(key + "=" + value, next, errors);
@@ -120,7 +120,7 @@ std::string SimDriver::apply_setting(const std::string& key, const std::string& 
   return "";
 }
 
-void SimDriver::log_changes(const config::Config& from, const config::Config& to, const std::string& why) {
+void SimController::log_changes(const config::Config& from, const config::Config& to, const std::string& why) {
   constexpr int kMostLines = 40;  // a whole new file stays readable in the log
   int lines = 0, more = 0;
   for (const config::Key& key : config::schema()) {
@@ -135,7 +135,7 @@ void SimDriver::log_changes(const config::Config& from, const config::Config& to
   if (more > 0) log_.info(why + ": " + std::to_string(more) + " more keys changed");
 }
 
-void SimDriver::apply_config(const config::Config& config, const std::string& why) {
+void SimController::apply_config(const config::Config& config, const std::string& why) {
   const bool capacity_changed = config.input.max_sources != config_.input.max_sources;
   log_changes(config_, config, why);
   config_ = config;
@@ -153,7 +153,7 @@ void SimDriver::apply_config(const config::Config& config, const std::string& wh
   if (hooks_.config_changed) hooks_.config_changed(config_);
 }
 
-void SimDriver::check_auto_reset() {
+void SimController::check_auto_reset() {
   const sim::Cloth& cloth = sim_.cloth();
   if (sim_.pointers().active_count() > 0) idle_since_ns_ = sim_.time_ns();
   const double total = static_cast<double>(cloth.link_count());

@@ -6,14 +6,14 @@
 
 namespace curtain::app {
 
-std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets, Logger& log,
+std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets, util::Logger& log,
                                           std::vector<render::DecodedImage>* images) {
   config::LoadResult loaded = config::load(path, sets, config::ImageCheck::decode);
   if (!loaded.ok()) {
     for (const auto& e : loaded.errors) log.error(e.str());
     return std::nullopt;
   }
-  log.set_level(parse_log_level(loaded.config.log.level));
+  log.set_level(util::parse_log_level(loaded.config.log.level));
   if (images) *images = std::move(loaded.images);
   return std::move(loaded.config);
 }
@@ -28,9 +28,9 @@ std::int64_t steady_ns() {
       .count();
 }
 
-std::function<void(int, const std::string&)> listener_log(Logger& log) {
+std::function<void(int, const std::string&)> listener_log(util::Logger& log) {
   return [&log](int level, const std::string& line) {
-    log.write(level == 0 ? LogLevel::info : level == 1 ? LogLevel::warn : LogLevel::error, line);
+    log.write(level == 0 ? util::LogLevel::info : level == 1 ? util::LogLevel::warn : util::LogLevel::error, line);
   };
 }
 

@@ -14,7 +14,7 @@ std::string state_json(const RunState& s) {
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim::state_hash(sim.cloth())));
 
-  JsonWriter j;
+  util::JsonWriter j;
   j.begin_object();
   j.field("version", 1);
   j.field("sim_time_s", static_cast<double>(sim.time_ns()) * 1e-9);
@@ -119,7 +119,7 @@ std::string state_json(const RunState& s) {
 }
 
 bool write_state_file(const std::string& path, const RunState& state, std::string& error) {
-  return files::write_file(path, state_json(state), error);
+  return util::write_file(path, state_json(state), error);
 }
 
 }  // namespace curtain::app

@@ -34,15 +34,15 @@ bool usable(const SweepResult& r) {
 // "h=5 ms K=3: 12.3 ms per sim s (0.205 ms per 60 fps frame), rms error 0.83 px, max 4.1 px".
 std::string describe(const SweepResult& r) {
   std::string text = setting_label(r.setting) +
-                     format_text(": %.3g ms per sim s (%.3g ms per 60 fps frame), rms error %.3g px, max %.3g px",
+                     util::format_text(": %.3g ms per sim s (%.3g ms per 60 fps frame), rms error %.3g px, max %.3g px",
                                  cost_ms_per_sim_s(r), cost_ms_per_sim_s(r) / 60.0, r.accuracy.rms_error,
                                  r.accuracy.max_error);
   if (r.horizon_s > 0.0) {
-    text += format_text(" (mean of %zu windows of %g s; worst window %.3g px)", r.windows, r.horizon_s,
+    text += util::format_text(" (mean of %zu windows of %g s; worst window %.3g px)", r.windows, r.horizon_s,
                         r.accuracy.worst_rms_error);
   }
   if (r.accuracy.torn_mismatch > 0) {
-    text += format_text(", %.3g links torn differently from the reference", r.accuracy.torn_mismatch);
+    text += util::format_text(", %.3g links torn differently from the reference", r.accuracy.torn_mismatch);
   }
   return text;
 }
@@ -144,18 +144,18 @@ std::string tics_125(const char* axis, const PlotRange& r) {
   for (double decade = std::pow(10.0, std::floor(std::log10(r.lo))); decade <= r.hi; decade *= 10.0) {
     for (double m : {1.0, 2.0, 5.0}) {
       const double v = m * decade;
-      if (v >= r.lo && v <= r.hi) tics += format_text("%s%.9g", tics.empty() ? "" : ", ", v);
+      if (v >= r.lo && v <= r.hi) tics += util::format_text("%s%.9g", tics.empty() ? "" : ", ", v);
     }
   }
-  return tics.empty() ? "" : format_text("set %s add (%s)\n", axis, tics.c_str());
+  return tics.empty() ? "" : util::format_text("set %s add (%s)\n", axis, tics.c_str());
 }
 
 std::string plot_script(const std::string& png_path, const std::string& data_path, const std::string& title,
                         double cost_budget_ms_per_s, double error_budget_px, const PlotRange& cost_range,
                         const PlotRange& error_range) {
   std::string budgets = "budgets (60 fps frame, error)";
-  if (!cost_range.budget_shown) budgets += format_text("; cost budget %g ms/s off the plot", cost_budget_ms_per_s);
-  if (!error_range.budget_shown) budgets += format_text("; error budget %g px off the plot", error_budget_px);
+  if (!cost_range.budget_shown) budgets += util::format_text("; cost budget %g ms/s off the plot", cost_budget_ms_per_s);
+  if (!error_range.budget_shown) budgets += util::format_text("; error budget %g px off the plot", error_budget_px);
   std::ostringstream s;
   s << "# written by curtain sweep\n"
        "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
@@ -171,15 +171,15 @@ std::string plot_script(const std::string& png_path, const std::string& data_pat
        "set grid xtics ytics mxtics mytics lc rgb '#dddddd'\n"
        "set key top right box opaque\n"
        "set datafile separator whitespace\n"
-    << format_text("set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n", cost_range.lo, cost_range.hi, error_range.lo,
+    << util::format_text("set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n", cost_range.lo, cost_range.hi, error_range.lo,
                    error_range.hi)
     << tics_125("xtics", cost_range) << tics_125("ytics", error_range);
   if (cost_range.budget_shown) {
-    s << format_text("set arrow from %.9g, graph 0 to %.9g, graph 1 nohead dt 2 lw 2 lc rgb '#888888'\n",
+    s << util::format_text("set arrow from %.9g, graph 0 to %.9g, graph 1 nohead dt 2 lw 2 lc rgb '#888888'\n",
                      cost_budget_ms_per_s, cost_budget_ms_per_s);
   }
   if (error_range.budget_shown) {
-    s << format_text("set arrow from graph 0, first %.9g to graph 1, first %.9g nohead dt 2 lw 2 lc rgb '#888888'\n",
+    s << util::format_text("set arrow from graph 0, first %.9g to graph 1, first %.9g nohead dt 2 lw 2 lc rgb '#888888'\n",
                      error_budget_px, error_budget_px);
   }
   s << "plot " << gnuplot_quoted(data_path)
@@ -194,7 +194,7 @@ std::string plot_script(const std::string& png_path, const std::string& data_pat
 }  // namespace
 
 std::string setting_label(const SweepSetting& setting) {
-  return format_text("h=%g ms K=%d", timestep_ms(setting), setting.iterations);
+  return util::format_text("h=%g ms K=%d", timestep_ms(setting), setting.iterations);
 }
 
 bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& results, std::string& error) {
@@ -203,16 +203,16 @@ bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& re
   for (const SweepResult& r : results) {
     const RunAccuracy& a = r.accuracy;
     const StageCosts& c = r.stages;
-    out << format_text("%.9g,%d,%.9g,%.0f,%.6g,%.6g,%.6g,%.6g,%llu,%.6g,%s,%g,%zu,%.6g,%.6g,%llu,", timestep_ms(r.setting),
+    out << util::format_text("%.9g,%d,%.9g,%.0f,%.6g,%.6g,%.6g,%.6g,%llu,%.6g,%s,%g,%zu,%.6g,%.6g,%llu,", timestep_ms(r.setting),
                        r.setting.iterations, 1e9 / static_cast<double>(r.setting.timestep_ns), r.cost_ns_per_sim_s,
                        a.rms_error, a.max_error, a.max_strain, a.rms_strain,
                        static_cast<unsigned long long>(a.links_torn), a.torn_mismatch, a.finite ? "true" : "false",
                        r.horizon_s, r.windows, a.worst_rms_error, a.worst_max_error,
                        static_cast<unsigned long long>(a.worst_torn_mismatch))
-        << format_text("%.0f,%.0f,%.0f,%.0f,%.0f,%.0f,%.4g\n", c.input, c.pointers, c.integrate,
+        << util::format_text("%.0f,%.0f,%.0f,%.0f,%.0f,%.0f,%.4g\n", c.input, c.pointers, c.integrate,
                        c.first_pass + c.other_passes, c.tear_test_estimate(), c.bounds, c.asleep_fraction);
   }
-  return files::write_file(path, out.str(), error);
+  return util::write_file(path, out.str(), error);
 }
 
 std::vector<std::size_t> pareto_front(const std::vector<SweepResult>& results) {
@@ -253,7 +253,7 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
       most_accurate_affordable = &r;
     }
   }
-  std::string text = format_text(
+  std::string text = util::format_text(
       "recommendation (error budget %g px RMS; cost budget %g ms per 60 fps frame = %g ms per simulated second):\n",
       error_budget_px, budget_ms, budget_ms * 60.0);
   if (!most_accurate) return text + "  no run stayed finite: nothing to recommend\n";
@@ -262,7 +262,7 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
     text += describe(*cheapest_accurate);
   } else {
     const double best = most_accurate->accuracy.rms_error;
-    text += format_text("none: no run is under %g px; the most accurate, %s, has %.3g px. Raise --error-budget to "
+    text += util::format_text("none: no run is under %g px; the most accurate, %s, has %.3g px. Raise --error-budget to "
                         "at least %.3g, or sweep finer settings (smaller h, larger K)",
                         error_budget_px, setting_label(most_accurate->setting).c_str(), best, best);
     // Hands on whole runs: the runs part for good whatever the setting (docs/performance.md).
@@ -275,7 +275,7 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
   if (most_accurate_affordable) {
     text += describe(*most_accurate_affordable);
   } else {
-    text += format_text("none: every run costs more than %g ms per frame; the cheapest, %s, costs %.3g. Raise "
+    text += util::format_text("none: every run costs more than %g ms per frame; the cheapest, %s, costs %.3g. Raise "
                         "--budget-ms, sweep larger h or fewer K, use a smaller cloth, or turn off what the scene does "
                         "not need (tear.enabled, world.bounds: see the stage costs)",
                         budget_ms, setting_label(cheapest->setting).c_str(), cost_ms_per_sim_s(*cheapest) / 60.0);
@@ -292,7 +292,7 @@ std::string stage_table(const std::vector<SweepResult>& results) {
   for (std::size_t i : pareto_front(results)) {
     const SweepResult& r = results[i];
     const StageCosts& c = r.stages;
-    text += format_text("  %11g  %10d  %8.3f  %8.3f  %9.3f  %8.3f  %9.3f  %8.3f  %8.3f  %5.1f%%\n",
+    text += util::format_text("  %11g  %10d  %8.3f  %8.3f  %9.3f  %8.3f  %9.3f  %8.3f  %8.3f  %5.1f%%\n",
                         timestep_ms(r.setting), r.setting.iterations, c.input * 1e-6, c.pointers * 1e-6,
                         c.integrate * 1e-6, (c.first_pass + c.other_passes) * 1e-6, c.tear_test_estimate() * 1e-6,
                         c.bounds * 1e-6, c.total() * 1e-6, c.asleep_fraction * 100.0);
@@ -301,7 +301,7 @@ std::string stage_table(const std::vector<SweepResult>& results) {
 }
 
 PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResult>& results, const std::string& title,
-                       double cost_budget_ms_per_s, double error_budget_px, Logger& log, std::string& error) {
+                       double cost_budget_ms_per_s, double error_budget_px, util::Logger& log, std::string& error) {
   const std::string gnuplot = find_on_path("gnuplot");
   if (gnuplot.empty()) {
     error = "gnuplot is not installed (Debian: apt-get install gnuplot-nox, or tools/setup): no plot written";
@@ -329,7 +329,7 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
         ++skipped;
         continue;
       }
-      data << format_text("%.9g %.9g \"(%g,%d)\"\n", cost_ms_per_sim_s(r), r.accuracy.rms_error, timestep_ms(r.setting),
+      data << util::format_text("%.9g %.9g \"(%g,%d)\"\n", cost_ms_per_sim_s(r), r.accuracy.rms_error, timestep_ms(r.setting),
                           r.setting.iterations);
       const bool first = cost_hi == 0.0;
       cost_lo = first ? cost_ms_per_sim_s(r) : std::min(cost_lo, cost_ms_per_sim_s(r));
@@ -341,9 +341,9 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
     for (std::size_t i : pareto_front(results)) {
       const SweepResult& r = results[i];
       if (r.accuracy.rms_error <= 0.0 || r.cost_ns_per_sim_s <= 0.0) continue;
-      data << format_text("%.9g %.9g\n", cost_ms_per_sim_s(r), r.accuracy.rms_error);
+      data << util::format_text("%.9g %.9g\n", cost_ms_per_sim_s(r), r.accuracy.rms_error);
     }
-    if (skipped > 0) log.info(format_text("plot: %zu runs left out (not finite, or no error or cost to put on log axes)", skipped));
+    if (skipped > 0) log.info(util::format_text("plot: %zu runs left out (not finite, or no error or cost to put on log axes)", skipped));
     std::ofstream script(script_path);
     script << plot_script(drawn_path, data_path, title, cost_budget_ms_per_s, error_budget_px,
                           plot_range(cost_lo, cost_hi, cost_budget_ms_per_s),
@@ -358,7 +358,7 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
     std::ifstream output(output_path);
     std::string said((std::istreambuf_iterator<char>(output)), std::istreambuf_iterator<char>());
     if (said.size() > 600) said.resize(600);
-    error = format_text("gnuplot failed (status %d) writing ", status) + png_path + (said.empty() ? "" : ": " + said);
+    error = util::format_text("gnuplot failed (status %d) writing ", status) + png_path + (said.empty() ? "" : ": " + said);
     return PlotOutcome::failed;
   }
   std::ifstream drawn(drawn_path, std::ios::binary);
@@ -367,7 +367,7 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
     error = "gnuplot drew no picture for " + png_path;
     return PlotOutcome::failed;
   }
-  return files::write_file(png_path, png, error) ? PlotOutcome::written : PlotOutcome::failed;
+  return util::write_file(png_path, png, error) ? PlotOutcome::written : PlotOutcome::failed;
 }
 
 }  // namespace curtain::app

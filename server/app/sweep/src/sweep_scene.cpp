@@ -65,8 +65,8 @@ class SessionScene final : public SweepScene {
  public:
   explicit SessionScene(std::unique_ptr<ReplaySession> session) : session_(std::move(session)) {}
   void substep() override { session_->substep(); }
-  const sim::Simulation& sim() const override { return session_->driver().sim(); }
-  sim::Simulation& mutable_sim() override { return session_->driver().mutable_sim(); }
+  const sim::Simulation& sim() const override { return session_->controller().sim(); }
+  sim::Simulation& mutable_sim() override { return session_->controller().mutable_sim(); }
 
  private:
   std::unique_ptr<ReplaySession> session_;
@@ -128,7 +128,7 @@ std::unique_ptr<SweepScene> make_scripted_scene(const config::Config& config,
   return std::make_unique<ScriptedScene>(config, hands);
 }
 
-std::unique_ptr<SweepScene> open_session_scene(const std::string& path, const config::Config& config, Logger& log,
+std::unique_ptr<SweepScene> open_session_scene(const std::string& path, const config::Config& config, util::Logger& log,
                                                std::string& error) {
   std::unique_ptr<ReplaySession> session = ReplaySession::open(path, config, log, error);
   if (!session) return nullptr;

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <vector>
 
-namespace curtain::app {
+namespace curtain::util {
 
 template <class T>
 class BoundedQueue {
@@ -39,4 +39,4 @@ class BoundedQueue {
   std::size_t capacity_;
 };
 
-}  // namespace curtain::app
+}  // namespace curtain::util

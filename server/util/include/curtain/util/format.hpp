@@ -4,8 +4,8 @@
 
 #include <string>
 
-namespace curtain::app {
+namespace curtain::util {
 
 [[gnu::format(printf, 1, 2)]] std::string format_text(const char* pattern, ...);
 
-}  // namespace curtain::app
+}  // namespace curtain::util

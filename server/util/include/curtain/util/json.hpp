@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-namespace curtain::app {
+namespace curtain::util {
 
 class JsonWriter {
  public:
@@ -87,4 +87,4 @@ class JsonWriter {
   bool after_key_ = false;
 };
 
-}  // namespace curtain::app
+}  // namespace curtain::util

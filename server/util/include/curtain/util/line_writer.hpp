@@ -15,7 +15,7 @@
 #include <string>
 #include <string_view>
 
-namespace curtain::app {
+namespace curtain::util {
 
 class LineWriter {
  public:
@@ -56,4 +56,4 @@ class LineWriter {
   std::uint64_t lines_ = 0, dropped_ = 0;
 };
 
-}  // namespace curtain::app
+}  // namespace curtain::util

@@ -12,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-namespace curtain::app {
+namespace curtain::util {
 
 enum class LogLevel { debug, info, warn, error };
 
@@ -35,4 +35,4 @@ class Logger {
   std::mutex mutex_;
 };
 
-}  // namespace curtain::app
+}  // namespace curtain::util

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 
-namespace curtain::app {
+namespace curtain::util {
 
 class RateLimiter {
  public:
@@ -35,4 +35,4 @@ class RateLimiter {
   std::int64_t last_ns_ = kNever;
 };
 
-}  // namespace curtain::app
+}  // namespace curtain::util

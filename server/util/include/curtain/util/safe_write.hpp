@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-namespace curtain::files {
+namespace curtain::util {
 
 // Where a write to `path` lands: `path` with every symbolic link on its last part
 // followed (a dangling one to where it points), absolute and normalised, directories'
@@ -34,4 +34,4 @@ std::string write_problem(const std::string& path);
 // write_target.
 bool same_file(const std::string& a, const std::string& b);
 
-}  // namespace curtain::files
+}  // namespace curtain::util

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace curtain::app {
+namespace curtain::util {
 
 // The longest time any option takes: about 31.7 years, 1e18 ns, which leaves room to add
 // it to any clock reading or sim time within int64.
@@ -27,4 +27,4 @@ inline std::int64_t saturating_add(std::int64_t a, std::int64_t b) {
   return __builtin_add_overflow(a, b, &out) ? (b > 0 ? INT64_MAX : INT64_MIN) : out;
 }
 
-}  // namespace curtain::app
+}  // namespace curtain::util

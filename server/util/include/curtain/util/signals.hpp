@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <thread>
 
-namespace curtain::app {
+namespace curtain::util {
 
 class SignalWatch {
  public:
@@ -46,4 +46,4 @@ class SignalWatch {
   std::thread watcher_;
 };
 
-}  // namespace curtain::app
+}  // namespace curtain::util

@@ -38,7 +38,7 @@ class MonitorPrinter final : public input::SourceSink, public input::ControlSink
   MonitorPrinter(const config::Config& config, std::FILE* out);
 
   // Decodes one datagram and prints what became of it. `time_ns` is run time.
-  void datagram(input::OscInput& decoder, const std::uint8_t* bytes, std::size_t size, const input::Sender& from,
+  void datagram(input::OscDecoder& decoder, const std::uint8_t* bytes, std::size_t size, const input::Sender& from,
                 std::int64_t time_ns);
   std::uint64_t lines() const { return lines_; }
   // One `dropped` line: totals since the start, at run time `time_ns`.

@@ -58,6 +58,6 @@ std::unique_ptr<Frontend> headless_frontend(const config::Config& config);
 // The SDL window when `want_window` and it opens, else headless. When a window was wanted
 // and none opened, the log says why, then `headless_note` ("running headless; ...").
 std::unique_ptr<Frontend> open_frontend(const config::Config& config, bool want_window, const char* headless_note,
-                                        Logger& log, const std::vector<render::DecodedImage>& images = {});
+                                        util::Logger& log, const std::vector<render::DecodedImage>& images = {});
 
 }  // namespace curtain::app

@@ -16,9 +16,9 @@
 
 namespace curtain::app {
 
-class InputHub final : public input::SourceSink, public input::ControlSink {
+class InputHandoff final : public input::SourceSink, public input::ControlSink {
  public:
-  explicit InputHub(const config::Config& config);
+  explicit InputHandoff(const config::Config& config);
 
   // The one decode entry (any thread). `arrival_ns` is run time: ns since the run's origin,
   // the stamp every decision uses. `received_ns` is when the kernel received the datagram,
@@ -80,12 +80,12 @@ class InputHub final : public input::SourceSink, public input::ControlSink {
     std::int64_t received_ns;
   };
   mutable std::mutex decode_mutex_;
-  input::OscInput input_;
+  input::OscDecoder input_;
   std::int64_t received_ns_ = kNotReceived;  // under decode_mutex_: the datagram in decode
-  BoundedQueue<Queued> samples_;
+  util::BoundedQueue<Queued> samples_;
   std::vector<Queued> drained_;  // the sim thread's, reused by drain()
-  BoundedQueue<input::ControlRequest> controls_;
-  BoundedQueue<input::SourceEvent> events_;
+  util::BoundedQueue<input::ControlRequest> controls_;
+  util::BoundedQueue<input::SourceEvent> events_;
   std::atomic<std::uint64_t> controls_dropped_{0};
   std::atomic<std::uint64_t> events_dropped_{0};
   std::atomic<std::uint64_t> mouse_dropped_{0};

@@ -2,7 +2,7 @@
 // writes must not be another of them (`--record x.pcap --state-out x.pcap` would replace
 // the recording with the state file, `--state-out` on the --config would destroy it),
 // however the two are spelt: the same device and inode, or the same place once links
-// and ".." are resolved (files::same_file). A character device such as /dev/null is no
+// and ".." are resolved (util::same_file). A character device such as /dev/null is no
 // clash. docs/architecture.md, Writing files.
 #pragma once
 

@@ -52,14 +52,14 @@ class RecordedTimeline {
     }
     if (step > max_gap_ns_) {
       ++counters_.gaps_shortened;
-      counters_.shortened_ns = saturating_add(counters_.shortened_ns, step - max_gap_ns_);
+      counters_.shortened_ns = util::saturating_add(counters_.shortened_ns, step - max_gap_ns_);
       step = max_gap_ns_;
     } else if (step < -kMaxBackwardNs) {
       ++counters_.backward_held;
       step = 0;
     }
     anchor_ns_ = stamp_ns;
-    now_ns_ = saturating_add(now_ns_, step);  // 15,250 week-long gaps would pass 2^63 ns
+    now_ns_ = util::saturating_add(now_ns_, step);  // 15,250 week-long gaps would pass 2^63 ns
     latest_ns_ = std::max(latest_ns_, now_ns_);
     return now_ns_;
   }

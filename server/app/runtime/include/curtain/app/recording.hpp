@@ -78,7 +78,7 @@ class FileShifter {
 
 class Recording {
  public:
-  explicit Recording(Logger& log) : log_(log) {}
+  explicit Recording(util::Logger& log) : log_(log) {}
 
   // Rotates an existing `path`, then starts it with the origin marker of `start_realtime_ns`.
   // `listening` ("osc.ports=[12345, 7110, 3333]") goes into every file's marker, so each
@@ -114,7 +114,7 @@ class Recording {
   void check_failure();
   void stop_rotating(const std::string& why);
 
-  Logger& log_;
+  util::Logger& log_;
   pcap::PcapWriter writer_;
   FileShifter shifter_;
   std::string path_;

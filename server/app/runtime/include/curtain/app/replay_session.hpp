@@ -30,7 +30,7 @@ class ReplaySession {
  public:
   // Opens `path` (two passes: the first finds the origin and the end, so a session of
   // any length streams). Returns nullptr with `error` set for an unreadable file.
-  static std::unique_ptr<ReplaySession> open(const std::string& path, const config::Config& config, Logger& log,
+  static std::unique_ptr<ReplaySession> open(const std::string& path, const config::Config& config, util::Logger& log,
                                              std::string& error, const ReplayPorts& ports = {});
 
   // Sim time of the last replayable datagram (0 for an empty file).
@@ -43,10 +43,10 @@ class ReplaySession {
   bool rewind(std::int64_t offset_ns, std::string& error);
 
   Runtime& runtime() { return runtime_; }
-  SimDriver& driver() { return runtime_.driver(); }
-  const SimDriver& driver() const { return runtime_.driver(); }
-  InputHub& hub() { return runtime_.hub(); }
-  const InputHub& hub() const { return runtime_.hub(); }
+  SimController& controller() { return runtime_.controller(); }
+  const SimController& controller() const { return runtime_.controller(); }
+  InputHandoff& handoff() { return runtime_.handoff(); }
+  const InputHandoff& handoff() const { return runtime_.handoff(); }
   const std::string& warning() const { return warning_; }
   std::uint64_t replayable() const { return replayable_; }
   std::uint64_t decoded() const { return decoded_; }
@@ -56,12 +56,12 @@ class ReplaySession {
   const CaptureSkips& skips() const { return skips_; }
 
  private:
-  ReplaySession(const std::string& path, const config::Config& config, Logger& log);
+  ReplaySession(const std::string& path, const config::Config& config, util::Logger& log);
   bool wanted(const pcap::UdpDatagram& d) const;
   void fetch();
 
   std::string path_;
-  Logger& log_;
+  util::Logger& log_;
   Runtime runtime_;
   std::vector<int> ports_;
   bool any_port_ = false;

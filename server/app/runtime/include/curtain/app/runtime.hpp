@@ -48,15 +48,15 @@ class Runtime {
   //    still works): a key, the mouse or the panel would change the result.
   enum class Mode { live, replay };
 
-  Runtime(const config::Config& config, Logger& log, Hooks hooks, std::string config_path = {},
+  Runtime(const config::Config& config, util::Logger& log, Hooks hooks, std::string config_path = {},
           Mode mode = Mode::live);
 
-  InputHub& hub() { return hub_; }
-  const InputHub& hub() const { return hub_; }
-  SimDriver& driver() { return driver_; }
-  const SimDriver& driver() const { return driver_; }
-  const sim::Simulation& sim() const { return driver_.sim(); }
-  const config::Config& config() const { return driver_.config(); }
+  InputHandoff& handoff() { return handoff_; }
+  const InputHandoff& handoff() const { return handoff_; }
+  SimController& controller() { return controller_; }
+  const SimController& controller() const { return controller_; }
+  const sim::Simulation& sim() const { return controller_.sim(); }
+  const config::Config& config() const { return controller_.config(); }
   const sim::FixedStepClock& clock() const { return clock_; }
 
   // Time base. Adds `elapsed_ns` of wall time to the clock; returns the substeps due now.
@@ -77,7 +77,7 @@ class Runtime {
   const LatencyTracker& latency() const { return latency_; }
   // True once sim time reached `stop_ns` (a --stop-at S: the boundary ceil(S/h)·h with
   // constant h, and the right one when h changes on the way).
-  bool reached(std::optional<std::int64_t> stop_ns) const { return stop_ns && driver_.sim().time_ns() >= *stop_ns; }
+  bool reached(std::optional<std::int64_t> stop_ns) const { return stop_ns && controller_.sim().time_ns() >= *stop_ns; }
 
   // The frontend. The runtime starts headless (headless_frontend); attach replaces it.
   void attach(std::unique_ptr<Frontend> frontend);
@@ -106,15 +106,15 @@ class Runtime {
   void save_config();
   void draw();
 
-  Logger& log_;
+  util::Logger& log_;
   Hooks hooks_;
   std::string config_path_;
   // What the run loaded (the file and its --set overrides, or the last reload): 's' saves
   // only what changed since, so a --set for one run never ends up in the file.
   config::Config baseline_;
   Mode mode_;
-  InputHub hub_;
-  SimDriver driver_;
+  InputHandoff handoff_;
+  SimController controller_;
   MouseSource mouse_;
   sim::FixedStepClock clock_;
   std::unique_ptr<Frontend> frontend_;

@@ -18,14 +18,14 @@
 
 namespace curtain::app {
 
-struct DriverCounters {
+struct ControllerCounters {
   std::int64_t resets = 0;           // restarts of every kind
   std::int64_t auto_resets = 0;      // by reset.idle_s or reset.torn_fraction
   std::int64_t settings_applied = 0;
   std::int64_t settings_rejected = 0;
 };
 
-class SimDriver {
+class SimController {
  public:
   struct Hooks {
     // A control request asked for the status (live: reply to its sender).
@@ -36,8 +36,8 @@ class SimDriver {
     std::function<void(const char* reason)> restarted;
   };
 
-  SimDriver(const config::Config& config, Logger& log, Hooks hooks);
-  ~SimDriver();
+  SimController(const config::Config& config, util::Logger& log, Hooks hooks);
+  ~SimController();
 
   // Stamps are sim time (ns). Samples and requests may arrive in any order between
   // boundaries; each takes effect at the first boundary at or after its stamp.
@@ -62,7 +62,7 @@ class SimDriver {
   // For tools that set the cloth's state (curtain sweep --horizon restarts a run).
   sim::Simulation& mutable_sim() { return sim_; }
   const config::Config& config() const { return config_; }
-  const DriverCounters& counters() const { return counters_; }
+  const ControllerCounters& counters() const { return counters_; }
   sim::TearTally take_tears() { return sim_.take_tears(); }
 
  private:
@@ -74,12 +74,12 @@ class SimDriver {
   void log_simd_target();
 
   config::Config config_;
-  Logger& log_;
+  util::Logger& log_;
   Hooks hooks_;
   sim::Simulation sim_;
   std::unique_ptr<sim::Executor> executor_;
   std::deque<input::ControlRequest> controls_;  // sorted by time
-  DriverCounters counters_;
+  ControllerCounters counters_;
   std::int64_t idle_since_ns_ = 0;  // sim time since which no pointer was active
 };
 

@@ -19,7 +19,7 @@ namespace curtain::app {
 // The file plus its --set overrides, its images decoded (config::ImageCheck::decode);
 // nullopt after logging every error (exit 2). `images`, when given, gets the decoded
 // images for the window (open_frontend), so they are not read a second time.
-std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets, Logger& log,
+std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets, util::Logger& log,
                                           std::vector<render::DecodedImage>* images = nullptr);
 
 // What the tracker takes from outside the input section: the world it maps into, the
@@ -30,6 +30,6 @@ input::TrackerContext tracker_context(const config::Config& config);
 std::int64_t steady_ns();
 
 // The UdpListener's log callback (level 0 info, 1 warn, 2 error) into `log`.
-std::function<void(int, const std::string&)> listener_log(Logger& log);
+std::function<void(int, const std::string&)> listener_log(util::Logger& log);
 
 }  // namespace curtain::app

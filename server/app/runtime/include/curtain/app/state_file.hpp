@@ -41,7 +41,7 @@ struct RunState {
 };
 
 std::string state_json(const RunState& state);
-// Writes through files::write_file: a reader never sees half a file, and a link planted
+// Writes through util::write_file: a reader never sees half a file, and a link planted
 // beside it is never followed.
 bool write_state_file(const std::string& path, const RunState& state, std::string& error);
 

@@ -60,6 +60,6 @@ enum class PlotOutcome { written, no_gnuplot, failed };
 // temporary data file and script (pngcairo when this gnuplot has it, else png). `title`
 // goes on top of the plot. no_gnuplot and failed set `error`.
 PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResult>& results, const std::string& title,
-                       double cost_budget_ms_per_s, double error_budget_px, Logger& log, std::string& error);
+                       double cost_budget_ms_per_s, double error_budget_px, util::Logger& log, std::string& error);
 
 }  // namespace curtain::app

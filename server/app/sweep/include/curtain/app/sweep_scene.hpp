@@ -59,7 +59,7 @@ std::unique_ptr<SweepScene> make_scripted_scene(const config::Config& config,
 
 // A recording replayed exactly as `curtain replay` does (ReplaySession). Returns nullptr
 // with `error` set when the file cannot be read.
-std::unique_ptr<SweepScene> open_session_scene(const std::string& path, const config::Config& config, Logger& log,
+std::unique_ptr<SweepScene> open_session_scene(const std::string& path, const config::Config& config, util::Logger& log,
                                                std::string& error);
 
 }  // namespace curtain::app

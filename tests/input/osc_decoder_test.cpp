@@ -49,7 +49,7 @@ class Decoder : public ::testing::Test {
     return input.decode(b.data(), b.size(), from, t);
   }
   DecodeRecorder rec;
-  OscInput input;
+  OscDecoder input;
 };
 
 TEST_F(Decoder, SynapseWireVectorBecomesAPointerAtItsScreenPosition) {
@@ -475,7 +475,7 @@ TEST(OscScan, AStringWithNonNulPaddingIsRefusedSoOscpackNeverSeesIt) {
   DecodeRecorder rec;
   InputDef def;
   def.allow = {"10.9.9.9"};  // the sender is not allowed, and that was no protection
-  OscInput input(def, TrackerContext{}, rec, rec);
+  OscDecoder input(def, TrackerContext{}, rec, rec);
   EXPECT_EQ(input.decode(killer, sizeof killer, Sender{0x7f000001, 5, 12345}, 0), DatagramOutcome::malformed);
   EXPECT_EQ(input.counters().malformed, 1u);
   EXPECT_TRUE(rec.samples.empty());
@@ -499,7 +499,7 @@ TEST(OscScan, AnArgumentMissingAtTheEndIsRefused) {
   const std::uint8_t doubles[] = {'/', 'x', 0, 0, ',', 'd', 0, 0, 0, 0, 0, 7};  // 4 of a double's 8 bytes
   EXPECT_EQ(scan_packet(doubles, sizeof doubles), ScanResult::arguments_overrun);
   DecodeRecorder rec;
-  OscInput input(InputDef{}, TrackerContext{}, rec, rec);
+  OscDecoder input(InputDef{}, TrackerContext{}, rec, rec);
   EXPECT_EQ(input.decode(message, sizeof message, Sender{0x7f000001, 5, 12345}, 0), DatagramOutcome::malformed);
 }
 
@@ -527,7 +527,7 @@ TEST(TuioAlive, ALongAliveListEndsExactlyTheIdsThatLeftIt) {
   DecodeRecorder rec;
   InputDef def;
   def.max_sources = 2048;
-  OscInput input(def, TrackerContext{}, rec, rec);
+  OscDecoder input(def, TrackerContext{}, rec, rec);
   auto frame = [&](int first, int count, int fseq, std::int64_t t) {
     const Bytes b = osc([&](osc::OutboundPacketStream& p) {
       p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio/2Dcur") << "alive";
@@ -556,7 +556,7 @@ TEST(TuioAlive, ALongAliveListEndsExactlyTheIdsThatLeftIt) {
 // TuioClient's rule a negative fseq always commits; the difference is taken in 64 bits.
 TEST(TuioAlive, FseqFarBehindIsARestartNotAnOverflow) {
   DecodeRecorder rec;
-  OscInput input(InputDef{}, TrackerContext{}, rec, rec);
+  OscDecoder input(InputDef{}, TrackerContext{}, rec, rec);
   auto frame = [&](std::int32_t fseq, float x) {
     const Bytes b = osc([&](osc::OutboundPacketStream& p) {
       p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio/2Dcur") << "alive" << osc::int32{1} << osc::EndMessage
