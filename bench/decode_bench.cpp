@@ -28,7 +28,8 @@ Bytes osc(Write&& write) {
   std::vector<char> buffer(4096);
   osc::OutboundPacketStream p(buffer.data(), buffer.size());
   write(p);
-  return Bytes(reinterpret_cast<const std::uint8_t*>(p.Data()), reinterpret_cast<const std::uint8_t*>(p.Data()) + p.Size());
+  return Bytes(reinterpret_cast<const std::uint8_t*>(p.Data()),
+               reinterpret_cast<const std::uint8_t*>(p.Data()) + p.Size());
 }
 
 // A frame of each bridge as it is sent: datagrams and how many messages they hold.
@@ -60,9 +61,9 @@ Frame frame_of(int dialect, int n) {
               4};
     case 2:  // TUIO: source, alive, two sets, fseq
       return {{osc([&](auto& p) {
-                p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio/2Dcur") << "source" << "bench@127.0.0.1"
-                  << osc::EndMessage << osc::BeginMessage("/tuio/2Dcur") << "alive" << osc::int32{1} << osc::int32{2}
-                  << osc::EndMessage;
+                p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio/2Dcur") << "source"
+                  << "bench@127.0.0.1" << osc::EndMessage << osc::BeginMessage("/tuio/2Dcur") << "alive"
+                  << osc::int32{1} << osc::int32{2} << osc::EndMessage;
                 for (int id : {1, 2}) {
                   p << osc::BeginMessage("/tuio/2Dcur") << "set" << osc::int32{id} << x << 0.5f << 0.0f << 0.0f << 0.0f
                     << osc::EndMessage;
@@ -80,8 +81,8 @@ Frame frame_of(int dialect, int n) {
                    << osc::EndMessage;
                }),
                osc([&](auto& p) {
-                 p << osc::BeginMessage("/bodies/72057594037928243/joints/SpineMid") << 0.0f << 0.0f << 2.3f << "Tracked"
-                   << osc::EndMessage;
+                 p << osc::BeginMessage("/bodies/72057594037928243/joints/SpineMid") << 0.0f << 0.0f << 2.3f
+                   << "Tracked" << osc::EndMessage;
                })},
               3};
   }
@@ -133,7 +134,8 @@ void BM_DecodeTuioAliveFlood(benchmark::State& state) {
     // fseq grows without end, so no frame is ever dropped as late.
     Bytes f = frames[k % frames.size()];
     const std::int32_t fseq = static_cast<std::int32_t>(++fseq_base);
-    for (int b = 0; b < 4; ++b) f[f.size() - 4 + static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(fseq >> (24 - 8 * b));
+    for (int b = 0; b < 4; ++b)
+      f[f.size() - 4 + static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(fseq >> (24 - 8 * b));
     input.decode(f.data(), f.size(), Sender{0x7f000001, 40000, 3333}, t);
     t += 1'000'000;
     ++k;

@@ -50,7 +50,6 @@ benchmark::Counter ns_per(double items) {
   return benchmark::Counter(items, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-
 void stage_integrate(benchmark::State& state, SimdTarget simd) {
   Fixture f(state, 3, simd);
   StepContext ctx{f.constants, {}, f.exec};
@@ -107,7 +106,8 @@ std::vector<PointerSegment> sixteen(const Cloth& c) {
   for (int i = 0; i < 16; ++i) {
     const float x = left + (right - left) * (static_cast<float>(i % 4) + 0.5f) / 4.0f;
     const float y = top + (bottom - top) * (static_cast<float>(i / 4) + 0.5f) / 4.0f;
-    out.push_back(PointerSegment{x, y, x + 3.0f, y + 1.0f, 3.0f, 1.0f, PointerAction::influence, static_cast<std::uint32_t>(i)});
+    out.push_back(
+        PointerSegment{x, y, x + 3.0f, y + 1.0f, 3.0f, 1.0f, PointerAction::influence, static_cast<std::uint32_t>(i)});
   }
   return out;
 }
@@ -173,14 +173,21 @@ bool register_stages() {
     for (const SimdTarget t : available_simd_targets()) {
       const std::string name = std::string(s.name) + "/" + std::string(simd_target_name(t));
       benchmark::RegisterBenchmark(name.c_str(), s.stage, t)
-          ->Args({81, 57})->Args({256, 256})->Args({512, 512})->Unit(benchmark::kMicrosecond);
+          ->Args({81, 57})
+          ->Args({256, 256})
+          ->Args({512, 512})
+          ->Unit(benchmark::kMicrosecond);
     }
   }
   for (const SimdTarget t : available_simd_targets()) {
     const std::string name = "FullStep/" + std::string(simd_target_name(t));
     benchmark::RegisterBenchmark(name.c_str(), full_step, t)
-        ->Args({80, 56, 3})->Args({256, 256, 3})->Args({256, 256, 10})->Args({512, 512, 3})
-        ->Args({512, 512, 10})->Unit(benchmark::kMicrosecond);
+        ->Args({80, 56, 3})
+        ->Args({256, 256, 3})
+        ->Args({256, 256, 10})
+        ->Args({512, 512, 3})
+        ->Args({512, 512, 10})
+        ->Unit(benchmark::kMicrosecond);
   }
   return true;
 }

@@ -37,4 +37,6 @@ add_test(NAME repo.References
 # The check itself, on a small repository it makes: it reports exactly what was planted.
 add_test(NAME repo.ReferencesCheckFindsWhatIsPlanted
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/check_references_test.py)
-set_tests_properties(repo.References repo.ReferencesCheckFindsWhatIsPlanted PROPERTIES LABELS repo TIMEOUT 60)
+# Every C++ file as .clang-format says.
+add_test(NAME repo.Format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(repo.References repo.ReferencesCheckFindsWhatIsPlanted repo.Format PROPERTIES LABELS repo TIMEOUT 60)

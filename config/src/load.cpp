@@ -34,8 +34,7 @@ constexpr int kMaxKeyParts = 16;
 constexpr std::size_t kMaxNesting = 32;
 
 std::string too_big(std::uintmax_t bytes, const char* what) {
-  return std::string(what) + " is " + std::to_string(bytes) + " bytes; the limit is " +
-         std::to_string(kMaxBytes);
+  return std::string(what) + " is " + std::to_string(bytes) + " bytes; the limit is " + std::to_string(kMaxBytes);
 }
 
 struct ScanProblem {
@@ -53,7 +52,7 @@ class LimitScan {
   explicit LimitScan(std::string_view text) : t_(text) {}
 
   std::optional<ScanProblem> run() {
-    std::vector<char> open;  // '[' or '{' of the values being read
+    std::vector<char> open;   // '[' or '{' of the values being read
     bool key_context = true;  // a key (or at the top level a [header]) comes next
     while (i_ < t_.size()) {
       const char c = t_[i_];
@@ -146,9 +145,7 @@ class LimitScan {
   void skip_string() {
     const char q = t_[i_];
     const bool basic = q == '"';
-    auto at_triple = [&] {
-      return i_ + 2 < t_.size() && t_[i_] == q && t_[i_ + 1] == q && t_[i_ + 2] == q;
-    };
+    auto at_triple = [&] { return i_ + 2 < t_.size() && t_[i_] == q && t_[i_ + 1] == q && t_[i_ + 2] == q; };
     if (at_triple()) {
       for (int k = 0; k < 3; ++k) advance();
       while (i_ < t_.size()) {
@@ -294,8 +291,8 @@ bool is_config_section(std::string_view name) {
 
 // Sets one key from a TOML node, or reports why not.
 void set_from_node(const std::string& name, const toml::node& node, const std::string& source,
-                   const toml::source_region& key_region, Config& config,
-                   std::vector<Diagnostic>& errors, Origins* origins) {
+                   const toml::source_region& key_region, Config& config, std::vector<Diagnostic>& errors,
+                   Origins* origins) {
   std::vector<Key> custom;
   const Key* key = find_config_key(name, custom);
   if (!key) {
@@ -325,8 +322,8 @@ void set_from_node(const std::string& name, const toml::node& node, const std::s
   if (origins) (*origins)[name] = at(source, node.source(), "");
 }
 
-void walk(const toml::table& table, const std::string& prefix, const std::string& source,
-          Config& config, std::vector<Diagnostic>& errors, Origins* origins) {
+void walk(const toml::table& table, const std::string& prefix, const std::string& source, Config& config,
+          std::vector<Diagnostic>& errors, Origins* origins) {
   for (auto&& [k, node] : table) {
     const std::string name = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     const toml::source_region& key_region = k.source();
@@ -339,14 +336,14 @@ void walk(const toml::table& table, const std::string& prefix, const std::string
         if (prefix == "custom" && config.input.custom.size() >= input::InputDef::kMaxCustom &&
             std::none_of(config.input.custom.begin(), config.input.custom.end(),
                          [&](const auto& c) { return c.name == leaf; })) {
-          errors.push_back(at(source, key_region, "at most " + std::to_string(input::InputDef::kMaxCustom) +
-                                                      " [custom.<name>] mappings"));
+          errors.push_back(at(source, key_region,
+                              "at most " + std::to_string(input::InputDef::kMaxCustom) + " [custom.<name>] mappings"));
           continue;
         }
         walk(*sub, name, source, config, errors, origins);
       } else if (prefix == "custom") {
-        errors.push_back(at(source, key_region, "a custom mapping's name is 1 to 32 letters, digits, '_' and '-', not " +
-                                                    echo(k.str())));
+        errors.push_back(at(source, key_region,
+                            "a custom mapping's name is 1 to 32 letters, digits, '_' and '-', not " + echo(k.str())));
       } else {
         errors.push_back(at(source, key_region, "unknown table " + echo(name, '[', ']') + did_you_mean(name, errors)));
       }
@@ -360,8 +357,8 @@ void walk(const toml::table& table, const std::string& prefix, const std::string
   }
 }
 
-void apply_toml_impl(std::string_view text, const std::string& source, Config& config,
-                     std::vector<Diagnostic>& errors, Origins* origins) {
+void apply_toml_impl(std::string_view text, const std::string& source, Config& config, std::vector<Diagnostic>& errors,
+                     Origins* origins) {
   if (auto problem = check_limits(text, "the config")) {
     errors.push_back(Diagnostic{source, problem->line, problem->column, std::move(problem->message)});
     return;
@@ -376,8 +373,8 @@ void apply_toml_impl(std::string_view text, const std::string& source, Config& c
   walk(table, "", source, config, errors, origins);
 }
 
-void apply_assignment_impl(std::string_view assignment, Config& config,
-                           std::vector<Diagnostic>& errors, Origins* origins) {
+void apply_assignment_impl(std::string_view assignment, Config& config, std::vector<Diagnostic>& errors,
+                           Origins* origins) {
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0) {
     errors.push_back(Diagnostic{"--set", 0, 0, "expected key=value, got " + echo(assignment)});
@@ -408,8 +405,9 @@ void apply_assignment_impl(std::string_view assignment, Config& config,
     const toml::table t = toml::parse(toml_text);
     if (const toml::node* node = t.get("v")) value = to_value(*node, *key);
     if (!value) {
-      errors.push_back(Diagnostic{"--set", 0, 0, name + ": expected " + describe(*key) + ", got " +
-                                                 (text.size() <= kEchoLimit ? util::printable(text) : echo(text))});
+      errors.push_back(Diagnostic{"--set", 0, 0,
+                                  name + ": expected " + describe(*key) + ", got " +
+                                      (text.size() <= kEchoLimit ? util::printable(text) : echo(text))});
       return;
     }
   } catch (const toml::parse_error&) {
@@ -461,16 +459,16 @@ void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origi
          "must exceed cloth.spacing (" + value("cloth.spacing") + "), or every link tears at rest");
   }
   if (!(s.world.width > 2 * s.world.margin)) {
-    fail({"world.margin", "world.width"}, "leaves no room: world.width (" + value("world.width") +
-                                              ") must exceed twice the margin");
+    fail({"world.margin", "world.width"},
+         "leaves no room: world.width (" + value("world.width") + ") must exceed twice the margin");
   }
   if (!(s.world.height > 2 * s.world.margin)) {
-    fail({"world.margin", "world.height"}, "leaves no room: world.height (" + value("world.height") +
-                                               ") must exceed twice the margin");
+    fail({"world.margin", "world.height"},
+         "leaves no room: world.height (" + value("world.height") + ") must exceed twice the margin");
   }
   if (static_cast<double>(s.cloth.columns) * s.cloth.rows > 16.0 * 1024 * 1024) {
-    fail({"cloth.columns", "cloth.rows"}, "cloth.columns * cloth.rows (" + value("cloth.rows") +
-                                              ") must not exceed 16,777,216 particles");
+    fail({"cloth.columns", "cloth.rows"},
+         "cloth.columns * cloth.rows (" + value("cloth.rows") + ") must not exceed 16,777,216 particles");
   }
   if (sim::pins_on_floor(s.cloth.pin)) {
     // The floor modes derive the rows from cloth.top, the floor line and cloth.spacing.
@@ -522,15 +520,15 @@ void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origi
     if (custom && m.joints.empty()) return;  // every joint is a pointer, so any may tear
     for (const std::string& joint : m.tear_joints) {
       if (std::find(m.joints.begin(), m.joints.end(), joint) == m.joints.end()) {
-        fail({p + "tear_joints", p + "joints"},
-             shown_value(Value{joint}) + " is not in " + p + "joints (" + value(p + "joints") +
-                 "); a tear joint must also be listed there");
+        fail({p + "tear_joints", p + "joints"}, shown_value(Value{joint}) + " is not in " + p + "joints (" +
+                                                    value(p + "joints") + "); a tear joint must also be listed there");
         break;
       }
     }
   };
   for (std::size_t i = 0; i < input::kOscDialects.size(); ++i) {
-    check_mapping(std::string("mapping.") + input::dialect_name(input::kOscDialects[i]) + ".", c.input.mappings[i], false);
+    check_mapping(std::string("mapping.") + input::dialect_name(input::kOscDialects[i]) + ".", c.input.mappings[i],
+                  false);
   }
   for (const input::CustomMappingDef& custom : c.input.custom) {
     const std::string p = "custom." + custom.name + ".";
@@ -545,15 +543,16 @@ void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origi
            "is required: the OSC address pattern of the messages that carry the points, e.g. \"/hands/{id}/{joint}\"");
     }
     if (custom.points > 1 && custom.stride == 0) {
-      fail({p + "stride", p + "points"}, "must be more than 0 when points (" + value(p + "points") + ") is more than 1");
+      fail({p + "stride", p + "points"},
+           "must be more than 0 when points (" + value(p + "points") + ") is more than 1");
     }
-    if (custom.x_arg < 0 || custom.y_arg < 0) fail({p + "x_arg", p + "y_arg"}, "x_arg and y_arg must name arguments (0 or more)");
+    if (custom.x_arg < 0 || custom.y_arg < 0)
+      fail({p + "x_arg", p + "y_arg"}, "x_arg and y_arg must name arguments (0 or more)");
     if (custom.mapping.gate == input::GateMode::depth && custom.z_arg < 0) {
       fail({p + "gate", p + "z_arg"}, "\"depth\" needs the depth: set z_arg");
     }
     check_mapping(p, custom.mapping, true);
   }
-
 }
 
 // The last line of defence for one-line messages: whatever a message echoes, it
@@ -584,8 +583,7 @@ std::string Diagnostic::str() const {
   return s + ": " + m;
 }
 
-void apply_toml(std::string_view text, const std::string& source, Config& config,
-                std::vector<Diagnostic>& errors) {
+void apply_toml(std::string_view text, const std::string& source, Config& config, std::vector<Diagnostic>& errors) {
   const std::size_t from = errors.size();
   apply_toml_impl(text, source, config, errors, nullptr);
   cap_errors(errors, from);
@@ -628,8 +626,8 @@ LoadResult load(const std::string& path, const std::vector<std::string>& assignm
     in.read(text.data(), static_cast<std::streamsize>(text.size()));
     text.resize(static_cast<std::size_t>(in.gcount()));
     if (text.size() > kMaxBytes) {
-      result.errors.push_back(Diagnostic{path, 1, 1, "the config file is more than " +
-                                                         std::to_string(kMaxBytes) + " bytes, the limit"});
+      result.errors.push_back(
+          Diagnostic{path, 1, 1, "the config file is more than " + std::to_string(kMaxBytes) + " bytes, the limit"});
       make_printable(result.errors, 0);
       return result;
     }

@@ -2,6 +2,7 @@
 
 #include "curtain/util/printable.hpp"
 
+#include <sys/stat.h>
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -9,7 +10,6 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
-#include <sys/stat.h>
 
 #include <toml++/toml.h>
 
@@ -140,13 +140,27 @@ class KeyReader {
       if (++i_ >= t_.size()) return std::nullopt;
       const char e = t_[i_++];
       switch (e) {
-        case 'b': s += '\b'; break;
-        case 't': s += '\t'; break;
-        case 'n': s += '\n'; break;
-        case 'f': s += '\f'; break;
-        case 'r': s += '\r'; break;
-        case '"': s += '"'; break;
-        case '\\': s += '\\'; break;
+        case 'b':
+          s += '\b';
+          break;
+        case 't':
+          s += '\t';
+          break;
+        case 'n':
+          s += '\n';
+          break;
+        case 'f':
+          s += '\f';
+          break;
+        case 'r':
+          s += '\r';
+          break;
+        case '"':
+          s += '"';
+          break;
+        case '\\':
+          s += '\\';
+          break;
         case 'u':
         case 'U': {
           const std::size_t digits = e == 'u' ? 4 : 8;
@@ -157,7 +171,8 @@ class KeyReader {
           i_ += digits;
           break;
         }
-        default: return std::nullopt;
+        default:
+          return std::nullopt;
       }
     }
     if (!take('"')) return std::nullopt;
@@ -249,9 +264,8 @@ void mark_value_lines(const toml::node& node, std::vector<bool>& inside) {
     return;
   }
   if (const toml::array* a = node.as_array()) {
-    const bool of_tables = std::any_of(a->begin(), a->end(), [](const toml::node& e) {
-      return e.is_table() && !e.as_table()->is_inline();
-    });
+    const bool of_tables = std::any_of(a->begin(), a->end(),
+                                       [](const toml::node& e) { return e.is_table() && !e.as_table()->is_inline(); });
     if (of_tables) {
       for (const toml::node& e : *a) mark_value_lines(e, inside);
       return;
@@ -329,8 +343,8 @@ std::optional<Place> find_place(const toml::table& root, const KeyPath& key, std
       }
       continue;
     }
-    why = table_array ? name + " is an array of tables in the file ([[" + name + "]]): " + key_text(key, 0, key.size()) +
-                            " does not say which of its tables"
+    why = table_array ? name + " is an array of tables in the file ([[" + name +
+                            "]]): " + key_text(key, 0, key.size()) + " does not say which of its tables"
                       : name + " is a value in the file, not a table";
     return std::nullopt;
   }

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -16,9 +16,9 @@
 
 #include "curtain/input/homography.hpp"
 #include "curtain/input/net_address.hpp"
-#include "curtain/sim/value_range.hpp"
 #include "curtain/sim/simd.hpp"
 #include "curtain/sim/simulation.hpp"
+#include "curtain/sim/value_range.hpp"
 
 namespace curtain::config {
 
@@ -37,8 +37,7 @@ std::string range_text(double lo, double hi, bool lo_exclusive) {
 // the field's own `<field>_range` member (defs.hpp), in the key's unit: ranges are written
 // there once, never here.
 template <class Ref>
-Key integer_key(std::string name, std::string unit, std::string help, sim::ValueRange range,
-                Ref ref) {
+Key integer_key(std::string name, std::string unit, std::string help, sim::ValueRange range, Ref ref) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::integer;
@@ -55,12 +54,8 @@ Key integer_key(std::string name, std::string unit, std::string help, sim::Value
         range.max <= static_cast<double>(std::numeric_limits<T>::max()))) {
     throw std::logic_error(k.name + ": its range does not fit the field's type");
   }
-  k.get = [ref](const Config& c) {
-    return Value{static_cast<std::int64_t>(ref(const_cast<Config&>(c)))};
-  };
-  k.set = [ref](Config& c, const Value& v) {
-    ref(c) = static_cast<T>(std::get<std::int64_t>(v));
-  };
+  k.get = [ref](const Config& c) { return Value{static_cast<std::int64_t>(ref(const_cast<Config&>(c)))}; };
+  k.set = [ref](Config& c, const Value& v) { ref(c) = static_cast<T>(std::get<std::int64_t>(v)); };
   return k;
 }
 
@@ -113,8 +108,7 @@ Key number_key(std::string name, std::string unit, std::string help, sim::ValueR
 // A duration given in `unit_ns` units (1e6 for ms, 1e9 for s), stored as integer ns.
 // `range` is in `unit`, like the key (e.g. ms), not in the field's ns.
 template <class Ref>
-Key duration_key(std::string name, std::string unit, double unit_ns, std::string help,
-                 sim::ValueRange range, Ref ref) {
+Key duration_key(std::string name, std::string unit, double unit_ns, std::string help, sim::ValueRange range, Ref ref) {
   const double lo = range.min, hi = range.max;
   Key k;
   k.name = std::move(name);
@@ -125,9 +119,7 @@ Key duration_key(std::string name, std::string unit, double unit_ns, std::string
   k.max = hi;
   // The check below compares whole ns against both bounds inclusively.
   if (range.min_exclusive) throw std::logic_error(k.name + ": a duration's range cannot exclude its minimum");
-  k.get = [ref, unit_ns](const Config& c) {
-    return Value{static_cast<double>(ref(const_cast<Config&>(c))) / unit_ns};
-  };
+  k.get = [ref, unit_ns](const Config& c) { return Value{static_cast<double>(ref(const_cast<Config&>(c))) / unit_ns}; };
   k.set = [ref, unit_ns](Config& c, const Value& v) {
     ref(c) = static_cast<std::int64_t>(std::llround(std::get<double>(v) * unit_ns));
   };
@@ -174,8 +166,7 @@ Key threads_key(std::string name, std::string help, sim::ValueRange range, Ref r
 }
 
 template <class Ref>
-Key string_key(std::string name, std::string help, Ref ref,
-               std::function<std::string(const Value&)> check = {}) {
+Key string_key(std::string name, std::string help, Ref ref, std::function<std::string(const Value&)> check = {}) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::string;
@@ -188,8 +179,7 @@ Key string_key(std::string name, std::string help, Ref ref,
 
 // An enum spelled as one of `names`; `values[i]` is what names[i] means.
 template <class E, class Ref>
-Key choice_key(std::string name, std::string help, std::vector<std::string> names,
-               std::vector<E> values, Ref ref) {
+Key choice_key(std::string name, std::string help, std::vector<std::string> names, std::vector<E> values, Ref ref) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::choice;
@@ -251,8 +241,7 @@ Key string_choice_key(std::string name, std::string help, std::vector<std::strin
 }
 
 template <class Ref>
-Key string_list_key(std::string name, std::string help, Ref ref,
-                    std::function<std::string(const Value&)> check = {}) {
+Key string_list_key(std::string name, std::string help, Ref ref, std::function<std::string(const Value&)> check = {}) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::string_list;
@@ -324,8 +313,9 @@ Key zero_or_at_least(Key k, double floor) {
 
 std::string check_colour(const Value& v) {
   const auto& s = std::get<std::string>(v);
-  const bool ok = s.size() == 7 && s[0] == '#' &&
-                  std::all_of(s.begin() + 1, s.end(), [](char ch) { return std::isxdigit(static_cast<unsigned char>(ch)) != 0; });
+  const bool ok = s.size() == 7 && s[0] == '#' && std::all_of(s.begin() + 1, s.end(), [](char ch) {
+                    return std::isxdigit(static_cast<unsigned char>(ch)) != 0;
+                  });
   return ok ? "" : "expected a colour \"#rrggbb\", got " + shown_value(v);
 }
 
@@ -334,9 +324,8 @@ std::string check_colour(const Value& v) {
 // never be meant, and the decoder cuts what it receives to kMaxNameBytes.
 std::string check_names(const Value& v) {
   for (const std::string& name : std::get<std::vector<std::string>>(v)) {
-    const bool control = std::any_of(name.begin(), name.end(), [](char ch) {
-      return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f;
-    });
+    const bool control = std::any_of(name.begin(), name.end(),
+                                     [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f; });
     if (control) return "a name has no control characters (NUL, ESC, newline, DEL), got " + shown_value(Value{name});
     if (name.size() > input::kMaxNameBytes) {
       return "a name is at most " + std::to_string(input::kMaxNameBytes) + " bytes (what curtain reads of one), got " +
@@ -358,8 +347,7 @@ std::string check_ip_list(const Value& v) {
 }
 
 std::string check_endpoint(const std::string& s) {
-  return input::parse_endpoint(s) ? ""
-                           : "expected \"host:port\" with an IPv4 host, got " + shown_value(Value{s});
+  return input::parse_endpoint(s) ? "" : "expected \"host:port\" with an IPv4 host, got " + shown_value(Value{s});
 }
 
 std::string check_endpoint_list(const Value& v) {
@@ -392,32 +380,41 @@ using sim::PointerAction;
 template <class MapRef>
 void add_mapping_fields(std::vector<Key>& keys, const std::string& p, Dialect d, MapRef m) {
   using input::MappingDef;
-  keys.push_back(bool_key(p + "enabled", "accept this dialect at all",
-                          [m](Config& c) -> bool& { return m(c).enabled; }));
+  keys.push_back(
+      bool_key(p + "enabled", "accept this dialect at all", [m](Config& c) -> bool& { return m(c).enabled; }));
   if (input::has_joints(d)) {
-    const char* help = d == Dialect::tuio    ? "TUIO profiles whose entries are pointers (2Dcur fingers, 2Dobj fiducials, 2Dblb blobs)"
-                       : d == Dialect::tuio2 ? "TUIO 2.0 components that are pointers (ptr, tok, bnd)"
-                       : d == Dialect::custom ? "joints used as pointers (from the address's {joint}, joint_arg or point_names); [] = every one"
-                                              : "joint names used as pointers, as the bridge spells them";
-    keys.push_back(string_list_key(p + "joints", std::string(help) + "; at most 64, none twice",
-                                   [m](Config& c) -> std::vector<std::string>& { return m(c).joints; }, check_joint_list));
-    keys.push_back(string_list_key(p + "tear_joints", "joints that tear while the others do what action says (one hand cuts, the other pushes); each must be in joints",
-                                   [m](Config& c) -> std::vector<std::string>& { return m(c).tear_joints; }, check_joint_list));
+    const char* help =
+        d == Dialect::tuio    ? "TUIO profiles whose entries are pointers (2Dcur fingers, 2Dobj fiducials, 2Dblb blobs)"
+        : d == Dialect::tuio2 ? "TUIO 2.0 components that are pointers (ptr, tok, bnd)"
+        : d == Dialect::custom
+            ? "joints used as pointers (from the address's {joint}, joint_arg or point_names); [] = every one"
+            : "joint names used as pointers, as the bridge spells them";
+    keys.push_back(string_list_key(
+        p + "joints", std::string(help) + "; at most 64, none twice",
+        [m](Config& c) -> std::vector<std::string>& { return m(c).joints; }, check_joint_list));
+    keys.push_back(string_list_key(
+        p + "tear_joints",
+        "joints that tear while the others do what action says (one hand cuts, the other pushes); each must be in "
+        "joints",
+        [m](Config& c) -> std::vector<std::string>& { return m(c).tear_joints; }, check_joint_list));
   }
   const char* units = input::coordinate_unit(d);
-  keys.push_back(number_key(p + "x_min", units, "input x that maps to the world box's left edge", MappingDef::calibration_range,
-                            [m](Config& c) -> float& { return m(c).x_min; }));
-  keys.push_back(number_key(p + "x_max", units, "input x that maps to the right edge (x_max < x_min flips the axis)", MappingDef::calibration_range,
-                            [m](Config& c) -> float& { return m(c).x_max; }));
-  keys.push_back(number_key(p + "y_min", units, "input y that maps to the world box's top edge", MappingDef::calibration_range,
-                            [m](Config& c) -> float& { return m(c).y_min; }));
+  keys.push_back(number_key(p + "x_min", units, "input x that maps to the world box's left edge",
+                            MappingDef::calibration_range, [m](Config& c) -> float& { return m(c).x_min; }));
+  keys.push_back(number_key(p + "x_max", units, "input x that maps to the right edge (x_max < x_min flips the axis)",
+                            MappingDef::calibration_range, [m](Config& c) -> float& { return m(c).x_max; }));
+  keys.push_back(number_key(p + "y_min", units, "input y that maps to the world box's top edge",
+                            MappingDef::calibration_range, [m](Config& c) -> float& { return m(c).y_min; }));
   keys.push_back(number_key(p + "y_max", units, "input y that maps to the bottom edge", MappingDef::calibration_range,
                             [m](Config& c) -> float& { return m(c).y_max; }));
-  keys.push_back(bool_key(p + "mirror", "mirror horizontally after calibration",
-                          [m](Config& c) -> bool& { return m(c).mirror; }));
+  keys.push_back(
+      bool_key(p + "mirror", "mirror horizontally after calibration", [m](Config& c) -> bool& { return m(c).mirror; }));
   keys.push_back(number_list_key(
-      p + "transform", "", "raw (x, y) to world px: a row-major 3x3 homography, nine numbers (`curtain calibrate` fits it); replaces x_min .. y_max and mirror; [] = the ranges",
-      [m](Config& c) -> std::vector<double>& { return m(c).transform; }, [](const Value& v) {
+      p + "transform", "",
+      "raw (x, y) to world px: a row-major 3x3 homography, nine numbers (`curtain calibrate` fits it); replaces x_min "
+      ".. y_max and mirror; [] = the ranges",
+      [m](Config& c) -> std::vector<double>& { return m(c).transform; },
+      [](const Value& v) {
         const auto& numbers = std::get<std::vector<double>>(v);
         return numbers.empty() ? std::string{} : input::transform_problem(numbers);
       }));
@@ -426,12 +423,13 @@ void add_mapping_fields(std::vector<Key>& keys, const std::string& p, Dialect d,
                                            {PointerAction::influence, PointerAction::tear, PointerAction::none},
                                            [m](Config& c) -> PointerAction& { return m(c).action; }));
   if (input::has_gate(d)) {
-    const std::string torso = d == Dialect::custom ? std::string("; custom mappings have no torso, so not torso_distance")
-                                                   : std::string(" (its torso joint: ") + input::torso_joint(d) + ")";
-    keys.push_back(choice_key<GateMode>(p + "gate", "when a hand acts: always, by depth from the sensor, or by distance in front of the torso" + torso,
-                                        {"none", "depth", "torso_distance"},
-                                        {GateMode::none, GateMode::depth, GateMode::torso_distance},
-                                        [m](Config& c) -> GateMode& { return m(c).gate; }));
+    const std::string torso = d == Dialect::custom
+                                  ? std::string("; custom mappings have no torso, so not torso_distance")
+                                  : std::string(" (its torso joint: ") + input::torso_joint(d) + ")";
+    keys.push_back(choice_key<GateMode>(
+        p + "gate", "when a hand acts: always, by depth from the sensor, or by distance in front of the torso" + torso,
+        {"none", "depth", "torso_distance"}, {GateMode::none, GateMode::depth, GateMode::torso_distance},
+        [m](Config& c) -> GateMode& { return m(c).gate; }));
     keys.push_back(number_key(p + "gate_min_m", "m", "gate window start", MappingDef::gate_range,
                               [m](Config& c) -> float& { return m(c).gate_min_m; }));
     keys.push_back(number_key(p + "gate_max_m", "m", "gate window end", MappingDef::gate_range,
@@ -439,32 +437,42 @@ void add_mapping_fields(std::vector<Key>& keys, const std::string& p, Dialect d,
   }
   if (d == Dialect::osceleton) {
     keys.push_back(choice_key<input::OsceletonCoordinates>(
-        p + "coordinates", "how OSCeleton scales /joint: auto tells -xr's raw mm from the default by z (raw z is beyond 8); normalised; raw_mm (-xr). Calibrate in the normalised units either way",
+        p + "coordinates",
+        "how OSCeleton scales /joint: auto tells -xr's raw mm from the default by z (raw z is beyond 8); normalised; "
+        "raw_mm (-xr). Calibrate in the normalised units either way",
         {"auto", "normalised", "raw_mm"},
-        {input::OsceletonCoordinates::automatic, input::OsceletonCoordinates::normalised, input::OsceletonCoordinates::raw_mm},
+        {input::OsceletonCoordinates::automatic, input::OsceletonCoordinates::normalised,
+         input::OsceletonCoordinates::raw_mm},
         [m](Config& c) -> input::OsceletonCoordinates& { return m(c).coordinates; }));
-    keys.push_back(number_key(p + "z_multiplier", "", "the -mz OSCeleton runs with, so the depth gates get metres", MappingDef::z_multiplier_range,
-                              [m](Config& c) -> float& { return m(c).z_multiplier; }));
+    keys.push_back(number_key(p + "z_multiplier", "", "the -mz OSCeleton runs with, so the depth gates get metres",
+                              MappingDef::z_multiplier_range, [m](Config& c) -> float& { return m(c).z_multiplier; }));
     keys.push_back(number_key(p + "z_offset", "", "the -oz OSCeleton runs with", MappingDef::z_offset_range,
                               [m](Config& c) -> float& { return m(c).z_offset; }));
   }
-  keys.push_back(number_key(p + "filter_min_cutoff_hz", "Hz", "One Euro filter cutoff at rest; lower removes more still-hand jitter; 0 turns the filter off", MappingDef::filter_min_cutoff_hz_range,
-                            [m](Config& c) -> float& { return m(c).filter_min_cutoff_hz; }));
-  keys.push_back(number_key(p + "filter_beta", "1/px", "One Euro speed coefficient; higher follows fast moves with less lag", MappingDef::filter_beta_range,
-                            [m](Config& c) -> float& { return m(c).filter_beta; }));
-  keys.push_back(number_key(p + "filter_d_cutoff_hz", "Hz", "cutoff of the One Euro speed estimate", MappingDef::filter_d_cutoff_hz_range,
+  keys.push_back(number_key(
+      p + "filter_min_cutoff_hz", "Hz",
+      "One Euro filter cutoff at rest; lower removes more still-hand jitter; 0 turns the filter off",
+      MappingDef::filter_min_cutoff_hz_range, [m](Config& c) -> float& { return m(c).filter_min_cutoff_hz; }));
+  keys.push_back(number_key(p + "filter_beta", "1/px",
+                            "One Euro speed coefficient; higher follows fast moves with less lag",
+                            MappingDef::filter_beta_range, [m](Config& c) -> float& { return m(c).filter_beta; }));
+  keys.push_back(number_key(p + "filter_d_cutoff_hz", "Hz", "cutoff of the One Euro speed estimate",
+                            MappingDef::filter_d_cutoff_hz_range,
                             [m](Config& c) -> float& { return m(c).filter_d_cutoff_hz; }));
-  keys.push_back(number_key(p + "dead_zone_px", "px", "moves smaller than this from the last position sent are ignored", MappingDef::dead_zone_px_range,
-                            [m](Config& c) -> float& { return m(c).dead_zone_px; }));
-  keys.push_back(number_key(p + "max_speed_px_s", "px/s", "fastest a pointer may move; faster samples are limited to it", MappingDef::max_speed_px_s_range,
-                            [m](Config& c) -> float& { return m(c).max_speed_px_s; }));
-  keys.push_back(number_key(p + "force_scale", "", "multiplies pointer.force_scale for this dialect", MappingDef::force_scale_range,
-                            [m](Config& c) -> float& { return m(c).force_scale; }));
+  keys.push_back(number_key(p + "dead_zone_px", "px", "moves smaller than this from the last position sent are ignored",
+                            MappingDef::dead_zone_px_range, [m](Config& c) -> float& { return m(c).dead_zone_px; }));
+  keys.push_back(
+      number_key(p + "max_speed_px_s", "px/s", "fastest a pointer may move; faster samples are limited to it",
+                 MappingDef::max_speed_px_s_range, [m](Config& c) -> float& { return m(c).max_speed_px_s; }));
+  keys.push_back(number_key(p + "force_scale", "", "multiplies pointer.force_scale for this dialect",
+                            MappingDef::force_scale_range, [m](Config& c) -> float& { return m(c).force_scale; }));
   const bool alive_list = d == Dialect::tuio || d == Dialect::tuio2;
-  keys.push_back(duration_key(p + "timeout_ms", "ms", 1e6,
-                              alive_list ? "a cursor silent this long ends even while the alive list holds it (a backstop for a tracker that died; a cursor held still is silent); 0 = pointer.timeout_ms"
-                                         : "a source silent this long ends; 0 = pointer.timeout_ms",
-                              MappingDef::timeout_ms_range, [m](Config& c) -> std::int64_t& { return m(c).timeout_ns; }));
+  keys.push_back(
+      duration_key(p + "timeout_ms", "ms", 1e6,
+                   alive_list ? "a cursor silent this long ends even while the alive list holds it (a backstop for a "
+                                "tracker that died; a cursor held still is silent); 0 = pointer.timeout_ms"
+                              : "a source silent this long ends; 0 = pointer.timeout_ms",
+                   MappingDef::timeout_ms_range, [m](Config& c) -> std::int64_t& { return m(c).timeout_ns; }));
 }
 
 void add_mapping_keys(std::vector<Key>& keys, Dialect d, std::size_t index) {
@@ -498,7 +506,8 @@ std::string check_address_pattern(const Value& v) {
 // never reads (strings and lists).
 std::optional<Value> other_value(const Key& key, const Value& current) {
   switch (key.kind) {
-    case Kind::boolean: return Value{!std::get<bool>(current)};
+    case Kind::boolean:
+      return Value{!std::get<bool>(current)};
     case Kind::integer: {
       if (!std::holds_alternative<std::int64_t>(current)) return Value{static_cast<std::int64_t>(key.min)};
       const auto v = std::get<std::int64_t>(current);
@@ -513,7 +522,8 @@ std::optional<Value> other_value(const Key& key, const Value& current) {
         if (Value{c} != current) return Value{c};
       }
       return std::nullopt;
-    default: return std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -533,22 +543,29 @@ void mark_cloth_rebuilds(std::vector<Key>& keys) {
 std::vector<Key> build_schema() {
   std::vector<Key> k;
   // [cloth]
-  k.push_back(integer_key("cloth.columns", "", "particles per row (the original: 81, i.e. 80 intervals)", sim::ClothDef::columns_range,
-                          [](Config& c) -> int& { return c.sim.cloth.columns; }));
-  k.push_back(integer_key("cloth.rows", "", "particles per column (the original: 57); not used when cloth.pin is \"floor\" or \"top+floor\", which derive the rows", sim::ClothDef::rows_range,
-                          [](Config& c) -> int& { return c.sim.cloth.rows; }));
+  k.push_back(integer_key("cloth.columns", "", "particles per row (the original: 81, i.e. 80 intervals)",
+                          sim::ClothDef::columns_range, [](Config& c) -> int& { return c.sim.cloth.columns; }));
+  k.push_back(integer_key("cloth.rows", "",
+                          "particles per column (the original: 57); not used when cloth.pin is \"floor\" or "
+                          "\"top+floor\", which derive the rows",
+                          sim::ClothDef::rows_range, [](Config& c) -> int& { return c.sim.cloth.rows; }));
   k.push_back(number_key("cloth.spacing", "px", "rest length of every link", sim::ClothDef::spacing_range,
                          [](Config& c) -> float& { return c.sim.cloth.spacing; }));
-  k.push_back(choice_key<PinMode>("cloth.pin", "which particles are fixed; \"floor\" and \"top+floor\" fix the bottom row on the floor line (world.height - world.margin), with as many rows as fit from cloth.top down to it at cloth.spacing, spread evenly",
-                                  {"top", "bottom", "top+bottom", "corners", "none", "floor", "top+floor"},
-                                  {PinMode::top, PinMode::bottom, PinMode::top_bottom, PinMode::corners, PinMode::none, PinMode::floor, PinMode::top_floor},
-                                  [](Config& c) -> PinMode& { return c.sim.cloth.pin; }));
-  k.push_back(integer_key("cloth.pin_every", "", "pin every n-th particle of a pinned edge (curtain rings); the last one is always pinned", sim::ClothDef::pin_every_range,
-                          [](Config& c) -> int& { return c.sim.cloth.pin_every; }));
-  k.push_back(number_key("cloth.stiffness", "", "fraction of each link's error corrected per pass", sim::ClothDef::stiffness_range,
-                         [](Config& c) -> float& { return c.sim.cloth.stiffness; }));
-  k.push_back(number_key("cloth.top", "px", "top edge of the cloth at rest, from the top of the world box", sim::ClothDef::top_range,
-                         [](Config& c) -> float& { return c.sim.cloth.top; }));
+  k.push_back(choice_key<PinMode>(
+      "cloth.pin",
+      "which particles are fixed; \"floor\" and \"top+floor\" fix the bottom row on the floor line (world.height - "
+      "world.margin), with as many rows as fit from cloth.top down to it at cloth.spacing, spread evenly",
+      {"top", "bottom", "top+bottom", "corners", "none", "floor", "top+floor"},
+      {PinMode::top, PinMode::bottom, PinMode::top_bottom, PinMode::corners, PinMode::none, PinMode::floor,
+       PinMode::top_floor},
+      [](Config& c) -> PinMode& { return c.sim.cloth.pin; }));
+  k.push_back(integer_key("cloth.pin_every", "",
+                          "pin every n-th particle of a pinned edge (curtain rings); the last one is always pinned",
+                          sim::ClothDef::pin_every_range, [](Config& c) -> int& { return c.sim.cloth.pin_every; }));
+  k.push_back(number_key("cloth.stiffness", "", "fraction of each link's error corrected per pass",
+                         sim::ClothDef::stiffness_range, [](Config& c) -> float& { return c.sim.cloth.stiffness; }));
+  k.push_back(number_key("cloth.top", "px", "top edge of the cloth at rest, from the top of the world box",
+                         sim::ClothDef::top_range, [](Config& c) -> float& { return c.sim.cloth.top; }));
   // [world]
   k.push_back(number_key("world.width", "px", "width of the world box", sim::WorldDef::size_range,
                          [](Config& c) -> float& { return c.sim.world.width; }));
@@ -556,150 +573,228 @@ std::vector<Key> build_schema() {
                          [](Config& c) -> float& { return c.sim.world.height; }));
   k.push_back(bool_key("world.bounds", "reflect particles off the world box walls",
                        [](Config& c) -> bool& { return c.sim.world.bounds; }));
-  k.push_back(number_key("world.margin", "px", "distance of the walls inside the box edges", sim::WorldDef::margin_range,
-                         [](Config& c) -> float& { return c.sim.world.margin; }));
+  k.push_back(number_key("world.margin", "px", "distance of the walls inside the box edges",
+                         sim::WorldDef::margin_range, [](Config& c) -> float& { return c.sim.world.margin; }));
   // [sim]
   k.push_back(duration_key("sim.timestep_ms", "ms", 1e6, "h, the fixed substep length", sim::StepDef::timestep_ms_range,
                            [](Config& c) -> std::int64_t& { return c.sim.step.timestep_ns; }));
   k.push_back(integer_key("sim.iterations", "", "K, relaxation passes per substep", sim::StepDef::iterations_range,
                           [](Config& c) -> int& { return c.sim.step.iterations; }));
-  k.push_back(integer_key("sim.max_substeps", "", "most substeps per frame; the rest of the time is dropped and counted", sim::StepDef::max_substeps_range,
-                          [](Config& c) -> int& { return c.sim.step.max_substeps; }));
-  k.push_back(number_key("sim.gravity", "px/s^2", "acceleration of gravity, down; 196 is what the original showed (its nominal 392 entered as 0.5·a·dt²)", sim::StepDef::gravity_range,
-                         [](Config& c) -> float& { return c.sim.step.gravity; }));
+  k.push_back(integer_key("sim.max_substeps", "",
+                          "most substeps per frame; the rest of the time is dropped and counted",
+                          sim::StepDef::max_substeps_range, [](Config& c) -> int& { return c.sim.step.max_substeps; }));
+  k.push_back(number_key(
+      "sim.gravity", "px/s^2",
+      "acceleration of gravity, down; 196 is what the original showed (its nominal 392 entered as 0.5·a·dt²)",
+      sim::StepDef::gravity_range, [](Config& c) -> float& { return c.sim.step.gravity; }));
   k.push_back(bool_key("sim.gravity_enabled", "gravity on (the 'g' key and /curtain/gravity toggle it)",
                        [](Config& c) -> bool& { return c.sim.step.gravity_enabled; }));
-  k.push_back(number_key("sim.damping", "1/s", "velocity decays as exp(-damping·t); 0.15 matches the original at its 15 ms step", sim::StepDef::damping_range,
-                         [](Config& c) -> float& { return c.sim.step.damping; }));
-  k.push_back(threads_key("sim.threads", "threads stepping the cloth; \"auto\" = 1 up to " +
-                          std::to_string(sim::kAutoThreadsParticles) + " particles (where a second thread does not reliably pay), else every hardware thread; results are bit-identical for any count",
+  k.push_back(number_key("sim.damping", "1/s",
+                         "velocity decays as exp(-damping·t); 0.15 matches the original at its 15 ms step",
+                         sim::StepDef::damping_range, [](Config& c) -> float& { return c.sim.step.damping; }));
+  k.push_back(threads_key("sim.threads",
+                          "threads stepping the cloth; \"auto\" = 1 up to " +
+                              std::to_string(sim::kAutoThreadsParticles) +
+                              " particles (where a second thread does not reliably pay), else every hardware thread; "
+                              "results are bit-identical for any count",
                           sim::StepDef::threads_range, [](Config& c) -> int& { return c.sim.step.threads; }));
   k.push_back(simd_key());
-  k.push_back(bool_key("sim.sleep", "let a still cloth with nobody near it sleep (an empty gallery costs almost no CPU)",
+  k.push_back(bool_key("sim.sleep",
+                       "let a still cloth with nobody near it sleep (an empty gallery costs almost no CPU)",
                        [](Config& c) -> bool& { return c.sim.step.sleep; }));
-  k.push_back(number_key("sim.sleep_speed", "px/s", "a particle slower than this counts as still", sim::StepDef::sleep_speed_range,
-                         [](Config& c) -> float& { return c.sim.step.sleep_speed; }));
-  k.push_back(duration_key("sim.sleep_after_s", "s", 1e9, "how long the cloth must be still before it sleeps", sim::StepDef::sleep_delay_s_range,
+  k.push_back(number_key("sim.sleep_speed", "px/s", "a particle slower than this counts as still",
+                         sim::StepDef::sleep_speed_range, [](Config& c) -> float& { return c.sim.step.sleep_speed; }));
+  k.push_back(duration_key("sim.sleep_after_s", "s", 1e9, "how long the cloth must be still before it sleeps",
+                           sim::StepDef::sleep_delay_s_range,
                            [](Config& c) -> std::int64_t& { return c.sim.step.sleep_delay_ns; }));
   // [tear]
   k.push_back(bool_key("tear.enabled", "links may break (off: the tear test costs nothing)",
                        [](Config& c) -> bool& { return c.sim.tear.enabled; }));
-  k.push_back(number_key("tear.distance", "px", "a link longer than this breaks; must exceed cloth.spacing; inf never tears", sim::TearDef::distance_range,
-                         [](Config& c) -> float& { return c.sim.tear.distance; }));
+  k.push_back(number_key("tear.distance", "px",
+                         "a link longer than this breaks; must exceed cloth.spacing; inf never tears",
+                         sim::TearDef::distance_range, [](Config& c) -> float& { return c.sim.tear.distance; }));
   // [pointer]
-  k.push_back(number_key("pointer.influence_radius", "px", "particles this close to a pointer's path move with it", sim::PointerDef::influence_radius_range,
+  k.push_back(number_key("pointer.influence_radius", "px", "particles this close to a pointer's path move with it",
+                         sim::PointerDef::influence_radius_range,
                          [](Config& c) -> float& { return c.sim.pointer.influence_radius; }));
-  k.push_back(choice_key<sim::InfluenceProfile>("pointer.profile", "how influence falls off: original (inside pointer.influence_radius a particle takes the hand's motion, outside nothing; the motion spread over whole substeps) or smooth (falls smoothly to 0 at the radius and follows the hand's path in time, so the motion converges as sim.timestep_ms shrinks)",
-                                                {"original", "smooth"}, {sim::InfluenceProfile::original, sim::InfluenceProfile::smooth},
-                                                [](Config& c) -> sim::InfluenceProfile& { return c.sim.pointer.profile; }));
-  k.push_back(number_key("pointer.tear_radius", "px", "particles this close to a tearing pointer's path lose their links", sim::PointerDef::tear_radius_range,
-                         [](Config& c) -> float& { return c.sim.pointer.tear_radius; }));
-  k.push_back(number_key("pointer.force_scale", "", "multiplies the displacement pointers give the cloth (lower = gentler)", sim::PointerDef::force_scale_range,
-                         [](Config& c) -> float& { return c.sim.pointer.force_scale; }));
-  k.push_back(duration_key("pointer.timeout_ms", "ms", 1e6, "a source silent this long ends; its next sample is a re-entry", sim::PointerDef::timeout_ms_range,
-                           [](Config& c) -> std::int64_t& { return c.sim.pointer.timeout_ns; }));
-  k.push_back(number_key("pointer.mouse_force_scale", "", "multiplies pointer.force_scale for the mouse", input::InputDef::mouse_force_scale_range,
+  k.push_back(choice_key<sim::InfluenceProfile>(
+      "pointer.profile",
+      "how influence falls off: original (inside pointer.influence_radius a particle takes the hand's motion, outside "
+      "nothing; the motion spread over whole substeps) or smooth (falls smoothly to 0 at the radius and follows the "
+      "hand's path in time, so the motion converges as sim.timestep_ms shrinks)",
+      {"original", "smooth"}, {sim::InfluenceProfile::original, sim::InfluenceProfile::smooth},
+      [](Config& c) -> sim::InfluenceProfile& { return c.sim.pointer.profile; }));
+  k.push_back(
+      number_key("pointer.tear_radius", "px", "particles this close to a tearing pointer's path lose their links",
+                 sim::PointerDef::tear_radius_range, [](Config& c) -> float& { return c.sim.pointer.tear_radius; }));
+  k.push_back(
+      number_key("pointer.force_scale", "", "multiplies the displacement pointers give the cloth (lower = gentler)",
+                 sim::PointerDef::force_scale_range, [](Config& c) -> float& { return c.sim.pointer.force_scale; }));
+  k.push_back(duration_key(
+      "pointer.timeout_ms", "ms", 1e6, "a source silent this long ends; its next sample is a re-entry",
+      sim::PointerDef::timeout_ms_range, [](Config& c) -> std::int64_t& { return c.sim.pointer.timeout_ns; }));
+  k.push_back(number_key("pointer.mouse_force_scale", "", "multiplies pointer.force_scale for the mouse",
+                         input::InputDef::mouse_force_scale_range,
                          [](Config& c) -> float& { return c.input.mouse_force_scale; }));
   // [osc]
-  k.push_back(string_key("osc.bind", "address the listeners bind to; a LAN address logs a warning naming the allow lists",
-                         [](Config& c) -> std::string& { return c.input.osc.bind; },
-                         [](const Value& v) { return check_ip(std::get<std::string>(v)); }));
-  k.push_back(integer_list_key("osc.ports", "UDP ports; each decodes every dialect; [] disables OSC input", input::OscDef::ports_range,
+  k.push_back(string_key(
+      "osc.bind", "address the listeners bind to; a LAN address logs a warning naming the allow lists",
+      [](Config& c) -> std::string& { return c.input.osc.bind; },
+      [](const Value& v) { return check_ip(std::get<std::string>(v)); }));
+  k.push_back(integer_list_key("osc.ports", "UDP ports; each decodes every dialect; [] disables OSC input",
+                               input::OscDef::ports_range,
                                [](Config& c) -> std::vector<int>& { return c.input.osc.ports; }));
-  k.push_back(string_key("osc.synapse_keepalive", "host:port that receives Synapse keep-alives every 2 s; \"\" turns them off",
-                         [](Config& c) -> std::string& { return c.input.osc.synapse_keepalive; },
-                         [](const Value& v) {
-                           const auto& s = std::get<std::string>(v);
-                           return s.empty() ? std::string{} : check_endpoint(s);
-                         }));
-  k.push_back(integer_key("osc.max_datagram", "bytes", "larger datagrams are counted as oversized and dropped", input::OscDef::max_datagram_range,
+  k.push_back(string_key(
+      "osc.synapse_keepalive", "host:port that receives Synapse keep-alives every 2 s; \"\" turns them off",
+      [](Config& c) -> std::string& { return c.input.osc.synapse_keepalive; },
+      [](const Value& v) {
+        const auto& s = std::get<std::string>(v);
+        return s.empty() ? std::string{} : check_endpoint(s);
+      }));
+  k.push_back(integer_key("osc.max_datagram", "bytes", "larger datagrams are counted as oversized and dropped",
+                          input::OscDef::max_datagram_range,
                           [](Config& c) -> int& { return c.input.osc.max_datagram; }));
-  k.push_back(integer_key("osc.receive_buffer", "bytes", "kernel receive buffer per socket", input::OscDef::receive_buffer_range,
+  k.push_back(integer_key("osc.receive_buffer", "bytes", "kernel receive buffer per socket",
+                          input::OscDef::receive_buffer_range,
                           [](Config& c) -> int& { return c.input.osc.receive_buffer; }));
   // [control]
-  k.push_back(string_list_key("control.allow", "senders whose /curtain/reset, gravity, set and status are honoured",
-                              [](Config& c) -> std::vector<std::string>& { return c.input.control.allow; }, check_ip_list));
-  k.push_back(number_key("control.max_replies_per_s", "1/s", "most /curtain/status replies per second over all senders; the rest are counted, not answered; 0 = never reply", input::ControlDef::max_replies_per_s_range,
-                         [](Config& c) -> double& { return c.input.control.max_replies_per_s; }));
+  k.push_back(string_list_key(
+      "control.allow", "senders whose /curtain/reset, gravity, set and status are honoured",
+      [](Config& c) -> std::vector<std::string>& { return c.input.control.allow; }, check_ip_list));
+  k.push_back(number_key(
+      "control.max_replies_per_s", "1/s",
+      "most /curtain/status replies per second over all senders; the rest are counted, not answered; 0 = never reply",
+      input::ControlDef::max_replies_per_s_range,
+      [](Config& c) -> double& { return c.input.control.max_replies_per_s; }));
   // [input]
-  k.push_back(integer_key("input.max_sources", "", "most sources tracked at once; the oldest is evicted beyond it", input::InputDef::max_sources_range,
-                          [](Config& c) -> int& { return c.input.max_sources; }));
-  k.push_back(string_list_key("input.allow", "senders whose input is accepted; [] accepts any",
-                              [](Config& c) -> std::vector<std::string>& { return c.input.allow; }, check_ip_list));
-  k.push_back(integer_key("input.queue_capacity", "samples", "samples waiting for the sim; beyond it they are dropped and counted", input::InputDef::queue_capacity_range,
-                          [](Config& c) -> int& { return c.input.queue_capacity; }));
+  k.push_back(integer_key("input.max_sources", "", "most sources tracked at once; the oldest is evicted beyond it",
+                          input::InputDef::max_sources_range, [](Config& c) -> int& { return c.input.max_sources; }));
+  k.push_back(string_list_key(
+      "input.allow", "senders whose input is accepted; [] accepts any",
+      [](Config& c) -> std::vector<std::string>& { return c.input.allow; }, check_ip_list));
+  k.push_back(integer_key(
+      "input.queue_capacity", "samples", "samples waiting for the sim; beyond it they are dropped and counted",
+      input::InputDef::queue_capacity_range, [](Config& c) -> int& { return c.input.queue_capacity; }));
   // [events]
-  k.push_back(string_list_key("events.targets", "\"host:port\" receivers of tear, pointer enter/leave and reset events; at most 16, since every event goes to each",
-                              [](Config& c) -> std::vector<std::string>& { return c.events.targets; },
-                              [](const Value& v) -> std::string {
-                                const std::size_t n = std::get<std::vector<std::string>>(v).size();
-                                if (n > EventsDef::kMaxTargets) {
-                                  return std::to_string(n) + " targets; at most " + std::to_string(EventsDef::kMaxTargets) +
-                                         " (each event is sent to every one)";
-                                }
-                                return check_endpoint_list(v);
-                              }));
-  k.push_back(number_key("events.max_per_s", "1/s", "most events sent per second (each goes to every target); extra enter/leave events are dropped and counted, tears wait for the next event", EventsDef::max_per_s_range,
-                         [](Config& c) -> double& { return c.events.max_per_s; }));
+  k.push_back(string_list_key(
+      "events.targets",
+      "\"host:port\" receivers of tear, pointer enter/leave and reset events; at most 16, since every event goes to "
+      "each",
+      [](Config& c) -> std::vector<std::string>& { return c.events.targets; },
+      [](const Value& v) -> std::string {
+        const std::size_t n = std::get<std::vector<std::string>>(v).size();
+        if (n > EventsDef::kMaxTargets) {
+          return std::to_string(n) + " targets; at most " + std::to_string(EventsDef::kMaxTargets) +
+                 " (each event is sent to every one)";
+        }
+        return check_endpoint_list(v);
+      }));
+  k.push_back(number_key("events.max_per_s", "1/s",
+                         "most events sent per second (each goes to every target); extra enter/leave events are "
+                         "dropped and counted, tears wait for the next event",
+                         EventsDef::max_per_s_range, [](Config& c) -> double& { return c.events.max_per_s; }));
   // [replay]
-  k.push_back(number_key("replay.max_gap_s", "s", "a longer gap between recorded datagrams is shortened to this (and counted); a jump back over 1 s is held", ReplayDef::max_gap_s_range,
-                         [](Config& c) -> double& { return c.replay.max_gap_s; }));
+  k.push_back(number_key(
+      "replay.max_gap_s", "s",
+      "a longer gap between recorded datagrams is shortened to this (and counted); a jump back over 1 s is held",
+      ReplayDef::max_gap_s_range, [](Config& c) -> double& { return c.replay.max_gap_s; }));
   // [record]
-  k.push_back(integer_key("record.keep", "", "files --record keeps, the current one included; an existing file is rotated to F.1.pcap, never overwritten", RecordDef::keep_range,
-                          [](Config& c) -> int& { return c.record.keep; }));
-  k.push_back(zero_or_at_least(
-      number_key("record.rotate_mb", "MB", "start a new recording file at this size; 0 = never, else at least 1 (and a file is at least 1 s old), so a flood or a tiny setting cannot start a file per datagram", RecordDef::rotate_mb_range,
-                 [](Config& c) -> double& { return c.record.rotate_mb; }),
-      RecordDef::rotate_mb_floor));
-  k.push_back(zero_or_at_least(
-      number_key("record.rotate_s", "s", "start a new recording file after this long; 0 = never, else at least 1: a file rotates at most once a second", RecordDef::rotate_s_range,
-                 [](Config& c) -> double& { return c.record.rotate_s; }),
-      RecordDef::rotate_s_floor));
+  k.push_back(integer_key(
+      "record.keep", "",
+      "files --record keeps, the current one included; an existing file is rotated to F.1.pcap, never overwritten",
+      RecordDef::keep_range, [](Config& c) -> int& { return c.record.keep; }));
+  k.push_back(
+      zero_or_at_least(number_key("record.rotate_mb", "MB",
+                                  "start a new recording file at this size; 0 = never, else at least 1 (and a file is "
+                                  "at least 1 s old), so a flood or a tiny setting cannot start a file per datagram",
+                                  RecordDef::rotate_mb_range, [](Config& c) -> double& { return c.record.rotate_mb; }),
+                       RecordDef::rotate_mb_floor));
+  k.push_back(
+      zero_or_at_least(number_key("record.rotate_s", "s",
+                                  "start a new recording file after this long; 0 = never, else at least 1: a file "
+                                  "rotates at most once a second",
+                                  RecordDef::rotate_s_range, [](Config& c) -> double& { return c.record.rotate_s; }),
+                       RecordDef::rotate_s_floor));
   // [reset]
-  k.push_back(number_key("reset.idle_s", "s", "restart after this long with no source while the cloth is torn; 0 = off", ResetDef::idle_s_range,
-                         [](Config& c) -> double& { return c.reset.idle_s; }));
-  k.push_back(number_key("reset.torn_fraction", "", "restart when more than this fraction of links is torn; 0 = off", ResetDef::torn_fraction_range,
-                         [](Config& c) -> double& { return c.reset.torn_fraction; }));
+  k.push_back(number_key("reset.idle_s", "s", "restart after this long with no source while the cloth is torn; 0 = off",
+                         ResetDef::idle_s_range, [](Config& c) -> double& { return c.reset.idle_s; }));
+  k.push_back(number_key("reset.torn_fraction", "", "restart when more than this fraction of links is torn; 0 = off",
+                         ResetDef::torn_fraction_range, [](Config& c) -> double& { return c.reset.torn_fraction; }));
   // [log]
-  k.push_back(number_key("log.status_s", "s", "one status line every this many seconds; 0 = off", LogDef::status_s_range,
-                         [](Config& c) -> double& { return c.log.status_s; }));
+  k.push_back(number_key("log.status_s", "s", "one status line every this many seconds; 0 = off",
+                         LogDef::status_s_range, [](Config& c) -> double& { return c.log.status_s; }));
   k.push_back(string_choice_key("log.level", "least severe messages logged", {"debug", "info", "warn", "error"},
                                 [](Config& c) -> std::string& { return c.log.level; }));
   // [render]
-  k.push_back(integer_key("render.window_width", "screen px", "window width when not fullscreen", render::RenderDef::window_size_range,
+  k.push_back(integer_key("render.window_width", "screen px", "window width when not fullscreen",
+                          render::RenderDef::window_size_range,
                           [](Config& c) -> int& { return c.render.window_width; }));
-  k.push_back(integer_key("render.window_height", "screen px", "window height when not fullscreen", render::RenderDef::window_size_range,
+  k.push_back(integer_key("render.window_height", "screen px", "window height when not fullscreen",
+                          render::RenderDef::window_size_range,
                           [](Config& c) -> int& { return c.render.window_height; }));
-  k.push_back(string_choice_key("render.window", "auto: a window if there is a display, else headless; required: wait render.display_wait_s for one, then exit 1 (for a supervisor to retry); off: headless", {"auto", "required", "off"},
+  k.push_back(string_choice_key("render.window",
+                                "auto: a window if there is a display, else headless; required: wait "
+                                "render.display_wait_s for one, then exit 1 (for a supervisor to retry); off: headless",
+                                {"auto", "required", "off"},
                                 [](Config& c) -> std::string& { return c.render.window; }));
-  k.push_back(number_key("render.display_wait_s", "s", "how long render.window = \"required\" waits for a display before exiting 1", render::RenderDef::display_wait_s_range,
-                         [](Config& c) -> double& { return c.render.display_wait_s; }));
+  k.push_back(number_key(
+      "render.display_wait_s", "s", "how long render.window = \"required\" waits for a display before exiting 1",
+      render::RenderDef::display_wait_s_range, [](Config& c) -> double& { return c.render.display_wait_s; }));
   k.push_back(bool_key("render.fullscreen", "start fullscreen (the 'f' key toggles)",
                        [](Config& c) -> bool& { return c.render.fullscreen; }));
-  k.push_back(integer_key("render.display", "", "display index (from 0) for the window and fullscreen; one that does not exist is an error listing the displays there are", render::RenderDef::display_range,
-                          [](Config& c) -> int& { return c.render.display; }));
+  k.push_back(integer_key("render.display", "",
+                          "display index (from 0) for the window and fullscreen; one that does not exist is an error "
+                          "listing the displays there are",
+                          render::RenderDef::display_range, [](Config& c) -> int& { return c.render.display; }));
   k.push_back(bool_key("render.hide_cursor", "hide the mouse cursor over the window",
                        [](Config& c) -> bool& { return c.render.hide_cursor; }));
-  k.push_back(bool_key("render.vsync", "wait for the display refresh",
-                       [](Config& c) -> bool& { return c.render.vsync; }));
-  k.push_back(integer_key("render.max_fps", "1/s", "most frames per second of the window, whether or not vsync takes; 0 = no cap (never slows the sim)", render::RenderDef::max_fps_range,
-                          [](Config& c) -> int& { return c.render.max_fps; }));
-  k.push_back(string_key("render.background", "background colour", [](Config& c) -> std::string& { return c.render.background; }, check_colour));
-  k.push_back(string_key("render.line_color", "link colour", [](Config& c) -> std::string& { return c.render.line_color; }, check_colour));
+  k.push_back(
+      bool_key("render.vsync", "wait for the display refresh", [](Config& c) -> bool& { return c.render.vsync; }));
+  k.push_back(
+      integer_key("render.max_fps", "1/s",
+                  "most frames per second of the window, whether or not vsync takes; 0 = no cap (never slows the sim)",
+                  render::RenderDef::max_fps_range, [](Config& c) -> int& { return c.render.max_fps; }));
+  k.push_back(string_key(
+      "render.background", "background colour", [](Config& c) -> std::string& { return c.render.background; },
+      check_colour));
+  k.push_back(string_key(
+      "render.line_color", "link colour", [](Config& c) -> std::string& { return c.render.line_color; }, check_colour));
   k.push_back(number_key("render.line_width", "screen px", "link line width", render::RenderDef::line_width_range,
                          [](Config& c) -> float& { return c.render.line_width; }));
-  k.push_back(string_choice_key("render.style", "how the cloth is drawn: lines (the original: black links on white); shaded (cells filled with render.cloth_color, darker where folded, render.back_color where turned over); textured (render.texture on the cloth, shaded the same way). A torn cell shows what is behind", {"lines", "shaded", "textured"},
-                                [](Config& c) -> std::string& { return c.render.style; }));
-  k.push_back(string_key("render.texture", "PNG or JPEG image on the cloth in the textured style, stretched over its rest rectangle; a relative path is relative to the config file's directory", [](Config& c) -> std::string& { return c.render.texture; }));
-  k.push_back(string_key("render.backdrop", "PNG or JPEG image behind the curtain, stretched over the world box and seen through tears (any style); \"\" = render.background", [](Config& c) -> std::string& { return c.render.backdrop; }));
-  k.push_back(integer_key("render.max_image_pixels", "px", "most pixels (width x height) render.texture or render.backdrop may have, checked from the header before decoding; a decode may also use at most 20 bytes per pixel of it. 4096 x 4096 by default: twice a 4K projector's pixels, and an image is never shown larger than the window", render::RenderDef::max_image_pixels_range,
-                          [](Config& c) -> std::int64_t& { return c.render.max_image_pixels; }));
-  k.push_back(string_key("render.cloth_color", "front colour of the cloth in the shaded style", [](Config& c) -> std::string& { return c.render.cloth_color; }, check_colour));
-  k.push_back(string_key("render.back_color", "colour where the cloth has turned over (shaded, textured); \"\" = the front darkened", [](Config& c) -> std::string& { return c.render.back_color; },
-                         [](const Value& v) { return std::get<std::string>(v).empty() ? std::string() : check_colour(v); }));
-  k.push_back(number_key("render.fold_shading", "", "how dark a fully compressed cell gets (shaded, textured): brightness = 1 - fold_shading x (1 - area / rest area); 0 = flat", render::RenderDef::fold_shading_range,
+  k.push_back(
+      string_choice_key("render.style",
+                        "how the cloth is drawn: lines (the original: black links on white); shaded (cells filled with "
+                        "render.cloth_color, darker where folded, render.back_color where turned over); textured "
+                        "(render.texture on the cloth, shaded the same way). A torn cell shows what is behind",
+                        {"lines", "shaded", "textured"}, [](Config& c) -> std::string& { return c.render.style; }));
+  k.push_back(string_key("render.texture",
+                         "PNG or JPEG image on the cloth in the textured style, stretched over its rest rectangle; a "
+                         "relative path is relative to the config file's directory",
+                         [](Config& c) -> std::string& { return c.render.texture; }));
+  k.push_back(string_key("render.backdrop",
+                         "PNG or JPEG image behind the curtain, stretched over the world box and seen through tears "
+                         "(any style); \"\" = render.background",
+                         [](Config& c) -> std::string& { return c.render.backdrop; }));
+  k.push_back(integer_key(
+      "render.max_image_pixels", "px",
+      "most pixels (width x height) render.texture or render.backdrop may have, checked from the header before "
+      "decoding; a decode may also use at most 20 bytes per pixel of it. 4096 x 4096 by default: twice a 4K "
+      "projector's pixels, and an image is never shown larger than the window",
+      render::RenderDef::max_image_pixels_range, [](Config& c) -> std::int64_t& { return c.render.max_image_pixels; }));
+  k.push_back(string_key(
+      "render.cloth_color", "front colour of the cloth in the shaded style",
+      [](Config& c) -> std::string& { return c.render.cloth_color; }, check_colour));
+  k.push_back(string_key(
+      "render.back_color", "colour where the cloth has turned over (shaded, textured); \"\" = the front darkened",
+      [](Config& c) -> std::string& { return c.render.back_color; },
+      [](const Value& v) { return std::get<std::string>(v).empty() ? std::string() : check_colour(v); }));
+  k.push_back(number_key("render.fold_shading", "",
+                         "how dark a fully compressed cell gets (shaded, textured): brightness = 1 - fold_shading x (1 "
+                         "- area / rest area); 0 = flat",
+                         render::RenderDef::fold_shading_range,
                          [](Config& c) -> float& { return c.render.fold_shading; }));
-  k.push_back(bool_key("render.interpolate", "draw positions interpolated between the last two substeps (never changes the sim)",
+  k.push_back(bool_key("render.interpolate",
+                       "draw positions interpolated between the last two substeps (never changes the sim)",
                        [](Config& c) -> bool& { return c.render.interpolate; }));
   k.push_back(bool_key("render.hud", "show the HUD at start (the 'h' key toggles)",
                        [](Config& c) -> bool& { return c.render.hud; }));
@@ -707,7 +802,9 @@ std::vector<Key> build_schema() {
                        [](Config& c) -> bool& { return c.render.markers; }));
   k.push_back(bool_key("render.panel", "show the tuning panel at start (the 'p' key toggles)",
                        [](Config& c) -> bool& { return c.render.panel; }));
-  k.push_back(bool_key("render.raw_overlay", "show the raw-input overlay at start (the 'i' key toggles): each source's raw point, its mapped point, the gate's reading and why a sample did nothing",
+  k.push_back(bool_key("render.raw_overlay",
+                       "show the raw-input overlay at start (the 'i' key toggles): each source's raw point, its mapped "
+                       "point, the gate's reading and why a sample did nothing",
                        [](Config& c) -> bool& { return c.render.raw_overlay; }));
   k.push_back(string_choice_key("render.quit_key", "key that quits; \"none\" for galleries", {"escape", "q", "none"},
                                 [](Config& c) -> std::string& { return c.render.quit_key; }));
@@ -765,13 +862,27 @@ std::string quote(std::string_view s) {
   std::string out = "\"";
   for (char ch : s) {
     switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\b': out += "\\b"; break;
-      case '\t': out += "\\t"; break;
-      case '\n': out += "\\n"; break;
-      case '\f': out += "\\f"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (is_control(ch)) {
           out += "\\u00";
@@ -814,44 +925,64 @@ std::vector<Key> custom_mapping_keys(const std::string& name) {
   std::vector<Key> k;
   const std::string p = "custom." + name + ".";
   auto c_of = [name](Config& c) -> CustomMappingDef& { return custom_named(c, name); };
-  k.push_back(string_key(p + "address", "the OSC address pattern of the messages with points: '/'-separated literal parts, * (any one part), {id} (the part names the source), {joint} (names the joint); required",
-                         [c_of](Config& c) -> std::string& { return c_of(c).address; }, check_address_pattern));
-  k.push_back(string_key(p + "types", "the type tags the message must have, without the ',' (e.g. \"sfff\"); \"\" = any whose coordinates are numbers",
-                         [c_of](Config& c) -> std::string& { return c_of(c).types; }, [](const Value& v) -> std::string {
-                           const auto& s = std::get<std::string>(v);
-                           const bool ok = std::all_of(s.begin(), s.end(), [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)) != 0; });
-                           return ok ? "" : "expected type tag letters such as \"sfff\", got " + shown_value(v);
-                         }));
+  k.push_back(string_key(
+      p + "address",
+      "the OSC address pattern of the messages with points: '/'-separated literal parts, * (any one part), {id} (the "
+      "part names the source), {joint} (names the joint); required",
+      [c_of](Config& c) -> std::string& { return c_of(c).address; }, check_address_pattern));
+  k.push_back(string_key(
+      p + "types",
+      "the type tags the message must have, without the ',' (e.g. \"sfff\"); \"\" = any whose coordinates are numbers",
+      [c_of](Config& c) -> std::string& { return c_of(c).types; },
+      [](const Value& v) -> std::string {
+        const auto& s = std::get<std::string>(v);
+        const bool ok =
+            std::all_of(s.begin(), s.end(), [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)) != 0; });
+        return ok ? "" : "expected type tag letters such as \"sfff\", got " + shown_value(v);
+      }));
   auto arg_key = [&](const char* leaf, const char* help, int CustomMappingDef::*field) {
     k.push_back(integer_key(p + leaf, "", help, CustomMappingDef::arg_range,
                             [c_of, field](Config& c) -> int& { return c_of(c).*field; }));
   };
-  arg_key("id_arg", "argument (from 0) that holds the source id, a string or int; -1 = none ({id} in the address, or one source)", &CustomMappingDef::id_arg);
-  arg_key("joint_arg", "argument that holds the joint name; -1 = none ({joint}, point_names, or no joint)", &CustomMappingDef::joint_arg);
+  arg_key("id_arg",
+          "argument (from 0) that holds the source id, a string or int; -1 = none ({id} in the address, or one source)",
+          &CustomMappingDef::id_arg);
+  arg_key("joint_arg", "argument that holds the joint name; -1 = none ({joint}, point_names, or no joint)",
+          &CustomMappingDef::joint_arg);
   arg_key("x_arg", "argument that holds x (a float or int)", &CustomMappingDef::x_arg);
   arg_key("y_arg", "argument that holds y", &CustomMappingDef::y_arg);
   arg_key("z_arg", "argument that holds z, the depth for gate = \"depth\"; -1 = none", &CustomMappingDef::z_arg);
-  k.push_back(integer_key(p + "points", "", "points in one message (e.g. 21 hand landmarks); point k's arguments are stride × k after the first's", CustomMappingDef::points_range,
-                          [c_of](Config& c) -> int& { return c_of(c).points; }));
-  k.push_back(integer_key(p + "stride", "", "arguments from one point to the next, when points > 1", CustomMappingDef::stride_range,
-                          [c_of](Config& c) -> int& { return c_of(c).stride; }));
-  k.push_back(string_list_key(p + "point_names", "joint names of the points, in order; [] = \"0\", \"1\", ...",
-                              [c_of](Config& c) -> std::vector<std::string>& { return c_of(c).point_names; }, check_names));
+  k.push_back(integer_key(
+      p + "points", "",
+      "points in one message (e.g. 21 hand landmarks); point k's arguments are stride × k after the first's",
+      CustomMappingDef::points_range, [c_of](Config& c) -> int& { return c_of(c).points; }));
+  k.push_back(integer_key(p + "stride", "", "arguments from one point to the next, when points > 1",
+                          CustomMappingDef::stride_range, [c_of](Config& c) -> int& { return c_of(c).stride; }));
+  k.push_back(string_list_key(
+      p + "point_names", "joint names of the points, in order; [] = \"0\", \"1\", ...",
+      [c_of](Config& c) -> std::vector<std::string>& { return c_of(c).point_names; }, check_names));
   k.push_back(number_key(p + "z_to_m", "m per unit", "z to metres (0.001 for mm)", CustomMappingDef::z_to_m_range,
                          [c_of](Config& c) -> float& { return c_of(c).z_to_m; }));
-  k.push_back(string_key(p + "end_address", "address pattern of the message that ends a user (every joint of it); \"\" = users end by timeout",
-                         [c_of](Config& c) -> std::string& { return c_of(c).end_address; },
-                         [](const Value& v) { return std::get<std::string>(v).empty() ? std::string() : check_address_pattern(v); }));
-  k.push_back(integer_key(p + "end_id_arg", "", "argument of the end message that holds the user's id; -1 = {id} in its address, or the one user", CustomMappingDef::arg_range,
-                          [c_of](Config& c) -> int& { return c_of(c).end_id_arg; }));
-  k.push_back(string_list_key(p + "ignore_addresses", "address patterns of the bridge's other messages (a user starts, a frame ends): claimed, so not counted as unknown",
-                              [c_of](Config& c) -> std::vector<std::string>& { return c_of(c).ignore_addresses; },
-                              [](const Value& v) -> std::string {
-                                for (const std::string& s : std::get<std::vector<std::string>>(v)) {
-                                  if (std::string problem = check_address_pattern(Value{s}); !problem.empty()) return problem;
-                                }
-                                return "";
-                              }));
+  k.push_back(string_key(
+      p + "end_address",
+      "address pattern of the message that ends a user (every joint of it); \"\" = users end by timeout",
+      [c_of](Config& c) -> std::string& { return c_of(c).end_address; },
+      [](const Value& v) { return std::get<std::string>(v).empty() ? std::string() : check_address_pattern(v); }));
+  k.push_back(
+      integer_key(p + "end_id_arg", "",
+                  "argument of the end message that holds the user's id; -1 = {id} in its address, or the one user",
+                  CustomMappingDef::arg_range, [c_of](Config& c) -> int& { return c_of(c).end_id_arg; }));
+  k.push_back(string_list_key(
+      p + "ignore_addresses",
+      "address patterns of the bridge's other messages (a user starts, a frame ends): claimed, so not counted as "
+      "unknown",
+      [c_of](Config& c) -> std::vector<std::string>& { return c_of(c).ignore_addresses; },
+      [](const Value& v) -> std::string {
+        for (const std::string& s : std::get<std::vector<std::string>>(v)) {
+          if (std::string problem = check_address_pattern(Value{s}); !problem.empty()) return problem;
+        }
+        return "";
+      }));
   add_mapping_fields(k, p, Dialect::custom, [c_of](Config& c) -> input::MappingDef& { return c_of(c).mapping; });
   return k;
 }
@@ -865,8 +996,7 @@ const Key* find_key(std::string_view name) {
 
 bool is_section(std::string_view name) {
   for (const Key& k : schema()) {
-    if (k.name.size() > name.size() && k.name.compare(0, name.size(), name) == 0 &&
-        k.name[name.size()] == '.') {
+    if (k.name.size() > name.size() && k.name.compare(0, name.size(), name) == 0 && k.name[name.size()] == '.') {
       return true;
     }
   }
@@ -954,9 +1084,7 @@ std::string suggest_key(std::string_view unknown) {
 }
 
 std::string validate_value(const Key& key, Value& value) {
-  auto type_error = [&](const char*) {
-    return "expected " + describe(key) + ", got " + shown_value(value);
-  };
+  auto type_error = [&](const char*) { return "expected " + describe(key) + ", got " + shown_value(value); };
   auto check_range = [&](double v) -> std::string {
     const bool below = key.min_exclusive ? !(v > key.min) : !(v >= key.min);
     if (std::isnan(v) || below || v > key.max) {
@@ -970,8 +1098,7 @@ std::string validate_value(const Key& key, Value& value) {
       if (!std::holds_alternative<bool>(value)) return type_error("true or false");
       break;
     case Kind::integer:
-      if (!key.word.empty() && std::holds_alternative<std::string>(value) &&
-          std::get<std::string>(value) == key.word) {
+      if (!key.word.empty() && std::holds_alternative<std::string>(value) && std::get<std::string>(value) == key.word) {
         break;
       }
       if (!std::holds_alternative<std::int64_t>(value)) return type_error("an integer");
@@ -1002,8 +1129,7 @@ std::string validate_value(const Key& key, Value& value) {
       if (!std::holds_alternative<std::vector<std::int64_t>>(value)) return type_error("a list of integers");
       for (std::int64_t e : std::get<std::vector<std::int64_t>>(value)) {
         if (static_cast<double>(e) < key.min || static_cast<double>(e) > key.max) {
-          return std::to_string(e) + " is out of range [" + bound_text(key.min) + ", " +
-                 bound_text(key.max) + "]";
+          return std::to_string(e) + " is out of range [" + bound_text(key.min) + ", " + bound_text(key.max) + "]";
         }
       }
       break;
@@ -1051,25 +1177,31 @@ std::string describe(const Key& key) {
   auto range = [&](const char* what) {
     std::string s = what;
     if (std::isfinite(key.min) || std::isfinite(key.max)) {
-      s += std::string(", ") + (key.min_exclusive ? "(" : "[") + bound_text(key.min) + ", " +
-           bound_text(key.max) + "]";
+      s += std::string(", ") + (key.min_exclusive ? "(" : "[") + bound_text(key.min) + ", " + bound_text(key.max) + "]";
     }
     if (!key.unit.empty()) s += ", " + key.unit;
     return s;
   };
   switch (key.kind) {
-    case Kind::boolean: return "true or false";
-    case Kind::integer: return range("integer") + (key.word.empty() ? "" : " or " + quote(key.word));
-    case Kind::number: return range("number");
-    case Kind::string: return "string";
+    case Kind::boolean:
+      return "true or false";
+    case Kind::integer:
+      return range("integer") + (key.word.empty() ? "" : " or " + quote(key.word));
+    case Kind::number:
+      return range("number");
+    case Kind::string:
+      return "string";
     case Kind::choice: {
       std::string s = "one of";
       for (std::size_t i = 0; i < key.choices.size(); ++i) s += (i ? ", " : " ") + quote(key.choices[i]);
       return s;
     }
-    case Kind::string_list: return "list of strings";
-    case Kind::integer_list: return range("list of integers");
-    case Kind::number_list: return "list of numbers";
+    case Kind::string_list:
+      return "list of strings";
+    case Kind::integer_list:
+      return range("list of integers");
+    case Kind::number_list:
+      return "list of numbers";
   }
   return "";
 }

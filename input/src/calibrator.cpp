@@ -38,8 +38,8 @@ bool Calibrator::observe(std::string_view source, double x, double y, std::int64
     it = holds_.end() - 1;
   }
   Hold& h = *it;
-  const bool moved = h.count == 0 || std::hypot(x - h.mean_x(), y - h.mean_y()) > settings_.still_radius ||
-                     time_ns < h.last_ns;
+  const bool moved =
+      h.count == 0 || std::hypot(x - h.mean_x(), y - h.mean_y()) > settings_.still_radius || time_ns < h.last_ns;
   if (moved) h = Hold{h.source, time_ns, time_ns, 0.0, 0.0, 0};
   h.sum_x += x;
   h.sum_y += y;

@@ -4,21 +4,36 @@ namespace curtain::input {
 
 const char* dialect_name(Dialect d) {
   switch (d) {
-    case Dialect::synapse: return "synapse";
-    case Dialect::osceleton: return "osceleton";
-    case Dialect::nuitrack: return "nuitrack";
-    case Dialect::osceleton2: return "osceleton2";
-    case Dialect::kinectv2: return "kinectv2";
-    case Dialect::azure: return "azure";
-    case Dialect::tuio: return "tuio";
-    case Dialect::tuio2: return "tuio2";
-    case Dialect::mediapipe: return "mediapipe";
-    case Dialect::ofxsynapse: return "ofxsynapse";
-    case Dialect::kinect2osc: return "kinect2osc";
-    case Dialect::nimate: return "nimate";
-    case Dialect::pointer: return "pointer";
-    case Dialect::custom: return "custom";
-    case Dialect::mouse: return "mouse";
+    case Dialect::synapse:
+      return "synapse";
+    case Dialect::osceleton:
+      return "osceleton";
+    case Dialect::nuitrack:
+      return "nuitrack";
+    case Dialect::osceleton2:
+      return "osceleton2";
+    case Dialect::kinectv2:
+      return "kinectv2";
+    case Dialect::azure:
+      return "azure";
+    case Dialect::tuio:
+      return "tuio";
+    case Dialect::tuio2:
+      return "tuio2";
+    case Dialect::mediapipe:
+      return "mediapipe";
+    case Dialect::ofxsynapse:
+      return "ofxsynapse";
+    case Dialect::kinect2osc:
+      return "kinect2osc";
+    case Dialect::nimate:
+      return "nimate";
+    case Dialect::pointer:
+      return "pointer";
+    case Dialect::custom:
+      return "custom";
+    case Dialect::mouse:
+      return "mouse";
   }
   return "?";
 }
@@ -46,24 +61,35 @@ const char* torso_joint(Dialect d) {
     case Dialect::synapse:
     case Dialect::osceleton:
     case Dialect::nuitrack:
-    case Dialect::osceleton2: return "torso";
-    case Dialect::kinectv2: return "SpineMid";
-    case Dialect::azure: return "SPINE_CHEST";
-    case Dialect::nimate: return "Torso";
-    default: return "";
+    case Dialect::osceleton2:
+      return "torso";
+    case Dialect::kinectv2:
+      return "SpineMid";
+    case Dialect::azure:
+      return "SPINE_CHEST";
+    case Dialect::nimate:
+      return "Torso";
+    default:
+      return "";
   }
 }
 
 const char* coordinate_unit(Dialect d) {
   switch (d) {
-    case Dialect::synapse: return "depth-image px";
-    case Dialect::ofxsynapse: return "screen px";
+    case Dialect::synapse:
+      return "depth-image px";
+    case Dialect::ofxsynapse:
+      return "screen px";
     case Dialect::kinectv2:
-    case Dialect::nimate: return "m";
+    case Dialect::nimate:
+      return "m";
     case Dialect::osceleton2:
-    case Dialect::azure: return "mm";
-    case Dialect::custom: return "the bridge's";
-    default: return "normalised";
+    case Dialect::azure:
+      return "mm";
+    case Dialect::custom:
+      return "the bridge's";
+    default:
+      return "normalised";
   }
 }
 

@@ -20,15 +20,14 @@ namespace {
 constexpr std::size_t kMaxArguments = 1024;  // a TUIO alive list longer than this is a flood
 
 // Depth units of each bridge, to metres (for the gates).
-constexpr float kSynapseDepthToM = 0.001f;      // /<joint>_pos_screen z is mm
-constexpr float kOsceletonDepthToM = 1.28f;     // z = Z_mm·7.8125/10000
-constexpr float kKinectV2DepthToM = 1.0f;       // camera space, metres
-constexpr float kMmToM = 0.001f;                // nuitrack, OSCeleton-KinectSDK2, Azure Kinect
+constexpr float kSynapseDepthToM = 0.001f;   // /<joint>_pos_screen z is mm
+constexpr float kOsceletonDepthToM = 1.28f;  // z = Z_mm·7.8125/10000
+constexpr float kKinectV2DepthToM = 1.0f;    // camera space, metres
+constexpr float kMmToM = 0.001f;             // nuitrack, OSCeleton-KinectSDK2, Azure Kinect
 
 constexpr std::array<std::string_view, 16> kSynapseJoints = {
-    "righthand", "lefthand", "rightelbow", "leftelbow", "rightknee", "leftknee",
-    "rightfoot", "leftfoot", "head", "torso", "neck", "leftshoulder",
-    "rightshoulder", "lefthip", "righthip", "closesthand"};
+    "righthand", "lefthand", "rightelbow", "leftelbow",    "rightknee",     "leftknee", "rightfoot", "leftfoot",
+    "head",      "torso",    "neck",       "leftshoulder", "rightshoulder", "lefthip",  "righthip",  "closesthand"};
 
 // Sorted, so a datagram's check costs log n whatever length the list is set to.
 std::vector<std::uint32_t> parse_addresses(const std::vector<std::string>& list) {
@@ -42,8 +41,7 @@ std::vector<std::uint32_t> parse_addresses(const std::vector<std::string>& list)
 
 }  // namespace
 
-OscDecoder::OscDecoder(const InputDef& def, const TrackerContext& context, SourceSink& sources,
-                   ControlSink& control)
+OscDecoder::OscDecoder(const InputDef& def, const TrackerContext& context, SourceSink& sources, ControlSink& control)
     : def_(def), context_(context), tracker_(def, context, sources, counters_), control_(control) {
   configure(def, context);
 }
@@ -62,7 +60,7 @@ bool OscDecoder::allowed(const std::vector<std::uint32_t>& list, std::uint32_t a
 }
 
 DatagramOutcome OscDecoder::decode(const std::uint8_t* bytes, std::size_t size, const Sender& sender,
-                                 std::int64_t arrival_ns) {
+                                   std::int64_t arrival_ns) {
   ++counters_.datagrams;
   if (size > static_cast<std::size_t>(def_.osc.max_datagram)) {
     ++counters_.oversized;
@@ -106,12 +104,23 @@ void OscDecoder::handle_packet(const char* data, std::size_t size, const Sender&
     OscArg arg{};
     arg.tag = a->TypeTag();
     switch (arg.tag) {
-      case 'i': arg.i = a->AsInt32(); break;
-      case 'f': arg.f = a->AsFloat(); break;
-      case 'd': arg.f = static_cast<float>(a->AsDouble()); break;
-      case 's': arg.s = a->AsString(); break;
-      case 'S': arg.s = a->AsSymbol(); break;
-      default: break;  // other types are never part of a dialect we accept
+      case 'i':
+        arg.i = a->AsInt32();
+        break;
+      case 'f':
+        arg.f = a->AsFloat();
+        break;
+      case 'd':
+        arg.f = static_cast<float>(a->AsDouble());
+        break;
+      case 's':
+        arg.s = a->AsString();
+        break;
+      case 'S':
+        arg.s = a->AsSymbol();
+        break;
+      default:
+        break;  // other types are never part of a dialect we accept
     }
     m.args.push_back(arg);
   }
@@ -172,7 +181,7 @@ bool OscDecoder::wrong_form(Dialect d, const Message& m, const Sender& sender) {
 // gates, when the bridge sends one. held: the bridge sends nothing for a source that holds
 // still (TUIO).
 void OscDecoder::observe_point(Dialect d, const Sender& sender, std::string_view user, std::string_view joint, float x,
-                             float y, std::optional<float> depth_m, std::int64_t t, bool held) {
+                               float y, std::optional<float> depth_m, std::int64_t t, bool held) {
   if (has_joints(d) && !uses_joint(d, joint)) return;
   Observation o;
   o.dialect = d;
@@ -400,11 +409,11 @@ namespace {
 // Azure Kinect Body Tracking SDK's joint ids (k4abt_joint_id_t), which azure-kinect-osc
 // sends as numbers.
 constexpr std::array<std::string_view, 32> kAzureJoints = {
-    "PELVIS",      "SPINE_NAVEL",    "SPINE_CHEST", "NECK",        "CLAVICLE_LEFT", "SHOULDER_LEFT", "ELBOW_LEFT",
-    "WRIST_LEFT",  "HAND_LEFT",      "HANDTIP_LEFT", "THUMB_LEFT", "CLAVICLE_RIGHT", "SHOULDER_RIGHT", "ELBOW_RIGHT",
-    "WRIST_RIGHT", "HAND_RIGHT",     "HANDTIP_RIGHT", "THUMB_RIGHT", "HIP_LEFT",    "KNEE_LEFT",     "ANKLE_LEFT",
-    "FOOT_LEFT",   "HIP_RIGHT",      "KNEE_RIGHT",  "ANKLE_RIGHT", "FOOT_RIGHT",    "HEAD",          "NOSE",
-    "EYE_LEFT",    "EAR_LEFT",       "EYE_RIGHT",   "EAR_RIGHT"};
+    "PELVIS",      "SPINE_NAVEL", "SPINE_CHEST",   "NECK",        "CLAVICLE_LEFT",  "SHOULDER_LEFT",  "ELBOW_LEFT",
+    "WRIST_LEFT",  "HAND_LEFT",   "HANDTIP_LEFT",  "THUMB_LEFT",  "CLAVICLE_RIGHT", "SHOULDER_RIGHT", "ELBOW_RIGHT",
+    "WRIST_RIGHT", "HAND_RIGHT",  "HANDTIP_RIGHT", "THUMB_RIGHT", "HIP_LEFT",       "KNEE_LEFT",      "ANKLE_LEFT",
+    "FOOT_LEFT",   "HIP_RIGHT",   "KNEE_RIGHT",    "ANKLE_RIGHT", "FOOT_RIGHT",     "HEAD",           "NOSE",
+    "EYE_LEFT",    "EAR_LEFT",    "EYE_RIGHT",     "EAR_RIGHT"};
 
 }  // namespace
 
@@ -448,16 +457,34 @@ namespace {
 
 // MediaPipe's landmark names (PoseLandmark, HandLandmark), lower case.
 constexpr std::array<std::string_view, 33> kPoseLandmarks = {
-    "nose", "left_eye_inner", "left_eye", "left_eye_outer", "right_eye_inner", "right_eye", "right_eye_outer",
-    "left_ear", "right_ear", "mouth_left", "mouth_right", "left_shoulder", "right_shoulder", "left_elbow",
-    "right_elbow", "left_wrist", "right_wrist", "left_pinky", "right_pinky", "left_index", "right_index",
-    "left_thumb", "right_thumb", "left_hip", "right_hip", "left_knee", "right_knee", "left_ankle", "right_ankle",
-    "left_heel", "right_heel", "left_foot_index", "right_foot_index"};
-constexpr std::array<std::string_view, 21> kHandLandmarks = {
-    "wrist", "thumb_cmc", "thumb_mcp", "thumb_ip", "thumb_tip", "index_finger_mcp", "index_finger_pip",
-    "index_finger_dip", "index_finger_tip", "middle_finger_mcp", "middle_finger_pip", "middle_finger_dip",
-    "middle_finger_tip", "ring_finger_mcp", "ring_finger_pip", "ring_finger_dip", "ring_finger_tip", "pinky_mcp",
-    "pinky_pip", "pinky_dip", "pinky_tip"};
+    "nose",        "left_eye_inner",  "left_eye",        "left_eye_outer", "right_eye_inner",
+    "right_eye",   "right_eye_outer", "left_ear",        "right_ear",      "mouth_left",
+    "mouth_right", "left_shoulder",   "right_shoulder",  "left_elbow",     "right_elbow",
+    "left_wrist",  "right_wrist",     "left_pinky",      "right_pinky",    "left_index",
+    "right_index", "left_thumb",      "right_thumb",     "left_hip",       "right_hip",
+    "left_knee",   "right_knee",      "left_ankle",      "right_ankle",    "left_heel",
+    "right_heel",  "left_foot_index", "right_foot_index"};
+constexpr std::array<std::string_view, 21> kHandLandmarks = {"wrist",
+                                                             "thumb_cmc",
+                                                             "thumb_mcp",
+                                                             "thumb_ip",
+                                                             "thumb_tip",
+                                                             "index_finger_mcp",
+                                                             "index_finger_pip",
+                                                             "index_finger_dip",
+                                                             "index_finger_tip",
+                                                             "middle_finger_mcp",
+                                                             "middle_finger_pip",
+                                                             "middle_finger_dip",
+                                                             "middle_finger_tip",
+                                                             "ring_finger_mcp",
+                                                             "ring_finger_pip",
+                                                             "ring_finger_dip",
+                                                             "ring_finger_tip",
+                                                             "pinky_mcp",
+                                                             "pinky_pip",
+                                                             "pinky_dip",
+                                                             "pinky_tip"};
 constexpr int kMaxMediapipeHands = 8;
 constexpr float kMinVisibility = 0.5f;  // a pose landmark MediaPipe only guesses
 
@@ -521,7 +548,8 @@ bool OscDecoder::handle_kinect2osc(const Message& m, const Sender& sender, std::
     if (auto it = kinect2osc_blobs_.find(key); it != kinect2osc_blobs_.end()) {
       std::set<std::int32_t>& seen = it->second;
       const auto ended = seen.lower_bound(count);
-      for (auto k = ended; k != seen.end(); ++k) tracker_.remove_user(Dialect::kinect2osc, sender, std::to_string(*k), t);
+      for (auto k = ended; k != seen.end(); ++k)
+        tracker_.remove_user(Dialect::kinect2osc, sender, std::to_string(*k), t);
       seen.erase(ended, seen.end());
     } else if (kinect2osc_blobs_.size() < 64) {
       kinect2osc_blobs_.emplace(key, std::set<std::int32_t>{});
@@ -554,8 +582,8 @@ namespace {
 
 // NI mate's skeleton joints (its "Basic" output names each address after the joint).
 constexpr std::array<std::string_view, 15> kNimateJoints = {
-    "Head", "Neck", "Torso", "Right_Shoulder", "Left_Shoulder", "Right_Elbow", "Left_Elbow", "Right_Hand",
-    "Left_Hand", "Right_Hip", "Left_Hip", "Right_Knee", "Left_Knee", "Right_Foot", "Left_Foot"};
+    "Head",      "Neck",      "Torso",    "Right_Shoulder", "Left_Shoulder", "Right_Elbow", "Left_Elbow", "Right_Hand",
+    "Left_Hand", "Right_Hip", "Left_Hip", "Right_Knee",     "Left_Knee",     "Right_Foot",  "Left_Foot"};
 
 bool same_ignoring_case(std::string_view a, std::string_view b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
@@ -627,8 +655,8 @@ bool OscDecoder::handle_curtain(const Message& m, const Sender& sender, std::int
     r.kind = ControlRequest::Kind::status;
   } else if (m.address == "/curtain/set" && m.has_tags("ss")) {
     r.kind = ControlRequest::Kind::set;
-    r.too_long = m.args[0].s.size() > ControlRequest::kMaxSetKeyBytes ||
-                 m.args[1].s.size() > ControlRequest::kMaxSetValueBytes;
+    r.too_long =
+        m.args[0].s.size() > ControlRequest::kMaxSetKeyBytes || m.args[1].s.size() > ControlRequest::kMaxSetValueBytes;
     r.key = std::string(m.args[0].s.substr(0, ControlRequest::kMaxSetKeyBytes));
     if (!r.too_long) r.text = std::string(m.args[1].s);
   } else {

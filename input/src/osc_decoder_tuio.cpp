@@ -13,13 +13,13 @@ namespace curtain::input {
 
 namespace {
 
-constexpr std::size_t kMaxEntries = 1024;  // sets, alive ids or components in one frame
+constexpr std::size_t kMaxEntries = 1024;   // sets, alive ids or components in one frame
 constexpr std::size_t kMaxTuioFrames = 64;  // senders × profiles (or sources) tracked
 
 // The profiles curtain reads, their index in the frame key, and where a `set` has x, y.
 struct TuioProfile {
   std::string_view address;
-  std::string_view name;  // the joint name in mapping.tuio.joints
+  std::string_view name;             // the joint name in mapping.tuio.joints
   std::string_view set_tags_prefix;  // "set", s_id, ... up to and including y
   std::size_t x_arg;
 };
@@ -108,8 +108,7 @@ bool OscDecoder::handle_tuio(const Message& m, const Sender& sender, std::int64_
     // full-state bundles) always commit and leave the current frame as it is.
     // (The difference in 64 bits: fseq is any int32 a sender likes, and 2^28 - (-2^31)
     // overflowed, as the decode fuzzer found.)
-    const bool late = fseq > 0 && frame.committed_once && fseq < frame.fseq &&
-                      std::int64_t{frame.fseq} - fseq <= 100;
+    const bool late = fseq > 0 && frame.committed_once && fseq < frame.fseq && std::int64_t{frame.fseq} - fseq <= 100;
     if (late) {
       ++counters_.late_frames;
       frame.sets.clear();
@@ -261,7 +260,7 @@ bool OscDecoder::handle_tuio2(const Message& m, const Sender& sender, std::int64
 }
 
 void OscDecoder::commit_tuio2(Tuio2Frame& frame, const std::vector<std::int32_t>& sorted_alive,
-                            const std::string& source, const Sender& sender, std::int64_t t) {
+                              const std::string& source, const Sender& sender, std::int64_t t) {
   for (const Tuio2Frame::Component& c : frame.pending) {
     // A component the frame's own alive list leaves out is not there.
     if (!std::binary_search(sorted_alive.begin(), sorted_alive.end(), c.id)) continue;

@@ -54,13 +54,20 @@ ScanResult walk_message(const std::uint8_t* data, std::size_t size, std::size_t 
     const std::size_t avail = size - at;
     std::size_t need = 0;
     switch (*tag) {
-      case 'i': case 'f': case 'c': case 'r': case 'm':
+      case 'i':
+      case 'f':
+      case 'c':
+      case 'r':
+      case 'm':
         need = 4;
         break;
-      case 'h': case 'd': case 't':
+      case 'h':
+      case 'd':
+      case 't':
         need = 8;
         break;
-      case 's': case 'S':
+      case 's':
+      case 'S':
         need = padded_string(data + at, avail);
         if (need == 0) return ScanResult::arguments_overrun;
         break;
@@ -72,7 +79,10 @@ ScanResult walk_message(const std::uint8_t* data, std::size_t size, std::size_t 
         need = osc_blob_size(declared);
         break;
       }
-      case 'T': case 'F': case 'N': case 'I':
+      case 'T':
+      case 'F':
+      case 'N':
+      case 'I':
         break;
       case '[':
         ++array_depth;

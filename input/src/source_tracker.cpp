@@ -43,7 +43,10 @@ std::optional<WorldPoint> map_to_world(const MappingDef& m, const TrackerContext
 
 SourceTracker::SourceTracker(const InputDef& def, const TrackerContext& context, SourceSink& sink,
                              OscCounters& counters)
-    : def_(def), context_(context), sink_(sink), counters_(counters),
+    : def_(def),
+      context_(context),
+      sink_(sink),
+      counters_(counters),
       slots_(static_cast<std::size_t>(def.max_sources)) {}
 
 void SourceTracker::configure(const InputDef& def, const TrackerContext& context) {
@@ -70,8 +73,9 @@ const MappingDef& SourceTracker::mapping_of(Dialect d, std::int16_t custom) cons
   static_assert(static_cast<std::size_t>(Dialect::custom) == kOscDialects.size());
   if (d == Dialect::custom) {
     // A source of a custom mapping a reload removed keeps the defaults until it ends.
-    return custom >= 0 && static_cast<std::size_t>(custom) < def_.custom.size() ? def_.custom[static_cast<std::size_t>(custom)].mapping
-                                                                               : removed_custom_;
+    return custom >= 0 && static_cast<std::size_t>(custom) < def_.custom.size()
+               ? def_.custom[static_cast<std::size_t>(custom)].mapping
+               : removed_custom_;
   }
   return def_.mappings[mapping_index(d)];
 }
@@ -122,8 +126,7 @@ void SourceTracker::forget_user_slot(const Source& s, std::uint32_t slot) {
   if (slots.empty()) by_user_.erase(it);
 }
 
-std::uint32_t SourceTracker::slot_for(const std::string& key, std::size_t user_length, Dialect d,
-                                      std::int64_t now_ns) {
+std::uint32_t SourceTracker::slot_for(const std::string& key, std::size_t user_length, Dialect d, std::int64_t now_ns) {
   if (auto it = by_key_.find(key); it != by_key_.end()) return it->second;
   // A free slot, else the longest-silent expired one, else evict the longest-silent.
   auto rank = [](const Source& s) { return std::pair{s.active ? 1 : 0, s.last_ns}; };
@@ -159,8 +162,8 @@ std::uint32_t SourceTracker::slot_for(const std::string& key, std::size_t user_l
   return chosen;
 }
 
-void SourceTracker::observe_torso(Dialect dialect, const Sender& sender, std::string_view user,
-                                  float depth_m, std::int64_t time_ns) {
+void SourceTracker::observe_torso(Dialect dialect, const Sender& sender, std::string_view user, float depth_m,
+                                  std::int64_t time_ns) {
   if (!std::isfinite(depth_m)) return;
   if (torsos_.size() >= kMaxTorsos) torsos_.clear();
   torsos_[identity(dialect, -1, sender, user, "")] = Torso{depth_m, time_ns};
@@ -168,12 +171,18 @@ void SourceTracker::observe_torso(Dialect dialect, const Sender& sender, std::st
 
 const char* verdict_name(Verdict v) {
   switch (v) {
-    case Verdict::accepted: return "accepted";
-    case Verdict::gate: return "gate";
-    case Verdict::disabled: return "disabled";
-    case Verdict::invalid: return "invalid";
-    case Verdict::out_of_range: return "out_of_range";
-    case Verdict::queue_full: return "queue_full";
+    case Verdict::accepted:
+      return "accepted";
+    case Verdict::gate:
+      return "gate";
+    case Verdict::disabled:
+      return "disabled";
+    case Verdict::invalid:
+      return "invalid";
+    case Verdict::out_of_range:
+      return "out_of_range";
+    case Verdict::queue_full:
+      return "queue_full";
   }
   return "";
 }
@@ -285,14 +294,14 @@ void SourceTracker::observe(const Observation& o) {
   report(o, s.key, world, !queued ? Verdict::queue_full : gate.open ? Verdict::accepted : Verdict::gate, gate);
 }
 
-void SourceTracker::remove(Dialect dialect, const Sender& sender, std::string_view user,
-                           std::string_view joint, std::int64_t time_ns, std::int16_t custom) {
+void SourceTracker::remove(Dialect dialect, const Sender& sender, std::string_view user, std::string_view joint,
+                           std::int64_t time_ns, std::int16_t custom) {
   const auto it = by_key_.find(identity(dialect, custom, sender, user, joint));
   if (it != by_key_.end()) end(slots_[it->second], it->second, time_ns, true);
 }
 
-void SourceTracker::remove_user(Dialect dialect, const Sender& sender, std::string_view user,
-                                std::int64_t time_ns, std::int16_t custom) {
+void SourceTracker::remove_user(Dialect dialect, const Sender& sender, std::string_view user, std::int64_t time_ns,
+                                std::int16_t custom) {
   const auto it = by_user_.find(identity(dialect, custom, sender, user, ""));
   if (it == by_user_.end()) return;
   for (const std::uint32_t i : it->second) end(slots_[i], i, time_ns, true);

@@ -8,9 +8,9 @@
 #include <mutex>
 #include <thread>
 
-#include <asio.hpp>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <asio.hpp>
 
 namespace curtain::input {
 
@@ -55,10 +55,15 @@ struct UdpListener::Impl {
     std::array<std::array<std::uint8_t, kControlBytes>, kBatch> control;
   };
 
-  Impl(const OscDef& d, Callbacks c, std::atomic<bool>& b, std::atomic<std::uint64_t>& f,
-       std::atomic<std::uint64_t>& k)
-      : def(d), callbacks(std::move(c)), busy(b), send_failures(f), kernel_dropped(k), work(asio::make_work_guard(io)),
-        timer(io), sender(io) {}
+  Impl(const OscDef& d, Callbacks c, std::atomic<bool>& b, std::atomic<std::uint64_t>& f, std::atomic<std::uint64_t>& k)
+      : def(d),
+        callbacks(std::move(c)),
+        busy(b),
+        send_failures(f),
+        kernel_dropped(k),
+        work(asio::make_work_guard(io)),
+        timer(io),
+        sender(io) {}
 
   void log(int level, const std::string& line) {
     if (callbacks.log) callbacks.log(level, line);

@@ -32,8 +32,10 @@ void ClothMesh::build(const sim::ClothView& view, bool interpolate, float fold_s
     const std::size_t b = std::max(view.links[l], view.links[l + 1]);
     if (b >= particles) continue;
     const std::size_t r = a / Cz, c = a % Cz;
-    if (b == a + 1 && c + 1 < Cz) horizontal_[r * (Cz - 1) + c] = 1;
-    else if (b == a + Cz) vertical_[a] = 1;
+    if (b == a + 1 && c + 1 < Cz)
+      horizontal_[r * (Cz - 1) + c] = 1;
+    else if (b == a + Cz)
+      vertical_[a] = 1;
   }
 
   // Drawn positions, interpolated as build_link_segments does.

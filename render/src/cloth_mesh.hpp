@@ -37,9 +37,9 @@ class ClothMesh {
 
  private:
   std::vector<float> vertices_;
-  std::vector<float> points_;                // drawn positions, x, y per particle
-  std::vector<std::uint8_t> horizontal_;     // alive flag of link (r, c)–(r, c+1) at r·(C-1) + c
-  std::vector<std::uint8_t> vertical_;       // alive flag of link (r, c)–(r+1, c) at r·C + c
+  std::vector<float> points_;             // drawn positions, x, y per particle
+  std::vector<std::uint8_t> horizontal_;  // alive flag of link (r, c)–(r, c+1) at r·(C-1) + c
+  std::vector<std::uint8_t> vertical_;    // alive flag of link (r, c)–(r+1, c) at r·C + c
 };
 
 }  // namespace curtain::render

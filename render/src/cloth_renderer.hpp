@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "curtain/render/cloth_images.hpp"
 #include "cloth_mesh.hpp"
+#include "curtain/render/cloth_images.hpp"
+#include "curtain/sim/cloth_view.hpp"
 #include "framing.hpp"
 #include "gl_api.hpp"
 #include "style.hpp"
-#include "curtain/sim/cloth_view.hpp"
 
 namespace curtain::render {
 

@@ -23,8 +23,7 @@ Letterbox Letterbox::fit(float world_w, float world_h, int framebuffer_w, int fr
 
 WorldPoint Letterbox::to_world(float pixel_x, float pixel_y) const {
   if (empty()) return {};
-  return WorldPoint{(pixel_x - static_cast<float>(left)) / scale_x(),
-                    (pixel_y - static_cast<float>(top)) / scale_y()};
+  return WorldPoint{(pixel_x - static_cast<float>(left)) / scale_x(), (pixel_y - static_cast<float>(top)) / scale_y()};
 }
 
 }  // namespace curtain::render

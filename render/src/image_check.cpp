@@ -31,19 +31,24 @@ int png_channels(int color) { return color == 2 ? 3 : color == 4 ? 2 : color == 
 
 bool png_depth_allowed(int color, int depth) {
   switch (color) {
-    case 0: return depth == 1 || depth == 2 || depth == 4 || depth == 8 || depth == 16;
-    case 3: return depth == 1 || depth == 2 || depth == 4 || depth == 8;
+    case 0:
+      return depth == 1 || depth == 2 || depth == 4 || depth == 8 || depth == 16;
+    case 3:
+      return depth == 1 || depth == 2 || depth == 4 || depth == 8;
     case 2:
     case 4:
-    case 6: return depth == 8 || depth == 16;
-    default: return false;
+    case 6:
+      return depth == 8 || depth == 16;
+    default:
+      return false;
   }
 }
 
 std::string read_png_header(const ReadAt& read, ImageHeader& h) {
   std::uint8_t ihdr[25];  // length, type, 13 bytes of data, CRC
   if (!read(8, ihdr, sizeof ihdr)) return "truncated: the file ends inside its header";
-  if (be32(ihdr) != 13 || std::memcmp(ihdr + 4, "IHDR", 4) != 0) return "corrupt: its first chunk is not a 13-byte IHDR";
+  if (be32(ihdr) != 13 || std::memcmp(ihdr + 4, "IHDR", 4) != 0)
+    return "corrupt: its first chunk is not a 13-byte IHDR";
   if (crc32(0, ihdr + 4, 17) != be32(ihdr + 21)) return "corrupt: its IHDR chunk has a bad CRC";
   const std::uint8_t* d = ihdr + 8;
   h.format = ImageFormat::png;
@@ -87,12 +92,12 @@ std::uint64_t png_decode_bytes(const ImageHeader& h, std::uint64_t file) {
   // Interlaced: stb's first guess is the non-interlaced size and it doubles its buffer.
   const std::uint64_t raw = h.png_interlaced ? 2 * png_raw_bytes(h) : png_raw_bytes(h);
   const std::uint64_t peaks[] = {
-      2 * file + raw,                                   // the IDAT copy (grown by doubling) and inflate
-      raw + out + (h.png_interlaced ? out / 2 : 0),     // unfiltering, plus one Adam7 pass
-      palette ? raw + out + 3 * px : 0,                 // the palette expanded
-      sample == 2 ? out + out / 2 : 0,                  // 16 bits to 8
-      out_n * px + 3 * px,                              // to RGB
-      6 * px,                                           // stb's RGB and its copy (the file's memory may not be returned yet)
+      2 * file + raw,                                // the IDAT copy (grown by doubling) and inflate
+      raw + out + (h.png_interlaced ? out / 2 : 0),  // unfiltering, plus one Adam7 pass
+      palette ? raw + out + 3 * px : 0,              // the palette expanded
+      sample == 2 ? out + out / 2 : 0,               // 16 bits to 8
+      out_n * px + 3 * px,                           // to RGB
+      6 * px,  // stb's RGB and its copy (the file's memory may not be returned yet)
   };
   return kFixedDecodeBytes + file + *std::max_element(std::begin(peaks), std::end(peaks));
 }
@@ -146,7 +151,8 @@ std::string png_structure_problem(std::span<const std::uint8_t> f, const ImageHe
   bool palette_seen = false;
   for (std::uint64_t pos = 8;;) {
     if (f.size() - pos < 12) {
-      return pos == f.size() ? "truncated: it ends without its IEND chunk" : "truncated: it ends inside a chunk" + at_byte(pos);
+      return pos == f.size() ? "truncated: it ends without its IEND chunk"
+                             : "truncated: it ends inside a chunk" + at_byte(pos);
     }
     const std::uint32_t length = be32(&f[pos]);
     const std::uint8_t* type = &f[pos + 4];
@@ -194,7 +200,8 @@ std::string marker_problem(Marker kind, std::uint8_t m, std::uint64_t pos) {
   char hex[8];
   std::snprintf(hex, sizeof hex, "0x%02X", m);
   if (kind == Marker::unsupported_sof) {
-    return std::string("a lossless, hierarchical or arithmetic-coded JPEG (frame marker ") + hex + "), which curtain does not read";
+    return std::string("a lossless, hierarchical or arithmetic-coded JPEG (frame marker ") + hex +
+           "), which curtain does not read";
   }
   return std::string("corrupt: an unexpected marker ") + hex + at_byte(pos);
 }
@@ -277,9 +284,11 @@ std::string read_jpeg_header(const ReadAt& read, std::uint64_t file_size, ImageH
   for (std::uint64_t pos = 2;;) {
     const std::uint64_t at = pos;
     const auto m = next_marker(in, pos);
-    if (!m) return at >= file_size ? "truncated: it ends before its frame header (SOF)" : "corrupt: no marker" + at_byte(at);
+    if (!m)
+      return at >= file_size ? "truncated: it ends before its frame header (SOF)" : "corrupt: no marker" + at_byte(at);
     const Marker kind = classify(*m);
-    if (kind == Marker::sos || kind == Marker::eoi) return "corrupt: its image data comes before its frame header (SOF)";
+    if (kind == Marker::sos || kind == Marker::eoi)
+      return "corrupt: its image data comes before its frame header (SOF)";
     if (kind != Marker::sof && kind != Marker::segment) return marker_problem(kind, *m, at);
     std::uint8_t len[2];
     if (!in.bytes(pos + 1, len, 2)) return "truncated: it ends inside its header";
@@ -305,7 +314,8 @@ std::uint64_t jpeg_decode_bytes(const ImageHeader& h, std::uint64_t file) {
   std::uint64_t planes = 0;
   for (const auto& c : h.jpeg_components) {
     // A plane of samples, and for a progressive JPEG its coefficients (2 bytes each).
-    const std::uint64_t samples = mcu_x * static_cast<std::uint64_t>(c.h) * 8 * mcu_y * static_cast<std::uint64_t>(c.v) * 8;
+    const std::uint64_t samples =
+        mcu_x * static_cast<std::uint64_t>(c.h) * 8 * mcu_y * static_cast<std::uint64_t>(c.v) * 8;
     planes += samples * (h.jpeg_progressive ? 3 : 1);
   }
   const std::uint64_t px = static_cast<std::uint64_t>(h.width) * static_cast<std::uint64_t>(h.height);
@@ -337,7 +347,8 @@ std::string parse_dht(const std::uint8_t* p, int length, JpegTables& tables) {
       next = (next << 1) + p[at + bits];
       if (next > (1u << bits)) return "corrupt: a Huffman table whose code lengths do not fit";
     }
-    if (codes > 256 || length - at - 17 < codes) return "corrupt: a Huffman table (DHT) of " + std::to_string(codes) + " codes";
+    if (codes > 256 || length - at - 17 < codes)
+      return "corrupt: a Huffman table (DHT) of " + std::to_string(codes) + " codes";
     (p[at] >> 4 == 0 ? tables.dc : tables.ac)[p[at] & 15] = true;
     at += 17 + codes;
   }
@@ -354,7 +365,8 @@ std::string parse_dqt(const std::uint8_t* p, int length, JpegTables& tables) {
   return "";
 }
 
-std::string parse_sos(const std::uint8_t* p, int length, const ImageHeader& h, const JpegTables& tables, JpegScan& scan) {
+std::string parse_sos(const std::uint8_t* p, int length, const ImageHeader& h, const JpegTables& tables,
+                      JpegScan& scan) {
   if (length < 4 || p[0] < 1 || p[0] > 4 || length != 4 + 2 * p[0]) return "corrupt: a scan header (SOS)";
   int h_max = 1, v_max = 1;
   for (const auto& c : h.jpeg_components) {
@@ -413,7 +425,8 @@ std::string walk_scan_data(std::span<const std::uint8_t> f, std::uint64_t& pos, 
 std::string jpeg_scan_problem(std::span<const std::uint8_t> f, std::uint64_t& pos, const ImageHeader& h,
                               const JpegTables& tables, JpegScan& scan) {
   const int length = be16(&f[pos + 1]);
-  if (scan.index > kMaxJpegScans) return "it has more than " + std::to_string(kMaxJpegScans) + " scans, more than curtain decodes";
+  if (scan.index > kMaxJpegScans)
+    return "it has more than " + std::to_string(kMaxJpegScans) + " scans, more than curtain decodes";
   if (const std::string p = parse_sos(&f[pos + 3], length - 2, h, tables, scan); !p.empty()) return p;
   pos += 1 + static_cast<std::uint64_t>(length);
   std::uint64_t data = 0;
@@ -455,7 +468,8 @@ std::string jpeg_structure_problem(std::span<const std::uint8_t> f, const ImageH
     const std::uint64_t at = pos;
     const auto m = next_marker(in, pos);
     if (!m) {
-      return at >= f.size() ? "truncated: it ends before its end-of-image marker (EOI)" : "corrupt: no marker" + at_byte(at);
+      return at >= f.size() ? "truncated: it ends before its end-of-image marker (EOI)"
+                            : "corrupt: no marker" + at_byte(at);
     }
     const Marker kind = classify(*m);
     if (kind == Marker::eoi) return scan.index == 0 ? "corrupt: it has no image data (no scan before its EOI)" : "";

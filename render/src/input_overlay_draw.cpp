@@ -6,12 +6,12 @@
 namespace curtain::render {
 namespace {
 
-constexpr ImU32 kRawColour = IM_COL32(255, 170, 0, 255);      // amber: what the bridge sent
-constexpr ImU32 kWorldColour = IM_COL32(0, 200, 255, 255);    // cyan: where the mapping puts it
-constexpr ImU32 kRejectColour = IM_COL32(255, 60, 60, 255);   // red: it did nothing
+constexpr ImU32 kRawColour = IM_COL32(255, 170, 0, 255);     // amber: what the bridge sent
+constexpr ImU32 kWorldColour = IM_COL32(0, 200, 255, 255);   // cyan: where the mapping puts it
+constexpr ImU32 kRejectColour = IM_COL32(255, 60, 60, 255);  // red: it did nothing
 constexpr ImU32 kTextBack = IM_COL32(0, 0, 0, 170);
-constexpr ImU32 kTargetColour = IM_COL32(220, 0, 140, 255);    // magenta: the target to hold (on any background)
-constexpr ImU32 kDoneColour = IM_COL32(40, 180, 40, 255);      // green: taken, and the hold's ring
+constexpr ImU32 kTargetColour = IM_COL32(220, 0, 140, 255);  // magenta: the target to hold (on any background)
+constexpr ImU32 kDoneColour = IM_COL32(40, 180, 40, 255);    // green: taken, and the hold's ring
 
 struct Mapper {
   const Letterbox& box;

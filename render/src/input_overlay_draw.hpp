@@ -4,8 +4,8 @@
 
 #include <imgui.h>
 
-#include "framing.hpp"
 #include "curtain/render/input_overlay.hpp"
+#include "framing.hpp"
 
 namespace curtain::render {
 

@@ -195,9 +195,8 @@ bool Overlays::wants_keyboard() const {
   return ImGui::GetIO().WantCaptureKeyboard;
 }
 
-void Overlays::build(const sim::ClothView& view, const HudInfo& hud, const TuningValues& tuning,
-                     const Letterbox& box, const Style& style, OverlayVisibility& visible,
-                     std::vector<WindowEvent>& edits) {
+void Overlays::build(const sim::ClothView& view, const HudInfo& hud, const TuningValues& tuning, const Letterbox& box,
+                     const Style& style, OverlayVisibility& visible, std::vector<WindowEvent>& edits) {
   activate();
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplSDL2_NewFrame();

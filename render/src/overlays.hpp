@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "framing.hpp"
-#include "style.hpp"
 #include "curtain/render/window.hpp"
 #include "curtain/sim/cloth_view.hpp"
+#include "framing.hpp"
+#include "style.hpp"
 
 struct ImGuiContext;
 

@@ -29,8 +29,8 @@ bool fell_back_to_invisible_driver(std::string& error) {
   if (!invisible || driver_requested(driver)) return false;
   const char* display = std::getenv("DISPLAY");
   if (display == nullptr || *display == '\0') {
-    error = std::string("no display: DISPLAY is not set and SDL_VIDEODRIVER is not set (SDL fell back to '") +
-            driver + "')";
+    error = std::string("no display: DISPLAY is not set and SDL_VIDEODRIVER is not set (SDL fell back to '") + driver +
+            "')";
   } else {
     error = std::string("no display: cannot open X display '") + display + "' (SDL fell back to '" + driver + "')";
   }
@@ -66,9 +66,7 @@ bool Platform::display_bounds(int display, SDL_Rect& bounds, std::string& error)
   return true;
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 QuitKey parse_quit_key(const std::string& name) {
   if (name == "q") return QuitKey::q;
@@ -83,14 +81,22 @@ KeyCommand key_command(const SDL_KeyboardEvent& key, QuitKey quit) {
     return KeyCommand::quit;
   }
   switch (code) {
-    case SDLK_r: return KeyCommand::restart;
-    case SDLK_g: return KeyCommand::toggle_gravity;
-    case SDLK_s: return KeyCommand::save_config;
-    case SDLK_h: return KeyCommand::toggle_hud;
-    case SDLK_p: return KeyCommand::toggle_panel;
-    case SDLK_f: return KeyCommand::toggle_fullscreen;
-    case SDLK_i: return KeyCommand::toggle_raw_overlay;
-    default: return KeyCommand::none;
+    case SDLK_r:
+      return KeyCommand::restart;
+    case SDLK_g:
+      return KeyCommand::toggle_gravity;
+    case SDLK_s:
+      return KeyCommand::save_config;
+    case SDLK_h:
+      return KeyCommand::toggle_hud;
+    case SDLK_p:
+      return KeyCommand::toggle_panel;
+    case SDLK_f:
+      return KeyCommand::toggle_fullscreen;
+    case SDLK_i:
+      return KeyCommand::toggle_raw_overlay;
+    default:
+      return KeyCommand::none;
   }
 }
 
@@ -115,7 +121,8 @@ void MouseGesture::handle(const SDL_Event& event, bool ui_has_mouse) {
       y_ = event.button.y;
       held_ &= ~SDL_BUTTON(event.button.button);
       break;
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -128,8 +135,7 @@ void MouseGesture::finish_poll(const Letterbox& box, float px_per_point, std::ve
   const std::uint32_t buttons = held_ | pressed_this_poll_;
   pressed_this_poll_ = 0;
   if (buttons != 0) {
-    const WorldPoint world =
-        box.to_world(static_cast<float>(x_) * px_per_point, static_cast<float>(y_) * px_per_point);
+    const WorldPoint world = box.to_world(static_cast<float>(x_) * px_per_point, static_cast<float>(y_) * px_per_point);
     WindowEvent event;
     event.kind = WindowEvent::Kind::mouse;
     event.x = world.x;
@@ -235,9 +241,7 @@ void Platform::apply_vsync(bool on) {
   SDL_GL_SetSwapInterval(on ? 1 : 0);
 }
 
-bool Platform::fullscreen() const {
-  return (SDL_GetWindowFlags(window_) & SDL_WINDOW_FULLSCREEN_DESKTOP) != 0;
-}
+bool Platform::fullscreen() const { return (SDL_GetWindowFlags(window_) & SDL_WINDOW_FULLSCREEN_DESKTOP) != 0; }
 
 bool Platform::visible() const {
   return (SDL_GetWindowFlags(window_) & (SDL_WINDOW_MINIMIZED | SDL_WINDOW_HIDDEN)) == 0;

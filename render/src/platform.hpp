@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "curtain/render/render_def.hpp"
-#include "framing.hpp"
 #include "curtain/render/window.hpp"
+#include "framing.hpp"
 
 namespace curtain::render {
 
@@ -24,7 +24,15 @@ QuitKey parse_quit_key(const std::string& name);
 
 // What a key press means. The app acts on the first four; the window on the toggles.
 enum class KeyCommand {
-  none, quit, restart, toggle_gravity, save_config, toggle_hud, toggle_panel, toggle_fullscreen, toggle_raw_overlay
+  none,
+  quit,
+  restart,
+  toggle_gravity,
+  save_config,
+  toggle_hud,
+  toggle_panel,
+  toggle_fullscreen,
+  toggle_raw_overlay
 };
 // Auto-repeats and chords with Ctrl, Alt or the system key mean nothing, so holding 'r'
 // does not restart over and over and desktop shortcuts pass by.

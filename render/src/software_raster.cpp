@@ -5,11 +5,11 @@
 #include <numbers>
 #include <vector>
 
-#include "curtain/render/cloth_images.hpp"
 #include "cloth_mesh.hpp"
+#include "curtain/render/cloth_images.hpp"
+#include "curtain/render/window.hpp"
 #include "framing.hpp"
 #include "link_segments.hpp"
-#include "curtain/render/window.hpp"
 
 namespace curtain::render {
 namespace {
@@ -22,7 +22,8 @@ class Canvas {
   void plot(int x, int y, Rgb colour) {
     if (x < clip_.left || y < clip_.top || x >= clip_.left + clip_.width || y >= clip_.top + clip_.height) return;
     std::uint8_t* p = &image_.pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(image_.width) +
-                                      static_cast<std::size_t>(x)) * 3];
+                                      static_cast<std::size_t>(x)) *
+                                     3];
     p[0] = colour.r;
     p[1] = colour.g;
     p[2] = colour.b;
@@ -55,8 +56,10 @@ bool clip_segment(float& x0, float& y0, float& x1, float& y1, float x_min, float
       continue;
     }
     const float t = q[i] / p[i];
-    if (p[i] < 0.0f) t0 = std::max(t0, t);
-    else t1 = std::min(t1, t);
+    if (p[i] < 0.0f)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
     if (t0 > t1) return false;
   }
   const float ox = x0, oy = y0;
@@ -119,7 +122,9 @@ struct Tap {
 Tap tap(float t, int size) {
   const float texel = t * static_cast<float>(size) - 0.5f;
   const float f0 = std::floor(texel);
-  auto clamp_to = [size](float f) { return static_cast<std::size_t>(std::clamp(f, 0.0f, static_cast<float>(size - 1))); };
+  auto clamp_to = [size](float f) {
+    return static_cast<std::size_t>(std::clamp(f, 0.0f, static_cast<float>(size - 1)));
+  };
   return Tap{clamp_to(f0), clamp_to(f0 + 1.0f), texel - f0};
 }
 
@@ -132,7 +137,8 @@ Colour3 sample_taps(const RgbImage& image, const Tap& x, const Tap& y) {
   float c[3];
   for (int k = 0; k < 3; ++k) {
     const float top = static_cast<float>(p00[k]) + (static_cast<float>(p10[k]) - static_cast<float>(p00[k])) * x.weight;
-    const float bottom = static_cast<float>(p01[k]) + (static_cast<float>(p11[k]) - static_cast<float>(p01[k])) * x.weight;
+    const float bottom =
+        static_cast<float>(p01[k]) + (static_cast<float>(p11[k]) - static_cast<float>(p01[k])) * x.weight;
     c[k] = (top + (bottom - top) * y.weight) / 255.0f;
   }
   return Colour3{c[0], c[1], c[2]};
@@ -144,8 +150,10 @@ Colour3 sample_bilinear(const RgbImage& image, float u, float v) {
 }
 
 void put(RgbImage& image, int x, int y, Colour3 c) {
-  std::uint8_t* p = &image.pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) +
-                                   static_cast<std::size_t>(x)) * 3];
+  std::uint8_t* p =
+      &image
+           .pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) *
+                   3];
   p[0] = to_byte(c.r);
   p[1] = to_byte(c.g);
   p[2] = to_byte(c.b);
@@ -209,10 +217,11 @@ void fill_triangle(RgbImage& image, const Letterbox& box, ScreenVertex v0, Scree
   if (x_begin >= x_end || y_begin >= y_end) return;
 
   const bool tl12 = top_left(v1, v2), tl20 = top_left(v2, v0), tl01 = top_left(v0, v1);
-  const Colour3 flat = shade_colour(style, Colour3{static_cast<float>(style.front.r) / 255.0f,
-                                                   static_cast<float>(style.front.g) / 255.0f,
-                                                   static_cast<float>(style.front.b) / 255.0f},
-                                    shade);
+  const Colour3 flat =
+      shade_colour(style,
+                   Colour3{static_cast<float>(style.front.r) / 255.0f, static_cast<float>(style.front.g) / 255.0f,
+                           static_cast<float>(style.front.b) / 255.0f},
+                   shade);
   const double inv_area = 1.0 / static_cast<double>(area);
   for (int y = y_begin; y < y_end; ++y) {
     const std::int64_t py = static_cast<std::int64_t>(y) * sub + sub / 2;

@@ -4,8 +4,8 @@
 #pragma once
 
 #include "curtain/render/png_file.hpp"
-#include "style.hpp"
 #include "curtain/sim/cloth_view.hpp"
+#include "style.hpp"
 
 namespace curtain::render {
 

@@ -60,9 +60,12 @@ Style resolve_style(const RenderDef& def) {
 
 MarkerLook marker_look(sim::PointerAction action, float influence_radius, float tear_radius) {
   switch (action) {
-    case sim::PointerAction::influence: return MarkerLook{Rgb{40, 110, 230}, influence_radius};
-    case sim::PointerAction::tear: return MarkerLook{Rgb{225, 40, 35}, tear_radius};
-    case sim::PointerAction::none: break;
+    case sim::PointerAction::influence:
+      return MarkerLook{Rgb{40, 110, 230}, influence_radius};
+    case sim::PointerAction::tear:
+      return MarkerLook{Rgb{225, 40, 35}, tear_radius};
+    case sim::PointerAction::none:
+      break;
   }
   return MarkerLook{Rgb{150, 150, 150}, influence_radius};
 }

@@ -34,7 +34,7 @@ struct Style {
   bool interpolate = false;
   bool markers = true;
   ClothStyle cloth = ClothStyle::lines;
-  Rgb front{217, 210, 197};   // "shaded": the front's colour
+  Rgb front{217, 210, 197};     // "shaded": the front's colour
   bool back_is_colour = false;  // false: the front darkened by kBackDarkening
   Rgb back{0, 0, 0};
   float fold_shading = 0.6f;  // 0..1

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <cstring>
 
-#include "curtain/render/cloth_images.hpp"
 #include "cloth_renderer.hpp"
+#include "curtain/render/cloth_images.hpp"
+#include "curtain/render/png_file.hpp"
 #include "gl_api.hpp"
 #include "overlays.hpp"
 #include "platform.hpp"
-#include "curtain/render/png_file.hpp"
 #include "style.hpp"
 
 namespace curtain::render {
@@ -24,8 +24,8 @@ struct DebugLog {
   std::string first_error;
 };
 
-void APIENTRY on_gl_debug_message(GLenum /*source*/, GLenum type, GLuint /*id*/, GLenum /*severity*/,
-                                  GLsizei length, const GLchar* message, const void* user) {
+void APIENTRY on_gl_debug_message(GLenum /*source*/, GLenum type, GLuint /*id*/, GLenum /*severity*/, GLsizei length,
+                                  const GLchar* message, const void* user) {
   if (type != GL_DEBUG_TYPE_ERROR && type != GL_DEBUG_TYPE_UNDEFINED_BEHAVIOR) return;
   // GL passes the user pointer back as const; it is the window's own mutable log.
   auto* log = static_cast<DebugLog*>(const_cast<void*>(user));
@@ -87,7 +87,9 @@ class SdlGlWindow final : public Window {
     while (SDL_PollEvent(&event) != 0) {
       overlays_->process_event(event);
       switch (event.type) {
-        case SDL_QUIT: quit = true; break;
+        case SDL_QUIT:
+          quit = true;
+          break;
         case SDL_WINDOWEVENT:
           if (event.window.event == SDL_WINDOWEVENT_CLOSE) quit = true;
           if (event.window.event == SDL_WINDOWEVENT_FOCUS_LOST) mouse_.cancel();
@@ -97,8 +99,11 @@ class SdlGlWindow final : public Window {
           break;
         case SDL_MOUSEMOTION:
         case SDL_MOUSEBUTTONDOWN:
-        case SDL_MOUSEBUTTONUP: mouse_.handle(event, overlays_->wants_mouse()); break;
-        default: break;
+        case SDL_MOUSEBUTTONUP:
+          mouse_.handle(event, overlays_->wants_mouse());
+          break;
+        default:
+          break;
       }
     }
     // SDL keeps the flags up to date from SDL_WINDOWEVENT_HIDDEN, SHOWN, MINIMIZED and
@@ -216,15 +221,32 @@ class SdlGlWindow final : public Window {
   void on_key(KeyCommand command, bool& quit, std::vector<WindowEvent>& out) {
     WindowEvent event;
     switch (command) {
-      case KeyCommand::none: return;
-      case KeyCommand::quit: quit = true; return;
-      case KeyCommand::restart: event.kind = WindowEvent::Kind::restart; break;
-      case KeyCommand::toggle_gravity: event.kind = WindowEvent::Kind::toggle_gravity; break;
-      case KeyCommand::save_config: event.kind = WindowEvent::Kind::save_config; break;
-      case KeyCommand::toggle_raw_overlay: event.kind = WindowEvent::Kind::toggle_raw_overlay; break;
-      case KeyCommand::toggle_hud: visible_.hud = !visible_.hud; return;
-      case KeyCommand::toggle_panel: visible_.panel = !visible_.panel; return;
-      case KeyCommand::toggle_fullscreen: platform_->set_fullscreen(!platform_->fullscreen()); return;
+      case KeyCommand::none:
+        return;
+      case KeyCommand::quit:
+        quit = true;
+        return;
+      case KeyCommand::restart:
+        event.kind = WindowEvent::Kind::restart;
+        break;
+      case KeyCommand::toggle_gravity:
+        event.kind = WindowEvent::Kind::toggle_gravity;
+        break;
+      case KeyCommand::save_config:
+        event.kind = WindowEvent::Kind::save_config;
+        break;
+      case KeyCommand::toggle_raw_overlay:
+        event.kind = WindowEvent::Kind::toggle_raw_overlay;
+        break;
+      case KeyCommand::toggle_hud:
+        visible_.hud = !visible_.hud;
+        return;
+      case KeyCommand::toggle_panel:
+        visible_.panel = !visible_.panel;
+        return;
+      case KeyCommand::toggle_fullscreen:
+        platform_->set_fullscreen(!platform_->fullscreen());
+        return;
     }
     out.push_back(event);
   }

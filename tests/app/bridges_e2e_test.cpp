@@ -45,9 +45,8 @@ class UdpSender {
 };
 
 std::vector<std::string> run_args(int port, const std::string& state, double stop_at) {
-  return {curtain_bin(), "run", "--headless", "--stop-at", std::to_string(stop_at), "--state-out", state,
-          "--set", "osc.ports=[" + std::to_string(port) + "]", "--set", "log.status_s=0",
-          "--set", "osc.synapse_keepalive=\"\"",
+  return {curtain_bin(), "run", "--headless", "--stop-at", std::to_string(stop_at), "--state-out", state, "--set",
+          "osc.ports=[" + std::to_string(port) + "]", "--set", "log.status_s=0", "--set", "osc.synapse_keepalive=\"\"",
           // A stall of the loaded test machine must not drop time: the replay's hash
           // equals the live one's only when no time was dropped.
           "--set", "sim.max_substeps=1000"};
@@ -57,7 +56,8 @@ std::vector<std::string> run_args(int port, const std::string& state, double sto
 // to (as fast as the machine goes, not in real time).
 double still_displacement(const std::string& pcap) {
   const std::string state = unique("still.json");
-  ProcessResult r = run_process({curtain_bin(), "replay", pcap, "--ports", "1", "--stop-at", "3", "--state-out", state}, 60s);
+  ProcessResult r =
+      run_process({curtain_bin(), "replay", pcap, "--ports", "1", "--stop-at", "3", "--state-out", state}, 60s);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return Json::parse(read_file(state))["mean_displacement"].number();
 }
@@ -94,9 +94,9 @@ TEST_P(BridgeLive, ItsHandsMoveTheCurtainLiveAndTheRecordingReplaysToTheSameStat
   EXPECT_GT(live["mean_displacement"].number(), still_displacement(pcap) + 1.0) << "the sweeping hand moves the cloth";
   ASSERT_EQ(live["dropped_time_s"].number(), 0.0) << "the replay guarantee holds only when no time was dropped";
 
-  const ProcessResult rep = run_process({curtain_bin(), "replay", pcap, "--stop-at", "3", "--state-out", replayed,
-                                         "--set", "sim.max_substeps=1000"},
-                                        60s);
+  const ProcessResult rep = run_process(
+      {curtain_bin(), "replay", pcap, "--stop-at", "3", "--state-out", replayed, "--set", "sim.max_substeps=1000"},
+      60s);
   ASSERT_EQ(rep.exit_code, 0) << rep.err;
   const Json again = Json::parse(read_file(replayed));
   EXPECT_EQ(again["state_hash"].string(), live["state_hash"].string());
@@ -126,7 +126,10 @@ TEST(WrongForm, IsCountedUnderItsDialectAndLoggedOnceAtDebugLevel) {
   Background curtain(argv);
   ASSERT_TRUE(curtain.wait_for_stderr("curtain running: ")) << "curtain did not start";
   for (int i = 0; i < 2; ++i) {
-    ASSERT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(port), "/joint", "sfffs", "r_hand", "1", "2", "3", "x"}).exit_code, 0);
+    ASSERT_EQ(
+        run_process({"oscsend", "127.0.0.1", std::to_string(port), "/joint", "sfffs", "r_hand", "1", "2", "3", "x"})
+            .exit_code,
+        0);
   }
   ASSERT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(port), "/nobody/sends/this", "i", "1"}).exit_code, 0);
   const ProcessResult r = curtain.wait(60s);

@@ -33,7 +33,8 @@ const std::string kPython = "/usr/bin/python3";  // python3-liblo is built for D
 std::string unique(const std::string& name) { return unique_path("calibrate", name); }
 
 std::vector<RawSample> visitor() {
-  const auto jitter = still_hand_jitter(std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/reenter.kinectv2osc.pcap");
+  const auto jitter =
+      still_hand_jitter(std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/reenter.kinectv2osc.pcap");
   EXPECT_GT(jitter.size(), 20u);
   return calibration_stream(jitter, kTrueTransform, input::calibration_targets(640, 480));
 }
@@ -75,13 +76,16 @@ std::string liblo_sender(const std::vector<RawSample>& stream, int port) {
   const std::string script = unique("send.py");
   std::ofstream py(script);
   py << "import liblo, sys, time\n"
-        "target = liblo.Address('127.0.0.1', " << port << ", liblo.UDP)\n"
+        "target = liblo.Address('127.0.0.1', "
+     << port
+     << ", liblo.UDP)\n"
         "start = time.monotonic()\n"
         "for line in open(sys.argv[1]):\n"
         "    t, x, y = line.split()\n"
         "    wait = start + int(t) / 1e9 - time.monotonic()\n"
         "    if wait > 0: time.sleep(wait)\n"
-        "    liblo.send(target, '/bodies/72057594037928243/joints/HandRight', ('f', float(x)), ('f', float(y)), ('f', 2.0), 'Tracked')\n";
+        "    liblo.send(target, '/bodies/72057594037928243/joints/HandRight', ('f', float(x)), ('f', float(y)), ('f', "
+        "2.0), 'Tracked')\n";
   return script + "\n" + data;
 }
 
@@ -120,8 +124,8 @@ TEST(Calibrate, FromARecordingWritesTheTransformIntoTheConfigKeepingItsComments)
     std::ofstream out(config);
     out << "# the venue's config: this comment stays\n[mapping.kinectv2]\nmirror = true  # the sensor faces the wall\n";
   }
-  const ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--config", config,
-                                       "--session", session}, 60s);
+  const ProcessResult r =
+      run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--config", config, "--session", session}, 60s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("target 1 of 4: hold one kinectv2 hand still"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("target 4 of 4 taken"), std::string::npos) << r.err;
@@ -150,8 +154,8 @@ TEST(Calibrate, IntoAnInlineTableThroughALinkedConfigBesideAPlantedTmpLink) {
   std::ofstream(victim) << "precious\n";
   ASSERT_EQ(symlink(real.c_str(), link.c_str()), 0);
   ASSERT_EQ(symlink(victim.c_str(), (link + ".tmp").c_str()), 0);
-  const ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--config", link,
-                                       "--session", session}, 60s);
+  const ProcessResult r =
+      run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--config", link, "--session", session}, 60s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string written = read_file(real);
   EXPECT_EQ(written.rfind("# the venue\n[mapping]\nkinectv2 = { mirror = true, transform = [", 0), 0u) << written;
@@ -169,11 +173,12 @@ TEST(Calibrate, AConfigThatCannotTakeTheKeyIsLeftAsItWasAndTheTransformIsPrinted
   const std::string out = unique("other.toml");
   const std::string before = "# not ours\nmapping = \"kinectv2\"\n";
   std::ofstream(out) << before;
-  const ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", out,
-                                       "--session", session}, 60s);
+  const ProcessResult r =
+      run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", out, "--session", session}, 60s);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find(out + " was left as it is, because mapping is a value in the file, not a table"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
   EXPECT_TRUE(printed_transform(r.out)) << r.out;
   EXPECT_EQ(read_file(out), before);
 }
@@ -219,7 +224,8 @@ TEST(Calibrate, NoHandMeansNoFitAndExitOne) {
   const int port = free_udp_port();
   const std::string out = unique("never.toml");
   const ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--headless", "--out", out,
-                                       "--set", "osc.ports=[" + std::to_string(port) + "]", "--timeout-s", "1"}, 30s);
+                                       "--set", "osc.ports=[" + std::to_string(port) + "]", "--timeout-s", "1"},
+                                      30s);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("no fit: 0 of 4 targets taken"), std::string::npos) << r.err;
   EXPECT_TRUE(read_file(out).empty()) << "nothing is written without a fit";
@@ -231,22 +237,27 @@ TEST(Calibrate, NoHandMeansNoFitAndExitOne) {
 TEST(Calibrate, TheLongestTimeoutAndHoldAreHonoured) {
   const std::string session = write_session(visitor(), 7000);
   ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("long.toml"),
-                                 "--session", session, "--timeout-s", "1e9"}, 60s);
+                                 "--session", session, "--timeout-s", "1e9"},
+                                60s);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("target 4 of 4 taken"), std::string::npos) << r.err;
   r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("never.toml"), "--session",
-                   session, "--hold-s", "1e9"}, 60s);
+                   session, "--hold-s", "1e9"},
+                  60s);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("no fit: 0 of 4 targets taken"), std::string::npos) << r.err;
   for (const char* option : {"--timeout-s", "--hold-s"}) {
     r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("never.toml"), "--session",
-                     session, option, "1e300"}, 60s);
+                     session, option, "1e300"},
+                    60s);
     EXPECT_EQ(r.exit_code, 2) << option << r.err;
-    EXPECT_NE(r.err.find(std::string(option) + ": expected seconds in (0, 1e9], got 1e300"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(std::string(option) + ": expected seconds in (0, 1e9], got 1e300"), std::string::npos)
+        << r.err;
   }
   // An infinite radius would call any moving hand still.
   r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("never.toml"), "--session",
-                   session, "--still-px", "inf"}, 60s);
+                   session, "--still-px", "inf"},
+                  60s);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--still-px"), std::string::npos) << r.err;
 }
@@ -254,8 +265,10 @@ TEST(Calibrate, TheLongestTimeoutAndHoldAreHonoured) {
 TEST(Calibrate, BadUsageIsExitTwo) {
   EXPECT_EQ(run_process({curtain_bin(), "calibrate", "--dialect", "kinect", "--out", unique("x.toml")}).exit_code, 2);
   EXPECT_EQ(run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2"}).exit_code, 2) << "nowhere to write";
-  EXPECT_EQ(run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("x.toml"), "--points", "5"})
-                .exit_code, 2);
+  EXPECT_EQ(
+      run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("x.toml"), "--points", "5"})
+          .exit_code,
+      2);
 }
 
 TEST(Monitor, EveryLineIsJsonAndPutsTheHandWhereTheTransformSays) {
@@ -275,7 +288,8 @@ TEST(Monitor, EveryLineIsJsonAndPutsTheHandWhereTheTransformSays) {
   // Not OSC at all, and a message no dialect uses.
   const std::string junk = unique("junk.py");
   std::ofstream(junk) << "import socket\ns = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)\n"
-                         "s.sendto(b'/a\\x00X,i\\x00\\x00', ('127.0.0.1', " << port << "))\n";
+                         "s.sendto(b'/a\\x00X,i\\x00\\x00', ('127.0.0.1', "
+                      << port << "))\n";
   ASSERT_EQ(run_process({kPython, junk}).exit_code, 0);
   ASSERT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(port), "/nobody/sends/this", "i", "1"}).exit_code, 0);
   std::this_thread::sleep_for(500ms);
@@ -321,7 +335,8 @@ TEST(Monitor, ASenderOutsideInputAllowIsShownAsNotAllowed) {
                       "--set", "input.allow=[\"10.1.2.3\"]"});
   ASSERT_TRUE(monitor.wait_for_stderr("monitor listening"));
   ASSERT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(port), "/curtain/pointer", "sff", "p", "0.5", "0.5"})
-                .exit_code, 0);
+                .exit_code,
+            0);
   std::this_thread::sleep_for(300ms);
   const ProcessResult r = monitor.stop(SIGTERM);
   const Json j = Json::parse(r.out.substr(0, r.out.find('\n')));

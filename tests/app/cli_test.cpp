@@ -22,8 +22,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 
 Json run_headless(const std::vector<std::string>& extra, ProcessResult* result = nullptr) {
   const std::string state = temp_dir("cli") + "/state-" + std::to_string(std::rand()) + ".json";
-  std::vector<std::string> argv = {curtain_bin(), "run", "--headless", "--set", "osc.ports=[]",
-                                   "--state-out", state};
+  std::vector<std::string> argv = {curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--state-out", state};
   argv.insert(argv.end(), extra.begin(), extra.end());
   ProcessResult r = run_process(argv, std::chrono::seconds(60));
   if (result) *result = r;
@@ -79,8 +78,8 @@ TEST(Cli, DurationRunsInRealTime) {
 }
 
 TEST(Cli, SetChangesTheCloth) {
-  const Json s = run_headless({"--stop-at", "0.3", "--set", "cloth.columns=10", "--set", "cloth.rows=5",
-                               "--set", "cloth.pin=corners"});
+  const Json s = run_headless(
+      {"--stop-at", "0.3", "--set", "cloth.columns=10", "--set", "cloth.rows=5", "--set", "cloth.pin=corners"});
   EXPECT_EQ(s["particles"].number(), 50);
   EXPECT_EQ(s["pinned"].number(), 4);
   EXPECT_EQ(s["links_total"].number(), 9 * 5 + 10 * 4);
@@ -174,8 +173,8 @@ TEST(Cli, VersionHelpAndBareConfigSayWhatTheyAre) {
 
 TEST(Cli, RunIsTheDefaultSubcommand) {
   const std::string state = temp_dir("cli") + "/default.json";
-  ProcessResult r = run_process({curtain_bin(), "--headless", "--stop-at", "0.15", "--set", "osc.ports=[]",
-                                 "--state-out", state});
+  ProcessResult r =
+      run_process({curtain_bin(), "--headless", "--stop-at", "0.15", "--set", "osc.ports=[]", "--state-out", state});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Json::parse(read_file(state))["substeps"].number(), 10);
 }
@@ -229,7 +228,8 @@ TEST(Cli, BenchPrintsTheContractLine) {
   const double ns_step = std::stod(m[2]), ns_link = std::stod(m[3]);
   EXPECT_GT(ns_step, 0.0);
   EXPECT_NEAR(ns_link, ns_step / (8824.0 * 3), 0.01 * ns_link + 0.001);
-  r = run_process({curtain_bin(), "bench", "--grid", "256x256", "--iterations", "10", "--threads", "2", "--steps", "3"});
+  r = run_process(
+      {curtain_bin(), "bench", "--grid", "256x256", "--iterations", "10", "--threads", "2", "--steps", "3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("curtain,256,256,10,3,", 0), 0u) << r.out;
 }

@@ -51,10 +51,21 @@ print("answered", answered)
 )";
 
 std::vector<std::string> run_args(int port, const std::string& state, std::vector<std::string> sets) {
-  std::vector<std::string> argv = {curtain_bin(), "run", "--headless", "--duration", "600", "--state-out", state,
-                                   "--set", "osc.ports=[" + std::to_string(port) + "]", "--set", "log.status_s=0",
-                                   "--set", "control.max_replies_per_s=1000",
-                                   "--set", "osc.synapse_keepalive=\"\""};
+  std::vector<std::string> argv = {curtain_bin(),
+                                   "run",
+                                   "--headless",
+                                   "--duration",
+                                   "600",
+                                   "--state-out",
+                                   state,
+                                   "--set",
+                                   "osc.ports=[" + std::to_string(port) + "]",
+                                   "--set",
+                                   "log.status_s=0",
+                                   "--set",
+                                   "control.max_replies_per_s=1000",
+                                   "--set",
+                                   "osc.synapse_keepalive=\"\""};
   for (auto& s : sets) {
     argv.push_back("--set");
     argv.push_back(std::move(s));
@@ -68,14 +79,15 @@ TEST(HostileImages, SettingsDoNotDecodeALargeTextureAgainOrStallTheServer) {
   // set that decoded it dropped sim time.
   const std::string texture = unique("large.png");
   ASSERT_TRUE(write_bytes(texture, png_file({4096, 4096, 2, 8, false}, [](int x, int y, int c) {
-    return c == 0 ? x % 256 : c == 1 ? y % 256 : 128;
-  })));
+                            return c == 0 ? x % 256 : c == 1 ? y % 256 : 128;
+                          })));
   const int port = free_udp_port();
   const std::string state = unique("large.json");
   Background curtain(run_args(port, state, {"render.style=\"textured\"", "render.texture=\"" + texture + "\""}));
   ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
   constexpr int kSets = 20;
-  const ProcessResult client = run_process({kPython, "-c", kSetsThenStatus, std::to_string(port), std::to_string(kSets)}, 120s);
+  const ProcessResult client =
+      run_process({kPython, "-c", kSetsThenStatus, std::to_string(port), std::to_string(kSets)}, 120s);
   ASSERT_EQ(client.exit_code, 0) << client.err;
   const ProcessResult r = curtain.stop(SIGTERM, 60s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -108,7 +120,8 @@ TEST(HostileImages, ABombIsRefusedAtStartInAnInstantNamingItsKey) {
   const std::string reason = cfg + ":2:12: render.backdrop: cannot read image " + path +
                              ": 16384x16384 px is 268,435,456 pixels, more than render.max_image_pixels (16,777,216)";
   EXPECT_NE(check.err.find(reason), std::string::npos) << check.err;
-  const ProcessResult run = run_process({curtain_bin(), "run", "--headless", "--config", cfg, "--duration", "0.1"}, 30s);
+  const ProcessResult run =
+      run_process({curtain_bin(), "run", "--headless", "--config", cfg, "--duration", "0.1"}, 30s);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find(reason), std::string::npos) << run.err;
 }
@@ -134,7 +147,8 @@ TEST(HostileImages, AReloadNamingABombIsRefusedInOneLineAndTheServerAnswersOn) {
   ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
   write_config(bomb);
   const std::string refused = "changed but is invalid; keeping the running config: " + cfg +
-                              ":2:12: render.backdrop: cannot read image " + bomb + ": 16384x16384 px is 268,435,456 pixels";
+                              ":2:12: render.backdrop: cannot read image " + bomb +
+                              ": 16384x16384 px is 268,435,456 pixels";
   ASSERT_TRUE(curtain.wait_for_stderr(refused, 30s));
   // Still answering, a few times over, and the refusal not repeated meanwhile.
   const ProcessResult client = run_process({kPython, "-c", kSetsThenStatus, std::to_string(port), "3"}, 60s);

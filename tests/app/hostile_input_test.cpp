@@ -15,9 +15,9 @@
 #include <algorithm>
 #include <atomic>
 #include <csignal>
-#include <functional>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -50,7 +50,8 @@ Bytes message(const std::string& address, const std::vector<Arg>& args = {}) {
   Bytes out;
   put_string(out, address);
   std::string tags = ",";
-  for (const Arg& a : args) tags += std::holds_alternative<std::int32_t>(a) ? 'i' : std::holds_alternative<float>(a) ? 'f' : 's';
+  for (const Arg& a : args)
+    tags += std::holds_alternative<std::int32_t>(a) ? 'i' : std::holds_alternative<float>(a) ? 'f' : 's';
   put_string(out, tags);
   for (const Arg& a : args) {
     if (auto i = std::get_if<std::int32_t>(&a)) put_be32(out, static_cast<std::uint32_t>(*i));
@@ -127,10 +128,21 @@ class UdpSocket {
 
 std::string unique(const std::string& name) { return unique_path("hostile", name); }
 
-std::vector<std::string> run_args(int port, const std::string& state, double duration_s, std::vector<std::string> sets) {
-  std::vector<std::string> argv = {curtain_bin(), "run", "--headless", "--duration", std::to_string(duration_s),
-                                   "--state-out", state, "--set", "osc.ports=[" + std::to_string(port) + "]",
-                                   "--set", "log.status_s=0", "--set", "osc.synapse_keepalive=\"\""};
+std::vector<std::string> run_args(int port, const std::string& state, double duration_s,
+                                  std::vector<std::string> sets) {
+  std::vector<std::string> argv = {curtain_bin(),
+                                   "run",
+                                   "--headless",
+                                   "--duration",
+                                   std::to_string(duration_s),
+                                   "--state-out",
+                                   state,
+                                   "--set",
+                                   "osc.ports=[" + std::to_string(port) + "]",
+                                   "--set",
+                                   "log.status_s=0",
+                                   "--set",
+                                   "osc.synapse_keepalive=\"\""};
   for (auto& s : sets) {
     argv.push_back("--set");
     argv.push_back(std::move(s));
@@ -217,7 +229,8 @@ TEST(HostileDatagrams, TheSixteenBytesThatKilledTheServerAreCountedAndItAnswersO
     }
     ASSERT_TRUE(answers_status(s, port, 10s)) << "the server stopped answering after round " << round;
   }
-  const Json j = stop_when(curtain, s, port, state, [](const Json& now) { return now["osc.malformed"].number() >= 200; });
+  const Json j =
+      stop_when(curtain, s, port, state, [](const Json& now) { return now["osc.malformed"].number() >= 200; });
   EXPECT_EQ(j["osc.malformed"].number(), 200);
 }
 
@@ -271,8 +284,7 @@ TEST(HostileDatagrams, AFloodOfLongTuioAliveListsLeavesStatusAnsweredAndEveryDat
   const Json j = finish(curtain, state, &err);
   EXPECT_GE(answered, asked / 2) << "status went unanswered during the flood";
   // What the kernel dropped is counted, so nothing goes missing unseen.
-  EXPECT_EQ(j["osc.datagrams"].number() + j["osc.kernel_dropped"].number(), s.sent() + status.sent())
-      << sockets << err;
+  EXPECT_EQ(j["osc.datagrams"].number() + j["osc.kernel_dropped"].number(), s.sent() + status.sent()) << sockets << err;
 }
 
 // A stopped server cannot read; the kernel drops what does not fit its buffer. Those
@@ -326,7 +338,8 @@ TEST(Amplification, ForgedSourcesCannotFloodTheEventTargets) {
   UdpSocket s;
   ASSERT_TRUE(answers_status(s, port)) << "curtain never answered";
   target.drain(200ms);
-  for (int i = 0; i < 1000; ++i) s.send_to(port, message("/curtain/pointer", {"forged" + std::to_string(i), 0.5f, 0.5f}));
+  for (int i = 0; i < 1000; ++i)
+    s.send_to(port, message("/curtain/pointer", {"forged" + std::to_string(i), 0.5f, 0.5f}));
   // Until every forged source has entered and timed out (each an event sent or dropped),
   // however slowly a loaded machine gets there.
   std::size_t received = 0;
@@ -431,7 +444,9 @@ TEST(Shutdown, SigtermCutsALongSubstepShort) {
 
 // ---- Captures -------------------------------------------------------------------------
 
-std::string session(const std::string& name) { return std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/" + name + ".pcap"; }
+std::string session(const std::string& name) {
+  return std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/" + name + ".pcap";
+}
 
 std::vector<pcap::UdpDatagram> read_all(const std::string& path) {
   pcap::PcapReader reader;
@@ -547,8 +562,9 @@ TEST(Limits, AFloodIntoTheSmallestRotationWithTheLargestKeepCannotHangTheServer)
   const int port = free_udp_port();
   const std::string state = unique("rotation.json"), dir = temp_dir("hostile-rotation");
   const std::string pcap = dir + "/flood.pcap";
-  Background curtain(with(run_args(port, state, 3.0, {"record.rotate_mb=1", "record.keep=10000",
-                                                      "control.max_replies_per_s=1000", "osc.receive_buffer=65536"}),
+  Background curtain(with(run_args(port, state, 3.0,
+                                   {"record.rotate_mb=1", "record.keep=10000", "control.max_replies_per_s=1000",
+                                    "osc.receive_buffer=65536"}),
                           {"--record", pcap}));
   ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
   const auto running = std::chrono::steady_clock::now();
@@ -597,7 +613,8 @@ TEST(Limits, Kinect2OscCountsCostWhatTheyEndNotTheSourceTable) {
     ASSERT_TRUE(answers_status(s, port, 30s));
   }
   const double spent = cpu_seconds(curtain.pid()) - cpu_before;
-  const Json j = stop_when(curtain, s, port, state, [](const Json& now) { return now["osc.messages"].number() >= 6000; });
+  const Json j =
+      stop_when(curtain, s, port, state, [](const Json& now) { return now["osc.messages"].number() >= 6000; });
   EXPECT_GE(j["osc.messages"].number(), 6000);
   EXPECT_EQ(j["sources.appearances_by_dialect"]["kinect2osc"].number(), 3000) << "each /count ended the blob";
   EXPECT_LT(spent, 1.0 * kSlowBuild) << "3,000 pairs used to cost about 3 s of CPU";
@@ -640,7 +657,8 @@ TEST(Limits, MonitorCountsTheDatagramsTheKernelDropped) {
   }
   const ProcessResult r = monitor.stop(SIGTERM, 30s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const long long datagrams = number_before(r.err, "datagrams, "), kernel = number_before(r.err, "datagrams dropped by the kernel");
+  const long long datagrams = number_before(r.err, "datagrams, "),
+                  kernel = number_before(r.err, "datagrams dropped by the kernel");
   EXPECT_GT(kernel, 0) << r.err;
   EXPECT_EQ(datagrams + kernel, s.sent()) << "every datagram printed or counted: " << r.err;
   const std::size_t at = r.out.rfind("\"kind\": \"dropped\"");
@@ -679,13 +697,13 @@ std::string capture_with_a_long_gap() {
 struct StopCase {
   std::string name;
   std::function<std::vector<std::string>(int port, const std::string& state)> argv;
-  std::string ready_text;       // on stderr once it runs; "" for none
-  double cpu_before_stop = 0;   // CPU seconds it must have spent after that before the stop
+  std::string ready_text;         // on stderr once it runs; "" for none
+  double cpu_before_stop = 0;     // CPU seconds it must have spent after that before the stop
   bool sleeps_on_stdout = false;  // ready once it sleeps (blocked on the full pipe)
-  double duration_s = 0;        // > 0: it stops on its own after this, no signal sent
-  int exit_code = 0;            // -1: ended by SIGTERM itself (nothing of its own to save)
+  double duration_s = 0;          // > 0: it stops on its own after this, no signal sent
+  int exit_code = 0;              // -1: ended by SIGTERM itself (nothing of its own to save)
   bool writes_state = false;
-  bool datagrams = false;       // keep datagrams coming (so it has lines to print)
+  bool datagrams = false;  // keep datagrams coming (so it has lines to print)
 };
 
 std::ostream& operator<<(std::ostream& out, const StopCase& c) { return out << c.name; }
@@ -751,13 +769,14 @@ TEST_P(EveryCommandStops, WithinTwoSecondsWhileItsStdoutIsBlocked) {
 }
 
 std::vector<std::string> run_command(int port, const std::string& state, std::vector<std::string> more) {
-  return with({curtain_bin(), "run", "--headless", "--state-out", state, "--set", "osc.ports=[" + std::to_string(port) + "]",
-               "--set", "log.status_s=0", "--set", "osc.synapse_keepalive=\"\""},
-              more);
+  return with(
+      {curtain_bin(), "run", "--headless", "--state-out", state, "--set", "osc.ports=[" + std::to_string(port) + "]",
+       "--set", "log.status_s=0", "--set", "osc.synapse_keepalive=\"\""},
+      more);
 }
 
-const std::vector<std::string> kHeavy = {"--set", "cloth.columns=2048", "--set", "cloth.rows=2048", "--set",
-                                         "sim.iterations=1000"};
+const std::vector<std::string> kHeavy = {"--set", "cloth.columns=2048", "--set", "cloth.rows=2048",
+                                         "--set", "sim.iterations=1000"};
 
 INSTANTIATE_TEST_SUITE_P(
     Commands, EveryCommandStops,
@@ -873,8 +892,8 @@ TEST(HostileText, APointerIdAndATuioSourceNameEachReachTheDebugLogAsOnePrintable
 
 TEST(HostileText, ACapturesMarkerAndItsFileNameReachTheWarningAsOnePrintableLine) {
   auto datagrams = read_all(session("armsup.tuio"));
-  datagrams.insert(datagrams.begin(),
-                   pcap::make_origin_marker(datagrams.front().time_ns - 1'000'000'000, 0x7f000001, "osc.ports=[" + kHostile + "]"));
+  datagrams.insert(datagrams.begin(), pcap::make_origin_marker(datagrams.front().time_ns - 1'000'000'000, 0x7f000001,
+                                                               "osc.ports=[" + kHostile + "]"));
   const std::string path = write_all("marker\x1b[1m.pcap", datagrams);
   const Replayed r = replay(path);  // shown by default: a warning
   EXPECT_EQ(first_unprintable_line(r.result.err), "") << r.result.err;
@@ -892,8 +911,9 @@ TEST(HostileText, ControlCharactersInPointNamesAreRefusedAtTheirPositionOnOnePri
   const std::string path = dir + "/names\x1b[31m.toml";
   std::ofstream(path) << "[custom.evil]\naddress = \"/evil/{id}\"\npoints = 3\nstride = 2\n"
                          "point_names = [\"a\\u0000b\", \"\\u001b[2J\\u0007\", \"x\\ny\"]\n";
-  const std::string shown = dir + "/names\\x1b[31m.toml:5:15: custom.evil.point_names: a name has no control "
-                                  "characters (NUL, ESC, newline, DEL), got \"a\\u0000b\"";
+  const std::string shown = dir +
+                            "/names\\x1b[31m.toml:5:15: custom.evil.point_names: a name has no control "
+                            "characters (NUL, ESC, newline, DEL), got \"a\\u0000b\"";
   const ProcessResult check = run_process({curtain_bin(), "check-config", path});
   EXPECT_EQ(check.exit_code, 2);
   EXPECT_EQ(check.err, shown + "\n");

@@ -28,7 +28,8 @@ struct Picture {
     int n = 0;
     for (int y = std::max(0, cy - radius); y < std::min(height, cy + radius); ++y) {
       for (int x = std::max(0, cx - radius); x < std::min(width, cx + radius); ++x) {
-        const unsigned char* p = &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3];
+        const unsigned char* p =
+            &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3];
         n += std::abs(p[0] - r) < 40 && std::abs(p[1] - g) < 40 && std::abs(p[2] - b) < 40 ? 1 : 0;
       }
     }
@@ -52,12 +53,17 @@ const std::vector<std::string> kXvfb = {"xvfb-run", "-a", "-s", "-screen 0 1280x
 // `seconds`, from python3-liblo. Under the default ranges it is at world (320, 240).
 ProcessResult hold_hand(int port, double seconds) {
   const std::string script = temp_dir("overlay") + "/hand-" + std::to_string(getpid()) + ".py";
-  std::ofstream(script) << "import liblo, time\n"
-                           "t = liblo.Address('127.0.0.1', " << port << ", liblo.UDP)\n"
-                           "end = time.monotonic() + " << seconds << "\n"
-                           "while time.monotonic() < end:\n"
-                           "    liblo.send(t, '/bodies/1/joints/HandRight', ('f', 0.0), ('f', 0.15), ('f', 2.0), 'Tracked')\n"
-                           "    time.sleep(1 / 30)\n";
+  std::ofstream(script)
+      << "import liblo, time\n"
+         "t = liblo.Address('127.0.0.1', "
+      << port
+      << ", liblo.UDP)\n"
+         "end = time.monotonic() + "
+      << seconds
+      << "\n"
+         "while time.monotonic() < end:\n"
+         "    liblo.send(t, '/bodies/1/joints/HandRight', ('f', 0.0), ('f', 0.15), ('f', 2.0), 'Tracked')\n"
+         "    time.sleep(1 / 30)\n";
   return run_process({kPython, script}, 60s);
 }
 
@@ -66,10 +72,16 @@ Picture run_with_hand(bool overlay, const std::string& name) {
   const std::string shot = temp_dir("overlay") + "/" + name + "-" + std::to_string(getpid()) + ".png";
   std::vector<std::string> argv = kXvfb;
   const std::vector<std::string> run = {
-      curtain_bin(), "run", "--duration", "4", "--screenshot", shot, "--set", "osc.ports=[" + std::to_string(port) + "]",
-      "--set", overlay ? "render.raw_overlay=true" : "render.raw_overlay=false", "--set", "render.markers=false",
-      "--set", "mapping.kinectv2.gate=\"depth\"", "--set", "mapping.kinectv2.gate_max_m=1.5",
-      "--set", "mapping.kinectv2.transform=[1.0, 0, 60, 0, 1.0, 40, 0, 0, 1]", "--set", "sim.gravity_enabled=false"};
+      curtain_bin(),  "run",
+      "--duration",   "4",
+      "--screenshot", shot,
+      "--set",        "osc.ports=[" + std::to_string(port) + "]",
+      "--set",        overlay ? "render.raw_overlay=true" : "render.raw_overlay=false",
+      "--set",        "render.markers=false",
+      "--set",        "mapping.kinectv2.gate=\"depth\"",
+      "--set",        "mapping.kinectv2.gate_max_m=1.5",
+      "--set",        "mapping.kinectv2.transform=[1.0, 0, 60, 0, 1.0, 40, 0, 0, 1]",
+      "--set",        "sim.gravity_enabled=false"};
   argv.insert(argv.end(), run.begin(), run.end());
   // The transform sends raw (x, y) to world (x + 60, y + 40): the hand's raw point is at
   // (320, 240) by the ranges and its mapped point at (380.x, 40.15).
@@ -100,9 +112,11 @@ TEST(InputOverlay, ShowsTheRawPointTheMappedPointAndWhyTheHandDoesNothing) {
 TEST(CalibrateWindow, DrawsTheFirstTargetAtTheInsetCorner) {
   const std::string shot = temp_dir("overlay") + "/calibrate-" + std::to_string(getpid()) + ".png";
   std::vector<std::string> argv = kXvfb;
-  const std::vector<std::string> calibrate = {curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out",
-                                              temp_dir("overlay") + "/never.toml", "--timeout-s", "2", "--screenshot",
-                                              shot, "--set", "osc.ports=[" + std::to_string(free_udp_port()) + "]"};
+  const std::vector<std::string> calibrate = {
+      curtain_bin(), "calibrate", "--dialect",
+      "kinectv2",    "--out",     temp_dir("overlay") + "/never.toml",
+      "--timeout-s", "2",         "--screenshot",
+      shot,          "--set",     "osc.ports=[" + std::to_string(free_udp_port()) + "]"};
   argv.insert(argv.end(), calibrate.begin(), calibrate.end());
   const ProcessResult r = run_process(argv, 60s);
   EXPECT_EQ(r.exit_code, 1) << r.err;  // nobody held a hand: no fit

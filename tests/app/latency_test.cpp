@@ -1,10 +1,9 @@
-// Latency, measured (docs/architecture.md, Time; docs/performance.md, Latency): real UDP on loopback into the real executable.
-// A hand at 60 Hz drives `curtain run`, headless and in a window under Xvfb; the state
-// file carries the latency from each datagram's arrival at the socket to its substep
-// (and, with a window, its frame). No
-// wall-clock figure is asserted: a loaded machine only makes them larger. What is checked
-// is that the fields are there, finite and ordered, and that the run replays to its hash
-// with the loop running each substep as soon as its start boundary passes.
+// Latency, measured (docs/architecture.md, Time; docs/performance.md, Latency): real UDP on loopback into the real
+// executable. A hand at 60 Hz drives `curtain run`, headless and in a window under Xvfb; the state file carries the
+// latency from each datagram's arrival at the socket to its substep (and, with a window, its frame). No wall-clock
+// figure is asserted: a loaded machine only makes them larger. What is checked is that the fields are there, finite and
+// ordered, and that the run replays to its hash with the loop running each substep as soon as its start boundary
+// passes.
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>
@@ -82,8 +81,17 @@ void expect_ordered(const Json& l, const std::string& name, bool measured) {
 }
 
 std::vector<std::string> run_args(int port, const std::string& state) {
-  return {curtain_bin(), "run", "--headless", "--state-out", state, "--set", "osc.ports=[" + std::to_string(port) + "]",
-          "--set", "log.status_s=0", "--set", "osc.synapse_keepalive=\"\""};
+  return {curtain_bin(),
+          "run",
+          "--headless",
+          "--state-out",
+          state,
+          "--set",
+          "osc.ports=[" + std::to_string(port) + "]",
+          "--set",
+          "log.status_s=0",
+          "--set",
+          "osc.synapse_keepalive=\"\""};
 }
 
 // Runs `argv` (a curtain run writing its state to `state`) while one hand streams at
@@ -201,7 +209,7 @@ TEST(Latency, HChangedMidRunByCurtainSetStillReplaysToTheSameHash) {
   const std::string state = unique("h-live.json"), pcap = unique("h-live.pcap");
   // A small cloth: the test is about the loop, and a TSan build must keep up with h = 1 ms.
   const std::vector<std::string> sets = {"--set", "sim.max_substeps=1000", "--set", "sim.timestep_ms=1",
-                                         "--set", "cloth.columns=20", "--set", "cloth.rows=15"};
+                                         "--set", "cloth.columns=20",      "--set", "cloth.rows=15"};
   std::vector<std::string> argv = run_args(port, state);
   argv.insert(argv.end(), {"--stop-at", "3", "--record", pcap});
   argv.insert(argv.end(), sets.begin(), sets.end());
@@ -222,7 +230,8 @@ TEST(Latency, HChangedMidRunByCurtainSetStillReplaysToTheSameHash) {
   const ProcessResult r = curtain.wait(60s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::size_t applied = 0;
-  for (std::size_t at = r.err.find("sim.timestep_ms: "); at != std::string::npos; at = r.err.find("sim.timestep_ms: ", at + 1)) {
+  for (std::size_t at = r.err.find("sim.timestep_ms: "); at != std::string::npos;
+       at = r.err.find("sim.timestep_ms: ", at + 1)) {
     ++applied;
   }
   EXPECT_EQ(applied, static_cast<std::size_t>(kChanges)) << r.err;

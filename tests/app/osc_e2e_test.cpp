@@ -42,9 +42,9 @@ std::string unique(const std::string& name) { return unique_path("e2e", name); }
 // Starts curtain headless until sim time `stop_at`, with extra --set values.
 std::unique_ptr<Background> start_curtain(const Ports& ports, double stop_at, const std::string& state,
                                           std::vector<std::string> sets, const std::string& record = "") {
-  std::vector<std::string> argv = {curtain_bin(), "run", "--headless", "--stop-at", std::to_string(stop_at),
-                                   "--state-out", state, "--set", ports.list(), "--set", "log.status_s=0",
-                                   "--set", "osc.synapse_keepalive=\"\""};
+  std::vector<std::string> argv = {
+      curtain_bin(), "run",   "--headless",     "--stop-at", std::to_string(stop_at),     "--state-out", state, "--set",
+      ports.list(),  "--set", "log.status_s=0", "--set",     "osc.synapse_keepalive=\"\""};
   for (const auto& s : sets) {
     argv.push_back("--set");
     argv.push_back(s);
@@ -165,7 +165,8 @@ TEST(Keepalive, ATargetChangedLiveTakesEffectWhileRecording) {
   std::this_thread::sleep_for(300ms);
   Ports ports;
   const std::string state = unique("keepalive-live.json"), pcap = unique("keepalive-live.pcap");
-  auto c = start_curtain(ports, 5.5, state, {"osc.synapse_keepalive=\"127.0.0.1:" + std::to_string(port_a) + "\""}, pcap);
+  auto c =
+      start_curtain(ports, 5.5, state, {"osc.synapse_keepalive=\"127.0.0.1:" + std::to_string(port_a) + "\""}, pcap);
   std::thread bridge([&] { run_bridge("synapse", ports.synapse, {"--duration", "4"}); });
   const auto give_up = std::chrono::steady_clock::now() + 20s;
   while (read_file(out_a).find("_trackjointpos") == std::string::npos && std::chrono::steady_clock::now() < give_up) {
@@ -233,10 +234,10 @@ TEST(Control, AllowedResetGravityAndStatusAreHonoured) {
   const std::string state = unique("control.json");
   auto c = start_curtain(ports, 2.5, state, {});
   EXPECT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(ports.osceleton), "/curtain/reset"}).exit_code, 0);
-  EXPECT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(ports.tuio), "/curtain/gravity", "i", "0"}).exit_code, 0);
-  const ProcessResult status =
-      run_process({kPython, bridge(), "--port", std::to_string(ports.synapse), "--control", "/curtain/status",
-                   "--wait-reply", "2"});
+  EXPECT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(ports.tuio), "/curtain/gravity", "i", "0"}).exit_code,
+            0);
+  const ProcessResult status = run_process({kPython, bridge(), "--port", std::to_string(ports.synapse), "--control",
+                                            "/curtain/status", "--wait-reply", "2"});
   EXPECT_EQ(status.exit_code, 0) << status.err;
   EXPECT_EQ(status.out.rfind("/curtain/status ", 0), 0u) << status.out;
   EXPECT_NE(status.out.find("\"state_hash\""), std::string::npos) << "the reply carries the state summary";
@@ -292,10 +293,11 @@ TEST(Record, LiveRunFedByLibloReplaysToTheSameHash) {
   ASSERT_EQ(live["dropped_time_s"].number(), 0.0) << "the guarantee holds only when no time was dropped";
   // No --set osc.ports: the recording's marker says which (random) ports the run
   // listened on, and the replay listens on those.
-  ProcessResult r = run_process({curtain_bin(), "replay", pcap, "--stop-at", "4", "--state-out", replayed,
-                                 "--set", "sim.max_substeps=1000"});
+  ProcessResult r = run_process(
+      {curtain_bin(), "replay", pcap, "--stop-at", "4", "--state-out", replayed, "--set", "sim.max_substeps=1000"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("was recorded listening on [" + std::to_string(ports.synapse) + ", "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("was recorded listening on [" + std::to_string(ports.synapse) + ", "), std::string::npos)
+      << r.err;
   EXPECT_EQ(r.err.find("were skipped"), std::string::npos) << r.err;
   const Json rep = Json::parse(read_file(replayed));
   EXPECT_EQ(live["state_hash"].string(), rep["state_hash"].string());
@@ -307,7 +309,8 @@ TEST(Record, LiveRunFedByLibloReplaysToTheSameHash) {
   r = run_process({"tcpdump", "-nn", "-r", pcap});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("> 127.0.0.1." + std::to_string(ports.osceleton) + ": UDP"), std::string::npos);
-  r = run_process({"tshark", "-r", pcap, "--enable-heuristic", "osc_udp", "-T", "fields", "-e", "osc.message.header.path"});
+  r = run_process(
+      {"tshark", "-r", pcap, "--enable-heuristic", "osc_udp", "-T", "fields", "-e", "osc.message.header.path"});
   EXPECT_NE(r.out.find("/joint"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("/tuio/2Dcur"), std::string::npos);
 }
@@ -347,7 +350,6 @@ TEST(Record, SigtermFlushesEverything) {
   EXPECT_EQ(static_cast<double>(records), live["osc.datagrams"].number() + 1) << "every datagram and the origin marker";
 }
 
-
 // A restart never destroys the recording made before it: the earlier file moves to
 // F.1.pcap and still replays.
 TEST(Record, ARestartRotatesTheEarlierRecordingInsteadOfOverwritingIt) {
@@ -384,8 +386,8 @@ void send_paced(int port, const std::vector<std::uint8_t>& bytes, int count, int
 }
 
 // A long run starts a new file by size (record.rotate_mb's floor is 1 MB: here 0.8 MB a
-// second, slower than the one-rotation-a-second bound); every file begins with its own origin marker and replays on its own, and
-// together they hold every datagram.
+// second, slower than the one-rotation-a-second bound); every file begins with its own origin marker and replays on its
+// own, and together they hold every datagram.
 TEST(Record, ALongRunRotatesBySizeAndEveryFileReplaysOnItsOwn) {
   Ports ports;
   const std::string pcap = unique("long.pcap"), state = unique("long.json");
@@ -488,15 +490,20 @@ TEST(Replay, AForeignCaptureOnOtherPortsSaysWhatItSkippedAndHowToIncludeIt) {
       d.src_addr = d.dst_addr = 0x7f000001;
       d.src_port = 50000;
       d.dst_port = i < 20 ? 9000 : 9001;
-      d.payload = input::OscMessage("/curtain/pointer").string("a").float32(0.3f + 0.01f * static_cast<float>(i)).float32(0.4f).bytes();
+      d.payload = input::OscMessage("/curtain/pointer")
+                      .string("a")
+                      .float32(0.3f + 0.01f * static_cast<float>(i))
+                      .float32(0.4f)
+                      .bytes();
       w.write(d);
     }
   }
   const std::string state = unique("foreign.json");
   ProcessResult r = run_process({curtain_bin(), "replay", pcap, "--state-out", state});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("30 datagrams to ports this replay does not listen on [12345, 7110, 3333, 7500, 7000] were skipped, by "
-                       "port: 9000 (20), 9001 (10); replay them with --ports any, or --set osc.ports=[9000, 9001]"),
+  EXPECT_NE(r.err.find(
+                "30 datagrams to ports this replay does not listen on [12345, 7110, 3333, 7500, 7000] were skipped, by "
+                "port: 9000 (20), 9001 (10); replay them with --ports any, or --set osc.ports=[9000, 9001]"),
             std::string::npos)
       << r.err;
   EXPECT_EQ(Json::parse(read_file(state))["osc.datagrams"].number(), 0);

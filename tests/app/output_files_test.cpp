@@ -4,10 +4,10 @@
 // planted at a temporary's name.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <tuple>
-#include <unistd.h>
 
 #include "tests/support/process.hpp"
 
@@ -95,9 +95,9 @@ TEST_F(OutputFiles, SweepChecksItsOutputsBeforeItsRunsAndCreatesNeither) {
   put(at("old.csv"), "kept\n");
   chmod(at("old.csv").c_str(), 0444);
   const auto listed = names();
-  for (const auto& [csv, plot, said] : {std::tuple{at("old.csv"), at("p.png"), std::string("it is read-only")},
-                                       std::tuple{at("new.csv"), at("missing/p.png"),
-                                                  std::string("cannot create a temporary file beside it")}}) {
+  for (const auto& [csv, plot, said] :
+       {std::tuple{at("old.csv"), at("p.png"), std::string("it is read-only")},
+        std::tuple{at("new.csv"), at("missing/p.png"), std::string("cannot create a temporary file beside it")}}) {
     const ProcessResult r = run_process({curtain_bin(), "sweep", "--csv", csv, "--plot", plot, "--timesteps-ms", "10",
                                          "--iterations", "1", "--seconds", "0.1"},
                                         std::chrono::seconds(30));
@@ -110,10 +110,9 @@ TEST_F(OutputFiles, SweepChecksItsOutputsBeforeItsRunsAndCreatesNeither) {
 }
 
 TEST_F(OutputFiles, TwoWritesToADeviceAreNoClash) {
-  const ProcessResult r = run_process(
-      {curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--stop-at", "0.1", "--state-out", "/dev/null",
-       "--screenshot", "/dev/null"},
-      std::chrono::seconds(30));
+  const ProcessResult r = run_process({curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--stop-at", "0.1",
+                                       "--state-out", "/dev/null", "--screenshot", "/dev/null"},
+                                      std::chrono::seconds(30));
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
@@ -124,10 +123,9 @@ TEST_F(OutputFiles, TheStateFileAndScreenshotGoThroughALinkButNeverThroughAPlant
   for (const char* planted : {"state.json.tmp", "real/state.json.tmp", "shot.png.tmp"}) {
     ASSERT_EQ(symlink(at("victim").c_str(), at(planted).c_str()), 0);
   }
-  const ProcessResult r =
-      run_process({curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--stop-at", "0.1", "--state-out",
-                   at("state.json"), "--screenshot", at("shot.png")},
-                  std::chrono::seconds(30));
+  const ProcessResult r = run_process({curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--stop-at", "0.1",
+                                       "--state-out", at("state.json"), "--screenshot", at("shot.png")},
+                                      std::chrono::seconds(30));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_file(at("victim")), "precious\n");
   EXPECT_TRUE(fs::is_symlink(at("state.json")));

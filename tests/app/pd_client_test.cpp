@@ -232,8 +232,7 @@ TEST(PureData, TuioCursorsAndPointerFromAPatchMoveTheCurtain) {
   EXPECT_EQ(s["osc.messages"].number(), 4 * kFrames + 2 + kPointers);
   // The two sweeps and the pointer push the cloth well past what it does on its own
   // (measured: 52.6 px against 7.5 px; the e2e bridge tests ask for 20 px more too).
-  EXPECT_GT(s["mean_displacement"].number(), baseline_displacement() + 20.0)
-      << "baseline " << baseline_displacement();
+  EXPECT_GT(s["mean_displacement"].number(), baseline_displacement() + 20.0) << "baseline " << baseline_displacement();
 }
 
 }  // namespace

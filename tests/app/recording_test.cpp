@@ -2,22 +2,20 @@
 // directory (and a small tmpfs for a full disk).
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <fstream>
 #include <sys/mount.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <cstdio>
+#include <fstream>
 
-#include "curtain/pcap/pcap_file.hpp"
 #include "curtain/app/recording.hpp"
+#include "curtain/pcap/pcap_file.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::app {
 namespace {
 
-std::string temp_path(const std::string& name) {
-  return curtain::testing::temp_dir("recording") + "/" + name;
-}
+std::string temp_path(const std::string& name) { return curtain::testing::temp_dir("recording") + "/" + name; }
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
@@ -243,7 +241,7 @@ TEST(Recording, AFullDiskIsLoggedOnceAndOnlyRecordsInTheFilesAreCounted) {
   stream(0, 1'000 * kMs);  // 700 kB into 300 kB of room
   EXPECT_GT(r.not_recorded(), 0u) << "the disk filled";
   std::remove((disk.dir() + "/filler").c_str());
-  disk.fill("filler2", 1'200'000);  // room again, for a while
+  disk.fill("filler2", 1'200'000);   // room again, for a while
   stream(1'000 * kMs, 6'000 * kMs);  // rotations at 2 s and 4 s; the second file fills too
   r.close();
   EXPECT_EQ(log.count(" error "), 1u) << "one error line for both failures: " << log.text();

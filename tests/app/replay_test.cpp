@@ -89,7 +89,8 @@ TEST_P(Sessions, ReplayEndsInTheGoldenStateWithSaneCounters) {
   const Replayed r = replay(session(g.name));
   EXPECT_EQ(hex(r.hash), g.hash);
   EXPECT_TRUE(r.metrics.finite);
-  EXPECT_EQ(r.metrics.links_alive, r.metrics.links_total) << "real hands at gallery speed do not tear the default curtain";
+  EXPECT_EQ(r.metrics.links_alive, r.metrics.links_total)
+      << "real hands at gallery speed do not tear the default curtain";
   EXPECT_GT(r.metrics.mean_displacement, 5.0) << "the hands moved the curtain";
   EXPECT_EQ(r.sources.seen, g.seen);
   EXPECT_EQ(r.sources.by_dialect[static_cast<std::size_t>(g.dialect)], g.seen);
@@ -115,14 +116,13 @@ TEST_P(Sessions, EveryVectorTargetReplaysToTheGoldenState) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Recorded, Sessions, ::testing::ValuesIn(kGolden),
-                         [](const auto& test) {
-                           std::string n = test.param.name;
-                           for (char& c : n) {
-                             if (c == '.') c = '_';
-                           }
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Recorded, Sessions, ::testing::ValuesIn(kGolden), [](const auto& test) {
+  std::string n = test.param.name;
+  for (char& c : n) {
+    if (c == '.') c = '_';
+  }
+  return n;
+});
 
 // Re-entry never throws the cloth: a source that reappears far from where it left is
 // placed there without motion, and the cloth never moves faster than the hands do.

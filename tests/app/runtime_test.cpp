@@ -3,16 +3,16 @@
 // sim time, and a replay's window cannot change what it shows.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <deque>
-#include <string>
-#include <fstream>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <string>
 
+#include "curtain/app/runtime.hpp"
 #include "curtain/config/load.hpp"
 #include "curtain/input/osc_encode.hpp"
-#include "curtain/app/runtime.hpp"
 #include "tests/support/config_with.hpp"
 #include "tests/support/image_files.hpp"
 #include "tests/support/process.hpp"
@@ -274,7 +274,8 @@ TEST(Runtime, SavingIntoAFileThatIsNotTomlNowLeavesItAndSaysWhatWasNotSaved) {
   said.resize(std::fread(said.data(), 1, said.size(), captured));
   std::fclose(captured);
   EXPECT_NE(said.find("config not saved: " + path + " was left as it is, because it is not valid TOML (3:"),
-            std::string::npos) << said;
+            std::string::npos)
+      << said;
   EXPECT_NE(said.find("nothing saved (pointer.influence_radius = 20.0)"), std::string::npos) << said;
 }
 

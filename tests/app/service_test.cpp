@@ -2,9 +2,9 @@
 // with their /opt/curtain paths pointed at this checkout, and the config they start with.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <fstream>
 #include <regex>
-#include <sys/stat.h>
 
 #include "tests/support/process.hpp"
 

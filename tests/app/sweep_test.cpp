@@ -48,8 +48,8 @@ std::vector<Row> read_csv(const std::string& path) {
     EXPECT_EQ(f.size(), kColumns) << line;
     if (f.size() != kColumns) continue;
     auto d = [&](std::size_t i) { return std::stod(f[i]); };
-    rows.push_back(Row{d(0), d(1), d(2), d(3), d(4), d(5), d(6), d(7), d(8), d(9), f[10], d(11), d(12), d(13), d(14),
-                       d(15), d(16), d(17), d(18), d(19), d(20), d(21), d(22)});
+    rows.push_back(Row{d(0),  d(1),  d(2),  d(3),  d(4),  d(5),  d(6),  d(7),  d(8),  d(9),  f[10], d(11),
+                       d(12), d(13), d(14), d(15), d(16), d(17), d(18), d(19), d(20), d(21), d(22)});
   }
   return rows;
 }
@@ -141,9 +141,8 @@ TEST_F(SweepSettle, PlotIsAPngWrittenByGnuplot) {
 
 TEST(SweepSession, ReplaysARecordingAsTheInputOfEveryRun) {
   const std::string dir = temp_dir("sweep-session");
-  const ProcessResult r = sweep({"--session", std::string(CURTAIN_SESSIONS_DIR) + "/armsup.synapse.pcap",
-                                 "--seconds", "2", "--timesteps-ms", "5,15", "--iterations", "3", "--csv",
-                                 dir + "/s.csv"});
+  const ProcessResult r = sweep({"--session", std::string(CURTAIN_SESSIONS_DIR) + "/armsup.synapse.pcap", "--seconds",
+                                 "2", "--timesteps-ms", "5,15", "--iterations", "3", "--csv", dir + "/s.csv"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<Row> rows = read_csv(dir + "/s.csv");
   ASSERT_EQ(rows.size(), 2u);
@@ -159,9 +158,9 @@ TEST(SweepSession, ReplaysARecordingAsTheInputOfEveryRun) {
 // the reference.
 TEST(SweepConvergence, SmoothProfileConvergesOnShortHorizons) {
   const std::string dir = temp_dir("sweep-converge");
-  const ProcessResult r = sweep({"--session", std::string(CURTAIN_SESSIONS_DIR) + "/armsup.synapse.pcap",
-                                 "--seconds", "10", "--horizon", "0.5", "--timesteps-ms", "20,10,5,2.5",
-                                 "--iterations", "3", "--set", "pointer.profile=smooth", "--csv", dir + "/s.csv"});
+  const ProcessResult r = sweep({"--session", std::string(CURTAIN_SESSIONS_DIR) + "/armsup.synapse.pcap", "--seconds",
+                                 "10", "--horizon", "0.5", "--timesteps-ms", "20,10,5,2.5", "--iterations", "3",
+                                 "--set", "pointer.profile=smooth", "--csv", dir + "/s.csv"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<Row> rows = read_csv(dir + "/s.csv");
   ASSERT_EQ(rows.size(), 4u);  // h ascending: 2.5, 5, 10, 20
@@ -222,10 +221,10 @@ SweepResult result(double h_ms, int k, double cost_ms, double rms, bool finite =
 
 TEST(SweepReport, ParetoFrontKeepsOnlyUnbeatenFiniteRunsByCost) {
   const std::vector<SweepResult> results = {
-      result(30, 1, 1.0, 100.0),  // cheapest: on the front
-      result(15, 3, 3.0, 10.0),   // on the front
-      result(15, 10, 4.0, 20.0),  // beaten by (15,3): dearer and worse
-      result(5, 1, 5.0, 2.0),     // on the front
+      result(30, 1, 1.0, 100.0),      // cheapest: on the front
+      result(15, 3, 3.0, 10.0),       // on the front
+      result(15, 10, 4.0, 20.0),      // beaten by (15,3): dearer and worse
+      result(5, 1, 5.0, 2.0),         // on the front
       result(2, 1, 0.5, 0.1, false),  // unbeatable but not finite: never on the front
   };
   EXPECT_EQ(app::pareto_front(results), (std::vector<std::size_t>{0, 1, 3}));
@@ -269,8 +268,12 @@ TEST(SweepReport, ANoneRecommendationSaysWhyAndWhatToChange) {
 // most of the scene; with sim.sleep off there is nothing to measure.
 TEST(SweepSleep, TheAsleepShareIsMeasuredWithTheConfigsSleep) {
   const std::string dir = temp_dir("sweep-sleep");
-  const std::vector<std::string> run = {"--grid", "20x10", "--seconds", "2", "--timesteps-ms", "10", "--iterations",
-                                        "2", "--set", "sim.sleep_speed=1000", "--set", "sim.sleep_after_s=0.1"};
+  const std::vector<std::string> run = {"--grid",         "20x10",
+                                        "--seconds",      "2",
+                                        "--timesteps-ms", "10",
+                                        "--iterations",   "2",
+                                        "--set",          "sim.sleep_speed=1000",
+                                        "--set",          "sim.sleep_after_s=0.1"};
   std::vector<std::string> sleeping = run, awake = run;
   sleeping.insert(sleeping.end(), {"--csv", dir + "/on.csv"});
   awake.insert(awake.end(), {"--set", "sim.sleep=false", "--csv", dir + "/off.csv"});
@@ -291,8 +294,8 @@ TEST(SweepSleep, TheAsleepShareIsMeasuredWithTheConfigsSleep) {
 
 TEST(SweepGrid, GridSetsTheCloth) {
   const std::string dir = temp_dir("sweep-grid");
-  const ProcessResult r = sweep({"--grid", "20x10", "--seconds", "0.2", "--timesteps-ms", "10", "--iterations", "2",
-                                 "--csv", dir + "/s.csv"});
+  const ProcessResult r = sweep(
+      {"--grid", "20x10", "--seconds", "0.2", "--timesteps-ms", "10", "--iterations", "2", "--csv", dir + "/s.csv"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("20x10 cloth"), std::string::npos) << r.err;
   EXPECT_EQ(read_csv(dir + "/s.csv").size(), 1u);

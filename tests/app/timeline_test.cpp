@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "curtain/util/rate_limiter.hpp"
 #include "curtain/app/recorded_timeline.hpp"
+#include "curtain/util/rate_limiter.hpp"
 
 namespace curtain::app {
 namespace {
@@ -30,9 +30,9 @@ TEST(RecordedTimeline, OneCorruptStampForwardCostsOneGapAndNoMore) {
   RecordedTimeline t(kOrigin, 600 * kS);
   EXPECT_EQ(t.place(kOrigin + 1 * kS), 1 * kS);
   const std::int64_t flipped = kOrigin + 2 * kS + (std::int64_t{1} << 23) * kS;
-  EXPECT_EQ(t.place(flipped), 601 * kS);                 // shortened to one max_gap
-  EXPECT_EQ(t.place(kOrigin + 3 * kS), 601 * kS);        // back on the real clock: held
-  EXPECT_EQ(t.place(kOrigin + 4 * kS), 602 * kS);        // and on from there
+  EXPECT_EQ(t.place(flipped), 601 * kS);           // shortened to one max_gap
+  EXPECT_EQ(t.place(kOrigin + 3 * kS), 601 * kS);  // back on the real clock: held
+  EXPECT_EQ(t.place(kOrigin + 4 * kS), 602 * kS);  // and on from there
   EXPECT_EQ(t.counters().gaps_shortened, 1u);
   EXPECT_EQ(t.counters().shortened_ns, (std::int64_t{1} << 23) * kS + 1 * kS - 600 * kS);
   EXPECT_EQ(t.counters().backward_held, 1u);
@@ -104,7 +104,7 @@ TEST(RateLimiter, AllowsTheRateWithOneSecondOfBurst) {
   util::RateLimiter limit(10.0);
   int allowed = 0;
   for (int i = 0; i < 100; ++i) allowed += limit.allow(0) ? 1 : 0;
-  EXPECT_EQ(allowed, 10);  // the burst
+  EXPECT_EQ(allowed, 10);                 // the burst
   EXPECT_FALSE(limit.allow(50'000'000));  // half a token later
   EXPECT_TRUE(limit.allow(100'000'000));  // one token after 0.1 s
   allowed = 0;

@@ -5,12 +5,12 @@
 
 #include <stb_image.h>
 
+#include <unistd.h>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <thread>
-#include <unistd.h>
 
 #include "tests/support/json.hpp"
 #include "tests/support/process.hpp"
@@ -43,8 +43,8 @@ TEST(WindowE2e, MouseDragsMoveAndTearTheClothThroughTheSourceCounters) {
   const std::string dir = temp_dir("window-e2e");
   const std::string state = dir + "/state.json", shot = dir + "/shot.png";
   const ProcessResult r = run_process(
-      {"xvfb-run", "-a", "-s", "-screen 0 1280x720x24 -noreset", CURTAIN_MOUSE_DRAG_SCRIPT, curtain_bin(), state,
-       shot, "--set", "osc.ports=[]", "--set", "sim.gravity_enabled=false", "--set", "render.hud=true"},
+      {"xvfb-run", "-a", "-s", "-screen 0 1280x720x24 -noreset", CURTAIN_MOUSE_DRAG_SCRIPT, curtain_bin(), state, shot,
+       "--set", "osc.ports=[]", "--set", "sim.gravity_enabled=false", "--set", "render.hud=true"},
       std::chrono::seconds(90));
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_EQ(r.err.find("running headless"), std::string::npos) << "a window was expected: " << r.err;
@@ -75,8 +75,8 @@ TEST(WindowE2e, AReplayInAWindowEndsWhereTheHeadlessReplayDoes) {
   const std::string windowed = dir + "/replay-window.json", headless = dir + "/replay-headless.json";
   const std::string shot = dir + "/replay-window.png";
   const std::vector<std::string> common = {session, "--stop-at", "2.5", "--set", "render.hud=true"};
-  std::vector<std::string> with_window = {"xvfb-run", "-a", "-s", "-screen 0 1280x720x24 -noreset", curtain_bin(),
-                                          "replay"};
+  std::vector<std::string> with_window = {"xvfb-run",    "-a",    "-s", "-screen 0 1280x720x24 -noreset",
+                                          curtain_bin(), "replay"};
   with_window.insert(with_window.end(), common.begin(), common.end());
   with_window.insert(with_window.end(), {"--window", "--state-out", windowed, "--screenshot", shot});
   const ProcessResult w = run_process(with_window, std::chrono::seconds(90));
@@ -101,11 +101,10 @@ TEST(WindowE2e, AReplayInAWindowEndsWhereTheHeadlessReplayDoes) {
 // running headless for weeks.
 TEST(WindowE2e, ARequiredWindowWithoutADisplayExits1AfterTheWait) {
   const auto started = std::chrono::steady_clock::now();
-  const ProcessResult r = run_process({"env", "-u", "DISPLAY", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER",
-                                       curtain_bin(), "run", "--set", "osc.ports=[]", "--set",
-                                       "render.window=\"required\"", "--set", "render.display_wait_s=1.5",
-                                       "--duration", "5"},
-                                      std::chrono::seconds(30));
+  const ProcessResult r = run_process(
+      {"env", "-u", "DISPLAY", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", curtain_bin(), "run", "--set",
+       "osc.ports=[]", "--set", "render.window=\"required\"", "--set", "render.display_wait_s=1.5", "--duration", "5"},
+      std::chrono::seconds(30));
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("waiting up to 1.5 s for the display"), std::string::npos) << r.err;
@@ -149,8 +148,8 @@ TEST(WindowE2e, WithoutADisplayItSaysSoOnceAndCarriesOnHeadless) {
   const int port = free_udp_port();
   // env -u: no X, no Wayland, no driver forced; exactly a server box with no monitor.
   Background curtain({"env", "-u", "DISPLAY", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", curtain_bin(), "run",
-                      "--set", "osc.ports=[" + std::to_string(port) + "]", "--state-out", state, "--screenshot",
-                      shot, "--duration", "3"});
+                      "--set", "osc.ports=[" + std::to_string(port) + "]", "--state-out", state, "--screenshot", shot,
+                      "--duration", "3"});
   // OSC keeps working: a generic pointer from liblo's oscsend reaches the sim.
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   for (int i = 0; i < 5; ++i) {
@@ -179,7 +178,6 @@ TEST(WindowE2e, WithoutADisplayItSaysSoOnceAndCarriesOnHeadless) {
   EXPECT_EQ(png.width, 640u);
   EXPECT_EQ(png.height, 480u);
 }
-
 
 // ---- Fullscreen, render.display, render.max_fps, a minimised window --------------------
 
@@ -294,7 +292,8 @@ void expect_fullscreen_fills_the_display(bool window_manager) {
   EXPECT_NEAR(row.first, left + 120 * scale, 3.0);
   EXPECT_NEAR(row.last, left + 520 * scale, 3.0);
   // The bars and the far corners are painted (background white), not a black frame.
-  for (const auto& [x, y] : std::vector<std::pair<int, int>>{{0, 0}, {1279, 0}, {0, 799}, {1279, 799}, {50, 400}, {1230, 400}}) {
+  for (const auto& [x, y] :
+       std::vector<std::pair<int, int>>{{0, 0}, {1279, 0}, {0, 799}, {1279, 799}, {50, 400}, {1230, 400}}) {
     EXPECT_FALSE(image.dark(x, y)) << x << "," << y;
   }
   // The cloth reaches down to world y 305 (81 × 57 particles 5 px apart).
@@ -343,11 +342,10 @@ void expect_frames_capped(const std::string& vsync, int max_fps) {
   ASSERT_TRUE(display.up());
   const std::string state = temp_dir("window-e2e-fps") + "/state-" + vsync + ".json";
   constexpr double kSeconds = 3.0;
-  const ProcessResult r = display.run({curtain_bin(), "run", "--set", "osc.ports=[]", "--set",
-                                       "sim.gravity_enabled=false", "--set", "sim.sleep_after_s=0.5", "--set",
-                                       "render.vsync=" + vsync, "--set",
-                                       "render.max_fps=" + std::to_string(max_fps), "--duration", "3", "--state-out",
-                                       state});
+  const ProcessResult r =
+      display.run({curtain_bin(), "run", "--set", "osc.ports=[]", "--set", "sim.gravity_enabled=false", "--set",
+                   "sim.sleep_after_s=0.5", "--set", "render.vsync=" + vsync, "--set",
+                   "render.max_fps=" + std::to_string(max_fps), "--duration", "3", "--state-out", state});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("running headless"), std::string::npos) << r.err;
   const Json s = Json::parse(read_file(state));
@@ -368,13 +366,15 @@ TEST(WindowE2e, AMinimisedWindowSlowsTheLoopButTheSimKeepsTime) {
   const std::string state = temp_dir("window-e2e-min") + "/state.json";
   constexpr int kMaxFps = 60;
   const auto started = std::chrono::steady_clock::now();
-  Background curtain(display.with_display({curtain_bin(), "run", "--set", "osc.ports=[]", "--set",
-                                           "render.max_fps=" + std::to_string(kMaxFps), "--stop-at", "6",
-                                           "--state-out", state}));
-  const ProcessResult found = display.run({"xdotool", "search", "--sync", "--name", "^curtain$"}, std::chrono::seconds(30));
+  Background curtain(
+      display.with_display({curtain_bin(), "run", "--set", "osc.ports=[]", "--set",
+                            "render.max_fps=" + std::to_string(kMaxFps), "--stop-at", "6", "--state-out", state}));
+  const ProcessResult found =
+      display.run({"xdotool", "search", "--sync", "--name", "^curtain$"}, std::chrono::seconds(30));
   ASSERT_EQ(found.exit_code, 0) << found.err;
   const std::string window = found.out.substr(0, found.out.find('\n'));
-  const ProcessResult minimised = display.run({"xdotool", "windowminimize", "--sync", window}, std::chrono::seconds(20));
+  const ProcessResult minimised =
+      display.run({"xdotool", "windowminimize", "--sync", window}, std::chrono::seconds(20));
   ASSERT_EQ(minimised.exit_code, 0) << minimised.err;
   const double shown_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const ProcessResult r = curtain.wait(std::chrono::seconds(60));

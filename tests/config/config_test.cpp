@@ -93,14 +93,16 @@ ports = [9000, 9001]
 [mapping.kinectv2]
 joints = ["HandLeft"]
 gate = "torso_distance"
-)", errors);
+)",
+                              errors);
   ASSERT_TRUE(errors.empty()) << errors.front().str();
   EXPECT_EQ(c.sim.cloth.columns, 40);
   EXPECT_EQ(c.sim.cloth.pin, sim::PinMode::top_bottom);
   EXPECT_EQ(c.sim.step.timestep_ns, 7'500'000);
   EXPECT_TRUE(std::isinf(c.sim.tear.distance));
   EXPECT_EQ(c.input.osc.ports, (std::vector<int>{9000, 9001}));
-  EXPECT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].joints, (std::vector<std::string>{"HandLeft"}));
+  EXPECT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].joints,
+            (std::vector<std::string>{"HandLeft"}));
   EXPECT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].gate, input::GateMode::torso_distance);
 }
 
@@ -170,7 +172,8 @@ TEST(ConfigSet, BadValuesNameTheKey) {
   apply_assignment("osc.bind=999.1.1.1", c, errors);
   ASSERT_EQ(errors.size(), 5u);
   EXPECT_EQ(errors[0].str(), "--set: cloth.columns: 1 is out of range [2, 4096]");
-  EXPECT_NE(errors[1].str().find("cloth.pin: \"sideways\" is not one of \"top\""), std::string::npos) << errors[1].str();
+  EXPECT_NE(errors[1].str().find("cloth.pin: \"sideways\" is not one of \"top\""), std::string::npos)
+      << errors[1].str();
   EXPECT_NE(errors[2].str().find("sim.timestep_ms"), std::string::npos);
   EXPECT_NE(errors[3].str().find("did you mean 'cloth.columns'"), std::string::npos) << errors[3].str();
   EXPECT_NE(errors[4].str().find("osc.bind"), std::string::npos);
@@ -186,7 +189,8 @@ TEST(ConfigValidate, RulesBetweenKeysPointAtTheLastSetting) {
   const LoadResult r = load(path, {});
   ASSERT_EQ(r.errors.size(), 1u);
   EXPECT_EQ(r.errors[0].line, 4);
-  EXPECT_NE(r.errors[0].message.find("tear.distance: must exceed cloth.spacing"), std::string::npos) << r.errors[0].message;
+  EXPECT_NE(r.errors[0].message.find("tear.distance: must exceed cloth.spacing"), std::string::npos)
+      << r.errors[0].message;
   const LoadResult fixed = load(path, {"tear.distance=20"});
   EXPECT_TRUE(fixed.ok());
 }
@@ -232,7 +236,8 @@ TEST(ConfigFloorPin, ClothTopBelowTheFloorIsAnErrorNamingTheKeysAtTheLineThatSet
   ASSERT_EQ(r.errors.size(), 1u);
   EXPECT_EQ(r.errors[0].line, 3) << "at cloth.top, the key the message is about";
   const std::string& m = r.errors[0].message;
-  for (const char* part : {"cloth.top:", "cloth.spacing (5.0)", "world.height - world.margin (479.0)", "\"top+floor\""}) {
+  for (const char* part :
+       {"cloth.top:", "cloth.spacing (5.0)", "world.height - world.margin (479.0)", "\"top+floor\""}) {
     EXPECT_NE(m.find(part), std::string::npos) << part << " in: " << m;
   }
   // Less than one spacing above the floor leaves no room for two rows either.
@@ -256,7 +261,8 @@ TEST(ConfigFloorPin, MoreRowsThanTheGridAllowsIsAnError) {
   const std::string& m = r.errors[0].message;
   EXPECT_EQ(m.rfind("cloth.spacing: fits 9080.0 rows", 0), 0u) << m;
   EXPECT_NE(m.find("at most 4096"), std::string::npos) << m;
-  EXPECT_TRUE(load("", {"cloth.pin=top", "cloth.spacing=0.05", "tear.distance=1"}).ok()) << "only the floor modes derive rows";
+  EXPECT_TRUE(load("", {"cloth.pin=top", "cloth.spacing=0.05", "tear.distance=1"}).ok())
+      << "only the floor modes derive rows";
 }
 
 TEST(ConfigTearJoints, EveryJointDialectHasTheKeyWithDefaultEmpty) {
@@ -281,8 +287,8 @@ TEST(ConfigTearJoints, ATearJointMustAlsoBeAJoint) {
   EXPECT_EQ(m.tear_joints, std::vector<std::string>{"lefthand"});
   EXPECT_EQ(m.joints, (std::vector<std::string>{"righthand", "lefthand"}));
 
-  const LoadResult r = load_text("tear-bad.toml",
-                                 "[mapping.kinectv2]\njoints = [\"HandRight\"]\ntear_joints = [\"HandLeft\"]\n");
+  const LoadResult r =
+      load_text("tear-bad.toml", "[mapping.kinectv2]\njoints = [\"HandRight\"]\ntear_joints = [\"HandLeft\"]\n");
   ASSERT_EQ(r.errors.size(), 1u);
   EXPECT_EQ(r.errors[0].line, 3);
   EXPECT_EQ(r.errors[0].message,
@@ -323,7 +329,6 @@ TEST(ConfigThreads, AutoIsTheDefaultAndACountOrAutoIsAccepted) {
   EXPECT_NE(errors[1].str().find("out of range [1, 64]"), std::string::npos) << errors[1].str();
   EXPECT_EQ(c.sim.step.threads, sim::StepDef::kAutoThreads);
 }
-
 
 TEST(ConfigSimd, AutoIsTheDefaultAndOnlyATargetThisMachineRunsIsAccepted) {
   Config c;

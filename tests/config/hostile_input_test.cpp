@@ -125,22 +125,32 @@ TEST(ConfigHostile, DeeplyNestedArraysAndInlineTablesAreRefusedWithAPosition) {
 
 TEST(ConfigHostile, DotsAndBracketsInStringsAndCommentsAreNotCounted) {
   const std::string many_dots = repeat("x.", 40), many_brackets = repeat("[{", 40);
-  const std::string text =
-      "# " + many_brackets + " " + many_dots + "\n"
-      "[mapping.kinectv2] # [" + many_dots + "]\n"
-      "joints = [\"" + many_dots + many_brackets + "\", '" + many_brackets + "', \"\\\"" + many_brackets +
-      "\",\n"
-      "  \"\"\"" + many_brackets + "\n" + many_dots + "\\\"\"\"" + many_brackets + "\"\"\"\", # " + many_brackets + "\n"
-      "  '''" + many_brackets + "\n" + many_dots + "''''', \"\",\n"
-      "]\n"
-      "\"" + many_dots + "\" = 1\n";
+  const std::string text = "# " + many_brackets + " " + many_dots +
+                           "\n"
+                           "[mapping.kinectv2] # [" +
+                           many_dots +
+                           "]\n"
+                           "joints = [\"" +
+                           many_dots + many_brackets + "\", '" + many_brackets + "', \"\\\"" + many_brackets +
+                           "\",\n"
+                           "  \"\"\"" +
+                           many_brackets + "\n" + many_dots + "\\\"\"\"" + many_brackets + "\"\"\"\", # " +
+                           many_brackets +
+                           "\n"
+                           "  '''" +
+                           many_brackets + "\n" + many_dots +
+                           "''''', \"\",\n"
+                           "]\n"
+                           "\"" +
+                           many_dots + "\" = 1\n";
   // No limit error: the joints are read as strings, and refused only as names (the first
   // one is longer than a name may be), and the quoted key at the end is one unknown key.
   const auto errors = apply(text);
   ASSERT_EQ(errors.size(), 2u) << all(errors);
   EXPECT_EQ(errors[0].line, 3);
-  EXPECT_EQ(errors[0].message, "mapping.kinectv2.joints: a name is at most 64 bytes (what curtain reads of one), got \"" +
-                                   many_dots + "...\" (160 bytes)");
+  EXPECT_EQ(errors[0].message,
+            "mapping.kinectv2.joints: a name is at most 64 bytes (what curtain reads of one), got \"" + many_dots +
+                "...\" (160 bytes)");
   EXPECT_EQ(errors[1].line, 9);
   EXPECT_NE(errors[1].message.find("unknown key 'mapping.kinectv2.x.x."), std::string::npos) << errors[1].message;
   const toml::table t = toml::parse(text.substr(0, text.rfind('"' + many_dots)));
@@ -194,7 +204,8 @@ TEST(ConfigHostile, SetValuesGoThroughTheSameLimits) {
   apply_assignment("osc.ports=" + repeat("1", (1u << 20) + 1), c, errors);
   ASSERT_EQ(errors.size(), 3u) << all(errors);
   EXPECT_EQ(errors[0].str(), "--set: osc.ports: the value has arrays and inline tables nested more than 32 deep");
-  EXPECT_EQ(errors[1].str(), "--set: osc.ports: the value has a key with more than 16 dotted parts; no curtain key has more than 3");
+  EXPECT_EQ(errors[1].str(),
+            "--set: osc.ports: the value has a key with more than 16 dotted parts; no curtain key has more than 3");
   EXPECT_EQ(errors[2].str(), "--set: osc.ports: the value is 1048577 bytes; the limit is 1048576");
   EXPECT_EQ(c.input.osc.ports, Config{}.input.osc.ports);
 }
@@ -227,12 +238,14 @@ TEST(ConfigHostile, ANearlyOneMebibyteKeyInAFileIsRefusedQuicklyAndEchoedShort) 
 
 TEST(ConfigHostile, LongValuesAreEchoedShort) {
   const std::string long_text(100000, 'c');
-  for (const char* key_name : {"render.background", "osc.bind", "cloth.pin", "osc.synapse_keepalive", "cloth.columns"}) {
+  for (const char* key_name :
+       {"render.background", "osc.bind", "cloth.pin", "osc.synapse_keepalive", "cloth.columns"}) {
     const std::string key = key_name;
     Config c;
     std::vector<Diagnostic> errors;
-    apply_toml("[" + key.substr(0, key.find('.')) + "]\n" + key.substr(key.find('.') + 1) + " = \"" + long_text + "\"\n",
-               "h.toml", c, errors);
+    apply_toml(
+        "[" + key.substr(0, key.find('.')) + "]\n" + key.substr(key.find('.') + 1) + " = \"" + long_text + "\"\n",
+        "h.toml", c, errors);
     ASSERT_EQ(errors.size(), 1u) << key;
     EXPECT_LT(errors[0].message.size(), 400u) << errors[0].message;
     EXPECT_NE(errors[0].message.find("...\" (100000 bytes)"), std::string::npos) << errors[0].message;
@@ -277,14 +290,18 @@ TEST(ConfigHostile, EveryRuleBetweenKeysHasTheLineOfAKeyTheFileSet) {
       {"[world]\n\nheight = 1.5\n", 3, "world.margin: leaves no room: world.height (1.5)", "world.height"},
       {"[world]\nwidth = 100\nmargin = 60\n", 3, "world.margin: leaves no room", "world.width (100.0)"},
       // mapping x/y: the max when set, else the min.
-      {"[mapping.tuio]\nx_min = 1.0\n", 2, "mapping.tuio.x_max: must differ from x_min (1.0)", "mapping.tuio.x_max is 1.0"},
+      {"[mapping.tuio]\nx_min = 1.0\n", 2, "mapping.tuio.x_max: must differ from x_min (1.0)",
+       "mapping.tuio.x_max is 1.0"},
       {"[mapping.tuio]\nx_max = 0.0\n", 2, "mapping.tuio.x_max: must differ from x_min (0.0)", "x_min"},
       {"[mapping.pointer]\ny_min = 1.0\n", 2, "mapping.pointer.y_max: must differ from y_min (1.0)", "y_min"},
       {"[mapping.tuio]\ny_min = 3\ny_max = 3\n", 3, "mapping.tuio.y_max: must differ", "y_min"},
       // the gate window: max, else min, else the gate that turned the rule on.
-      {"[mapping.kinectv2]\ngate = \"depth\"\ngate_min_m = 10\n", 3, "mapping.kinectv2.gate_max_m: must exceed gate_min_m (10.0)", "gate_max_m is 10.0"},
-      {"[mapping.synapse]\ngate_min_m = 10\ngate = \"depth\"\n", 2, "mapping.synapse.gate_max_m: must exceed", "gate_min_m"},
-      {"[mapping.osceleton]\ngate_max_m = 0.1\ngate = \"torso_distance\"\n", 2, "mapping.osceleton.gate_max_m: must exceed gate_min_m (0.25)", "gate_min_m"},
+      {"[mapping.kinectv2]\ngate = \"depth\"\ngate_min_m = 10\n", 3,
+       "mapping.kinectv2.gate_max_m: must exceed gate_min_m (10.0)", "gate_max_m is 10.0"},
+      {"[mapping.synapse]\ngate_min_m = 10\ngate = \"depth\"\n", 2, "mapping.synapse.gate_max_m: must exceed",
+       "gate_min_m"},
+      {"[mapping.osceleton]\ngate_max_m = 0.1\ngate = \"torso_distance\"\n", 2,
+       "mapping.osceleton.gate_max_m: must exceed gate_min_m (0.25)", "gate_min_m"},
   };
   int n = 0;
   for (const RuleCase& rc : cases) {
@@ -336,10 +353,14 @@ TEST(ConfigHostile, AQuotedKeyWithANewlineIsEscapedInTheMessage) {
 
 TEST(ConfigHostile, StringValuesWithControlCharactersAreEscapedInTheMessage) {
   const std::string lines[] = {
-      "[render]\nbackground = \"#12\\n34\"\n", "[osc]\nbind = \"1.2.3.4\\r\\n\"\n",
-      "[cloth]\npin = \"top\\u0007\"\n", "[osc]\nsynapse_keepalive = \"a\\u007f:1\"\n",
-      "[cloth]\ncolumns = \"\\b\\f\"\n", "[\"cl\\noth\"]\nx = 1\n",
-      "[control]\nallow = [\"1.1.1.1\", \"\\n\"]\n", "[events]\ntargets = [\"\\t\"]\n",
+      "[render]\nbackground = \"#12\\n34\"\n",
+      "[osc]\nbind = \"1.2.3.4\\r\\n\"\n",
+      "[cloth]\npin = \"top\\u0007\"\n",
+      "[osc]\nsynapse_keepalive = \"a\\u007f:1\"\n",
+      "[cloth]\ncolumns = \"\\b\\f\"\n",
+      "[\"cl\\noth\"]\nx = 1\n",
+      "[control]\nallow = [\"1.1.1.1\", \"\\n\"]\n",
+      "[events]\ntargets = [\"\\t\"]\n",
   };
   for (const std::string& text : lines) {
     const auto errors = apply(text);
@@ -396,8 +417,9 @@ TEST(ConfigHostile, ControlCharactersInJointAndPointNamesAreRefusedAtTheirPositi
   std::vector<Diagnostic> errors;
   apply_assignment("mapping.kinectv2.joints=[\"a\\u001bb\"]", c, errors);
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_EQ(errors[0].str(), "--set: mapping.kinectv2.joints: a name has no control characters (NUL, ESC, newline, DEL), "
-                             "got \"a\\u001bb\"");
+  EXPECT_EQ(errors[0].str(),
+            "--set: mapping.kinectv2.joints: a name has no control characters (NUL, ESC, newline, DEL), "
+            "got \"a\\u001bb\"");
 }
 
 TEST(ConfigHostile, NamesLongerThanTheDecoderReadsAreRefusedAndOthersKept) {
@@ -417,7 +439,8 @@ TEST(ConfigHostile, AnAddressPatternWithDelIsRefused) {
   const auto errors = apply("[custom.hands]\naddress = \"/h\\u007f\"\n");
   ASSERT_FALSE(errors.empty());
   EXPECT_EQ(errors[0].line, 2);
-  EXPECT_NE(errors[0].message.find("an OSC address has no spaces, control characters"), std::string::npos) << errors[0].message;
+  EXPECT_NE(errors[0].message.find("an OSC address has no spaces, control characters"), std::string::npos)
+      << errors[0].message;
 }
 
 TEST(ConfigHostile, MessagesAreAsciiSoTheLogNeedNotEscapeThem) {
@@ -480,7 +503,8 @@ TEST(ConfigHostile, ANumberThatOverflowsAFloatIsRefusedButInfStaysNeverTear) {
   Config c;
   const std::string e = set_error("tear.distance=1e39", c);
   EXPECT_NE(e.find("tear.distance: 1e+39 is out of range (0, inf] as a 32-bit float, which makes it inf"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   EXPECT_EQ(set_error("tear.distance=3e38", c), "");
   EXPECT_EQ(set_error("tear.distance=inf", c), "");
   EXPECT_TRUE(std::isinf(c.sim.tear.distance));
@@ -514,8 +538,10 @@ TEST(ConfigHostile, DurationsAreCheckedAsTheStoredNanoseconds) {
 // floor (0 still means never), and at most 16 event targets, at file:line:col.
 TEST(ConfigHostile, RotationHasAFloorAndZeroStillMeansNever) {
   Config c;
-  EXPECT_EQ(set_error("record.rotate_mb=0.004", c), "--set: record.rotate_mb: 0.004 is below the floor of 1 MB (0 turns it off)");
-  EXPECT_EQ(set_error("record.rotate_s=0.01", c), "--set: record.rotate_s: 0.01 is below the floor of 1 s (0 turns it off)");
+  EXPECT_EQ(set_error("record.rotate_mb=0.004", c),
+            "--set: record.rotate_mb: 0.004 is below the floor of 1 MB (0 turns it off)");
+  EXPECT_EQ(set_error("record.rotate_s=0.01", c),
+            "--set: record.rotate_s: 0.01 is below the floor of 1 s (0 turns it off)");
   EXPECT_NE(set_error("record.rotate_mb=5e-324", c).find("below the floor"), std::string::npos);
   EXPECT_EQ(c.record.rotate_mb, Config{}.record.rotate_mb);
   EXPECT_EQ(set_error("record.rotate_mb=0", c), "");

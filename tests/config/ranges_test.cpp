@@ -130,8 +130,8 @@ TEST(Ranges, EveryIntegerListElementIsCheckedAtBothEnds) {
     const std::string hi = std::to_string(static_cast<long long>(k.max));
     apply_assignment(k.name + "=[" + lo + ", " + hi + "]", c, errors);
     EXPECT_TRUE(errors.empty()) << (errors.empty() ? "" : errors.front().str());
-    for (const std::string& bad : {std::to_string(static_cast<long long>(k.max) + 1),
-                                   std::to_string(static_cast<long long>(k.min) - 1)}) {
+    for (const std::string& bad :
+         {std::to_string(static_cast<long long>(k.max) + 1), std::to_string(static_cast<long long>(k.min) - 1)}) {
       errors.clear();
       apply_assignment(k.name + "=[" + lo + ", " + bad + "]", c, errors);
       ASSERT_EQ(errors.size(), 1u) << bad;

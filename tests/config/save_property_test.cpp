@@ -36,7 +36,9 @@ constexpr int kSavedThroughFiles = 50;  // every 50th accepted case also goes th
 bool chance(Rng& rng, double p) { return std::uniform_real_distribution<double>(0.0, 1.0)(rng) < p; }
 std::size_t pick(Rng& rng, std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); }
 template <typename T>
-const T& one_of(Rng& rng, const std::vector<T>& v) { return v[pick(rng, v.size())]; }
+const T& one_of(Rng& rng, const std::vector<T>& v) {
+  return v[pick(rng, v.size())];
+}
 
 bool is_bare(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
@@ -112,7 +114,9 @@ Val make_integer(Rng& rng) {
   const long long n = static_cast<long long>(pick(rng, 40001)) - 20000;
   std::string text = std::to_string(n);
   switch (pick(rng, 6)) {
-    case 0: if (n >= 0) text = "+" + text; break;
+    case 0:
+      if (n >= 0) text = "+" + text;
+      break;
     case 1: {
       const std::string digits = std::to_string(n < 0 ? -n : n);
       std::string grouped;
@@ -123,10 +127,29 @@ Val make_integer(Rng& rng) {
       text = (n < 0 ? "-" : "") + grouped;
       break;
     }
-    case 2: if (n >= 0) { char b[32]; std::snprintf(b, sizeof b, chance(rng, 0.5) ? "0x%llx" : "0x%llX", static_cast<unsigned long long>(n)); text = b; } break;
-    case 3: if (n >= 0) { char b[32]; std::snprintf(b, sizeof b, "0o%llo", static_cast<unsigned long long>(n)); text = b; } break;
-    case 4: if (n >= 0) { std::string bits; for (long long v = n; v > 0; v /= 2) bits.insert(bits.begin(), char('0' + v % 2)); text = "0b" + (bits.empty() ? "0" : bits); } break;
-    default: break;
+    case 2:
+      if (n >= 0) {
+        char b[32];
+        std::snprintf(b, sizeof b, chance(rng, 0.5) ? "0x%llx" : "0x%llX", static_cast<unsigned long long>(n));
+        text = b;
+      }
+      break;
+    case 3:
+      if (n >= 0) {
+        char b[32];
+        std::snprintf(b, sizeof b, "0o%llo", static_cast<unsigned long long>(n));
+        text = b;
+      }
+      break;
+    case 4:
+      if (n >= 0) {
+        std::string bits;
+        for (long long v = n; v > 0; v /= 2) bits.insert(bits.begin(), char('0' + v % 2));
+        text = "0b" + (bits.empty() ? "0" : bits);
+      }
+      break;
+    default:
+      break;
   }
   return scalar(text, "i:" + std::to_string(n));
 }
@@ -146,24 +169,31 @@ Val make_float(Rng& rng) {
 
 // A string with the characters that break hand-made TOML readers.
 Val make_string(Rng& rng, bool newlines) {
-  static const std::vector<std::string> pieces = {"a", "Z", "#", "\"", "\\", "é", "☂", " ", "'", "[x]", "=",
-                                                  "\t", "k = 1", "# c", "\\n", "]]", "{", "}"};
+  static const std::vector<std::string> pieces = {"a",   "Z", "#",  "\"",    "\\",  "é",   "☂",  " ", "'",
+                                                  "[x]", "=", "\t", "k = 1", "# c", "\\n", "]]", "{", "}"};
   std::string content;
-  for (std::size_t n = pick(rng, 6); n > 0; --n) content += newlines && chance(rng, 0.15) ? "\n[fake]\n" : one_of(rng, pieces);
+  for (std::size_t n = pick(rng, 6); n > 0; --n)
+    content += newlines && chance(rng, 0.15) ? "\n[fake]\n" : one_of(rng, pieces);
   auto basic = [&](bool multi) {
     std::string out;
     for (const char c : content) {
-      if (c == '"') out += "\\\"";
-      else if (c == '\\') out += "\\\\";
-      else if (c == '\n') out += multi ? "\n" : "\\n";
-      else if (c == '\t' && chance(rng, 0.5)) out += "\\t";
-      else out += c;
+      if (c == '"')
+        out += "\\\"";
+      else if (c == '\\')
+        out += "\\\\";
+      else if (c == '\n')
+        out += multi ? "\n" : "\\n";
+      else if (c == '\t' && chance(rng, 0.5))
+        out += "\\t";
+      else
+        out += c;
     }
     return multi ? "\"\"\"\n" + out + "\"\"\"" : "\"" + out + "\"";
   };
   const bool literal_ok = content.find('\'') == std::string::npos;
   const bool one_line_literal = literal_ok && content.find('\n') == std::string::npos;
-  Val v{chance(rng, 0.5) && one_line_literal ? "'" + content + "'" : basic(false), "", Reads{{"", "s:" + hex(content)}}};
+  Val v{chance(rng, 0.5) && one_line_literal ? "'" + content + "'" : basic(false), "",
+        Reads{{"", "s:" + hex(content)}}};
   v.multi = !chance(rng, 0.5) ? v.line : literal_ok && chance(rng, 0.5) ? "'''\n" + content + "'''" : basic(true);
   return v;
 }
@@ -199,15 +229,19 @@ Val make_array(Rng& rng, bool newlines, int depth) {
 
 Val make_value(Rng& rng, bool newlines, int depth) {
   switch (pick(rng, depth == 0 ? 6 : 5)) {
-    case 0: return make_integer(rng);
-    case 1: return make_float(rng);
+    case 0:
+      return make_integer(rng);
+    case 1:
+      return make_float(rng);
     case 2: {
       const bool b = chance(rng, 0.5);
       return scalar(b ? "true" : "false", b ? "b:true" : "b:false");
     }
     case 3:
-    case 4: return make_string(rng, newlines);
-    default: return make_array(rng, newlines, depth);
+    case 4:
+      return make_string(rng, newlines);
+    default:
+      return make_array(rng, newlines, depth);
   }
 }
 
@@ -225,8 +259,8 @@ struct Table {
   }
   bool has_statements() const {
     return !values.empty() || std::any_of(tables.begin(), tables.end(), [](const auto& t) {
-             return t.second.style == Style::dotted || t.second.style == Style::inline_table;
-           });
+      return t.second.style == Style::dotted || t.second.style == Style::inline_table;
+    });
   }
   bool has_sections() const {
     return std::any_of(tables.begin(), tables.end(), [](const auto& t) {
@@ -235,10 +269,11 @@ struct Table {
   }
 };
 
-const std::vector<std::string> kValueNames = {"x_min", "x_max", "rows", "spacing", "width", "transform", "enabled",
-                                              "note", "a", "b", "c d", "é", "x.y", "1", "-", "port"};
-const std::vector<std::string> kTableNames = {"cloth", "world", "mapping", "kinectv2", "tuio", "render",
-                                              "custom", "hands", "p q", "ü", "t.u", "0"};
+const std::vector<std::string> kValueNames = {"x_min",   "x_max", "rows", "spacing", "width", "transform",
+                                              "enabled", "note",  "a",    "b",       "c d",   "é",
+                                              "x.y",     "1",     "-",    "port"};
+const std::vector<std::string> kTableNames = {"cloth",  "world", "mapping", "kinectv2", "tuio", "render",
+                                              "custom", "hands", "p q",     "ü",        "t.u",  "0"};
 const std::vector<std::string> kFreshNames = {"k_new", "new key", "ñ", "z-9", "_", "42", "spacing", "transform"};
 
 std::string fresh_name(Rng& rng, const std::vector<std::string>& pool, const Table& in) {
@@ -266,10 +301,10 @@ Table make_table(Rng& rng, Style style, int depth, bool newlines) {
     for (std::size_t n = pick(rng, 3) + (style == Style::implied ? 1 : 0); n > 0; --n) {
       Style child = Style::inline_table;
       if (style != Style::inline_table) {
-        const std::vector<Style> allowed = style == Style::implied
-                                               ? std::vector<Style>{Style::header, Style::implied}
-                                               : std::vector<Style>{Style::header, Style::dotted, Style::inline_table,
-                                                                    Style::implied};
+        const std::vector<Style> allowed =
+            style == Style::implied
+                ? std::vector<Style>{Style::header, Style::implied}
+                : std::vector<Style>{Style::header, Style::dotted, Style::inline_table, Style::implied};
         child = one_of(rng, allowed);
       }
       const std::string name = fresh_name(rng, kTableNames, t);
@@ -277,7 +312,8 @@ Table make_table(Rng& rng, Style style, int depth, bool newlines) {
     }
   }
   if (t.style == Style::implied && (t.has_statements() || !t.has_sections())) t.style = Style::header;
-  if (t.style == Style::dotted && !t.has_statements()) t.style = t.has_sections() ? Style::implied : Style::inline_table;
+  if (t.style == Style::dotted && !t.has_statements())
+    t.style = t.has_sections() ? Style::implied : Style::inline_table;
   return t;
 }
 
@@ -304,7 +340,7 @@ std::string key_of(Rng& rng, const KeyPath& parts) {
 
 std::string comment(Rng& rng) {
   static const std::vector<std::string> texts = {"# a comment", "# [fake.header]", "#x = 1", "# \"quoted\" = 'x'",
-                                                 "#", "# [[items]]"};
+                                                 "#",           "# [[items]]"};
   return one_of(rng, texts);
 }
 
@@ -312,7 +348,14 @@ std::string inline_text(Rng& rng, const Table& t);
 
 // The `name = value` items of an inline table, dotted children spelt out.
 void inline_items(Rng& rng, const Table& t, const KeyPath& prefix, std::vector<std::string>& items) {
-  for (const auto& [name, v] : t.values) items.push_back(key_of(rng, [&] { KeyPath p = prefix; p.push_back(name); return p; }()) + " = " + v.line);
+  for (const auto& [name, v] : t.values)
+    items.push_back(key_of(rng,
+                           [&] {
+                             KeyPath p = prefix;
+                             p.push_back(name);
+                             return p;
+                           }()) +
+                    " = " + v.line);
   for (const auto& [name, child] : t.tables) {
     KeyPath p = prefix;
     p.push_back(name);
@@ -581,7 +624,7 @@ std::string case_text(const std::string& text, const KeyChanges& changes) {
 TEST(ConfigSaveProperty, RandomLayoutsAndKeysReadBackAsTheOldValuesWithTheNewOnesOrAreRefusedUntouched) {
   const std::string dir = testing::unique_path("config-save-property", "files");
   std::filesystem::create_directories(dir);
-  std::string for_python;                              // every document before and after
+  std::string for_python;                             // every document before and after
   std::map<std::string, std::string> python_expects;  // its name -> joined reads
   auto for_tomllib = [&](const std::string& name, const std::string& text, const Reads& reads) {
     for_python += name + " " + std::to_string(text.size()) + "\n" + text;
@@ -614,9 +657,11 @@ TEST(ConfigSaveProperty, RandomLayoutsAndKeysReadBackAsTheOldValuesWithTheNewOne
     }
     ++accepted;
     const std::optional<Reads> after = toml_reads(u.text, error);
-    ASSERT_TRUE(after) << "case " << n << ": the saver wrote invalid TOML: " << error << "\n" << case_text(u.text, changes);
-    ASSERT_EQ(joined(*after), joined(d.reads)) << "case " << n << "\n" << case_text(original, changes)
-                                               << "\n--- written:\n" << u.text;
+    ASSERT_TRUE(after) << "case " << n << ": the saver wrote invalid TOML: " << error << "\n"
+                       << case_text(u.text, changes);
+    ASSERT_EQ(joined(*after), joined(d.reads)) << "case " << n << "\n"
+                                               << case_text(original, changes) << "\n--- written:\n"
+                                               << u.text;
     for_tomllib(name + ".after", u.text, d.reads);
     if (n % kSavedThroughFiles == 0) {
       const std::string path = dir + "/" + name + ".toml";
@@ -627,10 +672,11 @@ TEST(ConfigSaveProperty, RandomLayoutsAndKeysReadBackAsTheOldValuesWithTheNewOne
       ++through_files;
     }
   }
-  std::printf("saver property: %d layouts, %d saved (%d through files), %d refused (%.2f %%); changes: %d values "
-              "replaced, %d keys added to tables, %d keys in new tables\n",
-              kCases, accepted, through_files, refused, 100.0 * refused / kCases, kinds.replaced, kinds.added,
-              kinds.new_tables);
+  std::printf(
+      "saver property: %d layouts, %d saved (%d through files), %d refused (%.2f %%); changes: %d values "
+      "replaced, %d keys added to tables, %d keys in new tables\n",
+      kCases, accepted, through_files, refused, 100.0 * refused / kCases, kinds.replaced, kinds.added,
+      kinds.new_tables);
   RecordProperty("refused", refused);
 
   // The same files through a second, strict reader.

@@ -4,10 +4,10 @@
 // layout, or it refuses and the file stays byte for byte.
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <filesystem>
+#include <fstream>
 
 #include <toml++/toml.h>
 
@@ -50,9 +50,7 @@ std::string value_at(const toml::table& t, const std::string& dotted) {
 
 std::string value_text(const std::string& toml_value) { return value_at(parsed("v = " + toml_value), "v"); }
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 TEST(ConfigSave, AMultiLineArrayIsReplacedWholeAndTheLinesAroundItStay) {
   const std::string text =
@@ -60,8 +58,8 @@ TEST(ConfigSave, AMultiLineArrayIsReplacedWholeAndTheLinesAroundItStay) {
       "             0.0, 1.0, 0.0,\n             0.0, 0.0, 1.0]  # fitted on site\n"
       "x_min = -1.5  # metres\n";
   const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform}});
-  EXPECT_EQ(out, "# site\n[mapping.kinectv2]\ntransform = " + kTransform +
-                     "  # fitted on site\nx_min = -1.5  # metres\n");
+  EXPECT_EQ(out,
+            "# site\n[mapping.kinectv2]\ntransform = " + kTransform + "  # fitted on site\nx_min = -1.5  # metres\n");
   const toml::table t = parsed(out);
   EXPECT_EQ(value_at(t, "mapping.kinectv2.transform"), value_text(kTransform));
   EXPECT_EQ(value_at(t, "mapping.kinectv2.x_min"), "-1.5");
@@ -84,8 +82,8 @@ TEST(ConfigSave, AnInlineTableTakesItsNewKeysInsideItsBraces) {
   const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform},
                                          {"mapping.kinectv2.x_min", "0.5"},
                                          {"mapping.tuio.transform", kTransform}});
-  EXPECT_EQ(out, "mapping = { kinectv2 = { transform = " + kTransform + ", x_min = 0.5 }, tuio.transform = " +
-                     kTransform + " }  # one line\n");
+  EXPECT_EQ(out, "mapping = { kinectv2 = { transform = " + kTransform +
+                     ", x_min = 0.5 }, tuio.transform = " + kTransform + " }  # one line\n");
   const toml::table t = parsed(out);
   EXPECT_EQ(value_at(t, "mapping.kinectv2.x_min"), "0.5");
   EXPECT_EQ(value_at(t, "mapping.tuio.transform"), value_text(kTransform));
@@ -93,19 +91,20 @@ TEST(ConfigSave, AnInlineTableTakesItsNewKeysInsideItsBraces) {
 
 TEST(ConfigSave, AnInlineTableUnderAHeaderAndAnEmptyOne) {
   const std::string text = "[mapping]\nkinectv2 = { transform = [1, 0, 0, 0, 1, 0, 0, 0, 1] }\ntuio = {}\n";
-  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform},
-                                         {"mapping.tuio.transform", kTransform}});
-  EXPECT_EQ(out, "[mapping]\nkinectv2 = { transform = " + kTransform + " }\ntuio = { transform = " + kTransform +
-                     " }\n");
+  const std::string out =
+      updated(text, {{"mapping.kinectv2.transform", kTransform}, {"mapping.tuio.transform", kTransform}});
+  EXPECT_EQ(out,
+            "[mapping]\nkinectv2 = { transform = " + kTransform + " }\ntuio = { transform = " + kTransform + " }\n");
   parsed(out);
 }
 
 TEST(ConfigSave, QuotedTableNamesAndQuotedKeys) {
-  const std::string text = "[ mapping . \"kinectv2\" ]\n\"transform\" = [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
-                           "[mapping.'tuio']\n'x_min' = 0.0\n";
-  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform},
-                                         {"mapping.kinectv2.x_min", "0.5"},
-                                         {"mapping.tuio.x_max", "0.75"}});
+  const std::string text =
+      "[ mapping . \"kinectv2\" ]\n\"transform\" = [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
+      "[mapping.'tuio']\n'x_min' = 0.0\n";
+  const std::string out = updated(
+      text,
+      {{"mapping.kinectv2.transform", kTransform}, {"mapping.kinectv2.x_min", "0.5"}, {"mapping.tuio.x_max", "0.75"}});
   EXPECT_EQ(out, "[ mapping . \"kinectv2\" ]\n\"transform\" = " + kTransform +
                      "\nx_min = 0.5\n[mapping.'tuio']\n'x_min' = 0.0\nx_max = 0.75\n");
   const toml::table t = parsed(out);
@@ -115,9 +114,8 @@ TEST(ConfigSave, QuotedTableNamesAndQuotedKeys) {
 
 TEST(ConfigSave, ADottedKeyAtTheTopLevelStaysThereAndANewTableGoesAtTheEnd) {
   const std::string text = "mapping.kinectv2.transform = [1, 0, 0, 0, 1, 0, 0, 0, 1]\n\n[cloth]\nrows = 40\n";
-  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform},
-                                         {"mapping.tuio.x_min", "0.5"},
-                                         {"world.width", "800.0"}});
+  const std::string out = updated(
+      text, {{"mapping.kinectv2.transform", kTransform}, {"mapping.tuio.x_min", "0.5"}, {"world.width", "800.0"}});
   EXPECT_EQ(out, "mapping.kinectv2.transform = " + kTransform +
                      "\nmapping.tuio.x_min = 0.5\n\n[cloth]\nrows = 40\n\n[world]\nwidth = 800.0\n");
   const toml::table t = parsed(out);
@@ -159,10 +157,11 @@ TEST(ConfigSave, HashesAndEscapedQuotesInStringsAreNotCommentsAndTrailingComment
   const std::string text =
       "[custom.hands]\naddress = \"/hands/#/\\\"right\\\"\"  # the \"address\" = 1 # still comment\n"
       "note = 'a # b' # literal\ntexture = \"C:\\\\images\\\\a.png\"   # backslashes\n";
-  const std::string out = updated(text, {{"custom.hands.address", "\"/h/#/\\\"l\\\"\""},
-                                         {"custom.hands.texture", "\"D:\\\\x\\\\\""}});
-  EXPECT_EQ(out, "[custom.hands]\naddress = \"/h/#/\\\"l\\\"\"  # the \"address\" = 1 # still comment\n"
-                 "note = 'a # b' # literal\ntexture = \"D:\\\\x\\\\\"   # backslashes\n");
+  const std::string out =
+      updated(text, {{"custom.hands.address", "\"/h/#/\\\"l\\\"\""}, {"custom.hands.texture", "\"D:\\\\x\\\\\""}});
+  EXPECT_EQ(out,
+            "[custom.hands]\naddress = \"/h/#/\\\"l\\\"\"  # the \"address\" = 1 # still comment\n"
+            "note = 'a # b' # literal\ntexture = \"D:\\\\x\\\\\"   # backslashes\n");
   const toml::table t = parsed(out);
   EXPECT_EQ(t.at_path("custom.hands.address").value_or(std::string()), "/h/#/\"l\"");
   EXPECT_EQ(t.at_path("custom.hands.texture").value_or(std::string()), "D:\\x\\");
@@ -170,8 +169,9 @@ TEST(ConfigSave, HashesAndEscapedQuotesInStringsAreNotCommentsAndTrailingComment
 }
 
 TEST(ConfigSave, AHeaderInsideAMultiLineStringIsNotATable) {
-  const std::string text = "[render]\nnote = \"\"\"\n[mapping.kinectv2]\nx_min = 1\n\"\"\"\n"
-                           "lit = '''\n[cloth]'''\n";
+  const std::string text =
+      "[render]\nnote = \"\"\"\n[mapping.kinectv2]\nx_min = 1\n\"\"\"\n"
+      "lit = '''\n[cloth]'''\n";
   const std::string out = updated(text, {{"mapping.kinectv2.x_min", "0.5"}, {"cloth.rows", "30"}});
   EXPECT_EQ(out, text + "\n[mapping.kinectv2]\nx_min = 0.5\n\n[cloth]\nrows = 30\n");
   const toml::table t = parsed(out);
@@ -183,21 +183,26 @@ TEST(ConfigSave, AHeaderInsideAMultiLineStringIsNotATable) {
 
 TEST(ConfigSave, ACrlfFileGetsCrlfLines) {
   const std::string text = "[cloth]\r\nrows = 40 # rows\r\n[world]\r\nwidth = 640.0\r\n";
-  const std::string out = updated(text, {{"cloth.rows", "30"}, {"cloth.spacing", "6.0"}, {"render.style", "\"lines\""}});
-  EXPECT_EQ(out, "[cloth]\r\nrows = 30 # rows\r\nspacing = 6.0\r\n[world]\r\nwidth = 640.0\r\n\r\n[render]\r\n"
-                 "style = \"lines\"\r\n");
+  const std::string out =
+      updated(text, {{"cloth.rows", "30"}, {"cloth.spacing", "6.0"}, {"render.style", "\"lines\""}});
+  EXPECT_EQ(out,
+            "[cloth]\r\nrows = 30 # rows\r\nspacing = 6.0\r\n[world]\r\nwidth = 640.0\r\n\r\n[render]\r\n"
+            "style = \"lines\"\r\n");
 }
 
 TEST(ConfigSave, AFileWithoutATrailingNewlineOrWithAByteOrderMark) {
   EXPECT_EQ(updated("[cloth]\nrows = 40", {{"cloth.spacing", "6.0"}}), "[cloth]\nrows = 40\nspacing = 6.0\n");
-  EXPECT_EQ(updated("[cloth]\nrows = 40", {{"world.width", "800.0"}}), "[cloth]\nrows = 40\n\n[world]\nwidth = 800.0\n");
-  EXPECT_EQ(updated("\xEF\xBB\xBF[cloth]\nrows = 40\n", {{"cloth.rows", "\"é\""}}), "\xEF\xBB\xBF[cloth]\nrows = \"é\"\n");
+  EXPECT_EQ(updated("[cloth]\nrows = 40", {{"world.width", "800.0"}}),
+            "[cloth]\nrows = 40\n\n[world]\nwidth = 800.0\n");
+  EXPECT_EQ(updated("\xEF\xBB\xBF[cloth]\nrows = 40\n", {{"cloth.rows", "\"é\""}}),
+            "\xEF\xBB\xBF[cloth]\nrows = \"é\"\n");
   EXPECT_EQ(updated("", {{"cloth.rows", "30"}}), "[cloth]\nrows = 30\n");
 }
 
 TEST(ConfigSave, ValuesAfterMultiByteCharactersAreFoundByTheirCodePointColumns) {
-  const std::string text = "[render]\n\"clé ☂\" = \"été 𝄞\"   # ☂\nx = [\"☂\", \"𝄞\"]  # 𝄞\n"
-                           "y = { \"☂\" = \"𝄞\", z = 2 }\n";
+  const std::string text =
+      "[render]\n\"clé ☂\" = \"été 𝄞\"   # ☂\nx = [\"☂\", \"𝄞\"]  # 𝄞\n"
+      "y = { \"☂\" = \"𝄞\", z = 2 }\n";
   EXPECT_EQ(updated(text, {{"render.x", "2"}, {"render.clé ☂", "\"b\""}, {"render.y.z", "3"}}),
             "[render]\n\"clé ☂\" = \"b\"   # ☂\nx = 2  # 𝄞\ny = { \"☂\" = \"𝄞\", z = 3 }\n");
 }
@@ -231,15 +236,17 @@ TEST(ConfigSave, NotANumberReadsBackAsItself) {
 
 TEST(ConfigSave, EveryKindOfValueReadsBackAsItselfAroundAChange) {
   const std::string text =
-      "# dates, times and numbers in every spelling\n[site]\nopened = 1979-05-27T07:32:00Z\nlocal = 1979-05-27T07:32:00\n"
+      "# dates, times and numbers in every spelling\n[site]\nopened = 1979-05-27T07:32:00Z\nlocal = "
+      "1979-05-27T07:32:00\n"
       "day = 1979-05-27\nat = 07:32:00.5\nhex = 0xDEAD_beef\noct = 0o755\nbin = 0b1101\nbig = 1_000_000\n"
       "inf = -inf\nnan = nan\nexp = 6.626e-34\nyes = true\nnested = [[1, 2], [\"a\"], []]\n"
       "tables = [{ a = 1 }, { b = { c = 2 } }]\n";
   const std::string out = updated(text, {{"site.exp", "1.5"}, {"site.new", "\"n\""}});
-  EXPECT_EQ(out, "# dates, times and numbers in every spelling\n[site]\nopened = 1979-05-27T07:32:00Z\n"
-                 "local = 1979-05-27T07:32:00\nday = 1979-05-27\nat = 07:32:00.5\nhex = 0xDEAD_beef\noct = 0o755\n"
-                 "bin = 0b1101\nbig = 1_000_000\ninf = -inf\nnan = nan\nexp = 1.5\nyes = true\n"
-                 "nested = [[1, 2], [\"a\"], []]\ntables = [{ a = 1 }, { b = { c = 2 } }]\nnew = \"n\"\n");
+  EXPECT_EQ(out,
+            "# dates, times and numbers in every spelling\n[site]\nopened = 1979-05-27T07:32:00Z\n"
+            "local = 1979-05-27T07:32:00\nday = 1979-05-27\nat = 07:32:00.5\nhex = 0xDEAD_beef\noct = 0o755\n"
+            "bin = 0b1101\nbig = 1_000_000\ninf = -inf\nnan = nan\nexp = 1.5\nyes = true\n"
+            "nested = [[1, 2], [\"a\"], []]\ntables = [{ a = 1 }, { b = { c = 2 } }]\nnew = \"n\"\n");
 }
 
 TEST(ConfigSave, ATopLevelKeyGoesAfterTheTopLevelKeysOrBeforeTheFirstTable) {
@@ -270,7 +277,8 @@ TEST_F(ConfigSaveFile, ARefusedLayoutLeavesTheFileByteForByteAndSaysWhatWasNotSa
   const SaveResult r = save_keys(path, {{"mapping.kinectv2.transform", kTransform}});
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find(path + " was left as it is, because mapping.kinectv2 is a value in the file"),
-            std::string::npos) << r.error;
+            std::string::npos)
+      << r.error;
   EXPECT_NE(r.error.find("nothing saved (mapping.kinectv2.transform = " + kTransform + ")"), std::string::npos)
       << r.error;
   EXPECT_EQ(read_file(path), text);

@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <sys/stat.h>
 #include <thread>
-#include <unistd.h>
 
 #include "curtain/util/safe_write.hpp"
 #include "tests/support/process.hpp"
@@ -145,7 +145,8 @@ TEST_F(SafeWrite, WriteProblemTellsWhatWouldFailWithoutCreatingAnything) {
   EXPECT_EQ(util::write_problem(at("old.csv")), "");
   chmod(at("old.csv").c_str(), 0444);
   EXPECT_NE(util::write_problem(at("old.csv")).find("it is read-only"), std::string::npos);
-  EXPECT_NE(util::write_problem(at("missing/new.csv")).find("cannot create a temporary file beside it"), std::string::npos);
+  EXPECT_NE(util::write_problem(at("missing/new.csv")).find("cannot create a temporary file beside it"),
+            std::string::npos);
   std::filesystem::create_directories(at("d"));
   EXPECT_NE(util::write_problem(at("d")).find("it is a directory"), std::string::npos);
   EXPECT_EQ(util::write_problem("/dev/null"), "");

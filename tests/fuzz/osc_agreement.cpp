@@ -77,7 +77,9 @@ class Comparer {
     const std::uint8_t* at = data_ + want.offset;
     bool same = true;
     switch (want.tag) {
-      case 'i': same = static_cast<std::uint32_t>(a.AsInt32Unchecked()) == be32(at); break;
+      case 'i':
+        same = static_cast<std::uint32_t>(a.AsInt32Unchecked()) == be32(at);
+        break;
       case 'f': {
         const float f = a.AsFloatUnchecked();
         std::uint32_t bits = 0;
@@ -85,11 +87,21 @@ class Comparer {
         same = bits == be32(at);
         break;
       }
-      case 'c': same = static_cast<std::uint8_t>(a.AsCharUnchecked()) == at[3]; break;
-      case 'r': same = a.AsRgbaColorUnchecked() == be32(at); break;
-      case 'm': same = a.AsMidiMessageUnchecked() == be32(at); break;
-      case 'h': same = static_cast<std::uint64_t>(a.AsInt64Unchecked()) == be64(at); break;
-      case 't': same = a.AsTimeTagUnchecked() == be64(at); break;
+      case 'c':
+        same = static_cast<std::uint8_t>(a.AsCharUnchecked()) == at[3];
+        break;
+      case 'r':
+        same = a.AsRgbaColorUnchecked() == be32(at);
+        break;
+      case 'm':
+        same = a.AsMidiMessageUnchecked() == be32(at);
+        break;
+      case 'h':
+        same = static_cast<std::uint64_t>(a.AsInt64Unchecked()) == be64(at);
+        break;
+      case 't':
+        same = a.AsTimeTagUnchecked() == be64(at);
+        break;
       case 'd': {
         const double d = a.AsDoubleUnchecked();
         std::uint64_t bits = 0;
@@ -97,8 +109,12 @@ class Comparer {
         same = bits == be64(at);
         break;
       }
-      case 's': same = offset_of(a.AsStringUnchecked()) == want.offset; break;
-      case 'S': same = offset_of(a.AsSymbolUnchecked()) == want.offset; break;
+      case 's':
+        same = offset_of(a.AsStringUnchecked()) == want.offset;
+        break;
+      case 'S':
+        same = offset_of(a.AsSymbolUnchecked()) == want.offset;
+        break;
       case 'b': {
         const void* blob = nullptr;
         osc::osc_bundle_element_size_t blob_size = 0;
@@ -107,7 +123,8 @@ class Comparer {
                static_cast<std::uint32_t>(blob_size) == be32(at);
         break;
       }
-      default: break;  // T F N I [ ] carry no bytes
+      default:
+        break;  // T F N I [ ] carry no bytes
     }
     if (!same) fail(std::string("argument '") + want.tag + "' read from other bytes");
   }

@@ -45,13 +45,27 @@ class StrictParser {
     if (depth > kMaxDepth) return fail("nesting deeper than " + std::to_string(kMaxDepth));
     if (!more()) return fail("the end where a value should be");
     switch (peek()) {
-      case '{': return object(out, depth);
-      case '[': return array(out, depth);
-      case '"': out.type = StrictJson::Type::string; return string(out.text);
-      case 't': out.type = StrictJson::Type::boolean; out.boolean = true; return literal("true");
-      case 'f': out.type = StrictJson::Type::boolean; out.boolean = false; return literal("false");
-      case 'n': out.type = StrictJson::Type::null; return literal("null");
-      default: out.type = StrictJson::Type::number; return number(out.number);
+      case '{':
+        return object(out, depth);
+      case '[':
+        return array(out, depth);
+      case '"':
+        out.type = StrictJson::Type::string;
+        return string(out.text);
+      case 't':
+        out.type = StrictJson::Type::boolean;
+        out.boolean = true;
+        return literal("true");
+      case 'f':
+        out.type = StrictJson::Type::boolean;
+        out.boolean = false;
+        return literal("false");
+      case 'n':
+        out.type = StrictJson::Type::null;
+        return literal("null");
+      default:
+        out.type = StrictJson::Type::number;
+        return number(out.number);
     }
   }
 
@@ -75,7 +89,10 @@ class StrictParser {
       out.keys.push_back(std::move(key));
       out.items.push_back(std::move(member));
       whitespace();
-      if (more() && peek() == ',') { ++at_; continue; }
+      if (more() && peek() == ',') {
+        ++at_;
+        continue;
+      }
       if (more() && peek() == '}') return ++at_, true;
       return fail("neither ',' nor '}' after a member");
     }
@@ -92,7 +109,10 @@ class StrictParser {
       if (!value(item, depth + 1)) return false;
       out.items.push_back(std::move(item));
       whitespace();
-      if (more() && peek() == ',') { ++at_; continue; }
+      if (more() && peek() == ',') {
+        ++at_;
+        continue;
+      }
       if (more() && peek() == ']') return ++at_, true;
       return fail("neither ',' nor ']' after an item");
     }
@@ -134,7 +154,10 @@ class StrictParser {
     out = 0;
     for (int k = 0; k < 4; ++k) {
       const char c = text_[at_++];
-      const int v = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+      const int v = c >= '0' && c <= '9'   ? c - '0'
+                    : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                    : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                           : -1;
       if (v < 0) return fail("a \\u escape without four hex digits");
       out = out * 16 + static_cast<std::uint32_t>(v);
     }
@@ -163,7 +186,10 @@ class StrictParser {
   // most U+10FFFF.
   bool utf8_sequence(std::string& out) {
     const auto lead = static_cast<unsigned char>(peek());
-    const int length = lead >= 0xc2 && lead <= 0xdf ? 2 : lead >= 0xe0 && lead <= 0xef ? 3 : lead >= 0xf0 && lead <= 0xf4 ? 4 : 0;
+    const int length = lead >= 0xc2 && lead <= 0xdf   ? 2
+                       : lead >= 0xe0 && lead <= 0xef ? 3
+                       : lead >= 0xf0 && lead <= 0xf4 ? 4
+                                                      : 0;
     if (length == 0 || at_ + static_cast<std::size_t>(length) > text_.size()) return fail("invalid UTF-8");
     std::uint32_t cp = lead & (0x7f >> length);
     for (int k = 1; k < length; ++k) {
@@ -197,14 +223,30 @@ class StrictParser {
       if (!more()) return fail("an unterminated string");
       const char e = text_[at_++];
       switch (e) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
+        case '"':
+          out += '"';
+          break;
+        case '\\':
+          out += '\\';
+          break;
+        case '/':
+          out += '/';
+          break;
+        case 'b':
+          out += '\b';
+          break;
+        case 'f':
+          out += '\f';
+          break;
+        case 'n':
+          out += '\n';
+          break;
+        case 'r':
+          out += '\r';
+          break;
+        case 't':
+          out += '\t';
+          break;
         case 'u': {
           std::uint32_t cp = 0;
           if (!hex4(cp)) return false;
@@ -220,7 +262,9 @@ class StrictParser {
           append_utf8(out, cp);
           break;
         }
-        default: --at_; return fail(std::string("the invalid escape \\") + e);
+        default:
+          --at_;
+          return fail(std::string("the invalid escape \\") + e);
       }
     }
   }

@@ -29,10 +29,12 @@ TEST(StrictJson, ReadsAMonitorLine) {
 
 TEST(StrictJson, RejectsWhatALenientReaderTakes) {
   for (const std::string_view bad : {
-           R"({"a": 1} x)", R"({"a": 1}{})", R"({"a": nan})", R"({"a": NaN})", R"({"a": inf})", R"({"a": -Infinity})",
-           R"({"a": 1e999})", R"({"a": +1})", R"({"a": 01})", R"({"a": .5})", R"({"a": 1.})", R"({"a": 0x10})",
-           R"({"a": "\x41"})", R"({"a": "\u12"})", R"({"a": "\ud800"})", R"({"a": "\udc00"})", R"({"a": "b)",
-           R"({"a": 1,})", R"([1, 2,])", R"({"a": 1, "a": 2})", R"({a: 1})", R"({"a" 1})", R"({"a": tru})", "",
+           R"({"a": 1} x)",    R"({"a": 1}{})",       R"({"a": nan})",      R"({"a": NaN})",
+           R"({"a": inf})",    R"({"a": -Infinity})", R"({"a": 1e999})",    R"({"a": +1})",
+           R"({"a": 01})",     R"({"a": .5})",        R"({"a": 1.})",       R"({"a": 0x10})",
+           R"({"a": "\x41"})", R"({"a": "\u12"})",    R"({"a": "\ud800"})", R"({"a": "\udc00"})",
+           R"({"a": "b)",      R"({"a": 1,})",        R"([1, 2,])",         R"({"a": 1, "a": 2})",
+           R"({a: 1})",        R"({"a" 1})",          R"({"a": tru})",      "",
        }) {
     EXPECT_FALSE(accepted(bad)) << bad;
   }

@@ -133,8 +133,8 @@ using JsonType = StrictJson::Type;
 // The fields of each line kind, as docs/calibration.md ("curtain monitor") lists them;
 // `gate_m` is the one optional field (a sample whose gate measured).
 const std::vector<std::string_view>* documented_fields(std::string_view kind) {
-  static const std::vector<std::string_view> kSample = {"t", "kind", "dialect", "source", "sender", "user", "joint",
-                                                        "raw", "world", "accepted", "reason"};
+  static const std::vector<std::string_view> kSample = {"t",     "kind", "dialect", "source",   "sender", "user",
+                                                        "joint", "raw",  "world",   "accepted", "reason"};
   static const std::vector<std::string_view> kMessage = {"t", "kind", "dialect", "address", "tags", "sender"};
   static const std::vector<std::string_view> kDatagram = {"t", "kind", "sender", "bytes", "address"};
   static const std::vector<std::string_view> kEvicted = {"t", "kind", "source"};
@@ -388,9 +388,8 @@ std::string check_monitor(const std::uint8_t* data, std::size_t size) {
   app::MonitorPrinter printer(config, out.file());
   input::OscDecoder decoder(config.input, input::TrackerContext{}, printer, printer);
   decoder.set_listener(&printer);
-  as_a_stream([&](const input::Sender& from, std::int64_t time_ns) {
-    printer.datagram(decoder, data, size, from, time_ns);
-  });
+  as_a_stream(
+      [&](const input::Sender& from, std::int64_t time_ns) { printer.datagram(decoder, data, size, from, time_ns); });
   decoder.expire(kEveryoneSilentNs);
   // The command's own line, as it closes after a flood: counts from this input.
   printer.dropped(kEveryoneSilentNs, decoder.counters().datagrams, decoder.counters().messages);
@@ -415,11 +414,15 @@ std::string check_image(const std::uint8_t* data, std::size_t size) {
   render::RgbImage image;
   const std::string problem = render::decode_image_bytes(bytes, limits, image);
   if (!header_problem.empty()) {
-    return problem == header_problem ? "" : "the header refused it (" + header_problem + ") but the full check said: " + problem;
+    return problem == header_problem
+               ? ""
+               : "the header refused it (" + header_problem + ") but the full check said: " + problem;
   }
-  if (!problem.empty()) return problem.find_first_of("\n\r") == std::string::npos ? "" : "a reason of more than one line";
+  if (!problem.empty())
+    return problem.find_first_of("\n\r") == std::string::npos ? "" : "a reason of more than one line";
   if (image.width != header.width || image.height != header.height) return "decoded to another size than its header's";
-  if (static_cast<std::int64_t>(image.width) * image.height > limits.max_pixels) return "decoded beyond the pixel budget";
+  if (static_cast<std::int64_t>(image.width) * image.height > limits.max_pixels)
+    return "decoded beyond the pixel budget";
   if (image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3) {
     return "decoded without all its pixels";
   }

@@ -65,7 +65,8 @@ bool wait_for_file(const std::string& path, Ready ready, std::chrono::millisecon
 
 std::size_t tear_sum(const std::string& text) {
   std::size_t torn = 0;
-  for (std::size_t at = text.find("/curtain/tear iff "); at != std::string::npos; at = text.find("/curtain/tear iff ", at + 1)) {
+  for (std::size_t at = text.find("/curtain/tear iff "); at != std::string::npos;
+       at = text.find("/curtain/tear iff ", at + 1)) {
     torn += std::stoul(text.substr(at + 18));
   }
   return torn;
@@ -88,9 +89,9 @@ TEST(Events, TearsPointersAndResetsReachOscdump) {
                 // lags, and the sweep may tear nothing at 50 (seen once in a loaded CI run).
                 "--set", "tear.distance=30"});
   ASSERT_TRUE(c.wait_for_stderr("curtain running"));
-  const ProcessResult b = run_process({"/usr/bin/python3", std::string(CURTAIN_SOURCE_DIR) + "/tools/synthetic_bridge.py",
-                                       "--dialect", "osceleton", "--port", std::to_string(port), "--duration", "1.5",
-                                       "--speed", "3"});
+  const ProcessResult b =
+      run_process({"/usr/bin/python3", std::string(CURTAIN_SOURCE_DIR) + "/tools/synthetic_bridge.py", "--dialect",
+                   "osceleton", "--port", std::to_string(port), "--duration", "1.5", "--speed", "3"});
   ASSERT_EQ(b.exit_code, 0) << b.err;
   // The hands time out: as many leave events as enter events. A loaded machine may stall
   // the bridge past the timeout, which is a leave and a new enter, so count pairs.
@@ -104,9 +105,11 @@ TEST(Events, TearsPointersAndResetsReachOscdump) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json s = Json::parse(read_file(state));
   // The tear events add up to the tears, once oscdump has written the last of them.
-  EXPECT_TRUE(wait_for_file(dump_out, [&](const std::string& text) {
-    return static_cast<double>(tear_sum(text)) == s["tears_total"].number();
-  }, 5s)) << "tears_total " << s["tears_total"].number() << ", events\n" << read_file(dump_out);
+  EXPECT_TRUE(wait_for_file(
+      dump_out,
+      [&](const std::string& text) { return static_cast<double>(tear_sum(text)) == s["tears_total"].number(); }, 5s))
+      << "tears_total " << s["tears_total"].number() << ", events\n"
+      << read_file(dump_out);
   dump.stop(SIGTERM);
   const std::string text = read_file(dump_out);
   EXPECT_GE(count(text, "/curtain/pointer/enter ss"), 2u) << text;
@@ -117,8 +120,8 @@ TEST(Events, TearsPointersAndResetsReachOscdump) {
 }
 
 TEST(StatusLog, OneLineEveryStatusInterval) {
-  const ProcessResult r = run_process({curtain_bin(), "run", "--headless", "--duration", "2.2", "--set", "osc.ports=[]",
-                                       "--set", "log.status_s=0.5"});
+  const ProcessResult r = run_process(
+      {curtain_bin(), "run", "--headless", "--duration", "2.2", "--set", "osc.ports=[]", "--set", "log.status_s=0.5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_GE(count(r.err, " status: sim "), 3u) << r.err;
   EXPECT_LE(count(r.err, " status: sim "), 5u) << r.err;

@@ -38,8 +38,8 @@ TEST(Soak, TenMinutesOfReplayWithControlFloodsStaysFlatAndCountsAddUp) {
   GTEST_SKIP() << "the soak runs in Release builds (tools/test builds Release)";
 #endif
   util::Logger log(util::LogLevel::error);
-  const config::LoadResult cfg = config::load("", {"reset.idle_s=3", "reset.torn_fraction=0.05",
-                                                   "mapping.tuio.action=tear", "input.max_sources=16"});
+  const config::LoadResult cfg = config::load(
+      "", {"reset.idle_s=3", "reset.torn_fraction=0.05", "mapping.tuio.action=tear", "input.max_sources=16"});
   ASSERT_TRUE(cfg.ok());
   std::string error;
   const std::string file = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/reenter.tuio.pcap";
@@ -96,19 +96,21 @@ TEST(Soak, TenMinutesOfReplayWithControlFloodsStaysFlatAndCountsAddUp) {
   const sim::ClothMetrics m = sim::measure(s->controller().sim().cloth());
 
   EXPECT_TRUE(m.finite);
-  EXPECT_LT(rss_end - rss_after_warmup, 1024) << "RSS after warm-up " << rss_after_warmup << " KiB, at the end " << rss_end;
+  EXPECT_LT(rss_end - rss_after_warmup, 1024)
+      << "RSS after warm-up " << rss_after_warmup << " KiB, at the end " << rss_end;
   EXPECT_EQ(c.datagrams, s->decoded() + flood_datagrams);
   EXPECT_EQ(c.control, sent_allowed);
   EXPECT_EQ(c.rejected, sent_rejected);
   EXPECT_EQ(c.malformed, 0u);
   EXPECT_EQ(c.queue_dropped, 0u);
-  EXPECT_EQ(s->controller().counters().resets, s->controller().counters().auto_resets + static_cast<std::int64_t>(requested_resets));
+  EXPECT_EQ(s->controller().counters().resets,
+            s->controller().counters().auto_resets + static_cast<std::int64_t>(requested_resets));
   EXPECT_GT(s->controller().counters().auto_resets, 10) << "tearing hands and idle gaps trigger the rules";
   EXPECT_GE(s->decoded(), 18 * s->replayable()) << "the session looped";
   std::printf("soak: %lld s sim, %llu datagrams, %lld resets (%lld automatic), RSS %ld -> %ld KiB\n",
-              static_cast<long long>(s->controller().sim().time_ns() / 1'000'000'000), static_cast<unsigned long long>(c.datagrams),
-              static_cast<long long>(s->controller().counters().resets), static_cast<long long>(s->controller().counters().auto_resets),
-              rss_after_warmup, rss_end);
+              static_cast<long long>(s->controller().sim().time_ns() / 1'000'000'000),
+              static_cast<unsigned long long>(c.datagrams), static_cast<long long>(s->controller().counters().resets),
+              static_cast<long long>(s->controller().counters().auto_resets), rss_after_warmup, rss_end);
 }
 
 // The stability suite's hour: the default scene with a
@@ -168,11 +170,14 @@ TEST(Soak, AnHourOfARecordedSessionInALoopStaysFiniteAndBounded) {
   EXPECT_EQ(s->handoff().counters().queue_dropped, 0u);
   // Bounded: the cloth as a whole never wanders off (the box is 800 px across).
   EXPECT_LT(worst_mean_displacement, 400.0);
-  EXPECT_LT(rss_end - rss_after_warmup, 1024) << "RSS after warm-up " << rss_after_warmup << " KiB, at the end " << rss_end;
-  std::printf("hour soak: %lld passes of %s, %llu tears, %lld auto-resets, worst mean displacement %.1f px, RSS %ld -> %ld KiB\n",
-              static_cast<long long>(passes), file.c_str(), static_cast<unsigned long long>(sim.counters().tears_total),
-              static_cast<long long>(s->controller().counters().auto_resets), worst_mean_displacement, rss_after_warmup,
-              rss_end);
+  EXPECT_LT(rss_end - rss_after_warmup, 1024)
+      << "RSS after warm-up " << rss_after_warmup << " KiB, at the end " << rss_end;
+  std::printf(
+      "hour soak: %lld passes of %s, %llu tears, %lld auto-resets, worst mean displacement %.1f px, RSS %ld -> %ld "
+      "KiB\n",
+      static_cast<long long>(passes), file.c_str(), static_cast<unsigned long long>(sim.counters().tears_total),
+      static_cast<long long>(s->controller().counters().auto_resets), worst_mean_displacement, rss_after_warmup,
+      rss_end);
 }
 
 }  // namespace

@@ -34,7 +34,8 @@ InputDef raw_def() {
 }
 
 struct Harness {
-  explicit Harness(const InputDef& def = raw_def()) : input(def, TrackerContext{640.0f, 480.0f, 1.0f, 500'000'000}, rec, rec) {}
+  explicit Harness(const InputDef& def = raw_def())
+      : input(def, TrackerContext{640.0f, 480.0f, 1.0f, 500'000'000}, rec, rec) {}
   void feed(const Bytes& b, std::int64_t t = 0, const Sender& from = kTable) {
     ASSERT_EQ(input.decode(b.data(), b.size(), from, t), DatagramOutcome::decoded);
   }
@@ -231,12 +232,16 @@ TEST(ControlAccounting, ASetTooLongToReadIsPassedOnAsTooLongNotCut) {
   Harness h(def);
   // "0.5" then 2,000 spaces: cut to 1,024 bytes it would still read as 0.5.
   const std::string padded = "0.5" + std::string(2000, ' ');
-  h.feed(osc([&](auto& p) { p << osc::BeginMessage("/curtain/set") << "pointer.force_scale" << padded.c_str() << osc::EndMessage; }));
+  h.feed(osc([&](auto& p) {
+    p << osc::BeginMessage("/curtain/set") << "pointer.force_scale" << padded.c_str() << osc::EndMessage;
+  }));
   h.feed(osc([&](auto& p) {
     p << osc::BeginMessage("/curtain/set") << std::string(200, 'k').c_str() << "1" << osc::EndMessage;
   }));
   const std::string longest(1024, '7');
-  h.feed(osc([&](auto& p) { p << osc::BeginMessage("/curtain/set") << "cloth.columns" << longest.c_str() << osc::EndMessage; }));
+  h.feed(osc([&](auto& p) {
+    p << osc::BeginMessage("/curtain/set") << "cloth.columns" << longest.c_str() << osc::EndMessage;
+  }));
   ASSERT_EQ(h.rec.controls.size(), 3u);
   EXPECT_TRUE(h.rec.controls[0].too_long);
   EXPECT_EQ(h.rec.controls[0].text, "") << "nothing of the value is kept";
@@ -271,8 +276,12 @@ TEST(NameAccounting, AnIdCapturedFromACustomAddressIsCutLikeEveryOtherId) {
   def.custom = {hands};
   Harness h(def);
   const std::string long_id(100, 'a'), other(std::string(64, 'a') + "b");
-  h.feed(osc([&](auto& p) { p << osc::BeginMessage(("/hand/" + long_id + "/right").c_str()) << 0.5f << 0.5f << osc::EndMessage; }));
-  h.feed(osc([&](auto& p) { p << osc::BeginMessage(("/hand/" + other + "/right").c_str()) << 0.5f << 0.5f << osc::EndMessage; }));
+  h.feed(osc([&](auto& p) {
+    p << osc::BeginMessage(("/hand/" + long_id + "/right").c_str()) << 0.5f << 0.5f << osc::EndMessage;
+  }));
+  h.feed(osc([&](auto& p) {
+    p << osc::BeginMessage(("/hand/" + other + "/right").c_str()) << 0.5f << 0.5f << osc::EndMessage;
+  }));
   EXPECT_EQ(entered_ids(h.rec), std::vector<std::string>{std::string(64, 'a')})
       << "cut to 64 bytes, the two are one source, as two /curtain/pointer ids are";
   EXPECT_EQ(h.rec.samples.size(), 2u);
@@ -280,7 +289,9 @@ TEST(NameAccounting, AnIdCapturedFromACustomAddressIsCutLikeEveryOtherId) {
   h.feed(osc([&](auto& p) { p << osc::BeginMessage(("/gone/" + long_id).c_str()) << osc::EndMessage; }), 1);
   EXPECT_EQ(h.input.source_counters().active, 0u);
   // A joint from the address is cut too.
-  h.feed(osc([&](auto& p) { p << osc::BeginMessage(("/hand/1/" + long_id).c_str()) << 0.5f << 0.5f << osc::EndMessage; }), 2);
+  h.feed(
+      osc([&](auto& p) { p << osc::BeginMessage(("/hand/1/" + long_id).c_str()) << 0.5f << 0.5f << osc::EndMessage; }),
+      2);
   ASSERT_FALSE(h.rec.events.empty());
   EXPECT_EQ(h.rec.events.back().id.substr(h.rec.events.back().id.rfind(':') + 1), std::string(64, 'a'));
 }
@@ -289,12 +300,15 @@ TEST(NameAccounting, EveryIdFromOutsideIsCutToSixtyFourBytes) {
   Harness h;
   const std::string long_id(5000, 'b');
   h.feed(osc([&](auto& p) {
-    p << osc::BeginMessage(("/bodies/" + long_id + "/joints/HandRight").c_str()) << 0.1f << 0.2f << 1.5f << osc::EndMessage;
+    p << osc::BeginMessage(("/bodies/" + long_id + "/joints/HandRight").c_str()) << 0.1f << 0.2f << 1.5f
+      << osc::EndMessage;
   }));
-  h.feed(osc([&](auto& p) { p << osc::BeginMessage("/curtain/pointer") << long_id.c_str() << 0.5f << 0.5f << osc::EndMessage; }));
   h.feed(osc([&](auto& p) {
-    p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio2/frm") << osc::int32{1} << osc::TimeTag(0) << osc::int32{0}
-      << long_id.c_str() << osc::EndMessage;
+    p << osc::BeginMessage("/curtain/pointer") << long_id.c_str() << 0.5f << 0.5f << osc::EndMessage;
+  }));
+  h.feed(osc([&](auto& p) {
+    p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio2/frm") << osc::int32{1} << osc::TimeTag(0)
+      << osc::int32{0} << long_id.c_str() << osc::EndMessage;
     ptr(p, 1, 0.5f);
     alv(p, 1);
     p << osc::EndBundle;

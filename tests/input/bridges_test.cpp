@@ -22,8 +22,6 @@ using testing::BridgeEmulator;
 using testing::BridgeFrame;
 using testing::Datagram;
 
-
-
 constexpr std::int64_t kFrameNs = 33'333'333;
 const Sender kFrom{0x7f000001, 50000, 7110};
 
@@ -38,7 +36,8 @@ InputDef raw_def() {
 }
 
 struct Harness {
-  explicit Harness(InputDef def = raw_def()) : input(def, TrackerContext{640.0f, 480.0f, 1.0f, 500'000'000}, rec, rec) {}
+  explicit Harness(InputDef def = raw_def())
+      : input(def, TrackerContext{640.0f, 480.0f, 1.0f, 500'000'000}, rec, rec) {}
   void feed(const Datagram& d, std::int64_t t, Sender from = kFrom) {
     EXPECT_EQ(input.decode(d.data(), d.size(), from, t), DatagramOutcome::decoded);
   }
@@ -104,9 +103,10 @@ TEST(Osceleton, RawMillimetresAreToldFromTheDefaultByDepthAndMapAlike) {
   for (int i = 0; i < 3; ++i) {
     const float u = 0.2f + 0.01f * static_cast<float>(i);
     normalised.feed(osc([&](osc::OutboundPacketStream& p) {
-      p << osc::BeginMessage("/joint") << "r_hand" << osc::int32{1} << u << 0.4f << 2000.0f * 7.8125f / 10000.0f
-        << osc::EndMessage;
-    }), kFrameNs * i);
+                      p << osc::BeginMessage("/joint") << "r_hand" << osc::int32{1} << u << 0.4f
+                        << 2000.0f * 7.8125f / 10000.0f << osc::EndMessage;
+                    }),
+                    kFrameNs * i);
   }
   ASSERT_FALSE(raw.rec.samples.empty());
   const auto& a = raw.rec.samples[raw.rec.samples.size() - 2];  // the right hand, last frame
@@ -141,8 +141,10 @@ TEST(Osceleton, ExplicitCoordinatesAndTheZMultiplierReachTheDepthGate) {
   m.coordinates = OsceletonCoordinates::raw_mm;
   Harness raw(def);
   raw.feed(osc([&](osc::OutboundPacketStream& p) {
-    p << osc::BeginMessage("/joint") << "r_hand" << osc::int32{1} << 0.0f << 0.0f << 2000.0f << osc::EndMessage;
-  }), 0);
+             p << osc::BeginMessage("/joint") << "r_hand" << osc::int32{1} << 0.0f << 0.0f << 2000.0f
+               << osc::EndMessage;
+           }),
+           0);
   EXPECT_EQ(raw.rec.samples.back().action, sim::PointerAction::influence);
   EXPECT_FLOAT_EQ(raw.rec.samples.back().x, 320.0f);  // X = 0 mm is the middle
   EXPECT_FLOAT_EQ(raw.rec.samples.back().y, 240.0f);
@@ -154,11 +156,18 @@ TEST(Osceleton, LostUserEndsOsceletonAndNuitrackUsersAndHandModeLosesUserZero) {
   h.frames(testing::bridge_emulator("nuitrack"), 2);
   h.frames(testing::bridge_emulator("osceleton-n"), 2);
   EXPECT_EQ(h.input.source_counters().active, 5u);
-  h.feed(osc([](osc::OutboundPacketStream& p) { p << osc::BeginMessage("/lost_user") << osc::int32{1} << osc::EndMessage; }), kFrameNs * 3);
+  h.feed(osc([](osc::OutboundPacketStream& p) {
+           p << osc::BeginMessage("/lost_user") << osc::int32{1} << osc::EndMessage;
+         }),
+         kFrameNs * 3);
   EXPECT_EQ(h.input.source_counters().active, 3u) << "OSCeleton's user 1 (two hands) ended";
-  h.feed(osc([](osc::OutboundPacketStream& p) { p << osc::BeginMessage("/lost_user") << osc::int32{3} << osc::EndMessage; }), kFrameNs * 3);
+  h.feed(osc([](osc::OutboundPacketStream& p) {
+           p << osc::BeginMessage("/lost_user") << osc::int32{3} << osc::EndMessage;
+         }),
+         kFrameNs * 3);
   EXPECT_EQ(h.input.source_counters().active, 1u) << "nuitrack's user 3 ended";
-  h.feed(osc([](osc::OutboundPacketStream& p) { p << osc::BeginMessage("/lost_user") << osc::EndMessage; }), kFrameNs * 3);
+  h.feed(osc([](osc::OutboundPacketStream& p) { p << osc::BeginMessage("/lost_user") << osc::EndMessage; }),
+         kFrameNs * 3);
   EXPECT_EQ(h.input.source_counters().active, 0u) << "hand mode's lost hand";
   EXPECT_EQ(h.input.counters().unknown, 0u);
 }
@@ -169,7 +178,10 @@ TEST(Osceleton, KitchenModeAndOfxSynapseShareJointSffAndAreToldApartByTheirNames
   h.frames(testing::bridge_emulator("ofxsynapse"), 2);
   EXPECT_EQ(h.by_dialect(Dialect::osceleton), 2u);
   EXPECT_EQ(h.by_dialect(Dialect::ofxsynapse), 2u);
-  h.feed(osc([](osc::OutboundPacketStream& p) { p << osc::BeginMessage("/tracking_skeleton") << osc::int32{0} << osc::EndMessage; }), kFrameNs * 3);
+  h.feed(osc([](osc::OutboundPacketStream& p) {
+           p << osc::BeginMessage("/tracking_skeleton") << osc::int32{0} << osc::EndMessage;
+         }),
+         kFrameNs * 3);
   EXPECT_EQ(h.input.source_counters().active_by_dialect[static_cast<std::size_t>(Dialect::ofxsynapse)], 0u);
 }
 
@@ -182,15 +194,26 @@ TEST(WrongForm, AMessageWithADialectsAddressButNotItsFormIsCountedUnderThatDiale
     Dialect dialect;
   };
   const std::vector<Case> cases = {
-      {osc([](auto& p) { p << osc::BeginMessage("/joint") << "r_hand" << 1.0f << 2.0f << 3.0f << "x" << osc::EndMessage; }), Dialect::osceleton},
-      {osc([](auto& p) { p << osc::BeginMessage("/tuio/3Dcur") << "set" << osc::int32{1} << osc::EndMessage; }), Dialect::tuio},
-      {osc([](auto& p) { p << osc::BeginMessage("/tuio/2Dcur") << "set" << osc::int32{1} << 0.5f << osc::EndMessage; }), Dialect::tuio},
-      {osc([](auto& p) { p << osc::BeginMessage("/tuio2/ptr") << osc::int32{1} << 0.5f << osc::EndMessage; }), Dialect::tuio2},
-      {osc([](auto& p) { p << osc::BeginMessage("/bodies/0/joints/40") << 1.0f << 2.0f << 3.0f << osc::EndMessage; }), Dialect::azure},
-      {osc([](auto& p) { p << osc::BeginMessage("/bodies/7/joints/HandLeft") << 1.0f << 2.0f << osc::EndMessage; }), Dialect::kinectv2},
-      {osc([](auto& p) { p << osc::BeginMessage("/mediapipe/pose") << osc::int32{1} << 0.5f << osc::EndMessage; }), Dialect::mediapipe},
-      {osc([](auto& p) { p << osc::BeginMessage("/osceleton2/joint") << "r_hand" << 1.0f << osc::EndMessage; }), Dialect::osceleton2},
-      {osc([](auto& p) { p << osc::BeginMessage("/centroid/x") << 0.5f << 0.5f << osc::EndMessage; }), Dialect::kinect2osc},
+      {osc([](auto& p) {
+         p << osc::BeginMessage("/joint") << "r_hand" << 1.0f << 2.0f << 3.0f << "x" << osc::EndMessage;
+       }),
+       Dialect::osceleton},
+      {osc([](auto& p) { p << osc::BeginMessage("/tuio/3Dcur") << "set" << osc::int32{1} << osc::EndMessage; }),
+       Dialect::tuio},
+      {osc([](auto& p) { p << osc::BeginMessage("/tuio/2Dcur") << "set" << osc::int32{1} << 0.5f << osc::EndMessage; }),
+       Dialect::tuio},
+      {osc([](auto& p) { p << osc::BeginMessage("/tuio2/ptr") << osc::int32{1} << 0.5f << osc::EndMessage; }),
+       Dialect::tuio2},
+      {osc([](auto& p) { p << osc::BeginMessage("/bodies/0/joints/40") << 1.0f << 2.0f << 3.0f << osc::EndMessage; }),
+       Dialect::azure},
+      {osc([](auto& p) { p << osc::BeginMessage("/bodies/7/joints/HandLeft") << 1.0f << 2.0f << osc::EndMessage; }),
+       Dialect::kinectv2},
+      {osc([](auto& p) { p << osc::BeginMessage("/mediapipe/pose") << osc::int32{1} << 0.5f << osc::EndMessage; }),
+       Dialect::mediapipe},
+      {osc([](auto& p) { p << osc::BeginMessage("/osceleton2/joint") << "r_hand" << 1.0f << osc::EndMessage; }),
+       Dialect::osceleton2},
+      {osc([](auto& p) { p << osc::BeginMessage("/centroid/x") << 0.5f << 0.5f << osc::EndMessage; }),
+       Dialect::kinect2osc},
       {osc([](auto& p) { p << osc::BeginMessage("/Right_Hand") << 1.0f << 2.0f << osc::EndMessage; }), Dialect::nimate},
       {osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << 1.0f << osc::EndMessage; }), Dialect::pointer},
   };
@@ -227,10 +250,12 @@ TEST(Tuio, ACursorHeldStillAndSilentStaysUntilTheAliveListDropsIt) {
   // A frame whose alive list has only cursors 1 and 2 ends the other 28.
   const std::int64_t later = kFrameNs + 3'100'000'000;
   h.feed(osc([](osc::OutboundPacketStream& p) {
-    p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio/2Dcur") << "source" << "emulator@127.0.0.1" << osc::EndMessage
-      << osc::BeginMessage("/tuio/2Dcur") << "alive" << osc::int32{1} << osc::int32{2} << osc::EndMessage
-      << osc::BeginMessage("/tuio/2Dcur") << "fseq" << osc::int32{5} << osc::EndMessage << osc::EndBundle;
-  }), later);
+           p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio/2Dcur") << "source"
+             << "emulator@127.0.0.1" << osc::EndMessage << osc::BeginMessage("/tuio/2Dcur") << "alive" << osc::int32{1}
+             << osc::int32{2} << osc::EndMessage << osc::BeginMessage("/tuio/2Dcur") << "fseq" << osc::int32{5}
+             << osc::EndMessage << osc::EndBundle;
+         }),
+         later);
   EXPECT_EQ(h.input.source_counters().active, 2u);
   // The backstop: 10 s of silence ends them too.
   h.input.expire(later + 10'000'000'000);
@@ -257,26 +282,40 @@ TEST(Tuio2, AFrameSplitOverBundlesCommitsAtItsAliveListAndLateFramesAreDropped) 
       << 0.0f << osc::EndMessage;  // the short form, without the motion
   };
   // Frame 7 in two bundles: only the second has alv.
-  h.feed(osc([&](auto& p) { p << osc::BeginBundleImmediate; frm(p, 7); ptr(p, 1, 0.25f); p << osc::EndBundle; }), 0);
+  h.feed(osc([&](auto& p) {
+           p << osc::BeginBundleImmediate;
+           frm(p, 7);
+           ptr(p, 1, 0.25f);
+           p << osc::EndBundle;
+         }),
+         0);
   EXPECT_TRUE(h.rec.samples.empty()) << "nothing commits before alv";
   h.feed(osc([&](auto& p) {
-    p << osc::BeginBundleImmediate; frm(p, 7); ptr(p, 2, 0.75f);
-    p << osc::BeginMessage("/tuio2/alv") << osc::int32{1} << osc::int32{2} << osc::EndMessage << osc::EndBundle;
-  }), 1);
+           p << osc::BeginBundleImmediate;
+           frm(p, 7);
+           ptr(p, 2, 0.75f);
+           p << osc::BeginMessage("/tuio2/alv") << osc::int32{1} << osc::int32{2} << osc::EndMessage << osc::EndBundle;
+         }),
+         1);
   ASSERT_EQ(h.rec.samples.size(), 2u);
   EXPECT_FLOAT_EQ(h.rec.samples[0].x, 160.0f);
   EXPECT_FLOAT_EQ(h.rec.samples[1].x, 480.0f);
   // Frame 6 a moment later is late; frame 8 with only pointer 2 alive ends pointer 1.
   h.feed(osc([&](auto& p) {
-    p << osc::BeginBundleImmediate; frm(p, 6); ptr(p, 1, 0.3f);
-    p << osc::BeginMessage("/tuio2/alv") << osc::int32{1} << osc::int32{2} << osc::EndMessage << osc::EndBundle;
-  }), 2);
+           p << osc::BeginBundleImmediate;
+           frm(p, 6);
+           ptr(p, 1, 0.3f);
+           p << osc::BeginMessage("/tuio2/alv") << osc::int32{1} << osc::int32{2} << osc::EndMessage << osc::EndBundle;
+         }),
+         2);
   EXPECT_EQ(h.input.counters().late_frames, 1u);
   EXPECT_EQ(h.rec.samples.size(), 2u);
   h.feed(osc([&](auto& p) {
-    p << osc::BeginBundleImmediate; frm(p, 8);
-    p << osc::BeginMessage("/tuio2/alv") << osc::int32{2} << osc::EndMessage << osc::EndBundle;
-  }), 3);
+           p << osc::BeginBundleImmediate;
+           frm(p, 8);
+           p << osc::BeginMessage("/tuio2/alv") << osc::int32{2} << osc::EndMessage << osc::EndBundle;
+         }),
+         3);
   EXPECT_EQ(h.input.source_counters().active, 1u);
   EXPECT_EQ(h.input.counters().unknown, 0u);
 }
@@ -289,16 +328,20 @@ TEST(Counts, FewerHandsOrBlobsThanBeforeEndTheOthers) {
   h.frames(testing::bridge_emulator("kinect2osc"), 2);
   EXPECT_EQ(h.input.source_counters().active, 4u);
   h.feed(osc([](auto& p) {
-    p << osc::BeginMessage("/mediapipe/hands") << osc::int32{1};
-    for (int k = 0; k < 21 * 4; ++k) p << 0.5f;
-    p << osc::EndMessage;
-  }), kFrameNs * 3);
+           p << osc::BeginMessage("/mediapipe/hands") << osc::int32{1};
+           for (int k = 0; k < 21 * 4; ++k) p << 0.5f;
+           p << osc::EndMessage;
+         }),
+         kFrameNs * 3);
   EXPECT_EQ(h.input.source_counters().active_by_dialect[static_cast<std::size_t>(Dialect::mediapipe)], 1u);
   h.feed(osc([](auto& p) {
-    p << osc::BeginBundleImmediate << osc::BeginMessage("/count") << osc::int32{0} << osc::EndMessage << osc::EndBundle;
-  }), kFrameNs * 3);
+           p << osc::BeginBundleImmediate << osc::BeginMessage("/count") << osc::int32{0} << osc::EndMessage
+             << osc::EndBundle;
+         }),
+         kFrameNs * 3);
   EXPECT_EQ(h.input.source_counters().active_by_dialect[static_cast<std::size_t>(Dialect::kinect2osc)], 0u);
-  h.feed(osc([](auto& p) { p << osc::BeginMessage("/mediapipe/pose") << osc::int32{0} << osc::EndMessage; }), kFrameNs * 4);
+  h.feed(osc([](auto& p) { p << osc::BeginMessage("/mediapipe/pose") << osc::int32{0} << osc::EndMessage; }),
+         kFrameNs * 4);
   EXPECT_EQ(h.input.counters().unknown, 0u);
 }
 
@@ -347,7 +390,11 @@ TEST(Custom, AnAddressPatternWithCapturesAndPointsDrivesTheTracker) {
   ASSERT_EQ(h.rec.samples.size(), 1u) << "only the joints listed";
   EXPECT_FLOAT_EQ(h.rec.samples[0].x, 160.0f);
   EXPECT_EQ(h.rec.events[0].id, "custom.hands:127.0.0.1:50000:7:right");
-  h.feed(osc([](auto& p) { p << osc::BeginMessage("/landmarks") << "p1" << 10.0f << 0.1f << 50.0f << 0.2f << osc::int32{100} << 0.3f << osc::EndMessage; }), 0);
+  h.feed(osc([](auto& p) {
+           p << osc::BeginMessage("/landmarks") << "p1" << 10.0f << 0.1f << 50.0f << 0.2f << osc::int32{100} << 0.3f
+             << osc::EndMessage;
+         }),
+         0);
   ASSERT_EQ(h.rec.samples.size(), 4u);
   EXPECT_FLOAT_EQ(h.rec.samples[1].x, 64.0f);
   EXPECT_FLOAT_EQ(h.rec.samples[2].x, 320.0f);
@@ -359,7 +406,8 @@ TEST(Custom, AnAddressPatternWithCapturesAndPointsDrivesTheTracker) {
   h.feed(osc([](auto& p) { p << osc::BeginMessage("/person/7/hand/right") << 0.25f << osc::EndMessage; }), 2);
   EXPECT_EQ(h.input.counters().unknown_by_dialect[static_cast<std::size_t>(Dialect::custom)], 1u);
   // A pattern takes whole parts only.
-  h.feed(osc([](auto& p) { p << osc::BeginMessage("/person/7/hand/right/extra") << 0.25f << 0.5f << osc::EndMessage; }), 2);
+  h.feed(osc([](auto& p) { p << osc::BeginMessage("/person/7/hand/right/extra") << 0.25f << 0.5f << osc::EndMessage; }),
+         2);
   EXPECT_EQ(h.input.counters().unknown_by_dialect[static_cast<std::size_t>(Dialect::custom)], 1u);
   EXPECT_EQ(h.input.counters().unknown, 2u);
 }

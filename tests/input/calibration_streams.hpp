@@ -73,7 +73,8 @@ inline std::vector<input::PlanePoint> still_hand_jitter(const std::string& pcap_
       mx /= static_cast<double>(last - first);
       my /= static_cast<double>(last - first);
       double reach = 0.0;
-      for (std::size_t i = first; i < last; ++i) reach = std::max(reach, std::hypot(samples[i].x - mx, samples[i].y - my));
+      for (std::size_t i = first; i < last; ++i)
+        reach = std::max(reach, std::hypot(samples[i].x - mx, samples[i].y - my));
       if (reach < best_reach) {
         best_reach = reach;
         best.clear();

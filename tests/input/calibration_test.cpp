@@ -137,7 +137,8 @@ TEST(Calibrator, AnotherHandCanTakeTheNextTarget) {
 // A synthetic visitor: the hand walks the four targets through the true transform's
 // inverse, with the jitter of a real still hand from a shipped session added.
 TEST(Calibrator, ASessionsRealJitterStillReproducesTheTrueTransformOverTheImage) {
-  const auto jitter = still_hand_jitter(std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/reenter.kinectv2osc.pcap");
+  const auto jitter =
+      still_hand_jitter(std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/reenter.kinectv2osc.pcap");
   ASSERT_GT(jitter.size(), 20u);
   double spread = 0.0;
   for (const auto& j : jitter) spread = std::max(spread, std::hypot(j.x, j.y));

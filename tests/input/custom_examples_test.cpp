@@ -28,8 +28,6 @@ const std::string kConfigDir = std::string(CURTAIN_SOURCE_DIR) + "/config";
 constexpr auto kCustom = static_cast<std::size_t>(Dialect::custom);
 constexpr std::uint32_t kLocalhost = 0x7f000001;
 
-
-
 // One shipped example, loaded with config::load as `curtain --config F` loads it, and an
 // OscDecoder built from it the way the server builds its own (server/app/runtime/src/input_handoff.cpp).
 class Example {
@@ -153,15 +151,17 @@ TEST(CustomExamples, MediaPipe2OscHandsPushWithTheirIndexFingertips) {
 TEST(CustomExamples, MediaPipe2OscAddressLeavesOtherBridgesOnePartAddressesAlone) {
   Example ex("custom-mediapipe-hands.toml");
   ASSERT_TRUE(ex.ok()) << ex.first_error();
-  ex.feed(osc([](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << 320.0f << 240.0f << 1500.0f << osc::EndMessage; }),
+  ex.feed(osc([](auto& p) {
+            p << osc::BeginMessage("/righthand_pos_screen") << 320.0f << 240.0f << 1500.0f << osc::EndMessage;
+          }),
           0, ex.sender());
   EXPECT_EQ(ex.input().counters().unknown_by_dialect[kCustom], 0u);
   EXPECT_EQ(ex.input().source_counters().by_dialect[static_cast<std::size_t>(Dialect::synapse)], 1u);
   ex.feed(osc([](auto& p) {
-            p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio/2Dcur") << "alive" << osc::int32{1} << osc::EndMessage
-              << osc::BeginMessage("/tuio/2Dcur") << "set" << osc::int32{1} << 0.5f << 0.5f << 0.0f << 0.0f << 0.0f
-              << osc::EndMessage << osc::BeginMessage("/tuio/2Dcur") << "fseq" << osc::int32{1} << osc::EndMessage
-              << osc::EndBundle;
+            p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio/2Dcur") << "alive" << osc::int32{1}
+              << osc::EndMessage << osc::BeginMessage("/tuio/2Dcur") << "set" << osc::int32{1} << 0.5f << 0.5f << 0.0f
+              << 0.0f << 0.0f << osc::EndMessage << osc::BeginMessage("/tuio/2Dcur") << "fseq" << osc::int32{1}
+              << osc::EndMessage << osc::EndBundle;
           }),
           1000, ex.sender(40000));
   EXPECT_EQ(ex.input().source_counters().by_dialect[static_cast<std::size_t>(Dialect::tuio)], 1u);
@@ -242,7 +242,9 @@ TEST(CustomExamples, TouchDesignerTransposedChannelsAreOneHandEach) {
 // address, the other atoms as arguments with the type Max holds them in, an int as 'i' and
 // a float as 'f'. The patch sends [/hand <id> <x> <y>( per hand and [/hand/off <id>(.
 Bytes max_hand(std::int32_t id, float x, float y) {
-  return osc([&](osc::OutboundPacketStream& p) { p << osc::BeginMessage("/hand") << osc::int32{id} << x << y << osc::EndMessage; });
+  return osc([&](osc::OutboundPacketStream& p) {
+    p << osc::BeginMessage("/hand") << osc::int32{id} << x << y << osc::EndMessage;
+  });
 }
 Bytes max_hand_ints(std::int32_t id, std::int32_t x, std::int32_t y) {
   return osc([&](osc::OutboundPacketStream& p) {
@@ -250,7 +252,8 @@ Bytes max_hand_ints(std::int32_t id, std::int32_t x, std::int32_t y) {
   });
 }
 Bytes max_off(std::int32_t id) {
-  return osc([&](osc::OutboundPacketStream& p) { p << osc::BeginMessage("/hand/off") << osc::int32{id} << osc::EndMessage; });
+  return osc(
+      [&](osc::OutboundPacketStream& p) { p << osc::BeginMessage("/hand/off") << osc::int32{id} << osc::EndMessage; });
 }
 
 TEST(CustomExamples, MaxUdpsendHandsMoveAndHandOffEndsOne) {
@@ -293,7 +296,8 @@ TEST(CustomExamples, MaxUdpsendHandsMoveAndHandOffEndsOne) {
   EXPECT_EQ(ex.input().counters().unknown_by_dialect[kCustom], 1u);
   EXPECT_EQ(ex.rec.samples.size(), 4u);
   // So is a hand without its y.
-  ex.feed(osc([](auto& p) { p << osc::BeginMessage("/hand") << osc::int32{3} << 0.5f << osc::EndMessage; }), 5000, from);
+  ex.feed(osc([](auto& p) { p << osc::BeginMessage("/hand") << osc::int32{3} << 0.5f << osc::EndMessage; }), 5000,
+          from);
   EXPECT_EQ(ex.input().counters().unknown_by_dialect[kCustom], 2u);
   EXPECT_EQ(ex.input().source_counters().by_dialect[kCustom], 3u);
 }
@@ -302,14 +306,15 @@ TEST(CustomExamples, MaxUdpsendHandsMoveAndHandOffEndsOne) {
 // A broken [custom.<name>] table: the errors say where and what.
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("curtain-custom-" + std::to_string(getpid()) + "-" + name + ".toml");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("curtain-custom-" + std::to_string(getpid()) + "-" + name + ".toml");
   std::ofstream(path) << text;
   return path.string();
 }
 
 TEST(CustomExamples, ATableWithoutAddressFailsAtItsLine) {
-  const std::string path = write_temp("no-address", "[osc]\nports = [9000]\n\n[custom.max]\nid_arg = 0\nx_arg = 1\ny_arg = 2\n");
+  const std::string path =
+      write_temp("no-address", "[osc]\nports = [9000]\n\n[custom.max]\nid_arg = 0\nx_arg = 1\ny_arg = 2\n");
   const config::LoadResult r = config::load(path, {});
   std::filesystem::remove(path);
   ASSERT_FALSE(r.ok());
@@ -333,9 +338,9 @@ const config::Diagnostic* error_at(const config::LoadResult& r, int line) {
 const char* const kTypos =
     "[custom.max]\n"
     "address = \"/hand\"\n"
-    "types = \",iff\"\n"                // the ',' is not part of it
-    "x_ar = 1\n"                         // x_arg
-    "end_address = \"hand/off\"\n";     // no leading '/'
+    "types = \",iff\"\n"             // the ',' is not part of it
+    "x_ar = 1\n"                     // x_arg
+    "end_address = \"hand/off\"\n";  // no leading '/'
 
 TEST(CustomExamples, BadTypesAddressesAndUnknownKeysAreErrorsAtTheirLines) {
   const std::string path = write_temp("typos", kTypos);

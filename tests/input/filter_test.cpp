@@ -226,7 +226,7 @@ TEST(SourceTracker, TheDepthGateActsOnlyInsideItsWindow) {
     t.observe(o);
   }
   ASSERT_EQ(sink.samples.size(), 7u) << "a closed gate still moves the marker, it just does not act";
-  const sim::PointerAction expected[] = {sim::PointerAction::none, sim::PointerAction::none,
+  const sim::PointerAction expected[] = {sim::PointerAction::none,      sim::PointerAction::none,
                                          sim::PointerAction::influence, sim::PointerAction::influence,
                                          sim::PointerAction::influence, sim::PointerAction::none,
                                          sim::PointerAction::none};

@@ -12,10 +12,10 @@
 
 #include <oscpack/osc/OscOutboundPacketStream.h>
 
-#include "curtain/input/osc_encode.hpp"
 #include "curtain/input/osc_decoder.hpp"
-#include "tests/input/decode_recorder.hpp"
+#include "curtain/input/osc_encode.hpp"
 #include "curtain/input/osc_scan.hpp"
+#include "tests/input/decode_recorder.hpp"
 
 namespace curtain::input {
 namespace {
@@ -24,11 +24,10 @@ using Bytes = std::vector<std::uint8_t>;
 
 Bytes from_hex(const std::string& hex) {
   Bytes out;
-  for (std::size_t i = 0; i + 1 < hex.size(); i += 2) out.push_back(static_cast<std::uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  for (std::size_t i = 0; i + 1 < hex.size(); i += 2)
+    out.push_back(static_cast<std::uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
   return out;
 }
-
-
 
 constexpr std::uint32_t kLocalhost = 0x7f000001;
 const Sender kFrom{kLocalhost, 50000, 12345};
@@ -84,7 +83,9 @@ TEST_F(Decoder, SynapseBundledFrameOnlyUsesTheConfiguredJoints) {
 }
 
 TEST_F(Decoder, SynapseTrackingLostEndsItsSources) {
-  feed(osc([](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << 10.0f << 10.0f << 1000.0f << osc::EndMessage; }));
+  feed(osc([](auto& p) {
+    p << osc::BeginMessage("/righthand_pos_screen") << 10.0f << 10.0f << 1000.0f << osc::EndMessage;
+  }));
   feed(osc([](auto& p) { p << osc::BeginMessage("/tracking_skeleton") << osc::int32{0} << osc::EndMessage; }), 1000);
   ASSERT_EQ(rec.samples.size(), 2u);
   EXPECT_EQ(rec.samples[1].kind, sim::SampleKind::end);
@@ -104,9 +105,9 @@ TEST_F(Decoder, OsceletonWireVectorMapsNormalisedCoordinates) {
 TEST_F(Decoder, OsceletonLostUserEndsThatUserOnly) {
   for (int user : {1, 2}) {
     feed(osc([&](auto& p) {
-      p << osc::BeginBundleImmediate << osc::BeginMessage("/joint") << "r_hand" << osc::int32{user} << 0.5f << 0.5f << 2.0f
-        << osc::EndMessage << osc::BeginMessage("/joint") << "l_hand" << osc::int32{user} << 0.4f << 0.5f << 2.0f
-        << osc::EndMessage << osc::EndBundle;
+      p << osc::BeginBundleImmediate << osc::BeginMessage("/joint") << "r_hand" << osc::int32{user} << 0.5f << 0.5f
+        << 2.0f << osc::EndMessage << osc::BeginMessage("/joint") << "l_hand" << osc::int32{user} << 0.4f << 0.5f
+        << 2.0f << osc::EndMessage << osc::EndBundle;
     }));
   }
   EXPECT_EQ(input.source_counters().active, 4u);
@@ -124,10 +125,12 @@ TEST_F(Decoder, OsceletonLookAlikeWithOtherArgumentsIsUnknown) {
   EXPECT_EQ(input.counters().unknown, 1u);
 }
 
-Bytes tuio_frame(std::vector<std::int32_t> alive, std::vector<std::tuple<std::int32_t, float, float>> sets, std::int32_t fseq) {
+Bytes tuio_frame(std::vector<std::int32_t> alive, std::vector<std::tuple<std::int32_t, float, float>> sets,
+                 std::int32_t fseq) {
   return osc([&](osc::OutboundPacketStream& p) {
     p << osc::BeginBundleImmediate;
-    p << osc::BeginMessage("/tuio/2Dcur") << "source" << "kinect@127.0.0.1" << osc::EndMessage;
+    p << osc::BeginMessage("/tuio/2Dcur") << "source"
+      << "kinect@127.0.0.1" << osc::EndMessage;
     p << osc::BeginMessage("/tuio/2Dcur") << "alive";
     for (auto id : alive) p << id;
     p << osc::EndMessage;
@@ -152,7 +155,8 @@ TEST_F(Decoder, TuioCommitsOnFseqAndRemovesThroughAlive) {
   ASSERT_EQ(rec.samples.size(), 4u);  // set 6, then the end of 5
   EXPECT_EQ(rec.samples[2].x, 0.7f * 640.0f);
   EXPECT_EQ(rec.samples[3].kind, sim::SampleKind::end);
-  const auto ends = std::count_if(rec.samples.begin(), rec.samples.end(), [](auto& s) { return s.kind == sim::SampleKind::end; });
+  const auto ends =
+      std::count_if(rec.samples.begin(), rec.samples.end(), [](auto& s) { return s.kind == sim::SampleKind::end; });
   EXPECT_EQ(ends, 1);
   // An empty alive list removes everyone.
   feed(tuio_frame({}, {}, 12), 66'000'000, tuio);
@@ -198,7 +202,8 @@ TEST_F(Decoder, TuioSplitFrameWithOneFseqKeepsEveryCursor) {
   for (std::int32_t id = 1; id <= 30; ++id) alive.push_back(id);
   for (int part = 0; part < 3; ++part) {
     std::vector<std::tuple<std::int32_t, float, float>> sets;
-    for (std::int32_t id = 1 + part * 10; id <= 10 + part * 10; ++id) sets.emplace_back(id, 0.02f * static_cast<float>(id), 0.5f);
+    for (std::int32_t id = 1 + part * 10; id <= 10 + part * 10; ++id)
+      sets.emplace_back(id, 0.02f * static_cast<float>(id), 0.5f);
     feed(tuio_frame(alive, sets, 7), 1000, tuio);
   }
   EXPECT_EQ(rec.samples.size(), 30u);
@@ -252,8 +257,12 @@ TEST_F(Decoder, TorsoDistanceGateLetsOnlyAnExtendedHandAct) {
 
 TEST_F(Decoder, GenericPointerWithOptionalAction) {
   feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "a" << 0.5f << 0.25f << osc::EndMessage; }));
-  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "b" << 0.5f << 0.5f << osc::int32{2} << osc::EndMessage; }));
-  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "c" << 0.5f << 0.5f << osc::int32{7} << osc::EndMessage; }));
+  feed(osc([](auto& p) {
+    p << osc::BeginMessage("/curtain/pointer") << "b" << 0.5f << 0.5f << osc::int32{2} << osc::EndMessage;
+  }));
+  feed(osc([](auto& p) {
+    p << osc::BeginMessage("/curtain/pointer") << "c" << 0.5f << 0.5f << osc::int32{7} << osc::EndMessage;
+  }));
   ASSERT_EQ(rec.samples.size(), 2u);
   EXPECT_FLOAT_EQ(rec.samples[0].x, 320.0f);
   EXPECT_FLOAT_EQ(rec.samples[0].y, 120.0f);
@@ -263,8 +272,12 @@ TEST_F(Decoder, GenericPointerWithOptionalAction) {
 
 TEST_F(Decoder, WrongTypesMissingAndExtraArgumentsAreUnknown) {
   feed(osc([](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << 1.0f << 2.0f << osc::EndMessage; }));
-  feed(osc([](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << 1.0f << 2.0f << 3.0f << 4.0f << osc::EndMessage; }));
-  feed(osc([](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << osc::int32{1} << 2.0f << 3.0f << osc::EndMessage; }));
+  feed(osc([](auto& p) {
+    p << osc::BeginMessage("/righthand_pos_screen") << 1.0f << 2.0f << 3.0f << 4.0f << osc::EndMessage;
+  }));
+  feed(osc([](auto& p) {
+    p << osc::BeginMessage("/righthand_pos_screen") << osc::int32{1} << 2.0f << 3.0f << osc::EndMessage;
+  }));
   feed(osc([](auto& p) { p << osc::BeginMessage("/no/such/thing") << 1.0f << osc::EndMessage; }));
   EXPECT_EQ(rec.samples.size(), 0u);
   EXPECT_EQ(input.counters().unknown, 4u);
@@ -274,9 +287,11 @@ TEST_F(Decoder, WrongTypesMissingAndExtraArgumentsAreUnknown) {
 TEST_F(Decoder, NanInfAndAllZeroCoordinatesAreRejectedAndCounted) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
-  feed(osc([&](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << nan << 2.0f << 3.0f << osc::EndMessage; }));
+  feed(
+      osc([&](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << nan << 2.0f << 3.0f << osc::EndMessage; }));
   feed(osc([&](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "x" << inf << 0.5f << osc::EndMessage; }));
-  feed(osc([&](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << 0.0f << 0.0f << 0.0f << osc::EndMessage; }));
+  feed(osc(
+      [&](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << 0.0f << 0.0f << 0.0f << osc::EndMessage; }));
   EXPECT_EQ(rec.samples.size(), 0u);
   EXPECT_EQ(input.counters().invalid_coordinates, 3u);
 }
@@ -284,7 +299,10 @@ TEST_F(Decoder, NanInfAndAllZeroCoordinatesAreRejectedAndCounted) {
 TEST_F(Decoder, ControlOnlyFromTheAllowList) {
   feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/reset") << osc::EndMessage; }));
   feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/gravity") << osc::int32{0} << osc::EndMessage; }));
-  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/set") << "pointer.force_scale" << "0.5" << osc::EndMessage; }));
+  feed(osc([](auto& p) {
+    p << osc::BeginMessage("/curtain/set") << "pointer.force_scale"
+      << "0.5" << osc::EndMessage;
+  }));
   feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/status") << osc::EndMessage; }));
   ASSERT_EQ(rec.controls.size(), 4u);
   EXPECT_EQ(rec.controls[1].kind, ControlRequest::Kind::gravity);
@@ -303,7 +321,8 @@ TEST_F(Decoder, InputAllowListRejectsOtherSenders) {
   d.allow = {"127.0.0.1"};
   input.configure(d, context());
   const Sender stranger{0x0a000005, 50000, 12345};
-  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "a" << 0.5f << 0.5f << osc::EndMessage; }), 0, stranger);
+  feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "a" << 0.5f << 0.5f << osc::EndMessage; }), 0,
+       stranger);
   EXPECT_EQ(rec.samples.size(), 0u);
   EXPECT_EQ(input.counters().rejected, 1u);
   feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "a" << 0.5f << 0.5f << osc::EndMessage; }));
@@ -324,17 +343,18 @@ TEST_F(Decoder, NestedBundlesAreUnpacked) {
 
 TEST_F(Decoder, MalformedInputIsCountedAndDecodingCarriesOn) {
   const std::vector<Bytes> bad = {
-      {},                                                          // empty
-      {'/', 'a', 'b'},                                             // not a multiple of 4
-      {'/', 'a', 'b', 0},                                          // no type tags (oscpack accepts it)
-      {'a', 'b', 'c', 0, ',', 0, 0, 0},                            // address without '/'
-      {'/', 'a', 0, 0, ',', 'b', 0, 0, 0, 0, 0, 16, 1, 2, 3, 4},   // blob claims 16 bytes, has 4
-      {'/', 'a', 0, 0, ',', 'b', 0, 0},                            // blob with no size
-      {'/', 'a', 0, 0, ',', 'Z', 0, 0},                            // unknown type tag
-      {'/', 'a', 0, 0, ',', 'i', 0, 0},                            // int missing
-      {'/', 'a', 0, 0, ',', '[', 'i', 0, 0, 0, 0, 1},              // unbalanced array
-      {'#', 'b', 'u', 'n', 'd', 'l', 'e', 0},                      // bundle without a time tag
-      {'#', 'b', 'u', 'n', 'd', 'l', 'e', 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 64, '/', 'a', 0, 0},  // element past the end
+      {},                                                         // empty
+      {'/', 'a', 'b'},                                            // not a multiple of 4
+      {'/', 'a', 'b', 0},                                         // no type tags (oscpack accepts it)
+      {'a', 'b', 'c', 0, ',', 0, 0, 0},                           // address without '/'
+      {'/', 'a', 0, 0, ',', 'b', 0, 0, 0, 0, 0, 16, 1, 2, 3, 4},  // blob claims 16 bytes, has 4
+      {'/', 'a', 0, 0, ',', 'b', 0, 0},                           // blob with no size
+      {'/', 'a', 0, 0, ',', 'Z', 0, 0},                           // unknown type tag
+      {'/', 'a', 0, 0, ',', 'i', 0, 0},                           // int missing
+      {'/', 'a', 0, 0, ',', '[', 'i', 0, 0, 0, 0, 1},             // unbalanced array
+      {'#', 'b', 'u', 'n', 'd', 'l', 'e', 0},                     // bundle without a time tag
+      {'#', 'b', 'u', 'n', 'd', 'l', 'e', 0,  0,   0,   0, 0,
+       0,   0,   0,   1,   0,   0,   0,   64, '/', 'a', 0, 0},  // element past the end
   };
   for (const Bytes& b : bad) EXPECT_EQ(feed(b), DatagramOutcome::malformed) << "datagram of " << b.size() << " bytes";
   EXPECT_EQ(input.counters().malformed, bad.size());
@@ -357,7 +377,9 @@ TEST_F(Decoder, SourceTableIsBoundedAndEvictsTheLongestSilent) {
   input.configure(d, context());
   for (int i = 0; i < 10; ++i) {
     const std::string id = "spoof" + std::to_string(i);
-    feed(osc([&](auto& p) { p << osc::BeginMessage("/curtain/pointer") << id.c_str() << 0.5f << 0.5f << osc::EndMessage; }),
+    feed(osc([&](auto& p) {
+           p << osc::BeginMessage("/curtain/pointer") << id.c_str() << 0.5f << 0.5f << osc::EndMessage;
+         }),
          i * 1000);
   }
   const SourceCounters c = input.source_counters();
@@ -366,7 +388,8 @@ TEST_F(Decoder, SourceTableIsBoundedAndEvictsTheLongestSilent) {
   EXPECT_EQ(c.active, 4u);
   EXPECT_EQ(input.tracker().capacity(), 4u);
   for (const auto& s : rec.samples) EXPECT_LT(s.source, 4u);
-  const auto ends = std::count_if(rec.samples.begin(), rec.samples.end(), [](auto& s) { return s.kind == sim::SampleKind::end; });
+  const auto ends =
+      std::count_if(rec.samples.begin(), rec.samples.end(), [](auto& s) { return s.kind == sim::SampleKind::end; });
   EXPECT_EQ(ends, 6);
 }
 
@@ -398,8 +421,8 @@ TEST_F(Decoder, FuzzedDatagramsAreAllCountedAndNothingBreaks) {
         p << osc::BeginMessage("/bodies/1/joints/HandRight") << 0.1f << 0.2f << 2.0f << "Tracked" << osc::EndMessage;
       }),
       osc([](auto& p) {
-        p << osc::BeginBundleImmediate << osc::BeginBundleImmediate << osc::BeginMessage("/curtain/pointer") << "z" << 0.5f
-          << 0.5f << osc::EndMessage << osc::EndBundle << osc::EndBundle;
+        p << osc::BeginBundleImmediate << osc::BeginBundleImmediate << osc::BeginMessage("/curtain/pointer") << "z"
+          << 0.5f << 0.5f << osc::EndMessage << osc::EndBundle << osc::EndBundle;
       }),
       osc([](auto& p) {
         const char blob[8] = {1, 2, 3, 4, 5, 6, 7, 8};
@@ -418,13 +441,15 @@ TEST_F(Decoder, FuzzedDatagramsAreAllCountedAndNothingBreaks) {
     } else {
       b = seeds[static_cast<std::size_t>(i) % seeds.size()];
       if (kind == 1) {  // bit flips
-        for (int k = 0; k < 3; ++k) b[static_cast<std::size_t>(rng() % b.size())] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+        for (int k = 0; k < 3; ++k)
+          b[static_cast<std::size_t>(rng() % b.size())] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
       } else if (kind == 2) {  // truncation (truncated bundles among them)
         b.resize(static_cast<std::size_t>(rng() % (b.size() + 1)));
       } else if (kind == 3) {  // a size field (bundle element or blob) that lies
         const std::size_t at = (rng() % (b.size() / 4)) * 4;
         const std::uint32_t lie = static_cast<std::uint32_t>(rng());
-        for (int k = 0; k < 4; ++k) b[at + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(lie >> (24 - 8 * k));
+        for (int k = 0; k < 4; ++k)
+          b[at + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(lie >> (24 - 8 * k));
       } else if (kind == 4) {  // a type tag replaced
         for (auto& x : b) {
           if (x == 'f' || x == 'i' || x == 's') {
@@ -568,7 +593,7 @@ TEST(TuioAlive, FseqFarBehindIsARestartNotAnOverflow) {
   };
   frame(std::numeric_limits<std::int32_t>::max() - 3, 0.25f);
   frame(std::numeric_limits<std::int32_t>::min() + 23, 0.5f);  // negative: always commits
-  frame(23, 0.55f);                                           // far behind: a restarted tracker
+  frame(23, 0.55f);                                            // far behind: a restarted tracker
   EXPECT_EQ(input.counters().late_frames, 0u);
   ASSERT_EQ(rec.samples.size(), 3u);
   frame(20, 0.75f);  // just behind that: late
@@ -604,16 +629,21 @@ TEST(OscEncode, MessagesAreWhatOscpackWrites) {
   for (const bool entered : {true, false}) {
     EXPECT_EQ(pointer_event(entered, "tuio:127.0.0.1:3333:4:", "tuio"), osc([&](osc::OutboundPacketStream& p) {
                 p << osc::BeginMessage(entered ? "/curtain/pointer/enter" : "/curtain/pointer/leave")
-                  << "tuio:127.0.0.1:3333:4:" << "tuio" << osc::EndMessage;
+                  << "tuio:127.0.0.1:3333:4:"
+                  << "tuio" << osc::EndMessage;
               }));
   }
-  EXPECT_EQ(reset_event(), osc([](osc::OutboundPacketStream& p) {
-              p << osc::BeginMessage("/curtain/reset") << osc::EndMessage;
-            }));
+  EXPECT_EQ(reset_event(),
+            osc([](osc::OutboundPacketStream& p) { p << osc::BeginMessage("/curtain/reset") << osc::EndMessage; }));
   // Every string length modulo 4, so every amount of padding.
   for (const std::string json : {"", "{", "{}", "{\"a", "{\"a\"", "{\"a\":1}"}) {
-    const StatusSummary s{.sim_time_s = 12.5, .fps = 59.9, .active_sources = 3, .links_torn = 40,
-                          .links_total = 9000, .dropped_time_s = 0.25, .state_json = json};
+    const StatusSummary s{.sim_time_s = 12.5,
+                          .fps = 59.9,
+                          .active_sources = 3,
+                          .links_torn = 40,
+                          .links_total = 9000,
+                          .dropped_time_s = 0.25,
+                          .state_json = json};
     EXPECT_EQ(status_reply(s), osc([&](osc::OutboundPacketStream& p) {
                 p << osc::BeginMessage("/curtain/status") << 12.5f << 59.9f << osc::int32{3} << osc::int32{40}
                   << osc::int32{9000} << 0.25f << json.c_str() << osc::EndMessage;

@@ -201,7 +201,8 @@ Outcome session(Dialect d, const InputDef& def) {
   auto torn_in_rows = [&](int from, int to) {
     int torn = 0;
     for (int r = from; r <= to; ++r) {
-      for (int col = 0; col + 1 < c.columns(); ++col) torn += c.horizontal_alive[c.horizontal_link_slot(r, col)] == 0.0f;
+      for (int col = 0; col + 1 < c.columns(); ++col)
+        torn += c.horizontal_alive[c.horizontal_link_slot(r, col)] == 0.0f;
       for (int col = 0; col < c.columns() && r + 1 < c.rows(); ++col) {
         torn += c.vertical_alive[c.vertical_link_slot(r, col)] == 0.0f;
       }

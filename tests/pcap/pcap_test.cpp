@@ -26,11 +26,10 @@ namespace curtain::pcap {
 
 // Readable failure messages for datagram comparisons.
 void PrintTo(const UdpDatagram& d, std::ostream* os) {
-  *os << "{t=" << d.time_ns << " " << (d.src_addr >> 24) << "." << ((d.src_addr >> 16) & 255)
-      << "." << ((d.src_addr >> 8) & 255) << "." << (d.src_addr & 255) << ":" << d.src_port
-      << " -> " << (d.dst_addr >> 24) << "." << ((d.dst_addr >> 16) & 255) << "."
-      << ((d.dst_addr >> 8) & 255) << "." << (d.dst_addr & 255) << ":" << d.dst_port << ", "
-      << d.payload.size() << " bytes}";
+  *os << "{t=" << d.time_ns << " " << (d.src_addr >> 24) << "." << ((d.src_addr >> 16) & 255) << "."
+      << ((d.src_addr >> 8) & 255) << "." << (d.src_addr & 255) << ":" << d.src_port << " -> " << (d.dst_addr >> 24)
+      << "." << ((d.dst_addr >> 16) & 255) << "." << ((d.dst_addr >> 8) & 255) << "." << (d.dst_addr & 255) << ":"
+      << d.dst_port << ", " << d.payload.size() << " bytes}";
 }
 
 namespace {
@@ -56,15 +55,11 @@ void put32(Bytes& out, std::size_t at, std::uint32_t v) {
   put16(out, at, v >> 16);
   put16(out, at + 2, v & 0xFFFF);
 }
-std::uint32_t get16(const Bytes& in, std::size_t at) {
-  return (std::uint32_t{in.at(at)} << 8) | in.at(at + 1);
-}
-std::uint32_t get32(const Bytes& in, std::size_t at) {
-  return (get16(in, at) << 16) | get16(in, at + 2);
-}
+std::uint32_t get16(const Bytes& in, std::size_t at) { return (std::uint32_t{in.at(at)} << 8) | in.at(at + 1); }
+std::uint32_t get32(const Bytes& in, std::size_t at) { return (get16(in, at) << 16) | get16(in, at + 2); }
 std::uint32_t get_le32(const Bytes& in, std::size_t at) {
-  return std::uint32_t{in.at(at)} | (std::uint32_t{in.at(at + 1)} << 8) |
-         (std::uint32_t{in.at(at + 2)} << 16) | (std::uint32_t{in.at(at + 3)} << 24);
+  return std::uint32_t{in.at(at)} | (std::uint32_t{in.at(at + 1)} << 8) | (std::uint32_t{in.at(at + 2)} << 16) |
+         (std::uint32_t{in.at(at + 3)} << 24);
 }
 Bytes concat(Bytes a, const Bytes& b) {
   a.insert(a.end(), b.begin(), b.end());
@@ -72,8 +67,7 @@ Bytes concat(Bytes a, const Bytes& b) {
 }
 
 // The ones' complement sum of 16-bit words; a correct checksum makes it 0xFFFF.
-std::uint32_t ones_complement_sum(const Bytes& bytes, std::size_t begin, std::size_t end,
-                                  std::uint32_t sum = 0) {
+std::uint32_t ones_complement_sum(const Bytes& bytes, std::size_t begin, std::size_t end, std::uint32_t sum = 0) {
   for (std::size_t i = begin; i < end; i += 2) {
     sum += (std::uint32_t{bytes[i]} << 8) | (i + 1 < end ? bytes[i + 1] : 0u);
     sum = (sum & 0xFFFF) + (sum >> 16);
@@ -229,8 +223,8 @@ void write_bytes(const std::string& path, const Bytes& bytes) {
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 }
 
-UdpDatagram datagram(std::int64_t time_ns, std::uint32_t src, std::uint16_t src_port,
-                     std::uint32_t dst, std::uint16_t dst_port, Bytes payload) {
+UdpDatagram datagram(std::int64_t time_ns, std::uint32_t src, std::uint16_t src_port, std::uint32_t dst,
+                     std::uint16_t dst_port, Bytes payload) {
   UdpDatagram d;
   d.time_ns = time_ns;
   d.src_addr = src;
@@ -248,16 +242,14 @@ std::vector<UdpDatagram> sample_datagrams() {
   for (std::size_t i = 0; i < large.size(); ++i) large[i] = static_cast<std::uint8_t>(i * 7 + 3);
   return {
       make_origin_marker(kSessionEpochNs + 123'456'789, kLoopback),
-      datagram(kSessionEpochNs + 500'000'001, kLoopback, 57055, kLoopback, 7110,
-               osc_message("/new_user", {1})),
-      datagram(kSessionEpochNs + 500'000'999, ipv4(192, 168, 1, 20), 40000,
-               ipv4(192, 168, 1, 10), 12345, osc_message("/tracking_skeleton", {1})),
+      datagram(kSessionEpochNs + 500'000'001, kLoopback, 57055, kLoopback, 7110, osc_message("/new_user", {1})),
+      datagram(kSessionEpochNs + 500'000'999, ipv4(192, 168, 1, 20), 40000, ipv4(192, 168, 1, 10), 12345,
+               osc_message("/tracking_skeleton", {1})),
       datagram(kSessionEpochNs + 533'000'000, ipv4(10, 0, 0, 7), 65535, ipv4(10, 0, 0, 1), 3333,
                osc_message("/tuio/2Dcur", {3, -4})),
       datagram(kSessionEpochNs + 600'000'000, kLoopback, 1, kLoopback, 12345, Bytes{0xAB}),
       datagram(kSessionEpochNs + 600'000'001, kLoopback, 2, kLoopback, 12345, Bytes{}),
-      datagram(kSessionEpochNs + 700'000'000, ipv4(255, 255, 255, 254), 50001,
-               ipv4(1, 2, 3, 4), 7110, large),
+      datagram(kSessionEpochNs + 700'000'000, ipv4(255, 255, 255, 254), 50001, ipv4(1, 2, 3, 4), 7110, large),
   };
 }
 
@@ -266,8 +258,8 @@ class PcapFiles : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("pcap-") + std::to_string(getpid()) + "-" +
-                       info->test_suite_name() + "-" + info->name();
+    std::string name =
+        std::string("pcap-") + std::to_string(getpid()) + "-" + info->test_suite_name() + "-" + info->name();
     std::replace(name.begin(), name.end(), '/', '_');
     dir_ = curtain::testing::temp_dir(name);
   }
@@ -281,9 +273,7 @@ class PcapFiles : public ::testing::Test {
   std::string dir_;
 };
 
-bool tool_available(const std::string& tool) {
-  return run_process({"sh", "-c", "command -v " + tool}).exit_code == 0;
-}
+bool tool_available(const std::string& tool) { return run_process({"sh", "-c", "command -v " + tool}).exit_code == 0; }
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -293,8 +283,8 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 std::string dotted(std::uint32_t a) {
-  return std::to_string(a >> 24) + "." + std::to_string((a >> 16) & 255) + "." +
-         std::to_string((a >> 8) & 255) + "." + std::to_string(a & 255);
+  return std::to_string(a >> 24) + "." + std::to_string((a >> 16) & 255) + "." + std::to_string((a >> 8) & 255) + "." +
+         std::to_string(a & 255);
 }
 
 // ---- Writing and reading back -----------------------------------------------------------
@@ -383,9 +373,9 @@ TEST_F(PcapFiles, TcpdumpReadsTheWrittenFileWithAddressesPortsLengthsAndValidChe
   if (!tool_available("tcpdump")) GTEST_SKIP() << "tcpdump is not installed";
   const auto sent = sample_datagrams();
   write_capture(path("tcpdump.pcap"), sent);
-  const auto r = run_process({"tcpdump", "-nn", "-tt", "--time-stamp-precision=nano", "-vv", "-r",
-                              path("tcpdump.pcap")},
-                             std::chrono::seconds(30));
+  const auto r =
+      run_process({"tcpdump", "-nn", "-tt", "--time-stamp-precision=nano", "-vv", "-r", path("tcpdump.pcap")},
+                  std::chrono::seconds(30));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("link-type EN10MB"), std::string::npos) << r.err;
   // With -vv each packet is two lines: the IP header, then the UDP endpoints.
@@ -394,22 +384,19 @@ TEST_F(PcapFiles, TcpdumpReadsTheWrittenFileWithAddressesPortsLengthsAndValidChe
   for (std::size_t n = 0; n < sent.size(); ++n) {
     const UdpDatagram& d = sent[n];
     char stamp[32];
-    std::snprintf(stamp, sizeof stamp, "%lld.%09lld",
-                  static_cast<long long>(d.time_ns / 1'000'000'000),
+    std::snprintf(stamp, sizeof stamp, "%lld.%09lld", static_cast<long long>(d.time_ns / 1'000'000'000),
                   static_cast<long long>(d.time_ns % 1'000'000'000));
     const std::string& ip_line = lines[2 * n];
     const std::string& udp_line = lines[2 * n + 1];
     EXPECT_EQ(ip_line.rfind(std::string(stamp) + " IP ", 0), 0u) << ip_line;
     EXPECT_NE(ip_line.find("ttl 64"), std::string::npos) << ip_line;
-    EXPECT_NE(ip_line.find("flags [DF], proto UDP (17), length " +
-                           std::to_string(20 + 8 + d.payload.size())),
+    EXPECT_NE(ip_line.find("flags [DF], proto UDP (17), length " + std::to_string(20 + 8 + d.payload.size())),
               std::string::npos)
         << ip_line;
     EXPECT_EQ(ip_line.find("bad cksum"), std::string::npos) << ip_line;
-    const std::string endpoints = dotted(d.src_addr) + "." + std::to_string(d.src_port) + " > " +
-                                  dotted(d.dst_addr) + "." + std::to_string(d.dst_port) + ": ";
-    EXPECT_NE(udp_line.find(endpoints + "[udp sum ok] UDP, length " +
-                            std::to_string(d.payload.size())),
+    const std::string endpoints = dotted(d.src_addr) + "." + std::to_string(d.src_port) + " > " + dotted(d.dst_addr) +
+                                  "." + std::to_string(d.dst_port) + ": ";
+    EXPECT_NE(udp_line.find(endpoints + "[udp sum ok] UDP, length " + std::to_string(d.payload.size())),
               std::string::npos)
         << udp_line;
   }
@@ -420,20 +407,17 @@ TEST_F(PcapFiles, TsharkDecodesTheOscPathsOfTheWrittenFile) {
   std::vector<UdpDatagram> sent = {
       make_origin_marker(kSessionEpochNs, kLoopback),
       datagram(kSessionEpochNs + 1, kLoopback, 40001, kLoopback, 7110, osc_message("/new_user", {1})),
-      datagram(kSessionEpochNs + 2, kLoopback, 40002, kLoopback, 12345,
-               osc_message("/tracking_skeleton", {1})),
-      datagram(kSessionEpochNs + 3, kLoopback, 40003, kLoopback, 3333,
-               osc_message("/tuio/2Dcur", {7})),
+      datagram(kSessionEpochNs + 2, kLoopback, 40002, kLoopback, 12345, osc_message("/tracking_skeleton", {1})),
+      datagram(kSessionEpochNs + 3, kLoopback, 40003, kLoopback, 3333, osc_message("/tuio/2Dcur", {7})),
   };
   write_capture(path("tshark.pcap"), sent);
-  const auto r = run_process({"tshark", "-r", path("tshark.pcap"), "--enable-heuristic", "osc_udp",
-                              "-o", "ip.check_checksum:TRUE", "-o", "udp.check_checksum:TRUE",
-                              "-T", "fields", "-e", "osc.message.header.path", "-e",
-                              "ip.checksum.status", "-e", "udp.checksum.status"},
+  const auto r = run_process({"tshark", "-r", path("tshark.pcap"), "--enable-heuristic", "osc_udp", "-o",
+                              "ip.check_checksum:TRUE", "-o", "udp.check_checksum:TRUE", "-T", "fields", "-e",
+                              "osc.message.header.path", "-e", "ip.checksum.status", "-e", "udp.checksum.status"},
                              std::chrono::seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::vector<std::string> expected = {
-      "/curtain/origin\t1\t1", "/new_user\t1\t1", "/tracking_skeleton\t1\t1", "/tuio/2Dcur\t1\t1"};
+  const std::vector<std::string> expected = {"/curtain/origin\t1\t1", "/new_user\t1\t1", "/tracking_skeleton\t1\t1",
+                                             "/tuio/2Dcur\t1\t1"};
   EXPECT_EQ(lines_of(r.out), expected) << "path, IP checksum good (1), UDP checksum good (1)";
 }
 
@@ -472,8 +456,8 @@ TEST_F(PcapFiles, PayloadsTooLargeForIpv4AreCountedNotWritten) {
 TEST_F(PcapFiles, FlushedRecordsReadBackFromACopyTakenMidWrite) {
   std::vector<UdpDatagram> sent;
   for (int i = 0; i < 1200; ++i) {
-    sent.push_back(datagram(kSessionEpochNs + i * 33'333'333LL, kLoopback, 40000, kLoopback, 7110,
-                            osc_message("/joint", {i})));
+    sent.push_back(
+        datagram(kSessionEpochNs + i * 33'333'333LL, kLoopback, 40000, kLoopback, 7110, osc_message("/joint", {i})));
   }
   PcapWriter writer;
   std::string error;
@@ -575,8 +559,7 @@ Bytes linux_sll2(std::uint32_t protocol, const Bytes& packet) {
   return concat(h, packet);
 }
 
-Bytes vlan_tagged(const std::vector<std::uint32_t>& tag_types, std::uint32_t ethertype,
-                  const Bytes& packet) {
+Bytes vlan_tagged(const std::vector<std::uint32_t>& tag_types, std::uint32_t ethertype, const Bytes& packet) {
   Bytes f(12, 0x11);
   for (const std::uint32_t tpid : tag_types) {
     const std::size_t at = f.size();
@@ -603,8 +586,12 @@ std::vector<LinkCase> link_cases() {
       {"Ethernet8021Q", DLT_EN10MB, [](const Bytes& p) { return vlan_tagged({0x8100}, 0x0800, p); },
        [](const Bytes& p) { return vlan_tagged({0x8100}, 0x86DD, p); }},
       {"EthernetQinQ", DLT_EN10MB,
-       [](const Bytes& p) { return vlan_tagged({0x88A8, 0x8100}, 0x0800, p); },
-       [](const Bytes& p) { return vlan_tagged({0x88A8, 0x8100}, 0x86DD, p); }},
+       [](const Bytes& p) {
+         return vlan_tagged({0x88A8, 0x8100}, 0x0800, p);
+       },
+       [](const Bytes& p) {
+         return vlan_tagged({0x88A8, 0x8100}, 0x86DD, p);
+       }},
       {"LinuxCookedV1", DLT_LINUX_SLL, [](const Bytes& p) { return linux_sll(0x0800, p); },
        [](const Bytes& p) { return linux_sll(0x86DD, p); }},
       {"LinuxCookedV2", DLT_LINUX_SLL2, [](const Bytes& p) { return linux_sll2(0x0800, p); },
@@ -658,7 +645,8 @@ TEST_P(LinkTypes, DamagedFramesAreCountedAndNeverOverread) {
       Bytes cut(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(length));
       frames.push_back({d.time_ns, cut, static_cast<std::uint32_t>(whole.size())});
       if (!cut.empty()) {
-        for (int flips = 0; flips < 3; ++flips) cut[random() % cut.size()] ^= static_cast<std::uint8_t>(1 + random() % 255);
+        for (int flips = 0; flips < 3; ++flips)
+          cut[random() % cut.size()] ^= static_cast<std::uint8_t>(1 + random() % 255);
         frames.push_back({d.time_ns, cut, static_cast<std::uint32_t>(whole.size())});
       }
     }
@@ -668,9 +656,9 @@ TEST_P(LinkTypes, DamagedFramesAreCountedAndNeverOverread) {
   const ReadResult r = read_capture(path("damaged.pcap"));
   ASSERT_TRUE(r.opened) << r.error;
   EXPECT_EQ(r.stats.records, frames.size());
-  EXPECT_EQ(r.stats.udp + r.stats.skipped_non_udp + r.stats.skipped_fragments +
-                r.stats.skipped_ipv6 + r.stats.skipped_other,
-            r.stats.records);
+  EXPECT_EQ(
+      r.stats.udp + r.stats.skipped_non_udp + r.stats.skipped_fragments + r.stats.skipped_ipv6 + r.stats.skipped_other,
+      r.stats.records);
   EXPECT_EQ(r.stats.udp, r.datagrams.size());
   EXPECT_FALSE(r.stats.truncated);
   for (const UdpDatagram& d : r.datagrams) EXPECT_LE(d.payload.size(), 80u);
@@ -721,8 +709,8 @@ TEST_F(PcapFiles, PcapngFromEditcapReadsBackWithNanosecondTimes) {
 TEST_F(PcapFiles, PcapngFromTsharkOfAMicrosecondSessionMatchesThePcap) {
   if (!tool_available("tshark")) GTEST_SKIP() << "tshark is not installed";
   const std::string session = std::string(CURTAIN_SESSIONS_DIR) + "/armsup.tuio.pcap";
-  const auto r = run_process({"tshark", "-r", session, "-w", path("tuio.pcapng"), "-F", "pcapng"},
-                             std::chrono::seconds(60));
+  const auto r =
+      run_process({"tshark", "-r", session, "-w", path("tuio.pcapng"), "-F", "pcapng"}, std::chrono::seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const ReadResult from_pcap = read_capture(session);
   const ReadResult from_pcapng = read_capture(path("tuio.pcapng"));
@@ -743,21 +731,21 @@ TEST_F(PcapFiles, TruncatedPcapngReplaysItsValidPrefix) {
   ASSERT_TRUE(r.opened) << r.error;
   EXPECT_EQ(r.datagrams, std::vector<UdpDatagram>(sent.begin(), sent.end() - 1));
   EXPECT_TRUE(r.stats.truncated);
-  EXPECT_EQ(r.warning.rfind(path("cut.pcapng") + ": truncated or corrupt after record " +
-                                std::to_string(sent.size() - 1) + ": ", 0),
-            0u)
+  EXPECT_EQ(
+      r.warning.rfind(
+          path("cut.pcapng") + ": truncated or corrupt after record " + std::to_string(sent.size() - 1) + ": ", 0),
+      0u)
       << r.warning;
 }
 
 // ---- Other traffic and malformed frames -------------------------------------------------
 
 TEST_F(PcapFiles, OtherTrafficAndMalformedFramesAreSkippedAndCounted) {
-  const UdpDatagram first = datagram(kSessionEpochNs + 1, kLoopback, 40000, kLoopback, 12345,
-                                     osc_message("/first", {1}));
-  const UdpDatagram last = datagram(kSessionEpochNs + 99, kLoopback, 40000, kLoopback, 12345,
-                                    osc_message("/last", {2}));
-  const UdpDatagram big = datagram(kSessionEpochNs + 50, kLoopback, 40000, kLoopback, 3333,
-                                   Bytes(100, 0x33));
+  const UdpDatagram first =
+      datagram(kSessionEpochNs + 1, kLoopback, 40000, kLoopback, 12345, osc_message("/first", {1}));
+  const UdpDatagram last =
+      datagram(kSessionEpochNs + 99, kLoopback, 40000, kLoopback, 12345, osc_message("/last", {2}));
+  const UdpDatagram big = datagram(kSessionEpochNs + 50, kLoopback, 40000, kLoopback, 3333, Bytes(100, 0x33));
 
   Ipv4Shape tcp;
   tcp.protocol = 6;
@@ -816,8 +804,7 @@ TEST_F(PcapFiles, OtherTrafficAndMalformedFramesAreSkippedAndCounted) {
 
   const ReadResult r = read_capture(path("mixed.pcap"));
   ASSERT_TRUE(r.opened) << r.error;
-  const std::vector<UdpDatagram> expected = {first, with_options_read, trailing_read, big_as_captured,
-                                             last};
+  const std::vector<UdpDatagram> expected = {first, with_options_read, trailing_read, big_as_captured, last};
   EXPECT_EQ(r.datagrams, expected);
   EXPECT_EQ(r.stats.records, frames.size());
   EXPECT_EQ(r.stats.udp, expected.size());
@@ -849,14 +836,14 @@ TEST_F(PcapFiles, TruncatedFileReplaysItsValidPrefixAtEveryCutOffset) {
     ASSERT_TRUE(r.opened) << r.error;
     const auto complete = static_cast<std::size_t>(
         std::count_if(record_ends.begin(), record_ends.end(), [cut](std::size_t e) { return e <= cut; }));
-    ASSERT_EQ(r.datagrams, std::vector<UdpDatagram>(sent.begin(), sent.begin() + static_cast<std::ptrdiff_t>(complete)));
+    ASSERT_EQ(r.datagrams,
+              std::vector<UdpDatagram>(sent.begin(), sent.begin() + static_cast<std::ptrdiff_t>(complete)));
     const bool at_boundary = cut == 24 || std::find(record_ends.begin(), record_ends.end(), cut) != record_ends.end();
     EXPECT_EQ(r.stats.truncated, !at_boundary);
     if (at_boundary) {
       EXPECT_EQ(r.warning, "");
     } else {
-      EXPECT_EQ(r.warning.rfind(cut_path + ": truncated or corrupt after record " +
-                                    std::to_string(complete) + ": ", 0),
+      EXPECT_EQ(r.warning.rfind(cut_path + ": truncated or corrupt after record " + std::to_string(complete) + ": ", 0),
                 0u)
           << r.warning;
       EXPECT_EQ(r.warning.find('\n'), std::string::npos);
@@ -871,8 +858,7 @@ TEST_F(PcapFiles, FileCutInsideItsHeaderIsNotACapture) {
     write_bytes(path("cut.pcap"), Bytes(whole.begin(), whole.begin() + cut));
     const ReadResult r = read_capture(path("cut.pcap"));
     EXPECT_FALSE(r.opened);
-    EXPECT_EQ(r.error.rfind(path("cut.pcap") + ": not a readable pcap or pcapng capture: ", 0), 0u)
-        << r.error;
+    EXPECT_EQ(r.error.rfind(path("cut.pcap") + ": not a readable pcap or pcapng capture: ", 0), 0u) << r.error;
   }
 }
 
@@ -890,8 +876,7 @@ TEST_F(PcapFiles, CorruptRecordLengthStopsReadingWithAWarning) {
   ASSERT_TRUE(r.opened) << r.error;
   EXPECT_EQ(r.datagrams, std::vector<UdpDatagram>(sent.begin(), sent.begin() + 2));
   EXPECT_TRUE(r.stats.truncated);
-  EXPECT_EQ(r.warning.rfind(path("corrupt.pcap") + ": truncated or corrupt after record 2: ", 0), 0u)
-      << r.warning;
+  EXPECT_EQ(r.warning.rfind(path("corrupt.pcap") + ": truncated or corrupt after record 2: ", 0), 0u) << r.warning;
 }
 
 TEST_F(PcapFiles, FilesThatAreNotCapturesFailToOpenWithAMessageNamingThem) {
@@ -980,8 +965,8 @@ TEST(OriginMarker, CarriesTheListeningSettingsAndStillReadsTheOlderForm) {
 }
 
 TEST(OriginMarker, RoundTripsAnyOrigin) {
-  for (const std::int64_t origin : {std::int64_t{0}, std::int64_t{1}, kSessionEpochNs,
-                                    std::int64_t{-5}, std::numeric_limits<std::int64_t>::max()}) {
+  for (const std::int64_t origin : {std::int64_t{0}, std::int64_t{1}, kSessionEpochNs, std::int64_t{-5},
+                                    std::numeric_limits<std::int64_t>::max()}) {
     EXPECT_EQ(parse_origin_marker(make_origin_marker(origin, ipv4(10, 1, 2, 3))), origin);
   }
 }
@@ -1016,7 +1001,9 @@ TEST(OriginMarker, RejectsLookAlikes) {
       {"non-zero padding", [](UdpDatagram& d) { d.payload.back() = 1; }},
       {"bytes after the message", [](UdpDatagram& d) { d.payload.insert(d.payload.end(), 4, 0); }},
       {"an ordinary message to port 9",
-       [](UdpDatagram& d) { d.payload = osc_message("/curtain/origin", {1, 2}); }},
+       [](UdpDatagram& d) {
+         d.payload = osc_message("/curtain/origin", {1, 2});
+       }},
   };
   for (const auto& [what, change] : changes) {
     UdpDatagram d = good;

@@ -43,9 +43,8 @@ TEST(GoldenImage, MatchesCommittedPng) {
   ASSERT_EQ(actual->width, golden->width);
   ASSERT_EQ(actual->height, golden->height);
   const std::size_t different = count_different(*actual, *golden);
-  EXPECT_EQ(different, 0u) << different << " of " << actual->width * actual->height
-                           << " pixels differ from " << golden_file << "; the actual frame is "
-                           << output_path("golden_actual");
+  EXPECT_EQ(different, 0u) << different << " of " << actual->width * actual->height << " pixels differ from "
+                           << golden_file << "; the actual frame is " << output_path("golden_actual");
 }
 
 TEST(GoldenImage, CurtainIsWhereTheSimPutsIt) {

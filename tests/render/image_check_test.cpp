@@ -38,12 +38,15 @@ RgbImage decoded(const Bytes& bytes) {
 
 // A pixel's RGB.
 std::array<int, 3> at(const RgbImage& image, int x, int y) {
-  const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) * 3;
+  const std::size_t i =
+      (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) * 3;
   return {image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]};
 }
 
 Bytes rgb_png(int w = 64, int h = 48) {
-  return testing::png_file({w, h, 2, 8, false}, [](int x, int y, int c) { return c == 0 ? 4 * x : c == 1 ? 5 * y : 77; });
+  return testing::png_file({w, h, 2, 8, false}, [](int x, int y, int c) {
+    return c == 0 ? 4 * x : c == 1 ? 5 * y : 77;
+  });
 }
 
 // The byte offset of chunk `type`'s length field.
@@ -62,9 +65,12 @@ TEST(ImageCheck, EveryKindOfPngDecodes) {
   EXPECT_EQ(rgb.height, 48);
   EXPECT_EQ(at(rgb, 10, 20), (std::array<int, 3>{40, 100, 77}));
   // RGBA (the alpha dropped), 16-bit interlaced, a 4-bit palette, 1-bit grey.
-  const RgbImage rgba = decoded(testing::png_file({33, 17, 6, 8, false}, [](int x, int, int c) { return c == 3 ? 9 : 7 * x; }));
+  const RgbImage rgba =
+      decoded(testing::png_file({33, 17, 6, 8, false}, [](int x, int, int c) { return c == 3 ? 9 : 7 * x; }));
   EXPECT_EQ(at(rgba, 5, 5), (std::array<int, 3>{35, 35, 35}));
-  const RgbImage deep = decoded(testing::png_file({37, 29, 2, 16, true}, [](int x, int y, int c) { return c == 0 ? 256 * x : c == 1 ? 256 * y : 65535; }));
+  const RgbImage deep = decoded(testing::png_file({37, 29, 2, 16, true}, [](int x, int y, int c) {
+    return c == 0 ? 256 * x : c == 1 ? 256 * y : 65535;
+  }));
   EXPECT_EQ(at(deep, 36, 28), (std::array<int, 3>{36, 28, 255}));
   const RgbImage palette = decoded(testing::png_file({9, 9, 3, 4, false}, [](int x, int, int) { return x; }));
   EXPECT_EQ(at(palette, 3, 0), (std::array<int, 3>{3, 252, 21}));
@@ -77,7 +83,8 @@ TEST(ImageCheck, EveryKindOfJpegDecodes) {
   for (const bool progressive : {false, true}) {
     const RgbImage flat = decoded(testing::flat_jpeg(100, 60, Rgb{200, 120, 40}, progressive));
     ASSERT_EQ(flat.width, 100);
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(at(flat, 99, 59)[i], (std::array<int, 3>{200, 120, 40})[i], 3) << progressive;
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(at(flat, 99, 59)[i], (std::array<int, 3>{200, 120, 40})[i], 3) << progressive;
     const RgbImage grey = decoded(testing::flat_jpeg(17, 9, Rgb{90, 90, 90}, progressive, true));
     EXPECT_NEAR(at(grey, 16, 8)[0], 90, 2);
   }
@@ -92,10 +99,11 @@ TEST(ImageCheck, EveryKindOfJpegDecodes) {
 
 TEST(ImageCheck, ATruncatedPngIsRefused) {
   const Bytes png = rgb_png();
-  EXPECT_EQ(problem_of(testing::cut(png, png.size() / 2)), "truncated: its IDAT chunk at byte 33 runs past the end of the file");
+  EXPECT_EQ(problem_of(testing::cut(png, png.size() / 2)),
+            "truncated: its IDAT chunk at byte 33 runs past the end of the file");
   EXPECT_EQ(problem_of(testing::cut(png, 20)), "truncated: the file ends inside its header");
-  EXPECT_EQ(problem_of(testing::cut(png, chunk_at(png, "IEND") + 5)), "truncated: it ends inside a chunk at byte " +
-                                                                         grouped(chunk_at(png, "IEND")));
+  EXPECT_EQ(problem_of(testing::cut(png, chunk_at(png, "IEND") + 5)),
+            "truncated: it ends inside a chunk at byte " + grouped(chunk_at(png, "IEND")));
 }
 
 TEST(ImageCheck, APngWithoutIendIsRefusedWithAReason) {
@@ -125,7 +133,9 @@ TEST(ImageCheck, APngWhoseDataInflatesToMoreThanItsPixelsIsABomb) {
   // 64 × 64 RGB needs 64 × 193 bytes; this stream holds 1,000 rows of them: stb_image
   // would inflate all of it (1 MB of zeros here becomes 1 GB that way).
   const Bytes bomb = testing::png_with_idat(64, 64, testing::zlib_of_zeros(1000, 193));
-  EXPECT_EQ(problem_of(bomb), "corrupt, or a decompression bomb: its image data inflates to more than the 12,352 bytes its 64x64 px need");
+  EXPECT_EQ(
+      problem_of(bomb),
+      "corrupt, or a decompression bomb: its image data inflates to more than the 12,352 bytes its 64x64 px need");
   // Fewer bytes than the pixels need.
   EXPECT_EQ(problem_of(testing::png_with_idat(64, 64, testing::zlib_of_zeros(10, 193))),
             "truncated: its image data inflates to 1,930 bytes, fewer than the 12,352 its pixels need");
@@ -133,9 +143,12 @@ TEST(ImageCheck, APngWhoseDataInflatesToMoreThanItsPixelsIsABomb) {
   Bytes stream = testing::zlib_of_zeros(64, 193);
   EXPECT_EQ(problem_of(testing::png_with_idat(64, 64, testing::cut(stream, stream.size() - 6))),
             "truncated: its image data ends before its zlib stream does");
-  EXPECT_EQ(problem_of(testing::png_with_idat(64, 64, Bytes(40, 0x55))).rfind("corrupt: its image data does not inflate (zlib: ", 0), 0u);
+  EXPECT_EQ(problem_of(testing::png_with_idat(64, 64, Bytes(40, 0x55)))
+                .rfind("corrupt: its image data does not inflate (zlib: ", 0),
+            0u);
   stream[stream.size() - 1] ^= 0xff;  // the Adler-32, which stb_image does not check
-  EXPECT_EQ(problem_of(testing::png_with_idat(64, 64, stream)), "corrupt: its image data does not inflate (zlib: incorrect data check)");
+  EXPECT_EQ(problem_of(testing::png_with_idat(64, 64, stream)),
+            "corrupt: its image data does not inflate (zlib: incorrect data check)");
 }
 
 TEST(ImageCheck, AChunkStbImageWouldRefuseIsRefusedWithItsName) {
@@ -148,7 +161,9 @@ TEST(ImageCheck, AChunkStbImageWouldRefuseIsRefusedWithItsName) {
 // ---- JPEG ---------------------------------------------------------------------------------
 
 TEST(ImageCheck, AJpegEndingBeforeItsEoiIsRefused) {
-  const Bytes photo = testing::photo_jpeg(64, 64, [](int x, int y) { return Rgb{static_cast<std::uint8_t>(x * y), 9, 9}; });
+  const Bytes photo = testing::photo_jpeg(64, 64, [](int x, int y) {
+    return Rgb{static_cast<std::uint8_t>(x * y), 9, 9};
+  });
   const std::string missing_eoi = "truncated: it ends inside its image data, before its end-of-image marker (EOI)";
   EXPECT_EQ(problem_of(testing::cut(photo, photo.size() - 2)), missing_eoi);
   EXPECT_EQ(problem_of(testing::cut(photo, photo.size() * 2 / 3)), missing_eoi);
@@ -168,7 +183,8 @@ TEST(ImageCheck, AJpegWhoseScansAreTooShortForItsBlocksIsRefused) {
     const std::size_t sos = testing::find_bytes(real, "\xff\xda");
     Bytes empty = testing::cut(real, sos + 2 + (real[sos + 2] << 8 | real[sos + 3]));
     empty.insert(empty.end(), {0xff, 0xd9});
-    EXPECT_EQ(problem_of(empty), "truncated: its scan 1 has 0 bytes, fewer than its 786,432 blocks need") << progressive;
+    EXPECT_EQ(problem_of(empty), "truncated: its scan 1 has 0 bytes, fewer than its 786,432 blocks need")
+        << progressive;
     EXPECT_EQ(problem_of(real), "") << progressive;
   }
 }
@@ -206,7 +222,8 @@ TEST(ImageCheck, JpegsCurtainCannotReadSayWhy) {
   EXPECT_EQ(problem_of(twelve_bit), "a 12-bit JPEG; curtain reads 8-bit ones");
   Bytes arithmetic = testing::flat_jpeg(8, 8, Rgb{}, false, true);
   arithmetic[testing::find_bytes(arithmetic, "\xff\xc0") + 1] = 0xc9;
-  EXPECT_EQ(problem_of(arithmetic), "a lossless, hierarchical or arithmetic-coded JPEG (frame marker 0xC9), which curtain does not read");
+  EXPECT_EQ(problem_of(arithmetic),
+            "a lossless, hierarchical or arithmetic-coded JPEG (frame marker 0xC9), which curtain does not read");
   EXPECT_EQ(problem_of(Bytes{'G', 'I', 'F', '8', '9', 'a', 0, 0, 0, 0}), "not a PNG or JPEG file");
 }
 
@@ -234,8 +251,10 @@ TEST(ImageCheck, TheHeaderRefusesMorePixelsThanTheBudget) {
   // valid (progressive: 14 s and 3.2 GB).
   EXPECT_EQ(problem_of(jpeg_header(16384, 16384, true)),
             "16384x16384 px is 268,435,456 pixels, more than render.max_image_pixels (16,777,216)");
-  EXPECT_EQ(problem_of(testing::png_with_idat(5000, 4000, {})), "5000x4000 px is 20,000,000 pixels, more than render.max_image_pixels (16,777,216)");
-  EXPECT_EQ(problem_of(testing::png_with_idat(20000, 10, {})), "20000x10 px is larger than 16384 px on a side, the largest texture accepted");
+  EXPECT_EQ(problem_of(testing::png_with_idat(5000, 4000, {})),
+            "5000x4000 px is 20,000,000 pixels, more than render.max_image_pixels (16,777,216)");
+  EXPECT_EQ(problem_of(testing::png_with_idat(20000, 10, {})),
+            "20000x10 px is larger than 16384 px on a side, the largest texture accepted");
   EXPECT_EQ(problem_of(jpeg_header(300, 300, false), ImageLimits{16384, 89'999}),
             "300x300 px is 90,000 pixels, more than render.max_image_pixels (89,999)");
 }
@@ -253,7 +272,8 @@ TEST(ImageCheck, TheBudgetFitsJpegsAndEightBitPngsButNotSixteenBitNoise) {
   // A 16-bit RGBA one of noise does not.
   ImageHeader rgba16 = rgba8;
   rgba16.png_depth = 16;
-  EXPECT_EQ(image_limits_problem(rgba16, 8 * px, limits).rfind("decoding it takes up to 538 MB, more than the 335 MB", 0), 0u)
+  EXPECT_EQ(
+      image_limits_problem(rgba16, 8 * px, limits).rfind("decoding it takes up to 538 MB, more than the 335 MB", 0), 0u)
       << image_limits_problem(rgba16, 8 * px, limits);
   // What the model says stb_image takes is what it was measured to take, or more.
   EXPECT_GE(decode_bytes_needed(header_of(jpeg_header(2048, 2048, true)), 0), 12 * 2048ull * 2048);
@@ -285,7 +305,8 @@ TEST_F(ImageFile, TheHeaderCheckAndTheFullOneAgree) {
   EXPECT_EQ(image_header_problem(cut, {}), "");
   EXPECT_FALSE(load_image(cut, {}, image, error));
   EXPECT_EQ(error, "cannot read image " + cut + ": truncated: its IDAT chunk at byte 33 runs past the end of the file");
-  const std::string over = "cannot read image " + bomb + ": 16384x16384 px is 268,435,456 pixels, more than render.max_image_pixels (16,777,216)";
+  const std::string over = "cannot read image " + bomb +
+                           ": 16384x16384 px is 268,435,456 pixels, more than render.max_image_pixels (16,777,216)";
   EXPECT_EQ(image_header_problem(bomb, {}), over);
   EXPECT_FALSE(load_image(bomb, {}, image, error));
   EXPECT_EQ(error, over);

@@ -139,7 +139,8 @@ TEST(Overlays, TheHudsKeyLineIsAsReadableAsTheRest) {
   ASSERT_GE(contrast_of_band.size(), 6u) << "five lines of figures and the key line";
   const int first = contrast_of_band.front(), keys = contrast_of_band[5];
   EXPECT_GE(keys, 100) << "the key line's text is " << keys << " grey levels off its box";
-  EXPECT_GE(keys * 10, first * 8) << "the key line is much fainter than the first line (" << keys << " vs " << first << ")";
+  EXPECT_GE(keys * 10, first * 8) << "the key line is much fainter than the first line (" << keys << " vs " << first
+                                  << ")";
 }
 
 TEST(Overlays, MarkerRingShowsTheRadiusInTheActionsColour) {

@@ -39,8 +39,8 @@ RenderDef style_def(RenderDef def, std::int64_t style) {
 
 void label(benchmark::State& state, const sim::ClothView& view, int w, int h, std::int64_t style) {
   state.SetLabel(std::to_string(view.columns) + "x" + std::to_string(view.rows) + " cloth, " +
-                 std::to_string(view.links.size() / 2) + " live links, " + std::to_string(w) + "x" +
-                 std::to_string(h) + " px, " + kStyleNames[style]);
+                 std::to_string(view.links.size() / 2) + " live links, " + std::to_string(w) + "x" + std::to_string(h) +
+                 " px, " + kStyleNames[style]);
 }
 
 // Arguments: scene, window width, window height, overlays (HUD + panel) on, style.

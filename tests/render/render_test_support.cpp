@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "tests/sim/scene.hpp"
 #include "curtain/sim/executor.hpp"
 #include "curtain/sim/simulation.hpp"
+#include "tests/sim/scene.hpp"
 
 namespace curtain::render::testing {
 
@@ -82,7 +82,8 @@ std::string golden_path(const std::string& name) {
 
 const std::uint8_t* pixel(const RgbImage& image, int x, int y) {
   return &image.pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) +
-                        static_cast<std::size_t>(x)) * 3];
+                        static_cast<std::size_t>(x)) *
+                       3];
 }
 
 std::size_t count_dark(const RgbImage& image, int x0, int y0, int x1, int y1) {
@@ -119,8 +120,7 @@ double dark_coverage(const RgbImage& a, const RgbImage& b, int reach) {
   return dark == 0 ? 0.0 : static_cast<double>(covered) / static_cast<double>(dark);
 }
 
-std::unique_ptr<Window> open_window(const RenderDef& def, float world_w, float world_h,
-                                    const OpenOptions& options) {
+std::unique_ptr<Window> open_window(const RenderDef& def, float world_w, float world_h, const OpenOptions& options) {
   std::string error;
   auto window = Window::open(def, world_w, world_h, error, options);
   EXPECT_NE(window, nullptr) << "no window: " << error;
@@ -181,13 +181,17 @@ void push_mouse_motion(int x, int y) {
 
 ScopedEnv::ScopedEnv(const char* name, const char* value) : name_(name) {
   if (const char* old = std::getenv(name)) old_ = old;
-  if (value != nullptr) setenv(name, value, 1);
-  else unsetenv(name);
+  if (value != nullptr)
+    setenv(name, value, 1);
+  else
+    unsetenv(name);
 }
 
 ScopedEnv::~ScopedEnv() {
-  if (old_) setenv(name_.c_str(), old_->c_str(), 1);
-  else unsetenv(name_.c_str());
+  if (old_)
+    setenv(name_.c_str(), old_->c_str(), 1);
+  else
+    unsetenv(name_.c_str());
 }
 
 }  // namespace curtain::render::testing

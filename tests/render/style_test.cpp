@@ -12,13 +12,13 @@
 #include <iterator>
 #include <thread>
 
+#include "cloth_mesh.hpp"
 #include "curtain/config/load.hpp"
 #include "curtain/render/cloth_images.hpp"
-#include "cloth_mesh.hpp"
 #include "curtain/render/image_file.hpp"
-#include "software_raster.hpp"
 #include "curtain/sim/executor.hpp"
 #include "curtain/sim/simulation.hpp"
+#include "software_raster.hpp"
 #include "tests/render/render_test_support.hpp"
 #include "tests/sim/scene.hpp"
 
@@ -140,7 +140,8 @@ TEST(ClothMesh, ATriangleNeedsBothOfItsLinks) {
     sim::ClothView view = whole;
     for (std::size_t l = 0; l + 1 < view.links.size(); l += 2) {
       if (view.links[l] == a && view.links[l + 1] == b) {
-        view.links.erase(view.links.begin() + static_cast<std::ptrdiff_t>(l), view.links.begin() + static_cast<std::ptrdiff_t>(l) + 2);
+        view.links.erase(view.links.begin() + static_cast<std::ptrdiff_t>(l),
+                         view.links.begin() + static_cast<std::ptrdiff_t>(l) + 2);
         break;
       }
     }
@@ -343,7 +344,8 @@ void expect_like_the_cpu(const RgbImage& gl, const RgbImage& cpu, const char* wh
   std::size_t far = 0;
   for (std::size_t i = 0; i < gl.pixels.size(); i += 3) {
     int worst = 0;
-    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(static_cast<int>(gl.pixels[i + k]) - static_cast<int>(cpu.pixels[i + k])));
+    for (int k = 0; k < 3; ++k)
+      worst = std::max(worst, std::abs(static_cast<int>(gl.pixels[i + k]) - static_cast<int>(cpu.pixels[i + k])));
     far += worst > 8 ? 1 : 0;
   }
   EXPECT_LT(far, gl.pixels.size() / 3 / 200) << what << ": " << far << " pixels differ by more than 8 levels";
@@ -479,8 +481,8 @@ TEST_F(StyleConfig, AMissingTextureIsRefusedAtItsLine) {
   const std::string path = write("missing.toml", "[render]\nstyle = \"textured\"\ntexture = \"nope.png\"\n");
   const config::LoadResult r = config::load(path, {});
   ASSERT_EQ(r.errors.size(), 1u);
-  EXPECT_EQ(r.errors[0].str(), path + ":3:11: render.texture: cannot read image " + (dir_ / "nope.png").string() +
-                                   ": no such file");
+  EXPECT_EQ(r.errors[0].str(),
+            path + ":3:11: render.texture: cannot read image " + (dir_ / "nope.png").string() + ": no such file");
 }
 
 TEST_F(StyleConfig, ARelativeImageIsFoundNextToTheConfig) {
@@ -498,7 +500,8 @@ TEST_F(StyleConfig, NotAnImageTooLargeAndMissingAreRefused) {
   // before any decoding.
   std::string big("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x4e\x20\0\0\0\x0a\x08\x02\0\0\0\xde\x11\xf9\x1a", 33);
   write("big.png", big);
-  const std::string path = write("bad.toml", "[render]\nstyle = \"textured\"\ntexture = \"text.png\"\nbackdrop = \"big.png\"\n");
+  const std::string path =
+      write("bad.toml", "[render]\nstyle = \"textured\"\ntexture = \"text.png\"\nbackdrop = \"big.png\"\n");
   const config::LoadResult r = config::load(path, {});
   ASSERT_EQ(r.errors.size(), 2u);
   EXPECT_NE(r.errors[0].str().find(path + ":3:11: render.texture: cannot read image"), std::string::npos);
@@ -506,8 +509,7 @@ TEST_F(StyleConfig, NotAnImageTooLargeAndMissingAreRefused) {
   EXPECT_NE(r.errors[1].str().find(path + ":4:12: render.backdrop: cannot read image"), std::string::npos);
   EXPECT_NE(r.errors[1].str().find("20000x10 px is larger than 16384 px"), std::string::npos) << r.errors[1].str();
   // A device is no image (and reading a FIFO would block).
-  EXPECT_EQ(image_header_problem("/dev/zero", ImageLimits{}),
-            "cannot read image /dev/zero: not a regular file");
+  EXPECT_EQ(image_header_problem("/dev/zero", ImageLimits{}), "cannot read image /dev/zero: not a regular file");
   // Textured with no image at all: at the style's line.
   const std::string none = write("none.toml", "[render]\nstyle = \"textured\"\n");
   const config::LoadResult n = config::load(none, {});

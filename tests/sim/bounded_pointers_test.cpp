@@ -11,10 +11,10 @@
 
 #include <gtest/gtest.h>
 
-#include "scene.hpp"
 #include "curtain/sim/cloth.hpp"
 #include "curtain/sim/metrics.hpp"
 #include "curtain/sim/step.hpp"
+#include "scene.hpp"
 
 namespace curtain::sim {
 namespace {
@@ -199,7 +199,8 @@ TEST(BoundedPointers, ParticlesAtTheRadiusEdgeAreNeverSkipped) {
           const float t = unit(rng) < 0.3f ? (unit(rng) < 0.5f ? 0.0f : 1.0f) : unit(rng);
           // Around a still pointer, along an axis: where its reach's box is tight.
           const bool still = p.to_x == p.from_x && p.to_y == p.from_y;
-          const float a = still ? 1.5707963f * static_cast<float>(static_cast<int>(unit(rng) * 4.0f)) : 6.2831853f * unit(rng);
+          const float a =
+              still ? 1.5707963f * static_cast<float>(static_cast<int>(unit(rng) * 4.0f)) : 6.2831853f * unit(rng);
           cx = p.from_x + t * (p.to_x - p.from_x) + radius * std::cos(a);
           cy = p.from_y + t * (p.to_y - p.from_y) + radius * std::sin(a);
         }

@@ -103,16 +103,16 @@ TEST(FixedStepClockAtBoundary, ACapStillDropsTheExcessAndKeepsTheLead) {
 // exactly when the wall reaches its start boundary.
 TEST(FixedStepClockAtBoundary, ChangingHKeepsTheNextStartBoundary) {
   FixedStepClock clock(15 * kMs, 1000, FixedStepClock::Start::at_boundary);
-  EXPECT_EQ(clock.advance(0), 1);           // [0, 15) runs; next boundary 15 ms
-  EXPECT_EQ(clock.advance(4 * kMs), 0);     // wall 4 ms
-  clock.set_timestep(5 * kMs);              // the next substep, [15, 20), is due at 15 ms
+  EXPECT_EQ(clock.advance(0), 1);        // [0, 15) runs; next boundary 15 ms
+  EXPECT_EQ(clock.advance(4 * kMs), 0);  // wall 4 ms
+  clock.set_timestep(5 * kMs);           // the next substep, [15, 20), is due at 15 ms
   EXPECT_EQ(clock.leftover_ns(), 0) << "the sim is more than the new h ahead";
-  EXPECT_EQ(clock.advance(10 * kMs), 0);    // wall 14 ms
-  EXPECT_EQ(clock.advance(1 * kMs), 1);     // wall 15 ms
-  EXPECT_EQ(clock.advance(9 * kMs), 1);     // wall 24 ms: boundary 20 ms reached, 25 ms not
-  clock.set_timestep(20 * kMs);             // next boundary 25 ms
-  EXPECT_EQ(clock.advance(1 * kMs), 1);     // wall 25 ms
-  EXPECT_EQ(clock.advance(19 * kMs), 0);    // wall 44 ms, next boundary 45 ms
+  EXPECT_EQ(clock.advance(10 * kMs), 0);  // wall 14 ms
+  EXPECT_EQ(clock.advance(1 * kMs), 1);   // wall 15 ms
+  EXPECT_EQ(clock.advance(9 * kMs), 1);   // wall 24 ms: boundary 20 ms reached, 25 ms not
+  clock.set_timestep(20 * kMs);           // next boundary 25 ms
+  EXPECT_EQ(clock.advance(1 * kMs), 1);   // wall 25 ms
+  EXPECT_EQ(clock.advance(19 * kMs), 0);  // wall 44 ms, next boundary 45 ms
   EXPECT_EQ(clock.advance(1 * kMs), 1);
 }
 

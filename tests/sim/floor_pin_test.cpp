@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "tests/sim/scene.hpp"
 #include "curtain/sim/cloth.hpp"
+#include "tests/sim/scene.hpp"
 
 namespace curtain::sim::testing {
 namespace {

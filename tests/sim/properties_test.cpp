@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <cstring>
 
-#include "tests/sim/scene.hpp"
 #include "curtain/sim/simd.hpp"
 #include "curtain/sim/step.hpp"
+#include "tests/sim/scene.hpp"
 
 namespace curtain::sim::testing {
 namespace {
@@ -39,9 +39,7 @@ TEST(Relaxation, StifferLinksLeaveLessStrainAfterTheSamePasses) {
   EXPECT_GT(soft, 1.5 * full) << "stiffness must matter, not just nudge the last bits";
 }
 
-TEST(Relaxation, MorePassesLeaveLessStrain) {
-  EXPECT_LT(rms_strain_after(1.0f, 10), rms_strain_after(1.0f, 1));
-}
+TEST(Relaxation, MorePassesLeaveLessStrain) { EXPECT_LT(rms_strain_after(1.0f, 10), rms_strain_after(1.0f, 1)); }
 
 // One relaxation pass on a single stretched link moves both ends by stiffness·error/2.
 TEST(Relaxation, OnePassCorrectsExactlyTheStiffnessFractionOfTheError) {
@@ -95,11 +93,11 @@ TEST(StateHash, FlippingAnyArrayOrLinkChangesTheHash) {
   EXPECT_NE(h, flipped([&](Cloth& c) { c.x[last] += 1.0f; }));
   EXPECT_NE(h, flipped([&](Cloth& c) { c.prev_y[last] += 1.0f; }));
   EXPECT_NE(h, flipped([&](Cloth& c) {
-    c.horizontal_alive[c.horizontal_link_slot(base.rows() - 1, base.columns() - 2)] = 0.0f;
-  }));
+              c.horizontal_alive[c.horizontal_link_slot(base.rows() - 1, base.columns() - 2)] = 0.0f;
+            }));
   EXPECT_NE(h, flipped([&](Cloth& c) {
-    c.vertical_alive[c.vertical_link_slot(base.rows() - 2, base.columns() - 1)] = 0.0f;
-  }));
+              c.vertical_alive[c.vertical_link_slot(base.rows() - 2, base.columns() - 1)] = 0.0f;
+            }));
   // Swapping two particles' positions changes it (order matters, not just the sum).
   EXPECT_NE(h, flipped([&](Cloth& c) { std::swap(c.x[i], c.x[i + 1]); }));
 }

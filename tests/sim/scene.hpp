@@ -27,8 +27,8 @@ inline SimDef default_scene() {
 
 // A hand sweeping left to right across the middle of the cloth at `speed` px/s, sampled
 // at 30 Hz like a Kinect bridge, from t0 for `duration`.
-inline std::vector<PointerSample> sweep(std::uint32_t source, std::int64_t t0_ns, std::int64_t duration_ns,
-                                        float y, float x0, float x1, PointerAction action = PointerAction::influence) {
+inline std::vector<PointerSample> sweep(std::uint32_t source, std::int64_t t0_ns, std::int64_t duration_ns, float y,
+                                        float x0, float x1, PointerAction action = PointerAction::influence) {
   std::vector<PointerSample> out;
   const std::int64_t dt = 33'333'333;
   for (std::int64_t t = 0; t <= duration_ns; t += dt) {

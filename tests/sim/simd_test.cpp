@@ -15,11 +15,11 @@
 #include <thread>
 #include <vector>
 
-#include "tests/sim/scene.hpp"
-#include "kernels.hpp"
 #include "curtain/sim/metrics.hpp"
 #include "curtain/sim/simd.hpp"
 #include "curtain/sim/simulation.hpp"
+#include "kernels.hpp"
+#include "tests/sim/scene.hpp"
 
 #ifdef CURTAIN_TEST_AGAINST_HWY
 #include "hwy/targets.h"
@@ -43,13 +43,14 @@ bool same(float a, float b) {
   return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b) || (std::isnan(a) && std::isnan(b));
 }
 
-::testing::AssertionResult same_arrays(const std::vector<float>& got, const std::vector<float>& want, const char* what) {
+::testing::AssertionResult same_arrays(const std::vector<float>& got, const std::vector<float>& want,
+                                       const char* what) {
   if (got.size() != want.size()) return ::testing::AssertionFailure() << what << ": sizes differ";
   for (std::size_t i = 0; i < got.size(); ++i) {
     if (!same(got[i], want[i])) {
-      return ::testing::AssertionFailure() << what << "[" << i << "] = " << got[i] << " (0x" << std::hex
-                                           << std::bit_cast<std::uint32_t>(got[i]) << "), want " << want[i] << " (0x"
-                                           << std::bit_cast<std::uint32_t>(want[i]) << ")";
+      return ::testing::AssertionFailure()
+             << what << "[" << i << "] = " << got[i] << " (0x" << std::hex << std::bit_cast<std::uint32_t>(got[i])
+             << "), want " << want[i] << " (0x" << std::bit_cast<std::uint32_t>(want[i]) << ")";
     }
   }
   return ::testing::AssertionSuccess();
@@ -158,9 +159,14 @@ bool relax_rule(float* ax, float* ay, const float* aw, float* bx, float* by, con
 struct LinkArrays {
   std::vector<float> ax, ay, aw, bx, by, bw, alive;
   LinkRun run(int offset, int n, bool weighted) {
-    return LinkRun{ax.data() + offset, ay.data() + offset, weighted ? aw.data() + offset : nullptr,
-                   bx.data() + offset, by.data() + offset, weighted ? bw.data() + offset : nullptr,
-                   alive.data() + offset, n};
+    return LinkRun{ax.data() + offset,
+                   ay.data() + offset,
+                   weighted ? aw.data() + offset : nullptr,
+                   bx.data() + offset,
+                   by.data() + offset,
+                   weighted ? bw.data() + offset : nullptr,
+                   alive.data() + offset,
+                   n};
   }
 };
 
@@ -177,17 +183,43 @@ LinkArrays links(int size, bool weighted, std::uint32_t seed) {
     float len = rng.uniform(5.5f, 9.0f), angle = rng.uniform(0.0f, 6.2831853f);
     float aw = 1.0f, bw = 1.0f, alive = 1.0f;
     switch (i % 13) {
-      case 1: len = rng.uniform(0.5f, 4.5f); break;
-      case 2: len = 0.0f; break;
-      case 3: aw = 0.0f; break;
-      case 4: bw = 0.0f; break;
-      case 5: aw = bw = 0.0f; break;
-      case 6: alive = 0.0f; break;
-      case 7: case 8: case 9: len = rng.uniform(51.0f, 90.0f); break;
-      case 10: ax = 1e-20f; ay = 0.0f; len = 1e-20f; angle = 0.0f; break;
-      case 11: ax = std::numeric_limits<float>::quiet_NaN(); break;
-      case 12: len = 1e6f; break;
-      default: break;
+      case 1:
+        len = rng.uniform(0.5f, 4.5f);
+        break;
+      case 2:
+        len = 0.0f;
+        break;
+      case 3:
+        aw = 0.0f;
+        break;
+      case 4:
+        bw = 0.0f;
+        break;
+      case 5:
+        aw = bw = 0.0f;
+        break;
+      case 6:
+        alive = 0.0f;
+        break;
+      case 7:
+      case 8:
+      case 9:
+        len = rng.uniform(51.0f, 90.0f);
+        break;
+      case 10:
+        ax = 1e-20f;
+        ay = 0.0f;
+        len = 1e-20f;
+        angle = 0.0f;
+        break;
+      case 11:
+        ax = std::numeric_limits<float>::quiet_NaN();
+        break;
+      case 12:
+        len = 1e6f;
+        break;
+      default:
+        break;
     }
     if (!weighted) aw = bw = 1.0f;  // the unweighted kernels serve rows without pins
     a.ax.push_back(ax);
@@ -288,16 +320,40 @@ Particles particles(int size, std::uint32_t seed) {
     float x = rng.uniform(-50.0f, 700.0f), y = rng.uniform(-50.0f, 530.0f);
     float vx = rng.uniform(-3.0f, 3.0f), vy = rng.uniform(-3.0f, 3.0f), w = 1.0f;
     switch (i % 11) {
-      case 1: x = 1.0f; y = 479.0f; break;
-      case 2: x = -5000.0f; y = 9000.0f; break;  // further out than the box is wide
-      case 3: w = 0.0f; x = -20.0f; break;
-      case 4: vx = 0.0075f; vy = -0.0075f; break;  // exactly the threshold: still
-      case 5: vx = 0.0076f; vy = 0.0f; break;
-      case 6: x = nan; break;
-      case 7: vy = nan; break;
-      case 8: y = inf; break;
-      case 9: w = 0.0f; break;
-      default: break;
+      case 1:
+        x = 1.0f;
+        y = 479.0f;
+        break;
+      case 2:
+        x = -5000.0f;
+        y = 9000.0f;
+        break;  // further out than the box is wide
+      case 3:
+        w = 0.0f;
+        x = -20.0f;
+        break;
+      case 4:
+        vx = 0.0075f;
+        vy = -0.0075f;
+        break;  // exactly the threshold: still
+      case 5:
+        vx = 0.0076f;
+        vy = 0.0f;
+        break;
+      case 6:
+        x = nan;
+        break;
+      case 7:
+        vy = nan;
+        break;
+      case 8:
+        y = inf;
+        break;
+      case 9:
+        w = 0.0f;
+        break;
+      default:
+        break;
     }
     p.x.push_back(x);
     p.y.push_back(y);
@@ -534,8 +590,8 @@ std::uint64_t scene_hash(Grid grid, SimdTarget target, Executor& executor, std::
   const float top = sim.cloth().rest_y[0], bottom = sim.cloth().rest_y[sim.cloth().slot(grid.rows - 1, 0)];
   const float middle = 0.5f * (top + bottom);
   for (const auto& s : sweep(0, 0, 400 * kMs, middle, left - 20.0f, right + 20.0f)) sim.push(s);
-  for (const auto& s : sweep(1, 100 * kMs, 300 * kMs, 0.5f * (top + middle), right + 10.0f, left - 10.0f,
-                             PointerAction::tear)) {
+  for (const auto& s :
+       sweep(1, 100 * kMs, 300 * kMs, 0.5f * (top + middle), right + 10.0f, left - 10.0f, PointerAction::tear)) {
     sim.push(s);
   }
   for (int i = 0; i < 40; ++i) sim.substep(executor);

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <random>
 
-#include "tests/sim/scene.hpp"
 #include "curtain/sim/cloth_view.hpp"
 #include "curtain/sim/metrics.hpp"
 #include "curtain/sim/simd.hpp"
 #include "curtain/sim/simulation.hpp"
+#include "tests/sim/scene.hpp"
 
 namespace curtain::sim {
 namespace {

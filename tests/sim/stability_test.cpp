@@ -24,18 +24,18 @@
 #include <string>
 #include <vector>
 
-#include "tests/sim/scene.hpp"
 #include "curtain/sim/fixed_step.hpp"
 #include "curtain/sim/metrics.hpp"
 #include "curtain/sim/simulation.hpp"
+#include "tests/sim/scene.hpp"
 
 // The soak is far too slow under the sanitizers (tools/test runs the sim tests under
 // ASan + UBSan); GCC defines __SANITIZE_ADDRESS__, Clang answers __has_feature.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define CURTAIN_TEST_SANITIZED 1
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer) || \
+    __has_feature(undefined_behavior_sanitizer)
 #define CURTAIN_TEST_SANITIZED 1
 #endif
 #endif
@@ -48,10 +48,8 @@ namespace {
 
 // gtest prints a case by its name (ctest lists the tests by it) instead of dumping bytes.
 template <class Case>
-  requires requires(const Case& c) { c.name; }
-void PrintTo(const Case& c, std::ostream* os) {
-  *os << c.name;
-}
+requires requires(const Case& c) { c.name; }
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 using testing::default_scene;
 using testing::kMs;
@@ -104,21 +102,20 @@ class Invariants {
     for (std::size_t i = 0; i < c.particle_count(); ++i) {
       const float x = c.x[i], y = c.y[i], px = c.prev_x[i], py = c.prev_y[i];
       if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(px) || !std::isfinite(py)) {
-        return ::testing::AssertionFailure() << where(c, i) << " is not finite: position " << xy(x, y)
-                                             << ", previous " << xy(px, py);
+        return ::testing::AssertionFailure()
+               << where(c, i) << " is not finite: position " << xy(x, y) << ", previous " << xy(px, py);
       }
       if (c.inv_mass[i] == 0.0f) {
         if (bits(x) != bits(c.rest_x[i]) || bits(y) != bits(c.rest_y[i]) || bits(px) != bits(c.rest_x[i]) ||
             bits(py) != bits(c.rest_y[i])) {
-          return ::testing::AssertionFailure() << "pinned " << where(c, i) << " moved off its rest position "
-                                               << xy(c.rest_x[i], c.rest_y[i]) << ": position " << xy(x, y)
-                                               << ", previous " << xy(px, py);
+          return ::testing::AssertionFailure()
+                 << "pinned " << where(c, i) << " moved off its rest position " << xy(c.rest_x[i], c.rest_y[i])
+                 << ": position " << xy(x, y) << ", previous " << xy(px, py);
         }
       } else if (world.bounds && (x < lo_x || x > hi_x || y < lo_y || y > hi_y)) {
-        return ::testing::AssertionFailure() << "free " << where(c, i) << " at " << xy(x, y)
-                                             << " left the walls [" << world.margin << ", "
-                                             << world.width - world.margin << "] x [" << world.margin
-                                             << ", " << world.height - world.margin << "]";
+        return ::testing::AssertionFailure()
+               << "free " << where(c, i) << " at " << xy(x, y) << " left the walls [" << world.margin << ", "
+               << world.width - world.margin << "] x [" << world.margin << ", " << world.height - world.margin << "]";
       }
     }
     const std::size_t alive = c.links_alive();
@@ -128,12 +125,12 @@ class Invariants {
     alive_ = alive;
     const std::uint64_t torn = c.link_count() - alive;
     if (sim.links_torn() != torn) {
-      return ::testing::AssertionFailure() << "links_torn() is " << sim.links_torn() << " but " << torn
-                                           << " links are torn";
+      return ::testing::AssertionFailure()
+             << "links_torn() is " << sim.links_torn() << " but " << torn << " links are torn";
     }
     if (sim.counters().tears_total - tears_before_ != torn) {
-      return ::testing::AssertionFailure() << "counters().tears_total is " << sim.counters().tears_total
-                                           << " but " << tears_before_ << " + " << torn << " links were torn";
+      return ::testing::AssertionFailure() << "counters().tears_total is " << sim.counters().tears_total << " but "
+                                           << tears_before_ << " + " << torn << " links were torn";
     }
     return ::testing::AssertionSuccess();
   }
@@ -191,9 +188,8 @@ SimDef grid_scene(int columns, int rows, float spacing = 5.0f) {
 }
 
 // Samples of one straight stroke at 30 Hz (a Kinect bridge's rate), both ends included.
-void stroke(std::vector<PointerSample>& out, std::uint32_t source, std::int64_t t0, std::int64_t duration,
-            float x0, float y0, float x1, float y1, PointerAction action = PointerAction::influence,
-            float strength = 1.0f) {
+void stroke(std::vector<PointerSample>& out, std::uint32_t source, std::int64_t t0, std::int64_t duration, float x0,
+            float y0, float x1, float y1, PointerAction action = PointerAction::influence, float strength = 1.0f) {
   constexpr std::int64_t kSampleNs = 33'333'333;
   const std::int64_t n = std::max<std::int64_t>(1, (duration + kSampleNs - 1) / kSampleNs);
   for (std::int64_t k = 0; k <= n; ++k) {
@@ -230,10 +226,10 @@ std::vector<PointerSample> visitor_session(const SimDef& def, std::int64_t durat
   const Rect r = rest_rect(def);
   auto at = [duration](int percent) { return duration * percent / 100; };
   std::vector<PointerSample> t;
-  stroke(t, 0, at(5), at(20), r.left - 10.0f, r.at_y(0.5f), r.right + 10.0f, r.at_y(0.5f),
-         PointerAction::influence, strength);
-  stroke(t, 0, at(25) + 1, at(10), r.right + 10.0f, r.at_y(0.4f), r.at_x(0.3f), r.at_y(0.4f),
-         PointerAction::influence, strength);
+  stroke(t, 0, at(5), at(20), r.left - 10.0f, r.at_y(0.5f), r.right + 10.0f, r.at_y(0.5f), PointerAction::influence,
+         strength);
+  stroke(t, 0, at(25) + 1, at(10), r.right + 10.0f, r.at_y(0.4f), r.at_x(0.3f), r.at_y(0.4f), PointerAction::influence,
+         strength);
   leave(t, 0, at(35) + 1);
   stroke(t, 1, at(30), std::min(100 * kMs, at(5)), r.left, r.at_y(0.7f), r.right, r.at_y(0.75f),
          PointerAction::influence, strength);
@@ -242,12 +238,12 @@ std::vector<PointerSample> visitor_session(const SimDef& def, std::int64_t durat
     stroke(t, 2, at(40), at(15), r.at_x(0.2f), r.at_y(0.3f), r.at_x(0.6f), r.at_y(0.9f), PointerAction::tear);
     leave(t, 2, at(55) + 1);
   }
-  stroke(t, 0, at(60), at(10), r.at_x(0.5f), r.at_y(0.5f), r.at_x(0.5f), r.at_y(0.5f),
+  stroke(t, 0, at(60), at(10), r.at_x(0.5f), r.at_y(0.5f), r.at_x(0.5f), r.at_y(0.5f), PointerAction::influence,
+         strength);
+  stroke(t, 0, at(70) + 1, at(15), r.at_x(0.5f), r.at_y(0.5f), def.world.width * 1.1f, def.world.height * 1.2f,
          PointerAction::influence, strength);
-  stroke(t, 0, at(70) + 1, at(15), r.at_x(0.5f), r.at_y(0.5f), def.world.width * 1.1f,
+  stroke(t, 0, at(85) + 1, at(5), def.world.width * 1.1f, def.world.height * 1.2f, def.world.width * 1.1f,
          def.world.height * 1.2f, PointerAction::influence, strength);
-  stroke(t, 0, at(85) + 1, at(5), def.world.width * 1.1f, def.world.height * 1.2f,
-         def.world.width * 1.1f, def.world.height * 1.2f, PointerAction::influence, strength);
   leave(t, 0, at(90) + 1);
   sort_by_time(t);
   return t;
@@ -630,8 +626,8 @@ TEST_P(FrameHitch, ExcessIsDroppedAndCountedAndOnlyMaxSubstepsRun) {
   std::vector<PointerSample> hand;
   for (int k = 0; k < 8; ++k) {
     const bool right = k % 2 == 0;
-    stroke(hand, 0, k * 2 * kSecond + 1, 2 * kSecond, right ? r.left : r.right, r.at_y(0.5f),
-           right ? r.right : r.left, r.at_y(0.5f));
+    stroke(hand, 0, k * 2 * kSecond + 1, 2 * kSecond, right ? r.left : r.right, r.at_y(0.5f), right ? r.right : r.left,
+           r.at_y(0.5f));
   }
   sort_by_time(hand);
   std::size_t next = 0;
@@ -735,8 +731,8 @@ INSTANTIATE_TEST_SUITE_P(
                       JumpCase{"tearing_back_and_forth", -1e6f, 1e6f, PointerAction::tear, true, true, true},
                       JumpCase{"right_bounds_off", 1e6f, 0.0f, PointerAction::influence, false, true},
                       JumpCase{"down_bounds_off_tearing_off", 0.0f, 1e6f, PointerAction::influence, false, false},
-                      JumpCase{"back_and_forth_bounds_off_tearing_off", 1e6f, 1e6f, PointerAction::influence,
-                               false, false, true},
+                      JumpCase{"back_and_forth_bounds_off_tearing_off", 1e6f, 1e6f, PointerAction::influence, false,
+                               false, true},
                       JumpCase{"right_tearing_off", 1e6f, 0.0f, PointerAction::influence, true, false}),
     param_name<JumpCase>);
 
@@ -843,8 +839,8 @@ TEST_P(AllPinned, NothingMovesAtAllBitwise) {
   const Rect r = rest_rect(def);
   std::vector<PointerSample> t;
   // Pushing hands, strong and fast, and one that jumps a million pixels.
-  stroke(t, 0, 0, 1 * kSecond, r.left - 20.0f, r.at_y(0.5f), r.right + 20.0f, r.at_y(0.5f),
-         PointerAction::influence, 100.0f);
+  stroke(t, 0, 0, 1 * kSecond, r.left - 20.0f, r.at_y(0.5f), r.right + 20.0f, r.at_y(0.5f), PointerAction::influence,
+         100.0f);
   stroke(t, 1, 200 * kMs, 100 * kMs, r.right, r.top, r.left, r.bottom);
   stroke(t, 2, 500 * kMs, 34 * kMs, r.at_x(0.5f), r.at_y(0.5f), r.at_x(0.5f) + 1e6f, r.at_y(0.5f) + 1e6f);
   if (c.tearing) {
@@ -989,25 +985,23 @@ TEST_P(AllTorn, ParticlesFallFreelyAndStayInTheBox) {
   EXPECT_GT(lowest, k.hi_y - 2.0f * def.cloth.spacing);
 }
 
-INSTANTIATE_TEST_SUITE_P(Tears, AllTorn,
-                         ::testing::Values(AllTornCase{"tearing_hand_raster", TearBy::raster},
-                                           AllTornCase{"tearing_hand_raster_nothing_pinned", TearBy::raster,
-                                                       PinMode::none},
-                                           AllTornCase{"tear_radius_covers_the_cloth", TearBy::huge_tear_radius},
-                                           AllTornCase{"tear_radius_covers_2x2", TearBy::huge_tear_radius,
-                                                       PinMode::none, 2, 2},
-                                           AllTornCase{"tiny_tear_distance_and_flicks",
-                                                       TearBy::tiny_distance_and_flicks, PinMode::none}),
-                         param_name<AllTornCase>);
+INSTANTIATE_TEST_SUITE_P(
+    Tears, AllTorn,
+    ::testing::Values(AllTornCase{"tearing_hand_raster", TearBy::raster},
+                      AllTornCase{"tearing_hand_raster_nothing_pinned", TearBy::raster, PinMode::none},
+                      AllTornCase{"tear_radius_covers_the_cloth", TearBy::huge_tear_radius},
+                      AllTornCase{"tear_radius_covers_2x2", TearBy::huge_tear_radius, PinMode::none, 2, 2},
+                      AllTornCase{"tiny_tear_distance_and_flicks", TearBy::tiny_distance_and_flicks, PinMode::none}),
+    param_name<AllTornCase>);
 
 // ---- zero-length links ----------------------------------------------------------------
 
 enum class Stack {
-  all_free_on_one_point,     // every free particle on the cloth's centre
-  right_neighbour,           // particle (r, 2k+1) on (r, 2k): horizontal links of length 0
-  free_row_on_pinned_row,    // row 1 on the pinned row 0: the weighted kernel's d = 0
-  column_on_its_pin,         // each column folded onto its top particle
-  block,                     // a block in the middle, as CoincidentParticlesNeverProduceNaN
+  all_free_on_one_point,   // every free particle on the cloth's centre
+  right_neighbour,         // particle (r, 2k+1) on (r, 2k): horizontal links of length 0
+  free_row_on_pinned_row,  // row 1 on the pinned row 0: the weighted kernel's d = 0
+  column_on_its_pin,       // each column folded onto its top particle
+  block,                   // a block in the middle, as CoincidentParticlesNeverProduceNaN
 };
 
 struct ZeroLengthCase {
@@ -1100,8 +1094,8 @@ std::vector<ZeroLengthCase> zero_length_cases() {
   still.step.gravity_enabled = false;  // nothing pulls the stack apart: d stays 0
   for (Stack stack : {Stack::all_free_on_one_point, Stack::right_neighbour, Stack::free_row_on_pinned_row,
                       Stack::column_on_its_pin, Stack::block}) {
-    const char* names[] = {"all_free_on_one_point", "right_neighbour", "free_row_on_pinned_row",
-                           "column_on_its_pin", "block"};
+    const char* names[] = {"all_free_on_one_point", "right_neighbour", "free_row_on_pinned_row", "column_on_its_pin",
+                           "block"};
     const std::string name = names[static_cast<int>(stack)];
     cases.push_back(ZeroLengthCase{name, stack});
     cases.push_back(ZeroLengthCase{name + "_no_gravity", stack, still});
@@ -1151,8 +1145,7 @@ std::vector<ZeroLengthCase> zero_length_cases() {
   return cases;
 }
 
-INSTANTIATE_TEST_SUITE_P(Links, ZeroLengthLinks, ::testing::ValuesIn(zero_length_cases()),
-                         param_name<ZeroLengthCase>);
+INSTANTIATE_TEST_SUITE_P(Links, ZeroLengthLinks, ::testing::ValuesIn(zero_length_cases()), param_name<ZeroLengthCase>);
 
 // ---- a one-hour soak ------------------------------------------------------------------
 

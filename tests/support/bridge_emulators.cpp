@@ -67,9 +67,9 @@ std::vector<Datagram> osceleton_q(const BridgeFrame& f) {
 // -xr: /joint ,sifff with OpenNI's raw mm; /new_user ,i before the first frame.
 std::vector<Datagram> osceleton_raw(const BridgeFrame& f) {
   std::vector<Datagram> out;
-  if (f.index == 0) out.push_back(packet([](osc::OutboundPacketStream& p) {
-    p << osc::BeginMessage("/new_user") << osc::int32{1} << osc::EndMessage;
-  }));
+  if (f.index == 0)
+    out.push_back(packet(
+        [](osc::OutboundPacketStream& p) { p << osc::BeginMessage("/new_user") << osc::int32{1} << osc::EndMessage; }));
   out.push_back(packet([&](osc::OutboundPacketStream& p) {
     p << osc::BeginBundleImmediate;
     for (const Hand& h : hands_of(f)) {
@@ -86,9 +86,8 @@ std::vector<Datagram> osceleton_raw(const BridgeFrame& f) {
 // "l_hand" of user 0 (the global userID is never set in hand mode).
 std::vector<Datagram> osceleton_hand_mode(const BridgeFrame& f) {
   std::vector<Datagram> out;
-  if (f.index == 0) out.push_back(packet([](osc::OutboundPacketStream& p) {
-    p << osc::BeginMessage("/new_user") << osc::EndMessage;
-  }));
+  if (f.index == 0)
+    out.push_back(packet([](osc::OutboundPacketStream& p) { p << osc::BeginMessage("/new_user") << osc::EndMessage; }));
   out.push_back(packet([&](osc::OutboundPacketStream& p) {
     p << osc::BeginBundleImmediate << osc::BeginMessage("/joint") << "l_hand" << osc::int32{0} << f.u << f.v
       << norm_z(f.depth_m * 1000.0f) << osc::EndMessage << osc::EndBundle;
@@ -153,7 +152,7 @@ std::vector<Datagram> mediapipe_pose(const BridgeFrame& f) {
     p << osc::BeginMessage("/mediapipe/pose") << osc::int32{1};
     for (int k = 0; k < 33; ++k) {
       float u = 0.5f, v = 0.5f;
-      if (k == 16) u = f.u, v = f.v;      // right_wrist
+      if (k == 16) u = f.u, v = f.v;        // right_wrist
       if (k == 15) u = kLeftU, v = kLeftV;  // left_wrist
       p << u << v << -0.1f << 0.95f;
     }
@@ -179,9 +178,10 @@ std::vector<Datagram> mediapipe_hands(const BridgeFrame& f) {
 // /tracking_skeleton ,i 1 when the user is found.
 std::vector<Datagram> ofxsynapse(const BridgeFrame& f) {
   std::vector<Datagram> out;
-  if (f.index == 0) out.push_back(packet([](osc::OutboundPacketStream& p) {
-    p << osc::BeginMessage("/tracking_skeleton") << osc::int32{1} << osc::EndMessage;
-  }));
+  if (f.index == 0)
+    out.push_back(packet([](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage("/tracking_skeleton") << osc::int32{1} << osc::EndMessage;
+    }));
   for (const Hand& h : hands_of(f)) {
     out.push_back(packet([&](osc::OutboundPacketStream& p) {
       p << osc::BeginMessage("/joint") << (h.side[0] == 'r' ? "rightHand" : "leftHand") << 1920.0f * h.u
@@ -235,7 +235,8 @@ std::vector<Datagram> nimate(const BridgeFrame& f) {
 template <class Set>
 Datagram tuio_bundle(const char* profile, const std::vector<std::int32_t>& alive, std::int32_t fseq, Set&& sets) {
   return packet([&](osc::OutboundPacketStream& p) {
-    p << osc::BeginBundleImmediate << osc::BeginMessage(profile) << "source" << "emulator@127.0.0.1" << osc::EndMessage;
+    p << osc::BeginBundleImmediate << osc::BeginMessage(profile) << "source"
+      << "emulator@127.0.0.1" << osc::EndMessage;
     p << osc::BeginMessage(profile) << "alive";
     for (std::int32_t id : alive) p << id;
     p << osc::EndMessage;

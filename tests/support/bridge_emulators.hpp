@@ -16,8 +16,8 @@ namespace curtain::testing {
 using Datagram = std::vector<std::uint8_t>;
 
 struct BridgeFrame {
-  int index = 0;       // frame number from 0 (fseq, frame ids, time stamps)
-  float u = 0.5f;      // right hand, 0..1 across the tracked area
+  int index = 0;   // frame number from 0 (fseq, frame ids, time stamps)
+  float u = 0.5f;  // right hand, 0..1 across the tracked area
   float v = 0.4f;
   float depth_m = 2.0f;
 };

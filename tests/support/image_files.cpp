@@ -23,8 +23,8 @@ int channels_of(int color) { return color == 2 ? 3 : color == 4 ? 2 : color == 6
 
 // The rows of one image (or Adam7 pass) starting at (x0, y0) every (dx, dy): filter byte
 // 0, then the samples packed MSB first (16-bit ones big-endian).
-void append_rows(Bytes& raw, const PngSpec& s, const std::function<int(int, int, int)>& sample, int x0, int y0,
-                 int dx, int dy) {
+void append_rows(Bytes& raw, const PngSpec& s, const std::function<int(int, int, int)>& sample, int x0, int y0, int dx,
+                 int dy) {
   const int n = channels_of(s.color);
   for (int y = y0; y < s.height; y += dy) {
     if (x0 >= s.width) return;
@@ -120,7 +120,8 @@ struct FlatTables {
   static void put_eob(BitWriter& w) { w.put(0, 1); }
   void append_to(Bytes& out) const {
     Bytes dht = {0x00};  // class 0 (DC), table 0
-    for (int length = 1; length <= 16; ++length) dht.push_back(static_cast<std::uint8_t>(length == 3 ? dc_symbols.size() : 0));
+    for (int length = 1; length <= 16; ++length)
+      dht.push_back(static_cast<std::uint8_t>(length == 3 ? dc_symbols.size() : 0));
     for (int s : dc_symbols) dht.push_back(static_cast<std::uint8_t>(s));
     dht.push_back(0x10);  // class 1 (AC), table 0: one code of length 1, for 0x00 (end of block)
     for (int length = 1; length <= 16; ++length) dht.push_back(length == 1 ? 1 : 0);
@@ -275,8 +276,9 @@ Bytes photo_jpeg(int width, int height, const std::function<Rgb(int, int)>& rgb)
 }
 
 std::size_t find_bytes(const Bytes& bytes, const std::string& what, std::size_t from) {
-  const auto it = std::search(bytes.begin() + static_cast<std::ptrdiff_t>(std::min(from, bytes.size())), bytes.end(),
-                              what.begin(), what.end(), [](std::uint8_t a, char b) { return a == static_cast<std::uint8_t>(b); });
+  const auto it =
+      std::search(bytes.begin() + static_cast<std::ptrdiff_t>(std::min(from, bytes.size())), bytes.end(), what.begin(),
+                  what.end(), [](std::uint8_t a, char b) { return a == static_cast<std::uint8_t>(b); });
   return static_cast<std::size_t>(it - bytes.begin());
 }
 

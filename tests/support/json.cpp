@@ -24,7 +24,10 @@ class JsonParser {
         expect(':');
         j.object_[k] = value();
         ws();
-        if (peek(',')) { ++i_; continue; }
+        if (peek(',')) {
+          ++i_;
+          continue;
+        }
         expect('}');
         return j;
       }
@@ -37,7 +40,10 @@ class JsonParser {
       for (;;) {
         j.array_.push_back(value());
         ws();
-        if (peek(',')) { ++i_; continue; }
+        if (peek(',')) {
+          ++i_;
+          continue;
+        }
         expect(']');
         return j;
       }
@@ -47,9 +53,21 @@ class JsonParser {
       j.string_ = str();
       return j;
     }
-    if (t_.substr(i_, 4) == "true") { i_ += 4; j.type_ = Json::Type::boolean; j.bool_ = true; return j; }
-    if (t_.substr(i_, 5) == "false") { i_ += 5; j.type_ = Json::Type::boolean; return j; }
-    if (t_.substr(i_, 4) == "null") { i_ += 4; return j; }
+    if (t_.substr(i_, 4) == "true") {
+      i_ += 4;
+      j.type_ = Json::Type::boolean;
+      j.bool_ = true;
+      return j;
+    }
+    if (t_.substr(i_, 5) == "false") {
+      i_ += 5;
+      j.type_ = Json::Type::boolean;
+      return j;
+    }
+    if (t_.substr(i_, 4) == "null") {
+      i_ += 4;
+      return j;
+    }
     const std::string rest(t_.substr(i_));
     char* end = nullptr;
     j.number_ = std::strtod(rest.c_str(), &end);
@@ -67,9 +85,14 @@ class JsonParser {
   [[noreturn]] void fail(const char* what) {
     throw std::runtime_error(std::string("json: ") + what + " at " + std::to_string(i_));
   }
-  void ws() { while (i_ < t_.size() && (t_[i_] == ' ' || t_[i_] == '\n' || t_[i_] == '\t' || t_[i_] == '\r')) ++i_; }
+  void ws() {
+    while (i_ < t_.size() && (t_[i_] == ' ' || t_[i_] == '\n' || t_[i_] == '\t' || t_[i_] == '\r')) ++i_;
+  }
   bool peek(char c) const { return i_ < t_.size() && t_[i_] == c; }
-  void expect(char c) { if (!peek(c)) fail("unexpected character"); ++i_; }
+  void expect(char c) {
+    if (!peek(c)) fail("unexpected character");
+    ++i_;
+  }
   std::string str() {
     expect('"');
     std::string out;
@@ -78,10 +101,15 @@ class JsonParser {
         ++i_;
         if (i_ >= t_.size()) fail("bad escape");
         const char e = t_[i_];
-        if (e == 'n') out += '\n';
-        else if (e == 't') out += '\t';
-        else if (e == 'u') { out += '?'; i_ += 4; }
-        else out += e;
+        if (e == 'n')
+          out += '\n';
+        else if (e == 't')
+          out += '\t';
+        else if (e == 'u') {
+          out += '?';
+          i_ += 4;
+        } else
+          out += e;
         ++i_;
       } else {
         out += t_[i_++];

@@ -1,25 +1,25 @@
 #include "tests/support/process.hpp"
 
 #include <arpa/inet.h>
-#include <csignal>
 #include <dirent.h>
-#include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <fcntl.h>
-#include <fstream>
 #include <netinet/in.h>
-#include <sstream>
-#include <stdexcept>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <atomic>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 #include <thread>
-#include <unistd.h>
 
 namespace curtain::testing {
 
@@ -289,7 +289,8 @@ std::string udp_port_report(const std::vector<int>& ports) {
       // sl local rem st tx:rx tr:when retrnsmt uid timeout inode ref pointer drops
       std::istringstream f(line);
       std::string sl, local, remote, st, queues, timer, retransmits, uid, timeout, inode, ref, pointer, drops;
-      f >> sl >> local >> remote >> st >> queues >> timer >> retransmits >> uid >> timeout >> inode >> ref >> pointer >> drops;
+      f >> sl >> local >> remote >> st >> queues >> timer >> retransmits >> uid >> timeout >> inode >> ref >> pointer >>
+          drops;
       const std::size_t colon = local.rfind(':');
       if (colon == std::string::npos || queues.find(':') == std::string::npos) continue;
       const int port = std::stoi(local.substr(colon + 1), nullptr, 16);

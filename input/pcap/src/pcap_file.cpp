@@ -10,14 +10,14 @@
 #include <pcap/pcap.h>
 #include <sys/stat.h>
 
+#include <stdio_ext.h>
+#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <span>
-#include <stdio_ext.h>
-#include <unistd.h>
 #include <string_view>
 
 #include "curtain/input/osc_encode.hpp"
@@ -34,26 +34,25 @@ using Bytes = std::span<const std::uint8_t>;
 constexpr std::int64_t kNanosPerSecond = 1'000'000'000;
 
 // Header sizes and fields of the encapsulations read and written here.
-constexpr std::size_t kEthernetHeaderBytes = 14;       // dst MAC, src MAC, EtherType
+constexpr std::size_t kEthernetHeaderBytes = 14;  // dst MAC, src MAC, EtherType
 constexpr std::size_t kEthernetTypeOffset = 12;
-constexpr std::size_t kVlanTagBytes = 4;               // TCI + inner EtherType
-constexpr std::size_t kMaxVlanTags = 2;                // 802.1ad outer + 802.1Q inner
-constexpr std::size_t kLinuxSllHeaderBytes = 16;       // cooked v1; protocol at 14
+constexpr std::size_t kVlanTagBytes = 4;          // TCI + inner EtherType
+constexpr std::size_t kMaxVlanTags = 2;           // 802.1ad outer + 802.1Q inner
+constexpr std::size_t kLinuxSllHeaderBytes = 16;  // cooked v1; protocol at 14
 constexpr std::size_t kLinuxSllProtocolOffset = 14;
-constexpr std::size_t kLinuxSll2HeaderBytes = 20;      // cooked v2; protocol at 0
+constexpr std::size_t kLinuxSll2HeaderBytes = 20;  // cooked v2; protocol at 0
 constexpr std::size_t kLinuxSll2ProtocolOffset = 0;
-constexpr std::size_t kBsdLoopbackHeaderBytes = 4;     // address family, 32 bits
+constexpr std::size_t kBsdLoopbackHeaderBytes = 4;  // address family, 32 bits
 constexpr std::size_t kIpv4MinHeaderBytes = 20;
 constexpr std::size_t kUdpHeaderBytes = 8;
-constexpr std::size_t kMaxIpv4PacketBytes = 65535;     // the 16-bit total length
-constexpr std::size_t kMaxUdpPayloadBytes =
-    kMaxIpv4PacketBytes - kIpv4MinHeaderBytes - kUdpHeaderBytes;  // 65507
+constexpr std::size_t kMaxIpv4PacketBytes = 65535;  // the 16-bit total length
+constexpr std::size_t kMaxUdpPayloadBytes = kMaxIpv4PacketBytes - kIpv4MinHeaderBytes - kUdpHeaderBytes;  // 65507
 
 constexpr std::uint16_t kEtherTypeIpv4 = 0x0800;
 constexpr std::uint16_t kEtherTypeIpv6 = 0x86DD;
-constexpr std::uint16_t kEtherTypeVlan = 0x8100;        // 802.1Q
-constexpr std::uint16_t kEtherTypeServiceVlan = 0x88A8; // 802.1ad (QinQ outer tag)
-constexpr std::uint16_t kEtherTypeLegacyQinQ = 0x9100;  // pre-802.1ad QinQ
+constexpr std::uint16_t kEtherTypeVlan = 0x8100;         // 802.1Q
+constexpr std::uint16_t kEtherTypeServiceVlan = 0x88A8;  // 802.1ad (QinQ outer tag)
+constexpr std::uint16_t kEtherTypeLegacyQinQ = 0x9100;   // pre-802.1ad QinQ
 
 constexpr std::uint8_t kIpv4VersionAndMinHeader = 0x45;  // version 4, IHL 5 words
 constexpr std::uint8_t kIpv4DefaultTtl = 64;
@@ -127,8 +126,7 @@ class InternetChecksum {
 };
 
 // Frames `d` as Ethernet (zero MACs) + IPv4 + UDP into `frame`.
-void build_ethernet_frame(const UdpDatagram& d, std::uint16_t ip_id,
-                          std::vector<std::uint8_t>& frame) {
+void build_ethernet_frame(const UdpDatagram& d, std::uint16_t ip_id, std::vector<std::uint8_t>& frame) {
   constexpr std::size_t ip_at = kEthernetHeaderBytes;
   constexpr std::size_t udp_at = ip_at + kIpv4MinHeaderBytes;
   constexpr std::size_t payload_at = udp_at + kUdpHeaderBytes;
@@ -201,19 +199,26 @@ enum class LinkLayer { ethernet, linux_sll, linux_sll2, bsd_loopback, raw_ip, ra
 
 std::optional<LinkLayer> link_layer_of(int dlt) {
   switch (dlt) {
-    case DLT_EN10MB: return LinkLayer::ethernet;
-    case DLT_LINUX_SLL: return LinkLayer::linux_sll;
+    case DLT_EN10MB:
+      return LinkLayer::ethernet;
+    case DLT_LINUX_SLL:
+      return LinkLayer::linux_sll;
 #ifdef DLT_LINUX_SLL2
-    case DLT_LINUX_SLL2: return LinkLayer::linux_sll2;
+    case DLT_LINUX_SLL2:
+      return LinkLayer::linux_sll2;
 #endif
     case DLT_NULL:
-    case DLT_LOOP: return LinkLayer::bsd_loopback;
+    case DLT_LOOP:
+      return LinkLayer::bsd_loopback;
     case DLT_RAW:
-    case kLinkTypeRawInFile: return LinkLayer::raw_ip;
+    case kLinkTypeRawInFile:
+      return LinkLayer::raw_ip;
 #ifdef DLT_IPV4
-    case DLT_IPV4: return LinkLayer::raw_ipv4;
+    case DLT_IPV4:
+      return LinkLayer::raw_ipv4;
 #endif
-    default: return std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -222,13 +227,11 @@ FrameKind decode_ipv4(Bytes packet, UdpDatagram& out) {
   if (packet.size() < kIpv4MinHeaderBytes || (packet[0] >> 4) != 4) return FrameKind::other;
   const std::size_t header_bytes = std::size_t{packet[0] & 0x0Fu} * 4;
   const std::size_t total_length = load_be16(packet, 2);
-  if (header_bytes < kIpv4MinHeaderBytes || header_bytes > packet.size() ||
-      total_length < header_bytes) {
+  if (header_bytes < kIpv4MinHeaderBytes || header_bytes > packet.size() || total_length < header_bytes) {
     return FrameKind::other;
   }
   const std::uint16_t flags_and_offset = load_be16(packet, 6);
-  if ((flags_and_offset & kIpv4MoreFragments) != 0 ||
-      (flags_and_offset & kIpv4FragmentOffsetMask) != 0) {
+  if ((flags_and_offset & kIpv4MoreFragments) != 0 || (flags_and_offset & kIpv4FragmentOffsetMask) != 0) {
     return FrameKind::fragment;  // a piece of a datagram: never a whole OSC packet
   }
   if (packet[9] != kIpProtocolUdp) return FrameKind::non_udp;
@@ -260,9 +263,9 @@ FrameKind decode_ethernet(Bytes frame, UdpDatagram& out) {
   if (frame.size() < kEthernetHeaderBytes) return FrameKind::other;
   std::size_t type_at = kEthernetTypeOffset;
   std::uint16_t ethertype = load_be16(frame, type_at);
-  for (std::size_t tags = 0; tags < kMaxVlanTags &&
-                             (ethertype == kEtherTypeVlan || ethertype == kEtherTypeServiceVlan ||
-                              ethertype == kEtherTypeLegacyQinQ);
+  for (std::size_t tags = 0;
+       tags < kMaxVlanTags &&
+       (ethertype == kEtherTypeVlan || ethertype == kEtherTypeServiceVlan || ethertype == kEtherTypeLegacyQinQ);
        ++tags) {
     type_at += kVlanTagBytes;
     if (frame.size() < type_at + 2) return FrameKind::other;
@@ -274,9 +277,12 @@ FrameKind decode_ethernet(Bytes frame, UdpDatagram& out) {
 FrameKind decode_raw_ip(Bytes packet, UdpDatagram& out) {
   if (packet.empty()) return FrameKind::other;
   switch (packet[0] >> 4) {
-    case 4: return decode_ipv4(packet, out);
-    case 6: return FrameKind::ipv6;
-    default: return FrameKind::other;
+    case 4:
+      return decode_ipv4(packet, out);
+    case 6:
+      return FrameKind::ipv6;
+    default:
+      return FrameKind::other;
   }
 }
 
@@ -296,18 +302,20 @@ FrameKind decode_bsd_loopback(Bytes frame, UdpDatagram& out) {
 
 FrameKind decode_frame(LinkLayer link, Bytes frame, UdpDatagram& out) {
   switch (link) {
-    case LinkLayer::ethernet: return decode_ethernet(frame, out);
+    case LinkLayer::ethernet:
+      return decode_ethernet(frame, out);
     case LinkLayer::linux_sll:
       if (frame.size() < kLinuxSllHeaderBytes) return FrameKind::other;
-      return decode_by_ethertype(load_be16(frame, kLinuxSllProtocolOffset),
-                                 frame.subspan(kLinuxSllHeaderBytes), out);
+      return decode_by_ethertype(load_be16(frame, kLinuxSllProtocolOffset), frame.subspan(kLinuxSllHeaderBytes), out);
     case LinkLayer::linux_sll2:
       if (frame.size() < kLinuxSll2HeaderBytes) return FrameKind::other;
-      return decode_by_ethertype(load_be16(frame, kLinuxSll2ProtocolOffset),
-                                 frame.subspan(kLinuxSll2HeaderBytes), out);
-    case LinkLayer::bsd_loopback: return decode_bsd_loopback(frame, out);
-    case LinkLayer::raw_ip: return decode_raw_ip(frame, out);
-    case LinkLayer::raw_ipv4: return decode_ipv4(frame, out);
+      return decode_by_ethertype(load_be16(frame, kLinuxSll2ProtocolOffset), frame.subspan(kLinuxSll2HeaderBytes), out);
+    case LinkLayer::bsd_loopback:
+      return decode_bsd_loopback(frame, out);
+    case LinkLayer::raw_ip:
+      return decode_raw_ip(frame, out);
+    case LinkLayer::raw_ipv4:
+      return decode_ipv4(frame, out);
   }
   return FrameKind::other;
 }
@@ -326,8 +334,7 @@ std::string link_type_text(int dlt) {
 // Advances `offset` past it; nullopt when the bytes do not form one.
 std::optional<std::string_view> read_osc_string(Bytes bytes, std::size_t& offset) {
   if (offset >= bytes.size()) return std::nullopt;
-  const auto terminator = std::find(bytes.begin() + static_cast<std::ptrdiff_t>(offset),
-                                    bytes.end(), std::uint8_t{0});
+  const auto terminator = std::find(bytes.begin() + static_cast<std::ptrdiff_t>(offset), bytes.end(), std::uint8_t{0});
   if (terminator == bytes.end()) return std::nullopt;
   const std::size_t length = static_cast<std::size_t>(terminator - bytes.begin()) - offset;
   const std::size_t padded = input::osc_string_size(length);
@@ -354,8 +361,8 @@ constexpr std::uint64_t kPcapRecordHeaderBytes = 16;
 constexpr std::size_t kMaxUnflushedRecords = 4096;
 
 struct PcapWriter::Impl {
-  PcapHandle dead;       // pcap_open_dead: carries link type, snapshot length, ns precision
-  PcapDumper dumper;     // the open file
+  PcapHandle dead;    // pcap_open_dead: carries link type, snapshot length, ns precision
+  PcapDumper dumper;  // the open file
   std::string path;
   std::vector<std::uint8_t> frame;  // reused so a steady stream does not allocate
   std::uint16_t next_ip_id = 0;     // wraps, as a sender's IP id does
@@ -380,16 +387,15 @@ bool PcapWriter::open(const std::string& path, std::string& error) {
   Impl& w = *impl_;
   w = Impl{};
   w.path = path;
-  w.dead.reset(pcap_open_dead_with_tstamp_precision(DLT_EN10MB, kWriteSnapshotLength,
-                                                    PCAP_TSTAMP_PRECISION_NANO));
+  w.dead.reset(pcap_open_dead_with_tstamp_precision(DLT_EN10MB, kWriteSnapshotLength, PCAP_TSTAMP_PRECISION_NANO));
   if (!w.dead) {
     error = path + ": cannot create a capture: libpcap has no nanosecond Ethernet writer";
     return false;
   }
   w.dumper.reset(pcap_dump_open(w.dead.get(), libpcap_path(path).c_str()));
   if (!w.dumper) {
-    error = path + ": cannot create capture file: " +
-            without_path_prefix(pcap_geterr(w.dead.get()), libpcap_path(path));
+    error =
+        path + ": cannot create capture file: " + without_path_prefix(pcap_geterr(w.dead.get()), libpcap_path(path));
     w.dead.reset();
     return false;
   }
@@ -465,7 +471,8 @@ void PcapWriter::flush() {
 void PcapWriter::fail(int error_number) {
   Impl& w = *impl_;
   if (w.error.empty()) {
-    w.error = w.path + ": writing the capture failed: " + (error_number != 0 ? std::strerror(error_number) : "write error");
+    w.error =
+        w.path + ": writing the capture failed: " + (error_number != 0 ? std::strerror(error_number) : "write error");
   }
   // What reached the file: every record flushed before, and of the later ones those that
   // end within the file's size (a write cut by a full disk or a size limit leaves part of
@@ -564,18 +571,16 @@ bool PcapReader::open(const std::string& path, std::string& error) {
   std::array<char, PCAP_ERRBUF_SIZE> errbuf{};
   // Nanosecond precision: libpcap scales microsecond files up, and nanosecond files
   // would otherwise be cut to microseconds.
-  r.handle.reset(pcap_open_offline_with_tstamp_precision(
-      libpcap_path(path).c_str(), PCAP_TSTAMP_PRECISION_NANO, errbuf.data()));
+  r.handle.reset(
+      pcap_open_offline_with_tstamp_precision(libpcap_path(path).c_str(), PCAP_TSTAMP_PRECISION_NANO, errbuf.data()));
   if (!r.handle) {
-    error = path + ": not a readable pcap or pcapng capture: " +
-            without_path_prefix(errbuf.data(), libpcap_path(path));
+    error = path + ": not a readable pcap or pcapng capture: " + without_path_prefix(errbuf.data(), libpcap_path(path));
     return false;
   }
   return r.accept_link(path, error);
 }
 
-bool PcapReader::open_memory(const std::uint8_t* bytes, std::size_t size, const std::string& name,
-                             std::string& error) {
+bool PcapReader::open_memory(const std::uint8_t* bytes, std::size_t size, const std::string& name, std::string& error) {
   Impl& r = *impl_;
   r = Impl{};
   r.path = name;
@@ -613,10 +618,18 @@ bool PcapReader::next(UdpDatagram& out) {
           out.time_ns = static_cast<std::int64_t>(header->ts.tv_sec) * kNanosPerSecond +
                         static_cast<std::int64_t>(header->ts.tv_usec);  // ns: NANO handle
           return true;
-        case FrameKind::non_udp: ++r.stats.skipped_non_udp; break;
-        case FrameKind::fragment: ++r.stats.skipped_fragments; break;
-        case FrameKind::ipv6: ++r.stats.skipped_ipv6; break;
-        case FrameKind::other: ++r.stats.skipped_other; break;
+        case FrameKind::non_udp:
+          ++r.stats.skipped_non_udp;
+          break;
+        case FrameKind::fragment:
+          ++r.stats.skipped_fragments;
+          break;
+        case FrameKind::ipv6:
+          ++r.stats.skipped_ipv6;
+          break;
+        case FrameKind::other:
+          ++r.stats.skipped_other;
+          break;
       }
       continue;
     }
@@ -624,8 +637,8 @@ bool PcapReader::next(UdpDatagram& out) {
     if (status != PCAP_ERROR_BREAK) {  // PCAP_ERROR_BREAK: a clean end of the file
       // libpcap found a partial record (a recording cut short) or an impossible one.
       r.stats.truncated = true;
-      r.warning = r.path + ": truncated or corrupt after record " +
-                  std::to_string(r.stats.records) + ": " + pcap_geterr(r.handle.get());
+      r.warning = r.path + ": truncated or corrupt after record " + std::to_string(r.stats.records) + ": " +
+                  pcap_geterr(r.handle.get());
     }
   }
   return false;
@@ -672,8 +685,8 @@ std::optional<OriginMarker> read_origin_marker(const UdpDatagram& d) {
   if (tags != kOriginOscTypeTags && !with_listening) return std::nullopt;
   if (offset + 8 > payload.size()) return std::nullopt;
   OriginMarker marker;
-  marker.origin_ns = static_cast<std::int64_t>((std::uint64_t{load_be32(payload, offset)} << 32) |
-                                               load_be32(payload, offset + 4));
+  marker.origin_ns =
+      static_cast<std::int64_t>((std::uint64_t{load_be32(payload, offset)} << 32) | load_be32(payload, offset + 4));
   offset += 8;
   if (!read_osc_string(payload, offset)) return std::nullopt;
   if (with_listening) {

@@ -99,7 +99,8 @@ int run_bench(const BenchOptions& o) {
   if (!sim::simd_target_available(o.simd)) {
     std::fprintf(stderr, "curtain bench: --simd %s is not available here; this machine runs:",
                  sim::simd_target_name(o.simd).data());
-    for (const sim::SimdTarget t : sim::available_simd_targets()) std::fprintf(stderr, " %s", sim::simd_target_name(t).data());
+    for (const sim::SimdTarget t : sim::available_simd_targets())
+      std::fprintf(stderr, " %s", sim::simd_target_name(t).data());
     std::fprintf(stderr, "\n");
     return 2;
   }
@@ -132,7 +133,8 @@ int run_bench(const BenchOptions& o) {
   const double ns_per_step = blocks[2];
   std::printf("curtain,%d,%d,%d,%d,%.1f,%.3f\n", o.width, o.height, o.iterations, steps, ns_per_step,
               ns_per_step / (static_cast<double>(links) * o.iterations));
-  std::fprintf(stderr, "# curtain %dx%d K=%d threads=%d pointers=%d simd=%s: links %lld -> %zu live (tears %llu), "
+  std::fprintf(stderr,
+               "# curtain %dx%d K=%d threads=%d pointers=%d simd=%s: links %lld -> %zu live (tears %llu), "
                "steps run %lld, blocks ns/step min %.0f max %.0f\n",
                o.width, o.height, o.iterations, o.threads, o.pointers,
                sim::simd_target_name(simulation.simd_target()).data(), links, simulation.cloth().links_alive(),

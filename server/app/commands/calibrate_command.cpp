@@ -1,28 +1,28 @@
 #include "calibrate_command.hpp"
 
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
 #include <optional>
 #include <thread>
-#include <unistd.h>
 
+#include "curtain/app/frontend.hpp"
+#include "curtain/app/output_files.hpp"
 #include "curtain/app/startup.hpp"
 #include "curtain/config/save.hpp"
-#include "curtain/util/safe_write.hpp"
 #include "curtain/config/schema.hpp"
 #include "curtain/input/calibrator.hpp"
 #include "curtain/input/osc_decoder.hpp"
-#include "curtain/pcap/pcap_file.hpp"
 #include "curtain/input/udp_listener.hpp"
-#include "curtain/app/frontend.hpp"
+#include "curtain/pcap/pcap_file.hpp"
+#include "curtain/util/format.hpp"
 #include "curtain/util/line_writer.hpp"
 #include "curtain/util/logger.hpp"
-#include "curtain/app/output_files.hpp"
+#include "curtain/util/safe_write.hpp"
 #include "curtain/util/seconds.hpp"
 #include "curtain/util/signals.hpp"
-#include "curtain/util/format.hpp"
 
 namespace curtain::app {
 
@@ -76,12 +76,13 @@ class CalibrationFeed final : public input::SourceSink, public input::ControlSin
     const std::string hand = input::format_ipv4(o.sender.address) + ":" + std::to_string(o.sender.port) + ":" +
                              std::string(o.user) + ":" + std::string(o.joint);
     last_ns_ = o.time_ns;
-    if (const auto at = input::map_to_world(ranges_, context_, o.x, o.y)) remember_hand(hand, {at->x, at->y}, o.time_ns);
+    if (const auto at = input::map_to_world(ranges_, context_, o.x, o.y))
+      remember_hand(hand, {at->x, at->y}, o.time_ns);
     const std::size_t target = calibrator_.current();
     if (calibrator_.observe(hand, o.x, o.y, o.time_ns)) {
       const input::PointPair& p = calibrator_.pairs().back();
       log_.info(util::format_text("target %zu of %zu taken: raw (%.4g, %.4g) from %s", target + 1,
-                            calibrator_.targets().size(), p.from.x, p.from.y, hand.c_str()));
+                                  calibrator_.targets().size(), p.from.x, p.from.y, hand.c_str()));
     }
   }
 
@@ -146,7 +147,8 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
   const std::optional<Target> target = resolve(o.dialect, cfg);
   if (!target) {
     std::string names;
-    for (const input::Dialect d : input::kOscDialects) names += std::string(names.empty() ? "" : ", ") + input::dialect_name(d);
+    for (const input::Dialect d : input::kOscDialects)
+      names += std::string(names.empty() ? "" : ", ") + input::dialect_name(d);
     log.error("calibrate: --dialect " + config::echo(o.dialect) + " is not a dialect; one of " + names +
               ", or custom.<name> for a [custom.<name>] table of the config");
     return 2;
@@ -185,8 +187,8 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
   const float width = cfg.sim.world.width, height = cfg.sim.world.height;
   // The still radius in raw units, through the ranges' scale (a still hand's jitter is a
   // few px of the picture whatever the bridge's unit).
-  const double raw_per_px = std::min(std::abs(mapping.x_max - mapping.x_min) / width,
-                                     std::abs(mapping.y_max - mapping.y_min) / height);
+  const double raw_per_px =
+      std::min(std::abs(mapping.x_max - mapping.x_min) / width, std::abs(mapping.y_max - mapping.y_min) / height);
   input::CalibratorSettings settings;
   settings.hold_ns = util::seconds_to_ns(o.hold_s);
   settings.still_radius = o.still_px * raw_per_px;
@@ -208,8 +210,8 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
     const std::size_t i = calibrator.current();
     const input::PlanePoint& t = calibrator.targets()[i];
     log.info(util::format_text("target %zu of %zu: hold one %s hand still for %.3g s at (%.0f, %.0f) px%s", i + 1,
-                         calibrator.targets().size(), o.dialect.c_str(), o.hold_s, t.x, t.y,
-                         corner_name(i, calibrator.targets().size())));
+                               calibrator.targets().size(), o.dialect.c_str(), o.hold_s, t.x, t.y,
+                               corner_name(i, calibrator.targets().size())));
   };
 
   bool stopped = false;
@@ -244,17 +246,16 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
     if (frontend && !frontend->has_window()) frontend.reset();
     const std::int64_t origin = steady_ns();
     input::UdpListener listener(
-        cfg.input.osc,
-        input::UdpListener::Callbacks{
-            [&](const std::uint8_t* d, std::size_t n, const input::Sender& from, std::int64_t steady, auto&&...) {
-              std::lock_guard lock(mutex);
-              decoder.decode(d, n, from, steady - origin);
-            },
-            [&](std::int64_t steady) {
-              std::lock_guard lock(mutex);
-              decoder.expire(steady - origin);
-            },
-            listener_log(log)});
+        cfg.input.osc, input::UdpListener::Callbacks{[&](const std::uint8_t* d, std::size_t n,
+                                                         const input::Sender& from, std::int64_t steady, auto&&...) {
+                                                       std::lock_guard lock(mutex);
+                                                       decoder.decode(d, n, from, steady - origin);
+                                                     },
+                                                     [&](std::int64_t steady) {
+                                                       std::lock_guard lock(mutex);
+                                                       decoder.expire(steady - origin);
+                                                     },
+                                                     listener_log(log)});
     listener.start();
     if (listener.bound_ports().empty()) {
       log.error("calibrate: no OSC port could be bound (osc.ports), so no hand can be heard");
@@ -287,12 +288,13 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
         }
         render::CalibrationScreen& screen = hud.input.calibration;
         screen.active = true;
-        for (const auto& t : calibrator.targets()) screen.targets.push_back({static_cast<float>(t.x), static_cast<float>(t.y)});
+        for (const auto& t : calibrator.targets())
+          screen.targets.push_back({static_cast<float>(t.x), static_cast<float>(t.y)});
         screen.taken = calibrator.taken();
         screen.progress = static_cast<float>(calibrator.progress());
         screen.hands = feed.hands(now);
-        screen.message = util::format_text("hold one hand still on target %zu of %zu for %.3g s", calibrator.current() + 1,
-                                     calibrator.targets().size(), o.hold_s);
+        screen.message = util::format_text("hold one hand still on target %zu of %zu for %.3g s",
+                                           calibrator.current() + 1, calibrator.targets().size(), o.hold_s);
       }
       if (now >= give_up || signals.stop_requested()) {
         stopped = signals.stop_requested();
@@ -320,9 +322,10 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
 
   if (!calibrator.done()) {
     log.error(util::format_text("calibrate: no fit: %zu of %zu targets taken (%s)", calibrator.taken(),
-                          calibrator.targets().size(),
-                          stopped ? "stopped" : !o.session.empty() ? "the recording ended or passed --timeout-s"
-                                                                   : "--timeout-s passed"));
+                                calibrator.targets().size(),
+                                stopped              ? "stopped"
+                                : !o.session.empty() ? "the recording ended or passed --timeout-s"
+                                                     : "--timeout-s passed"));
     return 1;
   }
   const std::optional<input::HomographyFit> fit = calibrator.fit();
@@ -332,9 +335,9 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
   }
   const std::string key = target->key_prefix + "transform";
   const std::string text = transform_text(fit->h);
-  log.info(util::format_text("fit from %zu points: residual %.2f px RMS, %.2f px at worst%s", calibrator.pairs().size(),
-                       fit->rms_px, fit->max_px,
-                       calibrator.pairs().size() == 4 ? " (four points fit exactly; --points 9 measures the error)" : ""));
+  log.info(util::format_text(
+      "fit from %zu points: residual %.2f px RMS, %.2f px at worst%s", calibrator.pairs().size(), fit->rms_px,
+      fit->max_px, calibrator.pairs().size() == 4 ? " (four points fit exactly; --points 9 measures the error)" : ""));
   const config::SaveResult saved = config::save_keys(write_to, {{key, text}});
   if (!saved.ok) {
     log.error("calibrate: " + saved.error);

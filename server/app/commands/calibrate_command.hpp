@@ -22,19 +22,18 @@ class SignalWatch;
 
 namespace curtain::app {
 
-
 struct CalibrateOptions {
   std::string dialect;      // a built-in dialect's name, or custom.<name>
   std::string config_path;  // read, and written when there is no --out
   std::vector<std::string> sets;
-  std::string out_path;     // where the transform goes (created, or edited in place)
+  std::string out_path;  // where the transform goes (created, or edited in place)
   bool headless = false;
-  std::string session;      // fit from this recording instead of live input
-  double timeout_s = 120.0; // give up after this long (wall time live, session time from a recording)
-  int points = 4;           // 4: the corners; 9: a 3 x 3 grid, fitted by least squares
-  double still_px = 12.0;   // how far a held hand may wander, world px (through the ranges)
-  double hold_s = 1.0;      // how long a hand holds still on a target
-  std::string screenshot;   // with a window: the last frame as PNG at exit
+  std::string session;       // fit from this recording instead of live input
+  double timeout_s = 120.0;  // give up after this long (wall time live, session time from a recording)
+  int points = 4;            // 4: the corners; 9: a 3 x 3 grid, fitted by least squares
+  double still_px = 12.0;    // how far a held hand may wander, world px (through the ranges)
+  double hold_s = 1.0;       // how long a hand holds still on a target
+  std::string screenshot;    // with a window: the last frame as PNG at exit
 };
 
 int run_calibrate(const CalibrateOptions& options, util::Logger& log, util::SignalWatch& signals);

@@ -13,15 +13,15 @@
 
 #include "bench_command.hpp"
 #include "calibrate_command.hpp"
+#include "curtain/config/load.hpp"
+#include "curtain/sim/simd.hpp"
 #include "curtain/util/logger.hpp"
+#include "curtain/util/seconds.hpp"
+#include "curtain/util/signals.hpp"
 #include "monitor_command.hpp"
 #include "replay_command.hpp"
 #include "run_command.hpp"
-#include "curtain/util/seconds.hpp"
-#include "curtain/util/signals.hpp"
 #include "sweep_command.hpp"
-#include "curtain/config/load.hpp"
-#include "curtain/sim/simd.hpp"
 
 namespace {
 
@@ -79,57 +79,76 @@ int main(int argc, char** argv) {
   add_config_options(*run_cmd, run.config_path, run.sets);
   run_cmd->add_flag("--headless", run.headless, "no window, no GL: the server part only");
   run_cmd->add_option("--duration", run.duration_s, "stop after S wall-clock seconds (0: until signalled)")
-      ->type_name("S")->check(seconds(false));
+      ->type_name("S")
+      ->check(seconds(false));
   double stop_at = -1.0;
   run_cmd->add_option("--stop-at", stop_at, "stop at exactly sim time S (substep ceil(S/h))")
-      ->type_name("S")->check(seconds(false));
-  run_cmd->add_option("--record", run.record_path, "record every datagram received to a pcap file")->type_name("F.pcap");
+      ->type_name("S")
+      ->check(seconds(false));
+  run_cmd->add_option("--record", run.record_path, "record every datagram received to a pcap file")
+      ->type_name("F.pcap");
   run_cmd->add_option("--state-out", run.state_out, "write the state file at exit")->type_name("F.json");
   run_cmd->add_option("--screenshot", run.screenshot, "write the last frame as PNG")->type_name("F.png");
 
   app::ReplayOptions replay;
-  CLI::App* replay_cmd = cli.add_subcommand("replay", "replay a recorded session (pcap or pcapng) through the same decode and sim");
+  CLI::App* replay_cmd =
+      cli.add_subcommand("replay", "replay a recorded session (pcap or pcapng) through the same decode and sim");
   replay_cmd->add_option("file", replay.capture_path, "capture file")->required();
   add_config_options(*replay_cmd, replay.config_path, replay.sets);
   replay_cmd->add_option("--state-out", replay.state_out, "write the state file at the end")->type_name("F.json");
   replay_cmd->add_flag("--realtime", replay.realtime, "pace by the recorded times (default: as fast as possible)");
   replay_cmd->add_flag("--window", replay.window, "show it in a window (paced in real time)");
   replay_cmd->add_option("--tail", replay.tail_s, "run this long past the last packet, seconds")
-      ->type_name("S")->check(seconds(false));
+      ->type_name("S")
+      ->check(seconds(false));
   double replay_stop_at = -1.0;
   replay_cmd->add_option("--stop-at", replay_stop_at, "stop at exactly sim time S")
-      ->type_name("S")->check(seconds(false));
+      ->type_name("S")
+      ->check(seconds(false));
   replay_cmd->add_option("--screenshot", replay.screenshot, "write the last frame as PNG")->type_name("F.png");
-  replay_cmd->add_option("--ports", replay.ports,
-                         "decode datagrams to these ports: any, or a list like 12345,7110 (default: the ports curtain "
-                         "recorded on, else osc.ports)")
+  replay_cmd
+      ->add_option("--ports", replay.ports,
+                   "decode datagrams to these ports: any, or a list like 12345,7110 (default: the ports curtain "
+                   "recorded on, else osc.ports)")
       ->type_name("any|LIST");
 
   app::SweepOptions sweep;
   CLI::App* sweep_cmd = cli.add_subcommand("sweep", "measure the speed/accuracy trade over timesteps and iterations");
   add_config_options(*sweep_cmd, sweep.config_path, sweep.sets);
-  sweep_cmd->add_option("--session", sweep.session, "replay this recording as the input of every run")->type_name("F.pcap");
+  sweep_cmd->add_option("--session", sweep.session, "replay this recording as the input of every run")
+      ->type_name("F.pcap");
   sweep_cmd->add_option("--scene", sweep.scene, "built-in scene without --session: settle (no hands) or hands")
       ->type_name("NAME");
-  sweep_cmd->add_option("--timesteps-ms", sweep.timesteps_ms, "timesteps h to try, ms")->delimiter(',')->type_name("LIST");
-  sweep_cmd->add_option("--iterations", sweep.iterations, "iteration counts K to try")->delimiter(',')->type_name("LIST");
+  sweep_cmd->add_option("--timesteps-ms", sweep.timesteps_ms, "timesteps h to try, ms")
+      ->delimiter(',')
+      ->type_name("LIST");
+  sweep_cmd->add_option("--iterations", sweep.iterations, "iteration counts K to try")
+      ->delimiter(',')
+      ->type_name("LIST");
   sweep_cmd->add_option("--seconds", sweep.seconds, "sim time of every run")->check(seconds(true));
   sweep_cmd->add_option("--csv", sweep.csv_path, "CSV output, one row per run")->required()->type_name("F");
   sweep_cmd->add_option("--plot", sweep.plot_path, "error against cost, as PNG (gnuplot)")->type_name("F.png");
-  sweep_cmd->add_option("--budget-ms", sweep.budget_ms, "cost budget per frame at 60 fps, ms")->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("--budget-ms", sweep.budget_ms, "cost budget per frame at 60 fps, ms")
+      ->check(CLI::PositiveNumber);
   sweep_cmd->add_option("--error-budget", sweep.error_budget_px, "RMS error budget, px")->check(CLI::PositiveNumber);
   sweep_cmd->add_option("--repeats", sweep.repeats, "timing repeats per run")->check(CLI::Range(1, 100));
-  sweep_cmd->add_option("--horizon", sweep.horizon_s, "restart every run from the reference every S s, compare at each window's end")
-      ->check(seconds(true))->type_name("S");
+  sweep_cmd
+      ->add_option("--horizon", sweep.horizon_s,
+                   "restart every run from the reference every S s, compare at each window's end")
+      ->check(seconds(true))
+      ->type_name("S");
   std::string sweep_grid;
-  sweep_cmd->add_option("--grid", sweep_grid, "particles, WxH (as --set cloth.columns=W --set cloth.rows=H)")->type_name("WxH");
+  sweep_cmd->add_option("--grid", sweep_grid, "particles, WxH (as --set cloth.columns=W --set cloth.rows=H)")
+      ->type_name("WxH");
 
   app::BenchOptions bench;
   std::string grid = "256x256";
-  CLI::App* bench_cmd = cli.add_subcommand("bench", "time full steps on the peers' schedule; prints curtain,W,H,K,N,ns_per_step,ns_per_link_iter");
+  CLI::App* bench_cmd = cli.add_subcommand(
+      "bench", "time full steps on the peers' schedule; prints curtain,W,H,K,N,ns_per_step,ns_per_link_iter");
   bench_cmd->add_option("--grid", grid, "particles, WxH")->type_name("WxH");
   bench_cmd->add_option("--iterations", bench.iterations, "K")->check(CLI::Range(1, 1000));
-  bench_cmd->add_option("--steps", bench.steps, "steps per timed block (default max(10, 1300000/links))")->check(CLI::Range(1, 100000000));
+  bench_cmd->add_option("--steps", bench.steps, "steps per timed block (default max(10, 1300000/links))")
+      ->check(CLI::Range(1, 100000000));
   bench_cmd->add_option("--threads", bench.threads, "threads")->check(CLI::Range(1, 64));
   bench_cmd->add_option("--pointers", bench.pointers, "hands moving over the cloth on a fixed schedule (influence)")
       ->check(CLI::Range(0, 1024));
@@ -137,7 +156,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> simd_names;
   for (const sim::SimdTargetName& n : sim::kSimdTargetNames) simd_names.emplace_back(n.name);
   bench_cmd->add_option("--simd", bench_simd, "the kernels' vector instructions (auto: the best this CPU has)")
-      ->check(CLI::IsMember(simd_names))->type_name("TARGET");
+      ->check(CLI::IsMember(simd_names))
+      ->type_name("TARGET");
   bool list_simd = false;
   bench_cmd->add_flag("--list-simd", list_simd, "print the vector targets this CPU runs, best first, and exit");
 
@@ -146,13 +166,15 @@ int main(int argc, char** argv) {
       "monitor", "print what curtain makes of the OSC arriving, one JSON line per sample (no simulation)");
   add_config_options(*monitor_cmd, monitor.config_path, monitor.sets);
   monitor_cmd->add_option("--duration", monitor.duration_s, "stop after S seconds (0: until signalled)")
-      ->type_name("S")->check(seconds(false));
+      ->type_name("S")
+      ->check(seconds(false));
 
   app::CalibrateOptions calibrate;
   CLI::App* calibrate_cmd = cli.add_subcommand(
       "calibrate", "fit mapping.<dialect>.transform from hands held on four targets, and write it into the config");
   calibrate_cmd->add_option("--dialect", calibrate.dialect, "the mapping to calibrate: a dialect, or custom.<name>")
-      ->required()->type_name("D");
+      ->required()
+      ->type_name("D");
   add_config_options(*calibrate_cmd, calibrate.config_path, calibrate.sets);
   calibrate_cmd->add_option("--out", calibrate.out_path, "write the transform here (default: edit --config in place)")
       ->type_name("F.toml");
@@ -160,17 +182,20 @@ int main(int argc, char** argv) {
   calibrate_cmd->add_option("--session", calibrate.session, "fit from a recording instead of live input")
       ->type_name("F.pcap");
   calibrate_cmd->add_option("--timeout-s", calibrate.timeout_s, "give up after S seconds (exit 1)")
-      ->type_name("S")->check(seconds(true));
+      ->type_name("S")
+      ->check(seconds(true));
   calibrate_cmd->add_option("--points", calibrate.points, "4: the corners; 9: a 3 x 3 grid, fitted by least squares")
       ->check(CLI::IsMember({4, 9}));
   calibrate_cmd->add_option("--still-px", calibrate.still_px, "how far a held hand may wander, world px")
       ->check(CLI::PositiveNumber);
   calibrate_cmd->add_option("--hold-s", calibrate.hold_s, "how long a hand holds still on a target, s")
       ->check(seconds(true));
-  calibrate_cmd->add_option("--screenshot", calibrate.screenshot, "with a window: the last frame as PNG")->type_name("F.png");
+  calibrate_cmd->add_option("--screenshot", calibrate.screenshot, "with a window: the last frame as PNG")
+      ->type_name("F.png");
 
   std::string check_path;
-  CLI::App* check_cmd = cli.add_subcommand("check-config", "validate a config file: exit 0 when valid, 2 with F:LINE:COL: message when not");
+  CLI::App* check_cmd = cli.add_subcommand(
+      "check-config", "validate a config file: exit 0 when valid, 2 with F:LINE:COL: message when not");
   check_cmd->add_option("file", check_path, "config file")->required();
   std::vector<std::string> check_sets;
   check_cmd->add_option("--set", check_sets, "also apply overrides")->type_name("K=V");
@@ -183,9 +208,8 @@ int main(int argc, char** argv) {
   // `run` is the default subcommand.
   std::vector<std::string> args(argv + 1, argv + argc);
   const bool has_subcommand =
-      !args.empty() && (args[0] == "run" || args[0] == "bench" || args[0] == "check-config" ||
-                        args[0] == "config" || args[0] == "replay" || args[0] == "sweep" || args[0] == "monitor" ||
-                        args[0] == "calibrate" ||
+      !args.empty() && (args[0] == "run" || args[0] == "bench" || args[0] == "check-config" || args[0] == "config" ||
+                        args[0] == "replay" || args[0] == "sweep" || args[0] == "monitor" || args[0] == "calibrate" ||
                         args[0] == "-h" || args[0] == "--help" || args[0] == "--version");
   if (!has_subcommand) args.insert(args.begin(), "run");
   std::reverse(args.begin(), args.end());  // CLI11 takes a reversed vector
@@ -219,7 +243,8 @@ int main(int argc, char** argv) {
         return 2;
       }
       // Before the user's --set, which may still override either.
-      sweep.sets.insert(sweep.sets.begin(), {"cloth.columns=" + std::to_string(columns), "cloth.rows=" + std::to_string(rows)});
+      sweep.sets.insert(sweep.sets.begin(),
+                        {"cloth.columns=" + std::to_string(columns), "cloth.rows=" + std::to_string(rows)});
     }
     return app::run_sweep(sweep, log);
   }

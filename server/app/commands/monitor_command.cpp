@@ -1,15 +1,15 @@
 #include "monitor_command.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <thread>
-#include <unistd.h>
 
+#include "curtain/app/monitor_printer.hpp"
 #include "curtain/app/startup.hpp"
 #include "curtain/input/udp_listener.hpp"
 #include "curtain/util/line_writer.hpp"
 #include "curtain/util/logger.hpp"
-#include "curtain/app/monitor_printer.hpp"
 #include "curtain/util/signals.hpp"
 
 namespace curtain::app {
@@ -61,17 +61,15 @@ int run_monitor(const MonitorOptions& o, util::Logger& log, util::SignalWatch& s
   // Everything below runs on the listener's one network thread, so the decoder, the
   // printer and the writer need no lock.
   input::UdpListener listener(
-      cfg.input.osc,
-      input::UdpListener::Callbacks{
-          [&](const std::uint8_t* d, std::size_t n, const input::Sender& from, std::int64_t steady, auto&&...) {
-            printer.datagram(decoder, d, n, from, steady - origin);
-          },
-          [&](std::int64_t steady) {
-            decoder.expire(steady - origin);
-            drops.maybe_print(printer, steady - origin, heard->kernel_dropped(), out.dropped());
-            out.pump();
-          },
-          listener_log(log)});
+      cfg.input.osc, input::UdpListener::Callbacks{
+                         [&](const std::uint8_t* d, std::size_t n, const input::Sender& from, std::int64_t steady,
+                             auto&&...) { printer.datagram(decoder, d, n, from, steady - origin); },
+                         [&](std::int64_t steady) {
+                           decoder.expire(steady - origin);
+                           drops.maybe_print(printer, steady - origin, heard->kernel_dropped(), out.dropped());
+                           out.pump();
+                         },
+                         listener_log(log)});
   heard = &listener;
   signals.stop_after(o.duration_s);  // --duration: the same flag as SIGTERM
   listener.start();
@@ -83,9 +81,8 @@ int run_monitor(const MonitorOptions& o, util::Logger& log, util::SignalWatch& s
   for (const auto p : listener.bound_ports()) ports += (ports.empty() ? "" : ", ") + std::to_string(p);
   log.info("monitor listening on " + cfg.input.osc.bind + " port(s) " + ports + ": one JSON line per sample on stdout");
   // The watcher's deadline is what ends it; this is the same end, should the watcher be missing.
-  const auto end = std::chrono::steady_clock::now() +
-                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                       std::chrono::duration<double>(std::min(o.duration_s, 3.0e9)));
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                          std::chrono::duration<double>(std::min(o.duration_s, 3.0e9)));
   while (!signals.stop_requested() && (o.duration_s <= 0.0 || std::chrono::steady_clock::now() < end)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

@@ -15,7 +15,6 @@ class SignalWatch;
 
 namespace curtain::app {
 
-
 struct MonitorOptions {
   std::string config_path;
   std::vector<std::string> sets;

@@ -14,13 +14,13 @@
 #include <cstdlib>
 #include <thread>
 
-#include "curtain/config/load.hpp"
 #include "curtain/app/frontend.hpp"
 #include "curtain/app/output_files.hpp"
 #include "curtain/app/replay_session.hpp"
-#include "curtain/util/seconds.hpp"
 #include "curtain/app/state_file.hpp"
+#include "curtain/config/load.hpp"
 #include "curtain/util/format.hpp"
+#include "curtain/util/seconds.hpp"
 
 namespace curtain::app {
 
@@ -80,8 +80,9 @@ int run_replay(const ReplayOptions& o, util::Logger& log, util::SignalWatch* sig
   }
   Runtime& runtime = session->runtime();
   if (signals) runtime.controller().set_abandon_flag(&signals->stop_flag());
-  const std::int64_t end_ns = o.stop_at_s ? util::seconds_to_ns(*o.stop_at_s)
-                                          : util::saturating_add(session->last_packet_ns(), util::seconds_to_ns(o.tail_s));
+  const std::int64_t end_ns = o.stop_at_s
+                                  ? util::seconds_to_ns(*o.stop_at_s)
+                                  : util::saturating_add(session->last_packet_ns(), util::seconds_to_ns(o.tail_s));
   log.info("replaying " + o.capture_path + ": " + std::to_string(session->replayable()) + " datagrams over " +
            util::format_text("%.2f s of sim time", static_cast<double>(end_ns) * 1e-9));
   runtime.attach(open_frontend(cfg, o.window, "replaying headless", log, loaded.images));
@@ -115,8 +116,8 @@ int run_replay(const ReplayOptions& o, util::Logger& log, util::SignalWatch* sig
       const double wall = std::chrono::duration<double>(now - wall_start).count();
       const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
       log.info(util::format_text("replay: %.0f%% (sim %.1f s of %.1f s, %.1fx real time)",
-                           100.0 * simulated / (static_cast<double>(end_ns) * 1e-9), simulated,
-                           static_cast<double>(end_ns) * 1e-9, simulated / wall));
+                                 100.0 * simulated / (static_cast<double>(end_ns) * 1e-9), simulated,
+                                 static_cast<double>(end_ns) * 1e-9, simulated / wall));
       next_progress = now + std::chrono::duration<double>(kProgressEveryS);
     }
     if (signals && signals->stop_requested()) {
@@ -131,7 +132,7 @@ int run_replay(const ReplayOptions& o, util::Logger& log, util::SignalWatch* sig
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
   log.info(util::format_text("replayed %.2f s of sim time in %.3f s (%.1fx real time)", simulated, wall,
-                       wall > 0 ? simulated / wall : 0.0));
+                             wall > 0 ? simulated / wall : 0.0));
 
   int exit_code = 0;
   if (!o.screenshot.empty() && !runtime.screenshot(o.screenshot, error)) {

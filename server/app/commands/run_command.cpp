@@ -4,28 +4,28 @@
 // changes it only by posting to that thread. docs/architecture.md, Threads.
 #include "run_command.hpp"
 
+#include <sys/stat.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <sys/stat.h>
 #include <thread>
 
+#include "curtain/app/frontend.hpp"
+#include "curtain/app/output_files.hpp"
+#include "curtain/app/recording.hpp"
+#include "curtain/app/runtime.hpp"
+#include "curtain/app/startup.hpp"
+#include "curtain/app/state_file.hpp"
 #include "curtain/config/load.hpp"
 #include "curtain/input/net_address.hpp"
 #include "curtain/input/osc_encode.hpp"
-#include "curtain/pcap/pcap_file.hpp"
 #include "curtain/input/udp_listener.hpp"
-#include "curtain/app/startup.hpp"
-#include "curtain/app/frontend.hpp"
-#include "curtain/app/output_files.hpp"
-#include "curtain/util/rate_limiter.hpp"
-#include "curtain/app/recording.hpp"
-#include "curtain/app/runtime.hpp"
-#include "curtain/app/state_file.hpp"
+#include "curtain/pcap/pcap_file.hpp"
 #include "curtain/util/format.hpp"
+#include "curtain/util/rate_limiter.hpp"
 
 namespace curtain::app {
 
@@ -44,7 +44,7 @@ constexpr std::int64_t kSecond = 1'000'000'000;
 constexpr std::int64_t kKeepaliveNs = 2 * kSecond;
 constexpr std::int64_t kReloadCheckNs = kSecond;
 constexpr std::int64_t kRejectionLogNs = 10 * kSecond;
-constexpr std::int64_t kNetworkWaitNs = 5'000'000;      // longest wait for an in-flight datagram
+constexpr std::int64_t kNetworkWaitNs = 5'000'000;  // longest wait for an in-flight datagram
 
 bool is_loopback(const std::string& address) {
   const auto a = input::parse_ipv4(address);
@@ -61,7 +61,7 @@ std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(std::llrou
 
 // The settings the network thread reads. It has its own copy; a change is posted to it.
 struct NetworkSettings {
-  std::uint32_t bind_address = 0x7f000001;  // osc.bind: the recorded datagrams' destination
+  std::uint32_t bind_address = 0x7f000001;   // osc.bind: the recorded datagrams' destination
   std::optional<input::Endpoint> keepalive;  // osc.synapse_keepalive
   RecordLimits record;                       // record.*
 
@@ -152,8 +152,8 @@ class LiveServer {
   NetworkThreadState net_;  // the network thread's, while it runs
   std::unique_ptr<input::UdpListener> listener_;
   std::vector<input::Endpoint> event_targets_;  // main thread
-  util::RateLimiter reply_limit_;  // control.max_replies_per_s
-  util::RateLimiter event_limit_;  // events.max_per_s
+  util::RateLimiter reply_limit_;               // control.max_replies_per_s
+  util::RateLimiter event_limit_;               // events.max_per_s
   OutboundCounters outbound_;
   sim::TearTally pending_tears_;  // tears not yet sent (held back by the event rate)
   std::vector<input::SourceEvent> events_;
@@ -183,8 +183,8 @@ void LiveServer::config_changed(const config::Config& c) {
   }
 }
 
-void LiveServer::on_datagram(const std::uint8_t* data, std::size_t size, const input::Sender& from,
-                             std::int64_t steady, std::int64_t received_steady) {
+void LiveServer::on_datagram(const std::uint8_t* data, std::size_t size, const input::Sender& from, std::int64_t steady,
+                             std::int64_t received_steady) {
   const std::int64_t run_ns = steady - origin_steady_;
   if (net_.recording.is_open()) {
     pcap::UdpDatagram d;
@@ -289,13 +289,14 @@ void LiveServer::check_reload(std::int64_t now) {
   // never here on the frame loop's thread.
   config::LoadResult loaded = config::load(options_.config_path, options_.sets, config::ImageCheck::header);
   if (!loaded.ok()) {
-    log_.warn("config " + options_.config_path + " changed but is invalid; keeping the running config: " +
-              loaded.errors.front().str());
+    log_.warn("config " + options_.config_path +
+              " changed but is invalid; keeping the running config: " + loaded.errors.front().str());
     return;
   }
   log_.info("config " + options_.config_path + " changed: reloaded");
   const config::Config& running = runtime_.config();
-  if (loaded.config.input.osc.ports != running.input.osc.ports || loaded.config.input.osc.bind != running.input.osc.bind) {
+  if (loaded.config.input.osc.ports != running.input.osc.ports ||
+      loaded.config.input.osc.bind != running.input.osc.bind) {
     log_.warn("osc.bind and osc.ports take effect at the next start");
   }
   runtime_.reload(loaded.config, "reload of " + options_.config_path);
@@ -349,12 +350,9 @@ void LiveServer::start_listener() {
   const config::Config& cfg = runtime_.config();
   listener_ = std::make_unique<input::UdpListener>(
       cfg.input.osc,
-      input::UdpListener::Callbacks{
-          [this](const std::uint8_t* d, std::size_t n, const input::Sender& f, std::int64_t t, std::int64_t r) {
-            on_datagram(d, n, f, t, r);
-          },
-          [this](std::int64_t t) { on_tick(t); },
-          listener_log(log_)});
+      input::UdpListener::Callbacks{[this](const std::uint8_t* d, std::size_t n, const input::Sender& f, std::int64_t t,
+                                           std::int64_t r) { on_datagram(d, n, f, t, r); },
+                                    [this](std::int64_t t) { on_tick(t); }, listener_log(log_)});
   listener_->start();  // from here on net_ is the network thread's
   if (!cfg.input.osc.ports.empty() && listener_->bound_ports().empty()) {
     log_.warn("no OSC port could be bound: only the mouse drives the curtain");
@@ -435,7 +433,8 @@ int LiveServer::run(util::SignalWatch& signals) {
   runtime_.controller().set_abandon_flag(&signals.stop_flag());
   if (!attach_frontend(signals)) return signals.stop_requested() ? 0 : 1;
   if (!is_loopback(cfg.input.osc.bind)) {
-    log_.warn("osc.bind is " + cfg.input.osc.bind + ", not loopback: anyone on that network can send input. "
+    log_.warn("osc.bind is " + cfg.input.osc.bind +
+              ", not loopback: anyone on that network can send input. "
               "Limit it with input.allow; control is limited to control.allow");
   }
 
@@ -446,7 +445,8 @@ int LiveServer::run(util::SignalWatch& signals) {
   signals.stop_after(options_.duration_s);
   if (!start_recording()) return 1;
   start_listener();
-  log_.info("curtain running: " + std::to_string(cfg.sim.cloth.columns) + "x" + std::to_string(sim::cloth_rows(cfg.sim.cloth, cfg.sim.world)) +
+  log_.info("curtain running: " + std::to_string(cfg.sim.cloth.columns) + "x" +
+            std::to_string(sim::cloth_rows(cfg.sim.cloth, cfg.sim.world)) +
             " cloth, h = " + std::to_string(static_cast<double>(cfg.sim.step.timestep_ns) * 1e-6).substr(0, 5) +
             " ms, K = " + std::to_string(cfg.sim.step.iterations));
 

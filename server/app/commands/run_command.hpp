@@ -13,8 +13,8 @@ struct RunOptions {
   std::string config_path;
   std::vector<std::string> sets;
   bool headless = false;
-  double duration_s = 0.0;           // wall-clock seconds; 0 = until signalled
-  std::optional<double> stop_at_s;   // stop at exactly this sim time
+  double duration_s = 0.0;          // wall-clock seconds; 0 = until signalled
+  std::optional<double> stop_at_s;  // stop at exactly this sim time
   std::string record_path;
   std::string state_out;
   std::string screenshot;

@@ -29,13 +29,13 @@
 #include <memory>
 #include <vector>
 
-#include "curtain/util/safe_write.hpp"
 #include "curtain/app/output_files.hpp"
 #include "curtain/app/sweep_measure.hpp"
 #include "curtain/app/sweep_report.hpp"
 #include "curtain/app/sweep_scene.hpp"
-#include "curtain/util/format.hpp"
 #include "curtain/config/load.hpp"
+#include "curtain/util/format.hpp"
+#include "curtain/util/safe_write.hpp"
 
 namespace curtain::app {
 
@@ -54,7 +54,6 @@ constexpr int kMaxIterations = 1000;
 constexpr std::int64_t kReferenceMinTimestepNs = 500'000;
 constexpr int kReferenceMinIterations = 50;
 
-
 // Checks the numbers a user can get wrong; returns "" or what is wrong.
 std::string check_options(const SweepOptions& o) {
   if (o.csv_path.empty()) return "--csv F is required";
@@ -72,7 +71,7 @@ std::string check_options(const SweepOptions& o) {
   for (double h : o.timesteps_ms) {
     if (!std::isfinite(h) || h < kMinTimestepMs || h > kMaxTimestepMs) {
       return util::format_text("--timesteps-ms: %g is outside [%g, %g] ms (sim.timestep_ms's range)", h, kMinTimestepMs,
-                         kMaxTimestepMs);
+                               kMaxTimestepMs);
     }
   }
   for (int k : o.iterations) {
@@ -86,7 +85,8 @@ std::string check_options(const SweepOptions& o) {
   if (!std::isfinite(o.budget_ms) || o.budget_ms <= 0.0) return "--budget-ms must be positive";
   if (!std::isfinite(o.error_budget_px) || o.error_budget_px <= 0.0) return "--error-budget must be positive";
   if (!std::isfinite(o.horizon_s) || o.horizon_s < 0.0) return "--horizon must be positive";
-  if (o.horizon_s > o.seconds) return util::format_text("--horizon %g is longer than --seconds %g", o.horizon_s, o.seconds);
+  if (o.horizon_s > o.seconds)
+    return util::format_text("--horizon %g is longer than --seconds %g", o.horizon_s, o.seconds);
   return "";
 }
 
@@ -96,10 +96,11 @@ std::string check_horizon(std::int64_t horizon_ns, const std::vector<SweepSettin
   all.push_back(reference);
   for (const SweepSetting& s : all) {
     if (horizon_ns % s.timestep_ns != 0) {
-      return util::format_text("--horizon %g s is not a whole number of substeps of h = %g ms%s (every h and the "
-                         "reference's must divide it: e.g. 0.3 s for 2.5, 5, 10, 15, 20 and 30 ms)",
-                         static_cast<double>(horizon_ns) * 1e-9, static_cast<double>(s.timestep_ns) * 1e-6,
-                         &s == &all.back() ? ", the reference's" : "");
+      return util::format_text(
+          "--horizon %g s is not a whole number of substeps of h = %g ms%s (every h and the "
+          "reference's must divide it: e.g. 0.3 s for 2.5, 5, 10, 15, 20 and 30 ms)",
+          static_cast<double>(horizon_ns) * 1e-9, static_cast<double>(s.timestep_ns) * 1e-6,
+          &s == &all.back() ? ", the reference's" : "");
     }
   }
   return "";
@@ -175,15 +176,16 @@ class SceneFactory {
 // The Pareto front as a table for stdout.
 std::string front_table(const std::vector<SweepResult>& results) {
   std::string text = "Pareto front (no other run is both cheaper and more accurate), by cost:\n";
-  text += "  timestep_ms  iterations  cost_ms_per_sim_s  ms_per_60fps_frame  rms_error_px  max_error_px  max_strain  "
-          "torn_mismatch  worst_window_rms  worst_window_max\n";
+  text +=
+      "  timestep_ms  iterations  cost_ms_per_sim_s  ms_per_60fps_frame  rms_error_px  max_error_px  max_strain  "
+      "torn_mismatch  worst_window_rms  worst_window_max\n";
   for (std::size_t i : pareto_front(results)) {
     const SweepResult& r = results[i];
     const double cost_ms = r.cost_ns_per_sim_s * 1e-6;
     text += util::format_text("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13.4g  %16.4g  %16.4g\n",
-                        static_cast<double>(r.setting.timestep_ns) * 1e-6, r.setting.iterations, cost_ms,
-                        cost_ms / 60.0, r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
-                        r.accuracy.torn_mismatch, r.accuracy.worst_rms_error, r.accuracy.worst_max_error);
+                              static_cast<double>(r.setting.timestep_ns) * 1e-6, r.setting.iterations, cost_ms,
+                              cost_ms / 60.0, r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
+                              r.accuracy.torn_mismatch, r.accuracy.worst_rms_error, r.accuracy.worst_max_error);
   }
   return text;
 }
@@ -233,16 +235,18 @@ int sweep(const SweepOptions& o, util::Logger& log) {
   const std::size_t windows = horizon_ns > 0 ? window_count(duration_ns, horizon_ns) : 1;
   const std::string reference_text =
       horizon_ns > 0
-          ? util::format_text("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); %zu windows of %g s: "
-                        "every run restarts from the reference's state at each window's start (positions, velocities, "
-                        "torn links) and is compared with it at the window's end",
-                        setting_label(reference).c_str(), windows, o.horizon_s)
-          : util::format_text("reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared "
-                        "every %.1f s of sim time and at the end, each run interpolated linearly between the substeps "
-                        "around the sample time",
-                        setting_label(reference).c_str(), static_cast<double>(kSampleEveryNs) * 1e-9);
-  log.info(util::format_text("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", settings.size(), o.seconds,
-                       base.sim.cloth.columns, sim::cloth_rows(base.sim.cloth, base.sim.world)) +
+          ? util::format_text(
+                "reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); %zu windows of %g s: "
+                "every run restarts from the reference's state at each window's start (positions, velocities, "
+                "torn links) and is compared with it at the window's end",
+                setting_label(reference).c_str(), windows, o.horizon_s)
+          : util::format_text(
+                "reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared "
+                "every %.1f s of sim time and at the end, each run interpolated linearly between the substeps "
+                "around the sample time",
+                setting_label(reference).c_str(), static_cast<double>(kSampleEveryNs) * 1e-9);
+  log.info(util::format_text("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", settings.size(),
+                             o.seconds, base.sim.cloth.columns, sim::cloth_rows(base.sim.cloth, base.sim.world)) +
            scenes.describe());
   log.info("sweep: " + reference_text);
 
@@ -260,11 +264,13 @@ int sweep(const SweepOptions& o, util::Logger& log) {
     return kExitRuntime;
   }
   log.info(util::format_text("sweep: reference done in %.1f s: max strain %.4g, %llu links torn",
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count(),
-                       reference_accuracy.max_strain, static_cast<unsigned long long>(reference_accuracy.links_torn)));
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count(),
+                             reference_accuracy.max_strain,
+                             static_cast<unsigned long long>(reference_accuracy.links_torn)));
   if (reference_accuracy.links_torn > 0) {
-    log.warn("sweep: the reference tore the cloth; runs that tear elsewhere differ discontinuously "
-             "(see torn_mismatch) and their position error is dominated by it");
+    log.warn(
+        "sweep: the reference tore the cloth; runs that tear elsewhere differ discontinuously "
+        "(see torn_mismatch) and their position error is dominated by it");
   }
 
   std::vector<SweepResult> results;
@@ -309,12 +315,13 @@ int sweep(const SweepOptions& o, util::Logger& log) {
     }
     r.cost_ns_per_sim_s = median(costs);
     results.push_back(r);
-    log.info(util::format_text("sweep: run %zu of %zu, %s: cost %.2f ms per sim s, rms error %.4g px (max %.4g; worst "
-                         "window %.4g), max strain %.3g, torn %llu (mismatch %.3g)%s",
-                         i + 1, settings.size(), setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6,
-                         r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.worst_rms_error, r.accuracy.max_strain,
-                         static_cast<unsigned long long>(r.accuracy.links_torn), r.accuracy.torn_mismatch,
-                         r.accuracy.finite ? "" : ", NOT FINITE"));
+    log.info(
+        util::format_text("sweep: run %zu of %zu, %s: cost %.2f ms per sim s, rms error %.4g px (max %.4g; worst "
+                          "window %.4g), max strain %.3g, torn %llu (mismatch %.3g)%s",
+                          i + 1, settings.size(), setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6,
+                          r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.worst_rms_error, r.accuracy.max_strain,
+                          static_cast<unsigned long long>(r.accuracy.links_torn), r.accuracy.torn_mismatch,
+                          r.accuracy.finite ? "" : ", NOT FINITE"));
   }
 
   if (!write_sweep_csv(o.csv_path, results, error)) {
@@ -322,7 +329,7 @@ int sweep(const SweepOptions& o, util::Logger& log) {
     return kExitRuntime;
   }
   log.info(util::format_text("sweep: %zu runs in %.1f s; wrote ", results.size(),
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count()) +
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count()) +
            o.csv_path);
 
   std::printf("curtain sweep: %g s of sim time, %s\n%s\n\n%s\n%s\n%s", o.seconds, scenes.describe().c_str(),
@@ -332,7 +339,7 @@ int sweep(const SweepOptions& o, util::Logger& log) {
 
   if (!o.plot_path.empty()) {
     const std::string title = util::format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
-                                          sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
+                                                sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
                               (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " +
                               setting_label(reference) +
                               (horizon_ns > 0 ? util::format_text("; %g s horizons (mean window)", o.horizon_s) : "") +

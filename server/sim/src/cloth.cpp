@@ -6,9 +6,7 @@
 
 namespace curtain::sim {
 
-bool edge_column_pinned(int c, int columns, int pin_every) {
-  return c % pin_every == 0 || c == columns - 1;
-}
+bool edge_column_pinned(int c, int columns, int pin_every) { return c % pin_every == 0 || c == columns - 1; }
 
 namespace {
 

@@ -291,8 +291,8 @@ HWY_INLINE bool relax_block(D d, const Memory& memory, const LinkRun& run, const
   const auto denom = hn::Mul(dist, weight_sum);
   const auto solve = hn::And(hn::Ne(live, zero), hn::Gt(denom, zero));
   const auto f = hn::IfThenElseZero(
-      solve, hn::Mul(hn::Div(hn::Sub(hn::Set(d, k.rest), dist), hn::IfThenElse(solve, denom, one)),
-                     hn::Set(d, k.stiffness)));
+      solve,
+      hn::Mul(hn::Div(hn::Sub(hn::Set(d, k.rest), dist), hn::IfThenElse(solve, denom, one)), hn::Set(d, k.stiffness)));
   auto fa = f, fb = f;
   if constexpr (Weighted) {
     fa = hn::Mul(wa, f);

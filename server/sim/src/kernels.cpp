@@ -28,25 +28,25 @@ namespace {
 std::span<const Kernels* const> built_tables() {
   static const Kernels* const tables[] = {
 #if HWY_TARGETS & HWY_AVX3
-      &N_AVX3::kTable,
+    &N_AVX3::kTable,
 #endif
 #if HWY_TARGETS & HWY_AVX2
-      &N_AVX2::kTable,
+    &N_AVX2::kTable,
 #endif
 #if HWY_TARGETS & HWY_SSE4
-      &N_SSE4::kTable,
+    &N_SSE4::kTable,
 #endif
 #if HWY_TARGETS & HWY_SVE2
-      &N_SVE2::kTable,
+    &N_SVE2::kTable,
 #endif
 #if HWY_TARGETS & HWY_SVE
-      &N_SVE::kTable,
+    &N_SVE::kTable,
 #endif
 #if HWY_TARGETS & HWY_NEON
-      &N_NEON::kTable,
+    &N_NEON::kTable,
 #endif
 #if HWY_TARGETS & HWY_SSSE3
-      &N_SSSE3::kTable,
+    &N_SSSE3::kTable,
 #endif
   };
   return tables;

@@ -16,8 +16,8 @@
 #include <cstdint>
 
 #include "curtain/sim/cloth.hpp"
-#include "curtain/sim/sim_def.hpp"
 #include "curtain/sim/pointer.hpp"
+#include "curtain/sim/sim_def.hpp"
 
 namespace curtain::sim {
 

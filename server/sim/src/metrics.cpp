@@ -89,8 +89,7 @@ ClothMetrics measure(const Cloth& c) {
   double sum2 = 0.0;
   std::size_t measured = 0;
   auto link = [&](std::size_t a, std::size_t b) {
-    const double d = std::hypot(static_cast<double>(c.x[a]) - c.x[b],
-                                static_cast<double>(c.y[a]) - c.y[b]);
+    const double d = std::hypot(static_cast<double>(c.x[a]) - c.x[b], static_cast<double>(c.y[a]) - c.y[b]);
     const double strain = std::fabs(d - rest) / rest;
     if (!std::isfinite(strain)) return;
     m.max_strain = std::max(m.max_strain, strain);

@@ -38,8 +38,7 @@ bool PointerSet::apply(const PointerSample& s) {
     }
     return true;
   }
-  const bool reentry = !t.active || t.generation != s.generation ||
-                       timed_out(t.last_time_ns, s.time_ns, timeout_of(t));
+  const bool reentry = !t.active || t.generation != s.generation || timed_out(t.last_time_ns, s.time_ns, timeout_of(t));
   if (reentry) {
     if (!t.active) ++active_count_;
     t = PointerTrack{};

@@ -71,10 +71,12 @@ bool Simulation::load_cloth_state(const Cloth& state, std::uint64_t state_links_
   for (std::size_t i = 0; i < state.particle_count(); ++i) {
     cloth_.x[i] = state.x[i];
     cloth_.y[i] = state.y[i];
-    cloth_.prev_x[i] = scale == 1.0 ? state.prev_x[i]
-                                    : static_cast<float>(state.x[i] - (static_cast<double>(state.x[i]) - state.prev_x[i]) * scale);
-    cloth_.prev_y[i] = scale == 1.0 ? state.prev_y[i]
-                                    : static_cast<float>(state.y[i] - (static_cast<double>(state.y[i]) - state.prev_y[i]) * scale);
+    cloth_.prev_x[i] =
+        scale == 1.0 ? state.prev_x[i]
+                     : static_cast<float>(state.x[i] - (static_cast<double>(state.x[i]) - state.prev_x[i]) * scale);
+    cloth_.prev_y[i] =
+        scale == 1.0 ? state.prev_y[i]
+                     : static_cast<float>(state.y[i] - (static_cast<double>(state.y[i]) - state.prev_y[i]) * scale);
   }
   cloth_.horizontal_alive = state.horizontal_alive;
   cloth_.vertical_alive = state.vertical_alive;

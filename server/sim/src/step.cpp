@@ -12,8 +12,8 @@
 #include <cstring>
 #include <limits>
 
-#include "kernels.hpp"
 #include "curtain/sim/simd.hpp"
+#include "kernels.hpp"
 
 namespace curtain::sim {
 
@@ -163,9 +163,7 @@ void stage_pointers_full_scan(Cloth& cloth, const StepContext& ctx, StepOutput& 
     const float radius = s.action == PointerAction::tear ? ctx.constants.tear_radius : ctx.constants.influence_radius;
     const SegmentGeometry g = segment_geometry(s, radius);
     if (s.action == PointerAction::influence) {
-      for_ranges(ctx.executor, n, [&](int, Range r) {
-        influence(cloth, g, ctx.constants, r);
-      });
+      for_ranges(ctx.executor, n, [&](int, Range r) { influence(cloth, g, ctx.constants, r); });
     } else if (s.action == PointerAction::tear) {
       tear_particles(cloth, g, ctx.constants.tear_radius2, out);
     }
@@ -355,8 +353,7 @@ void for_met_runs(const Cloth& c, int r, const CellFlags& met, F&& f) {
 // One tearing pointer: the cells it reaches are tested in parallel into the hit mask,
 // then the hits are cut serially in storage order (row by row, even slots then odd), as
 // the full scan cuts them, so even the order of the midpoint sums is the same.
-void tear_bounded(Cloth& cloth, const StepContext& ctx, StepScratch& s, const PointerSegment& seg,
-                  StepOutput& out) {
+void tear_bounded(Cloth& cloth, const StepContext& ctx, StepScratch& s, const PointerSegment& seg, StepOutput& out) {
   const float radius2 = ctx.constants.tear_radius2;
   if (!(radius2 > 0.0f)) return;  // distance2 < 0 never holds
   const SegmentGeometry g = segment_geometry(seg, ctx.constants.tear_radius);
@@ -399,9 +396,9 @@ void stage_pointers_bounded(Cloth& cloth, const StepContext& ctx, StepScratch& s
   if (!s.boxes_valid) keep_boxes(cloth, ctx, s, false);
   s.pointers_seen = true;
   const float radius2 = ctx.constants.influence_radius2;
-  const bool any_influence = radius2 > 0.0f && std::any_of(ctx.pointers.begin(), ctx.pointers.end(), [](const PointerSegment& p) {
-    return p.action == PointerAction::influence;
-  });
+  const bool any_influence =
+      radius2 > 0.0f && std::any_of(ctx.pointers.begin(), ctx.pointers.end(),
+                                    [](const PointerSegment& p) { return p.action == PointerAction::influence; });
   if (any_influence) {
     // Bands in parallel; within a band every pointer in order, so each particle sees
     // the pointers in the full scan's order.
@@ -523,8 +520,8 @@ int rows_in_set(const Cloth& c, LinkSet set) {
   return 0;
 }
 
-constexpr std::array<LinkSet, 4> kSetOrder = {LinkSet::horizontal_even, LinkSet::horizontal_odd,
-                                              LinkSet::vertical_even, LinkSet::vertical_odd};
+constexpr std::array<LinkSet, 4> kSetOrder = {LinkSet::horizontal_even, LinkSet::horizontal_odd, LinkSet::vertical_even,
+                                              LinkSet::vertical_odd};
 
 // Adds the tasks' tear counts and midpoint sums to `out`, in task order.
 void add_tears(const TaskOutputs& outs, StepOutput& out) {
@@ -653,8 +650,8 @@ SegmentGeometry segment_geometry(const PointerSegment& s, float radius) {
   const float ey = s.to_y - s.from_y;
   const float len2 = ex * ex + ey * ey;
   const Reach r = reach_of(s, radius);
-  return SegmentGeometry{s.from_x, s.from_y, ex, ey, len2 > 0.0f ? 1.0f / len2 : 0.0f,
-                         s.disp_x, s.disp_y, r.lo_x, r.hi_x, r.lo_y, r.hi_y};
+  return SegmentGeometry{s.from_x, s.from_y, ex,     ey,    len2 > 0.0f ? 1.0f / len2 : 0.0f, s.disp_x, s.disp_y,
+                         r.lo_x,   r.hi_x,   r.lo_y, r.hi_y};
 }
 
 namespace stages {

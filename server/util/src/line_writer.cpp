@@ -1,13 +1,13 @@
 #include "curtain/util/line_writer.hpp"
 
-#include <algorithm>
-#include <cerrno>
 #include <fcntl.h>
 #include <poll.h>
-#include <string>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <algorithm>
+#include <cerrno>
+#include <string>
 
 namespace curtain::util {
 
@@ -34,7 +34,8 @@ LineWriter::~LineWriter() {
 
 long LineWriter::write_some(const char* data, std::size_t size) {
   for (;;) {
-    const ssize_t n = mode_ == Mode::socket ? send(fd_, data, size, MSG_DONTWAIT | MSG_NOSIGNAL) : write(fd_, data, size);
+    const ssize_t n =
+        mode_ == Mode::socket ? send(fd_, data, size, MSG_DONTWAIT | MSG_NOSIGNAL) : write(fd_, data, size);
     if (n >= 0) return static_cast<long>(n);
     if (errno == EINTR) continue;
     if (errno == EAGAIN || errno == EWOULDBLOCK) return 0;
@@ -43,7 +44,8 @@ long LineWriter::write_some(const char* data, std::size_t size) {
 }
 
 std::size_t LineWriter::waiting_lines() const {
-  return static_cast<std::size_t>(std::count(buffer_.begin() + static_cast<std::ptrdiff_t>(head_), buffer_.end(), '\n'));
+  return static_cast<std::size_t>(
+      std::count(buffer_.begin() + static_cast<std::ptrdiff_t>(head_), buffer_.end(), '\n'));
 }
 
 void LineWriter::pump() {
@@ -85,7 +87,8 @@ bool LineWriter::finish(std::chrono::steady_clock::time_point deadline) {
   for (;;) {
     pump();
     if (gone_ || head_ == buffer_.size()) break;
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) break;
     pollfd p{fd_, POLLOUT, 0};
     poll(&p, 1, static_cast<int>(std::min<long long>(left.count(), 50)));

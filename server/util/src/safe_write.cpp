@@ -1,12 +1,12 @@
 #include "curtain/util/safe_write.hpp"
 
-#include <cerrno>
-#include <cstring>
 #include <fcntl.h>
-#include <filesystem>
-#include <random>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <random>
 
 namespace curtain::util {
 
@@ -14,8 +14,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kMaxLinkHops = 40;              // as the kernel's ELOOP limit
-constexpr std::size_t kMaxTempStem = 200;     // keeps ".<stem>.XXXXXXXXXX.tmp" under NAME_MAX
+constexpr int kMaxLinkHops = 40;           // as the kernel's ELOOP limit
+constexpr std::size_t kMaxTempStem = 200;  // keeps ".<stem>.XXXXXXXXXX.tmp" under NAME_MAX
 constexpr int kTempAttempts = 100;
 
 bool write_all(int fd, std::string_view bytes) {
@@ -177,7 +177,8 @@ bool write_file(const std::string& path, std::string_view bytes, std::string& er
 }
 
 bool same_file(const std::string& a, const std::string& b) {
-  struct stat sa {}, sb {};
+  struct stat sa {
+  }, sb{};
   if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0) {
     // A character device (/dev/null, a terminal) keeps nothing that a second write loses.
     return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino && !S_ISCHR(sa.st_mode);

@@ -1,14 +1,14 @@
 #include "curtain/util/signals.hpp"
 
-#include <algorithm>
-#include <chrono>
-#include <csignal>
-#include <cstdint>
 #include <poll.h>
 #include <pthread.h>
 #include <sys/eventfd.h>
 #include <sys/signalfd.h>
 #include <unistd.h>
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdint>
 
 namespace curtain::util {
 
@@ -63,9 +63,12 @@ void SignalWatch::stop_after(double seconds) {
 const char* SignalWatch::reason() const {
   if (!stop_requested()) return "";
   switch (signal()) {
-    case SIGINT: return "signal 2 (SIGINT)";
-    case SIGTERM: return "signal 15 (SIGTERM)";
-    default: return "--duration passed";
+    case SIGINT:
+      return "signal 2 (SIGINT)";
+    case SIGTERM:
+      return "signal 15 (SIGTERM)";
+    default:
+      return "--duration passed";
   }
 }
 

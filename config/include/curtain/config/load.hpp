@@ -47,8 +47,7 @@ LoadResult load(const std::string& path, const std::vector<std::string>& assignm
                 ImageCheck images = ImageCheck::decode);
 
 // Applies TOML text on top of `config`, reporting problems against `source`.
-void apply_toml(std::string_view text, const std::string& source, Config& config,
-                std::vector<Diagnostic>& errors);
+void apply_toml(std::string_view text, const std::string& source, Config& config, std::vector<Diagnostic>& errors);
 // Applies one "key=value" override.
 void apply_assignment(std::string_view assignment, Config& config, std::vector<Diagnostic>& errors);
 // Rules between keys (e.g. tear.distance must exceed cloth.spacing), and the image files'

@@ -36,7 +36,7 @@ KeyChanges changed_keys(const Config& from, const Config& to);
 
 struct SaveResult {
   bool ok = false;
-  std::string path;   // where it was written (a copy if the file was read-only)
+  std::string path;  // where it was written (a copy if the file was read-only)
   std::string error;
   std::size_t changed = 0;
 };

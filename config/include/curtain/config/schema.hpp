@@ -16,8 +16,8 @@
 
 namespace curtain::config {
 
-using Value = std::variant<bool, std::int64_t, double, std::string, std::vector<std::string>,
-                           std::vector<std::int64_t>, std::vector<double>>;
+using Value = std::variant<bool, std::int64_t, double, std::string, std::vector<std::string>, std::vector<std::int64_t>,
+                           std::vector<double>>;
 
 enum class Kind { boolean, integer, number, string, choice, string_list, integer_list, number_list };
 
@@ -29,12 +29,12 @@ struct Key {
   // Inclusive range of numbers, integers and the elements of integer and number lists.
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
-  bool min_exclusive = false;      // (min, max] instead of [min, max]
+  bool min_exclusive = false;        // (min, max] instead of [min, max]
   std::vector<std::string> choices;  // for Kind::choice
   // For Kind::integer: one string the key also takes besides its range (sim.threads'
   // "auto"); "" for none.
   std::string word;
-  bool rebuilds_cloth = false;       // a change rebuilds the cloth
+  bool rebuilds_cloth = false;  // a change rebuilds the cloth
   std::function<Value(const Config&)> get;
   std::function<void(Config&, const Value&)> set;  // the value is already validated
   // Further validation of a value of the right kind; returns "" or the problem.

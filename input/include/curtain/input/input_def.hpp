@@ -126,8 +126,7 @@ struct MappingDef {
   // Fastest a pointer may move, world px/s; faster samples are limited to it (a tracker
   // glitch must not whip the cloth). Default 6000.
   float max_speed_px_s = 6000.0f;
-  static constexpr sim::ValueRange max_speed_px_s_range{
-      .min = 0, .max = 1e9, .min_exclusive = true};
+  static constexpr sim::ValueRange max_speed_px_s_range{.min = 0, .max = 1e9, .min_exclusive = true};
   // Multiplies pointer.force_scale for this dialect. Default 1.
   float force_scale = 1.0f;
   static constexpr sim::ValueRange force_scale_range{0, 100};

@@ -26,8 +26,8 @@
 // No socket, clock or thread here; the caller serialises calls.
 #pragma once
 
-#include <cstdint>
 #include <array>
+#include <cstdint>
 #include <map>
 #include <set>
 #include <string>
@@ -56,7 +56,7 @@ struct ControlRequest {
   // kept (a cut value could still be a valid, different one); the setting is refused.
   bool too_long = false;
   static constexpr std::size_t kMaxSetKeyBytes = 128, kMaxSetValueBytes = 1024;
-  Sender sender;          // where a status reply goes
+  Sender sender;  // where a status reply goes
   std::int64_t time_ns = 0;
 };
 
@@ -92,14 +92,12 @@ enum class DatagramOutcome {
 
 class OscDecoder {
  public:
-  OscDecoder(const InputDef& def, const TrackerContext& context, SourceSink& sources,
-           ControlSink& control);
+  OscDecoder(const InputDef& def, const TrackerContext& context, SourceSink& sources, ControlSink& control);
 
   void configure(const InputDef& def, const TrackerContext& context);
 
   // Decodes one datagram received from `sender` at `arrival_ns` (sim-time ns).
-  DatagramOutcome decode(const std::uint8_t* bytes, std::size_t size, const Sender& sender,
-                         std::int64_t arrival_ns);
+  DatagramOutcome decode(const std::uint8_t* bytes, std::size_t size, const Sender& sender, std::int64_t arrival_ns);
   // Ends silent sources (counters and leave events); call now and then.
   void expire(std::int64_t now_ns) { tracker_.expire(now_ns); }
 
@@ -115,7 +113,7 @@ class OscDecoder {
   using Message = OscMessageView;
   // One TUIO 1.1 profile's frame from one sender: set messages are collected until fseq.
   struct TuioFrame {
-    std::string source;            // "source" name, part of the cursor identity
+    std::string source;               // "source" name, part of the cursor identity
     std::vector<std::int32_t> alive;  // committed alive list
     std::vector<std::int32_t> pending_alive;
     bool alive_received = false;
@@ -123,9 +121,9 @@ class OscDecoder {
       std::int32_t id;
       float x, y;
     };
-    std::vector<Set> sets;                                  // in first-seen order
+    std::vector<Set> sets;                                    // in first-seen order
     std::unordered_map<std::int32_t, std::size_t> set_index;  // cursor id -> its entry in sets
-    std::vector<std::int32_t> sorted_alive;                 // scratch for commit_tuio
+    std::vector<std::int32_t> sorted_alive;                   // scratch for commit_tuio
     std::int32_t fseq = 0;
     bool committed_once = false;
     std::int64_t last_ns = 0;
@@ -144,11 +142,11 @@ class OscDecoder {
     bool late = false;
     bool started = false;
     std::int64_t frame_ns = 0;
-    std::int64_t last_ns = 0;       // of its newest frm, for eviction
-    std::uint64_t frm_order = 0;    // which source's frm from a sender came last
+    std::int64_t last_ns = 0;     // of its newest frm, for eviction
+    std::uint64_t frm_order = 0;  // which source's frm from a sender came last
   };
-  using TuioKey = std::pair<std::uint64_t, int>;            // sender, profile
-  using Tuio2Key = std::pair<std::uint64_t, std::string>;   // sender, source name
+  using TuioKey = std::pair<std::uint64_t, int>;           // sender, profile
+  using Tuio2Key = std::pair<std::uint64_t, std::string>;  // sender, source name
 
   void handle_packet(const char* data, std::size_t size, const Sender& sender, std::int64_t t);
   void handle_message(const Message& m, const Sender& sender, std::int64_t t);

@@ -24,12 +24,11 @@
 
 namespace curtain::input {
 
-
 // A source entering or leaving, for events out (/curtain/pointer/enter|leave) and logs.
 struct SourceEvent {
   bool entered = true;  // false: left (timeout, removal, eviction)
   Dialect dialect = Dialect::pointer;
-  std::string id;       // "dialect:address:port:user:joint"
+  std::string id;  // "dialect:address:port:user:joint"
 };
 
 // What the tracker hands on: samples for the sim, events for the outside world.
@@ -45,8 +44,8 @@ class SourceSink {
 struct TrackerContext {
   float world_width = 640.0f;
   float world_height = 480.0f;
-  float force_scale = 1.0f;                // pointer.force_scale
-  std::int64_t timeout_ns = 500'000'000;   // pointer.timeout_ms
+  float force_scale = 1.0f;               // pointer.force_scale
+  std::int64_t timeout_ns = 500'000'000;  // pointer.timeout_ms
 };
 
 // A raw point in world px under mapping `m`: its transform when it has one, else its
@@ -115,8 +114,7 @@ class ObservationListener {
 
 class SourceTracker {
  public:
-  SourceTracker(const InputDef& def, const TrackerContext& context, SourceSink& sink,
-                OscCounters& counters);
+  SourceTracker(const InputDef& def, const TrackerContext& context, SourceSink& sink, OscCounters& counters);
 
   // Applies new settings; sources keep their slots and filters restart.
   void configure(const InputDef& def, const TrackerContext& context);
@@ -126,8 +124,7 @@ class SourceTracker {
   // nullptr for none (the default).
   void set_listener(ObservationListener* listener) { listener_ = listener; }
   // Records a torso depth (metres) for the torso-distance gate of (dialect, sender, user).
-  void observe_torso(Dialect dialect, const Sender& sender, std::string_view user, float depth_m,
-                     std::int64_t time_ns);
+  void observe_torso(Dialect dialect, const Sender& sender, std::string_view user, float depth_m, std::int64_t time_ns);
   // The source left (TUIO alive list, OSCeleton /lost_user, Synapse tracking lost).
   void remove(Dialect dialect, const Sender& sender, std::string_view user, std::string_view joint,
               std::int64_t time_ns, std::int16_t custom = -1);
@@ -151,7 +148,7 @@ class SourceTracker {
 
  private:
   struct Source {
-    std::string key;  // identity; "" for a free slot
+    std::string key;              // identity; "" for a free slot
     std::size_t user_length = 0;  // key's first part, up to the joint: its entry in by_user_
     Dialect dialect = Dialect::pointer;
     std::int16_t custom = -1;

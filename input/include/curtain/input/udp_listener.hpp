@@ -1,7 +1,7 @@
 // The network side: one Asio UDP socket per configured port, all read on one network
 // thread. Every datagram is stamped when it is read and handed to a callback (which
-// records and decodes it), with the kernel's receive time beside the stamp. Sends (status replies, keep-alives, events) are posted to the same
-// thread, since an Asio socket is not safe to use from two threads at once.
+// records and decodes it), with the kernel's receive time beside the stamp. Sends (status replies, keep-alives, events)
+// are posted to the same thread, since an Asio socket is not safe to use from two threads at once.
 #pragma once
 
 #include <atomic>

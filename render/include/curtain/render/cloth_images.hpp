@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "curtain/render/render_def.hpp"
 #include "curtain/render/image_file.hpp"
+#include "curtain/render/render_def.hpp"
 
 namespace curtain::render {
 

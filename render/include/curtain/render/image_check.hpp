@@ -18,7 +18,7 @@ namespace curtain::render {
 
 // What an image may cost.
 struct ImageLimits {
-  int max_side = RenderDef::kMaxImageSide;  // px, of the width and of the height
+  int max_side = RenderDef::kMaxImageSide;                 // px, of the width and of the height
   std::int64_t max_pixels = RenderDef{}.max_image_pixels;  // width × height
   // A decode may use kDecodeBytesPerPixel bytes per pixel of max_pixels. stb_image was
   // measured taking 6 (a baseline JPEG, a PNG that compresses well) to 12 (a progressive

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "curtain/render/render_def.hpp"
 #include "curtain/render/image_file.hpp"
 #include "curtain/render/input_overlay.hpp"
+#include "curtain/render/render_def.hpp"
 #include "curtain/sim/cloth_view.hpp"
 #include "curtain/sim/pointer.hpp"
 
@@ -28,9 +28,9 @@ struct SourceCount {
 // What the HUD shows. Filled by the app once per frame.
 struct HudInfo {
   double fps = 0.0;
-  double sim_ms_per_frame = 0.0;     // wall ms spent stepping the sim this frame
+  double sim_ms_per_frame = 0.0;  // wall ms spent stepping the sim this frame
   double substeps_per_frame = 0.0;
-  double dropped_s = 0.0;            // total dropped time
+  double dropped_s = 0.0;  // total dropped time
   double sim_time_s = 0.0;
   std::vector<SourceCount> active_sources;  // in the order shown
   std::uint64_t links_torn = 0;
@@ -62,19 +62,19 @@ struct TuningValues {
 
 struct WindowEvent {
   enum class Kind {
-    quit,               // window closed, or the configured quit key
-    restart,            // 'r'
-    toggle_gravity,     // 'g'
-    save_config,        // 's'
-    toggle_raw_overlay, // 'i': the raw-input overlay
-    mouse,              // a button is held: position in world px, action by button
-    mouse_up,           // every button released
-    set_value,          // the panel changed a key: `key` is dotted, `value` is TOML text
+    quit,                // window closed, or the configured quit key
+    restart,             // 'r'
+    toggle_gravity,      // 'g'
+    save_config,         // 's'
+    toggle_raw_overlay,  // 'i': the raw-input overlay
+    mouse,               // a button is held: position in world px, action by button
+    mouse_up,            // every button released
+    set_value,           // the panel changed a key: `key` is dotted, `value` is TOML text
   };
   Kind kind = Kind::quit;
-  float x = 0.0f, y = 0.0f;  // world px (mouse)
+  float x = 0.0f, y = 0.0f;                                   // world px (mouse)
   sim::PointerAction action = sim::PointerAction::influence;  // left: influence, right/middle: tear
-  std::string key, value;    // set_value
+  std::string key, value;                                     // set_value
 };
 
 // How to open the window beyond RenderDef (which is what the config controls).
@@ -89,12 +89,12 @@ struct OpenOptions {
 
 // What the window runs on, and what GL said about it. For the log and for tests.
 struct WindowDiagnostics {
-  std::string video_driver;  // SDL's: "x11", "wayland", "kmsdrm", "offscreen", ...
-  std::string gl_renderer;   // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
-  std::string gl_version;    // GL_VERSION
-  bool debug_output = false;          // KHR_debug messages are being collected
-  std::uint64_t debug_errors = 0;     // messages of type error or undefined behaviour
-  std::string first_debug_error;      // the first such message, verbatim
+  std::string video_driver;        // SDL's: "x11", "wayland", "kmsdrm", "offscreen", ...
+  std::string gl_renderer;         // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+  std::string gl_version;          // GL_VERSION
+  bool debug_output = false;       // KHR_debug messages are being collected
+  std::uint64_t debug_errors = 0;  // messages of type error or undefined behaviour
+  std::string first_debug_error;   // the first such message, verbatim
   // Why the file render.texture or render.backdrop names could not be read (the last good
   // image stays on the cloth); "" when both are shown or still loading.
   std::string image_error;
@@ -106,8 +106,8 @@ class Window {
   // Opens the window (SDL2, OpenGL 3.3 core) sized and placed per `def`, framing the
   // world box `world_w` × `world_h` letterboxed. Returns nullptr with `error` set when
   // there is no display or no usable GL; the caller then carries on headless.
-  static std::unique_ptr<Window> open(const RenderDef& def, float world_w, float world_h,
-                                      std::string& error, const OpenOptions& options = {});
+  static std::unique_ptr<Window> open(const RenderDef& def, float world_w, float world_h, std::string& error,
+                                      const OpenOptions& options = {});
   virtual ~Window() = default;
 
   // Turns pending SDL events into `out` (appends). Keys handled inside the window itself:

@@ -68,7 +68,8 @@ std::unique_ptr<Frontend> open_window_frontend(const config::Config& config, std
 #ifdef CURTAIN_HAS_WINDOW
   render::OpenOptions options;
   options.images = images;
-  if (auto window = render::Window::open(config.render, config.sim.world.width, config.sim.world.height, error, options)) {
+  if (auto window =
+          render::Window::open(config.render, config.sim.world.width, config.sim.world.height, error, options)) {
     return std::make_unique<WindowFrontend>(std::move(window), config);
   }
 #else

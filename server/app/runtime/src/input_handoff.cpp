@@ -2,8 +2,8 @@
 
 #include <utility>
 
-#include "curtain/util/printable.hpp"
 #include "curtain/app/startup.hpp"
+#include "curtain/util/printable.hpp"
 
 namespace curtain::app {
 
@@ -19,7 +19,7 @@ InputHandoff::InputHandoff(const config::Config& config)
       events_(kEventQueue) {}
 
 input::DatagramOutcome InputHandoff::decode(const std::uint8_t* bytes, std::size_t size, const input::Sender& from,
-                                        std::int64_t arrival_ns, std::int64_t received_ns) {
+                                            std::int64_t arrival_ns, std::int64_t received_ns) {
   std::lock_guard lock(decode_mutex_);
   received_ns_ = received_ns;
   const input::DatagramOutcome outcome = input_.decode(bytes, size, from, arrival_ns);
@@ -48,7 +48,7 @@ std::uint32_t InputHandoff::mouse_slot() const {
 }
 
 void InputHandoff::drain(std::vector<sim::PointerSample>& samples, std::vector<input::ControlRequest>& controls,
-                     std::vector<std::int64_t>* received) {
+                         std::vector<std::int64_t>* received) {
   drained_.clear();
   samples_.drain(drained_);
   for (const Queued& q : drained_) {
@@ -82,7 +82,8 @@ void InputHandoff::unrecognised(const input::UnrecognisedMessage& m) {
   if (!unrecognised_forms_.insert(dialect + " " + address + " ," + tags).second) return;
   std::string line = "unrecognised message " + address + " ," + tags + " from " + input::format_ipv4(m.sender.address) +
                      ":" + std::to_string(m.sender.port);
-  line += m.dialect ? " (the address is " + dialect + "'s, the form is not; counted in osc.unknown_by_dialect." + dialect + ")"
+  line += m.dialect ? " (the address is " + dialect + "'s, the form is not; counted in osc.unknown_by_dialect." +
+                          dialect + ")"
                     : " (no dialect has this address; counted in osc.unknown)";
   line += "; each form is logged once";
   unrecognised_lines_.push_back(std::move(line));

@@ -1,7 +1,7 @@
 #include "curtain/app/output_files.hpp"
 
-#include "curtain/util/safe_write.hpp"
 #include "curtain/app/recording.hpp"
+#include "curtain/util/safe_write.hpp"
 
 namespace curtain::app {
 
@@ -29,7 +29,8 @@ std::string clashing_files(const std::vector<CommandFile>& files) {
       if (name.empty()) continue;
       const bool moved = name != a.path;
       const std::string first = moved ? a.option + "'s earlier file " + name : a.option;
-      const std::string where = name == b.path ? (moved ? "" : " (" + name + ")") : " (" + name + " and " + b.path + ")";
+      const std::string where =
+          name == b.path ? (moved ? "" : " (" + name + ")") : " (" + name + " and " + b.path + ")";
       return first + " and " + b.option + " name the same file" + where + "; give each its own file";
     }
   }

@@ -1,11 +1,11 @@
 #include "curtain/app/recording.hpp"
 
+#include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <sys/stat.h>
-#include <sys/statvfs.h>
 #include <utility>
 
 namespace curtain::app {
@@ -283,10 +283,11 @@ void Recording::check_failure() {
   paused_ = true;
   if (told_failure_) return;
   told_failure_ = true;
-  log_.error("recording to " + path_ + " failed: " + writer_.error() + "; it keeps its " +
-             std::to_string(writer_.records()) + " whole records, and datagrams from here on are counted, not recorded, " +
-             (regular_ && limits_.rotate_ns > 0 ? "until a rotation by age finds room again" : "for the rest of the run") +
-             " (later failures are not logged; the closing line counts them)");
+  log_.error(
+      "recording to " + path_ + " failed: " + writer_.error() + "; it keeps its " + std::to_string(writer_.records()) +
+      " whole records, and datagrams from here on are counted, not recorded, " +
+      (regular_ && limits_.rotate_ns > 0 ? "until a rotation by age finds room again" : "for the rest of the run") +
+      " (later failures are not logged; the closing line counts them)");
 }
 
 void Recording::close() {
@@ -300,7 +301,8 @@ void Recording::close() {
   const std::uint64_t lost = not_recorded();  // the writer's are in lost_before_ now
   std::string where = files_ == 1 ? "in " + path_ : "in " + std::to_string(files_) + " files, the newest " + path_;
   std::string line = "recording closed: " + std::to_string(records_before_) + " records " + where;
-  if (oversize_before_ > 0) line += " (" + std::to_string(oversize_before_) + " datagrams over 65507 bytes not written)";
+  if (oversize_before_ > 0)
+    line += " (" + std::to_string(oversize_before_) + " datagrams over 65507 bytes not written)";
   if (lost > 0) line += "; " + std::to_string(lost) + " datagrams not recorded: writing failed (see above)";
   log_.info(line);
 }

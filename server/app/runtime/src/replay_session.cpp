@@ -44,8 +44,8 @@ std::string port_list(const std::vector<int>& ports) {
 
 }  // namespace
 
-std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, const config::Config& config, util::Logger& log,
-                                                   std::string& error, const ReplayPorts& ports) {
+std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, const config::Config& config,
+                                                   util::Logger& log, std::string& error, const ReplayPorts& ports) {
   std::unique_ptr<ReplaySession> s(new ReplaySession(path, config, log));
   s->any_port_ = ports.any;
   if (ports.list) s->ports_ = *ports.list;
@@ -94,10 +94,12 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
   if (timeline) s->timeline_counters_ = timeline->counters();
   const TimelineCounters& jumps = s->timeline_counters_;
   if (jumps.gaps_shortened > 0) {
-    log.warn(path + ": " + std::to_string(jumps.gaps_shortened) + " gap(s) between datagrams longer than replay.max_gap_s (" +
+    log.warn(path + ": " + std::to_string(jumps.gaps_shortened) +
+             " gap(s) between datagrams longer than replay.max_gap_s (" +
              std::to_string(static_cast<std::int64_t>(config.replay.max_gap_s)) + " s) shortened to it, skipping " +
              std::to_string(static_cast<double>(jumps.shortened_ns) * 1e-9) +
-             " s of recorded time (a corrupt timestamp, or a long quiet spell; raise replay.max_gap_s to replay it in full)");
+             " s of recorded time (a corrupt timestamp, or a long quiet spell; raise replay.max_gap_s to replay it in "
+             "full)");
   }
   if (jumps.backward_held > 0) {
     log.warn(path + ": " + std::to_string(jumps.backward_held) +
@@ -126,7 +128,8 @@ std::unique_ptr<ReplaySession> ReplaySession::open(const std::string& path, cons
       }
       skipped.push_back(port);
     }
-    if (skipped.size() > kMostPortsNamed) where += ", and " + std::to_string(skipped.size() - kMostPortsNamed) + " more ports";
+    if (skipped.size() > kMostPortsNamed)
+      where += ", and " + std::to_string(skipped.size() - kMostPortsNamed) + " more ports";
     log.warn(path + ": " + std::to_string(other_ports) + " datagrams to ports this replay does not listen on " +
              port_list(s->ports_) + " were skipped, by port: " + where +
              "; replay them with --ports any, or --set osc.ports=" + port_list(skipped));

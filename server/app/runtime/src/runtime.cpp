@@ -36,11 +36,9 @@ render::TuningValues tuning_values(const config::Config& c) {
   return t;
 }
 
-
 }  // namespace
 
-Runtime::Runtime(const config::Config& config, util::Logger& log, Hooks hooks, std::string config_path,
-                 Mode mode)
+Runtime::Runtime(const config::Config& config, util::Logger& log, Hooks hooks, std::string config_path, Mode mode)
     : log_(log),
       hooks_(std::move(hooks)),
       config_path_(std::move(config_path)),
@@ -48,13 +46,13 @@ Runtime::Runtime(const config::Config& config, util::Logger& log, Hooks hooks, s
       mode_(mode),
       handoff_(config),
       controller_(config, log,
-              SimController::Hooks{[this](const input::ControlRequest& r) {
-                                 if (hooks_.status) hooks_.status(r);
-                               },
-                               [this](const config::Config& c) { config_changed(c); },
-                               [this](const char* reason) {
-                                 if (hooks_.restarted) hooks_.restarted(reason);
-                               }}),
+                  SimController::Hooks{[this](const input::ControlRequest& r) {
+                                         if (hooks_.status) hooks_.status(r);
+                                       },
+                                       [this](const config::Config& c) { config_changed(c); },
+                                       [this](const char* reason) {
+                                         if (hooks_.restarted) hooks_.restarted(reason);
+                                       }}),
       // Live, a substep runs as soon as the wall reaches its start boundary (the latency
       // from a datagram to its substep is at most h plus the loop's delay, not up to 2h);
       // a replay steps by sim time and only paces by this clock.
@@ -137,15 +135,20 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
     return;
   }
   switch (e.kind) {
-    case Kind::quit: break;
-    case Kind::restart: controller_.restart("'r' key"); break;
+    case Kind::quit:
+      break;
+    case Kind::restart:
+      controller_.restart("'r' key");
+      break;
     case Kind::toggle_gravity: {
       const bool on = !controller_.config().sim.step.gravity_enabled;
       controller_.set_gravity(on);
       log_.info(std::string("gravity ") + (on ? "on" : "off") + " ('g' key)");
       break;
     }
-    case Kind::save_config: save_config(); break;
+    case Kind::save_config:
+      save_config();
+      break;
     case Kind::toggle_raw_overlay:
       show_raw_overlay(!raw_overlay_);
       log_.info(std::string("raw-input overlay ") + (raw_overlay_ ? "on" : "off") + " ('i' key)");
@@ -221,7 +224,8 @@ void Runtime::draw() {
   // of the next substep the wall is already into.
   const bool interpolate = c.render.interpolate && mode_ == Mode::live;
   sim::capture(s, view_, interpolate);
-  view_.alpha = interpolate ? static_cast<float>(clock_.leftover_ns()) / static_cast<float>(clock_.timestep_ns()) : 1.0f;
+  view_.alpha =
+      interpolate ? static_cast<float>(clock_.leftover_ns()) / static_cast<float>(clock_.timestep_ns()) : 1.0f;
   render::HudInfo hud;
   hud.fps = fps_;
   hud.sim_ms_per_frame = average_step_ms_;

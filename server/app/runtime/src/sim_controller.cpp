@@ -3,13 +3,13 @@
 #include <cmath>
 #include <thread>
 
-#include "curtain/util/format.hpp"
 #include "curtain/app/thread_pool.hpp"
-#include "curtain/sim/simd.hpp"
-#include "curtain/sim/time_ordered.hpp"
 #include "curtain/config/load.hpp"
 #include "curtain/config/schema.hpp"
 #include "curtain/input/net_address.hpp"
+#include "curtain/sim/simd.hpp"
+#include "curtain/sim/time_ordered.hpp"
+#include "curtain/util/format.hpp"
 
 namespace curtain::app {
 
@@ -19,8 +19,7 @@ std::size_t pointer_slots(const config::Config& c) { return static_cast<std::siz
 }  // namespace
 
 SimController::SimController(const config::Config& config, util::Logger& log, Hooks hooks)
-    : config_(config), log_(log), hooks_(std::move(hooks)),
-      sim_(config.sim, pointer_slots(config)) {
+    : config_(config), log_(log), hooks_(std::move(hooks)), sim_(config.sim, pointer_slots(config)) {
   rebuild_executor();
   log_simd_target();
 }
@@ -49,9 +48,7 @@ void SimController::rebuild_executor() {
   }
 }
 
-void SimController::push_control(const input::ControlRequest& request) {
-  sim::insert_by_time(controls_, request);
-}
+void SimController::push_control(const input::ControlRequest& request) { sim::insert_by_time(controls_, request); }
 
 void SimController::substep() {
   while (!controls_.empty() && controls_.front().time_ns <= sim_.time_ns()) {
@@ -79,9 +76,9 @@ void SimController::apply_control(const input::ControlRequest& r) {
     case Kind::set: {
       if (r.too_long) {
         ++counters_.settings_rejected;
-        log_.warn("/curtain/set" + from + " rejected: " + config::echo(r.key) + util::format_text(
-                  ": a key over %zu bytes or a value over %zu bytes is not read", input::ControlRequest::kMaxSetKeyBytes,
-                  input::ControlRequest::kMaxSetValueBytes));
+        log_.warn("/curtain/set" + from + " rejected: " + config::echo(r.key) +
+                  util::format_text(": a key over %zu bytes or a value over %zu bytes is not read",
+                                    input::ControlRequest::kMaxSetKeyBytes, input::ControlRequest::kMaxSetValueBytes));
         break;
       }
       const std::string error = apply_setting(r.key, r.text, "/curtain/set" + from);
@@ -146,8 +143,8 @@ void SimController::apply_config(const config::Config& config, const std::string
     // Sim time goes on: only the pointer table follows input.max_sources (every pointer
     // ends and re-enters at its next sample, as the tracker's sources do).
     sim_.set_pointer_capacity(pointer_slots(config_));
-    log_.info("pointer table resized (" + why + ": input.max_sources = " +
-              std::to_string(config_.input.max_sources) + ")");
+    log_.info("pointer table resized (" + why + ": input.max_sources = " + std::to_string(config_.input.max_sources) +
+              ")");
   }
   rebuild_executor();
   if (hooks_.config_changed) hooks_.config_changed(config_);

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "curtain/input/net_address.hpp"
 #include "curtain/app/startup.hpp"
+#include "curtain/input/net_address.hpp"
 
 namespace curtain::app {
 
@@ -52,7 +52,8 @@ void SourceInspector::observed(const input::ObservationReport& r) {
   auto it = std::find_if(seen_.begin(), seen_.end(), [&](const Seen& s) { return s.key == key; });
   if (it == seen_.end()) {
     if (seen_.size() >= kMaxSources) {
-      it = std::min_element(seen_.begin(), seen_.end(), [](const Seen& a, const Seen& b) { return a.time_ns < b.time_ns; });
+      it = std::min_element(seen_.begin(), seen_.end(),
+                            [](const Seen& a, const Seen& b) { return a.time_ns < b.time_ns; });
     } else {
       seen_.emplace_back();
       it = seen_.end() - 1;

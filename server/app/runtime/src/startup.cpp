@@ -6,8 +6,8 @@
 
 namespace curtain::app {
 
-std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets, util::Logger& log,
-                                          std::vector<render::DecodedImage>* images) {
+std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets,
+                                          util::Logger& log, std::vector<render::DecodedImage>* images) {
   config::LoadResult loaded = config::load(path, sets, config::ImageCheck::decode);
   if (!loaded.ok()) {
     for (const auto& e : loaded.errors) log.error(e.str());

@@ -2,9 +2,9 @@
 
 #include <cstdio>
 
-#include "curtain/util/safe_write.hpp"
-#include "curtain/util/json.hpp"
 #include "curtain/sim/metrics.hpp"
+#include "curtain/util/json.hpp"
+#include "curtain/util/safe_write.hpp"
 
 namespace curtain::app {
 

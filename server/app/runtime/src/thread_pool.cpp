@@ -1,9 +1,9 @@
 #include "curtain/app/thread_pool.hpp"
 
-#include <climits>
 #include <linux/futex.h>
 #include <sys/syscall.h>
 #include <unistd.h>
+#include <climits>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>

@@ -33,8 +33,7 @@ class StrainTally {
     max_strain_ = std::max(max_strain_, m.max_strain);
     sum_squares_ += m.rms_strain * m.rms_strain;
     ++samples_;
-    finite_ = finite_ && m.finite &&
-              std::all_of(xy.begin(), xy.end(), [](double v) { return std::isfinite(v); });
+    finite_ = finite_ && m.finite && std::all_of(xy.begin(), xy.end(), [](double v) { return std::isfinite(v); });
   }
   void write(RunAccuracy& out) const {
     out.max_strain = max_strain_;
@@ -147,8 +146,8 @@ std::vector<std::uint8_t> alive_links(const sim::Cloth& cloth) {
   return alive;
 }
 
-ReferenceTrajectory record_reference(SweepScene& scene, std::span<const std::int64_t> times,
-                                     std::int64_t duration_ns, RunAccuracy& self) {
+ReferenceTrajectory record_reference(SweepScene& scene, std::span<const std::int64_t> times, std::int64_t duration_ns,
+                                     RunAccuracy& self) {
   ReferenceTrajectory reference;
   reference.positions.resize(times.size());
   StrainTally strain;

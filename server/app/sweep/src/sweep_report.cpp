@@ -15,8 +15,8 @@
 #include <sstream>
 #include <system_error>
 
-#include "curtain/util/safe_write.hpp"
 #include "curtain/util/format.hpp"
+#include "curtain/util/safe_write.hpp"
 
 extern char** environ;
 
@@ -33,13 +33,13 @@ bool usable(const SweepResult& r) {
 
 // "h=5 ms K=3: 12.3 ms per sim s (0.205 ms per 60 fps frame), rms error 0.83 px, max 4.1 px".
 std::string describe(const SweepResult& r) {
-  std::string text = setting_label(r.setting) +
-                     util::format_text(": %.3g ms per sim s (%.3g ms per 60 fps frame), rms error %.3g px, max %.3g px",
-                                 cost_ms_per_sim_s(r), cost_ms_per_sim_s(r) / 60.0, r.accuracy.rms_error,
-                                 r.accuracy.max_error);
+  std::string text =
+      setting_label(r.setting) +
+      util::format_text(": %.3g ms per sim s (%.3g ms per 60 fps frame), rms error %.3g px, max %.3g px",
+                        cost_ms_per_sim_s(r), cost_ms_per_sim_s(r) / 60.0, r.accuracy.rms_error, r.accuracy.max_error);
   if (r.horizon_s > 0.0) {
     text += util::format_text(" (mean of %zu windows of %g s; worst window %.3g px)", r.windows, r.horizon_s,
-                        r.accuracy.worst_rms_error);
+                              r.accuracy.worst_rms_error);
   }
   if (r.accuracy.torn_mismatch > 0) {
     text += util::format_text(", %.3g links torn differently from the reference", r.accuracy.torn_mismatch);
@@ -154,7 +154,8 @@ std::string plot_script(const std::string& png_path, const std::string& data_pat
                         double cost_budget_ms_per_s, double error_budget_px, const PlotRange& cost_range,
                         const PlotRange& error_range) {
   std::string budgets = "budgets (60 fps frame, error)";
-  if (!cost_range.budget_shown) budgets += util::format_text("; cost budget %g ms/s off the plot", cost_budget_ms_per_s);
+  if (!cost_range.budget_shown)
+    budgets += util::format_text("; cost budget %g ms/s off the plot", cost_budget_ms_per_s);
   if (!error_range.budget_shown) budgets += util::format_text("; error budget %g px off the plot", error_budget_px);
   std::ostringstream s;
   s << "# written by curtain sweep\n"
@@ -171,16 +172,17 @@ std::string plot_script(const std::string& png_path, const std::string& data_pat
        "set grid xtics ytics mxtics mytics lc rgb '#dddddd'\n"
        "set key top right box opaque\n"
        "set datafile separator whitespace\n"
-    << util::format_text("set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n", cost_range.lo, cost_range.hi, error_range.lo,
-                   error_range.hi)
+    << util::format_text("set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n", cost_range.lo, cost_range.hi,
+                         error_range.lo, error_range.hi)
     << tics_125("xtics", cost_range) << tics_125("ytics", error_range);
   if (cost_range.budget_shown) {
     s << util::format_text("set arrow from %.9g, graph 0 to %.9g, graph 1 nohead dt 2 lw 2 lc rgb '#888888'\n",
-                     cost_budget_ms_per_s, cost_budget_ms_per_s);
+                           cost_budget_ms_per_s, cost_budget_ms_per_s);
   }
   if (error_range.budget_shown) {
-    s << util::format_text("set arrow from graph 0, first %.9g to graph 1, first %.9g nohead dt 2 lw 2 lc rgb '#888888'\n",
-                     error_budget_px, error_budget_px);
+    s << util::format_text(
+        "set arrow from graph 0, first %.9g to graph 1, first %.9g nohead dt 2 lw 2 lc rgb '#888888'\n",
+        error_budget_px, error_budget_px);
   }
   s << "plot " << gnuplot_quoted(data_path)
     << " index 0 using 1:2 with points pt 7 ps 1.0 lc rgb '#4477aa' title 'runs (h ms, K)', \\\n"
@@ -203,14 +205,14 @@ bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& re
   for (const SweepResult& r : results) {
     const RunAccuracy& a = r.accuracy;
     const StageCosts& c = r.stages;
-    out << util::format_text("%.9g,%d,%.9g,%.0f,%.6g,%.6g,%.6g,%.6g,%llu,%.6g,%s,%g,%zu,%.6g,%.6g,%llu,", timestep_ms(r.setting),
-                       r.setting.iterations, 1e9 / static_cast<double>(r.setting.timestep_ns), r.cost_ns_per_sim_s,
-                       a.rms_error, a.max_error, a.max_strain, a.rms_strain,
-                       static_cast<unsigned long long>(a.links_torn), a.torn_mismatch, a.finite ? "true" : "false",
-                       r.horizon_s, r.windows, a.worst_rms_error, a.worst_max_error,
-                       static_cast<unsigned long long>(a.worst_torn_mismatch))
+    out << util::format_text("%.9g,%d,%.9g,%.0f,%.6g,%.6g,%.6g,%.6g,%llu,%.6g,%s,%g,%zu,%.6g,%.6g,%llu,",
+                             timestep_ms(r.setting), r.setting.iterations,
+                             1e9 / static_cast<double>(r.setting.timestep_ns), r.cost_ns_per_sim_s, a.rms_error,
+                             a.max_error, a.max_strain, a.rms_strain, static_cast<unsigned long long>(a.links_torn),
+                             a.torn_mismatch, a.finite ? "true" : "false", r.horizon_s, r.windows, a.worst_rms_error,
+                             a.worst_max_error, static_cast<unsigned long long>(a.worst_torn_mismatch))
         << util::format_text("%.0f,%.0f,%.0f,%.0f,%.0f,%.0f,%.4g\n", c.input, c.pointers, c.integrate,
-                       c.first_pass + c.other_passes, c.tear_test_estimate(), c.bounds, c.asleep_fraction);
+                             c.first_pass + c.other_passes, c.tear_test_estimate(), c.bounds, c.asleep_fraction);
   }
   return util::write_file(path, out.str(), error);
 }
@@ -227,9 +229,8 @@ std::vector<std::size_t> pareto_front(const std::vector<SweepResult>& results) {
     });
     if (!dominated) front.push_back(i);
   }
-  std::sort(front.begin(), front.end(), [&](std::size_t a, std::size_t b) {
-    return results[a].cost_ns_per_sim_s < results[b].cost_ns_per_sim_s;
-  });
+  std::sort(front.begin(), front.end(),
+            [&](std::size_t a, std::size_t b) { return results[a].cost_ns_per_sim_s < results[b].cost_ns_per_sim_s; });
   return front;
 }
 
@@ -262,23 +263,26 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
     text += describe(*cheapest_accurate);
   } else {
     const double best = most_accurate->accuracy.rms_error;
-    text += util::format_text("none: no run is under %g px; the most accurate, %s, has %.3g px. Raise --error-budget to "
-                        "at least %.3g, or sweep finer settings (smaller h, larger K)",
-                        error_budget_px, setting_label(most_accurate->setting).c_str(), best, best);
+    text += util::format_text(
+        "none: no run is under %g px; the most accurate, %s, has %.3g px. Raise --error-budget to "
+        "at least %.3g, or sweep finer settings (smaller h, larger K)",
+        error_budget_px, setting_label(most_accurate->setting).c_str(), best, best);
     // Hands on whole runs: the runs part for good whatever the setting (docs/performance.md).
     if (most_accurate->horizon_s == 0.0 && best > 10.0 * error_budget_px) {
-      text += "; an error this far above the budget on a scene with hands means the runs parted, which no setting "
-              "fixes: measure short horizons (--horizon 0.5) and, for convergence, --set pointer.profile=smooth";
+      text +=
+          "; an error this far above the budget on a scene with hands means the runs parted, which no setting "
+          "fixes: measure short horizons (--horizon 0.5) and, for convergence, --set pointer.profile=smooth";
     }
   }
   text += "\n  most accurate within the cost budget: ";
   if (most_accurate_affordable) {
     text += describe(*most_accurate_affordable);
   } else {
-    text += util::format_text("none: every run costs more than %g ms per frame; the cheapest, %s, costs %.3g. Raise "
-                        "--budget-ms, sweep larger h or fewer K, use a smaller cloth, or turn off what the scene does "
-                        "not need (tear.enabled, world.bounds: see the stage costs)",
-                        budget_ms, setting_label(cheapest->setting).c_str(), cost_ms_per_sim_s(*cheapest) / 60.0);
+    text += util::format_text(
+        "none: every run costs more than %g ms per frame; the cheapest, %s, costs %.3g. Raise "
+        "--budget-ms, sweep larger h or fewer K, use a smaller cloth, or turn off what the scene does "
+        "not need (tear.enabled, world.bounds: see the stage costs)",
+        budget_ms, setting_label(cheapest->setting).c_str(), cost_ms_per_sim_s(*cheapest) / 60.0);
   }
   return text + "\n";
 }
@@ -293,9 +297,9 @@ std::string stage_table(const std::vector<SweepResult>& results) {
     const SweepResult& r = results[i];
     const StageCosts& c = r.stages;
     text += util::format_text("  %11g  %10d  %8.3f  %8.3f  %9.3f  %8.3f  %9.3f  %8.3f  %8.3f  %5.1f%%\n",
-                        timestep_ms(r.setting), r.setting.iterations, c.input * 1e-6, c.pointers * 1e-6,
-                        c.integrate * 1e-6, (c.first_pass + c.other_passes) * 1e-6, c.tear_test_estimate() * 1e-6,
-                        c.bounds * 1e-6, c.total() * 1e-6, c.asleep_fraction * 100.0);
+                              timestep_ms(r.setting), r.setting.iterations, c.input * 1e-6, c.pointers * 1e-6,
+                              c.integrate * 1e-6, (c.first_pass + c.other_passes) * 1e-6, c.tear_test_estimate() * 1e-6,
+                              c.bounds * 1e-6, c.total() * 1e-6, c.asleep_fraction * 100.0);
   }
   return text;
 }
@@ -329,8 +333,8 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
         ++skipped;
         continue;
       }
-      data << util::format_text("%.9g %.9g \"(%g,%d)\"\n", cost_ms_per_sim_s(r), r.accuracy.rms_error, timestep_ms(r.setting),
-                          r.setting.iterations);
+      data << util::format_text("%.9g %.9g \"(%g,%d)\"\n", cost_ms_per_sim_s(r), r.accuracy.rms_error,
+                                timestep_ms(r.setting), r.setting.iterations);
       const bool first = cost_hi == 0.0;
       cost_lo = first ? cost_ms_per_sim_s(r) : std::min(cost_lo, cost_ms_per_sim_s(r));
       cost_hi = std::max(cost_hi, cost_ms_per_sim_s(r));
@@ -343,7 +347,9 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
       if (r.accuracy.rms_error <= 0.0 || r.cost_ns_per_sim_s <= 0.0) continue;
       data << util::format_text("%.9g %.9g\n", cost_ms_per_sim_s(r), r.accuracy.rms_error);
     }
-    if (skipped > 0) log.info(util::format_text("plot: %zu runs left out (not finite, or no error or cost to put on log axes)", skipped));
+    if (skipped > 0)
+      log.info(
+          util::format_text("plot: %zu runs left out (not finite, or no error or cost to put on log axes)", skipped));
     std::ofstream script(script_path);
     script << plot_script(drawn_path, data_path, title, cost_budget_ms_per_s, error_budget_px,
                           plot_range(cost_lo, cost_hi, cost_budget_ms_per_s),
@@ -358,7 +364,8 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
     std::ifstream output(output_path);
     std::string said((std::istreambuf_iterator<char>(output)), std::istreambuf_iterator<char>());
     if (said.size() > 600) said.resize(600);
-    error = util::format_text("gnuplot failed (status %d) writing ", status) + png_path + (said.empty() ? "" : ": " + said);
+    error =
+        util::format_text("gnuplot failed (status %d) writing ", status) + png_path + (said.empty() ? "" : ": " + said);
     return PlotOutcome::failed;
   }
   std::ifstream drawn(drawn_path, std::ios::binary);

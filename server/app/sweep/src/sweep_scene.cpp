@@ -45,8 +45,7 @@ sim::PointerSample hand_sample(std::uint32_t hand, std::int64_t time_ns, double 
 
 class ScriptedScene final : public SweepScene {
  public:
-  ScriptedScene(const config::Config& config, const std::vector<sim::PointerSample>& hands)
-      : sim_(config.sim, 2) {
+  ScriptedScene(const config::Config& config, const std::vector<sim::PointerSample>& hands) : sim_(config.sim, 2) {
     // The whole timeline is queued up front: the sim applies each sample at the first
     // boundary at or after its stamp, so this equals feeding them as they "arrive", and
     // no input handling falls inside the timed stepping.

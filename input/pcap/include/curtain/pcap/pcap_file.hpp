@@ -14,7 +14,7 @@
 namespace curtain::pcap {
 
 struct UdpDatagram {
-  std::int64_t time_ns = 0;  // absolute: ns since the Unix epoch, as in the pcap record
+  std::int64_t time_ns = 0;    // absolute: ns since the Unix epoch, as in the pcap record
   std::uint32_t src_addr = 0;  // IPv4, host order
   std::uint16_t src_port = 0;
   std::uint32_t dst_addr = 0;
@@ -69,8 +69,8 @@ struct ReadStats {
   std::uint64_t skipped_non_udp = 0;    // IPv4 but not UDP (TCP, ICMP, ...)
   std::uint64_t skipped_fragments = 0;  // fragmented IPv4
   std::uint64_t skipped_ipv6 = 0;
-  std::uint64_t skipped_other = 0;      // other ethertypes, short or malformed headers
-  bool truncated = false;               // the file ended inside a record or was corrupt
+  std::uint64_t skipped_other = 0;  // other ethertypes, short or malformed headers
+  bool truncated = false;           // the file ended inside a record or was corrupt
 };
 
 class PcapReader {

@@ -19,7 +19,7 @@ struct ClothView {
   int columns = 0;
   int rows = 0;
   float world_width = 0.0f, world_height = 0.0f;
-  std::vector<float> positions;         // x, y per particle, row-major
+  std::vector<float> positions;  // x, y per particle, row-major
   // Rest spacing between neighbouring columns and rows, px (the rest grid is regular), so
   // a renderer can compare a cell's area with its rest area. 0 when there is one column
   // or row.
@@ -28,8 +28,8 @@ struct ClothView {
   // set; with `alpha` (leftover time / h) a renderer may interpolate between them.
   std::vector<float> previous;
   float alpha = 1.0f;
-  std::vector<std::uint32_t> links;     // pairs of row-major particle indices: live links only
-  std::vector<PointerMarker> pointers;  // active sources
+  std::vector<std::uint32_t> links;                   // pairs of row-major particle indices: live links only
+  std::vector<PointerMarker> pointers;                // active sources
   float influence_radius = 0.0f, tear_radius = 0.0f;  // px, for the markers
   std::int64_t sim_time_ns = 0;
   std::size_t links_total = 0;

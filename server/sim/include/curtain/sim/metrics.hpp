@@ -19,11 +19,11 @@ struct ClothMetrics {
   std::size_t pinned = 0;
   std::size_t links_total = 0;
   std::size_t links_alive = 0;
-  bool finite = true;                  // every position and previous position is finite
-  std::array<double, 4> bbox{};        // min x, min y, max x, max y of all particles, px
-  double max_strain = 0.0;             // max |d - rest| / rest over live links
-  double rms_strain = 0.0;             // sqrt(mean(strain²)) over live links
-  double mean_displacement = 0.0;      // mean |position - rest position|, px
+  bool finite = true;              // every position and previous position is finite
+  std::array<double, 4> bbox{};    // min x, min y, max x, max y of all particles, px
+  double max_strain = 0.0;         // max |d - rest| / rest over live links
+  double rms_strain = 0.0;         // sqrt(mean(strain²)) over live links
+  double mean_displacement = 0.0;  // mean |position - rest position|, px
 };
 
 ClothMetrics measure(const Cloth& cloth);

@@ -82,11 +82,11 @@ struct PointerTrack {
   std::uint32_t generation = 0;
   PointerAction action = PointerAction::none;
   float strength = 1.0f;
-  float x = 0.0f, y = 0.0f;              // where it acts now (e)
+  float x = 0.0f, y = 0.0f;                // where it acts now (e)
   float target_x = 0.0f, target_y = 0.0f;  // the newest sample (q)
-  float step_x = 0.0f, step_y = 0.0f;    // displacement per substep still to deliver
-  std::int64_t remaining = 0;            // substeps left to deliver it
-  std::int64_t last_time_ns = 0;         // stamp of the newest sample
+  float step_x = 0.0f, step_y = 0.0f;      // displacement per substep still to deliver
+  std::int64_t remaining = 0;              // substeps left to deliver it
+  std::int64_t last_time_ns = 0;           // stamp of the newest sample
   // Stamp of the newest sample applied before the current boundary, so a burst of
   // samples between two boundaries spreads its motion over the time it really took.
   std::int64_t base_time_ns = 0;

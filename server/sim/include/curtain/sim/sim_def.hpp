@@ -19,8 +19,8 @@ enum class PinMode : std::uint8_t {
   // The floor modes (new values go last, so the old ones keep their numbers). The bottom
   // row is pinned ON the world's floor line (floor_line()), and the rows are derived:
   // ClothDef::rows is not used (see floor_mode_rows() in cloth.hpp).
-  floor,       // the bottom row is fixed on the floor line; the top hangs free
-  top_floor,   // the top row hangs from its rings and the bottom row is fixed on the floor
+  floor,      // the bottom row is fixed on the floor line; the top hangs free
+  top_floor,  // the top row hangs from its rings and the bottom row is fixed on the floor
 };
 
 // True for the modes that pin the bottom row on the floor line and derive the rows.

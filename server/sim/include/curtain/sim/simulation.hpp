@@ -7,20 +7,20 @@
 #include <vector>
 
 #include "curtain/sim/cloth.hpp"
-#include "curtain/sim/sim_def.hpp"
 #include "curtain/sim/executor.hpp"
 #include "curtain/sim/pointer.hpp"
+#include "curtain/sim/sim_def.hpp"
 #include "curtain/sim/step.hpp"
 
 namespace curtain::sim {
 
 struct SimCounters {
-  std::int64_t substeps = 0;         // substeps run since start (restarts do not reset it)
+  std::int64_t substeps = 0;           // substeps run since start (restarts do not reset it)
   std::int64_t sleeping_substeps = 0;  // of which the cloth slept
-  std::uint64_t tears_total = 0;     // links torn since start, over all restarts
-  std::int64_t restarts = 0;         // restart() calls
+  std::uint64_t tears_total = 0;       // links torn since start, over all restarts
+  std::int64_t restarts = 0;           // restart() calls
   std::uint64_t samples_applied = 0;
-  std::uint64_t samples_rejected = 0;  // source out of range or non-finite coordinates
+  std::uint64_t samples_rejected = 0;   // source out of range or non-finite coordinates
   std::int64_t abandoned_substeps = 0;  // cut short by the abandon flag (a shutdown)
 };
 

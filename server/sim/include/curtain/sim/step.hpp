@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "curtain/sim/cloth.hpp"
-#include "curtain/sim/sim_def.hpp"
 #include "curtain/sim/executor.hpp"
 #include "curtain/sim/pointer.hpp"
+#include "curtain/sim/sim_def.hpp"
 
 namespace curtain::sim {
 
@@ -22,8 +22,8 @@ struct StepConstants {
   float gravity_h2;      // gravity gain per substep, px (g·h² undamped), 0 when gravity is off
   float rest;            // link rest length, px
   float stiffness;
-  bool tear;              // tear test enabled
-  float tear_distance;    // px
+  bool tear;            // tear test enabled
+  float tear_distance;  // px
   bool bounds;
   float lo_x, hi_x, lo_y, hi_y;  // reflecting walls, px
   float influence_radius2;       // px²

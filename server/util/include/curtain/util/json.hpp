@@ -12,10 +12,28 @@ namespace curtain::util {
 
 class JsonWriter {
  public:
-  JsonWriter& begin_object() { value_prefix(); out_ += '{'; first_.push_back(true); return *this; }
-  JsonWriter& end_object() { out_ += '}'; first_.pop_back(); return *this; }
-  JsonWriter& begin_array() { value_prefix(); out_ += '['; first_.push_back(true); return *this; }
-  JsonWriter& end_array() { out_ += ']'; first_.pop_back(); return *this; }
+  JsonWriter& begin_object() {
+    value_prefix();
+    out_ += '{';
+    first_.push_back(true);
+    return *this;
+  }
+  JsonWriter& end_object() {
+    out_ += '}';
+    first_.pop_back();
+    return *this;
+  }
+  JsonWriter& begin_array() {
+    value_prefix();
+    out_ += '[';
+    first_.push_back(true);
+    return *this;
+  }
+  JsonWriter& end_array() {
+    out_ += ']';
+    first_.pop_back();
+    return *this;
+  }
   JsonWriter& key(std::string_view k) {
     separator();
     string_literal(k);
@@ -23,12 +41,32 @@ class JsonWriter {
     after_key_ = true;
     return *this;
   }
-  JsonWriter& value(std::string_view s) { value_prefix(); string_literal(s); return *this; }
+  JsonWriter& value(std::string_view s) {
+    value_prefix();
+    string_literal(s);
+    return *this;
+  }
   JsonWriter& value(const char* s) { return value(std::string_view(s)); }
-  JsonWriter& value(bool b) { value_prefix(); out_ += b ? "true" : "false"; return *this; }
-  JsonWriter& null() { value_prefix(); out_ += "null"; return *this; }
-  JsonWriter& value(std::int64_t i) { value_prefix(); out_ += std::to_string(i); return *this; }
-  JsonWriter& value(std::uint64_t i) { value_prefix(); out_ += std::to_string(i); return *this; }
+  JsonWriter& value(bool b) {
+    value_prefix();
+    out_ += b ? "true" : "false";
+    return *this;
+  }
+  JsonWriter& null() {
+    value_prefix();
+    out_ += "null";
+    return *this;
+  }
+  JsonWriter& value(std::int64_t i) {
+    value_prefix();
+    out_ += std::to_string(i);
+    return *this;
+  }
+  JsonWriter& value(std::uint64_t i) {
+    value_prefix();
+    out_ += std::to_string(i);
+    return *this;
+  }
   JsonWriter& value(int i) { return value(static_cast<std::int64_t>(i)); }
   // `digits` significant digits: 17 reads back to the same double, 9 to the same float.
   JsonWriter& value(double d, int digits = 17) {
@@ -44,7 +82,10 @@ class JsonWriter {
     return *this;
   }
   template <class T>
-  JsonWriter& field(std::string_view k, T v) { key(k); return value(v); }
+  JsonWriter& field(std::string_view k, T v) {
+    key(k);
+    return value(v);
+  }
   const std::string& str() const { return out_; }
 
  private:
@@ -65,10 +106,18 @@ class JsonWriter {
     out_ += '"';
     for (char ch : s) {
       switch (ch) {
-        case '"': out_ += "\\\""; break;
-        case '\\': out_ += "\\\\"; break;
-        case '\n': out_ += "\\n"; break;
-        case '\t': out_ += "\\t"; break;
+        case '"':
+          out_ += "\\\"";
+          break;
+        case '\\':
+          out_ += "\\\\";
+          break;
+        case '\n':
+          out_ += "\\n";
+          break;
+        case '\t':
+          out_ += "\\t";
+          break;
         default:
           if (static_cast<unsigned char>(ch) < 0x20) {
             char buf[8];

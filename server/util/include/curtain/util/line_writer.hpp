@@ -46,7 +46,7 @@ class LineWriter {
   std::size_t waiting_lines() const;
 
   int fd_ = -1;
-  int own_fd_ = -1;    // the non-blocking reopening, closed at the end
+  int own_fd_ = -1;     // the non-blocking reopening, closed at the end
   int old_flags_ = -1;  // fd's flags when O_NONBLOCK had to be set on it (restored)
   Mode mode_ = Mode::plain;
   std::size_t capacity_;

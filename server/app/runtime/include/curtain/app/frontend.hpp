@@ -10,8 +10,8 @@
 
 #include "curtain/config/config.hpp"
 #include "curtain/render/window.hpp"
-#include "curtain/util/logger.hpp"
 #include "curtain/sim/cloth_view.hpp"
+#include "curtain/util/logger.hpp"
 
 namespace curtain::app {
 

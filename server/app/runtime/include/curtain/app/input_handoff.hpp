@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "curtain/util/bounded_queue.hpp"
 #include "curtain/config/config.hpp"
 #include "curtain/input/osc_decoder.hpp"
+#include "curtain/util/bounded_queue.hpp"
 
 namespace curtain::app {
 
@@ -89,7 +89,7 @@ class InputHandoff final : public input::SourceSink, public input::ControlSink {
   std::atomic<std::uint64_t> controls_dropped_{0};
   std::atomic<std::uint64_t> events_dropped_{0};
   std::atomic<std::uint64_t> mouse_dropped_{0};
-  Rejections rejections_;  // under decode_mutex_
+  Rejections rejections_;                        // under decode_mutex_
   std::set<std::string> unrecognised_forms_;     // under decode_mutex_
   std::vector<std::string> unrecognised_lines_;  // under decode_mutex_; not yet taken
 };

@@ -125,7 +125,7 @@ class LatencyTracker {
     std::int64_t stamp_ns;
     std::int64_t received_ns;
   };
-  std::vector<Pending> pending_;         // handed to the sim, boundary not reached yet
+  std::vector<Pending> pending_;          // handed to the sim, boundary not reached yet
   std::vector<std::int64_t> in_substep_;  // applied by the substep running now
   std::vector<std::int64_t> unshown_;     // applied, not drawn yet
   bool track_frames_ = false;

@@ -14,7 +14,8 @@ namespace curtain::app {
 class MouseSource {
  public:
   // A button is held at world (x, y) at run time `run_ns` (called once per frame).
-  void press(float x, float y, sim::PointerAction action, std::int64_t run_ns, const config::Config& c, InputHandoff& hub) {
+  void press(float x, float y, sim::PointerAction action, std::int64_t run_ns, const config::Config& c,
+             InputHandoff& hub) {
     const std::uint32_t slot = hub.mouse_slot();
     if (!pressed_ || slot != slot_) {
       // A new press, or input.max_sources moved the slot (which ended every pointer):

@@ -40,7 +40,7 @@ std::string rotate_files(const std::string& path, int keep);
 std::string shift_into_first(const std::string& path, int keep, const std::string& from);
 
 struct RecordLimits {
-  int keep = 10;                  // record.keep
+  int keep = 10;                   // record.keep
   std::uint64_t rotate_bytes = 0;  // record.rotate_mb in bytes; 0 never
   std::int64_t rotate_ns = 0;      // record.rotate_s in ns; 0 never
 };
@@ -122,17 +122,17 @@ class Recording {
   RecordLimits limits_;
   std::int64_t file_start_ns_ = 0;  // realtime of the current file's marker
   std::int64_t next_flush_ns_ = 0;
-  std::uint64_t records_before_ = 0;   // in the files of this run before the current one
+  std::uint64_t records_before_ = 0;  // in the files of this run before the current one
   std::uint64_t oversize_before_ = 0;
   std::uint64_t lost_before_ = 0;
   std::uint64_t paused_datagrams_ = 0;  // arrived while no file could be written
   int files_ = 0;
   bool opened_ = false;
-  bool writer_live_ = false;    // writer_'s counts are not yet in the *_before_ ones
-  bool regular_ = true;         // a device or FIFO is written in place, never rotated
-  bool paused_ = false;         // writing failed; waits for the next rotation by age
-  bool rotation_off_ = false;   // a rename failed: the current file grows from here on
-  bool told_failure_ = false;   // a failure is logged once a run
+  bool writer_live_ = false;   // writer_'s counts are not yet in the *_before_ ones
+  bool regular_ = true;        // a device or FIFO is written in place, never rotated
+  bool paused_ = false;        // writing failed; waits for the next rotation by age
+  bool rotation_off_ = false;  // a rename failed: the current file grows from here on
+  bool told_failure_ = false;  // a failure is logged once a run
 };
 
 }  // namespace curtain::app

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "curtain/util/logger.hpp"
 #include "curtain/app/recorded_timeline.hpp"
 #include "curtain/app/runtime.hpp"
 #include "curtain/config/config.hpp"
 #include "curtain/pcap/pcap_file.hpp"
+#include "curtain/util/logger.hpp"
 
 namespace curtain::app {
 
@@ -70,13 +70,13 @@ class ReplaySession {
   bool have_pending_ = false;
   bool skip_marker_ = false;
   bool has_marker_ = false;
-  std::int64_t origin_ns_ = 0;     // absolute time of sim time 0
-  std::int64_t max_gap_ns_ = 0;    // replay.max_gap_s
+  std::int64_t origin_ns_ = 0;                // absolute time of sim time 0
+  std::int64_t max_gap_ns_ = 0;               // replay.max_gap_s
   std::optional<RecordedTimeline> timeline_;  // of the current pass
   std::int64_t pending_time_ns_ = 0;          // replay time of pending_
   TimelineCounters timeline_counters_;        // of the first pass (every pass is the same)
   CaptureSkips skips_;
-  std::int64_t offset_ns_ = 0;     // added to stamps on later passes
+  std::int64_t offset_ns_ = 0;  // added to stamps on later passes
   std::int64_t last_packet_ns_ = 0;
   std::int64_t next_expire_ns_ = 0;
   std::uint64_t replayable_ = 0;

@@ -13,17 +13,17 @@
 #include <string>
 #include <vector>
 
-#include "curtain/config/config.hpp"
 #include "curtain/app/frontend.hpp"
 #include "curtain/app/input_handoff.hpp"
 #include "curtain/app/latency.hpp"
-#include "curtain/app/source_inspector.hpp"
-#include "curtain/util/logger.hpp"
 #include "curtain/app/mouse_source.hpp"
 #include "curtain/app/sim_controller.hpp"
+#include "curtain/app/source_inspector.hpp"
 #include "curtain/app/state_file.hpp"
+#include "curtain/config/config.hpp"
 #include "curtain/sim/cloth_view.hpp"
 #include "curtain/sim/fixed_step.hpp"
+#include "curtain/util/logger.hpp"
 
 namespace curtain::app {
 

@@ -10,17 +10,17 @@
 #include <memory>
 #include <string>
 
-#include "curtain/util/logger.hpp"
 #include "curtain/config/config.hpp"
 #include "curtain/input/osc_decoder.hpp"
 #include "curtain/sim/executor.hpp"
 #include "curtain/sim/simulation.hpp"
+#include "curtain/util/logger.hpp"
 
 namespace curtain::app {
 
 struct ControllerCounters {
-  std::int64_t resets = 0;           // restarts of every kind
-  std::int64_t auto_resets = 0;      // by reset.idle_s or reset.torn_fraction
+  std::int64_t resets = 0;       // restarts of every kind
+  std::int64_t auto_resets = 0;  // by reset.idle_s or reset.torn_fraction
   std::int64_t settings_applied = 0;
   std::int64_t settings_rejected = 0;
 };

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "curtain/config/config.hpp"
-#include "curtain/render/image_file.hpp"
 #include "curtain/input/source_tracker.hpp"
+#include "curtain/render/image_file.hpp"
 #include "curtain/util/logger.hpp"
 
 namespace curtain::app {
@@ -19,8 +19,8 @@ namespace curtain::app {
 // The file plus its --set overrides, its images decoded (config::ImageCheck::decode);
 // nullopt after logging every error (exit 2). `images`, when given, gets the decoded
 // images for the window (open_frontend), so they are not read a second time.
-std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets, util::Logger& log,
-                                          std::vector<render::DecodedImage>* images = nullptr);
+std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets,
+                                          util::Logger& log, std::vector<render::DecodedImage>* images = nullptr);
 
 // What the tracker takes from outside the input section: the world it maps into, the
 // force it scales, and the sim's timeout, so its counters agree with what the cloth saw.

@@ -27,9 +27,9 @@ struct RunState {
   std::int64_t dropped_ns = 0;
   input::OscCounters osc;
   input::SourceCounters sources;
-  std::int64_t resets = 0;          // automatic and requested restarts
-  std::string mode = "run";         // "run" or "replay"
-  double wall_time_s = 0.0;         // how long the run took
+  std::int64_t resets = 0;   // automatic and requested restarts
+  std::string mode = "run";  // "run" or "replay"
+  double wall_time_s = 0.0;  // how long the run took
   std::int64_t frames = 0;
   OutboundCounters outbound;
   std::optional<TimelineCounters> timeline;  // replay only
@@ -37,7 +37,7 @@ struct RunState {
   // (count 0 and zeros when nothing was measured, e.g. no frame headless).
   std::optional<LatencySummary> latency_to_substep;
   std::optional<LatencySummary> latency_to_frame;
-  CaptureSkips skips;                        // replay only
+  CaptureSkips skips;  // replay only
 };
 
 std::string state_json(const RunState& state);

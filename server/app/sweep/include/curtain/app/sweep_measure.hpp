@@ -51,13 +51,13 @@ struct RunAccuracy {
   // px. A whole run: the max of the same. Windows: the mean over windows of each
   // window's max.
   double max_error = 0.0;
-  double max_strain = 0.0;  // max over samples (window ends) of sim::measure's max_strain
-  double rms_strain = 0.0;  // RMS over samples (window ends) of sim::measure's rms_strain
-  std::uint64_t links_torn = 0;     // links broken at the end
+  double max_strain = 0.0;       // max over samples (window ends) of sim::measure's max_strain
+  double rms_strain = 0.0;       // RMS over samples (window ends) of sim::measure's rms_strain
+  std::uint64_t links_torn = 0;  // links broken at the end
   // Links whose alive flag differs from the reference's: at the end of the run, or the
   // mean over windows at each window's end.
   double torn_mismatch = 0.0;
-  bool finite = true;               // every sampled position finite; errors are NaN when not
+  bool finite = true;  // every sampled position finite; errors are NaN when not
   // The worst window's RMS error, max error (px) and torn-link disagreement.
   double worst_rms_error = 0.0;
   double worst_max_error = 0.0;
@@ -67,8 +67,8 @@ struct RunAccuracy {
 };
 
 // Runs `scene` and records it as the reference (its own accuracy, error 0, in `self`).
-ReferenceTrajectory record_reference(SweepScene& scene, std::span<const std::int64_t> times,
-                                     std::int64_t duration_ns, RunAccuracy& self);
+ReferenceTrajectory record_reference(SweepScene& scene, std::span<const std::int64_t> times, std::int64_t duration_ns,
+                                     RunAccuracy& self);
 
 // Runs `scene` and compares it with the reference at the same sample times.
 RunAccuracy measure_against(SweepScene& scene, const ReferenceTrajectory& reference,
@@ -82,10 +82,10 @@ RunAccuracy measure_against(SweepScene& scene, const ReferenceTrajectory& refere
 // every run (the caller checks that horizon_ns is a multiple of each h).
 struct WindowReference {
   std::int64_t horizon_ns = 0;
-  std::int64_t timestep_ns = 0;                    // the reference's h
-  std::vector<sim::Cloth> starts;                  // the state at the start of window k + 1
-  std::vector<std::uint64_t> starts_links_torn;    // and its torn links
-  std::vector<std::vector<float>> end_positions;   // logical xy at the end of window k
+  std::int64_t timestep_ns = 0;                      // the reference's h
+  std::vector<sim::Cloth> starts;                    // the state at the start of window k + 1
+  std::vector<std::uint64_t> starts_links_torn;      // and its torn links
+  std::vector<std::vector<float>> end_positions;     // logical xy at the end of window k
   std::vector<std::vector<std::uint8_t>> end_alive;  // alive_links at the end of window k
 };
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "curtain/util/logger.hpp"
 #include "curtain/app/sweep_measure.hpp"
 #include "curtain/app/sweep_scene.hpp"
+#include "curtain/util/logger.hpp"
 
 namespace curtain::app {
 

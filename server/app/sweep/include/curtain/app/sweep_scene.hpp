@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "curtain/util/logger.hpp"
 #include "curtain/config/config.hpp"
 #include "curtain/sim/pointer.hpp"
 #include "curtain/sim/simulation.hpp"
+#include "curtain/util/logger.hpp"
 
 namespace curtain::app {
 
