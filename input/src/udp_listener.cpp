@@ -65,7 +65,7 @@ struct UdpListener::Impl {
         timer(io),
         sender(io) {}
 
-  void log(int level, const std::string& line) {
+  void log(util::LogLevel level, const std::string& line) {
     if (callbacks.log) callbacks.log(level, line);
   }
 
@@ -73,7 +73,7 @@ struct UdpListener::Impl {
     asio::error_code ec;
     const auto address = asio::ip::make_address_v4(def.bind, ec);
     if (ec) {
-      log(2, "osc.bind \"" + def.bind + "\" is not an IPv4 address: OSC input is off");
+      log(util::LogLevel::error, "osc.bind \"" + def.bind + "\" is not an IPv4 address: OSC input is off");
       return;
     }
     for (int number : def.ports) {
@@ -82,8 +82,8 @@ struct UdpListener::Impl {
       port->socket.open(asio::ip::udp::v4(), ec);
       if (!ec) port->socket.bind(at, ec);
       if (ec) {
-        log(1, "cannot listen on " + def.bind + ":" + std::to_string(number) + " (" + ec.message() +
-                   "); carrying on without it");
+        log(util::LogLevel::warn, "cannot listen on " + def.bind + ":" + std::to_string(number) + " (" + ec.message() +
+                                      "); carrying on without it");
         continue;
       }
       set_receive_buffer(*port);
@@ -91,11 +91,12 @@ struct UdpListener::Impl {
       // buffer shows in osc.kernel_dropped instead of passing unseen.
       const int on = 1;
       if (setsockopt(port->socket.native_handle(), SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0) {
-        log(1, "SO_RXQ_OVFL not available: datagrams the kernel drops will not be counted");
+        log(util::LogLevel::warn, "SO_RXQ_OVFL not available: datagrams the kernel drops will not be counted");
       }
       // And its receive time, for the latency from arrival to substep and frame.
       if (setsockopt(port->socket.native_handle(), SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0) {
-        log(1, "SO_TIMESTAMPNS not available: latency is measured from when curtain reads a datagram");
+        log(util::LogLevel::warn,
+            "SO_TIMESTAMPNS not available: latency is measured from when curtain reads a datagram");
       }
       ports.push_back(std::move(port));
     }
@@ -103,7 +104,7 @@ struct UdpListener::Impl {
     // osc.bind says otherwise), never from every interface.
     sender.open(asio::ip::udp::v4(), ec);
     if (!ec) sender.bind(asio::ip::udp::endpoint(address, 0), ec);
-    if (ec) log(1, "cannot bind the sending socket to " + def.bind + " (" + ec.message() + ")");
+    if (ec) log(util::LogLevel::warn, "cannot bind the sending socket to " + def.bind + " (" + ec.message() + ")");
   }
 
   // Asks for osc.receive_buffer bytes. The kernel caps SO_RCVBUF at net.core.rmem_max;
@@ -117,8 +118,8 @@ struct UdpListener::Impl {
     int got = 0;
     socklen_t len = sizeof got;
     getsockopt(fd, SOL_SOCKET, SO_RCVBUF, &got, &len);
-    log(0, "listening for OSC on " + def.bind + ":" + std::to_string(port.number) + " (receive buffer " +
-               std::to_string(got / 1024) + " KiB)");
+    log(util::LogLevel::info, "listening for OSC on " + def.bind + ":" + std::to_string(port.number) +
+                                  " (receive buffer " + std::to_string(got / 1024) + " KiB)");
   }
 
   // Waits until the socket is readable, then drains it with recvmmsg: one system call

@@ -345,5 +345,29 @@ TEST(Monitor, ASenderOutsideInputAllowIsShownAsNotAllowed) {
   EXPECT_EQ(j["tags"].string(), "sff");
 }
 
+// A recording through monitor, as fast as it reads: the same lines as live, in order, and
+// monitor ends by itself at the file's end (no --duration, no signal).
+TEST(Monitor, ARecordingIsReadToItsEndWithTheSameVerdicts) {
+  std::vector<RawSample> stream = visitor();
+  stream.resize(40);
+  const std::string session = write_session(stream, 7000);
+  const ProcessResult r = run_process({curtain_bin(), "monitor", "--session", session}, 60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  int samples = 0;
+  double last_t = -1.0;
+  while (std::getline(lines, line)) {
+    const Json j = Json::parse(line);
+    if (j["kind"].string() != "sample") continue;
+    ++samples;
+    EXPECT_EQ(j["dialect"].string(), "kinectv2");
+    EXPECT_GE(j["t"].number(), last_t) << line;
+    last_t = j["t"].number();
+  }
+  EXPECT_GE(samples, 40) << r.out;
+  EXPECT_NE(r.err.find("monitor reading " + session), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace curtain::testing

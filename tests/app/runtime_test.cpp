@@ -81,7 +81,7 @@ std::size_t active_in(const sim::Simulation& s, std::size_t slot) {
 
 struct Fixture {
   explicit Fixture(const std::vector<std::string>& sets, Runtime::Mode mode = Runtime::Mode::live)
-      : log(util::LogLevel::error), rt(config_with(sets), log, Runtime::Hooks{}, std::string{}, mode) {
+      : log(util::LogLevel::error), rt(config_with(sets), log, RuntimeHooks{}, std::string{}, mode) {
     auto f = std::make_unique<ScriptedFrontend>(events);
     frontend = f.get();
     rt.attach(std::move(f));
@@ -155,8 +155,8 @@ TEST(Runtime, TheWindowsKeysMouseAndPanelActOnTheLiveCloth) {
   std::string saved;
   util::Logger log(util::LogLevel::error);
   std::deque<render::WindowEvent> events;
-  Runtime rt(config_with({"sim.sleep=false"}), log,
-             Runtime::Hooks{{}, {}, {}, [&](const std::string& p) { saved = p; }}, path);
+  Runtime rt(config_with({"sim.sleep=false"}), log, RuntimeHooks{{}, {}, {}, [&](const std::string& p) { saved = p; }},
+             path);
   auto frontend = std::make_unique<ScriptedFrontend>(events);
   ScriptedFrontend& screen = *frontend;
   rt.attach(std::move(frontend));
@@ -217,7 +217,7 @@ TEST(Runtime, SavingWritesOnlyThisRunsChangesAndKeepsTheFile) {
   util::Logger log(util::LogLevel::error);
   std::deque<render::WindowEvent> events;
   std::string saved;
-  Runtime rt(loaded.config, log, Runtime::Hooks{{}, {}, {}, [&](const std::string& p) { saved = p; }}, path);
+  Runtime rt(loaded.config, log, RuntimeHooks{{}, {}, {}, [&](const std::string& p) { saved = p; }}, path);
   rt.attach(std::make_unique<ScriptedFrontend>(events));
   events.push_back(panel("pointer.influence_radius", "20"));
   events.push_back(key(render::WindowEvent::Kind::toggle_gravity));
@@ -261,7 +261,7 @@ TEST(Runtime, SavingIntoAFileThatIsNotTomlNowLeavesItAndSaysWhatWasNotSaved) {
   util::Logger log(util::LogLevel::info, captured);
   std::deque<render::WindowEvent> events;
   std::string saved;
-  Runtime rt(loaded.config, log, Runtime::Hooks{{}, {}, {}, [&](const std::string& p) { saved = p; }}, path);
+  Runtime rt(loaded.config, log, RuntimeHooks{{}, {}, {}, [&](const std::string& p) { saved = p; }}, path);
   rt.attach(std::make_unique<ScriptedFrontend>(events));
   events.push_back(panel("pointer.influence_radius", "20"));
   events.push_back(key(render::WindowEvent::Kind::save_config));
@@ -290,7 +290,7 @@ TEST(Runtime, SavingWithoutAConfigFileSaysWhereAndHow) {
   std::FILE* captured = std::tmpfile();
   util::Logger log(util::LogLevel::info, captured);
   std::deque<render::WindowEvent> events;
-  Runtime rt(config_with({"osc.ports=[]"}), log, Runtime::Hooks{});
+  Runtime rt(config_with({"osc.ports=[]"}), log, RuntimeHooks{});
   rt.attach(std::make_unique<ScriptedFrontend>(events));
   events.push_back(panel("pointer.force_scale", "0.5"));
   events.push_back(key(render::WindowEvent::Kind::save_config));
@@ -313,7 +313,7 @@ TEST(Runtime, TheMouseEnteringAndLeavingIsLoggedAtDebug) {
   std::FILE* captured = std::tmpfile();
   util::Logger log(util::LogLevel::debug, captured);
   std::deque<render::WindowEvent> events;
-  Runtime rt(config_with({}), log, Runtime::Hooks{});
+  Runtime rt(config_with({}), log, RuntimeHooks{});
   rt.attach(std::make_unique<ScriptedFrontend>(events));
   events.push_back(mouse_at(300, 200));
   events.push_back(mouse_at(305, 200));  // held: no second "entered"
@@ -342,7 +342,7 @@ TEST(Runtime, ASettingDoesNotDecodeTheImagesAndAnImageProblemIsLoggedOnce) {
   std::FILE* captured = std::tmpfile();
   util::Logger log(util::LogLevel::info, captured);
   std::deque<render::WindowEvent> events;
-  Runtime rt(config_with({"render.backdrop=\"" + backdrop + "\""}), log, Runtime::Hooks{});
+  Runtime rt(config_with({"render.backdrop=\"" + backdrop + "\""}), log, RuntimeHooks{});
   auto owned = std::make_unique<ScriptedFrontend>(events);
   ScriptedFrontend& frontend = *owned;
   rt.attach(std::move(owned));

@@ -1,8 +1,10 @@
 # Each command's setup around the runtime, and the executable. Their headers are private:
-# nothing but main.cpp includes them.
+# nothing but main.cpp includes them. Each
+# command adds its own subcommand and options (command_line.hpp).
 add_library(curtain_commands STATIC
   bench_command.cpp
   calibrate_command.cpp
+  command_line.cpp
   monitor_command.cpp
   replay_command.cpp
   run_command.cpp
@@ -10,7 +12,7 @@ add_library(curtain_commands STATIC
 )
 target_link_libraries(curtain_commands
   PUBLIC curtain_runtime curtain_sweep curtain_util
-  PRIVATE curtain_input_net curtain_pcap curtain_monitor_printer)
+  PRIVATE curtain_input_net curtain_pcap curtain_monitor_printer CLI11::CLI11)
 if(TARGET curtain_render)
   target_link_libraries(curtain_commands PRIVATE curtain_render)
   target_compile_definitions(curtain_commands PRIVATE CURTAIN_HAS_WINDOW=1)

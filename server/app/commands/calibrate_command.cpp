@@ -4,19 +4,20 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
 
+#include "command_line.hpp"
 #include "curtain/app/frontend.hpp"
 #include "curtain/app/output_files.hpp"
+#include "curtain/app/packet_source.hpp"
 #include "curtain/app/startup.hpp"
 #include "curtain/config/save.hpp"
 #include "curtain/config/schema.hpp"
 #include "curtain/input/calibrator.hpp"
 #include "curtain/input/osc_decoder.hpp"
-#include "curtain/input/udp_listener.hpp"
-#include "curtain/pcap/pcap_file.hpp"
 #include "curtain/util/format.hpp"
 #include "curtain/util/line_writer.hpp"
 #include "curtain/util/logger.hpp"
@@ -137,31 +138,109 @@ std::string transform_text(const input::Homography& h) {
   return config::format_value(v);
 }
 
-}  // namespace
+// The decoder and the calibrator it feeds, behind a packet source: live, the network
+// thread hands the datagrams over while the main thread draws, so both go through `mutex`.
+class Calibration final : public PacketSink {
+ public:
+  Calibration(const config::Config& cfg, const Target& target, const CalibrateOptions& o, util::Logger& log)
+      : options_(o),
+        log_(log),
+        calibrator_(input::calibration_targets(cfg.sim.world.width, cfg.sim.world.height, o.points == 9 ? 3 : 2),
+                    settings(cfg, target, o)),
+        feed_(target, calibrator_, mapping(cfg, target), tracker_context(cfg), log),
+        decoder_(enabled_input(cfg, target), tracker_context(cfg), feed_, feed_) {
+    decoder_.set_listener(&feed_);
+  }
 
-int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatch& signals) {
-  std::vector<render::DecodedImage> images;
-  const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log, o.headless ? nullptr : &images);
-  if (!loaded) return 2;
-  const config::Config& cfg = *loaded;
-  const std::optional<Target> target = resolve(o.dialect, cfg);
+  void packet(const Packet& p) override {
+    std::lock_guard lock(mutex);
+    decoder_.decode(p.data, p.size, p.from, p.stamp_ns);
+  }
+  void tick(std::int64_t now_ns) override {
+    std::lock_guard lock(mutex);
+    decoder_.expire(now_ns);
+  }
+
+  // Says which target to hold when it changed since the last call. Under `mutex`.
+  void tell_progress() {
+    if (calibrator_.done() || calibrator_.current() == told_) return;
+    told_ = calibrator_.current();
+    const input::PlanePoint& t = calibrator_.targets()[told_];
+    log_.info(util::format_text("target %zu of %zu: hold one %s hand still for %.3g s at (%.0f, %.0f) px%s", told_ + 1,
+                                calibrator_.targets().size(), options_.dialect.c_str(), options_.hold_s, t.x, t.y,
+                                corner_name(told_, calibrator_.targets().size())));
+  }
+  // What the window shows at `now_ns`. Under `mutex`.
+  render::CalibrationScreen screen(std::int64_t now_ns) const {
+    render::CalibrationScreen screen;
+    screen.active = true;
+    for (const auto& t : calibrator_.targets())
+      screen.targets.push_back({static_cast<float>(t.x), static_cast<float>(t.y)});
+    screen.taken = calibrator_.taken();
+    screen.progress = static_cast<float>(calibrator_.progress());
+    screen.hands = feed_.hands(now_ns);
+    screen.message = util::format_text("hold one hand still on target %zu of %zu for %.3g s", calibrator_.current() + 1,
+                                       calibrator_.targets().size(), options_.hold_s);
+    return screen;
+  }
+
+  const input::Calibrator& calibrator() const { return calibrator_; }
+  std::uint64_t samples() const { return feed_.samples(); }
+  std::mutex mutex;  // the decoder, the feed and the calibrator
+
+ private:
+  static const input::MappingDef& mapping(const config::Config& cfg, const Target& t) {
+    return t.custom >= 0 ? cfg.input.custom[static_cast<std::size_t>(t.custom)].mapping
+                         : cfg.input.mappings[static_cast<std::size_t>(t.dialect)];
+  }
+  // The still radius in raw units, through the ranges' scale (a still hand's jitter is a
+  // few px of the picture whatever the bridge's unit).
+  static input::CalibratorSettings settings(const config::Config& cfg, const Target& t, const CalibrateOptions& o) {
+    const input::MappingDef& m = mapping(cfg, t);
+    const double raw_per_px =
+        std::min(std::abs(m.x_max - m.x_min) / cfg.sim.world.width, std::abs(m.y_max - m.y_min) / cfg.sim.world.height);
+    input::CalibratorSettings s;
+    s.hold_ns = util::seconds_to_ns(o.hold_s);
+    s.still_radius = o.still_px * raw_per_px;
+    return s;
+  }
+  // A mapping switched off (enabled = false, e.g. until it is calibrated) still hears its
+  // hands here; nothing it decodes reaches a cloth.
+  static input::InputDef enabled_input(const config::Config& cfg, const Target& t) {
+    input::InputDef def = cfg.input;
+    (t.custom >= 0 ? def.custom[static_cast<std::size_t>(t.custom)].mapping
+                   : def.mappings[static_cast<std::size_t>(t.dialect)])
+        .enabled = true;
+    return def;
+  }
+
+  const CalibrateOptions& options_;
+  util::Logger& log_;
+  input::Calibrator calibrator_;
+  CalibrationFeed feed_;
+  input::OscDecoder decoder_;
+  std::size_t told_ = static_cast<std::size_t>(-1);
+};
+
+// Bad usage or a config the command cannot work with: exit 2, with the reason logged.
+bool usable(const CalibrateOptions& o, const std::optional<Target>& target, util::Logger& log) {
   if (!target) {
     std::string names;
-    for (const input::Dialect d : input::kOscDialects)
+    for (const input::Dialect d : input::kOscDialects) {
       names += std::string(names.empty() ? "" : ", ") + input::dialect_name(d);
+    }
     log.error("calibrate: --dialect " + config::echo(o.dialect) + " is not a dialect; one of " + names +
               ", or custom.<name> for a [custom.<name>] table of the config");
-    return 2;
+    return false;
   }
-  const std::string write_to = !o.out_path.empty() ? o.out_path : o.config_path;
-  if (write_to.empty()) {
+  if (o.out_path.empty() && o.config_path.empty()) {
     log.error("calibrate: say where the transform goes: --out F.toml, or --config F to edit that file in place");
-    return 2;
+    return false;
   }
   if (!o.out_path.empty() && !o.config_path.empty() && util::same_file(o.out_path, o.config_path)) {
     log.error("calibrate: --out names the --config file (" + o.out_path +
               "); leave --out out to edit --config in place, or give --out a file of its own");
-    return 2;
+    return false;
   }
   if (const std::string clash = clashing_files({{"--config", o.config_path, o.out_path.empty()},
                                                 {"--out", o.out_path, true},
@@ -169,163 +248,115 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
                                                 {"--screenshot", o.screenshot, true}});
       !clash.empty()) {
     log.error("calibrate: " + clash);
-    return 2;
+    return false;
   }
   if (o.points != 4 && o.points != 9) {
     log.error("calibrate: --points is 4 (the corners) or 9 (a 3 x 3 grid)");
-    return 2;
+    return false;
   }
   if (!(o.still_px > 0.0) || !std::isfinite(o.still_px) || !(o.hold_s > 0.0) || !(o.timeout_s > 0.0) ||
       !(o.hold_s <= util::kMaxSeconds) || !(o.timeout_s <= util::kMaxSeconds)) {
     log.error("calibrate: --still-px, --hold-s and --timeout-s must be positive and finite, the times at most 1e9 s");
-    return 2;
+    return false;
   }
+  return true;
+}
 
-  const input::MappingDef& mapping = target->custom >= 0
-                                         ? cfg.input.custom[static_cast<std::size_t>(target->custom)].mapping
-                                         : cfg.input.mappings[static_cast<std::size_t>(target->dialect)];
-  const float width = cfg.sim.world.width, height = cfg.sim.world.height;
-  // The still radius in raw units, through the ranges' scale (a still hand's jitter is a
-  // few px of the picture whatever the bridge's unit).
-  const double raw_per_px =
-      std::min(std::abs(mapping.x_max - mapping.x_min) / width, std::abs(mapping.y_max - mapping.y_min) / height);
-  input::CalibratorSettings settings;
-  settings.hold_ns = util::seconds_to_ns(o.hold_s);
-  settings.still_radius = o.still_px * raw_per_px;
-  input::Calibrator calibrator(input::calibration_targets(width, height, o.points == 9 ? 3 : 2), settings);
+enum class Ending { done, stopped, timed_out, ran_out };
 
-  const input::TrackerContext context = tracker_context(cfg);
-  CalibrationFeed feed(*target, calibrator, mapping, context, log);
-  input::InputDef input_def = cfg.input;
-  // A mapping switched off (enabled = false, e.g. until it is calibrated) still hears
-  // its hands here; nothing it decodes reaches a cloth.
-  (target->custom >= 0 ? input_def.custom[static_cast<std::size_t>(target->custom)].mapping
-                       : input_def.mappings[static_cast<std::size_t>(target->dialect)])
-      .enabled = true;
-  input::OscDecoder decoder(input_def, context, feed, feed);
-  decoder.set_listener(&feed);
-  std::mutex mutex;  // the decoder, the feed and the calibrator, between the network and main threads
+// From a recording, as fast as it reads, in 100 ms slices of its time.
+Ending calibrate_recorded(Calibration& c, RecordedPackets& packets, const CalibrateOptions& o,
+                          util::SignalWatch& signals) {
+  constexpr std::int64_t kSliceNs = 100'000'000;
+  const std::int64_t give_up = util::seconds_to_ns(o.timeout_s);
+  for (std::int64_t t = 0;; t = util::saturating_add(t, kSliceNs)) {
+    packets.deliver_until(std::min(t, give_up));
+    std::lock_guard lock(c.mutex);
+    if (c.calibrator().done()) return Ending::done;
+    c.tell_progress();
+    if (signals.stop_requested()) return Ending::stopped;
+    if (t >= give_up) return Ending::timed_out;
+    if (packets.exhausted()) return Ending::ran_out;
+  }
+}
 
-  auto tell_next = [&] {
-    const std::size_t i = calibrator.current();
-    const input::PlanePoint& t = calibrator.targets()[i];
-    log.info(util::format_text("target %zu of %zu: hold one %s hand still for %.3g s at (%.0f, %.0f) px%s", i + 1,
-                               calibrator.targets().size(), o.dialect.c_str(), o.hold_s, t.x, t.y,
-                               corner_name(i, calibrator.targets().size())));
-  };
-
-  bool stopped = false;
-  if (!o.session.empty()) {
-    pcap::PcapReader reader;
-    std::string error;
-    if (!reader.open(o.session, error)) {
-      log.error("calibrate: " + error);
-      return 2;
-    }
-    log.info("calibrating " + target->key_prefix + "transform from " + o.session);
-    tell_next();
-    pcap::UdpDatagram d;
-    std::optional<std::int64_t> origin;
-    std::size_t shown = calibrator.current();
-    while (!calibrator.done() && reader.next(d)) {
-      if (!origin) origin = d.time_ns;
-      const std::int64_t t = d.time_ns - *origin;
-      if (t > util::seconds_to_ns(o.timeout_s)) break;
-      decoder.decode(d.payload.data(), d.payload.size(), input::Sender{d.src_addr, d.src_port, d.dst_port}, t);
-      if (!calibrator.done() && calibrator.current() != shown) {
-        shown = calibrator.current();
-        tell_next();
+// Live: the network thread feeds it while this thread draws the targets (or not, headless)
+// every 16 ms, until it is done, --timeout-s passes, or a stop or the window's quit.
+Ending calibrate_live(Calibration& c, Frontend* frontend, const config::Config& cfg, const CalibrateOptions& o,
+                      util::SignalWatch& signals, std::int64_t origin, util::Logger& log) {
+  std::int64_t next_silence_note = 5'000'000'000;
+  const std::int64_t give_up = util::seconds_to_ns(o.timeout_s);
+  std::vector<render::WindowEvent> events;
+  sim::ClothView empty_view;
+  empty_view.world_width = cfg.sim.world.width;
+  empty_view.world_height = cfg.sim.world.height;
+  for (;;) {
+    const std::int64_t now = steady_ns() - origin;
+    render::HudInfo hud;
+    {
+      std::lock_guard lock(c.mutex);
+      if (c.calibrator().done()) return Ending::done;
+      c.tell_progress();
+      if (now >= next_silence_note && c.samples() == 0) {
+        log.warn("calibrate: no " + o.dialect + " hand heard yet; check the bridge sends to this machine's " +
+                 "osc.ports (`curtain monitor` shows what arrives)");
+        next_silence_note = now + 10'000'000'000;
       }
+      hud.input.calibration = c.screen(now);
     }
-    if (!reader.warning().empty()) log.warn("calibrate: " + reader.warning());
-  } else {
-    std::unique_ptr<Frontend> frontend =
-        o.headless ? nullptr
-                   : open_frontend(cfg, true, "calibrating headless: the log says which target to hold", log, images);
-    images.clear();
-    if (frontend && !frontend->has_window()) frontend.reset();
-    const std::int64_t origin = steady_ns();
-    input::UdpListener listener(
-        cfg.input.osc, input::UdpListener::Callbacks{[&](const std::uint8_t* d, std::size_t n,
-                                                         const input::Sender& from, std::int64_t steady, auto&&...) {
-                                                       std::lock_guard lock(mutex);
-                                                       decoder.decode(d, n, from, steady - origin);
-                                                     },
-                                                     [&](std::int64_t steady) {
-                                                       std::lock_guard lock(mutex);
-                                                       decoder.expire(steady - origin);
-                                                     },
-                                                     listener_log(log)});
-    listener.start();
-    if (listener.bound_ports().empty()) {
-      log.error("calibrate: no OSC port could be bound (osc.ports), so no hand can be heard");
-      return 1;
+    if (signals.stop_requested()) return Ending::stopped;
+    if (now >= give_up) return Ending::timed_out;
+    if (frontend) {
+      events.clear();
+      frontend->poll(events);
+      for (const auto& e : events) {
+        if (e.kind == render::WindowEvent::Kind::quit) return Ending::stopped;
+      }
+      frontend->draw(empty_view, hud, render::TuningValues{});
     }
-    log.info("calibrating " + target->key_prefix + "transform: " + std::to_string(calibrator.targets().size()) +
-             " targets, inset 10 % from the world box's corners; --timeout-s " + util::format_text("%g", o.timeout_s));
-    tell_next();
-    std::size_t shown = 0;
-    std::int64_t next_silence_note = 5'000'000'000;
-    const std::int64_t give_up = util::seconds_to_ns(o.timeout_s);
-    std::vector<render::WindowEvent> events;
+    std::this_thread::sleep_for(std::chrono::milliseconds(16));
+  }
+}
+
+// The live run around calibrate_live: the window (unless --headless), the sockets, and the
+// screenshot at the end.
+Ending calibrate_listening(Calibration& c, const config::Config& cfg, const Target& target, const CalibrateOptions& o,
+                           std::vector<render::DecodedImage>& images, util::SignalWatch& signals, util::Logger& log) {
+  std::unique_ptr<Frontend> frontend =
+      o.headless ? nullptr
+                 : open_frontend(cfg, true, "calibrating headless: the log says which target to hold", log, images);
+  images.clear();
+  if (frontend && !frontend->has_window()) frontend.reset();
+  const std::int64_t origin = steady_ns();
+  LivePackets packets(cfg.input.osc, origin, log);
+  std::string error;
+  if (!packets.start(c, error)) {
+    log.error("calibrate: " + error + ", so no hand can be heard");
+    return Ending::ran_out;
+  }
+  log.info("calibrating " + target.key_prefix + "transform: " + std::to_string(c.calibrator().targets().size()) +
+           " targets, inset 10 % from the world box's corners; --timeout-s " + util::format_text("%g", o.timeout_s));
+  const Ending ending = calibrate_live(c, frontend.get(), cfg, o, signals, origin, log);
+  packets.stop();
+  if (frontend && !o.screenshot.empty()) {
     sim::ClothView empty_view;
-    empty_view.world_width = width;
-    empty_view.world_height = height;
-    for (;;) {
-      const std::int64_t now = steady_ns() - origin;
-      render::HudInfo hud;
-      {
-        std::lock_guard lock(mutex);
-        if (calibrator.done()) break;
-        if (calibrator.current() != shown) {
-          shown = calibrator.current();
-          tell_next();
-        }
-        if (now >= next_silence_note && feed.samples() == 0) {
-          log.warn("calibrate: no " + o.dialect + " hand heard yet; check the bridge sends to this machine's " +
-                   "osc.ports (`curtain monitor` shows what arrives)");
-          next_silence_note = now + 10'000'000'000;
-        }
-        render::CalibrationScreen& screen = hud.input.calibration;
-        screen.active = true;
-        for (const auto& t : calibrator.targets())
-          screen.targets.push_back({static_cast<float>(t.x), static_cast<float>(t.y)});
-        screen.taken = calibrator.taken();
-        screen.progress = static_cast<float>(calibrator.progress());
-        screen.hands = feed.hands(now);
-        screen.message = util::format_text("hold one hand still on target %zu of %zu for %.3g s",
-                                           calibrator.current() + 1, calibrator.targets().size(), o.hold_s);
-      }
-      if (now >= give_up || signals.stop_requested()) {
-        stopped = signals.stop_requested();
-        break;
-      }
-      if (frontend) {
-        events.clear();
-        frontend->poll(events);
-        bool quit = false;
-        for (const auto& e : events) quit = quit || e.kind == render::WindowEvent::Kind::quit;
-        if (quit) {
-          stopped = true;
-          break;
-        }
-        frontend->draw(empty_view, hud, render::TuningValues{});
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(16));
-    }
-    listener.stop();
-    if (frontend && !o.screenshot.empty()) {
-      std::string error;
-      if (!frontend->screenshot(empty_view, o.screenshot, error)) log.warn("calibrate: screenshot: " + error);
-    }
+    empty_view.world_width = cfg.sim.world.width;
+    empty_view.world_height = cfg.sim.world.height;
+    if (!frontend->screenshot(empty_view, o.screenshot, error)) log.warn("calibrate: screenshot: " + error);
   }
+  return ending;
+}
 
-  if (!calibrator.done()) {
+// The fit, written into the file: exit 0 written, 1 no fit or not written.
+int write_fit(const input::Calibrator& calibrator, const Target& target, const CalibrateOptions& o, Ending ending,
+              util::Logger& log) {
+  if (ending != Ending::done) {
     log.error(util::format_text("calibrate: no fit: %zu of %zu targets taken (%s)", calibrator.taken(),
                                 calibrator.targets().size(),
-                                stopped              ? "stopped"
-                                : !o.session.empty() ? "the recording ended or passed --timeout-s"
-                                                     : "--timeout-s passed"));
+                                ending == Ending::stopped   ? "stopped"
+                                : !o.session.empty()        ? "the recording ended or passed --timeout-s"
+                                : ending == Ending::ran_out ? "no OSC port could be bound"
+                                                            : "--timeout-s passed"));
     return 1;
   }
   const std::optional<input::HomographyFit> fit = calibrator.fit();
@@ -333,11 +364,12 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
     log.error("calibrate: the points taken do not pin a transform down (three of them on a line?); run it again");
     return 1;
   }
-  const std::string key = target->key_prefix + "transform";
+  const std::string key = target.key_prefix + "transform";
   const std::string text = transform_text(fit->h);
   log.info(util::format_text(
       "fit from %zu points: residual %.2f px RMS, %.2f px at worst%s", calibrator.pairs().size(), fit->rms_px,
       fit->max_px, calibrator.pairs().size() == 4 ? " (four points fit exactly; --points 9 measures the error)" : ""));
+  const std::string write_to = !o.out_path.empty() ? o.out_path : o.config_path;
   const config::SaveResult saved = config::save_keys(write_to, {{key, text}});
   if (!saved.ok) {
     log.error("calibrate: " + saved.error);
@@ -347,6 +379,57 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
   log.info("wrote " + key + " to " + saved.path + (saved.path != write_to ? " (" + write_to + " is read-only)" : ""));
   print_line(key + " = " + text);
   return 0;
+}
+
+}  // namespace
+
+int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatch& signals) {
+  std::vector<render::DecodedImage> images;
+  const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log, o.headless ? nullptr : &images);
+  if (!loaded) return 2;
+  const config::Config& cfg = *loaded;
+  const std::optional<Target> target = resolve(o.dialect, cfg);
+  if (!usable(o, target, log)) return 2;
+  Calibration calibration(cfg, *target, o, log);
+  Ending ending = Ending::ran_out;
+  if (!o.session.empty()) {
+    std::string error;
+    std::unique_ptr<RecordedPackets> packets =
+        RecordedPackets::open(o.session, cfg, log, error, ReplayPorts{true, std::nullopt});
+    if (!packets || !packets->start(calibration, error)) {
+      log.error("calibrate: " + error);
+      return 2;
+    }
+    log.info("calibrating " + target->key_prefix + "transform from " + o.session);
+    ending = calibrate_recorded(calibration, *packets, o, signals);
+  } else {
+    ending = calibrate_listening(calibration, cfg, *target, o, images, signals, log);
+  }
+  return write_fit(calibration.calibrator(), *target, o, ending, log);
+}
+
+Command add_calibrate_command(CLI::App& cli) {
+  auto o = std::make_shared<CalibrateOptions>();
+  CLI::App* cmd = cli.add_subcommand(
+      "calibrate", "fit mapping.<dialect>.transform from hands held on four targets, and write it into the config");
+  cmd->add_option("--dialect", o->dialect, "the mapping to calibrate: a dialect, or custom.<name>")
+      ->required()
+      ->type_name("D");
+  add_config_options(*cmd, o->config_path, o->sets);
+  cmd->add_option("--out", o->out_path, "write the transform here (default: edit --config in place)")
+      ->type_name("F.toml");
+  cmd->add_flag("--headless", o->headless, "no window: the log says which target to hold");
+  cmd->add_option("--session", o->session, "fit from a recording instead of live input")->type_name("F.pcap");
+  cmd->add_option("--timeout-s", o->timeout_s, "give up after S seconds (exit 1)")
+      ->type_name("S")
+      ->check(seconds(true));
+  cmd->add_option("--points", o->points, "4: the corners; 9: a 3 x 3 grid, fitted by least squares")
+      ->check(CLI::IsMember({4, 9}));
+  cmd->add_option("--still-px", o->still_px, "how far a held hand may wander, world px")->check(CLI::PositiveNumber);
+  cmd->add_option("--hold-s", o->hold_s, "how long a hand holds still on a target, s")->check(seconds(true));
+  cmd->add_option("--screenshot", o->screenshot, "with a window: the last frame as PNG")->type_name("F.png");
+  return Command{cmd, [o](util::Logger& log, util::SignalWatch* signals) { return run_calibrate(*o, log, *signals); },
+                 true};
 }
 
 }  // namespace curtain::app

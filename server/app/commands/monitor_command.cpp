@@ -3,11 +3,13 @@
 #include <unistd.h>
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <thread>
 
+#include "command_line.hpp"
 #include "curtain/app/monitor_printer.hpp"
+#include "curtain/app/packet_source.hpp"
 #include "curtain/app/startup.hpp"
-#include "curtain/input/udp_listener.hpp"
 #include "curtain/util/line_writer.hpp"
 #include "curtain/util/logger.hpp"
 #include "curtain/util/signals.hpp"
@@ -39,63 +41,123 @@ class DropReport {
   std::int64_t next_ns_ = 0;
 };
 
-}  // namespace
+// The decoder, the printer and the writer behind a source. Live, every call comes on the
+// network thread; from a recording, on this one: either way one thread, so no lock.
+class MonitorSink final : public PacketSink {
+ public:
+  MonitorSink(const config::Config& cfg, util::LineWriter& out)
+      : out_(out),
+        printer_(cfg, [this](std::string_view line) { out_.line(line); }),
+        decoder_(cfg.input, tracker_context(cfg), printer_, printer_) {
+    decoder_.set_listener(&printer_);
+  }
+  // Read on the tick for the `dropped` line (the live sockets'; none for a recording).
+  void set_kernel_drops(const input::UdpListener* listener) { listener_ = listener; }
 
-int run_monitor(const MonitorOptions& o, util::Logger& log, util::SignalWatch& signals) {
-  const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log);
-  if (!loaded) return 2;
-  const config::Config& cfg = *loaded;
-  if (cfg.input.osc.ports.empty()) {
-    log.error("osc.ports is []: there is nothing to monitor");
-    return 2;
+  void packet(const Packet& p) override { printer_.datagram(decoder_, p.data, p.size, p.from, p.stamp_ns); }
+  void tick(std::int64_t now_ns) override {
+    decoder_.expire(now_ns);
+    drops_.maybe_print(printer_, now_ns, kernel_dropped(), out_.dropped());
+    out_.pump();
   }
-  // stdout may be a pipe nobody reads: lines that do not fit are dropped and counted,
-  // and the network thread never blocks on it.
-  util::LineWriter out(STDOUT_FILENO);
-  MonitorPrinter printer(cfg, [&out](std::string_view line) { out.line(line); });
-  input::OscDecoder decoder(cfg.input, tracker_context(cfg), printer, printer);
-  decoder.set_listener(&printer);
-  DropReport drops;
-  const input::UdpListener* heard = nullptr;  // for the kernel's drop count, read on the tick
-  const std::int64_t origin = steady_ns();
-  // Everything below runs on the listener's one network thread, so the decoder, the
-  // printer and the writer need no lock.
-  input::UdpListener listener(
-      cfg.input.osc, input::UdpListener::Callbacks{
-                         [&](const std::uint8_t* d, std::size_t n, const input::Sender& from, std::int64_t steady,
-                             auto&&...) { printer.datagram(decoder, d, n, from, steady - origin); },
-                         [&](std::int64_t steady) {
-                           decoder.expire(steady - origin);
-                           drops.maybe_print(printer, steady - origin, heard->kernel_dropped(), out.dropped());
-                           out.pump();
-                         },
-                         listener_log(log)});
-  heard = &listener;
-  signals.stop_after(o.duration_s);  // --duration: the same flag as SIGTERM
-  listener.start();
-  if (listener.bound_ports().empty()) {
-    log.error("no OSC port could be bound: nothing to monitor");
-    return 1;
+  void finish(std::int64_t now_ns) {
+    drops_.maybe_print(printer_, now_ns, kernel_dropped(), out_.dropped(), true);
+    out_.finish(std::chrono::steady_clock::now() + kFinishWithin);
   }
-  std::string ports;
-  for (const auto p : listener.bound_ports()) ports += (ports.empty() ? "" : ", ") + std::to_string(p);
-  log.info("monitor listening on " + cfg.input.osc.bind + " port(s) " + ports + ": one JSON line per sample on stdout");
+  std::uint64_t kernel_dropped() const { return listener_ ? listener_->kernel_dropped() : 0; }
+  const input::OscCounters& counters() const { return decoder_.counters(); }
+  std::uint64_t lines() const { return printer_.lines(); }
+
+ private:
+  util::LineWriter& out_;
+  MonitorPrinter printer_;
+  input::OscDecoder decoder_;
+  DropReport drops_;
+  const input::UdpListener* listener_ = nullptr;
+};
+
+// A recording as fast as it reads, one tick's worth of its time at a time, until its end
+// or a stop; returns the replay time reached.
+std::int64_t monitor_recording(RecordedPackets& packets, util::SignalWatch& signals) {
+  constexpr std::int64_t kSliceNs = 100'000'000;
+  std::int64_t t = 0;
+  while (!packets.exhausted() && !signals.stop_requested()) {
+    t += kSliceNs;
+    packets.deliver_until(t);
+  }
+  return t;
+}
+
+void wait_for_stop(const MonitorOptions& o, util::SignalWatch& signals) {
   // The watcher's deadline is what ends it; this is the same end, should the watcher be missing.
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                           std::chrono::duration<double>(std::min(o.duration_s, 3.0e9)));
   while (!signals.stop_requested() && (o.duration_s <= 0.0 || std::chrono::steady_clock::now() < end)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  listener.stop();  // the network thread is gone: the printer and the writer are ours
-  drops.maybe_print(printer, steady_ns() - origin, listener.kernel_dropped(), out.dropped(), true);
-  out.finish(std::chrono::steady_clock::now() + kFinishWithin);
-  const input::OscCounters& c = decoder.counters();
-  log.info("monitor: " + std::to_string(c.datagrams) + " datagrams, " + std::to_string(printer.lines()) + " lines (" +
+}
+
+}  // namespace
+
+int run_monitor(const MonitorOptions& o, util::Logger& log, util::SignalWatch& signals) {
+  const std::optional<config::Config> loaded = load_config(o.config_path, o.sets, log);
+  if (!loaded) return 2;
+  const config::Config& cfg = *loaded;
+  if (cfg.input.osc.ports.empty() && o.session.empty()) {
+    log.error("osc.ports is []: there is nothing to monitor");
+    return 2;
+  }
+  // stdout may be a pipe nobody reads: lines that do not fit are dropped and counted,
+  // and the network thread never blocks on it.
+  util::LineWriter out(STDOUT_FILENO);
+  MonitorSink sink(cfg, out);
+  signals.stop_after(o.duration_s);  // --duration: the same flag as SIGTERM
+  std::string error;
+  std::int64_t end_ns = 0;
+  if (!o.session.empty()) {
+    std::unique_ptr<RecordedPackets> packets = RecordedPackets::open(o.session, cfg, log, error);
+    if (!packets) {
+      log.error("monitor: " + error);
+      return 2;
+    }
+    packets->start(sink, error);
+    log.info("monitor reading " + o.session + ": one JSON line per sample on stdout");
+    end_ns = monitor_recording(*packets, signals);
+  } else {
+    const std::int64_t origin = steady_ns();
+    LivePackets packets(cfg.input.osc, origin, log);
+    if (!packets.start(sink, error)) {
+      log.error(error + ": nothing to monitor");
+      return 1;
+    }
+    sink.set_kernel_drops(&packets.listener());
+    log.info("monitor listening on " + packets.describe() + ": one JSON line per sample on stdout");
+    wait_for_stop(o, signals);
+    packets.stop();  // the network thread is gone: the sink is ours
+    end_ns = steady_ns() - origin;
+  }
+  sink.finish(end_ns);
+  const input::OscCounters& c = sink.counters();
+  log.info("monitor: " + std::to_string(c.datagrams) + " datagrams, " + std::to_string(sink.lines()) + " lines (" +
            std::to_string(c.malformed) + " malformed, " + std::to_string(c.unknown) + " unknown, " +
-           std::to_string(c.rejected) + " not allowed); " + std::to_string(listener.kernel_dropped()) +
+           std::to_string(c.rejected) + " not allowed); " + std::to_string(sink.kernel_dropped()) +
            " datagrams dropped by the kernel (the socket buffer was full), " + std::to_string(out.dropped()) +
            " lines not printed (stdout did not keep up)");
   return 0;
+}
+
+Command add_monitor_command(CLI::App& cli) {
+  auto o = std::make_shared<MonitorOptions>();
+  CLI::App* cmd = cli.add_subcommand(
+      "monitor", "print what curtain makes of the OSC arriving, one JSON line per sample (no simulation)");
+  add_config_options(*cmd, o->config_path, o->sets);
+  cmd->add_option("--duration", o->duration_s, "stop after S seconds (0: until signalled)")
+      ->type_name("S")
+      ->check(seconds(false));
+  cmd->add_option("--session", o->session, "read a recording instead of listening, as fast as it reads")
+      ->type_name("F.pcap");
+  return Command{cmd, [o](util::Logger& log, util::SignalWatch* signals) { return run_monitor(*o, log, *signals); },
+                 true};
 }
 
 }  // namespace curtain::app

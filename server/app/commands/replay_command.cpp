@@ -12,8 +12,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <thread>
 
+#include "command_line.hpp"
 #include "curtain/app/frontend.hpp"
 #include "curtain/app/output_files.hpp"
 #include "curtain/app/replay_session.hpp"
@@ -34,6 +36,102 @@ std::int64_t since_ns(Clock::time_point start, Clock::time_point now) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(now - start).count();
 }
 
+// "any", or a comma-separated list of ports 1..65535; false with `error` otherwise.
+bool parse_ports(const std::string& text, ReplayPorts& ports, std::string& error) {
+  if (text == "any") {
+    ports.any = true;
+    return true;
+  }
+  ports.list = std::vector<int>{};
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
+    char* end = nullptr;
+    const long port = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || port < 1 || port > 65535) {
+      error = "'" + item + "' is not a port (1..65535); give \"any\" or a list like 12345,7110";
+      return false;
+    }
+    ports.list->push_back(static_cast<int>(port));
+    at = comma + 1;
+  }
+  return true;
+}
+
+// Sleeps until sim time `sim_ns` is due on the wall clock from `wall_start`, in slices, so
+// a long recorded gap (up to replay.max_gap_s) cannot hold off SIGTERM.
+void pace(Clock::time_point wall_start, std::int64_t sim_ns, const util::SignalWatch* signals) {
+  const auto due = wall_start + std::chrono::nanoseconds(sim_ns);
+  while (Clock::now() < due && !(signals && signals->stop_requested())) {
+    std::this_thread::sleep_until(std::min(due, Clock::now() + kLongestSleep));
+  }
+}
+
+// Substeps until `end_ns`, a stop or the window's quit; returns the wall time it took.
+double replay_to(ReplaySession& session, std::int64_t end_ns, bool paced, util::SignalWatch* signals,
+                 util::Logger& log) {
+  Runtime& runtime = session.runtime();
+  const bool with_window = runtime.frontend().has_window();
+  const auto wall_start = Clock::now();
+  auto next_progress = wall_start + std::chrono::duration<double>(kProgressEveryS);
+  const double end_s = static_cast<double>(end_ns) * 1e-9;
+  while (!runtime.reached(end_ns)) {
+    const auto step_start = Clock::now();
+    session.substep();
+    runtime.controller().take_tears();
+    const double step_ms = static_cast<double>(since_ns(step_start, Clock::now())) * 1e-6;
+    if (paced) pace(wall_start, runtime.sim().time_ns(), signals);
+    bool interrupted = false;
+    if (with_window) {
+      // One frame per substep, paced by the recorded times.
+      if (!runtime.handle_frontend_events(runtime.sim().time_ns())) interrupted = true;
+      runtime.end_frame(since_ns(wall_start, Clock::now()), step_ms, 1);
+    }
+    const auto now = Clock::now();
+    if (now >= next_progress) {
+      const double wall = std::chrono::duration<double>(now - wall_start).count();
+      const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
+      log.info(util::format_text("replay: %.0f%% (sim %.1f s of %.1f s, %.1fx real time)", 100.0 * simulated / end_s,
+                                 simulated, end_s, simulated / wall));
+      next_progress = now + std::chrono::duration<double>(kProgressEveryS);
+    }
+    if (signals && signals->stop_requested()) {
+      log.info(std::string(signals->reason()) + " received: stopping the replay here");
+      interrupted = true;
+    }
+    if (interrupted) break;
+  }
+  return std::chrono::duration<double>(Clock::now() - wall_start).count();
+}
+
+// The screenshot and the state file at the end; the exit code.
+int finish_replay(const ReplayOptions& o, ReplaySession& session, double wall, util::Logger& log) {
+  Runtime& runtime = session.runtime();
+  runtime.handoff().expire(runtime.sim().time_ns());
+  for (const std::string& line : runtime.handoff().take_unrecognised()) log.debug(line);
+  const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
+  log.info(util::format_text("replayed %.2f s of sim time in %.3f s (%.1fx real time)", simulated, wall,
+                             wall > 0 ? simulated / wall : 0.0));
+  int exit_code = 0;
+  std::string error;
+  if (!o.screenshot.empty() && !runtime.screenshot(o.screenshot, error)) {
+    log.error("screenshot failed: " + error);
+    exit_code = 1;
+  }
+  if (!o.state_out.empty()) {
+    RunState state = runtime.state("replay");
+    state.wall_time_s = wall;
+    state.timeline = session.timeline_counters();
+    state.skips = session.skips();
+    if (!write_state_file(o.state_out, state, error)) {
+      log.error(error);
+      return 1;
+    }
+  }
+  return exit_code;
+}
+
 }  // namespace
 
 int run_replay(const ReplayOptions& o, util::Logger& log, util::SignalWatch* signals) {
@@ -52,28 +150,8 @@ int run_replay(const ReplayOptions& o, util::Logger& log, util::SignalWatch* sig
     log.error("curtain replay: " + clash);
     return 2;
   }
-
-  ReplayPorts ports;
-  if (o.ports == "any") {
-    ports.any = true;
-  } else if (!o.ports.empty()) {
-    ports.list = std::vector<int>{};
-    std::size_t at = 0;
-    while (at <= o.ports.size()) {
-      const std::size_t comma = std::min(o.ports.find(',', at), o.ports.size());
-      const std::string item = o.ports.substr(at, comma - at);
-      char* end = nullptr;
-      const long port = std::strtol(item.c_str(), &end, 10);
-      if (item.empty() || *end != '\0' || port < 1 || port > 65535) {
-        log.error("--ports: '" + item + "' is not a port (1..65535); give \"any\" or a list like 12345,7110");
-        return 2;
-      }
-      ports.list->push_back(static_cast<int>(port));
-      at = comma + 1;
-    }
-  }
   std::string error;
-  std::unique_ptr<ReplaySession> session = ReplaySession::open(o.capture_path, cfg, log, error, ports);
+  std::unique_ptr<ReplaySession> session = ReplaySession::open(o.capture_path, cfg, log, error, o.ports);
   if (!session) {
     log.error(error);
     return 2;
@@ -87,69 +165,40 @@ int run_replay(const ReplayOptions& o, util::Logger& log, util::SignalWatch* sig
            util::format_text("%.2f s of sim time", static_cast<double>(end_ns) * 1e-9));
   runtime.attach(open_frontend(cfg, o.window, "replaying headless", log, loaded.images));
   loaded.images.clear();
-  const bool with_window = runtime.frontend().has_window();
-  const bool paced = o.realtime || o.window;
+  const double wall = replay_to(*session, end_ns, o.realtime || o.window, signals, log);
+  return finish_replay(o, *session, wall, log);
+}
 
-  const auto wall_start = Clock::now();
-  auto next_progress = wall_start + std::chrono::duration<double>(kProgressEveryS);
-  bool interrupted = false;
-  while (!runtime.reached(end_ns)) {
-    const auto step_start = Clock::now();
-    session->substep();
-    runtime.controller().take_tears();
-    const double step_ms = static_cast<double>(since_ns(step_start, Clock::now())) * 1e-6;
-
-    if (paced) {
-      // In slices, so a long recorded gap (up to replay.max_gap_s) cannot hold off SIGTERM.
-      const auto due = wall_start + std::chrono::nanoseconds(runtime.sim().time_ns());
-      while (Clock::now() < due && !(signals && signals->stop_requested())) {
-        std::this_thread::sleep_until(std::min(due, Clock::now() + kLongestSleep));
-      }
-    }
-    if (with_window) {
-      // One frame per substep, paced by the recorded times.
-      if (!runtime.handle_frontend_events(runtime.sim().time_ns())) interrupted = true;
-      runtime.end_frame(since_ns(wall_start, Clock::now()), step_ms, 1);
-    }
-    const auto now = Clock::now();
-    if (now >= next_progress) {
-      const double wall = std::chrono::duration<double>(now - wall_start).count();
-      const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
-      log.info(util::format_text("replay: %.0f%% (sim %.1f s of %.1f s, %.1fx real time)",
-                                 100.0 * simulated / (static_cast<double>(end_ns) * 1e-9), simulated,
-                                 static_cast<double>(end_ns) * 1e-9, simulated / wall));
-      next_progress = now + std::chrono::duration<double>(kProgressEveryS);
-    }
-    if (signals && signals->stop_requested()) {
-      log.info(std::string(signals->reason()) + " received: stopping the replay here");
-      interrupted = true;
-    }
-    if (interrupted) break;
-  }
-  runtime.handoff().expire(runtime.sim().time_ns());
-  for (const std::string& line : runtime.handoff().take_unrecognised()) log.debug(line);
-
-  const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
-  log.info(util::format_text("replayed %.2f s of sim time in %.3f s (%.1fx real time)", simulated, wall,
-                             wall > 0 ? simulated / wall : 0.0));
-
-  int exit_code = 0;
-  if (!o.screenshot.empty() && !runtime.screenshot(o.screenshot, error)) {
-    log.error("screenshot failed: " + error);
-    exit_code = 1;
-  }
-  if (!o.state_out.empty()) {
-    RunState state = runtime.state("replay");
-    state.wall_time_s = wall;
-    state.timeline = session->timeline_counters();
-    state.skips = session->skips();
-    if (!write_state_file(o.state_out, state, error)) {
-      log.error(error);
-      return 1;
-    }
-  }
-  return exit_code;
+Command add_replay_command(CLI::App& cli) {
+  auto o = std::make_shared<ReplayOptions>();
+  auto stop_at = std::make_shared<double>(-1.0);
+  CLI::App* cmd =
+      cli.add_subcommand("replay", "replay a recorded session (pcap or pcapng) through the same decode and sim");
+  cmd->add_option("file", o->capture_path, "capture file")->required();
+  add_config_options(*cmd, o->config_path, o->sets);
+  cmd->add_option("--state-out", o->state_out, "write the state file at the end")->type_name("F.json");
+  cmd->add_flag("--realtime", o->realtime, "pace by the recorded times (default: as fast as possible)");
+  cmd->add_flag("--window", o->window, "show it in a window (paced in real time)");
+  cmd->add_option("--tail", o->tail_s, "run this long past the last packet, seconds")
+      ->type_name("S")
+      ->check(seconds(false));
+  cmd->add_option("--stop-at", *stop_at, "stop at exactly sim time S")->type_name("S")->check(seconds(false));
+  cmd->add_option("--screenshot", o->screenshot, "write the last frame as PNG")->type_name("F.png");
+  cmd->add_option_function<std::string>(
+         "--ports",
+         [o](const std::string& text) {
+           std::string error;
+           if (!parse_ports(text, o->ports, error)) throw CLI::ValidationError("--ports", error);
+         },
+         "decode datagrams to these ports: any, or a list like 12345,7110 (default: the ports curtain recorded on, "
+         "else osc.ports)")
+      ->type_name("any|LIST");
+  return Command{cmd,
+                 [o, stop_at](util::Logger& log, util::SignalWatch* signals) {
+                   if (*stop_at >= 0) o->stop_at_s = *stop_at;
+                   return run_replay(*o, log, signals);
+                 },
+                 true};
 }
 
 }  // namespace curtain::app

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "curtain/app/packet_source.hpp"
 #include "curtain/util/logger.hpp"
 #include "curtain/util/signals.hpp"
 
@@ -19,8 +20,9 @@ struct ReplayOptions {
   double tail_s = 1.0;              // run this long past the last packet
   std::optional<double> stop_at_s;  // or stop at exactly this sim time
   std::string screenshot;
-  // "any", a comma-separated port list, or "" (the recording's own ports, else osc.ports).
-  std::string ports;
+  // Which recorded datagrams to decode, by port (--ports any|LIST; by default the
+  // recording's own ports, else osc.ports).
+  ReplayPorts ports;
 };
 
 // `curtain replay`: feeds a recording through the same decode entry as the live

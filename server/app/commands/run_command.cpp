@@ -13,8 +13,10 @@
 #include <optional>
 #include <thread>
 
+#include "command_line.hpp"
 #include "curtain/app/frontend.hpp"
 #include "curtain/app/output_files.hpp"
+#include "curtain/app/packet_source.hpp"
 #include "curtain/app/recording.hpp"
 #include "curtain/app/runtime.hpp"
 #include "curtain/app/startup.hpp"
@@ -22,7 +24,6 @@
 #include "curtain/config/load.hpp"
 #include "curtain/input/net_address.hpp"
 #include "curtain/input/osc_encode.hpp"
-#include "curtain/input/udp_listener.hpp"
 #include "curtain/pcap/pcap_file.hpp"
 #include "curtain/util/format.hpp"
 #include "curtain/util/rate_limiter.hpp"
@@ -89,7 +90,7 @@ struct NetworkThreadState {
   std::int64_t next_keepalive_ns = 0;
 };
 
-class LiveServer {
+class LiveServer final : public PacketSink {
  public:
   LiveServer(const config::Config& config, const RunOptions& options, util::Logger& log,
              std::vector<render::DecodedImage> images)
@@ -97,12 +98,12 @@ class LiveServer {
         images_(std::move(images)),
         log_(log),
         runtime_(config, log,
-                 Runtime::Hooks{[this](const input::ControlRequest& r) { reply_status(r); },
-                                [this](const config::Config& c) { config_changed(c); },
-                                [this](const char*) { send_event(input::reset_event()); },
-                                [this](const std::string& path) {
-                                  if (path == options_.config_path) config_mtime_ = file_mtime_ns(path);
-                                }},
+                 RuntimeHooks{[this](const input::ControlRequest& r) { reply_status(r); },
+                              [this](const config::Config& c) { config_changed(c); },
+                              [this](const char*) { send_event(input::reset_event()); },
+                              [this](const std::string& path) {
+                                if (path == options_.config_path) config_mtime_ = file_mtime_ns(path);
+                              }},
                  options.config_path),
         net_(log),
         reply_limit_(config.input.control.max_replies_per_s),
@@ -114,14 +115,23 @@ class LiveServer {
   int run(util::SignalWatch& signals);
 
  private:
+  // The window, the recording and the sockets; the exit code when the run cannot go on.
+  std::optional<int> start(util::SignalWatch& signals);
+  // One frame: the substeps due, events out, the picture, reloads and logs, then the wait
+  // for the next; false once the run should stop.
+  bool frame(util::SignalWatch& signals);
+  // The substeps a frame owes, dealt again when one of them changes h; how many ran.
+  int run_substeps(int due, std::int64_t dealt_h, const util::SignalWatch& signals);
+  // The screenshot, the recording closed, the state file; the exit code.
+  int finish();
   static std::vector<input::Endpoint> parse_targets(const config::Config& c);
   void config_changed(const config::Config& c);
   bool start_recording();
   void start_listener();
-  // The network thread's callbacks.
-  void on_datagram(const std::uint8_t* data, std::size_t size, const input::Sender& from, std::int64_t steady,
-                   std::int64_t received_steady);
-  void on_tick(std::int64_t steady);
+  // PacketSink, on the network thread: each datagram is recorded, then decoded; the tick
+  // expires sources, flushes and rotates the recording and sends keep-alives.
+  void packet(const Packet& p) override;
+  void tick(std::int64_t run_ns) override;
 
   void reply_status(const input::ControlRequest& r);
   // What happens to an event over events.max_per_s: dropped and counted (enter, leave,
@@ -149,8 +159,8 @@ class LiveServer {
   std::vector<render::DecodedImage> images_;  // decoded by the start's config check, until the frontend has them
   util::Logger& log_;
   Runtime runtime_;
-  NetworkThreadState net_;  // the network thread's, while it runs
-  std::unique_ptr<input::UdpListener> listener_;
+  NetworkThreadState net_;                      // the network thread's, while it runs
+  std::unique_ptr<LivePackets> packets_;        // the sockets, from start_listener()
   std::vector<input::Endpoint> event_targets_;  // main thread
   util::RateLimiter reply_limit_;               // control.max_replies_per_s
   util::RateLimiter event_limit_;               // events.max_per_s
@@ -162,6 +172,9 @@ class LiveServer {
   std::int64_t config_mtime_ = 0;
   std::int64_t next_reload_check_ = 0;
   std::int64_t next_rejection_log_ = 0;
+  std::optional<std::int64_t> stop_ns_;  // --stop-at, ns of sim time
+  std::int64_t last_frame_ = 0;          // steady time of the last frame's start
+  std::int64_t next_status_ = 0;         // steady time of the next status line
 };
 
 std::vector<input::Endpoint> LiveServer::parse_targets(const config::Config& c) {
@@ -176,49 +189,47 @@ void LiveServer::config_changed(const config::Config& c) {
   reply_limit_.set_rate(c.input.control.max_replies_per_s);
   event_limit_.set_rate(c.events.max_per_s);
   event_targets_ = parse_targets(c);
-  if (listener_) {
-    listener_->post([this, settings = NetworkSettings::of(c)] { net_.apply(settings); });
+  if (packets_) {
+    packets_->listener().post([this, settings = NetworkSettings::of(c)] { net_.apply(settings); });
   } else {
     net_.apply(NetworkSettings::of(c));
   }
 }
 
-void LiveServer::on_datagram(const std::uint8_t* data, std::size_t size, const input::Sender& from, std::int64_t steady,
-                             std::int64_t received_steady) {
-  const std::int64_t run_ns = steady - origin_steady_;
+void LiveServer::packet(const Packet& p) {
   if (net_.recording.is_open()) {
     pcap::UdpDatagram d;
-    d.time_ns = origin_realtime_ + run_ns;  // replay recovers run_ns exactly from the marker
-    d.src_addr = from.address;
-    d.src_port = from.port;
+    d.time_ns = origin_realtime_ + p.stamp_ns;  // replay recovers the stamp exactly from the marker
+    d.src_addr = p.from.address;
+    d.src_port = p.from.port;
     d.dst_addr = net_.settings.bind_address;
-    d.dst_port = from.local_port;
-    d.payload.assign(data, data + size);
+    d.dst_port = p.from.local_port;
+    d.payload.assign(p.data, p.data + p.size);
     net_.recording.write(d);
   }
   // The stamp decides (and is what the recording stores); the kernel's receive time
   // only measures latency, so a replay, which has no such time, decides the same.
-  runtime_.handoff().decode(data, size, from, run_ns, received_steady - origin_steady_);
+  runtime_.handoff().decode(p.data, p.size, p.from, p.stamp_ns, p.received_ns);
 }
 
-void LiveServer::on_tick(std::int64_t steady) {
-  runtime_.handoff().expire(steady - origin_steady_);
-  net_.recording.tick(origin_realtime_ + (steady - origin_steady_));
-  if (net_.settings.keepalive && steady >= net_.next_keepalive_ns) {
+void LiveServer::tick(std::int64_t run_ns) {
+  runtime_.handoff().expire(run_ns);
+  net_.recording.tick(origin_realtime_ + run_ns);
+  if (net_.settings.keepalive && run_ns >= net_.next_keepalive_ns) {
     for (const std::string& joint : runtime_.handoff().synapse_joints_in_use()) {
-      listener_->send(*net_.settings.keepalive, input::synapse_keepalive(joint));
+      packets_->listener().send(*net_.settings.keepalive, input::synapse_keepalive(joint));
     }
-    net_.next_keepalive_ns = steady + kKeepaliveNs;
+    net_.next_keepalive_ns = run_ns + kKeepaliveNs;
   }
 }
 
 bool LiveServer::send_event(input::Bytes bytes, OverRate over) {
-  if (!listener_ || event_targets_.empty()) return true;
+  if (!packets_ || event_targets_.empty()) return true;
   if (!event_limit_.allow(steady_ns())) {
     if (over == OverRate::drop) outbound_.events_dropped += event_targets_.size();
     return false;
   }
-  for (const auto& target : event_targets_) listener_->send(target, bytes);
+  for (const auto& target : event_targets_) packets_->listener().send(target, bytes);
   outbound_.events += event_targets_.size();
   return true;
 }
@@ -226,7 +237,7 @@ bool LiveServer::send_event(input::Bytes bytes, OverRate over) {
 RunState LiveServer::state() const {
   RunState s = runtime_.state("run");
   s.wall_time_s = static_cast<double>(steady_ns() - origin_steady_) * 1e-9;
-  if (listener_) s.osc.kernel_dropped = listener_->kernel_dropped();
+  if (packets_) s.osc.kernel_dropped = packets_->listener().kernel_dropped();
   s.outbound = outbound_;
   s.latency_to_substep = runtime_.latency().to_substep().summary();
   s.latency_to_frame = runtime_.latency().to_frame().summary();
@@ -234,7 +245,7 @@ RunState LiveServer::state() const {
 }
 
 void LiveServer::reply_status(const input::ControlRequest& r) {
-  if (!listener_) return;
+  if (!packets_) return;
   // A reply is ~60x its request: without a limit, spoofed requests would make curtain an
   // amplifier aimed at whoever the forged source address names.
   if (!reply_limit_.allow(steady_ns())) {
@@ -251,12 +262,13 @@ void LiveServer::reply_status(const input::ControlRequest& r) {
   summary.links_total = static_cast<std::int32_t>(sim.cloth().link_count());
   summary.dropped_time_s = static_cast<double>(runtime_.clock().dropped_ns()) * 1e-9;
   summary.state_json = app::state_json(state());
-  listener_->send(input::Endpoint{r.sender.address, r.sender.port}, input::status_reply(summary), r.sender.local_port);
+  packets_->listener().send(input::Endpoint{r.sender.address, r.sender.port}, input::status_reply(summary),
+                            r.sender.local_port);
 }
 
 void LiveServer::wait_for_network() {
   const std::int64_t give_up = steady_ns() + kNetworkWaitNs;
-  while (listener_ && listener_->busy() && steady_ns() < give_up) std::this_thread::yield();
+  while (packets_ && packets_->listener().busy() && steady_ns() < give_up) std::this_thread::yield();
 }
 
 void LiveServer::send_source_events() {
@@ -348,14 +360,10 @@ bool LiveServer::start_recording() {
 
 void LiveServer::start_listener() {
   const config::Config& cfg = runtime_.config();
-  listener_ = std::make_unique<input::UdpListener>(
-      cfg.input.osc,
-      input::UdpListener::Callbacks{[this](const std::uint8_t* d, std::size_t n, const input::Sender& f, std::int64_t t,
-                                           std::int64_t r) { on_datagram(d, n, f, t, r); },
-                                    [this](std::int64_t t) { on_tick(t); }, listener_log(log_)});
-  listener_->start();  // from here on net_ is the network thread's
-  if (!cfg.input.osc.ports.empty() && listener_->bound_ports().empty()) {
-    log_.warn("no OSC port could be bound: only the mouse drives the curtain");
+  packets_ = std::make_unique<LivePackets>(cfg.input.osc, origin_steady_, log_);
+  std::string error;
+  if (!packets_->start(*this, error)) {  // from here on net_ is the network thread's
+    log_.warn(error + ": only the mouse drives the curtain");
   }
 }
 
@@ -424,11 +432,10 @@ void LiveServer::pace_frame(std::int64_t frame_start) {
   if (rest > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(rest));
 }
 
-int LiveServer::run(util::SignalWatch& signals) {
+std::optional<int> LiveServer::start(util::SignalWatch& signals) {
   const config::Config& cfg = runtime_.config();
-  const std::optional<std::int64_t> stop_ns =
-      options_.stop_at_s ? std::optional<std::int64_t>(to_ns(*options_.stop_at_s)) : std::nullopt;
   config_mtime_ = file_mtime_ns(options_.config_path);
+  if (options_.stop_at_s) stop_ns_ = to_ns(*options_.stop_at_s);
   // SIGTERM and --duration cut even a single long substep short (sim::StepContext::abandon).
   runtime_.controller().set_abandon_flag(&signals.stop_flag());
   if (!attach_frontend(signals)) return signals.stop_requested() ? 0 : 1;
@@ -437,7 +444,6 @@ int LiveServer::run(util::SignalWatch& signals) {
               ", not loopback: anyone on that network can send input. "
               "Limit it with input.allow; control is limited to control.allow");
   }
-
   origin_steady_ = steady_ns();
   origin_realtime_ = realtime_ns();
   // --duration raises the stop flag from the signal watcher, so it cuts a long substep
@@ -449,58 +455,66 @@ int LiveServer::run(util::SignalWatch& signals) {
             std::to_string(sim::cloth_rows(cfg.sim.cloth, cfg.sim.world)) +
             " cloth, h = " + std::to_string(static_cast<double>(cfg.sim.step.timestep_ns) * 1e-6).substr(0, 5) +
             " ms, K = " + std::to_string(cfg.sim.step.iterations));
+  last_frame_ = origin_steady_;
+  next_status_ = origin_steady_ + to_ns(cfg.log.status_s);
+  return std::nullopt;
+}
 
-  std::int64_t last = origin_steady_;
-  std::int64_t next_status = origin_steady_ + to_ns(cfg.log.status_s);
-  bool stop = false;
-  while (!stop) {
-    const std::int64_t now = steady_ns();
-    int due = runtime_.advance(now - last);
-    std::int64_t dealt_h = runtime_.clock().timestep_ns();
-    last = now;
-    if (!runtime_.handle_frontend_events(now - origin_steady_)) {
-      log_.info("quit from the window");
-      stop = true;
-    }
-    // A new h from the panel, or from a /curtain/set that a substep applies (and already
-    // runs at), deals the rest of the frame's substeps again: dealt at the old h, a larger
-    // h would start them before their boundaries, and a replay would part from this run.
+int LiveServer::run_substeps(int due, std::int64_t dealt_h, const util::SignalWatch& signals) {
+  int ran = 0;
+  for (; ran < due; ++ran) {
+    if (runtime_.reached(stop_ns_) || signals.stop_requested()) break;  // a heavy frame must not delay SIGTERM
+    wait_for_network();
+    runtime_.substep();
+    runtime_.substep_ended(steady_ns() - origin_steady_);
     if (runtime_.clock().timestep_ns() != dealt_h) {
-      due = runtime_.redeal(dealt_h, due, 0);
+      due = ran + 1 + runtime_.redeal(dealt_h, due - ran - 1, 1);
       dealt_h = runtime_.clock().timestep_ns();
     }
-    const std::int64_t step_start = steady_ns();
-    int ran = 0;
-    for (; ran < due && !stop; ++ran) {
-      if (runtime_.reached(stop_ns) || signals.stop_requested()) break;  // a heavy frame must not delay SIGTERM
-      wait_for_network();
-      runtime_.substep();
-      runtime_.substep_ended(steady_ns() - origin_steady_);
-      if (runtime_.clock().timestep_ns() != dealt_h) {
-        due = ran + 1 + runtime_.redeal(dealt_h, due - ran - 1, 1);
-        dealt_h = runtime_.clock().timestep_ns();
-      }
-    }
-    send_source_events();
-    runtime_.end_frame(now, static_cast<double>(steady_ns() - step_start) * 1e-6, ran);
-    runtime_.frame_done(steady_ns() - origin_steady_);
-    check_reload(now);
-    log_rejections(now);
-    if (runtime_.reached(stop_ns)) stop = true;
-    if (options_.duration_s > 0 && static_cast<double>(now - origin_steady_) * 1e-9 >= options_.duration_s) stop = true;
-    if (signals.stop_requested()) {
-      if (!signals.deadline_passed()) log_.info(std::string(signals.reason()) + " received: shutting down");
-      stop = true;
-    }
-    const double status_s = runtime_.config().log.status_s;
-    if (status_s > 0 && now >= next_status) {
-      log_status();
-      next_status = now + to_ns(status_s);
-    }
-    if (stop) break;
-    pace_frame(now);
   }
+  return ran;
+}
 
+bool LiveServer::frame(util::SignalWatch& signals) {
+  const std::int64_t now = steady_ns();
+  int due = runtime_.advance(now - last_frame_);
+  std::int64_t dealt_h = runtime_.clock().timestep_ns();
+  last_frame_ = now;
+  bool stop = false;
+  if (!runtime_.handle_frontend_events(now - origin_steady_)) {
+    log_.info("quit from the window");
+    stop = true;
+  }
+  // A new h from the panel, or from a /curtain/set that a substep applies (and already
+  // runs at), deals the rest of the frame's substeps again: dealt at the old h, a larger
+  // h would start them before their boundaries, and a replay would part from this run.
+  if (runtime_.clock().timestep_ns() != dealt_h) {
+    due = runtime_.redeal(dealt_h, due, 0);
+    dealt_h = runtime_.clock().timestep_ns();
+  }
+  const std::int64_t step_start = steady_ns();
+  const int ran = stop ? 0 : run_substeps(due, dealt_h, signals);
+  send_source_events();
+  runtime_.end_frame(now, static_cast<double>(steady_ns() - step_start) * 1e-6, ran);
+  runtime_.frame_done(steady_ns() - origin_steady_);
+  check_reload(now);
+  log_rejections(now);
+  if (runtime_.reached(stop_ns_)) stop = true;
+  if (options_.duration_s > 0 && static_cast<double>(now - origin_steady_) * 1e-9 >= options_.duration_s) stop = true;
+  if (signals.stop_requested()) {
+    if (!signals.deadline_passed()) log_.info(std::string(signals.reason()) + " received: shutting down");
+    stop = true;
+  }
+  const double status_s = runtime_.config().log.status_s;
+  if (status_s > 0 && now >= next_status_) {
+    log_status();
+    next_status_ = now + to_ns(status_s);
+  }
+  if (!stop) pace_frame(now);
+  return !stop;
+}
+
+int LiveServer::finish() {
   int exit_code = 0;
   if (!options_.screenshot.empty()) {
     std::string error;
@@ -512,7 +526,7 @@ int LiveServer::run(util::SignalWatch& signals) {
       exit_code = 1;
     }
   }
-  listener_->stop();  // the network thread is gone: net_ is ours now
+  packets_->stop();  // the network thread is gone: net_ is ours now
   finish_recording();
   log_rejections(steady_ns(), true);
   if (!options_.state_out.empty()) {
@@ -523,6 +537,13 @@ int LiveServer::run(util::SignalWatch& signals) {
     }
   }
   return exit_code;
+}
+
+int LiveServer::run(util::SignalWatch& signals) {
+  if (const std::optional<int> failed = start(signals)) return *failed;
+  while (frame(signals)) {
+  }
+  return finish();
 }
 
 }  // namespace
@@ -541,6 +562,29 @@ int run_live(const RunOptions& o, util::Logger& log, util::SignalWatch& signals)
   }
   LiveServer server(*loaded, o, log, std::move(images));
   return server.run(signals);
+}
+
+Command add_run_command(CLI::App& cli) {
+  auto o = std::make_shared<RunOptions>();
+  auto stop_at = std::make_shared<double>(-1.0);
+  CLI::App* cmd = cli.add_subcommand("run", "run the curtain (the default subcommand)");
+  add_config_options(*cmd, o->config_path, o->sets);
+  cmd->add_flag("--headless", o->headless, "no window, no GL: the server part only");
+  cmd->add_option("--duration", o->duration_s, "stop after S wall-clock seconds (0: until signalled)")
+      ->type_name("S")
+      ->check(seconds(false));
+  cmd->add_option("--stop-at", *stop_at, "stop at exactly sim time S (substep ceil(S/h))")
+      ->type_name("S")
+      ->check(seconds(false));
+  cmd->add_option("--record", o->record_path, "record every datagram received to a pcap file")->type_name("F.pcap");
+  cmd->add_option("--state-out", o->state_out, "write the state file at exit")->type_name("F.json");
+  cmd->add_option("--screenshot", o->screenshot, "write the last frame as PNG")->type_name("F.png");
+  return Command{cmd,
+                 [o, stop_at](util::Logger& log, util::SignalWatch* signals) {
+                   if (*stop_at >= 0) o->stop_at_s = *stop_at;
+                   return run_live(*o, log, *signals);
+                 },
+                 true};
 }
 
 }  // namespace curtain::app

@@ -29,6 +29,7 @@
 #include <memory>
 #include <vector>
 
+#include "command_line.hpp"
 #include "curtain/app/output_files.hpp"
 #include "curtain/app/sweep_measure.hpp"
 #include "curtain/app/sweep_report.hpp"
@@ -190,7 +191,22 @@ std::string front_table(const std::vector<SweepResult>& results) {
   return text;
 }
 
-int sweep(const SweepOptions& o, util::Logger& log) {
+// What every run of one sweep shares: the config, the settings, the reference, the times
+// compared and the scenes.
+struct SweepPlan {
+  config::Config base;
+  std::vector<SweepSetting> settings;
+  SweepSetting reference;
+  std::int64_t horizon_ns = 0;
+  std::int64_t duration_ns = 0;
+  std::vector<std::int64_t> times;
+  std::size_t windows = 1;
+  std::string reference_text;
+};
+
+// The options and the config checked, the settings and the reference chosen; the exit code
+// when the sweep cannot start.
+std::optional<int> plan_sweep(const SweepOptions& o, util::Logger& log, SweepPlan& plan) {
   if (const std::string problem = check_options(o); !problem.empty()) {
     log.error("curtain sweep: " + problem);
     return kExitUsage;
@@ -200,9 +216,9 @@ int sweep(const SweepOptions& o, util::Logger& log) {
     for (const auto& e : loaded.errors) log.error(e.str());
     return kExitUsage;
   }
-  const config::Config& base = loaded.config;
-  log.set_level(util::parse_log_level(base.log.level));
-  if (base.sim.step.threads > 1) log.info("sweep: timing one thread (sim.threads is ignored by the sweep)");
+  plan.base = loaded.config;
+  log.set_level(util::parse_log_level(plan.base.log.level));
+  if (plan.base.sim.step.threads > 1) log.info("sweep: timing one thread (sim.threads is ignored by the sweep)");
   // Fail now rather than after a minute of runs, without creating either file yet.
   for (const std::string& output : {o.csv_path, o.plot_path}) {
     if (const std::string problem = output.empty() ? "" : util::write_problem(output); !problem.empty()) {
@@ -210,153 +226,175 @@ int sweep(const SweepOptions& o, util::Logger& log) {
       return kExitRuntime;
     }
   }
-
-  const std::vector<SweepSetting> settings = sweep_settings(o);
-  const SweepSetting reference = reference_setting(settings);
-  const std::int64_t horizon_ns = std::llround(o.horizon_s * 1e9);
-  if (horizon_ns > 0) {
-    if (const std::string problem = check_horizon(horizon_ns, settings, reference); !problem.empty()) {
+  plan.settings = sweep_settings(o);
+  plan.reference = reference_setting(plan.settings);
+  plan.horizon_ns = std::llround(o.horizon_s * 1e9);
+  if (plan.horizon_ns > 0) {
+    if (const std::string problem = check_horizon(plan.horizon_ns, plan.settings, plan.reference); !problem.empty()) {
       log.error("curtain sweep: " + problem);
       return kExitUsage;
     }
   }
-  const std::int64_t duration_ns = std::llround(o.seconds * 1e9);
-  const std::vector<std::int64_t> times = sample_times(duration_ns, kSampleEveryNs);
-  const SceneFactory scenes(base, o, duration_ns);
-  util::Logger quiet(util::LogLevel::error);
-
-  const auto sweep_start = std::chrono::steady_clock::now();
-  std::string error;
-  std::unique_ptr<SweepScene> reference_scene = scenes.make(reference, log, error);
-  if (!reference_scene) {
-    log.error("curtain sweep: " + error);
-    return kExitUsage;
-  }
-  const std::size_t windows = horizon_ns > 0 ? window_count(duration_ns, horizon_ns) : 1;
-  const std::string reference_text =
-      horizon_ns > 0
+  plan.duration_ns = std::llround(o.seconds * 1e9);
+  plan.times = sample_times(plan.duration_ns, kSampleEveryNs);
+  plan.windows = plan.horizon_ns > 0 ? window_count(plan.duration_ns, plan.horizon_ns) : 1;
+  const std::string label = setting_label(plan.reference);
+  plan.reference_text =
+      plan.horizon_ns > 0
           ? util::format_text(
                 "reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); %zu windows of %g s: "
                 "every run restarts from the reference's state at each window's start (positions, velocities, "
                 "torn links) and is compared with it at the window's end",
-                setting_label(reference).c_str(), windows, o.horizon_s)
+                label.c_str(), plan.windows, o.horizon_s)
           : util::format_text(
                 "reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared "
                 "every %.1f s of sim time and at the end, each run interpolated linearly between the substeps "
                 "around the sample time",
-                setting_label(reference).c_str(), static_cast<double>(kSampleEveryNs) * 1e-9);
-  log.info(util::format_text("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", settings.size(),
-                             o.seconds, base.sim.cloth.columns, sim::cloth_rows(base.sim.cloth, base.sim.world)) +
-           scenes.describe());
-  log.info("sweep: " + reference_text);
+                label.c_str(), static_cast<double>(kSampleEveryNs) * 1e-9);
+  return std::nullopt;
+}
 
-  RunAccuracy reference_accuracy;
-  ReferenceTrajectory trajectory;
-  WindowReference window_reference;
-  if (horizon_ns > 0) {
-    window_reference = record_window_reference(*reference_scene, horizon_ns, duration_ns, reference_accuracy);
-  } else {
-    trajectory = record_reference(*reference_scene, times, duration_ns, reference_accuracy);
+// The reference run, recorded for every run to be compared with.
+struct Reference {
+  RunAccuracy accuracy;
+  ReferenceTrajectory trajectory;    // whole runs
+  WindowReference window_reference;  // with horizons
+};
+
+std::optional<int> run_reference(const SweepPlan& plan, const SceneFactory& scenes, util::Logger& log, Reference& ref) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string error;
+  std::unique_ptr<SweepScene> scene = scenes.make(plan.reference, log, error);
+  if (!scene) {
+    log.error("curtain sweep: " + error);
+    return kExitUsage;
   }
-  reference_scene.reset();
-  if (!reference_accuracy.finite) {
+  if (plan.horizon_ns > 0) {
+    ref.window_reference = record_window_reference(*scene, plan.horizon_ns, plan.duration_ns, ref.accuracy);
+  } else {
+    ref.trajectory = record_reference(*scene, plan.times, plan.duration_ns, ref.accuracy);
+  }
+  if (!ref.accuracy.finite) {
     log.error("curtain sweep: the reference run did not stay finite; nothing can be compared with it");
     return kExitRuntime;
   }
   log.info(util::format_text("sweep: reference done in %.1f s: max strain %.4g, %llu links torn",
-                             std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count(),
-                             reference_accuracy.max_strain,
-                             static_cast<unsigned long long>(reference_accuracy.links_torn)));
-  if (reference_accuracy.links_torn > 0) {
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                             ref.accuracy.max_strain, static_cast<unsigned long long>(ref.accuracy.links_torn)));
+  if (ref.accuracy.links_torn > 0) {
     log.warn(
         "sweep: the reference tore the cloth; runs that tear elsewhere differ discontinuously "
         "(see torn_mismatch) and their position error is dominated by it");
   }
+  return std::nullopt;
+}
 
-  std::vector<SweepResult> results;
-  for (std::size_t i = 0; i < settings.size(); ++i) {
-    SweepResult r;
-    r.setting = settings[i];
-    std::unique_ptr<SweepScene> measured = scenes.make(r.setting, quiet, error);
-    if (!measured) {
-      log.error("curtain sweep: " + error);
-      return kExitRuntime;
-    }
-    r.horizon_s = horizon_ns > 0 ? o.horizon_s : 0.0;
-    r.windows = windows;
-    r.accuracy = horizon_ns > 0 ? measure_windows(*measured, window_reference, duration_ns)
-                                : measure_against(*measured, trajectory, times, duration_ns);
-    measured.reset();
-    // Part by part in a run of its own: the clock reads between the parts stay out of the cost.
-    std::unique_ptr<SweepScene> staged = scenes.make(r.setting, quiet, error);
-    if (!staged) {
-      log.error("curtain sweep: " + error);
-      return kExitRuntime;
-    }
-    r.stages = time_stages(*staged, duration_ns);
-    staged.reset();
-    if (base.sim.step.sleep) {
-      std::unique_ptr<SweepScene> sleeping = scenes.make(r.setting, quiet, error, true);
-      if (!sleeping) {
-        log.error("curtain sweep: " + error);
-        return kExitRuntime;
-      }
-      r.stages.asleep_fraction = asleep_fraction(*sleeping, duration_ns);
-    }
-    // Timed separately from the measured run, so sampling never lands inside the clock.
-    std::vector<double> costs;
-    for (int repeat = 0; repeat < o.repeats; ++repeat) {
-      std::unique_ptr<SweepScene> timed = scenes.make(r.setting, quiet, error);
-      if (!timed) {
-        log.error("curtain sweep: " + error);
-        return kExitRuntime;
-      }
-      costs.push_back(time_stepping(*timed, duration_ns));
-    }
-    r.cost_ns_per_sim_s = median(costs);
-    results.push_back(r);
-    log.info(
-        util::format_text("sweep: run %zu of %zu, %s: cost %.2f ms per sim s, rms error %.4g px (max %.4g; worst "
-                          "window %.4g), max strain %.3g, torn %llu (mismatch %.3g)%s",
-                          i + 1, settings.size(), setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6,
-                          r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.worst_rms_error, r.accuracy.max_strain,
-                          static_cast<unsigned long long>(r.accuracy.links_torn), r.accuracy.torn_mismatch,
-                          r.accuracy.finite ? "" : ", NOT FINITE"));
+// One setting: its accuracy against the reference, its stages, how much it sleeps, and its
+// cost (the median of --repeats runs timed on their own, so no sampling lands inside the
+// clock). False with `error` when a scene cannot be made.
+bool measure_setting(const SweepPlan& plan, const SceneFactory& scenes, const Reference& ref, const SweepOptions& o,
+                     SweepResult& r, std::string& error) {
+  util::Logger quiet(util::LogLevel::error);
+  auto scene = [&](bool sleeping = false) { return scenes.make(r.setting, quiet, error, sleeping); };
+  std::unique_ptr<SweepScene> measured = scene();
+  if (!measured) return false;
+  r.horizon_s = plan.horizon_ns > 0 ? o.horizon_s : 0.0;
+  r.windows = plan.windows;
+  r.accuracy = plan.horizon_ns > 0 ? measure_windows(*measured, ref.window_reference, plan.duration_ns)
+                                   : measure_against(*measured, ref.trajectory, plan.times, plan.duration_ns);
+  measured.reset();
+  // Part by part in a run of its own: the clock reads between the parts stay out of the cost.
+  std::unique_ptr<SweepScene> staged = scene();
+  if (!staged) return false;
+  r.stages = time_stages(*staged, plan.duration_ns);
+  staged.reset();
+  if (plan.base.sim.step.sleep) {
+    std::unique_ptr<SweepScene> sleeping = scene(true);
+    if (!sleeping) return false;
+    r.stages.asleep_fraction = asleep_fraction(*sleeping, plan.duration_ns);
   }
+  std::vector<double> costs;
+  for (int repeat = 0; repeat < o.repeats; ++repeat) {
+    std::unique_ptr<SweepScene> timed = scene();
+    if (!timed) return false;
+    costs.push_back(time_stepping(*timed, plan.duration_ns));
+  }
+  r.cost_ns_per_sim_s = median(costs);
+  return true;
+}
 
+void log_result(const SweepResult& r, std::size_t i, std::size_t n, util::Logger& log) {
+  log.info(util::format_text(
+      "sweep: run %zu of %zu, %s: cost %.2f ms per sim s, rms error %.4g px (max %.4g; worst window %.4g), max "
+      "strain %.3g, torn %llu (mismatch %.3g)%s",
+      i + 1, n, setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6, r.accuracy.rms_error,
+      r.accuracy.max_error, r.accuracy.worst_rms_error, r.accuracy.max_strain,
+      static_cast<unsigned long long>(r.accuracy.links_torn), r.accuracy.torn_mismatch,
+      r.accuracy.finite ? "" : ", NOT FINITE"));
+}
+
+// The CSV, the tables on stdout and the plot.
+int report_sweep(const SweepPlan& plan, const SceneFactory& scenes, const std::vector<SweepResult>& results,
+                 const SweepOptions& o, std::chrono::steady_clock::time_point start, util::Logger& log) {
+  std::string error;
   if (!write_sweep_csv(o.csv_path, results, error)) {
     log.error("curtain sweep: " + error);
     return kExitRuntime;
   }
   log.info(util::format_text("sweep: %zu runs in %.1f s; wrote ", results.size(),
-                             std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count()) +
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()) +
            o.csv_path);
-
   std::printf("curtain sweep: %g s of sim time, %s\n%s\n\n%s\n%s\n%s", o.seconds, scenes.describe().c_str(),
-              reference_text.c_str(), front_table(results).c_str(), stage_table(results).c_str(),
+              plan.reference_text.c_str(), front_table(results).c_str(), stage_table(results).c_str(),
               recommendation(results, o.error_budget_px, o.budget_ms).c_str());
   std::fflush(stdout);
-
-  if (!o.plot_path.empty()) {
-    const std::string title = util::format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
-                                                sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
-                              (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " +
-                              setting_label(reference) +
-                              (horizon_ns > 0 ? util::format_text("; %g s horizons (mean window)", o.horizon_s) : "") +
-                              (base.sim.pointer.profile == sim::InfluenceProfile::smooth ? "; smooth profile" : "");
-    switch (plot_sweep(o.plot_path, results, title, o.budget_ms * 60.0, o.error_budget_px, log, error)) {
-      case PlotOutcome::written:
-        log.info("sweep: wrote " + o.plot_path);
-        break;
-      case PlotOutcome::no_gnuplot:
-        log.warn("sweep: " + error + " (the CSV is written)");
-        break;
-      case PlotOutcome::failed:
-        log.error("curtain sweep: " + error);
-        return kExitRuntime;
-    }
+  if (o.plot_path.empty()) return kExitOk;
+  const config::Config& base = plan.base;
+  const std::string title =
+      util::format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
+                        sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
+      (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " + setting_label(plan.reference) +
+      (plan.horizon_ns > 0 ? util::format_text("; %g s horizons (mean window)", o.horizon_s) : "") +
+      (base.sim.pointer.profile == sim::InfluenceProfile::smooth ? "; smooth profile" : "");
+  switch (plot_sweep(o.plot_path, results, title, o.budget_ms * 60.0, o.error_budget_px, log, error)) {
+    case PlotOutcome::written:
+      log.info("sweep: wrote " + o.plot_path);
+      break;
+    case PlotOutcome::no_gnuplot:
+      log.warn("sweep: " + error + " (the CSV is written)");
+      break;
+    case PlotOutcome::failed:
+      log.error("curtain sweep: " + error);
+      return kExitRuntime;
   }
   return kExitOk;
+}
+
+int sweep(const SweepOptions& o, util::Logger& log) {
+  SweepPlan plan;
+  if (const std::optional<int> failed = plan_sweep(o, log, plan)) return *failed;
+  const SceneFactory scenes(plan.base, o, plan.duration_ns);
+  log.info(util::format_text("sweep: %zu runs of %g s of sim time on a %dx%d cloth, driven by ", plan.settings.size(),
+                             o.seconds, plan.base.sim.cloth.columns,
+                             sim::cloth_rows(plan.base.sim.cloth, plan.base.sim.world)) +
+           scenes.describe());
+  log.info("sweep: " + plan.reference_text);
+  const auto start = std::chrono::steady_clock::now();
+  Reference ref;
+  if (const std::optional<int> failed = run_reference(plan, scenes, log, ref)) return *failed;
+  std::vector<SweepResult> results;
+  for (std::size_t i = 0; i < plan.settings.size(); ++i) {
+    SweepResult r;
+    r.setting = plan.settings[i];
+    std::string error;
+    if (!measure_setting(plan, scenes, ref, o, r, error)) {
+      log.error("curtain sweep: " + error);
+      return kExitRuntime;
+    }
+    results.push_back(r);
+    log_result(r, i, plan.settings.size(), log);
+  }
+  return report_sweep(plan, scenes, results, o, start, log);
 }
 
 }  // namespace
@@ -368,6 +406,42 @@ int run_sweep(const SweepOptions& options, util::Logger& log) {
     log.error(std::string("curtain sweep: ") + e.what());
     return kExitRuntime;
   }
+}
+
+Command add_sweep_command(CLI::App& cli) {
+  auto o = std::make_shared<SweepOptions>();
+  auto grid = std::make_shared<std::string>();
+  CLI::App* cmd = cli.add_subcommand("sweep", "measure the speed/accuracy trade over timesteps and iterations");
+  add_config_options(*cmd, o->config_path, o->sets);
+  cmd->add_option("--session", o->session, "replay this recording as the input of every run")->type_name("F.pcap");
+  cmd->add_option("--scene", o->scene, "built-in scene without --session: settle (no hands) or hands")
+      ->type_name("NAME");
+  cmd->add_option("--timesteps-ms", o->timesteps_ms, "timesteps h to try, ms")->delimiter(',')->type_name("LIST");
+  cmd->add_option("--iterations", o->iterations, "iteration counts K to try")->delimiter(',')->type_name("LIST");
+  cmd->add_option("--seconds", o->seconds, "sim time of every run")->check(seconds(true));
+  cmd->add_option("--csv", o->csv_path, "CSV output, one row per run")->required()->type_name("F");
+  cmd->add_option("--plot", o->plot_path, "error against cost, as PNG (gnuplot)")->type_name("F.png");
+  cmd->add_option("--budget-ms", o->budget_ms, "cost budget per frame at 60 fps, ms")->check(CLI::PositiveNumber);
+  cmd->add_option("--error-budget", o->error_budget_px, "RMS error budget, px")->check(CLI::PositiveNumber);
+  cmd->add_option("--repeats", o->repeats, "timing repeats per run")->check(CLI::Range(1, 100));
+  cmd->add_option("--horizon", o->horizon_s,
+                  "restart every run from the reference every S s, compare at each window's end")
+      ->check(seconds(true))
+      ->type_name("S");
+  cmd->add_option("--grid", *grid, "particles, WxH (as --set cloth.columns=W --set cloth.rows=H)")->type_name("WxH");
+  return Command{cmd, [o, grid](util::Logger& log, util::SignalWatch*) {
+                   if (!grid->empty()) {
+                     int columns = 0, rows = 0;
+                     if (!parse_grid(*grid, columns, rows)) {
+                       log.error("curtain sweep: --grid must be WxH with 2..4096 each, got '" + *grid + "'");
+                       return 2;
+                     }
+                     // Before the user's --set, which may still override either.
+                     o->sets.insert(o->sets.begin(),
+                                    {"cloth.columns=" + std::to_string(columns), "cloth.rows=" + std::to_string(rows)});
+                   }
+                   return run_sweep(*o, log);
+                 }};
 }
 
 }  // namespace curtain::app

@@ -5,6 +5,7 @@ add_library(curtain_runtime STATIC
   src/frontend.cpp
   src/input_handoff.cpp
   src/output_files.cpp
+  src/packet_source.cpp
   src/recording.cpp
   src/replay_session.cpp
   src/runtime.cpp
@@ -16,9 +17,8 @@ add_library(curtain_runtime STATIC
 )
 target_include_directories(curtain_runtime PUBLIC include)
 target_link_libraries(curtain_runtime
-  PUBLIC curtain_sim curtain_util curtain_config curtain_input curtain_input_defs curtain_pcap curtain_render_defs
-         curtain_render_image Threads::Threads
-  PRIVATE curtain_input_net)
+  PUBLIC curtain_sim curtain_util curtain_config curtain_input curtain_input_defs curtain_input_net curtain_pcap
+         curtain_render_defs curtain_render_image Threads::Threads)
 if(TARGET curtain_render)
   target_link_libraries(curtain_runtime PRIVATE curtain_render)
   target_compile_definitions(curtain_runtime PRIVATE CURTAIN_HAS_WINDOW=1)

@@ -14,6 +14,7 @@
 #include "curtain/input/input_def.hpp"
 #include "curtain/input/net_address.hpp"
 #include "curtain/input/source_tracker.hpp"
+#include "curtain/util/logger.hpp"
 
 namespace curtain::input {
 
@@ -30,8 +31,8 @@ class UdpListener {
         datagram;
     // About every 100 ms, on the network thread.
     std::function<void(std::int64_t steady_ns)> tick;
-    // One line for the log: level 0 info, 1 warn, 2 error.
-    std::function<void(int level, const std::string& line)> log;
+    // One line for the log.
+    std::function<void(util::LogLevel level, const std::string& line)> log;
   };
 
   UdpListener(const OscDef& def, Callbacks callbacks);

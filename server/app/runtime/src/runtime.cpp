@@ -38,7 +38,8 @@ render::TuningValues tuning_values(const config::Config& c) {
 
 }  // namespace
 
-Runtime::Runtime(const config::Config& config, util::Logger& log, Hooks hooks, std::string config_path, Mode mode)
+Runtime::Runtime(const config::Config& config, util::Logger& log, RuntimeHooks hooks, std::string config_path,
+                 Mode mode)
     : log_(log),
       hooks_(std::move(hooks)),
       config_path_(std::move(config_path)),
@@ -46,13 +47,14 @@ Runtime::Runtime(const config::Config& config, util::Logger& log, Hooks hooks, s
       mode_(mode),
       handoff_(config),
       controller_(config, log,
-                  SimController::Hooks{[this](const input::ControlRequest& r) {
-                                         if (hooks_.status) hooks_.status(r);
-                                       },
-                                       [this](const config::Config& c) { config_changed(c); },
-                                       [this](const char* reason) {
-                                         if (hooks_.restarted) hooks_.restarted(reason);
-                                       }}),
+                  RuntimeHooks{[this](const input::ControlRequest& r) {
+                                 if (hooks_.status) hooks_.status(r);
+                               },
+                               [this](const config::Config& c) { config_changed(c); },
+                               [this](const char* reason) {
+                                 if (hooks_.restarted) hooks_.restarted(reason);
+                               },
+                               {}}),
       // Live, a substep runs as soon as the wall reaches its start boundary (the latency
       // from a datagram to its substep is at most h plus the loop's delay, not up to 2h);
       // a replay steps by sim time and only paces by this clock.

@@ -18,7 +18,7 @@ namespace {
 std::size_t pointer_slots(const config::Config& c) { return static_cast<std::size_t>(c.input.max_sources) + 1; }
 }  // namespace
 
-SimController::SimController(const config::Config& config, util::Logger& log, Hooks hooks)
+SimController::SimController(const config::Config& config, util::Logger& log, RuntimeHooks hooks)
     : config_(config), log_(log), hooks_(std::move(hooks)), sim_(config.sim, pointer_slots(config)) {
   rebuild_executor();
   log_simd_target();

@@ -28,10 +28,8 @@ std::int64_t steady_ns() {
       .count();
 }
 
-std::function<void(int, const std::string&)> listener_log(util::Logger& log) {
-  return [&log](int level, const std::string& line) {
-    log.write(level == 0 ? util::LogLevel::info : level == 1 ? util::LogLevel::warn : util::LogLevel::error, line);
-  };
+std::function<void(util::LogLevel, const std::string&)> listener_log(util::Logger& log) {
+  return [&log](util::LogLevel level, const std::string& line) { log.write(level, line); };
 }
 
 }  // namespace curtain::app

@@ -8,14 +8,21 @@
 
 namespace curtain::app {
 
-std::string state_json(const RunState& s) {
+namespace {
+
+void per_dialect(util::JsonWriter& j, std::string_view name, const std::array<std::uint64_t, input::kDialectCount>& v) {
+  j.key(name).begin_object();
+  for (std::size_t d = 0; d < input::kDialectCount; ++d)
+    j.field(input::dialect_name(static_cast<input::Dialect>(d)), v[d]);
+  j.end_object();
+}
+
+// The cloth: time, counts, finiteness, the hash, the box and the strains.
+void cloth_fields(util::JsonWriter& j, const RunState& s) {
   const sim::Simulation& sim = *s.sim;
   const sim::ClothMetrics m = sim::measure(sim.cloth());
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim::state_hash(sim.cloth())));
-
-  util::JsonWriter j;
-  j.begin_object();
   j.field("version", 1);
   j.field("sim_time_s", static_cast<double>(sim.time_ns()) * 1e-9);
   j.field("substeps", sim.counters().substeps);
@@ -33,45 +40,45 @@ std::string state_json(const RunState& s) {
   j.field("max_strain", m.max_strain);
   j.field("rms_strain", m.rms_strain);
   j.field("mean_displacement", m.mean_displacement);
+}
 
+// Every datagram, and what became of it.
+void osc_object(util::JsonWriter& j, const input::OscCounters& osc) {
   j.key("osc").begin_object();
-  j.field("datagrams", s.osc.datagrams);
-  j.field("messages", s.osc.messages);
-  j.field("malformed", s.osc.malformed);
-  j.field("unknown", s.osc.unknown);
-  j.field("rejected", s.osc.rejected);
-  j.field("oversized", s.osc.oversized);
-  j.field("bundles", s.osc.bundles);
-  j.field("invalid_coordinates", s.osc.invalid_coordinates);
-  j.field("late_frames", s.osc.late_frames);
-  j.field("orphaned", s.osc.orphaned);
-  j.field("frame_overflow", s.osc.frame_overflow);
-  j.field("queue_dropped", s.osc.queue_dropped);
-  j.field("control", s.osc.control);
-  j.field("out_of_range", s.osc.out_of_range);
-  j.field("kernel_dropped", s.osc.kernel_dropped);
-  auto per_dialect = [&](std::string_view name, const std::array<std::uint64_t, input::kDialectCount>& v) {
-    j.key(name).begin_object();
-    for (std::size_t d = 0; d < input::kDialectCount; ++d) {
-      j.field(input::dialect_name(static_cast<input::Dialect>(d)), v[d]);
-    }
-    j.end_object();
-  };
-  per_dialect("unknown_by_dialect", s.osc.unknown_by_dialect);
+  j.field("datagrams", osc.datagrams);
+  j.field("messages", osc.messages);
+  j.field("malformed", osc.malformed);
+  j.field("unknown", osc.unknown);
+  j.field("rejected", osc.rejected);
+  j.field("oversized", osc.oversized);
+  j.field("bundles", osc.bundles);
+  j.field("invalid_coordinates", osc.invalid_coordinates);
+  j.field("late_frames", osc.late_frames);
+  j.field("orphaned", osc.orphaned);
+  j.field("frame_overflow", osc.frame_overflow);
+  j.field("queue_dropped", osc.queue_dropped);
+  j.field("control", osc.control);
+  j.field("out_of_range", osc.out_of_range);
+  j.field("kernel_dropped", osc.kernel_dropped);
+  per_dialect(j, "unknown_by_dialect", osc.unknown_by_dialect);
   j.end_object();
+}
 
+void sources_object(util::JsonWriter& j, const input::SourceCounters& sources) {
   j.key("sources").begin_object();
-  j.field("seen", s.sources.seen);
-  j.field("active", s.sources.active);
-  per_dialect("by_dialect", s.sources.by_dialect);
-  j.field("appearances", s.sources.appearances);
-  per_dialect("appearances_by_dialect", s.sources.appearances_by_dialect);
-  per_dialect("active_by_dialect", s.sources.active_by_dialect);
-  j.field("evicted", s.sources.evicted);
+  j.field("seen", sources.seen);
+  j.field("active", sources.active);
+  per_dialect(j, "by_dialect", sources.by_dialect);
+  j.field("appearances", sources.appearances);
+  per_dialect(j, "appearances_by_dialect", sources.appearances_by_dialect);
+  per_dialect(j, "active_by_dialect", sources.active_by_dialect);
+  j.field("evicted", sources.evicted);
   j.end_object();
+}
 
-  j.field("resets", s.resets);
-  // Extra keys (the contract welcomes them).
+// The keys beyond the first contract (it welcomes them): the run's counters, what went out.
+void run_fields(util::JsonWriter& j, const RunState& s) {
+  const sim::Simulation& sim = *s.sim;
   j.field("mode", std::string_view(s.mode));
   j.field("tears_total", sim.counters().tears_total);
   j.field("sleeping_substeps", sim.counters().sleeping_substeps);
@@ -90,30 +97,46 @@ std::string state_json(const RunState& s) {
   j.field("sent", s.outbound.events);
   j.field("dropped", s.outbound.events_dropped);
   j.end_object();
-  if (s.latency_to_substep && s.latency_to_frame) {
-    auto latency = [&](std::string_view name, const LatencySummary& l) {
-      j.key(name).begin_object();
-      j.field("p50", l.p50_ms);
-      j.field("p99", l.p99_ms);
-      j.field("max", l.max_ms);
-      j.field("count", l.count);
-      j.end_object();
-    };
-    j.key("latency").begin_object();
-    latency("arrival_to_substep_ms", *s.latency_to_substep);
-    latency("arrival_to_frame_ms", *s.latency_to_frame);
+}
+
+void latency_object(util::JsonWriter& j, const LatencySummary& to_substep, const LatencySummary& to_frame) {
+  auto latency = [&](std::string_view name, const LatencySummary& l) {
+    j.key(name).begin_object();
+    j.field("p50", l.p50_ms);
+    j.field("p99", l.p99_ms);
+    j.field("max", l.max_ms);
+    j.field("count", l.count);
     j.end_object();
-  }
-  if (s.timeline) {
-    j.key("replay").begin_object();
-    j.field("gaps_shortened", s.timeline->gaps_shortened);
-    j.field("shortened_s", static_cast<double>(s.timeline->shortened_ns) * 1e-9);
-    j.field("backward_held", s.timeline->backward_held);
-    j.field("skipped_other_ports", s.skips.other_ports);
-    j.field("skipped_packets", s.skips.packets);
-    j.field("truncated", s.skips.truncated);
-    j.end_object();
-  }
+  };
+  j.key("latency").begin_object();
+  latency("arrival_to_substep_ms", to_substep);
+  latency("arrival_to_frame_ms", to_frame);
+  j.end_object();
+}
+
+void replay_object(util::JsonWriter& j, const TimelineCounters& timeline, const CaptureSkips& skips) {
+  j.key("replay").begin_object();
+  j.field("gaps_shortened", timeline.gaps_shortened);
+  j.field("shortened_s", static_cast<double>(timeline.shortened_ns) * 1e-9);
+  j.field("backward_held", timeline.backward_held);
+  j.field("skipped_other_ports", skips.other_ports);
+  j.field("skipped_packets", skips.packets);
+  j.field("truncated", skips.truncated);
+  j.end_object();
+}
+
+}  // namespace
+
+std::string state_json(const RunState& s) {
+  util::JsonWriter j;
+  j.begin_object();
+  cloth_fields(j, s);
+  osc_object(j, s.osc);
+  sources_object(j, s.sources);
+  j.field("resets", s.resets);
+  run_fields(j, s);
+  if (s.latency_to_substep && s.latency_to_frame) latency_object(j, *s.latency_to_substep, *s.latency_to_frame);
+  if (s.timeline) replay_object(j, *s.timeline, s.skips);
   j.end_object();
   return j.str() + "\n";
 }

@@ -17,6 +17,7 @@
 #include "curtain/app/input_handoff.hpp"
 #include "curtain/app/latency.hpp"
 #include "curtain/app/mouse_source.hpp"
+#include "curtain/app/runtime_hooks.hpp"
 #include "curtain/app/sim_controller.hpp"
 #include "curtain/app/source_inspector.hpp"
 #include "curtain/app/state_file.hpp"
@@ -29,17 +30,6 @@ namespace curtain::app {
 
 class Runtime {
  public:
-  struct Hooks {
-    // A /curtain/status request reached its boundary (live: reply to its sender).
-    std::function<void(const input::ControlRequest&)> status;
-    // The config changed (a /curtain/set, the panel, a reload), after the runtime's own
-    // parts (input, clock, frontend) took it.
-    std::function<void(const config::Config&)> config_changed;
-    // The cloth was restarted (for the /curtain/reset event).
-    std::function<void(const char* reason)> restarted;
-    // 's' wrote the config to `path` (so a reload check does not take it for an edit).
-    std::function<void(const std::string& path)> saved;
-  };
   // Where the time comes from.
   //  * live: the wall clock through the fixed-step clock; input is stamped in run time,
   //    which the sim lags by the dropped time; the picture interpolates the leftover.
@@ -48,7 +38,7 @@ class Runtime {
   //    still works): a key, the mouse or the panel would change the result.
   enum class Mode { live, replay };
 
-  Runtime(const config::Config& config, util::Logger& log, Hooks hooks, std::string config_path = {},
+  Runtime(const config::Config& config, util::Logger& log, RuntimeHooks hooks, std::string config_path = {},
           Mode mode = Mode::live);
 
   InputHandoff& handoff() { return handoff_; }
@@ -107,7 +97,7 @@ class Runtime {
   void draw();
 
   util::Logger& log_;
-  Hooks hooks_;
+  RuntimeHooks hooks_;
   std::string config_path_;
   // What the run loaded (the file and its --set overrides, or the last reload): 's' saves
   // only what changed since, so a --set for one run never ends up in the file.

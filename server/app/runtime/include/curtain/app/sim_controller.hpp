@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "curtain/app/runtime_hooks.hpp"
 #include "curtain/config/config.hpp"
 #include "curtain/input/osc_decoder.hpp"
 #include "curtain/sim/executor.hpp"
@@ -27,16 +28,8 @@ struct ControllerCounters {
 
 class SimController {
  public:
-  struct Hooks {
-    // A control request asked for the status (live: reply to its sender).
-    std::function<void(const input::ControlRequest&)> status;
-    // The config changed (a /curtain/set, the panel, a reload): reconfigure the rest.
-    std::function<void(const config::Config&)> config_changed;
-    // The cloth was restarted (for the /curtain/reset event).
-    std::function<void(const char* reason)> restarted;
-  };
-
-  SimController(const config::Config& config, util::Logger& log, Hooks hooks);
+  // Calls status, config_changed and restarted; never saved.
+  SimController(const config::Config& config, util::Logger& log, RuntimeHooks hooks);
   ~SimController();
 
   // Stamps are sim time (ns). Samples and requests may arrive in any order between
@@ -75,7 +68,7 @@ class SimController {
 
   config::Config config_;
   util::Logger& log_;
-  Hooks hooks_;
+  RuntimeHooks hooks_;
   sim::Simulation sim_;
   std::unique_ptr<sim::Executor> executor_;
   std::deque<input::ControlRequest> controls_;  // sorted by time

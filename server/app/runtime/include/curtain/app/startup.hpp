@@ -29,7 +29,7 @@ input::TrackerContext tracker_context(const config::Config& config);
 // std::chrono::steady_clock, ns.
 std::int64_t steady_ns();
 
-// The UdpListener's log callback (level 0 info, 1 warn, 2 error) into `log`.
-std::function<void(int, const std::string&)> listener_log(util::Logger& log);
+// The UdpListener's log callback into `log`.
+std::function<void(util::LogLevel, const std::string&)> listener_log(util::Logger& log);
 
 }  // namespace curtain::app
