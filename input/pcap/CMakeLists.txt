@@ -5,7 +5,7 @@ add_library(curtain_pcap STATIC
 )
 target_include_directories(curtain_pcap PUBLIC include)
 # The origin marker is an OSC message, built by the oscpack-free encoder.
-target_link_libraries(curtain_pcap PRIVATE curtain_osc_encode PkgConfig::PCAP)
+target_link_libraries(curtain_pcap PUBLIC curtain_util PRIVATE curtain_osc_encode PkgConfig::PCAP)
 # The version text the origin marker carries ("curtain 0.1.0").
 target_compile_definitions(curtain_pcap PRIVATE CURTAIN_VERSION_TEXT="curtain ${PROJECT_VERSION}")
 curtain_warnings(curtain_pcap)

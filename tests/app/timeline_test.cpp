@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "curtain/app/recorded_timeline.hpp"
+#include "curtain/pcap/recorded_timeline.hpp"
 #include "curtain/util/rate_limiter.hpp"
 
 namespace curtain::app {
@@ -15,19 +15,19 @@ constexpr std::int64_t kS = 1'000'000'000;
 constexpr std::int64_t kOrigin = 1'700'000'000 * kS;
 
 TEST(RecordedTimeline, AnOrdinaryCaptureReplaysAtItsOwnStamps) {
-  RecordedTimeline t(kOrigin, 600 * kS);
+  pcap::RecordedTimeline t(kOrigin, 600 * kS);
   // Small steps back (a capture from two interfaces) are kept as they are.
   const std::int64_t stamps[] = {0, 15'000'000, 14'000'000, 2 * kS, 2 * kS - 500'000'000, 599 * kS};
   for (std::int64_t at : stamps) {
     EXPECT_EQ(t.place(kOrigin + at), at);
   }
-  EXPECT_EQ(t.counters(), TimelineCounters{});
+  EXPECT_EQ(t.counters(), pcap::TimelineCounters{});
   EXPECT_EQ(t.latest_ns(), 599 * kS);
 }
 
 // One flipped bit in the seconds field is a jump of 2^23 s (97 days): it costs one gap.
 TEST(RecordedTimeline, OneCorruptStampForwardCostsOneGapAndNoMore) {
-  RecordedTimeline t(kOrigin, 600 * kS);
+  pcap::RecordedTimeline t(kOrigin, 600 * kS);
   EXPECT_EQ(t.place(kOrigin + 1 * kS), 1 * kS);
   const std::int64_t flipped = kOrigin + 2 * kS + (std::int64_t{1} << 23) * kS;
   EXPECT_EQ(t.place(flipped), 601 * kS);           // shortened to one max_gap
@@ -39,7 +39,7 @@ TEST(RecordedTimeline, OneCorruptStampForwardCostsOneGapAndNoMore) {
 }
 
 TEST(RecordedTimeline, OneCorruptStampBackwardIsHeldAndTheReplayGoesOn) {
-  RecordedTimeline t(kOrigin, 600 * kS);
+  pcap::RecordedTimeline t(kOrigin, 600 * kS);
   EXPECT_EQ(t.place(kOrigin + 10 * kS), 10 * kS);
   EXPECT_EQ(t.place(kOrigin - 5000 * kS), 10 * kS);  // the last stamp "goes backwards"
   EXPECT_EQ(t.counters().backward_held, 1u);
@@ -49,15 +49,15 @@ TEST(RecordedTimeline, OneCorruptStampBackwardIsHeldAndTheReplayGoesOn) {
 }
 
 TEST(RecordedTimeline, ACorruptOriginCostsAtMostOneGap) {
-  RecordedTimeline far_before(0, 600 * kS);  // the marker's 8 bytes zeroed
+  pcap::RecordedTimeline far_before(0, 600 * kS);  // the marker's 8 bytes zeroed
   EXPECT_EQ(far_before.place(kOrigin), 600 * kS);
-  RecordedTimeline far_after(INT64_MAX, 600 * kS);  // all ones
+  pcap::RecordedTimeline far_after(INT64_MAX, 600 * kS);  // all ones
   EXPECT_EQ(far_after.place(kOrigin), 0);
   EXPECT_EQ(far_after.place(kOrigin + kS), kS);
 }
 
 TEST(RecordedTimeline, ExtremeStampsSaturateInsteadOfWrapping) {
-  RecordedTimeline t(INT64_MIN, 600 * kS);
+  pcap::RecordedTimeline t(INT64_MIN, 600 * kS);
   EXPECT_EQ(t.place(INT64_MAX), 600 * kS);
   EXPECT_EQ(t.place(INT64_MIN), 600 * kS);
   EXPECT_EQ(t.counters().gaps_shortened, 1u);
@@ -70,7 +70,7 @@ TEST(RecordedTimeline, ReplayTimeSaturatesAfterMoreWeekLongGapsThanNanosecondsHo
   // replay.max_gap_s each adds a week, and 2^63 ns is 15,250 weeks.
   constexpr std::int64_t kWeek = 604'800 * kS;
   std::int64_t stamp = INT64_MIN;  // 16,000 weeks on from here still fit in a stamp
-  RecordedTimeline t(stamp, kWeek);
+  pcap::RecordedTimeline t(stamp, kWeek);
   std::int64_t previous = 0;
   for (int i = 1; i <= 16'000; ++i) {
     stamp += kWeek;
@@ -85,7 +85,7 @@ TEST(RecordedTimeline, ReplayTimeSaturatesAfterMoreWeekLongGapsThanNanosecondsHo
 TEST(RecordedTimeline, EveryStepStaysWithinItsBounds) {
   // Whatever the stamps, replay time moves forward by at most max_gap per datagram and
   // back by at most kMaxBackwardNs, so N datagrams cost at most N · max_gap of sim time.
-  RecordedTimeline t(kOrigin, 60 * kS);
+  pcap::RecordedTimeline t(kOrigin, 60 * kS);
   std::uint64_t x = 88172645463325252ULL;  // xorshift: arbitrary stamps, reproducibly
   std::int64_t previous = 0;
   for (int i = 0; i < 100000; ++i) {
@@ -94,7 +94,7 @@ TEST(RecordedTimeline, EveryStepStaysWithinItsBounds) {
     x ^= x << 17;
     const std::int64_t now = t.place(static_cast<std::int64_t>(x));
     ASSERT_LE(now - previous, 60 * kS);
-    ASSERT_GE(now - previous, -RecordedTimeline::kMaxBackwardNs);
+    ASSERT_GE(now - previous, -pcap::RecordedTimeline::kMaxBackwardNs);
     previous = now;
   }
   EXPECT_LE(t.latest_ns(), 100000 * 60 * kS);

@@ -12,7 +12,7 @@ add_library(curtain_fuzz_targets STATIC targets.cpp osc_agreement.cpp strict_jso
 target_include_directories(curtain_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR})  # tests/fuzz/*.hpp
 target_link_libraries(curtain_fuzz_targets
   PUBLIC curtain_input
-  PRIVATE curtain_pcap curtain_config curtain_monitor_printer curtain_runtime curtain_render_image oscpack::oscpack
+  PRIVATE curtain_pcap curtain_config curtain_monitor_printer curtain_render_image oscpack::oscpack
           tomlplusplus::tomlplusplus)
 curtain_warnings(curtain_fuzz_targets)
 

@@ -16,12 +16,12 @@
 #include <toml++/toml.h>
 
 #include "curtain/app/monitor_printer.hpp"
-#include "curtain/app/recorded_timeline.hpp"
 #include "curtain/config/load.hpp"
 #include "curtain/config/save.hpp"
 #include "curtain/input/osc_decoder.hpp"
 #include "curtain/input/osc_scan.hpp"
 #include "curtain/pcap/pcap_file.hpp"
+#include "curtain/pcap/recorded_timeline.hpp"
 #include "curtain/render/image_file.hpp"
 #include "tests/fuzz/osc_agreement.hpp"
 #include "tests/fuzz/strict_json.hpp"
@@ -286,7 +286,7 @@ std::string check_capture(const std::uint8_t* data, std::size_t size) {
   CheckingSink sink;
   input::OscDecoder decoder(input::InputDef{}, input::TrackerContext{}, sink, sink);
   constexpr std::int64_t kMaxGapNs = 600'000'000'000;
-  std::optional<app::RecordedTimeline> timeline;
+  std::optional<pcap::RecordedTimeline> timeline;
   std::int64_t previous = 0;
   std::uint64_t datagrams = 0;
   pcap::UdpDatagram d;
@@ -299,7 +299,7 @@ std::string check_capture(const std::uint8_t* data, std::size_t size) {
       if (origin) continue;
     }
     const std::int64_t t = timeline->place(d.time_ns);
-    if (t - previous > kMaxGapNs || previous - t > app::RecordedTimeline::kMaxBackwardNs) {
+    if (t - previous > kMaxGapNs || previous - t > pcap::RecordedTimeline::kMaxBackwardNs) {
       return "a replay time step beyond the timeline's bounds";
     }
     previous = t;

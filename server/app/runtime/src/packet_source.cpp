@@ -91,7 +91,7 @@ bool RecordedPackets::first_pass(const config::Config& config, util::Logger& log
   if (!reader_.open(path_, error)) return false;
   const bool ports_given = ports.any || ports.list.has_value();
   std::optional<std::int64_t> origin;
-  std::optional<RecordedTimeline> timeline;
+  std::optional<pcap::RecordedTimeline> timeline;
   std::int64_t last = 0;
   std::map<int, std::uint64_t> skipped_by_port;
   pcap::UdpDatagram d;
@@ -131,9 +131,9 @@ bool RecordedPackets::first_pass(const config::Config& config, util::Logger& log
   const pcap::ReadStats stats = reader_.stats();
   std::uint64_t other_ports = 0;
   for (const auto& [port, count] : skipped_by_port) other_ports += count;
-  skips_ = CaptureSkips{other_ports,
-                        stats.skipped_fragments + stats.skipped_ipv6 + stats.skipped_non_udp + stats.skipped_other,
-                        stats.truncated};
+  skips_ = pcap::CaptureSkips{
+      other_ports, stats.skipped_fragments + stats.skipped_ipv6 + stats.skipped_non_udp + stats.skipped_other,
+      stats.truncated};
   origin_ns_ = origin.value_or(0);
   last_packet_ns_ = replayable_ == 0 ? 0 : last;
   report_first_pass(config, log, {skipped_by_port.begin(), skipped_by_port.end()});
@@ -142,7 +142,7 @@ bool RecordedPackets::first_pass(const config::Config& config, util::Logger& log
 
 void RecordedPackets::report_first_pass(const config::Config& config, util::Logger& log,
                                         const std::vector<std::pair<int, std::uint64_t>>& skipped_by_port) const {
-  const TimelineCounters& jumps = timeline_counters_;
+  const pcap::TimelineCounters& jumps = timeline_counters_;
   if (jumps.gaps_shortened > 0) {
     log.warn(path_ + ": " + std::to_string(jumps.gaps_shortened) +
              " gap(s) between datagrams longer than replay.max_gap_s (" +

@@ -114,7 +114,7 @@ void latency_object(util::JsonWriter& j, const LatencySummary& to_substep, const
   j.end_object();
 }
 
-void replay_object(util::JsonWriter& j, const TimelineCounters& timeline, const CaptureSkips& skips) {
+void replay_object(util::JsonWriter& j, const pcap::TimelineCounters& timeline, const pcap::CaptureSkips& skips) {
   j.key("replay").begin_object();
   j.field("gaps_shortened", timeline.gaps_shortened);
   j.field("shortened_s", static_cast<double>(timeline.shortened_ns) * 1e-9);

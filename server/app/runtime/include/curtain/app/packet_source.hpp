@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "curtain/app/recorded_timeline.hpp"
 #include "curtain/config/config.hpp"
 #include "curtain/input/osc_decoder.hpp"
 #include "curtain/input/udp_listener.hpp"
 #include "curtain/pcap/pcap_file.hpp"
+#include "curtain/pcap/recorded_timeline.hpp"
 #include "curtain/util/logger.hpp"
 
 namespace curtain::app {
@@ -121,8 +121,8 @@ class RecordedPackets final : public PacketSource {
   std::uint64_t delivered() const { return delivered_; }
   bool has_origin_marker() const { return has_marker_; }
   const std::string& warning() const { return warning_; }
-  const TimelineCounters& timeline_counters() const { return timeline_counters_; }
-  const CaptureSkips& skips() const { return skips_; }
+  const pcap::TimelineCounters& timeline_counters() const { return timeline_counters_; }
+  const pcap::CaptureSkips& skips() const { return skips_; }
 
  private:
   RecordedPackets(const std::string& path, const config::Config& config);
@@ -141,12 +141,12 @@ class RecordedPackets final : public PacketSource {
   bool have_pending_ = false;
   bool skip_marker_ = false;
   bool has_marker_ = false;
-  std::int64_t origin_ns_ = 0;                // absolute time of sim time 0
-  std::int64_t max_gap_ns_ = 0;               // replay.max_gap_s
-  std::optional<RecordedTimeline> timeline_;  // of the current pass
-  std::int64_t pending_time_ns_ = 0;          // replay time of pending_
-  TimelineCounters timeline_counters_;        // of the first pass (every pass is the same)
-  CaptureSkips skips_;
+  std::int64_t origin_ns_ = 0;                      // absolute time of sim time 0
+  std::int64_t max_gap_ns_ = 0;                     // replay.max_gap_s
+  std::optional<pcap::RecordedTimeline> timeline_;  // of the current pass
+  std::int64_t pending_time_ns_ = 0;                // replay time of pending_
+  pcap::TimelineCounters timeline_counters_;        // of the first pass (every pass is the same)
+  pcap::CaptureSkips skips_;
   std::int64_t offset_ns_ = 0;  // added to stamps on later passes
   std::int64_t last_packet_ns_ = 0;
   std::int64_t next_tick_ns_ = 0;

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "curtain/app/packet_source.hpp"
-#include "curtain/app/recorded_timeline.hpp"
 #include "curtain/app/runtime.hpp"
 #include "curtain/config/config.hpp"
+#include "curtain/pcap/recorded_timeline.hpp"
 #include "curtain/util/logger.hpp"
 
 namespace curtain::app {
@@ -45,8 +45,8 @@ class ReplaySession final : public PacketSink {
   std::uint64_t decoded() const { return packets_->delivered(); }
   bool has_origin_marker() const { return packets_->has_origin_marker(); }
   // The jumps in the file's stamps that replay shortened or held (recorded_timeline.hpp).
-  const TimelineCounters& timeline_counters() const { return packets_->timeline_counters(); }
-  const CaptureSkips& skips() const { return packets_->skips(); }
+  const pcap::TimelineCounters& timeline_counters() const { return packets_->timeline_counters(); }
+  const pcap::CaptureSkips& skips() const { return packets_->skips(); }
 
   // PacketSink: the recording's datagrams and ticks, on this thread.
   void packet(const Packet& p) override;

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "curtain/app/latency.hpp"
-#include "curtain/app/recorded_timeline.hpp"
 #include "curtain/input/counters.hpp"
+#include "curtain/pcap/recorded_timeline.hpp"
 #include "curtain/sim/simulation.hpp"
 
 namespace curtain::app {
@@ -32,12 +32,12 @@ struct RunState {
   double wall_time_s = 0.0;  // how long the run took
   std::int64_t frames = 0;
   OutboundCounters outbound;
-  std::optional<TimelineCounters> timeline;  // replay only
+  std::optional<pcap::TimelineCounters> timeline;  // replay only
   // run only: from a datagram's arrival at the socket to its substep and to its frame
   // (count 0 and zeros when nothing was measured, e.g. no frame headless).
   std::optional<LatencySummary> latency_to_substep;
   std::optional<LatencySummary> latency_to_frame;
-  CaptureSkips skips;  // replay only
+  pcap::CaptureSkips skips;  // replay only
 };
 
 std::string state_json(const RunState& state);

@@ -18,7 +18,7 @@
 
 #include "curtain/util/seconds.hpp"
 
-namespace curtain::app {
+namespace curtain::pcap {
 
 struct TimelineCounters {
   std::uint64_t gaps_shortened = 0;  // forward jumps longer than max_gap
@@ -76,4 +76,4 @@ class RecordedTimeline {
   TimelineCounters counters_;
 };
 
-}  // namespace curtain::app
+}  // namespace curtain::pcap
