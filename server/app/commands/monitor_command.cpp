@@ -53,6 +53,11 @@ class MonitorSink final : public PacketSink {
   }
   // Read on the tick for the `dropped` line (the live sockets'; none for a recording).
   void set_kernel_drops(const input::UdpListener* listener) { listener_ = listener; }
+  // Keeps the sockets' last count, for a listener about to be destroyed.
+  void keep_kernel_drops() {
+    kernel_kept_ = kernel_dropped();
+    listener_ = nullptr;
+  }
 
   void packet(const Packet& p) override { printer_.datagram(decoder_, p.data, p.size, p.from, p.stamp_ns); }
   void tick(std::int64_t now_ns) override {
@@ -64,7 +69,7 @@ class MonitorSink final : public PacketSink {
     drops_.maybe_print(printer_, now_ns, kernel_dropped(), out_.dropped(), true);
     out_.finish(std::chrono::steady_clock::now() + kFinishWithin);
   }
-  std::uint64_t kernel_dropped() const { return listener_ ? listener_->kernel_dropped() : 0; }
+  std::uint64_t kernel_dropped() const { return listener_ ? listener_->kernel_dropped() : kernel_kept_; }
   const input::OscCounters& counters() const { return decoder_.counters(); }
   std::uint64_t lines() const { return printer_.lines(); }
 
@@ -74,6 +79,7 @@ class MonitorSink final : public PacketSink {
   input::OscDecoder decoder_;
   DropReport drops_;
   const input::UdpListener* listener_ = nullptr;
+  std::uint64_t kernel_kept_ = 0;
 };
 
 // A recording as fast as it reads, one tick's worth of its time at a time, until its end
@@ -134,6 +140,7 @@ int run_monitor(const MonitorOptions& o, util::Logger& log, util::SignalWatch& s
     log.info("monitor listening on " + packets.describe() + ": one JSON line per sample on stdout");
     wait_for_stop(o, signals);
     packets.stop();  // the network thread is gone: the sink is ours
+    sink.keep_kernel_drops();
     end_ns = steady_ns() - origin;
   }
   sink.finish(end_ns);
