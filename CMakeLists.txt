@@ -20,6 +20,14 @@ option(CURTAIN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CURTAIN_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
 option(CURTAIN_SIM_ONLY "Build only the sim library and its tests (the 'aarch64' preset: a cross build run under qemu)" OFF)
 option(CURTAIN_FUZZ "Build the libFuzzer targets with clang, ASan and UBSan (the 'fuzz' preset; tools/fuzz)" OFF)
+# The sim's invariant checks (server/sim/include/curtain/sim/assert.hpp): on in Debug and
+# the sanitizer builds, compiled out of every other build. Decided at the first configure.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug" OR CURTAIN_SANITIZE OR CURTAIN_TSAN)
+  set(curtain_sim_asserts_default ON)
+else()
+  set(curtain_sim_asserts_default OFF)
+endif()
+option(CURTAIN_SIM_ASSERTS "Compile the sim's invariant checks in (on for Debug, sanitize, tsan)" ${curtain_sim_asserts_default})
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(CurtainTargets)

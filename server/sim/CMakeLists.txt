@@ -2,18 +2,27 @@
 # SDL, no threads. Public headers in include/curtain/sim/, sources and the kernels'
 # private headers in src/.
 add_library(curtain_sim STATIC
+  src/assert.cpp
   src/cloth.cpp
   src/cloth_view.cpp
   src/kernels.cpp
   src/kernels_scalar.cpp
   src/metrics.cpp
   src/pointer.cpp
+  src/sim_def.cpp
   src/simd.cpp
   src/simulation.cpp
   src/step.cpp
+  src/step_checks.cpp
 )
 target_include_directories(curtain_sim PUBLIC include PRIVATE src)
 target_compile_features(curtain_sim PUBLIC cxx_std_20)
+# The invariant checks (include/curtain/sim/assert.hpp). PUBLIC: the header-only parts
+# (fixed_step.hpp, executor.hpp) check in their users too, and every translation unit of a
+# build sees the same definition of them.
+if(CURTAIN_SIM_ASSERTS)
+  target_compile_definitions(curtain_sim PUBLIC CURTAIN_SIM_ASSERTS=1)
+endif()
 target_link_libraries(curtain_sim PRIVATE curtain::highway_headers)
 curtain_warnings(curtain_sim)
 curtain_sim_numerics(curtain_sim)

@@ -98,6 +98,33 @@ TEST(ConfigRanges, NanAndInfinityAreRefusedForEveryNumber) {
   }
 }
 
+// What the config accepts the sim does too: Simulation asserts on SimDef::problem() in
+// builds with the sim's checks (server/sim/include/curtain/sim/assert.hpp), so no valid
+// value of any key, at either end of its range or as any of its choices, may trip it.
+TEST(ConfigRanges, EveryValueAKeyAcceptsLeavesTheSimDefWithoutAProblem) {
+  EXPECT_EQ(Config{}.sim.problem(), "");
+  int accepted = 0;
+  for (const Key& k : schema()) {
+    std::vector<std::string> values;
+    if (numeric(k)) {
+      values.push_back(toml_number(k.min_exclusive ? outside(k, k.min, +1) : k.min, k.kind));
+      values.push_back(std::isfinite(k.max) ? toml_number(k.max, k.kind) : "inf");
+      if (!k.word.empty()) values.push_back('"' + k.word + '"');
+    } else if (k.kind == Kind::choice) {
+      for (const std::string& choice : k.choices) values.push_back('"' + choice + '"');
+    } else if (k.kind == Kind::boolean) {
+      values = {"true", "false"};
+    }
+    for (const std::string& value : values) {
+      Config c;
+      if (!assign(k, value, c).empty()) continue;
+      ++accepted;
+      EXPECT_EQ(c.sim.problem(), "") << k.name << " = " << value;
+    }
+  }
+  EXPECT_GT(accepted, 100) << "the schema has lost its keys?";
+}
+
 TEST(ConfigRanges, TheSameRangesApplyInAFile) {
   // One key from each section family, out of range in a file: the error has the position.
   std::vector<Diagnostic> errors;

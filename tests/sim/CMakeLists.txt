@@ -2,6 +2,7 @@ add_executable(curtain_sim_tests
   bounded_pointers_test.cpp
   fixed_step_test.cpp
   floor_pin_test.cpp
+  invariants_test.cpp
   pointer_test.cpp
   properties_test.cpp
   simd_test.cpp
@@ -35,6 +36,15 @@ if(curtain_sim_arch AND CMAKE_OBJDUMP)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_instructions.sh ${CMAKE_OBJDUMP} $<TARGET_FILE:curtain_sim>
                    ${curtain_sim_arch})
   set_tests_properties(sim.instructions PROPERTIES TIMEOUT 60)
+endif()
+
+# The invariant checks are in the library exactly when CURTAIN_SIM_ASSERTS says: off, no
+# code of the sim refers to the failure function (check_asserts.sh).
+if(CMAKE_NM)
+  add_test(NAME sim.asserts_compiled_as_configured
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_asserts.sh ${CMAKE_NM} $<TARGET_FILE:curtain_sim>
+                   $<IF:$<BOOL:${CURTAIN_SIM_ASSERTS}>,on,off>)
+  set_tests_properties(sim.asserts_compiled_as_configured PROPERTIES TIMEOUT 60)
 endif()
 
 # Under qemu (the aarch64 preset) SVE runs at the emulated CPU's vector length, 512 bits by

@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "curtain/sim/assert.hpp"
 #include "hwy/highway.h"
 #include "kernels.hpp"
 
@@ -137,6 +138,7 @@ HWY_INLINE bool any_in_reach(D d, const SegmentGeometry& g, hn::Vec<D> x, hn::Ve
 // hit = d² < r² && w > 0; prev = hit ? x - disp : prev. Most particles are not hit, so a
 // vector without a hit stores nothing.
 void influence(const ParticleArrays& p_in, int begin, int end, const SegmentGeometry& g_in, float radius2) {
+  CURTAIN_ASSERT(0 <= begin && begin <= end, "a kernel's range must be [begin, end) with 0 <= begin <= end");
   const ParticleArrays p = p_in;
   const SegmentGeometry g = g_in;
   for_lanes(begin, end, [&](auto d, const auto& memory, std::size_t i) {
@@ -156,6 +158,7 @@ void influence(const ParticleArrays& p_in, int begin, int end, const SegmentGeom
 // prev = weight > 0 ? x - (v + weight·(disp - v)) : prev.
 void influence_smooth(const ParticleArrays& p_in, int begin, int end, const SegmentGeometry& g_in, float radius2,
                       float follow) {
+  CURTAIN_ASSERT(0 <= begin && begin <= end, "a kernel's range must be [begin, end) with 0 <= begin <= end");
   const ParticleArrays p = p_in;
   const SegmentGeometry g = g_in;
   const float inv_radius2 = 1.0f / radius2;
@@ -185,6 +188,7 @@ void influence_smooth(const ParticleArrays& p_in, int begin, int end, const Segm
 // hit[i] = d² < r² ? 1 : 0.
 void mark_tear_hits(const float* x, const float* y, std::uint8_t* hit, int begin, int end, const SegmentGeometry& g_in,
                     float radius2) {
+  CURTAIN_ASSERT(0 <= begin && begin <= end, "a kernel's range must be [begin, end) with 0 <= begin <= end");
   const SegmentGeometry g = g_in;
   // Rare (a tearing pointer's reach): its byte stores take the unmasked tail.
   for_lanes<false>(begin, end, [&](auto d, const Whole&, std::size_t i) {
@@ -227,6 +231,7 @@ HWY_INLINE hn::Mask<D> integrate_block(D d, const Memory& memory, const Particle
 // The moving particles are counted per lane in integers (a lane's mask is -1) and the
 // lanes added at the end: exact, and no population count per vector.
 std::uint32_t integrate(const ParticleArrays& p_in, int begin, int end, const IntegrateConstants& k_in) {
+  CURTAIN_ASSERT(0 <= begin && begin <= end, "a kernel's range must be [begin, end) with 0 <= begin <= end");
   const ParticleArrays p = p_in;
   const IntegrateConstants k = k_in;
   const hn::ScalableTag<float> d;
@@ -320,6 +325,9 @@ HWY_INLINE bool relax_block(D d, const Memory& memory, const LinkRun& run, const
 
 template <bool Tear, bool Weighted>
 bool relax_links(const LinkRun& run_in, const RelaxConstants& k_in) {
+  CURTAIN_ASSERT(run_in.n >= 0, "a run holds no negative number of links");
+  CURTAIN_ASSERT(!Weighted || run_in.n == 0 || (run_in.aw != nullptr && run_in.bw != nullptr),
+                 "the weighted kernel needs both ends' inverse masses");
   const LinkRun run = run_in;
   const RelaxConstants k = k_in;
   bool broke = false;
@@ -347,6 +355,7 @@ HWY_INLINE hn::Vec<D> reflect(D d, hn::Vec<D> v, float lo, float hi) {
 // A free particle outside the walls on an axis is reflected on that axis; the rest are
 // not stored (reflect() would return them unchanged anyway, NaN included).
 void bounds(const ParticleArrays& p_in, int begin, int end, const Walls& w_in) {
+  CURTAIN_ASSERT(0 <= begin && begin <= end, "a kernel's range must be [begin, end) with 0 <= begin <= end");
   const ParticleArrays p = p_in;
   const Walls w = w_in;
   for_lanes(begin, end, [&](auto d, const auto& memory, std::size_t i) {

@@ -4,13 +4,22 @@
 #include <bit>
 #include <cmath>
 
+#include "curtain/sim/assert.hpp"
 #include "curtain/sim/time_ordered.hpp"
+#include "step_checks.hpp"
 
 namespace curtain::sim {
 
 namespace {
 
 float gravity_h2(const SimDef& def) { return StepConstants::from(def).gravity_h2; }
+
+// A def built by hand (a test, a tool) is checked before anything is sized from it; the
+// config has refused a bad value long before.
+const SimDef& checked(const SimDef& def) {
+  CURTAIN_VALIDATE(def.problem());
+  return def;
+}
 
 }  // namespace
 
@@ -24,7 +33,7 @@ bool rebuilds_cloth(const SimDef& from, const SimDef& to) {
 }
 
 Simulation::Simulation(const SimDef& def, std::size_t pointer_capacity)
-    : def_(def),
+    : def_(checked(def)),
       constants_(StepConstants::from(def)),
       cloth_(def.cloth, def.world, gravity_h2(def)),
       pointers_(pointer_capacity, def.step.timestep_ns, def.pointer.timeout_ns) {
@@ -33,6 +42,7 @@ Simulation::Simulation(const SimDef& def, std::size_t pointer_capacity)
 }
 
 bool Simulation::set_def(const SimDef& def) {
+  CURTAIN_VALIDATE(def.problem());
   const bool rebuild = rebuilds_cloth(def_, def);
   def_ = def;
   constants_ = StepConstants::from(def_);
@@ -125,6 +135,7 @@ TearTally Simulation::take_tears() {
 void Simulation::substep(Executor& executor) {
   apply_due_samples();
   pointers_.advance(time_ns_, segments_);
+  CURTAIN_VALIDATE(segments_problem(segments_, pointers_.capacity()));
   if (!segments_.empty()) wake();
 
   if (asleep_) {

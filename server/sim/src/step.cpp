@@ -7,17 +7,21 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
 
+#include "curtain/sim/assert.hpp"
 #include "curtain/sim/simd.hpp"
 #include "kernels.hpp"
+#include "step_checks.hpp"
 
 namespace curtain::sim {
 
 StepConstants StepConstants::from(const SimDef& def) {
+  CURTAIN_VALIDATE(def.problem());
   StepConstants k{};
   const double h = static_cast<double>(def.step.timestep_ns) * 1e-9;
   k.iterations = def.step.iterations;
@@ -72,8 +76,24 @@ void for_ranges(Executor& executor, int items, Body&& body) {
     body(0, Range{0, items});
     return;
   }
+  CURTAIN_VALIDATE(split_problem(items, tasks));
   auto task = [&](int t) { body(t, split_range(items, tasks, t)); };
+#if CURTAIN_SIM_ASSERTS
+  // The executor's contract (executor.hpp): every task run, each exactly once.
+  std::array<std::atomic<int>, kMaxTasks> runs{};
+  auto counted = [&](int t) {
+    CURTAIN_ASSERT(t >= 0 && t < tasks, "the executor ran a task it was not given");
+    runs[static_cast<std::size_t>(t)].fetch_add(1, std::memory_order_relaxed);
+    task(t);
+  };
+  executor.run(tasks, TaskRef(counted));
+  for (int t = 0; t < tasks; ++t) {
+    CURTAIN_ASSERT(runs[static_cast<std::size_t>(t)].load(std::memory_order_relaxed) == 1,
+                   "the executor must run every task exactly once");
+  }
+#else
   executor.run(tasks, TaskRef(task));
+#endif
 }
 
 // ---- stage 1: pointers --------------------------------------------------------------
@@ -284,6 +304,7 @@ void bounds_range(Cloth& cloth, const StepConstants& k, Range range);
 // `bounds`.
 void keep_boxes(Cloth& cloth, const StepContext& ctx, StepScratch& s, bool bounds) {
   const int cells = StepScratch::cells_per_band(cloth);
+  CURTAIN_ASSERT(cells <= kMaxCells, "a cloth wider than the boxes' stack room (4096 columns)");
   for_ranges(ctx.executor, StepScratch::bands_of(cloth), [&](int, Range bands) {
     // At most 4096 columns: 2048 even slots in 64 cells.
     std::array<BoxLanes, kMaxCells> lanes;
@@ -503,6 +524,7 @@ void relax_set_rows(Cloth& c, LinkSet set, Range rows, const StepConstants& k, S
         break;
       }
     }
+    CURTAIN_VALIDATE(run_problem(c, set, r, a0, b0, alive, n));
     if (relax_run<Tear>(c, a0, b0, alive, n, weighted, k)) record_torn_run(c, a0, b0, alive, n, out);
   }
 }
@@ -563,6 +585,8 @@ void relax_band_wavefront(Cloth& cloth, const StepConstants& k, Range band, Step
   const int end_even = band.end / 2;       // the pairs whose rows are both in the band
   int next_odd = band.begin / 2;           // pair p joins rows 2p+1 and 2p+2
   const int end_odd = (band.end - 1) / 2;  // ... both in the band
+  CURTAIN_ASSERT(band.begin >= 0 && band.begin % 2 == 0 && band.begin < band.end && band.end <= rows,
+                 "a wavefront band must start on an even row and lie inside the cloth");
   auto flush = [&](int done_rows) {
     // Vertical even pair p needs rows 2p and 2p+1 through both horizontal sets.
     while (next_even < end_even && 2 * next_even + 1 < done_rows) {
@@ -586,6 +610,8 @@ void relax_band_wavefront(Cloth& cloth, const StepConstants& k, Range band, Step
     flush(r + 1);
   }
   flush(band.end);
+  CURTAIN_ASSERT(next_even == end_even && next_odd == end_odd,
+                 "the wavefront left vertical links of its band unsolved");
 }
 
 // One pass on several threads: each task runs the wavefront over its own band of rows
@@ -700,6 +726,10 @@ void StepScratch::fit(const Cloth& cloth) {
 }
 
 StepOutput step(Cloth& cloth, const StepContext& ctx) {
+  CURTAIN_VALIDATE(step_entry_problem(cloth, ctx));
+#if CURTAIN_SIM_ASSERTS
+  const SubstepBefore before = SubstepBefore::of(cloth, ctx.pointers);
+#endif
   StepOutput out;
   StageObserver* observer = ctx.observer;
   if (observer != nullptr) observer->stage_done(StageMark::begin);
@@ -711,6 +741,9 @@ StepOutput step(Cloth& cloth, const StepContext& ctx) {
   if (observer != nullptr) observer->stage_done(StageMark::other_passes);
   stages::bounds(cloth, ctx);
   if (observer != nullptr) observer->stage_done(StageMark::bounds);
+#if CURTAIN_SIM_ASSERTS
+  CURTAIN_VALIDATE(substep_problem(before, cloth, ctx.constants));
+#endif
   return out;
 }
 

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "curtain/sim/sim_def.hpp"
@@ -62,6 +63,15 @@ class Cloth {
 
   std::size_t links_alive() const;
   float spacing() const { return spacing_; }
+
+  // What is wrong with the structure the step relies on; empty when nothing. Every array
+  // has the length the grid gives; inverse masses are 0 (pinned) or 1, and the pin count
+  // and the rows' pin flags agree with them (relaxation runs the unweighted kernel, which
+  // moves both ends, on rows without pins); slot() puts each row's even and odd columns in
+  // two contiguous runs; and each colour set's links, in storage order, are contiguous
+  // runs whose links share no particle with another link of the set. O(particles). The
+  // constructor validates it in builds with the sim's checks (assert.hpp).
+  std::string problem() const;
 
   // Hot state, storage order. Public on purpose: the stages in step.cpp are the only
   // writers, and they are the reason this layout exists.

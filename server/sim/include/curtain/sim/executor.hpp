@@ -7,6 +7,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "curtain/sim/assert.hpp"
+
 namespace curtain::sim {
 
 // A non-owning callable reference: no allocation on the hot path.
@@ -45,6 +47,7 @@ struct Range {
   int end;
 };
 inline Range split_range(int total, int parts, int index) {
+  CURTAIN_ASSERT(total >= 0 && parts >= 1 && index >= 0 && index < parts, "split_range: part index out of range");
   const long long t = total;
   return Range{static_cast<int>(t * index / parts), static_cast<int>(t * (index + 1) / parts)};
 }

@@ -22,6 +22,8 @@
 
 #include <cstdint>
 
+#include "curtain/sim/assert.hpp"
+
 namespace curtain::sim {
 
 class FixedStepClock {
@@ -32,7 +34,10 @@ class FixedStepClock {
       : timestep_ns_(timestep_ns),
         max_substeps_(max_substeps),
         lead_(start == Start::at_boundary),
-        accumulator_ns_(lead_ ? timestep_ns : 0) {}
+        accumulator_ns_(lead_ ? timestep_ns : 0) {
+    CURTAIN_ASSERT(timestep_ns > 0, "h, the substep, must be positive");
+    CURTAIN_ASSERT(max_substeps >= 1, "at least one substep per frame");
+  }
 
   // Adds one frame's elapsed time and returns how many substeps to run now.
   int advance(std::int64_t frame_ns) {
@@ -40,6 +45,9 @@ class FixedStepClock {
     // Negative only after h shrank under a leading clock: the sim is ahead, nothing due.
     std::int64_t due = accumulator_ns_ > 0 ? accumulator_ns_ / timestep_ns_ : 0;
     accumulator_ns_ -= due * timestep_ns_;
+    // What leftover_ns() promises: less than h left, and none owed once a substep is due.
+    CURTAIN_ASSERT(accumulator_ns_ < timestep_ns_ && (due == 0 || accumulator_ns_ >= 0),
+                   "the accumulator must end in [0, h) once substeps are due");
     if (due > max_substeps_) {
       dropped_ns_ += (due - max_substeps_) * timestep_ns_;
       due = max_substeps_;
@@ -51,10 +59,14 @@ class FixedStepClock {
   // clock's lead is the new h from here on, so the next substep (of the new length) is
   // still due exactly when the wall reaches its start boundary.
   void set_timestep(std::int64_t timestep_ns) {
+    CURTAIN_ASSERT(timestep_ns > 0, "h, the substep, must be positive");
     if (lead_) accumulator_ns_ += timestep_ns - timestep_ns_;
     timestep_ns_ = timestep_ns;
   }
-  void set_max_substeps(int max_substeps) { max_substeps_ = max_substeps; }
+  void set_max_substeps(int max_substeps) {
+    CURTAIN_ASSERT(max_substeps >= 1, "at least one substep per frame");
+    max_substeps_ = max_substeps;
+  }
 
   // For a loop whose h changed while it ran the substeps one advance() dealt: the panel
   // before the first of them, or a /curtain/set that the substep applying it already ran
@@ -65,6 +77,8 @@ class FixedStepClock {
   // grows, a substep would start before the wall reaches its boundary, and a sample
   // arriving in between would miss the substep a replay puts it on.
   int redeal(std::int64_t dealt_timestep_ns, int not_started, int ran_at_new_h) {
+    CURTAIN_ASSERT(dealt_timestep_ns > 0 && not_started >= 0 && (ran_at_new_h == 0 || ran_at_new_h == 1),
+                   "redeal: the old h positive, substeps not started >= 0, and ran_at_new_h 0 or 1");
     accumulator_ns_ += (not_started + ran_at_new_h) * dealt_timestep_ns - ran_at_new_h * timestep_ns_;
     return advance(0);
   }

@@ -1,10 +1,14 @@
 // Settings of the cloth core. Every field documents its unit, valid range and default at
 // the point of declaration; the range is code there (a `<field>_range` member), which the
 // config schema (config/src/schema.cpp) validates, so the sim itself may assume valid values.
+// Each def's problem() says what is wrong with a def built by hand (a test, a tool): the
+// first field outside its range, empty when there is none. Simulation, Cloth and
+// StepConstants::from assert on it in builds with the sim's checks (assert.hpp).
 #pragma once
 
 #include <cstdint>
 #include <limits>
+#include <string>
 
 #include "curtain/sim/value_range.hpp"
 
@@ -56,6 +60,8 @@ struct ClothDef {
   // (the original's yStart). The cloth is centred horizontally.
   float top = 25.0f;
   static constexpr ValueRange top_range{0, 1e6};
+
+  std::string problem() const;
 };
 
 struct WorldDef {
@@ -69,6 +75,8 @@ struct WorldDef {
   // mirrors about a 1 px margin).
   float margin = 1.0f;
   static constexpr ValueRange margin_range{0, 100};
+
+  std::string problem() const;
 };
 
 // The floor line, world px from the top: where the bottom wall reflects particles
@@ -84,6 +92,8 @@ struct TearDef {
   float distance = 50.0f;
   static constexpr ValueRange distance_range{
       .min = 0, .max = std::numeric_limits<double>::infinity(), .min_exclusive = true};
+
+  std::string problem() const;
 };
 
 // The vector instructions the step's kernels run on (sim.simd; server/sim/include/curtain/sim/simd.hpp).
@@ -146,6 +156,8 @@ struct PointerDef {
   // 1e-5 px grew to 3.3 px RMS in 0.5 s at τ = 5 ms, 0.035 px at 50 ms), so no h could be
   // accurate. Fixed, no key: it sets the feel (docs/performance.md, Speed against accuracy with hands).
   static constexpr std::int64_t kSmoothFollowNs = 50'000'000;
+
+  std::string problem() const;
 };
 
 struct StepDef {
@@ -195,6 +207,8 @@ struct StepDef {
   // forced target must be one the CPU runs (simd_target_available(); the config refuses
   // others). The state is bit-identical for every target.
   SimdTarget simd = SimdTarget::automatic;
+
+  std::string problem() const;
 };
 
 // Everything the cloth core needs. Built by config/ from the file and --set overrides.
@@ -204,6 +218,10 @@ struct SimDef {
   StepDef step;
   TearDef tear;
   PointerDef pointer;
+
+  // The first problem of its parts, the field named by its path ("cloth.spacing = 0 is
+  // outside (0, 1000]"); empty when every field is in its range.
+  std::string problem() const;
 };
 
 }  // namespace curtain::sim

@@ -14,6 +14,9 @@ struct ValueRange {
   double max = 0.0;
   // (min, max] instead of [min, max].
   bool min_exclusive = false;
+
+  // Whether `v` lies in the range; NaN never does.
+  constexpr bool contains(double v) const { return (min_exclusive ? v > min : v >= min) && v <= max; }
 };
 
 }  // namespace curtain::sim

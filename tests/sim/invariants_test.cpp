@@ -1,0 +1,473 @@
+// The sim's invariant checks (server/sim/include/curtain/sim/assert.hpp). The checkers,
+// which say what is wrong, run in every build on input broken by hand; the death tests
+// show each kind of check stopping the process in a build with the checks
+// (CURTAIN_SIM_ASSERTS, on in Debug and the sanitizer builds) and are skipped where the
+// checks are compiled out.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <ostream>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "curtain/sim/assert.hpp"
+#include "curtain/sim/fixed_step.hpp"
+#include "curtain/sim/simulation.hpp"
+#include "curtain/sim/step.hpp"
+#include "kernels.hpp"
+#include "step_checks.hpp"
+#include "tests/sim/scene.hpp"
+
+namespace curtain::sim::testing {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// ---- the defs ---------------------------------------------------------------------------
+
+TEST(DefProblem, TheDefaultsAndTheLimitsOfEveryRangeHaveNone) {
+  EXPECT_EQ(SimDef{}.problem(), "");
+  EXPECT_EQ(default_scene().problem(), "");
+  SimDef limits;
+  limits.cloth.columns = 4096;
+  limits.cloth.rows = 2;
+  limits.cloth.spacing = 1000.0f;
+  limits.cloth.stiffness = 1.0f;
+  limits.tear.distance = kInf;  // never tears
+  limits.step.timestep_ns = 100'000;
+  limits.step.threads = 64;
+  limits.step.simd = SimdTarget::sve2;  // a value of the enum, whatever this CPU runs
+  limits.pointer.timeout_ns = 3'600'000'000'000;
+  EXPECT_EQ(limits.problem(), "");
+}
+
+struct DefCase {
+  std::string name;
+  std::function<void(SimDef&)> spoil;
+  std::string problem;
+};
+
+void PrintTo(const DefCase& c, std::ostream* os) { *os << c.name; }
+
+class DefProblems : public ::testing::TestWithParam<DefCase> {};
+
+TEST_P(DefProblems, NameTheFieldAndItsRange) {
+  SimDef def;
+  GetParam().spoil(def);
+  EXPECT_EQ(def.problem(), GetParam().problem);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Fields, DefProblems,
+    ::testing::Values(
+        DefCase{"columns_1", [](SimDef& d) { d.cloth.columns = 1; }, "cloth.columns = 1 is outside [2, 4096]"},
+        DefCase{"rows_5000", [](SimDef& d) { d.cloth.rows = 5000; }, "cloth.rows = 5000 is outside [2, 4096]"},
+        DefCase{"spacing_0", [](SimDef& d) { d.cloth.spacing = 0.0f; }, "cloth.spacing = 0 is outside (0, 1000]"},
+        DefCase{"spacing_nan", [](SimDef& d) { d.cloth.spacing = kNaN; }, "cloth.spacing = nan is outside (0, 1000]"},
+        DefCase{"pin_unknown", [](SimDef& d) { d.cloth.pin = static_cast<PinMode>(99); },
+                "cloth.pin = 99 is not one of its values"},
+        DefCase{"pin_every_0", [](SimDef& d) { d.cloth.pin_every = 0; }, "cloth.pin_every = 0 is outside [1, 4096]"},
+        DefCase{"stiffness_1_5", [](SimDef& d) { d.cloth.stiffness = 1.5f; },
+                "cloth.stiffness = 1.5 is outside (0, 1]"},
+        DefCase{"top_negative", [](SimDef& d) { d.cloth.top = -1.0f; }, "cloth.top = -1 is outside [0, 1000000]"},
+        DefCase{"width_0", [](SimDef& d) { d.world.width = 0.0f; }, "world.width = 0 is outside [1, 1000000]"},
+        DefCase{"margin_inf", [](SimDef& d) { d.world.margin = kInf; }, "world.margin = inf is outside [0, 100]"},
+        DefCase{"tear_distance_0", [](SimDef& d) { d.tear.distance = 0.0f; }, "tear.distance = 0 is outside (0, inf]"},
+        DefCase{"influence_radius_negative", [](SimDef& d) { d.pointer.influence_radius = -1.0f; },
+                "pointer.influence_radius = -1 is outside [0, 10000]"},
+        DefCase{"force_scale_1000", [](SimDef& d) { d.pointer.force_scale = 1000.0f; },
+                "pointer.force_scale = 1000 is outside [0, 100]"},
+        DefCase{"timeout_0", [](SimDef& d) { d.pointer.timeout_ns = 0; },
+                "pointer.timeout_ns = 0 is outside [1000000, 3600000000000] ns"},
+        DefCase{"profile_unknown", [](SimDef& d) { d.pointer.profile = static_cast<InfluenceProfile>(2); },
+                "pointer.profile = 2 is not one of its values"},
+        DefCase{"timestep_0", [](SimDef& d) { d.step.timestep_ns = 0; },
+                "step.timestep_ns = 0 is outside [100000, 100000000] ns"},
+        DefCase{"iterations_0", [](SimDef& d) { d.step.iterations = 0; }, "step.iterations = 0 is outside [1, 1000]"},
+        DefCase{"gravity_nan", [](SimDef& d) { d.step.gravity = kNaN; },
+                "step.gravity = nan is outside [-1000000, 1000000]"},
+        DefCase{"damping_negative", [](SimDef& d) { d.step.damping = -0.5f; },
+                "step.damping = -0.5 is outside [0, 1000]"},
+        DefCase{"sleep_delay_negative", [](SimDef& d) { d.step.sleep_delay_ns = -1; },
+                "step.sleep_delay_ns = -1 is outside [0, 86400000000000] ns"},
+        DefCase{"max_substeps_0", [](SimDef& d) { d.step.max_substeps = 0; },
+                "step.max_substeps = 0 is outside [1, 1000]"},
+        DefCase{"threads_65", [](SimDef& d) { d.step.threads = 65; }, "step.threads = 65 is outside [1, 64]"},
+        DefCase{"simd_unknown", [](SimDef& d) { d.step.simd = static_cast<SimdTarget>(42); },
+                "step.simd = 42 is not one of its values"}),
+    [](const ::testing::TestParamInfo<DefCase>& param) { return param.param.name; });
+
+TEST(DefProblem, EachDefNamesItsOwnFields) {
+  ClothDef cloth;
+  cloth.spacing = -2.0f;
+  EXPECT_EQ(cloth.problem(), "spacing = -2 is outside (0, 1000]");
+  StepDef step;
+  step.iterations = 1001;
+  EXPECT_EQ(step.problem(), "iterations = 1001 is outside [1, 1000]");
+  SimDef both;
+  both.cloth.columns = 0;
+  both.step.iterations = 0;
+  EXPECT_EQ(both.problem(), "cloth.columns = 0 is outside [2, 4096]") << "the first problem";
+}
+
+// ---- the cloth ------------------------------------------------------------------------
+
+TEST(ClothProblem, NoneForEveryPinModeAndGridShape) {
+  const PinMode pins[] = {PinMode::top,  PinMode::bottom, PinMode::top_bottom, PinMode::corners,
+                          PinMode::none, PinMode::floor,  PinMode::top_floor};
+  const std::pair<int, int> grids[] = {{2, 2}, {2, 3}, {3, 2}, {3, 3}, {4, 5}, {5, 4}, {81, 57}, {130, 7}};
+  for (const PinMode pin : pins) {
+    for (const auto& [columns, rows] : grids) {
+      for (const int every : {1, 3}) {
+        ClothDef def;
+        def.columns = columns;
+        def.rows = rows;
+        def.pin = pin;
+        def.pin_every = every;
+        const Cloth cloth(def, WorldDef{}, 0.01f);
+        EXPECT_EQ(cloth.problem(), "") << static_cast<int>(pin) << " " << columns << "x" << rows << " every " << every;
+      }
+    }
+  }
+}
+
+Cloth default_cloth(PinMode pin = PinMode::top) {
+  ClothDef def;
+  def.pin = pin;
+  return Cloth(def, WorldDef{}, 0.01f);
+}
+
+TEST(ClothProblem, NamesWhatWasBroken) {
+  auto broken = [](PinMode pin, const std::function<void(Cloth&)>& spoil) {
+    Cloth c = default_cloth(pin);
+    spoil(c);
+    return c.problem();
+  };
+  EXPECT_EQ(broken(PinMode::top, [](Cloth& c) { c.prev_x.pop_back(); }), "prev_x holds 4616 values for 4617 particles");
+  EXPECT_EQ(broken(PinMode::top, [](Cloth& c) { c.vertical_alive.pop_back(); }),
+            "vertical_alive does not hold columns * (rows - 1) flags");
+  EXPECT_EQ(broken(PinMode::top, [](Cloth& c) { c.horizontal_alive.push_back(1.0f); }),
+            "horizontal_alive does not hold (columns - 1) * rows flags");
+  EXPECT_EQ(broken(PinMode::top, [](Cloth& c) { c.inv_mass[c.slot(10, 3)] = 0.5f; }),
+            "particle (10, 3) has an inverse mass neither 0 nor 1");
+  EXPECT_EQ(broken(PinMode::top, [](Cloth& c) { c.inv_mass[c.slot(10, 3)] = 0.0f; }),
+            "row 10 holds a pinned particle but is marked pinless (relaxation would move it)");
+  EXPECT_EQ(broken(PinMode::top, [](Cloth& c) { c.inv_mass[c.slot(0, 4)] = 1.0f; }),
+            "pinned_count() differs from the particles of inverse mass 0");
+  EXPECT_EQ(broken(PinMode::corners,
+                   [](Cloth& c) {
+                     c.inv_mass[c.slot(0, 0)] = 1.0f;
+                     c.inv_mass[c.slot(0, 80)] = 1.0f;
+                   }),
+            "row 0 is marked as holding a pin but holds none");
+}
+
+// ---- the step -------------------------------------------------------------------------
+
+struct Scene {
+  SimDef def = default_scene();
+  StepConstants k = StepConstants::from(def);
+  Cloth cloth{def.cloth, def.world, k.gravity_h2};
+  InlineExecutor one;
+  StepContext context(std::span<const PointerSegment> segments = {}) { return StepContext{k, segments, one}; }
+};
+
+TEST(StepEntryProblem, NamesWhatTheStagesWouldTripOver) {
+  auto entry = [](const std::function<void(Scene&)>& spoil) {
+    Scene s;
+    spoil(s);
+    return step_entry_problem(s.cloth, s.context());
+  };
+  EXPECT_EQ(entry([](Scene&) {}), "");
+  EXPECT_EQ(entry([](Scene& s) { s.cloth.inv_mass.pop_back(); }),
+            "x, y, prev_x, prev_y and inv_mass must each hold columns * rows values");
+  EXPECT_EQ(entry([](Scene& s) { s.cloth.vertical_alive.clear(); }),
+            "the link flags must be (columns - 1) * rows horizontal and columns * (rows - 1) vertical");
+  EXPECT_EQ(entry([](Scene& s) { s.k.iterations = 0; }), "K, the relaxation passes, must be at least 1");
+  for (const float rest : {0.0f, -5.0f, kNaN, kInf}) {
+    EXPECT_EQ(entry([rest](Scene& s) { s.k.rest = rest; }), "the links' rest length must be positive and finite")
+        << rest;
+  }
+  EXPECT_EQ(entry([](Scene& s) { s.k.stiffness = 0.0f; }), "the stiffness must lie in (0, 1]");
+  EXPECT_EQ(entry([](Scene& s) { s.k.gravity_h2 = kInf; }), "the gravity gain per substep must be finite");
+  EXPECT_EQ(entry([](Scene& s) { s.k.kernels = nullptr; }), "no kernels: StepConstants::from resolves them");
+  Scene s;
+  const PointerSegment unknown{1, 1, 2, 2, 0, 0, static_cast<PointerAction>(9), 0};
+  EXPECT_EQ(step_entry_problem(s.cloth, s.context({&unknown, 1})), "a segment has no known action");
+}
+
+TEST(SubstepProblem, NamesAMovedPinAStateThatTurnedNonFiniteAndAFreeParticleOutside) {
+  Scene s;
+  const std::size_t pinned = s.cloth.slot(0, 40), free = s.cloth.slot(20, 21);
+  ASSERT_EQ(s.cloth.inv_mass[pinned], 0.0f);
+  auto after = [&](const std::function<void(Cloth&)>& change, std::span<const PointerSegment> segments = {}) {
+    Cloth c = s.cloth;
+    const SubstepBefore before = SubstepBefore::of(c, segments);
+    change(c);
+    return substep_problem(before, c, s.k);
+  };
+  EXPECT_EQ(after([](Cloth&) {}), "");
+  EXPECT_EQ(after([&](Cloth& c) { c.x[free] += 1.0f; }), "") << "free particles move";
+  EXPECT_EQ(after([&](Cloth& c) { c.x[pinned] += 1e-3f; }), "a pinned particle moved in the substep");
+  EXPECT_EQ(after([&](Cloth& c) { c.prev_y[pinned] = std::nextafter(c.prev_y[pinned], 0.0f); }),
+            "a pinned particle moved in the substep");
+  EXPECT_EQ(after([&](Cloth& c) { c.prev_x[free] = kNaN; }),
+            "particle (20, 21) is not finite after a substep from a finite state");
+  EXPECT_EQ(after([&](Cloth& c) { c.x[free] = -50.0f; }),
+            "particle (20, 21) is free and outside the walls after the bounds stage");
+  // From a state or segments that were not finite, nothing is promised but the pins.
+  Cloth poisoned = s.cloth;
+  poisoned.y[free] = kNaN;
+  const SubstepBefore before = SubstepBefore::of(poisoned, {});
+  EXPECT_FALSE(before.finite);
+  poisoned.x[free] = kInf;
+  EXPECT_EQ(substep_problem(before, poisoned, s.k), "");
+  const PointerSegment nan_segment{kNaN, 1, 2, 2, 0, 0, PointerAction::influence, 0};
+  EXPECT_EQ(after([&](Cloth& c) { c.x[free] = kNaN; }, {&nan_segment, 1}), "");
+  // With bounds off there are no walls to be outside of.
+  s.k.bounds = false;
+  EXPECT_EQ(after([&](Cloth& c) { c.x[free] = -50.0f; }), "");
+}
+
+// The runs relax_set_rows hands the kernels, as cloth.hpp lays them out.
+struct LinkRunSlots {
+  std::size_t a0, b0;
+  const LinkFlag* alive;
+  int n;
+};
+LinkRunSlots run_of(const Cloth& c, LinkSet set, int r) {
+  const std::size_t C = static_cast<std::size_t>(c.columns()), E = static_cast<std::size_t>(c.even_count());
+  const std::size_t row = static_cast<std::size_t>(r);
+  switch (set) {
+    case LinkSet::horizontal_even:
+      return {row * C, row * C + E, c.horizontal_alive.data() + row * (C - 1), c.columns() / 2};
+    case LinkSet::horizontal_odd:
+      return {row * C + E, row * C + 1, c.horizontal_alive.data() + row * (C - 1) + C / 2, (c.columns() - 1) / 2};
+    case LinkSet::vertical_even:
+    case LinkSet::vertical_odd: {
+      const std::size_t q = 2 * row + (set == LinkSet::vertical_odd ? 1 : 0);
+      return {q * C, (q + 1) * C, c.vertical_alive.data() + q * C, c.columns()};
+    }
+  }
+  return {};
+}
+
+TEST(RunProblem, NoneForTheLayoutsRunsAndOneForEachWayARunCanBeWrong) {
+  for (const auto& [columns, rows] : {std::pair{2, 2}, std::pair{3, 5}, std::pair{81, 57}, std::pair{6, 7}}) {
+    ClothDef def;
+    def.columns = columns;
+    def.rows = rows;
+    const Cloth c(def, WorldDef{}, 0.0f);
+    for (const auto& [set, count] :
+         {std::pair{LinkSet::horizontal_even, rows}, std::pair{LinkSet::horizontal_odd, rows},
+          std::pair{LinkSet::vertical_even, rows / 2}, std::pair{LinkSet::vertical_odd, (rows - 1) / 2}}) {
+      for (int r = 0; r < count; ++r) {
+        const LinkRunSlots run = run_of(c, set, r);
+        EXPECT_EQ(run_problem(c, set, r, run.a0, run.b0, run.alive, run.n), "")
+            << columns << "x" << rows << " set " << static_cast<int>(set) << " row " << r;
+      }
+    }
+  }
+  const Cloth c = default_cloth();
+  const LinkRunSlots even = run_of(c, LinkSet::horizontal_even, 3);
+  auto problem = [&](std::size_t a0, std::size_t b0, const LinkFlag* alive, int n,
+                     LinkSet set = LinkSet::horizontal_even,
+                     int r = 3) { return run_problem(c, set, r, a0, b0, alive, n); };
+  EXPECT_EQ(problem(even.a0 + 1, even.b0 + 1, even.alive + 1, even.n),
+            "a run does not start at its set's first link in its row");
+  EXPECT_EQ(problem(even.a0, even.b0, even.alive, even.n - 1), "a run does not hold every link of its set in its row");
+  EXPECT_EQ(problem(even.a0, even.a0 + 2, even.alive, even.n),
+            "a run's two ends overlap: a particle in two of its links");
+  EXPECT_EQ(problem(c.particle_count() - 2, even.b0, even.alive, even.n),
+            "a link's end lies outside the particle arrays");
+  EXPECT_EQ(problem(even.a0, even.b0, c.horizontal_alive.data() + c.horizontal_alive.size() - 2, even.n),
+            "a run's flags lie outside its flag array");
+  const LinkRunSlots vertical = run_of(c, LinkSet::vertical_odd, 27);  // rows 55 and 56, the last pair
+  EXPECT_EQ(problem(vertical.a0, vertical.b0, vertical.alive, vertical.n, LinkSet::vertical_odd, 27), "");
+  EXPECT_EQ(problem(vertical.a0, vertical.b0, vertical.alive, vertical.n, LinkSet::vertical_odd, 28),
+            "a vertical run joins rows outside the cloth");
+}
+
+TEST(SplitProblem, SplitRangeCoversEveryItemOnceForEveryCount) {
+  for (int items = 0; items <= 300; ++items) {
+    for (int tasks = 1; tasks <= 64; ++tasks) ASSERT_EQ(split_problem(items, tasks), "") << items << " / " << tasks;
+  }
+  EXPECT_EQ(split_problem(1 << 24, 7), "");
+  EXPECT_EQ(split_problem(-1, 2), "a split needs items >= 0 and at least one task");
+  EXPECT_EQ(split_problem(10, 0), "a split needs items >= 0 and at least one task");
+}
+
+TEST(SegmentsProblem, NamesTheSourceOfABadSegment) {
+  const PointerSegment fine{1, 2, 3, 4, 0.5f, 0, PointerAction::tear, 1};
+  EXPECT_EQ(segments_problem({&fine, 1}, 2), "");
+  PointerSegment s = fine;
+  s.disp_y = kInf;
+  EXPECT_EQ(segments_problem({&s, 1}, 2), "the segment of source 1 is not finite");
+  s = fine;
+  s.source = 2;
+  EXPECT_EQ(segments_problem({&s, 1}, 2), "the segment of source 2 names no slot");
+  s = fine;
+  s.action = PointerAction::none;
+  EXPECT_EQ(segments_problem({&s, 1}, 2), "the segment of source 1 does not act");
+}
+
+// ---- the checks compiled in, or out ----------------------------------------------------
+
+TEST(Invariants, TheLibraryWasBuiltWithTheChecksTheTestsSee) { EXPECT_EQ(asserts_compiled_in(), kAssertsEnabled); }
+
+TEST(Invariants, CompiledOutChecksEvaluateNothing) {
+  if (kAssertsEnabled) GTEST_SKIP() << "the sim's checks are compiled into this build";
+  int evaluated = 0;
+  CURTAIN_ASSERT(++evaluated > 100, "never evaluated");
+  CURTAIN_VALIDATE(std::to_string(++evaluated));
+  EXPECT_EQ(evaluated, 0);
+  // A bad def goes through unchecked (the config would have refused it).
+  SimDef def = default_scene();
+  def.step.max_substeps = 0;
+  Simulation sim(def, 2);
+  EXPECT_EQ(sim.def().step.max_substeps, 0);
+}
+
+TEST(InvariantsDeathTest, AFailedCheckPrintsWhereWhatAndWhyAndAborts) {
+  EXPECT_DEATH(detail::invariant_failed("server/sim/src/x.cpp", 12, "n > 0", "n counts links"),
+               "server/sim/src/x\\.cpp:12: sim invariant failed: n > 0: n counts links\n");
+}
+
+// ---- each kind of check, firing ---------------------------------------------------------
+
+class InvariantsFire : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!kAssertsEnabled) GTEST_SKIP() << "the sim's checks are compiled out of this build (CURTAIN_SIM_ASSERTS=OFF)";
+  }
+};
+using InvariantsFireDeathTest = InvariantsFire;
+
+TEST_F(InvariantsFireDeathTest, ABadDefStopsTheSimulationTheClothAndTheConstants) {
+  SimDef def = default_scene();
+  def.cloth.spacing = 0.0f;
+  EXPECT_DEATH(Simulation(def, 2),
+               "sim invariant failed: def.problem\\(\\): cloth.spacing = 0 is outside \\(0, 1000\\]");
+  Simulation sim(default_scene(), 2);
+  SimDef no_passes = default_scene();
+  no_passes.step.iterations = 0;
+  EXPECT_DEATH(sim.set_def(no_passes), "step.iterations = 0 is outside \\[1, 1000\\]");
+  ClothDef one_column;
+  one_column.columns = 1;
+  EXPECT_DEATH(Cloth(one_column, WorldDef{}, 0.0f), "columns = 1 is outside \\[2, 4096\\]");
+  SimDef no_time = default_scene();
+  no_time.step.timestep_ns = 0;
+  EXPECT_DEATH(StepConstants::from(no_time), "step.timestep_ns = 0 is outside");
+}
+
+TEST_F(InvariantsFireDeathTest, TheStepRefusesArraysOfDifferentLengthsKBelowOneAndABadRestLength) {
+  Scene short_prev;
+  short_prev.cloth.prev_y.pop_back();
+  EXPECT_DEATH(step(short_prev.cloth, short_prev.context()), "x, y, prev_x, prev_y and inv_mass must each hold");
+  Scene no_passes;
+  no_passes.k.iterations = 0;
+  EXPECT_DEATH(step(no_passes.cloth, no_passes.context()), "K, the relaxation passes, must be at least 1");
+  Scene no_rest;
+  no_rest.k.rest = 0.0f;
+  EXPECT_DEATH(step(no_rest.cloth, no_rest.context()), "rest length must be positive and finite");
+}
+
+// A stage with a bug, for the substep's checks to catch: the scalar kernels with one of
+// them replaced.
+std::uint32_t integrate_moving_everything(const ParticleArrays& p, int begin, int end, const IntegrateConstants&) {
+  for (int i = begin; i < end; ++i) p.x[i] += 1.0f;
+  return 0;
+}
+std::uint32_t integrate_to_nan(const ParticleArrays& p, int begin, int end, const IntegrateConstants&) {
+  for (int i = begin; i < end; ++i) p.y[i] = p.inv_mass[i] > 0.0f ? kNaN : p.y[i];
+  return 0;
+}
+void bounds_doing_nothing(const ParticleArrays&, int, int, const Walls&) {}
+
+TEST_F(InvariantsFireDeathTest, ASubstepThatMovesAPinMakesANaNOrLeavesTheBoxStops) {
+  Scene s;
+  const StepOutput fine = step(s.cloth, s.context());  // the real kernels pass
+  EXPECT_EQ(fine.links_torn, 0u);
+  Kernels kernels = scalar_kernels();
+  s.k.kernels = &kernels;
+  kernels.integrate = integrate_moving_everything;
+  EXPECT_DEATH(step(s.cloth, s.context()), "a pinned particle moved in the substep");
+  kernels.integrate = integrate_to_nan;
+  EXPECT_DEATH(step(s.cloth, s.context()), "is not finite after a substep from a finite state");
+  kernels = scalar_kernels();
+  kernels.bounds = bounds_doing_nothing;
+  const std::size_t free = s.cloth.slot(30, 30);
+  s.cloth.x[free] = s.cloth.prev_x[free] = -40.0f;
+  EXPECT_DEATH(step(s.cloth, s.context()), "particle \\(30, 30\\) is free and outside the walls");
+}
+
+// Executors that break their contract (executor.hpp): every task, exactly once.
+class SkippingExecutor final : public Executor {
+ public:
+  int concurrency() const override { return 2; }
+  void run(int, TaskRef task) override { task(0); }
+};
+class RepeatingExecutor final : public Executor {
+ public:
+  int concurrency() const override { return 2; }
+  void run(int count, TaskRef task) override {
+    for (int i = 0; i < count; ++i) task(i);
+    task(0);
+  }
+};
+
+TEST_F(InvariantsFireDeathTest, AnExecutorThatSkipsOrRepeatsATaskStops) {
+  Scene s;
+  SkippingExecutor skipping;
+  EXPECT_DEATH(step(s.cloth, StepContext{s.k, {}, skipping}), "the executor must run every task exactly once");
+  RepeatingExecutor repeating;
+  EXPECT_DEATH(step(s.cloth, StepContext{s.k, {}, repeating}), "the executor must run every task exactly once");
+  EXPECT_DEATH(split_range(10, 0, 0), "split_range: part index out of range");
+  EXPECT_DEATH(split_range(10, 4, 4), "split_range: part index out of range");
+}
+
+TEST_F(InvariantsFireDeathTest, AKernelGivenABackwardRangeStops) {
+  Scene s;
+  const Kernels& kernels = scalar_kernels();
+  const ParticleArrays p{s.cloth.x.data(), s.cloth.y.data(), s.cloth.prev_x.data(), s.cloth.prev_y.data(),
+                         s.cloth.inv_mass.data()};
+  EXPECT_DEATH(kernels.integrate(p, 5, 3, IntegrateConstants{1, 0, 0}), "a kernel's range must be \\[begin, end\\)");
+  EXPECT_DEATH(kernels.bounds(p, -1, 3, Walls{0, 1, 0, 1}), "a kernel's range must be \\[begin, end\\)");
+}
+
+// Samples the sim takes (finite) but so far apart that their motion is not a float: the
+// input never sends them (it drops a sample a world size outside the box), and a debug
+// build stops on the segment instead of letting it make the cloth infinite.
+TEST_F(InvariantsFireDeathTest, ASegmentThatIsNotFiniteStopsTheSimulation) {
+  auto run = [] {
+    Simulation sim(default_scene(), 2);
+    InlineExecutor one;
+    PointerSample far;
+    far.x = 3e38f;
+    far.y = 100.0f;
+    sim.push(far);
+    far.time_ns = 33 * kMs;
+    far.x = -3e38f;
+    sim.push(far);
+    for (int i = 0; i < 5; ++i) sim.substep(one);
+  };
+  EXPECT_DEATH(run(), "the segment of source 0 is not finite");
+}
+
+TEST_F(InvariantsFireDeathTest, TheFixedStepClockRefusesNoTimestepNoSubstepsAndABadRedeal) {
+  EXPECT_DEATH(FixedStepClock(0, 5), "h, the substep, must be positive");
+  EXPECT_DEATH(FixedStepClock(15 * kMs, 0), "at least one substep per frame");
+  FixedStepClock clock(15 * kMs, 5);
+  EXPECT_DEATH(clock.set_timestep(-1), "h, the substep, must be positive");
+  EXPECT_DEATH(clock.set_max_substeps(0), "at least one substep per frame");
+  EXPECT_DEATH(clock.redeal(15 * kMs, -1, 0), "redeal: the old h positive");
+  EXPECT_DEATH(clock.redeal(15 * kMs, 0, 2), "redeal: the old h positive");
+  EXPECT_EQ(clock.advance(100 * kMs), 5) << "a clock used as it should be passes its checks";
+}
+
+}  // namespace
+}  // namespace curtain::sim::testing
