@@ -759,6 +759,10 @@ std::vector<Key> build_schema() {
       check_colour));
   k.push_back(string_key(
       "render.line_color", "link colour", [](Config& c) -> std::string& { return c.render.line_color; }, check_colour));
+  k.push_back(string_key(
+      "render.letterbox_color",
+      "colour of the window outside the world box (the bars when the window's shape is not the world's)",
+      [](Config& c) -> std::string& { return c.render.letterbox_color; }, check_colour));
   k.push_back(number_key("render.line_width", "screen px", "link line width", render::RenderDef::line_width_range,
                          [](Config& c) -> float& { return c.render.line_width; }));
   k.push_back(
@@ -798,6 +802,9 @@ std::vector<Key> build_schema() {
                        [](Config& c) -> bool& { return c.render.interpolate; }));
   k.push_back(bool_key("render.hud", "show the HUD at start (the 'h' key toggles)",
                        [](Config& c) -> bool& { return c.render.hud; }));
+  k.push_back(string_choice_key("render.hud_corner", "the window corner the HUD sits in",
+                                {"bottom_left", "bottom_right", "top_left", "top_right"},
+                                [](Config& c) -> std::string& { return c.render.hud_corner; }));
   k.push_back(bool_key("render.markers", "show a marker with its influence radius at every pointer",
                        [](Config& c) -> bool& { return c.render.markers; }));
   k.push_back(bool_key("render.panel", "show the tuning panel at start (the 'p' key toggles)",

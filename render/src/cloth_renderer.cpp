@@ -256,19 +256,24 @@ void ClothRenderer::draw(const Letterbox& box, int framebuffer_w, int framebuffe
   gl_.Disable(GL_DEPTH_TEST);
   gl_.Disable(GL_SCISSOR_TEST);
   gl_.Viewport(0, 0, framebuffer_w, framebuffer_h);
-  gl_.ClearColor(channel(style.background.r), channel(style.background.g), channel(style.background.b), 1.0f);
+  // The bars in render.letterbox_color, the world box in the background colour.
+  gl_.ClearColor(channel(style.letterbox.r), channel(style.letterbox.g), channel(style.letterbox.b), 1.0f);
   gl_.Clear(GL_COLOR_BUFFER_BIT);
   if (box.empty()) return;
-  const bool backdrop = backdrop_texture_.present;
-  const bool cloth = mesh_style_ ? mesh_vertex_count_ > 0 : vertex_count_ > 0;
-  if (!backdrop && !cloth) return;
-
   // GL counts rows from the bottom; the letterbox from the top.
   const GLint bottom = framebuffer_h - box.top - box.height;
-  gl_.Viewport(box.left, bottom, box.width, box.height);
   // Wide lines may reach past the viewport; the scissor keeps them out of the bars.
   gl_.Enable(GL_SCISSOR_TEST);
   gl_.Scissor(box.left, bottom, box.width, box.height);
+  gl_.ClearColor(channel(style.background.r), channel(style.background.g), channel(style.background.b), 1.0f);
+  gl_.Clear(GL_COLOR_BUFFER_BIT);
+  const bool backdrop = backdrop_texture_.present;
+  const bool cloth = mesh_style_ ? mesh_vertex_count_ > 0 : vertex_count_ > 0;
+  if (!backdrop && !cloth) {
+    gl_.Disable(GL_SCISSOR_TEST);
+    return;
+  }
+  gl_.Viewport(box.left, bottom, box.width, box.height);
   if (backdrop) {
     Style plain = style;
     plain.back_is_colour = false;

@@ -1,5 +1,6 @@
 #include "input_overlay_draw.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -23,8 +24,24 @@ struct Mapper {
 
 bool finite(const ImVec2& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 
-void text_with_back(ImDrawList* draw, ImVec2 at, ImU32 colour, const std::string& text) {
+constexpr float kEdge = 3.0f;  // points between a label and the window's edge
+
+// Where a label of `size` goes: at `at` (to the right of what it names) when it fits in
+// the window, else on the other side of `anchor_x` (its left), and never past an edge:
+// a label at the right edge (a long TUIO source name, the top right target) stays
+// readable.
+ImVec2 keep_inside(ImVec2 at, ImVec2 size, float anchor_x) {
+  const ImVec2 window = ImGui::GetIO().DisplaySize;
+  if (at.x + size.x + kEdge > window.x) at.x = anchor_x - (at.x - anchor_x) - size.x;
+  at.x = std::max(kEdge, std::min(at.x, window.x - size.x - kEdge));
+  at.y = std::max(kEdge, std::min(at.y, window.y - size.y - kEdge));
+  return at;
+}
+
+// The text on a dark box, moved inside the window (keep_inside) around `anchor_x`.
+void text_with_back(ImDrawList* draw, ImVec2 at, ImU32 colour, const std::string& text, float anchor_x) {
   const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+  at = keep_inside(at, size, anchor_x);
   draw->AddRectFilled(ImVec2(at.x - 2, at.y - 1), ImVec2(at.x + size.x + 2, at.y + size.y + 1), kTextBack);
   draw->AddText(at, colour, text.c_str());
 }
@@ -47,7 +64,8 @@ void draw_markers(ImDrawList* draw, const InputOverlay& overlay, const Mapper& t
     std::string text = m.label;
     if (!m.gate.empty()) text += "\n" + m.gate;
     if (rejected) text += "\nignored: " + m.reason;
-    text_with_back(draw, ImVec2(label_at.x + 10, label_at.y + 6), rejected ? kRejectColour : IM_COL32_WHITE, text);
+    text_with_back(draw, ImVec2(label_at.x + 10, label_at.y + 6), rejected ? kRejectColour : IM_COL32_WHITE, text,
+                   label_at.x);
   }
 }
 
@@ -72,7 +90,7 @@ void draw_calibration(ImDrawList* draw, const CalibrationScreen& c, const Mapper
       }
       char number[32];
       std::snprintf(number, sizeof number, "%zu of %zu", i + 1, c.targets.size());
-      text_with_back(draw, ImVec2(p.x + arm + 16, p.y - 8), IM_COL32_WHITE, number);
+      text_with_back(draw, ImVec2(p.x + arm + 16, p.y - 8), IM_COL32_WHITE, number, p.x);
     }
   }
   for (const auto& hand : c.hands) {
@@ -82,8 +100,8 @@ void draw_calibration(ImDrawList* draw, const CalibrationScreen& c, const Mapper
   if (!c.message.empty()) {
     const ImVec2 size = ImGui::CalcTextSize(c.message.c_str());
     const ImGuiIO& io = ImGui::GetIO();
-    text_with_back(draw, ImVec2(0.5f * (io.DisplaySize.x - size.x), 0.5f * io.DisplaySize.y - size.y), IM_COL32_WHITE,
-                   c.message);
+    const float x = 0.5f * (io.DisplaySize.x - size.x);
+    text_with_back(draw, ImVec2(x, 0.5f * io.DisplaySize.y - size.y), IM_COL32_WHITE, c.message, x);
   }
 }
 
@@ -94,6 +112,12 @@ void draw_input_overlay(const InputOverlay& overlay, const Letterbox& box, const
   ImDrawList* draw = ImGui::GetForegroundDrawList();
   const Mapper to_screen{box, px_per_point};
   if (overlay.visible) draw_markers(draw, overlay, to_screen);
+  if (overlay.visible && overlay.markers.empty()) {
+    // On, with nothing heard, must not look like off: say so at the top, above the cloth.
+    const std::string text = overlay.no_sources.empty() ? "raw input: no sources heard" : overlay.no_sources;
+    const float x = 0.5f * (ImGui::GetIO().DisplaySize.x - ImGui::CalcTextSize(text.c_str()).x);
+    text_with_back(draw, ImVec2(x, kEdge + 1), IM_COL32_WHITE, text, x);
+  }
   if (overlay.calibration.active) draw_calibration(draw, overlay.calibration, to_screen);
 }
 

@@ -6,6 +6,7 @@
 
 #include <SDL.h>
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,10 +39,16 @@ class Overlays {
   Overlays(const Overlays&) = delete;
   Overlays& operator=(const Overlays&) = delete;
 
+  // Hands the event to ImGui, and follows the pointer from motion and button events:
+  // ImGui 1.86's SDL backend reads the position from SDL's global mouse state, which on
+  // X11 stops following the pointer while a button holds it (SDL captures the mouse), so
+  // a slider or the panel's title bar would never see the drag. The events always do.
   void process_event(const SDL_Event& event);
-  // Whether ImGui used the mouse or keyboard last frame (pointer over the panel, a slider
-  // being dragged or typed into). Such input is then not also curtain input.
-  bool wants_mouse() const;
+  // Whether a button pressed at (x, y), window points, is a click on the overlays: on the
+  // panel as it was last drawn, or while one of its widgets is in use (a value being
+  // typed). Such a press, and the drag it starts, is never curtain input.
+  bool owns_press(int x, int y) const;
+  // Whether ImGui takes the keyboard (a value is being typed): keys are then not commands.
   bool wants_keyboard() const;
 
   // Lays out this frame: markers for `view.pointers` (when `style.markers`), then the HUD
@@ -54,10 +61,36 @@ class Overlays {
  private:
   explicit Overlays(ImGuiContext* context) : context_(context) {}
   void activate() const;
+  void feed_pointer();
+  void draw_panel(const TuningValues& tuning, bool& open, std::vector<WindowEvent>& edits);
+  // What one slider did this frame.
+  struct SliderState {
+    bool typing = false;    // a value is being typed into it (ctrl+click), this frame or the last
+    bool changed = false;   // its value changed
+    bool released = false;  // let go after a change (the end of a drag or click)
+    void after_widget();
+  };
+  // One slider's change: a dragged or clicked value goes out at once (not settled) and
+  // once more, settled, when it is let go; a typed one waits until the typing ends
+  // (Enter, or a click elsewhere), then goes out once, settled, if it differs from the
+  // value shown (Escape restores that value: nothing goes out).
+  void slider_edit(unsigned id, const SliderState& state, const char* key, std::string value, const std::string& shown,
+                   std::vector<WindowEvent>& edits);
 
   ImGuiContext* context_ = nullptr;
   bool sdl_backend_ = false, gl_backend_ = false;
   bool has_frame_ = false;
+  // The pointer as the events left it, window points; the press position until the
+  // frame that sees the press (so a press and a move within one frame click where the
+  // button went down).
+  float pointer_x_ = 0.0f, pointer_y_ = 0.0f;
+  bool pointer_known_ = false;
+  bool press_pending_ = false;
+  float press_x_ = 0.0f, press_y_ = 0.0f;
+  // The panel's rectangle as last drawn (points); empty while it is hidden.
+  float panel_x0_ = 0.0f, panel_y0_ = 0.0f, panel_x1_ = 0.0f, panel_y1_ = 0.0f;
+  // Typed values not yet applied, by slider: key and TOML text.
+  std::map<unsigned, std::pair<std::string, std::string>> typed_;
 };
 
 }  // namespace curtain::render

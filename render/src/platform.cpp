@@ -37,6 +37,30 @@ bool fell_back_to_invisible_driver(std::string& error) {
   return true;
 }
 
+// libwayland writes "error: XDG_RUNTIME_DIR is invalid or not set in the environment."
+// to stderr, past the log, each time SDL tries its Wayland driver where no compositor can
+// be named: no WAYLAND_DISPLAY and no absolute XDG_RUNTIME_DIR, as for a service started
+// before the session. Wayland cannot connect there anyway, so SDL is asked to try every
+// other driver, in its own order; a render.window = "required" wait then logs only its
+// own lines. A user's SDL_VIDEODRIVER, and a reachable Wayland, are left as they are.
+void skip_unreachable_wayland() {
+  const char* requested = std::getenv("SDL_VIDEODRIVER");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  const char* runtime_dir = std::getenv("XDG_RUNTIME_DIR");
+  if ((requested != nullptr && *requested != '\0') || (wayland != nullptr && *wayland != '\0') ||
+      (runtime_dir != nullptr && runtime_dir[0] == '/')) {
+    return;
+  }
+  std::string others;
+  for (int i = 0; i < SDL_GetNumVideoDrivers(); ++i) {
+    const char* name = SDL_GetVideoDriver(i);
+    if (name == nullptr || std::strcmp(name, "wayland") == 0) continue;
+    if (!others.empty()) others += ',';
+    others += name;
+  }
+  if (!others.empty()) SDL_SetHint(SDL_HINT_VIDEODRIVER, others.c_str());
+}
+
 // "0 \"Virtual-1\" 1280x800 at 0,0; 1 ..." for every display SDL knows.
 std::string list_displays() {
   const int count = SDL_GetNumVideoDisplays();
@@ -65,8 +89,6 @@ bool Platform::display_bounds(int display, SDL_Rect& bounds, std::string& error)
   }
   return true;
 }
-
-namespace {}  // namespace
 
 QuitKey parse_quit_key(const std::string& name) {
   if (name == "q") return QuitKey::q;
@@ -100,7 +122,7 @@ KeyCommand key_command(const SDL_KeyboardEvent& key, QuitKey quit) {
   }
 }
 
-void MouseGesture::handle(const SDL_Event& event, bool ui_has_mouse) {
+void MouseGesture::handle(const SDL_Event& event, bool ui_owns_press) {
   switch (event.type) {
     case SDL_MOUSEMOTION:
       x_ = event.motion.x;
@@ -110,7 +132,7 @@ void MouseGesture::handle(const SDL_Event& event, bool ui_has_mouse) {
       x_ = event.button.x;
       y_ = event.button.y;
       const std::uint32_t mask = SDL_BUTTON(event.button.button) & kCurtainButtons;
-      if (!ui_has_mouse) {
+      if (!ui_owns_press) {
         held_ |= mask;
         pressed_this_poll_ |= mask;
       }
@@ -158,6 +180,8 @@ std::unique_ptr<Platform> Platform::open(const RenderDef& def, bool gl_debug, st
   SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
   // A fullscreen curtain on a projector must stay up when focus moves to another screen.
   SDL_SetHint(SDL_HINT_VIDEO_MINIMIZE_ON_FOCUS_LOSS, "0");
+
+  skip_unreachable_wayland();
 
   std::unique_ptr<Platform> platform(new Platform());
   if (SDL_InitSubSystem(SDL_INIT_VIDEO) != 0) {

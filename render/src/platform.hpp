@@ -44,9 +44,10 @@ KeyCommand key_command(const SDL_KeyboardEvent& key, QuitKey quit);
 // `mouse_up`. Right or middle → tear, left alone → influence.
 class MouseGesture {
  public:
-  // `ui_has_mouse`: the overlay wants the mouse (the panel is under it), so a press there
-  // is a click on the panel, not on the curtain. Motion is tracked either way.
-  void handle(const SDL_Event& event, bool ui_has_mouse);
+  // `ui_owns_press`, for a button press: the overlays own it (Overlays::owns_press: it is
+  // on the panel), so it and the drag it starts are the panel's, never the curtain's.
+  // Motion is tracked either way.
+  void handle(const SDL_Event& event, bool ui_owns_press);
   // The window lost focus: the release may never arrive, so end the gesture now.
   void cancel();
   // Emits this poll's events. `px_per_point` converts SDL's window coordinates to

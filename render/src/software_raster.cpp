@@ -308,13 +308,21 @@ RgbImage rasterise(const sim::ClothView& view, const Style& style, int width, in
   image.width = std::max(width, 0);
   image.height = std::max(height, 0);
   image.pixels.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3);
-  for (std::size_t i = 0; i < image.pixels.size(); i += 3) {
-    image.pixels[i] = style.background.r;
-    image.pixels[i + 1] = style.background.g;
-    image.pixels[i + 2] = style.background.b;
-  }
-
+  // The bars in render.letterbox_color, the world box in the background colour.
   const Letterbox box = Letterbox::fit(view.world_width, view.world_height, image.width, image.height);
+  for (int y = 0; y < image.height; ++y) {
+    const bool row_in_box = y >= box.top && y < box.top + box.height;
+    for (int x = 0; x < image.width; ++x) {
+      const bool in_box = row_in_box && x >= box.left && x < box.left + box.width;
+      const Rgb& colour = in_box ? style.background : style.letterbox;
+      std::uint8_t* p = &image.pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) +
+                                       static_cast<std::size_t>(x)) *
+                                      3];
+      p[0] = colour.r;
+      p[1] = colour.g;
+      p[2] = colour.b;
+    }
+  }
   if (box.empty()) return image;
   Canvas canvas(image, box);
   if (backdrop != nullptr && backdrop->width > 0) draw_backdrop(image, box, *backdrop);

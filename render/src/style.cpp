@@ -31,6 +31,13 @@ ClothStyle parse_cloth_style(const std::string& text) {
   return ClothStyle::lines;
 }
 
+HudCorner parse_hud_corner(const std::string& text) {
+  if (text == "bottom_right") return HudCorner::bottom_right;
+  if (text == "top_left") return HudCorner::top_left;
+  if (text == "top_right") return HudCorner::top_right;
+  return HudCorner::bottom_left;
+}
+
 Colour3 shade_colour(const Style& style, Colour3 base, float shade) {
   const float b = shade < 0.0f ? -shade : shade;
   if (shade < 0.0f) {
@@ -47,6 +54,7 @@ Colour3 shade_colour(const Style& style, Colour3 base, float shade) {
 Style resolve_style(const RenderDef& def) {
   Style style;
   parse_colour(def.background, style.background);
+  parse_colour(def.letterbox_color, style.letterbox);
   parse_colour(def.line_color, style.line);
   style.cloth = parse_cloth_style(def.style);
   parse_colour(def.cloth_color, style.front);
@@ -55,6 +63,7 @@ Style resolve_style(const RenderDef& def) {
   style.line_width = def.line_width > 0.0f ? def.line_width : 1.0f;
   style.interpolate = def.interpolate;
   style.markers = def.markers;
+  style.hud_corner = parse_hud_corner(def.hud_corner);
   return style;
 }
 

@@ -24,11 +24,18 @@ enum class ClothStyle : std::uint8_t { lines, shaded, textured };
 // "lines", "shaded" or "textured"; anything else is lines (the config refuses it first).
 ClothStyle parse_cloth_style(const std::string& text);
 
+// RenderDef::hud_corner, parsed.
+enum class HudCorner : std::uint8_t { bottom_left, bottom_right, top_left, top_right };
+// "bottom_left", "bottom_right", "top_left" or "top_right"; anything else is bottom_left
+// (the config refuses it first).
+HudCorner parse_hud_corner(const std::string& text);
+
 // The back of the cloth, when render.back_color is "": the front times this.
 inline constexpr float kBackDarkening = 0.45f;
 
 struct Style {
   Rgb background{255, 255, 255};
+  Rgb letterbox{48, 48, 48};  // the window outside the world box
   Rgb line{0, 0, 0};
   float line_width = 1.0f;  // px
   bool interpolate = false;
@@ -38,6 +45,7 @@ struct Style {
   bool back_is_colour = false;  // false: the front darkened by kBackDarkening
   Rgb back{0, 0, 0};
   float fold_shading = 0.6f;  // 0..1
+  HudCorner hud_corner = HudCorner::bottom_left;
 };
 
 // The colour of a shaded or textured triangle's pixel: `base` (the front colour or the

@@ -97,10 +97,13 @@ class SdlGlWindow final : public Window {
         case SDL_KEYDOWN:
           if (!overlays_->wants_keyboard()) on_key(key_command(event.key, quit_key_), quit, out);
           break;
-        case SDL_MOUSEMOTION:
         case SDL_MOUSEBUTTONDOWN:
+          // A press on the panel belongs to it, and so does the drag it starts.
+          mouse_.handle(event, overlays_->owns_press(event.button.x, event.button.y));
+          break;
+        case SDL_MOUSEMOTION:
         case SDL_MOUSEBUTTONUP:
-          mouse_.handle(event, overlays_->wants_mouse());
+          mouse_.handle(event, false);
           break;
         default:
           break;

@@ -75,13 +75,22 @@ gtest_discover_tests(curtain_sweep_horizon_tests TEST_PREFIX "app." DISCOVERY_TI
 if(TARGET curtain_render)
   add_executable(curtain_window_e2e_tests window_e2e_test.cpp)
   # stb_image: the fullscreen tests read the screenshot's pixels.
-  target_link_libraries(curtain_window_e2e_tests PRIVATE curtain_test_support PkgConfig::STB GTest::gtest_main)
+  target_link_libraries(curtain_window_e2e_tests PRIVATE curtain_test_window PkgConfig::STB GTest::gtest_main)
   target_compile_definitions(curtain_window_e2e_tests PRIVATE
     CURTAIN_MOUSE_DRAG_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/mouse_drag.sh")
   add_dependencies(curtain_window_e2e_tests curtain)
   curtain_warnings(curtain_window_e2e_tests)
   gtest_discover_tests(curtain_window_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
   curtain_test_labels(curtain_window_e2e_tests e2e threads)
+
+  # What a technician touches, as a person does it (xdotool, one motion a frame, under
+  # openbox): the panel's sliders, title bar and typed values, the HUD, the overlay's labels.
+  add_executable(curtain_technician_window_tests technician_window_test.cpp)
+  target_link_libraries(curtain_technician_window_tests PRIVATE curtain_test_window GTest::gtest_main)
+  add_dependencies(curtain_technician_window_tests curtain)
+  curtain_warnings(curtain_technician_window_tests)
+  gtest_discover_tests(curtain_technician_window_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+  curtain_test_labels(curtain_technician_window_tests e2e threads)
 
   # The raw-input overlay and calibrate's targets, read back from a real window's screenshot.
   add_executable(curtain_input_overlay_window_tests input_overlay_window_test.cpp)

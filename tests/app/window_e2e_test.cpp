@@ -14,6 +14,7 @@
 
 #include "tests/support/json.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/x_display.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -96,20 +97,34 @@ TEST(WindowE2e, AReplayInAWindowEndsWhereTheHeadlessReplayDoes) {
   EXPECT_EQ(png.width, 640u);
 }
 
+// The lines from the one that starts the wait to the end of `err`.
+std::size_t lines_from(const std::string& err, const std::string& first) {
+  const std::size_t at = err.find(first);
+  if (at == std::string::npos) return 0;
+  const std::size_t start = err.rfind('\n', at);
+  std::size_t lines = 0;
+  for (std::size_t i = start == std::string::npos ? 0 : start + 1; i < err.size(); ++i) lines += err[i] == '\n';
+  return lines;
+}
+
 // A gallery config (render.window = "required") on a machine whose X never comes up:
 // it waits render.display_wait_s, then exits 1 so systemd starts it again, instead of
-// running headless for weeks.
+// running headless for weeks. As a system service sees it (no XDG_RUNTIME_DIR), the wait
+// is two lines of curtain's own, not a line of libwayland's per retry.
 TEST(WindowE2e, ARequiredWindowWithoutADisplayExits1AfterTheWait) {
   const auto started = std::chrono::steady_clock::now();
-  const ProcessResult r = run_process(
-      {"env", "-u", "DISPLAY", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", curtain_bin(), "run", "--set",
-       "osc.ports=[]", "--set", "render.window=\"required\"", "--set", "render.display_wait_s=1.5", "--duration", "5"},
-      std::chrono::seconds(30));
+  const ProcessResult r =
+      run_process({"env", "-u", "DISPLAY", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", "-u", "XDG_RUNTIME_DIR",
+                   curtain_bin(), "run", "--set", "osc.ports=[]", "--set", "render.window=\"required\"", "--set",
+                   "render.display_wait_s=1.5", "--duration", "5"},
+                  std::chrono::seconds(30));
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("waiting up to 1.5 s for the display"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("exiting 1 after waiting 1.5 s"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("running headless"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("XDG_RUNTIME_DIR"), std::string::npos) << r.err;
+  EXPECT_LE(lines_from(r.err, "waiting up to"), 3u) << r.err;
   EXPECT_GE(took, 1.5) << "it waited";
 }
 
@@ -118,18 +133,41 @@ TEST(WindowE2e, ARequiredWindowWithoutADisplayExits1AfterTheWait) {
 TEST(WindowE2e, ARequiredWindowOpensWhenTheDisplayComesUpLate) {
   int display = 90 + static_cast<int>(getpid() % 100);
   while (access(("/tmp/.X11-unix/X" + std::to_string(display)).c_str(), F_OK) == 0) ++display;
-  const std::string name = ":" + std::to_string(display);
+  std::string name = ":";  // (not ":" + to_string: GCC 12 warns -Wrestrict on that, wrongly)
+  name += std::to_string(display);
   const std::string dir = temp_dir("window-e2e-late");
   const std::string state = dir + "/state.json";
-  Background curtain({"env", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", "DISPLAY=" + name, curtain_bin(), "run",
-                      "--set", "osc.ports=[]", "--set", "render.window=\"required\"", "--set",
-                      "render.display_wait_s=60", "--duration", "1.5", "--state-out", state});
+  Background curtain({"env",
+                      "-u",
+                      "WAYLAND_DISPLAY",
+                      "-u",
+                      "SDL_VIDEODRIVER",
+                      "-u",
+                      "XDG_RUNTIME_DIR",
+                      "DISPLAY=" + name,
+                      curtain_bin(),
+                      "run",
+                      "--set",
+                      "osc.ports=[]",
+                      "--set",
+                      "render.window=\"required\"",
+                      "--set",
+                      "render.display_wait_s=60",
+                      "--duration",
+                      "1.5",
+                      "--state-out",
+                      state});
   ASSERT_TRUE(curtain.wait_for_stderr("waiting up to 60 s for the display"));
   Background x({"Xvfb", name, "-screen", "0", "800x600x24", "-nolisten", "tcp", "-noreset"});
   const ProcessResult r = curtain.wait(std::chrono::seconds(90));
   x.stop(SIGTERM);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("the display is there: window open"), std::string::npos) << r.err;
+  // From "waiting" to "the display is there", both included: at most 3 lines, however
+  // many times it retried.
+  const std::size_t waited = lines_from(r.err, "waiting up to"), after = lines_from(r.err, "the display is there");
+  EXPECT_LE(waited - after + 1, 3u) << r.err;
+  EXPECT_EQ(r.err.find("XDG_RUNTIME_DIR"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("running headless"), std::string::npos) << r.err;
   EXPECT_GT(Json::parse(read_file(state))["frames"].number(), 10) << "it ran with its window";
 }
@@ -181,63 +219,20 @@ TEST(WindowE2e, WithoutADisplayItSaysSoOnceAndCarriesOnHeadless) {
 
 // ---- Fullscreen, render.display, render.max_fps, a minimised window --------------------
 
-// An X server of the test's own (Xvfb on a free display number), with openbox as its
-// window manager when asked: fullscreen and minimising depend on whether there is one.
-class OwnDisplay {
- public:
-  OwnDisplay(const std::string& screen, bool window_manager) {
-    int n = 300 + static_cast<int>(getpid() % 500);
-    while (std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock") ||
-           std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(n))) {
-      ++n;
-    }
-    name_ = ":";  // (not ":" + to_string: GCC 12 warns -Wrestrict on that, wrongly)
-    name_ += std::to_string(n);
-    x_ = std::make_unique<Background>(
-        std::vector<std::string>{"Xvfb", name_, "-screen", "0", screen, "-nolisten", "tcp", "-noreset"});
-    const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
-    for (int i = 0; i < 200 && !std::filesystem::exists(socket); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    up_ = std::filesystem::exists(socket);
-    if (up_ && window_manager) {
-      wm_ = std::make_unique<Background>(std::vector<std::string>{"env", "DISPLAY=" + name_, "openbox"});
-      // openbox's own windows exist once it manages the screen.
-      up_ = run({"xdotool", "search", "--sync", "--class", "Openbox"}, std::chrono::seconds(20)).exit_code == 0;
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    }
-  }
-  ~OwnDisplay() {
-    if (wm_) wm_->stop(SIGTERM);
-    if (x_) x_->stop(SIGTERM);
-  }
-  bool up() const { return up_; }
-  // argv run with DISPLAY set to this server, nothing else chosen for SDL.
-  std::vector<std::string> with_display(const std::vector<std::string>& argv) const {
-    std::vector<std::string> full = {"env", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", "DISPLAY=" + name_};
-    full.insert(full.end(), argv.begin(), argv.end());
-    return full;
-  }
-  ProcessResult run(const std::vector<std::string>& argv,
-                    std::chrono::milliseconds timeout = std::chrono::seconds(60)) const {
-    return run_process(with_display(argv), timeout);
-  }
-
- private:
-  std::string name_;
-  std::unique_ptr<Background> x_, wm_;
-  bool up_ = false;
-};
-
 struct Rgb {
   int width = 0, height = 0;
   std::vector<unsigned char> pixels;
   const unsigned char* at(int x, int y) const {
     return &pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3];
   }
+  // The cloth's black lines, not the dark grey bars (render.letterbox_color, #303030).
   bool dark(int x, int y) const {
     const unsigned char* p = at(x, y);
-    return p[0] < 96 && p[1] < 96 && p[2] < 96;
+    return p[0] < 40 && p[1] < 40 && p[2] < 40;
+  }
+  bool letterbox(int x, int y) const {
+    const unsigned char* p = at(x, y);
+    return p[0] == 0x30 && p[1] == 0x30 && p[2] == 0x30;
   }
 };
 
@@ -291,10 +286,15 @@ void expect_fullscreen_fills_the_display(bool window_manager) {
   EXPECT_NEAR(row.y, 25 * scale, 3.0);
   EXPECT_NEAR(row.first, left + 120 * scale, 3.0);
   EXPECT_NEAR(row.last, left + 520 * scale, 3.0);
-  // The bars and the far corners are painted (background white), not a black frame.
+  // The bars and the far corners are painted in render.letterbox_color (dark grey, so
+  // the world box's edge shows when aiming a projector), not left as a black frame; the
+  // world box's own corners are the white background.
   for (const auto& [x, y] :
        std::vector<std::pair<int, int>>{{0, 0}, {1279, 0}, {0, 799}, {1279, 799}, {50, 400}, {1230, 400}}) {
-    EXPECT_FALSE(image.dark(x, y)) << x << "," << y;
+    EXPECT_TRUE(image.letterbox(x, y)) << x << "," << y;
+  }
+  for (const auto& [x, y] : std::vector<std::pair<int, int>>{{110, 0}, {1169, 799}}) {
+    EXPECT_EQ(image.at(x, y)[0], 255) << x << "," << y;
   }
   // The cloth reaches down to world y 305 (81 × 57 particles 5 px apart).
   int bottom = -1;

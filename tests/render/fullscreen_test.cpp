@@ -25,9 +25,11 @@ void expect_letterboxed_like_the_cpu_picture(const RgbImage& gl, const sim::Clot
   const auto cpu = load_png(path);
   ASSERT_TRUE(cpu.has_value());
   EXPECT_GT(count_dark(gl), 5000u);
-  // Corners are bars, drawn in the background colour: the whole drawable is painted.
-  EXPECT_FALSE(is_dark(pixel(gl, 0, 0)));
-  EXPECT_FALSE(is_dark(pixel(gl, gl.width - 1, gl.height - 1)));
+  // Corners are bars, drawn in render.letterbox_color: the whole drawable is painted,
+  // and the world box's edge shows.
+  EXPECT_TRUE(is_letterbox(pixel(gl, 0, 0)));
+  EXPECT_TRUE(is_letterbox(pixel(gl, gl.width - 1, gl.height - 1)));
+  EXPECT_TRUE(is_letterbox(pixel(*cpu, 0, 0)));
   EXPECT_GT(dark_coverage(gl, *cpu, 2), 0.95);
   EXPECT_GT(dark_coverage(*cpu, gl, 2), 0.95);
 }

@@ -31,6 +31,10 @@ TEST(HeadlessPng, HasTheGivenSizeAndFraming) {
   // 400 px become about 167 px from x 76.
   EXPECT_EQ(count_dark(*image, 0, 0, 70, 200), 0u);
   EXPECT_EQ(count_dark(*image, 250, 0, 320, 200), 0u);
+  // The bars are render.letterbox_color, the world box the background.
+  EXPECT_TRUE(is_letterbox(pixel(*image, 10, 100)));
+  EXPECT_TRUE(is_letterbox(pixel(*image, 310, 100)));
+  EXPECT_EQ(pixel(*image, 30, 100)[0], 255);
   EXPECT_GT(count_dark(*image, 76, 10, 244, 130), 5000u);
 }
 

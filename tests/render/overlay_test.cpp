@@ -64,16 +64,17 @@ TEST(Overlays, HudPanelAndMarkersDrawWithoutGlErrors) {
   const auto with_overlays = draw_and_capture(*window, view, "overlays_on", busy_hud());
   ASSERT_TRUE(with_overlays.has_value());
 
-  // The HUD sits top left, the panel top right; both cover a good part of their corner.
+  // The HUD sits bottom left, below the cloth, the panel top right; both cover a good
+  // part of their corner, and neither touches the cloth's left half.
   const auto changed_in = [&](int x0, int y0, int x1, int y1) {
     std::size_t n = 0;
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x) n += std::memcmp(pixel(*plain, x, y), pixel(*with_overlays, x, y), 3) != 0;
     return n;
   };
-  EXPECT_GT(changed_in(0, 0, 200, 60), 2000u) << "no HUD top left";
+  EXPECT_GT(changed_in(0, 420, 200, 480), 2000u) << "no HUD bottom left";
   EXPECT_GT(changed_in(440, 0, 640, 60), 2000u) << "no panel top right";
-  EXPECT_EQ(changed_in(150, 400, 490, 480), 0u) << "overlays reached the bottom";
+  EXPECT_EQ(changed_in(0, 0, 280, 340), 0u) << "an overlay over the cloth";
 
   // Both off again: the very same picture as before.
   push_key(SDLK_h);
@@ -88,7 +89,7 @@ TEST(Overlays, HudPanelAndMarkersDrawWithoutGlErrors) {
   EXPECT_EQ(d.debug_errors, 0u) << d.first_debug_error;
 }
 
-// The HUD's last line (the keys: "r restart  g gravity ...") must read on the default white
+// The HUD's last line (the keys: "r restart g gravity ...") must read on the default white
 // background: its text must stand out from the HUD's translucent box as much as the
 // other lines do (the disabled grey it had was about a fifth of that).
 TEST(Overlays, TheHudsKeyLineIsAsReadableAsTheRest) {
@@ -105,8 +106,8 @@ TEST(Overlays, TheHudsKeyLineIsAsReadableAsTheRest) {
   for (int i = 0; i < kSettleFrames; ++i) window->draw(view, busy_hud(), {});
   const auto image = draw_and_capture(*window, view, "hud_keys", busy_hud());
   ASSERT_TRUE(image.has_value());
-  // Luminance over the HUD's corner; the box is its most common value.
-  constexpr int kX0 = 10, kX1 = 400, kY0 = 10, kY1 = 200;
+  // Luminance over the HUD's corner (bottom left); the box is its most common value.
+  constexpr int kX0 = 10, kX1 = 400, kY0 = 360, kY1 = 472;
   auto luma = [&](int x, int y) {
     const std::uint8_t* p = pixel(*image, x, y);
     return (299 * p[0] + 587 * p[1] + 114 * p[2]) / 1000;
@@ -136,8 +137,8 @@ TEST(Overlays, TheHudsKeyLineIsAsReadableAsTheRest) {
     if (text) contrast_of_band.back() = std::max(contrast_of_band.back(), most);
     in_band = text;
   }
-  ASSERT_GE(contrast_of_band.size(), 6u) << "five lines of figures and the key line";
-  const int first = contrast_of_band.front(), keys = contrast_of_band[5];
+  ASSERT_GE(contrast_of_band.size(), 5u) << "four lines of figures and the key line";
+  const int first = contrast_of_band.front(), keys = contrast_of_band.back();
   EXPECT_GE(keys, 100) << "the key line's text is " << keys << " grey levels off its box";
   EXPECT_GE(keys * 10, first * 8) << "the key line is much fainter than the first line (" << keys << " vs " << first
                                   << ")";

@@ -1,9 +1,10 @@
 // The tuning panel through a real window: clicks on its sliders become set_value events
 // with TOML text, and a click on the panel is not also a touch on the curtain.
 //
-// Dear ImGui 1.86's SDL backend reads the pointer position from SDL's mouse state, not
-// from motion events, so the test moves the real pointer (SDL_WarpMouseInWindow) and
-// pushes only the button events.
+// The overlays follow the pointer by SDL's motion and button events (Overlays::
+// process_event), so the test moves the real pointer (SDL_WarpMouseInWindow: X sends the
+// motion) and pushes the button events with their positions. Dragging, the title bar and
+// typed values are driven by xdotool in tests/app/technician_window_test.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>

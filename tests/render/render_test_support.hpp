@@ -38,8 +38,11 @@ std::optional<RgbImage> load_png(const std::string& path);
 std::string output_path(const std::string& name);
 std::string golden_path(const std::string& name);
 
-// A pixel the line colour (black by default) covers, as opposed to the white background.
-inline bool is_dark(const std::uint8_t* p) { return p[0] < 96 && p[1] < 96 && p[2] < 96; }
+// A pixel the line colour (black by default) covers, as opposed to the white background
+// and the dark grey bars outside the world box (render.letterbox_color, #303030).
+inline bool is_dark(const std::uint8_t* p) { return p[0] < 40 && p[1] < 40 && p[2] < 40; }
+// The default render.letterbox_color.
+inline bool is_letterbox(const std::uint8_t* p) { return p[0] == 0x30 && p[1] == 0x30 && p[2] == 0x30; }
 const std::uint8_t* pixel(const RgbImage& image, int x, int y);
 // Dark pixels in [x0, x1) × [y0, y1), clipped to the image.
 std::size_t count_dark(const RgbImage& image, int x0, int y0, int x1, int y1);

@@ -14,3 +14,9 @@ curtain_warnings(curtain_test_images)
 add_library(curtain_test_bridges STATIC bridge_emulators.cpp)
 target_link_libraries(curtain_test_bridges PUBLIC curtain_test_root PRIVATE oscpack::oscpack)
 curtain_warnings(curtain_test_bridges)
+
+# A display of a test's own (Xvfb, openbox), xdotool driving it at a person's pace, and
+# screenshots read back (stb_image).
+add_library(curtain_test_window STATIC x_display.cpp)
+target_link_libraries(curtain_test_window PUBLIC curtain_test_support PRIVATE PkgConfig::STB)
+curtain_warnings(curtain_test_window)

@@ -33,6 +33,9 @@ struct CalibrationScreen {
 struct InputOverlay {
   bool visible = false;  // the raw-input overlay
   std::vector<InputMarker> markers;
+  // Shown while the overlay is up and `markers` is empty ("" for "raw input: no sources
+  // heard"): the app says where it listens.
+  std::string no_sources;
   CalibrationScreen calibration;
 };
 

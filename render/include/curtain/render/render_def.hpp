@@ -51,6 +51,10 @@ struct RenderDef {
   // Colours as "#rrggbb". Defaults: black lines on white, like the original.
   std::string background = "#ffffff";
   std::string line_color = "#000000";
+  // The window outside the world box (the bars beside or above and below it when the
+  // window's shape is not the world's), "#rrggbb". Default "#303030", a dark grey unlike
+  // the white background, so the world box's edge shows when aiming a projector.
+  std::string letterbox_color = "#303030";
   // Line width, screen px. Default 1.
   float line_width = 1.0f;
   static constexpr sim::ValueRange line_width_range{0.5, 16};
@@ -97,6 +101,10 @@ struct RenderDef {
   // Show the HUD (the 'h' key toggles) and pointer markers. Defaults false and true.
   bool hud = false;
   bool markers = true;
+  // The window corner the HUD sits in: "bottom_left", "bottom_right", "top_left" or
+  // "top_right". Default "bottom_left": below the default cloth, never over the top rows
+  // a hand sweeps.
+  std::string hud_corner = "bottom_left";
   // Show the tuning panel (the 'p' key toggles). Default false.
   bool panel = false;
   // Show the raw-input overlay (the 'i' key toggles): each source's raw point, where the

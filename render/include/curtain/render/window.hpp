@@ -31,6 +31,9 @@ struct HudInfo {
   double sim_ms_per_frame = 0.0;  // wall ms spent stepping the sim this frame
   double substeps_per_frame = 0.0;
   double dropped_s = 0.0;  // total dropped time
+  // What the machine lacked when time was last dropped ("a frame took 140 ms drawing on
+  // llvmpipe, a software renderer"), "" when unknown. Shown after the dropped time.
+  std::string dropped_why;
   double sim_time_s = 0.0;
   std::vector<SourceCount> active_sources;  // in the order shown
   std::uint64_t links_torn = 0;
@@ -45,6 +48,9 @@ struct HudInfo {
   bool latency_measured = false;
   std::array<double, 3> latency_substep_ms{};
   std::array<double, 3> latency_frame_ms{};
+  // Frame intervals over the run so far, ms {p50, p99, max}, once there are some.
+  bool frame_ms_measured = false;
+  std::array<double, 3> frame_ms{};
   // The raw-input overlay and the calibration screen (drawn whether or not the HUD is).
   InputOverlay input;
 };
@@ -75,6 +81,10 @@ struct WindowEvent {
   float x = 0.0f, y = 0.0f;                                   // world px (mouse)
   sim::PointerAction action = sim::PointerAction::influence;  // left: influence, right/middle: tear
   std::string key, value;                                     // set_value
+  // set_value: false while a slider is being dragged (each frame's value, applied at
+  // once), true for the edit's last event (the slider released, a typed value entered),
+  // which is where the change is logged, once.
+  bool settled = true;
 };
 
 // How to open the window beyond RenderDef (which is what the config controls).

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "curtain/config/save.hpp"
+#include "curtain/config/schema.hpp"
 #include "curtain/input/input_def.hpp"
 
 namespace curtain::app {
@@ -22,6 +23,15 @@ std::vector<render::SourceCount> active_sources(const input::SourceCounters& cou
   }
   out.push_back({input::dialect_name(input::Dialect::mouse), mouse_active ? 1u : 0u});
   return out;
+}
+
+// What the raw-input overlay says while nothing is heard: where curtain listens.
+std::string no_sources_text(const config::Config& c) {
+  if (c.input.osc.ports.empty()) return "raw input: no sources heard (osc.ports is [], nothing listens)";
+  std::string ports;
+  for (const auto port : c.input.osc.ports) ports += (ports.empty() ? "" : ", ") + std::to_string(port);
+  return "raw input: no sources heard in the last " + std::to_string(SourceInspector::kShownNs / kSecond) +
+         " s on UDP " + ports;
 }
 
 render::TuningValues tuning_values(const config::Config& c) {
@@ -161,12 +171,34 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
       if (mouse_.active()) log_.debug("source left: mouse");
       mouse_.release(run_ns, handoff_);
       break;
-    case Kind::set_value: {
-      const std::string error = controller_.apply_setting(e.key, e.value, "panel");
-      if (!error.empty()) log_.warn("panel setting rejected: " + error);
+    case Kind::set_value:
+      apply_panel_value(e);
       break;
-    }
   }
+}
+
+void Runtime::apply_panel_value(const render::WindowEvent& e) {
+  const config::Key* key = config::find_key(e.key);
+  const auto shown = [&] { return key ? config::shown_value(key->get(controller_.config())) : std::string(); };
+  const std::string before = shown();
+  const std::string error = controller_.apply_setting(e.key, e.value, "panel", false);
+  if (!error.empty()) {
+    log_.warn("panel setting rejected: " + error);
+    return;
+  }
+  // A drag applies every frame's value and is logged once, from where it began to where
+  // it was let go; a click or a typed value is an edit of its own.
+  if (!e.settled) {
+    panel_drag_from_.try_emplace(e.key, before);
+    return;
+  }
+  std::string from = before;
+  if (const auto it = panel_drag_from_.find(e.key); it != panel_drag_from_.end()) {
+    from = it->second;
+    panel_drag_from_.erase(it);
+  }
+  const std::string to = shown();
+  if (from != to) log_.info("panel: " + e.key + ": " + from + " -> " + to);
 }
 
 void Runtime::reload(const config::Config& loaded, const std::string& why) {
@@ -244,7 +276,10 @@ void Runtime::draw() {
   hud.latency_substep_ms = {hud_to_substep_.p50_ms, hud_to_substep_.p99_ms, hud_to_substep_.max_ms};
   hud.latency_frame_ms = {hud_to_frame_.p50_ms, hud_to_frame_.p99_ms, hud_to_frame_.max_ms};
   hud.input.visible = raw_overlay_;
-  if (raw_overlay_) hud.input.markers = inspector_.markers(s.time_ns());
+  if (raw_overlay_) {
+    hud.input.markers = inspector_.markers(s.time_ns());
+    if (hud.input.markers.empty()) hud.input.no_sources = no_sources_text(c);
+  }
   frontend_->draw(view_, hud, tuning_values(c));
 }
 

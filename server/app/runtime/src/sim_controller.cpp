@@ -101,7 +101,8 @@ void SimController::set_gravity(bool on) {
   sim_.set_gravity_enabled(on);
 }
 
-std::string SimController::apply_setting(const std::string& key, const std::string& value, const std::string& source) {
+std::string SimController::apply_setting(const std::string& key, const std::string& value, const std::string& source,
+                                         bool log_change) {
   config::Config next = config_;
   std::vector<config::Diagnostic> errors;
   config::apply_assignment(key + "=" + value, next, errors);
@@ -113,7 +114,7 @@ std::string SimController::apply_setting(const std::string& key, const std::stri
     return errors.front().message;
   }
   ++counters_.settings_applied;
-  apply_config(next, source);
+  apply_config(next, source, log_change);
   return "";
 }
 
@@ -132,9 +133,9 @@ void SimController::log_changes(const config::Config& from, const config::Config
   if (more > 0) log_.info(why + ": " + std::to_string(more) + " more keys changed");
 }
 
-void SimController::apply_config(const config::Config& config, const std::string& why) {
+void SimController::apply_config(const config::Config& config, const std::string& why, bool log_changes_now) {
   const bool capacity_changed = config.input.max_sources != config_.input.max_sources;
-  log_changes(config_, config, why);
+  if (log_changes_now) log_changes(config_, config, why);
   config_ = config;
   const sim::SimdTarget simd_before = sim_.simd_target();
   if (sim_.set_def(config_.sim)) log_.info("cloth rebuilt (" + why + ": the grid changed)");

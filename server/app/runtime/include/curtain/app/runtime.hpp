@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -105,6 +106,8 @@ class Runtime {
   void handle(const render::WindowEvent& e, std::int64_t run_ns);
   void save_config();
   void draw();
+  // A panel edit: applied at once, logged once per edit (render::WindowEvent::settled).
+  void apply_panel_value(const render::WindowEvent& e);
 
   util::Logger& log_;
   Hooks hooks_;
@@ -121,6 +124,7 @@ class Runtime {
   bool quit_ = false;
   bool told_view_only_ = false;
   std::vector<render::WindowEvent> window_events_;
+  std::map<std::string, std::string> panel_drag_from_;  // a dragged key's value when its drag began
   std::vector<sim::PointerSample> samples_;
   std::vector<std::int64_t> received_;  // samples_' datagrams' receive times
   std::vector<input::ControlRequest> controls_;

@@ -48,11 +48,14 @@ class SimController {
 
   // Validates one "key=value" like the file does and applies it. Returns "" or the error
   // ("key: problem"; the caller adds where it came from). `source` names who set it in
-  // the log line of the change ("panel", "/curtain/set from 10.0.0.5:9000").
-  std::string apply_setting(const std::string& key, const std::string& value, const std::string& source = "setting");
+  // the log line of the change ("panel", "/curtain/set from 10.0.0.5:9000"); with
+  // `log_change` false the caller logs it (the panel logs a drag once, at its end).
+  std::string apply_setting(const std::string& key, const std::string& value, const std::string& source = "setting",
+                            bool log_change = true);
   // Applies a whole new config (a reload). A changed grid rebuilds the cloth; nothing
-  // restarts sim time. Every changed key is logged as "why: key: old → new".
-  void apply_config(const config::Config& config, const std::string& why);
+  // restarts sim time. Every changed key is logged as "why: key: old → new" (unless not
+  // `log_changes`).
+  void apply_config(const config::Config& config, const std::string& why, bool log_changes = true);
   void restart(const char* reason);
   void set_gravity(bool on);
   // See sim::Simulation::set_abandon_flag.
