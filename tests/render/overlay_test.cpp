@@ -216,3 +216,41 @@ TEST(Overlays, ColoursAndLineWidthComeFromTheConfig) {
 
 }  // namespace
 }  // namespace curtain::render
+
+namespace curtain::render {
+namespace {
+
+// Pixels in [x0, x1) × [y0, y1) of exactly one grey: a label's box (black at 170/255) over
+// the white page is 85.
+int count_grey(const RgbImage& image, int grey, int x0, int y0, int x1, int y1) {
+  int n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const std::uint8_t* p = pixel(image, x, y);
+      n += std::abs(p[0] - grey) <= 4 && std::abs(p[1] - grey) <= 4 && std::abs(p[2] - grey) <= 4;
+    }
+  return n;
+}
+
+// calibrate's second target sits at the top right corner, inset 10 %: its "2 of 4" would
+// run off the window to the right of it, so it is drawn to the left, whole.
+TEST(Overlays, CalibrationTextAtTheRightEdgeStaysInsideTheWindow) {
+  auto window = open_window(test_render_def(), 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view;
+  view.world_width = 640.0f;
+  view.world_height = 480.0f;
+  HudInfo hud;
+  hud.input.calibration.active = true;
+  hud.input.calibration.targets = {{64, 48}, {576, 48}, {576, 432}, {64, 432}};
+  hud.input.calibration.taken = 1;
+  for (int i = 0; i < kSettleFrames; ++i) window->draw(view, hud, {});
+  const auto image = draw_and_capture(*window, view, "calibration_right", hud);
+  ASSERT_TRUE(image.has_value());
+  constexpr int kBox = 85;
+  EXPECT_GT(count_grey(*image, kBox, 480, 30, 560, 60), 300) << "no \"2 of 4\" left of the target";
+  EXPECT_EQ(count_grey(*image, kBox, 600, 30, 640, 60), 0) << "a label runs to the window's right edge";
+}
+
+}  // namespace
+}  // namespace curtain::render
