@@ -177,11 +177,11 @@ bool OscDecoder::wrong_form(Dialect d, const Message& m, const Sender& sender) {
 }
 
 // A point of a built-in dialect, to the tracker if the mapping uses that joint (every
-// point of a dialect without joints). depth_m: the distance from the sensor, for the
-// gates, when the bridge sends one. held: the bridge sends nothing for a source that holds
+// point of a dialect without joints). depth: the distance from the sensor as sent and in
+// metres (for the gates), when the bridge sends one. held: the bridge sends nothing for a source that holds
 // still (TUIO).
 void OscDecoder::observe_point(Dialect d, const Sender& sender, std::string_view user, std::string_view joint, float x,
-                               float y, std::optional<float> depth_m, std::int64_t t, bool held) {
+                               float y, std::optional<Depth> depth, std::int64_t t, bool held) {
   if (has_joints(d) && !uses_joint(d, joint)) return;
   Observation o;
   o.dialect = d;
@@ -190,8 +190,12 @@ void OscDecoder::observe_point(Dialect d, const Sender& sender, std::string_view
   o.joint = joint;
   o.x = x;
   o.y = y;
-  o.z = depth_m.value_or(0.0f);
-  o.has_depth = depth_m.has_value();
+  o.has_depth = depth.has_value();
+  if (depth) {
+    o.z = depth->m;
+    o.z_sent = depth->sent;
+    o.z_unit = depth->unit;
+  }
   o.time_ns = t;
   o.held_while_silent = held;
   tracker_.observe(o);
@@ -224,7 +228,7 @@ bool OscDecoder::handle_synapse(const Message& m, const Sender& sender, std::int
     if (suffix != "_pos_screen") return true;  // curtain maps the screen coordinates
     const float depth = m.args[2].f * kSynapseDepthToM;
     if (joint == "torso") tracker_.observe_torso(Dialect::synapse, sender, "", depth, t);
-    observe_point(Dialect::synapse, sender, "", joint, m.args[0].f, m.args[1].f, depth, t);
+    observe_point(Dialect::synapse, sender, "", joint, m.args[0].f, m.args[1].f, Depth{m.args[2].f, depth, "mm"}, t);
     return true;
   }
   // Tuning echoes of Synapse and ofxSynapse ("/righthand_requiredlength ,f",
@@ -241,7 +245,7 @@ bool OscDecoder::handle_synapse(const Message& m, const Sender& sender, std::int
 // (Sensebloom/OSCeleton src/OSCeleton.cpp: jointPos, genOscMsg, genQCMsg, sendOSC;
 // gogo2/nuitrack-osceleton src/OSCSender.cpp: processSkeleton)
 
-void OscDecoder::osceleton_point(float& x, float& y, float& z_m, bool has_z) const {
+const char* OscDecoder::osceleton_point(float& x, float& y, float& z_m, bool has_z) const {
   const MappingDef& map = def_.mappings[static_cast<std::size_t>(Dialect::osceleton)];
   // OSCeleton's z is oz + mz·Z·7.8125/10000 (Z in mm); undo -mz and -oz first.
   const float z = has_z ? (z_m - map.z_offset) / map.z_multiplier : 0.0f;
@@ -254,9 +258,10 @@ void OscDecoder::osceleton_point(float& x, float& y, float& z_m, bool has_z) con
     x = (1280.0f - x) / 2560.0f;
     y = (960.0f - y) / 1920.0f;
     z_m = has_z ? z_m * kMmToM : 0.0f;
-  } else {
-    z_m = z * kOsceletonDepthToM;
+    return "mm";
   }
+  z_m = z * kOsceletonDepthToM;
+  return "normalised";
 }
 
 bool OscDecoder::handle_joint(const Message& m, const Sender& sender, std::int64_t t) {
@@ -277,9 +282,9 @@ bool OscDecoder::handle_joint(const Message& m, const Sender& sender, std::int64
     const std::string_view user = rest.substr(slash + 1);
     if (m.has_tags("fff")) {
       float x = m.args[0].f, y = m.args[1].f, z = m.args[2].f;
-      osceleton_point(x, y, z, true);
+      const char* unit = osceleton_point(x, y, z, true);
       if (joint == "torso") tracker_.observe_torso(Dialect::osceleton, sender, user, z, t);
-      observe_point(Dialect::osceleton, sender, user, joint, x, y, z, t);
+      observe_point(Dialect::osceleton, sender, user, joint, x, y, Depth{m.args[2].f, z, unit}, t);
       return true;
     }
     if (m.has_tags("ff")) {
@@ -296,9 +301,9 @@ bool OscDecoder::handle_joint(const Message& m, const Sender& sender, std::int64
     const std::string_view joint = m.args[0].s;
     const std::string user = std::to_string(m.args[1].i);
     float x = m.args[2].f, y = m.args[3].f, z = m.args[4].f;
-    osceleton_point(x, y, z, true);
+    const char* unit = osceleton_point(x, y, z, true);
     if (joint == "torso") tracker_.observe_torso(Dialect::osceleton, sender, user, z, t);
-    observe_point(Dialect::osceleton, sender, user, joint, x, y, z, t);
+    observe_point(Dialect::osceleton, sender, user, joint, x, y, Depth{m.args[4].f, z, unit}, t);
     return true;
   }
   if (m.has_tags("isfff")) {
@@ -308,7 +313,7 @@ bool OscDecoder::handle_joint(const Message& m, const Sender& sender, std::int64
     const std::string_view joint = m.args[1].s;
     const float depth = m.args[4].f * kMmToM;
     if (joint == "torso") tracker_.observe_torso(Dialect::nuitrack, sender, user, depth, t);
-    observe_point(Dialect::nuitrack, sender, user, joint, m.args[2].f, m.args[3].f, depth, t);
+    observe_point(Dialect::nuitrack, sender, user, joint, m.args[2].f, m.args[3].f, Depth{m.args[4].f, depth, "mm"}, t);
     return true;
   }
   if (m.has_tags("sff")) {
@@ -381,7 +386,8 @@ bool OscDecoder::handle_osceleton2(const Message& m, const Sender& sender, std::
     const std::string user = std::to_string(m.args[1].i) + "." + std::to_string(m.args[2].i);
     const float depth = m.args[5].f * kMmToM;
     if (joint == "torso") tracker_.observe_torso(Dialect::osceleton2, sender, user, depth, t);
-    observe_point(Dialect::osceleton2, sender, user, joint, m.args[3].f, m.args[4].f, depth, t);
+    observe_point(Dialect::osceleton2, sender, user, joint, m.args[3].f, m.args[4].f, Depth{m.args[5].f, depth, "mm"},
+                  t);
     return true;
   }
   if (m.address == "/osceleton2/hand") {
@@ -393,7 +399,7 @@ bool OscDecoder::handle_osceleton2(const Message& m, const Sender& sender, std::
     if (!confident(m.args[6].f)) return true;
     const std::string user = std::to_string(m.args[0].i) + "." + std::to_string(m.args[1].i);
     observe_point(Dialect::osceleton2, sender, user, m.args[2].i == 1 ? "hand_left" : "hand_right", m.args[3].f,
-                  m.args[4].f, m.args[5].f * kMmToM, t);
+                  m.args[4].f, Depth{m.args[5].f, m.args[5].f * kMmToM, "mm"}, t);
     return true;
   }
   if (m.address == "/osceleton2/face_rotation" || m.address == "/osceleton2/face_property") return true;
@@ -438,7 +444,7 @@ bool OscDecoder::handle_bodies(const Message& m, const Sender& sender, std::int6
     const std::string_view name = kAzureJoints[static_cast<std::size_t>(id)];
     const float depth = m.args[2].f * kMmToM;
     if (name == torso_joint(Dialect::azure)) tracker_.observe_torso(Dialect::azure, sender, body, depth, t);
-    observe_point(Dialect::azure, sender, body, name, m.args[0].f, m.args[1].f, depth, t);
+    observe_point(Dialect::azure, sender, body, name, m.args[0].f, m.args[1].f, Depth{m.args[2].f, depth, "mm"}, t);
     return true;
   }
   const bool with_state = m.has_tags("fffs");
@@ -446,7 +452,7 @@ bool OscDecoder::handle_bodies(const Message& m, const Sender& sender, std::int6
   if (with_state && m.args[3].s == "NotTracked") return true;
   const float depth = m.args[2].f * kKinectV2DepthToM;
   if (joint == "SpineMid") tracker_.observe_torso(Dialect::kinectv2, sender, body, depth, t);
-  observe_point(Dialect::kinectv2, sender, body, joint, m.args[0].f, m.args[1].f, depth, t);
+  observe_point(Dialect::kinectv2, sender, body, joint, m.args[0].f, m.args[1].f, Depth{m.args[2].f, depth, "m"}, t);
   return true;
 }
 
@@ -617,7 +623,7 @@ bool OscDecoder::handle_nimate(const Message& m, const Sender& sender, std::int6
   // Metres, Y up; the depth is the distance along z, whichever way NI mate points it.
   const float depth = std::fabs(m.args[2].f);
   if (*joint == torso_joint(Dialect::nimate)) tracker_.observe_torso(Dialect::nimate, sender, user, depth, t);
-  observe_point(Dialect::nimate, sender, user, *joint, m.args[0].f, m.args[1].f, depth, t);
+  observe_point(Dialect::nimate, sender, user, *joint, m.args[0].f, m.args[1].f, Depth{m.args[2].f, depth, "m"}, t);
   return true;
 }
 

@@ -121,6 +121,8 @@ bool OscDecoder::handle_custom(const Message& m, const Sender& sender, std::int6
       o.y = custom_points_[k][1];
       o.z = custom_points_[k][2] * c.z_to_m;
       o.has_depth = c.z_arg >= 0;
+      o.z_sent = custom_points_[k][2];
+      o.z_unit = "the bridge's";
       o.time_ns = t;
       tracker_.observe(o);
     }

@@ -175,6 +175,10 @@ const char* verdict_name(Verdict v) {
       return "accepted";
     case Verdict::gate:
       return "gate";
+    case Verdict::no_torso:
+      return "no_torso";
+    case Verdict::no_depth:
+      return "no_depth";
     case Verdict::disabled:
       return "disabled";
     case Verdict::invalid:
@@ -187,18 +191,31 @@ const char* verdict_name(Verdict v) {
   return "";
 }
 
+Verdict gate_verdict(const GateReading& gate) {
+  if (gate.open) return Verdict::accepted;
+  switch (gate.missing) {
+    case GateReading::Missing::torso:
+      return Verdict::no_torso;
+    case GateReading::Missing::depth:
+      return Verdict::no_depth;
+    case GateReading::Missing::nothing:
+      break;
+  }
+  return Verdict::gate;
+}
+
 GateReading SourceTracker::read_gate(const MappingDef& m, const Observation& o) const {
   switch (m.gate) {
     case GateMode::none:
       return {};
     case GateMode::depth:
-      if (!o.has_depth) return GateReading{false, false, 0.0f};
+      if (!o.has_depth) return GateReading{false, false, 0.0f, GateReading::Missing::depth};
       return GateReading{o.z >= m.gate_min_m && o.z <= m.gate_max_m, true, o.z};
     case GateMode::torso_distance: {
-      if (!o.has_depth) return GateReading{false, false, 0.0f};
+      if (!o.has_depth) return GateReading{false, false, 0.0f, GateReading::Missing::depth};
       const auto it = torsos_.find(identity(o.dialect, o.custom, o.sender, o.user, ""));
       if (it == torsos_.end() || std::llabs(o.time_ns - it->second.time_ns) > kTorsoFreshNs) {
-        return GateReading{false, false, 0.0f};
+        return GateReading{false, false, 0.0f, GateReading::Missing::torso};
       }
       const float in_front = it->second.depth_m - o.z;  // the hand is nearer the sensor
       return GateReading{in_front >= m.gate_min_m && in_front <= m.gate_max_m, true, in_front};
@@ -291,7 +308,7 @@ void SourceTracker::observe(const Observation& o) {
   sample.action = gate.open ? (o.action_given ? o.action : mapped_action(m, o.joint)) : sim::PointerAction::none;
   const bool queued = sink_.sample(sample);
   if (!queued) ++counters_.queue_dropped;
-  report(o, s.key, world, !queued ? Verdict::queue_full : gate.open ? Verdict::accepted : Verdict::gate, gate);
+  report(o, s.key, world, !queued ? Verdict::queue_full : gate_verdict(gate), gate);
 }
 
 void SourceTracker::remove(Dialect dialect, const Sender& sender, std::string_view user, std::string_view joint,

@@ -65,6 +65,13 @@ add_dependencies(curtain_sweep_tests curtain)
 curtain_warnings(curtain_sweep_tests)
 gtest_discover_tests(curtain_sweep_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 240)
 
+# curtain monitor's lines: the decoder into MonitorPrinter, in process.
+add_executable(curtain_monitor_printer_tests monitor_printer_test.cpp)
+target_link_libraries(curtain_monitor_printer_tests PRIVATE curtain_monitor_printer curtain_osc_encode curtain_test_support
+                      GTest::gtest_main)
+curtain_warnings(curtain_monitor_printer_tests)
+gtest_discover_tests(curtain_monitor_printer_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
 # curtain sweep --horizon: every window restarts from the reference (in process, no clock).
 add_executable(curtain_sweep_horizon_tests sweep_horizon_test.cpp)
 target_link_libraries(curtain_sweep_horizon_tests PRIVATE curtain_sweep GTest::gtest_main)

@@ -36,12 +36,18 @@ struct CheckingSink final : input::SourceSink, input::ControlSink, input::Observ
   std::string problem;
   void observed(const input::ObservationReport& r) override {
     if (!problem.empty()) return;
-    const bool reached_the_sim = r.verdict == input::Verdict::accepted || r.verdict == input::Verdict::gate;
+    const bool gated = r.verdict == input::Verdict::gate || r.verdict == input::Verdict::no_torso ||
+                       r.verdict == input::Verdict::no_depth;
+    const bool reached_the_sim = r.verdict == input::Verdict::accepted || gated;
     if (reached_the_sim && (r.source.empty() || !r.world || !std::isfinite(r.world->x) || !std::isfinite(r.world->y))) {
       problem = "an accepted observation without a source or a finite world position";
     }
     if (r.gate.measured && !std::isfinite(r.gate.value_m)) problem = "a non-finite gate reading";
-    if (r.verdict == input::Verdict::gate && r.gate.open) problem = "a gate verdict with the gate open";
+    if (gated && r.gate.open) problem = "a gate verdict with the gate open";
+    if (r.verdict == input::Verdict::gate && !r.gate.measured) problem = "a gate verdict without a reading";
+    if ((r.verdict == input::Verdict::no_torso || r.verdict == input::Verdict::no_depth) && r.gate.measured) {
+      problem = "no torso or no depth, yet a reading";
+    }
   }
   bool sample(const sim::PointerSample& s) override {
     if (problem.empty() && (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.strength))) {
@@ -133,8 +139,8 @@ using JsonType = StrictJson::Type;
 // The fields of each line kind, as docs/calibration.md ("curtain monitor") lists them;
 // `gate_m` is the one optional field (a sample whose gate measured).
 const std::vector<std::string_view>* documented_fields(std::string_view kind) {
-  static const std::vector<std::string_view> kSample = {"t",     "kind", "dialect", "source",   "sender", "user",
-                                                        "joint", "raw",  "world",   "accepted", "reason"};
+  static const std::vector<std::string_view> kSample = {"t",     "kind", "dialect",   "source", "sender",   "user",
+                                                        "joint", "raw",  "raw_units", "world",  "accepted", "reason"};
   static const std::vector<std::string_view> kMessage = {"t", "kind", "dialect", "address", "tags", "sender"};
   static const std::vector<std::string_view> kDatagram = {"t", "kind", "sender", "bytes", "address"};
   static const std::vector<std::string_view> kEvicted = {"t", "kind", "source"};
@@ -189,7 +195,9 @@ std::string monitor_line_problem(std::string_view line) {
   for (const std::string_view field : *fields) {
     if (!j.member(field)) return "a " + kind->text + " line without \"" + std::string(field) + "\"";
   }
-  const std::size_t optional_fields = kind->text == "sample" && j.member("gate_m") ? 1 : 0;
+  // A sample's gate: its mode and limits when the mapping has one, and its reading when measured.
+  const bool sample = kind->text == "sample";
+  const std::size_t optional_fields = (sample && j.member("gate") ? 3 : 0) + (sample && j.member("gate_m") ? 1 : 0);
   if (j.keys.size() != fields->size() + optional_fields) return "a " + kind->text + " line with an undocumented field";
   const StrictJson* t = j.member("t");
   if (!is(t, JsonType::number) || t->number < 0) return "a \"t\" that is not a time";
@@ -216,8 +224,21 @@ std::string monitor_line_problem(std::string_view line) {
     const StrictJson* reason = j.member("reason");
     if (!is(accepted, JsonType::boolean) || !is_string_or_null(reason)) return "a sample without a verdict";
     if (accepted->boolean != (reason->type == JsonType::null)) return "a sample whose accepted and reason disagree";
+    const StrictJson* units = j.member("raw_units");
+    if (!is(units, JsonType::array) || units->items.size() != 3 || units->items[0].type != JsonType::string ||
+        units->items[1].type != JsonType::string) {
+      return "raw_units that are not [x unit, y unit, z unit or null]";
+    }
+    // (A z the wire sent as NaN is null with its unit; no depth is null with no unit.)
+    if (units->items[2].type == JsonType::null && raw->items[2].type != JsonType::null) return "a z without a unit";
     const StrictJson* gate = j.member("gate_m");
     if (gate && gate->type != JsonType::number) return "a gate_m that is not a number";
+    const StrictJson* mode = j.member("gate");
+    if (gate && !mode) return "a gate_m without its gate";
+    if (mode && (!is(mode, JsonType::string) || !is(j.member("gate_min_m"), JsonType::number) ||
+                 !is(j.member("gate_max_m"), JsonType::number))) {
+      return "a gate without its mode and limits";
+    }
   } else if (kind->text == "unknown" || kind->text == "not_allowed") {
     if (!is_string_or_null(j.member("dialect"))) return "a dialect that is neither a name nor null";
   } else if (kind->text == "malformed" || kind->text == "oversized") {

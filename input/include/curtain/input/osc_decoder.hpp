@@ -171,9 +171,10 @@ class OscDecoder {
   bool wrong_form(Dialect d, const Message& m, const Sender& sender);
   bool uses_joint(Dialect d, std::string_view joint) const;
   void observe_point(Dialect d, const Sender& sender, std::string_view user, std::string_view joint, float x, float y,
-                     std::optional<float> depth_m, std::int64_t t, bool held = false);
+                     std::optional<Depth> depth, std::int64_t t, bool held = false);
   // OSCeleton's x, y (normalised or -xr mm) to its normalised form and depth in metres.
-  void osceleton_point(float& x, float& y, float& z_m, bool has_z) const;
+  // Returns the unit z was sent in: "mm" (-xr) or "normalised".
+  const char* osceleton_point(float& x, float& y, float& z_m, bool has_z) const;
   bool allowed(const std::vector<std::uint32_t>& list, std::uint32_t address) const;
 
   InputDef def_;

@@ -63,6 +63,11 @@ struct Observation {
   std::string_view joint;  // joint name ("" for TUIO and /curtain/pointer)
   float x = 0.0f, y = 0.0f, z = 0.0f;
   bool has_depth = false;  // z holds the distance from the sensor, in metres
+  // The depth as the bridge sent it, before its conversion to metres, in `z_unit` ("mm",
+  // "m", OSCeleton's "normalised", "the bridge's" for a custom table): what `curtain
+  // monitor` prints, so a technician sees the number on the wire.
+  float z_sent = 0.0f;
+  const char* z_unit = "";
   std::int64_t time_ns = 0;
   // Set by /curtain/pointer's optional 4th argument; otherwise the mapping decides: tear
   // for a joint in its tear_joints, else its action.
@@ -78,7 +83,9 @@ struct Observation {
 // What became of one observation, for `curtain monitor` and the raw-input overlay.
 enum class Verdict : std::uint8_t {
   accepted,      // a sample went to the cloth, acting
-  gate,          // a sample went to the cloth, but the gate is closed: it does nothing
+  gate,          // a sample went to the cloth, but the gate measured it outside its limits: it does nothing
+  no_torso,      // the same, the torso-distance gate having no fresh torso (none yet, or none for 1 s)
+  no_depth,      // the same, the gate needing a depth the bridge did not send
   disabled,      // the mapping is off (mapping.<dialect>.enabled = false)
   invalid,       // not finite, all zero (a lost joint), or no finite world position
   out_of_range,  // a world width or more outside the box: forged or broken
@@ -88,11 +95,24 @@ const char* verdict_name(Verdict v);
 
 // The gate's reading for one observation: the depth, or the distance in front of the
 // torso, against [gate_min_m, gate_max_m].
+// A depth from the wire: as the bridge sent it, in `unit`, and in metres (for the gates).
+struct Depth {
+  float sent = 0.0f;
+  float m = 0.0f;
+  const char* unit = "m";
+};
+
 struct GateReading {
+  enum class Missing : std::uint8_t { nothing, depth, torso };
   bool open = true;
   bool measured = false;  // `value` holds a reading (false: no gate, or no depth/torso)
   float value_m = 0.0f;
+  Missing missing = Missing::nothing;  // why a gate that wants a reading has none
 };
+
+// What a gate's reading makes of a sample: accepted when open, else gate, no_torso or
+// no_depth.
+Verdict gate_verdict(const GateReading& gate);
 
 struct ObservationReport {
   const Observation& observation;

@@ -1,5 +1,6 @@
 #include "curtain/app/monitor_printer.hpp"
 
+#include <algorithm>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -125,8 +126,18 @@ void MonitorPrinter::control_rejected(const input::ControlRequest& r) {
   message_line("not_allowed", m);
 }
 
+const input::MappingDef& MonitorPrinter::mapping_of(const input::Observation& o) const {
+  if (o.dialect == input::Dialect::custom && o.custom >= 0 &&
+      static_cast<std::size_t>(o.custom) < config_.input.custom.size()) {
+    return config_.input.custom[static_cast<std::size_t>(o.custom)].mapping;
+  }
+  const auto index = std::min(static_cast<std::size_t>(o.dialect), config_.input.mappings.size() - 1);
+  return config_.input.mappings[index];
+}
+
 void MonitorPrinter::observed(const input::ObservationReport& r) {
   const input::Observation& o = r.observation;
+  const input::MappingDef& mapping = mapping_of(o);
   util::JsonWriter j;
   j.begin_object();
   j.key("t").value(static_cast<double>(o.time_ns) * 1e-9, 12);
@@ -146,9 +157,19 @@ void MonitorPrinter::observed(const input::ObservationReport& r) {
   j.field("sender", sender_text(o.sender));
   j.field("user", wire_text(o.user));
   j.field("joint", wire_text(o.joint));
+  // As the bridge sent them: x and y in the units the mapping's ranges are in, z (the
+  // depth) before its conversion to metres.
   j.key("raw").begin_array().value(o.x, kFloatDigits).value(o.y, kFloatDigits);
   if (o.has_depth) {
-    j.value(o.z, kFloatDigits);
+    j.value(o.z_sent, kFloatDigits);
+  } else {
+    j.null();
+  }
+  j.end_array();
+  const char* xy_unit = input::coordinate_unit(o.dialect);
+  j.key("raw_units").begin_array().value(xy_unit).value(xy_unit);
+  if (o.has_depth) {
+    j.value(o.z_unit);
   } else {
     j.null();
   }
@@ -167,7 +188,14 @@ void MonitorPrinter::observed(const input::ObservationReport& r) {
   } else {
     j.value(input::verdict_name(r.verdict));
   }
-  if (r.gate.measured) j.key("gate_m").value(r.gate.value_m, kFloatDigits);
+  // The gate, as the raw-input overlay shows it: its mode and limits, and its reading
+  // (the depth, or the distance in front of the torso) when it has one.
+  if (mapping.gate != input::GateMode::none) {
+    j.field("gate", mapping.gate == input::GateMode::depth ? "depth" : "torso_distance");
+    j.key("gate_min_m").value(mapping.gate_min_m, kFloatDigits);
+    j.key("gate_max_m").value(mapping.gate_max_m, kFloatDigits);
+    if (r.gate.measured) j.key("gate_m").value(r.gate.value_m, kFloatDigits);
+  }
   j.end_object();
   emit(j.str());
 }

@@ -2,8 +2,9 @@
 // what became of each datagram. Line kinds (docs/calibration.md, "curtain monitor", has
 // every field):
 //
-//   sample       a decoded hand, cursor or pointer: raw [x, y, z], world [x, y] after the
-//                mapping (transform or ranges), accepted, and the reason when it is not
+//   sample       a decoded hand, cursor or pointer: raw [x, y, z] as sent and their units,
+//                world [x, y] after the mapping (transform or ranges), accepted, the
+//                reason when it is not, and the gate's mode, limits and reading
 //   unknown      a well-formed message no dialect uses (address, tags, sender)
 //   not_allowed  a message from a sender outside input.allow
 //   malformed    a datagram that is not valid OSC; oversized: over osc.max_datagram
@@ -55,6 +56,7 @@ class MonitorPrinter final : public input::SourceSink, public input::ControlSink
 
  private:
   void message_line(const char* kind, const input::UnrecognisedMessage& message);
+  const input::MappingDef& mapping_of(const input::Observation& o) const;
   void emit(const std::string& line);
 
   const config::Config& config_;

@@ -1,0 +1,122 @@
+// What `curtain monitor` says about a sample, in process: the datagrams a bridge sends go
+// through the decoder into MonitorPrinter, and each JSON line is read back. Why a hand
+// does nothing is named precisely (the gate's limits, no torso yet, no depth), and raw is
+// what was on the wire, in its units.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "curtain/app/monitor_printer.hpp"
+#include "curtain/input/osc_decoder.hpp"
+#include "curtain/input/osc_encode.hpp"
+#include "tests/support/config_with.hpp"
+#include "tests/support/json.hpp"
+
+namespace curtain::testing {
+namespace {
+
+class Monitor {
+ public:
+  explicit Monitor(const std::vector<std::string>& sets)
+      : config_(config_with(sets)),
+        printer_(config_, [this](std::string_view line) { lines_.emplace_back(line); }),
+        decoder_(config_.input, input::TrackerContext{}, printer_, printer_) {
+    decoder_.set_listener(&printer_);
+  }
+  // Decodes one datagram at `t_ms` and returns the sample lines it printed.
+  std::vector<Json> send(const input::OscMessage& message, int t_ms) {
+    const std::size_t before = lines_.size();
+    const input::Bytes bytes = message.bytes();
+    printer_.datagram(decoder_, bytes.data(), bytes.size(), input::Sender{0x7f000001, 50000, 12345},
+                      std::int64_t{t_ms} * 1'000'000);
+    std::vector<Json> samples;
+    for (std::size_t i = before; i < lines_.size(); ++i) {
+      Json j = Json::parse(lines_[i]);
+      if (j["kind"].string() == "sample") samples.push_back(std::move(j));
+    }
+    return samples;
+  }
+
+ private:
+  config::Config config_;
+  std::vector<std::string> lines_;
+  app::MonitorPrinter printer_;
+  input::OscDecoder decoder_;
+};
+
+input::OscMessage synapse(const char* joint, float x, float y, float z_mm) {
+  input::OscMessage m(std::string("/") + joint + "_pos_screen");
+  m.float32(x).float32(y).float32(z_mm);
+  return m;
+}
+
+// Synapse with the torso-distance gate: the hand's first samples, before any torso, are
+// "no_torso" (not "gate", which would say the hand was measured outside the limits); once
+// the torso is there, the reading and the limits are in the line.
+TEST(MonitorReasons, ATorsoGateBeforeTheTorsoSaysNoTorsoNotGate) {
+  Monitor monitor(
+      {"mapping.synapse.gate=\"torso_distance\"", "mapping.synapse.gate_min_m=0.2", "mapping.synapse.gate_max_m=0.8"});
+  const std::vector<Json> first = monitor.send(synapse("righthand", 320, 240, 2000), 0);
+  ASSERT_EQ(first.size(), 1u);
+  const Json& early = first[0];
+  EXPECT_FALSE(early["accepted"].boolean());
+  EXPECT_EQ(early["reason"].string(), "no_torso");
+  EXPECT_EQ(early["gate"].string(), "torso_distance");
+  EXPECT_NEAR(early["gate_min_m"].number(), 0.2, 1e-6);
+  EXPECT_NEAR(early["gate_max_m"].number(), 0.8, 1e-6);
+  EXPECT_FALSE(early.has("gate_m")) << "nothing was measured";
+
+  // The torso 2.5 m away, then the hand 0.5 m in front of it: inside [0.2, 0.8].
+  monitor.send(synapse("torso", 320, 240, 2500), 20);
+  const std::vector<Json> inside = monitor.send(synapse("righthand", 320, 240, 2000), 40);
+  ASSERT_EQ(inside.size(), 1u);
+  EXPECT_TRUE(inside[0]["accepted"].boolean());
+  EXPECT_TRUE(inside[0]["reason"].is_null());
+  EXPECT_NEAR(inside[0]["gate_m"].number(), 0.5, 1e-6);
+  // 0.05 m in front: measured, outside the limits.
+  const std::vector<Json> near = monitor.send(synapse("righthand", 320, 240, 2450), 60);
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_EQ(near[0]["reason"].string(), "gate");
+  EXPECT_NEAR(near[0]["gate_m"].number(), 0.05, 1e-6);
+}
+
+// raw is what the bridge sent, with its units: Synapse's depth in mm stays 2000, not 2.
+TEST(MonitorReasons, RawIsAsSentWithItsUnits) {
+  Monitor monitor({});
+  const std::vector<Json> s = monitor.send(synapse("righthand", 320, 240, 2000), 0);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0]["raw"][0].number(), 320);
+  EXPECT_EQ(s[0]["raw"][1].number(), 240);
+  EXPECT_EQ(s[0]["raw"][2].number(), 2000);
+  EXPECT_EQ(s[0]["raw_units"][0].string(), "depth-image px");
+  EXPECT_EQ(s[0]["raw_units"][2].string(), "mm");
+  EXPECT_FALSE(s[0].has("gate")) << "no gate configured, none in the line";
+  EXPECT_TRUE(s[0]["accepted"].boolean());
+
+  // KinectV2-OSC sends metres: 2.0 stays 2.0, in m.
+  input::OscMessage hand("/bodies/1/joints/HandRight");
+  hand.float32(0.1f).float32(0.2f).float32(2.0f).string("Tracked");
+  const std::vector<Json> k = monitor.send(hand, 20);
+  ASSERT_EQ(k.size(), 1u);
+  EXPECT_NEAR(k[0]["raw"][2].number(), 2.0, 1e-6);
+  EXPECT_EQ(k[0]["raw_units"][2].string(), "m");
+}
+
+// A depth gate on a bridge that sends no depth (OSCeleton -k: x and y only): "no_depth".
+TEST(MonitorReasons, ADepthGateWithoutADepthSaysNoDepth) {
+  Monitor monitor(
+      {"mapping.osceleton.gate=\"depth\"", "mapping.osceleton.gate_min_m=0.5", "mapping.osceleton.gate_max_m=3"});
+  input::OscMessage joint("/joint");
+  joint.string("r_hand").float32(0.4f).float32(0.5f);
+  const std::vector<Json> s = monitor.send(joint, 0);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0]["reason"].string(), "no_depth");
+  EXPECT_EQ(s[0]["gate"].string(), "depth");
+  EXPECT_NEAR(s[0]["gate_max_m"].number(), 3.0, 1e-6);
+  EXPECT_TRUE(s[0]["raw"][2].is_null());
+  EXPECT_TRUE(s[0]["raw_units"][2].is_null());
+}
+
+}  // namespace
+}  // namespace curtain::testing
