@@ -465,6 +465,107 @@ std::optional<Edit> plan(const TextMap& map, const toml::table& root, const KeyP
   return e;
 }
 
+// ---- Notes above keys, and keys turned into comments.
+
+// The lines [first, last] (1-based) of the statement writing `key` on lines of its own
+// (`key = value`, the value perhaps spanning lines). nullopt when the key is not in the
+// text; `cannot` is set when it is, but not as such a statement (in an inline table's
+// braces, or somewhere find_place refuses), where no comment can go.
+struct StatementLines {
+  std::size_t first = 0, last = 0;
+};
+std::optional<StatementLines> statement_lines(const TextMap& map, const toml::table& root, const KeyPath& key,
+                                              bool& cannot) {
+  std::string why;
+  const std::optional<Place> place = find_place(root, key, why);
+  cannot = !place.has_value();
+  if (!place || !place->value) return std::nullopt;
+  const toml::source_region& r = place->value->source();
+  cannot = true;
+  if (place->in_braces || r.begin.line < 1 || r.end.line < r.begin.line || r.end.line > map.lines()) {
+    return std::nullopt;
+  }
+  KeyReader reader(map.text(), map.line_start(r.begin.line));
+  reader.skip_space();
+  const std::optional<KeyPath> parts = reader.key();
+  if (!parts || !reader.take('=') || parts->size() > key.size() ||
+      !std::equal(parts->rbegin(), parts->rend(), key.rbegin())) {
+    return std::nullopt;
+  }
+  cannot = false;
+  return StatementLines{r.begin.line, r.end.line};
+}
+
+// A comment's text on one line: control characters (a newline above all) become spaces.
+std::string comment_text(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  }
+  return out;
+}
+
+std::string indent_of(const TextMap& map, std::size_t line) {
+  const std::string_view rest = map.text().substr(map.line_start(line));
+  return std::string(rest.substr(0, std::min(rest.find_first_not_of(" \t"), rest.size())));
+}
+
+// "# " + note on the line above `key`'s statement, or in place of an earlier note there.
+void write_note(std::string& text, const KeyPath& key, const std::string& note, const std::string& marker) {
+  std::string error;
+  const std::optional<toml::table> root = parse_toml(text, error);
+  if (!root) return;  // the final check says why
+  const TextMap map(text);
+  bool cannot = false;
+  const std::optional<StatementLines> lines = statement_lines(map, *root, key, cannot);
+  if (!lines) return;
+  const std::string indent = indent_of(map, lines->first);
+  const std::string line = indent + "# " + comment_text(note);
+  if (lines->first > 1 && !marker.empty()) {
+    const std::size_t above = lines->first - 1;
+    const std::size_t start = map.line_start(above);
+    std::size_t end = map.line_end(above);
+    if (end > start && text[end - 1] == '\r') --end;
+    const std::string_view previous = std::string_view(text).substr(start, end - start);
+    const std::size_t lead = std::min(previous.find_first_not_of(" \t"), previous.size());
+    if (previous.substr(lead).starts_with("# " + comment_text(marker))) {
+      text.replace(start, end - start, line);
+      return;
+    }
+  }
+  text.insert(map.line_start(lines->first), line + map.eol());
+}
+
+// `key`'s statement as comments: "# " before each of its lines, "  # " + note after the
+// last. False when the key is in the text but cannot be commented out.
+bool comment_out_key(std::string& text, const KeyPath& key, const std::string& note, bool& done) {
+  done = false;
+  std::string error;
+  const std::optional<toml::table> root = parse_toml(text, error);
+  if (!root) return true;  // the final check says why
+  const TextMap map(text);
+  bool cannot = false;
+  const std::optional<StatementLines> lines = statement_lines(map, *root, key, cannot);
+  if (!lines) return !cannot;
+  std::size_t end = map.line_end(lines->last);
+  if (end > map.line_start(lines->last) && text[end - 1] == '\r') --end;
+  if (!note.empty()) text.insert(end, "  # " + comment_text(note));
+  for (std::size_t line = lines->last; line >= lines->first; --line) {
+    text.insert(map.line_start(line) + indent_of(map, line).size(), "# ");
+  }
+  done = true;
+  return true;
+}
+
+void erase_value(toml::table& root, const KeyPath& key) {
+  toml::table* t = &root;
+  for (std::size_t i = 0; i + 1 < key.size() && t; ++i) {
+    toml::node* next = t->get(key[i]);
+    t = next ? next->as_table() : nullptr;
+  }
+  if (t) t->erase(key.back());
+}
+
 // ---- Checking what would be written.
 
 bool same_scalar(const toml::node& a, const toml::node& b) {
@@ -569,6 +670,13 @@ std::string listed(const KeyChanges& changes) {
 }  // namespace
 
 TextUpdate update_toml_text(std::string_view text, const KeyChanges& changes) {
+  TextEdits edits;
+  edits.set = changes;
+  return edit_toml_text(text, edits);
+}
+
+TextUpdate edit_toml_text(std::string_view text, const TextEdits& edits) {
+  const KeyChanges& changes = edits.set;
   std::string error;
   const std::optional<toml::table> original = parse_toml(text, error);
   if (!original) return refused("it is not valid TOML (" + error + ")");
@@ -589,16 +697,31 @@ TextUpdate update_toml_text(std::string_view text, const KeyChanges& changes) {
     if (!edit) return refused(error);
     now.replace(edit->at, edit->erase, edit->insert);
   }
-  // What is written must read back as the old document with the new values set.
+  if (!edits.note.empty()) {
+    for (const NewValue& n : values) write_note(now, n.key, edits.note, edits.note_marker);
+  }
+  TextUpdate u;
+  std::vector<KeyPath> gone;
+  for (const std::string& name : edits.comment_out) {
+    bool done = false;
+    const KeyPath key = split_key(name);
+    if (!comment_out_key(now, key, edits.comment_out_note, done)) u.left.push_back(name);
+    if (done) {
+      gone.push_back(key);
+      u.commented_out.push_back(name);
+    }
+  }
+  // What is written must read back as the old document with the new values set (and the
+  // commented-out ones gone), and nothing else changed.
   const std::optional<toml::table> written = parse_toml(now, error);
   if (!written) return refused("the text written would not be valid TOML (" + error + ")");
   toml::table expected = *original;
   for (const NewValue& n : values) set_value(expected, n.key, *n.holder.get("v"));
+  for (const KeyPath& key : gone) erase_value(expected, key);
   if (const auto diff = first_difference(expected, *written, "")) {
     return refused("the text written would not read back as the old values and the new ones (it differs at " +
                    (diff->empty() ? std::string("the top") : *diff) + ")");
   }
-  TextUpdate u;
   u.ok = true;
   u.text = std::move(now);
   return u;
@@ -618,6 +741,13 @@ SaveResult save_config(const std::string& path, const Config& started, const Con
 }
 
 SaveResult save_keys(const std::string& path, const KeyChanges& changes) {
+  TextEdits edits;
+  edits.set = changes;
+  return save_edits(path, edits);
+}
+
+SaveResult save_edits(const std::string& path, const TextEdits& edits) {
+  const KeyChanges& changes = edits.set;
   SaveResult r;
   r.changed = changes.size();
   std::string read_error;
@@ -626,11 +756,13 @@ SaveResult save_keys(const std::string& path, const KeyChanges& changes) {
     r.error = read_error + ": nothing saved (" + listed(changes) + ")";
     return r;
   }
-  const TextUpdate updated = update_toml_text(text, changes);
+  const TextUpdate updated = edit_toml_text(text, edits);
   if (!updated.ok) {
     r.error = path + " was left as it is, because " + updated.error + ": nothing saved (" + listed(changes) + ")";
     return r;
   }
+  r.left = updated.left;
+  r.commented_out = updated.commented_out;
   // A read-only file (write_file refuses it) or one that cannot be written is left alone.
   std::string error;
   if (util::write_file(path, updated.text, error)) {

@@ -117,12 +117,16 @@ double worst_gap_over_image(const input::Homography& fitted) {
   return worst;
 }
 
+// The transform goes in with a comment saying what it is (the dialect, when, the
+// residual); the keys it replaces (the ranges and mirror) stay as comments, to restore
+// by hand; every other line stays as it was.
 TEST(Calibrate, FromARecordingWritesTheTransformIntoTheConfigKeepingItsComments) {
   const std::string session = write_session(visitor(), 7000);
   const std::string config = unique("venue.toml");
   {
     std::ofstream out(config);
-    out << "# the venue's config: this comment stays\n[mapping.kinectv2]\nmirror = true  # the sensor faces the wall\n";
+    out << "# the venue's config: this comment stays\n[mapping.kinectv2]\nmirror = true  # the sensor faces the wall\n"
+           "x_min = -1.0\nx_max = 1.0\ngate = \"none\"\n";
   }
   const ProcessResult r =
       run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--config", config, "--session", session}, 60s);
@@ -133,9 +137,24 @@ TEST(Calibrate, FromARecordingWritesTheTransformIntoTheConfigKeepingItsComments)
   ASSERT_TRUE(fitted) << r.out;
   EXPECT_LT(worst_gap_over_image(*fitted), 5.0) << "px, over the whole image";
   const std::string written = read_file(config);
-  EXPECT_NE(written.find("# the venue's config: this comment stays"), std::string::npos) << written;
-  EXPECT_NE(written.find("mirror = true  # the sensor faces the wall"), std::string::npos) << written;
-  EXPECT_NE(written.find("transform = ["), std::string::npos) << written;
+  EXPECT_EQ(written.rfind("# the venue's config: this comment stays\n[mapping.kinectv2]\n", 0), 0u) << written;
+  EXPECT_NE(
+      written.find("\n# mirror = true  # the sensor faces the wall  # replaced by transform (curtain calibrate, "),
+      std::string::npos)
+      << written;
+  EXPECT_NE(written.find("\n# x_min = -1.0  # replaced by transform"), std::string::npos) << written;
+  EXPECT_NE(written.find("\n# x_max = 1.0  # replaced by transform"), std::string::npos) << written;
+  EXPECT_NE(written.find("\ngate = \"none\"\n"), std::string::npos) << written;
+  const std::size_t note = written.find("\n# curtain calibrate --dialect kinectv2, 20");
+  ASSERT_NE(note, std::string::npos) << written;
+  const std::size_t key = written.find("\ntransform = [", note);
+  ASSERT_NE(key, std::string::npos) << written;
+  const std::string note_line = written.substr(note + 1, key - note - 1);
+  EXPECT_NE(note_line.find(" UTC: 4 points, residual "), std::string::npos) << note_line;
+  EXPECT_NE(note_line.find(" px RMS, "), std::string::npos) << note_line;
+  EXPECT_NE(r.err.find("commented out mapping.kinectv2.x_min, mapping.kinectv2.x_max, mapping.kinectv2.mirror in "),
+            std::string::npos)
+      << r.err;
   // The written file loads, and the run maps through the transform.
   EXPECT_EQ(run_process({curtain_bin(), "check-config", config}).exit_code, 0);
 }
@@ -161,6 +180,8 @@ TEST(Calibrate, IntoAnInlineTableThroughALinkedConfigBesideAPlantedTmpLink) {
   EXPECT_EQ(written.rfind("# the venue\n[mapping]\nkinectv2 = { mirror = true, transform = [", 0), 0u) << written;
   EXPECT_NE(written.find("] }  # faces the wall\n"), std::string::npos) << written;
   EXPECT_EQ(run_process({curtain_bin(), "check-config", link}).exit_code, 0) << written;
+  // An inline table takes no comment: mirror stays, and the log says so.
+  EXPECT_NE(r.err.find("left mapping.kinectv2.mirror in "), std::string::npos) << r.err;
   EXPECT_TRUE(std::filesystem::is_symlink(link));
   EXPECT_EQ(read_file(victim), "precious\n");
 }
@@ -217,7 +238,9 @@ TEST(Calibrate, LiveFromALibloClientIntoANewFile) {
   ASSERT_TRUE(fitted) << r.out;
   EXPECT_LT(worst_gap_over_image(*fitted), 5.0);
   const std::string written = read_file(out);
-  EXPECT_EQ(written.find("[mapping.kinectv2]\ntransform = ["), 0u) << written;
+  EXPECT_EQ(written.find("[mapping.kinectv2]\n# curtain calibrate --dialect kinectv2, "), 0u) << written;
+  EXPECT_NE(written.find(" UTC: 4 points, residual "), std::string::npos) << written;
+  EXPECT_NE(written.find("\ntransform = ["), std::string::npos) << written;
 }
 
 TEST(Calibrate, NoHandMeansNoFitAndExitOne) {

@@ -256,6 +256,76 @@ TEST(ConfigSave, ATopLevelKeyGoesAfterTheTopLevelKeysOrBeforeTheFirstTable) {
   EXPECT_EQ(updated("# only a comment", {{"version", "2"}}), "# only a comment\nversion = 2\n");
 }
 
+// ---- Notes and keys commented out (calibrate's transform and the ranges it replaces).
+
+TextEdits calibration_edits(const std::string& note) {
+  TextEdits e;
+  e.set = {{"mapping.kinectv2.transform", kTransform}};
+  e.note = note;
+  e.note_marker = "curtain calibrate";
+  e.comment_out = {"mapping.kinectv2.x_min", "mapping.kinectv2.x_max", "mapping.kinectv2.y_min",
+                   "mapping.kinectv2.y_max", "mapping.kinectv2.mirror"};
+  e.comment_out_note = "replaced by transform";
+  return e;
+}
+
+TEST(ConfigSaveEdits, TheRangesBecomeCommentsAndTheTransformGetsItsNote) {
+  const std::string text =
+      "# venue\n[mapping.kinectv2]\nx_min = -1.2  # left wall\n  x_max = 1.2\ngate = \"depth\"\n"
+      "y_min = 0.9\n[cloth]\nrows = 40\n";
+  const TextUpdate u = edit_toml_text(text, calibration_edits("curtain calibrate, 2026-01-01: residual 0.5 px"));
+  ASSERT_TRUE(u.ok) << u.error;
+  EXPECT_EQ(u.text,
+            "# venue\n[mapping.kinectv2]\n# x_min = -1.2  # left wall  # replaced by transform\n"
+            "  # x_max = 1.2  # replaced by transform\ngate = \"depth\"\n# y_min = 0.9  # replaced by transform\n"
+            "# curtain calibrate, 2026-01-01: residual 0.5 px\ntransform = " +
+                kTransform + "\n[cloth]\nrows = 40\n");
+  EXPECT_EQ(u.commented_out,
+            (std::vector<std::string>{"mapping.kinectv2.x_min", "mapping.kinectv2.x_max", "mapping.kinectv2.y_min"}));
+  EXPECT_TRUE(u.left.empty());
+  const toml::table t = parsed(u.text);
+  EXPECT_EQ(value_at(t, "mapping.kinectv2.x_min"), "<missing>");
+  EXPECT_EQ(value_at(t, "mapping.kinectv2.gate"), value_text("\"depth\""));
+  EXPECT_EQ(value_at(t, "cloth.rows"), "40");
+
+  // Calibrated again: the note is replaced, not stacked, and nothing more is commented.
+  const TextUpdate again = edit_toml_text(u.text, calibration_edits("curtain calibrate, 2026-02-02: residual 0.3 px"));
+  ASSERT_TRUE(again.ok) << again.error;
+  EXPECT_EQ(again.text.find("2026-01-01"), std::string::npos) << again.text;
+  EXPECT_NE(again.text.find("# curtain calibrate, 2026-02-02: residual 0.3 px\ntransform = "), std::string::npos)
+      << again.text;
+  EXPECT_TRUE(again.commented_out.empty());
+  EXPECT_EQ(again.text.size(), u.text.size());
+}
+
+TEST(ConfigSaveEdits, ANewFileGetsTheNoteAboveTheKeyInANewTable) {
+  const TextUpdate u = edit_toml_text("", calibration_edits("curtain calibrate --dialect kinectv2"));
+  ASSERT_TRUE(u.ok) << u.error;
+  EXPECT_EQ(u.text, "[mapping.kinectv2]\n# curtain calibrate --dialect kinectv2\ntransform = " + kTransform + "\n");
+  EXPECT_TRUE(u.commented_out.empty());
+}
+
+TEST(ConfigSaveEdits, KeysInAnInlineTableAreLeftAndSaidSo) {
+  const std::string text = "[mapping]\nkinectv2 = { x_min = -1.0, x_max = 1.0 }\n";
+  const TextUpdate u = edit_toml_text(text, calibration_edits("curtain calibrate"));
+  ASSERT_TRUE(u.ok) << u.error;
+  EXPECT_EQ(u.left, (std::vector<std::string>{"mapping.kinectv2.x_min", "mapping.kinectv2.x_max"}));
+  EXPECT_EQ(value_at(parsed(u.text), "mapping.kinectv2.x_min"), "-1.0");
+  EXPECT_EQ(value_at(parsed(u.text), "mapping.kinectv2.transform"), value_text(kTransform));
+}
+
+TEST(ConfigSaveEdits, DottedKeysAndCrlfLinesAndAMultiLineValue) {
+  const std::string text = "[mapping]\r\nkinectv2.x_min = -1.0\r\nkinectv2.joints = [\r\n  \"HandRight\",\r\n]\r\n";
+  TextEdits e = calibration_edits("curtain calibrate");
+  e.comment_out.push_back("mapping.kinectv2.joints");
+  const TextUpdate u = edit_toml_text(text, e);
+  ASSERT_TRUE(u.ok) << u.error;
+  EXPECT_EQ(u.text,
+            "[mapping]\r\n# kinectv2.x_min = -1.0  # replaced by transform\r\n# kinectv2.joints = [\r\n  # "
+            "\"HandRight\",\r\n# ]  # replaced by transform\r\n# curtain calibrate\r\nkinectv2.transform = " +
+                kTransform + "\r\n");
+}
+
 // ---- save_keys: the file around the text.
 
 class ConfigSaveFile : public ::testing::Test {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -135,6 +136,38 @@ void print_line(const std::string& line) {
 std::string transform_text(const input::Homography& h) {
   config::Value v = std::vector<double>(h.begin(), h.end());
   return config::format_value(v);
+}
+
+// "2026-12-20 17:50 UTC", now.
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M UTC", &utc);
+  return text;
+}
+
+std::string joined(const std::vector<std::string>& keys) {
+  std::string out;
+  for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
+
+// The transform with a note saying what it is, when and how well it was fitted, and the
+// keys it replaces (the ranges and mirror) turned into comments.
+config::TextEdits calibration_edits(const Target& target, const std::string& dialect, const std::string& residual,
+                                    const std::string& transform) {
+  const std::string date = utc_now();
+  config::TextEdits e;
+  e.set = {{target.key_prefix + "transform", transform}};
+  e.note_marker = "curtain calibrate";
+  e.note = "curtain calibrate --dialect " + dialect + ", " + date + ": " + residual;
+  for (const char* replaced : {"x_min", "x_max", "y_min", "y_max", "mirror"}) {
+    e.comment_out.push_back(target.key_prefix + replaced);
+  }
+  e.comment_out_note = "replaced by transform (curtain calibrate, " + date + ")";
+  return e;
 }
 
 }  // namespace
@@ -335,16 +368,25 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
   }
   const std::string key = target->key_prefix + "transform";
   const std::string text = transform_text(fit->h);
-  log.info(util::format_text(
-      "fit from %zu points: residual %.2f px RMS, %.2f px at worst%s", calibrator.pairs().size(), fit->rms_px,
-      fit->max_px, calibrator.pairs().size() == 4 ? " (four points fit exactly; --points 9 measures the error)" : ""));
-  const config::SaveResult saved = config::save_keys(write_to, {{key, text}});
+  const std::string residual = util::format_text(
+      "%zu points, residual %.2f px RMS, %.2f px at worst%s", calibrator.pairs().size(), fit->rms_px, fit->max_px,
+      calibrator.pairs().size() == 4 ? " (four points fit exactly; --points 9 measures the error)" : "");
+  log.info("fit from " + residual);
+  const config::SaveResult saved = config::save_edits(write_to, calibration_edits(*target, o.dialect, residual, text));
   if (!saved.ok) {
     log.error("calibrate: " + saved.error);
     print_line(key + " = " + text);
     return 1;
   }
   log.info("wrote " + key + " to " + saved.path + (saved.path != write_to ? " (" + write_to + " is read-only)" : ""));
+  if (!saved.commented_out.empty()) {
+    log.info("commented out " + joined(saved.commented_out) + " in " + saved.path +
+             ": the transform replaces them (their lines stay, to restore by hand)");
+  }
+  if (!saved.left.empty()) {
+    log.warn("left " + joined(saved.left) + " in " + saved.path +
+             " as they are (an inline table takes no comments); the transform replaces them all the same");
+  }
   print_line(key + " = " + text);
   return 0;
 }
