@@ -339,6 +339,33 @@ std::string printed(const toml::node& node) {
   return s.str();
 }
 
+// calibrate's edits on the same text: the transform with its note, and the keys it
+// replaces turned into comments. Accepted, the text reads back with the transform, and
+// without every key it says it commented out.
+std::string check_calibration_edits(std::string_view text) {
+  config::TextEdits e;
+  e.set = {{"mapping.kinectv2.transform", "[2.0, 0.0, 10.0, 0.0, 2.0, 20.0, 0.0, 0.0, 1.0]"}};
+  e.note = "curtain calibrate --dialect kinectv2, 2026-01-01 00:00 UTC: 4 points";
+  e.note_marker = "curtain calibrate";
+  e.comment_out = {"mapping.kinectv2.x_min", "mapping.kinectv2.y_max", "mapping.kinectv2.mirror", "cloth.rows"};
+  e.comment_out_note = "replaced by transform";
+  const config::TextUpdate u = config::edit_toml_text(text, e);
+  if (!u.ok) return u.error.empty() ? "the saver refused calibrate's edits without a reason" : "";
+  try {
+    const toml::table written = toml::parse(u.text);
+    if (!written.at_path("mapping.kinectv2.transform").node()) return "calibrate's edits lost the transform";
+    for (const std::string& key : u.commented_out) {
+      if (written.at_path(key).node()) return "a key commented out is still a key: " + key;
+    }
+    for (const std::string& key : u.left) {
+      if (!written.at_path(key).node()) return "a key left as it was is gone: " + key;
+    }
+  } catch (const toml::parse_error& error) {
+    return "calibrate's edits wrote text that is not TOML: " + std::string(error.description());
+  }
+  return "";
+}
+
 // The saver on the same text, as `s` and calibrate would write into it: it writes TOML
 // that reads back with every new value (update_toml_text checks the old ones itself), or
 // it refuses with a printable reason. Text that is not TOML is always refused.
@@ -372,7 +399,7 @@ std::string check_saver(std::string_view text) {
   } catch (const toml::parse_error& e) {
     return "the saver wrote text that is not TOML: " + std::string(e.description());
   }
-  return "";
+  return check_calibration_edits(text);
 }
 
 // The first byte picks the path: even, the rest is a TOML file (also given to the saver);
