@@ -72,6 +72,12 @@ target_link_libraries(curtain_monitor_printer_tests PRIVATE curtain_monitor_prin
 curtain_warnings(curtain_monitor_printer_tests)
 gtest_discover_tests(curtain_monitor_printer_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 
+# The sweep's report (stage table, CSV, recommendation) on hand-made results, in process.
+add_executable(curtain_sweep_report_tests sweep_report_test.cpp)
+target_link_libraries(curtain_sweep_report_tests PRIVATE curtain_sweep curtain_test_support GTest::gtest_main)
+curtain_warnings(curtain_sweep_report_tests)
+gtest_discover_tests(curtain_sweep_report_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
 # curtain sweep --horizon: every window restarts from the reference (in process, no clock).
 add_executable(curtain_sweep_horizon_tests sweep_horizon_test.cpp)
 target_link_libraries(curtain_sweep_horizon_tests PRIVATE curtain_sweep GTest::gtest_main)

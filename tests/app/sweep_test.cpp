@@ -19,17 +19,24 @@ struct Row {
       torn_mismatch;
   std::string finite;
   double horizon_s, windows, worst_rms_error, worst_max_error, worst_torn_mismatch;
-  // Wall ns per simulated second of each part of the substep (tear_test: nan for K = 1).
+  // Wall ns per simulated second of each part of the substep (an empty field, read as
+  // NaN here, is a part not measured: the tear test for K = 1).
   double input_ns, pointers_ns, integrate_ns, relax_ns, tear_test_ns, bounds_ns;
-  double asleep_fraction;  // of a run with the config's sim.sleep (on by default)
+  double asleep_fraction;  // of a run with the config's sim.sleep (on by default; empty when off)
 };
 
 constexpr std::size_t kColumns = 23;
 
+// Every field, empty ones (at the end too) included.
 std::vector<std::string> split(const std::string& line, char by) {
-  std::vector<std::string> parts;
-  std::stringstream in(line);
-  for (std::string part; std::getline(in, part, by);) parts.push_back(part);
+  std::vector<std::string> parts(1);
+  for (const char c : line) {
+    if (c == by) {
+      parts.emplace_back();
+    } else {
+      parts.back() += c;
+    }
+  }
   return parts;
 }
 
@@ -47,7 +54,8 @@ std::vector<Row> read_csv(const std::string& path) {
     const std::vector<std::string> f = split(line, ',');
     EXPECT_EQ(f.size(), kColumns) << line;
     if (f.size() != kColumns) continue;
-    auto d = [&](std::size_t i) { return std::stod(f[i]); };
+    auto d = [&](std::size_t i) { return f[i].empty() ? std::nan("") : std::stod(f[i]); };
+    for (const std::string& field : f) EXPECT_EQ(field.find("nan"), std::string::npos) << line;
     rows.push_back(Row{d(0),  d(1),  d(2),  d(3),  d(4),  d(5),  d(6),  d(7),  d(8),  d(9),  f[10], d(11),
                        d(12), d(13), d(14), d(15), d(16), d(17), d(18), d(19), d(20), d(21), d(22)});
   }
@@ -105,7 +113,13 @@ TEST_F(SweepSettle, WritesOneRowPerSettingInOrder) {
     EXPECT_GT(r.relax_ns, 0.0);
     EXPECT_GE(r.integrate_ns, 0.0);
     EXPECT_GE(r.bounds_ns, 0.0);
-    EXPECT_EQ(std::isnan(r.tear_test_ns), r.iterations == 1) << "no estimate without a second pass";
+    // No estimate without a second pass; with one, a cost or nothing (timing noise), never below 0.
+    if (r.iterations == 1) {
+      EXPECT_TRUE(std::isnan(r.tear_test_ns));
+    }
+    if (!std::isnan(r.tear_test_ns)) {
+      EXPECT_GT(r.tear_test_ns, 0.0);
+    }
     // One second of a cloth falling from rest: it never stays still for sim.sleep_after_s.
     EXPECT_EQ(r.asleep_fraction, 0.0);
   }
@@ -130,6 +144,9 @@ TEST_F(SweepSettle, PrintsTheFrontAndTheRecommendation) {
   EXPECT_NE(result_.out.find("reference: h=1.25 ms K=50"), std::string::npos) << result_.out;
   EXPECT_NE(result_.out.find("cheapest within the error budget:"), std::string::npos) << result_.out;
   EXPECT_NE(result_.out.find("most accurate within the cost budget:"), std::string::npos) << result_.out;
+  EXPECT_NE(result_.out.find("\n      sim.timestep_ms = "), std::string::npos) << "lines to paste: " << result_.out;
+  EXPECT_NE(result_.out.find("\n      sim.iterations = "), std::string::npos) << result_.out;
+  EXPECT_EQ(result_.out.find("nan"), std::string::npos) << result_.out;
   EXPECT_NE(result_.err.find("sweep: run 4 of 4"), std::string::npos) << "progress is logged per run";
 }
 
@@ -180,6 +197,48 @@ TEST(SweepConvergence, SmoothProfileConvergesOnShortHorizons) {
   EXPECT_LT(rows[0].rms_error, 5.0);
   EXPECT_NE(r.out.find("20 windows of 0.5 s"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("where the time goes"), std::string::npos) << r.out;
+}
+
+// A scene with hands and no --horizon: compared over 0.3 s windows, and the log says why
+// (whole runs with hands part for good whatever the setting).
+TEST(SweepHands, WithoutAHorizonItComparesOverWindowsAndSaysWhy) {
+  const std::string dir = temp_dir("sweep-hands");
+  const ProcessResult r = sweep(
+      {"--scene", "hands", "--seconds", "1.2", "--timesteps-ms", "5,15", "--iterations", "2", "--csv", dir + "/s.csv"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<Row> rows = read_csv(dir + "/s.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  for (const Row& row : rows) {
+    EXPECT_EQ(row.horizon_s, 0.3);
+    EXPECT_EQ(row.windows, 4);
+  }
+  EXPECT_NE(r.err.find("compared over 0.3 s windows (the default with hands"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("whole runs with hands part for good whatever the setting"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("4 windows of 0.3 s"), std::string::npos) << r.out;
+}
+
+// --horizon 0 asks for whole runs with hands: they are measured, but nothing is
+// recommended from them, and the report says why.
+TEST(SweepHands, WholeRunsWithHandsGetNoRecommendation) {
+  const std::string dir = temp_dir("sweep-hands-whole");
+  const ProcessResult r = sweep({"--scene", "hands", "--seconds", "0.6", "--timesteps-ms", "15", "--iterations", "2",
+                                 "--horizon", "0", "--csv", dir + "/s.csv"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_csv(dir + "/s.csv").at(0).horizon_s, 0);
+  EXPECT_NE(r.out.find("recommendation: none. These are whole runs with hands, and whole runs with hands part for "
+                       "good whatever the setting"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("sim.timestep_ms = "), std::string::npos) << r.out;
+}
+
+// No window fits: with hands, whole runs are not the fallback; it refuses, saying why.
+TEST(SweepHands, NoWindowThatFitsIsRefusedWithWhy) {
+  const ProcessResult r =
+      sweep({"--scene", "hands", "--seconds", "0.2", "--csv", temp_dir("sweep-hands-short") + "/s.csv"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("whole runs with hands part for good"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("0.3 s, is longer than --seconds 0.2: give --horizon S"), std::string::npos) << r.err;
 }
 
 TEST(SweepOptions, BadValuesExit2AndSayWhy) {
@@ -248,6 +307,8 @@ TEST(SweepReport, RecommendationPicksCheapestUnderErrorAndBestUnderCost) {
   const std::string second = text.substr(accurate);
   EXPECT_NE(first.find("h=15 ms K=3"), std::string::npos) << text;
   EXPECT_NE(second.find("h=5 ms K=1"), std::string::npos) << text;
+  EXPECT_NE(first.find("sim.timestep_ms = 15\n      sim.iterations = 3\n"), std::string::npos) << text;
+  EXPECT_NE(second.find("sim.timestep_ms = 5\n      sim.iterations = 1\n"), std::string::npos) << text;
 }
 
 TEST(SweepReport, ANoneRecommendationSaysWhyAndWhatToChange) {

@@ -134,8 +134,9 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--repeats", sweep.repeats, "timing repeats per run")->check(CLI::Range(1, 100));
   sweep_cmd
       ->add_option("--horizon", sweep.horizon_s,
-                   "restart every run from the reference every S s, compare at each window's end")
-      ->check(seconds(true))
+                   "restart every run from the reference every S s, compare at each window's end; 0: whole runs "
+                   "(default: 0.3 s with hands, whole runs without)")
+      ->check(seconds(false))
       ->type_name("S");
   std::string sweep_grid;
   sweep_cmd->add_option("--grid", sweep_grid, "particles, WxH (as --set cloth.columns=W --set cloth.rows=H)")
@@ -236,6 +237,7 @@ int main(int argc, char** argv) {
     return app::run_bench(bench);
   }
   if (*sweep_cmd) {
+    sweep.horizon_given = sweep_cmd->count("--horizon") > 0;
     if (!sweep_grid.empty()) {
       int columns = 0, rows = 0;
       if (!parse_grid(sweep_grid, columns, rows)) {

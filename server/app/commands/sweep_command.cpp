@@ -27,6 +27,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numeric>
+#include <optional>
 #include <vector>
 
 #include "curtain/app/output_files.hpp"
@@ -84,7 +86,7 @@ std::string check_options(const SweepOptions& o) {
   if (o.repeats < 1) return "--repeats must be at least 1";
   if (!std::isfinite(o.budget_ms) || o.budget_ms <= 0.0) return "--budget-ms must be positive";
   if (!std::isfinite(o.error_budget_px) || o.error_budget_px <= 0.0) return "--error-budget must be positive";
-  if (!std::isfinite(o.horizon_s) || o.horizon_s < 0.0) return "--horizon must be positive";
+  if (!std::isfinite(o.horizon_s) || o.horizon_s < 0.0) return "--horizon must be 0 (whole runs) or positive";
   if (o.horizon_s > o.seconds)
     return util::format_text("--horizon %g is longer than --seconds %g", o.horizon_s, o.seconds);
   return "";
@@ -104,6 +106,53 @@ std::string check_horizon(std::int64_t horizon_ns, const std::vector<SweepSettin
     }
   }
   return "";
+}
+
+// Why a scene with hands is compared over windows: the sentence the log and the report give.
+constexpr const char* kWholeRunsWithHands =
+    "whole runs with hands part for good whatever the setting (which particles a hand catches depends on h, and the "
+    "crumple it gathers is chaotic), so their error measures the parting, not h and K (docs/performance.md, Speed "
+    "against accuracy with hands)";
+constexpr std::int64_t kHandsHorizonNs = 300'000'000;
+
+// The windows a scene with hands is compared over when --horizon is not given: 0.3 s, or
+// the shortest whole number of every h's substeps (the reference's too) above it; 0 when
+// the h have no common multiple below 1000 s.
+std::int64_t default_hands_horizon_ns(const std::vector<SweepSetting>& settings, SweepSetting reference) {
+  std::int64_t common = reference.timestep_ns;
+  for (const SweepSetting& s : settings) {
+    common = std::lcm(common, s.timestep_ns);
+    if (common > 1'000'000'000'000) return 0;
+  }
+  return (kHandsHorizonNs + common - 1) / common * common;
+}
+
+// The windows' length, ns (0: whole runs): --horizon, or with hands and no --horizon the
+// default (default_hands_horizon_ns), said in the log with why. nullopt (logged) when a
+// scene with hands has no window that fits --seconds.
+std::optional<std::int64_t> choose_horizon(const SweepOptions& o, bool hands, const std::vector<SweepSetting>& settings,
+                                           SweepSetting reference, std::int64_t duration_ns, util::Logger& log) {
+  if (!hands || o.horizon_given) {
+    const std::int64_t given = std::llround(o.horizon_s * 1e9);
+    if (hands && given == 0) {
+      log.warn(std::string("sweep: --horizon 0 compares whole runs, and ") + kWholeRunsWithHands +
+               "; the report gives no recommendation");
+    }
+    return given;
+  }
+  const std::int64_t horizon_ns = default_hands_horizon_ns(settings, reference);
+  if (horizon_ns == 0 || horizon_ns > duration_ns) {
+    log.error(util::format_text(
+        "curtain sweep: this scene has hands, and %s; the shortest window that is a whole number of every h's "
+        "substeps%s is longer than --seconds %g: give --horizon S, or a longer --seconds",
+        kWholeRunsWithHands,
+        horizon_ns > 0 ? util::format_text(", %g s,", static_cast<double>(horizon_ns) * 1e-9).c_str() : "", o.seconds));
+    return std::nullopt;
+  }
+  log.info(util::format_text("sweep: compared over %g s windows (the default with hands; --horizon S for others): ",
+                             static_cast<double>(horizon_ns) * 1e-9) +
+           kWholeRunsWithHands);
+  return horizon_ns;
 }
 
 template <class T>
@@ -213,14 +262,17 @@ int sweep(const SweepOptions& o, util::Logger& log) {
 
   const std::vector<SweepSetting> settings = sweep_settings(o);
   const SweepSetting reference = reference_setting(settings);
-  const std::int64_t horizon_ns = std::llround(o.horizon_s * 1e9);
+  const bool hands = !o.session.empty() || o.scene == "hands";
+  const std::int64_t duration_ns = std::llround(o.seconds * 1e9);
+  const std::optional<std::int64_t> chosen = choose_horizon(o, hands, settings, reference, duration_ns, log);
+  if (!chosen) return kExitUsage;
+  const std::int64_t horizon_ns = *chosen;
   if (horizon_ns > 0) {
     if (const std::string problem = check_horizon(horizon_ns, settings, reference); !problem.empty()) {
       log.error("curtain sweep: " + problem);
       return kExitUsage;
     }
   }
-  const std::int64_t duration_ns = std::llround(o.seconds * 1e9);
   const std::vector<std::int64_t> times = sample_times(duration_ns, kSampleEveryNs);
   const SceneFactory scenes(base, o, duration_ns);
   util::Logger quiet(util::LogLevel::error);
@@ -239,7 +291,7 @@ int sweep(const SweepOptions& o, util::Logger& log) {
                 "reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); %zu windows of %g s: "
                 "every run restarts from the reference's state at each window's start (positions, velocities, "
                 "torn links) and is compared with it at the window's end",
-                setting_label(reference).c_str(), windows, o.horizon_s)
+                setting_label(reference).c_str(), windows, static_cast<double>(horizon_ns) * 1e-9)
           : util::format_text(
                 "reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared "
                 "every %.1f s of sim time and at the end, each run interpolated linearly between the substeps "
@@ -282,7 +334,7 @@ int sweep(const SweepOptions& o, util::Logger& log) {
       log.error("curtain sweep: " + error);
       return kExitRuntime;
     }
-    r.horizon_s = horizon_ns > 0 ? o.horizon_s : 0.0;
+    r.horizon_s = static_cast<double>(horizon_ns) * 1e-9;
     r.windows = windows;
     r.accuracy = horizon_ns > 0 ? measure_windows(*measured, window_reference, duration_ns)
                                 : measure_against(*measured, trajectory, times, duration_ns);
@@ -332,18 +384,24 @@ int sweep(const SweepOptions& o, util::Logger& log) {
                              std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count()) +
            o.csv_path);
 
+  const std::string advice = hands && horizon_ns == 0
+                                 ? "recommendation: none. These are whole runs with hands, and " +
+                                       std::string(kWholeRunsWithHands) +
+                                       ": leave --horizon out (0.3 s windows) or give one for a recommendation\n"
+                                 : recommendation(results, o.error_budget_px, o.budget_ms,
+                                                  CatchUp{base.sim.step.max_substeps, base.sim.step.timestep_ns});
   std::printf("curtain sweep: %g s of sim time, %s\n%s\n\n%s\n%s\n%s", o.seconds, scenes.describe().c_str(),
-              reference_text.c_str(), front_table(results).c_str(), stage_table(results).c_str(),
-              recommendation(results, o.error_budget_px, o.budget_ms).c_str());
+              reference_text.c_str(), front_table(results).c_str(), stage_table(results).c_str(), advice.c_str());
   std::fflush(stdout);
 
   if (!o.plot_path.empty()) {
-    const std::string title = util::format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
-                                                sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
-                              (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " +
-                              setting_label(reference) +
-                              (horizon_ns > 0 ? util::format_text("; %g s horizons (mean window)", o.horizon_s) : "") +
-                              (base.sim.pointer.profile == sim::InfluenceProfile::smooth ? "; smooth profile" : "");
+    const std::string title =
+        util::format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
+                          sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
+        (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " + setting_label(reference) +
+        (horizon_ns > 0 ? util::format_text("; %g s horizons (mean window)", static_cast<double>(horizon_ns) * 1e-9)
+                        : "") +
+        (base.sim.pointer.profile == sim::InfluenceProfile::smooth ? "; smooth profile" : "");
     switch (plot_sweep(o.plot_path, results, title, o.budget_ms * 60.0, o.error_budget_px, log, error)) {
       case PlotOutcome::written:
         log.info("sweep: wrote " + o.plot_path);

@@ -23,10 +23,14 @@ struct SweepOptions {
   double budget_ms = 2.0;        // cost budget per frame at 60 fps, for the recommendation
   double error_budget_px = 1.0;  // error budget (RMS px), for the recommendation
   int repeats = 3;               // timing repeats per run (the median is reported)
-  // Short horizons, s: 0 (the default) compares whole runs every 0.1 s; S > 0 cuts the run
-  // into windows of S, each run restarted from the reference's state at every window
-  // start and compared at its end (sweep_measure.hpp). A multiple of every h and h_ref.
+  // Short horizons, s: 0 compares whole runs every 0.1 s; S > 0 cuts the run into windows
+  // of S, each run restarted from the reference's state at every window start and
+  // compared at its end (sweep_measure.hpp). A multiple of every h and h_ref. Not given
+  // (`horizon_given` false): whole runs for the settle scene, and for a scene with hands
+  // (--scene hands, --session) 0.3 s windows, or the shortest whole number of every h's
+  // substeps above that: whole runs with hands cannot be compared (docs/performance.md).
   double horizon_s = 0.0;
+  bool horizon_given = false;
 };
 
 // `curtain sweep`: measures the speed/accuracy trade over (timestep, iterations).

@@ -260,9 +260,11 @@ RunAccuracy measure_windows(SweepScene& scene, const WindowReference& reference,
   return out;
 }
 
-double StageCosts::tear_test_estimate() const {
-  if (iterations < 2) return std::numeric_limits<double>::quiet_NaN();
-  return first_pass - other_passes / static_cast<double>(iterations - 1);
+std::optional<double> StageCosts::tear_test_estimate() const {
+  if (iterations < 2) return std::nullopt;
+  const double estimate = first_pass - other_passes / static_cast<double>(iterations - 1);
+  if (!(estimate > 0.0)) return std::nullopt;
+  return estimate;
 }
 
 namespace {

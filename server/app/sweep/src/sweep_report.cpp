@@ -27,6 +27,12 @@ namespace {
 double timestep_ms(const SweepSetting& s) { return static_cast<double>(s.timestep_ns) * 1e-6; }
 double cost_ms_per_sim_s(const SweepResult& r) { return r.cost_ns_per_sim_s * 1e-6; }
 
+// A stage field of the CSV: ns (or a fraction), or empty when it was not measured.
+std::string measured(const std::optional<double>& value, bool fraction = false) {
+  if (!value) return "";
+  return fraction ? util::format_text("%.4g", *value) : util::format_text("%.0f", *value);
+}
+
 bool usable(const SweepResult& r) {
   return r.accuracy.finite && std::isfinite(r.accuracy.rms_error) && std::isfinite(r.cost_ns_per_sim_s);
 }
@@ -211,8 +217,9 @@ bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& re
                              a.max_error, a.max_strain, a.rms_strain, static_cast<unsigned long long>(a.links_torn),
                              a.torn_mismatch, a.finite ? "true" : "false", r.horizon_s, r.windows, a.worst_rms_error,
                              a.worst_max_error, static_cast<unsigned long long>(a.worst_torn_mismatch))
-        << util::format_text("%.0f,%.0f,%.0f,%.0f,%.0f,%.0f,%.4g\n", c.input, c.pointers, c.integrate,
-                             c.first_pass + c.other_passes, c.tear_test_estimate(), c.bounds, c.asleep_fraction);
+        << util::format_text("%.0f,%.0f,%.0f,%.0f,", c.input, c.pointers, c.integrate, c.first_pass + c.other_passes)
+        << measured(c.tear_test_estimate()) << util::format_text(",%.0f,", c.bounds)
+        << measured(c.asleep_fraction, true) << "\n";
   }
   return util::write_file(path, out.str(), error);
 }
@@ -234,7 +241,25 @@ std::vector<std::size_t> pareto_front(const std::vector<SweepResult>& results) {
   return front;
 }
 
-std::string recommendation(const std::vector<SweepResult>& results, double error_budget_px, double budget_ms) {
+std::string config_lines(const SweepSetting& setting, const CatchUp& catch_up, const std::string& indent) {
+  std::string text = indent + util::format_text("sim.timestep_ms = %g\n", timestep_ms(setting)) + indent +
+                     util::format_text("sim.iterations = %d\n", setting.iterations);
+  if (catch_up.max_substeps > 0 && catch_up.timestep_ns > 0) {
+    const std::int64_t keep_ns = catch_up.max_substeps * catch_up.timestep_ns;
+    const std::int64_t needed = (keep_ns + setting.timestep_ns - 1) / setting.timestep_ns;
+    if (needed > catch_up.max_substeps) {
+      text += indent + util::format_text(
+                           "sim.max_substeps = %lld  # keeps %g ms of catch-up a frame, as now (%d x %g ms): a frame "
+                           "longer than that drops time\n",
+                           static_cast<long long>(needed), static_cast<double>(keep_ns) * 1e-6, catch_up.max_substeps,
+                           static_cast<double>(catch_up.timestep_ns) * 1e-6);
+    }
+  }
+  return text;
+}
+
+std::string recommendation(const std::vector<SweepResult>& results, double error_budget_px, double budget_ms,
+                           const CatchUp& catch_up) {
   // budget_ms per frame at 60 frames per simulated second.
   const double cost_budget_ns_per_s = budget_ms * 1e6 * 60.0;
   const SweepResult* cheapest_accurate = nullptr;
@@ -258,9 +283,12 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
       "recommendation (error budget %g px RMS; cost budget %g ms per 60 fps frame = %g ms per simulated second):\n",
       error_budget_px, budget_ms, budget_ms * 60.0);
   if (!most_accurate) return text + "  no run stayed finite: nothing to recommend\n";
+  // Each pick's keys, to paste at the top of the config (before any [table]) or to give
+  // as --set.
+  const std::string indent = "      ";
   text += "  cheapest within the error budget:     ";
   if (cheapest_accurate) {
-    text += describe(*cheapest_accurate);
+    text += describe(*cheapest_accurate) + "\n" + config_lines(cheapest_accurate->setting, catch_up, indent);
   } else {
     const double best = most_accurate->accuracy.rms_error;
     text += util::format_text(
@@ -273,18 +301,24 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
           "; an error this far above the budget on a scene with hands means the runs parted, which no setting "
           "fixes: measure short horizons (--horizon 0.5) and, for convergence, --set pointer.profile=smooth";
     }
+    text += "\n";
   }
-  text += "\n  most accurate within the cost budget: ";
+  text += "  most accurate within the cost budget: ";
   if (most_accurate_affordable) {
-    text += describe(*most_accurate_affordable);
+    text +=
+        describe(*most_accurate_affordable) + "\n" + config_lines(most_accurate_affordable->setting, catch_up, indent);
   } else {
     text += util::format_text(
         "none: every run costs more than %g ms per frame; the cheapest, %s, costs %.3g. Raise "
         "--budget-ms, sweep larger h or fewer K, use a smaller cloth, or turn off what the scene does "
         "not need (tear.enabled, world.bounds: see the stage costs)",
         budget_ms, setting_label(cheapest->setting).c_str(), cost_ms_per_sim_s(*cheapest) / 60.0);
+    text += "\n";
   }
-  return text + "\n";
+  if (cheapest_accurate || most_accurate_affordable) {
+    text += "  (the lines go at the top of the config file, before any [table], or each as --set KEY=VALUE)\n";
+  }
+  return text;
 }
 
 std::string stage_table(const std::vector<SweepResult>& results) {
@@ -293,14 +327,26 @@ std::string stage_table(const std::vector<SweepResult>& results) {
       "test is in relax, and would be saved by tear.enabled = false; bounds by world.bounds = false; asleep: the "
       "share of substeps a run with the config's sim.sleep slept through, which cost nothing):\n"
       "  timestep_ms  iterations     input  pointers  integrate     relax  tear_test    bounds     total  asleep\n";
+  bool tear_untold = false, sleep_off = false;
   for (std::size_t i : pareto_front(results)) {
     const SweepResult& r = results[i];
     const StageCosts& c = r.stages;
-    text += util::format_text("  %11g  %10d  %8.3f  %8.3f  %9.3f  %8.3f  %9.3f  %8.3f  %8.3f  %5.1f%%\n",
+    const std::optional<double> tear = c.tear_test_estimate();
+    tear_untold = tear_untold || !tear;
+    sleep_off = sleep_off || !c.asleep_fraction;
+    const std::string tear_text = tear ? util::format_text("%.3f", *tear * 1e-6) : "-";
+    const std::string asleep_text = c.asleep_fraction ? util::format_text("%.1f%%", *c.asleep_fraction * 100.0) : "off";
+    text += util::format_text("  %11g  %10d  %8.3f  %8.3f  %9.3f  %8.3f  %9s  %8.3f  %8.3f  %6s\n",
                               timestep_ms(r.setting), r.setting.iterations, c.input * 1e-6, c.pointers * 1e-6,
-                              c.integrate * 1e-6, (c.first_pass + c.other_passes) * 1e-6, c.tear_test_estimate() * 1e-6,
-                              c.bounds * 1e-6, c.total() * 1e-6, c.asleep_fraction * 100.0);
+                              c.integrate * 1e-6, (c.first_pass + c.other_passes) * 1e-6, tear_text.c_str(),
+                              c.bounds * 1e-6, c.total() * 1e-6, asleep_text.c_str());
   }
+  if (tear_untold) {
+    text +=
+        "  tear_test -: not measured. It is the first pass less one of the others, so K = 1 has nothing to compare "
+        "with, and a difference at or below 0 is this machine's timing noise, not the test's cost\n";
+  }
+  if (sleep_off) text += "  asleep off: sim.sleep is off in the config, so there is no sleep to measure\n";
   return text;
 }
 

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -108,10 +109,12 @@ struct StageCosts {
   int iterations = 0;  // K of the run, for the estimate
   // Of the substeps of the same run with the config's sim.sleep settings (the timed runs
   // have sleep off), the fraction the cloth slept through: what sleep saves on this scene
-  // (a sleeping substep runs no stage). NaN when sim.sleep is off.
-  double asleep_fraction = std::numeric_limits<double>::quiet_NaN();
-  // The first pass minus one of the others (which have no tear test); NaN for K = 1.
-  double tear_test_estimate() const;
+  // (a sleeping substep runs no stage). nullopt when sim.sleep is off: nothing to measure.
+  std::optional<double> asleep_fraction;
+  // The tear test's cost: the first pass minus one of the others (which have no tear
+  // test). nullopt when it cannot be told: K = 1 has no other pass to compare with, and an
+  // estimate at or below 0 is timing noise (the test costs something), not a measurement.
+  std::optional<double> tear_test_estimate() const;
   double total() const { return input + pointers + integrate + first_pass + other_passes + bounds; }
 };
 StageCosts time_stages(SweepScene& scene, std::int64_t duration_ns);

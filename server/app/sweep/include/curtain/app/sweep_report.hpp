@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -25,8 +26,10 @@ struct SweepResult {
 // rms_error, max_error and torn_mismatch are the mean window's and worst_* the worst
 // window's; without one, both are the whole run's. The stage columns are wall ns per
 // simulated second of one run timed part by part (StageCosts; relax includes the tear
-// test, tear_test is its estimate, nan for K = 1); asleep_fraction is of the substeps of
-// a run with the config's sim.sleep (nan when it is off).
+// test, tear_test is its estimate); asleep_fraction is of the substeps of a run with the
+// config's sim.sleep. A stage field is never negative or NaN: it is empty when not
+// measured (tear_test for K = 1 or below the timing noise, asleep_fraction with sim.sleep
+// off).
 inline constexpr const char* kSweepCsvHeader =
     "timestep_ms,iterations,substeps_per_s,cost_ns_per_sim_s,rms_error,max_error,max_strain,rms_strain,"
     "links_torn,torn_mismatch,finite,horizon_s,windows,worst_rms_error,worst_max_error,worst_torn_mismatch,"
@@ -44,14 +47,29 @@ std::vector<std::size_t> pareto_front(const std::vector<SweepResult>& results);
 std::string setting_label(const SweepSetting& setting);
 
 // Where the time of each front run goes, per part of the substep, as a table for stdout:
-// what turning off tearing (the tear test) or bounds would save.
+// what turning off tearing (the tear test) or bounds would save. A part not measured is
+// "-" (the sleep share "off"), and a line under the table says why.
 std::string stage_table(const std::vector<SweepResult>& results);
+
+// The config's catch-up: sim.max_substeps substeps of its h a frame. A recommended h
+// keeps as much time (sim.max_substeps raised to match), so a frame that took as long as
+// one did before drops no time at the smaller h either. 0: no max_substeps line.
+struct CatchUp {
+  int max_substeps = 0;
+  std::int64_t timestep_ns = 0;
+};
+
+// The setting as config lines ready to paste ("sim.timestep_ms = 10", "sim.iterations =
+// 10", and "sim.max_substeps = N" when the catch-up needs more than the config has),
+// each on its own line after `indent`.
+std::string config_lines(const SweepSetting& setting, const CatchUp& catch_up, const std::string& indent);
 
 // The human-readable recommendation: the cheapest finite run with RMS error under
 // `error_budget_px`, and the most accurate finite run whose cost per simulated second fits
-// `budget_ms` per frame at 60 fps (cost <= budget_ms · 60 ms per sim second). A "none"
-// says why and what to change.
-std::string recommendation(const std::vector<SweepResult>& results, double error_budget_px, double budget_ms);
+// `budget_ms` per frame at 60 fps (cost <= budget_ms · 60 ms per sim second), each with
+// its config lines. A "none" says why and what to change.
+std::string recommendation(const std::vector<SweepResult>& results, double error_budget_px, double budget_ms,
+                           const CatchUp& catch_up = {});
 
 enum class PlotOutcome { written, no_gnuplot, failed };
 
