@@ -332,6 +332,48 @@ TEST(Runtime, TheMouseEnteringAndLeavingIsLoggedAtDebug) {
   EXPECT_EQ(count("debug curtain: source left: mouse"), 1u) << said;
 }
 
+// A frame longer than sim.max_substeps catches up drops time: the log says so at once with
+// what the frame spent it on, then at most once every 10 s of run time with the sum since;
+// the HUD and the state file carry the reason.
+TEST(Runtime, DroppedTimeIsLoggedWithItsReasonAndRateLimited) {
+  std::FILE* captured = std::tmpfile();
+  util::Logger log(util::LogLevel::info, captured);
+  std::deque<render::WindowEvent> events;
+  Runtime rt(config_with({"sim.timestep_ms=10", "sim.max_substeps=5", "osc.ports=[]"}), log, RuntimeHooks{});
+  auto owned = std::make_unique<ScriptedFrontend>(events);
+  ScriptedFrontend* frontend = owned.get();
+  rt.attach(std::move(owned));
+  rt.advance(10 * kMs);
+  rt.frame_waited(8 * kMs, 300 * kMs);  // asked 8 ms of the OS, woke after 300
+  EXPECT_EQ(rt.advance(310 * kMs), 5);
+  EXPECT_EQ(rt.clock().dropped_ns(), 260 * kMs);
+  rt.end_frame(0, 1.0, 5);
+  EXPECT_NE(frontend->last_hud.dropped_why.find("woke 292 ms late"), std::string::npos)
+      << frontend->last_hud.dropped_why;
+  EXPECT_TRUE(frontend->last_hud.frame_ms_measured);
+  EXPECT_EQ(rt.advance(200 * kMs), 5);  // within 10 s of the first line: counted, not logged
+  for (int i = 0; i < 200; ++i) rt.advance(50 * kMs);
+  rt.frame_waited(0, 0);
+  EXPECT_EQ(rt.advance(100 * kMs), 5);  // 10 s later: one line for the two
+  EXPECT_EQ(rt.clock().dropped_ns(), 260 * kMs + 150 * kMs + 50 * kMs);
+  const RunState state = rt.state("live");
+  EXPECT_NE(state.dropped_why.find("a 100 ms frame"), std::string::npos) << state.dropped_why;
+  EXPECT_EQ(state.frame_interval.count, 204u);
+  std::rewind(captured);
+  std::string said(8192, '\0');
+  said.resize(std::fread(said.data(), 1, said.size(), captured));
+  std::fclose(captured);
+  std::size_t lines = 0;
+  for (std::size_t at = said.find("dropped "); at != std::string::npos; at = said.find("dropped ", at + 1)) ++lines;
+  EXPECT_EQ(lines, 2u) << said;
+  EXPECT_NE(said.find("dropped 0.260 s of sim time in 1 frame (0.260 s in all; a replay of this run will not match "
+                      "it). The last: a 310 ms frame, more than the 50 ms sim.max_substeps catches up: the loop asked "
+                      "to sleep 8.0 ms and woke after 300 ms"),
+            std::string::npos)
+      << said;
+  EXPECT_NE(said.find("dropped 0.200 s of sim time in 2 frames (0.460 s in all"), std::string::npos) << said;
+}
+
 // A setting checks the images' headers only: a backdrop whose body went bad on disk since
 // the start does not refuse it (nor is it decoded for it, on the frame loop's thread);
 // what the window's loader then finds is logged once.

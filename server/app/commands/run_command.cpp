@@ -428,8 +428,11 @@ void LiveServer::pace_frame(std::int64_t frame_start) {
   // Never so late that the next frame owes more than sim.max_substeps substeps: those
   // would be dropped. A frame cap slows the picture, never the sim.
   wake = std::min(wake, frame_start + runtime_.config().sim.step.max_substeps * h - clock.leftover_ns());
-  const std::int64_t rest = wake - steady_ns();
+  const std::int64_t asleep = steady_ns(), rest = wake - asleep;
   if (rest > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(rest));
+  // What the OS gave back against what was asked: a wake far past it, on a busy machine,
+  // is what drops time (FrameTimes says so).
+  runtime_.frame_waited(std::max<std::int64_t>(rest, 0), steady_ns() - asleep);
 }
 
 std::optional<int> LiveServer::start(util::SignalWatch& signals) {

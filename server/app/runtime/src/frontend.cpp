@@ -45,6 +45,7 @@ class WindowFrontend final : public Frontend {
     window_->apply(def);
   }
   bool paces_frames() const override { return vsync_; }
+  std::string renderer() const override { return window_->diagnostics().gl_renderer; }
   std::vector<std::string> take_image_problems() override { return window_->take_image_problems(); }
   std::int64_t frame_interval_ns() const override {
     if (!window_->visible()) return kHiddenFrameNs;

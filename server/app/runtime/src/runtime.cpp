@@ -1,10 +1,14 @@
 #include "curtain/app/runtime.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
+#include "curtain/app/startup.hpp"
 #include "curtain/config/save.hpp"
 #include "curtain/config/schema.hpp"
 #include "curtain/input/input_def.hpp"
+#include "curtain/util/format.hpp"
 
 namespace curtain::app {
 
@@ -94,6 +98,32 @@ void Runtime::config_changed(const config::Config& c) {
   if (hooks_.config_changed) hooks_.config_changed(c);
 }
 
+int Runtime::advance(std::int64_t elapsed_ns) {
+  const std::int64_t before = clock_.dropped_ns();
+  const int due = clock_.advance(elapsed_ns);
+  run_ns_ += std::max<std::int64_t>(elapsed_ns, 0);
+  const sim::StepDef& step = controller_.config().sim.step;
+  frame_times_.next_frame(elapsed_ns, clock_.dropped_ns() - before, step.timestep_ns, step.max_substeps);
+  if (clock_.dropped_ns() > before) log_dropped();
+  return due;
+}
+
+void Runtime::log_dropped() {
+  // The first drop at once, then at most one line every 10 s with what was dropped since.
+  if (drops_logged_ > 0 && run_ns_ < next_drop_log_ns_) return;
+  const std::int64_t total = clock_.dropped_ns();
+  const std::uint64_t frames = frame_times_.drops() - drops_logged_;
+  log_.warn(util::format_text("dropped %.3f s of sim time in %llu frame%s (%.3f s in all; a replay of this run will "
+                              "not match it). The last: ",
+                              static_cast<double>(total - dropped_logged_ns_) * 1e-9,
+                              static_cast<unsigned long long>(frames), frames == 1 ? "" : "s",
+                              static_cast<double>(total) * 1e-9) +
+            frame_times_.why_dropped());
+  dropped_logged_ns_ = total;
+  drops_logged_ = frame_times_.drops();
+  next_drop_log_ns_ = run_ns_ + 10 * kSecond;
+}
+
 void Runtime::substep() {
   samples_.clear();
   received_.clear();
@@ -120,6 +150,12 @@ void Runtime::frame_done(std::int64_t run_ns) {
 void Runtime::attach(std::unique_ptr<Frontend> frontend) {
   frontend_ = std::move(frontend);
   latency_.track_frames(frontend_->has_window());
+  const std::string renderer = frontend_->renderer();
+  frame_times_.set_renderer(renderer);
+  if (!renderer.empty()) {
+    log_.info("window: OpenGL on " + renderer +
+              (FrameTimes::software(renderer) ? " (a software renderer: the CPU draws every frame)" : ""));
+  }
 }
 
 bool Runtime::handle_frontend_events(std::int64_t run_ns) {
@@ -248,7 +284,12 @@ void Runtime::end_frame(std::int64_t now_ns, double step_ms, int substeps) {
     hud_to_substep_ = latency_.to_substep().summary();
     hud_to_frame_ = latency_.to_frame().summary();
   }
-  if (frontend_->has_window()) draw();
+  frame_times_.stepped(std::llround(step_ms * 1e6));
+  if (frontend_->has_window()) {
+    const std::int64_t started = steady_ns();
+    draw();
+    frame_times_.drew(steady_ns() - started);
+  }
 }
 
 void Runtime::draw() {
@@ -265,6 +306,11 @@ void Runtime::draw() {
   hud.sim_ms_per_frame = average_step_ms_;
   hud.substeps_per_frame = average_substeps_;
   hud.dropped_s = static_cast<double>(clock_.dropped_ns()) * 1e-9;
+  hud.dropped_why = frame_times_.why_dropped_short();
+  if (const LatencySummary f = frame_times_.intervals().summary(); f.count > 0) {
+    hud.frame_ms_measured = true;
+    hud.frame_ms = {f.p50_ms, f.p99_ms, f.max_ms};
+  }
   hud.sim_time_s = static_cast<double>(s.time_ns()) * 1e-9;
   hud.active_sources = active_sources(handoff_.source_counters(), mouse_.active());
   hud.links_torn = s.links_torn();
@@ -300,6 +346,9 @@ RunState Runtime::state(const char* mode) const {
   s.resets = controller_.counters().resets;
   s.mode = mode;
   s.frames = frames_;
+  s.frame_interval = frame_times_.intervals().summary();
+  s.frame_draw = frame_times_.draws().summary();
+  s.dropped_why = frame_times_.why_dropped();
   return s;
 }
 

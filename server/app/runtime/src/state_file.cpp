@@ -76,6 +76,15 @@ void sources_object(util::JsonWriter& j, const input::SourceCounters& sources) {
   j.end_object();
 }
 
+void summary_object(util::JsonWriter& j, std::string_view name, const LatencySummary& l) {
+  j.key(name).begin_object();
+  j.field("p50", l.p50_ms);
+  j.field("p99", l.p99_ms);
+  j.field("max", l.max_ms);
+  j.field("count", l.count);
+  j.end_object();
+}
+
 // The keys beyond the first contract (it welcomes them): the run's counters, what went out.
 void run_fields(util::JsonWriter& j, const RunState& s) {
   const sim::Simulation& sim = *s.sim;
@@ -97,20 +106,15 @@ void run_fields(util::JsonWriter& j, const RunState& s) {
   j.field("sent", s.outbound.events);
   j.field("dropped", s.outbound.events_dropped);
   j.end_object();
+  summary_object(j, "frame_ms", s.frame_interval);
+  summary_object(j, "frame_draw_ms", s.frame_draw);
+  j.field("dropped_why", std::string_view(s.dropped_why));
 }
 
 void latency_object(util::JsonWriter& j, const LatencySummary& to_substep, const LatencySummary& to_frame) {
-  auto latency = [&](std::string_view name, const LatencySummary& l) {
-    j.key(name).begin_object();
-    j.field("p50", l.p50_ms);
-    j.field("p99", l.p99_ms);
-    j.field("max", l.max_ms);
-    j.field("count", l.count);
-    j.end_object();
-  };
   j.key("latency").begin_object();
-  latency("arrival_to_substep_ms", to_substep);
-  latency("arrival_to_frame_ms", to_frame);
+  summary_object(j, "arrival_to_substep_ms", to_substep);
+  summary_object(j, "arrival_to_frame_ms", to_frame);
   j.end_object();
 }
 

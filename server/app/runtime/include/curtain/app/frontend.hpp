@@ -43,6 +43,9 @@ class Frontend {
   // loader decoded it, larger than the GPU allows, changed on disk since the config was
   // checked), each once since the last call. The cloth keeps its last good image.
   virtual std::vector<std::string> take_image_problems() { return {}; }
+  // The GL renderer the window draws with (GL_RENDERER, "llvmpipe (LLVM 15.0.6, 256
+  // bits)"); "" headless.
+  virtual std::string renderer() const { return ""; }
   // Writes the picture as PNG: the window's last frame, or `view` drawn on the CPU.
   virtual bool screenshot(const sim::ClothView& view, const std::string& png_path, std::string& error) = 0;
 };

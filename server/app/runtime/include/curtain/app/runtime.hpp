@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "curtain/app/frame_times.hpp"
 #include "curtain/app/frontend.hpp"
 #include "curtain/app/input_handoff.hpp"
 #include "curtain/app/latency.hpp"
@@ -50,8 +51,10 @@ class Runtime {
   const config::Config& config() const { return controller_.config(); }
   const sim::FixedStepClock& clock() const { return clock_; }
 
-  // Time base. Adds `elapsed_ns` of wall time to the clock; returns the substeps due now.
-  int advance(std::int64_t elapsed_ns) { return clock_.advance(elapsed_ns); }
+  // Time base. Adds `elapsed_ns` of wall time to the clock (the interval since the last
+  // frame started); returns the substeps due now. Time dropped here (the frame took more
+  // than sim.max_substeps substeps) is logged with what the frame spent it on.
+  int advance(std::int64_t elapsed_ns);
   // h changed under the substeps advance() dealt at `dealt_ns` (sim::FixedStepClock::redeal):
   // returns how many are due now at the current h.
   int redeal(std::int64_t dealt_ns, int not_started, int ran_at_new_h) {
@@ -66,6 +69,9 @@ class Runtime {
   void substep_ended(std::int64_t run_ns) { latency_.substep_ended(run_ns); }
   void frame_done(std::int64_t run_ns);
   const LatencyTracker& latency() const { return latency_; }
+  // The frame's wait before the next one: `asked_ns` asked of the OS, `slept_ns` taken.
+  void frame_waited(std::int64_t asked_ns, std::int64_t slept_ns) { frame_times_.waited(asked_ns, slept_ns); }
+  const FrameTimes& frame_times() const { return frame_times_; }
   // True once sim time reached `stop_ns` (a --stop-at S: the boundary ceil(S/h)·h with
   // constant h, and the right one when h changes on the way).
   bool reached(std::optional<std::int64_t> stop_ns) const { return stop_ns && controller_.sim().time_ns() >= *stop_ns; }
@@ -119,6 +125,12 @@ class Runtime {
   std::vector<std::int64_t> received_;  // samples_' datagrams' receive times
   std::vector<input::ControlRequest> controls_;
   LatencyTracker latency_;
+  FrameTimes frame_times_;
+  std::int64_t run_ns_ = 0;             // wall time advanced so far
+  std::int64_t next_drop_log_ns_ = 0;   // the drop log's rate limit
+  std::int64_t dropped_logged_ns_ = 0;  // dropped time the log has told of
+  std::uint64_t drops_logged_ = 0;
+  void log_dropped();
   LatencySummary hud_to_substep_;  // what the HUD shows, read once a second
   LatencySummary hud_to_frame_;
   // The raw-input overlay ('i', render.raw_overlay): the inspector listens only while it is up.

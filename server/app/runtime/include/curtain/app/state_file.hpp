@@ -37,6 +37,12 @@ struct RunState {
   // (count 0 and zeros when nothing was measured, e.g. no frame headless).
   std::optional<LatencySummary> latency_to_substep;
   std::optional<LatencySummary> latency_to_frame;
+  // The loop's frames: from one frame's start to the next, and the drawing in each (the
+  // GL calls and the swap; count 0 headless); what the last frame that dropped time spent
+  // it on ("" when none did).
+  LatencySummary frame_interval;
+  LatencySummary frame_draw;
+  std::string dropped_why;
   pcap::CaptureSkips skips;  // replay only
 };
 
