@@ -333,8 +333,8 @@ TEST(Runtime, TheMouseEnteringAndLeavingIsLoggedAtDebug) {
 }
 
 // A frame longer than sim.max_substeps catches up drops time: the log says so at once with
-// what the frame spent it on, then at most once every 10 s of run time with the sum since;
-// the HUD and the state file carry the reason.
+// what the frame spent it on, then at most once every 10 s of run time with the sum since,
+// and at the end what no line told of yet; the HUD and the state file carry the reason.
 TEST(Runtime, DroppedTimeIsLoggedWithItsReasonAndRateLimited) {
   std::FILE* captured = std::tmpfile();
   util::Logger log(util::LogLevel::info, captured);
@@ -356,22 +356,26 @@ TEST(Runtime, DroppedTimeIsLoggedWithItsReasonAndRateLimited) {
   rt.frame_waited(0, 0);
   EXPECT_EQ(rt.advance(100 * kMs), 5);  // 10 s later: one line for the two
   EXPECT_EQ(rt.clock().dropped_ns(), 260 * kMs + 150 * kMs + 50 * kMs);
+  EXPECT_EQ(rt.advance(100 * kMs), 5);  // right after that line: held back
+  rt.log_dropped_since_last_line();     // till the run ends
+  rt.log_dropped_since_last_line();     // once
   const RunState state = rt.state("live");
   EXPECT_NE(state.dropped_why.find("a 100 ms frame"), std::string::npos) << state.dropped_why;
-  EXPECT_EQ(state.frame_interval.count, 204u);
+  EXPECT_EQ(state.frame_interval.count, 205u);
   std::rewind(captured);
   std::string said(8192, '\0');
   said.resize(std::fread(said.data(), 1, said.size(), captured));
   std::fclose(captured);
   std::size_t lines = 0;
   for (std::size_t at = said.find("dropped "); at != std::string::npos; at = said.find("dropped ", at + 1)) ++lines;
-  EXPECT_EQ(lines, 2u) << said;
+  EXPECT_EQ(lines, 3u) << said;
   EXPECT_NE(said.find("dropped 0.260 s of sim time in 1 frame (0.260 s in all; a replay of this run will not match "
                       "it). The last: a 310 ms frame, more than the 50 ms sim.max_substeps catches up: the loop asked "
                       "to sleep 8.0 ms and woke after 300 ms"),
             std::string::npos)
       << said;
   EXPECT_NE(said.find("dropped 0.200 s of sim time in 2 frames (0.460 s in all"), std::string::npos) << said;
+  EXPECT_NE(said.find("dropped 0.050 s of sim time in 1 frame (0.510 s in all"), std::string::npos) << said;
 }
 
 // A setting checks the images' headers only: a backdrop whose body went bad on disk since

@@ -519,6 +519,7 @@ bool LiveServer::frame(util::SignalWatch& signals) {
 
 int LiveServer::finish() {
   int exit_code = 0;
+  runtime_.log_dropped_since_last_line();
   if (!options_.screenshot.empty()) {
     std::string error;
     if (runtime_.screenshot(options_.screenshot, error)) {

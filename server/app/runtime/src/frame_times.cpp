@@ -50,7 +50,7 @@ void FrameTimes::explain(const Parts& f, std::int64_t interval_ns, std::int64_t 
   const std::int64_t late = std::max<std::int64_t>(f.slept_ns - f.asked_ns, 0);
   const std::int64_t outside = std::max<std::int64_t>(interval_ns - f.step_ns - f.draw_ns - f.slept_ns, 0);
   const std::int64_t most = std::max({f.draw_ns, f.step_ns, late, outside});
-  std::string head = util::format_text("a %.0f ms frame, more than the %.0f ms sim.max_substeps catches up",
+  std::string head = util::format_text("a %.3g ms frame, more than the %.3g ms sim.max_substeps catches up",
                                        ms(interval_ns), ms(budget_ns));
   const std::string load = load_text();
   // A stall of the picture, not the sim: more substeps a frame would have caught it up.

@@ -108,9 +108,10 @@ int Runtime::advance(std::int64_t elapsed_ns) {
   return due;
 }
 
-void Runtime::log_dropped() {
-  // The first drop at once, then at most one line every 10 s with what was dropped since.
-  if (drops_logged_ > 0 && run_ns_ < next_drop_log_ns_) return;
+void Runtime::log_dropped(bool at_end) {
+  // The first drop at once, then at most one line every 10 s with what was dropped since,
+  // and at the end what no line told of yet.
+  if (at_end ? frame_times_.drops() == drops_logged_ : drops_logged_ > 0 && run_ns_ < next_drop_log_ns_) return;
   const std::int64_t total = clock_.dropped_ns();
   const std::uint64_t frames = frame_times_.drops() - drops_logged_;
   log_.warn(util::format_text("dropped %.3f s of sim time in %llu frame%s (%.3f s in all; a replay of this run will "

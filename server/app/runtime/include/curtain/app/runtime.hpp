@@ -72,6 +72,8 @@ class Runtime {
   // The frame's wait before the next one: `asked_ns` asked of the OS, `slept_ns` taken.
   void frame_waited(std::int64_t asked_ns, std::int64_t slept_ns) { frame_times_.waited(asked_ns, slept_ns); }
   const FrameTimes& frame_times() const { return frame_times_; }
+  // At the end of a run: the dropped time the rate-limited log has not told of yet.
+  void log_dropped_since_last_line() { log_dropped(true); }
   // True once sim time reached `stop_ns` (a --stop-at S: the boundary ceil(S/h)·h with
   // constant h, and the right one when h changes on the way).
   bool reached(std::optional<std::int64_t> stop_ns) const { return stop_ns && controller_.sim().time_ns() >= *stop_ns; }
@@ -130,7 +132,7 @@ class Runtime {
   std::int64_t next_drop_log_ns_ = 0;   // the drop log's rate limit
   std::int64_t dropped_logged_ns_ = 0;  // dropped time the log has told of
   std::uint64_t drops_logged_ = 0;
-  void log_dropped();
+  void log_dropped(bool at_end = false);
   LatencySummary hud_to_substep_;  // what the HUD shows, read once a second
   LatencySummary hud_to_frame_;
   // The raw-input overlay ('i', render.raw_overlay): the inspector listens only while it is up.
