@@ -253,5 +253,27 @@ TEST_F(TechnicianWindow, TheRawInputOverlaySaysWhenNoSourceIsHeard) {
   EXPECT_GE(p.count(120, 25, 521, 26, 0, 0, 0), 400) << "the note covers the cloth's top row";
 }
 
+// A machine that cannot keep up: with one substep of 1 ms a frame, every frame drops time.
+// The log says so and why (the first drop at once, the rest by the end), and the state
+// file has the frames' times and the reason.
+TEST_F(TechnicianWindow, DroppedTimeIsExplainedInTheLogAndTheStateFile) {
+  ASSERT_FALSE(start({"sim.timestep_ms=1", "sim.max_substeps=1"}).empty());
+  EXPECT_TRUE(curtain_->wait_for_stderr("dropped ", 10s));
+  std::this_thread::sleep_for(300ms);  // frames that drop more, for the last line
+  const ProcessResult r = stop();
+  const std::vector<std::string> drops = lines_with(r.err, "of sim time in ");
+  ASSERT_GE(drops.size(), 2u) << "the first drop, and the rest at the end:\n" << r.err;
+  EXPECT_LE(drops.size(), 3u) << "rate-limited:\n" << r.err;
+  EXPECT_NE(drops[0].find("a replay of this run will not match it). The last: a "), std::string::npos) << drops[0];
+  EXPECT_NE(drops[0].find("more than the 1 ms sim.max_substeps catches up"), std::string::npos) << drops[0];
+  EXPECT_NE(r.err.find("window: OpenGL on "), std::string::npos) << r.err;
+  const Json s = state();
+  EXPECT_GT(s["dropped_time_s"].number(), 0.0);
+  EXPECT_NE(s["dropped_why"].string().find("sim.max_substeps catches up"), std::string::npos);
+  EXPECT_GT(s["frame_ms"]["count"].number(), 10);
+  EXPECT_GT(s["frame_draw_ms"]["count"].number(), 10) << "a window draws every frame";
+  EXPECT_LE(s["frame_ms"]["p50"].number(), s["frame_ms"]["max"].number());
+}
+
 }  // namespace
 }  // namespace curtain::testing
