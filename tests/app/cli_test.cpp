@@ -120,7 +120,7 @@ TEST(Cli, SecondsThatNanosecondsCannotHoldAreBadUsage) {
       {{"replay", capture}, "--stop-at", false},
       {{"monitor"}, "--duration", false},
       {{"sweep", "--csv", csv}, "--seconds", true},
-      {{"sweep", "--csv", csv}, "--horizon", true},
+      {{"sweep", "--csv", csv}, "--horizon", false},  // 0: whole runs
       {{"calibrate", "--dialect", "kinectv2", "--out", temp_dir("cli") + "/never.toml"}, "--timeout-s", true},
       {{"calibrate", "--dialect", "kinectv2", "--out", temp_dir("cli") + "/never.toml"}, "--hold-s", true},
   };
