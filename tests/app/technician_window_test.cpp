@@ -183,8 +183,8 @@ TEST_F(TechnicianWindow, ATypedValueAppliesOnceOnEnter) {
   expect_cloth_untouched(state());
 }
 
-// The HUD, on: compact, in the bottom left corner, and the cloth's rows exactly as
-// without it (the top rows, where a hand sweeps, above all).
+// The HUD, on: compact, translucent, in the bottom left corner, and the cloth's rows
+// exactly as without it (the top rows, where a hand sweeps, above all).
 TEST_F(TechnicianWindow, TheHudLeavesTheClothsTopRowsVisible) {
   ASSERT_FALSE(start({"render.hud=false"}).empty());
   std::this_thread::sleep_for(500ms);
@@ -207,6 +207,8 @@ TEST_F(TechnicianWindow, TheHudLeavesTheClothsTopRowsVisible) {
   EXPECT_GE(plain.count(120, 25, 521, 26, 0, 0, 0), 400) << "the cloth's top row, whole";
   EXPECT_GT(differ(0, 380, 320, 480), 3000) << "no HUD in the bottom left corner";
   EXPECT_EQ(differ(420, 320, 640, 480), 0) << "the HUD is not compact";
+  // Translucent: Dear ImGui's window colour (15, 15, 15) at 55 % over the white page.
+  EXPECT_GT(hud.count(0, 380, 420, 480, 123, 123, 123, 8), 15000) << "the HUD's box is not translucent";
 }
 
 // A KinectV2 hand at the right edge, with the long body id KinectV2-OSC sends: its label
