@@ -81,7 +81,7 @@ if(TARGET curtain_render)
   add_dependencies(curtain_window_e2e_tests curtain)
   curtain_warnings(curtain_window_e2e_tests)
   gtest_discover_tests(curtain_window_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
-  curtain_test_labels(curtain_window_e2e_tests e2e threads)
+  curtain_test_labels(curtain_window_e2e_tests e2e threads window)
 
   # The raw-input overlay and calibrate's targets, read back from a real window's screenshot.
   add_executable(curtain_input_overlay_window_tests input_overlay_window_test.cpp)
@@ -89,7 +89,7 @@ if(TARGET curtain_render)
   add_dependencies(curtain_input_overlay_window_tests curtain)
   curtain_warnings(curtain_input_overlay_window_tests)
   gtest_discover_tests(curtain_input_overlay_window_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
-  curtain_test_labels(curtain_input_overlay_window_tests e2e threads)
+  curtain_test_labels(curtain_input_overlay_window_tests e2e threads window)
 endif()
 
 # A hostile neighbour on the LAN: malformed, forged and flooding datagrams, corrupt
@@ -98,13 +98,10 @@ add_executable(curtain_hostile_tests hostile_image_test.cpp hostile_input_test.c
 target_link_libraries(curtain_hostile_tests PRIVATE curtain_test_images curtain_test_support curtain_pcap GTest::gtest_main)
 add_dependencies(curtain_hostile_tests curtain)
 curtain_warnings(curtain_hostile_tests)
-# Under TSan the floods need both cores to be read as fast as they are sent (the status
-# replies during an alive-list flood went unanswered beside another test): one at a time.
-if(CURTAIN_TSAN)
-  set(hostile_serial RUN_SERIAL TRUE)
-endif()
-gtest_discover_tests(curtain_hostile_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240 ${hostile_serial})
-curtain_test_labels(curtain_hostile_tests e2e threads)
+# Label `hostile`: under TSan (tools/test) the floods run one at a time, since they need
+# both cores to be read as fast as they are sent.
+gtest_discover_tests(curtain_hostile_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+curtain_test_labels(curtain_hostile_tests e2e threads hostile)
 
 # curtain calibrate (from a recording, and live from python3-liblo) and curtain monitor
 # (its JSON lines against the transform): a synthetic visitor with a real still hand's

@@ -72,8 +72,9 @@ TEST(Cli, DurationRunsInRealTime) {
   const Json s = run_headless({"--duration", "1"});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_GE(wall, 1.0);
-  // Real time: about 1 s of sim time, give or take a substep and the start-up.
-  EXPECT_GT(s["sim_time_s"].number(), 0.8);
+  // Real time: about 1 s of sim time, give or take a substep and the start-up (a
+  // sanitizer build, slowdown() times slower, may fall behind by as much).
+  EXPECT_GT(s["sim_time_s"].number(), 0.8 / slowdown());
   EXPECT_LT(s["sim_time_s"].number(), 1.2);
 }
 

@@ -261,7 +261,9 @@ TEST(HostileDatagrams, OneForgedHugeSampleDoesNotSilenceAStreamingHand) {
 TEST(HostileDatagrams, AFloodOfLongTuioAliveListsLeavesStatusAnsweredAndEveryDatagramAccounted) {
   const int port = free_udp_port();
   const std::string state = unique("alive.json");
-  Background curtain(run_args(port, state, 4.0, {}));
+  // Stopped by SIGTERM below, not by --duration: a slow build (TSan) must not end the run
+  // before the last status request.
+  Background curtain(run_args(port, state, 120.0, {}));
   ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));  // the port is bound by then
   UdpSocket s, status;
   std::vector<Arg> alive = {std::string("alive")};
@@ -280,8 +282,10 @@ TEST(HostileDatagrams, AFloodOfLongTuioAliveListsLeavesStatusAnsweredAndEveryDat
   while (answered < asked && status.receive(2s)) ++answered;
   ASSERT_TRUE(answers_status(status, port, 5s));  // also makes curtain read its drop count
   const std::string sockets = udp_port_report({port});
-  std::string err;
-  const Json j = finish(curtain, state, &err);
+  const ProcessResult r = curtain.stop(SIGTERM, 60s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string& err = r.err;
+  const Json j = Json::parse(read_file(state));
   EXPECT_GE(answered, asked / 2) << "status went unanswered during the flood";
   // What the kernel dropped is counted, so nothing goes missing unseen.
   EXPECT_EQ(j["osc.datagrams"].number() + j["osc.kernel_dropped"].number(), s.sent() + status.sent()) << sockets << err;
@@ -538,11 +542,7 @@ TEST(ReplayJumps, WhatReplaySkipsIsCountedInTheStateFile) {
 // ---- Limits: work per datagram, per setting, per second ---------------------------------
 
 // The sanitizer builds run several times slower; a bound on "stops" must hold there too.
-#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
-constexpr double kSlowBuild = 5.0;
-#else
-constexpr double kSlowBuild = 1.0;
-#endif
+const double kSlowBuild = slowdown();
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();

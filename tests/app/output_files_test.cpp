@@ -109,10 +109,17 @@ TEST_F(OutputFiles, SweepChecksItsOutputsBeforeItsRunsAndCreatesNeither) {
   EXPECT_EQ(read_file(at("old.csv")), "kept\n");
 }
 
+// A curtain built without the render module (the TSan build tools/test runs these tests
+// against) refuses --screenshot and says so; there is nothing of a screenshot to check.
+bool lacks_render(const ProcessResult& r) {
+  return r.exit_code == 1 && r.err.find("the screenshot needs the render module") != std::string::npos;
+}
+
 TEST_F(OutputFiles, TwoWritesToADeviceAreNoClash) {
   const ProcessResult r = run_process({curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--stop-at", "0.1",
                                        "--state-out", "/dev/null", "--screenshot", "/dev/null"},
                                       std::chrono::seconds(30));
+  if (lacks_render(r)) GTEST_SKIP() << "this curtain has no render module: " << r.err;
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
@@ -126,6 +133,7 @@ TEST_F(OutputFiles, TheStateFileAndScreenshotGoThroughALinkButNeverThroughAPlant
   const ProcessResult r = run_process({curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--stop-at", "0.1",
                                        "--state-out", at("state.json"), "--screenshot", at("shot.png")},
                                       std::chrono::seconds(30));
+  if (lacks_render(r)) GTEST_SKIP() << "this curtain has no render module: " << r.err;
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_file(at("victim")), "precious\n");
   EXPECT_TRUE(fs::is_symlink(at("state.json")));

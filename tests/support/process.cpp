@@ -315,11 +315,20 @@ std::string unique_path(const std::string& dir, const std::string& name) {
 }
 
 std::string curtain_bin() {
+  if (const char* bin = std::getenv("CURTAIN_TEST_BIN"); bin && *bin) return bin;
 #ifdef CURTAIN_BIN
   return CURTAIN_BIN;
 #else
   return "curtain";
 #endif
+}
+
+double slowdown() {
+  const char* text = std::getenv("CURTAIN_TEST_SLOWDOWN");
+  if (!text || !*text) return 1.0;
+  char* end = nullptr;
+  const double factor = std::strtod(text, &end);
+  return *end == '\0' && factor >= 1.0 && factor <= 100.0 ? factor : 1.0;
 }
 
 }  // namespace curtain::testing

@@ -79,7 +79,13 @@ int free_udp_port();
 std::string udp_port_report(const std::vector<int>& ports);
 // A fresh path in temp_dir(dir): NAME-PID-N, N counting up within this process.
 std::string unique_path(const std::string& dir, const std::string& name);
-// Path of the curtain executable under test.
+// Path of the curtain executable under test: CURTAIN_TEST_BIN when set (tools/test runs
+// the e2e tests against the ThreadSanitizer build of curtain that way), else the one this
+// build made.
 std::string curtain_bin();
+// How much slower than a Release build the curtain under test runs: CURTAIN_TEST_SLOWDOWN
+// (1 to 100; tools/test sets 5 for the sanitizer build), else 1. A test's bound on how soon
+// curtain must stop or answer is multiplied by it; nothing else is.
+double slowdown();
 
 }  // namespace curtain::testing

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <thread>
@@ -51,12 +52,13 @@ class MonitorSink final : public PacketSink {
         decoder_(cfg.input, tracker_context(cfg), printer_, printer_) {
     decoder_.set_listener(&printer_);
   }
-  // Read on the tick for the `dropped` line (the live sockets'; none for a recording).
-  void set_kernel_drops(const input::UdpListener* listener) { listener_ = listener; }
+  // Read on the tick for the `dropped` line (the live sockets'; none for a recording). Set
+  // once the network thread runs, hence atomic.
+  void set_kernel_drops(const input::UdpListener* listener) { listener_.store(listener, std::memory_order_release); }
   // Keeps the sockets' last count, for a listener about to be destroyed.
   void keep_kernel_drops() {
     kernel_kept_ = kernel_dropped();
-    listener_ = nullptr;
+    listener_.store(nullptr, std::memory_order_release);
   }
 
   void packet(const Packet& p) override { printer_.datagram(decoder_, p.data, p.size, p.from, p.stamp_ns); }
@@ -69,7 +71,10 @@ class MonitorSink final : public PacketSink {
     drops_.maybe_print(printer_, now_ns, kernel_dropped(), out_.dropped(), true);
     out_.finish(std::chrono::steady_clock::now() + kFinishWithin);
   }
-  std::uint64_t kernel_dropped() const { return listener_ ? listener_->kernel_dropped() : kernel_kept_; }
+  std::uint64_t kernel_dropped() const {
+    const input::UdpListener* listener = listener_.load(std::memory_order_acquire);
+    return listener ? listener->kernel_dropped() : kernel_kept_;
+  }
   const input::OscCounters& counters() const { return decoder_.counters(); }
   std::uint64_t lines() const { return printer_.lines(); }
 
@@ -78,7 +83,7 @@ class MonitorSink final : public PacketSink {
   MonitorPrinter printer_;
   input::OscDecoder decoder_;
   DropReport drops_;
-  const input::UdpListener* listener_ = nullptr;
+  std::atomic<const input::UdpListener*> listener_{nullptr};
   std::uint64_t kernel_kept_ = 0;
 };
 
