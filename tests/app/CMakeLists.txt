@@ -103,7 +103,7 @@ if(TARGET curtain_render)
   add_dependencies(curtain_technician_window_tests curtain)
   curtain_warnings(curtain_technician_window_tests)
   gtest_discover_tests(curtain_technician_window_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
-  curtain_test_labels(curtain_technician_window_tests e2e threads)
+  curtain_test_labels(curtain_technician_window_tests e2e threads window)
 
   # The raw-input overlay and calibrate's targets, read back from a real window's screenshot.
   add_executable(curtain_input_overlay_window_tests input_overlay_window_test.cpp)
