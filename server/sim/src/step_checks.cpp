@@ -1,5 +1,6 @@
 #include "step_checks.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -28,11 +29,13 @@ bool particle_finite(const Cloth& c, std::size_t i) {
   return finite(c.x[i]) && finite(c.y[i]) && finite(c.prev_x[i]) && finite(c.prev_y[i]);
 }
 
-// Without a branch per value, so it vectorises: the checks run on every substep.
+// Integer reductions without a branch per value, so GCC vectorises them (it leaves a
+// reduction of bools scalar): the checks run on every substep.
 bool all_finite(const std::vector<float>& values) {
-  bool all = true;
-  for (const float v : values) all &= std::fabs(v) <= std::numeric_limits<float>::max();
-  return all;
+  // The largest magnitude's bits: every finite float's lie below infinity's, a NaN's above.
+  std::uint32_t largest = 0;
+  for (const float v : values) largest = std::max(largest, std::bit_cast<std::uint32_t>(v) & 0x7fffffffu);
+  return largest < 0x7f800000u;
 }
 
 bool state_finite(const Cloth& c) {
@@ -41,10 +44,11 @@ bool state_finite(const Cloth& c) {
 
 // Whether any free particle lies outside [lo, hi] on the axis `values` holds.
 bool free_outside(const std::vector<float>& values, const std::vector<float>& inv_mass, float lo, float hi) {
-  bool outside = false;
-  for (std::size_t i = 0; i < values.size(); ++i)
-    outside |= (inv_mass[i] != 0.0f) & ((values[i] < lo) | (values[i] > hi));
-  return outside;
+  std::uint32_t outside = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    outside |= static_cast<std::uint32_t>(inv_mass[i] != 0.0f && (values[i] < lo || values[i] > hi));
+  }
+  return outside != 0;
 }
 
 std::string arrays_problem(const Cloth& c) {
