@@ -147,6 +147,36 @@ class DrawTest(unittest.TestCase):
                       "(relational on `if (v < lo) return lo;`)", out)
         self.assertEqual(len(re.findall(r"  \[equivalent\]$", out, re.M)), 1)  # drain()'s still matches
 
+    def project_copy(self, tmp, generate_lines):
+        copy = pathlib.Path(tmp)
+        (copy / "src").mkdir()
+        for name in ("calc.cpp", "calc.hpp"):
+            (copy / "src" / name).write_text((HERE / "project" / name).read_text())
+        (copy / "src" / "check.cpp").write_text((HERE / "project" / "check.cpp").read_text())
+        (copy / "mutants.toml").write_text("[generate]\nbuild = \"true\"\ntest = \"true\"\n" + generate_lines)
+        return copy
+
+    def test_exclude_skips_what_a_glob_matches_but_not_a_file_named_by_its_path(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            self.project_copy(tmp, 'exclude = ["src/check.cpp", "src/*.hpp"]\n')
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "src/*.[ch]pp", "--list")
+            self.assertEqual(rc, 0, err)
+            self.assertIn("mutate: --files: src/calc.cpp\n", out)
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "src/*.cpp", "src/check.cpp", "--list")
+            self.assertEqual(rc, 0, err)
+            self.assertIn("mutate: --files: src/calc.cpp, src/check.cpp\n", out)
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "src/*.hpp", "--list")
+            self.assertEqual(rc, 1)
+            self.assertIn("--files src/*.hpp: no C++ file matches outside [generate] exclude", out + err)
+
+    def test_a_key_generate_does_not_take_is_an_error(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            # A [[mutant]] header lost above its keys leaves them in [generate].
+            self.project_copy(tmp, 'find = "a"\nreplace = "b"\n')
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "src/calc.cpp", "--list")
+        self.assertEqual(rc, 1)
+        self.assertIn("[generate] has no key find, replace", out + err)
+
     def test_an_unknown_file_is_an_error(self):
         rc, out, err = mutate("--generate", "--files", "tests/mutate/no_such_file.cpp", "--list")
         self.assertEqual(rc, 1)

@@ -55,17 +55,20 @@ def changed_sources(root, base, exclude=()):
                   and (root / n).is_file() and not any(fnmatch.fnmatch(n, g) for g in exclude))
 
 
-def expand_files(root, patterns):
-    """The C++ files that --files names: paths or globs (`**` for any depth) relative to root."""
+def expand_files(root, patterns, exclude=()):
+    """The C++ files that --files names: paths or globs (`**` for any depth) relative to root.
+    What a glob matches skips the `exclude` globs; a file named by its path is taken."""
     out = []
     for pattern in patterns:
         path = (root / pattern).resolve()
-        found = [path.relative_to(root).as_posix()] if path.is_file() and path.is_relative_to(root) else sorted(
+        named = path.is_file() and path.is_relative_to(root)
+        found = [path.relative_to(root).as_posix()] if named else sorted(
             str(p.relative_to(root)) for p in root.glob(pattern) if p.is_file())
         found = [f for f in found if f.endswith(CPP_SUFFIXES)
-                 and not any(d.startswith("build") for d in pathlib.PurePath(f).parts[:-1])]
+                 and not any(d.startswith("build") for d in pathlib.PurePath(f).parts[:-1])
+                 and (named or not any(fnmatch.fnmatch(f, g) for g in exclude))]
         if not found:
-            raise SystemExit(f"mutate: --files {pattern}: no C++ file matches")
+            raise SystemExit(f"mutate: --files {pattern}: no C++ file matches" + (" outside [generate] exclude" if exclude else ""))
         out += [f for f in found if f not in out]
     return sorted(out)
 

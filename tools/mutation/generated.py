@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from . import draw as drawing
 
 FATES = ("killed", "survived", "not compiled", "timeout", "equivalent", "not run")
+GENERATE_KEYS = {"exclude", "ci_files", "build", "test"}
 
 
 @dataclass
@@ -27,6 +28,10 @@ class Plan:
     def __init__(self, args, config, root):
         self.root = root
         gen = config.get("generate", {})
+        unknown = sorted(set(gen) - GENERATE_KEYS)
+        if unknown:
+            raise SystemExit(f"mutate: [generate] has no key {', '.join(unknown)} (it takes "
+                             f"{', '.join(sorted(GENERATE_KEYS))}): is a table header missing above it?")
         self.files, self.source_of_files = self.select_files(args, gen)
         self.texts = {f: (root / f).read_text() for f in self.files}
         self.candidates, self.problems = drawing.candidates(root, self.files)
@@ -41,7 +46,7 @@ class Plan:
 
     def select_files(self, args, gen):
         if args.files:
-            return drawing.expand_files(self.root, args.files), "--files"
+            return drawing.expand_files(self.root, args.files, gen.get("exclude", [])), "--files"
         if args.since:
             base, how = drawing.since_base(self.root, args.since), f"the merge-base of HEAD and {args.since}"
         else:
