@@ -66,8 +66,35 @@ double Calibrator::progress() const {
   return std::min(best, 1.0);
 }
 
+namespace {
+
+// Whether some three of `pairs`' raw points lie within `tolerance` of one line: the
+// smallest height of a triangle of them, twice its area over its longest side.
+bool three_within_of_a_line(const std::vector<PointPair>& pairs, double tolerance) {
+  const std::size_t n = pairs.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      for (std::size_t k = j + 1; k < n; ++k) {
+        const PlanePoint &a = pairs[i].from, &b = pairs[j].from, &c = pairs[k].from;
+        const double twice_area = std::abs((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+        const double longest = std::max(
+            {std::hypot(b.x - a.x, b.y - a.y), std::hypot(c.x - b.x, c.y - b.y), std::hypot(a.x - c.x, a.y - c.y)});
+        if (!(twice_area > tolerance * longest)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 std::optional<HomographyFit> Calibrator::fit() const {
   if (!done()) return std::nullopt;
+  // Four points fit exactly whatever they are: three of them within a still hand's wander
+  // of one line are collinear as far as the holds can tell, and the exact map through them
+  // is whatever the jitter made it. (More points are fitted by least squares, whose
+  // residual says how well they agree; a grid's rows are meant to be on lines.)
+  if (pairs_.size() == 4 && three_within_of_a_line(pairs_, settings_.still_radius)) return std::nullopt;
   return fit_homography(pairs_);
 }
 

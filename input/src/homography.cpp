@@ -164,13 +164,22 @@ std::optional<HomographyFit> fit_homography(const std::vector<PointPair>& pairs)
   HomographyFit fit;
   fit.h = h;
   double sum = 0.0;
+  bool ahead = false, behind = false;
   for (const auto& p : pairs) {
+    const double w = h[6] * p.from.x + h[7] * p.from.y + h[8];
+    ahead |= w > 0.0;
+    behind |= w < 0.0;
     const auto mapped = apply(h, p.from.x, p.from.y);
-    if (!mapped) return std::nullopt;  // a target behind the horizon: no usable fit
+    if (!mapped) return std::nullopt;  // a point on the horizon: no usable fit
     const double e = std::hypot(mapped->x - p.to.x, mapped->y - p.to.y);
     sum += e * e;
     fit.max_px = std::max(fit.max_px, e);
   }
+  // Points on both sides of the horizon (h6 x + h7 y + h8 = 0) reach their targets only
+  // through infinity: what lies between them maps outside the picture. Four raw points
+  // whose quadrilateral folds where the targets' does not (three nearly on a line, the
+  // fourth on the wrong side of it) fit exactly like that.
+  if (ahead && behind) return std::nullopt;
   fit.rms_px = std::sqrt(sum / static_cast<double>(pairs.size()));
   return fit;
 }

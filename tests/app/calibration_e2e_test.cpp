@@ -32,11 +32,12 @@ const std::string kPython = "/usr/bin/python3";  // python3-liblo is built for D
 
 std::string unique(const std::string& name) { return unique_path("calibrate", name); }
 
-std::vector<RawSample> visitor() {
+// Walking the four corners, or with `per_side` 3 the grid of --points 9.
+std::vector<RawSample> visitor(int per_side = 2) {
   const auto jitter =
       still_hand_jitter(std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/reenter.kinectv2osc.pcap");
   EXPECT_GT(jitter.size(), 20u);
-  return calibration_stream(jitter, kTrueTransform, input::calibration_targets(640, 480));
+  return calibration_stream(jitter, kTrueTransform, input::calibration_targets(640, 480, per_side));
 }
 
 // KinectV2-OSC's right hand: /bodies/<id>/joints/HandRight ,fffs x y z "Tracked".
@@ -138,6 +139,28 @@ TEST(Calibrate, FromARecordingWritesTheTransformIntoTheConfigKeepingItsComments)
   EXPECT_NE(written.find("transform = ["), std::string::npos) << written;
   // The written file loads, and the run maps through the transform.
   EXPECT_EQ(run_process({curtain_bin(), "check-config", config}).exit_code, 0);
+}
+
+// --points 9 shows the 3 x 3 grid, row by row, and fits all nine by least squares: the
+// log names each target where the grid puts it and the residual the jitter leaves.
+TEST(Calibrate, NinePointsWalkTheGridAndPrintTheLeastSquaresResidual) {
+  const std::string session = write_session(visitor(3), 7000);
+  const std::string out = unique("nine.toml");
+  const ProcessResult r = run_process(
+      {curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", out, "--session", session, "--points", "9"}, 60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("target 1 of 9: hold one kinectv2 hand still for 1 s at (64, 48) px\n"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("target 5 of 9: hold one kinectv2 hand still for 1 s at (320, 240) px\n"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("target 6 of 9: hold one kinectv2 hand still for 1 s at (576, 240) px\n"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("target 9 of 9 taken"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fit from 9 points: residual "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("four points fit exactly"), std::string::npos) << r.err;
+  const auto fitted = printed_transform(r.out);
+  ASSERT_TRUE(fitted) << r.out;
+  EXPECT_LT(worst_gap_over_image(*fitted), 5.0) << "px, over the whole image";
 }
 
 // A venue's config with its mapping in an inline table, reached through a symbolic

@@ -92,6 +92,89 @@ TEST(Homography, TooFewOrCollinearPointsGiveNoFit) {
   EXPECT_FALSE(fit_homography({{{1, 1}, {0, 0}}, {{1, 1}, {10, 0}}, {{1, 1}, {0, 10}}, {{1, 1}, {10, 10}}}));
 }
 
+// Three of four points on one line: no invertible map takes them onto four points in
+// general position (a homography keeps lines straight), so there is no fit, whichever side
+// of the pairs is degenerate and wherever on the line the odd one lies.
+TEST(Homography, ThreeOfFourCollinearPointsGiveNoFit) {
+  const std::vector<PlanePoint> square{{64, 48}, {576, 48}, {576, 432}, {64, 432}};
+  const std::vector<std::vector<PlanePoint>> degenerate{
+      {{0.0, 0.0}, {1.0, 0.0}, {2.0, 0.0}, {0.0, 1.0}},   // three on y = 0
+      {{0.0, 0.0}, {1.0, 1.0}, {0.3, 0.7}, {2.0, 2.0}},   // three on y = x, the odd one second
+      {{-1.0, 0.5}, {0.0, 0.9}, {1.0, 0.5}, {0.0, 0.1}},  // a kite: only the diagonals' ends
+      {{0.2, 0.2}, {0.8, 0.2}, {0.5, 0.2}, {0.5, 0.9}},   // the middle one taken between two corners
+  };
+  for (std::size_t k = 0; k < degenerate.size(); ++k) {
+    const auto& raw = degenerate[k];
+    const bool three_on_a_line = k != 2;
+    std::vector<PointPair> forward, backward;
+    for (std::size_t i = 0; i < 4; ++i) {
+      forward.push_back({raw[i], square[i]});
+      backward.push_back({square[i], raw[i]});
+    }
+    if (three_on_a_line) {
+      EXPECT_FALSE(fit_homography(forward)) << "raw set " << k;
+      EXPECT_FALSE(fit_homography(backward)) << "target set " << k;
+    } else {
+      // The control: four points in general position do fit, exactly.
+      const auto fit = fit_homography(forward);
+      ASSERT_TRUE(fit) << "raw set " << k;
+      EXPECT_LT(fit->max_px, 1e-6);
+    }
+  }
+}
+
+// Raw points whose quadrilateral folds where the targets' does not (the second point
+// just inside the line through its neighbours): the four fit exactly, but only through
+// infinity, and the middle of the raw points maps far outside the picture. With the point
+// on the other side of that line the quadrilateral is convex and the map is kept.
+TEST(Homography, PointsOnBothSidesOfTheMapsHorizonGiveNoFit) {
+  const std::vector<PlanePoint> square{{64, 48}, {576, 48}, {576, 432}, {64, 432}};
+  auto pairs = [&](double bulge) {
+    return std::vector<PointPair>{
+        {{0.0, 0.0}, square[0]}, {{1.0, bulge}, square[1]}, {{2.0, 0.0}, square[2]}, {{0.0, 1.0}, square[3]}};
+  };
+  for (const double folded : {1e-4, 1e-2, 0.1, 0.3}) EXPECT_FALSE(fit_homography(pairs(folded))) << folded;
+  for (const double convex : {-0.1, -0.3}) {
+    const auto fit = fit_homography(pairs(convex));
+    ASSERT_TRUE(fit) << convex;
+    EXPECT_LT(fit->max_px, 1e-6);
+    // Between the raw points, the picture between the targets.
+    const auto middle = apply(fit->h, 0.5, 0.3);
+    ASSERT_TRUE(middle);
+    EXPECT_GT(middle->x, 64.0);
+    EXPECT_LT(middle->x, 576.0);
+    EXPECT_GT(middle->y, 48.0);
+    EXPECT_LT(middle->y, 432.0);
+  }
+}
+
+// The errors a fit reports are those of the map it returns, pair by pair: max_px the
+// largest distance of a mapped raw point from its target, rms_px their root mean square.
+// One pair of nine is off by 30 px, so the worst is well above the mean.
+TEST(Homography, TheReportedErrorsAreTheMapsWorstAndRmsResidual) {
+  const Homography inverse_truth = testing::inverse(kTrueTransform);
+  std::vector<PointPair> pairs;
+  for (const PlanePoint& t : calibration_targets(640, 480, 3)) pairs.push_back({*apply(inverse_truth, t.x, t.y), t});
+  pairs[5].to.x += 30.0;
+  const auto fit = fit_homography(pairs);
+  ASSERT_TRUE(fit);
+  double worst = 0.0, squares = 0.0;
+  std::size_t worst_at = 0;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const auto mapped = apply(fit->h, pairs[i].from.x, pairs[i].from.y);
+    ASSERT_TRUE(mapped);
+    const double e = distance(*mapped, pairs[i].to);
+    squares += e * e;
+    if (e > worst) worst = e, worst_at = i;
+  }
+  EXPECT_EQ(worst_at, 5u) << "the pair that was moved";
+  EXPECT_NEAR(fit->max_px, worst, 1e-9);
+  EXPECT_NEAR(fit->rms_px, std::sqrt(squares / 9.0), 1e-9);
+  EXPECT_GT(fit->max_px, 1.5 * fit->rms_px);
+  EXPECT_GT(fit->max_px, 10.0);
+  EXPECT_LT(fit->max_px, 30.0) << "least squares shares the 30 px among the pairs";
+}
+
 TEST(CalibrationTargets, AreTheCornersInsetByTenPercentInWalkingOrder) {
   const auto t = calibration_targets(640, 480);
   ASSERT_EQ(t.size(), 4u);
@@ -100,7 +183,25 @@ TEST(CalibrationTargets, AreTheCornersInsetByTenPercentInWalkingOrder) {
     EXPECT_DOUBLE_EQ(t[i].x, expected[i].x);
     EXPECT_DOUBLE_EQ(t[i].y, expected[i].y);
   }
-  EXPECT_EQ(calibration_targets(640, 480, 3).size(), 9u);
+}
+
+// --points 9: a 3 x 3 grid over the same inset box, row by row from the top left, so a
+// technician walks each row left to right.
+TEST(CalibrationTargets, NinePointsAreAThreeByThreeGridRowByRow) {
+  const auto t = calibration_targets(640, 480, 3);
+  ASSERT_EQ(t.size(), 9u);
+  const double xs[3] = {64, 320, 576}, ys[3] = {48, 240, 432};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_DOUBLE_EQ(t[static_cast<std::size_t>(r * 3 + c)].x, xs[c]) << r << "," << c;
+      EXPECT_DOUBLE_EQ(t[static_cast<std::size_t>(r * 3 + c)].y, ys[r]) << r << "," << c;
+    }
+  }
+  const auto wide = calibration_targets(800, 400, 3, 0.25);
+  EXPECT_DOUBLE_EQ(wide[4].x, 400.0);
+  EXPECT_DOUBLE_EQ(wide[4].y, 200.0);
+  EXPECT_DOUBLE_EQ(wide[8].x, 600.0);
+  EXPECT_DOUBLE_EQ(wide[8].y, 300.0);
 }
 
 TEST(Calibrator, TakesATargetOnlyAfterASecondStillAndNotTwiceAtOnePlace) {
@@ -132,6 +233,83 @@ TEST(Calibrator, AnotherHandCanTakeTheNextTarget) {
     c.observe("b", 0.9, 0.1, t);
   }
   EXPECT_NEAR(c.pairs()[1].from.x, 0.9, 1e-9);
+}
+
+// A second hand that has been still somewhere else for almost the whole hold when the
+// first takes a target starts again from that moment: the next target takes a full hold
+// of its own, not the rest of the one it was in.
+TEST(Calibrator, AHandAlreadyStillWhenATargetIsTakenHoldsAFullHoldForTheNext) {
+  constexpr std::int64_t kFrame = 10'000'000;
+  Calibrator c(calibration_targets(640, 480), CalibratorSettings{1'000'000'000, 0.02, 0.0});
+  std::int64_t t = 0, taken_at = -1;
+  for (; c.taken() < 1; t += kFrame) {
+    if (c.observe("a", 0.1, 0.1, t)) taken_at = t;
+    if (t >= 100'000'000) c.observe("b", 0.9, 0.1, t);  // still since 0.1 s
+  }
+  ASSERT_EQ(taken_at, 1'000'000'000);
+  EXPECT_NEAR(c.pairs()[0].from.x, 0.1, 1e-12) << "the first hand's";
+  EXPECT_EQ(c.progress(), 0.0) << "every hold starts again";
+  std::int64_t second_at = -1;
+  for (; second_at < 0 && t < 5'000'000'000; t += kFrame) {
+    if (c.observe("b", 0.9, 0.1, t)) second_at = t;
+  }
+  EXPECT_EQ(c.taken(), 2u);
+  EXPECT_GE(second_at - taken_at, 1'000'000'000) << "b was 0.9 s into its hold when a took the first target";
+  EXPECT_LE(second_at - taken_at, 1'000'000'000 + 2 * kFrame);
+  EXPECT_NEAR(c.pairs()[1].from.x, 0.9, 1e-12);
+}
+
+// Four holds of which three are within the still radius of one line: the points fit
+// exactly whatever they are, so the calibrator refuses a map that jitter would decide.
+// The same three a little further from the line (still far inside the picture) fit.
+TEST(Calibrator, FourPointsWithThreeWithinTheStillRadiusOfALineGiveNoFit) {
+  auto calibrate = [](double off_line) {
+    Calibrator c(calibration_targets(640, 480), CalibratorSettings{1'000'000'000, 0.02, 0.0});
+    const PlanePoint raw[4] = {{0.0, 0.0}, {1.0, -off_line}, {2.0, 0.0}, {0.0, 1.0}};
+    std::int64_t t = 0;
+    for (const PlanePoint& p : raw) {
+      for (const std::size_t before = c.taken(); c.taken() == before && t < 100'000'000'000; t += 33'000'000) {
+        c.observe("hand", p.x, p.y, t);
+      }
+    }
+    EXPECT_TRUE(c.done()) << off_line;
+    return c.fit();
+  };
+  EXPECT_FALSE(calibrate(0.0));
+  EXPECT_FALSE(calibrate(0.005));
+  EXPECT_FALSE(calibrate(0.019));
+  const auto fit = calibrate(0.05);
+  ASSERT_TRUE(fit);
+  EXPECT_LT(fit->max_px, 1e-6);
+  // What fit_homography alone would take: exact, and so no check of its own.
+  EXPECT_TRUE(fit_homography(
+      {{{0.0, 0.0}, {64, 48}}, {{1.0, -0.005}, {576, 48}}, {{2.0, 0.0}, {576, 432}}, {{0.0, 1.0}, {64, 432}}}));
+}
+
+// --points 9 with the real still hand's jitter: nine holds, each on its grid target in
+// order, and a least-squares fit that reproduces the true transform over the image and
+// reports a residual the jitter leaves.
+TEST(Calibrator, NineTargetsWithRealJitterFitByLeastSquares) {
+  const auto jitter =
+      still_hand_jitter(std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/reenter.kinectv2osc.pcap");
+  const auto targets = calibration_targets(640, 480, 3);
+  const auto stream = testing::calibration_stream(jitter, kTrueTransform, targets);
+  Calibrator c(targets, CalibratorSettings{1'000'000'000, 0.02, 0.0});
+  for (const auto& s : stream) c.observe("hand", s.x, s.y, s.time_ns);
+  ASSERT_TRUE(c.done());
+  ASSERT_EQ(c.pairs().size(), 9u);
+  const Homography to_raw = testing::inverse(kTrueTransform);
+  for (std::size_t i = 0; i < 9; ++i) {
+    EXPECT_EQ(c.pairs()[i].to.x, targets[i].x);
+    EXPECT_EQ(c.pairs()[i].to.y, targets[i].y);
+    EXPECT_LT(distance(c.pairs()[i].from, *apply(to_raw, targets[i].x, targets[i].y)), 0.02) << i;
+  }
+  const auto fit = c.fit();
+  ASSERT_TRUE(fit);
+  EXPECT_GT(fit->rms_px, 0.0);
+  EXPECT_GE(fit->max_px, fit->rms_px);
+  EXPECT_LT(fit->max_px, 5.0);
+  EXPECT_LT(worst_gap_over_image(fit->h, kTrueTransform), 5.0);
 }
 
 // A synthetic visitor: the hand walks the four targets through the true transform's

@@ -330,7 +330,9 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
   }
   const std::optional<input::HomographyFit> fit = calibrator.fit();
   if (!fit) {
-    log.error("calibrate: the points taken do not pin a transform down (three of them on a line?); run it again");
+    log.error(
+        "calibrate: the points taken do not pin a transform down (three of them on a line, or taken out of the "
+        "targets' order?); run it again");
     return 1;
   }
   const std::string key = target->key_prefix + "transform";

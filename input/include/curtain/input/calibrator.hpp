@@ -49,7 +49,8 @@ class Calibrator {
   double progress() const;
   // The raw points taken so far, each with its target.
   const std::vector<PointPair>& pairs() const { return pairs_; }
-  // The fit once done(); nullopt before, or when the points give no unique map.
+  // The fit once done(); nullopt before, when the points give no unique map, or, for four
+  // points, when three of them lie within `still_radius` of one line.
   std::optional<HomographyFit> fit() const;
 
  private:

@@ -41,8 +41,9 @@ struct HomographyFit {
 
 // The homography that maps each pair's `from` onto its `to`: exact for four pairs in
 // general position, least squares (direct linear transform on Hartley-normalised points)
-// for more. nullopt for fewer than four pairs, or points too close to collinear for a
-// unique map. h8 is scaled to 1 when it is not near zero.
+// for more. nullopt for fewer than four pairs, points too close to collinear for a
+// unique map, or a map that puts some of the `from` points behind its horizon (it takes
+// them onto their targets through infinity). h8 is scaled to 1 when it is not near zero.
 std::optional<HomographyFit> fit_homography(const std::vector<PointPair>& pairs);
 
 }  // namespace curtain::input
