@@ -124,5 +124,26 @@ TEST(RateLimiter, ZeroNeverAllowsAndANewRateKeepsTheTokensThereAre) {
   EXPECT_EQ(allowed, 3);
 }
 
+// A rate lowered while tokens are left keeps them when the new burst holds them (it does
+// not fill the bucket to the new burst), refills at the new rate from then on, and never
+// holds more than the new burst. Raised, it keeps what was left too.
+TEST(RateLimiter, ALoweredRateKeepsTheTokensLeftAndRefillsAtTheNewRate) {
+  util::RateLimiter limit(10.0);
+  for (int i = 0; i < 8; ++i) ASSERT_TRUE(limit.allow(0));
+  limit.set_rate(5.0);  // 2 tokens left, under the new burst of 5
+  int allowed = 0;
+  for (int i = 0; i < 10; ++i) allowed += limit.allow(0) ? 1 : 0;
+  EXPECT_EQ(allowed, 2);
+  EXPECT_FALSE(limit.allow(100'000'000)) << "half a token at 5/s";
+  EXPECT_TRUE(limit.allow(200'000'000)) << "one token at 5/s";
+  EXPECT_FALSE(limit.allow(200'000'000));
+  allowed = 0;
+  for (int i = 0; i < 20; ++i) allowed += limit.allow(10 * kS) ? 1 : 0;
+  EXPECT_EQ(allowed, 5) << "ten seconds fill the new burst, not the old one";
+  limit.set_rate(100.0);  // nothing left: a raised rate does not fill the bucket either
+  EXPECT_FALSE(limit.allow(10 * kS));
+  EXPECT_TRUE(limit.allow(10 * kS + 10'000'000));
+}
+
 }  // namespace
 }  // namespace curtain::app
