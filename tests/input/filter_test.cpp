@@ -177,6 +177,25 @@ TEST(OneEuroFilter, DerivativeCutoffChangesTheLagOfARamp) {
   EXPECT_GT(slow_speed_estimate, fast_speed_estimate + 5.0f);
 }
 
+// Two samples stamped alike (a burst in one bundle), or a stamp that went back, are taken
+// as 1 ms apart: the second moves the output a small step toward it, exactly as one a
+// millisecond later would, and the state stays finite, so the next sample, 33 ms after
+// the second, comes out alike too.
+TEST(OneEuroFilter, TwoSamplesWithTheSameStampAreTakenAsOneMillisecondApart) {
+  constexpr std::int64_t kT = 5'000'000'000;
+  for (const std::int64_t second_stamp : {kT, kT - 20'000'000}) {
+    OneEuroFilter burst(1.0f, 0.05f, 1.0f), spaced(1.0f, 0.05f, 1.0f);
+    burst.filter(100.0f, kT);
+    spaced.filter(100.0f, kT);
+    const float b = burst.filter(110.0f, second_stamp);
+    const float s = spaced.filter(110.0f, kT + 1'000'000);
+    EXPECT_FLOAT_EQ(b, s) << second_stamp;
+    EXPECT_GT(b, 100.0f);
+    EXPECT_LT(b, 101.0f) << "1 ms moves a 1 Hz low-pass a little, not to the new value";
+    EXPECT_FLOAT_EQ(burst.filter(111.0f, second_stamp + 33'000'000), spaced.filter(111.0f, kT + 34'000'000));
+  }
+}
+
 TEST(SourceTracker, ForceScaleOfMappingAndGlobalMultiply) {
   InputDef def;
   def.mappings[static_cast<int>(Dialect::pointer)].force_scale = 0.5f;

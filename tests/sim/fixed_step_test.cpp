@@ -59,6 +59,27 @@ TEST(FixedStepClock, AccountingHoldsWithCapUnderRandomStalls) {
   EXPECT_EQ(substeps * 15 * kMs + clock.leftover_ns() + clock.dropped_ns(), total);
 }
 
+// A clock that starts after the substep (the stability tests' model) keeps its leftover
+// when h changes: it is wall time not simulated yet, whatever h the next substeps have,
+// so it runs at once if it holds a whole new substep and no time is made or lost.
+TEST(FixedStepClock, ChangingHKeepsTheLeftoverWallTime) {
+  FixedStepClock clock(10 * kMs, 100);
+  EXPECT_EQ(clock.advance(25 * kMs), 2);
+  EXPECT_EQ(clock.leftover_ns(), 5 * kMs);
+  clock.set_timestep(4 * kMs);
+  EXPECT_EQ(clock.timestep_ns(), 4 * kMs);
+  EXPECT_EQ(clock.leftover_ns(), 5 * kMs) << "not moved by the new h, even past it";
+  EXPECT_EQ(clock.advance(0), 1);
+  EXPECT_EQ(clock.leftover_ns(), 1 * kMs);
+  clock.set_timestep(20 * kMs);
+  EXPECT_EQ(clock.leftover_ns(), 1 * kMs);
+  EXPECT_EQ(clock.advance(18 * kMs), 0);
+  EXPECT_EQ(clock.leftover_ns(), 19 * kMs);
+  EXPECT_EQ(clock.advance(1 * kMs), 1);
+  EXPECT_EQ(clock.leftover_ns(), 0);
+  EXPECT_EQ(clock.dropped_ns(), 0) << "44 ms of wall time, 2 x 10 + 4 + 20 ms simulated";
+}
+
 // The live server's contract: the substep that starts at boundary b is due as soon as
 // the wall reaches b, so after wall time t exactly floor(t / h) + 1 substeps have run.
 TEST(FixedStepClockAtBoundary, EachSubstepIsDueWhenTheWallReachesItsStart) {
