@@ -139,6 +139,38 @@ TEST(Tuio2Accounting, ComponentsPastTheFrameLimitAreCounted) {
   EXPECT_EQ(h.counters().orphaned, 0u);
 }
 
+// Components their frame's alv leaves out take no room in the alive list: a frame of
+// 1,000 pointers that its alv does not name, beside the 40 it does (alive from the frame
+// before), overflows nothing (1,040 would), and the 40 stay followed.
+TEST(Tuio2Accounting, ComponentsAbsentFromTheAliveListTakeNoRoomInIt) {
+  Harness h;
+  h.feed(osc([&](auto& p) {
+    p << osc::BeginBundleImmediate;
+    frm(p, 1);
+    for (int k = 0; k < 40; ++k) ptr(p, k, 0.5f);
+    p << osc::BeginMessage("/tuio2/alv");
+    for (int k = 0; k < 40; ++k) p << osc::int32{k};
+    p << osc::EndMessage << osc::EndBundle;
+  }));
+  ASSERT_EQ(h.input.source_counters().active, 40u);
+  for (int bundle = 0; bundle < 5; ++bundle) {
+    h.feed(osc([&](auto& p) {
+      p << osc::BeginBundleImmediate;
+      frm(p, 2);
+      for (int k = 0; k < 200; ++k) ptr(p, 1000 + bundle * 200 + k, 0.25f);
+      if (bundle == 4) {
+        p << osc::BeginMessage("/tuio2/alv");
+        for (int k = 0; k < 40; ++k) p << osc::int32{k};
+        p << osc::EndMessage;
+      }
+      p << osc::EndBundle;
+    }));
+  }
+  EXPECT_EQ(h.counters().frame_overflow, 0u);
+  EXPECT_EQ(h.input.source_counters().active, 40u);
+  EXPECT_EQ(h.input.source_counters().seen, 40u) << "none of the 1,000 was there";
+}
+
 // ---- TUIO 1.1 ------------------------------------------------------------------------
 
 TEST(TuioAccounting, SetsPastTheFrameLimitAreCounted) {

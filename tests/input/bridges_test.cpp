@@ -320,6 +320,42 @@ TEST(Tuio2, AFrameSplitOverBundlesCommitsAtItsAliveListAndLateFramesAreDropped) 
   EXPECT_EQ(h.input.counters().unknown, 0u);
 }
 
+// A component whose frame's own alv leaves it out is not there: not followed, not ended
+// later, and not taken up by a later alv that names it without a component of its own.
+TEST(Tuio2, AComponentAbsentFromItsFramesAliveListIsNotThere) {
+  Harness h;
+  auto frame = [&](std::int32_t id, std::vector<std::pair<std::int32_t, float>> pointers,
+                   std::vector<std::int32_t> alive, std::int64_t t) {
+    h.feed(osc([&](osc::OutboundPacketStream& p) {
+             p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio2/frm") << id << osc::TimeTag(0) << osc::int32{0}
+               << "t2" << osc::EndMessage;
+             for (const auto& [s_id, x] : pointers) {
+               p << osc::BeginMessage("/tuio2/ptr") << s_id << osc::int32{0} << osc::int32{0} << x << 0.5f << 0.0f
+                 << 0.0f << 0.0f << 0.0f << osc::EndMessage;
+             }
+             p << osc::BeginMessage("/tuio2/alv");
+             for (const std::int32_t a : alive) p << a;
+             p << osc::EndMessage << osc::EndBundle;
+           }),
+           t);
+  };
+  frame(3, {{5, 0.25f}, {6, 0.75f}}, {6}, 0);
+  ASSERT_EQ(h.rec.samples.size(), 1u);
+  EXPECT_FLOAT_EQ(h.rec.samples[0].x, 480.0f) << "pointer 6, not 5";
+  EXPECT_EQ(h.input.source_counters().active, 1u);
+  EXPECT_EQ(h.input.source_counters().seen, 1u);
+  frame(4, {}, {5, 6}, 33'000'000);
+  EXPECT_EQ(h.input.source_counters().active, 1u);
+  EXPECT_EQ(h.rec.samples.size(), 1u);
+  frame(5, {}, {}, 66'000'000);
+  EXPECT_EQ(h.input.source_counters().active, 0u);
+  ASSERT_EQ(h.rec.samples.size(), 2u);
+  EXPECT_EQ(h.rec.samples[1].kind, sim::SampleKind::end);
+  ASSERT_EQ(h.rec.events.size(), 2u) << "pointer 6 entered and left; 5 never did";
+  EXPECT_FALSE(h.rec.events[1].entered);
+  EXPECT_NE(h.rec.events[1].id.find("#6"), std::string::npos) << h.rec.events[1].id;
+}
+
 // ---- Users that leave by count -------------------------------------------------------
 
 TEST(Counts, FewerHandsOrBlobsThanBeforeEndTheOthers) {

@@ -163,6 +163,25 @@ TEST_F(Decoder, TuioCommitsOnFseqAndRemovesThroughAlive) {
   EXPECT_EQ(input.source_counters().active, 0u);
 }
 
+// A later set of the same cursor in one frame replaces the earlier one in its place: the
+// frame commits one sample per cursor, the later position, in the order the cursors
+// first came.
+TEST_F(Decoder, TuioALaterSetOfTheSameCursorInOneFrameReplacesTheEarlierInItsPlace) {
+  Sender tuio{kLocalhost, 40000, 3333};
+  feed(tuio_frame({1, 2}, {{1, 0.1f, 0.5f}, {2, 0.5f, 0.5f}, {1, 0.75f, 0.25f}}, 10), 0, tuio);
+  ASSERT_EQ(rec.samples.size(), 2u);
+  EXPECT_FLOAT_EQ(rec.samples[0].x, 480.0f);
+  EXPECT_FLOAT_EQ(rec.samples[0].y, 120.0f);
+  EXPECT_FLOAT_EQ(rec.samples[1].x, 320.0f);
+  ASSERT_EQ(rec.events.size(), 2u);
+  EXPECT_NE(rec.events[0].id.find("#1"), std::string::npos) << rec.events[0].id;
+  EXPECT_EQ(input.source_counters().active, 2u);
+  // The next frame starts empty: one set of cursor 2 is one sample.
+  feed(tuio_frame({1, 2}, {{2, 0.25f, 0.5f}}, 11), 33'000'000, tuio);
+  ASSERT_EQ(rec.samples.size(), 3u);
+  EXPECT_FLOAT_EQ(rec.samples[2].x, 160.0f);
+}
+
 // TuioClient's rule (TUIO11_CPP TUIO/TuioClient.cpp): a positive fseq commits at or after
 // the current frame, or more than 100 behind it (a restart); 1..100 behind is late. 0 and
 // below always commit and leave the current frame as it is.
