@@ -5,8 +5,10 @@
 #include <sys/mount.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <thread>
 
 #include "curtain/app/recording.hpp"
 #include "curtain/pcap/pcap_file.hpp"
@@ -53,14 +55,54 @@ TEST(Recording, RotationKeepsKeepFilesAndDropsTheOldest) {
   EXPECT_FALSE(exists(rotated_name(path, 3))) << "'first' was the oldest beyond keep = 3";
 }
 
-TEST(Recording, AGapLeftByHandIsSkippedAndNothingIsOverwritten) {
+// A file deleted by hand leaves a gap that the next rotation fills before it deletes
+// anything: with keep = 3, visit.pcap and visit.2.pcap (visit.1 gone) both stay. Behind the
+// gap nothing moves, and a file beyond keep (left by a run that kept more) is not touched.
+TEST(Recording, AGapLeftByHandIsFilledBeforeAnythingIsDeleted) {
   const std::string path = temp_path("gap.pcap");
-  for (int i = 0; i < 5; ++i) std::remove(rotated_name(path, i).c_str());
+  for (int i = 0; i < 8; ++i) std::remove(rotated_name(path, i).c_str());
   write(path, "now");
   write(rotated_name(path, 2), "older");  // visit.1 was deleted by hand
-  ASSERT_EQ(rotate_files(path, 4), "");
+  write(rotated_name(path, 6), "stray");  // beyond keep
+  ASSERT_EQ(rotate_files(path, 3), "");
+  EXPECT_FALSE(exists(path));
   EXPECT_EQ(read(rotated_name(path, 1)), "now");
-  EXPECT_EQ(read(rotated_name(path, 3)), "older");
+  EXPECT_EQ(read(rotated_name(path, 2)), "older") << "kept: there was room for it";
+  EXPECT_FALSE(exists(rotated_name(path, 3)));
+  // No gap left: the oldest within keep makes room.
+  write(path, "newer");
+  ASSERT_EQ(rotate_files(path, 3), "");
+  EXPECT_EQ(read(rotated_name(path, 1)), "newer");
+  EXPECT_EQ(read(rotated_name(path, 2)), "now");
+  EXPECT_FALSE(exists(rotated_name(path, 3))) << "'older' was the oldest of keep = 3";
+  EXPECT_EQ(read(rotated_name(path, 6)), "stray");
+  // Without a file at the name itself, nothing moves.
+  ASSERT_EQ(rotate_files(path, 3), "");
+  EXPECT_EQ(read(rotated_name(path, 1)), "newer");
+  EXPECT_EQ(read(rotated_name(path, 2)), "now");
+}
+
+// record.keep is at least 2 (the schema refuses 1): the new file and the one before it. The
+// functions take a smaller keep as 2, so an existing recording is never deleted to make
+// room for the new one.
+TEST(Recording, KeepTwoOrLessKeepsTheNewFileAndTheOneBeforeIt) {
+  for (const int keep : {2, 1, 0}) {
+    const std::string path = temp_path("keep" + std::to_string(keep) + ".pcap");
+    for (int i = 0; i < 4; ++i) std::remove(rotated_name(path, i).c_str());
+    for (const char* run : {"first", "second", "third"}) {
+      ASSERT_EQ(rotate_files(path, keep), "");
+      write(path, run);
+    }
+    EXPECT_EQ(read(path), "third") << keep;
+    EXPECT_EQ(read(rotated_name(path, 1)), "second") << keep;
+    EXPECT_FALSE(exists(rotated_name(path, 2))) << keep;
+    const std::string from = rotating_name(path);
+    write(from, "staged");
+    ASSERT_EQ(shift_into_first(path, keep, from), "");
+    EXPECT_EQ(read(rotated_name(path, 1)), "staged") << keep;
+    EXPECT_FALSE(exists(rotated_name(path, 2))) << keep;
+    EXPECT_EQ(read(path), "third") << keep;
+  }
 }
 
 TEST(Recording, ADeviceIsWrittenInPlaceAndNeverRenamed) {
@@ -185,6 +227,63 @@ TEST(Recording, AFloodRotatesAtMostOnceASecondWhateverTheSize) {
   EXPECT_FALSE(exists(rotating_name(path)));
   EXPECT_EQ(records - markers, written) << "no datagram lost between files";
   EXPECT_EQ(log.count("recording: started a new"), 4u);
+}
+
+// Files of a recording fed `datagram_every` apart (0: none) and ticked every 100 ms, as the
+// network thread does, for `run_ns`: how many files it made, and the start of each.
+struct AgeRun {
+  int files = 0;
+  std::vector<std::int64_t> starts;
+};
+AgeRun run_by_age(const std::string& name, std::int64_t rotate_ns, std::int64_t datagram_every, std::int64_t run_ns) {
+  const std::string path = curtain::testing::temp_dir("recording-age-" + name) + "/age.pcap";
+  MemoryLog log;
+  AgeRun out;
+  {
+    Recording r(log.log());
+    std::string error;
+    EXPECT_TRUE(r.open(path, RecordLimits{100, 0, rotate_ns}, "osc.ports=[3333]", kStart, error)) << error;
+    for (std::int64_t t = 0; t <= run_ns; t += 10 * kMs) {
+      const int before = r.files();
+      if (datagram_every > 0 && t % datagram_every == 0) r.write(datagram(kStart + t, 100));
+      if (t % (100 * kMs) == 0) r.tick(kStart + t);
+      // A rotation waits for the last one's files to have moved; here no time passes
+      // between datagrams, so let the shifter finish, as seconds between rotations would.
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (r.files() != before && exists(rotating_name(path)) && std::chrono::steady_clock::now() < give_up) {
+        std::this_thread::yield();
+      }
+    }
+    r.close();
+    out.files = r.files();
+  }
+  for (int i = out.files - 1; i >= 0; --i) {
+    pcap::PcapReader reader;
+    std::string error;
+    pcap::UdpDatagram d;
+    if (reader.open(rotated_name(path, i), error) && reader.next(d)) {
+      const auto marker = pcap::parse_origin_marker(d);
+      out.starts.push_back(marker ? *marker - kStart : -1);
+    }
+  }
+  return out;
+}
+
+// record.rotate_s: a new file every rotate_s exactly, from the ticks alone when nothing
+// arrives; and however small rotate_ns is (the schema's floor is 1 s, a caller's need not
+// be), at most one a second: 5 s make 5 files, not 25.
+TEST(Recording, ARotationByAgeComesEveryRotateSAndAtMostOnceASecond) {
+  const AgeRun every_2s = run_by_age("2s", 2'000 * kMs, 10 * kMs, 9'500 * kMs);
+  EXPECT_EQ(every_2s.files, 5);
+  EXPECT_EQ(every_2s.starts, (std::vector<std::int64_t>{0, 2'000 * kMs, 4'000 * kMs, 6'000 * kMs, 8'000 * kMs}));
+  const AgeRun quiet = run_by_age("quiet", 1'000 * kMs, 0, 3'050 * kMs);
+  EXPECT_EQ(quiet.files, 4) << "the tick rotates a file nobody writes to";
+  const AgeRun tiny = run_by_age("tiny", 200 * kMs, 10 * kMs, 4'990 * kMs);
+  EXPECT_EQ(tiny.files, 5);
+  ASSERT_EQ(tiny.starts.size(), 5u);
+  for (std::size_t i = 1; i < tiny.starts.size(); ++i) {
+    EXPECT_GE(tiny.starts[i] - tiny.starts[i - 1], kMinFileAgeNs) << i;
+  }
 }
 
 // A small file system of our own, mounted for one test: a full disk for real (ENOSPC).

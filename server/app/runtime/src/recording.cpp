@@ -58,16 +58,8 @@ std::string rotated_name(const std::string& path, int index) {
 std::string rotating_name(const std::string& path) { return with_tag(path, "rotating"); }
 
 std::string rotate_files(const std::string& path, int keep) {
-  const std::string oldest = rotated_name(path, keep - 1);
-  if (is_regular_file(oldest) && std::remove(oldest.c_str()) != 0) {
-    return "cannot delete " + oldest + ": " + std::strerror(errno);
-  }
-  for (int i = keep - 2; i >= 0; --i) {
-    const std::string from = rotated_name(path, i), to = rotated_name(path, i + 1);
-    if (!is_regular_file(from)) continue;
-    if (std::rename(from.c_str(), to.c_str()) != 0) return move_error(from, to);
-  }
-  return "";
+  if (!is_regular_file(path)) return "";  // nothing to move, or a device written in place
+  return shift_into_first(path, keep, path);
 }
 
 std::string shift_into_first(const std::string& path, int keep, const std::string& from) {

@@ -29,14 +29,17 @@ std::string rotated_name(const std::string& path, int index);
 // left behind by a run stopped mid-rotation is put back in order at the next start.
 std::string rotating_name(const std::string& path);
 
-// Makes room for a new `path`: deletes the file `keep` − 1 rotations back, moves the rest
-// one place back (path → path.1 ...). Returns "" or what went wrong. Missing files are
-// skipped, so gaps left by hand are fine; only regular files move (a device such as
-// /dev/null or a FIFO is never renamed).
+// Makes room for a new `path`: shift_into_first(path, keep, path), so an existing file
+// becomes path.1 and a gap in the numbering (a file deleted by hand) is filled before the
+// oldest is deleted. Returns "" or what went wrong. Only a regular file moves (a device
+// such as /dev/null or a FIFO is written in place, never renamed); without one at `path`
+// nothing moves.
 std::string rotate_files(const std::string& path, int keep);
 // Moves `from` to path.1, first moving path.1, path.2 ... one place back up to the first
 // free index; only when none of them is free is the oldest (path.(keep − 1)) deleted, so
-// a job cut short and run again loses nothing. Returns "" or what went wrong.
+// a job cut short and run again loses nothing, and files behind the gap, or beyond keep,
+// stay as they are. A keep below 2 acts as 2 (path.1 is the only place to fill): an
+// existing file is never deleted to make room for the new one. Returns "" or what went wrong.
 std::string shift_into_first(const std::string& path, int keep, const std::string& from);
 
 struct RecordLimits {
