@@ -32,7 +32,9 @@ constexpr std::uint32_t kLocalhost = 0x7f000001;
 // OscDecoder built from it the way the server builds its own (server/app/runtime/src/input_handoff.cpp).
 class Example {
  public:
-  explicit Example(const std::string& file) : loaded_(config::load(kConfigDir + "/" + file, {})) {
+  explicit Example(const std::string& file) : Example(kConfigDir + "/" + file, nullptr) {}
+  // A config file anywhere (a test's own).
+  Example(const std::string& path, std::nullptr_t) : loaded_(config::load(path, {})) {
     ok_ = loaded_.ok();
     def_ = loaded_.config.input;
     // Raw mapping for exact positions: no filter, no dead zone. Everything else (address,
@@ -302,15 +304,50 @@ TEST(CustomExamples, MaxUdpsendHandsMoveAndHandOffEndsOne) {
   EXPECT_EQ(ex.input().source_counters().by_dialect[kCustom], 3u);
 }
 
-// ---------------------------------------------------------------------------------------
-// A broken [custom.<name>] table: the errors say where and what.
-
 std::string write_temp(const std::string& name, const std::string& text) {
   const auto path =
       std::filesystem::temp_directory_path() / ("curtain-custom-" + std::to_string(getpid()) + "-" + name + ".toml");
   std::ofstream(path) << text;
   return path.string();
 }
+
+// A bridge that sends its depth in millimetres: z_to_m = 0.001 puts the depth gate in
+// metres, so a hand 1.999 m from the sensor acts and one at 2.001 m (or 0.499 m) is shown
+// but does nothing; read as metres the same numbers would close the gate for every hand.
+TEST(CustomTables, ADepthInMillimetresScaledByZToMReachesTheDepthGateInMetres) {
+  auto table = [](const char* z_to_m) {
+    return std::string("[osc]\nports = [9100]\n\n[custom.depth_mm]\naddress = \"/hand\"\nid_arg = 0\nx_arg = 1\n") +
+           "y_arg = 2\nz_arg = 3\nz_to_m = " + z_to_m + "\ngate = \"depth\"\ngate_min_m = 0.5\ngate_max_m = 2.0\n";
+  };
+  auto hand = [](std::int32_t id, float z_mm) {
+    return osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage("/hand") << id << 0.5f << 0.5f << z_mm << osc::EndMessage;
+    });
+  };
+  const std::string mm = write_temp("depth-mm", table("0.001"));
+  Example ex(mm, nullptr);
+  std::filesystem::remove(mm);
+  ASSERT_TRUE(ex.ok()) << ex.first_error();
+  const float depths_mm[] = {1500.0f, 1999.0f, 2001.0f, 501.0f, 499.0f};
+  const sim::PointerAction expected[] = {sim::PointerAction::influence, sim::PointerAction::influence,
+                                         sim::PointerAction::none, sim::PointerAction::influence,
+                                         sim::PointerAction::none};
+  for (std::int32_t i = 0; i < 5; ++i) {
+    ASSERT_EQ(ex.feed(hand(i, depths_mm[i]), i * 1000, ex.sender()), DatagramOutcome::decoded);
+    ASSERT_EQ(ex.rec.samples.size(), static_cast<std::size_t>(i + 1));
+    EXPECT_EQ(ex.rec.samples.back().action, expected[i]) << depths_mm[i] << " mm";
+  }
+  const std::string metres = write_temp("depth-m", table("1.0"));
+  Example unscaled(metres, nullptr);
+  std::filesystem::remove(metres);
+  ASSERT_TRUE(unscaled.ok()) << unscaled.first_error();
+  unscaled.feed(hand(1, 1500.0f), 0, unscaled.sender());
+  ASSERT_EQ(unscaled.rec.samples.size(), 1u);
+  EXPECT_EQ(unscaled.rec.samples[0].action, sim::PointerAction::none) << "1500 m is beyond the gate";
+}
+
+// ---------------------------------------------------------------------------------------
+// A broken [custom.<name>] table: the errors say where and what.
 
 TEST(CustomExamples, ATableWithoutAddressFailsAtItsLine) {
   const std::string path =
