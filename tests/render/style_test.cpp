@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -204,6 +205,55 @@ TEST(ClothMesh, ShadeKeepsItsSignWhenFullyCollapsed) {
 }
 
 // --- the CPU picture ----------------------------------------------------------------
+
+// The top-left rule on edges exactly through pixel centres: one cell whose corners are
+// all on pixel centres, drawn at scale 1, with its two triangles of different areas (so
+// different shades). Triangle A = (10.5, 10.5), (20.5, 10.5), (10.5, 20.5); triangle B =
+// (20.5, 30.5), (10.5, 20.5), (20.5, 10.5). A pixel whose centre is on an edge belongs to
+// the triangle whose top or left edge it is: A keeps its top and left edges, B its edge
+// shared with A (the diagonal x + y = 31) and its lower left one (y - x = 10), and neither
+// keeps its right edge (x = 20.5 for B, the diagonal for A). Every pixel is then A's, B's
+// or the background's exactly as those half-open sets say: no gap, no pixel drawn twice.
+TEST(SoftwareRaster, EdgesThroughPixelCentresFollowTheTopLeftRule) {
+  sim::ClothView view;
+  view.world_width = 64.0f;
+  view.world_height = 48.0f;
+  view.columns = 2;
+  view.rows = 2;
+  view.rest_dx = 20.0f;
+  view.rest_dy = 20.0f;
+  view.positions = {10.5f, 10.5f, 20.5f, 10.5f, 10.5f, 20.5f, 20.5f, 30.5f};
+  view.links = {0, 1, 2, 3, 0, 2, 1, 3};
+  Style style;
+  style.cloth = ClothStyle::shaded;
+  style.markers = false;
+  const RgbImage image = rasterise(view, style, 64, 48);
+  auto in_a = [](int i, int j) { return i >= 10 && j >= 10 && i + j <= 29; };
+  auto in_b = [](int i, int j) { return i <= 19 && i + j >= 30 && j <= i + 10; };
+  const std::uint8_t* a = pixel(image, 12, 12);
+  const std::uint8_t* b = pixel(image, 18, 25);
+  const std::uint8_t background[3] = {style.background.r, style.background.g, style.background.b};
+  ASSERT_NE(std::memcmp(a, b, 3), 0) << "A (area 50) and B (area 100) are shaded apart";
+  ASSERT_NE(std::memcmp(a, background, 3), 0);
+  std::size_t count_a = 0, count_b = 0, wrong = 0;
+  for (int j = 0; j < image.height; ++j) {
+    for (int i = 0; i < image.width; ++i) {
+      const std::uint8_t* want = in_a(i, j) ? a : in_b(i, j) ? b : background;
+      const std::uint8_t* got = pixel(image, i, j);
+      count_a += std::memcmp(got, a, 3) == 0;
+      count_b += std::memcmp(got, b, 3) == 0;
+      if (std::memcmp(got, want, 3) != 0 && ++wrong <= 5) {
+        ADD_FAILURE() << "pixel (" << i << ", " << j << ") is not "
+                      << (want == a   ? "A's"
+                          : want == b ? "B's"
+                                      : "empty");
+      }
+    }
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_EQ(count_a, 55u);
+  EXPECT_EQ(count_b, 100u);
+}
 
 // The committed PNGs are the pictures as they were looked at; regenerate with
 // CURTAIN_UPDATE_GOLDEN=1 (then look at them).
