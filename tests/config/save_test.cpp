@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "curtain/config/save.hpp"
+#include "curtain/config/schema.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::config {
@@ -249,6 +250,22 @@ TEST(ConfigSave, EveryKindOfValueReadsBackAsItselfAroundAChange) {
             "nested = [[1, 2], [\"a\"], []]\ntables = [{ a = 1 }, { b = { c = 2 } }]\nnew = \"n\"\n");
 }
 
+// What the saver writes for a string setting (format_value) is TOML that reads back as the
+// same string, whatever bytes it holds: quotes, backslashes, every control character
+// (escaped by name or as \u00XX), DEL, and UTF-8 as it is.
+TEST(ConfigSave, AStringSettingReadsBackAsItselfWhateverItHolds) {
+  std::string every_control;
+  for (int c = 1; c < 0x20; ++c) every_control += static_cast<char>(c);
+  for (const std::string& s : {std::string("C:\\venue\\\"night\".png"), std::string("\\\\\"\""), every_control,
+                               std::string("a\x7f b"), std::string("clé ☂ 𝄞"), std::string()}) {
+    const std::string text = format_value(Value{s});
+    EXPECT_EQ(text.find_first_of("\n\r"), std::string::npos) << "one line: " << text;
+    const toml::table t = parsed("v = " + text);
+    EXPECT_EQ(t["v"].value_or(std::string("<not a string>")), s) << text;
+  }
+  EXPECT_EQ(format_value(Value{std::string("a\"b\\c\td")}), "\"a\\\"b\\\\c\\td\"");
+}
+
 TEST(ConfigSave, ATopLevelKeyGoesAfterTheTopLevelKeysOrBeforeTheFirstTable) {
   EXPECT_EQ(updated("title = \"x\"\n\n[cloth]\nrows = 40\n", {{"version", "2"}}),
             "title = \"x\"\nversion = 2\n\n[cloth]\nrows = 40\n");
@@ -269,6 +286,49 @@ class ConfigSaveFile : public ::testing::Test {
     return out;
   }
 };
+
+// config::save_config as the window's `s` calls it: the keys that differ between what the
+// run started with (the file and its --set overrides) and what it has now, written into the
+// file and nothing else. A string with backslashes and quotes is escaped so it reads back
+// as itself, in place and before the line's comment; a key whose table header has no keys
+// yet goes under that header; a --set given for one run (world.width here, in both
+// configs) stays out of the file; and with nothing changed the file stays byte for byte.
+TEST_F(ConfigSaveFile, SaveConfigWritesTheKeysTheRunChangedAndNotItsSetOverrides) {
+  const std::string path = dir_ + "/venue.toml";
+  const std::string text =
+      "# the venue\n[render]\nstyle = \"textured\"  # projected\ntexture = \"a.png\"  # the curtain's face\n\n"
+      "[cloth]\n\n[world]\nwidth = 640.0\n";
+  write_text(path, text);
+  Config started;
+  started.render.style = "textured";
+  started.render.texture = "a.png";
+  started.sim.world.width = 800.0f;  // --set world.width=800
+  const SaveResult unchanged = save_config(path, started, started);
+  EXPECT_TRUE(unchanged.ok) << unchanged.error;
+  EXPECT_EQ(unchanged.changed, 0u);
+  EXPECT_EQ(read_file(path), text);
+
+  Config current = started;
+  current.render.texture = "C:\\venue\\\"night\" #2.png";
+  current.sim.cloth.spacing = 6.5f;
+  const std::vector<std::pair<std::string, std::string>> changed = changed_keys(started, current);
+  ASSERT_EQ(changed.size(), 2u);
+  EXPECT_EQ(changed[0].first, "cloth.spacing");
+  EXPECT_EQ(changed[1].first, "render.texture");
+  const SaveResult r = save_config(path, started, current);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.path, path);
+  EXPECT_EQ(r.changed, 2u);
+  const std::string written = read_file(path);
+  EXPECT_EQ(written,
+            "# the venue\n[render]\nstyle = \"textured\"  # projected\n"
+            "texture = \"C:\\\\venue\\\\\\\"night\\\" #2.png\"  # the curtain's face\n\n"
+            "[cloth]\nspacing = 6.5\n\n[world]\nwidth = 640.0\n");
+  const toml::table t = parsed(written);
+  EXPECT_EQ(t.at_path("render.texture").value_or(std::string()), current.render.texture);
+  EXPECT_EQ(value_at(t, "cloth.spacing"), "6.5");
+  EXPECT_EQ(value_at(t, "world.width"), "640.0") << "the --set stays out of the file";
+}
 
 TEST_F(ConfigSaveFile, ARefusedLayoutLeavesTheFileByteForByteAndSaysWhatWasNotSaved) {
   const std::string path = dir_ + "/site.toml";
