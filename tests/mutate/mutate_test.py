@@ -177,6 +177,27 @@ class DrawTest(unittest.TestCase):
         self.assertEqual(rc, 1)
         self.assertIn("[generate] has no key find, replace", out + err)
 
+    def test_rerun_finds_a_reports_survivors_by_their_lines_wherever_they_moved(self):
+        survivor = ('```toml\n[[equivalent]]\nfile = "calc.cpp"\noperator = "arithmetic"\n'
+                    'line_text = "int twice(int v) { return v * 2; }"\n'
+                    'replacement = "int twice(int v) { return v + 2; }"\nwhy = "..."\n```\n')
+        gone = survivor.replace("v * 2", "v * 3").replace("v + 2", "v + 3")
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = pathlib.Path(tmp)
+            for name in ("calc.cpp", "calc.hpp", "check.cpp", "mutants.toml"):
+                (copy / name).write_text((HERE / "project" / name).read_text())
+            (copy / "calc.cpp").write_text("// one\n// two\n" + (HERE / "project" / "calc.cpp").read_text())
+            report = copy / "report.md"
+            report.write_text("# Generated mutants\n\n## Survivors\n\n### 1. calc.cpp:10:29, arithmetic\n\n"
+                              + survivor + "\n### 2. calc.cpp:11:1, arithmetic\n\n" + gone)
+            rc, out, err = mutate("--generate", "--project", tmp, "--rerun", str(report), "--list")
+        self.assertEqual(rc, 0, err)
+        self.assertIn("mutate: the 2 survivors of " + str(report) + ": calc.cpp\n", out)
+        self.assertRegex(out, r"(?m)^   1  calc\.cpp:12:29  arithmetic `\*` -> `\+`$")
+        self.assertEqual(len(re.findall(r"(?m)^ +\d+  ", out)), 1, out)
+        self.assertIn("warning: survivor no longer in the code: calc.cpp: arithmetic on "
+                      "`int twice(int v) { return v * 3; }`", out)
+
     def test_an_unknown_file_is_an_error(self):
         rc, out, err = mutate("--generate", "--files", "tests/mutate/no_such_file.cpp", "--list")
         self.assertEqual(rc, 1)

@@ -138,6 +138,32 @@ class Equivalents:
         return [e for n, e in enumerate(self.entries) if e["file"] in files and n not in self.used]
 
 
+def survivors_of(report_text):
+    """The survivors a report lists (its `[[equivalent]]` blocks, ready to paste), as
+    entries with file, operator, line_text and replacement, in the report's order."""
+    import re
+    import tomllib
+    entries = []
+    for block in re.findall(r"^```toml\n(\[\[equivalent\]\]\n.*?)^```$", report_text, re.M | re.S):
+        entry = tomllib.loads(block)["equivalent"][0]
+        if all(str(entry.get(k, "")).strip() for k in ("file", "operator", "line_text", "replacement")):
+            entries.append(entry)
+    return entries
+
+
+def rerun(all_mutants, entries, texts):
+    """The candidates that match `entries` (by file, operator and line text, as an
+    [[equivalent]] does), in the entries' order, and the entries nothing matches any more."""
+    drawn, gone = [], []
+    for entry in entries:
+        matcher = Equivalents([dict(entry, why=entry.get("why") or "-")])
+        found = [m for m in all_mutants if m.file == entry["file"] and matcher.match(m, texts[m.file])]
+        drawn += [m for m in found if m not in drawn]
+        if not found:
+            gone.append(entry)
+    return drawn, gone
+
+
 def toml_entry(m, text):
     before, after = lines_around(m, text)
     q = lambda s: '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'

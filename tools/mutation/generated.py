@@ -1,6 +1,7 @@
 """tools/mutate --generate: draw mutants, run each against the suites that cover its file,
 and report (see tools/mutate's --help and README "Mutation testing")."""
 import fnmatch
+import pathlib
 import time
 from dataclasses import dataclass, field
 
@@ -32,10 +33,21 @@ class Plan:
         if unknown:
             raise SystemExit(f"mutate: [generate] has no key {', '.join(unknown)} (it takes "
                              f"{', '.join(sorted(GENERATE_KEYS))}): is a table header missing above it?")
-        self.files, self.source_of_files = self.select_files(args, gen)
+        entries = []
+        if args.rerun:
+            entries = drawing.survivors_of(pathlib.Path(args.rerun).read_text())
+            self.files = sorted({e["file"] for e in entries if (root / e["file"]).is_file()})
+            self.source_of_files = f"the {len(entries)} survivors of {args.rerun}"
+        else:
+            self.files, self.source_of_files = self.select_files(args, gen)
         self.texts = {f: (root / f).read_text() for f in self.files}
         self.candidates, self.problems = drawing.candidates(root, self.files)
-        self.drawn = drawing.draw(self.candidates, args.count, args.seed)
+        if args.rerun:
+            self.drawn, gone = drawing.rerun(self.candidates, entries, self.texts)
+            self.problems += [f"survivor no longer in the code: {e['file']}: {e['operator']} on `{e['line_text']}` "
+                              f"-> `{e['replacement']}`" for e in gone]
+        else:
+            self.drawn = drawing.draw(self.candidates, args.count, args.seed)
         equivalents = drawing.Equivalents(config.get("equivalent", []))
         self.stale = equivalents.stale(set(self.files), self.candidates, self.texts)
         self.marked = {m.key(): equivalents.match(m, self.texts[m.file]) for m in self.drawn}
