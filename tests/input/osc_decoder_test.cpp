@@ -116,6 +116,25 @@ TEST_F(Decoder, OsceletonLostUserEndsThatUserOnly) {
   EXPECT_EQ(input.source_counters().seen, 4u);
 }
 
+// A number in an address (an OSCeleton user, a Kinect2OSC blob index) is read as up to 9
+// digits, which always fit an int: 999999999 is a user, a tenth digit makes the message a
+// wrong form (counted), never an overflow.
+TEST_F(Decoder, ANumberInAnAddressIsUpToNineDigits) {
+  auto user = [](const char* address) {
+    return osc([&](auto& p) { p << osc::BeginMessage(address) << 1.0f << 2.0f << 3.0f << osc::EndMessage; });
+  };
+  EXPECT_EQ(feed(user("/user/999999999")), DatagramOutcome::decoded);
+  EXPECT_EQ(input.counters().unknown, 0u);
+  feed(user("/user/1234567890"));
+  EXPECT_EQ(input.counters().unknown, 1u);
+  feed(osc([](auto& p) { p << osc::BeginMessage("/centroid/999999999") << 0.5f << 0.5f << osc::EndMessage; }));
+  EXPECT_EQ(input.counters().unknown, 1u);
+  ASSERT_EQ(rec.samples.size(), 1u) << "blob 999999999 is a pointer";
+  feed(osc([](auto& p) { p << osc::BeginMessage("/centroid/9999999999") << 0.5f << 0.5f << osc::EndMessage; }));
+  EXPECT_EQ(input.counters().unknown, 2u);
+  EXPECT_EQ(rec.samples.size(), 1u);
+}
+
 TEST_F(Decoder, OsceletonLookAlikeWithOtherArgumentsIsUnknown) {
   feed(osc([](auto& p) {
     p << osc::BeginMessage("/joint") << "r_hand" << osc::int32{0} << osc::int32{1} << 1.0f << 2.0f << 3.0f << 0.9f

@@ -246,6 +246,27 @@ Bytes jpeg_header(int w, int h, bool progressive) {
   return testing::cut(real, testing::find_bytes(real, "\xff\xda"));
 }
 
+// A JPEG's frame header names 1 (grey), 3 (YCbCr) or 4 (CMYK, YCCK) components; any other
+// count is corrupt, said before its length is looked at.
+TEST(ImageCheck, AJpegFrameHasOneThreeOrFourComponents) {
+  const Bytes colour = jpeg_header(16, 16, false);
+  const std::size_t sof = testing::find_bytes(colour, "\xff\xc0");
+  ASSERT_EQ(colour[sof + 9], 3) << "a YCbCr frame";
+  EXPECT_EQ(header_of(colour).jpeg_components.size(), 3u);
+  // A fourth component: its id, 1 x 1 sampling, table 0, and a length three bytes longer.
+  Bytes cmyk = colour;
+  cmyk[sof + 3] = static_cast<std::uint8_t>(cmyk[sof + 3] + 3);
+  cmyk[sof + 9] = 4;
+  const std::uint8_t fourth[3] = {4, 0x11, 0};
+  cmyk.insert(cmyk.begin() + static_cast<std::ptrdiff_t>(sof + 10 + 9), fourth, fourth + 3);
+  EXPECT_EQ(header_of(cmyk).jpeg_components.size(), 4u);
+  for (const std::uint8_t n : {0, 2, 5}) {
+    Bytes odd = colour;
+    odd[sof + 9] = n;
+    EXPECT_EQ(problem_of(odd), "corrupt: " + std::to_string(n) + " colour components") << int{n};
+  }
+}
+
 TEST(ImageCheck, TheHeaderRefusesMorePixelsThanTheBudget) {
   // The 16384² JPEG that ended after its headers once took 5.6 s and 1.6 GB to be called
   // valid (progressive: 14 s and 3.2 GB).

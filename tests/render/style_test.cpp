@@ -255,6 +255,33 @@ TEST(SoftwareRaster, EdgesThroughPixelCentresFollowTheTopLeftRule) {
   EXPECT_EQ(count_b, 100u);
 }
 
+// "lines" at the box's edges: a link along the last column or row of pixels is drawn
+// whole, and a wide line centred just outside the box still paints the box's edge (its
+// brush reaches in), as the GL viewport clips a line, not its centre.
+TEST(SoftwareRaster, LinksOnAndJustOutsideTheBoxsEdgesAreDrawnUpToIt) {
+  auto picture = [](std::vector<float> positions, float line_width) {
+    sim::ClothView view;
+    view.world_width = 64.0f;
+    view.world_height = 48.0f;
+    view.columns = 2;
+    view.rows = 1;
+    view.positions = std::move(positions);
+    view.links = {0, 1};
+    Style style;
+    style.markers = false;
+    style.line_width = line_width;
+    return rasterise(view, style, 64, 48);
+  };
+  auto dark = [](const RgbImage& image, int x, int y) { return pixel(image, x, y)[0] < 128; };
+  const RgbImage last_column = picture({63.5f, 5.5f, 63.5f, 40.5f}, 1.0f);
+  const RgbImage last_row = picture({2.5f, 47.5f, 60.5f, 47.5f}, 1.0f);
+  for (int y = 5; y <= 40; ++y) EXPECT_TRUE(dark(last_column, 63, y)) << "column 63, row " << y;
+  for (int x = 2; x <= 60; ++x) EXPECT_TRUE(dark(last_row, x, 47)) << "row 47, column " << x;
+  const RgbImage outside = picture({64.5f, 5.5f, 64.5f, 40.5f}, 3.0f);
+  for (int y = 5; y <= 40; ++y) EXPECT_TRUE(dark(outside, 63, y)) << "the brush's inner column, row " << y;
+  EXPECT_FALSE(dark(outside, 62, 20)) << "a 3 px brush centred at x = 64 reaches x = 63, no further";
+}
+
 // The committed PNGs are the pictures as they were looked at; regenerate with
 // CURTAIN_UPDATE_GOLDEN=1 (then look at them).
 void expect_golden(const RgbImage& actual, const std::string& golden_name, const std::string& actual_name) {
