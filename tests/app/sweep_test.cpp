@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "curtain/app/sweep_report.hpp"
+#include "curtain/app/sweep_scene.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::testing {
@@ -299,6 +300,54 @@ TEST(SweepGrid, GridSetsTheCloth) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("20x10 cloth"), std::string::npos) << r.err;
   EXPECT_EQ(read_csv(dir + "/s.csv").size(), 1u);
+}
+
+// The built-in hands as sweep_scene.hpp describes them, on the default curtain's rest
+// rectangle (W x H, left at the world's centre minus W / 2): at 30 Hz from 0.2 s to 2.2 s
+// of each 3 s cycle, hand 0 at 45 % of the height sweeping across 80 % of the width and
+// back, hand 1 on a circle of radius 0.15 W about (centre, 75 % of the height); both end
+// at 2.2 s, and the next cycle starts over.
+TEST(SweepScript, TheScriptedHandsFollowTheirDocumentedPaths) {
+  const sim::SimDef def = config::Config{}.sim;
+  ASSERT_FALSE(sim::pins_on_floor(def.cloth.pin)) << "the default curtain hangs from its top";
+  const double w = (def.cloth.columns - 1) * static_cast<double>(def.cloth.spacing);
+  const double h = (def.cloth.rows - 1) * static_cast<double>(def.cloth.spacing);
+  const double left = def.world.width / 2.0 - w / 2.0, top = def.cloth.top, centre = left + w / 2.0;
+  const auto hands = app::scripted_hands(def, 2 * app::kScriptCycleNs);
+  std::size_t moves[2] = {0, 0}, ends = 0;
+  double x_min = 1e9, x_max = -1e9;
+  for (const sim::PointerSample& s : hands) {
+    const std::int64_t in_cycle = s.time_ns % app::kScriptCycleNs;
+    if (s.kind == sim::SampleKind::end) {
+      EXPECT_EQ(in_cycle, 2'200'000'000) << s.time_ns;
+      ++ends;
+      continue;
+    }
+    ASSERT_LT(s.source, 2u);
+    ++moves[s.source];
+    EXPECT_GE(in_cycle, 200'000'000);
+    EXPECT_LE(in_cycle, 2'200'000'000);
+    EXPECT_EQ(s.action, sim::PointerAction::influence);
+    const std::int64_t tick = ((in_cycle - 200'000'000) * 30 + 500'000'000) / 1'000'000'000;
+    EXPECT_EQ(in_cycle - 200'000'000, tick * 1'000'000'000 / 30) << "on a 30 Hz tick: " << s.time_ns;
+    if (s.source == 0) {
+      EXPECT_NEAR(s.y, top + 0.45 * h, 1e-3);
+      x_min = std::min(x_min, static_cast<double>(s.x));
+      x_max = std::max(x_max, static_cast<double>(s.x));
+    } else {
+      EXPECT_NEAR(std::hypot(s.x - centre, s.y - (top + 0.75 * h)), 0.15 * w, 1e-3);
+    }
+  }
+  EXPECT_EQ(moves[0], 2u * 61u) << "2 s at 30 Hz, both ends included, in each of two cycles";
+  EXPECT_EQ(moves[1], moves[0]);
+  EXPECT_EQ(ends, 4u);
+  EXPECT_NEAR(x_min, centre - 0.4 * w, 1e-3);
+  EXPECT_NEAR(x_max, centre + 0.4 * w, 1e-3);
+  // Hand 0 starts at the left end, reaches the right end at 1.2 s, and is back at 2.2 s.
+  EXPECT_NEAR(hands.front().x, centre - 0.4 * w, 1e-3);
+  EXPECT_EQ(hands.front().time_ns, 200'000'000);
+  EXPECT_NEAR(hands[2 * 30].x, centre + 0.4 * w, 1e-3);
+  EXPECT_EQ(hands[2 * 30].time_ns, 1'200'000'000);
 }
 
 }  // namespace
