@@ -348,6 +348,15 @@ TEST(SweepScript, TheScriptedHandsFollowTheirDocumentedPaths) {
   EXPECT_EQ(hands.front().time_ns, 200'000'000);
   EXPECT_NEAR(hands[2 * 30].x, centre + 0.4 * w, 1e-3);
   EXPECT_EQ(hands[2 * 30].time_ns, 1'200'000'000);
+  // Hand 1 starts at the circle's left point and turns clockwise on screen (y down): over
+  // the top first, 0.2 s (0.4 of a turn) in above the centre and right of where it began.
+  const sim::PointerSample& start = hands[1];
+  const sim::PointerSample& later = hands[2 * 6 + 1];
+  ASSERT_EQ(later.time_ns, 400'000'000);
+  EXPECT_NEAR(start.x, centre - 0.15 * w, 1e-3);
+  EXPECT_NEAR(start.y, top + 0.75 * h, 1e-3);
+  EXPECT_LT(later.y, top + 0.75 * h - 0.1 * w);
+  EXPECT_GT(later.x, start.x);
 }
 
 }  // namespace
