@@ -302,6 +302,22 @@ TEST(SweepGrid, GridSetsTheCloth) {
   EXPECT_EQ(read_csv(dir + "/s.csv").size(), 1u);
 }
 
+// The plot's log axes are labelled at 1, 2 and 5 of each decade within the range, so one
+// inside a single decade still has numbers; nothing for a range that is not positive.
+TEST(SweepReport, LogAxesAreLabelledAtOneTwoAndFiveOfEachDecade) {
+  using V = std::vector<double>;
+  EXPECT_EQ(app::log_axis_labels(0.3, 30.0), (V{0.5, 1, 2, 5, 10, 20}));
+  EXPECT_EQ(app::log_axis_labels(1.5, 9.0), (V{2, 5}));
+  EXPECT_EQ(app::log_axis_labels(1.0, 1.0), (V{1}));
+  EXPECT_EQ(app::log_axis_labels(2.5, 4.9), V{}) << "between labels";
+  const V small = app::log_axis_labels(0.015, 0.06);
+  ASSERT_EQ(small.size(), 2u);
+  EXPECT_DOUBLE_EQ(small[0], 0.02);
+  EXPECT_DOUBLE_EQ(small[1], 0.05);
+  EXPECT_EQ(app::log_axis_labels(0.0, 10.0), V{});
+  EXPECT_EQ(app::log_axis_labels(5.0, 1.0), V{});
+}
+
 // The built-in hands as sweep_scene.hpp describes them, on the default curtain's rest
 // rectangle (W x H, left at the world's centre minus W / 2): at 30 Hz from 0.2 s to 2.2 s
 // of each 3 s cycle, hand 0 at 45 % of the height sweeping across 80 % of the width and

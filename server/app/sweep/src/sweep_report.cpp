@@ -137,16 +137,9 @@ PlotRange plot_range(double lo, double hi, double budget) {
   return r;
 }
 
-// Labels at 1, 2 and 5 of every decade in the range: a log axis shows only decades, and a
-// range within one decade would have no number on it.
 std::string tics_125(const char* axis, const PlotRange& r) {
   std::string tics;
-  for (double decade = std::pow(10.0, std::floor(std::log10(r.lo))); decade <= r.hi; decade *= 10.0) {
-    for (double m : {1.0, 2.0, 5.0}) {
-      const double v = m * decade;
-      if (v >= r.lo && v <= r.hi) tics += util::format_text("%s%.9g", tics.empty() ? "" : ", ", v);
-    }
-  }
+  for (const double v : log_axis_labels(r.lo, r.hi)) tics += util::format_text("%s%.9g", tics.empty() ? "" : ", ", v);
   return tics.empty() ? "" : util::format_text("set %s add (%s)\n", axis, tics.c_str());
 }
 
@@ -375,6 +368,18 @@ PlotOutcome plot_sweep(const std::string& png_path, const std::vector<SweepResul
     return PlotOutcome::failed;
   }
   return util::write_file(png_path, png, error) ? PlotOutcome::written : PlotOutcome::failed;
+}
+
+std::vector<double> log_axis_labels(double lo, double hi) {
+  std::vector<double> out;
+  if (!(lo > 0.0) || !(hi >= lo) || !std::isfinite(hi)) return out;
+  for (double decade = std::pow(10.0, std::floor(std::log10(lo))); decade <= hi; decade *= 10.0) {
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double v = m * decade;
+      if (v >= lo && v <= hi) out.push_back(v);
+    }
+  }
+  return out;
 }
 
 }  // namespace curtain::app

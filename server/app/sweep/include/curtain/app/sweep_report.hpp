@@ -53,6 +53,11 @@ std::string stage_table(const std::vector<SweepResult>& results);
 // says why and what to change.
 std::string recommendation(const std::vector<SweepResult>& results, double error_budget_px, double budget_ms);
 
+// The numbers the plot labels a log axis from `lo` to `hi` with: 1, 2 and 5 of every
+// decade in the range (gnuplot's log axis labels only decades, and a range within one
+// decade would have no number on it). Empty without a positive, finite range.
+std::vector<double> log_axis_labels(double lo, double hi);
+
 enum class PlotOutcome { written, no_gnuplot, failed };
 
 // Writes error (RMS) against cost on log axes, every run labelled "(h,K)", the Pareto
