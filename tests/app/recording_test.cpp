@@ -193,6 +193,17 @@ class MemoryLog {
   util::Logger log_;
 };
 
+// A rotation waits for the last one's files to have moved (on the shifter's thread). These
+// tests feed seconds of datagrams in milliseconds, so after a rotation (the file count
+// went up from `before`) they let the shifter finish, as the seconds between two rotations
+// would: otherwise a loaded machine would postpone rotations the test counts.
+void wait_for_the_shifter(const Recording& r, int before, const std::string& path) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (r.files() != before && exists(rotating_name(path)) && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::yield();
+  }
+}
+
 // record.rotate_mb's floor and a flood: 6 MB a second into 1 MB files would have started
 // a file every 170 datagrams; a file is at least a second old when it rotates, so 5 s of
 // it make 5 files, and keep = 10000 costs the network thread nothing more.
@@ -206,9 +217,11 @@ TEST(Recording, AFloodRotatesAtMostOnceASecondWhateverTheSize) {
     std::string error;
     ASSERT_TRUE(r.open(path, RecordLimits{10000, 1'000'000, 0}, "osc.ports=[3333]", kStart, error)) << error;
     for (std::int64_t t = 0; t < 5000 * kMs; t += kMs / 5) {  // 5,000 datagrams a second
+      const int before = r.files();
       r.write(datagram(kStart + t, 1200));
       ++written;
       if (t % (100 * kMs) == 0) r.tick(kStart + t);
+      wait_for_the_shifter(r, before, path);
     }
     r.close();
     EXPECT_EQ(r.files(), 5);
@@ -247,12 +260,7 @@ AgeRun run_by_age(const std::string& name, std::int64_t rotate_ns, std::int64_t 
       const int before = r.files();
       if (datagram_every > 0 && t % datagram_every == 0) r.write(datagram(kStart + t, 100));
       if (t % (100 * kMs) == 0) r.tick(kStart + t);
-      // A rotation waits for the last one's files to have moved; here no time passes
-      // between datagrams, so let the shifter finish, as seconds between rotations would.
-      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-      while (r.files() != before && exists(rotating_name(path)) && std::chrono::steady_clock::now() < give_up) {
-        std::this_thread::yield();
-      }
+      wait_for_the_shifter(r, before, path);
     }
     r.close();
     out.files = r.files();
