@@ -263,9 +263,11 @@ TEST(Calibrator, AHandAlreadyStillWhenATargetIsTakenHoldsAFullHoldForTheNext) {
 // exactly whatever they are, so the calibrator refuses a map that jitter would decide.
 // The same three a little further from the line (still far inside the picture) fit.
 TEST(Calibrator, FourPointsWithThreeWithinTheStillRadiusOfALineGiveNoFit) {
-  auto calibrate = [](double off_line) {
+  auto calibrate = [](double off_line, bool middle_first = false) {
     Calibrator c(calibration_targets(640, 480), CalibratorSettings{1'000'000'000, 0.02, 0.0});
-    const PlanePoint raw[4] = {{0.0, 0.0}, {1.0, -off_line}, {2.0, 0.0}, {0.0, 1.0}};
+    const std::vector<PlanePoint> raw =
+        middle_first ? std::vector<PlanePoint>{{1.0, -off_line}, {2.0, 0.0}, {1.0, 1.0}, {0.0, 0.0}}
+                     : std::vector<PlanePoint>{{0.0, 0.0}, {1.0, -off_line}, {2.0, 0.0}, {0.0, 1.0}};
     std::int64_t t = 0;
     for (const PlanePoint& p : raw) {
       for (const std::size_t before = c.taken(); c.taken() == before && t < 100'000'000'000; t += 33'000'000) {
@@ -281,6 +283,10 @@ TEST(Calibrator, FourPointsWithThreeWithinTheStillRadiusOfALineGiveNoFit) {
   const auto fit = calibrate(0.05);
   ASSERT_TRUE(fit);
   EXPECT_LT(fit->max_px, 1e-6);
+  // The same with the point between the two others taken first (the line's ends then come
+  // second and last), 0.015 from their line.
+  EXPECT_FALSE(calibrate(0.015, true));
+  EXPECT_TRUE(calibrate(0.05, true));
   // What fit_homography alone would take: exact, and so no check of its own.
   EXPECT_TRUE(fit_homography(
       {{{0.0, 0.0}, {64, 48}}, {{1.0, -0.005}, {576, 48}}, {{2.0, 0.0}, {576, 432}}, {{0.0, 1.0}, {64, 432}}}));

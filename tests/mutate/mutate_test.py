@@ -3,9 +3,11 @@
 to end on a tiny project. Usage: mutate_test.py [TestClass ...] (ctest runs one class each)."""
 import pathlib
 import re
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -207,6 +209,50 @@ class DrawTest(unittest.TestCase):
 class EndToEndTest(unittest.TestCase):
     """The fixture project (tests/mutate/project): calc.cpp, checked by check.cpp, built
     with g++ by the command its mutants.toml gives. Every one of its 26 mutants runs."""
+
+    def project_copy(self, tmp):
+        copy = pathlib.Path(tmp) / "project"
+        copy.mkdir()
+        for name in ("calc.cpp", "calc.hpp", "check.cpp", "mutants.toml"):
+            (copy / name).write_text((HERE / "project" / name).read_text())
+        return copy
+
+    def test_in_place_mutates_the_project_itself_and_puts_every_file_back(self):
+        # Seed 8's three: twice()'s survivor and two killed, in the project directory.
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = self.project_copy(tmp)
+            rc, out, err = mutate("--generate", "--project", str(copy), "--files", "calc.cpp", "--count", "3",
+                                  "--seed", "8", "--mutant-timeout", "5", "--threshold", "0", "--in-place", timeout=300)
+            self.assertEqual(rc, 0, out + err)
+            self.assertIn("mutate: in place: " + str(copy), out)
+            self.assertEqual((copy / "calc.cpp").read_text(), (HERE / "project" / "calc.cpp").read_text())
+            self.assertFalse((copy / "build-mutate").exists(), "no scratch copy")
+            self.assertRegex(out, r"(?m)^\[1/3\] SURVIVED +calc\.cpp:10:29 arithmetic")
+            self.assertEqual(len(re.findall(r"^\[[23]/3\] KILLED ", out, re.M)), 2, out)
+            self.assertIn("**Score: 2 of 3 killed (66.7 %)**", out)
+
+    def test_a_signal_in_place_puts_the_mutated_file_back(self):
+        # Seed 6 draws the mutant that never ends; SIGTERM while its test hangs.
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = self.project_copy(tmp)
+            original = (copy / "calc.cpp").read_text()
+            p = subprocess.Popen([sys.executable, str(MUTATE), "--generate", "--project", str(copy), "--files",
+                                  "calc.cpp", "--count", "1", "--seed", "6", "--mutant-timeout", "120", "--in-place"],
+                                 cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            try:
+                for _ in range(600):  # up to a minute for the mutant to be in the file
+                    if (copy / "calc.cpp").read_text() != original:
+                        break
+                    time.sleep(0.1)
+                self.assertNotEqual((copy / "calc.cpp").read_text(), original, "the mutant was never applied")
+                time.sleep(1.0)  # into its build or its test
+                p.send_signal(signal.SIGTERM)
+                out, _ = p.communicate(timeout=60)
+            finally:
+                p.kill()
+            self.assertEqual(p.returncode, 130, out)
+            self.assertIn("mutate: stopped; every mutated file is back as it was", out)
+            self.assertEqual((copy / "calc.cpp").read_text(), original)
 
     def test_killed_survived_not_compiled_timeout_and_equivalent(self):
         with tempfile.TemporaryDirectory() as tmp:

@@ -4,6 +4,11 @@ CMakeScratch is the curtain tree's: a Release build of a copy under build-mutate
 incrementally (only the test programs a mutant's suites run, and what they depend on) and
 tested with ctest. CommandScratch is a project's own pair of shell commands (the
 end-to-end test's tiny fixture project builds with g++ and tests with a script).
+
+In place (--in-place), either one uses the tree itself: the mutant is written into the
+tree's own file and restored after it (also on SIGINT or SIGTERM: see restore_on_signals),
+and CMake builds in the tree's existing build directory, so a CI job that has just built
+Release pays no second full build.
 """
 import json
 import os
@@ -47,7 +52,14 @@ def run_bounded(cmd, cwd, limit):
     try:
         out, _ = p.communicate(timeout=limit)
         return p.returncode, out
-    except subprocess.TimeoutExpired:
+    except BaseException as e:
+        if not isinstance(e, subprocess.TimeoutExpired):  # stopped: take the build or test down too
+            try:
+                os.killpg(p.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            p.wait()
+            raise
         os.killpg(p.pid, signal.SIGINT)
         try:
             p.wait(timeout=5)
@@ -61,11 +73,23 @@ def run_bounded(cmd, cwd, limit):
         return None, out
 
 
+def restore_on_signals():
+    """SIGTERM and SIGHUP raise KeyboardInterrupt, as SIGINT does, so the `finally` that
+    puts a mutated file back runs however the run is stopped (short of SIGKILL)."""
+    def stop(signum, _frame):
+        raise KeyboardInterrupt(f"signal {signum}")
+    for s in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(s, stop)
+
+
 class CMakeScratch:
-    def __init__(self, root, scratch, excluded):
+    """`build_dir` given: in place, the tree itself and that configured build."""
+
+    def __init__(self, root, scratch, excluded, build_dir=None):
         self.root, self.scratch = root, scratch
-        self.source = scratch / "src"
-        self.build_dir = self.source / "build"
+        self.in_place = build_dir is not None
+        self.source = root if self.in_place else scratch / "src"
+        self.build_dir = build_dir if self.in_place else self.source / "build"
         self.excluded = excluded
         self._targets = {}
 
@@ -74,6 +98,13 @@ class CMakeScratch:
 
     def prepare(self, log):
         """Copies the tree, configures if needed and builds everything; None or an error."""
+        if self.in_place:
+            if not (self.build_dir / "build.ninja").exists():
+                return f"mutate: --in-place: {self.build_dir} is not a configured build (no build.ninja)"
+            self.scratch = self.build_dir
+            log(f"mutate: in place: the tree's own files, built in {self.build_dir}")
+            ok, out = self.build()
+            return None if ok else out
         self.scratch.mkdir(parents=True, exist_ok=True)
         log(f"mutate: copying the tree to {self.source}")
         copy_tree(self.root, self.source)
@@ -134,6 +165,11 @@ class CMakeScratch:
     def path(self, name):
         return self.source / name
 
+    def finish(self):
+        """Leaves the build as the unmutated tree's (in place, later steps use it)."""
+        if self.in_place:
+            self.build()
+
 
 def configure_command(source, build_dir):
     cmd = ["cmake", "-S", str(source), "-B", str(build_dir), "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
@@ -147,17 +183,25 @@ class CommandScratch:
     """A project that builds with one shell command and tests with another, run in a copy
     of its directory; `{tests}` in the test command is replaced by the file's suite."""
 
-    def __init__(self, root, scratch, build, test):
+    def __init__(self, root, scratch, build, test, in_place=False):
         self.root, self.scratch = root, scratch
-        self.source = scratch / "src"
+        self.in_place = in_place
+        self.source = root if in_place else scratch / "src"
         self.build_cmd, self.test_cmd = build, test
 
     def prepare(self, log):
-        self.scratch.mkdir(parents=True, exist_ok=True)
-        log(f"mutate: copying {self.root} to {self.source}")
-        copy_tree(self.root, self.source)
+        if self.in_place:
+            log(f"mutate: in place: {self.root}")
+        else:
+            self.scratch.mkdir(parents=True, exist_ok=True)
+            log(f"mutate: copying {self.root} to {self.source}")
+            copy_tree(self.root, self.source)
         ok, out = self.build_for("")
         return None if ok else out
+
+    def finish(self):
+        if self.in_place:
+            self.build_for("")
 
     def build_for(self, _suite, limit=None):
         status, out = run_bounded(["sh", "-c", self.build_cmd], self.source, limit)
