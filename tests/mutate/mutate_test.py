@@ -149,6 +149,21 @@ class DrawTest(unittest.TestCase):
                       "(relational on `if (v < lo) return lo;`)", out)
         self.assertEqual(len(re.findall(r"  \[equivalent\]$", out, re.M)), 1)  # drain()'s still matches
 
+    def test_a_deleted_statement_on_its_own_line_is_marked_by_its_entry_with_an_empty_replacement(self):
+        # The report's ready-to-paste entry for such a survivor says replacement = "".
+        project = HERE / "project"
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = pathlib.Path(tmp)
+            (copy / "mutants.toml").write_text((project / "mutants.toml").read_text() + (
+                '\n[[equivalent]]\nfile = "calc.cpp"\noperator = "statement"\nline_text = "n = n;"\n'
+                'replacement = ""\nwhy = "a no-op"\n'))
+            calc = (project / "calc.cpp").read_text()
+            (copy / "calc.cpp").write_text(calc.replace("  while (n > 0) --n;", "  n = n;\n  while (n > 0) --n;"))
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "calc.cpp", "--count", "0", "--list")
+        self.assertEqual(rc, 0, err + out)
+        self.assertRegex(out, r"(?m)^ +\d+  calc\.cpp:17:3  statement  `n = n;` deleted  \[equivalent\]$")
+        self.assertNotIn("stale", out)
+
     def project_copy(self, tmp, generate_lines):
         copy = pathlib.Path(tmp)
         (copy / "src").mkdir()

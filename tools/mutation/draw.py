@@ -108,6 +108,13 @@ def lines_around(m, text):
     return _collapse(text[first:last]), _collapse(text[first:m.start] + m.replacement + text[m.end:last])
 
 
+def _given(entry, key):
+    """An entry's key is given when it is not blank; `replacement` may be empty, as a line
+    whose only statement is deleted becomes."""
+    value = str(entry.get(key, ""))
+    return key in entry if key == "replacement" else bool(value.strip())
+
+
 class Equivalents:
     """The [[equivalent]] entries of tools/mutants.toml: a mutant argued to behave exactly
     like the original, matched by its file, operator and line text (not line number)."""
@@ -116,7 +123,7 @@ class Equivalents:
 
     def __init__(self, entries):
         for n, e in enumerate(entries, 1):
-            missing = [k for k in self.KEYS if not str(e.get(k, "")).strip()]
+            missing = [k for k in self.KEYS if not _given(e, k)]
             if missing:
                 raise SystemExit(f"mutate: [[equivalent]] number {n} has no {', '.join(missing)}")
         self.entries = entries
@@ -146,7 +153,7 @@ def survivors_of(report_text):
     entries = []
     for block in re.findall(r"^```toml\n(\[\[equivalent\]\]\n.*?)^```$", report_text, re.M | re.S):
         entry = tomllib.loads(block)["equivalent"][0]
-        if all(str(entry.get(k, "")).strip() for k in ("file", "operator", "line_text", "replacement")):
+        if all(_given(entry, k) for k in ("file", "operator", "line_text", "replacement")):
             entries.append(entry)
     return entries
 
