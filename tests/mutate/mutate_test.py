@@ -246,6 +246,24 @@ class EndToEndTest(unittest.TestCase):
             self.assertEqual(len(re.findall(r"^\[[23]/3\] KILLED ", out, re.M)), 2, out)
             self.assertIn("**Score: 2 of 3 killed (66.7 %)**", out)
 
+    def test_no_baseline_runs_the_mutants_without_testing_the_unmutated_tree_first(self):
+        # The project's suite fails unmutated: a baseline refuses, --no-baseline trusts the
+        # caller (tools/test, right after its ctest) and every mutant is counted killed.
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = self.project_copy(tmp)
+            (copy / "check.cpp").write_text((copy / "check.cpp").read_text().replace(
+                'twice(2) == 4, "twice(2) == 4"', 'twice(2) == 5, "twice(2) == 5"'))
+            common = ("--generate", "--project", str(copy), "--files", "calc.cpp", "--count", "3", "--seed", "8",
+                      "--mutant-timeout", "5", "--threshold", "0", "--in-place")
+            rc, out, err = mutate(*common, timeout=300)
+            self.assertEqual(rc, 2, out + err)
+            self.assertIn("mutate: the unmutated tree fails", out)
+            rc, out, err = mutate(*common, "--no-baseline", timeout=300)
+        self.assertEqual(rc, 0, out + err)
+        self.assertIn("mutate: no baseline (--no-baseline)", out)
+        self.assertNotIn("mutate: baseline", out)
+        self.assertEqual(len(re.findall(r"^\[[123]/3\] KILLED ", out, re.M)), 3, out)
+
     def test_a_signal_in_place_puts_the_mutated_file_back(self):
         # Seed 6 draws the mutant that never ends; SIGTERM while its test hangs.
         with tempfile.TemporaryDirectory() as tmp:
