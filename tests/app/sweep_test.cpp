@@ -251,6 +251,32 @@ TEST(SweepReport, RecommendationPicksCheapestUnderErrorAndBestUnderCost) {
   EXPECT_NE(second.find("h=5 ms K=1"), std::string::npos) << text;
 }
 
+// Each recommended setting reads its cost, per sim second and per 60 fps frame, and its
+// errors; a run measured in horizon windows also says how many, how long and the worst,
+// and one whose tears differ from the reference says by how many links. A whole run says
+// neither.
+TEST(SweepReport, ARecommendedSettingSaysItsCostErrorsAndWindowsOnlyWhenMeasuredInWindows) {
+  SweepResult whole = result(5, 2, 120.0, 0.75);
+  const std::string plain = app::recommendation({whole}, 1.0, 2.0);
+  EXPECT_NE(plain.find("cheapest within the error budget:     h=5 ms K=2: 120 ms per sim s (2 ms per 60 fps frame), "
+                       "rms error 0.75 px, max 1.5 px\n"),
+            std::string::npos)
+      << plain;
+  EXPECT_EQ(plain.find("windows"), std::string::npos) << plain;
+  EXPECT_EQ(plain.find("torn"), std::string::npos) << plain;
+
+  SweepResult windowed = whole;
+  windowed.horizon_s = 0.5;
+  windowed.windows = 12;
+  windowed.accuracy.worst_rms_error = 2.25;
+  windowed.accuracy.torn_mismatch = 3;
+  const std::string text = app::recommendation({windowed}, 1.0, 2.0);
+  EXPECT_NE(text.find("rms error 0.75 px, max 1.5 px (mean of 12 windows of 0.5 s; worst window 2.25 px), "
+                      "3 links torn differently from the reference\n"),
+            std::string::npos)
+      << text;
+}
+
 TEST(SweepReport, ANoneRecommendationSaysWhyAndWhatToChange) {
   const std::vector<SweepResult> results = {result(20, 3, 200.0, 80.0), result(10, 3, 400.0, 60.0)};
   const std::string text = app::recommendation(results, 1.0, 2.0);
