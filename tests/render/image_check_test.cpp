@@ -216,6 +216,23 @@ TEST(ImageCheck, AJpegWhoseTablesStbImageWouldOverrunOrNeverHadIsRefused) {
   EXPECT_EQ(problem_of(undefined), "corrupt: its scan 1 uses a table it never defined");
 }
 
+// A Huffman table is its class and id, 16 counts and that many codes: one of no codes (17
+// bytes) that ends its DHT segment is a table; a byte less is not.
+TEST(ImageCheck, AHuffmanTableOfNoCodesEndingItsSegmentIsATable) {
+  const Bytes jpeg = testing::flat_jpeg(16, 16, Rgb{50, 60, 70}, false);
+  const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
+  Bytes empty_table = {0xff, 0xc4, 0x00, 0x13, 0x13};  // 17 bytes: AC table 3, no codes
+  empty_table.resize(empty_table.size() + 16, 0x00);
+  Bytes with_it = jpeg;
+  with_it.insert(with_it.begin() + static_cast<std::ptrdiff_t>(sos), empty_table.begin(), empty_table.end());
+  EXPECT_EQ(problem_of(with_it), "");
+  Bytes short_table = {0xff, 0xc4, 0x00, 0x12, 0x13};  // 16 bytes: a count missing
+  short_table.resize(short_table.size() + 15, 0x00);
+  Bytes with_short = jpeg;
+  with_short.insert(with_short.begin() + static_cast<std::ptrdiff_t>(sos), short_table.begin(), short_table.end());
+  EXPECT_EQ(problem_of(with_short), "corrupt: a Huffman table (DHT) at byte " + grouped(sos));
+}
+
 TEST(ImageCheck, JpegsCurtainCannotReadSayWhy) {
   Bytes twelve_bit = testing::flat_jpeg(8, 8, Rgb{}, false, true);
   twelve_bit[testing::find_bytes(twelve_bit, "\xff\xc0") + 4] = 12;
