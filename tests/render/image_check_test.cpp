@@ -233,6 +233,23 @@ TEST(ImageCheck, AHuffmanTableOfNoCodesEndingItsSegmentIsATable) {
   EXPECT_EQ(problem_of(with_short), "corrupt: a Huffman table (DHT) at byte " + grouped(sos));
 }
 
+// A progressive JPEG's first DC scan decodes no AC coefficient, so the AC table it names
+// need not exist (an encoder may define the AC tables only before the AC scans); a
+// baseline scan decodes both, so it must.
+TEST(ImageCheck, AProgressiveDcScanNeedsNoAcTable) {
+  for (const bool progressive : {true, false}) {
+    Bytes jpeg = testing::flat_jpeg(16, 16, Rgb{50, 60, 70}, progressive);
+    const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
+    const int components = jpeg[sos + 4];
+    ASSERT_EQ(jpeg[sos + 5 + 2 * components], 0) << "the first scan starts at the DC coefficient";
+    if (progressive) ASSERT_EQ(jpeg[sos + 6 + 2 * components], 0) << "and ends there";
+    for (int i = 0; i < components; ++i) {
+      jpeg[sos + 6 + 2 * i] = static_cast<std::uint8_t>((jpeg[sos + 6 + 2 * i] & 0xf0) | 3);  // AC table 3
+    }
+    EXPECT_EQ(problem_of(jpeg), progressive ? "" : "corrupt: its scan 1 uses a table it never defined");
+  }
+}
+
 TEST(ImageCheck, JpegsCurtainCannotReadSayWhy) {
   Bytes twelve_bit = testing::flat_jpeg(8, 8, Rgb{}, false, true);
   twelve_bit[testing::find_bytes(twelve_bit, "\xff\xc0") + 4] = 12;
