@@ -193,6 +193,26 @@ class MemoryLog {
   util::Logger log_;
 };
 
+// A file a stopped rotation left is put back as F.1 before the run starts; when that
+// cannot be done (here F.2, the oldest kept with keep = 3, is a directory), the run does
+// not start, says why, and the left file stays where it is.
+TEST(Recording, AStoppedRotationsFileThatCannotBePutBackStopsTheRunAndSaysWhy) {
+  const std::string path = temp_path("put-back.pcap");
+  const std::string staged = rotating_name(path), oldest = rotated_name(path, 2);
+  write(staged, "left by a stopped rotation");
+  write(rotated_name(path, 1), "one");
+  ASSERT_EQ(mkdir(oldest.c_str(), 0700), 0);
+  MemoryLog log;
+  Recording r(log.log());
+  std::string error;
+  EXPECT_FALSE(r.open(path, RecordLimits{3, 0, 0}, "osc.ports=[3333]", kStart, error));
+  EXPECT_EQ(error, "cannot delete " + oldest + ": not a regular file (putting back a file a stopped rotation left)");
+  EXPECT_EQ(read(staged), "left by a stopped rotation");
+  EXPECT_EQ(read(rotated_name(path, 1)), "one");
+  EXPECT_FALSE(exists(path));
+  rmdir(oldest.c_str());
+}
+
 // A rotation waits for the last one's files to have moved (on the shifter's thread). These
 // tests feed seconds of datagrams in milliseconds, so after a rotation (the file count
 // went up from `before`) they let the shifter finish, as the seconds between two rotations
