@@ -27,6 +27,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numeric>
+#include <optional>
 #include <vector>
 
 #include "command_line.hpp"
@@ -85,7 +87,7 @@ std::string check_options(const SweepOptions& o) {
   if (o.repeats < 1) return "--repeats must be at least 1";
   if (!std::isfinite(o.budget_ms) || o.budget_ms <= 0.0) return "--budget-ms must be positive";
   if (!std::isfinite(o.error_budget_px) || o.error_budget_px <= 0.0) return "--error-budget must be positive";
-  if (!std::isfinite(o.horizon_s) || o.horizon_s < 0.0) return "--horizon must be positive";
+  if (!std::isfinite(o.horizon_s) || o.horizon_s < 0.0) return "--horizon must be 0 (whole runs) or positive";
   if (o.horizon_s > o.seconds)
     return util::format_text("--horizon %g is longer than --seconds %g", o.horizon_s, o.seconds);
   return "";
@@ -105,6 +107,53 @@ std::string check_horizon(std::int64_t horizon_ns, const std::vector<SweepSettin
     }
   }
   return "";
+}
+
+// Why a scene with hands is compared over windows: the sentence the log and the report give.
+constexpr const char* kWholeRunsWithHands =
+    "whole runs with hands part for good whatever the setting (which particles a hand catches depends on h, and the "
+    "crumple it gathers is chaotic), so their error measures the parting, not h and K (docs/performance.md, Speed "
+    "against accuracy with hands)";
+constexpr std::int64_t kHandsHorizonNs = 300'000'000;
+
+// The windows a scene with hands is compared over when --horizon is not given: 0.3 s, or
+// the shortest whole number of every h's substeps (the reference's too) above it; 0 when
+// the h have no common multiple below 1000 s.
+std::int64_t default_hands_horizon_ns(const std::vector<SweepSetting>& settings, SweepSetting reference) {
+  std::int64_t common = reference.timestep_ns;
+  for (const SweepSetting& s : settings) {
+    common = std::lcm(common, s.timestep_ns);
+    if (common > 1'000'000'000'000) return 0;
+  }
+  return (kHandsHorizonNs + common - 1) / common * common;
+}
+
+// The windows' length, ns (0: whole runs): --horizon, or with hands and no --horizon the
+// default (default_hands_horizon_ns), said in the log with why. nullopt (logged) when a
+// scene with hands has no window that fits --seconds.
+std::optional<std::int64_t> choose_horizon(const SweepOptions& o, bool hands, const std::vector<SweepSetting>& settings,
+                                           SweepSetting reference, std::int64_t duration_ns, util::Logger& log) {
+  if (!hands || o.horizon_given) {
+    const std::int64_t given = std::llround(o.horizon_s * 1e9);
+    if (hands && given == 0) {
+      log.warn(std::string("sweep: --horizon 0 compares whole runs, and ") + kWholeRunsWithHands +
+               "; the report gives no recommendation");
+    }
+    return given;
+  }
+  const std::int64_t horizon_ns = default_hands_horizon_ns(settings, reference);
+  if (horizon_ns == 0 || horizon_ns > duration_ns) {
+    log.error(util::format_text(
+        "curtain sweep: this scene has hands, and %s; the shortest window that is a whole number of every h's "
+        "substeps%s is longer than --seconds %g: give --horizon S, or a longer --seconds",
+        kWholeRunsWithHands,
+        horizon_ns > 0 ? util::format_text(", %g s,", static_cast<double>(horizon_ns) * 1e-9).c_str() : "", o.seconds));
+    return std::nullopt;
+  }
+  log.info(util::format_text("sweep: compared over %g s windows (the default with hands; --horizon S for others): ",
+                             static_cast<double>(horizon_ns) * 1e-9) +
+           kWholeRunsWithHands);
+  return horizon_ns;
 }
 
 template <class T>
@@ -197,6 +246,7 @@ struct SweepPlan {
   config::Config base;
   std::vector<SweepSetting> settings;
   SweepSetting reference;
+  bool hands = false;  // a session or the hands scene
   std::int64_t horizon_ns = 0;
   std::int64_t duration_ns = 0;
   std::vector<std::int64_t> times;
@@ -228,14 +278,18 @@ std::optional<int> plan_sweep(const SweepOptions& o, util::Logger& log, SweepPla
   }
   plan.settings = sweep_settings(o);
   plan.reference = reference_setting(plan.settings);
-  plan.horizon_ns = std::llround(o.horizon_s * 1e9);
+  plan.hands = !o.session.empty() || o.scene == "hands";
+  plan.duration_ns = std::llround(o.seconds * 1e9);
+  const std::optional<std::int64_t> horizon =
+      choose_horizon(o, plan.hands, plan.settings, plan.reference, plan.duration_ns, log);
+  if (!horizon) return kExitUsage;
+  plan.horizon_ns = *horizon;
   if (plan.horizon_ns > 0) {
     if (const std::string problem = check_horizon(plan.horizon_ns, plan.settings, plan.reference); !problem.empty()) {
       log.error("curtain sweep: " + problem);
       return kExitUsage;
     }
   }
-  plan.duration_ns = std::llround(o.seconds * 1e9);
   plan.times = sample_times(plan.duration_ns, kSampleEveryNs);
   plan.windows = plan.horizon_ns > 0 ? window_count(plan.duration_ns, plan.horizon_ns) : 1;
   const std::string label = setting_label(plan.reference);
@@ -245,7 +299,7 @@ std::optional<int> plan_sweep(const SweepOptions& o, util::Logger& log, SweepPla
                 "reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); %zu windows of %g s: "
                 "every run restarts from the reference's state at each window's start (positions, velocities, "
                 "torn links) and is compared with it at the window's end",
-                label.c_str(), plan.windows, o.horizon_s)
+                label.c_str(), plan.windows, static_cast<double>(plan.horizon_ns) * 1e-9)
           : util::format_text(
                 "reference: %s (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); positions compared "
                 "every %.1f s of sim time and at the end, each run interpolated linearly between the substeps "
@@ -298,7 +352,7 @@ bool measure_setting(const SweepPlan& plan, const SceneFactory& scenes, const Re
   auto scene = [&](bool sleeping = false) { return scenes.make(r.setting, quiet, error, sleeping); };
   std::unique_ptr<SweepScene> measured = scene();
   if (!measured) return false;
-  r.horizon_s = plan.horizon_ns > 0 ? o.horizon_s : 0.0;
+  r.horizon_s = static_cast<double>(plan.horizon_ns) * 1e-9;
   r.windows = plan.windows;
   r.accuracy = plan.horizon_ns > 0 ? measure_windows(*measured, ref.window_reference, plan.duration_ns)
                                    : measure_against(*measured, ref.trajectory, plan.times, plan.duration_ns);
@@ -344,17 +398,24 @@ int report_sweep(const SweepPlan& plan, const SceneFactory& scenes, const std::v
   log.info(util::format_text("sweep: %zu runs in %.1f s; wrote ", results.size(),
                              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()) +
            o.csv_path);
+  const config::Config& base = plan.base;
+  const std::string advice = plan.hands && plan.horizon_ns == 0
+                                 ? "recommendation: none. These are whole runs with hands, and " +
+                                       std::string(kWholeRunsWithHands) +
+                                       ": leave --horizon out (0.3 s windows) or give one for a recommendation\n"
+                                 : recommendation(results, o.error_budget_px, o.budget_ms,
+                                                  CatchUp{base.sim.step.max_substeps, base.sim.step.timestep_ns});
   std::printf("curtain sweep: %g s of sim time, %s\n%s\n\n%s\n%s\n%s", o.seconds, scenes.describe().c_str(),
-              plan.reference_text.c_str(), front_table(results).c_str(), stage_table(results).c_str(),
-              recommendation(results, o.error_budget_px, o.budget_ms).c_str());
+              plan.reference_text.c_str(), front_table(results).c_str(), stage_table(results).c_str(), advice.c_str());
   std::fflush(stdout);
   if (o.plot_path.empty()) return kExitOk;
-  const config::Config& base = plan.base;
   const std::string title =
       util::format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
                         sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
       (o.session.empty() ? "scene " + o.scene : o.session) + "; reference " + setting_label(plan.reference) +
-      (plan.horizon_ns > 0 ? util::format_text("; %g s horizons (mean window)", o.horizon_s) : "") +
+      (plan.horizon_ns > 0
+           ? util::format_text("; %g s horizons (mean window)", static_cast<double>(plan.horizon_ns) * 1e-9)
+           : "") +
       (base.sim.pointer.profile == sim::InfluenceProfile::smooth ? "; smooth profile" : "");
   switch (plot_sweep(o.plot_path, results, title, o.budget_ms * 60.0, o.error_budget_px, log, error)) {
     case PlotOutcome::written:
@@ -425,11 +486,13 @@ Command add_sweep_command(CLI::App& cli) {
   cmd->add_option("--error-budget", o->error_budget_px, "RMS error budget, px")->check(CLI::PositiveNumber);
   cmd->add_option("--repeats", o->repeats, "timing repeats per run")->check(CLI::Range(1, 100));
   cmd->add_option("--horizon", o->horizon_s,
-                  "restart every run from the reference every S s, compare at each window's end")
-      ->check(seconds(true))
+                  "restart every run from the reference every S s, compare at each window's end; 0: whole runs "
+                  "(default: 0.3 s with hands, whole runs without)")
+      ->check(seconds(false))
       ->type_name("S");
   cmd->add_option("--grid", *grid, "particles, WxH (as --set cloth.columns=W --set cloth.rows=H)")->type_name("WxH");
-  return Command{cmd, [o, grid](util::Logger& log, util::SignalWatch*) {
+  return Command{cmd, [o, grid, cmd](util::Logger& log, util::SignalWatch*) {
+                   o->horizon_given = cmd->count("--horizon") > 0;
                    if (!grid->empty()) {
                      int columns = 0, rows = 0;
                      if (!parse_grid(*grid, columns, rows)) {
