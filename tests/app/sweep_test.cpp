@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "curtain/app/sweep_report.hpp"
+#include "curtain/app/sweep_scene.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::testing {
@@ -311,6 +312,32 @@ TEST(SweepReport, RecommendationPicksCheapestUnderErrorAndBestUnderCost) {
   EXPECT_NE(second.find("sim.timestep_ms = 5\n      sim.iterations = 1\n"), std::string::npos) << text;
 }
 
+// Each recommended setting reads its cost, per sim second and per 60 fps frame, and its
+// errors; a run measured in horizon windows also says how many, how long and the worst,
+// and one whose tears differ from the reference says by how many links. A whole run says
+// neither.
+TEST(SweepReport, ARecommendedSettingSaysItsCostErrorsAndWindowsOnlyWhenMeasuredInWindows) {
+  SweepResult whole = result(5, 2, 120.0, 0.75);
+  const std::string plain = app::recommendation({whole}, 1.0, 2.0);
+  EXPECT_NE(plain.find("cheapest within the error budget:     h=5 ms K=2: 120 ms per sim s (2 ms per 60 fps frame), "
+                       "rms error 0.75 px, max 1.5 px\n"),
+            std::string::npos)
+      << plain;
+  EXPECT_EQ(plain.find("windows"), std::string::npos) << plain;
+  EXPECT_EQ(plain.find("torn"), std::string::npos) << plain;
+
+  SweepResult windowed = whole;
+  windowed.horizon_s = 0.5;
+  windowed.windows = 12;
+  windowed.accuracy.worst_rms_error = 2.25;
+  windowed.accuracy.torn_mismatch = 3;
+  const std::string text = app::recommendation({windowed}, 1.0, 2.0);
+  EXPECT_NE(text.find("rms error 0.75 px, max 1.5 px (mean of 12 windows of 0.5 s; worst window 2.25 px), "
+                      "3 links torn differently from the reference\n"),
+            std::string::npos)
+      << text;
+}
+
 TEST(SweepReport, ANoneRecommendationSaysWhyAndWhatToChange) {
   const std::vector<SweepResult> results = {result(20, 3, 200.0, 80.0), result(10, 3, 400.0, 60.0)};
   const std::string text = app::recommendation(results, 1.0, 2.0);
@@ -360,6 +387,79 @@ TEST(SweepGrid, GridSetsTheCloth) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("20x10 cloth"), std::string::npos) << r.err;
   EXPECT_EQ(read_csv(dir + "/s.csv").size(), 1u);
+}
+
+// The plot's log axes are labelled at 1, 2 and 5 of each decade within the range, so one
+// inside a single decade still has numbers; nothing for a range that is not positive.
+TEST(SweepReport, LogAxesAreLabelledAtOneTwoAndFiveOfEachDecade) {
+  using V = std::vector<double>;
+  EXPECT_EQ(app::log_axis_labels(0.3, 30.0), (V{0.5, 1, 2, 5, 10, 20}));
+  EXPECT_EQ(app::log_axis_labels(1.5, 9.0), (V{2, 5}));
+  EXPECT_EQ(app::log_axis_labels(1.0, 1.0), (V{1}));
+  EXPECT_EQ(app::log_axis_labels(2.5, 4.9), V{}) << "between labels";
+  const V small = app::log_axis_labels(0.015, 0.06);
+  ASSERT_EQ(small.size(), 2u);
+  EXPECT_DOUBLE_EQ(small[0], 0.02);
+  EXPECT_DOUBLE_EQ(small[1], 0.05);
+  EXPECT_EQ(app::log_axis_labels(0.0, 10.0), V{});
+  EXPECT_EQ(app::log_axis_labels(5.0, 1.0), V{});
+}
+
+// The built-in hands as sweep_scene.hpp describes them, on the default curtain's rest
+// rectangle (W x H, left at the world's centre minus W / 2): at 30 Hz from 0.2 s to 2.2 s
+// of each 3 s cycle, hand 0 at 45 % of the height sweeping across 80 % of the width and
+// back, hand 1 on a circle of radius 0.15 W about (centre, 75 % of the height); both end
+// at 2.2 s, and the next cycle starts over.
+TEST(SweepScript, TheScriptedHandsFollowTheirDocumentedPaths) {
+  const sim::SimDef def = config::Config{}.sim;
+  ASSERT_FALSE(sim::pins_on_floor(def.cloth.pin)) << "the default curtain hangs from its top";
+  const double w = (def.cloth.columns - 1) * static_cast<double>(def.cloth.spacing);
+  const double h = (def.cloth.rows - 1) * static_cast<double>(def.cloth.spacing);
+  const double left = def.world.width / 2.0 - w / 2.0, top = def.cloth.top, centre = left + w / 2.0;
+  const auto hands = app::scripted_hands(def, 2 * app::kScriptCycleNs);
+  std::size_t moves[2] = {0, 0}, ends = 0;
+  double x_min = 1e9, x_max = -1e9;
+  for (const sim::PointerSample& s : hands) {
+    const std::int64_t in_cycle = s.time_ns % app::kScriptCycleNs;
+    if (s.kind == sim::SampleKind::end) {
+      EXPECT_EQ(in_cycle, 2'200'000'000) << s.time_ns;
+      ++ends;
+      continue;
+    }
+    ASSERT_LT(s.source, 2u);
+    ++moves[s.source];
+    EXPECT_GE(in_cycle, 200'000'000);
+    EXPECT_LE(in_cycle, 2'200'000'000);
+    EXPECT_EQ(s.action, sim::PointerAction::influence);
+    const std::int64_t tick = ((in_cycle - 200'000'000) * 30 + 500'000'000) / 1'000'000'000;
+    EXPECT_EQ(in_cycle - 200'000'000, tick * 1'000'000'000 / 30) << "on a 30 Hz tick: " << s.time_ns;
+    if (s.source == 0) {
+      EXPECT_NEAR(s.y, top + 0.45 * h, 1e-3);
+      x_min = std::min(x_min, static_cast<double>(s.x));
+      x_max = std::max(x_max, static_cast<double>(s.x));
+    } else {
+      EXPECT_NEAR(std::hypot(s.x - centre, s.y - (top + 0.75 * h)), 0.15 * w, 1e-3);
+    }
+  }
+  EXPECT_EQ(moves[0], 2u * 61u) << "2 s at 30 Hz, both ends included, in each of two cycles";
+  EXPECT_EQ(moves[1], moves[0]);
+  EXPECT_EQ(ends, 4u);
+  EXPECT_NEAR(x_min, centre - 0.4 * w, 1e-3);
+  EXPECT_NEAR(x_max, centre + 0.4 * w, 1e-3);
+  // Hand 0 starts at the left end, reaches the right end at 1.2 s, and is back at 2.2 s.
+  EXPECT_NEAR(hands.front().x, centre - 0.4 * w, 1e-3);
+  EXPECT_EQ(hands.front().time_ns, 200'000'000);
+  EXPECT_NEAR(hands[2 * 30].x, centre + 0.4 * w, 1e-3);
+  EXPECT_EQ(hands[2 * 30].time_ns, 1'200'000'000);
+  // Hand 1 starts at the circle's left point and turns clockwise on screen (y down): over
+  // the top first, 0.2 s (0.4 of a turn) in above the centre and right of where it began.
+  const sim::PointerSample& start = hands[1];
+  const sim::PointerSample& later = hands[2 * 6 + 1];
+  ASSERT_EQ(later.time_ns, 400'000'000);
+  EXPECT_NEAR(start.x, centre - 0.15 * w, 1e-3);
+  EXPECT_NEAR(start.y, top + 0.75 * h, 1e-3);
+  EXPECT_LT(later.y, top + 0.75 * h - 0.1 * w);
+  EXPECT_GT(later.x, start.x);
 }
 
 }  // namespace

@@ -116,6 +116,25 @@ TEST_F(Decoder, OsceletonLostUserEndsThatUserOnly) {
   EXPECT_EQ(input.source_counters().seen, 4u);
 }
 
+// A number in an address (an OSCeleton user, a Kinect2OSC blob index) is read as up to 9
+// digits, which always fit an int: 999999999 is a user, a tenth digit makes the message a
+// wrong form (counted), never an overflow.
+TEST_F(Decoder, ANumberInAnAddressIsUpToNineDigits) {
+  auto user = [](const char* address) {
+    return osc([&](auto& p) { p << osc::BeginMessage(address) << 1.0f << 2.0f << 3.0f << osc::EndMessage; });
+  };
+  EXPECT_EQ(feed(user("/user/999999999")), DatagramOutcome::decoded);
+  EXPECT_EQ(input.counters().unknown, 0u);
+  feed(user("/user/1234567890"));
+  EXPECT_EQ(input.counters().unknown, 1u);
+  feed(osc([](auto& p) { p << osc::BeginMessage("/centroid/999999999") << 0.5f << 0.5f << osc::EndMessage; }));
+  EXPECT_EQ(input.counters().unknown, 1u);
+  ASSERT_EQ(rec.samples.size(), 1u) << "blob 999999999 is a pointer";
+  feed(osc([](auto& p) { p << osc::BeginMessage("/centroid/9999999999") << 0.5f << 0.5f << osc::EndMessage; }));
+  EXPECT_EQ(input.counters().unknown, 2u);
+  EXPECT_EQ(rec.samples.size(), 1u);
+}
+
 TEST_F(Decoder, OsceletonLookAlikeWithOtherArgumentsIsUnknown) {
   feed(osc([](auto& p) {
     p << osc::BeginMessage("/joint") << "r_hand" << osc::int32{0} << osc::int32{1} << 1.0f << 2.0f << 3.0f << 0.9f
@@ -161,6 +180,25 @@ TEST_F(Decoder, TuioCommitsOnFseqAndRemovesThroughAlive) {
   // An empty alive list removes everyone.
   feed(tuio_frame({}, {}, 12), 66'000'000, tuio);
   EXPECT_EQ(input.source_counters().active, 0u);
+}
+
+// A later set of the same cursor in one frame replaces the earlier one in its place: the
+// frame commits one sample per cursor, the later position, in the order the cursors
+// first came.
+TEST_F(Decoder, TuioALaterSetOfTheSameCursorInOneFrameReplacesTheEarlierInItsPlace) {
+  Sender tuio{kLocalhost, 40000, 3333};
+  feed(tuio_frame({1, 2}, {{1, 0.1f, 0.5f}, {2, 0.5f, 0.5f}, {1, 0.75f, 0.25f}}, 10), 0, tuio);
+  ASSERT_EQ(rec.samples.size(), 2u);
+  EXPECT_FLOAT_EQ(rec.samples[0].x, 480.0f);
+  EXPECT_FLOAT_EQ(rec.samples[0].y, 120.0f);
+  EXPECT_FLOAT_EQ(rec.samples[1].x, 320.0f);
+  ASSERT_EQ(rec.events.size(), 2u);
+  EXPECT_NE(rec.events[0].id.find("#1"), std::string::npos) << rec.events[0].id;
+  EXPECT_EQ(input.source_counters().active, 2u);
+  // The next frame starts empty: one set of cursor 2 is one sample.
+  feed(tuio_frame({1, 2}, {{2, 0.25f, 0.5f}}, 11), 33'000'000, tuio);
+  ASSERT_EQ(rec.samples.size(), 3u);
+  EXPECT_FLOAT_EQ(rec.samples[2].x, 160.0f);
 }
 
 // TuioClient's rule (TUIO11_CPP TUIO/TuioClient.cpp): a positive fseq commits at or after

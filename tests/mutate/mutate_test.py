@@ -3,9 +3,11 @@
 to end on a tiny project. Usage: mutate_test.py [TestClass ...] (ctest runs one class each)."""
 import pathlib
 import re
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -147,6 +149,72 @@ class DrawTest(unittest.TestCase):
                       "(relational on `if (v < lo) return lo;`)", out)
         self.assertEqual(len(re.findall(r"  \[equivalent\]$", out, re.M)), 1)  # drain()'s still matches
 
+    def test_a_deleted_statement_on_its_own_line_is_marked_by_its_entry_with_an_empty_replacement(self):
+        # The report's ready-to-paste entry for such a survivor says replacement = "".
+        project = HERE / "project"
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = pathlib.Path(tmp)
+            (copy / "mutants.toml").write_text((project / "mutants.toml").read_text() + (
+                '\n[[equivalent]]\nfile = "calc.cpp"\noperator = "statement"\nline_text = "n = n;"\n'
+                'replacement = ""\nwhy = "a no-op"\n'))
+            calc = (project / "calc.cpp").read_text()
+            (copy / "calc.cpp").write_text(calc.replace("  while (n > 0) --n;", "  n = n;\n  while (n > 0) --n;"))
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "calc.cpp", "--count", "0", "--list")
+        self.assertEqual(rc, 0, err + out)
+        self.assertRegex(out, r"(?m)^ +\d+  calc\.cpp:17:3  statement  `n = n;` deleted  \[equivalent\]$")
+        self.assertNotIn("stale", out)
+
+    def project_copy(self, tmp, generate_lines):
+        copy = pathlib.Path(tmp)
+        (copy / "src").mkdir()
+        for name in ("calc.cpp", "calc.hpp"):
+            (copy / "src" / name).write_text((HERE / "project" / name).read_text())
+        (copy / "src" / "check.cpp").write_text((HERE / "project" / "check.cpp").read_text())
+        (copy / "mutants.toml").write_text("[generate]\nbuild = \"true\"\ntest = \"true\"\n" + generate_lines)
+        return copy
+
+    def test_exclude_skips_what_a_glob_matches_but_not_a_file_named_by_its_path(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            self.project_copy(tmp, 'exclude = ["src/check.cpp", "src/*.hpp"]\n')
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "src/*.[ch]pp", "--list")
+            self.assertEqual(rc, 0, err)
+            self.assertIn("mutate: --files: src/calc.cpp\n", out)
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "src/*.cpp", "src/check.cpp", "--list")
+            self.assertEqual(rc, 0, err)
+            self.assertIn("mutate: --files: src/calc.cpp, src/check.cpp\n", out)
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "src/*.hpp", "--list")
+            self.assertEqual(rc, 1)
+            self.assertIn("--files src/*.hpp: no C++ file matches outside [generate] exclude", out + err)
+
+    def test_a_key_generate_does_not_take_is_an_error(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            # A [[mutant]] header lost above its keys leaves them in [generate].
+            self.project_copy(tmp, 'find = "a"\nreplace = "b"\n')
+            rc, out, err = mutate("--generate", "--project", tmp, "--files", "src/calc.cpp", "--list")
+        self.assertEqual(rc, 1)
+        self.assertIn("[generate] has no key find, replace", out + err)
+
+    def test_rerun_finds_a_reports_survivors_by_their_lines_wherever_they_moved(self):
+        survivor = ('```toml\n[[equivalent]]\nfile = "calc.cpp"\noperator = "arithmetic"\n'
+                    'line_text = "int twice(int v) { return v * 2; }"\n'
+                    'replacement = "int twice(int v) { return v + 2; }"\nwhy = "..."\n```\n')
+        gone = survivor.replace("v * 2", "v * 3").replace("v + 2", "v + 3")
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = pathlib.Path(tmp)
+            for name in ("calc.cpp", "calc.hpp", "check.cpp", "mutants.toml"):
+                (copy / name).write_text((HERE / "project" / name).read_text())
+            (copy / "calc.cpp").write_text("// one\n// two\n" + (HERE / "project" / "calc.cpp").read_text())
+            report = copy / "report.md"
+            report.write_text("# Generated mutants\n\n## Survivors\n\n### 1. calc.cpp:10:29, arithmetic\n\n"
+                              + survivor + "\n### 2. calc.cpp:11:1, arithmetic\n\n" + gone)
+            rc, out, err = mutate("--generate", "--project", tmp, "--rerun", str(report), "--list")
+        self.assertEqual(rc, 0, err)
+        self.assertIn("mutate: the 2 survivors of " + str(report) + ": calc.cpp\n", out)
+        self.assertRegex(out, r"(?m)^   1  calc\.cpp:12:29  arithmetic `\*` -> `\+`$")
+        self.assertEqual(len(re.findall(r"(?m)^ +\d+  ", out)), 1, out)
+        self.assertIn("warning: survivor no longer in the code: calc.cpp: arithmetic on "
+                      "`int twice(int v) { return v * 3; }`", out)
+
     def test_an_unknown_file_is_an_error(self):
         rc, out, err = mutate("--generate", "--files", "tests/mutate/no_such_file.cpp", "--list")
         self.assertEqual(rc, 1)
@@ -156,6 +224,68 @@ class DrawTest(unittest.TestCase):
 class EndToEndTest(unittest.TestCase):
     """The fixture project (tests/mutate/project): calc.cpp, checked by check.cpp, built
     with g++ by the command its mutants.toml gives. Every one of its 26 mutants runs."""
+
+    def project_copy(self, tmp):
+        copy = pathlib.Path(tmp) / "project"
+        copy.mkdir()
+        for name in ("calc.cpp", "calc.hpp", "check.cpp", "mutants.toml"):
+            (copy / name).write_text((HERE / "project" / name).read_text())
+        return copy
+
+    def test_in_place_mutates_the_project_itself_and_puts_every_file_back(self):
+        # Seed 8's three: twice()'s survivor and two killed, in the project directory.
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = self.project_copy(tmp)
+            rc, out, err = mutate("--generate", "--project", str(copy), "--files", "calc.cpp", "--count", "3",
+                                  "--seed", "8", "--mutant-timeout", "5", "--threshold", "0", "--in-place", timeout=300)
+            self.assertEqual(rc, 0, out + err)
+            self.assertIn("mutate: in place: " + str(copy), out)
+            self.assertEqual((copy / "calc.cpp").read_text(), (HERE / "project" / "calc.cpp").read_text())
+            self.assertFalse((copy / "build-mutate").exists(), "no scratch copy")
+            self.assertRegex(out, r"(?m)^\[1/3\] SURVIVED +calc\.cpp:10:29 arithmetic")
+            self.assertEqual(len(re.findall(r"^\[[23]/3\] KILLED ", out, re.M)), 2, out)
+            self.assertIn("**Score: 2 of 3 killed (66.7 %)**", out)
+
+    def test_no_baseline_runs_the_mutants_without_testing_the_unmutated_tree_first(self):
+        # The project's suite fails unmutated: a baseline refuses, --no-baseline trusts the
+        # caller (tools/test, right after its ctest) and every mutant is counted killed.
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = self.project_copy(tmp)
+            (copy / "check.cpp").write_text((copy / "check.cpp").read_text().replace(
+                'twice(2) == 4, "twice(2) == 4"', 'twice(2) == 5, "twice(2) == 5"'))
+            common = ("--generate", "--project", str(copy), "--files", "calc.cpp", "--count", "3", "--seed", "8",
+                      "--mutant-timeout", "5", "--threshold", "0", "--in-place")
+            rc, out, err = mutate(*common, timeout=300)
+            self.assertEqual(rc, 2, out + err)
+            self.assertIn("mutate: the unmutated tree fails", out)
+            rc, out, err = mutate(*common, "--no-baseline", timeout=300)
+        self.assertEqual(rc, 0, out + err)
+        self.assertIn("mutate: no baseline (--no-baseline)", out)
+        self.assertNotIn("mutate: baseline", out)
+        self.assertEqual(len(re.findall(r"^\[[123]/3\] KILLED ", out, re.M)), 3, out)
+
+    def test_a_signal_in_place_puts_the_mutated_file_back(self):
+        # Seed 6 draws the mutant that never ends; SIGTERM while its test hangs.
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = self.project_copy(tmp)
+            original = (copy / "calc.cpp").read_text()
+            p = subprocess.Popen([sys.executable, str(MUTATE), "--generate", "--project", str(copy), "--files",
+                                  "calc.cpp", "--count", "1", "--seed", "6", "--mutant-timeout", "120", "--in-place"],
+                                 cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            try:
+                for _ in range(600):  # up to a minute for the mutant to be in the file
+                    if (copy / "calc.cpp").read_text() != original:
+                        break
+                    time.sleep(0.1)
+                self.assertNotEqual((copy / "calc.cpp").read_text(), original, "the mutant was never applied")
+                time.sleep(1.0)  # into its build or its test
+                p.send_signal(signal.SIGTERM)
+                out, _ = p.communicate(timeout=60)
+            finally:
+                p.kill()
+            self.assertEqual(p.returncode, 130, out)
+            self.assertIn("mutate: stopped; every mutated file is back as it was", out)
+            self.assertEqual((copy / "calc.cpp").read_text(), original)
 
     def test_killed_survived_not_compiled_timeout_and_equivalent(self):
         with tempfile.TemporaryDirectory() as tmp:

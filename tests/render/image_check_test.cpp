@@ -216,6 +216,40 @@ TEST(ImageCheck, AJpegWhoseTablesStbImageWouldOverrunOrNeverHadIsRefused) {
   EXPECT_EQ(problem_of(undefined), "corrupt: its scan 1 uses a table it never defined");
 }
 
+// A Huffman table is its class and id, 16 counts and that many codes: one of no codes (17
+// bytes) that ends its DHT segment is a table; a byte less is not.
+TEST(ImageCheck, AHuffmanTableOfNoCodesEndingItsSegmentIsATable) {
+  const Bytes jpeg = testing::flat_jpeg(16, 16, Rgb{50, 60, 70}, false);
+  const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
+  Bytes empty_table = {0xff, 0xc4, 0x00, 0x13, 0x13};  // 17 bytes: AC table 3, no codes
+  empty_table.resize(empty_table.size() + 16, 0x00);
+  Bytes with_it = jpeg;
+  with_it.insert(with_it.begin() + static_cast<std::ptrdiff_t>(sos), empty_table.begin(), empty_table.end());
+  EXPECT_EQ(problem_of(with_it), "");
+  Bytes short_table = {0xff, 0xc4, 0x00, 0x12, 0x13};  // 16 bytes: a count missing
+  short_table.resize(short_table.size() + 15, 0x00);
+  Bytes with_short = jpeg;
+  with_short.insert(with_short.begin() + static_cast<std::ptrdiff_t>(sos), short_table.begin(), short_table.end());
+  EXPECT_EQ(problem_of(with_short), "corrupt: a Huffman table (DHT) at byte " + grouped(sos));
+}
+
+// A progressive JPEG's first DC scan decodes no AC coefficient, so the AC table it names
+// need not exist (an encoder may define the AC tables only before the AC scans); a
+// baseline scan decodes both, so it must.
+TEST(ImageCheck, AProgressiveDcScanNeedsNoAcTable) {
+  for (const bool progressive : {true, false}) {
+    Bytes jpeg = testing::flat_jpeg(16, 16, Rgb{50, 60, 70}, progressive);
+    const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
+    const int components = jpeg[sos + 4];
+    ASSERT_EQ(jpeg[sos + 5 + 2 * components], 0) << "the first scan starts at the DC coefficient";
+    if (progressive) ASSERT_EQ(jpeg[sos + 6 + 2 * components], 0) << "and ends there";
+    for (int i = 0; i < components; ++i) {
+      jpeg[sos + 6 + 2 * i] = static_cast<std::uint8_t>((jpeg[sos + 6 + 2 * i] & 0xf0) | 3);  // AC table 3
+    }
+    EXPECT_EQ(problem_of(jpeg), progressive ? "" : "corrupt: its scan 1 uses a table it never defined");
+  }
+}
+
 TEST(ImageCheck, JpegsCurtainCannotReadSayWhy) {
   Bytes twelve_bit = testing::flat_jpeg(8, 8, Rgb{}, false, true);
   twelve_bit[testing::find_bytes(twelve_bit, "\xff\xc0") + 4] = 12;
@@ -244,6 +278,27 @@ ImageHeader header_of(const Bytes& bytes) {
 Bytes jpeg_header(int w, int h, bool progressive) {
   const Bytes real = testing::flat_jpeg(w, h, Rgb{}, progressive);
   return testing::cut(real, testing::find_bytes(real, "\xff\xda"));
+}
+
+// A JPEG's frame header names 1 (grey), 3 (YCbCr) or 4 (CMYK, YCCK) components; any other
+// count is corrupt, said before its length is looked at.
+TEST(ImageCheck, AJpegFrameHasOneThreeOrFourComponents) {
+  const Bytes colour = jpeg_header(16, 16, false);
+  const std::size_t sof = testing::find_bytes(colour, "\xff\xc0");
+  ASSERT_EQ(colour[sof + 9], 3) << "a YCbCr frame";
+  EXPECT_EQ(header_of(colour).jpeg_components.size(), 3u);
+  // A fourth component: its id, 1 x 1 sampling, table 0, and a length three bytes longer.
+  Bytes cmyk = colour;
+  cmyk[sof + 3] = static_cast<std::uint8_t>(cmyk[sof + 3] + 3);
+  cmyk[sof + 9] = 4;
+  const std::uint8_t fourth[3] = {4, 0x11, 0};
+  cmyk.insert(cmyk.begin() + static_cast<std::ptrdiff_t>(sof + 10 + 9), fourth, fourth + 3);
+  EXPECT_EQ(header_of(cmyk).jpeg_components.size(), 4u);
+  for (const std::uint8_t n : {0, 2, 5}) {
+    Bytes odd = colour;
+    odd[sof + 9] = n;
+    EXPECT_EQ(problem_of(odd), "corrupt: " + std::to_string(n) + " colour components") << int{n};
+  }
 }
 
 TEST(ImageCheck, TheHeaderRefusesMorePixelsThanTheBudget) {

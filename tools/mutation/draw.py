@@ -55,17 +55,20 @@ def changed_sources(root, base, exclude=()):
                   and (root / n).is_file() and not any(fnmatch.fnmatch(n, g) for g in exclude))
 
 
-def expand_files(root, patterns):
-    """The C++ files that --files names: paths or globs (`**` for any depth) relative to root."""
+def expand_files(root, patterns, exclude=()):
+    """The C++ files that --files names: paths or globs (`**` for any depth) relative to root.
+    What a glob matches skips the `exclude` globs; a file named by its path is taken."""
     out = []
     for pattern in patterns:
         path = (root / pattern).resolve()
-        found = [path.relative_to(root).as_posix()] if path.is_file() and path.is_relative_to(root) else sorted(
+        named = path.is_file() and path.is_relative_to(root)
+        found = [path.relative_to(root).as_posix()] if named else sorted(
             str(p.relative_to(root)) for p in root.glob(pattern) if p.is_file())
         found = [f for f in found if f.endswith(CPP_SUFFIXES)
-                 and not any(d.startswith("build") for d in pathlib.PurePath(f).parts[:-1])]
+                 and not any(d.startswith("build") for d in pathlib.PurePath(f).parts[:-1])
+                 and (named or not any(fnmatch.fnmatch(f, g) for g in exclude))]
         if not found:
-            raise SystemExit(f"mutate: --files {pattern}: no C++ file matches")
+            raise SystemExit(f"mutate: --files {pattern}: no C++ file matches" + (" outside [generate] exclude" if exclude else ""))
         out += [f for f in found if f not in out]
     return sorted(out)
 
@@ -105,6 +108,13 @@ def lines_around(m, text):
     return _collapse(text[first:last]), _collapse(text[first:m.start] + m.replacement + text[m.end:last])
 
 
+def _given(entry, key):
+    """An entry's key is given when it is not blank; `replacement` may be empty, as a line
+    whose only statement is deleted becomes."""
+    value = str(entry.get(key, ""))
+    return key in entry if key == "replacement" else bool(value.strip())
+
+
 class Equivalents:
     """The [[equivalent]] entries of tools/mutants.toml: a mutant argued to behave exactly
     like the original, matched by its file, operator and line text (not line number)."""
@@ -113,7 +123,7 @@ class Equivalents:
 
     def __init__(self, entries):
         for n, e in enumerate(entries, 1):
-            missing = [k for k in self.KEYS if not str(e.get(k, "")).strip()]
+            missing = [k for k in self.KEYS if not _given(e, k)]
             if missing:
                 raise SystemExit(f"mutate: [[equivalent]] number {n} has no {', '.join(missing)}")
         self.entries = entries
@@ -133,6 +143,32 @@ class Equivalents:
         for m in all_mutants:
             self.match(m, texts[m.file])
         return [e for n, e in enumerate(self.entries) if e["file"] in files and n not in self.used]
+
+
+def survivors_of(report_text):
+    """The survivors a report lists (its `[[equivalent]]` blocks, ready to paste), as
+    entries with file, operator, line_text and replacement, in the report's order."""
+    import re
+    import tomllib
+    entries = []
+    for block in re.findall(r"^```toml\n(\[\[equivalent\]\]\n.*?)^```$", report_text, re.M | re.S):
+        entry = tomllib.loads(block)["equivalent"][0]
+        if all(_given(entry, k) for k in ("file", "operator", "line_text", "replacement")):
+            entries.append(entry)
+    return entries
+
+
+def rerun(all_mutants, entries, texts):
+    """The candidates that match `entries` (by file, operator and line text, as an
+    [[equivalent]] does), in the entries' order, and the entries nothing matches any more."""
+    drawn, gone = [], []
+    for entry in entries:
+        matcher = Equivalents([dict(entry, why=entry.get("why") or "-")])
+        found = [m for m in all_mutants if m.file == entry["file"] and matcher.match(m, texts[m.file])]
+        drawn += [m for m in found if m not in drawn]
+        if not found:
+            gone.append(entry)
+    return drawn, gone
 
 
 def toml_entry(m, text):
