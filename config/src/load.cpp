@@ -310,8 +310,8 @@ void set_from_node(const std::string& name, const toml::node& node, const std::s
     errors.push_back(at(source, node.source(), name + ": " + problem));
     return;
   }
-  // An image named in a file is found next to it, wherever curtain was started from.
-  if (is_image_key(name)) {
+  // An image or the tuned file named in a file is found next to it, wherever curtain was started from.
+  if (is_image_key(name) || name == "config.tuned_path") {
     const std::filesystem::path image(std::get<std::string>(*value));
     if (!image.empty() && image.is_relative()) {
       const std::filesystem::path dir = std::filesystem::path(source).parent_path();
@@ -567,6 +567,69 @@ void make_printable(std::vector<Diagnostic>& errors, std::size_t from) {
 std::string section_of(const std::string& name) { return name.substr(0, name.rfind('.')); }
 std::string leaf_of(const std::string& name) { return name.substr(name.rfind('.') + 1); }
 
+// The text of a config or tuned file, checked for its size before it is read; nullopt
+// (with the reason in `errors`) when it cannot be read. A regular file is checked by its
+// size, anything else (a pipe, /dev/zero) by reading at most one byte more than the limit.
+std::optional<std::string> read_config_text(const std::string& path, const char* what,
+                                            std::vector<Diagnostic>& errors) {
+  std::error_code ec;
+  const bool directory = std::filesystem::is_directory(path, ec);
+  std::ifstream in;
+  if (!directory) in.open(path, std::ios::binary);
+  if (!in.is_open() || !in) {
+    errors.push_back(Diagnostic{path, 0, 0, std::string("cannot read ") + what});
+    return std::nullopt;
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxBytes) {
+    errors.push_back(Diagnostic{path, 1, 1, too_big(size, what)});
+    return std::nullopt;
+  }
+  std::string text(kMaxBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxBytes) {
+    errors.push_back(
+        Diagnostic{path, 1, 1, std::string(what) + " is more than " + std::to_string(kMaxBytes) + " bytes, the limit"});
+    return std::nullopt;
+  }
+  return text;
+}
+
+// What a load puts together, in order: the defaults, the config file, the tuned file,
+// the --set overrides.
+struct Layers {
+  std::string path;
+  const std::string* text = nullptr;  // the config file's, or none
+  std::string tuned_path;
+  std::optional<std::string> tuned_text;
+  const std::vector<std::string>* assignments = nullptr;
+};
+
+void load_layers(const Layers& layers, ImageCheck images, LoadResult& result) {
+  Origins origins;
+  if (layers.text) apply_toml_impl(*layers.text, layers.path, result.config, result.errors, &origins);
+  if (layers.tuned_text) {
+    const std::string named = result.config.config.tuned_path;
+    apply_toml_impl(*layers.tuned_text, layers.tuned_path, result.config, result.errors, &origins);
+    if (const auto it = origins.find("config.tuned_path");
+        it != origins.end() && it->second.source == layers.tuned_path) {
+      result.errors.push_back(Diagnostic{it->second.source, it->second.line, it->second.column,
+                                         "config.tuned_path is set in the config file or by --set, not in the tuned "
+                                         "file"});
+      result.config.config.tuned_path = named;
+    }
+  }
+  for (const std::string& a : *layers.assignments) apply_assignment_impl(a, result.config, result.errors, &origins);
+  if (result.errors.empty()) validate_impl(result.config, result.errors, &origins, images, &result.images);
+  cap_errors(result.errors, 0);
+  make_printable(result.errors, 0);
+  for (const auto& [key, where] : origins) {
+    result.set_at[key] =
+        where.line > 0 ? util::printable(where.source) + ":" + std::to_string(where.line) : where.source;
+  }
+}
+
 }  // namespace
 
 std::string toml_limits_problem(std::string_view text) {
@@ -604,39 +667,37 @@ void validate(const Config& config, std::vector<Diagnostic>& errors, ImageCheck 
 
 LoadResult load(const std::string& path, const std::vector<std::string>& assignments, ImageCheck images) {
   LoadResult result;
-  Origins origins;
-  if (!path.empty()) {
-    std::error_code ec;
-    const bool directory = std::filesystem::is_directory(path, ec);
-    std::ifstream in(path, std::ios::binary);
-    if (!in || directory) {
-      result.errors.push_back(Diagnostic{path, 0, 0, "cannot read the config file"});
-      make_printable(result.errors, 0);
-      return result;
-    }
-    // The size is checked before the text is read: a regular file by its size, anything
-    // else (a pipe, /dev/zero) by reading at most one byte more than the limit.
-    const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    if (!ec && size > kMaxBytes) {
-      result.errors.push_back(Diagnostic{path, 1, 1, too_big(size, "the config file")});
-      make_printable(result.errors, 0);
-      return result;
-    }
-    std::string text(kMaxBytes + 1, '\0');
-    in.read(text.data(), static_cast<std::streamsize>(text.size()));
-    text.resize(static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxBytes) {
-      result.errors.push_back(
-          Diagnostic{path, 1, 1, "the config file is more than " + std::to_string(kMaxBytes) + " bytes, the limit"});
-      make_printable(result.errors, 0);
-      return result;
-    }
-    apply_toml_impl(text, path, result.config, result.errors, &origins);
+  std::optional<std::string> text;
+  if (!path.empty() && !(text = read_config_text(path, "the config file", result.errors))) {
+    make_printable(result.errors, 0);
+    return result;
   }
-  for (const std::string& a : assignments) apply_assignment_impl(a, result.config, result.errors, &origins);
-  if (result.errors.empty()) validate_impl(result.config, result.errors, &origins, images, &result.images);
-  cap_errors(result.errors, 0);
-  make_printable(result.errors, 0);
+  // The tuned file is named by the config file or a --set: found before it is read.
+  Config named;
+  std::vector<Diagnostic> ignored;
+  if (text) apply_toml_impl(*text, path, named, ignored, nullptr);
+  for (const std::string& a : assignments) apply_assignment_impl(a, named, ignored, nullptr);
+  Layers layers{path, text ? &*text : nullptr, named.config.tuned_path, std::nullopt, &assignments};
+  std::error_code ec;
+  if (!layers.tuned_path.empty() && (std::filesystem::exists(layers.tuned_path, ec) || ec)) {
+    std::vector<Diagnostic> tuned_errors;
+    layers.tuned_text = read_config_text(layers.tuned_path, "the tuned file", tuned_errors);
+    result.tuned_errors = std::move(tuned_errors);
+  }
+  result.tuned_path = layers.tuned_path;
+  load_layers(layers, images, result);
+  // A tuned file that does not load is left out, and the config loads without it: the
+  // administrator's file and the command line decide alone.
+  const auto from_tuned = [&](const Diagnostic& d) { return d.source == util::printable(layers.tuned_path); };
+  if (layers.tuned_text && std::any_of(result.errors.begin(), result.errors.end(), from_tuned)) {
+    std::vector<Diagnostic> tuned_errors;
+    std::copy_if(result.errors.begin(), result.errors.end(), std::back_inserter(tuned_errors), from_tuned);
+    layers.tuned_text.reset();
+    result = LoadResult{};
+    result.tuned_path = layers.tuned_path;
+    result.tuned_errors = std::move(tuned_errors);
+    load_layers(layers, images, result);
+  }
   return result;
 }
 
@@ -688,6 +749,33 @@ std::string print_markdown_table() {
   // A [custom.<name>] table (a bridge curtain does not know) has these keys.
   for (const Key& key : custom_mapping_keys("name")) {
     row(key, example, "custom.<name>." + leaf_of(key.name));
+  }
+  return out.str();
+}
+
+std::string print_effective(const LoadResult& loaded, const std::string& path) {
+  std::ostringstream out;
+  out << "# curtain's effective configuration: the defaults, then " << (path.empty() ? "no config file" : path);
+  if (!loaded.tuned_path.empty()) {
+    out << ", then the tuned values in " << loaded.tuned_path << (loaded.tuned_errors.empty() ? "" : " (left out)");
+  }
+  out << ", then --set.\n# Generated by `curtain config --print-effective`; each key says where its value was set.\n";
+  auto line = [&](const Key& key, const std::string& name) {
+    const auto it = loaded.set_at.find(name);
+    out << leaf_of(name) << " = " << format_value(key.get(loaded.config)) << "    # "
+        << (it == loaded.set_at.end() ? "default" : it->second) << "\n";
+  };
+  std::string section;
+  for (const Key& key : schema()) {
+    if (const std::string s = section_of(key.name); s != section) {
+      section = s;
+      out << "\n[" << section << "]\n";
+    }
+    line(key, key.name);
+  }
+  for (const input::CustomMappingDef& custom : loaded.config.input.custom) {
+    out << "\n[custom." << custom.name << "]\n";
+    for (const Key& key : custom_mapping_keys(custom.name)) line(key, key.name);
   }
   return out.str();
 }

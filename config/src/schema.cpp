@@ -319,6 +319,18 @@ std::string check_colour(const Value& v) {
   return ok ? "" : "expected a colour \"#rrggbb\", got " + shown_value(v);
 }
 
+// A file path: at most ConfigFileDef::kMaxPathBytes, without control characters (it is
+// shown in the log and opened as it is).
+std::string check_file_path(const Value& v) {
+  const auto& s = std::get<std::string>(v);
+  if (s.size() > ConfigFileDef::kMaxPathBytes) {
+    return "a path of at most " + std::to_string(ConfigFileDef::kMaxPathBytes) + " bytes, got " + shown_value(v);
+  }
+  const bool control =
+      std::any_of(s.begin(), s.end(), [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f; });
+  return control ? "a path has no control characters, got " + shown_value(v) : "";
+}
+
 // Joint and point names are matched against what a bridge sends and shown in the log,
 // the monitor and the overlay: a control character in one (NUL, ESC, a newline, DEL) can
 // never be meant, and the decoder cuts what it receives to kMaxNameBytes.
@@ -725,6 +737,12 @@ std::vector<Key> build_schema() {
                          LogDef::status_s_range, [](Config& c) -> double& { return c.log.status_s; }));
   k.push_back(string_choice_key("log.level", "least severe messages logged", {"debug", "info", "warn", "error"},
                                 [](Config& c) -> std::string& { return c.log.level; }));
+  // [config]
+  k.push_back(string_key(
+      "config.tuned_path",
+      "the file `s` writes tuned values into, loaded on top of this one at start and reload (relative to this "
+      "file's folder); \"\" = `s` writes into this file",
+      [](Config& c) -> std::string& { return c.config.tuned_path; }, check_file_path));
   // [render]
   k.push_back(integer_key("render.window_width", "screen px", "window width when not fullscreen",
                           render::RenderDef::window_size_range,

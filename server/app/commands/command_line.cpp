@@ -46,6 +46,19 @@ bool parse_grid(const std::string& text, int& w, int& h) {
   return w >= 2 && h >= 2 && w <= 4096 && h <= 4096;
 }
 
+namespace {
+
+int print_effective(const std::string& path, const std::vector<std::string>& sets) {
+  const config::LoadResult r = config::load(path, sets);
+  for (const auto& e : r.errors) std::fprintf(stderr, "%s\n", e.str().c_str());
+  if (!r.ok()) return 2;
+  for (const auto& e : r.tuned_errors) std::fprintf(stderr, "%s (the tuned file is left out)\n", e.str().c_str());
+  std::cout << config::print_effective(r, path);
+  return 0;
+}
+
+}  // namespace
+
 Command add_check_config_command(CLI::App& cli) {
   struct Options {
     std::string path;
@@ -53,26 +66,37 @@ Command add_check_config_command(CLI::App& cli) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = cli.add_subcommand("check-config",
-                                     "validate a config file: exit 0 when valid, 2 with F:LINE:COL: message when not");
+                                     "validate a config file and the tuned file it names: exit 0 when valid, 2 with "
+                                     "F:LINE:COL: message when not");
   cmd->add_option("file", o->path, "config file")->required();
   cmd->add_option("--set", o->sets, "also apply overrides")->type_name("K=V");
   return Command{cmd, [o](util::Logger&, util::SignalWatch*) {
                    const config::LoadResult r = config::load(o->path, o->sets);
                    for (const auto& e : r.errors) std::fprintf(stderr, "%s\n", e.str().c_str());
+                   for (const auto& e : r.tuned_errors) {
+                     std::fprintf(stderr, "%s (the tuned file is left out when curtain starts)\n", e.str().c_str());
+                   }
                    if (r.ok()) std::fprintf(stderr, "%s: ok\n", o->path.c_str());
-                   return r.ok() ? 0 : 2;
+                   return r.ok() && r.tuned_errors.empty() ? 0 : 2;
                  }};
 }
 
 Command add_config_command(CLI::App& cli) {
   struct Options {
-    bool defaults = false, markdown = false;
+    bool defaults = false, markdown = false, effective = false;
+    std::string path;
+    std::vector<std::string> sets;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = cli.add_subcommand("config", "print the configuration's documentation");
+  CLI::App* cmd = cli.add_subcommand("config", "print the configuration's documentation, or the one in effect");
   cmd->add_flag("--print-defaults", o->defaults, "print a fully commented default config file");
   cmd->add_flag("--markdown", o->markdown, "print every key as a Markdown table");
+  cmd->add_flag("--print-effective", o->effective,
+                "print every key as the run would have it (defaults, --config, its tuned file, --set) and where each "
+                "was set");
+  add_config_options(*cmd, o->path, o->sets);
   return Command{cmd, [o, cmd](util::Logger&, util::SignalWatch*) {
+                   if (o->effective) return print_effective(o->path, o->sets);
                    if (!o->defaults && !o->markdown) {
                      std::fprintf(stderr, "%s", cmd->help("curtain").c_str());
                      return 2;

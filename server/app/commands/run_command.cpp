@@ -4,7 +4,6 @@
 // changes it only by posting to that thread. docs/architecture.md, Threads.
 #include "run_command.hpp"
 
-#include <sys/stat.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,6 +13,7 @@
 #include <thread>
 
 #include "command_line.hpp"
+#include "curtain/app/config_watch.hpp"
 #include "curtain/app/frontend.hpp"
 #include "curtain/app/output_files.hpp"
 #include "curtain/app/packet_source.hpp"
@@ -50,12 +50,6 @@ constexpr std::int64_t kNetworkWaitNs = 5'000'000;  // longest wait for an in-fl
 bool is_loopback(const std::string& address) {
   const auto a = input::parse_ipv4(address);
   return a && (*a >> 24) == 127;
-}
-
-std::int64_t file_mtime_ns(const std::string& path) {
-  struct stat st {};
-  if (path.empty() || stat(path.c_str(), &st) != 0) return 0;
-  return static_cast<std::int64_t>(st.st_mtim.tv_sec) * kSecond + st.st_mtim.tv_nsec;
 }
 
 std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1e9)); }
@@ -101,13 +95,12 @@ class LiveServer final : public PacketSink {
                  RuntimeHooks{[this](const input::ControlRequest& r) { reply_status(r); },
                               [this](const config::Config& c) { config_changed(c); },
                               [this](const char*) { send_event(input::reset_event()); },
-                              [this](const std::string& path) {
-                                if (path == options_.config_path) config_mtime_ = file_mtime_ns(path);
-                              }},
+                              [this](const std::string& path) { config_watch_.written(path); }},
                  options.config_path),
         net_(log),
         reply_limit_(config.input.control.max_replies_per_s),
-        event_limit_(config.events.max_per_s) {
+        event_limit_(config.events.max_per_s),
+        config_watch_(options.config_path, config.config.tuned_path) {
     net_.apply(NetworkSettings::of(config));
     event_targets_ = parse_targets(config);
   }
@@ -169,7 +162,7 @@ class LiveServer final : public PacketSink {
   std::vector<input::SourceEvent> events_;
   std::int64_t origin_steady_ = 0;
   std::int64_t origin_realtime_ = 0;
-  std::int64_t config_mtime_ = 0;
+  ConfigWatch config_watch_;  // the config file and its tuned file, for reloads
   std::int64_t next_reload_check_ = 0;
   std::int64_t next_rejection_log_ = 0;
   std::optional<std::int64_t> stop_ns_;  // --stop-at, ns of sim time
@@ -294,9 +287,10 @@ void LiveServer::send_source_events() {
 void LiveServer::check_reload(std::int64_t now) {
   if (options_.config_path.empty() || now < next_reload_check_) return;
   next_reload_check_ = now + kReloadCheckNs;
-  const std::int64_t mtime = file_mtime_ns(options_.config_path);
-  if (mtime == 0 || mtime == config_mtime_) return;
-  config_mtime_ = mtime;
+  const ConfigWatch::Check seen = config_watch_.check();
+  for (const std::string& line : seen.warnings) log_.warn(line);
+  for (const std::string& line : seen.notes) log_.info(line);
+  if (!seen.reload) return;
   // Only the images' headers: a changed image is decoded by the window's loader thread,
   // never here on the frame loop's thread.
   config::LoadResult loaded = config::load(options_.config_path, options_.sets, config::ImageCheck::header);
@@ -306,6 +300,8 @@ void LiveServer::check_reload(std::int64_t now) {
     return;
   }
   log_.info("config " + options_.config_path + " changed: reloaded");
+  log_tuned_file(loaded, log_);
+  config_watch_.set_tuned_path(loaded.config.config.tuned_path);
   const config::Config& running = runtime_.config();
   if (loaded.config.input.osc.ports != running.input.osc.ports ||
       loaded.config.input.osc.bind != running.input.osc.bind) {
@@ -434,7 +430,6 @@ void LiveServer::pace_frame(std::int64_t frame_start) {
 
 std::optional<int> LiveServer::start(util::SignalWatch& signals) {
   const config::Config& cfg = runtime_.config();
-  config_mtime_ = file_mtime_ns(options_.config_path);
   if (options_.stop_at_s) stop_ns_ = to_ns(*options_.stop_at_s);
   // SIGTERM and --duration cut even a single long substep short (sim::StepContext::abandon).
   runtime_.controller().set_abandon_flag(&signals.stop_flag());

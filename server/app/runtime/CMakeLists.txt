@@ -2,6 +2,7 @@
 # network thread, the sim controller, the window and headless frontends, recording,
 # replay, the state file, latency, the thread pool, the files a command writes.
 add_library(curtain_runtime STATIC
+  src/config_watch.cpp
   src/frontend.cpp
   src/input_handoff.cpp
   src/output_files.cpp

@@ -8,7 +8,7 @@
 // sim.world, sim → sim.step, pointer → sim.pointer, tear → sim.tear. The input's live in
 // `input`: input → input, osc → input.osc, control → input.control, mapping.<dialect> →
 // input.mappings[dialect]. The rest are top-level: events, replay, record, reset, log,
-// render. Durations are stored in ns and keyed in the key's unit (sim.timestep_ms →
+// config, render. Durations are stored in ns and keyed in the key's unit (sim.timestep_ms →
 // sim.step.timestep_ns). Two keys are named for what they mean to a user rather than
 // where they live: pointer.mouse_force_scale is input.mouse_force_scale (the mouse is an
 // input source) and sim.sleep_after_s is sim.step.sleep_delay_ns. The schema (schema.cpp)
@@ -89,6 +89,17 @@ struct LogDef {
   std::string level = "info";
 };
 
+struct ConfigFileDef {
+  // The file `s` writes the values tuned on site into, loaded on top of this config file
+  // at every start and reload (and under --set). A relative path is taken from the config
+  // file's folder. "" (the default): `s` writes into the config file itself, as from a
+  // checkout. The package's /etc/curtain/curtain.toml names /var/lib/curtain/tuned.toml,
+  // so the service never rewrites the administrator's file. Set in the config file or by
+  // --set only: the tuned file, the panel and /curtain/set cannot move it.
+  std::string tuned_path;
+  static constexpr std::size_t kMaxPathBytes = 4096;
+};
+
 struct Config {
   sim::SimDef sim;
   input::InputDef input;
@@ -97,6 +108,7 @@ struct Config {
   RecordDef record;
   ResetDef reset;
   LogDef log;
+  ConfigFileDef config;
   render::RenderDef render;
 };
 

@@ -3,6 +3,7 @@
 // (file:line:col, or "--set"), and nothing is applied unless all of it is valid.
 #pragma once
 
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,10 +39,18 @@ struct LoadResult {
   // With ImageCheck::decode, the images the check decoded, for the window to show rather
   // than read the files a second time.
   std::vector<render::DecodedImage> images;
+  // config.tuned_path as the file or --set named it ("" for none), and why that file was
+  // left out when it was (it exists but cannot be read, or a value in it is invalid): the
+  // config is then loaded without it. A tuned file that does not exist yet is no error.
+  std::string tuned_path;
+  std::vector<Diagnostic> tuned_errors;
+  // Where each key that is not at its default was set: "F:LINE" or "--set".
+  std::map<std::string, std::string> set_at;
   bool ok() const { return errors.empty(); }
 };
 
-// Defaults, then `path` (skipped when empty), then `assignments` ("key=value", the value
+// Defaults, then `path` (skipped when empty), then the tuned file it names
+// (config.tuned_path, when that file exists), then `assignments` ("key=value", the value
 // read as TOML, or as a string when it is not valid TOML).
 LoadResult load(const std::string& path, const std::vector<std::string>& assignments,
                 ImageCheck images = ImageCheck::decode);
@@ -63,5 +72,8 @@ std::string toml_limits_problem(std::string_view text);
 std::string print_defaults();
 // A Markdown table of every key (docs/config.md).
 std::string print_markdown_table();
+// Every key with the value `loaded` ended with, as TOML, each with where it was set
+// (`curtain config --print-effective`).
+std::string print_effective(const LoadResult& loaded, const std::string& path);
 
 }  // namespace curtain::config

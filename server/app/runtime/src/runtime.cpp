@@ -177,9 +177,11 @@ void Runtime::reload(const config::Config& loaded, const std::string& why) {
 }
 
 void Runtime::save_config() {
-  // Without --config there is no file the next start reads: write a file of the changes
-  // and say how to use it.
-  std::string path = config_path_;
+  // With config.tuned_path (as the file or --set named it, never the panel or OSC) the
+  // changes go there and the config file is never written. Without --config there is no
+  // file the next start reads: write a file of the changes and say how to use it.
+  const std::string& tuned = baseline_.config.tuned_path;
+  std::string path = tuned.empty() ? config_path_ : tuned;
   if (path.empty()) {
     std::error_code ignored;
     path = (std::filesystem::current_path(ignored) / kSavedWithoutConfig).string();
@@ -189,8 +191,11 @@ void Runtime::save_config() {
     log_.error("config not saved: " + r.error);
     return;
   }
-  std::string line = "config saved to " + r.path + " (" + std::to_string(r.changed) + " keys changed in this run)";
-  if (config_path_.empty()) {
+  std::string line = (tuned.empty() ? "config saved to " : "tuned values saved to ") + r.path + " (" +
+                     std::to_string(r.changed) + " keys changed in this run)";
+  if (!tuned.empty()) {
+    line += config_path_.empty() ? "" : "; " + config_path_ + " is not written";
+  } else if (config_path_.empty()) {
     line += "; this run had no --config, so start with --config " + r.path + " to use it";
   } else if (r.path != config_path_) {
     line += "; " + config_path_ + " is read-only, so it was left alone";

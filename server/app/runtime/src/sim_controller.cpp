@@ -102,6 +102,12 @@ void SimController::set_gravity(bool on) {
 }
 
 std::string SimController::apply_setting(const std::string& key, const std::string& value, const std::string& source) {
+  // Where `s` writes is the administrator's to say: a sender allowed to tune the cloth
+  // must not point the service's writes at another file.
+  if (key.rfind("config.", 0) == 0) {
+    ++counters_.settings_rejected;
+    return key + " is set in the config file or by --set only";
+  }
   config::Config next = config_;
   std::vector<config::Diagnostic> errors;
   config::apply_assignment(key + "=" + value, next, errors);

@@ -6,6 +6,17 @@
 
 namespace curtain::app {
 
+void log_tuned_file(const config::LoadResult& loaded, util::Logger& log) {
+  if (loaded.tuned_path.empty()) return;
+  for (const auto& e : loaded.tuned_errors) log.warn("tuned values left out: " + e.str());
+  if (!loaded.tuned_errors.empty()) return;
+  std::size_t keys = 0;
+  for (const auto& [key, where] : loaded.set_at) {
+    if (where.compare(0, loaded.tuned_path.size() + 1, loaded.tuned_path + ":") == 0) ++keys;
+  }
+  if (keys > 0) log.info("tuned values: " + std::to_string(keys) + " key(s) from " + loaded.tuned_path);
+}
+
 std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets,
                                           util::Logger& log, std::vector<render::DecodedImage>* images) {
   config::LoadResult loaded = config::load(path, sets, config::ImageCheck::decode);
@@ -14,6 +25,7 @@ std::optional<config::Config> load_config(const std::string& path, const std::ve
     return std::nullopt;
   }
   log.set_level(util::parse_log_level(loaded.config.log.level));
+  log_tuned_file(loaded, log);
   if (images) *images = std::move(loaded.images);
   return std::move(loaded.config);
 }

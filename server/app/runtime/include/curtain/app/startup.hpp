@@ -10,13 +10,18 @@
 #include <vector>
 
 #include "curtain/config/config.hpp"
+#include "curtain/config/load.hpp"
 #include "curtain/input/source_tracker.hpp"
 #include "curtain/render/image_file.hpp"
 #include "curtain/util/logger.hpp"
 
 namespace curtain::app {
 
-// The file plus its --set overrides, its images decoded (config::ImageCheck::decode);
+// What a load says of the tuned file (config.tuned_path): how many keys it gave, or why
+// it was left out.
+void log_tuned_file(const config::LoadResult& loaded, util::Logger& log);
+
+// The file, its tuned file and its --set overrides, its images decoded (config::ImageCheck::decode);
 // nullopt after logging every error (exit 2). `images`, when given, gets the decoded
 // images for the window (open_frontend), so they are not read a second time.
 std::optional<config::Config> load_config(const std::string& path, const std::vector<std::string>& sets,
