@@ -3,6 +3,7 @@
 // terminal as a control sequence.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -69,6 +70,45 @@ TEST(Logger, MessagesBelowTheLevelAreNotWritten) {
   capture.log().error("loud");
   EXPECT_EQ(capture.text().find("quiet"), std::string::npos);
   EXPECT_NE(capture.text().find(" error curtain: loud\n"), std::string::npos) << capture.text();
+}
+
+// Under systemd with stderr on the journal, each line starts with its syslog priority,
+// for `journalctl -p`, and has no timestamp of its own (the journal stamps it).
+TEST(Logger, JournalLinesCarryTheirPriorityAndNoTimestamp) {
+  char* buffer = nullptr;
+  std::size_t size = 0;
+  std::FILE* file = open_memstream(&buffer, &size);
+  {
+    util::Logger log(util::LogLevel::debug, file, util::LogFormat::journal);
+    log.debug("d");
+    log.info("i");
+    log.warn("w\nx");
+    log.error("e");
+  }
+  std::fflush(file);
+  const std::string text(buffer, size);
+  std::fclose(file);
+  std::free(buffer);
+  EXPECT_EQ(text, "<7>debug d\n<6>info i\n<4>warn w\\nx\n<3>error e\n");
+}
+
+// The journal format only when stderr is the very stream JOURNAL_STREAM names: a child
+// whose stderr was redirected to a file inherits the variable, not the journal.
+TEST(Logger, TheJournalFormatOnlyForTheStreamJournalStreamNames) {
+  std::FILE* file = std::tmpfile();
+  ASSERT_NE(file, nullptr);
+  struct stat st {};
+  ASSERT_EQ(::fstat(fileno(file), &st), 0);
+  const std::string mine = std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+  ::setenv("JOURNAL_STREAM", mine.c_str(), 1);
+  EXPECT_EQ(util::log_format_for(file), util::LogFormat::journal);
+  ::setenv("JOURNAL_STREAM", (std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino + 1)).c_str(), 1);
+  EXPECT_EQ(util::log_format_for(file), util::LogFormat::timestamped);
+  ::setenv("JOURNAL_STREAM", "garbage", 1);
+  EXPECT_EQ(util::log_format_for(file), util::LogFormat::timestamped);
+  ::unsetenv("JOURNAL_STREAM");
+  EXPECT_EQ(util::log_format_for(file), util::LogFormat::timestamped);
+  std::fclose(file);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@
 
 int main(int argc, char** argv) {
   using namespace curtain;
-  util::Logger log;
+  util::Logger log(util::LogLevel::info, stderr, util::log_format_for(stderr));
   CLI::App cli{"curtain: an interactive Verlet-cloth curtain driven by tracked hands over OSC", "curtain"};
   cli.require_subcommand(0, 1);
   cli.set_version_flag("--version", CURTAIN_VERSION_TEXT, "print the version and exit");
