@@ -53,9 +53,12 @@ set_target_properties(asio::asio PROPERTIES
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+# libsystemd (libsystemd-dev): sd_notify, for readiness and the watchdog under systemd.
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 if(CURTAIN_WITH_RENDER)
   find_package(SDL2 REQUIRED CONFIG)
+  find_package(X11 REQUIRED)
   set(OpenGL_GL_PREFERENCE GLVND)
   find_package(OpenGL REQUIRED COMPONENTS OpenGL)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)

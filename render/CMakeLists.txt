@@ -42,7 +42,9 @@ if(CURTAIN_WITH_RENDER)
   target_link_libraries(curtain_render
     PUBLIC curtain_sim curtain_render_defs curtain_render_image
     # libimgui.a before SDL2: its prebuilt SDL backend needs SDL's symbols.
-    PRIVATE PkgConfig::IMGUI SDL2::SDL2 PkgConfig::STB curtain_util)
+    # Xlib (libx11-dev, as SDL's x11 driver uses it): the window survives the X server's
+    # death (platform.cpp, Platform::display_lost).
+    PRIVATE PkgConfig::IMGUI SDL2::SDL2 PkgConfig::STB curtain_util X11::X11)
   curtain_warnings(curtain_render)
 endif()
 

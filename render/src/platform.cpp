@@ -1,8 +1,13 @@
 #include "platform.hpp"
 
+#include <poll.h>
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+
+// Last: with the x11 driver it brings in Xlib, whose macros (None, Bool, Status) nothing
+// above should see.
+#include <SDL_syswm.h>
 
 namespace curtain::render {
 namespace {
@@ -206,12 +211,44 @@ std::unique_ptr<Platform> Platform::open(const RenderDef& def, bool gl_debug, st
     return nullptr;
   }
   platform->windowed_size_ = {def.window_width, def.window_height};
+  platform->watch_x11_connection();
   platform->apply_vsync(def.vsync);
   SDL_ShowCursor(def.hide_cursor ? SDL_DISABLE : SDL_ENABLE);
   return platform;
 }
 
+namespace {
+
+// Xlib's default I/O error handler prints a line and exits; this one says nothing (the
+// window's display_lost event is logged), so that Xlib goes on to the exit handler below.
+int on_x11_io_error(Display* /*display*/) { return 0; }
+
+// Xlib calls this after an I/O error on the display instead of exit(1) (libX11 >= 1.7.1):
+// the display is marked dead and every later Xlib call on it returns at once.
+void on_x11_io_error_exit(Display* /*display*/, void* lost) { *static_cast<bool*>(lost) = true; }
+
+}  // namespace
+
+void Platform::watch_x11_connection() {
+  SDL_SysWMinfo info;
+  SDL_VERSION(&info.version);
+  if (SDL_GetWindowWMInfo(window_, &info) != SDL_TRUE || info.subsystem != SDL_SYSWM_X11) return;
+  XSetIOErrorHandler(&on_x11_io_error);
+  XSetIOErrorExitHandler(info.info.x11.display, &on_x11_io_error_exit, &display_lost_);
+  x11_fd_ = ConnectionNumber(info.info.x11.display);
+}
+
+bool Platform::display_lost() {
+  if (display_lost_ || x11_fd_ < 0) return display_lost_;
+  // A server that died or closed the connection hangs the socket up: seen here before any
+  // SDL or GL call writes to it.
+  pollfd p{x11_fd_, POLLRDHUP, 0};
+  if (::poll(&p, 1, 0) > 0 && (p.revents & (POLLRDHUP | POLLHUP | POLLERR | POLLNVAL)) != 0) display_lost_ = true;
+  return display_lost_;
+}
+
 Platform::~Platform() {
+  if (display_lost_) return;  // SDL and GL would talk to a dead server: the process's exit frees them
   if (context_ != nullptr) SDL_GL_DeleteContext(context_);
   if (window_ != nullptr) SDL_DestroyWindow(window_);
   // Only the video subsystem: the app may use other parts of SDL, and SDL counts inits.

@@ -95,16 +95,23 @@ class Platform {
   // there are (index, name, bounds). Needs SDL video initialised.
   static bool display_bounds(int display, SDL_Rect& bounds, std::string& error);
   void swap() { SDL_GL_SwapWindow(window_); }
+  // True once the X server died or closed the connection (Xlib's I/O error, which would
+  // otherwise exit the process, is caught for this display; or the socket hung up). Then
+  // nothing may call SDL or GL for this window again, not even to destroy it.
+  bool display_lost();
 
  private:
   Platform() = default;
   void apply_vsync(bool on);
+  void watch_x11_connection();
 
   SDL_Window* window_ = nullptr;
   SDL_GLContext context_ = nullptr;
   bool video_initialised_ = false;
   std::array<int, 2> windowed_size_{};  // points; what leaving fullscreen goes back to
   int display_ = 0;                     // render.display, checked to exist
+  int x11_fd_ = -1;                     // the X connection, when the driver is x11
+  bool display_lost_ = false;           // set by Xlib's I/O error exit handler too
 };
 
 }  // namespace curtain::render

@@ -77,7 +77,17 @@ class SdlGlWindow final : public Window {
     return true;
   }
 
+  ~SdlGlWindow() override {
+    if (!lost_) return;
+    // Every part would call SDL or GL to free itself, and so write to a dead server.
+    // Left to the process's exit, once: the window is never opened again after this.
+    (void)renderer_.release();
+    (void)overlays_.release();
+    (void)platform_.release();
+  }
+
   void poll(std::vector<WindowEvent>& out) override {
+    if (lost_ || display_lost(out)) return;
     // Panel edits were made during the last draw, so they come first.
     out.insert(out.end(), panel_edits_.begin(), panel_edits_.end());
     panel_edits_.clear();
@@ -112,10 +122,11 @@ class SdlGlWindow final : public Window {
     mouse_.finish_poll(letterbox(), platform_->px_per_point(), out);
     if (images_.collect(image_problems_)) renderer_->set_images(images_);
     if (quit) out.push_back(WindowEvent{});  // Kind::quit, once however many asked
+    display_lost(out);                       // the events were read from a connection that may have died since
   }
 
   void draw(const sim::ClothView& view, const HudInfo& hud, const TuningValues& tuning) override {
-    if (!shown_) return;
+    if (!shown_ || lost_) return;
     // The drawable's size is read every frame (SDL_GL_GetDrawableSize): fullscreen, a
     // window manager or the user may have resized it since the last one.
     const Letterbox box = letterbox();
@@ -123,6 +134,7 @@ class SdlGlWindow final : public Window {
     overlays_->build(view, hud, tuning, box, style_, visible_, panel_edits_);
     render_frame(box);
     collect_gl_errors();
+    if (platform_->display_lost()) return;  // the next poll says so
     platform_->swap();
     has_frame_ = true;
     ++frames_drawn_;
@@ -132,6 +144,10 @@ class SdlGlWindow final : public Window {
   std::uint64_t frames_drawn() const override { return frames_drawn_; }
 
   bool screenshot(const std::string& png_path, std::string& error) override {
+    if (lost_) {
+      error = "the display is gone";
+      return false;
+    }
     if (!has_frame_) {
       error = "no frame has been drawn yet";
       return false;
@@ -160,6 +176,7 @@ class SdlGlWindow final : public Window {
   }
 
   void apply(const RenderDef& def) override {
+    if (lost_) return;
     platform_->apply(def, def_);
     // Only a changed setting overrides what the keys toggled since.
     if (def.hud != def_.hud) visible_.hud = def.hud;
@@ -179,7 +196,7 @@ class SdlGlWindow final : public Window {
   }
 
   std::uint64_t gl_errors() const override { return gl_errors_; }
-  std::array<int, 2> size() const override { return platform_->framebuffer_size(); }
+  std::array<int, 2> size() const override { return lost_ ? std::array<int, 2>{0, 0} : platform_->framebuffer_size(); }
 
   WindowDiagnostics diagnostics() const override {
     WindowDiagnostics d;
@@ -195,6 +212,17 @@ class SdlGlWindow final : public Window {
   }
 
  private:
+  // Once the display is gone: one display_lost event, and no SDL or GL call ever after.
+  bool display_lost(std::vector<WindowEvent>& out) {
+    if (lost_ || !platform_->display_lost()) return lost_;
+    lost_ = true;
+    shown_ = false;
+    WindowEvent e;
+    e.kind = WindowEvent::Kind::display_lost;
+    out.push_back(e);
+    return true;
+  }
+
   Letterbox letterbox() const {
     const auto [w, h] = platform_->framebuffer_size();
     return Letterbox::fit(world_w_, world_h_, w, h);
@@ -269,6 +297,7 @@ class SdlGlWindow final : public Window {
   // Destroyed bottom-up: the overlays and renderer free GL objects while the platform's
   // context still exists; the renderer refers to gl_.
   std::unique_ptr<Platform> platform_;
+  bool lost_ = false;  // the X server is gone (display_lost)
   GlApi gl_;
   std::unique_ptr<ClothRenderer> renderer_;
   std::unique_ptr<Overlays> overlays_;

@@ -6,7 +6,7 @@ curtain_warnings(curtain_app_tests)
 gtest_discover_tests(curtain_app_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threads TIMEOUT 120)
 
 # End-to-end: the curtain executable driven as a user drives it.
-add_executable(curtain_cli_tests cli_test.cpp output_files_test.cpp service_test.cpp)
+add_executable(curtain_cli_tests cli_test.cpp output_files_test.cpp service_notify_test.cpp service_test.cpp)
 target_link_libraries(curtain_cli_tests PRIVATE curtain_test_support GTest::gtest_main)
 add_dependencies(curtain_cli_tests curtain)
 curtain_warnings(curtain_cli_tests)

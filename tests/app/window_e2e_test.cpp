@@ -212,6 +212,13 @@ class OwnDisplay {
     if (x_) x_->stop(SIGTERM);
   }
   bool up() const { return up_; }
+  // The X server dies at once (SIGKILL), as a crashed or restarted X does.
+  void kill_server() {
+    if (wm_) wm_->stop(SIGKILL);
+    if (x_) x_->stop(SIGKILL);
+    wm_.reset();  // reaped: the destructor has nothing left to stop
+    x_.reset();
+  }
   // argv run with DISPLAY set to this server, nothing else chosen for SDL.
   std::vector<std::string> with_display(const std::vector<std::string>& argv) const {
     std::vector<std::string> full = {"env", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", "DISPLAY=" + name_};
@@ -390,6 +397,42 @@ TEST(WindowE2e, AMinimisedWindowSlowsTheLoopButTheSimKeepsTime) {
   EXPECT_LE(s["frames"].number(), most) << "shown for " << shown_s << " s of " << wall << " s";
   EXPECT_LT(s["frames"].number(), wall * kMaxFps * 0.6) << "shown for " << shown_s << " s of " << wall << " s";
 }
+
+// ---- The X server dies mid-run --------------------------------------------------------
+
+// Xvfb killed under a running window: "required" exits 1 at once (for systemd to start it
+// again), "auto" says so once and carries on headless, the sim keeping time; neither
+// hangs or spins.
+void expect_survives_a_killed_x_server(const std::string& window_mode) {
+  OwnDisplay display("800x600x24", false);
+  ASSERT_TRUE(display.up());
+  const std::string state = temp_dir("window-e2e-xdies-" + window_mode) + "/state.json";
+  Background curtain(display.with_display({curtain_bin(), "run", "--set", "osc.ports=[]", "--set",
+                                           "render.window=\"" + window_mode + "\"", "--set", "log.status_s=0",
+                                           "--duration", "4", "--state-out", state}));
+  const ProcessResult found =
+      display.run({"xdotool", "search", "--sync", "--name", "^curtain$"}, std::chrono::seconds(30));
+  ASSERT_EQ(found.exit_code, 0) << found.err;
+  const auto killed = std::chrono::steady_clock::now();
+  display.kill_server();
+  const ProcessResult r = curtain.wait(std::chrono::seconds(30));
+  const double after_kill = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  ASSERT_FALSE(r.timed_out) << "hung after the X server died: " << r.err;
+  EXPECT_NE(r.err.find("the display is gone"), std::string::npos) << r.err;
+  if (window_mode == "required") {
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_LT(after_kill, 3.0) << "a required window exits at once, not at --duration";
+    return;
+  }
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("running headless"), std::string::npos) << r.err;
+  const Json s = Json::parse(read_file(state));
+  EXPECT_LT(s["dropped_time_s"].number(), 0.5) << "the sim kept time without its window";
+  EXPECT_GT(s["substeps"].number(), 200) << "4 s at h = 15 ms, the last ones headless";
+}
+
+TEST(WindowE2e, AKilledXServerEndsARequiredWindowWithExit1) { expect_survives_a_killed_x_server("required"); }
+TEST(WindowE2e, AKilledXServerLeavesAnAutoWindowRunningHeadless) { expect_survives_a_killed_x_server("auto"); }
 
 }  // namespace
 }  // namespace curtain::testing

@@ -8,11 +8,12 @@ add_library(curtain_commands STATIC
   monitor_command.cpp
   replay_command.cpp
   run_command.cpp
+  service_notify.cpp
   sweep_command.cpp
 )
 target_link_libraries(curtain_commands
   PUBLIC curtain_runtime curtain_sweep curtain_util
-  PRIVATE curtain_input_net curtain_pcap curtain_monitor_printer CLI11::CLI11)
+  PRIVATE curtain_input_net curtain_pcap curtain_monitor_printer CLI11::CLI11 PkgConfig::SYSTEMD)
 if(TARGET curtain_render)
   target_link_libraries(curtain_commands PRIVATE curtain_render)
   target_compile_definitions(curtain_commands PRIVATE CURTAIN_HAS_WINDOW=1)

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -27,6 +28,7 @@
 #include "curtain/pcap/pcap_file.hpp"
 #include "curtain/util/format.hpp"
 #include "curtain/util/rate_limiter.hpp"
+#include "service_notify.hpp"
 
 namespace curtain::app {
 
@@ -145,6 +147,11 @@ class LiveServer final : public PacketSink {
   // False when a required display never came.
   bool attach_frontend(util::SignalWatch& signals);
   RunState state() const;
+  // The window's display is gone: headless from now on, or (render.window = "required")
+  // false, to exit 1.
+  bool display_gone();
+  // The test hook CURTAIN_TEST_HANG_AFTER_S: frames stop until a stop signal.
+  void hang_if_asked(std::int64_t now, const util::SignalWatch& signals);
   // Sleeps until the next frame of the one that started at `frame_start` is due.
   void pace_frame(std::int64_t frame_start);
 
@@ -163,6 +170,11 @@ class LiveServer final : public PacketSink {
   std::int64_t origin_steady_ = 0;
   std::int64_t origin_realtime_ = 0;
   ConfigWatch config_watch_;  // the config file and its tuned file, for reloads
+  ServiceNotifier service_;   // systemd's readiness and watchdog (nothing outside systemd)
+  int exit_code_ = 0;         // 1 once a required window's display is gone
+  // CURTAIN_TEST_HANG_AFTER_S: from this run time on, the main loop stops advancing (a
+  // hung driver or a deadlock, for the watchdog's test); only a stop signal ends it.
+  std::optional<std::int64_t> hang_after_ns_;
   std::int64_t next_reload_check_ = 0;
   std::int64_t next_rejection_log_ = 0;
   std::optional<std::int64_t> stop_ns_;  // --stop-at, ns of sim time
@@ -320,6 +332,7 @@ void LiveServer::log_status() {
                 static_cast<long long>(runtime_.controller().counters().resets),
                 static_cast<double>(runtime_.clock().dropped_ns()) * 1e-9, s.asleep() ? ", asleep" : "");
   log_.info(line);
+  service_.status(line);
 }
 
 void LiveServer::log_rejections(std::int64_t now, bool at_exit) {
@@ -394,8 +407,11 @@ bool LiveServer::attach_frontend(util::SignalWatch& signals) {
     if (!told) {
       log_.warn("no window yet (" + error + "): render.window = \"required\", waiting up to " +
                 util::format_text("%g", cfg.render.display_wait_s) + " s for the display");
+      service_.status("waiting for the display (" + error + ")");
+      service_.extend_start(to_ns(cfg.render.display_wait_s) + 10 * kSecond);
       told = true;
     }
+    service_.alive();  // the wait is the loop's work now: the watchdog must not end it
     std::this_thread::sleep_for(kRetry);
   }
   if (signals.stop_requested()) {
@@ -452,6 +468,7 @@ std::optional<int> LiveServer::start(util::SignalWatch& signals) {
             " ms, K = " + std::to_string(cfg.sim.step.iterations));
   last_frame_ = origin_steady_;
   next_status_ = origin_steady_ + to_ns(cfg.log.status_s);
+  if (const char* hang = std::getenv("CURTAIN_TEST_HANG_AFTER_S")) hang_after_ns_ = to_ns(std::atof(hang));
   return std::nullopt;
 }
 
@@ -480,6 +497,7 @@ bool LiveServer::frame(util::SignalWatch& signals) {
     log_.info("quit from the window");
     stop = true;
   }
+  if (runtime_.take_display_lost() && !display_gone()) stop = true;
   // A new h from the panel, or from a /curtain/set that a substep applies (and already
   // runs at), deals the rest of the frame's substeps again: dealt at the old h, a larger
   // h would start them before their boundaries, and a replay would part from this run.
@@ -505,12 +523,41 @@ bool LiveServer::frame(util::SignalWatch& signals) {
     log_status();
     next_status_ = now + to_ns(status_s);
   }
-  if (!stop) pace_frame(now);
-  return !stop;
+  service_.ready(runtime_.frontend().has_window() ? "running, window up" : "running headless");  // after frame one
+  service_.frame(now, runtime_.frames(), runtime_.sim().counters().substeps);
+  if (stop) return false;
+  hang_if_asked(now, signals);
+  pace_frame(now);
+  return true;
+}
+
+bool LiveServer::display_gone() {
+  // The window never touches the dead server again (render: Platform::display_lost); the
+  // cloth, OSC, events and recording go on without it.
+  runtime_.attach(headless_frontend(runtime_.config()));
+  if (runtime_.config().render.window == "required") {
+    log_.error(
+        "the display is gone (the X server died or closed the connection) and render.window = \"required\": "
+        "exiting 1, for the supervisor to start curtain again");
+    exit_code_ = 1;
+    return false;
+  }
+  log_.warn(
+      "the display is gone (the X server died or closed the connection): running headless; OSC, events and "
+      "recording carry on");
+  service_.status("running headless: the display is gone");
+  return true;
+}
+
+void LiveServer::hang_if_asked(std::int64_t now, const util::SignalWatch& signals) {
+  if (!hang_after_ns_ || now - origin_steady_ < *hang_after_ns_) return;
+  log_.warn("CURTAIN_TEST_HANG_AFTER_S: the main loop stops advancing (a test of the watchdog)");
+  while (!signals.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
 }
 
 int LiveServer::finish() {
-  int exit_code = 0;
+  service_.stopping();
+  int exit_code = exit_code_;
   if (!options_.screenshot.empty()) {
     std::string error;
     if (runtime_.screenshot(options_.screenshot, error)) {

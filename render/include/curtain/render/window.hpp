@@ -70,6 +70,7 @@ struct WindowEvent {
     mouse,               // a button is held: position in world px, action by button
     mouse_up,            // every button released
     set_value,           // the panel changed a key: `key` is dotted, `value` is TOML text
+    display_lost,        // the X server died or closed the connection: the window is gone for good
   };
   Kind kind = Kind::quit;
   float x = 0.0f, y = 0.0f;                                   // world px (mouse)

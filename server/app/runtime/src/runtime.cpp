@@ -129,6 +129,14 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
     quit_ = true;
     return;
   }
+  if (e.kind == Kind::display_lost) {
+    display_lost_ = true;
+    if (mode_ == Mode::replay) {
+      log_.warn("the display is gone: the replay stops here");
+      quit_ = true;
+    }
+    return;
+  }
   if (mode_ == Mode::replay) {
     if (!told_view_only_ && e.kind != Kind::mouse_up) {
       log_.info("the replay window only shows the recording: keys, mouse and panel do not change it");
@@ -138,6 +146,7 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
   }
   switch (e.kind) {
     case Kind::quit:
+    case Kind::display_lost:
       break;
     case Kind::restart:
       controller_.restart("'r' key");

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "curtain/app/frontend.hpp"
@@ -71,6 +72,9 @@ class Runtime {
 
   // The frontend. The runtime starts headless (headless_frontend); attach replaces it.
   void attach(std::unique_ptr<Frontend> frontend);
+  // True once, after the window reported that its display is gone (the X server died);
+  // the window then does nothing. A replay quits; the live server decides.
+  bool take_display_lost() { return std::exchange(display_lost_, false); }
   Frontend& frontend() { return *frontend_; }
   // The frontend's events of this frame at run time `run_ns`: keys, mouse, panel edits.
   // Returns false once the window asked to quit.
@@ -109,6 +113,7 @@ class Runtime {
   sim::FixedStepClock clock_;
   std::unique_ptr<Frontend> frontend_;
   bool quit_ = false;
+  bool display_lost_ = false;
   bool told_view_only_ = false;
   std::vector<render::WindowEvent> window_events_;
   std::vector<sim::PointerSample> samples_;

@@ -1,0 +1,146 @@
+// curtain run as systemd's Type=notify service sees it: the test is the service manager,
+// listening on the datagram socket NOTIFY_SOCKET names, with WATCHDOG_USEC set as systemd
+// sets it for WatchdogSec=. READY=1 comes once curtain runs, WATCHDOG=1 while its main
+// loop advances, none once the loop hangs (the CURTAIN_TEST_HANG_AFTER_S hook), and
+// STOPPING=1 on SIGTERM.
+#include <gtest/gtest.h>
+
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "tests/support/process.hpp"
+
+namespace curtain::testing {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+// The service manager's end: a bound AF_UNIX datagram socket.
+class NotifySocket {
+ public:
+  NotifySocket() : path_(unique_path("notify", "sock")) {
+    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::strncpy(addr.sun_path, path_.c_str(), sizeof(addr.sun_path) - 1);
+    bound_ = fd_ >= 0 && ::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
+  }
+  ~NotifySocket() {
+    if (fd_ >= 0) ::close(fd_);
+    ::unlink(path_.c_str());
+  }
+  NotifySocket(const NotifySocket&) = delete;
+  NotifySocket& operator=(const NotifySocket&) = delete;
+  bool bound() const { return bound_; }
+  const std::string& path() const { return path_; }
+
+  // The next message, or "" when none comes within `timeout`.
+  std::string receive(milliseconds timeout) {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return "";
+    char buffer[4096];
+    const ssize_t n = ::recv(fd_, buffer, sizeof(buffer), 0);
+    return n > 0 ? std::string(buffer, static_cast<std::size_t>(n)) : "";
+  }
+  // Waits until a message containing `text` comes (up to `timeout`); every message read
+  // meanwhile is appended to `seen`.
+  bool wait_for(const std::string& text, milliseconds timeout, std::vector<std::string>& seen) {
+    const auto end = Clock::now() + timeout;
+    while (Clock::now() < end) {
+      const auto left = std::chrono::duration_cast<milliseconds>(end - Clock::now());
+      std::string m = receive(left);
+      if (m.empty()) continue;
+      seen.push_back(m);
+      if (m.find(text) != std::string::npos) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  bool bound_ = false;
+};
+
+std::string joined(const std::vector<std::string>& messages) {
+  std::string all;
+  for (const auto& m : messages) all += "[" + m + "] ";
+  return all;
+}
+
+// WatchdogSec=1 s: curtain pings every half of it, 500 ms.
+constexpr const char* kWatchdogUsec = "WATCHDOG_USEC=1000000";
+
+std::vector<std::string> curtain_run(const NotifySocket& socket, const std::string& hang_after_s) {
+  std::vector<std::string> argv = {"env", "NOTIFY_SOCKET=" + socket.path(), kWatchdogUsec};
+  if (!hang_after_s.empty()) argv.push_back("CURTAIN_TEST_HANG_AFTER_S=" + hang_after_s);
+  argv.insert(argv.end(), {curtain_bin(), "run", "--headless", "--set", "osc.ports=[]"});
+  return argv;
+}
+
+TEST(ServiceNotify, ReadyOnceRunningThenWatchdogPingsWhileTheLoopAdvancesAndStoppingOnSigterm) {
+  NotifySocket socket;
+  ASSERT_TRUE(socket.bound()) << socket.path();
+  Background run(curtain_run(socket, ""));
+  std::vector<std::string> seen;
+  ASSERT_TRUE(socket.wait_for("READY=1", milliseconds(20000), seen)) << joined(seen);
+  int pings = 0;
+  const auto end = Clock::now() + milliseconds(2600);
+  while (Clock::now() < end) {
+    const std::string m = socket.receive(milliseconds(100));
+    if (m == "WATCHDOG=1") ++pings;
+  }
+  // 500 ms apart for 2.6 s: 5, give or take a loaded CI machine.
+  EXPECT_GE(pings, 3) << "the watchdog must be pinged every half of WatchdogSec";
+  EXPECT_LE(pings, 7) << "pinged far more often than needed";
+  const ProcessResult r = run.stop(SIGTERM);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  seen.clear();
+  EXPECT_TRUE(socket.wait_for("STOPPING=1", milliseconds(2000), seen)) << joined(seen);
+}
+
+TEST(ServiceNotify, AHungMainLoopStopsPingingTheWatchdog) {
+  NotifySocket socket;
+  ASSERT_TRUE(socket.bound()) << socket.path();
+  Background run(curtain_run(socket, "1.5"));
+  std::vector<std::string> seen;
+  ASSERT_TRUE(socket.wait_for("READY=1", milliseconds(20000), seen)) << joined(seen);
+  ASSERT_TRUE(run.wait_for_stderr("the main loop stops advancing", milliseconds(20000)));
+  // The pings from before the hang were sent before that line was written: read them off.
+  int pings_before = 0;
+  for (std::string m = socket.receive(milliseconds(0)); !m.empty(); m = socket.receive(milliseconds(0))) {
+    if (m == "WATCHDOG=1") ++pings_before;
+  }
+  EXPECT_GE(pings_before, 1) << "it pinged while the loop ran";
+  // Hung: three whole watchdog periods with no WATCHDOG=1, where systemd would have
+  // killed it after one.
+  std::vector<std::string> after_hang;
+  const auto end = Clock::now() + milliseconds(3000);
+  while (Clock::now() < end) {
+    const std::string m = socket.receive(milliseconds(100));
+    if (!m.empty()) after_hang.push_back(m);
+  }
+  EXPECT_EQ(joined(after_hang).find("WATCHDOG=1"), std::string::npos) << joined(after_hang);
+  const ProcessResult r = run.stop(SIGTERM);
+  EXPECT_FALSE(r.timed_out);
+}
+
+// Outside systemd (no NOTIFY_SOCKET) nothing is sent and nothing changes: the checkout's
+// `curtain run` as before.
+TEST(ServiceNotify, WithoutNotifySocketTheRunIsAsBefore) {
+  const ProcessResult r = run_process({"env", "-u", "NOTIFY_SOCKET", kWatchdogUsec, curtain_bin(), "run", "--headless",
+                                       "--set", "osc.ports=[]", "--stop-at", "0.5"},
+                                      std::chrono::seconds(30));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+}  // namespace
+}  // namespace curtain::testing
