@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <ctime>
@@ -30,6 +31,7 @@ std::int64_t realtime_now_ns() {
 constexpr std::size_t kReceiveBufferBytes = 65536;  // the largest UDP payload fits
 constexpr std::size_t kBatch = 32;                  // datagrams per recvmmsg
 constexpr auto kTick = std::chrono::milliseconds(100);
+constexpr int kRebindTicks = 10;  // a bind whose address is not here yet is retried each second
 // Batches read per readiness before the thread turns to its other work (the tick, posted
 // settings and sends, the stop): a flood that never empties the socket must not starve
 // status replies and keep-alives, nor hold off the shutdown.
@@ -71,40 +73,90 @@ struct UdpListener::Impl {
 
   void bind_all() {
     asio::error_code ec;
-    const auto address = asio::ip::make_address_v4(def.bind, ec);
+    address = asio::ip::make_address_v4(def.bind, ec);
     if (ec) {
       log(util::LogLevel::error, "osc.bind \"" + def.bind + "\" is not an IPv4 address: OSC input is off");
       return;
     }
-    for (int number : def.ports) {
-      auto port = std::make_unique<Port>(io, static_cast<std::uint16_t>(number));
-      const asio::ip::udp::endpoint at(address, port->number);
-      port->socket.open(asio::ip::udp::v4(), ec);
-      if (!ec) port->socket.bind(at, ec);
-      if (ec) {
-        log(util::LogLevel::warn, "cannot listen on " + def.bind + ":" + std::to_string(number) + " (" + ec.message() +
-                                      "); carrying on without it");
-        continue;
+    for (int number : def.ports) bind_port(static_cast<std::uint16_t>(number), true);
+    bind_sender(true);
+  }
+
+  // An address not (yet) on this machine: the network the bridges send on comes up after
+  // curtain starts. Such a bind is retried every kRebindTicks until the address appears.
+  static bool address_not_here(const asio::error_code& ec) { return ec.value() == EADDRNOTAVAIL; }
+
+  void tell_waiting(const std::string& what, const asio::error_code& ec) {
+    log(util::LogLevel::warn, "cannot " + what + " on " + def.bind + " yet (" + ec.message() +
+                                  ": the address is not on this machine, the network may not be up): retrying every " +
+                                  std::to_string(kRebindTicks * kTick.count() / 1000) + " s until it appears");
+  }
+
+  // Returns false when the port is left for a retry (waiting_ports) or for good.
+  bool bind_port(std::uint16_t number, bool first_try) {
+    asio::error_code ec;
+    auto port = std::make_unique<Port>(io, number);
+    port->socket.open(asio::ip::udp::v4(), ec);
+    if (!ec) port->socket.bind(asio::ip::udp::endpoint(address, number), ec);
+    if (ec) {
+      if (address_not_here(ec)) {
+        if (first_try) {
+          tell_waiting("listen on port " + std::to_string(number), ec);
+          waiting_ports.push_back(number);
+        }
+        return false;
       }
-      set_receive_buffer(*port);
-      // Ask the kernel to attach the socket's drop count to every datagram, so a full
-      // buffer shows in osc.kernel_dropped instead of passing unseen.
-      const int on = 1;
-      if (setsockopt(port->socket.native_handle(), SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0) {
-        log(util::LogLevel::warn, "SO_RXQ_OVFL not available: datagrams the kernel drops will not be counted");
-      }
-      // And its receive time, for the latency from arrival to substep and frame.
-      if (setsockopt(port->socket.native_handle(), SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0) {
-        log(util::LogLevel::warn,
-            "SO_TIMESTAMPNS not available: latency is measured from when curtain reads a datagram");
-      }
-      ports.push_back(std::move(port));
+      log(util::LogLevel::warn, "cannot listen on " + def.bind + ":" + std::to_string(number) + " (" + ec.message() +
+                                    "); carrying on without it");
+      return false;
     }
-    // Replies, keep-alives and events leave from the listeners' address (loopback unless
-    // osc.bind says otherwise), never from every interface.
+    set_receive_buffer(*port);
+    // Ask the kernel to attach the socket's drop count to every datagram, so a full
+    // buffer shows in osc.kernel_dropped instead of passing unseen.
+    const int on = 1;
+    if (setsockopt(port->socket.native_handle(), SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0) {
+      log(util::LogLevel::warn, "SO_RXQ_OVFL not available: datagrams the kernel drops will not be counted");
+    }
+    // And its receive time, for the latency from arrival to substep and frame.
+    if (setsockopt(port->socket.native_handle(), SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0) {
+      log(util::LogLevel::warn, "SO_TIMESTAMPNS not available: latency is measured from when curtain reads a datagram");
+    }
+    ports.push_back(std::move(port));
+    return true;
+  }
+
+  // Replies, keep-alives and events leave from the listeners' address (loopback unless
+  // osc.bind says otherwise), never from every interface.
+  void bind_sender(bool first_try) {
+    asio::error_code ec;
+    if (sender.is_open()) sender.close(ec);
     sender.open(asio::ip::udp::v4(), ec);
     if (!ec) sender.bind(asio::ip::udp::endpoint(address, 0), ec);
-    if (ec) log(util::LogLevel::warn, "cannot bind the sending socket to " + def.bind + " (" + ec.message() + ")");
+    sender_waiting = ec && address_not_here(ec);
+    if (ec && first_try && !sender_waiting) {
+      log(util::LogLevel::warn, "cannot bind the sending socket to " + def.bind + " (" + ec.message() + ")");
+    }
+  }
+
+  // On the network thread, every kRebindTicks: the ports (and the sender) whose address
+  // was not there try again; a port that binds starts receiving at once.
+  void retry_waiting() {
+    if (waiting_ports.empty() && !sender_waiting) return;
+    if (sender_waiting) bind_sender(false);
+    std::vector<std::uint16_t> still;
+    for (std::uint16_t number : waiting_ports) {
+      std::unique_lock lock(ports_mutex);
+      if (!bind_port(number, false)) {
+        still.push_back(number);
+        continue;
+      }
+      Port& port = *ports.back();
+      lock.unlock();
+      log(util::LogLevel::info,
+          "the address " + def.bind + " is here now: listening on port " + std::to_string(number));
+      receive(port);
+    }
+    waiting_ports = std::move(still);
   }
 
   // Asks for osc.receive_buffer bytes. The kernel caps SO_RCVBUF at net.core.rmem_max;
@@ -219,6 +271,7 @@ struct UdpListener::Impl {
     timer.async_wait([this](const asio::error_code& ec) {
       if (ec) return;
       if (callbacks.tick) callbacks.tick(steady_now_ns());
+      if (++ticks % kRebindTicks == 0) retry_waiting();
       arm_timer();
     });
   }
@@ -244,7 +297,11 @@ struct UdpListener::Impl {
   asio::executor_work_guard<asio::io_context::executor_type> work;
   asio::steady_timer timer;
   asio::ip::udp::socket sender;
+  asio::ip::address_v4 address;  // osc.bind
   std::vector<std::unique_ptr<Port>> ports;
+  std::vector<std::uint16_t> waiting_ports;  // their address is not on this machine yet
+  bool sender_waiting = false;
+  std::uint64_t ticks = 0;
   std::unique_ptr<Batch> batch_storage = std::make_unique<Batch>();
   Batch& batch = *batch_storage;
   std::thread thread;

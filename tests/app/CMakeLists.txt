@@ -116,3 +116,12 @@ add_dependencies(curtain_calibration_e2e_tests curtain)
 curtain_warnings(curtain_calibration_e2e_tests)
 gtest_discover_tests(curtain_calibration_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
 curtain_test_labels(curtain_calibration_e2e_tests e2e threads)
+
+# Faults a venue has (a late network, a frozen process, a full disk) against the real
+# executable, in namespaces of the test's own where it needs them.
+add_executable(curtain_faults_e2e_tests faults_e2e_test.cpp)
+target_link_libraries(curtain_faults_e2e_tests PRIVATE curtain_pcap curtain_test_support GTest::gtest_main)
+add_dependencies(curtain_faults_e2e_tests curtain)
+curtain_warnings(curtain_faults_e2e_tests)
+gtest_discover_tests(curtain_faults_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+curtain_test_labels(curtain_faults_e2e_tests e2e threads)

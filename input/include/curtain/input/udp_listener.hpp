@@ -41,7 +41,9 @@ class UdpListener {
   UdpListener& operator=(const UdpListener&) = delete;
 
   // Binds every port it can (a port that cannot be bound is logged once and skipped;
-  // the rest and the mouse keep working) and starts the network thread.
+  // the rest and the mouse keep working) and starts the network thread. A port whose
+  // osc.bind address is not on this machine yet (the network comes up later) is logged
+  // once and retried every second; it listens as soon as the address appears.
   void start();
   // Stops the thread; pending sends are dropped. Safe to call twice.
   void stop();

@@ -1,0 +1,143 @@
+// Faults a venue has, reproduced against the real executable: the bridges' network comes
+// up after curtain starts (a network namespace of the test's own, unshare -rn, where the
+// address is added later), the process is frozen for seconds (SIGSTOP/SIGCONT, as a VM
+// paused), and the disk fills while recording (a 64 KiB tmpfs in a mount namespace).
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+#include <chrono>
+#include <csignal>
+#include <string>
+#include <thread>
+
+#include "curtain/pcap/pcap_file.hpp"
+#include "tests/support/json.hpp"
+#include "tests/support/process.hpp"
+
+namespace curtain::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// unprivileged user and network namespaces (unshare -rn); a container may refuse them.
+bool namespaces_work() { return run_process({"unshare", "-rn", "true"}, 10s).exit_code == 0; }
+
+// The script polls the log for a line (an event, not a fixed sleep), up to 10 s.
+const char* kWaitFor =
+    R"(wait_for() { for i in $(seq 200); do grep -q "$1" "$2" && return 0; sleep 0.05; done; return 1; }
+)";
+
+// osc.bind names 10.9.8.7, an address this namespace does not have until the test adds
+// it: curtain says once that it waits, keeps retrying, and listens once it appears, and
+// a bridge's datagrams to it then reach the sim.
+TEST(Faults, ALateNetworkIsWaitedForAndListenedOnOnceItsAddressAppears) {
+  if (!namespaces_work()) GTEST_SKIP() << "no unprivileged network namespaces here (unshare -rn)";
+  const std::string dir = temp_dir("faults-bind");
+  const std::string state = dir + "/state.json", log = dir + "/curtain.log";
+  const std::string script = std::string(kWaitFor) + "ip link set lo up\n'" + curtain_bin() +
+                             "' run --headless --set 'osc.bind=\"10.9.8.7\"' --set 'osc.ports=[12999]' "
+                             "--set log.status_s=0 --duration 5 --state-out '" +
+                             state + "' 2>'" + log +
+                             "' &\n"
+                             "pid=$!\n"
+                             "wait_for 'retrying every' '" +
+                             log +
+                             "' || echo 'never said it waits'\n"
+                             "sleep 1.2\n"  // at least one retry fails first
+                             "ip addr add 10.9.8.7/32 dev lo\n"
+                             "wait_for 'is here now' '" +
+                             log +
+                             "' || echo 'never listened'\n"
+                             "for i in 1 2 3 4 5; do oscsend 10.9.8.7 12999 /curtain/pointer sff 7 0.$i 0.3; done\n"
+                             "wait $pid; echo \"exit $?\"\n";
+  const ProcessResult r = run_process({"unshare", "-rn", "sh", "-c", script}, 40s);
+  const std::string err = read_file(log);
+  ASSERT_FALSE(r.timed_out) << r.out << err;
+  EXPECT_NE(r.out.find("exit 0"), std::string::npos) << r.out << r.err << err;
+  EXPECT_EQ(r.out.find("never"), std::string::npos) << r.out << err;
+  EXPECT_EQ(count_of(err, "retrying every"), 1u) << "told once, however many retries: " << err;
+  EXPECT_NE(err.find("listening on port 12999"), std::string::npos) << err;
+  const Json s = Json::parse(read_file(state));
+  EXPECT_EQ(s["samples_applied"].number(), 5) << read_file(state);
+}
+
+// Frozen for 2.5 s (SIGSTOP, as a paused VM or a stalled machine), then let go: the sim
+// does not try to catch the time up in a storm of substeps; the lost time is counted
+// once in dropped_time_s; sim time plus dropped time is still the wall time; and the
+// recording's timeline stays monotonic across the pause.
+TEST(Faults, AFrozenProcessDropsTheLostTimeOnceAndItsRecordingStaysMonotonic) {
+  const std::string dir = temp_dir("faults-stop");
+  const std::string state = dir + "/state.json", pcap = dir + "/visit.pcap";
+  const int port = free_udp_port();
+  Background c({curtain_bin(), "run", "--headless", "--set", "osc.ports=[" + std::to_string(port) + "]", "--set",
+                "log.status_s=0", "--record", pcap, "--duration", "5", "--state-out", state});
+  ASSERT_TRUE(c.wait_for_stderr("recording every datagram"));
+  const auto send = [port](int i) {
+    run_process({"oscsend", "127.0.0.1", std::to_string(port), "/curtain/pointer", "sff", "7",
+                 std::to_string(0.3 + 0.01 * i), "0.3"});
+  };
+  for (int i = 0; i < 5; ++i) send(i);
+  ASSERT_EQ(::kill(c.pid(), SIGSTOP), 0);
+  for (int i = 5; i < 10; ++i) send(i);  // they wait in the socket meanwhile
+  std::this_thread::sleep_for(2500ms);
+  ASSERT_EQ(::kill(c.pid(), SIGCONT), 0);
+  for (int i = 10; i < 15; ++i) send(i);
+  const ProcessResult r = c.wait(30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json s = Json::parse(read_file(state));
+  const double dropped = s["dropped_time_s"].number();
+  EXPECT_GT(dropped, 2.0) << "the frozen time is dropped, not run";
+  EXPECT_LT(dropped, 3.5) << "dropped once, not again and again";
+  const double sim_s = s["substeps"].number() * 0.015;
+  EXPECT_NEAR(sim_s + dropped, s["wall_time_s"].number(), 0.5) << read_file(state);
+  pcap::PcapReader reader;
+  std::string error;
+  ASSERT_TRUE(reader.open(pcap, error)) << error;
+  pcap::UdpDatagram d;
+  std::int64_t last = 0;
+  int datagrams = 0;
+  while (reader.next(d)) {
+    EXPECT_GE(d.time_ns, last) << "record " << datagrams << " goes back in time";
+    last = d.time_ns;
+    ++datagrams;
+  }
+  EXPECT_EQ(datagrams, 16) << "the origin marker and every datagram, those sent while frozen too";
+}
+
+// The recording's disk is a 64 KiB tmpfs (a mount namespace of the test's own) that the
+// run fills: said once in the log, the run goes on to its end, the state file (on another
+// disk) is whole, and the filled file ends on a whole record.
+TEST(Faults, AFullDiskWhileRecordingIsToldOnceAndTheRunGoesOn) {
+  if (run_process({"unshare", "-rm", "true"}, 10s).exit_code != 0) GTEST_SKIP() << "no mount namespaces (unshare -rm)";
+  const std::string dir = temp_dir("faults-full");
+  const std::string disk = dir + "/disk", state = dir + "/state.json", log = dir + "/curtain.log";
+  ::mkdir(disk.c_str(), 0755);
+  const int port = free_udp_port();
+  const std::string script = std::string(kWaitFor) + "mount -t tmpfs -o size=64k curtain-test '" + disk + "'\n'" +
+                             curtain_bin() + "' run --headless --set 'osc.ports=[" + std::to_string(port) +
+                             "]' --set log.status_s=0 --record '" + disk + "/visit.pcap' --duration 4 --state-out '" +
+                             state + "' 2>'" + log + "' &\npid=$!\n" + "wait_for 'recording every datagram' '" + log +
+                             "'\n" + "for i in $(seq 120); do oscsend 127.0.0.1 " + std::to_string(port) +
+                             " /bulk s $(printf '%0900d' $i); done\n"
+                             "wait $pid; echo \"exit $?\"\n"
+                             "ls -l '" +
+                             disk + "'\n";
+  const ProcessResult r = run_process({"unshare", "-rm", "sh", "-c", script}, 60s);
+  const std::string err = read_file(log);
+  ASSERT_FALSE(r.timed_out) << err;
+  EXPECT_NE(r.out.find("exit 0"), std::string::npos) << r.out << r.err << err;
+  EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
+  EXPECT_EQ(count_of(err, " error "), 1u) << "said once: " << err;
+  const Json s = Json::parse(read_file(state));
+  EXPECT_GE(s["osc.datagrams"].number(), 100) << "input went on after the disk filled: " << read_file(state);
+}
+
+}  // namespace
+}  // namespace curtain::testing
