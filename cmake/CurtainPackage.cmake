@@ -81,8 +81,9 @@ set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 # dpkg-shlibdeps: the libraries the executable links, as Debian packages them.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-# systemd-sysusers in postinst (deb-systemd-helper's init-system-helpers is essential).
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "systemd")
+# systemd-sysusers in postinst (deb-systemd-helper's init-system-helpers is essential);
+# libgl1: SDL opens libGL.so.1 with dlopen, which dpkg-shlibdeps cannot see.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "systemd, libgl1")
 # With no X server curtain runs headless (or waits, render.window = "required").
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libgl1-mesa-dri")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA

@@ -1,7 +1,7 @@
 // The Debian package as an administrator gets it: CPack's .deb of this build (what
 // tools/package makes, without its clean build), checked by lintian, then, as root on a
-// machine where curtain is not installed, installed with dpkg -i, used from PATH, its
-// units verified where they landed, and purged.
+// machine where curtain is not installed, installed with apt-get, used from PATH, its
+// units verified where they landed, and purged with apt-get purge.
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
@@ -59,7 +59,7 @@ TEST_F(Package, HasWhatAGalleryMachineNeedsAndRealDependencies) {
   const ProcessResult control = run_process({"dpkg-deb", "--field", *deb_, "Depends", "Conffiles"});
   EXPECT_EQ(control.exit_code, 0) << control.err;
   // dpkg-shlibdeps found the libraries the executable links, as Debian packages them.
-  for (const char* dependency : {"libsdl2-2.0-0", "libpcap0.8", "libsystemd0", "libstdc++6", "liboscpack1"}) {
+  for (const char* dependency : {"libsdl2-2.0-0", "libpcap0.8", "libsystemd0", "libstdc++6", "liboscpack1", "libgl1"}) {
     EXPECT_NE(control.out.find(dependency), std::string::npos) << dependency << " not in Depends:\n" << control.out;
   }
   const ProcessResult conffiles =
@@ -80,11 +80,15 @@ TEST_F(Package, LintianIsClean) {
 // already (a gallery machine's own curtain is not the test's to purge).
 TEST_F(Package, InstallsRunsFromPathVerifiesAndPurgesClean) {
   ASSERT_FALSE(deb_->empty());
-  if (::geteuid() != 0) GTEST_SKIP() << "dpkg -i needs root";
+  if (::geteuid() != 0) GTEST_SKIP() << "installing needs root";
   if (run_process({"dpkg-query", "-W", "-f=${Status}", "curtain"}).out.find("installed") != std::string::npos) {
     GTEST_SKIP() << "a curtain package is installed on this machine already";
   }
-  const ProcessResult install = run_process({"dpkg", "-i", *deb_}, seconds(120));
+  // apt as an administrator runs it: the dependencies are resolved from what is
+  // installed (the build's own libraries), so nothing is downloaded.
+  const ProcessResult install = run_process(
+      {"env", "DEBIAN_FRONTEND=noninteractive", "apt-get", "install", "-y", "-q", "--no-install-recommends", *deb_},
+      seconds(180));
   ASSERT_EQ(install.exit_code, 0) << install.out << install.err;
 
   const ProcessResult version = run_process({"env", "PATH=/usr/bin:/bin", "curtain", "--version"});
@@ -107,7 +111,8 @@ TEST_F(Package, InstallsRunsFromPathVerifiesAndPurgesClean) {
   const ProcessResult check = run_process({"curtain", "check-config", "/etc/curtain/curtain.toml"});
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 
-  const ProcessResult purge = run_process({"dpkg", "--purge", "curtain"}, seconds(120));
+  const ProcessResult purge =
+      run_process({"env", "DEBIAN_FRONTEND=noninteractive", "apt-get", "purge", "-y", "-q", "curtain"}, seconds(180));
   ASSERT_EQ(purge.exit_code, 0) << purge.out << purge.err;
   for (const char* path :
        {"/usr/bin/curtain", "/etc/curtain", "/var/lib/curtain", "/lib/systemd/system/curtain.service",
