@@ -209,6 +209,21 @@ TEST(Cli, CheckConfigExitCodesAndPositions) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+// --print-effective: each key's value as a run would use it and where it was set: the
+// tuned file over the config file, --set over both, the rest defaults.
+TEST(Cli, PrintEffectiveShowsEachLayerWhereItWasSet) {
+  const std::string cfg = write_temp(
+      "effective.toml", "[cloth]\ncolumns = 50\n[tear]\ndistance = 60.0\n[config]\ntuned_path = \"tuned.toml\"\n");
+  const std::string tuned = write_temp("tuned.toml", "[tear]\ndistance = 80.0\n");
+  const ProcessResult r =
+      run_process({curtain_bin(), "config", "--print-effective", "--config", cfg, "--set", "pointer.force_scale=0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("columns = 50    # " + cfg + ":2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("distance = 80.0    # " + tuned + ":2"), std::string::npos) << "the tuned file wins:\n" << r.out;
+  EXPECT_NE(r.out.find("force_scale = 0.5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rows = 57"), std::string::npos) << "a default: " << r.out;
+}
+
 TEST(Cli, PrintDefaultsIsAValidConfig) {
   ProcessResult r = run_process({curtain_bin(), "config", "--print-defaults"});
   ASSERT_EQ(r.exit_code, 0);
