@@ -133,6 +133,31 @@ TEST(ServiceNotify, AHungMainLoopStopsPingingTheWatchdog) {
   EXPECT_FALSE(r.timed_out);
 }
 
+// Waiting for a display that is not there (render.window = "required"): not ready, the
+// start extended for the wait, the watchdog pinged by the wait itself (systemd must not
+// kill a curtain that waits as told), then exit 1 for systemd to start it again.
+TEST(ServiceNotify, WaitingForTheDisplayExtendsTheStartAndKeepsTheWatchdogFed) {
+  NotifySocket socket;
+  ASSERT_TRUE(socket.bound()) << socket.path();
+  Background run({"env", "-u", "DISPLAY", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER",
+                  "NOTIFY_SOCKET=" + socket.path(), kWatchdogUsec, curtain_bin(), "run", "--set", "osc.ports=[]",
+                  "--set", "render.window=\"required\"", "--set", "render.display_wait_s=2"});
+  ASSERT_TRUE(run.wait_for_stderr("exiting 1 after waiting", milliseconds(20000)));
+  std::vector<std::string> seen;  // all sent before that line was written
+  for (std::string m = socket.receive(milliseconds(0)); !m.empty(); m = socket.receive(milliseconds(0))) {
+    seen.push_back(m);
+  }
+  const ProcessResult r = run.wait(std::chrono::seconds(20));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const std::string all = joined(seen);
+  EXPECT_EQ(all.find("READY=1"), std::string::npos) << "no window, so never ready: " << all;
+  EXPECT_NE(all.find("EXTEND_TIMEOUT_USEC=12000000"), std::string::npos) << "the wait plus 10 s: " << all;
+  EXPECT_NE(all.find("STATUS=waiting for the display"), std::string::npos) << all;
+  int pings = 0;
+  for (const auto& m : seen) pings += m == "WATCHDOG=1" ? 1 : 0;
+  EXPECT_GE(pings, 2) << "fed while it waits 2 s: " << all;
+}
+
 // Outside systemd (no NOTIFY_SOCKET) nothing is sent and nothing changes: the checkout's
 // `curtain run` as before.
 TEST(ServiceNotify, WithoutNotifySocketTheRunIsAsBefore) {
