@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "tests/support/process.hpp"
@@ -110,6 +111,14 @@ TEST_F(Package, InstallsRunsFromPathVerifiesAndPurgesClean) {
   EXPECT_EQ(verify_user.exit_code, 0) << verify_user.out << verify_user.err;
   const ProcessResult check = run_process({"curtain", "check-config", "/etc/curtain/curtain.toml"});
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+
+  // A conffile: the administrator's edit survives the package being installed again.
+  { std::ofstream("/etc/curtain/curtain.toml", std::ios::app) << "# edited on site\n"; }
+  const ProcessResult again = run_process({"env", "DEBIAN_FRONTEND=noninteractive", "apt-get", "install", "-y", "-q",
+                                           "--reinstall", "--no-install-recommends", *deb_},
+                                          seconds(180));
+  EXPECT_EQ(again.exit_code, 0) << again.out << again.err;
+  EXPECT_NE(read_file("/etc/curtain/curtain.toml").find("# edited on site\n"), std::string::npos);
 
   const ProcessResult purge =
       run_process({"env", "DEBIAN_FRONTEND=noninteractive", "apt-get", "purge", "-y", "-q", "curtain"}, seconds(180));
