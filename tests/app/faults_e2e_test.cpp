@@ -1,13 +1,15 @@
 // Faults a venue has, reproduced against the real executable: the bridges' network comes
 // up after curtain starts (a network namespace of the test's own, unshare -rn, where the
 // address is added later), the process is frozen for seconds (SIGSTOP/SIGCONT, as a VM
-// paused), and the disk fills while recording (a 64 KiB tmpfs in a mount namespace).
+// paused), the disk fills while recording (a 64 KiB tmpfs in a mount namespace), and the
+// config file vanishes while running.
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
 #include <unistd.h>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <string>
 #include <thread>
 
@@ -19,6 +21,13 @@ namespace curtain::testing {
 namespace {
 
 using namespace std::chrono_literals;
+
+void write_text(const std::string& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr) << path;
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+}
 
 std::size_t count_of(const std::string& text, const std::string& what) {
   std::size_t n = 0;
@@ -137,6 +146,26 @@ TEST(Faults, AFullDiskWhileRecordingIsToldOnceAndTheRunGoesOn) {
   EXPECT_EQ(count_of(err, " error "), 1u) << "said once: " << err;
   const Json s = Json::parse(read_file(state));
   EXPECT_GE(s["osc.datagrams"].number(), 100) << "input went on after the disk filled: " << read_file(state);
+}
+
+// The config file is deleted while curtain runs (an admin's mistake, a remounted disk):
+// told once, the run keeps the config it has, and the file is read again once it is back.
+TEST(Faults, AConfigFileThatVanishesIsToldOnceAndReadAgainWhenItIsBack) {
+  const std::string dir = temp_dir("faults-config");
+  const std::string cfg = dir + "/curtain.toml";
+  write_text(cfg, "[tear]\ndistance = 60.0\n");
+  Background c(
+      {curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--set", "log.status_s=0", "--config", cfg});
+  ASSERT_TRUE(c.wait_for_stderr("curtain running"));
+  ASSERT_EQ(::unlink(cfg.c_str()), 0);
+  ASSERT_TRUE(c.wait_for_stderr("it is gone", 10s));
+  std::this_thread::sleep_for(1500ms);  // more reload checks while it stays gone
+  write_text(cfg, "[tear]\ndistance = 90.0\n");
+  ASSERT_TRUE(c.wait_for_stderr("is back", 10s));
+  ASSERT_TRUE(c.wait_for_stderr("tear.distance: 60", 10s)) << "the file that came back is loaded";
+  const ProcessResult r = c.stop(SIGTERM);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(count_of(r.err, "it is gone"), 1u) << r.err;
 }
 
 }  // namespace
