@@ -118,13 +118,13 @@ gtest_discover_tests(curtain_calibration_e2e_tests TEST_PREFIX "e2e." DISCOVERY_
 curtain_test_labels(curtain_calibration_e2e_tests e2e threads)
 
 # The Debian package (cmake/CurtainPackage.cmake) built from this tree, lintian, and as
-# root dpkg -i, use and purge on this machine.
+# root apt-get install, use and purge on this machine.
 add_executable(curtain_package_tests package_test.cpp)
 target_link_libraries(curtain_package_tests PRIVATE curtain_test_support GTest::gtest_main)
 target_compile_definitions(curtain_package_tests PRIVATE CURTAIN_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(curtain_package_tests curtain)
 curtain_warnings(curtain_package_tests)
-gtest_discover_tests(curtain_package_tests TEST_PREFIX "package." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS package TIMEOUT 300 RUN_SERIAL TRUE)
+gtest_discover_tests(curtain_package_tests TEST_PREFIX "package." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS package TIMEOUT 300)
 
 # Faults a venue has (a late network, a frozen process, a full disk) against the real
 # executable, in namespaces of the test's own where it needs them.
