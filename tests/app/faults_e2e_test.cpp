@@ -52,7 +52,7 @@ TEST(Faults, ALateNetworkIsWaitedForAndListenedOnOnceItsAddressAppears) {
   const std::string state = dir + "/state.json", log = dir + "/curtain.log";
   const std::string script = std::string(kWaitFor) + "ip link set lo up\n'" + curtain_bin() +
                              "' run --headless --set 'osc.bind=\"10.9.8.7\"' --set 'osc.ports=[12999]' "
-                             "--set log.status_s=0 --duration 5 --state-out '" +
+                             "--set log.status_s=0 --duration 60 --state-out '" +
                              state + "' 2>'" + log +
                              "' &\n"
                              "pid=$!\n"
@@ -65,6 +65,7 @@ TEST(Faults, ALateNetworkIsWaitedForAndListenedOnOnceItsAddressAppears) {
                              log +
                              "' || echo 'never listened'\n"
                              "for i in 1 2 3 4 5; do oscsend 10.9.8.7 12999 /curtain/pointer sff 7 0.$i 0.3; done\n"
+                             "sleep 0.5; kill -TERM $pid\n"  // a few substeps apply them
                              "wait $pid; echo \"exit $?\"\n";
   const ProcessResult r = run_process({"unshare", "-rn", "sh", "-c", script}, 40s);
   const std::string err = read_file(log);
@@ -86,7 +87,7 @@ TEST(Faults, AFrozenProcessDropsTheLostTimeOnceAndItsRecordingStaysMonotonic) {
   const std::string state = dir + "/state.json", pcap = dir + "/visit.pcap";
   const int port = free_udp_port();
   Background c({curtain_bin(), "run", "--headless", "--set", "osc.ports=[" + std::to_string(port) + "]", "--set",
-                "log.status_s=0", "--record", pcap, "--duration", "5", "--state-out", state});
+                "log.status_s=0", "--record", pcap, "--duration", "60", "--state-out", state});
   ASSERT_TRUE(c.wait_for_stderr("recording every datagram"));
   const auto send = [port](int i) {
     run_process({"oscsend", "127.0.0.1", std::to_string(port), "/curtain/pointer", "sff", "7",
@@ -98,7 +99,8 @@ TEST(Faults, AFrozenProcessDropsTheLostTimeOnceAndItsRecordingStaysMonotonic) {
   std::this_thread::sleep_for(2500ms);
   ASSERT_EQ(::kill(c.pid(), SIGCONT), 0);
   for (int i = 10; i < 15; ++i) send(i);
-  const ProcessResult r = c.wait(30s);
+  std::this_thread::sleep_for(500ms);  // run on a while after the pause
+  const ProcessResult r = c.stop(SIGTERM);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json s = Json::parse(read_file(state));
   const double dropped = s["dropped_time_s"].number();
@@ -131,11 +133,11 @@ TEST(Faults, AFullDiskWhileRecordingIsToldOnceAndTheRunGoesOn) {
   const int port = free_udp_port();
   const std::string script = std::string(kWaitFor) + "mount -t tmpfs -o size=64k curtain-test '" + disk + "'\n'" +
                              curtain_bin() + "' run --headless --set 'osc.ports=[" + std::to_string(port) +
-                             "]' --set log.status_s=0 --record '" + disk + "/visit.pcap' --duration 4 --state-out '" +
+                             "]' --set log.status_s=0 --record '" + disk + "/visit.pcap' --duration 60 --state-out '" +
                              state + "' 2>'" + log + "' &\npid=$!\n" + "wait_for 'recording every datagram' '" + log +
                              "'\n" + "for i in $(seq 120); do oscsend 127.0.0.1 " + std::to_string(port) +
                              " /bulk s $(printf '%0900d' $i); done\n"
-                             "wait $pid; echo \"exit $?\"\n"
+                             "sleep 0.5; kill -TERM $pid; wait $pid; echo \"exit $?\"\n"
                              "ls -l '" +
                              disk + "'\n";
   const ProcessResult r = run_process({"unshare", "-rm", "sh", "-c", script}, 60s);
