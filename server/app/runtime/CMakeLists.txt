@@ -3,6 +3,7 @@
 # replay, the state file, latency, the thread pool, the files a command writes.
 add_library(curtain_runtime STATIC
   src/config_watch.cpp
+  src/frame_times.cpp
   src/frontend.cpp
   src/input_handoff.cpp
   src/output_files.cpp
