@@ -1,12 +1,12 @@
 add_executable(curtain_app_tests frame_times_test.cpp latency_histogram_test.cpp logger_test.cpp recording_test.cpp
-                                 runtime_test.cpp thread_pool_test.cpp timeline_test.cpp)
+                                 runtime_test.cpp thread_pool_test.cpp timeline_test.cpp tuned_overlay_test.cpp)
 # temp_dir() from the test support: a directory that no earlier process with this pid left files in.
 target_link_libraries(curtain_app_tests PRIVATE curtain_runtime curtain_pcap curtain_test_images curtain_test_support GTest::gtest_main)
 curtain_warnings(curtain_app_tests)
 gtest_discover_tests(curtain_app_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threads TIMEOUT 120)
 
 # End-to-end: the curtain executable driven as a user drives it.
-add_executable(curtain_cli_tests cli_test.cpp output_files_test.cpp service_test.cpp)
+add_executable(curtain_cli_tests cli_test.cpp output_files_test.cpp service_notify_test.cpp service_test.cpp)
 target_link_libraries(curtain_cli_tests PRIVATE curtain_test_support GTest::gtest_main)
 add_dependencies(curtain_cli_tests curtain)
 curtain_warnings(curtain_cli_tests)
@@ -135,3 +135,21 @@ add_dependencies(curtain_calibration_e2e_tests curtain)
 curtain_warnings(curtain_calibration_e2e_tests)
 gtest_discover_tests(curtain_calibration_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
 curtain_test_labels(curtain_calibration_e2e_tests e2e threads)
+
+# The Debian package (cmake/CurtainPackage.cmake) built from this tree, lintian, and as
+# root apt-get install, use and purge on this machine.
+add_executable(curtain_package_tests package_test.cpp)
+target_link_libraries(curtain_package_tests PRIVATE curtain_test_support GTest::gtest_main)
+target_compile_definitions(curtain_package_tests PRIVATE CURTAIN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(curtain_package_tests curtain)
+curtain_warnings(curtain_package_tests)
+gtest_discover_tests(curtain_package_tests TEST_PREFIX "package." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS package TIMEOUT 300)
+
+# Faults a venue has (a late network, a frozen process, a full disk) against the real
+# executable, in namespaces of the test's own where it needs them.
+add_executable(curtain_faults_e2e_tests faults_e2e_test.cpp)
+target_link_libraries(curtain_faults_e2e_tests PRIVATE curtain_pcap curtain_test_support GTest::gtest_main)
+add_dependencies(curtain_faults_e2e_tests curtain)
+curtain_warnings(curtain_faults_e2e_tests)
+gtest_discover_tests(curtain_faults_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+curtain_test_labels(curtain_faults_e2e_tests e2e threads)

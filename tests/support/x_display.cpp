@@ -40,6 +40,13 @@ OwnDisplay::~OwnDisplay() {
   if (x_) x_->stop(SIGTERM);
 }
 
+void OwnDisplay::kill_server() {
+  if (wm_) wm_->stop(SIGKILL);
+  if (x_) x_->stop(SIGKILL);
+  wm_.reset();  // reaped: the destructor has nothing left to stop
+  x_.reset();
+}
+
 std::vector<std::string> OwnDisplay::with_display(const std::vector<std::string>& argv) const {
   std::vector<std::string> full = {"env", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", "DISPLAY=" + name_};
   full.insert(full.end(), argv.begin(), argv.end());

@@ -23,6 +23,8 @@ class OwnDisplay {
   OwnDisplay& operator=(const OwnDisplay&) = delete;
   bool up() const { return up_; }
   const std::string& name() const { return name_; }
+  // The X server dies at once (SIGKILL), as a crashed or restarted X does.
+  void kill_server();
   // argv run with DISPLAY set to this server, nothing else chosen for SDL.
   std::vector<std::string> with_display(const std::vector<std::string>& argv) const;
   ProcessResult run(const std::vector<std::string>& argv,

@@ -4,16 +4,17 @@
 // changes it only by posting to that thread. docs/architecture.md, Threads.
 #include "run_command.hpp"
 
-#include <sys/stat.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <thread>
 
 #include "command_line.hpp"
+#include "curtain/app/config_watch.hpp"
 #include "curtain/app/frontend.hpp"
 #include "curtain/app/output_files.hpp"
 #include "curtain/app/packet_source.hpp"
@@ -27,6 +28,7 @@
 #include "curtain/pcap/pcap_file.hpp"
 #include "curtain/util/format.hpp"
 #include "curtain/util/rate_limiter.hpp"
+#include "service_notify.hpp"
 
 namespace curtain::app {
 
@@ -50,12 +52,6 @@ constexpr std::int64_t kNetworkWaitNs = 5'000'000;  // longest wait for an in-fl
 bool is_loopback(const std::string& address) {
   const auto a = input::parse_ipv4(address);
   return a && (*a >> 24) == 127;
-}
-
-std::int64_t file_mtime_ns(const std::string& path) {
-  struct stat st {};
-  if (path.empty() || stat(path.c_str(), &st) != 0) return 0;
-  return static_cast<std::int64_t>(st.st_mtim.tv_sec) * kSecond + st.st_mtim.tv_nsec;
 }
 
 std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1e9)); }
@@ -101,13 +97,12 @@ class LiveServer final : public PacketSink {
                  RuntimeHooks{[this](const input::ControlRequest& r) { reply_status(r); },
                               [this](const config::Config& c) { config_changed(c); },
                               [this](const char*) { send_event(input::reset_event()); },
-                              [this](const std::string& path) {
-                                if (path == options_.config_path) config_mtime_ = file_mtime_ns(path);
-                              }},
+                              [this](const std::string& path) { config_watch_.written(path); }},
                  options.config_path),
         net_(log),
         reply_limit_(config.input.control.max_replies_per_s),
-        event_limit_(config.events.max_per_s) {
+        event_limit_(config.events.max_per_s),
+        config_watch_(options.config_path, config.config.tuned_path) {
     net_.apply(NetworkSettings::of(config));
     event_targets_ = parse_targets(config);
   }
@@ -152,6 +147,11 @@ class LiveServer final : public PacketSink {
   // False when a required display never came.
   bool attach_frontend(util::SignalWatch& signals);
   RunState state() const;
+  // The window's display is gone: headless from now on, or (render.window = "required")
+  // false, to exit 1.
+  bool display_gone();
+  // The test hook CURTAIN_TEST_HANG_AFTER_S: frames stop until a stop signal.
+  void hang_if_asked(std::int64_t now, const util::SignalWatch& signals);
   // Sleeps until the next frame of the one that started at `frame_start` is due.
   void pace_frame(std::int64_t frame_start);
 
@@ -169,7 +169,12 @@ class LiveServer final : public PacketSink {
   std::vector<input::SourceEvent> events_;
   std::int64_t origin_steady_ = 0;
   std::int64_t origin_realtime_ = 0;
-  std::int64_t config_mtime_ = 0;
+  ConfigWatch config_watch_;  // the config file and its tuned file, for reloads
+  ServiceNotifier service_;   // systemd's readiness and watchdog (nothing outside systemd)
+  int exit_code_ = 0;         // 1 once a required window's display is gone
+  // CURTAIN_TEST_HANG_AFTER_S: from this run time on, the main loop stops advancing (a
+  // hung driver or a deadlock, for the watchdog's test); only a stop signal ends it.
+  std::optional<std::int64_t> hang_after_ns_;
   std::int64_t next_reload_check_ = 0;
   std::int64_t next_rejection_log_ = 0;
   std::optional<std::int64_t> stop_ns_;  // --stop-at, ns of sim time
@@ -294,9 +299,10 @@ void LiveServer::send_source_events() {
 void LiveServer::check_reload(std::int64_t now) {
   if (options_.config_path.empty() || now < next_reload_check_) return;
   next_reload_check_ = now + kReloadCheckNs;
-  const std::int64_t mtime = file_mtime_ns(options_.config_path);
-  if (mtime == 0 || mtime == config_mtime_) return;
-  config_mtime_ = mtime;
+  const ConfigWatch::Check seen = config_watch_.check();
+  for (const std::string& line : seen.warnings) log_.warn(line);
+  for (const std::string& line : seen.notes) log_.info(line);
+  if (!seen.reload) return;
   // Only the images' headers: a changed image is decoded by the window's loader thread,
   // never here on the frame loop's thread.
   config::LoadResult loaded = config::load(options_.config_path, options_.sets, config::ImageCheck::header);
@@ -306,6 +312,8 @@ void LiveServer::check_reload(std::int64_t now) {
     return;
   }
   log_.info("config " + options_.config_path + " changed: reloaded");
+  log_tuned_file(loaded, log_);
+  config_watch_.set_tuned_path(loaded.config.config.tuned_path);
   const config::Config& running = runtime_.config();
   if (loaded.config.input.osc.ports != running.input.osc.ports ||
       loaded.config.input.osc.bind != running.input.osc.bind) {
@@ -324,6 +332,7 @@ void LiveServer::log_status() {
                 static_cast<long long>(runtime_.controller().counters().resets),
                 static_cast<double>(runtime_.clock().dropped_ns()) * 1e-9, s.asleep() ? ", asleep" : "");
   log_.info(line);
+  service_.status(line);
 }
 
 void LiveServer::log_rejections(std::int64_t now, bool at_exit) {
@@ -398,8 +407,11 @@ bool LiveServer::attach_frontend(util::SignalWatch& signals) {
     if (!told) {
       log_.warn("no window yet (" + error + "): render.window = \"required\", waiting up to " +
                 util::format_text("%g", cfg.render.display_wait_s) + " s for the display");
+      service_.status("waiting for the display (" + error + ")");
+      service_.extend_start(to_ns(cfg.render.display_wait_s) + 10 * kSecond);
       told = true;
     }
+    service_.alive();  // the wait is the loop's work now: the watchdog must not end it
     std::this_thread::sleep_for(kRetry);
   }
   if (signals.stop_requested()) {
@@ -437,7 +449,6 @@ void LiveServer::pace_frame(std::int64_t frame_start) {
 
 std::optional<int> LiveServer::start(util::SignalWatch& signals) {
   const config::Config& cfg = runtime_.config();
-  config_mtime_ = file_mtime_ns(options_.config_path);
   if (options_.stop_at_s) stop_ns_ = to_ns(*options_.stop_at_s);
   // SIGTERM and --duration cut even a single long substep short (sim::StepContext::abandon).
   runtime_.controller().set_abandon_flag(&signals.stop_flag());
@@ -460,6 +471,7 @@ std::optional<int> LiveServer::start(util::SignalWatch& signals) {
             " ms, K = " + std::to_string(cfg.sim.step.iterations));
   last_frame_ = origin_steady_;
   next_status_ = origin_steady_ + to_ns(cfg.log.status_s);
+  if (const char* hang = std::getenv("CURTAIN_TEST_HANG_AFTER_S")) hang_after_ns_ = to_ns(std::atof(hang));
   return std::nullopt;
 }
 
@@ -488,6 +500,7 @@ bool LiveServer::frame(util::SignalWatch& signals) {
     log_.info("quit from the window");
     stop = true;
   }
+  if (runtime_.take_display_lost() && !display_gone()) stop = true;
   // A new h from the panel, or from a /curtain/set that a substep applies (and already
   // runs at), deals the rest of the frame's substeps again: dealt at the old h, a larger
   // h would start them before their boundaries, and a replay would part from this run.
@@ -513,12 +526,41 @@ bool LiveServer::frame(util::SignalWatch& signals) {
     log_status();
     next_status_ = now + to_ns(status_s);
   }
-  if (!stop) pace_frame(now);
-  return !stop;
+  service_.ready(runtime_.frontend().has_window() ? "running, window up" : "running headless");  // after frame one
+  service_.frame(now, runtime_.frames(), runtime_.sim().counters().substeps);
+  if (stop) return false;
+  hang_if_asked(now, signals);
+  pace_frame(now);
+  return true;
+}
+
+bool LiveServer::display_gone() {
+  // The window never touches the dead server again (render: Platform::display_lost); the
+  // cloth, OSC, events and recording go on without it.
+  runtime_.attach(headless_frontend(runtime_.config()));
+  if (runtime_.config().render.window == "required") {
+    log_.error(
+        "the display is gone (the X server died or closed the connection) and render.window = \"required\": "
+        "exiting 1, for the supervisor to start curtain again");
+    exit_code_ = 1;
+    return false;
+  }
+  log_.warn(
+      "the display is gone (the X server died or closed the connection): running headless; OSC, events and "
+      "recording carry on");
+  service_.status("running headless: the display is gone");
+  return true;
+}
+
+void LiveServer::hang_if_asked(std::int64_t now, const util::SignalWatch& signals) {
+  if (!hang_after_ns_ || now - origin_steady_ < *hang_after_ns_) return;
+  log_.warn("CURTAIN_TEST_HANG_AFTER_S: the main loop stops advancing (a test of the watchdog)");
+  while (!signals.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
 }
 
 int LiveServer::finish() {
-  int exit_code = 0;
+  service_.stopping();
+  int exit_code = exit_code_;
   runtime_.log_dropped_since_last_line();
   if (!options_.screenshot.empty()) {
     std::string error;

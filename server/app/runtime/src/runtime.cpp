@@ -176,6 +176,14 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
     quit_ = true;
     return;
   }
+  if (e.kind == Kind::display_lost) {
+    display_lost_ = true;
+    if (mode_ == Mode::replay) {
+      log_.warn("the display is gone: the replay stops here");
+      quit_ = true;
+    }
+    return;
+  }
   if (mode_ == Mode::replay) {
     if (!told_view_only_ && e.kind != Kind::mouse_up) {
       log_.info("the replay window only shows the recording: keys, mouse and panel do not change it");
@@ -185,6 +193,7 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
   }
   switch (e.kind) {
     case Kind::quit:
+    case Kind::display_lost:
       break;
     case Kind::restart:
       controller_.restart("'r' key");
@@ -246,9 +255,11 @@ void Runtime::reload(const config::Config& loaded, const std::string& why) {
 }
 
 void Runtime::save_config() {
-  // Without --config there is no file the next start reads: write a file of the changes
-  // and say how to use it.
-  std::string path = config_path_;
+  // With config.tuned_path (as the file or --set named it, never the panel or OSC) the
+  // changes go there and the config file is never written. Without --config there is no
+  // file the next start reads: write a file of the changes and say how to use it.
+  const std::string& tuned = baseline_.config.tuned_path;
+  std::string path = tuned.empty() ? config_path_ : tuned;
   if (path.empty()) {
     std::error_code ignored;
     path = (std::filesystem::current_path(ignored) / kSavedWithoutConfig).string();
@@ -258,8 +269,11 @@ void Runtime::save_config() {
     log_.error("config not saved: " + r.error);
     return;
   }
-  std::string line = "config saved to " + r.path + " (" + std::to_string(r.changed) + " keys changed in this run)";
-  if (config_path_.empty()) {
+  std::string line = (tuned.empty() ? "config saved to " : "tuned values saved to ") + r.path + " (" +
+                     std::to_string(r.changed) + " keys changed in this run)";
+  if (!tuned.empty()) {
+    line += config_path_.empty() ? "" : "; " + config_path_ + " is not written";
+  } else if (config_path_.empty()) {
     line += "; this run had no --config, so start with --config " + r.path + " to use it";
   } else if (r.path != config_path_) {
     line += "; " + config_path_ + " is read-only, so it was left alone";
