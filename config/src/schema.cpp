@@ -469,8 +469,9 @@ void add_mapping_fields(std::vector<Key>& keys, const std::string& p, Dialect d,
   const bool alive_list = d == Dialect::tuio || d == Dialect::tuio2;
   keys.push_back(
       duration_key(p + "timeout_ms", "ms", 1e6,
-                   alive_list ? "a cursor silent this long ends even while the alive list holds it (a backstop for a "
-                                "tracker that died; a cursor held still is silent); 0 = pointer.timeout_ms"
+                   alive_list ? "a cursor no message named for this long ends: the backstop for a tracker that died "
+                                "(a server sends nothing while nothing moves; each alive list naming a cursor keeps "
+                                "it); 0 = pointer.timeout_ms"
                               : "a source silent this long ends; 0 = pointer.timeout_ms",
                    MappingDef::timeout_ms_range, [m](Config& c) -> std::int64_t& { return m(c).timeout_ns; }));
 }
@@ -666,6 +667,11 @@ std::vector<Key> build_schema() {
       "most /curtain/status replies per second over all senders; the rest are counted, not answered; 0 = never reply",
       input::ControlDef::max_replies_per_s_range,
       [](Config& c) -> double& { return c.input.control.max_replies_per_s; }));
+  k.push_back(integer_key(
+      "control.reply_port", "",
+      "port /curtain/status replies go to, at the sender's own address; a request's ,i port wins; 0 = the port it came "
+      "from",
+      input::ControlDef::reply_port_range, [](Config& c) -> int& { return c.input.control.reply_port; }));
   // [input]
   k.push_back(integer_key("input.max_sources", "", "most sources tracked at once; the oldest is evicted beyond it",
                           input::InputDef::max_sources_range, [](Config& c) -> int& { return c.input.max_sources; }));

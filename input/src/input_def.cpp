@@ -134,11 +134,11 @@ MappingDef default_mapping(Dialect d) {
     case Dialect::tuio:
       // Normalised 0..1, y down; every profile's entries are pointers.
       m.joints = {"2Dcur", "2Dobj", "2Dblb"};
-      m.timeout_ns = 10'000'000'000;
+      m.timeout_ns = MappingDef::kHeldCursorBackstopNs;
       break;
     case Dialect::tuio2:
       m.joints = {"ptr", "tok", "bnd"};
-      m.timeout_ns = 10'000'000'000;
+      m.timeout_ns = MappingDef::kHeldCursorBackstopNs;
       break;
     case Dialect::mediapipe:
       // Normalised 0..1 of the (mirrored) camera image, y down: the pose's wrists and

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <string>
 
@@ -29,6 +30,70 @@ constexpr std::array<std::string_view, 16> kSynapseJoints = {
     "righthand", "lefthand", "rightelbow", "leftelbow",    "rightknee",     "leftknee", "rightfoot", "leftfoot",
     "head",      "torso",    "neck",       "leftshoulder", "rightshoulder", "lefthip",  "righthip",  "closesthand"};
 
+// What each address takes, for the refusal's log line and `curtain monitor` ("<address>
+// takes <form>"). Numbers may come as i, f, d or h everywhere (osc_message.hpp).
+constexpr std::string_view kFormTrackingSkeleton = ",i 1 or 0 (tracked, lost; as i, f, d, h, T or F)";
+constexpr std::string_view kFormXyz = "x y z, three numbers (i, f, d or h)";
+constexpr std::string_view kFormOrient = ",s joint, user, then 9 numbers (/orient/<joint>/<user>: the 9 numbers)";
+constexpr std::string_view kFormJointPath = "x y z or x y, numbers (i, f, d or h), at /joint/<joint>/<user digits>";
+constexpr std::string_view kFormJoint =
+    ",s joint, user, x y z (OSCeleton), or user, ,s joint, x y z (nuitrack), or ,s joint, x y [z] (ofxSynapse, "
+    "OSCeleton -k); numbers as i, f, d or h, a user a whole number";
+constexpr std::string_view kFormOfxSynapseWorld = ",s <joint>_pos_world or <joint>_pos_body, then x y z";
+constexpr std::string_view kFormUserEvent = "a user, a whole number (i, f, d or h), or nothing (hand mode)";
+constexpr std::string_view kFormUserCentre = "x y z, numbers (i, f, d or h), at /user/<digits>";
+constexpr std::string_view kFormOsceleton2Joint =
+    ",s joint, sensor, body (whole numbers), x y z confidence time (numbers: i, f, d or h)";
+constexpr std::string_view kFormOsceleton2Hand =
+    "sensor body hand (1 or 2), x y z confidence, state, state confidence, time (numbers: i, f, d or h)";
+constexpr std::string_view kFormOsceleton2 = "/osceleton2/joint, hand, face_rotation or face_property";
+constexpr std::string_view kFormBodies =
+    "x y z [,s state] at /bodies/<id>/joints/<Name>, or ,ss at /bodies/<id>/hands/<side>; numbers as i, f, d or h";
+constexpr std::string_view kFormAzure = "x y z, or x y z and a quaternion (7 numbers: i, f, d or h); joint 0 to 31";
+constexpr std::string_view kFormMediapipe =
+    "a count (whole), then x y z visibility per landmark: 33 for pose, 21 per hand (numbers: i, f, d or h)";
+constexpr std::string_view kFormCount = "a whole number (i, f, d or h)";
+constexpr std::string_view kFormCentroid = "x y, numbers (i, f, d or h), at /centroid/<digits>";
+constexpr std::string_view kFormNumbers = "numbers only (i, f, d or h)";
+constexpr std::string_view kFormNimate = "3, 4, 7, 9 or 12 numbers (i, f, d or h)";
+constexpr std::string_view kFormPointer = ",s id, x y [action]; x, y as i, f, d or h; action 0, 1 or 2";
+constexpr std::string_view kFormReset = "no arguments";
+constexpr std::string_view kFormGravity = "one on/off value: T or F, or a number (0 off; i, f, d or h)";
+constexpr std::string_view kFormStatus = "no arguments, or the port to reply to (1 to 65535; i, f, d or h)";
+constexpr std::string_view kFormSet = ",s key, then the value: a string, a number (i, f, d or h), T or F";
+constexpr std::string_view kFormControl =
+    "nothing: curtain's addresses are /curtain/pointer, /curtain/reset, /curtain/gravity, /curtain/status and "
+    "/curtain/set";
+
+// /curtain/set's value as the text a config file would hold: the schema then decides, with
+// the errors a file gets. A whole float or double is written as an integer, so an integer
+// key takes the 5 that osc.js sends as 5.0; any other number in its shortest exact form.
+std::string setting_text(const OscArg& a) {
+  if (is_string_tag(a.tag)) return std::string(a.s);
+  if (is_switch_tag(a.tag)) return a.on ? "true" : "false";
+  if (a.tag == 'i') return std::to_string(a.i);
+  if (a.tag == 'h') return std::to_string(a.h);
+  const double v = a.tag == 'f' ? double{a.f} : a.d;
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf";
+  constexpr double kExactInteger = 9007199254740992.0;  // 2^53
+  if (std::trunc(v) == v && std::fabs(v) <= kExactInteger) return std::to_string(static_cast<std::int64_t>(v));
+  std::array<char, 32> text{};
+  const auto end = a.tag == 'f' ? std::to_chars(text.data(), text.data() + text.size(), a.f).ptr
+                                : std::to_chars(text.data(), text.data() + text.size(), a.d).ptr;
+  return std::string(text.data(), end);
+}
+
+UnrecognisedMessage unrecognised_message(std::optional<Dialect> d, const OscMessageView& m, const Sender& sender,
+                                         std::int64_t t) {
+  UnrecognisedMessage u;
+  u.dialect = d;
+  u.address = m.address;
+  u.tags = m.tags;
+  u.sender = sender;
+  u.time_ns = t;
+  return u;
+}
+
 // Sorted, so a datagram's check costs log n whatever length the list is set to.
 std::vector<std::uint32_t> parse_addresses(const std::vector<std::string>& list) {
   std::vector<std::uint32_t> out;
@@ -40,6 +105,12 @@ std::vector<std::uint32_t> parse_addresses(const std::vector<std::string>& list)
 }
 
 }  // namespace
+
+std::string counter_name(const UnrecognisedMessage& m) {
+  if (m.control) return "osc.unknown_by_dialect.control";
+  if (m.dialect) return std::string("osc.unknown_by_dialect.") + dialect_name(*m.dialect);
+  return "osc.unknown";
+}
 
 OscDecoder::OscDecoder(const InputDef& def, const TrackerContext& context, SourceSink& sources, ControlSink& control)
     : def_(def), context_(context), tracker_(def, context, sources, counters_), control_(control) {
@@ -107,11 +178,18 @@ void OscDecoder::handle_packet(const char* data, std::size_t size, const Sender&
       case 'i':
         arg.i = a->AsInt32();
         break;
+      case 'h':
+        arg.h = a->AsInt64();
+        break;
       case 'f':
         arg.f = a->AsFloat();
         break;
       case 'd':
-        arg.f = static_cast<float>(a->AsDouble());
+        arg.d = a->AsDouble();
+        break;
+      case 'T':
+      case 'F':
+        arg.on = arg.tag == 'T';
         break;
       case 's':
         arg.s = a->AsString();
@@ -120,7 +198,7 @@ void OscDecoder::handle_packet(const char* data, std::size_t size, const Sender&
         arg.s = a->AsSymbol();
         break;
       default:
-        break;  // other types are never part of a dialect we accept
+        break;  // other types are never part of a form curtain reads
     }
     m.args.push_back(arg);
   }
@@ -128,15 +206,17 @@ void OscDecoder::handle_packet(const char* data, std::size_t size, const Sender&
 }
 
 void OscDecoder::handle_message(const Message& m, const Sender& sender, std::int64_t t) {
+  message_ns_ = t;
   const bool control = m.address.starts_with("/curtain/") && m.address != "/curtain/pointer";
   if (!control && !input_allow_.empty() && !allowed(input_allow_, sender.address)) {
     ++counters_.rejected;
-    control_.not_allowed(UnrecognisedMessage{std::nullopt, m.address, m.tags, sender});
+    control_.not_allowed(unrecognised_message(std::nullopt, m, sender, t));
     return;
   }
   bool custom_form = false;  // a custom table's address, in another form
   if (m.address.starts_with("/curtain/")) {
-    if (handle_curtain(m, sender, t)) return;
+    handle_curtain(m, sender, t);
+    return;
   } else if (handle_custom(m, sender, t, custom_form)) {
     return;  // the config's own mappings come first: the user declared them
   } else {
@@ -161,18 +241,30 @@ void OscDecoder::handle_message(const Message& m, const Sender& sender, std::int
     }
     if (claimed) return;
     if (custom_form) {
-      wrong_form(Dialect::custom, m, sender);
+      wrong_form(Dialect::custom, m, sender, custom_form_text_);
       return;
     }
   }
   ++counters_.unknown;
-  control_.unrecognised(UnrecognisedMessage{std::nullopt, m.address, m.tags, sender});
+  control_.unrecognised(unrecognised_message(std::nullopt, m, sender, t));
 }
 
-bool OscDecoder::wrong_form(Dialect d, const Message& m, const Sender& sender) {
+bool OscDecoder::wrong_form(Dialect d, const Message& m, const Sender& sender, std::string_view form) {
   ++counters_.unknown;
   ++counters_.unknown_by_dialect[static_cast<std::size_t>(d)];
-  control_.unrecognised(UnrecognisedMessage{d, m.address, m.tags, sender});
+  UnrecognisedMessage u = unrecognised_message(d, m, sender, message_ns_);
+  u.form = form;
+  control_.unrecognised(u);
+  return true;
+}
+
+bool OscDecoder::wrong_control_form(const Message& m, const Sender& sender, std::string_view form) {
+  ++counters_.unknown;
+  ++counters_.unknown_control;
+  UnrecognisedMessage u = unrecognised_message(std::nullopt, m, sender, message_ns_);
+  u.control = true;
+  u.form = form;
+  control_.unrecognised(u);
   return true;
 }
 
@@ -209,8 +301,8 @@ bool OscDecoder::uses_joint(Dialect d, std::string_view joint) const {
 bool OscDecoder::handle_synapse(const Message& m, const Sender& sender, std::int64_t t) {
   if (m.address == "/tracking_skeleton") {
     // Synapse and ofxSynapse: 1 when the one user is tracked, 0 when lost.
-    if (!m.has_tags("i")) return wrong_form(Dialect::synapse, m, sender);
-    if (m.args[0].i == 0) {
+    if (!m.fits("b")) return wrong_form(Dialect::synapse, m, sender, kFormTrackingSkeleton);
+    if (!m.on(0)) {
       tracker_.remove_user(Dialect::synapse, sender, "", t);
       tracker_.remove_user(Dialect::ofxsynapse, sender, "", t);
     }
@@ -220,11 +312,11 @@ bool OscDecoder::handle_synapse(const Message& m, const Sender& sender, std::int
   for (std::string_view suffix : {"_pos_screen", "_pos_world", "_pos_body"}) {
     if (!path.ends_with(suffix)) continue;
     const std::string_view joint = path.substr(0, path.size() - suffix.size());
-    if (!m.has_tags("fff")) return wrong_form(Dialect::synapse, m, sender);
+    if (!m.fits("nnn")) return wrong_form(Dialect::synapse, m, sender, kFormXyz);
     if (suffix != "_pos_screen") return true;  // curtain maps the screen coordinates
-    const float depth = m.args[2].f * kSynapseDepthToM;
+    const float depth = m.real(2) * kSynapseDepthToM;
     if (joint == "torso") tracker_.observe_torso(Dialect::synapse, sender, "", depth, t);
-    observe_point(Dialect::synapse, sender, "", joint, m.args[0].f, m.args[1].f, depth, t);
+    observe_point(Dialect::synapse, sender, "", joint, m.real(0), m.real(1), depth, t);
     return true;
   }
   // Tuning echoes of Synapse and ofxSynapse ("/righthand_requiredlength ,f",
@@ -232,7 +324,7 @@ bool OscDecoder::handle_synapse(const Message& m, const Sender& sender, std::int
   // theirs, but not ours to use.
   if (path.ends_with("_requiredlength") || path.ends_with("_pointhistorysize")) return true;
   for (std::string_view joint : kSynapseJoints) {
-    if (path == joint && m.has_tags("s")) return true;
+    if (path == joint && m.fits("s")) return true;
   }
   return false;
 }
@@ -262,101 +354,105 @@ void OscDecoder::osceleton_point(float& x, float& y, float& z_m, bool has_z) con
 bool OscDecoder::handle_joint(const Message& m, const Sender& sender, std::int64_t t) {
   if (m.address.starts_with("/orient")) {
     // OSCeleton -xt orientation matrices: /orient ,si + 9 f, /orient/<name>/<id> ,9 f.
-    const bool ok = m.address == "/orient" ? m.tags_are("si", 'f') && m.tags.size() == 11
-                                           : m.tags_are("", 'f') && m.tags.size() == 9;
-    return ok ? true : wrong_form(Dialect::osceleton, m, sender);
+    const bool ok = m.address == "/orient" ? m.fits_then("sk", 'n') && m.args.size() == 11
+                                           : m.fits_then("", 'n') && m.args.size() == 9;
+    return ok ? true : wrong_form(Dialect::osceleton, m, sender, kFormOrient);
   }
   if (m.address.starts_with("/joint/")) {
     // OSCeleton -q (Quartz Composer): /joint/<name>/<user> ,fff, or ,ff with -k.
     const std::string_view rest = m.address.substr(7);
     const auto slash = rest.find('/');
     if (slash == std::string_view::npos || slash == 0 || !all_digits(rest.substr(slash + 1))) {
-      return wrong_form(Dialect::osceleton, m, sender);
+      return wrong_form(Dialect::osceleton, m, sender, kFormJointPath);
     }
     const std::string_view joint = rest.substr(0, slash);
     const std::string_view user = rest.substr(slash + 1);
-    if (m.has_tags("fff")) {
-      float x = m.args[0].f, y = m.args[1].f, z = m.args[2].f;
+    if (m.fits("nnn")) {
+      float x = m.real(0), y = m.real(1), z = m.real(2);
       osceleton_point(x, y, z, true);
       if (joint == "torso") tracker_.observe_torso(Dialect::osceleton, sender, user, z, t);
       observe_point(Dialect::osceleton, sender, user, joint, x, y, z, t);
       return true;
     }
-    if (m.has_tags("ff")) {
-      float x = m.args[0].f, y = m.args[1].f, z = 0.0f;
+    if (m.fits("nn")) {
+      float x = m.real(0), y = m.real(1), z = 0.0f;
       osceleton_point(x, y, z, false);
       observe_point(Dialect::osceleton, sender, user, joint, x, y, std::nullopt, t);
       return true;
     }
-    return wrong_form(Dialect::osceleton, m, sender);
+    return wrong_form(Dialect::osceleton, m, sender, kFormJointPath);
   }
-  // /joint
-  if (m.has_tags("sifff")) {
+  // /joint: the bridges differ by where the string is and how many numbers follow
+  // (docs/bridges.md, "Numbers as sent"), never by a number's type.
+  if (m.fits("sknnn")) {
     // Sensebloom OSCeleton: joint, user, x, y, z (hand mode -n too, as user 0's l_hand).
     const std::string_view joint = m.args[0].s;
-    const std::string user = std::to_string(m.args[1].i);
-    float x = m.args[2].f, y = m.args[3].f, z = m.args[4].f;
+    const std::string user = std::to_string(m.int32(1));
+    float x = m.real(2), y = m.real(3), z = m.real(4);
     osceleton_point(x, y, z, true);
     if (joint == "torso") tracker_.observe_torso(Dialect::osceleton, sender, user, z, t);
     observe_point(Dialect::osceleton, sender, user, joint, x, y, z, t);
     return true;
   }
-  if (m.has_tags("isfff")) {
+  if (m.fits("ksnnn")) {
     // nuitrack-osceleton: user first, then the joint; Nuitrack's projective x, y (0..1)
     // and z in mm.
-    const std::string user = std::to_string(m.args[0].i);
+    const std::string user = std::to_string(m.int32(0));
     const std::string_view joint = m.args[1].s;
-    const float depth = m.args[4].f * kMmToM;
+    const float depth = m.real(4) * kMmToM;
     if (joint == "torso") tracker_.observe_torso(Dialect::nuitrack, sender, user, depth, t);
-    observe_point(Dialect::nuitrack, sender, user, joint, m.args[2].f, m.args[3].f, depth, t);
+    observe_point(Dialect::nuitrack, sender, user, joint, m.real(2), m.real(3), depth, t);
     return true;
   }
-  if (m.has_tags("sff")) {
+  if (m.fits("snn")) {
     // Two bridges send /joint ,sff: ofxSynapse with camel-case names ("rightHand") in
     // screen px, and OSCeleton -k with its own lower-case names ("r_hand") normalised.
     const std::string_view joint = m.args[0].s;
     const bool camel = std::any_of(joint.begin(), joint.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
     if (camel) {
-      observe_point(Dialect::ofxsynapse, sender, "", joint, m.args[1].f, m.args[2].f, std::nullopt, t);
+      observe_point(Dialect::ofxsynapse, sender, "", joint, m.real(1), m.real(2), std::nullopt, t);
     } else {
-      float x = m.args[1].f, y = m.args[2].f, z = 0.0f;
+      float x = m.real(1), y = m.real(2), z = 0.0f;
       osceleton_point(x, y, z, false);
       observe_point(Dialect::osceleton, sender, "", joint, x, y, std::nullopt, t);
     }
     return true;
   }
-  if (m.has_tags("sfff")) {
+  if (m.fits("snnn")) {
     // ofxSynapse's world and body positions ("rightHand_pos_world"), on request only.
     if (m.args[0].s.ends_with("_pos_world") || m.args[0].s.ends_with("_pos_body")) return true;
-    return wrong_form(Dialect::ofxsynapse, m, sender);
+    return wrong_form(Dialect::ofxsynapse, m, sender, kFormOfxSynapseWorld);
   }
-  return wrong_form(Dialect::osceleton, m, sender);
+  return wrong_form(Dialect::osceleton, m, sender, kFormJoint);
 }
 
 // OSCeleton's user events and centroids (nuitrack-osceleton sends the same events).
 bool OscDecoder::handle_osceleton(const Message& m, const Sender& sender, std::int64_t t) {
   if (m.address == "/new_user" || m.address == "/new_skel") {
     // ,i; hand mode (-n) sends /new_user without an argument.
-    return m.has_tags("i") || (m.address == "/new_user" && m.tags.empty()) ? true
-                                                                           : wrong_form(Dialect::osceleton, m, sender);
+    return m.fits("k") || (m.address == "/new_user" && m.args.empty())
+               ? true
+               : wrong_form(Dialect::osceleton, m, sender, kFormUserEvent);
   }
   if (m.address == "/lost_user") {
-    if (m.has_tags("i")) {
-      const std::string user = std::to_string(m.args[0].i);
+    if (m.fits("k")) {
+      const std::string user = std::to_string(m.int32(0));
       tracker_.remove_user(Dialect::osceleton, sender, user, t);
       tracker_.remove_user(Dialect::nuitrack, sender, user, t);
       return true;
     }
-    if (m.tags.empty()) {
+    if (m.args.empty()) {
       // Hand mode (-n): the one hand, sent as user 0, is lost.
       tracker_.remove_user(Dialect::osceleton, sender, "0", t);
       return true;
     }
-    return wrong_form(Dialect::osceleton, m, sender);
+    return wrong_form(Dialect::osceleton, m, sender, kFormUserEvent);
   }
   if (m.address.starts_with("/user/")) {
     // The centre of mass of a user not yet skeleton-tracked.
-    return m.has_tags("fff") && all_digits(m.address.substr(6)) ? true : wrong_form(Dialect::osceleton, m, sender);
+    return m.fits("nnn") && all_digits(m.address.substr(6))
+               ? true
+               : wrong_form(Dialect::osceleton, m, sender, kFormUserCentre);
   }
   return false;
 }
@@ -374,30 +470,30 @@ bool confident(float confidence) { return std::isfinite(confidence) && confidenc
 bool OscDecoder::handle_osceleton2(const Message& m, const Sender& sender, std::int64_t t) {
   // Kinect v2 camera space × 1000 (mm) with Y negated (down); user = sensor.body slot.
   if (m.address == "/osceleton2/joint") {
-    if (!m.has_tags("siiffffd")) return wrong_form(Dialect::osceleton2, m, sender);
+    if (!m.fits("skknnnnn")) return wrong_form(Dialect::osceleton2, m, sender, kFormOsceleton2Joint);
     // Confidence: 1 tracked, 0.5 inferred, 0.1 not tracked (a guess we do not follow).
-    if (!confident(m.args[6].f)) return true;
+    if (!confident(m.real(6))) return true;
     const std::string_view joint = m.args[0].s;
-    const std::string user = std::to_string(m.args[1].i) + "." + std::to_string(m.args[2].i);
-    const float depth = m.args[5].f * kMmToM;
+    const std::string user = std::to_string(m.int32(1)) + "." + std::to_string(m.int32(2));
+    const float depth = m.real(5) * kMmToM;
     if (joint == "torso") tracker_.observe_torso(Dialect::osceleton2, sender, user, depth, t);
-    observe_point(Dialect::osceleton2, sender, user, joint, m.args[3].f, m.args[4].f, depth, t);
+    observe_point(Dialect::osceleton2, sender, user, joint, m.real(3), m.real(4), depth, t);
     return true;
   }
   if (m.address == "/osceleton2/hand") {
     // sensor, user, hand (1 left, 2 right), x, y, z, confidence, state, its confidence,
     // time: the hands alone (handsOnly) as joints "hand_left" and "hand_right".
-    if (!m.has_tags("iiiffffifd") || (m.args[2].i != 1 && m.args[2].i != 2)) {
-      return wrong_form(Dialect::osceleton2, m, sender);
+    if (!m.fits("kkknnnnknn") || (m.int32(2) != 1 && m.int32(2) != 2)) {
+      return wrong_form(Dialect::osceleton2, m, sender, kFormOsceleton2Hand);
     }
-    if (!confident(m.args[6].f)) return true;
-    const std::string user = std::to_string(m.args[0].i) + "." + std::to_string(m.args[1].i);
-    observe_point(Dialect::osceleton2, sender, user, m.args[2].i == 1 ? "hand_left" : "hand_right", m.args[3].f,
-                  m.args[4].f, m.args[5].f * kMmToM, t);
+    if (!confident(m.real(6))) return true;
+    const std::string user = std::to_string(m.int32(0)) + "." + std::to_string(m.int32(1));
+    observe_point(Dialect::osceleton2, sender, user, m.int32(2) == 1 ? "hand_left" : "hand_right", m.real(3), m.real(4),
+                  m.real(5) * kMmToM, t);
     return true;
   }
   if (m.address == "/osceleton2/face_rotation" || m.address == "/osceleton2/face_property") return true;
-  return wrong_form(Dialect::osceleton2, m, sender);
+  return wrong_form(Dialect::osceleton2, m, sender, kFormOsceleton2);
 }
 
 // ---- /bodies/: KinectV2-OSC and azure-kinect-osc --------------------------------------
@@ -421,32 +517,34 @@ bool OscDecoder::handle_bodies(const Message& m, const Sender& sender, std::int6
   // /bodies/{id}/joints/{joint} ,fff[s]  or  /bodies/{id}/hands/{side} ,ss
   const std::string_view rest = m.address.substr(8);
   const auto slash = rest.find('/');
-  if (slash == std::string_view::npos || slash == 0) return wrong_form(Dialect::kinectv2, m, sender);
+  if (slash == std::string_view::npos || slash == 0) return wrong_form(Dialect::kinectv2, m, sender, kFormBodies);
   const std::string_view body = rest.substr(0, std::min(slash, kMaxNameBytes));
   const std::string_view tail = rest.substr(slash + 1);
-  if (tail.starts_with("hands/")) return m.has_tags("ss") ? true : wrong_form(Dialect::kinectv2, m, sender);
-  if (!tail.starts_with("joints/")) return wrong_form(Dialect::kinectv2, m, sender);
+  if (tail.starts_with("hands/")) return m.fits("ss") ? true : wrong_form(Dialect::kinectv2, m, sender, kFormBodies);
+  if (!tail.starts_with("joints/")) return wrong_form(Dialect::kinectv2, m, sender, kFormBodies);
   const std::string_view joint = tail.substr(7);
-  if (joint.empty() || joint.find('/') != std::string_view::npos) return wrong_form(Dialect::kinectv2, m, sender);
+  if (joint.empty() || joint.find('/') != std::string_view::npos) {
+    return wrong_form(Dialect::kinectv2, m, sender, kFormBodies);
+  }
   if (all_digits(joint)) {
     // azure-kinect-osc: the joint's SDK id, mm in the depth camera's frame (Y down);
     // 7 floats with --send-joint-orientation (the quaternion after the position).
     const int id = std::stoi(std::string(joint));
-    if (!(m.has_tags("fff") || m.has_tags("fffffff")) || id >= static_cast<int>(kAzureJoints.size())) {
-      return wrong_form(Dialect::azure, m, sender);
+    if (!(m.fits("nnn") || m.fits("nnnnnnn")) || id >= static_cast<int>(kAzureJoints.size())) {
+      return wrong_form(Dialect::azure, m, sender, kFormAzure);
     }
     const std::string_view name = kAzureJoints[static_cast<std::size_t>(id)];
-    const float depth = m.args[2].f * kMmToM;
+    const float depth = m.real(2) * kMmToM;
     if (name == torso_joint(Dialect::azure)) tracker_.observe_torso(Dialect::azure, sender, body, depth, t);
-    observe_point(Dialect::azure, sender, body, name, m.args[0].f, m.args[1].f, depth, t);
+    observe_point(Dialect::azure, sender, body, name, m.real(0), m.real(1), depth, t);
     return true;
   }
-  const bool with_state = m.has_tags("fffs");
-  if (!m.has_tags("fff") && !with_state) return wrong_form(Dialect::kinectv2, m, sender);
+  const bool with_state = m.fits("nnns");
+  if (!m.fits("nnn") && !with_state) return wrong_form(Dialect::kinectv2, m, sender, kFormBodies);
   if (with_state && m.args[3].s == "NotTracked") return true;
-  const float depth = m.args[2].f * kKinectV2DepthToM;
+  const float depth = m.real(2) * kKinectV2DepthToM;
   if (joint == "SpineMid") tracker_.observe_torso(Dialect::kinectv2, sender, body, depth, t);
-  observe_point(Dialect::kinectv2, sender, body, joint, m.args[0].f, m.args[1].f, depth, t);
+  observe_point(Dialect::kinectv2, sender, body, joint, m.real(0), m.real(1), depth, t);
   return true;
 }
 
@@ -510,20 +608,20 @@ bool OscDecoder::handle_mediapipe(const Message& m, const Sender& sender, std::i
   // ,i then x, y, z, visibility per landmark; x and y 0..1 of the mirrored image, y down.
   const bool pose = m.address == "/mediapipe/pose";
   const bool hands = m.address == "/mediapipe/hands";
-  if (!pose && !hands) return m.tags_are("i", 'f') ? true : wrong_form(Dialect::mediapipe, m, sender);
-  if (!m.tags_are("i", 'f')) return wrong_form(Dialect::mediapipe, m, sender);
-  const std::int32_t count = m.args[0].i;
+  if (!pose && !hands) return m.fits_then("k", 'n') ? true : wrong_form(Dialect::mediapipe, m, sender, kFormMediapipe);
+  if (!m.fits_then("k", 'n')) return wrong_form(Dialect::mediapipe, m, sender, kFormMediapipe);
+  const std::int32_t count = m.int32(0);
   const std::size_t per = (pose ? kPoseLandmarks.size() : kHandLandmarks.size()) * 4;
   const std::int32_t most = pose ? 1 : kMaxMediapipeHands;
   if (count < 0 || count > most || m.args.size() != 1 + per * static_cast<std::size_t>(count)) {
-    return wrong_form(Dialect::mediapipe, m, sender);
+    return wrong_form(Dialect::mediapipe, m, sender, kFormMediapipe);
   }
   for (std::int32_t k = 0; k < count; ++k) {
     const std::string user = pose ? "pose" : "hand" + std::to_string(k);
     for (const auto& [joint, index] : pose ? mediapipe_pose_joints_ : mediapipe_hand_joints_) {
       const std::size_t at = 1 + per * static_cast<std::size_t>(k) + 4 * index;
-      if (pose && !visible(m.args[at + 3].f)) continue;
-      observe_point(Dialect::mediapipe, sender, user, joint, m.args[at].f, m.args[at + 1].f, std::nullopt, t);
+      if (pose && !visible(m.real(at + 3))) continue;
+      observe_point(Dialect::mediapipe, sender, user, joint, m.real(at), m.real(at + 1), std::nullopt, t);
     }
   }
   // Nothing detected is `,i 0`; fewer hands than before end the others.
@@ -543,8 +641,8 @@ bool OscDecoder::handle_kinect2osc(const Message& m, const Sender& sender, std::
   const std::uint64_t key = std::uint64_t{sender.address} << 16 | sender.port;
   if (m.address == "/count") {
     // The number of blobs in this bundle: centroids from the last one beyond it ended.
-    if (!m.has_tags("i")) return wrong_form(Dialect::kinect2osc, m, sender);
-    const int count = std::max(0, m.args[0].i);
+    if (!m.fits("k")) return wrong_form(Dialect::kinect2osc, m, sender, kFormCount);
+    const int count = std::max(0, m.int32(0));
     if (auto it = kinect2osc_blobs_.find(key); it != kinect2osc_blobs_.end()) {
       std::set<std::int32_t>& seen = it->second;
       const auto ended = seen.lower_bound(count);
@@ -559,17 +657,17 @@ bool OscDecoder::handle_kinect2osc(const Message& m, const Sender& sender, std::
   if (m.address.starts_with("/centroid/")) {
     // A blob's centroid, 0..1 of the depth image; its index is its identity.
     const std::string_view index = m.address.substr(10);
-    if (!m.has_tags("ff") || !all_digits(index)) return wrong_form(Dialect::kinect2osc, m, sender);
+    if (!m.fits("nn") || !all_digits(index)) return wrong_form(Dialect::kinect2osc, m, sender, kFormCentroid);
     if (auto it = kinect2osc_blobs_.find(key);
         it != kinect2osc_blobs_.end() && it->second.size() < static_cast<std::size_t>(def_.max_sources)) {
       it->second.insert(std::stoi(std::string(index)));
     }
-    observe_point(Dialect::kinect2osc, sender, index, "", m.args[0].f, m.args[1].f, std::nullopt, t);
+    observe_point(Dialect::kinect2osc, sender, index, "", m.real(0), m.real(1), std::nullopt, t);
     return true;
   }
   if (m.address.starts_with("/blob/") || m.address == "/flow/" || m.address == "/flow") {
     // Contours and optical flow points: Kinect2OSC's, not used.
-    return m.tags_are("", 'f') ? true : wrong_form(Dialect::kinect2osc, m, sender);
+    return m.fits_then("", 'n') ? true : wrong_form(Dialect::kinect2osc, m, sender, kFormNumbers);
   }
   return false;
 }
@@ -609,15 +707,15 @@ bool OscDecoder::handle_nimate(const Message& m, const Sender& sender, std::int6
   if (joint == kNimateJoints.end()) return false;
   // 3 floats: position; 7: position and quaternion; 12: position and matrix; 4 and 9
   // (orientation only) carry no position.
-  const std::size_t floats = m.tags.size();
-  if (!m.tags_are("", 'f') || (floats != 3 && floats != 4 && floats != 7 && floats != 9 && floats != 12)) {
-    return wrong_form(Dialect::nimate, m, sender);
+  const std::size_t floats = m.args.size();
+  if (!m.fits_then("", 'n') || (floats != 3 && floats != 4 && floats != 7 && floats != 9 && floats != 12)) {
+    return wrong_form(Dialect::nimate, m, sender, kFormNimate);
   }
   if (floats == 4 || floats == 9) return true;
   // Metres, Y up; the depth is the distance along z, whichever way NI mate points it.
-  const float depth = std::fabs(m.args[2].f);
+  const float depth = std::fabs(m.real(2));
   if (*joint == torso_joint(Dialect::nimate)) tracker_.observe_torso(Dialect::nimate, sender, user, depth, t);
-  observe_point(Dialect::nimate, sender, user, *joint, m.args[0].f, m.args[1].f, depth, t);
+  observe_point(Dialect::nimate, sender, user, *joint, m.real(0), m.real(1), depth, t);
   return true;
 }
 
@@ -625,18 +723,18 @@ bool OscDecoder::handle_nimate(const Message& m, const Sender& sender, std::int6
 
 bool OscDecoder::handle_curtain(const Message& m, const Sender& sender, std::int64_t t) {
   if (m.address == "/curtain/pointer") {
-    const bool with_action = m.has_tags("sffi");
-    if (!m.has_tags("sff") && !with_action) return wrong_form(Dialect::pointer, m, sender);
+    const bool with_action = m.fits("snnk");
+    if (!m.fits("snn") && !with_action) return wrong_form(Dialect::pointer, m, sender, kFormPointer);
     Observation o;
     o.dialect = Dialect::pointer;
     o.sender = sender;
     o.user = m.args[0].s.substr(0, kMaxNameBytes);
-    o.x = m.args[1].f;
-    o.y = m.args[2].f;
+    o.x = m.real(1);
+    o.y = m.real(2);
     o.time_ns = t;
     if (with_action) {
-      const std::int32_t a = m.args[3].i;
-      if (a < 0 || a > 2) return wrong_form(Dialect::pointer, m, sender);
+      const std::int32_t a = m.int32(3);
+      if (a < 0 || a > 2) return wrong_form(Dialect::pointer, m, sender, kFormPointer);
       o.action_given = true;
       o.action = a == 2 ? sim::PointerAction::tear : a == 1 ? sim::PointerAction::influence : sim::PointerAction::none;
     }
@@ -646,21 +744,30 @@ bool OscDecoder::handle_curtain(const Message& m, const Sender& sender, std::int
   ControlRequest r;
   r.sender = sender;
   r.time_ns = t;
-  if (m.address == "/curtain/reset" && m.tags.empty()) {
+  if (m.address == "/curtain/reset") {
+    if (!m.args.empty()) return wrong_control_form(m, sender, kFormReset);
     r.kind = ControlRequest::Kind::reset;
-  } else if (m.address == "/curtain/gravity" && m.has_tags("i")) {
+  } else if (m.address == "/curtain/gravity") {
+    if (!m.fits("b")) return wrong_control_form(m, sender, kFormGravity);
     r.kind = ControlRequest::Kind::gravity;
-    r.value = m.args[0].i;
-  } else if (m.address == "/curtain/status" && m.tags.empty()) {
+    r.value = m.on(0) ? 1 : 0;
+  } else if (m.address == "/curtain/status") {
     r.kind = ControlRequest::Kind::status;
-  } else if (m.address == "/curtain/set" && m.has_tags("ss")) {
+    if (m.fits("k") && m.int32(0) >= 1 && m.int32(0) <= 65535) {
+      r.reply_port = static_cast<std::uint16_t>(m.int32(0));
+    } else if (!m.args.empty()) {
+      return wrong_control_form(m, sender, kFormStatus);
+    }
+  } else if (m.address == "/curtain/set") {
+    if (!m.fits("sv")) return wrong_control_form(m, sender, kFormSet);
     r.kind = ControlRequest::Kind::set;
+    const std::string value = setting_text(m.args[1]);
     r.too_long =
-        m.args[0].s.size() > ControlRequest::kMaxSetKeyBytes || m.args[1].s.size() > ControlRequest::kMaxSetValueBytes;
+        m.args[0].s.size() > ControlRequest::kMaxSetKeyBytes || value.size() > ControlRequest::kMaxSetValueBytes;
     r.key = std::string(m.args[0].s.substr(0, ControlRequest::kMaxSetKeyBytes));
-    if (!r.too_long) r.text = std::string(m.args[1].s);
+    if (!r.too_long) r.text = value;
   } else {
-    return false;
+    return wrong_control_form(m, sender, kFormControl);
   }
   // Control only from control.allow; anything else is counted and dropped.
   if (!allowed(control_allow_, sender.address)) {

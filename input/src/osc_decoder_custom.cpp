@@ -42,17 +42,32 @@ bool match_address(std::string_view pattern, std::string_view address, Captures&
   }
 }
 
-// An argument as text, for an id or joint taken from the arguments.
+// An argument as text, for an id or joint taken from the arguments: a string, or a whole
+// number of any numeric type (a fractional id names no one).
 bool arg_text(const OscArg& arg, std::string& out) {
-  if (arg.tag == 's' || arg.tag == 'S') {
+  if (is_string_tag(arg.tag)) {
     out = std::string(arg.s.substr(0, kMaxNameBytes));
     return true;
   }
-  if (arg.tag == 'i') {
-    out = std::to_string(arg.i);
+  std::int64_t id = 0;
+  if (read_integer(arg, INT64_MIN, INT64_MAX, id)) {
+    out = std::to_string(id);
     return true;
   }
   return false;
+}
+
+// The message's tags against a table's declared `types`: a string tag stands for either
+// string tag, a number tag for any number tag (numbers as sent), any other for itself.
+bool fits_types(std::string_view declared, std::string_view tags) {
+  if (declared.size() != tags.size()) return false;
+  for (std::size_t k = 0; k < tags.size(); ++k) {
+    const char want = declared[k], got = tags[k];
+    const bool same = want == got || (is_string_tag(want) && is_string_tag(got)) ||
+                      (is_number_tag(want) && is_number_tag(got)) || (is_switch_tag(want) && is_switch_tag(got));
+    if (!same) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -62,6 +77,15 @@ bool OscDecoder::handle_custom(const Message& m, const Sender& sender, std::int6
   // next table, then to the built-in dialects): a broad pattern such as "/{id}" must not
   // take another bridge's messages. The caller counts it as this dialect's wrong form
   // only if nothing else claims it.
+  auto mismatch = [&](const CustomMappingDef& c) {
+    if (!wrong_form_seen) {
+      custom_form_text_ = "what [custom." + c.name + "] declares (" +
+                          (c.types.empty() ? std::string("numbers (i, f, d or h) at its *_arg places")
+                                           : "types \"" + c.types + "\", a number tag standing for any number tag") +
+                          ")";
+    }
+    wrong_form_seen = true;
+  };
   for (std::size_t index = 0; index < def_.custom.size(); ++index) {
     const CustomMappingDef& c = def_.custom[index];
     const auto custom = static_cast<std::int16_t>(index);
@@ -73,14 +97,14 @@ bool OscDecoder::handle_custom(const Message& m, const Sender& sender, std::int6
         tracker_.remove_user(Dialect::custom, sender, user, t, custom);
         return true;
       }
-      wrong_form_seen = true;
+      mismatch(c);
     }
     for (const std::string& ignored : c.ignore_addresses) {
       if (match_address(ignored, m.address, captures)) return true;
     }
     if (!match_address(c.address, m.address, captures)) continue;
-    if (!c.types.empty() && m.tags != c.types) {
-      wrong_form_seen = true;
+    if (!c.types.empty() && !fits_types(c.types, m.tags)) {
+      mismatch(c);
       continue;
     }
     std::string user(captures.id.substr(0, kMaxNameBytes));
@@ -99,11 +123,12 @@ bool OscDecoder::handle_custom(const Message& m, const Sender& sender, std::int6
       const OscArg* ax = arg(c.x_arg + base);
       const OscArg* ay = arg(c.y_arg + base);
       const OscArg* az = c.z_arg >= 0 ? arg(c.z_arg + base) : nullptr;
-      numbers = ax && ay && ax->number(p[0]) && ay->number(p[1]) && (c.z_arg < 0 || (az && az->number(p[2])));
+      numbers =
+          ax && ay && read_real(*ax, p[0]) && read_real(*ay, p[1]) && (c.z_arg < 0 || (az && read_real(*az, p[2])));
       custom_points_.push_back(p);
     }
     if (!numbers) {
-      wrong_form_seen = true;
+      mismatch(c);
       continue;
     }
     const auto& joints = c.mapping.joints;

@@ -19,15 +19,30 @@ constexpr std::size_t kMaxTuioFrames = 64;  // senders × profiles (or sources) 
 // The profiles curtain reads, their index in the frame key, and where a `set` has x, y.
 struct TuioProfile {
   std::string_view address;
-  std::string_view name;             // the joint name in mapping.tuio.joints
-  std::string_view set_tags_prefix;  // "set", s_id, ... up to and including y
+  std::string_view name;      // the joint name in mapping.tuio.joints
+  std::string_view set_form;  // "set", s_id, ... up to and including y (osc_message.hpp's letters)
   std::size_t x_arg;
 };
 constexpr std::array<TuioProfile, 3> kTuioProfiles = {{
-    {"/tuio/2Dcur", "2Dcur", "siff", 2},   // set s_id x y X Y m
-    {"/tuio/2Dobj", "2Dobj", "siiff", 3},  // set s_id class_id x y a X Y A m r
-    {"/tuio/2Dblb", "2Dblb", "siff", 2},   // set s_id x y a w h f X Y A m r
+    {"/tuio/2Dcur", "2Dcur", "sknn", 2},   // set s_id x y X Y m
+    {"/tuio/2Dobj", "2Dobj", "skknn", 3},  // set s_id class_id x y a X Y A m r
+    {"/tuio/2Dblb", "2Dblb", "sknn", 2},   // set s_id x y a w h f X Y A m r
 }};
+
+// What each message takes, for the refusal's log line. Session ids and frame numbers are
+// whole numbers, coordinates any number; each of i, f, d or h.
+constexpr std::string_view kFormProfile =
+    "a command (source, alive, set, fseq) at /tuio/2Dcur, /tuio/2Dobj or /tuio/2Dblb";
+constexpr std::string_view kFormSource = ",ss source <name>";
+constexpr std::string_view kFormAlive = ",s alive, then session ids (whole numbers: i, f, d or h)";
+constexpr std::string_view kFormSet =
+    ",s set, session id (2Dobj: and class id), x y, then numbers (whole ids; all i, f, d or h)";
+constexpr std::string_view kFormFseq = ",s fseq, then the frame number (whole: i, f, d or h)";
+constexpr std::string_view kFormFrm = "the frame id first (a whole number up to 2^32 - 1)";
+constexpr std::string_view kFormPtr = "s_id tu_id c_id x y, then numbers (whole ids; all i, f, d or h)";
+constexpr std::string_view kFormBnd = "s_id x y, then numbers (a whole id; all i, f, d or h)";
+constexpr std::string_view kFormAlv = "session ids (whole numbers: i, f, d or h)";
+constexpr std::string_view kFormOther = "a session id (a whole number) first";
 
 // TUIO 2.0 frame ids are 32-bit serial numbers (RFC 1982 arithmetic): `id` comes before
 // `last` when it is 1 to 2^31 - 1 behind it, modulo 2^32. So an id that wraps past
@@ -55,9 +70,7 @@ bool OscDecoder::handle_tuio(const Message& m, const Sender& sender, std::int64_
                                     [&](const TuioProfile& p) { return p.address == m.address; });
   // Other profiles (/tuio/25Dcur, /tuio/3Dobj, custom ones) are TUIO that curtain does
   // not read.
-  if (profile == kTuioProfiles.end() || m.args.empty() || m.args[0].tag != 's') {
-    return wrong_form(Dialect::tuio, m, sender);
-  }
+  if (profile == kTuioProfiles.end() || !m.fits_prefix("s")) return wrong_form(Dialect::tuio, m, sender, kFormProfile);
   const TuioKey key{std::uint64_t{sender.address} << 16 | sender.port,
                     static_cast<int>(profile - kTuioProfiles.begin())};
   auto it = tuio_.find(key);
@@ -69,24 +82,22 @@ bool OscDecoder::handle_tuio(const Message& m, const Sender& sender, std::int64_
   frame.last_ns = t;
   const std::string_view command = m.args[0].s;
   if (command == "source") {
-    if (!m.has_tags("ss")) return wrong_form(Dialect::tuio, m, sender);
+    if (!m.fits("ss")) return wrong_form(Dialect::tuio, m, sender, kFormSource);
     frame.source = std::string(m.args[1].s.substr(0, kMaxNameBytes));
     return true;
   }
   if (command == "alive") {
-    if (!m.tags_are("s", 'i')) return wrong_form(Dialect::tuio, m, sender);
+    if (!m.fits_then("s", 'k')) return wrong_form(Dialect::tuio, m, sender, kFormAlive);
     frame.pending_alive.clear();
-    for (std::size_t k = 1; k < m.args.size(); ++k) frame.pending_alive.push_back(m.args[k].i);
+    for (std::size_t k = 1; k < m.args.size(); ++k) frame.pending_alive.push_back(m.int32(k));
     frame.alive_received = true;
     return true;
   }
   if (command == "set") {
     // The velocities, angles and accelerations after x, y are not needed, but every one
-    // must be a float.
-    if (!m.tags_are(profile->set_tags_prefix, 'f')) {
-      return wrong_form(Dialect::tuio, m, sender);
-    }
-    TuioFrame::Set s{m.args[1].i, m.args[profile->x_arg].f, m.args[profile->x_arg + 1].f};
+    // must be a number.
+    if (!m.fits_then(profile->set_form, 'n')) return wrong_form(Dialect::tuio, m, sender, kFormSet);
+    TuioFrame::Set s{m.int32(1), m.real(profile->x_arg), m.real(profile->x_arg + 1)};
     // A later set of the same cursor in one frame replaces the earlier one in its place.
     if (auto same = frame.set_index.find(s.id); same != frame.set_index.end()) {
       frame.sets[same->second] = s;
@@ -99,8 +110,8 @@ bool OscDecoder::handle_tuio(const Message& m, const Sender& sender, std::int64_
     return true;
   }
   if (command == "fseq") {
-    if (!m.has_tags("si")) return wrong_form(Dialect::tuio, m, sender);
-    const std::int32_t fseq = m.args[1].i;
+    if (!m.fits("sk")) return wrong_form(Dialect::tuio, m, sender, kFormFseq);
+    const std::int32_t fseq = m.int32(1);
     // TuioClient's rule. A positive fseq at or after the current frame commits: a frame
     // too big for one packet comes as several bundles with the same fseq, each with the
     // full alive list. One 1..100 behind the current frame arrived late and is dropped;
@@ -123,7 +134,7 @@ bool OscDecoder::handle_tuio(const Message& m, const Sender& sender, std::int64_
     }
     return true;
   }
-  return wrong_form(Dialect::tuio, m, sender);
+  return wrong_form(Dialect::tuio, m, sender, kFormProfile);
 }
 
 void OscDecoder::commit_tuio(TuioFrame& frame, std::string_view profile, const Sender& sender, std::int64_t t) {
@@ -145,6 +156,11 @@ void OscDecoder::commit_tuio(TuioFrame& frame, std::string_view profile, const S
         tracker_.remove(Dialect::tuio, sender, user_of(id), profile, t);
       }
     }
+    // A cursor the list names without a set is held still (TuioServer sends a set only for
+    // what moved): it stays, as in TuioClient, which keeps a cursor until a list drops it.
+    for (std::int32_t id : frame.pending_alive) {
+      if (!frame.set_index.contains(id)) tracker_.hold(Dialect::tuio, sender, user_of(id), profile, t);
+    }
     frame.alive.swap(frame.pending_alive);
   }
   frame.pending_alive.clear();
@@ -160,8 +176,8 @@ bool OscDecoder::handle_tuio2(const Message& m, const Sender& sender, std::int64
   if (m.address == "/tuio2/frm") {
     // frame id, time tag, dimension, source name (,itis); a frame split over bundles
     // repeats it with the same id.
-    if (!m.tags.starts_with("i")) return wrong_form(Dialect::tuio2, m, sender);
-    const std::string source = m.has_tags("itis") ? std::string(m.args[3].s.substr(0, kMaxNameBytes)) : std::string();
+    if (!m.fits_prefix("u")) return wrong_form(Dialect::tuio2, m, sender, kFormFrm);
+    const std::string source = m.fits("utks") ? std::string(m.args[3].s.substr(0, kMaxNameBytes)) : std::string();
     const Tuio2Key key{from, source};
     auto it = tuio2_.find(key);
     if (it == tuio2_.end()) {
@@ -172,7 +188,8 @@ bool OscDecoder::handle_tuio2(const Message& m, const Sender& sender, std::int64
     Tuio2Frame& frame = it->second;
     frame.last_ns = t;
     frame.frm_order = ++tuio2_frms_;
-    const auto id = static_cast<std::uint32_t>(m.args[0].i);
+    std::uint32_t id = 0;
+    read_serial(m.args[0], id);
     // TuioClient's rule: late is an id before the last one that is not 0 (reserved) and
     // less than a second after the previous frame (else the server restarted); "before"
     // as serial numbers, so the wrap past 0xFFFFFFFF is not late (TuioClient compares
@@ -205,25 +222,25 @@ bool OscDecoder::handle_tuio2(const Message& m, const Sender& sender, std::int64
     if (!frame) ++counters_.orphaned;
     return frame && !frame->late;
   };
-  auto component = [&](std::string_view kind, std::string_view prefix, std::size_t x_arg) {
-    if (!m.tags_are(prefix, 'f')) return wrong_form(Dialect::tuio2, m, sender);
+  auto component = [&](std::string_view kind, std::string_view prefix, std::size_t x_arg, std::string_view form) {
+    if (!m.fits_then(prefix, 'n')) return wrong_form(Dialect::tuio2, m, sender, form);
     if (!framed()) return true;
     if (frame->pending.size() < kMaxEntries) {
-      frame->pending.push_back({m.args[0].i, kind, m.args[x_arg].f, m.args[x_arg + 1].f});
+      frame->pending.push_back({m.int32(0), kind, m.real(x_arg), m.real(x_arg + 1)});
     } else {
       ++counters_.frame_overflow;
     }
     return true;
   };
-  if (m.address == "/tuio2/ptr") return component("ptr", "iiiff", 3);  // s_id tu_id c_id x y a s r p ...
-  if (m.address == "/tuio2/tok") return component("tok", "iiiff", 3);  // s_id tu_id c_id x y a ...
-  if (m.address == "/tuio2/bnd") return component("bnd", "iff", 1);    // s_id x y a w h f ...
+  if (m.address == "/tuio2/ptr") return component("ptr", "kkknn", 3, kFormPtr);  // s_id tu_id c_id x y a s r p ...
+  if (m.address == "/tuio2/tok") return component("tok", "kkknn", 3, kFormPtr);  // s_id tu_id c_id x y a ...
+  if (m.address == "/tuio2/bnd") return component("bnd", "knn", 1, kFormBnd);    // s_id x y a w h f ...
   if (m.address == "/tuio2/alv") {
-    if (!m.tags_are("", 'i')) return wrong_form(Dialect::tuio2, m, sender);
+    if (!m.fits_then("", 'k')) return wrong_form(Dialect::tuio2, m, sender, kFormAlv);
     if (!framed()) return true;
     std::vector<std::pair<std::int32_t, std::string_view>> alive;
     std::vector<std::int32_t> ids;
-    for (const OscArg& a : m.args) ids.push_back(a.i);
+    for (std::size_t k = 0; k < m.args.size(); ++k) ids.push_back(m.int32(k));
     std::sort(ids.begin(), ids.end());
     // Components in the alive list keep their kind from when they were last seen.
     for (const auto& entry : frame->alive) {
@@ -234,6 +251,11 @@ bool OscDecoder::handle_tuio2(const Message& m, const Sender& sender, std::int64
       }
     }
     commit_tuio2(*frame, ids, *source, sender, t);
+    // Named without a component this frame: held still (see commit_tuio). One that had a
+    // component was just observed, and hold() leaves it.
+    for (const auto& [id, kind] : alive) {
+      tracker_.hold(Dialect::tuio2, sender, *source + "#" + std::to_string(id), kind, t);
+    }
     // A set of what is already in `alive`, so 1,024 components against 1,024 alive ids
     // cost a thousand lookups, not a million comparisons.
     auto code = [](std::int32_t id, std::string_view kind) {
@@ -256,7 +278,7 @@ bool OscDecoder::handle_tuio2(const Message& m, const Sender& sender, std::int64
     return true;
   }
   // /tuio2/sym, chg, ocg, icg, skg, s3d, ...: TUIO 2.0 that curtain does not read.
-  return m.tags.empty() || m.args.empty() || m.args[0].tag != 'i' ? wrong_form(Dialect::tuio2, m, sender) : true;
+  return m.fits_prefix("k") ? true : wrong_form(Dialect::tuio2, m, sender, kFormOther);
 }
 
 void OscDecoder::commit_tuio2(Tuio2Frame& frame, const std::vector<std::int32_t>& sorted_alive,

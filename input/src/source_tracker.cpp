@@ -98,6 +98,13 @@ std::string SourceTracker::identity(Dialect d, std::int16_t custom, const Sender
   return key;
 }
 
+std::string_view SourceTracker::shown_id(const Source& s) {
+  // The key ends in "user:" for a source without a joint (/curtain/pointer, Kinect2OSC,
+  // a custom table without one): its identity stops at the user.
+  const std::string_view key = s.key;
+  return key.size() == s.user_length && !key.empty() ? key.substr(0, key.size() - 1) : key;
+}
+
 void SourceTracker::reset_filter(Source& s, const MappingDef& m) {
   s.filter_x = OneEuroFilter(m.filter_min_cutoff_hz, m.filter_beta, m.filter_d_cutoff_hz);
   s.filter_y = OneEuroFilter(m.filter_min_cutoff_hz, m.filter_beta, m.filter_d_cutoff_hz);
@@ -115,7 +122,7 @@ void SourceTracker::end(Source& s, std::uint32_t slot, std::int64_t time_ns, boo
     end.kind = sim::SampleKind::end;
     if (!sink_.sample(end)) ++counters_.queue_dropped;
   }
-  sink_.source_event(SourceEvent{false, s.dialect, s.key});
+  sink_.source_event(SourceEvent{false, s.dialect, std::string(shown_id(s))});
 }
 
 void SourceTracker::forget_user_slot(const Source& s, std::uint32_t slot) {
@@ -142,7 +149,7 @@ std::uint32_t SourceTracker::slot_for(const std::string& key, std::size_t user_l
   if (!s.key.empty()) {
     if (s.active) {
       ++source_counters_.evicted;
-      if (listener_) listener_->evicted(s.key);
+      if (listener_) listener_->evicted(shown_id(s));
       end(s, chosen, now_ns, true);
     }
     by_key_.erase(s.key);
@@ -250,7 +257,7 @@ void SourceTracker::observe(const Observation& o) {
     reset_filter(s, m);
     ++source_counters_.appearances;
     ++source_counters_.appearances_by_dialect[mapping_index(o.dialect)];
-    sink_.source_event(SourceEvent{true, o.dialect, s.key});
+    sink_.source_event(SourceEvent{true, o.dialect, std::string(shown_id(s))});
   }
   s.last_ns = o.time_ns;
   s.timeout_ns = timeout;
@@ -289,15 +296,31 @@ void SourceTracker::observe(const Observation& o) {
   if (o.held_while_silent) sample.spread_limit_ns = kHeldSpreadLimitNs;
   const GateReading gate = read_gate(m, o);
   sample.action = gate.open ? (o.action_given ? o.action : mapped_action(m, o.joint)) : sim::PointerAction::none;
+  s.last_sample = sample;
   const bool queued = sink_.sample(sample);
   if (!queued) ++counters_.queue_dropped;
-  report(o, s.key, world, !queued ? Verdict::queue_full : gate.open ? Verdict::accepted : Verdict::gate, gate);
+  report(o, shown_id(s), world, !queued ? Verdict::queue_full : gate.open ? Verdict::accepted : Verdict::gate, gate);
 }
 
 void SourceTracker::remove(Dialect dialect, const Sender& sender, std::string_view user, std::string_view joint,
                            std::int64_t time_ns, std::int16_t custom) {
   const auto it = by_key_.find(identity(dialect, custom, sender, user, joint));
   if (it != by_key_.end()) end(slots_[it->second], it->second, time_ns, true);
+}
+
+void SourceTracker::hold(Dialect dialect, const Sender& sender, std::string_view user, std::string_view joint,
+                         std::int64_t time_ns) {
+  const auto it = by_key_.find(identity(dialect, -1, sender, user, joint));
+  if (it == by_key_.end()) return;
+  Source& s = slots_[it->second];
+  const std::int64_t timeout = s.timeout_ns > 0 ? s.timeout_ns : context_.timeout_ns;
+  if (!s.active || !s.emitted || sim::timed_out(s.last_ns, time_ns, timeout)) return;
+  if (time_ns - s.last_ns < timeout / 2) return;
+  sim::PointerSample again = s.last_sample;
+  again.time_ns = time_ns;
+  s.last_ns = time_ns;
+  s.last_sample = again;
+  if (!sink_.sample(again)) ++counters_.queue_dropped;
 }
 
 void SourceTracker::remove_user(Dialect dialect, const Sender& sender, std::string_view user, std::int64_t time_ns,

@@ -885,7 +885,7 @@ TEST(HostileText, APointerIdAndATuioSourceNameEachReachTheDebugLogAsOnePrintable
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(first_unprintable_line(r.err), "") << r.err;
   const std::string from = "127.0.0.1:" + std::to_string(s.port()) + ":";
-  EXPECT_EQ(count(r.err, "source entered: pointer:" + from + kHostileEscaped + ":\n"), 1u) << r.err;
+  EXPECT_EQ(count(r.err, "source entered: pointer:" + from + kHostileEscaped + "\n"), 1u) << r.err;
   EXPECT_EQ(count(r.err, "source entered: tuio:" + from + kHostileEscaped + "#1:2Dcur\n"), 1u) << r.err;
   EXPECT_EQ(count("\n" + r.err, "\n2026-01-01T00:00:00.000Z"), 0u) << "a forged line of its own:\n" << r.err;
 }

@@ -259,9 +259,11 @@ std::vector<std::string> entered_ids(const DecodeRecorder& rec) {
   std::vector<std::string> ids;
   for (const SourceEvent& e : rec.events) {
     if (!e.entered) continue;
-    const std::size_t joint = e.id.rfind(':');
-    const std::size_t id = e.id.rfind(':', joint - 1);
-    ids.push_back(e.id.substr(id + 1, joint - id - 1));
+    // dialect:address:port:user[:joint]: the user is the fourth part.
+    std::size_t at = 0;
+    for (int part = 0; part < 3; ++part) at = e.id.find(':', at) + 1;
+    const std::size_t end = e.id.find(':', at);
+    ids.push_back(e.id.substr(at, end == std::string::npos ? std::string::npos : end - at));
   }
   return ids;
 }

@@ -245,7 +245,7 @@ TEST(Tuio, ACursorHeldStillAndSilentStaysUntilTheAliveListDropsIt) {
   h.input.expire(kFrameNs + 3'000'000'000);
   EXPECT_EQ(h.input.source_counters().active, 30u);
   // Their samples tell the sim the same: their own timeout, and a spread limit.
-  EXPECT_EQ(h.rec.samples.back().timeout_ns, 10'000'000'000);
+  EXPECT_EQ(h.rec.samples.back().timeout_ns, MappingDef::kHeldCursorBackstopNs);
   EXPECT_EQ(h.rec.samples.back().spread_limit_ns, SourceTracker::kHeldSpreadLimitNs);
   // A frame whose alive list has only cursors 1 and 2 ends the other 28.
   const std::int64_t later = kFrameNs + 3'100'000'000;
@@ -257,8 +257,8 @@ TEST(Tuio, ACursorHeldStillAndSilentStaysUntilTheAliveListDropsIt) {
          }),
          later);
   EXPECT_EQ(h.input.source_counters().active, 2u);
-  // The backstop: 10 s of silence ends them too.
-  h.input.expire(later + 10'000'000'000);
+  // The backstop: two minutes of silence end them too.
+  h.input.expire(later + MappingDef::kHeldCursorBackstopNs);
   EXPECT_EQ(h.input.source_counters().active, 0u);
 }
 

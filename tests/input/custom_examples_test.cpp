@@ -213,7 +213,7 @@ TEST(CustomExamples, TouchDesignerTransposedChannelsAreOneHandEach) {
   EXPECT_FLOAT_EQ(ex.rec.samples[1].x, 0.1f * ex.width());
   EXPECT_FLOAT_EQ(ex.rec.samples[1].y, (1.0f - 0.1f) * ex.height());
   ASSERT_EQ(ex.rec.events.size(), 2u);
-  EXPECT_EQ(ex.rec.events[0].id, "custom.touchdesigner:127.0.0.1:50000:hand1:");
+  EXPECT_EQ(ex.rec.events[0].id, "custom.touchdesigner:127.0.0.1:50000:hand1");
   // Send Events Every Cook: the same values every frame keep the hand alive.
   for (int frame = 1; frame <= 30; ++frame) {
     ex.feed(td_transpose("/hand1/tx", {0.5f, 0.75f}), frame * 16'666'667LL, from);
@@ -231,9 +231,12 @@ TEST(CustomExamples, TouchDesignerTransposedChannelsAreOneHandEach) {
   ex.feed(td_sample("/hand1/ty", 0.75f), 1'000'001'000, from);
   EXPECT_EQ(ex.input().counters().unknown_by_dialect[kCustom], 1u);
   EXPECT_EQ(ex.input().counters().unknown, 2u);
-  // Numeric Format = Double sends ,dd: not the "ff" the file asks for.
+  // Numeric Format = Double sends ,dd: numbers as sent, the "ff" the file asks for reads
+  // any number, so the hand goes on.
+  const std::size_t before = ex.rec.samples.size();
   ex.feed(td_transpose_double("/hand1/tx", {0.5, 0.75}), 1'000'002'000, from);
-  EXPECT_EQ(ex.input().counters().unknown_by_dialect[kCustom], 2u);
+  EXPECT_EQ(ex.input().counters().unknown_by_dialect[kCustom], 1u);
+  EXPECT_EQ(ex.rec.samples.size(), before + 1);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -270,8 +273,8 @@ TEST(CustomExamples, MaxUdpsendHandsMoveAndHandOffEndsOne) {
   EXPECT_FLOAT_EQ(ex.rec.samples[1].x, 0.25f * ex.width());
   EXPECT_FLOAT_EQ(ex.rec.samples[1].y, 0.75f * ex.height());
   ASSERT_EQ(ex.rec.events.size(), 2u);
-  EXPECT_EQ(ex.rec.events[0].id, "custom.max:127.0.0.1:50000:1:");
-  EXPECT_EQ(ex.rec.events[1].id, "custom.max:127.0.0.1:50000:2:");
+  EXPECT_EQ(ex.rec.events[0].id, "custom.max:127.0.0.1:50000:1");
+  EXPECT_EQ(ex.rec.events[1].id, "custom.max:127.0.0.1:50000:2");
   // Integer coordinates (typed without a decimal point) are numbers too.
   ex.feed(max_hand_ints(3, 1, 0), 2000, from);
   ASSERT_EQ(ex.rec.samples.size(), 3u);
@@ -288,7 +291,7 @@ TEST(CustomExamples, MaxUdpsendHandsMoveAndHandOffEndsOne) {
   EXPECT_EQ(ex.input().source_counters().active_by_dialect[kCustom], 2u);
   ASSERT_EQ(ex.rec.events.size(), 4u);
   EXPECT_FALSE(ex.rec.events[3].entered);
-  EXPECT_EQ(ex.rec.events[3].id, "custom.max:127.0.0.1:50000:1:");
+  EXPECT_EQ(ex.rec.events[3].id, "custom.max:127.0.0.1:50000:1");
   EXPECT_EQ(ex.input().counters().unknown, 0u);
 
   // A float id (a [pack f f f]) is the wrong form, counted, and moves nothing.

@@ -275,9 +275,7 @@ TEST_F(Decoder, WrongTypesMissingAndExtraArgumentsAreUnknown) {
   feed(osc([](auto& p) {
     p << osc::BeginMessage("/righthand_pos_screen") << 1.0f << 2.0f << 3.0f << 4.0f << osc::EndMessage;
   }));
-  feed(osc([](auto& p) {
-    p << osc::BeginMessage("/righthand_pos_screen") << osc::int32{1} << 2.0f << 3.0f << osc::EndMessage;
-  }));
+  feed(osc([](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << "1" << 2.0f << 3.0f << osc::EndMessage; }));
   feed(osc([](auto& p) { p << osc::BeginMessage("/no/such/thing") << 1.0f << osc::EndMessage; }));
   EXPECT_EQ(rec.samples.size(), 0u);
   EXPECT_EQ(input.counters().unknown, 4u);

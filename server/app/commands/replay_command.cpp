@@ -127,7 +127,7 @@ int run_replay(const ReplayOptions& o, util::Logger& log, util::SignalWatch* sig
     if (interrupted) break;
   }
   runtime.handoff().expire(runtime.sim().time_ns());
-  for (const std::string& line : runtime.handoff().take_unrecognised()) log.debug(line);
+  for (const std::string& line : runtime.handoff().take_unrecognised(runtime.sim().time_ns(), true)) log.warn(line);
 
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;

@@ -251,7 +251,13 @@ void LiveServer::reply_status(const input::ControlRequest& r) {
   summary.links_total = static_cast<std::int32_t>(sim.cloth().link_count());
   summary.dropped_time_s = static_cast<double>(runtime_.clock().dropped_ns()) * 1e-9;
   summary.state_json = app::state_json(state());
-  listener_->send(input::Endpoint{r.sender.address, r.sender.port}, input::status_reply(summary), r.sender.local_port);
+  // Always the request's own host; the port the request named, else control.reply_port,
+  // else the one it came from.
+  const int configured = runtime_.config().input.control.reply_port;
+  const std::uint16_t port = r.reply_port != 0 ? r.reply_port
+                             : configured != 0 ? static_cast<std::uint16_t>(configured)
+                                               : r.sender.port;
+  listener_->send(input::Endpoint{r.sender.address, port}, input::status_reply(summary), r.sender.local_port);
 }
 
 void LiveServer::wait_for_network() {
@@ -315,7 +321,7 @@ void LiveServer::log_status() {
 }
 
 void LiveServer::log_rejections(std::int64_t now, bool at_exit) {
-  for (const std::string& line : runtime_.handoff().take_unrecognised()) log_.debug(line);
+  for (const std::string& line : runtime_.handoff().take_unrecognised(now - origin_steady_, at_exit)) log_.warn(line);
   if (now < next_rejection_log_ && !at_exit) return;
   const InputHandoff::Rejections r = runtime_.handoff().take_rejections();
   if (r.count == 0) return;

@@ -5,6 +5,7 @@ add_library(curtain_runtime STATIC
   src/frontend.cpp
   src/input_handoff.cpp
   src/output_files.cpp
+  src/refusal_log.cpp
   src/recording.cpp
   src/replay_session.cpp
   src/runtime.cpp

@@ -16,6 +16,10 @@ struct OscCounters {
   // Of those, the ones whose address belongs to a dialect but whose form does not (e.g.
   // /joint with the wrong type tags, /tuio/3Dcur), per dialect.
   std::array<std::uint64_t, kDialectCount> unknown_by_dialect{};
+  // Of those, the ones with a /curtain/ control address in a form curtain does not read
+  // (e.g. /curtain/gravity ,s on), or a /curtain/ address that does not exist; the state
+  // file shows it as unknown_by_dialect.control.
+  std::uint64_t unknown_control = 0;
   std::uint64_t rejected = 0;             // from a sender outside control.allow / input.allow
   std::uint64_t oversized = 0;            // datagrams over osc.max_datagram, dropped unread
   std::uint64_t bundles = 0;              // bundles unpacked, nested ones included

@@ -131,10 +131,14 @@ struct MappingDef {
   float force_scale = 1.0f;
   static constexpr sim::ValueRange force_scale_range{0, 100};
   // A source silent this long has left, ns (keyed in ms); 0 uses pointer.timeout_ms.
-  // Default 0; TUIO 1.1 and 2.0 default to 10 s: their alive lists say when a cursor
-  // ends, and a server sends nothing for a cursor held still, so this is a backstop for
-  // a tracker that died.
+  // Default 0; TUIO 1.1 and 2.0 default to kHeldCursorBackstopNs: their alive lists say
+  // when a cursor ends, a cursor an alive list names stays however long it is still, and
+  // a server sends nothing at all while nothing moves, so this is only the backstop for a
+  // tracker that died without its last, empty alive list.
   std::int64_t timeout_ns = 0;
+  // Two minutes: longer than a visitor holds a finger still on a table, short enough that
+  // a crashed tracker's cursors do not hold the cloth for the rest of the day.
+  static constexpr std::int64_t kHeldCursorBackstopNs = 120'000'000'000;
   static constexpr sim::ValueRange timeout_ms_range{0, 86'400'000};  // ms, up to a day
   // OSCeleton only: how its /joint coordinates are scaled. Default automatic.
   OsceletonCoordinates coordinates = OsceletonCoordinates::automatic;
@@ -237,6 +241,12 @@ struct ControlDef {
   // are counted and not answered. 0 never replies. Default 10.
   double max_replies_per_s = 10.0;
   static constexpr sim::ValueRange max_replies_per_s_range{0, 1000};
+  // The port /curtain/status replies go to, at the requesting sender's own address (never
+  // another host's): for a client that sends from one socket and listens on another
+  // (oscsend and oscdump; Max's udpsend and udpreceive). A request's own port argument
+  // (/curtain/status ,i PORT) wins. 0, the default: the port the request came from.
+  int reply_port = 0;
+  static constexpr sim::ValueRange reply_port_range{0, 65535};
 };
 
 struct InputDef {

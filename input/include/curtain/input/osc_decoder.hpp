@@ -19,10 +19,14 @@
 //   [custom.<name>]    what the config declares (tried first; a matching address in
 //                      another form passes on to the built-in dialects)
 //   generic            /curtain/pointer ,sff[i] id x y [action]
-//   control            /curtain/reset, /curtain/gravity ,i, /curtain/status, /curtain/set ,ss
+//   control            /curtain/reset, /curtain/gravity ,i, /curtain/status [,i port],
+//                      /curtain/set ,s key value
 //
+// The tags above are what the bridges send; wherever a number is read, any of i, f, d and
+// h is taken, and T or F for an on/off value (src/osc_message.hpp has the rule).
 // A message whose address belongs to a dialect but whose form does not is counted in
-// unknown and unknown_by_dialect, and reported once to the sink for the log.
+// unknown and unknown_by_dialect (a /curtain/ address: unknown_control), and reported to
+// the sink with the form that address takes.
 // No socket, clock or thread here; the caller serialises calls.
 #pragma once
 
@@ -50,8 +54,11 @@ struct OscMessageView;
 struct ControlRequest {
   enum class Kind { reset, gravity, status, set };
   Kind kind = Kind::status;
-  int value = 0;          // gravity: 0 off, otherwise on
-  std::string key, text;  // set: dotted key and value text
+  int value = 0;  // gravity: 0 off, otherwise on
+  // status: the port the request asked the reply to go to (at the sender's own address);
+  // 0 when it named none.
+  std::uint16_t reply_port = 0;
+  std::string key, text;  // set: dotted key, and the value as a config file's text
   // set: the key was over kMaxSetKeyBytes or the value over kMaxSetValueBytes. Neither is
   // kept (a cut value could still be a valid, different one); the setting is refused.
   bool too_long = false;
@@ -67,7 +74,16 @@ struct UnrecognisedMessage {
   std::string_view address;
   std::string_view tags;
   Sender sender;
+  // A /curtain/ control address (reset, gravity, status, set, or none of them) in a form
+  // curtain does not read; counted in unknown_control.
+  bool control = false;
+  // The form the address takes, when it is a dialect's or curtain's (static text).
+  std::string_view form;
+  std::int64_t time_ns = 0;  // run time of its datagram
 };
+// The counter such a message went to, as the state file names it: "osc.unknown",
+// "osc.unknown_by_dialect.<dialect>" or "osc.unknown_by_dialect.control".
+std::string counter_name(const UnrecognisedMessage& message);
 
 class ControlSink {
  public:
@@ -76,8 +92,7 @@ class ControlSink {
   // A well-formed request from a sender outside control.allow, dropped (and counted in
   // rejected). For the operator's log; the default ignores it.
   virtual void control_rejected(const ControlRequest& request) { (void)request; }
-  // A message counted in unknown, for the log (at debug level, once per form); the
-  // default ignores it.
+  // A message counted in unknown, for the log; the default ignores it.
   virtual void unrecognised(const UnrecognisedMessage& message) { (void)message; }
   // A message from a sender outside input.allow, dropped (and counted in rejected); the
   // default ignores it.
@@ -168,7 +183,9 @@ class OscDecoder {
                     const Sender& sender, std::int64_t t);
   // Counts a message with `d`'s address shape but not its form, and reports it; true, so
   // the caller can return it as claimed.
-  bool wrong_form(Dialect d, const Message& m, const Sender& sender);
+  bool wrong_form(Dialect d, const Message& m, const Sender& sender, std::string_view form);
+  // The same for a /curtain/ control address (counted in unknown_control).
+  bool wrong_control_form(const Message& m, const Sender& sender, std::string_view form);
   bool uses_joint(Dialect d, std::string_view joint) const;
   void observe_point(Dialect d, const Sender& sender, std::string_view user, std::string_view joint, float x, float y,
                      std::optional<float> depth_m, std::int64_t t, bool held = false);
@@ -179,6 +196,8 @@ class OscDecoder {
   InputDef def_;
   TrackerContext context_;
   OscCounters counters_;
+  std::int64_t message_ns_ = 0;   // the run time of the message being handled
+  std::string custom_form_text_;  // the form of the custom table a message's address matched
   SourceTracker tracker_;
   ControlSink& control_;
   std::vector<std::uint32_t> control_allow_;

@@ -28,7 +28,8 @@ namespace curtain::input {
 struct SourceEvent {
   bool entered = true;  // false: left (timeout, removal, eviction)
   Dialect dialect = Dialect::pointer;
-  std::string id;  // "dialect:address:port:user:joint"
+  // "dialect:address:port:user:joint", or "dialect:address:port:user" without a joint
+  std::string id;
 };
 
 // What the tracker hands on: samples for the sim, events for the outside world.
@@ -128,6 +129,12 @@ class SourceTracker {
   // The source left (TUIO alive list, OSCeleton /lost_user, Synapse tracking lost).
   void remove(Dialect dialect, const Sender& sender, std::string_view user, std::string_view joint,
               std::int64_t time_ns, std::int16_t custom = -1);
+  // The bridge says the source is still there without sending a new position (a TUIO
+  // alive list naming a cursor held still): it stays for as long as the bridge keeps
+  // saying so. Once half its timeout has passed since its last sample, that sample goes to
+  // the sim again, stamped `time_ns` (no motion: the same target), so the sim's timeout
+  // and the tracker's agree. A source that already timed out stays ended.
+  void hold(Dialect dialect, const Sender& sender, std::string_view user, std::string_view joint, std::int64_t time_ns);
   // Every source of (dialect, sender, user), whatever the joint.
   void remove_user(Dialect dialect, const Sender& sender, std::string_view user, std::int64_t time_ns,
                    std::int16_t custom = -1);
@@ -160,6 +167,7 @@ class SourceTracker {
     bool emitted = false;
     float sent_x = 0.0f, sent_y = 0.0f;  // last position sent to the sim
     std::int64_t sent_ns = 0;
+    sim::PointerSample last_sample;  // the newest sent to the sim, for hold()
   };
   struct Torso {
     float depth_m;
@@ -177,6 +185,8 @@ class SourceTracker {
   void report(const Observation& o, std::string_view source, std::optional<WorldPoint> world, Verdict verdict,
               GateReading gate = {}) const;
   void reset_filter(Source& s, const MappingDef& m);
+  // The source's identity as events and tools show it.
+  static std::string_view shown_id(const Source& s);
 
   InputDef def_;
   TrackerContext context_;

@@ -92,12 +92,24 @@ void MonitorPrinter::message_line(const char* kind, const input::UnrecognisedMes
   j.key("dialect");
   if (m.dialect) {
     j.value(input::dialect_name(*m.dialect));
+  } else if (m.control) {
+    j.value("control");
   } else {
     j.null();
   }
   j.field("address", wire_text(m.address));
   j.field("tags", wire_text(m.tags));
   j.field("sender", sender_text(m.sender));
+  if (std::string_view(kind) == "unknown") {
+    // The verdict the log gives: the form the address takes, and where it was counted.
+    j.key("form");
+    if (m.form.empty()) {
+      j.null();
+    } else {
+      j.value(std::string(m.form));
+    }
+    j.field("counter", input::counter_name(m));
+  }
   j.end_object();
   emit(j.str());
 }

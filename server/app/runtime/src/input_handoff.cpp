@@ -3,7 +3,6 @@
 #include <utility>
 
 #include "curtain/app/startup.hpp"
-#include "curtain/util/printable.hpp"
 
 namespace curtain::app {
 
@@ -74,24 +73,12 @@ void InputHandoff::control_rejected(const input::ControlRequest& r) {
 }
 
 void InputHandoff::unrecognised(const input::UnrecognisedMessage& m) {
-  // Called by the decoder, under the decode lock.
-  if (unrecognised_forms_.size() >= kMaxUnrecognisedForms) return;
-  const std::string address = util::printable(m.address.substr(0, 128));
-  const std::string tags = util::printable(m.tags.substr(0, 64));
-  const std::string dialect = m.dialect ? input::dialect_name(*m.dialect) : "";
-  if (!unrecognised_forms_.insert(dialect + " " + address + " ," + tags).second) return;
-  std::string line = "unrecognised message " + address + " ," + tags + " from " + input::format_ipv4(m.sender.address) +
-                     ":" + std::to_string(m.sender.port);
-  line += m.dialect ? " (the address is " + dialect + "'s, the form is not; counted in osc.unknown_by_dialect." +
-                          dialect + ")"
-                    : " (no dialect has this address; counted in osc.unknown)";
-  line += "; each form is logged once";
-  unrecognised_lines_.push_back(std::move(line));
+  refusals_.refused(m);  // called by the decoder, under the decode lock
 }
 
-std::vector<std::string> InputHandoff::take_unrecognised() {
+std::vector<std::string> InputHandoff::take_unrecognised(std::int64_t now_ns, bool flush) {
   std::lock_guard lock(decode_mutex_);
-  return std::exchange(unrecognised_lines_, {});
+  return refusals_.take(now_ns, flush);
 }
 
 InputHandoff::Rejections InputHandoff::take_rejections() {

@@ -50,14 +50,16 @@ std::string state_json(const RunState& s) {
   j.field("control", s.osc.control);
   j.field("out_of_range", s.osc.out_of_range);
   j.field("kernel_dropped", s.osc.kernel_dropped);
-  auto per_dialect = [&](std::string_view name, const std::array<std::uint64_t, input::kDialectCount>& v) {
+  auto per_dialect = [&](std::string_view name, const std::array<std::uint64_t, input::kDialectCount>& v,
+                         const std::uint64_t* control = nullptr) {
     j.key(name).begin_object();
     for (std::size_t d = 0; d < input::kDialectCount; ++d) {
       j.field(input::dialect_name(static_cast<input::Dialect>(d)), v[d]);
     }
+    if (control) j.field("control", *control);  // curtain's own /curtain/ addresses
     j.end_object();
   };
-  per_dialect("unknown_by_dialect", s.osc.unknown_by_dialect);
+  per_dialect("unknown_by_dialect", s.osc.unknown_by_dialect, &s.osc.unknown_control);
   j.end_object();
 
   j.key("sources").begin_object();

@@ -4,7 +4,8 @@
 //
 //   sample       a decoded hand, cursor or pointer: raw [x, y, z], world [x, y] after the
 //                mapping (transform or ranges), accepted, and the reason when it is not
-//   unknown      a well-formed message no dialect uses (address, tags, sender)
+//   unknown      a well-formed message curtain refused (address, tags, sender), the form
+//                its address takes (null when no dialect has it) and the counter it went to
 //   not_allowed  a message from a sender outside input.allow
 //   malformed    a datagram that is not valid OSC; oversized: over osc.max_datagram
 //   evicted      a source that lost its slot (input.max_sources was full)

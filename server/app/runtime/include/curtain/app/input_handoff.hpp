@@ -6,10 +6,10 @@
 #include <atomic>
 #include <cstdint>
 #include <mutex>
-#include <set>
 #include <string>
 #include <vector>
 
+#include "curtain/app/refusal_log.hpp"
 #include "curtain/config/config.hpp"
 #include "curtain/input/osc_decoder.hpp"
 #include "curtain/util/bounded_queue.hpp"
@@ -66,12 +66,9 @@ class InputHandoff final : public input::SourceSink, public input::ControlSink {
     input::ControlRequest last;
   };
   Rejections take_rejections();
-  // One line for each form of unrecognised message (dialect, address, type tags) seen for
-  // the first time since the last call, for the log at debug level. At most
-  // kMaxUnrecognisedForms forms are ever reported: a flood of forged addresses is counted
-  // in osc.unknown, not logged.
-  std::vector<std::string> take_unrecognised();
-  static constexpr std::size_t kMaxUnrecognisedForms = 256;
+  // The log lines of refused messages due at run time `now_ns` (RefusalLog: the first of
+  // each form at once, then at most one a minute per sender; all counts when `flush`).
+  std::vector<std::string> take_unrecognised(std::int64_t now_ns, bool flush = false);
 
  private:
   // A sample and its datagram's receive time (latency only).
@@ -89,9 +86,8 @@ class InputHandoff final : public input::SourceSink, public input::ControlSink {
   std::atomic<std::uint64_t> controls_dropped_{0};
   std::atomic<std::uint64_t> events_dropped_{0};
   std::atomic<std::uint64_t> mouse_dropped_{0};
-  Rejections rejections_;                        // under decode_mutex_
-  std::set<std::string> unrecognised_forms_;     // under decode_mutex_
-  std::vector<std::string> unrecognised_lines_;  // under decode_mutex_; not yet taken
+  Rejections rejections_;  // under decode_mutex_
+  RefusalLog refusals_;    // under decode_mutex_
 };
 
 }  // namespace curtain::app
