@@ -1,5 +1,5 @@
-add_executable(curtain_app_tests latency_histogram_test.cpp logger_test.cpp recording_test.cpp runtime_test.cpp
-                                 thread_pool_test.cpp timeline_test.cpp)
+add_executable(curtain_app_tests latency_histogram_test.cpp logger_test.cpp recording_test.cpp refusal_log_test.cpp
+                                 runtime_test.cpp thread_pool_test.cpp timeline_test.cpp)
 # temp_dir() from the test support: a directory that no earlier process with this pid left files in.
 target_link_libraries(curtain_app_tests PRIVATE curtain_runtime curtain_pcap curtain_test_images curtain_test_support GTest::gtest_main)
 curtain_warnings(curtain_app_tests)
@@ -26,6 +26,17 @@ add_dependencies(curtain_osc_e2e_tests curtain)
 curtain_warnings(curtain_osc_e2e_tests)
 gtest_discover_tests(curtain_osc_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
 curtain_test_labels(curtain_osc_e2e_tests e2e threads)
+
+# OSC clients as people write them (oscsend with each type letter, python3-liblo, Pd's
+# packOSC, osc.js from npm in tests/npm), a status reply where oscdump listens, and a
+# held TUIO cursor replayed from a recording.
+add_executable(curtain_osc_clients_tests osc_clients_test.cpp)
+target_link_libraries(curtain_osc_clients_tests PRIVATE curtain_test_support curtain_test_bridges curtain_pcap
+                                                        GTest::gtest_main)
+add_dependencies(curtain_osc_clients_tests curtain)
+curtain_warnings(curtain_osc_clients_tests)
+gtest_discover_tests(curtain_osc_clients_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+curtain_test_labels(curtain_osc_clients_tests e2e threads)
 
 # Latency from a datagram's arrival to its substep (and frame, in a window under Xvfb): a
 # hand at 60 Hz over loopback into curtain run, and the run replayed (figures are never

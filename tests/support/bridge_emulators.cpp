@@ -341,4 +341,13 @@ const BridgeEmulator& bridge_emulator(const std::string& name) {
   throw std::invalid_argument("no bridge emulator named " + name);
 }
 
+Datagram tuio_cursors(const std::vector<std::int32_t>& alive, const std::vector<TuioCursorSet>& sets,
+                      std::int32_t fseq) {
+  return tuio_bundle("/tuio/2Dcur", alive, fseq, [&](osc::OutboundPacketStream& p) {
+    for (const TuioCursorSet& c : sets) {
+      p << osc::BeginMessage("/tuio/2Dcur") << "set" << c.id << c.x << c.y << 0.0f << 0.0f << 0.0f << osc::EndMessage;
+    }
+  });
+}
+
 }  // namespace curtain::testing

@@ -30,6 +30,16 @@ struct BridgeEmulator {
   std::vector<Datagram> (*frame)(const BridgeFrame& f);
 };
 
+// One TuioServer 2Dcur bundle (mkalten/TUIO11_CPP TUIO/TuioServer.cpp, commitFrame):
+// source, the alive list, a set for each cursor that moved this frame (and for none that
+// did not), fseq. A frame in which nothing moves is not sent at all.
+struct TuioCursorSet {
+  std::int32_t id;
+  float x, y;
+};
+Datagram tuio_cursors(const std::vector<std::int32_t>& alive, const std::vector<TuioCursorSet>& sets,
+                      std::int32_t fseq);
+
 // For test names and messages.
 inline void PrintTo(const BridgeEmulator& e, std::ostream* os) { *os << e.name; }
 
