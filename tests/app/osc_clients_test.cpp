@@ -183,7 +183,7 @@ std::string packosc_patch(int port) {
   const int trim = box("obj", "list trim");
   const int net = box("obj", "netsend -u -b");
   const int connect = box("msg", "connect 127.0.0.1 " + std::to_string(port));
-  const int quit = box("msg", "; pd quit");
+  const int quit = box("msg", "\\; pd quit");  // escaped: a bare ';' would end the box
   lines << "#X connect " << load << " 0 " << order << " 0;\n";
   const int last = static_cast<int>(messages.size()) + 1;
   lines << "#X connect " << order << " " << last << " " << connect << " 0;\n";
@@ -290,15 +290,15 @@ TEST(OscClients, AStatusReplyGoesToThePortTheClientListensOn) {
   Background named_dump({"sh", "-c", "exec oscdump -L " + std::to_string(named) + " > " + dump_named});
   Background conf_dump({"sh", "-c", "exec oscdump -L " + std::to_string(configured) + " > " + dump_conf});
   auto arrived = [](const std::string& path) {
-    for (auto give_up = std::chrono::steady_clock::now() + 20s; std::chrono::steady_clock::now() < give_up;
+    for (auto give_up = std::chrono::steady_clock::now() + 2s; std::chrono::steady_clock::now() < give_up;
          std::this_thread::sleep_for(20ms)) {
-      if (read_file(path).find("/curtain/status ,ffiiifs") != std::string::npos) return true;
+      if (read_file(path).find("/curtain/status ffiiifs") != std::string::npos) return true;
     }
     return false;
   };
   // oscdump binds in a moment; a request is repeated until its reply arrives.
   bool got = false;
-  for (int k = 0; k < 20 && !got; ++k) {
+  for (int k = 0; k < 10 && !got; ++k) {
     ASSERT_EQ(oscsend(port, {"/curtain/status", "i", std::to_string(named)}).exit_code, 0);
     got = arrived(dump_named);
   }
@@ -306,7 +306,7 @@ TEST(OscClients, AStatusReplyGoesToThePortTheClientListensOn) {
   ASSERT_EQ(oscsend(port, {"/curtain/set", "si", "control.reply_port", std::to_string(configured)}).exit_code, 0);
   ASSERT_TRUE(c->wait_for_stderr("control.reply_port: 0 -> " + std::to_string(configured)));
   got = false;
-  for (int k = 0; k < 20 && !got; ++k) {
+  for (int k = 0; k < 10 && !got; ++k) {
     ASSERT_EQ(oscsend(port, {"/curtain/status"}).exit_code, 0);
     got = arrived(dump_conf);
   }

@@ -36,7 +36,7 @@ TEST(RefusalLog, TheFirstOfEachFormIsLoggedAtOnceThenOneLineAMinutePerSender) {
             0u)
       << lines[0];
   // The same again, 100 times in 30 s: nothing until the minute is over.
-  for (int k = 1; k <= 100; ++k) log.refused(refusal("/curtain/pointer", "sss", 5000, k * 300'000'000));
+  for (std::int64_t k = 1; k <= 100; ++k) log.refused(refusal("/curtain/pointer", "sss", 5000, k * 300'000'000));
   EXPECT_TRUE(log.take(30 * kSecond).empty());
   EXPECT_TRUE(log.take(59 * kSecond).empty());
   lines = log.take(60 * kSecond);
