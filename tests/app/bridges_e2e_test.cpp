@@ -116,13 +116,14 @@ INSTANTIATE_TEST_SUITE_P(Emulated, BridgeLive, ::testing::ValuesIn(bridge_emulat
 namespace curtain::testing {
 namespace {
 
-// liblo's oscsend (a client we did not write) sends /joint in a form no bridge sends, twice,
-// and one message no dialect has: both are counted, and each form is logged once at debug.
-TEST(WrongForm, IsCountedUnderItsDialectAndLoggedOnceAtDebugLevel) {
+// liblo's oscsend (a client we did not write) sends /joint in a form no bridge sends, twice
+// (each oscsend from a port of its own: two senders), and one message no dialect has: all
+// are counted, and each (sender, address, tags) is logged at the default level with the
+// form the address takes and the counter.
+TEST(WrongForm, IsCountedUnderItsDialectAndLoggedAtTheDefaultLevel) {
   const int port = free_udp_port();
   const std::string state = unique("wrong-form.json");
   std::vector<std::string> argv = run_args(port, state, 1.5);
-  argv.insert(argv.end(), {"--set", "log.level=\"debug\""});
   Background curtain(argv);
   ASSERT_TRUE(curtain.wait_for_stderr("curtain running: ")) << "curtain did not start";
   for (int i = 0; i < 2; ++i) {
@@ -137,12 +138,16 @@ TEST(WrongForm, IsCountedUnderItsDialectAndLoggedOnceAtDebugLevel) {
   const Json s = Json::parse(read_file(state));
   EXPECT_EQ(s["osc.unknown"].number(), 3);
   EXPECT_EQ(s["osc.unknown_by_dialect"]["osceleton"].number(), 2);
-  const std::string line = "unrecognised message /joint ,sfffs from 127.0.0.1:";
+  const std::string line = "refused /joint ,sfffs from 127.0.0.1:";
   const auto first = r.err.find(line);
   ASSERT_NE(first, std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find(line, first + 1), std::string::npos) << "logged once per form";
-  EXPECT_NE(r.err.find("the address is osceleton's, the form is not"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("unrecognised message /nobody/sends/this ,i"), std::string::npos) << r.err;
+  const auto second = r.err.find(line, first + 1);
+  ASSERT_NE(second, std::string::npos) << "the second sender's first" << r.err;
+  EXPECT_EQ(r.err.find(line, second + 1), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(": /joint takes ,s joint, user, x y z (OSCeleton)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("; counted in osc.unknown_by_dialect.osceleton"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("refused /nobody/sends/this ,i from 127.0.0.1:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no dialect reads /nobody/sends/this; counted in osc.unknown"), std::string::npos) << r.err;
 }
 
 }  // namespace
