@@ -136,12 +136,15 @@ const std::vector<std::string_view>* documented_fields(std::string_view kind) {
   static const std::vector<std::string_view> kSample = {"t",     "kind", "dialect", "source",   "sender", "user",
                                                         "joint", "raw",  "world",   "accepted", "reason"};
   static const std::vector<std::string_view> kMessage = {"t", "kind", "dialect", "address", "tags", "sender"};
+  static const std::vector<std::string_view> kUnknown = {"t",    "kind",   "dialect", "address",
+                                                         "tags", "sender", "form",    "counter"};
   static const std::vector<std::string_view> kDatagram = {"t", "kind", "sender", "bytes", "address"};
   static const std::vector<std::string_view> kEvicted = {"t", "kind", "source"};
   static const std::vector<std::string_view> kControl = {"t", "kind", "address", "sender"};
   static const std::vector<std::string_view> kDropped = {"t", "kind", "kernel_dropped", "lines_dropped"};
   if (kind == "sample") return &kSample;
-  if (kind == "unknown" || kind == "not_allowed") return &kMessage;
+  if (kind == "unknown") return &kUnknown;
+  if (kind == "not_allowed") return &kMessage;
   if (kind == "malformed" || kind == "oversized") return &kDatagram;
   if (kind == "evicted") return &kEvicted;
   if (kind == "control") return &kControl;
