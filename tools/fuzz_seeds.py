@@ -53,11 +53,15 @@ def osc_string(s):
 
 
 def osc(address, tags="", *args):
+    """T, F, N and I carry no bytes and take no argument."""
     out = osc_string(address) + osc_string("," + tags)
-    for t, a in zip(tags, args):
+    values = iter(args)
+    for t in tags:
+        if t in "TFNI":
+            continue
         out += {"i": lambda v: struct.pack(">i", v), "f": lambda v: struct.pack(">f", v),
-                "d": lambda v: struct.pack(">d", v), "t": lambda v: struct.pack(">Q", v),
-                "s": osc_string}[t](a)
+                "d": lambda v: struct.pack(">d", v), "h": lambda v: struct.pack(">q", v),
+                "t": lambda v: struct.pack(">Q", v), "s": osc_string}[t](next(values))
     return out
 
 
@@ -204,6 +208,44 @@ def main():
         "custom-long-id": osc("/hands/" + "x" * 200 + "/" + "y" * 100, "fff", 0.5, 0.5, 2.0),
         "kinectv2-long-id": osc("/bodies/" + "7" * 300 + "/joints/HandRight", "fff", 0.1, 0.2, 1.5),
         "pointer-long-id": osc("/curtain/pointer", "sff", "p" * 300, 0.5, 0.5),
+        # Numbers as sent: each number in another type (i, f, d, h), T and F for on/off, and
+        # what an integer field refuses (a fraction, an int64 past 32 bits, a NaN).
+        "pointer-ints": osc("/curtain/pointer", "sii", "a", 0, 1),
+        "pointer-floats-action": osc("/curtain/pointer", "sfff", "a", 0.5, 0.5, 1.0),
+        "pointer-doubles-int64": osc("/curtain/pointer", "sddh", "a", 0.25, 0.75, 2),
+        "pointer-fractional-action": osc("/curtain/pointer", "sfff", "a", 0.5, 0.5, 1.5),
+        "gravity-false": osc("/curtain/gravity", "F"),
+        "gravity-true-float": bundle(osc("/curtain/gravity", "T"), osc("/curtain/gravity", "f", 0.0)),
+        "gravity-nil": osc("/curtain/gravity", "N"),
+        "status-port": osc("/curtain/status", "i", 9001),
+        "status-port-double": osc("/curtain/status", "d", 9001.0),
+        "set-number": bundle(osc("/curtain/set", "sf", "sim.iterations", 5.0),
+                             osc("/curtain/set", "sd", "pointer.force_scale", 0.1),
+                             osc("/curtain/set", "sh", "osc.max_datagram", 4096),
+                             osc("/curtain/set", "sT", "tear.enabled")),
+        "control-wrong": bundle(osc("/curtain/reset", "i", 1), osc("/curtain/nothing", "I")),
+        "synapse-int-depth": osc("/righthand_pos_screen", "ffi", 320.0, 240.0, 1500),
+        "synapse-tracking-false": osc("/tracking_skeleton", "F"),
+        "osceleton-float-user": osc("/joint", "sffff", "r_hand", 2.0, 0.5, 0.5, 1.2),
+        "osceleton-fraction-user": osc("/joint", "sffff", "r_hand", 2.5, 0.5, 0.5, 1.2),
+        "osceleton-int64-user": osc("/joint", "shfff", "r_hand", 1 << 40, 0.5, 0.5, 1.2),
+        "nuitrack-double": osc("/joint", "dsddd", 2.0, "r_hand", 0.5, 0.5, 2000.0),
+        "kinectv2-int-depth": osc("/bodies/1/joints/HandRight", "ffis", 0.1, 0.2, 2, "Tracked"),
+        "tuio-loose": bundle(osc("/tuio/2Dcur", "sff", "alive", 1.0, 2.0),
+                             osc("/tuio/2Dcur", "sfffiii", "set", 1.0, 0.5, 0.5, 0, 0, 0),
+                             osc("/tuio/2Dcur", "shddddd", "set", 2, 0.25, 0.5, 0.0, 0.0, 0.0),
+                             osc("/tuio/2Dcur", "sd", "fseq", 7.0)),
+        "tuio-nan-id": bundle(osc("/tuio/2Dcur", "sd", "alive", float("nan")),
+                              osc("/tuio/2Dcur", "sd", "fseq", float("inf"))),
+        "tuio2-loose": bundle(osc("/tuio2/frm", "htis", 0xFFFFFFFF, 1, (640 << 16) | 480, "t2sim"),
+                              osc("/tuio2/ptr", "fffdddddd", 7.0, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.01, 1.0),
+                              osc("/tuio2/alv", "h", 7)),
+        "mediapipe-doubles": osc("/mediapipe/hands", "f" + "d" * 84, 1.0, *([0.5] * 84)),
+        "kinect2osc-float-count": bundle(osc("/count", "f", 1.0), osc("/centroid/0", "hh", 0, 1)),
+        "nimate-doubles": osc("/Right_Hand", "ddd", 0.1, 0.5, -2.0),
+        "bundle-future": b"#bundle\0" + struct.pack(">Q", 0xFFFFFFF000000000)
+        + struct.pack(">I", len(osc("/curtain/pointer", "sff", "a", 0.5, 0.5)))
+        + osc("/curtain/pointer", "sff", "a", 0.5, 0.5),
     }
     for name, data in shapes.items():
         write(decode, f"shape-{name}", data)
