@@ -132,7 +132,8 @@ TEST(Latency, AHandAt60HzIsMeasuredFromArrivalToSubstepInTheStateFile) {
   expect_ordered(l, "arrival_to_substep_ms", true);
   expect_ordered(l, "arrival_to_frame_ms", false);
   // Every sample that reached the sim was measured (a sample the kernel dropped never did).
-  EXPECT_EQ(l["arrival_to_substep_ms.count"].number(), s["samples_applied"].number() + s["samples_rejected"].number());
+  EXPECT_EQ(l["arrival_to_substep_ms.count"].number(),
+            s["samples_applied"].number() + s["samples_ended"].number() + s["samples_rejected"].number());
   EXPECT_LE(l["arrival_to_substep_ms.count"].number(), sent);
 }
 

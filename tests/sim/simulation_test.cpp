@@ -41,6 +41,23 @@ std::uint64_t run_with_frames(const std::function<std::int64_t()>& frame, std::i
   return state_hash(sim.cloth());
 }
 
+// samples_applied counts positions; a source's explicit end is counted apart, so a bridge
+// that sent 380 positions and ended 2 users shows 380 applied and 2 ended.
+TEST(Counters, EndSamplesAreCountedApartFromPositions) {
+  Simulation sim(default_scene(), 8);
+  InlineExecutor exec;
+  std::vector<PointerSample> t = scripted_timeline();
+  std::uint64_t moves = 0, ends = 0;
+  for (const PointerSample& s : t) {
+    ++(s.kind == SampleKind::end ? ends : moves);
+    sim.push(s);
+  }
+  ASSERT_GT(ends, 0u);
+  for (int i = 0; i < 300; ++i) sim.substep(exec);
+  EXPECT_EQ(sim.counters().samples_applied, moves);
+  EXPECT_EQ(sim.counters().samples_ended, ends);
+}
+
 TEST(FrameRateIndependence, SameTimelineGivesSameHashForAnyFrameLength) {
   const std::int64_t substeps = 300;  // 4.5 s of sim time
   const std::uint64_t at_33 = run_with_frames([] { return 33 * kMs; }, substeps);

@@ -108,7 +108,9 @@ void Simulation::push(const PointerSample& sample) {
 void Simulation::apply_due_samples() {
   while (!pending_.empty() && pending_.front().time_ns <= time_ns_) {
     if (pointers_.apply(pending_.front())) {
-      ++counters_.samples_applied;
+      // An end carries no position: counted apart, so samples_applied is the positions a
+      // bridge sent that reached the cloth.
+      ++(pending_.front().kind == SampleKind::end ? counters_.samples_ended : counters_.samples_applied);
     } else {
       ++counters_.samples_rejected;
     }

@@ -80,6 +80,7 @@ std::string state_json(const RunState& s) {
   j.field("asleep", sim.asleep());
   j.field("gravity_enabled", sim.def().step.gravity_enabled);
   j.field("samples_applied", sim.counters().samples_applied);
+  j.field("samples_ended", sim.counters().samples_ended);
   j.field("samples_rejected", sim.counters().samples_rejected);
   j.field("abandoned_substeps", sim.counters().abandoned_substeps);
   j.field("wall_time_s", s.wall_time_s);

@@ -15,11 +15,12 @@
 namespace curtain::sim {
 
 struct SimCounters {
-  std::int64_t substeps = 0;           // substeps run since start (restarts do not reset it)
-  std::int64_t sleeping_substeps = 0;  // of which the cloth slept
-  std::uint64_t tears_total = 0;       // links torn since start, over all restarts
-  std::int64_t restarts = 0;           // restart() calls
-  std::uint64_t samples_applied = 0;
+  std::int64_t substeps = 0;            // substeps run since start (restarts do not reset it)
+  std::int64_t sleeping_substeps = 0;   // of which the cloth slept
+  std::uint64_t tears_total = 0;        // links torn since start, over all restarts
+  std::int64_t restarts = 0;            // restart() calls
+  std::uint64_t samples_applied = 0;    // positions (SampleKind::move) applied
+  std::uint64_t samples_ended = 0;      // end samples applied: a source that left explicitly
   std::uint64_t samples_rejected = 0;   // source out of range or non-finite coordinates
   std::int64_t abandoned_substeps = 0;  // cut short by the abandon flag (a shutdown)
 };
