@@ -28,7 +28,7 @@ gtest_discover_tests(curtain_osc_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 
 curtain_test_labels(curtain_osc_e2e_tests e2e threads)
 
 # OSC clients as people write them (oscsend with each type letter, python3-liblo, Pd's
-# packOSC, osc.js from npm in tests/npm), a status reply where oscdump listens, and a
+# packOSC, four npm libraries in tests/npm), a status reply where oscdump listens, and a
 # held TUIO cursor replayed from a recording.
 add_executable(curtain_osc_clients_tests osc_clients_test.cpp)
 target_link_libraries(curtain_osc_clients_tests PRIVATE curtain_test_support curtain_test_bridges curtain_pcap

@@ -1,8 +1,8 @@
 // OSC clients as people write them, none of them ours, live over UDP into the curtain
 // executable: liblo's oscsend with each type letter, python3-liblo with Python's own
-// numbers, Pd with packOSC (Debian's pd-osc), and osc.js from npm on node, which sends
-// every number as a float. Each plain call is understood (docs/bridges.md, "Numbers as
-// sent"); a wrong form is logged once at the default level, then rate-bounded; a status
+// numbers, Pd with packOSC (Debian's pd-osc), and four npm libraries on node (osc.js and
+// osc-min send every number as a float, node-osc and osc-js a whole one as an int). Each plain call is understood
+// (docs/bridges.md, "Numbers as sent"); a wrong form is logged once at the default level, then rate-bounded; a status
 // reply goes where the client listens. And a TUIO cursor held still for 30 s in the
 // reference server's framing, replayed from a recording so the test takes seconds.
 #include <gtest/gtest.h>
@@ -221,63 +221,63 @@ TEST(OscClients, PdPackOscIsUnderstood) {
   EXPECT_EQ(j["osc.unknown"].number(), 0) << r.err;
 }
 
-// ---- osc.js from npm, on node ------------------------------------------------------------
+// ---- npm's OSC libraries, on node --------------------------------------------------------
 
 const std::string kNpmDir = std::string(CURTAIN_SOURCE_DIR) + "/tests/npm";
 
-// tools/setup runs `npm ci` there; a run without it gets the same here.
-std::string npm_clients_missing() {
-  const std::string lib = kNpmDir + "/node_modules/osc/package.json";
+// tools/setup runs `npm ci` there; a run without it gets the same here, once (a lock, as
+// the four parameters may run at the same time).
+std::string npm_client_missing(const std::string& library) {
+  const std::string lib = kNpmDir + "/node_modules/" + library + "/package.json";
   if (access(lib.c_str(), R_OK) == 0) return "";
   if (run_process({"sh", "-c", "command -v node && command -v npm"}).exit_code != 0) {
     return "node or npm is not installed (tools/setup --test installs Debian's nodejs and npm)";
   }
-  const ProcessResult ci = run_process(
-      {"npm", "ci", "--prefix", kNpmDir, "--no-audit", "--no-fund", "--omit=optional", "--ignore-scripts"}, 180s);
+  const ProcessResult ci = run_process({"flock", "/tmp/curtain-tests-npm-ci.lock", "sh", "-c",
+                                        "test -r '" + lib + "' || npm ci --prefix '" + kNpmDir +
+                                            "' --no-audit --no-fund --omit=optional --ignore-scripts"},
+                                       180s);
   if (access(lib.c_str(), R_OK) == 0) return "";
-  return "npm ci in tests/npm could not install osc.js (no registry?): " + ci.err.substr(0, 400);
+  return "npm ci in tests/npm could not install " + library + " (no registry?): " + ci.err.substr(0, 400);
 }
 
-// osc.js's plain calls: every number a float; a bundle of TUIO 1.1.
-const char* const kOscJsClient = R"(
-const osc = require("osc");
-const port = new osc.UDPPort({localAddress: "127.0.0.1", localPort: 0,
-                              remoteAddress: "127.0.0.1", remotePort: Number(process.argv[2])});
-port.on("ready", () => {
-  port.send({address: "/curtain/pointer", args: ["js", 0, 1]});
-  port.send({address: "/curtain/pointer", args: ["js2", 0.5, 0.5, 1]});
-  port.send({timeTag: osc.timeTag(0), packets: [
-    {address: "/tuio/2Dcur", args: ["alive", 1]},
-    {address: "/tuio/2Dcur", args: ["set", 1, 0.5, 0.5, 0, 0, 0]},
-    {address: "/tuio/2Dcur", args: ["fseq", 1]}]});
-  port.send({address: "/curtain/gravity", args: [0]});
-  port.send({address: "/curtain/set", args: ["osc.max_datagram", 4096]});
-  port.send({address: "/curtain/set", args: ["pointer.force_scale", 0.75]});
-  setTimeout(() => port.close(), 100);
-});
-port.on("error", (e) => { console.error(e); process.exit(1); });
-port.open();
-)";
+class NpmClients : public ::testing::TestWithParam<const char*> {};
 
-TEST(OscClients, OscJsFromNpmIsUnderstood) {
-  const std::string missing = npm_clients_missing();
+// tests/npm/plain_calls.mjs sends eleven ordinary messages with the library's plain calls
+// (pointers at the edge and with an action, gravity off, two settings, a reset, Synapse,
+// KinectV2-OSC, OSCeleton, a TUIO frame): each library types the same numbers its own way,
+// and every message is understood.
+TEST_P(NpmClients, ElevenOrdinaryMessagesFromPlainCallsAreAllUnderstood) {
+  const std::string library = GetParam();
+  const std::string missing = npm_client_missing(library);
   if (!missing.empty()) GTEST_SKIP() << missing;
   const int port = free_udp_port();
-  const std::string state = unique("oscjs.json"), script = kNpmDir + "/client-" + std::to_string(getpid()) + ".js";
-  std::ofstream(script) << kOscJsClient;
+  const std::string state = unique(library + ".json");
   auto c = start_curtain(port, state);
-  const ProcessResult client = run_process({"node", script, std::to_string(port)}, 30s);
-  std::filesystem::remove(script);
+  const ProcessResult client = run_process({"node", kNpmDir + "/plain_calls.mjs", library, std::to_string(port)}, 30s);
   ASSERT_EQ(client.exit_code, 0) << client.err;
   ProcessResult r;
   const Json j = finish(*c, state, r);
-  EXPECT_EQ(j["sources.by_dialect.pointer"].number(), 2) << r.err;
-  EXPECT_EQ(j["sources.by_dialect.tuio"].number(), 1) << r.err;
-  EXPECT_FALSE(j["gravity_enabled"].boolean());
-  EXPECT_NE(r.err.find("osc.max_datagram: 8192 -> 4096"), std::string::npos) << "an integer key from a float\n"
-                                                                             << r.err;
   EXPECT_EQ(j["osc.unknown"].number(), 0) << r.err;
+  EXPECT_EQ(count(r.err, "refused"), 0u) << r.err;
+  EXPECT_EQ(count(r.err, "rejected:"), 0u) << r.err;
+  EXPECT_EQ(j["sources.by_dialect.pointer"].number(), 3) << r.err;
+  EXPECT_EQ(j["sources.by_dialect.synapse"].number(), 1) << r.err;
+  EXPECT_EQ(j["sources.by_dialect.kinectv2"].number(), 1) << r.err;
+  EXPECT_EQ(j["sources.by_dialect.osceleton"].number(), 1) << r.err;
+  EXPECT_EQ(j["sources.by_dialect.tuio"].number(), 2) << r.err;
+  EXPECT_FALSE(j["gravity_enabled"].boolean());
+  EXPECT_NE(r.err.find("sim.iterations: 3 -> 5"), std::string::npos) << "an integer key from the number sent\n"
+                                                                     << r.err;
+  EXPECT_EQ(j["resets"].number(), 1);
 }
+
+INSTANTIATE_TEST_SUITE_P(Libraries, NpmClients, ::testing::Values("osc", "node-osc", "osc-js", "osc-min"),
+                         [](const ::testing::TestParamInfo<const char*>& p) {
+                           std::string name = p.param;
+                           for (char& ch : name) ch = ch == '-' ? '_' : ch;
+                           return name;
+                         });
 
 // ---- replies where the client listens -----------------------------------------------------
 
