@@ -298,6 +298,20 @@ TEST(NameAccounting, AnIdCapturedFromACustomAddressIsCutLikeEveryOtherId) {
   EXPECT_EQ(h.rec.events.back().id.substr(h.rec.events.back().id.rfind(':') + 1), std::string(64, 'a'));
 }
 
+// A source without a joint (/curtain/pointer) is named up to its id: its enter and leave
+// events carry the same id, ending in the pointer's own, not in an empty joint's ':'.
+TEST(NameAccounting, APointerWithoutAJointIsNamedByItsIdInItsEnterAndLeave) {
+  Harness h;
+  h.feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "hand" << 0.5f << 0.5f << osc::EndMessage; }));
+  h.input.expire(60'000'000'000);
+  ASSERT_EQ(h.rec.events.size(), 2u);
+  EXPECT_TRUE(h.rec.events[0].entered);
+  EXPECT_FALSE(h.rec.events[1].entered);
+  for (const SourceEvent& e : h.rec.events) {
+    EXPECT_EQ(e.id, "pointer:127.0.0.1:40000:hand") << (e.entered ? "enter" : "leave");
+  }
+}
+
 TEST(NameAccounting, EveryIdFromOutsideIsCutToSixtyFourBytes) {
   Harness h;
   const std::string long_id(5000, 'b');
