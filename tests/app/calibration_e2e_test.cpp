@@ -329,6 +329,45 @@ TEST(Monitor, EveryLineIsJsonAndPutsTheHandWhereTheTransformSays) {
   EXPECT_EQ(unknown, 1);
 }
 
+// A wrong form gets the verdict the log gives: the form its address takes, and the counter
+// it went to; a wrong control form is named as control's.
+TEST(Monitor, AWrongFormShowsTheFormItsAddressTakesAndItsCounter) {
+  const int port = free_udp_port();
+  Background monitor(
+      {curtain_bin(), "monitor", "--duration", "30", "--set", "osc.ports=[" + std::to_string(port) + "]"});
+  ASSERT_TRUE(monitor.wait_for_stderr("monitor listening"));
+  const std::string to = std::to_string(port);
+  ASSERT_EQ(run_process({"oscsend", "127.0.0.1", to, "/curtain/gravity", "s", "on"}).exit_code, 0);
+  ASSERT_EQ(run_process({"oscsend", "127.0.0.1", to, "/curtain/pointer", "sss", "h", "x", "y"}).exit_code, 0);
+  const auto give_up = std::chrono::steady_clock::now() + 10s;
+  // Both lines printed (an event), then stop.
+  auto unknown_lines = [&] {
+    const std::string out = monitor.out_so_far();
+    std::size_t n = 0;
+    for (auto at = out.find("\"kind\": \"unknown\""); at != std::string::npos;
+         at = out.find("\"kind\": \"unknown\"", at + 1))
+      ++n;
+    return n;
+  };
+  while (unknown_lines() < 2 && std::chrono::steady_clock::now() < give_up) std::this_thread::sleep_for(20ms);
+  const ProcessResult r = monitor.stop(SIGTERM);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::vector<Json> unknown;
+  for (std::string line; std::getline(lines, line);) {
+    Json j = Json::parse(line);
+    if (j["kind"].string() == "unknown") unknown.push_back(std::move(j));
+  }
+  ASSERT_EQ(unknown.size(), 2u) << r.out;
+  EXPECT_EQ(unknown[0]["dialect"].string(), "control");
+  EXPECT_EQ(unknown[0]["counter"].string(), "osc.unknown_by_dialect.control");
+  EXPECT_NE(unknown[0]["form"].string().find("one on/off value"), std::string::npos) << r.out;
+  EXPECT_EQ(unknown[1]["dialect"].string(), "pointer");
+  EXPECT_EQ(unknown[1]["tags"].string(), "sss");
+  EXPECT_EQ(unknown[1]["counter"].string(), "osc.unknown_by_dialect.pointer");
+  EXPECT_NE(unknown[1]["form"].string().find(",s id, x y [action]"), std::string::npos) << r.out;
+}
+
 TEST(Monitor, ASenderOutsideInputAllowIsShownAsNotAllowed) {
   const int port = free_udp_port();
   Background monitor({curtain_bin(), "monitor", "--duration", "30", "--set", "osc.ports=[" + std::to_string(port) + "]",
