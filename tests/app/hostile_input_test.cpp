@@ -327,6 +327,41 @@ TEST(Amplification, StatusRepliesAreRateLimitedAndTheRestCounted) {
   EXPECT_EQ(j["control.replies"].number() + j["control.replies_dropped"].number(), j["osc.control"].number());
 }
 
+// A port the request names changes where its reply goes (the request's own host), not how
+// many go out nor who may ask: the same rate limit, and nothing for a sender outside
+// control.allow.
+TEST(Amplification, RepliesAtANamedPortAreRateLimitedLikeEveryReply) {
+  const int port = free_udp_port();
+  const std::string state = unique("named-replies.json");
+  Background curtain(run_args(port, state, 3.0, {"control.max_replies_per_s=10"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  UdpSocket s, listener;
+  std::this_thread::sleep_for(1100ms);  // the bucket refills
+  const Bytes request = message("/curtain/status", {static_cast<std::int32_t>(listener.port())});
+  for (int i = 0; i < 200; ++i) s.send_to(port, request);
+  const std::size_t replies = listener.drain(500ms).size();
+  EXPECT_EQ(s.drain(0ms).size(), 0u) << "a reply went to the request's source port, not the one it named";
+  const Json j = finish(curtain, state);
+  EXPECT_GE(replies, 5u);
+  EXPECT_LE(replies, 20u) << "naming a port must not buy more replies than the rate";
+  EXPECT_GE(j["control.replies_dropped"].number(), 180);
+  EXPECT_EQ(j["control.replies"].number(), static_cast<double>(replies));
+}
+
+TEST(Amplification, ASenderOutsideControlAllowGetsNoReplyAtTheNamedPort) {
+  const int port = free_udp_port();
+  const std::string state = unique("named-rejected.json");
+  Background curtain(run_args(port, state, 2.0, {"control.allow=[\"10.1.2.3\"]"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  UdpSocket s, listener;
+  const Bytes request = message("/curtain/status", {static_cast<std::int32_t>(listener.port())});
+  for (int i = 0; i < 3; ++i) s.send_to(port, request);
+  EXPECT_EQ(listener.drain(300ms).size(), 0u);
+  const Json j = finish(curtain, state);
+  EXPECT_EQ(j["osc.rejected"].number(), 3);
+  EXPECT_EQ(j["control.replies"].number(), 0);
+}
+
 TEST(Amplification, ForgedSourcesCannotFloodTheEventTargets) {
   const int port = free_udp_port();
   UdpSocket target;
