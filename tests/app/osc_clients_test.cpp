@@ -202,10 +202,10 @@ std::string packosc_patch(int port) {
 
 TEST(OscClients, PdPackOscIsUnderstood) {
   const std::string pd = pd_binary();
-  if (pd.empty()) GTEST_SKIP() << "Pure Data is not installed (tools/setup --test installs puredata-core)";
-  if (access((kPackOsc + "/packOSC.pd_linux").c_str(), R_OK) != 0) {
-    GTEST_SKIP() << "packOSC is not installed (tools/setup --test installs Debian's pd-osc)";
-  }
+  // Debian packages tools/setup --test installs: missing is a broken setup, not a skip.
+  ASSERT_FALSE(pd.empty()) << "Pure Data is missing: install Debian's puredata-core (tools/setup --test)";
+  ASSERT_EQ(access((kPackOsc + "/packOSC.pd_linux").c_str(), R_OK), 0)
+      << "packOSC is missing: install Debian's pd-osc (tools/setup --test)";
   const int port = free_udp_port();
   const std::string state = unique("packosc.json"), patch = unique("packosc.pd");
   std::ofstream(patch) << packosc_patch(port);
@@ -225,14 +225,13 @@ TEST(OscClients, PdPackOscIsUnderstood) {
 
 const std::string kNpmDir = std::string(CURTAIN_SOURCE_DIR) + "/tests/npm";
 
+bool node_and_npm_installed() { return run_process({"sh", "-c", "command -v node && command -v npm"}).exit_code == 0; }
+
 // tools/setup runs `npm ci` there; a run without it gets the same here, once (a lock, as
-// the four parameters may run at the same time).
+// the four parameters may run at the same time). Only a registry out of reach is a skip.
 std::string npm_client_missing(const std::string& library) {
   const std::string lib = kNpmDir + "/node_modules/" + library + "/package.json";
   if (access(lib.c_str(), R_OK) == 0) return "";
-  if (run_process({"sh", "-c", "command -v node && command -v npm"}).exit_code != 0) {
-    return "node or npm is not installed (tools/setup --test installs Debian's nodejs and npm)";
-  }
   const ProcessResult ci = run_process({"flock", "/tmp/curtain-tests-npm-ci.lock", "sh", "-c",
                                         "test -r '" + lib + "' || npm ci --prefix '" + kNpmDir +
                                             "' --no-audit --no-fund --omit=optional --ignore-scripts"},
@@ -249,6 +248,8 @@ class NpmClients : public ::testing::TestWithParam<const char*> {};
 // and every message is understood.
 TEST_P(NpmClients, ElevenOrdinaryMessagesFromPlainCallsAreAllUnderstood) {
   const std::string library = GetParam();
+  ASSERT_TRUE(node_and_npm_installed())
+      << "node or npm is missing: install Debian's nodejs and npm (tools/setup --test)";
   const std::string missing = npm_client_missing(library);
   if (!missing.empty()) GTEST_SKIP() << missing;
   const int port = free_udp_port();
