@@ -42,11 +42,15 @@ std::size_t count(const std::string& text, const std::string& what) {
   return n;
 }
 
-// curtain run, headless, at the default log level, until the test stops it.
+// curtain run, headless, at the default log level, until the test stops it. A stalled
+// frame (TSan on a loaded machine) catches up rather than dropping time: a request drained
+// after a drop is stamped earlier than one drained before it, so the last message's log
+// line would no longer say that every earlier one has taken effect.
 std::unique_ptr<Background> start_curtain(int port, const std::string& state) {
-  auto p = std::make_unique<Background>(std::vector<std::string>{
-      curtain_bin(), "run", "--headless", "--stop-at", "120", "--state-out", state, "--set",
-      "osc.ports=[" + std::to_string(port) + "]", "--set", "log.status_s=0", "--set", "osc.synapse_keepalive=\"\""});
+  auto p = std::make_unique<Background>(
+      std::vector<std::string>{curtain_bin(), "run", "--headless", "--stop-at", "120", "--state-out", state, "--set",
+                               "osc.ports=[" + std::to_string(port) + "]", "--set", "log.status_s=0", "--set",
+                               "osc.synapse_keepalive=\"\"", "--set", "sim.max_substeps=1000"});
   EXPECT_TRUE(p->wait_for_stderr("curtain running: ")) << "curtain did not start";
   return p;
 }
