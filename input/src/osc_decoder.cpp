@@ -269,11 +269,11 @@ bool OscDecoder::wrong_control_form(const Message& m, const Sender& sender, std:
 }
 
 // A point of a built-in dialect, to the tracker if the mapping uses that joint (every
-// point of a dialect without joints). depth_m: the distance from the sensor, for the
-// gates, when the bridge sends one. held: the bridge sends nothing for a source that holds
+// point of a dialect without joints). depth: the distance from the sensor as sent and in
+// metres (for the gates), when the bridge sends one. held: the bridge sends nothing for a source that holds
 // still (TUIO).
 void OscDecoder::observe_point(Dialect d, const Sender& sender, std::string_view user, std::string_view joint, float x,
-                               float y, std::optional<float> depth_m, std::int64_t t, bool held) {
+                               float y, std::optional<Depth> depth, std::int64_t t, bool held) {
   if (has_joints(d) && !uses_joint(d, joint)) return;
   Observation o;
   o.dialect = d;
@@ -282,8 +282,12 @@ void OscDecoder::observe_point(Dialect d, const Sender& sender, std::string_view
   o.joint = joint;
   o.x = x;
   o.y = y;
-  o.z = depth_m.value_or(0.0f);
-  o.has_depth = depth_m.has_value();
+  o.has_depth = depth.has_value();
+  if (depth) {
+    o.z = depth->m;
+    o.z_sent = depth->sent;
+    o.z_unit = depth->unit;
+  }
   o.time_ns = t;
   o.held_while_silent = held;
   tracker_.observe(o);
@@ -316,7 +320,7 @@ bool OscDecoder::handle_synapse(const Message& m, const Sender& sender, std::int
     if (suffix != "_pos_screen") return true;  // curtain maps the screen coordinates
     const float depth = m.real(2) * kSynapseDepthToM;
     if (joint == "torso") tracker_.observe_torso(Dialect::synapse, sender, "", depth, t);
-    observe_point(Dialect::synapse, sender, "", joint, m.real(0), m.real(1), depth, t);
+    observe_point(Dialect::synapse, sender, "", joint, m.real(0), m.real(1), Depth{m.real(2), depth, "mm"}, t);
     return true;
   }
   // Tuning echoes of Synapse and ofxSynapse ("/righthand_requiredlength ,f",
@@ -333,7 +337,7 @@ bool OscDecoder::handle_synapse(const Message& m, const Sender& sender, std::int
 // (Sensebloom/OSCeleton src/OSCeleton.cpp: jointPos, genOscMsg, genQCMsg, sendOSC;
 // gogo2/nuitrack-osceleton src/OSCSender.cpp: processSkeleton)
 
-void OscDecoder::osceleton_point(float& x, float& y, float& z_m, bool has_z) const {
+const char* OscDecoder::osceleton_point(float& x, float& y, float& z_m, bool has_z) const {
   const MappingDef& map = def_.mappings[static_cast<std::size_t>(Dialect::osceleton)];
   // OSCeleton's z is oz + mz·Z·7.8125/10000 (Z in mm); undo -mz and -oz first.
   const float z = has_z ? (z_m - map.z_offset) / map.z_multiplier : 0.0f;
@@ -346,9 +350,10 @@ void OscDecoder::osceleton_point(float& x, float& y, float& z_m, bool has_z) con
     x = (1280.0f - x) / 2560.0f;
     y = (960.0f - y) / 1920.0f;
     z_m = has_z ? z_m * kMmToM : 0.0f;
-  } else {
-    z_m = z * kOsceletonDepthToM;
+    return "mm";
   }
+  z_m = z * kOsceletonDepthToM;
+  return "normalised";
 }
 
 bool OscDecoder::handle_joint(const Message& m, const Sender& sender, std::int64_t t) {
@@ -369,9 +374,9 @@ bool OscDecoder::handle_joint(const Message& m, const Sender& sender, std::int64
     const std::string_view user = rest.substr(slash + 1);
     if (m.fits("nnn")) {
       float x = m.real(0), y = m.real(1), z = m.real(2);
-      osceleton_point(x, y, z, true);
+      const char* unit = osceleton_point(x, y, z, true);
       if (joint == "torso") tracker_.observe_torso(Dialect::osceleton, sender, user, z, t);
-      observe_point(Dialect::osceleton, sender, user, joint, x, y, z, t);
+      observe_point(Dialect::osceleton, sender, user, joint, x, y, Depth{m.real(2), z, unit}, t);
       return true;
     }
     if (m.fits("nn")) {
@@ -389,9 +394,9 @@ bool OscDecoder::handle_joint(const Message& m, const Sender& sender, std::int64
     const std::string_view joint = m.args[0].s;
     const std::string user = std::to_string(m.int32(1));
     float x = m.real(2), y = m.real(3), z = m.real(4);
-    osceleton_point(x, y, z, true);
+    const char* unit = osceleton_point(x, y, z, true);
     if (joint == "torso") tracker_.observe_torso(Dialect::osceleton, sender, user, z, t);
-    observe_point(Dialect::osceleton, sender, user, joint, x, y, z, t);
+    observe_point(Dialect::osceleton, sender, user, joint, x, y, Depth{m.real(4), z, unit}, t);
     return true;
   }
   if (m.fits("ksnnn")) {
@@ -401,7 +406,7 @@ bool OscDecoder::handle_joint(const Message& m, const Sender& sender, std::int64
     const std::string_view joint = m.args[1].s;
     const float depth = m.real(4) * kMmToM;
     if (joint == "torso") tracker_.observe_torso(Dialect::nuitrack, sender, user, depth, t);
-    observe_point(Dialect::nuitrack, sender, user, joint, m.real(2), m.real(3), depth, t);
+    observe_point(Dialect::nuitrack, sender, user, joint, m.real(2), m.real(3), Depth{m.real(4), depth, "mm"}, t);
     return true;
   }
   if (m.fits("snn")) {
@@ -477,7 +482,7 @@ bool OscDecoder::handle_osceleton2(const Message& m, const Sender& sender, std::
     const std::string user = std::to_string(m.int32(1)) + "." + std::to_string(m.int32(2));
     const float depth = m.real(5) * kMmToM;
     if (joint == "torso") tracker_.observe_torso(Dialect::osceleton2, sender, user, depth, t);
-    observe_point(Dialect::osceleton2, sender, user, joint, m.real(3), m.real(4), depth, t);
+    observe_point(Dialect::osceleton2, sender, user, joint, m.real(3), m.real(4), Depth{m.real(5), depth, "mm"}, t);
     return true;
   }
   if (m.address == "/osceleton2/hand") {
@@ -489,7 +494,7 @@ bool OscDecoder::handle_osceleton2(const Message& m, const Sender& sender, std::
     if (!confident(m.real(6))) return true;
     const std::string user = std::to_string(m.int32(0)) + "." + std::to_string(m.int32(1));
     observe_point(Dialect::osceleton2, sender, user, m.int32(2) == 1 ? "hand_left" : "hand_right", m.real(3), m.real(4),
-                  m.real(5) * kMmToM, t);
+                  Depth{m.real(5), m.real(5) * kMmToM, "mm"}, t);
     return true;
   }
   if (m.address == "/osceleton2/face_rotation" || m.address == "/osceleton2/face_property") return true;
@@ -536,7 +541,7 @@ bool OscDecoder::handle_bodies(const Message& m, const Sender& sender, std::int6
     const std::string_view name = kAzureJoints[static_cast<std::size_t>(id)];
     const float depth = m.real(2) * kMmToM;
     if (name == torso_joint(Dialect::azure)) tracker_.observe_torso(Dialect::azure, sender, body, depth, t);
-    observe_point(Dialect::azure, sender, body, name, m.real(0), m.real(1), depth, t);
+    observe_point(Dialect::azure, sender, body, name, m.real(0), m.real(1), Depth{m.real(2), depth, "mm"}, t);
     return true;
   }
   const bool with_state = m.fits("nnns");
@@ -544,7 +549,7 @@ bool OscDecoder::handle_bodies(const Message& m, const Sender& sender, std::int6
   if (with_state && m.args[3].s == "NotTracked") return true;
   const float depth = m.real(2) * kKinectV2DepthToM;
   if (joint == "SpineMid") tracker_.observe_torso(Dialect::kinectv2, sender, body, depth, t);
-  observe_point(Dialect::kinectv2, sender, body, joint, m.real(0), m.real(1), depth, t);
+  observe_point(Dialect::kinectv2, sender, body, joint, m.real(0), m.real(1), Depth{m.real(2), depth, "m"}, t);
   return true;
 }
 
@@ -715,7 +720,7 @@ bool OscDecoder::handle_nimate(const Message& m, const Sender& sender, std::int6
   // Metres, Y up; the depth is the distance along z, whichever way NI mate points it.
   const float depth = std::fabs(m.real(2));
   if (*joint == torso_joint(Dialect::nimate)) tracker_.observe_torso(Dialect::nimate, sender, user, depth, t);
-  observe_point(Dialect::nimate, sender, user, *joint, m.real(0), m.real(1), depth, t);
+  observe_point(Dialect::nimate, sender, user, *joint, m.real(0), m.real(1), Depth{m.real(2), depth, "m"}, t);
   return true;
 }
 

@@ -1,5 +1,5 @@
-add_executable(curtain_app_tests latency_histogram_test.cpp logger_test.cpp recording_test.cpp refusal_log_test.cpp
-                                 runtime_test.cpp thread_pool_test.cpp timeline_test.cpp)
+add_executable(curtain_app_tests frame_times_test.cpp latency_histogram_test.cpp logger_test.cpp recording_test.cpp
+                                 refusal_log_test.cpp runtime_test.cpp thread_pool_test.cpp timeline_test.cpp)
 # temp_dir() from the test support: a directory that no earlier process with this pid left files in.
 target_link_libraries(curtain_app_tests PRIVATE curtain_runtime curtain_pcap curtain_test_images curtain_test_support GTest::gtest_main)
 curtain_warnings(curtain_app_tests)
@@ -76,6 +76,19 @@ add_dependencies(curtain_sweep_tests curtain)
 curtain_warnings(curtain_sweep_tests)
 gtest_discover_tests(curtain_sweep_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 240)
 
+# curtain monitor's lines: the decoder into MonitorPrinter, in process.
+add_executable(curtain_monitor_printer_tests monitor_printer_test.cpp)
+target_link_libraries(curtain_monitor_printer_tests PRIVATE curtain_monitor_printer curtain_osc_encode curtain_test_support
+                      GTest::gtest_main)
+curtain_warnings(curtain_monitor_printer_tests)
+gtest_discover_tests(curtain_monitor_printer_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+# The sweep's report (stage table, CSV, recommendation) on hand-made results, in process.
+add_executable(curtain_sweep_report_tests sweep_report_test.cpp)
+target_link_libraries(curtain_sweep_report_tests PRIVATE curtain_sweep curtain_test_support GTest::gtest_main)
+curtain_warnings(curtain_sweep_report_tests)
+gtest_discover_tests(curtain_sweep_report_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
 # curtain sweep --horizon: every window restarts from the reference (in process, no clock).
 add_executable(curtain_sweep_horizon_tests sweep_horizon_test.cpp)
 target_link_libraries(curtain_sweep_horizon_tests PRIVATE curtain_sweep GTest::gtest_main)
@@ -86,13 +99,22 @@ gtest_discover_tests(curtain_sweep_horizon_tests TEST_PREFIX "app." DISCOVERY_TI
 if(TARGET curtain_render)
   add_executable(curtain_window_e2e_tests window_e2e_test.cpp)
   # stb_image: the fullscreen tests read the screenshot's pixels.
-  target_link_libraries(curtain_window_e2e_tests PRIVATE curtain_test_support PkgConfig::STB GTest::gtest_main)
+  target_link_libraries(curtain_window_e2e_tests PRIVATE curtain_test_window PkgConfig::STB GTest::gtest_main)
   target_compile_definitions(curtain_window_e2e_tests PRIVATE
     CURTAIN_MOUSE_DRAG_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/mouse_drag.sh")
   add_dependencies(curtain_window_e2e_tests curtain)
   curtain_warnings(curtain_window_e2e_tests)
   gtest_discover_tests(curtain_window_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
-  curtain_test_labels(curtain_window_e2e_tests e2e threads)
+  curtain_test_labels(curtain_window_e2e_tests e2e threads window)
+
+  # What a technician touches, as a person does it (xdotool, one motion a frame, under
+  # openbox): the panel's sliders, title bar and typed values, the HUD, the overlay's labels.
+  add_executable(curtain_technician_window_tests technician_window_test.cpp)
+  target_link_libraries(curtain_technician_window_tests PRIVATE curtain_test_window GTest::gtest_main)
+  add_dependencies(curtain_technician_window_tests curtain)
+  curtain_warnings(curtain_technician_window_tests)
+  gtest_discover_tests(curtain_technician_window_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+  curtain_test_labels(curtain_technician_window_tests e2e threads window)
 
   # The raw-input overlay and calibrate's targets, read back from a real window's screenshot.
   add_executable(curtain_input_overlay_window_tests input_overlay_window_test.cpp)
@@ -100,7 +122,7 @@ if(TARGET curtain_render)
   add_dependencies(curtain_input_overlay_window_tests curtain)
   curtain_warnings(curtain_input_overlay_window_tests)
   gtest_discover_tests(curtain_input_overlay_window_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
-  curtain_test_labels(curtain_input_overlay_window_tests e2e threads)
+  curtain_test_labels(curtain_input_overlay_window_tests e2e threads window)
 endif()
 
 # A hostile neighbour on the LAN: malformed, forged and flooding datagrams, corrupt
@@ -109,13 +131,10 @@ add_executable(curtain_hostile_tests hostile_image_test.cpp hostile_input_test.c
 target_link_libraries(curtain_hostile_tests PRIVATE curtain_test_images curtain_test_support curtain_pcap GTest::gtest_main)
 add_dependencies(curtain_hostile_tests curtain)
 curtain_warnings(curtain_hostile_tests)
-# Under TSan the floods need both cores to be read as fast as they are sent (the status
-# replies during an alive-list flood went unanswered beside another test): one at a time.
-if(CURTAIN_TSAN)
-  set(hostile_serial RUN_SERIAL TRUE)
-endif()
-gtest_discover_tests(curtain_hostile_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240 ${hostile_serial})
-curtain_test_labels(curtain_hostile_tests e2e threads)
+# Label `hostile`: under TSan (tools/test) the floods run one at a time, since they need
+# both cores to be read as fast as they are sent.
+gtest_discover_tests(curtain_hostile_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+curtain_test_labels(curtain_hostile_tests e2e threads hostile)
 
 # curtain calibrate (from a recording, and live from python3-liblo) and curtain monitor
 # (its JSON lines against the transform): a synthetic visitor with a real still hand's
