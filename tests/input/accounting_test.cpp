@@ -291,9 +291,11 @@ std::vector<std::string> entered_ids(const DecodeRecorder& rec) {
   std::vector<std::string> ids;
   for (const SourceEvent& e : rec.events) {
     if (!e.entered) continue;
-    const std::size_t joint = e.id.rfind(':');
-    const std::size_t id = e.id.rfind(':', joint - 1);
-    ids.push_back(e.id.substr(id + 1, joint - id - 1));
+    // dialect:address:port:user[:joint]: the user is the fourth part.
+    std::size_t at = 0;
+    for (int part = 0; part < 3; ++part) at = e.id.find(':', at) + 1;
+    const std::size_t end = e.id.find(':', at);
+    ids.push_back(e.id.substr(at, end == std::string::npos ? std::string::npos : end - at));
   }
   return ids;
 }
@@ -326,6 +328,20 @@ TEST(NameAccounting, AnIdCapturedFromACustomAddressIsCutLikeEveryOtherId) {
       2);
   ASSERT_FALSE(h.rec.events.empty());
   EXPECT_EQ(h.rec.events.back().id.substr(h.rec.events.back().id.rfind(':') + 1), std::string(64, 'a'));
+}
+
+// A source without a joint (/curtain/pointer) is named up to its id: its enter and leave
+// events carry the same id, ending in the pointer's own, not in an empty joint's ':'.
+TEST(NameAccounting, APointerWithoutAJointIsNamedByItsIdInItsEnterAndLeave) {
+  Harness h;
+  h.feed(osc([](auto& p) { p << osc::BeginMessage("/curtain/pointer") << "hand" << 0.5f << 0.5f << osc::EndMessage; }));
+  h.input.expire(60'000'000'000);
+  ASSERT_EQ(h.rec.events.size(), 2u);
+  EXPECT_TRUE(h.rec.events[0].entered);
+  EXPECT_FALSE(h.rec.events[1].entered);
+  for (const SourceEvent& e : h.rec.events) {
+    EXPECT_EQ(e.id, "pointer:127.0.0.1:40000:hand") << (e.entered ? "enter" : "leave");
+  }
 }
 
 TEST(NameAccounting, EveryIdFromOutsideIsCutToSixtyFourBytes) {

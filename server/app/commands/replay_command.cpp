@@ -109,7 +109,7 @@ double replay_to(ReplaySession& session, std::int64_t end_ns, bool paced, util::
 int finish_replay(const ReplayOptions& o, ReplaySession& session, double wall, util::Logger& log) {
   Runtime& runtime = session.runtime();
   runtime.handoff().expire(runtime.sim().time_ns());
-  for (const std::string& line : runtime.handoff().take_unrecognised()) log.debug(line);
+  for (const std::string& line : runtime.handoff().take_unrecognised(runtime.sim().time_ns(), true)) log.warn(line);
   const double simulated = static_cast<double>(runtime.sim().time_ns()) * 1e-9;
   log.info(util::format_text("replayed %.2f s of sim time in %.3f s (%.1fx real time)", simulated, wall,
                              wall > 0 ? simulated / wall : 0.0));

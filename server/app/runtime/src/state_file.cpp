@@ -10,10 +10,12 @@ namespace curtain::app {
 
 namespace {
 
-void per_dialect(util::JsonWriter& j, std::string_view name, const std::array<std::uint64_t, input::kDialectCount>& v) {
+void per_dialect(util::JsonWriter& j, std::string_view name, const std::array<std::uint64_t, input::kDialectCount>& v,
+                 const std::uint64_t* control = nullptr) {
   j.key(name).begin_object();
   for (std::size_t d = 0; d < input::kDialectCount; ++d)
     j.field(input::dialect_name(static_cast<input::Dialect>(d)), v[d]);
+  if (control) j.field("control", *control);  // curtain's own /curtain/ addresses
   j.end_object();
 }
 
@@ -60,7 +62,7 @@ void osc_object(util::JsonWriter& j, const input::OscCounters& osc) {
   j.field("control", osc.control);
   j.field("out_of_range", osc.out_of_range);
   j.field("kernel_dropped", osc.kernel_dropped);
-  per_dialect(j, "unknown_by_dialect", osc.unknown_by_dialect);
+  per_dialect(j, "unknown_by_dialect", osc.unknown_by_dialect, &osc.unknown_control);
   j.end_object();
 }
 
@@ -94,6 +96,7 @@ void run_fields(util::JsonWriter& j, const RunState& s) {
   j.field("asleep", sim.asleep());
   j.field("gravity_enabled", sim.def().step.gravity_enabled);
   j.field("samples_applied", sim.counters().samples_applied);
+  j.field("samples_ended", sim.counters().samples_ended);
   j.field("samples_rejected", sim.counters().samples_rejected);
   j.field("abandoned_substeps", sim.counters().abandoned_substeps);
   j.field("wall_time_s", s.wall_time_s);
