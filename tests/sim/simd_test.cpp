@@ -156,6 +156,41 @@ bool relax_rule(float* ax, float* ay, const float* aw, float* bx, float* by, con
   return broke;
 }
 
+// The approximate rule (LinkSolve::approximate, Jakobsen's): no square root; k.rest and
+// k.tear_distance hold the squares of the rest length and the tear distance.
+bool relax_approximate_rule(float* ax, float* ay, const float* aw, float* bx, float* by, const float* bw,
+                            LinkFlag* alive, int n, const RelaxConstants& k, bool tear, bool weighted) {
+  bool broke = false;
+  for (int i = 0; i < n; ++i) {
+    const float dx = ax[i] - bx[i];
+    const float dy = ay[i] - by[i];
+    const float length2 = dx * dx + dy * dy;
+    LinkFlag live = alive[i];
+    if (tear) {
+      const bool breaks = live != 0.0f && length2 > k.tear_distance;
+      if (breaks) {
+        alive[i] = kJustTorn;
+        broke = true;
+      }
+      live = breaks ? 0.0f : live;
+    }
+    const float wa = weighted ? aw[i] : 1.0f;
+    const float wb = weighted ? bw[i] : 1.0f;
+    const float denom = (length2 + k.rest) * (wa + wb);
+    const bool solve = live != 0.0f && denom > 0.0f && length2 > 0.0f;
+    const float f = solve ? (k.rest - length2) / denom * k.stiffness : 0.0f;
+    const float fa = wa * f;
+    const float fb = wb * f;
+    const float nax = ax[i] + dx * fa, nay = ay[i] + dy * fa;
+    const float nbx = bx[i] - dx * fb, nby = by[i] - dy * fb;
+    ax[i] = wa > 0.0f ? nax : ax[i];
+    ay[i] = wa > 0.0f ? nay : ay[i];
+    bx[i] = wb > 0.0f ? nbx : bx[i];
+    by[i] = wb > 0.0f ? nby : by[i];
+  }
+  return broke;
+}
+
 struct LinkArrays {
   std::vector<float> ax, ay, aw, bx, by, bw, alive;
   LinkRun run(int offset, int n, bool weighted) {
@@ -233,10 +268,16 @@ LinkArrays links(int size, bool weighted, std::uint32_t seed) {
   return a;
 }
 
-void expect_relax_matches_rule(const Kernels& kernels, bool tear, bool weighted) {
-  const RelaxConstants k{5.0f, 0.8f, 50.0f};
-  auto* const kernel = tear ? (weighted ? kernels.relax_tear_weighted : kernels.relax_tear)
-                            : (weighted ? kernels.relax_weighted : kernels.relax);
+void expect_relax_matches_rule(const Kernels& kernels, bool tear, bool weighted, bool approximate = false) {
+  // The approximate kernels take the squares of the rest length and the tear distance.
+  const RelaxConstants k = approximate ? RelaxConstants{25.0f, 0.8f, 2500.0f} : RelaxConstants{5.0f, 0.8f, 50.0f};
+  auto* const exact = tear ? (weighted ? kernels.relax_tear_weighted : kernels.relax_tear)
+                           : (weighted ? kernels.relax_weighted : kernels.relax);
+  auto* const approximated = tear
+                                 ? (weighted ? kernels.relax_approximate_tear_weighted : kernels.relax_approximate_tear)
+                                 : (weighted ? kernels.relax_approximate_weighted : kernels.relax_approximate);
+  auto* const kernel = approximate ? approximated : exact;
+  auto* const rule = approximate ? relax_approximate_rule : relax_rule;
   for (const int n : kRunLengths) {
     for (int offset = 0; offset < kOffsets; ++offset) {
       SCOPED_TRACE("n = " + std::to_string(n) + ", offset " + std::to_string(offset));
@@ -245,7 +286,7 @@ void expect_relax_matches_rule(const Kernels& kernels, bool tear, bool weighted)
       LinkArrays want = got;
       const bool got_broke = kernel(got.run(offset, n, weighted), k);
       const LinkRun w = want.run(offset, n, weighted);
-      const bool want_broke = relax_rule(w.ax, w.ay, w.aw, w.bx, w.by, w.bw, w.alive, n, k, tear, weighted);
+      const bool want_broke = rule(w.ax, w.ay, w.aw, w.bx, w.by, w.bw, w.alive, n, k, tear, weighted);
       EXPECT_EQ(got_broke, want_broke);
       // The arrays past the run (and before it) must be untouched: compared whole.
       EXPECT_TRUE(same_arrays(got.ax, want.ax, "ax"));
@@ -261,6 +302,32 @@ TEST_P(Kernel, RelaxMatchesTheRule) { expect_relax_matches_rule(k(), false, fals
 TEST_P(Kernel, RelaxWeightedMatchesTheRule) { expect_relax_matches_rule(k(), false, true); }
 TEST_P(Kernel, RelaxWithTearTestMatchesTheRule) { expect_relax_matches_rule(k(), true, false); }
 TEST_P(Kernel, RelaxWeightedWithTearTestMatchesTheRule) { expect_relax_matches_rule(k(), true, true); }
+TEST_P(Kernel, ApproximateRelaxMatchesItsRule) { expect_relax_matches_rule(k(), false, false, true); }
+TEST_P(Kernel, ApproximateRelaxWeightedMatchesItsRule) { expect_relax_matches_rule(k(), false, true, true); }
+TEST_P(Kernel, ApproximateRelaxWithTearTestMatchesItsRule) { expect_relax_matches_rule(k(), true, false, true); }
+TEST_P(Kernel, ApproximateRelaxWeightedWithTearTestMatchesItsRule) { expect_relax_matches_rule(k(), true, true, true); }
+
+// The approximate solve changes what the rule does, not only its bits: a link brought
+// towards its rest length without a square root. At rest nothing moves; a link stretched
+// to twice its length is pulled by (r² - 4r²)/(5r²) = -0.6 of its vector over both ends
+// (the exact rule: -0.5); repeated passes bring it to rest.
+TEST_P(Kernel, ApproximateSolveComesToRestAtTheRestLength) {
+  std::vector<float> ax = {0.0f, 0.0f}, ay = {0.0f, 0.0f}, bx = {5.0f, 10.0f}, by = {0.0f, 0.0f}, alive = {1.0f, 1.0f};
+  const LinkRun run{ax.data(), ay.data(), nullptr, bx.data(), by.data(), nullptr, alive.data(), 2};
+  const RelaxConstants squared{25.0f, 1.0f, 2500.0f};
+  k().relax_approximate(run, squared);
+  EXPECT_EQ(ax[0], 0.0f) << "a link at rest does not move";
+  EXPECT_EQ(bx[0], 5.0f);
+  EXPECT_FLOAT_EQ(bx[1] - ax[1], 4.0f) << "10 px pulled by 0.6 of itself: 4 px";
+  for (int pass = 0; pass < 20; ++pass) k().relax_approximate(run, squared);
+  EXPECT_NEAR(bx[1] - ax[1], 5.0f, 1e-5f);
+  // A zero-length link is skipped, as by the exact rule: no direction to push along.
+  std::vector<float> zx = {3.0f}, zy = {4.0f}, zbx = {3.0f}, zby = {4.0f}, zalive = {1.0f};
+  const LinkRun zero{zx.data(), zy.data(), nullptr, zbx.data(), zby.data(), nullptr, zalive.data(), 1};
+  k().relax_approximate(zero, squared);
+  EXPECT_EQ(zx[0], 3.0f);
+  EXPECT_EQ(zbx[0], 3.0f);
+}
 
 TEST_P(Kernel, ASubnormalLengthIsCorrectedNotFlushedToZero) {
   // dx = 1e-20: dx² = 1e-40 is subnormal. Without flush-to-zero d is about 1e-20 (the
@@ -575,7 +642,8 @@ struct Grid {
 
 // Hands pushing and a tearing pointer across the cloth, links that tear by stretching,
 // pins on both edges every third column (the weighted kernels), bounds: 40 substeps.
-std::uint64_t scene_hash(Grid grid, SimdTarget target, Executor& executor, std::uint64_t* tears = nullptr) {
+std::uint64_t scene_hash(Grid grid, SimdTarget target, Executor& executor, std::uint64_t* tears = nullptr,
+                         LinkSolve solve = LinkSolve::exact) {
   SimDef def = default_scene();
   def.cloth.columns = grid.columns;
   def.cloth.rows = grid.rows;
@@ -585,6 +653,7 @@ std::uint64_t scene_hash(Grid grid, SimdTarget target, Executor& executor, std::
   def.world.height = std::max(480.0f, 5.0f * static_cast<float>(grid.rows) + 100.0f);
   def.tear.distance = 12.0f;
   def.step.simd = target;
+  def.step.link_solve = solve;
   Simulation sim(def, 4);
   const float left = sim.cloth().rest_x[0], right = sim.cloth().rest_x[sim.cloth().slot(0, grid.columns - 1)];
   const float top = sim.cloth().rest_y[0], bottom = sim.cloth().rest_y[sim.cloth().slot(grid.rows - 1, 0)];
@@ -605,21 +674,21 @@ INSTANTIATE_TEST_SUITE_P(Available, Scene, ::testing::ValuesIn(available_simd_ta
 // The scalar reference on one task against this target on one task, on real threads
 // and, unless `wide` (the wavefront's grids, where Determinism.SplitWork already splits
 // every way), on split tasks.
-void expect_scalar_references_hash(Grid g, SimdTarget target, bool wide = false) {
+void expect_scalar_references_hash(Grid g, SimdTarget target, bool wide = false, LinkSolve solve = LinkSolve::exact) {
   SCOPED_TRACE(std::to_string(g.columns) + "x" + std::to_string(g.rows));
   InlineExecutor one;
   std::uint64_t tears = 0;
-  const std::uint64_t reference = scene_hash(g, SimdTarget::scalar, one, &tears);
+  const std::uint64_t reference = scene_hash(g, SimdTarget::scalar, one, &tears, solve);
   if (g.columns * g.rows >= 1000) {
     EXPECT_GT(tears, 0u) << "the scene must tear";
   }
-  EXPECT_EQ(scene_hash(g, target, one), reference);
+  EXPECT_EQ(scene_hash(g, target, one, nullptr, solve), reference);
   ThreadsExecutor threads(2);
-  EXPECT_EQ(scene_hash(g, target, threads), reference);
+  EXPECT_EQ(scene_hash(g, target, threads, nullptr, solve), reference);
   if (wide) return;
   SplitExecutor three(3), seven(7);
-  EXPECT_EQ(scene_hash(g, target, three), reference);
-  EXPECT_EQ(scene_hash(g, target, seven), reference);
+  EXPECT_EQ(scene_hash(g, target, three, nullptr, solve), reference);
+  EXPECT_EQ(scene_hash(g, target, seven, nullptr, solve), reference);
 }
 
 // The set-by-set pass (81×57) and grids narrower than one vector (2, 3 and 5 columns) or
@@ -633,6 +702,18 @@ TEST_P(Scene, SameHashAsTheScalarReferenceForAnyThreadCount) {
 // The wavefront pass (more than 32,768 particles; odd columns and rows).
 TEST_P(Scene, WavefrontGridsGiveTheScalarReferencesHash) {
   expect_scalar_references_hash(Grid{181, 199}, GetParam(), true);
+}
+
+// The approximate link solve keeps the rule: the same bits on every target and for any
+// split, set by set and as a wavefront; and it is a different rule from the exact one.
+TEST_P(Scene, TheApproximateSolveGivesTheScalarReferencesHashToo) {
+  for (const Grid g : {Grid{81, 57}, Grid{3, 9}, Grid{17, 3}}) {
+    expect_scalar_references_hash(g, GetParam(), false, LinkSolve::approximate);
+  }
+  expect_scalar_references_hash(Grid{181, 199}, GetParam(), true, LinkSolve::approximate);
+  InlineExecutor one;
+  EXPECT_NE(scene_hash(Grid{81, 57}, GetParam(), one, nullptr, LinkSolve::approximate),
+            scene_hash(Grid{81, 57}, GetParam(), one));
 }
 
 }  // namespace

@@ -38,6 +38,7 @@ sim::SimDef bench_scene(const BenchOptions& o) {
   def.tear.enabled = true;
   def.tear.distance = 50.0f;
   def.step.simd = o.simd;
+  def.step.link_solve = o.link_solve;
   return def;
 }
 
@@ -135,13 +136,14 @@ int run_bench(const BenchOptions& o) {
   const double ns_per_step = blocks[2];
   std::printf("curtain,%d,%d,%d,%d,%.1f,%.3f\n", o.width, o.height, o.iterations, steps, ns_per_step,
               ns_per_step / (static_cast<double>(links) * o.iterations));
-  std::fprintf(stderr,
-               "# curtain %dx%d K=%d threads=%d pointers=%d simd=%s: links %lld -> %zu live (tears %llu), "
-               "steps run %lld, blocks ns/step min %.0f max %.0f\n",
-               o.width, o.height, o.iterations, o.threads, o.pointers,
-               sim::simd_target_name(simulation.simd_target()).data(), links, simulation.cloth().links_alive(),
-               static_cast<unsigned long long>(simulation.counters().tears_total),
-               static_cast<long long>(simulation.counters().substeps), blocks.front(), blocks.back());
+  std::fprintf(
+      stderr,
+      "# curtain %dx%d K=%d threads=%d pointers=%d simd=%s link_solve=%s: links %lld -> %zu live (tears %llu), "
+      "steps run %lld, blocks ns/step min %.0f max %.0f\n",
+      o.width, o.height, o.iterations, o.threads, o.pointers, sim::simd_target_name(simulation.simd_target()).data(),
+      o.link_solve == sim::LinkSolve::approximate ? "approximate" : "exact", links, simulation.cloth().links_alive(),
+      static_cast<unsigned long long>(simulation.counters().tears_total),
+      static_cast<long long>(simulation.counters().substeps), blocks.front(), blocks.back());
   return 0;
 }
 
@@ -151,6 +153,7 @@ Command add_bench_command(CLI::App& cli) {
     std::string grid = "256x256";
     std::string simd = "auto";
     bool list_simd = false;
+    std::string link_solve = "exact";
   };
   auto extra = std::make_shared<Extra>();
   CLI::App* cmd = cli.add_subcommand(
@@ -168,6 +171,9 @@ Command add_bench_command(CLI::App& cli) {
       ->check(CLI::IsMember(simd_names))
       ->type_name("TARGET");
   cmd->add_flag("--list-simd", extra->list_simd, "print the vector targets this CPU runs, best first, and exit");
+  cmd->add_option("--link-solve", extra->link_solve, "how a pass solves a link: exact or approximate (sim.link_solve)")
+      ->check(CLI::IsMember({"exact", "approximate"}))
+      ->type_name("SOLVE");
   return Command{cmd, [o, extra](util::Logger& log, util::SignalWatch*) {
                    if (!parse_grid(extra->grid, o->width, o->height)) {
                      log.error("curtain bench: --grid must be WxH with 2..4096 each, got '" + extra->grid + "'");
@@ -175,6 +181,8 @@ Command add_bench_command(CLI::App& cli) {
                    }
                    if (extra->list_simd) return list_simd_targets();
                    o->simd = *sim::parse_simd_target(extra->simd);
+                   o->link_solve =
+                       extra->link_solve == "approximate" ? sim::LinkSolve::approximate : sim::LinkSolve::exact;
                    return run_bench(*o);
                  }};
 }

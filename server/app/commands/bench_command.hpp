@@ -14,6 +14,7 @@ struct BenchOptions {
   int threads = 1;
   int pointers = 0;  // hands moving over the cloth on a fixed schedule (influence only)
   sim::SimdTarget simd = sim::SimdTarget::automatic;  // the kernels' target (--simd)
+  sim::LinkSolve link_solve = sim::LinkSolve::exact;  // --link-solve
 };
 
 // `curtain bench`: the peers' schedule (docs/architecture.md, Measuring: bench and sweep).

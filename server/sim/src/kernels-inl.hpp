@@ -253,6 +253,16 @@ std::uint32_t integrate(const ParticleArrays& p_in, int begin, int end, const In
 
 // ---- relax ---------------------------------------------------------------------------
 
+// d from l² = dx·dx + dy·dy: its square root, or l² itself for the approximate solve.
+template <bool Approximate, class V>
+HWY_INLINE V length_or_square(V length2) {
+  if constexpr (Approximate) {
+    return length2;
+  } else {
+    return hn::Sqrt(length2);
+  }
+}
+
 // One block of links i.. (see Kernels::relax):
 //   dx = ax - bx; dy = ay - by; d = sqrt(dx·dx + dy·dy)
 //   Tear: breaks = live != 0 && d > tear_distance; a breaking link's flag becomes
@@ -261,7 +271,12 @@ std::uint32_t integrate(const ParticleArrays& p_in, int begin, int end, const In
 //   f = solve ? (rest - d) / denom · stiffness : 0; fa = wa·f; fb = wb·f
 //   a += d·fa and b -= d·fb for each end with w > 0; the other end keeps its bits.
 // Unweighted, wa = wb = 1: 1·f and d·(1 + 1) are f and d·2 exactly, so the same bits.
-template <bool Tear, bool Weighted, class D, class Memory>
+// Approximate (Jakobsen's, LinkSolve::approximate), with rest and tear_distance holding
+// their squares r² and t²: d above is l² = dx·dx + dy·dy itself (no root), so the tear
+// test is l² > t², and denom = (l² + r²)·(wa + wb); solve also needs l² > 0 (the exact
+// rule's d = 0 skip, which denom > 0 no longer implies); f = (r² - l²) / denom ·
+// stiffness. The rest is the same.
+template <bool Tear, bool Weighted, bool Approximate, class D, class Memory>
 HWY_INLINE bool relax_block(D d, const Memory& memory, const LinkRun& run, const RelaxConstants& k, std::size_t i) {
   const auto zero = hn::Zero(d);
   const auto one = hn::Set(d, 1.0f);
@@ -271,7 +286,7 @@ HWY_INLINE bool relax_block(D d, const Memory& memory, const LinkRun& run, const
   const auto by = memory.load(d, run.by + i);
   const auto dx = hn::Sub(ax, bx);
   const auto dy = hn::Sub(ay, by);
-  const auto dist = hn::Sqrt(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)));
+  const auto dist = length_or_square<Approximate>(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)));
   auto live = memory.load(d, run.alive + i);
   bool broke = false;
   if constexpr (Tear) {
@@ -288,8 +303,10 @@ HWY_INLINE bool relax_block(D d, const Memory& memory, const LinkRun& run, const
     wb = memory.load(d, run.bw + i);
     weight_sum = hn::Add(wa, wb);
   }
-  const auto denom = hn::Mul(dist, weight_sum);
-  const auto solve = hn::And(hn::Ne(live, zero), hn::Gt(denom, zero));
+  auto denom = hn::Mul(dist, weight_sum);
+  if constexpr (Approximate) denom = hn::Mul(hn::Add(dist, hn::Set(d, k.rest)), weight_sum);
+  auto solve = hn::And(hn::Ne(live, zero), hn::Gt(denom, zero));
+  if constexpr (Approximate) solve = hn::And(solve, hn::Gt(dist, zero));
   const auto f = hn::IfThenElseZero(
       solve,
       hn::Mul(hn::Div(hn::Sub(hn::Set(d, k.rest), dist), hn::IfThenElse(solve, denom, one)), hn::Set(d, k.stiffness)));
@@ -318,13 +335,13 @@ HWY_INLINE bool relax_block(D d, const Memory& memory, const LinkRun& run, const
   return broke;
 }
 
-template <bool Tear, bool Weighted>
+template <bool Tear, bool Weighted, bool Approximate = false>
 bool relax_links(const LinkRun& run_in, const RelaxConstants& k_in) {
   const LinkRun run = run_in;
   const RelaxConstants k = k_in;
   bool broke = false;
   for_lanes(0, run.n, [&](auto d, const auto& memory, std::size_t i) {
-    broke |= relax_block<Tear, Weighted>(d, memory, run, k, i);
+    broke |= relax_block<Tear, Weighted, Approximate>(d, memory, run, k, i);
   });
   return broke;
 }
@@ -401,6 +418,10 @@ constexpr Kernels kTable{
     &relax_links<false, true>,
     &relax_links<true, false>,
     &relax_links<true, true>,
+    &relax_links<false, false, true>,
+    &relax_links<false, true, true>,
+    &relax_links<true, false, true>,
+    &relax_links<true, true, true>,
     &bounds,
     &influence,
     &influence_smooth,

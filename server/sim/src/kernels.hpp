@@ -49,6 +49,8 @@ struct LinkRun {
   int n;
 };
 
+// For the approximate kernels (LinkSolve::approximate) rest and tear_distance hold the
+// squares of the rest length and of the tear distance, rest·rest and t·t in float.
 struct RelaxConstants {
   float rest, stiffness, tear_distance;
 };
@@ -84,6 +86,13 @@ struct Kernels {
   bool (*relax_weighted)(const LinkRun& run, const RelaxConstants& k);
   bool (*relax_tear)(const LinkRun& run, const RelaxConstants& k);
   bool (*relax_tear_weighted)(const LinkRun& run, const RelaxConstants& k);
+  // The same four with LinkSolve::approximate: no square root. With l² = dx² + dy² the
+  // tear test is l² > t² and the factor (r² - l²) / ((l² + r²)·(wa + wb))·stiffness; a
+  // link of length 0 is skipped as in the exact rule.
+  bool (*relax_approximate)(const LinkRun& run, const RelaxConstants& k);
+  bool (*relax_approximate_weighted)(const LinkRun& run, const RelaxConstants& k);
+  bool (*relax_approximate_tear)(const LinkRun& run, const RelaxConstants& k);
+  bool (*relax_approximate_tear_weighted)(const LinkRun& run, const RelaxConstants& k);
   // Reflects free particles of [begin, end) outside the walls back inside, then clamps;
   // stores only those that were outside.
   void (*bounds)(const ParticleArrays& p, int begin, int end, const Walls& walls);

@@ -33,6 +33,9 @@ StepConstants StepConstants::from(const SimDef& def) {
   k.stiffness = def.cloth.stiffness;
   k.tear = def.tear.enabled && std::isfinite(def.tear.distance);
   k.tear_distance = def.tear.distance;
+  k.link_solve = def.step.link_solve;
+  k.rest2 = k.rest * k.rest;
+  k.tear_distance2 = k.tear_distance * k.tear_distance;
   k.bounds = def.world.bounds;
   k.lo_x = def.world.margin;
   k.hi_x = def.world.width - def.world.margin;
@@ -441,8 +444,17 @@ template <bool Tear>
 bool relax_run(Cloth& c, std::size_t a0, std::size_t b0, LinkFlag* alive, int n, bool weighted,
                const StepConstants& k) {
   if (n <= 0) return false;
-  const RelaxConstants rk{k.rest, k.stiffness, k.tear_distance};
   const Kernels& kernels = *k.kernels;
+  if (k.link_solve == LinkSolve::approximate) {
+    const RelaxConstants rk{k.rest2, k.stiffness, k.tear_distance2};
+    if (weighted) {
+      const LinkRun run{&c.x[a0], &c.y[a0], &c.inv_mass[a0], &c.x[b0], &c.y[b0], &c.inv_mass[b0], alive, n};
+      return Tear ? kernels.relax_approximate_tear_weighted(run, rk) : kernels.relax_approximate_weighted(run, rk);
+    }
+    const LinkRun run{&c.x[a0], &c.y[a0], nullptr, &c.x[b0], &c.y[b0], nullptr, alive, n};
+    return Tear ? kernels.relax_approximate_tear(run, rk) : kernels.relax_approximate(run, rk);
+  }
+  const RelaxConstants rk{k.rest, k.stiffness, k.tear_distance};
   if (weighted) {
     const LinkRun run{&c.x[a0], &c.y[a0], &c.inv_mass[a0], &c.x[b0], &c.y[b0], &c.inv_mass[b0], alive, n};
     return Tear ? kernels.relax_tear_weighted(run, rk) : kernels.relax_weighted(run, rk);

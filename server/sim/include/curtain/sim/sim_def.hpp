@@ -101,6 +101,21 @@ enum class SimdTarget : std::uint8_t {
   sve2,       // aarch64 SVE2
 };
 
+// How a relaxation pass corrects a link towards its rest length r (sim.link_solve).
+enum class LinkSolve : std::uint8_t {
+  // Each end moves by its share of (r - d)/d of the link's vector, d = sqrt(dx² + dy²):
+  // the original's rule, one square root and one division per link.
+  exact,
+  // Jakobsen's square-root-free form ("Advanced Character Physics", 2001): d replaced by
+  // its first-order expansion around the rest length, d ≈ (d² + r²) / 2r, so (r - d)/d
+  // becomes (r² - d²)/(d² + r²). No square root; exact at d = r, so a link still comes to
+  // rest at its rest length, but a far-stretched link is pulled up to 1.21 times harder
+  // and a far-compressed one pushed apart more gently. The tear test compares d² with the
+  // squared tear distance. Cheaper per pass; what it costs in accuracy is measured by
+  // curtain sweep (docs/performance.md).
+  approximate,
+};
+
 // How a pointer's influence depends on distance and on time (pointer.profile).
 enum class InfluenceProfile : std::uint8_t {
   // The original's rule: a particle inside the radius takes the pointer's motion of this
@@ -195,6 +210,9 @@ struct StepDef {
   // forced target must be one the CPU runs (simd_target_available(); the config refuses
   // others). The state is bit-identical for every target.
   SimdTarget simd = SimdTarget::automatic;
+  // How a pass solves a link (LinkSolve). Default exact: the bits of the rule before the
+  // choice existed.
+  LinkSolve link_solve = LinkSolve::exact;
 };
 
 // Everything the cloth core needs. Built by config/ from the file and --set overrides.

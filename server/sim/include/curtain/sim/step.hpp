@@ -22,8 +22,11 @@ struct StepConstants {
   float gravity_h2;      // gravity gain per substep, px (g·h² undamped), 0 when gravity is off
   float rest;            // link rest length, px
   float stiffness;
-  bool tear;            // tear test enabled
-  float tear_distance;  // px
+  bool tear;             // tear test enabled
+  float tear_distance;   // px
+  LinkSolve link_solve;  // sim.link_solve
+  float rest2;           // rest·rest, px², for the approximate solve
+  float tear_distance2;  // tear_distance·tear_distance, px² (inf when that overflows)
   bool bounds;
   float lo_x, hi_x, lo_y, hi_y;  // reflecting walls, px
   float influence_radius2;       // px²
