@@ -198,6 +198,26 @@ Diagnostic at(const std::string& source, const toml::source_region& region, std:
                     std::move(message)};
 }
 
+// One entry of a tuple_list: an array of integers, numbers and strings; nullopt when the
+// node is anything else (its elements' kinds are checked against the key's fields later).
+std::optional<Tuple> to_tuple(const toml::node& node) {
+  const toml::array* arr = node.as_array();
+  if (!arr) return std::nullopt;
+  Tuple out;
+  for (const toml::node& e : *arr) {
+    if (auto i = e.as_integer()) {
+      out.emplace_back(i->get());
+    } else if (auto f = e.as_floating_point()) {
+      out.emplace_back(f->get());
+    } else if (auto str = e.as_string()) {
+      out.emplace_back(str->get());
+    } else {
+      return std::nullopt;
+    }
+  }
+  return out;
+}
+
 // The TOML node as a Value of the key's kind; nullopt when the TOML type cannot be one.
 std::optional<Value> to_value(const toml::node& node, const Key& key) {
   if (auto v = node.as_boolean()) return Value{v->get()};
@@ -233,6 +253,15 @@ std::optional<Value> to_value(const toml::node& node, const Key& key) {
         auto i = e.as_integer();
         if (!i) return std::nullopt;
         out.push_back(i->get());
+      }
+      return Value{out};
+    }
+    if (key.kind == Kind::tuple_list) {
+      std::vector<Tuple> out;
+      for (const toml::node& e : *arr) {
+        std::optional<Tuple> entry = to_tuple(e);
+        if (!entry) return std::nullopt;
+        out.push_back(std::move(*entry));
       }
       return Value{out};
     }
@@ -298,6 +327,18 @@ void set_from_node(const std::string& name, const toml::node& node, const std::s
   if (!key) {
     errors.push_back(at(source, key_region, unknown_key_message(name, errors)));
     return;
+  }
+  // A list of tuples is checked entry by entry first, so an error points at its entry.
+  if (const toml::array* entries = node.as_array(); entries && key->kind == Kind::tuple_list) {
+    for (std::size_t i = 0; i < entries->size(); ++i) {
+      const toml::node& entry = *entries->get(i);
+      std::optional<Tuple> tuple = to_tuple(entry);
+      const std::string problem = tuple ? validate_tuple(*key, *tuple) : "expected an array such as [15, 3]";
+      if (!problem.empty()) {
+        errors.push_back(at(source, entry.source(), name + ": entry " + std::to_string(i + 1) + ": " + problem));
+        return;
+      }
+    }
   }
   std::optional<Value> value = to_value(node, *key);
   std::string problem;

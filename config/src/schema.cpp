@@ -26,6 +26,12 @@ namespace {
 
 std::string bound_text(double v);
 std::string number_text(double v);
+std::string quote(std::string_view s);
+// One tuple as TOML: [15.0, 3, "approximate"].
+std::string tuple_text(const Tuple& t);
+// One element, or a tuple, as TOML with strings cut as echo() cuts them (for messages).
+std::string shown_scalar(const Scalar& e);
+std::string shown_tuple(const Tuple& t);
 
 // "[lo, hi]" or "(lo, hi]".
 std::string range_text(double lo, double hi, bool lo_exclusive) {
@@ -297,6 +303,71 @@ Key number_list_key(std::string name, std::string unit, std::string help, Ref re
   k.get = [ref](const Config& c) { return Value{ref(const_cast<Config&>(c))}; };
   k.set = [ref](Config& c, const Value& v) { ref(c) = std::get<std::vector<double>>(v); };
   k.check = std::move(check);
+  return k;
+}
+
+// The ladder's h as its key's unit: ms, like sim.timestep_ms.
+constexpr double kNsPerMs = 1e6;
+
+std::string link_solve_name(sim::LinkSolve solve) {
+  return solve == sim::LinkSolve::approximate ? "approximate" : "exact";
+}
+
+// One validated entry of sim.ladder as the level it stands for; an entry that gives no
+// link solve runs exact.
+QualityLevel level_of(const Tuple& t) {
+  QualityLevel level;
+  level.timestep_ns = std::llround(std::get<double>(t[0]) * kNsPerMs);
+  level.iterations = static_cast<int>(std::get<std::int64_t>(t[1]));
+  level.link_solve = t.size() > 2 && std::get<std::string>(t[2]) == "approximate" ? sim::LinkSolve::approximate
+                                                                                  : sim::LinkSolve::exact;
+  return level;
+}
+
+// sim.ladder: [[h_ms, K], ...], each entry optionally with its link solve ("exact" is
+// written back without it).
+Key ladder_key() {
+  Key k;
+  k.name = "sim.ladder";
+  k.kind = Kind::tuple_list;
+  k.help =
+      "the levels of sim.quality = \"adaptive\", from the most accurate to the cheapest, each on the cloth's Pareto "
+      "front (`curtain sweep --ladder F` writes them); level 0 is where it starts";
+  const sim::ValueRange h = sim::StepDef::timestep_ms_range, passes = sim::StepDef::iterations_range;
+  k.fields = {TupleField{"h", Kind::number, "ms", h.min, h.max, {}},
+              TupleField{"K", Kind::integer, "", passes.min, passes.max, {}},
+              TupleField{"link solve", Kind::choice, "", 0, 0, {"exact", "approximate"}}};
+  k.required_fields = 2;
+  k.max_entries = QualityDef::kMaxLevels;
+  k.get = [](const Config& c) {
+    std::vector<Tuple> out;
+    for (const QualityLevel& level : c.quality.ladder) {
+      Tuple t{Scalar{static_cast<double>(level.timestep_ns) / kNsPerMs},
+              Scalar{static_cast<std::int64_t>(level.iterations)}};
+      if (level.link_solve != sim::LinkSolve::exact) t.emplace_back(link_solve_name(level.link_solve));
+      out.push_back(std::move(t));
+    }
+    return Value{out};
+  };
+  k.set = [](Config& c, const Value& v) {
+    c.quality.ladder.clear();
+    for (const Tuple& t : std::get<std::vector<Tuple>>(v)) c.quality.ladder.push_back(level_of(t));
+  };
+  // What the entries mean together: at least one, and no level twice (h compared as the
+  // ns it is stored as).
+  k.check = [](const Value& v) -> std::string {
+    const auto& entries = std::get<std::vector<Tuple>>(v);
+    if (entries.empty()) return "needs at least one level (level 0 is where sim.quality = \"adaptive\" starts)";
+    std::vector<QualityLevel> seen;
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const QualityLevel level = level_of(entries[i]);
+      if (std::find(seen.begin(), seen.end(), level) != seen.end()) {
+        return "entry " + std::to_string(i + 1) + " " + tuple_text(entries[i]) + " repeats an earlier level";
+      }
+      seen.push_back(level);
+    }
+    return "";
+  };
   return k;
 }
 
@@ -599,6 +670,29 @@ std::vector<Key> build_schema() {
                               "results are bit-identical for any count",
                           sim::StepDef::threads_range, [](Config& c) -> int& { return c.sim.step.threads; }));
   k.push_back(simd_key());
+  k.push_back(choice_key<sim::LinkSolve>(
+      "sim.link_solve",
+      "how a relaxation pass corrects a link: exact (the length by its square root, the original) or approximate "
+      "(Jakobsen's square-root-free first-order form around the rest length: cheaper, pulls far-stretched links "
+      "harder)",
+      {"exact", "approximate"}, {sim::LinkSolve::exact, sim::LinkSolve::approximate},
+      [](Config& c) -> sim::LinkSolve& { return c.sim.step.link_solve; }));
+  k.push_back(choice_key<QualityDef::Mode>(
+      "sim.quality",
+      "fixed: h, K and the link solve as set, whatever they cost; adaptive: the levels of sim.ladder, stepped down "
+      "before the substeps fall behind the wall clock and back up when the level above fits sim.quality_budget "
+      "(sim.timestep_ms, sim.iterations and sim.link_solve are then not used)",
+      {"fixed", "adaptive"}, {QualityDef::Mode::fixed, QualityDef::Mode::adaptive},
+      [](Config& c) -> QualityDef::Mode& { return c.quality.mode; }));
+  k.push_back(ladder_key());
+  k.push_back(number_key("sim.quality_budget", "",
+                         "adaptive: the share of wall time the substeps may take over a window before the level steps "
+                         "down; a level is stepped up to only when it is predicted to need at most 0.6 of the budget",
+                         QualityDef::budget_range, [](Config& c) -> double& { return c.quality.budget; }));
+  k.push_back(number_key("sim.quality_dwell_s", "s",
+                         "adaptive: the least time at a level before stepping up (doubled after each step up that had "
+                         "to be taken back, so a level that does not fit is not tried again every few seconds)",
+                         QualityDef::dwell_s_range, [](Config& c) -> double& { return c.quality.dwell_s; }));
   k.push_back(bool_key("sim.sleep",
                        "let a still cloth with nobody near it sleep (an empty gallery costs almost no CPU)",
                        [](Config& c) -> bool& { return c.sim.step.sleep; }));
@@ -896,6 +990,29 @@ std::string quote(std::string_view s) {
   return out + "\"";
 }
 
+std::string scalar_text(const Scalar& e) {
+  if (const auto* n = std::get_if<std::int64_t>(&e)) return std::to_string(*n);
+  if (const auto* d = std::get_if<double>(&e)) return number_text(*d);
+  return quote(std::get<std::string>(e));
+}
+
+std::string shown_scalar(const Scalar& e) {
+  if (const auto* word = std::get_if<std::string>(&e)) return shown_value(Value{*word});
+  return scalar_text(e);
+}
+
+std::string shown_tuple(const Tuple& t) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < t.size(); ++i) out += (i ? ", " : "") + shown_scalar(t[i]);
+  return out + "]";
+}
+
+std::string tuple_text(const Tuple& t) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < t.size(); ++i) out += (i ? ", " : "") + scalar_text(t[i]);
+  return out + "]";
+}
+
 // The first kEchoLimit bytes of `s`, not cutting a UTF-8 sequence in two.
 std::string_view head(std::string_view s) {
   if (s.size() <= kEchoLimit) return s;
@@ -1037,6 +1154,9 @@ std::string shown_value(const Value& value) {
   if (const auto* v = std::get_if<std::vector<double>>(&value)) {
     return list(*v, [](double e) { return number_text(e); });
   }
+  if (const auto* v = std::get_if<std::vector<Tuple>>(&value)) {
+    return list(*v, [](const Tuple& t) { return shown_tuple(t); });
+  }
   return format_value(value);
 }
 
@@ -1133,6 +1253,19 @@ std::string validate_value(const Key& key, Value& value) {
         }
       }
       break;
+    case Kind::tuple_list: {
+      auto* entries = std::get_if<std::vector<Tuple>>(&value);
+      if (!entries) return type_error("a list of lists");
+      if (entries->size() > key.max_entries) {
+        return std::to_string(entries->size()) + " entries; at most " + std::to_string(key.max_entries);
+      }
+      for (std::size_t i = 0; i < entries->size() && problem.empty(); ++i) {
+        if (std::string p = validate_tuple(key, (*entries)[i]); !p.empty()) {
+          problem = "entry " + std::to_string(i + 1) + ": " + p;
+        }
+      }
+      break;
+    }
     case Kind::number_list: {
       if (const auto* integers = std::get_if<std::vector<std::int64_t>>(&value)) {
         value = std::vector<double>(integers->begin(), integers->end());
@@ -1146,6 +1279,44 @@ std::string validate_value(const Key& key, Value& value) {
   }
   if (problem.empty() && key.check) problem = key.check(value);
   return problem;
+}
+
+std::string validate_tuple(const Key& key, Tuple& entry) {
+  const std::size_t given = entry.size();
+  if (given < key.required_fields || given > key.fields.size()) {
+    std::string names;
+    for (std::size_t i = 0; i < key.fields.size(); ++i) names += (i ? ", " : "") + key.fields[i].name;
+    const std::string count = key.required_fields == key.fields.size()
+                                  ? std::to_string(key.fields.size())
+                                  : std::to_string(key.required_fields) + " to " + std::to_string(key.fields.size());
+    return shown_tuple(entry) + " has " + std::to_string(given) + " elements; expected " + count + " (" + names + ")";
+  }
+  for (std::size_t i = 0; i < given; ++i) {
+    const TupleField& f = key.fields[i];
+    Scalar& e = entry[i];
+    const std::string unit = f.unit.empty() ? "" : " " + f.unit;
+    if (f.kind == Kind::number && std::holds_alternative<std::int64_t>(e)) {
+      e = static_cast<double>(std::get<std::int64_t>(e));
+    }
+    if (f.kind == Kind::choice) {
+      const auto* word = std::get_if<std::string>(&e);
+      if (!word || std::find(f.choices.begin(), f.choices.end(), *word) == f.choices.end()) {
+        std::string one_of;
+        for (std::size_t c = 0; c < f.choices.size(); ++c) one_of += (c ? ", " : "") + quote(f.choices[c]);
+        return f.name + ": expected one of " + one_of + ", got " + shown_scalar(e);
+      }
+      continue;
+    }
+    const bool integer = f.kind == Kind::integer;
+    if (integer ? !std::holds_alternative<std::int64_t>(e) : !std::holds_alternative<double>(e)) {
+      return f.name + ": expected " + (integer ? "an integer" : "a number") + ", got " + shown_scalar(e);
+    }
+    const double v = integer ? static_cast<double>(std::get<std::int64_t>(e)) : std::get<double>(e);
+    if (std::isnan(v) || v < f.min || v > f.max) {
+      return f.name + ": " + number_text(v) + unit + " is out of range " + range_text(f.min, f.max, false) + unit;
+    }
+  }
+  return "";
 }
 
 std::string format_value(const Value& value) {
@@ -1167,6 +1338,11 @@ std::string format_value(const Value& value) {
     std::string operator()(const std::vector<double>& v) const {
       std::string out = "[";
       for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + number_text(v[i]);
+      return out + "]";
+    }
+    std::string operator()(const std::vector<Tuple>& v) const {
+      std::string out = "[";
+      for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + tuple_text(v[i]);
       return out + "]";
     }
   };
@@ -1202,6 +1378,29 @@ std::string describe(const Key& key) {
       return range("list of integers");
     case Kind::number_list:
       return "list of numbers";
+    case Kind::tuple_list: {
+      // "list of [h, K] or [h, K, link solve] (h a number in [0.1, 100] ms, ...), at most 16"
+      auto names = [&](std::size_t n) {
+        std::string out = "[";
+        for (std::size_t i = 0; i < n; ++i) out += (i ? ", " : "") + key.fields[i].name;
+        return out + "]";
+      };
+      std::string s = "list of " + names(key.required_fields);
+      for (std::size_t n = key.required_fields + 1; n <= key.fields.size(); ++n) s += " or " + names(n);
+      s += " (";
+      for (std::size_t i = 0; i < key.fields.size(); ++i) {
+        const TupleField& f = key.fields[i];
+        s += (i ? "; " : "") + f.name + " ";
+        if (f.kind == Kind::choice) {
+          s += "one of";
+          for (std::size_t c = 0; c < f.choices.size(); ++c) s += (c ? ", " : " ") + quote(f.choices[c]);
+        } else {
+          s += std::string(f.kind == Kind::integer ? "an integer" : "a number") + " in " +
+               range_text(f.min, f.max, false) + (f.unit.empty() ? "" : " " + f.unit);
+        }
+      }
+      return s + "), at most " + std::to_string(key.max_entries);
+    }
   }
   return "";
 }

@@ -121,6 +121,55 @@ TEST(FreeFall, DampedParticleFollowsTheDampedSolution) {
   }
 }
 
+void expect_pins_exactly_at_rest(const Cloth& c);
+
+// A level of adaptive quality changes h, K and the link solve between two substeps: the
+// cloth goes on at the same speed (x - x_prev rescaled to the new h), pins stay exactly
+// put, and the same values change nothing at all.
+TEST(StepLevel, ANewTimestepKeepsEveryParticlesSpeed) {
+  SimDef def = default_scene();
+  Simulation sim(def, 1);
+  InlineExecutor exec;
+  for (int i = 0; i < 40; ++i) sim.substep(exec);  // falling and swinging
+  const Cloth before = sim.cloth();
+  const std::int64_t time = sim.time_ns();
+  sim.set_step(20 * kMs, 2, LinkSolve::approximate);
+  EXPECT_EQ(sim.def().step.timestep_ns, 20 * kMs);
+  EXPECT_EQ(sim.def().step.iterations, 2);
+  EXPECT_EQ(sim.def().step.link_solve, LinkSolve::approximate);
+  EXPECT_EQ(sim.time_ns(), time);
+  const Cloth& after = sim.cloth();
+  double fastest = 0.0;
+  for (std::size_t i = 0; i < after.particle_count(); ++i) {
+    ASSERT_EQ(after.x[i], before.x[i]);
+    const double v_before = (before.x[i] - before.prev_x[i]) / 15.0, v_after = (after.x[i] - after.prev_x[i]) / 20.0;
+    const double w_before = (before.y[i] - before.prev_y[i]) / 15.0, w_after = (after.y[i] - after.prev_y[i]) / 20.0;
+    EXPECT_NEAR(v_after, v_before, 1e-5 + 1e-5 * std::fabs(v_before)) << i;
+    EXPECT_NEAR(w_after, w_before, 1e-5 + 1e-5 * std::fabs(w_before)) << i;
+    fastest = std::max(fastest, std::fabs(w_before));
+  }
+  EXPECT_GT(fastest, 0.01) << "the cloth was moving (px per ms)";
+  expect_pins_exactly_at_rest(after);
+  sim.substep(exec);
+  EXPECT_EQ(sim.time_ns(), time + 20 * kMs) << "the next substep is of the new length";
+  expect_pins_exactly_at_rest(sim.cloth());
+}
+
+TEST(StepLevel, TheSameLevelAgainChangesNoBit) {
+  Simulation changed(default_scene(), 1), untouched(default_scene(), 1);
+  InlineExecutor exec;
+  for (int i = 0; i < 30; ++i) {
+    changed.substep(exec);
+    untouched.substep(exec);
+  }
+  changed.set_step(15 * kMs, 3, LinkSolve::exact);
+  for (int i = 0; i < 30; ++i) {
+    changed.substep(exec);
+    untouched.substep(exec);
+  }
+  EXPECT_EQ(state_hash(changed.cloth()), state_hash(untouched.cloth()));
+}
+
 void expect_pins_exactly_at_rest(const Cloth& c) {
   std::size_t pinned = 0;
   for (std::size_t i = 0; i < c.particle_count(); ++i) {

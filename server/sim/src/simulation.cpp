@@ -12,6 +12,12 @@ namespace {
 
 float gravity_h2(const SimDef& def) { return StepConstants::from(def).gravity_h2; }
 
+// prev = x - (x - prev)·scale in double: the velocity x - prev per substep of one h as per
+// substep of h·scale. Exactly the input at scale 1 (the caller skips it then).
+float rescaled_previous(float x, float previous, double scale) {
+  return static_cast<float>(x - (static_cast<double>(x) - previous) * scale);
+}
+
 }  // namespace
 
 bool rebuilds_cloth(const SimDef& from, const SimDef& to) {
@@ -71,12 +77,8 @@ bool Simulation::load_cloth_state(const Cloth& state, std::uint64_t state_links_
   for (std::size_t i = 0; i < state.particle_count(); ++i) {
     cloth_.x[i] = state.x[i];
     cloth_.y[i] = state.y[i];
-    cloth_.prev_x[i] =
-        scale == 1.0 ? state.prev_x[i]
-                     : static_cast<float>(state.x[i] - (static_cast<double>(state.x[i]) - state.prev_x[i]) * scale);
-    cloth_.prev_y[i] =
-        scale == 1.0 ? state.prev_y[i]
-                     : static_cast<float>(state.y[i] - (static_cast<double>(state.y[i]) - state.prev_y[i]) * scale);
+    cloth_.prev_x[i] = scale == 1.0 ? state.prev_x[i] : rescaled_previous(state.x[i], state.prev_x[i], scale);
+    cloth_.prev_y[i] = scale == 1.0 ? state.prev_y[i] : rescaled_previous(state.y[i], state.prev_y[i], scale);
   }
   cloth_.horizontal_alive = state.horizontal_alive;
   cloth_.vertical_alive = state.vertical_alive;
@@ -84,6 +86,20 @@ bool Simulation::load_cloth_state(const Cloth& state, std::uint64_t state_links_
   scratch_.invalidate();
   wake();
   return true;
+}
+
+void Simulation::set_step(std::int64_t timestep_ns, int iterations, LinkSolve link_solve) {
+  const double scale = static_cast<double>(timestep_ns) / static_cast<double>(def_.step.timestep_ns);
+  def_.step.timestep_ns = timestep_ns;
+  def_.step.iterations = iterations;
+  def_.step.link_solve = link_solve;
+  constants_ = StepConstants::from(def_);
+  pointers_.set_timing(def_.step.timestep_ns, def_.pointer.timeout_ns);
+  if (scale == 1.0) return;
+  for (std::size_t i = 0; i < cloth_.particle_count(); ++i) {
+    cloth_.prev_x[i] = rescaled_previous(cloth_.x[i], cloth_.prev_x[i], scale);
+    cloth_.prev_y[i] = rescaled_previous(cloth_.y[i], cloth_.prev_y[i], scale);
+  }
 }
 
 void Simulation::set_gravity_enabled(bool on) {

@@ -11,10 +11,13 @@
 // render. Durations are stored in ns and keyed in the key's unit (sim.timestep_ms →
 // sim.step.timestep_ns). Two keys are named for what they mean to a user rather than
 // where they live: pointer.mouse_force_scale is input.mouse_force_scale (the mouse is an
-// input source) and sim.sleep_after_s is sim.step.sleep_delay_ns. The schema (schema.cpp)
-// is the one place that maps keys to fields.
+// input source) and sim.sleep_after_s is sim.step.sleep_delay_ns. The keys of adaptive
+// quality (sim.quality, sim.ladder, sim.quality_budget, sim.quality_dwell_s) are the app's
+// `quality`: the sim only ever sees one level's h, K and link solve. The schema
+// (schema.cpp) is the one place that maps keys to fields.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -89,8 +92,49 @@ struct LogDef {
   std::string level = "info";
 };
 
+// One rung of sim.ladder: what a level of adaptive quality runs the sim at.
+struct QualityLevel {
+  std::int64_t timestep_ns = 15'000'000;  // h, in its key's ms like sim.timestep_ms
+  int iterations = 3;                     // K
+  sim::LinkSolve link_solve = sim::LinkSolve::exact;
+  bool operator==(const QualityLevel&) const = default;
+};
+
+// Adaptive quality: trading accuracy for time when the machine cannot keep up
+// (docs/configuration.md, Adaptive quality; the rules: server/app/runtime's
+// QualityController).
+struct QualityDef {
+  enum class Mode : std::uint8_t {
+    fixed,     // sim.timestep_ms, sim.iterations and sim.link_solve, whatever the cost
+    adaptive,  // a level of the ladder, stepped down when the substeps fall behind
+  };
+  Mode mode = Mode::fixed;
+  // From the most accurate level to the cheapest, each on the Pareto front of the cloth
+  // (`curtain sweep --ladder` writes one). Level 0 is where adaptive starts. The default is
+  // the default curtain's front on the development machine (docs/performance.md), whose
+  // first level is the fixed default, h = 15 ms, K = 3.
+  std::vector<QualityLevel> ladder = {
+      {15'000'000, 3, sim::LinkSolve::exact},
+      {20'000'000, 2, sim::LinkSolve::exact},
+      {30'000'000, 1, sim::LinkSolve::exact},
+  };
+  static constexpr std::size_t kMaxLevels = 16;
+  // The share of wall time the substeps may take, measured over a window: above it the
+  // level steps down; a level is stepped up to only when it is predicted to need at most
+  // 0.6 of it (QualityController::kUpMargin). The rest of a frame is for drawing.
+  // Default 0.8.
+  double budget = 0.8;
+  static constexpr sim::ValueRange budget_range{.min = 0, .max = 1, .min_exclusive = true};
+  // The least time at a level before stepping up, seconds (doubled after each step up
+  // that had to be taken back, so a level that does not fit is not tried every few
+  // seconds). Default 5.
+  double dwell_s = 5.0;
+  static constexpr sim::ValueRange dwell_s_range{0.5, 3600};
+};
+
 struct Config {
   sim::SimDef sim;
+  QualityDef quality;
   input::InputDef input;
   EventsDef events;
   ReplayDef replay;

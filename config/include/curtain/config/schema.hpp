@@ -16,10 +16,27 @@
 
 namespace curtain::config {
 
-using Value = std::variant<bool, std::int64_t, double, std::string, std::vector<std::string>, std::vector<std::int64_t>,
-                           std::vector<double>>;
+// One element of a tuple (Kind::tuple_list): an integer, a number or a word.
+using Scalar = std::variant<std::int64_t, double, std::string>;
+using Tuple = std::vector<Scalar>;
 
-enum class Kind { boolean, integer, number, string, choice, string_list, integer_list, number_list };
+using Value = std::variant<bool, std::int64_t, double, std::string, std::vector<std::string>, std::vector<std::int64_t>,
+                           std::vector<double>, std::vector<Tuple>>;
+
+// tuple_list: a list of short arrays whose positions have kinds of their own, e.g.
+// sim.ladder = [[15, 3], [30, 1, "approximate"]] (Key::fields says what each position is).
+enum class Kind { boolean, integer, number, string, choice, string_list, integer_list, number_list, tuple_list };
+
+// One position of a tuple_list's entries: its name in messages ("h"), its kind (integer,
+// number or choice), unit, inclusive range and choices, as for a key of that kind.
+struct TupleField {
+  std::string name;
+  Kind kind = Kind::number;
+  std::string unit;
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  std::vector<std::string> choices;
+};
 
 struct Key {
   std::string name;  // dotted, e.g. "cloth.columns"
@@ -34,6 +51,11 @@ struct Key {
   // For Kind::integer: one string the key also takes besides its range (sim.threads'
   // "auto"); "" for none.
   std::string word;
+  // For Kind::tuple_list: what each position of an entry is; the first `required_fields`
+  // must be given, the rest may be left out. At most `max_entries` entries.
+  std::vector<TupleField> fields;
+  std::size_t required_fields = 0;
+  std::size_t max_entries = 0;
   bool rebuilds_cloth = false;  // a change rebuilds the cloth
   std::function<Value(const Config&)> get;
   std::function<void(Config&, const Value&)> set;  // the value is already validated
@@ -56,6 +78,9 @@ bool is_section(std::string_view name);
 
 // Checks a value's kind (coercing integer to number) and range. Returns "" or the problem.
 std::string validate_value(const Key& key, Value& value);
+// One entry of a tuple_list key: its length and each element's kind (coercing integer to
+// number) and range. Returns "" or the problem, naming the element ("K: ...").
+std::string validate_tuple(const Key& key, Tuple& entry);
 // The value as TOML text.
 std::string format_value(const Value& value);
 // "integer, 2..4096", "one of top, bottom, ...", etc.

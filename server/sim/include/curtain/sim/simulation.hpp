@@ -70,6 +70,12 @@ class Simulation {
   // `state_timestep_ns`, are rescaled to this sim's h. Sim time, pointers and queued
   // samples carry on. Returns false, changing nothing, when the grids differ.
   bool load_cloth_state(const Cloth& state, std::uint64_t state_links_torn, std::int64_t state_timestep_ns);
+  // A new h, K and link solve from the next substep on (a level of adaptive quality): the
+  // cloth carries over, its Verlet velocities (x - x_prev per substep) rescaled from the
+  // old h to the new one as load_cloth_state rescales them, so it moves on at the same
+  // speed. Sim time, sleep, pointers and queued samples carry on. Unlike set_def, which
+  // keeps x - x_prev as it is (a change of sim.timestep_ms, bit for bit as before).
+  void set_step(std::int64_t timestep_ns, int iterations, LinkSolve link_solve);
   void set_gravity_enabled(bool on);
 
   // Queues a sample; it takes effect at the first substep boundary at or after its time.
