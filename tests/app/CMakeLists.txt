@@ -1,5 +1,5 @@
 add_executable(curtain_app_tests latency_histogram_test.cpp logger_test.cpp recording_test.cpp runtime_test.cpp
-                                 thread_pool_test.cpp timeline_test.cpp)
+                                 quality_controller_test.cpp thread_pool_test.cpp timeline_test.cpp)
 # temp_dir() from the test support: a directory that no earlier process with this pid left files in.
 target_link_libraries(curtain_app_tests PRIVATE curtain_runtime curtain_pcap curtain_test_images curtain_test_support GTest::gtest_main)
 curtain_warnings(curtain_app_tests)

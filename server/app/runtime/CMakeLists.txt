@@ -6,6 +6,7 @@ add_library(curtain_runtime STATIC
   src/input_handoff.cpp
   src/output_files.cpp
   src/packet_source.cpp
+  src/quality_controller.cpp
   src/recording.cpp
   src/replay_session.cpp
   src/runtime.cpp

@@ -1,0 +1,167 @@
+// The rules of adaptive quality on synthetic cost traces: a model machine whose substeps
+// cost a given share of the wall per level, driven through the fixed-step clock's
+// arithmetic (owed substeps, the cap, dropped time), so the tests see what a visitor
+// would: whether time was dropped and how often the level changed.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <vector>
+
+#include "curtain/app/quality_controller.hpp"
+
+namespace curtain::app {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+constexpr std::int64_t kSecond = 1'000'000'000;
+
+const std::vector<config::QualityLevel> kLadder = {
+    {15 * kMs, 3, sim::LinkSolve::exact},
+    {20 * kMs, 2, sim::LinkSolve::exact},
+    {30 * kMs, 1, sim::LinkSolve::exact},
+};
+
+// What a run on the model machine did.
+struct Trace {
+  std::vector<QualityChange> changes;
+  std::vector<std::int64_t> change_at_ns;  // sim time of each change
+  std::int64_t dropped_ns = 0;
+  int most_owed = 0;
+  std::vector<std::int64_t> at_level_ns = std::vector<std::int64_t>(kLadder.size(), 0);
+};
+
+// `load(level, sim_ns)`: the wall time a substep of that level takes per ns of its h. The
+// loop is the live one: the wall advances by what the substeps cost plus 1 ms a frame,
+// the clock owes that much sim time, at most `cap` substeps a frame run and the rest is
+// dropped.
+Trace run(QualityController& q, std::int64_t sim_ns, const std::function<double(int, std::int64_t)>& load,
+          int cap = 5) {
+  Trace t;
+  std::int64_t now = 0, owed_ns = 0, elapsed = 0;
+  while (now < sim_ns) {
+    owed_ns += elapsed;
+    const std::int64_t h = kLadder[static_cast<std::size_t>(q.level())].timestep_ns;
+    int due = static_cast<int>(owed_ns / h);
+    t.most_owed = std::max(t.most_owed, due);
+    if (due > cap) {
+      t.dropped_ns += (due - cap) * h;
+      owed_ns -= (due - cap) * h;
+      due = cap;
+    }
+    elapsed = kMs;
+    for (int i = 0; i < due; ++i) {
+      const auto cost = static_cast<std::int64_t>(load(q.level(), now) * static_cast<double>(h));
+      q.substep_ran(cost);
+      elapsed += cost;
+      owed_ns -= h;
+      now += h;
+      t.at_level_ns[static_cast<std::size_t>(q.level())] += h;
+    }
+    if (const auto change = q.frame(due)) {
+      t.changes.push_back(*change);
+      t.change_at_ns.push_back(now);
+      q.changed(change->to);
+    }
+  }
+  return t;
+}
+
+TEST(QualityController, AnIdleMachineNeverLeavesTheFirstLevel) {
+  QualityController q(kLadder, 0.8, 5.0, 5);
+  const Trace t = run(q, 120 * kSecond, [](int, std::int64_t) { return 0.05; });
+  EXPECT_TRUE(t.changes.empty());
+  EXPECT_EQ(t.dropped_ns, 0);
+  EXPECT_EQ(q.level(), 0);
+}
+
+TEST(QualityController, StepsDownBeforeTheBacklogReachesTheCap) {
+  // At 10 s the first level suddenly needs 1.5x the wall (another program took the CPU);
+  // the second needs 0.6x.
+  QualityController q(kLadder, 0.8, 5.0, 5);
+  const Trace t = run(q, 30 * kSecond, [](int level, std::int64_t now) {
+    if (now < 10 * kSecond) return 0.3;
+    return level == 0 ? 1.5 : 0.6;
+  });
+  ASSERT_FALSE(t.changes.empty());
+  EXPECT_EQ(t.changes.front().from, 0);
+  EXPECT_EQ(t.changes.front().to, 1);
+  EXPECT_EQ(t.changes.front().why, QualityChange::Why::backlog);
+  EXPECT_GE(t.change_at_ns.front(), 10 * kSecond);
+  EXPECT_LT(t.change_at_ns.front(), 10 * kSecond + 200 * kMs) << "within a few frames of the overload";
+  EXPECT_EQ(t.dropped_ns, 0) << "no time dropped: the cloth never moved in slow motion";
+  EXPECT_LE(t.most_owed, 5);
+  EXPECT_EQ(q.level(), 1);
+}
+
+TEST(QualityController, ASlowOverloadStepsDownOnTheMeasuredLoad) {
+  // A load just over the budget owes no backlog yet: the window's load decides.
+  QualityController q(kLadder, 0.8, 5.0, 5);
+  const Trace t = run(q, 10 * kSecond, [](int level, std::int64_t) { return level == 0 ? 0.9 : 0.5; });
+  ASSERT_EQ(t.changes.size(), 1u);
+  EXPECT_EQ(t.changes[0].why, QualityChange::Why::over_budget);
+  EXPECT_NEAR(t.changes[0].load, 0.9, 0.01) << "the change carries the load that caused it";
+  EXPECT_EQ(t.dropped_ns, 0);
+}
+
+TEST(QualityController, StepsBackUpOnlyAfterTheDwellAndWithMargin) {
+  // Overloaded for 10 s, then the machine is idle again.
+  QualityController q(kLadder, 0.8, 5.0, 5);
+  const Trace t = run(q, 40 * kSecond, [](int level, std::int64_t now) {
+    if (now >= 10 * kSecond) return 0.1;
+    return level == 0 ? 1.5 : 0.4;
+  });
+  ASSERT_EQ(t.changes.size(), 2u);
+  EXPECT_EQ(t.changes[1].from, 1);
+  EXPECT_EQ(t.changes[1].to, 0);
+  EXPECT_EQ(t.changes[1].why, QualityChange::Why::fits);
+  EXPECT_GE(t.change_at_ns[1] - t.change_at_ns[0], 5 * kSecond) << "the dwell";
+  EXPECT_EQ(q.level(), 0);
+}
+
+TEST(QualityController, ALevelAboveThatWouldNotFitWithMarginIsNotTried) {
+  // Level 0 measured at 0.9 (over the budget of 0.8); level 1 costs (2+1)/20 against
+  // (3+1)/15 of it, so at 0.5 level 0 is predicted at 0.5 * 1.78 = 0.89 > 0.6 * 0.8: stay.
+  QualityController q(kLadder, 0.8, 1.0, 5);
+  const Trace t = run(q, 60 * kSecond, [](int level, std::int64_t) { return level == 0 ? 0.9 : 0.5; });
+  ASSERT_EQ(t.changes.size(), 1u);
+  EXPECT_EQ(q.level(), 1);
+}
+
+TEST(QualityController, ANoisyLoadNearTheEdgeDoesNotOscillate) {
+  // Level 0 averages 0.7 of the wall (under the budget) with frames from 0.2 to 1.2; the
+  // window's average and the margin keep it where it is.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> noise(-0.5, 0.5);
+  QualityController q(kLadder, 0.8, 5.0, 5);
+  const Trace t = run(q, 300 * kSecond, [&](int level, std::int64_t) { return (level == 0 ? 0.7 : 0.4) + noise(rng); });
+  EXPECT_LE(t.changes.size(), 2u);
+  EXPECT_EQ(t.dropped_ns, 0);
+}
+
+TEST(QualityController, AStepUpTakenBackDoublesTheDwell) {
+  // Level 1 measures 0.3 (level 0 predicted 0.53 <= 0.6 * 0.9) but level 0 really needs
+  // 1.5: each step up is taken back, and the tries grow further apart.
+  QualityController q(kLadder, 0.9, 2.0, 5);
+  const Trace t = run(q, 120 * kSecond, [](int level, std::int64_t) { return level == 0 ? 1.5 : 0.3; });
+  std::vector<std::int64_t> ups;
+  for (std::size_t i = 0; i < t.changes.size(); ++i) {
+    if (t.changes[i].to < t.changes[i].from) ups.push_back(t.change_at_ns[i]);
+  }
+  ASSERT_GE(ups.size(), 3u);
+  EXPECT_GT(ups[2] - ups[1], ups[1] - ups[0]) << "a level that does not fit is tried less and less often";
+  EXPECT_GT(q.dwell_ns(), 2 * kSecond);
+  EXPECT_LT(t.at_level_ns[0], 10 * kSecond) << "little time spent at the level that does not fit";
+}
+
+TEST(QualityController, TheCheapestLevelIsTheFloor) {
+  QualityController q(kLadder, 0.8, 5.0, 5);
+  const Trace t = run(q, 20 * kSecond, [](int, std::int64_t) { return 2.0; });
+  EXPECT_EQ(q.level(), 2);
+  EXPECT_EQ(t.changes.size(), 2u);
+  EXPECT_GT(t.dropped_ns, 0) << "nothing cheaper to go to: the cap drops time as in fixed mode";
+}
+
+}  // namespace
+}  // namespace curtain::app
