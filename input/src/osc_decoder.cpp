@@ -659,6 +659,10 @@ bool OscDecoder::handle_curtain(const Message& m, const Sender& sender, std::int
         m.args[0].s.size() > ControlRequest::kMaxSetKeyBytes || m.args[1].s.size() > ControlRequest::kMaxSetValueBytes;
     r.key = std::string(m.args[0].s.substr(0, ControlRequest::kMaxSetKeyBytes));
     if (!r.too_long) r.text = std::string(m.args[1].s);
+  } else if (m.address == "/curtain/quality" && (m.has_tags("i") || m.has_tags("is"))) {
+    r.kind = ControlRequest::Kind::quality;
+    r.value = m.args[0].i;
+    if (m.args.size() > 1) r.text = std::string(m.args[1].s.substr(0, ControlRequest::kMaxSetValueBytes));
   } else {
     return false;
   }

@@ -82,6 +82,10 @@ void draw_hud(const HudInfo& hud, const sim::ClothView& view) {
     ImGui::Text("sim time %.2f s   dropped %.3f s   %s   gravity %s", hud.sim_time_s, hud.dropped_s,
                 hud.asleep ? "asleep" : "awake", hud.gravity ? "on" : "off");
     ImGui::Text("links torn %llu / %llu   live %zu", u64(hud.links_torn), u64(hud.links_total), view.links.size() / 2);
+    if (hud.quality_level >= 0) {
+      ImGui::Text("quality level %d of 0..%d (adaptive%s)", hud.quality_level, hud.quality_levels - 1,
+                  hud.quality_level > 0 ? ": stepped down to keep up" : "");
+    }
     ImGui::TextUnformatted("active sources:");
     for (const SourceCount& kind : hud.active_sources) {
       ImGui::SameLine();

@@ -315,6 +315,42 @@ TEST(Record, LiveRunFedByLibloReplaysToTheSameHash) {
   EXPECT_NE(r.out.find("/tuio/2Dcur"), std::string::npos);
 }
 
+// Adaptive quality: a level forced over OSC (/curtain/quality, the operator's and the
+// tests' hook) and any the controller makes itself are in the recording, and the replay
+// makes them at the same boundaries: the same hash, the same time at each level.
+TEST(Quality, LevelChangesReplayToTheSameHash) {
+  Ports ports;
+  const std::string state = unique("quality-live.json"), replayed = unique("quality-replayed.json");
+  const std::string pcap = unique("quality-live.pcap");
+  const std::vector<std::string> sets = {"sim.quality=\"adaptive\"", "sim.max_substeps=1000",
+                                         "sim.ladder=[[15, 3], [20, 2], [30, 1, \"approximate\"]]"};
+  auto c = start_curtain(ports, 4.0, state, sets, pcap);
+  run_bridge("tuio", ports.tuio, {"--duration", "1.0", "--speed", "3"});
+  run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), "/curtain/quality", "i", "2"});
+  run_bridge("tuio", ports.tuio, {"--duration", "0.8", "--speed", "3"});
+  run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), "/curtain/quality", "i", "1"});
+  run_bridge("tuio", ports.tuio, {"--duration", "0.5", "--speed", "3"});
+  const Json live = finish(*c, state);
+  ASSERT_EQ(live["dropped_time_s"].number(), 0.0) << "the guarantee holds only when no time was dropped";
+  EXPECT_GE(live["quality.changes"].number(), 2);
+  EXPECT_GT(live["quality.seconds_at_level"][2].number(), 0.0) << "the forced level ran";
+  EXPECT_EQ(live["quality.level"].number(), 1);
+  std::vector<std::string> argv = {curtain_bin(), "replay", pcap, "--stop-at", "4", "--state-out", replayed};
+  for (const std::string& s : sets) argv.insert(argv.end(), {"--set", s});
+  const ProcessResult r = run_process(argv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("quality: level 0 (h 15 ms, K 3) -> level 2 (h 30 ms, K 1, approximate)"), std::string::npos)
+      << r.err;
+  const Json rep = Json::parse(read_file(replayed));
+  EXPECT_EQ(live["state_hash"].string(), rep["state_hash"].string());
+  EXPECT_EQ(live["substeps"].number(), rep["substeps"].number());
+  EXPECT_EQ(live["quality.changes"].number(), rep["quality.changes"].number());
+  for (std::size_t level = 0; level < 3; ++level) {
+    EXPECT_EQ(live["quality.seconds_at_level"][level].number(), rep["quality.seconds_at_level"][level].number())
+        << level;
+  }
+}
+
 TEST(Record, KilledRecorderLeavesAPrefixThatReplays) {
   Ports ports;
   const std::string pcap = unique("killed.pcap"), state = unique("unused.json");

@@ -133,6 +133,60 @@ TEST(Runtime, ChangingMaxSourcesKeepsSimTimeAndGivesTheMouseTheSlotAfterTheTable
   EXPECT_EQ(s.counters().samples_rejected, 0u);
 }
 
+// Adaptive quality in the runtime: a /curtain/quality datagram takes effect at its
+// boundary, the clock deals substeps at the level's h, the HUD and the state show the
+// level, and adapt() steps down on a measured overload with the request it queued.
+TEST(Runtime, AQualityLevelTakesEffectAtItsBoundaryAndShowsInTheHudAndState) {
+  Fixture f({"sim.quality=\"adaptive\"", "sim.ladder=[[15, 3], [30, 1, \"approximate\"]]", "sim.sleep=false"});
+  f.frame(2);
+  EXPECT_EQ(f.frontend->last_hud.quality_level, 0);
+  EXPECT_EQ(f.frontend->last_hud.quality_levels, 2);
+  const std::int64_t boundary = f.rt.sim().time_ns();
+  const input::Bytes bytes = input::OscMessage("/curtain/quality").int32(1).bytes();
+  f.rt.handoff().decode(bytes.data(), bytes.size(), input::Sender{0x7f000001, 50000, 12345}, boundary);
+  f.frame(1);
+  EXPECT_EQ(f.rt.controller().quality_level(), 1);
+  EXPECT_EQ(f.rt.sim().def().step.timestep_ns, 30 * kMs);
+  EXPECT_EQ(f.rt.sim().def().step.link_solve, sim::LinkSolve::approximate);
+  EXPECT_EQ(f.rt.clock().timestep_ns(), 30 * kMs) << "the clock deals substeps at the level's h";
+  EXPECT_EQ(f.rt.sim().time_ns(), boundary + 30 * kMs) << "the substep at the boundary already ran at the new h";
+  f.frame(1);
+  EXPECT_EQ(f.frontend->last_hud.quality_level, 1);
+  const RunState state = f.rt.state("run");
+  ASSERT_TRUE(state.quality);
+  EXPECT_EQ(state.quality->changes, 1);
+  EXPECT_NEAR(state.quality->seconds_at_level[0], 0.030, 1e-9);
+  EXPECT_NEAR(state.quality->seconds_at_level[1], 0.060, 1e-9);
+
+  // Back to level 0 by hand, then an overload measured by the runtime steps it down.
+  const input::Bytes up = input::OscMessage("/curtain/quality").int32(0).bytes();
+  f.rt.handoff().decode(up.data(), up.size(), input::Sender{0x7f000001, 50000, 12345}, f.rt.sim().time_ns());
+  f.frame(1);
+  ASSERT_EQ(f.rt.controller().quality_level(), 0);
+  std::optional<input::ControlRequest> change;
+  for (int i = 0; i < 100 && !change; ++i) {
+    f.frame(1);
+    f.rt.substep_cost(20 * kMs);  // each 15 ms substep took 20 ms of wall time
+    change = f.rt.adapt(1);
+  }
+  ASSERT_TRUE(change);
+  EXPECT_EQ(change->value, 1);
+  EXPECT_NE(change->text.find("over sim.quality_budget"), std::string::npos) << change->text;
+  f.frame(1);
+  EXPECT_EQ(f.rt.controller().quality_level(), 1) << "applied at the next boundary";
+}
+
+TEST(Runtime, FixedQualityIgnoresALevelAndShowsNone) {
+  Fixture f({"sim.sleep=false"});
+  const input::Bytes bytes = input::OscMessage("/curtain/quality").int32(1).bytes();
+  f.rt.handoff().decode(bytes.data(), bytes.size(), input::Sender{0x7f000001, 50000, 12345}, 0);
+  f.frame(2);
+  EXPECT_EQ(f.rt.sim().def().step.timestep_ns, 15 * kMs);
+  EXPECT_EQ(f.frontend->last_hud.quality_level, -1);
+  EXPECT_FALSE(f.rt.state("run").quality);
+  EXPECT_FALSE(f.rt.adapt(1000)) << "fixed mode never adapts";
+}
+
 TEST(Runtime, StopAtIsASimTimeEvenWhenTheStepChangesOnTheWay) {
   Fixture f({"sim.timestep_ms=15"});
   const std::int64_t stop_ns = 2000 * kMs;

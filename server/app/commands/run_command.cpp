@@ -132,6 +132,9 @@ class LiveServer final : public PacketSink {
   // expires sources, flushes and rotates the recording and sends keep-alives.
   void packet(const Packet& p) override;
   void tick(std::int64_t run_ns) override;
+  // A level change adaptive quality made, into the recording (on the network thread) as
+  // the /curtain/quality datagram a replay applies at the same boundary.
+  void record_control(const input::ControlRequest& r);
 
   void reply_status(const input::ControlRequest& r);
   // What happens to an event over events.max_per_s: dropped and counted (enter, leave,
@@ -210,6 +213,26 @@ void LiveServer::packet(const Packet& p) {
   // The stamp decides (and is what the recording stores); the kernel's receive time
   // only measures latency, so a replay, which has no such time, decides the same.
   runtime_.handoff().decode(p.data, p.size, p.from, p.stamp_ns, p.received_ns);
+}
+
+void LiveServer::record_control(const input::ControlRequest& r) {
+  if (!packets_) return;
+  // Stamped in run time at the boundary it takes effect at, like a datagram that arrived
+  // just before it, so a replay decodes it in time for that boundary.
+  const input::Bytes bytes = Runtime::quality_datagram(r);
+  const std::int64_t stamp = r.time_ns + runtime_.clock().dropped_ns();
+  const std::uint16_t port = static_cast<std::uint16_t>(runtime_.config().input.osc.ports.front());
+  packets_->listener().post([this, bytes, stamp, port, sender = r.sender] {
+    if (!net_.recording.is_open()) return;
+    pcap::UdpDatagram d;
+    d.time_ns = origin_realtime_ + stamp;
+    d.src_addr = sender.address;
+    d.src_port = sender.port;
+    d.dst_addr = net_.settings.bind_address;
+    d.dst_port = port;
+    d.payload = bytes;
+    net_.recording.write(d);
+  });
 }
 
 void LiveServer::tick(std::int64_t run_ns) {
@@ -316,13 +339,19 @@ void LiveServer::check_reload(std::int64_t now) {
 
 void LiveServer::log_status() {
   const sim::Simulation& s = runtime_.sim();
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "status: sim %.1f s, %.0f fps, %zu active sources, %llu/%zu links torn, %lld resets, dropped %.3f s%s",
-                static_cast<double>(s.time_ns()) * 1e-9, runtime_.fps(), s.pointers().active_count(),
-                static_cast<unsigned long long>(s.links_torn()), s.cloth().link_count(),
-                static_cast<long long>(runtime_.controller().counters().resets),
-                static_cast<double>(runtime_.clock().dropped_ns()) * 1e-9, s.asleep() ? ", asleep" : "");
+  const SimController& controller = runtime_.controller();
+  const std::string quality = controller.adaptive()
+                                  ? util::format_text(", quality level %d (%lld changes)", controller.quality_level(),
+                                                      static_cast<long long>(controller.quality_counters().changes))
+                                  : "";
+  char line[320];
+  std::snprintf(
+      line, sizeof line,
+      "status: sim %.1f s, %.0f fps, %zu active sources, %llu/%zu links torn, %lld resets, dropped %.3f s%s%s",
+      static_cast<double>(s.time_ns()) * 1e-9, runtime_.fps(), s.pointers().active_count(),
+      static_cast<unsigned long long>(s.links_torn()), s.cloth().link_count(),
+      static_cast<long long>(controller.counters().resets), static_cast<double>(runtime_.clock().dropped_ns()) * 1e-9,
+      quality.c_str(), s.asleep() ? ", asleep" : "");
   log_.info(line);
 }
 
@@ -335,6 +364,7 @@ void LiveServer::log_rejections(std::int64_t now, bool at_exit) {
   const char* address = r.last.kind == Kind::reset     ? "/curtain/reset"
                         : r.last.kind == Kind::gravity ? "/curtain/gravity"
                         : r.last.kind == Kind::set     ? "/curtain/set"
+                        : r.last.kind == Kind::quality ? "/curtain/quality"
                                                        : "/curtain/status";
   log_.warn(std::to_string(r.count) + " control request(s) rejected: the sender is not in control.allow (the last: " +
             address + " from " + input::format_ipv4(r.last.sender.address) + ":" + std::to_string(r.last.sender.port) +
@@ -452,9 +482,10 @@ std::optional<int> LiveServer::start(util::SignalWatch& signals) {
   if (!start_recording()) return 1;
   start_listener();
   log_.info("curtain running: " + std::to_string(cfg.sim.cloth.columns) + "x" +
-            std::to_string(sim::cloth_rows(cfg.sim.cloth, cfg.sim.world)) +
-            " cloth, h = " + std::to_string(static_cast<double>(cfg.sim.step.timestep_ns) * 1e-6).substr(0, 5) +
-            " ms, K = " + std::to_string(cfg.sim.step.iterations));
+            std::to_string(sim::cloth_rows(cfg.sim.cloth, cfg.sim.world)) + " cloth, h = " +
+            std::to_string(static_cast<double>(runtime_.sim().def().step.timestep_ns) * 1e-6).substr(0, 5) +
+            " ms, K = " + std::to_string(runtime_.sim().def().step.iterations) +
+            (runtime_.controller().adaptive() ? " (sim.quality = \"adaptive\", level 0 of sim.ladder)" : ""));
   last_frame_ = origin_steady_;
   next_status_ = origin_steady_ + to_ns(cfg.log.status_s);
   return std::nullopt;
@@ -465,8 +496,11 @@ int LiveServer::run_substeps(int due, std::int64_t dealt_h, const util::SignalWa
   for (; ran < due; ++ran) {
     if (runtime_.reached(stop_ns_) || signals.stop_requested()) break;  // a heavy frame must not delay SIGTERM
     wait_for_network();
+    const std::int64_t started = steady_ns();
     runtime_.substep();
-    runtime_.substep_ended(steady_ns() - origin_steady_);
+    const std::int64_t ended = steady_ns();
+    runtime_.substep_cost(ended - started);
+    runtime_.substep_ended(ended - origin_steady_);
     if (runtime_.clock().timestep_ns() != dealt_h) {
       due = ran + 1 + runtime_.redeal(dealt_h, due - ran - 1, 1);
       dealt_h = runtime_.clock().timestep_ns();
@@ -494,6 +528,7 @@ bool LiveServer::frame(util::SignalWatch& signals) {
   }
   const std::int64_t step_start = steady_ns();
   const int ran = stop ? 0 : run_substeps(due, dealt_h, signals);
+  if (const std::optional<input::ControlRequest> change = runtime_.adapt(due)) record_control(*change);
   send_source_events();
   runtime_.end_frame(now, static_cast<double>(steady_ns() - step_start) * 1e-6, ran);
   runtime_.frame_done(steady_ns() - origin_steady_);

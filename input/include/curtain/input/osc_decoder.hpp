@@ -48,10 +48,12 @@ namespace curtain::input {
 struct OscMessageView;
 
 struct ControlRequest {
-  enum class Kind { reset, gravity, status, set };
+  // quality: "/curtain/quality ,i level" or ",is level why", a level of sim.ladder. curtain
+  // records its own level changes as this message, with why, so a replay makes them too.
+  enum class Kind { reset, gravity, status, set, quality };
   Kind kind = Kind::status;
-  int value = 0;          // gravity: 0 off, otherwise on
-  std::string key, text;  // set: dotted key and value text
+  int value = 0;          // gravity: 0 off, otherwise on; quality: the level
+  std::string key, text;  // set: dotted key and value text; quality: the why
   // set: the key was over kMaxSetKeyBytes or the value over kMaxSetValueBytes. Neither is
   // kept (a cut value could still be a valid, different one); the setting is refused.
   bool too_long = false;

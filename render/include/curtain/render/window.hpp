@@ -39,6 +39,10 @@ struct HudInfo {
   std::uint64_t osc_malformed = 0;
   bool asleep = false;
   bool gravity = true;
+  // sim.quality = "adaptive": the level of sim.ladder it runs at (0 the most accurate) and
+  // how many there are; -1 in fixed mode, which shows no line.
+  int quality_level = -1;
+  int quality_levels = 0;
   // Latency over the run so far, ms, {p50, p99, max}: from a datagram's arrival at the
   // socket to the substep that applies it, and to the frame that first shows it
   // (docs/architecture.md, Time). Shown once something was measured.

@@ -4,6 +4,8 @@
 
 #include "curtain/config/save.hpp"
 #include "curtain/input/input_def.hpp"
+#include "curtain/input/osc_encode.hpp"
+#include "curtain/util/format.hpp"
 
 namespace curtain::app {
 
@@ -58,8 +60,10 @@ Runtime::Runtime(const config::Config& config, util::Logger& log, RuntimeHooks h
       // Live, a substep runs as soon as the wall reaches its start boundary (the latency
       // from a datagram to its substep is at most h plus the loop's delay, not up to 2h);
       // a replay steps by sim time and only paces by this clock.
-      clock_(config.sim.step.timestep_ns, config.sim.step.max_substeps,
+      clock_(controller_.sim().def().step.timestep_ns, config.sim.step.max_substeps,
              mode == Mode::live ? sim::FixedStepClock::Start::at_boundary : sim::FixedStepClock::Start::after_substep),
+      quality_def_(config.quality),
+      quality_(config.quality.ladder, config.quality.budget, config.quality.dwell_s, config.sim.step.max_substeps),
       frontend_(headless_frontend(config)),
       inspector_(config) {
   raw_overlay_setting_ = config.render.raw_overlay;
@@ -73,8 +77,17 @@ void Runtime::show_raw_overlay(bool on) {
 
 void Runtime::config_changed(const config::Config& c) {
   handoff_.configure(c);
-  clock_.set_timestep(c.sim.step.timestep_ns);
+  // The sim's h: a level of sim.ladder in adaptive mode.
+  clock_.set_timestep(controller_.sim().def().step.timestep_ns);
   clock_.set_max_substeps(c.sim.step.max_substeps);
+  // New rules start afresh; any other change keeps what they measured.
+  if (c.quality.ladder != quality_def_.ladder || c.quality.budget != quality_def_.budget ||
+      c.quality.dwell_s != quality_def_.dwell_s || c.quality.mode != quality_def_.mode) {
+    quality_def_ = c.quality;
+    quality_ = QualityController(c.quality.ladder, c.quality.budget, c.quality.dwell_s, c.sim.step.max_substeps);
+  }
+  quality_.set_max_substeps(c.sim.step.max_substeps);
+  quality_.changed(controller_.quality_level());
   frontend_->apply(c.render);
   inspector_.configure(c);
   if (c.render.raw_overlay != raw_overlay_setting_) {
@@ -101,6 +114,44 @@ void Runtime::substep() {
   latency_.handed(samples_, received_);
   latency_.substep_starts(controller_.sim().time_ns());
   controller_.substep();
+  // A quality level applied at this boundary: the clock deals the next substeps at its h
+  // (the caller's redeal), and the rules go on from the new level.
+  if (controller_.quality_level() != quality_.level()) quality_.changed(controller_.quality_level());
+  const std::int64_t h = controller_.sim().def().step.timestep_ns;
+  if (clock_.timestep_ns() != h) clock_.set_timestep(h);
+}
+
+std::optional<input::ControlRequest> Runtime::adapt(int due) {
+  if (mode_ != Mode::live || !controller_.adaptive()) return std::nullopt;
+  const std::optional<QualityChange> change = quality_.frame(due);
+  if (!change) return std::nullopt;
+  input::ControlRequest r;
+  r.kind = input::ControlRequest::Kind::quality;
+  r.value = change->to;
+  r.sender = {0x7f000001, 0, 0};
+  r.time_ns = controller_.sim().time_ns();
+  const std::int64_t window_ms = QualityController::kWindowNs / 1'000'000;
+  switch (change->why) {
+    case QualityChange::Why::backlog:
+      r.text = util::format_text("a frame owed %d substeps, half of sim.max_substeps", due);
+      break;
+    case QualityChange::Why::over_budget:
+      r.text = util::format_text("the substeps took %.2f of the wall over %lld ms, over sim.quality_budget %.2f",
+                                 change->load, static_cast<long long>(window_ms), controller_.config().quality.budget);
+      break;
+    case QualityChange::Why::fits:
+      r.text = util::format_text("the substeps took %.2f of the wall over %lld ms: the level above fits", change->load,
+                                 static_cast<long long>(window_ms));
+      break;
+  }
+  controller_.push_control(r);
+  // Decided once: the rules wait for the level to be applied at the boundary.
+  quality_.changed(change->to);
+  return r;
+}
+
+input::Bytes Runtime::quality_datagram(const input::ControlRequest& request) {
+  return input::OscMessage("/curtain/quality").int32(request.value).string(request.text).bytes();
 }
 
 void Runtime::frame_done(std::int64_t run_ns) {
@@ -233,6 +284,8 @@ void Runtime::draw() {
   hud.sim_ms_per_frame = average_step_ms_;
   hud.substeps_per_frame = average_substeps_;
   hud.dropped_s = static_cast<double>(clock_.dropped_ns()) * 1e-9;
+  hud.quality_level = controller_.adaptive() ? controller_.quality_level() : -1;
+  hud.quality_levels = static_cast<int>(c.quality.ladder.size());
   hud.sim_time_s = static_cast<double>(s.time_ns()) * 1e-9;
   hud.active_sources = active_sources(handoff_.source_counters(), mouse_.active());
   hud.links_torn = s.links_torn();
@@ -263,6 +316,14 @@ RunState Runtime::state(const char* mode) const {
   s.sources = handoff_.source_counters();
   mouse_.add_to(s.sources);
   s.resets = controller_.counters().resets;
+  if (controller_.adaptive()) {
+    QualityState& q = s.quality.emplace();
+    q.level = controller_.quality_level();
+    q.changes = controller_.quality_counters().changes;
+    for (const std::int64_t ns : controller_.quality_counters().ns_at_level) {
+      q.seconds_at_level.push_back(static_cast<double>(ns) * 1e-9);
+    }
+  }
   s.mode = mode;
   s.frames = frames_;
   return s;

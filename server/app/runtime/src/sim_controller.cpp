@@ -10,16 +10,37 @@
 #include "curtain/sim/simd.hpp"
 #include "curtain/sim/time_ordered.hpp"
 #include "curtain/util/format.hpp"
+#include "curtain/util/printable.hpp"
 
 namespace curtain::app {
 
 namespace {
 // The tracked sources' table, plus the mouse's slot after it (SourceTracker::mouse_slot).
 std::size_t pointer_slots(const config::Config& c) { return static_cast<std::size_t>(c.input.max_sources) + 1; }
+
+// Level 0's step in adaptive mode: where it starts.
+sim::SimDef starting_def(const config::Config& c) {
+  sim::SimDef def = c.sim;
+  if (c.quality.mode == config::QualityDef::Mode::adaptive) {
+    const config::QualityLevel& first = c.quality.ladder.front();
+    def.step.timestep_ns = first.timestep_ns;
+    def.step.iterations = first.iterations;
+    def.step.link_solve = first.link_solve;
+  }
+  return def;
+}
+
+// "level 1 (h 20 ms, K 2)", with ", approximate" for that link solve.
+std::string level_text(const config::QualityDef& q, int level) {
+  const config::QualityLevel& l = q.ladder[static_cast<std::size_t>(level)];
+  return util::format_text("level %d (h %g ms, K %d%s)", level, static_cast<double>(l.timestep_ns) * 1e-6, l.iterations,
+                           l.link_solve == sim::LinkSolve::approximate ? ", approximate" : "");
+}
 }  // namespace
 
 SimController::SimController(const config::Config& config, util::Logger& log, RuntimeHooks hooks)
-    : config_(config), log_(log), hooks_(std::move(hooks)), sim_(config.sim, pointer_slots(config)) {
+    : config_(config), log_(log), hooks_(std::move(hooks)), sim_(starting_def(config), pointer_slots(config)) {
+  quality_.ns_at_level.assign(config_.quality.ladder.size(), 0);
   rebuild_executor();
   log_simd_target();
 }
@@ -55,8 +76,40 @@ void SimController::substep() {
     apply_control(controls_.front());
     controls_.pop_front();
   }
+  if (adaptive()) quality_.ns_at_level[static_cast<std::size_t>(quality_level_)] += sim_.def().step.timestep_ns;
   sim_.substep(*executor_);
   check_auto_reset();
+}
+
+sim::SimDef SimController::running_def() const {
+  sim::SimDef def = config_.sim;
+  if (adaptive()) {
+    const config::QualityLevel& l = config_.quality.ladder[static_cast<std::size_t>(quality_level_)];
+    def.step.timestep_ns = l.timestep_ns;
+    def.step.iterations = l.iterations;
+    def.step.link_solve = l.link_solve;
+  }
+  return def;
+}
+
+void SimController::set_quality_level(int level, const std::string& why) {
+  if (!adaptive()) {
+    log_.warn("quality level " + std::to_string(level) + " (" + why + ") ignored: sim.quality is \"fixed\"");
+    return;
+  }
+  const int levels = static_cast<int>(config_.quality.ladder.size());
+  if (level < 0 || level >= levels) {
+    log_.warn("quality level " + std::to_string(level) + " (" + why + ") ignored: sim.ladder has levels 0.." +
+              std::to_string(levels - 1));
+    return;
+  }
+  if (level == quality_level_) return;
+  log_.info("quality: " + level_text(config_.quality, quality_level_) + " -> " + level_text(config_.quality, level) +
+            " (" + why + ")");
+  quality_level_ = level;
+  ++quality_.changes;
+  const config::QualityLevel& l = config_.quality.ladder[static_cast<std::size_t>(level)];
+  sim_.set_step(l.timestep_ns, l.iterations, l.link_solve);
 }
 
 void SimController::apply_control(const input::ControlRequest& r) {
@@ -72,6 +125,9 @@ void SimController::apply_control(const input::ControlRequest& r) {
       break;
     case Kind::status:
       if (hooks_.status) hooks_.status(r);
+      break;
+    case Kind::quality:
+      set_quality_level(r.value, r.text.empty() ? "/curtain/quality" + from : util::printable(r.text));
       break;
     case Kind::set: {
       if (r.too_long) {
@@ -134,10 +190,17 @@ void SimController::log_changes(const config::Config& from, const config::Config
 
 void SimController::apply_config(const config::Config& config, const std::string& why) {
   const bool capacity_changed = config.input.max_sources != config_.input.max_sources;
+  // A new ladder or mode starts again at level 0 (the old index may mean another level).
+  const bool quality_changed =
+      config.quality.mode != config_.quality.mode || config.quality.ladder != config_.quality.ladder;
   log_changes(config_, config, why);
   config_ = config;
+  if (quality_changed) {
+    quality_level_ = 0;
+    quality_.ns_at_level.resize(config_.quality.ladder.size(), 0);
+  }
   const sim::SimdTarget simd_before = sim_.simd_target();
-  if (sim_.set_def(config_.sim)) log_.info("cloth rebuilt (" + why + ": the grid changed)");
+  if (sim_.set_def(running_def())) log_.info("cloth rebuilt (" + why + ": the grid changed)");
   if (sim_.simd_target() != simd_before) log_simd_target();
   if (capacity_changed) {
     // Sim time goes on: only the pointer table follows input.max_sources (every pointer

@@ -125,6 +125,16 @@ void replay_object(util::JsonWriter& j, const pcap::TimelineCounters& timeline, 
   j.end_object();
 }
 
+void quality_object(util::JsonWriter& j, const QualityState& q) {
+  j.key("quality").begin_object();
+  j.field("level", q.level);
+  j.field("changes", q.changes);
+  j.key("seconds_at_level").begin_array();
+  for (double v : q.seconds_at_level) j.value(v);
+  j.end_array();
+  j.end_object();
+}
+
 }  // namespace
 
 std::string state_json(const RunState& s) {
@@ -137,6 +147,7 @@ std::string state_json(const RunState& s) {
   run_fields(j, s);
   if (s.latency_to_substep && s.latency_to_frame) latency_object(j, *s.latency_to_substep, *s.latency_to_frame);
   if (s.timeline) replay_object(j, *s.timeline, s.skips);
+  if (s.quality) quality_object(j, *s.quality);
   j.end_object();
   return j.str() + "\n";
 }

@@ -17,11 +17,13 @@
 #include "curtain/app/input_handoff.hpp"
 #include "curtain/app/latency.hpp"
 #include "curtain/app/mouse_source.hpp"
+#include "curtain/app/quality_controller.hpp"
 #include "curtain/app/runtime_hooks.hpp"
 #include "curtain/app/sim_controller.hpp"
 #include "curtain/app/source_inspector.hpp"
 #include "curtain/app/state_file.hpp"
 #include "curtain/config/config.hpp"
+#include "curtain/input/osc_encode.hpp"
 #include "curtain/sim/cloth_view.hpp"
 #include "curtain/sim/fixed_step.hpp"
 #include "curtain/util/logger.hpp"
@@ -65,6 +67,15 @@ class Runtime {
   void substep_ended(std::int64_t run_ns) { latency_.substep_ended(run_ns); }
   void frame_done(std::int64_t run_ns);
   const LatencyTracker& latency() const { return latency_; }
+  // Live adaptive quality: the substep just run took `cost_ns` of wall time.
+  void substep_cost(std::int64_t cost_ns) { quality_.substep_ran(cost_ns); }
+  // Live adaptive quality, after a frame's substeps (`due` of them were owed): a level
+  // change the rules call for, as the control request it is. It is already queued for
+  // the next substep boundary; the caller records it (the request's time is sim time,
+  // its datagram goes into the recording at run time) so a replay makes it there too.
+  std::optional<input::ControlRequest> adapt(int due);
+  // The datagram of a quality request, as a replay reads it.
+  static input::Bytes quality_datagram(const input::ControlRequest& request);
   // True once sim time reached `stop_ns` (a --stop-at S: the boundary ceil(S/h)·h with
   // constant h, and the right one when h changes on the way).
   bool reached(std::optional<std::int64_t> stop_ns) const { return stop_ns && controller_.sim().time_ns() >= *stop_ns; }
@@ -107,6 +118,8 @@ class Runtime {
   SimController controller_;
   MouseSource mouse_;
   sim::FixedStepClock clock_;
+  config::QualityDef quality_def_;  // what quality_ was made from
+  QualityController quality_;
   std::unique_ptr<Frontend> frontend_;
   bool quit_ = false;
   bool told_view_only_ = false;

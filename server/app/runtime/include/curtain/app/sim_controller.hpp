@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "curtain/app/runtime_hooks.hpp"
 #include "curtain/config/config.hpp"
@@ -24,6 +25,12 @@ struct ControllerCounters {
   std::int64_t auto_resets = 0;  // by reset.idle_s or reset.torn_fraction
   std::int64_t settings_applied = 0;
   std::int64_t settings_rejected = 0;
+};
+
+// Adaptive quality's record (the state file's quality object).
+struct QualityCounters {
+  std::int64_t changes = 0;               // level changes, made or forced
+  std::vector<std::int64_t> ns_at_level;  // sim time run at each level of sim.ladder
 };
 
 class SimController {
@@ -56,10 +63,22 @@ class SimController {
   sim::Simulation& mutable_sim() { return sim_; }
   const config::Config& config() const { return config_; }
   const ControllerCounters& counters() const { return counters_; }
+
+  // Adaptive quality. The level of sim.ladder the sim runs at (0 in fixed mode, where it
+  // is not used). A level changes only through a quality control request, at a substep
+  // boundary, so a replay of the recorded request changes it at the same one.
+  bool adaptive() const { return config_.quality.mode == config::QualityDef::Mode::adaptive; }
+  int quality_level() const { return quality_level_; }
+  const QualityCounters& quality_counters() const { return quality_; }
   sim::TearTally take_tears() { return sim_.take_tears(); }
 
  private:
   void apply_control(const input::ControlRequest& request);
+  // A quality request: the level from the next substep on (h, K and the link solve of
+  // sim.ladder; the cloth carries over), logged once with why.
+  void set_quality_level(int level, const std::string& why);
+  // The sim's def as config_ says, with the current level's step in adaptive mode.
+  sim::SimDef running_def() const;
   void log_changes(const config::Config& from, const config::Config& to, const std::string& why);
   void check_auto_reset();
   void rebuild_executor();
@@ -74,6 +93,8 @@ class SimController {
   std::deque<input::ControlRequest> controls_;  // sorted by time
   ControllerCounters counters_;
   std::int64_t idle_since_ns_ = 0;  // sim time since which no pointer was active
+  int quality_level_ = 0;
+  QualityCounters quality_;
 };
 
 }  // namespace curtain::app

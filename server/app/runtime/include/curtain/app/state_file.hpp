@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "curtain/app/latency.hpp"
 #include "curtain/input/counters.hpp"
@@ -22,6 +23,13 @@ struct OutboundCounters {
   std::uint64_t events_dropped = 0;   // enter/leave events over the rate (per target)
 };
 
+// sim.quality = "adaptive": the level at the end, how often it changed, sim time per level.
+struct QualityState {
+  int level = 0;
+  std::int64_t changes = 0;
+  std::vector<double> seconds_at_level;
+};
+
 struct RunState {
   const sim::Simulation* sim = nullptr;
   std::int64_t dropped_ns = 0;
@@ -37,7 +45,8 @@ struct RunState {
   // (count 0 and zeros when nothing was measured, e.g. no frame headless).
   std::optional<LatencySummary> latency_to_substep;
   std::optional<LatencySummary> latency_to_frame;
-  pcap::CaptureSkips skips;  // replay only
+  pcap::CaptureSkips skips;             // replay only
+  std::optional<QualityState> quality;  // adaptive quality only
 };
 
 std::string state_json(const RunState& state);
