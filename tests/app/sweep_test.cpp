@@ -2,7 +2,9 @@
 // and the report's pieces (Pareto front, recommendation) on hand-made results.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <sstream>
 
@@ -22,9 +24,10 @@ struct Row {
   // Wall ns per simulated second of each part of the substep (tear_test: nan for K = 1).
   double input_ns, pointers_ns, integrate_ns, relax_ns, tear_test_ns, bounds_ns;
   double asleep_fraction;  // of a run with the config's sim.sleep (on by default)
+  std::string link_solve;
 };
 
-constexpr std::size_t kColumns = 23;
+constexpr std::size_t kColumns = 24;
 
 std::vector<std::string> split(const std::string& line, char by) {
   std::vector<std::string> parts;
@@ -41,7 +44,7 @@ std::vector<Row> read_csv(const std::string& path) {
   EXPECT_EQ(line,
             "timestep_ms,iterations,substeps_per_s,cost_ns_per_sim_s,rms_error,max_error,max_strain,rms_strain,"
             "links_torn,torn_mismatch,finite,horizon_s,windows,worst_rms_error,worst_max_error,worst_torn_mismatch,"
-            "input_ns,pointers_ns,integrate_ns,relax_ns,tear_test_ns,bounds_ns,asleep_fraction");
+            "input_ns,pointers_ns,integrate_ns,relax_ns,tear_test_ns,bounds_ns,asleep_fraction,link_solve");
   std::vector<Row> rows;
   while (std::getline(in, line)) {
     const std::vector<std::string> f = split(line, ',');
@@ -49,7 +52,7 @@ std::vector<Row> read_csv(const std::string& path) {
     if (f.size() != kColumns) continue;
     auto d = [&](std::size_t i) { return std::stod(f[i]); };
     rows.push_back(Row{d(0),  d(1),  d(2),  d(3),  d(4),  d(5),  d(6),  d(7),  d(8),  d(9),  f[10], d(11),
-                       d(12), d(13), d(14), d(15), d(16), d(17), d(18), d(19), d(20), d(21), d(22)});
+                       d(12), d(13), d(14), d(15), d(16), d(17), d(18), d(19), d(20), d(21), d(22), f[23]});
   }
   return rows;
 }
@@ -65,8 +68,9 @@ class SweepSettle : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = temp_dir("sweep");
-    result_ = sweep({"--seconds", "1", "--timesteps-ms", "15,5", "--iterations", "10,1", "--csv", dir_ + "/s.csv",
-                     "--plot", dir_ + "/s.png", "--budget-ms", "0.05", "--error-budget", "5"});
+    result_ =
+        sweep({"--seconds", "1", "--timesteps-ms", "15,5", "--iterations", "10,1", "--csv", dir_ + "/s.csv", "--plot",
+               dir_ + "/s.png", "--budget-ms", "0.05", "--error-budget", "5", "--ladder", dir_ + "/ladder.toml"});
     rows_ = read_csv(dir_ + "/s.csv");
     for (const Row& r : rows_) by_setting_[{r.timestep_ms, r.iterations}] = r;
   }
@@ -131,6 +135,37 @@ TEST_F(SweepSettle, PrintsTheFrontAndTheRecommendation) {
   EXPECT_NE(result_.out.find("cheapest within the error budget:"), std::string::npos) << result_.out;
   EXPECT_NE(result_.out.find("most accurate within the cost budget:"), std::string::npos) << result_.out;
   EXPECT_NE(result_.err.find("sweep: run 4 of 4"), std::string::npos) << "progress is logged per run";
+}
+
+// --ladder: the front, most accurate first from the first run within --budget-ms (0.05 ms
+// a frame = 3 ms per sim second), as a config curtain reads.
+TEST_F(SweepSettle, TheLadderIsTheFrontAsAConfigCurtainReads) {
+  ASSERT_EQ(result_.exit_code, 0) << result_.err;
+  std::vector<const Row*> front;
+  for (const Row& r : rows_) {
+    bool beaten = false;
+    for (const Row& o : rows_) {
+      beaten |= o.cost <= r.cost && o.rms_error <= r.rms_error && (o.cost < r.cost || o.rms_error < r.rms_error);
+    }
+    if (!beaten) front.push_back(&r);
+  }
+  std::sort(front.begin(), front.end(), [](const Row* a, const Row* b) { return a->cost > b->cost; });
+  auto first = std::find_if(front.begin(), front.end(), [](const Row* r) { return r->cost <= 3e6; });
+  if (first == front.end()) first = front.end() - 1;
+  std::string expected = "sim.ladder = [";
+  for (auto it = first; it != front.end(); ++it) {
+    char entry[64];
+    std::snprintf(entry, sizeof entry, "%s[%g, %g]", it == first ? "" : ", ", (*it)->timestep_ms, (*it)->iterations);
+    expected += entry;
+  }
+  expected += "]";
+  const std::string ladder = read_file(dir_ + "/ladder.toml");
+  EXPECT_NE(ladder.find("\n" + expected + "\n"), std::string::npos) << ladder;
+  EXPECT_NE(ladder.find("#   level 0, "), std::string::npos) << "each level's cost and error, commented" << ladder;
+  EXPECT_NE(ladder.find(" ms per sim s"), std::string::npos) << ladder;
+  const ProcessResult check =
+      run_process({curtain_bin(), "check-config", dir_ + "/ladder.toml", "--set", "sim.quality=\"adaptive\""});
+  EXPECT_EQ(check.exit_code, 0) << check.err;
 }
 
 TEST_F(SweepSettle, PlotIsAPngWrittenByGnuplot) {
@@ -228,6 +263,31 @@ TEST(SweepReport, ParetoFrontKeepsOnlyUnbeatenFiniteRunsByCost) {
       result(2, 1, 0.5, 0.1, false),  // unbeatable but not finite: never on the front
   };
   EXPECT_EQ(app::pareto_front(results), (std::vector<std::size_t>{0, 1, 3}));
+}
+
+TEST(SweepReport, TheLadderStartsAtTheBestThatFitsAndSaysWhereALevelTearsMore) {
+  std::vector<SweepResult> results = {
+      result(30, 1, 10.0, 100.0),   // the floor
+      result(15, 3, 60.0, 10.0),    // on the front
+      result(15, 3, 40.0, 12.0),    // approximate, cheaper: on the front too
+      result(15, 10, 90.0, 20.0),   // beaten: never a level
+      result(5, 1, 100.0, 2.0),     // the most accurate within 2 ms a frame (120 ms per sim s)
+      result(2.5, 10, 300.0, 0.5),  // over the budget: not level 0
+  };
+  results[2].setting.link_solve = sim::LinkSolve::approximate;
+  results[0].accuracy.links_torn = 40;  // the cheapest tears where the others do not
+  const std::string text = app::ladder_fragment(results, 2.0, "a test");
+  EXPECT_NE(text.find("\nsim.ladder = [[5, 1], [15, 3], [15, 3, \"approximate\"], [30, 1]]\n"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("level 3, h=30 ms K=1: 10 ms per sim s, rms error 100 px (+98 px against level 0)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("40 links torn: TEARS MORE than level 0 (0 links)"), std::string::npos) << text;
+  EXPECT_EQ(text.find("level 1, h=15 ms K=3: 60 ms per sim s, rms error 10 px (+8 px against level 0), max strain 0, 0 "
+                      "links torn:"),
+            std::string::npos)
+      << "only the level that tears more says so";
+  EXPECT_TRUE(app::ladder_fragment({result(5, 1, 1.0, 1.0, false)}, 2.0, "a test").empty());
 }
 
 TEST(SweepReport, RecommendationPicksCheapestUnderErrorAndBestUnderCost) {

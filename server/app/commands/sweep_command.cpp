@@ -26,6 +26,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <vector>
 
@@ -61,7 +62,8 @@ std::string check_options(const SweepOptions& o) {
   if (std::string clash = clashing_files({{"--config", o.config_path},
                                           {"--session", o.session},
                                           {"--csv", o.csv_path, true},
-                                          {"--plot", o.plot_path, true}});
+                                          {"--plot", o.plot_path, true},
+                                          {"--ladder", o.ladder_path, true}});
       !clash.empty()) {
     return clash;
   }
@@ -69,6 +71,12 @@ std::string check_options(const SweepOptions& o) {
   if (!o.session.empty() && o.scene != "settle") return "--scene and --session exclude each other";
   if (o.timesteps_ms.empty()) return "--timesteps-ms needs at least one value";
   if (o.iterations.empty()) return "--iterations needs at least one value";
+  if (o.link_solves.empty()) return "--link-solves needs at least one value";
+  for (const std::string& solve : o.link_solves) {
+    if (solve != "exact" && solve != "approximate") {
+      return "--link-solves: \"" + solve + "\" is not exact or approximate";
+    }
+  }
   for (double h : o.timesteps_ms) {
     if (!std::isfinite(h) || h < kMinTimestepMs || h > kMaxTimestepMs) {
       return util::format_text("--timesteps-ms: %g is outside [%g, %g] ms (sim.timestep_ms's range)", h, kMinTimestepMs,
@@ -114,13 +122,21 @@ std::vector<T> sorted_unique(std::vector<T> values) {
   return values;
 }
 
-// Every (h, K) pair, h outer, both ascending, duplicates dropped.
+// Every (h, K, link solve), h outer, h and K ascending, exact before approximate,
+// duplicates dropped.
 std::vector<SweepSetting> sweep_settings(const SweepOptions& o) {
   std::vector<std::int64_t> steps;
   for (double h : o.timesteps_ms) steps.push_back(std::llround(h * 1e6));
+  std::vector<sim::LinkSolve> solves;
+  for (const std::string& solve : sorted_unique(o.link_solves)) {
+    solves.push_back(solve == "approximate" ? sim::LinkSolve::approximate : sim::LinkSolve::exact);
+  }
+  std::sort(solves.begin(), solves.end());
   std::vector<SweepSetting> settings;
   for (std::int64_t h : sorted_unique(steps)) {
-    for (int k : sorted_unique(o.iterations)) settings.push_back(SweepSetting{h, k});
+    for (int k : sorted_unique(o.iterations)) {
+      for (sim::LinkSolve solve : solves) settings.push_back(SweepSetting{h, k, solve});
+    }
   }
   return settings;
 }
@@ -333,6 +349,38 @@ void log_result(const SweepResult& r, std::size_t i, std::size_t n, util::Logger
       r.accuracy.finite ? "" : ", NOT FINITE"));
 }
 
+// The CPU's model name from /proc/cpuinfo: a ladder's costs hold on that machine only.
+std::string cpu_name() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const std::size_t colon = line.find(':');
+    if (colon != std::string::npos && colon + 2 <= line.size()) return line.substr(colon + 2);
+  }
+  return "an unnamed CPU";
+}
+
+// --ladder: the front as sim.ladder, with what it was measured on.
+bool write_ladder(const SweepPlan& plan, const SceneFactory& scenes, const std::vector<SweepResult>& results,
+                  const SweepOptions& o, util::Logger& log) {
+  const config::Config& base = plan.base;
+  const std::string measured_on = util::format_text("%dx%d cloth, %g s of ", base.sim.cloth.columns,
+                                                    sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
+                                  scenes.describe() + ", on " + cpu_name();
+  const std::string text = ladder_fragment(results, o.budget_ms, measured_on);
+  std::string error;
+  if (text.empty()) {
+    log.error("curtain sweep: --ladder: no run stayed finite, so there is no front to make a ladder of");
+    return false;
+  }
+  if (!util::write_file(o.ladder_path, text, error)) {
+    log.error("curtain sweep: " + error);
+    return false;
+  }
+  log.info("sweep: wrote the front as sim.ladder to " + o.ladder_path);
+  return true;
+}
+
 // The CSV, the tables on stdout and the plot.
 int report_sweep(const SweepPlan& plan, const SceneFactory& scenes, const std::vector<SweepResult>& results,
                  const SweepOptions& o, std::chrono::steady_clock::time_point start, util::Logger& log) {
@@ -348,6 +396,7 @@ int report_sweep(const SweepPlan& plan, const SceneFactory& scenes, const std::v
               plan.reference_text.c_str(), front_table(results).c_str(), stage_table(results).c_str(),
               recommendation(results, o.error_budget_px, o.budget_ms).c_str());
   std::fflush(stdout);
+  if (!o.ladder_path.empty() && !write_ladder(plan, scenes, results, o, log)) return kExitRuntime;
   if (o.plot_path.empty()) return kExitOk;
   const config::Config& base = plan.base;
   const std::string title =
@@ -419,7 +468,12 @@ Command add_sweep_command(CLI::App& cli) {
   cmd->add_option("--timesteps-ms", o->timesteps_ms, "timesteps h to try, ms")->delimiter(',')->type_name("LIST");
   cmd->add_option("--iterations", o->iterations, "iteration counts K to try")->delimiter(',')->type_name("LIST");
   cmd->add_option("--seconds", o->seconds, "sim time of every run")->check(seconds(true));
+  cmd->add_option("--link-solves", o->link_solves, "link solves to try: exact, approximate")
+      ->delimiter(',')
+      ->type_name("LIST");
   cmd->add_option("--csv", o->csv_path, "CSV output, one row per run")->required()->type_name("F");
+  cmd->add_option("--ladder", o->ladder_path, "write the Pareto front as sim.ladder (a commented TOML fragment)")
+      ->type_name("F.toml");
   cmd->add_option("--plot", o->plot_path, "error against cost, as PNG (gnuplot)")->type_name("F.png");
   cmd->add_option("--budget-ms", o->budget_ms, "cost budget per frame at 60 fps, ms")->check(CLI::PositiveNumber);
   cmd->add_option("--error-budget", o->error_budget_px, "RMS error budget, px")->check(CLI::PositiveNumber);

@@ -17,12 +17,14 @@ struct SweepOptions {
   std::string scene = "settle";
   std::vector<double> timesteps_ms = {2.5, 5, 10, 15, 20, 30};
   std::vector<int> iterations = {1, 2, 3, 5, 10, 20};
-  double seconds = 5.0;          // sim time of every run
-  std::string csv_path;          // required
-  std::string plot_path;         // optional PNG (gnuplot)
-  double budget_ms = 2.0;        // cost budget per frame at 60 fps, for the recommendation
-  double error_budget_px = 1.0;  // error budget (RMS px), for the recommendation
-  int repeats = 3;               // timing repeats per run (the median is reported)
+  std::vector<std::string> link_solves = {"exact"};  // sim.link_solve values to try
+  std::string ladder_path;                           // optional: the front as sim.ladder (a TOML fragment)
+  double seconds = 5.0;                              // sim time of every run
+  std::string csv_path;                              // required
+  std::string plot_path;                             // optional PNG (gnuplot)
+  double budget_ms = 2.0;                            // cost budget per frame at 60 fps, for the recommendation
+  double error_budget_px = 1.0;                      // error budget (RMS px), for the recommendation
+  int repeats = 3;                                   // timing repeats per run (the median is reported)
   // Short horizons, s: 0 (the default) compares whole runs every 0.1 s; S > 0 cuts the run
   // into windows of S, each run restarted from the reference's state at every window
   // start and compared at its end (sweep_measure.hpp). A multiple of every h and h_ref.

@@ -196,7 +196,8 @@ std::string plot_script(const std::string& png_path, const std::string& data_pat
 }  // namespace
 
 std::string setting_label(const SweepSetting& setting) {
-  return util::format_text("h=%g ms K=%d", timestep_ms(setting), setting.iterations);
+  return util::format_text("h=%g ms K=%d%s", timestep_ms(setting), setting.iterations,
+                           setting.link_solve == sim::LinkSolve::approximate ? " approx" : "");
 }
 
 bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& results, std::string& error) {
@@ -211,8 +212,9 @@ bool write_sweep_csv(const std::string& path, const std::vector<SweepResult>& re
                              a.max_error, a.max_strain, a.rms_strain, static_cast<unsigned long long>(a.links_torn),
                              a.torn_mismatch, a.finite ? "true" : "false", r.horizon_s, r.windows, a.worst_rms_error,
                              a.worst_max_error, static_cast<unsigned long long>(a.worst_torn_mismatch))
-        << util::format_text("%.0f,%.0f,%.0f,%.0f,%.0f,%.0f,%.4g\n", c.input, c.pointers, c.integrate,
-                             c.first_pass + c.other_passes, c.tear_test_estimate(), c.bounds, c.asleep_fraction);
+        << util::format_text("%.0f,%.0f,%.0f,%.0f,%.0f,%.0f,%.4g,%s\n", c.input, c.pointers, c.integrate,
+                             c.first_pass + c.other_passes, c.tear_test_estimate(), c.bounds, c.asleep_fraction,
+                             r.setting.link_solve == sim::LinkSolve::approximate ? "approximate" : "exact");
   }
   return util::write_file(path, out.str(), error);
 }
@@ -232,6 +234,73 @@ std::vector<std::size_t> pareto_front(const std::vector<SweepResult>& results) {
   std::sort(front.begin(), front.end(),
             [&](std::size_t a, std::size_t b) { return results[a].cost_ns_per_sim_s < results[b].cost_ns_per_sim_s; });
   return front;
+}
+
+namespace {
+// The front, most accurate first, from the most accurate one that fits the budget.
+std::vector<std::size_t> ladder_levels(const std::vector<SweepResult>& results, double budget_ms) {
+  std::vector<std::size_t> front = pareto_front(results);  // by cost, cheapest first
+  std::reverse(front.begin(), front.end());
+  const double cost_budget_ns_per_s = budget_ms * 1e6 * 60.0;
+  auto first = std::find_if(front.begin(), front.end(),
+                            [&](std::size_t i) { return results[i].cost_ns_per_sim_s <= cost_budget_ns_per_s; });
+  if (first == front.end() && !front.empty()) first = front.end() - 1;
+  std::vector<std::size_t> levels(first, front.end());
+  constexpr std::size_t kMost = config::QualityDef::kMaxLevels;
+  if (levels.size() > kMost) {
+    // The first kMost - 1 and the cheapest: the floor matters most when nothing else fits.
+    const std::size_t cheapest = levels.back();
+    levels.resize(kMost - 1);
+    levels.push_back(cheapest);
+  }
+  return levels;
+}
+
+std::string ladder_entry(const SweepSetting& s) {
+  std::string entry =
+      "[" + util::format_text("%g", static_cast<double>(s.timestep_ns) * 1e-6) + ", " + std::to_string(s.iterations);
+  if (s.link_solve == sim::LinkSolve::approximate) entry += ", \"approximate\"";
+  return entry + "]";
+}
+}  // namespace
+
+std::string ladder_fragment(const std::vector<SweepResult>& results, double budget_ms, const std::string& measured_on) {
+  const std::vector<std::size_t> levels = ladder_levels(results, budget_ms);
+  if (levels.empty()) return "";
+  const SweepResult& top = results[levels.front()];
+  const bool horizons = top.horizon_s > 0;
+  std::string text = "# sim.ladder from `curtain sweep --ladder`: " + measured_on + ".\n";
+  text += util::format_text(
+      "# The Pareto front of cost against RMS error (%s), from the most accurate run that fits %g ms per 60 fps "
+      "frame.\n",
+      horizons ? util::format_text("%g s horizons, mean window", top.horizon_s).c_str() : "whole runs", budget_ms);
+  text +=
+      "# Paste it at the top of a config (before any [table]), with sim.quality = \"adaptive\"; or load it as one\n"
+      "# (curtain run --config F). Costs are of one core of the machine it was measured on.\n";
+  bool tears_more = false;
+  for (std::size_t n = 0; n < levels.size(); ++n) {
+    const SweepResult& r = results[levels[n]];
+    const RunAccuracy& a = r.accuracy;
+    text += util::format_text(
+        "#   level %zu, %s: %.3g ms per sim s, rms error %.3g px (%+.3g px against level 0), max strain %.3g, %llu "
+        "links torn",
+        n, setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6, a.rms_error,
+        a.rms_error - top.accuracy.rms_error, a.max_strain, static_cast<unsigned long long>(a.links_torn));
+    if (a.links_torn > top.accuracy.links_torn) {
+      text += util::format_text(": TEARS MORE than level 0 (%llu links)",
+                                static_cast<unsigned long long>(top.accuracy.links_torn));
+      tears_more = true;
+    }
+    text += "\n";
+  }
+  if (tears_more) {
+    text +=
+        "# A level that tears more gives way to hands that level 0 holds: raise tear.distance for it, or leave it\n"
+        "# out if visitors must not see the difference.\n";
+  }
+  text += "# sim.quality = \"adaptive\"\nsim.ladder = [";
+  for (std::size_t n = 0; n < levels.size(); ++n) text += (n ? ", " : "") + ladder_entry(results[levels[n]].setting);
+  return text + "]\n";
 }
 
 std::string recommendation(const std::vector<SweepResult>& results, double error_budget_px, double budget_ms) {

@@ -77,6 +77,7 @@ config::Config sweep_run_config(const config::Config& base, SweepSetting setting
   config::Config c = base;
   c.sim.step.timestep_ns = setting.timestep_ns;
   c.sim.step.iterations = setting.iterations;
+  c.sim.step.link_solve = setting.link_solve;
   c.sim.step.sleep = false;
   c.reset.idle_s = 0.0;
   c.reset.torn_fraction = 0.0;

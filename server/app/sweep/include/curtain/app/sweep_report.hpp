@@ -26,11 +26,11 @@ struct SweepResult {
 // window's; without one, both are the whole run's. The stage columns are wall ns per
 // simulated second of one run timed part by part (StageCosts; relax includes the tear
 // test, tear_test is its estimate, nan for K = 1); asleep_fraction is of the substeps of
-// a run with the config's sim.sleep (nan when it is off).
+// a run with the config's sim.sleep (nan when it is off); link_solve is exact or approximate.
 inline constexpr const char* kSweepCsvHeader =
     "timestep_ms,iterations,substeps_per_s,cost_ns_per_sim_s,rms_error,max_error,max_strain,rms_strain,"
     "links_torn,torn_mismatch,finite,horizon_s,windows,worst_rms_error,worst_max_error,worst_torn_mismatch,"
-    "input_ns,pointers_ns,integrate_ns,relax_ns,tear_test_ns,bounds_ns,asleep_fraction";
+    "input_ns,pointers_ns,integrate_ns,relax_ns,tear_test_ns,bounds_ns,asleep_fraction,link_solve";
 
 // The header and one row per result; `finite` is written as true/false. Returns false with
 // `error` set when the file cannot be written.
@@ -52,6 +52,16 @@ std::string stage_table(const std::vector<SweepResult>& results);
 // `budget_ms` per frame at 60 fps (cost <= budget_ms · 60 ms per sim second). A "none"
 // says why and what to change.
 std::string recommendation(const std::vector<SweepResult>& results, double error_budget_px, double budget_ms);
+
+// `curtain sweep --ladder F`: the Pareto front as sim.ladder, a commented TOML fragment.
+// Level 0 is the most accurate front run whose cost fits `budget_ms` per 60 fps frame (the
+// cheapest when none does); the levels below it are the cheaper front runs, most accurate
+// first, at most config::QualityDef::kMaxLevels. Each level's comment gives its measured
+// cost, its error against the reference, the error it adds to level 0's (the difference
+// of the two, a lower bound by the triangle inequality), its strain and torn links, and
+// says when it tore more than level 0 did. `measured_on` names the scene and the machine.
+// Empty when no run was finite.
+std::string ladder_fragment(const std::vector<SweepResult>& results, double budget_ms, const std::string& measured_on);
 
 enum class PlotOutcome { written, no_gnuplot, failed };
 

@@ -19,6 +19,7 @@ namespace curtain::app {
 struct SweepSetting {
   std::int64_t timestep_ns = 0;
   int iterations = 0;
+  sim::LinkSolve link_solve = sim::LinkSolve::exact;  // the third axis (--link-solves)
 };
 
 // The config of one run: `base` with h and K replaced, and everything that would make runs
