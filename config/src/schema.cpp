@@ -1313,7 +1313,8 @@ std::string validate_tuple(const Key& key, Tuple& entry) {
     }
     const double v = integer ? static_cast<double>(std::get<std::int64_t>(e)) : std::get<double>(e);
     if (std::isnan(v) || v < f.min || v > f.max) {
-      return f.name + ": " + number_text(v) + unit + " is out of range " + range_text(f.min, f.max, false) + unit;
+      const std::string shown = integer ? std::to_string(std::get<std::int64_t>(e)) : number_text(v);
+      return f.name + ": " + shown + unit + " is out of range " + range_text(f.min, f.max, false) + unit;
     }
   }
   return "";

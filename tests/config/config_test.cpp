@@ -211,6 +211,53 @@ TEST(ConfigLoad, MissingFileIsAClearError) {
   EXPECT_EQ(r.errors[0].str(), "/nonexistent/curtain.toml: cannot read the config file");
 }
 
+// sim.ladder: a list of [h_ms, K] or [h_ms, K, link solve]; an error names the entry and
+// the element, at the entry's place in the file.
+TEST(ConfigLadder, LevelsReadWithTheirLinkSolveAndWriteBack) {
+  std::vector<Diagnostic> errors;
+  const Config c =
+      apply_text("[sim]\nquality = \"adaptive\"\nladder = [[5, 10], [15.5, 3], [30, 1, \"approximate\"]]\n", errors);
+  ASSERT_TRUE(errors.empty()) << errors.front().str();
+  EXPECT_EQ(c.quality.mode, QualityDef::Mode::adaptive);
+  ASSERT_EQ(c.quality.ladder.size(), 3u);
+  EXPECT_EQ(c.quality.ladder[1], (QualityLevel{15'500'000, 3, sim::LinkSolve::exact}));
+  EXPECT_EQ(c.quality.ladder[2], (QualityLevel{30'000'000, 1, sim::LinkSolve::approximate}));
+  EXPECT_EQ(format_value(find_key("sim.ladder")->get(c)), "[[5.0, 10], [15.5, 3], [30.0, 1, \"approximate\"]]");
+}
+
+TEST(ConfigLadder, ABadEntryIsNamedWhereItStands) {
+  struct Case {
+    const char* toml;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"[sim]\nladder = [[15, 3],\n  [20, 0]]\n", "test.toml:3:3: sim.ladder: entry 2: K: 0 is out of range [1, 1000]"},
+      {"[sim]\nladder = [[15, 3], [20]]\n",
+       "sim.ladder: entry 2: [20] has 1 elements; expected 2 to 3 (h, K, link solve)"},
+      {"[sim]\nladder = [[15, 3, \"fast\"]]\n",
+       "entry 1: link solve: expected one of \"exact\", \"approximate\", got \"fast\""},
+      {"[sim]\nladder = [[15, 2.5]]\n", "entry 1: K: expected an integer, got 2.5"},
+      {"[sim]\nladder = [[0.01, 3]]\n", "entry 1: h: 0.01 ms is out of range [0.1, 100] ms"},
+      {"[sim]\nladder = [15, 3]\n", "entry 1: expected an array such as [15, 3]"},
+      {"[sim]\nladder = []\n", "needs at least one level"},
+      {"[sim]\nladder = [[15, 3], [15.0, 3, \"exact\"]]\n", "entry 2 [15.0, 3, \"exact\"] repeats an earlier level"},
+  };
+  for (const Case& k : cases) {
+    std::vector<Diagnostic> errors;
+    const Config c = apply_text(k.toml, errors);
+    ASSERT_EQ(errors.size(), 1u) << k.toml;
+    EXPECT_NE(errors[0].str().find(k.says), std::string::npos) << errors[0].str();
+    EXPECT_EQ(c.quality.ladder, QualityDef{}.ladder) << "nothing invalid is applied";
+  }
+  std::vector<Diagnostic> errors;
+  Config c;
+  std::string many = "sim.ladder=[";
+  for (int i = 1; i <= 17; ++i) many += (i > 1 ? ", [" : "[") + std::to_string(i) + ", 1]";
+  apply_assignment(many + "]", c, errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].str().find("17 entries; at most 16"), std::string::npos) << errors[0].str();
+}
+
 LoadResult load_text(const std::string& name, const char* text, const std::vector<std::string>& sets = {}) {
   const std::string path = ::testing::TempDir() + "/" + name;
   FILE* f = std::fopen(path.c_str(), "w");
