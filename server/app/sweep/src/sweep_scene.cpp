@@ -78,6 +78,7 @@ config::Config sweep_run_config(const config::Config& base, SweepSetting setting
   c.sim.step.timestep_ns = setting.timestep_ns;
   c.sim.step.iterations = setting.iterations;
   c.sim.step.link_solve = setting.link_solve;
+  c.quality.mode = config::QualityDef::Mode::fixed;  // the setting measured, not a ladder's level
   c.sim.step.sleep = false;
   c.reset.idle_s = 0.0;
   c.reset.torn_fraction = 0.0;

@@ -22,10 +22,11 @@ struct SweepSetting {
   sim::LinkSolve link_solve = sim::LinkSolve::exact;  // the third axis (--link-solves)
 };
 
-// The config of one run: `base` with h and K replaced, and everything that would make runs
-// incomparable or their timing noisy turned off: sleeping (a cloth that sleeps stops
-// costing anything, at a moment that depends on h), the auto-reset rules (a restart in one
-// run and not in another would swamp the error), and threads (cost is one core's).
+// The config of one run: `base` with h, K and the link solve replaced, and everything that
+// would make runs incomparable or their timing noisy turned off: sleeping (a cloth that
+// sleeps stops costing anything, at a moment that depends on h), the auto-reset rules (a
+// restart in one run and not in another would swamp the error), threads (cost is one
+// core's) and adaptive quality (it would run a ladder's level instead).
 config::Config sweep_run_config(const config::Config& base, SweepSetting setting);
 
 // The built-in input, sampled at 30 Hz like a Kinect bridge and placed relative to the
