@@ -95,6 +95,24 @@ TEST(QualityController, StepsDownBeforeTheBacklogReachesTheCap) {
   EXPECT_EQ(q.level(), 1);
 }
 
+TEST(QualityController, AStallOfTheHostWithCheapSubstepsIsCaughtUpNotSteppedDown) {
+  // Once a second the process is not scheduled for 60 ms (a frame then owes 5
+  // substeps), but the substeps themselves take 0.1 of their sim time: running them
+  // catches up, and a cheaper level would not help.
+  QualityController q(kLadder, 0.8, 5.0, 5);
+  std::vector<QualityChange> changes;
+  std::int64_t now = 0;
+  while (now < 30 * kSecond) {
+    const int due = now % kSecond == 0 ? 5 : 1;
+    for (int i = 0; i < due; ++i) {
+      q.substep_ran(kLadder[0].timestep_ns / 10);
+      now += kLadder[0].timestep_ns;
+    }
+    if (const auto change = q.frame(due)) changes.push_back(*change);
+  }
+  EXPECT_TRUE(changes.empty());
+}
+
 TEST(QualityController, ASlowOverloadStepsDownOnTheMeasuredLoad) {
   // A load just over the budget owes no backlog yet: the window's load decides.
   QualityController q(kLadder, 0.8, 5.0, 5);

@@ -30,6 +30,8 @@ void QualityController::substep_ran(std::int64_t cost_ns) {
   at_level_ns_ += h;
   window_sim_ns_ += h;
   window_cost_ns_ += cost_ns;
+  frame_sim_ns_ += h;
+  frame_cost_ns_ += cost_ns;
   if (window_sim_ns_ >= kWindowNs) {
     load_ = static_cast<double>(window_cost_ns_) / static_cast<double>(window_sim_ns_);
     measured_[static_cast<std::size_t>(level_)] = load_;
@@ -53,14 +55,21 @@ double QualityController::relative_cost(int of, int to) const {
 std::optional<QualityChange> QualityController::frame(int due) {
   const int last = static_cast<int>(ladder_.size()) - 1;
   const bool has_load = window_full_;
+  // The load of this frame's substeps: a backlog they did not cause (the host stalled the
+  // process, a slow frame) is caught up by running them, not by stepping down.
+  const double frame_load =
+      frame_sim_ns_ > 0 ? static_cast<double>(frame_cost_ns_) / static_cast<double>(frame_sim_ns_) : 0.0;
+  frame_sim_ns_ = 0;
+  frame_cost_ns_ = 0;
   if (level_ < last) {
     // Half the cap: with the cap at 1 or 2 any owed substep beyond the first counts.
     const int backlog = std::max(2, (max_substeps_ + 1) / 2);
     // The backlog left by the level before drains at this one: it counts again once it
     // has, or the next level down would be taken for the same overload.
     if (due < backlog) backlog_drained_ = true;
-    if (due >= backlog && backlog_drained_)
-      return QualityChange{level_, level_ + 1, load_, QualityChange::Why::backlog};
+    if (due >= backlog && backlog_drained_ && frame_load > budget_) {
+      return QualityChange{level_, level_ + 1, frame_load, QualityChange::Why::backlog};
+    }
     if (has_load && load_ > budget_) return QualityChange{level_, level_ + 1, load_, QualityChange::Why::over_budget};
   }
   if (level_ > 0 && has_load && at_level_ns_ >= dwell_ns_) {

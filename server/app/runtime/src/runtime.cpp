@@ -133,7 +133,8 @@ std::optional<input::ControlRequest> Runtime::adapt(int due) {
   const std::int64_t window_ms = QualityController::kWindowNs / 1'000'000;
   switch (change->why) {
     case QualityChange::Why::backlog:
-      r.text = util::format_text("a frame owed %d substeps, half of sim.max_substeps", due);
+      r.text = util::format_text("a frame owed %d substeps, half of sim.max_substeps or more, taking %.2f of the wall",
+                                 due, change->load);
       break;
     case QualityChange::Why::over_budget:
       r.text = util::format_text("the substeps took %.2f of the wall over %lld ms, over sim.quality_budget %.2f",

@@ -6,9 +6,11 @@
 //   - load: the wall time the substeps took per second of sim time they simulated, over
 //     the last kWindowNs of sim time at the current level (1.0: they only just keep up);
 //   - down one level when a full window's load is above the budget, or at once when a
-//     frame owes half of sim.max_substeps (the backlog is growing toward the cap, where
-//     time would be dropped; after a change, only once the backlog has drained, so one
-//     overload steps down one level and the window's load decides whether it was enough);
+//     frame owes half of sim.max_substeps and its substeps' load is over the budget too
+//     (the backlog is growing toward the cap, where time would be dropped, and the
+//     substeps are why; a stall of the host is caught up by running them). After a
+//     change only once the backlog has drained, so one overload steps down one level and
+//     the window's load decides whether it was enough;
 //   - up one level when the level above is predicted to need at most kUpMargin of the
 //     budget and the current level has run for the dwell; the dwell doubles after a step
 //     up that had to be taken back within a dwell, and returns to sim.quality_dwell_s
@@ -66,6 +68,8 @@ class QualityController {
   std::int64_t at_level_ns_ = 0;  // sim time run at the current level
   std::int64_t window_sim_ns_ = 0;
   std::int64_t window_cost_ns_ = 0;
+  std::int64_t frame_sim_ns_ = 0;  // the substeps since the last frame()
+  std::int64_t frame_cost_ns_ = 0;
   double load_ = 0.0;
   bool window_full_ = false;      // load_ is of a full window at this level
   bool backlog_drained_ = true;   // a frame at this level owed less than the backlog rule's count
