@@ -501,6 +501,9 @@ int LiveServer::run_substeps(int due, std::int64_t dealt_h, const util::SignalWa
     const std::int64_t ended = steady_ns();
     runtime_.substep_cost(ended - started);
     runtime_.substep_ended(ended - origin_steady_);
+    // Asked after every substep: a frame whose substeps each cost more than h would drop
+    // time before its end; a change applies to the next of them.
+    if (const std::optional<input::ControlRequest> change = runtime_.adapt(due)) record_control(*change);
     if (runtime_.clock().timestep_ns() != dealt_h) {
       due = ran + 1 + runtime_.redeal(dealt_h, due - ran - 1, 1);
       dealt_h = runtime_.clock().timestep_ns();
@@ -528,7 +531,6 @@ bool LiveServer::frame(util::SignalWatch& signals) {
   }
   const std::int64_t step_start = steady_ns();
   const int ran = stop ? 0 : run_substeps(due, dealt_h, signals);
-  if (const std::optional<input::ControlRequest> change = runtime_.adapt(due)) record_control(*change);
   send_source_events();
   runtime_.end_frame(now, static_cast<double>(steady_ns() - step_start) * 1e-6, ran);
   runtime_.frame_done(steady_ns() - origin_steady_);

@@ -41,9 +41,9 @@ class QualityController {
 
   // One substep at the current level took `cost_ns` of wall time.
   void substep_ran(std::int64_t cost_ns);
-  // A frame owed `due` substeps (the fixed-step clock's count). Returns the level to
-  // change to, if any; the caller applies it at the next substep boundary and reports
-  // it back through `changed`.
+  // After substeps of a frame that owed `due` (the fixed-step clock's count; the live
+  // loop asks after each one). Returns the level to change to, if any; the caller
+  // applies it at the next substep boundary and reports it back through `changed`.
   std::optional<QualityChange> frame(int due);
   // The level is now `level` (a decision applied, a forced one, a reload): the window
   // restarts there.

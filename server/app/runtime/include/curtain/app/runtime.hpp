@@ -69,7 +69,7 @@ class Runtime {
   const LatencyTracker& latency() const { return latency_; }
   // Live adaptive quality: the substep just run took `cost_ns` of wall time.
   void substep_cost(std::int64_t cost_ns) { quality_.substep_ran(cost_ns); }
-  // Live adaptive quality, after a frame's substeps (`due` of them were owed): a level
+  // Live adaptive quality, after a substep of a frame that owed `due`: a level
   // change the rules call for, as the control request it is. It is already queued for
   // the next substep boundary; the caller records it (the request's time is sim time,
   // its datagram goes into the recording at run time) so a replay makes it there too.
