@@ -195,14 +195,15 @@ std::string front_table(const std::vector<SweepResult>& results) {
   std::string text = "Pareto front (no other run is both cheaper and more accurate), by cost:\n";
   text +=
       "  timestep_ms  iterations  cost_ms_per_sim_s  ms_per_60fps_frame  rms_error_px  max_error_px  max_strain  "
-      "torn_mismatch  worst_window_rms  worst_window_max\n";
+      "torn_mismatch  worst_window_rms  worst_window_max  link_solve\n";
   for (std::size_t i : pareto_front(results)) {
     const SweepResult& r = results[i];
     const double cost_ms = r.cost_ns_per_sim_s * 1e-6;
-    text += util::format_text("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13.4g  %16.4g  %16.4g\n",
+    text += util::format_text("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13.4g  %16.4g  %16.4g  %s\n",
                               static_cast<double>(r.setting.timestep_ns) * 1e-6, r.setting.iterations, cost_ms,
                               cost_ms / 60.0, r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
-                              r.accuracy.torn_mismatch, r.accuracy.worst_rms_error, r.accuracy.worst_max_error);
+                              r.accuracy.torn_mismatch, r.accuracy.worst_rms_error, r.accuracy.worst_max_error,
+                              r.setting.link_solve == sim::LinkSolve::approximate ? "approximate" : "exact");
   }
   return text;
 }
