@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -136,6 +137,50 @@ void print_line(const std::string& line) {
 std::string transform_text(const input::Homography& h) {
   config::Value v = std::vector<double>(h.begin(), h.end());
   return config::format_value(v);
+}
+
+// "2026-12-20 17:50 UTC", now.
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M UTC", &utc);
+  return text;
+}
+
+std::string joined(const std::vector<std::string>& keys) {
+  std::string out;
+  for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
+
+// The transform with a note saying what it is, when and how well it was fitted, and the
+// keys it replaces (the ranges and mirror) turned into comments.
+config::TextEdits calibration_edits(const Target& target, const std::string& dialect, const std::string& residual,
+                                    const std::string& transform) {
+  const std::string date = utc_now();
+  config::TextEdits e;
+  e.set = {{target.key_prefix + "transform", transform}};
+  e.note_marker = "curtain calibrate";
+  e.note = "curtain calibrate --dialect " + dialect + ", " + date + ": " + residual;
+  for (const char* replaced : {"x_min", "x_max", "y_min", "y_max", "mirror"}) {
+    e.comment_out.push_back(target.key_prefix + replaced);
+  }
+  e.comment_out_note = "replaced by transform (curtain calibrate, " + date + ")";
+  return e;
+}
+
+// Which of the replaced keys were turned into comments, and which could not be.
+void report_commented(const config::SaveResult& saved, util::Logger& log) {
+  if (!saved.commented_out.empty()) {
+    log.info("commented out " + joined(saved.commented_out) + " in " + saved.path +
+             ": the transform replaces them (their lines stay, to restore by hand)");
+  }
+  if (!saved.left.empty()) {
+    log.warn("left " + joined(saved.left) + " in " + saved.path +
+             " as they are (an inline table takes no comments); the transform replaces them all the same");
+  }
 }
 
 // The decoder and the calibrator it feeds, behind a packet source: live, the network
@@ -366,17 +411,19 @@ int write_fit(const input::Calibrator& calibrator, const Target& target, const C
   }
   const std::string key = target.key_prefix + "transform";
   const std::string text = transform_text(fit->h);
-  log.info(util::format_text(
-      "fit from %zu points: residual %.2f px RMS, %.2f px at worst%s", calibrator.pairs().size(), fit->rms_px,
-      fit->max_px, calibrator.pairs().size() == 4 ? " (four points fit exactly; --points 9 measures the error)" : ""));
+  const std::string residual = util::format_text(
+      "%zu points, residual %.2f px RMS, %.2f px at worst%s", calibrator.pairs().size(), fit->rms_px, fit->max_px,
+      calibrator.pairs().size() == 4 ? " (four points fit exactly; --points 9 measures the error)" : "");
+  log.info("fit from " + residual);
   const std::string write_to = !o.out_path.empty() ? o.out_path : o.config_path;
-  const config::SaveResult saved = config::save_keys(write_to, {{key, text}});
+  const config::SaveResult saved = config::save_edits(write_to, calibration_edits(target, o.dialect, residual, text));
   if (!saved.ok) {
     log.error("calibrate: " + saved.error);
     print_line(key + " = " + text);
     return 1;
   }
   log.info("wrote " + key + " to " + saved.path + (saved.path != write_to ? " (" + write_to + " is read-only)" : ""));
+  report_commented(saved, log);
   print_line(key + " = " + text);
   return 0;
 }

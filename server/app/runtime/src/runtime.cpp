@@ -1,8 +1,12 @@
 #include "curtain/app/runtime.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
+#include "curtain/app/startup.hpp"
 #include "curtain/config/save.hpp"
+#include "curtain/config/schema.hpp"
 #include "curtain/input/input_def.hpp"
 #include "curtain/input/osc_encode.hpp"
 #include "curtain/util/format.hpp"
@@ -24,6 +28,15 @@ std::vector<render::SourceCount> active_sources(const input::SourceCounters& cou
   }
   out.push_back({input::dialect_name(input::Dialect::mouse), mouse_active ? 1u : 0u});
   return out;
+}
+
+// What the raw-input overlay says while nothing is heard: where curtain listens.
+std::string no_sources_text(const config::Config& c) {
+  if (c.input.osc.ports.empty()) return "raw input: no sources heard (osc.ports is [], nothing listens)";
+  std::string ports;
+  for (const auto port : c.input.osc.ports) ports += (ports.empty() ? "" : ", ") + std::to_string(port);
+  return "raw input: no sources heard in the last " + std::to_string(SourceInspector::kShownNs / kSecond) +
+         " s on UDP " + ports;
 }
 
 render::TuningValues tuning_values(const config::Config& c) {
@@ -97,6 +110,33 @@ void Runtime::config_changed(const config::Config& c) {
   if (hooks_.config_changed) hooks_.config_changed(c);
 }
 
+int Runtime::advance(std::int64_t elapsed_ns) {
+  const std::int64_t before = clock_.dropped_ns();
+  const int due = clock_.advance(elapsed_ns);
+  run_ns_ += std::max<std::int64_t>(elapsed_ns, 0);
+  const sim::StepDef& step = controller_.config().sim.step;
+  frame_times_.next_frame(elapsed_ns, clock_.dropped_ns() - before, step.timestep_ns, step.max_substeps);
+  if (clock_.dropped_ns() > before) log_dropped();
+  return due;
+}
+
+void Runtime::log_dropped(bool at_end) {
+  // The first drop at once, then at most one line every 10 s with what was dropped since,
+  // and at the end what no line told of yet.
+  if (at_end ? frame_times_.drops() == drops_logged_ : drops_logged_ > 0 && run_ns_ < next_drop_log_ns_) return;
+  const std::int64_t total = clock_.dropped_ns();
+  const std::uint64_t frames = frame_times_.drops() - drops_logged_;
+  log_.warn(util::format_text("dropped %.3f s of sim time in %llu frame%s (%.3f s in all; a replay of this run will "
+                              "not match it). The last: ",
+                              static_cast<double>(total - dropped_logged_ns_) * 1e-9,
+                              static_cast<unsigned long long>(frames), frames == 1 ? "" : "s",
+                              static_cast<double>(total) * 1e-9) +
+            frame_times_.why_dropped());
+  dropped_logged_ns_ = total;
+  drops_logged_ = frame_times_.drops();
+  next_drop_log_ns_ = run_ns_ + 10 * kSecond;
+}
+
 void Runtime::substep() {
   samples_.clear();
   received_.clear();
@@ -162,6 +202,12 @@ void Runtime::frame_done(std::int64_t run_ns) {
 void Runtime::attach(std::unique_ptr<Frontend> frontend) {
   frontend_ = std::move(frontend);
   latency_.track_frames(frontend_->has_window());
+  const std::string renderer = frontend_->renderer();
+  frame_times_.set_renderer(renderer);
+  if (!renderer.empty()) {
+    log_.info("window: OpenGL on " + renderer +
+              (FrameTimes::software(renderer) ? " (a software renderer: the CPU draws every frame)" : ""));
+  }
 }
 
 bool Runtime::handle_frontend_events(std::int64_t run_ns) {
@@ -215,12 +261,34 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
       if (mouse_.active()) log_.debug("source left: mouse");
       mouse_.release(run_ns, handoff_);
       break;
-    case Kind::set_value: {
-      const std::string error = controller_.apply_setting(e.key, e.value, "panel");
-      if (!error.empty()) log_.warn("panel setting rejected: " + error);
+    case Kind::set_value:
+      apply_panel_value(e);
       break;
-    }
   }
+}
+
+void Runtime::apply_panel_value(const render::WindowEvent& e) {
+  const config::Key* key = config::find_key(e.key);
+  const auto shown = [&] { return key ? config::shown_value(key->get(controller_.config())) : std::string(); };
+  const std::string before = shown();
+  const std::string error = controller_.apply_setting(e.key, e.value, "panel", false);
+  if (!error.empty()) {
+    log_.warn("panel setting rejected: " + error);
+    return;
+  }
+  // A drag applies every frame's value and is logged once, from where it began to where
+  // it was let go; a click or a typed value is an edit of its own.
+  if (!e.settled) {
+    panel_drag_from_.try_emplace(e.key, before);
+    return;
+  }
+  std::string from = before;
+  if (const auto it = panel_drag_from_.find(e.key); it != panel_drag_from_.end()) {
+    from = it->second;
+    panel_drag_from_.erase(it);
+  }
+  const std::string to = shown();
+  if (from != to) log_.info("panel: " + e.key + ": " + from + " -> " + to);
 }
 
 void Runtime::reload(const config::Config& loaded, const std::string& why) {
@@ -268,7 +336,12 @@ void Runtime::end_frame(std::int64_t now_ns, double step_ms, int substeps) {
     hud_to_substep_ = latency_.to_substep().summary();
     hud_to_frame_ = latency_.to_frame().summary();
   }
-  if (frontend_->has_window()) draw();
+  frame_times_.stepped(std::llround(step_ms * 1e6));
+  if (frontend_->has_window()) {
+    const std::int64_t started = steady_ns();
+    draw();
+    frame_times_.drew(steady_ns() - started);
+  }
 }
 
 void Runtime::draw() {
@@ -287,6 +360,11 @@ void Runtime::draw() {
   hud.dropped_s = static_cast<double>(clock_.dropped_ns()) * 1e-9;
   hud.quality_level = controller_.adaptive() ? controller_.quality_level() : -1;
   hud.quality_levels = static_cast<int>(c.quality.ladder.size());
+  hud.dropped_why = frame_times_.why_dropped_short();
+  if (const LatencySummary f = frame_times_.intervals().summary(); f.count > 0) {
+    hud.frame_ms_measured = true;
+    hud.frame_ms = {f.p50_ms, f.p99_ms, f.max_ms};
+  }
   hud.sim_time_s = static_cast<double>(s.time_ns()) * 1e-9;
   hud.active_sources = active_sources(handoff_.source_counters(), mouse_.active());
   hud.links_torn = s.links_torn();
@@ -300,7 +378,10 @@ void Runtime::draw() {
   hud.latency_substep_ms = {hud_to_substep_.p50_ms, hud_to_substep_.p99_ms, hud_to_substep_.max_ms};
   hud.latency_frame_ms = {hud_to_frame_.p50_ms, hud_to_frame_.p99_ms, hud_to_frame_.max_ms};
   hud.input.visible = raw_overlay_;
-  if (raw_overlay_) hud.input.markers = inspector_.markers(s.time_ns());
+  if (raw_overlay_) {
+    hud.input.markers = inspector_.markers(s.time_ns());
+    if (hud.input.markers.empty()) hud.input.no_sources = no_sources_text(c);
+  }
   frontend_->draw(view_, hud, tuning_values(c));
 }
 
@@ -327,6 +408,9 @@ RunState Runtime::state(const char* mode) const {
   }
   s.mode = mode;
   s.frames = frames_;
+  s.frame_interval = frame_times_.intervals().summary();
+  s.frame_draw = frame_times_.draws().summary();
+  s.dropped_why = frame_times_.why_dropped();
   return s;
 }
 
