@@ -61,9 +61,10 @@ constexpr std::string_view kFormReset = "no arguments";
 constexpr std::string_view kFormGravity = "one on/off value: T or F, or a number (0 off; i, f, d or h)";
 constexpr std::string_view kFormStatus = "no arguments, or the port to reply to (1 to 65535; i, f, d or h)";
 constexpr std::string_view kFormSet = ",s key, then the value: a string, a number (i, f, d or h), T or F";
+constexpr std::string_view kFormQuality = "a level of sim.ladder (a whole number: i, f, d or h), then a reason (,s)";
 constexpr std::string_view kFormControl =
-    "nothing: curtain's addresses are /curtain/pointer, /curtain/reset, /curtain/gravity, /curtain/status and "
-    "/curtain/set";
+    "nothing: curtain's addresses are /curtain/pointer, /curtain/reset, /curtain/gravity, /curtain/status, "
+    "/curtain/set and /curtain/quality";
 
 // /curtain/set's value as the text a config file would hold: the schema then decides, with
 // the errors a file gets. A whole float or double is written as an integer, so an integer
@@ -771,6 +772,11 @@ bool OscDecoder::handle_curtain(const Message& m, const Sender& sender, std::int
         m.args[0].s.size() > ControlRequest::kMaxSetKeyBytes || value.size() > ControlRequest::kMaxSetValueBytes;
     r.key = std::string(m.args[0].s.substr(0, ControlRequest::kMaxSetKeyBytes));
     if (!r.too_long) r.text = value;
+  } else if (m.address == "/curtain/quality") {
+    if (!m.fits("k") && !m.fits("ks")) return wrong_control_form(m, sender, kFormQuality);
+    r.kind = ControlRequest::Kind::quality;
+    r.value = m.int32(0);
+    if (m.args.size() > 1) r.text = std::string(m.args[1].s.substr(0, ControlRequest::kMaxSetValueBytes));
   } else {
     return wrong_control_form(m, sender, kFormControl);
   }

@@ -125,6 +125,10 @@ void draw_hud(const HudInfo& hud, HudCorner corner) {
                          hud.dropped_why.empty() ? "" : ": ", hud.dropped_why.c_str());
     }
     ImGui::Text("torn %llu/%llu  gravity %s", u64(hud.links_torn), u64(hud.links_total), hud.gravity ? "on" : "off");
+    if (hud.quality_level >= 0) {
+      ImGui::Text("quality level %d of 0..%d%s", hud.quality_level, hud.quality_levels - 1,
+                  hud.quality_level > 0 ? " (stepped down to keep up)" : "");
+    }
     ImGui::Text("sources %s  OSC %llu (%llu bad)", active_text(hud.active_sources).c_str(), u64(hud.osc_datagrams),
                 u64(hud.osc_malformed));
     if (hud.latency_measured) {

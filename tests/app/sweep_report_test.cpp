@@ -82,10 +82,11 @@ TEST(SweepCsv, APartNotMeasuredIsAnEmptyField) {
   std::getline(in, header);
   std::getline(in, first);
   std::getline(in, second);
-  // tear_test_ns is the 21st of 23 columns, asleep_fraction the last.
-  EXPECT_NE(first.find(",,400000,0.25"), std::string::npos) << "K = 1: no tear test: " << first;
+  // tear_test_ns is the 21st of 24 columns, asleep_fraction the 23rd, link_solve the last.
+  EXPECT_NE(first.find(",,400000,0.25,exact"), std::string::npos) << "K = 1: no tear test: " << first;
   EXPECT_NE(second.find(",500000,400000,"), std::string::npos) << second;
-  EXPECT_EQ(second.back(), ',') << "sleep off: the last field is empty: " << second;
+  EXPECT_NE(second.find(",,exact", second.size() - 7), std::string::npos)
+      << "sleep off: the field is empty: " << second;
 }
 
 // A recommendation is the keys to set: sim.timestep_ms and sim.iterations, and

@@ -26,6 +26,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <numeric>
 #include <optional>
@@ -63,7 +64,8 @@ std::string check_options(const SweepOptions& o) {
   if (std::string clash = clashing_files({{"--config", o.config_path},
                                           {"--session", o.session},
                                           {"--csv", o.csv_path, true},
-                                          {"--plot", o.plot_path, true}});
+                                          {"--plot", o.plot_path, true},
+                                          {"--ladder", o.ladder_path, true}});
       !clash.empty()) {
     return clash;
   }
@@ -71,6 +73,12 @@ std::string check_options(const SweepOptions& o) {
   if (!o.session.empty() && o.scene != "settle") return "--scene and --session exclude each other";
   if (o.timesteps_ms.empty()) return "--timesteps-ms needs at least one value";
   if (o.iterations.empty()) return "--iterations needs at least one value";
+  if (o.link_solves.empty()) return "--link-solves needs at least one value";
+  for (const std::string& solve : o.link_solves) {
+    if (solve != "exact" && solve != "approximate") {
+      return "--link-solves: \"" + solve + "\" is not exact or approximate";
+    }
+  }
   for (double h : o.timesteps_ms) {
     if (!std::isfinite(h) || h < kMinTimestepMs || h > kMaxTimestepMs) {
       return util::format_text("--timesteps-ms: %g is outside [%g, %g] ms (sim.timestep_ms's range)", h, kMinTimestepMs,
@@ -163,13 +171,21 @@ std::vector<T> sorted_unique(std::vector<T> values) {
   return values;
 }
 
-// Every (h, K) pair, h outer, both ascending, duplicates dropped.
+// Every (h, K, link solve), h outer, h and K ascending, exact before approximate,
+// duplicates dropped.
 std::vector<SweepSetting> sweep_settings(const SweepOptions& o) {
   std::vector<std::int64_t> steps;
   for (double h : o.timesteps_ms) steps.push_back(std::llround(h * 1e6));
+  std::vector<sim::LinkSolve> solves;
+  for (const std::string& solve : sorted_unique(o.link_solves)) {
+    solves.push_back(solve == "approximate" ? sim::LinkSolve::approximate : sim::LinkSolve::exact);
+  }
+  std::sort(solves.begin(), solves.end());
   std::vector<SweepSetting> settings;
   for (std::int64_t h : sorted_unique(steps)) {
-    for (int k : sorted_unique(o.iterations)) settings.push_back(SweepSetting{h, k});
+    for (int k : sorted_unique(o.iterations)) {
+      for (sim::LinkSolve solve : solves) settings.push_back(SweepSetting{h, k, solve});
+    }
   }
   return settings;
 }
@@ -228,14 +244,15 @@ std::string front_table(const std::vector<SweepResult>& results) {
   std::string text = "Pareto front (no other run is both cheaper and more accurate), by cost:\n";
   text +=
       "  timestep_ms  iterations  cost_ms_per_sim_s  ms_per_60fps_frame  rms_error_px  max_error_px  max_strain  "
-      "torn_mismatch  worst_window_rms  worst_window_max\n";
+      "torn_mismatch  worst_window_rms  worst_window_max  link_solve\n";
   for (std::size_t i : pareto_front(results)) {
     const SweepResult& r = results[i];
     const double cost_ms = r.cost_ns_per_sim_s * 1e-6;
-    text += util::format_text("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13.4g  %16.4g  %16.4g\n",
+    text += util::format_text("  %11g  %10d  %17.3f  %18.4f  %12.4g  %12.4g  %10.4g  %13.4g  %16.4g  %16.4g  %s\n",
                               static_cast<double>(r.setting.timestep_ns) * 1e-6, r.setting.iterations, cost_ms,
                               cost_ms / 60.0, r.accuracy.rms_error, r.accuracy.max_error, r.accuracy.max_strain,
-                              r.accuracy.torn_mismatch, r.accuracy.worst_rms_error, r.accuracy.worst_max_error);
+                              r.accuracy.torn_mismatch, r.accuracy.worst_rms_error, r.accuracy.worst_max_error,
+                              r.setting.link_solve == sim::LinkSolve::approximate ? "approximate" : "exact");
   }
   return text;
 }
@@ -387,6 +404,38 @@ void log_result(const SweepResult& r, std::size_t i, std::size_t n, util::Logger
       r.accuracy.finite ? "" : ", NOT FINITE"));
 }
 
+// The CPU's model name from /proc/cpuinfo: a ladder's costs hold on that machine only.
+std::string cpu_name() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const std::size_t colon = line.find(':');
+    if (colon != std::string::npos && colon + 2 <= line.size()) return line.substr(colon + 2);
+  }
+  return "an unnamed CPU";
+}
+
+// --ladder: the front as sim.ladder, with what it was measured on.
+bool write_ladder(const SweepPlan& plan, const SceneFactory& scenes, const std::vector<SweepResult>& results,
+                  const SweepOptions& o, util::Logger& log) {
+  const config::Config& base = plan.base;
+  const std::string measured_on = util::format_text("%dx%d cloth, %g s of ", base.sim.cloth.columns,
+                                                    sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
+                                  scenes.describe() + ", on " + cpu_name();
+  const std::string text = ladder_fragment(results, o.budget_ms, measured_on);
+  std::string error;
+  if (text.empty()) {
+    log.error("curtain sweep: --ladder: no run stayed finite, so there is no front to make a ladder of");
+    return false;
+  }
+  if (!util::write_file(o.ladder_path, text, error)) {
+    log.error("curtain sweep: " + error);
+    return false;
+  }
+  log.info("sweep: wrote the front as sim.ladder to " + o.ladder_path);
+  return true;
+}
+
 // The CSV, the tables on stdout and the plot.
 int report_sweep(const SweepPlan& plan, const SceneFactory& scenes, const std::vector<SweepResult>& results,
                  const SweepOptions& o, std::chrono::steady_clock::time_point start, util::Logger& log) {
@@ -408,6 +457,7 @@ int report_sweep(const SweepPlan& plan, const SceneFactory& scenes, const std::v
   std::printf("curtain sweep: %g s of sim time, %s\n%s\n\n%s\n%s\n%s", o.seconds, scenes.describe().c_str(),
               plan.reference_text.c_str(), front_table(results).c_str(), stage_table(results).c_str(), advice.c_str());
   std::fflush(stdout);
+  if (!o.ladder_path.empty() && !write_ladder(plan, scenes, results, o, log)) return kExitRuntime;
   if (o.plot_path.empty()) return kExitOk;
   const std::string title =
       util::format_text("curtain sweep: %dx%d cloth, %g s, ", base.sim.cloth.columns,
@@ -480,7 +530,12 @@ Command add_sweep_command(CLI::App& cli) {
   cmd->add_option("--timesteps-ms", o->timesteps_ms, "timesteps h to try, ms")->delimiter(',')->type_name("LIST");
   cmd->add_option("--iterations", o->iterations, "iteration counts K to try")->delimiter(',')->type_name("LIST");
   cmd->add_option("--seconds", o->seconds, "sim time of every run")->check(seconds(true));
+  cmd->add_option("--link-solves", o->link_solves, "link solves to try: exact, approximate")
+      ->delimiter(',')
+      ->type_name("LIST");
   cmd->add_option("--csv", o->csv_path, "CSV output, one row per run")->required()->type_name("F");
+  cmd->add_option("--ladder", o->ladder_path, "write the Pareto front as sim.ladder (a commented TOML fragment)")
+      ->type_name("F.toml");
   cmd->add_option("--plot", o->plot_path, "error against cost, as PNG (gnuplot)")->type_name("F.png");
   cmd->add_option("--budget-ms", o->budget_ms, "cost budget per frame at 60 fps, ms")->check(CLI::PositiveNumber);
   cmd->add_option("--error-budget", o->error_budget_px, "RMS error budget, px")->check(CLI::PositiveNumber);

@@ -52,13 +52,15 @@ namespace curtain::input {
 struct OscMessageView;
 
 struct ControlRequest {
-  enum class Kind { reset, gravity, status, set };
+  // quality: "/curtain/quality ,i level" or ",is level why", a level of sim.ladder. curtain
+  // records its own level changes as this message, with why, so a replay makes them too.
+  enum class Kind { reset, gravity, status, set, quality };
   Kind kind = Kind::status;
-  int value = 0;  // gravity: 0 off, otherwise on
+  int value = 0;  // gravity: 0 off, otherwise on; quality: the level
   // status: the port the request asked the reply to go to (at the sender's own address);
   // 0 when it named none.
   std::uint16_t reply_port = 0;
-  std::string key, text;  // set: dotted key, and the value as a config file's text
+  std::string key, text;  // set: dotted key, and the value as a config file's text; quality: the why
   // set: the key was over kMaxSetKeyBytes or the value over kMaxSetValueBytes. Neither is
   // kept (a cut value could still be a valid, different one); the setting is refused.
   bool too_long = false;

@@ -20,11 +20,13 @@
 #include "curtain/app/input_handoff.hpp"
 #include "curtain/app/latency.hpp"
 #include "curtain/app/mouse_source.hpp"
+#include "curtain/app/quality_controller.hpp"
 #include "curtain/app/runtime_hooks.hpp"
 #include "curtain/app/sim_controller.hpp"
 #include "curtain/app/source_inspector.hpp"
 #include "curtain/app/state_file.hpp"
 #include "curtain/config/config.hpp"
+#include "curtain/input/osc_encode.hpp"
 #include "curtain/sim/cloth_view.hpp"
 #include "curtain/sim/fixed_step.hpp"
 #include "curtain/util/logger.hpp"
@@ -70,6 +72,15 @@ class Runtime {
   void substep_ended(std::int64_t run_ns) { latency_.substep_ended(run_ns); }
   void frame_done(std::int64_t run_ns);
   const LatencyTracker& latency() const { return latency_; }
+  // Live adaptive quality: the substep just run took `cost_ns` of wall time.
+  void substep_cost(std::int64_t cost_ns) { quality_.substep_ran(cost_ns); }
+  // Live adaptive quality, after a substep of a frame that owed `due`: a level
+  // change the rules call for, as the control request it is. It is already queued for
+  // the next substep boundary; the caller records it (the request's time is sim time,
+  // its datagram goes into the recording at run time) so a replay makes it there too.
+  std::optional<input::ControlRequest> adapt(int due);
+  // The datagram of a quality request, as a replay reads it.
+  static input::Bytes quality_datagram(const input::ControlRequest& request);
   // The frame's wait before the next one: `asked_ns` asked of the OS, `slept_ns` taken.
   void frame_waited(std::int64_t asked_ns, std::int64_t slept_ns) { frame_times_.waited(asked_ns, slept_ns); }
   const FrameTimes& frame_times() const { return frame_times_; }
@@ -122,6 +133,8 @@ class Runtime {
   SimController controller_;
   MouseSource mouse_;
   sim::FixedStepClock clock_;
+  config::QualityDef quality_def_;  // what quality_ was made from
+  QualityController quality_;
   std::unique_ptr<Frontend> frontend_;
   bool quit_ = false;
   bool display_lost_ = false;

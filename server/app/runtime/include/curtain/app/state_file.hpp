@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "curtain/app/latency.hpp"
 #include "curtain/input/counters.hpp"
@@ -20,6 +21,13 @@ struct OutboundCounters {
   std::uint64_t replies_dropped = 0;  // status requests over the rate, not answered
   std::uint64_t events = 0;           // events sent (per target)
   std::uint64_t events_dropped = 0;   // enter/leave events over the rate (per target)
+};
+
+// sim.quality = "adaptive": the level at the end, how often it changed, sim time per level.
+struct QualityState {
+  int level = 0;
+  std::int64_t changes = 0;
+  std::vector<double> seconds_at_level;
 };
 
 struct RunState {
@@ -43,7 +51,8 @@ struct RunState {
   LatencySummary frame_interval;
   LatencySummary frame_draw;
   std::string dropped_why;
-  pcap::CaptureSkips skips;  // replay only
+  pcap::CaptureSkips skips;             // replay only
+  std::optional<QualityState> quality;  // adaptive quality only
 };
 
 std::string state_json(const RunState& state);

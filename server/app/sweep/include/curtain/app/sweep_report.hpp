@@ -29,11 +29,11 @@ struct SweepResult {
 // test, tear_test is its estimate); asleep_fraction is of the substeps of a run with the
 // config's sim.sleep. A stage field is never negative or NaN: it is empty when not
 // measured (tear_test for K = 1 or below the timing noise, asleep_fraction with sim.sleep
-// off).
+// off); link_solve is exact or approximate.
 inline constexpr const char* kSweepCsvHeader =
     "timestep_ms,iterations,substeps_per_s,cost_ns_per_sim_s,rms_error,max_error,max_strain,rms_strain,"
     "links_torn,torn_mismatch,finite,horizon_s,windows,worst_rms_error,worst_max_error,worst_torn_mismatch,"
-    "input_ns,pointers_ns,integrate_ns,relax_ns,tear_test_ns,bounds_ns,asleep_fraction";
+    "input_ns,pointers_ns,integrate_ns,relax_ns,tear_test_ns,bounds_ns,asleep_fraction,link_solve";
 
 // The header and one row per result; `finite` is written as true/false. Returns false with
 // `error` set when the file cannot be written.
@@ -75,6 +75,16 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
 // decade in the range (gnuplot's log axis labels only decades, and a range within one
 // decade would have no number on it). Empty without a positive, finite range.
 std::vector<double> log_axis_labels(double lo, double hi);
+
+// `curtain sweep --ladder F`: the Pareto front as sim.ladder, a commented TOML fragment.
+// Level 0 is the most accurate front run whose cost fits `budget_ms` per 60 fps frame (the
+// cheapest when none does); the levels below it are the cheaper front runs, most accurate
+// first, at most config::QualityDef::kMaxLevels. Each level's comment gives its measured
+// cost, its error against the reference, the error it adds to level 0's (the difference
+// of the two, a lower bound by the triangle inequality), its strain and torn links, and
+// says when it tore more than level 0 did. `measured_on` names the scene and the machine.
+// Empty when no run was finite.
+std::string ladder_fragment(const std::vector<SweepResult>& results, double budget_ms, const std::string& measured_on);
 
 enum class PlotOutcome { written, no_gnuplot, failed };
 
