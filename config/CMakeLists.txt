@@ -7,5 +7,5 @@ add_library(curtain_config STATIC
 target_include_directories(curtain_config PUBLIC include)
 target_link_libraries(curtain_config
   PUBLIC curtain_sim curtain_input_defs curtain_render_defs curtain_render_image
-  PRIVATE tomlplusplus::tomlplusplus curtain_util)
+  PRIVATE tomlplusplus::tomlplusplus curtain_util curtain_render_warp)
 curtain_warnings(curtain_config)

@@ -20,6 +20,15 @@ target_link_libraries(curtain_render_image
   PRIVATE PkgConfig::STB ZLIB::ZLIB)
 curtain_warnings(curtain_render_image)
 
+# An output's warp and blend as geometry (no SDL or GL): the config checks warps with it,
+# the window and the CPU rasteriser draw with it.
+add_library(curtain_render_warp STATIC
+  src/warp.cpp             # corner pin, bilinear grid, mesh, edge blend, checks
+)
+target_include_directories(curtain_render_warp PUBLIC include)
+target_link_libraries(curtain_render_warp PUBLIC curtain_render_defs)
+curtain_warnings(curtain_render_warp)
+
 if(CURTAIN_WITH_RENDER)
   # The window and the headless rasteriser. SDL2, Dear ImGui and stb stay PRIVATE: the
   # app sees only window.hpp. GL functions are loaded at run time through

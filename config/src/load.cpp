@@ -15,6 +15,7 @@
 
 #include "curtain/config/schema.hpp"
 #include "curtain/render/image_file.hpp"
+#include "curtain/render/warp.hpp"
 #include "curtain/sim/cloth.hpp"
 
 namespace curtain::config {
@@ -272,6 +273,14 @@ bool is_image_key(std::string_view name) { return name == "render.texture" || na
 // (they are named by the config, so they are not in the schema).
 const Key* find_config_key(std::string_view name, std::vector<Key>& custom) {
   if (const Key* key = find_key(name)) return key;
+  if (const std::optional<std::size_t> index = output_index(name)) {
+    if (*index >= render::RenderDef::kMaxOutputs) return nullptr;
+    custom = output_keys(*index);
+    for (const Key& key : custom) {
+      if (key.name == name) return &key;
+    }
+    return nullptr;
+  }
   if (name.substr(0, 7) != "custom.") return nullptr;
   const std::string_view rest = name.substr(7);
   const auto dot = rest.find('.');
@@ -323,10 +332,52 @@ void set_from_node(const std::string& name, const toml::node& node, const std::s
 }
 
 void walk(const toml::table& table, const std::string& prefix, const std::string& source, Config& config,
+          std::vector<Diagnostic>& errors, Origins* origins);
+
+constexpr const char* kOutputTables = "render.output";
+
+// [[render.output]]: the file's tables are the whole list of outputs, each walked under
+// "render.output.<index>" (its position, from 0). An empty table is an output with every
+// default, so the list is sized first.
+void walk_outputs(const toml::node& node, const std::string& source, const toml::source_region& key_region,
+                  Config& config, std::vector<Diagnostic>& errors, Origins* origins) {
+  const toml::array* tables = node.as_array();
+  const bool all_tables =
+      tables != nullptr && std::all_of(tables->begin(), tables->end(), [](const toml::node& e) { return e.is_table(); });
+  if (!all_tables) {
+    errors.push_back(at(source, key_region,
+                        std::string(kOutputTables) + " is an array of tables: give each output as a [[" +
+                            kOutputTables + "]] table with its keys"));
+    return;
+  }
+  if (tables->size() > render::RenderDef::kMaxOutputs) {
+    errors.push_back(at(source, tables->get(render::RenderDef::kMaxOutputs)->source(),
+                        "at most " + std::to_string(render::RenderDef::kMaxOutputs) + " [[" + kOutputTables +
+                            "]] tables"));
+    return;
+  }
+  config.render.outputs.assign(tables->size(), render::OutputDef{});
+  for (std::size_t i = 0; i < tables->size(); ++i) {
+    const std::string prefix = std::string(kOutputTables) + "." + std::to_string(i);
+    if (origins) (*origins)[prefix] = at(source, tables->get(i)->source(), "");
+    walk(*tables->get(i)->as_table(), prefix, source, config, errors, origins);
+  }
+}
+
+void walk(const toml::table& table, const std::string& prefix, const std::string& source, Config& config,
           std::vector<Diagnostic>& errors, Origins* origins) {
   for (auto&& [k, node] : table) {
     const std::string name = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     const toml::source_region& key_region = k.source();
+    if (name == kOutputTables) {
+      if (node.is_table()) {
+        errors.push_back(at(source, key_region,
+                            "[" + name + "] is one table; outputs are an array of tables: write [[" + name + "]]"));
+      } else {
+        walk_outputs(node, source, key_region, config, errors, origins);
+      }
+      continue;
+    }
     std::vector<Key> custom;
     if (const toml::table* sub = node.as_table()) {
       if (find_config_key(name, custom)) {
@@ -389,6 +440,14 @@ void apply_assignment_impl(std::string_view assignment, Config& config, std::vec
     errors.push_back(Diagnostic{"--set", 0, 0, unknown_key_message(name, errors)});
     return;
   }
+  // An output's key names one that exists, or the next one (which it adds).
+  if (const std::optional<std::size_t> index = output_index(name); index && *index > config.render.outputs.size()) {
+    errors.push_back(Diagnostic{
+        "--set", 0, 0,
+        name + ": there " + (config.render.outputs.size() == 1 ? "is 1 output" : "are " + std::to_string(config.render.outputs.size()) + " outputs") +
+            "; the next one is render.output." + std::to_string(config.render.outputs.size())});
+    return;
+  }
   // The value is TOML when it parses as TOML, else a plain string (so cloth.pin=top works).
   // It goes through the same limits as a file first.
   const std::string toml_text = "v = " + text;
@@ -419,6 +478,27 @@ void apply_assignment_impl(std::string_view assignment, Config& config, std::vec
   }
   key->set(config, *value);
   if (origins) (*origins)[name] = Diagnostic{"--set", 0, 0, ""};
+}
+
+// Every [[render.output]]'s warp (render/include/curtain/render/warp.hpp), and no two
+// outputs on one part of one display. A problem is reported at the key at fault, else at
+// the table's [[render.output]] line.
+template <class Fail>
+void validate_outputs(const Config& c, Fail& fail) {
+  const auto& outputs = c.render.outputs;
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const std::string p = "render.output." + std::to_string(i);
+    std::string leaf;
+    const std::string problem = render::warp_problem(outputs[i], c.sim.world.width, c.sim.world.height, leaf);
+    if (!problem.empty()) fail({p + "." + leaf, p}, problem);
+  }
+  int other = -1;
+  const int i = render::overlapping_output(outputs, other);
+  if (i >= 0) {
+    const std::string p = "render.output." + std::to_string(i), q = "render.output." + std::to_string(other);
+    fail({p + ".display_rect", p + ".display", p},
+         "overlaps " + q + " on the same display: give each output on one display its own display_rect");
+  }
 }
 
 void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origins* origins, ImageCheck image_check,
@@ -553,6 +633,7 @@ void validate_impl(const Config& c, std::vector<Diagnostic>& errors, const Origi
     }
     check_mapping(p, custom.mapping, true);
   }
+  validate_outputs(c, fail);
 }
 
 // The last line of defence for one-line messages: whatever a message echoes, it
@@ -668,6 +749,13 @@ std::string print_defaults() {
   for (const Key& key : custom_mapping_keys("name")) {
     out << "# " << leaf_of(key.name) << " = " << format_value(key.get(example)) << "    # " << key.help << "\n";
   }
+  out << "\n# Projection mapping: one table per projector (at most " << render::RenderDef::kMaxOutputs
+      << "), each the part of the world\n# it shows and its warp; none = one letterboxed window "
+         "(docs/projection.md). Its keys and\n# their defaults (--set names them render.output.<n>.<key>, from 0):\n"
+         "# [[render.output]]\n";
+  for (const Key& key : output_keys(0)) {
+    out << "# " << leaf_of(key.name) << " = " << format_value(key.get(example)) << "    # " << key.help << "\n";
+  }
   return out.str();
 }
 
@@ -689,6 +777,8 @@ std::string print_markdown_table() {
   for (const Key& key : custom_mapping_keys("name")) {
     row(key, example, "custom.<name>." + leaf_of(key.name));
   }
+  // A [[render.output]] table (one per projector) has these; --set names them render.output.<n>.<key>.
+  for (const Key& key : output_keys(0)) row(key, example, "render.output.<n>." + leaf_of(key.name));
   return out.str();
 }
 

@@ -317,16 +317,71 @@ struct Place {
   const toml::node* value = nullptr;
   const toml::table* in_braces = nullptr;  // the deepest inline table on the path
   std::size_t braces_depth = 0;
+  // The key is in a table of an array of tables ([[name]]) that the file does not have
+  // yet: the next one, appended at the end. `depth` then counts the index's part too.
+  bool new_table_of_array = false;
+  // Which [[name]] table of its array `table` is, when it is one (the n-th such header).
+  std::optional<std::size_t> array_index;
 };
 
+// The arrays of tables whose keys the saver writes: "render.output.1.corners" is the key
+// corners of the second [[render.output]] table (schema.hpp, output_keys).
+const std::vector<KeyPath> kTableArrays = {{"render", "output"}};
+
+// The index in `part` when the parts before it name one of kTableArrays.
+std::optional<std::size_t> table_array_index(const KeyPath& key, std::size_t part) {
+  if (part >= key.size() - 1) return std::nullopt;  // an index needs a key after it
+  const bool listed = std::any_of(kTableArrays.begin(), kTableArrays.end(), [&](const KeyPath& array) {
+    return array.size() == part && std::equal(array.begin(), array.end(), key.begin());
+  });
+  const std::string& digits = key[part];
+  if (!listed || digits.empty() || digits.size() > 2 || (digits.size() > 1 && digits[0] == '0') ||
+      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  return static_cast<std::size_t>(std::stoi(digits));
+}
+
 std::optional<Place> find_place(const toml::table& root, const KeyPath& key, std::string& why) {
-  Place p{&root, 0, nullptr, nullptr, 0};
+  Place p{&root, 0, nullptr, nullptr, 0, false, std::nullopt};
   for (; p.depth < key.size(); ++p.depth) {
     const auto it = p.table->find(key[p.depth]);
-    if (it == p.table->end()) return p;
+    if (it == p.table->end()) {
+      // In a listed array of tables that the file does not have: its first table, appended.
+      for (std::size_t part = p.depth + 1; part < key.size(); ++part) {
+        const auto index = table_array_index(key, part);
+        if (!index) continue;
+        if (*index != 0) {
+          why = key_text(key, 0, part) + " has no tables in the file, so " + key_text(key, 0, key.size()) +
+                " cannot be written (the first one is number 0)";
+          return std::nullopt;
+        }
+        p.new_table_of_array = true;
+        p.depth = part + 1;
+        break;
+      }
+      return p;
+    }
     const std::string name = key_text(key, 0, p.depth + 1);
     const toml::node& node = it->second;
     const bool table_array = node.is_array() && !written_as_value(it->first, node);
+    if (const auto index = table_array ? table_array_index(key, p.depth + 1) : std::nullopt) {
+      const toml::array& tables = *node.as_array();
+      if (*index == tables.size()) {
+        p.new_table_of_array = true;
+        p.depth += 2;
+        return p;
+      }
+      if (*index > tables.size() || !tables.get(*index)->is_table()) {
+        why = name + " has " + std::to_string(tables.size()) + " tables in the file ([[" + name + "]]), so " +
+              key_text(key, 0, key.size()) + " cannot be written";
+        return std::nullopt;
+      }
+      p.table = tables.get(*index)->as_table();
+      p.array_index = *index;
+      ++p.depth;  // the index's part; the loop's step passes the array's name
+      continue;
+    }
     if (p.depth + 1 == key.size()) {
       if (node.is_table() || table_array) {
         why = name + " is " + (table_array ? "an array of tables" : "a table") + " in the file, not a value";
@@ -397,12 +452,15 @@ Edit after_line(const TextMap& map, std::size_t line, const std::string& stateme
   return Edit{end, 0, map.eol() + statement + map.eol()};
 }
 
-Edit new_table(const TextMap& map, const KeyPath& key) {
+// A new [table] for `key`'s last part at the end; with `array`, `key` is the new table's
+// own path with its index last, and the header is [[name]].
+Edit new_table(const TextMap& map, const KeyPath& key, bool array = false) {
   const std::string_view t = map.text();
   std::string s;
   if (!t.empty() && t.back() != '\n') s += map.eol();
   if (!t.empty() && !map.ends_blank()) s += map.eol();
-  return Edit{t.size(), 0, s + "[" + key_text(key, 0, key.size() - 1) + "]" + map.eol()};
+  const std::string name = key_text(key, 0, key.size() - 1);
+  return Edit{t.size(), 0, s + (array ? "[[" + name + "]]" : "[" + name + "]") + map.eol()};
 }
 
 // A key at the top level, which has none yet: before the first table, or at the end.
@@ -443,6 +501,11 @@ std::optional<Edit> plan(const TextMap& map, const toml::table& root, const KeyP
   }
   const std::size_t depth = place->depth;
   auto statement = [&](std::size_t from) { return key_text(key, from, key.size()) + " = " + value; };
+  if (place->new_table_of_array) {
+    Edit e = new_table(map, KeyPath(key.begin(), key.begin() + static_cast<std::ptrdiff_t>(depth)), true);
+    e.insert += statement(depth) + map.eol();
+    return e;
+  }
   if (place->in_braces) return into_inline(map, *place->in_braces, statement(place->braces_depth), why);
   if (depth == 0 && key.size() > 1) {
     Edit e = new_table(map, key);
@@ -454,10 +517,24 @@ std::optional<Edit> plan(const TextMap& map, const toml::table& root, const KeyP
   last_statement(map, *place->table, path, depth, last);
   if (last) return after_line(map, last->end_line, last->indent + statement(last->section));
   if (depth == 0) return root_key(map, root, statement(0));
+  std::size_t arrays_seen = 0;
   for (const Header& h : headers(map, root)) {
+    if (place->array_index) {
+      // The n-th [[name]] header of the array (name: the key's parts before the index).
+      if (h.array && h.table.size() == depth - 1 && std::equal(h.table.begin(), h.table.end(), key.begin()) &&
+          arrays_seen++ == *place->array_index) {
+        return after_line(map, h.line, statement(depth));
+      }
+      continue;
+    }
     if (!h.array && h.table.size() == depth && std::equal(h.table.begin(), h.table.end(), key.begin())) {
       return after_line(map, h.line, statement(depth));
     }
+  }
+  if (place->array_index) {
+    why = "the [[" + key_text(key, 0, depth - 1) + "]] table of " + key_text(key, 0, key.size()) +
+          " is not written as a header in the file";
+    return std::nullopt;
   }
   // Only implied by deeper headers ([a.b] makes a): a header of its own may come later.
   Edit e = new_table(map, key);
@@ -510,7 +587,17 @@ std::optional<std::string> first_difference(const toml::node& a, const toml::nod
 
 void set_value(toml::table& root, const KeyPath& key, const toml::node& value) {
   toml::table* t = &root;
-  for (std::size_t i = 0; i + 1 < key.size() && t; ++i) t = t->emplace<toml::table>(key[i]).first->second.as_table();
+  for (std::size_t i = 0; i + 1 < key.size() && t; ++i) {
+    if (const auto index = table_array_index(key, i + 1)) {
+      toml::array* tables = t->emplace<toml::array>(key[i]).first->second.as_array();
+      if (tables == nullptr) return;
+      if (*index == tables->size()) tables->push_back(toml::table{});
+      t = *index < tables->size() ? tables->get(*index)->as_table() : nullptr;
+      ++i;  // past the index's part
+      continue;
+    }
+    t = t->emplace<toml::table>(key[i]).first->second.as_table();
+  }
   if (t) value.visit([&](const auto& v) { t->insert_or_assign(key.back(), v); });
 }
 
@@ -609,6 +696,13 @@ KeyChanges changed_keys(const Config& from, const Config& to) {
   for (const Key& k : schema()) {
     const std::string a = format_value(k.get(from)), b = format_value(k.get(to));
     if (a != b) out.emplace_back(k.name, b);
+  }
+  // The [[render.output]] tables' keys (a table missing on one side reads as its defaults).
+  for (std::size_t i = 0; i < std::max(from.render.outputs.size(), to.render.outputs.size()); ++i) {
+    for (const Key& k : output_keys(i)) {
+      const std::string a = format_value(k.get(from)), b = format_value(k.get(to));
+      if (a != b) out.emplace_back(k.name, b);
+    }
   }
   return out;
 }

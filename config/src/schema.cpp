@@ -16,6 +16,7 @@
 
 #include "curtain/input/homography.hpp"
 #include "curtain/input/net_address.hpp"
+#include "curtain/render/warp.hpp"
 #include "curtain/sim/simd.hpp"
 #include "curtain/sim/simulation.hpp"
 #include "curtain/sim/value_range.hpp"
@@ -271,7 +272,7 @@ Key integer_list_key(std::string name, std::string help, sim::ValueRange range, 
   }
   k.get = [ref](const Config& c) {
     std::vector<std::int64_t> out;
-    for (int v : ref(const_cast<Config&>(c))) out.push_back(v);
+    for (const T v : ref(const_cast<Config&>(c))) out.push_back(static_cast<std::int64_t>(v));
     return Value{out};
   };
   k.set = [ref](Config& c, const Value& v) {
@@ -987,6 +988,154 @@ std::vector<Key> custom_mapping_keys(const std::string& name) {
   return k;
 }
 
+namespace {
+
+// The [[render.output]] table `index` in a Config, added (with its defaults, and any before
+// it) when missing.
+render::OutputDef& output_at(Config& c, std::size_t index) {
+  if (c.render.outputs.size() <= index) c.render.outputs.resize(index + 1);
+  return c.render.outputs[index];
+}
+
+// A list of `lengths` numbers (any one of them), each in `range`.
+std::function<std::string(const Value&)> list_of(std::vector<std::size_t> lengths, std::string what,
+                                                 sim::ValueRange range = {-1e6, 1e6}) {
+  return [lengths, what, range](const Value& v) -> std::string {
+    const std::size_t n = std::holds_alternative<std::vector<double>>(v) ? std::get<std::vector<double>>(v).size()
+                                                                         : std::get<std::vector<std::int64_t>>(v).size();
+    if (std::find(lengths.begin(), lengths.end(), n) == lengths.end()) {
+      return "expected " + what + ", got " + std::to_string(n) + " numbers";
+    }
+    if (const auto* d = std::get_if<std::vector<double>>(&v)) {
+      for (const double e : *d) {
+        if (!(e >= range.min && e <= range.max)) {
+          return number_text(e) + " is out of range " + range_text(range.min, range.max, false);
+        }
+      }
+    }
+    return "";
+  };
+}
+
+// A getter that reads a missing table as its defaults, without adding it to the Config.
+Key reads_missing_as_default(Key k, std::size_t index) {
+  k.get = [inner = k.get, index](const Config& c) {
+    if (index < c.render.outputs.size()) return inner(c);
+    Config with_table;
+    with_table.render.outputs.resize(index + 1);
+    return inner(with_table);
+  };
+  return k;
+}
+
+}  // namespace
+
+std::vector<Key> output_keys(std::size_t index) {
+  using render::OutputDef;
+  const std::string p = "render.output." + std::to_string(index) + ".";
+  auto o = [index](Config& c) -> OutputDef& { return output_at(c, index); };
+  std::vector<Key> k;
+  Key display = integer_key(p + "display", "",
+                            "the display this output fills, by SDL's index (from 0) or by name (the log lists them)",
+                            OutputDef::display_range, [o](Config& c) -> int& { return o(c).display; });
+  display.any_word = true;
+  display.get = [o](const Config& c) {
+    const OutputDef& d = o(const_cast<Config&>(c));
+    return d.display_name.empty() ? Value{static_cast<std::int64_t>(d.display)} : Value{d.display_name};
+  };
+  display.set = [o](Config& c, const Value& v) {
+    OutputDef& d = o(c);
+    if (const auto* name = std::get_if<std::string>(&v)) {
+      d.display_name = *name;
+      d.display = 0;
+    } else {
+      d.display_name.clear();
+      d.display = static_cast<int>(std::get<std::int64_t>(v));
+    }
+  };
+  display.check = [](const Value& v) -> std::string {
+    const auto* name = std::get_if<std::string>(&v);
+    return name != nullptr && name->empty() ? "a display's name cannot be \"\"" : "";
+  };
+  k.push_back(display);
+  k.push_back(number_list_key(
+      p + "display_rect", "display px",
+      "the part of the display it fills, [x, y, w, h]; [] = all of it. Outputs on one display must not overlap",
+      [o](Config& c) -> std::vector<double>& { return o(c).display_rect; }, list_of({0, 4}, "[x, y, w, h] or []")));
+  Key size = integer_list_key(p + "size", "",
+                              OutputDef::size_range, [o](Config& c) -> std::vector<std::int64_t>& { return o(c).size; });
+  size.unit = "output px";
+  size.help = "[w, h]: the headless picture's size, and what corners and grid are given in (the window takes the "
+              "display's size and scales them)";
+  size.check = list_of({2}, "[w, h]");
+  k.push_back(size);
+  k.push_back(number_list_key(p + "world_rect", "world px", "the part of the world it shows, [x, y, w, h]; [] = all of it",
+                              [o](Config& c) -> std::vector<double>& { return o(c).world_rect; },
+                              list_of({0, 4}, "[x, y, w, h] or []")));
+  k.push_back(number_list_key(
+      p + "corners", "output px",
+      "where the world rectangle's top-left, top-right, bottom-right and bottom-left land, [x0, y0, ..., x3, y3] (a "
+      "corner pin); [] = its letterboxed rectangle",
+      [o](Config& c) -> std::vector<double>& { return o(c).corners; },
+      [](const Value& v) -> std::string {
+        const auto& c = std::get<std::vector<double>>(v);
+        if (std::string problem = list_of({0, 8}, "8 numbers [x0, y0, x1, y1, x2, y2, x3, y3] or []")(v);
+            !problem.empty()) {
+          return problem;
+        }
+        if (c.empty()) return "";
+        std::array<render::Point2, 4> corners{};
+        for (std::size_t i = 0; i < 4; ++i) corners[i] = render::Point2{c[2 * i], c[2 * i + 1]};
+        return render::corner_pin_problem(corners);
+      }));
+  Key grid_size = integer_list_key(p + "grid_size",
+                                   "bilinear grid points [columns, rows] on top of the corner pin; [] = none",
+                                   OutputDef::grid_points_range,
+                                   [o](Config& c) -> std::vector<std::int64_t>& { return o(c).grid_size; });
+  grid_size.check = list_of({0, 2}, "[columns, rows] or []");
+  k.push_back(grid_size);
+  k.push_back(number_list_key(
+      p + "grid", "output px",
+      "each grid point's offset from where the corner pin puts it, [dx, dy, ...] row by row from the top left; [] = "
+      "none moved",
+      [o](Config& c) -> std::vector<double>& { return o(c).grid; }, {}));
+  auto blend_key = [&](const char* leaf, const char* help, sim::ValueRange range,
+                       std::vector<double> OutputDef::*field) {
+    Key key = number_list_key(p + leaf, "", help, [o, field](Config& c) -> std::vector<double>& { return o(c).*field; },
+                              list_of({1, 4}, "one number, or four (left, top, right, bottom)", range));
+    key.min = range.min;
+    key.max = range.max;
+    key.one_or_list = true;
+    k.push_back(key);
+  };
+  blend_key("blend_exponent", "the edge blend's curve where this output overlaps another (1 = linear ramp)",
+            OutputDef::blend_exponent_range, &OutputDef::blend_exponent);
+  blend_key("blend_gamma", "the projector's gamma, so the overlap's light (not its pixel values) adds up to 1",
+            OutputDef::blend_gamma_range, &OutputDef::blend_gamma);
+  blend_key("blend_luminance", "the blend's value at the middle of the overlap (0.5: even)",
+            OutputDef::blend_luminance_range, &OutputDef::blend_luminance);
+  k.push_back(number_key(p + "gain", "", "this output's brightness: out = black_lift + (1 - black_lift) * gain * colour",
+                         OutputDef::gain_range, [o](Config& c) -> double& { return o(c).gain; }));
+  k.push_back(number_key(p + "black_lift", "", "this output's black level, raised to match another projector's",
+                         OutputDef::black_lift_range, [o](Config& c) -> double& { return o(c).black_lift; }));
+  for (Key& key : k) key = reads_missing_as_default(std::move(key), index);
+  return k;
+}
+
+std::optional<std::size_t> output_index(std::string_view name) {
+  constexpr std::string_view kPrefix = "render.output.";
+  if (name.substr(0, kPrefix.size()) != kPrefix) return std::nullopt;
+  const std::string_view rest = name.substr(kPrefix.size());
+  const std::string_view digits = rest.substr(0, rest.find('.'));
+  if (digits.empty() || digits.size() > 2 || !std::all_of(digits.begin(), digits.end(), [](char ch) {
+        return ch >= '0' && ch <= '9';
+      })) {
+    return std::nullopt;
+  }
+  if (digits.size() > 1 && digits[0] == '0') return std::nullopt;
+  return static_cast<std::size_t>(std::stoi(std::string(digits)));
+}
+
 const Key* find_key(std::string_view name) {
   for (const Key& k : schema()) {
     if (k.name == name) return &k;
@@ -1058,6 +1207,7 @@ std::string suggest_key(std::string_view unknown) {
       custom = custom_mapping_keys(std::string(rest.substr(0, end)));
     }
   }
+  if (const std::optional<std::size_t> index = output_index(unknown)) custom = output_keys(*index);
   const std::vector<Key>& candidates = custom.empty() ? schema() : custom;
   std::string best;
   std::size_t best_distance = std::string::npos;
@@ -1101,6 +1251,7 @@ std::string validate_value(const Key& key, Value& value) {
       if (!key.word.empty() && std::holds_alternative<std::string>(value) && std::get<std::string>(value) == key.word) {
         break;
       }
+      if (key.any_word && std::holds_alternative<std::string>(value)) break;
       if (!std::holds_alternative<std::int64_t>(value)) return type_error("an integer");
       problem = check_range(static_cast<double>(std::get<std::int64_t>(value)));
       break;
@@ -1137,6 +1288,10 @@ std::string validate_value(const Key& key, Value& value) {
       if (const auto* integers = std::get_if<std::vector<std::int64_t>>(&value)) {
         value = std::vector<double>(integers->begin(), integers->end());
       }
+      if (key.one_or_list && std::holds_alternative<std::int64_t>(value)) {
+        value = std::vector<double>{static_cast<double>(std::get<std::int64_t>(value))};
+      }
+      if (key.one_or_list && std::holds_alternative<double>(value)) value = std::vector<double>{std::get<double>(value)};
       if (!std::holds_alternative<std::vector<double>>(value)) return type_error("a list of numbers");
       for (const double e : std::get<std::vector<double>>(value)) {
         if (!std::isfinite(e) || e < key.min || e > key.max) return number_text(e) + " is not a finite number";
@@ -1186,7 +1341,7 @@ std::string describe(const Key& key) {
     case Kind::boolean:
       return "true or false";
     case Kind::integer:
-      return range("integer") + (key.word.empty() ? "" : " or " + quote(key.word));
+      return range("integer") + (key.word.empty() ? "" : " or " + quote(key.word)) + (key.any_word ? " or a name" : "");
     case Kind::number:
       return range("number");
     case Kind::string:
@@ -1201,7 +1356,7 @@ std::string describe(const Key& key) {
     case Kind::integer_list:
       return range("list of integers");
     case Kind::number_list:
-      return "list of numbers";
+      return key.one_or_list ? range("number or list of numbers") : "list of numbers";
   }
   return "";
 }

@@ -1,4 +1,4 @@
-add_executable(curtain_config_tests config_test.cpp ranges_test.cpp hostile_input_test.cpp save_test.cpp
+add_executable(curtain_config_tests config_test.cpp ranges_test.cpp hostile_input_test.cpp outputs_test.cpp save_test.cpp
                                     save_property_test.cpp)
 # toml++ reads back what the saver wrote, as curtain reads a config; temp_dir() holds the files.
 target_link_libraries(curtain_config_tests

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -34,6 +35,10 @@ struct Key {
   // For Kind::integer: one string the key also takes besides its range (sim.threads'
   // "auto"); "" for none.
   std::string word;
+  // For Kind::integer: any string is taken too (a [[render.output]]'s display: an index or a name).
+  bool any_word = false;
+  // For Kind::number_list: one number is taken as a list of one (and the range is shown).
+  bool one_or_list = false;
   bool rebuilds_cloth = false;  // a change rebuilds the cloth
   std::function<Value(const Config&)> get;
   std::function<void(Config&, const Value&)> set;  // the value is already validated
@@ -46,6 +51,13 @@ const std::vector<Key>& schema();
 // "custom.<name>.<leaf>", on the entry of config.input.custom with that name (added when
 // a key is set). They are not in schema(): their names come from the config.
 std::vector<Key> custom_mapping_keys(const std::string& name);
+// The keys of the [[render.output]] table `index` (from 0): "render.output.<index>.<leaf>",
+// on config.render.outputs[index] (added, with any before it, when a key is set; read
+// as the defaults while missing). --set takes them by that name; in a file they are the
+// keys of the index-th [[render.output]] table.
+std::vector<Key> output_keys(std::size_t index);
+// The index in "render.output.<index>..." (no leading zeros, below 100), or nothing.
+std::optional<std::size_t> output_index(std::string_view name);
 // Letters, digits, '_' and '-', 1 to 32 of them.
 bool valid_custom_name(std::string_view name);
 const Key* find_key(std::string_view name);

@@ -7,10 +7,58 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "curtain/sim/value_range.hpp"
 
 namespace curtain::render {
+
+// One projector: a [[render.output]] table. The part of the world it shows is drawn into
+// an off-screen image of the output's size, then resampled through its warp (a corner
+// pin with a bilinear grid on top, as Cinder-Warping's perspective-bilinear warp) onto
+// the display, faded where its world rectangle overlaps another output's.
+// docs/projection.md is the projectionist's guide; warp.hpp has the geometry.
+struct OutputDef {
+  // The display it fills, by SDL's index (from 0) or by name (display_name, when not "").
+  int display = 0;
+  std::string display_name;
+  static constexpr sim::ValueRange display_range{0, 16};
+  // The part of the display it fills, display px: {x, y, w, h}; {} = all of it. Two
+  // outputs on one display must not overlap.
+  std::vector<double> display_rect;
+  // Output px. The headless screenshot draws this size; the window takes the display's
+  // (or display_rect's) and scales corners and grid from this size to it. Default 1920x1080.
+  std::vector<std::int64_t> size{1920, 1080};
+  static constexpr sim::ValueRange size_range{16, 16384};
+  // The world px it shows: {x, y, w, h}; {} = the whole world box.
+  std::vector<double> world_rect;
+  // Where the world rectangle's top-left, top-right, bottom-right and bottom-left land,
+  // output px, {x0, y0, ..., x3, y3}; {} = its letterboxed rectangle in the output.
+  std::vector<double> corners;
+  // Control points of the bilinear grid, columns x rows (2..16 each); {} = no grid.
+  std::vector<std::int64_t> grid_size;
+  static constexpr sim::ValueRange grid_points_range{2, 16};
+  // Each grid point's offset from where the corner pin puts it, output px, {dx, dy} row by
+  // row from the top left; {} = all zero.
+  std::vector<double> grid;
+  // The edge blend where this output's world rectangle overlaps another's, as
+  // Cinder-Warping's: one value for every edge or four (left, top, right, bottom).
+  // exponent: the ramp's curve; gamma: the projector's, so the light adds up rather than
+  // the pixel values; luminance: the blend's value at the middle of the band.
+  std::vector<double> blend_exponent{2.0};
+  std::vector<double> blend_gamma{2.2};
+  std::vector<double> blend_luminance{0.5};
+  static constexpr sim::ValueRange blend_exponent_range{0.1, 10};
+  static constexpr sim::ValueRange blend_gamma_range{0.1, 5};
+  static constexpr sim::ValueRange blend_luminance_range{0, 1};
+  // out = black_lift + (1 - black_lift) * gain * colour, per output, to match projectors.
+  double gain = 1.0;
+  static constexpr sim::ValueRange gain_range{0, 4};
+  double black_lift = 0.0;
+  static constexpr sim::ValueRange black_lift_range{0, 1};
+
+  bool operator==(const OutputDef&) const = default;
+};
 
 struct RenderDef {
   // Window size in screen pixels when not fullscreen. Defaults 640 × 480 (the original).
@@ -104,6 +152,9 @@ struct RenderDef {
   bool raw_overlay = false;
   // Key that quits: "escape", "q", or "none" (galleries). Default "escape".
   std::string quit_key = "escape";
+  // [[render.output]] tables: none = one letterboxed window, as without projection mapping.
+  std::vector<OutputDef> outputs;
+  static constexpr std::size_t kMaxOutputs = 8;
 };
 
 }  // namespace curtain::render
