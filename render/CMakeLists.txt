@@ -41,6 +41,9 @@ if(CURTAIN_WITH_RENDER)
     src/gl_api.cpp           # GL entry points
     src/input_overlay_draw.cpp  # the raw-input overlay and the calibration screen (ImGui)
     src/link_segments.cpp    # ClothView → line segments (interpolated)
+    src/output_raster.cpp    # the outputs' warped, blended pictures on the CPU
+    src/output_renderer.cpp  # GL: each output's off-screen picture through its warp mesh and blend
+    src/outputs.cpp          # the outputs on the displays, the mouse through the warp, warp mode
     src/overlays.cpp         # Dear ImGui: markers, HUD, tuning panel
     src/platform.cpp         # SDL: window, context, events, mouse, fullscreen
     src/png_file.cpp         # stb_image_write
@@ -49,7 +52,7 @@ if(CURTAIN_WITH_RENDER)
     src/window.cpp           # Window: the three parts sequenced per frame
   )
   target_link_libraries(curtain_render
-    PUBLIC curtain_sim curtain_render_defs curtain_render_image
+    PUBLIC curtain_sim curtain_render_defs curtain_render_image curtain_render_warp
     # libimgui.a before SDL2: its prebuilt SDL backend needs SDL's symbols.
     PRIVATE PkgConfig::IMGUI SDL2::SDL2 PkgConfig::STB curtain_util)
   curtain_warnings(curtain_render)

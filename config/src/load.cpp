@@ -342,8 +342,8 @@ constexpr const char* kOutputTables = "render.output";
 void walk_outputs(const toml::node& node, const std::string& source, const toml::source_region& key_region,
                   Config& config, std::vector<Diagnostic>& errors, Origins* origins) {
   const toml::array* tables = node.as_array();
-  const bool all_tables =
-      tables != nullptr && std::all_of(tables->begin(), tables->end(), [](const toml::node& e) { return e.is_table(); });
+  const bool all_tables = tables != nullptr &&
+                          std::all_of(tables->begin(), tables->end(), [](const toml::node& e) { return e.is_table(); });
   if (!all_tables) {
     errors.push_back(at(source, key_region,
                         std::string(kOutputTables) + " is an array of tables: give each output as a [[" +
@@ -351,9 +351,9 @@ void walk_outputs(const toml::node& node, const std::string& source, const toml:
     return;
   }
   if (tables->size() > render::RenderDef::kMaxOutputs) {
-    errors.push_back(at(source, tables->get(render::RenderDef::kMaxOutputs)->source(),
-                        "at most " + std::to_string(render::RenderDef::kMaxOutputs) + " [[" + kOutputTables +
-                            "]] tables"));
+    errors.push_back(
+        at(source, tables->get(render::RenderDef::kMaxOutputs)->source(),
+           "at most " + std::to_string(render::RenderDef::kMaxOutputs) + " [[" + kOutputTables + "]] tables"));
     return;
   }
   config.render.outputs.assign(tables->size(), render::OutputDef{});
@@ -444,7 +444,9 @@ void apply_assignment_impl(std::string_view assignment, Config& config, std::vec
   if (const std::optional<std::size_t> index = output_index(name); index && *index > config.render.outputs.size()) {
     errors.push_back(Diagnostic{
         "--set", 0, 0,
-        name + ": there " + (config.render.outputs.size() == 1 ? "is 1 output" : "are " + std::to_string(config.render.outputs.size()) + " outputs") +
+        name + ": there " +
+            (config.render.outputs.size() == 1 ? "is 1 output"
+                                               : "are " + std::to_string(config.render.outputs.size()) + " outputs") +
             "; the next one is render.output." + std::to_string(config.render.outputs.size())});
     return;
   }

@@ -1001,8 +1001,9 @@ render::OutputDef& output_at(Config& c, std::size_t index) {
 std::function<std::string(const Value&)> list_of(std::vector<std::size_t> lengths, std::string what,
                                                  sim::ValueRange range = {-1e6, 1e6}) {
   return [lengths, what, range](const Value& v) -> std::string {
-    const std::size_t n = std::holds_alternative<std::vector<double>>(v) ? std::get<std::vector<double>>(v).size()
-                                                                         : std::get<std::vector<std::int64_t>>(v).size();
+    const std::size_t n = std::holds_alternative<std::vector<double>>(v)
+                              ? std::get<std::vector<double>>(v).size()
+                              : std::get<std::vector<std::int64_t>>(v).size();
     if (std::find(lengths.begin(), lengths.end(), n) == lengths.end()) {
       return "expected " + what + ", got " + std::to_string(n) + " numbers";
     }
@@ -1062,16 +1063,17 @@ std::vector<Key> output_keys(std::size_t index) {
       p + "display_rect", "display px",
       "the part of the display it fills, [x, y, w, h]; [] = all of it. Outputs on one display must not overlap",
       [o](Config& c) -> std::vector<double>& { return o(c).display_rect; }, list_of({0, 4}, "[x, y, w, h] or []")));
-  Key size = integer_list_key(p + "size", "",
-                              OutputDef::size_range, [o](Config& c) -> std::vector<std::int64_t>& { return o(c).size; });
+  Key size = integer_list_key(p + "size", "", OutputDef::size_range,
+                              [o](Config& c) -> std::vector<std::int64_t>& { return o(c).size; });
   size.unit = "output px";
-  size.help = "[w, h]: the headless picture's size, and what corners and grid are given in (the window takes the "
-              "display's size and scales them)";
+  size.help =
+      "[w, h]: the headless picture's size, and what corners and grid are given in (the window takes the "
+      "display's size and scales them)";
   size.check = list_of({2}, "[w, h]");
   k.push_back(size);
-  k.push_back(number_list_key(p + "world_rect", "world px", "the part of the world it shows, [x, y, w, h]; [] = all of it",
-                              [o](Config& c) -> std::vector<double>& { return o(c).world_rect; },
-                              list_of({0, 4}, "[x, y, w, h] or []")));
+  k.push_back(number_list_key(
+      p + "world_rect", "world px", "the part of the world it shows, [x, y, w, h]; [] = all of it",
+      [o](Config& c) -> std::vector<double>& { return o(c).world_rect; }, list_of({0, 4}, "[x, y, w, h] or []")));
   k.push_back(number_list_key(
       p + "corners", "output px",
       "where the world rectangle's top-left, top-right, bottom-right and bottom-left land, [x0, y0, ..., x3, y3] (a "
@@ -1088,10 +1090,9 @@ std::vector<Key> output_keys(std::size_t index) {
         for (std::size_t i = 0; i < 4; ++i) corners[i] = render::Point2{c[2 * i], c[2 * i + 1]};
         return render::corner_pin_problem(corners);
       }));
-  Key grid_size = integer_list_key(p + "grid_size",
-                                   "bilinear grid points [columns, rows] on top of the corner pin; [] = none",
-                                   OutputDef::grid_points_range,
-                                   [o](Config& c) -> std::vector<std::int64_t>& { return o(c).grid_size; });
+  Key grid_size = integer_list_key(
+      p + "grid_size", "bilinear grid points [columns, rows] on top of the corner pin; [] = none",
+      OutputDef::grid_points_range, [o](Config& c) -> std::vector<std::int64_t>& { return o(c).grid_size; });
   grid_size.check = list_of({0, 2}, "[columns, rows] or []");
   k.push_back(grid_size);
   k.push_back(number_list_key(
@@ -1101,8 +1102,9 @@ std::vector<Key> output_keys(std::size_t index) {
       [o](Config& c) -> std::vector<double>& { return o(c).grid; }, {}));
   auto blend_key = [&](const char* leaf, const char* help, sim::ValueRange range,
                        std::vector<double> OutputDef::*field) {
-    Key key = number_list_key(p + leaf, "", help, [o, field](Config& c) -> std::vector<double>& { return o(c).*field; },
-                              list_of({1, 4}, "one number, or four (left, top, right, bottom)", range));
+    Key key = number_list_key(
+        p + leaf, "", help, [o, field](Config& c) -> std::vector<double>& { return o(c).*field; },
+        list_of({1, 4}, "one number, or four (left, top, right, bottom)", range));
     key.min = range.min;
     key.max = range.max;
     key.one_or_list = true;
@@ -1114,7 +1116,8 @@ std::vector<Key> output_keys(std::size_t index) {
             OutputDef::blend_gamma_range, &OutputDef::blend_gamma);
   blend_key("blend_luminance", "the blend's value at the middle of the overlap (0.5: even)",
             OutputDef::blend_luminance_range, &OutputDef::blend_luminance);
-  k.push_back(number_key(p + "gain", "", "this output's brightness: out = black_lift + (1 - black_lift) * gain * colour",
+  k.push_back(number_key(p + "gain", "",
+                         "this output's brightness: out = black_lift + (1 - black_lift) * gain * colour",
                          OutputDef::gain_range, [o](Config& c) -> double& { return o(c).gain; }));
   k.push_back(number_key(p + "black_lift", "", "this output's black level, raised to match another projector's",
                          OutputDef::black_lift_range, [o](Config& c) -> double& { return o(c).black_lift; }));
@@ -1127,9 +1130,8 @@ std::optional<std::size_t> output_index(std::string_view name) {
   if (name.substr(0, kPrefix.size()) != kPrefix) return std::nullopt;
   const std::string_view rest = name.substr(kPrefix.size());
   const std::string_view digits = rest.substr(0, rest.find('.'));
-  if (digits.empty() || digits.size() > 2 || !std::all_of(digits.begin(), digits.end(), [](char ch) {
-        return ch >= '0' && ch <= '9';
-      })) {
+  if (digits.empty() || digits.size() > 2 ||
+      !std::all_of(digits.begin(), digits.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) {
     return std::nullopt;
   }
   if (digits.size() > 1 && digits[0] == '0') return std::nullopt;
@@ -1291,7 +1293,8 @@ std::string validate_value(const Key& key, Value& value) {
       if (key.one_or_list && std::holds_alternative<std::int64_t>(value)) {
         value = std::vector<double>{static_cast<double>(std::get<std::int64_t>(value))};
       }
-      if (key.one_or_list && std::holds_alternative<double>(value)) value = std::vector<double>{std::get<double>(value)};
+      if (key.one_or_list && std::holds_alternative<double>(value))
+        value = std::vector<double>{std::get<double>(value)};
       if (!std::holds_alternative<std::vector<double>>(value)) return type_error("a list of numbers");
       for (const double e : std::get<std::vector<double>>(value)) {
         if (!std::isfinite(e) || e < key.min || e > key.max) return number_text(e) + " is not a finite number";

@@ -15,8 +15,9 @@ constexpr GLuint kShadeAttribute = 2;
 constexpr const char* kVertexShader = R"(#version 330 core
 in vec2 world_position;
 uniform vec2 world_size;
+uniform vec2 world_origin;
 void main() {
-  vec2 unit = world_position / world_size;
+  vec2 unit = (world_position - world_origin) / world_size;
   gl_Position = vec4(unit.x * 2.0 - 1.0, 1.0 - unit.y * 2.0, 0.0, 1.0);
 }
 )";
@@ -34,10 +35,11 @@ in vec2 world_position;
 in vec2 uv;
 in float shade;
 uniform vec2 world_size;
+uniform vec2 world_origin;
 out vec2 v_uv;
 flat out float v_shade;
 void main() {
-  vec2 unit = world_position / world_size;
+  vec2 unit = (world_position - world_origin) / world_size;
   gl_Position = vec4(unit.x * 2.0 - 1.0, 1.0 - unit.y * 2.0, 0.0, 1.0);
   v_uv = uv;
   v_shade = shade;
@@ -131,6 +133,7 @@ std::unique_ptr<ClothRenderer> ClothRenderer::create(const GlApi& gl, std::strin
   if (!build_program(gl, kMeshVertexShader, kMeshFragmentShader, renderer->mesh_program_, error)) return nullptr;
   renderer->world_size_uniform_ = gl.GetUniformLocation(renderer->program_, "world_size");
   renderer->colour_uniform_ = gl.GetUniformLocation(renderer->program_, "line_colour");
+  renderer->world_origin_uniform_ = gl.GetUniformLocation(renderer->program_, "world_origin");
 
   gl.GenVertexArrays(1, &renderer->vertex_array_);
   gl.GenBuffers(1, &renderer->vertex_buffer_);
@@ -146,6 +149,7 @@ std::unique_ptr<ClothRenderer> ClothRenderer::create(const GlApi& gl, std::strin
 
   const GLuint program = renderer->mesh_program_;
   renderer->mesh_world_size_uniform_ = gl.GetUniformLocation(program, "world_size");
+  renderer->mesh_world_origin_uniform_ = gl.GetUniformLocation(program, "world_origin");
   renderer->mesh_use_texture_uniform_ = gl.GetUniformLocation(program, "use_texture");
   renderer->mesh_image_uniform_ = gl.GetUniformLocation(program, "image");
   renderer->mesh_front_uniform_ = gl.GetUniformLocation(program, "front_colour");
@@ -251,7 +255,7 @@ void ClothRenderer::upload(const sim::ClothView& view, const Style& style) {
 }
 
 void ClothRenderer::draw(const Letterbox& box, int framebuffer_w, int framebuffer_h, const Style& style,
-                         float px_per_point) const {
+                         float px_per_point, const WorldWindow& window) const {
   gl_.Disable(GL_BLEND);
   gl_.Disable(GL_DEPTH_TEST);
   gl_.Disable(GL_SCISSOR_TEST);
@@ -272,18 +276,23 @@ void ClothRenderer::draw(const Letterbox& box, int framebuffer_w, int framebuffe
   if (backdrop) {
     Style plain = style;
     plain.back_is_colour = false;
-    use_mesh_program(plain, backdrop_texture_.name, 1.0f, 1.0f);
+    // The quad covers the unit square; a window shows its part of it.
+    const bool part = window.world_width > 0.0f && window.world_height > 0.0f;
+    use_mesh_program(plain, backdrop_texture_.name, part ? box.world_width / window.world_width : 1.0f,
+                     part ? box.world_height / window.world_height : 1.0f, part ? window.x / window.world_width : 0.0f,
+                     part ? window.y / window.world_height : 0.0f);
     gl_.BindVertexArray(quad_vertex_array_);
     gl_.DrawArrays(GL_TRIANGLES, 0, 6);
   }
   if (mesh_style_ && cloth) {
     const bool textured = style.cloth == ClothStyle::textured && cloth_texture_.present;
-    use_mesh_program(style, textured ? cloth_texture_.name : 0, box.world_width, box.world_height);
+    use_mesh_program(style, textured ? cloth_texture_.name : 0, box.world_width, box.world_height, window.x, window.y);
     gl_.BindVertexArray(mesh_vertex_array_);
     gl_.DrawArrays(GL_TRIANGLES, 0, mesh_vertex_count_);
   } else if (cloth) {
     gl_.UseProgram(program_);
     gl_.Uniform2f(world_size_uniform_, box.world_width, box.world_height);
+    gl_.Uniform2f(world_origin_uniform_, window.x, window.y);
     gl_.Uniform4f(colour_uniform_, channel(style.line.r), channel(style.line.g), channel(style.line.b), 1.0f);
     gl_.LineWidth(std::clamp(style.line_width * px_per_point, line_width_range_[0], line_width_range_[1]));
     gl_.BindVertexArray(vertex_array_);
@@ -296,9 +305,11 @@ void ClothRenderer::draw(const Letterbox& box, int framebuffer_w, int framebuffe
   gl_.Viewport(0, 0, framebuffer_w, framebuffer_h);
 }
 
-void ClothRenderer::use_mesh_program(const Style& style, GLuint texture, float world_w, float world_h) const {
+void ClothRenderer::use_mesh_program(const Style& style, GLuint texture, float world_w, float world_h, float origin_x,
+                                     float origin_y) const {
   gl_.UseProgram(mesh_program_);
   gl_.Uniform2f(mesh_world_size_uniform_, world_w, world_h);
+  gl_.Uniform2f(mesh_world_origin_uniform_, origin_x, origin_y);
   gl_.Uniform1i(mesh_use_texture_uniform_, texture != 0 ? 1 : 0);
   gl_.Uniform1i(mesh_image_uniform_, 0);
   gl_.ActiveTexture(GL_TEXTURE0);

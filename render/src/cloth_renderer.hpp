@@ -19,6 +19,13 @@
 
 namespace curtain::render {
 
+// The part of the world a box shows when it is not all of it (an output's world
+// rectangle): its top-left, world px, and the whole world's size (0: the box shows it all).
+struct WorldWindow {
+  float x = 0.0f, y = 0.0f;
+  float world_width = 0.0f, world_height = 0.0f;
+};
+
 class ClothRenderer {
  public:
   // Compiles the shader and creates the buffers; needs the context current. Returns
@@ -40,7 +47,8 @@ class ClothRenderer {
   // links into the world box. Drawing again without an upload repeats the same frame,
   // which is how a screenshot is taken after the frame has been swapped away.
   // `px_per_point` scales the line width on high-density screens.
-  void draw(const Letterbox& box, int framebuffer_w, int framebuffer_h, const Style& style, float px_per_point) const;
+  void draw(const Letterbox& box, int framebuffer_w, int framebuffer_h, const Style& style, float px_per_point,
+            const WorldWindow& window = {}) const;
 
   std::size_t uploaded_links() const { return vertex_count_ / 2; }
   std::size_t uploaded_triangles() const { return static_cast<std::size_t>(mesh_vertex_count_) / 3; }
@@ -56,13 +64,16 @@ class ClothRenderer {
   };
   void upload_texture(Texture& texture, const ImageSlot& slot);
   // Fills the mesh program's uniforms for `style`; `texture` is 0 for the flat colour.
-  void use_mesh_program(const Style& style, GLuint texture, float world_w, float world_h) const;
+  void use_mesh_program(const Style& style, GLuint texture, float world_w, float world_h, float origin_x = 0.0f,
+                        float origin_y = 0.0f) const;
 
   const GlApi& gl_;
   GLuint program_ = 0;
   GLuint vertex_array_ = 0;
   GLuint vertex_buffer_ = 0;
   GLint world_size_uniform_ = -1;
+  GLint world_origin_uniform_ = -1;
+  GLint mesh_world_origin_uniform_ = -1;
   GLint colour_uniform_ = -1;
   GLsizeiptr buffer_capacity_bytes_ = 0;
   GLsizei vertex_count_ = 0;

@@ -45,6 +45,11 @@ bool load_gl_api(GlProcLoader load, GlApi& gl, std::string& error) {
   ok &= load_one(load, gl.LineWidth, "glLineWidth", error);
   ok &= load_one(load, gl.DrawArrays, "glDrawArrays", error);
   ok &= load_one(load, gl.BindFramebuffer, "glBindFramebuffer", error);
+  ok &= load_one(load, gl.GenFramebuffers, "glGenFramebuffers", error);
+  ok &= load_one(load, gl.DeleteFramebuffers, "glDeleteFramebuffers", error);
+  ok &= load_one(load, gl.FramebufferTexture2D, "glFramebufferTexture2D", error);
+  ok &= load_one(load, gl.CheckFramebufferStatus, "glCheckFramebufferStatus", error);
+  ok &= load_one(load, gl.Uniform4fv, "glUniform4fv", error);
   ok &= load_one(load, gl.ReadBuffer, "glReadBuffer", error);
   ok &= load_one(load, gl.PixelStorei, "glPixelStorei", error);
   ok &= load_one(load, gl.ReadPixels, "glReadPixels", error);

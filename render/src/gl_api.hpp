@@ -31,6 +31,12 @@ struct GlApi {
   PFNGLDRAWARRAYSPROC DrawArrays = nullptr;
 
   PFNGLBINDFRAMEBUFFERPROC BindFramebuffer = nullptr;
+  // Off-screen targets (an output's picture before its warp).
+  PFNGLGENFRAMEBUFFERSPROC GenFramebuffers = nullptr;
+  PFNGLDELETEFRAMEBUFFERSPROC DeleteFramebuffers = nullptr;
+  PFNGLFRAMEBUFFERTEXTURE2DPROC FramebufferTexture2D = nullptr;
+  PFNGLCHECKFRAMEBUFFERSTATUSPROC CheckFramebufferStatus = nullptr;
+  PFNGLUNIFORM4FVPROC Uniform4fv = nullptr;
   PFNGLREADBUFFERPROC ReadBuffer = nullptr;
   PFNGLPIXELSTOREIPROC PixelStorei = nullptr;
   PFNGLREADPIXELSPROC ReadPixels = nullptr;

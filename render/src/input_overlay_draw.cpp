@@ -13,13 +13,7 @@ constexpr ImU32 kTextBack = IM_COL32(0, 0, 0, 170);
 constexpr ImU32 kTargetColour = IM_COL32(220, 0, 140, 255);  // magenta: the target to hold (on any background)
 constexpr ImU32 kDoneColour = IM_COL32(40, 180, 40, 255);    // green: taken, and the hold's ring
 
-struct Mapper {
-  const Letterbox& box;
-  ImVec2 scale;
-  ImVec2 operator()(const std::array<float, 2>& world) const {
-    return ImVec2(box.to_pixel_x(world[0]) / scale.x, box.to_pixel_y(world[1]) / scale.y);
-  }
-};
+using Mapper = WorldToScreen;
 
 bool finite(const ImVec2& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 
@@ -51,7 +45,7 @@ void draw_markers(ImDrawList* draw, const InputOverlay& overlay, const Mapper& t
   }
 }
 
-void draw_calibration(ImDrawList* draw, const CalibrationScreen& c, const Mapper& to_screen) {
+void draw_calibration(ImDrawList* draw, const CalibrationScreen& c, const Mapper& to_screen, bool with_message) {
   for (std::size_t i = 0; i < c.targets.size(); ++i) {
     const ImVec2 p = to_screen(c.targets[i]);
     if (!finite(p)) continue;
@@ -79,7 +73,7 @@ void draw_calibration(ImDrawList* draw, const CalibrationScreen& c, const Mapper
     const ImVec2 p = to_screen(hand);
     if (finite(p)) draw->AddCircleFilled(p, 8, kRawColour);
   }
-  if (!c.message.empty()) {
+  if (with_message && !c.message.empty()) {
     const ImVec2 size = ImGui::CalcTextSize(c.message.c_str());
     const ImGuiIO& io = ImGui::GetIO();
     text_with_back(draw, ImVec2(0.5f * (io.DisplaySize.x - size.x), 0.5f * io.DisplaySize.y - size.y), IM_COL32_WHITE,
@@ -91,10 +85,17 @@ void draw_calibration(ImDrawList* draw, const CalibrationScreen& c, const Mapper
 
 void draw_input_overlay(const InputOverlay& overlay, const Letterbox& box, const ImVec2& px_per_point) {
   if (box.empty() || (!overlay.visible && !overlay.calibration.active)) return;
+  const Mapper to_screen = [&box, px_per_point](const std::array<float, 2>& world) {
+    return ImVec2(box.to_pixel_x(world[0]) / px_per_point.x, box.to_pixel_y(world[1]) / px_per_point.y);
+  };
+  draw_input_overlay(overlay, to_screen, true);
+}
+
+void draw_input_overlay(const InputOverlay& overlay, const WorldToScreen& to_screen, bool with_message) {
+  if (!overlay.visible && !overlay.calibration.active) return;
   ImDrawList* draw = ImGui::GetForegroundDrawList();
-  const Mapper to_screen{box, px_per_point};
   if (overlay.visible) draw_markers(draw, overlay, to_screen);
-  if (overlay.calibration.active) draw_calibration(draw, overlay.calibration, to_screen);
+  if (overlay.calibration.active) draw_calibration(draw, overlay.calibration, to_screen, with_message);
 }
 
 }  // namespace curtain::render

@@ -196,7 +196,8 @@ bool Overlays::wants_keyboard() const {
 }
 
 void Overlays::build(const sim::ClothView& view, const HudInfo& hud, const TuningValues& tuning, const Letterbox& box,
-                     const Style& style, OverlayVisibility& visible, std::vector<WindowEvent>& edits) {
+                     const Style& style, OverlayVisibility& visible, std::vector<WindowEvent>& edits,
+                     const std::function<void()>& extra) {
   activate();
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplSDL2_NewFrame();
@@ -207,6 +208,7 @@ void Overlays::build(const sim::ClothView& view, const HudInfo& hud, const Tunin
   draw_input_overlay(hud.input, box, ImGui::GetIO().DisplayFramebufferScale);
   if (visible.hud) draw_hud(hud, view);
   if (visible.panel) draw_panel(tuning, visible.panel, edits);
+  if (extra) extra();
   ImGui::Render();
   has_frame_ = true;
 }

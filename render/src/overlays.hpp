@@ -6,6 +6,7 @@
 
 #include <SDL.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,8 +47,10 @@ class Overlays {
 
   // Lays out this frame: markers for `view.pointers` (when `style.markers`), then the HUD
   // and the panel if visible. Each panel edit appends a set_value (or restart/save_config) to `edits`.
+  // `extra` draws more (the outputs' handles and warped overlays) in the same frame.
   void build(const sim::ClothView& view, const HudInfo& hud, const TuningValues& tuning, const Letterbox& box,
-             const Style& style, OverlayVisibility& visible, std::vector<WindowEvent>& edits);
+             const Style& style, OverlayVisibility& visible, std::vector<WindowEvent>& edits,
+             const std::function<void()>& extra = {});
   // Draws what the last build() laid out; calling it again draws the same thing.
   void render() const;
 

@@ -95,6 +95,8 @@ KeyCommand key_command(const SDL_KeyboardEvent& key, QuitKey quit) {
       return KeyCommand::toggle_fullscreen;
     case SDLK_i:
       return KeyCommand::toggle_raw_overlay;
+    case SDLK_w:
+      return KeyCommand::toggle_warp_mode;
     default:
       return KeyCommand::none;
   }
@@ -132,10 +134,15 @@ void MouseGesture::cancel() {
 }
 
 void MouseGesture::finish_poll(const Letterbox& box, float px_per_point, std::vector<WindowEvent>& out) {
+  finish_poll([&box](float x, float y) { return box.to_world(x, y); }, px_per_point, out);
+}
+
+void MouseGesture::finish_poll(const std::function<WorldPoint(float, float)>& to_world, float px_per_point,
+                               std::vector<WindowEvent>& out) {
   const std::uint32_t buttons = held_ | pressed_this_poll_;
   pressed_this_poll_ = 0;
   if (buttons != 0) {
-    const WorldPoint world = box.to_world(static_cast<float>(x_) * px_per_point, static_cast<float>(y_) * px_per_point);
+    const WorldPoint world = to_world(static_cast<float>(x_) * px_per_point, static_cast<float>(y_) * px_per_point);
     WindowEvent event;
     event.kind = WindowEvent::Kind::mouse;
     event.x = world.x;
@@ -271,6 +278,14 @@ void Platform::set_fullscreen(bool on) {
     SDL_SetWindowPosition(window_, static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(display_)),
                           static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(display_)));
   }
+}
+
+void Platform::cover(const SDL_Rect& rect) {
+  if (fullscreen()) SDL_SetWindowFullscreen(window_, 0);
+  SDL_SetWindowBordered(window_, SDL_FALSE);
+  SDL_SetWindowPosition(window_, rect.x, rect.y);
+  SDL_SetWindowSize(window_, rect.w, rect.h);
+  windowed_size_ = {rect.w, rect.h};
 }
 
 void Platform::apply(const RenderDef& def, const RenderDef& previous) {

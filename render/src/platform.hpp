@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,7 +33,8 @@ enum class KeyCommand {
   toggle_hud,
   toggle_panel,
   toggle_fullscreen,
-  toggle_raw_overlay
+  toggle_raw_overlay,
+  toggle_warp_mode  // 'w': aiming the outputs ([[render.output]])
 };
 // Auto-repeats and chords with Ctrl, Alt or the system key mean nothing, so holding 'r'
 // does not restart over and over and desktop shortcuts pass by.
@@ -52,6 +54,11 @@ class MouseGesture {
   // Emits this poll's events. `px_per_point` converts SDL's window coordinates to
   // framebuffer pixels (2 on a high-density screen), `box` those to world px.
   void finish_poll(const Letterbox& box, float px_per_point, std::vector<WindowEvent>& out);
+  // The same through any map of framebuffer px to world px (the outputs' warps).
+  void finish_poll(const std::function<WorldPoint(float, float)>& to_world, float px_per_point,
+                   std::vector<WindowEvent>& out);
+  // The last position, window points.
+  std::array<int, 2> position() const { return {x_, y_}; }
 
  private:
   std::uint32_t held_ = 0;               // SDL_BUTTON_*MASK of curtain buttons still down
@@ -95,6 +102,8 @@ class Platform {
   // there are (index, name, bounds). Needs SDL video initialised.
   static bool display_bounds(int display, SDL_Rect& bounds, std::string& error);
   void swap() { SDL_GL_SwapWindow(window_); }
+  // A borderless window over `rect` (screen points): the outputs' displays, one window.
+  void cover(const SDL_Rect& rect);
 
  private:
   Platform() = default;

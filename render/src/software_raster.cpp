@@ -10,6 +10,7 @@
 #include "curtain/render/window.hpp"
 #include "framing.hpp"
 #include "link_segments.hpp"
+#include "output_raster.hpp"
 
 namespace curtain::render {
 namespace {
@@ -334,6 +335,8 @@ bool write_headless_png(const sim::ClothView& view, const RenderDef& def, int wi
     error = "headless screenshot size must be positive, got " + std::to_string(width) + "x" + std::to_string(height);
     return false;
   }
+  // With [[render.output]] tables, one picture per output, warped and blended.
+  if (!def.outputs.empty()) return write_output_pngs(view, def, png_path, error, ready);
   // Headless runs read the images when the screenshot is taken (the window reads them at
   // start and on reload); a file that cannot be read fails the screenshot with its key.
   ClothImages images;

@@ -56,15 +56,9 @@ std::optional<Homography> Homography::inverse() const {
   const double det = a[0] * c0 + a[1] * c1 + a[2] * c2;
   if (!(std::fabs(det) > 1e-300) || !std::isfinite(det)) return std::nullopt;
   Homography inv;
-  inv.m = {c0 / det,
-           (a[2] * a[7] - a[1] * a[8]) / det,
-           (a[1] * a[5] - a[2] * a[4]) / det,
-           c1 / det,
-           (a[0] * a[8] - a[2] * a[6]) / det,
-           (a[2] * a[3] - a[0] * a[5]) / det,
-           c2 / det,
-           (a[1] * a[6] - a[0] * a[7]) / det,
-           (a[0] * a[4] - a[1] * a[3]) / det};
+  inv.m = {c0 / det, (a[2] * a[7] - a[1] * a[8]) / det, (a[1] * a[5] - a[2] * a[4]) / det,
+           c1 / det, (a[0] * a[8] - a[2] * a[6]) / det, (a[2] * a[3] - a[0] * a[5]) / det,
+           c2 / det, (a[1] * a[6] - a[0] * a[7]) / det, (a[0] * a[4] - a[1] * a[3]) / det};
   return inv;
 }
 
@@ -145,7 +139,8 @@ std::vector<double> Warp::grid_offsets(double scale_x, double scale_y) const {
   out.reserve(content.size() * 2);
   for (int j = 0; j < rows; ++j) {
     for (int i = 0; i < columns; ++i) {
-      const Point2 rest = pin.apply(Point2{static_cast<double>(i) / (columns - 1), static_cast<double>(j) / (rows - 1)});
+      const Point2 rest =
+          pin.apply(Point2{static_cast<double>(i) / (columns - 1), static_cast<double>(j) / (rows - 1)});
       const Point2 now = grid_point(i, j);
       out.push_back((now.x - rest.x) / scale_x);
       out.push_back((now.y - rest.y) / scale_y);
@@ -209,7 +204,8 @@ std::optional<Warp> resolve_warp(const OutputDef& def, double world_w, double wo
       const Point2 moved{at.x + def.grid[k] * sx, at.y + def.grid[k + 1] * sy};
       const Point2 content = inverse->apply(moved);
       if (!finite(content) || !(warp.pin.depth(content) > 0)) {
-        error = "grid point (" + std::to_string(i) + ", " + std::to_string(j) + ") lies beyond the corner pin's horizon";
+        error =
+            "grid point (" + std::to_string(i) + ", " + std::to_string(j) + ") lies beyond the corner pin's horizon";
         return std::nullopt;
       }
       warp.content.push_back(content);
@@ -239,8 +235,8 @@ WarpMesh build_warp_mesh(const Warp& warp, double tolerance_px) {
           for (int a = 0; a < k; ++a) {
             const Point2 p00 = cell_uv(ci, cj, k, a, b), p10 = cell_uv(ci, cj, k, a + 1, b);
             const Point2 p01 = cell_uv(ci, cj, k, a, b + 1), p11 = cell_uv(ci, cj, k, a + 1, b + 1);
-            worst = std::max({worst, deviation(p00, p10), deviation(p00, p01), deviation(p00, p11),
-                              deviation(p10, p11), deviation(p01, p11)});
+            worst = std::max({worst, deviation(p00, p10), deviation(p00, p01), deviation(p00, p11), deviation(p10, p11),
+                              deviation(p01, p11)});
           }
         }
       }

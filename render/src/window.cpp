@@ -11,6 +11,9 @@
 #include "curtain/render/cloth_images.hpp"
 #include "curtain/render/png_file.hpp"
 #include "gl_api.hpp"
+#include "output_raster.hpp"
+#include "output_renderer.hpp"
+#include "outputs.hpp"
 #include "overlays.hpp"
 #include "platform.hpp"
 #include "style.hpp"
@@ -73,6 +76,7 @@ class SdlGlWindow final : public Window {
     renderer_->set_images(images_);
     overlays_ = Overlays::create(platform_->window(), platform_->gl_context(), error);
     if (overlays_ == nullptr) return false;
+    if (!def_.outputs.empty() && !start_outputs(error)) return false;
     collect_gl_errors();  // setup counts too: an error here is as real as one in a frame
     return true;
   }
@@ -86,6 +90,7 @@ class SdlGlWindow final : public Window {
     SDL_Event event;
     while (SDL_PollEvent(&event) != 0) {
       overlays_->process_event(event);
+      if (outputs_ && !overlays_->wants_mouse() && outputs_->handle(event, platform_->px_per_point(), out)) continue;
       switch (event.type) {
         case SDL_QUIT:
           quit = true;
@@ -109,7 +114,11 @@ class SdlGlWindow final : public Window {
     // SDL keeps the flags up to date from SDL_WINDOWEVENT_HIDDEN, SHOWN, MINIMIZED and
     // RESTORED (EXPOSED follows SHOWN); the flags are the one place to read them from.
     shown_ = platform_->visible();
-    mouse_.finish_poll(letterbox(), platform_->px_per_point(), out);
+    if (outputs_) {
+      mouse_.finish_poll(output_mouse(), platform_->px_per_point(), out);
+    } else {
+      mouse_.finish_poll(letterbox(), platform_->px_per_point(), out);
+    }
     if (images_.collect(image_problems_)) renderer_->set_images(images_);
     if (quit) out.push_back(WindowEvent{});  // Kind::quit, once however many asked
   }
@@ -118,9 +127,14 @@ class SdlGlWindow final : public Window {
     if (!shown_) return;
     // The drawable's size is read every frame (SDL_GL_GetDrawableSize): fullscreen, a
     // window manager or the user may have resized it since the last one.
-    const Letterbox box = letterbox();
+    const Letterbox box = outputs_ ? Letterbox{} : letterbox();  // outputs draw markers and overlays warped
     renderer_->upload(view, style_);
-    overlays_->build(view, hud, tuning, box, style_, visible_, panel_edits_);
+    if (outputs_) keep_markers(view);
+    overlays_->build(view, hud, tuning, box, style_, visible_, panel_edits_, [&] {
+      if (!outputs_) return;
+      outputs_->draw_input_overlay(hud.input, platform_->px_per_point());
+      outputs_->draw_handles(platform_->px_per_point());
+    });
     render_frame(box);
     collect_gl_errors();
     platform_->swap();
@@ -139,7 +153,7 @@ class SdlGlWindow final : public Window {
     // After a swap the back buffer's contents are undefined, so draw the last frame again
     // (same VBO, same ImGui draw data) and read it before any swap. This costs nothing in
     // frames without a screenshot, unlike rendering every frame into a texture.
-    const Letterbox box = letterbox();
+    const Letterbox box = outputs_ ? Letterbox{} : letterbox();
     render_frame(box);
     const auto [w, h] = platform_->framebuffer_size();
     RgbImage image;
@@ -156,7 +170,12 @@ class SdlGlWindow final : public Window {
       std::memcpy(&image.pixels[static_cast<std::size_t>(y) * row],
                   &bottom_up[static_cast<std::size_t>(h - 1 - y) * row], row);
     }
-    return write_png(image, png_path, error);
+    if (!outputs_) return write_png(image, png_path, error);
+    for (std::size_t i = 0; i < outputs_->count(); ++i) {
+      const RgbImage output = outputs_->crop(image, i, platform_->px_per_point());
+      if (!write_png(output, output_png_path(png_path, i, outputs_->count()), error)) return false;
+    }
+    return true;
   }
 
   void apply(const RenderDef& def) override {
@@ -170,6 +189,7 @@ class SdlGlWindow final : public Window {
     // A changed image is read on the loader thread; the cloth keeps the last good one
     // until it is ready, and for good when it cannot be read.
     images_.request(def, image_limits(def));
+    if (outputs_) apply_outputs(def);
   }
 
   std::vector<std::string> take_image_problems() override {
@@ -202,8 +222,51 @@ class SdlGlWindow final : public Window {
 
   void render_frame(const Letterbox& box) {
     const auto [w, h] = platform_->framebuffer_size();
-    renderer_->draw(box, w, h, style_, platform_->px_per_point());
+    if (outputs_) {
+      output_renderer_->set_outputs(outputs_->passes(platform_->px_per_point()));
+      output_renderer_->draw(*renderer_, markers_, style_, w, h, platform_->px_per_point());
+    } else {
+      renderer_->draw(box, w, h, style_, platform_->px_per_point());
+    }
     overlays_->render();
+  }
+
+  // [[render.output]] tables (outputs.hpp): one borderless window over their displays.
+  bool start_outputs(std::string& error) {
+    std::vector<SDL_Rect> rects;
+    if (!place_outputs(def_.outputs, rects, error)) return false;
+    outputs_ = std::make_unique<Outputs>(def_.outputs, std::move(rects), world_w_, world_h_);
+    output_renderer_ = OutputRenderer::create(gl_, error);
+    if (output_renderer_ == nullptr) return false;
+    platform_->cover(outputs_->bounds());
+    return true;
+  }
+
+  void apply_outputs(const RenderDef& def) {
+    std::vector<SDL_Rect> rects;
+    std::string error;
+    // Displays that went away or a table that no longer fits leave the outputs as they were.
+    if (def.outputs.empty() || !place_outputs(def.outputs, rects, error)) return;
+    outputs_->apply(def.outputs, std::move(rects));
+    platform_->cover(outputs_->bounds());
+  }
+
+  std::function<WorldPoint(float, float)> output_mouse() const {
+    return [this](float x, float y) {
+      const std::optional<Point2> world = outputs_->window_to_world(Point2{x, y}, platform_->px_per_point());
+      // Off every output's picture: far outside the world, so the pointer touches nothing.
+      if (!world) return WorldPoint{-1e4f, -1e4f};
+      return WorldPoint{static_cast<float>(world->x), static_cast<float>(world->y)};
+    };
+  }
+
+  // What the outputs' pass needs of a frame again for a screenshot: the markers.
+  void keep_markers(const sim::ClothView& view) {
+    markers_.world_width = view.world_width;
+    markers_.world_height = view.world_height;
+    markers_.pointers = view.pointers;
+    markers_.influence_radius = view.influence_radius;
+    markers_.tear_radius = view.tear_radius;
   }
 
   // The config's limits, with no side larger than this GPU takes as a texture.
@@ -245,7 +308,15 @@ class SdlGlWindow final : public Window {
         visible_.panel = !visible_.panel;
         return;
       case KeyCommand::toggle_fullscreen:
-        platform_->set_fullscreen(!platform_->fullscreen());
+        if (!outputs_) platform_->set_fullscreen(!platform_->fullscreen());  // outputs always cover their displays
+        return;
+      case KeyCommand::toggle_warp_mode:
+        if (outputs_) {
+          const auto [x, y] = mouse_.position();
+          const float ppp = platform_->px_per_point();
+          outputs_->toggle_warp_mode(Point2{static_cast<double>(x) * ppp, static_cast<double>(y) * ppp}, ppp);
+          mouse_.cancel();
+        }
         return;
     }
     out.push_back(event);
@@ -272,6 +343,9 @@ class SdlGlWindow final : public Window {
   GlApi gl_;
   std::unique_ptr<ClothRenderer> renderer_;
   std::unique_ptr<Overlays> overlays_;
+  std::unique_ptr<Outputs> outputs_;  // null without [[render.output]] tables
+  std::unique_ptr<OutputRenderer> output_renderer_;
+  sim::ClothView markers_;
 };
 
 }  // namespace

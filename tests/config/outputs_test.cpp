@@ -95,8 +95,8 @@ TEST(ConfigOutputs, AMirroredCornerPinIsFine) {
 TEST(ConfigOutputs, AGridPointOutsideTheOutputIsRefusedAtTheGrid) {
   // The default world (640 x 480) letterboxed fills a 640 x 480 output; the top-left point
   // moved 5 px left leaves it.
-  const LoadResult r = load_text(
-      "[[render.output]]\nsize = [640, 480]\ngrid_size = [2, 2]\ngrid = [-5, 0, 0, 0, 0, 0, 0, 0]\n");
+  const LoadResult r =
+      load_text("[[render.output]]\nsize = [640, 480]\ngrid_size = [2, 2]\ngrid = [-5, 0, 0, 0, 0, 0, 0, 0]\n");
   ASSERT_EQ(r.errors.size(), 1u) << errors_of(r);
   EXPECT_EQ(r.errors[0].str(),
             "F:4:8: render.output.0.grid: grid point (0, 0) lands at (-5, 0), outside the output (0...640 x 0...480 "
@@ -202,8 +202,9 @@ TEST(ConfigOutputsSave, AMissingKeyGoesIntoItsOwnTable) {
 TEST(ConfigOutputsSave, TheNextTableIsAppendedAndAFileWithoutOneGetsItsFirst) {
   EXPECT_EQ(updated("[[render.output]]\ndisplay = 0\n", {{"render.output.1.display", "1"}}),
             "[[render.output]]\ndisplay = 0\n\n[[render.output]]\ndisplay = 1\n");
-  EXPECT_EQ(updated("[render]\nhud = true\n", {{"render.output.0.corners", "[0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0]"}}),
-            "[render]\nhud = true\n\n[[render.output]]\ncorners = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0]\n");
+  EXPECT_EQ(
+      updated("[render]\nhud = true\n", {{"render.output.0.corners", "[0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0]"}}),
+      "[render]\nhud = true\n\n[[render.output]]\ncorners = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0]\n");
   const TextUpdate gap = update_toml_text("", {{"render.output.2.gain", "1.0"}});
   EXPECT_FALSE(gap.ok);
 }
