@@ -130,7 +130,8 @@ RgbImage warp_picture(const RgbImage& picture, const Warp& warp, const WarpMesh&
 
 std::string output_png_path(const std::string& path, std::size_t index, std::size_t count) {
   if (count <= 1) return path;
-  const std::string n = "." + std::to_string(index);
+  std::string n = std::to_string(index);
+  n.insert(n.begin(), '.');
   const std::size_t dot = path.rfind('.');
   const std::size_t slash = path.find_last_of('/');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + n;

@@ -99,6 +99,12 @@ Outputs::Outputs(const std::vector<OutputDef>& defs, std::vector<SDL_Rect> rects
     : defs_(defs), rects_(std::move(rects)), world_w_(world_w), world_h_(world_h) {}
 
 void Outputs::apply(const std::vector<OutputDef>& defs, std::vector<SDL_Rect> rects) {
+  // What warp mode sent comes back unchanged: the handle stays selected for the next nudge.
+  const bool same = defs == defs_ && rects.size() == rects_.size() &&
+                    std::equal(rects.begin(), rects.end(), rects_.begin(), [](const SDL_Rect& a, const SDL_Rect& b) {
+                      return a.x == b.x && a.y == b.y && a.w == b.w && a.h == b.h;
+                    });
+  if (same) return;
   defs_ = defs;
   rects_ = std::move(rects);
   if (active_ >= defs_.size()) active_ = 0;

@@ -90,6 +90,15 @@ if(TARGET curtain_render)
   curtain_warnings(curtain_input_overlay_window_tests)
   gtest_discover_tests(curtain_input_overlay_window_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
   curtain_test_labels(curtain_input_overlay_window_tests e2e threads)
+
+  # Projection mapping: corner pin, grid, blend and warp mode, read back from the X
+  # server's pixels (xwd, x11-apps) and from --headless --screenshot.
+  add_executable(curtain_projection_e2e_tests projection_e2e_test.cpp)
+  target_link_libraries(curtain_projection_e2e_tests PRIVATE curtain_test_support PkgConfig::STB GTest::gtest_main)
+  add_dependencies(curtain_projection_e2e_tests curtain)
+  curtain_warnings(curtain_projection_e2e_tests)
+  gtest_discover_tests(curtain_projection_e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+  curtain_test_labels(curtain_projection_e2e_tests e2e threads)
 endif()
 
 # A hostile neighbour on the LAN: malformed, forged and flooding datagrams, corrupt
