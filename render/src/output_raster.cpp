@@ -59,8 +59,9 @@ void fill(RgbImage& out, const RgbImage& picture, const EdgeBlend& blend, const 
       std::uint8_t* p = &out.pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width) +
                                      static_cast<std::size_t>(x)) *
                                     3];
+      const double f = blended ? blend.factor(u, v) : 1.0;
       for (int k = 0; k < 3; ++k) {
-        const double value = blended ? blend.apply(rgb[k], u, v) : rgb[k];
+        const double value = blended ? blend.black_lift + (1.0 - blend.black_lift) * blend.gain * rgb[k] * f : rgb[k];
         p[k] = static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0, 1.0) * 255.0));
       }
     }

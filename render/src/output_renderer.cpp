@@ -23,10 +23,12 @@ void main() {
 }
 )";
 
-// warp.hpp's EdgeBlend::apply, per channel, as the CPU rasteriser computes it.
+// warp.hpp's EdgeBlend::apply, per channel, as the CPU rasteriser computes it. Without a
+// band (`blended` false) no power is taken: on llvmpipe each costs as much as the sampling.
 constexpr const char* kWarpFragment = R"(#version 330 core
 in vec2 v_uv;
 uniform sampler2D picture;
+uniform bool blended;
 uniform vec4 band;       // left, top, right, bottom: fractions of the world rectangle
 uniform vec4 exponent;
 uniform vec4 gamma;
@@ -34,17 +36,19 @@ uniform vec4 luminance;
 uniform float gain;
 uniform float black_lift;
 out vec4 fragment_colour;
-float curve(float a, float p, float l) {
-  return a < 0.5 ? l * pow(2.0 * a, p) : 1.0 - (1.0 - l) * pow(2.0 * (1.0 - a), p);
-}
 void main() {
   vec3 c = texture(picture, vec2(v_uv.x, 1.0 - v_uv.y)).rgb;
-  vec4 d = vec4(v_uv.x, v_uv.y, 1.0 - v_uv.x, 1.0 - v_uv.y);
   float f = 1.0;
-  for (int e = 0; e < 4; ++e) {
-    if (band[e] > 0.0) {
-      float a = clamp(d[e] / band[e], 0.0, 1.0);
-      f *= pow(max(curve(a, exponent[e], luminance[e]), 0.0), 1.0 / gamma[e]);
+  if (blended) {
+    vec4 d = vec4(v_uv.x, v_uv.y, 1.0 - v_uv.x, 1.0 - v_uv.y);
+    for (int e = 0; e < 4; ++e) {
+      if (band[e] > 0.0) {
+        float a = clamp(d[e] / band[e], 0.0, 1.0);
+        float low = a < 0.5 ? 1.0 : 0.0;
+        float p = pow(mix(2.0 * (1.0 - a), 2.0 * a, low), exponent[e]);
+        float curve = mix(1.0 - (1.0 - luminance[e]) * p, luminance[e] * p, low);
+        f *= pow(max(curve, 0.0), 1.0 / gamma[e]);
+      }
     }
   }
   fragment_colour = vec4(clamp(black_lift + (1.0 - black_lift) * gain * c * f, 0.0, 1.0), 1.0);
@@ -133,6 +137,7 @@ std::unique_ptr<OutputRenderer> OutputRenderer::create(const GlApi& gl, std::str
   r->warp_size_uniform_ = gl.GetUniformLocation(w, "output_size");
   r->warp_picture_uniform_ = gl.GetUniformLocation(w, "picture");
   r->warp_band_uniform_ = gl.GetUniformLocation(w, "band");
+  r->warp_blended_uniform_ = gl.GetUniformLocation(w, "blended");
   r->warp_exponent_uniform_ = gl.GetUniformLocation(w, "exponent");
   r->warp_gamma_uniform_ = gl.GetUniformLocation(w, "gamma");
   r->warp_luminance_uniform_ = gl.GetUniformLocation(w, "luminance");
@@ -173,7 +178,8 @@ void OutputRenderer::make_target(Target& t) {
   gl_.GenTextures(1, &t.texture);
   gl_.ActiveTexture(GL_TEXTURE0);
   gl_.BindTexture(GL_TEXTURE_2D, t.texture);
-  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, warp.width, warp.height, 0, GL_RGB, GL_UNSIGNED_BYTE, nullptr);
+  // RGBA: llvmpipe renders into 4-byte texels much faster than into 3-byte ones.
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, warp.width, warp.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -275,6 +281,7 @@ void OutputRenderer::draw_warped(const Target& t, int framebuffer_h) {
     const float values[4] = {f(v[0]), f(v[1]), f(v[2]), f(v[3])};
     gl_.Uniform4fv(uniform, 1, values);
   };
+  gl_.Uniform1i(warp_blended_uniform_, p.blend.any() ? 1 : 0);
   vec4(warp_band_uniform_, p.blend.band);
   vec4(warp_exponent_uniform_, p.blend.exponent);
   vec4(warp_gamma_uniform_, p.blend.gamma);

@@ -58,8 +58,9 @@ class OutputRenderer {
   GLuint warp_program_ = 0, line_program_ = 0;
   GLuint line_array_ = 0, line_buffer_ = 0;
   std::vector<float> lines_;  // scratch: x, y pairs in world px
-  GLint warp_size_uniform_ = -1, warp_picture_uniform_ = -1, warp_band_uniform_ = -1, warp_exponent_uniform_ = -1,
-        warp_gamma_uniform_ = -1, warp_luminance_uniform_ = -1, warp_gain_uniform_ = -1, warp_lift_uniform_ = -1;
+  GLint warp_size_uniform_ = -1, warp_blended_uniform_ = -1, warp_picture_uniform_ = -1, warp_band_uniform_ = -1,
+        warp_exponent_uniform_ = -1, warp_gamma_uniform_ = -1, warp_luminance_uniform_ = -1, warp_gain_uniform_ = -1,
+        warp_lift_uniform_ = -1;
   GLint line_origin_uniform_ = -1, line_size_uniform_ = -1, line_colour_uniform_ = -1;
 };
 

@@ -10,6 +10,12 @@ curtain_warnings(curtain_render_image_tests)
 gtest_discover_tests(curtain_render_image_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS threads TIMEOUT 60)
 
+# The warp's geometry (corner pin, grid, mesh, blend, checks): no display.
+add_executable(curtain_render_warp_tests warp_test.cpp)
+target_link_libraries(curtain_render_warp_tests PRIVATE curtain_render_warp GTest::gtest_main)
+curtain_warnings(curtain_render_warp_tests)
+gtest_discover_tests(curtain_render_warp_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
 # The window's tests. They need a display: ctest runs each one under its own Xvfb
 # (xvfb-run -a picks a free display number, so parallel runs do not clash), where Mesa's
 # llvmpipe renders deterministically. One more entry repeats the GL tests through SDL's
@@ -74,4 +80,13 @@ if(CURTAIN_BUILD_BENCH AND TARGET benchmark::benchmark)
     CURTAIN_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
     CURTAIN_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
   curtain_warnings(curtain_render_bench)
+  # What the outputs' warp and blend cost (bench/warp.sh).
+  add_executable(curtain_warp_bench warp_bench.cpp render_test_support.cpp)
+  target_link_libraries(curtain_warp_bench PRIVATE curtain_test_root curtain_render_internals
+    curtain_render curtain_sim SDL2::SDL2 PkgConfig::STB GTest::gtest benchmark::benchmark)
+  target_compile_definitions(curtain_warp_bench PRIVATE
+    CURTAIN_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+    CURTAIN_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+    CURTAIN_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+  curtain_warnings(curtain_warp_bench)
 endif()

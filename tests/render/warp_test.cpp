@@ -1,0 +1,198 @@
+// The warp's geometry (render/include/curtain/render/warp.hpp), without a display: the
+// corner pin's homography, the perspective-bilinear map and its inverse, the mesh's
+// tolerance (a straight world line stays within 0.5 px under a pure perspective warp), the
+// edge blend's ramps adding up across an overlap, and the checks the config makes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "curtain/render/warp.hpp"
+
+namespace curtain::render {
+namespace {
+
+OutputDef pinned(std::vector<double> corners, std::int64_t w = 1920, std::int64_t h = 1080) {
+  OutputDef def;
+  def.size = {w, h};
+  def.corners = std::move(corners);
+  return def;
+}
+
+Warp resolved(const OutputDef& def, double world_w = 640, double world_h = 480) {
+  std::string error;
+  const std::optional<Warp> warp =
+      resolve_warp(def, world_w, world_h, static_cast<int>(def.size[0]), static_cast<int>(def.size[1]), error);
+  EXPECT_TRUE(warp.has_value()) << error;
+  return warp.value_or(Warp{});
+}
+
+const std::vector<double> kKeystone = {300, 120, 1700, 20, 1900, 1060, 40, 900};
+
+TEST(Warp, TheCornerPinMapsTheSquaresCornersOntoTheFourCorners) {
+  const Warp warp = resolved(pinned(kKeystone));
+  const Point2 uv[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (int k = 0; k < 4; ++k) {
+    const Point2 p = warp.map(uv[k]);
+    EXPECT_NEAR(p.x, kKeystone[2 * k], 1e-9);
+    EXPECT_NEAR(p.y, kKeystone[2 * k + 1], 1e-9);
+  }
+  // And the world's corners land there too.
+  const Point2 br = warp.world_to_output({640, 480});
+  EXPECT_NEAR(br.x, 1900, 1e-9);
+  EXPECT_NEAR(br.y, 1060, 1e-9);
+}
+
+TEST(Warp, WithoutCornersTheWorldIsLetterboxed) {
+  OutputDef def;
+  def.size = {1920, 1080};
+  const Warp warp = resolved(def);
+  // 640 x 480 into 1920 x 1080: scale 2.25, 1440 px wide, 240 px bars.
+  EXPECT_NEAR(warp.corners[0].x, 240, 1e-9);
+  EXPECT_NEAR(warp.corners[0].y, 0, 1e-9);
+  EXPECT_NEAR(warp.corners[2].x, 1680, 1e-9);
+  EXPECT_NEAR(warp.corners[2].y, 1080, 1e-9);
+}
+
+TEST(Warp, CornersAndGridAreScaledFromSizeToTheOutputsPixels) {
+  OutputDef def = pinned({0, 0, 100, 0, 100, 100, 0, 100}, 200, 100);
+  std::string error;
+  const std::optional<Warp> warp = resolve_warp(def, 640, 480, 400, 300, error);
+  ASSERT_TRUE(warp) << error;
+  EXPECT_NEAR(warp->corners[2].x, 200, 1e-9);
+  EXPECT_NEAR(warp->corners[2].y, 300, 1e-9);
+}
+
+TEST(Warp, UnmapInvertsMapWithAGrid) {
+  OutputDef def = pinned(kKeystone);
+  def.grid_size = {4, 3};
+  def.grid.assign(24, 0.0);
+  def.grid[2 * 5] = 30;  // point (1, 1)
+  def.grid[2 * 5 + 1] = -12;
+  def.grid[2 * 6 + 1] = 25;  // point (2, 1)
+  const Warp warp = resolved(def);
+  for (double u = 0.05; u < 1; u += 0.1) {
+    for (double v = 0.05; v < 1; v += 0.1) {
+      const std::optional<Point2> back = warp.unmap(warp.map({u, v}));
+      ASSERT_TRUE(back) << u << "," << v;
+      EXPECT_NEAR(back->x, u, 1e-6);
+      EXPECT_NEAR(back->y, v, 1e-6);
+    }
+  }
+}
+
+TEST(Warp, AGridOffsetMovesItsPointByThatManyPixelsAndNothingOutsideItsCells) {
+  OutputDef def = pinned(kKeystone);
+  def.grid_size = {5, 5};
+  const Warp flat = resolved(def);
+  def.grid.assign(50, 0.0);
+  def.grid[2 * 6] = 20;  // point (1, 1)
+  const Warp moved = resolved(def);
+  const Point2 a = flat.grid_point(1, 1), b = moved.grid_point(1, 1);
+  EXPECT_NEAR(b.x - a.x, 20, 1e-9);
+  EXPECT_NEAR(b.y - a.y, 0, 1e-9);
+  // Outside the four cells around it (u or v beyond 0.5) the map is the same.
+  for (double u = 0.01; u < 1; u += 0.07) {
+    for (double v = 0.01; v < 1; v += 0.07) {
+      if (u < 0.5 && v < 0.5) continue;
+      const Point2 p = flat.map({u, v}), q = moved.map({u, v});
+      EXPECT_NEAR(p.x, q.x, 1e-9);
+      EXPECT_NEAR(p.y, q.y, 1e-9);
+    }
+  }
+  // The offsets read back as written.
+  const std::vector<double> offsets = moved.grid_offsets();
+  ASSERT_EQ(offsets.size(), 50u);
+  EXPECT_NEAR(offsets[12], 20, 1e-9);
+  EXPECT_NEAR(offsets[13], 0, 1e-9);
+}
+
+// Where the mesh puts content point uv: its triangle's affine interpolation.
+std::optional<Point2> through_mesh(const WarpMesh& mesh, Point2 uv) {
+  const std::vector<float>& v = mesh.vertices;
+  for (std::size_t t = 0; t + 12 <= v.size(); t += 12) {
+    const double u0 = v[t + 2], v0 = v[t + 3], u1 = v[t + 6], v1 = v[t + 7], u2 = v[t + 10], v2 = v[t + 11];
+    const double area = (u1 - u0) * (v2 - v0) - (v1 - v0) * (u2 - u0);
+    const double a = ((u1 - uv.x) * (v2 - uv.y) - (v1 - uv.y) * (u2 - uv.x)) / area;
+    const double b = ((u2 - uv.x) * (v0 - uv.y) - (v2 - uv.y) * (u0 - uv.x)) / area;
+    const double c = 1 - a - b;
+    if (a < -1e-9 || b < -1e-9 || c < -1e-9) continue;
+    return Point2{a * v[t] + b * v[t + 4] + c * v[t + 8], a * v[t + 1] + b * v[t + 5] + c * v[t + 9]};
+  }
+  return std::nullopt;
+}
+
+// A world line's image through the mesh stays within 0.5 px of the straight line between
+// its ends' exact images (a perspective map keeps lines straight; only the mesh bends them).
+TEST(Warp, UnderAPurePerspectiveWarpAStraightLineStaysWithinHalfAPixel) {
+  for (const std::vector<double>& corners : {kKeystone, std::vector<double>{0, 0, 1920, 300, 1920, 780, 0, 1080},
+                                             std::vector<double>{700, 100, 1200, 100, 1900, 1000, 20, 1000}}) {
+    const Warp warp = resolved(pinned(corners));
+    const WarpMesh mesh = build_warp_mesh(warp);
+    EXPECT_LE(mesh.max_error_px, 0.2);
+    for (const auto& [from, to] : std::vector<std::pair<Point2, Point2>>{
+             {{0.0, 0.05}, {1.0, 0.05}}, {{0.03, 0.0}, {0.97, 1.0}}, {{0.5, 0.0}, {0.5, 1.0}}, {{0, 1}, {1, 0.2}}}) {
+      const Point2 a = warp.map(from), b = warp.map(to);
+      double worst = 0;
+      for (int k = 0; k <= 400; ++k) {
+        const double t = k / 400.0;
+        const std::optional<Point2> p =
+            through_mesh(mesh, {from.x + (to.x - from.x) * t, from.y + (to.y - from.y) * t});
+        ASSERT_TRUE(p);
+        const double cross = (b.x - a.x) * (p->y - a.y) - (b.y - a.y) * (p->x - a.x);
+        worst = std::max(worst, std::fabs(cross) / std::hypot(b.x - a.x, b.y - a.y));
+      }
+      EXPECT_LE(worst, 0.5) << "corners " << corners[0] << "...";
+    }
+  }
+}
+
+TEST(Warp, TheOverlapsRampsAddUpToOneInLight) {
+  std::vector<OutputDef> outputs(2);
+  outputs[0].world_rect = {0, 0, 400, 480};
+  outputs[1].world_rect = {240, 0, 400, 480};
+  outputs[1].blend_gamma = {1.8};
+  const std::vector<EdgeBlend> blends = edge_blends(outputs, 640, 480);
+  ASSERT_EQ(blends.size(), 2u);
+  EXPECT_NEAR(blends[0].band[2], 160.0 / 400, 1e-12);  // right edge
+  EXPECT_NEAR(blends[1].band[0], 160.0 / 400, 1e-12);  // left edge
+  EXPECT_EQ(blends[0].band[0], 0.0);
+  for (double x = 240; x <= 400; x += 2.5) {
+    const double a = blends[0].factor(x / 400, 0.5), b = blends[1].factor((x - 240) / 400, 0.5);
+    EXPECT_NEAR(std::pow(a, 2.2) + std::pow(b, 1.8), 1.0, 1e-9) << x;
+  }
+  EXPECT_EQ(blends[0].factor(0.3, 0.5), 1.0);
+}
+
+TEST(Warp, GainAndBlackLiftScaleAndRaiseTheColour) {
+  EdgeBlend blend;
+  blend.gain = 0.8;
+  blend.black_lift = 0.1;
+  EXPECT_NEAR(blend.apply(0.0, 0.5, 0.5), 0.1, 1e-12);
+  EXPECT_NEAR(blend.apply(1.0, 0.5, 0.5), 0.1 + 0.9 * 0.8, 1e-12);
+}
+
+TEST(Warp, TheChecksNameTheKeyAtFault) {
+  std::string key;
+  EXPECT_NE(warp_problem(pinned({0, 0, 100, 100, 100, 0, 0, 100}), 640, 480, key), "");
+  EXPECT_EQ(key, "corners");
+  EXPECT_EQ(warp_problem(pinned({100, 0, 0, 0, 0, 100, 100, 100}), 640, 480, key), "") << "mirrored is fine";
+  OutputDef grid = pinned({0, 0, 100, 0, 100, 100, 0, 100}, 100, 100);
+  grid.grid_size = {2, 2};
+  grid.grid = {0, -1, 0, 0, 0, 0, 0, 0};
+  EXPECT_NE(warp_problem(grid, 640, 480, key), "");
+  EXPECT_EQ(key, "grid");
+  OutputDef world;
+  world.world_rect = {600, 0, 100, 100};
+  EXPECT_NE(warp_problem(world, 640, 480, key), "");
+  EXPECT_EQ(key, "world_rect");
+  std::vector<OutputDef> two(2);
+  int other = -1;
+  EXPECT_EQ(overlapping_output(two, other), 1);
+  EXPECT_EQ(other, 0);
+  two[0].display_rect = {0, 0, 100, 100};
+  two[1].display_rect = {100, 0, 100, 100};
+  EXPECT_EQ(overlapping_output(two, other), -1);
+}
+
+}  // namespace
+}  // namespace curtain::render
