@@ -6,6 +6,7 @@
 # Usage: bench/latency.sh [headless|window] [RUNS] [SECONDS] [BIN]
 #   (default headless, 5 runs, 5 s, build/bin/curtain). `window` runs under xvfb-run -a.
 # Extra --set arguments for curtain go in SETS, e.g. SETS="--set sim.timestep_ms=5".
+# XVFB_SCREEN sets the window mode's screen (e.g. 3840x1080x24), xvfb-run's own otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-headless}
@@ -41,7 +42,9 @@ for ((r = 0; r < runs; r++)); do
   cmd=("$bin" run --duration "$(awk -v s="$seconds" 'BEGIN {print s + 1.5}')" --state-out "$state"
        --set "osc.ports=[$port]" --set log.status_s=0 ${SETS:-})
   if [[ $mode == window ]]; then
-    xvfb-run -a "${cmd[@]}" --set 'render.window="required"' 2>"$tmp/err-$r" &
+    xvfb=(xvfb-run -a)
+    [[ -n ${XVFB_SCREEN:-} ]] && xvfb+=(-s "-screen 0 $XVFB_SCREEN -noreset")
+    "${xvfb[@]}" "${cmd[@]}" --set 'render.window="required"' 2>"$tmp/err-$r" &
   else
     "${cmd[@]}" --headless 2>"$tmp/err-$r" &
   fi
