@@ -23,12 +23,13 @@ void main() {
 }
 )";
 
-// warp.hpp's EdgeBlend::apply, per channel, as the CPU rasteriser computes it. Without a
-// band (`blended` false) no power is taken: on llvmpipe each costs as much as the sampling.
-constexpr const char* kWarpFragment = R"(#version 330 core
+// warp.hpp's EdgeBlend::apply, per channel, as the CPU rasteriser computes it, after the
+// lines that define EDGE0 .. EDGE3: which edges (left, top, right, bottom) have a band. One
+// program per set of edges, so a pixel takes the powers of its output's bands only:
+// llvmpipe runs both sides of a branch, and each power costs about as much as the sampling.
+constexpr const char* kWarpFragment = R"(
 in vec2 v_uv;
 uniform sampler2D picture;
-uniform bool blended;
 uniform vec4 band;       // left, top, right, bottom: fractions of the world rectangle
 uniform vec4 exponent;
 uniform vec4 gamma;
@@ -36,21 +37,28 @@ uniform vec4 luminance;
 uniform float gain;
 uniform float black_lift;
 out vec4 fragment_colour;
+float edge(float distance, int e) {
+  float a = clamp(distance / band[e], 0.0, 1.0);
+  float low = a < 0.5 ? 1.0 : 0.0;
+  float p = pow(mix(2.0 * (1.0 - a), 2.0 * a, low), exponent[e]);
+  float curve = mix(1.0 - (1.0 - luminance[e]) * p, luminance[e] * p, low);
+  return pow(max(curve, 0.0), 1.0 / gamma[e]);
+}
 void main() {
   vec3 c = texture(picture, vec2(v_uv.x, 1.0 - v_uv.y)).rgb;
   float f = 1.0;
-  if (blended) {
-    vec4 d = vec4(v_uv.x, v_uv.y, 1.0 - v_uv.x, 1.0 - v_uv.y);
-    for (int e = 0; e < 4; ++e) {
-      if (band[e] > 0.0) {
-        float a = clamp(d[e] / band[e], 0.0, 1.0);
-        float low = a < 0.5 ? 1.0 : 0.0;
-        float p = pow(mix(2.0 * (1.0 - a), 2.0 * a, low), exponent[e]);
-        float curve = mix(1.0 - (1.0 - luminance[e]) * p, luminance[e] * p, low);
-        f *= pow(max(curve, 0.0), 1.0 / gamma[e]);
-      }
-    }
-  }
+#if EDGE0
+  f *= edge(v_uv.x, 0);
+#endif
+#if EDGE1
+  f *= edge(v_uv.y, 1);
+#endif
+#if EDGE2
+  f *= edge(1.0 - v_uv.x, 2);
+#endif
+#if EDGE3
+  f *= edge(1.0 - v_uv.y, 3);
+#endif
   fragment_colour = vec4(clamp(black_lift + (1.0 - black_lift) * gain * c * f, 0.0, 1.0), 1.0);
 }
 )";
@@ -129,20 +137,10 @@ void test_pattern_lines(const Rect2& r, std::vector<float>& lines) {
 
 std::unique_ptr<OutputRenderer> OutputRenderer::create(const GlApi& gl, std::string& error) {
   std::unique_ptr<OutputRenderer> r(new OutputRenderer(gl));
-  r->warp_program_ = link(gl, kWarpVertex, kWarpFragment, error);
-  if (r->warp_program_ == 0) return nullptr;
+  // The program without a band; the others are made when an output first needs them.
+  if (!r->make_warp_program(0, error)) return nullptr;
   r->line_program_ = link(gl, kLineVertex, kLineFragment, error);
   if (r->line_program_ == 0) return nullptr;
-  const GLuint w = r->warp_program_;
-  r->warp_size_uniform_ = gl.GetUniformLocation(w, "output_size");
-  r->warp_picture_uniform_ = gl.GetUniformLocation(w, "picture");
-  r->warp_band_uniform_ = gl.GetUniformLocation(w, "band");
-  r->warp_blended_uniform_ = gl.GetUniformLocation(w, "blended");
-  r->warp_exponent_uniform_ = gl.GetUniformLocation(w, "exponent");
-  r->warp_gamma_uniform_ = gl.GetUniformLocation(w, "gamma");
-  r->warp_luminance_uniform_ = gl.GetUniformLocation(w, "luminance");
-  r->warp_gain_uniform_ = gl.GetUniformLocation(w, "gain");
-  r->warp_lift_uniform_ = gl.GetUniformLocation(w, "black_lift");
   r->line_origin_uniform_ = gl.GetUniformLocation(r->line_program_, "world_origin");
   r->line_size_uniform_ = gl.GetUniformLocation(r->line_program_, "world_size");
   r->line_colour_uniform_ = gl.GetUniformLocation(r->line_program_, "colour");
@@ -161,8 +159,30 @@ OutputRenderer::~OutputRenderer() {
   for (Target& t : targets_) free_target(t);
   if (line_buffer_ != 0) gl_.DeleteBuffers(1, &line_buffer_);
   if (line_array_ != 0) gl_.DeleteVertexArrays(1, &line_array_);
-  if (warp_program_ != 0) gl_.DeleteProgram(warp_program_);
+  for (const WarpProgram& w : warp_programs_) {
+    if (w.program != 0) gl_.DeleteProgram(w.program);
+  }
   if (line_program_ != 0) gl_.DeleteProgram(line_program_);
+}
+
+bool OutputRenderer::make_warp_program(unsigned edges, std::string& error) {
+  WarpProgram& w = warp_programs_[edges];
+  std::string source = "#version 330 core\n";
+  for (unsigned e = 0; e < 4; ++e) {
+    source += "#define EDGE" + std::to_string(e) + ((edges & (1u << e)) != 0 ? " 1\n" : " 0\n");
+  }
+  source += kWarpFragment;
+  w.program = link(gl_, kWarpVertex, source.c_str(), error);
+  if (w.program == 0) return false;
+  w.size = gl_.GetUniformLocation(w.program, "output_size");
+  w.picture = gl_.GetUniformLocation(w.program, "picture");
+  w.band = gl_.GetUniformLocation(w.program, "band");
+  w.exponent = gl_.GetUniformLocation(w.program, "exponent");
+  w.gamma = gl_.GetUniformLocation(w.program, "gamma");
+  w.luminance = gl_.GetUniformLocation(w.program, "luminance");
+  w.gain = gl_.GetUniformLocation(w.program, "gain");
+  w.lift = gl_.GetUniformLocation(w.program, "black_lift");
+  return true;
 }
 
 void OutputRenderer::free_target(Target& t) {
@@ -274,20 +294,24 @@ void OutputRenderer::draw_world_lines(const Target& t, const sim::ClothView& vie
 void OutputRenderer::draw_warped(const Target& t, int framebuffer_h) {
   const OutputPass& p = t.pass;
   gl_.Viewport(p.left, framebuffer_h - p.top - p.warp.height, p.warp.width, p.warp.height);
-  gl_.UseProgram(warp_program_);
-  gl_.Uniform2f(warp_size_uniform_, static_cast<float>(p.warp.width), static_cast<float>(p.warp.height));
-  gl_.Uniform1i(warp_picture_uniform_, 0);
+  unsigned edges = 0;
+  for (unsigned e = 0; e < 4; ++e) edges |= p.blend.band[e] > 0.0 ? 1u << e : 0u;
+  std::string error;
+  if (warp_programs_[edges].program == 0 && !make_warp_program(edges, error)) edges = 0;  // drawn unblended
+  const WarpProgram& w = warp_programs_[edges];
+  gl_.UseProgram(w.program);
+  gl_.Uniform2f(w.size, static_cast<float>(p.warp.width), static_cast<float>(p.warp.height));
+  gl_.Uniform1i(w.picture, 0);
   auto vec4 = [&](GLint uniform, const std::array<double, 4>& v) {
     const float values[4] = {f(v[0]), f(v[1]), f(v[2]), f(v[3])};
     gl_.Uniform4fv(uniform, 1, values);
   };
-  gl_.Uniform1i(warp_blended_uniform_, p.blend.any() ? 1 : 0);
-  vec4(warp_band_uniform_, p.blend.band);
-  vec4(warp_exponent_uniform_, p.blend.exponent);
-  vec4(warp_gamma_uniform_, p.blend.gamma);
-  vec4(warp_luminance_uniform_, p.blend.luminance);
-  gl_.Uniform1f(warp_gain_uniform_, f(p.blend.gain));
-  gl_.Uniform1f(warp_lift_uniform_, f(p.blend.black_lift));
+  vec4(w.band, p.blend.band);
+  vec4(w.exponent, p.blend.exponent);
+  vec4(w.gamma, p.blend.gamma);
+  vec4(w.luminance, p.blend.luminance);
+  gl_.Uniform1f(w.gain, f(p.blend.gain));
+  gl_.Uniform1f(w.lift, f(p.blend.black_lift));
   gl_.ActiveTexture(GL_TEXTURE0);
   gl_.BindTexture(GL_TEXTURE_2D, t.texture);
   gl_.BindVertexArray(t.mesh_array);

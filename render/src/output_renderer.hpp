@@ -5,6 +5,7 @@
 // black lift in the fragment shader (Cinder-Warping's blend, per edge).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,12 +56,16 @@ class OutputRenderer {
 
   const GlApi& gl_;
   std::vector<Target> targets_;
-  GLuint warp_program_ = 0, line_program_ = 0;
+  // The resampling pass for each set of blended edges (bit e: edge e has a band).
+  struct WarpProgram {
+    GLuint program = 0;
+    GLint size = -1, picture = -1, band = -1, exponent = -1, gamma = -1, luminance = -1, gain = -1, lift = -1;
+  };
+  std::array<WarpProgram, 16> warp_programs_{};
+  bool make_warp_program(unsigned edges, std::string& error);
+  GLuint line_program_ = 0;
   GLuint line_array_ = 0, line_buffer_ = 0;
   std::vector<float> lines_;  // scratch: x, y pairs in world px
-  GLint warp_size_uniform_ = -1, warp_blended_uniform_ = -1, warp_picture_uniform_ = -1, warp_band_uniform_ = -1,
-        warp_exponent_uniform_ = -1, warp_gamma_uniform_ = -1, warp_luminance_uniform_ = -1, warp_gain_uniform_ = -1,
-        warp_lift_uniform_ = -1;
   GLint line_origin_uniform_ = -1, line_size_uniform_ = -1, line_colour_uniform_ = -1;
 };
 

@@ -326,7 +326,8 @@ std::string check_saver(std::string_view text) {
       {"mapping.kinectv2.transform", "[2.0, 0.0, 10.0, 0.0, 2.0, 20.0, 0.0, 0.0, 1.0]"},
       {"cloth.spacing", "6.5"},
       {"custom.fuzz.address", "\"/a/#/\\\"b\\\"\""},
-      {"mapping.kinectv2.x_max", "0.75"}};
+      {"mapping.kinectv2.x_max", "0.75"},
+      {"render.output.0.corners", "[1.0, 2.0, 30.0, 0.0, 30.0, 20.0, 0.0, 20.0]"}};
   const config::TextUpdate u = config::update_toml_text(text, changes);
   if (!u.ok) {
     if (u.error.empty()) return "the saver refused without a reason";
@@ -345,7 +346,10 @@ std::string check_saver(std::string_view text) {
     const toml::table written = toml::parse(u.text);
     for (const auto& [key, value] : changes) {
       const toml::table expected = toml::parse("v = " + value);
-      const toml::node* got = written.at_path(key).node();
+      // render.output.0.corners is the key corners of the first [[render.output]] table.
+      std::string path = key;
+      if (path.rfind("render.output.", 0) == 0) path.replace(13, 3, "[0].");
+      const toml::node* got = written.at_path(path).node();
       if (!got || printed(*got) != printed(*expected.get("v"))) return "the saved text does not hold " + key;
     }
   } catch (const toml::parse_error& e) {

@@ -53,7 +53,15 @@ void BM_WindowFrameWithOutputs(benchmark::State& state) {
   const auto [w, h] = window->size();
   state.SetLabel(std::to_string(outputs) + " outputs, window " + std::to_string(w) + "x" + std::to_string(h));
 }
-BENCHMARK(BM_WindowFrameWithOutputs)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Process CPU time: llvmpipe draws on threads of its own, and on a shared host the CPU
+// time per frame is steadier than the wall time.
+BENCHMARK(BM_WindowFrameWithOutputs)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // Argument: 0 = the output's picture alone, 1 = the picture and its warp, 2 = with a blend band.
 void BM_HeadlessOutput(benchmark::State& state) {
