@@ -35,16 +35,16 @@ std::string toml_number_list(const std::vector<double>& values);
 
 class Outputs {
  public:
-  // `rects`: place_outputs's, `origin`: the window's top-left, screen points.
+  // `rects`: place_outputs's, screen points.
   Outputs(const std::vector<OutputDef>& defs, std::vector<SDL_Rect> rects, float world_w, float world_h);
 
-  // Takes changed tables (from the config); those the window itself just sent come back
-  // equal and change nothing. False when the displays they name changed, which needs the
-  // window placed again (done by the caller with the new rects).
+  // Takes changed tables (from the config) and their places; what warp mode itself just
+  // sent comes back equal and changes nothing (the selected handle stays). The caller
+  // places the window over bounds() again.
   void apply(const std::vector<OutputDef>& defs, std::vector<SDL_Rect> rects);
   // The window's rectangle: the union of the outputs', screen points.
   SDL_Rect bounds() const;
-  // The passes, for `framebuffer_px_per_point` framebuffer px per point.
+  // The passes, for `px_per_point` framebuffer px per point.
   std::vector<OutputPass> passes(double px_per_point) const;
 
   // A world point's place in the window, framebuffer px, in output `i` (nothing when it

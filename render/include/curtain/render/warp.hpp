@@ -76,7 +76,7 @@ Rect2 output_world_rect(const OutputDef& def, double world_w, double world_h);
 std::array<Point2, 4> letterboxed_corners(const Rect2& world, double width, double height);
 // Resolves `def` for an output `width` × `height` px (its `size` in the headless picture,
 // the display's in the window): corners and grid are given in `size` px and scaled. A def
-// the config accepted always resolves; otherwise "" is not returned in `error`.
+// the config accepted always resolves; otherwise nothing, with the reason in `error`.
 std::optional<Warp> resolve_warp(const OutputDef& def, double world_w, double world_h, int width, int height,
                                  std::string& error);
 

@@ -1,5 +1,6 @@
 #include "curtain/app/sim_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -120,14 +121,19 @@ std::string SimController::apply_setting(const std::string& key, const std::stri
 void SimController::log_changes(const config::Config& from, const config::Config& to, const std::string& why) {
   constexpr int kMostLines = 40;  // a whole new file stays readable in the log
   int lines = 0, more = 0;
-  for (const config::Key& key : config::schema()) {
+  auto log_key = [&](const config::Key& key) {
     const config::Value before = key.get(from), after = key.get(to);
-    if (before == after) continue;
+    if (before == after) return;
     if (lines++ < kMostLines) {
       log_.info(why + ": " + key.name + ": " + config::shown_value(before) + " -> " + config::shown_value(after));
     } else {
       ++more;
     }
+  };
+  for (const config::Key& key : config::schema()) log_key(key);
+  // The [[render.output]] tables' keys (warp mode's corners and grid among them).
+  for (std::size_t i = 0; i < std::max(from.render.outputs.size(), to.render.outputs.size()); ++i) {
+    for (const config::Key& key : config::output_keys(i)) log_key(key);
   }
   if (more > 0) log_.info(why + ": " + std::to_string(more) + " more keys changed");
 }
