@@ -1029,13 +1029,10 @@ Key reads_missing_as_default(Key k, std::size_t index) {
   return k;
 }
 
-}  // namespace
-
-std::vector<Key> output_keys(std::size_t index) {
+// A [[render.output]]'s display: SDL's index, or a display's name.
+template <class OutputRef>
+Key output_display_key(const std::string& p, OutputRef o) {
   using render::OutputDef;
-  const std::string p = "render.output." + std::to_string(index) + ".";
-  auto o = [index](Config& c) -> OutputDef& { return output_at(c, index); };
-  std::vector<Key> k;
   Key display = integer_key(p + "display", "",
                             "the display this output fills, by SDL's index (from 0) or by name (the log lists them)",
                             OutputDef::display_range, [o](Config& c) -> int& { return o(c).display; });
@@ -1058,7 +1055,17 @@ std::vector<Key> output_keys(std::size_t index) {
     const auto* name = std::get_if<std::string>(&v);
     return name != nullptr && name->empty() ? "a display's name cannot be \"\"" : "";
   };
-  k.push_back(display);
+  return display;
+}
+
+}  // namespace
+
+std::vector<Key> output_keys(std::size_t index) {
+  using render::OutputDef;
+  const std::string p = "render.output." + std::to_string(index) + ".";
+  auto o = [index](Config& c) -> OutputDef& { return output_at(c, index); };
+  std::vector<Key> k;
+  k.push_back(output_display_key(p, o));
   k.push_back(number_list_key(
       p + "display_rect", "display px",
       "the part of the display it fills, [x, y, w, h]; [] = all of it. Outputs on one display must not overlap",
