@@ -425,6 +425,41 @@ TEST(Projection, WarpModeDragsACornerWithTheMouseAndSSavesIt) {
   expect_corners_at(p, {{41, 40}, {640, 0}, {640, 480}, {0, 480}});
 }
 
+// The same keys on the second of two outputs (the right half of an 800 x 480 screen): 'w'
+// over it aims it, its top-left handle (screen (400, 0)) dragged to (430, 20) and nudged
+// 10 px right, and 's' writes the corners into the second [[render.output]] table.
+TEST(Projection, WarpModeAimsTheOutputUnderTheMouseAndSavesItsOwnTable) {
+  Screen screen("800x480x24");
+  ASSERT_TRUE(screen.up());
+  const std::string config = write_config("warp-mode-two", kWhiteWorld + kTwoOutputs);
+  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "20"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
+  ASSERT_GT(screen.grab_when([](const Picture& q) { return q.white(700, 240); }).width, 0);
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{{"mousemove", "600", "240"},
+                                                                                    {"key", "w"},
+                                                                                    {"mousemove", "402", "2"},
+                                                                                    {"mousedown", "1"},
+                                                                                    {"mousemove", "415", "10"},
+                                                                                    {"mousemove", "432", "22"},
+                                                                                    {"mouseup", "1"},
+                                                                                    {"key", "shift+Right"},
+                                                                                    {"key", "s"}}) {
+    std::vector<std::string> argv = {"xdotool"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    EXPECT_EQ(screen.run(argv).exit_code, 0);
+    std::this_thread::sleep_for(150ms);
+  }
+  EXPECT_TRUE(curtain.wait_for_stderr("config saved to " + config, 20s));
+  const ProcessResult r = curtain.stop(SIGTERM);
+  const std::string saved = read_file(config);
+  const std::size_t second = saved.rfind("[[render.output]]");
+  ASSERT_NE(second, std::string::npos) << saved;
+  EXPECT_NE(saved.find("corners = [40.0, 20.0, 400.0, 0.0, 400.0, 480.0, 0.0, 480.0]", second), std::string::npos)
+      << saved << r.err;
+  EXPECT_EQ(saved.substr(0, second).find("corners"), std::string::npos) << "the first output is untouched";
+  EXPECT_NE(r.err.find("render.output.1.corners: [] -> [30.0, 20.0,"), std::string::npos) << r.err;
+}
+
 // calibrate's targets are drawn through the warp: target 1 (world (64, 48), 10 % in from
 // the top-left) is where the pin puts that world point, not at (64, 48) of the output.
 TEST(Projection, CalibratesTargetsLandWhereTheWarpPutsThem) {
