@@ -10,6 +10,7 @@
 #include <stb_image_write.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -384,6 +385,24 @@ TEST(Projection, AGridPointMoved20PxMovesThePictureUnderItAndNothingOutsideItsCe
   EXPECT_EQ(changed_outside, 0);
 }
 
+// How many pixels within `reach` of (cx, cy) have colour `rgb` (each channel within 40).
+int colour_near(const Picture& p, int cx, int cy, int reach, std::array<int, 3> rgb) {
+  int n = 0;
+  for (int y = cy - reach; y <= cy + reach; ++y) {
+    for (int x = cx - reach; x <= cx + reach; ++x) {
+      if (x < 0 || y < 0 || x >= p.width || y >= p.height) continue;
+      const unsigned char* q = p.at(x, y);
+      n += std::abs(q[0] - rgb[0]) < 40 && std::abs(q[1] - rgb[1]) < 40 && std::abs(q[2] - rgb[2]) < 40;
+    }
+  }
+  return n;
+}
+
+// Warp mode's test pattern (cyan, #00d9ff) within 2 px of (x, y).
+bool test_pattern_at(const Picture& p, int x, int y) {
+  return p.width > 0 && colour_near(p, x, y, 2, {0, 217, 255}) > 0;
+}
+
 // Warp mode: 'w' over the output, a real X drag from near the top-left corner's handle
 // to (43, 33) (the press at (3, 3) holds the handle 3 px off, so the corner goes to
 // (40, 30)), a nudge right (1 px) and one down with Shift (10 px), then 's' writes the
@@ -404,6 +423,11 @@ TEST(Projection, WarpModeDragsACornerWithTheMouseAndSSavesIt) {
   };
   x({"mousemove", "3", "3"});
   x({"key", "w"});
+  // While aiming: the test pattern (the world box's tenths, cyan) and the corners' handles.
+  const Picture aiming = screen.grab_when([](const Picture& q) { return test_pattern_at(q, 320, 100); });
+  EXPECT_TRUE(test_pattern_at(aiming, 320, 100) && test_pattern_at(aiming, 100, 240));
+  EXPECT_FALSE(test_pattern_at(aiming, 350, 120)) << "between the pattern's lines";
+  EXPECT_GT(colour_near(aiming, 634, 474, 6, {255, 60, 200}), 0) << "the bottom-right corner's handle";
   x({"mousedown", "1"});
   for (const auto& [mx, my] : std::vector<std::pair<int, int>>{{13, 10}, {25, 20}, {43, 33}}) {
     x({"mousemove", std::to_string(mx), std::to_string(my)});
@@ -423,6 +447,7 @@ TEST(Projection, WarpModeDragsACornerWithTheMouseAndSSavesIt) {
             std::string::npos)
       << saved << r.err;
   expect_corners_at(p, {{41, 40}, {640, 0}, {640, 480}, {0, 480}});
+  EXPECT_FALSE(test_pattern_at(p, 320, 100)) << "warp mode left: no test pattern";
 }
 
 // The same keys on the second of two outputs (the right half of an 800 x 480 screen): 'w'
