@@ -173,11 +173,12 @@ void expect_corners_at(const Picture& p, const std::vector<Corner>& corners) {
 const std::vector<Corner> kPin = {{60, 40}, {590, 20}, {620, 455}, {30, 430}};
 const std::string kPinOutput = "[[render.output]]\nsize = [640, 480]\ncorners = [60, 40, 590, 20, 620, 455, 30, 430]\n";
 
+// The display named as SDL names it ("screen": Xvfb's one RandR output).
 TEST(Projection, ACornerPinPutsTheWorldsCornersAtThePinnedPixelsInTheWindow) {
   Screen screen("640x480x24");
   ASSERT_TRUE(screen.up());
-  Background curtain(screen.with_display(
-      {curtain_bin(), "run", "--config", write_config("pin", kWhiteWorld + kPinOutput), "--duration", "10"}));
+  const std::string config = write_config("pin", kWhiteWorld + kPinOutput + "display = \"screen\"\n");
+  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "10"}));
   ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
   const Picture p = screen.grab_when([](const Picture& q) { return q.white(320, 240); });
   expect_corners_at(p, kPin);
