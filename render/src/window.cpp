@@ -189,12 +189,18 @@ class SdlGlWindow final : public Window {
     // A changed image is read on the loader thread; the cloth keeps the last good one
     // until it is ready, and for good when it cannot be read.
     images_.request(def, image_limits(def));
-    if (outputs_) apply_outputs(def);
+    apply_outputs(def);
   }
 
   std::vector<std::string> take_image_problems() override {
     std::vector<std::string> out;
     out.swap(image_problems_);
+    return out;
+  }
+
+  std::vector<std::string> take_output_problems() override {
+    std::vector<std::string> out;
+    out.swap(output_problems_);
     return out;
   }
 
@@ -242,13 +248,34 @@ class SdlGlWindow final : public Window {
     return true;
   }
 
+  // A table's keys take effect at once. The window is made letterboxed or with outputs, so
+  // adding the first table or removing the last waits for the next start; that, a display
+  // that is not there and a table that does not fit its display leave the outputs as they
+  // were, and each is told once while it lasts.
   void apply_outputs(const RenderDef& def) {
+    if (def.outputs.empty() != (outputs_ == nullptr)) {
+      tell_output_problem(outputs_ ? "render.output: the last [[render.output]] table was removed; the outputs stay "
+                                     "until the next start"
+                                   : "render.output: [[render.output]] tables take effect at the next start; this "
+                                     "run keeps its letterboxed window");
+      return;
+    }
+    told_output_problem_.clear();
+    if (!outputs_) return;
     std::vector<SDL_Rect> rects;
     std::string error;
-    // Displays that went away or a table that no longer fits leave the outputs as they were.
-    if (def.outputs.empty() || !place_outputs(def.outputs, rects, error)) return;
+    if (!place_outputs(def.outputs, rects, error)) {
+      tell_output_problem(error + "; the outputs stay as they were");
+      return;
+    }
     outputs_->apply(def.outputs, std::move(rects));
     platform_->cover(outputs_->bounds());
+  }
+
+  void tell_output_problem(const std::string& problem) {
+    if (problem == told_output_problem_) return;
+    told_output_problem_ = problem;
+    output_problems_.push_back(problem);
   }
 
   std::function<WorldPoint(float, float)> output_mouse() const {
@@ -316,6 +343,10 @@ class SdlGlWindow final : public Window {
           const float ppp = platform_->px_per_point();
           outputs_->toggle_warp_mode(Point2{static_cast<double>(x) * ppp, static_cast<double>(y) * ppp}, ppp);
           mouse_.cancel();
+        } else {
+          tell_output_problem(
+              "warp mode ('w') aims [[render.output]] tables and this run has none "
+              "(docs/projection.md)");
         }
         return;
     }
@@ -336,7 +367,9 @@ class SdlGlWindow final : public Window {
   bool shown_ = true;  // not minimised or hidden, as of the last poll
   std::uint64_t frames_drawn_ = 0;
   ClothImages images_;
-  std::vector<std::string> image_problems_;  // not yet taken by take_image_problems()
+  std::vector<std::string> image_problems_;   // not yet taken by take_image_problems()
+  std::vector<std::string> output_problems_;  // not yet taken by take_output_problems()
+  std::string told_output_problem_;           // the last one told: not again while it lasts
   // Destroyed bottom-up: the overlays and renderer free GL objects while the platform's
   // context still exists; the renderer refers to gl_.
   std::unique_ptr<Platform> platform_;

@@ -525,6 +525,46 @@ TEST(Projection, CalibratesTargetsLandWhereTheWarpPutsThem) {
   EXPECT_EQ(magenta_near(64, 48, 26), 0);
 }
 
+// What a reload asks of the outputs that the window cannot do is told in the log, once,
+// and the outputs stay: a display that is not there, then no table at all.
+TEST(Projection, AReloadedTableTheWindowCannotShowIsToldAndTheOutputsStay) {
+  Screen screen("640x480x24");
+  ASSERT_TRUE(screen.up());
+  const std::string table = "[[render.output]]\nsize = [640, 480]\n";
+  const std::string config = write_config("reload", kWhiteWorld + table);
+  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "20"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
+  std::ofstream(config) << kWhiteWorld + table + "display = 3\n";
+  EXPECT_TRUE(
+      curtain.wait_for_stderr("render.output.0.display = 3 is not a display here; the displays are: 0 "
+                              "\"screen\" 640x480 at 0,0; the outputs stay as they were",
+                              10s));
+  std::ofstream(config) << kWhiteWorld;
+  EXPECT_TRUE(curtain.wait_for_stderr(
+      "render.output: the last [[render.output]] table was removed; the outputs stay until the next start", 10s));
+  const ProcessResult r = curtain.stop(SIGTERM);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// Without tables: 'w' says what warp mode needs, and a table added by a reload waits for
+// the next start, each said in the log.
+TEST(Projection, WithoutTablesWarpModeAndAnAddedTableAreToldInTheLog) {
+  Screen screen("640x480x24");
+  ASSERT_TRUE(screen.up());
+  const std::string config = write_config("no-table", kWhiteWorld);
+  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "20"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
+  ASSERT_GT(screen.grab_when([](const Picture& q) { return q.white(320, 240); }).width, 0);
+  EXPECT_EQ(screen.run({"xdotool", "mousemove", "320", "240", "key", "w"}).exit_code, 0);
+  EXPECT_TRUE(curtain.wait_for_stderr("warp mode ('w') aims [[render.output]] tables and this run has none", 10s));
+  std::ofstream(config) << kWhiteWorld + "[[render.output]]\n";
+  EXPECT_TRUE(curtain.wait_for_stderr(
+      "render.output: [[render.output]] tables take effect at the next start; this run keeps its letterboxed window",
+      10s));
+  const ProcessResult r = curtain.stop(SIGTERM);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 TEST(Projection, BadWarpsAreConfigErrorsAtTheirKey) {
   const std::string folded = write_config("folded", "[[render.output]]\ncorners = [0, 0, 640, 480, 640, 0, 0, 480]\n");
   const ProcessResult r = run_process({curtain_bin(), "check-config", folded}, 30s);

@@ -129,6 +129,10 @@ class Window {
   // Why images named by apply() could not be read, each once ("render.texture: cannot
   // read image F: ..."), since the last call.
   virtual std::vector<std::string> take_image_problems() = 0;
+  // Why [[render.output]] tables applied by apply() (or the 'w' key) changed nothing: a
+  // display that is not there, adding the first table or removing the last (the next
+  // start), warp mode without tables. Each a whole log line, told once while it lasts.
+  virtual std::vector<std::string> take_output_problems() = 0;
   // Count of glGetError() results other than GL_NO_ERROR seen so far (checked each frame).
   virtual std::uint64_t gl_errors() const = 0;
   // The window's framebuffer size in pixels.

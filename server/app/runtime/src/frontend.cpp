@@ -46,6 +46,7 @@ class WindowFrontend final : public Frontend {
   }
   bool paces_frames() const override { return vsync_; }
   std::vector<std::string> take_image_problems() override { return window_->take_image_problems(); }
+  std::vector<std::string> take_output_problems() override { return window_->take_output_problems(); }
   std::int64_t frame_interval_ns() const override {
     if (!window_->visible()) return kHiddenFrameNs;
     return max_fps_ > 0 ? 1'000'000'000 / max_fps_ : 0;

@@ -119,6 +119,7 @@ bool Runtime::handle_frontend_events(std::int64_t run_ns) {
   for (const std::string& problem : frontend_->take_image_problems()) {
     log_.warn(problem + "; the cloth keeps its last good image");
   }
+  for (const std::string& problem : frontend_->take_output_problems()) log_.warn(problem);
   for (const auto& e : window_events_) handle(e, run_ns);
   return !quit_;
 }

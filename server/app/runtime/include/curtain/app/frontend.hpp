@@ -43,6 +43,8 @@ class Frontend {
   // loader decoded it, larger than the GPU allows, changed on disk since the config was
   // checked), each once since the last call. The cloth keeps its last good image.
   virtual std::vector<std::string> take_image_problems() { return {}; }
+  // Why the window's [[render.output]] tables changed nothing (render::Window's), whole lines.
+  virtual std::vector<std::string> take_output_problems() { return {}; }
   // Writes the picture as PNG: the window's last frame, or `view` drawn on the CPU.
   virtual bool screenshot(const sim::ClothView& view, const std::string& png_path, std::string& error) = 0;
 };
