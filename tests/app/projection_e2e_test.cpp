@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "tests/support/process.hpp"
@@ -184,6 +185,45 @@ TEST(Projection, ACornerPinPutsTheWorldsCornersAtThePinnedPixelsInTheWindow) {
   expect_corners_at(p, kPin);
   EXPECT_FALSE(p.white(2, p.height - 3)) << "outside the pin: the projector's black";
   curtain.stop(SIGTERM);
+}
+
+// The mouse acts through the warp: a press at a window pixel touches the world point the
+// pin draws there, so its marker ring (drawn through the pin too) is centred under the
+// mouse. Without the warp's inverse it would be at the pin's image of that pixel, (292, 234).
+TEST(Projection, TheMouseTouchesTheWorldPointDrawnUnderIt) {
+  Screen screen("640x480x24");
+  ASSERT_TRUE(screen.up());
+  std::string world = kWhiteWorld;
+  world.replace(world.find("markers = false"), 15, "markers = true");
+  Background curtain(screen.with_display(
+      {curtain_bin(), "run", "--config", write_config("mouse", world + kPinOutput), "--duration", "10"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
+  ASSERT_GT(screen.grab_when([](const Picture& q) { return q.white(320, 240); }).width, 0);
+  EXPECT_EQ(screen.run({"xdotool", "mousemove", "300", "250", "mousedown", "1"}).exit_code, 0);
+  // The ring (blue, anti-aliased into the white) weighted by how far its red is from white's.
+  auto ring_centre = [](const Picture& q) {
+    double weight = 0, sx = 0, sy = 0;
+    int blue = 0;
+    for (int y = 150; y < 350; ++y) {
+      for (int x = 200; x < 440; ++x) {
+        const unsigned char* c = q.at(x, y);
+        if (c[2] < c[0] + 40) continue;  // not bluish: the white world
+        const double w = (255.0 - c[0]) / 255.0;
+        weight += w;
+        sx += w * (x + 0.5);
+        sy += w * (y + 0.5);
+        blue += c[0] < 120;
+      }
+    }
+    return blue > 20 ? std::optional<Corner>(Corner{sx / weight, sy / weight}) : std::nullopt;
+  };
+  const Picture p = screen.grab_when([&](const Picture& q) { return ring_centre(q).has_value(); });
+  EXPECT_EQ(screen.run({"xdotool", "mouseup", "1"}).exit_code, 0);
+  curtain.stop(SIGTERM);
+  const std::optional<Corner> centre = ring_centre(p);
+  ASSERT_TRUE(centre.has_value()) << "no influence marker";
+  EXPECT_NEAR(centre->x, 300.0, 1.5);
+  EXPECT_NEAR(centre->y, 250.0, 1.5);
 }
 
 TEST(Projection, ACornerPinPutsTheWorldsCornersAtThePinnedPixelsHeadless) {
