@@ -387,16 +387,19 @@ std::string stripes_config(const std::string& grid) {
 
 // Grid point (1, 1) of a 5 x 5 grid sits at output (160, 120); moved 20 px right, the
 // stripe under it moves 20 px, and outside its four cells (x 0..320, y 0..240) no pixel
-// changes.
-TEST(Projection, AGridPointMoved20PxMovesThePictureUnderItAndNothingOutsideItsCells) {
+// changes. `screen`: the window's --screenshot on that X server; none: --headless.
+void expect_grid_point_moves_only_its_cells(const Screen* screen, const std::string& tag) {
   const std::string dir = temp_dir("projection");
   auto shot = [&](const std::string& name, const std::string& grid) {
-    const ProcessResult r =
-        run_process({curtain_bin(), "run", "--headless", "--config", write_config(name, stripes_config(grid)),
-                     "--duration", "0.2", "--screenshot", dir + "/" + name + ".png"},
-                    60s);
+    const std::string png = dir + "/" + tag + name + ".png";
+    std::vector<std::string> argv = {
+        curtain_bin(), "run", "--config",     write_config(tag + name, stripes_config(grid)),
+        "--duration",  "0.2", "--screenshot", png};
+    if (screen == nullptr) argv.insert(argv.begin() + 2, "--headless");
+    if (screen != nullptr) argv.insert(argv.end(), {"--set", "render.window=\"required\""});  // GL, not the CPU
+    const ProcessResult r = screen != nullptr ? screen->run(argv) : run_process(argv, 60s);
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    return load_png(dir + "/" + name + ".png");
+    return load_png(png);
   };
   std::string moved = "grid = [";
   for (int k = 0; k < 25; ++k) moved += std::string(k ? ", " : "") + (k == 6 ? "20, 0" : "0, 0");
@@ -424,6 +427,16 @@ TEST(Projection, AGridPointMoved20PxMovesThePictureUnderItAndNothingOutsideItsCe
     }
   }
   EXPECT_EQ(changed_outside, 0);
+}
+
+TEST(Projection, AGridPointMoved20PxMovesThePictureUnderItAndNothingOutsideItsCells) {
+  expect_grid_point_moves_only_its_cells(nullptr, "headless-");
+}
+
+TEST(Projection, AGridPointMoved20PxMovesThePictureUnderItAndNothingOutsideItsCellsInTheWindow) {
+  Screen screen("640x480x24");
+  ASSERT_TRUE(screen.up());
+  expect_grid_point_moves_only_its_cells(&screen, "window-");
 }
 
 // How many pixels within `reach` of (cx, cy) have colour `rgb` (each channel within 40).
