@@ -82,10 +82,11 @@ Picture parse_xwd(const std::string& data) {
   return p;
 }
 
-// An Xvfb of the test's own, on a free display number, no window manager.
+// An Xvfb of the test's own, on a free display number; openbox as its window manager
+// when asked (a gallery's kiosk session has one), none by default.
 class Screen {
  public:
-  explicit Screen(const std::string& size) {
+  explicit Screen(const std::string& size, bool window_manager = false) {
     int n = 600 + static_cast<int>(getpid() % 300);
     while (std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock") ||
            std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(n))) {
@@ -98,8 +99,14 @@ class Screen {
     const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
     for (int i = 0; i < 200 && !std::filesystem::exists(socket); ++i) std::this_thread::sleep_for(50ms);
     up_ = std::filesystem::exists(socket);
+    if (up_ && window_manager) {
+      wm_ = std::make_unique<Background>(std::vector<std::string>{"env", "DISPLAY=" + name_, "openbox"});
+      // openbox's own windows exist once it manages the screen.
+      up_ = run({"xdotool", "search", "--sync", "--class", "Openbox"}).exit_code == 0;
+    }
   }
   ~Screen() {
+    if (wm_) wm_->stop(SIGTERM);
     if (x_) x_->stop(SIGTERM);
   }
   bool up() const { return up_; }
@@ -125,6 +132,7 @@ class Screen {
  private:
   std::string name_;
   std::unique_ptr<Background> x_;
+  std::unique_ptr<Background> wm_;
   bool up_ = false;
 };
 
@@ -174,9 +182,10 @@ void expect_corners_at(const Picture& p, const std::vector<Corner>& corners) {
 const std::vector<Corner> kPin = {{60, 40}, {590, 20}, {620, 455}, {30, 430}};
 const std::string kPinOutput = "[[render.output]]\nsize = [640, 480]\ncorners = [60, 40, 590, 20, 620, 455, 30, 430]\n";
 
-// The display named as SDL names it ("screen": Xvfb's one RandR output).
-TEST(Projection, ACornerPinPutsTheWorldsCornersAtThePinnedPixelsInTheWindow) {
-  Screen screen("640x480x24");
+// The display named as SDL names it ("screen": Xvfb's one RandR output); with a window
+// manager, the borderless window still covers the display, undecorated, from 0,0.
+void expect_pinned_corners_in_the_window(bool window_manager) {
+  Screen screen("640x480x24", window_manager);
   ASSERT_TRUE(screen.up());
   const std::string config = write_config("pin", kWhiteWorld + kPinOutput + "display = \"screen\"\n");
   Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "10"}));
@@ -185,6 +194,14 @@ TEST(Projection, ACornerPinPutsTheWorldsCornersAtThePinnedPixelsInTheWindow) {
   expect_corners_at(p, kPin);
   EXPECT_FALSE(p.white(2, p.height - 3)) << "outside the pin: the projector's black";
   curtain.stop(SIGTERM);
+}
+
+TEST(Projection, ACornerPinPutsTheWorldsCornersAtThePinnedPixelsInTheWindow) {
+  expect_pinned_corners_in_the_window(false);
+}
+
+TEST(Projection, ACornerPinPutsTheWorldsCornersAtThePinnedPixelsUnderOpenbox) {
+  expect_pinned_corners_in_the_window(true);
 }
 
 // The mouse acts through the warp: a press at a window pixel touches the world point the
