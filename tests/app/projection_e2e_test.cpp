@@ -17,6 +17,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "tests/support/process.hpp"
@@ -519,6 +520,50 @@ TEST(Projection, WarpModeDragsACornerWithTheMouseAndSSavesIt) {
       << saved << r.err;
   expect_corners_at(p, {{41, 40}, {640, 0}, {640, 480}, {0, 480}});
   EXPECT_FALSE(test_pattern_at(p, 320, 100)) << "warp mode left: no test pattern";
+}
+
+// The numbers of `key = [...]` in a TOML text, from `from` on.
+std::vector<double> numbers_of(const std::string& text, const std::string& key, std::size_t from = 0) {
+  std::vector<double> out;
+  const std::size_t at = text.find("\n" + key + " = [", from);
+  if (at == std::string::npos) return out;
+  std::istringstream list(text.substr(at + key.size() + 5, text.find(']', at) - at - key.size() - 5));
+  for (std::string item; std::getline(list, item, ',');) out.push_back(std::stod(item));
+  return out;
+}
+
+// A grid point's handle: the centre of a 3 x 3 grid, at output (320, 240), dragged 20 px
+// right with the mouse and nudged 1 px down: `s` saves its offset and no other point's.
+TEST(Projection, WarpModeDragsAGridPointAndSSavesTheGrid) {
+  Screen screen("640x480x24");
+  ASSERT_TRUE(screen.up());
+  const std::string config =
+      write_config("warp-grid", kWhiteWorld + "\n[[render.output]]\nsize = [640, 480]\ngrid_size = [3, 3]\n");
+  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "20"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
+  ASSERT_GT(screen.grab_when([](const Picture& q) { return q.white(320, 240); }).width, 0);
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{{"mousemove", "321", "241"},
+                                                                                    {"key", "w"},
+                                                                                    {"mousedown", "1"},
+                                                                                    {"mousemove", "330", "241"},
+                                                                                    {"mousemove", "341", "241"},
+                                                                                    {"mouseup", "1"},
+                                                                                    {"key", "Down"},
+                                                                                    {"key", "s"}}) {
+    std::vector<std::string> argv = {"xdotool"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    EXPECT_EQ(screen.run(argv).exit_code, 0);
+    std::this_thread::sleep_for(150ms);
+  }
+  EXPECT_TRUE(curtain.wait_for_stderr("config saved to " + config, 20s));
+  const ProcessResult r = curtain.stop(SIGTERM);
+  const std::vector<double> grid = numbers_of(read_file(config), "grid");
+  ASSERT_EQ(grid.size(), 18u) << read_file(config) << r.err;
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    const double expected = k == 8 ? 20.0 : (k == 9 ? 1.0 : 0.0);  // point (1, 1): x, y
+    EXPECT_NEAR(grid[k], expected, 1e-6) << "grid[" << k << "]";
+  }
+  EXPECT_TRUE(numbers_of(read_file(config), "corners").empty()) << "a grid point moves no corner";
 }
 
 // The same keys on the second of two outputs (the right half of an 800 x 480 screen): 'w'
