@@ -1123,11 +1123,24 @@ std::vector<Key> output_keys(std::size_t index) {
             OutputDef::blend_gamma_range, &OutputDef::blend_gamma);
   blend_key("blend_luminance", "the blend's value at the middle of the overlap (0.5: even)",
             OutputDef::blend_luminance_range, &OutputDef::blend_luminance);
-  k.push_back(number_key(p + "gain", "",
-                         "this output's brightness: out = black_lift + (1 - black_lift) * gain * colour",
-                         OutputDef::gain_range, [o](Config& c) -> double& { return o(c).gain; }));
-  k.push_back(number_key(p + "black_lift", "", "this output's black level, raised to match another projector's",
-                         OutputDef::black_lift_range, [o](Config& c) -> double& { return o(c).black_lift; }));
+  auto channel_key = [&](const char* leaf, const char* help, sim::ValueRange range,
+                         std::vector<double> OutputDef::*field) {
+    Key key = number_list_key(
+        p + leaf, "", help, [o, field](Config& c) -> std::vector<double>& { return o(c).*field; },
+        list_of({1, 3}, "one number, or three (red, green, blue)", range));
+    key.min = range.min;
+    key.max = range.max;
+    key.one_or_list = true;
+    k.push_back(key);
+  };
+  channel_key("gain",
+              "this output's brightness, for every channel or [r, g, b]: out = black_lift + (1 - black_lift) * gain "
+              "* colour",
+              OutputDef::gain_range, &OutputDef::gain);
+  channel_key("black_lift",
+              "this output's black level, for every channel or [r, g, b], raised to match another "
+              "projector's",
+              OutputDef::black_lift_range, &OutputDef::black_lift);
   for (Key& key : k) key = reads_missing_as_default(std::move(key), index);
   return k;
 }
@@ -1304,7 +1317,10 @@ std::string validate_value(const Key& key, Value& value) {
         value = std::vector<double>{std::get<double>(value)};
       if (!std::holds_alternative<std::vector<double>>(value)) return type_error("a list of numbers");
       for (const double e : std::get<std::vector<double>>(value)) {
-        if (!std::isfinite(e) || e < key.min || e > key.max) return number_text(e) + " is not a finite number";
+        if (!std::isfinite(e)) return number_text(e) + " is not a finite number";
+        if (e < key.min || e > key.max) {
+          return number_text(e) + " is out of range [" + bound_text(key.min) + ", " + bound_text(key.max) + "]";
+        }
       }
       break;
     }

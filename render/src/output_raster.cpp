@@ -44,7 +44,7 @@ void fill(RgbImage& out, const RgbImage& picture, const EdgeBlend& blend, const 
   const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a.y, b.y, c.y}))));
   const int y1 = std::min(out.height - 1, static_cast<int>(std::ceil(std::max({a.y, b.y, c.y}))));
   constexpr double kOnEdge = -1e-9;
-  const bool blended = blend.any() || blend.gain != 1.0 || blend.black_lift != 0.0;
+  const bool blended = blend.changes_colour();
   for (int y = y0; y <= y1; ++y) {
     const double py = y + 0.5;
     for (int x = x0; x <= x1; ++x) {
@@ -60,8 +60,8 @@ void fill(RgbImage& out, const RgbImage& picture, const EdgeBlend& blend, const 
                                      static_cast<std::size_t>(x)) *
                                     3];
       const double f = blended ? blend.factor(u, v) : 1.0;
-      for (int k = 0; k < 3; ++k) {
-        const double value = blended ? blend.black_lift + (1.0 - blend.black_lift) * blend.gain * rgb[k] * f : rgb[k];
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double value = blended ? blend.apply_factor(rgb[k], k, f) : rgb[k];
         p[k] = static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0, 1.0) * 255.0));
       }
     }

@@ -34,8 +34,8 @@ uniform vec4 band;       // left, top, right, bottom: fractions of the world rec
 uniform vec4 exponent;
 uniform vec4 gamma;
 uniform vec4 luminance;
-uniform float gain;
-uniform float black_lift;
+uniform vec3 gain;        // red, green, blue
+uniform vec3 black_lift;
 out vec4 fragment_colour;
 float edge(float distance, int e) {
   float a = clamp(distance / band[e], 0.0, 1.0);
@@ -310,8 +310,8 @@ void OutputRenderer::draw_warped(const Target& t, int framebuffer_h) {
   vec4(w.exponent, p.blend.exponent);
   vec4(w.gamma, p.blend.gamma);
   vec4(w.luminance, p.blend.luminance);
-  gl_.Uniform1f(w.gain, f(p.blend.gain));
-  gl_.Uniform1f(w.lift, f(p.blend.black_lift));
+  gl_.Uniform3f(w.gain, f(p.blend.gain[0]), f(p.blend.gain[1]), f(p.blend.gain[2]));
+  gl_.Uniform3f(w.lift, f(p.blend.black_lift[0]), f(p.blend.black_lift[1]), f(p.blend.black_lift[2]));
   gl_.ActiveTexture(GL_TEXTURE0);
   gl_.BindTexture(GL_TEXTURE_2D, t.texture);
   gl_.BindVertexArray(t.mesh_array);

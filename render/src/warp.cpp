@@ -26,6 +26,13 @@ std::array<double, 4> per_edge(const std::vector<double>& values, double fallbac
   return {v, v, v, v};
 }
 
+// One value for every channel, or three (red, green, blue).
+std::array<double, 3> per_channel(const std::vector<double>& values, double fallback) {
+  if (values.size() == 3) return {values[0], values[1], values[2]};
+  const double v = values.empty() ? fallback : values[0];
+  return {v, v, v};
+}
+
 std::optional<Rect2> rect_of(const std::vector<double>& v) {
   if (v.size() != 4) return std::nullopt;
   return Rect2{v[0], v[1], v[2], v[3]};
@@ -291,8 +298,8 @@ std::vector<EdgeBlend> edge_blends(const std::vector<OutputDef>& outputs, double
     blend.exponent = per_edge(def.blend_exponent, 2.0);
     blend.gamma = per_edge(def.blend_gamma, 2.2);
     blend.luminance = per_edge(def.blend_luminance, 0.5);
-    blend.gain = def.gain;
-    blend.black_lift = def.black_lift;
+    blend.gain = per_channel(def.gain, 1.0);
+    blend.black_lift = per_channel(def.black_lift, 0.0);
     const Rect2 r = output_world_rect(def, world_w, world_h);
     const double eps_x = 1e-6 * r.w, eps_y = 1e-6 * r.h;
     for (std::size_t j = 0; j < outputs.size(); ++j) {
@@ -380,6 +387,10 @@ std::string warp_problem(const OutputDef& def, double world_w, double world_h, s
   if (std::string p = list_length_problem(def.blend_exponent); !p.empty()) return fail("blend_exponent", p);
   if (std::string p = list_length_problem(def.blend_gamma); !p.empty()) return fail("blend_gamma", p);
   if (std::string p = list_length_problem(def.blend_luminance); !p.empty()) return fail("blend_luminance", p);
+  for (const auto& [leaf, values] : {std::pair{"gain", &def.gain}, std::pair{"black_lift", &def.black_lift}}) {
+    if (values->size() != 1 && values->size() != 3)
+      return fail(leaf, "expected one number, or three (red, green, blue)");
+  }
   return "";
 }
 

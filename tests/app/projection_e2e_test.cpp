@@ -384,6 +384,33 @@ TEST(Projection, AcrossAnOverlapTheTwoOutputsLightAddsUpHeadless) {
                        load_png(temp_dir("projection") + "/blend.1.png"));
 }
 
+// A projector's colour matched per channel: white through gain [1, 0.5, 0.25] and black
+// lift [0, 0, 0.2] is (1, 0.5, 0.2 + 0.8 * 0.25) = (255, 128, 102), in the window (GL) and
+// the CPU rasteriser alike.
+TEST(Projection, GainAndBlackLiftPerChannelColourTheOutput) {
+  const std::string config = write_config(
+      "colour",
+      kWhiteWorld + "[[render.output]]\nsize = [640, 480]\ngain = [1, 0.5, 0.25]\nblack_lift = [0, 0, 0.2]\n");
+  auto expect_colour = [](const Picture& p, const char* where) {
+    ASSERT_GT(p.width, 0) << where;
+    const unsigned char* c = p.at(320, 240);
+    EXPECT_NEAR(c[0], 255, 1) << where;
+    EXPECT_NEAR(c[1], 128, 1) << where;
+    EXPECT_NEAR(c[2], 102, 1) << where;
+  };
+  const std::string shot = temp_dir("projection") + "/colour.png";
+  const ProcessResult r = run_process(
+      {curtain_bin(), "run", "--headless", "--config", config, "--duration", "0.2", "--screenshot", shot}, 60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_colour(load_png(shot), "headless");
+  Screen screen("640x480x24");
+  ASSERT_TRUE(screen.up());
+  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "10"}));
+  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
+  expect_colour(screen.grab_when([](const Picture& q) { return q.at(320, 240)[0] > 200; }), "window");
+  curtain.stop(SIGTERM);
+}
+
 // A backdrop of black stripes every 16 px (2 px wide, from x = 0) and the cloth shrunk to
 // one white cell, so the picture is the backdrop alone.
 std::string stripes_config(const std::string& grid) {

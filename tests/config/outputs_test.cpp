@@ -45,7 +45,7 @@ TEST(ConfigOutputs, EachTableIsAnOutputWithItsKeysAndTheRestDefault) {
   const LoadResult r = load_text(
       "[[render.output]]\ndisplay = 1\nworld_rect = [0, 0, 400, 400]\ncorners = [10, 20, 600, 0, 640, 480, 0, 470]\n"
       "blend_gamma = 1.8\n\n[[render.output]]\ndisplay = \"HDMI-2\"\ngrid_size = [3, 2]\n"
-      "blend_exponent = [1, 2, 3, 4]\ngain = 0.9\nblack_lift = 0.02\n");
+      "blend_exponent = [1, 2, 3, 4]\ngain = [1.0, 0.95, 0.8]\nblack_lift = 0.02\n");
   ASSERT_TRUE(r.ok()) << errors_of(r);
   ASSERT_EQ(r.config.render.outputs.size(), 2u);
   const render::OutputDef& a = r.config.render.outputs[0];
@@ -59,8 +59,8 @@ TEST(ConfigOutputs, EachTableIsAnOutputWithItsKeysAndTheRestDefault) {
   EXPECT_EQ(b.display_name, "HDMI-2");
   EXPECT_EQ(b.grid_size, (std::vector<std::int64_t>{3, 2}));
   EXPECT_EQ(b.blend_exponent, (std::vector<double>{1, 2, 3, 4}));
-  EXPECT_DOUBLE_EQ(b.gain, 0.9);
-  EXPECT_DOUBLE_EQ(b.black_lift, 0.02);
+  EXPECT_EQ(b.gain, (std::vector<double>{1.0, 0.95, 0.8}));
+  EXPECT_EQ(b.black_lift, (std::vector<double>{0.02}));
 }
 
 TEST(ConfigOutputs, AnEmptyTableIsAnOutputWithEveryDefault) {

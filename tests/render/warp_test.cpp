@@ -165,10 +165,33 @@ TEST(Warp, TheOverlapsRampsAddUpToOneInLight) {
 
 TEST(Warp, GainAndBlackLiftScaleAndRaiseTheColour) {
   EdgeBlend blend;
-  blend.gain = 0.8;
-  blend.black_lift = 0.1;
-  EXPECT_NEAR(blend.apply(0.0, 0.5, 0.5), 0.1, 1e-12);
-  EXPECT_NEAR(blend.apply(1.0, 0.5, 0.5), 0.1 + 0.9 * 0.8, 1e-12);
+  blend.gain = {0.8, 0.8, 0.8};
+  blend.black_lift = {0.1, 0.1, 0.1};
+  EXPECT_NEAR(blend.apply(0.0, 0, 0.5, 0.5), 0.1, 1e-12);
+  EXPECT_NEAR(blend.apply(1.0, 0, 0.5, 0.5), 0.1 + 0.9 * 0.8, 1e-12);
+}
+
+// A warmer projector beside a cooler one: gain and black lift per channel, from the config.
+TEST(Warp, GainAndBlackLiftTakeOneValueOrOnePerChannel) {
+  std::vector<OutputDef> outputs(2);
+  outputs[0].gain = {0.9};
+  outputs[0].black_lift = {0.02};
+  outputs[1].gain = {1.0, 0.95, 0.8};
+  outputs[1].black_lift = {0.0, 0.01, 0.03};
+  const std::vector<EdgeBlend> blends = edge_blends(outputs, 640, 480);
+  EXPECT_EQ(blends[0].gain, (std::array<double, 3>{0.9, 0.9, 0.9}));
+  EXPECT_EQ(blends[0].black_lift, (std::array<double, 3>{0.02, 0.02, 0.02}));
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_NEAR(blends[1].apply(1.0, k, 0.5, 0.5),
+                outputs[1].black_lift[k] + (1 - outputs[1].black_lift[k]) * outputs[1].gain[k], 1e-12)
+        << k;
+  }
+  EXPECT_TRUE(blends[1].changes_colour());
+  EXPECT_FALSE(EdgeBlend{}.changes_colour());
+  std::string key;
+  outputs[1].gain = {1.0, 0.9};
+  EXPECT_EQ(warp_problem(outputs[1], 640, 480, key), "expected one number, or three (red, green, blue)");
+  EXPECT_EQ(key, "gain");
 }
 
 TEST(Warp, TheChecksNameTheKeyAtFault) {

@@ -51,10 +51,11 @@ struct OutputDef {
   static constexpr sim::ValueRange blend_exponent_range{0.1, 10};
   static constexpr sim::ValueRange blend_gamma_range{0.1, 5};
   static constexpr sim::ValueRange blend_luminance_range{0, 1};
-  // out = black_lift + (1 - black_lift) * gain * colour, per output, to match projectors.
-  double gain = 1.0;
+  // out = black_lift + (1 - black_lift) * gain * colour, per output, to match projectors:
+  // one value for every channel, or three (red, green, blue) for their colour differences.
+  std::vector<double> gain{1.0};
   static constexpr sim::ValueRange gain_range{0, 4};
-  double black_lift = 0.0;
+  std::vector<double> black_lift{0.0};
   static constexpr sim::ValueRange black_lift_range{0, 1};
 
   bool operator==(const OutputDef&) const = default;

@@ -101,15 +101,23 @@ struct EdgeBlend {
   std::array<double, 4> exponent{2, 2, 2, 2};
   std::array<double, 4> gamma{2.2, 2.2, 2.2, 2.2};
   std::array<double, 4> luminance{0.5, 0.5, 0.5, 0.5};
-  double gain = 1.0;
-  double black_lift = 0.0;
+  std::array<double, 3> gain{1, 1, 1};        // red, green, blue
+  std::array<double, 3> black_lift{0, 0, 0};  // red, green, blue
   bool any() const { return band[0] > 0 || band[1] > 0 || band[2] > 0 || band[3] > 0; }
+  // Whether the colour changes at all: a band, a gain or a black lift.
+  bool changes_colour() const {
+    return any() || gain != std::array<double, 3>{1, 1, 1} || black_lift != std::array<double, 3>{};
+  }
   // The factor for content (u, v) of this output.
   double factor(double u, double v) const;
-  // A colour channel 0..1 after the blend, the gain and the black lift.
-  double apply(double channel, double u, double v) const {
-    const double c = black_lift + (1.0 - black_lift) * gain * channel * factor(u, v);
+  // Colour channel `k` (0 red, 1 green, 2 blue), 0..1, after a blend factor `f`, the gain
+  // and the black lift.
+  double apply_factor(double channel, std::size_t k, double f) const {
+    const double c = black_lift[k] + (1.0 - black_lift[k]) * gain[k] * channel * f;
     return c < 0.0 ? 0.0 : (c > 1.0 ? 1.0 : c);
+  }
+  double apply(double channel, std::size_t k, double u, double v) const {
+    return apply_factor(channel, k, factor(u, v));
   }
 };
 // Every output's bands from the overlaps of the world rectangles: where another output's
