@@ -45,6 +45,9 @@ class Frontend {
   virtual std::vector<std::string> take_image_problems() { return {}; }
   // Why the window's [[render.output]] tables changed nothing (render::Window's), whole lines.
   virtual std::vector<std::string> take_output_problems() { return {}; }
+  // The GL renderer the window draws with (GL_RENDERER, "llvmpipe (LLVM 15.0.6, 256
+  // bits)"); "" headless.
+  virtual std::string renderer() const { return ""; }
   // Writes the picture as PNG: the window's last frame, or `view` drawn on the CPU.
   virtual bool screenshot(const sim::ClothView& view, const std::string& png_path, std::string& error) = 0;
 };
