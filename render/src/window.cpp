@@ -90,7 +90,7 @@ class SdlGlWindow final : public Window {
     SDL_Event event;
     while (SDL_PollEvent(&event) != 0) {
       overlays_->process_event(event);
-      if (outputs_ && !overlays_->wants_mouse() && outputs_->handle(event, platform_->px_per_point(), out)) continue;
+      if (outputs_ && !overlays_own(event) && outputs_->handle(event, platform_->px_per_point(), out)) continue;
       switch (event.type) {
         case SDL_QUIT:
           quit = true;
@@ -238,6 +238,12 @@ class SdlGlWindow final : public Window {
       renderer_->draw(box, w, h, style_, platform_->px_per_point());
     }
     overlays_->render();
+  }
+
+  // A press on the panel and keys typed into it are the panel's, not warp mode's.
+  bool overlays_own(const SDL_Event& event) const {
+    if (event.type == SDL_MOUSEBUTTONDOWN) return overlays_->owns_press(event.button.x, event.button.y);
+    return event.type == SDL_KEYDOWN && overlays_->wants_keyboard();
   }
 
   // [[render.output]] tables (outputs.hpp): one borderless window over their displays.
