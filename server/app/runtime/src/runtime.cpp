@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "curtain/app/startup.hpp"
 #include "curtain/config/save.hpp"
@@ -217,8 +218,23 @@ void Runtime::handle(const render::WindowEvent& e, std::int64_t run_ns) {
   }
 }
 
+namespace {
+
+// The key named `name`: the schema's, or one of a [[render.output]] table's (warp mode's).
+std::optional<config::Key> key_named(const std::string& name) {
+  if (const config::Key* key = config::find_key(name)) return *key;
+  if (const std::optional<std::size_t> index = config::output_index(name)) {
+    for (config::Key& key : config::output_keys(*index)) {
+      if (key.name == name) return key;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 void Runtime::apply_panel_value(const render::WindowEvent& e) {
-  const config::Key* key = config::find_key(e.key);
+  const std::optional<config::Key> key = key_named(e.key);
   const auto shown = [&] { return key ? config::shown_value(key->get(controller_.config())) : std::string(); };
   const std::string before = shown();
   const std::string error = controller_.apply_setting(e.key, e.value, "panel", false);
