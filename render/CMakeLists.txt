@@ -20,6 +20,15 @@ target_link_libraries(curtain_render_image
   PRIVATE PkgConfig::STB ZLIB::ZLIB)
 curtain_warnings(curtain_render_image)
 
+# An output's warp and blend as geometry (no SDL or GL): the config checks warps with it,
+# the window and the CPU rasteriser draw with it.
+add_library(curtain_render_warp STATIC
+  src/warp.cpp             # corner pin, bilinear grid, mesh, edge blend, checks
+)
+target_include_directories(curtain_render_warp PUBLIC include)
+target_link_libraries(curtain_render_warp PUBLIC curtain_render_defs)
+curtain_warnings(curtain_render_warp)
+
 if(CURTAIN_WITH_RENDER)
   # The window and the headless rasteriser. SDL2, Dear ImGui and stb stay PRIVATE: the
   # app sees only window.hpp. GL functions are loaded at run time through
@@ -32,6 +41,9 @@ if(CURTAIN_WITH_RENDER)
     src/gl_api.cpp           # GL entry points
     src/input_overlay_draw.cpp  # the raw-input overlay and the calibration screen (ImGui)
     src/link_segments.cpp    # ClothView → line segments (interpolated)
+    src/output_raster.cpp    # the outputs' warped, blended pictures on the CPU
+    src/output_renderer.cpp  # GL: each output's off-screen picture through its warp mesh and blend
+    src/outputs.cpp          # the outputs on the displays, the mouse through the warp, warp mode
     src/overlays.cpp         # Dear ImGui: markers, HUD, tuning panel
     src/platform.cpp         # SDL: window, context, events, mouse, fullscreen
     src/png_file.cpp         # stb_image_write
@@ -40,7 +52,7 @@ if(CURTAIN_WITH_RENDER)
     src/window.cpp           # Window: the three parts sequenced per frame
   )
   target_link_libraries(curtain_render
-    PUBLIC curtain_sim curtain_render_defs curtain_render_image
+    PUBLIC curtain_sim curtain_render_defs curtain_render_image curtain_render_warp
     # libimgui.a before SDL2: its prebuilt SDL backend needs SDL's symbols.
     # Xlib (libx11-dev, as SDL's x11 driver uses it): the window survives the X server's
     # death (platform.cpp, Platform::display_lost).

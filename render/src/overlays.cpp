@@ -317,7 +317,8 @@ void Overlays::draw_panel(const TuningValues& tuning, bool& open, std::vector<Wi
 }
 
 void Overlays::build(const sim::ClothView& view, const HudInfo& hud, const TuningValues& tuning, const Letterbox& box,
-                     const Style& style, OverlayVisibility& visible, std::vector<WindowEvent>& edits) {
+                     const Style& style, OverlayVisibility& visible, std::vector<WindowEvent>& edits,
+                     const std::function<void()>& extra) {
   activate();
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplSDL2_NewFrame();
@@ -334,6 +335,7 @@ void Overlays::build(const sim::ClothView& view, const HudInfo& hud, const Tunin
   } else {
     typed_.clear();  // a value being typed into a panel that was closed is dropped
   }
+  if (extra) extra();
   ImGui::Render();
   has_frame_ = true;
 }
