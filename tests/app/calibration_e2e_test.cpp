@@ -175,7 +175,7 @@ TEST(Calibrate, NinePointsWalkTheGridAndPrintTheLeastSquaresResidual) {
   EXPECT_NE(r.err.find("target 6 of 9: hold one kinectv2 hand still for 1 s at (576, 240) px\n"), std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("target 9 of 9 taken"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("fit from 9 points: residual "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fit from 9 points, residual "), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("four points fit exactly"), std::string::npos) << r.err;
   const auto fitted = printed_transform(r.out);
   ASSERT_TRUE(fitted) << r.out;

@@ -283,12 +283,12 @@ TEST(Cli, BenchRunsEveryVectorTargetThisCpuHasAndRefusesOthers) {
     r = run_process({curtain_bin(), "bench", "--grid", "80x56", "--steps", "2", "--simd", t});
     ASSERT_EQ(r.exit_code, 0) << t << ": " << r.err;
     EXPECT_EQ(r.out.rfind("curtain,80,56,3,2,", 0), 0u) << r.out;
-    EXPECT_NE(r.err.find("simd=" + t + ":"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("simd=" + t + " link_solve=exact:"), std::string::npos) << r.err;
   }
   // The default is the best target; a name this machine lacks is refused, naming the
   // ones it has; an unknown name is a usage error.
   r = run_process({curtain_bin(), "bench", "--grid", "80x56", "--steps", "2"});
-  EXPECT_NE(r.err.find("simd=" + targets.front() + ":"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("simd=" + targets.front() + " link_solve=exact:"), std::string::npos) << r.err;
 #if defined(__aarch64__)
   r = run_process({curtain_bin(), "bench", "--simd", "avx2"});
 #else
