@@ -22,12 +22,14 @@ option(CURTAIN_SIM_ONLY "Build only the sim library and its tests (the 'aarch64'
 option(CURTAIN_FUZZ "Build the libFuzzer targets with clang, ASan and UBSan (the 'fuzz' preset; tools/fuzz)" OFF)
 # The sim's invariant checks (server/sim/include/curtain/sim/assert.hpp): on in Debug and
 # the sanitizer builds, compiled out of every other build. Decided at the first configure.
+# The tsan preset turns them off: its curtain runs the e2e tests, whose bounds on time a
+# sim three times slower would strain; the sanitize stage runs the sim tests with them.
 if(CMAKE_BUILD_TYPE STREQUAL "Debug" OR CURTAIN_SANITIZE OR CURTAIN_TSAN)
   set(curtain_sim_asserts_default ON)
 else()
   set(curtain_sim_asserts_default OFF)
 endif()
-option(CURTAIN_SIM_ASSERTS "Compile the sim's invariant checks in (on for Debug, sanitize, tsan)" ${curtain_sim_asserts_default})
+option(CURTAIN_SIM_ASSERTS "Compile the sim's invariant checks in (on for Debug and sanitize)" ${curtain_sim_asserts_default})
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(CurtainTargets)
