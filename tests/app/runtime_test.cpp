@@ -432,6 +432,33 @@ TEST(Runtime, DroppedTimeIsLoggedWithItsReasonAndRateLimited) {
   EXPECT_NE(said.find("dropped 0.050 s of sim time in 1 frame (0.510 s in all"), std::string::npos) << said;
 }
 
+// Requests keep the order they arrived in across a frame that drops time: the one drained
+// after the drop maps to sim time by the larger dropped total, which must not put it
+// before an earlier one still waiting for its boundary and so be undone by it.
+TEST(Runtime, RequestsKeepTheirOrderAcrossAFrameThatDropsTime) {
+  util::Logger log(util::LogLevel::error);
+  Runtime rt(config_with({"sim.timestep_ms=10", "sim.max_substeps=5", "osc.ports=[]"}), log, RuntimeHooks{});
+  const input::Sender loopback{0x7f000001, 50000, 12345};
+  const auto set_iterations = [&](int k, std::int64_t arrived_ns) {
+    const input::Bytes b = input::OscMessage("/curtain/set").string("sim.iterations").int32(k).bytes();
+    rt.handoff().decode(b.data(), b.size(), loopback, arrived_ns);
+  };
+  // A frame as the live loop runs it: the clock deals the substeps, then they run.
+  const auto frame = [&](std::int64_t elapsed_ns) {
+    const int due = rt.advance(elapsed_ns);
+    for (int i = 0; i < due; ++i) rt.substep();
+    return due;
+  };
+  frame(10 * kMs);
+  const std::int64_t boundary = rt.sim().time_ns();
+  set_iterations(4, boundary + 5 * kMs);   // arrives ahead of the sim, between two boundaries
+  frame(10 * kMs);                         // drained: it waits for the boundary after it
+  set_iterations(5, boundary + 11 * kMs);  // arrives after it
+  EXPECT_EQ(frame(300 * kMs), 5);          // a frame too long: 250 ms dropped before the drain
+  EXPECT_EQ(rt.clock().dropped_ns(), 250 * kMs);
+  EXPECT_EQ(rt.sim().def().step.iterations, 5) << "the request that arrived last is the one that holds";
+}
+
 // A setting checks the images' headers only: a backdrop whose body went bad on disk since
 // the start does not refuse it (nor is it decoded for it, on the frame loop's thread);
 // what the window's loader then finds is logged once.

@@ -143,13 +143,23 @@ void Runtime::substep() {
   received_.clear();
   controls_.clear();
   handoff_.drain(samples_, controls_, &received_);
-  const std::int64_t dropped = mode_ == Mode::live ? clock_.dropped_ns() : 0;
+  // Live, run time maps to sim time by the time dropped so far; a drop between two drains
+  // maps the later arrival back by more, which alone could put it before an earlier one
+  // still waiting for its boundary (a later /curtain/set undone by the one it replaced).
+  // Arrival order is kept instead. A replay's stamps are its recording's, as they are.
+  const bool live = mode_ == Mode::live;
+  const std::int64_t dropped = live ? clock_.dropped_ns() : 0;
+  const auto in_arrival_order = [live](std::int64_t t, std::int64_t& last) {
+    if (!live) return t;
+    last = std::max(last, t);
+    return last;
+  };
   for (auto& s : samples_) {
-    s.time_ns -= dropped;
+    s.time_ns = in_arrival_order(s.time_ns - dropped, last_sample_sim_ns_);
     controller_.push_sample(s);
   }
   for (auto& c : controls_) {
-    c.time_ns -= dropped;
+    c.time_ns = in_arrival_order(c.time_ns - dropped, last_control_sim_ns_);
     controller_.push_control(c);
   }
   latency_.handed(samples_, received_);

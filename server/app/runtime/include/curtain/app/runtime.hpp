@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -149,6 +150,11 @@ class Runtime {
   std::int64_t run_ns_ = 0;             // wall time advanced so far
   std::int64_t next_drop_log_ns_ = 0;   // the drop log's rate limit
   std::int64_t dropped_logged_ns_ = 0;  // dropped time the log has told of
+  // Live: the sim time the last sample and the last control request drained were given.
+  // What arrives later never goes before them, though a drop between the two drains maps
+  // it back by more (Runtime::substep).
+  std::int64_t last_sample_sim_ns_ = std::numeric_limits<std::int64_t>::min();
+  std::int64_t last_control_sim_ns_ = std::numeric_limits<std::int64_t>::min();
   std::uint64_t drops_logged_ = 0;
   void log_dropped(bool at_end = false);
   LatencySummary hud_to_substep_;  // what the HUD shows, read once a second
