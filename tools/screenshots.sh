@@ -12,7 +12,7 @@ screen=(-a -s "-screen 0 1280x720x24 -noreset")
 xvfb-run "${screen[@]}" build/bin/curtain run --set 'osc.ports=[]' --stop-at 4 \
   --screenshot docs/images/curtain-default.png >/dev/null 2>&1
 state=$(mktemp --suffix=.json)
-xvfb-run "${screen[@]}" tests/app/mouse_drag.sh build/bin/curtain "$state" docs/images/curtain-torn-hud.png \
+xvfb-run "${screen[@]}" tests/e2e/mouse_drag.sh build/bin/curtain "$state" docs/images/curtain-torn-hud.png \
   --set 'osc.ports=[]' --set render.hud=true >/dev/null 2>&1
 rm -f "$state"
 xvfb-run "${screen[@]}" build/bin/curtain replay tests/data/sessions/armsup.synapse.pcap --window --stop-at 3 \
@@ -21,7 +21,7 @@ for style in lines shaded textured; do
   config=()
   [[ $style == lines ]] || config=(--config config/textured.toml --set "render.style=$style")
   state=$(mktemp --suffix=.json)
-  xvfb-run "${screen[@]}" tests/app/mouse_drag.sh build/bin/curtain "$state" "docs/images/curtain-style-$style.png" \
+  xvfb-run "${screen[@]}" tests/e2e/mouse_drag.sh build/bin/curtain "$state" "docs/images/curtain-style-$style.png" \
     "${config[@]}" --set 'osc.ports=[]' --set render.markers=false >/dev/null 2>&1
   rm -f "$state"
 done

@@ -2,7 +2,7 @@
 // its README shows it: numbers are JavaScript numbers and the library picks their type tags
 // (node-osc and osc-js send a whole number as 'i', osc.js and osc-min every number as 'f').
 // Usage: node plain_calls.mjs osc|node-osc|osc-js|osc-min PORT
-// Driven by tests/app/osc_clients_test.cpp (NpmClients), which checks what curtain made of them.
+// Driven by tests/e2e/osc_clients_test.cpp (NpmClients), which checks what curtain made of them.
 import dgram from "node:dgram";
 import { createRequire } from "node:module";
 

@@ -4,7 +4,7 @@
 // The overlays follow the pointer by SDL's motion and button events (Overlays::
 // process_event), so the test moves the real pointer (SDL_WarpMouseInWindow: X sends the
 // motion) and pushes the button events with their positions. Dragging, the title bar and
-// typed values are driven by xdotool in tests/app/technician_window_test.cpp.
+// typed values are driven by xdotool in tests/e2e/technician_window_test.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>

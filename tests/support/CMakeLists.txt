@@ -1,6 +1,7 @@
-# Helpers for the tests: a JSON reader and process control with timeouts.
-add_library(curtain_test_support STATIC json.cpp process.cpp)
-target_link_libraries(curtain_test_support PUBLIC curtain_test_root)
+# Helpers for the tests: a JSON reader, process control with timeouts, and the one way the
+# e2e tests start and end a headless curtain run.
+add_library(curtain_test_support STATIC headless_run.cpp json.cpp process.cpp)
+target_link_libraries(curtain_test_support PUBLIC curtain_test_root PRIVATE GTest::gtest)
 target_compile_definitions(curtain_test_support PUBLIC CURTAIN_BIN="$<TARGET_FILE:curtain>"
                            CURTAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CURTAIN_VERSION="${PROJECT_VERSION}")
 curtain_warnings(curtain_test_support)

@@ -43,7 +43,7 @@ Datagram tuio_cursors(const std::vector<std::int32_t>& alive, const std::vector<
 // For test names and messages.
 inline void PrintTo(const BridgeEmulator& e, std::ostream* os) { *os << e.name; }
 
-// Every emulated bridge; tests/input/bridges_test.cpp and tests/app/bridges_e2e_test.cpp
+// Every emulated bridge; tests/input/bridges_test.cpp and tests/e2e/bridges_e2e_test.cpp
 // run each of them.
 const std::vector<BridgeEmulator>& bridge_emulators();
 const BridgeEmulator& bridge_emulator(const std::string& name);

@@ -93,6 +93,11 @@ Hand& Hand::drag(int x0, int y0, int x1, int y1, int frames, int button) {
   return pause(6 * kFrameS).release(button).pause(0.2);
 }
 
+Hand& Hand::focus() {
+  lines_.push_back("windowfocus --sync " + window_);
+  return *this;
+}
+
 Hand& Hand::key_down(const std::string& key) {
   lines_.push_back("keydown " + key);
   return *this;

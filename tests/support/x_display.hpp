@@ -51,6 +51,9 @@ class Hand {
   // Presses at (x0, y0), moves to (x1, y1) in `frames` steps one frame apart, holds a
   // few frames, releases.
   Hand& drag(int x0, int y0, int x1, int y1, int frames = 30, int button = 1);
+  // Gives the window the keyboard and waits until it has it: keys go to the focused
+  // window, which on a loaded machine may not yet be the one just mapped.
+  Hand& focus();
   Hand& key_down(const std::string& key);
   Hand& key_up(const std::string& key);
   // Keys one by one, `gap_s` apart ("ctrl+a", "1", "Return").

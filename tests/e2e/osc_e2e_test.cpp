@@ -15,6 +15,7 @@
 
 #include "curtain/input/osc_encode.hpp"
 #include "curtain/pcap/pcap_file.hpp"
+#include "tests/support/headless_run.hpp"
 #include "tests/support/json.hpp"
 #include "tests/support/process.hpp"
 
@@ -31,9 +32,11 @@ struct Ports {
   int synapse = free_udp_port();
   int osceleton = free_udp_port();
   int tuio = free_udp_port();
-  std::string list() const {
-    return "osc.ports=[" + std::to_string(synapse) + "," + std::to_string(osceleton) + "," + std::to_string(tuio) + "]";
+  // osc.ports's value, and the --set that gives it.
+  std::string value() const {
+    return "[" + std::to_string(synapse) + "," + std::to_string(osceleton) + "," + std::to_string(tuio) + "]";
   }
+  std::string list() const { return "osc.ports=" + value(); }
   int for_dialect(const std::string& d) const { return d == "osceleton" ? osceleton : d == "tuio" ? tuio : synapse; }
 };
 
@@ -41,29 +44,8 @@ std::string unique(const std::string& name) { return unique_path("e2e", name); }
 
 // Starts curtain headless until sim time `stop_at`, with extra --set values.
 std::unique_ptr<Background> start_curtain(const Ports& ports, double stop_at, const std::string& state,
-                                          std::vector<std::string> sets, const std::string& record = "") {
-  std::vector<std::string> argv = {
-      curtain_bin(), "run",   "--headless",     "--stop-at", std::to_string(stop_at),     "--state-out", state, "--set",
-      ports.list(),  "--set", "log.status_s=0", "--set",     "osc.synapse_keepalive=\"\""};
-  for (const auto& s : sets) {
-    argv.push_back("--set");
-    argv.push_back(s);
-  }
-  if (!record.empty()) {
-    argv.push_back("--record");
-    argv.push_back(record);
-  }
-  auto p = std::make_unique<Background>(argv);
-  // The sockets are bound before this line (an event, not a fixed sleep: a loaded machine
-  // or a sanitizer build only makes it later).
-  EXPECT_TRUE(p->wait_for_stderr("curtain running: ")) << "curtain did not start";
-  return p;
-}
-
-Json finish(Background& curtain, const std::string& state) {
-  const ProcessResult r = curtain.wait(60s);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return Json::parse(read_file(state));
+                                          const std::vector<std::string>& sets, const std::string& record = "") {
+  return start_headless(headless_run_args(ports.value(), state, {"--stop-at", std::to_string(stop_at)}, sets, record));
 }
 
 ProcessResult run_bridge(const std::string& dialect, int port, std::vector<std::string> extra) {
@@ -78,7 +60,7 @@ double baseline_displacement() {
     Ports ports;
     const std::string state = unique("baseline.json");
     auto c = start_curtain(ports, 3.0, state, {});
-    value = finish(*c, state)["mean_displacement"].number();
+    value = state_at_end(*c, state)["mean_displacement"].number();
   }
   return value;
 }
@@ -97,7 +79,7 @@ TEST_P(Bridges, HandSweepMovesAndTearsTheCurtain) {
   auto c = start_curtain(ports, 3.5, state, {"tear.distance=30"});
   const ProcessResult b = run_bridge(dialect, ports.for_dialect(dialect), {"--duration", "2.5", "--speed", "3"});
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  const Json s = finish(*c, state);
+  const Json s = state_at_end(*c, state);
   EXPECT_GT(s["mean_displacement"].number(), baseline_displacement() + 20.0);
   EXPECT_GT(s["links_torn"].number(), 0) << "a fast sweep tears";
   const std::string key = dialect == "kinectv2" ? "kinectv2" : dialect;
@@ -178,7 +160,7 @@ TEST(Keepalive, ATargetChangedLiveTakesEffectWhileRecording) {
                 .exit_code,
             0);
   bridge.join();
-  const Json s = finish(*c, state);
+  const Json s = state_at_end(*c, state);
   std::this_thread::sleep_for(200ms);
   dump_a.stop(SIGTERM);
   dump_b.stop(SIGTERM);
@@ -289,7 +271,7 @@ TEST(Record, LiveRunFedByLibloReplaysToTheSameHash) {
   run_bridge("osceleton", ports.osceleton, {"--duration", "1.5", "--speed", "2"});
   run_bridge("tuio", ports.tuio, {"--duration", "1.0", "--speed", "3"});
   run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), "/curtain/gravity", "i", "0"});
-  const Json live = finish(*c, state);
+  const Json live = state_at_end(*c, state);
   ASSERT_EQ(live["dropped_time_s"].number(), 0.0) << "the guarantee holds only when no time was dropped";
   // No --set osc.ports: the recording's marker says which (random) ports the run
   // listened on, and the replay listens on those.
@@ -330,7 +312,7 @@ TEST(Quality, LevelChangesReplayToTheSameHash) {
   run_bridge("tuio", ports.tuio, {"--duration", "0.8", "--speed", "3"});
   run_process({"oscsend", "127.0.0.1", std::to_string(ports.synapse), "/curtain/quality", "i", "1"});
   run_bridge("tuio", ports.tuio, {"--duration", "0.5", "--speed", "3"});
-  const Json live = finish(*c, state);
+  const Json live = state_at_end(*c, state);
   ASSERT_EQ(live["dropped_time_s"].number(), 0.0) << "the guarantee holds only when no time was dropped";
   EXPECT_GE(live["quality.changes"].number(), 2);
   EXPECT_GT(live["quality.seconds_at_level"][2].number(), 0.0) << "the forced level ran";
@@ -393,7 +375,7 @@ TEST(Record, ARestartRotatesTheEarlierRecordingInsteadOfOverwritingIt) {
   const std::string pcap = unique("visit.pcap"), state = unique("visit.json");
   auto first = start_curtain(ports, 1.5, state, {}, pcap);
   run_bridge("tuio", ports.tuio, {"--duration", "0.6"});
-  finish(*first, state);
+  state_at_end(*first, state);
   const std::string recorded = read_file(pcap);
   ASSERT_GT(records_in(pcap), 10u);
   auto second = start_curtain(ports, 0.5, state, {}, pcap);
@@ -430,7 +412,7 @@ TEST(Record, ALongRunRotatesBySizeAndEveryFileReplaysOnItsOwn) {
   auto c = start_curtain(ports, 3.2, state, {"record.rotate_mb=1", "record.keep=50"}, pcap);
   const std::vector<std::uint8_t> bulk = input::OscMessage("/bulk").string(std::string(1200, 'b')).bytes();
   send_paced(ports.tuio, bulk, 1800, 640);
-  const Json live = finish(*c, state);
+  const Json live = state_at_end(*c, state);
   std::uint64_t records = 0, markers = 0;
   int files = 0;
   for (int i = 0; i < 50; ++i) {
@@ -454,7 +436,7 @@ TEST(Record, ALongRunRotatesByAge) {
   const std::string pcap = unique("daily.pcap"), state = unique("daily.json");
   auto c = start_curtain(ports, 3.2, state, {"record.rotate_s=1", "record.rotate_mb=0", "record.keep=100"}, pcap);
   run_bridge("tuio", ports.tuio, {"--duration", "1.5"});
-  const Json live = finish(*c, state);
+  const Json live = state_at_end(*c, state);
   int files = 0;
   std::uint64_t records = 0, markers = 0;
   while (!read_file(app_rotated(pcap, files)).empty()) records += records_in(app_rotated(pcap, files++), &markers);
@@ -615,7 +597,7 @@ TEST(Capture, TcpdumpCaptureMatchesTheCurtainRecording) {
   auto c = start_curtain(ports, 3.0, state, {}, ours);
   run_bridge("osceleton", ports.osceleton, {"--duration", "1.5", "--speed", "2"});
   run_bridge("kinectv2", ports.synapse, {"--duration", "0.5"});
-  finish(*c, state);
+  state_at_end(*c, state);
   auto payloads = [](const std::string& path) {
     std::vector<std::pair<std::uint16_t, std::vector<std::uint8_t>>> out;
     pcap::PcapReader reader;

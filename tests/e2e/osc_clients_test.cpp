@@ -21,6 +21,7 @@
 
 #include "curtain/pcap/pcap_file.hpp"
 #include "tests/support/bridge_emulators.hpp"
+#include "tests/support/headless_run.hpp"
 #include "tests/support/json.hpp"
 #include "tests/support/process.hpp"
 
@@ -43,24 +44,16 @@ std::size_t count(const std::string& text, const std::string& what) {
 }
 
 // curtain run, headless, at the default log level, until the test stops it. A stalled
-// frame (TSan on a loaded machine) catches up rather than dropping time: a request drained
-// after a drop is stamped earlier than one drained before it, so the last message's log
-// line would no longer say that every earlier one has taken effect.
+// frame (TSan on a loaded machine) catches up rather than dropping time, so every message
+// takes effect in the sim time its arrival says.
 std::unique_ptr<Background> start_curtain(int port, const std::string& state) {
-  auto p = std::make_unique<Background>(
-      std::vector<std::string>{curtain_bin(), "run", "--headless", "--stop-at", "120", "--state-out", state, "--set",
-                               "osc.ports=[" + std::to_string(port) + "]", "--set", "log.status_s=0", "--set",
-                               "osc.synapse_keepalive=\"\"", "--set", "sim.max_substeps=1000"});
-  EXPECT_TRUE(p->wait_for_stderr("curtain running: ")) << "curtain did not start";
-  return p;
+  return start_headless(headless_run_args(port_list(port), state, {"--stop-at", "120"}, {"sim.max_substeps=1000"}));
 }
 
 // Waits for the client's last message to take effect, then stops curtain.
 Json finish(Background& curtain, const std::string& state, ProcessResult& r) {
   EXPECT_TRUE(curtain.wait_for_stderr(kDone, 30s)) << "the client's last message never arrived";
-  r = curtain.stop(SIGTERM, 60s);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return Json::parse(read_file(state));
+  return state_after_sigterm(curtain, state, &r);
 }
 
 ProcessResult oscsend(int port, std::vector<std::string> args) {

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "curtain/pcap/pcap_file.hpp"
+#include "tests/support/headless_run.hpp"
 #include "tests/support/json.hpp"
 #include "tests/support/process.hpp"
 
@@ -129,25 +130,8 @@ class UdpSocket {
 std::string unique(const std::string& name) { return unique_path("hostile", name); }
 
 std::vector<std::string> run_args(int port, const std::string& state, double duration_s,
-                                  std::vector<std::string> sets) {
-  std::vector<std::string> argv = {curtain_bin(),
-                                   "run",
-                                   "--headless",
-                                   "--duration",
-                                   std::to_string(duration_s),
-                                   "--state-out",
-                                   state,
-                                   "--set",
-                                   "osc.ports=[" + std::to_string(port) + "]",
-                                   "--set",
-                                   "log.status_s=0",
-                                   "--set",
-                                   "osc.synapse_keepalive=\"\""};
-  for (auto& s : sets) {
-    argv.push_back("--set");
-    argv.push_back(std::move(s));
-  }
-  return argv;
+                                  const std::vector<std::string>& sets) {
+  return headless_run_args(port_list(port), state, {"--duration", std::to_string(duration_s)}, sets);
 }
 
 // Asks for the status until curtain answers: the server is up (or still up).
@@ -158,13 +142,6 @@ bool answers_status(UdpSocket& s, int port, std::chrono::milliseconds within = 2
     if (auto reply = s.receive(200ms)) return true;
   }
   return false;
-}
-
-Json finish(Background& curtain, const std::string& state, std::string* err = nullptr) {
-  const ProcessResult r = curtain.wait(60s);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  if (err) *err = r.err;
-  return Json::parse(read_file(state));
 }
 
 // The state curtain puts in its status reply (the reply's last argument), or nothing if
@@ -305,7 +282,7 @@ TEST(HostileDatagrams, DatagramsTheKernelDroppedAreCounted) {
   for (int i = 0; i < kSent; ++i) s.send_to(port, datagram);
   ASSERT_EQ(kill(curtain.pid(), SIGCONT), 0);
   ASSERT_TRUE(answers_status(s, port, 10s));
-  const Json j = finish(curtain, state);
+  const Json j = state_at_end(curtain, state);
   EXPECT_GT(j["osc.kernel_dropped"].number(), 0);
   EXPECT_LT(j["osc.kernel_dropped"].number(), kSent);
   // Exactly accounted: every datagram sent was decoded or counted as dropped by the kernel.
@@ -324,7 +301,7 @@ TEST(Amplification, StatusRepliesAreRateLimitedAndTheRestCounted) {
   s.drain(100ms);
   for (int i = 0; i < 200; ++i) s.send_to(port, message("/curtain/status"));
   const std::size_t replies = s.drain(500ms).size();
-  const Json j = finish(curtain, state);
+  const Json j = state_at_end(curtain, state);
   EXPECT_GE(replies, 5u);
   EXPECT_LE(replies, 20u) << "a 20-byte request must not buy more than the rate's worth of 1.2 kB replies";
   EXPECT_GE(j["control.replies_dropped"].number(), 180);
@@ -345,7 +322,7 @@ TEST(Amplification, RepliesAtANamedPortAreRateLimitedLikeEveryReply) {
   for (int i = 0; i < 200; ++i) s.send_to(port, request);
   const std::size_t replies = listener.drain(500ms).size();
   EXPECT_EQ(s.drain(0ms).size(), 0u) << "a reply went to the request's source port, not the one it named";
-  const Json j = finish(curtain, state);
+  const Json j = state_at_end(curtain, state);
   EXPECT_GE(replies, 5u);
   EXPECT_LE(replies, 20u) << "naming a port must not buy more replies than the rate";
   EXPECT_GE(j["control.replies_dropped"].number(), 180);
@@ -361,7 +338,7 @@ TEST(Amplification, ASenderOutsideControlAllowGetsNoReplyAtTheNamedPort) {
   const Bytes request = message("/curtain/status", {static_cast<std::int32_t>(listener.port())});
   for (int i = 0; i < 3; ++i) s.send_to(port, request);
   EXPECT_EQ(listener.drain(300ms).size(), 0u);
-  const Json j = finish(curtain, state);
+  const Json j = state_at_end(curtain, state);
   EXPECT_EQ(j["osc.rejected"].number(), 3);
   EXPECT_EQ(j["control.replies"].number(), 0);
 }
@@ -436,7 +413,7 @@ TEST(Amplification, EverySocketIncludingTheSenderIsBoundToLoopback) {
   // bound to 0.0.0.0 by the kernel.
   ASSERT_TRUE(target.receive(5000ms)) << "no keep-alive";
   const std::vector<std::string> addresses = local_addresses_of(curtain.pid());
-  finish(curtain, state);
+  state_at_end(curtain, state);
   ASSERT_GE(addresses.size(), 2u) << "the listener and the sending socket";
   for (const auto& a : addresses) EXPECT_EQ(a, "0100007F") << "a socket bound beyond loopback";
 }

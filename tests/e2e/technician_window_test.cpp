@@ -160,7 +160,8 @@ TEST_F(TechnicianWindow, ATypedValueAppliesOnceOnEnter) {
   const std::string window = start({"render.panel=true"});
   ASSERT_FALSE(window.empty());
   const ProcessResult typing = Hand(window)
-                                   .pause(0.4)
+                                   .focus()
+                                   .pause(1.0)
                                    .move(380, 90)
                                    .pause(0.1)
                                    .key_down("ctrl")
@@ -175,7 +176,7 @@ TEST_F(TechnicianWindow, ATypedValueAppliesOnceOnEnter) {
                                    .perform(display_);
   ASSERT_EQ(typing.exit_code, 0) << typing.err;
   EXPECT_FALSE(curtain_->wait_for_stderr("panel:", 500ms)) << "a value being typed was applied";
-  const ProcessResult enter = Hand(window).keys({"Return"}).pause(0.2).perform(display_);
+  const ProcessResult enter = Hand(window).focus().keys({"Return"}).pause(0.2).perform(display_);
   ASSERT_EQ(enter.exit_code, 0) << enter.err;
   EXPECT_TRUE(curtain_->wait_for_stderr("panel: pointer.tear_radius: 8.0 -> 12.0", 5s));
   const ProcessResult r = stop();
