@@ -10,6 +10,7 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 #include <toml++/toml.h>
 
@@ -626,10 +627,14 @@ bool comment_out_key(std::string& text, const KeyPath& key, const std::string& n
   if (!lines) return !cannot;
   std::size_t end = map.line_end(lines->last);
   if (end > map.line_start(lines->last) && text[end - 1] == '\r') --end;
-  if (!note.empty()) text.insert(end, "  # " + comment_text(note));
+  // Every place is found before the text changes: the map reads the text as it was.
+  std::vector<std::size_t> marks;  // where each line's "# " goes, last line first
   for (std::size_t line = lines->last; line >= lines->first; --line) {
-    text.insert(map.line_start(line) + indent_of(map, line).size(), "# ");
+    marks.push_back(map.line_start(line) + indent_of(map, line).size());
   }
+  // From the end backwards, so no insertion moves a place still to come.
+  if (!note.empty()) text.insert(end, "  # " + comment_text(note));
+  for (const std::size_t at : marks) text.insert(at, "# ");
   done = true;
   return true;
 }
