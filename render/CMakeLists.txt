@@ -36,6 +36,7 @@ if(CURTAIN_WITH_RENDER)
   # <GL/glcorearb.h> (libgl-dev) provides the types.
   add_library(curtain_render STATIC
     src/cloth_mesh.cpp       # ClothView → triangles with shade (shaded, textured)
+    src/gl_program.cpp       # GL: a program from two shaders
     src/cloth_renderer.cpp   # GL: the VBO of live links or triangles, shaders, textures
     src/framing.cpp          # the letterbox, shared by GL, CPU and mouse
     src/gl_api.cpp           # GL entry points

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "gl_program.hpp"
 #include "link_segments.hpp"
 
 namespace curtain::render {
@@ -65,51 +66,16 @@ void main() {
 }
 )";
 
-GLuint compile(const GlApi& gl, GLenum stage, const char* source, std::string& error) {
-  const GLuint shader = gl.CreateShader(stage);
-  gl.ShaderSource(shader, 1, &source, nullptr);
-  gl.CompileShader(shader);
-  GLint ok = GL_FALSE;
-  gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (ok == GL_TRUE) return shader;
-  char log[1024] = {};
-  gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
-  error = std::string(stage == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader: " + log;
-  gl.DeleteShader(shader);
-  return 0;
-}
-
 float channel(std::uint8_t value) { return static_cast<float>(value) / 255.0f; }
 
-// Compiles and links one program into `program` (which the caller deletes, also on
-// failure). The attributes are bound to their fixed locations.
+// Compiles and links one program into `program` (0 on failure), the attributes bound to
+// their fixed locations.
 bool build_program(const GlApi& gl, const char* vertex_source, const char* fragment_source, GLuint& program,
                    std::string& error) {
-  const GLuint vertex = compile(gl, GL_VERTEX_SHADER, vertex_source, error);
-  if (vertex == 0) return false;
-  const GLuint fragment = compile(gl, GL_FRAGMENT_SHADER, fragment_source, error);
-  if (fragment == 0) {
-    gl.DeleteShader(vertex);
-    return false;
-  }
-  program = gl.CreateProgram();
-  gl.AttachShader(program, vertex);
-  gl.AttachShader(program, fragment);
-  gl.BindAttribLocation(program, kPositionAttribute, "world_position");
-  gl.BindAttribLocation(program, kUvAttribute, "uv");
-  gl.BindAttribLocation(program, kShadeAttribute, "shade");
-  gl.LinkProgram(program);
-  gl.DeleteShader(vertex);  // flagged now, freed with the program
-  gl.DeleteShader(fragment);
-  GLint linked = GL_FALSE;
-  gl.GetProgramiv(program, GL_LINK_STATUS, &linked);
-  if (linked != GL_TRUE) {
-    char log[1024] = {};
-    gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
-    error = std::string("shader link: ") + log;
-    return false;
-  }
-  return true;
+  program = link_program(gl, vertex_source, fragment_source,
+                         {{kPositionAttribute, "world_position"}, {kUvAttribute, "uv"}, {kShadeAttribute, "shade"}}, "",
+                         error);
+  return program != 0;
 }
 
 // x, y, u, v, shade per vertex, as cloth_mesh.hpp lays them out.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "gl_program.hpp"
+
 namespace curtain::render {
 namespace {
 
@@ -79,43 +81,8 @@ out vec4 fragment_colour;
 void main() { fragment_colour = colour; }
 )";
 
-GLuint compile(const GlApi& gl, GLenum stage, const char* source, std::string& error) {
-  const GLuint shader = gl.CreateShader(stage);
-  gl.ShaderSource(shader, 1, &source, nullptr);
-  gl.CompileShader(shader);
-  GLint ok = GL_FALSE;
-  gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (ok == GL_TRUE) return shader;
-  char log[1024] = {};
-  gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
-  error = std::string("output shader: ") + log;
-  gl.DeleteShader(shader);
-  return 0;
-}
-
 GLuint link(const GlApi& gl, const char* vertex_source, const char* fragment_source, std::string& error) {
-  const GLuint vertex = compile(gl, GL_VERTEX_SHADER, vertex_source, error);
-  const GLuint fragment = vertex != 0 ? compile(gl, GL_FRAGMENT_SHADER, fragment_source, error) : 0;
-  if (fragment == 0) {
-    if (vertex != 0) gl.DeleteShader(vertex);
-    return 0;
-  }
-  const GLuint program = gl.CreateProgram();
-  gl.AttachShader(program, vertex);
-  gl.AttachShader(program, fragment);
-  gl.BindAttribLocation(program, kPosition, "position");
-  gl.BindAttribLocation(program, kUv, "uv");
-  gl.LinkProgram(program);
-  gl.DeleteShader(vertex);
-  gl.DeleteShader(fragment);
-  GLint linked = GL_FALSE;
-  gl.GetProgramiv(program, GL_LINK_STATUS, &linked);
-  if (linked == GL_TRUE) return program;
-  char log[1024] = {};
-  gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
-  error = std::string("output shader link: ") + log;
-  gl.DeleteProgram(program);
-  return 0;
+  return link_program(gl, vertex_source, fragment_source, {{kPosition, "position"}, {kUv, "uv"}}, "output ", error);
 }
 
 float f(double v) { return static_cast<float>(v); }

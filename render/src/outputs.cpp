@@ -8,25 +8,12 @@
 #include <cstring>
 
 #include "input_overlay_draw.hpp"
+#include "platform.hpp"
 
 namespace curtain::render {
 namespace {
 
 constexpr float kGrabReachPx = 16.0f;  // a press this near a handle takes it
-
-std::string display_list() {
-  const int count = SDL_GetNumVideoDisplays();
-  if (count <= 0) return std::string("none (") + SDL_GetError() + ")";
-  std::string list;
-  for (int i = 0; i < count; ++i) {
-    SDL_Rect b{};
-    SDL_GetDisplayBounds(i, &b);
-    const char* name = SDL_GetDisplayName(i);
-    list += (list.empty() ? "" : "; ") + std::to_string(i) + " \"" + (name != nullptr ? name : "?") + "\" " +
-            std::to_string(b.w) + "x" + std::to_string(b.h) + " at " + std::to_string(b.x) + "," + std::to_string(b.y);
-  }
-  return list;
-}
 
 std::optional<int> find_display(const OutputDef& def) {
   const int count = SDL_GetNumVideoDisplays();
@@ -63,7 +50,7 @@ bool place_outputs(const std::vector<OutputDef>& outputs, std::vector<SDL_Rect>&
     SDL_Rect bounds{};
     if (!display || SDL_GetDisplayBounds(*display, &bounds) != 0) {
       error = key + " = " + (def.display_name.empty() ? std::to_string(def.display) : "\"" + def.display_name + "\"") +
-              " is not a display here; the displays are: " + display_list();
+              " is not a display here; the displays are: " + list_displays();
       return false;
     }
     SDL_Rect r = bounds;

@@ -66,7 +66,8 @@ void skip_unreachable_wayland() {
   if (!others.empty()) SDL_SetHint(SDL_HINT_VIDEODRIVER, others.c_str());
 }
 
-// "0 \"Virtual-1\" 1280x800 at 0,0; 1 ..." for every display SDL knows.
+}  // namespace
+
 std::string list_displays() {
   const int count = SDL_GetNumVideoDisplays();
   if (count <= 0) return std::string("none (") + SDL_GetError() + ")";
@@ -81,8 +82,6 @@ std::string list_displays() {
   }
   return list;
 }
-
-}  // namespace
 
 bool Platform::display_bounds(int display, SDL_Rect& bounds, std::string& error) {
   const int count = SDL_GetNumVideoDisplays();

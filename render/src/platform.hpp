@@ -68,6 +68,10 @@ class MouseGesture {
   int x_ = 0, y_ = 0;                    // last known position, window points
 };
 
+// "0 \"Virtual-1\" 1280x800 at 0,0; 1 ..." for every display SDL knows, for the log
+// lines that name a display that is not there.
+std::string list_displays();
+
 class Platform {
  public:
   // Initialises SDL video, creates the window on `def.display` and a GL 3.3 core context
