@@ -93,6 +93,11 @@ input::OscCounters InputHandoff::counters() const {
   return c;
 }
 
+std::uint64_t InputHandoff::samples_queued() const {
+  std::lock_guard lock(decode_mutex_);
+  return samples_queued_;
+}
+
 input::SourceCounters InputHandoff::source_counters() const {
   std::lock_guard lock(decode_mutex_);
   return input_.source_counters();

@@ -51,9 +51,16 @@ class InputHandoff final : public input::SourceSink, public input::ControlSink {
   input::Dialect dialect_of_slot(std::uint32_t slot) const;
   std::vector<std::string> synapse_joints_in_use() const;
   std::uint64_t events_dropped() const { return events_dropped_.load(); }
+  // Samples the decoder queued for the sim (positions, held repeats, ends; not the
+  // mouse's): each is then applied, ended or rejected at its boundary (sim::SimCounters).
+  std::uint64_t samples_queued() const;
 
   // SourceSink / ControlSink: called by the decoder, under the decode lock.
-  bool sample(const sim::PointerSample& s) override { return samples_.push(Queued{s, received_ns_}); }
+  bool sample(const sim::PointerSample& s) override {
+    if (!samples_.push(Queued{s, received_ns_})) return false;
+    ++samples_queued_;
+    return true;
+  }
   void source_event(const input::SourceEvent& e) override;
   void control(const input::ControlRequest& r) override;
   void control_rejected(const input::ControlRequest& r) override;
@@ -86,8 +93,9 @@ class InputHandoff final : public input::SourceSink, public input::ControlSink {
   std::atomic<std::uint64_t> controls_dropped_{0};
   std::atomic<std::uint64_t> events_dropped_{0};
   std::atomic<std::uint64_t> mouse_dropped_{0};
-  Rejections rejections_;  // under decode_mutex_
-  RefusalLog refusals_;    // under decode_mutex_
+  std::uint64_t samples_queued_ = 0;  // under decode_mutex_
+  Rejections rejections_;             // under decode_mutex_
+  RefusalLog refusals_;               // under decode_mutex_
 };
 
 }  // namespace curtain::app
