@@ -1,6 +1,5 @@
 #include "week_soak.hpp"
 
-#include <sys/stat.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -47,8 +46,7 @@ long proc_status_kib(const char* field) {
 // size. Each edition changes the idle reset and the influence radius; `broken` writes a
 // value of the wrong type, which a reload refuses.
 std::string config_text(std::int64_t edition, bool broken, int keep) {
-  const std::int64_t day = edition;
-  const int radius = 12 + static_cast<int>(day % 3) * 3;
+  const int radius = 12 + static_cast<int>(edition % 3) * 3;
   return util::format_text(
       "# curtain, the week soak: edition %lld\n"
       "[reset]\nidle_s = %d\ntorn_fraction = 0.2\n"
@@ -56,7 +54,7 @@ std::string config_text(std::int64_t edition, bool broken, int keep) {
       "[pointer]\ninfluence_radius = %s\n"
       "[mapping.tuio]\naction = \"tear\"\n"
       "[mapping.kinectv2]\naction = \"tear\"\n",
-      static_cast<long long>(edition), day % 2 == 0 ? 60 : 90, keep,
+      static_cast<long long>(edition), edition % 2 == 0 ? 60 : 90, keep,
       broken ? "\"wide\"" : std::to_string(radius).c_str());
 }
 
@@ -117,14 +115,15 @@ class Soak final : public app::PacketSink {
       : options_(options),
         log_(log),
         config_path_(std::move(config_path)),
+        recording_(log),
+        watch_(config_path_, config.config.tuned_path),
+        // A config change reaches the recording as `curtain run` posts it to its network thread.
         runtime_(config, log,
                  app::RuntimeHooks{{},
                                    [this](const config::Config& c) { recording_.set_limits(limits_of(c)); },
                                    {},
                                    [this](const std::string& path) { watch_.written(path); }},
-                 config_path_, app::Runtime::Mode::live),
-        recording_(log),
-        watch_(config_path_, config.config.tuned_path) {}
+                 config_path_, app::Runtime::Mode::live) {}
 
   bool start(const std::vector<std::string>& sessions, std::string& error);
   void run(SoakReport& report);
@@ -150,9 +149,9 @@ class Soak final : public app::PacketSink {
   const SoakOptions& options_;
   util::Logger& log_;
   std::string config_path_;
-  app::Runtime runtime_;
   app::Recording recording_;
   app::ConfigWatch watch_;
+  app::Runtime runtime_;
   std::vector<std::unique_ptr<app::RecordedPackets>> sessions_;
   std::vector<Visit> visits_;
   std::size_t next_visit_ = 0;
@@ -366,6 +365,7 @@ std::vector<std::pair<std::string, std::int64_t>> totals(const app::Runtime& run
 
 struct OnDisk {
   std::uint64_t files = 0, bytes = 0, largest = 0;
+  std::vector<std::string> paths;
 };
 
 OnDisk recordings_in(const std::string& dir) {
@@ -378,8 +378,26 @@ OnDisk recordings_in(const std::string& dir) {
     ++d.files;
     d.bytes += size;
     d.largest = std::max(d.largest, size);
+    d.paths.push_back(entry.path().string());
   }
   return d;
+}
+
+// Each file left replays on its own: it opens as `curtain replay` opens it, starts with
+// curtain's origin marker and is whole. Returns the datagrams in those that do. (Replay's
+// own notes, such as a night's silence shortened to replay.max_gap_s, are not the run's.)
+std::uint64_t replayable_in(const OnDisk& disk, const config::Config& config, std::uint64_t& files_ok) {
+  util::Logger log(util::LogLevel::error);
+  std::uint64_t datagrams = 0;
+  files_ok = 0;
+  for (const std::string& path : disk.paths) {
+    std::string error;
+    const auto file = app::RecordedPackets::open(path, config, log, error);
+    if (!file || !file->has_origin_marker() || !file->warning().empty() || file->skips().truncated) continue;
+    ++files_ok;
+    datagrams += file->replayable();
+  }
+  return datagrams;
 }
 
 }  // namespace
@@ -452,6 +470,7 @@ void Soak::report_into(SoakReport& r) const {
   r.files_on_disk = disk.files;
   r.bytes_on_disk = disk.bytes;
   r.largest_file = disk.largest;
+  r.recorded_on_disk = replayable_in(disk, c, r.files_replayable);
 }
 
 namespace {
@@ -570,6 +589,9 @@ std::vector<std::string> broken_promises(const SoakReport& r, long rss_slack_kib
                " + " + std::to_string(rss_slack_kib) + " KiB at " + std::to_string(r.samples[base].sim_ns / kSecondNs) +
                " s");
   }
+  expect(r.files_replayable == r.files_on_disk && r.recorded_on_disk <= r.datagrams_sent,
+         n(r.files_replayable) + " of " + n(r.files_on_disk) + " recordings replay on their own (marker, whole), " +
+             n(r.recorded_on_disk) + " datagrams in them of " + n(r.datagrams_sent) + " sent");
   expect(r.log_errors == 0, std::to_string(r.log_errors) + " errors in the log");
   return out;
 }
@@ -585,20 +607,22 @@ std::string describe(const SoakReport& r) {
       static_cast<unsigned long long>(r.tears), static_cast<long long>(r.auto_resets),
       static_cast<unsigned long long>(r.reloads), static_cast<unsigned long long>(r.reloads_refused));
   const std::size_t base = memory_baseline(r);
-  out += util::format_text("memory: RSS %ld KiB at %.0f h, %ld KiB at the end, peak (VmHWM) %ld KiB; each day:",
-                           r.samples.empty() ? 0L : r.samples[base].rss_kib,
-                           r.samples.empty() ? 0.0 : static_cast<double>(r.samples[base].sim_ns) / 3.6e12,
-                           r.rss_final_kib, r.rss_peak_kib);
+  out += util::format_text(
+      "memory: RSS %ld KiB at %.0f h, %ld KiB at the end, peak (VmHWM) %ld KiB; at the start, each day's end and the "
+      "end:",
+      r.samples.empty() ? 0L : r.samples[base].rss_kib,
+      r.samples.empty() ? 0.0 : static_cast<double>(r.samples[base].sim_ns) / 3.6e12, r.rss_final_kib, r.rss_peak_kib);
   for (const Sample& s : r.samples) {
     if (s.sim_ns % kDayNs == 0 || &s == &r.samples.back()) out += " " + std::to_string(s.rss_kib);
   }
   out += util::format_text(
       "\nrecordings: %llu files, %llu bytes on disk (record.keep %d x rotate_mb %.0f MB = %llu), largest %llu; %d "
-      "files started\n",
+      "files started; %llu of the files left replay on their own, %llu datagrams\n",
       static_cast<unsigned long long>(r.files_on_disk), static_cast<unsigned long long>(r.bytes_on_disk), r.keep,
       static_cast<double>(r.rotate_bytes) * 1e-6,
       static_cast<unsigned long long>(static_cast<std::uint64_t>(r.keep) * r.rotate_bytes),
-      static_cast<unsigned long long>(r.largest_file), r.files_started);
+      static_cast<unsigned long long>(r.largest_file), r.files_started,
+      static_cast<unsigned long long>(r.files_replayable), static_cast<unsigned long long>(r.recorded_on_disk));
   out += "counters:";
   for (const Counter& c : r.counters) out += " " + c.name + " " + std::to_string(c.value) + ";";
   out += util::format_text("\nlog: %d warnings, %d errors\n", r.log_warnings, r.log_errors);

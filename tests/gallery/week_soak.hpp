@@ -32,8 +32,8 @@ struct SoakOptions {
 };
 
 // The schedule of one simulated day: closed until 10:00 and from 18:00, the config file
-// rewritten at 09:00 (every fourth day first with an error, fixed at 09:30), visitors
-// in between.
+// rewritten at 09:00 (on day one and every fourth day after it first with an error, fixed
+// at 09:30), visitors in between.
 constexpr std::int64_t kReloadAtNs = 9 * kHourNs;
 constexpr std::int64_t kFixedAtNs = kReloadAtNs + kHourNs / 2;
 constexpr std::int64_t kOpenNs = 10 * kHourNs;
@@ -81,6 +81,8 @@ struct SoakReport {
   std::uint64_t records = 0, not_recorded = 0;
   int files_started = 0;
   std::uint64_t files_on_disk = 0, bytes_on_disk = 0, largest_file = 0;
+  std::uint64_t files_replayable = 0;  // of those, the ones `curtain replay` reads whole, marker first
+  std::uint64_t recorded_on_disk = 0;  // the datagrams in them
   // The log (info and above): warnings and errors, and the first of them.
   int log_warnings = 0, log_errors = 0;
   std::vector<std::string> first_problems;
