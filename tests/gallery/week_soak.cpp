@@ -271,6 +271,7 @@ void Soak::frame() {
   const int due = runtime_.advance(now_ - last_frame_);
   last_frame_ = now_;
   runtime_.handle_frontend_events(now_);
+  // No edition changes sim.timestep_ms, so the frame's substeps are never dealt again.
   for (int i = 0; i < due; ++i) {
     runtime_.substep();
     runtime_.substep_ended(now_);

@@ -45,7 +45,7 @@ struct Sample {
   long rss_kib = 0;
   std::uint64_t files = 0;  // recordings on disk
   std::uint64_t bytes = 0;
-  std::uint64_t visits = 0;  // visitors come so far
+  std::uint64_t visits = 0;  // visitors so far
 };
 
 // One running total at the end (none may ever go down: a wrap would).
