@@ -9,6 +9,8 @@
 #include <optional>
 #include <random>
 
+#include <malloc.h>
+
 #include "curtain/app/config_watch.hpp"
 #include "curtain/app/packet_source.hpp"
 #include "curtain/app/recording.hpp"
@@ -408,6 +410,8 @@ void Soak::sample(SoakReport& report, std::chrono::steady_clock::time_point wall
   s.sim_ns = runtime_.sim().time_ns();
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   s.rss_kib = proc_status_kib("VmRSS");
+  const struct mallinfo2 heap = mallinfo2();
+  s.heap_kib = static_cast<long>((heap.uordblks + heap.hblkhd) / 1024);
   s.visits = next_visit_;
   const OnDisk disk = recordings_in(options_.work_dir);
   s.files = disk.files;
@@ -593,6 +597,12 @@ std::vector<std::string> broken_promises(const SoakReport& r, long rss_slack_kib
   expect(r.files_replayable == r.files_on_disk && r.recorded_on_disk <= r.datagrams_sent,
          n(r.files_replayable) + " of " + n(r.files_on_disk) + " recordings replay on their own (marker, whole), " +
              n(r.recorded_on_disk) + " datagrams in them of " + n(r.datagrams_sent) + " sent");
+  for (std::size_t i = base; i < r.samples.size(); ++i) {
+    expect(r.samples[i].heap_kib <= r.samples[base].heap_kib + rss_slack_kib,
+           "heap in use " + std::to_string(r.samples[i].heap_kib) + " KiB at " +
+               std::to_string(r.samples[i].sim_ns / kSecondNs) + " s, over " +
+               std::to_string(r.samples[base].heap_kib) + " + " + std::to_string(rss_slack_kib) + " KiB");
+  }
   expect(r.log_errors == 0, std::to_string(r.log_errors) + " errors in the log");
   return out;
 }
@@ -613,8 +623,14 @@ std::string describe(const SoakReport& r) {
       "end:",
       r.samples.empty() ? 0L : r.samples[base].rss_kib,
       r.samples.empty() ? 0.0 : static_cast<double>(r.samples[base].sim_ns) / 3.6e12, r.rss_final_kib, r.rss_peak_kib);
+  long heap_max = 0;
   for (const Sample& s : r.samples) {
     if (s.sim_ns % kDayNs == 0 || &s == &r.samples.back()) out += " " + std::to_string(s.rss_kib);
+    if (&s >= &r.samples[base]) heap_max = std::max(heap_max, s.heap_kib);
+  }
+  if (!r.samples.empty()) {
+    out += util::format_text("\nheap in use (malloc): %ld KiB then, %ld KiB at the end, at most %ld KiB in between",
+                             r.samples[base].heap_kib, r.samples.back().heap_kib, heap_max);
   }
   out += util::format_text(
       "\nrecordings: %llu files, %llu bytes on disk (record.keep %d x rotate_mb %.0f MB = %llu), largest %llu; %d "

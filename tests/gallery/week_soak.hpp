@@ -43,6 +43,9 @@ struct Sample {
   std::int64_t sim_ns = 0;
   double wall_s = 0.0;
   long rss_kib = 0;
+  // Bytes malloc hands out now (mallinfo2: in use, mapped blocks included), KiB: a leak
+  // grows it; RSS also grows with the heap's fragmentation, which glibc keeps.
+  long heap_kib = 0;
   std::uint64_t files = 0;  // recordings on disk
   std::uint64_t bytes = 0;
   std::uint64_t visits = 0;  // visitors so far
