@@ -303,6 +303,8 @@ void Soak::frame() {
 
 void Soak::run(SoakReport& report) {
   const auto wall_start = std::chrono::steady_clock::now();
+  // Room for every sample first: a list growing by doubling would be the heap growth measured.
+  report.samples.reserve(static_cast<std::size_t>(options_.duration_ns / options_.sample_every_ns) + 3);
   sample(report, wall_start);
   std::int64_t next_sample = options_.sample_every_ns;
   while (runtime_.sim().time_ns() < options_.duration_ns) {
