@@ -555,7 +555,7 @@ std::string n(std::uint64_t v) { return std::to_string(v); }
 
 }  // namespace
 
-std::vector<std::string> broken_promises(const SoakReport& r, long rss_slack_kib) {
+std::vector<std::string> broken_promises(const SoakReport& r, long rss_slack_kib, long heap_slack_kib) {
   std::vector<std::string> out;
   const auto expect = [&out](bool holds, const std::string& what) {
     if (!holds) out.push_back(what);
@@ -600,10 +600,10 @@ std::vector<std::string> broken_promises(const SoakReport& r, long rss_slack_kib
          n(r.files_replayable) + " of " + n(r.files_on_disk) + " recordings replay on their own (marker, whole), " +
              n(r.recorded_on_disk) + " datagrams in them of " + n(r.datagrams_sent) + " sent");
   for (std::size_t i = base; i < r.samples.size(); ++i) {
-    expect(r.samples[i].heap_kib <= r.samples[base].heap_kib + rss_slack_kib,
+    expect(r.samples[i].heap_kib <= r.samples[base].heap_kib + heap_slack_kib,
            "heap in use " + std::to_string(r.samples[i].heap_kib) + " KiB at " +
                std::to_string(r.samples[i].sim_ns / kSecondNs) + " s, over " +
-               std::to_string(r.samples[base].heap_kib) + " + " + std::to_string(rss_slack_kib) + " KiB");
+               std::to_string(r.samples[base].heap_kib) + " + " + std::to_string(heap_slack_kib) + " KiB");
   }
   expect(r.log_errors == 0, std::to_string(r.log_errors) + " errors in the log");
   return out;

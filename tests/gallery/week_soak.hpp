@@ -95,9 +95,10 @@ struct SoakReport {
 bool run_soak(const SoakOptions& options, SoakReport& report, std::string& error);
 
 // What must hold after a run, each a line saying what was compared; empty when all do.
-// Memory: no sample more than `rss_slack_kib` above the first one taken once every
-// session has played (and, in a run of more than a day, the first day is over).
-std::vector<std::string> broken_promises(const SoakReport& report, long rss_slack_kib);
+// Memory: no sample's RSS more than `rss_slack_kib`, and no sample's heap in use more than
+// `heap_slack_kib`, above the first sample's taken once every session has played (and, in
+// a run of more than a day, the first day is over).
+std::vector<std::string> broken_promises(const SoakReport& report, long rss_slack_kib, long heap_slack_kib);
 
 // The sample memory is measured against: the first once every session has played (and,
 // in a run of more than a day, the first day is over).

@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::fputs(describe(report).c_str(), stdout);
-  // The bound on memory growth the ctest uses too (tests/gallery/week_soak_test.cpp).
-  const auto broken = broken_promises(report, 1024);
+  // The bounds on memory growth the ctest uses too (tests/gallery/week_soak_test.cpp).
+  const auto broken = broken_promises(report, 1024, 64);
   for (const std::string& line : broken) std::printf("BROKEN: %s\n", line.c_str());
   std::printf("crashes: 0; %s\n", broken.empty() ? "every promise holds" : "promises broken (above)");
   return broken.empty() ? 0 : 1;

@@ -29,9 +29,10 @@ TEST(Soak, AMorningOfVisitorsOnTheLivePathStaysFlatBoundedAndCountsAddUp) {
   ASSERT_TRUE(run_soak(options, r, error)) << error;
   std::printf("%s", describe(r).c_str());
 
-  // Each promise the week makes, with the same memory bound (1 MiB over the first sample
-  // once every session has played: the driver's buffers are then all grown).
-  for (const std::string& broken : broken_promises(r, 1024)) ADD_FAILURE() << broken;
+  // Each promise the week makes, with the same memory bounds over the first sample once
+  // every session has played (the buffers are then all grown): RSS 1 MiB, as the other
+  // soaks, and the heap in use 64 KiB (a leak of 5 bytes a datagram breaks it).
+  for (const std::string& broken : broken_promises(r, 1024, 64)) ADD_FAILURE() << broken;
   // And that the run really exercised what they are about.
   EXPECT_EQ(r.sessions, 12u);
   EXPECT_GT(r.visits, r.sessions) << "every session came";
