@@ -414,6 +414,7 @@ void Soak::sample(SoakReport& report, std::chrono::steady_clock::time_point wall
   s.rss_kib = proc_status_kib("VmRSS");
   const struct mallinfo2 heap = mallinfo2();
   s.heap_kib = static_cast<long>((heap.uordblks + heap.hblkhd) / 1024);
+  s.arena_kib = static_cast<long>(heap.arena / 1024);
   s.visits = next_visit_;
   const OnDisk disk = recordings_in(options_.work_dir);
   s.files = disk.files;
@@ -631,8 +632,11 @@ std::string describe(const SoakReport& r) {
     if (&s >= &r.samples[base]) heap_max = std::max(heap_max, s.heap_kib);
   }
   if (!r.samples.empty()) {
-    out += util::format_text("\nheap in use (malloc): %ld KiB then, %ld KiB at the end, at most %ld KiB in between",
-                             r.samples[base].heap_kib, r.samples.back().heap_kib, heap_max);
+    out += util::format_text(
+        "\nheap in use (malloc): %ld KiB then, %ld KiB at the end, at most %ld KiB in between; the main arena %ld KiB "
+        "then, %ld KiB at the end",
+        r.samples[base].heap_kib, r.samples.back().heap_kib, heap_max, r.samples[base].arena_kib,
+        r.samples.back().arena_kib);
   }
   out += util::format_text(
       "\nrecordings: %llu files, %llu bytes on disk (record.keep %d x rotate_mb %.0f MB = %llu), largest %llu; %d "

@@ -46,6 +46,7 @@ struct Sample {
   // Bytes malloc hands out now (mallinfo2: in use, mapped blocks included), KiB: a leak
   // grows it; RSS also grows with the heap's fragmentation, which glibc keeps.
   long heap_kib = 0;
+  long arena_kib = 0;       // what malloc's main arena holds from the system (mallinfo2's arena)
   std::uint64_t files = 0;  // recordings on disk
   std::uint64_t bytes = 0;
   std::uint64_t visits = 0;  // visitors so far

@@ -28,9 +28,9 @@ int main(int argc, char** argv) {
     if (s.sim_ns / kDayNs == days_told) return;
     days_told = s.sim_ns / kDayNs;
     std::fprintf(stderr,
-                 "day %lld done after %.1f s of wall time: RSS %ld KiB, heap in use %ld KiB, %llu recordings of %llu "
-                 "bytes\n",
-                 static_cast<long long>(s.sim_ns / kDayNs), s.wall_s, s.rss_kib, s.heap_kib,
+                 "day %lld done after %.1f s of wall time: RSS %ld KiB, heap in use %ld KiB (main arena %ld KiB), %llu "
+                 "recordings of %llu bytes\n",
+                 static_cast<long long>(s.sim_ns / kDayNs), s.wall_s, s.rss_kib, s.heap_kib, s.arena_kib,
                  static_cast<unsigned long long>(s.files), static_cast<unsigned long long>(s.bytes));
   };
   SoakReport report;
