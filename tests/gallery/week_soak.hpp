@@ -19,26 +19,6 @@ constexpr std::int64_t kSecondNs = 1'000'000'000;
 constexpr std::int64_t kHourNs = 3600 * kSecondNs;
 constexpr std::int64_t kDayNs = 24 * kHourNs;
 
-struct SoakOptions {
-  std::int64_t duration_ns = 7 * kDayNs;   // sim time to run
-  std::int64_t start_ns = 0;               // the time of day the run starts at (0: midnight of day one)
-  int record_keep = 4;                     // record.keep (record.rotate_mb is 1)
-  std::string sessions_dir;                // the shipped sessions (tests/data/sessions)
-  std::string work_dir;                    // an empty folder: the config file, the recordings, the log
-  std::uint64_t seed = 1;                  // the visitors' schedule
-  std::int64_t sample_every_ns = kHourNs;  // RSS, files and counters are sampled this often
-  // Told after each sample (progress for a person watching a long run); may be empty.
-  std::function<void(const struct Sample&)> sampled;
-};
-
-// The schedule of one simulated day: closed until 10:00 and from 18:00, the config file
-// rewritten at 09:00 (on day one and every fourth day after it first with an error, fixed
-// at 09:30), visitors in between.
-constexpr std::int64_t kReloadAtNs = 9 * kHourNs;
-constexpr std::int64_t kFixedAtNs = kReloadAtNs + kHourNs / 2;
-constexpr std::int64_t kOpenNs = 10 * kHourNs;
-constexpr std::int64_t kCloseNs = 18 * kHourNs;
-
 struct Sample {
   std::int64_t sim_ns = 0;
   double wall_s = 0.0;
@@ -51,6 +31,26 @@ struct Sample {
   std::uint64_t bytes = 0;
   std::uint64_t visits = 0;  // visitors so far
 };
+
+struct SoakOptions {
+  std::int64_t duration_ns = 7 * kDayNs;   // sim time to run
+  std::int64_t start_ns = 0;               // the time of day the run starts at (0: midnight of day one)
+  int record_keep = 4;                     // record.keep (record.rotate_mb is 1)
+  std::string sessions_dir;                // the shipped sessions (tests/data/sessions)
+  std::string work_dir;                    // an empty folder: the config file, the recordings, the log
+  std::uint64_t seed = 1;                  // the visitors' schedule
+  std::int64_t sample_every_ns = kHourNs;  // RSS, files and counters are sampled this often
+  // Told after each sample (progress for a person watching a long run); may be empty.
+  std::function<void(const Sample&)> sampled;
+};
+
+// The schedule of one simulated day: closed until 10:00 and from 18:00, the config file
+// rewritten at 09:00 (on day one and every fourth day after it first with an error, fixed
+// at 09:30), visitors in between.
+constexpr std::int64_t kReloadAtNs = 9 * kHourNs;
+constexpr std::int64_t kFixedAtNs = kReloadAtNs + kHourNs / 2;
+constexpr std::int64_t kOpenNs = 10 * kHourNs;
+constexpr std::int64_t kCloseNs = 18 * kHourNs;
 
 // One running total at the end (none may ever go down: a wrap would).
 struct Counter {

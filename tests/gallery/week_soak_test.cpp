@@ -1,6 +1,6 @@
-// The season soak, short: a morning of visitors through the live
-// path (week_soak.hpp) with the recording rotating, the config rewritten (once with an
-// error) and auto-reset on. bench/week_soak.sh runs the same driver for a week.
+// The season soak, short: a morning of visitors through the live path (week_soak.hpp)
+// with the recording rotating, the config rewritten (once with an error) and auto-reset
+// on. bench/week_soak.sh runs the same driver for a week.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -31,7 +31,7 @@ TEST(Soak, AMorningOfVisitorsOnTheLivePathStaysFlatBoundedAndCountsAddUp) {
 
   // Each promise the week makes, with the same memory bounds over the first sample once
   // every session has played (the buffers are then all grown): RSS 1 MiB, as the other
-  // soaks, and the heap in use 64 KiB (a leak of 5 bytes a datagram breaks it).
+  // soaks, and the heap in use 64 KiB (a leak of 8 bytes a datagram breaks it).
   for (const std::string& broken : broken_promises(r, 1024, 64)) ADD_FAILURE() << broken;
   // And that the run really exercised what they are about.
   EXPECT_EQ(r.sessions, 12u);
