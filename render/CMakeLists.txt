@@ -49,7 +49,7 @@ if(CURTAIN_WITH_RENDER)
     src/platform.cpp         # SDL: window, context, events, mouse, fullscreen
     src/png_file.cpp         # stb_image_write
     src/software_raster.cpp  # the CPU picture for --headless --screenshot
-    src/style.cpp            # colours and marker looks
+    src/style.cpp            # colors and marker looks
     src/window.cpp           # Window: the three parts sequenced per frame
   )
   target_link_libraries(curtain_render

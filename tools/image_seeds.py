@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The image fuzz target's seeds (tests/fuzz/corpus/image/), with the standard library
-only: valid PNGs of every colour type, depth and interlace, valid JPEGs (baseline and
-progressive, colour and grey, through a small DCT encoder of its own), and the hostile
+only: valid PNGs of every color type, depth and interlace, valid JPEGs (baseline and
+progressive, color and grey, through a small DCT encoder of its own), and the hostile
 files the checks refuse (truncated, a bad CRC, no IEND, an inflate bomb, headers that
 declare 16384 x 16384 px, JPEGs that end before their EOI or after their headers).
 Deterministic. tools/fuzz_seeds.py calls write_image_seeds(); run alone it writes

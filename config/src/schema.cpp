@@ -383,12 +383,12 @@ Key zero_or_at_least(Key k, double floor) {
   return k;
 }
 
-std::string check_colour(const Value& v) {
+std::string check_color(const Value& v) {
   const auto& s = std::get<std::string>(v);
   const bool ok = s.size() == 7 && s[0] == '#' && std::all_of(s.begin() + 1, s.end(), [](char ch) {
                     return std::isxdigit(static_cast<unsigned char>(ch)) != 0;
                   });
-  return ok ? "" : "expected a colour \"#rrggbb\", got " + shown_value(v);
+  return ok ? "" : "expected a color \"#rrggbb\", got " + shown_value(v);
 }
 
 // A file path: at most ConfigFileDef::kMaxPathBytes, without control characters (it is
@@ -874,14 +874,14 @@ std::vector<Key> build_schema() {
                   "most frames per second of the window, whether or not vsync takes; 0 = no cap (never slows the sim)",
                   render::RenderDef::max_fps_range, [](Config& c) -> int& { return c.render.max_fps; }));
   k.push_back(string_key(
-      "render.background", "background colour", [](Config& c) -> std::string& { return c.render.background; },
-      check_colour));
+      "render.background", "background color", [](Config& c) -> std::string& { return c.render.background; },
+      check_color));
   k.push_back(string_key(
-      "render.line_color", "link colour", [](Config& c) -> std::string& { return c.render.line_color; }, check_colour));
+      "render.line_color", "link color", [](Config& c) -> std::string& { return c.render.line_color; }, check_color));
   k.push_back(string_key(
       "render.letterbox_color",
-      "colour of the window outside the world box (the bars when the window's shape is not the world's)",
-      [](Config& c) -> std::string& { return c.render.letterbox_color; }, check_colour));
+      "color of the window outside the world box (the bars when the window's shape is not the world's)",
+      [](Config& c) -> std::string& { return c.render.letterbox_color; }, check_color));
   k.push_back(number_key("render.line_width", "screen px", "link line width", render::RenderDef::line_width_range,
                          [](Config& c) -> float& { return c.render.line_width; }));
   k.push_back(
@@ -905,12 +905,12 @@ std::vector<Key> build_schema() {
       "projector's pixels, and an image is never shown larger than the window",
       render::RenderDef::max_image_pixels_range, [](Config& c) -> std::int64_t& { return c.render.max_image_pixels; }));
   k.push_back(string_key(
-      "render.cloth_color", "front colour of the cloth in the shaded style",
-      [](Config& c) -> std::string& { return c.render.cloth_color; }, check_colour));
+      "render.cloth_color", "front color of the cloth in the shaded style",
+      [](Config& c) -> std::string& { return c.render.cloth_color; }, check_color));
   k.push_back(string_key(
-      "render.back_color", "colour where the cloth has turned over (shaded, textured); \"\" = the front darkened",
+      "render.back_color", "color where the cloth has turned over (shaded, textured); \"\" = the front darkened",
       [](Config& c) -> std::string& { return c.render.back_color; },
-      [](const Value& v) { return std::get<std::string>(v).empty() ? std::string() : check_colour(v); }));
+      [](const Value& v) { return std::get<std::string>(v).empty() ? std::string() : check_color(v); }));
   k.push_back(number_key("render.fold_shading", "",
                          "how dark a fully compressed cell gets (shaded, textured): brightness = 1 - fold_shading x (1 "
                          "- area / rest area); 0 = flat",
@@ -1283,7 +1283,7 @@ std::vector<Key> output_keys(std::size_t index) {
   };
   channel_key("gain",
               "this output's brightness, for every channel or [r, g, b]: out = black_lift + (1 - black_lift) * gain "
-              "* colour",
+              "* color",
               OutputDef::gain_range, &OutputDef::gain);
   channel_key("black_lift",
               "this output's black level, for every channel or [r, g, b], raised to match another "

@@ -24,9 +24,9 @@ void main() {
 )";
 
 constexpr const char* kFragmentShader = R"(#version 330 core
-uniform vec4 line_colour;
-out vec4 fragment_colour;
-void main() { fragment_colour = line_colour; }
+uniform vec4 line_color;
+out vec4 fragment_color;
+void main() { fragment_color = line_color; }
 )";
 
 // The triangles: world px as above, the texture coordinate and the shade (cloth_mesh.hpp)
@@ -47,26 +47,24 @@ void main() {
 }
 )";
 
-// style.hpp's shade_colour, as the CPU rasteriser computes it.
+// style.hpp's shade_color, as the CPU rasteriser computes it.
 constexpr const char* kMeshFragmentShader = R"(#version 330 core
 in vec2 v_uv;
 flat in float v_shade;
 uniform bool use_texture;
 uniform sampler2D image;
-uniform vec3 front_colour;
-uniform vec3 back_colour;
-uniform bool back_is_colour;
+uniform vec3 front_color;
+uniform vec3 back_color;
+uniform bool back_is_color;
 uniform float back_darkening;
-out vec4 fragment_colour;
+out vec4 fragment_color;
 void main() {
-  vec3 base = use_texture ? texture(image, v_uv).rgb : front_colour;
+  vec3 base = use_texture ? texture(image, v_uv).rgb : front_color;
   float b = abs(v_shade);
-  if (v_shade < 0.0) base = back_is_colour ? back_colour : base * back_darkening;
-  fragment_colour = vec4(base * b, 1.0);
+  if (v_shade < 0.0) base = back_is_color ? back_color : base * back_darkening;
+  fragment_color = vec4(base * b, 1.0);
 }
 )";
-
-float channel(std::uint8_t value) { return static_cast<float>(value) / 255.0f; }
 
 // Compiles and links one program into `program` (0 on failure), the attributes bound to
 // their fixed locations.
@@ -98,7 +96,7 @@ std::unique_ptr<ClothRenderer> ClothRenderer::create(const GlApi& gl, std::strin
   if (!build_program(gl, kVertexShader, kFragmentShader, renderer->program_, error)) return nullptr;
   if (!build_program(gl, kMeshVertexShader, kMeshFragmentShader, renderer->mesh_program_, error)) return nullptr;
   renderer->world_size_uniform_ = gl.GetUniformLocation(renderer->program_, "world_size");
-  renderer->colour_uniform_ = gl.GetUniformLocation(renderer->program_, "line_colour");
+  renderer->color_uniform_ = gl.GetUniformLocation(renderer->program_, "line_color");
   renderer->world_origin_uniform_ = gl.GetUniformLocation(renderer->program_, "world_origin");
 
   gl.GenVertexArrays(1, &renderer->vertex_array_);
@@ -118,9 +116,9 @@ std::unique_ptr<ClothRenderer> ClothRenderer::create(const GlApi& gl, std::strin
   renderer->mesh_world_origin_uniform_ = gl.GetUniformLocation(program, "world_origin");
   renderer->mesh_use_texture_uniform_ = gl.GetUniformLocation(program, "use_texture");
   renderer->mesh_image_uniform_ = gl.GetUniformLocation(program, "image");
-  renderer->mesh_front_uniform_ = gl.GetUniformLocation(program, "front_colour");
-  renderer->mesh_back_uniform_ = gl.GetUniformLocation(program, "back_colour");
-  renderer->mesh_back_is_colour_uniform_ = gl.GetUniformLocation(program, "back_is_colour");
+  renderer->mesh_front_uniform_ = gl.GetUniformLocation(program, "front_color");
+  renderer->mesh_back_uniform_ = gl.GetUniformLocation(program, "back_color");
+  renderer->mesh_back_is_color_uniform_ = gl.GetUniformLocation(program, "back_is_color");
   renderer->mesh_back_darkening_uniform_ = gl.GetUniformLocation(program, "back_darkening");
   gl.GenVertexArrays(1, &renderer->mesh_vertex_array_);
   gl.GenBuffers(1, &renderer->mesh_vertex_buffer_);
@@ -226,8 +224,8 @@ void ClothRenderer::draw(const Letterbox& box, int framebuffer_w, int framebuffe
   gl_.Disable(GL_DEPTH_TEST);
   gl_.Disable(GL_SCISSOR_TEST);
   gl_.Viewport(0, 0, framebuffer_w, framebuffer_h);
-  // The bars in render.letterbox_color, the world box in the background colour.
-  gl_.ClearColor(channel(style.letterbox.r), channel(style.letterbox.g), channel(style.letterbox.b), 1.0f);
+  // The bars in render.letterbox_color, the world box in the background color.
+  gl_.ClearColor(style.letterbox.r, style.letterbox.g, style.letterbox.b, 1.0f);
   gl_.Clear(GL_COLOR_BUFFER_BIT);
   if (box.empty()) return;
   // GL counts rows from the bottom; the letterbox from the top.
@@ -235,7 +233,7 @@ void ClothRenderer::draw(const Letterbox& box, int framebuffer_w, int framebuffe
   // Wide lines may reach past the viewport; the scissor keeps them out of the bars.
   gl_.Enable(GL_SCISSOR_TEST);
   gl_.Scissor(box.left, bottom, box.width, box.height);
-  gl_.ClearColor(channel(style.background.r), channel(style.background.g), channel(style.background.b), 1.0f);
+  gl_.ClearColor(style.background.r, style.background.g, style.background.b, 1.0f);
   gl_.Clear(GL_COLOR_BUFFER_BIT);
   const bool backdrop = backdrop_texture_.present;
   const bool cloth = mesh_style_ ? mesh_vertex_count_ > 0 : vertex_count_ > 0;
@@ -246,7 +244,7 @@ void ClothRenderer::draw(const Letterbox& box, int framebuffer_w, int framebuffe
   gl_.Viewport(box.left, bottom, box.width, box.height);
   if (backdrop) {
     Style plain = style;
-    plain.back_is_colour = false;
+    plain.back_is_color = false;
     // The quad covers the unit square; a window shows its part of it.
     const bool part = window.world_width > 0.0f && window.world_height > 0.0f;
     use_mesh_program(plain, backdrop_texture_.name, part ? box.world_width / window.world_width : 1.0f,
@@ -264,7 +262,7 @@ void ClothRenderer::draw(const Letterbox& box, int framebuffer_w, int framebuffe
     gl_.UseProgram(program_);
     gl_.Uniform2f(world_size_uniform_, box.world_width, box.world_height);
     gl_.Uniform2f(world_origin_uniform_, window.x, window.y);
-    gl_.Uniform4f(colour_uniform_, channel(style.line.r), channel(style.line.g), channel(style.line.b), 1.0f);
+    gl_.Uniform4f(color_uniform_, style.line.r, style.line.g, style.line.b, 1.0f);
     gl_.LineWidth(std::clamp(style.line_width * px_per_point, line_width_range_[0], line_width_range_[1]));
     gl_.BindVertexArray(vertex_array_);
     gl_.DrawArrays(GL_LINES, 0, vertex_count_);
@@ -285,9 +283,9 @@ void ClothRenderer::use_mesh_program(const Style& style, GLuint texture, float w
   gl_.Uniform1i(mesh_image_uniform_, 0);
   gl_.ActiveTexture(GL_TEXTURE0);
   gl_.BindTexture(GL_TEXTURE_2D, texture);
-  gl_.Uniform3f(mesh_front_uniform_, channel(style.front.r), channel(style.front.g), channel(style.front.b));
-  gl_.Uniform3f(mesh_back_uniform_, channel(style.back.r), channel(style.back.g), channel(style.back.b));
-  gl_.Uniform1i(mesh_back_is_colour_uniform_, style.back_is_colour ? 1 : 0);
+  gl_.Uniform3f(mesh_front_uniform_, style.front.r, style.front.g, style.front.b);
+  gl_.Uniform3f(mesh_back_uniform_, style.back.r, style.back.g, style.back.b);
+  gl_.Uniform1i(mesh_back_is_color_uniform_, style.back_is_color ? 1 : 0);
   gl_.Uniform1f(mesh_back_darkening_uniform_, kBackDarkening);
 }
 

@@ -63,7 +63,7 @@ class ClothRenderer {
     bool present = false;
   };
   void upload_texture(Texture& texture, const ImageSlot& slot);
-  // Fills the mesh program's uniforms for `style`; `texture` is 0 for the flat colour.
+  // Fills the mesh program's uniforms for `style`; `texture` is 0 for the flat color.
   void use_mesh_program(const Style& style, GLuint texture, float world_w, float world_h, float origin_x = 0.0f,
                         float origin_y = 0.0f) const;
 
@@ -74,7 +74,7 @@ class ClothRenderer {
   GLint world_size_uniform_ = -1;
   GLint world_origin_uniform_ = -1;
   GLint mesh_world_origin_uniform_ = -1;
-  GLint colour_uniform_ = -1;
+  GLint color_uniform_ = -1;
   GLsizeiptr buffer_capacity_bytes_ = 0;
   GLsizei vertex_count_ = 0;
   float line_width_range_[2] = {1.0f, 1.0f};  // what glLineWidth accepts here
@@ -91,7 +91,7 @@ class ClothRenderer {
   GLint mesh_image_uniform_ = -1;
   GLint mesh_front_uniform_ = -1;
   GLint mesh_back_uniform_ = -1;
-  GLint mesh_back_is_colour_uniform_ = -1;
+  GLint mesh_back_is_color_uniform_ = -1;
   GLint mesh_back_darkening_uniform_ = -1;
   GLsizeiptr mesh_capacity_bytes_ = 0;
   GLsizei mesh_vertex_count_ = 0;

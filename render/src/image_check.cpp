@@ -61,7 +61,7 @@ std::string read_png_header(const ReadAt& read, ImageHeader& h) {
     return "corrupt: its header says " + std::to_string(h.width) + "x" + std::to_string(h.height) + " px";
   }
   if (!png_depth_allowed(h.png_color, h.png_depth)) {
-    return "corrupt: bit depth " + std::to_string(h.png_depth) + " with colour type " + std::to_string(h.png_color);
+    return "corrupt: bit depth " + std::to_string(h.png_depth) + " with color type " + std::to_string(h.png_color);
   }
   if (d[10] != 0 || d[11] != 0 || d[12] > 1) return "corrupt: an unknown compression, filter or interlace method";
   return "";
@@ -216,7 +216,7 @@ std::string parse_sof(const std::uint8_t* payload, int length, std::uint8_t mark
   const int n = payload[5];
   if (h.height == 0) return "a JPEG whose height comes after its data (DNL), which curtain does not read";
   if (h.width == 0) return "corrupt: its frame header says 0 px wide";
-  if (n != 1 && n != 3 && n != 4) return "corrupt: " + std::to_string(n) + " colour components";
+  if (n != 1 && n != 3 && n != 4) return "corrupt: " + std::to_string(n) + " color components";
   if (length != 6 + 3 * n) return "corrupt: its frame header's length does not fit its components";
   h.jpeg_components.clear();
   int h_max = 1, v_max = 1;

@@ -44,7 +44,7 @@ void fill(RgbImage& out, const RgbImage& picture, const EdgeBlend& blend, const 
   const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a.y, b.y, c.y}))));
   const int y1 = std::min(out.height - 1, static_cast<int>(std::ceil(std::max({a.y, b.y, c.y}))));
   constexpr double kOnEdge = -1e-9;
-  const bool blended = blend.changes_colour();
+  const bool blended = blend.changes_color();
   for (int y = y0; y <= y1; ++y) {
     const double py = y + 0.5;
     for (int x = x0; x <= x1; ++x) {

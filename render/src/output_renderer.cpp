@@ -38,7 +38,7 @@ uniform vec4 gamma;
 uniform vec4 luminance;
 uniform vec3 gain;        // red, green, blue
 uniform vec3 black_lift;
-out vec4 fragment_colour;
+out vec4 fragment_color;
 float edge(float distance, int e) {
   float a = clamp(distance / band[e], 0.0, 1.0);
   float low = a < 0.5 ? 1.0 : 0.0;
@@ -61,7 +61,7 @@ void main() {
 #if EDGE3
   f *= edge(1.0 - v_uv.y, 3);
 #endif
-  fragment_colour = vec4(clamp(black_lift + (1.0 - black_lift) * gain * c * f, 0.0, 1.0), 1.0);
+  fragment_color = vec4(clamp(black_lift + (1.0 - black_lift) * gain * c * f, 0.0, 1.0), 1.0);
 }
 )";
 
@@ -76,9 +76,9 @@ void main() {
 )";
 
 constexpr const char* kLineFragment = R"(#version 330 core
-uniform vec4 colour;
-out vec4 fragment_colour;
-void main() { fragment_colour = colour; }
+uniform vec4 color;
+out vec4 fragment_color;
+void main() { fragment_color = color; }
 )";
 
 GLuint link(const GlApi& gl, const char* vertex_source, const char* fragment_source, std::string& error) {
@@ -110,7 +110,7 @@ std::unique_ptr<OutputRenderer> OutputRenderer::create(const GlApi& gl, std::str
   if (r->line_program_ == 0) return nullptr;
   r->line_origin_uniform_ = gl.GetUniformLocation(r->line_program_, "world_origin");
   r->line_size_uniform_ = gl.GetUniformLocation(r->line_program_, "world_size");
-  r->line_colour_uniform_ = gl.GetUniformLocation(r->line_program_, "colour");
+  r->line_color_uniform_ = gl.GetUniformLocation(r->line_program_, "color");
   gl.GenVertexArrays(1, &r->line_array_);
   gl.GenBuffers(1, &r->line_buffer_);
   gl.BindVertexArray(r->line_array_);
@@ -219,13 +219,13 @@ void OutputRenderer::set_outputs(const std::vector<OutputPass>& outputs) {
 
 void OutputRenderer::draw_world_lines(const Target& t, const sim::ClothView& view, const Style& style) {
   const Rect2& r = t.pass.warp.world;
-  auto draw = [&](float red, float green, float blue) {
+  auto draw = [&](Color color) {
     if (lines_.empty()) return;
     gl_.BindBuffer(GL_ARRAY_BUFFER, line_buffer_);
     gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lines_.size() * sizeof(float)), lines_.data(),
                    GL_STREAM_DRAW);
     gl_.BindBuffer(GL_ARRAY_BUFFER, 0);
-    gl_.Uniform4f(line_colour_uniform_, red, green, blue, 1.0f);
+    gl_.Uniform4f(line_color_uniform_, color.r, color.g, color.b, 1.0f);
     gl_.BindVertexArray(line_array_);
     gl_.DrawArrays(GL_LINES, 0, static_cast<GLsizei>(lines_.size() / 2));
     gl_.BindVertexArray(0);
@@ -247,13 +247,13 @@ void OutputRenderer::draw_world_lines(const Target& t, const sim::ClothView& vie
         add_segment(lines_, m.x + radius * std::cos(a0), m.y + radius * std::sin(a0), m.x + radius * std::cos(a1),
                     m.y + radius * std::sin(a1));
       }
-      draw(look.colour.r / 255.0f, look.colour.g / 255.0f, look.colour.b / 255.0f);
+      draw(look.color);
     }
   }
   if (t.pass.test_pattern) {
     lines_.clear();
     test_pattern_lines(r, lines_);
-    draw(0.0f, 0.85f, 1.0f);
+    draw(Color{0.0f, 0.85f, 1.0f});
   }
   gl_.UseProgram(0);
 }

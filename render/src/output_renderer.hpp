@@ -66,7 +66,7 @@ class OutputRenderer {
   GLuint line_program_ = 0;
   GLuint line_array_ = 0, line_buffer_ = 0;
   std::vector<float> lines_;  // scratch: x, y pairs in world px
-  GLint line_origin_uniform_ = -1, line_size_uniform_ = -1, line_colour_uniform_ = -1;
+  GLint line_origin_uniform_ = -1, line_size_uniform_ = -1, line_color_uniform_ = -1;
 };
 
 }  // namespace curtain::render

@@ -323,9 +323,9 @@ void Outputs::draw_handles(double ppp) const {
     const ImVec2 p(static_cast<float>(at.x / ppp), static_cast<float>(at.y / ppp));
     const bool chosen = selected_ && handle.corner == selected_->corner && handle.index == selected_->index;
     const float radius = handle.corner ? 10.0f : 6.0f;
-    const ImU32 colour = handle.corner ? IM_COL32(255, 60, 200, 255) : IM_COL32(0, 220, 255, 255);
-    if (chosen) draw->AddCircleFilled(p, radius, colour);
-    draw->AddCircle(p, radius, colour, 0, 2);
+    const ImU32 color = handle.corner ? IM_COL32(255, 60, 200, 255) : IM_COL32(0, 220, 255, 255);
+    if (chosen) draw->AddCircleFilled(p, radius, color);
+    draw->AddCircle(p, radius, color, 0, 2);
     draw->AddCircle(p, radius + 2, IM_COL32(0, 0, 0, 255), 0, 1);
   }
   char help[160];

@@ -41,8 +41,9 @@ constexpr std::array<FloatSlider, 6> kFloatSliders = {{
 
 constexpr float kOverlayMargin = 8.0f;  // points from the window edge
 
-ImU32 to_imgui(Rgb colour, float alpha = 1.0f) {
-  return IM_COL32(colour.r, colour.g, colour.b, static_cast<int>(std::lround(alpha * 255.0f)));
+ImU32 to_imgui(Color color, float alpha = 1.0f) {
+  const Rgb8 bytes = to_rgb8(color);
+  return IM_COL32(bytes.r, bytes.g, bytes.b, to_byte(alpha));
 }
 
 WindowEvent set_value(const char* key, std::string value, bool settled) {
@@ -67,8 +68,8 @@ void draw_markers(const sim::ClothView& view, const Letterbox& box, const ImVec2
     const ImVec2 centre = point(box.to_pixel_x(marker.x), box.to_pixel_y(marker.y));
     if (!std::isfinite(centre.x) || !std::isfinite(centre.y)) continue;
     const float ring = std::max(look.radius_world * box.scale_x() / px_per_point.x, kMarkerMinRingPx);
-    draw->AddCircle(centre, ring, to_imgui(look.colour), 0, kMarkerRingThicknessPx);
-    draw->AddCircleFilled(centre, kMarkerDotRadiusPx, to_imgui(look.colour));
+    draw->AddCircle(centre, ring, to_imgui(look.color), 0, kMarkerRingThicknessPx);
+    draw->AddCircleFilled(centre, kMarkerDotRadiusPx, to_imgui(look.color));
   }
   draw->PopClipRect();
 }

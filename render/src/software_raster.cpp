@@ -20,22 +20,22 @@ class Canvas {
  public:
   Canvas(RgbImage& image, const Letterbox& clip) : image_(image), clip_(clip) {}
 
-  void plot(int x, int y, Rgb colour) {
+  void plot(int x, int y, Rgb8 color) {
     if (x < clip_.left || y < clip_.top || x >= clip_.left + clip_.width || y >= clip_.top + clip_.height) return;
     std::uint8_t* p = &image_.pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(image_.width) +
                                       static_cast<std::size_t>(x)) *
                                      3];
-    p[0] = colour.r;
-    p[1] = colour.g;
-    p[2] = colour.b;
+    p[0] = color.r;
+    p[1] = color.g;
+    p[2] = color.b;
   }
 
   // A brush of `size` × `size` px centred on (x, y), for lines wider than 1 px.
-  void stamp(int x, int y, int size, Rgb colour) {
-    if (size <= 1) return plot(x, y, colour);
+  void stamp(int x, int y, int size, Rgb8 color) {
+    if (size <= 1) return plot(x, y, color);
     const int lo = -(size - 1) / 2;
     for (int dy = lo; dy < lo + size; ++dy)
-      for (int dx = lo; dx < lo + size; ++dx) plot(x + dx, y + dy, colour);
+      for (int dx = lo; dx < lo + size; ++dx) plot(x + dx, y + dy, color);
   }
 
  private:
@@ -72,14 +72,14 @@ bool clip_segment(float& x0, float& y0, float& x1, float& y1, float x_min, float
 }
 
 // Bresenham between the pixels containing the two ends (both ends drawn).
-void draw_line(Canvas& canvas, float fx0, float fy0, float fx1, float fy1, int brush, Rgb colour) {
+void draw_line(Canvas& canvas, float fx0, float fy0, float fx1, float fy1, int brush, Rgb8 color) {
   int x0 = static_cast<int>(std::floor(fx0)), y0 = static_cast<int>(std::floor(fy0));
   const int x1 = static_cast<int>(std::floor(fx1)), y1 = static_cast<int>(std::floor(fy1));
   const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
   const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
   int err = dx + dy;
   for (;;) {
-    canvas.stamp(x0, y0, brush, colour);
+    canvas.stamp(x0, y0, brush, color);
     if (x0 == x1 && y0 == y1) break;
     const int e2 = 2 * err;
     if (e2 >= dy) {
@@ -93,13 +93,13 @@ void draw_line(Canvas& canvas, float fx0, float fy0, float fx1, float fy1, int b
   }
 }
 
-void draw_marker(Canvas& canvas, float cx, float cy, float ring_px, Rgb colour) {
+void draw_marker(Canvas& canvas, float cx, float cy, float ring_px, Rgb8 color) {
   // Ring: one sample per pixel of circumference is enough for a 1 px outline.
   const int samples = std::max(8, static_cast<int>(std::ceil(2.0f * std::numbers::pi_v<float> * ring_px)));
   for (int i = 0; i < samples; ++i) {
     const float angle = 2.0f * std::numbers::pi_v<float> * static_cast<float>(i) / static_cast<float>(samples);
     canvas.plot(static_cast<int>(std::floor(cx + ring_px * std::cos(angle))),
-                static_cast<int>(std::floor(cy + ring_px * std::sin(angle))), colour);
+                static_cast<int>(std::floor(cy + ring_px * std::sin(angle))), color);
   }
   // Dot: the pixels whose centres lie within the dot radius.
   const int reach = static_cast<int>(std::ceil(kMarkerDotRadiusPx));
@@ -107,12 +107,10 @@ void draw_marker(Canvas& canvas, float cx, float cy, float ring_px, Rgb colour) 
   for (int dy = -reach; dy <= reach; ++dy) {
     for (int dx = -reach; dx <= reach; ++dx) {
       const float ddx = static_cast<float>(px + dx) + 0.5f - cx, ddy = static_cast<float>(py + dy) + 0.5f - cy;
-      if (ddx * ddx + ddy * ddy <= kMarkerDotRadiusPx * kMarkerDotRadiusPx) canvas.plot(px + dx, py + dy, colour);
+      if (ddx * ddx + ddy * ddy <= kMarkerDotRadiusPx * kMarkerDotRadiusPx) canvas.plot(px + dx, py + dy, color);
     }
   }
 }
-
-std::uint8_t to_byte(float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
 
 // Where GL_LINEAR with GL_CLAMP_TO_EDGE samples along one axis of `size` texels at
 // texture coordinate t: the two texels and the weight of the second.
@@ -129,7 +127,7 @@ Tap tap(float t, int size) {
   return Tap{clamp_to(f0), clamp_to(f0 + 1.0f), texel - f0};
 }
 
-Colour3 sample_taps(const RgbImage& image, const Tap& x, const Tap& y) {
+Color sample_taps(const RgbImage& image, const Tap& x, const Tap& y) {
   const std::size_t w = static_cast<std::size_t>(image.width);
   const std::uint8_t* p00 = &image.pixels[(y.i0 * w + x.i0) * 3];
   const std::uint8_t* p10 = &image.pixels[(y.i0 * w + x.i1) * 3];
@@ -142,22 +140,23 @@ Colour3 sample_taps(const RgbImage& image, const Tap& x, const Tap& y) {
         static_cast<float>(p01[k]) + (static_cast<float>(p11[k]) - static_cast<float>(p01[k])) * x.weight;
     c[k] = (top + (bottom - top) * y.weight) / 255.0f;
   }
-  return Colour3{c[0], c[1], c[2]};
+  return Color{c[0], c[1], c[2]};
 }
 
 // GL_LINEAR with GL_CLAMP_TO_EDGE at texture coordinates (u, v), 0..1 per channel.
-Colour3 sample_bilinear(const RgbImage& image, float u, float v) {
+Color sample_bilinear(const RgbImage& image, float u, float v) {
   return sample_taps(image, tap(u, image.width), tap(v, image.height));
 }
 
-void put(RgbImage& image, int x, int y, Colour3 c) {
+void put(RgbImage& image, int x, int y, Color c) {
   std::uint8_t* p =
       &image
            .pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) *
                    3];
-  p[0] = to_byte(c.r);
-  p[1] = to_byte(c.g);
-  p[2] = to_byte(c.b);
+  const Rgb8 bytes = to_rgb8(c);
+  p[0] = bytes.r;
+  p[1] = bytes.g;
+  p[2] = bytes.b;
 }
 
 // The backdrop stretched over the world box, sampled at pixel centres like GL's quad.
@@ -218,11 +217,7 @@ void fill_triangle(RgbImage& image, const Letterbox& box, ScreenVertex v0, Scree
   if (x_begin >= x_end || y_begin >= y_end) return;
 
   const bool tl12 = top_left(v1, v2), tl20 = top_left(v2, v0), tl01 = top_left(v0, v1);
-  const Colour3 flat =
-      shade_colour(style,
-                   Colour3{static_cast<float>(style.front.r) / 255.0f, static_cast<float>(style.front.g) / 255.0f,
-                           static_cast<float>(style.front.b) / 255.0f},
-                   shade);
+  const Color flat = shade_color(style, style.front, shade);
   const double inv_area = 1.0 / static_cast<double>(area);
   for (int y = y_begin; y < y_end; ++y) {
     const std::int64_t py = static_cast<std::int64_t>(y) * sub + sub / 2;
@@ -242,7 +237,7 @@ void fill_triangle(RgbImage& image, const Letterbox& box, ScreenVertex v0, Scree
       const double w2 = 1.0 - w0 - w1;
       const auto u = static_cast<float>(w0 * v0.u + w1 * v1.u + w2 * v2.u);
       const auto v = static_cast<float>(w0 * v0.v + w1 * v1.v + w2 * v2.v);
-      put(image, x, y, shade_colour(style, sample_bilinear(*texture, u, v), shade));
+      put(image, x, y, shade_color(style, sample_bilinear(*texture, u, v), shade));
     }
   }
 }
@@ -272,6 +267,7 @@ void draw_links(Canvas& canvas, const Letterbox& box, const sim::ClothView& view
   std::vector<float> segments;
   build_link_segments(view, style.interpolate, segments);
   const int brush = std::max(1, static_cast<int>(std::lround(style.line_width)));
+  const Rgb8 line = to_rgb8(style.line);
   // Clip a little outside the box so a brush centred just outside still paints its edge.
   const float pad = static_cast<float>(brush);
   const float x_min = static_cast<float>(box.left) - pad, y_min = static_cast<float>(box.top) - pad;
@@ -282,7 +278,7 @@ void draw_links(Canvas& canvas, const Letterbox& box, const sim::ClothView& view
     float x1 = box.to_pixel_x(segments[i + 2]), y1 = box.to_pixel_y(segments[i + 3]);
     if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) continue;
     if (!clip_segment(x0, y0, x1, y1, x_min, y_min, x_max, y_max)) continue;
-    draw_line(canvas, x0, y0, x1, y1, brush, style.line);
+    draw_line(canvas, x0, y0, x1, y1, brush, line);
   }
 }
 
@@ -296,7 +292,7 @@ void draw_markers(Canvas& canvas, const Letterbox& box, const sim::ClothView& vi
       if (!std::isfinite(cx) || !std::isfinite(cy)) continue;
       // A ring larger than the whole image would be invisible anyway; bound the work.
       const float ring = std::clamp(look.radius_world * box.scale_x(), kMarkerMinRingPx, diagonal);
-      draw_marker(canvas, cx, cy, ring, look.colour);
+      draw_marker(canvas, cx, cy, ring, to_rgb8(look.color));
     }
   }
 }
@@ -309,19 +305,20 @@ RgbImage rasterise(const sim::ClothView& view, const Style& style, int width, in
   image.width = std::max(width, 0);
   image.height = std::max(height, 0);
   image.pixels.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3);
-  // The bars in render.letterbox_color, the world box in the background colour.
+  // The bars in render.letterbox_color, the world box in the background color.
   const Letterbox box = Letterbox::fit(view.world_width, view.world_height, image.width, image.height);
+  const Rgb8 background = to_rgb8(style.background), letterbox = to_rgb8(style.letterbox);
   for (int y = 0; y < image.height; ++y) {
     const bool row_in_box = y >= box.top && y < box.top + box.height;
     for (int x = 0; x < image.width; ++x) {
       const bool in_box = row_in_box && x >= box.left && x < box.left + box.width;
-      const Rgb& colour = in_box ? style.background : style.letterbox;
+      const Rgb8 color = in_box ? background : letterbox;
       std::uint8_t* p = &image.pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) +
                                        static_cast<std::size_t>(x)) *
                                       3];
-      p[0] = colour.r;
-      p[1] = colour.g;
-      p[2] = colour.b;
+      p[0] = color.r;
+      p[1] = color.g;
+      p[2] = color.b;
     }
   }
   if (box.empty()) return image;

@@ -15,7 +15,7 @@ namespace curtain::render {
 // The "shaded" and "textured" styles fill cloth_mesh.hpp's triangles as GL does: pixel
 // centres, the top-left rule, 8 bits of sub-pixel precision, the texture sampled bilinearly
 // with clamped edges (GL_LINEAR). `texture` is used by "textured" (without it, the front
-// colour), `backdrop` (any style) is stretched over the world box behind the cloth.
+// color), `backdrop` (any style) is stretched over the world box behind the cloth.
 RgbImage rasterise(const sim::ClothView& view, const Style& style, int width, int height,
                    const RgbImage* texture = nullptr, const RgbImage* backdrop = nullptr);
 

@@ -12,7 +12,7 @@ int hex_digit(char c) {
 
 }  // namespace
 
-bool parse_colour(const std::string& text, Rgb& out) {
+bool parse_color(const std::string& text, Rgb8& out) {
   if (text.size() != 7 || text[0] != '#') return false;
   std::uint8_t channel[3];
   for (int i = 0; i < 3; ++i) {
@@ -21,7 +21,7 @@ bool parse_colour(const std::string& text, Rgb& out) {
     if (hi < 0 || lo < 0) return false;
     channel[i] = static_cast<std::uint8_t>(hi * 16 + lo);
   }
-  out = Rgb{channel[0], channel[1], channel[2]};
+  out = Rgb8{channel[0], channel[1], channel[2]};
   return true;
 }
 
@@ -38,27 +38,38 @@ HudCorner parse_hud_corner(const std::string& text) {
   return HudCorner::bottom_left;
 }
 
-Colour3 shade_colour(const Style& style, Colour3 base, float shade) {
+Color shade_color(const Style& style, Color base, float shade) {
   const float b = shade < 0.0f ? -shade : shade;
   if (shade < 0.0f) {
-    if (style.back_is_colour) {
-      base = Colour3{static_cast<float>(style.back.r) / 255.0f, static_cast<float>(style.back.g) / 255.0f,
-                     static_cast<float>(style.back.b) / 255.0f};
+    if (style.back_is_color) {
+      base = style.back;
     } else {
-      base = Colour3{base.r * kBackDarkening, base.g * kBackDarkening, base.b * kBackDarkening};
+      base = Color{base.r * kBackDarkening, base.g * kBackDarkening, base.b * kBackDarkening};
     }
   }
-  return Colour3{base.r * b, base.g * b, base.b * b};
+  return Color{base.r * b, base.g * b, base.b * b};
 }
+
+namespace {
+
+// `text` parsed into `out`; false, and `out` unchanged, when it is not "#rrggbb".
+bool parse_into(const std::string& text, Color& out) {
+  Rgb8 bytes;
+  if (!parse_color(text, bytes)) return false;
+  out = to_color(bytes);
+  return true;
+}
+
+}  // namespace
 
 Style resolve_style(const RenderDef& def) {
   Style style;
-  parse_colour(def.background, style.background);
-  parse_colour(def.letterbox_color, style.letterbox);
-  parse_colour(def.line_color, style.line);
+  parse_into(def.background, style.background);
+  parse_into(def.letterbox_color, style.letterbox);
+  parse_into(def.line_color, style.line);
   style.cloth = parse_cloth_style(def.style);
-  parse_colour(def.cloth_color, style.front);
-  style.back_is_colour = parse_colour(def.back_color, style.back);
+  parse_into(def.cloth_color, style.front);
+  style.back_is_color = parse_into(def.back_color, style.back);
   style.fold_shading = def.fold_shading >= 0.0f && def.fold_shading <= 1.0f ? def.fold_shading : 0.6f;
   style.line_width = def.line_width > 0.0f ? def.line_width : 1.0f;
   style.interpolate = def.interpolate;
@@ -70,13 +81,13 @@ Style resolve_style(const RenderDef& def) {
 MarkerLook marker_look(sim::PointerAction action, float influence_radius, float tear_radius) {
   switch (action) {
     case sim::PointerAction::influence:
-      return MarkerLook{Rgb{40, 110, 230}, influence_radius};
+      return MarkerLook{to_color({40, 110, 230}), influence_radius};
     case sim::PointerAction::tear:
-      return MarkerLook{Rgb{225, 40, 35}, tear_radius};
+      return MarkerLook{to_color({225, 40, 35}), tear_radius};
     case sim::PointerAction::none:
       break;
   }
-  return MarkerLook{Rgb{150, 150, 150}, influence_radius};
+  return MarkerLook{to_color({150, 150, 150}), influence_radius};
 }
 
 }  // namespace curtain::render

@@ -1,23 +1,16 @@
-// What the picture looks like, resolved once from RenderDef: parsed colours and the
-// pointer markers' colours and sizes. Shared by the GL overlays and the CPU rasteriser
+// What the picture looks like, resolved once from RenderDef: parsed colors and the
+// pointer markers' colors and sizes. Shared by the GL overlays and the CPU rasteriser
 // so both draw the same markers.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
+#include "color.hpp"
 #include "curtain/render/render_def.hpp"
 #include "curtain/sim/pointer.hpp"
 
 namespace curtain::render {
-
-struct Rgb {
-  std::uint8_t r = 0, g = 0, b = 0;
-  friend bool operator==(const Rgb&, const Rgb&) = default;
-};
-
-// Parses "#rrggbb" (case-insensitive). Returns false and leaves `out` unchanged otherwise.
-bool parse_colour(const std::string& text, Rgb& out);
 
 // RenderDef::style, parsed.
 enum class ClothStyle : std::uint8_t { lines, shaded, textured };
@@ -34,37 +27,34 @@ HudCorner parse_hud_corner(const std::string& text);
 inline constexpr float kBackDarkening = 0.45f;
 
 struct Style {
-  Rgb background{255, 255, 255};
-  Rgb letterbox{48, 48, 48};  // the window outside the world box
-  Rgb line{0, 0, 0};
+  Color background = to_color({255, 255, 255});
+  Color letterbox = to_color({48, 48, 48});  // the window outside the world box
+  Color line = to_color({0, 0, 0});
   float line_width = 1.0f;  // px
   bool interpolate = false;
   bool markers = true;
   ClothStyle cloth = ClothStyle::lines;
-  Rgb front{217, 210, 197};     // "shaded": the front's colour
-  bool back_is_colour = false;  // false: the front darkened by kBackDarkening
-  Rgb back{0, 0, 0};
+  Color front = to_color({217, 210, 197});  // "shaded": the front's color
+  bool back_is_color = false;               // false: the front darkened by kBackDarkening
+  Color back = to_color({0, 0, 0});
   float fold_shading = 0.6f;  // 0..1
   HudCorner hud_corner = HudCorner::bottom_left;
 };
 
-// The colour of a shaded or textured triangle's pixel: `base` (the front colour or the
-// texture's sample, 0..1 per channel) times |shade|, or the back's colour where shade < 0
+// The color of a shaded or textured triangle's pixel: `base` (the front color or the
+// texture's sample, 0..1 per channel) times |shade|, or the back's color where shade < 0
 // (cloth_mesh.hpp). The CPU rasteriser calls this; the GL fragment shader does the same
 // sums, so the two differ by rounding only.
-struct Colour3 {
-  float r = 0.0f, g = 0.0f, b = 0.0f;
-};
-Colour3 shade_colour(const Style& style, Colour3 base, float shade);
+Color shade_color(const Style& style, Color base, float shade);
 
-// The config validates the colours; a colour that still fails to parse keeps the
+// The config validates the colors; a color that still fails to parse keeps the
 // default (black on white) rather than failing the window.
 Style resolve_style(const RenderDef& def);
 
 // Pointer markers: a ring of the radius the pointer acts with (influence radius for
 // pushing and gated-off pointers, tear radius for tearing ones) and a dot at its centre.
 struct MarkerLook {
-  Rgb colour;
+  Color color;
   float radius_world = 0.0f;
 };
 MarkerLook marker_look(sim::PointerAction action, float influence_radius, float tear_radius);

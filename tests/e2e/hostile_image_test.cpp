@@ -101,7 +101,7 @@ TEST(HostileImages, ABombIsRefusedAtStartInAnInstantNamingItsKey) {
   // The headers of a 16384 × 16384 progressive JPEG, then its end: stb_image took 14 s
   // and 3.2 GB to call it a valid image. Refused from the header now, before anything
   // is allocated.
-  const Bytes real = flat_jpeg(8, 8, Rgb{128, 128, 128}, true);
+  const Bytes real = flat_jpeg(8, 8, Pixel{128, 128, 128}, true);
   Bytes bomb = cut(real, find_bytes(real, "\xff\xda"));
   const std::size_t sof = find_bytes(bomb, "\xff\xc2");
   bomb[sof + 5] = bomb[sof + 7] = 0x40;  // height and width: 16384

@@ -1,5 +1,5 @@
 // The raw-input overlay and the calibration screen in a real window (Xvfb + Mesa), read
-// back from the screenshot: the overlay's colours where the hand is, and only when it is on.
+// back from the screenshot: the overlay's colors where the hand is, and only when it is on.
 #include <gtest/gtest.h>
 
 #include <stb_image.h>
@@ -23,7 +23,7 @@ const std::string kPython = "/usr/bin/python3";  // python3-liblo is built for D
 struct Picture {
   int width = 0, height = 0;
   std::vector<unsigned char> rgb;
-  // Pixels within `radius` of (cx, cy) whose colour is within 40 of (r, g, b) per channel.
+  // Pixels within `radius` of (cx, cy) whose color is within 40 of (r, g, b) per channel.
   int count_near(int cx, int cy, int radius, int r, int g, int b) const {
     int n = 0;
     for (int y = std::max(0, cy - radius); y < std::min(height, cy + radius); ++y) {

@@ -58,15 +58,15 @@ std::uint32_t be32(const std::string& s, std::size_t at) {
 }
 
 // An XWD dump (X11/XWDFile.h: a header of big-endian 32-bit fields, the window's name, the
-// colour map, then the rows) of a TrueColor screen, 32 bits per pixel.
+// color map, then the rows) of a TrueColor screen, 32 bits per pixel.
 Picture parse_xwd(const std::string& data) {
   Picture p;
   if (data.size() < 100) return p;
   const std::uint32_t header = be32(data, 0), bits_per_pixel = be32(data, 44), bytes_per_line = be32(data, 48);
-  const std::uint32_t byte_order = be32(data, 28), colours = be32(data, 76);
+  const std::uint32_t byte_order = be32(data, 28), colors = be32(data, 76);
   p.width = static_cast<int>(be32(data, 16));
   p.height = static_cast<int>(be32(data, 20));
-  const std::size_t start = header + colours * 12u;
+  const std::size_t start = header + colors * 12u;
   if (bits_per_pixel != 32 || data.size() < start + static_cast<std::size_t>(bytes_per_line) * p.height) return {};
   p.rgb.resize(static_cast<std::size_t>(p.width) * static_cast<std::size_t>(p.height) * 3);
   for (int y = 0; y < p.height; ++y) {
@@ -384,30 +384,29 @@ TEST(Projection, AcrossAnOverlapTheTwoOutputsLightAddsUpHeadless) {
                        load_png(temp_dir("projection") + "/blend.1.png"));
 }
 
-// A projector's colour matched per channel: white through gain [1, 0.5, 0.25] and black
+// A projector's color matched per channel: white through gain [1, 0.5, 0.25] and black
 // lift [0, 0, 0.2] is (1, 0.5, 0.2 + 0.8 * 0.25) = (255, 128, 102), in the window (GL) and
 // the CPU rasteriser alike.
-TEST(Projection, GainAndBlackLiftPerChannelColourTheOutput) {
+TEST(Projection, GainAndBlackLiftPerChannelColorTheOutput) {
   const std::string config = write_config(
-      "colour",
-      kWhiteWorld + "[[render.output]]\nsize = [640, 480]\ngain = [1, 0.5, 0.25]\nblack_lift = [0, 0, 0.2]\n");
-  auto expect_colour = [](const Picture& p, const char* where) {
+      "color", kWhiteWorld + "[[render.output]]\nsize = [640, 480]\ngain = [1, 0.5, 0.25]\nblack_lift = [0, 0, 0.2]\n");
+  auto expect_color = [](const Picture& p, const char* where) {
     ASSERT_GT(p.width, 0) << where;
     const unsigned char* c = p.at(320, 240);
     EXPECT_NEAR(c[0], 255, 1) << where;
     EXPECT_NEAR(c[1], 128, 1) << where;
     EXPECT_NEAR(c[2], 102, 1) << where;
   };
-  const std::string shot = temp_dir("projection") + "/colour.png";
+  const std::string shot = temp_dir("projection") + "/color.png";
   const ProcessResult r = run_process(
       {curtain_bin(), "run", "--headless", "--config", config, "--duration", "0.2", "--screenshot", shot}, 60s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  expect_colour(load_png(shot), "headless");
+  expect_color(load_png(shot), "headless");
   Screen screen("640x480x24");
   ASSERT_TRUE(screen.up());
   Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "10"}));
   ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
-  expect_colour(screen.grab_when([](const Picture& q) { return q.at(320, 240)[0] > 200; }), "window");
+  expect_color(screen.grab_when([](const Picture& q) { return q.at(320, 240)[0] > 200; }), "window");
   curtain.stop(SIGTERM);
 }
 
@@ -484,8 +483,8 @@ TEST(Projection, AGridPointMoved20PxMovesThePictureUnderItAndNothingOutsideItsCe
   expect_grid_point_moves_only_its_cells(&screen, "window-");
 }
 
-// How many pixels within `reach` of (cx, cy) have colour `rgb` (each channel within 40).
-int colour_near(const Picture& p, int cx, int cy, int reach, std::array<int, 3> rgb) {
+// How many pixels within `reach` of (cx, cy) have color `rgb` (each channel within 40).
+int color_near(const Picture& p, int cx, int cy, int reach, std::array<int, 3> rgb) {
   int n = 0;
   for (int y = cy - reach; y <= cy + reach; ++y) {
     for (int x = cx - reach; x <= cx + reach; ++x) {
@@ -499,7 +498,7 @@ int colour_near(const Picture& p, int cx, int cy, int reach, std::array<int, 3> 
 
 // Warp mode's test pattern (cyan, #00d9ff) within 2 px of (x, y).
 bool test_pattern_at(const Picture& p, int x, int y) {
-  return p.width > 0 && colour_near(p, x, y, 2, {0, 217, 255}) > 0;
+  return p.width > 0 && color_near(p, x, y, 2, {0, 217, 255}) > 0;
 }
 
 // Warp mode: 'w' over the output, a real X drag from near the top-left corner's handle
@@ -526,7 +525,7 @@ TEST(Projection, WarpModeDragsACornerWithTheMouseAndSSavesIt) {
   const Picture aiming = screen.grab_when([](const Picture& q) { return test_pattern_at(q, 320, 100); });
   EXPECT_TRUE(test_pattern_at(aiming, 320, 100) && test_pattern_at(aiming, 100, 240));
   EXPECT_FALSE(test_pattern_at(aiming, 350, 120)) << "between the pattern's lines";
-  EXPECT_GT(colour_near(aiming, 634, 474, 6, {255, 60, 200}), 0) << "the bottom-right corner's handle";
+  EXPECT_GT(color_near(aiming, 634, 474, 6, {255, 60, 200}), 0) << "the bottom-right corner's handle";
   x({"mousedown", "1"});
   for (const auto& [mx, my] : std::vector<std::pair<int, int>>{{13, 10}, {25, 20}, {43, 33}}) {
     x({"mousemove", std::to_string(mx), std::to_string(my)});

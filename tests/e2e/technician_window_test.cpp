@@ -82,7 +82,7 @@ std::vector<std::string> lines_with(const std::string& log, const std::string& t
   return out;
 }
 
-// Dear ImGui's dark style: a slider's grab, and a horizontal run of a colour.
+// Dear ImGui's dark style: a slider's grab, and a horizontal run of a color.
 constexpr int kGrab[3] = {61, 133, 224};
 bool bluish(const Picture& p, int x, int y) { return p.at(x, y)[2] - p.at(x, y)[0] > 40; }
 struct Span {
@@ -144,7 +144,7 @@ TEST_F(TechnicianWindow, ThePanelMovesByItsTitleBar) {
   stop();
   const Picture p = shot();
   ASSERT_EQ(p.width, 640);
-  // The title bar's colour (ImGui's TitleBgActive) around the pointer's end, none left
+  // The title bar's color (ImGui's TitleBgActive) around the pointer's end, none left
   // where it started.
   constexpr int kTitle[3] = {41, 74, 122};
   EXPECT_GT(p.count(60, 290, 400, 310, kTitle[0], kTitle[1], kTitle[2], 6), 1500);
@@ -208,7 +208,7 @@ TEST_F(TechnicianWindow, TheHudLeavesTheClothsTopRowsVisible) {
   EXPECT_GE(plain.count(120, 25, 521, 26, 0, 0, 0), 400) << "the cloth's top row, whole";
   EXPECT_GT(differ(0, 380, 320, 480), 3000) << "no HUD in the bottom left corner";
   EXPECT_EQ(differ(420, 320, 640, 480), 0) << "the HUD is not compact";
-  // Translucent: Dear ImGui's window colour (15, 15, 15) at 55 % over the white page.
+  // Translucent: Dear ImGui's window color (15, 15, 15) at 55 % over the white page.
   EXPECT_GT(hud.count(0, 380, 420, 480, 123, 123, 123, 8), 15000) << "the HUD's box is not translucent";
 }
 

@@ -219,7 +219,7 @@ TEST(WindowE2e, WithoutADisplayItSaysSoOnceAndCarriesOnHeadless) {
 
 // ---- Fullscreen, render.display, render.max_fps, a minimised window --------------------
 
-struct Rgb {
+struct Screenshot {
   int width = 0, height = 0;
   std::vector<unsigned char> pixels;
   const unsigned char* at(int x, int y) const {
@@ -236,11 +236,11 @@ struct Rgb {
   }
 };
 
-Rgb load_rgb(const std::string& path) {
-  Rgb image;
+Screenshot load_screenshot(const std::string& path) {
+  Screenshot image;
   int channels = 0;
   unsigned char* data = stbi_load(path.c_str(), &image.width, &image.height, &channels, 3);
-  if (data == nullptr) return Rgb{};
+  if (data == nullptr) return Screenshot{};
   image.pixels.assign(data, data + static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3);
   stbi_image_free(data);
   return image;
@@ -250,7 +250,7 @@ Rgb load_rgb(const std::string& path) {
 struct TopRow {
   int y = -1, first = -1, last = -1;
 };
-TopRow top_row(const Rgb& image) {
+TopRow top_row(const Screenshot& image) {
   TopRow row;
   for (int y = 0; y < image.height && row.y < 0; ++y) {
     for (int x = 0; x < image.width; ++x) {
@@ -278,7 +278,7 @@ void expect_fullscreen_fills_the_display(bool window_manager) {
                                       std::chrono::seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("running headless"), std::string::npos) << r.err;
-  const Rgb image = load_rgb(shot);
+  const Screenshot image = load_screenshot(shot);
   ASSERT_EQ(image.width, 1280) << r.err;
   ASSERT_EQ(image.height, 800);
   const double scale = 800.0 / 480.0, left = (1280 - 1067) / 2;

@@ -21,7 +21,7 @@ namespace curtain::render {
 namespace {
 
 using testing::Bytes;
-using testing::Rgb;
+using testing::Pixel;
 
 // What the checks and decode say of `bytes`: "" when they decode.
 std::string problem_of(const Bytes& bytes, const ImageLimits& limits = {}) {
@@ -81,15 +81,15 @@ TEST(ImageCheck, EveryKindOfPngDecodes) {
 
 TEST(ImageCheck, EveryKindOfJpegDecodes) {
   for (const bool progressive : {false, true}) {
-    const RgbImage flat = decoded(testing::flat_jpeg(100, 60, Rgb{200, 120, 40}, progressive));
+    const RgbImage flat = decoded(testing::flat_jpeg(100, 60, Pixel{200, 120, 40}, progressive));
     ASSERT_EQ(flat.width, 100);
     for (int i = 0; i < 3; ++i)
       EXPECT_NEAR(at(flat, 99, 59)[i], (std::array<int, 3>{200, 120, 40})[i], 3) << progressive;
-    const RgbImage grey = decoded(testing::flat_jpeg(17, 9, Rgb{90, 90, 90}, progressive, true));
+    const RgbImage grey = decoded(testing::flat_jpeg(17, 9, Pixel{90, 90, 90}, progressive, true));
     EXPECT_NEAR(at(grey, 16, 8)[0], 90, 2);
   }
   const RgbImage photo = decoded(testing::photo_jpeg(120, 80, [](int x, int y) {
-    return Rgb{static_cast<std::uint8_t>(2 * x), static_cast<std::uint8_t>(3 * y), 128};
+    return Pixel{static_cast<std::uint8_t>(2 * x), static_cast<std::uint8_t>(3 * y), 128};
   }));
   EXPECT_EQ(photo.height, 80);
   EXPECT_NEAR(at(photo, 60, 40)[0], 120, 8);
@@ -162,7 +162,7 @@ TEST(ImageCheck, AChunkStbImageWouldRefuseIsRefusedWithItsName) {
 
 TEST(ImageCheck, AJpegEndingBeforeItsEoiIsRefused) {
   const Bytes photo = testing::photo_jpeg(64, 64, [](int x, int y) {
-    return Rgb{static_cast<std::uint8_t>(x * y), 9, 9};
+    return Pixel{static_cast<std::uint8_t>(x * y), 9, 9};
   });
   const std::string missing_eoi = "truncated: it ends inside its image data, before its end-of-image marker (EOI)";
   EXPECT_EQ(problem_of(testing::cut(photo, photo.size() - 2)), missing_eoi);
@@ -179,7 +179,7 @@ TEST(ImageCheck, AJpegWhoseScansAreTooShortForItsBlocksIsRefused) {
   // The headers of a 4096 × 4096 JPEG, then its EOI at once: stb_image decodes 16.8 M
   // pixels of grey from nothing and calls it valid. Each block needs a bit at least.
   for (const bool progressive : {false, true}) {
-    const Bytes real = testing::flat_jpeg(4096, 4096, Rgb{1, 2, 3}, progressive);
+    const Bytes real = testing::flat_jpeg(4096, 4096, Pixel{1, 2, 3}, progressive);
     const std::size_t sos = testing::find_bytes(real, "\xff\xda");
     Bytes empty = testing::cut(real, sos + 2 + (real[sos + 2] << 8 | real[sos + 3]));
     empty.insert(empty.end(), {0xff, 0xd9});
@@ -191,7 +191,7 @@ TEST(ImageCheck, AJpegWhoseScansAreTooShortForItsBlocksIsRefused) {
 
 TEST(ImageCheck, AJpegWithMoreScansThanCurtainDecodesIsRefused) {
   // stb_image goes over every block once per scan: 100,000 tiny scans would take minutes.
-  Bytes jpeg = testing::flat_jpeg(64, 64, Rgb{9, 9, 9}, true, true);
+  Bytes jpeg = testing::flat_jpeg(64, 64, Pixel{9, 9, 9}, true, true);
   const std::size_t last_scan = testing::find_bytes(jpeg, "\xff\xda", testing::find_bytes(jpeg, "\xff\xda") + 2);
   const Bytes scan(jpeg.begin() + static_cast<std::ptrdiff_t>(last_scan), jpeg.end() - 2);
   EXPECT_EQ(problem_of(jpeg), "");
@@ -203,7 +203,7 @@ TEST(ImageCheck, AJpegWhoseTablesStbImageWouldOverrunOrNeverHadIsRefused) {
   // stb_image 2.27 writes past its tables for a Huffman table of more than 256 codes (the
   // image fuzzer's first finding), and decodes a scan whose table was never defined with
   // whatever its memory held.
-  const Bytes jpeg = testing::flat_jpeg(16, 16, Rgb{50, 60, 70}, false);
+  const Bytes jpeg = testing::flat_jpeg(16, 16, Pixel{50, 60, 70}, false);
   const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
   Bytes dht = {0xff, 0xc4, 0x01, 0x14, 0x11};  // 276 bytes: AC table 1
   for (int bits = 1; bits <= 16; ++bits) dht.push_back(bits == 15 ? 2 : bits == 16 ? 255 : 0);
@@ -219,7 +219,7 @@ TEST(ImageCheck, AJpegWhoseTablesStbImageWouldOverrunOrNeverHadIsRefused) {
 // A Huffman table is its class and id, 16 counts and that many codes: one of no codes (17
 // bytes) that ends its DHT segment is a table; a byte less is not.
 TEST(ImageCheck, AHuffmanTableOfNoCodesEndingItsSegmentIsATable) {
-  const Bytes jpeg = testing::flat_jpeg(16, 16, Rgb{50, 60, 70}, false);
+  const Bytes jpeg = testing::flat_jpeg(16, 16, Pixel{50, 60, 70}, false);
   const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
   Bytes empty_table = {0xff, 0xc4, 0x00, 0x13, 0x13};  // 17 bytes: AC table 3, no codes
   empty_table.resize(empty_table.size() + 16, 0x00);
@@ -238,7 +238,7 @@ TEST(ImageCheck, AHuffmanTableOfNoCodesEndingItsSegmentIsATable) {
 // baseline scan decodes both, so it must.
 TEST(ImageCheck, AProgressiveDcScanNeedsNoAcTable) {
   for (const bool progressive : {true, false}) {
-    Bytes jpeg = testing::flat_jpeg(16, 16, Rgb{50, 60, 70}, progressive);
+    Bytes jpeg = testing::flat_jpeg(16, 16, Pixel{50, 60, 70}, progressive);
     const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
     const int components = jpeg[sos + 4];
     ASSERT_EQ(jpeg[sos + 5 + 2 * components], 0) << "the first scan starts at the DC coefficient";
@@ -251,10 +251,10 @@ TEST(ImageCheck, AProgressiveDcScanNeedsNoAcTable) {
 }
 
 TEST(ImageCheck, JpegsCurtainCannotReadSayWhy) {
-  Bytes twelve_bit = testing::flat_jpeg(8, 8, Rgb{}, false, true);
+  Bytes twelve_bit = testing::flat_jpeg(8, 8, Pixel{}, false, true);
   twelve_bit[testing::find_bytes(twelve_bit, "\xff\xc0") + 4] = 12;
   EXPECT_EQ(problem_of(twelve_bit), "a 12-bit JPEG; curtain reads 8-bit ones");
-  Bytes arithmetic = testing::flat_jpeg(8, 8, Rgb{}, false, true);
+  Bytes arithmetic = testing::flat_jpeg(8, 8, Pixel{}, false, true);
   arithmetic[testing::find_bytes(arithmetic, "\xff\xc0") + 1] = 0xc9;
   EXPECT_EQ(problem_of(arithmetic),
             "a lossless, hierarchical or arithmetic-coded JPEG (frame marker 0xC9), which curtain does not read");
@@ -276,28 +276,28 @@ ImageHeader header_of(const Bytes& bytes) {
 }
 
 Bytes jpeg_header(int w, int h, bool progressive) {
-  const Bytes real = testing::flat_jpeg(w, h, Rgb{}, progressive);
+  const Bytes real = testing::flat_jpeg(w, h, Pixel{}, progressive);
   return testing::cut(real, testing::find_bytes(real, "\xff\xda"));
 }
 
 // A JPEG's frame header names 1 (grey), 3 (YCbCr) or 4 (CMYK, YCCK) components; any other
 // count is corrupt, said before its length is looked at.
 TEST(ImageCheck, AJpegFrameHasOneThreeOrFourComponents) {
-  const Bytes colour = jpeg_header(16, 16, false);
-  const std::size_t sof = testing::find_bytes(colour, "\xff\xc0");
-  ASSERT_EQ(colour[sof + 9], 3) << "a YCbCr frame";
-  EXPECT_EQ(header_of(colour).jpeg_components.size(), 3u);
+  const Bytes color = jpeg_header(16, 16, false);
+  const std::size_t sof = testing::find_bytes(color, "\xff\xc0");
+  ASSERT_EQ(color[sof + 9], 3) << "a YCbCr frame";
+  EXPECT_EQ(header_of(color).jpeg_components.size(), 3u);
   // A fourth component: its id, 1 x 1 sampling, table 0, and a length three bytes longer.
-  Bytes cmyk = colour;
+  Bytes cmyk = color;
   cmyk[sof + 3] = static_cast<std::uint8_t>(cmyk[sof + 3] + 3);
   cmyk[sof + 9] = 4;
   const std::uint8_t fourth[3] = {4, 0x11, 0};
   cmyk.insert(cmyk.begin() + static_cast<std::ptrdiff_t>(sof + 10 + 9), fourth, fourth + 3);
   EXPECT_EQ(header_of(cmyk).jpeg_components.size(), 4u);
   for (const std::uint8_t n : {0, 2, 5}) {
-    Bytes odd = colour;
+    Bytes odd = color;
     odd[sof + 9] = n;
-    EXPECT_EQ(problem_of(odd), "corrupt: " + std::to_string(n) + " colour components") << int{n};
+    EXPECT_EQ(problem_of(odd), "corrupt: " + std::to_string(n) + " color components") << int{n};
   }
 }
 
@@ -316,7 +316,7 @@ TEST(ImageCheck, TheHeaderRefusesMorePixelsThanTheBudget) {
 
 TEST(ImageCheck, TheBudgetFitsJpegsAndEightBitPngsButNotSixteenBitNoise) {
   const ImageLimits limits;  // 4096 × 4096
-  // At the budget: a progressive colour JPEG (12 bytes a pixel) and an 8-bit RGBA PNG of
+  // At the budget: a progressive color JPEG (12 bytes a pixel) and an 8-bit RGBA PNG of
   // noise (its file as big as its pixels: 16 bytes a pixel at most) fit.
   const std::uint64_t px = 4096ull * 4096ull;
   EXPECT_EQ(image_limits_problem(header_of(jpeg_header(4096, 4096, true)), 300'000, limits), "");

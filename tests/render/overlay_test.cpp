@@ -117,7 +117,7 @@ TEST(Overlays, TheHudsKeyLineIsAsReadableAsTheRest) {
     for (int x = kX0; x < kX1; ++x) ++histogram[static_cast<std::size_t>(luma(x, y))];
   const int box = static_cast<int>(std::max_element(histogram.begin(), histogram.end()) - histogram.begin());
   ASSERT_LT(box, 200) << "the HUD box should be darker than the white background";
-  // The box's extent: where its colour is (white text and the white page look alike).
+  // The box's extent: where its color is (white text and the white page look alike).
   int left = kX1, right = kX0, top = kY1, bottom = kY0;
   for (int y = kY0; y < kY1; ++y)
     for (int x = kX0; x < kX1; ++x) {
@@ -144,7 +144,7 @@ TEST(Overlays, TheHudsKeyLineIsAsReadableAsTheRest) {
                                   << ")";
 }
 
-TEST(Overlays, MarkerRingShowsTheRadiusInTheActionsColour) {
+TEST(Overlays, MarkerRingShowsTheRadiusInTheActionsColor) {
   auto window = open_window(test_render_def(), 640.0f, 480.0f);
   ASSERT_NE(window, nullptr);
   sim::ClothView view;
@@ -159,10 +159,10 @@ TEST(Overlays, MarkerRingShowsTheRadiusInTheActionsColour) {
   const auto bluish = [](const std::uint8_t* p) { return p[2] > 200 && p[0] < 120; };
   const auto reddish = [](const std::uint8_t* p) { return p[0] > 200 && p[2] < 120; };
   // The rings are anti-aliased: look for a solid pixel within 1 px of where they pass.
-  const auto near = [&](int x, int y, const auto& colour) {
+  const auto near = [&](int x, int y, const auto& color) {
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx)
-        if (colour(pixel(*image, x + dx, y + dy))) return true;
+        if (color(pixel(*image, x + dx, y + dy))) return true;
     return false;
   };
   // On each ring, one radius right of and above its centre; and the dot at the centre.
@@ -187,17 +187,17 @@ TEST(Overlays, MarkerRingShowsTheRadiusInTheActionsColour) {
   EXPECT_EQ(window->gl_errors(), 0u);
 }
 
-TEST(Overlays, ColoursAndLineWidthComeFromTheConfig) {
+TEST(Overlays, ColorsAndLineWidthComeFromTheConfig) {
   RenderDef def = test_render_def();
   def.background = "#102030";
   def.line_color = "#ffcc00";
   auto window = open_window(def, 640.0f, 480.0f);
   ASSERT_NE(window, nullptr);
   const sim::ClothView view = torn_curtain_view();
-  const auto thin = draw_and_capture(*window, view, "colours");
+  const auto thin = draw_and_capture(*window, view, "colors");
   ASSERT_TRUE(thin.has_value());
   const std::uint8_t* corner = pixel(*thin, 0, 0);
-  EXPECT_EQ((Rgb{corner[0], corner[1], corner[2]}), (Rgb{0x10, 0x20, 0x30}));
+  EXPECT_EQ((Rgb8{corner[0], corner[1], corner[2]}), (Rgb8{0x10, 0x20, 0x30}));
   std::size_t line_pixels = 0;
   for (std::size_t i = 0; i < thin->pixels.size(); i += 3) {
     line_pixels += thin->pixels[i] == 0xff && thin->pixels[i + 1] == 0xcc && thin->pixels[i + 2] == 0x00;
@@ -206,7 +206,7 @@ TEST(Overlays, ColoursAndLineWidthComeFromTheConfig) {
 
   def.line_width = 3.0f;
   window->apply(def);
-  const auto wide = draw_and_capture(*window, view, "colours_wide");
+  const auto wide = draw_and_capture(*window, view, "colors_wide");
   ASSERT_TRUE(wide.has_value());
   std::size_t wide_pixels = 0;
   for (std::size_t i = 0; i < wide->pixels.size(); i += 3) wide_pixels += wide->pixels[i] == 0xff;

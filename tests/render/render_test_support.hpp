@@ -38,7 +38,7 @@ std::optional<RgbImage> load_png(const std::string& path);
 std::string output_path(const std::string& name);
 std::string golden_path(const std::string& name);
 
-// A pixel the line colour (black by default) covers, as opposed to the white background
+// A pixel the line color (black by default) covers, as opposed to the white background
 // and the dark grey bars outside the world box (render.letterbox_color, #303030).
 inline bool is_dark(const std::uint8_t* p) { return p[0] < 40 && p[1] < 40 && p[2] < 40; }
 // The default render.letterbox_color.

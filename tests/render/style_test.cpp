@@ -96,15 +96,15 @@ std::size_t count_back(const RgbImage& image) {
   return n;
 }
 
-// Pixels in [x0, x1) × [y0, y1) within `tolerance` per channel of `colour`.
-std::size_t count_near(const RgbImage& image, int x0, int y0, int x1, int y1, const std::uint8_t* colour,
+// Pixels in [x0, x1) × [y0, y1) within `tolerance` per channel of `color`.
+std::size_t count_near(const RgbImage& image, int x0, int y0, int x1, int y1, const std::uint8_t* color,
                        int tolerance) {
   std::size_t n = 0;
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const std::uint8_t* p = pixel(image, x, y);
       bool near = true;
-      for (int k = 0; k < 3; ++k) near &= std::abs(static_cast<int>(p[k]) - static_cast<int>(colour[k])) <= tolerance;
+      for (int k = 0; k < 3; ++k) near &= std::abs(static_cast<int>(p[k]) - static_cast<int>(color[k])) <= tolerance;
       n += near ? 1 : 0;
     }
   }
@@ -232,7 +232,8 @@ TEST(SoftwareRaster, EdgesThroughPixelCentresFollowTheTopLeftRule) {
   auto in_b = [](int i, int j) { return i <= 19 && i + j >= 30 && j <= i + 10; };
   const std::uint8_t* a = pixel(image, 12, 12);
   const std::uint8_t* b = pixel(image, 18, 25);
-  const std::uint8_t background[3] = {style.background.r, style.background.g, style.background.b};
+  const Rgb8 bytes = to_rgb8(style.background);
+  const std::uint8_t background[3] = {bytes.r, bytes.g, bytes.b};
   ASSERT_NE(std::memcmp(a, b, 3), 0) << "A (area 50) and B (area 100) are shaded apart";
   ASSERT_NE(std::memcmp(a, background, 3), 0);
   std::size_t count_a = 0, count_b = 0, wrong = 0;
@@ -328,7 +329,7 @@ TEST(StyleHeadless, LinesIsTheDefaultPicture) {
             50'000u);
 }
 
-// The slit the hand tore: the texture has no blue-wall colour, so the backdrop's colour
+// The slit the hand tore: the texture has no blue-wall color, so the backdrop's color
 // there means the hole shows what is behind.
 void expect_hole_shows(const RgbImage& image, const std::uint8_t* behind, const char* what) {
   const std::size_t in_slit = count_near(image, static_cast<int>(kSlitX) - 2, static_cast<int>(kSlitFromY) + 20,
@@ -356,7 +357,7 @@ TEST(StyleHeadless, ATearShowsTheBackdropOrTheBackground) {
   }
 }
 
-TEST(StyleHeadless, AFoldShowsTheBackColour) {
+TEST(StyleHeadless, AFoldShowsTheBackColor) {
   const sim::ClothView view = folded_curtain_view();
   ClothMesh mesh;
   mesh.build(view, false, 0.6f);
@@ -413,7 +414,7 @@ std::optional<RgbImage> gl_picture(const sim::ClothView& view, const RenderDef& 
   return image;
 }
 
-// GL and the CPU fill the same pixels with the same colours, up to rounding (bilinear
+// GL and the CPU fill the same pixels with the same colors, up to rounding (bilinear
 // weights in 8 bits in llvmpipe) and the odd pixel on an edge.
 void expect_like_the_cpu(const RgbImage& gl, const RgbImage& cpu, const char* what) {
   ASSERT_EQ(gl.width, cpu.width);

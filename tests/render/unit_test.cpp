@@ -1,8 +1,9 @@
-// The window's pure parts, no display needed: framing, colours, TOML text, key mapping,
+// The window's pure parts, no display needed: framing, colors, TOML text, key mapping,
 // the mouse gesture, and the ClothView → segments step both renderers share.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "framing.hpp"
@@ -58,19 +59,30 @@ TEST(Letterbox, MinimisedWindowIsEmptyAndHarmless) {
   EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y));
 }
 
-TEST(Style, ParsesHexColoursAndKeepsDefaultsOnGarbage) {
-  Rgb c;
-  ASSERT_TRUE(parse_colour("#1a2B3c", c));
-  EXPECT_EQ(c, (Rgb{0x1a, 0x2b, 0x3c}));
-  EXPECT_FALSE(parse_colour("1a2b3c", c));
-  EXPECT_FALSE(parse_colour("#1a2b3", c));
-  EXPECT_FALSE(parse_colour("#1a2b3g", c));
+TEST(Style, ParsesHexColorsAndKeepsDefaultsOnGarbage) {
+  Rgb8 c;
+  ASSERT_TRUE(parse_color("#1a2B3c", c));
+  EXPECT_EQ(c, (Rgb8{0x1a, 0x2b, 0x3c}));
+  EXPECT_FALSE(parse_color("1a2b3c", c));
+  EXPECT_FALSE(parse_color("#1a2b3", c));
+  EXPECT_FALSE(parse_color("#1a2b3g", c));
   RenderDef def;
   def.background = "white";
   def.line_color = "#ff0000";
   const Style style = resolve_style(def);
-  EXPECT_EQ(style.background, (Rgb{255, 255, 255}));
-  EXPECT_EQ(style.line, (Rgb{255, 0, 0}));
+  EXPECT_EQ(style.background, (Color{1.0f, 1.0f, 1.0f}));
+  EXPECT_EQ(style.line, (Color{1.0f, 0.0f, 0.0f}));
+}
+
+// A config's bytes become a Color and come back as the same bytes, so drawing a "#rrggbb"
+// writes exactly those bytes; a color outside 0..1 (shading's sums) clamps.
+TEST(Style, EveryByteRoundTripsThroughAColor) {
+  for (int v = 0; v < 256; ++v) {
+    const auto byte = static_cast<std::uint8_t>(v);
+    const Rgb8 c{byte, static_cast<std::uint8_t>(255 - v), byte};
+    EXPECT_EQ(to_rgb8(to_color(c)), c) << v;
+  }
+  EXPECT_EQ(to_rgb8(Color{-0.5f, 1.5f, 0.5f}), (Rgb8{0, 255, 128}));
 }
 
 TEST(TomlText, FloatsAlwaysReadAsFloatsAndRoundTrip) {

@@ -163,7 +163,7 @@ TEST(Warp, TheOverlapsRampsAddUpToOneInLight) {
   EXPECT_EQ(blends[0].factor(0.3, 0.5), 1.0);
 }
 
-TEST(Warp, GainAndBlackLiftScaleAndRaiseTheColour) {
+TEST(Warp, GainAndBlackLiftScaleAndRaiseTheColor) {
   EdgeBlend blend;
   blend.gain = {0.8, 0.8, 0.8};
   blend.black_lift = {0.1, 0.1, 0.1};
@@ -186,8 +186,8 @@ TEST(Warp, GainAndBlackLiftTakeOneValueOrOnePerChannel) {
                 outputs[1].black_lift[k] + (1 - outputs[1].black_lift[k]) * outputs[1].gain[k], 1e-12)
         << k;
   }
-  EXPECT_TRUE(blends[1].changes_colour());
-  EXPECT_FALSE(EdgeBlend{}.changes_colour());
+  EXPECT_TRUE(blends[1].changes_color());
+  EXPECT_FALSE(EdgeBlend{}.changes_color());
   std::string key;
   outputs[1].gain = {1.0, 0.9};
   EXPECT_EQ(warp_problem(outputs[1], 640, 480, key), "expected one number, or three (red, green, blue)");

@@ -203,8 +203,8 @@ Bytes zlib_of_zeros(std::uint64_t rows, std::uint64_t row_bytes) {
   return out;
 }
 
-Bytes flat_jpeg(int width, int height, Rgb colour, bool progressive, bool grey) {
-  const double r = colour.r, g = colour.g, b = colour.b;
+Bytes flat_jpeg(int width, int height, Pixel color, bool progressive, bool grey) {
+  const double r = color.r, g = color.g, b = color.b;
   std::vector<double> values = {0.299 * r + 0.587 * g + 0.114 * b};
   if (!grey) {
     values.push_back(-0.168736 * r - 0.331264 * g + 0.5 * b + 128);
@@ -256,11 +256,11 @@ Bytes flat_jpeg(int width, int height, Rgb colour, bool progressive, bool grey) 
   return out;
 }
 
-Bytes photo_jpeg(int width, int height, const std::function<Rgb(int, int)>& rgb) {
+Bytes photo_jpeg(int width, int height, const std::function<Pixel(int, int)>& rgb) {
   std::vector<std::uint8_t> pixels;
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
-      const Rgb p = rgb(x, y);
+      const Pixel p = rgb(x, y);
       pixels.insert(pixels.end(), {p.r, p.g, p.b});
     }
   }

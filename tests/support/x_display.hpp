@@ -76,7 +76,7 @@ struct Picture {
   }
   // Every channel within `tolerance` of (r, g, b).
   bool is(int x, int y, int r, int g, int b, int tolerance = 0) const;
-  // Pixels in [x0, x1) × [y0, y1), clipped, whose colour is within `tolerance` of (r, g, b).
+  // Pixels in [x0, x1) × [y0, y1), clipped, whose color is within `tolerance` of (r, g, b).
   int count(int x0, int y0, int x1, int y1, int r, int g, int b, int tolerance = 0) const;
 };
 Picture load_picture(const std::string& png_path);

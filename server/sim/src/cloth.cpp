@@ -151,7 +151,7 @@ std::string sizes_problem(const Cloth& c) {
 
 // slot(): a bijection from the grid onto the storage, each row in its own C slots, its even
 // columns from slot(r, 0) on and its odd ones from slot(r, 1) on, one slot apart (so each
-// colour set's row is a contiguous run); and the same for the link flags' slots.
+// color set's row is a contiguous run); and the same for the link flags' slots.
 std::string layout_problem(const Cloth& c) {
   const std::size_t columns = static_cast<std::size_t>(c.columns());
   std::vector<std::uint8_t> taken(c.particle_count(), 0);
@@ -200,7 +200,7 @@ std::string masses_problem(const Cloth& c) {
   return {};
 }
 
-// The ends of every link of one colour set, in the order the relaxation solves them.
+// The ends of every link of one color set, in the order the relaxation solves them.
 template <class F>
 void for_set_links(const Cloth& c, LinkSet set, F&& f) {
   const int columns = c.columns(), rows = c.rows();
@@ -242,7 +242,7 @@ std::string link_sets_problem(const Cloth& c) {
     });
     if (!problem.empty()) return problem;
   }
-  if (links != c.link_count()) return "the colour sets do not hold every link once";
+  if (links != c.link_count()) return "the color sets do not hold every link once";
   return {};
 }
 

@@ -57,7 +57,7 @@ struct First {
 };
 // Fixed-width targets take a run's remainder in halving vectors instead (for AVX-512: 8,
 // 4, 2 lanes, then one at a time): masked stores there stall the loads that read the
-// same floats soon after (the next colour set), and one lane at a time costs up to 15
+// same floats soon after (the next color set), and one lane at a time costs up to 15
 // iterations a run.
 #if HWY_TARGET == HWY_SVE || HWY_TARGET == HWY_SVE2
 constexpr bool kMaskedTail = true;

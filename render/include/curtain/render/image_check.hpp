@@ -38,7 +38,7 @@ enum class ImageFormat { png, jpeg };
 struct ImageHeader {
   ImageFormat format = ImageFormat::png;
   std::int64_t width = 0, height = 0;
-  int png_depth = 0, png_color = 0;  // IHDR's bit depth and colour type
+  int png_depth = 0, png_color = 0;  // IHDR's bit depth and color type
   bool png_interlaced = false;
   bool jpeg_progressive = false;
   struct Sampling {

@@ -51,8 +51,8 @@ struct OutputDef {
   static constexpr sim::ValueRange blend_exponent_range{0.1, 10};
   static constexpr sim::ValueRange blend_gamma_range{0.1, 5};
   static constexpr sim::ValueRange blend_luminance_range{0, 1};
-  // out = black_lift + (1 - black_lift) * gain * colour, per output, to match projectors:
-  // one value for every channel, or three (red, green, blue) for their colour differences.
+  // out = black_lift + (1 - black_lift) * gain * color, per output, to match projectors:
+  // one value for every channel, or three (red, green, blue) for their color differences.
   std::vector<double> gain{1.0};
   static constexpr sim::ValueRange gain_range{0, 4};
   std::vector<double> black_lift{0.0};
@@ -97,7 +97,7 @@ struct RenderDef {
   // 120 Hz displays too; set 0 or the refresh rate for faster displays.
   int max_fps = 120;
   static constexpr sim::ValueRange max_fps_range{0, 1000};
-  // Colours as "#rrggbb". Defaults: black lines on white, like the original.
+  // Colors as "#rrggbb". Defaults: black lines on white, like the original.
   std::string background = "#ffffff";
   std::string line_color = "#000000";
   // The window outside the world box (the bars beside or above and below it when the
@@ -122,7 +122,7 @@ struct RenderDef {
   // file's directory. Required by "textured"; "" otherwise. Default "".
   std::string texture;
   // A second image behind the curtain, stretched over the world box and seen through
-  // tears (every style). "" = the plain background colour. Default "".
+  // tears (every style). "" = the plain background color. Default "".
   std::string backdrop;
   // The front of the cloth in the "shaded" style, "#rrggbb". Default "#d9d2c5" (linen).
   std::string cloth_color = "#d9d2c5";
@@ -130,7 +130,7 @@ struct RenderDef {
   // the front (cloth_color or the texture) darkened by kBackDarkening. Default "".
   std::string back_color;
   // How dark a fully compressed triangle gets: brightness = 1 - fold_shading ×
-  // (1 - area / rest area), for area below the rest area. 0 = flat colour. Default 0.6.
+  // (1 - area / rest area), for area below the rest area. 0 = flat color. Default 0.6.
   float fold_shading = 0.6f;
   static constexpr sim::ValueRange fold_shading_range{0, 1};
   // The largest image side accepted, px: what Mesa's llvmpipe and common desktop GPUs take

@@ -104,13 +104,13 @@ struct EdgeBlend {
   std::array<double, 3> gain{1, 1, 1};        // red, green, blue
   std::array<double, 3> black_lift{0, 0, 0};  // red, green, blue
   bool any() const { return band[0] > 0 || band[1] > 0 || band[2] > 0 || band[3] > 0; }
-  // Whether the colour changes at all: a band, a gain or a black lift.
-  bool changes_colour() const {
+  // Whether the color changes at all: a band, a gain or a black lift.
+  bool changes_color() const {
     return any() || gain != std::array<double, 3>{1, 1, 1} || black_lift != std::array<double, 3>{};
   }
   // The factor for content (u, v) of this output.
   double factor(double u, double v) const;
-  // Colour channel `k` (0 red, 1 green, 2 blue), 0..1, after a blend factor `f`, the gain
+  // Color channel `k` (0 red, 1 green, 2 blue), 0..1, after a blend factor `f`, the gain
   // and the black lift.
   double apply_factor(double channel, std::size_t k, double f) const {
     const double c = black_lift[k] + (1.0 - black_lift[k]) * gain[k] * channel * f;

@@ -137,7 +137,7 @@ class Window {
   virtual std::uint64_t frames_drawn() const = 0;
   // Writes the last drawn frame as PNG.
   virtual bool screenshot(const std::string& png_path, std::string& error) = 0;
-  // Applies changed settings (colours, line width, vsync, fullscreen, cursor, HUD). An
+  // Applies changed settings (colors, line width, vsync, fullscreen, cursor, HUD). An
   // image that changed is read on a loader thread and shown from the poll() after it is
   // ready; until then, and for good if it cannot be read, the cloth keeps its last image.
   virtual void apply(const RenderDef& def) = 0;

@@ -1,5 +1,5 @@
 // The cloth's hot state: flat structure-of-arrays, laid out so that every relaxation
-// colour set is a run of contiguous, independent links.
+// color set is a run of contiguous, independent links.
 //
 // Layout. Particle (row r, column c) is stored at r·C + slot(c), where even columns come
 // first in each row and odd columns after them: slot(c) = c/2 for even c, E + c/2 for odd
@@ -26,7 +26,7 @@ namespace curtain::sim {
 // tails; measured 0.42 vs 0.30 ns per link and pass at 256×256).
 using LinkFlag = float;
 
-// The four colour sets, in the order they are solved in every relaxation pass.
+// The four color sets, in the order they are solved in every relaxation pass.
 enum class LinkSet : std::uint8_t { horizontal_even, horizontal_odd, vertical_even, vertical_odd };
 
 class Cloth {
@@ -68,7 +68,7 @@ class Cloth {
   // has the length the grid gives; inverse masses are 0 (pinned) or 1, and the pin count
   // and the rows' pin flags agree with them (relaxation runs the unweighted kernel, which
   // moves both ends, on rows without pins); slot() puts each row's even and odd columns in
-  // two contiguous runs; and each colour set's links, in storage order, are contiguous
+  // two contiguous runs; and each color set's links, in storage order, are contiguous
   // runs whose links share no particle with another link of the set. O(particles). The
   // constructor validates it in builds with the sim's checks (assert.hpp).
   std::string problem() const;
