@@ -13,8 +13,7 @@
 #include <thread>
 
 #include "tests/support/bridge_emulators.hpp"
-#include "tests/support/json.hpp"
-#include "tests/support/process.hpp"
+#include "tests/support/headless_run.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -44,12 +43,12 @@ class UdpSender {
   sockaddr_in to_{};
 };
 
-std::vector<std::string> run_args(int port, const std::string& state, double stop_at) {
-  return {curtain_bin(), "run", "--headless", "--stop-at", std::to_string(stop_at), "--state-out", state, "--set",
-          "osc.ports=[" + std::to_string(port) + "]", "--set", "log.status_s=0", "--set", "osc.synapse_keepalive=\"\"",
-          // A stall of the loaded test machine must not drop time: the replay's hash
-          // equals the live one's only when no time was dropped.
-          "--set", "sim.max_substeps=1000"};
+// A stall of the loaded test machine must not drop time: the replay's hash equals the
+// live one's only when no time was dropped.
+std::unique_ptr<Background> start_curtain(int port, const std::string& state, double stop_at,
+                                          const std::string& record = "") {
+  return start_headless(headless_run_args(port_list(port), state, {"--stop-at", std::to_string(stop_at)},
+                                          {"sim.max_substeps=1000"}, record));
 }
 
 // The same run without the bridge: the recording replayed listening on a port nobody sent
@@ -69,10 +68,7 @@ TEST_P(BridgeLive, ItsHandsMoveTheCurtainLiveAndTheRecordingReplaysToTheSameStat
   const int port = free_udp_port();
   const std::string state = unique(e.name + ".json"), replayed = unique(e.name + "-replayed.json");
   const std::string pcap = unique(e.name + ".pcap");
-  std::vector<std::string> argv = run_args(port, state, 3.0);
-  argv.insert(argv.end(), {"--record", pcap});
-  Background curtain(argv);
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running: ")) << "curtain did not start";
+  auto curtain = start_curtain(port, state, 3.0, pcap);
   {
     // 45 frames at 30 Hz: the right hand sweeps across the middle and back.
     UdpSender bridge(port);
@@ -83,9 +79,7 @@ TEST_P(BridgeLive, ItsHandsMoveTheCurtainLiveAndTheRecordingReplaysToTheSameStat
       std::this_thread::sleep_for(33ms);
     }
   }
-  const ProcessResult r = curtain.wait(60s);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Json live = Json::parse(read_file(state));
+  const Json live = state_at_end(*curtain, state);
   EXPECT_EQ(live["sources.by_dialect"][e.dialect].number(), e.hands);
   EXPECT_EQ(live["sources.seen"].number(), e.hands) << "no other dialect saw it";
   EXPECT_EQ(live["osc.unknown"].number(), 0);
@@ -123,9 +117,7 @@ namespace {
 TEST(WrongForm, IsCountedUnderItsDialectAndLoggedAtTheDefaultLevel) {
   const int port = free_udp_port();
   const std::string state = unique("wrong-form.json");
-  std::vector<std::string> argv = run_args(port, state, 1.5);
-  Background curtain(argv);
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running: ")) << "curtain did not start";
+  auto curtain = start_curtain(port, state, 1.5);
   for (int i = 0; i < 2; ++i) {
     ASSERT_EQ(
         run_process({"oscsend", "127.0.0.1", std::to_string(port), "/joint", "sfffs", "r_hand", "1", "2", "3", "x"})
@@ -133,9 +125,8 @@ TEST(WrongForm, IsCountedUnderItsDialectAndLoggedAtTheDefaultLevel) {
         0);
   }
   ASSERT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(port), "/nobody/sends/this", "i", "1"}).exit_code, 0);
-  const ProcessResult r = curtain.wait(60s);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Json s = Json::parse(read_file(state));
+  ProcessResult r;
+  const Json s = state_at_end(*curtain, state, &r);
   EXPECT_EQ(s["osc.unknown"].number(), 3);
   EXPECT_EQ(s["osc.unknown_by_dialect"]["osceleton"].number(), 2);
   const std::string line = "refused /joint ,sfffs from 127.0.0.1:";

@@ -6,8 +6,7 @@
 #include <regex>
 #include <thread>
 
-#include "tests/support/json.hpp"
-#include "tests/support/process.hpp"
+#include "tests/support/headless_run.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -20,11 +19,11 @@ std::string write_temp(const std::string& name, const std::string& text) {
   return path;
 }
 
-Json run_headless(const std::vector<std::string>& extra, ProcessResult* result = nullptr) {
+// A headless run with no OSC port (unless `sets` names one) to its end, and its state.
+Json run_headless(const std::vector<std::string>& end, const std::vector<std::string>& sets = {},
+                  ProcessResult* result = nullptr) {
   const std::string state = temp_dir("cli") + "/state-" + std::to_string(std::rand()) + ".json";
-  std::vector<std::string> argv = {curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--state-out", state};
-  argv.insert(argv.end(), extra.begin(), extra.end());
-  ProcessResult r = run_process(argv, std::chrono::seconds(60));
+  ProcessResult r = run_process(headless_run_args("[]", state, end, sets), std::chrono::seconds(60));
   if (result) *result = r;
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return Json::parse(read_file(state));
@@ -55,15 +54,15 @@ TEST(Cli, StopAtEndsAtExactlyThatSimTimeAndWritesTheStateFile) {
 }
 
 TEST(Cli, StopAtRoundsUpToTheNextSubstep) {
-  const Json s = run_headless({"--stop-at", "0.1", "--set", "sim.timestep_ms=25"});
+  const Json s = run_headless({"--stop-at", "0.1"}, {"sim.timestep_ms=25"});
   EXPECT_EQ(s["substeps"].number(), 4);  // ceil(100 / 25)
-  const Json t = run_headless({"--stop-at", "0.101", "--set", "sim.timestep_ms=25"});
+  const Json t = run_headless({"--stop-at", "0.101"}, {"sim.timestep_ms=25"});
   EXPECT_EQ(t["substeps"].number(), 5);
 }
 
 TEST(Cli, TwoRunsToTheSameSimTimeEndInTheSameState) {
   const Json a = run_headless({"--stop-at", "1.2"});
-  const Json b = run_headless({"--stop-at", "1.2", "--set", "sim.threads=2"});
+  const Json b = run_headless({"--stop-at", "1.2"}, {"sim.threads=2"});
   EXPECT_EQ(a["state_hash"].string(), b["state_hash"].string());
 }
 
@@ -79,8 +78,7 @@ TEST(Cli, DurationRunsInRealTime) {
 }
 
 TEST(Cli, SetChangesTheCloth) {
-  const Json s = run_headless(
-      {"--stop-at", "0.3", "--set", "cloth.columns=10", "--set", "cloth.rows=5", "--set", "cloth.pin=corners"});
+  const Json s = run_headless({"--stop-at", "0.3"}, {"cloth.columns=10", "cloth.rows=5", "cloth.pin=corners"});
   EXPECT_EQ(s["particles"].number(), 50);
   EXPECT_EQ(s["pinned"].number(), 4);
   EXPECT_EQ(s["links_total"].number(), 9 * 5 + 10 * 4);
@@ -189,12 +187,11 @@ TEST(Cli, ConfigFileIsRead) {
 TEST(Cli, SigtermShutsDownCleanlyAndWritesTheState) {
   const std::string state = temp_dir("cli") + "/sigterm.json";
   std::remove(state.c_str());
-  Background run({curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--state-out", state});
+  auto run = start_headless(headless_run_args("[]", state, {}, {}));
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
-  ProcessResult r = run.stop(SIGTERM);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ProcessResult r;
+  const Json s = state_after_sigterm(*run, state, &r);
   EXPECT_NE(r.err.find("shutting down"), std::string::npos) << r.err;
-  const Json s = Json::parse(read_file(state));
   EXPECT_GT(s["substeps"].number(), 10);
 }
 
@@ -306,10 +303,10 @@ TEST(Cli, EveryVectorTargetEndsInTheSameStateAndTheLogSaysWhichRan) {
   const std::vector<std::string> targets = lines_of(run_process({curtain_bin(), "bench", "--list-simd"}).out);
   ASSERT_FALSE(targets.empty());
   ProcessResult r;
-  const Json automatic = run_headless({"--stop-at", "0.5"}, &r);
+  const Json automatic = run_headless({"--stop-at", "0.5"}, {}, &r);
   EXPECT_NE(r.err.find("sim: kernels on " + targets.front() + " (sim.simd = \"auto\")"), std::string::npos) << r.err;
   for (const std::string& t : targets) {
-    const Json forced = run_headless({"--stop-at", "0.5", "--set", "sim.simd=" + t}, &r);
+    const Json forced = run_headless({"--stop-at", "0.5"}, {"sim.simd=" + t}, &r);
     EXPECT_EQ(forced["state_hash"].string(), automatic["state_hash"].string()) << t;
     const std::string line = "sim: kernels on " + t + " (forced by sim.simd)";
     const std::size_t at = r.err.find(line);
@@ -321,8 +318,7 @@ TEST(Cli, EveryVectorTargetEndsInTheSameStateAndTheLogSaysWhichRan) {
 TEST(Cli, BindingBeyondLoopbackWarnsAndNamesTheAllowLists) {
   const int port = free_udp_port();
   ProcessResult r;
-  run_headless({"--set", "osc.bind=0.0.0.0", "--set", "osc.ports=[" + std::to_string(port) + "]", "--duration", "0.3"},
-               &r);
+  run_headless({"--duration", "0.3"}, {"osc.bind=0.0.0.0", "osc.ports=" + port_list(port)}, &r);
   const std::size_t warning = r.err.find("warn");
   ASSERT_NE(warning, std::string::npos) << r.err;
   const std::string line = r.err.substr(warning, r.err.find('\n', warning) - warning);
@@ -331,7 +327,7 @@ TEST(Cli, BindingBeyondLoopbackWarnsAndNamesTheAllowLists) {
   EXPECT_NE(line.find("control.allow"), std::string::npos) << line;
   // On loopback (the default) there is nothing to warn about.
   ProcessResult quiet;
-  run_headless({"--set", "osc.ports=[" + std::to_string(free_udp_port()) + "]", "--duration", "0.3"}, &quiet);
+  run_headless({"--duration", "0.3"}, {"osc.ports=" + port_list(free_udp_port())}, &quiet);
   EXPECT_EQ(quiet.err.find("not loopback"), std::string::npos) << quiet.err;
 }
 

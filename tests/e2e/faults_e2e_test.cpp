@@ -14,8 +14,7 @@
 #include <thread>
 
 #include "curtain/pcap/pcap_file.hpp"
-#include "tests/support/json.hpp"
-#include "tests/support/process.hpp"
+#include "tests/support/headless_run.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -50,10 +49,9 @@ TEST(Faults, ALateNetworkIsWaitedForAndListenedOnOnceItsAddressAppears) {
   if (!namespaces_work()) GTEST_SKIP() << "no unprivileged network namespaces here (unshare -rn)";
   const std::string dir = temp_dir("faults-bind");
   const std::string state = dir + "/state.json", log = dir + "/curtain.log";
-  const std::string script = std::string(kWaitFor) + "ip link set lo up\n'" + curtain_bin() +
-                             "' run --headless --set 'osc.bind=\"10.9.8.7\"' --set 'osc.ports=[12999]' "
-                             "--set log.status_s=0 --duration 60 --state-out '" +
-                             state + "' 2>'" + log +
+  const std::string run =
+      shell_command(headless_run_args("[12999]", state, {"--duration", "60"}, {"osc.bind=\"10.9.8.7\""}));
+  const std::string script = std::string(kWaitFor) + "ip link set lo up\n" + run + " 2>'" + log +
                              "' &\n"
                              "pid=$!\n"
                              "wait_for 'retrying every' '" +
@@ -86,23 +84,20 @@ TEST(Faults, AFrozenProcessDropsTheLostTimeOnceAndItsRecordingStaysMonotonic) {
   const std::string dir = temp_dir("faults-stop");
   const std::string state = dir + "/state.json", pcap = dir + "/visit.pcap";
   const int port = free_udp_port();
-  Background c({curtain_bin(), "run", "--headless", "--set", "osc.ports=[" + std::to_string(port) + "]", "--set",
-                "log.status_s=0", "--record", pcap, "--duration", "60", "--state-out", state});
-  ASSERT_TRUE(c.wait_for_stderr("recording every datagram"));
+  auto c = start_headless(headless_run_args(port_list(port), state, {"--duration", "60"}, {}, pcap));
+  ASSERT_TRUE(c->wait_for_stderr("recording every datagram"));
   const auto send = [port](int i) {
     run_process({"oscsend", "127.0.0.1", std::to_string(port), "/curtain/pointer", "sff", "7",
                  std::to_string(0.3 + 0.01 * i), "0.3"});
   };
   for (int i = 0; i < 5; ++i) send(i);
-  ASSERT_EQ(::kill(c.pid(), SIGSTOP), 0);
+  ASSERT_EQ(::kill(c->pid(), SIGSTOP), 0);
   for (int i = 5; i < 10; ++i) send(i);  // they wait in the socket meanwhile
   std::this_thread::sleep_for(2500ms);
-  ASSERT_EQ(::kill(c.pid(), SIGCONT), 0);
+  ASSERT_EQ(::kill(c->pid(), SIGCONT), 0);
   for (int i = 10; i < 15; ++i) send(i);
   std::this_thread::sleep_for(500ms);  // run on a while after the pause
-  const ProcessResult r = c.stop(SIGTERM);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Json s = Json::parse(read_file(state));
+  const Json s = state_after_sigterm(*c, state);
   const double dropped = s["dropped_time_s"].number();
   EXPECT_GT(dropped, 2.0) << "the frozen time is dropped, not run";
   EXPECT_LT(dropped, 3.5) << "dropped once, not again and again";
@@ -131,11 +126,11 @@ TEST(Faults, AFullDiskWhileRecordingIsToldOnceAndTheRunGoesOn) {
   const std::string disk = dir + "/disk", state = dir + "/state.json", log = dir + "/curtain.log";
   ::mkdir(disk.c_str(), 0755);
   const int port = free_udp_port();
-  const std::string script = std::string(kWaitFor) + "mount -t tmpfs -o size=64k curtain-test '" + disk + "'\n'" +
-                             curtain_bin() + "' run --headless --set 'osc.ports=[" + std::to_string(port) +
-                             "]' --set log.status_s=0 --record '" + disk + "/visit.pcap' --duration 60 --state-out '" +
-                             state + "' 2>'" + log + "' &\npid=$!\n" + "wait_for 'recording every datagram' '" + log +
-                             "'\n" + "for i in $(seq 120); do oscsend 127.0.0.1 " + std::to_string(port) +
+  const std::string run =
+      shell_command(headless_run_args(port_list(port), state, {"--duration", "60"}, {}, disk + "/visit.pcap"));
+  const std::string script = std::string(kWaitFor) + "mount -t tmpfs -o size=64k curtain-test '" + disk + "'\n" + run +
+                             " 2>'" + log + "' &\npid=$!\n" + "wait_for 'recording every datagram' '" + log + "'\n" +
+                             "for i in $(seq 120); do oscsend 127.0.0.1 " + std::to_string(port) +
                              " /bulk s $(printf '%0900d' $i); done\n"
                              "sleep 0.5; kill -TERM $pid; wait $pid; echo \"exit $?\"\n"
                              "ls -l '" +
@@ -156,16 +151,15 @@ TEST(Faults, AConfigFileThatVanishesIsToldOnceAndReadAgainWhenItIsBack) {
   const std::string dir = temp_dir("faults-config");
   const std::string cfg = dir + "/curtain.toml";
   write_text(cfg, "[tear]\ndistance = 60.0\n");
-  Background c(
+  auto c = start_headless(
       {curtain_bin(), "run", "--headless", "--set", "osc.ports=[]", "--set", "log.status_s=0", "--config", cfg});
-  ASSERT_TRUE(c.wait_for_stderr("curtain running"));
   ASSERT_EQ(::unlink(cfg.c_str()), 0);
-  ASSERT_TRUE(c.wait_for_stderr("it is gone", 10s));
+  ASSERT_TRUE(c->wait_for_stderr("it is gone", 10s));
   std::this_thread::sleep_for(1500ms);  // more reload checks while it stays gone
   write_text(cfg, "[tear]\ndistance = 90.0\n");
-  ASSERT_TRUE(c.wait_for_stderr("is back", 10s));
-  ASSERT_TRUE(c.wait_for_stderr("tear.distance: 60", 10s)) << "the file that came back is loaded";
-  const ProcessResult r = c.stop(SIGTERM);
+  ASSERT_TRUE(c->wait_for_stderr("is back", 10s));
+  ASSERT_TRUE(c->wait_for_stderr("tear.distance: 60", 10s)) << "the file that came back is loaded";
+  const ProcessResult r = c->stop(SIGTERM);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(count_of(r.err, "it is gone"), 1u) << r.err;
 }

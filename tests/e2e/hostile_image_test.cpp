@@ -9,9 +9,8 @@
 #include <string>
 #include <thread>
 
+#include "tests/support/headless_run.hpp"
 #include "tests/support/image_files.hpp"
-#include "tests/support/json.hpp"
-#include "tests/support/process.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -51,26 +50,8 @@ print("answered", answered)
 )";
 
 std::vector<std::string> run_args(int port, const std::string& state, std::vector<std::string> sets) {
-  std::vector<std::string> argv = {curtain_bin(),
-                                   "run",
-                                   "--headless",
-                                   "--duration",
-                                   "600",
-                                   "--state-out",
-                                   state,
-                                   "--set",
-                                   "osc.ports=[" + std::to_string(port) + "]",
-                                   "--set",
-                                   "log.status_s=0",
-                                   "--set",
-                                   "control.max_replies_per_s=1000",
-                                   "--set",
-                                   "osc.synapse_keepalive=\"\""};
-  for (auto& s : sets) {
-    argv.push_back("--set");
-    argv.push_back(std::move(s));
-  }
-  return argv;
+  sets.insert(sets.begin(), "control.max_replies_per_s=1000");
+  return headless_run_args(port_list(port), state, {"--duration", "600"}, sets);
 }
 
 TEST(HostileImages, SettingsDoNotDecodeALargeTextureAgainOrStallTheServer) {
@@ -83,17 +64,16 @@ TEST(HostileImages, SettingsDoNotDecodeALargeTextureAgainOrStallTheServer) {
                           })));
   const int port = free_udp_port();
   const std::string state = unique("large.json");
-  Background curtain(run_args(port, state, {"render.style=\"textured\"", "render.texture=\"" + texture + "\""}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  auto curtain =
+      start_headless(run_args(port, state, {"render.style=\"textured\"", "render.texture=\"" + texture + "\""}));
   constexpr int kSets = 20;
   const ProcessResult client =
       run_process({kPython, "-c", kSetsThenStatus, std::to_string(port), std::to_string(kSets)}, 120s);
   ASSERT_EQ(client.exit_code, 0) << client.err;
-  const ProcessResult r = curtain.stop(SIGTERM, 60s);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ProcessResult r;
+  const Json j = state_after_sigterm(*curtain, state, &r, 60s);
   EXPECT_NE(client.out.find("answered " + std::to_string(kSets)), std::string::npos) << client.out;
   EXPECT_EQ(count(r.err, ": render.line_width: "), static_cast<std::size_t>(kSets)) << "every set applied\n" << r.err;
-  const Json j = Json::parse(read_file(state));
   EXPECT_EQ(j["dropped_time_s"].number(), 0.0) << "a set stalled the frame loop\n" << r.err;
 }
 
@@ -143,17 +123,18 @@ TEST(HostileImages, AReloadNamingABombIsRefusedInOneLineAndTheServerAnswersOn) {
   };
   write_config(good);
   const std::string state = unique("reload.json");
-  Background curtain({curtain_bin(), "run", "--headless", "--config", cfg, "--duration", "600", "--state-out", state});
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  // The config file says everything (its reload is the test): no --set to pin a key.
+  auto curtain =
+      start_headless({curtain_bin(), "run", "--headless", "--config", cfg, "--duration", "600", "--state-out", state});
   write_config(bomb);
   const std::string refused = "changed but is invalid; keeping the running config: " + cfg +
                               ":2:12: render.backdrop: cannot read image " + bomb +
                               ": 16384x16384 px is 268,435,456 pixels";
-  ASSERT_TRUE(curtain.wait_for_stderr(refused, 30s));
+  ASSERT_TRUE(curtain->wait_for_stderr(refused, 30s));
   // Still answering, a few times over, and the refusal not repeated meanwhile.
   const ProcessResult client = run_process({kPython, "-c", kSetsThenStatus, std::to_string(port), "3"}, 60s);
   EXPECT_NE(client.out.find("answered 3"), std::string::npos) << client.out << client.err;
-  const ProcessResult r = curtain.stop(SIGTERM, 60s);
+  const ProcessResult r = curtain->stop(SIGTERM, 60s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(count(r.err, refused), 1u) << r.err;
 }

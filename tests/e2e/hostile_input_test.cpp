@@ -177,9 +177,8 @@ Json stop_when(Background& curtain, UdpSocket& s, int port, const std::string& s
     std::this_thread::sleep_for(50ms);
   }
   const std::string sockets = udp_port_report({port});
-  const ProcessResult r = curtain.stop(SIGTERM, 60s);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  Json j = Json::parse(read_file(state));
+  ProcessResult r;
+  Json j = state_after_sigterm(curtain, state, &r, 60s);
   // What a failure needs to be understood: whether the kernel dropped anything, and the log.
   EXPECT_EQ(j["osc.kernel_dropped"].number(), 0) << sockets << r.err;
   return j;
@@ -191,8 +190,7 @@ TEST(HostileDatagrams, TheSixteenBytesThatKilledTheServerAreCountedAndItAnswersO
   const int port = free_udp_port();
   const std::string state = unique("killer.json");
   // input.allow excludes the sender: the crash happened before that check, in parsing.
-  Background curtain(run_args(port, state, 600.0, {"input.allow=[\"10.9.9.9\"]"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  auto curtain = start_headless(run_args(port, state, 600.0, {"input.allow=[\"10.9.9.9\"]"}));
   UdpSocket s;
   ASSERT_TRUE(answers_status(s, port)) << "curtain never answered";
   const Bytes killer = {'/', 'a', 0, 'X', ',', 'i', 0, 0, ',', 'b', 'b', 0, 0, 0, 0, 0x40};
@@ -207,15 +205,14 @@ TEST(HostileDatagrams, TheSixteenBytesThatKilledTheServerAreCountedAndItAnswersO
     ASSERT_TRUE(answers_status(s, port, 10s)) << "the server stopped answering after round " << round;
   }
   const Json j =
-      stop_when(curtain, s, port, state, [](const Json& now) { return now["osc.malformed"].number() >= 200; });
+      stop_when(*curtain, s, port, state, [](const Json& now) { return now["osc.malformed"].number() >= 200; });
   EXPECT_EQ(j["osc.malformed"].number(), 200);
 }
 
 TEST(HostileDatagrams, OneForgedHugeSampleDoesNotSilenceAStreamingHand) {
   const int port = free_udp_port();
   const std::string state = unique("forged.json");
-  Background curtain(run_args(port, state, 600.0, {"sim.gravity_enabled=false"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  auto curtain = start_headless(run_args(port, state, 600.0, {"sim.gravity_enabled=false"}));
   UdpSocket s;
   ASSERT_TRUE(answers_status(s, port)) << "curtain never answered";
   // A real hand streaming at 30 Hz with one forged sample (x = 1e38) in the middle.
@@ -224,7 +221,7 @@ TEST(HostileDatagrams, OneForgedHugeSampleDoesNotSilenceAStreamingHand) {
     ASSERT_TRUE(s.send_to(port, message("/righthand_pos_screen", {x, 240.0f, 1500.0f})));
     std::this_thread::sleep_for(33ms);
   }
-  const Json j = stop_when(curtain, s, port, state, [](const Json& now) {
+  const Json j = stop_when(*curtain, s, port, state, [](const Json& now) {
     return now["samples_applied"].number() + now["samples_rejected"].number() >= 59;
   });
   EXPECT_EQ(j["osc.out_of_range"].number(), 1);
@@ -240,8 +237,7 @@ TEST(HostileDatagrams, AFloodOfLongTuioAliveListsLeavesStatusAnsweredAndEveryDat
   const std::string state = unique("alive.json");
   // Stopped by SIGTERM below, not by --duration: a slow build (TSan) must not end the run
   // before the last status request.
-  Background curtain(run_args(port, state, 120.0, {}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));  // the port is bound by then
+  auto curtain = start_headless(run_args(port, state, 120.0, {}));  // the port is bound by then
   UdpSocket s, status;
   std::vector<Arg> alive = {std::string("alive")};
   for (int id = 0; id < 1023; ++id) alive.emplace_back(id);
@@ -259,10 +255,9 @@ TEST(HostileDatagrams, AFloodOfLongTuioAliveListsLeavesStatusAnsweredAndEveryDat
   while (answered < asked && status.receive(2s)) ++answered;
   ASSERT_TRUE(answers_status(status, port, 5s));  // also makes curtain read its drop count
   const std::string sockets = udp_port_report({port});
-  const ProcessResult r = curtain.stop(SIGTERM, 60s);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ProcessResult r;
+  const Json j = state_after_sigterm(*curtain, state, &r, 60s);
   const std::string& err = r.err;
-  const Json j = Json::parse(read_file(state));
   EXPECT_GE(answered, asked / 2) << "status went unanswered during the flood";
   // What the kernel dropped is counted, so nothing goes missing unseen.
   EXPECT_EQ(j["osc.datagrams"].number() + j["osc.kernel_dropped"].number(), s.sent() + status.sent()) << sockets << err;
@@ -273,16 +268,15 @@ TEST(HostileDatagrams, AFloodOfLongTuioAliveListsLeavesStatusAnsweredAndEveryDat
 TEST(HostileDatagrams, DatagramsTheKernelDroppedAreCounted) {
   const int port = free_udp_port();
   const std::string state = unique("dropped.json");
-  Background curtain(run_args(port, state, 4.0, {"osc.receive_buffer=65536"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));  // the port is bound by then
+  auto curtain = start_headless(run_args(port, state, 4.0, {"osc.receive_buffer=65536"}));  // the port is bound by then
   UdpSocket s;
-  ASSERT_EQ(kill(curtain.pid(), SIGSTOP), 0);
+  ASSERT_EQ(kill(curtain->pid(), SIGSTOP), 0);
   const Bytes datagram = message("/curtain/pointer", {std::string("p"), 0.5f, 0.5f});
   constexpr int kSent = 3000;
   for (int i = 0; i < kSent; ++i) s.send_to(port, datagram);
-  ASSERT_EQ(kill(curtain.pid(), SIGCONT), 0);
+  ASSERT_EQ(kill(curtain->pid(), SIGCONT), 0);
   ASSERT_TRUE(answers_status(s, port, 10s));
-  const Json j = state_at_end(curtain, state);
+  const Json j = state_at_end(*curtain, state);
   EXPECT_GT(j["osc.kernel_dropped"].number(), 0);
   EXPECT_LT(j["osc.kernel_dropped"].number(), kSent);
   // Exactly accounted: every datagram sent was decoded or counted as dropped by the kernel.
@@ -294,14 +288,13 @@ TEST(HostileDatagrams, DatagramsTheKernelDroppedAreCounted) {
 TEST(Amplification, StatusRepliesAreRateLimitedAndTheRestCounted) {
   const int port = free_udp_port();
   const std::string state = unique("replies.json");
-  Background curtain(run_args(port, state, 3.0, {"control.max_replies_per_s=10"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  auto curtain = start_headless(run_args(port, state, 3.0, {"control.max_replies_per_s=10"}));
   UdpSocket s;
   std::this_thread::sleep_for(1100ms);  // the bucket refills
   s.drain(100ms);
   for (int i = 0; i < 200; ++i) s.send_to(port, message("/curtain/status"));
   const std::size_t replies = s.drain(500ms).size();
-  const Json j = state_at_end(curtain, state);
+  const Json j = state_at_end(*curtain, state);
   EXPECT_GE(replies, 5u);
   EXPECT_LE(replies, 20u) << "a 20-byte request must not buy more than the rate's worth of 1.2 kB replies";
   EXPECT_GE(j["control.replies_dropped"].number(), 180);
@@ -314,15 +307,14 @@ TEST(Amplification, StatusRepliesAreRateLimitedAndTheRestCounted) {
 TEST(Amplification, RepliesAtANamedPortAreRateLimitedLikeEveryReply) {
   const int port = free_udp_port();
   const std::string state = unique("named-replies.json");
-  Background curtain(run_args(port, state, 3.0, {"control.max_replies_per_s=10"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  auto curtain = start_headless(run_args(port, state, 3.0, {"control.max_replies_per_s=10"}));
   UdpSocket s, listener;
   std::this_thread::sleep_for(1100ms);  // the bucket refills
   const Bytes request = message("/curtain/status", {static_cast<std::int32_t>(listener.port())});
   for (int i = 0; i < 200; ++i) s.send_to(port, request);
   const std::size_t replies = listener.drain(500ms).size();
   EXPECT_EQ(s.drain(0ms).size(), 0u) << "a reply went to the request's source port, not the one it named";
-  const Json j = state_at_end(curtain, state);
+  const Json j = state_at_end(*curtain, state);
   EXPECT_GE(replies, 5u);
   EXPECT_LE(replies, 20u) << "naming a port must not buy more replies than the rate";
   EXPECT_GE(j["control.replies_dropped"].number(), 180);
@@ -332,13 +324,12 @@ TEST(Amplification, RepliesAtANamedPortAreRateLimitedLikeEveryReply) {
 TEST(Amplification, ASenderOutsideControlAllowGetsNoReplyAtTheNamedPort) {
   const int port = free_udp_port();
   const std::string state = unique("named-rejected.json");
-  Background curtain(run_args(port, state, 2.0, {"control.allow=[\"10.1.2.3\"]"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  auto curtain = start_headless(run_args(port, state, 2.0, {"control.allow=[\"10.1.2.3\"]"}));
   UdpSocket s, listener;
   const Bytes request = message("/curtain/status", {static_cast<std::int32_t>(listener.port())});
   for (int i = 0; i < 3; ++i) s.send_to(port, request);
   EXPECT_EQ(listener.drain(300ms).size(), 0u);
-  const Json j = state_at_end(curtain, state);
+  const Json j = state_at_end(*curtain, state);
   EXPECT_EQ(j["osc.rejected"].number(), 3);
   EXPECT_EQ(j["control.replies"].number(), 0);
 }
@@ -347,10 +338,9 @@ TEST(Amplification, ForgedSourcesCannotFloodTheEventTargets) {
   const int port = free_udp_port();
   UdpSocket target;
   const std::string state = unique("events.json");
-  Background curtain(run_args(port, state, 600.0,
-                              {"events.targets=[\"127.0.0.1:" + std::to_string(target.port()) + "\"]",
-                               "events.max_per_s=50", "tear.enabled=false", "input.max_sources=4096"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  auto curtain = start_headless(run_args(port, state, 600.0,
+                                         {"events.targets=[\"127.0.0.1:" + std::to_string(target.port()) + "\"]",
+                                          "events.max_per_s=50", "tear.enabled=false", "input.max_sources=4096"}));
   UdpSocket s;
   ASSERT_TRUE(answers_status(s, port)) << "curtain never answered";
   target.drain(200ms);
@@ -359,7 +349,7 @@ TEST(Amplification, ForgedSourcesCannotFloodTheEventTargets) {
   // Until every forged source has entered and timed out (each an event sent or dropped),
   // however slowly a loaded machine gets there.
   std::size_t received = 0;
-  const Json j = stop_when(curtain, s, port, state, [&](const Json& now) {
+  const Json j = stop_when(*curtain, s, port, state, [&](const Json& now) {
     received += target.drain(0ms).size();
     return now["sources.seen"].number() >= 1000 && now["events.sent"].number() + now["events.dropped"].number() >= 2000;
   });
@@ -405,15 +395,15 @@ TEST(Amplification, EverySocketIncludingTheSenderIsBoundToLoopback) {
   const int port = free_udp_port();
   UdpSocket target;
   const std::string state = unique("bind.json");
-  Background curtain(run_args(port, state, 2.0,
+  auto curtain =
+      start_headless(run_args(port, state, 2.0,
                               {"events.targets=[\"127.0.0.1:" + std::to_string(target.port()) + "\"]",
                                "osc.synapse_keepalive=\"127.0.0.1:" + std::to_string(target.port()) + "\""}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
   // A keep-alive has arrived, so the sending socket has sent: an unbound one would now be
   // bound to 0.0.0.0 by the kernel.
   ASSERT_TRUE(target.receive(5000ms)) << "no keep-alive";
-  const std::vector<std::string> addresses = local_addresses_of(curtain.pid());
-  state_at_end(curtain, state);
+  const std::vector<std::string> addresses = local_addresses_of(curtain->pid());
+  state_at_end(*curtain, state);
   ASSERT_GE(addresses.size(), 2u) << "the listener and the sending socket";
   for (const auto& a : addresses) EXPECT_EQ(a, "0100007F") << "a socket bound beyond loopback";
 }
@@ -438,21 +428,18 @@ double cpu_seconds(int pid) {
 TEST(Shutdown, SigtermCutsALongSubstepShort) {
   // One substep of this cloth takes seconds; the stop request is read between passes.
   const std::string state = unique("sigterm.json");
-  Background curtain({curtain_bin(), "run", "--headless", "--state-out", state, "--set", "osc.ports=[]", "--set",
-                      "cloth.columns=2048", "--set", "cloth.rows=2048", "--set", "sim.iterations=1000", "--set",
-                      "log.status_s=0"});
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  auto curtain = start_headless(
+      headless_run_args("[]", state, {}, {"cloth.columns=2048", "cloth.rows=2048", "sim.iterations=1000"}));
   // Inside the first substep, which takes seconds of CPU: wait until the process has
   // spent 0.3 s of CPU after "running" (progress, not a fixed sleep, so a loaded machine
   // that starves it only makes the test longer).
-  const double at_start = cpu_seconds(curtain.pid());
+  const double at_start = cpu_seconds(curtain->pid());
   const auto give_up = std::chrono::steady_clock::now() + 60s;
-  while (cpu_seconds(curtain.pid()) < at_start + 0.3 && std::chrono::steady_clock::now() < give_up) {
+  while (cpu_seconds(curtain->pid()) < at_start + 0.3 && std::chrono::steady_clock::now() < give_up) {
     std::this_thread::sleep_for(20ms);
   }
-  const ProcessResult r = curtain.stop(SIGTERM, 60s);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  const Json j = Json::parse(read_file(state));
+  ProcessResult r;
+  const Json j = state_after_sigterm(*curtain, state, &r, 60s);
   EXPECT_EQ(j["abandoned_substeps"].number(), 1) << "the substep ran to its end before the signal was seen";
   EXPECT_TRUE(j["finite"].boolean());
   EXPECT_NE(r.err.find("signal 15"), std::string::npos);
@@ -574,11 +561,10 @@ TEST(Limits, AFloodIntoTheSmallestRotationWithTheLargestKeepCannotHangTheServer)
   const int port = free_udp_port();
   const std::string state = unique("rotation.json"), dir = temp_dir("hostile-rotation");
   const std::string pcap = dir + "/flood.pcap";
-  Background curtain(with(run_args(port, state, 3.0,
-                                   {"record.rotate_mb=1", "record.keep=10000", "control.max_replies_per_s=1000",
-                                    "osc.receive_buffer=65536"}),
-                          {"--record", pcap}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  auto curtain = start_headless(with(run_args(port, state, 3.0,
+                                              {"record.rotate_mb=1", "record.keep=10000",
+                                               "control.max_replies_per_s=1000", "osc.receive_buffer=65536"}),
+                                     {"--record", pcap}));
   const auto running = std::chrono::steady_clock::now();
   UdpSocket flood, status;
   status.send_to(port, message("/curtain/set", {std::string("record.rotate_mb"), std::string("0.001")}));
@@ -591,7 +577,7 @@ TEST(Limits, AFloodIntoTheSmallestRotationWithTheLargestKeepCannotHangTheServer)
     answered += status.receive(100ms) ? 1 : 0;
   }
   while (answered < asked && status.receive(1s)) ++answered;
-  const ProcessResult r = curtain.wait(60s);
+  const ProcessResult r = curtain->wait(60s);
   const double took = seconds_since(running);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_LE(took, 3.0 + 2.0 * kSlowBuild) << "--duration 3 must end the run within about a second";
@@ -612,11 +598,10 @@ TEST(Limits, AFloodIntoTheSmallestRotationWithTheLargestKeepCannotHangTheServer)
 TEST(Limits, Kinect2OscCountsCostWhatTheyEndNotTheSourceTable) {
   const int port = free_udp_port();
   const std::string state = unique("count.json");
-  Background curtain(run_args(port, state, 600.0, {"input.max_sources=4096"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  auto curtain = start_headless(run_args(port, state, 600.0, {"input.max_sources=4096"}));
   UdpSocket s;
   ASSERT_TRUE(answers_status(s, port));
-  const double cpu_before = cpu_seconds(curtain.pid());
+  const double cpu_before = cpu_seconds(curtain->pid());
   for (int round = 0; round < 10; ++round) {
     for (int i = 0; i < 300; ++i) {
       s.send_to(port, message("/count", {std::int32_t{0}}));  // a new sender's first /count
@@ -624,9 +609,9 @@ TEST(Limits, Kinect2OscCountsCostWhatTheyEndNotTheSourceTable) {
     }
     ASSERT_TRUE(answers_status(s, port, 30s));
   }
-  const double spent = cpu_seconds(curtain.pid()) - cpu_before;
+  const double spent = cpu_seconds(curtain->pid()) - cpu_before;
   const Json j =
-      stop_when(curtain, s, port, state, [](const Json& now) { return now["osc.messages"].number() >= 6000; });
+      stop_when(*curtain, s, port, state, [](const Json& now) { return now["osc.messages"].number() >= 6000; });
   EXPECT_GE(j["osc.messages"].number(), 6000);
   EXPECT_EQ(j["sources.appearances_by_dialect"]["kinect2osc"].number(), 3000) << "each /count ended the blob";
   EXPECT_LT(spent, 1.0 * kSlowBuild) << "3,000 pairs used to cost about 3 s of CPU";
@@ -780,15 +765,13 @@ TEST_P(EveryCommandStops, WithinTwoSecondsWhileItsStdoutIsBlocked) {
   }
 }
 
-std::vector<std::string> run_command(int port, const std::string& state, std::vector<std::string> more) {
-  return with(
-      {curtain_bin(), "run", "--headless", "--state-out", state, "--set", "osc.ports=[" + std::to_string(port) + "]",
-       "--set", "log.status_s=0", "--set", "osc.synapse_keepalive=\"\""},
-      more);
+std::vector<std::string> run_command(int port, const std::string& state, const std::vector<std::string>& end,
+                                     const std::vector<std::string>& sets = {}) {
+  return headless_run_args(port_list(port), state, end, sets);
 }
 
-const std::vector<std::string> kHeavy = {"--set", "cloth.columns=2048", "--set", "cloth.rows=2048",
-                                         "--set", "sim.iterations=1000"};
+// A cloth one substep of which takes seconds.
+const std::vector<std::string> kHeavy = {"cloth.columns=2048", "cloth.rows=2048", "sim.iterations=1000"};
 
 INSTANTIATE_TEST_SUITE_P(
     Commands, EveryCommandStops,
@@ -797,10 +780,10 @@ INSTANTIATE_TEST_SUITE_P(
                  0, false, 0, 0, true},
         StopCase{"run_duration", [](int p, const std::string& s) { return run_command(p, s, {"--duration", "1"}); },
                  "curtain running", 0, false, 1.0, 0, true},
-        StopCase{"run_long_substep_sigterm", [](int p, const std::string& s) { return run_command(p, s, kHeavy); },
+        StopCase{"run_long_substep_sigterm", [](int p, const std::string& s) { return run_command(p, s, {}, kHeavy); },
                  "curtain running", 0.3, false, 0, 0, true},
         StopCase{"run_long_substep_duration",
-                 [](int p, const std::string& s) { return run_command(p, s, with(kHeavy, {"--duration", "1"})); },
+                 [](int p, const std::string& s) { return run_command(p, s, {"--duration", "1"}, kHeavy); },
                  "curtain running", 0, false, 1.0, 0, true},
         StopCase{"replay_realtime_long_gap_sigterm",
                  [](int, const std::string& s) {
@@ -881,8 +864,7 @@ const std::string kHostileEscaped =
 TEST(HostileText, APointerIdAndATuioSourceNameEachReachTheDebugLogAsOnePrintableLine) {
   const int port = free_udp_port();
   const std::string state = unique("text.json");
-  Background curtain(run_args(port, state, 600.0, {"log.level=\"debug\""}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running"));
+  auto curtain = start_headless(run_args(port, state, 600.0, {"log.level=\"debug\""}));
   UdpSocket s;
   ASSERT_TRUE(answers_status(s, port)) << "curtain never answered";
   ASSERT_TRUE(s.send_to(port, message("/curtain/pointer", {kHostile, 0.5f, 0.5f})));
@@ -891,9 +873,9 @@ TEST(HostileText, APointerIdAndATuioSourceNameEachReachTheDebugLogAsOnePrintable
   ASSERT_TRUE(s.send_to(port, message("/tuio/2Dcur", {"alive", 1})));
   ASSERT_TRUE(s.send_to(port, message("/tuio/2Dcur", {"set", 1, 0.5f, 0.5f, 0.0f, 0.0f, 0.0f})));
   ASSERT_TRUE(s.send_to(port, message("/tuio/2Dcur", {"fseq", 1})));
-  ASSERT_TRUE(curtain.wait_for_stderr("source entered: tuio:"));
-  ASSERT_TRUE(curtain.wait_for_stderr("source entered: pointer:"));
-  const ProcessResult r = curtain.stop(SIGTERM, 60s);
+  ASSERT_TRUE(curtain->wait_for_stderr("source entered: tuio:"));
+  ASSERT_TRUE(curtain->wait_for_stderr("source entered: pointer:"));
+  const ProcessResult r = curtain->stop(SIGTERM, 60s);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(first_unprintable_line(r.err), "") << r.err;
   const std::string from = "127.0.0.1:" + std::to_string(s.port()) + ":";

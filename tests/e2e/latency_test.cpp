@@ -20,8 +20,7 @@
 #include <vector>
 
 #include "curtain/input/osc_encode.hpp"
-#include "tests/support/json.hpp"
-#include "tests/support/process.hpp"
+#include "tests/support/headless_run.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -80,18 +79,9 @@ void expect_ordered(const Json& l, const std::string& name, bool measured) {
   }
 }
 
-std::vector<std::string> run_args(int port, const std::string& state) {
-  return {curtain_bin(),
-          "run",
-          "--headless",
-          "--state-out",
-          state,
-          "--set",
-          "osc.ports=[" + std::to_string(port) + "]",
-          "--set",
-          "log.status_s=0",
-          "--set",
-          "osc.synapse_keepalive=\"\""};
+std::vector<std::string> run_args(int port, const std::string& state, const std::vector<std::string>& end,
+                                  const std::vector<std::string>& sets = {}, const std::string& record = "") {
+  return headless_run_args(port_list(port), state, end, sets, record);
 }
 
 // Runs `argv` (a curtain run writing its state to `state`) while one hand streams at
@@ -122,10 +112,8 @@ std::optional<Json> state_after_a_hand(const std::vector<std::string>& argv, int
 TEST(Latency, AHandAt60HzIsMeasuredFromArrivalToSubstepInTheStateFile) {
   const int port = free_udp_port();
   const std::string state = unique("headless.json");
-  std::vector<std::string> argv = run_args(port, state);
-  argv.insert(argv.end(), {"--duration", "3.5"});
   int sent = 0;
-  const std::optional<Json> run = state_after_a_hand(argv, port, state, sent);
+  const std::optional<Json> run = state_after_a_hand(run_args(port, state, {"--duration", "3.5"}), port, state, sent);
   ASSERT_TRUE(run);
   const Json& s = *run;
   const Json& l = s["latency"];
@@ -145,10 +133,9 @@ TEST(Latency, InAWindowEachSampleIsAlsoMeasuredToTheFrameThatFirstShowsIt) {
   const int port = free_udp_port();
   const std::string state = unique("window.json");
   std::vector<std::string> argv = {"xvfb-run", "-a", "-s", "-screen 0 1280x720x24 -noreset"};
-  for (std::string& a : run_args(port, state)) {
+  for (std::string& a : run_args(port, state, {"--duration", "3.5"}, {"render.window=\"required\""})) {
     if (a != "--headless") argv.push_back(std::move(a));
   }
-  argv.insert(argv.end(), {"--duration", "3.5", "--set", "render.window=\"required\""});
   int sent = 0;
   const std::optional<Json> run = state_after_a_hand(argv, port, state, sent);
   ASSERT_TRUE(run);
@@ -168,7 +155,7 @@ TEST(Latency, InAWindowEachSampleIsAlsoMeasuredToTheFrameThatFirstShowsIt) {
 Json expect_replay_ends_as_live(const std::string& pcap, const Json& live, const std::vector<std::string>& sets) {
   const std::string replayed = unique("replayed.json");
   std::vector<std::string> argv = {curtain_bin(), "replay", pcap, "--stop-at", "3", "--state-out", replayed};
-  argv.insert(argv.end(), sets.begin(), sets.end());
+  for (const std::string& set : sets) argv.insert(argv.end(), {"--set", set});
   const ProcessResult p = run_process(argv);
   EXPECT_EQ(p.exit_code, 0) << p.err;
   const Json rep = Json::parse(read_file(replayed));
@@ -184,16 +171,10 @@ TEST(Latency, ALiveRunWhoseSubstepsRunAtTheirStartReplaysToTheSameHash) {
   const int port = free_udp_port();
   const std::string state = unique("live.json"), pcap = unique("live.pcap");
   // A generous max_substeps: a stall of the loaded test machine must not drop time.
-  const std::vector<std::string> sets = {"--set", "sim.max_substeps=1000"};
-  std::vector<std::string> argv = run_args(port, state);
-  argv.insert(argv.end(), {"--stop-at", "3", "--record", pcap});
-  argv.insert(argv.end(), sets.begin(), sets.end());
-  Background curtain(argv);
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running: "));
+  const std::vector<std::string> sets = {"sim.max_substeps=1000"};
+  auto curtain = start_headless(run_args(port, state, {"--stop-at", "3"}, sets, pcap));
   send_hand(port, 60.0, 2000ms);
-  const ProcessResult r = curtain.wait(60s);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Json live = Json::parse(read_file(state));
+  const Json live = state_at_end(*curtain, state);
   ASSERT_EQ(live["dropped_time_s"].number(), 0.0) << "the guarantee holds only when no time was dropped";
   EXPECT_GT(live["samples_applied"].number(), 0);
   const Json rep = expect_replay_ends_as_live(pcap, live, sets);
@@ -209,13 +190,9 @@ TEST(Latency, HChangedMidRunByCurtainSetStillReplaysToTheSameHash) {
   const int port = free_udp_port();
   const std::string state = unique("h-live.json"), pcap = unique("h-live.pcap");
   // A small cloth: the test is about the loop, and a TSan build must keep up with h = 1 ms.
-  const std::vector<std::string> sets = {"--set", "sim.max_substeps=1000", "--set", "sim.timestep_ms=1",
-                                         "--set", "cloth.columns=20",      "--set", "cloth.rows=15"};
-  std::vector<std::string> argv = run_args(port, state);
-  argv.insert(argv.end(), {"--stop-at", "3", "--record", pcap});
-  argv.insert(argv.end(), sets.begin(), sets.end());
-  Background curtain(argv);
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running: "));
+  const std::vector<std::string> sets = {"sim.max_substeps=1000", "sim.timestep_ms=1", "cloth.columns=20",
+                                         "cloth.rows=15"};
+  auto curtain = start_headless(run_args(port, state, {"--stop-at", "3"}, sets, pcap));
   std::thread hand([&] { send_hand(port, 250.0, 2200ms); });
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
   const sockaddr_in to = loopback(port);
@@ -228,15 +205,14 @@ TEST(Latency, HChangedMidRunByCurtainSetStillReplaysToTheSameHash) {
   }
   close(fd);
   hand.join();
-  const ProcessResult r = curtain.wait(60s);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ProcessResult r;
+  const Json live = state_at_end(*curtain, state, &r);
   std::size_t applied = 0;
   for (std::size_t at = r.err.find("sim.timestep_ms: "); at != std::string::npos;
        at = r.err.find("sim.timestep_ms: ", at + 1)) {
     ++applied;
   }
   EXPECT_EQ(applied, static_cast<std::size_t>(kChanges)) << r.err;
-  const Json live = Json::parse(read_file(state));
   ASSERT_EQ(live["dropped_time_s"].number(), 0.0) << "the guarantee holds only when no time was dropped";
   EXPECT_GT(live["samples_applied"].number(), 400);
   expect_replay_ends_as_live(pcap, live, sets);

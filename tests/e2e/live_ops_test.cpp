@@ -6,8 +6,7 @@
 #include <fstream>
 #include <thread>
 
-#include "tests/support/json.hpp"
-#include "tests/support/process.hpp"
+#include "tests/support/headless_run.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -32,14 +31,16 @@ TEST(HotReload, AValidChangeAppliesAndAnInvalidOneIsRejected) {
   const std::string cfg = unique("reload.toml"), state = unique("reload.json");
   const int port = free_udp_port();
   write(cfg, "[cloth]\ncolumns = 30\n[osc]\nports = [" + std::to_string(port) + "]\nsynapse_keepalive = \"\"\n");
-  Background c({curtain_bin(), "run", "--headless", "--config", cfg, "--duration", "5", "--state-out", state});
+  // The config file says everything (its reload is the test): no --set to pin a key.
+  auto c =
+      start_headless({curtain_bin(), "run", "--headless", "--config", cfg, "--duration", "5", "--state-out", state});
   std::this_thread::sleep_for(1500ms);
   write(cfg, "[cloth]\ncolumns = 40  # a wider curtain\n[osc]\nports = [" + std::to_string(port) +
                  "]\nsynapse_keepalive = \"\"\n[pointer]\nforce_scale = 0.5\n");
   std::this_thread::sleep_for(1600ms);
   write(cfg, "[cloth]\ncolumns = 1\n");  // out of range
-  const ProcessResult r = c.wait(30s);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ProcessResult r;
+  const Json s = state_at_end(*c, state, &r, 30s);
   EXPECT_NE(r.err.find("reloaded"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("cloth rebuilt (reload of " + cfg + ": the grid changed)"), std::string::npos) << r.err;
   // Each changed key, old → new, and nothing that did not change.
@@ -48,7 +49,7 @@ TEST(HotReload, AValidChangeAppliesAndAnInvalidOneIsRejected) {
   EXPECT_EQ(r.err.find(": cloth.rows: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("is invalid; keeping the running config"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("cloth.columns: 1 is out of range"), std::string::npos) << r.err;
-  EXPECT_EQ(Json::parse(read_file(state))["particles"].number(), 40 * 57);
+  EXPECT_EQ(s["particles"].number(), 40 * 57);
 }
 
 // Waits until `ready(text of path)` holds; every step below waits for the event it needs
@@ -82,13 +83,13 @@ TEST(Events, TearsPointersAndResetsReachOscdump) {
     run_process({"oscsend", "127.0.0.1", std::to_string(dump_port), "/probe"});
     return false;
   }));
-  Background c({curtain_bin(), "run", "--headless", "--state-out", state, "--set",
-                "osc.ports=[" + std::to_string(port) + "]", "--set", "osc.synapse_keepalive=\"\"", "--set",
-                "events.targets=[\"127.0.0.1:" + std::to_string(dump_port) + "\"]", "--set", "pointer.timeout_ms=300",
-                // 30 px, not 50: under load the bridge's samples come in bursts, the filter
-                // lags, and the sweep may tear nothing at 50 (seen once in a loaded CI run).
-                "--set", "tear.distance=30"});
-  ASSERT_TRUE(c.wait_for_stderr("curtain running"));
+  auto c = start_headless(
+      headless_run_args(port_list(port), state, {},
+                        {"events.targets=[\"127.0.0.1:" + std::to_string(dump_port) + "\"]", "pointer.timeout_ms=300",
+                         // 30 px, not 50: under load the bridge's samples come in bursts, the
+                         // filter lags, and the sweep may tear nothing at 50 (seen once in a
+                         // loaded CI run).
+                         "tear.distance=30"}));
   const ProcessResult b =
       run_process({"/usr/bin/python3", std::string(CURTAIN_SOURCE_DIR) + "/tools/synthetic_bridge.py", "--dialect",
                    "osceleton", "--port", std::to_string(port), "--duration", "1.5", "--speed", "3"});
@@ -101,9 +102,7 @@ TEST(Events, TearsPointersAndResetsReachOscdump) {
   })) << read_file(dump_out);
   EXPECT_EQ(run_process({"oscsend", "127.0.0.1", std::to_string(port), "/curtain/reset"}).exit_code, 0);
   EXPECT_TRUE(wait_for_file(dump_out, [](const std::string& text) { return count(text, "/curtain/reset") == 1; }));
-  const ProcessResult r = c.stop(SIGTERM, 30s);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Json s = Json::parse(read_file(state));
+  const Json s = state_after_sigterm(*c, state, nullptr, 30s);
   // The tear events add up to the tears, once oscdump has written the last of them.
   EXPECT_TRUE(wait_for_file(
       dump_out,

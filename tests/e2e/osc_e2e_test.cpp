@@ -100,9 +100,8 @@ TEST(Keepalive, SynapseKeepalivesReachOscdump) {
   std::this_thread::sleep_for(300ms);
   Ports ports;
   const std::string state = unique("keepalive.json");
-  Background c({curtain_bin(), "run", "--headless", "--stop-at", "2.6", "--state-out", state, "--set", ports.list(),
-                "--set", "osc.synapse_keepalive=\"127.0.0.1:" + std::to_string(dump_port) + "\""});
-  EXPECT_EQ(c.wait(30s).exit_code, 0);
+  auto c = start_curtain(ports, 2.6, state, {"osc.synapse_keepalive=\"127.0.0.1:" + std::to_string(dump_port) + "\""});
+  EXPECT_EQ(c->wait(30s).exit_code, 0);
   std::this_thread::sleep_for(200ms);
   dump.stop(SIGTERM);
   const std::string text = read_file(dump_out);
@@ -336,11 +335,10 @@ TEST(Quality, LevelChangesReplayToTheSameHash) {
 TEST(Record, KilledRecorderLeavesAPrefixThatReplays) {
   Ports ports;
   const std::string pcap = unique("killed.pcap"), state = unique("unused.json");
-  Background c({curtain_bin(), "run", "--headless", "--record", pcap, "--set", ports.list(), "--state-out", state});
-  std::this_thread::sleep_for(400ms);
+  auto c = start_headless(headless_run_args(ports.value(), state, {}, {}, pcap));
   run_bridge("synapse", ports.synapse, {"--duration", "1.5"});
   std::this_thread::sleep_for(1200ms);  // past a flush
-  c.stop(SIGKILL);
+  c->stop(SIGKILL);
   const std::string replayed = unique("killed-replay.json");
   const ProcessResult r = run_process({curtain_bin(), "replay", pcap, "--state-out", replayed, "--set", ports.list()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -352,12 +350,10 @@ TEST(Record, KilledRecorderLeavesAPrefixThatReplays) {
 TEST(Record, SigtermFlushesEverything) {
   Ports ports;
   const std::string pcap = unique("term.pcap"), state = unique("term.json");
-  Background c({curtain_bin(), "run", "--headless", "--record", pcap, "--set", ports.list(), "--state-out", state});
-  std::this_thread::sleep_for(400ms);
+  auto c = start_headless(headless_run_args(ports.value(), state, {}, {}, pcap));
   run_bridge("tuio", ports.tuio, {"--duration", "0.6"});
   std::this_thread::sleep_for(100ms);
-  EXPECT_EQ(c.stop(SIGTERM).exit_code, 0);
-  const Json live = Json::parse(read_file(state));
+  const Json live = state_after_sigterm(*c, state);
   pcap::PcapReader reader;
   std::string error;
   ASSERT_TRUE(reader.open(pcap, error)) << error;
@@ -462,9 +458,9 @@ TEST(Record, AFileThatCannotBeWrittenIsRefusedAtTheStart) {
 TEST(Record, ADiskFullMidRunIsLoggedOnceAndTheRunGoesOn) {
   Ports ports;
   const std::string pcap = unique("fsize.pcap"), state = unique("fsize.json");
-  const std::string command = "ulimit -f 8 && exec '" + curtain_bin() + "' run --headless --record '" + pcap +
-                              "' --set '" + ports.list() + "' --set log.status_s=0 --set record.rotate_s=1" +
-                              " --duration 3.5 --state-out '" + state + "'";
+  const std::string command =
+      "ulimit -f 8 && exec " +
+      shell_command(headless_run_args(ports.value(), state, {"--duration", "3.5"}, {"record.rotate_s=1"}, pcap));
   Background c({"/bin/bash", "-c", command});
   ASSERT_TRUE(c.wait_for_stderr("recording every datagram"));
   const std::vector<std::uint8_t> bulk = input::OscMessage("/bulk").string(std::string(200, 'b')).bytes();

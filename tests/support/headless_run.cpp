@@ -29,6 +29,17 @@ std::vector<std::string> headless_run_args(const std::string& osc_ports, const s
 
 std::string port_list(int port) { return "[" + std::to_string(port) + "]"; }
 
+std::string shell_command(const std::vector<std::string>& argv) {
+  std::string line;
+  for (const std::string& word : argv) {
+    if (!line.empty()) line += ' ';
+    line += '\'';
+    for (const char c : word) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += '\'';
+  }
+  return line;
+}
+
 std::unique_ptr<Background> start_headless(const std::vector<std::string>& argv) {
   auto p = std::make_unique<Background>(argv);
   EXPECT_TRUE(p->wait_for_stderr("curtain running: ")) << "curtain did not start";

@@ -15,13 +15,17 @@ namespace curtain::testing {
 
 // `curtain run --headless END... --state-out STATE --set osc.ports=PORTS`, no status lines
 // and no Synapse keep-alive (a test sends what it means to), then each of `sets` as
-// --set, then --record RECORD when given. `end` is how the run ends by itself, e.g.
-// {"--stop-at", "3"} or {"--duration", "4"}.
+// --set (a later --set of the same key wins), then --record RECORD when given. `end` is
+// how the run ends by itself, e.g. {"--stop-at", "3"} or {"--duration", "4"} ({} for
+// SIGTERM), with any other option that goes before the --set values ({"--config", file}).
 std::vector<std::string> headless_run_args(const std::string& osc_ports, const std::string& state,
                                            const std::vector<std::string>& end, const std::vector<std::string>& sets,
                                            const std::string& record = "");
 // "[port]" for osc.ports.
 std::string port_list(int port);
+// `argv` as one line of sh, each word single-quoted: for a script that starts curtain in
+// a namespace of its own (unshare), with the same command line.
+std::string shell_command(const std::vector<std::string>& argv);
 
 // Starts it and waits until it says "curtain running: " (its sockets are bound by then:
 // an event, not a fixed sleep, so a loaded machine or a sanitizer build only makes it later).
