@@ -12,8 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/json.hpp"
-#include "tests/support/process.hpp"
+#include "tests/support/headless_run.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -108,17 +107,16 @@ std::string client_patch(int port) {
   send(alive_fmt);
   const int set_fmt = p.obj("oscformat -f sifffff tuio 2Dcur");
   send(set_fmt);
-  const int last = kFrames - 1;
-  const int x1 = p.obj("expr 0.15+0.7*\\$f1/" + std::to_string(last));
-  const int set1 = p.msg("list set 1 \\$1 0.4 0 0 0");
-  p.connect(order, 2, x1, 0);
-  p.connect(x1, 0, set1, 0);
-  p.connect(set1, 0, set_fmt, 0);
-  const int x2 = p.obj("expr 0.85-0.7*\\$f1/" + std::to_string(last));
-  const int set2 = p.msg("list set 2 \\$1 0.6 0 0 0");
-  p.connect(order, 1, x2, 0);
-  p.connect(x2, 0, set2, 0);
-  p.connect(set2, 0, set_fmt, 0);
+  // Cursor `id` at x = `x_of_frame` (an [expr] of the frame number $f1) and height `y`.
+  auto cursor_set = [&](int outlet, const std::string& x_of_frame, int id, const char* y) {
+    const int x = p.obj("expr " + x_of_frame + "/" + std::to_string(kFrames - 1));
+    const int set = p.msg("list set " + std::to_string(id) + " \\$1 " + y + " 0 0 0");
+    p.connect(order, outlet, x, 0);
+    p.connect(x, 0, set, 0);
+    p.connect(set, 0, set_fmt, 0);
+  };
+  cursor_set(2, "0.15+0.7*\\$f1", 1, "0.4");
+  cursor_set(1, "0.85-0.7*\\$f1", 2, "0.6");
   const int fseq = p.obj("f 1");
   const int fseq_next = p.obj("+ 1");
   const int fseq_msg = p.msg("list fseq \\$1");
@@ -175,21 +173,12 @@ std::string client_patch(int port) {
 std::unique_ptr<Background> start_curtain(const std::string& state, int& port) {
   for (int attempt = 0; attempt < 5; ++attempt) {
     port = free_udp_port();
-    auto c = std::make_unique<Background>(std::vector<std::string>{
-        curtain_bin(), "run", "--headless", "--stop-at", std::to_string(kStopAt), "--state-out", state, "--set",
-        "osc.ports=[" + std::to_string(port) + "]", "--set", "log.status_s=0", "--set", "osc.synapse_keepalive=\"\""});
-    EXPECT_TRUE(c->wait_for_stderr("curtain running: ")) << "curtain did not start";
+    auto c = start_headless(headless_run_args(port_list(port), state, {"--stop-at", std::to_string(kStopAt)}, {}));
     if (c->wait_for_stderr("listening for OSC on 127.0.0.1:" + std::to_string(port) + " ", 500ms)) return c;
     c->stop(SIGTERM);
   }
   ADD_FAILURE() << "curtain could not bind a free UDP port in 5 attempts";
   return nullptr;
-}
-
-Json finish(Background& curtain, const std::string& state) {
-  const ProcessResult r = curtain.wait(60s);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return Json::parse(read_file(state));
 }
 
 // The same run with nothing sent: what the cloth does on its own.
@@ -200,7 +189,7 @@ double baseline_displacement() {
     int port = 0;
     auto c = start_curtain(state, port);
     if (!c) return 0.0;
-    value = finish(*c, state)["mean_displacement"].number();
+    value = state_at_end(*c, state)["mean_displacement"].number();
   }
   return value;
 }
@@ -221,7 +210,7 @@ TEST(PureData, TuioCursorsAndPointerFromAPatchMoveTheCurtain) {
   ASSERT_FALSE(client.timed_out) << "pd did not quit: " << client.err;
   ASSERT_EQ(client.exit_code, 0) << client.err;
   EXPECT_EQ(client.err.find("error"), std::string::npos) << "pd reported: " << client.err;
-  const Json s = finish(*curtain, state);
+  const Json s = state_at_end(*curtain, state);
 
   EXPECT_EQ(s["sources.by_dialect.tuio"].number(), 2) << "the two session ids; pd said: " << client.err;
   EXPECT_GE(s["sources.by_dialect.pointer"].number(), 1);
