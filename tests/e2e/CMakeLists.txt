@@ -79,7 +79,7 @@ if(TARGET curtain_render)
   # Projection mapping: corner pin, grid, blend and warp mode, read back from the X
   # server's pixels (xwd, x11-apps) and from --headless --screenshot.
   curtain_e2e_test(curtain_projection_e2e_tests SOURCES projection_e2e_test.cpp
-                   LIBS curtain_test_support PkgConfig::STB LABELS e2e threads window TIMEOUT 120)
+                   LIBS curtain_test_window PkgConfig::STB LABELS e2e threads window TIMEOUT 120)
 endif()
 
 # A hostile neighbour on the LAN: malformed, forged and flooding datagrams, corrupt

@@ -6,9 +6,7 @@
 // screen at 0,0), so two projectors are one wide Xvfb screen split by display_rect, which
 // is also what a video splitter gives a gallery machine.
 #include <gtest/gtest.h>
-#include <stb_image.h>
 #include <stb_image_write.h>
-#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -20,35 +18,20 @@
 #include <sstream>
 #include <thread>
 
-#include "tests/support/process.hpp"
+#include "tests/support/x_display.hpp"
 
 namespace curtain::testing {
 namespace {
 
 using namespace std::chrono_literals;
 
-struct Picture {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;
-  const unsigned char* at(int x, int y) const {
-    return &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3];
-  }
-  bool white(int x, int y) const {
-    const unsigned char* p = at(x, y);
-    return p[0] > 200 && p[1] > 200 && p[2] > 200;
-  }
-  double grey(int x, int y) const { return at(x, y)[0] / 255.0; }
-};
-
-Picture load_png(const std::string& path) {
-  Picture p;
-  int channels = 0;
-  unsigned char* data = stbi_load(path.c_str(), &p.width, &p.height, &channels, 3);
-  if (data == nullptr) return p;
-  p.rgb.assign(data, data + static_cast<std::size_t>(p.width) * static_cast<std::size_t>(p.height) * 3);
-  stbi_image_free(data);
-  return p;
+// Every channel above 200: the white world's pixels.
+bool white(const Picture& p, int x, int y) {
+  const unsigned char* c = p.at(x, y);
+  return c[0] > 200 && c[1] > 200 && c[2] > 200;
 }
+// The red channel, 0..1 (these pictures are grey).
+double grey(const Picture& p, int x, int y) { return p.at(x, y)[0] / 255.0; }
 
 std::uint32_t be32(const std::string& s, std::size_t at) {
   return (static_cast<std::uint32_t>(static_cast<unsigned char>(s[at])) << 24) |
@@ -83,40 +66,16 @@ Picture parse_xwd(const std::string& data) {
   return p;
 }
 
-// An Xvfb of the test's own, on a free display number; openbox as its window manager
-// when asked (a gallery's kiosk session has one), none by default.
+// A display of the test's own (x_display.hpp: Xvfb, openbox when asked, as a gallery's
+// kiosk session has) whose root window the test reads back through xwd.
 class Screen {
  public:
-  explicit Screen(const std::string& size, bool window_manager = false) {
-    int n = 600 + static_cast<int>(getpid() % 300);
-    while (std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock") ||
-           std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(n))) {
-      ++n;
-    }
-    name_ = ":";
-    name_ += std::to_string(n);
-    x_ = std::make_unique<Background>(
-        std::vector<std::string>{"Xvfb", name_, "-screen", "0", size, "-nolisten", "tcp", "-noreset"});
-    const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
-    for (int i = 0; i < 200 && !std::filesystem::exists(socket); ++i) std::this_thread::sleep_for(50ms);
-    up_ = std::filesystem::exists(socket);
-    if (up_ && window_manager) {
-      wm_ = std::make_unique<Background>(std::vector<std::string>{"env", "DISPLAY=" + name_, "openbox"});
-      // openbox's own windows exist once it manages the screen.
-      up_ = run({"xdotool", "search", "--sync", "--class", "Openbox"}).exit_code == 0;
-    }
-  }
-  ~Screen() {
-    if (wm_) wm_->stop(SIGTERM);
-    if (x_) x_->stop(SIGTERM);
-  }
-  bool up() const { return up_; }
+  explicit Screen(const std::string& size, bool window_manager = false) : display_(size, window_manager) {}
+  bool up() const { return display_.up(); }
   std::vector<std::string> with_display(const std::vector<std::string>& argv) const {
-    std::vector<std::string> full = {"env", "-u", "WAYLAND_DISPLAY", "-u", "SDL_VIDEODRIVER", "DISPLAY=" + name_};
-    full.insert(full.end(), argv.begin(), argv.end());
-    return full;
+    return display_.with_display(argv);
   }
-  ProcessResult run(const std::vector<std::string>& argv) const { return run_process(with_display(argv), 60s); }
+  ProcessResult run(const std::vector<std::string>& argv) const { return display_.run(argv, 60s); }
   Picture grab() const { return parse_xwd(run({"xwd", "-root", "-silent"}).out); }
   // The root window once curtain has drawn: `ready` holds for its pixels.
   template <class Ready>
@@ -131,11 +90,34 @@ class Screen {
   }
 
  private:
-  std::string name_;
-  std::unique_ptr<Background> x_;
-  std::unique_ptr<Background> wm_;
-  bool up_ = false;
+  OwnDisplay display_;
 };
+
+// curtain run with `config` in a window on `screen`, ending by itself after `duration_s`
+// (a test ends it sooner with SIGTERM), once it runs; nothing if it did not start.
+std::unique_ptr<Background> start_window(const Screen& screen, const std::string& config,
+                                         const std::string& duration_s) {
+  auto curtain = std::make_unique<Background>(
+      screen.with_display({curtain_bin(), "run", "--config", config, "--duration", duration_s}));
+  if (!curtain->wait_for_stderr("curtain running", 30s)) return nullptr;
+  return curtain;
+}
+
+// `--headless --screenshot`: the CPU rasteriser's picture of `config` after 0.2 s, in `shot`.
+ProcessResult headless_shot(const std::string& config, const std::string& shot) {
+  return run_process(
+      {curtain_bin(), "run", "--headless", "--config", config, "--duration", "0.2", "--screenshot", shot}, 60s);
+}
+
+// Each xdotool command on `screen`, 150 ms apart (a frame or more, so curtain sees each).
+void xdotool_steps(const Screen& screen, const std::vector<std::vector<std::string>>& steps) {
+  for (const std::vector<std::string>& args : steps) {
+    std::vector<std::string> argv = {"xdotool"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    EXPECT_EQ(screen.run(argv).exit_code, 0);
+    std::this_thread::sleep_for(150ms);
+  }
+}
 
 std::string write_config(const std::string& name, const std::string& text) {
   const std::string path = temp_dir("projection") + "/" + name + ".toml";
@@ -159,7 +141,7 @@ double corner_miss(const Picture& p, Corner corner, Corner centre) {
   double best_reach = -1e9, miss = 1e9;
   for (int y = static_cast<int>(corner.y) - 6; y <= static_cast<int>(corner.y) + 6; ++y) {
     for (int x = static_cast<int>(corner.x) - 6; x <= static_cast<int>(corner.x) + 6; ++x) {
-      if (x < 0 || y < 0 || x >= p.width || y >= p.height || !p.white(x, y)) continue;
+      if (x < 0 || y < 0 || x >= p.width || y >= p.height || !white(p, x, y)) continue;
       const double reach = ((x + 0.5 - centre.x) * dx + (y + 0.5 - centre.y) * dy) / n;
       if (reach <= best_reach) continue;
       best_reach = reach;
@@ -177,7 +159,7 @@ void expect_corners_at(const Picture& p, const std::vector<Corner>& corners) {
   Corner centre{0, 0};
   for (const Corner& c : corners) centre = {centre.x + c.x / 4, centre.y + c.y / 4};
   for (const Corner& c : corners) EXPECT_LE(corner_miss(p, c, centre), 1.0) << "corner " << c.x << "," << c.y;
-  EXPECT_TRUE(p.white(static_cast<int>(centre.x), static_cast<int>(centre.y)));
+  EXPECT_TRUE(white(p, static_cast<int>(centre.x), static_cast<int>(centre.y)));
 }
 
 const std::vector<Corner> kPin = {{60, 40}, {590, 20}, {620, 455}, {30, 430}};
@@ -189,12 +171,12 @@ void expect_pinned_corners_in_the_window(bool window_manager) {
   Screen screen("640x480x24", window_manager);
   ASSERT_TRUE(screen.up());
   const std::string config = write_config("pin", kWhiteWorld + kPinOutput + "display = \"screen\"\n");
-  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "10"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
-  const Picture p = screen.grab_when([](const Picture& q) { return q.white(320, 240); });
+  auto curtain = start_window(screen, config, "10");
+  ASSERT_TRUE(curtain) << "curtain did not start";
+  const Picture p = screen.grab_when([](const Picture& q) { return white(q, 320, 240); });
   expect_corners_at(p, kPin);
-  EXPECT_FALSE(p.white(2, p.height - 3)) << "outside the pin: the projector's black";
-  curtain.stop(SIGTERM);
+  EXPECT_FALSE(white(p, 2, p.height - 3)) << "outside the pin: the projector's black";
+  curtain->stop(SIGTERM);
 }
 
 TEST(Projection, ACornerPinPutsTheWorldsCornersAtThePinnedPixelsInTheWindow) {
@@ -213,10 +195,9 @@ TEST(Projection, TheMouseTouchesTheWorldPointDrawnUnderIt) {
   ASSERT_TRUE(screen.up());
   std::string world = kWhiteWorld;
   world.replace(world.find("markers = false"), 15, "markers = true");
-  Background curtain(screen.with_display(
-      {curtain_bin(), "run", "--config", write_config("mouse", world + kPinOutput), "--duration", "10"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
-  ASSERT_GT(screen.grab_when([](const Picture& q) { return q.white(320, 240); }).width, 0);
+  auto curtain = start_window(screen, write_config("mouse", world + kPinOutput), "10");
+  ASSERT_TRUE(curtain) << "curtain did not start";
+  ASSERT_GT(screen.grab_when([](const Picture& q) { return white(q, 320, 240); }).width, 0);
   EXPECT_EQ(screen.run({"xdotool", "mousemove", "300", "250", "mousedown", "1"}).exit_code, 0);
   // The ring (blue, anti-aliased into the white) weighted by how far its red is from white's.
   auto ring_centre = [](const Picture& q) {
@@ -237,7 +218,7 @@ TEST(Projection, TheMouseTouchesTheWorldPointDrawnUnderIt) {
   };
   const Picture p = screen.grab_when([&](const Picture& q) { return ring_centre(q).has_value(); });
   EXPECT_EQ(screen.run({"xdotool", "mouseup", "1"}).exit_code, 0);
-  curtain.stop(SIGTERM);
+  curtain->stop(SIGTERM);
   const std::optional<Corner> centre = ring_centre(p);
   ASSERT_TRUE(centre.has_value()) << "no influence marker";
   EXPECT_NEAR(centre->x, 300.0, 1.5);
@@ -246,12 +227,9 @@ TEST(Projection, TheMouseTouchesTheWorldPointDrawnUnderIt) {
 
 TEST(Projection, ACornerPinPutsTheWorldsCornersAtThePinnedPixelsHeadless) {
   const std::string shot = temp_dir("projection") + "/pin-headless.png";
-  const ProcessResult r =
-      run_process({curtain_bin(), "run", "--headless", "--config",
-                   write_config("pin-headless", kWhiteWorld + kPinOutput), "--duration", "0.2", "--screenshot", shot},
-                  60s);
+  const ProcessResult r = headless_shot(write_config("pin-headless", kWhiteWorld + kPinOutput), shot);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Picture p = load_png(shot);
+  const Picture p = load_picture(shot);
   ASSERT_EQ(p.width, 640);
   expect_corners_at(p, kPin);
 }
@@ -267,12 +245,11 @@ TEST(Projection, ThePinnedTopRowStaysStraightUnderAPerspectiveWarp) {
       "[osc]\nports = []\n[render]\nmarkers = false\nvsync = false\n[sim]\ngravity_enabled = false\n"
       "[cloth]\ncolumns = 5\nrows = 2\nspacing = 100\n[tear]\ndistance = 1000\n[[render.output]]\nsize = [640, "
       "480]\ncorners = [80, 90, 600, 10, 630, 470, 10, 400]\n";
-  Background curtain(
-      screen.with_display({curtain_bin(), "run", "--config", write_config("row", config), "--duration", "10"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
-  const Picture p = screen.grab_when([](const Picture& q) { return q.white(320, 300); });
+  auto curtain = start_window(screen, write_config("row", config), "10");
+  ASSERT_TRUE(curtain) << "curtain did not start";
+  const Picture p = screen.grab_when([](const Picture& q) { return white(q, 320, 300); });
   ASSERT_GT(p.width, 0);
-  curtain.stop(SIGTERM);
+  curtain->stop(SIGTERM);
   // The row's ends through the pin (the world is 640 x 480, the pin maps it whole).
   auto pin = [](double u, double v) {
     const double x0 = 80, y0 = 90, x1 = 600, y1 = 10, x2 = 630, y2 = 470, x3 = 10, y3 = 400;
@@ -289,7 +266,7 @@ TEST(Projection, ThePinnedTopRowStaysStraightUnderAPerspectiveWarp) {
   std::vector<bool> hanging(static_cast<std::size_t>(p.width), false);
   for (int x = 0; x < p.width; ++x) {
     for (int y = static_cast<int>(expected_y(x) + 3.0); y <= static_cast<int>(expected_y(x)) + 8; ++y) {
-      if (y >= 0 && y < p.height && 1.0 - p.grey(x, y) > 0.2) {
+      if (y >= 0 && y < p.height && 1.0 - grey(p, x, y) > 0.2) {
         for (int k = std::max(0, x - 4); k <= std::min(p.width - 1, x + 4); ++k)
           hanging[static_cast<std::size_t>(k)] = true;
       }
@@ -301,7 +278,7 @@ TEST(Projection, ThePinnedTopRowStaysStraightUnderAPerspectiveWarp) {
     const double expected = expected_y(x);
     double weight = 0, sum = 0;
     for (int y = static_cast<int>(expected) - 3; y <= static_cast<int>(expected + 2.5); ++y) {
-      const double dark = 1.0 - p.grey(x, y);
+      const double dark = 1.0 - grey(p, x, y);
       weight += dark;
       sum += dark * (y + 0.5);
     }
@@ -339,15 +316,15 @@ void expect_blend_adds_up(const Picture& left, const Picture& right) {
   double worst = 0;
   for (int x = 240; x < 400; ++x) {
     for (int y : {100, 240, 380}) {
-      const double sum = std::pow(left.grey(x, y), 2.2) + std::pow(right.grey(x - 240, y), 2.2);
+      const double sum = std::pow(grey(left, x, y), 2.2) + std::pow(grey(right, x - 240, y), 2.2);
       worst = std::max(worst, std::fabs(sum - 1.0));
     }
   }
   EXPECT_LE(worst, 0.03);
   // Outside the overlap each is at full white; at its middle each gives half the light.
-  EXPECT_TRUE(left.white(100, 240));
-  EXPECT_TRUE(right.white(300, 240));
-  EXPECT_NEAR(std::pow(left.grey(320, 240), 2.2), 0.5, 0.03);
+  EXPECT_TRUE(white(left, 100, 240));
+  EXPECT_TRUE(white(right, 300, 240));
+  EXPECT_NEAR(std::pow(grey(left, 320, 240), 2.2), 0.5, 0.03);
 }
 
 Picture crop(const Picture& p, int left, int width) {
@@ -363,25 +340,21 @@ Picture crop(const Picture& p, int left, int width) {
 TEST(Projection, AcrossAnOverlapTheTwoOutputsLightAddsUpInTheWindow) {
   Screen screen("800x480x24");
   ASSERT_TRUE(screen.up());
-  Background curtain(screen.with_display(
-      {curtain_bin(), "run", "--config", write_config("blend", kWhiteWorld + kTwoOutputs), "--duration", "10"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
-  const Picture p = screen.grab_when([](const Picture& q) { return q.white(100, 240) && q.white(700, 240); });
-  curtain.stop(SIGTERM);
+  auto curtain = start_window(screen, write_config("blend", kWhiteWorld + kTwoOutputs), "10");
+  ASSERT_TRUE(curtain) << "curtain did not start";
+  const Picture p = screen.grab_when([](const Picture& q) { return white(q, 100, 240) && white(q, 700, 240); });
+  curtain->stop(SIGTERM);
   ASSERT_EQ(p.width, 800);
   expect_blend_adds_up(crop(p, 0, 400), crop(p, 400, 400));
 }
 
 TEST(Projection, AcrossAnOverlapTheTwoOutputsLightAddsUpHeadless) {
   const std::string shot = temp_dir("projection") + "/blend.png";
-  const ProcessResult r = run_process(
-      {curtain_bin(), "run", "--headless", "--config", write_config("blend-headless", kWhiteWorld + kTwoOutputs),
-       "--duration", "0.2", "--screenshot", shot},
-      60s);
+  const ProcessResult r = headless_shot(write_config("blend-headless", kWhiteWorld + kTwoOutputs), shot);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(std::filesystem::exists(shot)) << "two outputs write shot.0.png and shot.1.png";
-  expect_blend_adds_up(load_png(temp_dir("projection") + "/blend.0.png"),
-                       load_png(temp_dir("projection") + "/blend.1.png"));
+  expect_blend_adds_up(load_picture(temp_dir("projection") + "/blend.0.png"),
+                       load_picture(temp_dir("projection") + "/blend.1.png"));
 }
 
 // A projector's color matched per channel: white through gain [1, 0.5, 0.25] and black
@@ -398,16 +371,15 @@ TEST(Projection, GainAndBlackLiftPerChannelColorTheOutput) {
     EXPECT_NEAR(c[2], 102, 1) << where;
   };
   const std::string shot = temp_dir("projection") + "/color.png";
-  const ProcessResult r = run_process(
-      {curtain_bin(), "run", "--headless", "--config", config, "--duration", "0.2", "--screenshot", shot}, 60s);
+  const ProcessResult r = headless_shot(config, shot);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  expect_color(load_png(shot), "headless");
+  expect_color(load_picture(shot), "headless");
   Screen screen("640x480x24");
   ASSERT_TRUE(screen.up());
-  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "10"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
+  auto curtain = start_window(screen, config, "10");
+  ASSERT_TRUE(curtain) << "curtain did not start";
   expect_color(screen.grab_when([](const Picture& q) { return q.at(320, 240)[0] > 200; }), "window");
-  curtain.stop(SIGTERM);
+  curtain->stop(SIGTERM);
 }
 
 // A backdrop of black stripes every 16 px (2 px wide, from x = 0) and the cloth shrunk to
@@ -443,7 +415,7 @@ void expect_grid_point_moves_only_its_cells(const Screen* screen, const std::str
     if (screen != nullptr) argv.insert(argv.end(), {"--set", "render.window=\"required\""});  // GL, not the CPU
     const ProcessResult r = screen != nullptr ? screen->run(argv) : run_process(argv, 60s);
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    return load_png(png);
+    return load_picture(png);
   };
   std::string moved = "grid = [";
   for (int k = 0; k < 25; ++k) moved += std::string(k ? ", " : "") + (k == 6 ? "20, 0" : "0, 0");
@@ -454,8 +426,8 @@ void expect_grid_point_moves_only_its_cells(const Screen* screen, const std::str
   auto stripe_centre = [](const Picture& p, int from, int to, int y) {
     double weight = 0, sum = 0;
     for (int x = from; x < to; ++x) {
-      weight += 1.0 - p.grey(x, y);
-      sum += (1.0 - p.grey(x, y)) * (x + 0.5);
+      weight += 1.0 - grey(p, x, y);
+      sum += (1.0 - grey(p, x, y)) * (x + 0.5);
     }
     return sum / weight;
   };
@@ -510,15 +482,10 @@ TEST(Projection, WarpModeDragsACornerWithTheMouseAndSSavesIt) {
   ASSERT_TRUE(screen.up());
   const std::string config =
       write_config("warp-mode", "# aimed on site\n" + kWhiteWorld + "\n[[render.output]]\nsize = [640, 480]\n");
-  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "20"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
-  ASSERT_GT(screen.grab_when([](const Picture& q) { return q.white(320, 240); }).width, 0);
-  auto x = [&](const std::vector<std::string>& args) {
-    std::vector<std::string> argv = {"xdotool"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    EXPECT_EQ(screen.run(argv).exit_code, 0);
-    std::this_thread::sleep_for(150ms);
-  };
+  auto curtain = start_window(screen, config, "20");
+  ASSERT_TRUE(curtain) << "curtain did not start";
+  ASSERT_GT(screen.grab_when([](const Picture& q) { return white(q, 320, 240); }).width, 0);
+  auto x = [&](const std::vector<std::string>& args) { xdotool_steps(screen, {args}); };
   x({"mousemove", "3", "3"});
   x({"key", "w"});
   // While aiming: the test pattern (the world box's tenths, cyan) and the corners' handles.
@@ -534,10 +501,10 @@ TEST(Projection, WarpModeDragsACornerWithTheMouseAndSSavesIt) {
   x({"key", "Right"});
   x({"key", "shift+Down"});
   x({"key", "s"});
-  EXPECT_TRUE(curtain.wait_for_stderr("config saved to " + config, 20s));
+  EXPECT_TRUE(curtain->wait_for_stderr("config saved to " + config, 20s));
   x({"key", "w"});  // out of warp mode: no test pattern over the picture
-  const Picture p = screen.grab_when([](const Picture& q) { return !q.white(20, 20) && q.white(320, 240); });
-  const ProcessResult r = curtain.stop(SIGTERM);
+  const Picture p = screen.grab_when([](const Picture& q) { return !white(q, 20, 20) && white(q, 320, 240); });
+  const ProcessResult r = curtain->stop(SIGTERM);
   const std::string saved = read_file(config);
   EXPECT_NE(saved.find("# aimed on site\n"), std::string::npos) << saved;
   EXPECT_NE(saved.find("[[render.output]]\nsize = [640, 480]\ncorners = [41.0, 40.0, 640.0, 0.0, 640.0, 480.0, 0.0, "
@@ -565,24 +532,19 @@ TEST(Projection, WarpModeDragsAGridPointAndSSavesTheGrid) {
   ASSERT_TRUE(screen.up());
   const std::string config =
       write_config("warp-grid", kWhiteWorld + "\n[[render.output]]\nsize = [640, 480]\ngrid_size = [3, 3]\n");
-  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "20"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
-  ASSERT_GT(screen.grab_when([](const Picture& q) { return q.white(320, 240); }).width, 0);
-  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{{"mousemove", "321", "241"},
-                                                                                    {"key", "w"},
-                                                                                    {"mousedown", "1"},
-                                                                                    {"mousemove", "330", "241"},
-                                                                                    {"mousemove", "341", "241"},
-                                                                                    {"mouseup", "1"},
-                                                                                    {"key", "Down"},
-                                                                                    {"key", "s"}}) {
-    std::vector<std::string> argv = {"xdotool"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    EXPECT_EQ(screen.run(argv).exit_code, 0);
-    std::this_thread::sleep_for(150ms);
-  }
-  EXPECT_TRUE(curtain.wait_for_stderr("config saved to " + config, 20s));
-  const ProcessResult r = curtain.stop(SIGTERM);
+  auto curtain = start_window(screen, config, "20");
+  ASSERT_TRUE(curtain) << "curtain did not start";
+  ASSERT_GT(screen.grab_when([](const Picture& q) { return white(q, 320, 240); }).width, 0);
+  xdotool_steps(screen, {{"mousemove", "321", "241"},
+                         {"key", "w"},
+                         {"mousedown", "1"},
+                         {"mousemove", "330", "241"},
+                         {"mousemove", "341", "241"},
+                         {"mouseup", "1"},
+                         {"key", "Down"},
+                         {"key", "s"}});
+  EXPECT_TRUE(curtain->wait_for_stderr("config saved to " + config, 20s));
+  const ProcessResult r = curtain->stop(SIGTERM);
   const std::vector<double> grid = numbers_of(read_file(config), "grid");
   ASSERT_EQ(grid.size(), 18u) << read_file(config) << r.err;
   for (std::size_t k = 0; k < grid.size(); ++k) {
@@ -599,25 +561,20 @@ TEST(Projection, WarpModeAimsTheOutputUnderTheMouseAndSavesItsOwnTable) {
   Screen screen("800x480x24");
   ASSERT_TRUE(screen.up());
   const std::string config = write_config("warp-mode-two", kWhiteWorld + kTwoOutputs);
-  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "20"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
-  ASSERT_GT(screen.grab_when([](const Picture& q) { return q.white(700, 240); }).width, 0);
-  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{{"mousemove", "600", "240"},
-                                                                                    {"key", "w"},
-                                                                                    {"mousemove", "402", "2"},
-                                                                                    {"mousedown", "1"},
-                                                                                    {"mousemove", "415", "10"},
-                                                                                    {"mousemove", "432", "22"},
-                                                                                    {"mouseup", "1"},
-                                                                                    {"key", "shift+Right"},
-                                                                                    {"key", "s"}}) {
-    std::vector<std::string> argv = {"xdotool"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    EXPECT_EQ(screen.run(argv).exit_code, 0);
-    std::this_thread::sleep_for(150ms);
-  }
-  EXPECT_TRUE(curtain.wait_for_stderr("config saved to " + config, 20s));
-  const ProcessResult r = curtain.stop(SIGTERM);
+  auto curtain = start_window(screen, config, "20");
+  ASSERT_TRUE(curtain) << "curtain did not start";
+  ASSERT_GT(screen.grab_when([](const Picture& q) { return white(q, 700, 240); }).width, 0);
+  xdotool_steps(screen, {{"mousemove", "600", "240"},
+                         {"key", "w"},
+                         {"mousemove", "402", "2"},
+                         {"mousedown", "1"},
+                         {"mousemove", "415", "10"},
+                         {"mousemove", "432", "22"},
+                         {"mouseup", "1"},
+                         {"key", "shift+Right"},
+                         {"key", "s"}});
+  EXPECT_TRUE(curtain->wait_for_stderr("config saved to " + config, 20s));
+  const ProcessResult r = curtain->stop(SIGTERM);
   const std::string saved = read_file(config);
   const std::size_t second = saved.rfind("[[render.output]]");
   ASSERT_NE(second, std::string::npos) << saved;
@@ -641,7 +598,7 @@ TEST(Projection, CalibratesTargetsLandWhereTheWarpPutsThem) {
       screen.run({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--config", config, "--out",
                   temp_dir("projection") + "/never.toml", "--timeout-s", "2", "--screenshot", shot});
   EXPECT_EQ(r.exit_code, 1) << r.err;  // nobody held a hand: no fit
-  const Picture p = load_png(shot);
+  const Picture p = load_picture(shot);
   ASSERT_EQ(p.width, 640) << r.err;
   auto magenta_near = [&](double cx, double cy, int reach) {
     int n = 0;
@@ -673,17 +630,17 @@ TEST(Projection, AReloadedTableTheWindowCannotShowIsToldAndTheOutputsStay) {
   ASSERT_TRUE(screen.up());
   const std::string table = "[[render.output]]\nsize = [640, 480]\n";
   const std::string config = write_config("reload", kWhiteWorld + table);
-  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "20"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
+  auto curtain = start_window(screen, config, "20");
+  ASSERT_TRUE(curtain) << "curtain did not start";
   std::ofstream(config) << kWhiteWorld + table + "display = 3\n";
   EXPECT_TRUE(
-      curtain.wait_for_stderr("render.output.0.display = 3 is not a display here; the displays are: 0 "
-                              "\"screen\" 640x480 at 0,0; the outputs stay as they were",
-                              10s));
+      curtain->wait_for_stderr("render.output.0.display = 3 is not a display here; the displays are: 0 "
+                               "\"screen\" 640x480 at 0,0; the outputs stay as they were",
+                               10s));
   std::ofstream(config) << kWhiteWorld;
-  EXPECT_TRUE(curtain.wait_for_stderr(
+  EXPECT_TRUE(curtain->wait_for_stderr(
       "render.output: the last [[render.output]] table was removed; the outputs stay until the next start", 10s));
-  const ProcessResult r = curtain.stop(SIGTERM);
+  const ProcessResult r = curtain->stop(SIGTERM);
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
@@ -693,16 +650,16 @@ TEST(Projection, WithoutTablesWarpModeAndAnAddedTableAreToldInTheLog) {
   Screen screen("640x480x24");
   ASSERT_TRUE(screen.up());
   const std::string config = write_config("no-table", kWhiteWorld);
-  Background curtain(screen.with_display({curtain_bin(), "run", "--config", config, "--duration", "20"}));
-  ASSERT_TRUE(curtain.wait_for_stderr("curtain running", 30s));
-  ASSERT_GT(screen.grab_when([](const Picture& q) { return q.white(320, 240); }).width, 0);
+  auto curtain = start_window(screen, config, "20");
+  ASSERT_TRUE(curtain) << "curtain did not start";
+  ASSERT_GT(screen.grab_when([](const Picture& q) { return white(q, 320, 240); }).width, 0);
   EXPECT_EQ(screen.run({"xdotool", "mousemove", "320", "240", "key", "w"}).exit_code, 0);
-  EXPECT_TRUE(curtain.wait_for_stderr("warp mode ('w') aims [[render.output]] tables and this run has none", 10s));
+  EXPECT_TRUE(curtain->wait_for_stderr("warp mode ('w') aims [[render.output]] tables and this run has none", 10s));
   std::ofstream(config) << kWhiteWorld + "[[render.output]]\n";
-  EXPECT_TRUE(curtain.wait_for_stderr(
+  EXPECT_TRUE(curtain->wait_for_stderr(
       "render.output: [[render.output]] tables take effect at the next start; this run keeps its letterboxed window",
       10s));
-  const ProcessResult r = curtain.stop(SIGTERM);
+  const ProcessResult r = curtain->stop(SIGTERM);
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
