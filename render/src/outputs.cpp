@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "imgui_color.hpp"
 #include "input_overlay_draw.hpp"
 #include "platform.hpp"
 
@@ -14,6 +15,12 @@ namespace curtain::render {
 namespace {
 
 constexpr float kGrabReachPx = 16.0f;  // a press this near a handle takes it
+// Warp mode's drawing: the aimed output's outline, its handles, the help under them.
+constexpr Color kOutlineColor = to_color({255, 200, 0});
+constexpr Color kCornerColor = to_color({255, 60, 200});
+constexpr Color kGridPointColor = to_color({0, 220, 255});
+constexpr Color kBlack = to_color({0, 0, 0});
+constexpr Color kWhite = to_color({255, 255, 255});
 
 std::optional<int> find_display(const OutputDef& def) {
   const int count = SDL_GetNumVideoDisplays();
@@ -318,23 +325,24 @@ void Outputs::draw_handles(double ppp) const {
   const SDL_Rect& r = rects_[active_];
   const ImVec2 top_left(static_cast<float>(r.x - u.x), static_cast<float>(r.y - u.y));
   draw->AddRect(top_left, ImVec2(top_left.x + static_cast<float>(r.w), top_left.y + static_cast<float>(r.h)),
-                IM_COL32(255, 200, 0, 255), 0, 0, 2);
+                to_imgui(kOutlineColor), 0, 0, 2);
   for (const auto& [handle, at] : handles(active_, ppp)) {
     const ImVec2 p(static_cast<float>(at.x / ppp), static_cast<float>(at.y / ppp));
     const bool chosen = selected_ && handle.corner == selected_->corner && handle.index == selected_->index;
     const float radius = handle.corner ? 10.0f : 6.0f;
-    const ImU32 color = handle.corner ? IM_COL32(255, 60, 200, 255) : IM_COL32(0, 220, 255, 255);
+    const ImU32 color = to_imgui(handle.corner ? kCornerColor : kGridPointColor);
     if (chosen) draw->AddCircleFilled(p, radius, color);
     draw->AddCircle(p, radius, color, 0, 2);
-    draw->AddCircle(p, radius + 2, IM_COL32(0, 0, 0, 255), 0, 1);
+    draw->AddCircle(p, radius + 2, to_imgui(kBlack), 0, 1);
   }
   char help[160];
   std::snprintf(help, sizeof help,
                 "warp mode: output %zu   drag a handle; arrows 1 px, Shift 10; Tab next; s saves; w leaves", active_);
   const ImVec2 at(top_left.x + 8, top_left.y + 8);
   const ImVec2 size = ImGui::CalcTextSize(help);
-  draw->AddRectFilled(ImVec2(at.x - 3, at.y - 2), ImVec2(at.x + size.x + 3, at.y + size.y + 2), IM_COL32(0, 0, 0, 200));
-  draw->AddText(at, IM_COL32_WHITE, help);
+  draw->AddRectFilled(ImVec2(at.x - 3, at.y - 2), ImVec2(at.x + size.x + 3, at.y + size.y + 2),
+                      to_imgui(kBlack, 200.0f / 255.0f));
+  draw->AddText(at, to_imgui(kWhite), help);
 }
 
 void Outputs::draw_input_overlay(const InputOverlay& overlay, double ppp) const {

@@ -11,6 +11,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "imgui_color.hpp"
 #include "input_overlay_draw.hpp"
 
 namespace curtain::render {
@@ -40,11 +41,6 @@ constexpr std::array<FloatSlider, 6> kFloatSliders = {{
 }};
 
 constexpr float kOverlayMargin = 8.0f;  // points from the window edge
-
-ImU32 to_imgui(Color color, float alpha = 1.0f) {
-  const Rgb8 bytes = to_rgb8(color);
-  return IM_COL32(bytes.r, bytes.g, bytes.b, to_byte(alpha));
-}
 
 WindowEvent set_value(const char* key, std::string value, bool settled) {
   WindowEvent event;
