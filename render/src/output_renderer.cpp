@@ -9,6 +9,9 @@
 namespace curtain::render {
 namespace {
 
+constexpr Color kProjectorBlack{0.0f, 0.0f, 0.0f};     // where no output's picture lands
+constexpr Color kTestPatternColor{0.0f, 0.85f, 1.0f};  // warp mode's pattern over the aimed output
+
 constexpr GLuint kPosition = 0;
 constexpr GLuint kUv = 1;
 
@@ -253,7 +256,7 @@ void OutputRenderer::draw_world_lines(const Target& t, const sim::ClothView& vie
   if (t.pass.test_pattern) {
     lines_.clear();
     test_pattern_lines(r, lines_);
-    draw(Color{0.0f, 0.85f, 1.0f});
+    draw(kTestPatternColor);
   }
   gl_.UseProgram(0);
 }
@@ -307,7 +310,7 @@ void OutputRenderer::draw(const ClothRenderer& cloth, const sim::ClothView& view
   gl_.Disable(GL_SCISSOR_TEST);
   gl_.Disable(GL_BLEND);
   gl_.Viewport(0, 0, framebuffer_w, framebuffer_h);
-  gl_.ClearColor(0.0f, 0.0f, 0.0f, 1.0f);  // a projector's black where no picture lands
+  gl_.ClearColor(kProjectorBlack.r, kProjectorBlack.g, kProjectorBlack.b, 1.0f);
   gl_.Clear(GL_COLOR_BUFFER_BIT);
   for (const Target& t : targets_) draw_warped(t, framebuffer_h);
   gl_.Viewport(0, 0, framebuffer_w, framebuffer_h);

@@ -40,7 +40,8 @@ constexpr std::array<FloatSlider, 6> kFloatSliders = {{
     {"gravity (px/s^2)", "sim.gravity", &TuningValues::gravity, -1000.0f, 1000.0f, "%.0f", 0},
 }};
 
-constexpr float kOverlayMargin = 8.0f;  // points from the window edge
+constexpr float kOverlayMargin = 8.0f;             // points from the window edge
+constexpr Color kWarningColor{1.0f, 0.9f, 0.45f};  // the HUD's line for dropped time
 
 WindowEvent set_value(const char* key, std::string value, bool settled) {
   WindowEvent event;
@@ -118,8 +119,8 @@ void draw_hud(const HudInfo& hud, HudCorner corner) {
                 hud.sim_ms_per_frame, hud.sim_time_s, hud.asleep ? "  asleep" : "");
     if (hud.dropped_s > 0.0) {
       // Dropped time breaks a replay's match: say so, and what the machine lacked.
-      ImGui::TextColored(ImVec4(1.0f, 0.9f, 0.45f, 1.0f), "dropped %.2f s%s%s", hud.dropped_s,
-                         hud.dropped_why.empty() ? "" : ": ", hud.dropped_why.c_str());
+      ImGui::TextColored(ImVec4(kWarningColor.r, kWarningColor.g, kWarningColor.b, 1.0f), "dropped %.2f s%s%s",
+                         hud.dropped_s, hud.dropped_why.empty() ? "" : ": ", hud.dropped_why.c_str());
     }
     ImGui::Text("torn %llu/%llu  gravity %s", u64(hud.links_torn), u64(hud.links_total), hud.gravity ? "on" : "off");
     if (hud.quality_level >= 0) {
