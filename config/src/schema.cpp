@@ -42,9 +42,15 @@ std::string range_text(double lo, double hi, bool lo_exclusive) {
 // Builders. `ref` maps a Config to the field the key stands for; the getter reads the
 // same field through it, so a key can never read one field and write another. `range` is
 // the field's own `<field>_range` member (defs.hpp), in the key's unit: ranges are written
-// there once, never here.
+// there once, never here. `ref` is a FieldRef, not a template parameter, so that each
+// builder is compiled once per field type instead of once per key (this file's build time).
+template <class T>
+using FieldRef = std::function<T&(Config&)>;
 template <class Ref>
-Key integer_key(std::string name, std::string unit, std::string help, sim::ValueRange range, Ref ref) {
+using FieldType = std::remove_reference_t<std::invoke_result_t<Ref, Config&>>;
+
+template <class T>
+Key integer_key_of(std::string name, std::string unit, std::string help, sim::ValueRange range, FieldRef<T> ref) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::integer;
@@ -55,7 +61,6 @@ Key integer_key(std::string name, std::string unit, std::string help, sim::Value
   k.min_exclusive = range.min_exclusive;
   // The range must fit the field (an int, or an int64 for render.max_image_pixels), so a value the
   // range accepts is stored unchanged; checked once, when the schema is built.
-  using T = std::remove_reference_t<std::invoke_result_t<Ref, Config&>>;
   static_assert(std::is_integral_v<T>);
   if (!(range.min >= static_cast<double>(std::numeric_limits<T>::min()) &&
         range.max <= static_cast<double>(std::numeric_limits<T>::max()))) {
@@ -64,6 +69,12 @@ Key integer_key(std::string name, std::string unit, std::string help, sim::Value
   k.get = [ref](const Config& c) { return Value{static_cast<std::int64_t>(ref(const_cast<Config&>(c)))}; };
   k.set = [ref](Config& c, const Value& v) { ref(c) = static_cast<T>(std::get<std::int64_t>(v)); };
   return k;
+}
+
+template <class Ref>
+Key integer_key(std::string name, std::string unit, std::string help, sim::ValueRange range, Ref ref) {
+  return integer_key_of<FieldType<Ref>>(std::move(name), std::move(unit), std::move(help), range,
+                                        FieldRef<FieldType<Ref>>(std::move(ref)));
 }
 
 // A float field shows as the shortest decimal that reads back as the same float
@@ -75,8 +86,8 @@ double shown(float v) {
 }
 double shown(double v) { return v; }
 
-template <class Ref>
-Key number_key(std::string name, std::string unit, std::string help, sim::ValueRange range, Ref ref) {
+template <class T>
+Key number_key_of(std::string name, std::string unit, std::string help, sim::ValueRange range, FieldRef<T> ref) {
   const double lo = range.min, hi = range.max;
   const bool lo_exclusive = range.min_exclusive;
   Key k;
@@ -87,7 +98,6 @@ Key number_key(std::string name, std::string unit, std::string help, sim::ValueR
   k.min = lo;
   k.max = hi;
   k.min_exclusive = lo_exclusive;
-  using T = std::remove_reference_t<std::invoke_result_t<Ref, Config&>>;
   static_assert(std::is_floating_point_v<T>);
   k.get = [ref](const Config& c) { return Value{shown(ref(const_cast<Config&>(c)))}; };
   k.set = [ref](Config& c, const Value& v) { ref(c) = static_cast<T>(std::get<double>(v)); };
@@ -112,10 +122,16 @@ Key number_key(std::string name, std::string unit, std::string help, sim::ValueR
   return k;
 }
 
+template <class Ref>
+Key number_key(std::string name, std::string unit, std::string help, sim::ValueRange range, Ref ref) {
+  return number_key_of<FieldType<Ref>>(std::move(name), std::move(unit), std::move(help), range,
+                                       FieldRef<FieldType<Ref>>(std::move(ref)));
+}
+
 // A duration given in `unit_ns` units (1e6 for ms, 1e9 for s), stored as integer ns.
 // `range` is in `unit`, like the key (e.g. ms), not in the field's ns.
-template <class Ref>
-Key duration_key(std::string name, std::string unit, double unit_ns, std::string help, sim::ValueRange range, Ref ref) {
+Key duration_key(std::string name, std::string unit, double unit_ns, std::string help, sim::ValueRange range,
+                 FieldRef<std::int64_t> ref) {
   const double lo = range.min, hi = range.max;
   Key k;
   k.name = std::move(name);
@@ -145,8 +161,7 @@ Key duration_key(std::string name, std::string unit, double unit_ns, std::string
   return k;
 }
 
-template <class Ref>
-Key bool_key(std::string name, std::string help, Ref ref) {
+Key bool_key(std::string name, std::string help, FieldRef<bool> ref) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::boolean;
@@ -157,8 +172,7 @@ Key bool_key(std::string name, std::string help, Ref ref) {
 }
 
 // An integer key that also takes "auto", stored as sim::StepDef::kAutoThreads.
-template <class Ref>
-Key threads_key(std::string name, std::string help, sim::ValueRange range, Ref ref) {
+Key threads_key(std::string name, std::string help, sim::ValueRange range, FieldRef<int> ref) {
   Key k = integer_key(std::move(name), "", std::move(help), range, ref);
   k.word = "auto";
   k.get = [ref](const Config& c) {
@@ -172,8 +186,8 @@ Key threads_key(std::string name, std::string help, sim::ValueRange range, Ref r
   return k;
 }
 
-template <class Ref>
-Key string_key(std::string name, std::string help, Ref ref, std::function<std::string(const Value&)> check = {}) {
+Key string_key(std::string name, std::string help, FieldRef<std::string> ref,
+               std::function<std::string(const Value&)> check = {}) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::string;
@@ -185,8 +199,9 @@ Key string_key(std::string name, std::string help, Ref ref, std::function<std::s
 }
 
 // An enum spelled as one of `names`; `values[i]` is what names[i] means.
-template <class E, class Ref>
-Key choice_key(std::string name, std::string help, std::vector<std::string> names, std::vector<E> values, Ref ref) {
+template <class E>
+Key choice_key(std::string name, std::string help, std::vector<std::string> names, std::vector<E> values,
+               FieldRef<E> ref) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::choice;
@@ -239,16 +254,15 @@ Key simd_key() {
   return k;
 }
 
-template <class Ref>
-Key string_choice_key(std::string name, std::string help, std::vector<std::string> names, Ref ref) {
+Key string_choice_key(std::string name, std::string help, std::vector<std::string> names, FieldRef<std::string> ref) {
   Key k = string_key(std::move(name), std::move(help), ref);
   k.kind = Kind::choice;
   k.choices = std::move(names);
   return k;
 }
 
-template <class Ref>
-Key string_list_key(std::string name, std::string help, Ref ref, std::function<std::string(const Value&)> check = {}) {
+Key string_list_key(std::string name, std::string help, FieldRef<std::vector<std::string>> ref,
+                    std::function<std::string(const Value&)> check = {}) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::string_list;
@@ -260,8 +274,8 @@ Key string_list_key(std::string name, std::string help, Ref ref, std::function<s
 }
 
 // `range` is each element's.
-template <class Ref>
-Key integer_list_key(std::string name, std::string help, sim::ValueRange range, Ref ref) {
+template <class T>
+Key integer_list_key_of(std::string name, std::string help, sim::ValueRange range, FieldRef<std::vector<T>> ref) {
   Key k;
   k.name = std::move(name);
   k.kind = Kind::integer_list;
@@ -270,7 +284,6 @@ Key integer_list_key(std::string name, std::string help, sim::ValueRange range, 
   k.max = range.max;
   // validate_value checks list elements against [min, max] only.
   if (range.min_exclusive) throw std::logic_error(k.name + ": a list's range cannot exclude its minimum");
-  using T = typename std::remove_reference_t<std::invoke_result_t<Ref, Config&>>::value_type;
   static_assert(std::is_integral_v<T>);
   if (!(range.min >= static_cast<double>(std::numeric_limits<T>::min()) &&
         range.max <= static_cast<double>(std::numeric_limits<T>::max()))) {
@@ -289,10 +302,15 @@ Key integer_list_key(std::string name, std::string help, sim::ValueRange range, 
   return k;
 }
 
+template <class Ref>
+Key integer_list_key(std::string name, std::string help, sim::ValueRange range, Ref ref) {
+  using T = typename FieldType<Ref>::value_type;
+  return integer_list_key_of<T>(std::move(name), std::move(help), range, FieldRef<std::vector<T>>(std::move(ref)));
+}
+
 // A list of finite numbers (integers in the file are read as numbers); `check` sees the
 // whole list (its length, what the numbers mean together).
-template <class Ref>
-Key number_list_key(std::string name, std::string unit, std::string help, Ref ref,
+Key number_list_key(std::string name, std::string unit, std::string help, FieldRef<std::vector<double>> ref,
                     std::function<std::string(const Value&)> check) {
   Key k;
   k.name = std::move(name);
