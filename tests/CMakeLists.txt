@@ -29,6 +29,25 @@ foreach(module input pcap render gallery fuzz)
   endif()
 endforeach()
 
+# GoogleTest's header is parsed once per test program instead of once per source file: a
+# precompiled header for every executable here that links GoogleTest (about a second of
+# compile time saved per test source).
+function(curtain_test_precompiled_headers dir)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target IN LISTS targets)
+    get_target_property(type ${target} TYPE)
+    get_target_property(libraries ${target} LINK_LIBRARIES)
+    if(type STREQUAL "EXECUTABLE" AND libraries MATCHES "GTest::")
+      target_precompile_headers(${target} PRIVATE <gtest/gtest.h>)
+    endif()
+  endforeach()
+  get_property(subdirectories DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(subdirectory IN LISTS subdirectories)
+    curtain_test_precompiled_headers(${subdirectory})
+  endforeach()
+endfunction()
+curtain_test_precompiled_headers(${CMAKE_CURRENT_SOURCE_DIR})
+
 # The repository explains itself: no file but CHANGELOG.md cites a tracker's issue number,
 # none refers to a folder beside the repository, and every relative Markdown link and
 # every repository path the README and docs/ name is a tracked file. Needs python3 and git
