@@ -14,12 +14,12 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(CURTAIN_WITH_RENDER "Build the SDL2 + OpenGL window (render/)" ON)
-option(CURTAIN_SANITIZE "Build our targets with ASan and UBSan (the 'sanitize' preset)" OFF)
+option(CURTAIN_SANITIZE "Build our targets with ASan and UBSan (the 'sanitize' preset, with CURTAIN_FUZZ)" OFF)
 option(CURTAIN_TSAN "Build our targets with ThreadSanitizer (the 'tsan' preset)" OFF)
 option(CURTAIN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CURTAIN_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
 option(CURTAIN_SIM_ONLY "Build only the sim library and its tests (the 'aarch64' preset: a cross build run under qemu)" OFF)
-option(CURTAIN_FUZZ "Build the libFuzzer targets with clang, ASan and UBSan (the 'fuzz' preset; tools/fuzz)" OFF)
+option(CURTAIN_FUZZ "Build the libFuzzer targets with clang, ASan and UBSan (the 'sanitize' preset; tools/fuzz)" OFF)
 # The sim's invariant checks (server/sim/include/curtain/sim/assert.hpp): on in Debug and
 # the sanitizer builds, compiled out of every other build. Decided at the first configure.
 # The tsan preset turns them off: its curtain runs the e2e tests, whose bounds on time a

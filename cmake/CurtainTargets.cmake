@@ -3,19 +3,19 @@
 # Warnings (and, in the sanitizer presets, ASan + UBSan or TSan) for all of our own code.
 function(curtain_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
-  if(CURTAIN_SANITIZE)
+  if(CURTAIN_FUZZ)
+    # ASan + UBSan, and libFuzzer's coverage in every library; only the fuzz executables
+    # link its main, and the tests built beside them run as ordinary sanitized programs.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                           -fno-omit-frame-pointer -g)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  elseif(CURTAIN_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
   if(CURTAIN_TSAN)
     target_compile_options(${target} PRIVATE -fsanitize=thread -g -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=thread)
-  endif()
-  if(CURTAIN_FUZZ)
-    # Coverage for libFuzzer in every library; only the fuzz executables link its main.
-    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                           -fno-omit-frame-pointer -g)
-    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
 
