@@ -165,9 +165,10 @@ class CMakeScratch:
     def path(self, name):
         return self.source / name
 
-    def finish(self):
-        """Leaves the build as the unmutated tree's (in place, later steps use it)."""
-        if self.in_place:
+    def finish(self, rebuild=True):
+        """Leaves the build as the unmutated tree's (in place, later steps use it), unless
+        `rebuild` is off: then the next build recompiles the files put back."""
+        if self.in_place and rebuild:
             self.build()
 
 
@@ -199,8 +200,8 @@ class CommandScratch:
         ok, out = self.build_for("")
         return None if ok else out
 
-    def finish(self):
-        if self.in_place:
+    def finish(self, rebuild=True):
+        if self.in_place and rebuild:
             self.build_for("")
 
     def build_for(self, _suite, limit=None):
