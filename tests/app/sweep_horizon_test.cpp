@@ -43,6 +43,27 @@ TEST_P(SweepHorizon, ASettingIdenticalToTheReferenceHasZeroErrorInEveryWindow) {
   EXPECT_TRUE(same.finite);
 }
 
+// The tearing scene as its design says (sweep_scene.hpp): the default curtain stretches but
+// holds at the reference's settings and tears at a large h with one pass; the peak strain
+// is over every substep, so it reaches the tear limit (tear.distance / spacing - 1) where
+// links broke.
+TEST(SweepTearingScene, HoldsAtTheReferenceAndTearsAtALargeStepWithOnePass) {
+  auto tearing = [](app::SweepSetting setting) {
+    const config::Config config = run_config(setting, sim::InfluenceProfile::original);
+    auto scene = app::make_scripted_scene(config, app::scripted_tearing_hands(config.sim, app::kScriptCycleNs));
+    return app::measure_tearing(*scene, app::kScriptCycleNs);
+  };
+  const app::TearOutcome reference = tearing({3'750'000, 50});
+  EXPECT_TRUE(reference.finite);
+  EXPECT_EQ(reference.links_torn, 0u);
+  EXPECT_GT(reference.max_strain, 0.1) << "the hands stretch it";
+  const app::TearOutcome coarse = tearing({30 * kMs, 1});
+  EXPECT_TRUE(coarse.finite);
+  EXPECT_GT(coarse.links_torn, 20u);
+  const config::Config defaults;
+  EXPECT_GE(coarse.max_strain, defaults.sim.tear.distance / defaults.sim.cloth.spacing - 1.0 - 1e-3);
+}
+
 INSTANTIATE_TEST_SUITE_P(Profiles, SweepHorizon,
                          ::testing::Values(sim::InfluenceProfile::original, sim::InfluenceProfile::smooth),
                          [](const ::testing::TestParamInfo<sim::InfluenceProfile>& param) {

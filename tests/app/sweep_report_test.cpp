@@ -1,6 +1,7 @@
 // The sweep's report on hand-made results, in process: the stage table and the CSV never
 // show a negative or NaN cost (a part not measured is marked, and why is said), and a
-// recommendation comes with the config lines to paste.
+// recommendation comes with the config lines to paste; the ladder's levels and what each
+// costs a visitor, as the --ladder fragment says them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "curtain/app/sweep_report.hpp"
+#include "curtain/config/load.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::testing {
@@ -112,6 +114,116 @@ TEST(SweepRecommendation, NoMaxSubstepsLineWhenTheConfigsCatchUpIsKept) {
   const std::string small = app::config_lines(timed(2.5, 2, 1, 1).setting, app::CatchUp{5, 15'000'000}, "");
   EXPECT_NE(small.find("sim.max_substeps = 30  #"), std::string::npos) << small;
   EXPECT_EQ(app::config_lines(timed(2.5, 2, 1, 1).setting, {}, ""), "sim.timestep_ms = 2.5\nsim.iterations = 2\n");
+}
+
+// The front from the most accurate run within 2 ms a frame (120 ms per sim s) down, an
+// approximate run a level where it is on the front, a beaten or over-budget run never.
+TEST(SweepLadder, LevelsAreTheFrontFromTheBestThatFitsDown) {
+  std::vector<SweepResult> results = {
+      timed(30, 1, 10.0, 100.0),   // the floor
+      timed(15, 3, 60.0, 10.0),    // on the front
+      timed(15, 3, 40.0, 12.0),    // approximate, cheaper: on the front too
+      timed(15, 10, 90.0, 20.0),   // beaten: never a level
+      timed(5, 1, 100.0, 2.0),     // the most accurate within the budget: level 0
+      timed(2.5, 10, 300.0, 0.5),  // over the budget: not level 0
+  };
+  results[2].setting.link_solve = sim::LinkSolve::approximate;
+  EXPECT_EQ(app::ladder_levels(results, 2.0), (std::vector<std::size_t>{4, 1, 2, 0}));
+  EXPECT_EQ(app::ladder_levels(results, 0.01), (std::vector<std::size_t>{0})) << "none fits: the cheapest alone";
+  results[0].accuracy.finite = false;
+  EXPECT_EQ(app::ladder_levels(results, 2.0), (std::vector<std::size_t>{4, 1, 2}));
+  EXPECT_TRUE(app::ladder_levels({}, 2.0).empty());
+}
+
+// Three levels on 0.54 s horizons; what each costs a visitor as the sweep would measure it.
+struct LadderExample {
+  std::vector<SweepResult> results;
+  std::vector<std::size_t> levels;
+  app::LadderCosts costs;
+};
+
+LadderExample ladder_example(std::uint64_t level1_torn, std::uint64_t level2_torn) {
+  LadderExample e;
+  e.results = {timed(30, 1, 0.37, 62.0), timed(20, 2, 0.77, 53.8), timed(15, 3, 1.35, 45.9)};
+  for (SweepResult& r : e.results) {
+    r.horizon_s = 0.54;
+    r.windows = 16;
+  }
+  e.levels = app::ladder_levels(e.results, 2.0);
+  const std::uint64_t torn[] = {4, level1_torn, level2_torn};
+  const double strain[] = {2.96, 6.5, 10.8};
+  const double against_level0[] = {0.0, 23.1, 53.9};
+  for (std::size_t n = 0; n < 3; ++n) {
+    app::LevelCost cost;
+    cost.against_level0.rms_error = against_level0[n];
+    cost.against_level0.worst_rms_error = 2 * against_level0[n];
+    cost.tearing.max_strain = strain[n];
+    cost.tearing.links_torn = torn[n];
+    e.costs.levels.push_back(cost);
+  }
+  e.costs.tearing_scene = "--scene tear, 3 s, whole runs";
+  e.costs.reference = app::SweepSetting{3'750'000, 50};
+  e.costs.reference_tearing.max_strain = 0.669;
+  return e;
+}
+
+TEST(SweepLadder, EachLevelSaysItsCostItsErrorAgainstLevelZeroAndHowItTears) {
+  const LadderExample e = ladder_example(4, 165);
+  ASSERT_EQ(e.levels, (std::vector<std::size_t>{2, 1, 0}));
+  const std::string text = app::ladder_fragment(e.results, e.levels, e.costs, "81x57 cloth, on a test machine");
+  EXPECT_EQ(text.rfind("# sim.ladder from `curtain sweep --ladder`: 81x57 cloth, on a test machine.\n", 0), 0u)
+      << "the machine is named first: " << text;
+  EXPECT_NE(text.find("(0.54 s horizons, the mean of 16 windows)"), std::string::npos) << text;
+  EXPECT_NE(text.find("every 0.54 s window restarted from level 0's state"), std::string::npos) << text;
+  EXPECT_NE(text.find("the reference, h=3.75 ms K=50, has peak strain 0.669, 0 links torn."), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("#   level 0, h=15 ms K=3: 1.35 ms per sim s; rms error 45.9 px against the reference, 0 px "
+                      "against level 0 (worst window 0 px); tearing: peak strain 2.96, 4 links torn\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("#   level 1, h=20 ms K=2: 0.77 ms per sim s; rms error 53.8 px against the reference, 23.1 px "
+                      "against level 0 (worst window 46.2 px); tearing: peak strain 6.5, 4 links torn\n"),
+            std::string::npos)
+      << "as many torn as level 0 is not more: " << text;
+  EXPECT_NE(text.find("#   level 2, h=30 ms K=1: 0.37 ms per sim s; rms error 62 px against the reference, 53.9 px "
+                      "against level 0 (worst window 108 px); tearing: peak strain 10.8, 165 links torn: TEARS MORE "
+                      "than level 0\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\n# Level 2 tears more easily than level 0: on the tearing scene, hands that level 0 holds "
+                      "break the cloth there.\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\nsim.ladder = [[15, 3], [20, 2], [30, 1]]\n"), std::string::npos) << text;
+}
+
+TEST(SweepLadder, TheSentenceNamesEveryLevelThatTearsMoreAndIsLeftOutWhenNoneDoes) {
+  const LadderExample both = ladder_example(5, 165);
+  const std::string text = app::ladder_fragment(both.results, both.levels, both.costs, "a test");
+  EXPECT_NE(text.find("\n# Levels 1, 2 tear more easily than level 0"), std::string::npos) << text;
+  const LadderExample none = ladder_example(0, 4);
+  const std::string calm = app::ladder_fragment(none.results, none.levels, none.costs, "a test");
+  EXPECT_EQ(calm.find("TEARS MORE"), std::string::npos) << calm;
+  EXPECT_EQ(calm.find("more easily"), std::string::npos) << calm;
+  EXPECT_TRUE(app::ladder_fragment(none.results, {}, none.costs, "a test").empty());
+}
+
+// The fragment is a config curtain reads: its ladder, and nothing else set.
+TEST(SweepLadder, TheFragmentLoadsAsTheLadderItLists) {
+  LadderExample e = ladder_example(0, 165);
+  e.results[1].setting.link_solve = sim::LinkSolve::approximate;
+  const std::string text = app::ladder_fragment(e.results, e.levels, e.costs, "a test");
+  config::Config loaded;
+  std::vector<config::Diagnostic> errors;
+  config::apply_toml(text, "ladder.toml", loaded, errors);
+  ASSERT_TRUE(errors.empty()) << errors.front().str() << "\n" << text;
+  const std::vector<config::QualityLevel> expected = {
+      {15'000'000, 3, sim::LinkSolve::exact},
+      {20'000'000, 2, sim::LinkSolve::approximate},
+      {30'000'000, 1, sim::LinkSolve::exact},
+  };
+  EXPECT_EQ(loaded.quality.ladder, expected);
+  EXPECT_EQ(loaded.quality.mode, config::QualityDef::Mode::fixed) << "sim.quality is left to the user";
 }
 
 }  // namespace

@@ -77,9 +77,8 @@ class SweepSettle : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = temp_dir("sweep");
-    result_ =
-        sweep({"--seconds", "1", "--timesteps-ms", "15,5", "--iterations", "10,1", "--csv", dir_ + "/s.csv", "--plot",
-               dir_ + "/s.png", "--budget-ms", "0.05", "--error-budget", "5", "--ladder", dir_ + "/ladder.toml"});
+    result_ = sweep({"--seconds", "1", "--timesteps-ms", "15,5", "--iterations", "10,1", "--csv", dir_ + "/s.csv",
+                     "--plot", dir_ + "/s.png", "--budget-ms", "0.05", "--error-budget", "5"});
     rows_ = read_csv(dir_ + "/s.csv");
     for (const Row& r : rows_) by_setting_[{r.timestep_ms, r.iterations}] = r;
   }
@@ -156,13 +155,19 @@ TEST_F(SweepSettle, PrintsTheFrontAndTheRecommendation) {
 }
 
 // --ladder: the front, most accurate first from the first run within --budget-ms (0.05 ms
-// a frame = 3 ms per sim second), as a config curtain reads.
-TEST_F(SweepSettle, TheLadderIsTheFrontAsAConfigCurtainReads) {
-  ASSERT_EQ(result_.exit_code, 0) << result_.err;
+// a frame = 3 ms per sim second), as a config curtain reads. A sweep of its own: the
+// ladder's measurements (a tearing run at the reference's settings among them) would slow
+// every SweepSettle test, each of which runs the suite's sweep.
+TEST(SweepLadder, TheLadderIsTheFrontAsAConfigCurtainReads) {
+  const std::string dir = temp_dir("sweep-ladder");
+  const ProcessResult result = sweep({"--seconds", "1", "--timesteps-ms", "15,5", "--iterations", "10,1", "--csv",
+                                      dir + "/s.csv", "--budget-ms", "0.05", "--ladder", dir + "/ladder.toml"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::vector<Row> rows = read_csv(dir + "/s.csv");
   std::vector<const Row*> front;
-  for (const Row& r : rows_) {
+  for (const Row& r : rows) {
     bool beaten = false;
-    for (const Row& o : rows_) {
+    for (const Row& o : rows) {
       beaten |= o.cost <= r.cost && o.rms_error <= r.rms_error && (o.cost < r.cost || o.rms_error < r.rms_error);
     }
     if (!beaten) front.push_back(&r);
@@ -177,12 +182,14 @@ TEST_F(SweepSettle, TheLadderIsTheFrontAsAConfigCurtainReads) {
     expected += entry;
   }
   expected += "]";
-  const std::string ladder = read_file(dir_ + "/ladder.toml");
+  const std::string ladder = read_file(dir + "/ladder.toml");
   EXPECT_NE(ladder.find("\n" + expected + "\n"), std::string::npos) << ladder;
   EXPECT_NE(ladder.find("#   level 0, "), std::string::npos) << "each level's cost and error, commented" << ladder;
   EXPECT_NE(ladder.find(" ms per sim s"), std::string::npos) << ladder;
+  EXPECT_NE(ladder.find("against level 0: the whole run compared with level 0's"), std::string::npos)
+      << "settle has no horizon: " << ladder;
   const ProcessResult check =
-      run_process({curtain_bin(), "check-config", dir_ + "/ladder.toml", "--set", "sim.quality=\"adaptive\""});
+      run_process({curtain_bin(), "check-config", dir + "/ladder.toml", "--set", "sim.quality=\"adaptive\""});
   EXPECT_EQ(check.exit_code, 0) << check.err;
 }
 
@@ -235,22 +242,47 @@ TEST(SweepConvergence, SmoothProfileConvergesOnShortHorizons) {
   EXPECT_NE(r.out.find("where the time goes"), std::string::npos) << r.out;
 }
 
-// A scene with hands and no --horizon: compared over 0.3 s windows, and the log says why
-// (whole runs with hands part for good whatever the setting).
-TEST(SweepHands, WithoutAHorizonItComparesOverWindowsAndSaysWhy) {
+// A scene with hands and no --horizon: compared over 0.5 s windows, rounded up to a whole
+// number of every h's substeps (h = 5 and 15 ms, the reference's 1.25 ms: 0.51 s), and the
+// log says why (whole runs with hands part for good whatever the setting). Its ladder says
+// what each level costs a visitor on those windows and on the tearing scene.
+TEST(SweepHands, WithoutAHorizonItComparesOverHalfSecondWindowsAndSaysWhy) {
   const std::string dir = temp_dir("sweep-hands");
-  const ProcessResult r = sweep(
-      {"--scene", "hands", "--seconds", "1.2", "--timesteps-ms", "5,15", "--iterations", "2", "--csv", dir + "/s.csv"});
+  const ProcessResult r = sweep({"--scene", "hands", "--seconds", "1.2", "--timesteps-ms", "5,15", "--iterations", "1",
+                                 "--csv", dir + "/s.csv", "--ladder", dir + "/ladder.toml"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<Row> rows = read_csv(dir + "/s.csv");
   ASSERT_EQ(rows.size(), 2u);
   for (const Row& row : rows) {
-    EXPECT_EQ(row.horizon_s, 0.3);
-    EXPECT_EQ(row.windows, 4);
+    EXPECT_EQ(row.horizon_s, 0.51);
+    EXPECT_EQ(row.windows, 2);
   }
-  EXPECT_NE(r.err.find("compared over 0.3 s windows (the default with hands"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("compared over 0.51 s windows (the default with hands"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("whole runs with hands part for good whatever the setting"), std::string::npos) << r.err;
-  EXPECT_NE(r.out.find("4 windows of 0.3 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 windows of 0.51 s"), std::string::npos) << r.out;
+  const std::string ladder = read_file(dir + "/ladder.toml");
+  EXPECT_NE(ladder.find("(0.51 s horizons, the mean of 2 windows)"), std::string::npos) << ladder;
+  EXPECT_NE(ladder.find("every 0.51 s window restarted from level 0's state"), std::string::npos) << ladder;
+  EXPECT_NE(ladder.find("peak strain and links torn on the tearing scene (--scene tear, 3 s, whole runs)"),
+            std::string::npos)
+      << ladder;
+  EXPECT_NE(ladder.find("#   level 0, h=5 ms K=1: "), std::string::npos) << ladder;
+  EXPECT_NE(ladder.find(" px against level 0 (worst window "), std::string::npos) << ladder;
+  EXPECT_NE(ladder.find("; tearing: peak strain "), std::string::npos) << ladder;
+  EXPECT_NE(r.err.find("ladder level 0, h=5 ms K=1: rms error 0 px against level 0"), std::string::npos)
+      << "each level is logged as it is measured: " << r.err;
+}
+
+// The tearing scene is a scene of its own, measured like the hands.
+TEST(SweepTear, TheTearingSceneTearsAtALargeStepWithOnePass) {
+  const std::string dir = temp_dir("sweep-tear");
+  const ProcessResult r = sweep({"--scene", "tear", "--seconds", "3", "--horizon", "0", "--timesteps-ms", "30",
+                                 "--iterations", "1", "--csv", dir + "/s.csv"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<Row> rows = read_csv(dir + "/s.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_GT(rows[0].links_torn, 20) << "whole runs: the links torn at the end";
+  EXPECT_NE(r.out.find("the scripted tearing hands"), std::string::npos) << r.out;
 }
 
 // --horizon 0 asks for whole runs with hands: they are measured, but nothing is
@@ -274,7 +306,7 @@ TEST(SweepHands, NoWindowThatFitsIsRefusedWithWhy) {
       sweep({"--scene", "hands", "--seconds", "0.2", "--csv", temp_dir("sweep-hands-short") + "/s.csv"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("whole runs with hands part for good"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("0.3 s, is longer than --seconds 0.2: give --horizon S"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("0.54 s, is longer than --seconds 0.2: give --horizon S"), std::string::npos) << r.err;
 }
 
 TEST(SweepOptions, BadValuesExit2AndSayWhy) {
@@ -323,31 +355,6 @@ TEST(SweepReport, ParetoFrontKeepsOnlyUnbeatenFiniteRunsByCost) {
       result(2, 1, 0.5, 0.1, false),  // unbeatable but not finite: never on the front
   };
   EXPECT_EQ(app::pareto_front(results), (std::vector<std::size_t>{0, 1, 3}));
-}
-
-TEST(SweepReport, TheLadderStartsAtTheBestThatFitsAndSaysWhereALevelTearsMore) {
-  std::vector<SweepResult> results = {
-      result(30, 1, 10.0, 100.0),   // the floor
-      result(15, 3, 60.0, 10.0),    // on the front
-      result(15, 3, 40.0, 12.0),    // approximate, cheaper: on the front too
-      result(15, 10, 90.0, 20.0),   // beaten: never a level
-      result(5, 1, 100.0, 2.0),     // the most accurate within 2 ms a frame (120 ms per sim s)
-      result(2.5, 10, 300.0, 0.5),  // over the budget: not level 0
-  };
-  results[2].setting.link_solve = sim::LinkSolve::approximate;
-  results[0].accuracy.links_torn = 40;  // the cheapest tears where the others do not
-  const std::string text = app::ladder_fragment(results, 2.0, "a test");
-  EXPECT_NE(text.find("\nsim.ladder = [[5, 1], [15, 3], [15, 3, \"approximate\"], [30, 1]]\n"), std::string::npos)
-      << text;
-  EXPECT_NE(text.find("level 3, h=30 ms K=1: 10 ms per sim s, rms error 100 px (+98 px against level 0)"),
-            std::string::npos)
-      << text;
-  EXPECT_NE(text.find("40 links torn: TEARS MORE than level 0 (0 links)"), std::string::npos) << text;
-  EXPECT_EQ(text.find("level 1, h=15 ms K=3: 60 ms per sim s, rms error 10 px (+8 px against level 0), max strain 0, 0 "
-                      "links torn:"),
-            std::string::npos)
-      << "only the level that tears more says so";
-  EXPECT_TRUE(app::ladder_fragment({result(5, 1, 1.0, 1.0, false)}, 2.0, "a test").empty());
 }
 
 TEST(SweepReport, RecommendationPicksCheapestUnderErrorAndBestUnderCost) {

@@ -4,9 +4,9 @@
 //
 // For every (h, K) the same scene runs for --seconds of sim time: the config's cloth
 // falling from rest with no hands (--scene settle, the default), driven by the scripted
-// hands of sweep_scene.hpp (--scene hands), or by a recording (--session) replayed
-// through ReplaySession exactly as `curtain replay` does. Sleeping, auto-reset and threads
-// are off in every run (sweep_run_config says why).
+// hands of sweep_scene.hpp (--scene hands; --scene tear: hands that pull hard), or by
+// a recording (--session) replayed through ReplaySession exactly as `curtain replay`
+// does. Sleeping, auto-reset and threads are off in every run (sweep_run_config says why).
 //
 // Cost: the wall time of the substep loop alone, one thread, per simulated second; the
 // median of --repeats fresh runs. Scene set-up is outside the clock. With --session the
@@ -69,7 +69,8 @@ std::string check_options(const SweepOptions& o) {
       !clash.empty()) {
     return clash;
   }
-  if (o.scene != "settle" && o.scene != "hands") return "--scene must be settle or hands, not \"" + o.scene + "\"";
+  if (o.scene != "settle" && o.scene != "hands" && o.scene != "tear")
+    return "--scene must be settle, hands or tear, not \"" + o.scene + "\"";
   if (!o.session.empty() && o.scene != "settle") return "--scene and --session exclude each other";
   if (o.timesteps_ms.empty()) return "--timesteps-ms needs at least one value";
   if (o.iterations.empty()) return "--iterations needs at least one value";
@@ -122,9 +123,9 @@ constexpr const char* kWholeRunsWithHands =
     "whole runs with hands part for good whatever the setting (which particles a hand catches depends on h, and the "
     "crumple it gathers is chaotic), so their error measures the parting, not h and K (docs/performance.md, Speed "
     "against accuracy with hands)";
-constexpr std::int64_t kHandsHorizonNs = 300'000'000;
+constexpr std::int64_t kHandsHorizonNs = 500'000'000;
 
-// The windows a scene with hands is compared over when --horizon is not given: 0.3 s, or
+// The windows a scene with hands is compared over when --horizon is not given: 0.5 s, or
 // the shortest whole number of every h's substeps (the reference's too) above it; 0 when
 // the h have no common multiple below 1000 s.
 std::int64_t default_hands_horizon_ns(const std::vector<SweepSetting>& settings, SweepSetting reference) {
@@ -214,6 +215,7 @@ class SceneFactory {
   SceneFactory(const config::Config& base, const SweepOptions& o, std::int64_t duration_ns)
       : base_(base), session_(o.session), scene_(o.scene) {
     if (session_.empty() && scene_ == "hands") hands_ = scripted_hands(base.sim, duration_ns);
+    if (session_.empty() && scene_ == "tear") hands_ = scripted_tearing_hands(base.sim, duration_ns);
   }
   // `log` is the user's logger for the first open (it reports the file once), and a quiet
   // one afterwards, so 36 runs do not repeat the same lines.
@@ -229,6 +231,8 @@ class SceneFactory {
   std::string describe() const {
     if (!session_.empty()) return "the recording " + session_;
     if (scene_ == "settle") return "no hands: the cloth falls from rest and settles (scene settle)";
+    if (scene_ == "tear")
+      return util::format_text("the scripted tearing hands (%zu samples; design: sweep_scene.hpp)", hands_.size());
     return util::format_text("the scripted hands (%zu samples; design: sweep_scene.hpp)", hands_.size());
   }
 
@@ -295,7 +299,7 @@ std::optional<int> plan_sweep(const SweepOptions& o, util::Logger& log, SweepPla
   }
   plan.settings = sweep_settings(o);
   plan.reference = reference_setting(plan.settings);
-  plan.hands = !o.session.empty() || o.scene == "hands";
+  plan.hands = !o.session.empty() || o.scene != "settle";
   plan.duration_ns = std::llround(o.seconds * 1e9);
   const std::optional<std::int64_t> horizon =
       choose_horizon(o, plan.hands, plan.settings, plan.reference, plan.duration_ns, log);
@@ -415,19 +419,81 @@ std::string cpu_name() {
   return "an unnamed CPU";
 }
 
-// --ladder: the front as sim.ladder, with what it was measured on.
+// The load average over the last minute (/proc/loadavg): costs measured on a shared machine
+// are only as good as its load lets them be.
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one_minute;
+  return in >> one_minute ? "load average " + one_minute + " as it ended" : "load average unknown";
+}
+
+// A whole run of the tearing scene at `setting` on the config's cloth.
+TearOutcome tear_run(const config::Config& base, SweepSetting setting, const std::vector<sim::PointerSample>& hands) {
+  std::unique_ptr<SweepScene> scene = make_scripted_scene(sweep_run_config(base, setting), hands);
+  return measure_tearing(*scene, kScriptCycleNs);
+}
+
+// What each level costs a visitor: its error against level 0 on the sweep's scene and
+// horizons (level 0 recorded as the reference), and a whole run of the tearing scene.
+std::optional<LadderCosts> measure_ladder(const SweepPlan& plan, const SceneFactory& scenes,
+                                          const std::vector<SweepResult>& results,
+                                          const std::vector<std::size_t>& levels, util::Logger& log) {
+  util::Logger quiet(util::LogLevel::error);
+  std::string error;
+  auto scene = [&](std::size_t level) { return scenes.make(results[levels[level]].setting, quiet, error); };
+  std::unique_ptr<SweepScene> top = scene(0);
+  if (!top) return std::nullopt;
+  RunAccuracy self;
+  WindowReference windows;
+  ReferenceTrajectory trajectory;
+  if (plan.horizon_ns > 0) {
+    windows = record_window_reference(*top, plan.horizon_ns, plan.duration_ns, self);
+  } else {
+    trajectory = record_reference(*top, plan.times, plan.duration_ns, self);
+  }
+  const std::vector<sim::PointerSample> hands = scripted_tearing_hands(plan.base.sim, kScriptCycleNs);
+  LadderCosts costs;
+  costs.tearing_scene = util::format_text("--scene tear, %g s, whole runs", static_cast<double>(kScriptCycleNs) * 1e-9);
+  costs.reference = plan.reference;
+  costs.reference_tearing = tear_run(plan.base, plan.reference, hands);
+  for (std::size_t n = 0; n < levels.size(); ++n) {
+    LevelCost cost;
+    if (n > 0) {
+      std::unique_ptr<SweepScene> run = scene(n);
+      if (!run) return std::nullopt;
+      cost.against_level0 = plan.horizon_ns > 0 ? measure_windows(*run, windows, plan.duration_ns)
+                                                : measure_against(*run, trajectory, plan.times, plan.duration_ns);
+    }
+    cost.tearing = tear_run(plan.base, results[levels[n]].setting, hands);
+    log.info(
+        util::format_text("sweep: ladder level %zu, %s: rms error %.4g px against level 0; tearing scene: max "
+                          "strain %.3g, %llu links torn",
+                          n, setting_label(results[levels[n]].setting).c_str(), cost.against_level0.rms_error,
+                          cost.tearing.max_strain, static_cast<unsigned long long>(cost.tearing.links_torn)));
+    costs.levels.push_back(cost);
+  }
+  return costs;
+}
+
+// --ladder: the front as sim.ladder, with what it was measured on and what each level costs.
 bool write_ladder(const SweepPlan& plan, const SceneFactory& scenes, const std::vector<SweepResult>& results,
                   const SweepOptions& o, util::Logger& log) {
-  const config::Config& base = plan.base;
-  const std::string measured_on = util::format_text("%dx%d cloth, %g s of ", base.sim.cloth.columns,
-                                                    sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
-                                  scenes.describe() + ", on " + cpu_name();
-  const std::string text = ladder_fragment(results, o.budget_ms, measured_on);
-  std::string error;
-  if (text.empty()) {
+  const std::vector<std::size_t> levels = ladder_levels(results, o.budget_ms);
+  if (levels.empty()) {
     log.error("curtain sweep: --ladder: no run stayed finite, so there is no front to make a ladder of");
     return false;
   }
+  const std::optional<LadderCosts> costs = measure_ladder(plan, scenes, results, levels, log);
+  if (!costs) {
+    log.error("curtain sweep: --ladder: cannot make a scene to measure the levels on");
+    return false;
+  }
+  const config::Config& base = plan.base;
+  const std::string measured_on = util::format_text("%dx%d cloth, %g s of ", base.sim.cloth.columns,
+                                                    sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
+                                  scenes.describe() + ", on " + cpu_name() + " (" + load_average() + ")";
+  const std::string text = ladder_fragment(results, levels, *costs, measured_on);
+  std::string error;
   if (!util::write_file(o.ladder_path, text, error)) {
     log.error("curtain sweep: " + error);
     return false;
@@ -451,7 +517,7 @@ int report_sweep(const SweepPlan& plan, const SceneFactory& scenes, const std::v
   const std::string advice = plan.hands && plan.horizon_ns == 0
                                  ? "recommendation: none. These are whole runs with hands, and " +
                                        std::string(kWholeRunsWithHands) +
-                                       ": leave --horizon out (0.3 s windows) or give one for a recommendation\n"
+                                       ": leave --horizon out (0.5 s windows) or give one for a recommendation\n"
                                  : recommendation(results, o.error_budget_px, o.budget_ms,
                                                   CatchUp{base.sim.step.max_substeps, base.sim.step.timestep_ns});
   std::printf("curtain sweep: %g s of sim time, %s\n%s\n\n%s\n%s\n%s", o.seconds, scenes.describe().c_str(),
@@ -525,7 +591,8 @@ Command add_sweep_command(CLI::App& cli) {
   CLI::App* cmd = cli.add_subcommand("sweep", "measure the speed/accuracy trade over timesteps and iterations");
   add_config_options(*cmd, o->config_path, o->sets);
   cmd->add_option("--session", o->session, "replay this recording as the input of every run")->type_name("F.pcap");
-  cmd->add_option("--scene", o->scene, "built-in scene without --session: settle (no hands) or hands")
+  cmd->add_option("--scene", o->scene,
+                  "built-in scene without --session: settle (no hands), hands, or tear (hands that pull hard)")
       ->type_name("NAME");
   cmd->add_option("--timesteps-ms", o->timesteps_ms, "timesteps h to try, ms")->delimiter(',')->type_name("LIST");
   cmd->add_option("--iterations", o->iterations, "iteration counts K to try")->delimiter(',')->type_name("LIST");
@@ -542,7 +609,8 @@ Command add_sweep_command(CLI::App& cli) {
   cmd->add_option("--repeats", o->repeats, "timing repeats per run")->check(CLI::Range(1, 100));
   cmd->add_option("--horizon", o->horizon_s,
                   "restart every run from the reference every S s, compare at each window's end; 0: whole runs "
-                  "(default: 0.3 s with hands, whole runs without)")
+                  "(default: 0.5 s with hands, or the shortest whole number of every h's substeps above it; whole runs "
+                  "without)")
       ->check(seconds(false))
       ->type_name("S");
   cmd->add_option("--grid", *grid, "particles, WxH (as --set cloth.columns=W --set cloth.rows=H)")->type_name("WxH");

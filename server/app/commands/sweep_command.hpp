@@ -12,8 +12,9 @@ struct SweepOptions {
   std::vector<std::string> sets;
   std::string session;  // optional pcap replayed as the input of every run
   // The built-in scene when no session is given (sweep_scene.hpp): "settle" (no hands:
-  // the cloth falls from rest and settles, a smooth motion every run can be compared on)
-  // or "hands" (two scripted hands push and stir it; sensitive, see docs/performance.md).
+  // the cloth falls from rest and settles, a smooth motion every run can be compared on),
+  // "hands" (two scripted hands push and stir it; sensitive, see docs/performance.md) or
+  // "tear" (two hands pull hard enough to tear a coarse setting's cloth).
   std::string scene = "settle";
   std::vector<double> timesteps_ms = {2.5, 5, 10, 15, 20, 30};
   std::vector<int> iterations = {1, 2, 3, 5, 10, 20};
@@ -29,8 +30,9 @@ struct SweepOptions {
   // of S, each run restarted from the reference's state at every window start and
   // compared at its end (sweep_measure.hpp). A multiple of every h and h_ref. Not given
   // (`horizon_given` false): whole runs for the settle scene, and for a scene with hands
-  // (--scene hands, --session) 0.3 s windows, or the shortest whole number of every h's
-  // substeps above that: whole runs with hands cannot be compared (docs/performance.md).
+  // (--scene hands or tear, --session) 0.5 s windows, or the shortest whole number of
+  // every h's substeps above that: whole runs with hands cannot be compared
+  // (docs/performance.md).
   double horizon_s = 0.0;
   bool horizon_given = false;
 };

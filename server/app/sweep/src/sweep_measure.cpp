@@ -260,6 +260,18 @@ RunAccuracy measure_windows(SweepScene& scene, const WindowReference& reference,
   return out;
 }
 
+TearOutcome measure_tearing(SweepScene& scene, std::int64_t duration_ns) {
+  TearOutcome out;
+  while (scene.sim().time_ns() < duration_ns) {
+    scene.substep();
+    const sim::ClothMetrics m = sim::measure(scene.sim().cloth());
+    out.max_strain = std::max(out.max_strain, m.max_strain);
+    out.finite = out.finite && m.finite;
+  }
+  out.links_torn = torn_count(alive_links(scene.sim().cloth()));
+  return out;
+}
+
 std::optional<double> StageCosts::tear_test_estimate() const {
   if (iterations < 2) return std::nullopt;
   const double estimate = first_pass - other_passes / static_cast<double>(iterations - 1);

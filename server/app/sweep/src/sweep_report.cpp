@@ -236,8 +236,6 @@ std::vector<std::size_t> pareto_front(const std::vector<SweepResult>& results) {
   return front;
 }
 
-namespace {
-// The front, most accurate first, from the most accurate one that fits the budget.
 std::vector<std::size_t> ladder_levels(const std::vector<SweepResult>& results, double budget_ms) {
   std::vector<std::size_t> front = pareto_front(results);  // by cost, cheapest first
   std::reverse(front.begin(), front.end());
@@ -256,47 +254,74 @@ std::vector<std::size_t> ladder_levels(const std::vector<SweepResult>& results, 
   return levels;
 }
 
+namespace {
+
 std::string ladder_entry(const SweepSetting& s) {
   std::string entry =
       "[" + util::format_text("%g", static_cast<double>(s.timestep_ns) * 1e-6) + ", " + std::to_string(s.iterations);
   if (s.link_solve == sim::LinkSolve::approximate) entry += ", \"approximate\"";
   return entry + "]";
 }
-}  // namespace
 
-std::string ladder_fragment(const std::vector<SweepResult>& results, double budget_ms, const std::string& measured_on) {
-  const std::vector<std::size_t> levels = ladder_levels(results, budget_ms);
-  if (levels.empty()) return "";
-  const SweepResult& top = results[levels.front()];
+std::string tearing_text(const TearOutcome& t) {
+  if (!t.finite) return "NOT FINITE";
+  return util::format_text("peak strain %.3g, %llu links torn", t.max_strain,
+                           static_cast<unsigned long long>(t.links_torn));
+}
+
+// The header: what was measured, on what, and how to read the levels.
+std::string ladder_header(const SweepResult& top, const LadderCosts& costs, const std::string& measured_on) {
   const bool horizons = top.horizon_s > 0;
   std::string text = "# sim.ladder from `curtain sweep --ladder`: " + measured_on + ".\n";
-  text += util::format_text(
-      "# The Pareto front of cost against RMS error (%s), from the most accurate run that fits %g ms per 60 fps "
-      "frame.\n",
-      horizons ? util::format_text("%g s horizons, mean window", top.horizon_s).c_str() : "whole runs", budget_ms);
+  text += "# Levels: the Pareto front of cost against RMS error (" +
+          (horizons ? util::format_text("%g s horizons, the mean of %zu windows", top.horizon_s, top.windows)
+                    : std::string("whole runs")) +
+          "), from the most accurate run within --budget-ms down.\n";
+  text += "# Per level:\n#   cost: ms of one core of that machine per simulated second;\n";
   text +=
-      "# Paste it at the top of a config (before any [table]), with sim.quality = \"adaptive\"; or load it as one\n"
-      "# (curtain run --config F). Costs are of one core of the machine it was measured on.\n";
-  bool tears_more = false;
+      "#   error: RMS against the reference, and against level 0: " +
+      (horizons ? util::format_text("every %g s window restarted from level 0's state and compared with it at its end",
+                                    top.horizon_s)
+                : std::string("the whole run compared with level 0's")) +
+      " (what a visitor loses when curtain steps down);\n";
+  text += "#   tearing: peak strain and links torn on the tearing scene (" + costs.tearing_scene +
+          "); there the reference, " + setting_label(costs.reference) + ", has " +
+          tearing_text(costs.reference_tearing) + ".\n";
+  text +=
+      "# Paste it at the top of a config (before any [table]) with sim.quality = \"adaptive\", or load it as one "
+      "(curtain run --config F).\n";
+  return text;
+}
+
+}  // namespace
+
+std::string ladder_fragment(const std::vector<SweepResult>& results, const std::vector<std::size_t>& levels,
+                            const LadderCosts& costs, const std::string& measured_on) {
+  if (levels.empty()) return "";
+  const SweepResult& top = results[levels.front()];
+  const TearOutcome top_tearing = costs.levels.empty() ? TearOutcome{} : costs.levels.front().tearing;
+  std::string text = ladder_header(top, costs, measured_on);
+  std::string tear_more;  // "1 and 2"
   for (std::size_t n = 0; n < levels.size(); ++n) {
     const SweepResult& r = results[levels[n]];
-    const RunAccuracy& a = r.accuracy;
+    const LevelCost cost = n < costs.levels.size() ? costs.levels[n] : LevelCost{};
     text += util::format_text(
-        "#   level %zu, %s: %.3g ms per sim s, rms error %.3g px (%+.3g px against level 0), max strain %.3g, %llu "
-        "links torn",
-        n, setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6, a.rms_error,
-        a.rms_error - top.accuracy.rms_error, a.max_strain, static_cast<unsigned long long>(a.links_torn));
-    if (a.links_torn > top.accuracy.links_torn) {
-      text += util::format_text(": TEARS MORE than level 0 (%llu links)",
-                                static_cast<unsigned long long>(top.accuracy.links_torn));
-      tears_more = true;
+        "#   level %zu, %s: %.3g ms per sim s; rms error %.3g px against the reference, %.3g px against level 0 "
+        "(worst window %.3g px); tearing: %s",
+        n, setting_label(r.setting).c_str(), r.cost_ns_per_sim_s * 1e-6, r.accuracy.rms_error,
+        cost.against_level0.rms_error, cost.against_level0.worst_rms_error, tearing_text(cost.tearing).c_str());
+    if (n > 0 && cost.tearing.links_torn > top_tearing.links_torn) {
+      text += ": TEARS MORE than level 0";
+      tear_more += (tear_more.empty() ? "" : ", ") + std::to_string(n);
     }
     text += "\n";
   }
-  if (tears_more) {
-    text +=
-        "# A level that tears more gives way to hands that level 0 holds: raise tear.distance for it, or leave it\n"
-        "# out if visitors must not see the difference.\n";
+  if (!tear_more.empty()) {
+    const bool one = tear_more.find(',') == std::string::npos;
+    text += "# Level" + std::string(one ? " " : "s ") + tear_more + (one ? " tears" : " tear") +
+            " more easily than level 0: on the tearing scene, hands that level 0 holds break the cloth there.\n"
+            "# Where visitors must not see the difference, leave such levels out (raising tear.distance changes level "
+            "0 too).\n";
   }
   text += "# sim.quality = \"adaptive\"\nsim.ladder = [";
   for (std::size_t n = 0; n < levels.size(); ++n) text += (n ? ", " : "") + ladder_entry(results[levels[n]].setting);

@@ -1,7 +1,9 @@
 #include "curtain/app/sweep_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "curtain/app/replay_session.hpp"
 #include "curtain/sim/executor.hpp"
@@ -15,6 +17,8 @@ constexpr std::int64_t kHandsEnterNs = 200'000'000;
 constexpr std::int64_t kHandsLeaveNs = 2'200'000'000;
 constexpr std::uint32_t kSweepingHand = 0;
 constexpr std::uint32_t kCirclingHand = 1;
+constexpr double kYankSpeedPxPerS = 1000.0;
+constexpr std::int64_t kYankHoldNs = 300'000'000;
 
 // The cloth's rest rectangle, as sim::Cloth places it (centred in the world, top at
 // cloth.top).
@@ -121,6 +125,53 @@ std::vector<sim::PointerSample> scripted_hands(const sim::SimDef& def, std::int6
       }
     }
   }
+  return out;
+}
+
+namespace {
+// One hand's straight move from (x0, y0) to (x1, y1) at `speed` px/s, sampled at 30 Hz from
+// `start_ns`; returns when it arrives.
+std::int64_t straight_move(std::vector<sim::PointerSample>& out, std::uint32_t hand, std::int64_t start_ns, double x0,
+                           double y0, double x1, double y1, double speed, float strength) {
+  const double length = std::hypot(x1 - x0, y1 - y0);
+  const std::int64_t duration_ns = std::llround(length / speed * 1e9);
+  for (std::int64_t i = 0;; ++i) {
+    const std::int64_t since = i * 1'000'000'000 / kSampleRateHz;
+    const double f =
+        std::min(1.0, static_cast<double>(since) / static_cast<double>(std::max<std::int64_t>(1, duration_ns)));
+    out.push_back(
+        hand_sample(hand, start_ns + std::min(since, duration_ns), x0 + (x1 - x0) * f, y0 + (y1 - y0) * f, strength));
+    if (since >= duration_ns) break;
+  }
+  return start_ns + duration_ns;
+}
+}  // namespace
+
+std::vector<sim::PointerSample> scripted_tearing_hands(const sim::SimDef& def, std::int64_t duration_ns) {
+  const RestRectangle cloth = rest_rectangle(def);
+  const double floor_y = std::min<double>(sim::floor_line(def.world), cloth.top + 2.0 * cloth.height);
+  const float strength = def.pointer.force_scale;
+  const double centre_x = cloth.left + cloth.width / 2.0;
+  std::vector<sim::PointerSample> out;
+  for (std::int64_t cycle = 0; cycle * kScriptCycleNs <= duration_ns; ++cycle) {
+    const std::int64_t start = cycle * kScriptCycleNs + kHandsEnterNs;
+    // Hand 0 grabs the middle and yanks it down to the floor; hand 1 swipes across low.
+    const std::int64_t end0 = straight_move(out, kSweepingHand, start, centre_x, cloth.top + 0.4 * cloth.height,
+                                            centre_x, floor_y, kYankSpeedPxPerS, strength);
+    const std::int64_t end1 =
+        straight_move(out, kCirclingHand, start, cloth.left + 0.1 * cloth.width, cloth.top + 0.8 * cloth.height,
+                      cloth.left + 0.9 * cloth.width, cloth.top + 0.8 * cloth.height, kYankSpeedPxPerS, strength);
+    for (auto [hand, end] : {std::pair{kSweepingHand, end0}, std::pair{kCirclingHand, end1}}) {
+      sim::PointerSample s;
+      s.source = hand;
+      s.time_ns = end + kYankHoldNs;
+      s.kind = sim::SampleKind::end;
+      out.push_back(s);
+    }
+  }
+  std::erase_if(out, [&](const sim::PointerSample& s) { return s.time_ns > duration_ns; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const sim::PointerSample& a, const sim::PointerSample& b) { return a.time_ns < b.time_ns; });
   return out;
 }
 

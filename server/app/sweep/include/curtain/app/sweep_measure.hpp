@@ -100,6 +100,16 @@ WindowReference record_window_reference(SweepScene& scene, std::int64_t horizon_
 // Runs `scene` window by window, each restarted from the reference, compared at its end.
 RunAccuracy measure_windows(SweepScene& scene, const WindowReference& reference, std::int64_t duration_ns);
 
+// How a whole run of the tearing scene (scripted_tearing_hands) ends: the peak strain of any
+// live link over every substep (not only at sample times, so the stretch just before a link
+// breaks is seen) and the links torn at the end.
+struct TearOutcome {
+  double max_strain = 0.0;
+  std::uint64_t links_torn = 0;
+  bool finite = true;
+};
+TearOutcome measure_tearing(SweepScene& scene, std::int64_t duration_ns);
+
 // Where one run's time goes, ns of wall time per simulated second, from timing each part
 // of every substep (sim::StageObserver). `input` is the substep's work before the step:
 // the sample queue and, for a session, decoding its datagrams. The tear test is inside

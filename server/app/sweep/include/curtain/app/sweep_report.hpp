@@ -76,15 +76,38 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
 // decade would have no number on it). Empty without a positive, finite range.
 std::vector<double> log_axis_labels(double lo, double hi);
 
-// `curtain sweep --ladder F`: the Pareto front as sim.ladder, a commented TOML fragment.
-// Level 0 is the most accurate front run whose cost fits `budget_ms` per 60 fps frame (the
-// cheapest when none does); the levels below it are the cheaper front runs, most accurate
-// first, at most config::QualityDef::kMaxLevels. Each level's comment gives its measured
-// cost, its error against the reference, the error it adds to level 0's (the difference
-// of the two, a lower bound by the triangle inequality), its strain and torn links, and
-// says when it tore more than level 0 did. `measured_on` names the scene and the machine.
-// Empty when no run was finite.
-std::string ladder_fragment(const std::vector<SweepResult>& results, double budget_ms, const std::string& measured_on);
+// `curtain sweep --ladder F`: the levels of sim.ladder, as indices into `results`. Level 0
+// is the most accurate front run whose cost fits `budget_ms` per 60 fps frame (the cheapest
+// when none does); the levels below it are the cheaper front runs, most accurate first, at
+// most config::QualityDef::kMaxLevels (the first ones and the cheapest). Empty when no run
+// was finite.
+std::vector<std::size_t> ladder_levels(const std::vector<SweepResult>& results, double budget_ms);
+
+// What a visitor loses at one level of the ladder, measured after the sweep.
+struct LevelCost {
+  // Against level 0 instead of the reference, on the sweep's scene and horizons: every
+  // window restarted from level 0's state, compared with level 0 at its end (whole runs
+  // without a horizon). Level 0's own is all zero.
+  RunAccuracy against_level0;
+  TearOutcome tearing;  // a whole run of the tearing scene
+};
+
+// The measurements the fragment's comments give beside the sweep's own.
+struct LadderCosts {
+  std::vector<LevelCost> levels;  // one per ladder_levels index, in order
+  std::string tearing_scene;      // what the tearing scene is, for the comment
+  SweepSetting reference;         // the sweep's reference, also run on the tearing scene
+  TearOutcome reference_tearing;
+};
+
+// The ladder as a commented TOML fragment to paste or load. The comments name what it was
+// measured on (`measured_on`: the cloth, the scene, the machine) and give, per level, its
+// cost per simulated second, its error against the reference and against level 0, and its
+// peak strain and torn links on the tearing scene; a level that tears more than level 0 is
+// marked, and a sentence under the levels says which do and what to do about it. Empty when
+// `levels` is.
+std::string ladder_fragment(const std::vector<SweepResult>& results, const std::vector<std::size_t>& levels,
+                            const LadderCosts& costs, const std::string& measured_on);
 
 enum class PlotOutcome { written, no_gnuplot, failed };
 

@@ -45,6 +45,16 @@ config::Config sweep_run_config(const config::Config& base, SweepSetting setting
 inline constexpr std::int64_t kScriptCycleNs = 3'000'000'000;
 std::vector<sim::PointerSample> scripted_hands(const sim::SimDef& def, std::int64_t duration_ns);
 
+// The tearing scene (--scene tear, and the tear test of every --ladder level): visitors who
+// pull hard, twice as fast as the hands scene's. Every kScriptCycleNs, 0.2 s in, hand 0
+// grabs the middle of the cloth (40% of its height) and yanks it straight down to the floor
+// line (or to twice the cloth's height, if nearer) at 1000 px/s, while hand 1 swipes across
+// 80% of the width at 80% of the height at the same speed; each holds 0.3 s where it
+// stopped, then leaves. At the reference settings the default curtain stretches (strain
+// under 1) but does not tear; at a large h or a small K the links the hands drag reach
+// tear.distance and break, so the scene shows which settings tear more easily.
+std::vector<sim::PointerSample> scripted_tearing_hands(const sim::SimDef& def, std::int64_t duration_ns);
+
 // One run's simulation, advanced one substep at a time.
 class SweepScene {
  public:
