@@ -135,6 +135,28 @@ TEST(SweepLadder, LevelsAreTheFrontFromTheBestThatFitsDown) {
   EXPECT_TRUE(app::ladder_levels({}, 2.0).empty());
 }
 
+// A front run that saves less than kLadderMinSaving over the level above is no level, and
+// the fragment names it; the level after it is measured from the level kept.
+TEST(SweepLadder, ARunThatSavesTooLittleIsLeftOutAndNamed) {
+  const std::vector<SweepResult> results = {
+      timed(15, 3, 2.06, 45.7),   // level 0
+      timed(15, 2, 1.67, 48.6),   // 19% cheaper: level 1
+      timed(20, 3, 1.62, 50.6),   // 3% cheaper than level 1: left out
+      timed(20, 2, 1.23, 53.05),  // 26% cheaper than level 1: level 2
+      timed(30, 1, 0.53, 60.9),   // level 3
+  };
+  const std::vector<std::size_t> levels = app::ladder_levels(results, 2.0);
+  EXPECT_EQ(levels, (std::vector<std::size_t>{0, 1, 3, 4}));
+  app::LadderCosts costs;
+  costs.levels.resize(levels.size());
+  const std::string text = app::ladder_fragment(results, levels, costs, "a test");
+  EXPECT_NE(text.find("each level at least 10% cheaper than the one above"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n# Left out: h=20 ms K=3 (on the front, but less than 10% cheaper than the level above).\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\nsim.ladder = [[15, 3], [15, 2], [20, 2], [30, 1]]\n"), std::string::npos) << text;
+}
+
 // Three levels on 0.54 s horizons; what each costs a visitor as the sweep would measure it.
 struct LadderExample {
   std::vector<SweepResult> results;

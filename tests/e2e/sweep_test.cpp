@@ -155,7 +155,8 @@ TEST_F(SweepSettle, PrintsTheFrontAndTheRecommendation) {
 }
 
 // --ladder: the front, most accurate first from the first run within --budget-ms (0.05 ms
-// a frame = 3 ms per sim second), as a config curtain reads. A sweep of its own: the
+// a frame = 3 ms per sim second), each level 10% cheaper than the one above at least, as a
+// config curtain reads. A sweep of its own: the
 // ladder's measurements (a tearing run at the reference's settings among them) would slow
 // every SweepSettle test, each of which runs the suite's sweep.
 TEST(SweepLadder, TheLadderIsTheFrontAsAConfigCurtainReads) {
@@ -176,10 +177,13 @@ TEST(SweepLadder, TheLadderIsTheFrontAsAConfigCurtainReads) {
   auto first = std::find_if(front.begin(), front.end(), [](const Row* r) { return r->cost <= 3e6; });
   if (first == front.end()) first = front.end() - 1;
   std::string expected = "sim.ladder = [";
+  const Row* above = nullptr;
   for (auto it = first; it != front.end(); ++it) {
+    if (above && (*it)->cost > (1.0 - app::kLadderMinSaving) * above->cost) continue;  // saves too little
     char entry[64];
-    std::snprintf(entry, sizeof entry, "%s[%g, %g]", it == first ? "" : ", ", (*it)->timestep_ms, (*it)->iterations);
+    std::snprintf(entry, sizeof entry, "%s[%g, %g]", above ? ", " : "", (*it)->timestep_ms, (*it)->iterations);
     expected += entry;
+    above = *it;
   }
   expected += "]";
   const std::string ladder = read_file(dir + "/ladder.toml");

@@ -9,8 +9,8 @@
 // does. Sleeping, auto-reset and threads are off in every run (sweep_run_config says why).
 //
 // Cost: the wall time of the substep loop alone, one thread, per simulated second; the
-// median of --repeats fresh runs. Scene set-up is outside the clock. With --session the
-// loop includes decoding the recording's datagrams, as live input handling would.
+// median of --repeats fresh runs, timed in rounds of one run of every setting. Scene set-up is outside the clock. With
+// --session the loop includes decoding the recording's datagrams, as live input handling would.
 //
 // Accuracy: against a reference run of the same scene at h_ref = min(h)/4 (not below
 // 0.5 ms, never above min(h)) and K_ref = max(50, 4·max K) (at most 1000). Positions are
@@ -30,6 +30,7 @@
 #include <memory>
 #include <numeric>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "command_line.hpp"
@@ -38,6 +39,7 @@
 #include "curtain/app/sweep_report.hpp"
 #include "curtain/app/sweep_scene.hpp"
 #include "curtain/config/load.hpp"
+#include "curtain/sim/simd.hpp"
 #include "curtain/util/format.hpp"
 #include "curtain/util/safe_write.hpp"
 
@@ -364,11 +366,10 @@ std::optional<int> run_reference(const SweepPlan& plan, const SceneFactory& scen
   return std::nullopt;
 }
 
-// One setting: its accuracy against the reference, its stages, how much it sleeps, and its
-// cost (the median of --repeats runs timed on their own, so no sampling lands inside the
-// clock). False with `error` when a scene cannot be made.
-bool measure_setting(const SweepPlan& plan, const SceneFactory& scenes, const Reference& ref, const SweepOptions& o,
-                     SweepResult& r, std::string& error) {
+// One setting: its accuracy against the reference, its stages and how much it sleeps (its
+// cost is timed_costs'). False with `error` when a scene cannot be made.
+bool measure_setting(const SweepPlan& plan, const SceneFactory& scenes, const Reference& ref, SweepResult& r,
+                     std::string& error) {
   util::Logger quiet(util::LogLevel::error);
   auto scene = [&](bool sleeping = false) { return scenes.make(r.setting, quiet, error, sleeping); };
   std::unique_ptr<SweepScene> measured = scene();
@@ -388,13 +389,27 @@ bool measure_setting(const SweepPlan& plan, const SceneFactory& scenes, const Re
     if (!sleeping) return false;
     r.stages.asleep_fraction = asleep_fraction(*sleeping, plan.duration_ns);
   }
-  std::vector<double> costs;
-  for (int repeat = 0; repeat < o.repeats; ++repeat) {
-    std::unique_ptr<SweepScene> timed = scene();
-    if (!timed) return false;
-    costs.push_back(time_stepping(*timed, plan.duration_ns));
+  return true;
+}
+
+// Every setting's cost: the median of --repeats runs timed on their own (so no sampling
+// lands inside the clock), in rounds of one run of each setting, so a burst of load from
+// the rest of the machine falls on several settings' runs instead of on all of one's and
+// cannot reorder two settings of nearly the same cost. False with `error` when a scene
+// cannot be made.
+bool time_costs(const SweepPlan& plan, const SceneFactory& scenes, const SweepOptions& o,
+                std::vector<SweepResult>& results, util::Logger& log, std::string& error) {
+  util::Logger quiet(util::LogLevel::error);
+  std::vector<std::vector<double>> costs(results.size());
+  for (int round = 0; round < o.repeats; ++round) {
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      std::unique_ptr<SweepScene> timed = scenes.make(results[i].setting, quiet, error);
+      if (!timed) return false;
+      costs[i].push_back(time_stepping(*timed, plan.duration_ns));
+    }
+    log.info(util::format_text("sweep: timing round %d of %d done", round + 1, o.repeats));
   }
-  r.cost_ns_per_sim_s = median(costs);
+  for (std::size_t i = 0; i < results.size(); ++i) results[i].cost_ns_per_sim_s = median(costs[i]);
   return true;
 }
 
@@ -425,6 +440,13 @@ std::string load_average() {
   std::ifstream in("/proc/loadavg");
   std::string one_minute;
   return in >> one_minute ? "load average " + one_minute + " as it ended" : "load average unknown";
+}
+
+// "Intel(R) Xeon(R) Processor, 2 hardware threads, kernels avx512": what the costs hold on.
+std::string machine(const config::Config& base) {
+  const sim::SimdTarget simd = sim::resolve_simd_target(base.sim.step.simd);
+  return cpu_name() + util::format_text(", %u hardware threads, kernels ", std::thread::hardware_concurrency()) +
+         std::string(sim::simd_target_name(simd));
 }
 
 // A whole run of the tearing scene at `setting` on the config's cloth.
@@ -491,7 +513,7 @@ bool write_ladder(const SweepPlan& plan, const SceneFactory& scenes, const std::
   const config::Config& base = plan.base;
   const std::string measured_on = util::format_text("%dx%d cloth, %g s of ", base.sim.cloth.columns,
                                                     sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
-                                  scenes.describe() + ", on " + cpu_name() + " (" + load_average() + ")";
+                                  scenes.describe() + ", on " + machine(base) + " (" + load_average() + ")";
   const std::string text = ladder_fragment(results, levels, *costs, measured_on);
   std::string error;
   if (!util::write_file(o.ladder_path, text, error)) {
@@ -564,13 +586,17 @@ int sweep(const SweepOptions& o, util::Logger& log) {
     SweepResult r;
     r.setting = plan.settings[i];
     std::string error;
-    if (!measure_setting(plan, scenes, ref, o, r, error)) {
+    if (!measure_setting(plan, scenes, ref, r, error)) {
       log.error("curtain sweep: " + error);
       return kExitRuntime;
     }
     results.push_back(r);
-    log_result(r, i, plan.settings.size(), log);
   }
+  if (std::string error; !time_costs(plan, scenes, o, results, log, error)) {
+    log.error("curtain sweep: " + error);
+    return kExitRuntime;
+  }
+  for (std::size_t i = 0; i < results.size(); ++i) log_result(results[i], i, results.size(), log);
   return report_sweep(plan, scenes, results, o, start, log);
 }
 

@@ -243,7 +243,12 @@ std::vector<std::size_t> ladder_levels(const std::vector<SweepResult>& results, 
   auto first = std::find_if(front.begin(), front.end(),
                             [&](std::size_t i) { return results[i].cost_ns_per_sim_s <= cost_budget_ns_per_s; });
   if (first == front.end() && !front.empty()) first = front.end() - 1;
-  std::vector<std::size_t> levels(first, front.end());
+  std::vector<std::size_t> levels;
+  for (auto it = first; it != front.end(); ++it) {
+    const bool saves = levels.empty() || results[*it].cost_ns_per_sim_s <=
+                                             (1.0 - kLadderMinSaving) * results[levels.back()].cost_ns_per_sim_s;
+    if (saves) levels.push_back(*it);
+  }
   constexpr std::size_t kMost = config::QualityDef::kMaxLevels;
   if (levels.size() > kMost) {
     // The first kMost - 1 and the cheapest: the floor matters most when nothing else fits.
@@ -276,7 +281,10 @@ std::string ladder_header(const SweepResult& top, const LadderCosts& costs, cons
   text += "# Levels: the Pareto front of cost against RMS error (" +
           (horizons ? util::format_text("%g s horizons, the mean of %zu windows", top.horizon_s, top.windows)
                     : std::string("whole runs")) +
-          "), from the most accurate run within --budget-ms down.\n";
+          util::format_text(
+              "), from the most accurate run within --budget-ms down, each level at least %g%% cheaper "
+              "than the one above.\n",
+              kLadderMinSaving * 100.0);
   text += "# Per level:\n#   cost: ms of one core of that machine per simulated second;\n";
   text +=
       "#   error: RMS against the reference, and against level 0: " +
@@ -322,6 +330,19 @@ std::string ladder_fragment(const std::vector<SweepResult>& results, const std::
             " more easily than level 0: on the tearing scene, hands that level 0 holds break the cloth there.\n"
             "# Where visitors must not see the difference, leave such levels out (raising tear.distance changes level "
             "0 too).\n";
+  }
+  std::string left_out;
+  const double floor_cost = results[levels.back()].cost_ns_per_sim_s;
+  for (std::size_t i : pareto_front(results)) {
+    const bool between =
+        results[i].cost_ns_per_sim_s < top.cost_ns_per_sim_s && results[i].cost_ns_per_sim_s > floor_cost;
+    if (between && std::find(levels.begin(), levels.end(), i) == levels.end()) {
+      left_out += (left_out.empty() ? "" : ", ") + setting_label(results[i].setting);
+    }
+  }
+  if (!left_out.empty()) {
+    text += util::format_text("# Left out: %s (on the front, but less than %g%% cheaper than the level above).\n",
+                              left_out.c_str(), kLadderMinSaving * 100.0);
   }
   text += "# sim.quality = \"adaptive\"\nsim.ladder = [";
   for (std::size_t n = 0; n < levels.size(); ++n) text += (n ? ", " : "") + ladder_entry(results[levels[n]].setting);

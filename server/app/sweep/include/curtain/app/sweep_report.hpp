@@ -76,11 +76,17 @@ std::string recommendation(const std::vector<SweepResult>& results, double error
 // decade would have no number on it). Empty without a positive, finite range.
 std::vector<double> log_axis_labels(double lo, double hi);
 
+// The least share of the level above's cost a level must save: a step down costs the
+// visitor accuracy and the controller a window, so it must save more than a shared host's
+// timing noise (front runs a few % apart swap places from one sweep to the next).
+inline constexpr double kLadderMinSaving = 0.10;
+
 // `curtain sweep --ladder F`: the levels of sim.ladder, as indices into `results`. Level 0
 // is the most accurate front run whose cost fits `budget_ms` per 60 fps frame (the cheapest
-// when none does); the levels below it are the cheaper front runs, most accurate first, at
-// most config::QualityDef::kMaxLevels (the first ones and the cheapest). Empty when no run
-// was finite.
+// when none does); the levels below it are the cheaper front runs, most accurate first,
+// each saving at least kLadderMinSaving of the level above's cost (a run that saves less is
+// left out), at most config::QualityDef::kMaxLevels (the first ones and the cheapest).
+// Empty when no run was finite.
 std::vector<std::size_t> ladder_levels(const std::vector<SweepResult>& results, double budget_ms);
 
 // What a visitor loses at one level of the ladder, measured after the sweep.
@@ -104,8 +110,8 @@ struct LadderCosts {
 // measured on (`measured_on`: the cloth, the scene, the machine) and give, per level, its
 // cost per simulated second, its error against the reference and against level 0, and its
 // peak strain and torn links on the tearing scene; a level that tears more than level 0 is
-// marked, and a sentence under the levels says which do and what to do about it. Empty when
-// `levels` is.
+// marked, and a sentence under the levels says which do and what to do about it; the front
+// runs left out for saving too little are named. Empty when `levels` is.
 std::string ladder_fragment(const std::vector<SweepResult>& results, const std::vector<std::size_t>& levels,
                             const LadderCosts& costs, const std::string& measured_on);
 
