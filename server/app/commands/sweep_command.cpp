@@ -8,9 +8,10 @@
 // a recording (--session) replayed through ReplaySession exactly as `curtain replay`
 // does. Sleeping, auto-reset and threads are off in every run (sweep_run_config says why).
 //
-// Cost: the wall time of the substep loop alone, one thread, per simulated second; the
-// median of --repeats fresh runs, timed in rounds of one run of every setting. Scene set-up is outside the clock. With
-// --session the loop includes decoding the recording's datagrams, as live input handling would.
+// Cost: the CPU time of the substep loop alone, one thread, per simulated second; the
+// median of --repeats fresh runs, timed in rounds of one run of every setting. Scene
+// set-up is outside the clock. With --session the loop includes decoding the recording's
+// datagrams, as live input handling would.
 //
 // Accuracy: against a reference run of the same scene at h_ref = min(h)/4 (not below
 // 0.5 ms, never above min(h)) and K_ref = max(50, 4·max K) (at most 1000). Positions are

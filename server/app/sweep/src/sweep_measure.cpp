@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <stdexcept>
 
@@ -326,13 +327,22 @@ double asleep_fraction(SweepScene& scene, std::int64_t duration_ns) {
   return c.substeps > 0 ? static_cast<double>(c.sleeping_substeps) / static_cast<double>(c.substeps) : 0.0;
 }
 
+namespace {
+// This thread's CPU time, ns: what the stepping costs the core it runs on, without the
+// time the host gives to other processes meanwhile.
+double thread_cpu_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e9 + static_cast<double>(t.tv_nsec);
+}
+}  // namespace
+
 double time_stepping(SweepScene& scene, std::int64_t duration_ns) {
-  const auto start = std::chrono::steady_clock::now();
+  const double start = thread_cpu_ns();
   while (scene.sim().time_ns() < duration_ns) scene.substep();
-  const auto stop = std::chrono::steady_clock::now();
-  const double wall_ns = std::chrono::duration<double, std::nano>(stop - start).count();
+  const double cpu_ns = thread_cpu_ns() - start;
   const double simulated_s = static_cast<double>(scene.sim().time_ns()) * 1e-9;
-  return simulated_s > 0.0 ? wall_ns / simulated_s : 0.0;
+  return simulated_s > 0.0 ? cpu_ns / simulated_s : 0.0;
 }
 
 }  // namespace curtain::app

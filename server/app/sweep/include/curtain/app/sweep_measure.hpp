@@ -1,4 +1,4 @@
-// What `curtain sweep` measures for one run: its cost (wall time of the stepping alone)
+// What `curtain sweep` measures for one run: its cost (CPU time of the stepping alone)
 // and its accuracy against a reference run of the same scene (docs/architecture.md,
 // Measuring: bench and sweep).
 //
@@ -132,8 +132,9 @@ StageCosts time_stages(SweepScene& scene, std::int64_t duration_ns);
 // Steps `scene` to `duration_ns` and returns the fraction of its substeps the cloth slept.
 double asleep_fraction(SweepScene& scene, std::int64_t duration_ns);
 
-// Wall nanoseconds per simulated second of stepping `scene` to `duration_ns`: only the
-// substep loop is timed (the scene is built before the clock starts).
+// CPU nanoseconds of this thread per simulated second of stepping `scene` to `duration_ns`:
+// only the substep loop is timed (the scene is built before the clock starts), and on a
+// shared host the time other processes take the core does not count, as wall time would.
 double time_stepping(SweepScene& scene, std::int64_t duration_ns);
 
 }  // namespace curtain::app
