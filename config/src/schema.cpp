@@ -333,7 +333,8 @@ Key ladder_key() {
   k.kind = Kind::tuple_list;
   k.help =
       "the levels of sim.quality = \"adaptive\", from the most accurate to the cheapest, each on the cloth's Pareto "
-      "front (`curtain sweep --ladder F` writes them); level 0 is where it starts";
+      "front (`curtain sweep --ladder F` writes them); level 0 is where it starts. The default is the default "
+      "curtain's, from `bench/sweep_scenes.sh ladder` (docs/performance.md, What each level costs a visitor)";
   const sim::ValueRange h = sim::StepDef::timestep_ms_range, passes = sim::StepDef::iterations_range;
   k.fields = {TupleField{"h", Kind::number, "ms", h.min, h.max, {}},
               TupleField{"K", Kind::integer, "", passes.min, passes.max, {}},

@@ -122,12 +122,13 @@ struct QualityDef {
   Mode mode = Mode::fixed;
   // From the most accurate level to the cheapest, each on the Pareto front of the cloth
   // (`curtain sweep --ladder` writes one). Level 0 is where adaptive starts. The default is
-  // the default curtain's front on the development machine (docs/performance.md), whose
-  // first level is the fixed default, h = 15 ms, K = 3.
+  // the default curtain's front under the scripted hands from the fixed default (h = 15 ms,
+  // K = 3) down, as `bench/sweep_scenes.sh ladder` wrote it (docs/results/sweep-ladder.toml;
+  // what each level costs a visitor: docs/performance.md).
   std::vector<QualityLevel> ladder = {
-      {15'000'000, 3, sim::LinkSolve::exact},
-      {20'000'000, 2, sim::LinkSolve::exact},
-      {30'000'000, 1, sim::LinkSolve::exact},
+      {15'000'000, 3, sim::LinkSolve::exact}, {15'000'000, 2, sim::LinkSolve::exact},
+      {20'000'000, 2, sim::LinkSolve::exact}, {15'000'000, 1, sim::LinkSolve::exact},
+      {20'000'000, 1, sim::LinkSolve::exact}, {30'000'000, 1, sim::LinkSolve::exact},
   };
   static constexpr std::size_t kMaxLevels = 16;
   // The share of wall time the substeps may take, measured over a window: above it the
