@@ -10,8 +10,13 @@
 #                spacing 1.5) and the two scripted hands (--scene hands), both profiles,
 #                0.3 s horizons over every h in {2.5, 5, 10, 15, 20, 30} ms and K in
 #                {1, 2, 3, 5, 10}: CSV, plot and printed report (front, stage costs,
-#                recommendation) in docs/results/sweep-<scene>-<profile>.{csv,png,txt}.
-# Usage: bench/sweep_scenes.sh [settle|convergence|scenes|all]   (CURTAIN=path/to/curtain)
+#                recommendation) in docs/results/sweep-<scene>-<profile>.{csv,png,txt};
+#   ladder       the default sim.ladder: the default curtain under the scripted hands, 120 s
+#                on 0.5 s horizons (0.54 s: whole substeps of every h), from the fixed default
+#                (h = 15 ms, K = 3) down: h in {15, 20, 30} ms, K in {1, 2, 3}; the fragment
+#                (each level's cost, error against level 0, and tearing on --scene tear) in
+#                docs/results/sweep-ladder.toml, the sweep in docs/results/sweep-ladder.{csv,png,txt}.
+# Usage: bench/sweep_scenes.sh [settle|convergence|scenes|ladder|all]   (CURTAIN=path/to/curtain)
 set -eu
 cd "$(dirname "$0")/.."
 bin=${CURTAIN:-build/bin/curtain}
@@ -61,10 +66,21 @@ scenes() {
   scene hands --scene hands --seconds 9
 }
 
+# Level 0 must be the fixed default, so that adaptive on an idle machine runs as fixed: no
+# setting more accurate than it is swept, and none with a smaller h (which would keep less
+# catch-up a frame at the same sim.max_substeps).
+ladder() {
+  base=docs/results/sweep-ladder
+  "$bin" sweep --scene hands --seconds 120 --repeats 9 --timesteps-ms 15,20,30 --iterations 1,2,3 \
+    --csv "$base.csv" --plot "$base.png" --ladder "$base.toml" >"$base.txt"
+  echo "wrote $base.toml $base.csv $base.png $base.txt"
+}
+
 case $what in
   settle) settle ;;
   convergence) convergence ;;
   scenes) scenes ;;
-  all) settle; convergence; scenes ;;
-  *) echo "usage: $0 [settle|convergence|scenes|all]" >&2; exit 2 ;;
+  ladder) ladder ;;
+  all) settle; convergence; scenes; ladder ;;
+  *) echo "usage: $0 [settle|convergence|scenes|ladder|all]" >&2; exit 2 ;;
 esac
