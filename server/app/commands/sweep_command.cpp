@@ -458,11 +458,12 @@ TearOutcome tear_run(const config::Config& base, SweepSetting setting, const std
 
 // What each level costs a visitor: its error against level 0 on the sweep's scene and
 // horizons (level 0 recorded as the reference), and a whole run of the tearing scene.
+// nullopt with `error` when a scene cannot be made.
 std::optional<LadderCosts> measure_ladder(const SweepPlan& plan, const SceneFactory& scenes,
                                           const std::vector<SweepResult>& results,
-                                          const std::vector<std::size_t>& levels, util::Logger& log) {
+                                          const std::vector<std::size_t>& levels, util::Logger& log,
+                                          std::string& error) {
   util::Logger quiet(util::LogLevel::error);
-  std::string error;
   auto scene = [&](std::size_t level) { return scenes.make(results[levels[level]].setting, quiet, error); };
   std::unique_ptr<SweepScene> top = scene(0);
   if (!top) return std::nullopt;
@@ -506,9 +507,10 @@ bool write_ladder(const SweepPlan& plan, const SceneFactory& scenes, const std::
     log.error("curtain sweep: --ladder: no run stayed finite, so there is no front to make a ladder of");
     return false;
   }
-  const std::optional<LadderCosts> costs = measure_ladder(plan, scenes, results, levels, log);
+  std::string error;
+  const std::optional<LadderCosts> costs = measure_ladder(plan, scenes, results, levels, log, error);
   if (!costs) {
-    log.error("curtain sweep: --ladder: cannot make a scene to measure the levels on");
+    log.error("curtain sweep: --ladder: cannot make a scene to measure the levels on: " + error);
     return false;
   }
   const config::Config& base = plan.base;
@@ -516,7 +518,6 @@ bool write_ladder(const SweepPlan& plan, const SceneFactory& scenes, const std::
                                                     sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
                                   scenes.describe() + ", on " + machine(base) + " (" + load_average() + ")";
   const std::string text = ladder_fragment(results, levels, *costs, measured_on);
-  std::string error;
   if (!util::write_file(o.ladder_path, text, error)) {
     log.error("curtain sweep: " + error);
     return false;
