@@ -63,6 +63,9 @@ struct Golden {
   std::uint64_t seen;         // distinct sources
   std::uint64_t appearances;  // entries and re-entries
 };
+// Its name in ctest's (a parameter gtest cannot print shows as its bytes, pointers and all,
+// and the test's name would change with every build).
+void PrintTo(const Golden& g, std::ostream* os) { *os << g.name; }
 
 // Pinned with the default config. Physics, decoding or filtering changes move them;
 // that is what they are for.

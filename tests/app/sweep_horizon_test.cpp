@@ -5,6 +5,13 @@
 #include "curtain/app/sweep_measure.hpp"
 #include "curtain/app/sweep_scene.hpp"
 
+namespace curtain::sim {
+// The profile's name in ctest's (gtest would print the enum's bytes).
+static void PrintTo(InfluenceProfile p, std::ostream* os) {
+  *os << (p == InfluenceProfile::smooth ? "smooth" : "original");
+}
+}  // namespace curtain::sim
+
 namespace curtain::testing {
 namespace {
 

@@ -50,6 +50,8 @@ struct Unit {
   const char* file;
   bool user;
 };
+// Its file in ctest's name (not its bytes, which hold a pointer).
+void PrintTo(const Unit& u, std::ostream* os) { *os << u.file; }
 
 class Units : public ::testing::TestWithParam<Unit> {};
 
