@@ -14,3 +14,9 @@ curtain_warnings(curtain_udp_flood)
 # `curtain bench` schedule, for docs/performance.md's comparison with the original.
 add_executable(curtain_original_bench original_curtain.cpp)
 curtain_warnings(curtain_original_bench)
+
+# What one exact square root and one division per lane cost on this core (the floor under
+# the relaxation pass, docs/performance.md).
+add_executable(curtain_divider_bench divider_floor.cpp)
+target_link_libraries(curtain_divider_bench PRIVATE benchmark::benchmark)
+curtain_warnings(curtain_divider_bench)

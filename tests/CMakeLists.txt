@@ -30,14 +30,18 @@ foreach(module input pcap render gallery fuzz)
 endforeach()
 
 # GoogleTest's header is parsed once per test program instead of once per source file: a
-# precompiled header for every executable here that links GoogleTest (about a second of
-# compile time saved per test source).
+# precompiled header for every executable here that links GoogleTest and has three sources
+# or more (about a second of compile time saved per source; for one or two sources the
+# header's own compile costs as much).
 function(curtain_test_precompiled_headers dir)
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(target IN LISTS targets)
     get_target_property(type ${target} TYPE)
     get_target_property(libraries ${target} LINK_LIBRARIES)
-    if(type STREQUAL "EXECUTABLE" AND libraries MATCHES "GTest::")
+    get_target_property(sources ${target} SOURCES)
+    list(FILTER sources INCLUDE REGEX "\\.cpp$")
+    list(LENGTH sources source_count)
+    if(type STREQUAL "EXECUTABLE" AND libraries MATCHES "GTest::" AND source_count GREATER_EQUAL 3)
       target_precompile_headers(${target} PRIVATE <gtest/gtest.h>)
     endif()
   endforeach()

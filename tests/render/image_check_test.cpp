@@ -242,7 +242,9 @@ TEST(ImageCheck, AProgressiveDcScanNeedsNoAcTable) {
     const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
     const int components = jpeg[sos + 4];
     ASSERT_EQ(jpeg[sos + 5 + 2 * components], 0) << "the first scan starts at the DC coefficient";
-    if (progressive) ASSERT_EQ(jpeg[sos + 6 + 2 * components], 0) << "and ends there";
+    if (progressive) {
+      ASSERT_EQ(jpeg[sos + 6 + 2 * components], 0) << "and ends there";
+    }
     for (int i = 0; i < components; ++i) {
       jpeg[sos + 6 + 2 * i] = static_cast<std::uint8_t>((jpeg[sos + 6 + 2 * i] & 0xf0) | 3);  // AC table 3
     }
@@ -294,7 +296,7 @@ TEST(ImageCheck, AJpegFrameHasOneThreeOrFourComponents) {
   const std::uint8_t fourth[3] = {4, 0x11, 0};
   cmyk.insert(cmyk.begin() + static_cast<std::ptrdiff_t>(sof + 10 + 9), fourth, fourth + 3);
   EXPECT_EQ(header_of(cmyk).jpeg_components.size(), 4u);
-  for (const std::uint8_t n : {0, 2, 5}) {
+  for (const std::uint8_t n : {std::uint8_t{0}, std::uint8_t{2}, std::uint8_t{5}}) {
     Bytes odd = color;
     odd[sof + 9] = n;
     EXPECT_EQ(problem_of(odd), "corrupt: " + std::to_string(n) + " color components") << int{n};
