@@ -76,6 +76,18 @@ TEST(Faults, ALateNetworkIsWaitedForAndListenedOnOnceItsAddressAppears) {
   EXPECT_EQ(s["samples_applied"].number(), 5) << read_file(state);
 }
 
+// The whole records a recording holds so far (a file being written ends on a whole one at
+// each flush).
+int records_in(const std::string& pcap) {
+  pcap::PcapReader reader;
+  std::string error;
+  if (!reader.open(pcap, error)) return 0;
+  pcap::UdpDatagram d;
+  int n = 0;
+  while (reader.next(d)) ++n;
+  return n;
+}
+
 // Frozen for 2.5 s (SIGSTOP, as a paused VM or a stalled machine), then let go: the sim
 // does not try to catch the time up in a storm of substeps; the lost time is counted
 // once in dropped_time_s; sim time plus dropped time is still the wall time; and the
@@ -96,7 +108,11 @@ TEST(Faults, AFrozenProcessDropsTheLostTimeOnceAndItsRecordingStaysMonotonic) {
   std::this_thread::sleep_for(2500ms);
   ASSERT_EQ(::kill(c->pid(), SIGCONT), 0);
   for (int i = 10; i < 15; ++i) send(i);
-  std::this_thread::sleep_for(500ms);  // run on a while after the pause
+  // Run on a while after the pause, and until the recording holds every datagram (it is
+  // flushed every 0.5 s; a slower curtain, under TSan, takes longer to catch up).
+  std::this_thread::sleep_for(500ms);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(5.0 * slowdown());
+  while (records_in(pcap) < 16 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(100ms);
   const Json s = state_after_sigterm(*c, state);
   const double dropped = s["dropped_time_s"].number();
   EXPECT_GT(dropped, 2.0) << "the frozen time is dropped, not run";
