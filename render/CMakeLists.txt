@@ -41,6 +41,7 @@ if(CURTAIN_WITH_RENDER)
     src/framing.cpp          # the letterbox, shared by GL, CPU and mouse
     src/gl_api.cpp           # GL entry points
     src/input_overlay_draw.cpp  # the raw-input overlay and the calibration screen (ImGui)
+    src/key_trickle.cpp      # at most one press and one release of a key a frame, for ImGui 1.86
     src/link_segments.cpp    # ClothView → line segments (interpolated)
     src/output_raster.cpp    # the outputs' warped, blended pictures on the CPU
     src/output_renderer.cpp  # GL: each output's off-screen picture through its warp mesh and blend

@@ -11,6 +11,7 @@
 #include "curtain/render/cloth_images.hpp"
 #include "curtain/render/png_file.hpp"
 #include "gl_api.hpp"
+#include "key_trickle.hpp"
 #include "output_raster.hpp"
 #include "output_renderer.hpp"
 #include "outputs.hpp"
@@ -97,9 +98,13 @@ class SdlGlWindow final : public Window {
     panel_edits_.clear();
 
     bool quit = false;
-    SDL_Event event;
-    while (SDL_PollEvent(&event) != 0) {
-      overlays_->process_event(event);
+    polled_.clear();
+    SDL_Event next;
+    while (SDL_PollEvent(&next) != 0) polled_.push_back(next);
+    // ImGui gets at most one press and one release of a key a frame (key_trickle.hpp); the
+    // app's own keys and the mouse are read as they came.
+    for (const SDL_Event& event : key_trickle_.frame(polled_)) overlays_->process_event(event);
+    for (const SDL_Event& event : polled_) {
       if (outputs_ && !overlays_own(event) && outputs_->handle(event, platform_->px_per_point(), out)) continue;
       switch (event.type) {
         case SDL_QUIT:
@@ -397,6 +402,8 @@ class SdlGlWindow final : public Window {
   float world_w_, world_h_;
   MouseGesture mouse_;
   std::vector<WindowEvent> panel_edits_;
+  std::vector<SDL_Event> polled_;  // this frame's events, before key_trickle_
+  KeyTrickle key_trickle_;
   std::uint64_t gl_errors_ = 0;
   DebugLog debug_log_;
   bool debug_output_ = false;

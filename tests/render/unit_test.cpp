@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "framing.hpp"
+#include "key_trickle.hpp"
 #include "link_segments.hpp"
 #include "overlays.hpp"
 #include "platform.hpp"
@@ -241,6 +242,83 @@ TEST(LinkSegments, SkipsLinksToMissingParticles) {
   std::vector<float> out;
   build_link_segments(view, false, out);
   EXPECT_EQ(out.size(), 12u);
+}
+
+// ---- KeyTrickle: one press and one release of a key a frame (ImGui 1.86) ----------------
+
+SDL_Event key_event(Uint32 type, SDL_Scancode code) {
+  SDL_Event e{};
+  e.type = type;
+  e.key.keysym.scancode = code;
+  return e;
+}
+
+SDL_Event text_event(char c) {
+  SDL_Event e{};
+  e.type = SDL_TEXTINPUT;
+  e.text.text[0] = c;
+  return e;
+}
+
+std::string kinds(const std::vector<SDL_Event>& events) {
+  std::string s;
+  for (const SDL_Event& e : events) {
+    if (e.type == SDL_KEYDOWN) s += "d" + std::to_string(static_cast<int>(e.key.keysym.scancode)) + " ";
+    if (e.type == SDL_KEYUP) s += "u" + std::to_string(static_cast<int>(e.key.keysym.scancode)) + " ";
+    if (e.type == SDL_TEXTINPUT) s += std::string("t") + e.text.text[0] + " ";
+    if (e.type == SDL_MOUSEMOTION) s += "m ";
+  }
+  return s;
+}
+
+// Enter pressed and released between two frames (xdotool's `key Return`, or a person on a
+// slow frame): the press this frame, the release the next, so ImGui sees Enter held once.
+TEST(KeyTrickle, AReleaseInThePressesFrameWaitsForTheNext) {
+  KeyTrickle trickle;
+  const SDL_Scancode enter = SDL_SCANCODE_RETURN;
+  EXPECT_EQ(kinds(trickle.frame({key_event(SDL_KEYDOWN, enter), key_event(SDL_KEYUP, enter)})), "d40 ");
+  EXPECT_EQ(trickle.held(), 1u);
+  EXPECT_EQ(kinds(trickle.frame({})), "u40 ");
+  EXPECT_EQ(trickle.held(), 0u);
+}
+
+// "12" and Enter typed within one frame: one key's press and release a frame, in order,
+// with each character where it was typed; the mouse is not held back.
+TEST(KeyTrickle, KeysTypedWithinOneFrameComeOutInOrderOneTransitionAFrame) {
+  KeyTrickle trickle;
+  const SDL_Scancode one = SDL_SCANCODE_1, two = SDL_SCANCODE_2, enter = SDL_SCANCODE_RETURN;
+  SDL_Event motion{};
+  motion.type = SDL_MOUSEMOTION;
+  std::string all;
+  std::string first = kinds(trickle.frame({key_event(SDL_KEYDOWN, one), text_event('1'), key_event(SDL_KEYUP, one),
+                                           key_event(SDL_KEYDOWN, two), text_event('2'), key_event(SDL_KEYUP, two),
+                                           motion, key_event(SDL_KEYDOWN, enter), key_event(SDL_KEYUP, enter)}));
+  EXPECT_EQ(first, "d30 t1 m ");
+  all += first;
+  for (int frame = 0; frame < 5 && trickle.held() > 0; ++frame) all += kinds(trickle.frame({}));
+  EXPECT_EQ(all, "d30 t1 m u30 d31 t2 u31 d40 u40 ");
+  EXPECT_EQ(trickle.held(), 0u);
+}
+
+// A key held across frames, as a person holds it, passes as it came.
+TEST(KeyTrickle, APressAndAReleaseInDifferentFramesPassAtOnce) {
+  KeyTrickle trickle;
+  EXPECT_EQ(kinds(trickle.frame({key_event(SDL_KEYDOWN, SDL_SCANCODE_H)})), "d11 ");
+  EXPECT_EQ(kinds(trickle.frame({key_event(SDL_KEYUP, SDL_SCANCODE_H), key_event(SDL_KEYDOWN, SDL_SCANCODE_G)})),
+            "u11 d10 ");
+  EXPECT_EQ(trickle.held(), 0u);
+}
+
+// A flood of key events is let through whole rather than held frame after frame.
+TEST(KeyTrickle, MoreThanItHoldsPassesAtOnce) {
+  KeyTrickle trickle;
+  std::vector<SDL_Event> flood;
+  for (std::size_t i = 0; i < KeyTrickle::kMaxHeld; ++i) {
+    flood.push_back(key_event(SDL_KEYDOWN, SDL_SCANCODE_A));
+    flood.push_back(key_event(SDL_KEYUP, SDL_SCANCODE_A));
+  }
+  EXPECT_EQ(trickle.frame(flood).size(), flood.size());
+  EXPECT_EQ(trickle.held(), 0u);
 }
 
 }  // namespace
