@@ -5,6 +5,13 @@
 #include "curtain/app/sweep_measure.hpp"
 #include "curtain/app/sweep_scene.hpp"
 
+namespace curtain::sim {
+// The profile's name in ctest's (gtest would print the enum's bytes).
+static void PrintTo(InfluenceProfile p, std::ostream* os) {
+  *os << (p == InfluenceProfile::smooth ? "smooth" : "original");
+}
+}  // namespace curtain::sim
+
 namespace curtain::testing {
 namespace {
 
@@ -41,6 +48,27 @@ TEST_P(SweepHorizon, ASettingIdenticalToTheReferenceHasZeroErrorInEveryWindow) {
   EXPECT_EQ(same.rms_error, 0.0);
   EXPECT_EQ(same.worst_max_error, 0.0);
   EXPECT_TRUE(same.finite);
+}
+
+// The tearing scene as its design says (sweep_scene.hpp): the default curtain stretches but
+// holds at the reference's settings and tears at a large h with one pass; the peak strain
+// is over every substep, so it reaches the tear limit (tear.distance / spacing - 1) where
+// links broke.
+TEST(SweepTearingScene, HoldsAtTheReferenceAndTearsAtALargeStepWithOnePass) {
+  auto tearing = [](app::SweepSetting setting) {
+    const config::Config config = run_config(setting, sim::InfluenceProfile::original);
+    auto scene = app::make_scripted_scene(config, app::scripted_tearing_hands(config.sim, app::kScriptCycleNs));
+    return app::measure_tearing(*scene, app::kScriptCycleNs);
+  };
+  const app::TearOutcome reference = tearing({3'750'000, 50});
+  EXPECT_TRUE(reference.finite);
+  EXPECT_EQ(reference.links_torn, 0u);
+  EXPECT_GT(reference.max_strain, 0.1) << "the hands stretch it";
+  const app::TearOutcome coarse = tearing({30 * kMs, 1});
+  EXPECT_TRUE(coarse.finite);
+  EXPECT_GT(coarse.links_torn, 20u);
+  const config::Config defaults;
+  EXPECT_GE(coarse.max_strain, defaults.sim.tear.distance / defaults.sim.cloth.spacing - 1.0 - 1e-3);
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, SweepHorizon,

@@ -1,11 +1,13 @@
-// The window's pure parts, no display needed: framing, colours, TOML text, key mapping,
+// The window's pure parts, no display needed: framing, colors, TOML text, key mapping,
 // the mouse gesture, and the ClothView → segments step both renderers share.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "framing.hpp"
+#include "key_trickle.hpp"
 #include "link_segments.hpp"
 #include "overlays.hpp"
 #include "platform.hpp"
@@ -58,19 +60,30 @@ TEST(Letterbox, MinimisedWindowIsEmptyAndHarmless) {
   EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y));
 }
 
-TEST(Style, ParsesHexColoursAndKeepsDefaultsOnGarbage) {
-  Rgb c;
-  ASSERT_TRUE(parse_colour("#1a2B3c", c));
-  EXPECT_EQ(c, (Rgb{0x1a, 0x2b, 0x3c}));
-  EXPECT_FALSE(parse_colour("1a2b3c", c));
-  EXPECT_FALSE(parse_colour("#1a2b3", c));
-  EXPECT_FALSE(parse_colour("#1a2b3g", c));
+TEST(Style, ParsesHexColorsAndKeepsDefaultsOnGarbage) {
+  Rgb8 c;
+  ASSERT_TRUE(parse_color("#1a2B3c", c));
+  EXPECT_EQ(c, (Rgb8{0x1a, 0x2b, 0x3c}));
+  EXPECT_FALSE(parse_color("1a2b3c", c));
+  EXPECT_FALSE(parse_color("#1a2b3", c));
+  EXPECT_FALSE(parse_color("#1a2b3g", c));
   RenderDef def;
   def.background = "white";
   def.line_color = "#ff0000";
   const Style style = resolve_style(def);
-  EXPECT_EQ(style.background, (Rgb{255, 255, 255}));
-  EXPECT_EQ(style.line, (Rgb{255, 0, 0}));
+  EXPECT_EQ(style.background, (Color{1.0f, 1.0f, 1.0f}));
+  EXPECT_EQ(style.line, (Color{1.0f, 0.0f, 0.0f}));
+}
+
+// A config's bytes become a Color and come back as the same bytes, so drawing a "#rrggbb"
+// writes exactly those bytes; a color outside 0..1 (shading's sums) clamps.
+TEST(Style, EveryByteRoundTripsThroughAColor) {
+  for (int v = 0; v < 256; ++v) {
+    const auto byte = static_cast<std::uint8_t>(v);
+    const Rgb8 c{byte, static_cast<std::uint8_t>(255 - v), byte};
+    EXPECT_EQ(to_rgb8(to_color(c)), c) << v;
+  }
+  EXPECT_EQ(to_rgb8(Color{-0.5f, 1.5f, 0.5f}), (Rgb8{0, 255, 128}));
 }
 
 TEST(TomlText, FloatsAlwaysReadAsFloatsAndRoundTrip) {
@@ -229,6 +242,83 @@ TEST(LinkSegments, SkipsLinksToMissingParticles) {
   std::vector<float> out;
   build_link_segments(view, false, out);
   EXPECT_EQ(out.size(), 12u);
+}
+
+// ---- KeyTrickle: one press and one release of a key a frame (ImGui 1.86) ----------------
+
+SDL_Event key_event(Uint32 type, SDL_Scancode code) {
+  SDL_Event e{};
+  e.type = type;
+  e.key.keysym.scancode = code;
+  return e;
+}
+
+SDL_Event text_event(char c) {
+  SDL_Event e{};
+  e.type = SDL_TEXTINPUT;
+  e.text.text[0] = c;
+  return e;
+}
+
+std::string kinds(const std::vector<SDL_Event>& events) {
+  std::string s;
+  for (const SDL_Event& e : events) {
+    if (e.type == SDL_KEYDOWN) s += "d" + std::to_string(static_cast<int>(e.key.keysym.scancode)) + " ";
+    if (e.type == SDL_KEYUP) s += "u" + std::to_string(static_cast<int>(e.key.keysym.scancode)) + " ";
+    if (e.type == SDL_TEXTINPUT) s += std::string("t") + e.text.text[0] + " ";
+    if (e.type == SDL_MOUSEMOTION) s += "m ";
+  }
+  return s;
+}
+
+// Enter pressed and released between two frames (xdotool's `key Return`, or a person on a
+// slow frame): the press this frame, the release the next, so ImGui sees Enter held once.
+TEST(KeyTrickle, AReleaseInThePressesFrameWaitsForTheNext) {
+  KeyTrickle trickle;
+  const SDL_Scancode enter = SDL_SCANCODE_RETURN;
+  EXPECT_EQ(kinds(trickle.frame({key_event(SDL_KEYDOWN, enter), key_event(SDL_KEYUP, enter)})), "d40 ");
+  EXPECT_EQ(trickle.held(), 1u);
+  EXPECT_EQ(kinds(trickle.frame({})), "u40 ");
+  EXPECT_EQ(trickle.held(), 0u);
+}
+
+// "12" and Enter typed within one frame: one key's press and release a frame, in order,
+// with each character where it was typed; the mouse is not held back.
+TEST(KeyTrickle, KeysTypedWithinOneFrameComeOutInOrderOneTransitionAFrame) {
+  KeyTrickle trickle;
+  const SDL_Scancode one = SDL_SCANCODE_1, two = SDL_SCANCODE_2, enter = SDL_SCANCODE_RETURN;
+  SDL_Event motion{};
+  motion.type = SDL_MOUSEMOTION;
+  std::string all;
+  std::string first = kinds(trickle.frame({key_event(SDL_KEYDOWN, one), text_event('1'), key_event(SDL_KEYUP, one),
+                                           key_event(SDL_KEYDOWN, two), text_event('2'), key_event(SDL_KEYUP, two),
+                                           motion, key_event(SDL_KEYDOWN, enter), key_event(SDL_KEYUP, enter)}));
+  EXPECT_EQ(first, "d30 t1 m ");
+  all += first;
+  for (int frame = 0; frame < 5 && trickle.held() > 0; ++frame) all += kinds(trickle.frame({}));
+  EXPECT_EQ(all, "d30 t1 m u30 d31 t2 u31 d40 u40 ");
+  EXPECT_EQ(trickle.held(), 0u);
+}
+
+// A key held across frames, as a person holds it, passes as it came.
+TEST(KeyTrickle, APressAndAReleaseInDifferentFramesPassAtOnce) {
+  KeyTrickle trickle;
+  EXPECT_EQ(kinds(trickle.frame({key_event(SDL_KEYDOWN, SDL_SCANCODE_H)})), "d11 ");
+  EXPECT_EQ(kinds(trickle.frame({key_event(SDL_KEYUP, SDL_SCANCODE_H), key_event(SDL_KEYDOWN, SDL_SCANCODE_G)})),
+            "u11 d10 ");
+  EXPECT_EQ(trickle.held(), 0u);
+}
+
+// A flood of key events is let through whole rather than held frame after frame.
+TEST(KeyTrickle, MoreThanItHoldsPassesAtOnce) {
+  KeyTrickle trickle;
+  std::vector<SDL_Event> flood;
+  for (std::size_t i = 0; i < KeyTrickle::kMaxHeld; ++i) {
+    flood.push_back(key_event(SDL_KEYDOWN, SDL_SCANCODE_A));
+    flood.push_back(key_event(SDL_KEYUP, SDL_SCANCODE_A));
+  }
+  EXPECT_EQ(trickle.frame(flood).size(), flood.size());
+  EXPECT_EQ(trickle.held(), 0u);
 }
 
 }  // namespace

@@ -4,13 +4,14 @@
 //
 // For every (h, K) the same scene runs for --seconds of sim time: the config's cloth
 // falling from rest with no hands (--scene settle, the default), driven by the scripted
-// hands of sweep_scene.hpp (--scene hands), or by a recording (--session) replayed
-// through ReplaySession exactly as `curtain replay` does. Sleeping, auto-reset and threads
-// are off in every run (sweep_run_config says why).
+// hands of sweep_scene.hpp (--scene hands; --scene tear: hands that pull hard), or by
+// a recording (--session) replayed through ReplaySession exactly as `curtain replay`
+// does. Sleeping, auto-reset and threads are off in every run (sweep_run_config says why).
 //
-// Cost: the wall time of the substep loop alone, one thread, per simulated second; the
-// median of --repeats fresh runs. Scene set-up is outside the clock. With --session the
-// loop includes decoding the recording's datagrams, as live input handling would.
+// Cost: the CPU time of the substep loop alone, one thread, per simulated second; the
+// median of --repeats fresh runs, timed in rounds of one run of every setting. Scene
+// set-up is outside the clock. With --session the loop includes decoding the recording's
+// datagrams, as live input handling would.
 //
 // Accuracy: against a reference run of the same scene at h_ref = min(h)/4 (not below
 // 0.5 ms, never above min(h)) and K_ref = max(50, 4·max K) (at most 1000). Positions are
@@ -30,6 +31,7 @@
 #include <memory>
 #include <numeric>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "command_line.hpp"
@@ -38,6 +40,7 @@
 #include "curtain/app/sweep_report.hpp"
 #include "curtain/app/sweep_scene.hpp"
 #include "curtain/config/load.hpp"
+#include "curtain/sim/simd.hpp"
 #include "curtain/util/format.hpp"
 #include "curtain/util/safe_write.hpp"
 
@@ -69,7 +72,8 @@ std::string check_options(const SweepOptions& o) {
       !clash.empty()) {
     return clash;
   }
-  if (o.scene != "settle" && o.scene != "hands") return "--scene must be settle or hands, not \"" + o.scene + "\"";
+  if (o.scene != "settle" && o.scene != "hands" && o.scene != "tear")
+    return "--scene must be settle, hands or tear, not \"" + o.scene + "\"";
   if (!o.session.empty() && o.scene != "settle") return "--scene and --session exclude each other";
   if (o.timesteps_ms.empty()) return "--timesteps-ms needs at least one value";
   if (o.iterations.empty()) return "--iterations needs at least one value";
@@ -122,9 +126,9 @@ constexpr const char* kWholeRunsWithHands =
     "whole runs with hands part for good whatever the setting (which particles a hand catches depends on h, and the "
     "crumple it gathers is chaotic), so their error measures the parting, not h and K (docs/performance.md, Speed "
     "against accuracy with hands)";
-constexpr std::int64_t kHandsHorizonNs = 300'000'000;
+constexpr std::int64_t kHandsHorizonNs = 500'000'000;
 
-// The windows a scene with hands is compared over when --horizon is not given: 0.3 s, or
+// The windows a scene with hands is compared over when --horizon is not given: 0.5 s, or
 // the shortest whole number of every h's substeps (the reference's too) above it; 0 when
 // the h have no common multiple below 1000 s.
 std::int64_t default_hands_horizon_ns(const std::vector<SweepSetting>& settings, SweepSetting reference) {
@@ -214,6 +218,7 @@ class SceneFactory {
   SceneFactory(const config::Config& base, const SweepOptions& o, std::int64_t duration_ns)
       : base_(base), session_(o.session), scene_(o.scene) {
     if (session_.empty() && scene_ == "hands") hands_ = scripted_hands(base.sim, duration_ns);
+    if (session_.empty() && scene_ == "tear") hands_ = scripted_tearing_hands(base.sim, duration_ns);
   }
   // `log` is the user's logger for the first open (it reports the file once), and a quiet
   // one afterwards, so 36 runs do not repeat the same lines.
@@ -229,6 +234,8 @@ class SceneFactory {
   std::string describe() const {
     if (!session_.empty()) return "the recording " + session_;
     if (scene_ == "settle") return "no hands: the cloth falls from rest and settles (scene settle)";
+    if (scene_ == "tear")
+      return util::format_text("the scripted tearing hands (%zu samples; design: sweep_scene.hpp)", hands_.size());
     return util::format_text("the scripted hands (%zu samples; design: sweep_scene.hpp)", hands_.size());
   }
 
@@ -295,7 +302,7 @@ std::optional<int> plan_sweep(const SweepOptions& o, util::Logger& log, SweepPla
   }
   plan.settings = sweep_settings(o);
   plan.reference = reference_setting(plan.settings);
-  plan.hands = !o.session.empty() || o.scene == "hands";
+  plan.hands = !o.session.empty() || o.scene != "settle";
   plan.duration_ns = std::llround(o.seconds * 1e9);
   const std::optional<std::int64_t> horizon =
       choose_horizon(o, plan.hands, plan.settings, plan.reference, plan.duration_ns, log);
@@ -360,11 +367,10 @@ std::optional<int> run_reference(const SweepPlan& plan, const SceneFactory& scen
   return std::nullopt;
 }
 
-// One setting: its accuracy against the reference, its stages, how much it sleeps, and its
-// cost (the median of --repeats runs timed on their own, so no sampling lands inside the
-// clock). False with `error` when a scene cannot be made.
-bool measure_setting(const SweepPlan& plan, const SceneFactory& scenes, const Reference& ref, const SweepOptions& o,
-                     SweepResult& r, std::string& error) {
+// One setting: its accuracy against the reference, its stages and how much it sleeps (its
+// cost is timed_costs'). False with `error` when a scene cannot be made.
+bool measure_setting(const SweepPlan& plan, const SceneFactory& scenes, const Reference& ref, SweepResult& r,
+                     std::string& error) {
   util::Logger quiet(util::LogLevel::error);
   auto scene = [&](bool sleeping = false) { return scenes.make(r.setting, quiet, error, sleeping); };
   std::unique_ptr<SweepScene> measured = scene();
@@ -384,13 +390,27 @@ bool measure_setting(const SweepPlan& plan, const SceneFactory& scenes, const Re
     if (!sleeping) return false;
     r.stages.asleep_fraction = asleep_fraction(*sleeping, plan.duration_ns);
   }
-  std::vector<double> costs;
-  for (int repeat = 0; repeat < o.repeats; ++repeat) {
-    std::unique_ptr<SweepScene> timed = scene();
-    if (!timed) return false;
-    costs.push_back(time_stepping(*timed, plan.duration_ns));
+  return true;
+}
+
+// Every setting's cost: the median of --repeats runs timed on their own (so no sampling
+// lands inside the clock), in rounds of one run of each setting, so a burst of load from
+// the rest of the machine falls on several settings' runs instead of on all of one's and
+// cannot reorder two settings of nearly the same cost. False with `error` when a scene
+// cannot be made.
+bool time_costs(const SweepPlan& plan, const SceneFactory& scenes, const SweepOptions& o,
+                std::vector<SweepResult>& results, util::Logger& log, std::string& error) {
+  util::Logger quiet(util::LogLevel::error);
+  std::vector<std::vector<double>> costs(results.size());
+  for (int round = 0; round < o.repeats; ++round) {
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      std::unique_ptr<SweepScene> timed = scenes.make(results[i].setting, quiet, error);
+      if (!timed) return false;
+      costs[i].push_back(time_stepping(*timed, plan.duration_ns));
+    }
+    log.info(util::format_text("sweep: timing round %d of %d done", round + 1, o.repeats));
   }
-  r.cost_ns_per_sim_s = median(costs);
+  for (std::size_t i = 0; i < results.size(); ++i) results[i].cost_ns_per_sim_s = median(costs[i]);
   return true;
 }
 
@@ -415,19 +435,89 @@ std::string cpu_name() {
   return "an unnamed CPU";
 }
 
-// --ladder: the front as sim.ladder, with what it was measured on.
+// The load average over the last minute (/proc/loadavg): costs measured on a shared machine
+// are only as good as its load lets them be.
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one_minute;
+  return in >> one_minute ? "load average " + one_minute + " as it ended" : "load average unknown";
+}
+
+// "Intel(R) Xeon(R) Processor, 2 hardware threads, kernels avx512": what the costs hold on.
+std::string machine(const config::Config& base) {
+  const sim::SimdTarget simd = sim::resolve_simd_target(base.sim.step.simd);
+  return cpu_name() + util::format_text(", %u hardware threads, kernels ", std::thread::hardware_concurrency()) +
+         std::string(sim::simd_target_name(simd));
+}
+
+// A whole run of the tearing scene at `setting` on the config's cloth.
+TearOutcome tear_run(const config::Config& base, SweepSetting setting, const std::vector<sim::PointerSample>& hands) {
+  std::unique_ptr<SweepScene> scene = make_scripted_scene(sweep_run_config(base, setting), hands);
+  return measure_tearing(*scene, kScriptCycleNs);
+}
+
+// What each level costs a visitor: its error against level 0 on the sweep's scene and
+// horizons (level 0 recorded as the reference), and a whole run of the tearing scene.
+// nullopt with `error` when a scene cannot be made.
+std::optional<LadderCosts> measure_ladder(const SweepPlan& plan, const SceneFactory& scenes,
+                                          const std::vector<SweepResult>& results,
+                                          const std::vector<std::size_t>& levels, util::Logger& log,
+                                          std::string& error) {
+  util::Logger quiet(util::LogLevel::error);
+  auto scene = [&](std::size_t level) { return scenes.make(results[levels[level]].setting, quiet, error); };
+  std::unique_ptr<SweepScene> top = scene(0);
+  if (!top) return std::nullopt;
+  RunAccuracy self;
+  WindowReference windows;
+  ReferenceTrajectory trajectory;
+  if (plan.horizon_ns > 0) {
+    windows = record_window_reference(*top, plan.horizon_ns, plan.duration_ns, self);
+  } else {
+    trajectory = record_reference(*top, plan.times, plan.duration_ns, self);
+  }
+  const std::vector<sim::PointerSample> hands = scripted_tearing_hands(plan.base.sim, kScriptCycleNs);
+  LadderCosts costs;
+  costs.tearing_scene = util::format_text("--scene tear, %g s, whole runs", static_cast<double>(kScriptCycleNs) * 1e-9);
+  costs.reference = plan.reference;
+  costs.reference_tearing = tear_run(plan.base, plan.reference, hands);
+  for (std::size_t n = 0; n < levels.size(); ++n) {
+    LevelCost cost;
+    if (n > 0) {
+      std::unique_ptr<SweepScene> run = scene(n);
+      if (!run) return std::nullopt;
+      cost.against_level0 = plan.horizon_ns > 0 ? measure_windows(*run, windows, plan.duration_ns)
+                                                : measure_against(*run, trajectory, plan.times, plan.duration_ns);
+    }
+    cost.tearing = tear_run(plan.base, results[levels[n]].setting, hands);
+    log.info(
+        util::format_text("sweep: ladder level %zu, %s: rms error %.4g px against level 0; tearing scene: max "
+                          "strain %.3g, %llu links torn",
+                          n, setting_label(results[levels[n]].setting).c_str(), cost.against_level0.rms_error,
+                          cost.tearing.max_strain, static_cast<unsigned long long>(cost.tearing.links_torn)));
+    costs.levels.push_back(cost);
+  }
+  return costs;
+}
+
+// --ladder: the front as sim.ladder, with what it was measured on and what each level costs.
 bool write_ladder(const SweepPlan& plan, const SceneFactory& scenes, const std::vector<SweepResult>& results,
                   const SweepOptions& o, util::Logger& log) {
-  const config::Config& base = plan.base;
-  const std::string measured_on = util::format_text("%dx%d cloth, %g s of ", base.sim.cloth.columns,
-                                                    sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
-                                  scenes.describe() + ", on " + cpu_name();
-  const std::string text = ladder_fragment(results, o.budget_ms, measured_on);
-  std::string error;
-  if (text.empty()) {
+  const std::vector<std::size_t> levels = ladder_levels(results, o.budget_ms);
+  if (levels.empty()) {
     log.error("curtain sweep: --ladder: no run stayed finite, so there is no front to make a ladder of");
     return false;
   }
+  std::string error;
+  const std::optional<LadderCosts> costs = measure_ladder(plan, scenes, results, levels, log, error);
+  if (!costs) {
+    log.error("curtain sweep: --ladder: cannot make a scene to measure the levels on: " + error);
+    return false;
+  }
+  const config::Config& base = plan.base;
+  const std::string measured_on = util::format_text("%dx%d cloth, %g s of ", base.sim.cloth.columns,
+                                                    sim::cloth_rows(base.sim.cloth, base.sim.world), o.seconds) +
+                                  scenes.describe() + ", on " + machine(base) + " (" + load_average() + ")";
+  const std::string text = ladder_fragment(results, levels, *costs, measured_on);
   if (!util::write_file(o.ladder_path, text, error)) {
     log.error("curtain sweep: " + error);
     return false;
@@ -451,7 +541,7 @@ int report_sweep(const SweepPlan& plan, const SceneFactory& scenes, const std::v
   const std::string advice = plan.hands && plan.horizon_ns == 0
                                  ? "recommendation: none. These are whole runs with hands, and " +
                                        std::string(kWholeRunsWithHands) +
-                                       ": leave --horizon out (0.3 s windows) or give one for a recommendation\n"
+                                       ": leave --horizon out (0.5 s windows) or give one for a recommendation\n"
                                  : recommendation(results, o.error_budget_px, o.budget_ms,
                                                   CatchUp{base.sim.step.max_substeps, base.sim.step.timestep_ns});
   std::printf("curtain sweep: %g s of sim time, %s\n%s\n\n%s\n%s\n%s", o.seconds, scenes.describe().c_str(),
@@ -498,13 +588,17 @@ int sweep(const SweepOptions& o, util::Logger& log) {
     SweepResult r;
     r.setting = plan.settings[i];
     std::string error;
-    if (!measure_setting(plan, scenes, ref, o, r, error)) {
+    if (!measure_setting(plan, scenes, ref, r, error)) {
       log.error("curtain sweep: " + error);
       return kExitRuntime;
     }
     results.push_back(r);
-    log_result(r, i, plan.settings.size(), log);
   }
+  if (std::string error; !time_costs(plan, scenes, o, results, log, error)) {
+    log.error("curtain sweep: " + error);
+    return kExitRuntime;
+  }
+  for (std::size_t i = 0; i < results.size(); ++i) log_result(results[i], i, results.size(), log);
   return report_sweep(plan, scenes, results, o, start, log);
 }
 
@@ -525,7 +619,8 @@ Command add_sweep_command(CLI::App& cli) {
   CLI::App* cmd = cli.add_subcommand("sweep", "measure the speed/accuracy trade over timesteps and iterations");
   add_config_options(*cmd, o->config_path, o->sets);
   cmd->add_option("--session", o->session, "replay this recording as the input of every run")->type_name("F.pcap");
-  cmd->add_option("--scene", o->scene, "built-in scene without --session: settle (no hands) or hands")
+  cmd->add_option("--scene", o->scene,
+                  "built-in scene without --session: settle (no hands), hands, or tear (hands that pull hard)")
       ->type_name("NAME");
   cmd->add_option("--timesteps-ms", o->timesteps_ms, "timesteps h to try, ms")->delimiter(',')->type_name("LIST");
   cmd->add_option("--iterations", o->iterations, "iteration counts K to try")->delimiter(',')->type_name("LIST");
@@ -542,7 +637,8 @@ Command add_sweep_command(CLI::App& cli) {
   cmd->add_option("--repeats", o->repeats, "timing repeats per run")->check(CLI::Range(1, 100));
   cmd->add_option("--horizon", o->horizon_s,
                   "restart every run from the reference every S s, compare at each window's end; 0: whole runs "
-                  "(default: 0.3 s with hands, whole runs without)")
+                  "(default: 0.5 s with hands, or the shortest whole number of every h's substeps above it; whole runs "
+                  "without)")
       ->check(seconds(false))
       ->type_name("S");
   cmd->add_option("--grid", *grid, "particles, WxH (as --set cloth.columns=W --set cloth.rows=H)")->type_name("WxH");
