@@ -1,20 +1,22 @@
 # Per-target settings. Nothing here touches global flags: every target opts in.
 
 # Warnings (and, in the sanitizer presets, ASan + UBSan or TSan) for all of our own code.
+# The sanitizer builds keep line tables only (-g1): a report names every frame's file and
+# line, and the build spends no time on the rest of the debug information.
 function(curtain_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
   if(CURTAIN_FUZZ)
     # ASan + UBSan, and libFuzzer's coverage in every library; only the fuzz executables
     # link its main, and the tests built beside them run as ordinary sanitized programs.
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                           -fno-omit-frame-pointer -g)
+                           -fno-omit-frame-pointer -g1)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   elseif(CURTAIN_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
   if(CURTAIN_TSAN)
-    target_compile_options(${target} PRIVATE -fsanitize=thread -g -fno-omit-frame-pointer)
+    target_compile_options(${target} PRIVATE -fsanitize=thread -g1 -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=thread)
   endif()
 endfunction()
