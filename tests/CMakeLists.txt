@@ -29,28 +29,38 @@ foreach(module input pcap render gallery fuzz)
   endif()
 endforeach()
 
-# GoogleTest's header is parsed once per test program instead of once per source file: a
-# precompiled header for every executable here that links GoogleTest and has three sources
-# or more (about a second of compile time saved per source; for one or two sources the
-# header's own compile costs as much).
-function(curtain_test_precompiled_headers dir)
+# How every test program here is compiled (each executable that links GoogleTest; a
+# benchmark, one that also links Google Benchmark, keeps its build type's flags):
+# - At -O1. A test's own code is the checking around calls into the libraries, which keep
+#   their build type's flags (-O3 in Release); -O1 compiles it in a little over half the
+#   time of -O3 (tests/pcap/pcap_test.cpp: 7.9 s against 14.1 s). Floating point is the
+#   same at every level: there is no -ffast-math, and no FMA to contract into (x86-64's
+#   baseline has none, and the sim's numerics rule turns contraction off where it does).
+# - GoogleTest's header parsed once per program of three sources or more (a precompiled
+#   header; about a second saved per source, and for one or two sources the header's own
+#   compile costs as much).
+function(curtain_test_programs dir)
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(target IN LISTS targets)
     get_target_property(type ${target} TYPE)
     get_target_property(libraries ${target} LINK_LIBRARIES)
+    if(NOT type STREQUAL "EXECUTABLE" OR NOT libraries MATCHES "GTest::" OR libraries MATCHES "benchmark::")
+      continue()
+    endif()
+    target_compile_options(${target} PRIVATE -O1)
     get_target_property(sources ${target} SOURCES)
     list(FILTER sources INCLUDE REGEX "\\.cpp$")
     list(LENGTH sources source_count)
-    if(type STREQUAL "EXECUTABLE" AND libraries MATCHES "GTest::" AND source_count GREATER_EQUAL 3)
+    if(source_count GREATER_EQUAL 3)
       target_precompile_headers(${target} PRIVATE <gtest/gtest.h>)
     endif()
   endforeach()
   get_property(subdirectories DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
   foreach(subdirectory IN LISTS subdirectories)
-    curtain_test_precompiled_headers(${subdirectory})
+    curtain_test_programs(${subdirectory})
   endforeach()
 endfunction()
-curtain_test_precompiled_headers(${CMAKE_CURRENT_SOURCE_DIR})
+curtain_test_programs(${CMAKE_CURRENT_SOURCE_DIR})
 
 # The repository explains itself: no file but CHANGELOG.md cites a tracker's issue number,
 # none refers to a folder beside the repository, and every relative Markdown link and
