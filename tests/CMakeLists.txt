@@ -29,9 +29,10 @@ foreach(module input pcap render gallery fuzz)
   endif()
 endforeach()
 
-# How every test program here is compiled (each executable that links GoogleTest; a
-# benchmark, one that also links Google Benchmark, keeps its build type's flags):
-# - At -O1. A test's own code is the checking around calls into the libraries, which keep
+# How the test code here is compiled: every test program (an executable that links
+# GoogleTest) and every helper library; a benchmark (what links Google Benchmark) and a
+# fuzzer's main keep their build type's flags.
+# - At -O1. Test code is the checking around calls into the product's libraries, which keep
 #   their build type's flags (-O3 in Release); -O1 compiles it in a little over half the
 #   time of -O3 (tests/pcap/pcap_test.cpp: 7.9 s against 14.1 s). Floating point is the
 #   same at every level: there is no -ffast-math, and no FMA to contract into (x86-64's
@@ -44,10 +45,17 @@ function(curtain_test_programs dir)
   foreach(target IN LISTS targets)
     get_target_property(type ${target} TYPE)
     get_target_property(libraries ${target} LINK_LIBRARIES)
-    if(NOT type STREQUAL "EXECUTABLE" OR NOT libraries MATCHES "GTest::" OR libraries MATCHES "benchmark::")
+    set(program OFF)
+    if(type STREQUAL "EXECUTABLE" AND libraries MATCHES "GTest::")
+      set(program ON)
+    endif()
+    if(libraries MATCHES "benchmark::" OR NOT (program OR type MATCHES "^(STATIC|OBJECT)_LIBRARY$"))
       continue()
     endif()
     target_compile_options(${target} PRIVATE -O1)
+    if(NOT program)
+      continue()
+    endif()
     get_target_property(sources ${target} SOURCES)
     list(FILTER sources INCLUDE REGEX "\\.cpp$")
     list(LENGTH sources source_count)

@@ -24,6 +24,15 @@ if(NOT TARGET curtain_render)
   return()
 endif()
 
+# What the GL tests and the render benchmarks share: scenes, golden paths, PNG reading.
+add_library(curtain_render_test_support STATIC render_test_support.cpp)
+target_link_libraries(curtain_render_test_support PUBLIC curtain_test_root curtain_render_internals
+  curtain_render curtain_sim SDL2::SDL2 PRIVATE GTest::gtest PkgConfig::STB)
+target_compile_definitions(curtain_render_test_support PRIVATE
+  CURTAIN_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  CURTAIN_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+curtain_warnings(curtain_render_test_support)
+
 add_executable(curtain_render_tests
   fullscreen_test.cpp     # fullscreen fills the display, render.display checked, hidden = no drawing
   golden_test.cpp         # the GL picture vs a committed PNG, and its statistics
@@ -32,12 +41,11 @@ add_executable(curtain_render_tests
   no_display_test.cpp     # refusing cleanly
   overlay_test.cpp        # HUD, panel, markers, colors in a debug context
   panel_test.cpp          # slider clicks → set_value; the panel keeps its clicks
-  render_test_support.cpp
   style_test.cpp          # render.style: mesh, CPU and GL pictures, tears, folds, bad images
   unit_test.cpp           # framing, keys, mouse gesture, segments: no display
 )
-target_link_libraries(curtain_render_tests PRIVATE curtain_test_root curtain_render_internals
-  curtain_render curtain_sim curtain_config SDL2::SDL2 PkgConfig::STB GTest::gtest_main)
+target_link_libraries(curtain_render_tests PRIVATE curtain_render_test_support curtain_config SDL2::SDL2
+  PkgConfig::STB GTest::gtest_main)
 target_compile_definitions(curtain_render_tests PRIVATE
   CURTAIN_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   CURTAIN_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
@@ -72,18 +80,18 @@ set_tests_properties(render.offscreen_egl PROPERTIES TIMEOUT 180
 
 # Frame times (never asserted): see the comment at the top of render_bench.cpp.
 if(CURTAIN_BUILD_BENCH AND TARGET benchmark::benchmark)
-  add_executable(curtain_render_bench render_bench.cpp render_test_support.cpp)
-  target_link_libraries(curtain_render_bench PRIVATE curtain_test_root curtain_render_internals
-    curtain_render curtain_sim SDL2::SDL2 PkgConfig::STB GTest::gtest benchmark::benchmark)
+  add_executable(curtain_render_bench render_bench.cpp)
+  target_link_libraries(curtain_render_bench PRIVATE curtain_render_test_support
+    SDL2::SDL2 PkgConfig::STB GTest::gtest benchmark::benchmark)
   target_compile_definitions(curtain_render_bench PRIVATE
     CURTAIN_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     CURTAIN_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
     CURTAIN_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
   curtain_warnings(curtain_render_bench)
   # What the outputs' warp and blend cost (bench/warp.sh).
-  add_executable(curtain_warp_bench warp_bench.cpp render_test_support.cpp)
-  target_link_libraries(curtain_warp_bench PRIVATE curtain_test_root curtain_render_internals
-    curtain_render curtain_sim SDL2::SDL2 PkgConfig::STB GTest::gtest benchmark::benchmark)
+  add_executable(curtain_warp_bench warp_bench.cpp)
+  target_link_libraries(curtain_warp_bench PRIVATE curtain_render_test_support
+    SDL2::SDL2 PkgConfig::STB GTest::gtest benchmark::benchmark)
   target_compile_definitions(curtain_warp_bench PRIVATE
     CURTAIN_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     CURTAIN_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
