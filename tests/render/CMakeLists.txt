@@ -34,7 +34,7 @@ add_executable(curtain_render_tests
   panel_test.cpp          # slider clicks → set_value; the panel keeps its clicks
   render_test_support.cpp
   style_test.cpp          # render.style: mesh, CPU and GL pictures, tears, folds, bad images
-  unit_test.cpp           # framing, keys, mouse gesture, segments: no display
+  unit_test.cpp           # framing, keys, mouse gesture, segments, outputs' mouse and backdrop: no display
 )
 target_link_libraries(curtain_render_tests PRIVATE curtain_test_root curtain_render_internals
   curtain_render curtain_sim curtain_config SDL2::SDL2 PkgConfig::STB GTest::gtest_main)

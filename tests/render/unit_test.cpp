@@ -1,5 +1,6 @@
 // The window's pure parts, no display needed: framing, colors, TOML text, key mapping,
-// the mouse gesture, and the ClothView → segments step both renderers share.
+// the mouse gesture, the ClothView → segments step both renderers share, the mouse through
+// an output's warp, and an output's part of the backdrop.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,8 @@
 #include "framing.hpp"
 #include "key_trickle.hpp"
 #include "link_segments.hpp"
+#include "output_raster.hpp"
+#include "outputs.hpp"
 #include "overlays.hpp"
 #include "platform.hpp"
 #include "style.hpp"
@@ -235,6 +238,24 @@ TEST(LinkSegments, InterpolatesOnlyWhenAskedAndFilled) {
   EXPECT_FLOAT_EQ(out[0], 2.0f);
 }
 
+// A frame is never drawn past the newest substep nor before the previous one: a view's
+// alpha outside 0..1 (the runtime's own, leftover / h, is inside; another caller's may not
+// be) is clamped, as the shaded mesh clamps it, so lines and triangles stay together.
+TEST(LinkSegments, AnAlphaOutsideZeroToOneDrawsTheNearestSubstep) {
+  sim::ClothView view = two_by_two();
+  view.previous = {0, 0, 5, 0, 0, 5, 5, 5};
+  view.positions = {2, 2, 7, 2, 2, 7, 7, 7};
+  std::vector<float> out;
+  view.alpha = 1.5f;
+  build_link_segments(view, true, out);
+  EXPECT_FLOAT_EQ(out[0], 2.0f) << "the newest positions, not extrapolated to 3";
+  EXPECT_FLOAT_EQ(out[3], 2.0f);
+  view.alpha = -0.5f;
+  build_link_segments(view, true, out);
+  EXPECT_FLOAT_EQ(out[0], 0.0f) << "the previous positions";
+  EXPECT_FLOAT_EQ(out[2], 5.0f);
+}
+
 TEST(LinkSegments, SkipsLinksToMissingParticles) {
   sim::ClothView view = two_by_two();
   view.links.push_back(3);
@@ -242,6 +263,64 @@ TEST(LinkSegments, SkipsLinksToMissingParticles) {
   std::vector<float> out;
   build_link_segments(view, false, out);
   EXPECT_EQ(out.size(), 12u);
+}
+
+// ---- Outputs: the mouse through the warp, the backdrop under the world rectangle ----------
+
+OutputDef output_showing(std::vector<double> world_rect) {
+  OutputDef def;
+  def.size = {400, 300};
+  def.world_rect = std::move(world_rect);
+  return def;
+}
+
+// Two projectors side by side, each showing its half of an 800 x 300 world: a window point
+// maps back to the world point its output draws there, as world_to_window puts it.
+TEST(OutputsMouse, AWindowPointMapsToTheWorldPointItsOutputDrawsThere) {
+  const Outputs outputs({output_showing({0, 0, 400, 300}), output_showing({400, 0, 400, 300})},
+                        {SDL_Rect{0, 0, 400, 300}, SDL_Rect{400, 0, 400, 300}}, 800.0f, 300.0f);
+  const std::optional<Point2> left = outputs.window_to_world(Point2{100.0, 75.0}, 1.0);
+  ASSERT_TRUE(left.has_value());
+  EXPECT_NEAR(left->x, 100.0, 1e-6);
+  EXPECT_NEAR(left->y, 75.0, 1e-6);
+  const std::optional<Point2> right = outputs.window_to_world(Point2{500.0, 225.0}, 1.0);
+  ASSERT_TRUE(right.has_value());
+  EXPECT_NEAR(right->x, 500.0, 1e-6);
+  EXPECT_NEAR(right->y, 225.0, 1e-6);
+  // At 2 framebuffer px a point, and back through world_to_window.
+  const Point2 world{650.0, 120.0};
+  const std::optional<Point2> px = outputs.world_to_window(1, world, 2.0);
+  ASSERT_TRUE(px.has_value());
+  EXPECT_NEAR(px->x, 1300.0, 1e-6);
+  const std::optional<Point2> back = outputs.window_to_world(*px, 2.0);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_NEAR(back->x, world.x, 1e-6);
+  EXPECT_NEAR(back->y, world.y, 1e-6);
+}
+
+// An output showing a part of the world shows the same part of the backdrop, resampled as
+// GL samples its texture: here the lower half of a 4 x 8 backdrop stretched over a
+// 100 x 100 world, so each output pixel lands on one backdrop texel's centre.
+TEST(OutputsBackdrop, AnOutputShowsThePartOfTheBackdropUnderItsWorldRectangle) {
+  RgbImage backdrop;
+  backdrop.width = 4;
+  backdrop.height = 8;
+  for (int y = 0; y < backdrop.height; ++y) {
+    for (int x = 0; x < backdrop.width; ++x) {
+      backdrop.pixels.insert(backdrop.pixels.end(),
+                             {static_cast<std::uint8_t>(30 * x), static_cast<std::uint8_t>(30 * y), 7});
+    }
+  }
+  const RgbImage lower = crop_backdrop(backdrop, Rect2{0.0, 50.0, 100.0, 50.0}, 100.0, 100.0, 4, 4);
+  ASSERT_EQ(lower.width, 4);
+  ASSERT_EQ(lower.height, 4);
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 4; ++x) {
+      const std::uint8_t* p = &lower.pixels[static_cast<std::size_t>(y * 4 + x) * 3];
+      EXPECT_EQ((std::vector<int>{p[0], p[1], p[2]}), (std::vector<int>{30 * x, 30 * (y + 4), 7}))
+          << "output pixel " << x << ", " << y;
+    }
+  }
 }
 
 // ---- KeyTrickle: one press and one release of a key a frame (ImGui 1.86) ----------------
