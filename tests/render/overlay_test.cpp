@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <numbers>
 
 #include "style.hpp"
 #include "tests/render/render_test_support.hpp"
@@ -184,6 +186,44 @@ TEST(Overlays, MarkerRingShowsTheRadiusInTheActionsColor) {
   ASSERT_TRUE(bare.has_value());
   EXPECT_EQ(count_dark(*bare), 0u);
   EXPECT_EQ(pixel(*bare, 230, 240)[1], 255);
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
+// With a [[render.output]] table the markers are drawn into the output's picture (so the
+// warp carries them): each still a ring of its radius around the pointer, empty inside.
+TEST(Overlays, AMarkerInAnOutputIsARingAroundItsPointer) {
+  RenderDef def = test_render_def();
+  OutputDef output;
+  output.display_rect = {0, 0, 640, 480};
+  output.size = {640, 480};
+  def.outputs = {output};
+  auto window = open_window(def, 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view;
+  view.world_width = 640.0f;
+  view.world_height = 480.0f;
+  view.influence_radius = 60.0f;
+  view.pointers = {sim::PointerMarker{0, 320.0f, 240.0f, sim::PointerAction::influence}};
+  const auto image = draw_and_capture(*window, view, "output_marker");
+  ASSERT_TRUE(image.has_value());
+  ASSERT_EQ(image->width, 640);
+  const auto bluish = [](const std::uint8_t* p) { return p[2] > 150 && p[0] < 150; };
+  // On the ring, every 30 degrees (a pixel of it within 1 px of where it passes).
+  for (int degrees = 0; degrees < 360; degrees += 30) {
+    const double a = degrees * std::numbers::pi / 180.0;
+    const int x = static_cast<int>(std::lround(320 + 60 * std::cos(a)));
+    const int y = static_cast<int>(std::lround(240 + 60 * std::sin(a)));
+    bool found = false;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) found = found || bluish(pixel(*image, x + dx, y + dy));
+    EXPECT_TRUE(found) << "no ring at " << degrees << " degrees (" << x << ", " << y << ")";
+  }
+  // Inside it: background, nothing crossing.
+  std::size_t inside = 0;
+  for (int y = 190; y <= 290; ++y)
+    for (int x = 270; x <= 370; ++x)
+      if (std::hypot(x - 320, y - 240) < 50 && bluish(pixel(*image, x, y))) ++inside;
+  EXPECT_EQ(inside, 0u) << "marker-colored pixels inside the ring";
   EXPECT_EQ(window->gl_errors(), 0u);
 }
 
