@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "curtain/render/image_file.hpp"
+#include "tests/render/stb_peak.hpp"
 #include "tests/support/image_files.hpp"
 #include "tests/support/process.hpp"
 
@@ -335,6 +336,43 @@ TEST(ImageCheck, TheBudgetFitsJpegsAndEightBitPngsButNotSixteenBitNoise) {
   // What the model says stb_image takes is what it was measured to take, or more.
   EXPECT_GE(decode_bytes_needed(header_of(jpeg_header(2048, 2048, true)), 0), 12 * 2048ull * 2048);
   EXPECT_GE(decode_bytes_needed(header_of(jpeg_header(2048, 2048, false)), 0), 6 * 2048ull * 2048);
+}
+
+// The model of stb_image's buffers covers what stb_image takes, counted (stb_peak.hpp), for
+// every kind of PNG: the file and stb's peak while it decodes, then stb's RGB and curtain's
+// copy. At 2 M pixels, where a byte a pixel is more than the fixed allowance, and from files
+// that compress well, where the model has the least room beyond the file.
+TEST(ImageCheck, ThePngBudgetCoversWhatStbImageTakesForEveryKind) {
+  struct Kind {
+    const char* name;
+    testing::PngSpec spec;
+    bool transparent_color = false;  // a tRNS chunk: stb adds an alpha channel
+  };
+  const Kind kinds[] = {
+      {"grey", {2048, 1024, 0, 8, false}},
+      {"grey and alpha", {2048, 1024, 4, 8, false}},
+      {"RGB", {2048, 1024, 2, 8, false}},
+      {"RGB with a tRNS", {2048, 1024, 2, 8, false}, true},
+      {"palette", {2048, 1024, 3, 8, false}},
+      {"RGBA", {2048, 1024, 6, 8, false}},
+      {"RGBA interlaced", {2048, 1024, 6, 8, true}},
+      {"16-bit RGB", {2048, 1024, 2, 16, false}},
+  };
+  for (const Kind& kind : kinds) {
+    const int top = (1 << kind.spec.depth) - 1;
+    Bytes png = testing::png_file(kind.spec, [&](int x, int y, int c) { return ((x / 64 + y / 64 + c) & 1) * top; });
+    if (kind.transparent_color) {
+      const Bytes trns = testing::png_chunk("tRNS", Bytes(6, 0));
+      png.insert(png.begin() + static_cast<std::ptrdiff_t>(chunk_at(png, "IDAT")), trns.begin(), trns.end());
+    }
+    const testing::StbPeak stb = testing::stb_peak_decoding(png);
+    ASSERT_GT(stb.peak_bytes, 0u) << kind.name << ": stb_image refused it";
+    const std::uint64_t px = 2048ull * 1024ull;
+    const std::uint64_t taken = std::max<std::uint64_t>(png.size() + stb.peak_bytes, stb.result_bytes + 3 * px);
+    EXPECT_GE(decode_bytes_needed(header_of(png), png.size()), taken)
+        << kind.name << ": stb_image took " << grouped(stb.peak_bytes) << " bytes beside the file's "
+        << grouped(png.size());
+  }
 }
 
 // ---- Files --------------------------------------------------------------------------------
