@@ -190,6 +190,28 @@ TEST(ImageCheck, AJpegWhoseScansAreTooShortForItsBlocksIsRefused) {
   }
 }
 
+// The fewest bits a baseline scan can take, two a block: a flat mid-grey JPEG whose DC
+// difference (0) and end of block each have a one-bit code. It decodes; a byte less of it
+// is refused, naming its blocks (64 at 64 x 64 px: 8 across, exactly its width).
+TEST(ImageCheck, AGreyJpegOfTwoBitsABlockDecodesAndAByteLessIsRefused) {
+  Bytes jpeg = testing::flat_jpeg(64, 64, Pixel{128, 128, 128}, false, true);
+  const std::size_t dht = testing::find_bytes(jpeg, "\xff\xc4");
+  ASSERT_EQ(jpeg[dht + 4], 0x00) << "the DC table first";
+  ASSERT_EQ(jpeg[dht + 7], 1) << "its one code, of 3 bits";
+  jpeg[dht + 5] = 1;  // now of 1 bit
+  jpeg[dht + 7] = 0;
+  const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
+  Bytes shortest = testing::cut(jpeg, sos + 2 + (jpeg[sos + 2] << 8 | jpeg[sos + 3]));
+  shortest.insert(shortest.end(), 16, 0x00);  // 64 blocks of a 0 for the DC and a 0 for the end
+  shortest.insert(shortest.end(), {0xff, 0xd9});
+  const RgbImage grey = decoded(shortest);
+  EXPECT_EQ(grey.width, 64);
+  EXPECT_NEAR(at(grey, 63, 63)[0], 128, 1);
+  Bytes less = shortest;
+  less.erase(less.end() - 3);
+  EXPECT_EQ(problem_of(less), "truncated: its scan 1 has 15 bytes, fewer than its 64 blocks need");
+}
+
 TEST(ImageCheck, AJpegWithMoreScansThanCurtainDecodesIsRefused) {
   // stb_image goes over every block once per scan: 100,000 tiny scans would take minutes.
   Bytes jpeg = testing::flat_jpeg(64, 64, Pixel{9, 9, 9}, true, true);
