@@ -3,11 +3,15 @@
 add_executable(curtain_render_image_tests
   cloth_images_test.cpp   # ClothImages: start, the loader thread, problems told once
   image_check_test.cpp    # valid images of each kind, and the truncated, corrupt and bomb ones
-  stb_peak.cpp            # stb_image's allocations counted, in a copy of its own
 )
 target_link_libraries(curtain_render_image_tests PRIVATE curtain_test_root curtain_render_internals
-  curtain_render_image curtain_test_images curtain_test_support PkgConfig::STB GTest::gtest_main)
+  curtain_render_image curtain_test_images curtain_test_support curtain_test_stb_peak GTest::gtest_main)
 curtain_warnings(curtain_render_image_tests)
+# stb_image's allocations counted, in a copy of its own (stb_peak.hpp). Compiled as libstb
+# is, at the build type's flags and with no sanitizer (like a library the sanitizers do not
+# instrument), so its 2 M-pixel decodes take a tenth of a second under TSan too.
+add_library(curtain_test_stb_peak OBJECT stb_peak.cpp)
+target_link_libraries(curtain_test_stb_peak PRIVATE curtain_test_root PkgConfig::STB)
 gtest_discover_tests(curtain_render_image_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS threads TIMEOUT 60)
 

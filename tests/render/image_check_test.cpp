@@ -360,6 +360,34 @@ TEST(ImageCheck, TheBudgetFitsJpegsAndEightBitPngsButNotSixteenBitNoise) {
   EXPECT_GE(decode_bytes_needed(header_of(jpeg_header(2048, 2048, false)), 0), 6 * 2048ull * 2048);
 }
 
+// A PNG of `spec` whose every sample is 0 (index 0 of a palette of 256), with a tRNS chunk
+// when asked, made from the size of its raw rows: a big one costs next to nothing to make.
+Bytes zero_png(const testing::PngSpec& spec, bool transparent_color) {
+  const int channels = spec.color == 2 ? 3 : spec.color == 4 ? 2 : spec.color == 6 ? 4 : 1;
+  const std::uint64_t bits = static_cast<std::uint64_t>(channels * spec.depth);
+  auto rows = [&](std::uint64_t w, std::uint64_t n) { return w == 0 || n == 0 ? 0 : n * ((w * bits + 7) / 8 + 1); };
+  const auto w = static_cast<std::uint64_t>(spec.width), h = static_cast<std::uint64_t>(spec.height);
+  std::uint64_t raw = rows(w, h);
+  if (spec.interlaced) {  // Adam7: each pass's x, y, and steps across and down
+    static constexpr int kPass[7][4] = {{0, 0, 8, 8}, {4, 0, 8, 8}, {0, 4, 4, 8}, {2, 0, 4, 4},
+                                        {0, 2, 2, 4}, {1, 0, 2, 2}, {0, 1, 1, 2}};
+    raw = 0;
+    for (const auto& p : kPass) raw += rows((w - p[0] + p[2] - 1) / p[2], (h - p[1] + p[3] - 1) / p[3]);
+  }
+  Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  Bytes ihdr;
+  for (const std::uint64_t side : {w, h})
+    for (int shift = 24; shift >= 0; shift -= 8) ihdr.push_back(static_cast<std::uint8_t>(side >> shift));
+  ihdr.insert(ihdr.end(), {static_cast<std::uint8_t>(spec.depth), static_cast<std::uint8_t>(spec.color), 0, 0,
+                           static_cast<std::uint8_t>(spec.interlaced ? 1 : 0)});
+  for (const Bytes& chunk :
+       {testing::png_chunk("IHDR", ihdr), spec.color == 3 ? testing::png_chunk("PLTE", Bytes(3 * 256, 0)) : Bytes{},
+        transparent_color ? testing::png_chunk("tRNS", Bytes(2 * channels, 0)) : Bytes{},
+        testing::png_chunk("IDAT", testing::zlib_of_zeros(1, raw)), testing::png_chunk("IEND", {})})
+    png.insert(png.end(), chunk.begin(), chunk.end());
+  return png;
+}
+
 // The model of stb_image's buffers covers what stb_image takes, counted (stb_peak.hpp), for
 // every kind of PNG: the file and stb's peak while it decodes, then stb's RGB and curtain's
 // copy. At 2 M pixels, where a byte a pixel is more than the fixed allowance, and from files
@@ -380,16 +408,11 @@ TEST(ImageCheck, ThePngBudgetCoversWhatStbImageTakesForEveryKind) {
       {"RGBA interlaced", {2048, 1024, 6, 8, true}},
       {"16-bit RGB", {2048, 1024, 2, 16, false}},
   };
+  const std::uint64_t px = 2048ull * 1024ull;
   for (const Kind& kind : kinds) {
-    const int top = (1 << kind.spec.depth) - 1;
-    Bytes png = testing::png_file(kind.spec, [&](int x, int y, int c) { return ((x / 64 + y / 64 + c) & 1) * top; });
-    if (kind.transparent_color) {
-      const Bytes trns = testing::png_chunk("tRNS", Bytes(6, 0));
-      png.insert(png.begin() + static_cast<std::ptrdiff_t>(chunk_at(png, "IDAT")), trns.begin(), trns.end());
-    }
+    const Bytes png = zero_png(kind.spec, kind.transparent_color);
     const testing::StbPeak stb = testing::stb_peak_decoding(png);
     ASSERT_GT(stb.peak_bytes, 0u) << kind.name << ": stb_image refused it";
-    const std::uint64_t px = 2048ull * 1024ull;
     const std::uint64_t taken = std::max<std::uint64_t>(png.size() + stb.peak_bytes, stb.result_bytes + 3 * px);
     EXPECT_GE(decode_bytes_needed(header_of(png), png.size()), taken)
         << kind.name << ": stb_image took " << grouped(stb.peak_bytes) << " bytes beside the file's "
