@@ -5,8 +5,13 @@ add_executable(curtain_render_image_tests
   image_check_test.cpp    # valid images of each kind, and the truncated, corrupt and bomb ones
 )
 target_link_libraries(curtain_render_image_tests PRIVATE curtain_test_root curtain_render_internals
-  curtain_render_image curtain_test_images curtain_test_support GTest::gtest_main)
+  curtain_render_image curtain_test_images curtain_test_support curtain_test_stb_peak GTest::gtest_main)
 curtain_warnings(curtain_render_image_tests)
+# stb_image's allocations counted, in a copy of its own (stb_peak.hpp). Compiled as libstb
+# is, at the build type's flags and with no sanitizer (like a library the sanitizers do not
+# instrument), so its 2 M-pixel decodes take a tenth of a second under TSan too.
+add_library(curtain_test_stb_peak OBJECT stb_peak.cpp)
+target_link_libraries(curtain_test_stb_peak PRIVATE curtain_test_root PkgConfig::STB)
 gtest_discover_tests(curtain_render_image_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS threads TIMEOUT 60)
 
@@ -42,7 +47,7 @@ add_executable(curtain_render_tests
   overlay_test.cpp        # HUD, panel, markers, colors in a debug context
   panel_test.cpp          # slider clicks → set_value; the panel keeps its clicks
   style_test.cpp          # render.style: mesh, CPU and GL pictures, tears, folds, bad images
-  unit_test.cpp           # framing, keys, mouse gesture, segments: no display
+  unit_test.cpp           # framing, keys, mouse gesture, segments, outputs' mouse and backdrop: no display
 )
 target_link_libraries(curtain_render_tests PRIVATE curtain_render_test_support curtain_config SDL2::SDL2
   PkgConfig::STB GTest::gtest_main)

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "curtain/render/image_file.hpp"
+#include "tests/render/stb_peak.hpp"
 #include "tests/support/image_files.hpp"
 #include "tests/support/process.hpp"
 
@@ -189,6 +190,28 @@ TEST(ImageCheck, AJpegWhoseScansAreTooShortForItsBlocksIsRefused) {
   }
 }
 
+// The fewest bits a baseline scan can take, two a block: a flat mid-grey JPEG whose DC
+// difference (0) and end of block each have a one-bit code. It decodes; a byte less of it
+// is refused, naming its blocks (64 at 64 x 64 px: 8 across, exactly its width).
+TEST(ImageCheck, AGreyJpegOfTwoBitsABlockDecodesAndAByteLessIsRefused) {
+  Bytes jpeg = testing::flat_jpeg(64, 64, Pixel{128, 128, 128}, false, true);
+  const std::size_t dht = testing::find_bytes(jpeg, "\xff\xc4");
+  ASSERT_EQ(jpeg[dht + 4], 0x00) << "the DC table first";
+  ASSERT_EQ(jpeg[dht + 7], 1) << "its one code, of 3 bits";
+  jpeg[dht + 5] = 1;  // now of 1 bit
+  jpeg[dht + 7] = 0;
+  const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
+  Bytes shortest = testing::cut(jpeg, sos + 2 + (jpeg[sos + 2] << 8 | jpeg[sos + 3]));
+  shortest.insert(shortest.end(), 16, 0x00);  // 64 blocks of a 0 for the DC and a 0 for the end
+  shortest.insert(shortest.end(), {0xff, 0xd9});
+  const RgbImage grey = decoded(shortest);
+  EXPECT_EQ(grey.width, 64);
+  EXPECT_NEAR(at(grey, 63, 63)[0], 128, 1);
+  Bytes less = shortest;
+  less.erase(less.end() - 3);
+  EXPECT_EQ(problem_of(less), "truncated: its scan 1 has 15 bytes, fewer than its 64 blocks need");
+}
+
 TEST(ImageCheck, AJpegWithMoreScansThanCurtainDecodesIsRefused) {
   // stb_image goes over every block once per scan: 100,000 tiny scans would take minutes.
   Bytes jpeg = testing::flat_jpeg(64, 64, Pixel{9, 9, 9}, true, true);
@@ -335,6 +358,66 @@ TEST(ImageCheck, TheBudgetFitsJpegsAndEightBitPngsButNotSixteenBitNoise) {
   // What the model says stb_image takes is what it was measured to take, or more.
   EXPECT_GE(decode_bytes_needed(header_of(jpeg_header(2048, 2048, true)), 0), 12 * 2048ull * 2048);
   EXPECT_GE(decode_bytes_needed(header_of(jpeg_header(2048, 2048, false)), 0), 6 * 2048ull * 2048);
+}
+
+// A PNG of `spec` whose every sample is 0 (index 0 of a palette of 256), with a tRNS chunk
+// when asked, made from the size of its raw rows: a big one costs next to nothing to make.
+Bytes zero_png(const testing::PngSpec& spec, bool transparent_color) {
+  const int channels = spec.color == 2 ? 3 : spec.color == 4 ? 2 : spec.color == 6 ? 4 : 1;
+  const std::uint64_t bits = static_cast<std::uint64_t>(channels * spec.depth);
+  auto rows = [&](std::uint64_t w, std::uint64_t n) { return w == 0 || n == 0 ? 0 : n * ((w * bits + 7) / 8 + 1); };
+  const auto w = static_cast<std::uint64_t>(spec.width), h = static_cast<std::uint64_t>(spec.height);
+  std::uint64_t raw = rows(w, h);
+  if (spec.interlaced) {  // Adam7: each pass's x, y, and steps across and down
+    static constexpr int kPass[7][4] = {{0, 0, 8, 8}, {4, 0, 8, 8}, {0, 4, 4, 8}, {2, 0, 4, 4},
+                                        {0, 2, 2, 4}, {1, 0, 2, 2}, {0, 1, 1, 2}};
+    raw = 0;
+    for (const auto& p : kPass) raw += rows((w - p[0] + p[2] - 1) / p[2], (h - p[1] + p[3] - 1) / p[3]);
+  }
+  Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  Bytes ihdr;
+  for (const std::uint64_t side : {w, h})
+    for (int shift = 24; shift >= 0; shift -= 8) ihdr.push_back(static_cast<std::uint8_t>(side >> shift));
+  ihdr.insert(ihdr.end(), {static_cast<std::uint8_t>(spec.depth), static_cast<std::uint8_t>(spec.color), 0, 0,
+                           static_cast<std::uint8_t>(spec.interlaced ? 1 : 0)});
+  for (const Bytes& chunk :
+       {testing::png_chunk("IHDR", ihdr), spec.color == 3 ? testing::png_chunk("PLTE", Bytes(3 * 256, 0)) : Bytes{},
+        transparent_color ? testing::png_chunk("tRNS", Bytes(2 * channels, 0)) : Bytes{},
+        testing::png_chunk("IDAT", testing::zlib_of_zeros(1, raw)), testing::png_chunk("IEND", {})})
+    png.insert(png.end(), chunk.begin(), chunk.end());
+  return png;
+}
+
+// The model of stb_image's buffers covers what stb_image takes, counted (stb_peak.hpp), for
+// every kind of PNG: the file and stb's peak while it decodes, then stb's RGB and curtain's
+// copy. At 2 M pixels, where a byte a pixel is more than the fixed allowance, and from files
+// that compress well, where the model has the least room beyond the file.
+TEST(ImageCheck, ThePngBudgetCoversWhatStbImageTakesForEveryKind) {
+  struct Kind {
+    const char* name;
+    testing::PngSpec spec;
+    bool transparent_color = false;  // a tRNS chunk: stb adds an alpha channel
+  };
+  const Kind kinds[] = {
+      {"grey", {2048, 1024, 0, 8, false}},
+      {"grey and alpha", {2048, 1024, 4, 8, false}},
+      {"RGB", {2048, 1024, 2, 8, false}},
+      {"RGB with a tRNS", {2048, 1024, 2, 8, false}, true},
+      {"palette", {2048, 1024, 3, 8, false}},
+      {"RGBA", {2048, 1024, 6, 8, false}},
+      {"RGBA interlaced", {2048, 1024, 6, 8, true}},
+      {"16-bit RGB", {2048, 1024, 2, 16, false}},
+  };
+  const std::uint64_t px = 2048ull * 1024ull;
+  for (const Kind& kind : kinds) {
+    const Bytes png = zero_png(kind.spec, kind.transparent_color);
+    const testing::StbPeak stb = testing::stb_peak_decoding(png);
+    ASSERT_GT(stb.peak_bytes, 0u) << kind.name << ": stb_image refused it";
+    const std::uint64_t taken = std::max<std::uint64_t>(png.size() + stb.peak_bytes, stb.result_bytes + 3 * px);
+    EXPECT_GE(decode_bytes_needed(header_of(png), png.size()), taken)
+        << kind.name << ": stb_image took " << grouped(stb.peak_bytes) << " bytes beside the file's "
+        << grouped(png.size());
+  }
 }
 
 // ---- Files --------------------------------------------------------------------------------
