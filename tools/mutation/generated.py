@@ -2,6 +2,8 @@
 and report (see tools/mutate's --help and README "Mutation testing")."""
 import fnmatch
 import pathlib
+import re
+import subprocess
 import time
 from dataclasses import dataclass, field
 
@@ -48,6 +50,8 @@ class Plan:
                               f"-> `{e['replacement']}`" for e in gone]
         else:
             self.drawn = drawing.draw(self.candidates, args.count, args.seed)
+        self.resumed_from = args.resume
+        self.carried = carried_results(args.resume, root, self.drawn, self.texts) if args.resume else {}
         equivalents = drawing.Equivalents(config.get("equivalent", []))
         self.stale = equivalents.stale(set(self.files), self.candidates, self.texts)
         self.marked = {m.key(): equivalents.match(m, self.texts[m.file]) for m in self.drawn}
@@ -83,6 +87,38 @@ class Plan:
         return None
 
 
+# What more tests cannot change: a survivor and a mutant not run are run again.
+RESUMABLE = ("killed", "not compiled", "timeout")
+
+
+def carried_results(report_path, root, drawn, texts):
+    """--resume: the fates an earlier report of this same draw already has, by mutant
+    number: {n: (fate, by, seconds, build_s)}. A row is carried only when it names the
+    same mutant (place, operator, change), its file is as it was at the report's commit,
+    and its fate is one that tests added since cannot change (killed, not compiled,
+    timeout); survivors and "not run" rows run again, and equivalents are taken from
+    mutants.toml again."""
+    text = pathlib.Path(report_path).read_text()
+    head = re.search(r"^`tools/mutate .*` at (\S+?)( with uncommitted changes)?\.$", text, re.M)
+    if not head or head.group(2) or not re.fullmatch(r"[0-9a-f]{7,40}", head.group(1)):
+        raise SystemExit(f"mutate: --resume {report_path}: its run names no clean commit, so what its mutants "
+                         "ran against is unknown")
+    commit = head.group(1)
+    same = {f: subprocess.run(["git", "diff", "--quiet", commit, "--", f], cwd=root).returncode == 0
+            for f in texts}
+    rows = {}
+    for row in re.finditer(r"^\| (\d+) \| (\S+) \| (\S+) \| (.*) \| (" + "|".join(FATES) +
+                           r") \| (.*) \| (\d+) \((\d+)\) \|$", text, re.M):
+        rows[int(row.group(1))] = row.groups()[1:]
+    carried = {}
+    for n, m in enumerate(drawn, 1):
+        row = rows.get(n)
+        if row and row[:3] == (drawing.where(m), m.operator, _cell(drawing.describe(m))) and \
+                row[3] in RESUMABLE and same[m.file]:
+            carried[n] = (row[3], row[4].replace("\\|", "|"), float(row[5]), float(row[6]))
+    return carried
+
+
 def stale_warnings(plan, config_name):
     return [f"stale [[equivalent]] in {config_name}: no mutant of {e['file']} matches it any more "
             f"({e['operator']} on `{e['line_text']}`)" for e in plan.stale]
@@ -90,7 +126,8 @@ def stale_warnings(plan, config_name):
 
 def list_drawn(plan, seed, log):
     for n, m in enumerate(plan.drawn, 1):
-        mark = "  [equivalent]" if plan.marked[m.key()] else ""
+        mark = "  [equivalent]" if plan.marked[m.key()] else \
+            (f"  [{plan.carried[n][0]}, from the report]" if n in plan.carried else "")
         log(f"{n:4d}  {drawing.where(m)}  {m.operator:<10s} {drawing.describe(m)}{mark}")
     log(f"{len(plan.drawn)} mutants drawn of {len(plan.candidates)} candidates "
         f"in {len(plan.files)} file(s), seed {seed}")
@@ -168,19 +205,24 @@ class Run:
             entry = self.plan.marked[m.key()]
             t0 = time.monotonic()
             build_s, left = 0.0, self.budget_left()
+            carried = self.plan.carried.get(n)
             if entry:
                 fate, by = "equivalent", entry["why"]
+            elif carried:
+                fate, by, carried_s, build_s = carried
             elif left is not None and left <= 0:
                 fate, by = "not run", f"the {self.args.budget:.0f} s budget was spent"
             else:
                 suite = suites_of[m.file]
                 fate, by, build_s = run_one(self.plan, self.scratch, m, suite, self.limit(suite), left)
-            r = Result(m, fate, by, time.monotonic() - t0, build_s, entry=entry or {})
+            r = Result(m, fate, by, carried_s if carried and not entry else time.monotonic() - t0, build_s,
+                       entry=entry or {})
             if fate == "survived":
                 r.diff = drawing.diff(m, self.plan.texts[m.file])
             self.results.append(r)
             self.log(f"[{n}/{total}] {fate.upper():12s} {drawing.where(m)} {m.operator} {drawing.describe(m)}"
                      + (f" <- {by}" if by and fate != "equivalent" else "")
+                     + (f" (from {self.args.resume})" if carried and not entry else "")
                      + (f" [{r.seconds:.0f} s, {r.build_s:.0f} s of it building]" if build_s else ""))
 
 
@@ -201,7 +243,9 @@ def report(plan, run, command, commit, seconds, config_name):
     lines = ["# Generated mutants", "",
              f"`{command}` at {commit}.", "",
              f"Files ({plan.source_of_files}): " + ", ".join(f"`{f}`" for f in plan.files) + ".",
-             f"{len(plan.candidates)} candidate mutants; {total} drawn.", "",
+             f"{len(plan.candidates)} candidate mutants; {total} drawn."
+             + (f" {len(plan.carried)} of them are carried over from `{plan.resumed_from}` (its fates, their files "
+                "unchanged since its commit); the rest ran here." if plan.resumed_from else ""), "",
              "| # | where | operator | change | fate | by | s (building) |", "|---|---|---|---|---|---|---|"]
     for n, r in enumerate(run.results, 1):
         m = r.mutant
