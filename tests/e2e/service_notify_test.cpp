@@ -5,16 +5,12 @@
 // STOPPING=1 on SIGTERM.
 #include <gtest/gtest.h>
 
-#include <poll.h>
-#include <sys/socket.h>
-#include <sys/un.h>
-#include <unistd.h>
 #include <chrono>
 #include <csignal>
-#include <cstring>
 #include <string>
 #include <vector>
 
+#include "tests/support/notify_socket.hpp"
 #include "tests/support/process.hpp"
 
 namespace curtain::testing {
@@ -22,59 +18,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
-
-// The service manager's end: a bound AF_UNIX datagram socket.
-class NotifySocket {
- public:
-  NotifySocket() : path_(unique_path("notify", "sock")) {
-    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    std::strncpy(addr.sun_path, path_.c_str(), sizeof(addr.sun_path) - 1);
-    bound_ = fd_ >= 0 && ::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
-  }
-  ~NotifySocket() {
-    if (fd_ >= 0) ::close(fd_);
-    ::unlink(path_.c_str());
-  }
-  NotifySocket(const NotifySocket&) = delete;
-  NotifySocket& operator=(const NotifySocket&) = delete;
-  bool bound() const { return bound_; }
-  const std::string& path() const { return path_; }
-
-  // The next message, or "" when none comes within `timeout`.
-  std::string receive(milliseconds timeout) {
-    pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return "";
-    char buffer[4096];
-    const ssize_t n = ::recv(fd_, buffer, sizeof(buffer), 0);
-    return n > 0 ? std::string(buffer, static_cast<std::size_t>(n)) : "";
-  }
-  // Waits until a message containing `text` comes (up to `timeout`); every message read
-  // meanwhile is appended to `seen`.
-  bool wait_for(const std::string& text, milliseconds timeout, std::vector<std::string>& seen) {
-    const auto end = Clock::now() + timeout;
-    while (Clock::now() < end) {
-      const auto left = std::chrono::duration_cast<milliseconds>(end - Clock::now());
-      std::string m = receive(left);
-      if (m.empty()) continue;
-      seen.push_back(m);
-      if (m.find(text) != std::string::npos) return true;
-    }
-    return false;
-  }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-  bool bound_ = false;
-};
-
-std::string joined(const std::vector<std::string>& messages) {
-  std::string all;
-  for (const auto& m : messages) all += "[" + m + "] ";
-  return all;
-}
 
 // WatchdogSec=1 s: curtain pings every half of it, 500 ms.
 constexpr const char* kWatchdogUsec = "WATCHDOG_USEC=1000000";
@@ -116,9 +59,7 @@ TEST(ServiceNotify, AHungMainLoopStopsPingingTheWatchdog) {
   ASSERT_TRUE(run.wait_for_stderr("the main loop stops advancing", milliseconds(20000)));
   // The pings from before the hang were sent before that line was written: read them off.
   int pings_before = 0;
-  for (std::string m = socket.receive(milliseconds(0)); !m.empty(); m = socket.receive(milliseconds(0))) {
-    if (m == "WATCHDOG=1") ++pings_before;
-  }
+  for (const std::string& m : socket.take_waiting()) pings_before += m == "WATCHDOG=1" ? 1 : 0;
   EXPECT_GE(pings_before, 1) << "it pinged while the loop ran";
   // Hung: three whole watchdog periods with no WATCHDOG=1, where systemd would have
   // killed it after one.
@@ -143,10 +84,7 @@ TEST(ServiceNotify, WaitingForTheDisplayExtendsTheStartAndKeepsTheWatchdogFed) {
                   "NOTIFY_SOCKET=" + socket.path(), kWatchdogUsec, curtain_bin(), "run", "--set", "osc.ports=[]",
                   "--set", "render.window=\"required\"", "--set", "render.display_wait_s=2"});
   ASSERT_TRUE(run.wait_for_stderr("exiting 1 after waiting", milliseconds(20000)));
-  std::vector<std::string> seen;  // all sent before that line was written
-  for (std::string m = socket.receive(milliseconds(0)); !m.empty(); m = socket.receive(milliseconds(0))) {
-    seen.push_back(m);
-  }
+  const std::vector<std::string> seen = socket.take_waiting();  // all sent before that line was written
   const ProcessResult r = run.wait(std::chrono::seconds(20));
   EXPECT_EQ(r.exit_code, 1) << r.err;
   const std::string all = joined(seen);

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "tests/support/json.hpp"
+#include "tests/support/notify_socket.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/x_display.hpp"
 
@@ -393,16 +394,30 @@ TEST(WindowE2e, AMinimisedWindowSlowsTheLoopButTheSimKeepsTime) {
 
 // ---- The X server dies mid-run --------------------------------------------------------
 
+// The status line systemd shows (systemctl status) when curtain stops: the last STATUS=
+// sent before STOPPING=1; "" if none was.
+std::string last_status_before_stopping(const std::vector<std::string>& sent) {
+  std::string status;
+  for (const std::string& m : sent) {
+    if (m.find("STOPPING=1") != std::string::npos) break;
+    const std::size_t at = m.find("STATUS=");
+    if (at != std::string::npos) status = m.substr(at, m.find('\n', at) - at);
+  }
+  return status;
+}
+
 // Xvfb killed under a running window: "required" exits 1 at once (for systemd to start it
-// again), "auto" says so once and carries on headless, the sim keeping time; neither
-// hangs or spins.
+// again), "auto" says so once and carries on headless, the sim keeping time, and tells
+// systemd it now runs headless; neither hangs or spins.
 void expect_survives_a_killed_x_server(const std::string& window_mode) {
   OwnDisplay display("800x600x24", false);
   ASSERT_TRUE(display.up());
+  NotifySocket systemd;
+  ASSERT_TRUE(systemd.bound()) << systemd.path();
   const std::string state = temp_dir("window-e2e-xdies-" + window_mode) + "/state.json";
-  Background curtain(display.with_display({curtain_bin(), "run", "--set", "osc.ports=[]", "--set",
-                                           "render.window=\"" + window_mode + "\"", "--set", "log.status_s=0",
-                                           "--duration", "4", "--state-out", state}));
+  Background curtain(display.with_display({"env", "NOTIFY_SOCKET=" + systemd.path(), curtain_bin(), "run", "--set",
+                                           "osc.ports=[]", "--set", "render.window=\"" + window_mode + "\"", "--set",
+                                           "log.status_s=0", "--duration", "4", "--state-out", state}));
   const ProcessResult found =
       display.run({"xdotool", "search", "--sync", "--name", "^curtain$"}, std::chrono::seconds(30));
   ASSERT_EQ(found.exit_code, 0) << found.err;
@@ -419,6 +434,9 @@ void expect_survives_a_killed_x_server(const std::string& window_mode) {
   }
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("running headless"), std::string::npos) << r.err;
+  const std::vector<std::string> sent = systemd.take_waiting();
+  EXPECT_NE(joined(sent).find("READY=1\nSTATUS=running, window up"), std::string::npos) << joined(sent);
+  EXPECT_EQ(last_status_before_stopping(sent), "STATUS=running headless: the display is gone") << joined(sent);
   const Json s = Json::parse(read_file(state));
   EXPECT_LT(s["dropped_time_s"].number(), 0.5) << "the sim kept time without its window";
   EXPECT_GT(s["substeps"].number(), 200) << "4 s at h = 15 ms, the last ones headless";
