@@ -5,10 +5,12 @@
 
 #include <sys/stat.h>
 #include <unistd.h>
+#include <chrono>
 #include <cstdio>
 #include <deque>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include "curtain/app/runtime.hpp"
 #include "curtain/config/load.hpp"
@@ -36,6 +38,7 @@ class ScriptedFrontend final : public Frontend {
   void draw(const sim::ClothView&, const render::HudInfo& hud, const render::TuningValues&) override {
     ++draws;
     last_hud = hud;
+    if (draw_takes.count() > 0) std::this_thread::sleep_for(draw_takes);  // a GPU's work, in wall time
   }
   void apply(const render::RenderDef&) override { ++applies; }
   std::vector<std::string> take_image_problems() override {
@@ -48,6 +51,7 @@ class ScriptedFrontend final : public Frontend {
 
   int draws = 0;
   int applies = 0;
+  std::chrono::nanoseconds draw_takes{0};  // how long each draw takes, at least
   render::HudInfo last_hud;
   std::vector<std::string> image_problems;  // what the window's loader found, for the next poll
 
@@ -430,6 +434,23 @@ TEST(Runtime, DroppedTimeIsLoggedWithItsReasonAndRateLimited) {
       << said;
   EXPECT_NE(said.find("dropped 0.200 s of sim time in 2 frames (0.460 s in all"), std::string::npos) << said;
   EXPECT_NE(said.find("dropped 0.050 s of sim time in 1 frame (0.510 s in all"), std::string::npos) << said;
+}
+
+// The state file's frame_draw_ms is the time the window's draw took, a frame at a time:
+// here each draw takes at least 3 ms.
+TEST(Runtime, TheStateSaysHowLongEachFramesDrawTook) {
+  Fixture f({"osc.ports=[]"});
+  f.frontend->draw_takes = std::chrono::milliseconds(3);
+  for (int i = 0; i < 4; ++i) {
+    f.rt.advance(15 * kMs);  // closes the record of the frame before
+    f.frame();
+  }
+  f.rt.advance(15 * kMs);
+  const RunState state = f.rt.state("live");
+  EXPECT_EQ(state.frame_draw.count, 4u);
+  EXPECT_GE(state.frame_draw.max_ms, 3.0);
+  EXPECT_GE(state.frame_draw.p50_ms, 2.9) << "the middle of the histogram bucket that holds 3 ms";
+  EXPECT_EQ(f.frontend->draws, 4);
 }
 
 // Requests keep the order they arrived in across a frame that drops time: the one drained
