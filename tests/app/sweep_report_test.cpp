@@ -248,5 +248,20 @@ TEST(SweepLadder, TheFragmentLoadsAsTheLadderItLists) {
   EXPECT_EQ(loaded.quality.mode, config::QualityDef::Mode::fixed) << "sim.quality is left to the user";
 }
 
+// A sweep with no run the log axes can hold (the reference's own setting has no error, a
+// run that blew up no finite one) still gets its plot, the budgets alone, where an empty
+// range would make gnuplot fail.
+TEST(SweepPlot, WithNoRunToShowThePlotIsTheBudgetsAlone) {
+  SweepResult blown = timed(30, 1, 2.0, 1.0);
+  blown.accuracy.finite = false;
+  const std::vector<SweepResult> results = {timed(5, 10, 40.0, 0.0), blown};
+  const std::string png = unique_path("sweep-plot", "plot") + ".png";
+  util::Logger log(util::LogLevel::error);
+  std::string error;
+  ASSERT_EQ(app::plot_sweep(png, results, "no run to show", 120.0, 5.0, log, error), app::PlotOutcome::written)
+      << error << " (is gnuplot-nox installed? tools/setup installs it)";
+  EXPECT_EQ(read_file(png).substr(1, 3), "PNG");
+}
+
 }  // namespace
 }  // namespace curtain::testing
