@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 
 #include "curtain/sim/simd.hpp"
 #include "curtain/sim/step.hpp"
@@ -192,6 +193,27 @@ TEST(Sleep, TheClothSleepsOnlyAfterTheDelayOfStillness) {
   const std::int64_t long_delay = asleep_at(1980 * kMs);
   ASSERT_GT(short_delay, 66);
   EXPECT_EQ(long_delay - short_delay, 66);
+}
+
+// The delay counts the still substeps themselves: a cloth still from its first substep
+// (no gravity, no hand) sleeps on the substep its delay ends, the 66th for 990 ms at
+// h = 15 ms, the first for one substep's delay or none.
+TEST(Sleep, AClothStillFromTheStartSleepsOnTheSubstepItsDelayEnds) {
+  for (const auto& [delay_ns, substeps] :
+       {std::pair{std::int64_t{0}, 1}, std::pair{15 * kMs, 1}, std::pair{990 * kMs, 66}}) {
+    SimDef def = default_scene();
+    def.step.sleep = true;
+    def.step.sleep_delay_ns = delay_ns;
+    def.step.gravity_enabled = false;
+    Simulation sim(def, 2);
+    InlineExecutor exec;
+    for (int i = 1; i < substeps; ++i) {
+      sim.substep(exec);
+      ASSERT_FALSE(sim.asleep()) << "asleep after " << i << " substeps of a " << delay_ns << " ns delay";
+    }
+    sim.substep(exec);
+    EXPECT_TRUE(sim.asleep()) << "awake after " << substeps << " substeps of a " << delay_ns << " ns delay";
+  }
 }
 
 TEST(Sleep, MotionStartsTheWaitAgain) {
