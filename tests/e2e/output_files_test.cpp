@@ -144,5 +144,17 @@ TEST_F(OutputFiles, TheStateFileAndScreenshotGoThroughALinkButNeverThroughAPlant
       << "no temporary left behind";
 }
 
+// A replay whose screenshot cannot be written (its directory does not exist) says so and
+// exits 1, and still writes the state file it was asked for.
+TEST_F(OutputFiles, AReplaysFailedScreenshotExits1AndTheStateFileIsStillWritten) {
+  const std::string session = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.tuio.pcap";
+  const ProcessResult r = run_process({curtain_bin(), "replay", session, "--stop-at", "0.5", "--state-out",
+                                       at("state.json"), "--screenshot", at("missing/shot.png")},
+                                      std::chrono::seconds(60));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("screenshot failed"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(at("state.json")).rfind("{\"version\": 1,", 0), 0u) << r.err;
+}
+
 }  // namespace
 }  // namespace curtain::testing
