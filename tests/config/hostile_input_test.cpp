@@ -87,6 +87,19 @@ TEST(ConfigHostile, ArrayOfTablesHeaderKeyLineAndInlineKeyWithManyPartsAreRefuse
   EXPECT_EQ(apply("x = 1\ny = {" + dotted(100000) + " = 1}\n")[0].column, 6);
 }
 
+// A key that starts with a dot (an empty first part, which toml++ would refuse anyway)
+// is counted from its own first byte: refused at its own line and column, not at the key
+// before it.
+TEST(ConfigHostile, AKeyStartingWithADotIsRefusedWhereItStarts) {
+  for (const std::string& key : {repeat(".", 100000), "." + dotted(100000)}) {
+    const auto errors = apply("x = 1\n  " + key + " = 1\n");
+    ASSERT_EQ(errors.size(), 1u) << all(errors);
+    EXPECT_EQ(errors[0].line, 2);
+    EXPECT_EQ(errors[0].column, 3);
+    EXPECT_NE(errors[0].message.find("more than 16 dotted parts"), std::string::npos) << errors[0].message;
+  }
+}
+
 TEST(ConfigHostile, SixteenPartsPassTheScanSeventeenDoNot) {
   const auto sixteen = apply(dotted(16) + " = 1\n");
   ASSERT_EQ(sixteen.size(), 1u);
