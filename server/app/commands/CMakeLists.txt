@@ -1,6 +1,6 @@
-# Each command's setup around the runtime, and the executable. Their headers are private:
-# nothing but main.cpp includes them. Each
-# command adds its own subcommand and options (command_line.hpp).
+# Each command's setup around the runtime, and the executable. Their headers are private to
+# this folder: command_line.cpp, the one file that includes CLI11, puts every command's
+# options on the command line (command_line.hpp).
 add_library(curtain_commands STATIC
   bench_command.cpp
   calibrate_command.cpp
@@ -21,6 +21,6 @@ endif()
 curtain_warnings(curtain_commands)
 
 add_executable(curtain main.cpp)
-target_link_libraries(curtain PRIVATE curtain_commands CLI11::CLI11)
+target_link_libraries(curtain PRIVATE curtain_commands)
 target_compile_definitions(curtain PRIVATE CURTAIN_VERSION_TEXT="curtain ${PROJECT_VERSION}")
 curtain_warnings(curtain)

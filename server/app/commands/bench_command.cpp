@@ -8,7 +8,6 @@
 #include <memory>
 #include <vector>
 
-#include "command_line.hpp"
 #include "curtain/app/thread_pool.hpp"
 #include "curtain/sim/simd.hpp"
 #include "curtain/sim/simulation.hpp"
@@ -145,46 +144,6 @@ int run_bench(const BenchOptions& o) {
       static_cast<unsigned long long>(simulation.counters().tears_total),
       static_cast<long long>(simulation.counters().substeps), blocks.front(), blocks.back());
   return 0;
-}
-
-Command add_bench_command(CLI::App& cli) {
-  auto o = std::make_shared<BenchOptions>();
-  struct Extra {
-    std::string grid = "256x256";
-    std::string simd = "auto";
-    bool list_simd = false;
-    std::string link_solve = "exact";
-  };
-  auto extra = std::make_shared<Extra>();
-  CLI::App* cmd = cli.add_subcommand(
-      "bench", "time full steps on the peers' schedule; prints curtain,W,H,K,N,ns_per_step,ns_per_link_iter");
-  cmd->add_option("--grid", extra->grid, "particles, WxH")->type_name("WxH");
-  cmd->add_option("--iterations", o->iterations, "K")->check(CLI::Range(1, 1000));
-  cmd->add_option("--steps", o->steps, "steps per timed block (default max(10, 1300000/links))")
-      ->check(CLI::Range(1, 100000000));
-  cmd->add_option("--threads", o->threads, "threads")->check(CLI::Range(1, 64));
-  cmd->add_option("--pointers", o->pointers, "hands moving over the cloth on a fixed schedule (influence)")
-      ->check(CLI::Range(0, 1024));
-  std::vector<std::string> simd_names;
-  for (const sim::SimdTargetName& n : sim::kSimdTargetNames) simd_names.emplace_back(n.name);
-  cmd->add_option("--simd", extra->simd, "the kernels' vector instructions (auto: the best this CPU has)")
-      ->check(CLI::IsMember(simd_names))
-      ->type_name("TARGET");
-  cmd->add_flag("--list-simd", extra->list_simd, "print the vector targets this CPU runs, best first, and exit");
-  cmd->add_option("--link-solve", extra->link_solve, "how a pass solves a link: exact or approximate (sim.link_solve)")
-      ->check(CLI::IsMember({"exact", "approximate"}))
-      ->type_name("SOLVE");
-  return Command{cmd, [o, extra](util::Logger& log, util::SignalWatch*) {
-                   if (!parse_grid(extra->grid, o->width, o->height)) {
-                     log.error("curtain bench: --grid must be WxH with 2..4096 each, got '" + extra->grid + "'");
-                     return 2;
-                   }
-                   if (extra->list_simd) return list_simd_targets();
-                   o->simd = *sim::parse_simd_target(extra->simd);
-                   o->link_solve =
-                       extra->link_solve == "approximate" ? sim::LinkSolve::approximate : sim::LinkSolve::exact;
-                   return run_bench(*o);
-                 }};
 }
 
 }  // namespace curtain::app

@@ -10,7 +10,6 @@
 #include <optional>
 #include <thread>
 
-#include "command_line.hpp"
 #include "curtain/app/frontend.hpp"
 #include "curtain/app/output_files.hpp"
 #include "curtain/app/packet_source.hpp"
@@ -455,30 +454,6 @@ int run_calibrate(const CalibrateOptions& o, util::Logger& log, util::SignalWatc
     ending = calibrate_listening(calibration, cfg, *target, o, images, signals, log);
   }
   return write_fit(calibration.calibrator(), *target, o, ending, log);
-}
-
-Command add_calibrate_command(CLI::App& cli) {
-  auto o = std::make_shared<CalibrateOptions>();
-  CLI::App* cmd = cli.add_subcommand(
-      "calibrate", "fit mapping.<dialect>.transform from hands held on four targets, and write it into the config");
-  cmd->add_option("--dialect", o->dialect, "the mapping to calibrate: a dialect, or custom.<name>")
-      ->required()
-      ->type_name("D");
-  add_config_options(*cmd, o->config_path, o->sets);
-  cmd->add_option("--out", o->out_path, "write the transform here (default: edit --config in place)")
-      ->type_name("F.toml");
-  cmd->add_flag("--headless", o->headless, "no window: the log says which target to hold");
-  cmd->add_option("--session", o->session, "fit from a recording instead of live input")->type_name("F.pcap");
-  cmd->add_option("--timeout-s", o->timeout_s, "give up after S seconds (exit 1)")
-      ->type_name("S")
-      ->check(seconds(true));
-  cmd->add_option("--points", o->points, "4: the corners; 9: a 3 x 3 grid, fitted by least squares")
-      ->check(CLI::IsMember({4, 9}));
-  cmd->add_option("--still-px", o->still_px, "how far a held hand may wander, world px")->check(CLI::PositiveNumber);
-  cmd->add_option("--hold-s", o->hold_s, "how long a hand holds still on a target, s")->check(seconds(true));
-  cmd->add_option("--screenshot", o->screenshot, "with a window: the last frame as PNG")->type_name("F.png");
-  return Command{cmd, [o](util::Logger& log, util::SignalWatch* signals) { return run_calibrate(*o, log, *signals); },
-                 true};
 }
 
 }  // namespace curtain::app

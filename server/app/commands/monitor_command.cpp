@@ -7,7 +7,6 @@
 #include <memory>
 #include <thread>
 
-#include "command_line.hpp"
 #include "curtain/app/monitor_printer.hpp"
 #include "curtain/app/packet_source.hpp"
 #include "curtain/app/startup.hpp"
@@ -156,20 +155,6 @@ int run_monitor(const MonitorOptions& o, util::Logger& log, util::SignalWatch& s
            " datagrams dropped by the kernel (the socket buffer was full), " + std::to_string(out.dropped()) +
            " lines not printed (stdout did not keep up)");
   return 0;
-}
-
-Command add_monitor_command(CLI::App& cli) {
-  auto o = std::make_shared<MonitorOptions>();
-  CLI::App* cmd = cli.add_subcommand(
-      "monitor", "print what curtain makes of the OSC arriving, one JSON line per sample (no simulation)");
-  add_config_options(*cmd, o->config_path, o->sets);
-  cmd->add_option("--duration", o->duration_s, "stop after S seconds (0: until signalled)")
-      ->type_name("S")
-      ->check(seconds(false));
-  cmd->add_option("--session", o->session, "read a recording instead of listening, as fast as it reads")
-      ->type_name("F.pcap");
-  return Command{cmd, [o](util::Logger& log, util::SignalWatch* signals) { return run_monitor(*o, log, *signals); },
-                 true};
 }
 
 }  // namespace curtain::app

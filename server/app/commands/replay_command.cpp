@@ -15,7 +15,6 @@
 #include <memory>
 #include <thread>
 
-#include "command_line.hpp"
 #include "curtain/app/frontend.hpp"
 #include "curtain/app/output_files.hpp"
 #include "curtain/app/replay_session.hpp"
@@ -34,29 +33,6 @@ constexpr auto kLongestSleep = std::chrono::milliseconds(50);  // how late a sto
 
 std::int64_t since_ns(Clock::time_point start, Clock::time_point now) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(now - start).count();
-}
-
-// "any", or a comma-separated list of ports 1..65535; false with `error` otherwise.
-bool parse_ports(const std::string& text, ReplayPorts& ports, std::string& error) {
-  if (text == "any") {
-    ports.any = true;
-    return true;
-  }
-  ports.list = std::vector<int>{};
-  std::size_t at = 0;
-  while (at <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', at), text.size());
-    const std::string item = text.substr(at, comma - at);
-    char* end = nullptr;
-    const long port = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || *end != '\0' || port < 1 || port > 65535) {
-      error = "'" + item + "' is not a port (1..65535); give \"any\" or a list like 12345,7110";
-      return false;
-    }
-    ports.list->push_back(static_cast<int>(port));
-    at = comma + 1;
-  }
-  return true;
 }
 
 // Sleeps until sim time `sim_ns` is due on the wall clock from `wall_start`, in slices, so
@@ -167,38 +143,6 @@ int run_replay(const ReplayOptions& o, util::Logger& log, util::SignalWatch* sig
   loaded.images.clear();
   const double wall = replay_to(*session, end_ns, o.realtime || o.window, signals, log);
   return finish_replay(o, *session, wall, log);
-}
-
-Command add_replay_command(CLI::App& cli) {
-  auto o = std::make_shared<ReplayOptions>();
-  auto stop_at = std::make_shared<double>(-1.0);
-  CLI::App* cmd =
-      cli.add_subcommand("replay", "replay a recorded session (pcap or pcapng) through the same decode and sim");
-  cmd->add_option("file", o->capture_path, "capture file")->required();
-  add_config_options(*cmd, o->config_path, o->sets);
-  cmd->add_option("--state-out", o->state_out, "write the state file at the end")->type_name("F.json");
-  cmd->add_flag("--realtime", o->realtime, "pace by the recorded times (default: as fast as possible)");
-  cmd->add_flag("--window", o->window, "show it in a window (paced in real time)");
-  cmd->add_option("--tail", o->tail_s, "run this long past the last packet, seconds")
-      ->type_name("S")
-      ->check(seconds(false));
-  cmd->add_option("--stop-at", *stop_at, "stop at exactly sim time S")->type_name("S")->check(seconds(false));
-  cmd->add_option("--screenshot", o->screenshot, "write the last frame as PNG")->type_name("F.png");
-  cmd->add_option_function<std::string>(
-         "--ports",
-         [o](const std::string& text) {
-           std::string error;
-           if (!parse_ports(text, o->ports, error)) throw CLI::ValidationError("--ports", error);
-         },
-         "decode datagrams to these ports: any, or a list like 12345,7110 (default: the ports curtain recorded on, "
-         "else osc.ports)")
-      ->type_name("any|LIST");
-  return Command{cmd,
-                 [o, stop_at](util::Logger& log, util::SignalWatch* signals) {
-                   if (*stop_at >= 0) o->stop_at_s = *stop_at;
-                   return run_replay(*o, log, signals);
-                 },
-                 true};
 }
 
 }  // namespace curtain::app

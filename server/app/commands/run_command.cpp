@@ -13,7 +13,6 @@
 #include <optional>
 #include <thread>
 
-#include "command_line.hpp"
 #include "curtain/app/config_watch.hpp"
 #include "curtain/app/frontend.hpp"
 #include "curtain/app/output_files.hpp"
@@ -650,29 +649,6 @@ int run_live(const RunOptions& o, util::Logger& log, util::SignalWatch& signals)
   }
   LiveServer server(*loaded, o, log, std::move(images));
   return server.run(signals);
-}
-
-Command add_run_command(CLI::App& cli) {
-  auto o = std::make_shared<RunOptions>();
-  auto stop_at = std::make_shared<double>(-1.0);
-  CLI::App* cmd = cli.add_subcommand("run", "run the curtain (the default subcommand)");
-  add_config_options(*cmd, o->config_path, o->sets);
-  cmd->add_flag("--headless", o->headless, "no window, no GL: the server part only");
-  cmd->add_option("--duration", o->duration_s, "stop after S wall-clock seconds (0: until signalled)")
-      ->type_name("S")
-      ->check(seconds(false));
-  cmd->add_option("--stop-at", *stop_at, "stop at exactly sim time S (substep ceil(S/h))")
-      ->type_name("S")
-      ->check(seconds(false));
-  cmd->add_option("--record", o->record_path, "record every datagram received to a pcap file")->type_name("F.pcap");
-  cmd->add_option("--state-out", o->state_out, "write the state file at exit")->type_name("F.json");
-  cmd->add_option("--screenshot", o->screenshot, "write the last frame as PNG")->type_name("F.png");
-  return Command{cmd,
-                 [o, stop_at](util::Logger& log, util::SignalWatch* signals) {
-                   if (*stop_at >= 0) o->stop_at_s = *stop_at;
-                   return run_live(*o, log, *signals);
-                 },
-                 true};
 }
 
 }  // namespace curtain::app

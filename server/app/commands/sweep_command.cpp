@@ -34,7 +34,6 @@
 #include <thread>
 #include <vector>
 
-#include "command_line.hpp"
 #include "curtain/app/output_files.hpp"
 #include "curtain/app/sweep_measure.hpp"
 #include "curtain/app/sweep_report.hpp"
@@ -611,51 +610,6 @@ int run_sweep(const SweepOptions& options, util::Logger& log) {
     log.error(std::string("curtain sweep: ") + e.what());
     return kExitRuntime;
   }
-}
-
-Command add_sweep_command(CLI::App& cli) {
-  auto o = std::make_shared<SweepOptions>();
-  auto grid = std::make_shared<std::string>();
-  CLI::App* cmd = cli.add_subcommand("sweep", "measure the speed/accuracy trade over timesteps and iterations");
-  add_config_options(*cmd, o->config_path, o->sets);
-  cmd->add_option("--session", o->session, "replay this recording as the input of every run")->type_name("F.pcap");
-  cmd->add_option("--scene", o->scene,
-                  "built-in scene without --session: settle (no hands), hands, or tear (hands that pull hard)")
-      ->type_name("NAME");
-  cmd->add_option("--timesteps-ms", o->timesteps_ms, "timesteps h to try, ms")->delimiter(',')->type_name("LIST");
-  cmd->add_option("--iterations", o->iterations, "iteration counts K to try")->delimiter(',')->type_name("LIST");
-  cmd->add_option("--seconds", o->seconds, "sim time of every run")->check(seconds(true));
-  cmd->add_option("--link-solves", o->link_solves, "link solves to try: exact, approximate")
-      ->delimiter(',')
-      ->type_name("LIST");
-  cmd->add_option("--csv", o->csv_path, "CSV output, one row per run")->required()->type_name("F");
-  cmd->add_option("--ladder", o->ladder_path, "write the Pareto front as sim.ladder (a commented TOML fragment)")
-      ->type_name("F.toml");
-  cmd->add_option("--plot", o->plot_path, "error against cost, as PNG (gnuplot)")->type_name("F.png");
-  cmd->add_option("--budget-ms", o->budget_ms, "cost budget per frame at 60 fps, ms")->check(CLI::PositiveNumber);
-  cmd->add_option("--error-budget", o->error_budget_px, "RMS error budget, px")->check(CLI::PositiveNumber);
-  cmd->add_option("--repeats", o->repeats, "timing repeats per run")->check(CLI::Range(1, 100));
-  cmd->add_option("--horizon", o->horizon_s,
-                  "restart every run from the reference every S s, compare at each window's end; 0: whole runs "
-                  "(default: 0.5 s with hands, or the shortest whole number of every h's substeps above it; whole runs "
-                  "without)")
-      ->check(seconds(false))
-      ->type_name("S");
-  cmd->add_option("--grid", *grid, "particles, WxH (as --set cloth.columns=W --set cloth.rows=H)")->type_name("WxH");
-  return Command{cmd, [o, grid, cmd](util::Logger& log, util::SignalWatch*) {
-                   o->horizon_given = cmd->count("--horizon") > 0;
-                   if (!grid->empty()) {
-                     int columns = 0, rows = 0;
-                     if (!parse_grid(*grid, columns, rows)) {
-                       log.error("curtain sweep: --grid must be WxH with 2..4096 each, got '" + *grid + "'");
-                       return 2;
-                     }
-                     // Before the user's --set, which may still override either.
-                     o->sets.insert(o->sets.begin(),
-                                    {"cloth.columns=" + std::to_string(columns), "cloth.rows=" + std::to_string(rows)});
-                   }
-                   return run_sweep(*o, log);
-                 }};
 }
 
 }  // namespace curtain::app
