@@ -316,6 +316,38 @@ class EndToEndTest(unittest.TestCase):
         self.assertIn("add the entry below to tests/mutate/project/mutants.toml", text)
         self.assertIn('line_text = "int twice(int v) { return v * 2; }"', text)
 
+    def test_resume_carries_an_earlier_runs_kills_and_runs_its_survivors_and_the_rest_again(self):
+        head = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], cwd=ROOT, capture_output=True,
+                              text=True).stdout.strip()
+        # Seed 4's first three: twice()'s `*` -> `+` (a survivor: twice is checked only at 2),
+        # `*` -> `/` and `<` -> `==` (both killed). The third row names another column, so it
+        # is another mutant and runs anew.
+        rows = ["| 1 | calc.cpp:10:29 | arithmetic | `*` -> `+` | survived |  | 3 (1) |",
+                "| 2 | calc.cpp:10:29 | arithmetic | `*` -> `/` | killed | the earlier run's check | 7 (2) |",
+                "| 3 | calc.cpp:6:10 | relational | `<` -> `==` | killed | the earlier run's check | 7 (2) |"]
+        with tempfile.TemporaryDirectory() as tmp:
+            earlier = pathlib.Path(tmp) / "earlier.md"
+            earlier.write_text(f"# Generated mutants\n\n`tools/mutate --generate --count 3` at {head}.\n\n"
+                               "| # | where | operator | change | fate | by | s (building) |\n"
+                               "|---|---|---|---|---|---|---|\n" + "\n".join(rows) + "\n")
+            rc, out, err = mutate("--generate", "--project", "tests/mutate/project", "--files", "calc.cpp",
+                                  "--count", "3", "--seed", "4", "--resume", str(earlier), "--scratch",
+                                  tmp + "/scratch", timeout=300)
+            self.assertEqual(rc, 1, out + err)  # 2 of 3 killed is below the 80 % threshold
+            self.assertRegex(out, r"(?m)^\[1/3\] SURVIVED +calc\.cpp:10:29 arithmetic `\*` -> `\+`( \[.*\])?$")
+            self.assertRegex(out, r"(?m)^\[2/3\] KILLED +calc\.cpp:10:29 arithmetic `\*` -> `/` <- the earlier "
+                                  r"run's check \(from " + re.escape(str(earlier)) + r"\)( \[.*\])?$")
+            self.assertRegex(out, r"(?m)^\[3/3\] KILLED +calc\.cpp:6:9 relational `<` -> `==` <- (?!the earlier)")
+            self.assertIn("3 drawn. 1 of them are carried over from `" + str(earlier) + "`", out)
+            self.assertIn("| 2 | calc.cpp:10:29 | arithmetic | `*` -> `/` | killed | the earlier run's check | 7 (2) |",
+                          out)
+            # A run whose tree had uncommitted changes ran against code no commit holds.
+            earlier.write_text(earlier.read_text().replace(f"at {head}.", f"at {head} with uncommitted changes."))
+            rc, out, err = mutate("--generate", "--project", "tests/mutate/project", "--files", "calc.cpp",
+                                  "--count", "3", "--seed", "4", "--resume", str(earlier), "--list")
+        self.assertNotEqual(rc, 0)
+        self.assertIn("its run names no clean commit", out + err)
+
     def test_the_budget_stops_a_mutant_that_would_run_past_it(self):
         # Seed 6 draws the one mutant that never ends; its own limit (60 s) is far off.
         with tempfile.TemporaryDirectory() as tmp:
