@@ -3,6 +3,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <regex>
 #include <thread>
 
@@ -138,6 +139,32 @@ TEST(Cli, SecondsThatNanosecondsCannotHoldAreBadUsage) {
       EXPECT_FALSE(r.timed_out);
     }
   }
+}
+
+TEST(Cli, ANumberThatMustBePositiveIsRefusedInOneShortLine) {
+  const std::string csv = temp_dir("cli") + "/never-positive.csv";
+  struct Option {
+    std::vector<std::string> command;
+    std::string name;
+  };
+  const std::vector<Option> options = {
+      {{"sweep", "--csv", csv}, "--budget-ms"},
+      {{"sweep", "--csv", csv}, "--error-budget"},
+      {{"calibrate", "--dialect", "kinectv2", "--out", temp_dir("cli") + "/never.toml"}, "--still-px"},
+  };
+  for (const Option& o : options) {
+    for (const std::string value : {"0", "-0", "-1", "1e-400", "inf", "nan", "2px"}) {
+      std::vector<std::string> argv = {curtain_bin()};
+      argv.insert(argv.end(), o.command.begin(), o.command.end());
+      argv.insert(argv.end(), {o.name, value, "--set", "osc.ports=[]"});
+      const ProcessResult r = run_process(argv, std::chrono::seconds(10));
+      EXPECT_EQ(r.exit_code, 2) << o.name << " " << value << ": " << r.err;
+      const std::string said = o.name + ": expected a finite number above 0, got " + value + "\n";
+      EXPECT_EQ(r.err.substr(0, said.size()), said) << r.err;
+      EXPECT_FALSE(r.timed_out);
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists(csv));
 }
 
 TEST(Cli, TheLongestDurationIsHonoured) {

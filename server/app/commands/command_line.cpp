@@ -51,6 +51,20 @@ CLI::Validator seconds(bool positive) {
       positive ? "SECONDS>0" : "SECONDS");
 }
 
+// A finite number above 0 (CLI::PositiveNumber would print the largest double when it
+// refuses one, and let NaN through).
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        const bool number = end != text.c_str() && *end == '\0';
+        if (number && std::isfinite(v) && v > 0.0) return "";
+        return "expected a finite number above 0, got " + text;
+      },
+      "NUMBER>0");
+}
+
 // --config F and --set K=V (any number).
 void add_config_options(CLI::App& cmd, std::string& config_path, std::vector<std::string>& sets) {
   cmd.add_option("--config", config_path, "TOML config file")->type_name("F");
@@ -229,8 +243,8 @@ Command add_sweep_command(CLI::App& cli) {
   cmd->add_option("--ladder", o->ladder_path, "write the Pareto front as sim.ladder (a commented TOML fragment)")
       ->type_name("F.toml");
   cmd->add_option("--plot", o->plot_path, "error against cost, as PNG (gnuplot)")->type_name("F.png");
-  cmd->add_option("--budget-ms", o->budget_ms, "cost budget per frame at 60 fps, ms")->check(CLI::PositiveNumber);
-  cmd->add_option("--error-budget", o->error_budget_px, "RMS error budget, px")->check(CLI::PositiveNumber);
+  cmd->add_option("--budget-ms", o->budget_ms, "cost budget per frame at 60 fps, ms")->check(positive_number());
+  cmd->add_option("--error-budget", o->error_budget_px, "RMS error budget, px")->check(positive_number());
   cmd->add_option("--repeats", o->repeats, "timing repeats per run")->check(CLI::Range(1, 100));
   cmd->add_option("--horizon", o->horizon_s,
                   "restart every run from the reference every S s, compare at each window's end; 0: whole runs "
@@ -326,7 +340,7 @@ Command add_calibrate_command(CLI::App& cli) {
       ->check(seconds(true));
   cmd->add_option("--points", o->points, "4: the corners; 9: a 3 x 3 grid, fitted by least squares")
       ->check(CLI::IsMember({4, 9}));
-  cmd->add_option("--still-px", o->still_px, "how far a held hand may wander, world px")->check(CLI::PositiveNumber);
+  cmd->add_option("--still-px", o->still_px, "how far a held hand may wander, world px")->check(positive_number());
   cmd->add_option("--hold-s", o->hold_s, "how long a hand holds still on a target, s")->check(seconds(true));
   cmd->add_option("--screenshot", o->screenshot, "with a window: the last frame as PNG")->type_name("F.png");
   return Command{cmd, [o](util::Logger& log, util::SignalWatch* signals) { return run_calibrate(*o, log, *signals); },
