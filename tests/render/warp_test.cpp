@@ -163,6 +163,17 @@ TEST(Warp, TheOverlapsRampsAddUpToOneInLight) {
   EXPECT_EQ(blends[0].factor(0.3, 0.5), 1.0);
 }
 
+// A fade on any one edge alone is a blend: the output raster then blends its pixels.
+TEST(Warp, AFadeOnAnyOneEdgeAloneIsABlend) {
+  EXPECT_FALSE(EdgeBlend{}.any());
+  for (std::size_t edge = 0; edge < 4; ++edge) {
+    EdgeBlend blend;
+    blend.band[edge] = 0.25;
+    EXPECT_TRUE(blend.any()) << "edge " << edge;
+    EXPECT_TRUE(blend.changes_color()) << "edge " << edge;
+  }
+}
+
 TEST(Warp, GainAndBlackLiftScaleAndRaiseTheColor) {
   EdgeBlend blend;
   blend.gain = {0.8, 0.8, 0.8};
