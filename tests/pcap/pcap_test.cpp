@@ -488,6 +488,21 @@ TEST_F(PcapFiles, FlushedRecordsReadBackFromACopyTakenMidWrite) {
   EXPECT_EQ(read_capture(path("live.pcap")).datagrams, sent);
 }
 
+// --record rotates by bytes(): it must be the file's size once flushed, record by record.
+TEST_F(PcapFiles, BytesIsTheSizeOfTheFlushedFile) {
+  PcapWriter writer;
+  std::string error;
+  ASSERT_TRUE(writer.open(path("sized.pcap"), error)) << error;
+  EXPECT_EQ(writer.bytes(), fs::file_size(path("sized.pcap")));
+  for (int i = 0; i < 5; ++i) {
+    const std::vector<std::int32_t> args(static_cast<std::size_t>(i) * 7, i);
+    writer.write(
+        datagram(kSessionEpochNs + i * 1'000'000LL, kLoopback, 40000, kLoopback, 7110, osc_message("/joint", args)));
+    writer.flush();
+    EXPECT_EQ(writer.bytes(), fs::file_size(path("sized.pcap"))) << "after record " << i;
+  }
+}
+
 TEST_F(PcapFiles, AProcessKilledAfterFlushLeavesEveryFlushedRecord) {
   const std::string file = path("killed.pcap");
   std::vector<UdpDatagram> sent;
