@@ -436,6 +436,22 @@ TEST(Runtime, DroppedTimeIsLoggedWithItsReasonAndRateLimited) {
   EXPECT_NE(said.find("dropped 0.050 s of sim time in 1 frame (0.510 s in all"), std::string::npos) << said;
 }
 
+// The HUD's latency line shows from the first measured sample: one datagram received at
+// run time 0 and applied by a substep that ended 4 ms later, summed up a second on.
+TEST(Runtime, TheHudShowsTheLatencyOfTheFirstMeasuredSample) {
+  Fixture f({"sim.sleep=false"});
+  f.rt.end_frame(0, 0.0, 0);  // opens the HUD's one-second window
+  EXPECT_FALSE(f.frontend->last_hud.latency_measured);
+  const input::Bytes bytes = input::OscMessage("/curtain/pointer").string("a").float32(0.5f).float32(0.5f).bytes();
+  f.rt.handoff().decode(bytes.data(), bytes.size(), input::Sender{0x7f000001, 50000, 12345}, 0, 0);
+  f.rt.substep();
+  f.rt.substep_ended(4 * kMs);
+  ASSERT_EQ(f.rt.latency().to_substep().summary().count, 1u);
+  f.rt.end_frame(1000 * kMs, 0.0, 1);
+  EXPECT_TRUE(f.frontend->last_hud.latency_measured);
+  EXPECT_NEAR(f.frontend->last_hud.latency_substep_ms[2], 4.0, 1e-9);
+}
+
 // The state file's frame_draw_ms is the time the window's draw took, a frame at a time:
 // here each draw takes at least 3 ms.
 TEST(Runtime, TheStateSaysHowLongEachFramesDrawTook) {
