@@ -282,6 +282,14 @@ TEST(ConfigHostile, ShortNamesStillGetSuggestions) {
   EXPECT_EQ(suggest_key("mapping.kinectv2.gate_max"), "mapping.kinectv2.gate_max_m");
 }
 
+// Every letter counts, the first ones too: a name that only ends like a key is too far
+// from it to be a typo of it.
+TEST(ConfigHostile, ANameThatOnlyEndsLikeAKeyGetsNoSuggestion) {
+  EXPECT_EQ(suggest_key("render.marker"), "render.markers");
+  EXPECT_EQ(suggest_key("projectormarkers"), "");
+  EXPECT_EQ(suggest_key("render.projectormarkers"), "");
+}
+
 // --- 3. rules between keys point at a key the user gave ----------------------------
 
 struct RuleCase {
