@@ -117,6 +117,18 @@ TEST(SmoothProfile, InfluenceFallsSmoothlyToZeroAtTheRadius) {
   EXPECT_EQ(smooth.at_20px, 0.0f);
 }
 
+// τ is 50 ms (sim_def.hpp, PointerDef::kSmoothFollowNs: it sets the feel): the fraction on
+// the path per substep is 1 - e^(-h/50 ms) to the float, at h from 0.5 to 20 ms.
+TEST(SmoothProfile, TheFractionOnThePathIsThatOfA50MsTimeConstant) {
+  SimDef def = testing::default_scene();
+  def.pointer.profile = InfluenceProfile::smooth;
+  for (const std::int64_t h : {kMs / 2, 1 * kMs, 4 * kMs, 5 * kMs, 15 * kMs, 16 * kMs, 20 * kMs}) {
+    def.step.timestep_ns = h;
+    const float expected = static_cast<float>(1.0 - std::exp(-static_cast<double>(h) / static_cast<double>(50 * kMs)));
+    EXPECT_EQ(StepConstants::from(def).smooth_follow, expected) << "h = " << h << " ns";
+  }
+}
+
 TEST(LoadClothState, AtTheSameHTheRunGoesOnBitForBit) {
   const SimDef def = testing::default_scene();
   Simulation a(def, 2), b(def, 2);
