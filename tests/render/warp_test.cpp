@@ -146,6 +146,34 @@ TEST(Warp, UnderAPurePerspectiveWarpAStraightLineStaysWithinHalfAPixel) {
   }
 }
 
+// The mesh's triangles, not only the cells it measured: at the middle of every edge of every
+// triangle it draws (the quads' sides and the diagonal each is cut along) the mesh is within
+// the error it reports, and that is within the tolerance. The corners pull the bottom right
+// far away, so the drawn diagonal (top left to bottom right) bends the most.
+TEST(Warp, EveryEdgeOfEveryTriangleIsWithinTheToleranceAtItsMiddle) {
+  for (const std::vector<double>& corners : {kKeystone, std::vector<double>{0, 0, 1920, 0, 1500, 800, 0, 1080},
+                                             std::vector<double>{0, 0, 1920, 100, 1300, 700, 100, 1080}}) {
+    OutputDef def = pinned(corners);
+    def.grid_size = {3, 2};
+    const Warp warp = resolved(def);
+    const WarpMesh mesh = build_warp_mesh(warp);
+    EXPECT_LE(mesh.max_error_px, 0.2);
+    const std::vector<float>& v = mesh.vertices;
+    ASSERT_EQ(v.size() % 12, 0u);
+    double worst = 0;
+    for (std::size_t t = 0; t + 12 <= v.size(); t += 12) {
+      for (const auto& [a, b] : {std::pair{0, 1}, std::pair{1, 2}, std::pair{2, 0}}) {
+        const std::size_t ia = t + 4 * a, ib = t + 4 * b;
+        const Point2 exact = warp.map({0.5 * (v[ia + 2] + v[ib + 2]), 0.5 * (v[ia + 3] + v[ib + 3])});
+        worst = std::max(worst, std::hypot(exact.x - 0.5 * (v[ia] + v[ib]), exact.y - 0.5 * (v[ia + 1] + v[ib + 1])));
+      }
+    }
+    // The vertices are floats: about 1e-4 px of rounding at 2000 px.
+    EXPECT_LE(worst, mesh.max_error_px + 1e-3) << "corners " << corners[4] << ", " << corners[5];
+    EXPECT_LE(worst, 0.2 + 1e-3) << "corners " << corners[4] << ", " << corners[5];
+  }
+}
+
 TEST(Warp, TheOverlapsRampsAddUpToOneInLight) {
   std::vector<OutputDef> outputs(2);
   outputs[0].world_rect = {0, 0, 400, 480};
