@@ -62,11 +62,21 @@ void SourceTracker::configure(const InputDef& def, const TrackerContext& context
   } else {
     for (Source& s : slots_) {
       if (s.key.empty()) continue;
+      // A source belongs to its custom table by name: a reload may move the table, remove
+      // it (the source keeps the defaults until it ends) or bring it back.
+      if (s.dialect == Dialect::custom) s.custom = custom_index(s.table);
       const MappingDef& m = mapping_of(s.dialect, s.custom);
       reset_filter(s, m);
       s.timeout_ns = timeout_of(m);
     }
   }
+}
+
+std::int16_t SourceTracker::custom_index(const std::string& table) const {
+  for (std::size_t i = 0; i < def_.custom.size(); ++i) {
+    if (def_.custom[i].name == table) return static_cast<std::int16_t>(i);
+  }
+  return -1;
 }
 
 const MappingDef& SourceTracker::mapping_of(Dialect d, std::int16_t custom) const {
@@ -267,6 +277,10 @@ void SourceTracker::observe(const Observation& o) {
   const std::uint32_t slot = slot_for(key, user_length, o.dialect, o.time_ns);
   Source& s = slots_[slot];
   s.custom = o.custom;
+  if (o.dialect == Dialect::custom && o.custom >= 0 && static_cast<std::size_t>(o.custom) < def_.custom.size() &&
+      s.table != def_.custom[static_cast<std::size_t>(o.custom)].name) {
+    s.table = def_.custom[static_cast<std::size_t>(o.custom)].name;
+  }
   const std::int64_t timeout = timeout_of(m);
   if (!s.active || sim::timed_out(s.last_ns, o.time_ns, s.timeout_ns > 0 ? s.timeout_ns : timeout)) {
     // (Re-)entry: the sim places the pointer without motion; start the filter afresh.

@@ -277,5 +277,47 @@ TEST(SourceTracker, ASilenceOfExactlyTheTimeoutIsAReentry) {
   EXPECT_EQ(t.counters().active, 0u);
 }
 
+// A reload that reorders the custom tables keeps each live source on its own table: a
+// source of A (timeout 10 s) silent for 200 ms after A moved to B's old place is still
+// the same source, with A's timeout, as the sim (which gets A's timeout) sees it. A reload
+// that removes A and a later one that brings it back give it A's timeout again.
+TEST(SourceTracker, AReloadThatMovesRemovesOrBringsBackACustomTableKeepsEachSourceOnItsOwn) {
+  InputDef def;
+  def.custom.resize(2);
+  def.custom[0].name = "a";
+  def.custom[0].mapping.timeout_ns = 10'000'000'000;
+  def.custom[1].name = "b";
+  def.custom[1].mapping.timeout_ns = 100'000'000;
+  Samples sink;
+  OscCounters counters;
+  const TrackerContext context{640, 480, 1.0f, 500'000'000};
+  SourceTracker t(def, context, sink, counters);
+  Observation o;
+  o.dialect = Dialect::custom;
+  o.custom = 0;
+  o.user = "h";
+  o.x = 0.5f;
+  o.y = 0.5f;
+  t.observe(o);
+  std::swap(def.custom[0], def.custom[1]);
+  t.configure(def, context);
+  o.custom = 1;
+  o.time_ns = 200'000'000;
+  t.observe(o);
+  EXPECT_EQ(t.counters().appearances, 1u);
+  ASSERT_EQ(sink.samples.size(), 2u);
+  EXPECT_EQ(sink.samples[1].timeout_ns, 10'000'000'000);
+
+  InputDef without_a = def;
+  without_a.custom.erase(without_a.custom.begin() + 1);
+  t.configure(without_a, context);
+  t.configure(def, context);
+  o.time_ns = 400'000'000;
+  t.observe(o);
+  EXPECT_EQ(t.counters().appearances, 1u);
+  ASSERT_EQ(sink.samples.size(), 3u);
+  EXPECT_EQ(sink.samples[2].timeout_ns, 10'000'000'000);
+}
+
 }  // namespace
 }  // namespace curtain::input

@@ -179,6 +179,7 @@ class SourceTracker {
     std::size_t user_length = 0;  // key's first part, up to the joint: its entry in by_user_
     Dialect dialect = Dialect::pointer;
     std::int16_t custom = -1;
+    std::string table;            // for Dialect::custom: its table's name (custom's index may move)
     std::int64_t timeout_ns = 0;  // its mapping's, else pointer.timeout_ms
     std::uint32_t generation = 0;
     bool active = false;
@@ -197,6 +198,7 @@ class SourceTracker {
   std::string identity(Dialect d, std::int16_t custom, const Sender& s, std::string_view user,
                        std::string_view joint) const;
   const MappingDef& mapping_of(Dialect d, std::int16_t custom) const;
+  std::int16_t custom_index(const std::string& table) const;  // in def_.custom; -1 when none
   std::int64_t timeout_of(const MappingDef& m) const { return m.timeout_ns > 0 ? m.timeout_ns : context_.timeout_ns; }
   std::uint32_t slot_for(const std::string& key, std::size_t user_length, Dialect d, std::int64_t now_ns);
   void forget_user_slot(const Source& s, std::uint32_t slot);
