@@ -208,7 +208,7 @@ TEST_P(NumbersAsSent, EveryDialectReadsItsNumbersInThisType) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Tags, NumbersAsSent, ::testing::Values('i', 'f', 'd', 'h'),
-                         [](const auto& info) { return std::string(1, info.param); });
+                         [](const auto& tag) { return std::string(1, tag.param); });
 
 TEST(NumbersAsSentDecode, EachTypeGivesTheSamePosition) {
   std::vector<float> xs;
