@@ -323,6 +323,43 @@ TEST(OutputsBackdrop, AnOutputShowsThePartOfTheBackdropUnderItsWorldRectangle) {
   }
 }
 
+SDL_Event key_down(SDL_Keycode code) {
+  SDL_Event e{};
+  e.type = SDL_KEYDOWN;
+  e.key.keysym.sym = code;
+  return e;
+}
+
+// Warp mode on one 400 x 300 output showing the whole 400 x 300 world: Tab selects the
+// first corner, each arrow nudges it one pixel its way and sends the corners, and a key
+// that is not an arrow is left to the curtain (so 's' still saves what was aimed).
+TEST(OutputsWarpKeys, EachArrowNudgesTheSelectedCornerItsWayAndOtherKeysGoToTheCurtain) {
+  Outputs outputs({output_showing({0, 0, 400, 300})}, {SDL_Rect{0, 0, 400, 300}}, 400.0f, 300.0f);
+  outputs.toggle_warp_mode(Point2{10.0, 10.0}, 1.0);
+  std::vector<WindowEvent> out;
+  EXPECT_TRUE(outputs.handle(key_down(SDLK_TAB), 1.0, out));
+  const std::vector<std::pair<SDL_Keycode, std::string>> nudges = {
+      {SDLK_RIGHT, "[1.0, 0.0, 400.0, 0.0, 400.0, 300.0, 0.0, 300.0]"},
+      {SDLK_DOWN, "[1.0, 1.0, 400.0, 0.0, 400.0, 300.0, 0.0, 300.0]"},
+      {SDLK_RIGHT, "[2.0, 1.0, 400.0, 0.0, 400.0, 300.0, 0.0, 300.0]"},
+      {SDLK_LEFT, "[1.0, 1.0, 400.0, 0.0, 400.0, 300.0, 0.0, 300.0]"},
+      {SDLK_UP, "[1.0, 0.0, 400.0, 0.0, 400.0, 300.0, 0.0, 300.0]"},
+  };
+  for (const auto& [code, corners] : nudges) {
+    out.clear();
+    EXPECT_TRUE(outputs.handle(key_down(code), 1.0, out)) << SDL_GetKeyName(code);
+    ASSERT_EQ(out.size(), 1u) << SDL_GetKeyName(code);
+    EXPECT_EQ(out[0].kind, WindowEvent::Kind::set_value);
+    EXPECT_EQ(out[0].key, "render.output.0.corners");
+    EXPECT_EQ(out[0].value, corners) << "after " << SDL_GetKeyName(code);
+  }
+  for (const SDL_Keycode code : {SDLK_s, SDLK_w, SDLK_x}) {
+    out.clear();
+    EXPECT_FALSE(outputs.handle(key_down(code), 1.0, out)) << SDL_GetKeyName(code);
+    EXPECT_TRUE(out.empty()) << SDL_GetKeyName(code);
+  }
+}
+
 // ---- KeyTrickle: one press and one release of a key a frame (ImGui 1.86) ----------------
 
 SDL_Event key_event(Uint32 type, SDL_Scancode code) {
