@@ -466,6 +466,7 @@ TEST_F(InvariantsFireDeathTest, TheFixedStepClockRefusesNoTimestepNoSubstepsAndA
   EXPECT_DEATH(clock.set_max_substeps(0), "at least one substep per frame");
   EXPECT_DEATH(clock.redeal(15 * kMs, -1, 0), "redeal: the old h positive");
   EXPECT_DEATH(clock.redeal(15 * kMs, 0, 2), "redeal: the old h positive");
+  EXPECT_DEATH(clock.redeal(15 * kMs, 0, -1), "redeal: the old h positive");
   EXPECT_EQ(clock.advance(100 * kMs), 5) << "a clock used as it should be passes its checks";
 }
 
