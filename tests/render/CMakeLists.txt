@@ -38,6 +38,14 @@ target_compile_definitions(curtain_render_test_support PRIVATE
   CURTAIN_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 curtain_warnings(curtain_render_test_support)
 
+# A libGL stand-in whose contexts report OpenGL 3.2 (gl_3_2_driver.cpp), for NoDisplay's
+# test that the window refuses a context under 3.3. libGLX stays its dependency although no
+# symbol is linked from it (--no-as-needed): that is where SDL's dlsym finds the rest of GLX.
+find_package(OpenGL REQUIRED COMPONENTS OpenGL GLX)
+add_library(curtain_test_gl_3_2_driver MODULE gl_3_2_driver.cpp)
+target_link_libraries(curtain_test_gl_3_2_driver PRIVATE "-Wl,--no-as-needed" OpenGL::GLX ${CMAKE_DL_LIBS})
+curtain_warnings(curtain_test_gl_3_2_driver)
+
 add_executable(curtain_render_tests
   fullscreen_test.cpp     # fullscreen fills the display, render.display checked, hidden = no drawing
   golden_test.cpp         # the GL picture vs a committed PNG, and its statistics
@@ -54,7 +62,9 @@ target_link_libraries(curtain_render_tests PRIVATE curtain_render_test_support c
 target_compile_definitions(curtain_render_tests PRIVATE
   CURTAIN_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   CURTAIN_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
-  CURTAIN_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+  CURTAIN_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output"
+  CURTAIN_TEST_GL_3_2_DRIVER="$<TARGET_FILE:curtain_test_gl_3_2_driver>")
+add_dependencies(curtain_render_tests curtain_test_gl_3_2_driver)
 curtain_warnings(curtain_render_tests)
 
 find_program(CURTAIN_XVFB_RUN xvfb-run)
