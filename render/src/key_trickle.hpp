@@ -15,8 +15,10 @@ class KeyTrickle {
  public:
   // This frame's events, in order: the ones held from the last frame, then `polled`. A
   // release of a key pressed earlier in the same frame, and every keyboard event after
-  // it, are held for the next frame; the other events pass at once.
-  std::vector<SDL_Event> frame(const std::vector<SDL_Event>& polled);
+  // it, are held for the next frame; the other events pass at once. The events returned
+  // are valid until the next call (the buffers are kept, so a frame allocates nothing
+  // once they have grown).
+  const std::vector<SDL_Event>& frame(const std::vector<SDL_Event>& polled);
 
   // Events waiting for a later frame.
   std::size_t held() const { return held_.size(); }
@@ -27,6 +29,8 @@ class KeyTrickle {
 
  private:
   std::vector<SDL_Event> held_;
+  std::vector<SDL_Event> batch_, now_;
+  std::vector<SDL_Scancode> pressed_;
 };
 
 }  // namespace curtain::render
