@@ -20,6 +20,10 @@ if(TARGET curtain_render)
 endif()
 curtain_warnings(curtain_commands)
 
+# For tests of what a command does that no output of the program shows (bench_hands.hpp).
+add_library(curtain_commands_internals INTERFACE)
+target_include_directories(curtain_commands_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_executable(curtain main.cpp)
 target_link_libraries(curtain PRIVATE curtain_commands)
 target_compile_definitions(curtain PRIVATE CURTAIN_VERSION_TEXT="curtain ${PROJECT_VERSION}")
