@@ -277,8 +277,9 @@ void SourceTracker::observe(const Observation& o) {
   const std::uint32_t slot = slot_for(key, user_length, o.dialect, o.time_ns);
   Source& s = slots_[slot];
   s.custom = o.custom;
-  if (o.dialect == Dialect::custom && o.custom >= 0 && static_cast<std::size_t>(o.custom) < def_.custom.size() &&
-      s.table != def_.custom[static_cast<std::size_t>(o.custom)].name) {
+  // A new slot (a key names one table for its life): which table, for configure().
+  if (s.table.empty() && o.dialect == Dialect::custom && o.custom >= 0 &&
+      static_cast<std::size_t>(o.custom) < def_.custom.size()) {
     s.table = def_.custom[static_cast<std::size_t>(o.custom)].name;
   }
   const std::int64_t timeout = timeout_of(m);
