@@ -205,24 +205,23 @@ class Run:
             entry = self.plan.marked[m.key()]
             t0 = time.monotonic()
             build_s, left = 0.0, self.budget_left()
-            carried = self.plan.carried.get(n)
+            carried = None if entry else self.plan.carried.get(n)
             if entry:
                 fate, by = "equivalent", entry["why"]
             elif carried:
-                fate, by, carried_s, build_s = carried
+                fate, by, _, build_s = carried
             elif left is not None and left <= 0:
                 fate, by = "not run", f"the {self.args.budget:.0f} s budget was spent"
             else:
                 suite = suites_of[m.file]
                 fate, by, build_s = run_one(self.plan, self.scratch, m, suite, self.limit(suite), left)
-            r = Result(m, fate, by, carried_s if carried and not entry else time.monotonic() - t0, build_s,
-                       entry=entry or {})
+            r = Result(m, fate, by, carried[2] if carried else time.monotonic() - t0, build_s, entry=entry or {})
             if fate == "survived":
                 r.diff = drawing.diff(m, self.plan.texts[m.file])
             self.results.append(r)
             self.log(f"[{n}/{total}] {fate.upper():12s} {drawing.where(m)} {m.operator} {drawing.describe(m)}"
                      + (f" <- {by}" if by and fate != "equivalent" else "")
-                     + (f" (from {self.args.resume})" if carried and not entry else "")
+                     + (f" (from {self.args.resume})" if carried else "")
                      + (f" [{r.seconds:.0f} s, {r.build_s:.0f} s of it building]" if build_s else ""))
 
 
