@@ -30,8 +30,9 @@ foreach(module input pcap render gallery fuzz)
 endforeach()
 
 # How the test code here is compiled: every test program (an executable that links
-# GoogleTest) and every helper library; a benchmark (what links Google Benchmark) and a
-# fuzzer's main keep their build type's flags.
+# GoogleTest) and every helper library. What a figure in docs/performance.md is measured
+# with keeps its build type's flags: a benchmark (what links Google Benchmark) and a target
+# marked CURTAIN_TIMED; so does a fuzzer's main.
 # - At -O1. Test code is the checking around calls into the product's libraries, which keep
 #   their build type's flags (-O3 in Release); -O1 compiles it in a little over half the
 #   time of -O3 (tests/pcap/pcap_test.cpp: 7.9 s against 14.1 s). Floating point is the
@@ -45,11 +46,12 @@ function(curtain_test_programs dir)
   foreach(target IN LISTS targets)
     get_target_property(type ${target} TYPE)
     get_target_property(libraries ${target} LINK_LIBRARIES)
+    get_target_property(timed ${target} CURTAIN_TIMED)
     set(program OFF)
     if(type STREQUAL "EXECUTABLE" AND libraries MATCHES "GTest::")
       set(program ON)
     endif()
-    if(libraries MATCHES "benchmark::" OR NOT (program OR type MATCHES "^(STATIC|OBJECT)_LIBRARY$"))
+    if(timed OR libraries MATCHES "benchmark::" OR NOT (program OR type MATCHES "^(STATIC|OBJECT)_LIBRARY$"))
       continue()
     endif()
     target_compile_options(${target} PRIVATE -O1)

@@ -6,6 +6,8 @@
 add_library(curtain_week_soak_driver STATIC week_soak.cpp)
 target_link_libraries(curtain_week_soak_driver PUBLIC curtain_runtime curtain_config)
 curtain_warnings(curtain_week_soak_driver)
+# bench/week_soak.sh times it (docs/performance.md): it keeps the build type's flags.
+set_target_properties(curtain_week_soak_driver PROPERTIES CURTAIN_TIMED ON)
 
 add_executable(curtain_week_soak week_soak_main.cpp)
 target_link_libraries(curtain_week_soak PRIVATE curtain_week_soak_driver)
