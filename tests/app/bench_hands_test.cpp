@@ -3,9 +3,24 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <set>
+#include <utility>
+#include <vector>
 
 namespace curtain::app {
 namespace {
+
+// The distinct values of `at` are the middles of equal cells that tile [lo, hi]: the
+// first is half a cell from lo, the last half a cell from hi, each a cell from the next.
+void expect_centred_in_equal_cells(std::vector<float> at, float lo, float hi, int count) {
+  std::sort(at.begin(), at.end());
+  at.erase(std::unique(at.begin(), at.end(), [](float a, float b) { return std::abs(a - b) < 1e-3f; }), at.end());
+  const float cell = (hi - lo) / static_cast<float>(at.size());
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    EXPECT_NEAR(at[i], lo + cell * (static_cast<float>(i) + 0.5f), 1e-3f) << count << " hands, cell " << i;
+  }
+}
 
 // `curtain bench --pointers N` times the sim with N hands over the cloth: their circles'
 // centres sit on a grid of cells spread over the cloth at rest, each in the middle of its
@@ -23,20 +38,17 @@ TEST(BenchHands, TheirCirclesAreCentredInCellsSpreadEvenlyOverTheClothAtRest) {
     const float top = cloth.rest_y[cloth.slot(0, 0)];
     const float bottom = cloth.rest_y[cloth.slot(cloth.rows() - 1, 0)];
     const BenchHands hands(cloth, count);
-    float min_x = right, max_x = left, min_y = bottom, max_y = top;
+    std::vector<float> xs, ys;
+    std::set<std::pair<float, float>> centers;
     for (int i = 0; i < count; ++i) {
       const BenchHands::Point c = hands.center(i);
-      EXPECT_GT(c.x, left) << count << " hands, hand " << i;
-      EXPECT_LT(c.x, right) << count << " hands, hand " << i;
-      EXPECT_GT(c.y, top) << count << " hands, hand " << i;
-      EXPECT_LT(c.y, bottom) << count << " hands, hand " << i;
-      min_x = std::min(min_x, c.x);
-      max_x = std::max(max_x, c.x);
-      min_y = std::min(min_y, c.y);
-      max_y = std::max(max_y, c.y);
+      xs.push_back(c.x);
+      ys.push_back(c.y);
+      centers.insert({c.x, c.y});
     }
-    EXPECT_NEAR(min_x - left, right - max_x, 1e-3f) << count << " hands";
-    EXPECT_NEAR(min_y - top, bottom - max_y, 1e-3f) << count << " hands";
+    EXPECT_EQ(centers.size(), static_cast<std::size_t>(count)) << "two hands share a centre";
+    expect_centred_in_equal_cells(xs, left, right, count);
+    expect_centred_in_equal_cells(ys, top, bottom, count);
   }
 }
 

@@ -102,6 +102,18 @@ TEST(Cli, BadUsageExits2) {
   EXPECT_EQ(run_process({curtain_bin(), "bench", "--grid", "huge"}).exit_code, 2);
 }
 
+// `curtain COMMAND... NAME VALUE` is bad usage (exit 2), and stderr says `NAME: says`.
+void expect_refused(const std::vector<std::string>& command, const std::string& name, const std::string& value,
+                    const std::string& says) {
+  std::vector<std::string> argv = {curtain_bin()};
+  argv.insert(argv.end(), command.begin(), command.end());
+  argv.insert(argv.end(), {name, value, "--set", "osc.ports=[]"});
+  const ProcessResult r = run_process(argv, std::chrono::seconds(10));
+  EXPECT_EQ(r.exit_code, 2) << command[0] << " " << name << " " << value << ": " << r.err;
+  EXPECT_NE(r.err.find(name + ": " + says), std::string::npos) << r.err;
+  EXPECT_FALSE(r.timed_out);
+}
+
 // Every option that takes seconds becomes int64 ns inside: 1e300 used to wrap into a time
 // in the past (`run --duration 1e300` and `--stop-at 1e12` ended at once) and NaN into
 // "never". Now anything NaN, infinite, negative or over 1e9 s (31 years) is bad usage.
@@ -128,15 +140,8 @@ TEST(Cli, SecondsThatNanosecondsCannotHoldAreBadUsage) {
     std::vector<std::string> bad = {"1e300", "1e10", "inf", "nan", "-1", "5s"};
     if (o.positive) bad.push_back("0");
     for (const std::string& value : bad) {
-      std::vector<std::string> argv = {curtain_bin()};
-      argv.insert(argv.end(), o.command.begin(), o.command.end());
-      argv.insert(argv.end(), {o.name, value, "--set", "osc.ports=[]"});
-      const ProcessResult r = run_process(argv, std::chrono::seconds(10));
-      EXPECT_EQ(r.exit_code, 2) << o.command[0] << " " << o.name << " " << value << ": " << r.err;
-      EXPECT_NE(r.err.find(o.name + ": expected seconds in " + (o.positive ? "(0" : "[0") + ", 1e9], got " + value),
-                std::string::npos)
-          << r.err;
-      EXPECT_FALSE(r.timed_out);
+      expect_refused(o.command, o.name, value,
+                     std::string("expected seconds in ") + (o.positive ? "(0" : "[0") + ", 1e9], got " + value);
     }
   }
 }
@@ -154,14 +159,8 @@ TEST(Cli, ANumberThatMustBePositiveIsRefusedInOneShortLine) {
   };
   for (const Option& o : options) {
     for (const std::string value : {"0", "-0", "-1", "1e-400", "inf", "nan", "2px"}) {
-      std::vector<std::string> argv = {curtain_bin()};
-      argv.insert(argv.end(), o.command.begin(), o.command.end());
-      argv.insert(argv.end(), {o.name, value, "--set", "osc.ports=[]"});
-      const ProcessResult r = run_process(argv, std::chrono::seconds(10));
-      EXPECT_EQ(r.exit_code, 2) << o.name << " " << value << ": " << r.err;
-      const std::string said = o.name + ": expected a finite number above 0, got " + value + "\n";
-      EXPECT_EQ(r.err.substr(0, said.size()), said) << r.err;
-      EXPECT_FALSE(r.timed_out);
+      // The line ends there: no range with the largest double spelt out after it.
+      expect_refused(o.command, o.name, value, "expected a finite number above 0, got " + value + "\n");
     }
   }
   EXPECT_FALSE(std::filesystem::exists(csv));
