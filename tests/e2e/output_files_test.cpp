@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <tuple>
@@ -29,7 +30,7 @@ class OutputFiles : public ::testing::Test {
     return out;
   }
 
-  // A run that must be refused at once: exit 2, the clash named, `kept` as it was.
+  // A run that must be refused at once: exit 2, one line naming the clash, `kept` as it was.
   void expect_refused(std::vector<std::string> argv, const std::string& said, const std::string& kept) {
     const std::string before = read_file(kept);
     const auto listed = names();
@@ -37,7 +38,8 @@ class OutputFiles : public ::testing::Test {
     const ProcessResult r = run_process(argv, std::chrono::seconds(30));
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find(said), std::string::npos) << r.err;
-    EXPECT_EQ(read_file(kept), before) << kept;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line says why: " << r.err;
+    EXPECT_TRUE(read_file(kept) == before) << kept << " was changed";  // not printed: it may be a recording
     EXPECT_EQ(names(), listed) << "nothing was written or moved";
   }
 };
@@ -67,10 +69,12 @@ TEST_F(OutputFiles, RecordAndStateOutOnOneFileIsBadUsageAndTheRecordingStays) {
                  "--record's earlier file " + at("x.1.pcap") + " and --state-out name the same file", recording);
 }
 
+// The capture is a real recording, so the clash alone refuses a command that would read
+// it (an unreadable capture is refused with exit 2 too, and would hide a missing check).
 TEST_F(OutputFiles, EveryOtherPairOfFilesThatCanCollideIsBadUsage) {
   const std::string config = at("site.toml"), capture = at("x.pcap");
   put(config, "# the site\n[cloth]\nrows = 40\n");
-  put(capture, "a recording");
+  put(capture, read_file(std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.tuio.pcap"));
   expect_refused(run_with({"--record", capture, "--screenshot", capture}),
                  "--record and --screenshot name the same file", capture);
   expect_refused(run_with({"--config", config, "--state-out", config}), "--config and --state-out name the same file",
@@ -81,6 +85,10 @@ TEST_F(OutputFiles, EveryOtherPairOfFilesThatCanCollideIsBadUsage) {
                  capture);
   expect_refused({"replay", capture, "--config", config, "--screenshot", config},
                  "--config and --screenshot name the same file", config);
+  expect_refused({"replay", capture, "--screenshot", capture}, "the capture file and --screenshot name the same file",
+                 capture);
+  expect_refused({"replay", capture, "--state-out", at("s.json"), "--screenshot", dir_ + "/./s.json"},
+                 "--state-out and --screenshot name the same file", capture);
   expect_refused({"sweep", "--csv", at("s.csv"), "--plot", at("s.csv")}, "--csv and --plot name the same file", config);
   expect_refused({"sweep", "--session", capture, "--csv", capture}, "--session and --csv name the same file", capture);
   expect_refused({"calibrate", "--dialect", "kinectv2", "--config", config, "--out", dir_ + "/./site.toml"},
