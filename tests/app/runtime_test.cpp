@@ -526,6 +526,47 @@ TEST(Runtime, ASettingDoesNotDecodeTheImagesAndAnImageProblemIsLoggedOnce) {
   EXPECT_NE(said.find(problem + "; the cloth keeps its last good image"), std::string::npos) << said;
 }
 
+// A replay's stamps are its recording's sim times, to the nanosecond and in their own
+// order: what is stamped 1 ns after a boundary waits for the next one, what is stamped on
+// a boundary is applied there, and a request stamped before one drained earlier is
+// applied first (a live run would keep the arrival order instead).
+TEST(Runtime, AReplaysStampsAreSimTimesAsTheyAre) {
+  Fixture f({"sim.timestep_ms=10", "sim.sleep=false", "osc.ports=[]"}, Runtime::Mode::replay);
+  const auto set_iterations = [&](int k, std::int64_t stamp_ns) {
+    const input::Bytes b = input::OscMessage("/curtain/set").string("sim.iterations").int32(k).bytes();
+    f.rt.handoff().decode(b.data(), b.size(), input::Sender{0x7f000001, 50000, 12345}, stamp_ns);
+  };
+  const auto iterations = [&] { return f.rt.sim().def().step.iterations; };
+  const auto applied = [&] { return f.rt.sim().counters().samples_applied; };
+  const int k0 = iterations();
+  f.rt.substep();
+  f.rt.substep();
+  ASSERT_EQ(f.rt.sim().time_ns(), 20 * kMs);
+  set_iterations(k0 + 1, 20 * kMs + 1);
+  osc_pointer(f.rt, "a", 20 * kMs + 1);
+  f.rt.substep();
+  EXPECT_EQ(iterations(), k0) << "1 ns after the boundary at 20 ms: not yet";
+  EXPECT_EQ(applied(), 0u);
+  f.rt.substep();
+  EXPECT_EQ(iterations(), k0 + 1) << "at the boundary at 30 ms";
+  EXPECT_EQ(applied(), 1u);
+
+  set_iterations(k0 + 2, 40 * kMs);
+  osc_pointer(f.rt, "a", 40 * kMs);
+  f.rt.substep();
+  EXPECT_EQ(iterations(), k0 + 2) << "stamped on the boundary at 40 ms: applied there";
+  EXPECT_EQ(applied(), 2u);
+
+  set_iterations(k0 + 3, 70 * kMs);
+  set_iterations(k0 + 4, 60 * kMs);  // drained with the one before, stamped earlier
+  f.rt.substep();                    // the boundary at 50 ms
+  EXPECT_EQ(iterations(), k0 + 2);
+  f.rt.substep();
+  EXPECT_EQ(iterations(), k0 + 4) << "at 60 ms, though it came second";
+  f.rt.substep();
+  EXPECT_EQ(iterations(), k0 + 3) << "at 70 ms";
+}
+
 TEST(Runtime, AReplaysWindowOnlyShowsIt) {
   Fixture f({"sim.sleep=false"}, Runtime::Mode::replay);
   f.events.push_back(key(render::WindowEvent::Kind::restart));
