@@ -1,6 +1,9 @@
-// `curtain sweep --horizon`: the windows really restart from the reference
-// (server/app/sweep/include/curtain/app/sweep_measure.hpp), on the scripted hands and the settle scene.
+// `curtain sweep`'s accuracy (server/app/sweep/include/curtain/app/sweep_measure.hpp): the
+// error over every particle and sample, and with --horizon the windows really restart
+// from the reference, on the scripted hands and the settle scene.
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "curtain/app/sweep_measure.hpp"
 #include "curtain/app/sweep_scene.hpp"
@@ -109,6 +112,52 @@ TEST(SweepHorizonRestart, EveryWindowStartsFromTheReferenceState) {
   auto whole_scene = app::make_scripted_scene(floating, {});
   const app::RunAccuracy alone = app::measure_against(*whole_scene, whole, end, duration);
   EXPECT_NEAR(alone.rms_error, 98.0, 0.05);
+}
+
+// The error against the reference is over every particle and every sample time: the RMS
+// of |x - x_ref| over them all and the largest, the first and the last particle counted
+// like any other; with windows, each window's own RMS and max at its end.
+TEST(SweepError, IsTheRmsAndTheMaxOverEveryParticleAndSample) {
+  const std::int64_t duration = 200 * kMs;
+  const config::Config config = run_config({10 * kMs, 3}, sim::InfluenceProfile::original);
+  const std::vector<std::int64_t> times = app::sample_times(duration, 50 * kMs);
+  ASSERT_EQ(times.size(), 4u);
+  app::RunAccuracy self;
+  auto reference_scene = app::make_scripted_scene(config, {});
+  app::ReferenceTrajectory reference = app::record_reference(*reference_scene, times, duration, self);
+  ASSERT_EQ(reference.positions.size(), times.size());
+  const std::size_t values = reference.positions[0].size();
+  ASSERT_GT(values, 4u);
+  // The whole first sample 5 px off (3, 4); the last particle of the last sample 10 px off.
+  for (std::size_t k = 0; k + 1 < values; k += 2) {
+    reference.positions[0][k] += 3.0f;
+    reference.positions[0][k + 1] += 4.0f;
+  }
+  reference.positions.back()[values - 2] += 6.0f;
+  reference.positions.back()[values - 1] += 8.0f;
+  auto scene = app::make_scripted_scene(config, {});
+  const app::RunAccuracy run = app::measure_against(*scene, reference, times, duration);
+  const double particles = static_cast<double>(values / 2);
+  EXPECT_NEAR(run.rms_error, std::sqrt((25.0 * particles + 100.0) / (particles * 4.0)), 1e-4);
+  EXPECT_NEAR(run.max_error, 10.0, 1e-4);
+  EXPECT_EQ(run.worst_rms_error, run.rms_error);
+  EXPECT_EQ(run.worst_max_error, run.max_error);
+
+  const std::int64_t horizon = 50 * kMs;
+  auto window_reference_scene = app::make_scripted_scene(config, {});
+  app::WindowReference windows = app::record_window_reference(*window_reference_scene, horizon, duration, self);
+  ASSERT_EQ(windows.end_positions.size(), 4u);
+  windows.end_positions[1][0] += 3.0f;  // the first particle of window 1: 5 px off
+  windows.end_positions[1][1] += 4.0f;
+  auto windowed_scene = app::make_scripted_scene(config, {});
+  const app::RunAccuracy windowed = app::measure_windows(*windowed_scene, windows, duration);
+  ASSERT_EQ(windowed.window_rms_error.size(), 4u);
+  EXPECT_EQ(windowed.window_rms_error[0], 0.0);
+  EXPECT_NEAR(windowed.window_rms_error[1], 5.0 / std::sqrt(particles), 1e-4);
+  EXPECT_EQ(windowed.window_rms_error[2], 0.0);
+  EXPECT_NEAR(windowed.worst_max_error, 5.0, 1e-4);
+  EXPECT_NEAR(windowed.max_error, 5.0 / 4.0, 1e-4) << "the mean over the windows of each one's max";
+  EXPECT_NEAR(windowed.rms_error, 5.0 / std::sqrt(particles) / 4.0, 1e-4);
 }
 
 }  // namespace
