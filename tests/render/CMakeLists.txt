@@ -55,10 +55,11 @@ add_executable(curtain_render_tests
   overlay_test.cpp        # HUD, panel, markers, colors in a debug context
   panel_test.cpp          # slider clicks → set_value; the panel keeps its clicks
   style_test.cpp          # render.style: mesh, CPU and GL pictures, tears, folds, bad images
-  unit_test.cpp           # framing, keys, mouse gesture, segments, outputs' mouse and backdrop: no display
+  unit_test.cpp           # framing, styles, keys, mouse, segments, outputs' mouse, overlay and backdrop, PNG: no display
 )
-target_link_libraries(curtain_render_tests PRIVATE curtain_render_test_support curtain_config SDL2::SDL2
-  PkgConfig::STB GTest::gtest_main)
+# ImGui (before SDL2, as for curtain_render): unit_test.cpp reads the overlay's draw lists.
+target_link_libraries(curtain_render_tests PRIVATE curtain_render_test_support curtain_config PkgConfig::IMGUI
+  SDL2::SDL2 PkgConfig::STB GTest::gtest_main)
 target_compile_definitions(curtain_render_tests PRIVATE
   CURTAIN_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   CURTAIN_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"

@@ -1,11 +1,19 @@
 // The window's pure parts, no display needed: framing, colors, TOML text, key mapping,
 // the mouse gesture, the ClothView → segments step both renderers share, the mouse through
-// an output's warp, and an output's part of the backdrop.
+// an output's warp, the raw-input overlay through it (ImGui's draw lists, no GL), an
+// output's part of the backdrop, and writing a PNG.
 #include <gtest/gtest.h>
+#include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "framing.hpp"
 #include "key_trickle.hpp"
@@ -15,6 +23,7 @@
 #include "overlays.hpp"
 #include "platform.hpp"
 #include "style.hpp"
+#include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {
 namespace {
@@ -87,6 +96,62 @@ TEST(Style, EveryByteRoundTripsThroughAColor) {
     EXPECT_EQ(to_rgb8(to_color(c)), c) << v;
   }
   EXPECT_EQ(to_rgb8(Color{-0.5f, 1.5f, 0.5f}), (Rgb8{0, 255, 128}));
+}
+
+// fold_shading and line_width outside what they can mean (the config refuses those first)
+// fall back to RenderDef's defaults; every value in fold_shading's range, both ends
+// included, and every positive width is drawn as set.
+TEST(Style, FoldShadingAndLineWidthOutsideTheirRangeFallBackToTheDefaults) {
+  const auto fold = [](float value) {
+    RenderDef def;
+    def.fold_shading = value;
+    return resolve_style(def).fold_shading;
+  };
+  const auto lo = static_cast<float>(RenderDef::fold_shading_range.min);
+  const auto hi = static_cast<float>(RenderDef::fold_shading_range.max);
+  const float fallback = RenderDef{}.fold_shading;
+  for (const float kept : {lo, 0.25f, 0.5f, fallback, 0.9f, hi}) EXPECT_EQ(fold(kept), kept) << kept;
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const float refused : {std::nextafter(lo, -1.0f), -0.5f, std::nextafter(hi, 2.0f), 1.5f, inf, -inf,
+                              std::numeric_limits<float>::quiet_NaN()}) {
+    EXPECT_EQ(fold(refused), fallback) << refused;
+  }
+
+  const auto width = [](float value) {
+    RenderDef def;
+    def.line_width = value;
+    return resolve_style(def).line_width;
+  };
+  for (const float kept : {static_cast<float>(RenderDef::line_width_range.min), 1.0f, 2.5f,
+                           static_cast<float>(RenderDef::line_width_range.max)}) {
+    EXPECT_EQ(width(kept), kept) << kept;
+  }
+  for (const float refused : {0.0f, -0.0f, -3.0f, -inf, std::numeric_limits<float>::quiet_NaN()}) {
+    EXPECT_EQ(width(refused), RenderDef{}.line_width) << refused;
+  }
+}
+
+// Every other setting resolve_style reads comes through as set.
+TEST(Style, EverySettingComesThroughResolved) {
+  RenderDef def;
+  def.style = "textured";
+  def.cloth_color = "#102030";
+  def.back_color = "#405060";
+  def.letterbox_color = "#708090";
+  def.interpolate = true;
+  def.markers = false;
+  def.hud_corner = "top_right";
+  const Style style = resolve_style(def);
+  EXPECT_EQ(style.cloth, ClothStyle::textured);
+  EXPECT_EQ(style.front, to_color({0x10, 0x20, 0x30}));
+  EXPECT_TRUE(style.back_is_color);
+  EXPECT_EQ(style.back, to_color({0x40, 0x50, 0x60}));
+  EXPECT_EQ(style.letterbox, to_color({0x70, 0x80, 0x90}));
+  EXPECT_TRUE(style.interpolate);
+  EXPECT_FALSE(style.markers);
+  EXPECT_EQ(style.hud_corner, HudCorner::top_right);
+  def.back_color = "";  // no color: the front darkened
+  EXPECT_FALSE(resolve_style(def).back_is_color);
 }
 
 TEST(TomlText, FloatsAlwaysReadAsFloatsAndRoundTrip) {
@@ -323,6 +388,87 @@ TEST(OutputsBackdrop, AnOutputShowsThePartOfTheBackdropUnderItsWorldRectangle) {
   }
 }
 
+// --- the raw-input overlay through the outputs ---------------------------------------
+
+// What one ImGui frame puts on the foreground list when `outputs` draw `overlay` at `ppp`
+// framebuffer px per point: no GL, ImGui only records it. The marks are the vertices in
+// color: the labels' text is white on black.
+struct DrawnOverlay {
+  std::size_t vertices = 0, mark_vertices = 0;
+  ImVec2 min{INFINITY, INFINITY}, max{-INFINITY, -INFINITY};  // the marks' bounds, ImGui points
+  Point2 centre() const { return Point2{(min.x + max.x) / 2.0, (min.y + max.y) / 2.0}; }
+};
+
+DrawnOverlay draw_overlay(const Outputs& outputs, const InputOverlay& overlay, double ppp) {
+  ImGuiContext* context = ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  const SDL_Rect u = outputs.bounds();
+  io.DisplaySize = ImVec2(static_cast<float>(u.w), static_cast<float>(u.h));
+  io.DeltaTime = 1.0f / 60.0f;
+  io.Fonts->Build();
+  ImGui::NewFrame();
+  outputs.draw_input_overlay(overlay, ppp);
+  DrawnOverlay drawn;
+  for (const ImDrawVert& v : ImGui::GetForegroundDrawList()->VtxBuffer) {
+    ++drawn.vertices;
+    const ImU32 rgb = v.col & ~IM_COL32_A_MASK;
+    if (rgb == (IM_COL32_WHITE & ~IM_COL32_A_MASK) || rgb == 0) continue;
+    ++drawn.mark_vertices;
+    drawn.min = ImVec2(std::min(drawn.min.x, v.pos.x), std::min(drawn.min.y, v.pos.y));
+    drawn.max = ImVec2(std::max(drawn.max.x, v.pos.x), std::max(drawn.max.y, v.pos.y));
+  }
+  ImGui::EndFrame();
+  ImGui::DestroyContext(context);
+  return drawn;
+}
+
+InputOverlay one_raw_point(float x, float y) {
+  InputOverlay overlay;
+  overlay.visible = true;
+  InputMarker marker;
+  marker.label = "test 1 hand";
+  marker.raw = {x, y};
+  overlay.markers.push_back(marker);
+  return overlay;
+}
+
+// Two outputs side by side, away from the screen's origin, the second one corner-pinned:
+// a raw point's square is drawn, at any density, exactly where the mouse would touch that
+// world point, in the one output showing it; a point no output shows is not drawn, and
+// the line of text for no sources is drawn once however many outputs there are.
+TEST(OutputsOverlay, ARawPointIsDrawnWhereTheMouseTouchesItsWorldPoint) {
+  OutputDef pinned = output_showing({400, 0, 400, 300});
+  pinned.corners = {20, 10, 390, 0, 400, 300, 0, 280};
+  const Outputs outputs({output_showing({0, 0, 400, 300}), pinned},
+                        {SDL_Rect{100, 50, 400, 300}, SDL_Rect{500, 50, 400, 300}}, 800.0f, 300.0f);
+  for (const double ppp : {1.0, 2.0, 1.5}) {
+    for (const auto& [x, y] :
+         {std::pair{100.0f, 75.0f}, std::pair{350.0f, 260.0f}, std::pair{500.0f, 40.0f}, std::pair{720.0f, 250.0f}}) {
+      const DrawnOverlay drawn = draw_overlay(outputs, one_raw_point(x, y), ppp);
+      ASSERT_GT(drawn.mark_vertices, 0u) << x << ", " << y << " at " << ppp;
+      // The square is 10 points a side (plus its 2-point outline) whatever the density.
+      EXPECT_NEAR(drawn.max.x - drawn.min.x, 12.0f, 1.5f);
+      EXPECT_NEAR(drawn.max.y - drawn.min.y, 12.0f, 1.5f);
+      const Point2 centre = drawn.centre();
+      const std::optional<Point2> touched = outputs.window_to_world(Point2{centre.x * ppp, centre.y * ppp}, ppp);
+      ASSERT_TRUE(touched.has_value()) << x << ", " << y << " at " << ppp;
+      EXPECT_NEAR(touched->x, x, 1e-2) << "at " << ppp << " px per point";
+      EXPECT_NEAR(touched->y, y, 1e-2) << "at " << ppp << " px per point";
+    }
+    EXPECT_EQ(draw_overlay(outputs, one_raw_point(-50.0f, 100.0f), ppp).vertices, 0u) << "left of every output";
+    EXPECT_EQ(draw_overlay(outputs, one_raw_point(300.0f, 400.0f), ppp).vertices, 0u) << "below every output";
+  }
+  InputOverlay silent;
+  silent.visible = true;
+  const Outputs one({output_showing({0, 0, 400, 300})}, {SDL_Rect{100, 50, 400, 300}}, 400.0f, 300.0f);
+  const std::size_t once = draw_overlay(one, silent, 1.0).vertices;
+  EXPECT_GT(once, 0u) << "no sources heard: said";
+  EXPECT_EQ(draw_overlay(outputs, silent, 1.0).vertices, once) << "said once, not once per output";
+  silent.visible = false;
+  EXPECT_EQ(draw_overlay(outputs, silent, 1.0).vertices, 0u) << "the overlay off draws nothing";
+}
+
 SDL_Event key_down(SDL_Keycode code) {
   SDL_Event e{};
   e.type = SDL_KEYDOWN;
@@ -435,6 +581,76 @@ TEST(KeyTrickle, MoreThanItHoldsPassesAtOnce) {
   }
   EXPECT_EQ(trickle.frame(flood).size(), flood.size());
   EXPECT_EQ(trickle.held(), 0u);
+}
+
+// --- write_png ----------------------------------------------------------------------
+
+RgbImage counting_image(int w, int h) {
+  RgbImage image;
+  image.width = w;
+  image.height = h;
+  for (int i = 0; i < w * h * 3; ++i) image.pixels.push_back(static_cast<std::uint8_t>(17 * i + 3));
+  return image;
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Each pixel comes back where it was (rows top to bottom, a width that is not the height,
+// so the stride shows), and the same pixels always give the same bytes.
+TEST(PngFile, WritesEachPixelWhereItWasAndTheSameBytesEachTime) {
+  for (const auto& [w, h] : {std::pair{1, 1}, std::pair{3, 2}, std::pair{2, 5}}) {
+    const RgbImage image = counting_image(w, h);
+    const std::string path = testing::output_path("png_" + std::to_string(w) + "x" + std::to_string(h));
+    std::string error;
+    ASSERT_TRUE(write_png(image, path, error)) << error;
+    const std::optional<RgbImage> back = testing::load_png(path);
+    ASSERT_TRUE(back.has_value()) << path;
+    EXPECT_EQ(back->width, w);
+    EXPECT_EQ(back->height, h);
+    EXPECT_EQ(back->pixels, image.pixels) << w << " x " << h;
+    const std::string first = file_bytes(path);
+    ASSERT_TRUE(write_png(image, path, error)) << error;
+    EXPECT_EQ(file_bytes(path), first);
+  }
+}
+
+// An image with no pixels, a negative size or a pixel buffer that is not width × height × 3
+// bytes is refused before the encoder sees it, with the path in the error, and no file is
+// left; an unwritable path is refused naming it.
+TEST(PngFile, RefusesAnEmptyOrInconsistentImageAndAnUnwritablePath) {
+  const std::string path = testing::output_path("png_refused");
+  auto refusal = [&](const RgbImage& image) {
+    std::filesystem::remove(path);
+    std::string error;
+    const bool written = write_png(image, path, error);
+    EXPECT_FALSE(std::filesystem::exists(path));
+    return written ? std::string("written") : error;
+  };
+  const std::string inconsistent = "cannot write PNG " + path + ": empty or inconsistent image";
+  EXPECT_EQ(refusal(RgbImage{}), inconsistent);
+  EXPECT_EQ(refusal(counting_image(0, 4)), inconsistent);
+  EXPECT_EQ(refusal(counting_image(4, 0)), inconsistent);
+  RgbImage negative = counting_image(2, 3);
+  negative.height = -3;
+  EXPECT_EQ(refusal(negative), inconsistent);
+  negative = counting_image(2, 3);
+  negative.width = -2;
+  EXPECT_EQ(refusal(negative), inconsistent);
+  negative.height = -3;
+  EXPECT_EQ(refusal(negative), inconsistent) << "both negative: width x height x 3 is the buffer's size";
+  RgbImage short_one = counting_image(3, 2);
+  short_one.pixels.pop_back();
+  EXPECT_EQ(refusal(short_one), inconsistent);
+  RgbImage long_one = counting_image(3, 2);
+  long_one.pixels.push_back(0);
+  EXPECT_EQ(refusal(long_one), inconsistent);
+
+  std::string error;
+  EXPECT_FALSE(write_png(counting_image(2, 2), "/nonexistent-dir/x.png", error));
+  EXPECT_NE(error.find("/nonexistent-dir/x.png"), std::string::npos) << error;
 }
 
 }  // namespace
