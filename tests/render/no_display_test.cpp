@@ -22,6 +22,28 @@ TEST(NoDisplay, OpenReturnsNullWithAReason) {
   EXPECT_EQ(error.find('\n'), std::string::npos) << "one line, for the log";
 }
 
+// Where SDL falls back to its invisible driver the reason says which display failed: none
+// named (DISPLAY unset or empty, as a service started before the session has it), or the
+// one DISPLAY names that cannot be opened.
+TEST(NoDisplay, TheReasonSaysWhetherDisplayWasSetAndNamesTheOneThatFailed) {
+  const ScopedEnv no_wayland("WAYLAND_DISPLAY", nullptr);
+  const ScopedEnv no_driver("SDL_VIDEODRIVER", nullptr);
+  auto reason = [](const char* display) {
+    const ScopedEnv x("DISPLAY", display);
+    std::string error;
+    EXPECT_EQ(Window::open(RenderDef{}, 640.0f, 480.0f, error), nullptr) << (display ? display : "unset");
+    return error;
+  };
+  const std::string not_set =
+      "no display: DISPLAY is not set and SDL_VIDEODRIVER is not set (SDL fell back to 'offscreen')";
+  EXPECT_EQ(reason(nullptr), not_set);
+  EXPECT_EQ(reason(""), not_set);
+  EXPECT_EQ(reason(":31999"), "no display: cannot open X display ':31999' (SDL fell back to 'offscreen')");
+  // A name that is not ASCII is still a name, not "not set".
+  EXPECT_EQ(reason("\xc3\xa9:31999"),
+            "no display: cannot open X display '\xc3\xa9:31999' (SDL fell back to 'offscreen')");
+}
+
 TEST(NoDisplay, TheDummyDriverHasNoGlAndIsRefused) {
   const ScopedEnv dummy("SDL_VIDEODRIVER", "dummy");
   std::string error;
