@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <thread>
 
 #include "cloth_mesh.hpp"
@@ -281,6 +282,44 @@ TEST(SoftwareRaster, LinksOnAndJustOutsideTheBoxsEdgesAreDrawnUpToIt) {
   const RgbImage outside = picture({64.5f, 5.5f, 64.5f, 40.5f}, 3.0f);
   for (int y = 5; y <= 40; ++y) EXPECT_TRUE(dark(outside, 63, y)) << "the brush's inner column, row " << y;
   EXPECT_FALSE(dark(outside, 62, 20)) << "a 3 px brush centred at x = 64 reaches x = 63, no further";
+}
+
+// "lines" with a link whose end is not a number, or so far out that its pixel is not
+// finite (a cloth gone wild, bounds off): that link draws nothing, whichever of its four
+// coordinates it is and whatever the brush, and every other link draws as it would alone.
+TEST(SoftwareRaster, ALinkWithANonFiniteEndDrawsNothingAndTheOthersDrawAsAlone) {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  constexpr float kOverflows = 3e38f;  // finite in the world, infinite once scaled to pixels
+  const std::vector<float> good = {10.5f, 20.5f, 100.5f, 20.5f, 50.5f, 5.5f, 50.5f, 90.5f};
+  auto picture = [](const std::vector<float>& positions, std::size_t links, float line_width) {
+    sim::ClothView view;
+    view.world_width = 64.0f;  // drawn at twice its size: kOverflows overflows
+    view.world_height = 48.0f;
+    view.columns = static_cast<int>(positions.size() / 2);
+    view.rows = 1;
+    view.positions = positions;
+    for (std::uint32_t l = 0; l < links; ++l) view.links.insert(view.links.end(), {2 * l, 2 * l + 1});
+    Style style;
+    style.markers = false;
+    style.line_width = line_width;
+    return rasterise(view, style, 128, 96);
+  };
+  for (const float line_width : {1.0f, 3.0f}) {
+    const RgbImage alone = picture(good, 2, line_width);
+    ASSERT_GT(count_dark(alone), 100u);
+    for (int coordinate = 0; coordinate < 4; ++coordinate) {
+      for (const float bad : {kNaN, kInf, -kInf, kOverflows, -kOverflows}) {
+        std::vector<float> positions = good;
+        // A third link from (30, 40) to (40, 30), one of its coordinates made bad.
+        std::vector<float> third = {30.5f, 40.5f, 40.5f, 30.5f};
+        third[static_cast<std::size_t>(coordinate)] = bad;
+        positions.insert(positions.end(), third.begin(), third.end());
+        EXPECT_EQ(count_different(picture(positions, 3, line_width), alone), 0u)
+            << "coordinate " << coordinate << " = " << bad << ", line width " << line_width;
+      }
+    }
+  }
 }
 
 // The committed PNGs are the pictures as they were looked at; regenerate with
