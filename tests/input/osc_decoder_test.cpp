@@ -92,6 +92,154 @@ TEST_F(Decoder, SynapseTrackingLostEndsItsSources) {
   EXPECT_EQ(input.source_counters().active, 0u);
 }
 
+// Every observation the tracker reports (what `curtain monitor` prints), copied out.
+struct Seen {
+  Dialect dialect;
+  std::string user, joint;
+  float x, y;
+  bool has_depth;
+  float z_sent, z_m;
+  std::string z_unit;
+  GateReading gate;
+};
+struct SeenRecorder final : ObservationListener {
+  void observed(const ObservationReport& r) override {
+    const Observation& o = r.observation;
+    seen.push_back(
+        {o.dialect, std::string(o.user), std::string(o.joint), o.x, o.y, o.has_depth, o.z_sent, o.z, o.z_unit, r.gate});
+  }
+  std::vector<Seen> seen;
+};
+
+// Each bridge that sends a depth: the number as it came (for the monitor), its unit, and
+// the metres the depth gate measures. Distinct numbers in every argument, so reading the
+// depth from the wrong one shows.
+TEST(DecoderDepth, EachBridgeReportsItsDepthAsSentInItsUnitAndInMetres) {
+  struct Case {
+    const char* what;
+    Bytes message;
+    Dialect dialect;
+    const char* joint;
+    float x, y, z_sent;
+    const char* unit;
+    float z_m;
+  };
+  auto msg = [](const char* address, auto... args) {
+    return osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage(address);
+      (p << ... << args);
+      p << osc::EndMessage;
+    });
+  };
+  using osc::int32;
+  const std::vector<Case> cases = {
+      {"Synapse, z in mm", msg("/righthand_pos_screen", 100.0f, 200.0f, 1500.0f), Dialect::synapse, "righthand", 100.0f,
+       200.0f, 1500.0f, "mm", 1.5f},
+      {"OSCeleton, normalised z (1.28 m per unit)", msg("/joint", "r_hand", int32{1}, 0.25f, 0.75f, 2.0f),
+       Dialect::osceleton, "r_hand", 0.25f, 0.75f, 2.0f, "normalised", 2.56f},
+      {"OSCeleton -xr, raw mm", msg("/joint", "r_hand", int32{1}, 0.0f, 0.0f, 1500.0f), Dialect::osceleton, "r_hand",
+       0.5f, 0.5f, 1500.0f, "mm", 1.5f},
+      {"OSCeleton -q", msg("/joint/l_hand/2", 0.25f, 0.75f, 3.0f), Dialect::osceleton, "l_hand", 0.25f, 0.75f, 3.0f,
+       "normalised", 3.84f},
+      {"nuitrack, z in mm", msg("/joint", int32{1}, "r_hand", 0.25f, 0.75f, 2500.0f), Dialect::nuitrack, "r_hand",
+       0.25f, 0.75f, 2500.0f, "mm", 2.5f},
+      {"OSCeleton-KinectSDK2 joint, mm",
+       msg("/osceleton2/joint", "r_hand", int32{0}, int32{1}, 100.0f, -200.0f, 1800.0f, 1.0f, 12345.0f),
+       Dialect::osceleton2, "r_hand", 100.0f, -200.0f, 1800.0f, "mm", 1.8f},
+      {"OSCeleton-KinectSDK2 hand, mm",
+       msg("/osceleton2/hand", int32{0}, int32{1}, int32{2}, 100.0f, -200.0f, 1700.0f, 1.0f, int32{2}, 1.0f, 5.0f),
+       Dialect::osceleton2, "hand_right", 100.0f, -200.0f, 1700.0f, "mm", 1.7f},
+      {"azure-kinect-osc, mm", msg("/bodies/0/joints/15", 100.0f, 200.0f, 2200.0f), Dialect::azure, "HAND_RIGHT",
+       100.0f, 200.0f, 2200.0f, "mm", 2.2f},
+      {"KinectV2-OSC, m", msg("/bodies/7/joints/HandRight", 0.1f, 0.2f, 2.5f, "Tracked"), Dialect::kinectv2,
+       "HandRight", 0.1f, 0.2f, 2.5f, "m", 2.5f},
+      {"NI mate, m along -z", msg("/Right_Hand", 0.1f, 0.2f, -2.5f), Dialect::nimate, "Right_Hand", 0.1f, 0.2f, -2.5f,
+       "m", 2.5f},
+  };
+  for (const Case& c : cases) {
+    InputDef def;
+    for (auto& m : def.mappings) {
+      m.gate = GateMode::depth;  // the gate's reading is the depth in metres
+      m.gate_min_m = -10.0f;
+      m.gate_max_m = 10.0f;
+    }
+    def.mappings[static_cast<std::size_t>(Dialect::osceleton2)].joints = {"r_hand", "hand_right"};
+    DecodeRecorder rec;
+    SeenRecorder listener;
+    OscDecoder input(def, TrackerContext{640.0f, 480.0f, 1.0f, 500'000'000}, rec, rec);
+    input.set_listener(&listener);
+    EXPECT_EQ(input.decode(c.message.data(), c.message.size(), kFrom, 0), DatagramOutcome::decoded) << c.what;
+    ASSERT_EQ(listener.seen.size(), 1u) << c.what;
+    const Seen& s = listener.seen[0];
+    EXPECT_EQ(s.dialect, c.dialect) << c.what;
+    EXPECT_EQ(s.joint, c.joint) << c.what;
+    EXPECT_FLOAT_EQ(s.x, c.x) << c.what;
+    EXPECT_FLOAT_EQ(s.y, c.y) << c.what;
+    EXPECT_TRUE(s.has_depth) << c.what;
+    EXPECT_FLOAT_EQ(s.z_sent, c.z_sent) << c.what;
+    EXPECT_EQ(s.z_unit, c.unit) << c.what;
+    EXPECT_FLOAT_EQ(s.z_m, c.z_m) << c.what;
+    EXPECT_TRUE(s.gate.measured) << c.what;
+    EXPECT_FLOAT_EQ(s.gate.value_m, c.z_m) << c.what;
+    EXPECT_EQ(input.counters().unknown, 0u) << c.what;
+  }
+}
+
+// Synapse's other addresses: its torso's screen depth is what the torso gate compares a
+// hand with; world and body positions, tuning echoes and hit events are Synapse's but
+// make no point; a position with the wrong arguments is counted as Synapse's wrong form,
+// and an address of no bridge is left for the others.
+TEST_F(Decoder, SynapseTorsoDepthGatesTheHandsAndItsOtherAddressesMakeNoPoint) {
+  InputDef d = def();
+  auto& m = d.mappings[static_cast<int>(Dialect::synapse)];
+  m.gate = GateMode::torso_distance;
+  m.gate_min_m = 0.3f;
+  m.gate_max_m = 1.0f;
+  input.configure(d, context());
+  SeenRecorder listener;
+  input.set_listener(&listener);
+  auto screen = [](const char* joint, float z) {
+    return osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage((std::string("/") + joint + "_pos_screen").c_str()) << 100.0f << 200.0f << z
+        << osc::EndMessage;
+    });
+  };
+  feed(screen("torso", 2500.0f));
+  feed(screen("righthand", 2300.0f), 1000);  // 0.2 m in front of the torso: gated off
+  feed(screen("righthand", 2000.0f), 2000);  // 0.5 m in front: acts
+  ASSERT_EQ(listener.seen.size(), 2u);       // the torso is no joint in use
+  EXPECT_NEAR(listener.seen[0].gate.value_m, 0.2f, 1e-5f);
+  EXPECT_NEAR(listener.seen[1].gate.value_m, 0.5f, 1e-5f);
+  ASSERT_EQ(rec.samples.size(), 2u);
+  EXPECT_EQ(rec.samples[0].action, sim::PointerAction::none);
+  EXPECT_EQ(rec.samples[1].action, sim::PointerAction::influence);
+
+  const auto message = [](const char* address, auto... args) {
+    return osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage(address);
+      (p << ... << args);
+      p << osc::EndMessage;
+    });
+  };
+  for (const Bytes& b :
+       {message("/righthand_pos_world", 1.0f, 2.0f, 3.0f), message("/lefthand_pos_body", 1.0f, 2.0f, 3.0f),
+        message("/righthand_requiredlength", 0.5f), message("/rightHand_pointhistorysize", osc::int32{5}),
+        message("/righthand", "up"), message("/closesthand", "forward")}) {
+    EXPECT_EQ(feed(b, 3000), DatagramOutcome::decoded);
+  }
+  EXPECT_EQ(listener.seen.size(), 2u);
+  EXPECT_EQ(rec.samples.size(), 2u);
+  EXPECT_EQ(input.counters().unknown, 0u);
+
+  feed(message("/righthand_pos_screen", 1.0f, 2.0f), 4000);  // no depth
+  feed(message("/lefthand_pos_world", "a", 2.0f, 3.0f), 4000);
+  EXPECT_EQ(input.counters().unknown_by_dialect[static_cast<int>(Dialect::synapse)], 2u);
+  ASSERT_EQ(rec.forms.size(), 2u);
+  EXPECT_EQ(rec.forms[0], "synapse /righthand_pos_screen ,ff");
+  EXPECT_EQ(rec.forms[1], "synapse /lefthand_pos_world ,sff");
+  EXPECT_EQ(rec.samples.size(), 2u);
+}
+
 TEST_F(Decoder, OsceletonWireVectorMapsNormalisedCoordinates) {
   // /joint ,sifff "r_hand" 1 0.123456789 0.25 2.0: OSCeleton's joint, user 1, x y normalised, z
   const Bytes b = from_hex("2f6a6f696e7400002c73696666660000725f68616e640000000000013dfcd6ea3e80000040000000");
