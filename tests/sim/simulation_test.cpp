@@ -8,6 +8,7 @@
 #include "curtain/sim/metrics.hpp"
 #include "curtain/sim/simd.hpp"
 #include "curtain/sim/simulation.hpp"
+#include "curtain/sim/step.hpp"
 #include "tests/sim/scene.hpp"
 
 namespace curtain::sim {
@@ -293,6 +294,67 @@ TEST(Tearing, TearingPointerCutsEveryLinkOfTheParticlesItCrosses) {
   }
   EXPECT_EQ(cut_rows, c.rows() - 5);
   EXPECT_EQ(sim.counters().tears_total, c.link_count() - c.links_alive());
+}
+
+// A tearing pointer over one particle cuts exactly the links that particle has (two at a
+// corner, three on an edge, four inside), records each at the particle's position, and
+// cuts nothing twice: for every particle of a cloth with an odd and one with an even
+// column count (the storage order differs), on the full scan and on the bounded stage.
+TEST(Tearing, APointerOnOneParticleCutsExactlyItsOwnLinksAtEveryCornerEdgeAndInside) {
+  for (const auto& [columns, rows] : {std::pair{5, 4}, std::pair{6, 3}}) {
+    SimDef def;
+    def.cloth.columns = columns;
+    def.cloth.rows = rows;
+    def.pointer.tear_radius = 0.3f * def.cloth.spacing;  // reaches no neighbour
+    const StepConstants k = StepConstants::from(def);
+    for (const bool bounded : {false, true}) {
+      for (int r = 0; r < rows; ++r) {
+        for (int c = 0; c < columns; ++c) {
+          Cloth cloth(def.cloth, def.world, k.gravity_h2);
+          StepScratch scratch;
+          scratch.fit(cloth);
+          const std::size_t i = cloth.slot(r, c);
+          const float px = cloth.x[i], py = cloth.y[i];
+          const PointerSegment cut{px - 0.1f, py, px + 0.1f, py, 0.0f, 0.0f, PointerAction::tear, 0};
+          InlineExecutor exec;
+          const StepContext ctx{k, std::span(&cut, 1), exec, nullptr, bounded ? &scratch : nullptr};
+          StepOutput out;
+          stages::pointers(cloth, ctx, out);
+          const std::string at = std::to_string(columns) + "x" + std::to_string(rows) +
+                                 (bounded ? " bounded" : " full") + ", particle (" + std::to_string(r) + ", " +
+                                 std::to_string(c) + ")";
+          std::size_t expected = 0;
+          for (int lr = 0; lr < rows; ++lr) {
+            for (int lc = 0; lc + 1 < columns; ++lc) {
+              const bool touches = lr == r && (lc == c || lc + 1 == c);
+              expected += touches;
+              EXPECT_EQ(cloth.horizontal_alive[cloth.horizontal_link_slot(lr, lc)] == 0.0f, touches)
+                  << at << ", horizontal link (" << lr << ", " << lc << ")";
+            }
+          }
+          for (int lr = 0; lr + 1 < rows; ++lr) {
+            for (int lc = 0; lc < columns; ++lc) {
+              const bool touches = lc == c && (lr == r || lr + 1 == r);
+              expected += touches;
+              EXPECT_EQ(cloth.vertical_alive[cloth.vertical_link_slot(lr, lc)] == 0.0f, touches)
+                  << at << ", vertical link (" << lr << ", " << lc << ")";
+            }
+          }
+          const bool corner = (r == 0 || r == rows - 1) && (c == 0 || c == columns - 1);
+          const bool edge = r == 0 || r == rows - 1 || c == 0 || c == columns - 1;
+          EXPECT_EQ(expected, corner ? 2u : edge ? 3u : 4u) << at;
+          EXPECT_EQ(out.links_torn, expected) << at;
+          EXPECT_EQ(cloth.links_alive(), cloth.link_count() - expected) << at;
+          EXPECT_DOUBLE_EQ(out.torn_sum_x, static_cast<double>(expected) * px) << at;
+          EXPECT_DOUBLE_EQ(out.torn_sum_y, static_cast<double>(expected) * py) << at;
+          StepOutput again;
+          stages::pointers(cloth, ctx, again);
+          EXPECT_EQ(again.links_torn, 0u) << at << ": its links are already cut";
+          EXPECT_EQ(cloth.links_alive(), cloth.link_count() - expected) << at;
+        }
+      }
+    }
+  }
 }
 
 TEST(Tearing, RestartRestoresEverything) {
