@@ -410,7 +410,8 @@ TEST(ConfigHostile, SetTextWithControlCharactersIsEscaped) {
 // monitor and the overlay: a control character in one is never meant, so the file is
 // refused where the name is, not loaded with it.
 TEST(ConfigHostile, ControlCharactersInJointAndPointNamesAreRefusedAtTheirPosition) {
-  const char* const names[] = {"a\\u0000b", "\\u001b[31mred", "ring\\u0007", "two\\nlines", "del\\u007f"};
+  const char* const names[] = {"a\\u0000b",   "\\u001b[31mred", "ring\\u0007",
+                               "two\\nlines", "unit\\u001f",    "del\\u007f"};
   for (const char* name : names) {
     const std::string list = std::string("[\"HandRight\", \"") + name + "\"]";
     const std::string files[] = {
@@ -454,6 +455,40 @@ TEST(ConfigHostile, NamesLongerThanTheDecoderReadsAreRefusedAndOthersKept) {
   EXPECT_EQ(errors.size(), 1u) << all(errors);
   EXPECT_EQ(c.input.mappings[static_cast<std::size_t>(input::Dialect::kinectv2)].joints,
             (std::vector<std::string>{longest, accented, "Hand Left"}));
+}
+
+// config.tuned_path is opened as it is and shown in the log: a space, UTF-8 and the
+// longest path are what people have; a control character (below 0x20, or DEL) or a
+// longer path never is, and is refused where it stands, the path left as it was.
+TEST(ConfigHostile, ATunedPathTakesSpacesAndUtf8ButNoControlCharacterNorMoreThan4096Bytes) {
+  const std::string fine[] = {"/var/lib/curtain/my show/tuned 2.toml", "caf\xc3\xa9/tuned.toml", " ",
+                              "~!#$%&()*+,-.:;<=>?@[]^_`{|}", std::string(ConfigFileDef::kMaxPathBytes, 'p')};
+  for (const std::string& path : fine) {
+    Config c;
+    std::vector<Diagnostic> errors;
+    apply_assignment("config.tuned_path=" + path, c, errors);
+    EXPECT_TRUE(errors.empty()) << path.substr(0, 40) << ": " << all(errors);
+    EXPECT_EQ(c.config.tuned_path, path);
+  }
+  const char* const controls[] = {"\\u0000", "\\u0001", "\\t", "\\n", "\\u001b", "\\u001f", "\\u007f"};
+  for (const char* control : controls) {
+    Config c;
+    std::vector<Diagnostic> errors;
+    const std::string text = std::string("[config]\ntuned_path = \"a") + control + "b.toml\"\n";
+    apply_toml(text, "h.toml", c, errors);
+    ASSERT_EQ(errors.size(), 1u) << control << all(errors);
+    EXPECT_EQ(errors[0].line, 2) << errors[0].str();
+    EXPECT_NE(errors[0].message.find("a path has no control characters, got \"a"), std::string::npos)
+        << errors[0].message;
+    EXPECT_FALSE(has_control(errors[0].str())) << errors[0].str();
+    EXPECT_EQ(c.config.tuned_path, "") << control;
+  }
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment("config.tuned_path=" + std::string(ConfigFileDef::kMaxPathBytes + 1, 'p'), c, errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].message.find("a path of at most 4096 bytes, got "), std::string::npos) << errors[0].message;
+  EXPECT_EQ(c.config.tuned_path, "");
 }
 
 TEST(ConfigHostile, AnAddressPatternWithDelIsRefused) {
