@@ -278,6 +278,25 @@ TEST(ConfigFloorPin, FloorAndTopPlusFloorAreChoicesOfClothPin) {
   EXPECT_EQ(load("", {"cloth.pin=top+floor"}).config.sim.cloth.pin, sim::PinMode::top_floor);
 }
 
+// The rules between keys at their edges: each holds exactly at its bound. The largest
+// grid the ranges allow, 4096 x 4096, is the 16,777,216 particles curtain takes (loading
+// alone shows it; no cloth is made).
+TEST(ConfigRules, EachRuleBetweenKeysHoldsExactlyAtItsEdge) {
+  EXPECT_TRUE(load("", {"cloth.columns=4096", "cloth.rows=4096"}).ok()) << "16,777,216 particles";
+  EXPECT_TRUE(load("", {"cloth.columns=4096", "cloth.rows=4096", "cloth.pin=top+bottom"}).ok());
+  EXPECT_FALSE(load("", {"cloth.columns=4097", "cloth.rows=4096"}).ok()) << "past the columns' range";
+  EXPECT_FALSE(load("", {"cloth.columns=4096", "cloth.rows=4097"}).ok()) << "past the rows' range";
+
+  EXPECT_FALSE(load("", {"tear.distance=5", "cloth.spacing=5"}).ok()) << "every link would tear at rest";
+  EXPECT_TRUE(load("", {"tear.distance=5.001", "cloth.spacing=5"}).ok());
+  EXPECT_TRUE(load("", {"tear.distance=5", "cloth.spacing=5", "tear.enabled=false"}).ok()) << "tearing off";
+
+  EXPECT_FALSE(load("", {"world.width=200", "world.margin=100"}).ok()) << "no room between the margins";
+  EXPECT_TRUE(load("", {"world.width=200.5", "world.margin=100"}).ok());
+  EXPECT_FALSE(load("", {"world.height=200", "world.margin=100"}).ok());
+  EXPECT_TRUE(load("", {"world.height=200.5", "world.margin=100"}).ok());
+}
+
 TEST(ConfigFloorPin, ClothTopBelowTheFloorIsAnErrorNamingTheKeysAtTheLineThatSetIt) {
   const LoadResult r = load_text("floor.toml", "[cloth]\npin = \"top+floor\"\ntop = 500.0\n");
   ASSERT_EQ(r.errors.size(), 1u);
