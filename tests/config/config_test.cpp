@@ -465,5 +465,22 @@ TEST(ConfigTransform, SetTakesAListAndTheDefaultsPrintAnEmptyOne) {
   EXPECT_TRUE(cleared.config.input.mappings[static_cast<std::size_t>(input::Dialect::osceleton)].transform.empty());
 }
 
+// A [custom.<name>] name is letters, digits, '_' and '-', at most 32 of them: 32 loads as a
+// mapping of that name, 33 or another character is an unknown table, not a mapping.
+TEST(ConfigCustomName, ThirtyTwoLettersDigitsUnderscoresAndHyphensAreANameAndNoMore) {
+  const std::string longest = "Ab3_-" + std::string(27, 'z');
+  ASSERT_EQ(longest.size(), 32u);
+  const LoadResult ok = load_text("custom.toml", ("[custom." + longest + "]\naddress = \"/h\"\n").c_str());
+  ASSERT_TRUE(ok.ok()) << ok.errors.front().str();
+  ASSERT_EQ(ok.config.input.custom.size(), 1u);
+  EXPECT_EQ(ok.config.input.custom[0].name, longest);
+  for (const std::string bad : {longest + "z", std::string("a!b"), std::string("a b"), std::string("\"\"")}) {
+    SCOPED_TRACE(bad);
+    const LoadResult r = load_text("custom.toml", ("[custom." + bad + "]\naddress = \"/h\"\n").c_str());
+    EXPECT_FALSE(r.ok());
+    EXPECT_TRUE(r.config.input.custom.empty());
+  }
+}
+
 }  // namespace
 }  // namespace curtain::config

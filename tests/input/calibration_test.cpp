@@ -235,6 +235,26 @@ TEST(Calibrator, AnotherHandCanTakeTheNextTarget) {
   EXPECT_NEAR(c.pairs()[1].from.x, 0.9, 1e-9);
 }
 
+// The calibrator follows at most kMaxHolds (64) hands at once: the 64th is followed and
+// can take a target, a 65th is ignored however still it holds, until a taken target
+// clears the holds and every hand starts afresh.
+TEST(Calibrator, FollowsSixtyFourHandsAndIgnoresAnotherUntilATargetIsTaken) {
+  Calibrator c(calibration_targets(640, 480), CalibratorSettings{1'000'000'000, 0.02, 0.0});
+  for (std::size_t k = 0; k < 64; ++k) EXPECT_FALSE(c.observe("h" + std::to_string(k), 0.9, 0.9, 0));
+  std::int64_t t = 0;
+  for (; t <= 1'500'000'000; t += 33'000'000) EXPECT_FALSE(c.observe("late", 0.5, 0.5, t));
+  EXPECT_EQ(c.taken(), 0u);
+  EXPECT_DOUBLE_EQ(c.progress(), 0.0) << "the 65th hand's hold is not followed";
+  EXPECT_TRUE(c.observe("h63", 0.9, 0.9, t)) << "the 64th hand, still since 0, is followed";
+  EXPECT_EQ(c.taken(), 1u);
+  EXPECT_NEAR(c.pairs()[0].from.x, 0.9, 1e-9);
+  const std::int64_t start = t;
+  bool taken = false;
+  for (; !taken && t < start + 2'000'000'000; t += 33'000'000) taken = c.observe("late", 0.5, 0.5, t);
+  EXPECT_TRUE(taken) << "with the holds cleared, the late hand is followed";
+  EXPECT_EQ(c.taken(), 2u);
+}
+
 // A second hand that has been still somewhere else for almost the whole hold when the
 // first takes a target starts again from that moment: the next target takes a full hold
 // of its own, not the rest of the one it was in.
