@@ -5,6 +5,7 @@
 // the value the sim stores (a float, or integer ns), not only for the double read.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -172,6 +173,37 @@ TEST(ConfigHostile, DotsAndBracketsInStringsAndCommentsAreNotCounted) {
   EXPECT_EQ(joints[2].value<std::string>(), "\"" + many_brackets);
   EXPECT_EQ(joints[3].value<std::string>(), many_brackets + "\n" + many_dots + "\"\"\"" + many_brackets + "\"");
   EXPECT_EQ(joints[4].value<std::string>(), many_brackets + "\n" + many_dots + "''");
+}
+
+// After every kind of string the scan goes on counting from the byte after its closing
+// quote: a 33rd bracket right after it is refused at its own line and column (columns
+// count code points). Each string holds what would end a wrongly read one early or late.
+TEST(ConfigHostile, TheScanResumesJustAfterEveryKindOfStringAndCountsColumnsInCodePoints) {
+  const std::string strings[] = {
+      "\"\xc3\xa9.[{\"",     // basic, with a two-byte code point
+      "'[{\\'",              // literal: a backslash escapes nothing
+      "\"\\\"[{\"",          // basic: an escaped quote
+      "\"\\\\\"",            // basic: an escaped backslash, then the closing quote
+      "\"\"\"\"\"\"",        // empty multi-line basic
+      "\"\"\"a\"\"\"\"",     // multi-line basic ending in a quote: a"
+      "\"\"\"\\\"\"\"\"",    // multi-line basic: an escaped quote, then the close
+      "''''''",              // empty multi-line literal
+      "'''\\'''",            // multi-line literal: a backslash escapes nothing
+      "'''[\n{\xc3\xa9'''",  // multi-line literal over two lines
+  };
+  for (const std::string& string : strings) {
+    SCOPED_TRACE(string);
+    const std::string before = "[osc]\nports = [" + string + ", " + repeat("[", 31);
+    const auto errors = apply(before + repeat("[", 9) + repeat("]", 41) + "\n");
+    ASSERT_EQ(errors.size(), 1u) << all(errors);
+    EXPECT_NE(errors[0].message.find("nested more than 32 deep"), std::string::npos) << errors[0].message;
+    int column = 1;
+    for (std::size_t k = before.rfind('\n') + 1; k < before.size(); ++k) {
+      column += (static_cast<unsigned char>(before[k]) & 0xc0) != 0x80;
+    }
+    EXPECT_EQ(errors[0].line, 1 + static_cast<int>(std::count(before.begin(), before.end(), '\n')));
+    EXPECT_EQ(errors[0].column, column) << "at the 33rd bracket";
+  }
 }
 
 TEST(ConfigHostile, TextOverOneMebibyteIsRefusedBeforeParsing) {
