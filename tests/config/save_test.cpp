@@ -99,6 +99,18 @@ TEST(ConfigSave, AnInlineTableUnderAHeaderAndAnEmptyOne) {
   parsed(out);
 }
 
+// The blanks before an inline table's closing brace stay after the new key, spaces and
+// tabs alike; an empty table with blanks inside gets no extra one.
+TEST(ConfigSave, AnInlineTableKeepsTheBlanksBeforeItsClosingBrace) {
+  const std::string text = "[mapping]\nkinectv2 = {\t \t}\ntuio = { x_min = 0.0 \t }\n";
+  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform}, {"mapping.tuio.x_max", "0.75"}});
+  EXPECT_EQ(out,
+            "[mapping]\nkinectv2 = { transform = " + kTransform + "\t \t}\ntuio = { x_min = 0.0, x_max = 0.75 \t }\n");
+  const toml::table t = parsed(out);
+  EXPECT_EQ(value_at(t, "mapping.kinectv2.transform"), value_text(kTransform));
+  EXPECT_EQ(value_at(t, "mapping.tuio.x_max"), "0.75");
+}
+
 TEST(ConfigSave, QuotedTableNamesAndQuotedKeys) {
   const std::string text =
       "[ mapping . \"kinectv2\" ]\n\"transform\" = [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
