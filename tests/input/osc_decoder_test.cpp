@@ -380,6 +380,25 @@ TEST_F(Decoder, TuioLateFramesAreDroppedAndMinusOneAlwaysCommits) {
   EXPECT_EQ(input.counters().late_frames, 2u);
 }
 
+// The late window's edges: 100 behind the current frame is still late, 101 behind is a
+// restarted tracker that commits and becomes the current frame.
+TEST_F(Decoder, TuioOneHundredBehindIsLateAndOneHundredAndOneIsARestart) {
+  Sender tuio{kLocalhost, 40000, 3333};
+  feed(tuio_frame({1}, {{1, 0.5f, 0.5f}}, 200), 0, tuio);
+  feed(tuio_frame({1}, {{1, 0.1f, 0.5f}}, 100), 1000, tuio);
+  EXPECT_EQ(input.counters().late_frames, 1u);
+  EXPECT_EQ(rec.samples.size(), 1u);
+  feed(tuio_frame({1}, {{1, 0.25f, 0.5f}}, 99), 2000, tuio);
+  EXPECT_EQ(input.counters().late_frames, 1u);
+  EXPECT_EQ(rec.samples.size(), 2u);
+  // 99 is now the current frame: 98 is late, 99 again commits (a split frame).
+  feed(tuio_frame({1}, {{1, 0.3f, 0.5f}}, 98), 3000, tuio);
+  EXPECT_EQ(input.counters().late_frames, 2u);
+  feed(tuio_frame({1}, {{1, 0.75f, 0.5f}}, 99), 4000, tuio);
+  EXPECT_EQ(rec.samples.size(), 3u);
+  EXPECT_EQ(input.counters().late_frames, 2u);
+}
+
 // A frame too big for one packet comes as several bundles with the same fseq, each with
 // the full alive list (TUIO11_CPP TuioServer::commitFrame): every part commits.
 TEST_F(Decoder, TuioSplitFrameWithOneFseqKeepsEveryCursor) {
