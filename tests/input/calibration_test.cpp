@@ -55,6 +55,26 @@ TEST(Homography, TransformProblemsNameWhatIsWrong) {
   EXPECT_NE(transform_problem({0, 0, 0, 0, 0, 0, 0, 0, 0}).find("not invertible"), std::string::npos);
 }
 
+// Singular matrices with no zero entry, by dependent rows and by dependent columns, at
+// any scale, are refused; a dense one just off singular is not: every entry counts in
+// the determinant.
+TEST(Homography, DenseSingularTransformsAreRefusedAndANearlySingularOneIsNot) {
+  const std::vector<std::vector<double>> singular = {
+      {1, 2, 3, 4, 5, 6, 7, 8, 9},
+      {2, 3, 5, 7, 11, 13, 9, 14, 18},  // row 3 = row 1 + row 2
+      {1, 2, 3, 4, 5, 9, 7, 11, 18},    // column 3 = column 1 + column 2
+      {3, 1, 4, 1, 5, 9, 4, 6, 13},     // row 3 = row 1 + row 2
+      {1e6, 2e6, 3e6, 4e6, 5e6, 6e6, 7e6, 8e6, 9e6},
+      {1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3, 7e-3, 8e-3, 9e-3},
+  };
+  for (const auto& m : singular) {
+    EXPECT_NE(transform_problem(m).find("not invertible"), std::string::npos) << m[0] << ", " << m[1] << ", " << m[2];
+  }
+  EXPECT_EQ(transform_problem({1, 2, 3, 4, 5, 6, 7, 8, 9.001}), "") << "determinant -0.003";
+  EXPECT_EQ(transform_problem({2, 3, 5, 7, 11, 13, 9, 14, 18.5}), "") << "determinant 0.5";
+  EXPECT_EQ(transform_problem({0, 1, 0, 1, 0, 0, 0, 0, 1}), "") << "a swap of x and y: determinant -1";
+}
+
 TEST(Homography, FourPairsGiveTheExactMap) {
   const Homography truth = kTrueTransform;
   const Homography inverse_truth = testing::inverse(truth);
