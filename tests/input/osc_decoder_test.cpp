@@ -185,6 +185,45 @@ TEST(DecoderDepth, EachBridgeReportsItsDepthAsSentInItsUnitAndInMetres) {
   }
 }
 
+// NI mate's forms: 3, 7 or 12 floats carry a position (first three); 4 and 9 are an
+// orientation alone, NI mate's and not wrong; any other count is its wrong form. A
+// trailing _N is the user, and /skeleton_<joint> is the lower-case spelling of a joint.
+TEST_F(Decoder, NimatePositionsComeIn3Or7Or12FloatsAndOrientationsAloneIn4Or9) {
+  SeenRecorder listener;
+  input.set_listener(&listener);
+  for (int floats = 1; floats <= 13; ++floats) {
+    SCOPED_TRACE(floats);
+    const Bytes b = osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage("/Right_Hand");
+      for (int k = 0; k < floats; ++k) p << (k == 0 ? 0.25f : k == 1 ? 0.5f : -2.0f);
+      p << osc::EndMessage;
+    });
+    const std::size_t seen = listener.seen.size();
+    const std::uint64_t wrong = input.counters().unknown_by_dialect[static_cast<int>(Dialect::nimate)];
+    EXPECT_EQ(feed(b), DatagramOutcome::decoded);
+    const bool position = floats == 3 || floats == 7 || floats == 12;
+    const bool orientation = floats == 4 || floats == 9;
+    EXPECT_EQ(listener.seen.size(), seen + (position ? 1 : 0));
+    EXPECT_EQ(input.counters().unknown_by_dialect[static_cast<int>(Dialect::nimate)],
+              wrong + (position || orientation ? 0 : 1));
+    if (position) EXPECT_FLOAT_EQ(listener.seen.back().z_m, 2.0f);
+  }
+  listener.seen.clear();
+  const auto msg3 = [](const char* address) {
+    return osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage(address) << 0.25f << 0.5f << -2.0f << osc::EndMessage;
+    });
+  };
+  feed(msg3("/Right_Hand_2"));
+  feed(msg3("/skeleton_left_hand_3"));
+  feed(msg3("/Right_Wrist"));  // no NI mate joint
+  ASSERT_EQ(listener.seen.size(), 2u);
+  EXPECT_EQ(listener.seen[0].joint, "Right_Hand");
+  EXPECT_EQ(listener.seen[0].user, "2");
+  EXPECT_EQ(listener.seen[1].joint, "Left_Hand");
+  EXPECT_EQ(listener.seen[1].user, "3");
+}
+
 // Synapse's other addresses: its torso's screen depth is what the torso gate compares a
 // hand with; world and body positions, tuning echoes and hit events are Synapse's but
 // make no point; a position with the wrong arguments is counted as Synapse's wrong form,
