@@ -788,6 +788,41 @@ TEST(OscScan, TheLayoutNamesEveryMessageAndArgument) {
   EXPECT_EQ(b[layout[1].arguments[0].offset + 3], 7);
 }
 
+// Every type tag OSC 1.0 and 1.1 define takes its own size in the layout: 4 bytes for
+// i f c r m, 8 for h d t, a padded string for s S, a size word and padded bytes for b,
+// nothing for T F N I and the array brackets. One byte short of the last is an overrun.
+TEST(OscScan, EveryTypeTagTakesItsOwnSize) {
+  Bytes b = {'/', 't', 0, 0};
+  const std::string tags = ",ifcrmhdtsSbTFNI[i]";
+  b.insert(b.end(), tags.begin(), tags.end());
+  b.push_back(0);  // 19 + NUL = 20 bytes, aligned
+  const std::size_t sizes[] = {4, 4, 4, 4, 4, 8, 8, 8, 4, 8, 12, 0, 0, 0, 0, 0, 4, 0};
+  const std::size_t first = b.size();
+  for (std::size_t k = 0; k < std::size(sizes); ++k) {
+    for (std::size_t n = 0; n < sizes[k]; ++n) b.push_back(static_cast<std::uint8_t>(k + 1));
+  }
+  // The string arguments and the blob's size word must read as such.
+  const std::size_t s_at = first + 44, big_s_at = s_at + 4, blob_at = big_s_at + 8;
+  b[s_at + 2] = b[s_at + 3] = 0;  // "\x09\x09"
+  b[big_s_at + 5] = b[big_s_at + 6] = b[big_s_at + 7] = 0;
+  b[blob_at] = b[blob_at + 1] = b[blob_at + 2] = 0, b[blob_at + 3] = 5;  // 5 bytes, 3 of padding
+  std::vector<ScannedMessage> layout;
+  ASSERT_EQ(scan_layout(b.data(), b.size(), layout), ScanResult::ok);
+  ASSERT_EQ(layout.size(), 1u);
+  EXPECT_EQ(layout[0].tags, tags.substr(1));
+  EXPECT_EQ(layout[0].size, b.size());
+  ASSERT_EQ(layout[0].arguments.size(), std::size(sizes));
+  std::size_t at = first;
+  for (std::size_t k = 0; k < std::size(sizes); ++k) {
+    SCOPED_TRACE(tags[k + 1]);
+    EXPECT_EQ(layout[0].arguments[k].tag, tags[k + 1]);
+    EXPECT_EQ(layout[0].arguments[k].offset, at);
+    EXPECT_EQ(layout[0].arguments[k].size, sizes[k]);
+    at += sizes[k];
+  }
+  EXPECT_EQ(scan_packet(b.data(), b.size() - 4), ScanResult::arguments_overrun) << "the last int cut off";
+}
+
 // A long alive list, handled in n log n (a flood of them must not cost quadratic time),
 // ends exactly the ids that left it; the others stay.
 TEST(TuioAlive, ALongAliveListEndsExactlyTheIdsThatLeftIt) {
