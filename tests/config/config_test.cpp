@@ -465,6 +465,28 @@ TEST(ConfigTransform, SetTakesAListAndTheDefaultsPrintAnEmptyOne) {
   EXPECT_TRUE(cleared.config.input.mappings[static_cast<std::size_t>(input::Dialect::osceleton)].transform.empty());
 }
 
+// A table's name given a value is refused with the way to give its keys; a custom
+// mapping cannot gate by a torso it does not have, where a built-in one can.
+TEST(ConfigTables, ATableGivenAValueAndACustomTorsoGateAreRefusedSayingWhy) {
+  for (const std::string table : {"mapping", "custom", "custom.hands"}) {
+    SCOPED_TRACE(table);
+    const LoadResult r = load_text("table.toml", ("\n" + table + " = 1\n").c_str());
+    ASSERT_EQ(r.errors.size(), 1u) << r.errors.front().str();
+    EXPECT_EQ(r.errors[0].message, "'" + table + "' is a table; give its keys, e.g. [" + table + "]");
+    EXPECT_EQ(r.errors[0].line, 2);
+  }
+  const LoadResult custom =
+      load_text("gate.toml", "[custom.hands]\naddress = \"/h\"\nz_arg = 2\ngate = \"torso_distance\"\n");
+  ASSERT_EQ(custom.errors.size(), 1u) << custom.errors.front().str();
+  EXPECT_EQ(custom.errors[0].message,
+            "custom.hands.gate: a custom mapping has no torso joint to measure from; use \"depth\" (with z_arg) or "
+            "\"none\"");
+  EXPECT_EQ(custom.errors[0].line, 4);
+  EXPECT_TRUE(
+      load_text("gate.toml", "[custom.hands]\naddress = \"/h\"\nz_arg = 2\ngate = \"depth\"\ngate_max_m = 2.0\n").ok());
+  EXPECT_TRUE(load_text("gate.toml", "[mapping.kinectv2]\ngate = \"torso_distance\"\n").ok());
+}
+
 // A [custom.<name>] name is letters, digits, '_' and '-', at most 32 of them: 32 loads as a
 // mapping of that name, 33 or another character is an unknown table, not a mapping.
 TEST(ConfigCustomName, ThirtyTwoLettersDigitsUnderscoresAndHyphensAreANameAndNoMore) {

@@ -156,6 +156,15 @@ TEST(ConfigOutputs, SetChangesAnOutputOrAddsTheNextOne) {
   EXPECT_EQ(gap.errors[0].str(), "--set: render.output.1.gain: there are 0 outputs; the next one is render.output.0");
 }
 
+TEST(ConfigOutputs, SetPastTheNextOutputCountsTheOutputsInTheMessage) {
+  const LoadResult one = load("", {"render.output.0.gain=1.0", "render.output.2.gain=1.0"});
+  ASSERT_EQ(one.errors.size(), 1u) << errors_of(one);
+  EXPECT_EQ(one.errors[0].str(), "--set: render.output.2.gain: there is 1 output; the next one is render.output.1");
+  const LoadResult two = load("", {"render.output.0.gain=1.0", "render.output.1.gain=1.0", "render.output.3.gain=1.0"});
+  ASSERT_EQ(two.errors.size(), 1u) << errors_of(two);
+  EXPECT_EQ(two.errors[0].str(), "--set: render.output.3.gain: there are 2 outputs; the next one is render.output.2");
+}
+
 TEST(ConfigOutputs, TheGeneratedDocsDescribeTheTable) {
   const std::string defaults = print_defaults();
   EXPECT_NE(defaults.find("# [[render.output]]\n# display = 0"), std::string::npos);
