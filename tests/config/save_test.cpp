@@ -236,6 +236,19 @@ TEST(ConfigSave, RefusesTextThatIsNotTomlAndKeysThatNameATableOrPassAValue) {
   EXPECT_FALSE(update_toml_text("", {{"cloth..rows", "1"}}).ok);
 }
 
+// A quoted key spelled with \u and \U escapes is the key its code points make, in UTF-8
+// of one to four bytes: the change replaces that statement, spelled as it was.
+TEST(ConfigSave, AKeySpelledWithUnicodeEscapesIsTheKeyItsCodePointsMake) {
+  const std::string text =
+      "[t]\n\"\\u0078\" = 0\n\"caf\\u00e9\" = 0\n\"\\u20ac\" = 0\n\"\\U0001F600\" = 0\n\"\\uFFFF\" = 0\n";
+  const std::string out = updated(text, {{"t.x", "1"},
+                                         {"t.caf\xc3\xa9", "2"},
+                                         {"t.\xe2\x82\xac", "3"},
+                                         {"t.\xf0\x9f\x98\x80", "4"},
+                                         {"t.\xef\xbf\xbf", "5"}});
+  EXPECT_EQ(out, "[t]\n\"\\u0078\" = 1\n\"caf\\u00e9\" = 2\n\"\\u20ac\" = 3\n\"\\U0001F600\" = 4\n\"\\uFFFF\" = 5\n");
+}
+
 TEST(ConfigSave, AKeyThatNeedsQuotesIsWrittenQuoted) {
   const std::string out = updated("[custom.hands]\nx_arg = 0\n", {{"custom.hands.my key", "\"a\\\"b\""}});
   EXPECT_EQ(out, "[custom.hands]\nx_arg = 0\n\"my key\" = \"a\\\"b\"\n");
