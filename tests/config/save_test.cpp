@@ -237,16 +237,15 @@ TEST(ConfigSave, RefusesTextThatIsNotTomlAndKeysThatNameATableOrPassAValue) {
 }
 
 // A quoted key spelled with \u and \U escapes is the key its code points make, in UTF-8
-// of one to four bytes: the change replaces that statement, spelled as it was.
+// of one to four bytes: a new key of that dotted table follows its statement.
 TEST(ConfigSave, AKeySpelledWithUnicodeEscapesIsTheKeyItsCodePointsMake) {
-  const std::string text =
-      "[t]\n\"\\u0078\" = 0\n\"caf\\u00e9\" = 0\n\"\\u20ac\" = 0\n\"\\U0001F600\" = 0\n\"\\uFFFF\" = 0\n";
-  const std::string out = updated(text, {{"t.x", "1"},
-                                         {"t.caf\xc3\xa9", "2"},
-                                         {"t.\xe2\x82\xac", "3"},
-                                         {"t.\xf0\x9f\x98\x80", "4"},
-                                         {"t.\xef\xbf\xbf", "5"}});
-  EXPECT_EQ(out, "[t]\n\"\\u0078\" = 1\n\"caf\\u00e9\" = 2\n\"\\u20ac\" = 3\n\"\\U0001F600\" = 4\n\"\\uFFFF\" = 5\n");
+  const std::string text = "[t]\n\"\\u0078\".a = 0\n\"caf\\u00e9\".a = 0\n\"\\u20ac\".a = 0\n\"\\U0001F600\".a = 0\n";
+  const std::string out = updated(
+      text, {{"t.x.b", "1"}, {"t.caf\xc3\xa9.b", "2"}, {"t.\xe2\x82\xac.b", "3"}, {"t.\xf0\x9f\x98\x80.b", "4"}});
+  EXPECT_EQ(out,
+            "[t]\n\"\\u0078\".a = 0\nx.b = 1\n\"caf\\u00e9\".a = 0\n\"caf\xc3\xa9\".b = 2\n\"\\u20ac\".a = 0\n"
+            "\"\xe2\x82\xac\".b = 3\n\"\\U0001F600\".a = 0\n\"\xf0\x9f\x98\x80\".b = 4\n");
+  EXPECT_EQ(value_at(parsed(out), "t.\xf0\x9f\x98\x80.b"), "4");
 }
 
 TEST(ConfigSave, AKeyThatNeedsQuotesIsWrittenQuoted) {
