@@ -148,6 +148,29 @@ TEST(SourceTracker, FarOutsideTheMappingIsRefusedBeforeASourceExists) {
   EXPECT_EQ(counters.out_of_range, 5u);
 }
 
+// The refusal's edges are exact: a world width (height) past either side, to the pixel,
+// is still a position; only beyond it is out of range.
+TEST(SourceTracker, ExactlyAWorldBeyondEitherSideIsStillAPosition) {
+  InputDef def;
+  Samples sink;
+  OscCounters counters;
+  SourceTracker t(def, TrackerContext{640, 480, 1.0f, 500'000'000}, sink, counters);
+  Observation o;
+  o.dialect = Dialect::pointer;  // normalised 0..1: 2.0 is x = 1280 px, -1.0 is x = -640 px
+  int user = 0;
+  for (const auto& [x, y] : {std::pair{2.0f, 0.5f}, {-1.0f, 0.5f}, {0.5f, 2.0f}, {0.5f, -1.0f}}) {
+    o.user = std::to_string(user++);
+    o.x = x;
+    o.y = y;
+    t.observe(o);
+  }
+  EXPECT_EQ(counters.out_of_range, 0u);
+  ASSERT_EQ(sink.samples.size(), 4u);
+  EXPECT_FLOAT_EQ(sink.samples[0].x, 1280.0f);
+  EXPECT_FLOAT_EQ(sink.samples[1].x, -640.0f);
+  EXPECT_FLOAT_EQ(sink.samples[2].y, 960.0f);
+  EXPECT_FLOAT_EQ(sink.samples[3].y, -480.0f);
+}
 TEST(OneEuroFilter, StateStaysFiniteWhateverFiniteValuesArrive) {
   OneEuroFilter f(1.0f, 0.02f, 1.0f);
   std::int64_t t = 0;
