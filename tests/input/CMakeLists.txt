@@ -3,6 +3,7 @@ add_executable(curtain_input_tests
   calibration_test.cpp
   custom_examples_test.cpp
   filter_test.cpp
+  net_address_test.cpp
   numbers_test.cpp
   osc_decoder_test.cpp
   tear_joints_test.cpp
