@@ -448,5 +448,36 @@ TEST(Custom, AnAddressPatternWithCapturesAndPointsDrivesTheTracker) {
   EXPECT_EQ(h.input.counters().unknown, 2u);
 }
 
+// Each part of a pattern matches exactly one non-empty part of the address: a capture or
+// a "*" never takes an empty part, literals are case-sensitive, and neither side may
+// have parts left over.
+TEST(Custom, EachPatternPartTakesExactlyOneNonEmptyAddressPart) {
+  InputDef def = raw_def();
+  CustomMappingDef hands;
+  hands.name = "hands";
+  hands.address = "/person/{id}/*/{joint}";
+  hands.types = "ff";
+  hands.mapping.filter_min_cutoff_hz = 0.0f;
+  hands.mapping.dead_zone_px = 0.0f;
+  hands.mapping.joints = {};  // every joint
+  def.custom = {hands};
+  Harness h(def);
+  auto send = [&](const char* address) {
+    h.feed(osc([&](auto& p) { p << osc::BeginMessage(address) << 0.25f << 0.5f << osc::EndMessage; }), 0);
+  };
+  for (const char* address : {"/person//hand/right", "/person/7//right", "/person/7/hand/", "/person/7/hand",
+                              "/Person/7/hand/right", "/person/7/hand/right/", "/person", "/"}) {
+    SCOPED_TRACE(address);
+    send(address);
+    EXPECT_TRUE(h.rec.samples.empty());
+  }
+  EXPECT_EQ(h.input.counters().unknown, 8u);
+  EXPECT_EQ(h.input.counters().unknown_by_dialect[static_cast<std::size_t>(Dialect::custom)], 0u);
+  send("/person/12/x/left_hand");
+  ASSERT_EQ(h.rec.samples.size(), 1u);
+  ASSERT_EQ(h.rec.events.size(), 1u);
+  EXPECT_EQ(h.rec.events[0].id, "custom.hands:127.0.0.1:50000:12:left_hand");
+}
+
 }  // namespace
 }  // namespace curtain::input
