@@ -479,5 +479,64 @@ TEST(Custom, EachPatternPartTakesExactlyOneNonEmptyAddressPart) {
   EXPECT_EQ(h.rec.events[0].id, "custom.hands:127.0.0.1:50000:12:left_hand");
 }
 
+// The other ways a custom table names and ends what it reads: the joint from an argument,
+// points past the named ones named by their index, an end message whose id is the
+// address's {id} (or an argument that must be there), and addresses claimed to be ignored.
+TEST(Custom, JointArgumentsIndexNamesEndMessagesAndIgnoredAddresses) {
+  InputDef def = raw_def();
+  CustomMappingDef named;
+  named.name = "named";
+  named.address = "/j/{id}";
+  named.joint_arg = 0;
+  named.x_arg = 1;
+  named.y_arg = 2;
+  named.end_address = "/j/{id}/gone";
+  named.ignore_addresses = {"/j/{id}/hello", "/meta/*"};
+  CustomMappingDef packed;
+  packed.name = "packed";
+  packed.address = "/p";
+  packed.id_arg = 0;
+  packed.x_arg = 1;
+  packed.y_arg = 2;
+  packed.points = 3;
+  packed.stride = 2;
+  packed.point_names = {"first"};
+  packed.end_address = "/p/off";
+  packed.end_id_arg = 0;
+  for (CustomMappingDef* c : {&named, &packed}) {
+    c->mapping.filter_min_cutoff_hz = 0.0f;
+    c->mapping.dead_zone_px = 0.0f;
+  }
+  def.custom = {named, packed};
+  Harness h(def);
+  h.feed(osc([](auto& p) { p << osc::BeginMessage("/j/4") << "thumb" << 0.25f << 0.5f << osc::EndMessage; }), 0);
+  h.feed(osc([](auto& p) {
+           p << osc::BeginMessage("/p") << osc::int32{9} << 0.1f << 0.1f << 0.2f << 0.2f << 0.3f << 0.3f
+             << osc::EndMessage;
+         }),
+         0);
+  ASSERT_EQ(h.rec.events.size(), 4u);
+  EXPECT_EQ(h.rec.events[0].id, "custom.named:127.0.0.1:50000:4:thumb");
+  EXPECT_EQ(h.rec.events[1].id, "custom.packed:127.0.0.1:50000:9:first");
+  EXPECT_EQ(h.rec.events[2].id, "custom.packed:127.0.0.1:50000:9:1");
+  EXPECT_EQ(h.rec.events[3].id, "custom.packed:127.0.0.1:50000:9:2");
+  EXPECT_EQ(h.input.source_counters().active, 4u);
+  // Ignored addresses are claimed, not unknown, and change nothing.
+  h.feed(osc([](auto& p) { p << osc::BeginMessage("/j/4/hello") << osc::EndMessage; }), 1);
+  h.feed(osc([](auto& p) { p << osc::BeginMessage("/meta/fps") << 30.0f << osc::EndMessage; }), 1);
+  EXPECT_EQ(h.input.counters().unknown, 0u);
+  EXPECT_EQ(h.input.source_counters().active, 4u);
+  // An end without the argument that holds its id is the table's wrong form.
+  h.feed(osc([](auto& p) { p << osc::BeginMessage("/p/off") << osc::EndMessage; }), 2);
+  EXPECT_EQ(h.input.counters().unknown_by_dialect[static_cast<std::size_t>(Dialect::custom)], 1u);
+  EXPECT_EQ(h.input.source_counters().active, 4u);
+  h.feed(osc([](auto& p) { p << osc::BeginMessage("/p/off") << osc::int32{9} << osc::EndMessage; }), 3);
+  EXPECT_EQ(h.input.source_counters().active, 1u) << "user 9's three points ended";
+  h.feed(osc([](auto& p) { p << osc::BeginMessage("/j/5/gone") << osc::EndMessage; }), 4);
+  EXPECT_EQ(h.input.source_counters().active, 1u) << "user 5 is not user 4";
+  h.feed(osc([](auto& p) { p << osc::BeginMessage("/j/4/gone") << osc::EndMessage; }), 4);
+  EXPECT_EQ(h.input.source_counters().active, 0u);
+}
+
 }  // namespace
 }  // namespace curtain::input
