@@ -269,6 +269,44 @@ TEST(ConfigHostile, AFourMebibyteUnknownKeyIsRefusedQuicklyAndEchoedShort) {
   EXPECT_EQ(suggest_key("cloth." + std::string(100, 'x') + ".columns"), "");
 }
 
+// A color is '#' and exactly six hex digits, either case; an address pattern starts
+// with '/'; an output's index is a decimal of one or two digits with no leading zero.
+TEST(ConfigHostile, ColorsAddressPatternsAndOutputIndicesHaveTheirExactForms) {
+  auto problem = [](const std::string& assignment) {
+    Config c;
+    std::vector<Diagnostic> errors;
+    apply_assignment(assignment, c, errors);
+    return errors.empty() ? std::string() : errors.front().str();
+  };
+  EXPECT_EQ(problem("render.background=\"#FfA0b9\""), "");
+  for (const char* bad : {"#fffffff", "#fffff", "ffffff1", "#fffffg", "#"}) {
+    EXPECT_EQ(problem(std::string("render.background=\"") + bad + "\""),
+              std::string("--set: render.background: expected a color \"#rrggbb\", got \"") + bad + "\"");
+  }
+  EXPECT_EQ(problem("custom.hands.address=\"/h\""), "");
+  for (const char* bad : {"h/x", ""}) {
+    EXPECT_EQ(problem(std::string("custom.hands.address=\"") + bad + "\""),
+              std::string("--set: custom.hands.address: expected an OSC address pattern starting with '/', got \"") +
+                  bad + "\"");
+  }
+  EXPECT_EQ(problem("render.output.0.gain=1.0"), "");
+  for (const char* bad : {"render.output.00.gain", "render.output.01.gain", "render.output.100.gain",
+                          "render.output.x.gain", "render.output..gain"}) {
+    EXPECT_NE(problem(std::string(bad) + "=1.0").find(std::string("unknown key '") + bad + "'"), std::string::npos)
+        << problem(std::string(bad) + "=1.0");
+  }
+}
+
+// A long name is echoed up to its 80th byte, but never through the middle of a UTF-8
+// sequence: one that starts at byte 80 is left out whole.
+TEST(ConfigHostile, AnEchoIsCutBeforeACodePointThatCrossesItsLimit) {
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment(std::string(79, 'a') + "\xc3\xa9" + std::string(20, 'a') + "=1", c, errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].str(), "--set: unknown key '" + std::string(79, 'a') + "...' (101 bytes)");
+}
+
 TEST(ConfigHostile, ANearlyOneMebibyteKeyInAFileIsRefusedQuicklyAndEchoedShort) {
   const std::string name((1u << 20) - 100, 'b');
   for (int i = 0; i < 10; ++i) {
