@@ -148,6 +148,20 @@ TEST(SourceTracker, FarOutsideTheMappingIsRefusedBeforeASourceExists) {
   EXPECT_EQ(counters.out_of_range, 5u);
 }
 
+// The reasons `curtain monitor` prints and the technician's window shows: one stable
+// name per verdict.
+TEST(SourceTracker, EveryVerdictHasItsOwnPublishedName) {
+  EXPECT_STREQ(verdict_name(Verdict::accepted), "accepted");
+  EXPECT_STREQ(verdict_name(Verdict::gate), "gate");
+  EXPECT_STREQ(verdict_name(Verdict::no_torso), "no_torso");
+  EXPECT_STREQ(verdict_name(Verdict::no_depth), "no_depth");
+  EXPECT_STREQ(verdict_name(Verdict::disabled), "disabled");
+  EXPECT_STREQ(verdict_name(Verdict::invalid), "invalid");
+  EXPECT_STREQ(verdict_name(Verdict::out_of_range), "out_of_range");
+  EXPECT_STREQ(verdict_name(Verdict::queue_full), "queue_full");
+  EXPECT_STREQ(verdict_name(static_cast<Verdict>(200)), "");
+}
+
 // The refusal's edges are exact: a world width (height) past either side, to the pixel,
 // is still a position; only beyond it is out of range.
 TEST(SourceTracker, ExactlyAWorldBeyondEitherSideIsStillAPosition) {
