@@ -332,6 +332,30 @@ TEST(Calibrator, FourPointsWithThreeWithinTheStillRadiusOfALineGiveNoFit) {
       {{{0.0, 0.0}, {64, 48}}, {{1.0, -0.005}, {576, 48}}, {{2.0, 0.0}, {576, 432}}, {{0.0, 1.0}, {64, 432}}}));
 }
 
+// Whichever three of the four holds lie on a line, first three or last or any other, the
+// four give no fit.
+TEST(Calibrator, AnyThreeOfFourHoldsOnALineGiveNoFit) {
+  auto calibrate = [](const std::vector<PlanePoint>& raw) {
+    Calibrator c(calibration_targets(640, 480), CalibratorSettings{1'000'000'000, 0.02, 0.0});
+    std::int64_t t = 0;
+    for (const PlanePoint& p : raw) {
+      for (const std::size_t before = c.taken(); c.taken() == before && t < 100'000'000'000; t += 33'000'000) {
+        c.observe("hand", p.x, p.y, t);
+      }
+    }
+    EXPECT_TRUE(c.done());
+    return c.fit();
+  };
+  const std::vector<PlanePoint> line = {{0.0, 0.0}, {1.0, 0.5}, {2.0, 1.0}};
+  for (std::size_t off = 0; off < 4; ++off) {
+    SCOPED_TRACE(off);
+    std::vector<PlanePoint> raw = line;
+    raw.insert(raw.begin() + static_cast<std::ptrdiff_t>(off), PlanePoint{0.0, 2.0});
+    EXPECT_FALSE(calibrate(raw));
+  }
+  EXPECT_TRUE(calibrate({{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}, {0.0, 2.0}}));
+}
+
 // --points 9 with the real still hand's jitter: nine holds, each on its grid target in
 // order, and a least-squares fit that reproduces the true transform over the image and
 // reports a residual the jitter leaves.
