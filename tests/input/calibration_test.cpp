@@ -2,6 +2,7 @@
 // sequence, and the tracker mapping through a transform.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -332,28 +333,29 @@ TEST(Calibrator, FourPointsWithThreeWithinTheStillRadiusOfALineGiveNoFit) {
       {{{0.0, 0.0}, {64, 48}}, {{1.0, -0.005}, {576, 48}}, {{2.0, 0.0}, {576, 432}}, {{0.0, 1.0}, {64, 432}}}));
 }
 
-// Whichever three of the four holds lie on a line, first three or last or any other, the
-// four give no fit.
-TEST(Calibrator, AnyThreeOfFourHoldsOnALineGiveNoFit) {
-  auto calibrate = [](const std::vector<PlanePoint>& raw) {
-    Calibrator c(calibration_targets(640, 480), CalibratorSettings{1'000'000'000, 0.02, 0.0});
+// Whichever three of the four holds lie within the still radius of a line (here 0.01
+// from it), first three, last three or any other, the four give no fit, though an exact
+// map through them exists.
+TEST(Calibrator, AnyThreeOfFourHoldsNearALineGiveNoFit) {
+  const std::vector<PlanePoint> quad = {{0.0, 0.0}, {1.0, -0.01}, {2.0, 0.0}, {0.0, 1.0}};
+  const auto targets = calibration_targets(640, 480);
+  for (std::size_t shift = 0; shift < 4; ++shift) {
+    SCOPED_TRACE(shift);
+    std::vector<PlanePoint> raw = quad;
+    std::rotate(raw.begin(), raw.begin() + static_cast<std::ptrdiff_t>(shift), raw.end());
+    std::vector<PointPair> pairs;
+    for (std::size_t k = 0; k < 4; ++k) pairs.push_back({raw[k], targets[k]});
+    ASSERT_TRUE(fit_homography(pairs)) << "an exact map exists";
+    Calibrator c(targets, CalibratorSettings{1'000'000'000, 0.02, 0.0});
     std::int64_t t = 0;
     for (const PlanePoint& p : raw) {
       for (const std::size_t before = c.taken(); c.taken() == before && t < 100'000'000'000; t += 33'000'000) {
         c.observe("hand", p.x, p.y, t);
       }
     }
-    EXPECT_TRUE(c.done());
-    return c.fit();
-  };
-  const std::vector<PlanePoint> line = {{0.0, 0.0}, {1.0, 0.5}, {2.0, 1.0}};
-  for (std::size_t off = 0; off < 4; ++off) {
-    SCOPED_TRACE(off);
-    std::vector<PlanePoint> raw = line;
-    raw.insert(raw.begin() + static_cast<std::ptrdiff_t>(off), PlanePoint{0.0, 2.0});
-    EXPECT_FALSE(calibrate(raw));
+    ASSERT_TRUE(c.done());
+    EXPECT_FALSE(c.fit());
   }
-  EXPECT_TRUE(calibrate({{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}, {0.0, 2.0}}));
 }
 
 // --points 9 with the real still hand's jitter: nine holds, each on its grid target in
