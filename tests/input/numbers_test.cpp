@@ -287,6 +287,24 @@ TEST(NumbersAsSentDecode, OnAndOffTakeTFAndNumbers) {
   EXPECT_EQ(h.input.counters().unknown, 2u);
 }
 
+// Negative numbers keep their sign in each type; infinities and NaN become the words a
+// TOML file spells them with, so the schema refuses them as it would in a file.
+TEST(NumbersAsSentDecode, SetWritesNegativesAndNonFiniteNumbersAsAFileWould) {
+  Harness h;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::pair<Arg, std::string>> cases = {{n('i', -7), "-7"},
+                                                          {n('h', -1099511627776.0), "-1099511627776"},
+                                                          {n('f', -2.5), "-2.5"},
+                                                          {n('d', -0.125), "-0.125"},
+                                                          {n('f', inf), "inf"},
+                                                          {n('d', -inf), "-inf"},
+                                                          {n('f', std::numeric_limits<double>::quiet_NaN()), "nan"},
+                                                          {n('d', 1e15), "1000000000000000"}};
+  for (const auto& [arg, text] : cases) h.feed(message("/curtain/set", {std::string("sim.gravity"), arg}));
+  ASSERT_EQ(h.rec.controls.size(), cases.size());
+  for (std::size_t k = 0; k < cases.size(); ++k) EXPECT_EQ(h.rec.controls[k].text, cases[k].second) << k;
+}
+
 TEST(NumbersAsSentDecode, SetTakesAStringANumberOrABooleanAsAFileWouldHoldIt) {
   Harness h;
   const std::vector<std::pair<Arg, std::string>> cases = {
