@@ -237,15 +237,25 @@ TEST(ConfigSave, RefusesTextThatIsNotTomlAndKeysThatNameATableOrPassAValue) {
 }
 
 // A quoted key spelled with \u and \U escapes is the key its code points make, in UTF-8
-// of one to four bytes: a new key of that dotted table follows its statement.
+// of one to four bytes (code points with every payload bit set, so no bit is lost): a
+// new key of that dotted table follows its statement.
 TEST(ConfigSave, AKeySpelledWithUnicodeEscapesIsTheKeyItsCodePointsMake) {
-  const std::string text = "[t]\n\"\\u0078\".a = 0\n\"caf\\u00e9\".a = 0\n\"\\u20ac\".a = 0\n\"\\U0001F600\".a = 0\n";
-  const std::string out = updated(
-      text, {{"t.x.b", "1"}, {"t.caf\xc3\xa9.b", "2"}, {"t.\xe2\x82\xac.b", "3"}, {"t.\xf0\x9f\x98\x80.b", "4"}});
-  EXPECT_EQ(out,
-            "[t]\n\"\\u0078\".a = 0\nx.b = 1\n\"caf\\u00e9\".a = 0\n\"caf\xc3\xa9\".b = 2\n\"\\u20ac\".a = 0\n"
-            "\"\xe2\x82\xac\".b = 3\n\"\\U0001F600\".a = 0\n\"\xf0\x9f\x98\x80\".b = 4\n");
-  EXPECT_EQ(value_at(parsed(out), "t.\xf0\x9f\x98\x80.b"), "4");
+  const std::pair<std::string, std::string> keys[] = {
+      {"caf\\u00e9", "caf\xc3\xa9"},       {"\\u07FF", "\xdf\xbf"},
+      {"\\uFFFF", "\xef\xbf\xbf"},         {"\\U0001F600", "\xf0\x9f\x98\x80"},
+      {"\\U0003FFFF", "\xf0\xbf\xbf\xbf"}, {"\\U0010FFFF", "\xf4\x8f\xbf\xbf"},
+  };
+  std::string text = "[t]\n\"\\u0078\".a = 0\n", expected = "[t]\n\"\\u0078\".a = 0\nx.b = 0\n";
+  KeyChanges changes = {{"t.x.b", "0"}};
+  for (std::size_t k = 0; k < std::size(keys); ++k) {
+    const auto& [escaped, utf8] = keys[k];
+    text += "\"" + escaped + "\".a = 0\n";
+    expected += "\"" + escaped + "\".a = 0\n\"" + utf8 + "\".b = " + std::to_string(k + 1) + "\n";
+    changes.emplace_back("t." + utf8 + ".b", std::to_string(k + 1));
+  }
+  const std::string out = updated(text, changes);
+  EXPECT_EQ(out, expected);
+  EXPECT_EQ(value_at(parsed(out), "t.\xf4\x8f\xbf\xbf.b"), "6");
 }
 
 TEST(ConfigSave, AKeyThatNeedsQuotesIsWrittenQuoted) {
