@@ -514,6 +514,26 @@ TEST_F(Decoder, GenericPointerWithOptionalAction) {
   EXPECT_EQ(input.counters().unknown, 1u);
 }
 
+// The action argument's every value: 0 none, 1 influence, 2 tear; -1 and 3, just outside,
+// are the pointer's wrong form.
+TEST_F(Decoder, GenericPointerActionsAreZeroToTwoAndNothingOutside) {
+  auto pointer = [](const char* id, std::int32_t action) {
+    return osc([&](auto& p) {
+      p << osc::BeginMessage("/curtain/pointer") << id << 0.5f << 0.5f << osc::int32{action} << osc::EndMessage;
+    });
+  };
+  feed(pointer("a", 0));
+  feed(pointer("b", 1));
+  feed(pointer("c", 2));
+  feed(pointer("d", -1));
+  feed(pointer("e", 3));
+  ASSERT_EQ(rec.samples.size(), 3u);
+  EXPECT_EQ(rec.samples[0].action, sim::PointerAction::none);
+  EXPECT_EQ(rec.samples[1].action, sim::PointerAction::influence);
+  EXPECT_EQ(rec.samples[2].action, sim::PointerAction::tear);
+  EXPECT_EQ(input.counters().unknown_by_dialect[static_cast<int>(Dialect::pointer)], 2u);
+}
+
 TEST_F(Decoder, WrongTypesMissingAndExtraArgumentsAreUnknown) {
   feed(osc([](auto& p) { p << osc::BeginMessage("/righthand_pos_screen") << 1.0f << 2.0f << osc::EndMessage; }));
   feed(osc([](auto& p) {
