@@ -5,6 +5,7 @@
 // the value the sim stores (a float, or integer ns), not only for the double read.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -174,6 +175,37 @@ TEST(ConfigHostile, DotsAndBracketsInStringsAndCommentsAreNotCounted) {
   EXPECT_EQ(joints[4].value<std::string>(), many_brackets + "\n" + many_dots + "''");
 }
 
+// After every kind of string the scan goes on counting from the byte after its closing
+// quote: a 33rd bracket right after it is refused at its own line and column (columns
+// count code points). Each string holds what would end a wrongly read one early or late.
+TEST(ConfigHostile, TheScanResumesJustAfterEveryKindOfStringAndCountsColumnsInCodePoints) {
+  const std::string strings[] = {
+      "\"\xc3\xa9.[{\"",     // basic, with a two-byte code point
+      "'[{\\'",              // literal: a backslash escapes nothing
+      "\"\\\"[{\"",          // basic: an escaped quote
+      "\"\\\\\"",            // basic: an escaped backslash, then the closing quote
+      "\"\"\"\"\"\"",        // empty multi-line basic
+      "\"\"\"a\"\"\"\"",     // multi-line basic ending in a quote: a"
+      "\"\"\"\\\"\"\"\"",    // multi-line basic: an escaped quote, then the close
+      "''''''",              // empty multi-line literal
+      "'''\\'''",            // multi-line literal: a backslash escapes nothing
+      "'''[\n{\xc3\xa9'''",  // multi-line literal over two lines
+  };
+  for (const std::string& string : strings) {
+    SCOPED_TRACE(string);
+    const std::string before = "[osc]\nports = [" + string + ", " + repeat("[", 31);
+    const auto errors = apply(before + repeat("[", 9) + repeat("]", 41) + "\n");
+    ASSERT_EQ(errors.size(), 1u) << all(errors);
+    EXPECT_NE(errors[0].message.find("nested more than 32 deep"), std::string::npos) << errors[0].message;
+    int column = 1;
+    for (std::size_t k = before.rfind('\n') + 1; k < before.size(); ++k) {
+      column += (static_cast<unsigned char>(before[k]) & 0xc0) != 0x80;
+    }
+    EXPECT_EQ(errors[0].line, 1 + static_cast<int>(std::count(before.begin(), before.end(), '\n')));
+    EXPECT_EQ(errors[0].column, column) << "at the 33rd bracket";
+  }
+}
+
 TEST(ConfigHostile, TextOverOneMebibyteIsRefusedBeforeParsing) {
   const std::string exactly = repeat("#", (1u << 20) - 1) + "\n";
   EXPECT_TRUE(apply(exactly).empty());
@@ -235,6 +267,44 @@ TEST(ConfigHostile, AFourMebibyteUnknownKeyIsRefusedQuicklyAndEchoedShort) {
   EXPECT_EQ(errors[0].str(), "--set: unknown key '" + std::string(80, 'a') + "...' (4194304 bytes)");
   EXPECT_EQ(suggest_key(name), "");
   EXPECT_EQ(suggest_key("cloth." + std::string(100, 'x') + ".columns"), "");
+}
+
+// A color is '#' and exactly six hex digits, either case; an address pattern starts
+// with '/'; an output's index is a decimal of one or two digits with no leading zero.
+TEST(ConfigHostile, ColorsAddressPatternsAndOutputIndicesHaveTheirExactForms) {
+  auto problem = [](const std::string& assignment) {
+    Config c;
+    std::vector<Diagnostic> errors;
+    apply_assignment(assignment, c, errors);
+    return errors.empty() ? std::string() : errors.front().str();
+  };
+  EXPECT_EQ(problem("render.background=\"#FfA0b9\""), "");
+  for (const char* bad : {"#fffffff", "#fffff", "ffffff1", "#fffffg", "#"}) {
+    EXPECT_EQ(problem(std::string("render.background=\"") + bad + "\""),
+              std::string("--set: render.background: expected a color \"#rrggbb\", got \"") + bad + "\"");
+  }
+  EXPECT_EQ(problem("custom.hands.address=\"/h\""), "");
+  for (const char* bad : {"h/x", ""}) {
+    EXPECT_EQ(problem(std::string("custom.hands.address=\"") + bad + "\""),
+              std::string("--set: custom.hands.address: expected an OSC address pattern starting with '/', got \"") +
+                  bad + "\"");
+  }
+  EXPECT_EQ(problem("render.output.0.gain=1.0"), "");
+  for (const char* bad : {"render.output.00.gain", "render.output.01.gain", "render.output.100.gain",
+                          "render.output.x.gain", "render.output..gain"}) {
+    EXPECT_NE(problem(std::string(bad) + "=1.0").find(std::string("unknown key '") + bad + "'"), std::string::npos)
+        << problem(std::string(bad) + "=1.0");
+  }
+}
+
+// A long name is echoed up to its 80th byte, but never through the middle of a UTF-8
+// sequence: one that starts at byte 80 is left out whole.
+TEST(ConfigHostile, AnEchoIsCutBeforeACodePointThatCrossesItsLimit) {
+  Config c;
+  std::vector<Diagnostic> errors;
+  apply_assignment(std::string(79, 'a') + "\xc3\xa9" + std::string(20, 'a') + "=1", c, errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].str(), "--set: unknown key '" + std::string(79, 'a') + "...' (101 bytes)");
 }
 
 TEST(ConfigHostile, ANearlyOneMebibyteKeyInAFileIsRefusedQuicklyAndEchoedShort) {

@@ -99,6 +99,18 @@ TEST(ConfigSave, AnInlineTableUnderAHeaderAndAnEmptyOne) {
   parsed(out);
 }
 
+// The blanks before an inline table's closing brace stay after the new key, spaces and
+// tabs alike; an empty table with blanks inside gets no extra one.
+TEST(ConfigSave, AnInlineTableKeepsTheBlanksBeforeItsClosingBrace) {
+  const std::string text = "[mapping]\nkinectv2 = {\t \t}\ntuio = { x_min = 0.0 \t }\n";
+  const std::string out = updated(text, {{"mapping.kinectv2.transform", kTransform}, {"mapping.tuio.x_max", "0.75"}});
+  EXPECT_EQ(out,
+            "[mapping]\nkinectv2 = { transform = " + kTransform + "\t \t}\ntuio = { x_min = 0.0, x_max = 0.75 \t }\n");
+  const toml::table t = parsed(out);
+  EXPECT_EQ(value_at(t, "mapping.kinectv2.transform"), value_text(kTransform));
+  EXPECT_EQ(value_at(t, "mapping.tuio.x_max"), "0.75");
+}
+
 TEST(ConfigSave, QuotedTableNamesAndQuotedKeys) {
   const std::string text =
       "[ mapping . \"kinectv2\" ]\n\"transform\" = [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
@@ -222,6 +234,28 @@ TEST(ConfigSave, RefusesTextThatIsNotTomlAndKeysThatNameATableOrPassAValue) {
   EXPECT_NE(bad_value.error.find("the new value of cloth.rows is not one line of TOML"), std::string::npos);
   EXPECT_FALSE(update_toml_text("", {{"cloth.rows", "1\n[x]"}}).ok);
   EXPECT_FALSE(update_toml_text("", {{"cloth..rows", "1"}}).ok);
+}
+
+// A quoted key spelled with \u and \U escapes is the key its code points make, in UTF-8
+// of one to four bytes (code points with every payload bit set, so no bit is lost): a
+// new key of that dotted table follows its statement.
+TEST(ConfigSave, AKeySpelledWithUnicodeEscapesIsTheKeyItsCodePointsMake) {
+  const std::pair<std::string, std::string> keys[] = {
+      {"caf\\u00e9", "caf\xc3\xa9"},       {"\\u07FF", "\xdf\xbf"},
+      {"\\uFFFF", "\xef\xbf\xbf"},         {"\\U0001F600", "\xf0\x9f\x98\x80"},
+      {"\\U0003FFFF", "\xf0\xbf\xbf\xbf"}, {"\\U0010FFFF", "\xf4\x8f\xbf\xbf"},
+  };
+  std::string text = "[t]\n\"\\u0078\".a = 0\n", expected = "[t]\n\"\\u0078\".a = 0\nx.b = 0\n";
+  KeyChanges changes = {{"t.x.b", "0"}};
+  for (std::size_t k = 0; k < std::size(keys); ++k) {
+    const auto& [escaped, utf8] = keys[k];
+    text += "\"" + escaped + "\".a = 0\n";
+    expected += "\"" + escaped + "\".a = 0\n\"" + utf8 + "\".b = " + std::to_string(k + 1) + "\n";
+    changes.emplace_back("t." + utf8 + ".b", std::to_string(k + 1));
+  }
+  const std::string out = updated(text, changes);
+  EXPECT_EQ(out, expected);
+  EXPECT_EQ(value_at(parsed(out), "t.\xf4\x8f\xbf\xbf.b"), "6");
 }
 
 TEST(ConfigSave, AKeyThatNeedsQuotesIsWrittenQuoted) {

@@ -2,6 +2,7 @@
 // sequence, and the tracker mapping through a transform.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -53,6 +54,26 @@ TEST(Homography, TransformProblemsNameWhatIsWrong) {
   EXPECT_NE(transform_problem({1, 2, 3, 2, 4, 6, 0, 0, 1}).find("not invertible"), std::string::npos);
   EXPECT_NE(transform_problem({1, 0, 0, 0, 1, 0, 0, 0, NAN}).find("finite"), std::string::npos);
   EXPECT_NE(transform_problem({0, 0, 0, 0, 0, 0, 0, 0, 0}).find("not invertible"), std::string::npos);
+}
+
+// Singular matrices with no zero entry, by dependent rows and by dependent columns, at
+// any scale, are refused; a dense one just off singular is not: every entry counts in
+// the determinant.
+TEST(Homography, DenseSingularTransformsAreRefusedAndANearlySingularOneIsNot) {
+  const std::vector<std::vector<double>> singular = {
+      {1, 2, 3, 4, 5, 6, 7, 8, 9},
+      {2, 3, 5, 7, 11, 13, 9, 14, 18},  // row 3 = row 1 + row 2
+      {1, 2, 3, 4, 5, 9, 7, 11, 18},    // column 3 = column 1 + column 2
+      {3, 1, 4, 1, 5, 9, 4, 6, 13},     // row 3 = row 1 + row 2
+      {1e6, 2e6, 3e6, 4e6, 5e6, 6e6, 7e6, 8e6, 9e6},
+      {1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3, 7e-3, 8e-3, 9e-3},
+  };
+  for (const auto& m : singular) {
+    EXPECT_NE(transform_problem(m).find("not invertible"), std::string::npos) << m[0] << ", " << m[1] << ", " << m[2];
+  }
+  EXPECT_EQ(transform_problem({1, 2, 3, 4, 5, 6, 7, 8, 9.001}), "") << "determinant -0.003";
+  EXPECT_EQ(transform_problem({2, 3, 5, 7, 11, 13, 9, 14, 18.5}), "") << "determinant 0.5";
+  EXPECT_EQ(transform_problem({0, 1, 0, 1, 0, 0, 0, 0, 1}), "") << "a swap of x and y: determinant -1";
 }
 
 TEST(Homography, FourPairsGiveTheExactMap) {
@@ -235,6 +256,26 @@ TEST(Calibrator, AnotherHandCanTakeTheNextTarget) {
   EXPECT_NEAR(c.pairs()[1].from.x, 0.9, 1e-9);
 }
 
+// The calibrator follows at most kMaxHolds (64) hands at once: the 64th is followed and
+// can take a target, a 65th is ignored however still it holds, until a taken target
+// clears the holds and every hand starts afresh.
+TEST(Calibrator, FollowsSixtyFourHandsAndIgnoresAnotherUntilATargetIsTaken) {
+  Calibrator c(calibration_targets(640, 480), CalibratorSettings{1'000'000'000, 0.02, 0.0});
+  for (std::size_t k = 0; k < 64; ++k) EXPECT_FALSE(c.observe("h" + std::to_string(k), 0.9, 0.9, 0));
+  std::int64_t t = 0;
+  for (; t <= 1'500'000'000; t += 33'000'000) EXPECT_FALSE(c.observe("late", 0.5, 0.5, t));
+  EXPECT_EQ(c.taken(), 0u);
+  EXPECT_DOUBLE_EQ(c.progress(), 0.0) << "the 65th hand's hold is not followed";
+  EXPECT_TRUE(c.observe("h63", 0.9, 0.9, t)) << "the 64th hand, still since 0, is followed";
+  EXPECT_EQ(c.taken(), 1u);
+  EXPECT_NEAR(c.pairs()[0].from.x, 0.9, 1e-9);
+  const std::int64_t start = t;
+  bool taken = false;
+  for (; !taken && t < start + 2'000'000'000; t += 33'000'000) taken = c.observe("late", 0.5, 0.5, t);
+  EXPECT_TRUE(taken) << "with the holds cleared, the late hand is followed";
+  EXPECT_EQ(c.taken(), 2u);
+}
+
 // A second hand that has been still somewhere else for almost the whole hold when the
 // first takes a target starts again from that moment: the next target takes a full hold
 // of its own, not the rest of the one it was in.
@@ -290,6 +331,31 @@ TEST(Calibrator, FourPointsWithThreeWithinTheStillRadiusOfALineGiveNoFit) {
   // What fit_homography alone would take: exact, and so no check of its own.
   EXPECT_TRUE(fit_homography(
       {{{0.0, 0.0}, {64, 48}}, {{1.0, -0.005}, {576, 48}}, {{2.0, 0.0}, {576, 432}}, {{0.0, 1.0}, {64, 432}}}));
+}
+
+// Whichever three of the four holds lie within the still radius of a line (here 0.01
+// from it), first three, last three or any other, the four give no fit, though an exact
+// map through them exists.
+TEST(Calibrator, AnyThreeOfFourHoldsNearALineGiveNoFit) {
+  const std::vector<PlanePoint> quad = {{0.0, 0.0}, {1.0, -0.01}, {2.0, 0.0}, {0.0, 1.0}};
+  const auto targets = calibration_targets(640, 480);
+  for (std::size_t shift = 0; shift < 4; ++shift) {
+    SCOPED_TRACE(shift);
+    std::vector<PlanePoint> raw = quad;
+    std::rotate(raw.begin(), raw.begin() + static_cast<std::ptrdiff_t>(shift), raw.end());
+    std::vector<PointPair> pairs;
+    for (std::size_t k = 0; k < 4; ++k) pairs.push_back({raw[k], targets[k]});
+    ASSERT_TRUE(fit_homography(pairs)) << "an exact map exists";
+    Calibrator c(targets, CalibratorSettings{1'000'000'000, 0.02, 0.0});
+    std::int64_t t = 0;
+    for (const PlanePoint& p : raw) {
+      for (const std::size_t before = c.taken(); c.taken() == before && t < 100'000'000'000; t += 33'000'000) {
+        c.observe("hand", p.x, p.y, t);
+      }
+    }
+    ASSERT_TRUE(c.done());
+    EXPECT_FALSE(c.fit());
+  }
 }
 
 // --points 9 with the real still hand's jitter: nine holds, each on its grid target in

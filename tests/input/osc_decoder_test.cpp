@@ -185,6 +185,45 @@ TEST(DecoderDepth, EachBridgeReportsItsDepthAsSentInItsUnitAndInMetres) {
   }
 }
 
+// NI mate's forms: 3, 7 or 12 floats carry a position (first three); 4 and 9 are an
+// orientation alone, NI mate's and not wrong; any other count is its wrong form. A
+// trailing _N is the user, and /skeleton_<joint> is the lower-case spelling of a joint.
+TEST_F(Decoder, NimatePositionsComeIn3Or7Or12FloatsAndOrientationsAloneIn4Or9) {
+  SeenRecorder listener;
+  input.set_listener(&listener);
+  for (int floats = 1; floats <= 13; ++floats) {
+    SCOPED_TRACE(floats);
+    const Bytes b = osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage("/Right_Hand");
+      for (int k = 0; k < floats; ++k) p << (k == 0 ? 0.25f : k == 1 ? 0.5f : -2.0f);
+      p << osc::EndMessage;
+    });
+    const std::size_t seen = listener.seen.size();
+    const std::uint64_t wrong = input.counters().unknown_by_dialect[static_cast<int>(Dialect::nimate)];
+    EXPECT_EQ(feed(b), DatagramOutcome::decoded);
+    const bool position = floats == 3 || floats == 7 || floats == 12;
+    const bool orientation = floats == 4 || floats == 9;
+    EXPECT_EQ(listener.seen.size(), seen + (position ? 1 : 0));
+    EXPECT_EQ(input.counters().unknown_by_dialect[static_cast<int>(Dialect::nimate)],
+              wrong + (position || orientation ? 0 : 1));
+    if (position) EXPECT_FLOAT_EQ(listener.seen.back().z_m, 2.0f);
+  }
+  listener.seen.clear();
+  const auto msg3 = [](const char* address) {
+    return osc([&](osc::OutboundPacketStream& p) {
+      p << osc::BeginMessage(address) << 0.25f << 0.5f << -2.0f << osc::EndMessage;
+    });
+  };
+  feed(msg3("/Right_Hand_2"));
+  feed(msg3("/skeleton_left_hand_3"));
+  feed(msg3("/Right_Wrist"));  // no NI mate joint
+  ASSERT_EQ(listener.seen.size(), 2u);
+  EXPECT_EQ(listener.seen[0].joint, "Right_Hand");
+  EXPECT_EQ(listener.seen[0].user, "2");
+  EXPECT_EQ(listener.seen[1].joint, "Left_Hand");
+  EXPECT_EQ(listener.seen[1].user, "3");
+}
+
 // Synapse's other addresses: its torso's screen depth is what the torso gate compares a
 // hand with; world and body positions, tuning echoes and hit events are Synapse's but
 // make no point; a position with the wrong arguments is counted as Synapse's wrong form,
@@ -380,6 +419,25 @@ TEST_F(Decoder, TuioLateFramesAreDroppedAndMinusOneAlwaysCommits) {
   EXPECT_EQ(input.counters().late_frames, 2u);
 }
 
+// The late window's edges: 100 behind the current frame is still late, 101 behind is a
+// restarted tracker that commits and becomes the current frame.
+TEST_F(Decoder, TuioOneHundredBehindIsLateAndOneHundredAndOneIsARestart) {
+  Sender tuio{kLocalhost, 40000, 3333};
+  feed(tuio_frame({1}, {{1, 0.5f, 0.5f}}, 200), 0, tuio);
+  feed(tuio_frame({1}, {{1, 0.1f, 0.5f}}, 100), 1000, tuio);
+  EXPECT_EQ(input.counters().late_frames, 1u);
+  EXPECT_EQ(rec.samples.size(), 1u);
+  feed(tuio_frame({1}, {{1, 0.25f, 0.5f}}, 99), 2000, tuio);
+  EXPECT_EQ(input.counters().late_frames, 1u);
+  EXPECT_EQ(rec.samples.size(), 2u);
+  // 99 is now the current frame: 98 is late, 99 again commits (a split frame).
+  feed(tuio_frame({1}, {{1, 0.3f, 0.5f}}, 98), 3000, tuio);
+  EXPECT_EQ(input.counters().late_frames, 2u);
+  feed(tuio_frame({1}, {{1, 0.75f, 0.5f}}, 99), 4000, tuio);
+  EXPECT_EQ(rec.samples.size(), 3u);
+  EXPECT_EQ(input.counters().late_frames, 2u);
+}
+
 // A frame too big for one packet comes as several bundles with the same fseq, each with
 // the full alive list (TUIO11_CPP TuioServer::commitFrame): every part commits.
 TEST_F(Decoder, TuioSplitFrameWithOneFseqKeepsEveryCursor) {
@@ -454,6 +512,26 @@ TEST_F(Decoder, GenericPointerWithOptionalAction) {
   EXPECT_FLOAT_EQ(rec.samples[0].y, 120.0f);
   EXPECT_EQ(rec.samples[1].action, sim::PointerAction::tear);
   EXPECT_EQ(input.counters().unknown, 1u);
+}
+
+// The action argument's every value: 0 none, 1 influence, 2 tear; -1 and 3, just outside,
+// are the pointer's wrong form.
+TEST_F(Decoder, GenericPointerActionsAreZeroToTwoAndNothingOutside) {
+  auto pointer = [](const char* id, std::int32_t action) {
+    return osc([&](auto& p) {
+      p << osc::BeginMessage("/curtain/pointer") << id << 0.5f << 0.5f << osc::int32{action} << osc::EndMessage;
+    });
+  };
+  feed(pointer("a", 0));
+  feed(pointer("b", 1));
+  feed(pointer("c", 2));
+  feed(pointer("d", -1));
+  feed(pointer("e", 3));
+  ASSERT_EQ(rec.samples.size(), 3u);
+  EXPECT_EQ(rec.samples[0].action, sim::PointerAction::none);
+  EXPECT_EQ(rec.samples[1].action, sim::PointerAction::influence);
+  EXPECT_EQ(rec.samples[2].action, sim::PointerAction::tear);
+  EXPECT_EQ(input.counters().unknown_by_dialect[static_cast<int>(Dialect::pointer)], 2u);
 }
 
 TEST_F(Decoder, WrongTypesMissingAndExtraArgumentsAreUnknown) {
@@ -728,6 +806,41 @@ TEST(OscScan, TheLayoutNamesEveryMessageAndArgument) {
   EXPECT_EQ(layout[1].address, "/bb");
   EXPECT_EQ(layout[1].arguments[0].tag, 'i');
   EXPECT_EQ(b[layout[1].arguments[0].offset + 3], 7);
+}
+
+// Every type tag OSC 1.0 and 1.1 define takes its own size in the layout: 4 bytes for
+// i f c r m, 8 for h d t, a padded string for s S, a size word and padded bytes for b,
+// nothing for T F N I and the array brackets. One byte short of the last is an overrun.
+TEST(OscScan, EveryTypeTagTakesItsOwnSize) {
+  Bytes b = {'/', 't', 0, 0};
+  const std::string tags = ",ifcrmhdtsSbTFNI[i]";
+  b.insert(b.end(), tags.begin(), tags.end());
+  b.push_back(0);  // 19 + NUL = 20 bytes, aligned
+  const std::size_t sizes[] = {4, 4, 4, 4, 4, 8, 8, 8, 4, 8, 12, 0, 0, 0, 0, 0, 4, 0};
+  const std::size_t first = b.size();
+  for (std::size_t k = 0; k < std::size(sizes); ++k) {
+    for (std::size_t n = 0; n < sizes[k]; ++n) b.push_back(static_cast<std::uint8_t>(k + 1));
+  }
+  // The string arguments and the blob's size word must read as such.
+  const std::size_t s_at = first + 44, big_s_at = s_at + 4, blob_at = big_s_at + 8;
+  b[s_at + 2] = b[s_at + 3] = 0;  // "\x09\x09"
+  b[big_s_at + 5] = b[big_s_at + 6] = b[big_s_at + 7] = 0;
+  b[blob_at] = b[blob_at + 1] = b[blob_at + 2] = 0, b[blob_at + 3] = 5;  // 5 bytes, 3 of padding
+  std::vector<ScannedMessage> layout;
+  ASSERT_EQ(scan_layout(b.data(), b.size(), layout), ScanResult::ok);
+  ASSERT_EQ(layout.size(), 1u);
+  EXPECT_EQ(layout[0].tags, tags.substr(1));
+  EXPECT_EQ(layout[0].size, b.size());
+  ASSERT_EQ(layout[0].arguments.size(), std::size(sizes));
+  std::size_t at = first;
+  for (std::size_t k = 0; k < std::size(sizes); ++k) {
+    SCOPED_TRACE(tags[k + 1]);
+    EXPECT_EQ(layout[0].arguments[k].tag, tags[k + 1]);
+    EXPECT_EQ(layout[0].arguments[k].offset, at);
+    EXPECT_EQ(layout[0].arguments[k].size, sizes[k]);
+    at += sizes[k];
+  }
+  EXPECT_EQ(scan_packet(b.data(), b.size() - 4), ScanResult::arguments_overrun) << "the last int cut off";
 }
 
 // A long alive list, handled in n log n (a flood of them must not cost quadratic time),
