@@ -200,6 +200,58 @@ TEST(StepEntryProblem, NamesWhatTheStagesWouldTripOver) {
   EXPECT_EQ(step_entry_problem(s.cloth, s.context({&unknown, 1})), "a segment has no known action");
 }
 
+// Each constant's range holds exactly at its closed edges and refuses just past them, with
+// the sentence that names it.
+TEST(StepEntryProblem, EachConstantsRangeHoldsAtItsEdgesAndRefusesJustPast) {
+  auto entry = [](const std::function<void(Scene&)>& spoil) {
+    Scene s;
+    spoil(s);
+    return step_entry_problem(s.cloth, s.context());
+  };
+  const float below0 = -std::numeric_limits<float>::denorm_min();
+  const float above1 = std::nextafter(1.0f, 2.0f);
+  EXPECT_EQ(entry([](Scene& s) { s.k.iterations = 1; }), "");
+  EXPECT_EQ(entry([](Scene& s) { s.k.iterations = -1; }), "K, the relaxation passes, must be at least 1");
+  EXPECT_EQ(entry([](Scene& s) { s.k.rest = std::numeric_limits<float>::denorm_min(); }), "");
+  EXPECT_EQ(entry([](Scene& s) { s.k.stiffness = 1.0f; }), "");
+  EXPECT_EQ(entry([&](Scene& s) { s.k.stiffness = above1; }), "the stiffness must lie in (0, 1]");
+  EXPECT_EQ(entry([](Scene& s) { s.k.stiffness = kNaN; }), "the stiffness must lie in (0, 1]");
+  const std::string damping = "the velocity kept per substep must lie in [0, 1]";
+  EXPECT_EQ(entry([](Scene& s) { s.k.damping_factor = 0.0f; }), "");
+  EXPECT_EQ(entry([](Scene& s) { s.k.damping_factor = 1.0f; }), "");
+  EXPECT_EQ(entry([&](Scene& s) { s.k.damping_factor = below0; }), damping);
+  EXPECT_EQ(entry([&](Scene& s) { s.k.damping_factor = above1; }), damping);
+  EXPECT_EQ(entry([](Scene& s) { s.k.damping_factor = kNaN; }), damping);
+  EXPECT_EQ(entry([](Scene& s) { s.k.gravity_h2 = -kInf; }), "the gravity gain per substep must be finite");
+  EXPECT_EQ(entry([](Scene& s) { s.k.gravity_h2 = kNaN; }), "the gravity gain per substep must be finite");
+  const std::string tear = "the tear distance must be positive";
+  EXPECT_EQ(entry([](Scene& s) { s.k.tear = true, s.k.tear_distance = 0.0f; }), tear);
+  EXPECT_EQ(entry([](Scene& s) { s.k.tear = true, s.k.tear_distance = kNaN; }), tear);
+  EXPECT_EQ(entry([](Scene& s) { s.k.tear = false, s.k.tear_distance = 0.0f; }), "") << "no tear test, no distance";
+  EXPECT_EQ(entry([](Scene& s) { s.k.tear = true, s.k.tear_distance = kInf; }), "") << "never tears";
+  const std::string radii = "the pointer radii must be finite and not negative";
+  EXPECT_EQ(entry([](Scene& s) { s.k.influence_radius = 0.0f, s.k.tear_radius = 0.0f; }), "");
+  EXPECT_EQ(entry([&](Scene& s) { s.k.influence_radius = below0; }), radii);
+  EXPECT_EQ(entry([&](Scene& s) { s.k.tear_radius = below0; }), radii);
+  EXPECT_EQ(entry([](Scene& s) { s.k.influence_radius2 = kInf; }), radii);
+  EXPECT_EQ(entry([](Scene& s) { s.k.tear_radius2 = kNaN; }), radii);
+  const std::string follow = "the smooth profile's fraction must lie in [0, 1]";
+  EXPECT_EQ(entry([](Scene& s) { s.k.smooth_follow = 0.0f; }), "");
+  EXPECT_EQ(entry([](Scene& s) { s.k.smooth_follow = 1.0f; }), "");
+  EXPECT_EQ(entry([&](Scene& s) { s.k.smooth_follow = below0; }), follow);
+  EXPECT_EQ(entry([&](Scene& s) { s.k.smooth_follow = above1; }), follow);
+  EXPECT_EQ(entry([](Scene& s) { s.k.sleep_motion = 0.0f; }), "");
+  EXPECT_EQ(entry([&](Scene& s) { s.k.sleep_motion = below0; }), "the still threshold must not be negative");
+  EXPECT_EQ(entry([](Scene& s) { s.k.sleep_motion = kNaN; }), "the still threshold must not be negative");
+  const std::string walls = "the walls must be finite";
+  EXPECT_EQ(entry([](Scene& s) { s.k.bounds = true, s.k.lo_x = -kInf; }), walls);
+  EXPECT_EQ(entry([](Scene& s) { s.k.bounds = true, s.k.hi_x = kInf; }), walls);
+  EXPECT_EQ(entry([](Scene& s) { s.k.bounds = true, s.k.lo_y = kNaN; }), walls);
+  EXPECT_EQ(entry([](Scene& s) { s.k.bounds = true, s.k.hi_y = kInf; }), walls);
+  EXPECT_EQ(entry([](Scene& s) { s.k.bounds = false, s.k.hi_y = kInf; }), "") << "no walls, no wall positions";
+  EXPECT_EQ(entry([](Scene& s) { s.k.simd = SimdTarget::automatic; }), "no kernels: StepConstants::from resolves them");
+}
+
 TEST(SubstepProblem, NamesAMovedPinAStateThatTurnedNonFiniteAndAFreeParticleOutside) {
   Scene s;
   const std::size_t pinned = s.cloth.slot(0, 40), free = s.cloth.slot(20, 21);

@@ -2,7 +2,10 @@
 
 #include <bit>
 #include <cmath>
+#include <functional>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "curtain/sim/cloth_view.hpp"
 #include "curtain/sim/metrics.hpp"
@@ -568,6 +571,44 @@ TEST(Threads, AutoIsOneThreadBelowTheCrossoverAndEveryHardwareThreadAbove) {
   EXPECT_EQ(auto_threads(def, 2), 3);
   def.cloth = ClothDef{};
   EXPECT_EQ(auto_threads(def, 2), 3);
+}
+
+// Each field that lays the cloth out rebuilds it on its own; a field the step reads each
+// substep (stiffness, gravity, the world's height outside the floor modes) keeps the cloth.
+TEST(RebuildsCloth, EachLayoutFieldAloneRebuildsAndAStepFieldDoesNot) {
+  const SimDef def = default_scene();
+  EXPECT_FALSE(rebuilds_cloth(def, def));
+  const std::vector<std::pair<const char*, std::function<void(SimDef&)>>> layout{
+      {"columns", [](SimDef& d) { d.cloth.columns += 1; }},
+      {"rows", [](SimDef& d) { d.cloth.rows += 1; }},
+      {"spacing", [](SimDef& d) { d.cloth.spacing += 0.5f; }},
+      {"pin", [](SimDef& d) { d.cloth.pin = PinMode::corners; }},
+      {"pin_every", [](SimDef& d) { d.cloth.pin_every = 2; }},
+      {"top", [](SimDef& d) { d.cloth.top += 1.0f; }},
+      {"world width", [](SimDef& d) { d.world.width += 1.0f; }},
+  };
+  for (const auto& [name, change] : layout) {
+    SimDef to = def;
+    change(to);
+    EXPECT_TRUE(rebuilds_cloth(def, to)) << name;
+    EXPECT_TRUE(rebuilds_cloth(to, def)) << name;
+  }
+  const std::vector<std::pair<const char*, std::function<void(SimDef&)>>> step{
+      {"stiffness", [](SimDef& d) { d.cloth.stiffness = 0.5f; }},
+      {"gravity", [](SimDef& d) { d.step.gravity += 100.0f; }},
+      {"world height", [](SimDef& d) { d.world.height += 10.0f; }},
+      {"margin", [](SimDef& d) { d.world.margin += 1.0f; }},
+  };
+  for (const auto& [name, change] : step) {
+    SimDef to = def;
+    change(to);
+    EXPECT_FALSE(rebuilds_cloth(def, to)) << name;
+  }
+  SimDef floor = def;
+  floor.cloth.pin = PinMode::top_floor;
+  SimDef stiffer = floor;
+  stiffer.cloth.stiffness = 0.5f;
+  EXPECT_FALSE(rebuilds_cloth(floor, stiffer)) << "a floor mode whose floor line stays put";
 }
 
 }  // namespace
