@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "curtain/app/monitor_printer.hpp"
@@ -18,8 +19,9 @@ namespace {
 
 class Monitor {
  public:
-  explicit Monitor(const std::vector<std::string>& sets)
-      : config_(config_with(sets)),
+  explicit Monitor(const std::vector<std::string>& sets) : Monitor(config_with(sets)) {}
+  explicit Monitor(config::Config config)
+      : config_(std::move(config)),
         printer_(config_, [this](std::string_view line) { lines_.emplace_back(line); }),
         decoder_(config_.input, input::TrackerContext{}, printer_, printer_) {
     decoder_.set_listener(&printer_);
@@ -83,7 +85,7 @@ TEST(MonitorReasons, ATorsoGateBeforeTheTorsoSaysNoTorsoNotGate) {
 
 // raw is what the bridge sent, with its units: Synapse's depth in mm stays 2000, not 2.
 TEST(MonitorReasons, RawIsAsSentWithItsUnits) {
-  Monitor monitor({});
+  Monitor monitor(std::vector<std::string>{});
   const std::vector<Json> s = monitor.send(synapse("righthand", 320, 240, 2000), 0);
   ASSERT_EQ(s.size(), 1u);
   EXPECT_EQ(s[0]["raw"][0].number(), 320);
@@ -116,6 +118,49 @@ TEST(MonitorReasons, ADepthGateWithoutADepthSaysNoDepth) {
   EXPECT_NEAR(s[0]["gate_max_m"].number(), 3.0, 1e-6);
   EXPECT_TRUE(s[0]["raw"][2].is_null());
   EXPECT_TRUE(s[0]["raw_units"][2].is_null());
+}
+
+input::CustomMappingDef custom_mapping(const char* name, const char* address, float gate_max_m) {
+  input::CustomMappingDef def;
+  def.name = name;
+  def.address = address;
+  def.types = "fff";
+  def.z_arg = 2;
+  def.mapping.gate = input::GateMode::depth;
+  def.mapping.gate_min_m = 0.5f;
+  def.mapping.gate_max_m = gate_max_m;
+  return def;
+}
+
+// A custom mapping's sample names its mapping after the dialect ("custom.<name>") and
+// shows that mapping's gate, not a built-in dialect's: the second of two customs shows
+// its own limits.
+TEST(MonitorReasons, ACustomSampleNamesItsMappingAndShowsItsGate) {
+  config::Config config = config_with({});
+  config.input.custom = {custom_mapping("near", "/near", 1.5f), custom_mapping("far", "/far", 4.0f)};
+  Monitor monitor(std::move(config));
+  input::OscMessage far("/far");
+  far.float32(0.5f).float32(0.5f).float32(2.0f);
+  const std::vector<Json> s = monitor.send(far, 0);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0]["dialect"].string(), "custom.far");
+  EXPECT_EQ(s[0]["gate"].string(), "depth");
+  EXPECT_NEAR(s[0]["gate_min_m"].number(), 0.5, 1e-6);
+  EXPECT_NEAR(s[0]["gate_max_m"].number(), 4.0, 1e-6);
+  EXPECT_NEAR(s[0]["gate_m"].number(), 2.0, 1e-6);
+  EXPECT_TRUE(s[0]["accepted"].boolean());
+  input::OscMessage near("/near");
+  near.float32(0.5f).float32(0.5f).float32(2.0f);
+  const std::vector<Json> n = monitor.send(near, 20);
+  ASSERT_EQ(n.size(), 1u);
+  EXPECT_EQ(n[0]["dialect"].string(), "custom.near");
+  EXPECT_NEAR(n[0]["gate_max_m"].number(), 1.5, 1e-6);
+  EXPECT_EQ(n[0]["reason"].string(), "gate") << "2 m is beyond near's 1.5 m";
+  // A built-in dialect's sample shows its own mapping: Synapse's has no gate.
+  const std::vector<Json> b = monitor.send(synapse("righthand", 320, 240, 2000), 40);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0]["dialect"].string(), "synapse");
+  EXPECT_FALSE(b[0].has("gate"));
 }
 
 }  // namespace
