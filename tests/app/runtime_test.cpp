@@ -35,9 +35,10 @@ class ScriptedFrontend final : public Frontend {
     out.insert(out.end(), events_.begin(), events_.end());
     events_.clear();
   }
-  void draw(const sim::ClothView&, const render::HudInfo& hud, const render::TuningValues&) override {
+  void draw(const sim::ClothView&, const render::HudInfo& hud, const render::TuningValues& tuning) override {
     ++draws;
     last_hud = hud;
+    last_tuning = tuning;
     if (draw_takes.count() > 0) std::this_thread::sleep_for(draw_takes);  // a GPU's work, in wall time
   }
   void apply(const render::RenderDef&) override { ++applies; }
@@ -53,6 +54,7 @@ class ScriptedFrontend final : public Frontend {
   int applies = 0;
   std::chrono::nanoseconds draw_takes{0};  // how long each draw takes, at least
   render::HudInfo last_hud;
+  render::TuningValues last_tuning;
   std::vector<std::string> image_problems;  // what the window's loader found, for the next poll
 
  private:
@@ -450,6 +452,74 @@ TEST(Runtime, TheHudShowsTheLatencyOfTheFirstMeasuredSample) {
   f.rt.end_frame(1000 * kMs, 0.0, 1);
   EXPECT_TRUE(f.frontend->last_hud.latency_measured);
   EXPECT_NEAR(f.frontend->last_hud.latency_substep_ms[2], 4.0, 1e-9);
+}
+
+// The HUD's rates are over whole seconds of frames: the first second's three frames give
+// 3 fps and their mean step time and substeps, which the HUD keeps until the next second
+// closes; its counts are the run's.
+TEST(Runtime, TheHudAveragesEachSecondOfFramesAndCountsTheRun) {
+  Fixture f({"sim.gravity_enabled=false", "sim.sleep=false"});
+  osc_pointer(f.rt, "a", 0);
+  const input::Bytes junk{0x2f, 0x78, 0x00};
+  f.rt.handoff().decode(junk.data(), junk.size(), input::Sender{0x7f000001, 50000, 12345}, 0);
+  f.rt.substep();
+  f.rt.end_frame(0, 1.0, 1);
+  f.rt.end_frame(400 * kMs, 2.0, 2);
+  const render::HudInfo& hud = f.frontend->last_hud;
+  EXPECT_EQ(hud.fps, 0.0) << "no second closed yet";
+  f.rt.end_frame(1000 * kMs, 6.0, 3);
+  EXPECT_DOUBLE_EQ(hud.fps, 3.0);
+  EXPECT_DOUBLE_EQ(hud.sim_ms_per_frame, 3.0);
+  EXPECT_DOUBLE_EQ(hud.substeps_per_frame, 2.0);
+  f.rt.end_frame(1500 * kMs, 100.0, 9);
+  EXPECT_DOUBLE_EQ(hud.fps, 3.0) << "the open second shows nothing yet";
+  EXPECT_DOUBLE_EQ(hud.sim_ms_per_frame, 3.0);
+  f.rt.end_frame(2500 * kMs, 0.0, 1);
+  EXPECT_DOUBLE_EQ(hud.fps, 2.0 / 1.5) << "two frames over 1.5 s";
+  EXPECT_DOUBLE_EQ(hud.sim_ms_per_frame, 50.0);
+  EXPECT_DOUBLE_EQ(hud.substeps_per_frame, 5.0);
+  EXPECT_DOUBLE_EQ(hud.sim_time_s, static_cast<double>(f.rt.sim().time_ns()) * 1e-9);
+  EXPECT_GT(hud.sim_time_s, 0.0);
+  EXPECT_EQ(hud.links_total, 80u * 57u + 81u * 56u);
+  EXPECT_EQ(hud.links_torn, 0u);
+  EXPECT_EQ(hud.osc_datagrams, 2u);
+  EXPECT_EQ(hud.osc_malformed, 1u);
+  EXPECT_FALSE(hud.gravity);
+  EXPECT_FALSE(hud.asleep);
+  EXPECT_EQ(hud.quality_level, -1) << "fixed quality shows no level";
+  ASSERT_EQ(hud.active_sources.size(), 2u) << "the pointer's dialect, then the mouse";
+  EXPECT_EQ(hud.active_sources[0].kind, "pointer");
+  EXPECT_EQ(hud.active_sources[0].active, 1u);
+  EXPECT_EQ(hud.active_sources[1].kind, "mouse");
+  EXPECT_EQ(hud.active_sources[1].active, 0u);
+}
+
+// With nothing heard, the raw-input overlay says where curtain listens (or that it
+// listens nowhere), and says nothing while it is off (the 'i' key or render.raw_overlay
+// turn it on); the panel shows the live settings.
+TEST(Runtime, TheRawOverlayNamesWhereItListensAndThePanelShowsTheSettings) {
+  Fixture f({"osc.ports=[9000, 9001]", "pointer.force_scale=2", "pointer.influence_radius=20", "pointer.tear_radius=9",
+             "tear.distance=60", "sim.iterations=7", "sim.timestep_ms=12.5", "sim.gravity=100"});
+  f.frame();
+  EXPECT_FALSE(f.frontend->last_hud.input.visible);
+  EXPECT_EQ(f.frontend->last_hud.input.no_sources, "");
+  f.events.push_back(key(render::WindowEvent::Kind::toggle_raw_overlay));
+  f.frame();
+  EXPECT_TRUE(f.frontend->last_hud.input.visible);
+  EXPECT_EQ(f.frontend->last_hud.input.no_sources, "raw input: no sources heard in the last 2 s on UDP 9000, 9001");
+  const render::TuningValues& t = f.frontend->last_tuning;
+  EXPECT_EQ(t.force_scale, 2.0f);
+  EXPECT_EQ(t.influence_radius, 20.0f);
+  EXPECT_EQ(t.tear_radius, 9.0f);
+  EXPECT_EQ(t.tear_distance, 60.0f);
+  EXPECT_EQ(t.iterations, 7);
+  EXPECT_FLOAT_EQ(t.timestep_ms, 12.5f);
+  EXPECT_EQ(t.gravity, 100.0f);
+
+  Fixture nowhere({"osc.ports=[]", "render.raw_overlay=true"});
+  nowhere.frame();
+  EXPECT_EQ(nowhere.frontend->last_hud.input.no_sources,
+            "raw input: no sources heard (osc.ports is [], nothing listens)");
 }
 
 // The state file's frame_draw_ms is the time the window's draw took, a frame at a time:
