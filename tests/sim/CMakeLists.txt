@@ -3,6 +3,7 @@ add_executable(curtain_sim_tests
   fixed_step_test.cpp
   floor_pin_test.cpp
   invariants_test.cpp
+  metrics_test.cpp
   pointer_test.cpp
   properties_test.cpp
   simd_test.cpp
