@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <utility>
+#include <vector>
+
 #include "curtain/sim/pointer.hpp"
 
 namespace curtain::sim {
@@ -168,6 +171,79 @@ TEST(PointerSet, OutOfRangeSourceIsRefused) {
   PointerSample s = at(0, 1, 1);
   s.source = 2;
   EXPECT_FALSE(set.apply(s));
+}
+
+// A move is spread over the interval rounded to the nearest whole substep (at least one),
+// on both axes: 52 ms of 15 ms substeps is 3 of them, 53 ms is 4, 5 ms is 1.
+TEST(PointerSet, AMoveTakesTheIntervalRoundedToTheNearestSubstepOnBothAxes) {
+  for (const auto& [interval_ms, substeps] : {std::pair{52, 3}, std::pair{53, 4}, std::pair{5, 1}, std::pair{0, 1}}) {
+    PointerSet set(2, kH, 500 * kMs);
+    std::vector<PointerSegment> seg;
+    PointerSample first = at(0, 10, 20);
+    first.source = 1;
+    set.apply(first);
+    set.advance(0, seg);
+    PointerSample next = at(interval_ms * kMs, 10 + 12 * substeps, 20 - 6 * substeps);
+    next.source = 1;
+    set.apply(next);
+    for (int i = 0; i < substeps + 1; ++i) {
+      set.advance(kH * (i + 1), seg);
+      ASSERT_EQ(seg.size(), 1u);
+      EXPECT_EQ(seg[0].source, 1u);
+      EXPECT_EQ(seg[0].action, PointerAction::influence);
+      EXPECT_FLOAT_EQ(seg[0].disp_x, i < substeps ? 12.0f : 0.0f) << interval_ms << " ms, substep " << i;
+      EXPECT_FLOAT_EQ(seg[0].disp_y, i < substeps ? -6.0f : 0.0f) << interval_ms << " ms, substep " << i;
+      EXPECT_FLOAT_EQ(seg[0].to_x - seg[0].from_x, seg[0].disp_x);
+      EXPECT_FLOAT_EQ(seg[0].to_y - seg[0].from_y, seg[0].disp_y);
+    }
+    EXPECT_EQ(set.tracks()[1].y, 20.0f - 6.0f * static_cast<float>(substeps)) << "lands exactly on the sample";
+  }
+}
+
+// An end for a slot that holds no pointer changes no count, and one out of range is refused.
+TEST(PointerSet, AnEndForAnEmptyOrUnknownSlotChangesNothing) {
+  PointerSet set(2, kH, 500 * kMs);
+  PointerSample end = at(0, 0, 0);
+  end.kind = SampleKind::end;
+  EXPECT_TRUE(set.apply(end));
+  EXPECT_EQ(set.active_count(), 0u);
+  set.apply(at(0, 1, 1));
+  EXPECT_EQ(set.active_count(), 1u);
+  end.source = 2;
+  EXPECT_FALSE(set.apply(end));
+  EXPECT_EQ(set.active_count(), 1u);
+}
+
+// A pointer silent for the timeout ends at that boundary exactly, not one later; one that
+// sent within it stays.
+TEST(PointerSet, APointerEndsAtTheBoundaryItsTimeoutRunsOut) {
+  PointerSet set(2, kH, 60 * kMs);
+  std::vector<PointerSegment> seg;
+  set.apply(at(0, 0, 0));
+  set.advance(45 * kMs, seg);
+  EXPECT_EQ(seg.size(), 1u);
+  set.advance(59 * kMs, seg);
+  EXPECT_EQ(set.active_count(), 1u);
+  set.advance(60 * kMs, seg);
+  EXPECT_TRUE(seg.empty());
+  EXPECT_EQ(set.active_count(), 0u);
+  EXPECT_FALSE(set.tracks()[0].active);
+}
+
+// A new capacity ends every pointer; each re-enters at its next sample without motion.
+TEST(PointerSet, ANewCapacityEndsEveryPointer) {
+  PointerSet set(2, kH, 500 * kMs);
+  std::vector<PointerSegment> seg;
+  set.apply(at(0, 0, 0));
+  set.set_capacity(3);
+  EXPECT_EQ(set.capacity(), 3u);
+  EXPECT_EQ(set.active_count(), 0u);
+  EXPECT_FALSE(set.tracks()[0].active);
+  set.apply(at(15 * kMs, 90, 0));
+  set.advance(15 * kMs, seg);
+  ASSERT_EQ(seg.size(), 1u);
+  EXPECT_EQ(seg[0].disp_x, 0.0f) << "re-entered, not moved from 0";
+  EXPECT_EQ(seg[0].from_x, 90.0f);
 }
 
 }  // namespace
