@@ -42,7 +42,24 @@ TEST(DefProblem, TheDefaultsAndTheLimitsOfEveryRangeHaveNone) {
   limits.step.threads = 64;
   limits.step.simd = SimdTarget::sve2;  // a value of the enum, whatever this CPU runs
   limits.pointer.timeout_ns = 3'600'000'000'000;
+  limits.pointer.profile = InfluenceProfile::smooth;  // the last of its values
+  limits.cloth.pin = PinMode::top_floor;              // the last of its values
+  limits.step.sleep_delay_ns = 86'400'000'000'000;
   EXPECT_EQ(limits.problem(), "");
+  SimDef lower;
+  lower.cloth.columns = 2;
+  lower.cloth.pin_every = 1;
+  lower.cloth.top = 0.0f;
+  lower.world.width = 1.0f;
+  lower.world.margin = 0.0f;
+  lower.step.timestep_ns = 100'000'000;
+  lower.step.iterations = 1;
+  lower.step.threads = 1;
+  lower.step.max_substeps = 1;
+  lower.step.sleep_delay_ns = 0;
+  lower.pointer.timeout_ns = 1'000'000;
+  lower.pointer.force_scale = 0.0f;
+  EXPECT_EQ(lower.problem(), "");
 }
 
 struct DefCase {
@@ -97,6 +114,16 @@ INSTANTIATE_TEST_SUITE_P(
         DefCase{"max_substeps_0", [](SimDef& d) { d.step.max_substeps = 0; },
                 "step.max_substeps = 0 is outside [1, 1000]"},
         DefCase{"threads_65", [](SimDef& d) { d.step.threads = 65; }, "step.threads = 65 is outside [1, 64]"},
+        DefCase{"threads_negative", [](SimDef& d) { d.step.threads = -1; }, "step.threads = -1 is outside [1, 64]"},
+        DefCase{"height_0", [](SimDef& d) { d.world.height = 0.0f; }, "world.height = 0 is outside [1, 1000000]"},
+        DefCase{"tear_radius_over", [](SimDef& d) { d.pointer.tear_radius = 10001.0f; },
+                "pointer.tear_radius = 10001 is outside [0, 10000]"},
+        DefCase{"sleep_speed_negative", [](SimDef& d) { d.step.sleep_speed = -1.0f; },
+                "step.sleep_speed = -1 is outside [0, 1000]"},
+        DefCase{"sleep_delay_over", [](SimDef& d) { d.step.sleep_delay_ns = 86'400'000'000'001; },
+                "step.sleep_delay_ns = 86400000000001 is outside [0, 86400000000000] ns"},
+        DefCase{"timestep_over", [](SimDef& d) { d.step.timestep_ns = 100'000'001; },
+                "step.timestep_ns = 100000001 is outside [100000, 100000000] ns"},
         DefCase{"simd_unknown", [](SimDef& d) { d.step.simd = static_cast<SimdTarget>(42); },
                 "step.simd = 42 is not one of its values"}),
     [](const ::testing::TestParamInfo<DefCase>& param) { return param.param.name; });
