@@ -3,7 +3,9 @@
 // from the reference, on the scripted hands and the settle scene.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "curtain/app/sweep_measure.hpp"
 #include "curtain/app/sweep_scene.hpp"
@@ -158,6 +160,73 @@ TEST(SweepError, IsTheRmsAndTheMaxOverEveryParticleAndSample) {
   EXPECT_NEAR(windowed.worst_max_error, 5.0, 1e-4);
   EXPECT_NEAR(windowed.max_error, 5.0 / 4.0, 1e-4) << "the mean over the windows of each one's max";
   EXPECT_NEAR(windowed.rms_error, 5.0 / std::sqrt(particles) / 4.0, 1e-4);
+}
+
+// The hands take pointer.force_scale as their strength, and in a floor pin mode the rest
+// rectangle reaches the floor line, so the paths scale with it.
+TEST(SweepScript, TheHandsPushWithTheForceScaleAndFitAFloorModesCloth) {
+  sim::SimDef def = config::Config{}.sim;
+  def.pointer.force_scale = 2.5f;
+  def.cloth.pin = sim::PinMode::top_floor;
+  const double height = static_cast<double>(sim::floor_line(def.world)) - def.cloth.top;
+  const auto hands = app::scripted_hands(def, app::kScriptCycleNs);
+  ASSERT_FALSE(hands.empty());
+  for (const sim::PointerSample& s : hands) {
+    if (s.kind == sim::SampleKind::end) continue;
+    EXPECT_EQ(s.strength, 2.5f);
+    if (s.source == 0) EXPECT_NEAR(s.y, def.cloth.top + 0.45 * height, 1e-3);
+  }
+}
+
+// The tearing scene's documented paths: 0.2 s into each cycle hand 0 goes straight down the
+// middle from 40 % of the height to the floor line (or twice the height, if nearer) and
+// hand 1 across 80 % of the width at 80 % of the height, both at 1000 px/s, with the
+// force scale as strength; each ends 0.3 s after it arrives; the samples are in time order.
+TEST(SweepScript, TheTearingHandsFollowTheirDocumentedPaths) {
+  sim::SimDef def = config::Config{}.sim;
+  def.pointer.force_scale = 3.0f;
+  const double w = (def.cloth.columns - 1) * static_cast<double>(def.cloth.spacing);
+  const double h = (def.cloth.rows - 1) * static_cast<double>(def.cloth.spacing);
+  const double left = def.world.width / 2.0 - w / 2.0, top = def.cloth.top, centre = left + w / 2.0;
+  const double floor_y = std::min<double>(sim::floor_line(def.world), top + 2.0 * h);
+  const auto hands = app::scripted_tearing_hands(def, app::kScriptCycleNs);
+  ASSERT_FALSE(hands.empty());
+  const std::int64_t down_ns = std::llround((floor_y - (top + 0.4 * h)) / 1000.0 * 1e9);
+  const std::int64_t across_ns = std::llround(0.8 * w / 1000.0 * 1e9);
+  std::vector<const sim::PointerSample*> moves[2], ends[2];
+  std::int64_t previous = 0;
+  for (const sim::PointerSample& s : hands) {
+    EXPECT_GE(s.time_ns, previous) << "in time order";
+    previous = s.time_ns;
+    ASSERT_LT(s.source, 2u);
+    (s.kind == sim::SampleKind::end ? ends : moves)[s.source].push_back(&s);
+    if (s.kind == sim::SampleKind::end) continue;
+    EXPECT_EQ(s.strength, 3.0f);
+    EXPECT_EQ(s.action, sim::PointerAction::influence);
+    if (s.source == 0) {
+      EXPECT_NEAR(s.x, centre, 1e-3);
+    } else {
+      EXPECT_NEAR(s.y, top + 0.8 * h, 1e-3);
+    }
+  }
+  for (const int hand : {0, 1}) {
+    ASSERT_EQ(ends[hand].size(), 1u) << hand;
+    ASSERT_GE(moves[hand].size(), 2u) << hand;
+    EXPECT_EQ(moves[hand].front()->time_ns, 200 * kMs) << hand;
+    EXPECT_EQ(moves[hand][1]->time_ns, 200 * kMs + 1'000'000'000 / 30) << "30 Hz: " << hand;
+  }
+  EXPECT_NEAR(moves[0].front()->y, top + 0.4 * h, 1e-3);
+  EXPECT_NEAR(moves[0].back()->y, floor_y, 1e-3);
+  EXPECT_EQ(moves[0].back()->time_ns, 200 * kMs + down_ns) << "arrives at 1000 px/s";
+  EXPECT_EQ(ends[0].front()->time_ns, 200 * kMs + down_ns + 300 * kMs);
+  EXPECT_NEAR(moves[1].front()->x, left + 0.1 * w, 1e-3);
+  EXPECT_NEAR(moves[1].back()->x, left + 0.9 * w, 1e-3);
+  EXPECT_EQ(moves[1].back()->time_ns, 200 * kMs + across_ns);
+  EXPECT_EQ(ends[1].front()->time_ns, 200 * kMs + across_ns + 300 * kMs);
+  // Halfway through its move, hand 1 is halfway across.
+  const sim::PointerSample* half = moves[1][moves[1].size() / 2];
+  const double f = static_cast<double>(half->time_ns - 200 * kMs) / static_cast<double>(across_ns);
+  EXPECT_NEAR(half->x, left + 0.1 * w + 0.8 * w * f, 1e-3);
 }
 
 }  // namespace
