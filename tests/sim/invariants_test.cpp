@@ -11,6 +11,7 @@
 #include <ostream>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "curtain/sim/assert.hpp"
@@ -310,6 +311,59 @@ TEST(SubstepProblem, NamesAMovedPinAStateThatTurnedNonFiniteAndAFreeParticleOuts
   // With bounds off there are no walls to be outside of.
   s.k.bounds = false;
   EXPECT_EQ(after([&](Cloth& c) { c.x[free] = -50.0f; }), "");
+}
+
+// Each of the four walls is checked, on it is inside, an axis whose walls cross has no
+// inside to leave, infinity is not finite, and the particle is named by its logical
+// column whether it is stored with the even or the odd ones.
+TEST(SubstepProblem, EachWallIsCheckedAndTheParticleIsNamedByItsColumn) {
+  Scene s;
+  const std::size_t even = s.cloth.slot(20, 20), odd = s.cloth.slot(20, 21);
+  auto after = [&](const std::function<void(Cloth&)>& change) {
+    Cloth c = s.cloth;
+    const SubstepBefore before = SubstepBefore::of(c, {});
+    change(c);
+    return substep_problem(before, c, s.k);
+  };
+  const std::string outside = " is free and outside the walls after the bounds stage";
+  EXPECT_EQ(after([&](Cloth& c) { c.x[even] = s.k.hi_x + 1.0f; }), "particle (20, 20)" + outside);
+  EXPECT_EQ(after([&](Cloth& c) { c.y[odd] = s.k.hi_y + 1.0f; }), "particle (20, 21)" + outside);
+  EXPECT_EQ(after([&](Cloth& c) { c.y[even] = s.k.lo_y - 1.0f; }), "particle (20, 20)" + outside);
+  EXPECT_EQ(after([&](Cloth& c) { c.x[odd] = s.k.lo_x - 1.0f; }), "particle (20, 21)" + outside);
+  EXPECT_EQ(after([&](Cloth& c) { c.x[even] = s.k.hi_x, c.y[even] = s.k.hi_y; }), "") << "on the wall is inside";
+  EXPECT_EQ(after([&](Cloth& c) { c.x[odd] = s.k.lo_x, c.y[odd] = s.k.lo_y; }), "") << "on the wall is inside";
+  EXPECT_EQ(after([&](Cloth& c) { c.y[even] = kInf; }),
+            "particle (20, 20) is not finite after a substep from a finite state");
+  EXPECT_EQ(after([&](Cloth& c) { c.prev_x[odd] = -kInf; }),
+            "particle (20, 21) is not finite after a substep from a finite state");
+  Scene crossed;
+  std::swap(crossed.k.lo_x, crossed.k.hi_x);
+  Cloth c = crossed.cloth;
+  const SubstepBefore before = SubstepBefore::of(c, {});
+  c.x[even] = crossed.k.lo_x + 50.0f;
+  EXPECT_EQ(substep_problem(before, c, crossed.k), "") << "crossed walls: that axis has no inside";
+  c.y[even] = crossed.k.hi_y + 1.0f;
+  EXPECT_EQ(substep_problem(before, c, crossed.k), "particle (20, 20)" + outside) << "the other axis still has one";
+}
+
+// Every coordinate of a segment counts: one that is not finite leaves nothing promised.
+TEST(SubstepBefore, IsNotFiniteForAnyCoordinateOfAnySegmentOrOfTheState) {
+  Scene s;
+  const PointerSegment fine{1, 2, 3, 4, 0.5f, 0.25f, PointerAction::influence, 0};
+  EXPECT_TRUE(SubstepBefore::of(s.cloth, {&fine, 1}).finite);
+  for (int field = 0; field < 6; ++field) {
+    PointerSegment bad = fine;
+    float* coordinates[] = {&bad.from_x, &bad.from_y, &bad.to_x, &bad.to_y, &bad.disp_x, &bad.disp_y};
+    *coordinates[field] = field % 2 == 0 ? kNaN : kInf;
+    const PointerSegment both[] = {fine, bad};
+    EXPECT_FALSE(SubstepBefore::of(s.cloth, both).finite) << "field " << field;
+  }
+  for (int array = 0; array < 4; ++array) {
+    Cloth c = s.cloth;
+    std::vector<float>* arrays[] = {&c.x, &c.y, &c.prev_x, &c.prev_y};
+    arrays[array]->back() = -kInf;
+    EXPECT_FALSE(SubstepBefore::of(c, {}).finite) << "array " << array;
+  }
 }
 
 // The runs relax_set_rows hands the kernels, as cloth.hpp lays them out.
