@@ -1,0 +1,149 @@
+// SimController's requests (/curtain/reset, /gravity, /quality, /set) in process: each
+// waits for its boundary, acts, and says in the default log what it did or why it did
+// nothing, with the sender.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "curtain/app/sim_controller.hpp"
+#include "curtain/input/osc_decoder.hpp"
+#include "tests/support/config_with.hpp"
+
+namespace curtain::app {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+class Controller {
+ public:
+  explicit Controller(const std::vector<std::string>& sets)
+      : captured_(std::tmpfile(), &std::fclose),
+        log_(util::LogLevel::info, captured_.get()),
+        controller(testing::config_with(sets), log_, {}) {}
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+
+  // A request from 10.0.0.5:9000 stamped `time_ns`.
+  static input::ControlRequest request(input::ControlRequest::Kind kind, std::int64_t time_ns = 0) {
+    input::ControlRequest r;
+    r.kind = kind;
+    r.time_ns = time_ns;
+    r.sender = input::Sender{0x0a000005, 9000, 0};
+    return r;
+  }
+  // What the log said since the last call.
+  std::string said() {
+    std::fflush(captured_.get());
+    std::string text(16384, '\0');
+    std::fseek(captured_.get(), static_cast<long>(read_), SEEK_SET);
+    text.resize(std::fread(text.data(), 1, text.size(), captured_.get()));
+    read_ += text.size();
+    std::fseek(captured_.get(), 0, SEEK_END);
+    return text;
+  }
+
+ private:
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> captured_;  // outlives the logger that writes it
+  std::size_t read_ = 0;
+  util::Logger log_;
+
+ public:
+  SimController controller;
+};
+
+using Kind = input::ControlRequest::Kind;
+
+bool says(const std::string& log, const std::string& text) { return log.find(text) != std::string::npos; }
+
+TEST(SimController, ARequestWaitsForItsBoundaryAndThenActsAndIsLogged) {
+  Controller c({"sim.sleep=false"});
+  input::ControlRequest off = Controller::request(Kind::gravity, 30 * kMs);
+  off.value = 0;
+  c.controller.push_control(off);
+  c.controller.substep();  // the substep at 0
+  c.controller.substep();  // at 15 ms
+  EXPECT_TRUE(c.controller.config().sim.step.gravity_enabled) << "stamped 30 ms: not yet";
+  c.controller.substep();  // at 30 ms: applied first
+  EXPECT_FALSE(c.controller.config().sim.step.gravity_enabled);
+  EXPECT_TRUE(says(c.said(), "gravity off (/curtain/gravity from 10.0.0.5:9000)"));
+  input::ControlRequest on = Controller::request(Kind::gravity, 45 * kMs);
+  on.value = 7;
+  c.controller.push_control(on);
+  c.controller.substep();
+  EXPECT_TRUE(c.controller.config().sim.step.gravity_enabled) << "any value but 0 is on";
+  EXPECT_TRUE(says(c.said(), "gravity on (/curtain/gravity from 10.0.0.5:9000)"));
+
+  const std::int64_t resets = c.controller.counters().resets;
+  c.controller.push_control(Controller::request(Kind::reset, 60 * kMs));
+  c.controller.substep();
+  EXPECT_EQ(c.controller.counters().resets, resets + 1);
+  EXPECT_TRUE(says(c.said(), "/curtain/reset from 10.0.0.5:9000"));
+}
+
+TEST(SimController, ASetThatIsTooLongOrWrongIsRejectedAndSaysWhy) {
+  Controller c({"sim.sleep=false"});
+  input::ControlRequest long_set = Controller::request(Kind::set);
+  long_set.key = "sim.iterations";
+  long_set.too_long = true;
+  c.controller.push_control(long_set);
+  input::ControlRequest wrong = Controller::request(Kind::set);
+  wrong.key = "sim.iterations";
+  wrong.text = "0";
+  c.controller.push_control(wrong);
+  input::ControlRequest right = Controller::request(Kind::set);
+  right.key = "sim.iterations";
+  right.text = "5";
+  c.controller.push_control(right);
+  c.controller.substep();
+  EXPECT_EQ(c.controller.counters().settings_rejected, 2);
+  EXPECT_EQ(c.controller.counters().settings_applied, 1);
+  EXPECT_EQ(c.controller.config().sim.step.iterations, 5);
+  const std::string log = c.said();
+  EXPECT_TRUE(says(log,
+                   "/curtain/set from 10.0.0.5:9000 rejected: 'sim.iterations': a key over 128 bytes or a value "
+                   "over 1024 bytes is not read"))
+      << log;
+  EXPECT_TRUE(says(log, "/curtain/set from 10.0.0.5:9000 rejected: sim.iterations: 0 is out of range [1, 1000]"))
+      << log;
+  EXPECT_TRUE(says(log, "/curtain/set from 10.0.0.5:9000: sim.iterations: 3 -> 5")) << log;
+}
+
+TEST(SimController, AQualityLevelOutsideTheLadderOrInFixedModeIsIgnoredAndSaysWhy) {
+  Controller fixed({"sim.sleep=false"});
+  input::ControlRequest level = Controller::request(Kind::quality);
+  level.value = 1;
+  fixed.controller.push_control(level);
+  fixed.controller.substep();
+  EXPECT_EQ(fixed.controller.quality_level(), 0);
+  EXPECT_TRUE(
+      says(fixed.said(), "quality level 1 (/curtain/quality from 10.0.0.5:9000) ignored: sim.quality is \"fixed\""));
+
+  Controller adaptive({"sim.quality=\"adaptive\"", "sim.ladder=[[15, 3], [30, 1]]", "sim.sleep=false"});
+  for (const int outside : {2, -1}) {
+    level.value = outside;
+    adaptive.controller.push_control(level);
+    adaptive.controller.substep();
+    EXPECT_EQ(adaptive.controller.quality_level(), 0);
+    EXPECT_TRUE(says(adaptive.said(), "quality level " + std::to_string(outside) +
+                                          " (/curtain/quality from 10.0.0.5:9000) ignored: sim.ladder has levels 0..1"))
+        << outside;
+  }
+  level.value = 1;
+  level.text = "the bench";
+  adaptive.controller.push_control(level);
+  adaptive.controller.substep();
+  EXPECT_EQ(adaptive.controller.quality_level(), 1);
+  EXPECT_EQ(adaptive.controller.quality_counters().changes, 1);
+  EXPECT_TRUE(says(adaptive.said(), "(the bench)")) << "the request's own why";
+  adaptive.controller.push_control(level);
+  adaptive.controller.substep();
+  EXPECT_EQ(adaptive.controller.quality_counters().changes, 1) << "the level it runs at already";
+  EXPECT_EQ(adaptive.controller.quality_counters().ns_at_level, (std::vector<std::int64_t>{2 * 15 * kMs, 2 * 30 * kMs}))
+      << "a level's time counts from the substep whose boundary took it";
+}
+
+}  // namespace
+}  // namespace curtain::app
