@@ -263,5 +263,61 @@ TEST(SweepPlot, WithNoRunToShowThePlotIsTheBudgetsAlone) {
   EXPECT_EQ(read_file(png).substr(1, 3), "PNG");
 }
 
+// The budgets' edges: an error equal to the error budget is not under it, a cost equal to
+// the cost budget (2 ms a frame = 120 ms per sim s) is within it.
+TEST(SweepRecommendation, AnErrorAtItsBudgetIsOverAndACostAtItsBudgetIsWithin) {
+  const std::vector<SweepResult> results = {timed(20, 3, 120.0, 1.0)};
+  const std::string text = app::recommendation(results, 1.0, 2.0);
+  EXPECT_NE(text.find("cheapest within the error budget:     none: no run is under 1 px"), std::string::npos) << text;
+  EXPECT_NE(text.find("most accurate within the cost budget: h=20 ms K=3: 120 ms per sim s (2 ms per 60 fps frame), "
+                      "rms error 1 px, max 2 px\n"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("runs parted"), std::string::npos) << "1 px is not ten times the budget: " << text;
+  EXPECT_NE(text.find("(the lines go at the top of the config file"), std::string::npos) << text;
+}
+
+// No finite run: nothing to recommend, and no run that did not stay finite is picked.
+TEST(SweepRecommendation, WithNoFiniteRunThereIsNothingToRecommend) {
+  SweepResult broken = timed(15, 3, 10.0, 0.1);
+  broken.accuracy.finite = false;
+  SweepResult nan_error = timed(10, 3, 20.0, std::numeric_limits<double>::quiet_NaN());
+  SweepResult nan_cost = timed(5, 3, std::numeric_limits<double>::infinity(), 0.1);
+  const std::string text = app::recommendation({broken, nan_error, nan_cost}, 1.0, 2.0);
+  EXPECT_EQ(text,
+            "recommendation (error budget 1 px RMS; cost budget 2 ms per 60 fps frame = 120 ms per simulated "
+            "second):\n  no run stayed finite: nothing to recommend\n");
+}
+
+// Both picks none: no paste line. An error far over the budget measured in windows does
+// not say the runs parted (that is whole runs with hands).
+TEST(SweepRecommendation, TwoNonesGiveNoPasteLineAndWindowsNeverSayTheRunsParted) {
+  SweepResult windowed = timed(20, 3, 600.0, 50.0);
+  windowed.horizon_s = 0.5;
+  windowed.windows = 4;
+  windowed.accuracy.worst_rms_error = 70.0;
+  windowed.accuracy.torn_mismatch = 2.5;
+  const std::string text = app::recommendation({windowed}, 1.0, 2.0);
+  EXPECT_NE(text.find("none: no run is under 1 px; the most accurate, h=20 ms K=3, has 50 px. Raise --error-budget to "
+                      "at least 50, or sweep finer settings (smaller h, larger K)\n"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("runs parted"), std::string::npos) << text;
+  EXPECT_EQ(text.find("(the lines go at the top"), std::string::npos) << text;
+  EXPECT_NE(text.find("the cheapest, h=20 ms K=3, costs 10."), std::string::npos) << text;
+  SweepResult good = windowed;
+  good.cost_ns_per_sim_s = 60.0e6;
+  good.accuracy.rms_error = 0.5;
+  good.accuracy.max_error = 1.0;
+  const std::string described = app::recommendation({good}, 1.0, 2.0);
+  EXPECT_NE(described.find("h=20 ms K=3: 60 ms per sim s (1 ms per 60 fps frame), rms error 0.5 px, max 1 px (mean of "
+                           "4 windows of 0.5 s; worst window 70 px), 2.5 links torn differently from the reference\n"),
+            std::string::npos)
+      << described;
+  const std::string whole = app::recommendation({timed(20, 3, 60.0, 0.5)}, 1.0, 2.0);
+  EXPECT_NE(whole.find("rms error 0.5 px, max 1 px\n"), std::string::npos)
+      << "a whole run without tears says neither: " << whole;
+}
+
 }  // namespace
 }  // namespace curtain::testing
