@@ -229,5 +229,44 @@ TEST(SweepScript, TheTearingHandsFollowTheirDocumentedPaths) {
   EXPECT_NEAR(half->x, left + 0.1 * w + 0.8 * w * f, 1e-3);
 }
 
+// Samples every `every` after 0 and always the end, never the end twice.
+TEST(SweepSampleTimes, AreEveryIntervalAfterZeroAndTheEndOnce) {
+  EXPECT_EQ(app::sample_times(100, 30), (std::vector<std::int64_t>{30, 60, 90, 100}));
+  EXPECT_EQ(app::sample_times(90, 30), (std::vector<std::int64_t>{30, 60, 90}));
+  EXPECT_EQ(app::sample_times(20, 30), (std::vector<std::int64_t>{20}));
+}
+
+// Whole windows only, and at least one however short the run.
+TEST(SweepWindowCount, IsTheWholeWindowsAndAtLeastOne) {
+  EXPECT_EQ(app::window_count(1000, 300), 3u);
+  EXPECT_EQ(app::window_count(900, 300), 3u);
+  EXPECT_EQ(app::window_count(899, 300), 2u);
+  EXPECT_EQ(app::window_count(100, 300), 1u);
+  EXPECT_EQ(app::window_count(0, 300), 1u);
+}
+
+// The tear test's cost: the first pass less the mean of the others; none for K = 1 or for
+// an estimate at or below 0 (noise).
+TEST(SweepStageCosts, TheTearTestIsTheFirstPassLessTheMeanOfTheOthers) {
+  app::StageCosts c;
+  c.iterations = 3;
+  c.first_pass = 5.0;
+  c.other_passes = 8.0;  // two passes of 4
+  c.input = 0.25, c.pointers = 0.5, c.integrate = 1.0, c.bounds = 2.0;
+  EXPECT_DOUBLE_EQ(c.total(), 16.75) << "every part";
+  ASSERT_TRUE(c.tear_test_estimate().has_value());
+  EXPECT_DOUBLE_EQ(*c.tear_test_estimate(), 1.0);
+  c.iterations = 2;
+  c.other_passes = 4.5;
+  EXPECT_DOUBLE_EQ(c.tear_test_estimate().value_or(-1.0), 0.5);
+  c.other_passes = 5.0;
+  EXPECT_FALSE(c.tear_test_estimate().has_value()) << "0 is noise, not a cost";
+  c.other_passes = 6.0;
+  EXPECT_FALSE(c.tear_test_estimate().has_value());
+  c.iterations = 1;
+  c.other_passes = 0.0;
+  EXPECT_FALSE(c.tear_test_estimate().has_value()) << "K = 1 has no other pass";
+}
+
 }  // namespace
 }  // namespace curtain::testing
