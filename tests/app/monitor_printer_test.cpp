@@ -26,6 +26,18 @@ class Monitor {
         decoder_(config_.input, input::TrackerContext{}, printer_, printer_) {
     decoder_.set_listener(&printer_);
   }
+  // Every line printed so far, parsed.
+  std::vector<Json> lines() const {
+    std::vector<Json> out;
+    for (const std::string& line : lines_) out.push_back(Json::parse(line));
+    return out;
+  }
+  app::MonitorPrinter& printer() { return printer_; }
+  // Decodes raw bytes at `t_ms` from 10.0.0.5:9000.
+  void send_bytes(const input::Bytes& bytes, int t_ms) {
+    printer_.datagram(decoder_, bytes.data(), bytes.size(), input::Sender{0x0a000005, 9000, 12345},
+                      std::int64_t{t_ms} * 1'000'000);
+  }
   // Decodes one datagram at `t_ms` and returns the sample lines it printed.
   std::vector<Json> send(const input::OscMessage& message, int t_ms) {
     const std::size_t before = lines_.size();
@@ -161,6 +173,53 @@ TEST(MonitorReasons, ACustomSampleNamesItsMappingAndShowsItsGate) {
   ASSERT_EQ(b.size(), 1u);
   EXPECT_EQ(b[0]["dialect"].string(), "synapse");
   EXPECT_FALSE(b[0].has("gate"));
+}
+
+// A datagram that is not OSC, one over osc.max_datagram, a message no dialect claims and
+// the kernel's drops each get their own line, with the sender and what it began with.
+TEST(MonitorLines, MalformedOversizedUnknownAndDroppedEachSayWhatAndFromWhom) {
+  Monitor monitor({"osc.max_datagram=64"});
+  monitor.send_bytes(input::Bytes{'/', 'b', 'a', 'd', 0, 0, 0, 0, 'x'}, 1000);
+  input::Bytes big = input::OscMessage("/big").string(std::string(100, 'a')).bytes();
+  monitor.send_bytes(big, 2000);
+  monitor.send_bytes(input::OscMessage("/nobody/here").float32(1.0f).bytes(), 3000);
+  monitor.printer().dropped(4'000'000'000, 7, 3);
+  const std::vector<Json> l = monitor.lines();
+  ASSERT_EQ(l.size(), 4u);
+  EXPECT_EQ(l[0]["kind"].string(), "malformed");
+  EXPECT_EQ(l[0]["t"].number(), 1.0);
+  EXPECT_EQ(l[0]["sender"].string(), "10.0.0.5:9000");
+  EXPECT_EQ(l[0]["bytes"].number(), 9);
+  EXPECT_EQ(l[0]["address"].string(), "/bad");
+  EXPECT_EQ(l[1]["kind"].string(), "oversized");
+  EXPECT_EQ(l[1]["bytes"].number(), static_cast<double>(big.size()));
+  EXPECT_EQ(l[1]["address"].string(), "/big");
+  EXPECT_EQ(l[2]["kind"].string(), "unknown");
+  EXPECT_EQ(l[2]["t"].number(), 3.0);
+  EXPECT_TRUE(l[2]["dialect"].is_null());
+  EXPECT_EQ(l[2]["address"].string(), "/nobody/here");
+  EXPECT_EQ(l[2]["tags"].string(), "f");
+  EXPECT_EQ(l[2]["counter"].string(), "osc.unknown");
+  EXPECT_EQ(l[3]["kind"].string(), "dropped");
+  EXPECT_EQ(l[3]["t"].number(), 4.0);
+  EXPECT_EQ(l[3]["kernel_dropped"].number(), 7);
+  EXPECT_EQ(l[3]["lines_dropped"].number(), 3);
+  EXPECT_EQ(monitor.printer().lines(), 4u);
+}
+
+// A control request is named by its address; one from outside control.allow is not_allowed.
+TEST(MonitorLines, AControlRequestIsNamedByItsAddress) {
+  Monitor monitor({"control.allow=[\"127.0.0.1\"]"});
+  monitor.send(input::OscMessage("/curtain/gravity").int32(0), 0);
+  monitor.send_bytes(input::OscMessage("/curtain/reset").bytes(), 10);
+  const std::vector<Json> l = monitor.lines();
+  ASSERT_EQ(l.size(), 2u);
+  EXPECT_EQ(l[0]["kind"].string(), "control");
+  EXPECT_EQ(l[0]["address"].string(), "/curtain/gravity");
+  EXPECT_EQ(l[0]["sender"].string(), "127.0.0.1:50000");
+  EXPECT_EQ(l[1]["kind"].string(), "not_allowed");
+  EXPECT_EQ(l[1]["address"].string(), "/curtain/reset");
+  EXPECT_EQ(l[1]["sender"].string(), "10.0.0.5:9000");
 }
 
 }  // namespace
