@@ -1,5 +1,6 @@
 add_executable(curtain_sim_tests
   bounded_pointers_test.cpp
+  cloth_test.cpp
   fixed_step_test.cpp
   floor_pin_test.cpp
   invariants_test.cpp
