@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "curtain/sim/executor.hpp"
 #include "curtain/sim/metrics.hpp"
@@ -185,6 +186,76 @@ TEST(LoadClothState, VelocitiesAreRescaledToTheNewH) {
   other.cloth.columns = 20;
   Simulation small(other, 1);
   EXPECT_FALSE(small.load_cloth_state(s, 0, fine.step.timestep_ns));
+}
+
+// A grid of as many particles and links but another shape is another cloth: refused, and
+// the cloth it would have replaced is untouched.
+TEST(LoadClothState, AGridOfTheSameSizeButAnotherShapeIsRefused) {
+  SimDef wide = testing::default_scene();  // 81 x 57
+  SimDef tall = wide;
+  tall.cloth.columns = 57;
+  tall.cloth.rows = 81;
+  Simulation a(wide, 1), b(tall, 1);
+  ASSERT_EQ(a.cloth().particle_count(), b.cloth().particle_count());
+  ASSERT_EQ(a.cloth().link_count(), b.cloth().link_count());
+  const std::uint64_t before = state_hash(b.cloth());
+  EXPECT_FALSE(b.load_cloth_state(a.cloth(), 0, wide.step.timestep_ns));
+  EXPECT_EQ(state_hash(b.cloth()), before);
+}
+
+// Both axes' velocities are rescaled: a hand sweeping sideways gives the cloth an x velocity.
+TEST(LoadClothState, TheSidewaysVelocityIsRescaledToo) {
+  SimDef fine = testing::default_scene();
+  fine.step.timestep_ns = 5 * kMs;
+  SimDef coarse = fine;
+  coarse.step.timestep_ns = 10 * kMs;
+  Simulation source(fine, 1), target(coarse, 1);
+  InlineExecutor executor;
+  for (const PointerSample& s : testing::sweep(0, 0, 300 * kMs, 150, 150, 450)) source.push(s);
+  for (int i = 0; i < 40; ++i) source.substep(executor);
+  ASSERT_TRUE(target.load_cloth_state(source.cloth(), 0, fine.step.timestep_ns));
+  const Cloth& s = source.cloth();
+  const Cloth& t = target.cloth();
+  std::size_t moving = 0;
+  for (std::size_t i = 0; i < s.particle_count(); ++i) {
+    if (std::fabs(s.x[i] - s.prev_x[i]) < 1e-2f) continue;
+    ++moving;
+    EXPECT_EQ(t.x[i], s.x[i]);
+    EXPECT_NEAR(t.x[i] - t.prev_x[i], 2.0f * (s.x[i] - s.prev_x[i]), 1e-3f) << i;
+  }
+  EXPECT_GT(moving, 0u) << "the hand must have moved some particles sideways";
+}
+
+// A rebuild and a restart start the count of torn links again; a change that keeps the
+// cloth keeps it.
+TEST(Simulation, ARebuildOrARestartClearsTheTornLinksAndARestartIsCounted) {
+  const SimDef def = testing::default_scene();
+  auto torn_sim = [&] {
+    auto sim = std::make_unique<Simulation>(def, 1);
+    InlineExecutor executor;
+    for (const PointerSample& s : testing::sweep(0, 0, 300 * kMs, 150, 150, 450, PointerAction::tear)) sim->push(s);
+    for (int i = 0; i < 25; ++i) sim->substep(executor);
+    return sim;
+  };
+  auto kept = torn_sim();
+  const std::uint64_t torn = kept->links_torn();
+  ASSERT_GT(torn, 0u);
+  SimDef stiffer = def;
+  stiffer.cloth.stiffness = 0.5f;
+  EXPECT_FALSE(kept->set_def(stiffer));
+  EXPECT_EQ(kept->links_torn(), torn);
+  SimDef wider = def;
+  wider.cloth.columns += 2;
+  EXPECT_TRUE(kept->set_def(wider));
+  EXPECT_EQ(kept->links_torn(), 0u);
+  EXPECT_EQ(kept->cloth().links_alive(), kept->cloth().link_count());
+
+  auto restarted = torn_sim();
+  EXPECT_EQ(restarted->counters().restarts, 0);
+  restarted->restart();
+  EXPECT_EQ(restarted->links_torn(), 0u);
+  EXPECT_EQ(restarted->counters().restarts, 1);
+  EXPECT_EQ(restarted->cloth().links_alive(), restarted->cloth().link_count());
 }
 
 }  // namespace
