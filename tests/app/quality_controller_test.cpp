@@ -4,8 +4,10 @@
 // would: whether time was dropped and how often the level changed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -179,6 +181,64 @@ TEST(QualityController, TheCheapestLevelIsTheFloor) {
   EXPECT_EQ(q.level(), 2);
   EXPECT_EQ(t.changes.size(), 2u);
   EXPECT_GT(t.dropped_ns, 0) << "nothing cheaper to go to: the cap drops time as in fixed mode";
+}
+
+// The dwell's rules exactly: a step up taken back before it held for a dwell doubles it,
+// up to 64 times the base; four dwells held at one level bring it back to the base; a
+// level asked for beyond the ladder is its nearest end.
+TEST(QualityController, TheDwellDoublesUpTo64TimesAndFourHeldDwellsForgiveIt) {
+  QualityController q(kLadder, 0.8, 1.0, 5);
+  EXPECT_EQ(q.dwell_ns(), kSecond);
+  q.changed(1);
+  q.changed(0);  // a step up
+  EXPECT_EQ(q.dwell_ns(), kSecond) << "a step down alone doubles nothing";
+  std::int64_t expected = kSecond;
+  for (int taken_back = 1; taken_back <= 8; ++taken_back) {
+    q.changed(1);  // taken back at once
+    expected = std::min(expected * 2, 64 * kSecond);
+    EXPECT_EQ(q.dwell_ns(), expected) << taken_back;
+    q.changed(0);
+  }
+  q.changed(1);
+  EXPECT_EQ(q.level(), 1);
+  // At level 1 (h = 20 ms): just short of four dwells keeps the long dwell, four bring it back.
+  const std::int64_t four_dwells = 4 * 64 * kSecond;
+  for (std::int64_t t = 20 * kMs; t < four_dwells; t += 20 * kMs) q.substep_ran(0);
+  EXPECT_EQ(q.dwell_ns(), 64 * kSecond);
+  q.substep_ran(0);
+  EXPECT_EQ(q.dwell_ns(), kSecond);
+  q.changed(7);
+  EXPECT_EQ(q.level(), 2);
+  q.changed(-3);
+  EXPECT_EQ(q.level(), 0);
+}
+
+// A backlog steps down at once when this frame's substeps cost more than the budget and it
+// is at least half the cap (3 of 5); after a change, only once the backlog the level before
+// left has drained; never for cheap substeps (a stall of the host, caught up).
+TEST(QualityController, ABacklogOfHalfTheCapStepsDownOnTheFramesOwnLoad) {
+  QualityController q(kLadder, 0.8, 1.0, 5);
+  q.substep_ran(2 * 15 * kMs);
+  EXPECT_FALSE(q.frame(2)) << "2 owed is under half the cap, and no full window yet";
+  q.substep_ran(15 * kMs / 2);
+  EXPECT_FALSE(q.frame(4)) << "cheap substeps";
+  q.substep_ran(2 * 15 * kMs);
+  const std::optional<QualityChange> down = q.frame(3);
+  ASSERT_TRUE(down);
+  EXPECT_EQ(down->from, 0);
+  EXPECT_EQ(down->to, 1);
+  EXPECT_DOUBLE_EQ(down->load, 2.0);
+  EXPECT_EQ(down->why, QualityChange::Why::backlog);
+  q.changed(1);
+  q.substep_ran(2 * 20 * kMs);
+  EXPECT_FALSE(q.frame(3)) << "the backlog left by level 0 has not drained";
+  q.substep_ran(2 * 20 * kMs);
+  EXPECT_FALSE(q.frame(2));
+  q.substep_ran(2 * 20 * kMs);
+  const std::optional<QualityChange> again = q.frame(3);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->to, 2);
+  EXPECT_EQ(again->why, QualityChange::Why::backlog);
 }
 
 }  // namespace
