@@ -2,7 +2,7 @@ add_executable(curtain_app_tests frame_times_test.cpp latency_histogram_test.cpp
                                  quality_controller_test.cpp refusal_log_test.cpp runtime_test.cpp thread_pool_test.cpp
                                  timeline_test.cpp tuned_overlay_test.cpp input_handoff_test.cpp bench_hands_test.cpp
                                  command_files_test.cpp sim_controller_test.cpp recorded_packets_test.cpp
-                                 state_file_test.cpp source_inspector_test.cpp)
+                                 state_file_test.cpp source_inspector_test.cpp mouse_source_test.cpp)
 # temp_dir() from the test support: a directory that no earlier process with this pid left files in.
 target_link_libraries(curtain_app_tests PRIVATE curtain_runtime curtain_pcap curtain_commands_internals curtain_test_images
                       curtain_test_support GTest::gtest_main)
