@@ -262,6 +262,56 @@ TEST(Recording, AFloodRotatesAtMostOnceASecondWhateverTheSize) {
   EXPECT_EQ(log.count("recording: started a new"), 4u);
 }
 
+// The closing line names the records, the files and the newest, and the datagrams too
+// large for a pcap record that were left out.
+TEST(Recording, TheClosingLineCountsTheFilesAndTheDatagramsTooLargeToWrite) {
+  const std::string path = curtain::testing::temp_dir("recording-closing") + "/close.pcap";
+  MemoryLog log;
+  {
+    Recording r(log.log());
+    std::string error;
+    ASSERT_TRUE(r.open(path, RecordLimits{10, 0, 1000 * kMs}, "osc.ports=[3333]", kStart, error)) << error;
+    for (std::int64_t t = 0; t <= 2500 * kMs; t += 100 * kMs) {
+      const int before = r.files();
+      r.write(datagram(kStart + t, 100));
+      r.tick(kStart + t);
+      wait_for_the_shifter(r, before, path);
+    }
+    r.write(datagram(kStart + 2500 * kMs, 70'000));
+    r.close();
+    EXPECT_EQ(r.files(), 3);
+    EXPECT_EQ(log.count("recording closed: " + std::to_string(r.records()) + " records in 3 files, the newest " + path +
+                        " (1 datagrams over 65507 bytes not written)"),
+              1u)
+        << log.text();
+  }
+}
+
+// A file where the rotation stages the current one stops the rotations for the run, says
+// so, and the recording goes on in the one file.
+TEST(Recording, AFileInTheRotationsWayStopsTheRotationsAndSaysSo) {
+  const std::string path = curtain::testing::temp_dir("recording-in-the-way") + "/way.pcap";
+  MemoryLog log;
+  Recording r(log.log());
+  std::string error;
+  ASSERT_TRUE(r.open(path, RecordLimits{10, 0, 1000 * kMs}, "osc.ports=[3333]", kStart, error)) << error;
+  std::FILE* blocker = std::fopen(rotating_name(path).c_str(), "w");
+  ASSERT_NE(blocker, nullptr);
+  std::fclose(blocker);
+  for (std::int64_t t = 0; t <= 2500 * kMs; t += 100 * kMs) {
+    r.write(datagram(kStart + t, 100));
+    r.tick(kStart + t);
+  }
+  r.close();
+  EXPECT_EQ(r.files(), 1);
+  EXPECT_EQ(log.count("recording: " + rotating_name(path) + " is in the way; no more new files this run, " + path +
+                      " goes on growing"),
+            1u)
+      << log.text();
+  EXPECT_EQ(log.count("recording closed: " + std::to_string(r.records()) + " records in " + path), 1u) << log.text();
+  std::remove(rotating_name(path).c_str());
+}
+
 // Files of a recording fed `datagram_every` apart (0: none) and ticked every 100 ms, as the
 // network thread does, for `run_ns`: how many files it made, and the start of each.
 struct AgeRun {
