@@ -182,6 +182,36 @@ TEST(Runtime, AQualityLevelTakesEffectAtItsBoundaryAndShowsInTheHudAndState) {
   EXPECT_EQ(f.rt.controller().quality_level(), 1) << "applied at the next boundary";
 }
 
+// Each reason adapt() gives, as the log and the request's why say it: a backlog with the
+// substeps owed and the frame's load, then, at the cheaper level, the level above fitting
+// once the dwell has passed. The request is a /curtain/quality from curtain itself.
+TEST(Runtime, AdaptSaysWhyItStepsDownForABacklogAndUpWhenTheLevelAboveFits) {
+  Fixture f({"sim.quality=\"adaptive\"", "sim.ladder=[[15, 3], [30, 1]]", "sim.quality_dwell_s=1", "sim.sleep=false"});
+  f.frame(1);
+  f.rt.substep_cost(30 * kMs);  // a 15 ms substep that took 30 ms
+  const std::optional<input::ControlRequest> down = f.rt.adapt(5);
+  ASSERT_TRUE(down);
+  EXPECT_EQ(down->kind, input::ControlRequest::Kind::quality);
+  EXPECT_EQ(down->value, 1);
+  EXPECT_EQ(down->text, "a frame owed 5 substeps, half of sim.max_substeps or more, taking 2.00 of the wall");
+  EXPECT_EQ(down->sender.address, 0x7f000001u);
+  EXPECT_EQ(down->time_ns, f.rt.sim().time_ns());
+  EXPECT_FALSE(f.rt.adapt(5)) << "decided once: the level waits for its boundary";
+  f.frame(1);
+  ASSERT_EQ(f.rt.controller().quality_level(), 1);
+  std::optional<input::ControlRequest> up;
+  for (int i = 0; i < 200 && !up; ++i) {
+    f.frame(1);
+    f.rt.substep_cost(0);
+    up = f.rt.adapt(1);
+  }
+  ASSERT_TRUE(up);
+  EXPECT_EQ(up->value, 0);
+  EXPECT_EQ(up->text, "the substeps took 0.00 of the wall over 500 ms: the level above fits");
+  const input::Bytes datagram = Runtime::quality_datagram(*up);
+  EXPECT_EQ(datagram, input::OscMessage("/curtain/quality").int32(0).string(up->text).bytes());
+}
+
 TEST(Runtime, FixedQualityIgnoresALevelAndShowsNone) {
   Fixture f({"sim.sleep=false"});
   const input::Bytes bytes = input::OscMessage("/curtain/quality").int32(1).bytes();
