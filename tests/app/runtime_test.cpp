@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <deque>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <thread>
 
@@ -685,6 +686,51 @@ TEST(Runtime, AReplaysWindowOnlyShowsIt) {
 
   f.events.push_back(key(render::WindowEvent::Kind::quit));
   EXPECT_FALSE(f.rt.handle_frontend_events(f.rt.sim().time_ns())) << "quit still works";
+}
+
+// What the keys say in the default log: live, each key names itself; in a replay's window
+// one line says the window only shows, once, and a lone button release says nothing.
+TEST(Runtime, TheKeysSayWhatTheyDidAndAReplaysWindowSaysOnceThatItOnlyShows) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> captured(std::tmpfile(), &std::fclose);
+  std::string said;
+  {
+    util::Logger log(util::LogLevel::info, captured.get());
+    std::deque<render::WindowEvent> events;
+    Runtime live(config_with({"osc.ports=[]"}), log, RuntimeHooks{});
+    live.attach(std::make_unique<ScriptedFrontend>(events));
+    events.push_back(key(render::WindowEvent::Kind::toggle_gravity));
+    events.push_back(key(render::WindowEvent::Kind::toggle_raw_overlay));
+    events.push_back(key(render::WindowEvent::Kind::toggle_raw_overlay));
+    events.push_back(key(render::WindowEvent::Kind::restart));
+    ASSERT_TRUE(live.handle_frontend_events(0));
+    EXPECT_FALSE(live.config().sim.step.gravity_enabled);
+    EXPECT_EQ(live.controller().counters().resets, 1);
+
+    Runtime replay(config_with({"osc.ports=[]"}), log, RuntimeHooks{}, std::string{}, Runtime::Mode::replay);
+    replay.attach(std::make_unique<ScriptedFrontend>(events));
+    events.push_back(key(render::WindowEvent::Kind::mouse_up));
+    ASSERT_TRUE(replay.handle_frontend_events(0));
+    std::fflush(captured.get());
+    std::rewind(captured.get());
+    said.resize(16384);
+    said.resize(std::fread(said.data(), 1, said.size(), captured.get()));
+    EXPECT_EQ(said.find("only shows the recording"), std::string::npos) << "a lone release says nothing: " << said;
+    events.push_back(key(render::WindowEvent::Kind::restart));
+    events.push_back(key(render::WindowEvent::Kind::toggle_gravity));
+    ASSERT_TRUE(replay.handle_frontend_events(0));
+  }
+  std::fflush(captured.get());
+  std::rewind(captured.get());
+  said.resize(16384);
+  said.resize(std::fread(said.data(), 1, said.size(), captured.get()));
+  EXPECT_NE(said.find("gravity off ('g' key)"), std::string::npos) << said;
+  EXPECT_NE(said.find("raw-input overlay on ('i' key)"), std::string::npos) << said;
+  EXPECT_NE(said.find("raw-input overlay off ('i' key)"), std::string::npos) << said;
+  EXPECT_NE(said.find("'r' key"), std::string::npos) << said;
+  const std::string view_only = "the replay window only shows the recording: keys, mouse and panel do not change it";
+  const std::size_t first = said.find(view_only);
+  ASSERT_NE(first, std::string::npos) << said;
+  EXPECT_EQ(said.find(view_only, first + 1), std::string::npos) << "once: " << said;
 }
 
 }  // namespace
