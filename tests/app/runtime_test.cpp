@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <tuple>
 
 #include "curtain/app/runtime.hpp"
 #include "curtain/config/load.hpp"
@@ -36,8 +37,9 @@ class ScriptedFrontend final : public Frontend {
     out.insert(out.end(), events_.begin(), events_.end());
     events_.clear();
   }
-  void draw(const sim::ClothView&, const render::HudInfo& hud, const render::TuningValues& tuning) override {
+  void draw(const sim::ClothView& view, const render::HudInfo& hud, const render::TuningValues& tuning) override {
     ++draws;
+    last_alpha = view.alpha;
     last_hud = hud;
     last_tuning = tuning;
     if (draw_takes.count() > 0) std::this_thread::sleep_for(draw_takes);  // a GPU's work, in wall time
@@ -56,6 +58,7 @@ class ScriptedFrontend final : public Frontend {
   std::chrono::nanoseconds draw_takes{0};  // how long each draw takes, at least
   render::HudInfo last_hud;
   render::TuningValues last_tuning;
+  float last_alpha = -1.0f;
   std::vector<std::string> image_problems;  // what the window's loader found, for the next poll
 
  private:
@@ -731,6 +734,21 @@ TEST(Runtime, TheKeysSayWhatTheyDidAndAReplaysWindowSaysOnceThatItOnlyShows) {
   const std::size_t first = said.find(view_only);
   ASSERT_NE(first, std::string::npos) << said;
   EXPECT_EQ(said.find(view_only, first + 1), std::string::npos) << "once: " << said;
+}
+
+// Live with render.interpolate, a frame shows the fraction of the next substep the clock is
+// into (5 ms of 15); without it, or in a replay, whole substeps (alpha 1).
+TEST(Runtime, ALiveFrameInterpolatesByTheClocksLeftoverAndAReplayNever) {
+  for (const auto& [mode, interpolate, alpha] :
+       {std::tuple{Runtime::Mode::live, true, 1.0f / 3.0f}, std::tuple{Runtime::Mode::live, false, 1.0f},
+        std::tuple{Runtime::Mode::replay, true, 1.0f}}) {
+    Fixture f({std::string("render.interpolate=") + (interpolate ? "true" : "false"), "osc.ports=[]"}, mode);
+    const int due = f.rt.advance(20 * kMs);
+    for (int i = 0; i < due; ++i) f.rt.substep();
+    ASSERT_EQ(f.rt.clock().leftover_ns(), 5 * kMs);
+    f.rt.end_frame(20 * kMs, 0.0, due);
+    EXPECT_FLOAT_EQ(f.frontend->last_alpha, alpha) << (mode == Runtime::Mode::live ? "live" : "replay") << interpolate;
+  }
 }
 
 }  // namespace
