@@ -145,5 +145,38 @@ TEST(SimController, AQualityLevelOutsideTheLadderOrInFixedModeIsIgnoredAndSaysWh
       << "a level's time counts from the substep whose boundary took it";
 }
 
+// A key under config. is the administrator's (where the service writes): never set live.
+TEST(SimController, AConfigKeyIsNeverSetLive) {
+  Controller c({});
+  EXPECT_EQ(c.controller.apply_setting("config.tuned_path", "\"/etc/passwd\""),
+            "config.tuned_path is set in the config file or by --set only");
+  EXPECT_EQ(c.controller.counters().settings_rejected, 1);
+  EXPECT_EQ(c.controller.counters().settings_applied, 0);
+}
+
+// A new config logs each changed key with why, says when the grid rebuilt the cloth and
+// when the pointer table was resized; a new ladder starts again at level 0.
+TEST(SimController, ANewConfigSaysWhatChangedAndANewLadderStartsAtLevelZero) {
+  Controller c({"sim.quality=\"adaptive\"", "sim.ladder=[[15, 3], [30, 1]]", "sim.sleep=false"});
+  input::ControlRequest level = Controller::request(Kind::quality);
+  level.value = 1;
+  c.controller.push_control(level);
+  c.controller.substep();
+  ASSERT_EQ(c.controller.quality_level(), 1);
+  c.said();
+  c.controller.apply_config(testing::config_with({"sim.quality=\"adaptive\"", "sim.ladder=[[15, 3], [20, 2], [30, 1]]",
+                                                  "sim.sleep=false", "cloth.columns=40", "input.max_sources=3"}),
+                            "reload");
+  EXPECT_EQ(c.controller.quality_level(), 0);
+  EXPECT_EQ(c.controller.quality_counters().ns_at_level.size(), 3u);
+  EXPECT_EQ(c.controller.sim().cloth().columns(), 40);
+  const std::string log = c.said();
+  EXPECT_TRUE(says(log, "reload: cloth.columns: 81 -> 40")) << log;
+  EXPECT_TRUE(says(log, "cloth rebuilt (reload: the grid changed)")) << log;
+  EXPECT_TRUE(says(log, "pointer table resized (reload: input.max_sources = 3)")) << log;
+  c.controller.apply_config(c.controller.config(), "again");
+  EXPECT_FALSE(says(c.said(), "again")) << "nothing changed, nothing said";
+}
+
 }  // namespace
 }  // namespace curtain::app
