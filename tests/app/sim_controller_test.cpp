@@ -178,5 +178,46 @@ TEST(SimController, ANewConfigSaysWhatChangedAndANewLadderStartsAtLevelZero) {
   EXPECT_FALSE(says(c.said(), "again")) << "nothing changed, nothing said";
 }
 
+// A hand tearing across the middle of the default curtain, 30 Hz samples for 300 ms.
+void tear_across(SimController& controller) {
+  for (std::int64_t t = 0; t <= 300 * kMs; t += 33 * kMs) {
+    sim::PointerSample s;
+    s.time_ns = t;
+    s.x = 150.0f + static_cast<float>(t / kMs);
+    s.y = 150.0f;
+    s.action = sim::PointerAction::tear;
+    controller.push_sample(s);
+  }
+}
+
+// The automatic restarts: more than reset.torn_fraction of the links torn, or a torn cloth
+// left reset.idle_s with no source; each counted, and logged with the key that did it.
+TEST(SimController, ATornClothRestartsByTheTornFractionOrAfterTheIdleTime) {
+  Controller torn({"reset.torn_fraction=0.001", "reset.idle_s=0", "sim.sleep=false"});
+  tear_across(torn.controller);
+  for (int i = 0; i < 25 && torn.controller.counters().auto_resets == 0; ++i) torn.controller.substep();
+  EXPECT_EQ(torn.controller.counters().auto_resets, 1);
+  EXPECT_EQ(torn.controller.counters().resets, 1);
+  EXPECT_TRUE(says(torn.said(), "cloth restarted (reset.torn_fraction)"));
+
+  Controller idle({"reset.torn_fraction=0", "reset.idle_s=0.3", "sim.sleep=false"});
+  tear_across(idle.controller);
+  for (int i = 0; i < 25; ++i) idle.controller.substep();  // to 360 ms: the hand still there
+  ASSERT_GT(idle.controller.sim().links_torn(), 0u);
+  EXPECT_EQ(idle.controller.counters().auto_resets, 0) << "the hand is still there";
+  int substeps = 0;
+  while (idle.controller.counters().auto_resets == 0 && substeps < 200) {
+    idle.controller.substep();
+    ++substeps;
+  }
+  EXPECT_EQ(idle.controller.counters().auto_resets, 1);
+  EXPECT_EQ(idle.controller.sim().links_torn(), 0u);
+  EXPECT_TRUE(says(idle.said(), "cloth restarted (reset.idle_s)"));
+  // The pointer times out 500 ms after its last sample (at 297 ms), then 300 ms of idle.
+  const std::int64_t restarted_at = idle.controller.sim().time_ns();
+  EXPECT_GE(restarted_at, 297 * kMs + 300 * kMs);
+  EXPECT_LE(restarted_at, 297 * kMs + 500 * kMs + 300 * kMs + 15 * kMs);
+}
+
 }  // namespace
 }  // namespace curtain::app
