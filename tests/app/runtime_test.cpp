@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <deque>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <thread>
+#include <tuple>
 
 #include "curtain/app/runtime.hpp"
 #include "curtain/config/load.hpp"
@@ -35,9 +37,11 @@ class ScriptedFrontend final : public Frontend {
     out.insert(out.end(), events_.begin(), events_.end());
     events_.clear();
   }
-  void draw(const sim::ClothView&, const render::HudInfo& hud, const render::TuningValues&) override {
+  void draw(const sim::ClothView& view, const render::HudInfo& hud, const render::TuningValues& tuning) override {
     ++draws;
+    last_alpha = view.alpha;
     last_hud = hud;
+    last_tuning = tuning;
     if (draw_takes.count() > 0) std::this_thread::sleep_for(draw_takes);  // a GPU's work, in wall time
   }
   void apply(const render::RenderDef&) override { ++applies; }
@@ -53,6 +57,8 @@ class ScriptedFrontend final : public Frontend {
   int applies = 0;
   std::chrono::nanoseconds draw_takes{0};  // how long each draw takes, at least
   render::HudInfo last_hud;
+  render::TuningValues last_tuning;
+  float last_alpha = -1.0f;
   std::vector<std::string> image_problems;  // what the window's loader found, for the next poll
 
  private:
@@ -178,6 +184,36 @@ TEST(Runtime, AQualityLevelTakesEffectAtItsBoundaryAndShowsInTheHudAndState) {
   EXPECT_NE(change->text.find("over sim.quality_budget"), std::string::npos) << change->text;
   f.frame(1);
   EXPECT_EQ(f.rt.controller().quality_level(), 1) << "applied at the next boundary";
+}
+
+// Each reason adapt() gives, as the log and the request's why say it: a backlog with the
+// substeps owed and the frame's load, then, at the cheaper level, the level above fitting
+// once the dwell has passed. The request is a /curtain/quality from curtain itself.
+TEST(Runtime, AdaptSaysWhyItStepsDownForABacklogAndUpWhenTheLevelAboveFits) {
+  Fixture f({"sim.quality=\"adaptive\"", "sim.ladder=[[15, 3], [30, 1]]", "sim.quality_dwell_s=1", "sim.sleep=false"});
+  f.frame(1);
+  f.rt.substep_cost(30 * kMs);  // a 15 ms substep that took 30 ms
+  const std::optional<input::ControlRequest> down = f.rt.adapt(5);
+  ASSERT_TRUE(down);
+  EXPECT_EQ(down->kind, input::ControlRequest::Kind::quality);
+  EXPECT_EQ(down->value, 1);
+  EXPECT_EQ(down->text, "a frame owed 5 substeps, half of sim.max_substeps or more, taking 2.00 of the wall");
+  EXPECT_EQ(down->sender.address, 0x7f000001u);
+  EXPECT_EQ(down->time_ns, f.rt.sim().time_ns());
+  EXPECT_FALSE(f.rt.adapt(5)) << "decided once: the level waits for its boundary";
+  f.frame(1);
+  ASSERT_EQ(f.rt.controller().quality_level(), 1);
+  std::optional<input::ControlRequest> up;
+  for (int i = 0; i < 200 && !up; ++i) {
+    f.frame(1);
+    f.rt.substep_cost(0);
+    up = f.rt.adapt(1);
+  }
+  ASSERT_TRUE(up);
+  EXPECT_EQ(up->value, 0);
+  EXPECT_EQ(up->text, "the substeps took 0.00 of the wall over 500 ms: the level above fits");
+  const input::Bytes datagram = Runtime::quality_datagram(*up);
+  EXPECT_EQ(datagram, input::OscMessage("/curtain/quality").int32(0).string(up->text).bytes());
 }
 
 TEST(Runtime, FixedQualityIgnoresALevelAndShowsNone) {
@@ -452,6 +488,74 @@ TEST(Runtime, TheHudShowsTheLatencyOfTheFirstMeasuredSample) {
   EXPECT_NEAR(f.frontend->last_hud.latency_substep_ms[2], 4.0, 1e-9);
 }
 
+// The HUD's rates are over whole seconds of frames: the first second's three frames give
+// 3 fps and their mean step time and substeps, which the HUD keeps until the next second
+// closes; its counts are the run's.
+TEST(Runtime, TheHudAveragesEachSecondOfFramesAndCountsTheRun) {
+  Fixture f({"sim.gravity_enabled=false", "sim.sleep=false"});
+  osc_pointer(f.rt, "a", 0);
+  const input::Bytes junk{0x2f, 0x78, 0x00};
+  f.rt.handoff().decode(junk.data(), junk.size(), input::Sender{0x7f000001, 50000, 12345}, 0);
+  f.rt.substep();
+  f.rt.end_frame(0, 1.0, 1);
+  f.rt.end_frame(400 * kMs, 2.0, 2);
+  const render::HudInfo& hud = f.frontend->last_hud;
+  EXPECT_EQ(hud.fps, 0.0) << "no second closed yet";
+  f.rt.end_frame(1000 * kMs, 6.0, 3);
+  EXPECT_DOUBLE_EQ(hud.fps, 3.0);
+  EXPECT_DOUBLE_EQ(hud.sim_ms_per_frame, 3.0);
+  EXPECT_DOUBLE_EQ(hud.substeps_per_frame, 2.0);
+  f.rt.end_frame(1500 * kMs, 100.0, 9);
+  EXPECT_DOUBLE_EQ(hud.fps, 3.0) << "the open second shows nothing yet";
+  EXPECT_DOUBLE_EQ(hud.sim_ms_per_frame, 3.0);
+  f.rt.end_frame(2500 * kMs, 0.0, 1);
+  EXPECT_DOUBLE_EQ(hud.fps, 2.0 / 1.5) << "two frames over 1.5 s";
+  EXPECT_DOUBLE_EQ(hud.sim_ms_per_frame, 50.0);
+  EXPECT_DOUBLE_EQ(hud.substeps_per_frame, 5.0);
+  EXPECT_DOUBLE_EQ(hud.sim_time_s, static_cast<double>(f.rt.sim().time_ns()) * 1e-9);
+  EXPECT_GT(hud.sim_time_s, 0.0);
+  EXPECT_EQ(hud.links_total, 80u * 57u + 81u * 56u);
+  EXPECT_EQ(hud.links_torn, 0u);
+  EXPECT_EQ(hud.osc_datagrams, 2u);
+  EXPECT_EQ(hud.osc_malformed, 1u);
+  EXPECT_FALSE(hud.gravity);
+  EXPECT_FALSE(hud.asleep);
+  EXPECT_EQ(hud.quality_level, -1) << "fixed quality shows no level";
+  ASSERT_EQ(hud.active_sources.size(), 2u) << "the pointer's dialect, then the mouse";
+  EXPECT_EQ(hud.active_sources[0].kind, "pointer");
+  EXPECT_EQ(hud.active_sources[0].active, 1u);
+  EXPECT_EQ(hud.active_sources[1].kind, "mouse");
+  EXPECT_EQ(hud.active_sources[1].active, 0u);
+}
+
+// With nothing heard, the raw-input overlay says where curtain listens (or that it
+// listens nowhere), and says nothing while it is off (the 'i' key or render.raw_overlay
+// turn it on); the panel shows the live settings.
+TEST(Runtime, TheRawOverlayNamesWhereItListensAndThePanelShowsTheSettings) {
+  Fixture f({"osc.ports=[9000, 9001]", "pointer.force_scale=2", "pointer.influence_radius=20", "pointer.tear_radius=9",
+             "tear.distance=60", "sim.iterations=7", "sim.timestep_ms=12.5", "sim.gravity=100"});
+  f.frame();
+  EXPECT_FALSE(f.frontend->last_hud.input.visible);
+  EXPECT_EQ(f.frontend->last_hud.input.no_sources, "");
+  f.events.push_back(key(render::WindowEvent::Kind::toggle_raw_overlay));
+  f.frame();
+  EXPECT_TRUE(f.frontend->last_hud.input.visible);
+  EXPECT_EQ(f.frontend->last_hud.input.no_sources, "raw input: no sources heard in the last 2 s on UDP 9000, 9001");
+  const render::TuningValues& t = f.frontend->last_tuning;
+  EXPECT_EQ(t.force_scale, 2.0f);
+  EXPECT_EQ(t.influence_radius, 20.0f);
+  EXPECT_EQ(t.tear_radius, 9.0f);
+  EXPECT_EQ(t.tear_distance, 60.0f);
+  EXPECT_EQ(t.iterations, 7);
+  EXPECT_FLOAT_EQ(t.timestep_ms, 12.5f);
+  EXPECT_EQ(t.gravity, 100.0f);
+
+  Fixture nowhere({"osc.ports=[]", "render.raw_overlay=true"});
+  nowhere.frame();
+  EXPECT_EQ(nowhere.frontend->last_hud.input.no_sources,
+            "raw input: no sources heard (osc.ports is [], nothing listens)");
+}
+
 // The state file's frame_draw_ms is the time the window's draw took, a frame at a time:
 // here each draw takes at least 3 ms.
 TEST(Runtime, TheStateSaysHowLongEachFramesDrawTook) {
@@ -585,6 +689,66 @@ TEST(Runtime, AReplaysWindowOnlyShowsIt) {
 
   f.events.push_back(key(render::WindowEvent::Kind::quit));
   EXPECT_FALSE(f.rt.handle_frontend_events(f.rt.sim().time_ns())) << "quit still works";
+}
+
+// What the keys say in the default log: live, each key names itself; in a replay's window
+// one line says the window only shows, once, and a lone button release says nothing.
+TEST(Runtime, TheKeysSayWhatTheyDidAndAReplaysWindowSaysOnceThatItOnlyShows) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> captured(std::tmpfile(), &std::fclose);
+  std::string said;
+  {
+    util::Logger log(util::LogLevel::info, captured.get());
+    std::deque<render::WindowEvent> events;
+    Runtime live(config_with({"osc.ports=[]"}), log, RuntimeHooks{});
+    live.attach(std::make_unique<ScriptedFrontend>(events));
+    events.push_back(key(render::WindowEvent::Kind::toggle_gravity));
+    events.push_back(key(render::WindowEvent::Kind::toggle_raw_overlay));
+    events.push_back(key(render::WindowEvent::Kind::toggle_raw_overlay));
+    events.push_back(key(render::WindowEvent::Kind::restart));
+    ASSERT_TRUE(live.handle_frontend_events(0));
+    EXPECT_FALSE(live.config().sim.step.gravity_enabled);
+    EXPECT_EQ(live.controller().counters().resets, 1);
+
+    Runtime replay(config_with({"osc.ports=[]"}), log, RuntimeHooks{}, std::string{}, Runtime::Mode::replay);
+    replay.attach(std::make_unique<ScriptedFrontend>(events));
+    events.push_back(key(render::WindowEvent::Kind::mouse_up));
+    ASSERT_TRUE(replay.handle_frontend_events(0));
+    std::fflush(captured.get());
+    std::rewind(captured.get());
+    said.resize(16384);
+    said.resize(std::fread(said.data(), 1, said.size(), captured.get()));
+    EXPECT_EQ(said.find("only shows the recording"), std::string::npos) << "a lone release says nothing: " << said;
+    events.push_back(key(render::WindowEvent::Kind::restart));
+    events.push_back(key(render::WindowEvent::Kind::toggle_gravity));
+    ASSERT_TRUE(replay.handle_frontend_events(0));
+  }
+  std::fflush(captured.get());
+  std::rewind(captured.get());
+  said.resize(16384);
+  said.resize(std::fread(said.data(), 1, said.size(), captured.get()));
+  EXPECT_NE(said.find("gravity off ('g' key)"), std::string::npos) << said;
+  EXPECT_NE(said.find("raw-input overlay on ('i' key)"), std::string::npos) << said;
+  EXPECT_NE(said.find("raw-input overlay off ('i' key)"), std::string::npos) << said;
+  EXPECT_NE(said.find("'r' key"), std::string::npos) << said;
+  const std::string view_only = "the replay window only shows the recording: keys, mouse and panel do not change it";
+  const std::size_t first = said.find(view_only);
+  ASSERT_NE(first, std::string::npos) << said;
+  EXPECT_EQ(said.find(view_only, first + 1), std::string::npos) << "once: " << said;
+}
+
+// Live with render.interpolate, a frame shows the fraction of the next substep the clock is
+// into (5 ms of 15); without it, or in a replay, whole substeps (alpha 1).
+TEST(Runtime, ALiveFrameInterpolatesByTheClocksLeftoverAndAReplayNever) {
+  for (const auto& [mode, interpolate, alpha] :
+       {std::tuple{Runtime::Mode::live, true, 1.0f / 3.0f}, std::tuple{Runtime::Mode::live, false, 1.0f},
+        std::tuple{Runtime::Mode::replay, true, 1.0f}}) {
+    Fixture f({std::string("render.interpolate=") + (interpolate ? "true" : "false"), "osc.ports=[]"}, mode);
+    const int due = f.rt.advance(20 * kMs);
+    for (int i = 0; i < due; ++i) f.rt.substep();
+    ASSERT_EQ(f.rt.clock().leftover_ns(), 5 * kMs);
+    f.rt.end_frame(20 * kMs, 0.0, due);
+    EXPECT_FLOAT_EQ(f.frontend->last_alpha, alpha) << (mode == Runtime::Mode::live ? "live" : "replay") << interpolate;
+  }
 }
 
 }  // namespace

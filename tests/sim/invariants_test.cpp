@@ -11,6 +11,7 @@
 #include <ostream>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "curtain/sim/assert.hpp"
@@ -42,7 +43,24 @@ TEST(DefProblem, TheDefaultsAndTheLimitsOfEveryRangeHaveNone) {
   limits.step.threads = 64;
   limits.step.simd = SimdTarget::sve2;  // a value of the enum, whatever this CPU runs
   limits.pointer.timeout_ns = 3'600'000'000'000;
+  limits.pointer.profile = InfluenceProfile::smooth;  // the last of its values
+  limits.cloth.pin = PinMode::top_floor;              // the last of its values
+  limits.step.sleep_delay_ns = 86'400'000'000'000;
   EXPECT_EQ(limits.problem(), "");
+  SimDef lower;
+  lower.cloth.columns = 2;
+  lower.cloth.pin_every = 1;
+  lower.cloth.top = 0.0f;
+  lower.world.width = 1.0f;
+  lower.world.margin = 0.0f;
+  lower.step.timestep_ns = 100'000'000;
+  lower.step.iterations = 1;
+  lower.step.threads = 1;
+  lower.step.max_substeps = 1;
+  lower.step.sleep_delay_ns = 0;
+  lower.pointer.timeout_ns = 1'000'000;
+  lower.pointer.force_scale = 0.0f;
+  EXPECT_EQ(lower.problem(), "");
 }
 
 struct DefCase {
@@ -97,6 +115,16 @@ INSTANTIATE_TEST_SUITE_P(
         DefCase{"max_substeps_0", [](SimDef& d) { d.step.max_substeps = 0; },
                 "step.max_substeps = 0 is outside [1, 1000]"},
         DefCase{"threads_65", [](SimDef& d) { d.step.threads = 65; }, "step.threads = 65 is outside [1, 64]"},
+        DefCase{"threads_negative", [](SimDef& d) { d.step.threads = -1; }, "step.threads = -1 is outside [1, 64]"},
+        DefCase{"height_0", [](SimDef& d) { d.world.height = 0.0f; }, "world.height = 0 is outside [1, 1000000]"},
+        DefCase{"tear_radius_over", [](SimDef& d) { d.pointer.tear_radius = 10001.0f; },
+                "pointer.tear_radius = 10001 is outside [0, 10000]"},
+        DefCase{"sleep_speed_negative", [](SimDef& d) { d.step.sleep_speed = -1.0f; },
+                "step.sleep_speed = -1 is outside [0, 1000]"},
+        DefCase{"sleep_delay_over", [](SimDef& d) { d.step.sleep_delay_ns = 86'400'000'000'001; },
+                "step.sleep_delay_ns = 86400000000001 is outside [0, 86400000000000] ns"},
+        DefCase{"timestep_over", [](SimDef& d) { d.step.timestep_ns = 100'000'001; },
+                "step.timestep_ns = 100000001 is outside [100000, 100000000] ns"},
         DefCase{"simd_unknown", [](SimDef& d) { d.step.simd = static_cast<SimdTarget>(42); },
                 "step.simd = 42 is not one of its values"}),
     [](const ::testing::TestParamInfo<DefCase>& param) { return param.param.name; });
@@ -200,6 +228,58 @@ TEST(StepEntryProblem, NamesWhatTheStagesWouldTripOver) {
   EXPECT_EQ(step_entry_problem(s.cloth, s.context({&unknown, 1})), "a segment has no known action");
 }
 
+// Each constant's range holds exactly at its closed edges and refuses just past them, with
+// the sentence that names it.
+TEST(StepEntryProblem, EachConstantsRangeHoldsAtItsEdgesAndRefusesJustPast) {
+  auto entry = [](const std::function<void(Scene&)>& spoil) {
+    Scene s;
+    spoil(s);
+    return step_entry_problem(s.cloth, s.context());
+  };
+  const float below0 = -std::numeric_limits<float>::denorm_min();
+  const float above1 = std::nextafter(1.0f, 2.0f);
+  EXPECT_EQ(entry([](Scene& s) { s.k.iterations = 1; }), "");
+  EXPECT_EQ(entry([](Scene& s) { s.k.iterations = -1; }), "K, the relaxation passes, must be at least 1");
+  EXPECT_EQ(entry([](Scene& s) { s.k.rest = std::numeric_limits<float>::denorm_min(); }), "");
+  EXPECT_EQ(entry([](Scene& s) { s.k.stiffness = 1.0f; }), "");
+  EXPECT_EQ(entry([&](Scene& s) { s.k.stiffness = above1; }), "the stiffness must lie in (0, 1]");
+  EXPECT_EQ(entry([](Scene& s) { s.k.stiffness = kNaN; }), "the stiffness must lie in (0, 1]");
+  const std::string damping = "the velocity kept per substep must lie in [0, 1]";
+  EXPECT_EQ(entry([](Scene& s) { s.k.damping_factor = 0.0f; }), "");
+  EXPECT_EQ(entry([](Scene& s) { s.k.damping_factor = 1.0f; }), "");
+  EXPECT_EQ(entry([&](Scene& s) { s.k.damping_factor = below0; }), damping);
+  EXPECT_EQ(entry([&](Scene& s) { s.k.damping_factor = above1; }), damping);
+  EXPECT_EQ(entry([](Scene& s) { s.k.damping_factor = kNaN; }), damping);
+  EXPECT_EQ(entry([](Scene& s) { s.k.gravity_h2 = -kInf; }), "the gravity gain per substep must be finite");
+  EXPECT_EQ(entry([](Scene& s) { s.k.gravity_h2 = kNaN; }), "the gravity gain per substep must be finite");
+  const std::string tear = "the tear distance must be positive";
+  EXPECT_EQ(entry([](Scene& s) { s.k.tear = true, s.k.tear_distance = 0.0f; }), tear);
+  EXPECT_EQ(entry([](Scene& s) { s.k.tear = true, s.k.tear_distance = kNaN; }), tear);
+  EXPECT_EQ(entry([](Scene& s) { s.k.tear = false, s.k.tear_distance = 0.0f; }), "") << "no tear test, no distance";
+  EXPECT_EQ(entry([](Scene& s) { s.k.tear = true, s.k.tear_distance = kInf; }), "") << "never tears";
+  const std::string radii = "the pointer radii must be finite and not negative";
+  EXPECT_EQ(entry([](Scene& s) { s.k.influence_radius = 0.0f, s.k.tear_radius = 0.0f; }), "");
+  EXPECT_EQ(entry([&](Scene& s) { s.k.influence_radius = below0; }), radii);
+  EXPECT_EQ(entry([&](Scene& s) { s.k.tear_radius = below0; }), radii);
+  EXPECT_EQ(entry([](Scene& s) { s.k.influence_radius2 = kInf; }), radii);
+  EXPECT_EQ(entry([](Scene& s) { s.k.tear_radius2 = kNaN; }), radii);
+  const std::string follow = "the smooth profile's fraction must lie in [0, 1]";
+  EXPECT_EQ(entry([](Scene& s) { s.k.smooth_follow = 0.0f; }), "");
+  EXPECT_EQ(entry([](Scene& s) { s.k.smooth_follow = 1.0f; }), "");
+  EXPECT_EQ(entry([&](Scene& s) { s.k.smooth_follow = below0; }), follow);
+  EXPECT_EQ(entry([&](Scene& s) { s.k.smooth_follow = above1; }), follow);
+  EXPECT_EQ(entry([](Scene& s) { s.k.sleep_motion = 0.0f; }), "");
+  EXPECT_EQ(entry([&](Scene& s) { s.k.sleep_motion = below0; }), "the still threshold must not be negative");
+  EXPECT_EQ(entry([](Scene& s) { s.k.sleep_motion = kNaN; }), "the still threshold must not be negative");
+  const std::string walls = "the walls must be finite";
+  EXPECT_EQ(entry([](Scene& s) { s.k.bounds = true, s.k.lo_x = -kInf; }), walls);
+  EXPECT_EQ(entry([](Scene& s) { s.k.bounds = true, s.k.hi_x = kInf; }), walls);
+  EXPECT_EQ(entry([](Scene& s) { s.k.bounds = true, s.k.lo_y = kNaN; }), walls);
+  EXPECT_EQ(entry([](Scene& s) { s.k.bounds = true, s.k.hi_y = kInf; }), walls);
+  EXPECT_EQ(entry([](Scene& s) { s.k.bounds = false, s.k.hi_y = kInf; }), "") << "no walls, no wall positions";
+  EXPECT_EQ(entry([](Scene& s) { s.k.simd = SimdTarget::automatic; }), "no kernels: StepConstants::from resolves them");
+}
+
 TEST(SubstepProblem, NamesAMovedPinAStateThatTurnedNonFiniteAndAFreeParticleOutside) {
   Scene s;
   const std::size_t pinned = s.cloth.slot(0, 40), free = s.cloth.slot(20, 21);
@@ -231,6 +311,59 @@ TEST(SubstepProblem, NamesAMovedPinAStateThatTurnedNonFiniteAndAFreeParticleOuts
   // With bounds off there are no walls to be outside of.
   s.k.bounds = false;
   EXPECT_EQ(after([&](Cloth& c) { c.x[free] = -50.0f; }), "");
+}
+
+// Each of the four walls is checked, on it is inside, an axis whose walls cross has no
+// inside to leave, infinity is not finite, and the particle is named by its logical
+// column whether it is stored with the even or the odd ones.
+TEST(SubstepProblem, EachWallIsCheckedAndTheParticleIsNamedByItsColumn) {
+  Scene s;
+  const std::size_t even = s.cloth.slot(20, 20), odd = s.cloth.slot(20, 21);
+  auto after = [&](const std::function<void(Cloth&)>& change) {
+    Cloth c = s.cloth;
+    const SubstepBefore before = SubstepBefore::of(c, {});
+    change(c);
+    return substep_problem(before, c, s.k);
+  };
+  const std::string outside = " is free and outside the walls after the bounds stage";
+  EXPECT_EQ(after([&](Cloth& c) { c.x[even] = s.k.hi_x + 1.0f; }), "particle (20, 20)" + outside);
+  EXPECT_EQ(after([&](Cloth& c) { c.y[odd] = s.k.hi_y + 1.0f; }), "particle (20, 21)" + outside);
+  EXPECT_EQ(after([&](Cloth& c) { c.y[even] = s.k.lo_y - 1.0f; }), "particle (20, 20)" + outside);
+  EXPECT_EQ(after([&](Cloth& c) { c.x[odd] = s.k.lo_x - 1.0f; }), "particle (20, 21)" + outside);
+  EXPECT_EQ(after([&](Cloth& c) { c.x[even] = s.k.hi_x, c.y[even] = s.k.hi_y; }), "") << "on the wall is inside";
+  EXPECT_EQ(after([&](Cloth& c) { c.x[odd] = s.k.lo_x, c.y[odd] = s.k.lo_y; }), "") << "on the wall is inside";
+  EXPECT_EQ(after([&](Cloth& c) { c.y[even] = kInf; }),
+            "particle (20, 20) is not finite after a substep from a finite state");
+  EXPECT_EQ(after([&](Cloth& c) { c.prev_x[odd] = -kInf; }),
+            "particle (20, 21) is not finite after a substep from a finite state");
+  Scene crossed;
+  std::swap(crossed.k.lo_x, crossed.k.hi_x);
+  Cloth c = crossed.cloth;
+  const SubstepBefore before = SubstepBefore::of(c, {});
+  c.x[even] = crossed.k.lo_x + 50.0f;
+  EXPECT_EQ(substep_problem(before, c, crossed.k), "") << "crossed walls: that axis has no inside";
+  c.y[even] = crossed.k.hi_y + 1.0f;
+  EXPECT_EQ(substep_problem(before, c, crossed.k), "particle (20, 20)" + outside) << "the other axis still has one";
+}
+
+// Every coordinate of a segment counts: one that is not finite leaves nothing promised.
+TEST(SubstepBefore, IsNotFiniteForAnyCoordinateOfAnySegmentOrOfTheState) {
+  Scene s;
+  const PointerSegment fine{1, 2, 3, 4, 0.5f, 0.25f, PointerAction::influence, 0};
+  EXPECT_TRUE(SubstepBefore::of(s.cloth, {&fine, 1}).finite);
+  for (int field = 0; field < 6; ++field) {
+    PointerSegment bad = fine;
+    float* coordinates[] = {&bad.from_x, &bad.from_y, &bad.to_x, &bad.to_y, &bad.disp_x, &bad.disp_y};
+    *coordinates[field] = field % 2 == 0 ? kNaN : kInf;
+    const PointerSegment both[] = {fine, bad};
+    EXPECT_FALSE(SubstepBefore::of(s.cloth, both).finite) << "field " << field;
+  }
+  for (int array = 0; array < 4; ++array) {
+    Cloth c = s.cloth;
+    std::vector<float>* arrays[] = {&c.x, &c.y, &c.prev_x, &c.prev_y};
+    arrays[array]->back() = -kInf;
+    EXPECT_FALSE(SubstepBefore::of(c, {}).finite) << "array " << array;
+  }
 }
 
 // The runs relax_set_rows hands the kernels, as cloth.hpp lays them out.
