@@ -107,6 +107,22 @@ std::vector<std::uint32_t> parse_addresses(const std::vector<std::string>& list)
 
 }  // namespace
 
+const char* control_address(ControlRequest::Kind kind) {
+  switch (kind) {
+    case ControlRequest::Kind::reset:
+      return "/curtain/reset";
+    case ControlRequest::Kind::gravity:
+      return "/curtain/gravity";
+    case ControlRequest::Kind::status:
+      return "/curtain/status";
+    case ControlRequest::Kind::set:
+      return "/curtain/set";
+    case ControlRequest::Kind::quality:
+      return "/curtain/quality";
+  }
+  return "/curtain/status";  // not reached: every kind is named above
+}
+
 std::string counter_name(const UnrecognisedMessage& m) {
   if (m.control) return "osc.unknown_by_dialect.control";
   if (m.dialect) return std::string("osc.unknown_by_dialect.") + dialect_name(*m.dialect);

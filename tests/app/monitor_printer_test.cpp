@@ -222,5 +222,31 @@ TEST(MonitorLines, AControlRequestIsNamedByItsAddress) {
   EXPECT_EQ(l[1]["sender"].string(), "10.0.0.5:9000");
 }
 
+// Every kind of control request, /curtain/quality too, is a line naming its address,
+// from an allowed sender and from one outside control.allow.
+TEST(MonitorLines, EveryKindOfControlRequestIsNamedByItsAddress) {
+  Monitor monitor({"control.allow=[\"127.0.0.1\"]"});
+  const std::vector<std::pair<std::string, input::OscMessage>> requests = {
+      {"/curtain/reset", input::OscMessage("/curtain/reset")},
+      {"/curtain/gravity", input::OscMessage("/curtain/gravity").int32(1)},
+      {"/curtain/status", input::OscMessage("/curtain/status")},
+      {"/curtain/set", input::OscMessage("/curtain/set").string("pointer.force_scale").string("0.5")},
+      {"/curtain/quality", input::OscMessage("/curtain/quality").int32(1)},
+  };
+  int t_ms = 0;
+  for (const auto& [address, message] : requests) {
+    monitor.send(message, t_ms += 10);
+    monitor.send_bytes(message.bytes(), t_ms += 10);
+  }
+  const std::vector<Json> l = monitor.lines();
+  ASSERT_EQ(l.size(), 2 * requests.size());
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    EXPECT_EQ(l[2 * i]["kind"].string(), "control");
+    EXPECT_EQ(l[2 * i]["address"].string(), requests[i].first);
+    EXPECT_EQ(l[2 * i + 1]["kind"].string(), "not_allowed");
+    EXPECT_EQ(l[2 * i + 1]["address"].string(), requests[i].first);
+  }
+}
+
 }  // namespace
 }  // namespace curtain::testing

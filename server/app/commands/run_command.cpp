@@ -373,12 +373,7 @@ void LiveServer::log_rejections(std::int64_t now, bool at_exit) {
   if (now < next_rejection_log_ && !at_exit) return;
   const InputHandoff::Rejections r = runtime_.handoff().take_rejections();
   if (r.count == 0) return;
-  using Kind = input::ControlRequest::Kind;
-  const char* address = r.last.kind == Kind::reset     ? "/curtain/reset"
-                        : r.last.kind == Kind::gravity ? "/curtain/gravity"
-                        : r.last.kind == Kind::set     ? "/curtain/set"
-                        : r.last.kind == Kind::quality ? "/curtain/quality"
-                                                       : "/curtain/status";
+  const char* address = input::control_address(r.last.kind);
   log_.warn(std::to_string(r.count) + " control request(s) rejected: the sender is not in control.allow (the last: " +
             address + " from " + input::format_ipv4(r.last.sender.address) + ":" + std::to_string(r.last.sender.port) +
             "; at most one such line per 10 s)");

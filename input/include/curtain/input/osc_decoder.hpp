@@ -68,6 +68,8 @@ struct ControlRequest {
   Sender sender;  // where a status reply goes
   std::int64_t time_ns = 0;
 };
+// The OSC address a request of `kind` arrives on ("/curtain/reset" …), static text.
+const char* control_address(ControlRequest::Kind kind);
 
 // A well-formed message curtain did not use: no dialect's address, or a dialect's
 // address in a form that dialect does not send.

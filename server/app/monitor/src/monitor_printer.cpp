@@ -119,12 +119,11 @@ void MonitorPrinter::unrecognised(const input::UnrecognisedMessage& m) { message
 void MonitorPrinter::not_allowed(const input::UnrecognisedMessage& m) { message_line("not_allowed", m); }
 
 void MonitorPrinter::control(const input::ControlRequest& r) {
-  static const char* const kAddress[] = {"/curtain/reset", "/curtain/gravity", "/curtain/status", "/curtain/set"};
   util::JsonWriter j;
   j.begin_object();
   j.key("t").value(static_cast<double>(time_ns_) * 1e-9, 12);
   j.field("kind", "control");
-  j.field("address", kAddress[static_cast<int>(r.kind)]);
+  j.field("address", input::control_address(r.kind));
   j.field("sender", sender_text(r.sender));
   j.end_object();
   emit(j.str());
@@ -132,8 +131,7 @@ void MonitorPrinter::control(const input::ControlRequest& r) {
 
 void MonitorPrinter::control_rejected(const input::ControlRequest& r) {
   input::UnrecognisedMessage m;
-  static const char* const kAddress[] = {"/curtain/reset", "/curtain/gravity", "/curtain/status", "/curtain/set"};
-  m.address = kAddress[static_cast<int>(r.kind)];
+  m.address = input::control_address(r.kind);
   m.sender = r.sender;
   message_line("not_allowed", m);
 }
