@@ -174,7 +174,9 @@ TEST(SweepScript, TheHandsPushWithTheForceScaleAndFitAFloorModesCloth) {
   for (const sim::PointerSample& s : hands) {
     if (s.kind == sim::SampleKind::end) continue;
     EXPECT_EQ(s.strength, 2.5f);
-    if (s.source == 0) EXPECT_NEAR(s.y, def.cloth.top + 0.45 * height, 1e-3);
+    if (s.source == 0) {
+      EXPECT_NEAR(s.y, def.cloth.top + 0.45 * height, 1e-3);
+    }
   }
 }
 

@@ -206,7 +206,9 @@ TEST_F(Decoder, NimatePositionsComeIn3Or7Or12FloatsAndOrientationsAloneIn4Or9) {
     EXPECT_EQ(listener.seen.size(), seen + (position ? 1 : 0));
     EXPECT_EQ(input.counters().unknown_by_dialect[static_cast<int>(Dialect::nimate)],
               wrong + (position || orientation ? 0 : 1));
-    if (position) EXPECT_FLOAT_EQ(listener.seen.back().z_m, 2.0f);
+    if (position) {
+      EXPECT_FLOAT_EQ(listener.seen.back().z_m, 2.0f);
+    }
   }
   listener.seen.clear();
   const auto msg3 = [](const char* address) {
@@ -576,6 +578,28 @@ TEST_F(Decoder, ControlOnlyFromTheAllowList) {
   EXPECT_EQ(rec.controls.size(), 4u);
   EXPECT_EQ(input.counters().rejected, 1u);
   EXPECT_EQ(input.counters().control, 4u);
+}
+
+// Each kind of control request is named by the address it arrives on: the monitor and the
+// run log print that name, so sent back through the decoder it is the same kind again.
+TEST_F(Decoder, EachControlKindsAddressDecodesToThatKind) {
+  using Kind = ControlRequest::Kind;
+  const Kind kinds[] = {Kind::reset, Kind::gravity, Kind::status, Kind::set, Kind::quality};
+  for (const Kind kind : kinds) {
+    const char* address = control_address(kind);
+    feed(osc([&](auto& p) {
+      p << osc::BeginMessage(address);
+      if (kind == Kind::gravity || kind == Kind::quality) p << osc::int32{1};
+      if (kind == Kind::set)
+        p << "pointer.force_scale"
+          << "0.5";
+      p << osc::EndMessage;
+    }));
+    ASSERT_FALSE(rec.controls.empty()) << address;
+    EXPECT_EQ(rec.controls.back().kind, kind) << address;
+  }
+  EXPECT_EQ(rec.controls.size(), 5u);
+  EXPECT_STREQ(control_address(Kind::quality), "/curtain/quality");
 }
 
 TEST_F(Decoder, InputAllowListRejectsOtherSenders) {

@@ -183,7 +183,8 @@ TEST(PointerSet, AMoveTakesTheIntervalRoundedToTheNearestSubstepOnBothAxes) {
     first.source = 1;
     set.apply(first);
     set.advance(0, seg);
-    PointerSample next = at(interval_ms * kMs, 10 + 12 * substeps, 20 - 6 * substeps);
+    PointerSample next = at(interval_ms * kMs, 10.0f + 12.0f * static_cast<float>(substeps),
+                            20.0f - 6.0f * static_cast<float>(substeps));
     next.source = 1;
     set.apply(next);
     for (int i = 0; i < substeps + 1; ++i) {
