@@ -362,7 +362,8 @@ TEST(ImageCheck, TheBudgetFitsJpegsAndEightBitPngsButNotSixteenBitNoise) {
 
 // A PNG of `spec` whose every sample is 0 (index 0 of a palette of 256), with a tRNS chunk
 // when asked, made from the size of its raw rows: a big one costs next to nothing to make.
-Bytes zero_png(const testing::PngSpec& spec, bool transparent_color) {
+// Its data inflates to `extra_bytes` more than its rows need.
+Bytes zero_png(const testing::PngSpec& spec, bool transparent_color, std::uint64_t extra_bytes = 0) {
   const int channels = spec.color == 2 ? 3 : spec.color == 4 ? 2 : spec.color == 6 ? 4 : 1;
   const std::uint64_t bits = static_cast<std::uint64_t>(channels * spec.depth);
   auto rows = [&](std::uint64_t w, std::uint64_t n) { return w == 0 || n == 0 ? 0 : n * ((w * bits + 7) / 8 + 1); };
@@ -383,7 +384,7 @@ Bytes zero_png(const testing::PngSpec& spec, bool transparent_color) {
   for (const Bytes& chunk :
        {testing::png_chunk("IHDR", ihdr), spec.color == 3 ? testing::png_chunk("PLTE", Bytes(3 * 256, 0)) : Bytes{},
         transparent_color ? testing::png_chunk("tRNS", Bytes(2 * channels, 0)) : Bytes{},
-        testing::png_chunk("IDAT", testing::zlib_of_zeros(1, raw)), testing::png_chunk("IEND", {})})
+        testing::png_chunk("IDAT", testing::zlib_of_zeros(1, raw + extra_bytes)), testing::png_chunk("IEND", {})})
     png.insert(png.end(), chunk.begin(), chunk.end());
   return png;
 }
@@ -417,6 +418,64 @@ TEST(ImageCheck, ThePngBudgetCoversWhatStbImageTakesForEveryKind) {
     EXPECT_GE(decode_bytes_needed(header_of(png), png.size()), taken)
         << kind.name << ": stb_image took " << grouped(stb.peak_bytes) << " bytes beside the file's "
         << grouped(png.size());
+  }
+}
+
+// The bytes a PNG's data must inflate to, as the bomb check names them: per row a filter
+// byte and the packed samples (channels x depth bits, rounded up to bytes), and for an
+// interlaced one the rows of the seven Adam7 passes. Worked by hand from the PNG spec.
+TEST(ImageCheck, ThePngBombCheckCountsTheRowsEachKindNeeds) {
+  struct Kind {
+    testing::PngSpec spec;
+    std::uint64_t raw_bytes;
+  };
+  const Kind kinds[] = {
+      {{5, 3, 0, 1, false}, 3 * (1 + 1)},    // grey, 1 bit: 5 bits round up to a byte
+      {{5, 3, 0, 16, false}, 3 * (10 + 1)},  // grey, 16 bits
+      {{5, 3, 4, 16, false}, 3 * (20 + 1)},  // grey and alpha: 2 channels
+      {{5, 3, 3, 4, false}, 3 * (3 + 1)},    // palette, 4 bits: 20 bits are 3 bytes
+      {{5, 3, 2, 8, false}, 3 * (15 + 1)},   // RGB: 3 channels
+      {{5, 3, 6, 16, false}, 3 * (40 + 1)},  // RGBA: 4 channels
+      // Adam7 over 9 x 9: passes of 2x2, 1x2, 3x1, 2x3, 5x2, 4x5 and 9x4 pixels.
+      {{9, 9, 0, 8, true}, 2 * 3 + 2 * 2 + 1 * 4 + 3 * 3 + 2 * 6 + 5 * 5 + 4 * 10},
+      // Over 5 x 3 the third pass is empty: 1x1, 1x1, -, 1x1, 3x1, 2x2 and 5x1 pixels.
+      {{5, 3, 2, 8, true}, 4 + 4 + 0 + 4 + 10 + 2 * 7 + 16},
+  };
+  for (const Kind& kind : kinds) {
+    const std::string size = std::to_string(kind.spec.width) + "x" + std::to_string(kind.spec.height);
+    EXPECT_EQ(problem_of(zero_png(kind.spec, false)), "") << size << " color " << kind.spec.color;
+    EXPECT_EQ(problem_of(zero_png(kind.spec, false, 1)),
+              "corrupt, or a decompression bomb: its image data inflates to more than the " +
+                  std::to_string(kind.raw_bytes) + " bytes its " + size + " px need")
+        << "color " << kind.spec.color << " depth " << kind.spec.depth;
+  }
+}
+
+// The model's figure for each kind of PNG: 1 MiB fixed, the file, and the largest of stb's
+// peaks (the IDAT copy and inflate; unfiltering, plus a pass when interlaced; a palette
+// expanded; 16 bits to 8; to RGB; stb's RGB and its copy), each kind making a different
+// peak the largest.
+TEST(ImageCheck, ThePngDecodeModelGivesEachKindItsPeak) {
+  struct Kind {
+    testing::PngSpec spec;
+    std::uint64_t file, bytes;
+  };
+  constexpr std::uint64_t kFixed = 1 << 20, px = 1000 * 1000;
+  const Kind kinds[] = {
+      {{1000, 1000, 0, 8, false}, 0, kFixed + 6 * px},                         // grey: stb's RGB and its copy
+      {{1000, 1000, 2, 8, false}, 0, kFixed + 1000 * 3001 + 4 * px},           // RGB: rows and RGBA out
+      {{1000, 1000, 2, 8, false}, 5 * px, kFixed + 2 * 5 * px + 1000 * 3001},  // a big file: copied twice
+      {{1000, 1000, 2, 16, false}, 0, kFixed + 1000 * 6001 + 8 * px},          // 16-bit RGB
+      {{1000, 1000, 6, 8, true}, 0, kFixed + 2 * 4'001'875 + 6 * px},          // RGBA, interlaced
+      {{1000, 1000, 3, 8, true}, 0, kFixed + 2 * 1'001'875 + px + 3 * px},     // palette, interlaced
+  };
+  for (const Kind& kind : kinds) {
+    ImageHeader header = header_of(testing::png_with_idat(kind.spec.width, kind.spec.height, {}));
+    header.png_color = kind.spec.color;
+    header.png_depth = kind.spec.depth;
+    header.png_interlaced = kind.spec.interlaced;
+    EXPECT_EQ(decode_bytes_needed(header, kind.file), kind.bytes + kind.file)
+        << "color " << kind.spec.color << " depth " << kind.spec.depth << " interlaced " << kind.spec.interlaced;
   }
 }
 
