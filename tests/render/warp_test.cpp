@@ -233,6 +233,160 @@ TEST(Warp, GainAndBlackLiftTakeOneValueOrOnePerChannel) {
   EXPECT_EQ(key, "gain");
 }
 
+// Cinder-Warping's curve on each edge's own exponent and luminance: L·(2a)^p below the
+// band's middle, 1 - (1 - L)·(2(1 - a))^p above it, 1 beyond the band; then ^(1/γ).
+TEST(Warp, EachEdgesRampFollowsTheCurveOnItsOwnExponentLuminanceAndGamma) {
+  EdgeBlend left;
+  left.band = {0.5, 0, 0, 0};
+  left.exponent = {3, 2, 2, 2};
+  left.luminance = {0.4, 0.5, 0.5, 0.5};
+  left.gamma = {1, 2.2, 2.2, 2.2};
+  EXPECT_NEAR(left.factor(0.0, 0.5), 0.0, 1e-12);
+  EXPECT_NEAR(left.factor(0.1, 0.5), 0.4 * std::pow(0.4, 3), 1e-12);        // a = 0.2
+  EXPECT_NEAR(left.factor(0.25, 0.5), 0.4, 1e-12);                          // a = 0.5: L
+  EXPECT_NEAR(left.factor(0.4, 0.5), 1.0 - 0.6 * std::pow(0.4, 3), 1e-12);  // a = 0.8
+  EXPECT_EQ(left.factor(0.5, 0.5), 1.0);
+  EXPECT_EQ(left.factor(0.9, 0.5), 1.0);
+  // The other edges measure from their own side, each with its own curve and gamma.
+  for (std::size_t edge = 1; edge < 4; ++edge) {
+    EdgeBlend blend;
+    blend.band[edge] = 0.2;
+    blend.exponent[edge] = 1.5;
+    blend.luminance[edge] = 0.3;
+    blend.gamma[edge] = 2.0;
+    const double d = 0.03;  // a = 0.15 from that edge
+    const double u = edge == 2 ? 1.0 - d : 0.5, v = edge == 1 ? d : edge == 3 ? 1.0 - d : 0.5;
+    EXPECT_NEAR(blend.factor(u, v), std::sqrt(0.3 * std::pow(0.3, 1.5)), 1e-12) << "edge " << edge;
+    EXPECT_EQ(blend.factor(0.5, 0.5), 1.0) << "edge " << edge;
+  }
+  // Two bands multiply.
+  EdgeBlend corner;
+  corner.band = {0.5, 0.5, 0, 0};
+  corner.gamma = {1, 1, 1, 1};
+  EXPECT_NEAR(corner.factor(0.125, 0.125), 0.5 * 0.25 * 0.5 * 0.25, 1e-12);
+}
+
+// What a person reads when the config refuses a warp, for each key it checks.
+TEST(Warp, EachRefusalSaysWhatIsWrongWithItsKey) {
+  struct Case {
+    OutputDef def;
+    const char* key;
+    std::string message;
+  };
+  auto with = [](auto edit) {
+    OutputDef def = pinned({0, 0, 100, 0, 100, 100, 0, 100}, 100, 100);
+    edit(def);
+    return def;
+  };
+  const Case cases[] = {
+      {with([](OutputDef& d) { d.size = {100}; }), "size", "expected [w, h], output px"},
+      {with([](OutputDef& d) {
+         d.display_rect = {0, 0, 10};
+       }),
+       "display_rect", "expected [x, y, w, h] (4 numbers) or [] for all of the display"},
+      {with([](OutputDef& d) {
+         d.world_rect = {0, 0, 10, 10, 1};
+       }),
+       "world_rect", "expected [x, y, w, h] (4 numbers) or [] for the whole world"},
+      {with([](OutputDef& d) {
+         d.display_rect = {0, 0, 0, 10};
+       }),
+       "display_rect", "the width and height must be more than 0"},
+      {with([](OutputDef& d) {
+         d.world_rect = {0, 0, 10, 0};
+       }),
+       "world_rect", "the width and height must be more than 0"},
+      {with([](OutputDef& d) {
+         d.world_rect = {-1, 0, 10, 10};
+       }),
+       "world_rect", "x and y must not be negative"},
+      {with([](OutputDef& d) {
+         d.display_rect = {0, -1, 10, 10};
+       }),
+       "display_rect", "x and y must not be negative"},
+      {with([](OutputDef& d) {
+         d.world_rect = {0, 400, 100, 80.5};
+       }),
+       "world_rect", "reaches outside the world box (640 x 480 px)"},
+      {with([](OutputDef& d) { d.corners = {0, 0, 1, 0, 1, 1}; }), "corners",
+       "expected 8 numbers [x0, y0, x1, y1, x2, y2, x3, y3] or []"},
+      {with([](OutputDef& d) { d.grid_size = {2}; }), "grid_size", "expected [columns, rows] or []"},
+      {with([](OutputDef& d) {
+         d.grid = {0, 0};
+       }),
+       "grid", "needs grid_size = [columns, rows]"},
+      {with([](OutputDef& d) {
+         d.grid_size = {2, 3};
+         d.grid = std::vector<double>(10, 0.0);
+       }),
+       "grid", "expected 12 numbers (dx, dy for each of the 6 points of grid_size), got 10"},
+      {with([](OutputDef& d) {
+         d.grid_size = {2, 2};
+         d.grid = {0, 0, 0, 0, 0, 0, 1.5, 0};
+       }),
+       "grid", "grid point (1, 1) lands at (101.5, 100), outside the output (0...100 x 0...100 px)"},
+      {with([](OutputDef& d) {
+         d.grid_size = {2, 2};
+         d.grid = {0, 0, 0, 0, 0, 0.5, 0, 0};
+       }),
+       "grid", "grid point (0, 1) lands at (0, 100.5), outside the output (0...100 x 0...100 px)"},
+      {with([](OutputDef& d) {
+         d.blend_exponent = {1, 2};
+       }),
+       "blend_exponent", "expected one number, or four (left, top, right, bottom)"},
+      {with([](OutputDef& d) {
+         d.blend_gamma = {1, 2, 3};
+       }),
+       "blend_gamma", "expected one number, or four (left, top, right, bottom)"},
+      {with([](OutputDef& d) { d.blend_luminance = {}; }), "blend_luminance",
+       "expected one number, or four (left, top, right, bottom)"},
+      {with([](OutputDef& d) {
+         d.black_lift = {0, 0};
+       }),
+       "black_lift", "expected one number, or three (red, green, blue)"},
+  };
+  for (const Case& c : cases) {
+    std::string key;
+    EXPECT_EQ(warp_problem(c.def, 640, 480, key), c.message) << c.key;
+    EXPECT_EQ(key, c.key) << c.message;
+  }
+  // At the edges: a world rectangle reaching exactly to the world's sides, grid points on
+  // the output's border, four blend values and three gains are all fine.
+  const OutputDef fine = with([](OutputDef& d) {
+    d.world_rect = {540, 380, 100, 100};
+    d.grid_size = {2, 2};
+    d.grid = {0, 0, 0, 0, 0, 0, 0, 0};
+    d.blend_exponent = {1, 2, 3, 4};
+    d.blend_gamma = {2};
+    d.gain = {1, 1, 1};
+  });
+  std::string key;
+  EXPECT_EQ(warp_problem(fine, 640, 480, key), "");
+}
+
+// Outputs overlap only on one display, named or numbered alike; rectangles that touch do not.
+TEST(Warp, OutputsOverlapOnlyOnTheSameDisplay) {
+  std::vector<OutputDef> outputs(3);
+  int other = -1;
+  outputs[1].display = 1;
+  outputs[2].display = 2;
+  EXPECT_EQ(overlapping_output(outputs, other), -1);
+  outputs[2].display = 1;
+  EXPECT_EQ(overlapping_output(outputs, other), 2);
+  EXPECT_EQ(other, 1);
+  outputs[1].display_name = "left";
+  outputs[2].display_name = "right";
+  EXPECT_EQ(overlapping_output(outputs, other), -1) << "two names";
+  outputs[2].display_name = "left";
+  EXPECT_EQ(overlapping_output(outputs, other), 2);
+  EXPECT_EQ(other, 1);
+  outputs[1].display_rect = {0, 0, 100, 100};
+  outputs[2].display_rect = {0, 100, 100, 100};
+  EXPECT_EQ(overlapping_output(outputs, other), -1) << "touching below";
+  outputs[2].display_rect = {0, 99, 100, 100};
+  EXPECT_EQ(overlapping_output(outputs, other), 2);
+}
+
 TEST(Warp, TheChecksNameTheKeyAtFault) {
   std::string key;
   EXPECT_NE(warp_problem(pinned({0, 0, 100, 100, 100, 0, 0, 100}), 640, 480, key), "");
