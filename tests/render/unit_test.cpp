@@ -13,6 +13,7 @@
 #include <iterator>
 #include <limits>
 #include <optional>
+#include <tuple>
 #include <utility>
 
 #include "framing.hpp"
@@ -504,6 +505,147 @@ TEST(OutputsWarpKeys, EachArrowNudgesTheSelectedCornerItsWayAndOtherKeysGoToTheC
     EXPECT_FALSE(outputs.handle(key_down(code), 1.0, out)) << SDL_GetKeyName(code);
     EXPECT_TRUE(out.empty()) << SDL_GetKeyName(code);
   }
+}
+
+SDL_Event mouse(Uint32 type, int x, int y, Uint8 button = SDL_BUTTON_LEFT) {
+  SDL_Event e{};
+  e.type = type;
+  if (type == SDL_MOUSEMOTION) {
+    e.motion.x = x;
+    e.motion.y = y;
+  } else {
+    e.button.button = button;
+    e.button.x = x;
+    e.button.y = y;
+  }
+  return e;
+}
+
+// A press takes the handle within 16 px (framebuffer px per point times that), a drag
+// moves it, and its release sends the new corners once; a press beyond reach, or with
+// another button, takes nothing. A press on another output aims at that one.
+TEST(OutputsWarpMouse, APressWithinReachTakesTheHandleAndItsReleaseSendsWhereItWasDragged) {
+  Outputs outputs({output_showing({0, 0, 400, 300}), output_showing({400, 0, 400, 300})},
+                  {SDL_Rect{0, 0, 400, 300}, SDL_Rect{400, 0, 400, 300}}, 800.0f, 300.0f);
+  outputs.toggle_warp_mode(Point2{10.0, 10.0}, 1.0);
+  ASSERT_TRUE(outputs.warp_mode());
+  std::vector<WindowEvent> out;
+  for (const auto& [x, y, button] : {std::tuple{17, 0, SDL_BUTTON_LEFT}, std::tuple{3, 2, SDL_BUTTON_RIGHT}}) {
+    EXPECT_TRUE(outputs.handle(mouse(SDL_MOUSEBUTTONDOWN, x, y, static_cast<Uint8>(button)), 1.0, out));
+    EXPECT_TRUE(outputs.handle(mouse(SDL_MOUSEMOTION, 40, 40), 1.0, out));
+    EXPECT_TRUE(outputs.handle(mouse(SDL_MOUSEBUTTONUP, 40, 40), 1.0, out));
+    EXPECT_TRUE(out.empty()) << x << ", " << y << " took a handle";
+  }
+  // 16 px away is within reach; a press and release without a drag sends nothing.
+  EXPECT_TRUE(outputs.handle(mouse(SDL_MOUSEBUTTONDOWN, 16, 0), 1.0, out));
+  EXPECT_TRUE(outputs.handle(mouse(SDL_MOUSEBUTTONUP, 16, 0), 1.0, out));
+  EXPECT_TRUE(out.empty());
+  outputs.handle(mouse(SDL_MOUSEBUTTONDOWN, 16, 0), 1.0, out);
+  outputs.handle(mouse(SDL_MOUSEMOTION, 16, 5), 1.0, out);
+  outputs.handle(mouse(SDL_MOUSEBUTTONUP, 16, 5), 1.0, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].key, "render.output.0.corners");
+  EXPECT_EQ(out[0].value, "[0.0, 5.0, 400.0, 0.0, 400.0, 300.0, 0.0, 300.0]");
+  // Grabbed 3 px left and 3 above it, dragged by (10, 10): the corner moves by that.
+  out.clear();
+  outputs.handle(mouse(SDL_MOUSEBUTTONDOWN, 3, 2), 1.0, out);
+  outputs.handle(mouse(SDL_MOUSEMOTION, 8, 7), 1.0, out);
+  outputs.handle(mouse(SDL_MOUSEMOTION, 13, 12), 1.0, out);
+  EXPECT_TRUE(out.empty()) << "sent before the release";
+  outputs.handle(mouse(SDL_MOUSEBUTTONUP, 13, 12), 1.0, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].value, "[10.0, 15.0, 400.0, 0.0, 400.0, 300.0, 0.0, 300.0]");
+  // The second output's top right corner, at 2 framebuffer px a point: 32 px of reach.
+  out.clear();
+  outputs.handle(mouse(SDL_MOUSEBUTTONDOWN, 790, 10), 2.0, out);
+  outputs.handle(mouse(SDL_MOUSEMOTION, 780, 20), 2.0, out);
+  outputs.handle(mouse(SDL_MOUSEBUTTONUP, 780, 20), 2.0, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].key, "render.output.1.corners");
+  EXPECT_EQ(out[0].value, "[0.0, 0.0, 390.0, 10.0, 400.0, 300.0, 0.0, 300.0]");
+  // Out of warp mode the mouse is the curtain's.
+  outputs.toggle_warp_mode(Point2{10.0, 10.0}, 1.0);
+  EXPECT_FALSE(outputs.handle(mouse(SDL_MOUSEBUTTONDOWN, 3, 2), 1.0, out));
+}
+
+// Tab goes round the corners, then the grid points that are not corners; a grid point's
+// nudge sends the grid alone, a corner's the corners and the grid (its points stay on the
+// picture); Shift nudges 10 px.
+TEST(OutputsWarpKeys, TabGoesRoundCornersThenGridPointsAndShiftNudgesTen) {
+  OutputDef def = output_showing({0, 0, 400, 300});
+  def.grid_size = {3, 2};
+  def.grid = std::vector<double>(12, 0.0);
+  Outputs outputs({def}, {SDL_Rect{0, 0, 400, 300}}, 400.0f, 300.0f);
+  outputs.toggle_warp_mode(Point2{10.0, 10.0}, 1.0);
+  std::vector<WindowEvent> out;
+  EXPECT_TRUE(outputs.handle(key_down(SDLK_RIGHT), 1.0, out)) << "nothing selected yet";
+  EXPECT_TRUE(out.empty());
+  for (int k = 0; k < 5; ++k) outputs.handle(key_down(SDLK_TAB), 1.0, out);  // corners 0..3, then (1, 0)
+  SDL_Event shift_down = key_down(SDLK_DOWN);
+  shift_down.key.keysym.mod = KMOD_LSHIFT;
+  EXPECT_TRUE(outputs.handle(shift_down, 1.0, out));
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].key, "render.output.0.grid");
+  EXPECT_EQ(out[0].value, "[0.0, 0.0, 0.0, 10.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
+  out.clear();
+  outputs.handle(key_down(SDLK_TAB), 1.0, out);  // (1, 1)
+  outputs.handle(key_down(SDLK_UP), 1.0, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].value, "[0.0, 0.0, 0.0, 10.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0]");
+  out.clear();
+  outputs.handle(key_down(SDLK_TAB), 1.0, out);  // round to corner 0
+  outputs.handle(key_down(SDLK_RIGHT), 1.0, out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].key, "render.output.0.corners");
+  EXPECT_EQ(out[0].value, "[1.0, 0.0, 400.0, 0.0, 400.0, 300.0, 0.0, 300.0]");
+  EXPECT_EQ(out[1].key, "render.output.0.grid");
+}
+
+// The passes sit where each output's rectangle is in the window (the union of them), in
+// framebuffer px, and show the test pattern only in warp mode; a window point maps to an
+// output only inside its rectangle, and a world point to a window point only inside the
+// output's world rectangle.
+TEST(OutputsMouse, EachOutputIsItsRectangleInTheWindowAndNoMore) {
+  Outputs outputs({output_showing({0, 0, 400, 300}), output_showing({400, 0, 400, 300})},
+                  {SDL_Rect{100, 50, 400, 300}, SDL_Rect{500, 70, 400, 300}}, 800.0f, 300.0f);
+  const SDL_Rect u = outputs.bounds();
+  EXPECT_EQ(std::tuple(u.x, u.y, u.w, u.h), std::tuple(100, 50, 800, 320));
+  const std::vector<OutputPass> passes = outputs.passes(2.0);
+  ASSERT_EQ(passes.size(), 2u);
+  EXPECT_EQ(std::pair(passes[0].left, passes[0].top), std::pair(0, 0));
+  EXPECT_EQ(std::pair(passes[1].left, passes[1].top), std::pair(800, 40));
+  EXPECT_EQ(std::pair(passes[1].warp.width, passes[1].warp.height), std::pair(800, 600));
+  EXPECT_FALSE(passes[1].test_pattern);
+  outputs.toggle_warp_mode(Point2{0.0, 0.0}, 1.0);
+  EXPECT_TRUE(outputs.passes(1.0)[0].test_pattern);
+  outputs.toggle_warp_mode(Point2{0.0, 0.0}, 1.0);
+  // Window px: output 1 spans x 400..800 and y 20..320.
+  auto world_x = [&](double x, double y, double ppp = 1.0) {
+    const std::optional<Point2> w = outputs.window_to_world(Point2{x, y}, ppp);
+    return w ? w->x : -1.0;
+  };
+  EXPECT_NEAR(world_x(399.5, 10), 399.5, 1e-6);
+  EXPECT_NEAR(world_x(400, 20), 400, 1e-6);
+  EXPECT_EQ(world_x(400, 19.5), -1.0) << "above output 1";
+  EXPECT_EQ(world_x(10, 300), -1.0) << "below output 0";
+  EXPECT_NEAR(world_x(10, 299.5), 10, 1e-6);
+  EXPECT_EQ(world_x(800, 100), -1.0);
+  EXPECT_EQ(world_x(-0.5, 100), -1.0);
+  EXPECT_NEAR(world_x(1599, 100, 2.0), 799.5, 1e-6) << "x / px_per_point";
+  const std::optional<Point2> px = outputs.world_to_window(1, Point2{650.0, 120.0}, 1.0);
+  ASSERT_TRUE(px.has_value());
+  EXPECT_NEAR(px->x, 650.0, 1e-6);
+  EXPECT_NEAR(px->y, 140.0, 1e-6);
+  EXPECT_TRUE(outputs.world_to_window(1, Point2{800.0, 300.0}, 1.0).has_value()) << "its far corner";
+  for (const Point2 outside : {Point2{399.0, 10.0}, Point2{800.5, 10.0}, Point2{500.0, -0.5}, Point2{500.0, 300.5}})
+    EXPECT_FALSE(outputs.world_to_window(1, outside, 1.0).has_value()) << outside.x << ", " << outside.y;
+}
+
+// set_value's text: TOML floats, so a whole number gets its ".0".
+TEST(TomlText, ANumberListIsBracketedCommaSeparatedFloats) {
+  EXPECT_EQ(toml_number_list({}), "[]");
+  EXPECT_EQ(toml_number_list({3}), "[3.0]");
+  EXPECT_EQ(toml_number_list({-2, 0.25, 1e20}), "[-2.0, 0.25, 1e+20]");
 }
 
 // ---- KeyTrickle: one press and one release of a key a frame (ImGui 1.86) ----------------
