@@ -527,6 +527,39 @@ TEST_F(ImageFile, WhatIsNoImageFileIsRefusedWithoutBlocking) {
   unlink(fifo.c_str());
 }
 
+// What a load returns is the file's: its path, its identity, and the pixels its bytes
+// decode to; and neither a load nor a refusal leaves a descriptor open (a season of
+// reloads would run out of them).
+TEST_F(ImageFile, ALoadKeepsTheFilesIdentityAndPixelsAndLeavesNoDescriptorOpen) {
+  const Bytes png = rgb_png(7, 5);
+  const std::string path = write("seven.png", png);
+  DecodedImage image;
+  std::string error;
+  ASSERT_TRUE(load_image(path, {}, image, error)) << error;
+  EXPECT_EQ(image.identity, file_identity(path));
+  ASSERT_NE(image.image, nullptr);
+  EXPECT_EQ(image.image->height, 5);
+  EXPECT_EQ(image.image->pixels, decoded(png).pixels);
+  EXPECT_EQ(at(*image.image, 6, 4), (std::array<int, 3>{24, 20, 77}));
+  // A path through a file: the system's reason.
+  EXPECT_EQ(image_header_problem(path + "/x.png", {}), "cannot read image " + path + "/x.png: Not a directory");
+  auto open_fds = [] {
+    return std::distance(std::filesystem::directory_iterator("/proc/self/fd"), std::filesystem::directory_iterator{});
+  };
+  const std::string dir = testing::temp_dir("image_file");
+  const std::string fifo = testing::unique_path("image_file", "fifo.png");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const auto before = open_fds();
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_TRUE(load_image(path, {}, image, error));
+    EXPECT_EQ(image_header_problem(path, {}), "");
+    EXPECT_FALSE(load_image(dir, {}, image, error));
+    EXPECT_NE(image_header_problem(fifo, {}), "");
+  }
+  EXPECT_EQ(open_fds(), before);
+  unlink(fifo.c_str());
+}
+
 TEST_F(ImageFile, AnyRewriteIsANewIdentityEvenWithItsOldTimeAndSize) {
   const std::string path = write("same.png", rgb_png());
   const std::optional<FileIdentity> first = file_identity(path);
