@@ -389,6 +389,110 @@ TEST(OutputsBackdrop, AnOutputShowsThePartOfTheBackdropUnderItsWorldRectangle) {
   }
 }
 
+// Between texel centres the backdrop is mixed linearly, and beyond the outer centres it
+// is clamped to the edge texel, as GL_LINEAR with CLAMP_TO_EDGE samples it.
+TEST(OutputsBackdrop, BetweenTexelCentresTheBackdropIsMixedAndAtItsEdgesClamped) {
+  RgbImage backdrop;
+  backdrop.width = 2;
+  backdrop.height = 1;
+  backdrop.pixels = {0, 200, 40, 100, 0, 40};
+  const RgbImage wide = crop_backdrop(backdrop, Rect2{0.0, 0.0, 10.0, 10.0}, 10.0, 10.0, 4, 3);
+  ASSERT_EQ(wide.pixels.size(), 4u * 3u * 3u);
+  for (int y = 0; y < 3; ++y) {
+    for (int x = 0; x < 4; ++x) {
+      const std::uint8_t* p = &wide.pixels[static_cast<std::size_t>(y * 4 + x) * 3];
+      const int red[] = {0, 25, 75, 100}, green[] = {200, 150, 50, 0};
+      EXPECT_EQ((std::vector<int>{p[0], p[1], p[2]}), (std::vector<int>{red[x], green[x], 40})) << x << ", " << y;
+    }
+  }
+}
+
+RgbImage gradient(int w, int h) {
+  RgbImage image;
+  image.width = w;
+  image.height = h;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      image.pixels.insert(image.pixels.end(),
+                          {static_cast<std::uint8_t>(30 * x), static_cast<std::uint8_t>(60 * y), 8});
+  return image;
+}
+
+// Through the pin alone each output pixel samples the picture's texel under its centre:
+// unwarped it is the picture, mirrored (a rear projector's corners) it is the picture
+// mirrored, and the blend's gain scales every pixel.
+TEST(OutputsWarpPicture, EachPixelTakesTheTexelThePinPutsUnderItsCentre) {
+  const RgbImage picture = gradient(8, 4);
+  auto warped = [&](std::vector<double> corners, const EdgeBlend& blend) {
+    OutputDef def;
+    def.size = {8, 4};
+    def.corners = std::move(corners);
+    std::string error;
+    const std::optional<Warp> warp = resolve_warp(def, 8.0, 4.0, 8, 4, error);
+    EXPECT_TRUE(warp.has_value()) << error;
+    return warp ? warp_picture(picture, *warp, build_warp_mesh(*warp), blend) : RgbImage{};
+  };
+  const RgbImage same = warped({}, EdgeBlend{});
+  EXPECT_EQ(same.width, 8);
+  EXPECT_EQ(same.height, 4);
+  EXPECT_EQ(same.pixels, picture.pixels);
+  const RgbImage mirrored = warped({8, 0, 0, 0, 0, 4, 8, 4}, EdgeBlend{});
+  ASSERT_EQ(mirrored.pixels.size(), picture.pixels.size());
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 8; ++x) {
+      const std::size_t at = static_cast<std::size_t>(y * 8 + x) * 3,
+                        from = static_cast<std::size_t>(y * 8 + 7 - x) * 3;
+      EXPECT_EQ((std::vector<int>{mirrored.pixels[at], mirrored.pixels[at + 1]}),
+                (std::vector<int>{picture.pixels[from], picture.pixels[from + 1]}))
+          << x << ", " << y;
+    }
+  }
+  EdgeBlend half;
+  half.gain = {0.5, 0.5, 0.5};
+  const RgbImage dimmed = warped({}, half);
+  ASSERT_EQ(dimmed.pixels.size(), picture.pixels.size());
+  for (std::size_t i = 0; i < picture.pixels.size(); ++i) EXPECT_EQ(dimmed.pixels[i], picture.pixels[i] / 2) << i;
+  // A pin over the left half leaves the right half black.
+  const RgbImage left = warped({0, 0, 4, 0, 4, 4, 0, 4}, EdgeBlend{});
+  ASSERT_EQ(left.pixels.size(), picture.pixels.size());
+  for (int y = 0; y < 4; ++y)
+    for (int x = 4; x < 8; ++x)
+      EXPECT_EQ(left.pixels[static_cast<std::size_t>(y * 8 + x) * 3 + 2], 0) << x << ", " << y;
+  EXPECT_EQ(left.pixels[2], 8);
+}
+
+// An output's view: its world rectangle stretched over its size, every position, marker
+// and length scaled with it.
+TEST(OutputsView, TheWorldRectangleIsStretchedOverTheOutputsSize) {
+  sim::ClothView view;
+  view.world_width = 800;
+  view.world_height = 600;
+  view.positions = {150, 80, 300, 150};
+  view.previous = {100, 50, 120, 60};
+  view.pointers.push_back(sim::PointerMarker{3, 200, 100, {}});
+  view.rest_dx = 10;
+  view.rest_dy = 5;
+  view.influence_radius = 20;
+  view.tear_radius = 7;
+  const sim::ClothView out = output_view(view, Rect2{100, 50, 200, 100}, 400, 300);  // x2 across, x3 down
+  EXPECT_EQ(out.positions, (std::vector<float>{100, 90, 400, 300}));
+  EXPECT_EQ(out.previous, (std::vector<float>{0, 0, 40, 30}));
+  ASSERT_EQ(out.pointers.size(), 1u);
+  EXPECT_EQ(std::pair(out.pointers[0].x, out.pointers[0].y), std::pair(200.0f, 150.0f));
+  EXPECT_EQ(std::pair(out.world_width, out.world_height), std::pair(400.0f, 300.0f));
+  EXPECT_EQ(std::pair(out.rest_dx, out.rest_dy), std::pair(20.0f, 15.0f));
+  EXPECT_EQ(std::pair(out.influence_radius, out.tear_radius), std::pair(40.0f, 14.0f));
+}
+
+// One output's screenshot keeps its name; several are numbered before the extension.
+TEST(OutputsPng, SeveralOutputsAreNumberedBeforeTheExtension) {
+  EXPECT_EQ(output_png_path("shot.png", 0, 1), "shot.png");
+  EXPECT_EQ(output_png_path("shot.png", 0, 2), "shot.0.png");
+  EXPECT_EQ(output_png_path("out/shot.png", 12, 13), "out/shot.12.png");
+  EXPECT_EQ(output_png_path("shot", 1, 2), "shot.1");
+  EXPECT_EQ(output_png_path("run.v2/shot", 1, 2), "run.v2/shot.1");
+}
+
 // --- the raw-input overlay through the outputs ---------------------------------------
 
 // What one ImGui frame puts on the foreground list when `outputs` draw `overlay` at `ppp`
