@@ -4,6 +4,7 @@
 // was named.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -255,6 +256,107 @@ TEST(SoftwareRaster, EdgesThroughPixelCentresFollowTheTopLeftRule) {
   EXPECT_EQ(wrong, 0u);
   EXPECT_EQ(count_a, 55u);
   EXPECT_EQ(count_b, 100u);
+}
+
+sim::ClothView one_link(float x0, float y0, float x1, float y1, float world_w = 64.0f, float world_h = 48.0f) {
+  sim::ClothView view;
+  view.world_width = world_w;
+  view.world_height = world_h;
+  view.columns = 2;
+  view.rows = 1;
+  view.positions = {x0, y0, x1, y1};
+  view.links = {0, 1};
+  return view;
+}
+
+std::vector<std::pair<int, int>> dark_pixels(const RgbImage& image) {
+  std::vector<std::pair<int, int>> out;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      if (pixel(image, x, y)[0] < 128) out.emplace_back(x, y);
+  return out;
+}
+
+// "lines": a 1 px line lights one pixel per step along its major axis, both ends
+// included, each within half a pixel of the true line, in all eight directions.
+TEST(SoftwareRaster, AThinLineLightsOnePixelPerStepOnTheLineInEveryDirection) {
+  Style style;
+  style.markers = false;
+  const int ends[][2] = {{7, 0},  {7, 3},   {7, 7},   {3, 7},   {0, 7},  {-3, 7}, {-7, 7}, {-7, 3},
+                         {-7, 0}, {-7, -3}, {-7, -7}, {-3, -7}, {0, -7}, {3, -7}, {7, -7}, {7, -3}};
+  for (const auto& [dx, dy] : ends) {
+    const float x0 = 20.5f, y0 = 20.5f, x1 = x0 + static_cast<float>(dx), y1 = y0 + static_cast<float>(dy);
+    const std::vector<std::pair<int, int>> lit = dark_pixels(rasterise(one_link(x0, y0, x1, y1), style, 64, 48));
+    EXPECT_EQ(lit.size(), static_cast<std::size_t>(std::max(std::abs(dx), std::abs(dy)) + 1)) << dx << ", " << dy;
+    EXPECT_NE(std::find(lit.begin(), lit.end(), std::pair(20, 20)), lit.end()) << dx << ", " << dy;
+    EXPECT_NE(std::find(lit.begin(), lit.end(), std::pair(20 + dx, 20 + dy)), lit.end()) << dx << ", " << dy;
+    for (const auto& [x, y] : lit) {
+      // Distance along the minor axis from the line through the two pixel centres.
+      const double t = std::abs(dx) >= std::abs(dy) ? (x - 20.0) / dx : (y - 20.0) / dy;
+      const double off = std::abs(dx) >= std::abs(dy) ? y - (20.0 + t * dy) : x - (20.0 + t * dx);
+      EXPECT_LE(std::abs(off), 0.5) << "pixel " << x << ", " << y << " of " << dx << ", " << dy;
+      EXPECT_TRUE(t >= 0.0 && t <= 1.0) << "pixel " << x << ", " << y << " of " << dx << ", " << dy;
+    }
+  }
+}
+
+// A wider line is a square brush of round(line_width) px: odd sizes centred on the pixel,
+// even ones reaching one pixel further right and down.
+TEST(SoftwareRaster, TheBrushIsASquareOfTheLineWidthAroundEachPixel) {
+  Style style;
+  style.markers = false;
+  const std::pair<float, std::vector<int>> brushes[] = {
+      {1.0f, {0}}, {2.0f, {0, 1}}, {3.0f, {-1, 0, 1}}, {4.0f, {-1, 0, 1, 2}}, {4.6f, {-2, -1, 0, 1, 2}}};
+  for (const auto& [width, offsets] : brushes) {
+    style.line_width = width;
+    std::vector<std::pair<int, int>> want;
+    for (const int dy : offsets)
+      for (const int dx : offsets) want.emplace_back(30 + dx, 20 + dy);
+    std::sort(want.begin(), want.end(),
+              [](auto a, auto b) { return std::pair(a.second, a.first) < std::pair(b.second, b.first); });
+    EXPECT_EQ(dark_pixels(rasterise(one_link(30.5f, 20.5f, 30.5f, 20.5f), style, 64, 48)), want) << width;
+  }
+}
+
+// A world of another aspect is drawn in the middle, the bars in the letterbox color and
+// the box in the background; a backdrop fills the box, mixed between its texel centres.
+TEST(SoftwareRaster, TheBarsAreTheLetterboxColorAndTheBackdropFillsTheBox) {
+  Style style;
+  style.markers = false;
+  style.background = to_color({200, 210, 220});
+  style.letterbox = to_color({10, 20, 30});
+  const sim::ClothView view = one_link(-50, -50, -50, -50, 64.0f, 32.0f);  // 64 x 48: 8 rows of bars each side
+  const RgbImage image = rasterise(view, style, 64, 48);
+  for (int y = 0; y < 48; ++y) {
+    const std::vector<int> want = y < 8 || y >= 40 ? std::vector<int>{10, 20, 30} : std::vector<int>{200, 210, 220};
+    for (const int x : {0, 63})
+      EXPECT_EQ((std::vector<int>{pixel(image, x, y)[0], pixel(image, x, y)[1], pixel(image, x, y)[2]}), want)
+          << x << ", " << y;
+  }
+  // A wide brush on the box's last row and last column paints up to the box, never the
+  // bars below it or (past the image's right side) the next row's first pixels.
+  style.line_width = 5.0f;
+  const RgbImage bottom = rasterise(one_link(10.5f, 31.5f, 50.5f, 31.5f, 64.0f, 32.0f), style, 64, 48);
+  EXPECT_LT(pixel(bottom, 30, 39)[0], 128);
+  for (const int y : {40, 41}) EXPECT_EQ(pixel(bottom, 30, y)[2], 30) << "bar row " << y;
+  const RgbImage right = rasterise(one_link(63.5f, 10.5f, 63.5f, 20.5f, 64.0f, 32.0f), style, 64, 48);
+  for (int y = 16; y <= 30; ++y) {
+    EXPECT_LT(pixel(right, 63, y)[0], 128) << y;
+    for (const int x : {0, 1}) EXPECT_EQ(pixel(right, x, y)[0], 200) << x << ", " << y;
+  }
+  style.line_width = 1.0f;
+  RgbImage backdrop;
+  backdrop.width = 2;
+  backdrop.height = 1;
+  backdrop.pixels = {0, 200, 40, 100, 0, 40};
+  const RgbImage over = rasterise(one_link(-50, -50, -50, -50, 4.0f, 2.0f), style, 4, 4, nullptr, &backdrop);
+  const int red[] = {0, 25, 75, 100};
+  for (int x = 0; x < 4; ++x) {
+    EXPECT_EQ(pixel(over, x, 0)[2], 30) << "a bar, column " << x;
+    EXPECT_EQ(pixel(over, x, 1)[0], red[x]) << "column " << x;
+    EXPECT_EQ(pixel(over, x, 2)[0], red[x]) << "column " << x;
+    EXPECT_EQ(pixel(over, x, 2)[1], 200 - 2 * red[x]) << "column " << x;
+  }
 }
 
 // "lines" at the box's edges: a link along the last column or row of pixels is drawn
