@@ -155,6 +155,68 @@ TEST(Style, EverySettingComesThroughResolved) {
   EXPECT_FALSE(resolve_style(def).back_is_color);
 }
 
+// Every hex digit either case reads as its value; the characters just beside the digit
+// ranges (/ : @ G ` g) and a missing # do not.
+TEST(Style, EachHexDigitReadsAsItsValueAndItsNeighboursAreRefused) {
+  Rgb8 c;
+  ASSERT_TRUE(parse_color("#09afAF", c));
+  EXPECT_EQ(c, (Rgb8{0x09, 0xaf, 0xaf}));
+  ASSERT_TRUE(parse_color("#90FAfa", c));
+  EXPECT_EQ(c, (Rgb8{0x90, 0xfa, 0xfa}));
+  for (const char bad : {'/', ':', '@', 'G', '`', 'g'}) {
+    for (int at = 1; at < 7; ++at) {
+      std::string text = "#000000";
+      text[static_cast<std::size_t>(at)] = bad;
+      EXPECT_FALSE(parse_color(text, c)) << text;
+    }
+  }
+  EXPECT_FALSE(parse_color("x000000", c));
+  EXPECT_FALSE(parse_color("#0000000", c));
+}
+
+// The front is its color times |shade|; the back is the back color, or the front darkened
+// by kBackDarkening, times |shade|.
+TEST(Style, ShadeScalesTheFrontAndTheBackIsItsColorOrTheFrontDarkened) {
+  Style style;
+  const Color base{0.8f, 0.4f, 0.2f};
+  EXPECT_EQ(shade_color(style, base, 0.5f), (Color{0.4f, 0.2f, 0.1f}));
+  EXPECT_EQ(shade_color(style, base, 1.0f), base);
+  EXPECT_EQ(shade_color(style, base, 0.0f), (Color{0.0f, 0.0f, 0.0f}));
+  EXPECT_EQ(shade_color(style, base, -0.5f),
+            (Color{0.8f * kBackDarkening * 0.5f, 0.4f * kBackDarkening * 0.5f, 0.2f * kBackDarkening * 0.5f}));
+  style.back_is_color = true;
+  style.back = Color{0.1f, 0.6f, 1.0f};
+  EXPECT_EQ(shade_color(style, base, -0.5f), (Color{0.05f, 0.3f, 0.5f}));
+  EXPECT_EQ(shade_color(style, base, 0.5f), (Color{0.4f, 0.2f, 0.1f})) << "the front keeps its color";
+}
+
+// Each pointer action's marker: blue at the influence radius, red at the tear radius,
+// grey (at the influence radius) for none.
+TEST(Style, EachPointerActionHasItsMarkerColorAndRadius) {
+  const MarkerLook influence = marker_look(sim::PointerAction::influence, 30.0f, 12.0f);
+  EXPECT_EQ(influence.color, to_color({40, 110, 230}));
+  EXPECT_EQ(influence.radius_world, 30.0f);
+  const MarkerLook tear = marker_look(sim::PointerAction::tear, 30.0f, 12.0f);
+  EXPECT_EQ(tear.color, to_color({225, 40, 35}));
+  EXPECT_EQ(tear.radius_world, 12.0f);
+  const MarkerLook none = marker_look(sim::PointerAction::none, 30.0f, 12.0f);
+  EXPECT_EQ(none.color, to_color({150, 150, 150}));
+  EXPECT_EQ(none.radius_world, 30.0f);
+}
+
+// Each name of render.style and render.hud_corner, and what any other text falls back to.
+TEST(Style, EachStyleAndHudCornerNameIsItsValue) {
+  EXPECT_EQ(parse_cloth_style("lines"), ClothStyle::lines);
+  EXPECT_EQ(parse_cloth_style("shaded"), ClothStyle::shaded);
+  EXPECT_EQ(parse_cloth_style("textured"), ClothStyle::textured);
+  EXPECT_EQ(parse_cloth_style("Shaded"), ClothStyle::lines);
+  EXPECT_EQ(parse_hud_corner("bottom_left"), HudCorner::bottom_left);
+  EXPECT_EQ(parse_hud_corner("bottom_right"), HudCorner::bottom_right);
+  EXPECT_EQ(parse_hud_corner("top_left"), HudCorner::top_left);
+  EXPECT_EQ(parse_hud_corner("top_right"), HudCorner::top_right);
+  EXPECT_EQ(parse_hud_corner("middle"), HudCorner::bottom_left);
+}
+
 TEST(TomlText, FloatsAlwaysReadAsFloatsAndRoundTrip) {
   EXPECT_EQ(toml_float(0.5f), "0.5");
   EXPECT_EQ(toml_float(196.0f), "196.0");
