@@ -200,6 +200,94 @@ TEST(ClothMesh, TurnedOverIsNegativeAndCompressedIsDarker) {
   EXPECT_EQ(mesh.triangles(), 0u);
 }
 
+// One cell's two triangles, corner by corner: (0,0), (1,0), (0,1) and (1,1), (0,1), (1,0),
+// each vertex x, y, u, v, shade; interpolated between previous and positions by alpha
+// (clamped to 0..1) when asked; nothing for a view whose sizes disagree.
+TEST(ClothMesh, EachCellsTwoTrianglesAreItsCornersInOrderAtTheDrawnPositions) {
+  sim::ClothView view;
+  view.columns = 2;
+  view.rows = 2;
+  view.rest_dx = 10.0f;
+  view.rest_dy = 10.0f;
+  view.positions = {0, 0, 10, 0, 0, 10, 10, 10};
+  view.previous = {20, 40, 30, 40, 20, 50, 30, 50};
+  view.links = {1, 0, 3, 2, 2, 0, 3, 1};  // each link either way round
+  view.alpha = 0.25f;
+  ClothMesh mesh;
+  mesh.build(view, false, 0.6f);
+  EXPECT_EQ(mesh.vertices(), (std::vector<float>{0,  0,  0, 0, 1, 10, 0,  1, 0, 1, 0,  10, 0, 1, 1,  //
+                                                 10, 10, 1, 1, 1, 0,  10, 0, 1, 1, 10, 0,  1, 0, 1}));
+  mesh.build(view, true, 0.6f);  // a quarter of the way from previous: (15, 30) further up left
+  ASSERT_EQ(mesh.triangles(), 2u);
+  EXPECT_EQ((std::vector<float>{mesh.vertices()[0], mesh.vertices()[1], mesh.vertices()[5], mesh.vertices()[6]}),
+            (std::vector<float>{15, 30, 25, 30}));
+  view.alpha = 7.0f;  // clamped: the positions
+  mesh.build(view, true, 0.6f);
+  EXPECT_EQ(mesh.vertices()[0], 0.0f);
+  view.alpha = -1.0f;  // clamped: the previous ones
+  mesh.build(view, true, 0.6f);
+  EXPECT_EQ(mesh.vertices()[0], 20.0f);
+  view.previous.pop_back();  // no full previous frame: the positions
+  mesh.build(view, true, 0.6f);
+  EXPECT_EQ(mesh.vertices()[0], 0.0f);
+  sim::ClothView wrong = view;
+  wrong.positions.resize(6);
+  mesh.build(wrong, false, 0.6f);
+  EXPECT_EQ(mesh.triangles(), 0u) << "3 particles for a 2 x 2 grid";
+  wrong = view;
+  wrong.columns = 4;
+  wrong.rows = 1;
+  mesh.build(wrong, false, 0.6f);
+  EXPECT_EQ(mesh.triangles(), 0u) << "one row has no cells";
+  wrong.columns = 1;
+  wrong.rows = 4;
+  mesh.build(wrong, false, 0.6f);
+  EXPECT_EQ(mesh.triangles(), 0u) << "one column has no cells";
+  for (const auto& [columns, rows] : {std::pair{0, 5}, std::pair{5, 0}}) {
+    sim::ClothView empty;
+    empty.columns = columns;
+    empty.rows = rows;
+    mesh.build(empty, false, 0.6f);
+    EXPECT_EQ(mesh.triangles(), 0u) << columns << " x " << rows;
+  }
+}
+
+// A link from a row's last particle to the next row's first is no horizontal link, and a
+// link naming a particle outside the grid is none at all.
+TEST(ClothMesh, OnlyLinksBetweenGridNeighboursMakeCells) {
+  sim::ClothView view;
+  view.columns = 3;
+  view.rows = 2;
+  view.rest_dx = 10.0f;
+  view.rest_dy = 10.0f;
+  view.positions = {0, 0, 10, 0, 20, 0, 0, 10, 10, 10, 20, 10};
+  // Cell (0, 0)'s upper triangle needs 0-1 and 0-3, its lower one 3-4 and 1-4: the wrap
+  // 2-3 is not 3-4, and the stray 4-9 and 1-5 (not neighbours) make nothing.
+  view.links = {0, 1, 0, 3, 2, 3, 1, 4, 4, 9, 1, 5};
+  ClothMesh mesh;
+  mesh.build(view, false, 0.6f);
+  EXPECT_EQ(mesh.triangles(), 1u);
+  view.links = {2, 3, 3, 4, 1, 4, 4, 9};  // the lower triangle of cell (0, 0) needs 3-4 and 1-4
+  mesh.build(view, false, 0.6f);
+  ASSERT_EQ(mesh.triangles(), 1u);
+  EXPECT_EQ(mesh.vertices()[0], 10.0f) << "its first corner is (1, 1)";
+  EXPECT_EQ(mesh.vertices()[1], 10.0f);
+}
+
+// fold_shading outside 0..1 is clamped; a collapsed triangle keeps 1/1024 of its light;
+// a rest area that is not a positive finite number means no shading.
+TEST(ClothMesh, ShadeClampsFoldShadingAndNeverReachesBlack) {
+  EXPECT_FLOAT_EQ(triangle_shade(50.0f, 100.0f, 2.0f), 0.5f);
+  EXPECT_FLOAT_EQ(triangle_shade(50.0f, 100.0f, -1.0f), 1.0f);
+  EXPECT_FLOAT_EQ(triangle_shade(25.0f, 100.0f, 0.5f), 0.625f);
+  EXPECT_FLOAT_EQ(triangle_shade(0.0f, 100.0f, 1.0f), 1.0f / 1024.0f);
+  EXPECT_FLOAT_EQ(triangle_shade(-0.0001f, 100.0f, 1.0f), -1.0f / 1024.0f);
+  EXPECT_FLOAT_EQ(triangle_shade(-50.0f, 100.0f, 1.0f), -0.5f);
+  EXPECT_FLOAT_EQ(triangle_shade(200.0f, 100.0f, 1.0f), 1.0f);
+  EXPECT_FLOAT_EQ(triangle_shade(5.0f, -100.0f, 1.0f), 1.0f);
+  EXPECT_FLOAT_EQ(triangle_shade(5.0f, std::numeric_limits<float>::infinity(), 1.0f), 1.0f);
+}
+
 TEST(ClothMesh, ShadeKeepsItsSignWhenFullyCollapsed) {
   EXPECT_GT(triangle_shade(0.0f, 100.0f, 1.0f), 0.0f);
   EXPECT_LT(triangle_shade(-0.0001f, 100.0f, 1.0f), 0.0f);
