@@ -326,6 +326,105 @@ TEST(ImageCheck, AJpegFrameHasOneThreeOrFourComponents) {
   }
 }
 
+// What read_image_header says of `bytes`: "" or the problem.
+std::string header_problem(const Bytes& bytes, ImageHeader& header) {
+  const ReadAt read = [&](std::uint64_t at, std::uint8_t* out, std::size_t n) {
+    if (at > bytes.size() || bytes.size() - at < n) return false;
+    std::copy_n(bytes.begin() + static_cast<std::ptrdiff_t>(at), n, out);
+    return true;
+  };
+  return read_image_header(read, bytes.size(), header);
+}
+
+std::string header_problem(const Bytes& bytes) {
+  ImageHeader header;
+  return header_problem(bytes, header);
+}
+
+// Each frame marker: SOF0 and SOF1 are sequential, SOF2 progressive; the lossless,
+// hierarchical and arithmetic ones are named as such; 0xC8 and 0xCC (no frames) are
+// unexpected where a frame header should be.
+TEST(ImageCheck, EachJpegFrameMarkerIsReadOrNamed) {
+  const Bytes jpeg = jpeg_header(16, 16, false);
+  const std::size_t sof = testing::find_bytes(jpeg, "\xff\xc0");
+  for (const std::uint8_t marker : {0xc0, 0xc1, 0xc2}) {
+    Bytes b = jpeg;
+    b[sof + 1] = marker;
+    ImageHeader header;
+    EXPECT_EQ(header_problem(b, header), "") << int{marker};
+    EXPECT_EQ(header.format, ImageFormat::jpeg);
+    EXPECT_EQ(header.jpeg_progressive, marker == 0xc2) << int{marker};
+  }
+  for (const std::uint8_t marker : {0xc3, 0xc5, 0xc6, 0xc7, 0xc9, 0xca, 0xcb, 0xcd, 0xce, 0xcf}) {
+    Bytes b = jpeg;
+    b[sof + 1] = marker;
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", marker);
+    EXPECT_EQ(header_problem(b), std::string("a lossless, hierarchical or arithmetic-coded JPEG (frame marker ") + hex +
+                                     "), which curtain does not read");
+  }
+  for (const std::uint8_t marker : {0xc8, 0xcc, 0x01}) {
+    Bytes b = jpeg;
+    b[sof + 1] = marker;
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", marker);
+    EXPECT_EQ(header_problem(b),
+              std::string("corrupt: an unexpected marker ") + hex + " at byte " + std::to_string(sof));
+  }
+  for (const std::uint8_t marker : {0xda, 0xd9}) {
+    Bytes b = jpeg;
+    b[sof + 1] = marker;
+    EXPECT_EQ(header_problem(b), "corrupt: its image data comes before its frame header (SOF)");
+  }
+  // Fill bytes before a marker are skipped.
+  Bytes filled = jpeg;
+  filled.insert(filled.begin() + static_cast<std::ptrdiff_t>(sof), {0xff, 0xff});
+  EXPECT_EQ(header_problem(filled), "");
+  // An APP0 of no content, then the end, or a byte that is no marker.
+  EXPECT_EQ(header_problem(Bytes{0xff, 0xd8, 0xff, 0xe0, 0x00, 0x02}),
+            "truncated: it ends before its frame header (SOF)");
+  EXPECT_EQ(header_problem(Bytes{0xff, 0xd8, 0xff, 0xe0, 0x00, 0x02, 0x00}), "corrupt: no marker at byte 6");
+  EXPECT_EQ(header_problem(Bytes{0xff, 0xd8, 0xff}), "corrupt: no marker at byte 2") << "fill bytes to the end";
+  EXPECT_EQ(header_problem(testing::cut(jpeg, sof + 3)), "truncated: it ends inside its header");
+  EXPECT_EQ(header_problem(testing::cut(jpeg, sof + 12)), "truncated: it ends inside its frame header (SOF)");
+}
+
+// The frame header's fields, each refused with its own reason; sampling factors 1 to 4,
+// each a whole fraction of the largest.
+TEST(ImageCheck, EachFieldOfAJpegFrameHeaderIsChecked) {
+  const Bytes jpeg = jpeg_header(16, 16, false);
+  const std::size_t sof = testing::find_bytes(jpeg, "\xff\xc0");
+  ASSERT_EQ(jpeg[sof + 9], 3);
+  auto with = [&](std::initializer_list<std::pair<std::size_t, std::uint8_t>> edits) {
+    Bytes b = jpeg;
+    for (const auto& [at, value] : edits) b[sof + at] = value;
+    return header_problem(b);
+  };
+  EXPECT_EQ(with({{5, 0}, {6, 0}}), "a JPEG whose height comes after its data (DNL), which curtain does not read");
+  EXPECT_EQ(with({{7, 0}, {8, 0}}), "corrupt: its frame header says 0 px wide");
+  EXPECT_EQ(with({{3, 17 + 3}}), "corrupt: its frame header's length does not fit its components");
+  EXPECT_EQ(with({{3, 7}}), "corrupt: a short frame header (SOF)");
+  EXPECT_EQ(with({{3, 1}}), "corrupt: a segment of length 1 at byte " + std::to_string(sof));
+  for (const std::uint8_t sampling : {0x01, 0x51, 0x10, 0x15})
+    EXPECT_EQ(with({{11, sampling}}), "corrupt: a component's sampling or table") << int{sampling};
+  EXPECT_EQ(with({{12, 4}}), "corrupt: a component's sampling or table");
+  EXPECT_EQ(with({{11, 0x21}, {14, 0x31}}), "corrupt: sampling factors that are not whole ratios");
+  EXPECT_EQ(with({{11, 0x12}, {14, 0x13}}), "corrupt: sampling factors that are not whole ratios");
+  Bytes fine = jpeg;
+  fine[sof + 11] = 0x42;
+  fine[sof + 14] = 0x21;
+  fine[sof + 15] = 3;
+  ImageHeader header;
+  ASSERT_EQ(header_problem(fine, header), "");
+  ASSERT_EQ(header.jpeg_components.size(), 3u);
+  EXPECT_EQ(header.jpeg_components[0].h, 4);
+  EXPECT_EQ(header.jpeg_components[0].v, 2);
+  EXPECT_EQ(header.jpeg_components[1].h, 2);
+  EXPECT_EQ(header.jpeg_components[1].v, 1);
+  EXPECT_EQ(header.jpeg_components[1].quant, 3);
+  EXPECT_EQ(std::pair(header.width, header.height), std::pair(std::int64_t{16}, std::int64_t{16}));
+}
+
 TEST(ImageCheck, TheHeaderRefusesMorePixelsThanTheBudget) {
   // The 16384² JPEG that ended after its headers once took 5.6 s and 1.6 GB to be called
   // valid (progressive: 14 s and 3.2 GB).
