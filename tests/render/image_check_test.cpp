@@ -425,6 +425,58 @@ TEST(ImageCheck, EachFieldOfAJpegFrameHeaderIsChecked) {
   EXPECT_EQ(std::pair(header.width, header.height), std::pair(std::int64_t{16}, std::int64_t{16}));
 }
 
+// A PNG of an IHDR with these fields (CRC correct), a zero IDAT and IEND.
+Bytes png_with_ihdr(std::uint32_t w, std::uint32_t h, int depth, int color, int compression = 0, int filter = 0,
+                    int interlace = 0) {
+  Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  Bytes ihdr;
+  for (const std::uint32_t side : {w, h})
+    for (int shift = 24; shift >= 0; shift -= 8) ihdr.push_back(static_cast<std::uint8_t>(side >> shift));
+  for (const int field : {depth, color, compression, filter, interlace})
+    ihdr.push_back(static_cast<std::uint8_t>(field));
+  for (const Bytes& chunk : {testing::png_chunk("IHDR", ihdr), testing::png_chunk("IDAT", testing::zlib_of_zeros(1, 1)),
+                             testing::png_chunk("IEND", {})})
+    png.insert(png.end(), chunk.begin(), chunk.end());
+  return png;
+}
+
+// The bit depths each color type allows (the PNG spec's table), and the IHDR's other
+// fields, each refused with its reason.
+TEST(ImageCheck, EachPngColorTypeTakesItsBitDepthsAndTheHeaderItsFields) {
+  const std::vector<int> allowed[] = {{1, 2, 4, 8, 16}, {}, {8, 16}, {1, 2, 4, 8}, {8, 16}, {}, {8, 16}, {}};
+  for (int color = 0; color < 8; ++color) {
+    for (const int depth : {0, 1, 2, 3, 4, 5, 8, 12, 16, 32}) {
+      const bool ok = std::find(allowed[color].begin(), allowed[color].end(), depth) != allowed[color].end();
+      EXPECT_EQ(header_problem(png_with_ihdr(4, 4, depth, color)),
+                ok ? "" : "corrupt: bit depth " + std::to_string(depth) + " with color type " + std::to_string(color))
+          << "color " << color << " depth " << depth;
+    }
+  }
+  ImageHeader header;
+  ASSERT_EQ(header_problem(png_with_ihdr(300, 200, 16, 6, 0, 0, 1), header), "");
+  EXPECT_EQ(std::tuple(header.width, header.height, header.png_depth, header.png_color, header.png_interlaced),
+            std::tuple(std::int64_t{300}, std::int64_t{200}, 16, 6, true));
+  ASSERT_EQ(header_problem(png_with_ihdr(0x7fffffff, 1, 8, 2), header), "");
+  EXPECT_EQ(header.width, 0x7fffffff);
+  EXPECT_EQ(header_problem(png_with_ihdr(0, 5, 8, 2)), "corrupt: its header says 0x5 px");
+  EXPECT_EQ(header_problem(png_with_ihdr(5, 0, 8, 2)), "corrupt: its header says 5x0 px");
+  EXPECT_EQ(header_problem(png_with_ihdr(0x80000000u, 5, 8, 2)), "corrupt: its header says 2147483648x5 px");
+  EXPECT_EQ(header_problem(png_with_ihdr(5, 0x80000000u, 8, 2)), "corrupt: its header says 5x2147483648 px");
+  for (const auto& [compression, filter, interlace] : {std::tuple{1, 0, 0}, std::tuple{0, 1, 0}, std::tuple{0, 0, 2}})
+    EXPECT_EQ(header_problem(png_with_ihdr(4, 4, 8, 2, compression, filter, interlace)),
+              "corrupt: an unknown compression, filter or interlace method");
+  Bytes bad_crc = png_with_ihdr(4, 4, 8, 2);
+  bad_crc[29] ^= 1;
+  EXPECT_EQ(header_problem(bad_crc), "corrupt: its IHDR chunk has a bad CRC");
+  Bytes not_ihdr = png_with_ihdr(4, 4, 8, 2);
+  not_ihdr[12] = 'i';
+  EXPECT_EQ(header_problem(not_ihdr), "corrupt: its first chunk is not a 13-byte IHDR");
+  Bytes long_ihdr = png_with_ihdr(4, 4, 8, 2);
+  long_ihdr[11] = 14;
+  EXPECT_EQ(header_problem(long_ihdr), "corrupt: its first chunk is not a 13-byte IHDR");
+  EXPECT_EQ(header_problem(testing::cut(png_with_ihdr(4, 4, 8, 2), 32)), "truncated: the file ends inside its header");
+}
+
 TEST(ImageCheck, TheHeaderRefusesMorePixelsThanTheBudget) {
   // The 16384² JPEG that ended after its headers once took 5.6 s and 1.6 GB to be called
   // valid (progressive: 14 s and 3.2 GB).
@@ -518,6 +570,39 @@ TEST(ImageCheck, ThePngBudgetCoversWhatStbImageTakesForEveryKind) {
         << kind.name << ": stb_image took " << grouped(stb.peak_bytes) << " bytes beside the file's "
         << grouped(png.size());
   }
+}
+
+// A PNG's chunks after its header: each fault said with where it is.
+TEST(ImageCheck, EachFaultInAPngsChunksIsSaidWithItsPlace) {
+  const Bytes png = zero_png({4, 4, 0, 8, false}, false);
+  const std::size_t idat = chunk_at(png, "IDAT");
+  auto with_chunk_before_idat = [&](const Bytes& chunk) {
+    Bytes b = png;
+    b.insert(b.begin() + static_cast<std::ptrdiff_t>(idat), chunk.begin(), chunk.end());
+    return problem_of(b);
+  };
+  EXPECT_EQ(with_chunk_before_idat(testing::png_chunk("tEXt", Bytes{'a', 0, 'b'})), "") << "an ancillary chunk";
+  EXPECT_EQ(with_chunk_before_idat(testing::png_chunk("IHDR", Bytes(13, 0))),
+            "corrupt: a second IHDR chunk at byte " + std::to_string(idat));
+  EXPECT_EQ(with_chunk_before_idat(testing::png_chunk("tE1t", Bytes{})),
+            "corrupt: no chunk type at byte " + std::to_string(idat + 4));
+  EXPECT_EQ(with_chunk_before_idat(testing::png_chunk("tE[t", Bytes{})),
+            "corrupt: no chunk type at byte " + std::to_string(idat + 4));
+  EXPECT_EQ(with_chunk_before_idat(testing::png_chunk("tE@t", Bytes{})),
+            "corrupt: no chunk type at byte " + std::to_string(idat + 4));
+  Bytes no_idat = png;
+  no_idat.erase(no_idat.begin() + static_cast<std::ptrdiff_t>(idat),
+                no_idat.begin() + static_cast<std::ptrdiff_t>(chunk_at(png, "IEND")));
+  EXPECT_EQ(problem_of(no_idat), "corrupt: it has no image data (IDAT chunk)");
+  EXPECT_EQ(problem_of(zero_png({4, 4, 3, 8, false}, false)), "");
+  Bytes no_palette = zero_png({4, 4, 3, 8, false}, false);
+  const std::size_t plte = chunk_at(no_palette, "PLTE");
+  no_palette.erase(no_palette.begin() + static_cast<std::ptrdiff_t>(plte),
+                   no_palette.begin() + static_cast<std::ptrdiff_t>(chunk_at(no_palette, "IDAT")));
+  EXPECT_EQ(problem_of(no_palette), "corrupt: a palette image without its palette (PLTE chunk)");
+  // The file ends 5 bytes into IEND: inside a chunk.
+  EXPECT_EQ(problem_of(testing::cut(png, png.size() - 7)),
+            "truncated: it ends inside a chunk at byte " + std::to_string(png.size() - 12));
 }
 
 // The bytes a PNG's data must inflate to, as the bomb check names them: per row a filter
