@@ -387,6 +387,63 @@ TEST(Warp, OutputsOverlapOnlyOnTheSameDisplay) {
   EXPECT_EQ(overlapping_output(outputs, other), 2);
 }
 
+// The letterbox: the world scaled to fit, rounded to whole px, centred with the odd pixel
+// of the bars on the right and bottom; bars above and below for a wider world.
+TEST(Warp, TheLetterboxIsWholePixelsCentredLeftAndTopFirst) {
+  const std::array<Point2, 4> tall = letterboxed_corners(Rect2{0, 0, 640, 480}, 1001, 600);  // 800 x 600
+  EXPECT_EQ(std::pair(tall[0].x, tall[0].y), std::pair(100.0, 0.0));
+  EXPECT_EQ(std::pair(tall[1].x, tall[1].y), std::pair(900.0, 0.0));
+  EXPECT_EQ(std::pair(tall[2].x, tall[2].y), std::pair(900.0, 600.0));
+  EXPECT_EQ(std::pair(tall[3].x, tall[3].y), std::pair(100.0, 600.0));
+  const std::array<Point2, 4> wide = letterboxed_corners(Rect2{100, 0, 800, 300}, 400, 301);  // 400 x 150
+  EXPECT_EQ(std::pair(wide[0].x, wide[0].y), std::pair(0.0, 75.0));
+  EXPECT_EQ(std::pair(wide[2].x, wide[2].y), std::pair(400.0, 225.0));
+}
+
+// resolve_warp refuses what cannot be drawn, with the reason; the corners must be numbers.
+TEST(Warp, AnOutputOfNoSizeOrNonFiniteCornersDoesNotResolve) {
+  std::string error;
+  OutputDef def;
+  EXPECT_FALSE(resolve_warp(def, 640, 480, 0, 300, error));
+  EXPECT_EQ(error, "the output and its world rectangle must have a positive size");
+  error.clear();
+  EXPECT_FALSE(resolve_warp(def, 640, 480, 400, 0, error));
+  EXPECT_EQ(error, "the output and its world rectangle must have a positive size");
+  error.clear();
+  def.world_rect = {0, 0, 0, 10};
+  EXPECT_FALSE(resolve_warp(def, 640, 480, 400, 300, error));
+  EXPECT_EQ(error, "the output and its world rectangle must have a positive size");
+  def.world_rect = {0, 0, 10, 0};
+  EXPECT_FALSE(resolve_warp(def, 640, 480, 400, 300, error));
+  EXPECT_TRUE(resolve_warp(OutputDef{}, 640, 480, 1, 1, error).has_value()) << error;
+  for (std::size_t k = 0; k < 8; ++k) {
+    std::vector<double> corners = {0, 0, 100, 0, 100, 100, 0, 100};
+    corners[k] = std::nan("");
+    std::array<Point2, 4> c{};
+    for (std::size_t i = 0; i < 4; ++i) c[i] = Point2{corners[2 * i], corners[2 * i + 1]};
+    EXPECT_EQ(corner_pin_problem(c), "the corners must be finite numbers") << k;
+  }
+  // A corner on the line through its neighbours: no turn there, so no pin.
+  EXPECT_NE(corner_pin_problem({Point2{0, 0}, Point2{50, 0}, Point2{100, 0}, Point2{0, 100}}), "");
+}
+
+// The mesh of a pin alone that needs no subdivision: per grid cell two triangles,
+// (0,0) (1,0) (1,1) and (0,0) (1,1) (0,1), each vertex x, y, u, v.
+TEST(Warp, TheMeshIsTwoTrianglesPerCellCornerByCorner) {
+  OutputDef def = pinned({0, 0, 200, 0, 200, 100, 0, 100}, 200, 100);
+  def.grid_size = {3, 2};
+  def.grid = std::vector<double>(12, 0.0);
+  const Warp warp = resolved(def, 200, 100);
+  const WarpMesh mesh = build_warp_mesh(warp);
+  EXPECT_EQ(mesh.subdivisions, 1);
+  EXPECT_NEAR(mesh.max_error_px, 0.0, 1e-9);
+  const std::vector<float> want = {0,   0,   0,    0, 100, 0,   0.5f, 0, 100, 100, 0.5f, 1, 0,   0,   0,    0,
+                                   100, 100, 0.5f, 1, 0,   100, 0,    1, 100, 0,   0.5f, 0, 200, 0,   1,    0,
+                                   200, 100, 1,    1, 100, 0,   0.5f, 0, 200, 100, 1,    1, 100, 100, 0.5f, 1};
+  ASSERT_EQ(mesh.vertices.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(mesh.vertices[i], want[i], 1e-4) << i;
+}
+
 TEST(Warp, TheChecksNameTheKeyAtFault) {
   std::string key;
   EXPECT_NE(warp_problem(pinned({0, 0, 100, 100, 100, 0, 0, 100}), 640, 480, key), "");
