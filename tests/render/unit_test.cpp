@@ -73,6 +73,25 @@ TEST(Letterbox, MinimisedWindowIsEmptyAndHarmless) {
   EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y));
 }
 
+// A world of no size (or a negative one) is framed as 1 px; a box never shrinks below a
+// pixel nor grows past the framebuffer; one side of the framebuffer missing is minimised.
+TEST(Letterbox, ADegenerateWorldOrFramebufferStillFramesWholePixels) {
+  const Letterbox zero = Letterbox::fit(0.0f, -5.0f, 300, 200);
+  EXPECT_EQ(std::pair(zero.world_width, zero.world_height), std::pair(1.0f, 1.0f));
+  EXPECT_EQ(std::tuple(zero.left, zero.top, zero.width, zero.height), std::tuple(50, 0, 200, 200));
+  const Letterbox sliver = Letterbox::fit(10000.0f, 1.0f, 300, 200);  // 0.03 px tall: 1
+  EXPECT_EQ(std::tuple(sliver.left, sliver.top, sliver.width, sliver.height), std::tuple(0, 99, 300, 1));
+  const Letterbox column = Letterbox::fit(1.0f, 10000.0f, 300, 200);
+  EXPECT_EQ(std::tuple(column.left, column.top, column.width, column.height), std::tuple(149, 0, 1, 200));
+  EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, 0, 480).empty());
+  EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, 640, -1).empty());
+  // The mouse in the bars maps outside the world, as is.
+  const Letterbox box = Letterbox::fit(640.0f, 480.0f, 800, 480);  // 80 px bars left and right
+  const WorldPoint bar = box.to_world(40.0f, 240.0f);
+  EXPECT_FLOAT_EQ(bar.x, -40.0f);
+  EXPECT_FLOAT_EQ(bar.y, 240.0f);
+}
+
 TEST(Style, ParsesHexColorsAndKeepsDefaultsOnGarbage) {
   Rgb8 c;
   ASSERT_TRUE(parse_color("#1a2B3c", c));
