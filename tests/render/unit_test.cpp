@@ -910,6 +910,33 @@ TEST(KeyTrickle, MoreThanItHoldsPassesAtOnce) {
   EXPECT_EQ(trickle.held(), 0u);
 }
 
+// Up to kMaxHeld events a frame are trickled; one more and the frame passes whole. What
+// is held includes text being composed (SDL_TEXTEDITING), but never the mouse.
+TEST(KeyTrickle, ItHoldsBackUpToItsLimitAndTextEditingWithTheKeys) {
+  auto batch = [](std::size_t size) {
+    std::vector<SDL_Event> events = {key_event(SDL_KEYDOWN, SDL_SCANCODE_A), key_event(SDL_KEYUP, SDL_SCANCODE_A)};
+    SDL_Event motion{};
+    motion.type = SDL_MOUSEMOTION;
+    while (events.size() < size) events.push_back(motion);
+    return events;
+  };
+  KeyTrickle at_limit;
+  EXPECT_EQ(at_limit.frame(batch(KeyTrickle::kMaxHeld)).size(), KeyTrickle::kMaxHeld - 1);
+  EXPECT_EQ(at_limit.held(), 1u);
+  KeyTrickle over;
+  EXPECT_EQ(over.frame(batch(KeyTrickle::kMaxHeld + 1)).size(), KeyTrickle::kMaxHeld + 1);
+  EXPECT_EQ(over.held(), 0u);
+  KeyTrickle editing;
+  SDL_Event composing{};
+  composing.type = SDL_TEXTEDITING;
+  SDL_Event motion{};
+  motion.type = SDL_MOUSEMOTION;
+  EXPECT_EQ(kinds(editing.frame(
+                {key_event(SDL_KEYDOWN, SDL_SCANCODE_A), key_event(SDL_KEYUP, SDL_SCANCODE_A), composing, motion})),
+            "d4 m ");
+  EXPECT_EQ(editing.held(), 2u);
+}
+
 // --- write_png ----------------------------------------------------------------------
 
 RgbImage counting_image(int w, int h) {
