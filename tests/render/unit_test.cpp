@@ -347,6 +347,58 @@ TEST(MouseGesture, LostFocusEndsTheGesture) {
   EXPECT_EQ(out[0].kind, WindowEvent::Kind::mouse_up);
 }
 
+// The two keys MapToCommands leaves out, a chord with the system key, and what an
+// unknown quit-key name falls back to.
+TEST(Keys, TheOverlayAndWarpKeysAndTheSystemChord) {
+  EXPECT_EQ(key_command(key(SDLK_i), QuitKey::escape), KeyCommand::toggle_raw_overlay);
+  EXPECT_EQ(key_command(key(SDLK_w), QuitKey::escape), KeyCommand::toggle_warp_mode);
+  EXPECT_EQ(key_command(key(SDLK_w, KMOD_LGUI), QuitKey::escape), KeyCommand::none);
+  EXPECT_EQ(key_command(key(SDLK_ESCAPE, KMOD_RCTRL), QuitKey::escape), KeyCommand::none);
+  EXPECT_EQ(parse_quit_key("Q"), QuitKey::escape);
+  EXPECT_EQ(parse_quit_key(""), QuitKey::escape);
+}
+
+// A drag: each poll while held sends one `mouse` where the pointer is (still or moved),
+// the middle button tears as the right one does, and the gesture ends only when every
+// button is up: then one `mouse_up`.
+TEST(MouseGesture, AHeldButtonSendsEveryPollUntilTheLastButtonIsUp) {
+  MouseGesture gesture;
+  const Letterbox box = Letterbox::fit(640.0f, 480.0f, 640, 480);
+  std::vector<WindowEvent> out;
+  gesture.handle(button(true, SDL_BUTTON_LEFT, 10, 20), false);
+  gesture.finish_poll(box, 1.0f, out);
+  gesture.finish_poll(box, 1.0f, out);  // held still
+  SDL_Event motion{};
+  motion.type = SDL_MOUSEMOTION;
+  motion.motion.x = 30;
+  motion.motion.y = 40;
+  gesture.handle(motion, false);
+  gesture.finish_poll(box, 1.0f, out);
+  ASSERT_EQ(out.size(), 3u);
+  for (const WindowEvent& e : out) {
+    EXPECT_EQ(e.kind, WindowEvent::Kind::mouse);
+    EXPECT_EQ(e.action, sim::PointerAction::influence);
+  }
+  EXPECT_EQ(std::pair(out[1].x, out[1].y), std::pair(10.0f, 20.0f));
+  EXPECT_EQ(std::pair(out[2].x, out[2].y), std::pair(30.0f, 40.0f));
+  EXPECT_EQ(gesture.position(), (std::array<int, 2>{30, 40}));
+  out.clear();
+  gesture.handle(button(true, SDL_BUTTON_MIDDLE, 31, 41), false);
+  gesture.handle(button(false, SDL_BUTTON_LEFT, 31, 41), false);
+  gesture.finish_poll(box, 1.0f, out);
+  ASSERT_EQ(out.size(), 1u) << "the middle button is still down";
+  EXPECT_EQ(out[0].action, sim::PointerAction::tear);
+  out.clear();
+  gesture.handle(button(false, SDL_BUTTON_MIDDLE, 32, 42), false);
+  gesture.finish_poll(box, 1.0f, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].kind, WindowEvent::Kind::mouse_up);
+  EXPECT_EQ(gesture.position(), (std::array<int, 2>{32, 42}));
+  out.clear();
+  gesture.finish_poll(box, 1.0f, out);
+  EXPECT_TRUE(out.empty());
+}
+
 sim::ClothView two_by_two() {
   sim::ClothView view;
   view.columns = 2;
