@@ -4,6 +4,9 @@
 // desktop fullscreen alone leaves a 640 × 480 window it reports as the display's size.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
+#include "outputs.hpp"
 #include "tests/render/render_test_support.hpp"
 
 namespace curtain::render {
@@ -32,6 +35,49 @@ void expect_letterboxed_like_the_cpu_picture(const RgbImage& gl, const sim::Clot
   EXPECT_TRUE(is_letterbox(pixel(*cpu, 0, 0)));
   EXPECT_GT(dark_coverage(gl, *cpu, 2), 0.95);
   EXPECT_GT(dark_coverage(*cpu, gl, 2), 0.95);
+}
+
+// Each output's place on the displays: its display's bounds, or its display_rect within
+// them; a display that is not there, by index or by name, and a rectangle that does not
+// fit are refused naming the output's key.
+TEST(Fullscreen, EachOutputIsPlacedOnItsDisplayOrRefusedNamingItsKey) {
+  ASSERT_EQ(SDL_InitSubSystem(SDL_INIT_VIDEO), 0) << SDL_GetError();
+  const SDL_Rect bounds = display0();
+  std::vector<OutputDef> outputs(2);
+  outputs[1].display_rect = {10, 20, 100.4, 50.6};
+  std::vector<SDL_Rect> rects;
+  std::string error;
+  ASSERT_TRUE(place_outputs(outputs, rects, error)) << error;
+  ASSERT_EQ(rects.size(), 2u);
+  EXPECT_EQ(std::tuple(rects[0].x, rects[0].y, rects[0].w, rects[0].h),
+            std::tuple(bounds.x, bounds.y, bounds.w, bounds.h));
+  EXPECT_EQ(std::tuple(rects[1].x, rects[1].y, rects[1].w, rects[1].h),
+            std::tuple(bounds.x + 10, bounds.y + 20, 100, 51));
+  // Exactly the display fits; a pixel more does not, either way.
+  outputs[1].display_rect = {0, 0, static_cast<double>(bounds.w), static_cast<double>(bounds.h)};
+  EXPECT_TRUE(place_outputs(outputs, rects, error)) << error;
+  const std::string too_big = "render.output.1.display_rect does not fit display 0 (" + std::to_string(bounds.w) + "x" +
+                              std::to_string(bounds.h) + ")";
+  for (const std::vector<double>& rect : {std::vector<double>{1, 0, static_cast<double>(bounds.w), 10},
+                                          std::vector<double>{0, 1, 10, static_cast<double>(bounds.h)},
+                                          std::vector<double>{0, 0, 0.4, 10}, std::vector<double>{0, 0, 10, 0.4}}) {
+    outputs[1].display_rect = rect;
+    EXPECT_FALSE(place_outputs(outputs, rects, error));
+    EXPECT_EQ(error, too_big) << rect[0] << " " << rect[1] << " " << rect[2] << " " << rect[3];
+  }
+  outputs[1].display_rect.clear();
+  outputs[1].display = 5;
+  EXPECT_FALSE(place_outputs(outputs, rects, error));
+  EXPECT_EQ(error.rfind("render.output.1.display = 5 is not a display here; the displays are: 0 \"", 0), 0u) << error;
+  EXPECT_TRUE(rects.size() == 1u) << "the outputs before it were placed";
+  outputs[1].display_name = "no such screen";
+  EXPECT_FALSE(place_outputs(outputs, rects, error));
+  EXPECT_EQ(
+      error.rfind("render.output.1.display = \"no such screen\" is not a display here; the displays are: 0 \"", 0), 0u)
+      << error;
+  outputs[1].display_name = SDL_GetDisplayName(0);
+  EXPECT_TRUE(place_outputs(outputs, rects, error)) << error;
+  SDL_QuitSubSystem(SDL_INIT_VIDEO);
 }
 
 TEST(Fullscreen, StartingFullscreenFillsTheDisplayLetterboxed) {
