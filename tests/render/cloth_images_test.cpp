@@ -149,6 +149,55 @@ TEST(ClothImages, AMissingFileIsToldAtOnceAndNoPathClearsAtOnce) {
   EXPECT_EQ(images.problem(), "");
 }
 
+// load() at start: each slot's own key in its reason, the texture's first when both fail
+// (and problem() the same), the backdrop's when only it does; a decoded image is taken
+// only for its own path and the file's current identity.
+TEST(ClothImages, AtStartEachSlotsReasonNamesItsKeyTheTexturesFirst) {
+  RenderDef both;
+  both.style = "textured";
+  both.texture = "/nonexistent/t.png";
+  both.backdrop = "/nonexistent/b.png";
+  ClothImages images;
+  std::string error;
+  EXPECT_FALSE(images.load(both, {}, error));
+  EXPECT_EQ(error, "render.texture: cannot read image /nonexistent/t.png: no such file");
+  EXPECT_EQ(images.problem(), "render.texture: cannot read image /nonexistent/t.png: no such file");
+  EXPECT_EQ(images.backdrop.problem(), "render.backdrop: cannot read image /nonexistent/b.png: no such file");
+  const std::string good = file("good.png", png_of(8, 4, 30));
+  RenderDef backdrop_bad = both;
+  backdrop_bad.texture = good;
+  ClothImages second;
+  error.clear();
+  EXPECT_FALSE(second.load(backdrop_bad, {}, error));
+  EXPECT_EQ(error, "render.backdrop: cannot read image /nonexistent/b.png: no such file");
+  EXPECT_EQ(second.problem(), error);
+  ASSERT_NE(second.texture.image(), nullptr);
+
+  // Decoded for another path, or before the file was rewritten: read again.
+  const std::string other = file("other.png", png_of(2, 2, 0));
+  DecodedImage decoded;
+  ASSERT_TRUE(load_image(other, {}, decoded, error)) << error;
+  DecodedImage elsewhere = decoded;
+  elsewhere.path = good;
+  ClothImages third;
+  ASSERT_TRUE(third.load(with_backdrop(good), {}, error, std::span(&decoded, 1))) << error;
+  EXPECT_EQ(third.backdrop.image()->width, 8) << "another path's image";
+  ClothImages fourth;
+  ASSERT_TRUE(fourth.load(with_backdrop(good), {}, error, std::span(&elsewhere, 1))) << error;
+  EXPECT_EQ(fourth.backdrop.image()->width, 8) << "an image of another identity";
+  DecodedImage current;
+  ASSERT_TRUE(load_image(good, {}, current, error)) << error;
+  current.image = std::make_shared<RgbImage>(RgbImage{3, 1, std::vector<std::uint8_t>(9, 0)});
+  ClothImages fifth;
+  ASSERT_TRUE(fifth.load(with_backdrop(good), {}, error, std::span(&current, 1))) << error;
+  EXPECT_EQ(fifth.backdrop.image()->width, 3) << "its own path and identity: taken as it is";
+  DecodedImage renamed = current;
+  renamed.path = other;
+  ClothImages sixth;
+  ASSERT_TRUE(sixth.load(with_backdrop(good), {}, error, std::span(&renamed, 1))) << error;
+  EXPECT_EQ(sixth.backdrop.image()->width, 8) << "the file's identity under another path";
+}
+
 TEST(ClothImages, TheTextureIsReadOnlyForTheTexturedStyle) {
   RenderDef def;
   def.texture = file("t.png", png_of(16, 16, 5));
