@@ -477,6 +477,54 @@ TEST(ImageCheck, EachPngColorTypeTakesItsBitDepthsAndTheHeaderItsFields) {
   EXPECT_EQ(header_problem(testing::cut(png_with_ihdr(4, 4, 8, 2), 32)), "truncated: the file ends inside its header");
 }
 
+ImageHeader jpeg_of(int w, int h, bool progressive, std::vector<ImageHeader::Sampling> components) {
+  ImageHeader header;
+  header.format = ImageFormat::jpeg;
+  header.width = w;
+  header.height = h;
+  header.jpeg_progressive = progressive;
+  header.jpeg_components = std::move(components);
+  return header;
+}
+
+// The JPEG model: 1 MiB fixed, the file, and the larger of stb's planes (whole MCUs of
+// 8 x 8 blocks per sampling factor, three times that for a progressive one's
+// coefficients) plus RGB, or stb's RGB and its copy (6 bytes a pixel).
+TEST(ImageCheck, TheJpegDecodeModelCountsWholeMcusOfEachComponent) {
+  constexpr std::uint64_t kFixed = 1 << 20, px = 100 * 60, file = 5000;
+  const ImageHeader::Sampling y11{1, 1, 1, 0}, y22{1, 2, 2, 0}, y21{1, 2, 1, 0}, c11{2, 1, 1, 1}, c11b{3, 1, 1, 1};
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(100, 60, false, {y11}), file), kFixed + file + 6 * px);
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(100, 60, false, {y22, c11, c11b}), file), kFixed + file + 6 * px);
+  // 4:2:0 over 100 x 60: 7 x 4 MCUs of 16 x 16; Y 7168 samples, Cb and Cr 1792 each.
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(100, 60, true, {y22, c11, c11b}), file),
+            kFixed + file + 3 * (7168 + 2 * 1792) + 3 * px);
+  // 4:2:2: 7 x 8 MCUs of 16 x 8; Y 7168, Cb and Cr 3584 each.
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(100, 60, true, {y21, c11, c11b}), file),
+            kFixed + file + 3 * (7168 + 2 * 3584) + 3 * px);
+  // Grey, progressive: 13 x 8 blocks; over 1001 x 9, 126 x 2 blocks (the partial ones whole).
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(100, 60, true, {y11}), file), kFixed + file + 3 * 6656 + 3 * px);
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(1001, 9, true, {y11}), 0), kFixed + 3 * 126 * 2 * 64 + 3 * 1001 * 9);
+}
+
+// The limits, each at its edge: a side of max_side px is accepted and one more refused;
+// a decode of exactly the budget fits and a byte more is refused, in MB rounded up.
+TEST(ImageCheck, EachLimitHoldsAtItsEdgeAndSaysItsFigures) {
+  const ImageHeader::Sampling grey{1, 1, 1, 0};
+  const ImageLimits limits{16384, 100'000};  // 2,000,000 bytes to decode
+  EXPECT_EQ(image_limits_problem(jpeg_of(16384, 1, false, {grey}), 0, ImageLimits{}), "");
+  EXPECT_EQ(image_limits_problem(jpeg_of(1, 16385, false, {grey}), 0, ImageLimits{}),
+            "1x16385 px is larger than 16384 px on a side, the largest texture accepted");
+  EXPECT_EQ(image_limits_problem(jpeg_of(1000, 100, false, {grey}), 0, limits), "") << "exactly max_pixels";
+  EXPECT_EQ(image_limits_problem(jpeg_of(1001, 100, false, {grey}), 0, limits),
+            "1001x100 px is 100,100 pixels, more than render.max_image_pixels (100,000)");
+  const ImageHeader small = jpeg_of(100, 60, false, {grey});  // needs 1 MiB + the file + 36,000
+  const std::uint64_t fits = 2'000'000 - (1 << 20) - 36'000;
+  EXPECT_EQ(image_limits_problem(small, fits, limits), "");
+  EXPECT_EQ(
+      image_limits_problem(small, fits + 1, limits),
+      "decoding it takes up to 3 MB, more than the 2 MB render.max_image_pixels allows (20 bytes per pixel of it)");
+}
+
 TEST(ImageCheck, TheHeaderRefusesMorePixelsThanTheBudget) {
   // The 16384² JPEG that ended after its headers once took 5.6 s and 1.6 GB to be called
   // valid (progressive: 14 s and 3.2 GB).
