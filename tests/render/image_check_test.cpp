@@ -525,6 +525,17 @@ TEST(ImageCheck, EachLimitHoldsAtItsEdgeAndSaysItsFigures) {
       "decoding it takes up to 3 MB, more than the 2 MB render.max_image_pixels allows (20 bytes per pixel of it)");
 }
 
+// The figures people read: a comma every three digits from the right, none before the first.
+TEST(ImageCheck, FiguresAreGroupedInThreesFromTheRight) {
+  EXPECT_EQ(grouped(0), "0");
+  EXPECT_EQ(grouped(999), "999");
+  EXPECT_EQ(grouped(1000), "1,000");
+  EXPECT_EQ(grouped(12345), "12,345");
+  EXPECT_EQ(grouped(123456), "123,456");
+  EXPECT_EQ(grouped(1234567), "1,234,567");
+  EXPECT_EQ(grouped(18446744073709551615ull), "18,446,744,073,709,551,615");
+}
+
 TEST(ImageCheck, TheHeaderRefusesMorePixelsThanTheBudget) {
   // The 16384² JPEG that ended after its headers once took 5.6 s and 1.6 GB to be called
   // valid (progressive: 14 s and 3.2 GB).
