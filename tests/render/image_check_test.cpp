@@ -10,6 +10,7 @@
 
 #include <array>
 #include <chrono>
+#include <climits>
 #include <filesystem>
 #include <thread>
 
@@ -801,6 +802,21 @@ TEST_F(ImageFile, ALoadKeepsTheFilesIdentityAndPixelsAndLeavesNoDescriptorOpen) 
   }
   EXPECT_EQ(open_fds(), before);
   unlink(fifo.c_str());
+}
+
+// stb_image takes a file's length as an int: a JPEG of INT_MAX bytes passes the header
+// check (within limits that allow its decode) and one byte more is refused. Sparse files,
+// so nothing is written.
+TEST_F(ImageFile, AFileOfMoreThanIntMaxBytesIsRefusedAndOneOfIntMaxIsNot) {
+  const ImageLimits roomy{16384, 200'000'000};  // 4 GB to decode
+  for (const std::uint64_t size : {std::uint64_t{INT_MAX}, std::uint64_t{INT_MAX} + 1}) {
+    const std::string path = write("big.jpg", jpeg_header(16, 16, false));
+    ASSERT_EQ(truncate(path.c_str(), static_cast<off_t>(size)), 0);
+    EXPECT_EQ(image_header_problem(path, roomy),
+              size > INT_MAX ? "cannot read image " + path + ": the file is larger than 2 GB" : "")
+        << size;
+    unlink(path.c_str());
+  }
 }
 
 TEST_F(ImageFile, AnyRewriteIsANewIdentityEvenWithItsOldTimeAndSize) {
