@@ -447,6 +447,36 @@ TEST(SoftwareRaster, TheBarsAreTheLetterboxColorAndTheBackdropFillsTheBox) {
   }
 }
 
+// A pointer's marker: a dot of the pixels whose centres are within kMarkerDotRadiusPx of
+// it, in its action's color, and a ring at least kMarkerMinRingPx out; with markers off,
+// nothing.
+TEST(SoftwareRaster, AMarkersDotIsThePixelsWithinItsRadiusAndItsRingLiesOutside) {
+  sim::ClothView view = one_link(-50, -50, -50, -50);
+  view.pointers.push_back(sim::PointerMarker{0, 20.5f, 20.5f, sim::PointerAction::tear});
+  view.influence_radius = 1.0f;
+  view.tear_radius = 1.0f;  // a ring smaller than the least: drawn at 4 px
+  Style style;
+  const RgbImage image = rasterise(view, style, 64, 48);
+  const Rgb8 red = to_rgb8(marker_look(sim::PointerAction::tear, 1.0f, 1.0f).color);
+  auto is_red = [&](int x, int y) {
+    const std::uint8_t* p = pixel(image, x, y);
+    return p[0] == red.r && p[1] == red.g && p[2] == red.b;
+  };
+  for (int dy = -3; dy <= 3; ++dy) {
+    for (int dx = -3; dx <= 3; ++dx) {
+      const int d2 = dx * dx + dy * dy;
+      if (d2 <= 4) EXPECT_TRUE(is_red(20 + dx, 20 + dy)) << "dot " << dx << ", " << dy;
+      if (d2 > 4 && d2 < 9) EXPECT_FALSE(is_red(20 + dx, 20 + dy)) << "between dot and ring " << dx << ", " << dy;
+    }
+  }
+  EXPECT_TRUE(is_red(24, 20)) << "the ring, 4 px right";
+  EXPECT_TRUE(is_red(20, 24)) << "the ring, 4 px down";
+  EXPECT_FALSE(is_red(25, 20));
+  style.markers = false;
+  EXPECT_EQ(count_different(rasterise(view, style, 64, 48), rasterise(one_link(-50, -50, -50, -50), style, 64, 48)),
+            0u);
+}
+
 // "lines" at the box's edges: a link along the last column or row of pixels is drawn
 // whole, and a wide line centred just outside the box still paints the box's edge (its
 // brush reaches in), as the GL viewport clips a line, not its centre.
