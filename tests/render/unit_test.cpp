@@ -464,6 +464,16 @@ TEST(LinkSegments, SkipsLinksToMissingParticles) {
   EXPECT_EQ(out.size(), 12u);
 }
 
+// Either end may be the missing one, and the first of the particles past the last counts
+// as missing; the links around them come out as they would alone, in their order.
+TEST(LinkSegments, ALinkMissingEitherEndIsSkippedAndTheOthersKeepTheirOrder) {
+  sim::ClothView view = two_by_two();
+  view.links = {99, 0, 0, 1, 1, 4, 4, 4, 2, 3};
+  std::vector<float> out;
+  build_link_segments(view, false, out);
+  EXPECT_EQ(out, (std::vector<float>{0, 0, 5, 0, 0, 5, 5, 5}));
+}
+
 // ---- Outputs: the mouse through the warp, the backdrop under the world rectangle ----------
 
 OutputDef output_showing(std::vector<double> world_rect) {
