@@ -191,6 +191,41 @@ TEST(Warp, TheOverlapsRampsAddUpToOneInLight) {
   EXPECT_EQ(blends[0].factor(0.3, 0.5), 1.0);
 }
 
+// Stacked outputs fade top and bottom; an overlap that does not span a whole side, or
+// one that covers the output, makes no band; the larger of two overlaps on a side wins;
+// four blend values go one to each edge.
+TEST(Warp, EachSidesBandIsTheWidestOverlapSpanningThatWholeSide) {
+  std::vector<OutputDef> stacked(2);
+  stacked[0].world_rect = {0, 0, 640, 300};
+  stacked[1].world_rect = {0, 200, 640, 280};
+  stacked[0].blend_exponent = {1, 2, 3, 4};
+  stacked[1].blend_luminance = {0.1, 0.2, 0.3, 0.4};
+  const std::vector<EdgeBlend> v = edge_blends(stacked, 640, 480);
+  EXPECT_EQ(v[0].band, (std::array<double, 4>{0, 0, 0, 100.0 / 300}));
+  EXPECT_EQ(v[1].band, (std::array<double, 4>{0, 100.0 / 280, 0, 0}));
+  EXPECT_EQ(v[0].exponent, (std::array<double, 4>{1, 2, 3, 4}));
+  EXPECT_EQ(v[0].gamma, (std::array<double, 4>{2.2, 2.2, 2.2, 2.2}));
+  EXPECT_EQ(v[1].luminance, (std::array<double, 4>{0.1, 0.2, 0.3, 0.4}));
+  EXPECT_EQ(v[1].exponent, (std::array<double, 4>{2, 2, 2, 2}));
+
+  std::vector<OutputDef> partial(2);
+  partial[0].world_rect = {0, 0, 400, 480};
+  partial[1].world_rect = {300, 100, 340, 200};  // overlaps the right side, not all of it
+  EXPECT_FALSE(edge_blends(partial, 640, 480)[0].any());
+  partial[1].world_rect = {0, 0, 640, 480};  // covers it: no side to fade from
+  EXPECT_FALSE(edge_blends(partial, 640, 480)[0].any());
+  partial[1].world_rect = {400, 0, 240, 480};  // touching: no overlap
+  EXPECT_FALSE(edge_blends(partial, 640, 480)[0].any());
+
+  std::vector<OutputDef> three(3);
+  three[0].world_rect = {200, 0, 240, 480};
+  three[1].world_rect = {0, 0, 300, 480};  // 100 px over its left
+  three[2].world_rect = {0, 0, 260, 480};  // 60 px over its left, after it
+  const std::vector<EdgeBlend> b = edge_blends(three, 640, 480);
+  EXPECT_DOUBLE_EQ(b[0].band[0], 100.0 / 240);
+  EXPECT_EQ(b[0].band[2], 0.0);
+}
+
 // A fade on any one edge alone is a blend: the output raster then blends its pixels.
 TEST(Warp, AFadeOnAnyOneEdgeAloneIsABlend) {
   EXPECT_FALSE(EdgeBlend{}.any());
