@@ -80,6 +80,22 @@ TEST(Warp, UnmapInvertsMapWithAGrid) {
   }
 }
 
+// unmap gives up far off the picture (beyond a thousand pictures away), where the mouse
+// has no world point, and keeps what is near it.
+TEST(Warp, UnmapGivesUpFarOffThePicture) {
+  OutputDef def = pinned({0, 0, 100, 0, 100, 100, 0, 100}, 100, 100);
+  def.grid_size = {3, 3};
+  def.grid = {0, 0, 0, 0, 0, 0, 0, 0, 7, 3, 0, 0, 0, 0, 0, 0, 0, 0};
+  const Warp warp = resolved(def, 100, 100);
+  const std::optional<Point2> near = warp.unmap(Point2{150.0, 50.0});
+  ASSERT_TRUE(near.has_value());
+  const Point2 back = warp.map(*near);
+  EXPECT_NEAR(back.x, 150.0, 1e-3);
+  EXPECT_NEAR(back.y, 50.0, 1e-3);
+  for (const Point2 far : {Point2{1e7, 50.0}, Point2{50.0, -1e7}, Point2{-1e7, -1e7}})
+    EXPECT_FALSE(warp.unmap(far).has_value()) << far.x << ", " << far.y;
+}
+
 TEST(Warp, AGridOffsetMovesItsPointByThatManyPixelsAndNothingOutsideItsCells) {
   OutputDef def = pinned(kKeystone);
   def.grid_size = {5, 5};
