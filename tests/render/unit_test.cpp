@@ -888,6 +888,72 @@ TEST(OutputsMouse, EachOutputIsItsRectangleInTheWindowAndNoMore) {
     EXPECT_FALSE(outputs.world_to_window(1, outside, 1.0).has_value()) << outside.x << ", " << outside.y;
 }
 
+// Each output's pixels cut from the frame: its rectangle's place in the window, at the
+// framebuffer's density, and no more than the frame holds.
+TEST(OutputsMouse, EachOutputsPixelsAreCutFromItsPlaceInTheFrame) {
+  const Outputs outputs({output_showing({0, 0, 400, 300}), output_showing({400, 0, 400, 300})},
+                        {SDL_Rect{10, 20, 3, 2}, SDL_Rect{13, 21, 2, 2}}, 800.0f, 300.0f);
+  RgbImage frame;  // the window: 5 x 3 points, at 2 px a point 10 x 6
+  frame.width = 10;
+  frame.height = 6;
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 10; ++x)
+      frame.pixels.insert(frame.pixels.end(), {static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(y), 9});
+  const RgbImage first = outputs.crop(frame, 0, 2.0);
+  EXPECT_EQ(std::pair(first.width, first.height), std::pair(6, 4));
+  EXPECT_EQ(std::vector<int>(first.pixels.begin(), first.pixels.begin() + 3), (std::vector<int>{0, 0, 9}));
+  const RgbImage second = outputs.crop(frame, 1, 2.0);
+  EXPECT_EQ(std::pair(second.width, second.height), std::pair(4, 4));
+  EXPECT_EQ(std::vector<int>(second.pixels.begin(), second.pixels.begin() + 3), (std::vector<int>{6, 2, 9}));
+  const std::size_t last = second.pixels.size() - 3;
+  EXPECT_EQ(std::vector<int>(second.pixels.begin() + static_cast<std::ptrdiff_t>(last), second.pixels.end()),
+            (std::vector<int>{9, 5, 9}));
+  // A frame smaller than the window (a resize under way): cut to what it holds.
+  RgbImage small = frame;
+  small.height = 4;
+  small.pixels.resize(10 * 4 * 3);
+  const RgbImage clipped = outputs.crop(small, 1, 2.0);
+  EXPECT_EQ(std::pair(clipped.width, clipped.height), std::pair(4, 2));
+}
+
+// A table warp mode sent coming back unchanged keeps the selected handle, so the next
+// nudge goes on from it; a changed one drops the selection.
+TEST(OutputsWarpKeys, WhatWarpModeSentComingBackKeepsTheSelection) {
+  const std::vector<SDL_Rect> rects = {SDL_Rect{0, 0, 400, 300}};
+  Outputs outputs({output_showing({0, 0, 400, 300})}, rects, 400.0f, 300.0f);
+  outputs.toggle_warp_mode(Point2{10.0, 10.0}, 1.0);
+  std::vector<WindowEvent> out;
+  outputs.handle(key_down(SDLK_TAB), 1.0, out);
+  outputs.handle(key_down(SDLK_RIGHT), 1.0, out);
+  ASSERT_EQ(out.size(), 1u);
+  OutputDef sent = output_showing({0, 0, 400, 300});
+  sent.corners = {1, 0, 400, 0, 400, 300, 0, 300};
+  outputs.apply({sent}, rects);
+  out.clear();
+  outputs.handle(key_down(SDLK_RIGHT), 1.0, out);
+  ASSERT_EQ(out.size(), 1u) << "still selected";
+  EXPECT_EQ(out[0].value, "[2.0, 0.0, 400.0, 0.0, 400.0, 300.0, 0.0, 300.0]");
+  sent.corners = {5, 0, 400, 0, 400, 300, 0, 300};  // edited elsewhere
+  outputs.apply({sent}, rects);
+  out.clear();
+  outputs.handle(key_down(SDLK_RIGHT), 1.0, out);
+  EXPECT_TRUE(out.empty()) << "the selection went with the change";
+  outputs.handle(key_down(SDLK_TAB), 1.0, out);
+  outputs.handle(key_down(SDLK_RIGHT), 1.0, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].value, "[6.0, 0.0, 400.0, 0.0, 400.0, 300.0, 0.0, 300.0]");
+  // Aimed at the second of two outputs, and the second goes: warp mode aims at the first.
+  Outputs two({output_showing({0, 0, 400, 300}), output_showing({400, 0, 400, 300})},
+              {SDL_Rect{0, 0, 400, 300}, SDL_Rect{400, 0, 400, 300}}, 800.0f, 300.0f);
+  two.toggle_warp_mode(Point2{500.0, 10.0}, 1.0);
+  two.apply({output_showing({0, 0, 400, 300})}, rects);
+  out.clear();
+  two.handle(key_down(SDLK_TAB), 1.0, out);
+  two.handle(key_down(SDLK_DOWN), 1.0, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].key, "render.output.0.corners");
+}
+
 // set_value's text: TOML floats, so a whole number gets its ".0".
 TEST(TomlText, ANumberListIsBracketedCommaSeparatedFloats) {
   EXPECT_EQ(toml_number_list({}), "[]");
