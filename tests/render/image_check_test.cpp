@@ -240,6 +240,35 @@ TEST(ImageCheck, AJpegWhoseTablesStbImageWouldOverrunOrNeverHadIsRefused) {
   EXPECT_EQ(problem_of(undefined), "corrupt: its scan 1 uses a table it never defined");
 }
 
+// A quantisation table is its precision and id and 64 values of 8 bits (precision 0) or
+// 16 (precision 1); one segment may hold several. Any other precision, an id past 3 or a
+// segment too short for its table is refused where it is.
+TEST(ImageCheck, EachQuantisationTableIsItsPrecisionsSize) {
+  const Bytes jpeg = testing::flat_jpeg(16, 16, Pixel{50, 60, 70}, false);
+  const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
+  auto with_dqt = [&](std::vector<std::pair<std::uint8_t, int>> tables, int length_change = 0) {
+    Bytes dqt = {0xff, 0xdb, 0, 0};
+    for (const auto& [id, values] : tables) {
+      dqt.push_back(id);
+      dqt.resize(dqt.size() + static_cast<std::size_t>(values), 1);
+    }
+    const int length = static_cast<int>(dqt.size()) - 2 + length_change;
+    dqt[2] = static_cast<std::uint8_t>(length >> 8);
+    dqt[3] = static_cast<std::uint8_t>(length);
+    Bytes b = jpeg;
+    b.insert(b.begin() + static_cast<std::ptrdiff_t>(sos), dqt.begin(), dqt.end());
+    return problem_of(b);
+  };
+  EXPECT_EQ(with_dqt({{0x03, 64}}), "");
+  EXPECT_EQ(with_dqt({{0x12, 128}}), "");
+  EXPECT_EQ(with_dqt({{0x02, 64}, {0x13, 128}}), "");
+  const std::string refused = "corrupt: a quantisation table (DQT) at byte " + grouped(sos);
+  EXPECT_EQ(with_dqt({{0x23, 64}}), refused);
+  EXPECT_EQ(with_dqt({{0x04, 64}}), refused);
+  EXPECT_EQ(with_dqt({{0x13, 64}}), refused) << "16-bit values need 128 bytes";
+  EXPECT_EQ(with_dqt({{0x03, 64}, {0x02, 63}}), refused) << "the second table is short";
+}
+
 // A Huffman table is its class and id, 16 counts and that many codes: one of no codes (17
 // bytes) that ends its DHT segment is a table; a byte less is not.
 TEST(ImageCheck, AHuffmanTableOfNoCodesEndingItsSegmentIsATable) {
