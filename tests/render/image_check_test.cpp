@@ -269,6 +269,33 @@ TEST(ImageCheck, EachQuantisationTableIsItsPrecisionsSize) {
   EXPECT_EQ(with_dqt({{0x03, 64}, {0x02, 63}}), refused) << "the second table is short";
 }
 
+// A Huffman table's code lengths must fit (no more codes of a length than its bits
+// leave room for); a scan header names 1 to 4 of the frame's components, its length
+// fitting them.
+TEST(ImageCheck, HuffmanCodeLengthsMustFitAndAScanNamesTheFramesComponents) {
+  const Bytes jpeg = testing::flat_jpeg(16, 16, Pixel{50, 60, 70}, false);
+  const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
+  auto with_dht = [&](int one_bit_codes) {
+    Bytes dht = {0xff, 0xc4, 0x00, static_cast<std::uint8_t>(19 + one_bit_codes), 0x13};  // AC table 3
+    for (int bits = 1; bits <= 16; ++bits) dht.push_back(bits == 1 ? static_cast<std::uint8_t>(one_bit_codes) : 0);
+    dht.resize(dht.size() + static_cast<std::size_t>(one_bit_codes), 0x01);
+    Bytes b = jpeg;
+    b.insert(b.begin() + static_cast<std::ptrdiff_t>(sos), dht.begin(), dht.end());
+    return problem_of(b);
+  };
+  EXPECT_EQ(with_dht(2), "");
+  EXPECT_EQ(with_dht(3), "corrupt: a Huffman table whose code lengths do not fit at byte " + grouped(sos));
+  ASSERT_EQ(jpeg[sos + 4], 3) << "a scan of three components";
+  for (const std::uint8_t count : {std::uint8_t{0}, std::uint8_t{5}, std::uint8_t{2}}) {
+    Bytes b = jpeg;
+    b[sos + 4] = count;
+    EXPECT_EQ(problem_of(b), "corrupt: a scan header (SOS)") << int{count};
+  }
+  Bytes stranger = jpeg;
+  stranger[sos + 5] = 9;
+  EXPECT_EQ(problem_of(stranger), "corrupt: a scan of a component the frame does not have");
+}
+
 // A Huffman table is its class and id, 16 counts and that many codes: one of no codes (17
 // bytes) that ends its DHT segment is a table; a byte less is not.
 TEST(ImageCheck, AHuffmanTableOfNoCodesEndingItsSegmentIsATable) {
