@@ -954,6 +954,26 @@ TEST(OutputsWarpKeys, WhatWarpModeSentComingBackKeepsTheSelection) {
   EXPECT_EQ(out[0].key, "render.output.0.corners");
 }
 
+// Each pass carries its own output's blend: two projectors overlapping by 100 world px
+// fade toward each other, and an output whose warp does not resolve has no pass.
+TEST(OutputsMouse, EachPassCarriesItsOutputsBlend) {
+  Outputs outputs({output_showing({0, 0, 450, 300}), output_showing({350, 0, 450, 300})},
+                  {SDL_Rect{0, 0, 400, 300}, SDL_Rect{400, 0, 400, 300}}, 800.0f, 300.0f);
+  const std::vector<OutputPass> passes = outputs.passes(1.0);
+  ASSERT_EQ(passes.size(), 2u);
+  EXPECT_DOUBLE_EQ(passes[0].blend.band[2], 100.0 / 450);
+  EXPECT_EQ(passes[0].blend.band[0], 0.0);
+  EXPECT_DOUBLE_EQ(passes[1].blend.band[0], 100.0 / 450);
+  EXPECT_EQ(passes[1].blend.band[2], 0.0);
+  OutputDef folded = output_showing({0, 0, 400, 300});
+  folded.corners = {0, 0, 400, 300, 400, 0, 0, 300};
+  const Outputs one_folded({folded, output_showing({400, 0, 400, 300})},
+                           {SDL_Rect{0, 0, 400, 300}, SDL_Rect{400, 0, 400, 300}}, 800.0f, 300.0f);
+  const std::vector<OutputPass> left = one_folded.passes(1.0);
+  ASSERT_EQ(left.size(), 1u);
+  EXPECT_EQ(left[0].left, 400);
+}
+
 // set_value's text: TOML floats, so a whole number gets its ".0".
 TEST(TomlText, ANumberListIsBracketedCommaSeparatedFloats) {
   EXPECT_EQ(toml_number_list({}), "[]");
