@@ -10,6 +10,7 @@
 
 #include <array>
 #include <chrono>
+#include <climits>
 #include <filesystem>
 #include <thread>
 
@@ -239,6 +240,62 @@ TEST(ImageCheck, AJpegWhoseTablesStbImageWouldOverrunOrNeverHadIsRefused) {
   EXPECT_EQ(problem_of(undefined), "corrupt: its scan 1 uses a table it never defined");
 }
 
+// A quantisation table is its precision and id and 64 values of 8 bits (precision 0) or
+// 16 (precision 1); one segment may hold several. Any other precision, an id past 3 or a
+// segment too short for its table is refused where it is.
+TEST(ImageCheck, EachQuantisationTableIsItsPrecisionsSize) {
+  const Bytes jpeg = testing::flat_jpeg(16, 16, Pixel{50, 60, 70}, false);
+  const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
+  auto with_dqt = [&](std::vector<std::pair<std::uint8_t, int>> tables, int length_change = 0) {
+    Bytes dqt = {0xff, 0xdb, 0, 0};
+    for (const auto& [id, values] : tables) {
+      dqt.push_back(id);
+      dqt.resize(dqt.size() + static_cast<std::size_t>(values), 1);
+    }
+    const int length = static_cast<int>(dqt.size()) - 2 + length_change;
+    dqt[2] = static_cast<std::uint8_t>(length >> 8);
+    dqt[3] = static_cast<std::uint8_t>(length);
+    Bytes b = jpeg;
+    b.insert(b.begin() + static_cast<std::ptrdiff_t>(sos), dqt.begin(), dqt.end());
+    return problem_of(b);
+  };
+  EXPECT_EQ(with_dqt({{0x03, 64}}), "");
+  EXPECT_EQ(with_dqt({{0x12, 128}}), "");
+  EXPECT_EQ(with_dqt({{0x02, 64}, {0x13, 128}}), "");
+  const std::string refused = "corrupt: a quantisation table (DQT) at byte " + grouped(sos);
+  EXPECT_EQ(with_dqt({{0x23, 64}}), refused);
+  EXPECT_EQ(with_dqt({{0x04, 64}}), refused);
+  EXPECT_EQ(with_dqt({{0x13, 64}}), refused) << "16-bit values need 128 bytes";
+  EXPECT_EQ(with_dqt({{0x03, 64}, {0x02, 63}}), refused) << "the second table is short";
+}
+
+// A Huffman table's code lengths must fit (no more codes of a length than its bits
+// leave room for); a scan header names 1 to 4 of the frame's components, its length
+// fitting them.
+TEST(ImageCheck, HuffmanCodeLengthsMustFitAndAScanNamesTheFramesComponents) {
+  const Bytes jpeg = testing::flat_jpeg(16, 16, Pixel{50, 60, 70}, false);
+  const std::size_t sos = testing::find_bytes(jpeg, "\xff\xda");
+  auto with_dht = [&](int one_bit_codes) {
+    Bytes dht = {0xff, 0xc4, 0x00, static_cast<std::uint8_t>(19 + one_bit_codes), 0x13};  // AC table 3
+    for (int bits = 1; bits <= 16; ++bits) dht.push_back(bits == 1 ? static_cast<std::uint8_t>(one_bit_codes) : 0);
+    dht.resize(dht.size() + static_cast<std::size_t>(one_bit_codes), 0x01);
+    Bytes b = jpeg;
+    b.insert(b.begin() + static_cast<std::ptrdiff_t>(sos), dht.begin(), dht.end());
+    return problem_of(b);
+  };
+  EXPECT_EQ(with_dht(2), "");
+  EXPECT_EQ(with_dht(3), "corrupt: a Huffman table whose code lengths do not fit at byte " + grouped(sos));
+  ASSERT_EQ(jpeg[sos + 4], 3) << "a scan of three components";
+  for (const std::uint8_t count : {std::uint8_t{0}, std::uint8_t{5}, std::uint8_t{2}}) {
+    Bytes b = jpeg;
+    b[sos + 4] = count;
+    EXPECT_EQ(problem_of(b), "corrupt: a scan header (SOS)") << int{count};
+  }
+  Bytes stranger = jpeg;
+  stranger[sos + 5] = 9;
+  EXPECT_EQ(problem_of(stranger), "corrupt: a scan of a component the frame does not have");
+}
+
 // A Huffman table is its class and id, 16 counts and that many codes: one of no codes (17
 // bytes) that ends its DHT segment is a table; a byte less is not.
 TEST(ImageCheck, AHuffmanTableOfNoCodesEndingItsSegmentIsATable) {
@@ -326,6 +383,216 @@ TEST(ImageCheck, AJpegFrameHasOneThreeOrFourComponents) {
   }
 }
 
+// What read_image_header says of `bytes`: "" or the problem.
+std::string header_problem(const Bytes& bytes, ImageHeader& header) {
+  const ReadAt read = [&](std::uint64_t at, std::uint8_t* out, std::size_t n) {
+    if (at > bytes.size() || bytes.size() - at < n) return false;
+    std::copy_n(bytes.begin() + static_cast<std::ptrdiff_t>(at), n, out);
+    return true;
+  };
+  return read_image_header(read, bytes.size(), header);
+}
+
+std::string header_problem(const Bytes& bytes) {
+  ImageHeader header;
+  return header_problem(bytes, header);
+}
+
+// Each frame marker: SOF0 and SOF1 are sequential, SOF2 progressive; the lossless,
+// hierarchical and arithmetic ones are named as such; 0xC8 and 0xCC (no frames) are
+// unexpected where a frame header should be.
+TEST(ImageCheck, EachJpegFrameMarkerIsReadOrNamed) {
+  const Bytes jpeg = jpeg_header(16, 16, false);
+  const std::size_t sof = testing::find_bytes(jpeg, "\xff\xc0");
+  for (const std::uint8_t marker : {0xc0, 0xc1, 0xc2}) {
+    Bytes b = jpeg;
+    b[sof + 1] = marker;
+    ImageHeader header;
+    EXPECT_EQ(header_problem(b, header), "") << int{marker};
+    EXPECT_EQ(header.format, ImageFormat::jpeg);
+    EXPECT_EQ(header.jpeg_progressive, marker == 0xc2) << int{marker};
+  }
+  for (const std::uint8_t marker : {0xc3, 0xc5, 0xc6, 0xc7, 0xc9, 0xca, 0xcb, 0xcd, 0xce, 0xcf}) {
+    Bytes b = jpeg;
+    b[sof + 1] = marker;
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", marker);
+    EXPECT_EQ(header_problem(b), std::string("a lossless, hierarchical or arithmetic-coded JPEG (frame marker ") + hex +
+                                     "), which curtain does not read");
+  }
+  for (const std::uint8_t marker : {0xc8, 0xcc, 0x01}) {
+    Bytes b = jpeg;
+    b[sof + 1] = marker;
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", marker);
+    EXPECT_EQ(header_problem(b),
+              std::string("corrupt: an unexpected marker ") + hex + " at byte " + std::to_string(sof));
+  }
+  for (const std::uint8_t marker : {0xda, 0xd9}) {
+    Bytes b = jpeg;
+    b[sof + 1] = marker;
+    EXPECT_EQ(header_problem(b), "corrupt: its image data comes before its frame header (SOF)");
+  }
+  // Fill bytes before a marker are skipped.
+  Bytes filled = jpeg;
+  filled.insert(filled.begin() + static_cast<std::ptrdiff_t>(sof), {0xff, 0xff});
+  EXPECT_EQ(header_problem(filled), "");
+  // An APP0 of no content, then the end, or a byte that is no marker.
+  EXPECT_EQ(header_problem(Bytes{0xff, 0xd8, 0xff, 0xe0, 0x00, 0x02}),
+            "truncated: it ends before its frame header (SOF)");
+  EXPECT_EQ(header_problem(Bytes{0xff, 0xd8, 0xff, 0xe0, 0x00, 0x02, 0x00}), "corrupt: no marker at byte 6");
+  EXPECT_EQ(header_problem(Bytes{0xff, 0xd8, 0xff}), "corrupt: no marker at byte 2") << "fill bytes to the end";
+  EXPECT_EQ(header_problem(testing::cut(jpeg, sof + 3)), "truncated: it ends inside its header");
+  EXPECT_EQ(header_problem(testing::cut(jpeg, sof + 12)), "truncated: it ends inside its frame header (SOF)");
+}
+
+// The frame header's fields, each refused with its own reason; sampling factors 1 to 4,
+// each a whole fraction of the largest.
+TEST(ImageCheck, EachFieldOfAJpegFrameHeaderIsChecked) {
+  const Bytes jpeg = jpeg_header(16, 16, false);
+  const std::size_t sof = testing::find_bytes(jpeg, "\xff\xc0");
+  ASSERT_EQ(jpeg[sof + 9], 3);
+  auto with = [&](std::initializer_list<std::pair<std::size_t, std::uint8_t>> edits) {
+    Bytes b = jpeg;
+    for (const auto& [at, value] : edits) b[sof + at] = value;
+    return header_problem(b);
+  };
+  EXPECT_EQ(with({{5, 0}, {6, 0}}), "a JPEG whose height comes after its data (DNL), which curtain does not read");
+  EXPECT_EQ(with({{7, 0}, {8, 0}}), "corrupt: its frame header says 0 px wide");
+  EXPECT_EQ(with({{3, 17 + 3}}), "corrupt: its frame header's length does not fit its components");
+  EXPECT_EQ(with({{3, 7}}), "corrupt: a short frame header (SOF)");
+  EXPECT_EQ(with({{3, 1}}), "corrupt: a segment of length 1 at byte " + std::to_string(sof));
+  for (const std::uint8_t sampling : {0x01, 0x51, 0x10, 0x15})
+    EXPECT_EQ(with({{11, sampling}}), "corrupt: a component's sampling or table") << int{sampling};
+  EXPECT_EQ(with({{12, 4}}), "corrupt: a component's sampling or table");
+  EXPECT_EQ(with({{11, 0x21}, {14, 0x31}}), "corrupt: sampling factors that are not whole ratios");
+  EXPECT_EQ(with({{11, 0x12}, {14, 0x13}}), "corrupt: sampling factors that are not whole ratios");
+  Bytes fine = jpeg;
+  fine[sof + 11] = 0x42;
+  fine[sof + 14] = 0x21;
+  fine[sof + 15] = 3;
+  ImageHeader header;
+  ASSERT_EQ(header_problem(fine, header), "");
+  ASSERT_EQ(header.jpeg_components.size(), 3u);
+  EXPECT_EQ(header.jpeg_components[0].h, 4);
+  EXPECT_EQ(header.jpeg_components[0].v, 2);
+  EXPECT_EQ(header.jpeg_components[1].h, 2);
+  EXPECT_EQ(header.jpeg_components[1].v, 1);
+  EXPECT_EQ(header.jpeg_components[1].quant, 3);
+  EXPECT_EQ(std::pair(header.width, header.height), std::pair(std::int64_t{16}, std::int64_t{16}));
+}
+
+// A PNG of an IHDR with these fields (CRC correct), a zero IDAT and IEND.
+Bytes png_with_ihdr(std::uint32_t w, std::uint32_t h, int depth, int color, int compression = 0, int filter = 0,
+                    int interlace = 0) {
+  Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  Bytes ihdr;
+  for (const std::uint32_t side : {w, h})
+    for (int shift = 24; shift >= 0; shift -= 8) ihdr.push_back(static_cast<std::uint8_t>(side >> shift));
+  for (const int field : {depth, color, compression, filter, interlace})
+    ihdr.push_back(static_cast<std::uint8_t>(field));
+  for (const Bytes& chunk : {testing::png_chunk("IHDR", ihdr), testing::png_chunk("IDAT", testing::zlib_of_zeros(1, 1)),
+                             testing::png_chunk("IEND", {})})
+    png.insert(png.end(), chunk.begin(), chunk.end());
+  return png;
+}
+
+// The bit depths each color type allows (the PNG spec's table), and the IHDR's other
+// fields, each refused with its reason.
+TEST(ImageCheck, EachPngColorTypeTakesItsBitDepthsAndTheHeaderItsFields) {
+  const std::vector<int> allowed[] = {{1, 2, 4, 8, 16}, {}, {8, 16}, {1, 2, 4, 8}, {8, 16}, {}, {8, 16}, {}};
+  for (int color = 0; color < 8; ++color) {
+    for (const int depth : {0, 1, 2, 3, 4, 5, 8, 12, 16, 32}) {
+      const bool ok = std::find(allowed[color].begin(), allowed[color].end(), depth) != allowed[color].end();
+      EXPECT_EQ(header_problem(png_with_ihdr(4, 4, depth, color)),
+                ok ? "" : "corrupt: bit depth " + std::to_string(depth) + " with color type " + std::to_string(color))
+          << "color " << color << " depth " << depth;
+    }
+  }
+  ImageHeader header;
+  ASSERT_EQ(header_problem(png_with_ihdr(300, 200, 16, 6, 0, 0, 1), header), "");
+  EXPECT_EQ(std::tuple(header.width, header.height, header.png_depth, header.png_color, header.png_interlaced),
+            std::tuple(std::int64_t{300}, std::int64_t{200}, 16, 6, true));
+  ASSERT_EQ(header_problem(png_with_ihdr(0x7fffffff, 1, 8, 2), header), "");
+  EXPECT_EQ(header.width, 0x7fffffff);
+  EXPECT_EQ(header_problem(png_with_ihdr(0, 5, 8, 2)), "corrupt: its header says 0x5 px");
+  EXPECT_EQ(header_problem(png_with_ihdr(5, 0, 8, 2)), "corrupt: its header says 5x0 px");
+  EXPECT_EQ(header_problem(png_with_ihdr(0x80000000u, 5, 8, 2)), "corrupt: its header says 2147483648x5 px");
+  EXPECT_EQ(header_problem(png_with_ihdr(5, 0x80000000u, 8, 2)), "corrupt: its header says 5x2147483648 px");
+  for (const auto& [compression, filter, interlace] : {std::tuple{1, 0, 0}, std::tuple{0, 1, 0}, std::tuple{0, 0, 2}})
+    EXPECT_EQ(header_problem(png_with_ihdr(4, 4, 8, 2, compression, filter, interlace)),
+              "corrupt: an unknown compression, filter or interlace method");
+  Bytes bad_crc = png_with_ihdr(4, 4, 8, 2);
+  bad_crc[29] ^= 1;
+  EXPECT_EQ(header_problem(bad_crc), "corrupt: its IHDR chunk has a bad CRC");
+  Bytes not_ihdr = png_with_ihdr(4, 4, 8, 2);
+  not_ihdr[12] = 'i';
+  EXPECT_EQ(header_problem(not_ihdr), "corrupt: its first chunk is not a 13-byte IHDR");
+  Bytes long_ihdr = png_with_ihdr(4, 4, 8, 2);
+  long_ihdr[11] = 14;
+  EXPECT_EQ(header_problem(long_ihdr), "corrupt: its first chunk is not a 13-byte IHDR");
+  EXPECT_EQ(header_problem(testing::cut(png_with_ihdr(4, 4, 8, 2), 32)), "truncated: the file ends inside its header");
+}
+
+ImageHeader jpeg_of(int w, int h, bool progressive, std::vector<ImageHeader::Sampling> components) {
+  ImageHeader header;
+  header.format = ImageFormat::jpeg;
+  header.width = w;
+  header.height = h;
+  header.jpeg_progressive = progressive;
+  header.jpeg_components = std::move(components);
+  return header;
+}
+
+// The JPEG model: 1 MiB fixed, the file, and the larger of stb's planes (whole MCUs of
+// 8 x 8 blocks per sampling factor, three times that for a progressive one's
+// coefficients) plus RGB, or stb's RGB and its copy (6 bytes a pixel).
+TEST(ImageCheck, TheJpegDecodeModelCountsWholeMcusOfEachComponent) {
+  constexpr std::uint64_t kFixed = 1 << 20, px = 100 * 60, file = 5000;
+  const ImageHeader::Sampling y11{1, 1, 1, 0}, y22{1, 2, 2, 0}, y21{1, 2, 1, 0}, c11{2, 1, 1, 1}, c11b{3, 1, 1, 1};
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(100, 60, false, {y11}), file), kFixed + file + 6 * px);
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(100, 60, false, {y22, c11, c11b}), file), kFixed + file + 6 * px);
+  // 4:2:0 over 100 x 60: 7 x 4 MCUs of 16 x 16; Y 7168 samples, Cb and Cr 1792 each.
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(100, 60, true, {y22, c11, c11b}), file),
+            kFixed + file + 3 * (7168 + 2 * 1792) + 3 * px);
+  // 4:2:2: 7 x 8 MCUs of 16 x 8; Y 7168, Cb and Cr 3584 each.
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(100, 60, true, {y21, c11, c11b}), file),
+            kFixed + file + 3 * (7168 + 2 * 3584) + 3 * px);
+  // Grey, progressive: 13 x 8 blocks; over 1001 x 9, 126 x 2 blocks (the partial ones whole).
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(100, 60, true, {y11}), file), kFixed + file + 3 * 6656 + 3 * px);
+  EXPECT_EQ(decode_bytes_needed(jpeg_of(1001, 9, true, {y11}), 0), kFixed + 3 * 126 * 2 * 64 + 3 * 1001 * 9);
+}
+
+// The limits, each at its edge: a side of max_side px is accepted and one more refused;
+// a decode of exactly the budget fits and a byte more is refused, in MB rounded up.
+TEST(ImageCheck, EachLimitHoldsAtItsEdgeAndSaysItsFigures) {
+  const ImageHeader::Sampling grey{1, 1, 1, 0};
+  const ImageLimits limits{16384, 100'000};  // 2,000,000 bytes to decode
+  EXPECT_EQ(image_limits_problem(jpeg_of(16384, 1, false, {grey}), 0, ImageLimits{}), "");
+  EXPECT_EQ(image_limits_problem(jpeg_of(1, 16385, false, {grey}), 0, ImageLimits{}),
+            "1x16385 px is larger than 16384 px on a side, the largest texture accepted");
+  EXPECT_EQ(image_limits_problem(jpeg_of(1000, 100, false, {grey}), 0, limits), "") << "exactly max_pixels";
+  EXPECT_EQ(image_limits_problem(jpeg_of(1001, 100, false, {grey}), 0, limits),
+            "1001x100 px is 100,100 pixels, more than render.max_image_pixels (100,000)");
+  const ImageHeader small = jpeg_of(100, 60, false, {grey});  // needs 1 MiB + the file + 36,000
+  const std::uint64_t fits = 2'000'000 - (1 << 20) - 36'000;
+  EXPECT_EQ(image_limits_problem(small, fits, limits), "");
+  EXPECT_EQ(
+      image_limits_problem(small, fits + 1, limits),
+      "decoding it takes up to 3 MB, more than the 2 MB render.max_image_pixels allows (20 bytes per pixel of it)");
+}
+
+// The figures people read: a comma every three digits from the right, none before the first.
+TEST(ImageCheck, FiguresAreGroupedInThreesFromTheRight) {
+  EXPECT_EQ(grouped(0), "0");
+  EXPECT_EQ(grouped(999), "999");
+  EXPECT_EQ(grouped(1000), "1,000");
+  EXPECT_EQ(grouped(12345), "12,345");
+  EXPECT_EQ(grouped(123456), "123,456");
+  EXPECT_EQ(grouped(1234567), "1,234,567");
+  EXPECT_EQ(grouped(18446744073709551615ull), "18,446,744,073,709,551,615");
+}
+
 TEST(ImageCheck, TheHeaderRefusesMorePixelsThanTheBudget) {
   // The 16384² JPEG that ended after its headers once took 5.6 s and 1.6 GB to be called
   // valid (progressive: 14 s and 3.2 GB).
@@ -362,7 +629,8 @@ TEST(ImageCheck, TheBudgetFitsJpegsAndEightBitPngsButNotSixteenBitNoise) {
 
 // A PNG of `spec` whose every sample is 0 (index 0 of a palette of 256), with a tRNS chunk
 // when asked, made from the size of its raw rows: a big one costs next to nothing to make.
-Bytes zero_png(const testing::PngSpec& spec, bool transparent_color) {
+// Its data inflates to `extra_bytes` more than its rows need.
+Bytes zero_png(const testing::PngSpec& spec, bool transparent_color, std::uint64_t extra_bytes = 0) {
   const int channels = spec.color == 2 ? 3 : spec.color == 4 ? 2 : spec.color == 6 ? 4 : 1;
   const std::uint64_t bits = static_cast<std::uint64_t>(channels * spec.depth);
   auto rows = [&](std::uint64_t w, std::uint64_t n) { return w == 0 || n == 0 ? 0 : n * ((w * bits + 7) / 8 + 1); };
@@ -383,7 +651,7 @@ Bytes zero_png(const testing::PngSpec& spec, bool transparent_color) {
   for (const Bytes& chunk :
        {testing::png_chunk("IHDR", ihdr), spec.color == 3 ? testing::png_chunk("PLTE", Bytes(3 * 256, 0)) : Bytes{},
         transparent_color ? testing::png_chunk("tRNS", Bytes(2 * channels, 0)) : Bytes{},
-        testing::png_chunk("IDAT", testing::zlib_of_zeros(1, raw)), testing::png_chunk("IEND", {})})
+        testing::png_chunk("IDAT", testing::zlib_of_zeros(1, raw + extra_bytes)), testing::png_chunk("IEND", {})})
     png.insert(png.end(), chunk.begin(), chunk.end());
   return png;
 }
@@ -417,6 +685,97 @@ TEST(ImageCheck, ThePngBudgetCoversWhatStbImageTakesForEveryKind) {
     EXPECT_GE(decode_bytes_needed(header_of(png), png.size()), taken)
         << kind.name << ": stb_image took " << grouped(stb.peak_bytes) << " bytes beside the file's "
         << grouped(png.size());
+  }
+}
+
+// A PNG's chunks after its header: each fault said with where it is.
+TEST(ImageCheck, EachFaultInAPngsChunksIsSaidWithItsPlace) {
+  const Bytes png = zero_png({4, 4, 0, 8, false}, false);
+  const std::size_t idat = chunk_at(png, "IDAT");
+  auto with_chunk_before_idat = [&](const Bytes& chunk) {
+    Bytes b = png;
+    b.insert(b.begin() + static_cast<std::ptrdiff_t>(idat), chunk.begin(), chunk.end());
+    return problem_of(b);
+  };
+  EXPECT_EQ(with_chunk_before_idat(testing::png_chunk("tEXt", Bytes{'a', 0, 'b'})), "") << "an ancillary chunk";
+  EXPECT_EQ(with_chunk_before_idat(testing::png_chunk("IHDR", Bytes(13, 0))),
+            "corrupt: a second IHDR chunk at byte " + std::to_string(idat));
+  EXPECT_EQ(with_chunk_before_idat(testing::png_chunk("tE1t", Bytes{})),
+            "corrupt: no chunk type at byte " + std::to_string(idat + 4));
+  EXPECT_EQ(with_chunk_before_idat(testing::png_chunk("tE[t", Bytes{})),
+            "corrupt: no chunk type at byte " + std::to_string(idat + 4));
+  EXPECT_EQ(with_chunk_before_idat(testing::png_chunk("tE@t", Bytes{})),
+            "corrupt: no chunk type at byte " + std::to_string(idat + 4));
+  Bytes no_idat = png;
+  no_idat.erase(no_idat.begin() + static_cast<std::ptrdiff_t>(idat),
+                no_idat.begin() + static_cast<std::ptrdiff_t>(chunk_at(png, "IEND")));
+  EXPECT_EQ(problem_of(no_idat), "corrupt: it has no image data (IDAT chunk)");
+  EXPECT_EQ(problem_of(zero_png({4, 4, 3, 8, false}, false)), "");
+  Bytes no_palette = zero_png({4, 4, 3, 8, false}, false);
+  const std::size_t plte = chunk_at(no_palette, "PLTE");
+  no_palette.erase(no_palette.begin() + static_cast<std::ptrdiff_t>(plte),
+                   no_palette.begin() + static_cast<std::ptrdiff_t>(chunk_at(no_palette, "IDAT")));
+  EXPECT_EQ(problem_of(no_palette), "corrupt: a palette image without its palette (PLTE chunk)");
+  // The file ends 5 bytes into IEND: inside a chunk.
+  EXPECT_EQ(problem_of(testing::cut(png, png.size() - 7)),
+            "truncated: it ends inside a chunk at byte " + std::to_string(png.size() - 12));
+}
+
+// The bytes a PNG's data must inflate to, as the bomb check names them: per row a filter
+// byte and the packed samples (channels x depth bits, rounded up to bytes), and for an
+// interlaced one the rows of the seven Adam7 passes. Worked by hand from the PNG spec.
+TEST(ImageCheck, ThePngBombCheckCountsTheRowsEachKindNeeds) {
+  struct Kind {
+    testing::PngSpec spec;
+    std::uint64_t raw_bytes;
+  };
+  const Kind kinds[] = {
+      {{5, 3, 0, 1, false}, 3 * (1 + 1)},    // grey, 1 bit: 5 bits round up to a byte
+      {{5, 3, 0, 16, false}, 3 * (10 + 1)},  // grey, 16 bits
+      {{5, 3, 4, 16, false}, 3 * (20 + 1)},  // grey and alpha: 2 channels
+      {{5, 3, 3, 4, false}, 3 * (3 + 1)},    // palette, 4 bits: 20 bits are 3 bytes
+      {{5, 3, 2, 8, false}, 3 * (15 + 1)},   // RGB: 3 channels
+      {{5, 3, 6, 16, false}, 3 * (40 + 1)},  // RGBA: 4 channels
+      // Adam7 over 9 x 9: passes of 2x2, 1x2, 3x1, 2x3, 5x2, 4x5 and 9x4 pixels.
+      {{9, 9, 0, 8, true}, 2 * 3 + 2 * 2 + 1 * 4 + 3 * 3 + 2 * 6 + 5 * 5 + 4 * 10},
+      // Over 5 x 3 the third pass is empty: 1x1, 1x1, -, 1x1, 3x1, 2x2 and 5x1 pixels.
+      {{5, 3, 2, 8, true}, 4 + 4 + 0 + 4 + 10 + 2 * 7 + 16},
+  };
+  for (const Kind& kind : kinds) {
+    const std::string size = std::to_string(kind.spec.width) + "x" + std::to_string(kind.spec.height);
+    EXPECT_EQ(problem_of(zero_png(kind.spec, false)), "") << size << " color " << kind.spec.color;
+    EXPECT_EQ(problem_of(zero_png(kind.spec, false, 1)),
+              "corrupt, or a decompression bomb: its image data inflates to more than the " +
+                  std::to_string(kind.raw_bytes) + " bytes its " + size + " px need")
+        << "color " << kind.spec.color << " depth " << kind.spec.depth;
+  }
+}
+
+// The model's figure for each kind of PNG: 1 MiB fixed, the file, and the largest of stb's
+// peaks (the IDAT copy and inflate; unfiltering, plus a pass when interlaced; a palette
+// expanded; 16 bits to 8; to RGB; stb's RGB and its copy), each kind making a different
+// peak the largest.
+TEST(ImageCheck, ThePngDecodeModelGivesEachKindItsPeak) {
+  struct Kind {
+    testing::PngSpec spec;
+    std::uint64_t file, bytes;
+  };
+  constexpr std::uint64_t kFixed = 1 << 20, px = 1000 * 1000;
+  const Kind kinds[] = {
+      {{1000, 1000, 0, 8, false}, 0, kFixed + 6 * px},                         // grey: stb's RGB and its copy
+      {{1000, 1000, 2, 8, false}, 0, kFixed + 1000 * 3001 + 4 * px},           // RGB: rows and RGBA out
+      {{1000, 1000, 2, 8, false}, 5 * px, kFixed + 2 * 5 * px + 1000 * 3001},  // a big file: copied twice
+      {{1000, 1000, 2, 16, false}, 0, kFixed + 1000 * 6001 + 8 * px},          // 16-bit RGB
+      {{1000, 1000, 6, 8, true}, 0, kFixed + 2 * 4'001'875 + 6 * px},          // RGBA, interlaced
+      {{1000, 1000, 3, 8, true}, 0, kFixed + 2 * 1'001'875 + px + 3 * px},     // palette, interlaced
+  };
+  for (const Kind& kind : kinds) {
+    ImageHeader header = header_of(testing::png_with_idat(kind.spec.width, kind.spec.height, {}));
+    header.png_color = kind.spec.color;
+    header.png_depth = kind.spec.depth;
+    header.png_interlaced = kind.spec.interlaced;
+    EXPECT_EQ(decode_bytes_needed(header, kind.file), kind.bytes + kind.file)
+        << "color " << kind.spec.color << " depth " << kind.spec.depth << " interlaced " << kind.spec.interlaced;
   }
 }
 
@@ -466,6 +825,54 @@ TEST_F(ImageFile, WhatIsNoImageFileIsRefusedWithoutBlocking) {
   EXPECT_FALSE(load_image(fifo, {}, image, error));
   EXPECT_EQ(error, "cannot read image " + fifo + ": not a regular file");
   unlink(fifo.c_str());
+}
+
+// What a load returns is the file's: its path, its identity, and the pixels its bytes
+// decode to; and neither a load nor a refusal leaves a descriptor open (a season of
+// reloads would run out of them).
+TEST_F(ImageFile, ALoadKeepsTheFilesIdentityAndPixelsAndLeavesNoDescriptorOpen) {
+  const Bytes png = rgb_png(7, 5);
+  const std::string path = write("seven.png", png);
+  DecodedImage image;
+  std::string error;
+  ASSERT_TRUE(load_image(path, {}, image, error)) << error;
+  EXPECT_EQ(image.identity, file_identity(path));
+  ASSERT_NE(image.image, nullptr);
+  EXPECT_EQ(image.image->height, 5);
+  EXPECT_EQ(image.image->pixels, decoded(png).pixels);
+  EXPECT_EQ(at(*image.image, 6, 4), (std::array<int, 3>{24, 20, 77}));
+  // A path through a file: the system's reason.
+  EXPECT_EQ(image_header_problem(path + "/x.png", {}), "cannot read image " + path + "/x.png: Not a directory");
+  auto open_fds = [] {
+    return std::distance(std::filesystem::directory_iterator("/proc/self/fd"), std::filesystem::directory_iterator{});
+  };
+  const std::string dir = testing::temp_dir("image_file");
+  const std::string fifo = testing::unique_path("image_file", "fifo.png");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const auto before = open_fds();
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_TRUE(load_image(path, {}, image, error));
+    EXPECT_EQ(image_header_problem(path, {}), "");
+    EXPECT_FALSE(load_image(dir, {}, image, error));
+    EXPECT_NE(image_header_problem(fifo, {}), "");
+  }
+  EXPECT_EQ(open_fds(), before);
+  unlink(fifo.c_str());
+}
+
+// stb_image takes a file's length as an int: a JPEG of INT_MAX bytes passes the header
+// check (within limits that allow its decode) and one byte more is refused. Sparse files,
+// so nothing is written.
+TEST_F(ImageFile, AFileOfMoreThanIntMaxBytesIsRefusedAndOneOfIntMaxIsNot) {
+  const ImageLimits roomy{16384, 200'000'000};  // 4 GB to decode
+  for (const std::uint64_t size : {std::uint64_t{INT_MAX}, std::uint64_t{INT_MAX} + 1}) {
+    const std::string path = write("big.jpg", jpeg_header(16, 16, false));
+    ASSERT_EQ(truncate(path.c_str(), static_cast<off_t>(size)), 0);
+    EXPECT_EQ(image_header_problem(path, roomy),
+              size > INT_MAX ? "cannot read image " + path + ": the file is larger than 2 GB" : "")
+        << size;
+    unlink(path.c_str());
+  }
 }
 
 TEST_F(ImageFile, AnyRewriteIsANewIdentityEvenWithItsOldTimeAndSize) {

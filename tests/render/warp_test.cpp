@@ -80,6 +80,22 @@ TEST(Warp, UnmapInvertsMapWithAGrid) {
   }
 }
 
+// unmap gives up far off the picture (beyond a thousand pictures away), where the mouse
+// has no world point, and keeps what is near it.
+TEST(Warp, UnmapGivesUpFarOffThePicture) {
+  OutputDef def = pinned({0, 0, 100, 0, 100, 100, 0, 100}, 100, 100);
+  def.grid_size = {3, 3};
+  def.grid = {0, 0, 0, 0, 0, 0, 0, 0, 7, 3, 0, 0, 0, 0, 0, 0, 0, 0};
+  const Warp warp = resolved(def, 100, 100);
+  const std::optional<Point2> near = warp.unmap(Point2{150.0, 50.0});
+  ASSERT_TRUE(near.has_value());
+  const Point2 back = warp.map(*near);
+  EXPECT_NEAR(back.x, 150.0, 1e-3);
+  EXPECT_NEAR(back.y, 50.0, 1e-3);
+  for (const Point2 far : {Point2{1e7, 50.0}, Point2{50.0, -1e7}, Point2{-1e7, -1e7}})
+    EXPECT_FALSE(warp.unmap(far).has_value()) << far.x << ", " << far.y;
+}
+
 TEST(Warp, AGridOffsetMovesItsPointByThatManyPixelsAndNothingOutsideItsCells) {
   OutputDef def = pinned(kKeystone);
   def.grid_size = {5, 5};
@@ -191,6 +207,41 @@ TEST(Warp, TheOverlapsRampsAddUpToOneInLight) {
   EXPECT_EQ(blends[0].factor(0.3, 0.5), 1.0);
 }
 
+// Stacked outputs fade top and bottom; an overlap that does not span a whole side, or
+// one that covers the output, makes no band; the larger of two overlaps on a side wins;
+// four blend values go one to each edge.
+TEST(Warp, EachSidesBandIsTheWidestOverlapSpanningThatWholeSide) {
+  std::vector<OutputDef> stacked(2);
+  stacked[0].world_rect = {0, 0, 640, 300};
+  stacked[1].world_rect = {0, 200, 640, 280};
+  stacked[0].blend_exponent = {1, 2, 3, 4};
+  stacked[1].blend_luminance = {0.1, 0.2, 0.3, 0.4};
+  const std::vector<EdgeBlend> v = edge_blends(stacked, 640, 480);
+  EXPECT_EQ(v[0].band, (std::array<double, 4>{0, 0, 0, 100.0 / 300}));
+  EXPECT_EQ(v[1].band, (std::array<double, 4>{0, 100.0 / 280, 0, 0}));
+  EXPECT_EQ(v[0].exponent, (std::array<double, 4>{1, 2, 3, 4}));
+  EXPECT_EQ(v[0].gamma, (std::array<double, 4>{2.2, 2.2, 2.2, 2.2}));
+  EXPECT_EQ(v[1].luminance, (std::array<double, 4>{0.1, 0.2, 0.3, 0.4}));
+  EXPECT_EQ(v[1].exponent, (std::array<double, 4>{2, 2, 2, 2}));
+
+  std::vector<OutputDef> partial(2);
+  partial[0].world_rect = {0, 0, 400, 480};
+  partial[1].world_rect = {300, 100, 340, 200};  // overlaps the right side, not all of it
+  EXPECT_FALSE(edge_blends(partial, 640, 480)[0].any());
+  partial[1].world_rect = {0, 0, 640, 480};  // covers it: no side to fade from
+  EXPECT_FALSE(edge_blends(partial, 640, 480)[0].any());
+  partial[1].world_rect = {400, 0, 240, 480};  // touching: no overlap
+  EXPECT_FALSE(edge_blends(partial, 640, 480)[0].any());
+
+  std::vector<OutputDef> three(3);
+  three[0].world_rect = {200, 0, 240, 480};
+  three[1].world_rect = {0, 0, 300, 480};  // 100 px over its left
+  three[2].world_rect = {0, 0, 260, 480};  // 60 px over its left, after it
+  const std::vector<EdgeBlend> b = edge_blends(three, 640, 480);
+  EXPECT_DOUBLE_EQ(b[0].band[0], 100.0 / 240);
+  EXPECT_EQ(b[0].band[2], 0.0);
+}
+
 // A fade on any one edge alone is a blend: the output raster then blends its pixels.
 TEST(Warp, AFadeOnAnyOneEdgeAloneIsABlend) {
   EXPECT_FALSE(EdgeBlend{}.any());
@@ -231,6 +282,217 @@ TEST(Warp, GainAndBlackLiftTakeOneValueOrOnePerChannel) {
   outputs[1].gain = {1.0, 0.9};
   EXPECT_EQ(warp_problem(outputs[1], 640, 480, key), "expected one number, or three (red, green, blue)");
   EXPECT_EQ(key, "gain");
+}
+
+// Cinder-Warping's curve on each edge's own exponent and luminance: L·(2a)^p below the
+// band's middle, 1 - (1 - L)·(2(1 - a))^p above it, 1 beyond the band; then ^(1/γ).
+TEST(Warp, EachEdgesRampFollowsTheCurveOnItsOwnExponentLuminanceAndGamma) {
+  EdgeBlend left;
+  left.band = {0.5, 0, 0, 0};
+  left.exponent = {3, 2, 2, 2};
+  left.luminance = {0.4, 0.5, 0.5, 0.5};
+  left.gamma = {1, 2.2, 2.2, 2.2};
+  EXPECT_NEAR(left.factor(0.0, 0.5), 0.0, 1e-12);
+  EXPECT_NEAR(left.factor(0.1, 0.5), 0.4 * std::pow(0.4, 3), 1e-12);        // a = 0.2
+  EXPECT_NEAR(left.factor(0.25, 0.5), 0.4, 1e-12);                          // a = 0.5: L
+  EXPECT_NEAR(left.factor(0.4, 0.5), 1.0 - 0.6 * std::pow(0.4, 3), 1e-12);  // a = 0.8
+  EXPECT_EQ(left.factor(0.5, 0.5), 1.0);
+  EXPECT_EQ(left.factor(0.9, 0.5), 1.0);
+  // The other edges measure from their own side, each with its own curve and gamma.
+  for (std::size_t edge = 1; edge < 4; ++edge) {
+    EdgeBlend blend;
+    blend.band[edge] = 0.2;
+    blend.exponent[edge] = 1.5;
+    blend.luminance[edge] = 0.3;
+    blend.gamma[edge] = 2.0;
+    const double d = 0.03;  // a = 0.15 from that edge
+    const double u = edge == 2 ? 1.0 - d : 0.5, v = edge == 1 ? d : edge == 3 ? 1.0 - d : 0.5;
+    EXPECT_NEAR(blend.factor(u, v), std::sqrt(0.3 * std::pow(0.3, 1.5)), 1e-12) << "edge " << edge;
+    EXPECT_EQ(blend.factor(0.5, 0.5), 1.0) << "edge " << edge;
+  }
+  // Two bands multiply.
+  EdgeBlend corner;
+  corner.band = {0.5, 0.5, 0, 0};
+  corner.gamma = {1, 1, 1, 1};
+  EXPECT_NEAR(corner.factor(0.125, 0.125), 0.5 * 0.25 * 0.5 * 0.25, 1e-12);
+}
+
+// What a person reads when the config refuses a warp, for each key it checks.
+TEST(Warp, EachRefusalSaysWhatIsWrongWithItsKey) {
+  struct Case {
+    OutputDef def;
+    const char* key;
+    std::string message;
+  };
+  auto with = [](auto edit) {
+    OutputDef def = pinned({0, 0, 100, 0, 100, 100, 0, 100}, 100, 100);
+    edit(def);
+    return def;
+  };
+  const Case cases[] = {
+      {with([](OutputDef& d) { d.size = {100}; }), "size", "expected [w, h], output px"},
+      {with([](OutputDef& d) {
+         d.display_rect = {0, 0, 10};
+       }),
+       "display_rect", "expected [x, y, w, h] (4 numbers) or [] for all of the display"},
+      {with([](OutputDef& d) {
+         d.world_rect = {0, 0, 10, 10, 1};
+       }),
+       "world_rect", "expected [x, y, w, h] (4 numbers) or [] for the whole world"},
+      {with([](OutputDef& d) {
+         d.display_rect = {0, 0, 0, 10};
+       }),
+       "display_rect", "the width and height must be more than 0"},
+      {with([](OutputDef& d) {
+         d.world_rect = {0, 0, 10, 0};
+       }),
+       "world_rect", "the width and height must be more than 0"},
+      {with([](OutputDef& d) {
+         d.world_rect = {-1, 0, 10, 10};
+       }),
+       "world_rect", "x and y must not be negative"},
+      {with([](OutputDef& d) {
+         d.display_rect = {0, -1, 10, 10};
+       }),
+       "display_rect", "x and y must not be negative"},
+      {with([](OutputDef& d) {
+         d.world_rect = {0, 400, 100, 80.5};
+       }),
+       "world_rect", "reaches outside the world box (640 x 480 px)"},
+      {with([](OutputDef& d) { d.corners = {0, 0, 1, 0, 1, 1}; }), "corners",
+       "expected 8 numbers [x0, y0, x1, y1, x2, y2, x3, y3] or []"},
+      {with([](OutputDef& d) { d.grid_size = {2}; }), "grid_size", "expected [columns, rows] or []"},
+      {with([](OutputDef& d) {
+         d.grid = {0, 0};
+       }),
+       "grid", "needs grid_size = [columns, rows]"},
+      {with([](OutputDef& d) {
+         d.grid_size = {2, 3};
+         d.grid = std::vector<double>(10, 0.0);
+       }),
+       "grid", "expected 12 numbers (dx, dy for each of the 6 points of grid_size), got 10"},
+      {with([](OutputDef& d) {
+         d.grid_size = {2, 2};
+         d.grid = {0, 0, 0, 0, 0, 0, 1.5, 0};
+       }),
+       "grid", "grid point (1, 1) lands at (101.5, 100), outside the output (0...100 x 0...100 px)"},
+      {with([](OutputDef& d) {
+         d.grid_size = {2, 2};
+         d.grid = {0, 0, 0, 0, 0, 0.5, 0, 0};
+       }),
+       "grid", "grid point (0, 1) lands at (0, 100.5), outside the output (0...100 x 0...100 px)"},
+      {with([](OutputDef& d) {
+         d.blend_exponent = {1, 2};
+       }),
+       "blend_exponent", "expected one number, or four (left, top, right, bottom)"},
+      {with([](OutputDef& d) {
+         d.blend_gamma = {1, 2, 3};
+       }),
+       "blend_gamma", "expected one number, or four (left, top, right, bottom)"},
+      {with([](OutputDef& d) { d.blend_luminance = {}; }), "blend_luminance",
+       "expected one number, or four (left, top, right, bottom)"},
+      {with([](OutputDef& d) {
+         d.black_lift = {0, 0};
+       }),
+       "black_lift", "expected one number, or three (red, green, blue)"},
+  };
+  for (const Case& c : cases) {
+    std::string key;
+    EXPECT_EQ(warp_problem(c.def, 640, 480, key), c.message) << c.key;
+    EXPECT_EQ(key, c.key) << c.message;
+  }
+  // At the edges: a world rectangle reaching exactly to the world's sides, grid points on
+  // the output's border, four blend values and three gains are all fine.
+  const OutputDef fine = with([](OutputDef& d) {
+    d.world_rect = {540, 380, 100, 100};
+    d.grid_size = {2, 2};
+    d.grid = {0, 0, 0, 0, 0, 0, 0, 0};
+    d.blend_exponent = {1, 2, 3, 4};
+    d.blend_gamma = {2};
+    d.gain = {1, 1, 1};
+  });
+  std::string key;
+  EXPECT_EQ(warp_problem(fine, 640, 480, key), "");
+}
+
+// Outputs overlap only on one display, named or numbered alike; rectangles that touch do not.
+TEST(Warp, OutputsOverlapOnlyOnTheSameDisplay) {
+  std::vector<OutputDef> outputs(3);
+  int other = -1;
+  outputs[1].display = 1;
+  outputs[2].display = 2;
+  EXPECT_EQ(overlapping_output(outputs, other), -1);
+  outputs[2].display = 1;
+  EXPECT_EQ(overlapping_output(outputs, other), 2);
+  EXPECT_EQ(other, 1);
+  outputs[1].display_name = "left";
+  outputs[2].display_name = "right";
+  EXPECT_EQ(overlapping_output(outputs, other), -1) << "two names";
+  outputs[2].display_name = "left";
+  EXPECT_EQ(overlapping_output(outputs, other), 2);
+  EXPECT_EQ(other, 1);
+  outputs[1].display_rect = {0, 0, 100, 100};
+  outputs[2].display_rect = {0, 100, 100, 100};
+  EXPECT_EQ(overlapping_output(outputs, other), -1) << "touching below";
+  outputs[2].display_rect = {0, 99, 100, 100};
+  EXPECT_EQ(overlapping_output(outputs, other), 2);
+}
+
+// The letterbox: the world scaled to fit, rounded to whole px, centred with the odd pixel
+// of the bars on the right and bottom; bars above and below for a wider world.
+TEST(Warp, TheLetterboxIsWholePixelsCentredLeftAndTopFirst) {
+  const std::array<Point2, 4> tall = letterboxed_corners(Rect2{0, 0, 640, 480}, 1001, 600);  // 800 x 600
+  EXPECT_EQ(std::pair(tall[0].x, tall[0].y), std::pair(100.0, 0.0));
+  EXPECT_EQ(std::pair(tall[1].x, tall[1].y), std::pair(900.0, 0.0));
+  EXPECT_EQ(std::pair(tall[2].x, tall[2].y), std::pair(900.0, 600.0));
+  EXPECT_EQ(std::pair(tall[3].x, tall[3].y), std::pair(100.0, 600.0));
+  const std::array<Point2, 4> wide = letterboxed_corners(Rect2{100, 0, 800, 300}, 400, 301);  // 400 x 150
+  EXPECT_EQ(std::pair(wide[0].x, wide[0].y), std::pair(0.0, 75.0));
+  EXPECT_EQ(std::pair(wide[2].x, wide[2].y), std::pair(400.0, 225.0));
+}
+
+// resolve_warp refuses what cannot be drawn, with the reason; the corners must be numbers.
+TEST(Warp, AnOutputOfNoSizeOrNonFiniteCornersDoesNotResolve) {
+  std::string error;
+  OutputDef def;
+  EXPECT_FALSE(resolve_warp(def, 640, 480, 0, 300, error));
+  EXPECT_EQ(error, "the output and its world rectangle must have a positive size");
+  error.clear();
+  EXPECT_FALSE(resolve_warp(def, 640, 480, 400, 0, error));
+  EXPECT_EQ(error, "the output and its world rectangle must have a positive size");
+  error.clear();
+  def.world_rect = {0, 0, 0, 10};
+  EXPECT_FALSE(resolve_warp(def, 640, 480, 400, 300, error));
+  EXPECT_EQ(error, "the output and its world rectangle must have a positive size");
+  def.world_rect = {0, 0, 10, 0};
+  EXPECT_FALSE(resolve_warp(def, 640, 480, 400, 300, error));
+  EXPECT_TRUE(resolve_warp(OutputDef{}, 640, 480, 1, 1, error).has_value()) << error;
+  for (std::size_t k = 0; k < 8; ++k) {
+    std::vector<double> corners = {0, 0, 100, 0, 100, 100, 0, 100};
+    corners[k] = std::nan("");
+    std::array<Point2, 4> c{};
+    for (std::size_t i = 0; i < 4; ++i) c[i] = Point2{corners[2 * i], corners[2 * i + 1]};
+    EXPECT_EQ(corner_pin_problem(c), "the corners must be finite numbers") << k;
+  }
+  // A corner on the line through its neighbours: no turn there, so no pin.
+  EXPECT_NE(corner_pin_problem({Point2{0, 0}, Point2{50, 0}, Point2{100, 0}, Point2{0, 100}}), "");
+}
+
+// The mesh of a pin alone that needs no subdivision: per grid cell two triangles,
+// (0,0) (1,0) (1,1) and (0,0) (1,1) (0,1), each vertex x, y, u, v.
+TEST(Warp, TheMeshIsTwoTrianglesPerCellCornerByCorner) {
+  OutputDef def = pinned({0, 0, 200, 0, 200, 100, 0, 100}, 200, 100);
+  def.grid_size = {3, 2};
+  def.grid = std::vector<double>(12, 0.0);
+  const Warp warp = resolved(def, 200, 100);
+  const WarpMesh mesh = build_warp_mesh(warp);
+  EXPECT_EQ(mesh.subdivisions, 1);
+  EXPECT_NEAR(mesh.max_error_px, 0.0, 1e-9);
+  const std::vector<float> want = {0,   0,   0,    0, 100, 0,   0.5f, 0, 100, 100, 0.5f, 1, 0,   0,   0,    0,
+                                   100, 100, 0.5f, 1, 0,   100, 0,    1, 100, 0,   0.5f, 0, 200, 0,   1,    0,
+                                   200, 100, 1,    1, 100, 0,   0.5f, 0, 200, 100, 1,    1, 100, 100, 0.5f, 1};
+  ASSERT_EQ(mesh.vertices.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(mesh.vertices[i], want[i], 1e-4) << i;
 }
 
 TEST(Warp, TheChecksNameTheKeyAtFault) {
