@@ -48,6 +48,7 @@ curtain_warnings(curtain_test_gl_3_2_driver)
 
 add_executable(curtain_render_tests
   fullscreen_test.cpp     # fullscreen fills the display, render.display checked, hidden = no drawing
+  gl_program_test.cpp     # the GL entry points loaded or named missing; shaders refused by stage
   golden_test.cpp         # the GL picture vs a committed PNG, and its statistics
   headless_test.cpp       # write_headless_png, alone and against the GL picture
   input_test.cpp          # synthetic SDL mouse and keys through a window
