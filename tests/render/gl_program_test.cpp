@@ -1,6 +1,7 @@
 // The GL entry-point table and the program builder, in the context a real window makes
 // current: every entry point is loaded, a missing one is named, and a shader that does
-// not compile or link is refused with its stage and GL's log.
+// not compile or link is refused with its stage and GL's log; the cloth's lines are drawn
+// render.line_width wide.
 #include <SDL.h>
 #include <gtest/gtest.h>
 
@@ -115,6 +116,24 @@ TEST_F(GlTable, AShaderThatDoesNotCompileOrLinkIsRefusedWithItsStageAndLog) {
   EXPECT_EQ(link_program(gl, kVertex, kMismatchedFragment, {}, "", error), 0u);
   expect_refusal(error, "shader link: ");
   EXPECT_EQ(gl.GetError(), static_cast<GLenum>(GL_NO_ERROR));
+}
+
+// The cloth is the last thing drawn with lines (the overlays are ImGui's triangles), so the
+// width it set is still the context's after the frame. Xvfb has 1 px per point.
+TEST_F(GlTable, TheLinesAreDrawnRenderLineWidthWide) {
+  const auto get_float = std::bit_cast<PFNGLGETFLOATVPROC>(sdl_loader("glGetFloatv"));
+  ASSERT_NE(get_float, nullptr);
+  const sim::ClothView view = torn_curtain_view();
+  for (const float width : {1.0f, 2.5f, 4.0f}) {
+    RenderDef def = test_render_def();
+    def.line_width = width;
+    window_->apply(def);
+    ASSERT_TRUE(draw_and_capture(*window_, view, "line_width").has_value());
+    GLfloat drawn = 0.0f;
+    get_float(GL_LINE_WIDTH, &drawn);
+    EXPECT_EQ(drawn, width);
+  }
+  EXPECT_EQ(window_->gl_errors(), 0u);
 }
 
 }  // namespace
