@@ -158,6 +158,30 @@ TEST_F(WindowInput, ClosingTheWindowQuitsOnce) {
   EXPECT_EQ(kinds(poll(*window_)), (std::vector<Kind>{Kind::quit}));
 }
 
+void push_window_event(SDL_WindowEventID what) {
+  SDL_Event event{};
+  event.type = SDL_WINDOWEVENT;
+  event.window.event = static_cast<Uint8>(what);
+  ASSERT_EQ(SDL_PushEvent(&event), 1) << SDL_GetError();
+}
+
+// A held button stays held through the window's other events; losing the focus ends the
+// gesture (the release would go to another window), and only closing the window quits.
+TEST_F(WindowInput, OnlyLosingTheFocusEndsAHeldGesture) {
+  open(640, 480, 640.0f, 480.0f);
+  push_mouse_button(true, SDL_BUTTON_LEFT, 100, 200);
+  EXPECT_EQ(kinds(poll(*window_)), (std::vector<Kind>{Kind::mouse}));
+  for (const SDL_WindowEventID other : {SDL_WINDOWEVENT_EXPOSED, SDL_WINDOWEVENT_FOCUS_GAINED, SDL_WINDOWEVENT_ENTER,
+                                        SDL_WINDOWEVENT_LEAVE, SDL_WINDOWEVENT_MOVED}) {
+    push_window_event(other);
+    const auto events = poll(*window_);
+    EXPECT_EQ(kinds(events), (std::vector<Kind>{Kind::mouse})) << "window event " << int{other};
+  }
+  push_window_event(SDL_WINDOWEVENT_FOCUS_LOST);
+  EXPECT_EQ(kinds(poll(*window_)), (std::vector<Kind>{Kind::mouse_up}));
+  EXPECT_TRUE(poll(*window_).empty());
+}
+
 TEST_F(WindowInput, WindowKeysToggleOverlaysWithoutAppEvents) {
   open(640, 480, 640.0f, 480.0f);
   push_key(SDLK_h);

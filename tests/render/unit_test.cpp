@@ -278,6 +278,18 @@ TEST(Keys, QuitKeyFollowsTheConfig) {
   EXPECT_EQ(key_command(key(SDLK_q), QuitKey::none), KeyCommand::none);
 }
 
+// The quit key is that one key: none of the keys coded below or above it quits.
+TEST(Keys, OnlyTheQuitKeyItselfQuits) {
+  for (const SDL_Keycode other : {SDLK_BACKSPACE, SDLK_TAB, SDLK_RETURN, SDLK_SPACE, SDLK_a, SDLK_p}) {
+    EXPECT_NE(key_command(key(other), QuitKey::escape), KeyCommand::quit) << other;
+    EXPECT_NE(key_command(key(other), QuitKey::q), KeyCommand::quit) << other;
+    EXPECT_NE(key_command(key(other), QuitKey::none), KeyCommand::quit) << other;
+  }
+  EXPECT_EQ(key_command(key(SDLK_r), QuitKey::q), KeyCommand::restart);
+  EXPECT_EQ(key_command(key(SDLK_DELETE), QuitKey::escape), KeyCommand::none);
+  EXPECT_EQ(key_command(key(SDLK_z), QuitKey::q), KeyCommand::none);
+}
+
 TEST(Keys, RepeatsAndChordsAreIgnored) {
   EXPECT_EQ(key_command(key(SDLK_r, KMOD_NONE, 1), QuitKey::escape), KeyCommand::none);
   EXPECT_EQ(key_command(key(SDLK_r, KMOD_LCTRL), QuitKey::escape), KeyCommand::none);
