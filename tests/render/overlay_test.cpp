@@ -9,6 +9,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "output_raster.hpp"
 #include "style.hpp"
 #include "tests/render/render_test_support.hpp"
 
@@ -224,6 +225,65 @@ TEST(Overlays, AMarkerInAnOutputIsARingAroundItsPointer) {
     for (int x = 270; x <= 370; ++x)
       if (std::hypot(x - 320, y - 240) < 50 && bluish(pixel(*image, x, y))) ++inside;
   EXPECT_EQ(inside, 0u) << "marker-colored pixels inside the ring";
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
+// Two outputs overlapping by 160 world px, each with its own blend curve, gain and black
+// lift: the window's GL pass gives each pixel what the headless CPU pass does (to GL's
+// float rounding), so every uniform the warp program is given reaches it.
+TEST(Overlays, TheOutputsBlendGainAndLiftInGlAreTheCpuPassesPixels) {
+  RenderDef def = test_render_def();
+  def.background = "#e0c0a0";
+  OutputDef left;
+  left.display_rect = {0, 0, 320, 240};
+  left.size = {320, 240};
+  left.world_rect = {0, 0, 400, 300};
+  left.blend_exponent = {1.5};
+  left.blend_gamma = {1.8};
+  left.blend_luminance = {0.6};
+  left.gain = {0.9, 0.8, 1.1};
+  OutputDef right = left;
+  right.display_rect = {320, 0, 320, 240};
+  right.world_rect = {240, 0, 400, 300};
+  right.blend_exponent = {3.0};
+  right.blend_gamma = {2.6};
+  right.blend_luminance = {0.4};
+  right.gain = {1.0};
+  right.black_lift = {0.1, 0.05, 0.2};
+  def.outputs = {left, right};
+  auto window = open_window(def, 640.0f, 300.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view;  // no cloth: the background alone, ramped by the blend
+  view.world_width = 640.0f;
+  view.world_height = 300.0f;
+  window->draw(view, {}, {});
+  std::string error;
+  const std::string gl_path = output_path("output_blend_gl");  // one PNG per output
+  ASSERT_TRUE(window->screenshot(gl_path, error)) << error;
+  const std::string cpu_path = output_path("output_blend_cpu");
+  ASSERT_TRUE(write_output_pngs(view, def, cpu_path, error, {})) << error;
+  std::vector<RgbImage> gl;
+  for (std::size_t o = 0; o < 2; ++o) {
+    const auto drawn = load_png(output_png_path(gl_path, o, 2));
+    const auto cpu = load_png(output_png_path(cpu_path, o, 2));
+    ASSERT_TRUE(drawn.has_value() && cpu.has_value());
+    ASSERT_EQ(drawn->width, 320);
+    ASSERT_EQ(drawn->height, 240);
+    ASSERT_EQ(cpu->width, 320);
+    ASSERT_EQ(cpu->height, 240);
+    int worst = 0;
+    for (int y = 0; y < 240; ++y) {
+      for (int x = 0; x < 320; ++x) {
+        const std::uint8_t* a = pixel(*drawn, x, y);
+        const std::uint8_t* b = pixel(*cpu, x, y);
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int{a[c]} - int{b[c]}));
+      }
+    }
+    EXPECT_LE(worst, 2) << "output " << o;
+    gl.push_back(*drawn);
+  }
+  // The blend is there at all: the left output fades towards its right edge.
+  EXPECT_LT(pixel(gl[0], 318, 120)[0], pixel(gl[0], 100, 120)[0] / 2);
   EXPECT_EQ(window->gl_errors(), 0u);
 }
 
