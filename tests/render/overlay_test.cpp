@@ -228,6 +228,43 @@ TEST(Overlays, AMarkerInAnOutputIsARingAroundItsPointer) {
   EXPECT_EQ(window->gl_errors(), 0u);
 }
 
+// An output showing a part of the world away from its origin: a marker is drawn where
+// that world rectangle puts its pointer, scaled with it (a world px is 2 output px here).
+TEST(Overlays, AMarkerInAnOffsetOutputIsWhereItsWorldRectanglePutsIt) {
+  RenderDef def = test_render_def();
+  OutputDef output;
+  output.display_rect = {0, 0, 640, 480};
+  output.size = {640, 480};
+  output.world_rect = {200, 100, 320, 240};
+  def.outputs = {output};
+  auto window = open_window(def, 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view;
+  view.world_width = 640.0f;
+  view.world_height = 480.0f;
+  view.influence_radius = 50.0f;
+  view.pointers = {sim::PointerMarker{0, 330.0f, 210.0f, sim::PointerAction::influence}};  // at (260, 220) px
+  const auto image = draw_and_capture(*window, view, "output_marker_offset");
+  ASSERT_TRUE(image.has_value());
+  ASSERT_EQ(image->width, 640);
+  const auto bluish = [](const std::uint8_t* p) { return p[2] > 150 && p[0] < 150; };
+  for (int degrees = 0; degrees < 360; degrees += 30) {
+    const double a = degrees * std::numbers::pi / 180.0;
+    const int x = static_cast<int>(std::lround(260 + 100 * std::cos(a)));
+    const int y = static_cast<int>(std::lround(220 + 100 * std::sin(a)));
+    bool found = false;
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) found = found || bluish(pixel(*image, x + dx, y + dy));
+    EXPECT_TRUE(found) << "no ring at " << degrees << " degrees (" << x << ", " << y << ")";
+  }
+  std::size_t elsewhere = 0;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x)
+      if (std::abs(std::hypot(x - 260, y - 220) - 100) > 6 && bluish(pixel(*image, x, y))) ++elsewhere;
+  EXPECT_EQ(elsewhere, 0u) << "marker-colored pixels off the ring";
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
 // Two outputs overlapping by 160 world px, each with its own blend curve, gain and black
 // lift: the window's GL pass gives each pixel what the headless CPU pass does (to GL's
 // float rounding), so every uniform the warp program is given reaches it.
