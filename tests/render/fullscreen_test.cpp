@@ -97,6 +97,31 @@ TEST(Fullscreen, StartingFullscreenFillsTheDisplayLetterboxed) {
   EXPECT_EQ(window->gl_errors(), 0u);
 }
 
+// A new config's render.fullscreen takes the window to the display and back; a window
+// size set meanwhile leaves it covering the display and is the size it comes back to.
+TEST(Fullscreen, ApplyGoesFullscreenAndBackToTheSizeSetMeanwhile) {
+  RenderDef def = test_render_def();
+  auto window = open_window(def, 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  const sim::ClothView view = torn_curtain_view();
+  settle(*window, view);
+  const SDL_Rect bounds = display0();
+  def.fullscreen = true;
+  window->apply(def);
+  settle(*window, view);
+  EXPECT_EQ(window->size(), (std::array<int, 2>{bounds.w, bounds.h}));
+  def.window_width = 800;
+  def.window_height = 400;
+  window->apply(def);
+  settle(*window, view);
+  EXPECT_EQ(window->size(), (std::array<int, 2>{bounds.w, bounds.h})) << "still fullscreen";
+  def.fullscreen = false;
+  window->apply(def);
+  settle(*window, view);
+  EXPECT_EQ(window->size(), (std::array<int, 2>{800, 400}));
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
 TEST(Fullscreen, TheFKeyGoesFullscreenAndBackToTheWindowedSize) {
   auto window = open_window(test_render_def(), 640.0f, 480.0f);
   ASSERT_NE(window, nullptr);
