@@ -85,6 +85,9 @@ TEST(Letterbox, ADegenerateWorldOrFramebufferStillFramesWholePixels) {
   EXPECT_EQ(std::tuple(column.left, column.top, column.width, column.height), std::tuple(149, 0, 1, 200));
   EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, 0, 480).empty());
   EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, 640, -1).empty());
+  EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, -1, 480).empty());
+  EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, 640, 0).empty());
+  EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, -640, -480).empty());
   // The mouse in the bars maps outside the world, as is.
   const Letterbox box = Letterbox::fit(640.0f, 480.0f, 800, 480);  // 80 px bars left and right
   const WorldPoint bar = box.to_world(40.0f, 240.0f);
