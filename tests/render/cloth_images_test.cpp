@@ -3,10 +3,12 @@
 // the new one is ready, an unchanged file costs a stat, and a bad one is told once.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
 #include "curtain/render/cloth_images.hpp"
+#include "image_loader.hpp"
 #include "tests/support/image_files.hpp"
 #include "tests/support/process.hpp"
 
@@ -211,6 +213,63 @@ TEST(ClothImages, TheTextureIsReadOnlyForTheTexturedStyle) {
   EXPECT_TRUE(settle(images, problems));
   ASSERT_NE(images.texture.image(), nullptr);
   EXPECT_EQ(images.texture.image()->width, 16);
+}
+
+// Takes what the loader finishes until it is idle (at most 10 s), in the order it finished.
+std::vector<ImageLoader::Done> drain(ImageLoader& loader) {
+  std::vector<ImageLoader::Done> all;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < give_up) {
+    for (ImageLoader::Done& d : loader.take()) all.push_back(std::move(d));
+    if (loader.idle()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_TRUE(loader.idle()) << "the loader never finished";
+  return all;
+}
+
+// Each job comes back with its slot and ticket, decoded or with its reason; a newer job
+// for a slot replaces that slot's job not yet started, never another slot's.
+TEST(ImageLoader, EachJobComesBackAndALaterOneReplacesOnlyItsOwnSlots) {
+  // A big image first keeps the loader decoding while the others are queued behind it.
+  const std::string big = file("loader_big.png", png_of(1000, 1000, 5));
+  const std::string a = file("loader_a.png", png_of(32, 16, 10));
+  const std::string b = file("loader_b.png", png_of(8, 4, 20));
+  ImageLoader loader;
+  EXPECT_TRUE(loader.idle());
+  loader.post({0, 6, big, {}});
+  EXPECT_FALSE(loader.idle()) << "queued, under way or done: not idle";
+  loader.post({1, 7, a, {}});
+  loader.post({0, 8, "/nonexistent/x.png", {}});
+  loader.post({0, 9, b, {}});
+  const std::vector<ImageLoader::Done> done = drain(loader);
+  int slot1 = 0;
+  for (const ImageLoader::Done& d : done) {
+    if (d.slot == 1) {
+      ++slot1;
+      EXPECT_EQ(d.ticket, 7u);
+      EXPECT_TRUE(d.ok) << d.error;
+      ASSERT_NE(d.image.image, nullptr);
+      EXPECT_EQ(d.image.image->width, 32);
+      EXPECT_EQ(d.image.path, a);
+    } else if (d.ticket == 6) {  // only if it had started before the newer jobs came
+      EXPECT_TRUE(d.ok) << d.error;
+    } else if (d.ticket == 8) {
+      EXPECT_FALSE(d.ok);
+      EXPECT_EQ(d.image.image, nullptr);
+      EXPECT_EQ(d.error, "cannot read image /nonexistent/x.png: no such file");
+    }
+  }
+  EXPECT_EQ(slot1, 1);
+  ASSERT_FALSE(done.empty());
+  EXPECT_EQ(done.back().slot == 0 ? done.back().ticket : 0u, 9u) << "slot 0's last job finishes last";
+  const auto last0 = std::find_if(done.rbegin(), done.rend(), [](const ImageLoader::Done& d) { return d.slot == 0; });
+  ASSERT_NE(last0, done.rend());
+  EXPECT_EQ(last0->ticket, 9u);
+  EXPECT_TRUE(last0->ok) << last0->error;
+  ASSERT_NE(last0->image.image, nullptr);
+  EXPECT_EQ(last0->image.image->width, 8);
+  EXPECT_TRUE(loader.take().empty());
 }
 
 }  // namespace
