@@ -1053,6 +1053,27 @@ TEST(KeyTrickle, KeysTypedWithinOneFrameComeOutInOrderOneTransitionAFrame) {
 }
 
 // A key held across frames, as a person holds it, passes as it came.
+// Only the keyboard is held back: the window's events, a quit and the mouse's buttons and
+// wheel that come after a held release pass in their own frame, the release's text held.
+TEST(KeyTrickle, WhatIsNotTheKeyboardIsNeverHeldBack) {
+  KeyTrickle trickle;
+  const SDL_Scancode a = SDL_SCANCODE_A;
+  std::vector<SDL_Event> polled = {key_event(SDL_KEYDOWN, a), key_event(SDL_KEYUP, a), text_event('a')};
+  for (const Uint32 type : {Uint32{SDL_WINDOWEVENT}, Uint32{SDL_QUIT}, Uint32{SDL_MOUSEBUTTONDOWN},
+                            Uint32{SDL_MOUSEWHEEL}, Uint32{SDL_SYSWMEVENT}}) {
+    SDL_Event other{};
+    other.type = type;
+    polled.push_back(other);
+  }
+  const std::vector<SDL_Event>& now = trickle.frame(polled);
+  ASSERT_EQ(now.size(), 6u);
+  EXPECT_EQ(now[0].type, static_cast<Uint32>(SDL_KEYDOWN));
+  EXPECT_EQ(now[1].type, static_cast<Uint32>(SDL_WINDOWEVENT));
+  EXPECT_EQ(now[5].type, static_cast<Uint32>(SDL_SYSWMEVENT));
+  EXPECT_EQ(trickle.held(), 2u) << "the release and its text";
+  EXPECT_EQ(kinds(trickle.frame({})), "u4 ta ");
+}
+
 TEST(KeyTrickle, APressAndAReleaseInDifferentFramesPassAtOnce) {
   KeyTrickle trickle;
   EXPECT_EQ(kinds(trickle.frame({key_event(SDL_KEYDOWN, SDL_SCANCODE_H)})), "d11 ");
