@@ -4,6 +4,7 @@
 // desktop fullscreen alone leaves a 640 × 480 window it reports as the display's size.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <tuple>
 
 #include "outputs.hpp"
@@ -154,6 +155,30 @@ TEST(Fullscreen, ADisplayThatDoesNotExistIsAnErrorListingThoseThatDo) {
   EXPECT_EQ(error.find('\n'), std::string::npos) << "one line, for the log";
   def.fullscreen = true;  // not clamped to display 0 in fullscreen either
   EXPECT_EQ(Window::open(def, 640.0f, 480.0f, error), nullptr);
+  def.fullscreen = false;
+  def.display = -1;  // below the first
+  EXPECT_EQ(Window::open(def, 640.0f, 480.0f, error), nullptr);
+  EXPECT_EQ(error.rfind("render.display = -1 does not exist: there is 1 display: 0 \"", 0), 0u) << error;
+}
+
+// A screenshot reads the last frame again, so before the first there is nothing to read:
+// refused with the reason, no file written; after it, the picture.
+TEST(Screenshot, BeforeTheFirstFrameIsRefusedWithItsReason) {
+  auto window = open_window(test_render_def(), 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  const std::string path = output_path("screenshot_before_a_frame");
+  std::remove(path.c_str());
+  std::string error;
+  EXPECT_FALSE(window->screenshot(path, error));
+  EXPECT_EQ(error, "no frame has been drawn yet");
+  EXPECT_FALSE(load_png(path).has_value()) << "no file";
+  window->draw(sim::ClothView{}, {}, {});
+  error.clear();
+  EXPECT_TRUE(window->screenshot(path, error)) << error;
+  const auto image = load_png(path);
+  ASSERT_TRUE(image.has_value());
+  EXPECT_EQ(image->width, 640);
+  EXPECT_EQ(image->height, 480);
 }
 
 TEST(HiddenWindow, DrawsNothingUntilShownAgain) {
