@@ -265,6 +265,51 @@ TEST(Overlays, AMarkerInAnOffsetOutputIsWhereItsWorldRectanglePutsIt) {
   EXPECT_EQ(window->gl_errors(), 0u);
 }
 
+// In warp mode ('w') the aimed output shows its test pattern: the world rectangle's
+// outline and a line every tenth of it across and down; out of warp mode, none.
+TEST(Overlays, WarpModeDrawsTheTestPatternAtEachTenthOfTheOutput) {
+  RenderDef def = test_render_def();
+  OutputDef output;
+  output.display_rect = {0, 0, 640, 480};
+  output.size = {640, 480};
+  def.outputs = {output};
+  auto window = open_window(def, 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view;
+  view.world_width = 640.0f;
+  view.world_height = 480.0f;
+  settle(*window, view);
+  const auto pattern = [](const std::uint8_t* p) { return p[0] < 60 && p[1] > 180 && p[1] < 240 && p[2] > 220; };
+  const auto count_pattern = [&](const RgbImage& image) {
+    std::size_t n = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) n += pattern(pixel(image, x, y));
+    return n;
+  };
+  const auto plain = draw_and_capture(*window, view, "warp_mode_off");
+  ASSERT_TRUE(plain.has_value());
+  EXPECT_EQ(count_pattern(*plain), 0u);
+  push_key(SDLK_w);
+  std::vector<WindowEvent> events;
+  window->poll(events);
+  const auto aimed = draw_and_capture(*window, view, "warp_mode_pattern");
+  ASSERT_TRUE(aimed.has_value());
+  const auto near = [&](int x, int y) {
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (pattern(pixel(*aimed, std::clamp(x + dx, 0, 639), std::clamp(y + dy, 0, 479)))) return true;
+    return false;
+  };
+  // The inner nine each way (the outline lies on the picture's very edge, half off it).
+  for (int k = 1; k <= 9; ++k) {
+    EXPECT_TRUE(near(64 * k, 200)) << "no line down at " << k << " tenths";
+    EXPECT_TRUE(near(290, 48 * k)) << "no line across at " << k << " tenths";
+  }
+  EXPECT_FALSE(near(32, 200)) << "between two lines down";
+  EXPECT_FALSE(near(290, 24)) << "between two lines across";
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
 // Two outputs overlapping by 160 world px, each with its own blend curve, gain and black
 // lift: the window's GL pass gives each pixel what the headless CPU pass does (to GL's
 // float rounding), so every uniform the warp program is given reaches it.
