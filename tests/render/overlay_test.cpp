@@ -310,6 +310,41 @@ TEST(Overlays, WarpModeDrawsTheTestPatternAtEachTenthOfTheOutput) {
   EXPECT_EQ(window->gl_errors(), 0u);
 }
 
+// A new config that moves an output's corners redraws its warp at once: the picture
+// shrinks to where the corners now are, projector black around it; moved back, it fills.
+TEST(Overlays, MovedCornersRewarpTheOutputAndMovedBackFillItAgain) {
+  RenderDef def = test_render_def();
+  OutputDef output;
+  output.display_rect = {0, 0, 640, 480};
+  output.size = {640, 480};
+  def.outputs = {output};
+  auto window = open_window(def, 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view;  // the white background alone
+  view.world_width = 640.0f;
+  view.world_height = 480.0f;
+  const auto white = [](const std::uint8_t* p) { return p[0] == 255 && p[1] == 255 && p[2] == 255; };
+  const auto black = [](const std::uint8_t* p) { return p[0] == 0 && p[1] == 0 && p[2] == 0; };
+  const auto whole = draw_and_capture(*window, view, "rewarp_whole");
+  ASSERT_TRUE(whole.has_value());
+  EXPECT_TRUE(white(pixel(*whole, 100, 100)));
+  EXPECT_TRUE(white(pixel(*whole, 500, 400)));
+  def.outputs[0].corners = {0, 0, 320, 0, 320, 240, 0, 240};  // the top left quarter
+  window->apply(def);
+  const auto quarter = draw_and_capture(*window, view, "rewarp_quarter");
+  ASSERT_TRUE(quarter.has_value());
+  EXPECT_TRUE(white(pixel(*quarter, 100, 100)));
+  EXPECT_TRUE(black(pixel(*quarter, 500, 400)));
+  EXPECT_TRUE(black(pixel(*quarter, 400, 100)));
+  EXPECT_TRUE(black(pixel(*quarter, 100, 300)));
+  def.outputs[0].corners = {};
+  window->apply(def);
+  const auto again = draw_and_capture(*window, view, "rewarp_again");
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(count_different(*whole, *again), 0u);
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
 // Two outputs overlapping by 160 world px, each with its own blend curve, gain and black
 // lift: the window's GL pass gives each pixel what the headless CPU pass does (to GL's
 // float rounding), so every uniform the warp program is given reaches it.
