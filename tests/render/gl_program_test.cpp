@@ -64,6 +64,24 @@ TEST_F(GlTable, AMissingEntryPointIsRefusedByNameTheFirstOneMissing) {
   EXPECT_EQ(error, "OpenGL function glClear is missing") << "the first missing one";
 }
 
+// An extension is named whole: not by a prefix, nor one the context lacks; the last one
+// the context lists is found, and looking reads no name past the list.
+TEST_F(GlTable, AnExtensionIsFoundByItsWholeName) {
+  GlApi gl;
+  std::string error;
+  ASSERT_TRUE(load_gl_api(&sdl_loader, gl, error)) << error;
+  GLint count = 0;
+  gl.GetIntegerv(GL_NUM_EXTENSIONS, &count);
+  ASSERT_GT(count, 1);
+  const std::string first = reinterpret_cast<const char*>(gl.GetStringi(GL_EXTENSIONS, 0));
+  const std::string last = reinterpret_cast<const char*>(gl.GetStringi(GL_EXTENSIONS, static_cast<GLuint>(count - 1)));
+  EXPECT_TRUE(has_gl_extension(gl, first.c_str()));
+  EXPECT_TRUE(has_gl_extension(gl, last.c_str()));
+  EXPECT_FALSE(has_gl_extension(gl, last.substr(0, last.size() - 1).c_str())) << "a prefix of " << last;
+  EXPECT_FALSE(has_gl_extension(gl, "GL_CURTAIN_no_such_extension"));
+  EXPECT_EQ(gl.GetError(), static_cast<GLenum>(GL_NO_ERROR));
+}
+
 constexpr const char* kVertex =
     "#version 330 core\n"
     "in vec2 position;\n"
