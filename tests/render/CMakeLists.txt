@@ -53,7 +53,7 @@ add_executable(curtain_render_tests
   headless_test.cpp       # write_headless_png, alone and against the GL picture
   input_test.cpp          # synthetic SDL mouse and keys through a window
   no_display_test.cpp     # refusing cleanly
-  overlay_test.cpp        # HUD, panel, markers, colors in a debug context
+  overlay_test.cpp        # HUD, panel, markers, colors; outputs: blend, test pattern, rewarp
   panel_test.cpp          # slider clicks → set_value; the panel keeps its clicks
   style_test.cpp          # render.style: mesh, CPU and GL pictures, tears, folds, bad images
   unit_test.cpp           # framing, styles, keys, mouse, segments, outputs' mouse, overlay and backdrop, PNG: no display

@@ -1,6 +1,7 @@
 // ClothImages: the images at start (taken as the config's check decoded them, not read
 // again), and after a reload or setting on the loader thread: the old image stays until
-// the new one is ready, an unchanged file costs a stat, and a bad one is told once.
+// the new one is ready, an unchanged file costs a stat, and a bad one is told once; the
+// loader itself brings each job back, a newer one replacing only its own slot's.
 #include <gtest/gtest.h>
 
 #include <algorithm>
