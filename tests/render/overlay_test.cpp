@@ -9,6 +9,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "output_raster.hpp"
 #include "style.hpp"
 #include "tests/render/render_test_support.hpp"
 
@@ -224,6 +225,182 @@ TEST(Overlays, AMarkerInAnOutputIsARingAroundItsPointer) {
     for (int x = 270; x <= 370; ++x)
       if (std::hypot(x - 320, y - 240) < 50 && bluish(pixel(*image, x, y))) ++inside;
   EXPECT_EQ(inside, 0u) << "marker-colored pixels inside the ring";
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
+// An output showing a part of the world away from its origin: a marker is drawn where
+// that world rectangle puts its pointer, scaled with it (a world px is 2 output px here).
+TEST(Overlays, AMarkerInAnOffsetOutputIsWhereItsWorldRectanglePutsIt) {
+  RenderDef def = test_render_def();
+  OutputDef output;
+  output.display_rect = {0, 0, 640, 480};
+  output.size = {640, 480};
+  output.world_rect = {200, 100, 320, 240};
+  def.outputs = {output};
+  auto window = open_window(def, 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view;
+  view.world_width = 640.0f;
+  view.world_height = 480.0f;
+  view.influence_radius = 50.0f;
+  view.pointers = {sim::PointerMarker{0, 330.0f, 210.0f, sim::PointerAction::influence}};  // at (260, 220) px
+  const auto image = draw_and_capture(*window, view, "output_marker_offset");
+  ASSERT_TRUE(image.has_value());
+  ASSERT_EQ(image->width, 640);
+  const auto bluish = [](const std::uint8_t* p) { return p[2] > 150 && p[0] < 150; };
+  for (int degrees = 0; degrees < 360; degrees += 30) {
+    const double a = degrees * std::numbers::pi / 180.0;
+    const int x = static_cast<int>(std::lround(260 + 100 * std::cos(a)));
+    const int y = static_cast<int>(std::lround(220 + 100 * std::sin(a)));
+    bool found = false;
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) found = found || bluish(pixel(*image, x + dx, y + dy));
+    EXPECT_TRUE(found) << "no ring at " << degrees << " degrees (" << x << ", " << y << ")";
+  }
+  std::size_t elsewhere = 0;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x)
+      if (std::abs(std::hypot(x - 260, y - 220) - 100) > 6 && bluish(pixel(*image, x, y))) ++elsewhere;
+  EXPECT_EQ(elsewhere, 0u) << "marker-colored pixels off the ring";
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
+// In warp mode ('w') the aimed output shows its test pattern: the world rectangle's
+// outline and a line every tenth of it across and down; out of warp mode, none.
+TEST(Overlays, WarpModeDrawsTheTestPatternAtEachTenthOfTheOutput) {
+  RenderDef def = test_render_def();
+  OutputDef output;
+  output.display_rect = {0, 0, 640, 480};
+  output.size = {640, 480};
+  def.outputs = {output};
+  auto window = open_window(def, 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view;
+  view.world_width = 640.0f;
+  view.world_height = 480.0f;
+  settle(*window, view);
+  const auto pattern = [](const std::uint8_t* p) { return p[0] < 60 && p[1] > 180 && p[1] < 240 && p[2] > 220; };
+  const auto count_pattern = [&](const RgbImage& image) {
+    std::size_t n = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) n += pattern(pixel(image, x, y));
+    return n;
+  };
+  const auto plain = draw_and_capture(*window, view, "warp_mode_off");
+  ASSERT_TRUE(plain.has_value());
+  EXPECT_EQ(count_pattern(*plain), 0u);
+  push_key(SDLK_w);
+  std::vector<WindowEvent> events;
+  window->poll(events);
+  const auto aimed = draw_and_capture(*window, view, "warp_mode_pattern");
+  ASSERT_TRUE(aimed.has_value());
+  const auto near = [&](int x, int y) {
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (pattern(pixel(*aimed, std::clamp(x + dx, 0, 639), std::clamp(y + dy, 0, 479)))) return true;
+    return false;
+  };
+  // The inner nine each way (the outline lies on the picture's very edge, half off it).
+  for (int k = 1; k <= 9; ++k) {
+    EXPECT_TRUE(near(64 * k, 200)) << "no line down at " << k << " tenths";
+    EXPECT_TRUE(near(290, 48 * k)) << "no line across at " << k << " tenths";
+  }
+  EXPECT_FALSE(near(32, 200)) << "between two lines down";
+  EXPECT_FALSE(near(290, 24)) << "between two lines across";
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
+// A new config that moves an output's corners redraws its warp at once: the picture
+// shrinks to where the corners now are, projector black around it; moved back, it fills.
+TEST(Overlays, MovedCornersRewarpTheOutputAndMovedBackFillItAgain) {
+  RenderDef def = test_render_def();
+  OutputDef output;
+  output.display_rect = {0, 0, 640, 480};
+  output.size = {640, 480};
+  def.outputs = {output};
+  auto window = open_window(def, 640.0f, 480.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view;  // the white background alone
+  view.world_width = 640.0f;
+  view.world_height = 480.0f;
+  const auto white = [](const std::uint8_t* p) { return p[0] == 255 && p[1] == 255 && p[2] == 255; };
+  const auto black = [](const std::uint8_t* p) { return p[0] == 0 && p[1] == 0 && p[2] == 0; };
+  const auto whole = draw_and_capture(*window, view, "rewarp_whole");
+  ASSERT_TRUE(whole.has_value());
+  EXPECT_TRUE(white(pixel(*whole, 100, 100)));
+  EXPECT_TRUE(white(pixel(*whole, 500, 400)));
+  def.outputs[0].corners = {0, 0, 320, 0, 320, 240, 0, 240};  // the top left quarter
+  window->apply(def);
+  const auto quarter = draw_and_capture(*window, view, "rewarp_quarter");
+  ASSERT_TRUE(quarter.has_value());
+  EXPECT_TRUE(white(pixel(*quarter, 100, 100)));
+  EXPECT_TRUE(black(pixel(*quarter, 500, 400)));
+  EXPECT_TRUE(black(pixel(*quarter, 400, 100)));
+  EXPECT_TRUE(black(pixel(*quarter, 100, 300)));
+  def.outputs[0].corners = {};
+  window->apply(def);
+  const auto again = draw_and_capture(*window, view, "rewarp_again");
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(count_different(*whole, *again), 0u);
+  EXPECT_EQ(window->gl_errors(), 0u);
+}
+
+// Two outputs overlapping by 160 world px, each with its own blend curve, gain and black
+// lift: the window's GL pass gives each pixel what the headless CPU pass does (to GL's
+// float rounding), so every uniform the warp program is given reaches it.
+TEST(Overlays, TheOutputsBlendGainAndLiftInGlAreTheCpuPassesPixels) {
+  RenderDef def = test_render_def();
+  def.background = "#e0c0a0";
+  OutputDef left;
+  left.display_rect = {0, 0, 320, 240};
+  left.size = {320, 240};
+  left.world_rect = {0, 0, 400, 300};
+  left.blend_exponent = {1.5};
+  left.blend_gamma = {1.8};
+  left.blend_luminance = {0.6};
+  left.gain = {0.9, 0.8, 1.1};
+  OutputDef right = left;
+  right.display_rect = {320, 0, 320, 240};
+  right.world_rect = {240, 0, 400, 300};
+  right.blend_exponent = {3.0};
+  right.blend_gamma = {2.6};
+  right.blend_luminance = {0.4};
+  right.gain = {1.0};
+  right.black_lift = {0.1, 0.05, 0.2};
+  def.outputs = {left, right};
+  auto window = open_window(def, 640.0f, 300.0f);
+  ASSERT_NE(window, nullptr);
+  sim::ClothView view;  // no cloth: the background alone, ramped by the blend
+  view.world_width = 640.0f;
+  view.world_height = 300.0f;
+  window->draw(view, {}, {});
+  std::string error;
+  const std::string gl_path = output_path("output_blend_gl");  // one PNG per output
+  ASSERT_TRUE(window->screenshot(gl_path, error)) << error;
+  const std::string cpu_path = output_path("output_blend_cpu");
+  ASSERT_TRUE(write_output_pngs(view, def, cpu_path, error, {})) << error;
+  std::vector<RgbImage> gl;
+  for (std::size_t o = 0; o < 2; ++o) {
+    const auto drawn = load_png(output_png_path(gl_path, o, 2));
+    const auto cpu = load_png(output_png_path(cpu_path, o, 2));
+    ASSERT_TRUE(drawn.has_value() && cpu.has_value());
+    ASSERT_EQ(drawn->width, 320);
+    ASSERT_EQ(drawn->height, 240);
+    ASSERT_EQ(cpu->width, 320);
+    ASSERT_EQ(cpu->height, 240);
+    int worst = 0;
+    for (int y = 0; y < 240; ++y) {
+      for (int x = 0; x < 320; ++x) {
+        const std::uint8_t* a = pixel(*drawn, x, y);
+        const std::uint8_t* b = pixel(*cpu, x, y);
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int{a[c]} - int{b[c]}));
+      }
+    }
+    EXPECT_LE(worst, 2) << "output " << o;
+    gl.push_back(*drawn);
+  }
+  // The blend is there at all: the left output fades towards its right edge.
+  EXPECT_LT(pixel(gl[0], 318, 120)[0], pixel(gl[0], 100, 120)[0] / 2);
   EXPECT_EQ(window->gl_errors(), 0u);
 }
 

@@ -85,6 +85,9 @@ TEST(Letterbox, ADegenerateWorldOrFramebufferStillFramesWholePixels) {
   EXPECT_EQ(std::tuple(column.left, column.top, column.width, column.height), std::tuple(149, 0, 1, 200));
   EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, 0, 480).empty());
   EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, 640, -1).empty());
+  EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, -1, 480).empty());
+  EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, 640, 0).empty());
+  EXPECT_TRUE(Letterbox::fit(640.0f, 480.0f, -640, -480).empty());
   // The mouse in the bars maps outside the world, as is.
   const Letterbox box = Letterbox::fit(640.0f, 480.0f, 800, 480);  // 80 px bars left and right
   const WorldPoint bar = box.to_world(40.0f, 240.0f);
@@ -276,6 +279,18 @@ TEST(Keys, QuitKeyFollowsTheConfig) {
   EXPECT_EQ(key_command(key(SDLK_ESCAPE), QuitKey::q), KeyCommand::none);
   EXPECT_EQ(key_command(key(SDLK_ESCAPE), QuitKey::none), KeyCommand::none);
   EXPECT_EQ(key_command(key(SDLK_q), QuitKey::none), KeyCommand::none);
+}
+
+// The quit key is that one key: none of the keys coded below or above it quits.
+TEST(Keys, OnlyTheQuitKeyItselfQuits) {
+  for (const SDL_Keycode other : {SDLK_BACKSPACE, SDLK_TAB, SDLK_RETURN, SDLK_SPACE, SDLK_a, SDLK_p}) {
+    EXPECT_NE(key_command(key(other), QuitKey::escape), KeyCommand::quit) << other;
+    EXPECT_NE(key_command(key(other), QuitKey::q), KeyCommand::quit) << other;
+    EXPECT_NE(key_command(key(other), QuitKey::none), KeyCommand::quit) << other;
+  }
+  EXPECT_EQ(key_command(key(SDLK_r), QuitKey::q), KeyCommand::restart);
+  EXPECT_EQ(key_command(key(SDLK_DELETE), QuitKey::escape), KeyCommand::none);
+  EXPECT_EQ(key_command(key(SDLK_z), QuitKey::q), KeyCommand::none);
 }
 
 TEST(Keys, RepeatsAndChordsAreIgnored) {
@@ -1038,6 +1053,27 @@ TEST(KeyTrickle, KeysTypedWithinOneFrameComeOutInOrderOneTransitionAFrame) {
 }
 
 // A key held across frames, as a person holds it, passes as it came.
+// Only the keyboard is held back: the window's events, a quit and the mouse's buttons and
+// wheel that come after a held release pass in their own frame, the release's text held.
+TEST(KeyTrickle, WhatIsNotTheKeyboardIsNeverHeldBack) {
+  KeyTrickle trickle;
+  const SDL_Scancode a = SDL_SCANCODE_A;
+  std::vector<SDL_Event> polled = {key_event(SDL_KEYDOWN, a), key_event(SDL_KEYUP, a), text_event('a')};
+  for (const Uint32 type : {Uint32{SDL_WINDOWEVENT}, Uint32{SDL_QUIT}, Uint32{SDL_MOUSEBUTTONDOWN},
+                            Uint32{SDL_MOUSEWHEEL}, Uint32{SDL_SYSWMEVENT}}) {
+    SDL_Event other{};
+    other.type = type;
+    polled.push_back(other);
+  }
+  const std::vector<SDL_Event>& now = trickle.frame(polled);
+  ASSERT_EQ(now.size(), 6u);
+  EXPECT_EQ(now[0].type, static_cast<Uint32>(SDL_KEYDOWN));
+  EXPECT_EQ(now[1].type, static_cast<Uint32>(SDL_WINDOWEVENT));
+  EXPECT_EQ(now[5].type, static_cast<Uint32>(SDL_SYSWMEVENT));
+  EXPECT_EQ(trickle.held(), 2u) << "the release and its text";
+  EXPECT_EQ(kinds(trickle.frame({})), "u4 ta ");
+}
+
 TEST(KeyTrickle, APressAndAReleaseInDifferentFramesPassAtOnce) {
   KeyTrickle trickle;
   EXPECT_EQ(kinds(trickle.frame({key_event(SDL_KEYDOWN, SDL_SCANCODE_H)})), "d11 ");
