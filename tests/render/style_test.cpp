@@ -465,8 +465,12 @@ TEST(SoftwareRaster, AMarkersDotIsThePixelsWithinItsRadiusAndItsRingLiesOutside)
   for (int dy = -3; dy <= 3; ++dy) {
     for (int dx = -3; dx <= 3; ++dx) {
       const int d2 = dx * dx + dy * dy;
-      if (d2 <= 4) EXPECT_TRUE(is_red(20 + dx, 20 + dy)) << "dot " << dx << ", " << dy;
-      if (d2 > 4 && d2 < 9) EXPECT_FALSE(is_red(20 + dx, 20 + dy)) << "between dot and ring " << dx << ", " << dy;
+      if (d2 <= 4) {
+        EXPECT_TRUE(is_red(20 + dx, 20 + dy)) << "dot " << dx << ", " << dy;
+      }
+      if (d2 > 4 && d2 < 9) {
+        EXPECT_FALSE(is_red(20 + dx, 20 + dy)) << "between dot and ring " << dx << ", " << dy;
+      }
     }
   }
   EXPECT_TRUE(is_red(24, 20)) << "the ring, 4 px right";
