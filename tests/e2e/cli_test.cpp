@@ -166,6 +166,50 @@ TEST(Cli, ANumberThatMustBePositiveIsRefusedInOneShortLine) {
   EXPECT_FALSE(std::filesystem::exists(csv));
 }
 
+// --grid is WxH with 2..4096 particles each way: bench and sweep refuse anything else in
+// one line naming the option and what was given, before any run starts.
+TEST(Cli, GridIsTwoTo4096EachWayAndAnythingElseIsRefusedInOneLine) {
+  const std::string csv = temp_dir("cli") + "/never-grid.csv";
+  for (const std::string bad : {"1x2", "2x1", "4097x2", "2x4097", "0x0", "3x", "x3", "3x3y", "3y3", "3 x3", "-2x2"}) {
+    ProcessResult r = run_process({curtain_bin(), "bench", "--grid", bad, "--list-simd"}, std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("curtain bench: --grid must be WxH with 2..4096 each, got '" + bad + "'"), std::string::npos)
+        << r.err;
+    r = run_process({curtain_bin(), "sweep", "--csv", csv, "--grid", bad}, std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("curtain sweep: --grid must be WxH with 2..4096 each, got '" + bad + "'"), std::string::npos)
+        << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  // The edges themselves are grids: --list-simd then lists and exits 0.
+  for (const std::string good : {"2x2", "4096x4096", "2x4096", "4096x2"}) {
+    const ProcessResult r =
+        run_process({curtain_bin(), "bench", "--grid", good, "--list-simd"}, std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 0) << good << ": " << r.err;
+    EXPECT_EQ(r.err.find("--grid"), std::string::npos) << r.err;
+    EXPECT_FALSE(r.out.empty()) << good;
+  }
+}
+
+// replay --ports is "any" or a comma-separated list of 1..65535; an empty item (a
+// trailing or doubled comma) or a port out of range is bad usage naming the item.
+TEST(Cli, ReplayPortsAreAnyOrAListOfOneTo65535) {
+  const std::string capture = temp_dir("cli") + "/none-ports.pcap";  // parsing refuses before it is opened
+  for (const std::string bad : {"0", "65536", "9000,", ",9000", "9000,,9001", "", "-1", "9000x", "all", "9000,0"}) {
+    const ProcessResult r = run_process({curtain_bin(), "replay", capture, "--ports", bad}, std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 2) << "'" << bad << "': " << r.err;
+    EXPECT_NE(r.err.find("is not a port (1..65535); give \"any\" or a list like 12345,7110"), std::string::npos)
+        << "'" << bad << "': " << r.err;
+  }
+  // Accepted ports get as far as opening the (missing) capture.
+  for (const std::string good : {"any", "1", "65535", "1,65535", "7110,9000,12345"}) {
+    const ProcessResult r = run_process({curtain_bin(), "replay", capture, "--ports", good}, std::chrono::seconds(10));
+    EXPECT_NE(r.exit_code, 0) << good;
+    EXPECT_EQ(r.err.find("is not a port"), std::string::npos) << good << ": " << r.err;
+    EXPECT_NE(r.err.find("none-ports.pcap"), std::string::npos) << good << ": " << r.err;
+  }
+}
+
 TEST(Cli, TheLongestDurationIsHonoured) {
   // 1e9 s is 1e18 ns: it neither wraps nor ends the run before its --stop-at.
   const Json s = run_headless({"--duration", "1e9", "--stop-at", "0.3"});
