@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
@@ -337,6 +338,47 @@ TEST(SweepOptions, BadValuesExit2AndSayWhy) {
     EXPECT_EQ(r.exit_code, 2) << c.says << ": " << r.err;
     EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
   }
+}
+
+// Each range's edge: the value past it is refused in the line a person reads, and the edge
+// itself passes (shown by the check after it refusing instead, so no sweep runs).
+TEST(SweepOptions, EachRangeEdgeIsRefusedPastItWithItsLineAndAcceptedAtIt) {
+  const std::string csv = temp_dir("sweep-edges") + "/s.csv";
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {{"--timesteps-ms", "0.09"}, "--timesteps-ms: 0.09 is outside [0.1, 100] ms (sim.timestep_ms's range)"},
+      {{"--timesteps-ms", "5,100.5"}, "--timesteps-ms: 100.5 is outside [0.1, 100] ms (sim.timestep_ms's range)"},
+      {{"--timesteps-ms", "0.1,100", "--iterations", "0"},
+       "--iterations: 0 is outside [1, 1000] (sim.iterations's range)"},
+      {{"--iterations", "1,1001"}, "--iterations: 1001 is outside [1, 1000] (sim.iterations's range)"},
+      {{"--iterations", "1,1000", "--link-solves", "exact,fast"},
+       "--link-solves: \"fast\" is not exact or approximate"},
+      {{"--link-solves", "approximate,exact", "--scene", "wind"},
+       "--scene must be settle, hands or tear, not \"wind\""},
+      {{"--scene", "tear", "--session", csv + ".pcap"}, "--scene and --session exclude each other"},
+      {{"--seconds", "1000001"}, "--seconds must be at most 1e6"},
+      {{"--seconds", "1e6", "--horizon", "2e6"}, "--horizon 2e+06 is longer than --seconds 1e+06"},
+      // A horizon as long as the run passes, and then must be whole substeps of every h.
+      {{"--seconds", "0.5", "--horizon", "0.5"}, "--horizon 0.5 s is not a whole number of substeps of h = 15 ms"},
+      // The reference's h is a quarter of the smallest, but not below 0.5 ms: 0.7 ms runs
+      // against 0.5 ms, which 0.7 ms windows do not divide.
+      {{"--timesteps-ms", "0.7", "--horizon", "0.0007"},
+       "--horizon 0.0007 s is not a whole number of substeps of h = 0.5 ms, the reference's (every h and the "
+       "reference's must divide it"},
+      {{"--timesteps-ms", "1.2", "--horizon", "0.0012"},
+       "--horizon 0.0012 s is not a whole number of substeps of h = 0.5 ms, the reference's"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = c.args;
+    args.insert(args.end(), {"--csv", csv});
+    const ProcessResult r = sweep(args);
+    EXPECT_EQ(r.exit_code, 2) << c.says << ": " << r.err;
+    EXPECT_NE(r.err.find("curtain sweep: " + c.says), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(csv));
 }
 
 SweepResult result(double h_ms, int k, double cost_ms, double rms, bool finite = true) {
