@@ -317,6 +317,47 @@ TEST(Cli, BenchPrintsTheContractLine) {
   EXPECT_EQ(r.out.rfind("curtain,256,256,10,3,", 0), 0u) << r.out;
 }
 
+// With no options bench times the 256x256 cloth at K=3, one thread, exact links, on the
+// peers' schedule: max(10, 1300000 / 130560) = 10 steps a block, after 10 warm-up steps and
+// over 5 blocks, which its summary line on stderr counts.
+TEST(Cli, BenchDefaultsAreThePeersSceneAndItsSummarySaysWhatRan) {
+  const ProcessResult r = run_process({curtain_bin(), "bench"}, std::chrono::seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("curtain,256,256,3,10,", 0), 0u) << r.out;
+  EXPECT_NE(r.err.find("# curtain 256x256 K=3 threads=1 pointers=0 simd="), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" link_solve=exact: links 130560 -> 130560 live (tears 0), steps run 60, blocks ns/step min "),
+            std::string::npos)
+      << r.err;
+}
+
+// Each bench range's edge runs and the value past it is bad usage.
+TEST(Cli, BenchRangesRunAtTheirEdgesAndRefusePastThem) {
+  ProcessResult r = run_process({curtain_bin(), "bench", "--grid", "2x2", "--steps", "1", "--iterations", "1000",
+                                 "--pointers", "1024", "--link-solve", "approximate"},
+                                std::chrono::seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("curtain,2,2,1000,1,", 0), 0u) << r.out;
+  EXPECT_NE(r.err.find("# curtain 2x2 K=1000 threads=1 pointers=1024 simd="), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" link_solve=approximate: links 4 -> 4 live (tears 0), steps run 15,"), std::string::npos)
+      << r.err;
+  r = run_process({curtain_bin(), "bench", "--grid", "2x2", "--steps", "1", "--iterations", "1", "--threads", "64"},
+                  std::chrono::seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("curtain,2,2,1,1,", 0), 0u) << r.out;
+  EXPECT_NE(r.err.find("# curtain 2x2 K=1 threads=64 pointers=0 "), std::string::npos) << r.err;
+  const std::vector<std::vector<std::string>> bad = {
+      {"--iterations", "0"}, {"--iterations", "1001"}, {"--steps", "0"},     {"--steps", "100000001"},
+      {"--threads", "0"},    {"--threads", "65"},      {"--pointers", "-1"}, {"--link-solve", "fast"},
+  };
+  for (const auto& option : bad) {
+    r = run_process({curtain_bin(), "bench", "--grid", "2x2", "--steps", "1", option[0], option[1]},
+                    std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 2) << option[0] << " " << option[1] << ": " << r.err;
+    EXPECT_NE(r.err.find(option[0]), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
 TEST(Cli, BenchWithPointersPrintsTheSameLine) {
   // The hands change what is timed, not the line: same fields, same link count.
   ProcessResult r = run_process({curtain_bin(), "bench", "--grid", "80x56", "--iterations", "3", "--pointers", "16"});
