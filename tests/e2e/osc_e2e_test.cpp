@@ -576,6 +576,34 @@ TEST(Replay, TailAndStopAtSetTheEnd) {
   EXPECT_DOUBLE_EQ(Json::parse(read_file(b))["sim_time_s"].number(), 3.3);
 }
 
+// Without --tail a replay runs 1 s past the last packet; the log says what it replays and,
+// at the end, how much sim time it took in how long.
+TEST(Replay, ByDefaultItRunsOneSecondPastTheLastPacketAndSaysWhatItReplayed) {
+  const std::string file = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.osceleton.pcap";
+  const std::string state = unique("default-tail.json");
+  const ProcessResult r = run_process({curtain_bin(), "replay", file, "--state-out", state});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(Json::parse(read_file(state))["sim_time_s"].number(), 10.133 - 0.5 + 1.0, 0.016);
+  EXPECT_NE(r.err.find("replaying " + file + ": 289 datagrams over 10.63 s of sim time\n"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("replayed 10.63 s of sim time in "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("x real time)\n"), std::string::npos) << r.err;
+}
+
+// A replay whose state file or screenshot cannot be written has still replayed: exit 1
+// (not 2, bad usage), with the file and why in the log.
+TEST(Replay, AnOutputThatCannotBeWrittenExits1NamingIt) {
+  const std::string file = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.osceleton.pcap";
+  const std::string missing_dir = unique("no-such-dir");
+  ProcessResult r =
+      run_process({curtain_bin(), "replay", file, "--stop-at", "0.3", "--state-out", missing_dir + "/s.json"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: cannot write " + missing_dir + "/s.json: "), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "replay", file, "--stop-at", "0.3", "--screenshot", missing_dir + "/s.png"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("screenshot failed: cannot write " + missing_dir + "/s.png: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("replayed 0.30 s of sim time in "), std::string::npos) << r.err;
+}
+
 // A capture of a live run taken by tcpdump on lo holds the same datagrams as curtain's own
 // recording of it, and replays the same way.
 TEST(Capture, TcpdumpCaptureMatchesTheCurtainRecording) {
