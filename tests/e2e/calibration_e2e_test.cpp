@@ -308,6 +308,50 @@ TEST(Calibrate, TheLongestTimeoutAndHoldAreHonoured) {
   EXPECT_NE(r.err.find("--still-px"), std::string::npos) << r.err;
 }
 
+// Each refusal is one error line saying what to give instead, and nothing is written.
+TEST(Calibrate, EachRefusalSaysWhatToGiveInstead) {
+  const std::string out = unique("refused.toml");
+  ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinect", "--out", out}, 30s);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("error curtain: calibrate: --dialect 'kinect' is not a dialect; one of synapse, osceleton, "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(", or custom.<name> for a [custom.<name>] table of the config\n"), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2"}, 30s);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("error curtain: calibrate: say where the transform goes: --out F.toml, or --config F to edit "
+                       "that file in place\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Giving up says why: a recording that ends or passes --timeout-s, or a live wait past it,
+// each with how many targets were taken; the live one first says what it waits for.
+TEST(Calibrate, NoFitSaysWhyItGaveUp) {
+  const std::string session = write_session(visitor(), 7000);
+  ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("short.toml"),
+                                 "--session", session, "--timeout-s", "0.5"},
+                                60s);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: calibrate: no fit: 0 of 4 targets taken (the recording ended or passed "
+                       "--timeout-s)\n"),
+            std::string::npos)
+      << r.err;
+  const int port = free_udp_port();
+  r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--headless", "--out", unique("live.toml"),
+                   "--set", "osc.ports=[" + std::to_string(port) + "]", "--timeout-s", "0.1", "--points", "9"},
+                  30s);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("info  curtain: calibrating mapping.kinectv2.transform: 9 targets, inset 10 % from the world "
+                       "box's corners; --timeout-s 0.1\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("error curtain: calibrate: no fit: 0 of 9 targets taken (--timeout-s passed)\n"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(Calibrate, BadUsageIsExitTwo) {
   EXPECT_EQ(run_process({curtain_bin(), "calibrate", "--dialect", "kinect", "--out", unique("x.toml")}).exit_code, 2);
   EXPECT_EQ(run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2"}).exit_code, 2) << "nowhere to write";
