@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <fstream>
+#include <regex>
 #include <thread>
 
 #include "tests/support/headless_run.hpp"
@@ -124,6 +125,27 @@ TEST(StatusLog, OneLineEveryStatusInterval) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_GE(count(r.err, " status: sim "), 3u) << r.err;
   EXPECT_LE(count(r.err, " status: sim "), 5u) << r.err;
+}
+
+// Each status line says, in this order and these units, the sim time, the frame rate, the
+// sources, the torn links of all of them, the resets and the time dropped; log.status_s = 0
+// writes none.
+TEST(StatusLog, TheLineSaysTheSimTimeSourcesTornLinksResetsAndDroppedTimeAndZeroMeansNone) {
+  ProcessResult r = run_process(
+      {curtain_bin(), "run", "--headless", "--duration", "0.7", "--set", "osc.ports=[]", "--set", "log.status_s=0.25"},
+      30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::regex line(
+      R"(info  curtain: status: sim [0-9]+\.[0-9] s, [0-9]+ fps, 0 active sources, 0/9096 links torn, 0 resets, )"
+      R"(dropped [0-9]+\.[0-9]{3} s(, asleep)?\n)");
+  const auto lines = std::distance(std::sregex_iterator(r.err.begin(), r.err.end(), line), std::sregex_iterator());
+  EXPECT_GE(lines, 2) << r.err;
+  EXPECT_EQ(static_cast<std::size_t>(lines), count(r.err, " status: sim ")) << r.err;
+  r = run_process(
+      {curtain_bin(), "run", "--headless", "--duration", "0.3", "--set", "osc.ports=[]", "--set", "log.status_s=0"},
+      30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(count(r.err, " status: sim "), 0u) << r.err;
 }
 
 }  // namespace
