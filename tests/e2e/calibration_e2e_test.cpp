@@ -5,8 +5,12 @@
 // Monitor's lines must parse as JSON and put each sample where the transform says.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -456,6 +460,43 @@ TEST(Monitor, AWrongFormShowsTheFormItsAddressTakesAndItsCounter) {
   EXPECT_EQ(unknown[1]["tags"].string(), "sss");
   EXPECT_EQ(unknown[1]["counter"].string(), "osc.unknown_by_dialect.pointer");
   EXPECT_NE(unknown[1]["form"].string().find(",s id, x y [action]"), std::string::npos) << r.out;
+}
+
+// Over a recording monitor ends with one line counting what it read and printed; with
+// nothing to read it says why: no ports and no recording, or a recording it cannot open,
+// are exit 2, and ports it cannot bind exit 1.
+TEST(Monitor, ItsClosingLineCountsWhatItReadAndNothingToMonitorSaysWhy) {
+  const std::string session = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.osceleton.pcap";
+  ProcessResult r = run_process({curtain_bin(), "monitor", "--session", session}, 30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 572) << "one line per sample";
+  EXPECT_NE(r.err.find("info  curtain: monitor: 289 datagrams, 572 lines (0 malformed, 0 unknown, 0 not allowed); 0 "
+                       "datagrams dropped by the kernel (the socket buffer was full), 0 lines not printed (stdout did "
+                       "not keep up)\n"),
+            std::string::npos)
+      << r.err;
+  r = run_process({curtain_bin(), "monitor", "--set", "osc.ports=[]"}, 30s);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("error curtain: osc.ports is []: there is nothing to monitor\n"), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "monitor", "--session", "/nonexistent.pcap"}, 30s);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("error curtain: monitor: /nonexistent.pcap: cannot open: "), std::string::npos) << r.err;
+  const int taken = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(taken, 0);
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(taken, reinterpret_cast<sockaddr*>(&at), sizeof at), 0);
+  socklen_t length = sizeof at;
+  ASSERT_EQ(::getsockname(taken, reinterpret_cast<sockaddr*>(&at), &length), 0);
+  const std::string port = std::to_string(ntohs(at.sin_port));
+  r = run_process({curtain_bin(), "monitor", "--duration", "5", "--set", "osc.ports=[" + port + "]"}, 30s);
+  ::close(taken);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: no OSC port could be bound (osc.ports [" + port +
+                       "] on 127.0.0.1): nothing to monitor\n"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(Monitor, ASenderOutsideInputAllowIsShownAsNotAllowed) {
