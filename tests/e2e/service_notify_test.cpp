@@ -96,6 +96,33 @@ TEST(ServiceNotify, WaitingForTheDisplayExtendsTheStartAndKeepsTheWatchdogFed) {
   EXPECT_GE(pings, 2) << "fed while it waits 2 s: " << all;
 }
 
+// What systemctl status shows: READY=1 with how it runs, each status line as STATUS=, and
+// STOPPING=1 with "shutting down"; without WATCHDOG_USEC there is no watchdog to ping.
+TEST(ServiceNotify, ReadyStatusAndStoppingSayWhatItDoesAndNoWatchdogMeansNoPings) {
+  NotifySocket socket;
+  ASSERT_TRUE(socket.bound()) << socket.path();
+  Background run({"env", "-u", "WATCHDOG_USEC", "NOTIFY_SOCKET=" + socket.path(), curtain_bin(), "run", "--headless",
+                  "--set", "osc.ports=[]", "--set", "log.status_s=0.2"});
+  std::vector<std::string> seen;
+  ASSERT_TRUE(socket.wait_for("READY=1", milliseconds(20000), seen)) << joined(seen);
+  EXPECT_EQ(seen.back(), "READY=1\nSTATUS=running headless");
+  ASSERT_TRUE(socket.wait_for("STATUS=status: sim ", milliseconds(5000), seen)) << joined(seen);
+  EXPECT_EQ(seen.back().rfind("STATUS=status: sim ", 0), 0u) << seen.back();
+  EXPECT_NE(seen.back().find(" active sources, 0/9096 links torn, 0 resets, dropped "), std::string::npos)
+      << seen.back();
+  const ProcessResult r = run.stop(SIGTERM);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(socket.wait_for("STOPPING=1", milliseconds(2000), seen)) << joined(seen);
+  EXPECT_EQ(seen.back(), "STOPPING=1\nSTATUS=shutting down");
+  for (const std::string& m : socket.take_waiting()) seen.push_back(m);
+  int readies = 0;
+  for (const std::string& m : seen) {
+    EXPECT_NE(m, "WATCHDOG=1") << joined(seen);
+    readies += m.rfind("READY=1", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(readies, 1) << "ready once: " << joined(seen);
+}
+
 // Outside systemd (no NOTIFY_SOCKET) nothing is sent and nothing changes: the checkout's
 // `curtain run` as before.
 TEST(ServiceNotify, WithoutNotifySocketTheRunIsAsBefore) {
