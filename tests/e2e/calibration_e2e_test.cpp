@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -353,6 +354,23 @@ TEST(Calibrate, NoFitSaysWhyItGaveUp) {
       << r.err;
   EXPECT_NE(r.err.find("error curtain: calibrate: no fit: 0 of 9 targets taken (--timeout-s passed)\n"),
             std::string::npos)
+      << r.err;
+}
+
+// Live and with no options it waits the default 120 s for four targets; a SIGTERM before
+// any is taken ends it with no fit, exit 1, saying it was stopped.
+TEST(Calibrate, LiveItWaits120SecondsForFourTargetsByDefaultAndAStopSaysSo) {
+  const int port = free_udp_port();
+  Background calibrate({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--headless", "--out",
+                        unique("stopped.toml"), "--set", "osc.ports=[" + std::to_string(port) + "]"});
+  ASSERT_TRUE(calibrate.wait_for_stderr("--timeout-s 120\n", 20s));
+  const ProcessResult r = calibrate.stop(SIGTERM);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("calibrating mapping.kinectv2.transform: 4 targets, inset 10 % from the world box's corners; "
+                       "--timeout-s 120\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("error curtain: calibrate: no fit: 0 of 4 targets taken (stopped)\n"), std::string::npos)
       << r.err;
 }
 
