@@ -381,6 +381,56 @@ TEST(SweepOptions, EachRangeEdgeIsRefusedPastItWithItsLineAndAcceptedAtIt) {
   EXPECT_FALSE(std::filesystem::exists(csv));
 }
 
+// A small sweep end to end with the defaults a person does not give: each (h, K) once, h
+// then K ascending; the reference at a quarter of the smallest h and 4 x the largest K; 3
+// timing repeats; the 1 px and 2 ms budgets; and what it wrote, where.
+TEST(SweepSmall, RunsEachSettingOnceInOrderAgainstTheReferenceAndSaysWhatItWrote) {
+  const std::string csv = temp_dir("sweep-small") + "/s.csv";
+  ProcessResult r = run_process({curtain_bin(), "sweep", "--grid", "4x4", "--timesteps-ms", "20,10,20", "--iterations",
+                                 "20,1", "--seconds", "0.2", "--csv", csv},
+                                std::chrono::seconds(120));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("curtain sweep: 0.2 s of sim time, no hands: the cloth falls from rest and settles (scene "
+                        "settle)\nreference: h=2.5 ms K=80 (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); "
+                        "positions compared every 0.1 s of sim time and at the end",
+                        0),
+            0u)
+      << r.out;
+  EXPECT_NE(r.out.find("recommendation (error budget 1 px RMS; cost budget 2 ms per 60 fps frame = 120 ms per "
+                       "simulated second):\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.err.find("sweep: 4 runs of 0.2 s of sim time on a 4x4 cloth, driven by no hands"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("sweep: timing round 3 of 3 done\n"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("timing round 4"), std::string::npos) << r.err;
+  int run = 0;
+  for (const char* setting : {"h=10 ms K=1", "h=10 ms K=20", "h=20 ms K=1", "h=20 ms K=20"}) {
+    ++run;
+    EXPECT_NE(r.err.find("sweep: run " + std::to_string(run) + " of 4, " + setting + ": cost "), std::string::npos)
+        << setting << ": " << r.err;
+  }
+  EXPECT_NE(r.err.find(" runs in "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("s; wrote " + csv + "\n"), std::string::npos) << r.err;
+  // Each row's timestep_ms, iterations and substeps_per_s.
+  std::istringstream rows(read_file(csv));
+  std::vector<std::string> firsts;
+  for (std::string row; std::getline(rows, row);) {
+    std::size_t end = 0;
+    for (int field = 0; field < 3 && end != std::string::npos; ++field) end = row.find(',', end + (field > 0));
+    firsts.push_back(row.substr(0, end));
+  }
+  const std::vector<std::string> expected = {"timestep_ms,iterations,substeps_per_s", "10,1,100", "10,20,100",
+                                             "20,1,50", "20,20,50"};
+  EXPECT_EQ(firsts, expected) << read_file(csv);
+  // A CSV it cannot write is a failed run (1), not bad usage, and says the file.
+  r = run_process({curtain_bin(), "sweep", "--grid", "4x4", "--timesteps-ms", "10", "--iterations", "1", "--seconds",
+                   "0.2", "--repeats", "1", "--csv", csv + ".d/s.csv"},
+                  std::chrono::seconds(120));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: curtain sweep: cannot write " + csv + ".d/s.csv: "), std::string::npos) << r.err;
+}
+
 SweepResult result(double h_ms, int k, double cost_ms, double rms, bool finite = true) {
   SweepResult r;
   r.setting.timestep_ns = static_cast<std::int64_t>(std::llround(h_ms * 1e6));
