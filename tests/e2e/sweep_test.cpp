@@ -431,6 +431,40 @@ TEST(SweepSmall, RunsEachSettingOnceInOrderAgainstTheReferenceAndSaysWhatItWrote
   EXPECT_NE(r.err.find("error curtain: curtain sweep: cannot write " + csv + ".d/s.csv: "), std::string::npos) << r.err;
 }
 
+// --ladder and --plot say where they went; one that cannot be written fails the sweep (exit
+// 1) naming it: the plot's before any run, the ladder's after, its CSV kept.
+TEST(SweepSmall, TheLadderAndThePlotSayWhereTheyWentAndOneThatCannotBeWrittenExits1) {
+  const std::string dir = temp_dir("sweep-outputs");
+  const std::vector<std::string> small = {curtain_bin(),  "sweep",       "--grid",    "4x4", "--timesteps-ms", "10",
+                                          "--iterations", "1",           "--seconds", "0.2", "--repeats",      "1",
+                                          "--csv",        dir + "/s.csv"};
+  auto with = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> argv = small;
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return run_process(argv, std::chrono::seconds(120));
+  };
+  ProcessResult r = with({"--ladder", dir + "/l.toml", "--plot", dir + "/p.png"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("info  curtain: sweep: wrote the front as sim.ladder to " + dir + "/l.toml\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("info  curtain: sweep: wrote " + dir + "/p.png\n"), std::string::npos)
+      << "(is gnuplot-nox installed?) " << r.err;
+  const std::string missing = dir + "/no-such-dir/out";
+  // The plot's place is checked before any run, and no CSV is made.
+  std::filesystem::remove(dir + "/s.csv");
+  r = with({"--plot", missing});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: curtain sweep: cannot write " + missing + ": "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("sweep: run 1 of 1"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/s.csv"));
+  // The ladder's is found when it is written, after the runs: the CSV stays.
+  r = with({"--ladder", missing});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: curtain sweep: cannot write " + missing + ": "), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/s.csv"));
+}
+
 SweepResult result(double h_ms, int k, double cost_ms, double rms, bool finite = true) {
   SweepResult r;
   r.setting.timestep_ns = static_cast<std::int64_t>(std::llround(h_ms * 1e6));
