@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -602,6 +603,24 @@ TEST(Replay, AnOutputThatCannotBeWrittenExits1NamingIt) {
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("screenshot failed: cannot write " + missing_dir + "/s.png: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("replayed 0.30 s of sim time in "), std::string::npos) << r.err;
+}
+
+// An output that names the capture itself is bad usage, refused before the capture is
+// touched: the recording is never overwritten by the replay of it.
+TEST(Replay, AnOutputNamingTheCaptureIsRefusedAndTheCaptureKept) {
+  const std::string capture = unique("kept.pcap");
+  std::filesystem::copy_file(std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.osceleton.pcap", capture);
+  const std::string before = read_file(capture);
+  for (const char* option : {"--state-out", "--screenshot"}) {
+    const ProcessResult r = run_process({curtain_bin(), "replay", capture, option, capture});
+    EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;
+    EXPECT_NE(r.err.find("error curtain: curtain replay: the capture file and " + std::string(option) +
+                         " name the same file (" + capture + "); give each its own file\n"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("replaying "), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(read_file(capture), before);
 }
 
 // A capture of a live run taken by tcpdump on lo holds the same datagrams as curtain's own
