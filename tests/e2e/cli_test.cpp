@@ -279,6 +279,37 @@ TEST(Cli, CheckConfigExitCodesAndPositions) {
 
 // --print-effective: each key's value as a run would use it and where it was set: the
 // tuned file over the config file, --set over both, the rest defaults.
+// A bad tuned file: check-config says so and exits 2 though the config itself is ok (curtain
+// would start without the tuned values); --print-effective says it leaves it out and prints
+// the rest, exit 0. A bad config is exit 2 for both.
+TEST(Cli, ABadTunedFileFailsCheckConfigButNotPrintEffective) {
+  const std::string config = write_temp("with-tuned.toml", "[config]\ntuned_path = \"bad-tuned.toml\"\n");
+  write_temp("bad-tuned.toml", "[sim]\ntimestep_ms = 0\n");
+  const std::string says =
+      "bad-tuned.toml:2:15: sim.timestep_ms: 0.0 is out of range [0.1, 100] (the tuned file is "
+      "left out";
+  ProcessResult r = run_process({curtain_bin(), "check-config", config});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(says + " when curtain starts)\n"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(config + ": ok\n"), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "config", "--print-effective", "--config", config});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find(says + ")\n"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("timestep_ms"), std::string::npos) << r.out;
+  const std::string bad = write_temp("bad-itself.toml", "[sim]\ntimestep_ms = 0\n");
+  for (const std::vector<std::string>& command :
+       std::vector<std::vector<std::string>>{{"check-config", bad}, {"config", "--print-effective", "--config", bad}}) {
+    std::vector<std::string> argv = {curtain_bin()};
+    argv.insert(argv.end(), command.begin(), command.end());
+    r = run_process(argv);
+    EXPECT_EQ(r.exit_code, 2) << command[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("bad-itself.toml:2:15: sim.timestep_ms: 0.0 is out of range [0.1, 100]\n"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find(": ok"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
 TEST(Cli, PrintEffectiveShowsEachLayerWhereItWasSet) {
   const std::string cfg = write_temp(
       "effective.toml", "[cloth]\ncolumns = 50\n[tear]\ndistance = 60.0\n[config]\ntuned_path = \"tuned.toml\"\n");
