@@ -473,5 +473,21 @@ TEST(Cli, BindingBeyondLoopbackWarnsAndNamesTheAllowLists) {
   EXPECT_EQ(quiet.err.find("not loopback"), std::string::npos) << quiet.err;
 }
 
+// Loopback is all of 127/8, and only it: 127.1.2.3 is quiet, 126.255.255.255 and 128.0.0.1
+// (an address this machine does not have: the run goes on, only the mouse drives it) warn.
+TEST(Cli, LoopbackIsAllOf127SlashEightAndNothingBesideIt) {
+  ProcessResult r;
+  run_headless({"--duration", "0.2"}, {"osc.bind=127.1.2.3", "osc.ports=" + port_list(free_udp_port())}, &r);
+  EXPECT_EQ(r.err.find("not loopback"), std::string::npos) << r.err;
+  for (const std::string address : {"126.255.255.255", "128.0.0.1"}) {
+    run_headless({"--duration", "0.2"}, {"osc.bind=" + address, "osc.ports=" + port_list(free_udp_port())}, &r);
+    EXPECT_NE(r.err.find("warn  curtain: osc.bind is " + address +
+                         ", not loopback: anyone on that network can send input. Limit it with input.allow; control "
+                         "is limited to control.allow\n"),
+              std::string::npos)
+        << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace curtain::testing
