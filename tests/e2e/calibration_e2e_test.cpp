@@ -5,10 +5,15 @@
 // Monitor's lines must parse as JSON and put each sample where the transform says.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -308,6 +313,67 @@ TEST(Calibrate, TheLongestTimeoutAndHoldAreHonoured) {
   EXPECT_NE(r.err.find("--still-px"), std::string::npos) << r.err;
 }
 
+// Each refusal is one error line saying what to give instead, and nothing is written.
+TEST(Calibrate, EachRefusalSaysWhatToGiveInstead) {
+  const std::string out = unique("refused.toml");
+  ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinect", "--out", out}, 30s);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("error curtain: calibrate: --dialect 'kinect' is not a dialect; one of synapse, osceleton, "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(", or custom.<name> for a [custom.<name>] table of the config\n"), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2"}, 30s);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("error curtain: calibrate: say where the transform goes: --out F.toml, or --config F to edit "
+                       "that file in place\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Giving up says why: a recording that ends or passes --timeout-s, or a live wait past it,
+// each with how many targets were taken; the live one first says what it waits for.
+TEST(Calibrate, NoFitSaysWhyItGaveUp) {
+  const std::string session = write_session(visitor(), 7000);
+  ProcessResult r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--out", unique("short.toml"),
+                                 "--session", session, "--timeout-s", "0.5"},
+                                60s);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: calibrate: no fit: 0 of 4 targets taken (the recording ended or passed "
+                       "--timeout-s)\n"),
+            std::string::npos)
+      << r.err;
+  const int port = free_udp_port();
+  r = run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--headless", "--out", unique("live.toml"),
+                   "--set", "osc.ports=[" + std::to_string(port) + "]", "--timeout-s", "0.1", "--points", "9"},
+                  30s);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("info  curtain: calibrating mapping.kinectv2.transform: 9 targets, inset 10 % from the world "
+                       "box's corners; --timeout-s 0.1\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("error curtain: calibrate: no fit: 0 of 9 targets taken (--timeout-s passed)\n"),
+            std::string::npos)
+      << r.err;
+}
+
+// Live and with no options it waits the default 120 s for four targets; a SIGTERM before
+// any is taken ends it with no fit, exit 1, saying it was stopped.
+TEST(Calibrate, LiveItWaits120SecondsForFourTargetsByDefaultAndAStopSaysSo) {
+  const int port = free_udp_port();
+  Background calibrate({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--headless", "--out",
+                        unique("stopped.toml"), "--set", "osc.ports=[" + std::to_string(port) + "]"});
+  ASSERT_TRUE(calibrate.wait_for_stderr("--timeout-s 120\n", 20s));
+  const ProcessResult r = calibrate.stop(SIGTERM);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("calibrating mapping.kinectv2.transform: 4 targets, inset 10 % from the world box's corners; "
+                       "--timeout-s 120\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("error curtain: calibrate: no fit: 0 of 4 targets taken (stopped)\n"), std::string::npos)
+      << r.err;
+}
+
 TEST(Calibrate, BadUsageIsExitTwo) {
   EXPECT_EQ(run_process({curtain_bin(), "calibrate", "--dialect", "kinect", "--out", unique("x.toml")}).exit_code, 2);
   EXPECT_EQ(run_process({curtain_bin(), "calibrate", "--dialect", "kinectv2"}).exit_code, 2) << "nowhere to write";
@@ -412,6 +478,43 @@ TEST(Monitor, AWrongFormShowsTheFormItsAddressTakesAndItsCounter) {
   EXPECT_EQ(unknown[1]["tags"].string(), "sss");
   EXPECT_EQ(unknown[1]["counter"].string(), "osc.unknown_by_dialect.pointer");
   EXPECT_NE(unknown[1]["form"].string().find(",s id, x y [action]"), std::string::npos) << r.out;
+}
+
+// Over a recording monitor ends with one line counting what it read and printed; with
+// nothing to read it says why: no ports and no recording, or a recording it cannot open,
+// are exit 2, and ports it cannot bind exit 1.
+TEST(Monitor, ItsClosingLineCountsWhatItReadAndNothingToMonitorSaysWhy) {
+  const std::string session = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.osceleton.pcap";
+  ProcessResult r = run_process({curtain_bin(), "monitor", "--session", session}, 30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 572) << "one line per sample";
+  EXPECT_NE(r.err.find("info  curtain: monitor: 289 datagrams, 572 lines (0 malformed, 0 unknown, 0 not allowed); 0 "
+                       "datagrams dropped by the kernel (the socket buffer was full), 0 lines not printed (stdout did "
+                       "not keep up)\n"),
+            std::string::npos)
+      << r.err;
+  r = run_process({curtain_bin(), "monitor", "--set", "osc.ports=[]"}, 30s);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("error curtain: osc.ports is []: there is nothing to monitor\n"), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "monitor", "--session", "/nonexistent.pcap"}, 30s);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("error curtain: monitor: /nonexistent.pcap: cannot open: "), std::string::npos) << r.err;
+  const int taken = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(taken, 0);
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(taken, reinterpret_cast<sockaddr*>(&at), sizeof at), 0);
+  socklen_t length = sizeof at;
+  ASSERT_EQ(::getsockname(taken, reinterpret_cast<sockaddr*>(&at), &length), 0);
+  const std::string port = std::to_string(ntohs(at.sin_port));
+  r = run_process({curtain_bin(), "monitor", "--duration", "5", "--set", "osc.ports=[" + port + "]"}, 30s);
+  ::close(taken);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: no OSC port could be bound (osc.ports [" + port +
+                       "] on 127.0.0.1): nothing to monitor\n"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(Monitor, ASenderOutsideInputAllowIsShownAsNotAllowed) {

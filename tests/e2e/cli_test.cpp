@@ -166,6 +166,50 @@ TEST(Cli, ANumberThatMustBePositiveIsRefusedInOneShortLine) {
   EXPECT_FALSE(std::filesystem::exists(csv));
 }
 
+// --grid is WxH with 2..4096 particles each way: bench and sweep refuse anything else in
+// one line naming the option and what was given, before any run starts.
+TEST(Cli, GridIsTwoTo4096EachWayAndAnythingElseIsRefusedInOneLine) {
+  const std::string csv = temp_dir("cli") + "/never-grid.csv";
+  for (const std::string bad : {"1x2", "2x1", "4097x2", "2x4097", "0x0", "3x", "x3", "3x3y", "3y3", "3 x3", "-2x2"}) {
+    ProcessResult r = run_process({curtain_bin(), "bench", "--grid", bad, "--list-simd"}, std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("curtain bench: --grid must be WxH with 2..4096 each, got '" + bad + "'"), std::string::npos)
+        << r.err;
+    r = run_process({curtain_bin(), "sweep", "--csv", csv, "--grid", bad}, std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("curtain sweep: --grid must be WxH with 2..4096 each, got '" + bad + "'"), std::string::npos)
+        << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  // The edges themselves are grids: --list-simd then lists and exits 0.
+  for (const std::string good : {"2x2", "4096x4096", "2x4096", "4096x2"}) {
+    const ProcessResult r =
+        run_process({curtain_bin(), "bench", "--grid", good, "--list-simd"}, std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 0) << good << ": " << r.err;
+    EXPECT_EQ(r.err.find("--grid"), std::string::npos) << r.err;
+    EXPECT_FALSE(r.out.empty()) << good;
+  }
+}
+
+// replay --ports is "any" or a comma-separated list of 1..65535; an empty item (a
+// trailing or doubled comma) or a port out of range is bad usage naming the item.
+TEST(Cli, ReplayPortsAreAnyOrAListOfOneTo65535) {
+  const std::string capture = temp_dir("cli") + "/none-ports.pcap";  // parsing refuses before it is opened
+  for (const std::string bad : {"0", "65536", "9000,", ",9000", "9000,,9001", "", "-1", "9000x", "all", "9000,0"}) {
+    const ProcessResult r = run_process({curtain_bin(), "replay", capture, "--ports", bad}, std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 2) << "'" << bad << "': " << r.err;
+    EXPECT_NE(r.err.find("is not a port (1..65535); give \"any\" or a list like 12345,7110"), std::string::npos)
+        << "'" << bad << "': " << r.err;
+  }
+  // Accepted ports get as far as opening the (missing) capture.
+  for (const std::string good : {"any", "1", "65535", "1,65535", "7110,9000,12345"}) {
+    const ProcessResult r = run_process({curtain_bin(), "replay", capture, "--ports", good}, std::chrono::seconds(10));
+    EXPECT_NE(r.exit_code, 0) << good;
+    EXPECT_EQ(r.err.find("is not a port"), std::string::npos) << good << ": " << r.err;
+    EXPECT_NE(r.err.find("none-ports.pcap"), std::string::npos) << good << ": " << r.err;
+  }
+}
+
 TEST(Cli, TheLongestDurationIsHonoured) {
   // 1e9 s is 1e18 ns: it neither wraps nor ends the run before its --stop-at.
   const Json s = run_headless({"--duration", "1e9", "--stop-at", "0.3"});
@@ -235,6 +279,37 @@ TEST(Cli, CheckConfigExitCodesAndPositions) {
 
 // --print-effective: each key's value as a run would use it and where it was set: the
 // tuned file over the config file, --set over both, the rest defaults.
+// A bad tuned file: check-config says so and exits 2 though the config itself is ok (curtain
+// would start without the tuned values); --print-effective says it leaves it out and prints
+// the rest, exit 0. A bad config is exit 2 for both.
+TEST(Cli, ABadTunedFileFailsCheckConfigButNotPrintEffective) {
+  const std::string config = write_temp("with-tuned.toml", "[config]\ntuned_path = \"bad-tuned.toml\"\n");
+  write_temp("bad-tuned.toml", "[sim]\ntimestep_ms = 0\n");
+  const std::string says =
+      "bad-tuned.toml:2:15: sim.timestep_ms: 0.0 is out of range [0.1, 100] (the tuned file is "
+      "left out";
+  ProcessResult r = run_process({curtain_bin(), "check-config", config});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(says + " when curtain starts)\n"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(config + ": ok\n"), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "config", "--print-effective", "--config", config});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find(says + ")\n"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("timestep_ms"), std::string::npos) << r.out;
+  const std::string bad = write_temp("bad-itself.toml", "[sim]\ntimestep_ms = 0\n");
+  for (const std::vector<std::string>& command :
+       std::vector<std::vector<std::string>>{{"check-config", bad}, {"config", "--print-effective", "--config", bad}}) {
+    std::vector<std::string> argv = {curtain_bin()};
+    argv.insert(argv.end(), command.begin(), command.end());
+    r = run_process(argv);
+    EXPECT_EQ(r.exit_code, 2) << command[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("bad-itself.toml:2:15: sim.timestep_ms: 0.0 is out of range [0.1, 100]\n"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find(": ok"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
 TEST(Cli, PrintEffectiveShowsEachLayerWhereItWasSet) {
   const std::string cfg = write_temp(
       "effective.toml", "[cloth]\ncolumns = 50\n[tear]\ndistance = 60.0\n[config]\ntuned_path = \"tuned.toml\"\n");
@@ -271,6 +346,47 @@ TEST(Cli, BenchPrintsTheContractLine) {
       {curtain_bin(), "bench", "--grid", "256x256", "--iterations", "10", "--threads", "2", "--steps", "3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("curtain,256,256,10,3,", 0), 0u) << r.out;
+}
+
+// With no options bench times the 256x256 cloth at K=3, one thread, exact links, on the
+// peers' schedule: max(10, 1300000 / 130560) = 10 steps a block, after 10 warm-up steps and
+// over 5 blocks, which its summary line on stderr counts.
+TEST(Cli, BenchDefaultsAreThePeersSceneAndItsSummarySaysWhatRan) {
+  const ProcessResult r = run_process({curtain_bin(), "bench"}, std::chrono::seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("curtain,256,256,3,10,", 0), 0u) << r.out;
+  EXPECT_NE(r.err.find("# curtain 256x256 K=3 threads=1 pointers=0 simd="), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" link_solve=exact: links 130560 -> 130560 live (tears 0), steps run 60, blocks ns/step min "),
+            std::string::npos)
+      << r.err;
+}
+
+// Each bench range's edge runs and the value past it is bad usage.
+TEST(Cli, BenchRangesRunAtTheirEdgesAndRefusePastThem) {
+  ProcessResult r = run_process({curtain_bin(), "bench", "--grid", "2x2", "--steps", "1", "--iterations", "1000",
+                                 "--pointers", "1024", "--link-solve", "approximate"},
+                                std::chrono::seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("curtain,2,2,1000,1,", 0), 0u) << r.out;
+  EXPECT_NE(r.err.find("# curtain 2x2 K=1000 threads=1 pointers=1024 simd="), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" link_solve=approximate: links 4 -> 4 live (tears 0), steps run 15,"), std::string::npos)
+      << r.err;
+  r = run_process({curtain_bin(), "bench", "--grid", "2x2", "--steps", "1", "--iterations", "1", "--threads", "64"},
+                  std::chrono::seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("curtain,2,2,1,1,", 0), 0u) << r.out;
+  EXPECT_NE(r.err.find("# curtain 2x2 K=1 threads=64 pointers=0 "), std::string::npos) << r.err;
+  const std::vector<std::vector<std::string>> bad = {
+      {"--iterations", "0"}, {"--iterations", "1001"}, {"--steps", "0"},     {"--steps", "100000001"},
+      {"--threads", "0"},    {"--threads", "65"},      {"--pointers", "-1"}, {"--link-solve", "fast"},
+  };
+  for (const auto& option : bad) {
+    r = run_process({curtain_bin(), "bench", "--grid", "2x2", "--steps", "1", option[0], option[1]},
+                    std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 2) << option[0] << " " << option[1] << ": " << r.err;
+    EXPECT_NE(r.err.find(option[0]), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
 }
 
 TEST(Cli, BenchWithPointersPrintsTheSameLine) {
@@ -355,6 +471,22 @@ TEST(Cli, BindingBeyondLoopbackWarnsAndNamesTheAllowLists) {
   ProcessResult quiet;
   run_headless({"--duration", "0.3"}, {"osc.ports=" + port_list(free_udp_port())}, &quiet);
   EXPECT_EQ(quiet.err.find("not loopback"), std::string::npos) << quiet.err;
+}
+
+// Loopback is all of 127/8, and only it: 127.1.2.3 is quiet, 126.255.255.255 and 128.0.0.1
+// (an address this machine does not have: the run goes on, only the mouse drives it) warn.
+TEST(Cli, LoopbackIsAllOf127SlashEightAndNothingBesideIt) {
+  ProcessResult r;
+  run_headless({"--duration", "0.2"}, {"osc.bind=127.1.2.3", "osc.ports=" + port_list(free_udp_port())}, &r);
+  EXPECT_EQ(r.err.find("not loopback"), std::string::npos) << r.err;
+  for (const std::string address : {"126.255.255.255", "128.0.0.1"}) {
+    run_headless({"--duration", "0.2"}, {"osc.bind=" + address, "osc.ports=" + port_list(free_udp_port())}, &r);
+    EXPECT_NE(r.err.find("warn  curtain: osc.bind is " + address +
+                         ", not loopback: anyone on that network can send input. Limit it with input.allow; control "
+                         "is limited to control.allow\n"),
+              std::string::npos)
+        << r.err;
+  }
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -574,6 +575,52 @@ TEST(Replay, TailAndStopAtSetTheEnd) {
   // No origin marker: sim time 0 is the first packet, at 0.5 s session time; the last is at 10.133 s.
   EXPECT_NEAR(Json::parse(read_file(a))["sim_time_s"].number(), 10.133 - 0.5 + 2.0, 0.016);
   EXPECT_DOUBLE_EQ(Json::parse(read_file(b))["sim_time_s"].number(), 3.3);
+}
+
+// Without --tail a replay runs 1 s past the last packet; the log says what it replays and,
+// at the end, how much sim time it took in how long.
+TEST(Replay, ByDefaultItRunsOneSecondPastTheLastPacketAndSaysWhatItReplayed) {
+  const std::string file = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.osceleton.pcap";
+  const std::string state = unique("default-tail.json");
+  const ProcessResult r = run_process({curtain_bin(), "replay", file, "--state-out", state});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(Json::parse(read_file(state))["sim_time_s"].number(), 10.133 - 0.5 + 1.0, 0.016);
+  EXPECT_NE(r.err.find("replaying " + file + ": 289 datagrams over 10.63 s of sim time\n"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("replayed 10.63 s of sim time in "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("x real time)\n"), std::string::npos) << r.err;
+}
+
+// A replay whose state file or screenshot cannot be written has still replayed: exit 1
+// (not 2, bad usage), with the file and why in the log.
+TEST(Replay, AnOutputThatCannotBeWrittenExits1NamingIt) {
+  const std::string file = std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.osceleton.pcap";
+  const std::string missing_dir = unique("no-such-dir");
+  ProcessResult r =
+      run_process({curtain_bin(), "replay", file, "--stop-at", "0.3", "--state-out", missing_dir + "/s.json"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: cannot write " + missing_dir + "/s.json: "), std::string::npos) << r.err;
+  r = run_process({curtain_bin(), "replay", file, "--stop-at", "0.3", "--screenshot", missing_dir + "/s.png"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("screenshot failed: cannot write " + missing_dir + "/s.png: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("replayed 0.30 s of sim time in "), std::string::npos) << r.err;
+}
+
+// An output that names the capture itself is bad usage, refused before the capture is
+// touched: the recording is never overwritten by the replay of it.
+TEST(Replay, AnOutputNamingTheCaptureIsRefusedAndTheCaptureKept) {
+  const std::string capture = unique("kept.pcap");
+  std::filesystem::copy_file(std::string(CURTAIN_SOURCE_DIR) + "/tests/data/sessions/armsup.osceleton.pcap", capture);
+  const std::string before = read_file(capture);
+  for (const char* option : {"--state-out", "--screenshot"}) {
+    const ProcessResult r = run_process({curtain_bin(), "replay", capture, option, capture});
+    EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;
+    EXPECT_NE(r.err.find("error curtain: curtain replay: the capture file and " + std::string(option) +
+                         " name the same file (" + capture + "); give each its own file\n"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("replaying "), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(read_file(capture), before);
 }
 
 // A capture of a live run taken by tcpdump on lo holds the same datagrams as curtain's own

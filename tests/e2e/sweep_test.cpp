@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
@@ -337,6 +338,131 @@ TEST(SweepOptions, BadValuesExit2AndSayWhy) {
     EXPECT_EQ(r.exit_code, 2) << c.says << ": " << r.err;
     EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
   }
+}
+
+// Each range's edge: the value past it is refused in the line a person reads, and the edge
+// itself passes (shown by the check after it refusing instead, so no sweep runs).
+TEST(SweepOptions, EachRangeEdgeIsRefusedPastItWithItsLineAndAcceptedAtIt) {
+  const std::string csv = temp_dir("sweep-edges") + "/s.csv";
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {{"--timesteps-ms", "0.09"}, "--timesteps-ms: 0.09 is outside [0.1, 100] ms (sim.timestep_ms's range)"},
+      {{"--timesteps-ms", "5,100.5"}, "--timesteps-ms: 100.5 is outside [0.1, 100] ms (sim.timestep_ms's range)"},
+      {{"--timesteps-ms", "0.1,100", "--iterations", "0"},
+       "--iterations: 0 is outside [1, 1000] (sim.iterations's range)"},
+      {{"--iterations", "1,1001"}, "--iterations: 1001 is outside [1, 1000] (sim.iterations's range)"},
+      {{"--iterations", "1,1000", "--link-solves", "exact,fast"},
+       "--link-solves: \"fast\" is not exact or approximate"},
+      {{"--link-solves", "approximate,exact", "--scene", "wind"},
+       "--scene must be settle, hands or tear, not \"wind\""},
+      {{"--scene", "tear", "--session", csv + ".pcap"}, "--scene and --session exclude each other"},
+      {{"--seconds", "1000001"}, "--seconds must be at most 1e6"},
+      {{"--seconds", "1e6", "--horizon", "2e6"}, "--horizon 2e+06 is longer than --seconds 1e+06"},
+      // A horizon as long as the run passes, and then must be whole substeps of every h.
+      {{"--seconds", "0.5", "--horizon", "0.5"}, "--horizon 0.5 s is not a whole number of substeps of h = 15 ms"},
+      // The reference's h is a quarter of the smallest, but not below 0.5 ms: 0.7 ms runs
+      // against 0.5 ms, which 0.7 ms windows do not divide.
+      {{"--timesteps-ms", "0.7", "--horizon", "0.0007"},
+       "--horizon 0.0007 s is not a whole number of substeps of h = 0.5 ms, the reference's (every h and the "
+       "reference's must divide it"},
+      {{"--timesteps-ms", "1.2", "--horizon", "0.0012"},
+       "--horizon 0.0012 s is not a whole number of substeps of h = 0.5 ms, the reference's"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = c.args;
+    args.insert(args.end(), {"--csv", csv});
+    const ProcessResult r = sweep(args);
+    EXPECT_EQ(r.exit_code, 2) << c.says << ": " << r.err;
+    EXPECT_NE(r.err.find("curtain sweep: " + c.says), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(csv));
+}
+
+// A small sweep end to end with the defaults a person does not give: each (h, K) once, h
+// then K ascending; the reference at a quarter of the smallest h and 4 x the largest K; 3
+// timing repeats; the 1 px and 2 ms budgets; and what it wrote, where.
+TEST(SweepSmall, RunsEachSettingOnceInOrderAgainstTheReferenceAndSaysWhatItWrote) {
+  const std::string csv = temp_dir("sweep-small") + "/s.csv";
+  ProcessResult r = run_process({curtain_bin(), "sweep", "--grid", "4x4", "--timesteps-ms", "20,10,20", "--iterations",
+                                 "20,1", "--seconds", "0.2", "--csv", csv},
+                                std::chrono::seconds(120));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("curtain sweep: 0.2 s of sim time, no hands: the cloth falls from rest and settles (scene "
+                        "settle)\nreference: h=2.5 ms K=80 (h = min h / 4, at least 0.5 ms; K = max(50, 4 max K)); "
+                        "positions compared every 0.1 s of sim time and at the end",
+                        0),
+            0u)
+      << r.out;
+  EXPECT_NE(r.out.find("recommendation (error budget 1 px RMS; cost budget 2 ms per 60 fps frame = 120 ms per "
+                       "simulated second):\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.err.find("sweep: 4 runs of 0.2 s of sim time on a 4x4 cloth, driven by no hands"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("sweep: timing round 3 of 3 done\n"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("timing round 4"), std::string::npos) << r.err;
+  int run = 0;
+  for (const char* setting : {"h=10 ms K=1", "h=10 ms K=20", "h=20 ms K=1", "h=20 ms K=20"}) {
+    ++run;
+    EXPECT_NE(r.err.find("sweep: run " + std::to_string(run) + " of 4, " + setting + ": cost "), std::string::npos)
+        << setting << ": " << r.err;
+  }
+  EXPECT_NE(r.err.find(" runs in "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("s; wrote " + csv + "\n"), std::string::npos) << r.err;
+  // Each row's timestep_ms, iterations and substeps_per_s.
+  std::istringstream rows(read_file(csv));
+  std::vector<std::string> firsts;
+  for (std::string row; std::getline(rows, row);) {
+    std::size_t end = 0;
+    for (int field = 0; field < 3 && end != std::string::npos; ++field) end = row.find(',', end + (field > 0));
+    firsts.push_back(row.substr(0, end));
+  }
+  const std::vector<std::string> expected = {"timestep_ms,iterations,substeps_per_s", "10,1,100", "10,20,100",
+                                             "20,1,50", "20,20,50"};
+  EXPECT_EQ(firsts, expected) << read_file(csv);
+  // A CSV it cannot write is a failed run (1), not bad usage, and says the file.
+  r = run_process({curtain_bin(), "sweep", "--grid", "4x4", "--timesteps-ms", "10", "--iterations", "1", "--seconds",
+                   "0.2", "--repeats", "1", "--csv", csv + ".d/s.csv"},
+                  std::chrono::seconds(120));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: curtain sweep: cannot write " + csv + ".d/s.csv: "), std::string::npos) << r.err;
+}
+
+// --ladder and --plot say where they went; one that cannot be written fails the sweep (exit
+// 1) naming it: the plot's before any run, the ladder's after, its CSV kept.
+TEST(SweepSmall, TheLadderAndThePlotSayWhereTheyWentAndOneThatCannotBeWrittenExits1) {
+  const std::string dir = temp_dir("sweep-outputs");
+  const std::vector<std::string> small = {curtain_bin(),  "sweep",       "--grid",    "4x4", "--timesteps-ms", "10",
+                                          "--iterations", "1",           "--seconds", "0.2", "--repeats",      "1",
+                                          "--csv",        dir + "/s.csv"};
+  auto with = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> argv = small;
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return run_process(argv, std::chrono::seconds(120));
+  };
+  ProcessResult r = with({"--ladder", dir + "/l.toml", "--plot", dir + "/p.png"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("info  curtain: sweep: wrote the front as sim.ladder to " + dir + "/l.toml\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("info  curtain: sweep: wrote " + dir + "/p.png\n"), std::string::npos)
+      << "(is gnuplot-nox installed?) " << r.err;
+  const std::string missing = dir + "/no-such-dir/out";
+  // The plot's place is checked before any run, and no CSV is made.
+  std::filesystem::remove(dir + "/s.csv");
+  r = with({"--plot", missing});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: curtain sweep: cannot write " + missing + ": "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("sweep: run 1 of 1"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/s.csv"));
+  // The ladder's is found when it is written, after the runs: the CSV stays.
+  r = with({"--ladder", missing});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error curtain: curtain sweep: cannot write " + missing + ": "), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/s.csv"));
 }
 
 SweepResult result(double h_ms, int k, double cost_ms, double rms, bool finite = true) {
