@@ -496,7 +496,7 @@ TEST(ConfigCustomName, ThirtyTwoLettersDigitsUnderscoresAndHyphensAreANameAndNoM
   ASSERT_TRUE(ok.ok()) << ok.errors.front().str();
   ASSERT_EQ(ok.config.input.custom.size(), 1u);
   EXPECT_EQ(ok.config.input.custom[0].name, longest);
-  for (const std::string bad : {longest + "z", std::string("a!b"), std::string("a b"), std::string("\"\"")}) {
+  for (const std::string& bad : {longest + "z", std::string("a!b"), std::string("a b"), std::string("\"\"")}) {
     SCOPED_TRACE(bad);
     const LoadResult r = load_text("custom.toml", ("[custom." + bad + "]\naddress = \"/h\"\n").c_str());
     EXPECT_FALSE(r.ok());

@@ -404,7 +404,7 @@ std::string header_problem(const Bytes& bytes) {
 TEST(ImageCheck, EachJpegFrameMarkerIsReadOrNamed) {
   const Bytes jpeg = jpeg_header(16, 16, false);
   const std::size_t sof = testing::find_bytes(jpeg, "\xff\xc0");
-  for (const std::uint8_t marker : {0xc0, 0xc1, 0xc2}) {
+  for (const std::uint8_t marker : std::initializer_list<std::uint8_t>{0xc0, 0xc1, 0xc2}) {
     Bytes b = jpeg;
     b[sof + 1] = marker;
     ImageHeader header;
@@ -412,7 +412,8 @@ TEST(ImageCheck, EachJpegFrameMarkerIsReadOrNamed) {
     EXPECT_EQ(header.format, ImageFormat::jpeg);
     EXPECT_EQ(header.jpeg_progressive, marker == 0xc2) << int{marker};
   }
-  for (const std::uint8_t marker : {0xc3, 0xc5, 0xc6, 0xc7, 0xc9, 0xca, 0xcb, 0xcd, 0xce, 0xcf}) {
+  for (const std::uint8_t marker :
+       std::initializer_list<std::uint8_t>{0xc3, 0xc5, 0xc6, 0xc7, 0xc9, 0xca, 0xcb, 0xcd, 0xce, 0xcf}) {
     Bytes b = jpeg;
     b[sof + 1] = marker;
     char hex[8];
@@ -420,7 +421,7 @@ TEST(ImageCheck, EachJpegFrameMarkerIsReadOrNamed) {
     EXPECT_EQ(header_problem(b), std::string("a lossless, hierarchical or arithmetic-coded JPEG (frame marker ") + hex +
                                      "), which curtain does not read");
   }
-  for (const std::uint8_t marker : {0xc8, 0xcc, 0x01}) {
+  for (const std::uint8_t marker : std::initializer_list<std::uint8_t>{0xc8, 0xcc, 0x01}) {
     Bytes b = jpeg;
     b[sof + 1] = marker;
     char hex[8];
@@ -428,7 +429,7 @@ TEST(ImageCheck, EachJpegFrameMarkerIsReadOrNamed) {
     EXPECT_EQ(header_problem(b),
               std::string("corrupt: an unexpected marker ") + hex + " at byte " + std::to_string(sof));
   }
-  for (const std::uint8_t marker : {0xda, 0xd9}) {
+  for (const std::uint8_t marker : std::initializer_list<std::uint8_t>{0xda, 0xd9}) {
     Bytes b = jpeg;
     b[sof + 1] = marker;
     EXPECT_EQ(header_problem(b), "corrupt: its image data comes before its frame header (SOF)");
@@ -462,8 +463,10 @@ TEST(ImageCheck, EachFieldOfAJpegFrameHeaderIsChecked) {
   EXPECT_EQ(with({{3, 17 + 3}}), "corrupt: its frame header's length does not fit its components");
   EXPECT_EQ(with({{3, 7}}), "corrupt: a short frame header (SOF)");
   EXPECT_EQ(with({{3, 1}}), "corrupt: a segment of length 1 at byte " + std::to_string(sof));
-  for (const std::uint8_t sampling : {0x01, 0x51, 0x10, 0x15})
-    EXPECT_EQ(with({{11, sampling}}), "corrupt: a component's sampling or table") << int{sampling};
+  for (const int sampling : {0x01, 0x51, 0x10, 0x15}) {
+    EXPECT_EQ(with({{11, static_cast<std::uint8_t>(sampling)}}), "corrupt: a component's sampling or table")
+        << sampling;
+  }
   EXPECT_EQ(with({{12, 4}}), "corrupt: a component's sampling or table");
   EXPECT_EQ(with({{11, 0x21}, {14, 0x31}}), "corrupt: sampling factors that are not whole ratios");
   EXPECT_EQ(with({{11, 0x12}, {14, 0x13}}), "corrupt: sampling factors that are not whole ratios");
