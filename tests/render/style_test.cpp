@@ -13,7 +13,10 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <numbers>
+#include <string>
 #include <thread>
+#include <utility>
 
 #include "cloth_mesh.hpp"
 #include "curtain/config/load.hpp"
@@ -479,6 +482,52 @@ TEST(SoftwareRaster, AMarkersDotIsThePixelsWithinItsRadiusAndItsRingLiesOutside)
   style.markers = false;
   EXPECT_EQ(count_different(rasterise(view, style, 64, 48), rasterise(one_link(-50, -50, -50, -50), style, 64, 48)),
             0u);
+}
+
+// A marker off its pixel's centre: the dot is the pixels whose centres are within
+// kMarkerDotRadiusPx of the pointer itself, in x and y alike (not mirrored about the pixel
+// it is in), and the ring is closed, every one of its pixels a ring's radius out.
+TEST(SoftwareRaster, AnOffCentreMarkersDotAndRingAreRoundTheExactPointer) {
+  constexpr float kRing = 8.0f;  // the tear radius in world px, here 1 px each
+  for (const auto& [cx, cy] : {std::pair{20.2f, 20.8f}, std::pair{20.9f, 20.1f}, std::pair{20.8f, 20.3f}}) {
+    sim::ClothView view = one_link(-50, -50, -50, -50);
+    view.pointers.push_back(sim::PointerMarker{0, cx, cy, sim::PointerAction::tear});
+    view.influence_radius = 1.0f;
+    view.tear_radius = kRing;
+    const RgbImage image = rasterise(view, Style{}, 64, 48);
+    const Rgb8 red = to_rgb8(marker_look(sim::PointerAction::tear, 1.0f, kRing).color);
+    auto is_red = [&](int x, int y) {
+      const std::uint8_t* p = pixel(image, x, y);
+      return p[0] == red.r && p[1] == red.g && p[2] == red.b;
+    };
+    const std::string at = "a pointer at " + std::to_string(cx) + ", " + std::to_string(cy);
+    for (int y = 17; y <= 24; ++y) {
+      for (int x = 17; x <= 24; ++x) {
+        const double dx = x + 0.5 - cx, dy = y + 0.5 - cy;
+        const bool in_dot = dx * dx + dy * dy <= double{kMarkerDotRadiusPx} * kMarkerDotRadiusPx;
+        EXPECT_EQ(is_red(x, y), in_dot) << at << ": pixel " << x << ", " << y;
+      }
+    }
+    int ring_pixels = 0;
+    for (int y = 0; y < 48; ++y) {
+      for (int x = 0; x < 64; ++x) {
+        const double d = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
+        if (!is_red(x, y) || d <= kMarkerDotRadiusPx + 1.0) continue;
+        ++ring_pixels;
+        EXPECT_NEAR(d, kRing, 1.0) << at << ": a ring pixel at " << x << ", " << y;
+      }
+    }
+    EXPECT_GE(ring_pixels, 40) << at << ": about one pixel per pixel of circumference";
+    for (int k = 0; k < 360; ++k) {
+      const double angle = k * std::numbers::pi / 180.0;
+      const int x = static_cast<int>(std::floor(cx + kRing * std::cos(angle)));
+      const int y = static_cast<int>(std::floor(cy + kRing * std::sin(angle)));
+      bool near = false;
+      for (int oy = -1; oy <= 1; ++oy)
+        for (int ox = -1; ox <= 1; ++ox) near = near || is_red(x + ox, y + oy);
+      EXPECT_TRUE(near) << at << ": a gap in the ring at " << k << " degrees";
+    }
+  }
 }
 
 // "lines" at the box's edges: a link along the last column or row of pixels is drawn
