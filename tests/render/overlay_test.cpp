@@ -1,15 +1,24 @@
 // The HUD, the panel and the markers really draw, in a debug GL context that reports
 // every error.
+#include <SDL.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <numbers>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "gl_api.hpp"
 #include "output_raster.hpp"
+#include "output_renderer.hpp"
 #include "style.hpp"
 #include "tests/render/render_test_support.hpp"
 
@@ -467,6 +476,106 @@ TEST(Overlays, CalibrationTextAtTheRightEdgeStaysInsideTheWindow) {
   constexpr int kBox = 85;
   EXPECT_GT(count_grey(*image, kBox, 480, 30, 560, 60), 300) << "no \"2 of 4\" left of the target";
   EXPECT_EQ(count_grey(*image, kBox, 600, 30, 640, 60), 0) << "a label runs to the window's right edge";
+}
+
+}  // namespace
+}  // namespace curtain::render
+
+namespace curtain::render {
+namespace {
+
+// How many off-screen targets an OutputRenderer made and freed: GL's framebuffer entry
+// points, counted on their way to the context's own.
+struct TargetCalls {
+  int made = 0, freed = 0;
+};
+TargetCalls& target_calls() {
+  static TargetCalls calls;
+  return calls;
+}
+void* gl_loader(const char* name) { return SDL_GL_GetProcAddress(name); }
+void APIENTRY counted_gen_framebuffers(GLsizei n, GLuint* names) {
+  target_calls().made += n;
+  std::bit_cast<PFNGLGENFRAMEBUFFERSPROC>(gl_loader("glGenFramebuffers"))(n, names);
+}
+void APIENTRY counted_delete_framebuffers(GLsizei n, const GLuint* names) {
+  target_calls().freed += n;
+  std::bit_cast<PFNGLDELETEFRAMEBUFFERSPROC>(gl_loader("glDeleteFramebuffers"))(n, names);
+}
+
+OutputPass resolved_pass(std::vector<std::int64_t> grid_size) {
+  OutputDef def;
+  def.size = {320, 240};
+  def.grid_size = std::move(grid_size);
+  std::string error;
+  const std::optional<Warp> warp = resolve_warp(def, 640.0, 480.0, 320, 240, error);
+  EXPECT_TRUE(warp.has_value()) << error;
+  OutputPass pass;
+  pass.warp = warp.value_or(Warp{});
+  return pass;
+}
+
+// The window calls set_outputs every frame, so an output's off-screen target and warp mesh
+// are made again only when its size or warp changed: not for a new place, blend, test
+// pattern or world rectangle (they are drawn, not built); for that output alone, once
+// each way, when its width, height, grid, corner pin or any grid point changes; and the
+// targets of outputs that are gone are freed.
+TEST(Overlays, AnOutputsTargetIsMadeAgainOnlyWhenItsSizeOrWarpChanges) {
+  auto window = open_window(test_render_def(), 640.0f, 480.0f);  // its context is current
+  ASSERT_NE(window, nullptr);
+  GlApi gl;
+  std::string error;
+  ASSERT_TRUE(load_gl_api(&gl_loader, gl, error)) << error;
+  gl.GenFramebuffers = &counted_gen_framebuffers;
+  gl.DeleteFramebuffers = &counted_delete_framebuffers;
+  const std::unique_ptr<OutputRenderer> renderer = OutputRenderer::create(gl, error);
+  ASSERT_NE(renderer, nullptr) << error;
+  auto made_and_freed = [&](const std::vector<OutputPass>& outputs) {
+    target_calls() = {};
+    renderer->set_outputs(outputs);
+    return std::pair{target_calls().made, target_calls().freed};
+  };
+  const OutputPass first = resolved_pass({3, 3}), second = resolved_pass({});
+  ASSERT_EQ(first.warp.content.size(), 9u);
+  EXPECT_EQ(made_and_freed({first, second}), std::pair(2, 0)) << "one target per output";
+  EXPECT_EQ(made_and_freed({first, second}), std::pair(0, 0)) << "the same outputs again";
+
+  OutputPass drawn_otherwise = first;
+  drawn_otherwise.left = 320;
+  drawn_otherwise.top = 240;
+  drawn_otherwise.test_pattern = true;
+  drawn_otherwise.blend.band = {0.25, 0, 0, 0};
+  drawn_otherwise.blend.gain = {0.5, 1, 1};
+  drawn_otherwise.warp.world = {100, 100, 200, 150};
+  EXPECT_EQ(made_and_freed({drawn_otherwise, second}), std::pair(0, 0)) << "place, blend, pattern, world";
+  EXPECT_EQ(made_and_freed({first, second}), std::pair(0, 0));
+
+  std::vector<std::pair<std::string, OutputPass>> rewarped;
+  auto changed = [&](const std::string& what, auto change) {
+    OutputPass pass = first;
+    change(pass.warp);
+    rewarped.emplace_back(what, pass);
+  };
+  changed("width", [](Warp& w) { ++w.width; });
+  changed("height", [](Warp& w) { ++w.height; });
+  changed("corner pin", [](Warp& w) { w.pin.m[2] += 1.0; });
+  changed("first grid point's x", [](Warp& w) { w.content.front().x += 0.01; });
+  changed("middle grid point's x", [](Warp& w) { w.content[4].x += 0.01; });
+  changed("middle grid point's y", [](Warp& w) { w.content[4].y += 0.01; });
+  changed("last grid point's y", [](Warp& w) { w.content.back().y += 0.01; });
+  rewarped.emplace_back("grid 2 x 3", resolved_pass({2, 3}));
+  rewarped.emplace_back("grid 3 x 2", resolved_pass({3, 2}));
+  rewarped.emplace_back("grid 2 x 2", second);
+  for (const auto& [what, pass] : rewarped) {
+    EXPECT_EQ(made_and_freed({pass, second}), std::pair(1, 1)) << what << " changed";
+    EXPECT_EQ(made_and_freed({pass, second}), std::pair(0, 0)) << what << ", the same again";
+    EXPECT_EQ(made_and_freed({first, second}), std::pair(1, 1)) << what << " changed back";
+  }
+  EXPECT_EQ(made_and_freed({first, rewarped.front().second}), std::pair(1, 1)) << "the second output alone";
+  EXPECT_EQ(made_and_freed({first}), std::pair(0, 1)) << "the second output gone";
+  EXPECT_EQ(made_and_freed({first, second}), std::pair(1, 0)) << "the second output back";
+  EXPECT_EQ(made_and_freed({}), std::pair(0, 2)) << "no outputs";
+  EXPECT_EQ(gl.GetError(), static_cast<GLenum>(GL_NO_ERROR));
 }
 
 }  // namespace
