@@ -432,7 +432,7 @@ TEST(SweepSmall, RunsEachSettingOnceInOrderAgainstTheReferenceAndSaysWhatItWrote
 }
 
 // --ladder and --plot say where they went; one that cannot be written fails the sweep (exit
-// 1) naming it: the plot's before any run, the ladder's after, its CSV kept.
+// 1) naming it before any run, and no CSV is made: nobody waits out a sweep to learn that.
 TEST(SweepSmall, TheLadderAndThePlotSayWhereTheyWentAndOneThatCannotBeWrittenExits1) {
   const std::string dir = temp_dir("sweep-outputs");
   const std::vector<std::string> small = {curtain_bin(),  "sweep",       "--grid",    "4x4", "--timesteps-ms", "10",
@@ -451,18 +451,15 @@ TEST(SweepSmall, TheLadderAndThePlotSayWhereTheyWentAndOneThatCannotBeWrittenExi
   EXPECT_NE(r.err.find("info  curtain: sweep: wrote " + dir + "/p.png\n"), std::string::npos)
       << "(is gnuplot-nox installed?) " << r.err;
   const std::string missing = dir + "/no-such-dir/out";
-  // The plot's place is checked before any run, and no CSV is made.
-  std::filesystem::remove(dir + "/s.csv");
-  r = with({"--plot", missing});
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("error curtain: curtain sweep: cannot write " + missing + ": "), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find("sweep: run 1 of 1"), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir + "/s.csv"));
-  // The ladder's is found when it is written, after the runs: the CSV stays.
-  r = with({"--ladder", missing});
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("error curtain: curtain sweep: cannot write " + missing + ": "), std::string::npos) << r.err;
-  EXPECT_TRUE(std::filesystem::exists(dir + "/s.csv"));
+  for (const char* option : {"--plot", "--ladder"}) {
+    SCOPED_TRACE(option);
+    std::filesystem::remove(dir + "/s.csv");
+    r = with({option, missing});
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("error curtain: curtain sweep: cannot write " + missing + ": "), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("sweep: run 1 of 1"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/s.csv"));
+  }
 }
 
 SweepResult result(double h_ms, int k, double cost_ms, double rms, bool finite = true) {

@@ -292,8 +292,8 @@ std::optional<int> plan_sweep(const SweepOptions& o, util::Logger& log, SweepPla
   plan.base = loaded.config;
   log.set_level(util::parse_log_level(plan.base.log.level));
   if (plan.base.sim.step.threads > 1) log.info("sweep: timing one thread (sim.threads is ignored by the sweep)");
-  // Fail now rather than after a minute of runs, without creating either file yet.
-  for (const std::string& output : {o.csv_path, o.plot_path}) {
+  // Fail now rather than after a minute of runs, without creating any of the files yet.
+  for (const std::string& output : {o.csv_path, o.plot_path, o.ladder_path}) {
     if (const std::string problem = output.empty() ? "" : util::write_problem(output); !problem.empty()) {
       log.error("curtain sweep: " + problem);
       return kExitRuntime;
