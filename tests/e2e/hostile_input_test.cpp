@@ -795,7 +795,8 @@ INSTANTIATE_TEST_SUITE_P(
                  [](int p, const std::string&) {
                    return std::vector<std::string>{curtain_bin(), "monitor", "--set", "osc.ports=[" + std::to_string(p) + "]"};
                  },
-                 "monitor listening", 0, false, 0, 0, false, true},
+                 // the datagrams' CPU after it listens: it has read some before the stop
+                 "monitor listening", 0.005, false, 0, 0, false, true},
         StopCase{"monitor_duration",
                  [](int p, const std::string&) {
                    return std::vector<std::string>{curtain_bin(), "monitor", "--duration", "1", "--set",
