@@ -143,6 +143,42 @@ TEST(ConfigOutputs, OutputsAreATableArrayNotATableOrAValue) {
   EXPECT_NE(errors_of(load_text(nine)).find("at most 8 [[render.output]] tables"), std::string::npos);
 }
 
+// display_rect, world_rect and corners take each number from -1e6 to 1e6, both bounds
+// included, and the lengths their help names; a number past a bound (a float or an
+// integer) or another length is refused at its key. (Other checks may still refuse a
+// rectangle inside the range, e.g. one outside the world: only the range is asserted.)
+TEST(ConfigOutputs, RectanglesAndCornersTakeNumbersFromMinusToPlusAMillion) {
+  const std::string out_of_range = " is out of range [-1e+06, 1e+06]";
+  struct Case {
+    std::string key;
+    std::string middle;  // the numbers between the first and the last
+    std::string lengths;
+  };
+  const Case cases[] = {{"display_rect", "0.0, 1.0", "expected [x, y, w, h] or [], got 3 numbers"},
+                        {"world_rect", "0.0, 1.0", "expected [x, y, w, h] or [], got 3 numbers"},
+                        {"corners", "0.0, 1.0, 0.0, 1.0, 1.0, 0.0",
+                         "expected 8 numbers [x0, y0, x1, y1, x2, y2, x3, y3] or [], got 3 numbers"}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.key);
+    const std::string name = "render.output.0." + c.key;
+    auto errors_for = [&](const std::string& first, const std::string& last = "1.0") {
+      const std::string list = "[" + first + ", " + c.middle + ", " + last + "]";
+      return errors_of(load_text("[[render.output]]\n" + c.key + " = " + list + "\n"));
+    };
+    for (const std::string bound : {"1e6", "-1e6", "999999.5", "-999999.5"}) {
+      EXPECT_EQ(errors_for(bound).find("out of range"), std::string::npos) << bound;
+      EXPECT_EQ(errors_for("0.0", bound).find("out of range"), std::string::npos) << bound;
+    }
+    EXPECT_NE(errors_for("1000000.5").find(name + ": 1000000.5" + out_of_range), std::string::npos);
+    EXPECT_NE(errors_for("-1000000.5").find(name + ": -1000000.5" + out_of_range), std::string::npos);
+    EXPECT_NE(errors_for("2000000").find(out_of_range), std::string::npos) << "an integer too";
+    EXPECT_NE(errors_for("0.0", "1e9").find(out_of_range), std::string::npos) << "the last number as the first";
+    const LoadResult three = load_text("[[render.output]]\n" + c.key + " = [1.0, 2.0, 3.0]\n");
+    EXPECT_NE(errors_of(three).find(name + ": " + c.lengths), std::string::npos) << errors_of(three);
+    EXPECT_TRUE(load_text("[[render.output]]\n" + c.key + " = []\n").ok()) << "[] is the default";
+  }
+}
+
 TEST(ConfigOutputs, SetChangesAnOutputOrAddsTheNextOne) {
   const LoadResult r = load("", {"render.output.0.corners=[0, 0, 100, 0, 100, 100, 0, 100]",
                                  "render.output.1.display=\"DP-1\"", "render.output.0.blend_luminance=0.4"});
