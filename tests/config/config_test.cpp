@@ -504,5 +504,36 @@ TEST(ConfigCustomName, ThirtyTwoLettersDigitsUnderscoresAndHyphensAreANameAndNoM
   }
 }
 
+// Sixteen [custom.<name>] mappings load; one more is refused at its table's name and the
+// sixteen stay (toml++ gives the tables in name order, so the one refused is the last by
+// name: here also the last in the file). A config applied on top of sixteen may still
+// change one of them, but not add another.
+TEST(ConfigCustomName, SixteenMappingsLoadAndASeventeenthIsRefusedAtItsName) {
+  std::string sixteen;
+  for (int i = 10; i < 26; ++i) sixteen += "[custom.m" + std::to_string(i) + "]\naddress = \"/m\"\n";
+  const LoadResult ok = load_text("custom.toml", sixteen.c_str());
+  ASSERT_TRUE(ok.ok()) << ok.errors.front().str();
+  EXPECT_EQ(ok.config.input.custom.size(), 16u);
+
+  const LoadResult more = load_text("custom.toml", (sixteen + "[custom.n]\naddress = \"/e\"\n").c_str());
+  ASSERT_EQ(more.errors.size(), 1u);
+  EXPECT_EQ(more.errors[0].message, "at most 16 [custom.<name>] mappings");
+  EXPECT_EQ(more.errors[0].line, 33);
+  EXPECT_EQ(more.errors[0].column, 9) << "at the name";
+  ASSERT_EQ(more.config.input.custom.size(), 16u);
+  EXPECT_EQ(more.config.input.custom.back().name, "m25");
+
+  Config c = ok.config;
+  std::vector<Diagnostic> errors;
+  apply_toml("[custom.m13]\naddress = \"/again\"\n", "layer.toml", c, errors);
+  EXPECT_TRUE(errors.empty()) << errors.front().str();
+  ASSERT_EQ(c.input.custom.size(), 16u);
+  EXPECT_EQ(c.input.custom[3].address, "/again");
+  apply_toml("[custom.n]\naddress = \"/new\"\n", "layer.toml", c, errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].str(), "layer.toml:1:9: at most 16 [custom.<name>] mappings");
+  EXPECT_EQ(c.input.custom.size(), 16u);
+}
+
 }  // namespace
 }  // namespace curtain::config
