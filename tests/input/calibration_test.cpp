@@ -358,6 +358,43 @@ TEST(Calibrator, AnyThreeOfFourHoldsNearALineGiveNoFit) {
   }
 }
 
+// Three holds near one line are judged by the height of their triangle over its longest
+// side: the middle one's distance from the line through the two ends. In a bridge's
+// normalised units (TUIO's 0..1, not at the origin), with the ends 0.6 apart and a still
+// radius of 0.02, the middle one 0.015 from that line gives no fit and 0.025 gives one,
+// whichever two of the three holds (first and second, second and third, first and third)
+// are the ends, in either walking direction.
+TEST(Calibrator, ThreeHoldsAreNearALineByTheirDistanceFromTheLineThroughTheEnds) {
+  const auto targets = calibration_targets(640, 480);
+  auto fit_of = [&](const std::vector<PlanePoint>& raw) {
+    Calibrator c(targets, CalibratorSettings{1'000'000'000, 0.02, 0.0});
+    std::int64_t t = 0;
+    for (const PlanePoint& p : raw) {
+      for (const std::size_t before = c.taken(); c.taken() == before && t < 100'000'000'000; t += 33'000'000) {
+        c.observe("hand", p.x, p.y, t);
+      }
+    }
+    EXPECT_TRUE(c.done());
+    return c.fit();
+  };
+  for (const double off_line : {0.015, 0.025}) {
+    // The ends, the middle one off their line, and a fourth far from it, in walking order.
+    const std::vector<PlanePoint> quad = {{0.2, 0.6}, {0.5, 0.6 + off_line}, {0.8, 0.6}, {0.5, 0.2}};
+    for (const bool reversed : {false, true}) {
+      for (std::size_t shift = 0; shift < 4; ++shift) {
+        SCOPED_TRACE(::testing::Message() << off_line << (reversed ? " reversed" : "") << " shift " << shift);
+        std::vector<PlanePoint> raw = quad;
+        if (reversed) std::reverse(raw.begin(), raw.end());
+        std::rotate(raw.begin(), raw.begin() + static_cast<std::ptrdiff_t>(shift), raw.end());
+        std::vector<PointPair> pairs;
+        for (std::size_t k = 0; k < 4; ++k) pairs.push_back({raw[k], targets[k]});
+        ASSERT_TRUE(fit_homography(pairs)) << "an exact map exists";
+        EXPECT_EQ(fit_of(raw).has_value(), off_line > 0.02);
+      }
+    }
+  }
+}
+
 // --points 9 with the real still hand's jitter: nine holds, each on its grid target in
 // order, and a least-squares fit that reproduces the true transform over the image and
 // reports a residual the jitter leaves.
