@@ -814,6 +814,45 @@ TEST(OscScan, AnArgumentMissingAtTheEndIsRefused) {
   EXPECT_EQ(input.decode(message, sizeof message, Sender{0x7f000001, 5, 12345}, 0), DatagramOutcome::malformed);
 }
 
+// Each way a message's header can be wrong has its own result: fewer than 4 bytes, a
+// size not a multiple of 4, an address without its '/' or its NUL, no type tags (OSC
+// 1.0's older form) or tags that do not start with ',', tags without their NUL, an
+// unknown tag, unbalanced array brackets. The smallest valid message has no arguments.
+TEST(OscScan, EachWayAHeaderIsWrongHasItsOwnResult) {
+  auto scan = [](const Bytes& b) { return scan_packet(b.data(), b.size()); };
+  EXPECT_EQ(scan({}), ScanResult::too_short);
+  EXPECT_EQ(scan({'/', 'a', 0}), ScanResult::too_short);
+  EXPECT_EQ(scan({'/', 'a', 0, 0, ','}), ScanResult::not_aligned);
+  EXPECT_EQ(scan({'/', 'a', 0, 0, ',', 0}), ScanResult::not_aligned);
+  EXPECT_EQ(scan({'/', 'a', 0, 0, ',', 0, 0}), ScanResult::not_aligned);
+  EXPECT_EQ(scan({'/', 'a', 0, 0, ',', 0, 0, 0}), ScanResult::ok);
+  EXPECT_EQ(scan({'/', 0, 0, 0, ',', 0, 0, 0}), ScanResult::ok) << "the root address";
+  EXPECT_EQ(scan({'a', 'b', 0, 0, ',', 0, 0, 0}), ScanResult::bad_address);
+  EXPECT_EQ(scan({0, 0, 0, 0, ',', 0, 0, 0}), ScanResult::bad_address);
+  EXPECT_EQ(scan({'/', 'a', 'b', 'c'}), ScanResult::bad_address) << "no NUL";
+  EXPECT_EQ(scan({'/', 'a', 0, 0}), ScanResult::no_type_tags);
+  EXPECT_EQ(scan({'/', 'a', 0, 0, 0, 0, 0, 7}), ScanResult::no_type_tags);
+  EXPECT_EQ(scan({'/', 'a', 0, 0, 'i', 0, 0, 0}), ScanResult::no_type_tags);
+  EXPECT_EQ(scan({'/', 'a', 0, 0, ',', 'i', 'i', 'i'}), ScanResult::bad_type_tags) << "no NUL";
+  EXPECT_EQ(scan({'/', 'a', 0, 0, ',', 'x', 0, 0}), ScanResult::bad_type_tags);
+  EXPECT_EQ(scan({'/', 'a', 0, 0, ',', ']', 0, 0}), ScanResult::bad_type_tags);
+  EXPECT_EQ(scan({'/', 'a', 0, 0, ',', '[', 0, 0}), ScanResult::bad_type_tags);
+  EXPECT_EQ(scan({'/', 'a', 0, 0, ',', ']', '[', 0}), ScanResult::bad_type_tags);
+  EXPECT_EQ(scan({'/', 'a', 0, 0, ',', '[', ']', 0}), ScanResult::ok);
+  // A bundle: its own size is checked first, then each element's.
+  const Bytes bundle = {'#', 'b', 'u', 'n', 'd', 'l', 'e', 0, 0, 0, 0, 0, 0, 0, 0, 1};
+  EXPECT_EQ(scan(bundle), ScanResult::ok) << "an empty bundle";
+  Bytes ragged = bundle;
+  ragged.insert(ragged.end(), {0, 0});
+  EXPECT_EQ(scan(ragged), ScanResult::not_aligned);
+  Bytes odd_element = bundle;
+  odd_element.insert(odd_element.end(), {0, 0, 0, 6, '/', 'a', 0, 0, ',', 0, 0, 0});
+  EXPECT_EQ(scan(odd_element), ScanResult::bad_bundle);
+  Bytes one = bundle;
+  one.insert(one.end(), {0, 0, 0, 8, '/', 'a', 0, 0, ',', 0, 0, 0});
+  EXPECT_EQ(scan(one), ScanResult::ok);
+}
+
 TEST(OscScan, TheLayoutNamesEveryMessageAndArgument) {
   const Bytes b = osc([](osc::OutboundPacketStream& p) {
     p << osc::BeginBundleImmediate << osc::BeginMessage("/a") << 1.5f << "hello" << osc::EndMessage
