@@ -4,10 +4,15 @@
 // layout, or it refuses and the file stays byte for byte.
 #include <gtest/gtest.h>
 
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+#include <string_view>
+#include <vector>
 
 #include <toml++/toml.h>
 
@@ -305,6 +310,75 @@ TEST(ConfigSave, ATopLevelKeyGoesAfterTheTopLevelKeysOrBeforeTheFirstTable) {
             "title = \"x\"\nversion = 2\n\n[cloth]\nrows = 40\n");
   EXPECT_EQ(updated("# about\n[cloth]\nrows = 40\n", {{"version", "2"}}), "# about\nversion = 2\n[cloth]\nrows = 40\n");
   EXPECT_EQ(updated("# only a comment", {{"version", "2"}}), "# only a comment\nversion = 2\n");
+}
+
+// `text` at the very end of a readable page whose next page cannot be read, so a read past
+// the text's end faults at once instead of reading whatever follows it in memory.
+class GuardedText {
+ public:
+  explicit GuardedText(std::string_view text) : page_(static_cast<std::size_t>(sysconf(_SC_PAGESIZE))) {
+    void* pages = mmap(nullptr, 2 * page_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (pages == MAP_FAILED || text.size() > page_) throw std::runtime_error("cannot map the guarded text");
+    base_ = static_cast<char*>(pages);
+    if (mprotect(base_ + page_, page_, PROT_NONE) != 0) throw std::runtime_error("cannot protect the guard page");
+    char* at = base_ + page_ - text.size();
+    std::copy(text.begin(), text.end(), at);
+    view_ = std::string_view(at, text.size());
+  }
+  ~GuardedText() { munmap(base_, 2 * page_); }
+  GuardedText(const GuardedText&) = delete;
+  GuardedText& operator=(const GuardedText&) = delete;
+  std::string_view view() const { return view_; }
+
+ private:
+  std::size_t page_;
+  char* base_ = nullptr;
+  std::string_view view_;
+};
+
+// The saver reads the caller's text and nothing after it (the fuzz target passes a buffer
+// of the input's exact size; a caller may pass a view into a larger string): the limit
+// scan and toml++ read the view itself, before the saver edits a copy of its own. The
+// texts end in each way a reader stops at: a blank last line or one of spaces, a value, a
+// comment, a header, a byte order mark, nothing at all; each change is set, added to a
+// table, added in a new table, or commented out.
+TEST(ConfigSave, NothingPastTheEndOfTheTextIsRead) {
+  const std::vector<std::string> texts = {"",
+                                          "\n",
+                                          "  ",
+                                          "# about\n",
+                                          "# about\n  ",
+                                          "\xEF\xBB\xBF",
+                                          "version = 1",
+                                          "version = 1\n",
+                                          "version = 1 # one",
+                                          "# only a comment",
+                                          "[cloth]",
+                                          "[cloth]\nrows = 40",
+                                          "[cloth]\nrows = 40 # rows\n\n",
+                                          "'cloth'.\"rows\" = 40\r\n",
+                                          "[mapping.kinectv2]\nx_min = -1.0\nx_max = 1.0\n"};
+  const KeyChanges changes[] = {
+      {{"version", "2"}}, {{"cloth.rows", "41"}}, {{"cloth.columns", "60"}}, {{"sim.iterations", "8"}}};
+  for (const std::string& text : texts) {
+    SCOPED_TRACE(text);
+    const GuardedText guarded(text);
+    for (const KeyChanges& change : changes) {
+      const TextUpdate u = update_toml_text(guarded.view(), change);
+      EXPECT_EQ(u.ok, update_toml_text(text, change).ok);
+      EXPECT_EQ(u.text, update_toml_text(text, change).text);
+    }
+    TextEdits edits;
+    edits.set = {{"mapping.kinectv2.transform", kTransform}};
+    edits.note = "fitted";
+    edits.note_marker = "fitted";
+    edits.comment_out = {"mapping.kinectv2.x_min", "mapping.kinectv2.x_max"};
+    edits.comment_out_note = "replaced";
+    EXPECT_EQ(edit_toml_text(guarded.view(), edits).text, edit_toml_text(text, edits).text);
+  }
+  // A view into a larger string ends where the view does.
+  const std::string buffer = "# about\n  [cloth]\n";
+  EXPECT_EQ(updated(std::string_view(buffer.data(), 10), {{"version", "2"}}), "# about\n  \nversion = 2\n");
 }
 
 // ---- Notes and keys commented out (calibrate's transform and the ranges it replaces).
