@@ -298,6 +298,18 @@ void cap_errors(std::vector<Diagnostic>& errors, std::size_t from) {
 // The keys that name an image file (render/include/curtain/render/image_file.hpp reads them).
 bool is_image_key(std::string_view name) { return name == "render.texture" || name == "render.backdrop"; }
 
+// Whether a [custom.<name>] table named `name` would be one mapping past the most a
+// config holds (a table already there can always be edited).
+bool one_custom_mapping_too_many(std::string_view name, const Config& config) {
+  const auto& mappings = config.input.custom;
+  return mappings.size() >= input::InputDef::kMaxCustom &&
+         std::none_of(mappings.begin(), mappings.end(), [&](const auto& c) { return c.name == name; });
+}
+
+std::string too_many_custom_mappings() {
+  return "at most " + std::to_string(input::InputDef::kMaxCustom) + " [custom.<name>] mappings";
+}
+
 // A key of the schema, or of a [custom.<name>] table, whose keys are built into `custom`
 // (they are named by the config, so they are not in the schema).
 const Key* find_config_key(std::string_view name, std::vector<Key>& custom) {
@@ -425,11 +437,8 @@ void walk(const toml::table& table, const std::string& prefix, const std::string
         errors.push_back(at(source, key_region, name + ": expected a value, not a table"));
       } else if (is_config_section(name)) {
         const std::string_view leaf = k.str();  // (clang 14 cannot capture a structured binding)
-        if (prefix == "custom" && config.input.custom.size() >= input::InputDef::kMaxCustom &&
-            std::none_of(config.input.custom.begin(), config.input.custom.end(),
-                         [&](const auto& c) { return c.name == leaf; })) {
-          errors.push_back(at(source, key_region,
-                              "at most " + std::to_string(input::InputDef::kMaxCustom) + " [custom.<name>] mappings"));
+        if (prefix == "custom" && one_custom_mapping_too_many(leaf, config)) {
+          errors.push_back(at(source, key_region, too_many_custom_mappings()));
           continue;
         }
         walk(*sub, name, source, config, errors, origins);
@@ -490,6 +499,14 @@ void apply_assignment_impl(std::string_view assignment, Config& config, std::vec
                                                : "are " + std::to_string(config.render.outputs.size()) + " outputs") +
             "; the next one is render.output." + std::to_string(config.render.outputs.size())});
     return;
+  }
+  // A key of a mapping not there yet adds it, as a [custom.<name>] table in a file would.
+  if (name.substr(0, 7) == "custom.") {
+    const std::string_view mapping = std::string_view(name).substr(7, name.find('.', 7) - 7);
+    if (one_custom_mapping_too_many(mapping, config)) {
+      errors.push_back(Diagnostic{"--set", 0, 0, name + ": " + too_many_custom_mappings()});
+      return;
+    }
   }
   // The value is TOML when it parses as TOML, else a plain string (so cloth.pin=top works).
   // It goes through the same limits as a file first.
