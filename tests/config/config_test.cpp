@@ -511,11 +511,11 @@ TEST(ConfigCustomName, ThirtyTwoLettersDigitsUnderscoresAndHyphensAreANameAndNoM
 TEST(ConfigCustomName, SixteenMappingsLoadAndASeventeenthIsRefusedAtItsName) {
   std::string sixteen;
   for (int i = 10; i < 26; ++i) sixteen += "[custom.m" + std::to_string(i) + "]\naddress = \"/m\"\n";
-  const LoadResult ok = load_text("custom.toml", sixteen.c_str());
+  const LoadResult ok = load_text("sixteen.toml", sixteen.c_str());
   ASSERT_TRUE(ok.ok()) << ok.errors.front().str();
   EXPECT_EQ(ok.config.input.custom.size(), 16u);
 
-  const LoadResult more = load_text("custom.toml", (sixteen + "[custom.n]\naddress = \"/e\"\n").c_str());
+  const LoadResult more = load_text("sixteen.toml", (sixteen + "[custom.n]\naddress = \"/e\"\n").c_str());
   ASSERT_EQ(more.errors.size(), 1u);
   EXPECT_EQ(more.errors[0].message, "at most 16 [custom.<name>] mappings");
   EXPECT_EQ(more.errors[0].line, 33);
@@ -533,6 +533,25 @@ TEST(ConfigCustomName, SixteenMappingsLoadAndASeventeenthIsRefusedAtItsName) {
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_EQ(errors[0].str(), "layer.toml:1:9: at most 16 [custom.<name>] mappings");
   EXPECT_EQ(c.input.custom.size(), 16u);
+}
+
+// --set adds a mapping as a file's table does, so it is held to the same 16: a key of one
+// of the 16 is set, a key of a seventeenth is refused and adds nothing.
+TEST(ConfigCustomName, SetCanEditOneOfSixteenMappingsButNotAddASeventeenth) {
+  Config c;
+  std::vector<Diagnostic> errors;
+  for (int i = 10; i < 26; ++i) apply_assignment("custom.m" + std::to_string(i) + ".address=\"/m\"", c, errors);
+  ASSERT_TRUE(errors.empty()) << errors.front().str();
+  ASSERT_EQ(c.input.custom.size(), 16u);
+  apply_assignment("custom.m13.address=\"/again\"", c, errors);
+  EXPECT_TRUE(errors.empty()) << errors.front().str();
+  EXPECT_EQ(c.input.custom[3].address, "/again");
+  apply_assignment("custom.n.address=\"/new\"", c, errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].str(), "--set: custom.n.address: at most 16 [custom.<name>] mappings");
+  EXPECT_EQ(c.input.custom.size(), 16u);
+  const LoadResult loaded = load_text("custom-set.toml", "", {"custom.a.address=\"/a\""});
+  EXPECT_TRUE(loaded.ok()) << loaded.errors.front().str();
 }
 
 }  // namespace
