@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <ostream>
@@ -423,6 +424,65 @@ TEST(RunProblem, NoneForTheLayoutsRunsAndOneForEachWayARunCanBeWrong) {
   EXPECT_EQ(problem(vertical.a0, vertical.b0, vertical.alive, vertical.n, LinkSet::vertical_odd, 27), "");
   EXPECT_EQ(problem(vertical.a0, vertical.b0, vertical.alive, vertical.n, LinkSet::vertical_odd, 28),
             "a vertical run joins rows outside the cloth");
+}
+
+// Every check of run_problem on its own: each of a run's three starts moved by one link
+// (away from the other end, so nothing overlaps) is refused as a wrong start, as is a run
+// handed in for another row or set; rows just outside the cloth are refused for every set.
+TEST(RunProblem, EachStartAndEachRowEdgeIsCheckedOnItsOwn) {
+  const Cloth c = default_cloth();  // 81 x 57: 40 links in each horizontal set
+  constexpr const char* kWrongStart = "a run does not start at its set's first link in its row";
+  for (const auto& [set, r] : {std::pair{LinkSet::horizontal_even, 3}, std::pair{LinkSet::horizontal_odd, 3},
+                               std::pair{LinkSet::vertical_even, 10}, std::pair{LinkSet::vertical_odd, 10}}) {
+    const LinkRunSlots run = run_of(c, set, r);
+    const std::size_t a_away = run.a0 < run.b0 ? run.a0 - 1 : run.a0 + 1;
+    const std::size_t b_away = run.b0 < run.a0 ? run.b0 - 1 : run.b0 + 1;
+    const auto problem = [&](std::size_t a0, std::size_t b0, const LinkFlag* alive, int row) {
+      return run_problem(c, set, row, a0, b0, alive, run.n);
+    };
+    EXPECT_EQ(problem(run.a0, run.b0, run.alive, r), "") << static_cast<int>(set);
+    EXPECT_EQ(problem(a_away, run.b0, run.alive, r), kWrongStart) << static_cast<int>(set);
+    EXPECT_EQ(problem(run.a0, b_away, run.alive, r), kWrongStart) << static_cast<int>(set);
+    EXPECT_EQ(problem(run.a0, run.b0, run.alive + 1, r), kWrongStart) << static_cast<int>(set);
+    EXPECT_EQ(problem(run.a0, run.b0, run.alive - 1, r), kWrongStart) << static_cast<int>(set);
+    const LinkRunSlots next = run_of(c, set, r + 1);
+    EXPECT_EQ(problem(next.a0, next.b0, next.alive, r), kWrongStart) << static_cast<int>(set);
+  }
+  const LinkRunSlots odd = run_of(c, LinkSet::horizontal_odd, 3);
+  EXPECT_EQ(run_problem(c, LinkSet::horizontal_even, 3, odd.a0, odd.b0, odd.alive, odd.n), kWrongStart);
+
+  const int rows = c.rows();
+  const LinkRunSlots first = run_of(c, LinkSet::horizontal_even, 0);
+  const LinkRunSlots last = run_of(c, LinkSet::horizontal_even, rows - 1);
+  for (const LinkSet set : {LinkSet::horizontal_even, LinkSet::horizontal_odd}) {
+    const LinkRunSlots top = run_of(c, set, 0), bottom = run_of(c, set, rows - 1);
+    EXPECT_EQ(run_problem(c, set, -1, top.a0, top.b0, top.alive, top.n),
+              "a horizontal run lies in a row outside the cloth");
+    EXPECT_EQ(run_problem(c, set, rows, bottom.a0, bottom.b0, bottom.alive, bottom.n),
+              "a horizontal run lies in a row outside the cloth");
+  }
+  const LinkRunSlots even_top = run_of(c, LinkSet::vertical_even, 0);
+  const LinkRunSlots even_last = run_of(c, LinkSet::vertical_even, rows / 2 - 1);
+  constexpr const char* kRowsOutside = "a vertical run joins rows outside the cloth";
+  EXPECT_EQ(
+      run_problem(c, LinkSet::vertical_even, rows / 2 - 1, even_last.a0, even_last.b0, even_last.alive, even_last.n),
+      "");
+  EXPECT_EQ(run_problem(c, LinkSet::vertical_even, rows / 2, even_last.a0, even_last.b0, even_last.alive, even_last.n),
+            kRowsOutside);
+  EXPECT_EQ(run_problem(c, LinkSet::vertical_even, -1, even_top.a0, even_top.b0, even_top.alive, even_top.n),
+            kRowsOutside);
+  EXPECT_EQ(run_problem(c, LinkSet::vertical_odd, -1, even_top.a0, even_top.b0, even_top.alive, even_top.n),
+            kRowsOutside);
+
+  constexpr const char* kEndsOutside = "a link's end lies outside the particle arrays";
+  EXPECT_EQ(run_problem(c, LinkSet::horizontal_even, 0, first.a0, first.b0, first.alive, -1), kEndsOutside);
+  EXPECT_EQ(run_problem(c, LinkSet::horizontal_even, rows - 1, last.a0, c.particle_count() - 2, last.alive, last.n),
+            kEndsOutside);
+  const auto* misaligned = reinterpret_cast<const LinkFlag*>(reinterpret_cast<std::uintptr_t>(first.alive) + 1);
+  EXPECT_EQ(run_problem(c, LinkSet::horizontal_even, 0, first.a0, first.b0, misaligned, first.n),
+            "a run's flags lie outside its flag array");
+  EXPECT_EQ(run_problem(c, LinkSet::horizontal_even, 0, first.a0, first.b0, c.vertical_alive.data(), first.n),
+            "a run's flags lie outside its flag array");
 }
 
 TEST(SplitProblem, SplitRangeCoversEveryItemOnceForEveryCount) {
