@@ -3,10 +3,14 @@
 // (no scratch): the same bits, substep after substep, for many influencing and tearing
 // pointers, on both relaxation paths, with split work, with bounds off, and at the edge
 // of the radius where float rounding decides.
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -285,6 +289,84 @@ TEST(BoundedPointers, TheBoxesHoldTheirParticlesAndAStaleBoxMisses) {
   scratch.invalidate();
   stages::pointers(moved, StepContext{k, std::span<const PointerSegment>(&seg, 1), one, nullptr, &scratch}, o);
   EXPECT_NE(moved.prev_x[moved.slot(40, 40)], stale.prev_x[stale.slot(40, 40)]) << "measured again, it is hit";
+}
+
+// The box of cell g of `band`, as keep_boxes promises it: the min and max over the band's
+// rows of the slots [16g, 16g + 16) of each half row, or for a half's last, partial cell
+// the 16 slots ending at the half's end (all of them when the half has fewer).
+constexpr StepScratch::Box kEmptyBox{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                                     std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
+
+StepScratch::Box expected_cell(const Cloth& c, int band, int g) {
+  constexpr int kSlots = StepScratch::kCellSlots;
+  StepScratch::Box box = kEmptyBox;
+  const int rows_end = std::min(c.rows(), (band + 1) * StepScratch::kBandRows);
+  for (int r = band * StepScratch::kBandRows; r < rows_end; ++r) {
+    const std::size_t row = static_cast<std::size_t>(r) * static_cast<std::size_t>(c.columns());
+    for (const auto& [first, n] : {std::pair{std::size_t{0}, c.even_count()},
+                                   std::pair{static_cast<std::size_t>(c.even_count()), c.columns() - c.even_count()}}) {
+      const int full = n / kSlots;
+      if (g > full || (g == full && full * kSlots == n)) continue;
+      const int begin = g < full ? g * kSlots : std::max(0, n - kSlots), end = g < full ? begin + kSlots : n;
+      for (int s = begin; s < end; ++s) {
+        const std::size_t i = row + first + static_cast<std::size_t>(s);
+        box = {std::min(box.min_x, c.x[i]), std::max(box.max_x, c.x[i]), std::min(box.min_y, c.y[i]),
+               std::max(box.max_y, c.y[i])};
+      }
+    }
+  }
+  return box;
+}
+
+void expect_box(const StepScratch::Box& got, const StepScratch::Box& want, const std::string& what) {
+  EXPECT_EQ(got.min_x, want.min_x) << what;
+  EXPECT_EQ(got.max_x, want.max_x) << what;
+  EXPECT_EQ(got.min_y, want.min_y) << what;
+  EXPECT_EQ(got.max_y, want.max_y) << what;
+}
+
+// Measured boxes are tight and whole: one particle at a time is pushed out past the rest
+// in each direction, so each of the 16 lanes a cell folds holds each extreme in turn, in
+// the full cells, the last partial cell and a half row shorter than one cell.
+TEST(BoundedPointers, EachBoxIsExactlyItsParticlesBoundsWhicheverLaneHoldsTheExtreme) {
+  for (const auto& [columns, rows] : {std::pair{81, 9}, std::pair{21, 6}}) {
+    const SimDef def = grid(columns, rows);
+    const StepConstants k = StepConstants::from(def);
+    Cloth c(def.cloth, def.world, k.gravity_h2);
+    StepScratch scratch;
+    scratch.fit(c);
+    InlineExecutor one;
+    const PointerSegment far{-1e5f, -1e5f, -1e5f, -1e5f, 1, 1, PointerAction::influence, 0};
+    const StepContext context{k, std::span<const PointerSegment>(&far, 1), one, nullptr, &scratch};
+    const int band = 1, cells = StepScratch::cells_per_band(c);
+    for (int col = 0; col < columns; ++col) {
+      const int r = band * StepScratch::kBandRows + col % 2;
+      const std::size_t i = c.slot(r, col);
+      for (const auto& [dx, dy] :
+           {std::pair{-500.0f, 0.0f}, std::pair{500.0f, 0.0f}, std::pair{0.0f, -500.0f}, std::pair{0.0f, 500.0f}}) {
+        const float x = c.x[i], y = c.y[i];
+        c.x[i] += dx;
+        c.y[i] += dy;
+        scratch.invalidate();
+        StepOutput o;
+        stages::pointers(c, context, o);
+        ASSERT_TRUE(scratch.boxes_valid);
+        const std::string what = std::to_string(columns) + " columns, column " + std::to_string(col) + " moved by (" +
+                                 std::to_string(dx) + ", " + std::to_string(dy) + ")";
+        StepScratch::Box whole = kEmptyBox;
+        for (int g = 0; g < cells; ++g) {
+          const StepScratch::Box want = expected_cell(c, band, g);
+          expect_box(scratch.cells[static_cast<std::size_t>(band * cells + g)], want,
+                     what + ", cell " + std::to_string(g));
+          whole = {std::min(whole.min_x, want.min_x), std::max(whole.max_x, want.max_x),
+                   std::min(whole.min_y, want.min_y), std::max(whole.max_y, want.max_y)};
+        }
+        expect_box(scratch.bands[static_cast<std::size_t>(band)], whole, what + ", its band");
+        c.x[i] = x;
+        c.y[i] = y;
+      }
+    }
+  }
 }
 
 TEST(BoundedPointers, ScratchOfAnotherClothFallsBackToTheFullScan) {
