@@ -279,6 +279,7 @@ TEST(Calibrate, NoHandMeansNoFitAndExitOne) {
                                       30s);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("no fit: 0 of 4 targets taken"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("hand heard yet"), std::string::npos) << "the silence note waits 5 s: " << r.err;
   EXPECT_TRUE(read_file(out).empty()) << "nothing is written without a fit";
 }
 
@@ -357,14 +358,22 @@ TEST(Calibrate, NoFitSaysWhyItGaveUp) {
       << r.err;
 }
 
-// Live and with no options it waits the default 120 s for four targets; a SIGTERM before
-// any is taken ends it with no fit, exit 1, saying it was stopped.
-TEST(Calibrate, LiveItWaits120SecondsForFourTargetsByDefaultAndAStopSaysSo) {
+// Live and with no options it waits the default 120 s for four targets; after 5 s with no
+// hand it says where to look (once: the next note is 10 s later); a SIGTERM before any
+// target is taken ends it with no fit, exit 1, saying it was stopped.
+TEST(Calibrate, LiveItWaits120SecondsForFourTargetsSaysWhereToLookWhenSilentAndAStopSaysSo) {
   const int port = free_udp_port();
   Background calibrate({curtain_bin(), "calibrate", "--dialect", "kinectv2", "--headless", "--out",
                         unique("stopped.toml"), "--set", "osc.ports=[" + std::to_string(port) + "]"});
   ASSERT_TRUE(calibrate.wait_for_stderr("--timeout-s 120\n", 20s));
+  const std::string note =
+      "warn  curtain: calibrate: no kinectv2 hand heard yet; check the bridge sends to this machine's osc.ports "
+      "(`curtain monitor` shows what arrives)\n";
+  ASSERT_TRUE(calibrate.wait_for_stderr(note, 20s));
   const ProcessResult r = calibrate.stop(SIGTERM);
+  const std::size_t first_note = r.err.find(note);
+  ASSERT_NE(first_note, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(note, first_note + 1), std::string::npos) << "one note in the first 15 s: " << r.err;
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("calibrating mapping.kinectv2.transform: 4 targets, inset 10 % from the world box's corners; "
                        "--timeout-s 120\n"),
