@@ -370,6 +370,7 @@ TEST(Calibrate, LiveItWaits120SecondsForFourTargetsSaysWhereToLookWhenSilentAndA
       "warn  curtain: calibrate: no kinectv2 hand heard yet; check the bridge sends to this machine's osc.ports "
       "(`curtain monitor` shows what arrives)\n";
   ASSERT_TRUE(calibrate.wait_for_stderr(note, 20s));
+  std::this_thread::sleep_for(200ms);  // a dozen passes of its loop, in which no second note may come
   const ProcessResult r = calibrate.stop(SIGTERM);
   const std::size_t first_note = r.err.find(note);
   ASSERT_NE(first_note, std::string::npos) << r.err;
