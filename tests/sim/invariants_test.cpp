@@ -450,6 +450,25 @@ TEST(RunProblem, EachStartAndEachRowEdgeIsCheckedOnItsOwn) {
   }
   const LinkRunSlots odd = run_of(c, LinkSet::horizontal_odd, 3);
   EXPECT_EQ(run_problem(c, LinkSet::horizontal_even, 3, odd.a0, odd.b0, odd.alive, odd.n), kWrongStart);
+  // The narrowest cloths: a horizontal set of one link a row (2 or 3 columns) is still
+  // checked for its start; the 2-column odd set has none, so its empty run has no start.
+  for (const auto& [columns, set] : {std::pair{3, LinkSet::horizontal_even}, std::pair{3, LinkSet::horizontal_odd},
+                                     std::pair{2, LinkSet::horizontal_even}, std::pair{3, LinkSet::vertical_even},
+                                     std::pair{3, LinkSet::vertical_odd}}) {
+    ClothDef def;
+    def.columns = columns;
+    def.rows = 5;
+    const Cloth narrow(def, WorldDef{}, 0.0f);
+    const LinkRunSlots next = run_of(narrow, set, 1);
+    EXPECT_EQ(run_problem(narrow, set, 0, next.a0, next.b0, next.alive, next.n), kWrongStart) << columns;
+  }
+  ClothDef two_columns;
+  two_columns.columns = 2;
+  two_columns.rows = 5;
+  const Cloth two(two_columns, WorldDef{}, 0.0f);
+  EXPECT_EQ(run_problem(two, LinkSet::horizontal_odd, 0, 0, 0, two.horizontal_alive.data(), 0), "");
+  EXPECT_EQ(run_problem(two, LinkSet::horizontal_even, 0, 0, 0, two.horizontal_alive.data(), 1),
+            "a run's two ends overlap: a particle in two of its links");
 
   const int rows = c.rows();
   const LinkRunSlots first = run_of(c, LinkSet::horizontal_even, 0);
@@ -475,7 +494,10 @@ TEST(RunProblem, EachStartAndEachRowEdgeIsCheckedOnItsOwn) {
             kRowsOutside);
 
   constexpr const char* kEndsOutside = "a link's end lies outside the particle arrays";
-  EXPECT_EQ(run_problem(c, LinkSet::horizontal_even, 0, first.a0, first.b0, first.alive, -1), kEndsOutside);
+  // Row 3, not row 0: there a0 + (size_t)-1 wraps below the particle count, so only the
+  // n < 0 test refuses it.
+  const LinkRunSlots middle = run_of(c, LinkSet::horizontal_even, 3);
+  EXPECT_EQ(run_problem(c, LinkSet::horizontal_even, 3, middle.a0, middle.b0, middle.alive, -1), kEndsOutside);
   EXPECT_EQ(run_problem(c, LinkSet::horizontal_even, rows - 1, last.a0, c.particle_count() - 2, last.alive, last.n),
             kEndsOutside);
   const auto* misaligned = reinterpret_cast<const LinkFlag*>(reinterpret_cast<std::uintptr_t>(first.alive) + 1);
