@@ -291,12 +291,12 @@ TEST(BoundedPointers, TheBoxesHoldTheirParticlesAndAStaleBoxMisses) {
   EXPECT_NE(moved.prev_x[moved.slot(40, 40)], stale.prev_x[stale.slot(40, 40)]) << "measured again, it is hit";
 }
 
-// The box of cell g of `band`, as keep_boxes promises it: the min and max over the band's
-// rows of the slots [16g, 16g + 16) of each half row, or for a half's last, partial cell
-// the 16 slots ending at the half's end (all of them when the half has fewer).
 constexpr StepScratch::Box kEmptyBox{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
                                      std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
 
+// The box of cell g of `band`, as keep_boxes promises it: the min and max over the band's
+// rows of the slots [16g, 16g + 16) of each half row, or for a half's last, partial cell
+// the 16 slots ending at the half's end (all of them when the half has fewer).
 StepScratch::Box expected_cell(const Cloth& c, int band, int g) {
   constexpr int kSlots = StepScratch::kCellSlots;
   StepScratch::Box box = kEmptyBox;
