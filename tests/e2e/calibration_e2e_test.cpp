@@ -357,6 +357,29 @@ TEST(Calibrate, NoFitSaysWhyItGaveUp) {
       << r.err;
 }
 
+// --dialect custom.<name> calibrates the config's [custom.<name>] table, named whole:
+// a name that is longer, shorter or absent is refused with the list of what it takes.
+TEST(Calibrate, ACustomTableIsCalibratedByItsExactName) {
+  const std::string config = std::string(CURTAIN_SOURCE_DIR) + "/config/custom-max.toml";
+  const int port = free_udp_port();
+  auto calibrate = [&](const std::string& dialect) {
+    return run_process(
+        {curtain_bin(), "calibrate", "--dialect", dialect, "--config", config, "--out", unique("custom.toml"),
+         "--headless", "--set", "osc.ports=[" + std::to_string(port) + "]", "--timeout-s", "0.1"},
+        30s);
+  };
+  ProcessResult r = calibrate("custom.max");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("info  curtain: calibrating custom.max.transform: 4 targets"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no fit: 0 of 4 targets taken (--timeout-s passed)"), std::string::npos) << r.err;
+  for (const std::string wrong : {"custom.ma", "custom.maxx", "custom.", "custommax", "max"}) {
+    r = calibrate(wrong);
+    EXPECT_EQ(r.exit_code, 2) << wrong << ": " << r.err;
+    EXPECT_NE(r.err.find("calibrate: --dialect '" + wrong + "' is not a dialect"), std::string::npos)
+        << wrong << ": " << r.err;
+  }
+}
+
 // Live and with no options it waits the default 120 s for four targets; a SIGTERM before
 // any is taken ends it with no fit, exit 1, saying it was stopped.
 TEST(Calibrate, LiveItWaits120SecondsForFourTargetsByDefaultAndAStopSaysSo) {
