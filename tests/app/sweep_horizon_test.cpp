@@ -1,6 +1,7 @@
 // `curtain sweep`'s accuracy (server/app/sweep/include/curtain/app/sweep_measure.hpp): the
 // error over every particle and sample, and with --horizon the windows really restart
-// from the reference, on the scripted hands and the settle scene.
+// from the reference, on the scripted hands and the settle scene; and the shape of its
+// per-stage costs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -30,6 +31,37 @@ config::Config run_config(app::SweepSetting setting, sim::InfluenceProfile profi
 
 std::unique_ptr<app::SweepScene> hands_scene(const config::Config& config, std::int64_t duration_ns) {
   return app::make_scripted_scene(config, app::scripted_hands(config.sim, duration_ns));
+}
+
+// time_stages: wall time per simulated second, per stage (sweep_measure.hpp). Only its
+// shape is asserted (no speed): a scene already at the duration has nothing to time and
+// costs 0 in every stage, not 0 / 0; a run costs something finite, never below 0.
+TEST(TimeStages, AScenePastTheDurationCostsZeroInEveryStage) {
+  const config::Config config = run_config({5 * kMs, 3}, sim::InfluenceProfile::smooth);
+  auto scene = hands_scene(config, 100 * kMs);
+  const app::StageCosts c = app::time_stages(*scene, 0);
+  EXPECT_EQ(scene->sim().time_ns(), 0);
+  for (const double stage : {c.input, c.pointers, c.integrate, c.first_pass, c.other_passes, c.bounds}) {
+    EXPECT_EQ(stage, 0.0);
+  }
+  EXPECT_EQ(c.total(), 0.0);
+  EXPECT_EQ(c.iterations, 3);
+  EXPECT_FALSE(c.tear_test_estimate().has_value()) << "0 - 0 is no measurement";
+}
+
+TEST(TimeStages, ARunCostsAFiniteAmountInEveryStageAndReachesTheDuration) {
+  const config::Config config = run_config({5 * kMs, 2}, sim::InfluenceProfile::smooth);
+  const std::int64_t duration = 200 * kMs;
+  auto scene = hands_scene(config, duration);
+  const app::StageCosts c = app::time_stages(*scene, duration);
+  EXPECT_GE(scene->sim().time_ns(), duration);
+  EXPECT_LT(scene->sim().time_ns(), duration + 5 * kMs) << "no substep past the one that reaches it";
+  for (const double stage : {c.input, c.pointers, c.integrate, c.first_pass, c.other_passes, c.bounds}) {
+    EXPECT_TRUE(std::isfinite(stage)) << stage;
+    EXPECT_GE(stage, 0.0);
+  }
+  EXPECT_GT(c.total(), 0.0);
+  EXPECT_EQ(c.iterations, 2);
 }
 
 class SweepHorizon : public ::testing::TestWithParam<sim::InfluenceProfile> {};
