@@ -666,6 +666,70 @@ TEST(Limits, MonitorCountsTheDatagramsTheKernelDropped) {
   EXPECT_EQ(last["lines_dropped"].number(), 0);
 }
 
+// The last `dropped` line of a monitor run on stdout, parsed; null when there is none.
+Json last_dropped_line(const std::string& out) {
+  const std::size_t at = out.rfind("\"kind\": \"dropped\"");
+  if (at == std::string::npos) return Json();
+  const std::size_t line = out.rfind('\n', at) + 1;
+  return Json::parse(out.substr(line, out.find('\n', at) - line));
+}
+
+// Monitor stopped (SIGSTOP) while `flood` datagrams arrive, then sent `marker` until it
+// prints it: the kernel's count of what it dropped comes with the marker.
+bool overflow_then_mark(Background& monitor, UdpSocket& s, int port, const std::string& marker) {
+  if (kill(monitor.pid(), SIGSTOP) != 0) return false;
+  for (int i = 0; i < 1500; ++i) s.send_to(port, message("/curtain/pointer", {std::string("p"), 0.5f, 0.5f}));
+  if (kill(monitor.pid(), SIGCONT) != 0) return false;
+  const auto give_up = std::chrono::steady_clock::now() + 20s;
+  while (std::chrono::steady_clock::now() < give_up) {
+    s.send_to(port, message("/curtain/pointer", {marker, 0.5f, 0.5f}));
+    std::this_thread::sleep_for(20ms);
+    if (monitor.out_so_far().find("\"" + marker + "\"") != std::string::npos) return true;
+  }
+  return false;
+}
+
+// A `dropped` line at most once a second while it runs, but the count at the end always
+// gets one: drops within a second of the last line are not left out of stdout.
+TEST(Limits, MonitorsLastDroppedLineHoldsTheFinalCountEvenWithinASecondOfThePrevious) {
+  const int port = free_udp_port();
+  Background monitor({curtain_bin(), "monitor", "--set", "osc.ports=[" + std::to_string(port) + "]", "--set",
+                      "osc.receive_buffer=65536"});
+  ASSERT_TRUE(monitor.wait_for_stderr("monitor listening"));
+  UdpSocket s;
+  ASSERT_TRUE(overflow_then_mark(monitor, s, port, "first"));
+  const auto give_up = std::chrono::steady_clock::now() + 20s;
+  while (last_dropped_line(monitor.out_so_far()).is_null() && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(10ms);
+  }
+  const Json first = last_dropped_line(monitor.out_so_far());
+  ASSERT_FALSE(first.is_null()) << "a dropped line within a tick of the first drops";
+  // At once a second overflow, and the stop: well within the second the next line waits.
+  ASSERT_TRUE(overflow_then_mark(monitor, s, port, "second"));
+  const ProcessResult r = monitor.stop(SIGTERM, 30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const long long datagrams = number_before(r.err, "datagrams, "),
+                  kernel = number_before(r.err, "datagrams dropped by the kernel");
+  EXPECT_GT(kernel, first["kernel_dropped"].number()) << "the second overflow dropped more: " << r.err;
+  EXPECT_EQ(datagrams + kernel, s.sent()) << r.err;
+  const Json last = last_dropped_line(r.out);
+  ASSERT_FALSE(last.is_null());
+  EXPECT_EQ(last["kernel_dropped"].number(), static_cast<double>(kernel)) << "the final count on stdout too";
+  // Each line says a count grew, and all but the last come at least a second apart.
+  std::vector<Json> lines;
+  for (std::size_t at = r.out.find("\"kind\": \"dropped\""); at != std::string::npos;
+       at = r.out.find("\"kind\": \"dropped\"", at + 1)) {
+    lines.push_back(last_dropped_line(r.out.substr(0, r.out.find('\n', at))));
+  }
+  ASSERT_GE(lines.size(), 2u) << r.out;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    EXPECT_GT(lines[i]["kernel_dropped"].number(), lines[i - 1]["kernel_dropped"].number()) << "line " << i;
+    if (i + 1 < lines.size()) {
+      EXPECT_GE(lines[i]["t"].number() - lines[i - 1]["t"].number(), 1.0) << "line " << i;
+    }
+  }
+}
+
 // ---- Stopping: every command, with stdout a full pipe nobody reads ----------------------
 
 char process_state(int pid) {
