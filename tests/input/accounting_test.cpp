@@ -124,6 +124,49 @@ TEST(Tuio2Accounting, TheSerialWindowIsHalfTheIdSpace) {
   EXPECT_EQ(h.rec.samples.size(), 3u);
 }
 
+// ptr, tok and bnd are read as points (bnd's x y come right after its session id); the
+// other TUIO 2.0 components (chg, sym, ocg, ...) are read past, whatever their arguments,
+// once they start with a session id. Each read component has its own wrong form.
+TEST(Tuio2Accounting, PtrTokAndBndArePointsAndTheOtherComponentsAreReadPast) {
+  Harness h;
+  h.feed(osc([](auto& p) {
+    p << osc::BeginBundleImmediate;
+    frm(p, 1);
+    ptr(p, 1, 0.25f);
+    p << osc::BeginMessage("/tuio2/tok") << osc::int32{2} << osc::int32{0} << osc::int32{0} << 0.5f << 0.5f << 0.0f
+      << osc::EndMessage;
+    p << osc::BeginMessage("/tuio2/bnd") << osc::int32{3} << 0.75f << 0.25f << 0.0f << 0.1f << 0.1f << 0.01f
+      << osc::EndMessage;
+    // Addresses before and after bnd's, with a session id and two numbers like a bnd.
+    for (const char* address : {"/tuio2/chg", "/tuio2/sym", "/tuio2/ocg", "/tuio2/s3d", "/tuio2/zzz", "/tuio2/a2d"}) {
+      p << osc::BeginMessage(address) << osc::int32{4} << 0.1f << 0.9f << osc::EndMessage;
+    }
+    p << osc::BeginMessage("/tuio2/sym") << osc::int32{5} << osc::int32{0} << osc::int32{0} << "group"
+      << "data" << osc::EndMessage;
+    p << osc::BeginMessage("/tuio2/alv") << osc::int32{1} << osc::int32{2} << osc::int32{3} << osc::int32{4}
+      << osc::int32{5} << osc::EndMessage << osc::EndBundle;
+  }));
+  ASSERT_EQ(h.rec.samples.size(), 3u) << "ptr, tok and bnd; nothing else";
+  EXPECT_FLOAT_EQ(h.rec.samples[0].x, 0.25f * 640.0f);
+  EXPECT_FLOAT_EQ(h.rec.samples[1].x, 0.5f * 640.0f);
+  EXPECT_FLOAT_EQ(h.rec.samples[2].x, 0.75f * 640.0f);
+  EXPECT_FLOAT_EQ(h.rec.samples[2].y, 0.25f * 480.0f);
+  EXPECT_EQ(h.counters().unknown, 0u);
+  EXPECT_TRUE(h.rec.forms.empty());
+  // Wrong forms: bnd without its y, tok without its ids, an unread one not led by an id.
+  h.feed(osc([](auto& p) {
+    p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio2/bnd") << osc::int32{3} << 0.75f << osc::EndMessage
+      << osc::BeginMessage("/tuio2/tok") << osc::int32{2} << 0.5f << 0.5f << osc::EndMessage
+      << osc::BeginMessage("/tuio2/chg") << "x" << 0.5f << 0.5f << osc::EndMessage << osc::BeginMessage("/tuio2/zzz")
+      << 0.5f << osc::EndMessage << osc::EndBundle;
+  }));
+  const std::vector<std::string> forms = {"tuio2 /tuio2/bnd ,if", "tuio2 /tuio2/tok ,iff", "tuio2 /tuio2/chg ,sff",
+                                          "tuio2 /tuio2/zzz ,f"};
+  EXPECT_EQ(h.rec.forms, forms);
+  EXPECT_EQ(h.counters().unknown, 4u);
+  EXPECT_EQ(h.rec.samples.size(), 3u);
+}
+
 TEST(Tuio2Accounting, ComponentsPastTheFrameLimitAreCounted) {
   Harness h;
   // One frame split over six bundles with the same id, 1,200 pointers in all.
