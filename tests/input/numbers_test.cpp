@@ -323,6 +323,23 @@ TEST(NumbersAsSentDecode, SetTakesAStringANumberOrABooleanAsAFileWouldHoldIt) {
   EXPECT_EQ(h.input.counters().unknown_control, 2u);
 }
 
+// A whole float or double is written as an integer while every integer is exact (up to
+// 2^53); past that, and for a fraction, in its shortest exact form in its own type.
+TEST(NumbersAsSentDecode, SetWritesWholeNumbersAsIntegersUpToTwoToTheFiftyThree) {
+  Harness h;
+  const std::vector<std::pair<Arg, std::string>> cases = {{n('d', 9007199254740992.0), "9007199254740992"},
+                                                          {n('d', -9007199254740992.0), "-9007199254740992"},
+                                                          {n('d', 1e20), "1e+20"},
+                                                          {n('f', 3e38), "3e+38"},
+                                                          {n('d', -0.0), "0"},
+                                                          {n('f', 16777216.0), "16777216"},
+                                                          {n('h', 4611686018427387904.0), "4611686018427387904"},
+                                                          {n('d', 2.5e-8), "2.5e-08"}};
+  for (const auto& [arg, text] : cases) h.feed(message("/curtain/set", {std::string("sim.iterations"), arg}));
+  ASSERT_EQ(h.rec.controls.size(), cases.size());
+  for (std::size_t k = 0; k < cases.size(); ++k) EXPECT_EQ(h.rec.controls[k].text, cases[k].second) << k;
+}
+
 TEST(NumbersAsSentDecode, StatusTakesThePortToReplyTo) {
   Harness h;
   h.feed(message("/curtain/status", {}));
