@@ -7,8 +7,11 @@ add_executable(curtain_input_tests
   numbers_test.cpp
   osc_decoder_test.cpp
   tear_joints_test.cpp
+  udp_listener_test.cpp
 )
 target_link_libraries(curtain_input_tests PRIVATE curtain_input curtain_test_root oscpack::oscpack GTest::gtest_main)
+# udp_listener_test.cpp drives the live listener on loopback.
+target_link_libraries(curtain_input_tests PRIVATE curtain_input_net)
 # custom_examples_test.cpp loads the shipped config/custom-*.toml.
 target_link_libraries(curtain_input_tests PRIVATE curtain_config)
 # calibration_test.cpp takes a still hand's jitter from a shipped session.
