@@ -169,6 +169,29 @@ TEST(Homography, PointsOnBothSidesOfTheMapsHorizonGiveNoFit) {
   }
 }
 
+// Only a mix of sides is refused: raw points that all lie beyond the horizon, as seen
+// from the raw origin (w < 0 for every one, some nearer it than w = -1, some farther),
+// fit like any others.
+TEST(Homography, PointsAllOnTheFarSideOfTheHorizonStillFit) {
+  const Homography truth{1, 0, 0, 0, 1, 0, -0.2, 0, 1};  // w = 1 - x / 5: 0 at x = 5
+  std::vector<PointPair> pairs;
+  for (const PlanePoint raw :
+       {PlanePoint{7.5, 0}, PlanePoint{12.5, 0}, PlanePoint{7.5, 5}, PlanePoint{12.5, 5}, PlanePoint{10, 2.5}}) {
+    const auto target = apply(truth, raw.x, raw.y);
+    ASSERT_TRUE(target);
+    pairs.push_back({raw, *target});
+  }
+  const auto fit = fit_homography(pairs);
+  ASSERT_TRUE(fit);
+  EXPECT_LT(fit->max_px, 1e-6);
+  EXPECT_LT(fit->rms_px, 1e-6);
+  const auto between = apply(fit->h, 9.0, 1.0);
+  const auto expected = apply(truth, 9.0, 1.0);
+  ASSERT_TRUE(between);
+  EXPECT_NEAR(between->x, expected->x, 1e-6);
+  EXPECT_NEAR(between->y, expected->y, 1e-6);
+}
+
 // The errors a fit reports are those of the map it returns, pair by pair: max_px the
 // largest distance of a mapped raw point from its target, rms_px their root mean square.
 // One pair of nine is off by 30 px, so the worst is well above the mean.
