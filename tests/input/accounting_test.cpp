@@ -148,9 +148,15 @@ TEST(Tuio2Accounting, PtrTokAndBndArePointsAndTheOtherComponentsAreReadPast) {
   }));
   ASSERT_EQ(h.rec.samples.size(), 3u) << "ptr, tok and bnd; nothing else";
   EXPECT_FLOAT_EQ(h.rec.samples[0].x, 0.25f * 640.0f);
+  EXPECT_FLOAT_EQ(h.rec.samples[0].y, 0.5f * 480.0f);
   EXPECT_FLOAT_EQ(h.rec.samples[1].x, 0.5f * 640.0f);
+  EXPECT_FLOAT_EQ(h.rec.samples[1].y, 0.5f * 480.0f);
   EXPECT_FLOAT_EQ(h.rec.samples[2].x, 0.75f * 640.0f);
   EXPECT_FLOAT_EQ(h.rec.samples[2].y, 0.25f * 480.0f);
+  // Each named by the frame's source, its session id and its kind.
+  std::vector<std::string> entered;
+  for (const SourceEvent& e : h.rec.events) entered.push_back(e.id.substr(e.id.rfind(':', e.id.rfind(':') - 1) + 1));
+  EXPECT_EQ(entered, (std::vector<std::string>{"table#1:ptr", "table#2:tok", "table#3:bnd"}));
   EXPECT_EQ(h.counters().unknown, 0u);
   EXPECT_TRUE(h.rec.forms.empty());
   // Wrong forms: bnd without its y, tok without its ids, an unread one not led by an id.
