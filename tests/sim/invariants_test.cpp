@@ -432,8 +432,11 @@ TEST(RunProblem, NoneForTheLayoutsRunsAndOneForEachWayARunCanBeWrong) {
 TEST(RunProblem, EachStartAndEachRowEdgeIsCheckedOnItsOwn) {
   const Cloth c = default_cloth();  // 81 x 57: 40 links in each horizontal set
   constexpr const char* kWrongStart = "a run does not start at its set's first link in its row";
-  for (const auto& [set, r] : {std::pair{LinkSet::horizontal_even, 3}, std::pair{LinkSet::horizontal_odd, 3},
-                               std::pair{LinkSet::vertical_even, 10}, std::pair{LinkSet::vertical_odd, 10}}) {
+  for (const auto& [each_set, each_row] :
+       {std::pair{LinkSet::horizontal_even, 3}, std::pair{LinkSet::horizontal_odd, 3},
+        std::pair{LinkSet::vertical_even, 10}, std::pair{LinkSet::vertical_odd, 10}}) {
+    const LinkSet set = each_set;  // (clang 14 cannot capture a structured binding)
+    const int r = each_row;
     const LinkRunSlots run = run_of(c, set, r);
     const std::size_t a_away = run.a0 < run.b0 ? run.a0 - 1 : run.a0 + 1;
     const std::size_t b_away = run.b0 < run.a0 ? run.b0 - 1 : run.b0 + 1;
