@@ -322,11 +322,9 @@ const Key* find_config_key(std::string_view name, std::vector<Key>& custom) {
     }
     return nullptr;
   }
-  if (name.substr(0, 7) != "custom.") return nullptr;
-  const std::string_view rest = name.substr(7);
-  const auto dot = rest.find('.');
-  if (dot == std::string_view::npos || !valid_custom_name(rest.substr(0, dot))) return nullptr;
-  custom = custom_mapping_keys(std::string(rest.substr(0, dot)));
+  const std::optional<std::string_view> mapping = custom_mapping_name(name);
+  if (!mapping) return nullptr;
+  custom = custom_mapping_keys(std::string(*mapping));
   for (const Key& key : custom) {
     if (key.name == name) return &key;
   }
@@ -501,12 +499,9 @@ void apply_assignment_impl(std::string_view assignment, Config& config, std::vec
     return;
   }
   // A key of a mapping not there yet adds it, as a [custom.<name>] table in a file would.
-  if (name.substr(0, 7) == "custom.") {
-    const std::string_view mapping = std::string_view(name).substr(7, name.find('.', 7) - 7);
-    if (one_custom_mapping_too_many(mapping, config)) {
-      errors.push_back(Diagnostic{"--set", 0, 0, name + ": " + too_many_custom_mappings()});
-      return;
-    }
+  if (const auto mapping = custom_mapping_name(name); mapping && one_custom_mapping_too_many(*mapping, config)) {
+    errors.push_back(Diagnostic{"--set", 0, 0, name + ": " + too_many_custom_mappings()});
+    return;
   }
   // The value is TOML when it parses as TOML, else a plain string (so cloth.pin=top works).
   // It goes through the same limits as a file first.

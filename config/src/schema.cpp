@@ -1088,6 +1088,15 @@ bool valid_custom_name(std::string_view name) {
   });
 }
 
+std::optional<std::string_view> custom_mapping_name(std::string_view key) {
+  constexpr std::string_view prefix = "custom.";
+  if (key.substr(0, prefix.size()) != prefix) return std::nullopt;
+  const std::string_view rest = key.substr(prefix.size());
+  const auto dot = rest.find('.');
+  if (dot == std::string_view::npos || !valid_custom_name(rest.substr(0, dot))) return std::nullopt;
+  return rest.substr(0, dot);
+}
+
 std::vector<Key> custom_mapping_keys(const std::string& name) {
   using input::CustomMappingDef;
   std::vector<Key> k;
@@ -1392,13 +1401,7 @@ std::string suggest_key(std::string_view unknown) {
   if (unknown.size() > 2 * longest) return {};
   // In a [custom.<name>] table the candidates are that table's keys.
   std::vector<Key> custom;
-  if (unknown.substr(0, 7) == "custom.") {
-    const std::string_view rest = unknown.substr(7);
-    const auto end = rest.find('.');
-    if (end != std::string_view::npos && valid_custom_name(rest.substr(0, end))) {
-      custom = custom_mapping_keys(std::string(rest.substr(0, end)));
-    }
-  }
+  if (const auto mapping = custom_mapping_name(unknown)) custom = custom_mapping_keys(std::string(*mapping));
   if (const std::optional<std::size_t> index = output_index(unknown)) custom = output_keys(*index);
   const std::vector<Key>& candidates = custom.empty() ? schema() : custom;
   std::string best;

@@ -26,6 +26,18 @@ TEST(ConfigSchema, EveryKeyHasHelpAndAGetterThatReadsTheDefault) {
   }
 }
 
+TEST(ConfigSchema, ACustomMappingsNameIsTheValidWordBetweenCustomAndTheLeaf) {
+  EXPECT_EQ(custom_mapping_name("custom.my-bridge_2.address"), "my-bridge_2");
+  EXPECT_EQ(custom_mapping_name("custom.a.not_a_leaf_yet"), "a");  // the leaf is the key list's to judge
+  EXPECT_EQ(custom_mapping_name("custom." + std::string(32, 'n') + ".x_arg"), std::string(32, 'n'));
+  EXPECT_EQ(custom_mapping_name("custom." + std::string(33, 'n') + ".x_arg"), std::nullopt);
+  EXPECT_EQ(custom_mapping_name("custom.a"), std::nullopt);       // a table, not a key
+  EXPECT_EQ(custom_mapping_name("custom..x_arg"), std::nullopt);  // no name
+  EXPECT_EQ(custom_mapping_name("custom.a b.x_arg"), std::nullopt);
+  EXPECT_EQ(custom_mapping_name("mapping.tuio.x_arg"), std::nullopt);
+  EXPECT_EQ(custom_mapping_name("customs.a.x_arg"), std::nullopt);
+}
+
 TEST(ConfigSchema, ContractKeysExistWithTheirDefaults) {
   const Config d;
   auto value = [&](const char* name) {

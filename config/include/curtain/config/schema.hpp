@@ -82,6 +82,9 @@ std::vector<Key> output_keys(std::size_t index);
 std::optional<std::size_t> output_index(std::string_view name);
 // Letters, digits, '_' and '-', 1 to 32 of them.
 bool valid_custom_name(std::string_view name);
+// The <name> in "custom.<name>.<leaf>" when it is a valid name, or nothing (the leaf is
+// not checked). The view points into `key`.
+std::optional<std::string_view> custom_mapping_name(std::string_view key);
 const Key* find_key(std::string_view name);
 // The closest known key, or "" when nothing is close.
 std::string suggest_key(std::string_view unknown);
