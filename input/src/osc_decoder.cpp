@@ -6,7 +6,10 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <oscpack/osc/OscException.h>
 #include <oscpack/osc/OscReceivedElements.h>
@@ -105,22 +108,30 @@ std::vector<std::uint32_t> parse_addresses(const std::vector<std::string>& list)
   return out;
 }
 
+// Each control kind and its address: both directions read this one table.
+using ControlKind = ControlRequest::Kind;
+constexpr std::array<std::pair<ControlKind, const char*>, 5> kControlAddresses{{
+    {ControlKind::reset, "/curtain/reset"},
+    {ControlKind::gravity, "/curtain/gravity"},
+    {ControlKind::status, "/curtain/status"},
+    {ControlKind::set, "/curtain/set"},
+    {ControlKind::quality, "/curtain/quality"},
+}};
+
+std::optional<ControlKind> control_kind(std::string_view address) {
+  for (const auto& [kind, a] : kControlAddresses) {
+    if (address == a) return kind;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 const char* control_address(ControlRequest::Kind kind) {
-  switch (kind) {
-    case ControlRequest::Kind::reset:
-      return "/curtain/reset";
-    case ControlRequest::Kind::gravity:
-      return "/curtain/gravity";
-    case ControlRequest::Kind::status:
-      return "/curtain/status";
-    case ControlRequest::Kind::set:
-      return "/curtain/set";
-    case ControlRequest::Kind::quality:
-      return "/curtain/quality";
+  for (const auto& [k, address] : kControlAddresses) {
+    if (k == kind) return address;
   }
-  return "/curtain/status";  // not reached: every kind is named above
+  return "/curtain/status";  // not reached: the table names every kind
 }
 
 std::string counter_name(const UnrecognisedMessage& m) {
@@ -766,35 +777,38 @@ bool OscDecoder::handle_curtain(const Message& m, const Sender& sender, std::int
   ControlRequest r;
   r.sender = sender;
   r.time_ns = t;
-  if (m.address == "/curtain/reset") {
-    if (!m.args.empty()) return wrong_control_form(m, sender, kFormReset);
-    r.kind = ControlRequest::Kind::reset;
-  } else if (m.address == "/curtain/gravity") {
-    if (!m.fits("b")) return wrong_control_form(m, sender, kFormGravity);
-    r.kind = ControlRequest::Kind::gravity;
-    r.value = m.on(0) ? 1 : 0;
-  } else if (m.address == "/curtain/status") {
-    r.kind = ControlRequest::Kind::status;
-    if (m.fits("k") && m.int32(0) >= 1 && m.int32(0) <= 65535) {
-      r.reply_port = static_cast<std::uint16_t>(m.int32(0));
-    } else if (!m.args.empty()) {
-      return wrong_control_form(m, sender, kFormStatus);
+  const std::optional<ControlKind> kind = control_kind(m.address);
+  if (!kind) return wrong_control_form(m, sender, kFormControl);
+  r.kind = *kind;
+  switch (*kind) {
+    case ControlKind::reset:
+      if (!m.args.empty()) return wrong_control_form(m, sender, kFormReset);
+      break;
+    case ControlKind::gravity:
+      if (!m.fits("b")) return wrong_control_form(m, sender, kFormGravity);
+      r.value = m.on(0) ? 1 : 0;
+      break;
+    case ControlKind::status:
+      if (m.fits("k") && m.int32(0) >= 1 && m.int32(0) <= 65535) {
+        r.reply_port = static_cast<std::uint16_t>(m.int32(0));
+      } else if (!m.args.empty()) {
+        return wrong_control_form(m, sender, kFormStatus);
+      }
+      break;
+    case ControlKind::set: {
+      if (!m.fits("sv")) return wrong_control_form(m, sender, kFormSet);
+      const std::string value = setting_text(m.args[1]);
+      r.too_long =
+          m.args[0].s.size() > ControlRequest::kMaxSetKeyBytes || value.size() > ControlRequest::kMaxSetValueBytes;
+      r.key = std::string(m.args[0].s.substr(0, ControlRequest::kMaxSetKeyBytes));
+      if (!r.too_long) r.text = value;
+      break;
     }
-  } else if (m.address == "/curtain/set") {
-    if (!m.fits("sv")) return wrong_control_form(m, sender, kFormSet);
-    r.kind = ControlRequest::Kind::set;
-    const std::string value = setting_text(m.args[1]);
-    r.too_long =
-        m.args[0].s.size() > ControlRequest::kMaxSetKeyBytes || value.size() > ControlRequest::kMaxSetValueBytes;
-    r.key = std::string(m.args[0].s.substr(0, ControlRequest::kMaxSetKeyBytes));
-    if (!r.too_long) r.text = value;
-  } else if (m.address == "/curtain/quality") {
-    if (!m.fits("k") && !m.fits("ks")) return wrong_control_form(m, sender, kFormQuality);
-    r.kind = ControlRequest::Kind::quality;
-    r.value = m.int32(0);
-    if (m.args.size() > 1) r.text = std::string(m.args[1].s.substr(0, ControlRequest::kMaxSetValueBytes));
-  } else {
-    return wrong_control_form(m, sender, kFormControl);
+    case ControlKind::quality:
+      if (!m.fits("k") && !m.fits("ks")) return wrong_control_form(m, sender, kFormQuality);
+      r.value = m.int32(0);
+      if (m.args.size() > 1) r.text = std::string(m.args[1].s.substr(0, ControlRequest::kMaxSetValueBytes));
+      break;
   }
   // Control only from control.allow; anything else is counted and dropped.
   if (!allowed(control_allow_, sender.address)) {
