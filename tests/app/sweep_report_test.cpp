@@ -13,6 +13,7 @@
 #include "curtain/app/sweep_report.hpp"
 #include "curtain/config/load.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/sweep_results.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -20,13 +21,9 @@ namespace {
 using app::StageCosts;
 using app::SweepResult;
 
+// A result whose stages were timed too.
 SweepResult timed(double h_ms, int k, double cost_ms, double rms) {
-  SweepResult r;
-  r.setting.timestep_ns = static_cast<std::int64_t>(std::llround(h_ms * 1e6));
-  r.setting.iterations = k;
-  r.cost_ns_per_sim_s = cost_ms * 1e6;
-  r.accuracy.rms_error = rms;
-  r.accuracy.max_error = 2 * rms;
+  SweepResult r = sweep_result(h_ms, k, cost_ms, rms);
   StageCosts& c = r.stages;
   c.iterations = k;
   c.input = 0.1e6, c.pointers = 0.2e6, c.integrate = 0.3e6, c.bounds = 0.4e6;

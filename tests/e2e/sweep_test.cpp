@@ -12,6 +12,7 @@
 #include "curtain/app/sweep_report.hpp"
 #include "curtain/app/sweep_scene.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/sweep_results.hpp"
 
 namespace curtain::testing {
 namespace {
@@ -462,34 +463,23 @@ TEST(SweepSmall, TheLadderAndThePlotSayWhereTheyWentAndOneThatCannotBeWrittenExi
   }
 }
 
-SweepResult result(double h_ms, int k, double cost_ms, double rms, bool finite = true) {
-  SweepResult r;
-  r.setting.timestep_ns = static_cast<std::int64_t>(std::llround(h_ms * 1e6));
-  r.setting.iterations = k;
-  r.cost_ns_per_sim_s = cost_ms * 1e6;
-  r.accuracy.rms_error = rms;
-  r.accuracy.max_error = rms * 2;
-  r.accuracy.finite = finite;
-  return r;
-}
-
 TEST(SweepReport, ParetoFrontKeepsOnlyUnbeatenFiniteRunsByCost) {
   const std::vector<SweepResult> results = {
-      result(30, 1, 1.0, 100.0),      // cheapest: on the front
-      result(15, 3, 3.0, 10.0),       // on the front
-      result(15, 10, 4.0, 20.0),      // beaten by (15,3): dearer and worse
-      result(5, 1, 5.0, 2.0),         // on the front
-      result(2, 1, 0.5, 0.1, false),  // unbeatable but not finite: never on the front
+      sweep_result(30, 1, 1.0, 100.0),      // cheapest: on the front
+      sweep_result(15, 3, 3.0, 10.0),       // on the front
+      sweep_result(15, 10, 4.0, 20.0),      // beaten by (15,3): dearer and worse
+      sweep_result(5, 1, 5.0, 2.0),         // on the front
+      sweep_result(2, 1, 0.5, 0.1, false),  // unbeatable but not finite: never on the front
   };
   EXPECT_EQ(app::pareto_front(results), (std::vector<std::size_t>{0, 1, 3}));
 }
 
 TEST(SweepReport, RecommendationPicksCheapestUnderErrorAndBestUnderCost) {
   const std::vector<SweepResult> results = {
-      result(30, 1, 10.0, 100.0),
-      result(15, 3, 60.0, 10.0),
-      result(5, 1, 100.0, 2.0),
-      result(2.5, 1, 300.0, 0.5),
+      sweep_result(30, 1, 10.0, 100.0),
+      sweep_result(15, 3, 60.0, 10.0),
+      sweep_result(5, 1, 100.0, 2.0),
+      sweep_result(2.5, 1, 300.0, 0.5),
   };
   // Error budget 15 px: (15,3) is the cheapest under it. Cost budget 2 ms per 60 fps frame
   // = 120 ms per sim second: (5,1) is the most accurate that fits.
@@ -511,7 +501,7 @@ TEST(SweepReport, RecommendationPicksCheapestUnderErrorAndBestUnderCost) {
 // and one whose tears differ from the reference says by how many links. A whole run says
 // neither.
 TEST(SweepReport, ARecommendedSettingSaysItsCostErrorsAndWindowsOnlyWhenMeasuredInWindows) {
-  SweepResult whole = result(5, 2, 120.0, 0.75);
+  SweepResult whole = sweep_result(5, 2, 120.0, 0.75);
   const std::string plain = app::recommendation({whole}, 1.0, 2.0);
   EXPECT_NE(plain.find("cheapest within the error budget:     h=5 ms K=2: 120 ms per sim s (2 ms per 60 fps frame), "
                        "rms error 0.75 px, max 1.5 px\n"),
@@ -533,7 +523,7 @@ TEST(SweepReport, ARecommendedSettingSaysItsCostErrorsAndWindowsOnlyWhenMeasured
 }
 
 TEST(SweepReport, ANoneRecommendationSaysWhyAndWhatToChange) {
-  const std::vector<SweepResult> results = {result(20, 3, 200.0, 80.0), result(10, 3, 400.0, 60.0)};
+  const std::vector<SweepResult> results = {sweep_result(20, 3, 200.0, 80.0), sweep_result(10, 3, 400.0, 60.0)};
   const std::string text = app::recommendation(results, 1.0, 2.0);
   EXPECT_NE(text.find("none: no run is under 1 px; the most accurate, h=10 ms K=3, has 60 px"), std::string::npos)
       << text;

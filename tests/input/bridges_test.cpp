@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <oscpack/osc/OscOutboundPacketStream.h>
@@ -397,27 +398,30 @@ TEST(Azure, TheTorsoGateUsesTheSpineChest) {
 
 // ---- Custom mappings -----------------------------------------------------------------
 
+// A [custom.<name>] table reading `address`, unfiltered and without a dead zone, so a
+// sample lands exactly where its mapping puts it.
+CustomMappingDef raw_custom(std::string name, std::string address) {
+  CustomMappingDef c;
+  c.name = std::move(name);
+  c.address = std::move(address);
+  c.mapping.filter_min_cutoff_hz = 0.0f;
+  c.mapping.dead_zone_px = 0.0f;
+  return c;
+}
+
 TEST(Custom, AnAddressPatternWithCapturesAndPointsDrivesTheTracker) {
   InputDef def = raw_def();
-  CustomMappingDef hands;
-  hands.name = "hands";
-  hands.address = "/person/{id}/*/{joint}";
+  CustomMappingDef hands = raw_custom("hands", "/person/{id}/*/{joint}");
   hands.types = "ff";
-  hands.mapping.filter_min_cutoff_hz = 0.0f;
-  hands.mapping.dead_zone_px = 0.0f;
   hands.mapping.joints = {"right"};
   hands.end_address = "/person/{id}/gone";
-  CustomMappingDef packed;
-  packed.name = "packed";
-  packed.address = "/landmarks";
+  CustomMappingDef packed = raw_custom("packed", "/landmarks");
   packed.id_arg = 0;
   packed.x_arg = 1;
   packed.y_arg = 2;
   packed.points = 3;
   packed.stride = 2;
   packed.point_names = {"a", "b", "c"};
-  packed.mapping.filter_min_cutoff_hz = 0.0f;
-  packed.mapping.dead_zone_px = 0.0f;
   packed.mapping.x_min = 0.0f, packed.mapping.x_max = 100.0f;
   def.custom = {hands, packed};
   Harness h(def);
@@ -453,12 +457,8 @@ TEST(Custom, AnAddressPatternWithCapturesAndPointsDrivesTheTracker) {
 // have parts left over.
 TEST(Custom, EachPatternPartTakesExactlyOneNonEmptyAddressPart) {
   InputDef def = raw_def();
-  CustomMappingDef hands;
-  hands.name = "hands";
-  hands.address = "/person/{id}/*/{joint}";
+  CustomMappingDef hands = raw_custom("hands", "/person/{id}/*/{joint}");
   hands.types = "ff";
-  hands.mapping.filter_min_cutoff_hz = 0.0f;
-  hands.mapping.dead_zone_px = 0.0f;
   hands.mapping.joints = {};  // every joint
   def.custom = {hands};
   Harness h(def);
@@ -484,17 +484,13 @@ TEST(Custom, EachPatternPartTakesExactlyOneNonEmptyAddressPart) {
 // address's {id} (or an argument that must be there), and addresses claimed to be ignored.
 TEST(Custom, JointArgumentsIndexNamesEndMessagesAndIgnoredAddresses) {
   InputDef def = raw_def();
-  CustomMappingDef named;
-  named.name = "named";
-  named.address = "/j/{id}";
+  CustomMappingDef named = raw_custom("named", "/j/{id}");
   named.joint_arg = 0;
   named.x_arg = 1;
   named.y_arg = 2;
   named.end_address = "/j/{id}/gone";
   named.ignore_addresses = {"/j/{id}/hello", "/meta/*"};
-  CustomMappingDef packed;
-  packed.name = "packed";
-  packed.address = "/p";
+  CustomMappingDef packed = raw_custom("packed", "/p");
   packed.id_arg = 0;
   packed.x_arg = 1;
   packed.y_arg = 2;
@@ -503,10 +499,6 @@ TEST(Custom, JointArgumentsIndexNamesEndMessagesAndIgnoredAddresses) {
   packed.point_names = {"first"};
   packed.end_address = "/p/off";
   packed.end_id_arg = 0;
-  for (CustomMappingDef* c : {&named, &packed}) {
-    c->mapping.filter_min_cutoff_hz = 0.0f;
-    c->mapping.dead_zone_px = 0.0f;
-  }
   def.custom = {named, packed};
   Harness h(def);
   h.feed(osc([](auto& p) { p << osc::BeginMessage("/j/4") << "thumb" << 0.25f << 0.5f << osc::EndMessage; }), 0);

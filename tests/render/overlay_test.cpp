@@ -45,6 +45,45 @@ HudInfo busy_hud() {
 // Frames until ImGui has sized its auto-resizing windows (they are hidden for the first).
 constexpr int kSettleFrames = 3;
 
+// The tests' window and world: 640 × 480 px, one world px a window px.
+constexpr float kWidth = 640.0f;
+constexpr float kHeight = 480.0f;
+
+sim::ClothView world_view() {
+  sim::ClothView view;
+  view.world_width = kWidth;
+  view.world_height = kHeight;
+  return view;
+}
+
+// The test def with one [[render.output]] filling the window, showing `world_rect` of the
+// world (empty: all of it).
+RenderDef one_output_def(std::vector<double> world_rect = {}) {
+  RenderDef def = test_render_def();
+  OutputDef output;
+  output.display_rect = {0, 0, 640, 480};
+  output.size = {640, 480};
+  output.world_rect = std::move(world_rect);
+  def.outputs = {output};
+  return def;
+}
+
+bool bluish(const std::uint8_t* p) { return p[2] > 150 && p[0] < 150; }
+
+// Every 30 degrees round the circle (cx, cy, radius), whether a bluish pixel lies within
+// `slack` px of where the circle passes (rings are anti-aliased); names the misses.
+void expect_blue_ring(const RgbImage& image, int cx, int cy, int radius, int slack) {
+  for (int degrees = 0; degrees < 360; degrees += 30) {
+    const double a = degrees * std::numbers::pi / 180.0;
+    const int x = static_cast<int>(std::lround(cx + radius * std::cos(a)));
+    const int y = static_cast<int>(std::lround(cy + radius * std::sin(a)));
+    bool found = false;
+    for (int dy = -slack; dy <= slack; ++dy)
+      for (int dx = -slack; dx <= slack; ++dx) found = found || bluish(pixel(image, x + dx, y + dy));
+    EXPECT_TRUE(found) << "no ring at " << degrees << " degrees (" << x << ", " << y << ")";
+  }
+}
+
 TEST(Overlays, RunOnTheExpectedDriverAndRenderer) {
   auto window = open_window(test_render_def(), 640.0f, 480.0f, OpenOptions{.gl_debug = true});
   ASSERT_NE(window, nullptr);
@@ -157,18 +196,16 @@ TEST(Overlays, TheHudsKeyLineIsAsReadableAsTheRest) {
 }
 
 TEST(Overlays, MarkerRingShowsTheRadiusInTheActionsColor) {
-  auto window = open_window(test_render_def(), 640.0f, 480.0f);
+  auto window = open_window(test_render_def(), kWidth, kHeight);
   ASSERT_NE(window, nullptr);
-  sim::ClothView view;
-  view.world_width = 640.0f;
-  view.world_height = 480.0f;
+  sim::ClothView view = world_view();
   view.influence_radius = 30.0f;
   view.tear_radius = 10.0f;
   view.pointers = {sim::PointerMarker{0, 200.0f, 240.0f, sim::PointerAction::influence},
                    sim::PointerMarker{1, 440.0f, 240.0f, sim::PointerAction::tear}};
   const auto image = draw_and_capture(*window, view, "markers");
   ASSERT_TRUE(image.has_value());
-  const auto bluish = [](const std::uint8_t* p) { return p[2] > 200 && p[0] < 120; };
+  const auto solid_blue = [](const std::uint8_t* p) { return p[2] > 200 && p[0] < 120; };
   const auto reddish = [](const std::uint8_t* p) { return p[0] > 200 && p[2] < 120; };
   // The rings are anti-aliased: look for a solid pixel within 1 px of where they pass.
   const auto near = [&](int x, int y, const auto& color) {
@@ -178,9 +215,9 @@ TEST(Overlays, MarkerRingShowsTheRadiusInTheActionsColor) {
     return false;
   };
   // On each ring, one radius right of and above its centre; and the dot at the centre.
-  EXPECT_TRUE(near(230, 240, bluish));
-  EXPECT_TRUE(near(200, 210, bluish));
-  EXPECT_TRUE(near(200, 240, bluish));
+  EXPECT_TRUE(near(230, 240, solid_blue));
+  EXPECT_TRUE(near(200, 210, solid_blue));
+  EXPECT_TRUE(near(200, 240, solid_blue));
   EXPECT_TRUE(near(450, 240, reddish));
   EXPECT_TRUE(near(440, 230, reddish));
   EXPECT_TRUE(near(440, 240, reddish));
@@ -202,32 +239,15 @@ TEST(Overlays, MarkerRingShowsTheRadiusInTheActionsColor) {
 // With a [[render.output]] table the markers are drawn into the output's picture (so the
 // warp carries them): each still a ring of its radius around the pointer, empty inside.
 TEST(Overlays, AMarkerInAnOutputIsARingAroundItsPointer) {
-  RenderDef def = test_render_def();
-  OutputDef output;
-  output.display_rect = {0, 0, 640, 480};
-  output.size = {640, 480};
-  def.outputs = {output};
-  auto window = open_window(def, 640.0f, 480.0f);
+  auto window = open_window(one_output_def(), kWidth, kHeight);
   ASSERT_NE(window, nullptr);
-  sim::ClothView view;
-  view.world_width = 640.0f;
-  view.world_height = 480.0f;
+  sim::ClothView view = world_view();
   view.influence_radius = 60.0f;
   view.pointers = {sim::PointerMarker{0, 320.0f, 240.0f, sim::PointerAction::influence}};
   const auto image = draw_and_capture(*window, view, "output_marker");
   ASSERT_TRUE(image.has_value());
   ASSERT_EQ(image->width, 640);
-  const auto bluish = [](const std::uint8_t* p) { return p[2] > 150 && p[0] < 150; };
-  // On the ring, every 30 degrees (a pixel of it within 1 px of where it passes).
-  for (int degrees = 0; degrees < 360; degrees += 30) {
-    const double a = degrees * std::numbers::pi / 180.0;
-    const int x = static_cast<int>(std::lround(320 + 60 * std::cos(a)));
-    const int y = static_cast<int>(std::lround(240 + 60 * std::sin(a)));
-    bool found = false;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) found = found || bluish(pixel(*image, x + dx, y + dy));
-    EXPECT_TRUE(found) << "no ring at " << degrees << " degrees (" << x << ", " << y << ")";
-  }
+  expect_blue_ring(*image, 320, 240, 60, 1);
   // Inside it: background, nothing crossing.
   std::size_t inside = 0;
   for (int y = 190; y <= 290; ++y)
@@ -240,32 +260,15 @@ TEST(Overlays, AMarkerInAnOutputIsARingAroundItsPointer) {
 // An output showing a part of the world away from its origin: a marker is drawn where
 // that world rectangle puts its pointer, scaled with it (a world px is 2 output px here).
 TEST(Overlays, AMarkerInAnOffsetOutputIsWhereItsWorldRectanglePutsIt) {
-  RenderDef def = test_render_def();
-  OutputDef output;
-  output.display_rect = {0, 0, 640, 480};
-  output.size = {640, 480};
-  output.world_rect = {200, 100, 320, 240};
-  def.outputs = {output};
-  auto window = open_window(def, 640.0f, 480.0f);
+  auto window = open_window(one_output_def({200, 100, 320, 240}), kWidth, kHeight);
   ASSERT_NE(window, nullptr);
-  sim::ClothView view;
-  view.world_width = 640.0f;
-  view.world_height = 480.0f;
+  sim::ClothView view = world_view();
   view.influence_radius = 50.0f;
   view.pointers = {sim::PointerMarker{0, 330.0f, 210.0f, sim::PointerAction::influence}};  // at (260, 220) px
   const auto image = draw_and_capture(*window, view, "output_marker_offset");
   ASSERT_TRUE(image.has_value());
   ASSERT_EQ(image->width, 640);
-  const auto bluish = [](const std::uint8_t* p) { return p[2] > 150 && p[0] < 150; };
-  for (int degrees = 0; degrees < 360; degrees += 30) {
-    const double a = degrees * std::numbers::pi / 180.0;
-    const int x = static_cast<int>(std::lround(260 + 100 * std::cos(a)));
-    const int y = static_cast<int>(std::lround(220 + 100 * std::sin(a)));
-    bool found = false;
-    for (int dy = -2; dy <= 2; ++dy)
-      for (int dx = -2; dx <= 2; ++dx) found = found || bluish(pixel(*image, x + dx, y + dy));
-    EXPECT_TRUE(found) << "no ring at " << degrees << " degrees (" << x << ", " << y << ")";
-  }
+  expect_blue_ring(*image, 260, 220, 100, 2);
   std::size_t elsewhere = 0;
   for (int y = 0; y < 480; ++y)
     for (int x = 0; x < 640; ++x)
@@ -277,16 +280,9 @@ TEST(Overlays, AMarkerInAnOffsetOutputIsWhereItsWorldRectanglePutsIt) {
 // In warp mode ('w') the aimed output shows its test pattern: the world rectangle's
 // outline and a line every tenth of it across and down; out of warp mode, none.
 TEST(Overlays, WarpModeDrawsTheTestPatternAtEachTenthOfTheOutput) {
-  RenderDef def = test_render_def();
-  OutputDef output;
-  output.display_rect = {0, 0, 640, 480};
-  output.size = {640, 480};
-  def.outputs = {output};
-  auto window = open_window(def, 640.0f, 480.0f);
+  auto window = open_window(one_output_def(), kWidth, kHeight);
   ASSERT_NE(window, nullptr);
-  sim::ClothView view;
-  view.world_width = 640.0f;
-  view.world_height = 480.0f;
+  const sim::ClothView view = world_view();
   settle(*window, view);
   const auto pattern = [](const std::uint8_t* p) { return p[0] < 60 && p[1] > 180 && p[1] < 240 && p[2] > 220; };
   const auto count_pattern = [&](const RgbImage& image) {
@@ -322,16 +318,10 @@ TEST(Overlays, WarpModeDrawsTheTestPatternAtEachTenthOfTheOutput) {
 // A new config that moves an output's corners redraws its warp at once: the picture
 // shrinks to where the corners now are, projector black around it; moved back, it fills.
 TEST(Overlays, MovedCornersRewarpTheOutputAndMovedBackFillItAgain) {
-  RenderDef def = test_render_def();
-  OutputDef output;
-  output.display_rect = {0, 0, 640, 480};
-  output.size = {640, 480};
-  def.outputs = {output};
-  auto window = open_window(def, 640.0f, 480.0f);
+  RenderDef def = one_output_def();
+  auto window = open_window(def, kWidth, kHeight);
   ASSERT_NE(window, nullptr);
-  sim::ClothView view;  // the white background alone
-  view.world_width = 640.0f;
-  view.world_height = 480.0f;
+  const sim::ClothView view = world_view();  // the white background alone
   const auto white = [](const std::uint8_t* p) { return p[0] == 255 && p[1] == 255 && p[2] == 255; };
   const auto black = [](const std::uint8_t* p) { return p[0] == 0 && p[1] == 0 && p[2] == 0; };
   const auto whole = draw_and_capture(*window, view, "rewarp_whole");
@@ -461,11 +451,9 @@ int count_grey(const RgbImage& image, int grey, int x0, int y0, int x1, int y1) 
 // calibrate's second target sits at the top right corner, inset 10 %: its "2 of 4" would
 // run off the window to the right of it, so it is drawn to the left, whole.
 TEST(Overlays, CalibrationTextAtTheRightEdgeStaysInsideTheWindow) {
-  auto window = open_window(test_render_def(), 640.0f, 480.0f);
+  auto window = open_window(test_render_def(), kWidth, kHeight);
   ASSERT_NE(window, nullptr);
-  sim::ClothView view;
-  view.world_width = 640.0f;
-  view.world_height = 480.0f;
+  sim::ClothView view = world_view();
   HudInfo hud;
   hud.input.calibration.active = true;
   hud.input.calibration.targets = {{64, 48}, {576, 48}, {576, 432}, {64, 432}};

@@ -101,6 +101,15 @@ std::size_t count_back(const RgbImage& image) {
   return n;
 }
 
+// A tearing pointer's marker color, as the raster draws it for a ring of `radius` px.
+Rgb8 tear_marker_rgb(float radius) { return to_rgb8(marker_look(sim::PointerAction::tear, 1.0f, radius).color); }
+
+// Whether pixel (x, y) is exactly `c`.
+bool is_exactly(const RgbImage& image, int x, int y, Rgb8 c) {
+  const std::uint8_t* p = pixel(image, x, y);
+  return p[0] == c.r && p[1] == c.g && p[2] == c.b;
+}
+
 // Pixels in [x0, x1) × [y0, y1) within `tolerance` per channel of `color`.
 std::size_t count_near(const RgbImage& image, int x0, int y0, int x1, int y1, const std::uint8_t* color,
                        int tolerance) {
@@ -460,11 +469,8 @@ TEST(SoftwareRaster, AMarkersDotIsThePixelsWithinItsRadiusAndItsRingLiesOutside)
   view.tear_radius = 1.0f;  // a ring smaller than the least: drawn at 4 px
   Style style;
   const RgbImage image = rasterise(view, style, 64, 48);
-  const Rgb8 red = to_rgb8(marker_look(sim::PointerAction::tear, 1.0f, 1.0f).color);
-  auto is_red = [&](int x, int y) {
-    const std::uint8_t* p = pixel(image, x, y);
-    return p[0] == red.r && p[1] == red.g && p[2] == red.b;
-  };
+  const Rgb8 red = tear_marker_rgb(1.0f);
+  auto is_red = [&](int x, int y) { return is_exactly(image, x, y, red); };
   for (int dy = -3; dy <= 3; ++dy) {
     for (int dx = -3; dx <= 3; ++dx) {
       const int d2 = dx * dx + dy * dy;
@@ -495,11 +501,8 @@ TEST(SoftwareRaster, AnOffCentreMarkersDotAndRingAreRoundTheExactPointer) {
     view.influence_radius = 1.0f;
     view.tear_radius = kRing;
     const RgbImage image = rasterise(view, Style{}, 64, 48);
-    const Rgb8 red = to_rgb8(marker_look(sim::PointerAction::tear, 1.0f, kRing).color);
-    auto is_red = [&](int x, int y) {
-      const std::uint8_t* p = pixel(image, x, y);
-      return p[0] == red.r && p[1] == red.g && p[2] == red.b;
-    };
+    const Rgb8 red = tear_marker_rgb(kRing);
+    auto is_red = [&](int x, int y) { return is_exactly(image, x, y, red); };
     const std::string at = "a pointer at " + std::to_string(cx) + ", " + std::to_string(cy);
     for (int y = 17; y <= 24; ++y) {
       for (int x = 17; x <= 24; ++x) {
