@@ -132,7 +132,9 @@ TEST(WindowE2e, ARequiredWindowWithoutADisplayExits1AfterTheWait) {
 // The reboot case: curtain starts before X. With render.window = "required" it waits,
 // and the window opens as soon as the display is there.
 TEST(WindowE2e, ARequiredWindowOpensWhenTheDisplayComesUpLate) {
-  int display = 90 + static_cast<int>(getpid() % 100);
+  // Above OwnDisplay's numbers (from 300) and xvfb-run -a's (from 99), which other tests
+  // take meanwhile: this one's server comes up only later.
+  int display = 900 + static_cast<int>(getpid() % 100);
   while (access(("/tmp/.X11-unix/X" + std::to_string(display)).c_str(), F_OK) == 0) ++display;
   std::string name = ":";  // (not ":" + to_string: GCC 12 warns -Wrestrict on that, wrongly)
   name += std::to_string(display);
@@ -357,6 +359,23 @@ void expect_frames_capped(const std::string& vsync, int max_fps) {
 
 TEST(WindowE2e, MaxFpsCapsTheLoopWithVsyncOff) { expect_frames_capped("false", 20); }
 TEST(WindowE2e, MaxFpsCapsTheLoopWhenVsyncDoesNotWait) { expect_frames_capped("true", 40); }
+
+// The tests' own X servers: two started at the same moment (here from one process, so
+// both first try the same display number) are two servers, each its own Xvfb's, so a
+// test that kills its server never takes another test's windows with it.
+TEST(WindowE2e, TwoTestDisplaysStartedAtOnceAreTwoServers) {
+  std::unique_ptr<OwnDisplay> a, b;
+  std::thread other([&] { b = std::make_unique<OwnDisplay>("320x240x24", false); });
+  a = std::make_unique<OwnDisplay>("320x240x24", false);
+  other.join();
+  ASSERT_TRUE(a->up());
+  ASSERT_TRUE(b->up());
+  EXPECT_NE(a->name(), b->name());
+  a->kill_server();
+  const ProcessResult r = b->run({"xdotool", "getdisplaygeometry"}, std::chrono::seconds(10));
+  EXPECT_EQ(r.exit_code, 0) << "the other server went with it: " << r.err;
+  EXPECT_EQ(r.out, "320 240\n");
+}
 
 // Minimised under a window manager, the window draws nothing and the loop slows to about
 // 10 frames a second, yet the sim keeps time: --stop-at 6 ends after exactly its 400

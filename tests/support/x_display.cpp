@@ -12,22 +12,53 @@
 
 namespace curtain::testing {
 
-OwnDisplay::OwnDisplay(const std::string& screen, bool window_manager) {
-  int n = 300 + static_cast<int>(getpid() % 500);
+namespace {
+
+// The first display number from `n` with neither a lock file nor a socket.
+int free_display_from(int n) {
   while (std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock") ||
          std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(n))) {
     ++n;
   }
-  name_ = ":";  // (not ":" + to_string: GCC 12 warns -Wrestrict on that, wrongly)
-  name_ += std::to_string(n);
-  x_ = std::make_unique<Background>(
-      std::vector<std::string>{"Xvfb", name_, "-screen", "0", screen, "-nolisten", "tcp", "-noreset"});
-  const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
-  for (int i = 0; i < 200 && !std::filesystem::exists(socket); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  return n;
+}
+
+// The process id an X server wrote into display n's lock file, or -1.
+int lock_owner(int n) {
+  std::ifstream lock("/tmp/.X" + std::to_string(n) + "-lock");
+  int pid = -1;
+  return lock >> pid ? pid : -1;
+}
+
+// ":n" (not ":" + to_string: GCC 12 warns -Wrestrict on that, wrongly).
+std::string display_name(int n) {
+  std::string name = ":";
+  name += std::to_string(n);
+  return name;
+}
+
+}  // namespace
+
+OwnDisplay::OwnDisplay(const std::string& screen, bool window_manager) {
+  // Two tests can find the same number free at once (the lock appears only once Xvfb
+  // runs): the one whose Xvfb does not hold the lock tries the next free number, so no
+  // test ever drives, or kills, another test's server.
+  int n = 300 + static_cast<int>(getpid() % 500);
+  for (int attempt = 0; attempt < 20; ++attempt, ++n) {
+    n = free_display_from(n);
+    x_ = std::make_unique<Background>(
+        std::vector<std::string>{"Xvfb", display_name(n), "-screen", "0", screen, "-nolisten", "tcp", "-noreset"});
+    const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
+    for (int i = 0; i < 200 && !std::filesystem::exists(socket); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    up_ = std::filesystem::exists(socket) && lock_owner(n) == x_->pid();
+    if (up_) break;
+    x_->stop(SIGTERM);
   }
-  up_ = std::filesystem::exists(socket);
-  if (up_ && window_manager) {
+  if (!up_) return;
+  name_ = display_name(n);
+  if (window_manager) {
     wm_ = std::make_unique<Background>(std::vector<std::string>{"env", "DISPLAY=" + name_, "openbox"});
     // openbox's own windows exist once it manages the screen.
     up_ = run({"xdotool", "search", "--sync", "--class", "Openbox"}, std::chrono::seconds(20)).exit_code == 0;
