@@ -5,6 +5,7 @@
 // rules, messages with a dialect's address in a form it does not send, custom mappings.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -355,6 +356,102 @@ TEST(Tuio2, AComponentAbsentFromItsFramesAliveListIsNotThere) {
   ASSERT_EQ(h.rec.events.size(), 2u) << "pointer 6 entered and left; 5 never did";
   EXPECT_FALSE(h.rec.events[1].entered);
   EXPECT_NE(h.rec.events[1].id.find("#6"), std::string::npos) << h.rec.events[1].id;
+}
+
+// One object may be sent as several components with one session id (a token and its
+// bounds, say): each kind is its own joint, followed, held and ended by the alive list
+// alike, and an id's components are kept apart from the next id's.
+TEST(Tuio2, AComponentOfEachKindUnderOneSessionIdIsFollowedAndEndedOnItsOwn) {
+  Harness h;
+  auto frame = [&](std::int32_t id, const std::vector<std::int32_t>& with_components,
+                   const std::vector<std::int32_t>& alive, std::int64_t t) {
+    h.feed(osc([&](osc::OutboundPacketStream& p) {
+             p << osc::BeginBundleImmediate << osc::BeginMessage("/tuio2/frm") << id << osc::TimeTag(0) << osc::int32{0}
+               << "t2" << osc::EndMessage;
+             for (const std::int32_t s_id : with_components) {
+               const float x = 0.1f * static_cast<float>(s_id);
+               for (const char* kind : {"/tuio2/ptr", "/tuio2/tok"}) {
+                 p << osc::BeginMessage(kind) << s_id << osc::int32{0} << osc::int32{0} << x << 0.5f << 0.0f
+                   << osc::EndMessage;
+               }
+               p << osc::BeginMessage("/tuio2/bnd") << s_id << x << 0.5f << 0.0f << 0.1f << 0.1f << 0.01f
+                 << osc::EndMessage;
+             }
+             p << osc::BeginMessage("/tuio2/alv");
+             for (const std::int32_t a : alive) p << a;
+             p << osc::EndMessage << osc::EndBundle;
+           }),
+           t);
+  };
+  auto left = [&](std::size_t from) {
+    std::vector<std::string> out;
+    for (std::size_t i = from; i < h.rec.events.size(); ++i) {
+      const std::string& id = h.rec.events[i].id;
+      if (!h.rec.events[i].entered) out.push_back(id.substr(id.find('#')));
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  frame(1, {4, 5, 6}, {4, 5, 6}, 0);
+  EXPECT_EQ(h.rec.samples.size(), 9u);
+  EXPECT_EQ(h.input.source_counters().active, 9u) << "three ids, three kinds each";
+  // Named again without components: all nine held, none ended.
+  frame(2, {}, {4, 5, 6}, kFrameNs);
+  EXPECT_EQ(h.input.source_counters().active, 9u);
+  EXPECT_TRUE(left(0).empty());
+  // Sent again, then named again: still nine, each followed once.
+  frame(3, {4, 5, 6}, {4, 5, 6}, 2 * kFrameNs);
+  EXPECT_EQ(h.input.source_counters().active, 9u);
+  const std::size_t before_drop = h.rec.events.size();
+  frame(4, {}, {5}, 3 * kFrameNs);
+  EXPECT_EQ(h.input.source_counters().active, 3u);
+  EXPECT_EQ(left(before_drop), (std::vector<std::string>{"#4:bnd", "#4:ptr", "#4:tok", "#6:bnd", "#6:ptr", "#6:tok"}));
+  const std::size_t before_end = h.rec.events.size();
+  frame(5, {}, {}, 4 * kFrameNs);
+  EXPECT_EQ(h.input.source_counters().active, 0u);
+  EXPECT_EQ(left(before_end), (std::vector<std::string>{"#5:bnd", "#5:ptr", "#5:tok"}));
+  EXPECT_EQ(h.input.counters().unknown, 0u);
+}
+
+// Frame state (the last frame number, to drop late frames) is kept for 64 senders ×
+// profiles or sources; a 65th takes the place of the one heard from longest ago.
+template <class Send>
+void expect_the_oldest_of_64_frames_gives_way(Send send) {
+  Harness h;
+  constexpr int kKept = 64;
+  auto sender = [](int i) { return Sender{0x7f000001, static_cast<std::uint16_t>(50000 + i), 3333}; };
+  std::int64_t t = 0;
+  for (int i = 0; i < kKept; ++i) send(h, sender(i), 10, t += 1000);
+  // Each is heard from again, out of order, so the oldest is neither the first nor the
+  // last sender: frame 9 is late for all 64.
+  constexpr int kOldest = 37;
+  for (int k = 0; k < kKept; ++k) send(h, sender((kOldest + k) % kKept), 9, t += 1000);
+  EXPECT_EQ(h.input.counters().late_frames, std::uint64_t{kKept}) << "64 frames are kept";
+  send(h, sender(kKept), 10, t += 1000);
+  for (int i = 0; i <= kKept; ++i) {
+    if (i != kOldest) send(h, sender(i), 9, t += 1000);
+  }
+  EXPECT_EQ(h.input.counters().late_frames, std::uint64_t{2 * kKept}) << "the other 63 and the new one are kept";
+  send(h, sender(kOldest), 9, t += 1000);
+  EXPECT_EQ(h.input.counters().late_frames, std::uint64_t{2 * kKept}) << "the oldest was dropped: it starts afresh";
+}
+
+TEST(Tuio, SixtyFourSendersKeepTheirFrameNumbersAndANewOneReplacesTheOldest) {
+  expect_the_oldest_of_64_frames_gives_way([](Harness& h, const Sender& from, std::int32_t fseq, std::int64_t t) {
+    h.feed(osc([&](osc::OutboundPacketStream& p) {
+             p << osc::BeginMessage("/tuio/2Dcur") << "fseq" << fseq << osc::EndMessage;
+           }),
+           t, from);
+  });
+}
+
+TEST(Tuio2, SixtyFourSourcesKeepTheirFrameIdsAndANewOneReplacesTheOldest) {
+  expect_the_oldest_of_64_frames_gives_way([](Harness& h, const Sender& from, std::int32_t id, std::int64_t t) {
+    h.feed(osc([&](osc::OutboundPacketStream& p) {
+             p << osc::BeginMessage("/tuio2/frm") << id << osc::TimeTag(0) << osc::int32{0} << "t2" << osc::EndMessage;
+           }),
+           t, from);
+  });
 }
 
 // ---- Users that leave by count -------------------------------------------------------
