@@ -171,6 +171,32 @@ TEST(ConfigSave, ArraysOfTablesStayAndAKeyInsideOneIsRefused) {
       << as_value.error;
 }
 
+// An array is one value when it is written as `key = [...]` (on one line or several, of
+// numbers or of inline tables) and tables when it is written as [[key]] headers, whatever
+// the columns its lines start at: a value is replaced whole and the table's next key
+// follows its last line; each [[key]] table takes its own keys.
+TEST(ConfigSave, AnArrayIsAValueWhenWrittenAfterItsKeyAndTablesWhenWrittenAsHeaders) {
+  const std::string values = "[a]\n  list = [1,\n2]\nrows = [\n  {x = 1},\n  {x = 2},\n]\n[b]\nk = 1\n";
+  EXPECT_EQ(updated(values, {{"a.list", "[3]"}, {"a.rows", "[]"}, {"a.new", "4"}}),
+            "[a]\n  list = [3]\nrows = []\nnew = 4\n[b]\nk = 1\n");
+  // render.output written as a value holds no tables to index, even of inline tables.
+  const TextUpdate into_value =
+      update_toml_text("[render]\noutput = [\n  {display = 0},\n]\n", {{"render.output.0.display", "1"}});
+  EXPECT_FALSE(into_value.ok);
+  EXPECT_NE(into_value.error.find("render.output is a value in the file, not a table"), std::string::npos)
+      << into_value.error;
+
+  const std::string tables =
+      "[render]\nhud = true\n    [[render.output]]\n    display = 0\n[[render.output]]\ndisplay = 1\n";
+  EXPECT_EQ(updated(tables, {{"render.output.1.display", "2"}, {"render.output.0.gain", "0.5"}, {"render.new", "8"}}),
+            "[render]\nhud = true\nnew = 8\n    [[render.output]]\n    display = 0\n    gain = 0.5\n[[render.output]]\n"
+            "display = 2\n");
+  const TextUpdate as_value = update_toml_text(tables, {{"render.output", "[]"}});
+  EXPECT_FALSE(as_value.ok);
+  EXPECT_NE(as_value.error.find("render.output is an array of tables in the file, not a value"), std::string::npos)
+      << as_value.error;
+}
+
 TEST(ConfigSave, HashesAndEscapedQuotesInStringsAreNotCommentsAndTrailingCommentsStay) {
   const std::string text =
       "[custom.hands]\naddress = \"/hands/#/\\\"right\\\"\"  # the \"address\" = 1 # still comment\n"
