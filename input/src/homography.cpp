@@ -115,15 +115,24 @@ std::string transform_problem(const std::vector<double>& values) {
   if (values.size() != 9) {
     return "a transform is nine numbers (a row-major 3x3 homography), got " + std::to_string(values.size());
   }
-  double largest = 0.0;
   for (const double v : values) {
     if (!std::isfinite(v)) return "a transform's numbers must be finite";
-    largest = std::max(largest, std::abs(v));
   }
   Homography h{};
   std::copy(values.begin(), values.end(), h.begin());
-  // Relative to the entries' size: a map that squashes the plane onto a line has a
-  // determinant that is zero up to rounding, however the matrix is scaled.
+  // The same map in other raw units is h · diag(sx, sy, 1), so the raw x and y columns
+  // are scaled to length 1 first: 200 raw units a pixel beside a shift of 320 px is still
+  // a map. Then relative to the entries' size: a map that squashes the plane onto a line
+  // has a determinant that is zero up to rounding, however the matrix is scaled.
+  const double x_length = std::hypot(h[0], h[3], h[6]), y_length = std::hypot(h[1], h[4], h[7]);
+  double largest = 0.0;
+  if (x_length > 0.0 && y_length > 0.0) {
+    for (int row = 0; row < 3; ++row) {
+      h[3 * row] /= x_length;
+      h[3 * row + 1] /= y_length;
+    }
+    for (const double v : h) largest = std::max(largest, std::abs(v));
+  }
   if (largest == 0.0 || std::abs(determinant(h)) <= 1e-12 * largest * largest * largest) {
     return "the transform is not invertible (it maps the plane onto a line or a point)";
   }

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "curtain/input/calibrator.hpp"
@@ -74,6 +76,30 @@ TEST(Homography, DenseSingularTransformsAreRefusedAndANearlySingularOneIsNot) {
   EXPECT_EQ(transform_problem({1, 2, 3, 4, 5, 6, 7, 8, 9.001}), "") << "determinant -0.003";
   EXPECT_EQ(transform_problem({2, 3, 5, 7, 11, 13, 9, 14, 18.5}), "") << "determinant 0.5";
   EXPECT_EQ(transform_problem({0, 1, 0, 1, 0, 0, 0, 0, 1}), "") << "a swap of x and y: determinant -1";
+}
+
+// Whether a map is invertible does not depend on the raw units: 200 raw units a pixel
+// beside a shift of half the screen is a map, and so is its fit from four exact pairs
+// spread over ±100,000 raw units; squashed onto a line at that scale, it is not.
+TEST(Homography, InvertibilityDoesNotDependOnTheRawUnits) {
+  EXPECT_EQ(transform_problem({0.005, 0, 320, 0, 0.005, 240, 0, 0, 1}), "");
+  EXPECT_EQ(transform_problem({1e-9, 0, 320, 0, 1e-9, 240, 0, 0, 1}), "");
+  EXPECT_NE(transform_problem({0.005, 0.01, 320, 0.0025, 0.005, 240, 0, 0, 1}).find("not invertible"),
+            std::string::npos)
+      << "the raw y column is twice the x column";
+  const Homography truth{0.005, 0, 320, 0, 0.005, 240, 0, 0, 1};
+  std::vector<PointPair> pairs;
+  for (const auto& [x, y] : {std::pair{-1e5, -1e5}, std::pair{1e5, -1e5}, std::pair{1e5, 1e5}, std::pair{-1e5, 1e5}}) {
+    const std::optional<PlanePoint> to = apply(truth, x, y);
+    ASSERT_TRUE(to.has_value());
+    pairs.push_back(PointPair{{x, y}, *to});
+  }
+  const std::optional<HomographyFit> fit = fit_homography(pairs);
+  ASSERT_TRUE(fit.has_value()) << "four exact pairs over 200,000 raw units";
+  const std::optional<PlanePoint> centre = apply(fit->h, 0.0, 0.0);
+  ASSERT_TRUE(centre.has_value());
+  EXPECT_NEAR(centre->x, 320.0, 1e-6);
+  EXPECT_NEAR(centre->y, 240.0, 1e-6);
 }
 
 TEST(Homography, FourPairsGiveTheExactMap) {
