@@ -207,7 +207,7 @@ class OscDecoder {
   ControlSink& control_;
   std::vector<std::uint32_t> control_allow_;
   std::vector<std::uint32_t> input_allow_;
-  std::map<TuioKey, TuioFrame> tuio_;     // bounded: kMaxTuioSenders
+  std::map<TuioKey, TuioFrame> tuio_;     // bounded: kMaxTuioFrames
   std::map<Tuio2Key, Tuio2Frame> tuio2_;  // bounded the same way
   std::uint64_t tuio2_frms_ = 0;          // frm messages seen, to order them
   // Per sender (at most 64): the blob indices seen and not yet ended by a /count, so a
