@@ -101,6 +101,13 @@ void symmetric_eigen(Matrix9 a, std::array<double, 9>& values, Matrix9& vectors)
   vectors = sorted;
 }
 
+// |det| ≤ 1e-12 · (the largest entry)³: zero up to rounding for the matrix's own scale.
+bool squashes_the_plane(const Homography& h) {
+  double largest = 0.0;
+  for (const double v : h) largest = std::max(largest, std::abs(v));
+  return largest == 0.0 || std::abs(determinant(h)) <= 1e-12 * largest * largest * largest;
+}
+
 }  // namespace
 
 std::optional<PlanePoint> apply(const Homography& h, double x, double y) {
@@ -120,20 +127,18 @@ std::string transform_problem(const std::vector<double>& values) {
   }
   Homography h{};
   std::copy(values.begin(), values.end(), h.begin());
-  // The same map in other raw units is h · diag(sx, sy, 1), so the raw x and y columns
-  // are scaled to length 1 first: 200 raw units a pixel beside a shift of 320 px is still
-  // a map. Then relative to the entries' size: a map that squashes the plane onto a line
-  // has a determinant that is zero up to rounding, however the matrix is scaled.
-  const double x_length = std::hypot(h[0], h[3], h[6]), y_length = std::hypot(h[1], h[4], h[7]);
-  double largest = 0.0;
-  if (x_length > 0.0 && y_length > 0.0) {
-    for (int row = 0; row < 3; ++row) {
-      h[3 * row] /= x_length;
-      h[3 * row + 1] /= y_length;
+  // The same map in other raw units, or scaled as a whole, is h · diag(a, b, c): so each
+  // column is scaled to length 1, and then |det| is at most 1 (Hadamard). A map that
+  // squashes the plane onto a line has a determinant that is zero up to rounding then,
+  // whatever its units: 200 raw units a pixel beside a shift of 320 px is still a map.
+  for (int column = 0; column < 3; ++column) {
+    const double length = std::hypot(h[column], h[3 + column], h[6 + column]);
+    if (!(length > 0.0 && std::isfinite(length))) {
+      return "the transform is not invertible (it maps the plane onto a line or a point)";
     }
-    for (const double v : h) largest = std::max(largest, std::abs(v));
+    for (int row = 0; row < 3; ++row) h[3 * row + column] /= length;
   }
-  if (largest == 0.0 || std::abs(determinant(h)) <= 1e-12 * largest * largest * largest) {
+  if (std::abs(determinant(h)) <= 1e-12) {
     return "the transform is not invertible (it maps the plane onto a line or a point)";
   }
   return "";
@@ -164,6 +169,10 @@ std::optional<HomographyFit> fit_homography(const std::vector<PointPair>& pairs)
   if (!(values[1] > 1e-10 * std::max(values[8], 1e-300))) return std::nullopt;
   Homography normalised{};
   for (int i = 0; i < 9; ++i) normalised[i] = vectors[i][0];
+  // Judged where the points are centred and of unit spread, so the entries' size is the
+  // map's: points that do not pin a map down (three on a line) give one that squashes
+  // the plane, whose columns are rounding noise beside the largest entry.
+  if (squashes_the_plane(normalised)) return std::nullopt;
   Homography h = multiply(to_n->inverse(), multiply(normalised, from_n->matrix()));
   if (std::abs(h[8]) > 1e-12) {
     const double s = h[8];

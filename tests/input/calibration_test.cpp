@@ -78,12 +78,15 @@ TEST(Homography, DenseSingularTransformsAreRefusedAndANearlySingularOneIsNot) {
   EXPECT_EQ(transform_problem({0, 1, 0, 1, 0, 0, 0, 0, 1}), "") << "a swap of x and y: determinant -1";
 }
 
-// Whether a map is invertible does not depend on the raw units: 200 raw units a pixel
-// beside a shift of half the screen is a map, and so is its fit from four exact pairs
-// spread over ±100,000 raw units; squashed onto a line at that scale, it is not.
+// Whether a map is invertible does not depend on the raw units or the matrix's scale:
+// 200 raw units a pixel beside a shift of half the screen is a map, and so is its fit
+// from four exact pairs spread over ±100,000 raw units; squashed onto a line at that
+// scale, it is not.
 TEST(Homography, InvertibilityDoesNotDependOnTheRawUnits) {
   EXPECT_EQ(transform_problem({0.005, 0, 320, 0, 0.005, 240, 0, 0, 1}), "");
   EXPECT_EQ(transform_problem({1e-9, 0, 320, 0, 1e-9, 240, 0, 0, 1}), "");
+  EXPECT_EQ(transform_problem({5e3, 0, 3.2e6, 0, 5e3, 2.4e6, 0, 0, 1e4}), "") << "the first map times 10,000";
+  EXPECT_EQ(transform_problem({1, 0, 1e4, 0, 1, 1e4, 0, 0, 1}), "") << "a shift of 10,000 px";
   EXPECT_NE(transform_problem({0.005, 0.01, 320, 0.0025, 0.005, 240, 0, 0, 1}).find("not invertible"),
             std::string::npos)
       << "the raw y column is twice the x column";
