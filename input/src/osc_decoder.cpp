@@ -6,6 +6,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -117,6 +118,8 @@ constexpr std::array<std::pair<ControlKind, const char*>, 5> kControlAddresses{{
     {ControlKind::set, "/curtain/set"},
     {ControlKind::quality, "/curtain/quality"},
 }};
+static_assert(kControlAddresses.size() == static_cast<std::size_t>(ControlKind::quality) + 1,
+              "every control kind has its address in the table");
 
 std::optional<ControlKind> control_kind(std::string_view address) {
   for (const auto& [kind, a] : kControlAddresses) {

@@ -41,8 +41,8 @@ std::string display_name(int n) {
 
 OwnDisplay::OwnDisplay(const std::string& screen, bool window_manager) {
   // Two tests can find the same number free at once (the lock appears only once Xvfb
-  // runs): the one whose Xvfb does not hold the lock tries the next free number, so no
-  // test ever drives, or kills, another test's server.
+  // runs): the one whose Xvfb does not hold the lock (another server's socket is there)
+  // tries the next free number, so no test ever drives, or kills, another test's server.
   int n = 300 + static_cast<int>(getpid() % 500);
   for (int attempt = 0; attempt < 20; ++attempt, ++n) {
     n = free_display_from(n);
@@ -52,9 +52,11 @@ OwnDisplay::OwnDisplay(const std::string& screen, bool window_manager) {
     for (int i = 0; i < 200 && !std::filesystem::exists(socket); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    up_ = std::filesystem::exists(socket) && lock_owner(n) == x_->pid();
+    const bool socket_there = std::filesystem::exists(socket);
+    up_ = socket_there && lock_owner(n) == x_->pid();
     if (up_) break;
     x_->stop(SIGTERM);
+    if (!socket_there) break;  // no server came up at all: another number will not help
   }
   if (!up_) return;
   name_ = display_name(n);
