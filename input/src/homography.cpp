@@ -125,6 +125,7 @@ std::string transform_problem(const std::vector<double>& values) {
   for (const double v : values) {
     if (!std::isfinite(v)) return "a transform's numbers must be finite";
   }
+  constexpr const char* kNotInvertible = "the transform is not invertible (it maps the plane onto a line or a point)";
   Homography h{};
   std::copy(values.begin(), values.end(), h.begin());
   // The same map in other raw units, or scaled as a whole, is h · diag(a, b, c): so each
@@ -133,14 +134,10 @@ std::string transform_problem(const std::vector<double>& values) {
   // whatever its units: 200 raw units a pixel beside a shift of 320 px is still a map.
   for (int column = 0; column < 3; ++column) {
     const double length = std::hypot(h[column], h[3 + column], h[6 + column]);
-    if (!(length > 0.0 && std::isfinite(length))) {
-      return "the transform is not invertible (it maps the plane onto a line or a point)";
-    }
+    if (!(length > 0.0 && std::isfinite(length))) return kNotInvertible;
     for (int row = 0; row < 3; ++row) h[3 * row + column] /= length;
   }
-  if (std::abs(determinant(h)) <= 1e-12) {
-    return "the transform is not invertible (it maps the plane onto a line or a point)";
-  }
+  if (std::abs(determinant(h)) <= 1e-12) return kNotInvertible;
   return "";
 }
 
