@@ -134,10 +134,7 @@ TEST(WindowE2e, ARequiredWindowWithoutADisplayExits1AfterTheWait) {
 TEST(WindowE2e, ARequiredWindowOpensWhenTheDisplayComesUpLate) {
   // Above OwnDisplay's numbers (from 300) and xvfb-run -a's (from 99), which other tests
   // take meanwhile: this one's server comes up only later.
-  int display = 900 + static_cast<int>(getpid() % 100);
-  while (access(("/tmp/.X11-unix/X" + std::to_string(display)).c_str(), F_OK) == 0) ++display;
-  std::string name = ":";  // (not ":" + to_string: GCC 12 warns -Wrestrict on that, wrongly)
-  name += std::to_string(display);
+  const std::string name = display_name(free_display_number(900 + static_cast<int>(getpid() % 100)));
   const std::string dir = temp_dir("window-e2e-late");
   const std::string state = dir + "/state.json";
   Background curtain({"env",

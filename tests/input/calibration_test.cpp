@@ -277,6 +277,17 @@ TEST(CalibrationTargets, NinePointsAreAThreeByThreeGridRowByRow) {
   EXPECT_DOUBLE_EQ(wide[8].y, 300.0);
 }
 
+// One hand holding still at each raw point in turn, at 30 frames a second, until the
+// calibrator takes it (or 100 s pass).
+void hold_at_each(Calibrator& c, const std::vector<PlanePoint>& raw) {
+  std::int64_t t = 0;
+  for (const PlanePoint& p : raw) {
+    for (const std::size_t before = c.taken(); c.taken() == before && t < 100'000'000'000; t += 33'000'000) {
+      c.observe("hand", p.x, p.y, t);
+    }
+  }
+}
+
 TEST(Calibrator, TakesATargetOnlyAfterASecondStillAndNotTwiceAtOnePlace) {
   Calibrator c(calibration_targets(640, 480), CalibratorSettings{1'000'000'000, 0.02, 0.0});
   std::int64_t t = 0;
@@ -361,12 +372,7 @@ TEST(Calibrator, FourPointsWithThreeWithinTheStillRadiusOfALineGiveNoFit) {
     const std::vector<PlanePoint> raw =
         middle_first ? std::vector<PlanePoint>{{1.0, -off_line}, {2.0, 0.0}, {1.0, 1.0}, {0.0, 0.0}}
                      : std::vector<PlanePoint>{{0.0, 0.0}, {1.0, -off_line}, {2.0, 0.0}, {0.0, 1.0}};
-    std::int64_t t = 0;
-    for (const PlanePoint& p : raw) {
-      for (const std::size_t before = c.taken(); c.taken() == before && t < 100'000'000'000; t += 33'000'000) {
-        c.observe("hand", p.x, p.y, t);
-      }
-    }
+    hold_at_each(c, raw);
     EXPECT_TRUE(c.done()) << off_line;
     return c.fit();
   };
@@ -399,12 +405,7 @@ TEST(Calibrator, AnyThreeOfFourHoldsNearALineGiveNoFit) {
     for (std::size_t k = 0; k < 4; ++k) pairs.push_back({raw[k], targets[k]});
     ASSERT_TRUE(fit_homography(pairs)) << "an exact map exists";
     Calibrator c(targets, CalibratorSettings{1'000'000'000, 0.02, 0.0});
-    std::int64_t t = 0;
-    for (const PlanePoint& p : raw) {
-      for (const std::size_t before = c.taken(); c.taken() == before && t < 100'000'000'000; t += 33'000'000) {
-        c.observe("hand", p.x, p.y, t);
-      }
-    }
+    hold_at_each(c, raw);
     ASSERT_TRUE(c.done());
     EXPECT_FALSE(c.fit());
   }
@@ -420,12 +421,7 @@ TEST(Calibrator, ThreeHoldsAreNearALineByTheirDistanceFromTheLineThroughTheEnds)
   const auto targets = calibration_targets(640, 480);
   auto fit_of = [&](const std::vector<PlanePoint>& raw) {
     Calibrator c(targets, CalibratorSettings{1'000'000'000, 0.02, 0.0});
-    std::int64_t t = 0;
-    for (const PlanePoint& p : raw) {
-      for (const std::size_t before = c.taken(); c.taken() == before && t < 100'000'000'000; t += 33'000'000) {
-        c.observe("hand", p.x, p.y, t);
-      }
-    }
+    hold_at_each(c, raw);
     EXPECT_TRUE(c.done());
     return c.fit();
   };

@@ -14,30 +14,28 @@ namespace curtain::testing {
 
 namespace {
 
-// The first display number from `n` with neither a lock file nor a socket.
-int free_display_from(int n) {
-  while (std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock") ||
-         std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(n))) {
-    ++n;
-  }
-  return n;
-}
+std::string socket_path(int n) { return "/tmp/.X11-unix/X" + std::to_string(n); }
+std::string lock_path(int n) { return "/tmp/.X" + std::to_string(n) + "-lock"; }
 
 // The process id an X server wrote into display n's lock file, or -1.
 int lock_owner(int n) {
-  std::ifstream lock("/tmp/.X" + std::to_string(n) + "-lock");
+  std::ifstream lock(lock_path(n));
   int pid = -1;
   return lock >> pid ? pid : -1;
 }
 
-// ":n" (not ":" + to_string: GCC 12 warns -Wrestrict on that, wrongly).
+}  // namespace
+
+int free_display_number(int from) {
+  while (std::filesystem::exists(lock_path(from)) || std::filesystem::exists(socket_path(from))) ++from;
+  return from;
+}
+
 std::string display_name(int n) {
-  std::string name = ":";
+  std::string name = ":";  // (not ":" + to_string: GCC 12 warns -Wrestrict on that, wrongly)
   name += std::to_string(n);
   return name;
 }
-
-}  // namespace
 
 OwnDisplay::OwnDisplay(const std::string& screen, bool window_manager) {
   // Two tests can find the same number free at once (the lock appears only once Xvfb
@@ -45,10 +43,10 @@ OwnDisplay::OwnDisplay(const std::string& screen, bool window_manager) {
   // tries the next free number, so no test ever drives, or kills, another test's server.
   int n = 300 + static_cast<int>(getpid() % 500);
   for (int attempt = 0; attempt < 20; ++attempt, ++n) {
-    n = free_display_from(n);
+    n = free_display_number(n);
     x_ = std::make_unique<Background>(
         std::vector<std::string>{"Xvfb", display_name(n), "-screen", "0", screen, "-nolisten", "tcp", "-noreset"});
-    const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
+    const std::string socket = socket_path(n);
     for (int i = 0; i < 200 && !std::filesystem::exists(socket); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }

@@ -14,6 +14,12 @@
 
 namespace curtain::testing {
 
+// The first X display number from `from` with neither a lock file nor a socket: free
+// now, though another test may take it before a server comes up (OwnDisplay checks).
+int free_display_number(int from);
+// ":n", as DISPLAY takes it.
+std::string display_name(int n);
+
 class OwnDisplay {
  public:
   // `screen` as Xvfb takes it ("1280x800x24"); `window_manager`: openbox on it.
